@@ -1,0 +1,88 @@
+//! Parsed model expressions, before symbols are resolved: the interface between the
+//! parser (`parse.rs`) and the algebra (`canon.rs`).
+
+/// Byte range `start..end` inside the expression's source string.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
+pub struct Span {
+    pub start: usize,
+    pub end: usize,
+}
+
+/// Binary operators of the model expression language.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum BinOp {
+    Add,
+    Sub,
+    Mul,
+    Div,
+    /// `^`, right-associative; the exponent must be an integer or a half-integer constant.
+    Pow,
+}
+
+/// One node of a parsed expression.
+#[derive(Clone, Debug, PartialEq)]
+pub enum AstKind {
+    /// A decimal literal exactly as written (`9.81`, `2`, `1e-3`); converted to an exact rational later.
+    Number(String),
+    /// A name: a parameter, coordinate, velocity (`theta1_dot`), descriptor, `pi`, or a dotted
+    /// extended coordinate of a body (`frame2.theta`, `frame2.x`, `frame2.z`).
+    Symbol(String),
+    /// Unary minus.
+    Neg(Box<Ast>),
+    Binary(BinOp, Box<Ast>, Box<Ast>),
+    /// A function call `name(args)`; `name_span` covers the name only.
+    Call {
+        name: String,
+        name_span: Span,
+        args: Vec<Ast>,
+    },
+}
+
+/// A parsed expression with its source span.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Ast {
+    pub kind: AstKind,
+    pub span: Span,
+}
+
+impl Ast {
+    /// Every symbol the expression names, with its span, in source order.
+    pub fn symbols(&self) -> Vec<(&str, Span)> {
+        let mut out = Vec::new();
+        self.visit(&mut |a| {
+            if let AstKind::Symbol(s) = &a.kind {
+                out.push((s.as_str(), a.span));
+            }
+        });
+        out
+    }
+
+    /// Every function call's name, span and argument count, in source order.
+    pub fn calls(&self) -> Vec<(&str, Span, usize)> {
+        let mut out = Vec::new();
+        self.visit(&mut |a| {
+            if let AstKind::Call {
+                name,
+                name_span,
+                args,
+            } = &a.kind
+            {
+                out.push((name.as_str(), *name_span, args.len()));
+            }
+        });
+        out
+    }
+
+    fn visit<'a>(&'a self, f: &mut impl FnMut(&'a Ast)) {
+        f(self);
+        match &self.kind {
+            AstKind::Number(_) | AstKind::Symbol(_) => {}
+            AstKind::Neg(a) => a.visit(f),
+            AstKind::Binary(_, a, b) => {
+                a.visit(f);
+                b.visit(f);
+            }
+            AstKind::Call { args, .. } => args.iter().for_each(|a| a.visit(f)),
+        }
+    }
+}
