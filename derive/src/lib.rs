@@ -1,1 +1,14 @@
-//! placeholder
+//! walker-derive: reads a walker model file and derives its dynamics symbolically, then emits Rust.
+//!
+//! Pure stages, I/O only in [`generate_dir`]:
+//! `model::parse_model(&str) -> Model`, `derive::derive(&Model) -> Equations`,
+//! `emit::emit(&Equations) -> String`.
+
+pub mod derive;
+pub mod emit;
+pub mod expr;
+mod generate;
+pub mod model;
+
+pub use derive::{derive as derive_equations, DeriveError, Equations};
+pub use generate::{generate_dir, generate_model, model_files, GenerateError};

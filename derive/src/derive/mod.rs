@@ -1,0 +1,13 @@
+//! Derivations from a validated [`Model`](crate::model::Model): stance dynamics (eq. 1-4),
+//! contact kinematics, and the heel-strike impact map (eq. 8-22).
+
+mod error;
+mod impact;
+mod kinematics;
+mod scope;
+mod stance;
+
+pub use error::DeriveError;
+pub use impact::{EnergyLoss, ExtendedImpact, Impact};
+pub use kinematics::{BodyKinematics, Frame2d};
+pub use stance::{derive, ContactEq, Damping, DescriptorEq, Equations, ParameterEq};

@@ -1,0 +1,281 @@
+//! Stance-phase dynamics by Lagrange's equations (eq. 1-4):
+//! `M(q) q'' + c(q, q') + g(q) = S u`, with
+//! `M_ij = d2K/dq'_i dq'_j`, `c_i = sum_jk (dM_ij/dq_k - 1/2 dM_jk/dq_i) q'_j q'_k`, `g_i = dP/dq_i`,
+//! and the damper forces from the Rayleigh function `R = sum 1/2 c_d w_d^2` with relative rates
+//! `w_d`: `-dR/dq' = S u`, `S_id = dw_d/dq'_i`, `u_d = -c_d w_d`. Then `dE/dt = q'^T S u`.
+
+use super::error::DeriveError;
+use super::impact::{derive_impact, Impact};
+use super::kinematics::{stance_kinematics, time_derivative, BodyKinematics};
+use super::scope::{canon, velocity};
+use crate::expr::{Expr, Matrix};
+use crate::model::{Model, ParameterValue, SpringLength};
+
+/// A parameter with its default and, for a derived one, its expression.
+#[derive(Clone, Debug)]
+pub struct ParameterEq {
+    pub name: String,
+    pub unit: String,
+    pub doc: String,
+    /// Default value (base parameters) in the parameter's unit.
+    pub value: Option<f64>,
+    /// Expression in other parameters (derived parameters).
+    pub derived: Option<Expr>,
+}
+
+/// A ground contact point's position in the stance coordinates.
+#[derive(Clone, Debug)]
+pub struct ContactEq {
+    pub name: String,
+    pub body: String,
+    /// Distance along the slope from the stance contact [m], positive downhill.
+    pub x: Expr,
+    /// Height above the slope surface [m].
+    pub z: Expr,
+}
+
+/// A gait descriptor (eq. 7) in the coordinates.
+#[derive(Clone, Debug)]
+pub struct DescriptorEq {
+    pub name: String,
+    pub unit: String,
+    pub doc: String,
+    pub expr: Expr,
+}
+
+/// The damper part of eq. (3): `S u_H`.
+#[derive(Clone, Debug)]
+pub struct Damping {
+    /// Input matrix S (n x dampers), dimensionless.
+    pub input: Matrix,
+    /// Damper torques u_H (dampers x 1) [N m].
+    pub torque: Matrix,
+    pub names: Vec<String>,
+}
+
+/// Everything derived from one model.
+#[derive(Clone, Debug)]
+pub struct Equations {
+    pub name: String,
+    pub file: String,
+    pub doc: String,
+    pub parameters: Vec<ParameterEq>,
+    pub coordinates: Vec<String>,
+    pub coordinate_units: Vec<String>,
+    pub coordinate_docs: Vec<String>,
+    /// Kinetic energy K [J] (eq. 1).
+    pub kinetic: Expr,
+    /// Potential energy P [J] (eq. 2), zero at the stance contact's height.
+    pub potential: Expr,
+    /// Mass matrix M (n x n) [kg m^2 for angles] (eq. 3).
+    pub mass_matrix: Matrix,
+    /// Coriolis and centrifugal terms c(q, q') (n x 1).
+    pub coriolis: Matrix,
+    /// Gravity vector g(q, phi) (n x 1) (eq. 3).
+    pub gravity: Matrix,
+    pub damping: Damping,
+    /// dE/dt = q'^T S u [W].
+    pub energy_rate: Expr,
+    pub contacts: Vec<ContactEq>,
+    pub descriptors: Vec<DescriptorEq>,
+    pub bodies: Vec<BodyKinematics>,
+    pub impact: Option<Impact>,
+    /// Initial guess for a limit cycle (state name, value), from the model file.
+    pub guess: Option<Vec<(String, f64)>>,
+}
+
+impl Equations {
+    pub fn velocities(&self) -> Vec<String> {
+        self.coordinates.iter().map(|q| velocity(q)).collect()
+    }
+    /// Whether M is diagonal (then the accelerations are emitted in closed form).
+    pub fn mass_matrix_is_diagonal(&self) -> bool {
+        let n = self.coordinates.len();
+        (0..n).all(|i| (0..n).all(|j| i == j || self.mass_matrix.get(i, j).is_zero()))
+    }
+}
+
+/// Derives the stance dynamics and, if the model has one, the impact map.
+pub fn derive(model: &Model) -> Result<Equations, DeriveError> {
+    let coordinates: Vec<String> = model.coordinates.iter().map(|c| c.name.clone()).collect();
+    let velocities: Vec<String> = coordinates.iter().map(|q| velocity(q)).collect();
+    let n = coordinates.len();
+    let bodies = stance_kinematics(model)?;
+
+    // K = sum 1/2 m |v_com|^2 + 1/2 I w^2   (eq. 1)
+    let mut kinetic = Expr::zero();
+    for b in &bodies {
+        let vx = time_derivative(&b.com[0], &coordinates);
+        let vz = time_derivative(&b.com[1], &coordinates);
+        let w = time_derivative(&b.angle, &coordinates);
+        let trans = vx.mul(&vx).add(&vz.mul(&vz)).mul(&b.mass);
+        kinetic = kinetic.add(
+            &trans
+                .add(&w.mul(&w).mul(&b.inertia))
+                .mul(&Expr::ratio(1, 2)),
+        );
+    }
+    // P = sum m g h_com + springs; h = z cos(slope) - x sin(slope) with x downhill   (eq. 2)
+    let g = canon(model, &model.gravity.g)?;
+    let slope = canon(model, &model.gravity.slope)?;
+    let (ss, cs) = (
+        crate::expr::trig::sin(&slope).map_err(|m| slope_err(model, m))?,
+        crate::expr::trig::cos(&slope).map_err(|m| slope_err(model, m))?,
+    );
+    let mut potential = Expr::zero();
+    for b in &bodies {
+        let h = b.com[1].mul(&cs).sub(&b.com[0].mul(&ss));
+        potential = potential.add(&b.mass.mul(&g).mul(&h));
+    }
+    for s in &model.springs {
+        let k = canon(model, &s.stiffness)?;
+        let l0 = canon(model, &s.rest_length)?;
+        let len = match &s.length {
+            SpringLength::Expression(e) => canon(model, e)?,
+            SpringLength::Between([(b1, p1), (b2, p2)]) => {
+                let pa = point_of(&bodies, b1, p1);
+                let pb = point_of(&bodies, b2, p2);
+                let dx = pa[0].sub(&pb[0]);
+                let dz = pa[1].sub(&pb[1]);
+                Expr::sqrt(dx.mul(&dx).add(&dz.mul(&dz)))
+            }
+        };
+        let stretch = len.sub(&l0);
+        potential = potential.add(&k.mul(&stretch).mul(&stretch).mul(&Expr::ratio(1, 2)));
+    }
+
+    // M_ij = d2 K / dq'_i dq'_j
+    let mut mass_matrix = Matrix::zeros(n, n);
+    for i in 0..n {
+        let dk = kinetic.diff(&velocities[i]);
+        for j in 0..n {
+            mass_matrix.set(i, j, dk.diff(&velocities[j]));
+        }
+    }
+    // c_i = sum_jk (dM_ij/dq_k - 1/2 dM_jk/dq_i) q'_j q'_k
+    let mut coriolis = Matrix::zeros(n, 1);
+    for i in 0..n {
+        let mut c = Expr::zero();
+        for j in 0..n {
+            for k in 0..n {
+                let t = mass_matrix.get(i, j).diff(&coordinates[k]).sub(
+                    &mass_matrix
+                        .get(j, k)
+                        .diff(&coordinates[i])
+                        .mul(&Expr::ratio(1, 2)),
+                );
+                if !t.is_zero() {
+                    c = c.add(
+                        &t.mul(&Expr::symbol(&velocities[j]))
+                            .mul(&Expr::symbol(&velocities[k])),
+                    );
+                }
+            }
+        }
+        coriolis.set(i, 0, c);
+    }
+    let mut gravity = Matrix::zeros(n, 1);
+    for i in 0..n {
+        gravity.set(i, 0, potential.diff(&coordinates[i]));
+    }
+    // Dampers: w_d = angle rate of body a minus that of body b.
+    let mut input = Matrix::zeros(n, model.dampers.len());
+    let mut torque = Matrix::zeros(model.dampers.len(), 1);
+    for (d, damper) in model.dampers.iter().enumerate() {
+        let angle = |name: &str| {
+            bodies
+                .iter()
+                .find(|b| b.name == name)
+                .map(|b| b.angle.clone())
+                .expect("validated: damper bodies exist")
+        };
+        let rel = angle(&damper.between[0]).sub(&angle(&damper.between[1]));
+        let rate = time_derivative(&rel, &coordinates);
+        for i in 0..n {
+            input.set(i, d, rate.diff(&velocities[i]));
+        }
+        torque.set(d, 0, canon(model, &damper.coefficient)?.mul(&rate).neg());
+    }
+    let qd = Matrix::column(velocities.iter().map(|v| Expr::symbol(v)).collect());
+    let energy_rate = qd.transpose().mul(&input).mul(&torque).get(0, 0).clone();
+
+    let mut contacts = Vec::new();
+    for c in &model.contacts {
+        let p = point_of(&bodies, &c.body, &c.point);
+        contacts.push(ContactEq {
+            name: c.name.clone(),
+            body: c.body.clone(),
+            x: p[0].clone(),
+            z: p[1].clone(),
+        });
+    }
+    let mut descriptors = Vec::new();
+    for d in &model.descriptors {
+        descriptors.push(DescriptorEq {
+            name: d.name.clone(),
+            unit: d.unit.clone(),
+            doc: d.doc.clone(),
+            expr: canon(model, &d.expr)?,
+        });
+    }
+    let mut parameters = Vec::new();
+    for p in &model.parameters {
+        let (value, derived) = match &p.value {
+            ParameterValue::Value(v) => (Some(*v), None),
+            ParameterValue::Derived(e) => (None, Some(canon(model, e)?)),
+        };
+        parameters.push(ParameterEq {
+            name: p.name.clone(),
+            unit: p.unit.clone(),
+            doc: p.doc.clone(),
+            value,
+            derived,
+        });
+    }
+    let mut eq = Equations {
+        name: model.name.clone(),
+        file: model.file.clone(),
+        doc: model.doc.clone(),
+        parameters,
+        coordinates,
+        coordinate_units: model.coordinates.iter().map(|c| c.unit.clone()).collect(),
+        coordinate_docs: model.coordinates.iter().map(|c| c.doc.clone()).collect(),
+        kinetic,
+        potential,
+        mass_matrix,
+        coriolis,
+        gravity,
+        damping: Damping {
+            input,
+            torque,
+            names: model.dampers.iter().map(|d| d.name.clone()).collect(),
+        },
+        energy_rate,
+        contacts,
+        descriptors,
+        bodies,
+        impact: None,
+        guess: model.guess.clone(),
+    };
+    if let Some(imp) = &model.impact {
+        eq.impact = Some(derive_impact(model, &eq, imp)?);
+    }
+    Ok(eq)
+}
+
+fn point_of(bodies: &[BodyKinematics], body: &str, point: &str) -> [Expr; 2] {
+    bodies
+        .iter()
+        .find(|b| b.name == body)
+        .and_then(|b| b.point(point))
+        .expect("validated: body and point exist")
+}
+
+fn slope_err(model: &Model, m: String) -> DeriveError {
+    DeriveError::Expression {
+        file: model.file.clone(),
+        position: model.gravity.slope.position,
+        message: format!("slope: {m}"),
+        help: "the slope must be an angle parameter".into(),
+    }
+}

@@ -1,0 +1,163 @@
+//! Generated items of the impact map: the symbolic Xi, impulse and relabelling, the energy-loss
+//! coefficient, and the run-time solve of the same extended-coordinate constraint form.
+
+use crate::derive::Equations;
+use crate::expr::{Expr, Matrix};
+use proc_macro2::TokenStream;
+use quote::{format_ident, quote};
+
+type Body<'a> = &'a dyn Fn(&[&Expr], bool, &dyn Fn(&[String]) -> String) -> TokenStream;
+
+fn matrix(body: Body, m: &Matrix, with_state: bool) -> TokenStream {
+    let refs: Vec<&Expr> = m.data.iter().collect();
+    let (r, c) = (m.rows, m.cols);
+    body(&refs, with_state, &|v: &[String]| {
+        let rows: Vec<String> = (0..r)
+            .map(|i| format!("[{}]", v[i * c..(i + 1) * c].join(", ")))
+            .collect();
+        format!("[{}]", rows.join(", "))
+    })
+}
+
+fn vector(body: Body, v: &[Expr], with_state: bool) -> TokenStream {
+    let refs: Vec<&Expr> = v.iter().collect();
+    body(&refs, with_state, &|v: &[String]| {
+        format!("[{}]", v.join(", "))
+    })
+}
+
+pub(crate) fn items(eq: &Equations, body: Body) -> TokenStream {
+    let Some(imp) = &eq.impact else {
+        return quote! {
+            /// This model has no impact.
+            pub const HAS_IMPACT: bool = false;
+        };
+    };
+    let n = eq.coordinates.len();
+    let ext = &imp.extended;
+    let big_n = ext.coordinates.len();
+    let m_rows = ext.constraint_rows.len();
+    let nd = eq.descriptors.len();
+    let strike = eq
+        .contacts
+        .iter()
+        .position(|c| c.name == imp.strike)
+        .unwrap_or(0);
+    let [sx, sz] = ext.strike_rows;
+
+    let xi = matrix(body, &imp.xi, true);
+    let relabel = vector(body, &imp.relabel_stance, true);
+    // lambda = L(theta) theta'
+    let mut lambda = Vec::new();
+    for r in 0..m_rows {
+        let mut s = Expr::zero();
+        for j in 0..n {
+            s = s.add(
+                &imp.impulse
+                    .get(r, j)
+                    .mul(&Expr::symbol(&format!("{}_dot", eq.coordinates[j]))),
+            );
+        }
+        lambda.push(s);
+    }
+    let impulse = vector(body, &lambda, true);
+    let mbar = matrix(body, &ext.mass_matrix_stance, true);
+    let jac = matrix(body, &ext.constraint_jacobian_stance, true);
+    let jphi = matrix(body, &ext.stance_jacobian, true);
+    let drdq = matrix(body, &ext.relabel_jacobian_stance, true);
+    let rows = &ext.constraint_rows;
+    let ext_names = &ext.coordinates;
+
+    let desc_lets: Vec<TokenStream> = eq
+        .descriptors
+        .iter()
+        .enumerate()
+        .map(|(i, d)| {
+            let id = format_ident!("{}", d.name);
+            quote! { let #id = d[#i]; }
+        })
+        .collect();
+    let xi_post = matrix(body, &imp.xi_posture, false);
+    let eps = match &imp.energy_loss {
+        Some(el) => {
+            let e = body(&[&el.epsilon], false, &|v: &[String]| v[0].clone());
+            quote! {
+                /// Energy-loss coefficient eps = K+/K- (eq. 20) at the impact posture given by the
+                /// descriptors `d`, for the pre-impact velocity ratio `nu = theta2'/theta1'`.
+                pub fn energy_loss(p: &Params, d: &[f64; #nd], nu: f64) -> f64 { #(#desc_lets)* #e }
+            }
+        }
+        None => quote! {},
+    };
+    quote! {
+        /// This model has an impact map.
+        pub const HAS_IMPACT: bool = true;
+        /// Index in [`CONTACTS`] of the contact that strikes at heel strike.
+        pub const STRIKE: usize = #strike;
+        /// Extended coordinates of the impact model (eq. 10).
+        pub const EXTENDED_COORDINATES: [&str; #big_n] = [#(#ext_names),*];
+        /// What each impact constraint row holds (eq. 13).
+        pub const CONSTRAINT_ROWS: [&str; #m_rows] = [#(#rows),*];
+        /// Xi(theta-): theta'+ = Xi theta'- (eq. 14), from the symbolic derivation.
+        pub fn impact_map(p: &Params, x: &State) -> [[f64; #n]; #n] #xi
+        /// Post-impact coordinates theta+ (eq. 5-6).
+        pub fn relabel(p: &Params, x: &State) -> [f64; #n] #relabel
+        /// Impulse lambda [N s] of each constraint row (eq. 8).
+        pub fn impulse(p: &Params, x: &State) -> [f64; #m_rows] #impulse
+        /// Impulse of the ground on the striking contact (x, z) [N s]; z > 0 pushes.
+        pub fn ground_impulse(p: &Params, x: &State) -> [f64; 2] {
+            let l = impulse(p, x);
+            [-l[#sx], -l[#sz]]
+        }
+        /// The symbolic impact: relabelled coordinates and Xi applied to the velocities.
+        pub fn impact(p: &Params, x: &State) -> State {
+            let q = relabel(p, x);
+            let xi = impact_map(p, x);
+            let mut out = [0.0; 2 * #n];
+            for i in 0..#n {
+                out[i] = q[i];
+                out[i + #n] = (0..#n).map(|j| xi[i][j] * x[j + #n]).sum();
+            }
+            out
+        }
+        /// M-bar at the stance configuration (eq. 11-12).
+        pub fn extended_mass_matrix(p: &Params, x: &State) -> [[f64; #big_n]; #big_n] #mbar
+        /// J_I at the stance configuration (eq. 13).
+        pub fn constraint_jacobian(p: &Params, x: &State) -> [[f64; #big_n]; #m_rows] #jac
+        /// d phi / d theta: extended velocities from stance velocities.
+        pub fn stance_jacobian(p: &Params, x: &State) -> [[f64; #n]; #big_n] #jphi
+        /// dR/dq: post-impact coordinate rates from extended velocities.
+        pub fn relabel_jacobian(p: &Params, x: &State) -> [[f64; #big_n]; #n] #drdq
+        /// The same impact solved numerically at run time from the constraint form (eq. 8-9):
+        /// `[M J^T; J 0] [q'+; lambda] = [M q'-; 0]`. `None` if the system is singular.
+        pub fn impact_numeric(p: &Params, x: &State) -> Option<State> {
+            const S: usize = #big_n + #m_rows;
+            let mb = extended_mass_matrix(p, x);
+            let jb = constraint_jacobian(p, x);
+            let jp = stance_jacobian(p, x);
+            let dr = relabel_jacobian(p, x);
+            let mut qdm = [0.0; #big_n];
+            for i in 0..#big_n { qdm[i] = (0..#n).map(|j| jp[i][j] * x[j + #n]).sum(); }
+            let a = nalgebra::SMatrix::<f64, S, S>::from_fn(|i, j| match (i < #big_n, j < #big_n) {
+                (true, true) => mb[i][j],
+                (true, false) => jb[j - #big_n][i],
+                (false, true) => jb[i - #big_n][j],
+                (false, false) => 0.0,
+            });
+            let b = nalgebra::SVector::<f64, S>::from_fn(|i, _| {
+                if i < #big_n { (0..#big_n).map(|j| mb[i][j] * qdm[j]).sum() } else { 0.0 }
+            });
+            let sol = a.lu().solve(&b)?;
+            let q = relabel(p, x);
+            let mut out = [0.0; 2 * #n];
+            for i in 0..#n {
+                out[i] = q[i];
+                out[i + #n] = (0..#big_n).map(|j| dr[i][j] * sol[j]).sum();
+            }
+            Some(out)
+        }
+        /// Xi at the impact posture given by the descriptors `d` (eq. 15).
+        pub fn impact_map_posture(p: &Params, d: &[f64; #nd]) -> [[f64; #n]; #n] { #(#desc_lets)* #xi_post }
+        #eps
+    }
+}

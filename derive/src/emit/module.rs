@@ -1,0 +1,296 @@
+//! One generated Rust module per model: parameters, state, stance dynamics, contacts, impact.
+//!
+//! Every function takes `&Params` and a state `x = [q; q']` and allocates nothing: the
+//! accelerations use a closed form when M is diagonal and a fixed-size nalgebra LU otherwise.
+
+use super::rust_expr::{to_rust, Cse};
+use crate::derive::Equations;
+use crate::expr::{Expr, Matrix};
+use crate::model::rust_ident;
+use proc_macro2::TokenStream;
+use quote::{format_ident, quote};
+use std::str::FromStr;
+
+/// Parses Rust source produced here into tokens (the sources are ours, so failure is a bug).
+fn tokens(src: &str) -> TokenStream {
+    TokenStream::from_str(src)
+        .unwrap_or_else(|e| panic!("emitter produced invalid Rust ({e}):\n{src}"))
+}
+
+struct Ctx<'a> {
+    eq: &'a Equations,
+}
+
+impl Ctx<'_> {
+    /// `let NAME = ...;` for every parameter and state symbol the expressions use.
+    fn prelude(&self, exprs: &[&Expr], with_state: bool) -> String {
+        let mut used: Vec<String> = exprs.iter().flat_map(|e| e.symbols()).collect();
+        used.sort();
+        used.dedup();
+        let mut s = String::new();
+        for p in &self.eq.parameters {
+            if used.contains(&p.name) {
+                let id = ident(&p.name);
+                if p.derived.is_some() {
+                    s.push_str(&format!("let {id} = p.{id}();\n"));
+                } else {
+                    s.push_str(&format!("let {id} = p.{id};\n"));
+                }
+            }
+        }
+        if with_state {
+            let n = self.eq.coordinates.len();
+            for (i, q) in self.eq.coordinates.iter().enumerate() {
+                if used.contains(q) {
+                    s.push_str(&format!("let {} = x[{i}];\n", ident(q)));
+                }
+                let v = format!("{q}_dot");
+                if used.contains(&v) {
+                    s.push_str(&format!("let {} = x[{}];\n", ident(&v), i + n));
+                }
+            }
+        }
+        s
+    }
+
+    /// A function body evaluating `exprs` into `shape` (a Rust expression template using `{k}`
+    /// for the k-th value).
+    fn body(
+        &self,
+        exprs: &[&Expr],
+        with_state: bool,
+        shape: impl Fn(&[String]) -> String,
+    ) -> TokenStream {
+        let mut cse = Cse::default();
+        let vals: Vec<String> = exprs.iter().map(|e| to_rust(&mut cse, e)).collect();
+        let src = format!(
+            "{{ {} {} {} }}",
+            self.prelude(exprs, with_state),
+            cse.statements(),
+            shape(&vals)
+        );
+        tokens(&src)
+    }
+
+    fn matrix_body(&self, m: &Matrix, with_state: bool) -> TokenStream {
+        let refs: Vec<&Expr> = m.data.iter().collect();
+        let (r, c) = (m.rows, m.cols);
+        self.body(&refs, with_state, |v| {
+            let rows: Vec<String> = (0..r)
+                .map(|i| format!("[{}]", v[i * c..(i + 1) * c].join(", ")))
+                .collect();
+            format!("[{}]", rows.join(", "))
+        })
+    }
+
+    fn vector_body(&self, exprs: &[&Expr], with_state: bool) -> TokenStream {
+        self.body(exprs, with_state, |v| format!("[{}]", v.join(", ")))
+    }
+}
+
+fn ident(name: &str) -> proc_macro2::Ident {
+    let s = rust_ident(name).unwrap_or_else(|e| panic!("validated identifier `{name}`: {e}"));
+    format_ident!("{}", s)
+}
+
+fn f64_lit(x: f64) -> TokenStream {
+    if x.is_finite() {
+        tokens(&format!("{x:?}_f64"))
+    } else {
+        quote! { f64::NAN }
+    }
+}
+
+/// The generated module's items for one model.
+pub fn module(eq: &Equations) -> TokenStream {
+    let ctx = Ctx { eq };
+    let n = eq.coordinates.len();
+    let n2 = 2 * n;
+    let k = eq.damping.names.len();
+    let nc = eq.contacts.len();
+    let nd = eq.descriptors.len();
+    let name = &eq.name;
+
+    // Parameters.
+    let base: Vec<_> = eq
+        .parameters
+        .iter()
+        .filter(|p| p.derived.is_none())
+        .collect();
+    let fields = base.iter().map(|p| {
+        let id = ident(&p.name);
+        let doc = format!(
+            " {} [{}]. Default {}.",
+            p.doc,
+            p.unit,
+            p.value.unwrap_or(f64::NAN)
+        );
+        quote! { #[doc = #doc] pub #id: f64 }
+    });
+    let defaults = base.iter().map(|p| {
+        let id = ident(&p.name);
+        let v = f64_lit(p.value.unwrap_or(f64::NAN));
+        quote! { #id: #v }
+    });
+    let derived = eq.parameters.iter().filter_map(|p| {
+        let e = p.derived.as_ref()?;
+        let id = ident(&p.name);
+        let doc = format!(" {} [{}] = {}.", p.doc, p.unit, e.to_text());
+        let body = ctx.body(&[e], false, |v| v[0].clone());
+        Some(quote! { #[doc = #doc] pub fn #id(&self) -> f64 { let p = self; #body } })
+    });
+    let get_arms = eq.parameters.iter().map(|p| {
+        let id = ident(&p.name);
+        let s = &p.name;
+        if p.derived.is_some() {
+            quote! { #s => Some(self.#id()) }
+        } else {
+            quote! { #s => Some(self.#id) }
+        }
+    });
+    let set_arms = base.iter().map(|p| {
+        let id = ident(&p.name);
+        let s = &p.name;
+        quote! { #s => { self.#id = value; Ok(()) } }
+    });
+    let derived_names: Vec<&str> = eq
+        .parameters
+        .iter()
+        .filter(|p| p.derived.is_some())
+        .map(|p| p.name.as_str())
+        .collect();
+    let infos = eq.parameters.iter().map(|p| {
+        let (nm, unit, doc) = (&p.name, &p.unit, &p.doc);
+        let v = f64_lit(p.value.unwrap_or(f64::NAN));
+        let der = p.derived.as_ref().map(|e| e.to_text()).unwrap_or_default();
+        quote! { crate::ParamInfo { name: #nm, unit: #unit, doc: #doc, default: #v, derived: #der } }
+    });
+    let np = eq.parameters.len();
+
+    let coord_names = &eq.coordinates;
+    let state_names: Vec<String> = eq
+        .coordinates
+        .iter()
+        .cloned()
+        .chain(eq.velocities())
+        .collect();
+    let contact_names: Vec<&str> = eq.contacts.iter().map(|c| c.name.as_str()).collect();
+    let descriptor_names: Vec<&str> = eq.descriptors.iter().map(|d| d.name.as_str()).collect();
+
+    let mass = ctx.matrix_body(&eq.mass_matrix, true);
+    let coriolis = ctx.vector_body(&eq.coriolis.data.iter().collect::<Vec<_>>(), true);
+    let gravity = ctx.vector_body(&eq.gravity.data.iter().collect::<Vec<_>>(), true);
+    let input = ctx.matrix_body(&eq.damping.input, true);
+    let torque = ctx.vector_body(&eq.damping.torque.data.iter().collect::<Vec<_>>(), true);
+    // forcing = S u - c - g
+    let mut forcing_exprs = Vec::new();
+    for i in 0..n {
+        let mut f = eq.coriolis.get(i, 0).add(eq.gravity.get(i, 0)).neg();
+        for d in 0..k {
+            f = f.add(&eq.damping.input.get(i, d).mul(eq.damping.torque.get(d, 0)));
+        }
+        forcing_exprs.push(f);
+    }
+    let forcing = ctx.vector_body(&forcing_exprs.iter().collect::<Vec<_>>(), true);
+    let accel = if eq.mass_matrix_is_diagonal() {
+        let idx = (0..n).map(|i| quote! { f[#i] / m[#i][#i] });
+        quote! { let m = mass_matrix(p, x); let f = forcing(p, x); [#(#idx),*] }
+    } else {
+        quote! {
+            let m = mass_matrix(p, x);
+            let f = forcing(p, x);
+            let mm = nalgebra::SMatrix::<f64, #n, #n>::from_fn(|i, j| m[i][j]);
+            let fv = nalgebra::SVector::<f64, #n>::from_fn(|i, _| f[i]);
+            match mm.lu().solve(&fv) {
+                Some(a) => core::array::from_fn(|i| a[i]),
+                None => [f64::NAN; #n],
+            }
+        }
+    };
+    let energy = ctx.vector_body(&[&eq.kinetic, &eq.potential], true);
+    let energy_rate = ctx.body(&[&eq.energy_rate], true, |v| v[0].clone());
+    let contact_exprs: Vec<&Expr> = eq.contacts.iter().flat_map(|c| [&c.x, &c.z]).collect();
+    let contacts = ctx.body(&contact_exprs, true, |v| {
+        let rows: Vec<String> = v
+            .chunks(2)
+            .map(|c| format!("[{}, {}]", c[0], c[1]))
+            .collect();
+        format!("[{}]", rows.join(", "))
+    });
+    let descriptor_exprs: Vec<&Expr> = eq.descriptors.iter().map(|d| &d.expr).collect();
+    let descriptors = ctx.vector_body(&descriptor_exprs, true);
+    let impact = super::impact::items(eq, &|exprs, st, shape| ctx.body(exprs, st, shape));
+
+    let doc_state = format!(
+        " Stance state `[{}]`: coordinates [rad or m], then velocities [per s].",
+        state_names.join(", ")
+    );
+    let doc_name = format!(" Model `{name}`.");
+    quote! {
+        #[doc = #doc_name]
+        pub const NAME: &str = #name;
+        /// Number of generalized coordinates.
+        pub const DOF: usize = #n;
+        #[doc = #doc_state]
+        pub type State = [f64; #n2];
+        /// Coordinate names, in state order.
+        pub const COORDINATES: [&str; #n] = [#(#coord_names),*];
+        /// State names: coordinates, then velocities `NAME_dot`.
+        pub const STATE_NAMES: [&str; #n2] = [#(#state_names),*];
+        /// Ground contact points, in model order.
+        pub const CONTACTS: [&str; #nc] = [#(#contact_names),*];
+        /// Gait descriptors evaluated at impact.
+        pub const DESCRIPTORS: [&str; #nd] = [#(#descriptor_names),*];
+        /// Every parameter with unit, doc and default (derived ones with their expression).
+        pub const PARAMETERS: [crate::ParamInfo; #np] = [#(#infos),*];
+        /// Derived parameters (not settable).
+        pub const DERIVED: &[&str] = &[#(#derived_names),*];
+
+        /// Base parameters of the model, each in its unit; `Default` gives the model file's values.
+        #[derive(Clone, Copy, Debug, PartialEq)]
+        pub struct Params { #(#fields),* }
+        impl Default for Params { fn default() -> Self { Params { #(#defaults),* } } }
+        impl Params {
+            #(#derived)*
+            /// A parameter by name (base or derived).
+            pub fn get(&self, name: &str) -> Option<f64> { match name { #(#get_arms,)* _ => None } }
+            /// Sets a base parameter by name.
+            pub fn set(&mut self, name: &str, value: f64) -> Result<(), crate::SetError> {
+                match name {
+                    #(#set_arms)*
+                    _ if DERIVED.contains(&name) => Err(crate::SetError::Derived(name.to_string())),
+                    _ => Err(crate::SetError::Unknown(name.to_string())),
+                }
+            }
+        }
+
+        /// Mass matrix M(q) (eq. 3).
+        pub fn mass_matrix(p: &Params, x: &State) -> [[f64; #n]; #n] #mass
+        /// Coriolis and centrifugal terms c(q, q').
+        pub fn coriolis(p: &Params, x: &State) -> [f64; #n] #coriolis
+        /// Gravity vector g(q) (eq. 3).
+        pub fn gravity(p: &Params, x: &State) -> [f64; #n] #gravity
+        /// Input matrix S (eq. 4).
+        pub fn input(p: &Params, x: &State) -> [[f64; #k]; #n] #input
+        /// Damper torques u_H [N m] (eq. 4).
+        pub fn damper_torque(p: &Params, x: &State) -> [f64; #k] #torque
+        /// Generalized forces S u - c - g.
+        pub fn forcing(p: &Params, x: &State) -> [f64; #n] #forcing
+        /// Accelerations q'' = M^-1 (S u - c - g); NaN if M is singular.
+        pub fn accelerations(p: &Params, x: &State) -> [f64; #n] { #accel }
+        /// The stance flow: d/dt [q; q'] = [q'; q''].
+        pub fn flow(p: &Params, x: &State, dx: &mut State) {
+            let a = accelerations(p, x);
+            for i in 0..#n { dx[i] = x[i + #n]; dx[i + #n] = a[i]; }
+        }
+        /// Kinetic and potential energy [J] (eq. 1-2).
+        pub fn energy(p: &Params, x: &State) -> [f64; 2] #energy
+        /// dE/dt = q'^T S u [W].
+        pub fn energy_rate(p: &Params, x: &State) -> f64 #energy_rate
+        /// Contact points (x along the slope, z above it) [m], stance contact at the origin.
+        pub fn contact_positions(p: &Params, x: &State) -> [[f64; 2]; #nc] #contacts
+        /// Gait descriptors at the state.
+        pub fn descriptors(p: &Params, x: &State) -> [f64; #nd] #descriptors
+        #impact
+    }
+}

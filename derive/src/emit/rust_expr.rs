@@ -1,0 +1,131 @@
+//! A canonical expression as Rust source for `f64`, sharing every trigonometric value and power
+//! of a function through `let` bindings (hash-consing at emission: each distinct factor once).
+
+use crate::expr::display::{Angle, Factor, Term};
+use crate::expr::Expr;
+use num_traits::{One, Signed, ToPrimitive};
+use std::collections::BTreeMap;
+
+/// Shared subexpressions of one emitted function body.
+#[derive(Default)]
+pub struct Cse {
+    /// binding name -> Rust expression, in insertion order.
+    lets: Vec<(String, String)>,
+    index: BTreeMap<String, String>,
+}
+
+impl Cse {
+    fn bind(&mut self, prefix: &str, code: String) -> String {
+        if let Some(name) = self.index.get(&code) {
+            return name.clone();
+        }
+        let name = format!("{prefix}{}", self.lets.len());
+        self.index.insert(code.clone(), name.clone());
+        self.lets.push((name.clone(), code));
+        name
+    }
+    /// The `let` statements, in dependency order.
+    pub fn statements(&self) -> String {
+        self.lets
+            .iter()
+            .map(|(n, c)| format!("let {n} = {c};\n"))
+            .collect()
+    }
+}
+
+fn lit(x: f64) -> String {
+    let s = format!("{x:?}");
+    if s.contains('.') || s.contains('e') || s.contains("inf") || s.contains("NaN") {
+        s
+    } else {
+        format!("{s}.0")
+    }
+}
+
+fn angle(a: &Angle) -> String {
+    let parts: Vec<String> = a
+        .iter()
+        .map(|(s, k)| match k {
+            1 => s.to_string(),
+            -1 => format!("-{s}"),
+            _ => format!("{}.0 * {s}", k),
+        })
+        .collect();
+    parts.join(" + ").replace("+ -", "- ")
+}
+
+fn power(cse: &mut Cse, base: String, e: i32) -> String {
+    match e {
+        1 => base,
+        2 => cse.bind("p", format!("{base} * {base}")),
+        _ => cse.bind("p", format!("{base}.powi({e})")),
+    }
+}
+
+fn factor(cse: &mut Cse, f: &Factor) -> String {
+    match f {
+        Factor::Sym(s, e) => {
+            let base = if &**s == "pi" {
+                "::core::f64::consts::PI".to_string()
+            } else {
+                s.to_string()
+            };
+            power(cse, base, *e)
+        }
+        Factor::Sqrt(u, e) => {
+            let inner = to_rust(cse, u);
+            let s = cse.bind("r", format!("({inner}).sqrt()"));
+            power(cse, s, *e)
+        }
+        Factor::Cos(a, e) => {
+            let c = cse.bind("c", format!("({}).cos()", angle(a)));
+            power(cse, c, *e)
+        }
+        Factor::Sin(a, e) => {
+            let s = cse.bind("s", format!("({}).sin()", angle(a)));
+            power(cse, s, *e)
+        }
+    }
+}
+
+fn sum(cse: &mut Cse, terms: &[Term]) -> String {
+    if terms.is_empty() {
+        return "0.0".into();
+    }
+    let mut out = String::new();
+    for (i, t) in terms.iter().enumerate() {
+        let mag = t.coeff.abs();
+        let mut parts: Vec<String> = t.factors.iter().map(|f| factor(cse, f)).collect();
+        if !mag.is_one() || parts.is_empty() {
+            parts.insert(0, lit(mag.to_f64().unwrap_or(f64::NAN)));
+        }
+        let body = parts.join(" * ");
+        let neg = t.coeff.is_negative();
+        match (i, neg) {
+            (0, false) => out.push_str(&body),
+            (0, true) => out.push_str(&format!("-{body}")),
+            (_, false) => out.push_str(&format!(" + {body}")),
+            (_, true) => out.push_str(&format!(" - {body}")),
+        }
+    }
+    out
+}
+
+/// Rust source of `e`, with its shared pieces added to `cse`.
+pub fn to_rust(cse: &mut Cse, e: &Expr) -> String {
+    let d = e.display();
+    let num = sum(cse, &d.numerator);
+    if d.den_factors.is_empty() && d.den_int.is_one() {
+        return num;
+    }
+    let mut parts = Vec::new();
+    if !d.den_int.is_one() {
+        parts.push(lit(d.den_int.to_f64().unwrap_or(f64::NAN)));
+    }
+    for (f, k) in &d.den_factors {
+        let s = sum(cse, f);
+        let b = cse.bind("d", format!("({s})"));
+        parts.push(power(cse, b, *k as i32));
+    }
+    format!("({num}) / ({})", parts.join(" * "))
+}

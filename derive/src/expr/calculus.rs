@@ -1,0 +1,161 @@
+//! Differentiation and substitution on the canonical form.
+
+use super::coeff::Coeff;
+use super::poly::{Monomial, Poly, Var};
+use super::rational::Expr;
+use super::trig::phase_of;
+use std::collections::BTreeMap;
+use std::sync::Arc;
+
+impl Expr {
+    /// `d self / d name`.
+    ///
+    /// Rules, per variable of a monomial: `d s^k = k s^(k-1)`; a phase `d e^{ik s} = i k e^{ik s}`;
+    /// `d sqrt(u) = u' / (2 sqrt(u))`; the quotient rule over the factored denominator:
+    /// `(N / prod f^e)' = N' / D - N / D * sum e f' / f`.
+    pub fn diff(&self, name: &str) -> Expr {
+        let n = Expr::from_parts(self.coeff.clone(), self.num.clone(), Vec::new());
+        let dn = poly_diff(&n.num, name).mul(&Expr::from_coeff(n.coeff.clone()));
+        let inv_den = Expr::from_parts(Coeff::one(), Poly::one(), self.den.clone());
+        let mut out = dn.mul(&inv_den);
+        for (f, e) in &self.den {
+            let df = poly_diff(f, name);
+            if df.is_zero() {
+                continue;
+            }
+            let f_inv = Expr::from_parts(Coeff::one(), Poly::one(), vec![(f.clone(), 1)]);
+            let term = self.mul(&df).mul(&f_inv).scale(*e as i64);
+            out = out.sub(&term);
+        }
+        out
+    }
+
+    /// Simultaneous substitution of symbols by expressions. A symbol that enters a phase must be
+    /// replaced by a linear angle combination; otherwise the error says which.
+    pub fn subst(&self, map: &BTreeMap<String, Expr>) -> Result<Expr, String> {
+        let mut out = poly_subst(&self.num, map)?.mul(&Expr::from_coeff(self.coeff.clone()));
+        for (f, e) in &self.den {
+            let fs = poly_subst(f, map)?;
+            let inv = fs
+                .pow(*e as i32)
+                .and_then(|x| x.recip())
+                .ok_or_else(|| "substitution makes a denominator zero".to_string())?;
+            out = out.mul(&inv);
+        }
+        Ok(out)
+    }
+
+    /// Substitution of one symbol.
+    pub fn subst1(&self, name: &str, value: &Expr) -> Result<Expr, String> {
+        let mut m = BTreeMap::new();
+        m.insert(name.to_string(), value.clone());
+        self.subst(&m)
+    }
+
+    /// `lim_{name -> 0} self`: the ratio of the lowest-order terms in `name` of the numerator and
+    /// denominator. `Err` when the limit is infinite.
+    pub fn limit_zero(&self, name: &str) -> Result<Expr, String> {
+        let v = Var::sym(name);
+        let low = |p: &Poly| -> (i32, Poly) {
+            let k = p.0.keys().map(|m| m.exponent(&v)).min().unwrap_or(0);
+            let mut q = Poly::zero();
+            for (m, c) in &p.0 {
+                if m.exponent(&v) == k {
+                    q.add_term(m.div_laurent(&Monomial::var(v.clone(), k)), c.clone());
+                }
+            }
+            (k, q)
+        };
+        let (kn, n) = low(&self.num);
+        let mut kd = 0;
+        let mut d = Poly::one();
+        for (f, e) in &self.den {
+            let (k, q) = low(f);
+            kd += k * *e as i32;
+            d = d.mul(&q.pow(*e));
+        }
+        use std::cmp::Ordering::*;
+        match kn.cmp(&kd) {
+            Greater => Ok(Expr::zero()),
+            Less => Err(format!("the limit {name} -> 0 is infinite")),
+            Equal => Expr::from_parts(self.coeff.clone(), n, Vec::new())
+                .div(&Expr::from_poly(d))
+                .ok_or_else(|| "zero denominator".into()),
+        }
+    }
+}
+
+fn var_diff(v: &Var, name: &str) -> Expr {
+    match v {
+        Var::Sym(s) if &**s == name => Expr::one(),
+        Var::Phase(s) if &**s == name => Expr::from_parts(
+            Coeff::imag(num_rational::BigRational::from_integer(1.into())),
+            Poly::var(v.clone()),
+            Vec::new(),
+        ),
+        Var::Sqrt(u) => {
+            let du = u.diff(name);
+            if du.is_zero() {
+                return Expr::zero();
+            }
+            // d sqrt(u) = u' / (2 sqrt(u))
+            let s = Expr::from_poly(Poly::var(v.clone()));
+            du.mul(&Expr::ratio(1, 2)).div(&s).unwrap_or_default()
+        }
+        _ => Expr::zero(),
+    }
+}
+
+fn poly_diff(p: &Poly, name: &str) -> Expr {
+    let mut out = Expr::zero();
+    for (m, c) in &p.0 {
+        for (v, e) in &m.0 {
+            let dv = var_diff(v, name);
+            if dv.is_zero() {
+                continue;
+            }
+            // d (v^e * rest) = e v^(e-1) dv * rest
+            let rest = m.div_laurent(&Monomial::var(v.clone(), 1));
+            let t = Expr::from_parts(
+                c.clone(),
+                Poly::term(rest, Coeff::int(*e as i64)),
+                Vec::new(),
+            );
+            out = out.add(&t.mul(&dv));
+        }
+    }
+    out
+}
+
+fn poly_subst(p: &Poly, map: &BTreeMap<String, Expr>) -> Result<Expr, String> {
+    let mut cache: BTreeMap<(Var, i32), Expr> = BTreeMap::new();
+    let mut out = Expr::zero();
+    for (m, c) in &p.0 {
+        let mut t = Expr::from_coeff(c.clone());
+        for (v, e) in &m.0 {
+            if let Some(x) = cache.get(&(v.clone(), *e)) {
+                t = t.mul(x);
+                continue;
+            }
+            let base = match v {
+                Var::Sym(s) => map
+                    .get(&**s)
+                    .cloned()
+                    .unwrap_or_else(|| Expr::from_poly(Poly::var(v.clone()))),
+                Var::Phase(s) => match map.get(&**s) {
+                    Some(x) => phase_of(x).map_err(|why| format!("substituting `{s}`: {why}"))?,
+                    None => Expr::from_poly(Poly::var(v.clone())),
+                },
+                Var::Sqrt(u) => Expr::sqrt(u.subst(map)?),
+            };
+            let x = base
+                .pow(*e)
+                .ok_or_else(|| "substitution makes a phase zero".to_string())?;
+            cache.insert((v.clone(), *e), x.clone());
+            t = t.mul(&x);
+        }
+        out = out.add(&t);
+    }
+    let _ = Arc::<str>::from("");
+    Ok(out)
+}

@@ -1,0 +1,49 @@
+//! Numeric evaluation of the canonical form (tests, reports, and checks of generated code).
+
+use super::poly::{Poly, Var};
+use super::rational::Expr;
+
+impl Expr {
+    /// The value at the point `value(name)`; `None` if a symbol has no value.
+    /// `pi` needs no value.
+    pub fn eval(&self, value: &dyn Fn(&str) -> Option<f64>) -> Option<f64> {
+        let (nr, _) = eval_poly(&self.num, value)?;
+        let (cr, ci) = self.coeff.to_f64_pair();
+        debug_assert!(ci == 0.0, "canonical coefficients are real");
+        let mut v = nr * cr;
+        for (f, e) in &self.den {
+            let (fr, _) = eval_poly(f, value)?;
+            v /= fr.powi(*e as i32);
+        }
+        Some(v)
+    }
+}
+
+/// Complex value `(re, im)` of a Laurent polynomial.
+fn eval_poly(p: &Poly, value: &dyn Fn(&str) -> Option<f64>) -> Option<(f64, f64)> {
+    let sym = |s: &str| -> Option<f64> {
+        if s == "pi" {
+            Some(std::f64::consts::PI)
+        } else {
+            value(s)
+        }
+    };
+    let (mut re, mut im) = (0.0, 0.0);
+    for (m, c) in &p.0 {
+        let (mut tr, mut ti) = c.to_f64_pair();
+        for (v, e) in &m.0 {
+            let (fr, fi) = match v {
+                Var::Sym(s) => (sym(s)?.powi(*e), 0.0),
+                Var::Phase(s) => {
+                    let x = sym(s)? * f64::from(*e);
+                    (x.cos(), x.sin())
+                }
+                Var::Sqrt(u) => (u.eval(value)?.sqrt().powi(*e), 0.0),
+            };
+            (tr, ti) = (tr * fr - ti * fi, tr * fi + ti * fr);
+        }
+        re += tr;
+        im += ti;
+    }
+    Some((re, im))
+}

@@ -1,0 +1,190 @@
+//! Dense matrices of canonical expressions: products, transposes and exact linear solves.
+
+use super::rational::Expr;
+
+/// A `rows x cols` matrix of expressions, row-major.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Matrix {
+    pub rows: usize,
+    pub cols: usize,
+    pub data: Vec<Expr>,
+}
+
+impl Matrix {
+    pub fn zeros(rows: usize, cols: usize) -> Self {
+        Matrix {
+            rows,
+            cols,
+            data: vec![Expr::zero(); rows * cols],
+        }
+    }
+    pub fn identity(n: usize) -> Self {
+        let mut m = Matrix::zeros(n, n);
+        for i in 0..n {
+            m.set(i, i, Expr::one());
+        }
+        m
+    }
+    pub fn from_rows(rows: Vec<Vec<Expr>>) -> Self {
+        let r = rows.len();
+        let c = rows.first().map_or(0, |x| x.len());
+        Matrix {
+            rows: r,
+            cols: c,
+            data: rows.into_iter().flatten().collect(),
+        }
+    }
+    pub fn column(v: Vec<Expr>) -> Self {
+        Matrix {
+            rows: v.len(),
+            cols: 1,
+            data: v,
+        }
+    }
+    pub fn get(&self, i: usize, j: usize) -> &Expr {
+        &self.data[i * self.cols + j]
+    }
+    pub fn set(&mut self, i: usize, j: usize, e: Expr) {
+        self.data[i * self.cols + j] = e;
+    }
+    pub fn transpose(&self) -> Matrix {
+        let mut t = Matrix::zeros(self.cols, self.rows);
+        for i in 0..self.rows {
+            for j in 0..self.cols {
+                t.set(j, i, self.get(i, j).clone());
+            }
+        }
+        t
+    }
+    pub fn mul(&self, o: &Matrix) -> Matrix {
+        assert_eq!(self.cols, o.rows, "matrix shapes");
+        let mut r = Matrix::zeros(self.rows, o.cols);
+        for i in 0..self.rows {
+            for j in 0..o.cols {
+                let mut s = Expr::zero();
+                for k in 0..self.cols {
+                    let (a, b) = (self.get(i, k), o.get(k, j));
+                    if !a.is_zero() && !b.is_zero() {
+                        s = s.add(&a.mul(b));
+                    }
+                }
+                r.set(i, j, s);
+            }
+        }
+        r
+    }
+    pub fn add(&self, o: &Matrix) -> Matrix {
+        Matrix {
+            rows: self.rows,
+            cols: self.cols,
+            data: self
+                .data
+                .iter()
+                .zip(&o.data)
+                .map(|(a, b)| a.add(b))
+                .collect(),
+        }
+    }
+    pub fn sub(&self, o: &Matrix) -> Matrix {
+        Matrix {
+            rows: self.rows,
+            cols: self.cols,
+            data: self
+                .data
+                .iter()
+                .zip(&o.data)
+                .map(|(a, b)| a.sub(b))
+                .collect(),
+        }
+    }
+    pub fn map(&self, f: impl Fn(&Expr) -> Expr) -> Matrix {
+        Matrix {
+            rows: self.rows,
+            cols: self.cols,
+            data: self.data.iter().map(f).collect(),
+        }
+    }
+    pub fn try_map<E>(&self, f: impl Fn(&Expr) -> Result<Expr, E>) -> Result<Matrix, E> {
+        Ok(Matrix {
+            rows: self.rows,
+            cols: self.cols,
+            data: self.data.iter().map(f).collect::<Result<_, _>>()?,
+        })
+    }
+    /// Rows `r0..r1` as a new matrix.
+    pub fn rows_range(&self, r0: usize, r1: usize) -> Matrix {
+        Matrix {
+            rows: r1 - r0,
+            cols: self.cols,
+            data: self.data[r0 * self.cols..r1 * self.cols].to_vec(),
+        }
+    }
+
+    /// Solves `self * X = b` exactly by Gaussian elimination. The pivot of each column is the
+    /// nonzero entry with the fewest terms (zero is decided exactly by the canonical form).
+    /// `None` if the matrix is singular.
+    pub fn solve(&self, b: &Matrix) -> Option<Matrix> {
+        assert_eq!(self.rows, self.cols, "square system");
+        assert_eq!(b.rows, self.rows, "right-hand side rows");
+        let n = self.rows;
+        let mut a = self.clone();
+        let mut x = b.clone();
+        for col in 0..n {
+            let piv = (col..n)
+                .filter(|&r| !a.get(r, col).is_zero())
+                .min_by_key(|&r| a.get(r, col).size())?;
+            a.swap_rows(piv, col);
+            x.swap_rows(piv, col);
+            let p_inv = a.get(col, col).recip()?;
+            for j in 0..n {
+                let v = a.get(col, j).mul(&p_inv);
+                a.set(col, j, v);
+            }
+            for j in 0..x.cols {
+                let v = x.get(col, j).mul(&p_inv);
+                x.set(col, j, v);
+            }
+            for r in 0..n {
+                if r == col || a.get(r, col).is_zero() {
+                    continue;
+                }
+                let f = a.get(r, col).clone();
+                for j in 0..n {
+                    let v = a.get(r, j).sub(&f.mul(a.get(col, j)));
+                    a.set(r, j, v);
+                }
+                for j in 0..x.cols {
+                    let v = x.get(r, j).sub(&f.mul(x.get(col, j)));
+                    x.set(r, j, v);
+                }
+            }
+        }
+        Some(x)
+    }
+
+    /// The inverse, or `None` if singular.
+    pub fn inverse(&self) -> Option<Matrix> {
+        self.solve(&Matrix::identity(self.rows))
+    }
+
+    fn swap_rows(&mut self, i: usize, j: usize) {
+        if i == j {
+            return;
+        }
+        for c in 0..self.cols {
+            self.data.swap(i * self.cols + c, j * self.cols + c);
+        }
+    }
+
+    /// Whether every entry is identically zero.
+    pub fn is_zero(&self) -> bool {
+        self.data.iter().all(Expr::is_zero)
+    }
+}
+
+impl Expr {
+    /// Number of terms in numerator and denominator (a size measure for pivoting).
+    pub fn size(&self) -> usize {
+        self.num.0.len() + self.den.iter().map(|(f, _)| f.0.len()).sum::<usize>()
+    }
+}

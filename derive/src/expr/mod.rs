@@ -1,0 +1,35 @@
+//! The expression engine: a canonical form for the trigonometric rational functions that
+//! walker dynamics are made of.
+//!
+//! Why our own: Symbolica's licence forbids our use, and egg or exmex give no canonical form. We
+//! need equal expressions to print identically (so snapshots show only real changes), products
+//! of sines and cosines to simplify, and `cos(theta1 - theta2)` to become `cos(2*alpha)` once the
+//! impact posture is substituted. Writing every angle inside `sin`/`cos` as a phase `e^{i theta}`
+//! turns trigonometric polynomials into Laurent polynomials over Q(i) ([`poly`]): a Fourier form
+//! in which equality is equality of term maps. Rational functions ([`rational`]) keep a factored
+//! denominator and cancel the factors that divide the numerator.
+//!
+//! Sharing: the canonical sum-of-monomials form does not swell the way expression trees do, and
+//! equal subterms are equal values; the emitter hash-conses the trigonometric factors and powers
+//! of a function into `let` bindings, so each is computed once.
+//!
+//! Pieces: [`ast`] (parsed form), `parse` (text -> ast), [`from_ast`] (ast -> canonical),
+//! [`calculus`] (d/dx, substitution, limits), [`display`]/[`print`] (text and LaTeX),
+//! [`eval`] (numbers), [`matrix`] (exact linear algebra).
+
+pub mod ast;
+pub mod calculus;
+pub mod coeff;
+pub mod display;
+pub mod eval;
+pub mod from_ast;
+pub mod matrix;
+pub mod parse;
+pub mod poly;
+pub mod print;
+pub mod rational;
+pub mod trig;
+
+pub use from_ast::{from_ast, ExprError};
+pub use matrix::Matrix;
+pub use rational::Expr;

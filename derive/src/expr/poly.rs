@@ -1,0 +1,351 @@
+//! Multivariate Laurent polynomials over Q(i): the numerators and denominator factors of [`Expr`].
+//!
+//! Variables are symbols (`m`, `theta1`), phases `e^{i theta}` of angle symbols (the only place an
+//! angle enters a trigonometric function), and atoms such as `sqrt(u)`. Phase exponents may be
+//! negative; symbol and atom exponents are not. Because `cos` and `sin` of integer combinations
+//! of angles become monomials in the phases, a product of sines and cosines *is* a sum of
+//! monomials: equal trigonometric polynomials have equal term maps, so the form is canonical.
+
+use super::coeff::Coeff;
+use super::rational::Expr;
+use std::cmp::Ordering;
+use std::collections::BTreeMap;
+use std::sync::Arc;
+
+/// One variable of the polynomial ring.
+#[derive(Clone, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub enum Var {
+    /// A symbol as a polynomial variable (`m`, `l`, `theta1_dot`, and an angle outside trig).
+    Sym(Arc<str>),
+    /// `e^{i s}` for an angle symbol `s`.
+    Phase(Arc<str>),
+    /// `sqrt(u)` of a canonical expression, an atom with its own derivative rule.
+    Sqrt(Arc<Expr>),
+}
+
+impl Var {
+    pub fn sym(name: &str) -> Var {
+        Var::Sym(Arc::from(name))
+    }
+}
+
+/// A monomial: variables with nonzero exponents, sorted by variable.
+#[derive(Clone, Debug, PartialEq, Eq, Hash, Default)]
+pub struct Monomial(pub Vec<(Var, i32)>);
+
+impl Monomial {
+    pub fn one() -> Self {
+        Monomial(Vec::new())
+    }
+    pub fn var(v: Var, e: i32) -> Self {
+        if e == 0 {
+            Monomial::one()
+        } else {
+            Monomial(vec![(v, e)])
+        }
+    }
+    pub fn is_one(&self) -> bool {
+        self.0.is_empty()
+    }
+    pub fn exponent(&self, v: &Var) -> i32 {
+        self.0
+            .iter()
+            .find(|(w, _)| w == v)
+            .map(|(_, e)| *e)
+            .unwrap_or(0)
+    }
+    /// Product: exponents add.
+    pub fn mul(&self, o: &Monomial) -> Monomial {
+        self.combine(o, 1)
+    }
+    /// Quotient, exponents subtract; `None` if a symbol or atom exponent would go negative.
+    pub fn div(&self, o: &Monomial) -> Option<Monomial> {
+        let q = self.combine(o, -1);
+        if q.0
+            .iter()
+            .any(|(v, e)| *e < 0 && !matches!(v, Var::Phase(_)))
+        {
+            None
+        } else {
+            Some(q)
+        }
+    }
+    fn combine(&self, o: &Monomial, sign: i32) -> Monomial {
+        let (a, b) = (&self.0, &o.0);
+        let (mut i, mut j) = (0, 0);
+        let mut out = Vec::with_capacity(a.len() + b.len());
+        while i < a.len() || j < b.len() {
+            let ord = match (a.get(i), b.get(j)) {
+                (Some(x), Some(y)) => x.0.cmp(&y.0),
+                (Some(_), None) => Ordering::Less,
+                _ => Ordering::Greater,
+            };
+            match ord {
+                Ordering::Less => {
+                    out.push(a[i].clone());
+                    i += 1;
+                }
+                Ordering::Greater => {
+                    out.push((b[j].0.clone(), sign * b[j].1));
+                    j += 1;
+                }
+                Ordering::Equal => {
+                    let e = a[i].1 + sign * b[j].1;
+                    if e != 0 {
+                        out.push((a[i].0.clone(), e));
+                    }
+                    i += 1;
+                    j += 1;
+                }
+            }
+        }
+        Monomial(out)
+    }
+    /// The same monomial with every phase exponent negated (complex conjugation of the phases).
+    pub fn conj(&self) -> Monomial {
+        Monomial(
+            self.0
+                .iter()
+                .map(|(v, e)| match v {
+                    Var::Phase(_) => (v.clone(), -e),
+                    _ => (v.clone(), *e),
+                })
+                .collect(),
+        )
+    }
+    /// Splits into the non-phase part and the phase part.
+    pub fn split_phase(&self) -> (Monomial, Vec<(Arc<str>, i32)>) {
+        let mut rest = Vec::new();
+        let mut phase = Vec::new();
+        for (v, e) in &self.0 {
+            match v {
+                Var::Phase(s) => phase.push((s.clone(), *e)),
+                _ => rest.push((v.clone(), *e)),
+            }
+        }
+        (Monomial(rest), phase)
+    }
+}
+
+/// Lexicographic order on dense exponent vectors (a monomial order: compatible with products),
+/// over the variable order `Var: Ord`.
+impl Ord for Monomial {
+    fn cmp(&self, o: &Self) -> Ordering {
+        let (a, b) = (&self.0, &o.0);
+        let (mut i, mut j) = (0, 0);
+        loop {
+            match (a.get(i), b.get(j)) {
+                (None, None) => return Ordering::Equal,
+                (Some((_, e)), None) => return e.cmp(&0),
+                (None, Some((_, e))) => return 0.cmp(e),
+                (Some((va, ea)), Some((vb, eb))) => match va.cmp(vb) {
+                    Ordering::Less => return ea.cmp(&0),
+                    Ordering::Greater => return 0.cmp(eb),
+                    Ordering::Equal => {
+                        if ea != eb {
+                            return ea.cmp(eb);
+                        }
+                        i += 1;
+                        j += 1;
+                    }
+                },
+            }
+        }
+    }
+}
+impl PartialOrd for Monomial {
+    fn partial_cmp(&self, o: &Self) -> Option<Ordering> {
+        Some(self.cmp(o))
+    }
+}
+
+/// A Laurent polynomial: monomial -> nonzero coefficient.
+#[derive(Clone, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Default)]
+pub struct Poly(pub BTreeMap<Monomial, Coeff>);
+
+impl Poly {
+    pub fn zero() -> Self {
+        Poly(BTreeMap::new())
+    }
+    pub fn constant(c: Coeff) -> Self {
+        Poly::term(Monomial::one(), c)
+    }
+    pub fn one() -> Self {
+        Poly::constant(Coeff::one())
+    }
+    pub fn term(m: Monomial, c: Coeff) -> Self {
+        let mut p = Poly::zero();
+        if !c.is_zero() {
+            p.0.insert(m, c);
+        }
+        p
+    }
+    pub fn var(v: Var) -> Self {
+        Poly::term(Monomial::var(v, 1), Coeff::one())
+    }
+    pub fn is_zero(&self) -> bool {
+        self.0.is_empty()
+    }
+    /// The constant value if the polynomial has no variables.
+    pub fn as_constant(&self) -> Option<Coeff> {
+        match self.0.len() {
+            0 => Some(Coeff::zero()),
+            1 => self.0.get(&Monomial::one()).cloned(),
+            _ => None,
+        }
+    }
+    pub fn leading(&self) -> Option<(&Monomial, &Coeff)> {
+        self.0.iter().next_back()
+    }
+    pub fn add_term(&mut self, m: Monomial, c: Coeff) {
+        if c.is_zero() {
+            return;
+        }
+        match self.0.get_mut(&m) {
+            Some(x) => {
+                let s = &*x + &c;
+                if s.is_zero() {
+                    self.0.remove(&m);
+                } else {
+                    *x = s;
+                }
+            }
+            None => {
+                self.0.insert(m, c);
+            }
+        }
+    }
+    pub fn add(&self, o: &Poly) -> Poly {
+        let mut r = self.clone();
+        for (m, c) in &o.0 {
+            r.add_term(m.clone(), c.clone());
+        }
+        r
+    }
+    pub fn sub(&self, o: &Poly) -> Poly {
+        let mut r = self.clone();
+        for (m, c) in &o.0 {
+            r.add_term(m.clone(), -c);
+        }
+        r
+    }
+    pub fn neg(&self) -> Poly {
+        Poly(self.0.iter().map(|(m, c)| (m.clone(), -c)).collect())
+    }
+    pub fn mul(&self, o: &Poly) -> Poly {
+        let mut r = Poly::zero();
+        for (ma, ca) in &self.0 {
+            for (mb, cb) in &o.0 {
+                r.add_term(ma.mul(mb), ca * cb);
+            }
+        }
+        r
+    }
+    pub fn mul_term(&self, m: &Monomial, c: &Coeff) -> Poly {
+        let mut r = Poly::zero();
+        for (ma, ca) in &self.0 {
+            r.add_term(ma.mul(m), ca * c);
+        }
+        r
+    }
+    pub fn pow(&self, k: u32) -> Poly {
+        let mut r = Poly::one();
+        for _ in 0..k {
+            r = r.mul(self);
+        }
+        r
+    }
+    /// Every variable that occurs.
+    pub fn vars(&self) -> Vec<Var> {
+        let mut v: Vec<Var> = self
+            .0
+            .keys()
+            .flat_map(|m| m.0.iter().map(|(v, _)| v.clone()))
+            .collect();
+        v.sort();
+        v.dedup();
+        v
+    }
+    /// The monomial of the lowest exponent of each variable over all terms (a common factor;
+    /// for phases possibly a negative power).
+    pub fn min_monomial(&self) -> Monomial {
+        let vars = self.vars();
+        let mut out = Vec::new();
+        for v in vars {
+            let e = self.0.keys().map(|m| m.exponent(&v)).min().unwrap_or(0);
+            if e != 0 {
+                out.push((v, e));
+            }
+        }
+        Monomial(out)
+    }
+    /// Exact division by `d`; `None` if `d` does not divide `self` in the Laurent ring.
+    pub fn exact_div(&self, d: &Poly) -> Option<Poly> {
+        if d.is_zero() {
+            return None;
+        }
+        if self.is_zero() {
+            return Some(Poly::zero());
+        }
+        // Shift both into ordinary polynomials (phase exponents >= 0), divide there.
+        let sd = d.min_phase_monomial();
+        let sn = self.min_phase_monomial();
+        let dd = d.div_monomial(&sd);
+        let nn = self.div_monomial(&sn);
+        let (lm, lc) = dd.leading().map(|(m, c)| (m.clone(), c.clone()))?;
+        let lc_inv = lc.inv()?;
+        let mut rem = nn;
+        let mut q = Poly::zero();
+        let mut steps = 0usize;
+        while let Some((rm, rc)) = rem.leading().map(|(m, c)| (m.clone(), c.clone())) {
+            steps += 1;
+            if steps > 100_000 {
+                return None;
+            }
+            let tm = rm.div(&lm)?;
+            if tm.0.iter().any(|(_, e)| *e < 0) {
+                return None;
+            }
+            let tc = &rc * &lc_inv;
+            rem = rem.sub(&dd.mul_term(&tm, &tc));
+            q.add_term(tm, tc);
+        }
+        // self = nn * sn and d = dd * sd, so self / d = q * sn / sd.
+        Some(q.mul_term(&sn.div_laurent(&sd), &Coeff::one()))
+    }
+    /// The lowest power of each phase over all terms (a unit of the Laurent ring).
+    pub fn min_phase_monomial(&self) -> Monomial {
+        let m = self.min_monomial();
+        Monomial(
+            m.0.into_iter()
+                .filter(|(v, _)| matches!(v, Var::Phase(_)))
+                .collect(),
+        )
+    }
+    /// Multiplies every term by the inverse of `m` (exponents subtract, any sign).
+    pub fn div_monomial(&self, m: &Monomial) -> Poly {
+        Poly(
+            self.0
+                .iter()
+                .map(|(k, c)| (k.div_laurent(m), c.clone()))
+                .collect(),
+        )
+    }
+    /// Whether coefficients on conjugate phase monomials are conjugate: the polynomial is real-valued.
+    pub fn is_real_valued(&self) -> bool {
+        self.0.iter().all(|(m, c)| {
+            let cm = m.conj();
+            match self.0.get(&cm) {
+                Some(c2) => *c2 == c.conj(),
+                None => false,
+            }
+        })
+    }
+}
+
+impl Monomial {
+    /// Quotient allowing negative exponents of any variable (used only for shifts and units).
+    pub fn div_laurent(&self, o: &Monomial) -> Monomial {
+        self.combine(o, -1)
+    }
+}

@@ -1,0 +1,366 @@
+//! [`Expr`]: the canonical form of every derived quantity, a rational function
+//! `coeff * num / (f1^e1 * f2^e2 * ...)` whose numerator and denominator factors are Laurent
+//! polynomials in symbols and angle phases.
+//!
+//! After every operation the form is normalised: factors are made primitive (integer, coprime
+//! coefficients, positive leading term) with their phase shifts and monomial content moved out,
+//! equal factors are merged, a factor that divides the numerator is cancelled, and a factor that
+//! divides another splits it. Equal expressions built the same way print identically; the
+//! denominator stays factored, which is how a person reads it (`(I + 2*l^2*m)`).
+
+use super::coeff::Coeff;
+use super::poly::{Monomial, Poly, Var};
+use num_bigint::BigInt;
+use num_integer::Integer;
+use num_rational::BigRational;
+use num_traits::{One, Signed, Zero};
+use std::sync::Arc;
+
+/// A canonical real expression (see the module doc).
+#[derive(Clone, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub struct Expr {
+    pub(crate) coeff: Coeff,
+    pub(crate) num: Poly,
+    /// Primitive, pairwise distinct denominator factors with their multiplicities.
+    pub(crate) den: Vec<(Poly, u32)>,
+}
+
+impl Default for Expr {
+    fn default() -> Self {
+        Expr::zero()
+    }
+}
+
+impl Expr {
+    pub fn zero() -> Self {
+        Expr {
+            coeff: Coeff::zero(),
+            num: Poly::zero(),
+            den: Vec::new(),
+        }
+    }
+    pub fn one() -> Self {
+        Expr::int(1)
+    }
+    pub fn int(n: i64) -> Self {
+        Expr::from_coeff(Coeff::int(n))
+    }
+    pub fn rational(r: BigRational) -> Self {
+        Expr::from_coeff(Coeff::real(r))
+    }
+    pub fn ratio(p: i64, q: i64) -> Self {
+        Expr::from_coeff(Coeff::ratio(p, q))
+    }
+    pub(crate) fn from_coeff(c: Coeff) -> Self {
+        Expr::from_poly(Poly::constant(c))
+    }
+    /// A symbol as a plain variable.
+    pub fn symbol(name: &str) -> Self {
+        Expr::from_poly(Poly::var(Var::sym(name)))
+    }
+    pub(crate) fn from_poly(p: Poly) -> Self {
+        Expr {
+            coeff: Coeff::one(),
+            num: p,
+            den: Vec::new(),
+        }
+        .normalized()
+    }
+    pub(crate) fn from_parts(coeff: Coeff, num: Poly, den: Vec<(Poly, u32)>) -> Self {
+        Expr { coeff, num, den }.normalized()
+    }
+    /// `sqrt(u)` as an atom.
+    pub fn sqrt(u: Expr) -> Self {
+        if let Some(c) = u.as_rational() {
+            if c.is_zero() {
+                return Expr::zero();
+            }
+            if let (Some(p), Some(q)) = (int_sqrt(c.numer()), int_sqrt(c.denom())) {
+                return Expr::rational(BigRational::new(p, q));
+            }
+        }
+        Expr::from_poly(Poly::var(Var::Sqrt(Arc::new(u))))
+    }
+
+    pub fn is_zero(&self) -> bool {
+        self.num.is_zero()
+    }
+    /// The numeric value if constant and real.
+    pub fn as_rational(&self) -> Option<BigRational> {
+        if !self.den.is_empty() {
+            return None;
+        }
+        let c = self.num.as_constant()?;
+        let v = &self.coeff * &c;
+        v.is_real().then_some(v.re)
+    }
+    /// Numerator and denominator as separate expressions, each with integer content;
+    /// `numerator / denominator == self`.
+    pub fn numer_denom(&self) -> (Expr, Expr) {
+        let c = &self.coeff.re;
+        let mut num = Expr {
+            coeff: Coeff::real(BigRational::from_integer(c.numer().clone())),
+            num: self.num.clone(),
+            den: Vec::new(),
+        };
+        if !self.coeff.is_real() {
+            num.coeff = self.coeff.clone();
+        }
+        let mut den = Expr::rational(BigRational::from_integer(c.denom().clone()));
+        for (f, e) in &self.den {
+            den = den.mul(
+                &Expr::from_poly(f.clone())
+                    .pow(*e as i32)
+                    .unwrap_or_default(),
+            );
+        }
+        (num, den)
+    }
+    /// The denominator's factors with multiplicities (primitive polynomials as expressions).
+    pub fn denominator_factors(&self) -> Vec<(Expr, u32)> {
+        self.den
+            .iter()
+            .map(|(f, e)| {
+                (
+                    Expr {
+                        coeff: Coeff::one(),
+                        num: f.clone(),
+                        den: Vec::new(),
+                    },
+                    *e,
+                )
+            })
+            .collect()
+    }
+
+    pub fn add(&self, o: &Expr) -> Expr {
+        if self.is_zero() {
+            return o.clone();
+        }
+        if o.is_zero() {
+            return self.clone();
+        }
+        // Common denominator: the union of the factors with the larger multiplicity.
+        let mut den: Vec<(Poly, u32)> = self.den.clone();
+        for (f, e) in &o.den {
+            match den.iter_mut().find(|(g, _)| g == f) {
+                Some(x) => x.1 = x.1.max(*e),
+                None => den.push((f.clone(), *e)),
+            }
+        }
+        let lift = |x: &Expr| -> Poly {
+            let mut p = x.num.mul_term(&Monomial::one(), &x.coeff);
+            for (f, e) in &den {
+                let have = x.den.iter().find(|(g, _)| g == f).map(|g| g.1).unwrap_or(0);
+                p = p.mul(&f.pow(e - have));
+            }
+            p
+        };
+        let num = lift(self).add(&lift(o));
+        Expr::from_parts(Coeff::one(), num, den)
+    }
+    pub fn neg(&self) -> Expr {
+        Expr {
+            coeff: -&self.coeff,
+            num: self.num.clone(),
+            den: self.den.clone(),
+        }
+    }
+    pub fn sub(&self, o: &Expr) -> Expr {
+        self.add(&o.neg())
+    }
+    pub fn mul(&self, o: &Expr) -> Expr {
+        if self.is_zero() || o.is_zero() {
+            return Expr::zero();
+        }
+        let mut den = self.den.clone();
+        for (f, e) in &o.den {
+            match den.iter_mut().find(|(g, _)| g == f) {
+                Some(x) => x.1 += e,
+                None => den.push((f.clone(), *e)),
+            }
+        }
+        Expr::from_parts(&self.coeff * &o.coeff, self.num.mul(&o.num), den)
+    }
+    /// `1 / self`; `None` for zero.
+    pub fn recip(&self) -> Option<Expr> {
+        if self.is_zero() {
+            return None;
+        }
+        let coeff = self.coeff.inv()?;
+        let mut num = Poly::one();
+        for (f, e) in &self.den {
+            num = num.mul(&f.pow(*e));
+        }
+        Some(Expr::from_parts(coeff, num, vec![(self.num.clone(), 1)]))
+    }
+    /// `self / o`; `None` when `o` is zero.
+    pub fn div(&self, o: &Expr) -> Option<Expr> {
+        Some(self.mul(&o.recip()?))
+    }
+    /// Integer power; `None` for a negative power of zero.
+    pub fn pow(&self, k: i32) -> Option<Expr> {
+        let base = if k < 0 { self.recip()? } else { self.clone() };
+        let mut r = Expr::one();
+        for _ in 0..k.unsigned_abs() {
+            r = r.mul(&base);
+        }
+        Some(r)
+    }
+    pub fn scale(&self, k: i64) -> Expr {
+        self.mul(&Expr::int(k))
+    }
+
+    fn normalized(mut self) -> Expr {
+        if self.num.is_zero() || self.coeff.is_zero() {
+            return Expr::zero();
+        }
+        // 1. Primitive factors; phase shifts and monomial content out of every factor.
+        let mut factors: Vec<(Poly, u32)> = Vec::new();
+        let mut num = self.num.mul_term(&Monomial::one(), &self.coeff);
+        for (f, e) in std::mem::take(&mut self.den) {
+            if e == 0 {
+                continue;
+            }
+            let (c, f) = primitive(&f);
+            let c_inv = c.inv().expect("primitive content is nonzero").pow_i(e);
+            num = num.mul_term(&Monomial::one(), &c_inv);
+            let content = f.min_monomial();
+            let f = f.div_monomial(&content);
+            for (v, k) in content.0 {
+                match v {
+                    // A phase is a unit: move it to the numerator.
+                    Var::Phase(_) => {
+                        num = num.mul_term(&Monomial::var(v, -k * e as i32), &Coeff::one())
+                    }
+                    _ => push_factor(&mut factors, Poly::var(v), k as u32 * e),
+                }
+            }
+            if f.as_constant().is_none() {
+                push_factor(&mut factors, f, e);
+            }
+        }
+        // 2. A factor that divides another splits it (a crude but exact refinement).
+        let mut changed = true;
+        let mut rounds = 0;
+        while changed && rounds < 8 {
+            changed = false;
+            rounds += 1;
+            'outer: for i in 0..factors.len() {
+                for j in 0..factors.len() {
+                    if i == j || factors[i].0 .0.len() >= factors[j].0 .0.len() {
+                        continue;
+                    }
+                    if let Some(h) = factors[j].0.exact_div(&factors[i].0) {
+                        let fi = factors[i].0.clone();
+                        let (_, ej) = factors.remove(j);
+                        let (c, h) = primitive(&h);
+                        num = num.mul_term(&Monomial::one(), &c.inv().expect("nonzero").pow_i(ej));
+                        push_factor(&mut factors, fi, ej);
+                        if h.as_constant().is_none() {
+                            push_factor(&mut factors, h, ej);
+                        }
+                        changed = true;
+                        break 'outer;
+                    }
+                }
+            }
+        }
+        // 3. Cancel factors that divide the numerator.
+        for (f, e) in factors.iter_mut() {
+            while *e > 0 {
+                match num.exact_div(f) {
+                    Some(q) => {
+                        num = q;
+                        *e -= 1;
+                    }
+                    None => break,
+                }
+            }
+        }
+        factors.retain(|(_, e)| *e > 0);
+        factors.sort();
+        // 4. Numerator content into the coefficient.
+        let (c, num) = primitive(&num);
+        Expr {
+            coeff: c,
+            num,
+            den: factors,
+        }
+    }
+
+    /// Every symbol the expression depends on (through symbols, phases or atoms).
+    pub fn symbols(&self) -> Vec<String> {
+        let mut out = Vec::new();
+        let mut polys: Vec<&Poly> = vec![&self.num];
+        polys.extend(self.den.iter().map(|(f, _)| f));
+        for p in polys {
+            for v in p.vars() {
+                match v {
+                    Var::Sym(s) | Var::Phase(s) => out.push(s.to_string()),
+                    Var::Sqrt(u) => out.extend(u.symbols()),
+                }
+            }
+        }
+        out.sort();
+        out.dedup();
+        out
+    }
+}
+
+fn push_factor(factors: &mut Vec<(Poly, u32)>, f: Poly, e: u32) {
+    match factors.iter_mut().find(|(g, _)| *g == f) {
+        Some(x) => x.1 += e,
+        None => factors.push((f, e)),
+    }
+}
+
+impl Coeff {
+    fn pow_i(&self, e: u32) -> Coeff {
+        let mut r = Coeff::one();
+        for _ in 0..e {
+            r = &r * self;
+        }
+        r
+    }
+}
+
+/// Splits `p = c * q` with `q` having integer coprime coefficient parts and a leading
+/// coefficient whose first nonzero part is positive; `c` is real.
+pub(crate) fn primitive(p: &Poly) -> (Coeff, Poly) {
+    if p.is_zero() {
+        return (Coeff::one(), Poly::zero());
+    }
+    let mut lcm = BigInt::one();
+    let mut gcd = BigInt::zero();
+    for c in p.0.values() {
+        for r in [&c.re, &c.im] {
+            if !r.is_zero() {
+                lcm = lcm.lcm(r.denom());
+            }
+        }
+    }
+    for c in p.0.values() {
+        for r in [&c.re, &c.im] {
+            if !r.is_zero() {
+                let n = (r * BigRational::from_integer(lcm.clone())).to_integer();
+                gcd = gcd.gcd(&n);
+            }
+        }
+    }
+    let sign = p.leading().map(|(_, c)| c.leading_sign()).unwrap_or(1);
+    let mut s = BigRational::new(lcm, gcd);
+    if sign < 0 {
+        s = -s;
+    }
+    let q = p.mul_term(&Monomial::one(), &Coeff::real(s.clone()));
+    (Coeff::real(s.recip()), q)
+}
+
+fn int_sqrt(n: &BigInt) -> Option<BigInt> {
+    if n.is_negative() {
+        return None;
+    }
+    let r = n.sqrt();
+    (&r * &r == *n).then_some(r)
+}

@@ -1,0 +1,76 @@
+//! The one outer function that reads `models/` and writes generated files (I/O at the edge).
+
+use crate::{derive, emit, model};
+use std::path::{Path, PathBuf};
+
+/// Why generation failed; the message names the model file.
+#[derive(Debug, thiserror::Error)]
+pub enum GenerateError {
+    /// The models folder or an output file could not be read or written.
+    #[error("{path}: {source}")]
+    Io {
+        path: PathBuf,
+        source: std::io::Error,
+    },
+    /// A model file is malformed.
+    #[error("{0}")]
+    Model(#[from] model::ModelError),
+    /// A model's equations could not be derived.
+    #[error("{0}")]
+    Derive(#[from] derive::DeriveError),
+    /// The emitter produced tokens that are not a Rust file (a bug in the emitter).
+    #[error("{model}: generated code does not parse: {message}")]
+    Emit { model: String, message: String },
+}
+
+fn io(path: &Path) -> impl FnOnce(std::io::Error) -> GenerateError + '_ {
+    move |source| GenerateError::Io {
+        path: path.to_path_buf(),
+        source,
+    }
+}
+
+/// Every `*.toml` in `dir`, sorted by name.
+pub fn model_files(dir: &Path) -> Result<Vec<PathBuf>, GenerateError> {
+    let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
+        .map_err(io(dir))?
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
+        .collect();
+    files.sort();
+    Ok(files)
+}
+
+/// Loads, derives and emits one model file: the formatted module source.
+pub fn generate_model(path: &Path) -> Result<(String, String), GenerateError> {
+    let m = model::load(path)?;
+    let eq = derive::derive(&m)?;
+    let src = emit::emit(&eq).map_err(|e| GenerateError::Emit {
+        model: m.name.clone(),
+        message: e.to_string(),
+    })?;
+    Ok((m.name, src))
+}
+
+/// Generates `OUT/NAME.rs` for every model in `models` and `OUT/models.rs` including them all.
+/// Files are written only when their content changes. Returns the model files read.
+pub fn generate_dir(models: &Path, out: &Path) -> Result<Vec<PathBuf>, GenerateError> {
+    let files = model_files(models)?;
+    let mut index = String::from("// @generated from models/*.toml: do not edit\n");
+    for f in &files {
+        let (name, src) = generate_model(f)?;
+        write_if_changed(&out.join(format!("{name}.rs")), &src)?;
+        index.push_str(&format!(
+            "include!(concat!(env!(\"OUT_DIR\"), \"/{name}.rs\"));\n"
+        ));
+    }
+    write_if_changed(&out.join("models.rs"), &index)?;
+    Ok(files)
+}
+
+fn write_if_changed(path: &Path, content: &str) -> Result<(), GenerateError> {
+    if std::fs::read_to_string(path).ok().as_deref() == Some(content) {
+        return Ok(());
+    }
+    std::fs::write(path, content).map_err(io(path))
+}

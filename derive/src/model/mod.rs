@@ -1,0 +1,239 @@
+//! Walker model files: loading a TOML model (see `models/crossed_frames.toml`) and validating it
+//! into a [`Model`] whose names, references and expressions are all known to be consistent.
+//!
+//! Units: every physical quantity is in the unit the model declares for it; the documented units
+//! below are the SI units the reference models use.
+
+mod error;
+pub mod ident;
+mod raw;
+mod validate;
+
+use std::path::Path;
+
+use crate::expr::ast::Ast;
+
+pub use error::ModelError;
+pub use ident::rust_ident;
+
+/// A line and column in a model file, both 1-based; the column counts characters.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
+pub struct Position {
+    pub line: usize,
+    pub column: usize,
+}
+
+/// An expression from a model file: its text, its parse tree, and where it is in the file.
+/// Its symbols and functions have been checked against the scope it appears in.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Expression {
+    /// The expression's text, exactly as in the TOML string.
+    pub source: String,
+    /// The parsed expression; its spans are byte offsets into `source`.
+    pub ast: Ast,
+    /// Where the expression's first character is in the file. Exact for basic strings without
+    /// escapes and for literal strings; for a multi-line string it is the opening quotes.
+    pub position: Position,
+}
+
+/// A validated walker model.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Model {
+    /// The model's name; equal to the file's stem.
+    pub name: String,
+    /// One-line description.
+    pub doc: String,
+    /// The file name the model was read from, as given.
+    pub file: String,
+    /// Named constants, in file order.
+    pub parameters: Vec<Parameter>,
+    /// Generalised coordinates, in file order; this is the state order.
+    pub coordinates: Vec<Coordinate>,
+    /// Gravity and slope.
+    pub gravity: Gravity,
+    /// Rigid bodies; the first is the stance root, attached to ground, and every other is
+    /// attached to an earlier one.
+    pub bodies: Vec<Body>,
+    /// Rotational dampers between bodies.
+    pub dampers: Vec<Damper>,
+    /// Linear springs.
+    pub springs: Vec<Spring>,
+    /// Points that may touch the ground.
+    pub contacts: Vec<Contact>,
+    /// Named expressions of the coordinates, used to describe postures.
+    pub descriptors: Vec<Descriptor>,
+    /// The impact map, if the model has one.
+    pub impact: Option<Impact>,
+    /// A starting guess for a periodic cycle: state names (coordinates, then `NAME_dot`
+    /// velocities, each in coordinate order) with their values, in the coordinate's unit
+    /// (velocities: that unit per second).
+    pub guess: Option<Vec<(String, f64)>>,
+}
+
+/// A parameter's value: given, or derived from other parameters.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ParameterValue {
+    /// A given number, in the parameter's unit.
+    Value(f64),
+    /// An expression of other parameters and `pi`, in the parameter's unit; derived parameters
+    /// form no cycle.
+    Derived(Expression),
+}
+
+/// A named constant.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Parameter {
+    pub name: String,
+    /// The value, in `unit`.
+    pub value: ParameterValue,
+    /// The parameter's unit as written, e.g. `kg m^2`.
+    pub unit: String,
+    pub doc: String,
+    /// Where the parameter's name is in the file.
+    pub position: Position,
+}
+
+/// A generalised coordinate; its velocity is named `NAME_dot`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Coordinate {
+    pub name: String,
+    /// The coordinate's unit as written, e.g. `rad`.
+    pub unit: String,
+    pub doc: String,
+}
+
+/// Gravity in the slope's frame (x down the slope, z normal to it).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Gravity {
+    /// Gravitational acceleration, m/s^2; an expression of parameters.
+    pub g: Expression,
+    /// Slope angle, rad, positive downhill in +x; an expression of parameters.
+    pub slope: Expression,
+}
+
+/// A rigid body in the plane.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Body {
+    pub name: String,
+    /// Mass, kg; an expression of parameters.
+    pub mass: Expression,
+    /// Moment of inertia about the centre of mass, kg m^2; an expression of parameters.
+    pub inertia: Expression,
+    /// Angle of the body axis from the slope normal, rad, positive forward; an expression of
+    /// parameters and coordinates.
+    pub angle: Expression,
+    /// Named points in the body's frame relative to its centre of mass, as `[u, w]` in m
+    /// (u along the body axis, w across it); expressions of parameters and coordinates.
+    /// Sorted by name (inline tables keep no order). The implicit point `com` is not listed.
+    pub points: Vec<(String, [Expression; 2])>,
+    /// Where the body hangs on its parent.
+    pub attach: Attach,
+    /// The point whose position gives the body's extended coordinates `x`, `z`
+    /// (`BODY.x`, `BODY.z`); `None` means the centre of mass.
+    pub extended_reference: Option<String>,
+}
+
+/// What a body is attached to.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum AttachTo {
+    /// A fixed pivot on the ground (only the stance root).
+    Ground,
+    /// A point of an earlier body.
+    Point { body: String, point: String },
+}
+
+/// A body's attachment: a pin joint from one of its points to ground or another body's point.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Attach {
+    /// This body's point, or `com` for the centre of mass.
+    pub point: String,
+    pub to: AttachTo,
+}
+
+/// A viscous rotational damper on the relative angular velocity of two bodies.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Damper {
+    pub name: String,
+    /// Damping coefficient, N m s/rad; an expression of parameters.
+    pub coefficient: Expression,
+    /// The two bodies whose relative angular velocity it damps.
+    pub between: [String; 2],
+}
+
+/// A linear spring.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Spring {
+    pub name: String,
+    /// Stiffness, N/m; an expression of parameters.
+    pub stiffness: Expression,
+    /// Rest length, m; an expression of parameters.
+    pub rest_length: Expression,
+    /// The spring's current length.
+    pub length: SpringLength,
+}
+
+/// How a spring's length is given.
+#[derive(Clone, Debug, PartialEq)]
+pub enum SpringLength {
+    /// Length, m, as an expression of parameters and coordinates.
+    Expression(Expression),
+    /// The distance between two body points, each `(body, point)`.
+    Between([(String, String); 2]),
+}
+
+/// A point that may touch the ground.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Contact {
+    pub name: String,
+    pub body: String,
+    /// A point of `body`, or `com`.
+    pub point: String,
+}
+
+/// A named expression of parameters and coordinates, in `unit`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Descriptor {
+    pub name: String,
+    pub expr: Expression,
+    /// The descriptor's unit as written.
+    pub unit: String,
+    pub doc: String,
+}
+
+/// The impact map: which contact strikes, and the coordinates after it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Impact {
+    /// The name of the striking contact; it is not on the stance root.
+    pub strike: String,
+    /// Each coordinate after impact, in coordinate order, as an expression of parameters and
+    /// the bodies' extended coordinates just after impact (`BODY.theta` in rad, `BODY.x` and
+    /// `BODY.z` in m).
+    pub relabel: Vec<(String, Expression)>,
+    /// Each coordinate at the impact posture, in coordinate order, as an expression of
+    /// parameters and descriptors; in the coordinate's unit.
+    pub posture: Vec<(String, Expression)>,
+}
+
+/// Reads and validates the model file at `path`.
+pub fn load(path: &Path) -> Result<Model, ModelError> {
+    let file = path.display().to_string();
+    let src = std::fs::read_to_string(path).map_err(|e| ModelError {
+        file: file.clone(),
+        line: 1,
+        column: 1,
+        message: format!("cannot read the model file: {e}"),
+        help: "check the path; model files live in models/ and end in .toml".into(),
+    })?;
+    parse_model(&file, &src)
+}
+
+/// Parses and validates a model from its text; `file_name` names it in errors and its stem
+/// must equal the model's `name`.
+pub fn parse_model(file_name: &str, src: &str) -> Result<Model, ModelError> {
+    let source = error::Source {
+        file: file_name,
+        text: src,
+    };
+    let raw: raw::RawModel = toml::from_str(src).map_err(|e| source.toml_error(&e))?;
+    validate::validate(&source, raw)
+}

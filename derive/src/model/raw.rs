@@ -1,0 +1,122 @@
+//! The model file exactly as written, before validation: what serde reads from the TOML.
+
+use std::collections::BTreeMap;
+
+use serde::Deserialize;
+use toml::Spanned;
+
+/// A string with its TOML token's byte span.
+pub(crate) type Str = Spanned<String>;
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RawModel {
+    pub name: Str,
+    pub doc: String,
+    pub parameter: Vec<RawParameter>,
+    pub coordinate: Vec<RawCoordinate>,
+    pub gravity: RawGravity,
+    pub body: Vec<RawBody>,
+    #[serde(default)]
+    pub damper: Vec<RawDamper>,
+    #[serde(default)]
+    pub spring: Vec<RawSpring>,
+    pub contact: Vec<RawContact>,
+    #[serde(default)]
+    pub descriptor: Vec<RawDescriptor>,
+    pub impact: Option<RawImpact>,
+    pub cycle: Option<RawCycle>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RawParameter {
+    pub name: Str,
+    pub value: Option<Spanned<f64>>,
+    pub expr: Option<Str>,
+    pub unit: String,
+    pub doc: String,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RawCoordinate {
+    pub name: Str,
+    pub unit: String,
+    pub doc: String,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RawGravity {
+    pub g: Str,
+    pub slope: Str,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RawBody {
+    pub name: Str,
+    pub mass: Str,
+    pub inertia: Str,
+    pub angle: Str,
+    #[serde(default)]
+    pub points: BTreeMap<Str, [Str; 2]>,
+    pub attach: RawAttach,
+    pub extended_reference: Option<Str>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RawAttach {
+    pub point: Str,
+    pub to: Str,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RawDamper {
+    pub name: Str,
+    pub coefficient: Str,
+    pub between: [Str; 2],
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RawSpring {
+    pub name: Str,
+    pub stiffness: Str,
+    pub rest_length: Str,
+    pub length: Option<Str>,
+    pub between: Option<[Str; 2]>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RawContact {
+    pub name: Str,
+    pub at: Str,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RawDescriptor {
+    pub name: Str,
+    pub expr: Str,
+    pub unit: String,
+    pub doc: String,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RawImpact {
+    pub strike: Str,
+    pub relabel: Spanned<BTreeMap<Str, Str>>,
+    pub posture: Spanned<BTreeMap<Str, Str>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RawCycle {
+    pub guess: Option<BTreeMap<Str, Spanned<f64>>>,
+}

@@ -1,0 +1,971 @@
+//! Turns a [`RawModel`] into a [`Model`], checking names, references and expression scopes.
+
+use std::collections::{BTreeMap, BTreeSet, HashMap};
+use std::path::Path;
+
+use super::error::{ModelError, Source};
+use super::ident::rust_ident;
+use super::raw::{RawBody, RawModel, Str};
+use super::*;
+use crate::expr::parse::parse;
+
+/// The functions expressions may call; each takes one argument.
+const FUNCTIONS: &[&str] = &["sin", "cos", "sqrt"];
+
+/// The extended coordinates of a body, as in `frame2.theta`.
+const EXTENDED: &[&str] = &["theta", "x", "z"];
+
+/// Which names an expression may use.
+struct Scope<'a> {
+    /// Named groups of allowed symbols, e.g. `("parameters", [m, l])`.
+    groups: Vec<(&'static str, Vec<&'a str>)>,
+    /// Bodies whose extended coordinates `BODY.theta`, `BODY.x`, `BODY.z` are allowed.
+    bodies: Option<Vec<&'a str>>,
+}
+
+/// Joins names for a help text, shortening long lists.
+fn list(names: &[&str]) -> String {
+    const MAX: usize = 10;
+    if names.is_empty() {
+        return "(none)".into();
+    }
+    let mut s = names
+        .iter()
+        .take(MAX)
+        .copied()
+        .collect::<Vec<_>>()
+        .join(", ");
+    if names.len() > MAX {
+        s.push_str(&format!(" and {} more", names.len() - MAX));
+    }
+    s
+}
+
+/// Edit distance, for "did you mean" hints.
+fn distance(a: &str, b: &str) -> usize {
+    let b: Vec<char> = b.chars().collect();
+    let mut row: Vec<usize> = (0..=b.len()).collect();
+    for (i, ca) in a.chars().enumerate() {
+        let mut prev = row[0];
+        row[0] = i + 1;
+        for (j, cb) in b.iter().enumerate() {
+            let cur = row[j + 1];
+            row[j + 1] = (prev + usize::from(ca != *cb)).min(row[j] + 1).min(cur + 1);
+            prev = cur;
+        }
+    }
+    row[b.len()]
+}
+
+/// The closest of `known` to `name`, if it is close enough to be a likely typo.
+fn suggest<'a>(name: &str, known: impl IntoIterator<Item = &'a str>) -> Option<&'a str> {
+    known
+        .into_iter()
+        .map(|k| (distance(name, k), k))
+        .filter(|(d, k)| *d <= 2 && *d < k.chars().count().max(2))
+        .min_by_key(|(d, _)| *d)
+        .map(|(_, k)| k)
+}
+
+fn did_you_mean(name: &str, known: &[&str]) -> String {
+    suggest(name, known.iter().copied())
+        .map(|k| format!("did you mean `{k}`? "))
+        .unwrap_or_default()
+}
+
+impl Scope<'_> {
+    fn known(&self) -> String {
+        let mut parts: Vec<String> = self
+            .groups
+            .iter()
+            .filter(|(_, names)| !names.is_empty())
+            .map(|(what, names)| format!("{} ({what})", list(names)))
+            .collect();
+        if let Some(bodies) = &self.bodies {
+            parts.push(format!(
+                "BODY.theta, BODY.x, BODY.z for the bodies {}",
+                list(bodies)
+            ));
+        }
+        parts.push("pi".into());
+        parts.join("; ")
+    }
+
+    fn all(&self) -> Vec<&str> {
+        let mut v: Vec<&str> = self.groups.iter().flat_map(|(_, n)| n.clone()).collect();
+        v.push("pi");
+        v
+    }
+
+    /// Checks one symbol; on failure gives the message's subject and the help text.
+    fn check(&self, sym: &str) -> Result<(), (String, String)> {
+        if sym == "pi" || self.groups.iter().any(|(_, n)| n.contains(&sym)) {
+            return Ok(());
+        }
+        if let Some((body, field)) = sym.split_once('.') {
+            let Some(bodies) = &self.bodies else {
+                return Err((
+                    format!("unknown symbol `{sym}`"),
+                    format!(
+                        "dotted names like BODY.theta are only allowed in [impact] relabel; \
+                         known symbols here are: {}",
+                        self.known()
+                    ),
+                ));
+            };
+            if !bodies.contains(&body) {
+                return Err((
+                    format!("unknown body `{body}` in `{sym}`"),
+                    format!(
+                        "{}known bodies are: {}",
+                        did_you_mean(body, bodies),
+                        list(bodies)
+                    ),
+                ));
+            }
+            if !EXTENDED.contains(&field) {
+                return Err((
+                    format!("unknown extended coordinate `{sym}`"),
+                    format!(
+                        "a body's extended coordinates are {body}.theta, {body}.x and {body}.z"
+                    ),
+                ));
+            }
+            return Ok(());
+        }
+        let all = self.all();
+        let mut help = did_you_mean(sym, &all);
+        if let Some(base) = sym.strip_suffix("_dot") {
+            help.push_str(&format!(
+                "velocities like `{base}_dot` cannot be used here; "
+            ));
+        }
+        help.push_str(&format!("known symbols here are: {}", self.known()));
+        Err((format!("unknown symbol `{sym}`"), help))
+    }
+}
+
+/// What a name in the shared namespace belongs to.
+struct Named {
+    kind: &'static str,
+    name: String,
+    position: Position,
+}
+
+/// A body as far as references to it need: its name and its points (with `com`).
+struct BodyInfo<'a> {
+    name: &'a str,
+    points: BTreeSet<&'a str>,
+}
+
+impl BodyInfo<'_> {
+    fn points_list(&self) -> String {
+        list(&self.points.iter().copied().collect::<Vec<_>>())
+    }
+}
+
+struct Validator<'a> {
+    src: &'a Source<'a>,
+}
+
+impl<'a> Validator<'a> {
+    /// The file offset where a string value's text starts.
+    fn start(&self, s: &Str) -> usize {
+        self.src.string_content(&s.span()).0
+    }
+
+    fn pos(&self, s: &Str) -> Position {
+        self.src.position(self.start(s))
+    }
+
+    /// An error at the start of string value `s`.
+    fn at(&self, s: &Str, message: impl Into<String>, help: impl Into<String>) -> ModelError {
+        self.src.error(self.start(s), message, help)
+    }
+
+    /// An error at byte `offset` inside string value `s`.
+    fn inside(
+        &self,
+        s: &Str,
+        offset: usize,
+        message: impl Into<String>,
+        help: impl Into<String>,
+    ) -> ModelError {
+        self.src
+            .error(self.src.in_string(&s.span(), offset), message, help)
+    }
+
+    /// Checks that `s` is a valid name of a `what`, returning it.
+    fn ident(&self, s: &Str, what: &str) -> Result<String, ModelError> {
+        let name = s.get_ref();
+        rust_ident(name).map_err(|why| {
+            let fixed: String = name
+                .chars()
+                .map(|c| if c.is_ascii_alphanumeric() { c } else { '_' })
+                .collect();
+            let fixed = match fixed.chars().next() {
+                None => "x".to_string(),
+                Some(c) if c.is_ascii_digit() => format!("_{fixed}"),
+                Some(_) if fixed == "_" => "x".to_string(),
+                Some(_) => fixed,
+            };
+            self.at(
+                s,
+                format!("invalid {what} name `{name}`: {why}"),
+                format!(
+                    "use letters, digits and `_`, starting with a letter or `_`, e.g. `{fixed}`"
+                ),
+            )
+        })?;
+        Ok(name.clone())
+    }
+
+    /// Parses expression `s` and checks its functions and symbols against `scope`.
+    fn expression(&self, s: &Str, scope: &Scope) -> Result<Expression, ModelError> {
+        let text = s.get_ref();
+        let ast = parse(text).map_err(|e| {
+            self.inside(
+                s,
+                e.span.start,
+                format!("{} in expression \"{text}\"", e.message),
+                e.help
+                    .unwrap_or_else(|| "fix the expression's syntax".to_string()),
+            )
+        })?;
+        for (name, span, args) in ast.calls() {
+            if !FUNCTIONS.contains(&name) {
+                return Err(self.inside(
+                    s,
+                    span.start,
+                    format!("unknown function `{name}` in expression \"{text}\""),
+                    format!(
+                        "{}the functions are sin, cos and sqrt; write powers with `^`",
+                        did_you_mean(name, FUNCTIONS)
+                    ),
+                ));
+            }
+            if args != 1 {
+                return Err(self.inside(
+                    s,
+                    span.start,
+                    format!(
+                        "`{name}` takes one argument, but is given {args} in expression \"{text}\""
+                    ),
+                    format!("call it with exactly one argument, e.g. `{name}(x)`"),
+                ));
+            }
+        }
+        for (sym, span) in ast.symbols() {
+            scope.check(sym).map_err(|(subject, help)| {
+                self.inside(
+                    s,
+                    span.start,
+                    format!("{subject} in expression \"{text}\""),
+                    help,
+                )
+            })?;
+        }
+        Ok(Expression {
+            source: text.clone(),
+            ast,
+            position: self.pos(s),
+        })
+    }
+
+    /// Checks a name of the shared namespace (parameters, coordinates, descriptors).
+    fn namespace(
+        &self,
+        seen: &mut HashMap<String, Named>,
+        s: &Str,
+        kind: &'static str,
+    ) -> Result<String, ModelError> {
+        let name = self.ident(s, kind)?;
+        if name == "pi" {
+            return Err(self.at(
+                s,
+                format!("the {kind} name `pi` is reserved for the constant"),
+                "choose another name; `pi` is always available in expressions",
+            ));
+        }
+        if let Some(base) = name.strip_suffix("_dot") {
+            return Err(self.at(
+                s,
+                format!("the {kind} name `{name}` ends in `_dot`"),
+                format!("`_dot` names are reserved for velocities; rename it, e.g. `{base}_rate`"),
+            ));
+        }
+        self.unique(seen, s, kind, &name)?;
+        Ok(name)
+    }
+
+    /// Checks that `name` (already an identifier) was not used before in `seen`.
+    fn unique(
+        &self,
+        seen: &mut HashMap<String, Named>,
+        s: &Str,
+        kind: &'static str,
+        name: &str,
+    ) -> Result<(), ModelError> {
+        let key = rust_ident(name).unwrap_or_else(|_| name.to_string());
+        if let Some(prev) = seen.get(&key) {
+            let what = if prev.name == name {
+                format!("duplicate name `{name}`")
+            } else {
+                format!(
+                    "name `{name}` collides with `{}` in generated Rust (both become `{key}`)",
+                    prev.name
+                )
+            };
+            return Err(self.at(
+                s,
+                format!(
+                    "{what}: already used by the {} at line {}, column {}",
+                    prev.kind, prev.position.line, prev.position.column
+                ),
+                format!("rename this {kind} or the earlier {}", prev.kind),
+            ));
+        }
+        seen.insert(
+            key,
+            Named {
+                kind,
+                name: name.to_string(),
+                position: self.pos(s),
+            },
+        );
+        Ok(())
+    }
+
+    /// Resolves `BODY.POINT` in string `s` against the known bodies.
+    fn body_point(
+        &self,
+        s: &Str,
+        bodies: &[BodyInfo],
+        what: &str,
+    ) -> Result<(usize, String), ModelError> {
+        let text = s.get_ref();
+        let Some((body, point)) = text.split_once('.') else {
+            return Err(self.at(
+                s,
+                format!("{what} `{text}` is not of the form BODY.POINT"),
+                format!(
+                    "write a body's name, a dot and one of its points, e.g. `{}.com`",
+                    bodies.first().map_or("body", |b| b.name)
+                ),
+            ));
+        };
+        let names: Vec<&str> = bodies.iter().map(|b| b.name).collect();
+        let Some(index) = names.iter().position(|n| *n == body) else {
+            return Err(self.at(
+                s,
+                format!("unknown body `{body}` in {what} `{text}`"),
+                format!(
+                    "{}known bodies are: {}",
+                    did_you_mean(body, &names),
+                    list(&names)
+                ),
+            ));
+        };
+        let info = &bodies[index];
+        if !info.points.contains(point) {
+            let points: Vec<&str> = info.points.iter().copied().collect();
+            return Err(self.inside(
+                s,
+                body.len() + 1,
+                format!("unknown point `{point}` of body `{body}` in {what} `{text}`"),
+                format!(
+                    "{}the points of `{body}` are: {}",
+                    did_you_mean(point, &points),
+                    info.points_list()
+                ),
+            ));
+        }
+        Ok((index, point.to_string()))
+    }
+
+    /// Checks a point name of `body` against its points.
+    fn point_of(&self, s: &Str, body: &BodyInfo, what: &str) -> Result<String, ModelError> {
+        let point = s.get_ref();
+        if !body.points.contains(point.as_str()) {
+            let points: Vec<&str> = body.points.iter().copied().collect();
+            return Err(self.at(
+                s,
+                format!("unknown point `{point}` of body `{}` in {what}", body.name),
+                format!(
+                    "{}the points of `{}` are: {}",
+                    did_you_mean(point, &points),
+                    body.name,
+                    body.points_list()
+                ),
+            ));
+        }
+        Ok(point.clone())
+    }
+
+    /// Finds a cycle in a dependency graph; `deps[i]` lists, as `(j, _)`, the nodes `i` refers
+    /// to. A cycle is returned as its nodes with the first repeated at the end.
+    fn find_cycle<T>(deps: &[Vec<(usize, T)>]) -> Option<Vec<usize>> {
+        #[derive(Clone, Copy, PartialEq)]
+        enum Mark {
+            New,
+            Open,
+            Done,
+        }
+        fn visit<T>(
+            i: usize,
+            deps: &[Vec<(usize, T)>],
+            marks: &mut [Mark],
+            stack: &mut Vec<usize>,
+        ) -> Option<Vec<usize>> {
+            marks[i] = Mark::Open;
+            stack.push(i);
+            for &(j, _) in &deps[i] {
+                match marks[j] {
+                    Mark::Open => {
+                        let from = stack
+                            .iter()
+                            .position(|&k| k == j)
+                            .expect("open is on stack");
+                        let mut cycle = stack[from..].to_vec();
+                        cycle.push(j);
+                        return Some(cycle);
+                    }
+                    Mark::New => {
+                        if let Some(c) = visit(j, deps, marks, stack) {
+                            return Some(c);
+                        }
+                    }
+                    Mark::Done => {}
+                }
+            }
+            stack.pop();
+            marks[i] = Mark::Done;
+            None
+        }
+        let mut marks = vec![Mark::New; deps.len()];
+        for i in 0..deps.len() {
+            if marks[i] == Mark::New {
+                if let Some(c) = visit(i, deps, &mut marks, &mut Vec::new()) {
+                    return Some(c);
+                }
+            }
+        }
+        None
+    }
+
+    fn parameters(
+        &self,
+        raw: &RawModel,
+        seen: &mut HashMap<String, Named>,
+    ) -> Result<Vec<Parameter>, ModelError> {
+        let names: Vec<String> = raw
+            .parameter
+            .iter()
+            .map(|p| self.namespace(seen, &p.name, "parameter"))
+            .collect::<Result<_, _>>()?;
+        let scope = Scope {
+            groups: vec![("parameters", names.iter().map(String::as_str).collect())],
+            bodies: None,
+        };
+        let mut out = Vec::new();
+        for (p, name) in raw.parameter.iter().zip(&names) {
+            let value =
+                match (&p.value, &p.expr) {
+                    (Some(_), Some(expr)) => return Err(self.at(
+                        expr,
+                        format!("parameter `{name}` has both `value` and `expr`"),
+                        "keep `value = NUMBER` for a given parameter or `expr = \"...\"` for a \
+                         derived one, not both",
+                    )),
+                    (None, None) => {
+                        return Err(self.at(
+                            &p.name,
+                            format!("parameter `{name}` has neither `value` nor `expr`"),
+                            "add `value = 1.0` (a number) or `expr = \"...\"` (derived from other \
+                         parameters)",
+                        ))
+                    }
+                    (Some(v), None) => {
+                        if !v.get_ref().is_finite() {
+                            return Err(self.src.error(
+                                v.span().start,
+                                format!(
+                                    "parameter `{name}` has the non-finite value {}",
+                                    v.get_ref()
+                                ),
+                                "give a finite number",
+                            ));
+                        }
+                        ParameterValue::Value(*v.get_ref())
+                    }
+                    (None, Some(expr)) => ParameterValue::Derived(self.expression(expr, &scope)?),
+                };
+            out.push(Parameter {
+                name: name.clone(),
+                value,
+                unit: p.unit.clone(),
+                doc: p.doc.clone(),
+                position: self.pos(&p.name),
+            });
+        }
+        // Derived parameters may refer to later ones, but not (indirectly) to themselves.
+        let mut refs: Vec<Vec<(usize, usize)>> = vec![Vec::new(); out.len()];
+        for (i, p) in out.iter().enumerate() {
+            if let ParameterValue::Derived(e) = &p.value {
+                for (sym, span) in e.ast.symbols() {
+                    if let Some(j) = names.iter().position(|n| n == sym) {
+                        refs[i].push((j, span.start));
+                    }
+                }
+            }
+        }
+        if let Some(cycle) = Self::find_cycle(&refs) {
+            let (first, next) = (cycle[0], cycle[1]);
+            let offset = refs[first]
+                .iter()
+                .find(|(j, _)| *j == next)
+                .map_or(0, |(_, off)| *off);
+            let path: Vec<&str> = cycle.iter().map(|&i| names[i].as_str()).collect();
+            let members = list(&path[..path.len() - 1]);
+            return Err(self.inside(
+                raw.parameter[first]
+                    .expr
+                    .as_ref()
+                    .expect("cycles run through derived parameters"),
+                offset,
+                format!(
+                    "derived parameter `{}` depends on itself: {}",
+                    names[first],
+                    path.join(" -> ")
+                ),
+                format!(
+                    "break the cycle: give one of {members} a `value = NUMBER` instead of `expr`"
+                ),
+            ));
+        }
+        Ok(out)
+    }
+
+    fn bodies_info<'r>(&self, bodies: &'r [RawBody]) -> Result<Vec<BodyInfo<'r>>, ModelError> {
+        let mut seen = HashMap::new();
+        let mut out = Vec::new();
+        for b in bodies {
+            let name = self.ident(&b.name, "body")?;
+            self.unique(&mut seen, &b.name, "body", &name)?;
+            let mut points = BTreeSet::from(["com"]);
+            for key in b.points.keys() {
+                self.ident(key, "point")?;
+                if key.get_ref() == "com" {
+                    return Err(self.at(
+                        key,
+                        format!("body `{name}` defines the point `com`"),
+                        "`com` is the implicit centre of mass (at [0, 0]); remove it or rename it",
+                    ));
+                }
+                points.insert(key.get_ref().as_str());
+            }
+            out.push(BodyInfo {
+                name: b.name.get_ref(),
+                points,
+            });
+        }
+        Ok(out)
+    }
+
+    fn bodies(
+        &self,
+        raw: &[RawBody],
+        info: &[BodyInfo],
+        params: &Scope,
+        state: &Scope,
+    ) -> Result<Vec<Body>, ModelError> {
+        let mut out = Vec::new();
+        let mut root: Option<usize> = None;
+        for (i, b) in raw.iter().enumerate() {
+            let name = info[i].name;
+            let mut points = Vec::new();
+            for (key, [u, w]) in &b.points {
+                points.push((
+                    key.get_ref().clone(),
+                    [self.expression(u, state)?, self.expression(w, state)?],
+                ));
+            }
+            let point = self.point_of(&b.attach.point, &info[i], "its attach point")?;
+            let to = if b.attach.to.get_ref() == "ground" {
+                if let Some(r) = root {
+                    return Err(self.at(
+                        &b.attach.to,
+                        format!(
+                            "body `{name}` is attached to ground, but `{}` already is",
+                            info[r].name
+                        ),
+                        format!(
+                            "only the stance root attaches to ground; attach `{name}` to a \
+                             point of an earlier body, e.g. `to = \"{}.com\"`",
+                            info[r].name
+                        ),
+                    ));
+                }
+                root = Some(i);
+                AttachTo::Ground
+            } else {
+                let (j, p) = self.body_point(&b.attach.to, info, "attach target")?;
+                if j >= i {
+                    let which = if j == i {
+                        "itself".to_string()
+                    } else {
+                        format!("`{}`, which is declared after it", info[j].name)
+                    };
+                    return Err(self.at(
+                        &b.attach.to,
+                        format!("body `{name}` is attached to {which}"),
+                        "bodies form a tree: declare the stance root (attached to \"ground\") \
+                         first, and attach every other body to a point of an earlier one",
+                    ));
+                }
+                AttachTo::Point {
+                    body: info[j].name.to_string(),
+                    point: p,
+                }
+            };
+            let extended_reference = b
+                .extended_reference
+                .as_ref()
+                .map(|s| self.point_of(s, &info[i], "extended_reference"))
+                .transpose()?;
+            out.push(Body {
+                name: name.to_string(),
+                mass: self.expression(&b.mass, params)?,
+                inertia: self.expression(&b.inertia, params)?,
+                angle: self.expression(&b.angle, state)?,
+                points,
+                attach: Attach { point, to },
+                extended_reference,
+            });
+        }
+        if root.is_none() {
+            let first = &raw[0];
+            return Err(self.at(
+                &first.attach.to,
+                "no body is attached to ground",
+                format!(
+                    "attach the stance root `{}` with `attach = {{ point = \"...\", to = \"ground\" }}`",
+                    info[0].name
+                ),
+            ));
+        }
+        Ok(out)
+    }
+
+    /// Checks that a per-coordinate table (relabel or posture) gives every coordinate exactly
+    /// once, and returns its expressions in coordinate order.
+    fn per_coordinate(
+        &self,
+        table: &toml::Spanned<BTreeMap<Str, Str>>,
+        what: &str,
+        coordinates: &[&str],
+        scope: &Scope,
+    ) -> Result<Vec<(String, Expression)>, ModelError> {
+        let map = table.get_ref();
+        for key in map.keys() {
+            if !coordinates.contains(&key.get_ref().as_str()) {
+                return Err(self.at(
+                    key,
+                    format!("`{}` in impact {what} is not a coordinate", key.get_ref()),
+                    format!(
+                        "{}{what} gives each coordinate exactly once; the coordinates are: {}",
+                        did_you_mean(key.get_ref(), coordinates),
+                        list(coordinates)
+                    ),
+                ));
+            }
+        }
+        let mut out = Vec::new();
+        for c in coordinates {
+            let Some((_, expr)) = map.iter().find(|(k, _)| k.get_ref() == c) else {
+                return Err(self.src.error(
+                    table.span().start,
+                    format!("impact {what} misses the coordinate `{c}`"),
+                    format!(
+                        "add `{c} = \"...\"` to {what}: it gives every coordinate ({}) exactly once",
+                        list(coordinates)
+                    ),
+                ));
+            };
+            out.push((c.to_string(), self.expression(expr, scope)?));
+        }
+        Ok(out)
+    }
+}
+
+pub(crate) fn validate(src: &Source, raw: RawModel) -> Result<Model, ModelError> {
+    let v = Validator { src };
+
+    let name = v.ident(&raw.name, "model")?;
+    let stem = Path::new(src.file)
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    if name != stem {
+        return Err(v.at(
+            &raw.name,
+            format!(
+                "model name `{name}` does not match the file name `{}`",
+                src.file
+            ),
+            format!("rename the model to `{stem}`, or the file to `{name}.toml`"),
+        ));
+    }
+
+    let mut seen = HashMap::new();
+    let parameters = v.parameters(&raw, &mut seen)?;
+    let mut coordinates = Vec::new();
+    for c in &raw.coordinate {
+        coordinates.push(Coordinate {
+            name: v.namespace(&mut seen, &c.name, "coordinate")?,
+            unit: c.unit.clone(),
+            doc: c.doc.clone(),
+        });
+    }
+    if coordinates.is_empty() {
+        return Err(src.error(
+            0,
+            "the model has no coordinates",
+            "add at least one `[[coordinate]]` with name, unit and doc",
+        ));
+    }
+    let descriptor_names: Vec<String> = raw
+        .descriptor
+        .iter()
+        .map(|d| v.namespace(&mut seen, &d.name, "descriptor"))
+        .collect::<Result<_, _>>()?;
+
+    let param_names: Vec<&str> = parameters.iter().map(|p| p.name.as_str()).collect();
+    let coord_names: Vec<&str> = coordinates.iter().map(|c| c.name.as_str()).collect();
+    let params = Scope {
+        groups: vec![("parameters", param_names.clone())],
+        bodies: None,
+    };
+    let state = Scope {
+        groups: vec![
+            ("parameters", param_names.clone()),
+            ("coordinates", coord_names.clone()),
+        ],
+        bodies: None,
+    };
+
+    let gravity = Gravity {
+        g: v.expression(&raw.gravity.g, &params)?,
+        slope: v.expression(&raw.gravity.slope, &params)?,
+    };
+
+    if raw.body.is_empty() {
+        return Err(src.error(
+            0,
+            "the model has no bodies",
+            "add at least one `[[body]]`; the first is the stance root, attached to \"ground\"",
+        ));
+    }
+    let info = v.bodies_info(&raw.body)?;
+    let bodies = v.bodies(&raw.body, &info, &params, &state)?;
+    let body_names: Vec<&str> = info.iter().map(|b| b.name).collect();
+    let root = bodies
+        .iter()
+        .position(|b| b.attach.to == AttachTo::Ground)
+        .expect("bodies() checks there is a root");
+
+    let mut seen = HashMap::new();
+    let mut dampers = Vec::new();
+    for d in &raw.damper {
+        let name = v.ident(&d.name, "damper")?;
+        v.unique(&mut seen, &d.name, "damper", &name)?;
+        let mut between = Vec::new();
+        for b in &d.between {
+            if !body_names.contains(&b.get_ref().as_str()) {
+                return Err(v.at(
+                    b,
+                    format!("unknown body `{}` in damper `{name}`", b.get_ref()),
+                    format!(
+                        "{}known bodies are: {}",
+                        did_you_mean(b.get_ref(), &body_names),
+                        list(&body_names)
+                    ),
+                ));
+            }
+            between.push(b.get_ref().clone());
+        }
+        if between[0] == between[1] {
+            return Err(v.at(
+                &d.between[1],
+                format!("damper `{name}` is between `{}` and itself", between[0]),
+                "a damper acts between two different bodies",
+            ));
+        }
+        dampers.push(Damper {
+            name,
+            coefficient: v.expression(&d.coefficient, &params)?,
+            between: [between[0].clone(), between[1].clone()],
+        });
+    }
+
+    let mut seen = HashMap::new();
+    let mut springs = Vec::new();
+    for s in &raw.spring {
+        let name = v.ident(&s.name, "spring")?;
+        v.unique(&mut seen, &s.name, "spring", &name)?;
+        let length = match (&s.length, &s.between) {
+            (Some(l), None) => SpringLength::Expression(v.expression(l, &state)?),
+            (None, Some([a, b])) => {
+                let (ia, pa) = v.body_point(a, &info, "spring end")?;
+                let (ib, pb) = v.body_point(b, &info, "spring end")?;
+                SpringLength::Between([
+                    (body_names[ia].to_string(), pa),
+                    (body_names[ib].to_string(), pb),
+                ])
+            }
+            _ => {
+                return Err(v.at(
+                    &s.name,
+                    format!("spring `{name}` needs exactly one of `length` and `between`"),
+                    "write `length = \"EXPR\"` or `between = [\"BODY.POINT\", \"BODY.POINT\"]`",
+                ))
+            }
+        };
+        springs.push(Spring {
+            name,
+            stiffness: v.expression(&s.stiffness, &params)?,
+            rest_length: v.expression(&s.rest_length, &params)?,
+            length,
+        });
+    }
+
+    let mut seen = HashMap::new();
+    let mut contacts = Vec::new();
+    for c in &raw.contact {
+        let name = v.ident(&c.name, "contact")?;
+        v.unique(&mut seen, &c.name, "contact", &name)?;
+        let (body, point) = v.body_point(&c.at, &info, "contact point")?;
+        contacts.push(Contact {
+            name,
+            body: body_names[body].to_string(),
+            point,
+        });
+    }
+
+    let mut descriptors = Vec::new();
+    for (d, name) in raw.descriptor.iter().zip(descriptor_names) {
+        descriptors.push(Descriptor {
+            name,
+            expr: v.expression(&d.expr, &state)?,
+            unit: d.unit.clone(),
+            doc: d.doc.clone(),
+        });
+    }
+
+    let impact = match &raw.impact {
+        None => None,
+        Some(imp) => {
+            let strike = imp.strike.get_ref();
+            let contact_names: Vec<&str> = contacts.iter().map(|c| c.name.as_str()).collect();
+            let Some(contact) = contacts.iter().find(|c| &c.name == strike) else {
+                return Err(v.at(
+                    &imp.strike,
+                    format!("unknown contact `{strike}` as impact strike"),
+                    format!(
+                        "{}known contacts are: {}",
+                        did_you_mean(strike, &contact_names),
+                        list(&contact_names)
+                    ),
+                ));
+            };
+            if contact.body == body_names[root] {
+                let swing: Vec<&str> = contacts
+                    .iter()
+                    .filter(|c| c.body != body_names[root])
+                    .map(|c| c.name.as_str())
+                    .collect();
+                return Err(v.at(
+                    &imp.strike,
+                    format!(
+                        "impact strike `{strike}` is on the stance root `{}`",
+                        body_names[root]
+                    ),
+                    format!(
+                        "the striking contact must be on a swing body; contacts off the root: {}",
+                        list(&swing)
+                    ),
+                ));
+            }
+            let relabel_scope = Scope {
+                groups: vec![("parameters", param_names.clone())],
+                bodies: Some(body_names.clone()),
+            };
+            let posture_scope = Scope {
+                groups: vec![
+                    ("parameters", param_names.clone()),
+                    (
+                        "descriptors",
+                        descriptors.iter().map(|d| d.name.as_str()).collect(),
+                    ),
+                ],
+                bodies: None,
+            };
+            Some(Impact {
+                strike: strike.clone(),
+                relabel: v.per_coordinate(&imp.relabel, "relabel", &coord_names, &relabel_scope)?,
+                posture: v.per_coordinate(&imp.posture, "posture", &coord_names, &posture_scope)?,
+            })
+        }
+    };
+
+    let guess = match raw.cycle.as_ref().and_then(|c| c.guess.as_ref()) {
+        None => None,
+        Some(map) => {
+            let states: Vec<String> = coord_names
+                .iter()
+                .map(|c| c.to_string())
+                .chain(coord_names.iter().map(|c| format!("{c}_dot")))
+                .collect();
+            let state_refs: Vec<&str> = states.iter().map(String::as_str).collect();
+            for key in map.keys() {
+                if !states.contains(key.get_ref()) {
+                    return Err(v.at(
+                        key,
+                        format!("`{}` in the cycle guess is not a state", key.get_ref()),
+                        format!(
+                            "{}the guess names coordinates and their velocities: {}",
+                            did_you_mean(key.get_ref(), &state_refs),
+                            list(&state_refs)
+                        ),
+                    ));
+                }
+            }
+            Some(
+                states
+                    .iter()
+                    .filter_map(|s| {
+                        map.iter()
+                            .find(|(k, _)| k.get_ref() == s)
+                            .map(|(_, x)| (s.clone(), *x.get_ref()))
+                    })
+                    .collect(),
+            )
+        }
+    };
+
+    Ok(Model {
+        name,
+        doc: raw.doc,
+        file: src.file.to_string(),
+        parameters,
+        coordinates,
+        gravity,
+        bodies,
+        dampers,
+        springs,
+        contacts,
+        descriptors,
+        impact,
+        guess,
+    })
+}
