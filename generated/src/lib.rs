@@ -6,7 +6,9 @@
 //! `cargo build` regenerates its module.
 
 mod info;
+mod walker;
 
 pub use info::{ParamInfo, SetError};
+pub use walker::Walker;
 
 include!(concat!(env!("OUT_DIR"), "/models.rs"));

@@ -89,6 +89,46 @@ pub(crate) fn items(eq: &Equations, body: Body) -> TokenStream {
         }
         None => quote! {},
     };
+    let guess = match &eq.guess {
+        Some(g) => {
+            let names: Vec<String> = eq.coordinates.iter().cloned().chain(eq.velocities()).collect();
+            let vals = names.iter().map(|nm| g.iter().find(|(k, _)| k == nm).map(|(_, v)| *v).unwrap_or(0.0));
+            quote! { Some([#(#vals),*]) }
+        }
+        None => quote! { None },
+    };
+    let walker = quote! {
+        /// This model as a [`crate::Walker`].
+        #[derive(Clone, Copy, Debug, Default)]
+        pub struct Model;
+        impl crate::Walker for Model {
+            const NAME: &'static str = NAME;
+            const DOF: usize = DOF;
+            type State = State;
+            type Params = Params;
+            fn parameters() -> &'static [crate::ParamInfo] { &PARAMETERS }
+            fn state_names() -> &'static [&'static str] { &STATE_NAMES }
+            fn contact_names() -> &'static [&'static str] { &CONTACTS }
+            fn descriptor_names() -> &'static [&'static str] { &DESCRIPTORS }
+            fn strike() -> usize { STRIKE }
+            fn get(p: &Params, name: &str) -> Option<f64> { p.get(name) }
+            fn set(p: &mut Params, name: &str, value: f64) -> Result<(), crate::SetError> { p.set(name, value) }
+            fn flow(p: &Params, x: &State, dx: &mut State) { flow(p, x, dx) }
+            fn energy(p: &Params, x: &State) -> [f64; 2] { energy(p, x) }
+            fn contact_positions(p: &Params, x: &State, out: &mut [[f64; 2]]) {
+                let c = contact_positions(p, x);
+                out.copy_from_slice(&c);
+            }
+            fn descriptors(p: &Params, x: &State, out: &mut [f64]) {
+                let d = descriptors(p, x);
+                out.copy_from_slice(&d);
+            }
+            fn impact(p: &Params, x: &State) -> State { impact(p, x) }
+            fn impact_numeric(p: &Params, x: &State) -> Option<State> { impact_numeric(p, x) }
+            fn ground_impulse(p: &Params, x: &State) -> [f64; 2] { ground_impulse(p, x) }
+            fn guess() -> Option<State> { #guess }
+        }
+    };
     quote! {
         /// This model has an impact map.
         pub const HAS_IMPACT: bool = true;
@@ -159,5 +199,6 @@ pub(crate) fn items(eq: &Equations, body: Body) -> TokenStream {
         /// Xi at the impact posture given by the descriptors `d` (eq. 15).
         pub fn impact_map_posture(p: &Params, d: &[f64; #nd]) -> [[f64; #n]; #n] { #(#desc_lets)* #xi_post }
         #eps
+        #walker
     }
 }
