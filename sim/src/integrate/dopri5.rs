@@ -1,0 +1,328 @@
+//! Dormand–Prince 5(4): tableau, one trial step with its embedded error
+//! estimate, step-size control, and the order-4 continuous extension.
+//!
+//! Coefficients: Dormand & Prince (1980) as tabulated in Hairer, Nørsett &
+//! Wanner, *Solving Ordinary Differential Equations I*, Table II.5.2; the
+//! dense-output coefficients are Shampine's (1986), in the form used by
+//! Hairer's Fortran DOPRI5 (`contd5`). The method is FSAL: the last stage
+//! f(t + h, y_new) is the first stage of the next step, so an accepted step
+//! costs six right-hand-side evaluations.
+
+use super::solve::Tolerances;
+use super::state::{all_finite, Ode, OdeState};
+
+/// Nodes c_2..c_7 (c_1 = 0).
+const C: [f64; 7] = [0.0, 1.0 / 5.0, 3.0 / 10.0, 4.0 / 5.0, 8.0 / 9.0, 1.0, 1.0];
+
+/// Rows a_{s,1..s-1} of the Butcher matrix, padded with zeros. Row 6 (the
+/// seventh stage) holds the 5th-order weights b_i, which is what makes the
+/// method FSAL: y_new is the argument of the seventh stage.
+const A: [[f64; 6]; 7] = [
+    [0.0; 6],
+    [1.0 / 5.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+    [3.0 / 40.0, 9.0 / 40.0, 0.0, 0.0, 0.0, 0.0],
+    [44.0 / 45.0, -56.0 / 15.0, 32.0 / 9.0, 0.0, 0.0, 0.0],
+    [
+        19372.0 / 6561.0,
+        -25360.0 / 2187.0,
+        64448.0 / 6561.0,
+        -212.0 / 729.0,
+        0.0,
+        0.0,
+    ],
+    [
+        9017.0 / 3168.0,
+        -355.0 / 33.0,
+        46732.0 / 5247.0,
+        49.0 / 176.0,
+        -5103.0 / 18656.0,
+        0.0,
+    ],
+    [
+        35.0 / 384.0,
+        0.0,
+        500.0 / 1113.0,
+        125.0 / 192.0,
+        -2187.0 / 6784.0,
+        11.0 / 84.0,
+    ],
+];
+
+/// Error weights e_i = b_i - b̂_i (5th minus embedded 4th order), i = 1..7.
+const E: [f64; 7] = [
+    71.0 / 57600.0,
+    0.0,
+    -71.0 / 16695.0,
+    71.0 / 1920.0,
+    -17253.0 / 339200.0,
+    22.0 / 525.0,
+    -1.0 / 40.0,
+];
+
+/// Shampine's dense-output weights d_i (Hairer's `d1..d7`), i = 1..7.
+const D: [f64; 7] = [
+    -12715105075.0 / 11282082432.0,
+    0.0,
+    87487479700.0 / 32700410799.0,
+    -10690763975.0 / 1880347072.0,
+    701980252875.0 / 199316789632.0,
+    -1453857185.0 / 822651844.0,
+    69997945.0 / 29380423.0,
+];
+
+/// Step-size controller constants (Hairer's DOPRI5 defaults).
+const SAFETY: f64 = 0.9;
+/// Smallest factor h_new / h.
+const FAC_MIN: f64 = 0.2;
+/// Largest factor h_new / h.
+const FAC_MAX: f64 = 10.0;
+/// Lund stabilisation exponent (PI control); Hairer's default 0.04.
+const BETA: f64 = 0.04;
+
+/// Stage buffers and dense-output coefficients of one DOPRI5 step.
+///
+/// All storage is inline (`[S; 7]`, `[S; 5]`): no heap.
+#[derive(Clone, Copy, Debug)]
+pub struct Dopri5<S> {
+    /// Stage derivatives k_1..k_7; k_1 = f(t, y) is valid between steps.
+    k: [S; 7],
+    /// Argument of the stage being evaluated.
+    y_stage: S,
+    /// 5th-order solution at t + h of the last trial step.
+    y_new: S,
+    /// Coefficients of the continuous extension of the last accepted step.
+    rcont: [S; 5],
+}
+
+impl<S: OdeState> Default for Dopri5<S> {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl<S: OdeState> Dopri5<S> {
+    /// Zeroed buffers.
+    pub fn new() -> Self {
+        let z = S::default();
+        Self {
+            k: [z; 7],
+            y_stage: z,
+            y_new: z,
+            rcont: [z; 5],
+        }
+    }
+
+    /// Evaluate k_1 = f(t, y) (one rhs evaluation). Call before the first step.
+    pub fn init(&mut self, ode: &impl Ode<S>, t: f64, y: &S) {
+        ode.rhs(t, y, &mut self.k[0]);
+    }
+
+    /// k_1 = f(t, y) at the current step start.
+    pub fn k1(&self) -> &S {
+        &self.k[0]
+    }
+
+    /// Solution at the end of the last trial step.
+    pub fn y_new(&self) -> &S {
+        &self.y_new
+    }
+
+    /// f(t + h, y_new) of the last trial step.
+    pub fn f_new(&self) -> &S {
+        &self.k[6]
+    }
+
+    /// One trial step of size `h` from (t, y) with k_1 already valid (six rhs
+    /// evaluations). Returns the RMS error norm
+    /// sqrt(mean((err_i / (atol + rtol * max(|y_i|, |y_new_i|)))^2)),
+    /// or `None` if a stage or y_new is not finite.
+    pub fn attempt(
+        &mut self,
+        ode: &impl Ode<S>,
+        t: f64,
+        y: &S,
+        h: f64,
+        tol: &Tolerances,
+    ) -> Option<f64> {
+        for s in 1..7 {
+            // y_stage = y + h * sum_{j<s} a_{s,j} k_j
+            combine(&mut self.y_stage, y, h, &self.k, &A[s]);
+            if s == 6 {
+                self.y_new = self.y_stage;
+            }
+            ode.rhs(t + C[s] * h, &self.y_stage, &mut self.k[s]);
+            if !all_finite(&self.k[s]) {
+                return None;
+            }
+        }
+        if !all_finite(&self.y_new) {
+            return None;
+        }
+        let y = y.as_ref();
+        let y_new = self.y_new.as_ref();
+        let n = y.len();
+        let mut sum = 0.0;
+        for i in 0..n {
+            let mut e = 0.0;
+            for (j, &w) in E.iter().enumerate() {
+                if w != 0.0 {
+                    e += w * self.k[j].as_ref()[i];
+                }
+            }
+            let sk = tol.atol + tol.rtol * y[i].abs().max(y_new[i].abs());
+            let r = h * e / sk;
+            sum += r * r;
+        }
+        let err = (sum / n as f64).sqrt();
+        err.is_finite().then_some(err)
+    }
+
+    /// After accepting a step: make f(t + h, y_new) the next step's k_1 (FSAL).
+    pub fn accept(&mut self) {
+        self.k[0] = self.k[6];
+    }
+
+    /// Build the continuous extension of the last trial step taken from `y`
+    /// with size `h` (no rhs evaluations). Must be called before `accept`.
+    pub fn prepare_dense(&mut self, y: &S, h: f64) {
+        let n = y.as_ref().len();
+        for i in 0..n {
+            let y0 = y.as_ref()[i];
+            let y1 = self.y_new.as_ref()[i];
+            let k1 = self.k[0].as_ref()[i];
+            let k7 = self.k[6].as_ref()[i];
+            let ydiff = y1 - y0;
+            let bspl = h * k1 - ydiff;
+            let mut d = 0.0;
+            for (j, &w) in D.iter().enumerate() {
+                if w != 0.0 {
+                    d += w * self.k[j].as_ref()[i];
+                }
+            }
+            self.rcont[0].as_mut()[i] = y0;
+            self.rcont[1].as_mut()[i] = ydiff;
+            self.rcont[2].as_mut()[i] = bspl;
+            self.rcont[3].as_mut()[i] = ydiff - h * k7 - bspl;
+            self.rcont[4].as_mut()[i] = h * d;
+        }
+    }
+
+    /// Dense output at t + theta * h, theta in [0, 1] (order 4):
+    /// r1 + θ(r2 + (1-θ)(r3 + θ(r4 + (1-θ) r5))).
+    /// Exact at θ = 0 and reproduces y_new at θ = 1 up to rounding.
+    pub fn dense(&self, theta: f64) -> S {
+        let mut out = S::default();
+        let th1 = 1.0 - theta;
+        for (i, o) in out.as_mut().iter_mut().enumerate() {
+            let r = |k: usize| self.rcont[k].as_ref()[i];
+            *o = r(0) + theta * (r(1) + th1 * (r(2) + theta * (r(3) + th1 * r(4))));
+        }
+        out
+    }
+
+    /// `y_new` exactly at θ = 1, the dense output otherwise.
+    pub fn state_at(&self, theta: f64) -> S {
+        if theta >= 1.0 {
+            self.y_new
+        } else {
+            self.dense(theta)
+        }
+    }
+
+    /// Hairer's initial step-size estimate (HNW I, II.4; DOPRI5 `hinit`) for
+    /// a method of order 5, using k_1 = f(t, y) and one extra rhs evaluation.
+    /// Uses the RMS norm; the result is positive, finite and at most `h_max`.
+    pub fn initial_step(
+        &mut self,
+        ode: &impl Ode<S>,
+        t: f64,
+        y: &S,
+        h_max: f64,
+        tol: &Tolerances,
+    ) -> f64 {
+        let n = y.as_ref().len() as f64;
+        let sk = |i: usize| tol.atol + tol.rtol * y.as_ref()[i].abs();
+        let (mut dnf, mut dny) = (0.0, 0.0);
+        for (i, (&f, &yi)) in self.k[0].as_ref().iter().zip(y.as_ref()).enumerate() {
+            dnf += (f / sk(i)).powi(2);
+            dny += (yi / sk(i)).powi(2);
+        }
+        dnf /= n;
+        dny /= n;
+        let mut h = if dnf <= 1e-10 || dny <= 1e-10 {
+            1e-6
+        } else {
+            0.01 * (dny / dnf).sqrt()
+        };
+        h = h.min(h_max);
+        // Explicit Euler step to estimate the second derivative.
+        combine(&mut self.y_stage, y, h, &self.k, &[1.0, 0.0, 0.0, 0.0, 0.0, 0.0]);
+        ode.rhs(t + h, &self.y_stage, &mut self.k[1]);
+        let mut der2 = 0.0;
+        for i in 0..y.as_ref().len() {
+            let d = (self.k[1].as_ref()[i] - self.k[0].as_ref()[i]) / sk(i);
+            der2 += d * d;
+        }
+        let der2 = (der2 / n).sqrt() / h;
+        let der12 = der2.max(dnf.sqrt());
+        let h1 = if der12 <= 1e-15 {
+            (h * 1e-3).max(1e-6)
+        } else {
+            (0.01 / der12).powf(1.0 / 5.0)
+        };
+        let h_est = (100.0 * h).min(h1).min(h_max);
+        if h_est.is_finite() && h_est > 0.0 {
+            h_est
+        } else {
+            h
+        }
+    }
+}
+
+/// out = y + h * sum_j w_j k_j (zero weights skipped).
+fn combine<S: OdeState>(out: &mut S, y: &S, h: f64, k: &[S; 7], w: &[f64; 6]) {
+    let y = y.as_ref();
+    for (i, o) in out.as_mut().iter_mut().enumerate() {
+        let mut acc = 0.0;
+        for (j, &wj) in w.iter().enumerate() {
+            if wj != 0.0 {
+                acc += wj * k[j].as_ref()[i];
+            }
+        }
+        *o = y[i] + h * acc;
+    }
+}
+
+/// Hairer's step-size controller with Lund stabilisation:
+/// h_new = h / clamp((err^(1/5 - 0.75β) / err_old^β) / safety, 1/10, 1/0.2).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Controller {
+    /// Error norm of the last accepted step (at least 1e-4).
+    facold: f64,
+}
+
+impl Controller {
+    pub(crate) fn new() -> Self {
+        Self { facold: 1e-4 }
+    }
+
+    /// New step size after accepting a step of size `h` with error `err <= 1`.
+    /// Right after a rejection the step is not allowed to grow.
+    pub(crate) fn after_accept(&mut self, err: f64, h: f64, last_rejected: bool) -> f64 {
+        let fac11 = err.powf(0.2 - BETA * 0.75);
+        let fac = (fac11 / self.facold.powf(BETA) / SAFETY).clamp(1.0 / FAC_MAX, 1.0 / FAC_MIN);
+        self.facold = err.max(1e-4);
+        let h_new = h / fac;
+        if last_rejected {
+            h_new.min(h)
+        } else {
+            h_new
+        }
+    }
+
+    /// New step size after rejecting a step of size `h` with error `err > 1`.
+    pub(crate) fn after_reject(&self, err: f64, h: f64) -> f64 {
+        let fac11 = err.powf(0.2 - BETA * 0.75);
+        h / (fac11 / SAFETY).min(1.0 / FAC_MIN)
+    }
+}

@@ -1,0 +1,305 @@
+//! Guards, arming after a reset, and event location on the dense output.
+//!
+//! An event is a guard g_i(t, y) crossing zero in its direction. Within an
+//! accepted step the guards are sampled at `samples_per_step` equally spaced
+//! points of the continuous extension (the step end uses y_new itself), so a
+//! guard that dips below zero and comes back inside one step is caught as
+//! long as a sub-sample lands in the dip. A bracketed crossing is refined
+//! with the Illinois variant of regula falsi on the same continuous
+//! extension; the step is never re-integrated.
+
+use super::dopri5::Dopri5;
+use super::state::{max_abs, OdeState};
+
+/// Most guards a `Guards` implementation may declare (the size of `Arming`).
+pub const MAX_GUARDS: usize = 32;
+
+/// Default relative clearance used by `Arming::after_reset`.
+pub const DEFAULT_CLEARANCE: f64 = 1e-9;
+
+/// Iteration cap of the root refinement (it normally stops far earlier).
+const MAX_REFINE_ITERS: usize = 200;
+
+/// Crossing direction that triggers a guard.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Direction {
+    /// From positive to zero or negative.
+    Falling,
+    /// From negative to zero or positive.
+    Rising,
+    /// Either of the above.
+    Either,
+}
+
+impl Direction {
+    /// Whether going from `prev` to `cur` is a crossing in this direction.
+    /// The start value must be strictly off zero: a guard sitting exactly at
+    /// zero has not yet "come from" a side.
+    pub fn crosses(self, prev: f64, cur: f64) -> bool {
+        let falling = prev > 0.0 && cur <= 0.0;
+        let rising = prev < 0.0 && cur >= 0.0;
+        match self {
+            Direction::Falling => falling,
+            Direction::Rising => rising,
+            Direction::Either => falling || rising,
+        }
+    }
+
+    /// Whether `value` lies on the non-triggering side by more than
+    /// `threshold` (for `Either`: away from zero by more than `threshold`).
+    pub fn cleared(self, value: f64, threshold: f64) -> bool {
+        match self {
+            Direction::Falling => value > threshold,
+            Direction::Rising => value < -threshold,
+            Direction::Either => value.abs() > threshold,
+        }
+    }
+}
+
+/// Scalar guard functions g_i(t, y); an event is g_i crossing zero in its direction.
+pub trait Guards<S: OdeState> {
+    /// Number of guards (at most `MAX_GUARDS`).
+    fn count(&self) -> usize;
+    /// g_i(t, y). Must not allocate; a non-finite value stops the solve.
+    fn value(&self, i: usize, t: f64, y: &S) -> f64;
+    /// Direction in which guard `i` fires.
+    fn direction(&self, i: usize) -> Direction;
+}
+
+/// No guards: integrate to `t_end`.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct NoGuards;
+
+impl<S: OdeState> Guards<S> for NoGuards {
+    fn count(&self) -> usize {
+        0
+    }
+    fn value(&self, _i: usize, _t: f64, _y: &S) -> f64 {
+        0.0
+    }
+    fn direction(&self, _i: usize) -> Direction {
+        Direction::Either
+    }
+}
+
+/// Which guards may fire, plus the clearance threshold a disarmed guard must
+/// pass (to its non-triggering side) before it is armed. Fixed size, `Copy`.
+///
+/// Rule: a guard is not re-armed right after a reset until it has cleared.
+/// A guard that starts at (or within the threshold of) zero, or on its
+/// triggering side, is disarmed; during the solve it becomes armed at the
+/// first sample where its value is on the non-triggering side by more than
+/// the threshold, and only crossings after that sample count.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Arming {
+    bits: u32,
+    threshold: f64,
+}
+
+impl Arming {
+    /// Every guard armed (a fresh start, not a reset).
+    pub fn all() -> Self {
+        Self {
+            bits: u32::MAX,
+            threshold: 0.0,
+        }
+    }
+
+    /// No guard armed; each arms once strictly on its non-triggering side.
+    pub fn none() -> Self {
+        Self {
+            bits: 0,
+            threshold: 0.0,
+        }
+    }
+
+    /// Arming after a reset at (t, y), with the default relative clearance
+    /// `DEFAULT_CLEARANCE`: see `after_reset_with`.
+    pub fn after_reset<S: OdeState, G: Guards<S> + ?Sized>(guards: &G, t: f64, y: &S) -> Self {
+        Self::after_reset_with(guards, t, y, DEFAULT_CLEARANCE)
+    }
+
+    /// Arming after a reset at (t, y): the threshold is
+    /// `clearance * max(1, max_i |y_i|)` (guards are assumed to be of the
+    /// order of the state), and guard i is armed iff g_i(t, y) is already on
+    /// its non-triggering side by more than it.
+    pub fn after_reset_with<S: OdeState, G: Guards<S> + ?Sized>(
+        guards: &G,
+        t: f64,
+        y: &S,
+        clearance: f64,
+    ) -> Self {
+        let threshold = clearance * max_abs(y).max(1.0);
+        let mut a = Self { bits: 0, threshold };
+        for i in 0..guards.count().min(MAX_GUARDS) {
+            let g = guards.value(i, t, y);
+            a.set(i, guards.direction(i).cleared(g, threshold));
+        }
+        a
+    }
+
+    /// Whether guard `i` is armed (false for `i >= MAX_GUARDS`).
+    pub fn is_armed(&self, i: usize) -> bool {
+        i < MAX_GUARDS && self.bits & (1 << i) != 0
+    }
+
+    /// Arm or disarm guard `i` (ignored for `i >= MAX_GUARDS`).
+    pub fn set(&mut self, i: usize, armed: bool) {
+        if i < MAX_GUARDS {
+            if armed {
+                self.bits |= 1 << i;
+            } else {
+                self.bits &= !(1 << i);
+            }
+        }
+    }
+
+    /// Clearance a disarmed guard must pass before it is armed.
+    pub fn threshold(&self) -> f64 {
+        self.threshold
+    }
+}
+
+/// Time span of an accepted step.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct StepSpan {
+    pub t: f64,
+    pub h: f64,
+    /// Exactly the step end (t_end on a clipped last step).
+    pub t_new: f64,
+}
+
+impl StepSpan {
+    /// Time at fraction `theta` of the step (exactly `t_new` at θ = 1).
+    pub fn time(&self, theta: f64) -> f64 {
+        if theta >= 1.0 {
+            self.t_new
+        } else {
+            self.t + theta * self.h
+        }
+    }
+}
+
+/// Outcome of scanning one accepted step for events.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) enum Scan {
+    Quiet,
+    Event { guard: usize, theta: f64 },
+    NonFinite { t: f64 },
+}
+
+/// Scan an accepted step (dense output prepared) for the earliest event.
+///
+/// `prev` holds the guard values at the step start and is updated to those
+/// at the step end; `arming` is updated as guards clear. Samples are
+/// processed in time order; in the first sub-interval where any armed guard
+/// crosses, every crossing guard is refined and the earliest root wins
+/// (roots within `tol_t` of each other: the lowest index).
+pub(crate) fn scan_step<S: OdeState, G: Guards<S> + ?Sized>(
+    stepper: &Dopri5<S>,
+    guards: &G,
+    span: StepSpan,
+    samples: usize,
+    prev: &mut [f64; MAX_GUARDS],
+    arming: &mut Arming,
+    tol_t: f64,
+) -> Scan {
+    let m = guards.count();
+    let samples = samples.max(1);
+    for j in 1..=samples {
+        let theta_a = (j - 1) as f64 / samples as f64;
+        let theta_b = if j == samples {
+            1.0
+        } else {
+            j as f64 / samples as f64
+        };
+        let t_b = span.time(theta_b);
+        let y_b = stepper.state_at(theta_b);
+        // (guard, theta, time) of the earliest root in this sub-interval.
+        let mut best: Option<(usize, f64, f64)> = None;
+        for i in 0..m {
+            let g = guards.value(i, t_b, &y_b);
+            if !g.is_finite() {
+                return Scan::NonFinite { t: t_b };
+            }
+            let dir = guards.direction(i);
+            if !arming.is_armed(i) {
+                if dir.cleared(g, arming.threshold()) {
+                    arming.set(i, true);
+                }
+            } else if dir.crosses(prev[i], g) {
+                let eval = |th: f64| guards.value(i, span.time(th), &stepper.state_at(th));
+                let theta = locate(eval, theta_a, theta_b, prev[i], g, span.h, tol_t);
+                let t = span.time(theta);
+                let earlier = match best {
+                    None => true,
+                    Some((_, _, tb)) => t < tb - tol_t,
+                };
+                if earlier {
+                    best = Some((i, theta, t));
+                }
+            }
+            prev[i] = g;
+        }
+        if let Some((guard, theta, _)) = best {
+            return Scan::Event { guard, theta };
+        }
+    }
+    Scan::Quiet
+}
+
+/// Illinois (modified regula falsi) on θ ∈ [a, b] with g(a) = `ga` strictly
+/// on the pre-crossing side and g(b) = `gb` on the triggering side (or 0).
+/// Stops when the bracket is at most `tol_t` wide in time (|h| (b - a)), or
+/// cannot shrink further in floating point, and returns the end on the
+/// triggering side, so the returned point has crossed and a sign change
+/// brackets it. An exact zero is returned as is.
+pub(crate) fn locate(
+    mut g: impl FnMut(f64) -> f64,
+    mut a: f64,
+    mut b: f64,
+    mut ga: f64,
+    mut gb: f64,
+    h: f64,
+    tol_t: f64,
+) -> f64 {
+    if gb == 0.0 {
+        return b;
+    }
+    let pre = ga.signum();
+    // Which end was replaced last: +1 = a, -1 = b, 0 = none yet.
+    let mut side = 0i8;
+    for _ in 0..MAX_REFINE_ITERS {
+        if (b - a) * h.abs() <= tol_t {
+            break;
+        }
+        // Secant through the (possibly Illinois-halved) end values.
+        let mut m = a + (b - a) * (ga / (ga - gb));
+        if !(m > a && m < b) {
+            m = 0.5 * (a + b);
+            if !(m > a && m < b) {
+                break;
+            }
+        }
+        let gm = g(m);
+        if gm == 0.0 {
+            return m;
+        }
+        if gm * pre > 0.0 {
+            a = m;
+            ga = gm;
+            if side == 1 {
+                gb *= 0.5;
+            }
+            side = 1;
+        } else {
+            b = m;
+            gb = gm;
+            if side == -1 {
+                ga *= 0.5;
+            }
+            side = -1;
+        }
+    }
+    b
+}

@@ -1,0 +1,67 @@
+//! Our own explicit Runge–Kutta integrator for hybrid (smooth flow + impact)
+//! simulation: Dormand–Prince 5(4) with adaptive steps, an order-4 dense
+//! output, and event location on that dense output.
+//!
+//! # Why not a crate
+//!
+//! The crates we tried mishandle exactly what a walker needs. With diffsol,
+//! resetting the state after an event missed the next bounce; the root
+//! finder of the `differential-equations` crate returned a point that is not
+//! a root. A walker lives on these two operations: stop precisely at
+//! heel-strike, apply the impact map, and restart from a state where the
+//! new swing foot is *on* the ground without firing again at once. We also
+//! want a fixed-size state and no allocation per step, since a limit-cycle
+//! search or parameter sweep runs millions of steps.
+//!
+//! # Pieces
+//!
+//! * [`state`]: the state bound [`OdeState`] (`[f64; N]`) and [`Ode`].
+//! * [`dopri5`]: tableau, trial step with embedded error estimate,
+//!   Hairer's step-size controller (safety 0.9, factor limits [0.2, 10],
+//!   Lund stabilisation β = 0.04), Hairer's initial step estimate, and
+//!   Shampine's continuous extension (Hairer's `contd5`).
+//! * [`events`]: [`Guards`], [`Direction`], the no-re-arm rule
+//!   ([`Arming`]), sub-sampling of each step and Illinois refinement.
+//! * [`solve`]: [`Options`], [`Stop`], [`Stats`] and [`Integrator::solve`].
+//!
+//! # Events and resets
+//!
+//! Guards are sampled at `samples_per_step` points of each accepted step's
+//! continuous extension, so a guard that dips below zero and comes back
+//! within one step is found when a sub-sample lands in the dip (a dip
+//! narrower than `h / samples_per_step` can still be missed; bound `h_max`
+//! if that matters). The earliest crossing in the step wins (ties: lowest
+//! guard index); its time is refined to `event_tol` on the dense output and
+//! the returned state is the dense-output state there, on the triggering
+//! side of the guard. After applying a reset, pass
+//! [`Arming::after_reset`] to the next solve: a guard at (or within a small
+//! clearance of) zero, or on its triggering side, stays disarmed until it
+//! has moved to its non-triggering side by more than the clearance.
+//!
+//! # Units
+//!
+//! The integrator is unit-agnostic: t is in whatever unit the right-hand
+//! side uses (seconds in the walker models), tolerances are in the units of
+//! the state components, and `event_tol` is relative to the time scale.
+//!
+//! # No allocation
+//!
+//! All buffers are inline `S` values (`[S; 7]` stages, `[S; 5]` dense
+//! coefficients, `[f64; MAX_GUARDS]` guard values); the stepping types are
+//! `Copy`, hence contain no `Vec` or `Box` (checked structurally in the
+//! tests). The tests additionally count heap allocations made on the test
+//! thread during whole solves with a counting global allocator and require
+//! zero.
+
+pub mod dopri5;
+pub mod events;
+pub mod solve;
+pub mod state;
+
+#[cfg(test)]
+mod tests;
+
+pub use dopri5::Dopri5;
+pub use events::{Arming, Direction, Guards, NoGuards, DEFAULT_CLEARANCE, MAX_GUARDS};
+pub use solve::{Integrator, Options, Stats, Stop, Tolerances};
+pub use state::{Ode, OdeState};

@@ -1,0 +1,319 @@
+//! Options, results and the driver loop: adaptive DOPRI5 steps until
+//! `t_end` or the first event.
+
+use super::dopri5::{Controller, Dopri5};
+use super::events::{scan_step, Arming, Guards, Scan, StepSpan, MAX_GUARDS};
+use super::state::{all_finite, Ode, OdeState};
+
+/// Mixed error tolerance per component: atol + rtol * |y_i|.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Tolerances {
+    /// Relative tolerance (>= 0).
+    pub rtol: f64,
+    /// Absolute tolerance (> 0), in the units of the state.
+    pub atol: f64,
+}
+
+impl Default for Tolerances {
+    fn default() -> Self {
+        Self {
+            rtol: 1e-10,
+            atol: 1e-12,
+        }
+    }
+}
+
+/// Integrator settings. Times are in the caller's unit (seconds for the
+/// walkers); the integrator itself is unit-agnostic.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Options {
+    /// Local error tolerances.
+    pub tol: Tolerances,
+    /// First step size; `None`: Hairer's estimate (one extra rhs evaluation).
+    pub h_init: Option<f64>,
+    /// Largest step size (default: unbounded). Also bounds how coarsely the
+    /// guards are sampled: a dip shorter than `h_max / samples_per_step` may
+    /// be missed.
+    pub h_max: f64,
+    /// Most trial steps (accepted + rejected) per solve.
+    pub max_steps: usize,
+    /// Relative time tolerance of a located event: the bracket around the
+    /// root is refined to `event_tol * max(|t|, |h|)` (t the step end, h the
+    /// step size) or until it cannot shrink in floating point.
+    pub event_tol: f64,
+    /// Guard sub-samples on the dense output per accepted step (>= 1; the
+    /// step end is always one of them).
+    pub samples_per_step: usize,
+}
+
+impl Default for Options {
+    fn default() -> Self {
+        Self {
+            tol: Tolerances::default(),
+            h_init: None,
+            h_max: f64::INFINITY,
+            max_steps: 100_000,
+            event_tol: 1e-13,
+            samples_per_step: 4,
+        }
+    }
+}
+
+/// How a solve ended. Failures are values, never panics.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Stop<S> {
+    /// Guard `guard` fired at time t with state y (earliest guard in the
+    /// step wins; ties: lowest index). y is the dense-output state at t,
+    /// which lies on the triggering side of the guard (or on it).
+    Event { guard: usize, t: f64, y: S },
+    /// Reached t_end without an event.
+    End { t: f64, y: S },
+    /// `max_steps` trial steps were taken; (t, y) is the last accepted point.
+    StepLimit { t: f64, y: S },
+    /// The step size fell below the resolution of t at (t, y).
+    StepSizeUnderflow { t: f64, y: S },
+    /// The rhs, a guard or the initial state was not finite in the step
+    /// starting at t (the last point where the solution was finite).
+    NonFinite { t: f64 },
+    /// Bad arguments or options (e.g. t_end < t0, too many guards).
+    InvalidInput { reason: &'static str },
+}
+
+impl<S> Stop<S> {
+    /// The final time, if the variant has one.
+    pub fn time(&self) -> Option<f64> {
+        match self {
+            Stop::Event { t, .. }
+            | Stop::End { t, .. }
+            | Stop::StepLimit { t, .. }
+            | Stop::StepSizeUnderflow { t, .. }
+            | Stop::NonFinite { t } => Some(*t),
+            Stop::InvalidInput { .. } => None,
+        }
+    }
+
+    /// The final state, if the variant has one.
+    pub fn state(&self) -> Option<&S> {
+        match self {
+            Stop::Event { y, .. }
+            | Stop::End { y, .. }
+            | Stop::StepLimit { y, .. }
+            | Stop::StepSizeUnderflow { y, .. } => Some(y),
+            Stop::NonFinite { .. } | Stop::InvalidInput { .. } => None,
+        }
+    }
+}
+
+/// Work counters of the last solve.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Stats {
+    /// Accepted steps (including the one cut short by an event).
+    pub accepted: usize,
+    /// Rejected trial steps.
+    pub rejected: usize,
+    /// Right-hand-side evaluations.
+    pub rhs_evals: usize,
+}
+
+/// Explicit Dormand–Prince 5(4) integrator with dense output and event
+/// location. Owns fixed-size stage buffers; it is `Copy` for array states,
+/// which shows structurally that it holds no heap data.
+#[derive(Clone, Copy, Debug)]
+pub struct Integrator<S> {
+    options: Options,
+    stepper: Dopri5<S>,
+    stats: Stats,
+}
+
+impl<S: OdeState> Integrator<S> {
+    /// An integrator with the given options.
+    pub fn new(options: Options) -> Self {
+        Self {
+            options,
+            stepper: Dopri5::new(),
+            stats: Stats::default(),
+        }
+    }
+
+    /// Current options.
+    pub fn options(&self) -> &Options {
+        &self.options
+    }
+
+    /// Replace the options.
+    pub fn set_options(&mut self, options: Options) {
+        self.options = options;
+    }
+
+    /// Accepted steps, rejected steps, rhs evaluations of the last solve.
+    pub fn stats(&self) -> Stats {
+        self.stats
+    }
+
+    /// The rule used after a reset: see `Arming::after_reset`.
+    pub fn arming(guards: &impl Guards<S>, t: f64, y: &S) -> Arming {
+        Arming::after_reset(guards, t, y)
+    }
+
+    /// Integrate from (t0, y0) to t_end or the first event. `armed` says, per
+    /// guard, whether it may fire from the start: pass the result of
+    /// `Integrator::arming` after a reset, `Arming::all()` otherwise.
+    ///
+    /// `observer` is called at (t0, y0), after every accepted step, and at
+    /// the event point (instead of the end of the step containing it).
+    /// Integration is forward in time only (t_end >= t0; t_end may be +inf).
+    #[allow(clippy::too_many_arguments)]
+    pub fn solve(
+        &mut self,
+        ode: &impl Ode<S>,
+        guards: &impl Guards<S>,
+        t0: f64,
+        y0: S,
+        t_end: f64,
+        armed: Arming,
+        observer: &mut impl FnMut(f64, &S),
+    ) -> Stop<S> {
+        self.stats = Stats::default();
+        if let Err(reason) = self.validate(guards.count(), t0, &y0, t_end) {
+            return Stop::InvalidInput { reason };
+        }
+        if !all_finite(&y0) {
+            return Stop::NonFinite { t: t0 };
+        }
+        let opts = self.options;
+        let m = guards.count();
+        let (mut t, mut y) = (t0, y0);
+        observer(t, &y);
+        if t_end == t0 {
+            return Stop::End { t, y };
+        }
+
+        self.stepper.init(ode, t, &y);
+        self.stats.rhs_evals += 1;
+        if !all_finite(self.stepper.k1()) {
+            return Stop::NonFinite { t };
+        }
+
+        let mut arming = armed;
+        let mut prev = [0.0; MAX_GUARDS];
+        for (i, p) in prev.iter_mut().enumerate().take(m) {
+            let g = guards.value(i, t, &y);
+            if !g.is_finite() {
+                return Stop::NonFinite { t };
+            }
+            if !arming.is_armed(i) && guards.direction(i).cleared(g, arming.threshold()) {
+                arming.set(i, true);
+            }
+            *p = g;
+        }
+
+        let mut h = match opts.h_init {
+            Some(h) => h,
+            None => {
+                self.stats.rhs_evals += 1;
+                self.stepper
+                    .initial_step(ode, t, &y, opts.h_max, &opts.tol)
+            }
+        }
+        .min(opts.h_max);
+
+        let mut control = Controller::new();
+        let mut last_rejected = false;
+        let mut trials = 0usize;
+        loop {
+            if trials >= opts.max_steps {
+                return Stop::StepLimit { t, y };
+            }
+            if !(0.1 * h > t.abs() * f64::EPSILON && h >= f64::MIN_POSITIVE) {
+                return Stop::StepSizeUnderflow { t, y };
+            }
+            let last = t + 1.01 * h >= t_end && t_end - t <= opts.h_max;
+            if last {
+                h = t_end - t;
+            }
+            trials += 1;
+            let err = self.stepper.attempt(ode, t, &y, h, &opts.tol);
+            self.stats.rhs_evals += 6;
+            let Some(err) = err else {
+                return Stop::NonFinite { t };
+            };
+            if err > 1.0 {
+                self.stats.rejected += 1;
+                h = control.after_reject(err, h);
+                last_rejected = true;
+                continue;
+            }
+
+            self.stats.accepted += 1;
+            let t_new = if last { t_end } else { t + h };
+            if m > 0 {
+                self.stepper.prepare_dense(&y, h);
+                let span = StepSpan { t, h, t_new };
+                let tol_t = opts.event_tol * t_new.abs().max(h.abs());
+                let scan = scan_step(
+                    &self.stepper,
+                    guards,
+                    span,
+                    opts.samples_per_step,
+                    &mut prev,
+                    &mut arming,
+                    tol_t,
+                );
+                match scan {
+                    Scan::Quiet => {}
+                    Scan::NonFinite { .. } => return Stop::NonFinite { t },
+                    Scan::Event { guard, theta } => {
+                        let te = span.time(theta);
+                        let ye = self.stepper.state_at(theta);
+                        observer(te, &ye);
+                        return Stop::Event {
+                            guard,
+                            t: te,
+                            y: ye,
+                        };
+                    }
+                }
+            }
+            self.stepper.accept();
+            y = *self.stepper.y_new();
+            t = t_new;
+            observer(t, &y);
+            if last {
+                return Stop::End { t, y };
+            }
+            h = control
+                .after_accept(err, h, last_rejected)
+                .min(opts.h_max);
+            last_rejected = false;
+        }
+    }
+
+    /// Check arguments and options; the error says what is wrong.
+    fn validate(&self, guards: usize, t0: f64, y0: &S, t_end: f64) -> Result<(), &'static str> {
+        let o = &self.options;
+        if guards > MAX_GUARDS {
+            return Err("more guards than MAX_GUARDS");
+        }
+        if y0.as_ref().is_empty() || y0.as_ref().len() != S::default().as_ref().len() {
+            return Err("state length is zero or differs from S::default()");
+        }
+        if !t0.is_finite() || t_end.is_nan() || t_end < t0 {
+            return Err("need finite t0 and t_end >= t0 (forward integration only)");
+        }
+        if !(o.tol.atol > 0.0 && o.tol.rtol >= 0.0 && o.tol.atol.is_finite() && o.tol.rtol.is_finite()) {
+            return Err("need atol > 0 and rtol >= 0, both finite");
+        }
+        if !(o.h_max > 0.0) {
+            return Err("need h_max > 0");
+        }
+        if let Some(h) = o.h_init {
+            if !(h > 0.0 && h.is_finite()) {
+                return Err("need a finite h_init > 0");
+            }
+        }
+        if !(o.event_tol >= 0.0 && o.event_tol.is_finite()) {
+            return Err("need a finite event_tol >= 0");
+        }
+        Ok(())
+    }
+}
