@@ -256,7 +256,13 @@ impl<S: OdeState> Dopri5<S> {
         };
         h = h.min(h_max);
         // Explicit Euler step to estimate the second derivative.
-        combine(&mut self.y_stage, y, h, &self.k, &[1.0, 0.0, 0.0, 0.0, 0.0, 0.0]);
+        combine(
+            &mut self.y_stage,
+            y,
+            h,
+            &self.k,
+            &[1.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+        );
         ode.rhs(t + h, &self.y_stage, &mut self.k[1]);
         let mut der2 = 0.0;
         for i in 0..y.as_ref().len() {

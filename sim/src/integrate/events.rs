@@ -217,7 +217,7 @@ pub(crate) fn scan_step<S: OdeState, G: Guards<S> + ?Sized>(
         let y_b = stepper.state_at(theta_b);
         // (guard, theta, time) of the earliest root in this sub-interval.
         let mut best: Option<(usize, f64, f64)> = None;
-        for i in 0..m {
+        for (i, p) in prev.iter_mut().enumerate().take(m) {
             let g = guards.value(i, t_b, &y_b);
             if !g.is_finite() {
                 return Scan::NonFinite { t: t_b };
@@ -227,9 +227,9 @@ pub(crate) fn scan_step<S: OdeState, G: Guards<S> + ?Sized>(
                 if dir.cleared(g, arming.threshold()) {
                     arming.set(i, true);
                 }
-            } else if dir.crosses(prev[i], g) {
+            } else if dir.crosses(*p, g) {
                 let eval = |th: f64| guards.value(i, span.time(th), &stepper.state_at(th));
-                let theta = locate(eval, theta_a, theta_b, prev[i], g, span.h, tol_t);
+                let theta = locate(eval, theta_a, theta_b, *p, g, span.h, tol_t);
                 let t = span.time(theta);
                 let earlier = match best {
                     None => true,
@@ -239,7 +239,7 @@ pub(crate) fn scan_step<S: OdeState, G: Guards<S> + ?Sized>(
                     best = Some((i, theta, t));
                 }
             }
-            prev[i] = g;
+            *p = g;
         }
         if let Some((guard, theta, _)) = best {
             return Scan::Event { guard, theta };

@@ -211,8 +211,7 @@ impl<S: OdeState> Integrator<S> {
             Some(h) => h,
             None => {
                 self.stats.rhs_evals += 1;
-                self.stepper
-                    .initial_step(ode, t, &y, opts.h_max, &opts.tol)
+                self.stepper.initial_step(ode, t, &y, opts.h_max, &opts.tol)
             }
         }
         .min(opts.h_max);
@@ -281,9 +280,7 @@ impl<S: OdeState> Integrator<S> {
             if last {
                 return Stop::End { t, y };
             }
-            h = control
-                .after_accept(err, h, last_rejected)
-                .min(opts.h_max);
+            h = control.after_accept(err, h, last_rejected).min(opts.h_max);
             last_rejected = false;
         }
     }
@@ -300,10 +297,14 @@ impl<S: OdeState> Integrator<S> {
         if !t0.is_finite() || t_end.is_nan() || t_end < t0 {
             return Err("need finite t0 and t_end >= t0 (forward integration only)");
         }
-        if !(o.tol.atol > 0.0 && o.tol.rtol >= 0.0 && o.tol.atol.is_finite() && o.tol.rtol.is_finite()) {
+        if !(o.tol.atol > 0.0
+            && o.tol.rtol >= 0.0
+            && o.tol.atol.is_finite()
+            && o.tol.rtol.is_finite())
+        {
             return Err("need atol > 0 and rtol >= 0, both finite");
         }
-        if !(o.h_max > 0.0) {
+        if o.h_max.is_nan() || o.h_max <= 0.0 {
             return Err("need h_max > 0");
         }
         if let Some(h) = o.h_init {

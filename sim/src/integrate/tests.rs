@@ -72,7 +72,15 @@ fn noop(_t: f64, _y: &S2) {}
 fn harmonic_oscillator_ten_periods_default_tolerances() {
     let mut int = integrator(Options::default());
     let t_end = 20.0 * PI;
-    let stop = int.solve(&oscillator, &NoGuards, 0.0, [1.0, 0.0], t_end, Arming::all(), &mut noop);
+    let stop = int.solve(
+        &oscillator,
+        &NoGuards,
+        0.0,
+        [1.0, 0.0],
+        t_end,
+        Arming::all(),
+        &mut noop,
+    );
     let Stop::End { t, y } = stop else {
         panic!("expected End, got {stop:?}");
     };
@@ -83,18 +91,34 @@ fn harmonic_oscillator_ten_periods_default_tolerances() {
     let s = int.stats();
     assert_eq!(s.rhs_evals, 2 + 6 * (s.accepted + s.rejected), "{s:?}");
     let per_accepted = s.rhs_evals as f64 / s.accepted as f64;
-    assert!(per_accepted < 6.2, "{per_accepted} rhs evaluations per accepted step");
+    assert!(
+        per_accepted < 6.2,
+        "{per_accepted} rhs evaluations per accepted step"
+    );
     assert!(s.accepted > 50, "{s:?}");
 }
 
 #[test]
 fn looser_tolerance_gives_larger_error() {
     // Guards against a test that passes because nothing is integrated.
-    let mut opts = Options::default();
-    opts.tol = Tolerances { rtol: 1e-5, atol: 1e-7 };
+    let opts = Options {
+        tol: Tolerances {
+            rtol: 1e-5,
+            atol: 1e-7,
+        },
+        ..Options::default()
+    };
     let mut int = integrator(opts);
     let t_end = 20.0 * PI;
-    let stop = int.solve(&oscillator, &NoGuards, 0.0, [1.0, 0.0], t_end, Arming::all(), &mut noop);
+    let stop = int.solve(
+        &oscillator,
+        &NoGuards,
+        0.0,
+        [1.0, 0.0],
+        t_end,
+        Arming::all(),
+        &mut noop,
+    );
     let y = *stop.state().unwrap();
     let err = (y[0] - t_end.cos()).abs().max((y[1] + t_end.sin()).abs());
     assert!(err > 1e-7 && err < 1e-3, "error {err:e}");
@@ -106,10 +130,18 @@ fn exponential_decay_matches_exp() {
     let decay = |_t: f64, y: &[f64; 1], dy: &mut [f64; 1]| dy[0] = -y[0];
     let mut worst: f64 = 0.0;
     let mut points = 0;
-    let stop = int.solve(&decay, &NoGuards, 0.0, [1.0], 10.0, Arming::all(), &mut |t, y| {
-        worst = worst.max((y[0] - (-t).exp()).abs() / (-t).exp());
-        points += 1;
-    });
+    let stop = int.solve(
+        &decay,
+        &NoGuards,
+        0.0,
+        [1.0],
+        10.0,
+        Arming::all(),
+        &mut |t, y| {
+            worst = worst.max((y[0] - (-t).exp()).abs() / (-t).exp());
+            points += 1;
+        },
+    );
     let Stop::End { t, y } = stop else {
         panic!("{stop:?}");
     };
@@ -125,7 +157,8 @@ fn dense_error(h: f64) -> f64 {
     let y0 = [t0.cos(), -t0.sin()];
     let mut st: Dopri5<S2> = Dopri5::new();
     st.init(&oscillator, t0, &y0);
-    st.attempt(&oscillator, t0, &y0, h, &Tolerances::default()).unwrap();
+    st.attempt(&oscillator, t0, &y0, h, &Tolerances::default())
+        .unwrap();
     st.prepare_dense(&y0, h);
     // End points are reproduced.
     assert_eq!(st.dense(0.0), y0);
@@ -135,7 +168,9 @@ fn dense_error(h: f64) -> f64 {
     for theta in [0.25, 0.5, 0.75] {
         let t = t0 + theta * h;
         let y = st.dense(theta);
-        worst = worst.max((y[0] - t.cos()).abs()).max((y[1] + t.sin()).abs());
+        worst = worst
+            .max((y[0] - t.cos()).abs())
+            .max((y[1] + t.sin()).abs());
     }
     worst
 }
@@ -162,13 +197,24 @@ fn dense_output_mid_step_in_adaptive_solve() {
         d: [Direction::Falling],
     };
     let mut int = integrator(Options::default());
-    let stop = int.solve(&oscillator, &guards, 0.0, [1.0, 0.0], 10.0, Arming::all(), &mut noop);
+    let stop = int.solve(
+        &oscillator,
+        &guards,
+        0.0,
+        [1.0, 0.0],
+        10.0,
+        Arming::all(),
+        &mut noop,
+    );
     let Stop::Event { guard: 0, t, y } = stop else {
         panic!("{stop:?}");
     };
     let t_exact = 0.3f64.acos();
     assert!((t - t_exact).abs() < 1e-9, "{t} vs {t_exact}");
-    assert!((y[0] - t.cos()).abs() < 1e-9 && (y[1] + t.sin()).abs() < 1e-9, "{y:?}");
+    assert!(
+        (y[0] - t.cos()).abs() < 1e-9 && (y[1] + t.sin()).abs() < 1e-9,
+        "{y:?}"
+    );
 }
 
 const G: f64 = 9.81;
@@ -197,12 +243,21 @@ fn bouncing_ball_five_bounces_closed_form() {
     let (mut t, mut y, mut arming) = (0.0, [h0, 0.0], Arming::all());
     for (k, &t_k) in expected.iter().enumerate() {
         let stop = int.solve(&ball, &guards, t, y, 100.0, arming, &mut noop);
-        let Stop::Event { guard: 0, t: te, y: ye } = stop else {
+        let Stop::Event {
+            guard: 0,
+            t: te,
+            y: ye,
+        } = stop
+        else {
             panic!("bounce {k}: {stop:?}");
         };
         assert!((te - t_k).abs() < 1e-9, "bounce {k}: {te} vs {t_k}");
         // A true root on the triggering side, with the closed-form speed.
-        assert!(ye[0] <= 0.0 && ye[0] > -1e-12, "bounce {k}: z = {:e}", ye[0]);
+        assert!(
+            ye[0] <= 0.0 && ye[0] > -1e-12,
+            "bounce {k}: z = {:e}",
+            ye[0]
+        );
         let v_k = e.powi(k as i32) * v1;
         assert!((ye[1] + v_k).abs() < 1e-9, "bounce {k}: v = {}", ye[1]);
         // Reset and restart from the ground: the guard is at zero, so it
@@ -226,7 +281,15 @@ fn no_rearm_until_cleared() {
     };
     let y0 = [eps, -1.0];
     let mut int = integrator(Options::default());
-    let armed = int.solve(&oscillator, &guards, 0.0, y0, 10.0, Arming::all(), &mut noop);
+    let armed = int.solve(
+        &oscillator,
+        &guards,
+        0.0,
+        y0,
+        10.0,
+        Arming::all(),
+        &mut noop,
+    );
     assert!(armed.time().unwrap() < 1e-11, "{armed:?}");
     let arming = Arming::after_reset(&guards, 0.0, &y0);
     assert!(!arming.is_armed(0));
@@ -241,7 +304,12 @@ fn no_rearm_until_cleared() {
 #[test]
 fn arming_rule_per_direction() {
     let guards = FnGuards {
-        f: [|_t, y: &S2| y[0], |_t, y: &S2| y[0], |_t, y: &S2| y[0], |_t, y: &S2| -y[0]],
+        f: [
+            |_t, y: &S2| y[0],
+            |_t, y: &S2| y[0],
+            |_t, y: &S2| y[0],
+            |_t, y: &S2| -y[0],
+        ],
         d: [
             Direction::Falling,
             Direction::Rising,
@@ -252,7 +320,10 @@ fn arming_rule_per_direction() {
     // Clearly positive: falling guard armed, rising one (on its triggering
     // side) not, either armed; -y[0] is on its triggering side.
     let a = Arming::after_reset(&guards, 0.0, &[0.5, 0.0]);
-    assert_eq!([0, 1, 2, 3].map(|i| a.is_armed(i)), [true, false, true, false]);
+    assert_eq!(
+        [0, 1, 2, 3].map(|i| a.is_armed(i)),
+        [true, false, true, false]
+    );
     // Within the clearance of zero: nothing armed.
     let a = Arming::after_reset(&guards, 0.0, &[1e-10, 0.0]);
     assert_eq!([0, 1, 2, 3].map(|i| a.is_armed(i)), [false; 4]);
@@ -272,7 +343,15 @@ fn dip_inside_one_step_is_found() {
         ..Options::default()
     };
     let mut int = integrator(opts);
-    let stop = int.solve(&line, &guards, 0.0, [0.0, 0.0], 2.0, Arming::all(), &mut noop);
+    let stop = int.solve(
+        &line,
+        &guards,
+        0.0,
+        [0.0, 0.0],
+        2.0,
+        Arming::all(),
+        &mut noop,
+    );
     assert_eq!(int.stats().accepted, 1, "the test needs a single step");
     let Stop::Event { guard: 0, t, y } = stop else {
         panic!("{stop:?}");
@@ -286,7 +365,15 @@ fn dip_inside_one_step_is_found() {
         samples_per_step: 1,
         ..opts
     });
-    let stop = int.solve(&line, &guards, 0.0, [0.0, 0.0], 2.0, Arming::all(), &mut noop);
+    let stop = int.solve(
+        &line,
+        &guards,
+        0.0,
+        [0.0, 0.0],
+        2.0,
+        Arming::all(),
+        &mut noop,
+    );
     assert!(matches!(stop, Stop::End { .. }), "{stop:?}");
 }
 
@@ -295,7 +382,11 @@ fn earliest_guard_in_a_step_wins() {
     // y = t, one step [0, 2] with samples at 0.5, 1, 1.5, 2. Guard 0 crosses
     // at 0.4, guard 1 at 0.3 (same sub-interval), guard 2 at 1.2.
     let guards = FnGuards {
-        f: [|_t, y: &S2| 0.4 - y[0], |_t, y: &S2| 0.3 - y[0], |_t, y: &S2| 1.2 - y[0]],
+        f: [
+            |_t, y: &S2| 0.4 - y[0],
+            |_t, y: &S2| 0.3 - y[0],
+            |_t, y: &S2| 1.2 - y[0],
+        ],
         d: [Direction::Falling; 3],
     };
     let line = |_t: f64, _y: &S2, dy: &mut S2| *dy = [1.0, 0.0];
@@ -304,7 +395,15 @@ fn earliest_guard_in_a_step_wins() {
         ..Options::default()
     };
     let mut int = integrator(opts);
-    let stop = int.solve(&line, &guards, 0.0, [0.0, 0.0], 2.0, Arming::all(), &mut noop);
+    let stop = int.solve(
+        &line,
+        &guards,
+        0.0,
+        [0.0, 0.0],
+        2.0,
+        Arming::all(),
+        &mut noop,
+    );
     let Stop::Event { guard, t, .. } = stop else {
         panic!("{stop:?}");
     };
@@ -314,7 +413,11 @@ fn earliest_guard_in_a_step_wins() {
 
     // Same root for two guards: the lowest index wins.
     let tie = FnGuards {
-        f: [|_t, y: &S2| 1.2 - y[0], |_t, y: &S2| 0.3 - y[0], |_t, y: &S2| 0.3 - y[0]],
+        f: [
+            |_t, y: &S2| 1.2 - y[0],
+            |_t, y: &S2| 0.3 - y[0],
+            |_t, y: &S2| 0.3 - y[0],
+        ],
         d: [Direction::Falling; 3],
     };
     let stop = int.solve(&line, &tie, 0.0, [0.0, 0.0], 2.0, Arming::all(), &mut noop);
@@ -353,13 +456,21 @@ fn observer_sees_start_steps_and_event() {
     let mut int = integrator(Options::default());
     let mut seen = [(f64::NAN, [f64::NAN; 2]); 2]; // first and last
     let mut count = 0usize;
-    let stop = int.solve(&ball, &guards, 0.0, [1.0, 0.0], 10.0, Arming::all(), &mut |t, y| {
-        if count == 0 {
-            seen[0] = (t, *y);
-        }
-        seen[1] = (t, *y);
-        count += 1;
-    });
+    let stop = int.solve(
+        &ball,
+        &guards,
+        0.0,
+        [1.0, 0.0],
+        10.0,
+        Arming::all(),
+        &mut |t, y| {
+            if count == 0 {
+                seen[0] = (t, *y);
+            }
+            seen[1] = (t, *y);
+            count += 1;
+        },
+    );
     let Stop::Event { t, y, .. } = stop else {
         panic!("{stop:?}");
     };
@@ -376,15 +487,39 @@ fn non_finite_rhs_is_reported() {
         dy[1] = -y[0];
     };
     let mut int = integrator(Options::default());
-    let stop = int.solve(&blows, &NoGuards, 0.0, [1.0, 0.0], 2.0, Arming::all(), &mut noop);
+    let stop = int.solve(
+        &blows,
+        &NoGuards,
+        0.0,
+        [1.0, 0.0],
+        2.0,
+        Arming::all(),
+        &mut noop,
+    );
     let Stop::NonFinite { t } = stop else {
         panic!("{stop:?}");
     };
     assert!((0.0..=0.5).contains(&t), "{t}");
     // Non-finite at the start and in the initial state.
-    let stop = int.solve(&blows, &NoGuards, 1.0, [1.0, 0.0], 2.0, Arming::all(), &mut noop);
+    let stop = int.solve(
+        &blows,
+        &NoGuards,
+        1.0,
+        [1.0, 0.0],
+        2.0,
+        Arming::all(),
+        &mut noop,
+    );
     assert_eq!(stop, Stop::NonFinite { t: 1.0 });
-    let stop = int.solve(&oscillator, &NoGuards, 0.0, [f64::NAN, 0.0], 2.0, Arming::all(), &mut noop);
+    let stop = int.solve(
+        &oscillator,
+        &NoGuards,
+        0.0,
+        [f64::NAN, 0.0],
+        2.0,
+        Arming::all(),
+        &mut noop,
+    );
     assert_eq!(stop, Stop::NonFinite { t: 0.0 });
 }
 
@@ -395,14 +530,25 @@ fn step_limit_is_reported() {
         ..Options::default()
     };
     let mut int = integrator(opts);
-    let stop = int.solve(&oscillator, &NoGuards, 0.0, [1.0, 0.0], 100.0, Arming::all(), &mut noop);
+    let stop = int.solve(
+        &oscillator,
+        &NoGuards,
+        0.0,
+        [1.0, 0.0],
+        100.0,
+        Arming::all(),
+        &mut noop,
+    );
     let Stop::StepLimit { t, y } = stop else {
         panic!("{stop:?}");
     };
     let s = int.stats();
     assert_eq!(s.accepted + s.rejected, 10);
     assert!(t > 0.0 && t < 100.0);
-    assert!((y[0] - t.cos()).abs() < 1e-9, "the state is the accepted one at t");
+    assert!(
+        (y[0] - t.cos()).abs() < 1e-9,
+        "the state is the accepted one at t"
+    );
 }
 
 #[test]
@@ -410,7 +556,15 @@ fn step_size_underflow_at_blow_up() {
     // y' = y^2, y(0) = 1 blows up at t = 1; the steps shrink to nothing.
     let quad = |_t: f64, y: &[f64; 1], dy: &mut [f64; 1]| dy[0] = y[0] * y[0];
     let mut int: Integrator<[f64; 1]> = Integrator::new(Options::default());
-    let stop = int.solve(&quad, &NoGuards, 0.0, [1.0], 2.0, Arming::all(), &mut |_, _| {});
+    let stop = int.solve(
+        &quad,
+        &NoGuards,
+        0.0,
+        [1.0],
+        2.0,
+        Arming::all(),
+        &mut |_, _| {},
+    );
     match stop {
         Stop::StepSizeUnderflow { t, .. } => assert!((t - 1.0).abs() < 1e-6, "{t}"),
         other => panic!("{other:?}"),
@@ -420,7 +574,15 @@ fn step_size_underflow_at_blow_up() {
 #[test]
 fn invalid_input_is_reported() {
     let mut int = integrator(Options::default());
-    let stop = int.solve(&oscillator, &NoGuards, 1.0, [1.0, 0.0], 0.0, Arming::all(), &mut noop);
+    let stop = int.solve(
+        &oscillator,
+        &NoGuards,
+        1.0,
+        [1.0, 0.0],
+        0.0,
+        Arming::all(),
+        &mut noop,
+    );
     assert!(matches!(stop, Stop::InvalidInput { .. }), "{stop:?}");
     struct Many;
     impl Guards<S2> for Many {
@@ -434,7 +596,15 @@ fn invalid_input_is_reported() {
             Direction::Falling
         }
     }
-    let stop = int.solve(&oscillator, &Many, 0.0, [1.0, 0.0], 1.0, Arming::all(), &mut noop);
+    let stop = int.solve(
+        &oscillator,
+        &Many,
+        0.0,
+        [1.0, 0.0],
+        1.0,
+        Arming::all(),
+        &mut noop,
+    );
     assert!(matches!(stop, Stop::InvalidInput { .. }), "{stop:?}");
 }
 
@@ -464,7 +634,15 @@ fn no_heap_allocation_during_solve() {
             arming = Arming::after_reset(&guards, t, &y);
         }
     }
-    let _ = int.solve(&oscillator, &NoGuards, 0.0, [1.0, 0.0], 50.0, Arming::all(), &mut noop);
+    let _ = int.solve(
+        &oscillator,
+        &NoGuards,
+        0.0,
+        [1.0, 0.0],
+        50.0,
+        Arming::all(),
+        &mut noop,
+    );
     let after = alloc_count::on_this_thread();
     assert!(int.stats().accepted > 10);
     assert!(last_t > 0.0);
