@@ -9,7 +9,14 @@ pub trait Walker: Send + Sync + 'static {
     /// Number of generalized coordinates n.
     const DOF: usize;
     /// Stance state `[q; q']` of length 2n.
-    type State: Copy + Default + AsRef<[f64]> + AsMut<[f64]> + Send + Sync + std::fmt::Debug + PartialEq;
+    type State: Copy
+        + Default
+        + AsRef<[f64]>
+        + AsMut<[f64]>
+        + Send
+        + Sync
+        + std::fmt::Debug
+        + PartialEq;
     /// Parameters; `Default` gives the model file's values.
     type Params: Copy + Default + Send + Sync + std::fmt::Debug + PartialEq;
     fn parameters() -> &'static [ParamInfo];

@@ -1,3 +1,5 @@
-//! placeholder
+//! walker-sim: hybrid simulation of generated walker models (stance flow and impacts), limit
+//! cycles, sweeps and plots, and the `walker` command-line tool.
 
+pub mod cli;
 pub mod integrate;

@@ -91,8 +91,18 @@ pub(crate) fn items(eq: &Equations, body: Body) -> TokenStream {
     };
     let guess = match &eq.guess {
         Some(g) => {
-            let names: Vec<String> = eq.coordinates.iter().cloned().chain(eq.velocities()).collect();
-            let vals = names.iter().map(|nm| g.iter().find(|(k, _)| k == nm).map(|(_, v)| *v).unwrap_or(0.0));
+            let names: Vec<String> = eq
+                .coordinates
+                .iter()
+                .cloned()
+                .chain(eq.velocities())
+                .collect();
+            let vals = names.iter().map(|nm| {
+                g.iter()
+                    .find(|(k, _)| k == nm)
+                    .map(|(_, v)| *v)
+                    .unwrap_or(0.0)
+            });
             quote! { Some([#(#vals),*]) }
         }
         None => quote! { None },

@@ -32,4 +32,5 @@ pub mod trig;
 
 pub use from_ast::{from_ast, ExprError};
 pub use matrix::Matrix;
+pub use print::Style;
 pub use rational::Expr;

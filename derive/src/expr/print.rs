@@ -24,6 +24,32 @@ impl Expr {
     }
 }
 
+impl Expr {
+    /// The numerator alone (text or LaTeX), integer content included.
+    pub fn numerator_string(&self, st: Style) -> String {
+        sum(&self.display().numerator, st)
+    }
+    /// The denominator alone as a product of its factors, e.g. `(I + 2*l^2*m)*(I + I*nu^2 + 2*l^2*m)`.
+    pub fn denominator_string(&self, st: Style) -> String {
+        let d = self.display();
+        let mut parts: Vec<String> = Vec::new();
+        if !d.den_int.is_one() || d.den_factors.is_empty() {
+            parts.push(d.den_int.to_string());
+        }
+        let many = d.den_factors.len() + usize::from(!d.den_int.is_one()) > 1;
+        for (f, k) in &d.den_factors {
+            let s = sum(f, st);
+            let s = if f.len() > 1 && (many || *k > 1) {
+                paren(&s, st)
+            } else {
+                s
+            };
+            parts.push(power(&s, *k as i32, st));
+        }
+        parts.join(if st == Style::Text { "*" } else { " " })
+    }
+}
+
 impl std::fmt::Display for Expr {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.write_str(&self.to_text())

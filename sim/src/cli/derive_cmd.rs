@@ -1,0 +1,239 @@
+//! `walker derive MODEL [--format text|latex|json|rust]`: the derived equations of a model.
+
+use super::{model_path, CliError, ModelArg};
+use serde_json::{json, Value};
+use walker_derive::expr::{Expr, Matrix, Style};
+use walker_derive::Equations;
+
+/// Output format of `walker derive`.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Format {
+    /// Plain infix text (SymPy and Mathematica read it back).
+    Text,
+    /// LaTeX.
+    Latex,
+    /// One JSON object, every expression as plain infix text.
+    Json,
+    /// The generated Rust module.
+    Rust,
+}
+
+#[derive(clap::Args, Debug)]
+pub struct DeriveArgs {
+    /// Model name in models/ (e.g. crossed_frames) or path to a model file.
+    pub model: ModelArg,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = Format::Text)]
+    pub format: Format,
+}
+
+/// Loads and derives a model.
+pub fn equations(model: &str) -> Result<Equations, CliError> {
+    let path = model_path(model)?;
+    let m = walker_derive::model::load(&path).map_err(walker_derive::GenerateError::from)?;
+    Ok(walker_derive::derive_equations(&m).map_err(walker_derive::GenerateError::from)?)
+}
+
+pub fn run(a: &DeriveArgs) -> Result<String, CliError> {
+    let eq = equations(&a.model)?;
+    Ok(match a.format {
+        Format::Json => {
+            serde_json::to_string_pretty(&to_json(&eq)).expect("JSON of strings") + "\n"
+        }
+        Format::Text => to_text(&eq),
+        Format::Latex => to_latex(&eq),
+        Format::Rust => walker_derive::emit::emit(&eq)
+            .map_err(|e| CliError::NoResult(format!("emitter: {e}")))?,
+    })
+}
+
+fn mat_text(m: &Matrix) -> Value {
+    Value::Array(
+        (0..m.rows)
+            .map(|i| {
+                Value::Array(
+                    (0..m.cols)
+                        .map(|j| Value::String(m.get(i, j).to_text()))
+                        .collect(),
+                )
+            })
+            .collect(),
+    )
+}
+
+fn col_text(m: &Matrix) -> Value {
+    Value::Array(m.data.iter().map(|e| Value::String(e.to_text())).collect())
+}
+
+/// Default value of every parameter, derived ones evaluated from the base ones.
+pub fn parameter_values(eq: &Equations) -> Vec<(String, f64)> {
+    let mut vals: Vec<(String, f64)> = Vec::new();
+    for _ in 0..eq.parameters.len() {
+        for p in &eq.parameters {
+            if vals.iter().any(|(n, _)| n == &p.name) {
+                continue;
+            }
+            let v = match (&p.value, &p.derived) {
+                (Some(v), _) => Some(*v),
+                (None, Some(e)) => e.eval(&|s| vals.iter().find(|(n, _)| n == s).map(|(_, v)| *v)),
+                _ => None,
+            };
+            if let Some(v) = v {
+                vals.push((p.name.clone(), v));
+            }
+        }
+    }
+    vals
+}
+
+/// The JSON object of `walker derive --format json`.
+pub fn to_json(eq: &Equations) -> Value {
+    let values = parameter_values(eq);
+    let mut params = serde_json::Map::new();
+    for p in &eq.parameters {
+        let v = values.iter().find(|(n, _)| n == &p.name).map(|(_, v)| *v);
+        let mut o = json!({ "value": v, "unit": p.unit, "doc": p.doc });
+        if let Some(d) = &p.derived {
+            o["expression"] = Value::String(d.to_text());
+        }
+        params.insert(p.name.clone(), o);
+    }
+    let mut out = json!({
+        "model": eq.name,
+        "parameters": params,
+        "coordinates": eq.coordinates,
+        "velocities": eq.velocities(),
+        "mass_matrix": mat_text(&eq.mass_matrix),
+        "coriolis": col_text(&eq.coriolis),
+        "gravity": col_text(&eq.gravity),
+        "input": mat_text(&eq.damping.input),
+        "damper_torque": col_text(&eq.damping.torque),
+        "energy": { "kinetic": eq.kinetic.to_text(), "potential": eq.potential.to_text() },
+        "energy_rate": eq.energy_rate.to_text(),
+        "contacts": eq.contacts.iter().map(|c| json!({"name": c.name, "x": c.x.to_text(), "z": c.z.to_text()})).collect::<Vec<_>>(),
+        "descriptors": eq.descriptors.iter().map(|d| json!({"name": d.name, "unit": d.unit, "expression": d.expr.to_text()})).collect::<Vec<_>>(),
+    });
+    if let Some(imp) = &eq.impact {
+        let mut o = json!({
+            "strike": imp.strike,
+            "posture": imp.posture.iter().map(|(n, e)| (n.clone(), Value::String(e.to_text()))).collect::<serde_json::Map<_, _>>(),
+            "xi": mat_text(&imp.xi_posture),
+            "xi_pre_impact_state": mat_text(&imp.xi),
+            "relabel": imp.relabel_stance.iter().map(|e| e.to_text()).collect::<Vec<_>>(),
+            "extended_coordinates": imp.extended.coordinates,
+            "extended_mass_matrix": mat_text(&imp.extended.mass_matrix),
+            "constraint_jacobian": mat_text(&imp.extended.constraint_jacobian),
+            "constraint_rows": imp.extended.constraint_rows,
+            "xi_limits": imp.xi_limits.iter().map(|(s, m)| (s.clone(), mat_text(m))).collect::<serde_json::Map<_, _>>(),
+        });
+        if let Some(el) = &imp.energy_loss {
+            o["epsilon"] = json!({
+                "numerator": el.epsilon.numerator_string(Style::Text),
+                "denominator": el.epsilon.denominator_string(Style::Text),
+                "kinetic_before": el.kinetic_before.to_text(),
+                "kinetic_after": el.kinetic_after.to_text(),
+            });
+        }
+        out["impacts"] = Value::Array(vec![o]);
+    }
+    out
+}
+
+fn text_matrix(name: &str, m: &Matrix, f: &dyn Fn(&Expr) -> String) -> String {
+    let mut s = format!("{name} =\n");
+    for i in 0..m.rows {
+        let row: Vec<String> = (0..m.cols).map(|j| f(m.get(i, j))).collect();
+        s.push_str(&format!("  [{}]\n", row.join(",  ")));
+    }
+    s
+}
+
+/// Human-readable equations, one block per quantity.
+pub fn to_text(eq: &Equations) -> String {
+    let t = |e: &Expr| e.to_text();
+    let mut s = format!(
+        "model {}: {}\ncoordinates: {}\n\n",
+        eq.name,
+        eq.doc,
+        eq.coordinates.join(", ")
+    );
+    s.push_str(&format!(
+        "K = {}\nP = {}\n\n",
+        eq.kinetic.to_text(),
+        eq.potential.to_text()
+    ));
+    s.push_str(&text_matrix("M", &eq.mass_matrix, &t));
+    s.push_str(&text_matrix("c", &eq.coriolis, &t));
+    s.push_str(&text_matrix("g", &eq.gravity, &t));
+    s.push_str(&text_matrix("S", &eq.damping.input, &t));
+    s.push_str(&text_matrix("u", &eq.damping.torque, &t));
+    s.push_str(&format!("dE/dt = {}\n", eq.energy_rate.to_text()));
+    if let Some(imp) = &eq.impact {
+        s.push_str(&format!("\nimpact: {} strikes\n", imp.strike));
+        s.push_str(&text_matrix("M_bar", &imp.extended.mass_matrix, &t));
+        s.push_str(&text_matrix("J_I", &imp.extended.constraint_jacobian, &t));
+        let posture: Vec<String> = imp
+            .posture
+            .iter()
+            .map(|(n, e)| format!("{n} = {}", e.to_text()))
+            .collect();
+        s.push_str(&format!("posture: {}\n", posture.join(", ")));
+        s.push_str(&text_matrix("Xi", &imp.xi_posture, &t));
+        for (p, m) in &imp.xi_limits {
+            s.push_str(&text_matrix(&format!("lim {p}->0 Xi"), m, &t));
+        }
+        if let Some(el) = &imp.energy_loss {
+            s.push_str(&format!(
+                "N_eps = {}\nD_eps = {}\n",
+                el.epsilon.numerator_string(Style::Text),
+                el.epsilon.denominator_string(Style::Text)
+            ));
+        }
+    }
+    s
+}
+
+fn latex_matrix(m: &Matrix) -> String {
+    let rows: Vec<String> = (0..m.rows)
+        .map(|i| {
+            (0..m.cols)
+                .map(|j| m.get(i, j).to_latex())
+                .collect::<Vec<_>>()
+                .join(" & ")
+        })
+        .collect();
+    format!(
+        "\\begin{{bmatrix}} {} \\end{{bmatrix}}",
+        rows.join(" \\\\ ")
+    )
+}
+
+/// LaTeX display equations.
+pub fn to_latex(eq: &Equations) -> String {
+    let mut s = String::new();
+    s.push_str(&format!("K = {}\n\n", eq.kinetic.to_latex()));
+    s.push_str(&format!("P = {}\n\n", eq.potential.to_latex()));
+    s.push_str(&format!("M = {}\n\n", latex_matrix(&eq.mass_matrix)));
+    s.push_str(&format!("g = {}\n\n", latex_matrix(&eq.gravity)));
+    s.push_str(&format!("S = {}\n\n", latex_matrix(&eq.damping.input)));
+    s.push_str(&format!("u_H = {}\n\n", latex_matrix(&eq.damping.torque)));
+    if let Some(imp) = &eq.impact {
+        s.push_str(&format!(
+            "\\bar{{M}} = {}\n\n",
+            latex_matrix(&imp.extended.mass_matrix)
+        ));
+        s.push_str(&format!(
+            "J_I = {}\n\n",
+            latex_matrix(&imp.extended.constraint_jacobian)
+        ));
+        s.push_str(&format!("\\Xi = {}\n\n", latex_matrix(&imp.xi_posture)));
+        if let Some(el) = &imp.energy_loss {
+            s.push_str(&format!(
+                "N_\\varepsilon = {}\n\nD_\\varepsilon = {}\n",
+                el.epsilon.numerator_string(Style::Latex),
+                el.epsilon.denominator_string(Style::Latex)
+            ));
+        }
+    }
+    s
+}

@@ -1,0 +1,31 @@
+//! Errors of the command line: each says what went wrong and what to do.
+
+/// A failed `walker` command.
+#[derive(Debug, thiserror::Error)]
+pub enum CliError {
+    /// The model name or path does not name a model file.
+    #[error("unknown model `{name}`: known models are {known}; or give a path to a .toml file")]
+    UnknownModel { name: String, known: String },
+    /// A model file failed to load or derive.
+    #[error("{0}")]
+    Generate(#[from] walker_derive::GenerateError),
+    /// A command-line value is malformed or out of range.
+    #[error("{0}")]
+    Usage(String),
+    /// Writing an output failed.
+    #[error("{path}: {message}")]
+    Io { path: String, message: String },
+    /// The computation ended without a result (a walker that falls, a solver that does not converge).
+    #[error("{0}")]
+    NoResult(String),
+}
+
+impl CliError {
+    /// 2 for bad input, 1 for a failed computation or I/O.
+    pub fn exit_code(&self) -> u8 {
+        match self {
+            CliError::UnknownModel { .. } | CliError::Usage(_) | CliError::Generate(_) => 2,
+            CliError::Io { .. } | CliError::NoResult(_) => 1,
+        }
+    }
+}

@@ -1,0 +1,43 @@
+//! The `walker` command line: argument parsing and dispatch; every subcommand is a function that
+//! returns its output or a typed error, and only `main` prints and sets the exit code.
+
+mod derive_cmd;
+mod error;
+mod models;
+
+pub use error::CliError;
+pub use models::{model_path, ModelArg};
+
+use clap::{Parser, Subcommand};
+
+/// Derive, simulate and analyse passive-dynamic walkers described by model files.
+#[derive(Parser, Debug)]
+#[command(name = "walker", version, about)]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+pub enum Command {
+    /// Print the derived equations of a model (mass matrix, gravity, input, energy, impact map).
+    Derive(derive_cmd::DeriveArgs),
+}
+
+/// Runs the command line; errors go to stderr with exit code 2 (usage) or 1 (failure).
+pub fn main() -> std::process::ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Derive(a) => derive_cmd::run(&a),
+    };
+    match result {
+        Ok(out) => {
+            print!("{out}");
+            std::process::ExitCode::SUCCESS
+        }
+        Err(e) => {
+            eprintln!("error: {e}");
+            std::process::ExitCode::from(e.exit_code())
+        }
+    }
+}

@@ -1,0 +1,36 @@
+//! Finding a model: a name from `models/` or a path to a model file.
+
+use super::CliError;
+use std::path::PathBuf;
+
+/// A model given on the command line: `crossed_frames` or `path/to/model.toml`.
+pub type ModelArg = String;
+
+/// The workspace's models folder (compiled in), overridable with `WALKER_MODELS`.
+pub fn models_dir() -> PathBuf {
+    std::env::var_os("WALKER_MODELS")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../models")))
+}
+
+/// The model file for a name or path.
+pub fn model_path(arg: &str) -> Result<PathBuf, CliError> {
+    let p = PathBuf::from(arg);
+    if arg.ends_with(".toml") && p.is_file() {
+        return Ok(p);
+    }
+    let candidate = models_dir().join(format!("{arg}.toml"));
+    if candidate.is_file() {
+        return Ok(candidate);
+    }
+    let known = walker_derive::model_files(&models_dir())
+        .unwrap_or_default()
+        .iter()
+        .filter_map(|f| f.file_stem().map(|s| s.to_string_lossy().into_owned()))
+        .collect::<Vec<_>>()
+        .join(", ");
+    Err(CliError::UnknownModel {
+        name: arg.to_string(),
+        known,
+    })
+}
