@@ -101,6 +101,27 @@ fn singular(model: &Model, what: &str) -> DeriveError {
     }
 }
 
+/// M-bar^-1 block by block, `None` if a block is singular.
+fn block_inverse(mbar: &Matrix, blocks: &[(usize, usize)]) -> Option<Matrix> {
+    let big_n = mbar.rows;
+    let mut minv = Matrix::zeros(big_n, big_n);
+    for &(a, b) in blocks {
+        let mut blk = Matrix::zeros(b - a, b - a);
+        for i in a..b {
+            for j in a..b {
+                blk.set(i - a, j - a, mbar.get(i, j).clone());
+            }
+        }
+        let inv = blk.inverse()?;
+        for i in a..b {
+            for j in a..b {
+                minv.set(i, j, inv.get(i - a, j - a).clone());
+            }
+        }
+    }
+    Some(minv)
+}
+
 pub(crate) fn derive_impact(
     model: &Model,
     eq: &Equations,
@@ -240,32 +261,46 @@ pub(crate) fn derive_impact(
             jphi.set(i, j, stance_map[i].diff(&eq.coordinates[j]));
         }
     }
-    // M-bar^-1, block by block.
-    let mut minv = Matrix::zeros(big_n, big_n);
-    for &(a, b) in &blocks {
-        let mut blk = Matrix::zeros(b - a, b - a);
-        for i in a..b {
-            for j in a..b {
-                blk.set(i - a, j - a, mbar_s.get(i, j).clone());
-            }
+    let (impulse, qplus) = match block_inverse(&mbar_s, &blocks) {
+        // lambda = (J M^-1 J^T)^-1 J J_phi theta'-;  q'+ = (J_phi - M^-1 J^T L) theta'-
+        Some(minv) => {
+            let minv_jt = minv.mul(&jac_s.transpose());
+            let a = jac_s.mul(&minv_jt);
+            let impulse = a
+                .solve(&jac_s.mul(&jphi))
+                .ok_or_else(|| singular(model, "the impact constraint system J M^-1 J^T"))?;
+            let qplus = jphi.sub(&minv_jt.mul(&impulse));
+            (impulse, qplus)
         }
-        let inv = blk
-            .inverse()
-            .ok_or_else(|| singular(model, "a body's extended mass matrix"))?;
-        for i in a..b {
-            for j in a..b {
-                minv.set(i, j, inv.get(i - a, j - a).clone());
+        // A body with a massless angle (a point mass on spokes): solve the whole constraint form
+        // [M J^T; J 0] [q'+; lambda] = [M q'-; 0] instead (eq. 8-9 as written).
+        None => {
+            let size = big_n + m_rows;
+            let mut kkt = Matrix::zeros(size, size);
+            for i in 0..big_n {
+                for j in 0..big_n {
+                    kkt.set(i, j, mbar_s.get(i, j).clone());
+                }
             }
+            for r in 0..m_rows {
+                for j in 0..big_n {
+                    kkt.set(big_n + r, j, jac_s.get(r, j).clone());
+                    kkt.set(j, big_n + r, jac_s.get(r, j).clone());
+                }
+            }
+            let mq = mbar_s.mul(&jphi);
+            let mut rhs = Matrix::zeros(size, n);
+            for i in 0..big_n {
+                for j in 0..n {
+                    rhs.set(i, j, mq.get(i, j).clone());
+                }
+            }
+            let sol = kkt
+                .solve(&rhs)
+                .ok_or_else(|| singular(model, "the impact constraint form [M J^T; J 0]"))?;
+            (sol.rows_range(big_n, size), sol.rows_range(0, big_n))
         }
-    }
-    // lambda = (J M^-1 J^T)^-1 J J_phi theta'-;  q'+ = (J_phi - M^-1 J^T L) theta'-
-    let jt = jac_s.transpose();
-    let minv_jt = minv.mul(&jt);
-    let a = jac_s.mul(&minv_jt);
-    let impulse = a
-        .solve(&jac_s.mul(&jphi))
-        .ok_or_else(|| singular(model, "the impact constraint system J M^-1 J^T"))?;
-    let qplus = jphi.sub(&minv_jt.mul(&impulse));
+    };
     // Relabelling theta+ = R(q) and theta'+ = dR/dq q'+.
     let mut relabel = Vec::new();
     for (name, e) in &spec.relabel {
