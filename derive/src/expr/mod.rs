@@ -23,6 +23,7 @@ pub mod coeff;
 pub mod display;
 pub mod eval;
 pub mod from_ast;
+pub mod gcd;
 pub mod matrix;
 pub mod parse;
 pub mod poly;

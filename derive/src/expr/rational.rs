@@ -279,6 +279,7 @@ impl Expr {
             }
         }
         factors.retain(|(_, e)| *e > 0);
+        factors.retain(|(_, e)| *e > 0);
         factors.sort();
         // 4. Numerator content into the coefficient.
         let (c, num) = primitive(&num);
@@ -287,6 +288,44 @@ impl Expr {
             num,
             den: factors,
         }
+    }
+
+    /// The fully reduced form: every common factor of the numerator and each denominator factor,
+    /// found by polynomial gcd (not only the tracked factors), is cancelled. Costlier than the
+    /// normalisation after each operation, so derivations apply it to their results.
+    pub fn reduced(&self) -> Expr {
+        let mut num = self.num.mul_term(&Monomial::one(), &self.coeff);
+        let mut factors = self.den.clone();
+        let mut i = 0;
+        while i < factors.len() {
+            let f = factors[i].0.clone();
+            if num.as_constant().is_some() || f.0.len() < 2 {
+                i += 1;
+                continue;
+            }
+            let g = match super::gcd::real_common_factor(&num, &f) {
+                Some(g) => g,
+                None => {
+                    i += 1;
+                    continue;
+                }
+            };
+            let (Some(nq), Some(fq)) = (num.exact_div(&g), f.exact_div(&g)) else {
+                i += 1;
+                continue;
+            };
+            num = nq;
+            factors[i].1 -= 1;
+            if fq.as_constant().is_some() {
+                num = num.mul_term(&Monomial::one(), &fq.as_constant().and_then(|c| c.inv()).expect("nonzero"));
+            } else {
+                push_factor(&mut factors, fq, 1);
+            }
+            if factors[i].1 == 0 {
+                factors.remove(i);
+            }
+        }
+        Expr::from_parts(Coeff::one(), num, factors)
     }
 
     /// Every symbol the expression depends on (through symbols, phases or atoms).
