@@ -1,0 +1,49 @@
+//! Figures as SVG and PNG (drawn with `plotters`), each with its data as CSV and JSON.
+//!
+//! Text is rendered with a font compiled into the binary (see `font.rs`), so
+//! no system font or font library is needed.
+//!
+//! Non-finite values (a failed gait is `NaN`) are not errors: they are
+//! skipped in the images (a line is broken there), and kept in the data
+//! files, as `NaN`/`inf`/`-inf` in CSV and as `null` in JSON. Axis ranges
+//! cover the finite data with a small margin; a panel without finite data
+//! draws an empty, labelled frame.
+//!
+//! ```no_run
+//! use walker_sim::plot::*;
+//! let fig = Figure {
+//!     name: "step".into(),
+//!     title: "Step period".into(),
+//!     chart: Chart::Panels(vec![Panel {
+//!         title: "(a) period".into(),
+//!         x_label: "slope".into(),
+//!         y_label: "T".into(),
+//!         series: vec![Series {
+//!             label: "stable".into(),
+//!             x: vec![0.0, 0.01],
+//!             y: vec![1.0, f64::NAN],
+//!             style: SeriesStyle::Points,
+//!         }],
+//!     }]),
+//! };
+//! let written = write_figure(&fig, std::path::Path::new("out")).unwrap();
+//! assert_eq!(written.files.len(), 4);
+//! ```
+
+mod colour;
+mod data;
+mod draw;
+mod error;
+mod figure;
+mod font;
+mod heatmap;
+mod nan_json;
+mod range;
+#[cfg(test)]
+mod tests;
+mod ticks;
+mod write;
+
+pub use error::PlotError;
+pub use figure::{Chart, Figure, Heatmap, Panel, Series, SeriesStyle, Written};
+pub use write::write_figure;

@@ -1,0 +1,122 @@
+//! [`write_figure`]: validation, then SVG, PNG, CSV and JSON files.
+
+use super::draw::{draw_panels, panels_size, txt};
+use super::heatmap::{draw_heatmap, heatmap_size};
+use super::{data, font, Chart, Figure, PlotError, Written};
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use std::fs;
+use std::path::{Path, PathBuf};
+
+/// Checks what would otherwise make a drawing meaningless or ambiguous.
+fn validate(fig: &Figure) -> Result<(), PlotError> {
+    let name = &fig.name;
+    if name.is_empty() || name == "." || name == ".." || name.contains(['/', '\\']) {
+        return Err(PlotError::BadName { name: name.clone() });
+    }
+    let empty = |what| PlotError::Empty {
+        figure: name.clone(),
+        what,
+    };
+    match &fig.chart {
+        Chart::Panels(panels) => {
+            if panels.is_empty() {
+                return Err(empty("no panels"));
+            }
+            for s in panels.iter().flat_map(|p| &p.series) {
+                if s.x.len() != s.y.len() {
+                    return Err(PlotError::LengthMismatch {
+                        figure: name.clone(),
+                        series: s.label.clone(),
+                        x_len: s.x.len(),
+                        y_len: s.y.len(),
+                    });
+                }
+            }
+        }
+        Chart::Heatmap(h) => {
+            if h.x.is_empty() || h.y.is_empty() {
+                return Err(empty("heatmap with an empty x or y axis"));
+            }
+            let shape = |found| PlotError::HeatmapShape {
+                figure: name.clone(),
+                rows: h.y.len(),
+                cols: h.x.len(),
+                found,
+            };
+            if h.z.len() != h.y.len() {
+                return Err(shape(format!("found {} rows", h.z.len())));
+            }
+            if let Some((i, row)) = h.z.iter().enumerate().find(|(_, r)| r.len() != h.x.len()) {
+                return Err(shape(format!("row {i} has {} values", row.len())));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Image size of the figure.
+fn size(fig: &Figure) -> (u32, u32) {
+    match &fig.chart {
+        Chart::Panels(p) => panels_size(&fig.title, p.len()),
+        Chart::Heatmap(_) => heatmap_size(&fig.title),
+    }
+}
+
+/// Draws the figure on any backend and presents it.
+fn render<DB: DrawingBackend>(root: DrawingArea<DB, Shift>, fig: &Figure) -> Result<(), String> {
+    match &fig.chart {
+        Chart::Panels(p) => draw_panels(&root, &fig.title, p)?,
+        Chart::Heatmap(h) => draw_heatmap(&root, &fig.title, h)?,
+    }
+    root.present().map_err(txt)
+}
+
+/// Writes `text` to `path`, reporting the path on failure.
+fn write_text(path: &Path, text: &str) -> Result<(), PlotError> {
+    fs::write(path, text).map_err(|source| PlotError::Io {
+        path: path.to_owned(),
+        source,
+    })
+}
+
+/// Writes DIR/NAME.svg, DIR/NAME.png, DIR/NAME.csv, DIR/NAME.json. Creates DIR.
+///
+/// Non-finite values are skipped in the images and kept in the data files
+/// (see [`crate::plot`]). Files are written in that order; on error, files
+/// already written stay.
+pub fn write_figure(fig: &Figure, dir: &Path) -> Result<Written, PlotError> {
+    validate(fig)?;
+    font::ensure_registered()?;
+    fs::create_dir_all(dir).map_err(|source| PlotError::Io {
+        path: dir.to_owned(),
+        source,
+    })?;
+    let file = |ext: &str| -> PathBuf { dir.join(format!("{}.{ext}", fig.name)) };
+    let (svg, png, csv, json) = (file("svg"), file("png"), file("csv"), file("json"));
+    let size = size(fig);
+
+    let mut text = String::new();
+    render(
+        SVGBackend::with_string(&mut text, size).into_drawing_area(),
+        fig,
+    )
+    .map_err(|message| PlotError::Draw {
+        path: svg.clone(),
+        message,
+    })?;
+    write_text(&svg, &text)?;
+
+    render(BitMapBackend::new(&png, size).into_drawing_area(), fig).map_err(|message| {
+        PlotError::Draw {
+            path: png.clone(),
+            message,
+        }
+    })?;
+
+    write_text(&csv, &data::csv(fig))?;
+    write_text(&json, &data::json(fig)?)?;
+    Ok(Written {
+        files: vec![svg, png, csv, json],
+    })
+}
