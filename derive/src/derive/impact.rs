@@ -321,7 +321,8 @@ pub(crate) fn derive_impact(
                 .map_err(|x| subst_err(model, "relabelling", x))
         })
         .collect::<Result<_, _>>()?;
-    let xi = drdq_s.mul(&qplus);
+    let xi = drdq_s.mul(&qplus).map(Expr::reduced);
+    let impulse = impulse.map(Expr::reduced);
 
     // The impact posture theta = theta(alpha)   (eq. 15)
     let mut posture = Vec::new();
@@ -335,7 +336,7 @@ pub(crate) fn derive_impact(
         m.try_map(|e| e.subst(&post))
             .map_err(|x| subst_err(model, what, x))
     };
-    let xi_posture = at_posture(&xi, "Xi at the impact posture")?;
+    let xi_posture = at_posture(&xi, "Xi at the impact posture")?.map(Expr::reduced);
     let mut xi_limits = Vec::new();
     for kin in &eq.bodies {
         let syms = kin.inertia.symbols();
@@ -370,7 +371,8 @@ pub(crate) fn derive_impact(
         let after_k = xv.transpose().mul(&m_after).mul(&xv).get(0, 0).clone();
         let epsilon = after_k
             .div(&before)
-            .ok_or_else(|| singular(model, "the pre-impact kinetic energy form"))?;
+            .ok_or_else(|| singular(model, "the pre-impact kinetic energy form"))?
+            .reduced();
         let (numerator, denominator) = epsilon.numer_denom();
         Some(EnergyLoss {
             kinetic_before: before,
