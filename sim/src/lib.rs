@@ -1,5 +1,7 @@
 //! walker-sim: hybrid simulation of generated walker models (stance flow and impacts), limit
 //! cycles, sweeps and plots, and the `walker` command-line tool.
 
+pub mod analysis;
 pub mod cli;
+pub mod hybrid;
 pub mod integrate;

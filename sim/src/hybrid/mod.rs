@@ -1,0 +1,427 @@
+//! Hybrid simulation of a generated walker: stance flow, heel strike, impact map, repeat.
+//!
+//! One step runs the stance flow of [`Walker::flow`] from a post-impact state with the
+//! integrator of [`crate::integrate`], watching one guard per contact (its height z above the
+//! slope, falling through 0) plus two fall guards, and ends at the first event:
+//!
+//! * the striking contact ([`Walker::strike`]) reaches the ground: heel strike. The symbolic
+//!   impact [`Walker::impact`] gives the post-impact state, and the ground impulse on the new
+//!   stance contact must push (z component > 0), otherwise [`Outcome::ImpulsePulls`];
+//! * any other contact (except the stance contact, the one at the origin at the start of the step)
+//!   reaches the ground: [`Outcome::ContactViolation`], naming the contact. A contact that starts the
+//!   step on the ground (|z| < 1e-9) and moves into it is reported at t = 0 of the step, since the
+//!   integrator's no-re-arm rule would otherwise never arm its guard;
+//! * the stance rate (state component `DOF`, the first velocity) falls through 0: the walker stops
+//!   and rolls back, [`Outcome::FellBackward`];
+//! * the stance coordinate (state component 0) rises through pi/2: the stance spoke lies on the
+//!   slope, [`Outcome::FellForward`];
+//! * no event within `max_step_time` seconds (or the integrator's trial-step budget):
+//!   [`Outcome::StepLimit`]; any other integrator failure: [`Outcome::IntegratorFailure`].
+//!
+//! The numeric core ([`step`]) allocates nothing; [`simulate`] allocates only its step records and,
+//! if asked, the trajectory.
+
+use crate::integrate::{self, Arming, Direction, Guards, Integrator, Stop, Tolerances, MAX_GUARDS};
+use walker_generated::Walker;
+
+/// Settings of the hybrid simulation.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Options {
+    /// Relative integrator tolerance.
+    pub rtol: f64,
+    /// Absolute integrator tolerance (state units: rad, rad/s).
+    pub atol: f64,
+    /// Longest stance phase [s] before the step counts as [`Outcome::StepLimit`].
+    pub max_step_time: f64,
+    /// Trial-step budget of the integrator per stance phase.
+    pub max_integrator_steps: usize,
+    /// Largest integrator step [s]; also bounds how short a contact dip can be and still be seen.
+    pub h_max: f64,
+}
+
+impl Default for Options {
+    fn default() -> Self {
+        Self {
+            rtol: 1e-10,
+            atol: 1e-12,
+            max_step_time: 10.0,
+            max_integrator_steps: 200_000,
+            h_max: 0.05,
+        }
+    }
+}
+
+impl Options {
+    fn integrator(&self) -> integrate::Options {
+        integrate::Options {
+            tol: Tolerances {
+                rtol: self.rtol,
+                atol: self.atol,
+            },
+            h_max: self.h_max,
+            max_steps: self.max_integrator_steps,
+            ..integrate::Options::default()
+        }
+    }
+}
+
+/// How a simulation ended. `step` counts from 0 (the step that was being taken).
+#[derive(Clone, Debug, PartialEq)]
+pub enum Outcome {
+    /// The requested number of steps was taken.
+    Walking,
+    /// The stance rate reached 0 at time `t` [s] into the step: the walker rolls back.
+    FellBackward { step: usize, t: f64 },
+    /// The stance coordinate reached pi/2 at time `t` [s] into the step.
+    FellForward { step: usize, t: f64 },
+    /// Contact `contact` (other than the stance and striking ones) reached the ground at `t` [s].
+    ContactViolation {
+        step: usize,
+        contact: String,
+        t: f64,
+    },
+    /// The ground would have to pull on the new stance contact at the heel strike.
+    ImpulsePulls { step: usize },
+    /// No heel strike within `max_step_time` (or the integrator's step budget).
+    StepLimit { step: usize },
+    /// The integrator failed (non-finite values, step-size underflow, bad input).
+    IntegratorFailure { step: usize, reason: String },
+}
+
+impl Outcome {
+    /// Whether the walker was still walking.
+    pub fn is_walking(&self) -> bool {
+        matches!(self, Outcome::Walking)
+    }
+}
+
+impl std::fmt::Display for Outcome {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Outcome::Walking => write!(f, "walking"),
+            Outcome::FellBackward { step, t } => {
+                write!(f, "fell backward in step {step} at t = {t:.6} s")
+            }
+            Outcome::FellForward { step, t } => {
+                write!(f, "fell forward in step {step} at t = {t:.6} s")
+            }
+            Outcome::ContactViolation { step, contact, t } => write!(
+                f,
+                "contact `{contact}` reached the ground in step {step} at t = {t:.6} s"
+            ),
+            Outcome::ImpulsePulls { step } => write!(
+                f,
+                "the ground would pull on the new stance contact at the heel strike of step {step}"
+            ),
+            Outcome::StepLimit { step } => {
+                write!(f, "no heel strike within the time limit in step {step}")
+            }
+            Outcome::IntegratorFailure { step, reason } => {
+                write!(f, "integrator failure in step {step}: {reason}")
+            }
+        }
+    }
+}
+
+/// One completed step (stance phase plus heel strike).
+#[derive(Clone, Debug, PartialEq)]
+pub struct StepRecord<S> {
+    /// Duration of the stance phase [s].
+    pub step_period: f64,
+    /// x of the striking contact at impact, along the slope [m].
+    pub step_length: f64,
+    /// step_length / step_period [m/s].
+    pub speed: f64,
+    /// Descriptors at the pre-impact state (e.g. alpha [rad]).
+    pub descriptors: Vec<f64>,
+    /// theta2_dot / theta1_dot just before impact (DOF = 2; NaN otherwise).
+    pub nu: f64,
+    /// Total energy just before and just after impact [J].
+    pub energy_before: f64,
+    pub energy_after: f64,
+    /// K+ / K- of the impact.
+    pub eps: f64,
+    /// State at the start of the step (post-impact of the previous one).
+    pub start: S,
+    /// Pre- and post-impact states.
+    pub pre: S,
+    pub post: S,
+}
+
+/// The allocation-free result of [`step`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum StepOutcome<S> {
+    /// Heel strike after `t` seconds with pre-impact state `pre`, post-impact state `post`, and the
+    /// striking contact's x at impact.
+    Strike {
+        t: f64,
+        pre: S,
+        post: S,
+        step_length: f64,
+    },
+    FellBackward {
+        t: f64,
+    },
+    FellForward {
+        t: f64,
+    },
+    ContactViolation {
+        contact: usize,
+        t: f64,
+    },
+    ImpulsePulls {
+        t: f64,
+        pre: S,
+    },
+    StepLimit,
+    IntegratorFailure {
+        reason: &'static str,
+    },
+}
+
+/// Contact guards plus the two fall guards of one stance phase.
+struct StanceGuards<'a, M: Walker> {
+    p: &'a M::Params,
+    contacts: usize,
+    stance: usize,
+}
+
+impl<M: Walker> StanceGuards<'_, M> {
+    fn fell_backward(&self) -> usize {
+        self.contacts
+    }
+    fn fell_forward(&self) -> usize {
+        self.contacts + 1
+    }
+}
+
+fn contact_heights<M: Walker>(p: &M::Params, x: &M::State, out: &mut [[f64; 2]; MAX_GUARDS]) {
+    let n = M::contact_names().len();
+    M::contact_positions(p, x, &mut out[..n]);
+}
+
+impl<M: Walker> Guards<M::State> for StanceGuards<'_, M> {
+    fn count(&self) -> usize {
+        self.contacts + 2
+    }
+    fn value(&self, i: usize, _t: f64, y: &M::State) -> f64 {
+        if i == self.fell_backward() {
+            return y.as_ref()[M::DOF];
+        }
+        if i == self.fell_forward() {
+            return y.as_ref()[0] - std::f64::consts::FRAC_PI_2;
+        }
+        if i == self.stance {
+            return 1.0;
+        }
+        let mut c = [[0.0; 2]; MAX_GUARDS];
+        contact_heights::<M>(self.p, y, &mut c);
+        c[i][1]
+    }
+    fn direction(&self, i: usize) -> Direction {
+        if i == self.fell_forward() {
+            Direction::Rising
+        } else {
+            Direction::Falling
+        }
+    }
+}
+
+/// Index of the contact at the origin (the stance contact), if any.
+pub fn stance_contact<M: Walker>(p: &M::Params, x: &M::State) -> Option<usize> {
+    let n = M::contact_names().len();
+    let mut c = [[0.0; 2]; MAX_GUARDS];
+    contact_heights::<M>(p, x, &mut c);
+    (0..n).find(|&i| c[i][0].abs() < 1e-12 && c[i][1].abs() < 1e-12)
+}
+
+/// Kinetic plus potential energy [J].
+pub fn total_energy<M: Walker>(p: &M::Params, x: &M::State) -> f64 {
+    let [k, v] = M::energy(p, x);
+    k + v
+}
+
+/// One stance phase from `x0` and its heel strike; `observer` sees every accepted integrator
+/// point (t from 0). Allocation-free.
+pub fn step_observed<M: Walker>(
+    p: &M::Params,
+    x0: &M::State,
+    opts: &Options,
+    observer: &mut impl FnMut(f64, &M::State),
+) -> StepOutcome<M::State> {
+    let n = M::contact_names().len();
+    if n + 2 > MAX_GUARDS {
+        return StepOutcome::IntegratorFailure {
+            reason: "too many contacts for the integrator's guard limit",
+        };
+    }
+    let dof = M::DOF;
+    let stance = stance_contact::<M>(p, x0).unwrap_or(usize::MAX);
+    let guards = StanceGuards::<M> {
+        p,
+        contacts: n,
+        stance,
+    };
+
+    // Contacts that start on the ground: one moving into it is a violation right away (its guard
+    // would stay disarmed by the no-re-arm rule).
+    let mut c0 = [[0.0; 2]; MAX_GUARDS];
+    contact_heights::<M>(p, x0, &mut c0);
+    let h = 1e-7;
+    let mut xh = *x0;
+    for k in 0..dof {
+        xh.as_mut()[k] += h * x0.as_ref()[dof + k];
+    }
+    let mut ch = [[0.0; 2]; MAX_GUARDS];
+    contact_heights::<M>(p, &xh, &mut ch);
+    for i in 0..n {
+        if i != stance && c0[i][1].abs() < 1e-9 && (ch[i][1] - c0[i][1]) / h < -1e-9 {
+            return StepOutcome::ContactViolation { contact: i, t: 0.0 };
+        }
+    }
+
+    let mut integ = Integrator::<M::State>::new(opts.integrator());
+    let ode = |_t: f64, y: &M::State, dy: &mut M::State| M::flow(p, y, dy);
+    let arming = Arming::after_reset(&guards, 0.0, x0);
+    let stop = integ.solve(&ode, &guards, 0.0, *x0, opts.max_step_time, arming, observer);
+    match stop {
+        Stop::Event { guard, t, y } => {
+            if guard == guards.fell_backward() {
+                StepOutcome::FellBackward { t }
+            } else if guard == guards.fell_forward() {
+                StepOutcome::FellForward { t }
+            } else if guard != M::strike() {
+                StepOutcome::ContactViolation { contact: guard, t }
+            } else {
+                let mut c = [[0.0; 2]; MAX_GUARDS];
+                contact_heights::<M>(p, &y, &mut c);
+                if M::ground_impulse(p, &y)[1] <= 0.0 {
+                    return StepOutcome::ImpulsePulls { t, pre: y };
+                }
+                StepOutcome::Strike {
+                    t,
+                    pre: y,
+                    post: M::impact(p, &y),
+                    step_length: c[M::strike()][0],
+                }
+            }
+        }
+        Stop::End { .. } | Stop::StepLimit { .. } => StepOutcome::StepLimit,
+        Stop::StepSizeUnderflow { .. } => StepOutcome::IntegratorFailure {
+            reason: "step size underflow",
+        },
+        Stop::NonFinite { .. } => StepOutcome::IntegratorFailure {
+            reason: "non-finite state or guard",
+        },
+        Stop::InvalidInput { reason } => StepOutcome::IntegratorFailure { reason },
+    }
+}
+
+/// One stance phase and heel strike from the post-impact state `x0` (allocation-free).
+pub fn step<M: Walker>(p: &M::Params, x0: &M::State, opts: &Options) -> StepOutcome<M::State> {
+    step_observed::<M>(p, x0, opts, &mut |_, _| {})
+}
+
+/// A multi-step run.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Simulation<S> {
+    pub steps: Vec<StepRecord<S>>,
+    pub outcome: Outcome,
+    /// (global time [s], state, total energy [J]) at every accepted integrator point, if recorded;
+    /// at each impact both the pre- and the post-impact state appear at the same time.
+    pub trajectory: Option<Vec<(f64, S, f64)>>,
+}
+
+fn record<M: Walker>(
+    p: &M::Params,
+    start: &M::State,
+    t: f64,
+    pre: &M::State,
+    post: &M::State,
+    step_length: f64,
+) -> StepRecord<M::State> {
+    let mut d = vec![0.0; M::descriptor_names().len()];
+    M::descriptors(p, pre, &mut d);
+    let dof = M::DOF;
+    let nu = if dof == 2 {
+        pre.as_ref()[3] / pre.as_ref()[2]
+    } else {
+        f64::NAN
+    };
+    let [k0, _] = M::energy(p, pre);
+    let [k1, _] = M::energy(p, post);
+    StepRecord {
+        step_period: t,
+        step_length,
+        speed: step_length / t,
+        descriptors: d,
+        nu,
+        energy_before: total_energy::<M>(p, pre),
+        energy_after: total_energy::<M>(p, post),
+        eps: k1 / k0,
+        start: *start,
+        pre: *pre,
+        post: *post,
+    }
+}
+
+/// Takes up to `steps` steps from the post-impact state `x0`.
+pub fn simulate<M: Walker>(
+    p: &M::Params,
+    x0: &M::State,
+    steps: usize,
+    opts: &Options,
+    record_trajectory: bool,
+) -> Simulation<M::State> {
+    let mut records = Vec::with_capacity(steps);
+    let mut traj: Option<Vec<(f64, M::State, f64)>> = record_trajectory.then(Vec::new);
+    let mut x = *x0;
+    let mut t_global = 0.0;
+    for k in 0..steps {
+        let out = match traj.as_mut() {
+            Some(v) => step_observed::<M>(p, &x, opts, &mut |t, y| {
+                v.push((t_global + t, *y, total_energy::<M>(p, y)))
+            }),
+            None => step::<M>(p, &x, opts),
+        };
+        let outcome = match out {
+            StepOutcome::Strike {
+                t,
+                pre,
+                post,
+                step_length,
+            } => {
+                records.push(record::<M>(p, &x, t, &pre, &post, step_length));
+                t_global += t;
+                if let Some(v) = traj.as_mut() {
+                    v.push((t_global, post, total_energy::<M>(p, &post)));
+                }
+                x = post;
+                continue;
+            }
+            StepOutcome::FellBackward { t } => Outcome::FellBackward { step: k, t },
+            StepOutcome::FellForward { t } => Outcome::FellForward { step: k, t },
+            StepOutcome::ContactViolation { contact, t } => Outcome::ContactViolation {
+                step: k,
+                contact: M::contact_names()[contact].to_string(),
+                t,
+            },
+            StepOutcome::ImpulsePulls { .. } => Outcome::ImpulsePulls { step: k },
+            StepOutcome::StepLimit => Outcome::StepLimit { step: k },
+            StepOutcome::IntegratorFailure { reason } => Outcome::IntegratorFailure {
+                step: k,
+                reason: reason.to_string(),
+            },
+        };
+        return Simulation {
+            steps: records,
+            outcome,
+            trajectory: traj,
+        };
+    }
+    Simulation {
+        steps: records,
+        outcome: Outcome::Walking,
+        trajectory: traj,
+    }
+}
