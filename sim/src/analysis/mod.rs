@@ -1,1 +1,321 @@
-//! Limit cycles.
+//! Limit cycles: fixed points of the Poincaré map on the post-impact section and their multipliers.
+//!
+//! P(x+) is the post-impact state after one step ([`crate::hybrid::step`]); a period-k cycle is a
+//! fixed point of P^k. On the section the post-impact coordinates are tied together by the impact
+//! posture, so DP has a structurally zero direction; Newton therefore runs on F(x) = P^k(x) - x over
+//! all 2n components with a least-squares (SVD pseudo-inverse) step, and the Jacobian is taken by
+//! central differences. Multipliers are the eigenvalues of DP^k at the fixed point, all reported; the
+//! structural ones are ~0 and do not affect `stable = max |lambda| < 1`.
+
+use crate::hybrid::{self, Options, Outcome, StepOutcome};
+use nalgebra::{DMatrix, DVector};
+use walker_generated::Walker;
+
+/// Settings of the fixed-point search.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CycleOptions {
+    /// Simulation settings of every map evaluation.
+    pub sim: Options,
+    /// Period k (P^k).
+    pub period: usize,
+    /// Converged when |P^k(x) - x|_inf is below this.
+    pub tol: f64,
+    /// Newton iterations at most.
+    pub max_iterations: usize,
+    /// Relative central-difference step: h_i = fd_step * max(1, |x_i|).
+    pub fd_step: f64,
+}
+
+impl Default for CycleOptions {
+    fn default() -> Self {
+        Self {
+            sim: Options::default(),
+            period: 1,
+            tol: 1e-10,
+            max_iterations: 40,
+            fd_step: 1e-6,
+        }
+    }
+}
+
+/// A converged cycle.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CycleResult<S> {
+    pub period: usize,
+    /// Post-impact state on the section (the fixed point).
+    pub section: S,
+    /// Sum over the k steps of the cycle [s] and [m]; speed = length / period.
+    pub step_period: f64,
+    pub step_length: f64,
+    pub speed: f64,
+    /// Descriptors at the first heel strike of the cycle.
+    pub descriptors: Vec<f64>,
+    /// Eigenvalues of DP^k at the fixed point, (re, im), largest modulus first.
+    pub multipliers: Vec<(f64, f64)>,
+    pub stable: bool,
+    /// |P^k(x*) - x*|_inf.
+    pub residual: f64,
+    pub iterations: usize,
+}
+
+/// Why no cycle was found.
+#[derive(Clone, Debug, PartialEq)]
+pub enum CycleError {
+    /// Newton stopped without reaching the tolerance.
+    NotConverged { residual: f64, iterations: usize },
+    /// The map could not be evaluated: the walker did not complete the step(s).
+    Fell(Outcome),
+    /// The multi-start search found no walking run.
+    NoWalkingStart { tried: usize },
+}
+
+impl std::fmt::Display for CycleError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            CycleError::NotConverged {
+                residual,
+                iterations,
+            } => write!(
+                f,
+                "the fixed-point search did not converge: residual {residual:.3e} after {iterations} iterations"
+            ),
+            CycleError::Fell(o) => write!(f, "the walker does not complete the cycle: {o}"),
+            CycleError::NoWalkingStart { tried } => {
+                write!(f, "none of {tried} starting states gave a walking run")
+            }
+        }
+    }
+}
+
+impl std::error::Error for CycleError {}
+
+fn to_outcome<M: Walker>(o: &StepOutcome<M::State>, step: usize) -> Outcome {
+    match *o {
+        StepOutcome::Strike { .. } => Outcome::Walking,
+        StepOutcome::FellBackward { t } => Outcome::FellBackward { step, t },
+        StepOutcome::FellForward { t } => Outcome::FellForward { step, t },
+        StepOutcome::ContactViolation { contact, t } => Outcome::ContactViolation {
+            step,
+            contact: M::contact_names()[contact].to_string(),
+            t,
+        },
+        StepOutcome::ImpulsePulls { .. } => Outcome::ImpulsePulls { step },
+        StepOutcome::StepLimit => Outcome::StepLimit { step },
+        StepOutcome::IntegratorFailure { reason } => Outcome::IntegratorFailure {
+            step,
+            reason: reason.to_string(),
+        },
+    }
+}
+
+/// P^k(x) with the total time and length, or the outcome that stopped it.
+pub fn poincare<M: Walker>(
+    p: &M::Params,
+    x: &M::State,
+    period: usize,
+    opts: &Options,
+) -> Result<(M::State, f64, f64), Outcome> {
+    let (mut y, mut t, mut len) = (*x, 0.0, 0.0);
+    for k in 0..period {
+        match hybrid::step::<M>(p, &y, opts) {
+            StepOutcome::Strike {
+                t: dt,
+                post,
+                step_length,
+                ..
+            } => {
+                y = post;
+                t += dt;
+                len += step_length;
+            }
+            o => return Err(to_outcome::<M>(&o, k)),
+        }
+    }
+    Ok((y, t, len))
+}
+
+fn residual<S: AsRef<[f64]>>(a: &S, b: &S) -> f64 {
+    a.as_ref()
+        .iter()
+        .zip(b.as_ref())
+        .fold(0.0_f64, |m, (u, v)| m.max((u - v).abs()))
+}
+
+fn with<M: Walker>(x: &M::State, i: usize, v: f64) -> M::State {
+    let mut y = *x;
+    y.as_mut()[i] = v;
+    y
+}
+
+/// Central-difference Jacobian of P^k at x.
+pub fn jacobian<M: Walker>(
+    p: &M::Params,
+    x: &M::State,
+    period: usize,
+    opts: &Options,
+    fd_step: f64,
+) -> Result<DMatrix<f64>, Outcome> {
+    let n = x.as_ref().len();
+    let mut j = DMatrix::zeros(n, n);
+    for i in 0..n {
+        let xi = x.as_ref()[i];
+        let h = fd_step * xi.abs().max(1.0);
+        let (yp, _, _) = poincare::<M>(p, &with::<M>(x, i, xi + h), period, opts)?;
+        let (ym, _, _) = poincare::<M>(p, &with::<M>(x, i, xi - h), period, opts)?;
+        for r in 0..n {
+            j[(r, i)] = (yp.as_ref()[r] - ym.as_ref()[r]) / (2.0 * h);
+        }
+    }
+    Ok(j)
+}
+
+/// Eigenvalues of a square matrix, largest modulus first.
+pub fn eigenvalues(j: &DMatrix<f64>) -> Vec<(f64, f64)> {
+    let mut ev: Vec<(f64, f64)> = j
+        .clone()
+        .complex_eigenvalues()
+        .iter()
+        .map(|c| (c.re, c.im))
+        .collect();
+    ev.sort_by(|a, b| b.0.hypot(b.1).total_cmp(&a.0.hypot(a.1)));
+    ev
+}
+
+/// Newton with a pseudo-inverse step on F(x) = P^k(x) - x from `guess`.
+pub fn find_cycle<M: Walker>(
+    p: &M::Params,
+    guess: &M::State,
+    opts: &CycleOptions,
+) -> Result<CycleResult<M::State>, CycleError> {
+    let k = opts.period.max(1);
+    let n = guess.as_ref().len();
+    let mut x = *guess;
+    let (mut px, _, _) = poincare::<M>(p, &x, k, &opts.sim).map_err(CycleError::Fell)?;
+    let mut res = residual(&px, &x);
+    let mut it = 0;
+    while res >= opts.tol && it < opts.max_iterations {
+        it += 1;
+        let dp = jacobian::<M>(p, &x, k, &opts.sim, opts.fd_step).map_err(CycleError::Fell)?;
+        let df = dp - DMatrix::<f64>::identity(n, n);
+        let f = DVector::from_iterator(n, (0..n).map(|i| px.as_ref()[i] - x.as_ref()[i]));
+        let svd = df.svd(true, true);
+        let smax = svd.singular_values.max();
+        let dx = match svd.solve(&f, 1e-9 * smax.max(1e-300)) {
+            Ok(d) => d,
+            Err(_) => break,
+        };
+        // Damped step: halve until the residual decreases (or the map can be evaluated).
+        let mut lambda = 1.0;
+        let mut accepted = false;
+        for _ in 0..12 {
+            let mut xn = x;
+            for i in 0..n {
+                xn.as_mut()[i] -= lambda * dx[i];
+            }
+            if let Ok((pn, _, _)) = poincare::<M>(p, &xn, k, &opts.sim) {
+                let rn = residual(&pn, &xn);
+                if rn < res {
+                    x = xn;
+                    px = pn;
+                    res = rn;
+                    accepted = true;
+                    break;
+                }
+            }
+            lambda *= 0.5;
+        }
+        if !accepted {
+            break;
+        }
+    }
+    if res >= opts.tol {
+        return Err(CycleError::NotConverged {
+            residual: res,
+            iterations: it,
+        });
+    }
+    let (_, step_period, step_length) =
+        poincare::<M>(p, &x, k, &opts.sim).map_err(CycleError::Fell)?;
+    let dp = jacobian::<M>(p, &x, k, &opts.sim, opts.fd_step).map_err(CycleError::Fell)?;
+    let multipliers = eigenvalues(&dp);
+    let stable = multipliers.iter().all(|(re, im)| re.hypot(*im) < 1.0);
+    let descriptors = match hybrid::step::<M>(p, &x, &opts.sim) {
+        StepOutcome::Strike { pre, .. } => {
+            let mut d = vec![0.0; M::descriptor_names().len()];
+            M::descriptors(p, &pre, &mut d);
+            d
+        }
+        o => return Err(CycleError::Fell(to_outcome::<M>(&o, 0))),
+    };
+    Ok(CycleResult {
+        period: k,
+        section: x,
+        step_period,
+        step_length,
+        speed: step_length / step_period,
+        descriptors,
+        multipliers,
+        stable,
+        residual: res,
+        iterations: it,
+    })
+}
+
+/// Multi-start: simulate `steps` steps from each start and return the last post-impact state of the
+/// first walking run.
+pub fn walking_start<M: Walker>(
+    p: &M::Params,
+    starts: &[M::State],
+    steps: usize,
+    opts: &Options,
+) -> Result<M::State, CycleError> {
+    for s in starts {
+        let sim = hybrid::simulate::<M>(p, s, steps, opts, false);
+        if sim.outcome.is_walking() {
+            if let Some(r) = sim.steps.last() {
+                return Ok(r.post);
+            }
+        }
+    }
+    Err(CycleError::NoWalkingStart {
+        tried: starts.len(),
+    })
+}
+
+/// Starting states for the multi-start search: `base` and perturbations of its velocities by
+/// factors 0.5 .. 2.
+pub fn perturbed_starts<M: Walker>(base: &M::State) -> Vec<M::State> {
+    let dof = M::DOF;
+    let mut v = vec![*base];
+    for f in [0.8, 1.25, 0.5, 1.5, 2.0] {
+        for j in dof..2 * dof {
+            let mut s = *base;
+            s.as_mut()[j] *= f;
+            v.push(s);
+        }
+        let mut s = *base;
+        for j in dof..2 * dof {
+            s.as_mut()[j] *= f;
+        }
+        v.push(s);
+    }
+    v
+}
+
+/// Search from `guess` directly, and if that fails, from the end of a multi-start walking run.
+pub fn search_cycle<M: Walker>(
+    p: &M::Params,
+    guess: &M::State,
+    opts: &CycleOptions,
+) -> Result<CycleResult<M::State>, CycleError> {
+    match find_cycle::<M>(p, guess, opts) {
+        Ok(c) => Ok(c),
+        Err(first) => {
+            let starts = perturbed_starts::<M>(guess);
+            match walking_start::<M>(p, &starts, 30, &opts.sim) {
+                Ok(s) => find_cycle::<M>(p, &s, opts),
+                Err(_) => Err(first),
+            }
+        }
+    }
+}

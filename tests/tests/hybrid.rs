@@ -1,0 +1,289 @@
+//! Hybrid simulation and limit cycles, checked against closed forms and against themselves.
+
+use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, FRAC_PI_8};
+use walker_generated::crossed_frames as cf;
+use walker_generated::{ParamInfo, SetError, Walker};
+use walker_sim::analysis::{self, CycleError, CycleOptions};
+use walker_sim::hybrid::{self, Options, Outcome};
+
+/// A rimless wheel with eight spokes and all its mass m at the hub, written by hand.
+///
+/// The derivation rejects this model as a file (`impact strike `tip7` is on the stance root
+/// `wheel``: a single-body model has no swing body), so the engine is tested on this hand-written
+/// `Walker`: theta'' = (g/l) sin(theta + phi), heel strike of the spoke ahead at theta = pi/8,
+/// theta+ = theta- - pi/4, theta'+ = cos(2 alpha) theta'- (angular momentum about the new contact).
+#[derive(Clone, Copy, Debug, Default)]
+struct Rimless;
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct RwParams {
+    m: f64,
+    l: f64,
+    g: f64,
+    phi: f64,
+}
+
+impl Default for RwParams {
+    fn default() -> Self {
+        Self {
+            m: 1.0,
+            l: 1.0,
+            g: 9.81,
+            phi: 0.1,
+        }
+    }
+}
+
+const RW_ALPHA: f64 = FRAC_PI_8;
+
+impl Walker for Rimless {
+    const NAME: &'static str = "rimless_wheel";
+    const DOF: usize = 1;
+    type State = [f64; 2];
+    type Params = RwParams;
+    fn parameters() -> &'static [ParamInfo] {
+        &[]
+    }
+    fn state_names() -> &'static [&'static str] {
+        &["theta", "theta_dot"]
+    }
+    fn contact_names() -> &'static [&'static str] {
+        &["tip0", "tip1", "tip2", "tip3", "tip4", "tip5", "tip6", "tip7"]
+    }
+    fn descriptor_names() -> &'static [&'static str] {
+        &["alpha"]
+    }
+    fn strike() -> usize {
+        7
+    }
+    fn get(p: &RwParams, name: &str) -> Option<f64> {
+        match name {
+            "phi" => Some(p.phi),
+            _ => None,
+        }
+    }
+    fn set(p: &mut RwParams, name: &str, v: f64) -> Result<(), SetError> {
+        match name {
+            "phi" => {
+                p.phi = v;
+                Ok(())
+            }
+            _ => Err(SetError::Unknown(name.into())),
+        }
+    }
+    fn flow(p: &RwParams, x: &[f64; 2], dx: &mut [f64; 2]) {
+        dx[0] = x[1];
+        dx[1] = p.g / p.l * (x[0] + p.phi).sin();
+    }
+    fn energy(p: &RwParams, x: &[f64; 2]) -> [f64; 2] {
+        [
+            0.5 * p.m * p.l * p.l * x[1] * x[1],
+            p.m * p.g * p.l * (x[0] + p.phi).cos(),
+        ]
+    }
+    fn contact_positions(p: &RwParams, x: &[f64; 2], out: &mut [[f64; 2]]) {
+        let (hx, hz) = (p.l * x[0].sin(), p.l * x[0].cos());
+        for (k, o) in out.iter_mut().enumerate() {
+            let psi = x[0] + k as f64 * FRAC_PI_4;
+            *o = [hx - p.l * psi.sin(), hz - p.l * psi.cos()];
+        }
+        out[0] = [0.0, 0.0];
+    }
+    fn descriptors(_p: &RwParams, x: &[f64; 2], out: &mut [f64]) {
+        out[0] = x[0];
+    }
+    fn impact(_p: &RwParams, x: &[f64; 2]) -> [f64; 2] {
+        [x[0] - FRAC_PI_4, (2.0 * RW_ALPHA).cos() * x[1]]
+    }
+    fn impact_numeric(p: &RwParams, x: &[f64; 2]) -> Option<[f64; 2]> {
+        Some(Self::impact(p, x))
+    }
+    fn ground_impulse(p: &RwParams, x: &[f64; 2]) -> [f64; 2] {
+        // m (v+ - v-) of the hub; v = l theta' (cos theta, -sin theta).
+        let post = Self::impact(p, x);
+        let v = |s: &[f64; 2]| [p.l * s[1] * s[0].cos(), -p.l * s[1] * s[0].sin()];
+        let (a, b) = (v(x), v(&post));
+        [p.m * (b[0] - a[0]), p.m * (b[1] - a[1])]
+    }
+    fn guess() -> Option<[f64; 2]> {
+        None
+    }
+}
+
+fn tight() -> Options {
+    Options {
+        rtol: 1e-13,
+        atol: 1e-14,
+        ..Options::default()
+    }
+}
+
+/// Coleman, Chatterjee & Ruina 1997 / Asano & Luo 2009 (../shared/references.md, eq. 17):
+/// K*- = dE / (1 - eps), eps = cos^2(2 alpha), dE = 2 m g l sin(alpha) sin(phi); multiplier eps.
+#[test]
+fn rimless_wheel_fixed_point_matches_closed_form() {
+    let p = RwParams::default();
+    let opts = CycleOptions {
+        sim: tight(),
+        fd_step: 1e-5,
+        tol: 1e-12,
+        ..CycleOptions::default()
+    };
+    let c = analysis::find_cycle::<Rimless>(&p, &[-RW_ALPHA, 1.5], &opts).expect("a cycle");
+    let pre = match hybrid::step::<Rimless>(&p, &c.section, &opts.sim) {
+        hybrid::StepOutcome::Strike { pre, .. } => pre,
+        o => panic!("{o:?}"),
+    };
+    let k_pre = Rimless::energy(&p, &pre)[0];
+    let eps = (2.0 * RW_ALPHA).cos().powi(2);
+    let de = 2.0 * p.m * p.g * p.l * RW_ALPHA.sin() * p.phi.sin();
+    let k_star = de / (1.0 - eps);
+    println!(
+        "K- = {k_pre:.15}, closed form {k_star:.15}, multipliers {:?}, residual {:e}",
+        c.multipliers, c.residual
+    );
+    assert!((k_pre - k_star).abs() < 1e-8 * k_star, "{k_pre} vs {k_star}");
+    let lead = c.multipliers[0];
+    assert!(lead.1.abs() < 1e-12 && (lead.0 - eps).abs() < 1e-8, "{lead:?} vs {eps}");
+    assert!(c.multipliers[1].0.hypot(c.multipliers[1].1) < 1e-6);
+    assert!(c.stable);
+    assert!((c.descriptors[0] - RW_ALPHA).abs() < 1e-10);
+    assert!(c.residual < 1e-12);
+}
+
+/// First strike time against a quadrature of the energy integral,
+/// t = int_{theta0}^{alpha} dtheta / sqrt(w0^2 + 2 g/l (cos(theta0 + phi) - cos(theta + phi))).
+#[test]
+fn rimless_wheel_strike_time_matches_quadrature() {
+    let p = RwParams::default();
+    let (th0, w0) = (-RW_ALPHA, 1.2);
+    let f = |th: f64| {
+        1.0 / (w0 * w0 + 2.0 * p.g / p.l * ((th0 + p.phi).cos() - (th + p.phi).cos())).sqrt()
+    };
+    let n = 20_000;
+    let h = (RW_ALPHA - th0) / n as f64;
+    let mut s = f(th0) + f(RW_ALPHA);
+    for i in 1..n {
+        s += f(th0 + i as f64 * h) * if i % 2 == 1 { 4.0 } else { 2.0 };
+    }
+    let t_quad = s * h / 3.0;
+    match hybrid::step::<Rimless>(&p, &[th0, w0], &tight()) {
+        hybrid::StepOutcome::Strike { t, pre, .. } => {
+            println!("strike at {t:.15} s, quadrature {t_quad:.15} s");
+            assert!((t - t_quad).abs() < 1e-10, "{t} vs {t_quad}");
+            assert!((pre[0] - RW_ALPHA).abs() < 1e-10);
+        }
+        o => panic!("{o:?}"),
+    }
+}
+
+/// With eta = 0 the stance flow is conservative: E(t) stays at E(0) to 1e-9 relative.
+#[test]
+fn crossed_frames_energy_conserved_without_damping() {
+    let mut p = cf::Params::default();
+    cf::Model::set(&mut p, "eta", 0.0).unwrap();
+    let x0 = [-0.3, 0.3 - FRAC_PI_2, 1.5, 1.8];
+    let sim = hybrid::simulate::<cf::Model>(&p, &x0, 1, &Options::default(), true);
+    let traj = sim.trajectory.unwrap();
+    assert!(traj.len() > 10);
+    let e0 = traj[0].2;
+    let worst = traj
+        .iter()
+        .take(traj.len() - 1) // the last point is after the impact
+        .map(|(_, _, e)| ((e - e0) / e0).abs())
+        .fold(0.0, f64::max);
+    println!("{} samples, worst relative energy drift {worst:e}", traj.len());
+    assert!(worst < 1e-9, "{worst}");
+}
+
+/// Two identical runs give bitwise identical records.
+#[test]
+fn identical_runs_are_bitwise_equal() {
+    let p = cf::Params::default();
+    let x0 = [-0.4, 0.4 - FRAC_PI_2, 2.0, 2.4];
+    let a = hybrid::simulate::<cf::Model>(&p, &x0, 12, &Options::default(), false);
+    let b = hybrid::simulate::<cf::Model>(&p, &x0, 12, &Options::default(), false);
+    assert!(!a.steps.is_empty());
+    assert_eq!(a.outcome, b.outcome);
+    assert_eq!(a.steps.len(), b.steps.len());
+    for (r, s) in a.steps.iter().zip(&b.steps) {
+        assert_eq!(r.step_period.to_bits(), s.step_period.to_bits());
+        assert_eq!(r.step_length.to_bits(), s.step_length.to_bits());
+        for (u, v) in r.post.iter().zip(&s.post) {
+            assert_eq!(u.to_bits(), v.to_bits());
+        }
+    }
+}
+
+/// The swing frame barely spins, so the stance frame carries the hub forward over the swing
+/// frame's rear spoke (frame2_tip1), which reaches the ground before the swing spoke does.
+#[test]
+fn rear_spoke_run_over_is_reported() {
+    let p = cf::Params::default();
+    let x0 = [-0.2, 0.2 - FRAC_PI_2, 0.5, 0.4];
+    let sim = hybrid::simulate::<cf::Model>(&p, &x0, 5, &Options::default(), false);
+    println!("{:?}", sim.outcome);
+    match sim.outcome {
+        Outcome::ContactViolation { step, contact, t } => {
+            assert_eq!(step, 0);
+            assert_eq!(contact, "frame2_tip1");
+            assert!(t > 0.0);
+        }
+        o => panic!("expected a contact violation, got {o:?}"),
+    }
+}
+
+/// The symbolic impact and the numeric constraint solve agree at random pre-impact states.
+#[test]
+fn symbolic_impact_matches_numeric() {
+    let p = cf::Params::default();
+    let mut seed: u64 = 0x1234_5678_9abc_def0;
+    let mut rnd = || {
+        seed = seed
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (seed >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let mut worst = 0.0_f64;
+    for _ in 0..200 {
+        let a = 0.05 + 0.7 * rnd();
+        let x = [a, -a, 4.0 * rnd() - 1.0, 4.0 * rnd() - 1.0];
+        let s = cf::Model::impact(&p, &x);
+        let n = cf::Model::impact_numeric(&p, &x).expect("non-singular");
+        for (u, v) in s.iter().zip(&n) {
+            worst = worst.max((u - v).abs() / u.abs().max(1.0));
+        }
+    }
+    println!("worst symbolic - numeric difference {worst:e}");
+    assert!(worst < 1e-12, "{worst}");
+}
+
+/// The cycle search at the default parameters finds a period-one gait (a flip-unstable one: its
+/// leading multiplier is about -1.68).
+#[test]
+fn crossed_frames_cycle_at_defaults() {
+    let p = cf::Params::default();
+    let guess = [-0.4, 0.4 - FRAC_PI_2, 2.0, 2.4];
+    let r = analysis::search_cycle::<cf::Model>(&p, &guess, &CycleOptions::default());
+    println!("{r:?}");
+    let c = match r {
+        Ok(c) => c,
+        Err(e @ (CycleError::NotConverged { .. } | CycleError::Fell(_))) => {
+            panic!("no cycle: {e}")
+        }
+        Err(e) => panic!("{e}"),
+    };
+    assert!(c.residual < 1e-10, "{}", c.residual);
+    // The fixed point is a real step: the walker takes it and comes back.
+    let sim = hybrid::simulate::<cf::Model>(&p, &c.section, 1, &Options::default(), false);
+    assert_eq!(sim.outcome, Outcome::Walking);
+    let back = sim.steps[0].post;
+    for (u, v) in back.iter().zip(&c.section) {
+        assert!((u - v).abs() < 1e-10);
+    }
+    // Impact posture: theta1+ = -alpha, theta2+ = alpha - pi/2.
+    let alpha = c.descriptors[0];
+    assert!((c.section[0] + alpha).abs() < 1e-9);
+    assert!((c.section[1] - (alpha - FRAC_PI_2)).abs() < 1e-9);
+    assert_eq!(c.multipliers.len(), 4);
+}
