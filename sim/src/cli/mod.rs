@@ -1,9 +1,11 @@
 //! The `walker` command line: argument parsing and dispatch; every subcommand is a function that
 //! returns its output or a typed error, and only `main` prints and sets the exit code.
 
+mod cycle;
 mod derive_cmd;
 mod error;
 mod models;
+mod simulate;
 
 pub use error::CliError;
 pub use models::{model_path, ModelArg};
@@ -22,6 +24,10 @@ pub struct Cli {
 pub enum Command {
     /// Print the derived equations of a model (mass matrix, gravity, input, energy, impact map).
     Derive(derive_cmd::DeriveArgs),
+    /// Simulate a number of steps and print a table per step and the outcome.
+    Simulate(simulate::SimulateArgs),
+    /// Find a limit cycle (fixed point of the Poincare map) and its multipliers.
+    Cycle(cycle::CycleArgs),
 }
 
 /// Runs the command line; errors go to stderr with exit code 2 (usage) or 1 (failure).
@@ -29,6 +35,8 @@ pub fn main() -> std::process::ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Derive(a) => derive_cmd::run(&a),
+        Command::Simulate(a) => simulate::run(&a),
+        Command::Cycle(a) => cycle::run(&a),
     };
     match result {
         Ok(out) => {

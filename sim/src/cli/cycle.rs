@@ -1,0 +1,89 @@
+//! `walker cycle MODEL [--set NAME=VALUE]... [--guess name=value,...] [--period K] [--json]`.
+
+use super::simulate::{descriptors_json, model_stem, params, state, state_json, with_model};
+use super::{CliError, ModelArg};
+use crate::analysis::{self, CycleOptions};
+use serde_json::json;
+use walker_generated::Walker;
+
+#[derive(clap::Args, Debug)]
+pub struct CycleArgs {
+    /// Model name in models/ (e.g. crossed_frames).
+    pub model: ModelArg,
+    /// Set a parameter, e.g. --set eta=0.1 (repeatable).
+    #[arg(long = "set", value_name = "NAME=VALUE")]
+    pub set: Vec<String>,
+    /// Starting post-impact state, e.g. --guess theta1=-0.37,theta2=-1.2,theta1_dot=2.3,theta2_dot=3
+    /// (on top of the model's [cycle] guess).
+    #[arg(long)]
+    pub guess: Option<String>,
+    /// Period k of the cycle (fixed point of P^k).
+    #[arg(long, default_value_t = 1)]
+    pub period: usize,
+    /// Print one JSON object.
+    #[arg(long)]
+    pub json: bool,
+}
+
+fn run_model<M: Walker>(a: &CycleArgs) -> Result<String, CliError> {
+    if a.period == 0 {
+        return Err(CliError::Usage("--period must be at least 1".into()));
+    }
+    let p = params::<M>(&a.set)?;
+    let base = M::guess().unwrap_or_default();
+    let x0 = match &a.guess {
+        Some(s) => state::<M>(s, base, "--guess")?,
+        None => base,
+    };
+    if x0.as_ref().iter().all(|v| *v == 0.0) {
+        return Err(CliError::Usage(format!(
+            "{} has no [cycle] guess in its model file: give one with --guess",
+            M::NAME
+        )));
+    }
+    let opts = CycleOptions {
+        period: a.period,
+        ..CycleOptions::default()
+    };
+    let c = analysis::search_cycle::<M>(&p, &x0, &opts)
+        .map_err(|e| CliError::NoResult(format!("{}: no cycle found: {e}", M::NAME)))?;
+    if a.json {
+        let out = json!({
+            "period": c.period,
+            "section": state_json::<M>(&c.section),
+            "step_period": c.step_period,
+            "step_length": c.step_length,
+            "speed": c.speed,
+            "descriptors": descriptors_json::<M>(&c.descriptors),
+            "multipliers": c.multipliers.iter().map(|(re, im)| json!({"re": re, "im": im})).collect::<Vec<_>>(),
+            "stable": c.stable,
+            "residual": c.residual,
+        });
+        return Ok(serde_json::to_string_pretty(&out).expect("JSON of numbers") + "\n");
+    }
+    let mut s = format!("{} period-{} cycle\nsection (post-impact):\n", M::NAME, c.period);
+    for (n, v) in M::state_names().iter().zip(c.section.as_ref()) {
+        s.push_str(&format!("  {n} = {v:.12}\n"));
+    }
+    s.push_str(&format!(
+        "step period {:.9} s, step length {:.9} m, speed {:.9} m/s\n",
+        c.step_period, c.step_length, c.speed
+    ));
+    for (n, v) in M::descriptor_names().iter().zip(&c.descriptors) {
+        s.push_str(&format!("{n} = {v:.12}\n"));
+    }
+    s.push_str("multipliers:");
+    for (re, im) in &c.multipliers {
+        s.push_str(&format!(" {re:.6}{im:+.6}i"));
+    }
+    s.push_str(&format!(
+        "\nstable: {}\nresidual: {:.3e} after {} Newton iterations\n",
+        c.stable, c.residual, c.iterations
+    ));
+    Ok(s)
+}
+
+pub fn run(a: &CycleArgs) -> Result<String, CliError> {
+    let stem = model_stem(&a.model)?;
+    with_model!(stem.as_str(), run_model(a))
+}
