@@ -48,7 +48,9 @@ impl Walker for Rimless {
         &["theta", "theta_dot"]
     }
     fn contact_names() -> &'static [&'static str] {
-        &["tip0", "tip1", "tip2", "tip3", "tip4", "tip5", "tip6", "tip7"]
+        &[
+            "tip0", "tip1", "tip2", "tip3", "tip4", "tip5", "tip6", "tip7",
+        ]
     }
     fn descriptor_names() -> &'static [&'static str] {
         &["alpha"]
@@ -142,9 +144,15 @@ fn rimless_wheel_fixed_point_matches_closed_form() {
         "K- = {k_pre:.15}, closed form {k_star:.15}, multipliers {:?}, residual {:e}",
         c.multipliers, c.residual
     );
-    assert!((k_pre - k_star).abs() < 1e-8 * k_star, "{k_pre} vs {k_star}");
+    assert!(
+        (k_pre - k_star).abs() < 1e-8 * k_star,
+        "{k_pre} vs {k_star}"
+    );
     let lead = c.multipliers[0];
-    assert!(lead.1.abs() < 1e-12 && (lead.0 - eps).abs() < 1e-8, "{lead:?} vs {eps}");
+    assert!(
+        lead.1.abs() < 1e-12 && (lead.0 - eps).abs() < 1e-8,
+        "{lead:?} vs {eps}"
+    );
     assert!(c.multipliers[1].0.hypot(c.multipliers[1].1) < 1e-6);
     assert!(c.stable);
     assert!((c.descriptors[0] - RW_ALPHA).abs() < 1e-10);
@@ -192,7 +200,10 @@ fn crossed_frames_energy_conserved_without_damping() {
         .take(traj.len() - 1) // the last point is after the impact
         .map(|(_, _, e)| ((e - e0) / e0).abs())
         .fold(0.0, f64::max);
-    println!("{} samples, worst relative energy drift {worst:e}", traj.len());
+    println!(
+        "{} samples, worst relative energy drift {worst:e}",
+        traj.len()
+    );
     assert!(worst < 1e-9, "{worst}");
 }
 

@@ -61,7 +61,11 @@ fn run_model<M: Walker>(a: &CycleArgs) -> Result<String, CliError> {
         });
         return Ok(serde_json::to_string_pretty(&out).expect("JSON of numbers") + "\n");
     }
-    let mut s = format!("{} period-{} cycle\nsection (post-impact):\n", M::NAME, c.period);
+    let mut s = format!(
+        "{} period-{} cycle\nsection (post-impact):\n",
+        M::NAME,
+        c.period
+    );
     for (n, v) in M::state_names().iter().zip(c.section.as_ref()) {
         s.push_str(&format!("  {n} = {v:.12}\n"));
     }

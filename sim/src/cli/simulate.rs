@@ -96,9 +96,9 @@ pub(crate) fn state<M: Walker>(
     let mut x = base;
     let names = M::state_names();
     for item in spec.split(',').filter(|s| !s.trim().is_empty()) {
-        let (n, v) = item.split_once('=').ok_or_else(|| {
-            CliError::Usage(format!("{flag} `{item}`: expected name=value"))
-        })?;
+        let (n, v) = item
+            .split_once('=')
+            .ok_or_else(|| CliError::Usage(format!("{flag} `{item}`: expected name=value")))?;
         let n = n.trim();
         let i = names.iter().position(|k| *k == n).ok_or_else(|| {
             CliError::Usage(format!(

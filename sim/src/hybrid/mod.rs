@@ -283,7 +283,15 @@ pub fn step_observed<M: Walker>(
     let mut integ = Integrator::<M::State>::new(opts.integrator());
     let ode = |_t: f64, y: &M::State, dy: &mut M::State| M::flow(p, y, dy);
     let arming = Arming::after_reset(&guards, 0.0, x0);
-    let stop = integ.solve(&ode, &guards, 0.0, *x0, opts.max_step_time, arming, observer);
+    let stop = integ.solve(
+        &ode,
+        &guards,
+        0.0,
+        *x0,
+        opts.max_step_time,
+        arming,
+        observer,
+    );
     match stop {
         Stop::Event { guard, t, y } => {
             if guard == guards.fell_backward() {
