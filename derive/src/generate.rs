@@ -57,13 +57,32 @@ pub fn generate_model(path: &Path) -> Result<(String, String), GenerateError> {
 pub fn generate_dir(models: &Path, out: &Path) -> Result<Vec<PathBuf>, GenerateError> {
     let files = model_files(models)?;
     let mut index = String::from("// @generated from models/*.toml: do not edit\n");
+    let mut names: Vec<String> = Vec::new();
     for f in &files {
         let (name, src) = generate_model(f)?;
         write_if_changed(&out.join(format!("{name}.rs")), &src)?;
         index.push_str(&format!(
             "include!(concat!(env!(\"OUT_DIR\"), \"/{name}.rs\"));\n"
         ));
+        names.push(name);
     }
+    // The registry: model names, and a macro calling a generic function with a model's type.
+    let quoted: Vec<String> = names.iter().map(|n| format!("{n:?}")).collect();
+    index.push_str(&format!(
+        "/// Every generated model, by name.\npub const MODELS: [&str; {}] = [{}];\n",
+        names.len(),
+        quoted.join(", ")
+    ));
+    let arms: String = names
+        .iter()
+        .map(|n| format!("{n:?} => Some($f::<$crate::{n}::Model>($($arg),*)),\n"))
+        .collect();
+    index.push_str(&format!(
+        "/// `dispatch!(name, f(args))` calls `f::<M>(args)` with the model type called `name`;\n\
+         /// `None` if no model has that name.\n\
+         #[macro_export]\nmacro_rules! dispatch {{\n($name:expr, $f:ident($($arg:expr),*)) => {{\n\
+         match $name {{\n{arms}_ => None,\n}}\n}};\n}}\n"
+    ));
     write_if_changed(&out.join("models.rs"), &index)?;
     Ok(files)
 }

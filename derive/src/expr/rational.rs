@@ -225,16 +225,21 @@ impl Expr {
             let (c, f) = primitive(&f);
             let c_inv = c.inv().expect("primitive content is nonzero").pow_i(e);
             num = num.mul_term(&Monomial::one(), &c_inv);
-            let content = f.min_monomial();
+            // Symbol content becomes factors of its own; phases are units and stay in the
+            // factor, centred (exponent ranges symmetric about 0) so that a real factor stays a
+            // real trigonometric polynomial.
+            let content = Monomial(
+                f.min_monomial()
+                    .0
+                    .into_iter()
+                    .filter(|(v, _)| !matches!(v, Var::Phase(_)))
+                    .collect(),
+            );
             let f = f.div_monomial(&content);
+            let (f, unit) = centred(&f);
+            num = num.mul_term(&unit.pow_laurent(-(e as i32)), &Coeff::one());
             for (v, k) in content.0 {
-                match v {
-                    // A phase is a unit: move it to the numerator.
-                    Var::Phase(_) => {
-                        num = num.mul_term(&Monomial::var(v, -k * e as i32), &Coeff::one())
-                    }
-                    _ => push_factor(&mut factors, Poly::var(v), k as u32 * e),
-                }
+                push_factor(&mut factors, Poly::var(v), k as u32 * e);
             }
             if f.as_constant().is_none() {
                 push_factor(&mut factors, f, e);
@@ -344,6 +349,35 @@ impl Expr {
         out.sort();
         out.dedup();
         out
+    }
+}
+
+/// `p = unit * q` with `q`'s phase exponent ranges centred on 0 where their width is even.
+fn centred(p: &Poly) -> (Poly, Monomial) {
+    let mut shift = Vec::new();
+    for v in p.vars() {
+        if let Var::Phase(_) = v {
+            let lo = p.0.keys().map(|m| m.exponent(&v)).min().unwrap_or(0);
+            let hi = p.0.keys().map(|m| m.exponent(&v)).max().unwrap_or(0);
+            if (lo + hi) % 2 == 0 && lo + hi != 0 {
+                shift.push((v, (lo + hi) / 2));
+            }
+        }
+    }
+    let unit = Monomial(shift);
+    (p.div_monomial(&unit), unit)
+}
+
+impl Monomial {
+    /// Every exponent times `k`.
+    fn pow_laurent(&self, k: i32) -> Monomial {
+        Monomial(
+            self.0
+                .iter()
+                .map(|(v, e)| (v.clone(), e * k))
+                .filter(|(_, e)| *e != 0)
+                .collect(),
+        )
     }
 }
 

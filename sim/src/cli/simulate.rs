@@ -10,11 +10,13 @@ use walker_generated::Walker;
 /// walker-generated offers no registry macro yet, so the generated models are listed here.
 macro_rules! with_model {
     ($name:expr, $f:ident ( $($arg:expr),* )) => {
-        match $name {
-            "crossed_frames" => $f::<walker_generated::crossed_frames::Model>($($arg),*),
-            other => Err(CliError::Usage(format!(
-                "model `{other}` has no generated dynamics in this build (simulated models: crossed_frames); \
-                 a model outside models/ must be added there and the tool rebuilt"
+        match walker_generated::dispatch!($name, $f($($arg),*)) {
+            Some(r) => r,
+            None => Err(CliError::Usage(format!(
+                "model `{}` has no generated dynamics in this build (simulated models: {}); \
+                 a model file outside models/ must be copied there and the tool rebuilt",
+                $name,
+                walker_generated::MODELS.join(", ")
             ))),
         }
     };
