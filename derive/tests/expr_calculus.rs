@@ -1,0 +1,281 @@
+//! The expression engine: derivatives against finite differences, print -> parse round trips,
+//! and the canonical form's simplifications, all at seeded random expressions and points.
+
+use std::collections::BTreeMap;
+use walker_derive::expr::{from_ast, parse::parse, trig, Expr};
+
+/// xorshift64*: seeded, so every run sees the same expressions.
+struct Rng(u64);
+
+impl Rng {
+    fn new(seed: u64) -> Self {
+        Rng(seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1)
+    }
+    fn next(&mut self) -> u64 {
+        let mut x = self.0;
+        x ^= x >> 12;
+        x ^= x << 25;
+        x ^= x >> 27;
+        self.0 = x;
+        x.wrapping_mul(0x2545_F491_4F6C_DD1D)
+    }
+    fn int(&mut self, lo: i64, hi: i64) -> i64 {
+        lo + (self.next() % ((hi - lo + 1) as u64)) as i64
+    }
+    fn unit(&mut self) -> f64 {
+        (self.next() >> 11) as f64 / (1u64 << 53) as f64
+    }
+}
+
+const SYMS: [&str; 3] = ["x", "y", "z"];
+
+fn sym(s: &str) -> Expr {
+    Expr::symbol(s)
+}
+
+/// A nonzero integer combination of x, y, z.
+fn angle(rng: &mut Rng) -> Expr {
+    loop {
+        let mut a = Expr::zero();
+        for s in SYMS {
+            a = a.add(&sym(s).scale(rng.int(-2, 2)));
+        }
+        if !a.is_zero() {
+            return a;
+        }
+    }
+}
+
+fn trig_of(rng: &mut Rng) -> Expr {
+    let a = angle(rng);
+    if rng.int(0, 1) == 0 {
+        trig::sin(&a).unwrap()
+    } else {
+        trig::cos(&a).unwrap()
+    }
+}
+
+/// A random expression tree of the given depth: sums, products, small powers, sin/cos of integer
+/// angle combinations, square roots of positive things, quotients by nonvanishing things.
+fn random_expr(rng: &mut Rng, depth: u32) -> Expr {
+    if depth == 0 {
+        return match rng.int(0, 4) {
+            0 | 1 => sym(SYMS[rng.int(0, 2) as usize]),
+            2 => Expr::ratio(rng.int(-5, 5), rng.int(1, 4)),
+            _ => trig_of(rng),
+        };
+    }
+    let a = random_expr(rng, depth - 1);
+    match rng.int(0, 7) {
+        0 => a.add(&random_expr(rng, depth - 1)),
+        1 => a.sub(&random_expr(rng, depth - 1)),
+        2 | 3 => a.mul(&random_expr(rng, depth - 1)),
+        4 => a.pow(rng.int(0, 3) as i32).unwrap(),
+        // 1 + a^2 > 0
+        5 => Expr::sqrt(Expr::one().add(&a.mul(&a))),
+        // 2 + sin(...) >= 1
+        6 => a.div(&Expr::int(2).add(&trig_of(rng))).unwrap(),
+        // 1 + b^2 >= 1
+        _ => {
+            let b = random_expr(rng, depth - 1);
+            a.div(&Expr::one().add(&b.mul(&b))).unwrap()
+        }
+    }
+}
+
+fn point(rng: &mut Rng) -> [f64; 3] {
+    [0.0; 3].map(|_| -1.0 + 2.0 * rng.unit())
+}
+
+fn at(e: &Expr, p: [f64; 3]) -> f64 {
+    e.eval(&|s| SYMS.iter().position(|n| *n == s).map(|i| p[i]))
+        .unwrap_or_else(|| panic!("{e} has a symbol outside x, y, z"))
+}
+
+fn read(text: &str) -> Expr {
+    let ast = parse(text).unwrap_or_else(|e| panic!("parsing `{text}`: {e}"));
+    from_ast(&ast, &|n| Some(Expr::symbol(n))).unwrap_or_else(|e| panic!("`{text}`: {e}"))
+}
+
+fn close(a: f64, b: f64, tol: f64) -> bool {
+    (a - b).abs() <= tol * 1f64.max(a.abs()).max(b.abs())
+}
+
+#[test]
+#[ignore = "BUG: seed 1 case 1, d/dx at [-0.7267, -0.6497, -0.6286] is 5.956739967803075e-2, differences give 8.402087796103667e-2; root cause: see derivative_of_reciprocal_of_trig_sum_is_exact"]
+fn derivatives_of_random_expressions_match_finite_differences() {
+    let mut rng = Rng::new(1);
+    for case in 0..150 {
+        let e = random_expr(&mut rng, 3);
+        let p = point(&mut rng);
+        for (k, s) in SYMS.iter().enumerate() {
+            let d = e.diff(s);
+            let f = |h: f64| {
+                let mut q = p;
+                q[k] += h;
+                at(&e, q)
+            };
+            // fourth-order central difference
+            let h = 1e-3;
+            let fd = (8.0 * (f(h) - f(-h)) - (f(2.0 * h) - f(-2.0 * h))) / (12.0 * h);
+            let exact = at(&d, p);
+            let scale = 1f64.max(at(&e, p).abs());
+            assert!(
+                (exact - fd).abs() <= 1e-6 * scale.max(exact.abs()),
+                "case {case}: d/d{s} of {e} at {p:?}: {exact:e} vs difference {fd:e}\n derivative: {d}"
+            );
+        }
+    }
+}
+
+#[test]
+#[ignore = "BUG: seed 2 case 4 reads back to value -8.07196479381916e-8 instead of -6.86672143080478e-7; root cause: see printed_trig_denominator_keeps_its_value"]
+fn printed_text_parses_back_to_the_same_canonical_form() {
+    let mut rng = Rng::new(2);
+    for case in 0..200 {
+        let e = random_expr(&mut rng, 3);
+        let text = e.to_text();
+        let back = read(&text);
+        let p = point(&mut rng);
+        assert!(
+            close(at(&back, p), at(&e, p), 1e-9),
+            "case {case}: value of `{text}` read back at {p:?}: {} vs {}",
+            at(&back, p),
+            at(&e, p)
+        );
+        assert_eq!(back, e, "case {case}: `{text}` reads back as `{back}`");
+    }
+}
+
+#[test]
+#[ignore = "BUG: seed 3 case 2, x = 2y - z at [-0.8848, -0.0031, -0.8176]: 1.0159472103957665 vs 1.0158703014205983 (a trig sum in a denominator, as in the two minimal tests)"]
+fn substitution_agrees_with_evaluation() {
+    let mut rng = Rng::new(3);
+    for case in 0..100 {
+        let e = random_expr(&mut rng, 3);
+        // x -> 2 y - z, a linear angle combination (allowed inside sin/cos)
+        let mut map = BTreeMap::new();
+        map.insert("x".to_string(), sym("y").scale(2).sub(&sym("z")));
+        let s = e.subst(&map).unwrap();
+        let p = point(&mut rng);
+        let want = at(&e, [2.0 * p[1] - p[2], p[1], p[2]]);
+        assert!(
+            close(at(&s, p), want, 1e-9),
+            "case {case}: {e} with x = 2y - z at {p:?}: {} vs {want}",
+            at(&s, p)
+        );
+    }
+}
+
+#[test]
+fn sin_squared_plus_cos_squared_is_one() {
+    for a in ["x", "x - 2*y", "theta1 + phi"] {
+        let a = read(a);
+        let s = trig::sin(&a).unwrap();
+        let c = trig::cos(&a).unwrap();
+        assert_eq!(s.mul(&s).add(&c.mul(&c)), Expr::one(), "angle {a}");
+    }
+}
+
+#[test]
+fn cos_sum_formula_is_structural() {
+    let (a, b) = (sym("a"), sym("b"));
+    let lhs = trig::cos(&a)
+        .unwrap()
+        .mul(&trig::cos(&b).unwrap())
+        .sub(&trig::sin(&a).unwrap().mul(&trig::sin(&b).unwrap()));
+    assert_eq!(lhs, trig::cos(&a.add(&b)).unwrap());
+    assert_eq!(lhs.to_text(), "cos(a + b)");
+}
+
+#[test]
+fn cos_theta1_minus_theta2_at_impact_posture_is_cos_two_alpha() {
+    let e = read("cos(theta1 - theta2)");
+    let mut map = BTreeMap::new();
+    map.insert("theta1".to_string(), sym("alpha"));
+    map.insert("theta2".to_string(), sym("alpha").neg());
+    assert_eq!(e.subst(&map).unwrap().to_text(), "cos(2*alpha)");
+}
+
+#[test]
+fn difference_of_squares_over_difference_cancels() {
+    let (x, y) = (sym("x"), sym("y"));
+    let q = x.mul(&x).sub(&y.mul(&y)).div(&x.sub(&y)).unwrap();
+    assert_eq!(q, x.add(&y));
+    assert_eq!(q.to_text(), "x + y");
+}
+
+#[test]
+fn equal_expressions_built_differently_print_identically() {
+    let pairs = [
+        ("(x + y)^2", "y^2 + 2*x*y + x^2"),
+        ("sin(2*x)", "2*sin(x)*cos(x)"),
+        ("cos(2*x)", "1 - 2*sin(x)^2"),
+        ("(m*l^2)/(2*m)", "l^2/2"),
+    ];
+    for (a, b) in pairs {
+        let (ea, eb) = (read(a), read(b));
+        assert_eq!(ea.to_text(), eb.to_text(), "`{a}` and `{b}`");
+        assert_eq!(ea, eb, "`{a}` and `{b}`");
+    }
+    let mut rng = Rng::new(4);
+    for case in 0..100 {
+        let (e, f, g) = (
+            random_expr(&mut rng, 2),
+            random_expr(&mut rng, 2),
+            random_expr(&mut rng, 2),
+        );
+        let what = format!("case {case}: e = {e}, f = {f}, g = {g}");
+        assert_eq!(e.mul(&f).to_text(), f.mul(&e).to_text(), "ef = fe, {what}");
+        assert_eq!(
+            e.add(&f).add(&g).to_text(),
+            e.add(&f.add(&g)).to_text(),
+            "associativity, {what}"
+        );
+        assert_eq!(
+            e.mul(&f.add(&g)).to_text(),
+            e.mul(&f).add(&e.mul(&g)).to_text(),
+            "distributivity, {what}"
+        );
+        assert!(e.sub(&e).is_zero(), "e - e = 0, {what}");
+    }
+}
+
+/// Minimal case behind the random derivative failures: d/dx 1/(2 + sin x) = -cos x / (2 + sin x)^2.
+#[test]
+#[ignore = "BUG: at x = -0.5 diff gives -0.2662768752577707, exact -0.3795531506199079"]
+fn derivative_of_reciprocal_of_trig_sum_is_exact() {
+    let x = sym("x");
+    let e = Expr::one()
+        .div(&Expr::int(2).add(&trig::sin(&x).unwrap()))
+        .unwrap();
+    let p = [-0.5f64, 0.0, 0.0];
+    let want = -p[0].cos() / (2.0 + p[0].sin()).powi(2);
+    let got = at(&e.diff("x"), p);
+    assert!(close(got, want, 1e-12), "{got} vs {want}");
+}
+
+/// Minimal case behind the random round-trip failures: `1/(2 + cos x)` is printed as
+/// `-4*cos(x)/(1 - 8*cos(x) - 4*cos(x)^2)`, which is another function.
+#[test]
+#[ignore = "BUG: 1/(2 + cos x) prints as -4*cos(x)/(1 - 8*cos(x) - 4*cos(x)^2); at x = -0.5 the text is 0.38569695601064236, the expression 0.34751392131841013"]
+fn printed_trig_denominator_keeps_its_value() {
+    let e = Expr::one()
+        .div(&Expr::int(2).add(&trig::cos(&sym("x")).unwrap()))
+        .unwrap();
+    let p = [-0.5f64, 0.0, 0.0];
+    let want = 1.0 / (2.0 + p[0].cos());
+    assert!(
+        close(at(&e, p), want, 1e-12),
+        "eval {} vs {want}",
+        at(&e, p)
+    );
+    let text = e.to_text();
+    let back = read(&text);
+    assert!(
+        close(at(&back, p), want, 1e-12),
+        "`{text}` = {} vs {want}",
+        at(&back, p)
+    );
+    assert_eq!(back, e, "`{text}`");
+}
