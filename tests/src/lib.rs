@@ -89,7 +89,11 @@ pub fn equations(name: &str) -> walker_derive::Equations {
 }
 
 /// The matrix as one line per entry, `NAME[i][j] = text`, for snapshots read term by term.
-pub fn entries(name: &str, m: &walker_derive::expr::Matrix, st: walker_derive::expr::Style) -> String {
+pub fn entries(
+    name: &str,
+    m: &walker_derive::expr::Matrix,
+    st: walker_derive::expr::Style,
+) -> String {
     let mut s = String::new();
     for i in 0..m.rows {
         for j in 0..m.cols {

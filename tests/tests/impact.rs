@@ -46,14 +46,8 @@ fn crossed_frames_printed_impact_map_and_energy_loss_latex() {
     let imp = eq.impact.as_ref().unwrap();
     let el = imp.energy_loss.as_ref().unwrap();
     let mut s = entries("\\Xi", &imp.xi_posture, Style::Latex);
-    s += &format!(
-        "N_eps = {}\n",
-        el.epsilon.numerator_string(Style::Latex)
-    );
-    s += &format!(
-        "D_eps = {}\n",
-        el.epsilon.denominator_string(Style::Latex)
-    );
+    s += &format!("N_eps = {}\n", el.epsilon.numerator_string(Style::Latex));
+    s += &format!("D_eps = {}\n", el.epsilon.denominator_string(Style::Latex));
     assert!(s.contains("\\cos\\left(2 \\alpha\\right)"), "{s}");
     insta::assert_snapshot!(s);
 }
@@ -112,14 +106,29 @@ fn impact_map_and_energy_loss_match_paper_eq15_16_20_22() {
         for r in 0..2 {
             for k in 0..2 {
                 let what = format!("Xi[{r}][{k}] at m={m} l={l} I={i} alpha={alpha}");
-                assert_close(imp.xi_posture.get(r, k).eval(&v).unwrap(), xi[r][k], 1e-12, &what);
+                assert_close(
+                    imp.xi_posture.get(r, k).eval(&v).unwrap(),
+                    xi[r][k],
+                    1e-12,
+                    &what,
+                );
                 assert_close(gen[r][k], xi[r][k], 1e-12, &format!("generated {what}"));
-                assert_close(lim.get(r, k).eval(&v).unwrap(), xi0[r][k], 1e-12, "eq. (16)");
+                assert_close(
+                    lim.get(r, k).eval(&v).unwrap(),
+                    xi0[r][k],
+                    1e-12,
+                    "eq. (16)",
+                );
             }
         }
         let what = format!("eps at m={m} l={l} I={i} alpha={alpha} nu={nu}");
         assert_close(el.epsilon.eval(&v).unwrap(), eps20, 1e-12, &what);
-        assert_close(cf::energy_loss(&p, &[alpha], nu), eps20, 1e-12, &format!("generated {what}"));
+        assert_close(
+            cf::energy_loss(&p, &[alpha], nu),
+            eps20,
+            1e-12,
+            &format!("generated {what}"),
+        );
         let num = eval_text(&el.epsilon.numerator_string(Style::Text), &v);
         let den = eval_text(&el.epsilon.denominator_string(Style::Text), &v);
         assert_close(num, n_eps, 1e-12, "printed N_eps vs eq. (21)");
@@ -138,7 +147,12 @@ fn energy_loss_without_inertia_is_cos_squared_two_alpha() {
         let (alpha, nu) = (rng.range(0.0, 0.78), rng.range(-2.0, 2.0));
         let want = (2.0 * alpha).cos().powi(2);
         let vals = [("m", m), ("l", l), ("I", 0.0), ("alpha", alpha), ("nu", nu)];
-        assert_close(el.epsilon.eval(&values(&vals)).unwrap(), want, 1e-12, "symbolic");
+        assert_close(
+            el.epsilon.eval(&values(&vals)).unwrap(),
+            want,
+            1e-12,
+            "symbolic",
+        );
         let p = cf::Params {
             m,
             l,
@@ -258,7 +272,12 @@ fn crossed_frames_impact_physics_at_random_pre_impact_states() {
         assert_states_close(&y, &yn, 1e-12, &format!("impact vs impact_numeric, {what}"));
         // eq. (5)-(6)
         assert_close(y[0], x[1], 1e-15, "theta1+ = theta2-");
-        assert_close(y[1], x[0] - std::f64::consts::FRAC_PI_2, 1e-15, "theta2+ = theta1- - pi/2");
+        assert_close(
+            y[1],
+            x[0] - std::f64::consts::FRAC_PI_2,
+            1e-15,
+            "theta2+ = theta1- - pi/2",
+        );
         // J_I q'+ = 0 (eq. 9)
         let j = cf::constraint_jacobian(&p, &x);
         let qd = cf_extended_after(&p, &y);
@@ -272,12 +291,20 @@ fn crossed_frames_impact_physics_at_random_pre_impact_states() {
         assert!(c[1].abs() < 1e-12, "striking tip on the ground: {c:?}");
         let h_before = cf_momentum(&p, &x, c);
         let h_after = cf_momentum(&p, &y, [0.0, 0.0]);
-        assert_close(h_after, h_before, 1e-12, &format!("angular momentum, {what}"));
+        assert_close(
+            h_after,
+            h_before,
+            1e-12,
+            &format!("angular momentum, {what}"),
+        );
         // Frame 1's centre of mass is on the axis: its spin is unchanged (ERRATA, eq. 13)
         assert_close(y[3], x[2], 1e-12, "Frame 1 spin");
         // kinetic energy does not increase
         let (kb, ka) = (cf::energy(&p, &x)[0], cf::energy(&p, &y)[0]);
-        assert!(ka <= kb * (1.0 + 1e-12) + 1e-15, "K+ {ka} > K- {kb}, {what}");
+        assert!(
+            ka <= kb * (1.0 + 1e-12) + 1e-15,
+            "K+ {ka} > K- {kb}, {what}"
+        );
     }
 }
 
@@ -341,9 +368,17 @@ fn compass_gait_impact_physics_at_random_pre_impact_states() {
         assert!(c[1].abs() < 1e-12, "swing foot on the ground: {c:?}");
         let h_before = cg_momentum(&p, &x, c);
         let h_after = cg_momentum(&p, &y, [0.0, 0.0]);
-        assert_close(h_after, h_before, 1e-12, &format!("angular momentum, {what}"));
+        assert_close(
+            h_after,
+            h_before,
+            1e-12,
+            &format!("angular momentum, {what}"),
+        );
         let (kb, ka) = (cg::energy(&p, &x)[0], cg::energy(&p, &y)[0]);
-        assert!(ka <= kb * (1.0 + 1e-12) + 1e-15, "K+ {ka} > K- {kb}, {what}");
+        assert!(
+            ka <= kb * (1.0 + 1e-12) + 1e-15,
+            "K+ {ka} > K- {kb}, {what}"
+        );
     }
 }
 
@@ -371,7 +406,10 @@ fn compass_gait_impact_matches_goswami_1996() {
             [0.0, -m * a * b],
         ];
         let qp = vec![
-            vec![m * b * (b - l * c), m * l * (l - b * c) + m * a * a + mh * l * l],
+            vec![
+                m * b * (b - l * c),
+                m * l * (l - b * c) + m * a * a + mh * l * l,
+            ],
             vec![m * b * b, -m * b * l * c],
         ];
         let wm = [x[3], x[2]];
@@ -382,7 +420,12 @@ fn compass_gait_impact_matches_goswami_1996() {
         let wp = solve(qp, rhs).expect("Q+ invertible");
         let y = cg::impact(&p, &x);
         let what = format!("{p:?} alpha = {alpha} rates {:?}", [x[2], x[3]]);
-        assert_close(y[3], wp[0], 1e-12, &format!("theta2'+ = theta_ns'+, {what}"));
+        assert_close(
+            y[3],
+            wp[0],
+            1e-12,
+            &format!("theta2'+ = theta_ns'+, {what}"),
+        );
         assert_close(y[2], wp[1], 1e-12, &format!("theta1'+ = theta_s'+, {what}"));
         // the symbolic Xi(alpha) of the derivation, evaluated
         let vals = [("m", m), ("mh", mh), ("a", a), ("b", b), ("alpha", alpha)];

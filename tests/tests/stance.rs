@@ -118,7 +118,10 @@ fn generated_stance_dynamics_match_paper_eq3() {
 fn assert_spd(m: [[f64; 2]; 2], what: &str) {
     assert_eq!(m[0][1], m[1][0], "{what}: M symmetric");
     let det = m[0][0] * m[1][1] - m[0][1] * m[1][0];
-    assert!(m[0][0] > 0.0 && det > 0.0, "{what}: M = {m:?} positive definite (det {det:e})");
+    assert!(
+        m[0][0] > 0.0 && det > 0.0,
+        "{what}: M = {m:?} positive definite (det {det:e})"
+    );
 }
 
 #[test]
@@ -127,7 +130,10 @@ fn mass_matrix_symmetric_positive_definite_crossed_frames() {
     for _ in 0..200 {
         let p = cf_params(&mut rng);
         let x = cf_state(&mut rng);
-        assert_spd(cf::mass_matrix(&p, &x), &format!("crossed_frames {p:?} {x:?}"));
+        assert_spd(
+            cf::mass_matrix(&p, &x),
+            &format!("crossed_frames {p:?} {x:?}"),
+        );
     }
 }
 
@@ -137,7 +143,10 @@ fn mass_matrix_symmetric_positive_definite_compass_gait() {
     for _ in 0..200 {
         let p = cg_params(&mut rng);
         let x = cf_state(&mut rng);
-        assert_spd(cg::mass_matrix(&p, &x), &format!("compass_gait {p:?} {x:?}"));
+        assert_spd(
+            cg::mass_matrix(&p, &x),
+            &format!("compass_gait {p:?} {x:?}"),
+        );
     }
 }
 
@@ -169,7 +178,12 @@ fn energy_rate_identity_crossed_frames() {
         let paper = -p.eta * (x[2] - x[3]).powi(2);
         let fd = energy_rate_fd(&p, &x, cf::energy, cf::flow);
         let scale = 1.0 + cf::energy(&p, &x).iter().map(|e| e.abs()).sum::<f64>();
-        assert_close(cf::energy_rate(&p, &x), paper, 1e-12, "energy_rate vs -eta w^2");
+        assert_close(
+            cf::energy_rate(&p, &x),
+            paper,
+            1e-12,
+            "energy_rate vs -eta w^2",
+        );
         assert!(
             (fd - paper).abs() <= 1e-6 * scale,
             "dE/dt by differences {fd:e} vs {paper:e} at {p:?} {x:?}"
