@@ -102,7 +102,6 @@ fn close(a: f64, b: f64, tol: f64) -> bool {
 }
 
 #[test]
-#[ignore = "BUG: seed 1 case 1, d/dx at [-0.7267, -0.6497, -0.6286] is 5.956739967803075e-2, differences give 8.402087796103667e-2; root cause: see derivative_of_reciprocal_of_trig_sum_is_exact"]
 fn derivatives_of_random_expressions_match_finite_differences() {
     let mut rng = Rng::new(1);
     for case in 0..150 {
@@ -129,7 +128,6 @@ fn derivatives_of_random_expressions_match_finite_differences() {
 }
 
 #[test]
-#[ignore = "BUG: seed 2 case 4 reads back to value -8.07196479381916e-8 instead of -6.86672143080478e-7; root cause: see printed_trig_denominator_keeps_its_value"]
 fn printed_text_parses_back_to_the_same_canonical_form() {
     let mut rng = Rng::new(2);
     for case in 0..200 {
@@ -148,7 +146,6 @@ fn printed_text_parses_back_to_the_same_canonical_form() {
 }
 
 #[test]
-#[ignore = "BUG: seed 3 case 2, x = 2y - z at [-0.8848, -0.0031, -0.8176]: 1.0159472103957665 vs 1.0158703014205983 (a trig sum in a denominator, as in the two minimal tests)"]
 fn substitution_agrees_with_evaluation() {
     let mut rng = Rng::new(3);
     for case in 0..100 {
@@ -243,7 +240,6 @@ fn equal_expressions_built_differently_print_identically() {
 
 /// Minimal case behind the random derivative failures: d/dx 1/(2 + sin x) = -cos x / (2 + sin x)^2.
 #[test]
-#[ignore = "BUG: at x = -0.5 diff gives -0.2662768752577707, exact -0.3795531506199079"]
 fn derivative_of_reciprocal_of_trig_sum_is_exact() {
     let x = sym("x");
     let e = Expr::one()
@@ -258,7 +254,6 @@ fn derivative_of_reciprocal_of_trig_sum_is_exact() {
 /// Minimal case behind the random round-trip failures: `1/(2 + cos x)` is printed as
 /// `-4*cos(x)/(1 - 8*cos(x) - 4*cos(x)^2)`, which is another function.
 #[test]
-#[ignore = "BUG: 1/(2 + cos x) prints as -4*cos(x)/(1 - 8*cos(x) - 4*cos(x)^2); at x = -0.5 the text is 0.38569695601064236, the expression 0.34751392131841013"]
 fn printed_trig_denominator_keeps_its_value() {
     let e = Expr::one()
         .div(&Expr::int(2).add(&trig::cos(&sym("x")).unwrap()))

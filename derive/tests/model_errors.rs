@@ -74,7 +74,15 @@ fn reference_model_loads() {
     assert_eq!(m.dampers.len(), 1);
     assert_eq!(m.descriptors.len(), 1);
     assert!(m.springs.is_empty());
-    assert_eq!(m.guess, None);
+    // The limit-cycle guess: post-impact state, in state order.
+    let names: Vec<&str> = m
+        .guess
+        .as_ref()
+        .unwrap()
+        .iter()
+        .map(|(n, _)| n.as_str())
+        .collect();
+    assert_eq!(names, ["theta1", "theta2", "theta1_dot", "theta2_dot"]);
 
     let inertia = &m.parameters[3];
     assert_eq!(inertia.name, "I");
@@ -457,6 +465,8 @@ fn relabel_extra_coordinate() {
 #[test]
 fn guess_names_states() {
     let good = std::fs::read_to_string(GOOD).unwrap();
+    // The reference model's own [cycle] table is replaced by the ones under test.
+    let good = good.split("\n[cycle]").next().unwrap().to_string();
     let src = format!("{good}\n[cycle]\nguess = {{ theta2_dot = 0.5, theta1 = -0.3 }}\n");
     let m = model::parse_model("crossed_frames.toml", &src).unwrap();
     assert_eq!(

@@ -30,7 +30,11 @@ fn coefficients(p: &Poly, x: &Var) -> BTreeMap<i32, Poly> {
 }
 
 fn leading_coefficient(p: &Poly, x: &Var) -> Poly {
-    coefficients(p, x).into_iter().next_back().map(|(_, c)| c).unwrap_or_default()
+    coefficients(p, x)
+        .into_iter()
+        .next_back()
+        .map(|(_, c)| c)
+        .unwrap_or_default()
 }
 
 /// The gcd of the coefficients of `p` in `x`.

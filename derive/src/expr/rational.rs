@@ -322,7 +322,10 @@ impl Expr {
             num = nq;
             factors[i].1 -= 1;
             if fq.as_constant().is_some() {
-                num = num.mul_term(&Monomial::one(), &fq.as_constant().and_then(|c| c.inv()).expect("nonzero"));
+                num = num.mul_term(
+                    &Monomial::one(),
+                    &fq.as_constant().and_then(|c| c.inv()).expect("nonzero"),
+                );
             } else {
                 push_factor(&mut factors, fq, 1);
             }
