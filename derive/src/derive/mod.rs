@@ -1,6 +1,9 @@
 //! Derivations from a validated [`Model`](crate::model::Model): stance dynamics (eq. 1-4),
 //! contact kinematics, and the heel-strike impact map (eq. 8-22).
 
+// Matrix entries are built as `M[i][j]` from the i-th and j-th coordinate, as the equations read.
+#![allow(clippy::needless_range_loop)]
+
 mod error;
 mod impact;
 mod kinematics;

@@ -33,11 +33,14 @@ pub struct Term {
     pub factors: Vec<Factor>,
 }
 
+/// A real Fourier term: coefficient, symbol monomial, and `Some((is_cos, angle))` for a trig factor.
+type FourierTerm = (BigRational, Monomial, Option<(bool, Angle)>);
+
 /// Real terms of `scale * p`, in Fourier form.
 fn fourier_terms(
     p: &Poly,
     scale: &super::coeff::Coeff,
-) -> Vec<(BigRational, Monomial, Option<(bool, Angle)>)> {
+) -> Vec<FourierTerm> {
     let two = BigRational::from_integer(BigInt::from(2));
     let mut out = Vec::new();
     for (m, c) in &p.0 {
