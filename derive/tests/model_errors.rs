@@ -351,15 +351,15 @@ fn extended_coordinate_outside_relabel() {
 }
 
 #[test]
-fn strike_on_stance_root() {
-    let (from, to) = ("strike = \"frame2_tip0\"", "strike = \"frame1_tip2\"");
+fn strike_is_the_stance_contact() {
+    let (from, to) = ("strike = \"frame2_tip0\"", "strike = \"frame1_tip0\"");
     let e = edit_good(from, to);
-    let (line, column) = position_in_good(from, to, "frame1_tip2\"\n#", 0);
+    let (line, column) = position_in_good(from, to, "frame1_tip0\"\n#", 0);
     check(
         &e,
         line,
         column,
-        &["strike `frame1_tip2` is on the stance root `frame1`"],
+        &["strike `frame1_tip0` is the stance contact itself"],
         &["frame2_tip0"],
     );
 }

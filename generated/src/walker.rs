@@ -8,6 +8,8 @@ pub trait Walker: Send + Sync + 'static {
     const NAME: &'static str;
     /// Number of generalized coordinates n.
     const DOF: usize;
+    /// A strike at or behind the stance contact (scuffing) is ignored rather than a violation.
+    const IGNORE_SCUFFING: bool;
     /// Stance state `[q; q']` of length 2n.
     type State: Copy
         + Default
@@ -44,4 +46,7 @@ pub trait Walker: Send + Sync + 'static {
     fn ground_impulse(p: &Self::Params, x: &Self::State) -> [f64; 2];
     /// Limit-cycle guess from the model file (post-impact state), if any.
     fn guess() -> Option<Self::State>;
+    /// Coordinates at the impact posture for descriptor values `d` (`d.len()` = descriptors,
+    /// `out.len()` = DOF).
+    fn posture(p: &Self::Params, d: &[f64], out: &mut [f64]);
 }

@@ -39,6 +39,10 @@ const RW_ALPHA: f64 = FRAC_PI_8;
 impl Walker for Rimless {
     const NAME: &'static str = "rimless_wheel";
     const DOF: usize = 1;
+    const IGNORE_SCUFFING: bool = false;
+    fn posture(_p: &RwParams, d: &[f64], out: &mut [f64]) {
+        out[0] = d[0];
+    }
     type State = [f64; 2];
     type Params = RwParams;
     fn parameters() -> &'static [ParamInfo] {
@@ -157,6 +161,43 @@ fn rimless_wheel_fixed_point_matches_closed_form() {
     assert!(c.stable);
     assert!((c.descriptors[0] - RW_ALPHA).abs() < 1e-10);
     assert!(c.residual < 1e-12);
+}
+
+/// The same closed form, now for the rimless wheel of `models/rimless_wheel.toml`: its
+/// dynamics and impact map come out of the derivation, not from code written here.
+#[test]
+fn rimless_wheel_model_file_matches_closed_form() {
+    use walker_generated::rimless_wheel::{Model as Wheel, Params as WheelParams};
+    let p = WheelParams::default();
+    let alpha = std::f64::consts::PI / 8.0;
+    let opts = CycleOptions {
+        sim: tight(),
+        fd_step: 1e-5,
+        tol: 1e-12,
+        ..CycleOptions::default()
+    };
+    let c = analysis::find_cycle::<Wheel>(&p, &[-alpha, 1.5], &opts).expect("a cycle");
+    let pre = match hybrid::step::<Wheel>(&p, &c.section, &opts.sim) {
+        hybrid::StepOutcome::Strike { pre, .. } => pre,
+        o => panic!("{o:?}"),
+    };
+    let k_pre = Wheel::energy(&p, &pre)[0];
+    // ../shared/references.md (Coleman, Chatterjee & Ruina 1997; Asano & Luo 2009):
+    // K*- = dE / (1 - eps), eps = cos^2(2 alpha), dE = 2 m g l sin(alpha) sin(phi).
+    let eps = (2.0 * alpha).cos().powi(2);
+    let de = 2.0 * p.m * p.g * p.l * alpha.sin() * p.phi.sin();
+    let k_star = de / (1.0 - eps);
+    assert!(
+        (k_pre - k_star).abs() < 1e-8 * k_star,
+        "{k_pre} vs {k_star}"
+    );
+    let lead = c.multipliers[0];
+    assert!(
+        lead.1.abs() < 1e-12 && (lead.0 - eps).abs() < 1e-8,
+        "{lead:?} vs {eps}"
+    );
+    assert!(c.stable);
+    assert!(c.residual < 1e-10);
 }
 
 /// First strike time against a quadrature of the energy integral,
@@ -297,4 +338,28 @@ fn crossed_frames_cycle_at_defaults() {
     assert!((c.section[0] + alpha).abs() < 1e-9);
     assert!((c.section[1] - (alpha - FRAC_PI_2)).abs() < 1e-9);
     assert_eq!(c.multipliers.len(), 4);
+}
+
+/// The compass-gait biped of models/compass_gait.toml at 3 degrees: Goswami, Thuilot & Espiau
+/// (INRIA RR-2996, 1996), read off the report's figures (../shared/references.md): step period
+/// about 0.735 s and half inter-leg angle about 0.271 rad, so to the last digit given.
+#[test]
+fn compass_gait_cycle_matches_goswami_1996() {
+    use walker_generated::compass_gait::{Model as Compass, Params as CompassParams};
+    let p = CompassParams::default();
+    let opts = CycleOptions::default();
+    let start = analysis::posture_start::<Compass>(&p, &opts.sim).expect("a walking start");
+    let c = analysis::find_cycle::<Compass>(&p, &start, &opts).expect("a cycle");
+    assert!(c.residual < 1e-10, "residual {}", c.residual);
+    assert!(
+        (c.step_period - 0.735).abs() <= 1e-3,
+        "step period {}",
+        c.step_period
+    );
+    assert!(
+        (c.descriptors[0] - 0.271).abs() <= 1e-3,
+        "alpha {}",
+        c.descriptors[0]
+    );
+    assert!(c.stable, "multipliers {:?}", c.multipliers);
 }

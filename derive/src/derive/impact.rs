@@ -83,6 +83,8 @@ pub struct Impact {
     pub xi_limits: Vec<(String, Matrix)>,
     /// The posture: each coordinate in terms of the descriptors.
     pub posture: Vec<(String, Expr)>,
+    /// Whether a strike behind the stance contact is ignored (see the model's `scuffing`).
+    pub ignore_scuffing: bool,
     pub energy_loss: Option<EnergyLoss>,
 }
 
@@ -405,6 +407,7 @@ pub(crate) fn derive_impact(
         xi_posture,
         xi_limits,
         posture,
+        ignore_scuffing: spec.ignore_scuffing,
         energy_loss,
     })
 }

@@ -44,6 +44,7 @@ pub(crate) fn items(eq: &Equations, body: Body) -> TokenStream {
         .position(|c| c.name == imp.strike)
         .unwrap_or(0);
     let [sx, sz] = ext.strike_rows;
+    let ignore_scuffing = imp.ignore_scuffing;
 
     let xi = matrix(body, &imp.xi, true);
     let relabel = vector(body, &imp.relabel_stance, true);
@@ -78,6 +79,8 @@ pub(crate) fn items(eq: &Equations, body: Body) -> TokenStream {
         })
         .collect();
     let xi_post = matrix(body, &imp.xi_posture, false);
+    let posture_exprs: Vec<Expr> = imp.posture.iter().map(|(_, e)| e.clone()).collect();
+    let posture = vector(body, &posture_exprs, false);
     let eps = match &imp.energy_loss {
         Some(el) => {
             let e = body(&[&el.epsilon], false, &|v: &[String]| v[0].clone());
@@ -114,6 +117,7 @@ pub(crate) fn items(eq: &Equations, body: Body) -> TokenStream {
         impl crate::Walker for Model {
             const NAME: &'static str = NAME;
             const DOF: usize = DOF;
+            const IGNORE_SCUFFING: bool = IGNORE_SCUFFING;
             type State = State;
             type Params = Params;
             fn parameters() -> &'static [crate::ParamInfo] { &PARAMETERS }
@@ -137,11 +141,18 @@ pub(crate) fn items(eq: &Equations, body: Body) -> TokenStream {
             fn impact_numeric(p: &Params, x: &State) -> Option<State> { impact_numeric(p, x) }
             fn ground_impulse(p: &Params, x: &State) -> [f64; 2] { ground_impulse(p, x) }
             fn guess() -> Option<State> { #guess }
+            fn posture(p: &Params, d: &[f64], out: &mut [f64]) {
+                let mut dd = [0.0; #nd];
+                dd.copy_from_slice(d);
+                out.copy_from_slice(&posture(p, &dd));
+            }
         }
     };
     quote! {
         /// This model has an impact map.
         pub const HAS_IMPACT: bool = true;
+        /// A strike at or behind the stance contact is ignored (scuffing), not a violation.
+        pub const IGNORE_SCUFFING: bool = #ignore_scuffing;
         /// Index in [`CONTACTS`] of the contact that strikes at heel strike.
         pub const STRIKE: usize = #strike;
         /// Extended coordinates of the impact model (eq. 10).
@@ -206,6 +217,8 @@ pub(crate) fn items(eq: &Equations, body: Body) -> TokenStream {
             }
             Some(out)
         }
+        /// The impact posture: coordinates at impact from the descriptors `d`.
+        pub fn posture(p: &Params, d: &[f64; #nd]) -> [f64; #n] { #(#desc_lets)* #posture }
         /// Xi at the impact posture given by the descriptors `d` (eq. 15).
         pub fn impact_map_posture(p: &Params, d: &[f64; #nd]) -> [[f64; #n]; #n] { #(#desc_lets)* #xi_post }
         #eps

@@ -16,7 +16,7 @@ pub fn emit(eq: &Equations) -> Result<String, syn::Error> {
     let doc = format!(" {} (models/{}.toml).", eq.doc, eq.name);
     let tokens = quote::quote! {
         #[doc = #doc]
-        #[allow(non_snake_case, unused_variables, unused_parens, clippy::all)]
+        #[allow(non_snake_case, unused_variables, unused_parens, unused_braces, clippy::all)]
         pub mod #name { #items }
     };
     let file: syn::File = syn::parse2(tokens)?;

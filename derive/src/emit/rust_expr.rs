@@ -74,7 +74,7 @@ fn factor(cse: &mut Cse, f: &Factor) -> String {
         }
         Factor::Sqrt(u, e) => {
             let inner = to_rust(cse, u);
-            let s = cse.bind("r", format!("({inner}).sqrt()"));
+            let s = cse.bind("r", format!("f64::sqrt({inner})"));
             power(cse, s, *e)
         }
         Factor::Cos(a, e) => {

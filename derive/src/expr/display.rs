@@ -37,10 +37,7 @@ pub struct Term {
 type FourierTerm = (BigRational, Monomial, Option<(bool, Angle)>);
 
 /// Real terms of `scale * p`, in Fourier form.
-fn fourier_terms(
-    p: &Poly,
-    scale: &super::coeff::Coeff,
-) -> Vec<FourierTerm> {
+fn fourier_terms(p: &Poly, scale: &super::coeff::Coeff) -> Vec<FourierTerm> {
     let two = BigRational::from_integer(BigInt::from(2));
     let mut out = Vec::new();
     for (m, c) in &p.0 {

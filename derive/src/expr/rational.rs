@@ -217,11 +217,12 @@ impl Expr {
         }
         // 1. Primitive factors; phase shifts and monomial content out of every factor.
         let mut factors: Vec<(Poly, u32)> = Vec::new();
-        let mut num = self.num.mul_term(&Monomial::one(), &self.coeff);
+        let mut num = reduce_sqrt(&self.num.mul_term(&Monomial::one(), &self.coeff));
         for (f, e) in std::mem::take(&mut self.den) {
             if e == 0 {
                 continue;
             }
+            let f = reduce_sqrt(&f);
             let (c, f) = primitive(&f);
             let c_inv = c.inv().expect("primitive content is nonzero").pow_i(e);
             num = num.mul_term(&Monomial::one(), &c_inv);
@@ -353,6 +354,36 @@ impl Expr {
         out.dedup();
         out
     }
+}
+
+/// `sqrt(u)^k = u^(k div 2) sqrt(u)^(k mod 2)` for a polynomial `u`.
+fn reduce_sqrt(p: &Poly) -> Poly {
+    let needs = p.0.keys().any(|m| {
+        m.0.iter()
+            .any(|(v, e)| *e >= 2 && matches!(v, Var::Sqrt(u) if u.den.is_empty()))
+    });
+    if !needs {
+        return p.clone();
+    }
+    let mut out = Poly::zero();
+    for (m, c) in &p.0 {
+        let mut rest = Vec::new();
+        let mut extra = Poly::one();
+        for (v, e) in &m.0 {
+            match v {
+                Var::Sqrt(u) if *e >= 2 && u.den.is_empty() => {
+                    let inner = u.num.mul_term(&Monomial::one(), &u.coeff);
+                    extra = extra.mul(&inner.pow((*e / 2) as u32));
+                    if e % 2 == 1 {
+                        rest.push((v.clone(), 1));
+                    }
+                }
+                _ => rest.push((v.clone(), *e)),
+            }
+        }
+        out = out.add(&extra.mul_term(&Monomial(rest), c));
+    }
+    out
 }
 
 /// `p = unit * q` with `q`'s phase exponent ranges centred on 0 where their width is even.

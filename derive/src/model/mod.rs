@@ -203,7 +203,7 @@ pub struct Descriptor {
 /// The impact map: which contact strikes, and the coordinates after it.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Impact {
-    /// The name of the striking contact; it is not on the stance root.
+    /// The name of the striking contact; it is not the stance contact.
     pub strike: String,
     /// Each coordinate after impact, in coordinate order, as an expression of parameters and
     /// the bodies' extended coordinates just after impact (`BODY.theta` in rad, `BODY.x` and
@@ -212,6 +212,11 @@ pub struct Impact {
     /// Each coordinate at the impact posture, in coordinate order, as an expression of
     /// parameters and descriptors; in the coordinate's unit.
     pub posture: Vec<(String, Expression)>,
+    /// What a strike of the striking contact at or behind the stance contact (step length <= 0)
+    /// means: `false` (the default, `scuffing = "violation"`) reports it as a contact violation;
+    /// `true` (`scuffing = "ignore"`) lets the contact pass through the ground, the convention of
+    /// compass-gait studies for the swing foot near mid-stance.
+    pub ignore_scuffing: bool,
 }
 
 /// Reads and validates the model file at `path`.

@@ -113,6 +113,7 @@ pub(crate) struct RawImpact {
     pub strike: Str,
     pub relabel: Spanned<BTreeMap<Str, Str>>,
     pub posture: Spanned<BTreeMap<Str, Str>>,
+    pub scuffing: Option<Str>,
 }
 
 #[derive(Deserialize)]

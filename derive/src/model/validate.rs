@@ -878,21 +878,22 @@ pub(crate) fn validate(src: &Source, raw: RawModel) -> Result<Model, ModelError>
                     ),
                 ));
             };
-            if contact.body == body_names[root] {
-                let swing: Vec<&str> = contacts
+            // The stance contact itself cannot strike (it is already on the ground); any other
+            // contact can, on a swing body or on the stance body itself (a rimless wheel's next spoke).
+            if contact.body == body_names[root] && contact.point == bodies[root].attach.point {
+                let others: Vec<&str> = contacts
                     .iter()
-                    .filter(|c| c.body != body_names[root])
+                    .filter(|c| {
+                        !(c.body == body_names[root] && c.point == bodies[root].attach.point)
+                    })
                     .map(|c| c.name.as_str())
                     .collect();
                 return Err(v.at(
                     &imp.strike,
+                    format!("impact strike `{strike}` is the stance contact itself"),
                     format!(
-                        "impact strike `{strike}` is on the stance root `{}`",
-                        body_names[root]
-                    ),
-                    format!(
-                        "the striking contact must be on a swing body; contacts off the root: {}",
-                        list(&swing)
+                        "the striking contact must be another contact point; candidates: {}",
+                        list(&others)
                     ),
                 ));
             }
@@ -910,7 +911,18 @@ pub(crate) fn validate(src: &Source, raw: RawModel) -> Result<Model, ModelError>
                 ],
                 bodies: None,
             };
+            let ignore_scuffing =
+                match imp.scuffing.as_ref().map(|s| s.get_ref().as_str()) {
+                    None | Some("violation") => false,
+                    Some("ignore") => true,
+                    Some(other) => return Err(v.at(
+                        imp.scuffing.as_ref().expect("matched Some"),
+                        format!("unknown scuffing convention `{other}`"),
+                        "write `scuffing = \"violation\"` (the default) or `scuffing = \"ignore\"`",
+                    )),
+                };
             Some(Impact {
+                ignore_scuffing,
                 strike: strike.clone(),
                 relabel: v.per_coordinate(&imp.relabel, "relabel", &coord_names, &relabel_scope)?,
                 posture: v.per_coordinate(&imp.posture, "posture", &coord_names, &posture_scope)?,

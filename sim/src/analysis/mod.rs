@@ -284,6 +284,30 @@ pub fn walking_start<M: Walker>(
 
 /// Starting states for the multi-start search: `base` and perturbations of its velocities by
 /// factors 0.5 .. 2.
+/// A walking post-impact state found without any guess: pre-impact states at the impact posture
+/// for a grid of descriptor values (0.05 to 0.7) and velocities (stance rate 0.5 to 3 per s, the
+/// others -2 to 1 times the stance rate), through the impact map, then a few steps of simulation; the
+/// first that keeps walking for 30 steps wins.
+pub fn posture_start<M: Walker>(p: &M::Params, opts: &Options) -> Result<M::State, CycleError> {
+    let nd = M::descriptor_names().len();
+    let dof = M::DOF;
+    let mut starts = Vec::new();
+    for d in [0.3, 0.2, 0.4, 0.1, 0.5, 0.05, 0.6, 0.7] {
+        let mut x = M::State::default();
+        M::posture(p, &vec![d; nd], &mut x.as_mut()[..dof]);
+        for w in [1.0, 2.0, 0.5, 3.0] {
+            for ratio in [0.5, 1.0, 0.0, -0.5, -1.0, -2.0] {
+                let mut s = x;
+                for j in dof..2 * dof {
+                    s.as_mut()[j] = if j == dof { w } else { w * ratio };
+                }
+                starts.push(M::impact(p, &s));
+            }
+        }
+    }
+    walking_start::<M>(p, &starts, 30, opts)
+}
+
 pub fn perturbed_starts<M: Walker>(base: &M::State) -> Vec<M::State> {
     let dof = M::DOF;
     let mut v = vec![*base];

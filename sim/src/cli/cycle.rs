@@ -35,15 +35,20 @@ fn run_model<M: Walker>(a: &CycleArgs) -> Result<String, CliError> {
         Some(s) => state::<M>(s, base, "--guess")?,
         None => base,
     };
-    if x0.as_ref().iter().all(|v| *v == 0.0) {
-        return Err(CliError::Usage(format!(
-            "{} has no [cycle] guess in its model file: give one with --guess",
-            M::NAME
-        )));
-    }
     let opts = CycleOptions {
         period: a.period,
         ..CycleOptions::default()
+    };
+    let x0 = if x0.as_ref().iter().all(|v| *v == 0.0) {
+        // No guess anywhere: a multi-start search from the impact posture.
+        analysis::posture_start::<M>(&p, &opts.sim).map_err(|e| {
+            CliError::NoResult(format!(
+                "{}: no [cycle] guess in the model file and the multi-start search found no walking start ({e}); give one with --guess",
+                M::NAME
+            ))
+        })?
+    } else {
+        x0
     };
     let c = analysis::search_cycle::<M>(&p, &x0, &opts)
         .map_err(|e| CliError::NoResult(format!("{}: no cycle found: {e}", M::NAME)))?;

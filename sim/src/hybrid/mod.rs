@@ -275,23 +275,43 @@ pub fn step_observed<M: Walker>(
     let mut ch = [[0.0; 2]; MAX_GUARDS];
     contact_heights::<M>(p, &xh, &mut ch);
     for i in 0..n {
-        if i != stance && c0[i][1].abs() < 1e-9 && (ch[i][1] - c0[i][1]) / h < -1e-9 {
+        let scuff_allowed = M::IGNORE_SCUFFING && i == M::strike() && c0[i][0] <= 0.0;
+        if i != stance
+            && !scuff_allowed
+            && c0[i][1].abs() < 1e-9
+            && (ch[i][1] - c0[i][1]) / h < -1e-9
+        {
             return StepOutcome::ContactViolation { contact: i, t: 0.0 };
         }
     }
 
     let mut integ = Integrator::<M::State>::new(opts.integrator());
     let ode = |_t: f64, y: &M::State, dy: &mut M::State| M::flow(p, y, dy);
-    let arming = Arming::after_reset(&guards, 0.0, x0);
-    let stop = integ.solve(
-        &ode,
-        &guards,
-        0.0,
-        *x0,
-        opts.max_step_time,
-        arming,
-        observer,
-    );
+    let (mut t0, mut y0) = (0.0, *x0);
+    let stop = loop {
+        let arming = Arming::after_reset(&guards, t0, &y0);
+        let stop = integ.solve(&ode, &guards, t0, y0, opts.max_step_time, arming, observer);
+        // A strike at or behind the stance contact is scuffing: by the model's convention either
+        // ignored (the contact passes through the ground and must come back up and land in
+        // front) or a contact violation.
+        if let Stop::Event { guard, t, y } = &stop {
+            if *guard == M::strike() {
+                let mut c = [[0.0; 2]; MAX_GUARDS];
+                contact_heights::<M>(p, y, &mut c);
+                if c[M::strike()][0] <= 0.0 {
+                    if M::IGNORE_SCUFFING && *t > t0 {
+                        (t0, y0) = (*t, *y);
+                        continue;
+                    }
+                    return StepOutcome::ContactViolation {
+                        contact: *guard,
+                        t: *t,
+                    };
+                }
+            }
+        }
+        break stop;
+    };
     match stop {
         Stop::Event { guard, t, y } => {
             if guard == guards.fell_backward() {
