@@ -84,7 +84,13 @@ pub(crate) fn items(eq: &Equations, body: Body) -> TokenStream {
     let eps = match &imp.energy_loss {
         Some(el) => {
             let e = body(&[&el.epsilon], false, &|v: &[String]| v[0].clone());
+            let kb = body(&[&el.kinetic_before], false, &|v: &[String]| v[0].clone());
+            let ka = body(&[&el.kinetic_after], false, &|v: &[String]| v[0].clone());
             quote! {
+                /// `2 K- / theta1'^2 = [1 nu] M [1 nu]^T` [kg m^2] (eq. 18) at the impact posture `d`.
+                pub fn kinetic_before(p: &Params, d: &[f64; #nd], nu: f64) -> f64 { #(#desc_lets)* #kb }
+                /// `2 K+ / theta1'^2 = [1 nu] Xi^T M+ Xi [1 nu]^T` [kg m^2] (eq. 19) at the impact posture `d`.
+                pub fn kinetic_after(p: &Params, d: &[f64; #nd], nu: f64) -> f64 { #(#desc_lets)* #ka }
                 /// Energy-loss coefficient eps = K+/K- (eq. 20) at the impact posture given by the
                 /// descriptors `d`, for the pre-impact velocity ratio `nu = theta2'/theta1'`.
                 pub fn energy_loss(p: &Params, d: &[f64; #nd], nu: f64) -> f64 { #(#desc_lets)* #e }

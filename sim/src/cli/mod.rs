@@ -2,7 +2,7 @@
 //! returns its output or a typed error, and only `main` prints and sets the exit code.
 
 mod cycle;
-mod derive_cmd;
+pub mod derive_cmd;
 mod error;
 mod models;
 mod simulate;
@@ -30,15 +30,24 @@ pub enum Command {
     Cycle(cycle::CycleArgs),
 }
 
+/// Runs one command line (`args[0]` is the program name) and returns what it would print.
+/// Bad arguments are a `CliError::Usage` with clap's message; nothing panics.
+pub fn run<I, T>(args: I) -> Result<String, CliError>
+where
+    I: IntoIterator<Item = T>,
+    T: Into<std::ffi::OsString> + Clone,
+{
+    let cli = Cli::try_parse_from(args).map_err(|e| CliError::Usage(e.to_string()))?;
+    dispatch(cli.command)
+}
+
 /// Runs the command line; errors go to stderr with exit code 2 (usage) or 1 (failure).
 pub fn main() -> std::process::ExitCode {
-    let cli = Cli::parse();
-    let result = match cli.command {
-        Command::Derive(a) => derive_cmd::run(&a),
-        Command::Simulate(a) => simulate::run(&a),
-        Command::Cycle(a) => cycle::run(&a),
+    let cli = match Cli::try_parse() {
+        Ok(c) => c,
+        Err(e) => e.exit(),
     };
-    match result {
+    match dispatch(cli.command) {
         Ok(out) => {
             print!("{out}");
             std::process::ExitCode::SUCCESS
@@ -47,5 +56,13 @@ pub fn main() -> std::process::ExitCode {
             eprintln!("error: {e}");
             std::process::ExitCode::from(e.exit_code())
         }
+    }
+}
+
+fn dispatch(command: Command) -> Result<String, CliError> {
+    match command {
+        Command::Derive(a) => derive_cmd::run(&a),
+        Command::Simulate(a) => simulate::run(&a),
+        Command::Cycle(a) => cycle::run(&a),
     }
 }

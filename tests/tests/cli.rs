@@ -1,0 +1,117 @@
+//! The `walker` command line: bad input is a clear, typed error, never a panic; outputs have the
+//! documented shape.
+
+use walker_sim::cli::{run, CliError};
+
+fn walker(args: &[&str]) -> Result<String, CliError> {
+    run(std::iter::once("walker").chain(args.iter().copied()))
+}
+
+#[test]
+fn unknown_model_lists_the_known_ones() {
+    let e = walker(&["derive", "no_such_walker"]).unwrap_err();
+    let msg = e.to_string();
+    assert!(msg.contains("unknown model `no_such_walker`"), "{msg}");
+    assert!(msg.contains("crossed_frames"), "{msg}");
+    assert_eq!(e.exit_code(), 2);
+}
+
+#[test]
+fn unknown_parameter_is_named() {
+    let e = walker(&["cycle", "crossed_frames", "--set", "etaa=0.1"]).unwrap_err();
+    let msg = e.to_string();
+    assert!(msg.contains("etaa"), "{msg}");
+    assert!(msg.contains("eta"), "{msg}");
+    assert_eq!(e.exit_code(), 2);
+}
+
+#[test]
+fn derived_parameter_cannot_be_set() {
+    let e = walker(&["simulate", "crossed_frames", "--set", "I=0.1"]).unwrap_err();
+    assert!(e.to_string().contains("derived"), "{e}");
+}
+
+#[test]
+fn bad_number_is_an_error() {
+    let e = walker(&["cycle", "crossed_frames", "--set", "eta=fast"]).unwrap_err();
+    assert!(e.to_string().contains("fast"), "{e}");
+    assert_eq!(e.exit_code(), 2);
+}
+
+#[test]
+fn bad_flag_value_is_a_usage_error() {
+    let e = walker(&["derive", "crossed_frames", "--format", "pdf"]).unwrap_err();
+    assert!(matches!(e, CliError::Usage(_)), "{e:?}");
+}
+
+#[test]
+fn derive_json_has_the_documented_keys() {
+    let out = walker(&["derive", "crossed_frames", "--format", "json"]).unwrap();
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    for key in [
+        "model",
+        "parameters",
+        "coordinates",
+        "mass_matrix",
+        "gravity",
+        "input",
+        "energy",
+    ] {
+        assert!(v.get(key).is_some(), "missing {key}");
+    }
+    assert_eq!(v["model"], "crossed_frames");
+    assert_eq!(v["parameters"]["eta"]["unit"], "N m s/rad");
+    assert_eq!(v["parameters"]["eta"]["value"], 0.2);
+    assert_eq!(v["mass_matrix"][0][0], "I + 2*l^2*m");
+    assert!(v["energy"]["kinetic"]
+        .as_str()
+        .unwrap()
+        .contains("theta1_dot"));
+    let imp = &v["impacts"][0];
+    assert_eq!(imp["xi"][0][1], "I/(I + 2*l^2*m)");
+    assert_eq!(
+        imp["epsilon"]["denominator"],
+        "(I + 2*l^2*m)*(I + I*nu^2 + 2*l^2*m)"
+    );
+    assert_eq!(imp["extended_mass_matrix"].as_array().unwrap().len(), 6);
+    assert_eq!(imp["constraint_jacobian"].as_array().unwrap().len(), 4);
+}
+
+#[test]
+fn cycle_json_has_the_documented_keys() {
+    let out = walker(&["cycle", "crossed_frames", "--json"]).unwrap();
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    for key in [
+        "period",
+        "section",
+        "step_period",
+        "step_length",
+        "speed",
+        "descriptors",
+        "multipliers",
+        "stable",
+        "residual",
+    ] {
+        assert!(v.get(key).is_some(), "missing {key}");
+    }
+    assert!(v["section"].get("theta1_dot").is_some());
+    assert!(v["descriptors"].get("alpha").is_some());
+    assert!(v["multipliers"][0].get("re").is_some());
+    assert!(v["residual"].as_f64().unwrap() < 1e-10);
+}
+
+#[test]
+fn a_fall_is_a_result_not_a_panic() {
+    // A push far too weak to pass mid-stance: the walker falls back.
+    let out = walker(&[
+        "simulate",
+        "crossed_frames",
+        "--init",
+        "theta1=-0.36,theta2=-1.2,theta1_dot=0.1,theta2_dot=0.1",
+    ]);
+    let text = match out {
+        Ok(s) => s,
+        Err(e) => e.to_string(),
+    };
+    assert!(text.contains("fell backward"), "{text}");
+}
