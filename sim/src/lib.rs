@@ -6,3 +6,5 @@ pub mod cli;
 pub mod hybrid;
 pub mod integrate;
 pub mod plot;
+pub mod reproduce;
+pub mod sweep;

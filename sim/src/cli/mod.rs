@@ -6,6 +6,7 @@ mod derive_cmd;
 mod error;
 mod models;
 mod simulate;
+mod sweep;
 
 pub use error::CliError;
 pub use models::{model_path, ModelArg};
@@ -28,6 +29,8 @@ pub enum Command {
     Simulate(simulate::SimulateArgs),
     /// Find a limit cycle (fixed point of the Poincare map) and its multipliers.
     Cycle(cycle::CycleArgs),
+    /// Sweep one parameter: period-1 cycles by continuation, stability, period-2 checks.
+    Sweep(sweep::SweepArgs),
 }
 
 /// Runs the command line; errors go to stderr with exit code 2 (usage) or 1 (failure).
@@ -37,6 +40,7 @@ pub fn main() -> std::process::ExitCode {
         Command::Derive(a) => derive_cmd::run(&a),
         Command::Simulate(a) => simulate::run(&a),
         Command::Cycle(a) => cycle::run(&a),
+        Command::Sweep(a) => sweep::run(&a),
     };
     match result {
         Ok(out) => {

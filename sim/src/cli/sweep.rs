@@ -1,0 +1,178 @@
+//! `walker sweep MODEL --param NAME --from A --to B --steps N [--set NAME=VALUE]... [--out DIR]
+//! [--json] [--quiet]`: period-1 cycles along one parameter by continuation.
+
+use super::simulate::{model_stem, params, with_model};
+use super::{CliError, ModelArg};
+use crate::sweep::{self, Curve, CurveResult, Grid, SweepError, SweepOptions};
+use walker_generated::Walker;
+
+#[derive(clap::Args, Debug)]
+pub struct SweepArgs {
+    /// Model name in models/ (e.g. crossed_frames).
+    pub model: ModelArg,
+    /// Parameter to sweep (any base parameter `--set` accepts, e.g. r).
+    #[arg(long)]
+    pub param: String,
+    /// First grid value.
+    #[arg(long, allow_hyphen_values = true)]
+    pub from: f64,
+    /// Last grid value (must be above --from).
+    #[arg(long, allow_hyphen_values = true)]
+    pub to: f64,
+    /// Number of grid points, --from and --to included.
+    #[arg(long)]
+    pub steps: usize,
+    /// Fix another parameter, e.g. --set eta=0.1 (repeatable).
+    #[arg(long = "set", value_name = "NAME=VALUE")]
+    pub set: Vec<String>,
+    /// Write DIR/MODEL_PARAM.points.jsonl (resumable: a rerun reuses the points in it).
+    #[arg(long)]
+    pub out: Option<std::path::PathBuf>,
+    /// Print one JSON object.
+    #[arg(long)]
+    pub json: bool,
+    /// No progress bar.
+    #[arg(long)]
+    pub quiet: bool,
+}
+
+impl From<SweepError> for CliError {
+    fn from(e: SweepError) -> Self {
+        match e {
+            SweepError::Io { path, message } => CliError::Io { path, message },
+            e => CliError::Usage(e.to_string()),
+        }
+    }
+}
+
+/// Human-readable table of one curve.
+pub(crate) fn curve_table(r: &CurveResult) -> String {
+    let mut s = format!(
+        "{}: {} from {} to {} ({} points; {} computed, {} reused from the points file)\n",
+        r.curve.label,
+        r.curve.param,
+        r.curve.grid.from,
+        r.curve.grid.to,
+        r.curve.grid.points,
+        r.computed,
+        r.reused
+    );
+    s.push_str(&format!(
+        "{:>10} {:>6} {:>11} {:>11} {:>11} {:>11} {:>10} {:>10} {:>7}  period-2 / failure\n",
+        r.curve.param,
+        "found",
+        "period[s]",
+        "alpha",
+        "speed",
+        "length",
+        "max|mu|",
+        "min re mu",
+        "stable"
+    ));
+    let f = |v: Option<f64>| v.map_or("-".to_string(), |x| format!("{x:.6}"));
+    for p in &r.points {
+        let extra = if let Some(p2) = &p.period2 {
+            if p2.found {
+                format!(
+                    "2-cycle {} (max|mu| {})",
+                    if p2.stable == Some(true) {
+                        "stable"
+                    } else {
+                        "unstable"
+                    },
+                    f(p2.max_multiplier)
+                )
+            } else {
+                format!("no 2-cycle: {}", p2.failure.clone().unwrap_or_default())
+            }
+        } else {
+            p.failure.clone().unwrap_or_default()
+        };
+        s.push_str(&format!(
+            "{:>10.5} {:>6} {:>11} {:>11} {:>11} {:>11} {:>10} {:>10} {:>7}  {}\n",
+            p.value,
+            p.found,
+            f(p.step_period),
+            f(p.alpha),
+            f(p.speed),
+            f(p.step_length),
+            f(p.max_multiplier),
+            f(p.min_real_multiplier),
+            p.stable.map_or("-".into(), |b| b.to_string()),
+            extra
+        ));
+    }
+    if r.doublings.is_empty() {
+        s.push_str("no multiplier crosses -1 between found neighbours\n");
+    }
+    for d in &r.doublings {
+        s.push_str(&format!(
+            "period doubling: a multiplier crosses -1 between {} = {} and {} (interpolated {:.5})\n",
+            r.curve.param, d.between[0], d.between[1], d.at
+        ));
+    }
+    s
+}
+
+fn run_model<M: Walker>(a: &SweepArgs) -> Result<String, CliError> {
+    let grid = Grid::new(a.from, a.to, a.steps)?;
+    // Check the settings and the swept parameter the way --set does.
+    params::<M>(&a.set)?;
+    params::<M>(&[format!("{}={}", a.param, a.from)])?;
+    let settings: Vec<(String, f64)> = a
+        .set
+        .iter()
+        .filter_map(|s| s.split_once('='))
+        .map(|(n, v)| {
+            (
+                n.trim().to_string(),
+                v.trim().parse::<f64>().unwrap_or(f64::NAN),
+            )
+        })
+        .collect();
+    let curve = Curve {
+        label: if a.set.is_empty() {
+            "defaults".into()
+        } else {
+            a.set.join(",")
+        },
+        param: a.param.clone(),
+        grid,
+        settings,
+    };
+    let file = a
+        .out
+        .as_ref()
+        .map(|d| sweep::points_path(d, &format!("{}_{}", M::NAME, a.param)));
+    let rs = sweep::run_curves::<M>(
+        std::slice::from_ref(&curve),
+        &SweepOptions::default(),
+        file.as_deref(),
+        a.quiet,
+        "sweep",
+    )?;
+    let r = &rs[0];
+    if a.json {
+        let out = serde_json::json!({
+            "model": M::NAME,
+            "param": a.param,
+            "grid": r.curve.grid,
+            "points": r.points,
+            "period_doubling": r.doublings,
+            "computed": r.computed,
+            "reused": r.reused,
+            "points_file": file.as_ref().map(|p| p.display().to_string()),
+        });
+        return Ok(serde_json::to_string_pretty(&out).expect("JSON") + "\n");
+    }
+    let mut s = curve_table(r);
+    if let Some(f) = &file {
+        s.push_str(&format!("points: {}\n", f.display()));
+    }
+    Ok(s)
+}
+
+pub fn run(a: &SweepArgs) -> Result<String, CliError> {
+    let stem = model_stem(&a.model)?;
+    with_model!(stem.as_str(), run_model(a))
+}

@@ -1,0 +1,693 @@
+//! Parameter sweeps of period-1 limit cycles by natural continuation.
+//!
+//! A *curve* is one parameter varied on a grid with every other parameter fixed. Along a curve the
+//! period-1 cycle of each grid point is found by Newton ([`find_cycle`]) from the previous point's
+//! fixed point (halving the parameter step up to [`SweepOptions::bisections`] times when that
+//! fails), falling back to [`search_cycle`] from the previous fixed point and then from the model's
+//! `[cycle]` guess. The walk starts at the grid point nearest the parameter's model-file value (where
+//! the guess is meant to be good) and goes up, then down, from there.
+//!
+//! When a period-1 cycle is unstable with a real multiplier at or below [`SweepOptions::flip_near`]
+//! (near -1 or beyond), a period-2 cycle is sought from the end of a perturbed run and from starts
+//! displaced along the flip eigenvector: that is how period doubling shows. [`period_doubling`]
+//! locates the grid intervals where the most negative real multiplier crosses -1.
+//!
+//! Curves are independent and run in parallel (rayon), each sequentially. Every finished point is
+//! appended (and flushed) as one JSON line to a points file; a rerun with the same curve key (model,
+//! parameter, grid, fixed settings, options) reuses the points already there, so an interrupted
+//! sweep keeps its work.
+
+use crate::analysis::{self, find_cycle, search_cycle, CycleError, CycleOptions, CycleResult};
+use crate::hybrid::{self, Outcome};
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use nalgebra::DMatrix;
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+use std::collections::HashMap;
+use std::io::{BufRead, IsTerminal, Write};
+use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+use walker_generated::Walker;
+
+/// A grid of parameter values, `from` to `to` inclusive in `points` equal steps.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Grid {
+    pub from: f64,
+    pub to: f64,
+    /// Number of grid points (1 gives `from` alone).
+    pub points: usize,
+}
+
+/// Why a grid or curve specification is rejected.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum SweepError {
+    #[error("--from {from} must be below --to {to}")]
+    EmptyRange { from: f64, to: f64 },
+    #[error("--steps must be at least 1 (the number of grid points)")]
+    NoPoints,
+    #[error("grid bounds must be finite numbers")]
+    NotFinite,
+    #[error("{0}")]
+    Parameter(String),
+    #[error("{path}: {message}")]
+    Io { path: String, message: String },
+}
+
+impl Grid {
+    /// A checked grid: finite bounds, `from < to` (unless one point), `points >= 1`.
+    pub fn new(from: f64, to: f64, points: usize) -> Result<Self, SweepError> {
+        if !from.is_finite() || !to.is_finite() {
+            return Err(SweepError::NotFinite);
+        }
+        if points == 0 {
+            return Err(SweepError::NoPoints);
+        }
+        if from >= to && !(points == 1 && from == to) {
+            return Err(SweepError::EmptyRange { from, to });
+        }
+        Ok(Self { from, to, points })
+    }
+
+    /// The grid values.
+    pub fn values(&self) -> Vec<f64> {
+        if self.points == 1 {
+            return vec![self.from];
+        }
+        let h = (self.to - self.from) / (self.points - 1) as f64;
+        (0..self.points)
+            .map(|i| {
+                if i + 1 == self.points {
+                    self.to
+                } else {
+                    self.from + h * i as f64
+                }
+            })
+            .collect()
+    }
+}
+
+/// Settings of a sweep.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SweepOptions {
+    pub cycle: CycleOptions,
+    /// Times the parameter step is halved when continuation to a grid point fails.
+    pub bisections: usize,
+    /// A period-2 cycle is sought when the most negative real multiplier is at or below this.
+    pub flip_near: f64,
+    /// Steps of the perturbed run that seeds the period-2 search.
+    pub period2_run: usize,
+}
+
+impl Default for SweepOptions {
+    fn default() -> Self {
+        Self {
+            cycle: CycleOptions::default(),
+            bisections: 3,
+            flip_near: -0.9,
+            period2_run: 60,
+        }
+    }
+}
+
+/// The period-2 check of an unstable point.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Period2 {
+    pub found: bool,
+    pub stable: Option<bool>,
+    pub max_multiplier: Option<f64>,
+    /// Total time and length of the two steps.
+    pub period: Option<f64>,
+    pub length: Option<f64>,
+    /// Descriptor `alpha` at the two heel strikes of the 2-cycle.
+    pub alphas: Option<[f64; 2]>,
+    pub residual: Option<f64>,
+    /// Why no (distinct) 2-cycle was found.
+    pub failure: Option<String>,
+}
+
+/// One grid point of a curve.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct SweepPoint {
+    /// Key of the curve this point belongs to (see [`Curve::key`]).
+    pub curve: String,
+    pub index: usize,
+    pub value: f64,
+    pub found: bool,
+    /// How it was found: `continuation`, `bisection`, `search` or `guess`.
+    pub method: Option<String>,
+    /// Failure kind (`fell_backward`, `fell_forward`, `contact_violation`, `impulse_pulls`,
+    /// `step_limit`, `integrator_failure`, `not_converged`, `no_walking_start`) and its text.
+    pub failure_kind: Option<String>,
+    pub failure: Option<String>,
+    /// The fixed point, as f64 bit patterns (exact when a sweep resumes from it).
+    pub section_bits: Option<Vec<u64>>,
+    pub step_period: Option<f64>,
+    pub step_length: Option<f64>,
+    pub speed: Option<f64>,
+    pub alpha: Option<f64>,
+    /// Multipliers (re, im), largest modulus first.
+    pub multipliers: Vec<[f64; 2]>,
+    pub max_multiplier: Option<f64>,
+    /// Most negative real multiplier (the one a flip bifurcation moves through -1).
+    pub min_real_multiplier: Option<f64>,
+    pub stable: Option<bool>,
+    pub residual: Option<f64>,
+    pub period2: Option<Period2>,
+}
+
+impl SweepPoint {
+    /// The fixed point, if found.
+    pub fn section(&self) -> Option<Vec<f64>> {
+        self.section_bits
+            .as_ref()
+            .map(|b| b.iter().map(|u| f64::from_bits(*u)).collect())
+    }
+}
+
+/// One curve: a parameter over a grid with fixed settings.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Curve {
+    /// Display label, e.g. `eta=0.1`.
+    pub label: String,
+    pub param: String,
+    pub grid: Grid,
+    /// Fixed `NAME=VALUE` settings applied before the swept parameter.
+    pub settings: Vec<(String, f64)>,
+}
+
+impl Curve {
+    /// Identifies the curve in a points file: model, parameter, grid, settings, options.
+    pub fn key(&self, model: &str, opts: &SweepOptions) -> String {
+        let mut s: Vec<String> = self
+            .settings
+            .iter()
+            .map(|(n, v)| format!("{n}={v:e}"))
+            .collect();
+        s.sort();
+        format!(
+            "{model}|{}|{:e}..{:e}/{}|{}|tol={:e},fd={:e},rtol={:e},bis={},flip={:e}",
+            self.param,
+            self.grid.from,
+            self.grid.to,
+            self.grid.points,
+            s.join(","),
+            opts.cycle.tol,
+            opts.cycle.fd_step,
+            opts.cycle.sim.rtol,
+            opts.bisections,
+            opts.flip_near
+        )
+    }
+}
+
+/// The points of one curve in grid order, and how many were computed (not reused from the file).
+#[derive(Clone, Debug, PartialEq)]
+pub struct CurveResult {
+    pub curve: Curve,
+    pub points: Vec<SweepPoint>,
+    pub computed: usize,
+    pub reused: usize,
+    pub doublings: Vec<Crossing>,
+}
+
+/// A grid interval where a multiplier crosses a level.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Crossing {
+    /// The two neighbouring parameter values.
+    pub between: [f64; 2],
+    /// Linear interpolation of the crossing.
+    pub at: f64,
+}
+
+/// Intervals where the most negative real multiplier crosses -1 between found neighbours
+/// (`None` = no cycle or no real multiplier there; such gaps break the comparison).
+pub fn period_doubling(values: &[f64], min_real: &[Option<f64>]) -> Vec<Crossing> {
+    let mut out = Vec::new();
+    for i in 1..values.len().min(min_real.len()) {
+        if let (Some(a), Some(b)) = (min_real[i - 1], min_real[i]) {
+            let (fa, fb) = (a + 1.0, b + 1.0);
+            if fa == 0.0 || fa * fb < 0.0 {
+                let s = if fa == fb { 0.0 } else { fa / (fa - fb) };
+                let (x0, x1) = (values[i - 1], values[i]);
+                out.push(Crossing {
+                    between: [x0, x1],
+                    at: x0 + s * (x1 - x0),
+                });
+            }
+        }
+    }
+    out
+}
+
+/// Failure kind and text of a cycle error.
+pub fn failure_of(e: &CycleError) -> (String, String) {
+    let kind = match e {
+        CycleError::NotConverged { .. } => "not_converged",
+        CycleError::NoWalkingStart { .. } => "no_walking_start",
+        CycleError::Fell(o) => match o {
+            Outcome::Walking => "walking",
+            Outcome::FellBackward { .. } => "fell_backward",
+            Outcome::FellForward { .. } => "fell_forward",
+            Outcome::ContactViolation { .. } => "contact_violation",
+            Outcome::ImpulsePulls { .. } => "impulse_pulls",
+            Outcome::StepLimit { .. } => "step_limit",
+            Outcome::IntegratorFailure { .. } => "integrator_failure",
+        },
+    };
+    (kind.to_string(), e.to_string())
+}
+
+fn min_real(m: &[(f64, f64)]) -> Option<f64> {
+    m.iter()
+        .filter(|(re, im)| im.abs() <= 1e-8 * re.abs().max(1.0))
+        .map(|(re, _)| *re)
+        .min_by(f64::total_cmp)
+}
+
+fn max_mod(m: &[(f64, f64)]) -> Option<f64> {
+    m.iter()
+        .map(|(re, im)| re.hypot(*im))
+        .max_by(f64::total_cmp)
+}
+
+/// Parameters of a curve at `value` of its parameter.
+pub fn curve_params<M: Walker>(curve: &Curve, value: f64) -> Result<M::Params, SweepError> {
+    let mut p = M::Params::default();
+    for (n, v) in &curve.settings {
+        M::set(&mut p, n, *v).map_err(|e| SweepError::Parameter(format!("{n}: {e}")))?;
+    }
+    M::set(&mut p, &curve.param, value)
+        .map_err(|e| SweepError::Parameter(format!("{}: {e}", curve.param)))?;
+    Ok(p)
+}
+
+fn alpha_index<M: Walker>() -> Option<usize> {
+    M::descriptor_names().iter().position(|n| *n == "alpha")
+}
+
+fn to_state<M: Walker>(v: &[f64]) -> M::State {
+    let mut s = M::State::default();
+    s.as_mut().copy_from_slice(v);
+    s
+}
+
+/// Period-2 check around an unstable period-1 fixed point `c`.
+pub fn period2_check<M: Walker>(
+    p: &M::Params,
+    c: &CycleResult<M::State>,
+    opts: &SweepOptions,
+) -> Period2 {
+    let copts = CycleOptions {
+        period: 2,
+        ..opts.cycle
+    };
+    let n = c.section.as_ref().len();
+    let mut starts: Vec<M::State> = Vec::new();
+    // (1) the end of a run from a slightly perturbed start (a stable 2-cycle attracts it).
+    let mut x = c.section;
+    for j in M::DOF..n {
+        x.as_mut()[j] *= 1.0 + 1e-3;
+    }
+    let sim = hybrid::simulate::<M>(p, &x, opts.period2_run, &opts.cycle.sim, false);
+    if sim.outcome.is_walking() {
+        if let Some(r) = sim.steps.last() {
+            starts.push(r.post);
+        }
+    }
+    // (2) displaced along the eigenvector of the most negative real multiplier.
+    if let (Some(lam), Ok(j)) = (
+        min_real(&c.multipliers),
+        analysis::jacobian::<M>(p, &c.section, 1, &opts.cycle.sim, opts.cycle.fd_step),
+    ) {
+        let a = j - DMatrix::<f64>::identity(n, n) * lam;
+        let svd = a.svd(false, true);
+        if let Some(vt) = svd.v_t {
+            let k = svd
+                .singular_values
+                .iter()
+                .enumerate()
+                .min_by(|a, b| a.1.total_cmp(b.1))
+                .map(|(i, _)| i)
+                .unwrap_or(0);
+            let v: Vec<f64> = (0..n).map(|i| vt[(k, i)]).collect();
+            for s in [0.01, -0.01, 0.03, -0.03, 0.1, -0.1] {
+                let mut y = c.section;
+                for i in 0..n {
+                    y.as_mut()[i] += s * v[i];
+                }
+                starts.push(y);
+            }
+        }
+    }
+    let mut last_fail = String::from("no starting state could be formed");
+    for s in &starts {
+        match find_cycle::<M>(p, s, &copts) {
+            Ok(c2) => {
+                // Distinct from the period-1 cycle?
+                let d = c2
+                    .section
+                    .as_ref()
+                    .iter()
+                    .zip(c.section.as_ref())
+                    .fold(0.0_f64, |m, (a, b)| m.max((a - b).abs()));
+                if d < 1e-6 {
+                    last_fail = "Newton on P^2 returned the period-1 cycle".into();
+                    continue;
+                }
+                let ai = alpha_index::<M>();
+                let a0 = ai.map(|i| c2.descriptors[i]);
+                let a1 = match hybrid::step::<M>(p, &c2.section, &opts.cycle.sim) {
+                    hybrid::StepOutcome::Strike { post, .. } => {
+                        match hybrid::step::<M>(p, &post, &opts.cycle.sim) {
+                            hybrid::StepOutcome::Strike { pre, .. } => ai.map(|i| {
+                                let mut d = vec![0.0; M::descriptor_names().len()];
+                                M::descriptors(p, &pre, &mut d);
+                                d[i]
+                            }),
+                            _ => None,
+                        }
+                    }
+                    _ => None,
+                };
+                return Period2 {
+                    found: true,
+                    stable: Some(c2.stable),
+                    max_multiplier: max_mod(&c2.multipliers),
+                    period: Some(c2.step_period),
+                    length: Some(c2.step_length),
+                    alphas: a0.zip(a1).map(|(a, b)| [a, b]),
+                    residual: Some(c2.residual),
+                    failure: None,
+                };
+            }
+            Err(e) => last_fail = e.to_string(),
+        }
+    }
+    Period2 {
+        found: false,
+        stable: None,
+        max_multiplier: None,
+        period: None,
+        length: None,
+        alphas: None,
+        residual: None,
+        failure: Some(last_fail),
+    }
+}
+
+/// A point record from a found cycle.
+fn found_point<M: Walker>(
+    key: &str,
+    index: usize,
+    value: f64,
+    method: &str,
+    p: &M::Params,
+    c: &CycleResult<M::State>,
+    opts: &SweepOptions,
+) -> SweepPoint {
+    let mr = min_real(&c.multipliers);
+    let period2 = if !c.stable && mr.is_some_and(|m| m <= opts.flip_near) {
+        Some(period2_check::<M>(p, c, opts))
+    } else {
+        None
+    };
+    SweepPoint {
+        curve: key.to_string(),
+        index,
+        value,
+        found: true,
+        method: Some(method.to_string()),
+        failure_kind: None,
+        failure: None,
+        section_bits: Some(c.section.as_ref().iter().map(|v| v.to_bits()).collect()),
+        step_period: Some(c.step_period),
+        step_length: Some(c.step_length),
+        speed: Some(c.speed),
+        alpha: alpha_index::<M>().map(|i| c.descriptors[i]),
+        multipliers: c.multipliers.iter().map(|(a, b)| [*a, *b]).collect(),
+        max_multiplier: max_mod(&c.multipliers),
+        min_real_multiplier: mr,
+        stable: Some(c.stable),
+        residual: Some(c.residual),
+        period2,
+    }
+}
+
+/// Continuation from a fixed point `x` at `v0` to `v1`, halving the step up to `depth` times.
+fn continue_to<M: Walker>(
+    curve: &Curve,
+    x: &M::State,
+    v0: f64,
+    v1: f64,
+    depth: usize,
+    opts: &CycleOptions,
+) -> Result<(CycleResult<M::State>, bool), CycleError> {
+    let p1 = curve_params::<M>(curve, v1).map_err(|_| CycleError::NoWalkingStart { tried: 0 })?;
+    match find_cycle::<M>(&p1, x, opts) {
+        Ok(c) => Ok((c, false)),
+        Err(e) if depth == 0 => Err(e),
+        Err(_) => {
+            let vm = 0.5 * (v0 + v1);
+            let (cm, _) = continue_to::<M>(curve, x, v0, vm, depth - 1, opts)?;
+            let (c, _) = continue_to::<M>(curve, &cm.section, vm, v1, depth - 1, opts)?;
+            Ok((c, true))
+        }
+    }
+}
+
+/// Solves one grid point from the previous fixed point (if any).
+fn solve_point<M: Walker>(
+    curve: &Curve,
+    key: &str,
+    index: usize,
+    value: f64,
+    prev: Option<(f64, M::State)>,
+    opts: &SweepOptions,
+) -> SweepPoint {
+    let p = match curve_params::<M>(curve, value) {
+        Ok(p) => p,
+        Err(e) => return failed_point(key, index, value, "bad_parameter", &e.to_string()),
+    };
+    let mut first_err: Option<CycleError> = None;
+    if let Some((v0, x)) = prev {
+        match continue_to::<M>(curve, &x, v0, value, opts.bisections, &opts.cycle) {
+            Ok((c, bis)) => {
+                let m = if bis { "bisection" } else { "continuation" };
+                return found_point::<M>(key, index, value, m, &p, &c, opts);
+            }
+            Err(e) => first_err = Some(e),
+        }
+        match search_cycle::<M>(&p, &x, &opts.cycle) {
+            Ok(c) => return found_point::<M>(key, index, value, "search", &p, &c, opts),
+            Err(e) => {
+                first_err.get_or_insert(e);
+            }
+        }
+    }
+    if let Some(g) = M::guess() {
+        match search_cycle::<M>(&p, &g, &opts.cycle) {
+            Ok(c) => return found_point::<M>(key, index, value, "guess", &p, &c, opts),
+            Err(e) => {
+                first_err.get_or_insert(e);
+            }
+        }
+    }
+    let e = first_err.unwrap_or(CycleError::NoWalkingStart { tried: 0 });
+    let (kind, text) = failure_of(&e);
+    failed_point(key, index, value, &kind, &text)
+}
+
+fn failed_point(key: &str, index: usize, value: f64, kind: &str, text: &str) -> SweepPoint {
+    SweepPoint {
+        curve: key.to_string(),
+        index,
+        value,
+        found: false,
+        method: None,
+        failure_kind: Some(kind.to_string()),
+        failure: Some(text.to_string()),
+        section_bits: None,
+        step_period: None,
+        step_length: None,
+        speed: None,
+        alpha: None,
+        multipliers: Vec::new(),
+        max_multiplier: None,
+        min_real_multiplier: None,
+        stable: None,
+        residual: None,
+        period2: None,
+    }
+}
+
+/// An append-only points file shared by the curves of one sweep.
+pub struct PointsFile {
+    path: PathBuf,
+    file: Mutex<std::fs::File>,
+    /// Points already in the file, by curve key and index.
+    existing: HashMap<(String, usize), SweepPoint>,
+}
+
+impl PointsFile {
+    /// Opens (creating) `path` and reads the points already in it; unreadable lines are skipped.
+    pub fn open(path: &Path) -> Result<Self, SweepError> {
+        let io = |e: std::io::Error| SweepError::Io {
+            path: path.display().to_string(),
+            message: e.to_string(),
+        };
+        if let Some(d) = path.parent() {
+            if !d.as_os_str().is_empty() {
+                std::fs::create_dir_all(d).map_err(io)?;
+            }
+        }
+        let mut existing = HashMap::new();
+        if path.exists() {
+            let f = std::fs::File::open(path).map_err(io)?;
+            for line in std::io::BufReader::new(f).lines() {
+                let line = line.map_err(io)?;
+                if let Ok(pt) = serde_json::from_str::<SweepPoint>(&line) {
+                    existing.insert((pt.curve.clone(), pt.index), pt);
+                }
+            }
+        }
+        let file = std::fs::OpenOptions::new()
+            .create(true)
+            .append(true)
+            .open(path)
+            .map_err(io)?;
+        Ok(Self {
+            path: path.to_path_buf(),
+            file: Mutex::new(file),
+            existing,
+        })
+    }
+
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+
+    fn get(&self, key: &str, index: usize, value: f64) -> Option<SweepPoint> {
+        self.existing
+            .get(&(key.to_string(), index))
+            .filter(|p| p.value == value)
+            .cloned()
+    }
+
+    fn append(&self, p: &SweepPoint) -> Result<(), SweepError> {
+        let line = serde_json::to_string(p).expect("JSON of a point");
+        let mut f = self.file.lock().unwrap_or_else(|e| e.into_inner());
+        writeln!(f, "{line}")
+            .and_then(|_| f.flush())
+            .map_err(|e| SweepError::Io {
+                path: self.path.display().to_string(),
+                message: e.to_string(),
+            })
+    }
+}
+
+/// The order in which a curve's grid is walked: from the point nearest `start` up, then down.
+fn walk_order(values: &[f64], start: f64) -> Vec<(usize, Option<usize>)> {
+    let s = values
+        .iter()
+        .enumerate()
+        .min_by(|a, b| (a.1 - start).abs().total_cmp(&(b.1 - start).abs()))
+        .map(|(i, _)| i)
+        .unwrap_or(0);
+    let mut o = vec![(s, None)];
+    for i in s + 1..values.len() {
+        o.push((i, Some(i - 1)));
+    }
+    for i in (0..s).rev() {
+        o.push((i, Some(i + 1)));
+    }
+    o
+}
+
+/// Runs one curve sequentially.
+pub fn run_curve<M: Walker>(
+    curve: &Curve,
+    opts: &SweepOptions,
+    store: Option<&PointsFile>,
+    progress: &ProgressBar,
+) -> Result<CurveResult, SweepError> {
+    curve_params::<M>(curve, curve.grid.from)?;
+    let key = curve.key(M::NAME, opts);
+    let values = curve.grid.values();
+    let start = M::get(&M::Params::default(), &curve.param).unwrap_or(curve.grid.from);
+    let mut points: Vec<Option<SweepPoint>> = vec![None; values.len()];
+    let (mut computed, mut reused) = (0, 0);
+    for (i, from) in walk_order(&values, start) {
+        let prev = from.and_then(|j| {
+            points[j]
+                .as_ref()
+                .and_then(|p| p.section().map(|s| (p.value, to_state::<M>(&s))))
+        });
+        let pt = match store.and_then(|s| s.get(&key, i, values[i])) {
+            Some(pt) => {
+                reused += 1;
+                pt
+            }
+            None => {
+                let pt = solve_point::<M>(curve, &key, i, values[i], prev, opts);
+                computed += 1;
+                if let Some(s) = store {
+                    s.append(&pt)?;
+                }
+                pt
+            }
+        };
+        progress.inc(1);
+        points[i] = Some(pt);
+    }
+    let points: Vec<SweepPoint> = points.into_iter().flatten().collect();
+    let mr: Vec<Option<f64>> = points.iter().map(|p| p.min_real_multiplier).collect();
+    let doublings = period_doubling(&values, &mr);
+    Ok(CurveResult {
+        curve: curve.clone(),
+        points,
+        computed,
+        reused,
+        doublings,
+    })
+}
+
+/// A progress bar on stderr, hidden when stderr is not a terminal or when `quiet`.
+pub fn progress_bar(total: u64, quiet: bool, what: &str) -> ProgressBar {
+    let target = if quiet || !std::io::stderr().is_terminal() {
+        ProgressDrawTarget::hidden()
+    } else {
+        ProgressDrawTarget::stderr()
+    };
+    let pb = ProgressBar::with_draw_target(Some(total), target);
+    if let Ok(style) =
+        ProgressStyle::with_template("{msg} [{bar:30}] {pos}/{len} points ({elapsed})")
+    {
+        pb.set_style(style.progress_chars("=> "));
+    }
+    pb.set_message(what.to_string());
+    pb
+}
+
+/// Runs independent curves in parallel; the points file (if any) is `dir/name.points.jsonl`.
+pub fn run_curves<M: Walker>(
+    curves: &[Curve],
+    opts: &SweepOptions,
+    points_file: Option<&Path>,
+    quiet: bool,
+    what: &str,
+) -> Result<Vec<CurveResult>, SweepError> {
+    let store = points_file.map(PointsFile::open).transpose()?;
+    let total: usize = curves.iter().map(|c| c.grid.points).sum();
+    let pb = progress_bar(total as u64, quiet, what);
+    let r: Result<Vec<CurveResult>, SweepError> = curves
+        .par_iter()
+        .map(|c| run_curve::<M>(c, opts, store.as_ref(), &pb))
+        .collect();
+    pb.finish_and_clear();
+    r
+}
+
+/// The points file of sweep `name` in `dir`.
+pub fn points_path(dir: &Path, name: &str) -> PathBuf {
+    dir.join(format!("{name}.points.jsonl"))
+}
