@@ -5,7 +5,9 @@ mod cycle;
 mod derive_cmd;
 mod error;
 mod models;
+mod reproduce;
 mod simulate;
+mod surface;
 mod sweep;
 
 pub use error::CliError;
@@ -31,6 +33,10 @@ pub enum Command {
     Cycle(cycle::CycleArgs),
     /// Sweep one parameter: period-1 cycles by continuation, stability, period-2 checks.
     Sweep(sweep::SweepArgs),
+    /// The energy-loss coefficient eps over I and nu (the paper's Fig. 9) as a heatmap.
+    Surface(surface::SurfaceArgs),
+    /// Reproduce the crossed-frames paper's figures 6, 7, 9, 10, 11 and write a report.
+    Reproduce(reproduce::ReproduceArgs),
 }
 
 /// Runs the command line; errors go to stderr with exit code 2 (usage) or 1 (failure).
@@ -41,6 +47,8 @@ pub fn main() -> std::process::ExitCode {
         Command::Simulate(a) => simulate::run(&a),
         Command::Cycle(a) => cycle::run(&a),
         Command::Sweep(a) => sweep::run(&a),
+        Command::Surface(a) => surface::run(&a),
+        Command::Reproduce(a) => reproduce::run(&a),
     };
     match result {
         Ok(out) => {

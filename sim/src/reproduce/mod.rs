@@ -1,1 +1,742 @@
-//! Reproduction of the paper's figures.
+//! Reproduction of the figures of F. Asano's crossed-frames walker paper (section IV) and a report
+//! that checks each of its claims against what the generated model computes.
+//!
+//! Every figure is written with [`write_figure`] (SVG, PNG, CSV, JSON); each `figN` function returns
+//! the Markdown section of the report for its figure. Nothing here tunes the model to the paper:
+//! where the model disagrees, the report says so with numbers.
+
+use crate::analysis::{find_cycle, CycleOptions};
+use crate::hybrid::{self, Options};
+use crate::plot::{write_figure, Chart, Figure, Heatmap, Panel, PlotError, Series, SeriesStyle};
+use crate::sweep::{self, Curve, CurveResult, Grid, SweepError, SweepOptions, SweepPoint};
+use std::fmt::Write as _;
+use std::path::Path;
+use walker_generated::crossed_frames::{self as cf, Model};
+use walker_generated::Walker;
+
+/// Why a reproduction step failed (a failed gait is a finding, not an error).
+#[derive(Debug, thiserror::Error)]
+pub enum ReproduceError {
+    #[error(transparent)]
+    Plot(#[from] PlotError),
+    #[error(transparent)]
+    Sweep(#[from] SweepError),
+    #[error("{path}: {message}")]
+    Io { path: String, message: String },
+    #[error("{0}")]
+    Model(String),
+}
+
+/// Settings of a reproduction run.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub struct ReproduceOptions {
+    /// Coarse grids and short runs (CI and tests).
+    pub quick: bool,
+    /// No progress bars.
+    pub quiet: bool,
+}
+
+/// The three eta values of Figs. 10 and 11 (the paper does not name them; 0.1 is mentioned in its
+/// text and 0.2 is Fig. 7's).
+pub const ETAS: [f64; 3] = [0.1, 0.2, 0.3];
+
+fn fmt(v: Option<f64>) -> String {
+    v.map_or("-".into(), |x| format!("{x:.4}"))
+}
+
+/// Trend of `y` against `x` over the finite pairs: "increasing", "decreasing" or a description.
+pub fn trend(x: &[f64], y: &[Option<f64>]) -> String {
+    let pts: Vec<(f64, f64)> = x
+        .iter()
+        .zip(y)
+        .filter_map(|(a, b)| b.filter(|v| v.is_finite()).map(|v| (*a, v)))
+        .collect();
+    if pts.len() < 2 {
+        return "too few points".into();
+    }
+    let up = pts.windows(2).filter(|w| w[1].1 > w[0].1).count();
+    let down = pts.windows(2).filter(|w| w[1].1 < w[0].1).count();
+    let (f, l) = (pts[0], pts[pts.len() - 1]);
+    let ends = format!("{:.4} at {:.3} -> {:.4} at {:.3}", f.1, f.0, l.1, l.0);
+    if down == 0 {
+        format!("monotonically increasing ({ends})")
+    } else if up == 0 {
+        format!("monotonically decreasing ({ends})")
+    } else {
+        let (imin, min) = pts
+            .iter()
+            .enumerate()
+            .min_by(|a, b| a.1 .1.total_cmp(&b.1 .1))
+            .map(|(i, p)| (i, *p))
+            .unwrap_or((0, f));
+        let (imax, max) = pts
+            .iter()
+            .enumerate()
+            .max_by(|a, b| a.1 .1.total_cmp(&b.1 .1))
+            .map(|(i, p)| (i, *p))
+            .unwrap_or((0, f));
+        let _ = (imin, imax);
+        format!(
+            "not monotonic ({up} rises, {down} falls; {ends}; min {:.4} at {:.3}, max {:.4} at {:.3})",
+            min.1, min.0, max.1, max.0
+        )
+    }
+}
+
+fn split_stable(
+    label: &str,
+    pts: &[SweepPoint],
+    f: impl Fn(&SweepPoint) -> Option<f64>,
+) -> Vec<Series> {
+    let x: Vec<f64> = pts.iter().map(|p| p.value).collect();
+    let pick = |want: bool| -> Vec<f64> {
+        pts.iter()
+            .map(|p| {
+                if p.stable == Some(want) {
+                    f(p).unwrap_or(f64::NAN)
+                } else {
+                    f64::NAN
+                }
+            })
+            .collect()
+    };
+    vec![
+        Series {
+            label: format!("{label} stable"),
+            x: x.clone(),
+            y: pick(true),
+            style: SeriesStyle::Points,
+        },
+        Series {
+            label: format!("{label} unstable"),
+            x,
+            y: pick(false),
+            style: SeriesStyle::HollowPoints,
+        },
+    ]
+}
+
+fn descriptor_figure(
+    name: &str,
+    title: &str,
+    x_label: &str,
+    curves: &[CurveResult],
+    with_length: bool,
+) -> Figure {
+    type Getter = fn(&SweepPoint) -> Option<f64>;
+    let mut panels: Vec<(&str, &str, Getter)> = vec![
+        ("(a) step period", "step period [s]", |p| p.step_period),
+        ("(b) half inter-leg angle at impact", "alpha [rad]", |p| {
+            p.alpha
+        }),
+        ("(c) walking speed", "speed [m/s]", |p| p.speed),
+    ];
+    if with_length {
+        panels.push(("(d) step length", "step length [m]", |p| p.step_length));
+    }
+    panels.push((
+        "largest |multiplier| (stable below 1)",
+        "max |multiplier|",
+        |p| p.max_multiplier,
+    ));
+    Figure {
+        name: name.into(),
+        title: title.into(),
+        chart: Chart::Panels(
+            panels
+                .into_iter()
+                .map(|(t, y, f)| Panel {
+                    title: t.into(),
+                    x_label: x_label.into(),
+                    y_label: y.into(),
+                    series: curves
+                        .iter()
+                        .flat_map(|c| split_stable(&c.curve.label, &c.points, f))
+                        .collect(),
+                })
+                .collect(),
+        ),
+    }
+}
+
+fn curve_report(s: &mut String, c: &CurveResult, param: &str) {
+    let x: Vec<f64> = c.points.iter().map(|p| p.value).collect();
+    let found = c.points.iter().filter(|p| p.found).count();
+    let stable: Vec<f64> = c
+        .points
+        .iter()
+        .filter(|p| p.stable == Some(true))
+        .map(|p| p.value)
+        .collect();
+    let _ = writeln!(
+        s,
+        "\n**{}** ({} points: {} cycles found, {} stable{}; {} computed, {} reused)",
+        c.curve.label,
+        c.points.len(),
+        found,
+        stable.len(),
+        if stable.is_empty() {
+            String::new()
+        } else {
+            format!(" at {param} = {stable:?}")
+        },
+        c.computed,
+        c.reused
+    );
+    let col = |f: fn(&SweepPoint) -> Option<f64>| c.points.iter().map(f).collect::<Vec<_>>();
+    let _ = writeln!(s, "- step period: {}", trend(&x, &col(|p| p.step_period)));
+    let _ = writeln!(s, "- alpha: {}", trend(&x, &col(|p| p.alpha)));
+    let _ = writeln!(s, "- speed: {}", trend(&x, &col(|p| p.speed)));
+    let _ = writeln!(s, "- step length: {}", trend(&x, &col(|p| p.step_length)));
+    let _ = writeln!(
+        s,
+        "- max |multiplier|: {}",
+        trend(&x, &col(|p| p.max_multiplier))
+    );
+    if c.doublings.is_empty() {
+        let _ = writeln!(
+            s,
+            "- no real multiplier crosses -1 between found neighbours"
+        );
+    }
+    for d in &c.doublings {
+        let _ = writeln!(
+            s,
+            "- period doubling: a multiplier crosses -1 between {param} = {} and {} (at about {:.4})",
+            d.between[0], d.between[1], d.at
+        );
+    }
+    let p2: Vec<String> = c
+        .points
+        .iter()
+        .filter_map(|p| p.period2.as_ref().map(|q| (p.value, q)))
+        .filter(|(_, q)| q.found)
+        .map(|(v, q)| {
+            format!(
+                "{param} = {v:.3}: {} 2-cycle, max |mu| {}, alphas {:?}",
+                if q.stable == Some(true) {
+                    "stable"
+                } else {
+                    "unstable"
+                },
+                fmt(q.max_multiplier),
+                q.alphas
+            )
+        })
+        .collect();
+    let tried = c.points.iter().filter(|p| p.period2.is_some()).count();
+    let _ = writeln!(
+        s,
+        "- period-2 check at {tried} points with a multiplier <= -0.9: {}",
+        if p2.is_empty() {
+            "no distinct 2-cycle found".to_string()
+        } else {
+            p2.join("; ")
+        }
+    );
+    for p in c.points.iter().filter(|p| !p.found) {
+        let _ = writeln!(
+            s,
+            "- no cycle at {param} = {:.3}: {} ({})",
+            p.value,
+            p.failure.clone().unwrap_or_default(),
+            p.failure_kind.clone().unwrap_or_default()
+        );
+    }
+}
+
+fn sweep_table(s: &mut String, c: &CurveResult, param: &str) {
+    let _ = writeln!(
+        s,
+        "\n| {param} | T [s] | alpha [rad] | speed [m/s] | length [m] | max abs mu | min real mu | stable |\n|---|---|---|---|---|---|---|---|"
+    );
+    for p in &c.points {
+        let _ = writeln!(
+            s,
+            "| {:.3} | {} | {} | {} | {} | {} | {} | {} |",
+            p.value,
+            fmt(p.step_period),
+            fmt(p.alpha),
+            fmt(p.speed),
+            fmt(p.step_length),
+            fmt(p.max_multiplier),
+            fmt(p.min_real_multiplier),
+            p.stable.map_or_else(
+                || p.failure_kind.clone().unwrap_or("-".into()),
+                |b| b.to_string()
+            )
+        );
+    }
+}
+
+fn curves(param: &str, grid: Grid, fixed: (&str, f64)) -> Vec<Curve> {
+    ETAS.iter()
+        .map(|&e| Curve {
+            label: format!("eta={e}"),
+            param: param.into(),
+            grid,
+            settings: vec![("eta".into(), e), (fixed.0.into(), fixed.1)],
+        })
+        .collect()
+}
+
+/// Fig. 10: step period, alpha, speed against r for three eta, slope 0.3 rad.
+pub fn fig10(out: &Path, o: &ReproduceOptions) -> Result<String, ReproduceError> {
+    let grid = if o.quick {
+        Grid::new(0.2, 1.0, 3)?
+    } else {
+        Grid::new(0.05, 1.0, 20)?
+    };
+    let cs = curves("r", grid, ("phi", 0.3));
+    let rs = sweep::run_curves::<Model>(
+        &cs,
+        &SweepOptions::default(),
+        Some(&sweep::points_path(out, "fig10")),
+        o.quiet,
+        "fig10",
+    )?;
+    let fig = descriptor_figure(
+        "fig10",
+        "Fig. 10: gait descriptors vs r, slope 0.30 rad, eta = 0.1, 0.2, 0.3 N m s/rad (the paper does not name its three eta values); filled = stable, hollow = unstable",
+        "r [m]",
+        &rs,
+        false,
+    );
+    write_figure(&fig, out)?;
+    let mut s = String::from(
+        "## Fig. 10: gait descriptors against r (slope 0.30 rad)\n\nFiles: `fig10.svg`, `fig10.png`, `fig10.csv`, `fig10.json`; points `fig10.points.jsonl`. \
+         The paper's three eta values are not named; eta = 0.1, 0.2, 0.3 are used.\n",
+    );
+    for c in &rs {
+        curve_report(&mut s, c, "r");
+    }
+    for c in &rs {
+        let _ = writeln!(s, "\n{}:", c.curve.label);
+        sweep_table(&mut s, c, "r");
+    }
+    // Claim: eta = 0.1 has no stable gait for r >= 0.9.
+    if let Some(c) = rs.iter().find(|c| c.curve.label == "eta=0.1") {
+        let hi: Vec<&SweepPoint> = c.points.iter().filter(|p| p.value >= 0.9 - 1e-9).collect();
+        let lo: Vec<&SweepPoint> = c.points.iter().filter(|p| p.value < 0.9 - 1e-9).collect();
+        let _ = writeln!(
+            s,
+            "\nClaim \"eta = 0.10: no stable gait for r >= 0.90\": at r >= 0.9, {} of {} points have a cycle, {} stable; below 0.9, {} of {} stable.",
+            hi.iter().filter(|p| p.found).count(),
+            hi.len(),
+            hi.iter().filter(|p| p.stable == Some(true)).count(),
+            lo.iter().filter(|p| p.stable == Some(true)).count(),
+            lo.len()
+        );
+    }
+    Ok(s)
+}
+
+/// Fig. 11: the same against the slope at r = 0.3.
+pub fn fig11(out: &Path, o: &ReproduceOptions) -> Result<String, ReproduceError> {
+    let grid = if o.quick {
+        Grid::new(0.1, 0.5, 3)?
+    } else {
+        Grid::new(0.05, 0.5, 10)?
+    };
+    let cs = curves("phi", grid, ("r", 0.3));
+    let rs = sweep::run_curves::<Model>(
+        &cs,
+        &SweepOptions::default(),
+        Some(&sweep::points_path(out, "fig11")),
+        o.quiet,
+        "fig11",
+    )?;
+    let fig = descriptor_figure(
+        "fig11",
+        "Fig. 11: gait descriptors vs slope, r = 0.30 m, eta = 0.1, 0.2, 0.3 N m s/rad (not named in the paper); filled = stable, hollow = unstable",
+        "slope phi [rad]",
+        &rs,
+        true,
+    );
+    write_figure(&fig, out)?;
+    let mut s = String::from(
+        "## Fig. 11: gait descriptors against the slope (r = 0.30 m)\n\nFiles: `fig11.svg`, `fig11.png`, `fig11.csv`, `fig11.json`; points `fig11.points.jsonl`.\n",
+    );
+    for c in &rs {
+        curve_report(&mut s, c, "phi");
+    }
+    for c in &rs {
+        let _ = writeln!(s, "\n{}:", c.curve.label);
+        sweep_table(&mut s, c, "phi");
+    }
+    Ok(s)
+}
+
+/// The default period-1 cycle (eta 0.2, phi 0.3, r 0.3) from the model's guess.
+pub fn default_cycle() -> Result<crate::analysis::CycleResult<cf::State>, ReproduceError> {
+    let g = Model::guess().ok_or_else(|| ReproduceError::Model("no [cycle] guess".into()))?;
+    find_cycle::<Model>(&cf::Params::default(), &g, &CycleOptions::default())
+        .map_err(|e| ReproduceError::Model(format!("default cycle: {e}")))
+}
+
+/// Fig. 9: eps over I (= m r^2, via r) and nu in [0, 1] at `alpha` (default: the default cycle's).
+pub fn fig9(
+    out: &Path,
+    o: &ReproduceOptions,
+    alpha: Option<f64>,
+) -> Result<String, ReproduceError> {
+    let (alpha, nu_cycle, src) = match alpha {
+        Some(a) => (a, None, "given on the command line".to_string()),
+        None => {
+            let c = default_cycle()?;
+            let sim = hybrid::simulate::<Model>(
+                &cf::Params::default(),
+                &c.section,
+                1,
+                &Options::default(),
+                false,
+            );
+            let nu = sim.steps.first().map(|r| r.nu);
+            (
+                c.descriptors[0],
+                nu,
+                "of the default period-1 cycle (eta 0.2, phi 0.3, r 0.3)".to_string(),
+            )
+        }
+    };
+    let n = if o.quick { 11 } else { 51 };
+    let p0 = cf::Params::default();
+    let is: Vec<f64> = (0..n).map(|i| i as f64 / (n - 1) as f64).collect();
+    let nus = is.clone();
+    let eps_at = |i: f64, nu: f64| {
+        let mut p = p0;
+        p.r = (i / p.m).sqrt();
+        cf::energy_loss(&p, &[alpha], nu)
+    };
+    let z: Vec<Vec<f64>> = nus
+        .iter()
+        .map(|&nu| is.iter().map(|&i| eps_at(i, nu)).collect())
+        .collect();
+    let fig = Figure {
+        name: "fig9".into(),
+        title: format!(
+            "Fig. 9: energy-loss coefficient eps (eq. 20) vs I = m r^2 and nu, alpha = {alpha:.5} rad ({src}), m = 1 kg, l = 1 m"
+        ),
+        chart: Chart::Heatmap(Heatmap {
+            title: String::new(),
+            x_label: "I [kg m^2]".into(),
+            y_label: "nu = theta2'/theta1' before impact".into(),
+            z_label: "eps = K+/K-".into(),
+            x: is.clone(),
+            y: nus.clone(),
+            z,
+        }),
+    };
+    write_figure(&fig, out)?;
+    let c2 = (2.0 * alpha).cos().powi(2);
+    let range = |i: f64| {
+        let v: Vec<f64> = nus.iter().map(|&nu| eps_at(i, nu)).collect();
+        let lo = v.iter().copied().fold(f64::INFINITY, f64::min);
+        let hi = v.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        (lo, hi)
+    };
+    let mut s = format!(
+        "## Fig. 9: energy-loss coefficient over I and nu\n\nFiles: `fig9.svg`, `fig9.png`, `fig9.csv`, `fig9.json`. \
+         alpha = {alpha:.6} rad ({src}); I = m r^2 with m = 1 kg (the paper gives no m), l = 1 m; grid {n} x {n} on [0, 1]^2.\n\n"
+    );
+    let (l0, h0) = range(0.0);
+    let _ = writeln!(
+        s,
+        "- I = 0: eps ranges over [{l0:.6}, {h0:.6}] for nu in [0, 1]; cos^2(2 alpha) = {c2:.6} (claim: eps(I=0) = cos^2(2 alpha), independent of nu)."
+    );
+    for i in [0.09, 0.25, 0.5, 1.0] {
+        let (l, h) = range(i);
+        let _ = writeln!(
+            s,
+            "- I = {i}: eps over nu in [0, 1] spans [{l:.4}, {h:.4}] (width {:.4}); eps(nu=0) = {:.4}, eps(nu=1) = {:.4}",
+            h - l,
+            eps_at(i, 0.0),
+            eps_at(i, 1.0)
+        );
+    }
+    let at1: Vec<f64> = is.iter().map(|&i| eps_at(i, 1.0)).collect();
+    let maxrow: Vec<f64> = is
+        .iter()
+        .map(|&i| nus.iter().map(|&nu| eps_at(i, nu)).fold(f64::MIN, f64::max))
+        .collect();
+    let argmax_is_nu1 = is
+        .iter()
+        .zip(at1.iter().zip(&maxrow))
+        .filter(|(_, (a, m))| (**a - **m).abs() <= 1e-12)
+        .count();
+    let _ = writeln!(
+        s,
+        "- eps at nu = 1 is the largest over nu for {argmax_is_nu1} of {n} I values (claim: eps almost maximal around nu = 1 regardless of I)."
+    );
+    if let Some(nu) = nu_cycle {
+        let _ = writeln!(
+            s,
+            "- The default cycle itself has nu = {nu:.4} just before impact (the paper argues 0 < nu < 1) and eps = {:.4} at I = 0.09.",
+            eps_at(0.09, nu)
+        );
+    }
+    Ok(s)
+}
+
+/// A time-history figure (theta1, theta2, rates, energy) and the run's report lines.
+fn history(
+    out: &Path,
+    name: &str,
+    title: &str,
+    p: &cf::Params,
+    x0: &cf::State,
+    steps: usize,
+) -> Result<(String, hybrid::Simulation<cf::State>), ReproduceError> {
+    let sim = hybrid::simulate::<Model>(p, x0, steps, &Options::default(), true);
+    let tr = sim.trajectory.clone().unwrap_or_default();
+    let t: Vec<f64> = tr.iter().map(|(t, _, _)| *t).collect();
+    let col = |k: usize| tr.iter().map(|(_, x, _)| x.as_ref()[k]).collect::<Vec<_>>();
+    let line = |label: &str, y: Vec<f64>| Series {
+        label: label.into(),
+        x: t.clone(),
+        y,
+        style: SeriesStyle::Line,
+    };
+    let fig = Figure {
+        name: name.into(),
+        title: title.into(),
+        chart: Chart::Panels(vec![
+            Panel {
+                title: "(a) angles".into(),
+                x_label: "time [s]".into(),
+                y_label: "angle [rad]".into(),
+                series: vec![line("theta1", col(0)), line("theta2", col(1))],
+            },
+            Panel {
+                title: "(b) angular velocities".into(),
+                x_label: "time [s]".into(),
+                y_label: "rate [rad/s]".into(),
+                series: vec![line("theta1_dot", col(2)), line("theta2_dot", col(3))],
+            },
+            Panel {
+                title: "(c) total mechanical energy".into(),
+                x_label: "time [s]".into(),
+                y_label: "E [J]".into(),
+                series: vec![line("E", tr.iter().map(|(_, _, e)| *e).collect())],
+            },
+        ]),
+    };
+    write_figure(&fig, out)?;
+    let mut s = String::new();
+    let k = sim.steps.len();
+    let _ = writeln!(
+        s,
+        "- {k} of {steps} steps completed; outcome: {}",
+        sim.outcome
+    );
+    if k > 0 {
+        let a: Vec<f64> = sim.steps.iter().map(|r| r.descriptors[0]).collect();
+        let show: Vec<String> = a
+            .iter()
+            .enumerate()
+            .filter(|(i, _)| *i < 4 || *i + 3 >= k)
+            .map(|(i, v)| format!("{}:{v:.4}", i + 1))
+            .collect();
+        let _ = writeln!(s, "- alpha at impact by step: {}", show.join(", "));
+        let e: Vec<String> = sim
+            .steps
+            .iter()
+            .enumerate()
+            .filter(|(i, _)| *i < 3 || *i + 2 >= k)
+            .map(|(i, r)| format!("{}:{:.4}->{:.4}", i + 1, r.energy_before, r.energy_after))
+            .collect();
+        let _ = writeln!(
+            s,
+            "- energy before->after impact by step [J]: {}",
+            e.join(", ")
+        );
+        let last = &sim.steps[k - 1];
+        let _ = writeln!(
+            s,
+            "- last step: period {:.4} s, length {:.4} m, speed {:.4} m/s, nu {:.4}, eps {:.4}",
+            last.step_period, last.step_length, last.speed, last.nu, last.eps
+        );
+    }
+    // Energy during stance phases: largest rise between consecutive samples of one stance.
+    let mut max_rise = 0.0_f64;
+    let mut max_span = 0.0_f64;
+    let mut start_e = f64::NAN;
+    for w in tr.windows(2) {
+        if w[1].0 == w[0].0 {
+            start_e = f64::NAN; // impact: a new stance phase
+            continue;
+        }
+        if start_e.is_nan() {
+            start_e = w[0].2;
+        }
+        max_rise = max_rise.max(w[1].2 - w[0].2);
+        max_span = max_span.max((w[1].2 - start_e).abs());
+    }
+    let _ = writeln!(
+        s,
+        "- during stance phases: largest energy rise between samples {max_rise:.3e} J; largest change within one stance {max_span:.3e} J"
+    );
+    Ok((s, sim))
+}
+
+/// Fig. 6: eta = 0, r = 0.3, at the caption's slope 0.30 and the text's 0.50.
+pub fn fig6(out: &Path, o: &ReproduceOptions) -> Result<String, ReproduceError> {
+    let steps = if o.quick { 6 } else { 40 };
+    let g = Model::guess().ok_or_else(|| ReproduceError::Model("no [cycle] guess".into()))?;
+    let mut s = String::from(
+        "## Fig. 6: no viscous friction (eta = 0), r = 0.30 m\n\nThe text says slope 0.50 rad, the caption 0.30 rad: both are run. The paper gives no initial condition; \
+         the run starts from the model's [cycle] guess (the eta = 0.2 cycle).\n",
+    );
+    for (phi, name) in [(0.3, "fig6_phi030"), (0.5, "fig6_phi050")] {
+        let mut p = cf::Params::default();
+        p.eta = 0.0;
+        p.phi = phi;
+        let (txt, sim) = history(
+            out,
+            name,
+            &format!("Fig. 6: eta = 0, r = 0.30 m, slope {phi:.2} rad, from the model's cycle guess (the paper gives no initial condition)"),
+            &p,
+            &g,
+            steps,
+        )?;
+        let _ = writeln!(
+            s,
+            "\n**slope {phi:.2} rad** (`{name}.svg`/`.png`/`.csv`/`.json`)\n"
+        );
+        s.push_str(&txt);
+        // theta2_dot during the stance phases: the free swing frame keeps its rate when eta = 0.
+        if let Some(tr) = &sim.trajectory {
+            let mut dev = 0.0_f64;
+            let mut w0 = f64::NAN;
+            for w in tr.windows(2) {
+                if w[1].0 == w[0].0 {
+                    w0 = f64::NAN;
+                    continue;
+                }
+                if w0.is_nan() {
+                    w0 = w[0].1[3];
+                }
+                dev = dev.max((w[1].1[3] - w0).abs());
+            }
+            let _ = writeln!(
+                s,
+                "- theta2_dot changes by at most {dev:.3e} rad/s within a stance phase (the swing frame gets no torque)"
+            );
+        }
+        let start = sim.steps.last().map(|r| r.post).unwrap_or(g);
+        match crate::analysis::search_cycle::<Model>(&p, &start, &CycleOptions::default()) {
+            Ok(c) => {
+                let _ = writeln!(
+                    s,
+                    "- period-1 cycle at eta = 0: alpha {:.5}, period {:.4} s, speed {:.4} m/s, multipliers {}; {}",
+                    c.descriptors[0],
+                    c.step_period,
+                    c.speed,
+                    c.multipliers
+                        .iter()
+                        .map(|(a, b)| format!("{a:.4}{b:+.4}i"))
+                        .collect::<Vec<_>>()
+                        .join(", "),
+                    if c.stable { "stable" } else { "unstable" }
+                );
+            }
+            Err(e) => {
+                let _ = writeln!(s, "- no period-1 cycle found at eta = 0: {e}");
+            }
+        }
+    }
+    Ok(s)
+}
+
+/// Fig. 7: eta 0.2, phi 0.3, r 0.3 from the default cycle perturbed slightly.
+pub fn fig7(out: &Path, o: &ReproduceOptions) -> Result<String, ReproduceError> {
+    let steps = if o.quick { 8 } else { 40 };
+    let c = default_cycle()?;
+    let mut x0 = c.section;
+    x0[2] *= 1.001;
+    x0[3] *= 1.001;
+    let p = cf::Params::default();
+    let (txt, sim) = history(
+        out,
+        "fig7",
+        "Fig. 7: eta = 0.20, r = 0.30 m, slope 0.30 rad, from the period-1 cycle with both rates +0.1 % (the paper gives no initial condition)",
+        &p,
+        &x0,
+        steps,
+    )?;
+    let mut s = format!(
+        "## Fig. 7: eta = 0.20, r = 0.30 m, slope 0.30 rad\n\nFiles: `fig7.svg`, `fig7.png`, `fig7.csv`, `fig7.json`. The paper gives no initial condition: \
+         the run starts at the period-1 fixed point (theta1 {:.5}, theta2 {:.5}, theta1_dot {:.5}, theta2_dot {:.5}) with both rates scaled by 1.001.\n\n\
+         - period-1 cycle: alpha {:.5} rad, period {:.5} s, speed {:.5} m/s, multipliers {}; {}\n",
+        c.section[0],
+        c.section[1],
+        c.section[2],
+        c.section[3],
+        c.descriptors[0],
+        c.step_period,
+        c.speed,
+        c.multipliers
+            .iter()
+            .map(|(a, b)| format!("{a:.4}{b:+.4}i"))
+            .collect::<Vec<_>>()
+            .join(", "),
+        if c.stable { "stable" } else { "unstable" }
+    );
+    s.push_str(&txt);
+    let dev: Vec<String> = sim
+        .steps
+        .iter()
+        .enumerate()
+        .filter(|(i, _)| i % 4 == 0 || *i + 1 == sim.steps.len())
+        .map(|(i, r)| {
+            format!(
+                "{}:{:.1e}",
+                i + 1,
+                (r.descriptors[0] - c.descriptors[0]).abs()
+            )
+        })
+        .collect();
+    let _ = writeln!(
+        s,
+        "- |alpha - alpha*| by step: {} (growth by about |mu| = {:.3} per step if unstable)",
+        dev.join(", "),
+        c.multipliers[0].0.hypot(c.multipliers[0].1)
+    );
+    Ok(s)
+}
+
+/// Writes every figure and `out/report.md`; returns the report.
+pub fn reproduce(out: &Path, o: &ReproduceOptions) -> Result<String, ReproduceError> {
+    std::fs::create_dir_all(out).map_err(|e| ReproduceError::Io {
+        path: out.display().to_string(),
+        message: e.to_string(),
+    })?;
+    let mut times = Vec::new();
+    let mut sections = Vec::new();
+    type Job = fn(&Path, &ReproduceOptions) -> Result<String, ReproduceError>;
+    let jobs: [(&str, Job); 5] = [
+        ("fig6", fig6),
+        ("fig7", fig7),
+        ("fig9", |d, o| fig9(d, o, None)),
+        ("fig10", fig10),
+        ("fig11", fig11),
+    ];
+    for (name, f) in jobs {
+        let t = std::time::Instant::now();
+        sections.push(f(out, o)?);
+        times.push(format!("{name} {:.1} s", t.elapsed().as_secs_f64()));
+    }
+    let mut r = format!(
+        "# Crossed-frames walker: reproduction report\n\nGenerated by `walker reproduce{}`. Model `models/crossed_frames.toml` \
+         (m = 1 kg assumed, l = 1 m, g = 9.81). Wall times: {}.\n\n",
+        if o.quick { " --quick" } else { "" },
+        times.join(", ")
+    );
+    r.push_str(&sections.join("\n"));
+    let path = out.join("report.md");
+    std::fs::write(&path, &r).map_err(|e| ReproduceError::Io {
+        path: path.display().to_string(),
+        message: e.to_string(),
+    })?;
+    Ok(r)
+}
