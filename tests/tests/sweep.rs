@@ -1,0 +1,221 @@
+//! Sweeps (continuation, resumable points file, period-doubling detector) and the figure writers
+//! of `walker reproduce --quick`.
+
+use std::path::PathBuf;
+use walker_generated::crossed_frames::Model;
+use walker_sim::reproduce::{self, ReproduceOptions};
+use walker_sim::sweep::{self, Curve, Grid, SweepOptions, SweepPoint};
+
+fn temp_dir(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("walker-sweep-test-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn r_curve(points: usize) -> Curve {
+    Curve {
+        label: "eta=0.2".into(),
+        param: "r".into(),
+        grid: Grid::new(0.2, 0.4, points).unwrap(),
+        settings: vec![("eta".into(), 0.2), ("phi".into(), 0.3)],
+    }
+}
+
+fn close(a: Option<f64>, b: Option<f64>) -> bool {
+    match (a, b) {
+        (Some(x), Some(y)) => (x - y).abs() <= 1e-12 * x.abs().max(1.0),
+        (None, None) => true,
+        _ => false,
+    }
+}
+
+fn same_point(a: &SweepPoint, b: &SweepPoint) -> bool {
+    a.index == b.index
+        && a.value == b.value
+        && a.found == b.found
+        && a.failure_kind == b.failure_kind
+        && a.section_bits == b.section_bits
+        && close(a.step_period, b.step_period)
+        && close(a.alpha, b.alpha)
+        && close(a.speed, b.speed)
+        && close(a.max_multiplier, b.max_multiplier)
+        && a.stable == b.stable
+}
+
+#[test]
+fn short_sweep_points_are_cycles_or_typed_failures() {
+    let rs = sweep::run_curves::<Model>(&[r_curve(4)], &SweepOptions::default(), None, true, "t")
+        .unwrap();
+    let r = &rs[0];
+    assert_eq!(r.points.len(), 4);
+    assert_eq!(r.computed, 4);
+    for p in &r.points {
+        if p.found {
+            assert!(p.residual.unwrap() < 1e-10, "{p:?}");
+            assert!(p.step_period.unwrap() > 0.0 && p.alpha.unwrap() > 0.0);
+            assert_eq!(p.stable, Some(p.max_multiplier.unwrap() < 1.0));
+        } else {
+            assert!(p.failure_kind.is_some() && p.failure.is_some(), "{p:?}");
+        }
+    }
+    // The defaults' cycle (r = 0.3 is not on this grid, but nearby points all have one).
+    assert!(r.points.iter().all(|p| p.found));
+}
+
+#[test]
+fn interrupted_sweep_resumes_without_recomputing() {
+    let dir = temp_dir("resume");
+    let file = sweep::points_path(&dir, "r");
+    let curve = r_curve(3);
+    let opts = SweepOptions::default();
+    let fresh =
+        sweep::run_curves::<Model>(std::slice::from_ref(&curve), &opts, Some(&file), true, "t")
+            .unwrap();
+    assert_eq!(fresh[0].computed, 3);
+    let text = std::fs::read_to_string(&file).unwrap();
+    assert_eq!(text.lines().count(), 3);
+    let first = text.lines().next().unwrap().to_string();
+    // Interrupt: keep only the first finished point.
+    std::fs::write(&file, format!("{first}\n")).unwrap();
+    let again =
+        sweep::run_curves::<Model>(std::slice::from_ref(&curve), &opts, Some(&file), true, "t")
+            .unwrap();
+    assert_eq!(again[0].reused, 1, "the first point is taken from the file");
+    assert_eq!(again[0].computed, 2);
+    let text2 = std::fs::read_to_string(&file).unwrap();
+    assert_eq!(
+        text2.lines().count(),
+        3,
+        "only the two missing points were appended"
+    );
+    assert_eq!(text2.lines().next().unwrap(), first, "first line unchanged");
+    for (a, b) in fresh[0].points.iter().zip(&again[0].points) {
+        assert!(same_point(a, b), "{a:?}\n{b:?}");
+    }
+    // A third run reuses everything.
+    let third = sweep::run_curves::<Model>(&[curve], &opts, Some(&file), true, "t").unwrap();
+    assert_eq!((third[0].reused, third[0].computed), (3, 0));
+    // A different grid does not reuse these points.
+    let other = Curve {
+        grid: Grid::new(0.2, 0.4, 2).unwrap(),
+        ..r_curve(2)
+    };
+    let o = sweep::run_curves::<Model>(&[other], &opts, Some(&file), true, "t").unwrap();
+    assert_eq!(o[0].reused, 0);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn period_doubling_detector_on_synthetic_multipliers() {
+    let x = [0.0, 0.1, 0.2, 0.3, 0.4, 0.5];
+    // -0.8 -> -0.9 -> -1.1 (crossing between 0.1 and 0.2 at 0.15), gap, -1.2 -> -0.95 (crossing).
+    let m = [
+        Some(-0.8),
+        Some(-0.9),
+        Some(-1.1),
+        None,
+        Some(-1.2),
+        Some(-0.95),
+    ];
+    let c = sweep::period_doubling(&x, &m);
+    assert_eq!(c.len(), 2, "{c:?}");
+    assert_eq!(c[0].between, [0.1, 0.2]);
+    assert!((c[0].at - 0.15).abs() < 1e-12);
+    assert_eq!(c[1].between, [0.4, 0.5]);
+    assert!((c[1].at - 0.48).abs() < 1e-12);
+    // No crossing: all beyond -1, or all inside.
+    assert!(sweep::period_doubling(&x[..3], &[Some(-1.5), Some(-1.2), Some(-1.01)]).is_empty());
+    assert!(sweep::period_doubling(&x[..2], &[Some(0.5), Some(-0.5)]).is_empty());
+}
+
+#[test]
+fn bad_grids_are_errors() {
+    assert!(Grid::new(0.5, 0.2, 3).is_err());
+    assert!(Grid::new(0.2, 0.2, 3).is_err());
+    assert!(Grid::new(0.2, 0.5, 0).is_err());
+    assert!(Grid::new(f64::NAN, 0.5, 3).is_err());
+    let g = Grid::new(0.05, 1.0, 20).unwrap().values();
+    assert_eq!(g.len(), 20);
+    assert_eq!((g[0], g[19]), (0.05, 1.0));
+    assert!((g[5] - 0.3).abs() < 1e-12);
+    let bad = Curve {
+        param: "zz".into(),
+        ..r_curve(2)
+    };
+    assert!(sweep::run_curves::<Model>(&[bad], &SweepOptions::default(), None, true, "t").is_err());
+}
+
+#[test]
+fn trend_descriptions() {
+    let x = [1.0, 2.0, 3.0];
+    assert!(reproduce::trend(&x, &[Some(1.0), Some(2.0), Some(3.0)])
+        .starts_with("monotonically increasing"));
+    assert!(
+        reproduce::trend(&x, &[Some(3.0), None, Some(1.0)]).starts_with("monotonically decreasing")
+    );
+    assert!(reproduce::trend(&x, &[Some(1.0), Some(3.0), Some(2.0)]).starts_with("not monotonic"));
+}
+
+#[test]
+fn reproduce_quick_writes_every_figure_and_the_report() {
+    let dir = temp_dir("reproduce");
+    let o = ReproduceOptions {
+        quick: true,
+        quiet: true,
+    };
+    let report = reproduce::reproduce(&dir, &o).unwrap();
+    for name in [
+        "fig6_phi030",
+        "fig6_phi050",
+        "fig7",
+        "fig9",
+        "fig10",
+        "fig11",
+    ] {
+        for ext in ["svg", "png", "csv", "json"] {
+            let f = dir.join(format!("{name}.{ext}"));
+            assert!(
+                std::fs::metadata(&f).map(|m| m.len() > 0).unwrap_or(false),
+                "{} missing",
+                f.display()
+            );
+        }
+    }
+    assert!(dir.join("fig10.points.jsonl").is_file());
+    let md = std::fs::read_to_string(dir.join("report.md")).unwrap();
+    assert_eq!(md, report);
+    for h in [
+        "## Fig. 6",
+        "## Fig. 7",
+        "## Fig. 9",
+        "## Fig. 10",
+        "## Fig. 11",
+    ] {
+        assert!(md.contains(h), "report lacks {h}");
+    }
+    // eps(I = 0) = cos^2(2 alpha) at the default cycle's alpha, as the report states.
+    assert!(md.contains("claim: eps(I=0) = cos^2(2 alpha)"));
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn fig9_heatmap_at_a_given_alpha() {
+    let dir = temp_dir("fig9");
+    let o = ReproduceOptions {
+        quick: true,
+        quiet: true,
+    };
+    let s = reproduce::fig9(&dir, &o, Some(0.3)).unwrap();
+    let c2 = (0.6f64).cos().powi(2);
+    assert!(s.contains(&format!("{c2:.6}")), "{s}");
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("fig9.json")).unwrap()).unwrap();
+    let z = json["chart"]["Heatmap"]["z"].as_array().unwrap();
+    assert_eq!(z.len(), 11);
+    // Column I = 0: every nu gives cos^2(2 alpha).
+    for row in z {
+        assert!((row[0].as_f64().unwrap() - c2).abs() < 1e-12);
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
