@@ -118,7 +118,8 @@ fn run_model<M: Walker>(a: &SweepArgs) -> Result<String, CliError> {
     let grid = Grid::new(a.from, a.to, a.steps)?;
     // Check the settings and the swept parameter the way --set does.
     params::<M>(&a.set)?;
-    params::<M>(&[format!("{}={}", a.param, a.from)])?;
+    params::<M>(&[format!("{}={}", a.param, a.from)])
+        .map_err(|e| CliError::Usage(format!("--param {}: {e}", a.param)))?;
     let settings: Vec<(String, f64)> = a
         .set
         .iter()
