@@ -588,9 +588,11 @@ pub fn fig6(out: &Path, o: &ReproduceOptions) -> Result<String, ReproduceError> 
          the run starts from the model's [cycle] guess (the eta = 0.2 cycle).\n",
     );
     for (phi, name) in [(0.3, "fig6_phi030"), (0.5, "fig6_phi050")] {
-        let mut p = cf::Params::default();
-        p.eta = 0.0;
-        p.phi = phi;
+        let p = cf::Params {
+            eta: 0.0,
+            phi,
+            ..Default::default()
+        };
         let (txt, sim) = history(
             out,
             name,

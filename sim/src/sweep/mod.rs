@@ -332,8 +332,8 @@ pub fn period2_check<M: Walker>(
             let v: Vec<f64> = (0..n).map(|i| vt[(k, i)]).collect();
             for s in [0.01, -0.01, 0.03, -0.03, 0.1, -0.1] {
                 let mut y = c.section;
-                for i in 0..n {
-                    y.as_mut()[i] += s * v[i];
+                for (yi, vi) in y.as_mut().iter_mut().zip(&v) {
+                    *yi += s * vi;
                 }
                 starts.push(y);
             }
