@@ -5,7 +5,10 @@ mod cycle;
 pub mod derive_cmd;
 mod error;
 mod models;
+mod reproduce;
 mod simulate;
+mod surface;
+mod sweep;
 
 pub use error::CliError;
 pub use models::{model_path, ModelArg};
@@ -28,6 +31,12 @@ pub enum Command {
     Simulate(simulate::SimulateArgs),
     /// Find a limit cycle (fixed point of the Poincare map) and its multipliers.
     Cycle(cycle::CycleArgs),
+    /// Sweep one parameter: period-1 cycles by continuation, stability, period-2 checks.
+    Sweep(sweep::SweepArgs),
+    /// The energy-loss coefficient eps over I and nu (the paper's Fig. 9) as a heatmap.
+    Surface(surface::SurfaceArgs),
+    /// Reproduce the crossed-frames paper's figures 6, 7, 9, 10, 11 and write a report.
+    Reproduce(reproduce::ReproduceArgs),
 }
 
 /// Runs one command line (`args[0]` is the program name) and returns what it would print.
@@ -64,5 +73,8 @@ fn dispatch(command: Command) -> Result<String, CliError> {
         Command::Derive(a) => derive_cmd::run(&a),
         Command::Simulate(a) => simulate::run(&a),
         Command::Cycle(a) => cycle::run(&a),
+        Command::Sweep(a) => sweep::run(&a),
+        Command::Surface(a) => surface::run(&a),
+        Command::Reproduce(a) => reproduce::run(&a),
     }
 }

@@ -179,6 +179,9 @@ pub enum StepOutcome<S> {
     },
 }
 
+/// A strike closer than this to the stance contact, or behind it, is scuffing [m].
+pub const SCUFF_DISTANCE: f64 = 1e-6;
+
 /// Contact guards plus the two fall guards of one stance phase.
 struct StanceGuards<'a, M: Walker> {
     p: &'a M::Params,
@@ -298,7 +301,9 @@ pub fn step_observed<M: Walker>(
             if *guard == M::strike() {
                 let mut c = [[0.0; 2]; MAX_GUARDS];
                 contact_heights::<M>(p, y, &mut c);
-                if c[M::strike()][0] <= 0.0 {
+                // Within 1 um of the stance contact counts as at it: the striking contact then
+                // meets the ground where the stance contact already is (a spoke passing another).
+                if c[M::strike()][0] <= SCUFF_DISTANCE {
                     if M::IGNORE_SCUFFING && *t > t0 {
                         (t0, y0) = (*t, *y);
                         continue;
