@@ -22,6 +22,33 @@ fn time<F: FnMut() -> f64>(iters: usize, mut f: F) -> f64 {
     t0.elapsed().as_secs_f64() / iters as f64
 }
 
+/// Accelerations from the derived canonical expressions (M is diagonal for this model), evaluated
+/// by the expression interpreter at the state `y`.
+fn interpreted_accelerations(
+    eq: &walker_derive::Equations,
+    p: &cf::Params,
+    y: &cf::State,
+) -> [f64; 2] {
+    let v = |s: &str| -> Option<f64> {
+        match s {
+            "theta1" => Some(y[0]),
+            "theta2" => Some(y[1]),
+            "theta1_dot" => Some(y[2]),
+            "theta2_dot" => Some(y[3]),
+            "I" => Some(p.I()),
+            _ => p.get(s),
+        }
+    };
+    let e = |x: &walker_derive::expr::Expr| x.eval(&v).unwrap_or(f64::NAN);
+    let mut a = [0.0; 2];
+    for (i, ai) in a.iter_mut().enumerate() {
+        let f = -e(eq.gravity.get(i, 0)) - e(eq.coriolis.get(i, 0))
+            + e(eq.damping.input.get(i, 0)) * e(eq.damping.torque.get(0, 0));
+        *ai = f / e(eq.mass_matrix.get(i, i));
+    }
+    a
+}
+
 fn main() {
     let model = walker_derive::model::load(std::path::Path::new(concat!(
         env!("CARGO_MANIFEST_DIR"),
@@ -31,27 +58,9 @@ fn main() {
     let eq = walker_derive::derive_equations(&model).expect("derives");
     let p = cf::Params::default();
     let x: cf::State = [0.1, -0.9, 2.0, 2.5];
-    let vals = |s: &str| -> Option<f64> {
-        match s {
-            "theta1" => Some(x[0]),
-            "theta2" => Some(x[1]),
-            "theta1_dot" => Some(x[2]),
-            "theta2_dot" => Some(x[3]),
-            "I" => Some(p.I()),
-            _ => p.get(s),
-        }
-    };
-    // Interpreted accelerations: M^-1 (S u - c - g) from the canonical expressions (M diagonal).
     let interp = || -> f64 {
-        let mut a = 0.0;
-        for i in 0..2 {
-            let mut f = -eq.gravity.get(i, 0).eval(&vals).unwrap()
-                - eq.coriolis.get(i, 0).eval(&vals).unwrap();
-            f += eq.damping.input.get(i, 0).eval(&vals).unwrap()
-                * eq.damping.torque.get(0, 0).eval(&vals).unwrap();
-            a += f / eq.mass_matrix.get(i, i).eval(&vals).unwrap();
-        }
-        a
+        let a = interpreted_accelerations(&eq, black_box(&p), black_box(&x));
+        a[0] + a[1]
     };
     let generated = || -> f64 {
         let a = cf::accelerations(black_box(&p), black_box(&x));
@@ -88,25 +97,8 @@ fn main() {
     });
     let steps = integ.stats();
     let interp_rhs = |_t: f64, y: &cf::State, dy: &mut cf::State| {
-        let v = |s: &str| -> Option<f64> {
-            match s {
-                "theta1" => Some(y[0]),
-                "theta2" => Some(y[1]),
-                "theta1_dot" => Some(y[2]),
-                "theta2_dot" => Some(y[3]),
-                "I" => Some(p.I()),
-                _ => p.get(s),
-            }
-        };
-        dy[0] = y[2];
-        dy[1] = y[3];
-        for i in 0..2 {
-            let mut f =
-                -eq.gravity.get(i, 0).eval(&v).unwrap() - eq.coriolis.get(i, 0).eval(&v).unwrap();
-            f += eq.damping.input.get(i, 0).eval(&v).unwrap()
-                * eq.damping.torque.get(0, 0).eval(&v).unwrap();
-            dy[2 + i] = f / eq.mass_matrix.get(i, i).eval(&v).unwrap();
-        }
+        let a = interpreted_accelerations(&eq, &p, y);
+        *dy = [y[2], y[3], a[0], a[1]];
     };
     let mut integ2 = Integrator::<cf::State>::new(opts);
     let tint = time(5, || {

@@ -8,7 +8,8 @@ use quote::{format_ident, quote};
 
 type Body<'a> = &'a dyn Fn(&[&Expr], bool, &dyn Fn(&[String]) -> String) -> TokenStream;
 
-fn matrix(body: Body, m: &Matrix, with_state: bool) -> TokenStream {
+/// A function body returning the matrix `m` as nested arrays.
+pub(crate) fn matrix(body: Body, m: &Matrix, with_state: bool) -> TokenStream {
     let refs: Vec<&Expr> = m.data.iter().collect();
     let (r, c) = (m.rows, m.cols);
     body(&refs, with_state, &|v: &[String]| {

@@ -73,14 +73,7 @@ impl Ctx<'_> {
     }
 
     fn matrix_body(&self, m: &Matrix, with_state: bool) -> TokenStream {
-        let refs: Vec<&Expr> = m.data.iter().collect();
-        let (r, c) = (m.rows, m.cols);
-        self.body(&refs, with_state, |v| {
-            let rows: Vec<String> = (0..r)
-                .map(|i| format!("[{}]", v[i * c..(i + 1) * c].join(", ")))
-                .collect();
-            format!("[{}]", rows.join(", "))
-        })
+        super::impact::matrix(&|e, st, shape| self.body(e, st, shape), m, with_state)
     }
 
     fn vector_body(&self, exprs: &[&Expr], with_state: bool) -> TokenStream {
