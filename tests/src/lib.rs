@@ -113,3 +113,16 @@ pub fn entries(
 pub fn values<'a>(pairs: &'a [(&'a str, f64)]) -> impl Fn(&str) -> Option<f64> + 'a {
     move |s| pairs.iter().find(|(n, _)| *n == s).map(|(_, v)| *v)
 }
+
+/// Random crossed-frames parameters (m in [0.5, 2] kg, l in [0.5, 1.5] m, r in [0.05, 1] m,
+/// eta in [0, 0.5] N m s/rad, phi in [0, 0.5] rad); `I = m r^2` through `r`.
+pub fn crossed_frames_params(rng: &mut Rng) -> walker_generated::crossed_frames::Params {
+    walker_generated::crossed_frames::Params {
+        m: rng.range(0.5, 2.0),
+        l: rng.range(0.5, 1.5),
+        r: rng.range(0.05, 1.0),
+        eta: rng.range(0.0, 0.5),
+        phi: rng.range(0.0, 0.5),
+        g: 9.81,
+    }
+}

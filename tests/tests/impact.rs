@@ -205,14 +205,7 @@ fn posture_state(rng: &mut Rng) -> [f64; 4] {
 }
 
 fn cf_params(rng: &mut Rng) -> cf::Params {
-    cf::Params {
-        m: rng.range(0.5, 2.0),
-        l: rng.range(0.5, 1.5),
-        r: rng.range(0.05, 1.0),
-        eta: rng.range(0.0, 0.5),
-        phi: rng.range(0.0, 0.5),
-        g: 9.81,
-    }
+    walker_tests::crossed_frames_params(rng)
 }
 
 fn cg_params(rng: &mut Rng) -> cg::Params {

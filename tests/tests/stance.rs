@@ -5,16 +5,8 @@ use walker_derive::expr::Style;
 use walker_generated::{compass_gait as cg, crossed_frames as cf};
 use walker_tests::{assert_close, entries, equations, Rng};
 
-/// Random crossed-frames parameters in the brief's ranges; `I = m r^2` through `r`.
 fn cf_params(rng: &mut Rng) -> cf::Params {
-    cf::Params {
-        m: rng.range(0.5, 2.0),
-        l: rng.range(0.5, 1.5),
-        r: rng.range(0.05, 1.0),
-        eta: rng.range(0.0, 0.5),
-        phi: rng.range(0.0, 0.5),
-        g: 9.81,
-    }
+    walker_tests::crossed_frames_params(rng)
 }
 
 fn cf_state(rng: &mut Rng) -> cf::State {

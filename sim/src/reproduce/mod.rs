@@ -280,6 +280,45 @@ fn curves(param: &str, grid: Grid, fixed: (&str, f64)) -> Vec<Curve> {
         .collect()
 }
 
+/// One descriptor figure (Fig. 10 or 11): the sweep of `param` for the three eta with `fixed`
+/// held, its figure, and its report section (header, per-curve trends and tables).
+struct DescriptorSweep<'a> {
+    name: &'a str,
+    param: &'a str,
+    grid: Grid,
+    fixed: (&'a str, f64),
+    title: &'a str,
+    x_label: &'a str,
+    header: &'a str,
+    slope_axis: bool,
+}
+
+fn descriptor_sweep(
+    out: &Path,
+    o: &ReproduceOptions,
+    d: &DescriptorSweep,
+) -> Result<(String, Vec<sweep::CurveResult>), ReproduceError> {
+    let cs = curves(d.param, d.grid, d.fixed);
+    let rs = sweep::run_curves::<Model>(
+        &cs,
+        &SweepOptions::default(),
+        Some(&sweep::points_path(out, d.name)),
+        o.quiet,
+        d.name,
+    )?;
+    let fig = descriptor_figure(d.name, d.title, d.x_label, &rs, d.slope_axis);
+    write_figure(&fig, out)?;
+    let mut s = String::from(d.header);
+    for c in &rs {
+        curve_report(&mut s, c, d.param);
+    }
+    for c in &rs {
+        let _ = writeln!(s, "\n{}:", c.curve.label);
+        sweep_table(&mut s, c, d.param);
+    }
+    Ok((s, rs))
+}
+
 /// Fig. 10: step period, alpha, speed against r for three eta, slope 0.3 rad.
 pub fn fig10(out: &Path, o: &ReproduceOptions) -> Result<String, ReproduceError> {
     let grid = if o.quick {
@@ -287,33 +326,21 @@ pub fn fig10(out: &Path, o: &ReproduceOptions) -> Result<String, ReproduceError>
     } else {
         Grid::new(0.05, 1.0, 20)?
     };
-    let cs = curves("r", grid, ("phi", 0.3));
-    let rs = sweep::run_curves::<Model>(
-        &cs,
-        &SweepOptions::default(),
-        Some(&sweep::points_path(out, "fig10")),
-        o.quiet,
-        "fig10",
+    let (mut s, rs) = descriptor_sweep(
+        out,
+        o,
+        &DescriptorSweep {
+            name: "fig10",
+            param: "r",
+            grid,
+            fixed: ("phi", 0.3),
+            title: "Fig. 10: gait descriptors vs r, slope 0.30 rad, eta = 0.1, 0.2, 0.3 N m s/rad (the paper does not name its three eta values); filled = stable, hollow = unstable",
+            x_label: "r [m]",
+            header: "## Fig. 10: gait descriptors against r (slope 0.30 rad)\n\nFiles: `fig10.svg`, `fig10.png`, `fig10.csv`, `fig10.json`; points `fig10.points.jsonl`. \
+                     The paper's three eta values are not named; eta = 0.1, 0.2, 0.3 are used.\n",
+            slope_axis: false,
+        },
     )?;
-    let fig = descriptor_figure(
-        "fig10",
-        "Fig. 10: gait descriptors vs r, slope 0.30 rad, eta = 0.1, 0.2, 0.3 N m s/rad (the paper does not name its three eta values); filled = stable, hollow = unstable",
-        "r [m]",
-        &rs,
-        false,
-    );
-    write_figure(&fig, out)?;
-    let mut s = String::from(
-        "## Fig. 10: gait descriptors against r (slope 0.30 rad)\n\nFiles: `fig10.svg`, `fig10.png`, `fig10.csv`, `fig10.json`; points `fig10.points.jsonl`. \
-         The paper's three eta values are not named; eta = 0.1, 0.2, 0.3 are used.\n",
-    );
-    for c in &rs {
-        curve_report(&mut s, c, "r");
-    }
-    for c in &rs {
-        let _ = writeln!(s, "\n{}:", c.curve.label);
-        sweep_table(&mut s, c, "r");
-    }
     // Claim: eta = 0.1 has no stable gait for r >= 0.9.
     if let Some(c) = rs.iter().find(|c| c.curve.label == "eta=0.1") {
         let hi: Vec<&SweepPoint> = c.points.iter().filter(|p| p.value >= 0.9 - 1e-9).collect();
@@ -338,32 +365,20 @@ pub fn fig11(out: &Path, o: &ReproduceOptions) -> Result<String, ReproduceError>
     } else {
         Grid::new(0.05, 0.5, 10)?
     };
-    let cs = curves("phi", grid, ("r", 0.3));
-    let rs = sweep::run_curves::<Model>(
-        &cs,
-        &SweepOptions::default(),
-        Some(&sweep::points_path(out, "fig11")),
-        o.quiet,
-        "fig11",
+    let (s, _) = descriptor_sweep(
+        out,
+        o,
+        &DescriptorSweep {
+            name: "fig11",
+            param: "phi",
+            grid,
+            fixed: ("r", 0.3),
+            title: "Fig. 11: gait descriptors vs slope, r = 0.30 m, eta = 0.1, 0.2, 0.3 N m s/rad (not named in the paper); filled = stable, hollow = unstable",
+            x_label: "slope phi [rad]",
+            header: "## Fig. 11: gait descriptors against the slope (r = 0.30 m)\n\nFiles: `fig11.svg`, `fig11.png`, `fig11.csv`, `fig11.json`; points `fig11.points.jsonl`.\n",
+            slope_axis: true,
+        },
     )?;
-    let fig = descriptor_figure(
-        "fig11",
-        "Fig. 11: gait descriptors vs slope, r = 0.30 m, eta = 0.1, 0.2, 0.3 N m s/rad (not named in the paper); filled = stable, hollow = unstable",
-        "slope phi [rad]",
-        &rs,
-        true,
-    );
-    write_figure(&fig, out)?;
-    let mut s = String::from(
-        "## Fig. 11: gait descriptors against the slope (r = 0.30 m)\n\nFiles: `fig11.svg`, `fig11.png`, `fig11.csv`, `fig11.json`; points `fig11.points.jsonl`.\n",
-    );
-    for c in &rs {
-        curve_report(&mut s, c, "phi");
-    }
-    for c in &rs {
-        let _ = writeln!(s, "\n{}:", c.curve.label);
-        sweep_table(&mut s, c, "phi");
-    }
     Ok(s)
 }
 
