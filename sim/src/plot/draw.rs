@@ -42,7 +42,10 @@ pub(crate) fn with_title<DB: DrawingBackend>(
     if title.is_empty() {
         Ok(root.clone())
     } else {
-        root.titled(title, (FAMILY, 24)).map_err(txt)
+        // About 0.5 em per character: shrink a long title to fit the width (not below 11 px).
+        let chars = title.chars().count().max(1) as f64;
+        let size = (f64::from(WIDTH) / (0.52 * chars)).clamp(11.0, 24.0);
+        root.titled(title, (FAMILY, size)).map_err(txt)
     }
 }
 
