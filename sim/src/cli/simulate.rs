@@ -40,6 +40,10 @@ pub struct SimulateArgs {
     /// Print one JSON object.
     #[arg(long)]
     pub json: bool,
+    /// Also write the time history (coordinates, velocities, energy against time) to this folder
+    /// as MODEL_simulation.svg/.png/.csv/.json.
+    #[arg(long, value_name = "DIR")]
+    pub plot: Option<std::path::PathBuf>,
 }
 
 /// The model stem a command-line model argument resolves to.
@@ -166,7 +170,20 @@ fn run_model<M: Walker>(a: &SimulateArgs) -> Result<String, CliError> {
                 .join(",")
         )));
     }
-    let sim = hybrid::simulate::<M>(&p, &x0, a.steps, &Options::default(), false);
+    let sim = hybrid::simulate::<M>(&p, &x0, a.steps, &Options::default(), a.plot.is_some());
+    let mut written = String::new();
+    if let (Some(dir), Some(tr)) = (&a.plot, &sim.trajectory) {
+        let name = format!("{}_simulation", M::NAME);
+        let title = format!("{}: {} ({} steps)", M::NAME, sim.outcome, sim.steps.len());
+        let fig = crate::reproduce::history_figure::<M>(&name, &title, tr);
+        let w = crate::plot::write_figure(&fig, dir).map_err(|e| CliError::Io {
+            path: dir.display().to_string(),
+            message: e.to_string(),
+        })?;
+        for f in &w.files {
+            written.push_str(&format!("wrote {}\n", f.display()));
+        }
+    }
     let alpha = M::descriptor_names().iter().position(|n| *n == "alpha");
     if a.json {
         let steps: Vec<Value> = sim
@@ -193,6 +210,7 @@ fn run_model<M: Walker>(a: &SimulateArgs) -> Result<String, CliError> {
             "initial": state_json::<M>(&x0),
             "steps": steps,
             "outcome": outcome_json(&sim.outcome),
+            "plot_files": written.lines().map(|l| l.trim_start_matches("wrote ")).collect::<Vec<_>>(),
         });
         return Ok(serde_json::to_string_pretty(&out).expect("JSON of numbers") + "\n");
     }
@@ -208,6 +226,7 @@ fn run_model<M: Walker>(a: &SimulateArgs) -> Result<String, CliError> {
         ));
     }
     s.push_str(&format!("outcome: {}\n", sim.outcome));
+    s.push_str(&written);
     Ok(s)
 }
 

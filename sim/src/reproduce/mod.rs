@@ -493,6 +493,46 @@ pub fn fig9(
     Ok(s)
 }
 
+/// A time-history figure of any model: (a) coordinates, (b) velocities, (c) total energy, against
+/// time, from a recorded trajectory `(t [s], state, E [J])`.
+pub fn history_figure<M: Walker>(name: &str, title: &str, tr: &[(f64, M::State, f64)]) -> Figure {
+    let t: Vec<f64> = tr.iter().map(|(t, _, _)| *t).collect();
+    let col = |k: usize| tr.iter().map(|(_, x, _)| x.as_ref()[k]).collect::<Vec<_>>();
+    let line = |label: &str, y: Vec<f64>| Series {
+        label: label.into(),
+        x: t.clone(),
+        y,
+        style: SeriesStyle::Line,
+    };
+    let names = M::state_names();
+    let n = M::DOF;
+    Figure {
+        name: name.into(),
+        title: title.into(),
+        chart: Chart::Panels(vec![
+            Panel {
+                title: "(a) coordinates".into(),
+                x_label: "time [s]".into(),
+                y_label: "coordinate [rad or m]".into(),
+                series: (0..n).map(|k| line(names[k], col(k))).collect(),
+            },
+            Panel {
+                title: "(b) velocities".into(),
+                x_label: "time [s]".into(),
+                y_label: "rate [rad/s or m/s]".into(),
+                series: (n..2 * n).map(|k| line(names[k], col(k))).collect(),
+            },
+            Panel {
+                title: "(c) total mechanical energy (potential from the current stance contact)"
+                    .into(),
+                x_label: "time [s]".into(),
+                y_label: "E [J]".into(),
+                series: vec![line("E", tr.iter().map(|(_, _, e)| *e).collect())],
+            },
+        ]),
+    }
+}
+
 /// A time-history figure (theta1, theta2, rates, energy) and the run's report lines.
 fn history(
     out: &Path,
@@ -504,38 +544,7 @@ fn history(
 ) -> Result<(String, hybrid::Simulation<cf::State>), ReproduceError> {
     let sim = hybrid::simulate::<Model>(p, x0, steps, &Options::default(), true);
     let tr = sim.trajectory.clone().unwrap_or_default();
-    let t: Vec<f64> = tr.iter().map(|(t, _, _)| *t).collect();
-    let col = |k: usize| tr.iter().map(|(_, x, _)| x.as_ref()[k]).collect::<Vec<_>>();
-    let line = |label: &str, y: Vec<f64>| Series {
-        label: label.into(),
-        x: t.clone(),
-        y,
-        style: SeriesStyle::Line,
-    };
-    let fig = Figure {
-        name: name.into(),
-        title: title.into(),
-        chart: Chart::Panels(vec![
-            Panel {
-                title: "(a) angles".into(),
-                x_label: "time [s]".into(),
-                y_label: "angle [rad]".into(),
-                series: vec![line("theta1", col(0)), line("theta2", col(1))],
-            },
-            Panel {
-                title: "(b) angular velocities".into(),
-                x_label: "time [s]".into(),
-                y_label: "rate [rad/s]".into(),
-                series: vec![line("theta1_dot", col(2)), line("theta2_dot", col(3))],
-            },
-            Panel {
-                title: "(c) total mechanical energy".into(),
-                x_label: "time [s]".into(),
-                y_label: "E [J]".into(),
-                series: vec![line("E", tr.iter().map(|(_, _, e)| *e).collect())],
-            },
-        ]),
-    };
+    let fig = history_figure::<Model>(name, title, &tr);
     write_figure(&fig, out)?;
     let mut s = String::new();
     let k = sim.steps.len();
