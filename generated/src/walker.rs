@@ -49,4 +49,7 @@ pub trait Walker: Send + Sync + 'static {
     /// Coordinates at the impact posture for descriptor values `d` (`d.len()` = descriptors,
     /// `out.len()` = DOF).
     fn posture(p: &Self::Params, d: &[f64], out: &mut [f64]);
+    /// Energy-loss coefficient eps = K+/K- (eq. 20) at the posture of descriptors `d` for the
+    /// velocity ratio `nu`; `None` for a model without one (not two coordinates).
+    fn energy_loss(p: &Self::Params, d: &[f64], nu: f64) -> Option<f64>;
 }

@@ -115,3 +115,36 @@ fn a_fall_is_a_result_not_a_panic() {
     };
     assert!(text.contains("fell backward"), "{text}");
 }
+
+#[test]
+fn surface_works_for_any_model_with_an_energy_loss() {
+    let out = walker(&[
+        "surface",
+        "compass_gait",
+        "--param",
+        "mh",
+        "--from",
+        "1",
+        "--to",
+        "20",
+        "--quick",
+        "--json",
+    ])
+    .unwrap();
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let eps: Vec<f64> = v["epsilon"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .flat_map(|row| row.as_array().unwrap().iter().map(|x| x.as_f64().unwrap()))
+        .collect();
+    assert_eq!(eps.len(), 121);
+    assert!(eps.iter().all(|e| (0.0..=1.0).contains(e)), "{eps:?}");
+}
+
+#[test]
+fn surface_of_a_model_without_energy_loss_is_refused() {
+    let e = walker(&["surface", "rimless_wheel"]).unwrap_err();
+    assert!(e.to_string().contains("no energy-loss coefficient"), "{e}");
+    assert_eq!(e.exit_code(), 2);
+}

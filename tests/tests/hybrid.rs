@@ -40,6 +40,9 @@ impl Walker for Rimless {
     const NAME: &'static str = "rimless_wheel";
     const DOF: usize = 1;
     const IGNORE_SCUFFING: bool = false;
+    fn energy_loss(_p: &RwParams, _d: &[f64], _nu: f64) -> Option<f64> {
+        None
+    }
     fn posture(_p: &RwParams, d: &[f64], out: &mut [f64]) {
         out[0] = d[0];
     }

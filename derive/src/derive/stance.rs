@@ -232,6 +232,9 @@ pub fn derive(model: &Model) -> Result<Equations, DeriveError> {
             derived,
         });
     }
+    // Every result with every common factor cancelled (a gcd, beyond the tracked factors).
+    let reduce = |m: Matrix| m.map(Expr::reduced);
+    let (mass_matrix, coriolis, gravity) = (reduce(mass_matrix), reduce(coriolis), reduce(gravity));
     let mut eq = Equations {
         name: model.name.clone(),
         file: model.file.clone(),

@@ -117,6 +117,15 @@ pub(crate) fn items(eq: &Equations, body: Body) -> TokenStream {
         }
         None => quote! { None },
     };
+    let energy_loss_impl = if imp.energy_loss.is_some() {
+        quote! {
+            let mut dd = [0.0; #nd];
+            dd.copy_from_slice(d);
+            Some(energy_loss(p, &dd, nu))
+        }
+    } else {
+        quote! { None }
+    };
     let walker = quote! {
         /// This model as a [`crate::Walker`].
         #[derive(Clone, Copy, Debug, Default)]
@@ -148,6 +157,7 @@ pub(crate) fn items(eq: &Equations, body: Body) -> TokenStream {
             fn impact_numeric(p: &Params, x: &State) -> Option<State> { impact_numeric(p, x) }
             fn ground_impulse(p: &Params, x: &State) -> [f64; 2] { ground_impulse(p, x) }
             fn guess() -> Option<State> { #guess }
+            fn energy_loss(p: &Params, d: &[f64], nu: f64) -> Option<f64> { #energy_loss_impl }
             fn posture(p: &Params, d: &[f64], out: &mut [f64]) {
                 let mut dd = [0.0; #nd];
                 dd.copy_from_slice(d);

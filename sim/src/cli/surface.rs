@@ -1,48 +1,154 @@
-//! `walker surface MODEL --out DIR [--alpha A] [--quick]`: the energy-loss coefficient over I and nu
-//! (the paper's Fig. 9) for a model with a generated `energy_loss` and an inertia set by `r`.
+//! `walker surface MODEL --param NAME --from A --to B [--steps N] [--alpha A] [--set ..] [--out DIR] [--json]`:
+//! the energy-loss coefficient eps (eq. 20) over one parameter and the velocity ratio nu in [0, 1]
+//! (the paper's Fig. 9 is `walker surface crossed_frames --param r --from 0 --to 1`), for any model
+//! whose derivation gives an energy loss.
 
-use super::simulate::model_stem;
+use super::simulate::{model_stem, params, with_model};
 use super::{CliError, ModelArg};
-use crate::reproduce::{self, ReproduceOptions};
+use crate::analysis::{self, CycleOptions};
+use crate::plot::{write_figure, Chart, Figure, Heatmap};
+use crate::sweep::Grid;
+use serde_json::json;
+use walker_generated::Walker;
 
 #[derive(clap::Args, Debug)]
 pub struct SurfaceArgs {
-    /// Model name (only crossed_frames has a one-descriptor energy loss with I = m r^2).
+    /// Model name in models/ (e.g. crossed_frames).
     pub model: ModelArg,
-    /// Output directory (created if needed).
-    #[arg(long)]
-    pub out: std::path::PathBuf,
-    /// Half inter-leg angle at impact [rad]; default: that of the default period-1 cycle.
+    /// Parameter on the horizontal axis (a base parameter, e.g. r for crossed_frames).
+    #[arg(long, default_value = "r")]
+    pub param: String,
+    /// First value of the parameter.
+    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
+    pub from: f64,
+    /// Last value of the parameter.
+    #[arg(long, default_value_t = 1.0, allow_hyphen_values = true)]
+    pub to: f64,
+    /// Grid points along each axis.
+    #[arg(long, default_value_t = 51)]
+    pub steps: usize,
+    /// Half inter-leg angle at impact [rad] (the first descriptor); default: that of the model's
+    /// period-1 cycle at the other parameters.
     #[arg(long, allow_hyphen_values = true)]
     pub alpha: Option<f64>,
-    /// 11 x 11 grid instead of 51 x 51.
+    /// Set another parameter, e.g. --set l=0.8 (repeatable).
+    #[arg(long = "set", value_name = "NAME=VALUE")]
+    pub set: Vec<String>,
+    /// Write DIR/MODEL_surface.svg/.png/.csv/.json.
+    #[arg(long)]
+    pub out: Option<std::path::PathBuf>,
+    /// Print one JSON object (the grid and eps).
+    #[arg(long)]
+    pub json: bool,
+    /// 11 x 11 grid (overrides --steps).
     #[arg(long)]
     pub quick: bool,
 }
 
-pub fn run(a: &SurfaceArgs) -> Result<String, CliError> {
-    let stem = model_stem(&a.model)?;
-    if stem != "crossed_frames" {
+fn run_model<M: Walker>(a: &SurfaceArgs) -> Result<String, CliError> {
+    let base = params::<M>(&a.set)?;
+    let steps = if a.quick { 11 } else { a.steps };
+    let grid =
+        Grid::new(a.from, a.to, steps).map_err(|e| CliError::Usage(format!("surface: {e}")))?;
+    let nd = M::descriptor_names().len();
+    if nd == 0 || M::energy_loss(&base, &vec![0.3; nd], 0.5).is_none() {
         return Err(CliError::Usage(format!(
-            "surface: model `{stem}` is not supported: the eps(I, nu) surface needs an energy loss \
-             of one descriptor (alpha) and an inertia I = m r^2 set by `r`, which only crossed_frames has"
+            "surface: model `{}` has no energy-loss coefficient (it needs an impact map and two coordinates)",
+            M::NAME
         )));
     }
-    if let Some(al) = a.alpha {
-        if !al.is_finite() || al <= 0.0 || al > std::f64::consts::FRAC_PI_2 {
-            return Err(CliError::Usage(format!(
-                "--alpha {al}: expected a half inter-leg angle in (0, pi/2] rad"
-            )));
+    let mut probe = base;
+    M::set(&mut probe, &a.param, a.from).map_err(|e| CliError::Usage(format!("--param: {e}")))?;
+    let (alpha, source) = match a.alpha {
+        Some(al) if al.is_finite() => (al, "given with --alpha".to_string()),
+        Some(al) => return Err(CliError::Usage(format!("--alpha {al}: not a number"))),
+        None => {
+            let opts = CycleOptions::default();
+            let x0 = match M::guess() {
+                Some(g) => g,
+                None => analysis::posture_start::<M>(&base, &opts.sim).map_err(|e| {
+                    CliError::NoResult(format!(
+                        "surface: no cycle to take alpha from ({e}); give --alpha"
+                    ))
+                })?,
+            };
+            let c = analysis::search_cycle::<M>(&base, &x0, &opts).map_err(|e| {
+                CliError::NoResult(format!(
+                    "surface: no cycle to take alpha from ({e}); give --alpha"
+                ))
+            })?;
+            (
+                c.descriptors[0],
+                "of the period-1 cycle at the other parameters".to_string(),
+            )
+        }
+    };
+    let xs = grid.values();
+    let nus: Vec<f64> = (0..steps)
+        .map(|i| i as f64 / (steps - 1).max(1) as f64)
+        .collect();
+    let mut d = vec![alpha; nd];
+    d[0] = alpha;
+    let z: Vec<Vec<f64>> = nus
+        .iter()
+        .map(|&nu| {
+            xs.iter()
+                .map(|&x| {
+                    let mut p = base;
+                    // The parameter name was checked above.
+                    let _ = M::set(&mut p, &a.param, x);
+                    M::energy_loss(&p, &d, nu).unwrap_or(f64::NAN)
+                })
+                .collect()
+        })
+        .collect();
+    let unit = M::parameters()
+        .iter()
+        .find(|i| i.name == a.param)
+        .map_or("", |i| i.unit);
+    let mut out = String::new();
+    if let Some(dir) = &a.out {
+        let fig = Figure {
+            name: format!("{}_surface", M::NAME),
+            title: format!("{}: energy-loss coefficient eps (eq. 20) vs {} and nu, alpha = {alpha:.5} rad ({source})", M::NAME, a.param),
+            chart: Chart::Heatmap(Heatmap {
+                title: String::new(),
+                x_label: format!("{} [{unit}]", a.param),
+                y_label: "nu = theta2'/theta1' before impact".into(),
+                z_label: "eps = K+/K-".into(),
+                x: xs.clone(),
+                y: nus.clone(),
+                z: z.clone(),
+            }),
+        };
+        let w = write_figure(&fig, dir).map_err(|e| CliError::Io {
+            path: dir.display().to_string(),
+            message: e.to_string(),
+        })?;
+        for f in &w.files {
+            out.push_str(&format!("wrote {}\n", f.display()));
         }
     }
-    std::fs::create_dir_all(&a.out).map_err(|e| CliError::Io {
-        path: a.out.display().to_string(),
-        message: e.to_string(),
-    })?;
-    let o = ReproduceOptions {
-        quick: a.quick,
-        quiet: true,
-    };
-    let s = reproduce::fig9(&a.out, &o, a.alpha)?;
-    Ok(s + &format!("wrote {}/fig9.{{svg,png,csv,json}}\n", a.out.display()))
+    if a.json {
+        let v = json!({
+            "model": M::NAME, "param": a.param, "alpha": alpha, "values": xs, "nu": nus, "epsilon": z,
+        });
+        return Ok(serde_json::to_string_pretty(&v).expect("JSON of numbers") + "\n");
+    }
+    let (lo, hi) = z
+        .iter()
+        .flatten()
+        .filter(|v| v.is_finite())
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), &v| {
+            (l.min(v), h.max(v))
+        });
+    Ok(format!(
+        "{} eps over {} in [{}, {}] and nu in [0, 1] at alpha = {alpha:.6} rad ({source}): eps in [{lo:.6}, {hi:.6}]\n{out}",
+        M::NAME, a.param, a.from, a.to
+    ))
+}
+
+pub fn run(a: &SurfaceArgs) -> Result<String, CliError> {
+    let stem = model_stem(&a.model)?;
+    with_model!(stem.as_str(), run_model(a))
 }
