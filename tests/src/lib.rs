@@ -126,3 +126,16 @@ pub fn crossed_frames_params(rng: &mut Rng) -> walker_generated::crossed_frames:
         g: 9.81,
     }
 }
+
+/// Random compass-gait parameters (m in [0.5, 10] kg, mh in [0.5, 20] kg, a and b in [0.1, 1] m,
+/// gamma in [0, 0.2] rad).
+pub fn compass_gait_params(rng: &mut Rng) -> walker_generated::compass_gait::Params {
+    walker_generated::compass_gait::Params {
+        m: rng.range(0.5, 10.0),
+        mh: rng.range(0.5, 20.0),
+        a: rng.range(0.1, 1.0),
+        b: rng.range(0.1, 1.0),
+        g: 9.81,
+        gamma: rng.range(0.0, 0.2),
+    }
+}

@@ -209,14 +209,7 @@ fn cf_params(rng: &mut Rng) -> cf::Params {
 }
 
 fn cg_params(rng: &mut Rng) -> cg::Params {
-    cg::Params {
-        m: rng.range(0.5, 10.0),
-        mh: rng.range(0.5, 20.0),
-        a: rng.range(0.1, 1.0),
-        b: rng.range(0.1, 1.0),
-        g: 9.81,
-        gamma: rng.range(0.0, 0.2),
-    }
+    walker_tests::compass_gait_params(rng)
 }
 
 #[track_caller]

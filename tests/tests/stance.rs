@@ -19,14 +19,7 @@ fn cf_state(rng: &mut Rng) -> cf::State {
 }
 
 fn cg_params(rng: &mut Rng) -> cg::Params {
-    cg::Params {
-        m: rng.range(0.5, 10.0),
-        mh: rng.range(0.5, 20.0),
-        a: rng.range(0.1, 1.0),
-        b: rng.range(0.1, 1.0),
-        g: 9.81,
-        gamma: rng.range(0.0, 0.2),
-    }
+    walker_tests::compass_gait_params(rng)
 }
 
 #[test]

@@ -658,11 +658,7 @@ pub fn fig6(out: &Path, o: &ReproduceOptions) -> Result<String, ReproduceError> 
                     c.descriptors[0],
                     c.step_period,
                     c.speed,
-                    c.multipliers
-                        .iter()
-                        .map(|(a, b)| format!("{a:.4}{b:+.4}i"))
-                        .collect::<Vec<_>>()
-                        .join(", "),
+                    multipliers_text(&c.multipliers),
                     if c.stable { "stable" } else { "unstable" }
                 );
             }
@@ -672,6 +668,14 @@ pub fn fig6(out: &Path, o: &ReproduceOptions) -> Result<String, ReproduceError> 
         }
     }
     Ok(s)
+}
+
+/// Multipliers as `re+imi, ...` with four decimals.
+fn multipliers_text(m: &[(f64, f64)]) -> String {
+    m.iter()
+        .map(|(a, b)| format!("{a:.4}{b:+.4}i"))
+        .collect::<Vec<_>>()
+        .join(", ")
 }
 
 /// Fig. 7: eta 0.2, phi 0.3, r 0.3 from the default cycle perturbed slightly.
@@ -701,11 +705,7 @@ pub fn fig7(out: &Path, o: &ReproduceOptions) -> Result<String, ReproduceError> 
         c.descriptors[0],
         c.step_period,
         c.speed,
-        c.multipliers
-            .iter()
-            .map(|(a, b)| format!("{a:.4}{b:+.4}i"))
-            .collect::<Vec<_>>()
-            .join(", "),
+        multipliers_text(&c.multipliers),
         if c.stable { "stable" } else { "unstable" }
     );
     s.push_str(&txt);
