@@ -10,8 +10,9 @@
 //! denominator and cancel the factors that divide the numerator.
 //!
 //! Sharing: the canonical sum-of-monomials form does not swell the way expression trees do, and
-//! equal subterms are equal values; the emitter hash-conses the trigonometric factors and powers
-//! of a function into `let` bindings, so each is computed once.
+//! equal subterms are equal values. Atom arguments (`sqrt(u)`) are hash-consed: equal arguments
+//! share one allocation. The emitter hash-conses the trigonometric factors, powers and atoms of a
+//! function into `let` bindings, so each is computed once.
 //!
 //! Pieces: [`ast`] (parsed form), `parse` (text -> ast), [`from_ast`] (ast -> canonical),
 //! [`calculus`] (d/dx, substitution, limits), [`display`]/[`print`] (text and LaTeX),

@@ -79,7 +79,7 @@ impl Expr {
                 return Expr::rational(BigRational::new(p, q));
             }
         }
-        Expr::from_poly(Poly::var(Var::Sqrt(Arc::new(u))))
+        Expr::from_poly(Poly::var(Var::Sqrt(intern(u))))
     }
 
     pub fn is_zero(&self) -> bool {
@@ -462,6 +462,41 @@ pub(crate) fn primitive(p: &Poly) -> (Coeff, Poly) {
     }
     let q = p.mul_term(&Monomial::one(), &Coeff::real(s.clone()));
     (Coeff::real(s.recip()), q)
+}
+
+/// Hash-consing of atom arguments: equal arguments share one allocation, so an atom that appears
+/// in many terms (a leg length `sqrt(u)` in every entry of a spring walker's matrices) is stored
+/// once and compared by pointer first.
+fn intern(u: Expr) -> Arc<Expr> {
+    use std::collections::HashMap;
+    use std::sync::{Mutex, OnceLock};
+    static TABLE: OnceLock<Mutex<HashMap<Expr, Arc<Expr>>>> = OnceLock::new();
+    let table = TABLE.get_or_init(|| Mutex::new(HashMap::new()));
+    let mut t = match table.lock() {
+        Ok(t) => t,
+        // A panic elsewhere while holding the lock leaves the table intact: keep using it.
+        Err(poisoned) => poisoned.into_inner(),
+    };
+    t.entry(u.clone()).or_insert_with(|| Arc::new(u)).clone()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn equal_atom_arguments_share_one_allocation() {
+        let u = Expr::symbol("x")
+            .mul(&Expr::symbol("x"))
+            .add(&Expr::symbol("y"));
+        let a = Expr::sqrt(u.clone());
+        let b = Expr::sqrt(Expr::symbol("y").add(&Expr::symbol("x").pow(2).unwrap()));
+        let arg = |e: &Expr| match e.num.0.keys().next().map(|m| &m.0[0].0) {
+            Some(Var::Sqrt(a)) => a.clone(),
+            _ => panic!("not a sqrt atom"),
+        };
+        assert!(Arc::ptr_eq(&arg(&a), &arg(&b)));
+    }
 }
 
 fn int_sqrt(n: &BigInt) -> Option<BigInt> {
