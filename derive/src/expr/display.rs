@@ -64,7 +64,7 @@ fn fourier_terms(p: &Poly, scale: &super::coeff::Coeff) -> Vec<FourierTerm> {
 
 /// The base combination `x` if every angle in `angles` is an integer multiple of it
 /// (the largest such `x`).
-fn common_base(angles: &[Angle]) -> Option<Angle> {
+pub fn common_base(angles: &[Angle]) -> Option<Angle> {
     let first = angles.first()?;
     let g0 = first.iter().fold(0i32, |g, (_, k)| g.gcd(k));
     let dir: Angle = first.iter().map(|(s, k)| (s.clone(), k / g0)).collect();
@@ -196,7 +196,7 @@ pub struct Display {
 
 impl Expr {
     /// Every angle combination inside a trigonometric function of this expression.
-    fn angles(&self) -> Vec<Angle> {
+    pub fn angles(&self) -> Vec<Angle> {
         let mut out = Vec::new();
         let mut polys = vec![&self.num];
         polys.extend(self.den.iter().map(|(f, _)| f));
@@ -219,7 +219,13 @@ impl Expr {
     /// Display terms (see the module doc), with integer coprime coefficients in every sum and
     /// the rational content gathered into the numerator and `den_int`.
     pub fn display(&self) -> Display {
-        let base = common_base(&self.angles());
+        self.display_in(common_base(&self.angles()).as_ref())
+    }
+
+    /// The display form in powers of cos/sin of `base` (which must divide every angle of the
+    /// expression, as [`Expr::print_base`] of a set of expressions does), or in Fourier form.
+    pub fn display_in(&self, base: Option<&Angle>) -> Display {
+        let base = base.cloned();
         let one = super::coeff::Coeff::one();
         let (cn, numerator) = primitive_terms(terms(&self.num, &one, base.as_ref()));
         let mut r = &self.coeff.re * cn;
@@ -271,4 +277,13 @@ fn primitive_terms(terms: Vec<Term>) -> (BigRational, Vec<Term>) {
         })
         .collect();
     (c, out)
+}
+
+impl Expr {
+    /// One base angle for printing several expressions alike (the entries of a matrix), so that
+    /// equal polynomials print identically in every entry; `None` if they share none.
+    pub fn print_base(exprs: &[&Expr]) -> Option<Angle> {
+        let all: Vec<Angle> = exprs.iter().flat_map(|e| e.angles()).collect();
+        common_base(&all)
+    }
 }

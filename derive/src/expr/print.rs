@@ -16,11 +16,15 @@ pub enum Style {
 impl Expr {
     /// Plain infix text, e.g. `(2*l^2*m*cos(2*alpha))/(I + 2*l^2*m)`.
     pub fn to_text(&self) -> String {
-        render(self, Style::Text)
+        render(self, Style::Text, None)
+    }
+    /// Text or LaTeX with powers of cos/sin of a given base angle (see [`Expr::print_base`]).
+    pub fn to_string_in(&self, st: Style, base: Option<&Angle>) -> String {
+        render(self, st, Some(base))
     }
     /// LaTeX, e.g. `\frac{2 l^{2} m \cos(2 \alpha)}{I + 2 l^{2} m}`.
     pub fn to_latex(&self) -> String {
-        render(self, Style::Latex)
+        render(self, Style::Latex, None)
     }
 }
 
@@ -56,8 +60,12 @@ impl std::fmt::Display for Expr {
     }
 }
 
-fn render(e: &Expr, st: Style) -> String {
-    let d = e.display();
+/// `base`: `None` picks the expression's own base; `Some(b)` uses `b` (Fourier form for `None`).
+fn render(e: &Expr, st: Style, base: Option<Option<&Angle>>) -> String {
+    let d = match base {
+        None => e.display(),
+        Some(b) => e.display_in(b),
+    };
     let num = sum(&d.numerator, st);
     if d.den_factors.is_empty() && d.den_int.is_one() {
         return num;

@@ -47,18 +47,21 @@ pub fn run(a: &DeriveArgs) -> Result<String, CliError> {
     })
 }
 
+/// A matrix printed entry by entry with one common base angle, so equal polynomials read alike.
+fn entries_in(m: &Matrix, st: Style) -> Vec<Vec<String>> {
+    let all: Vec<&Expr> = m.data.iter().collect();
+    let base = Expr::print_base(&all);
+    (0..m.rows)
+        .map(|i| {
+            (0..m.cols)
+                .map(|j| m.get(i, j).to_string_in(st, base.as_ref()))
+                .collect()
+        })
+        .collect()
+}
+
 fn mat_text(m: &Matrix) -> Value {
-    Value::Array(
-        (0..m.rows)
-            .map(|i| {
-                Value::Array(
-                    (0..m.cols)
-                        .map(|j| Value::String(m.get(i, j).to_text()))
-                        .collect(),
-                )
-            })
-            .collect(),
-    )
+    serde_json::to_value(entries_in(m, Style::Text)).expect("JSON of strings")
 }
 
 fn col_text(m: &Matrix) -> Value {
@@ -139,10 +142,9 @@ pub fn to_json(eq: &Equations) -> Value {
     out
 }
 
-fn text_matrix(name: &str, m: &Matrix, f: &dyn Fn(&Expr) -> String) -> String {
+fn text_matrix(name: &str, m: &Matrix) -> String {
     let mut s = format!("{name} =\n");
-    for i in 0..m.rows {
-        let row: Vec<String> = (0..m.cols).map(|j| f(m.get(i, j))).collect();
+    for row in entries_in(m, Style::Text) {
         s.push_str(&format!("  [{}]\n", row.join(",  ")));
     }
     s
@@ -150,7 +152,6 @@ fn text_matrix(name: &str, m: &Matrix, f: &dyn Fn(&Expr) -> String) -> String {
 
 /// Human-readable equations, one block per quantity.
 pub fn to_text(eq: &Equations) -> String {
-    let t = |e: &Expr| e.to_text();
     let mut s = format!(
         "model {}: {}\ncoordinates: {}\n\n",
         eq.name,
@@ -162,25 +163,25 @@ pub fn to_text(eq: &Equations) -> String {
         eq.kinetic.to_text(),
         eq.potential.to_text()
     ));
-    s.push_str(&text_matrix("M", &eq.mass_matrix, &t));
-    s.push_str(&text_matrix("c", &eq.coriolis, &t));
-    s.push_str(&text_matrix("g", &eq.gravity, &t));
-    s.push_str(&text_matrix("S", &eq.damping.input, &t));
-    s.push_str(&text_matrix("u", &eq.damping.torque, &t));
+    s.push_str(&text_matrix("M", &eq.mass_matrix));
+    s.push_str(&text_matrix("c", &eq.coriolis));
+    s.push_str(&text_matrix("g", &eq.gravity));
+    s.push_str(&text_matrix("S", &eq.damping.input));
+    s.push_str(&text_matrix("u", &eq.damping.torque));
     s.push_str(&format!("dE/dt = {}\n", eq.energy_rate.to_text()));
     if let Some(imp) = &eq.impact {
         s.push_str(&format!("\nimpact: {} strikes\n", imp.strike));
-        s.push_str(&text_matrix("M_bar", &imp.extended.mass_matrix, &t));
-        s.push_str(&text_matrix("J_I", &imp.extended.constraint_jacobian, &t));
+        s.push_str(&text_matrix("M_bar", &imp.extended.mass_matrix));
+        s.push_str(&text_matrix("J_I", &imp.extended.constraint_jacobian));
         let posture: Vec<String> = imp
             .posture
             .iter()
             .map(|(n, e)| format!("{n} = {}", e.to_text()))
             .collect();
         s.push_str(&format!("posture: {}\n", posture.join(", ")));
-        s.push_str(&text_matrix("Xi", &imp.xi_posture, &t));
+        s.push_str(&text_matrix("Xi", &imp.xi_posture));
         for (p, m) in &imp.xi_limits {
-            s.push_str(&text_matrix(&format!("lim {p}->0 Xi"), m, &t));
+            s.push_str(&text_matrix(&format!("lim {p}->0 Xi"), m));
         }
         if let Some(el) = &imp.energy_loss {
             s.push_str(&format!(
@@ -194,13 +195,9 @@ pub fn to_text(eq: &Equations) -> String {
 }
 
 fn latex_matrix(m: &Matrix) -> String {
-    let rows: Vec<String> = (0..m.rows)
-        .map(|i| {
-            (0..m.cols)
-                .map(|j| m.get(i, j).to_latex())
-                .collect::<Vec<_>>()
-                .join(" & ")
-        })
+    let rows: Vec<String> = entries_in(m, Style::Latex)
+        .into_iter()
+        .map(|r| r.join(" & "))
         .collect();
     format!(
         "\\begin{{bmatrix}} {} \\end{{bmatrix}}",
