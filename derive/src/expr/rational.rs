@@ -480,6 +480,14 @@ fn intern(u: Expr) -> Arc<Expr> {
     t.entry(u.clone()).or_insert_with(|| Arc::new(u)).clone()
 }
 
+fn int_sqrt(n: &BigInt) -> Option<BigInt> {
+    if n.is_negative() {
+        return None;
+    }
+    let r = n.sqrt();
+    (&r * &r == *n).then_some(r)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -497,12 +505,4 @@ mod tests {
         };
         assert!(Arc::ptr_eq(&arg(&a), &arg(&b)));
     }
-}
-
-fn int_sqrt(n: &BigInt) -> Option<BigInt> {
-    if n.is_negative() {
-        return None;
-    }
-    let r = n.sqrt();
-    (&r * &r == *n).then_some(r)
 }
