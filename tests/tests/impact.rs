@@ -425,3 +425,11 @@ fn compass_gait_impact_matches_goswami_1996() {
         assert_close(sym[1], wp[0], 1e-12, &format!("symbolic Xi row 1, {what}"));
     }
 }
+
+/// The compass gait's whole derivation as `walker derive compass_gait` prints it, for review:
+/// the same code that gives eq. (15) for the crossed frames gives this map.
+#[test]
+fn compass_gait_printed_derivation() {
+    let eq = equations("compass_gait");
+    insta::assert_snapshot!(walker_sim::cli::derive_cmd::to_text(&eq));
+}

@@ -166,8 +166,12 @@ pub fn to_text(eq: &Equations) -> String {
     s.push_str(&text_matrix("M", &eq.mass_matrix));
     s.push_str(&text_matrix("c", &eq.coriolis));
     s.push_str(&text_matrix("g", &eq.gravity));
-    s.push_str(&text_matrix("S", &eq.damping.input));
-    s.push_str(&text_matrix("u", &eq.damping.torque));
+    if eq.damping.names.is_empty() {
+        s.push_str("S, u: none (the model has no dampers)\n");
+    } else {
+        s.push_str(&text_matrix("S", &eq.damping.input));
+        s.push_str(&text_matrix("u", &eq.damping.torque));
+    }
     s.push_str(&format!("dE/dt = {}\n", eq.energy_rate.to_text()));
     if let Some(imp) = &eq.impact {
         s.push_str(&format!("\nimpact: {} strikes\n", imp.strike));
