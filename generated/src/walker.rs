@@ -8,6 +8,8 @@ pub trait Walker: Send + Sync + 'static {
     const NAME: &'static str;
     /// Number of generalized coordinates n.
     const DOF: usize;
+    /// Content hash of the model file the code was generated from.
+    const MODEL_HASH: u64;
     /// A strike at or behind the stance contact (scuffing) is ignored rather than a violation.
     const IGNORE_SCUFFING: bool;
     /// Stance state `[q; q']` of length 2n.

@@ -40,6 +40,7 @@ impl Walker for Rimless {
     const NAME: &'static str = "rimless_wheel";
     const DOF: usize = 1;
     const IGNORE_SCUFFING: bool = false;
+    const MODEL_HASH: u64 = 0;
     fn energy_loss(_p: &RwParams, _d: &[f64], _nu: f64) -> Option<f64> {
         None
     }

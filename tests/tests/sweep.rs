@@ -219,3 +219,39 @@ fn fig9_heatmap_at_a_given_alpha() {
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// Regression: points whose grid value does not survive a JSON round trip bit for bit (0.4 as
+/// 0.05 + 7 * 0.05) were recomputed on every rerun; serde_json now parses floats exactly.
+#[test]
+fn rerun_reuses_every_point_of_an_uneven_grid() {
+    use walker_sim::sweep::{self, Curve, Grid, SweepOptions};
+    let dir = std::env::temp_dir().join(format!("walker-reuse-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let curve = Curve {
+        label: "eta=0.2".into(),
+        param: "r".into(),
+        grid: Grid::new(0.05, 1.0, 20).unwrap(),
+        settings: vec![("eta".into(), 0.2)],
+    };
+    let path = sweep::points_path(&dir, "reuse");
+    let first = sweep::run_curves::<walker_generated::crossed_frames::Model>(
+        std::slice::from_ref(&curve),
+        &SweepOptions::default(),
+        Some(&path),
+        true,
+        "reuse",
+    )
+    .unwrap();
+    let again = sweep::run_curves::<walker_generated::crossed_frames::Model>(
+        std::slice::from_ref(&curve),
+        &SweepOptions::default(),
+        Some(&path),
+        true,
+        "reuse",
+    )
+    .unwrap();
+    assert_eq!(again[0].computed, 0, "every point is reused");
+    assert_eq!(first[0].points, again[0].points);
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -58,6 +58,8 @@ pub struct Damping {
 pub struct Equations {
     pub name: String,
     pub file: String,
+    /// Content hash of the model file (see [`crate::model::Model::source_hash`]).
+    pub source_hash: u64,
     pub doc: String,
     pub parameters: Vec<ParameterEq>,
     pub coordinates: Vec<String>,
@@ -238,6 +240,7 @@ pub fn derive(model: &Model) -> Result<Equations, DeriveError> {
     let mut eq = Equations {
         name: model.name.clone(),
         file: model.file.clone(),
+        source_hash: model.source_hash,
         doc: model.doc.clone(),
         parameters,
         coordinates,

@@ -134,6 +134,7 @@ pub(crate) fn items(eq: &Equations, body: Body) -> TokenStream {
             const NAME: &'static str = NAME;
             const DOF: usize = DOF;
             const IGNORE_SCUFFING: bool = IGNORE_SCUFFING;
+            const MODEL_HASH: u64 = MODEL_HASH;
             type State = State;
             type Params = Params;
             fn parameters() -> &'static [crate::ParamInfo] { &PARAMETERS }

@@ -103,6 +103,7 @@ pub fn module(eq: &Equations) -> TokenStream {
     let nc = eq.contacts.len();
     let nd = eq.descriptors.len();
     let name = &eq.name;
+    let model_hash = eq.source_hash;
 
     // Parameters.
     let base: Vec<_> = eq
@@ -224,6 +225,8 @@ pub fn module(eq: &Equations) -> TokenStream {
         pub const NAME: &str = #name;
         /// Number of generalized coordinates.
         pub const DOF: usize = #n;
+        /// Content hash of the model file this module was generated from.
+        pub const MODEL_HASH: u64 = #model_hash;
         #[doc = #doc_state]
         pub type State = [f64; #n2];
         /// Coordinate names, in state order.

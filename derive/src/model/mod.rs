@@ -45,6 +45,9 @@ pub struct Model {
     pub doc: String,
     /// The file name the model was read from, as given.
     pub file: String,
+    /// FNV-1a hash of the file's text: identifies the model's content (results computed from
+    /// another version of the file are not reused).
+    pub source_hash: u64,
     /// Named constants, in file order.
     pub parameters: Vec<Parameter>,
     /// Generalised coordinates, in file order; this is the state order.
@@ -240,5 +243,14 @@ pub fn parse_model(file_name: &str, src: &str) -> Result<Model, ModelError> {
         text: src,
     };
     let raw: raw::RawModel = toml::from_str(src).map_err(|e| source.toml_error(&e))?;
-    validate::validate(&source, raw)
+    let mut model = validate::validate(&source, raw)?;
+    model.source_hash = fnv1a(src.as_bytes());
+    Ok(model)
+}
+
+/// 64-bit FNV-1a: a small, stable content hash (not cryptographic).
+fn fnv1a(bytes: &[u8]) -> u64 {
+    bytes.iter().fold(0xcbf2_9ce4_8422_2325u64, |h, b| {
+        (h ^ u64::from(*b)).wrapping_mul(0x0000_0100_0000_01b3)
+    })
 }

@@ -969,6 +969,7 @@ pub(crate) fn validate(src: &Source, raw: RawModel) -> Result<Model, ModelError>
         name,
         doc: raw.doc,
         file: src.file.to_string(),
+        source_hash: 0,
         parameters,
         coordinates,
         gravity,

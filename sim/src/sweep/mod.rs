@@ -611,7 +611,8 @@ pub fn run_curve<M: Walker>(
     progress: &ProgressBar,
 ) -> Result<CurveResult, SweepError> {
     curve_params::<M>(curve, curve.grid.from)?;
-    let key = curve.key(M::NAME, opts);
+    // The model's identity: its name and the content of its file (a changed file invalidates).
+    let key = curve.key(&format!("{}#{:016x}", M::NAME, M::MODEL_HASH), opts);
     let values = curve.grid.values();
     let start = M::get(&M::Params::default(), &curve.param).unwrap_or(curve.grid.from);
     let mut points: Vec<Option<SweepPoint>> = vec![None; values.len()];
