@@ -43,13 +43,19 @@ pub fn model_files(dir: &Path) -> Result<Vec<PathBuf>, GenerateError> {
 
 /// Loads, derives and emits one model file: the formatted module source.
 pub fn generate_model(path: &Path) -> Result<(String, String), GenerateError> {
+    let (name, src, _) = generate(path)?;
+    Ok((name, src))
+}
+
+/// Name, module source, and whether the model has an impact map (and so a `Walker` impl).
+fn generate(path: &Path) -> Result<(String, String, bool), GenerateError> {
     let m = model::load(path)?;
     let eq = derive::derive(&m)?;
     let src = emit::emit(&eq).map_err(|e| GenerateError::Emit {
         model: m.name.clone(),
         message: e.to_string(),
     })?;
-    Ok((m.name, src))
+    Ok((m.name, src, eq.impact.is_some()))
 }
 
 /// Generates `OUT/NAME.rs` for every model in `models` and `OUT/models.rs` including them all.
@@ -59,17 +65,20 @@ pub fn generate_dir(models: &Path, out: &Path) -> Result<Vec<PathBuf>, GenerateE
     let mut index = String::from("// @generated from models/*.toml: do not edit\n");
     let mut names: Vec<String> = Vec::new();
     for f in &files {
-        let (name, src) = generate_model(f)?;
+        let (name, src, walks) = generate(f)?;
         write_if_changed(&out.join(format!("{name}.rs")), &src)?;
         index.push_str(&format!(
             "include!(concat!(env!(\"OUT_DIR\"), \"/{name}.rs\"));\n"
         ));
-        names.push(name);
+        // Only a model with an impact map is a walker the simulator can run.
+        if walks {
+            names.push(name);
+        }
     }
     // The registry: model names, and a macro calling a generic function with a model's type.
     let quoted: Vec<String> = names.iter().map(|n| format!("{n:?}")).collect();
     index.push_str(&format!(
-        "/// Every generated model, by name.\npub const MODELS: [&str; {}] = [{}];\n",
+        "/// Every generated walker (model with an impact map), by name.\npub const MODELS: [&str; {}] = [{}];\n",
         names.len(),
         quoted.join(", ")
     ));

@@ -557,3 +557,14 @@ fn nothing_panics_on_odd_input() {
         assert!(!e.help.is_empty(), "{e}");
     }
 }
+
+#[test]
+fn nu_and_double_underscore_names_are_reserved() {
+    let good = std::fs::read_to_string(GOOD).unwrap();
+    let src = good.replacen("name = \"eta\"", "name = \"nu\"", 1);
+    let e = model::parse_model("crossed_frames.toml", &src).unwrap_err();
+    assert!(e.message.contains("`nu` is reserved"), "{e}");
+    let src = good.replacen("name = \"eta\"", "name = \"__eta\"", 1);
+    let e = model::parse_model("crossed_frames.toml", &src).unwrap_err();
+    assert!(e.message.contains("starts with `__`"), "{e}");
+}

@@ -132,3 +132,36 @@ fn spring_along_a_coordinate() {
 fn spring_between_two_points_uses_the_distance() {
     check("[[spring]]\nname = \"leg\"\nstiffness = \"k\"\nrest_length = \"l0\"\nbetween = [\"mass.foot\", \"mass.com\"]\n");
 }
+
+/// Regression: the derivation's time depended on the symbols' names (the gcd's main variable
+/// followed name order; renaming m to w in the compass gait made it run for minutes). The
+/// main variable is now the one of lowest degree; the renamed model must derive like the original
+/// (a regression shows as this test running for minutes, not as a timed assertion).
+#[test]
+fn derivation_does_not_depend_on_symbol_names() {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../models/compass_gait.toml");
+    let src = std::fs::read_to_string(path).unwrap();
+    let renamed = src
+        .replace("name = \"compass_gait\"", "name = \"cgw\"")
+        .replace("name = \"m\"\n", "name = \"w\"\n")
+        .replace("mass = \"m\"", "mass = \"w\"");
+    let a = derive_equations(&parse_model("compass_gait.toml", &src).unwrap()).unwrap();
+    let b = derive_equations(&parse_model("cgw.toml", &renamed).unwrap()).unwrap();
+    // The same Xi up to the renaming, at a point.
+    let xa = &a.impact.as_ref().unwrap().xi_posture;
+    let xb = &b.impact.as_ref().unwrap().xi_posture;
+    fn at(leg_mass: &'static str) -> impl Fn(&str) -> Option<f64> {
+        move |s: &str| match s {
+            _ if s == leg_mass => Some(5.0),
+            "mh" => Some(10.0),
+            "a" => Some(0.5),
+            "b" => Some(0.4),
+            "alpha" => Some(0.27),
+            _ => None,
+        }
+    }
+    for (ea, eb) in xa.data.iter().zip(&xb.data) {
+        let (va, vb) = (ea.eval(&at("m")).unwrap(), eb.eval(&at("w")).unwrap());
+        assert!((va - vb).abs() < 1e-12 * (1.0 + va.abs()), "{va} vs {vb}");
+    }
+}

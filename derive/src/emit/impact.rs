@@ -4,7 +4,7 @@
 use crate::derive::Equations;
 use crate::expr::{Expr, Matrix};
 use proc_macro2::TokenStream;
-use quote::{format_ident, quote};
+use quote::quote;
 
 type Body<'a> = &'a dyn Fn(&[&Expr], bool, &dyn Fn(&[String]) -> String) -> TokenStream;
 
@@ -70,15 +70,6 @@ pub(crate) fn items(eq: &Equations, body: Body) -> TokenStream {
     let rows = &ext.constraint_rows;
     let ext_names = &ext.coordinates;
 
-    let desc_lets: Vec<TokenStream> = eq
-        .descriptors
-        .iter()
-        .enumerate()
-        .map(|(i, d)| {
-            let id = format_ident!("{}", d.name);
-            quote! { let #id = d[#i]; }
-        })
-        .collect();
     let xi_post = matrix(body, &imp.xi_posture, false);
     let posture_exprs: Vec<Expr> = imp.posture.iter().map(|(_, e)| e.clone()).collect();
     let posture = vector(body, &posture_exprs, false);
@@ -89,12 +80,12 @@ pub(crate) fn items(eq: &Equations, body: Body) -> TokenStream {
             let ka = body(&[&el.kinetic_after], false, &|v: &[String]| v[0].clone());
             quote! {
                 /// `2 K- / theta1'^2 = [1 nu] M [1 nu]^T` [kg m^2] (eq. 18) at the impact posture `d`.
-                pub fn kinetic_before(p: &Params, d: &[f64; #nd], nu: f64) -> f64 { #(#desc_lets)* #kb }
+                pub fn kinetic_before(p: &Params, d: &[f64; #nd], nu: f64) -> f64 { #kb }
                 /// `2 K+ / theta1'^2 = [1 nu] Xi^T M+ Xi [1 nu]^T` [kg m^2] (eq. 19) at the impact posture `d`.
-                pub fn kinetic_after(p: &Params, d: &[f64; #nd], nu: f64) -> f64 { #(#desc_lets)* #ka }
+                pub fn kinetic_after(p: &Params, d: &[f64; #nd], nu: f64) -> f64 { #ka }
                 /// Energy-loss coefficient eps = K+/K- (eq. 20) at the impact posture given by the
                 /// descriptors `d`, for the pre-impact velocity ratio `nu = theta2'/theta1'`.
-                pub fn energy_loss(p: &Params, d: &[f64; #nd], nu: f64) -> f64 { #(#desc_lets)* #e }
+                pub fn energy_loss(p: &Params, d: &[f64; #nd], nu: f64) -> f64 { #e }
             }
         }
         None => quote! {},
@@ -236,9 +227,9 @@ pub(crate) fn items(eq: &Equations, body: Body) -> TokenStream {
             Some(out)
         }
         /// The impact posture: coordinates at impact from the descriptors `d`.
-        pub fn posture(p: &Params, d: &[f64; #nd]) -> [f64; #n] { #(#desc_lets)* #posture }
+        pub fn posture(p: &Params, d: &[f64; #nd]) -> [f64; #n] { #posture }
         /// Xi at the impact posture given by the descriptors `d` (eq. 15).
-        pub fn impact_map_posture(p: &Params, d: &[f64; #nd]) -> [[f64; #n]; #n] { #(#desc_lets)* #xi_post }
+        pub fn impact_map_posture(p: &Params, d: &[f64; #nd]) -> [[f64; #n]; #n] { #xi_post }
         #eps
         #walker
     }

@@ -27,14 +27,33 @@ impl Ctx<'_> {
         let mut used: Vec<String> = exprs.iter().flat_map(|e| e.symbols()).collect();
         used.sort();
         used.dedup();
-        let mut s = String::new();
+        // Model names never start with `__` (validation), so these aliases cannot be shadowed
+        // by a parameter or coordinate called `p` or `x`.
+        let mut s = String::from("let __p = p;\n");
+        let descriptors: Vec<(usize, &str)> = self
+            .eq
+            .descriptors
+            .iter()
+            .enumerate()
+            .filter(|(_, d)| !with_state && used.contains(&d.name))
+            .map(|(i, d)| (i, d.name.as_str()))
+            .collect();
+        if with_state {
+            s.push_str("let __x = x;\n");
+        } else if !descriptors.is_empty() {
+            // Functions of the impact posture take the descriptors as `d`.
+            s.push_str("let __d = d;\n");
+        }
+        for (i, name) in descriptors {
+            s.push_str(&format!("let {} = __d[{i}];\n", ident(name)));
+        }
         for p in &self.eq.parameters {
             if used.contains(&p.name) {
                 let id = ident(&p.name);
                 if p.derived.is_some() {
-                    s.push_str(&format!("let {id} = p.{id}();\n"));
+                    s.push_str(&format!("let {id} = __p.{id}();\n"));
                 } else {
-                    s.push_str(&format!("let {id} = p.{id};\n"));
+                    s.push_str(&format!("let {id} = __p.{id};\n"));
                 }
             }
         }
@@ -42,11 +61,11 @@ impl Ctx<'_> {
             let n = self.eq.coordinates.len();
             for (i, q) in self.eq.coordinates.iter().enumerate() {
                 if used.contains(q) {
-                    s.push_str(&format!("let {} = x[{i}];\n", ident(q)));
+                    s.push_str(&format!("let {} = __x[{i}];\n", ident(q)));
                 }
                 let v = format!("{q}_dot");
                 if used.contains(&v) {
-                    s.push_str(&format!("let {} = x[{}];\n", ident(&v), i + n));
+                    s.push_str(&format!("let {} = __x[{}];\n", ident(&v), i + n));
                 }
             }
         }

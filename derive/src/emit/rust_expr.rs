@@ -19,7 +19,8 @@ impl Cse {
         if let Some(name) = self.index.get(&code) {
             return name.clone();
         }
-        let name = format!("{prefix}{}", self.lets.len());
+        // `__` keeps these apart from every model name (validation reserves the prefix).
+        let name = format!("__{prefix}{}", self.lets.len());
         self.index.insert(code.clone(), name.clone());
         self.lets.push((name.clone(), code));
         name

@@ -92,7 +92,14 @@ fn gcd_budget(a: &Poly, b: &Poly, budget: &mut usize) -> Option<Poly> {
     let (a, b) = (shift_phases(a), shift_phases(b));
     let va = a.vars();
     let vb = b.vars();
-    let Some(x) = va.iter().rev().find(|v| vb.contains(v)).cloned() else {
+    // Main variable: the common one of lowest degree (pseudo-remainders swell with the degree in
+    // the main variable, so this keeps the sequence short); ties by variable order.
+    let Some(x) = va
+        .iter()
+        .filter(|v| vb.contains(v))
+        .min_by_key(|v| degree(&a, v).max(degree(&b, v)))
+        .cloned()
+    else {
         return Some(Poly::one());
     };
     let ca = content(&a, &x, budget)?;

@@ -287,6 +287,20 @@ impl<'a> Validator<'a> {
                 "choose another name; `pi` is always available in expressions",
             ));
         }
+        if name == "nu" {
+            return Err(self.at(
+                s,
+                format!("the {kind} name `nu` is reserved"),
+                "`nu` is the pre-impact velocity ratio theta2'/theta1' of the energy-loss coefficient (eq. 18-22); choose another name",
+            ));
+        }
+        if name.starts_with("__") {
+            return Err(self.at(
+                s,
+                format!("the {kind} name `{name}` starts with `__`"),
+                "names starting with `__` are reserved for generated code; rename it",
+            ));
+        }
         if let Some(base) = name.strip_suffix("_dot") {
             return Err(self.at(
                 s,
