@@ -43,19 +43,20 @@ pub fn model_files(dir: &Path) -> Result<Vec<PathBuf>, GenerateError> {
 
 /// Loads, derives and emits one model file: the formatted module source.
 pub fn generate_model(path: &Path) -> Result<(String, String), GenerateError> {
-    let (name, src, _) = generate(path)?;
+    let (name, src, _, _) = generate(path)?;
     Ok((name, src))
 }
 
-/// Name, module source, and whether the model has an impact map (and so a `Walker` impl).
-fn generate(path: &Path) -> Result<(String, String, bool), GenerateError> {
+/// Name, module source, whether the model has an impact map (and so a `Walker` impl), and the
+/// file's content hash.
+fn generate(path: &Path) -> Result<(String, String, bool, u64), GenerateError> {
     let m = model::load(path)?;
     let eq = derive::derive(&m)?;
     let src = emit::emit(&eq).map_err(|e| GenerateError::Emit {
         model: m.name.clone(),
         message: e.to_string(),
     })?;
-    Ok((m.name, src, eq.impact.is_some()))
+    Ok((m.name, src, eq.impact.is_some(), m.source_hash))
 }
 
 /// Generates `OUT/NAME.rs` for every model in `models` and `OUT/models.rs` including them all.
@@ -64,8 +65,9 @@ pub fn generate_dir(models: &Path, out: &Path) -> Result<Vec<PathBuf>, GenerateE
     let files = model_files(models)?;
     let mut index = String::from("// @generated from models/*.toml: do not edit\n");
     let mut names: Vec<String> = Vec::new();
+    let mut hashes: Vec<u64> = Vec::new();
     for f in &files {
-        let (name, src, walks) = generate(f)?;
+        let (name, src, walks, hash) = generate(f)?;
         write_if_changed(&out.join(format!("{name}.rs")), &src)?;
         index.push_str(&format!(
             "include!(concat!(env!(\"OUT_DIR\"), \"/{name}.rs\"));\n"
@@ -73,6 +75,7 @@ pub fn generate_dir(models: &Path, out: &Path) -> Result<Vec<PathBuf>, GenerateE
         // Only a model with an impact map is a walker the simulator can run.
         if walks {
             names.push(name);
+            hashes.push(hash);
         }
     }
     // The registry: model names, and a macro calling a generic function with a model's type.
@@ -81,6 +84,16 @@ pub fn generate_dir(models: &Path, out: &Path) -> Result<Vec<PathBuf>, GenerateE
         "/// Every generated walker (model with an impact map), by name.\npub const MODELS: [&str; {}] = [{}];\n",
         names.len(),
         quoted.join(", ")
+    ));
+    let pairs: Vec<String> = names
+        .iter()
+        .zip(&hashes)
+        .map(|(n, h)| format!("({n:?}, {h}u64)"))
+        .collect();
+    index.push_str(&format!(
+        "/// Content hash of each walker's model file as it was when this code was generated.\npub const MODEL_HASHES: [(&str, u64); {}] = [{}];\n",
+        names.len(),
+        pairs.join(", ")
     ));
     let arms: String = names
         .iter()

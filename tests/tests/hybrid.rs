@@ -8,10 +8,7 @@ use walker_sim::hybrid::{self, Options, Outcome};
 
 /// A rimless wheel with eight spokes and all its mass m at the hub, written by hand.
 ///
-/// The derivation rejects this model as a file (`impact strike `tip7` is on the stance root
-/// `wheel``: a single-body model has no swing body), so the engine is tested on this hand-written
-/// `Walker`: theta'' = (g/l) sin(theta + phi), heel strike of the spoke ahead at theta = pi/8,
-/// theta+ = theta- - pi/4, theta'+ = cos(2 alpha) theta'- (angular momentum about the new contact).
+/// It tests the engine alone; `models/rimless_wheel.toml` is the same wheel derived from a file.
 #[derive(Clone, Copy, Debug, Default)]
 struct Rimless;
 

@@ -433,3 +433,71 @@ fn compass_gait_printed_derivation() {
     let eq = equations("compass_gait");
     insta::assert_snapshot!(walker_sim::cli::derive_cmd::to_text(&eq));
 }
+
+/// The impulse: the only external impulse at heel strike acts at the new contact, so the ground
+/// impulse equals the change of the total linear momentum. Both frames' centres of mass sit at
+/// the hub, `hub = l (sin theta1, cos theta1)` from the stance tip, so `p = 2 m l theta1' (cos, -sin)`
+/// before (frame 1 on the ground) and after (frame 2, angle theta1+). The ground must push (z > 0).
+#[test]
+fn crossed_frames_ground_impulse_is_the_momentum_change() {
+    let mut rng = Rng::new(41);
+    for _ in 0..200 {
+        let p = cf_params(&mut rng);
+        let alpha = rng.range(0.05, 0.7);
+        // A walking strike: the stance frame moves forward, the swing frame slower (0 < nu < 1).
+        let w1 = rng.range(0.5, 3.0);
+        let x = [alpha, -alpha, w1, w1 * rng.range(0.0, 1.0)];
+        let y = cf::impact(&p, &x);
+        let momentum = |th: f64, w: f64| {
+            [
+                2.0 * p.m * p.l * w * th.cos(),
+                -2.0 * p.m * p.l * w * th.sin(),
+            ]
+        };
+        let (before, after) = (momentum(x[0], x[2]), momentum(y[0], y[2]));
+        let j = cf::ground_impulse(&p, &x);
+        for k in 0..2 {
+            assert_close(
+                j[k],
+                after[k] - before[k],
+                1e-12,
+                "ground impulse vs momentum change",
+            );
+        }
+        assert!(j[1] > 0.0, "the ground pushes: {j:?}");
+    }
+}
+
+/// The emitted kinetic-energy forms (eq. 18-19): `K- = kinetic_before * theta1'^2 / 2` is the
+/// kinetic energy at the posture with rates (theta1', nu theta1'), and `K+ = kinetic_after *
+/// theta1'^2 / 2` that of the post-impact state.
+#[test]
+fn crossed_frames_kinetic_energy_forms_match_the_states() {
+    let mut rng = Rng::new(43);
+    for _ in 0..200 {
+        let p = cf_params(&mut rng);
+        let alpha = rng.range(0.05, 0.7);
+        let (w1, nu) = (rng.range(0.5, 3.0), rng.range(0.0, 1.0));
+        let x = [alpha, -alpha, w1, nu * w1];
+        let k_minus = cf::energy(&p, &x)[0];
+        let k_plus = cf::energy(&p, &cf::impact(&p, &x))[0];
+        assert_close(
+            cf::kinetic_before(&p, &[alpha], nu) * w1 * w1 / 2.0,
+            k_minus,
+            1e-12,
+            "K-",
+        );
+        assert_close(
+            cf::kinetic_after(&p, &[alpha], nu) * w1 * w1 / 2.0,
+            k_plus,
+            1e-12,
+            "K+",
+        );
+        assert_close(
+            cf::energy_loss(&p, &[alpha], nu),
+            k_plus / k_minus,
+            1e-12,
+            "eps = K+/K-",
+        );
+    }
+}

@@ -35,10 +35,8 @@ fn crossed_frames_printed_stance_equations() {
     insta::assert_snapshot!(s);
 }
 
-/// `walker derive --format json` is built by `walker_sim::cli::derive_cmd::to_json`, but
-/// `derive_cmd` is a private module and the binary belongs to another package, so this crate
-/// cannot reach the JSON itself. It checks instead the public pieces the JSON is made of:
-/// parameters with value and unit, coordinates, velocities written `NAME_dot`, M, g, S, K, P.
+/// The pieces `walker derive --format json` is made of (its keys are tested in tests/tests/cli.rs):
+/// parameters with value and unit, coordinates, M, g, S, K and P.
 #[test]
 fn derive_json_ingredients_are_public_and_complete() {
     let eq = equations("crossed_frames");

@@ -255,3 +255,42 @@ fn rerun_reuses_every_point_of_an_uneven_grid() {
     assert_eq!(first[0].points, again[0].points);
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// Period doubling found along a real sweep, not a synthetic one: the compass gait of
+/// models/compass_gait.toml loses its period-1 stability through a multiplier crossing -1
+/// between 4.2 and 4.4 degrees (continued from 3 degrees in 0.2-degree steps), and a stable
+/// period-2 gait exists past it. Goswami, Thuilot &
+/// Espiau (INRIA RR-2996, 1996; ../shared/references.md) say "near 4.37 degrees"; where ours
+/// falls is reported in docs/reproduction.md, not asserted to their digits.
+#[test]
+fn compass_gait_period_doubling_is_detected() {
+    use walker_sim::sweep::{self, Curve, Grid, SweepOptions};
+    let deg = std::f64::consts::PI / 180.0;
+    let curve = Curve {
+        label: "compass".into(),
+        param: "gamma".into(),
+        grid: Grid::new(3.0 * deg, 4.6 * deg, 9).unwrap(),
+        settings: vec![],
+    };
+    let bar = sweep::progress_bar(9, true, "test");
+    let r = sweep::run_curve::<walker_generated::compass_gait::Model>(
+        &curve,
+        &SweepOptions::default(),
+        None,
+        &bar,
+    )
+    .unwrap();
+    let values: Vec<f64> = r.points.iter().map(|p| p.value).collect();
+    let min_re: Vec<Option<f64>> = r.points.iter().map(|p| p.min_real_multiplier).collect();
+    let crossings = sweep::period_doubling(&values, &min_re);
+    assert_eq!(crossings.len(), 1, "{crossings:?}");
+    let at = crossings[0].at / deg;
+    assert!((4.2..4.4).contains(&at), "crossing at {at} degrees");
+    let last = r.points.last().unwrap();
+    assert_eq!(last.stable, Some(false));
+    let p2 = last
+        .period2
+        .as_ref()
+        .expect("a period-2 check past the crossing");
+    assert!(p2.found && p2.stable == Some(true), "{p2:?}");
+}

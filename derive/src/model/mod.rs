@@ -248,6 +248,11 @@ pub fn parse_model(file_name: &str, src: &str) -> Result<Model, ModelError> {
     Ok(model)
 }
 
+/// The content hash of a model file's text, as [`Model::source_hash`] records it.
+pub fn source_hash(text: &str) -> u64 {
+    fnv1a(text.as_bytes())
+}
+
 /// 64-bit FNV-1a: a small, stable content hash (not cryptographic).
 fn fnv1a(bytes: &[u8]) -> u64 {
     bytes.iter().fold(0xcbf2_9ce4_8422_2325u64, |h, b| {

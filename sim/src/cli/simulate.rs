@@ -5,9 +5,8 @@ use crate::hybrid::{self, Options};
 use serde_json::{json, Value};
 use walker_generated::Walker;
 
-/// Calls `$f::<M>($args)` with the generated model type `M` named `$name` (a model file stem).
-///
-/// walker-generated offers no registry macro yet, so the generated models are listed here.
+/// Calls `$f::<M>($args)` with the generated model type `M` named `$name` (a model file stem),
+/// through walker-generated's `dispatch!` registry; an unknown name is a usage error.
 macro_rules! with_model {
     ($name:expr, $f:ident ( $($arg:expr),* )) => {
         match walker_generated::dispatch!($name, $f($($arg),*)) {
@@ -46,13 +45,34 @@ pub struct SimulateArgs {
     pub plot: Option<std::path::PathBuf>,
 }
 
-/// The model stem a command-line model argument resolves to.
+/// The compiled walker a command-line model argument names. The simulator runs code generated
+/// at build time, so the file must be the one that code came from: a path to another file of the
+/// same name, or a model file edited since the last build, is an error, not a silent substitute.
 pub(crate) fn model_stem(arg: &str) -> Result<String, CliError> {
     let path = model_path(arg)?;
-    Ok(path
+    let stem = path
         .file_stem()
         .map(|s| s.to_string_lossy().into_owned())
-        .unwrap_or_default())
+        .unwrap_or_default();
+    let Some((_, compiled)) = walker_generated::MODEL_HASHES
+        .iter()
+        .find(|(n, _)| *n == stem)
+    else {
+        return Ok(stem); // with_model! reports the unknown walker
+    };
+    let text = std::fs::read_to_string(&path).map_err(|e| CliError::Io {
+        path: path.display().to_string(),
+        message: e.to_string(),
+    })?;
+    if walker_derive::model::source_hash(&text) != *compiled {
+        return Err(CliError::Usage(format!(
+            "{} differs from the model file `{stem}` was compiled from: the simulator runs generated code, \
+             so copy the file to models/{stem}.toml and rebuild (cargo build --release), or give \
+             parameters with --set",
+            path.display()
+        )));
+    }
+    Ok(stem)
 }
 
 fn parse_number(name: &str, v: &str) -> Result<f64, CliError> {
@@ -159,17 +179,22 @@ fn run_model<M: Walker>(a: &SimulateArgs) -> Result<String, CliError> {
         Some(s) => state::<M>(s, base, "--init")?,
         None => base,
     };
-    if x0.as_ref().iter().all(|v| *v == 0.0) {
-        return Err(CliError::Usage(format!(
-            "{} has no [cycle] guess: give an initial state with --init {}",
-            M::NAME,
-            M::state_names()
-                .iter()
-                .map(|n| format!("{n}=..."))
-                .collect::<Vec<_>>()
-                .join(",")
-        )));
-    }
+    let x0 = if x0.as_ref().iter().all(|v| *v == 0.0) {
+        // No guess and no --init: start from a walking state found from the impact posture.
+        crate::analysis::posture_start::<M>(&p, &Options::default()).map_err(|e| {
+            CliError::NoResult(format!(
+                "{}: no [cycle] guess, and no walking start found from the impact posture ({e}); give one with --init {}",
+                M::NAME,
+                M::state_names()
+                    .iter()
+                    .map(|n| format!("{n}=..."))
+                    .collect::<Vec<_>>()
+                    .join(",")
+            ))
+        })?
+    } else {
+        x0
+    };
     let sim = hybrid::simulate::<M>(&p, &x0, a.steps, &Options::default(), a.plot.is_some());
     let mut written = String::new();
     if let (Some(dir), Some(tr)) = (&a.plot, &sim.trajectory) {

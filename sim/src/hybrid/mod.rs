@@ -406,7 +406,8 @@ pub fn simulate<M: Walker>(
     opts: &Options,
     record_trajectory: bool,
 ) -> Simulation<M::State> {
-    let mut records = Vec::with_capacity(steps);
+    // Capacity grows with the walk: `steps` is a limit, not a promise (a walker may fall at once).
+    let mut records = Vec::with_capacity(steps.min(1024));
     let mut traj: Option<Vec<(f64, M::State, f64)>> = record_trajectory.then(Vec::new);
     let mut x = *x0;
     let mut t_global = 0.0;

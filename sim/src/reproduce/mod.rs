@@ -606,10 +606,10 @@ fn history(
 /// Fig. 6: eta = 0, r = 0.3, at the caption's slope 0.30 and the text's 0.50.
 pub fn fig6(out: &Path, o: &ReproduceOptions) -> Result<String, ReproduceError> {
     let steps = if o.quick { 6 } else { 40 };
-    let g = Model::guess().ok_or_else(|| ReproduceError::Model("no [cycle] guess".into()))?;
+    let g = default_cycle()?.section;
     let mut s = String::from(
         "## Fig. 6: no viscous friction (eta = 0), r = 0.30 m\n\nThe text says slope 0.50 rad, the caption 0.30 rad: both are run. The paper gives no initial condition; \
-         the run starts from the model's [cycle] guess (the eta = 0.2 cycle).\n",
+         the run starts from the post-impact state of the eta = 0.2 period-1 cycle.\n",
     );
     for (phi, name) in [(0.3, "fig6_phi030"), (0.5, "fig6_phi050")] {
         let p = cf::Params {

@@ -492,6 +492,15 @@ fn solve_point<M: Walker>(
             }
         }
     }
+    // No guess, or none that walks: a multi-start search from the impact posture.
+    match crate::analysis::posture_start::<M>(&p, &opts.cycle.sim)
+        .and_then(|x| search_cycle::<M>(&p, &x, &opts.cycle))
+    {
+        Ok(c) => return found_point::<M>(key, index, value, "posture search", &p, &c, opts),
+        Err(e) => {
+            first_err.get_or_insert(e);
+        }
+    }
     let e = first_err.unwrap_or(CycleError::NoWalkingStart { tried: 0 });
     let (kind, text) = failure_of(&e);
     failed_point(key, index, value, &kind, &text)
