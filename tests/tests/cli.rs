@@ -148,3 +148,33 @@ fn surface_of_a_model_without_energy_loss_is_refused() {
     assert!(e.to_string().contains("no energy-loss coefficient"), "{e}");
     assert_eq!(e.exit_code(), 2);
 }
+
+#[test]
+fn absurd_step_counts_are_errors_not_aborts() {
+    let e = walker(&[
+        "sweep",
+        "crossed_frames",
+        "--param",
+        "r",
+        "--from",
+        "0.1",
+        "--to",
+        "0.2",
+        "--steps",
+        "18446744073709551615",
+    ])
+    .unwrap_err();
+    assert!(e.to_string().contains("grid points"), "{e}");
+    let e = walker(&[
+        "surface",
+        "crossed_frames",
+        "--steps",
+        "18446744073709551615",
+        "--json",
+    ])
+    .unwrap_err();
+    assert!(e.to_string().contains("grid points"), "{e}");
+    // A huge step limit is a limit, not an allocation: the walker falls long before.
+    let out = walker(&["simulate", "crossed_frames", "--steps", "100000000000"]).unwrap();
+    assert!(out.contains("outcome"), "{out}");
+}

@@ -152,6 +152,9 @@ fn descriptor_figure(
                     series: curves
                         .iter()
                         .flat_map(|c| split_stable(&c.curve.label, &c.points, f))
+                        // A series with nothing to draw (no stable point anywhere) would take a
+                        // colour and a legend entry for nothing.
+                        .filter(|s| s.y.iter().any(|v| v.is_finite()))
                         .collect(),
                 })
                 .collect(),

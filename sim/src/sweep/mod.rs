@@ -45,6 +45,9 @@ pub enum SweepError {
     EmptyRange { from: f64, to: f64 },
     #[error("--steps must be at least 1 (the number of grid points)")]
     NoPoints,
+    /// More grid points than a sweep can hold (each is a limit-cycle solve).
+    #[error("--steps {0} is more grid points than a sweep takes (at most {MAX_POINTS})")]
+    TooManyPoints(usize),
     #[error("grid bounds must be finite numbers")]
     NotFinite,
     #[error("{0}")]
@@ -52,6 +55,9 @@ pub enum SweepError {
     #[error("{path}: {message}")]
     Io { path: String, message: String },
 }
+
+/// The largest grid a sweep or surface accepts.
+pub const MAX_POINTS: usize = 100_000;
 
 impl Grid {
     /// A checked grid: finite bounds, `from < to` (unless one point), `points >= 1`.
@@ -61,6 +67,9 @@ impl Grid {
         }
         if points == 0 {
             return Err(SweepError::NoPoints);
+        }
+        if points > MAX_POINTS {
+            return Err(SweepError::TooManyPoints(points));
         }
         if from >= to && !(points == 1 && from == to) {
             return Err(SweepError::EmptyRange { from, to });
