@@ -178,3 +178,9 @@ fn absurd_step_counts_are_errors_not_aborts() {
     let out = walker(&["simulate", "crossed_frames", "--steps", "100000000000"]).unwrap();
     assert!(out.contains("outcome"), "{out}");
 }
+
+#[test]
+fn a_missing_model_file_is_named_as_such() {
+    let e = walker(&["derive", "/nonexistent/walker.toml"]).unwrap_err();
+    assert!(e.to_string().contains("no such model file"), "{e}");
+}

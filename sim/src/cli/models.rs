@@ -16,8 +16,14 @@ pub fn models_dir() -> PathBuf {
 /// The model file for a name or path.
 pub fn model_path(arg: &str) -> Result<PathBuf, CliError> {
     let p = PathBuf::from(arg);
-    if arg.ends_with(".toml") && p.is_file() {
-        return Ok(p);
+    if arg.ends_with(".toml") {
+        if p.is_file() {
+            return Ok(p);
+        }
+        return Err(CliError::Io {
+            path: arg.to_string(),
+            message: "no such model file".into(),
+        });
     }
     let candidate = models_dir().join(format!("{arg}.toml"));
     if candidate.is_file() {
