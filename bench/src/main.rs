@@ -78,13 +78,14 @@ fn main() {
 
     // One stance phase of fixed duration, generated vs interpreted right-hand side.
     let opts = Options::default();
-    let mut integ = Integrator::<cf::State>::new(opts);
     let y0: cf::State = [-0.366, -1.204, 2.28, 3.04];
-    let gen_rhs = |_t: f64, y: &cf::State, dy: &mut cf::State| cf::flow(&p, y, dy);
-    let tgen = time(200, || {
+    // One stance phase of 0.29 s from y0 with the given right-hand side.
+    let phase = |integ: &mut Integrator<cf::State>,
+                 rhs: &dyn Fn(f64, &cf::State, &mut cf::State)| {
+        let ode = |t: f64, y: &cf::State, dy: &mut cf::State| rhs(t, y, dy);
         integ
             .solve(
-                &gen_rhs,
+                &ode,
                 &NoGuards,
                 0.0,
                 y0,
@@ -94,27 +95,16 @@ fn main() {
             )
             .state()
             .map_or(0.0, |y| y[0])
-    });
-    let steps = integ.stats();
+    };
+    let gen_rhs = |_t: f64, y: &cf::State, dy: &mut cf::State| cf::flow(&p, y, dy);
     let interp_rhs = |_t: f64, y: &cf::State, dy: &mut cf::State| {
         let a = interpreted_accelerations(&eq, &p, y);
         *dy = [y[2], y[3], a[0], a[1]];
     };
-    let mut integ2 = Integrator::<cf::State>::new(opts);
-    let tint = time(5, || {
-        integ2
-            .solve(
-                &interp_rhs,
-                &NoGuards,
-                0.0,
-                y0,
-                0.29,
-                Arming::all(),
-                &mut |_, _| {},
-            )
-            .state()
-            .map_or(0.0, |y| y[0])
-    });
+    let mut integ = Integrator::<cf::State>::new(opts);
+    let tgen = time(200, || phase(&mut integ, &gen_rhs));
+    let steps = integ.stats();
+    let tint = time(5, || phase(&mut integ, &interp_rhs));
     println!(
         "one stance phase of 0.29 s (rtol 1e-10, {steps:?}): generated {:.1} us, interpreted {:.1} us: generated is {:.0}x faster",
         tgen * 1e6,

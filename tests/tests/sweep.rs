@@ -235,22 +235,18 @@ fn rerun_reuses_every_point_of_an_uneven_grid() {
         settings: vec![("eta".into(), 0.2)],
     };
     let path = sweep::points_path(&dir, "reuse");
-    let first = sweep::run_curves::<walker_generated::crossed_frames::Model>(
-        std::slice::from_ref(&curve),
-        &SweepOptions::default(),
-        Some(&path),
-        true,
-        "reuse",
-    )
-    .unwrap();
-    let again = sweep::run_curves::<walker_generated::crossed_frames::Model>(
-        std::slice::from_ref(&curve),
-        &SweepOptions::default(),
-        Some(&path),
-        true,
-        "reuse",
-    )
-    .unwrap();
+    let run = || {
+        sweep::run_curves::<walker_generated::crossed_frames::Model>(
+            std::slice::from_ref(&curve),
+            &SweepOptions::default(),
+            Some(&path),
+            true,
+            "reuse",
+        )
+        .unwrap()
+    };
+    let first = run();
+    let again = run();
     assert_eq!(again[0].computed, 0, "every point is reused");
     assert_eq!(first[0].points, again[0].points);
     let _ = std::fs::remove_dir_all(&dir);

@@ -74,18 +74,14 @@ impl Matrix {
         r
     }
     pub fn add(&self, o: &Matrix) -> Matrix {
-        Matrix {
-            rows: self.rows,
-            cols: self.cols,
-            data: self
-                .data
-                .iter()
-                .zip(&o.data)
-                .map(|(a, b)| a.add(b))
-                .collect(),
-        }
+        self.entrywise(o, Expr::add)
     }
     pub fn sub(&self, o: &Matrix) -> Matrix {
+        self.entrywise(o, Expr::sub)
+    }
+    /// `f` applied to corresponding entries of two matrices of the same shape.
+    fn entrywise(&self, o: &Matrix, f: impl Fn(&Expr, &Expr) -> Expr) -> Matrix {
+        assert_eq!((self.rows, self.cols), (o.rows, o.cols), "matrix shapes");
         Matrix {
             rows: self.rows,
             cols: self.cols,
@@ -93,7 +89,7 @@ impl Matrix {
                 .data
                 .iter()
                 .zip(&o.data)
-                .map(|(a, b)| a.sub(b))
+                .map(|(a, b)| f(a, b))
                 .collect(),
         }
     }
