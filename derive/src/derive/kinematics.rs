@@ -121,12 +121,12 @@ pub fn stance_kinematics(model: &Model) -> Result<Vec<BodyKinematics>, DeriveErr
 
 /// Total time derivative of `f(q)` along the velocities `q_dot`.
 pub fn time_derivative(f: &Expr, coordinates: &[String]) -> Expr {
-    let mut out = Expr::zero();
-    for q in coordinates {
-        let d = f.diff(q);
-        if !d.is_zero() {
-            out = out.add(&d.mul(&Expr::symbol(&super::scope::velocity(q))));
-        }
-    }
-    out
+    let terms: Vec<Expr> = coordinates
+        .iter()
+        .map(|q| f.diff(q))
+        .zip(coordinates)
+        .filter(|(d, _)| !d.is_zero())
+        .map(|(d, q)| d.mul(&Expr::symbol(&super::scope::velocity(q))))
+        .collect();
+    Expr::sum(&terms)
 }

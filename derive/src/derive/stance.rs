@@ -105,18 +105,18 @@ pub fn derive(model: &Model) -> Result<Equations, DeriveError> {
     let bodies = stance_kinematics(model)?;
 
     // K = sum 1/2 m |v_com|^2 + 1/2 I w^2   (eq. 1)
-    let mut kinetic = Expr::zero();
-    for b in &bodies {
-        let vx = time_derivative(&b.com[0], &coordinates);
-        let vz = time_derivative(&b.com[1], &coordinates);
-        let w = time_derivative(&b.angle, &coordinates);
-        let trans = vx.mul(&vx).add(&vz.mul(&vz)).mul(&b.mass);
-        kinetic = kinetic.add(
-            &trans
-                .add(&w.mul(&w).mul(&b.inertia))
-                .mul(&Expr::ratio(1, 2)),
-        );
-    }
+    let half = Expr::ratio(1, 2);
+    let body_kinetic: Vec<Expr> = bodies
+        .iter()
+        .map(|b| {
+            let vx = time_derivative(&b.com[0], &coordinates);
+            let vz = time_derivative(&b.com[1], &coordinates);
+            let w = time_derivative(&b.angle, &coordinates);
+            let trans = vx.mul(&vx).add(&vz.mul(&vz)).mul(&b.mass);
+            trans.add(&w.mul(&w).mul(&b.inertia)).mul(&half)
+        })
+        .collect();
+    let kinetic = Expr::sum(&body_kinetic);
     // P = sum m g h_com + springs; h = z cos(slope) - x sin(slope) with x downhill   (eq. 2)
     let g = canon(model, &model.gravity.g)?;
     let slope = canon(model, &model.gravity.slope)?;
@@ -146,35 +146,29 @@ pub fn derive(model: &Model) -> Result<Equations, DeriveError> {
         potential = potential.add(&k.mul(&stretch).mul(&stretch).mul(&Expr::ratio(1, 2)));
     }
 
-    // M_ij = d2 K / dq'_i dq'_j
+    // Generalized momenta p_i = dK/dq'_i, each differentiated once per coordinate.
+    let momenta: Vec<Expr> = velocities.iter().map(|v| kinetic.diff(v)).collect();
+    // M_ij = dp_i/dq'_j (symmetric: computed once per pair)
     let mut mass_matrix = Matrix::zeros(n, n);
     for i in 0..n {
-        let dk = kinetic.diff(&velocities[i]);
-        for j in 0..n {
-            mass_matrix.set(i, j, dk.diff(&velocities[j]));
+        for j in i..n {
+            let m = momenta[i].diff(&velocities[j]);
+            mass_matrix.set(j, i, m.clone());
+            mass_matrix.set(i, j, m);
         }
     }
-    // c_i = sum_jk (dM_ij/dq_k - 1/2 dM_jk/dq_i) q'_j q'_k
+    // Lagrange: d/dt p_i - dK/dq_i = M_ij q''_j + c_i with c_i = sum_k dp_i/dq_k q'_k - dK/dq_i
+    // (the same c as the Christoffel form sum_jk (dM_ij/dq_k - 1/2 dM_jk/dq_i) q'_j q'_k, at n^2
+    // derivatives of the momenta instead of 2 n^3 of M's entries).
     let mut coriolis = Matrix::zeros(n, 1);
     for i in 0..n {
-        let mut c = Expr::zero();
-        for j in 0..n {
-            for k in 0..n {
-                let t = mass_matrix.get(i, j).diff(&coordinates[k]).sub(
-                    &mass_matrix
-                        .get(j, k)
-                        .diff(&coordinates[i])
-                        .mul(&Expr::ratio(1, 2)),
-                );
-                if !t.is_zero() {
-                    c = c.add(
-                        &t.mul(&Expr::symbol(&velocities[j]))
-                            .mul(&Expr::symbol(&velocities[k])),
-                    );
-                }
-            }
-        }
-        coriolis.set(i, 0, c);
+        let mut terms: Vec<Expr> = coordinates
+            .iter()
+            .zip(&velocities)
+            .map(|(q, v)| momenta[i].diff(q).mul(&Expr::symbol(v)))
+            .collect();
+        terms.push(kinetic.diff(&coordinates[i]).neg());
+        coriolis.set(i, 0, Expr::sum(&terms));
     }
     let mut gravity = Matrix::zeros(n, 1);
     for i in 0..n {

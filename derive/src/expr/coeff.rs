@@ -4,49 +4,49 @@
 //! (`sin t = (e^{it} - e^{-it}) / 2i`), so the ring works over Q(i); every real expression keeps
 //! conjugate coefficients on `e^{ik theta}` and `e^{-ik theta}`.
 
-use num_bigint::BigInt;
+use super::q::Q;
 use num_rational::BigRational;
-use num_traits::{One, Signed, Zero};
 use std::ops::{Add, Mul, Neg, Sub};
 
 /// A Gaussian rational number `re + i im`.
 #[derive(Clone, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
 pub struct Coeff {
-    pub re: BigRational,
-    pub im: BigRational,
+    pub re: Q,
+    pub im: Q,
 }
 
 impl Coeff {
     pub fn zero() -> Self {
-        Coeff {
-            re: BigRational::zero(),
-            im: BigRational::zero(),
-        }
+        Coeff::real_q(Q::ZERO)
     }
     pub fn one() -> Self {
-        Coeff::real(BigRational::one())
+        Coeff::real_q(Q::ONE)
     }
     pub fn real(re: BigRational) -> Self {
-        Coeff {
-            re,
-            im: BigRational::zero(),
-        }
+        Coeff::real_q(Q::from_big(re))
+    }
+    pub fn real_q(re: Q) -> Self {
+        Coeff { re, im: Q::ZERO }
     }
     pub fn int(n: i64) -> Self {
-        Coeff::real(BigRational::from_integer(BigInt::from(n)))
+        Coeff::real_q(Q::int(n))
     }
     pub fn ratio(p: i64, q: i64) -> Self {
-        Coeff::real(BigRational::new(BigInt::from(p), BigInt::from(q)))
+        Coeff::real_q(Q::ratio(p, q))
     }
     /// The imaginary unit times `k`.
     pub fn imag(k: BigRational) -> Self {
-        Coeff {
-            re: BigRational::zero(),
-            im: k,
-        }
+        Coeff::imag_q(Q::from_big(k))
+    }
+    /// The imaginary unit times `k`.
+    pub fn imag_q(k: Q) -> Self {
+        Coeff { re: Q::ZERO, im: k }
     }
     pub fn is_zero(&self) -> bool {
         self.re.is_zero() && self.im.is_zero()
+    }
+    pub fn is_one(&self) -> bool {
+        self.re.is_one() && self.im.is_zero()
     }
     pub fn is_real(&self) -> bool {
         self.im.is_zero()
@@ -54,21 +54,22 @@ impl Coeff {
     pub fn conj(&self) -> Self {
         Coeff {
             re: self.re.clone(),
-            im: -self.im.clone(),
+            im: -&self.im,
         }
     }
     /// Multiplicative inverse; `None` for zero.
     pub fn inv(&self) -> Option<Self> {
-        let n = &self.re * &self.re + &self.im * &self.im;
-        if n.is_zero() {
-            return None;
+        if self.im.is_zero() {
+            return Some(Coeff::real_q(self.re.recip()?));
         }
+        let n = &(&self.re * &self.re) + &(&self.im * &self.im);
+        let n_inv = n.recip()?;
         Some(Coeff {
-            re: &self.re / &n,
-            im: -(&self.im / &n),
+            re: &self.re * &n_inv,
+            im: -(&self.im * &n_inv),
         })
     }
-    pub fn scale(&self, k: &BigRational) -> Self {
+    pub fn scale(&self, k: &Q) -> Self {
         Coeff {
             re: &self.re * k,
             im: &self.im * k,
@@ -78,42 +79,22 @@ impl Coeff {
     pub fn i_pow(k: i64) -> Self {
         match k.rem_euclid(4) {
             0 => Coeff::int(1),
-            1 => Coeff::imag(BigRational::one()),
+            1 => Coeff::imag_q(Q::ONE),
             2 => Coeff::int(-1),
-            _ => Coeff::imag(-BigRational::one()),
+            _ => Coeff::imag_q(Q::int(-1)),
         }
     }
     /// Sign of the first nonzero part (real part first); 0 for zero.
     pub fn leading_sign(&self) -> i32 {
         if !self.re.is_zero() {
-            if self.re.is_positive() {
-                1
-            } else {
-                -1
-            }
-        } else if !self.im.is_zero() {
-            if self.im.is_positive() {
-                1
-            } else {
-                -1
-            }
+            self.re.signum()
         } else {
-            0
+            self.im.signum()
         }
     }
     pub fn to_f64_pair(&self) -> (f64, f64) {
-        (ratio_to_f64(&self.re), ratio_to_f64(&self.im))
+        (self.re.to_f64(), self.im.to_f64())
     }
-}
-
-/// Nearest f64 of a big rational (exact for the small numbers models use).
-pub fn ratio_to_f64(r: &BigRational) -> f64 {
-    use num_traits::ToPrimitive;
-    r.to_f64().unwrap_or_else(|| {
-        let n = r.numer().to_f64().unwrap_or(f64::NAN);
-        let d = r.denom().to_f64().unwrap_or(f64::NAN);
-        n / d
-    })
 }
 
 impl Add for &Coeff {
@@ -137,9 +118,12 @@ impl Sub for &Coeff {
 impl Mul for &Coeff {
     type Output = Coeff;
     fn mul(self, o: &Coeff) -> Coeff {
+        if self.im.is_zero() && o.im.is_zero() {
+            return Coeff::real_q(&self.re * &o.re);
+        }
         Coeff {
-            re: &self.re * &o.re - &self.im * &o.im,
-            im: &self.re * &o.im + &self.im * &o.re,
+            re: &(&self.re * &o.re) - &(&self.im * &o.im),
+            im: &(&self.re * &o.im) + &(&self.im * &o.re),
         }
     }
 }
@@ -147,8 +131,8 @@ impl Neg for &Coeff {
     type Output = Coeff;
     fn neg(self) -> Coeff {
         Coeff {
-            re: -self.re.clone(),
-            im: -self.im.clone(),
+            re: -&self.re,
+            im: -&self.im,
         }
     }
 }

@@ -5,6 +5,7 @@
 //! the terms are rewritten as a polynomial in `cos(x)` and `sin(x)` (Chebyshev:
 //! `cos(n x) = T_n(cos x)`, `sin(n x) = sin(x) U_{n-1}(cos x)`), which is how papers print them.
 
+use super::name::Name;
 use super::poly::{Monomial, Poly, Var};
 use super::rational::Expr;
 use num_bigint::BigInt;
@@ -15,12 +16,12 @@ use std::collections::BTreeMap;
 use std::sync::Arc;
 
 /// An integer combination of angles, `sum k_i * name_i`, first factor positive.
-pub type Angle = Vec<(Arc<str>, i32)>;
+pub type Angle = Vec<(Name, i32)>;
 
 /// One factor of a display term.
 #[derive(Clone, Debug, PartialEq, Eq, PartialOrd, Ord)]
 pub enum Factor {
-    Sym(Arc<str>, i32),
+    Sym(Name, i32),
     Sqrt(Arc<Expr>, i32),
     Cos(Angle, i32),
     Sin(Angle, i32),
@@ -44,14 +45,14 @@ fn fourier_terms(p: &Poly, scale: &super::coeff::Coeff) -> Vec<FourierTerm> {
         let c = scale * c;
         let (rest, phase) = m.split_phase();
         if phase.is_empty() {
-            out.push((c.re.clone(), rest, None));
+            out.push((c.re.to_big(), rest, None));
             continue;
         }
         if phase[0].1 < 0 {
             continue; // its conjugate partner carries it
         }
-        let re = &c.re * &two;
-        let im = -(&c.im * &two);
+        let re = c.re.to_big() * &two;
+        let im = -(c.im.to_big() * &two);
         if !re.is_zero() {
             out.push((re, rest.clone(), Some((true, phase.clone()))));
         }
@@ -122,7 +123,7 @@ pub(crate) fn terms(p: &Poly, scale: &super::coeff::Coeff, base: Option<&Angle>)
             .0
             .iter()
             .map(|(v, e)| match v {
-                Var::Sym(s) => Factor::Sym(s.clone(), *e),
+                Var::Sym(s) => Factor::Sym(*s, *e),
                 Var::Sqrt(u) => Factor::Sqrt(u.clone(), *e),
                 Var::Phase(_) => unreachable!("split off"),
             })
@@ -228,7 +229,7 @@ impl Expr {
         let base = base.cloned();
         let one = super::coeff::Coeff::one();
         let (cn, numerator) = primitive_terms(terms(&self.num, &one, base.as_ref()));
-        let mut r = &self.coeff.re * cn;
+        let mut r = self.coeff.re.to_big() * cn;
         let mut den_factors = Vec::new();
         for (f, e) in &self.den {
             let (cd, t) = primitive_terms(terms(f, &one, base.as_ref()));

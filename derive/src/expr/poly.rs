@@ -6,7 +6,9 @@
 //! of angles become monomials in the phases, a product of sines and cosines *is* a sum of
 //! monomials: equal trigonometric polynomials have equal term maps, so the form is canonical.
 
+use super::budget;
 use super::coeff::Coeff;
+use super::name::Name;
 use super::rational::Expr;
 use std::cmp::Ordering;
 use std::collections::BTreeMap;
@@ -16,16 +18,16 @@ use std::sync::Arc;
 #[derive(Clone, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
 pub enum Var {
     /// A symbol as a polynomial variable (`m`, `l`, `theta1_dot`, and an angle outside trig).
-    Sym(Arc<str>),
+    Sym(Name),
     /// `e^{i s}` for an angle symbol `s`.
-    Phase(Arc<str>),
+    Phase(Name),
     /// `sqrt(u)` of a canonical expression, an atom with its own derivative rule.
     Sqrt(Arc<Expr>),
 }
 
 impl Var {
     pub fn sym(name: &str) -> Var {
-        Var::Sym(Arc::from(name))
+        Var::Sym(Name::new(name))
     }
 }
 
@@ -71,6 +73,12 @@ impl Monomial {
         }
     }
     fn combine(&self, o: &Monomial, sign: i32) -> Monomial {
+        if o.0.is_empty() {
+            return self.clone();
+        }
+        if self.0.is_empty() && sign == 1 {
+            return o.clone();
+        }
         let (a, b) = (&self.0, &o.0);
         let (mut i, mut j) = (0, 0);
         let mut out = Vec::with_capacity(a.len() + b.len());
@@ -114,12 +122,12 @@ impl Monomial {
         )
     }
     /// Splits into the non-phase part and the phase part.
-    pub fn split_phase(&self) -> (Monomial, Vec<(Arc<str>, i32)>) {
+    pub fn split_phase(&self) -> (Monomial, Vec<(Name, i32)>) {
         let mut rest = Vec::new();
         let mut phase = Vec::new();
         for (v, e) in &self.0 {
             match v {
-                Var::Phase(s) => phase.push((s.clone(), *e)),
+                Var::Phase(s) => phase.push((*s, *e)),
                 _ => rest.push((v.clone(), *e)),
             }
         }
@@ -216,13 +224,42 @@ impl Poly {
         }
     }
     pub fn add(&self, o: &Poly) -> Poly {
-        let mut r = self.clone();
-        for (m, c) in &o.0 {
-            r.add_term(m.clone(), c.clone());
-        }
+        let (big, small) = if self.0.len() >= o.0.len() {
+            (self, o)
+        } else {
+            (o, self)
+        };
+        let mut r = big.clone();
+        r.add_assign(small);
         r
     }
+    /// `self += o` in place.
+    pub fn add_assign(&mut self, o: &Poly) {
+        if budget::charge(o.0.len() as u64) {
+            return;
+        }
+        for (m, c) in &o.0 {
+            self.add_term(m.clone(), c.clone());
+        }
+    }
+    /// `self += c * m * o` in place.
+    pub fn add_scaled(&mut self, o: &Poly, m: &Monomial, c: &Coeff) {
+        if budget::charge(o.0.len() as u64) {
+            return;
+        }
+        if self.is_zero() {
+            *self = o.mul_term(m, c);
+            return;
+        }
+        for (mo, co) in &o.0 {
+            let k = if m.is_one() { mo.clone() } else { mo.mul(m) };
+            self.add_term(k, co * c);
+        }
+    }
     pub fn sub(&self, o: &Poly) -> Poly {
+        if budget::charge((self.0.len() + o.0.len()) as u64) {
+            return Poly::zero();
+        }
         let mut r = self.clone();
         for (m, c) in &o.0 {
             r.add_term(m.clone(), -c);
@@ -233,6 +270,9 @@ impl Poly {
         Poly(self.0.iter().map(|(m, c)| (m.clone(), -c)).collect())
     }
     pub fn mul(&self, o: &Poly) -> Poly {
+        if budget::charge((self.0.len() * o.0.len()) as u64) {
+            return Poly::zero();
+        }
         let mut r = Poly::zero();
         for (ma, ca) in &self.0 {
             for (mb, cb) in &o.0 {
@@ -242,11 +282,27 @@ impl Poly {
         r
     }
     pub fn mul_term(&self, m: &Monomial, c: &Coeff) -> Poly {
-        let mut r = Poly::zero();
-        for (ma, ca) in &self.0 {
-            r.add_term(ma.mul(m), ca * c);
+        if c.is_zero() || budget::charge(self.0.len() as u64) {
+            return Poly::zero();
         }
-        r
+        if m.is_one() {
+            if c.is_one() {
+                return self.clone();
+            }
+            return Poly(self.0.iter().map(|(k, v)| (k.clone(), v * c)).collect());
+        }
+        // The monomial order is compatible with products and Q(i) has no zero divisors: the
+        // terms stay sorted, distinct and nonzero.
+        Poly(self.0.iter().map(|(k, v)| (k.mul(m), v * c)).collect())
+    }
+    /// Every coefficient times `c`, in place (`c` nonzero).
+    pub fn scale_in_place(&mut self, c: &Coeff) {
+        if c.is_one() {
+            return;
+        }
+        for v in self.0.values_mut() {
+            *v = &*v * c;
+        }
     }
     pub fn pow(&self, k: u32) -> Poly {
         let mut r = Poly::one();
@@ -299,7 +355,7 @@ impl Poly {
         let mut steps = 0usize;
         while let Some((rm, rc)) = rem.leading().map(|(m, c)| (m.clone(), c.clone())) {
             steps += 1;
-            if steps > 100_000 {
+            if steps > 100_000 || budget::charge(rem.0.len() as u64) {
                 return None;
             }
             let tm = rm.div(&lm)?;

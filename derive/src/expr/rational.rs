@@ -10,10 +10,10 @@
 
 use super::coeff::Coeff;
 use super::poly::{Monomial, Poly, Var};
+use super::q::Q;
 use num_bigint::BigInt;
-use num_integer::Integer;
 use num_rational::BigRational;
-use num_traits::{One, Signed, Zero};
+use num_traits::{Signed, Zero};
 use std::sync::Arc;
 
 /// A canonical real expression (see the module doc).
@@ -92,12 +92,12 @@ impl Expr {
         }
         let c = self.num.as_constant()?;
         let v = &self.coeff * &c;
-        v.is_real().then_some(v.re)
+        v.is_real().then(|| v.re.to_big())
     }
     /// Numerator and denominator as separate expressions, each with integer content;
     /// `numerator / denominator == self`.
     pub fn numer_denom(&self) -> (Expr, Expr) {
-        let c = &self.coeff.re;
+        let c = self.coeff.re.to_big();
         let mut num = Expr {
             coeff: Coeff::real(BigRational::from_integer(c.numer().clone())),
             num: self.num.clone(),
@@ -148,16 +148,47 @@ impl Expr {
                 None => den.push((f.clone(), *e)),
             }
         }
-        let lift = |x: &Expr| -> Poly {
-            let mut p = x.num.mul_term(&Monomial::one(), &x.coeff);
+        // The numerator of x over the common denominator, without the coefficient.
+        let lift = |x: &Expr| -> Option<Poly> {
+            let mut p: Option<Poly> = None;
             for (f, e) in &den {
                 let have = x.den.iter().find(|(g, _)| g == f).map(|g| g.1).unwrap_or(0);
-                p = p.mul(&f.pow(e - have));
+                if *e > have {
+                    let q = f.pow(e - have);
+                    p = Some(p.as_ref().unwrap_or(&x.num).mul(&q));
+                }
             }
             p
         };
-        let num = lift(self).add(&lift(o));
+        let (ls, lo) = (lift(self), lift(o));
+        let mut num = ls
+            .as_ref()
+            .unwrap_or(&self.num)
+            .mul_term(&Monomial::one(), &self.coeff);
+        num.add_scaled(lo.as_ref().unwrap_or(&o.num), &Monomial::one(), &o.coeff);
         Expr::from_parts(Coeff::one(), num, den)
+    }
+    /// The sum of many expressions, normalised once: terms over the same denominator add their
+    /// numerators in place (polynomials, the common case, all share the empty one), and the
+    /// groups are then added as fractions. Repeated [`Expr::add`] would normalise the growing
+    /// partial sum at every step.
+    pub fn sum<'a>(terms: impl IntoIterator<Item = &'a Expr>) -> Expr {
+        let mut groups: Vec<(&[(Poly, u32)], Poly)> = Vec::new();
+        for t in terms {
+            if t.is_zero() {
+                continue;
+            }
+            let den = t.den.as_slice();
+            match groups.iter_mut().find(|(d, _)| *d == den) {
+                Some((_, acc)) => acc.add_scaled(&t.num, &Monomial::one(), &t.coeff),
+                None => groups.push((den, t.num.mul_term(&Monomial::one(), &t.coeff))),
+            }
+        }
+        let mut out = Expr::zero();
+        for (den, num) in groups {
+            out = out.add(&Expr::from_parts(Coeff::one(), num, den.to_vec()));
+        }
+        out
     }
     pub fn neg(&self) -> Expr {
         Expr {
@@ -214,6 +245,17 @@ impl Expr {
     fn normalized(mut self) -> Expr {
         if self.num.is_zero() || self.coeff.is_zero() {
             return Expr::zero();
+        }
+        if self.den.is_empty() && self.coeff.is_real() {
+            // A polynomial: only the content moves into the coefficient. For a real nonzero
+            // coefficient, primitive(c * num) = primitive(num) (the sign is normalised).
+            let num = reduce_sqrt_owned(std::mem::take(&mut self.num));
+            let (c, num) = primitive_owned(num);
+            return Expr {
+                coeff: &self.coeff * &c,
+                num,
+                den: Vec::new(),
+            };
         }
         // 1. Primitive factors; phase shifts and monomial content out of every factor.
         let mut factors: Vec<(Poly, u32)> = Vec::new();
@@ -356,13 +398,25 @@ impl Expr {
     }
 }
 
-/// `sqrt(u)^k = u^(k div 2) sqrt(u)^(k mod 2)` for a polynomial `u`.
-fn reduce_sqrt(p: &Poly) -> Poly {
-    let needs = p.0.keys().any(|m| {
+/// [`reduce_sqrt`] without a copy when nothing reduces.
+fn reduce_sqrt_owned(p: Poly) -> Poly {
+    if needs_sqrt_reduction(&p) {
+        reduce_sqrt(&p)
+    } else {
+        p
+    }
+}
+
+fn needs_sqrt_reduction(p: &Poly) -> bool {
+    p.0.keys().any(|m| {
         m.0.iter()
             .any(|(v, e)| *e >= 2 && matches!(v, Var::Sqrt(u) if u.den.is_empty()))
-    });
-    if !needs {
+    })
+}
+
+/// `sqrt(u)^k = u^(k div 2) sqrt(u)^(k mod 2)` for a polynomial `u`.
+fn reduce_sqrt(p: &Poly) -> Poly {
+    if !needs_sqrt_reduction(p) {
         return p.clone();
     }
     let mut out = Poly::zero();
@@ -435,33 +489,25 @@ impl Coeff {
 /// Splits `p = c * q` with `q` having integer coprime coefficient parts and a leading
 /// coefficient whose first nonzero part is positive; `c` is real.
 pub(crate) fn primitive(p: &Poly) -> (Coeff, Poly) {
+    primitive_owned(p.clone())
+}
+
+/// [`primitive`] of an owned polynomial, scaled in place.
+pub(crate) fn primitive_owned(mut p: Poly) -> (Coeff, Poly) {
     if p.is_zero() {
-        return (Coeff::one(), Poly::zero());
+        return (Coeff::one(), p);
     }
-    let mut lcm = BigInt::one();
-    let mut gcd = BigInt::zero();
-    for c in p.0.values() {
-        for r in [&c.re, &c.im] {
-            if !r.is_zero() {
-                lcm = lcm.lcm(r.denom());
-            }
-        }
-    }
-    for c in p.0.values() {
-        for r in [&c.re, &c.im] {
-            if !r.is_zero() {
-                let n = (r * BigRational::from_integer(lcm.clone())).to_integer();
-                gcd = gcd.gcd(&n);
-            }
-        }
-    }
+    let (gcd, lcm) = super::q::content(p.0.values().flat_map(|c| [&c.re, &c.im]));
     let sign = p.leading().map(|(_, c)| c.leading_sign()).unwrap_or(1);
-    let mut s = BigRational::new(lcm, gcd);
+    let mut s = Q::from_big(BigRational::new(lcm, gcd));
     if sign < 0 {
         s = -s;
     }
-    let q = p.mul_term(&Monomial::one(), &Coeff::real(s.clone()));
-    (Coeff::real(s.recip()), q)
+    if s.is_one() {
+        return (Coeff::one(), p);
+    }
+    p.scale_in_place(&Coeff::real_q(s.clone()));
+    (Coeff::real_q(s.recip().expect("content is nonzero")), p)
 }
 
 /// Hash-consing of atom arguments: equal arguments share one allocation, so an atom that appears

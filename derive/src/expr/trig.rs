@@ -10,7 +10,6 @@ use super::rational::Expr;
 use num_bigint::BigInt;
 use num_rational::BigRational;
 use num_traits::{ToPrimitive, Zero};
-use std::sync::Arc;
 
 /// `e^{i x}` for a linear angle combination `x`; an error text says why `x` is not one.
 pub fn phase_of(x: &Expr) -> Result<Expr, String> {
@@ -23,7 +22,7 @@ pub fn phase_of(x: &Expr) -> Result<Expr, String> {
         if !c.is_real() {
             return Err("a trigonometric argument must be real".into());
         }
-        let k = c.re;
+        let k = c.re.to_big();
         if m.is_one() {
             if !k.is_zero() {
                 return Err(format!(
@@ -49,7 +48,7 @@ pub fn phase_of(x: &Expr) -> Result<Expr, String> {
                     ));
                 }
                 let k = k.to_integer().to_i32().ok_or("angle factor too large")?;
-                out = out.mul_term(&Monomial::var(Var::Phase(Arc::from(&**s)), k), &Coeff::one());
+                out = out.mul_term(&Monomial::var(Var::Phase(*s), k), &Coeff::one());
             }
             _ => {
                 return Err(

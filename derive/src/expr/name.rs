@@ -1,0 +1,117 @@
+//! Interned symbol names: [`Name`].
+//!
+//! Why: variables are compared at every step of every polynomial operation (monomials are sorted
+//! lists of variables), and a profile of the N-link chain put a third of the derivation in string
+//! comparison, reference counting and freeing of `Arc<str>` names. A `Name` is a copyable pointer
+//! to the one interned copy of its text, so equality is a pointer comparison; its order is the
+//! order of the texts (kept, so canonical forms and printed equations do not change), decided
+//! by the first eight bytes packed into an integer, and by the texts only past them.
+//! Interned texts live for the whole process: their number is bounded by the distinct names
+//! of the models a process derives.
+
+use std::cmp::Ordering;
+use std::collections::HashSet;
+use std::hash::{Hash, Hasher};
+use std::sync::{Mutex, OnceLock};
+
+/// An interned symbol name (see the module doc).
+#[derive(Clone, Copy)]
+pub struct Name {
+    /// The first eight bytes, big-endian, zero-padded: the text order for different prefixes.
+    key: u64,
+    text: &'static str,
+}
+
+impl Name {
+    pub fn new(text: &str) -> Name {
+        static TABLE: OnceLock<Mutex<HashSet<&'static str>>> = OnceLock::new();
+        let table = TABLE.get_or_init(|| Mutex::new(HashSet::new()));
+        let mut t = match table.lock() {
+            Ok(t) => t,
+            // The set is only ever inserted into: a panic elsewhere leaves it intact.
+            Err(poisoned) => poisoned.into_inner(),
+        };
+        let text: &'static str = match t.get(text) {
+            Some(s) => s,
+            None => {
+                let s: &'static str = Box::leak(text.to_owned().into_boxed_str());
+                t.insert(s);
+                s
+            }
+        };
+        let mut bytes = [0u8; 8];
+        for (b, c) in bytes.iter_mut().zip(text.bytes()) {
+            *b = c;
+        }
+        Name {
+            key: u64::from_be_bytes(bytes),
+            text,
+        }
+    }
+    pub fn as_str(&self) -> &'static str {
+        self.text
+    }
+}
+
+impl PartialEq for Name {
+    fn eq(&self, o: &Name) -> bool {
+        // One interned copy per text: same text iff same pointer.
+        std::ptr::eq(self.text, o.text)
+    }
+}
+impl Eq for Name {}
+
+impl Ord for Name {
+    fn cmp(&self, o: &Name) -> Ordering {
+        if std::ptr::eq(self.text, o.text) {
+            return Ordering::Equal;
+        }
+        self.key.cmp(&o.key).then_with(|| self.text.cmp(o.text))
+    }
+}
+impl PartialOrd for Name {
+    fn partial_cmp(&self, o: &Name) -> Option<Ordering> {
+        Some(self.cmp(o))
+    }
+}
+
+impl Hash for Name {
+    fn hash<H: Hasher>(&self, h: &mut H) {
+        self.text.hash(h)
+    }
+}
+
+impl std::ops::Deref for Name {
+    type Target = str;
+    fn deref(&self) -> &str {
+        self.text
+    }
+}
+
+impl std::fmt::Display for Name {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.text)
+    }
+}
+
+impl std::fmt::Debug for Name {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{:?}", self.text)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    proptest! {
+        /// Order and equality of names are those of their texts.
+        #[test]
+        fn names_order_as_their_texts(a in "[a-z_0-9]{0,12}", b in "[a-z_0-9]{0,12}") {
+            let (x, y) = (Name::new(&a), Name::new(&b));
+            prop_assert_eq!(x.cmp(&y), a.cmp(&b));
+            prop_assert_eq!(x == y, a == b);
+        }
+    }
+}
