@@ -148,8 +148,8 @@ fn derivation_does_not_depend_on_symbol_names() {
     let a = derive_equations(&parse_model("compass_gait.toml", &src).unwrap()).unwrap();
     let b = derive_equations(&parse_model("cgw.toml", &renamed).unwrap()).unwrap();
     // The same Xi up to the renaming, at a point.
-    let xa = &a.impact.as_ref().unwrap().xi_posture;
-    let xb = &b.impact.as_ref().unwrap().xi_posture;
+    let xa = a.impact.as_ref().unwrap().xi_posture.as_ref().unwrap();
+    let xb = b.impact.as_ref().unwrap().xi_posture.as_ref().unwrap();
     fn at(leg_mass: &'static str) -> impl Fn(&str) -> Option<f64> {
         move |s: &str| match s {
             _ if s == leg_mass => Some(5.0),

@@ -22,7 +22,11 @@ fn crossed_frames_impact_text() -> String {
     let imp = eq.impact.as_ref().expect("crossed_frames has an impact");
     let el = imp.energy_loss.as_ref().expect("two coordinates: eps");
     let mut s = String::new();
-    s += &entries("Xi", &imp.xi_posture, Style::Text);
+    s += &entries(
+        "Xi",
+        imp.xi_posture.as_ref().expect("symbolic Xi"),
+        Style::Text,
+    );
     for (p, m) in &imp.xi_limits {
         s += &entries(&format!("lim_{p}->0 Xi"), m, Style::Text);
     }
@@ -45,7 +49,11 @@ fn crossed_frames_printed_impact_map_and_energy_loss_latex() {
     let eq = equations("crossed_frames");
     let imp = eq.impact.as_ref().unwrap();
     let el = imp.energy_loss.as_ref().unwrap();
-    let mut s = entries("\\Xi", &imp.xi_posture, Style::Latex);
+    let mut s = entries(
+        "\\Xi",
+        imp.xi_posture.as_ref().expect("symbolic Xi"),
+        Style::Latex,
+    );
     s += &format!("N_eps = {}\n", el.epsilon.numerator_string(Style::Latex));
     s += &format!("D_eps = {}\n", el.epsilon.denominator_string(Style::Latex));
     assert!(s.contains("\\cos\\left(2 \\alpha\\right)"), "{s}");
@@ -107,7 +115,12 @@ fn impact_map_and_energy_loss_match_paper_eq15_16_20_22() {
             for k in 0..2 {
                 let what = format!("Xi[{r}][{k}] at m={m} l={l} I={i} alpha={alpha}");
                 assert_close(
-                    imp.xi_posture.get(r, k).eval(&v).unwrap(),
+                    imp.xi_posture
+                        .as_ref()
+                        .expect("symbolic Xi")
+                        .get(r, k)
+                        .eval(&v)
+                        .unwrap(),
                     xi[r][k],
                     1e-12,
                     &what,
@@ -378,7 +391,13 @@ fn compass_gait_impact_physics_at_random_pre_impact_states() {
 #[test]
 fn compass_gait_impact_matches_goswami_1996() {
     let eq = equations("compass_gait");
-    let xi_sym = eq.impact.as_ref().unwrap().xi_posture.clone();
+    let xi_sym = eq
+        .impact
+        .as_ref()
+        .unwrap()
+        .xi_posture
+        .clone()
+        .expect("symbolic Xi");
     let mut rng = Rng::new(33);
     for _ in 0..200 {
         let p = cg_params(&mut rng);

@@ -21,7 +21,7 @@ use super::error::DeriveError;
 use super::kinematics::{local_points, time_derivative, Frame2d};
 use super::scope::{canon, velocity};
 use super::stance::Equations;
-use crate::expr::{Expr, Matrix};
+use crate::expr::{budget, Expr, Matrix};
 use crate::model::{AttachTo, Impact as ImpactSpec, Model};
 use std::collections::BTreeMap;
 
@@ -71,14 +71,15 @@ pub struct Impact {
     /// The striking contact.
     pub strike: String,
     pub extended: ExtendedImpact,
-    /// Xi(theta-): theta'+ = Xi theta'- (eq. 14), as a function of the pre-impact coordinates.
-    pub xi: Matrix,
+    /// Xi(theta-): theta'+ = Xi theta'- (eq. 14), as a function of the pre-impact coordinates;
+    /// `None` when skipped (see `skipped`).
+    pub xi: Option<Matrix>,
     /// Post-impact coordinates theta+ = R(phi(theta-)) (eq. 5-6).
     pub relabel_stance: Vec<Expr>,
     /// Impulse lambda = L(theta-) theta'- (constraint rows x n) [N s per rad/s].
-    pub impulse: Matrix,
+    pub impulse: Option<Matrix>,
     /// Xi at the impact posture theta(alpha) (eq. 15).
-    pub xi_posture: Matrix,
+    pub xi_posture: Option<Matrix>,
     /// lim Xi as each body inertia parameter -> 0 (eq. 16), by parameter.
     pub xi_limits: Vec<(String, Matrix)>,
     /// The posture: each coordinate in terms of the descriptors.
@@ -86,6 +87,29 @@ pub struct Impact {
     /// Whether a strike behind the stance contact is ignored (see the model's `scuffing`).
     pub ignore_scuffing: bool,
     pub energy_loss: Option<EnergyLoss>,
+    /// Symbolic steps abandoned past the derivation budget; the generated code solves them
+    /// numerically at run time instead.
+    pub skipped: Vec<Skipped>,
+}
+
+/// A symbolic step skipped because it needed more than the model's derivation budget.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Skipped {
+    /// What was skipped.
+    pub step: &'static str,
+    /// The budget it exceeded [term operations] (`derivation_budget` in the model file).
+    pub budget: u64,
+}
+
+impl std::fmt::Display for Skipped {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "{} not derived symbolically: it needs more than the derivation budget of {} term operations \
+             (the generated code solves it numerically at run time; raise `derivation_budget` in the model file to derive it)",
+            self.step, self.budget
+        )
+    }
 }
 
 fn subst_err(model: &Model, what: &str, m: String) -> DeriveError {
@@ -263,7 +287,154 @@ pub(crate) fn derive_impact(
             jphi.set(i, j, stance_map[i].diff(&eq.coordinates[j]));
         }
     }
-    let (impulse, qplus) = match block_inverse(&mbar_s, &blocks) {
+    // Relabelling theta+ = R(q) and theta'+ = dR/dq q'+.
+    let mut relabel = Vec::new();
+    for (name, e) in &spec.relabel {
+        let _ = name;
+        relabel.push(canon(model, e)?);
+    }
+    let mut drdq = Matrix::zeros(n, big_n);
+    for (i, r) in relabel.iter().enumerate() {
+        for (j, q) in names.iter().enumerate() {
+            drdq.set(i, j, r.diff(q));
+        }
+    }
+    let drdq_s = at_stance(&drdq, "relabelling Jacobian")?;
+    let relabel_stance: Vec<Expr> = relabel
+        .iter()
+        .map(|r| {
+            r.subst(&phi)
+                .map_err(|x| subst_err(model, "relabelling", x))
+        })
+        .collect::<Result<_, _>>()?;
+    // The impact posture theta = theta(alpha)   (eq. 15)
+    let mut posture = Vec::new();
+    let mut post: BTreeMap<String, Expr> = BTreeMap::new();
+    for (name, e) in &spec.posture {
+        let v = canon(model, e)?;
+        post.insert(name.clone(), v.clone());
+        posture.push((name.clone(), v));
+    }
+    let at_posture = |m: &Matrix, what: &str| {
+        m.try_map(|e| e.subst(&post))
+            .map_err(|x| subst_err(model, what, x))
+    };
+    let translational: Vec<usize> = blocks.iter().flat_map(|&(a, _)| [a, a + 1]).collect();
+    let budget = model.derivation_budget;
+    let mut skipped = Vec::new();
+    let skip =
+        |skipped: &mut Vec<Skipped>, step: &'static str| skipped.push(Skipped { step, budget });
+    // Xi(theta-) and the impulse, in every pre-impact state (eq. 14).
+    let general = budget::within(budget, || {
+        solve_impact(
+            model,
+            &mbar_s,
+            &jac_s,
+            &jphi,
+            &drdq_s,
+            &translational,
+            &blocks,
+        )
+        .map(|(xi, impulse)| (xi.map(Expr::reduced), impulse.map(Expr::reduced)))
+    })
+    .transpose()?;
+    if general.is_none() {
+        skip(&mut skipped, "impact map Xi(theta-) and impulse");
+    }
+    let (xi, impulse) = general.unzip();
+    // Xi at the posture (eq. 15): from Xi(theta-), or solved at the posture (one angle, smaller).
+    let xi_posture = budget::within(budget, || match &xi {
+        Some(xi) => at_posture(xi, "Xi at the impact posture").map(|m| m.map(Expr::reduced)),
+        None => {
+            let (m, j, p, r) = (
+                at_posture(&mbar_s, "M-bar at the impact posture")?,
+                at_posture(&jac_s, "J_I at the impact posture")?,
+                at_posture(&jphi, "J_phi at the impact posture")?,
+                at_posture(&drdq_s, "dR/dq at the impact posture")?,
+            );
+            solve_impact(model, &m, &j, &p, &r, &translational, &blocks)
+                .map(|(xi, _)| xi.map(Expr::reduced))
+        }
+    })
+    .transpose()?;
+    if xi_posture.is_none() {
+        skip(&mut skipped, "impact map at the posture Xi(alpha)");
+    }
+    let mut xi_limits = Vec::new();
+    for kin in xi_posture.iter().flat_map(|_| &eq.bodies) {
+        let syms = kin.inertia.symbols();
+        if syms.len() == 1
+            && kin.inertia == Expr::symbol(&syms[0])
+            && !xi_limits.iter().any(|(s, _)| s == &syms[0])
+        {
+            let xp = xi_posture.as_ref().expect("iterated only when present");
+            let lim = budget::within(budget, || {
+                xp.try_map(|e| e.limit_zero(&syms[0]))
+                    .map_err(|x| subst_err(model, "limit of Xi", x))
+            })
+            .transpose()?;
+            match lim {
+                Some(lim) => xi_limits.push((syms[0].clone(), lim)),
+                None => skip(&mut skipped, "limit of Xi(alpha) as an inertia vanishes"),
+            }
+        }
+    }
+    // Energy-loss coefficient (eq. 18-22) for two coordinates.
+    let energy_loss = match (&xi_posture, n) {
+        (Some(xi_posture), 2) => {
+            let el = budget::within(budget, || {
+                energy_loss(model, eq, xi_posture, &relabel_stance, &post)
+            })
+            .transpose()?;
+            if el.is_none() {
+                skip(&mut skipped, "energy-loss coefficient eps");
+            }
+            el
+        }
+        _ => None,
+    };
+    Ok(Impact {
+        strike: spec.strike.clone(),
+        extended: ExtendedImpact {
+            coordinates: names,
+            mass_matrix: mbar,
+            constraint_jacobian: jac,
+            constraint_rows: rows.into_iter().map(|(s, _)| s).collect(),
+            stance_map,
+            stance_jacobian: jphi,
+            mass_matrix_stance: mbar_s,
+            constraint_jacobian_stance: jac_s,
+            relabel,
+            relabel_jacobian_stance: drdq_s,
+            strike_rows,
+        },
+        xi,
+        relabel_stance,
+        impulse,
+        xi_posture,
+        xi_limits,
+        posture,
+        ignore_scuffing: spec.ignore_scuffing,
+        energy_loss,
+        skipped,
+    })
+}
+
+/// The impact from the projector form (eq. 8-9): `lambda = (J M^-1 J^T)^-1 J q'-`,
+/// `q'+ = q'- - M^-1 J^T lambda`, with `q'- = J_phi theta'-`; when a block of M-bar is singular
+/// (a body with a massless angle) the whole constraint form `[M J^T; J 0]` is solved instead.
+/// Returns the impulse and `q'+` per unit `theta'-`.
+fn projector_solve(
+    model: &Model,
+    mbar_s: &Matrix,
+    jac_s: &Matrix,
+    jphi: &Matrix,
+    blocks: &[(usize, usize)],
+) -> Result<(Matrix, Matrix), DeriveError> {
+    let big_n = mbar_s.rows;
+    let m_rows = jac_s.rows;
+    let n = jphi.cols;
+    Ok(match block_inverse(mbar_s, blocks) {
         // lambda = (J M^-1 J^T)^-1 J J_phi theta'-;  q'+ = (J_phi - M^-1 J^T L) theta'-
         Some(minv) => {
             let minv_jt = minv.mul(&jac_s.transpose());
@@ -302,112 +473,128 @@ pub(crate) fn derive_impact(
                 .ok_or_else(|| singular(model, "the impact constraint form [M J^T; J 0]"))?;
             (sol.rows_range(big_n, size), sol.rows_range(0, big_n))
         }
-    };
-    // Relabelling theta+ = R(q) and theta'+ = dR/dq q'+.
-    let mut relabel = Vec::new();
-    for (name, e) in &spec.relabel {
-        let _ = name;
-        relabel.push(canon(model, e)?);
-    }
-    let mut drdq = Matrix::zeros(n, big_n);
-    for (i, r) in relabel.iter().enumerate() {
-        for (j, q) in names.iter().enumerate() {
-            drdq.set(i, j, r.diff(q));
-        }
-    }
-    let drdq_s = at_stance(&drdq, "relabelling Jacobian")?;
-    let relabel_stance: Vec<Expr> = relabel
-        .iter()
-        .map(|r| {
-            r.subst(&phi)
-                .map_err(|x| subst_err(model, "relabelling", x))
-        })
-        .collect::<Result<_, _>>()?;
-    let xi = drdq_s.mul(&qplus).map(Expr::reduced);
-    let impulse = impulse.map(Expr::reduced);
+    })
+}
 
-    // The impact posture theta = theta(alpha)   (eq. 15)
-    let mut posture = Vec::new();
-    let mut post: BTreeMap<String, Expr> = BTreeMap::new();
-    for (name, e) in &spec.posture {
-        let v = canon(model, e)?;
-        post.insert(name.clone(), v.clone());
-        posture.push((name.clone(), v));
+/// The impact on the null space of the constraints (the same solution, in a form that stays
+/// small): the velocities that satisfy every impact constraint `J q' = 0` are `q' = Z theta'+`
+/// with `[J; dR/dq] Z = [0; I]`, the post-impact stance kinematics (for a tree, `[J; dR/dq]` is
+/// triangular up to signs and `Z` is polynomial). Projecting the momentum balance
+/// `M (q'+ - q'-) = J^T lambda` onto them removes the impulse, since `J Z = 0`:
+///
+/// ```text
+/// Z^T M Z theta'+ = Z^T M J_phi theta'-   =>   Xi = M+^-1 Z^T M J_phi,  M+ = Z^T M Z,
+/// ```
+///
+/// one n x n solve whose denominator is det M+ (the projector form inverts `J M^-1 J^T`, as large
+/// as the constraints, and its entries carry every body's mass and inertia in denominators).
+/// The impulse follows from the translational rows of `J^T lambda = M (q'- - q'+)`: the x and
+/// z columns of J hold only +-1 (each joint row is a difference of two bodies' points, the
+/// strike row one body's point), a tree's incidence matrix, so that square system is solved
+/// with unit pivots. `None` where the shapes do not allow it (a relabelling with constant rows,
+/// more impact constraints than the tree has joints); the caller then uses the projector form.
+fn null_space_solve(
+    mbar_s: &Matrix,
+    jac_s: &Matrix,
+    jphi: &Matrix,
+    drdq_s: &Matrix,
+    translational: &[usize],
+) -> Option<(Matrix, Matrix)> {
+    let (big_n, m_rows, n) = (mbar_s.rows, jac_s.rows, jphi.cols);
+    if m_rows + n != big_n || translational.len() != m_rows {
+        return None;
     }
-    let at_posture = |m: &Matrix, what: &str| {
-        m.try_map(|e| e.subst(&post))
-            .map_err(|x| subst_err(model, what, x))
-    };
-    let xi_posture = at_posture(&xi, "Xi at the impact posture")?.map(Expr::reduced);
-    let mut xi_limits = Vec::new();
-    for kin in &eq.bodies {
-        let syms = kin.inertia.symbols();
-        if syms.len() == 1
-            && kin.inertia == Expr::symbol(&syms[0])
-            && !xi_limits.iter().any(|(s, _)| s == &syms[0])
-        {
-            let lim = xi_posture
-                .try_map(|e| e.limit_zero(&syms[0]))
-                .map_err(|x| subst_err(model, "limit of Xi", x))?;
-            xi_limits.push((syms[0].clone(), lim));
+    let mut square = Matrix::zeros(big_n, big_n);
+    let mut rhs = Matrix::zeros(big_n, n);
+    for j in 0..big_n {
+        for r in 0..m_rows {
+            square.set(r, j, jac_s.get(r, j).clone());
+        }
+        for i in 0..n {
+            square.set(m_rows + i, j, drdq_s.get(i, j).clone());
         }
     }
-    // Energy-loss coefficient (eq. 18-22) for two coordinates.
-    let energy_loss = if n == 2 {
-        let m_before = at_posture(&eq.mass_matrix, "M at the impact posture")?;
-        let after: BTreeMap<String, Expr> = eq
-            .coordinates
-            .iter()
-            .cloned()
-            .zip(relabel_stance.iter().map(|r| r.subst(&post)))
-            .map(|(k, v)| v.map(|v| (k, v)))
-            .collect::<Result<_, _>>()
-            .map_err(|x| subst_err(model, "post-impact posture", x))?;
-        let m_after = eq
-            .mass_matrix
-            .try_map(|e| e.subst(&after))
-            .map_err(|x| subst_err(model, "M after impact", x))?;
-        let v = Matrix::column(vec![Expr::one(), Expr::symbol("nu")]);
-        let before = v.transpose().mul(&m_before).mul(&v).get(0, 0).clone();
-        let xv = xi_posture.mul(&v);
-        let after_k = xv.transpose().mul(&m_after).mul(&xv).get(0, 0).clone();
-        let epsilon = after_k
-            .div(&before)
-            .ok_or_else(|| singular(model, "the pre-impact kinetic energy form"))?
-            .reduced();
-        let (numerator, denominator) = epsilon.numer_denom();
-        Some(EnergyLoss {
-            kinetic_before: before,
-            kinetic_after: after_k,
-            epsilon,
-            numerator,
-            denominator,
-        })
-    } else {
-        None
-    };
-    Ok(Impact {
-        strike: spec.strike.clone(),
-        extended: ExtendedImpact {
-            coordinates: names,
-            mass_matrix: mbar,
-            constraint_jacobian: jac,
-            constraint_rows: rows.into_iter().map(|(s, _)| s).collect(),
-            stance_map,
-            stance_jacobian: jphi,
-            mass_matrix_stance: mbar_s,
-            constraint_jacobian_stance: jac_s,
-            relabel,
-            relabel_jacobian_stance: drdq_s,
-            strike_rows,
-        },
-        xi,
-        relabel_stance,
-        impulse,
-        xi_posture,
-        xi_limits,
-        posture,
-        ignore_scuffing: spec.ignore_scuffing,
-        energy_loss,
+    for i in 0..n {
+        rhs.set(m_rows + i, i, Expr::one());
+    }
+    let z = square.solve(&rhs)?;
+    let mz = mbar_s.mul(&z);
+    let m_plus = z.transpose().mul(&mz);
+    let b = mz.transpose().mul(jphi);
+    let (y, det) = m_plus.solve_fraction_free(&b)?;
+    let xi = y.try_map(|e| e.div(&det).ok_or(())).ok()?;
+    // J_t^T lambda = [M (J_phi - Z Xi)]_t on the translational coordinates t.
+    let momentum_change = mbar_s.mul(&jphi.sub(&z.mul(&xi)));
+    let mut jt_t = Matrix::zeros(m_rows, m_rows);
+    let mut rhs_t = Matrix::zeros(m_rows, n);
+    for (row, &c) in translational.iter().enumerate() {
+        for r in 0..m_rows {
+            jt_t.set(row, r, jac_s.get(r, c).clone());
+        }
+        for j in 0..n {
+            rhs_t.set(row, j, momentum_change.get(c, j).clone());
+        }
+    }
+    let impulse = jt_t.solve(&rhs_t)?;
+    Some((xi, impulse))
+}
+
+/// Xi and the impulse per unit `theta'-`: the null-space form where its shapes allow, the
+/// projector form otherwise.
+fn solve_impact(
+    model: &Model,
+    mbar_s: &Matrix,
+    jac_s: &Matrix,
+    jphi: &Matrix,
+    drdq_s: &Matrix,
+    translational: &[usize],
+    blocks: &[(usize, usize)],
+) -> Result<(Matrix, Matrix), DeriveError> {
+    if let Some(r) = null_space_solve(mbar_s, jac_s, jphi, drdq_s, translational) {
+        return Ok(r);
+    }
+    let (impulse, qplus) = projector_solve(model, mbar_s, jac_s, jphi, blocks)?;
+    Ok((drdq_s.mul(&qplus), impulse))
+}
+
+/// eps = K+ / K- at the posture for `nu = theta2'/theta1'` (eq. 18-22).
+fn energy_loss(
+    model: &Model,
+    eq: &Equations,
+    xi_posture: &Matrix,
+    relabel_stance: &[Expr],
+    post: &BTreeMap<String, Expr>,
+) -> Result<EnergyLoss, DeriveError> {
+    let m_before = eq
+        .mass_matrix
+        .try_map(|e| e.subst(post))
+        .map_err(|x| subst_err(model, "M at the impact posture", x))?;
+    let after: BTreeMap<String, Expr> = eq
+        .coordinates
+        .iter()
+        .cloned()
+        .zip(relabel_stance.iter().map(|r| r.subst(post)))
+        .map(|(k, v)| v.map(|v| (k, v)))
+        .collect::<Result<_, _>>()
+        .map_err(|x| subst_err(model, "post-impact posture", x))?;
+    let m_after = eq
+        .mass_matrix
+        .try_map(|e| e.subst(&after))
+        .map_err(|x| subst_err(model, "M after impact", x))?;
+    let v = Matrix::column(vec![Expr::one(), Expr::symbol("nu")]);
+    let before = v.transpose().mul(&m_before).mul(&v).get(0, 0).clone();
+    let xv = xi_posture.mul(&v);
+    let after_k = xv.transpose().mul(&m_after).mul(&xv).get(0, 0).clone();
+    let epsilon = after_k
+        .div(&before)
+        .ok_or_else(|| singular(model, "the pre-impact kinetic energy form"))?
+        .reduced();
+    let (numerator, denominator) = epsilon.numer_denom();
+    Ok(EnergyLoss {
+        kinetic_before: before,
+        kinetic_after: after_k,
+        epsilon,
+        numerator,
+        denominator,
     })
 }

@@ -47,22 +47,55 @@ pub(crate) fn items(eq: &Equations, body: Body) -> TokenStream {
     let [sx, sz] = ext.strike_rows;
     let ignore_scuffing = imp.ignore_scuffing;
 
-    let xi = matrix(body, &imp.xi, true);
+    // Symbolic where derived; otherwise the run-time solve of the same constraint form.
+    let xi = match &imp.xi {
+        Some(xi) => matrix(body, xi, true),
+        None => quote! {{
+            let mut xi = [[f64::NAN; #n]; #n];
+            if let Some(lu) = constraint_form(p, x) {
+                let (jp, dr) = (stance_jacobian(p, x), relabel_jacobian(p, x));
+                let mb = extended_mass_matrix(p, x);
+                for j in 0..#n {
+                    let sol = lu.solve(&nalgebra::SVector::<f64, CONSTRAINT_FORM>::from_fn(|i, _| {
+                        if i < #big_n { (0..#big_n).map(|k| mb[i][k] * jp[k][j]).sum() } else { 0.0 }
+                    }));
+                    if let Some(sol) = sol {
+                        for i in 0..#n {
+                            xi[i][j] = (0..#big_n).map(|k| dr[i][k] * sol[k]).sum();
+                        }
+                    }
+                }
+            }
+            xi
+        }},
+    };
     let relabel = vector(body, &imp.relabel_stance, true);
-    // lambda = L(theta) theta'
-    let mut lambda = Vec::new();
-    for r in 0..m_rows {
-        let mut s = Expr::zero();
-        for j in 0..n {
-            s = s.add(
-                &imp.impulse
-                    .get(r, j)
-                    .mul(&Expr::symbol(&format!("{}_dot", eq.coordinates[j]))),
-            );
+    let impulse = match &imp.impulse {
+        Some(l) => {
+            // lambda = L(theta) theta'
+            let lambda: Vec<Expr> = (0..m_rows)
+                .map(|r| {
+                    let terms: Vec<Expr> = (0..n)
+                        .map(|j| {
+                            l.get(r, j)
+                                .mul(&Expr::symbol(&format!("{}_dot", eq.coordinates[j])))
+                        })
+                        .collect();
+                    Expr::sum(&terms)
+                })
+                .collect();
+            vector(body, &lambda, true)
         }
-        lambda.push(s);
-    }
-    let impulse = vector(body, &lambda, true);
+        None => quote! {{
+            let mut l = [f64::NAN; #m_rows];
+            if let Some(sol) = constraint_solve(p, x) {
+                for r in 0..#m_rows {
+                    l[r] = sol[#big_n + r];
+                }
+            }
+            l
+        }},
+    };
     let mbar = matrix(body, &ext.mass_matrix_stance, true);
     let jac = matrix(body, &ext.constraint_jacobian_stance, true);
     let jphi = matrix(body, &ext.stance_jacobian, true);
@@ -70,7 +103,15 @@ pub(crate) fn items(eq: &Equations, body: Body) -> TokenStream {
     let rows = &ext.constraint_rows;
     let ext_names = &ext.coordinates;
 
-    let xi_post = matrix(body, &imp.xi_posture, false);
+    let xi_post = match &imp.xi_posture {
+        Some(xp) => matrix(body, xp, false),
+        None => quote! {{
+            let q = posture(p, d);
+            let mut x = [0.0; 2 * #n];
+            x[..#n].copy_from_slice(&q);
+            impact_map(p, &x)
+        }},
+    };
     let posture_exprs: Vec<Expr> = imp.posture.iter().map(|(_, e)| e.clone()).collect();
     let posture = vector(body, &posture_exprs, false);
     let eps = match &imp.energy_loss {
@@ -88,6 +129,34 @@ pub(crate) fn items(eq: &Equations, body: Body) -> TokenStream {
                 pub fn energy_loss(p: &Params, d: &[f64; #nd], nu: f64) -> f64 { #e }
             }
         }
+        // Skipped past the derivation budget: the same quantities from the run-time impact.
+        None if n == 2 => quote! {
+            /// The pre-impact state at the posture `d` with velocities `[1, nu]`.
+            fn posture_state(p: &Params, d: &[f64; #nd], nu: f64) -> State {
+                let q = posture(p, d);
+                [q[0], q[1], 1.0, nu]
+            }
+            /// `v^T M(q) v` for a state `[q; v]`.
+            fn twice_kinetic(p: &Params, x: &State) -> f64 {
+                let m = mass_matrix(p, x);
+                let v = [x[2], x[3]];
+                (0..2).map(|i| (0..2).map(|j| v[i] * m[i][j] * v[j]).sum::<f64>()).sum()
+            }
+            /// `2 K- / theta1'^2 = [1 nu] M [1 nu]^T` [kg m^2] (eq. 18) at the impact posture `d`.
+            pub fn kinetic_before(p: &Params, d: &[f64; #nd], nu: f64) -> f64 {
+                twice_kinetic(p, &posture_state(p, d, nu))
+            }
+            /// `2 K+ / theta1'^2 = [1 nu] Xi^T M+ Xi [1 nu]^T` [kg m^2] (eq. 19) at the impact posture
+            /// `d`, from the run-time impact (the symbolic form was skipped).
+            pub fn kinetic_after(p: &Params, d: &[f64; #nd], nu: f64) -> f64 {
+                twice_kinetic(p, &impact(p, &posture_state(p, d, nu)))
+            }
+            /// Energy-loss coefficient eps = K+/K- (eq. 20) at the impact posture given by the
+            /// descriptors `d`, for the pre-impact velocity ratio `nu = theta2'/theta1'`.
+            pub fn energy_loss(p: &Params, d: &[f64; #nd], nu: f64) -> f64 {
+                kinetic_after(p, d, nu) / kinetic_before(p, d, nu)
+            }
+        },
         None => quote! {},
     };
     let guess = match &eq.guess {
@@ -108,7 +177,7 @@ pub(crate) fn items(eq: &Equations, body: Body) -> TokenStream {
         }
         None => quote! { None },
     };
-    let energy_loss_impl = if imp.energy_loss.is_some() {
+    let energy_loss_impl = if imp.energy_loss.is_some() || n == 2 {
         quote! {
             let mut dd = [0.0; #nd];
             dd.copy_from_slice(d);
@@ -198,26 +267,40 @@ pub(crate) fn items(eq: &Equations, body: Body) -> TokenStream {
         pub fn stance_jacobian(p: &Params, x: &State) -> [[f64; #n]; #big_n] #jphi
         /// dR/dq: post-impact coordinate rates from extended velocities.
         pub fn relabel_jacobian(p: &Params, x: &State) -> [[f64; #big_n]; #n] #drdq
-        /// The same impact solved numerically at run time from the constraint form (eq. 8-9):
-        /// `[M J^T; J 0] [q'+; lambda] = [M q'-; 0]`. `None` if the system is singular.
-        pub fn impact_numeric(p: &Params, x: &State) -> Option<State> {
-            const S: usize = #big_n + #m_rows;
+        /// Size of the constraint form `[M J^T; J 0]`: extended coordinates and constraint rows.
+        const CONSTRAINT_FORM: usize = #big_n + #m_rows;
+        /// LU factors of the constraint form (eq. 8-9) `[M J^T; J 0]` at the configuration of `x`.
+        fn constraint_form(p: &Params, x: &State)
+            -> Option<nalgebra::LU<f64, nalgebra::Const<CONSTRAINT_FORM>, nalgebra::Const<CONSTRAINT_FORM>>>
+        {
             let mb = extended_mass_matrix(p, x);
             let jb = constraint_jacobian(p, x);
-            let jp = stance_jacobian(p, x);
-            let dr = relabel_jacobian(p, x);
-            let mut qdm = [0.0; #big_n];
-            for i in 0..#big_n { qdm[i] = (0..#n).map(|j| jp[i][j] * x[j + #n]).sum(); }
-            let a = nalgebra::SMatrix::<f64, S, S>::from_fn(|i, j| match (i < #big_n, j < #big_n) {
+            let a = nalgebra::SMatrix::<f64, CONSTRAINT_FORM, CONSTRAINT_FORM>::from_fn(|i, j| match (i < #big_n, j < #big_n) {
                 (true, true) => mb[i][j],
                 (true, false) => jb[j - #big_n][i],
                 (false, true) => jb[i - #big_n][j],
                 (false, false) => 0.0,
             });
-            let b = nalgebra::SVector::<f64, S>::from_fn(|i, _| {
+            let lu = a.lu();
+            lu.is_invertible().then_some(lu)
+        }
+        /// `[q'+; lambda]` from `[M J^T; J 0] [q'+; lambda] = [M q'-; 0]`, `q'- = J_phi theta'-`.
+        fn constraint_solve(p: &Params, x: &State) -> Option<nalgebra::SVector<f64, CONSTRAINT_FORM>> {
+            let lu = constraint_form(p, x)?;
+            let mb = extended_mass_matrix(p, x);
+            let jp = stance_jacobian(p, x);
+            let mut qdm = [0.0; #big_n];
+            for i in 0..#big_n { qdm[i] = (0..#n).map(|j| jp[i][j] * x[j + #n]).sum(); }
+            let b = nalgebra::SVector::<f64, CONSTRAINT_FORM>::from_fn(|i, _| {
                 if i < #big_n { (0..#big_n).map(|j| mb[i][j] * qdm[j]).sum() } else { 0.0 }
             });
-            let sol = a.lu().solve(&b)?;
+            lu.solve(&b)
+        }
+        /// The same impact solved numerically at run time from the constraint form (eq. 8-9):
+        /// `[M J^T; J 0] [q'+; lambda] = [M q'-; 0]`. `None` if the system is singular.
+        pub fn impact_numeric(p: &Params, x: &State) -> Option<State> {
+            let sol = constraint_solve(p, x)?;
+            let dr = relabel_jacobian(p, x);
             let q = relabel(p, x);
             let mut out = [0.0; 2 * #n];
             for i in 0..#n {

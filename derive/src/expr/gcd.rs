@@ -180,6 +180,9 @@ pub fn real_multiple(p: &Poly) -> Option<Poly> {
 /// A real-valued common factor of the real polynomials `a` and `b` (their gcd made real, or
 /// the gcd times its conjugate), `None` if there is none beyond constants.
 pub fn real_common_factor(a: &Poly, b: &Poly) -> Option<Poly> {
+    if super::coprime::certainly_coprime(a, b) {
+        return None;
+    }
     let g = gcd(a, b)?;
     if g.as_constant().is_some() {
         return None;

@@ -158,6 +158,68 @@ impl Matrix {
         Some(x)
     }
 
+    /// Solves `self * X = b` by fraction-free Gauss-Jordan elimination (Bareiss): with
+    /// polynomial entries every intermediate entry is a minor of `[A | b]`, a polynomial (the
+    /// division by the previous pivot is exact), so no rational function is formed until the
+    /// end: `X = Y / det A`. Returns `(Y, det A)`, or `None` if singular. For polynomial
+    /// matrices this is far cheaper than [`Matrix::solve`], whose entries carry growing
+    /// denominators that are normalised after every operation.
+    pub fn solve_fraction_free(&self, b: &Matrix) -> Option<(Matrix, Expr)> {
+        assert_eq!(self.rows, self.cols, "square system");
+        assert_eq!(b.rows, self.rows, "right-hand side rows");
+        let (n, w) = (self.rows, self.cols + b.cols);
+        let mut a = Matrix::zeros(n, w);
+        for i in 0..n {
+            for j in 0..self.cols {
+                a.set(i, j, self.get(i, j).clone());
+            }
+            for j in 0..b.cols {
+                a.set(i, self.cols + j, b.get(i, j).clone());
+            }
+        }
+        let mut prev = Expr::one();
+        let mut sign = 1;
+        for k in 0..n {
+            let piv = (k..n)
+                .filter(|&r| !a.get(r, k).is_zero())
+                .min_by_key(|&r| a.get(r, k).size())?;
+            if piv != k {
+                a.swap_rows(piv, k);
+                sign = -sign;
+            }
+            let akk = a.get(k, k).clone();
+            for i in 0..n {
+                if i == k {
+                    continue;
+                }
+                let aik = a.get(i, k).clone();
+                for j in 0..w {
+                    if j == k {
+                        continue;
+                    }
+                    // a_ij <- (a_kk a_ij - a_ik a_kj) / prev   (exact)
+                    let mut v = akk.mul(a.get(i, j));
+                    if !aik.is_zero() && !a.get(k, j).is_zero() {
+                        v = v.sub(&aik.mul(a.get(k, j)));
+                    }
+                    a.set(i, j, v.div(&prev)?);
+                }
+                a.set(i, k, Expr::zero());
+            }
+            prev = akk;
+        }
+        // Every diagonal entry is now det A (up to the row swaps' sign, which cancels in X).
+        let det = a.get(n - 1, n - 1).clone();
+        let _ = sign;
+        let mut y = Matrix::zeros(n, b.cols);
+        for i in 0..n {
+            for j in 0..b.cols {
+                y.set(i, j, a.get(i, self.cols + j).clone());
+            }
+        }
+        Some((y, det))
+    }
+
     /// The inverse, or `None` if singular.
     pub fn inverse(&self) -> Option<Matrix> {
         self.solve(&Matrix::identity(self.rows))

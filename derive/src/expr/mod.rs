@@ -19,16 +19,20 @@
 //! [`eval`] (numbers), [`matrix`] (exact linear algebra).
 
 pub mod ast;
+pub mod budget;
 pub mod calculus;
 pub mod coeff;
+pub mod coprime;
 pub mod display;
 pub mod eval;
 pub mod from_ast;
 pub mod gcd;
 pub mod matrix;
+pub mod name;
 pub mod parse;
 pub mod poly;
 pub mod print;
+pub mod q;
 pub mod rational;
 pub mod trig;
 

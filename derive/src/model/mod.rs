@@ -71,7 +71,14 @@ pub struct Model {
     /// velocities, each in coordinate order) with their values, in the coordinate's unit
     /// (velocities: that unit per second).
     pub guess: Option<Vec<(String, f64)>>,
+    /// Work allowed to each symbolic step of the impact derivation [term operations]; a step
+    /// that needs more is skipped and solved numerically at run time instead. Top-level key
+    /// `derivation_budget`; default [`DEFAULT_DERIVATION_BUDGET`].
+    pub derivation_budget: u64,
 }
+
+/// Default work allowed to one symbolic impact step [term operations]: a few tenths of a second of CPU.
+pub const DEFAULT_DERIVATION_BUDGET: u64 = 5_000_000;
 
 /// A parameter's value: given, or derived from other parameters.
 #[derive(Clone, Debug, PartialEq)]

@@ -26,6 +26,7 @@ pub(crate) struct RawModel {
     pub descriptor: Vec<RawDescriptor>,
     pub impact: Option<RawImpact>,
     pub cycle: Option<RawCycle>,
+    pub derivation_budget: Option<u64>,
 }
 
 #[derive(Deserialize)]

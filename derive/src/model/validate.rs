@@ -994,5 +994,8 @@ pub(crate) fn validate(src: &Source, raw: RawModel) -> Result<Model, ModelError>
         descriptors,
         impact,
         guess,
+        derivation_budget: raw
+            .derivation_budget
+            .unwrap_or(super::DEFAULT_DERIVATION_BUDGET),
     })
 }

@@ -120,8 +120,8 @@ pub fn to_json(eq: &Equations) -> Value {
         let mut o = json!({
             "strike": imp.strike,
             "posture": imp.posture.iter().map(|(n, e)| (n.clone(), Value::String(e.to_text()))).collect::<serde_json::Map<_, _>>(),
-            "xi": mat_text(&imp.xi_posture),
-            "xi_pre_impact_state": mat_text(&imp.xi),
+            "xi": imp.xi_posture.as_ref().map(mat_text),
+            "xi_pre_impact_state": imp.xi.as_ref().map(mat_text),
             "relabel": imp.relabel_stance.iter().map(|e| e.to_text()).collect::<Vec<_>>(),
             "extended_coordinates": imp.extended.coordinates,
             "extended_mass_matrix": mat_text(&imp.extended.mass_matrix),
@@ -129,6 +129,13 @@ pub fn to_json(eq: &Equations) -> Value {
             "constraint_rows": imp.extended.constraint_rows,
             "xi_limits": imp.xi_limits.iter().map(|(s, m)| (s.clone(), mat_text(m))).collect::<serde_json::Map<_, _>>(),
         });
+        if !imp.skipped.is_empty() {
+            o["skipped"] = imp
+                .skipped
+                .iter()
+                .map(|k| Value::String(k.to_string()))
+                .collect();
+        }
         if let Some(el) = &imp.energy_loss {
             o["epsilon"] = json!({
                 "numerator": el.epsilon.numerator_string(Style::Text),
@@ -183,7 +190,12 @@ pub fn to_text(eq: &Equations) -> String {
             .map(|(n, e)| format!("{n} = {}", e.to_text()))
             .collect();
         s.push_str(&format!("posture: {}\n", posture.join(", ")));
-        s.push_str(&text_matrix("Xi", &imp.xi_posture));
+        for k in &imp.skipped {
+            s.push_str(&format!("skipped: {k}\n"));
+        }
+        if let Some(xi) = &imp.xi_posture {
+            s.push_str(&text_matrix("Xi", xi));
+        }
         for (p, m) in &imp.xi_limits {
             s.push_str(&text_matrix(&format!("lim {p}->0 Xi"), m));
         }
@@ -227,7 +239,12 @@ pub fn to_latex(eq: &Equations) -> String {
             "J_I = {}\n\n",
             latex_matrix(&imp.extended.constraint_jacobian)
         ));
-        s.push_str(&format!("\\Xi = {}\n\n", latex_matrix(&imp.xi_posture)));
+        for k in &imp.skipped {
+            s.push_str(&format!("% skipped: {k}\n\n"));
+        }
+        if let Some(xi) = &imp.xi_posture {
+            s.push_str(&format!("\\Xi = {}\n\n", latex_matrix(xi)));
+        }
         if let Some(el) = &imp.energy_loss {
             s.push_str(&format!(
                 "N_\\varepsilon = {}\n\nD_\\varepsilon = {}\n",
