@@ -14,6 +14,18 @@
 //! share one allocation. The emitter hash-conses the trigonometric factors, powers and atoms of a
 //! function into `let` bindings, so each is computed once.
 //!
+//! Scale (what keeps a dozen-body walker within a second): coefficients are machine-integer
+//! fractions that promote to big rationals only on overflow ([`q`]); symbol names are interned,
+//! compared by pointer and by a packed prefix ([`name`]); sums of many terms are normalised once
+//! ([`Expr::sum`]); a modular certificate skips the exact gcd of polynomials that share no factor,
+//! the common case ([`coprime`]); polynomial matrices are solved fraction-free
+//! ([`Matrix::solve_fraction_free`]); and every symbolic step of an impact runs under a work
+//! budget ([`budget`]) so that no model can stall the build. The canonical expanded form is kept
+//! for every intermediate (it is what makes equal expressions equal values and zero tests
+//! exact); an arena of hash-consed nodes would save memory on large trees, but the profile of
+//! the derivations we ship put the cost in coefficient arithmetic, name comparison and needless
+//! copies, which these address without changing a printed equation.
+//!
 //! Pieces: [`ast`] (parsed form), `parse` (text -> ast), [`from_ast`] (ast -> canonical),
 //! [`calculus`] (d/dx, substitution, limits), [`display`]/[`print`] (text and LaTeX),
 //! [`eval`] (numbers), [`matrix`] (exact linear algebra).
