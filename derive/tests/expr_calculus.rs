@@ -274,3 +274,64 @@ fn printed_trig_denominator_keeps_its_value() {
     );
     assert_eq!(back, e, "`{text}`");
 }
+
+/// Regression (slip_cart's swing leg at `alpha0 - pi/2`, an impact map of 4e10): `e^{-ix}` of an
+/// angle with an odd multiple of pi/2 carries a factor `+-i`, which the reciprocal lost, so
+/// `cos(a - pi/2)` printed as `sin(a)` but was a non-real form with another value. Sine, cosine
+/// and substitution of such angles, directly and into phases with negative exponents.
+#[test]
+fn trig_of_angles_shifted_by_half_pi_is_real_and_exact() {
+    let mut rng = Rng::new(7);
+    let f = read("cos(x) + sin(x) + 3*cos(2*x) + sin(-3*x) + 1/(2 + cos(x))");
+    for k in -4i64..=4 {
+        let shift = sym("pi").mul(&Expr::ratio(k, 2));
+        let x = sym("y").add(&shift);
+        let mut map = BTreeMap::new();
+        map.insert("x".to_string(), x.clone());
+        let g = f.subst(&map).unwrap();
+        for _ in 0..5 {
+            let p = point(&mut rng);
+            let t = p[1] + k as f64 * std::f64::consts::FRAC_PI_2;
+            let want = [
+                (trig::cos(&x).unwrap(), t.cos()),
+                (trig::sin(&x).unwrap(), t.sin()),
+                (
+                    g.clone(),
+                    t.cos()
+                        + t.sin()
+                        + 3.0 * (2.0 * t).cos()
+                        + (-3.0 * t).sin()
+                        + 1.0 / (2.0 + t.cos()),
+                ),
+            ];
+            for (e, want) in want {
+                let (re, im) = e
+                    .eval_complex(&|s| SYMS.iter().position(|n| *n == s).map(|i| p[i]))
+                    .unwrap();
+                assert!(
+                    close(re, want, 1e-12) && im.abs() < 1e-12,
+                    "k = {k}: `{e}` at {p:?} is {re} + {im} i, want {want}"
+                );
+            }
+        }
+    }
+    let half_pi = sym("pi").mul(&Expr::ratio(1, 2));
+    let a = sym("a");
+    assert_eq!(trig::cos(&a.sub(&half_pi)).unwrap(), trig::sin(&a).unwrap());
+    assert_eq!(trig::sin(&a.add(&half_pi)).unwrap(), trig::cos(&a).unwrap());
+}
+
+/// The root of the regression above, in the canonical form's normalisation (rational.rs, step 1
+/// of `normalized`): a denominator factor that is a constant once its phase unit is taken out is
+/// dropped instead of dividing the numerator, so `1/i` comes out as `1` and `1/(-i e^{ia})` as
+/// `-e^{-ia}`. Trigonometry and substitution no longer take reciprocals of phases; this stays
+/// ignored until the normalisation keeps that constant.
+#[test]
+#[ignore = "rational.rs: 1/i normalises to 1 (reported to the engine rewrite)"]
+fn reciprocal_of_an_imaginary_phase() {
+    let half_pi = sym("pi").mul(&Expr::ratio(1, 2));
+    for x in [half_pi.clone(), sym("a").sub(&half_pi)] {
+        let e = trig::phase_of(&x).unwrap();
+        assert_eq!(e.mul(&e.recip().unwrap()), Expr::one(), "e^(i ({x}))");
+    }
+}

@@ -137,19 +137,27 @@ fn poly_subst(p: &Poly, map: &BTreeMap<String, Expr>) -> Result<Expr, String> {
                 t = t.mul(x);
                 continue;
             }
-            let base = match v {
-                Var::Sym(s) => map
-                    .get(&**s)
-                    .cloned()
-                    .unwrap_or_else(|| Expr::from_poly(Poly::var(v.clone()))),
+            // `(base, k)` with `v^e = base^k`. A phase with a negative exponent is the phase of
+            // the negated angle to a positive power, never a reciprocal (see `trig::phase_pair`).
+            let (base, k) = match v {
+                Var::Sym(s) => (
+                    map.get(&**s)
+                        .cloned()
+                        .unwrap_or_else(|| Expr::from_poly(Poly::var(v.clone()))),
+                    *e,
+                ),
                 Var::Phase(s) => match map.get(&**s) {
-                    Some(x) => phase_of(x).map_err(|why| format!("substituting `{s}`: {why}"))?,
-                    None => Expr::from_poly(Poly::var(v.clone())),
+                    Some(x) => {
+                        let x = if *e < 0 { x.neg() } else { x.clone() };
+                        let p = phase_of(&x).map_err(|why| format!("substituting `{s}`: {why}"))?;
+                        (p, e.abs())
+                    }
+                    None => (Expr::from_poly(Poly::var(v.clone())), *e),
                 },
-                Var::Sqrt(u) => Expr::sqrt(u.subst(map)?),
+                Var::Sqrt(u) => (Expr::sqrt(u.subst(map)?), *e),
             };
             let x = base
-                .pow(*e)
+                .pow(k)
                 .ok_or_else(|| "substitution makes a phase zero".to_string())?;
             cache.insert((v.clone(), *e), x.clone());
             t = t.mul(&x);

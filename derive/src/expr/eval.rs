@@ -19,6 +19,26 @@ impl Expr {
     }
 }
 
+impl Expr {
+    /// The complex value `(re, im)` of the canonical form at a real point. A real expression has
+    /// `im = 0` up to rounding; [`Expr::eval`] returns the real part only, so a form that is not
+    /// real (an engine bug) would go unnoticed there: tests check `im` with this.
+    pub fn eval_complex(&self, value: &dyn Fn(&str) -> Option<f64>) -> Option<(f64, f64)> {
+        let (mut re, mut im) = eval_poly(&self.num, value)?;
+        let (cr, ci) = self.coeff.to_f64_pair();
+        (re, im) = (re * cr - im * ci, re * ci + im * cr);
+        for (f, e) in &self.den {
+            let (fr, fi) = eval_poly(f, value)?;
+            for _ in 0..*e {
+                // (re + i im) / (fr + i fi)
+                let d = fr * fr + fi * fi;
+                (re, im) = ((re * fr + im * fi) / d, (im * fr - re * fi) / d);
+            }
+        }
+        Some((re, im))
+    }
+}
+
 /// Complex value `(re, im)` of a Laurent polynomial.
 fn eval_poly(p: &Poly, value: &dyn Fn(&str) -> Option<f64>) -> Option<(f64, f64)> {
     let sym = |s: &str| -> Option<f64> {

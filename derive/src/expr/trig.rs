@@ -60,17 +60,26 @@ pub fn phase_of(x: &Expr) -> Result<Expr, String> {
     Ok(Expr::from_parts(Coeff::one(), out, Vec::new()))
 }
 
+/// `e^{ix}` and `e^{-ix}`, both built as phases.
+///
+/// `e^{-ix}` is `phase_of(-x)`, not `1 / e^{ix}`: for an odd multiple of pi/2 in `x` the phase
+/// carries a factor `+-i` (`e^{i(a - pi/2)} = -i e^{ia}`), and the reciprocal of a one-term
+/// expression with an imaginary coefficient loses that factor in the canonical form's
+/// normalisation (`1/i` came out as `1`), which made `cos(a - pi/2)` a non-real expression that
+/// printed as `sin(a)` but evaluated to something else (the slip_cart impact map).
+fn phase_pair(x: &Expr) -> Result<(Expr, Expr), String> {
+    Ok((phase_of(x)?, phase_of(&x.neg())?))
+}
+
 /// `cos x`.
 pub fn cos(x: &Expr) -> Result<Expr, String> {
-    let e = phase_of(x)?;
-    let inv = e.recip().ok_or("zero phase")?;
+    let (e, inv) = phase_pair(x)?;
     Ok(e.add(&inv).mul(&Expr::ratio(1, 2)))
 }
 
 /// `sin x`.
 pub fn sin(x: &Expr) -> Result<Expr, String> {
-    let e = phase_of(x)?;
-    let inv = e.recip().ok_or("zero phase")?;
+    let (e, inv) = phase_pair(x)?;
     // 1 / 2i = -i / 2
     let half_minus_i = Expr::from_coeff(Coeff::imag(BigRational::new((-1).into(), 2.into())));
     Ok(e.sub(&inv).mul(&half_minus_i))
