@@ -12,7 +12,9 @@
 //! => lambda = (J_I M-bar^-1 J_I^T)^-1 J_I q'-,   q'+ = q'- - M-bar^-1 J_I^T lambda,
 //! ```
 //!
-//! with `q'- = J_phi theta'-` from the stance kinematics `q = phi(theta)`. The relabelling
+//! with `q'- = J_phi theta'-` from the stance kinematics `q = phi(theta)` (every body rigid at its
+//! current shape through the impact: a point whose local coordinates depend on the coordinates,
+//! a telescopic spoke's tip, is frozen where it is). The relabelling
 //! `theta+ = R(q)` (eq. 5-6) is written in the extended coordinates, so `theta'+ = dR/dq q'+` and
 //! `Xi = dR/dq (J_phi - M-bar^-1 J_I^T (J_I M-bar^-1 J_I^T)^-1 J_I J_phi)` (eq. 14). Substituting
 //! the impact posture `theta = theta(alpha)` gives `Xi(alpha)` (eq. 15).
@@ -38,7 +40,8 @@ pub struct ExtendedImpact {
     pub constraint_rows: Vec<String>,
     /// phi(theta): the extended coordinates in the stance coordinates.
     pub stance_map: Vec<Expr>,
-    /// d phi / d theta (N x n).
+    /// J_phi (N x n): `q'- = J_phi theta'-`, each body moving rigidly at its current shape. Equal
+    /// to d phi / d theta unless a reference point's local coordinates depend on the coordinates.
     pub stance_jacobian: Matrix,
     /// M-bar(phi(theta)).
     pub mass_matrix_stance: Matrix,
@@ -157,6 +160,7 @@ pub(crate) fn derive_impact(
     // Extended coordinates and the body points in them.
     let mut names: Vec<String> = Vec::new();
     let mut stance_map: Vec<Expr> = Vec::new();
+    let mut stance_rates: Vec<Vec<Expr>> = Vec::new();
     let mut blocks: Vec<(usize, usize)> = Vec::new();
     let mut ext_points: BTreeMap<(String, String), [Expr; 2]> = BTreeMap::new();
     let mut kinetic = Expr::zero();
@@ -177,13 +181,31 @@ pub(crate) fn derive_impact(
         let ref_stance = kin
             .point(&reference)
             .expect("validated: reference point exists");
+        // Rates of the extended coordinates in the stance motion, q'- = J_phi theta'-: the body
+        // moves rigidly at its current shape, x_ref' = v_com + d(R p)/d theta_b theta_b' with the
+        // reference point's local p held fixed (d(R [u, w])/d theta = R [-w, u]), because M-bar
+        // reads v_com back as x_ref' - d(R p)/d theta_b theta_b'. For a constant p this is
+        // d phi / d theta. For a p that depends on the coordinates (a telescopic spoke's tip
+        // [-L1, 0]) d phi / d theta adds R dp/dL1 L1', and M-bar would lose the centre of
+        // mass's velocity along the spoke from the pre-impact momentum.
+        let p = &kin.local[&reference];
+        let turn = kin.frame.rotate(&[p[1].neg(), p[0].clone()]);
+        let rate = |k: usize| -> Vec<Expr> {
+            eq.coordinates
+                .iter()
+                .map(|q| kin.com[k].diff(q).add(&turn[k].mul(&kin.angle.diff(q))))
+                .collect()
+        };
         names.push(x.clone());
         stance_map.push(ref_stance[0].clone());
+        stance_rates.push(rate(0));
         names.push(z.clone());
         stance_map.push(ref_stance[1].clone());
+        stance_rates.push(rate(1));
         let angle = if has_angle {
             names.push(t.clone());
             stance_map.push(kin.angle.clone());
+            stance_rates.push(eq.coordinates.iter().map(|q| kin.angle.diff(q)).collect());
             Expr::symbol(&t)
         } else {
             Expr::zero()
@@ -281,12 +303,7 @@ pub(crate) fn derive_impact(
     };
     let mbar_s = at_stance(&mbar, "extended mass matrix")?;
     let jac_s = at_stance(&jac, "constraint Jacobian")?;
-    let mut jphi = Matrix::zeros(big_n, n);
-    for i in 0..big_n {
-        for j in 0..n {
-            jphi.set(i, j, stance_map[i].diff(&eq.coordinates[j]));
-        }
-    }
+    let jphi = Matrix::from_rows(stance_rates);
     // Relabelling theta+ = R(q) and theta'+ = dR/dq q'+.
     let mut relabel = Vec::new();
     for (name, e) in &spec.relabel {
