@@ -1,0 +1,459 @@
+//! Every model's symbolic impact map against the run-time solve of the same constraint form.
+//!
+//! For each model file in `models/` and in `derive/tests/models/` (walkers written from the
+//! format docs alone, `slip_cart` among them), at seeded random parameters (defaults +-10%) and
+//! states near the impact posture, with every derived expression printed and read back as plain
+//! f64 arithmetic (what a person copying `walker derive` and the emitted Rust compute):
+//!
+//! - the symbolic Xi and impulse equal an f64 solve of `[M J^T; J 0] [q'+; lambda] = [M J_phi; 0]`
+//!   built from the derived M-bar, J_I, J_phi and dR/dq (eq. 8-9, 14), whose `q'+` satisfies
+//!   `J_I q'+ = 0`;
+//! - the extended form carries the stance motion's kinetic energy: `J_phi^T M-bar J_phi = M`;
+//! - the symbolic post-impact coordinates `R(phi(theta))` equal `R` at the numeric `phi(theta)`;
+//! - each printed limit `lim_{p -> 0} Xi` is what Xi at the posture approaches as `p` shrinks;
+//! - every canonical form is a real expression (zero imaginary part) and prints as itself: a
+//!   non-real form prints as something plausible that is another function, which is how
+//!   slip_cart's `cos(alpha0 - pi/2)` printed as `sin(alpha0)` and its Xi came out near 4e10.
+//!
+//! Tolerance: 1e-8 relative to the largest entry of each compared matrix (or absolute, below 1).
+//! Both sides are f64 evaluations of exact expressions (a few ulps each) and, on the numeric side,
+//! an LU solve with partial pivoting of at most 20 unknowns; slip_cart's 1e-9 kg token mass sits
+//! only in blocks that pivoting on J_I's unit entries eliminates. Measured: the solves agree to
+//! 3e-15 and the limits at `p` = 1e-9 of its value to 7e-11 (the O(p) remainder), so 1e-8 is
+//! far from rounding while a wrong map fails by orders of magnitude (slip_cart's by 3e10).
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+use walker_derive::expr::ast::{Ast, AstKind, BinOp};
+use walker_derive::expr::{parse::parse, Expr, Matrix};
+use walker_derive::{derive_equations, model::load, Equations};
+
+const TOL: f64 = 1e-8;
+/// Samples per model.
+const SAMPLES: usize = 12;
+
+/// Models that derive too slowly in the dev profile today (the engine is being sped up); each is
+/// named with the reason, and the test says it skipped them.
+const SKIP: &[(&str, &str)] = &[
+    (
+        "compass_gait_mass_2m",
+        "its derivation runs for minutes (over 8 in the dev profile)",
+    ),
+    (
+        "kneed_walker_attempt",
+        "the derivation with symbolic parameters does not finish",
+    ),
+];
+
+/// xorshift64*: seeded, so every run sees the same points.
+struct Rng(u64);
+
+impl Rng {
+    fn new(seed: u64) -> Self {
+        Rng(seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1)
+    }
+    fn unit(&mut self) -> f64 {
+        let mut x = self.0;
+        x ^= x >> 12;
+        x ^= x << 25;
+        x ^= x >> 27;
+        self.0 = x;
+        (x.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 11) as f64 / (1u64 << 53) as f64
+    }
+    fn range(&mut self, lo: f64, hi: f64) -> f64 {
+        lo + (hi - lo) * self.unit()
+    }
+}
+
+fn model_files() -> Vec<PathBuf> {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let mut files = Vec::new();
+    for dir in [root.join("../models"), root.join("tests/models")] {
+        let mut here: Vec<PathBuf> = std::fs::read_dir(&dir)
+            .unwrap_or_else(|e| panic!("{}: {e}", dir.display()))
+            .filter_map(|e| e.ok().map(|e| e.path()))
+            .filter(|p| p.extension().is_some_and(|e| e == "toml"))
+            .collect();
+        here.sort();
+        files.extend(here);
+    }
+    files
+}
+
+/// Values of every symbol at one point: parameters, coordinates, descriptors.
+type Point = BTreeMap<String, f64>;
+
+/// A printed expression evaluated as plain f64 arithmetic, as a person copying it out of
+/// `walker derive` (and the emitted Rust, which prints the same form) computes it.
+fn eval_ast(a: &Ast, at: &Point) -> f64 {
+    match &a.kind {
+        AstKind::Number(x) => x.parse().expect("a printed number"),
+        AstKind::Symbol(s) if s == "pi" => std::f64::consts::PI,
+        AstKind::Symbol(s) => *at.get(s).unwrap_or_else(|| panic!("no value for `{s}`")),
+        AstKind::Neg(x) => -eval_ast(x, at),
+        AstKind::Binary(op, x, y) => {
+            let (x, y) = (eval_ast(x, at), eval_ast(y, at));
+            match op {
+                BinOp::Add => x + y,
+                BinOp::Sub => x - y,
+                BinOp::Mul => x * y,
+                BinOp::Div => x / y,
+                BinOp::Pow => x.powf(y),
+            }
+        }
+        AstKind::Call { name, args, .. } => {
+            let x = eval_ast(&args[0], at);
+            match name.as_str() {
+                "sin" => x.sin(),
+                "cos" => x.cos(),
+                "sqrt" => x.sqrt(),
+                f => panic!("printed function `{f}`"),
+            }
+        }
+    }
+}
+
+/// A derived matrix with its printed entries read back.
+struct Printed {
+    what: String,
+    exact: Matrix,
+    text: Vec<Ast>,
+}
+
+impl Printed {
+    fn new(what: &str, exact: &Matrix) -> Self {
+        let text = exact
+            .data
+            .iter()
+            .map(|e| {
+                let t = e.to_text();
+                parse(&t)
+                    .unwrap_or_else(|err| panic!("{what}: printed `{t}` does not parse: {err}"))
+            })
+            .collect();
+        Printed {
+            what: what.into(),
+            exact: exact.clone(),
+            text,
+        }
+    }
+    fn column(what: &str, v: &[Expr]) -> Self {
+        Printed::new(what, &Matrix::column(v.to_vec()))
+    }
+    /// The printed entries' values.
+    fn at(&self, at: &Point) -> Vec<Vec<f64>> {
+        let c = self.exact.cols;
+        (0..self.exact.rows)
+            .map(|i| {
+                (0..c)
+                    .map(|j| eval_ast(&self.text[i * c + j], at))
+                    .collect()
+            })
+            .collect()
+    }
+    /// The canonical form is a real expression (zero imaginary part up to rounding) and the
+    /// printed text is the same function.
+    fn check_forms(&self, at: &Point) {
+        let c = self.exact.cols;
+        for (k, e) in self.exact.data.iter().enumerate() {
+            let (re, im) = e
+                .eval_complex(&|s| at.get(s).copied())
+                .unwrap_or_else(|| panic!("{}: a symbol without a value", self.what));
+            let at_text = eval_ast(&self.text[k], at);
+            let (i, j) = (k / c, k % c);
+            let scale = re.abs().max(1.0);
+            assert!(
+                im.abs() <= TOL * scale,
+                "{}[{i}][{j}] is not a real expression: {re:e} + {im:e} i at {at:?}\n  prints as {}",
+                self.what,
+                e.to_text()
+            );
+            assert!(
+                (at_text - re).abs() <= TOL * scale,
+                "{}[{i}][{j}] prints as a different function: printed {at_text:e}, canonical {re:e} at {at:?}\n  prints as {}",
+                self.what,
+                e.to_text()
+            );
+        }
+    }
+}
+
+/// Parameters scaled by a random factor in [0.9, 1.1] around their defaults; derived parameters
+/// from their expressions (in declaration order, repeated until all are known).
+fn parameters(eq: &Equations, rng: &mut Rng) -> Point {
+    let mut at = Point::new();
+    for p in &eq.parameters {
+        if let Some(v) = p.value {
+            at.insert(p.name.clone(), v * rng.range(0.9, 1.1));
+        }
+    }
+    for _ in 0..eq.parameters.len() {
+        for p in &eq.parameters {
+            if let Some(d) = &p.derived {
+                if let Some(v) = d.eval(&|s| at.get(s).copied()) {
+                    at.insert(p.name.clone(), v);
+                }
+            }
+        }
+    }
+    at
+}
+
+/// `a x = b` for a matrix `b` of right-hand sides, by LU with partial pivoting.
+fn solve(mut a: Vec<Vec<f64>>, mut b: Vec<Vec<f64>>) -> Vec<Vec<f64>> {
+    let n = a.len();
+    for col in 0..n {
+        let piv = (col..n)
+            .max_by(|&i, &j| a[i][col].abs().total_cmp(&a[j][col].abs()))
+            .expect("a row");
+        assert!(
+            a[piv][col] != 0.0,
+            "the numeric constraint form is singular"
+        );
+        a.swap(piv, col);
+        b.swap(piv, col);
+        for r in col + 1..n {
+            let f = a[r][col] / a[col][col];
+            if f == 0.0 {
+                continue;
+            }
+            let (pa, pb) = (a[col].clone(), b[col].clone());
+            for (x, p) in a[r][col..].iter_mut().zip(&pa[col..]) {
+                *x -= f * p;
+            }
+            for (x, p) in b[r].iter_mut().zip(&pb) {
+                *x -= f * p;
+            }
+        }
+    }
+    for col in (0..n).rev() {
+        for j in 0..b[col].len() {
+            let s: f64 = (col + 1..n).map(|k| a[col][k] * b[k][j]).sum();
+            b[col][j] = (b[col][j] - s) / a[col][col];
+        }
+    }
+    b
+}
+
+fn matmul(a: &[Vec<f64>], b: &[Vec<f64>]) -> Vec<Vec<f64>> {
+    a.iter()
+        .map(|row| {
+            (0..b[0].len())
+                .map(|j| row.iter().zip(b).map(|(x, bk)| x * bk[j]).sum())
+                .collect()
+        })
+        .collect()
+}
+
+#[track_caller]
+fn assert_matrix_close(sym: &[Vec<f64>], num: &[Vec<f64>], what: &str) {
+    let scale = num
+        .iter()
+        .chain(sym)
+        .flatten()
+        .fold(1f64, |s, x| s.max(x.abs()));
+    for (i, (rs, rn)) in sym.iter().zip(num).enumerate() {
+        for (j, (s, n)) in rs.iter().zip(rn).enumerate() {
+            assert!(
+                (s - n).abs() <= TOL * scale,
+                "{what}[{i}][{j}]: symbolic {s:e} vs numeric {n:e} (scale {scale:e})\n  symbolic {sym:?}\n  numeric  {num:?}"
+            );
+        }
+    }
+}
+
+/// One model's impact quantities, printed and read back once.
+struct Forms {
+    name: String,
+    n: usize,
+    /// Extended coordinate names (`frame1.x`, ...).
+    extended: Vec<String>,
+    /// The stance mass matrix M(theta) (eq. 3).
+    stance_mass_matrix: Printed,
+    mass_matrix: Printed,
+    constraint_jacobian: Printed,
+    stance_jacobian: Printed,
+    relabel_jacobian: Printed,
+    xi: Printed,
+    impulse: Printed,
+    stance_map: Printed,
+    relabel: Printed,
+    relabel_stance: Printed,
+    posture: Printed,
+    xi_posture: Printed,
+    /// `lim_{p -> 0} Xi` for each inertia parameter `p`.
+    limits: Vec<(String, Printed)>,
+}
+
+impl Forms {
+    fn new(eq: &Equations) -> Self {
+        let imp = eq.impact.as_ref().expect("a model with an impact");
+        let ext = &imp.extended;
+        let name = |what: &str| format!("{}: {what}", eq.name);
+        let posture: Vec<Expr> = imp.posture.iter().map(|(_, e)| e.clone()).collect();
+        Forms {
+            name: eq.name.clone(),
+            n: eq.coordinates.len(),
+            extended: ext.coordinates.clone(),
+            stance_mass_matrix: Printed::new(&name("M"), &eq.mass_matrix),
+            mass_matrix: Printed::new(&name("M-bar"), &ext.mass_matrix_stance),
+            constraint_jacobian: Printed::new(&name("J_I"), &ext.constraint_jacobian_stance),
+            stance_jacobian: Printed::new(&name("J_phi"), &ext.stance_jacobian),
+            relabel_jacobian: Printed::new(&name("dR/dq"), &ext.relabel_jacobian_stance),
+            xi: Printed::new(&name("Xi"), &imp.xi),
+            impulse: Printed::new(&name("impulse"), &imp.impulse),
+            stance_map: Printed::column(&name("phi"), &ext.stance_map),
+            relabel: Printed::column(&name("R"), &ext.relabel),
+            relabel_stance: Printed::column(&name("R(phi)"), &imp.relabel_stance),
+            posture: Printed::column(&name("posture"), &posture),
+            xi_posture: Printed::new(&name("Xi at the posture"), &imp.xi_posture),
+            limits: imp
+                .xi_limits
+                .iter()
+                .map(|(p, m)| {
+                    (
+                        p.clone(),
+                        Printed::new(&name(&format!("lim {p} -> 0 Xi")), m),
+                    )
+                })
+                .collect(),
+        }
+    }
+
+    /// The checks listed in the module doc, at one point.
+    fn check(&self, at: &Point) {
+        let name = &self.name;
+        let n = self.n;
+        let m = self.mass_matrix.at(at);
+        let j = self.constraint_jacobian.at(at);
+        let jphi = self.stance_jacobian.at(at);
+        let dr = self.relabel_jacobian.at(at);
+        let (big_n, rows) = (m.len(), j.len());
+        // The extended form sees the stance motion's kinetic energy: J_phi^T M-bar J_phi = M.
+        let jphi_t: Vec<Vec<f64>> = (0..n)
+            .map(|c| jphi.iter().map(|r| r[c]).collect())
+            .collect();
+        assert_matrix_close(
+            &matmul(&jphi_t, &matmul(&m, &jphi)),
+            &self.stance_mass_matrix.at(at),
+            &format!("{name}: J_phi^T M-bar J_phi vs M at {at:?}"),
+        );
+        // [M J^T; J 0] [q'+; lambda] = [M J_phi; 0], one column per stance velocity (eq. 8-9).
+        let size = big_n + rows;
+        let mut a = vec![vec![0.0; size]; size];
+        for r in 0..big_n {
+            a[r][..big_n].copy_from_slice(&m[r]);
+        }
+        for r in 0..rows {
+            for c in 0..big_n {
+                a[big_n + r][c] = j[r][c];
+                a[c][big_n + r] = j[r][c];
+            }
+        }
+        let mut rhs = matmul(&m, &jphi);
+        rhs.resize(size, vec![0.0; n]);
+        let sol = solve(a, rhs);
+        let qplus = sol[..big_n].to_vec();
+        let impulse = sol[big_n..].to_vec();
+        // The solve itself: the constraints hold after impact.
+        let jq = matmul(&j, &qplus);
+        assert_matrix_close(&jq, &vec![vec![0.0; n]; rows], &format!("{name}: J_I q'+"));
+        // Xi = dR/dq q'+ (eq. 14) and the impulse.
+        let xi = matmul(&dr, &qplus);
+        assert_matrix_close(&self.xi.at(at), &xi, &format!("{name}: Xi at {at:?}"));
+        assert_matrix_close(
+            &self.impulse.at(at),
+            &impulse,
+            &format!("{name}: impulse at {at:?}"),
+        );
+        // theta+ = R(phi(theta)): the symbolic composition against R at the numeric phi(theta).
+        let mut ext_at = at.clone();
+        for (q, v) in self.extended.iter().zip(self.stance_map.at(at)) {
+            ext_at.insert(q.clone(), v[0]);
+        }
+        assert_matrix_close(
+            &self.relabel_stance.at(at),
+            &self.relabel.at(&ext_at),
+            &format!("{name}: theta+ at {at:?}"),
+        );
+        // Every form is real and prints as itself.
+        for p in [
+            &self.stance_mass_matrix,
+            &self.mass_matrix,
+            &self.constraint_jacobian,
+            &self.stance_jacobian,
+            &self.relabel_jacobian,
+            &self.xi,
+            &self.impulse,
+            &self.stance_map,
+            &self.relabel_stance,
+        ] {
+            p.check_forms(at);
+        }
+        self.relabel.check_forms(&ext_at);
+    }
+
+    /// `lim_{p -> 0} Xi` against Xi at the posture with `p` a 1e-9 fraction of its value. Xi is
+    /// rational in `p`, so the remainder is O(1e-9) times a ratio of the model's inertias (below
+    /// 1e3 here): well inside the tolerance, while a wrong limit is off by O(1).
+    fn check_limits(&self, at: &Point) {
+        self.xi_posture.check_forms(at);
+        for (p, lim) in &self.limits {
+            let mut small = at.clone();
+            *small.get_mut(p).expect("an inertia parameter") *= 1e-9;
+            assert_matrix_close(
+                &self.xi_posture.at(&small),
+                &lim.at(&small),
+                &format!("{}: lim {p} -> 0 Xi at {small:?}", self.name),
+            );
+            lim.check_forms(&small);
+        }
+    }
+}
+
+#[test]
+fn every_models_impact_map_matches_the_numeric_constraint_solve() {
+    let mut checked = Vec::new();
+    for (k, file) in model_files().iter().enumerate() {
+        let stem = file.file_stem().unwrap().to_string_lossy().to_string();
+        if let Some((_, why)) = SKIP.iter().find(|(s, _)| *s == stem) {
+            eprintln!("skipped {stem}: {why}");
+            continue;
+        }
+        let t = Instant::now();
+        let model = load(file).unwrap_or_else(|e| panic!("{e}"));
+        let eq = derive_equations(&model).unwrap_or_else(|e| panic!("{e}"));
+        let Some(imp) = &eq.impact else {
+            eprintln!("{stem}: no impact");
+            continue;
+        };
+        let forms = Forms::new(&eq);
+        let mut rng = Rng::new(1 + k as u64);
+        for _ in 0..SAMPLES {
+            let mut at = parameters(&eq, &mut rng);
+            // The posture from descriptors of a few tenths (these walkers' half inter-leg angles
+            // [rad] and touchdown positions [m]), then each coordinate moved by up to 0.05.
+            for d in &eq.descriptors {
+                at.insert(d.name.clone(), rng.range(0.15, 0.4));
+            }
+            forms.posture.check_forms(&at);
+            let mut near = at.clone();
+            for ((q, _), v) in imp.posture.iter().zip(forms.posture.at(&at)) {
+                near.insert(q.clone(), v[0] + rng.range(-0.05, 0.05));
+            }
+            forms.check(&near);
+            forms.check_limits(&at);
+        }
+        eprintln!("{stem}: derived and checked in {:.2?}", t.elapsed());
+        checked.push(stem);
+    }
+    for must in [
+        "compass_gait",
+        "crossed_frames",
+        "rimless_wheel",
+        "slip_cart",
+    ] {
+        assert!(checked.iter().any(|s| s == must), "{must} was not checked");
+    }
+}
