@@ -33,19 +33,6 @@ const TOL: f64 = 1e-8;
 /// Samples per model.
 const SAMPLES: usize = 12;
 
-/// Models that derive too slowly in the dev profile today (the engine is being sped up); each is
-/// named with the reason, and the test says it skipped them.
-const SKIP: &[(&str, &str)] = &[
-    (
-        "compass_gait_mass_2m",
-        "its derivation runs for minutes (over 8 in the dev profile)",
-    ),
-    (
-        "kneed_walker_attempt",
-        "the derivation with symbolic parameters does not finish",
-    ),
-];
-
 /// xorshift64*: seeded, so every run sees the same points.
 struct Rng(u64);
 
@@ -275,13 +262,14 @@ struct Forms {
     constraint_jacobian: Printed,
     stance_jacobian: Printed,
     relabel_jacobian: Printed,
-    xi: Printed,
-    impulse: Printed,
+    /// Xi(theta-) and the impulse; `None` where the derivation skipped them (past its budget).
+    xi: Option<Printed>,
+    impulse: Option<Printed>,
     stance_map: Printed,
     relabel: Printed,
     relabel_stance: Printed,
     posture: Printed,
-    xi_posture: Printed,
+    xi_posture: Option<Printed>,
     /// `lim_{p -> 0} Xi` for each inertia parameter `p`.
     limits: Vec<(String, Printed)>,
 }
@@ -301,13 +289,19 @@ impl Forms {
             constraint_jacobian: Printed::new(&name("J_I"), &ext.constraint_jacobian_stance),
             stance_jacobian: Printed::new(&name("J_phi"), &ext.stance_jacobian),
             relabel_jacobian: Printed::new(&name("dR/dq"), &ext.relabel_jacobian_stance),
-            xi: Printed::new(&name("Xi"), &imp.xi),
-            impulse: Printed::new(&name("impulse"), &imp.impulse),
+            xi: imp.xi.as_ref().map(|m| Printed::new(&name("Xi"), m)),
+            impulse: imp
+                .impulse
+                .as_ref()
+                .map(|m| Printed::new(&name("impulse"), m)),
             stance_map: Printed::column(&name("phi"), &ext.stance_map),
             relabel: Printed::column(&name("R"), &ext.relabel),
             relabel_stance: Printed::column(&name("R(phi)"), &imp.relabel_stance),
             posture: Printed::column(&name("posture"), &posture),
-            xi_posture: Printed::new(&name("Xi at the posture"), &imp.xi_posture),
+            xi_posture: imp
+                .xi_posture
+                .as_ref()
+                .map(|m| Printed::new(&name("Xi at the posture"), m)),
             limits: imp
                 .xi_limits
                 .iter()
@@ -360,13 +354,13 @@ impl Forms {
         let jq = matmul(&j, &qplus);
         assert_matrix_close(&jq, &vec![vec![0.0; n]; rows], &format!("{name}: J_I q'+"));
         // Xi = dR/dq q'+ (eq. 14) and the impulse.
-        let xi = matmul(&dr, &qplus);
-        assert_matrix_close(&self.xi.at(at), &xi, &format!("{name}: Xi at {at:?}"));
-        assert_matrix_close(
-            &self.impulse.at(at),
-            &impulse,
-            &format!("{name}: impulse at {at:?}"),
-        );
+        if let Some(sym) = &self.xi {
+            let xi = matmul(&dr, &qplus);
+            assert_matrix_close(&sym.at(at), &xi, &format!("{name}: Xi at {at:?}"));
+        }
+        if let Some(sym) = &self.impulse {
+            assert_matrix_close(&sym.at(at), &impulse, &format!("{name}: impulse at {at:?}"));
+        }
         // theta+ = R(phi(theta)): the symbolic composition against R at the numeric phi(theta).
         let mut ext_at = at.clone();
         for (q, v) in self.extended.iter().zip(self.stance_map.at(at)) {
@@ -384,11 +378,13 @@ impl Forms {
             &self.constraint_jacobian,
             &self.stance_jacobian,
             &self.relabel_jacobian,
-            &self.xi,
-            &self.impulse,
             &self.stance_map,
             &self.relabel_stance,
-        ] {
+        ]
+        .into_iter()
+        .chain(&self.xi)
+        .chain(&self.impulse)
+        {
             p.check_forms(at);
         }
         self.relabel.check_forms(&ext_at);
@@ -398,12 +394,15 @@ impl Forms {
     /// rational in `p`, so the remainder is O(1e-9) times a ratio of the model's inertias (below
     /// 1e3 here): well inside the tolerance, while a wrong limit is off by O(1).
     fn check_limits(&self, at: &Point) {
-        self.xi_posture.check_forms(at);
+        let Some(xi_posture) = &self.xi_posture else {
+            return;
+        };
+        xi_posture.check_forms(at);
         for (p, lim) in &self.limits {
             let mut small = at.clone();
             *small.get_mut(p).expect("an inertia parameter") *= 1e-9;
             assert_matrix_close(
-                &self.xi_posture.at(&small),
+                &xi_posture.at(&small),
                 &lim.at(&small),
                 &format!("{}: lim {p} -> 0 Xi at {small:?}", self.name),
             );
@@ -417,10 +416,6 @@ fn every_models_impact_map_matches_the_numeric_constraint_solve() {
     let mut checked = Vec::new();
     for (k, file) in model_files().iter().enumerate() {
         let stem = file.file_stem().unwrap().to_string_lossy().to_string();
-        if let Some((_, why)) = SKIP.iter().find(|(s, _)| *s == stem) {
-            eprintln!("skipped {stem}: {why}");
-            continue;
-        }
         let t = Instant::now();
         let model = load(file).unwrap_or_else(|e| panic!("{e}"));
         let eq = derive_equations(&model).unwrap_or_else(|e| panic!("{e}"));
@@ -446,7 +441,15 @@ fn every_models_impact_map_matches_the_numeric_constraint_solve() {
             forms.check_limits(&at);
         }
         eprintln!("{stem}: derived and checked in {:.2?}", t.elapsed());
-        checked.push(stem);
+        for s in &imp.skipped {
+            eprintln!(
+                "{stem}: the derivation skipped the {} (not checked)",
+                s.step
+            );
+        }
+        if forms.xi.is_some() {
+            checked.push(stem);
+        }
     }
     for must in [
         "compass_gait",
@@ -454,6 +457,9 @@ fn every_models_impact_map_matches_the_numeric_constraint_solve() {
         "rimless_wheel",
         "slip_cart",
     ] {
-        assert!(checked.iter().any(|s| s == must), "{must} was not checked");
+        assert!(
+            checked.iter().any(|s| s == must),
+            "{must}'s symbolic Xi was not checked"
+        );
     }
 }
