@@ -322,12 +322,10 @@ fn trig_of_angles_shifted_by_half_pi_is_real_and_exact() {
 }
 
 /// The root of the regression above, in the canonical form's normalisation (rational.rs, step 1
-/// of `normalized`): a denominator factor that is a constant once its phase unit is taken out is
-/// dropped instead of dividing the numerator, so `1/i` comes out as `1` and `1/(-i e^{ia})` as
-/// `-e^{-ia}`. Trigonometry and substitution no longer take reciprocals of phases; this stays
-/// ignored until the normalisation keeps that constant.
+/// of `normalized`): a denominator factor that is a constant once its phase unit is taken out was
+/// dropped instead of dividing the numerator, so `1/i` came out as `1` and `1/(-i e^{ia})` as
+/// `-e^{-ia}`.
 #[test]
-#[ignore = "rational.rs: 1/i normalises to 1 (reported to the engine rewrite)"]
 fn reciprocal_of_an_imaginary_phase() {
     let half_pi = sym("pi").mul(&Expr::ratio(1, 2));
     for x in [half_pi.clone(), sym("a").sub(&half_pi)] {

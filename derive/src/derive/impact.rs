@@ -457,7 +457,7 @@ fn projector_solve(
             let minv_jt = minv.mul(&jac_s.transpose());
             let a = jac_s.mul(&minv_jt);
             let impulse = a
-                .solve(&jac_s.mul(&jphi))
+                .solve(&jac_s.mul(jphi))
                 .ok_or_else(|| singular(model, "the impact constraint system J M^-1 J^T"))?;
             let qplus = jphi.sub(&minv_jt.mul(&impulse));
             (impulse, qplus)
@@ -478,7 +478,7 @@ fn projector_solve(
                     kkt.set(j, big_n + r, jac_s.get(r, j).clone());
                 }
             }
-            let mq = mbar_s.mul(&jphi);
+            let mq = mbar_s.mul(jphi);
             let mut rhs = Matrix::zeros(size, n);
             for i in 0..big_n {
                 for j in 0..n {

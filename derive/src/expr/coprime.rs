@@ -49,7 +49,7 @@ fn is_prime(n: u64) -> bool {
     }
     let bases = [2u64, 3, 5, 7, 11, 13, 17, 19, 23, 29, 31, 37];
     for b in bases {
-        if n % b == 0 {
+        if n.is_multiple_of(b) {
             return n == b;
         }
     }

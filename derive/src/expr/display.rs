@@ -68,7 +68,7 @@ fn fourier_terms(p: &Poly, scale: &super::coeff::Coeff) -> Vec<FourierTerm> {
 pub fn common_base(angles: &[Angle]) -> Option<Angle> {
     let first = angles.first()?;
     let g0 = first.iter().fold(0i32, |g, (_, k)| g.gcd(k));
-    let dir: Angle = first.iter().map(|(s, k)| (s.clone(), k / g0)).collect();
+    let dir: Angle = first.iter().map(|(s, k)| (*s, k / g0)).collect();
     let mut g = 0i32;
     for a in angles {
         if a.len() != dir.len() || a.iter().zip(&dir).any(|(x, y)| x.0 != y.0) {
@@ -206,7 +206,7 @@ impl Expr {
                 let (_, ph) = m.split_phase();
                 if !ph.is_empty() {
                     let ph = if ph[0].1 < 0 {
-                        ph.iter().map(|(s, k)| (s.clone(), -k)).collect()
+                        ph.iter().map(|(s, k)| (*s, -k)).collect()
                     } else {
                         ph
                     };

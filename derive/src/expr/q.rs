@@ -236,9 +236,11 @@ impl Mul for &Q {
 }
 impl Div for &Q {
     type Output = Q;
+    // Division is multiplication by the reciprocal.
     /// Panics on division by zero, as integer division does; callers test for zero first.
     fn div(self, o: &Q) -> Q {
-        self * &o.recip().expect("division by zero")
+        let inv = o.recip().expect("division by zero");
+        Mul::mul(self, &inv)
     }
 }
 impl Neg for &Q {

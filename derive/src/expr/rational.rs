@@ -284,8 +284,11 @@ impl Expr {
             for (v, k) in content.0 {
                 push_factor(&mut factors, Poly::var(v), k as u32 * e);
             }
-            if f.as_constant().is_none() {
-                push_factor(&mut factors, f, e);
+            match f.as_constant() {
+                // A factor that is a unit of Q(i) (such as `i`, left of `i e^{ia}` once its
+                // phase is moved out) divides the numerator instead of vanishing.
+                Some(u) => num = num.mul_term(&Monomial::one(), &unit_inverse(&u).pow_i(e)),
+                None => push_factor(&mut factors, f, e),
             }
         }
         // 2. A factor that divides another splits it (a crude but exact refinement).
@@ -305,8 +308,11 @@ impl Expr {
                         let (c, h) = primitive(&h);
                         num = num.mul_term(&Monomial::one(), &c.inv().expect("nonzero").pow_i(ej));
                         push_factor(&mut factors, fi, ej);
-                        if h.as_constant().is_none() {
-                            push_factor(&mut factors, h, ej);
+                        match h.as_constant() {
+                            Some(u) => {
+                                num = num.mul_term(&Monomial::one(), &unit_inverse(&u).pow_i(ej))
+                            }
+                            None => push_factor(&mut factors, h, ej),
                         }
                         changed = true;
                         break 'outer;
@@ -469,6 +475,11 @@ impl Monomial {
     }
 }
 
+/// `1 / u` for a nonzero constant left of a primitive factor.
+fn unit_inverse(u: &Coeff) -> Coeff {
+    u.inv().expect("a primitive factor is nonzero")
+}
+
 fn push_factor(factors: &mut Vec<(Poly, u32)>, f: Poly, e: u32) {
     match factors.iter_mut().find(|(g, _)| *g == f) {
         Some(x) => x.1 += e,
@@ -537,6 +548,22 @@ fn int_sqrt(n: &BigInt) -> Option<BigInt> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// `1 / (i x)` is `-i / x`: the unit `i` of a one-term denominator is not dropped (it was,
+    /// which made `cos(a - pi/2)` non-real and slip_cart's impact map wrong).
+    #[test]
+    fn imaginary_units_in_denominators_are_kept() {
+        let i_x = Expr::from_parts(
+            Coeff::imag_q(super::Q::ONE),
+            Poly::var(Var::sym("x")),
+            vec![],
+        );
+        let r = i_x.recip().expect("nonzero");
+        assert_eq!(r.mul(&i_x), Expr::one());
+        let v = |_: &str| Some(2.0);
+        let (re, im) = r.mul(&i_x).eval_complex(&v).unwrap_or((f64::NAN, f64::NAN));
+        assert_eq!((re, im), (1.0, 0.0));
+    }
 
     #[test]
     fn equal_atom_arguments_share_one_allocation() {
