@@ -17,8 +17,15 @@
 //!
 //! Whitespace (spaces, tabs, newlines) between tokens is ignored. Every span is a byte range into
 //! the source string.
+//!
+//! Bounded: the parser recurses only where the text nests (parentheses, calls, unary minus, the
+//! exponent of `^`), and both that nesting and the depth of the tree it builds (where each
+//! operator of a chain `a + b + c` adds a level) are checked against [`Limits::depth`] as they
+//! grow, so no input can drive it, or the recursive passes over its tree, past the stack.
+//! Number literals are bounded in digits and exponent before anything computes their value.
 
 use crate::expr::ast::{Ast, AstKind, BinOp, Span};
+use crate::model::Limits;
 
 /// Why an expression could not be parsed, where, and what to write instead.
 #[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
@@ -32,9 +39,15 @@ pub struct ParseError {
     pub help: Option<String>,
 }
 
-/// Parses one expression. The whole of `src` must be a single expression.
+/// Parses one expression under the default [`Limits`]. The whole of `src` must be a single
+/// expression.
 pub fn parse(src: &str) -> Result<Ast, ParseError> {
-    let tokens = lex(src)?;
+    parse_with(src, &Limits::default())
+}
+
+/// Parses one expression under `limits` (depth, number digits and exponents).
+pub fn parse_with(src: &str, limits: &Limits) -> Result<Ast, ParseError> {
+    let tokens = lex(src, limits)?;
     if tokens.is_empty() {
         return Err(ParseError {
             message: "empty expression".into(),
@@ -49,8 +62,10 @@ pub fn parse(src: &str) -> Result<Ast, ParseError> {
         src,
         tokens,
         pos: 0,
+        limits,
+        nesting: 0,
     };
-    let ast = parser.sum()?;
+    let (ast, _) = parser.sum()?;
     if let Some(tok) = parser.peek() {
         return Err(trailing(src, tok));
     }
@@ -89,7 +104,7 @@ fn is_ident_char(c: u8) -> bool {
     c.is_ascii_alphanumeric() || c == b'_'
 }
 
-fn lex(src: &str) -> Result<Vec<Token>, ParseError> {
+fn lex(src: &str, limits: &Limits) -> Result<Vec<Token>, ParseError> {
     let bytes = src.as_bytes();
     let mut out = Vec::new();
     let mut i = 0;
@@ -120,7 +135,7 @@ fn lex(src: &str) -> Result<Vec<Token>, ParseError> {
             continue;
         }
         if c.is_ascii_digit() {
-            i = lex_number(src, start)?;
+            i = lex_number(src, start, limits)?;
             out.push(Token {
                 tok: Tok::Number(src[start..i].to_string()),
                 span: span(start, i),
@@ -146,9 +161,10 @@ fn digits(bytes: &[u8], mut i: usize) -> usize {
     i
 }
 
-fn lex_number(src: &str, start: usize) -> Result<usize, ParseError> {
+fn lex_number(src: &str, start: usize, limits: &Limits) -> Result<usize, ParseError> {
     let bytes = src.as_bytes();
     let mut i = digits(bytes, start);
+    let mut count = i - start;
     if i < bytes.len() && bytes[i] == b'.' {
         let frac = digits(bytes, i + 1);
         if frac == i + 1 {
@@ -164,7 +180,23 @@ fn lex_number(src: &str, start: usize) -> Result<usize, ParseError> {
                 )),
             });
         }
+        count += frac - i - 1;
         i = frac;
+    }
+    if count > limits.number_digits {
+        return Err(ParseError {
+            message: format!(
+                "number `{}` has {count} digits, more than the limit of {} (number_digits)",
+                &src[start..i],
+                limits.number_digits
+            ),
+            span: span(start, i),
+            help: Some(
+                "write it with fewer digits and an exponent, e.g. `1.25e-3`; an f64 keeps 17 \
+                 significant digits (this limit is fixed)"
+                    .into(),
+            ),
+        });
     }
     if i < bytes.len() && (bytes[i] == b'e' || bytes[i] == b'E') {
         let mut j = i + 1;
@@ -177,6 +209,25 @@ fn lex_number(src: &str, start: usize) -> Result<usize, ParseError> {
                 message: format!("number `{}` has an exponent without digits", &src[start..j]),
                 span: span(start, j),
                 help: Some("write the exponent's digits, e.g. `1e-3` or `2.5E4`".into()),
+            });
+        }
+        let significant = src[j..end].trim_start_matches('0');
+        let too_large = significant.len() > 9
+            || significant.parse::<u32>().unwrap_or(0) > limits.number_exponent;
+        if too_large {
+            return Err(ParseError {
+                message: format!(
+                    "number `{}` has an exponent beyond the limit of {} (number_exponent, the range \
+                     of an f64)",
+                    &src[start..end],
+                    limits.number_exponent
+                ),
+                span: span(start, end),
+                help: Some(format!(
+                    "write the value with an exponent between -{0} and {0}, or change the unit \
+                     (this limit is fixed)",
+                    limits.number_exponent
+                )),
             });
         }
         i = end;
@@ -275,7 +326,14 @@ struct Parser<'a> {
     src: &'a str,
     tokens: Vec<Token>,
     pos: usize,
+    limits: &'a Limits,
+    /// How deep the parser has recursed into nested text (parentheses, calls, unary minus,
+    /// exponents); bounded by `limits.depth`.
+    nesting: usize,
 }
+
+/// A parsed subtree and the depth of its tree (a leaf is 1).
+type Node = (Ast, usize);
 
 impl Parser<'_> {
     fn peek(&self) -> Option<&Token> {
@@ -294,15 +352,64 @@ impl Parser<'_> {
         t
     }
 
-    fn binary(op: BinOp, a: Ast, b: Ast) -> Ast {
-        let span = span(a.span.start, b.span.end);
-        Ast {
-            kind: AstKind::Binary(op, Box::new(a), Box::new(b)),
-            span,
+    /// The error for an expression deeper than the depth limit, at `at`.
+    fn too_deep(&self, at: Span) -> ParseError {
+        ParseError {
+            message: format!(
+                "expression nests deeper than the limit of {} levels (depth; each parenthesis, \
+                 unary minus, call, power and each operator of a chain counts one)",
+                self.limits.depth
+            ),
+            span: at,
+            help: Some(self.limits.raise_help(
+                "depth",
+                "split it into derived parameters or descriptors, remove redundant parentheses, ",
+            )),
         }
     }
 
-    fn sum(&mut self) -> Result<Ast, ParseError> {
+    /// Checks that a node of tree depth `depth` starting at `at` is within the limit.
+    fn within(&self, depth: usize, at: Span) -> Result<usize, ParseError> {
+        if depth > self.limits.depth {
+            return Err(self.too_deep(at));
+        }
+        Ok(depth)
+    }
+
+    /// Runs `f` one level deeper into nested text that starts at `at`.
+    fn nested<T>(
+        &mut self,
+        at: Span,
+        f: impl FnOnce(&mut Self) -> Result<T, ParseError>,
+    ) -> Result<T, ParseError> {
+        if self.nesting >= self.limits.depth {
+            return Err(self.too_deep(at));
+        }
+        self.nesting += 1;
+        let out = f(self);
+        self.nesting -= 1;
+        out
+    }
+
+    fn binary(
+        &self,
+        op: BinOp,
+        (a, da): Node,
+        (b, db): Node,
+        at: Span,
+    ) -> Result<Node, ParseError> {
+        let depth = self.within(1 + da.max(db), at)?;
+        let span = span(a.span.start, b.span.end);
+        Ok((
+            Ast {
+                kind: AstKind::Binary(op, Box::new(a), Box::new(b)),
+                span,
+            },
+            depth,
+        ))
+    }
+
+    fn sum(&mut self) -> Result<Node, ParseError> {
         let mut left = self.product()?;
         loop {
             let op = match self.peek_tok() {
@@ -310,13 +417,13 @@ impl Parser<'_> {
                 Some(Tok::Minus) => BinOp::Sub,
                 _ => return Ok(left),
             };
-            self.pos += 1;
+            let at = self.next().expect("peeked").span;
             let right = self.product()?;
-            left = Self::binary(op, left, right);
+            left = self.binary(op, left, right, at)?;
         }
     }
 
-    fn product(&mut self) -> Result<Ast, ParseError> {
+    fn product(&mut self) -> Result<Node, ParseError> {
         let mut left = self.unary()?;
         loop {
             let op = match self.peek_tok() {
@@ -324,31 +431,35 @@ impl Parser<'_> {
                 Some(Tok::Slash) => BinOp::Div,
                 _ => return Ok(left),
             };
-            self.pos += 1;
+            let at = self.next().expect("peeked").span;
             let right = self.unary()?;
-            left = Self::binary(op, left, right);
+            left = self.binary(op, left, right, at)?;
         }
     }
 
-    fn unary(&mut self) -> Result<Ast, ParseError> {
+    fn unary(&mut self) -> Result<Node, ParseError> {
         if let Some(Tok::Minus) = self.peek_tok() {
             let minus = self.next().expect("peeked");
-            let operand = self.unary()?;
+            let (operand, d) = self.nested(minus.span, Self::unary)?;
+            let depth = self.within(1 + d, minus.span)?;
             let span = span(minus.span.start, operand.span.end);
-            return Ok(Ast {
-                kind: AstKind::Neg(Box::new(operand)),
-                span,
-            });
+            return Ok((
+                Ast {
+                    kind: AstKind::Neg(Box::new(operand)),
+                    span,
+                },
+                depth,
+            ));
         }
         self.power()
     }
 
-    fn power(&mut self) -> Result<Ast, ParseError> {
+    fn power(&mut self) -> Result<Node, ParseError> {
         let base = self.primary()?;
         if let Some(Tok::Caret) = self.peek_tok() {
-            self.pos += 1;
-            let exponent = self.unary()?;
-            return Ok(Self::binary(BinOp::Pow, base, exponent));
+            let at = self.next().expect("peeked").span;
+            let exponent = self.nested(at, Self::unary)?;
+            return self.binary(BinOp::Pow, base, exponent, at);
         }
         Ok(base)
     }
@@ -402,48 +513,61 @@ impl Parser<'_> {
         }
     }
 
-    fn primary(&mut self) -> Result<Ast, ParseError> {
+    fn primary(&mut self) -> Result<Node, ParseError> {
         let Some(tok) = self.peek().cloned() else {
             return Err(self.expected_operand());
         };
         match tok.tok {
             Tok::Number(n) => {
                 self.pos += 1;
-                Ok(Ast {
-                    kind: AstKind::Number(n),
-                    span: tok.span,
-                })
+                Ok((
+                    Ast {
+                        kind: AstKind::Number(n),
+                        span: tok.span,
+                    },
+                    1,
+                ))
             }
             Tok::Name(name) => {
                 self.pos += 1;
                 if let Some(Tok::LParen) = self.peek_tok() {
                     let open = self.next().expect("peeked").span;
-                    let args = self.args(open)?;
+                    let (args, d) = self.nested(open, |p| p.args(open))?;
+                    let depth = self.within(1 + d, tok.span)?;
                     let close = self.next().expect("args stops at `)`").span;
-                    return Ok(Ast {
-                        kind: AstKind::Call {
-                            name,
-                            name_span: tok.span,
-                            args,
+                    return Ok((
+                        Ast {
+                            kind: AstKind::Call {
+                                name,
+                                name_span: tok.span,
+                                args,
+                            },
+                            span: span(tok.span.start, close.end),
                         },
-                        span: span(tok.span.start, close.end),
-                    });
+                        depth,
+                    ));
                 }
-                Ok(Ast {
-                    kind: AstKind::Symbol(name),
-                    span: tok.span,
-                })
+                Ok((
+                    Ast {
+                        kind: AstKind::Symbol(name),
+                        span: tok.span,
+                    },
+                    1,
+                ))
             }
             Tok::LParen => {
                 self.pos += 1;
-                let inner = self.sum()?;
+                let (inner, depth) = self.nested(tok.span, Self::sum)?;
                 match self.peek_tok() {
                     Some(Tok::RParen) => {
                         let close = self.next().expect("peeked").span;
-                        Ok(Ast {
-                            kind: inner.kind,
-                            span: span(tok.span.start, close.end),
-                        })
+                        Ok((
+                            Ast {
+                                kind: inner.kind,
+                                span: span(tok.span.start, close.end),
+                            },
+                            depth,
+                        ))
                     }
                     None => Err(self.unclosed(tok.span)),
                     Some(_) => {
@@ -466,17 +590,21 @@ impl Parser<'_> {
         }
     }
 
-    /// Parses call arguments after `(`; stops before the closing `)`.
-    fn args(&mut self, open: Span) -> Result<Vec<Ast>, ParseError> {
+    /// Parses call arguments after `(`; stops before the closing `)`. Returns them with the
+    /// depth of the deepest.
+    fn args(&mut self, open: Span) -> Result<(Vec<Ast>, usize), ParseError> {
         let mut args = Vec::new();
+        let mut depth = 0;
         if let Some(Tok::RParen) = self.peek_tok() {
-            return Ok(args);
+            return Ok((args, depth));
         }
         loop {
-            args.push(self.sum()?);
+            let (arg, d) = self.sum()?;
+            args.push(arg);
+            depth = depth.max(d);
             match self.peek_tok() {
                 Some(Tok::Comma) => self.pos += 1,
-                Some(Tok::RParen) => return Ok(args),
+                Some(Tok::RParen) => return Ok((args, depth)),
                 None => return Err(self.unclosed(open)),
                 Some(_) => {
                     let found = self.peek().expect("peeked");

@@ -6,7 +6,10 @@
 
 mod error;
 pub mod ident;
+mod limits;
+mod range;
 mod raw;
+mod text;
 mod validate;
 
 use std::path::Path;
@@ -15,6 +18,8 @@ use crate::expr::ast::Ast;
 
 pub use error::ModelError;
 pub use ident::rust_ident;
+pub use limits::{Ceiling, Limits, RAISABLE};
+pub use range::{Bound, Range};
 
 /// A line and column in a model file, both 1-based; the column counts characters.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
@@ -71,6 +76,8 @@ pub struct Model {
     /// velocities, each in coordinate order) with their values, in the coordinate's unit
     /// (velocities: that unit per second).
     pub guess: Option<Vec<(String, f64)>>,
+    /// The limits the file was checked against: the defaults, raised by its `[limits]` table.
+    pub limits: Limits,
 }
 
 /// A parameter's value: given, or derived from other parameters.
@@ -94,6 +101,9 @@ pub struct Parameter {
     pub doc: String,
     /// Where the parameter's name is in the file.
     pub position: Position,
+    /// The values the parameter may take, in `unit` (`range = "(0, inf)"`); the default
+    /// (a derived parameter: its value at the defaults) lies in it. `None`: any finite value.
+    pub range: Option<Range>,
 }
 
 /// A generalised coordinate; its velocity is named `NAME_dot`.
@@ -225,14 +235,21 @@ pub struct Impact {
 /// Reads and validates the model file at `path`.
 pub fn load(path: &Path) -> Result<Model, ModelError> {
     let file = path.display().to_string();
-    let src = std::fs::read_to_string(path).map_err(|e| ModelError {
+    let bytes = std::fs::read(path).map_err(|e| ModelError {
         file: file.clone(),
         line: 1,
         column: 1,
         message: format!("cannot read the model file: {e}"),
         help: "check the path; model files live in models/ and end in .toml".into(),
     })?;
-    parse_model(&file, &src)
+    parse_model_bytes(&file, &bytes)
+}
+
+/// Parses and validates a model from the bytes of its file: [`parse_model`] after checking that
+/// they are UTF-8 (an invalid byte is reported at its line and column).
+pub fn parse_model_bytes(file_name: &str, bytes: &[u8]) -> Result<Model, ModelError> {
+    let src = text::utf8(file_name, bytes)?;
+    parse_model(file_name, src)
 }
 
 /// Parses and validates a model from its text; `file_name` names it in errors and its stem
@@ -242,6 +259,7 @@ pub fn parse_model(file_name: &str, src: &str) -> Result<Model, ModelError> {
         file: file_name,
         text: src,
     };
+    text::control_characters(&source)?;
     let raw: raw::RawModel = toml::from_str(src).map_err(|e| source.toml_error(&e))?;
     let mut model = validate::validate(&source, raw)?;
     model.source_hash = fnv1a(src.as_bytes());

@@ -26,6 +26,8 @@ pub(crate) struct RawModel {
     pub descriptor: Vec<RawDescriptor>,
     pub impact: Option<RawImpact>,
     pub cycle: Option<RawCycle>,
+    /// Raised limits, `[limits] depth = 512` (see `limits.rs`).
+    pub limits: Option<BTreeMap<Str, Spanned<i64>>>,
 }
 
 #[derive(Deserialize)]
@@ -36,6 +38,8 @@ pub(crate) struct RawParameter {
     pub expr: Option<Str>,
     pub unit: String,
     pub doc: String,
+    /// The valid range in interval notation, `"(0, inf)"` (see `range.rs`).
+    pub range: Option<Str>,
 }
 
 #[derive(Deserialize)]

@@ -5,9 +5,13 @@ use std::path::Path;
 
 use super::error::{ModelError, Source};
 use super::ident::rust_ident;
+use super::limits::{Limits, RAISABLE};
+use super::range::parse_range;
 use super::raw::{RawBody, RawModel, Str};
 use super::*;
-use crate::expr::parse::parse;
+use crate::expr::from_ast::{from_ast, from_ast_limited};
+use crate::expr::parse::parse_with;
+use crate::expr::Expr;
 
 /// The functions expressions may call; each takes one argument.
 const FUNCTIONS: &[&str] = &["sin", "cos", "sqrt"];
@@ -166,6 +170,26 @@ impl BodyInfo<'_> {
 
 struct Validator<'a> {
     src: &'a Source<'a>,
+    limits: Limits,
+}
+
+/// The fixed limits' keys, for a helpful error when a `[limits]` table names one.
+const FIXED: &[&str] = &[
+    "degree",
+    "coefficient_digits",
+    "power",
+    "number_digits",
+    "number_exponent",
+    "contacts",
+    "parameters",
+    "points",
+    "elements",
+];
+
+/// Every model expression's canonical form, with each name as a symbol (as the derivation
+/// converts it).
+fn as_symbol(s: &str) -> Option<Expr> {
+    Some(Expr::symbol(s))
 }
 
 impl<'a> Validator<'a> {
@@ -220,10 +244,11 @@ impl<'a> Validator<'a> {
         Ok(name.clone())
     }
 
-    /// Parses expression `s` and checks its functions and symbols against `scope`.
+    /// Parses expression `s` and checks its functions and symbols against `scope`, and that its
+    /// canonical form is within the limits.
     fn expression(&self, s: &Str, scope: &Scope) -> Result<Expression, ModelError> {
         let text = s.get_ref();
-        let ast = parse(text).map_err(|e| {
+        let ast = parse_with(text, &self.limits).map_err(|e| {
             self.inside(
                 s,
                 e.span.start,
@@ -265,6 +290,14 @@ impl<'a> Validator<'a> {
                 )
             })?;
         }
+        from_ast_limited(&ast, &as_symbol, &self.limits).map_err(|e| {
+            self.inside(
+                s,
+                e.span.start,
+                format!("{} in expression \"{text}\"", e.message),
+                e.help,
+            )
+        })?;
         Ok(Expression {
             source: text.clone(),
             ast,
@@ -467,6 +500,28 @@ impl<'a> Validator<'a> {
         None
     }
 
+    /// An error at the first of `items` past `limit` (whose key and noun name it in messages).
+    fn count<T>(
+        &self,
+        items: &[T],
+        name: impl Fn(&T) -> &Str,
+        limit: usize,
+        key: &str,
+        noun: &str,
+    ) -> Result<(), ModelError> {
+        match items.get(limit) {
+            None => Ok(()),
+            Some(first_over) => Err(self.at(
+                name(first_over),
+                format!(
+                    "the model has {} {noun}, more than the limit of {limit} ({key})",
+                    items.len()
+                ),
+                self.limits.raise_help(key, &format!("use fewer {noun}; ")),
+            )),
+        }
+    }
+
     fn parameters(
         &self,
         raw: &RawModel,
@@ -514,12 +569,21 @@ impl<'a> Validator<'a> {
                     }
                     (None, Some(expr)) => ParameterValue::Derived(self.expression(expr, &scope)?),
                 };
+            let range = p
+                .range
+                .as_ref()
+                .map(|r| {
+                    parse_range(r.get_ref(), &self.limits)
+                        .map_err(|e| self.inside(r, e.offset, e.message, e.help))
+                })
+                .transpose()?;
             out.push(Parameter {
                 name: name.clone(),
                 value,
                 unit: p.unit.clone(),
                 doc: p.doc.clone(),
                 position: self.pos(&p.name),
+                range,
             });
         }
         // Derived parameters may refer to later ones, but not (indirectly) to themselves.
@@ -557,7 +621,41 @@ impl<'a> Validator<'a> {
                 ),
             ));
         }
+        self.check_ranges(raw, &out)?;
         Ok(out)
+    }
+
+    /// Checks every parameter's default (a derived one: its value at the defaults) against its
+    /// range, at the value (or the expression) in the file.
+    fn check_ranges(&self, raw: &RawModel, params: &[Parameter]) -> Result<(), ModelError> {
+        let values = defaults(params);
+        for (p, r) in params.iter().zip(&raw.parameter) {
+            let Some(range) = &p.range else { continue };
+            let Some(&v) = values.get(p.name.as_str()) else {
+                continue;
+            };
+            if let Err(message) = range.check(&p.name, v, &p.unit) {
+                let at = match (&r.value, &r.expr) {
+                    (Some(value), _) => value.span().start,
+                    (None, Some(expr)) => self.start(expr),
+                    (None, None) => self.start(&r.name),
+                };
+                let what = if r.expr.is_some() {
+                    "its value at the other parameters' defaults"
+                } else {
+                    "its default"
+                };
+                return Err(self.src.error(
+                    at,
+                    format!("{message} ({what})"),
+                    format!(
+                        "give a value in {range} {}, or widen the range if the value is physical",
+                        p.unit
+                    ),
+                ));
+            }
+        }
+        Ok(())
     }
 
     fn bodies_info<'r>(&self, bodies: &'r [RawBody]) -> Result<Vec<BodyInfo<'r>>, ModelError> {
@@ -567,6 +665,14 @@ impl<'a> Validator<'a> {
             let name = self.ident(&b.name, "body")?;
             self.unique(&mut seen, &b.name, "body", &name)?;
             let mut points = BTreeSet::from(["com"]);
+            let keys: Vec<&Str> = b.points.keys().collect();
+            self.count(
+                &keys,
+                |k| k,
+                self.limits.points,
+                "points",
+                "points in one body",
+            )?;
             for key in b.points.keys() {
                 self.ident(key, "point")?;
                 if key.get_ref() == "com" {
@@ -586,12 +692,70 @@ impl<'a> Validator<'a> {
         Ok(out)
     }
 
+    /// Checks a body's mass (`zero_ok = false`: positive) or inertia (`zero_ok`: not negative)
+    /// at the parameters' defaults; a zero mass makes the impact's constraint form singular.
+    #[allow(clippy::too_many_arguments)]
+    fn physical(
+        &self,
+        s: &Str,
+        e: &Expression,
+        values: &HashMap<&str, f64>,
+        body: &str,
+        what: &str,
+        unit: &str,
+        zero_ok: bool,
+    ) -> Result<(), ModelError> {
+        let Ok(canon) = from_ast(&e.ast, &as_symbol) else {
+            return Ok(());
+        };
+        let Some(v) = canon.eval(&|n| values.get(n).copied()) else {
+            return Ok(());
+        };
+        let bad = if zero_ok { v < 0.0 } else { v <= 0.0 };
+        if !bad && v.is_finite() {
+            return Ok(());
+        }
+        let used: Vec<String> = e
+            .ast
+            .symbols()
+            .into_iter()
+            .filter_map(|(n, _)| values.get(n).map(|v| format!("{n} = {v}")))
+            .collect();
+        let at = if used.is_empty() {
+            String::new()
+        } else {
+            format!(" (with {})", used.join(", "))
+        };
+        let need = if zero_ok {
+            "zero or positive"
+        } else {
+            "positive"
+        };
+        Err(self.at(
+            s,
+            format!(
+                "body `{body}` has the {what} {v} {unit} at the parameters' defaults{at}; a {what} \
+                 must be {need}"
+            ),
+            if zero_ok {
+                "give a zero or positive moment of inertia (0 for a point mass)".to_string()
+            } else {
+                "give the body a positive mass (a massless body makes the stance mass matrix and \
+                 the impact's constraint form singular); give its parameter a range \
+                 `range = \"(0, inf)\"` so that `--set` is checked too"
+                    .to_string()
+            },
+        ))
+    }
+
+    #[allow(clippy::too_many_arguments)]
     fn bodies(
         &self,
         raw: &[RawBody],
         info: &[BodyInfo],
         params: &Scope,
         state: &Scope,
+        values: &HashMap<&str, f64>,
     ) -> Result<Vec<Body>, ModelError> {
         let mut out = Vec::new();
         let mut root: Option<usize> = None;
@@ -647,10 +811,16 @@ impl<'a> Validator<'a> {
                 .as_ref()
                 .map(|s| self.point_of(s, &info[i], "extended_reference"))
                 .transpose()?;
+            let mass = self.expression(&b.mass, params)?;
+            let inertia = self.expression(&b.inertia, params)?;
+            self.physical(&b.mass, &mass, values, name, "mass", "kg", false)?;
+            self.physical(
+                &b.inertia, &inertia, values, name, "inertia", "kg m^2", true,
+            )?;
             out.push(Body {
                 name: name.to_string(),
-                mass: self.expression(&b.mass, params)?,
-                inertia: self.expression(&b.inertia, params)?,
+                mass,
+                inertia,
                 angle: self.expression(&b.angle, state)?,
                 points,
                 attach: Attach { point, to },
@@ -712,8 +882,140 @@ impl<'a> Validator<'a> {
     }
 }
 
+/// The limits of a model file: the defaults, raised (or lowered) by its `[limits]` table.
+fn read_limits(src: &Source, raw: &RawModel) -> Result<Limits, ModelError> {
+    let mut limits = Limits::default();
+    let v = Validator { src, limits };
+    let Some(table) = &raw.limits else {
+        return Ok(limits);
+    };
+    let keys: Vec<&str> = RAISABLE.iter().map(|c| c.key).collect();
+    for (key, value) in table {
+        let name = key.get_ref().as_str();
+        let Some(c) = Limits::ceiling(name) else {
+            let why = if FIXED.contains(&name) {
+                format!("the limit `{name}` is fixed")
+            } else {
+                format!("unknown limit `{name}`")
+            };
+            return Err(v.at(
+                key,
+                why,
+                format!(
+                    "{}the limits a model file may raise are: {}",
+                    did_you_mean(name, &keys),
+                    list(&keys)
+                ),
+            ));
+        };
+        let n = *value.get_ref();
+        if n < 1 || n as u64 > c.max as u64 {
+            return Err(src.error(
+                value.span().start,
+                format!(
+                    "limit `{name}` = {n} is outside 1..={} (default {})",
+                    c.max, c.default
+                ),
+                format!(
+                    "give a value from 1 to {}: beyond it the stack or the run time is no longer safe",
+                    c.max
+                ),
+            ));
+        }
+        limits.set(name, n as usize);
+    }
+    Ok(limits)
+}
+
+/// The default value of every parameter: base ones as given, derived ones evaluated from them
+/// (those whose value cannot be computed, e.g. through a division by zero, are left out).
+fn defaults(params: &[Parameter]) -> HashMap<&str, f64> {
+    let mut values: HashMap<&str, f64> = HashMap::new();
+    let mut derived: Vec<(&str, Expr)> = Vec::new();
+    for p in params {
+        match &p.value {
+            ParameterValue::Value(v) => {
+                values.insert(&p.name, *v);
+            }
+            ParameterValue::Derived(e) => {
+                if let Ok(c) = from_ast(&e.ast, &as_symbol) {
+                    derived.push((&p.name, c));
+                }
+            }
+        }
+    }
+    // Derived parameters form no cycle: each pass evaluates at least one more, or none can be.
+    for _ in 0..derived.len() {
+        let before = values.len();
+        for (name, e) in &derived {
+            if values.contains_key(name) {
+                continue;
+            }
+            if let Some(v) = e.eval(&|n| {
+                if n == "pi" {
+                    Some(std::f64::consts::PI)
+                } else {
+                    values.get(n).copied()
+                }
+            }) {
+                if v.is_finite() {
+                    values.insert(name, v);
+                }
+            }
+        }
+        if values.len() == before {
+            break;
+        }
+    }
+    values
+}
+
 pub(crate) fn validate(src: &Source, raw: RawModel) -> Result<Model, ModelError> {
-    let v = Validator { src };
+    let limits = read_limits(src, &raw)?;
+    let v = Validator { src, limits };
+    v.count(
+        &raw.parameter,
+        |p| &p.name,
+        limits.parameters,
+        "parameters",
+        "parameters",
+    )?;
+    v.count(
+        &raw.coordinate,
+        |c| &c.name,
+        limits.coordinates,
+        "coordinates",
+        "coordinates",
+    )?;
+    v.count(&raw.body, |b| &b.name, limits.bodies, "bodies", "bodies")?;
+    v.count(
+        &raw.contact,
+        |c| &c.name,
+        limits.contacts,
+        "contacts",
+        "contact points",
+    )?;
+    v.count(
+        &raw.damper,
+        |d| &d.name,
+        limits.elements,
+        "elements",
+        "dampers",
+    )?;
+    v.count(
+        &raw.spring,
+        |s| &s.name,
+        limits.elements,
+        "elements",
+        "springs",
+    )?;
+    v.count(
+        &raw.descriptor,
+        |d| &d.name,
+        limits.elements,
+        "elements",
+        "descriptors",
+    )?;
 
     let name = v.ident(&raw.name, "model")?;
     let stem = Path::new(src.file)
@@ -781,7 +1083,8 @@ pub(crate) fn validate(src: &Source, raw: RawModel) -> Result<Model, ModelError>
         ));
     }
     let info = v.bodies_info(&raw.body)?;
-    let bodies = v.bodies(&raw.body, &info, &params, &state)?;
+    let values = defaults(&parameters);
+    let bodies = v.bodies(&raw.body, &info, &params, &state, &values)?;
     let body_names: Vec<&str> = info.iter().map(|b| b.name).collect();
     let root = bodies
         .iter()
@@ -994,5 +1297,6 @@ pub(crate) fn validate(src: &Source, raw: RawModel) -> Result<Model, ModelError>
         descriptors,
         impact,
         guess,
+        limits,
     })
 }
