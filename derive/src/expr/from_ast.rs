@@ -486,7 +486,7 @@ impl Convert<'_> {
                 Ok(k) if k.abs() <= 2 * max => k,
                 _ => return err(
                     ast.span,
-                    format!("exponent {r} too large (at most {max}: the limit power)"),
+                    format!("exponent {r} too large (at most {max}, the limit `power`)"),
                     "write smaller powers, or a parameter for a large value; this limit is fixed",
                 ),
             };

@@ -111,6 +111,10 @@ impl Source<'_> {
             "expressions are quoted strings (`mass = \"m\"`), numbers are bare (`value = 1.0`), \
              and lists use brackets"
                 .into()
+        } else if first.contains("recursion limit") {
+            "arrays and inline tables nest too deep here: a model file needs at most two levels \
+             (`points = { hub = [\"0\", \"0\"] }`)"
+                .into()
         } else if first.starts_with("invalid length") {
             "write the expected number of elements, e.g. `hub = [\"0\", \"0\"]` for a point".into()
         } else {

@@ -132,6 +132,22 @@ impl Limits {
         }
     }
 
+    /// The value of a fixed (not raisable) limit by its name, e.g. `contacts`.
+    pub fn fixed(&self, key: &str) -> Option<u64> {
+        Some(match key {
+            "degree" => self.degree,
+            "coefficient_digits" => self.coefficient_digits,
+            "power" => u64::from(self.power),
+            "number_digits" => self.number_digits as u64,
+            "number_exponent" => u64::from(self.number_exponent),
+            "contacts" => self.contacts as u64,
+            "parameters" => self.parameters as u64,
+            "points" => self.points as u64,
+            "elements" => self.elements as u64,
+            _ => return None,
+        })
+    }
+
     /// The help text for exceeding a limit: how to raise it, or that it is fixed.
     pub fn raise_help(&self, key: &str, what_else: &str) -> String {
         match Self::ceiling(key) {

@@ -67,7 +67,7 @@ pub(crate) fn control_characters(source: &Source) -> Result<(), ModelError> {
                     "{} in the file: TOML allows no control characters but tab and line ends",
                     control_name(c)
                 ),
-                "remove it (in a string, write it as an escape such as `\\f` if it is meant)",
+                "remove it; a text editor may show it as `^L` or a box",
             ));
         }
     }

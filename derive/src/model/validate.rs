@@ -173,18 +173,18 @@ struct Validator<'a> {
     limits: Limits,
 }
 
-/// The fixed limits' keys, for a helpful error when a `[limits]` table names one.
-const FIXED: &[&str] = &[
-    "degree",
-    "coefficient_digits",
-    "power",
-    "number_digits",
-    "number_exponent",
-    "contacts",
-    "parameters",
-    "points",
-    "elements",
-];
+/// An expression's text for a message: long texts are cut to their first 60 characters.
+fn quoted(text: &str) -> String {
+    const MAX: usize = 60;
+    match text.char_indices().nth(MAX) {
+        None => format!("\"{text}\""),
+        Some((cut, _)) => format!(
+            "\"{}...\" ({} characters)",
+            &text[..cut],
+            text.chars().count()
+        ),
+    }
+}
 
 /// Every model expression's canonical form, with each name as a symbol (as the derivation
 /// converts it).
@@ -252,7 +252,7 @@ impl<'a> Validator<'a> {
             self.inside(
                 s,
                 e.span.start,
-                format!("{} in expression \"{text}\"", e.message),
+                format!("{} in expression {}", e.message, quoted(text)),
                 e.help
                     .unwrap_or_else(|| "fix the expression's syntax".to_string()),
             )
@@ -262,7 +262,7 @@ impl<'a> Validator<'a> {
                 return Err(self.inside(
                     s,
                     span.start,
-                    format!("unknown function `{name}` in expression \"{text}\""),
+                    format!("unknown function `{name}` in expression {}", quoted(text)),
                     format!(
                         "{}the functions are sin, cos and sqrt; write powers with `^`",
                         did_you_mean(name, FUNCTIONS)
@@ -274,7 +274,8 @@ impl<'a> Validator<'a> {
                     s,
                     span.start,
                     format!(
-                        "`{name}` takes one argument, but is given {args} in expression \"{text}\""
+                        "`{name}` takes one argument, but is given {args} in expression {}",
+                        quoted(text)
                     ),
                     format!("call it with exactly one argument, e.g. `{name}(x)`"),
                 ));
@@ -285,7 +286,7 @@ impl<'a> Validator<'a> {
                 self.inside(
                     s,
                     span.start,
-                    format!("{subject} in expression \"{text}\""),
+                    format!("{subject} in expression {}", quoted(text)),
                     help,
                 )
             })?;
@@ -294,7 +295,7 @@ impl<'a> Validator<'a> {
             self.inside(
                 s,
                 e.span.start,
-                format!("{} in expression \"{text}\"", e.message),
+                format!("{} in expression {}", e.message, quoted(text)),
                 e.help,
             )
         })?;
@@ -724,7 +725,7 @@ impl<'a> Validator<'a> {
         let at = if used.is_empty() {
             String::new()
         } else {
-            format!(" (with {})", used.join(", "))
+            format!(" at the parameters' defaults (with {})", used.join(", "))
         };
         let need = if zero_ok {
             "zero or positive"
@@ -733,10 +734,7 @@ impl<'a> Validator<'a> {
         };
         Err(self.at(
             s,
-            format!(
-                "body `{body}` has the {what} {v} {unit} at the parameters' defaults{at}; a {what} \
-                 must be {need}"
-            ),
+            format!("body `{body}` has the {what} {v} {unit}{at}; a {what} must be {need}"),
             if zero_ok {
                 "give a zero or positive moment of inertia (0 for a point mass)".to_string()
             } else {
@@ -893,8 +891,8 @@ fn read_limits(src: &Source, raw: &RawModel) -> Result<Limits, ModelError> {
     for (key, value) in table {
         let name = key.get_ref().as_str();
         let Some(c) = Limits::ceiling(name) else {
-            let why = if FIXED.contains(&name) {
-                format!("the limit `{name}` is fixed")
+            let why = if let Some(fixed) = limits.fixed(name) {
+                format!("the limit `{name}` is fixed ({fixed})")
             } else {
                 format!("unknown limit `{name}`")
             };

@@ -1,0 +1,294 @@
+//! Hostile model files: one regression test per input that once hung, overflowed the stack or
+//! gave a poor error. Each asserts a located error (`FILE:LINE:COLUMN: ` and a `help:` line) or
+//! a result within a time bound: here the bound is the property ("nothing runs unbounded"), so
+//! each runs in a thread of its own with a 2 MiB stack and fails after 10 s.
+
+mod common;
+
+use common::{bounded, edit, edit_err, located, FILE};
+use walker_derive::model::{self, Limits};
+
+/// Frame 1's mass, inertia and angle: the place most edits below change.
+const FRAME1: &str = "mass = \"m\"\ninertia = \"I\"\nangle = \"theta1\"";
+
+/// Frame 1 with the mass `mass`.
+fn mass(mass: &str) -> String {
+    format!("mass = \"{mass}\"\ninertia = \"I\"\nangle = \"theta1\"")
+}
+
+#[test]
+fn deep_parentheses_are_a_located_error() {
+    let deep = format!("{}m{}", "(".repeat(10_000), ")".repeat(10_000));
+    let e = edit_err(FRAME1, &mass(&deep));
+    assert!(e.message.contains("limit of 256 levels (depth"), "{e}");
+    assert!(e.help.contains("[limits] depth"), "{e}");
+    // At the first parenthesis past the limit: column 8 of `mass = "` plus 256.
+    assert_eq!(e.column, 9 + 256, "{e}");
+}
+
+#[test]
+fn deep_unary_minus_is_a_located_error() {
+    let deep = format!("{}m", "-".repeat(10_000));
+    let e = edit_err(FRAME1, &mass(&deep));
+    assert!(e.message.contains("(depth"), "{e}");
+}
+
+#[test]
+fn long_chain_is_a_located_error_not_a_stack_overflow() {
+    // A left-associative chain nests one level per operator in the tree every pass walks.
+    let long = vec!["m"; 100_000].join(" + ");
+    let e = edit_err(FRAME1, &mass(&long));
+    assert!(e.message.contains("(depth"), "{e}");
+}
+
+#[test]
+fn raised_depth_admits_a_deeper_expression() {
+    let deep = format!("{}m{}", "(".repeat(300), ")".repeat(300));
+    edit_err(FRAME1, &mass(&deep));
+    let m =
+        edit(FRAME1, &mass(&deep), "\n[limits]\ndepth = 400\n").unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(m.limits.depth, 400);
+}
+
+#[test]
+fn deepest_allowed_expression_fits_a_small_stack() {
+    // At the ceiling of `depth`, parsing and conversion (and dropping the tree) fit 1 MiB.
+    let max = Limits::ceiling("depth").unwrap().max;
+    let limits = Limits {
+        depth: max,
+        ..Limits::default()
+    };
+    for text in [
+        format!("{}m{}", "(".repeat(max - 1), ")".repeat(max - 1)),
+        format!("{}m", "-".repeat(max - 1)),
+        vec!["m"; max].join(" + "),
+        vec!["m"; max].join(" / "),
+        format!(
+            "{}m{}",
+            "sqrt(-".repeat(max / 2 - 1),
+            ")".repeat(max / 2 - 1)
+        ),
+    ] {
+        let t = text.clone();
+        let ok = std::thread::Builder::new()
+            .stack_size(1 << 20)
+            .spawn(move || {
+                use walker_derive::expr::{from_ast::from_ast_limited, parse::parse_with, Expr};
+                let ast = parse_with(&t, &limits).map_err(|e| e.message)?;
+                let sym = |s: &str| Some(Expr::symbol(s));
+                let _ = from_ast_limited(&ast, &sym, &limits);
+                Ok::<_, String>(())
+            })
+            .unwrap()
+            .join()
+            .expect("no stack overflow");
+        ok.unwrap_or_else(|e| panic!("{}...: {e}", &text[..20]));
+    }
+}
+
+#[test]
+fn huge_decimal_exponent_is_refused_before_computing() {
+    for (number, column) in [("1e99999", 9), ("1e3000", 9), ("2.5E-400", 9), ("1e309", 9)] {
+        let e = edit_err(FRAME1, &mass(&format!("{number}*m")));
+        assert!(e.message.contains("number_exponent"), "{e}");
+        assert_eq!(e.column, column, "{e}");
+    }
+    // 1e308 is an f64, and exact: it loads.
+    edit(FRAME1, &mass("1e308*m"), "").unwrap_or_else(|e| panic!("{e}"));
+    let e = edit_err(FRAME1, &mass(&format!("{}*m", "1".repeat(41))));
+    assert!(e.message.contains("41 digits"), "{e}");
+}
+
+#[test]
+fn nested_sqrt_in_a_relabel_is_a_located_error() {
+    let mut s = String::from("frame2.theta");
+    for _ in 0..100 {
+        s = format!("sqrt({s})");
+    }
+    let e = edit_err("theta1 = \"frame2.theta\"", &format!("theta1 = \"{s}\""));
+    assert!(e.message.contains("sqrt_nesting"), "{e}");
+    assert!(e.help.contains("[limits] sqrt_nesting"), "{e}");
+}
+
+#[test]
+fn half_power_in_a_point_derives_in_bounded_time() {
+    // `x^(1/2)` is `sqrt(x)`, the engine's rule for half-integer exponents.
+    let from = "tip0 = [\"-l\", \"0\"], tip1 = [\"0\", \"-l\"], tip2 = [\"l\", \"0\"], tip3 = [\"0\", \"l\"] }\nattach = { point = \"tip0\", to = \"ground\" }";
+    let to = "tip0 = [\"-l\", \"((I))^(1/2)\"], tip1 = [\"0\", \"-l\"], tip2 = [\"l\", \"0\"], tip3 = [\"0\", \"l\"] }\nattach = { point = \"tip0\", to = \"ground\" }";
+    let m = edit(from, to, "").unwrap_or_else(|e| panic!("{e}"));
+    let outcome = bounded(move || walker_derive::derive_equations(&m).map(|_| ()));
+    if let Err(e) = outcome {
+        located(&e.to_string());
+    }
+}
+
+#[test]
+fn expansion_past_the_term_limit_is_refused() {
+    let e = edit_err(FRAME1, &mass("(m + l + r + eta + phi + g)^32"));
+    assert!(e.message.contains("(terms)"), "{e}");
+    assert!(e.help.contains("[limits] terms"), "{e}");
+    // Column of the power's start.
+    assert_eq!(e.column, 9, "{e}");
+    // A small expansion is fine.
+    edit(FRAME1, &mass("(m + l)^8"), "").unwrap_or_else(|e| panic!("{e}"));
+    // Sums of fractions multiply out their denominators.
+    let sum: Vec<String> = (1..=20).map(|k| format!("1/(m + {k}*l + r)")).collect();
+    let e = edit_err(FRAME1, &mass(&sum.join(" + ")));
+    assert!(e.message.contains("(terms)"), "{e}");
+}
+
+#[test]
+fn towers_of_powers_and_huge_angle_factors_are_refused() {
+    let e = edit_err(FRAME1, &mass("(((m^32)^32)^32)^32"));
+    assert!(e.message.contains("(degree)"), "{e}");
+    let e = edit_err(FRAME1, &mass("2^2^2^2^2"));
+    assert!(e.message.contains("too large"), "{e}");
+    let e = edit_err(FRAME1, &mass("((((10^32)^32)^32)^32)^32"));
+    assert!(e.message.contains("coefficient_digits"), "{e}");
+    let e = edit_err(
+        "angle = \"theta1\"",
+        "angle = \"theta1 + 0*sin(100000*theta1)\"",
+    );
+    assert!(e.message.contains("(degree)"), "{e}");
+}
+
+#[test]
+fn non_utf8_byte_is_located_at_its_line_and_column() {
+    let good = std::fs::read_to_string(common::GOOD).unwrap();
+    let mut bytes = good.into_bytes();
+    let line3 = bytes
+        .iter()
+        .enumerate()
+        .filter(|(_, b)| **b == b'\n')
+        .nth(1)
+        .unwrap()
+        .0;
+    // Line 3 is `name = "crossed_frames"`; put a Latin-1 e-acute at its 5th character.
+    bytes[line3 + 5] = 0xE9;
+    let e = model::parse_model_bytes(FILE, &bytes).unwrap_err();
+    assert_eq!((e.line, e.column), (3, 5), "{e}");
+    assert!(e.message.contains("0xE9 is not valid UTF-8"), "{e}");
+    assert!(e.help.contains("UTF-8"), "{e}");
+    assert!(!e.help.contains("check the path"), "{e}");
+}
+
+#[test]
+fn bare_cr_and_form_feed_have_a_message() {
+    for (what, ch) in [
+        ("carriage return", "\r"),
+        ("form feed", "\u{c}"),
+        ("NUL", "\0"),
+    ] {
+        let e = edit(
+            "[[parameter]]\nname = \"l\"",
+            &format!("[[parameter]]\nname = \"l\"{ch} # stray"),
+            "",
+        )
+        .unwrap_err();
+        assert!(e.message.contains(what), "{what}: {e}");
+        assert!(!e.help.is_empty(), "{e}");
+        assert_eq!(e.column, 11, "{e}");
+    }
+    // CR LF line endings are fine.
+    let good = std::fs::read_to_string(common::GOOD).unwrap();
+    model::parse_model(FILE, &good.replace('\n', "\r\n")).unwrap_or_else(|e| panic!("{e}"));
+}
+
+#[test]
+fn division_by_zero_help_is_about_the_divisor() {
+    let e = edit_err(FRAME1, &mass("m/(l - l)"));
+    assert!(e.message.contains("division by zero"), "{e}");
+    assert!(e.help.contains("divisor"), "{e}");
+    assert!(!e.help.contains("trigonometric"), "{e}");
+    assert_eq!(e.column, 11, "{e}");
+}
+
+#[test]
+fn thirty_one_contacts_are_refused_at_the_thirty_first() {
+    let extra: String = (0..23)
+        .map(|k| format!("[[contact]]\nname = \"extra{k}\"\nat = \"frame1.hub\"\n"))
+        .collect();
+    let e = edit_err("[[descriptor]]", &format!("{extra}[[descriptor]]"));
+    assert!(
+        e.message
+            .contains("31 contact points, more than the limit of 30"),
+        "{e}"
+    );
+    let good = std::fs::read_to_string(common::GOOD).unwrap();
+    let line = good[..good.find("[[descriptor]]").unwrap()]
+        .matches('\n')
+        .count()
+        + 1;
+    // The 31st contact is the 23rd extra one; its name is on its second line.
+    assert_eq!(e.line, line + 22 * 3 + 1, "{e}");
+}
+
+#[test]
+fn zero_mass_and_negative_inertia_are_located() {
+    let e = edit_err(FRAME1, &mass("0"));
+    assert!(e.message.contains("mass 0 kg"), "{e}");
+    assert_eq!(e.column, 9, "{e}");
+    // Through a parameter's default.
+    let e = edit_err("value = 1.0\nunit = \"kg\"", "value = 0.0\nunit = \"kg\"");
+    assert!(e.message.contains("with m = 0"), "{e}");
+    let e = edit_err(
+        "inertia = \"I\"\nangle = \"theta1\"",
+        "inertia = \"-I\"\nangle = \"theta1\"",
+    );
+    assert!(e.message.contains("inertia"), "{e}");
+    // A point mass (zero inertia) is fine.
+    edit(
+        "inertia = \"I\"\nangle = \"theta1\"",
+        "inertia = \"0\"\nangle = \"theta1\"",
+        "",
+    )
+    .unwrap_or_else(|e| panic!("{e}"));
+}
+
+#[test]
+fn deep_toml_nesting_is_a_located_error() {
+    let deep = format!("{}{}", "[".repeat(10_000), "]".repeat(10_000));
+    let outcome =
+        bounded(move || edit("[cycle]", &format!("junk = {deep}\n[cycle]"), "").map(|_| ()));
+    located(&outcome.unwrap_err().to_string());
+}
+
+#[test]
+fn limits_table_is_checked() {
+    let cases = [
+        ("depth = 5000", "outside 1..=1024"),
+        ("depth = 0", "outside 1..=1024"),
+        ("contacts = 40", "is fixed"),
+        ("dpth = 3", "did you mean `depth`?"),
+    ];
+    for (entry, want) in cases {
+        let e = edit("[cycle]", "[cycle]", &format!("\n[limits]\n{entry}\n")).unwrap_err();
+        located(&e.to_string());
+        assert!(e.to_string().contains(want), "{entry}: {e}");
+    }
+}
+
+#[test]
+fn parameter_range_is_checked_with_its_unit() {
+    let from = "value = 0.3\nunit = \"rad\"";
+    let e = edit_err(from, "value = 2.0\nunit = \"rad\"\nrange = \"[0, pi/2)\"");
+    assert!(
+        e.message
+            .contains("`phi` = 2 rad is outside its range [0, pi/2) rad"),
+        "{e}"
+    );
+    assert_eq!(e.column, 9, "{e}");
+    let e = edit_err(from, "value = 0.3\nunit = \"rad\"\nrange = \"[0, slope)\"");
+    assert!(e.message.contains("unknown symbol `slope`"), "{e}");
+    assert_eq!(e.column, 14, "{e}");
+    let m = edit(
+        from,
+        "value = 0.3\nunit = \"rad\"\nrange = \"[0, pi/2)\"",
+        "",
+    )
+    .unwrap();
+    let phi = m.parameters.iter().find(|p| p.name == "phi").unwrap();
+    let range = phi.range.as_ref().unwrap();
+    assert!(range.contains(0.0) && !range.contains(std::f64::consts::FRAC_PI_2));
+    assert!(range.check("phi", -0.1, "rad").is_err());
+}
