@@ -228,8 +228,19 @@ fn zero_mass_and_negative_inertia_are_located() {
     let e = edit_err(FRAME1, &mass("0"));
     assert!(e.message.contains("mass 0 kg"), "{e}");
     assert_eq!(e.column, 9, "{e}");
-    // Through a parameter's default.
+    // Through a parameter's default: its range says so first, at the value.
     let e = edit_err("value = 1.0\nunit = \"kg\"", "value = 0.0\nunit = \"kg\"");
+    assert!(
+        e.message
+            .contains("`m` = 0 kg is outside its range (0, inf) kg"),
+        "{e}"
+    );
+    assert_eq!((e.line, e.column), (8, 9), "{e}");
+    // Without a range, at the body's mass.
+    let e = edit_err(
+        "value = 1.0\nunit = \"kg\"\nrange = \"(0, inf)\"",
+        "value = 0.0\nunit = \"kg\"",
+    );
     assert!(e.message.contains("with m = 0"), "{e}");
     let e = edit_err(
         "inertia = \"I\"\nangle = \"theta1\"",
@@ -270,7 +281,7 @@ fn limits_table_is_checked() {
 
 #[test]
 fn parameter_range_is_checked_with_its_unit() {
-    let from = "value = 0.3\nunit = \"rad\"";
+    let from = "value = 0.3\nunit = \"rad\"\nrange = \"[0, pi/2)\"";
     let e = edit_err(from, "value = 2.0\nunit = \"rad\"\nrange = \"[0, pi/2)\"");
     assert!(
         e.message

@@ -90,7 +90,7 @@ fn reference_model_loads() {
         panic!("I is derived: {inertia:?}")
     };
     assert_eq!(e.source, "m*r^2");
-    assert_eq!((e.position.line, e.position.column), (26, 9));
+    assert_eq!((e.position.line, e.position.column), (29, 9));
     assert_eq!(inertia.unit, "kg m^2");
     assert_eq!(m.parameters[0].value, ParameterValue::Value(1.0));
 
