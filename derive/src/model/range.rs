@@ -107,9 +107,8 @@ fn end(text: &str, offset: usize, limits: &Limits) -> Result<f64, RangeError> {
 
 /// Reads a range written as `[a, b]`, `(a, b)`, `[a, b)` or `(a, b]`.
 pub(crate) fn parse_range(text: &str, limits: &Limits) -> Result<Range, RangeError> {
-    let t = text.trim_end();
+    let t = text.trim();
     let start = text.len() - text.trim_start().len();
-    let t = &t[start..];
     let min_inclusive = match t.chars().next() {
         Some('[') => true,
         Some('(') => false,
@@ -200,6 +199,8 @@ mod tests {
             ("[0, 1e999]", 4, "exponent"),
             ("[-inf, 0]", 0, "infinite end"),
             ("[0, 1/0]", 6, "division by zero"),
+            ("   ", 3, "does not start"),
+            ("", 0, "does not start"),
         ];
         for &(s, offset, message) in table {
             let Err(e) = parse_range(s, &Limits::default()) else {
