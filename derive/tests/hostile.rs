@@ -303,3 +303,14 @@ fn parameter_range_is_checked_with_its_unit() {
     assert!(range.contains(0.0) && !range.contains(std::f64::consts::FRAC_PI_2));
     assert!(range.check("phi", -0.1, "rad").is_err());
 }
+
+#[test]
+fn toml_error_without_text_gets_a_message() {
+    // Found by fuzzing: the TOML reader reports `doc =` at the end of the file with no text.
+    let good = std::fs::read_to_string(common::GOOD).unwrap();
+    let cut = good.find("doc = ").unwrap() + "doc =".len();
+    let e = model::parse_model(FILE, &good[..cut]).unwrap_err();
+    located(&e.to_string());
+    assert!(e.message.contains("the file ends here"), "{e}");
+    assert_eq!((e.line, e.column), (4, 6), "{e}");
+}

@@ -120,12 +120,21 @@ impl Source<'_> {
         } else {
             "fix the TOML syntax here (see models/crossed_frames.toml for the format)".into()
         };
-        let message = message
+        let mut message = message
             .lines()
             .map(str::trim)
             .filter(|l| !l.is_empty())
             .collect::<Vec<_>>()
             .join("; ");
+        if message.is_empty() {
+            // The TOML reader gives some syntax errors no text: say what is there.
+            message = match self.text.get(offset..).and_then(|t| t.chars().next()) {
+                None => "TOML syntax error: the file ends here, where more is expected (a \
+                         value after `=`, a closing quote or bracket)"
+                    .into(),
+                Some(c) => format!("TOML syntax error: unexpected {c:?} here"),
+            };
+        }
         self.error(offset, message, help)
     }
 }
