@@ -314,3 +314,15 @@ fn toml_error_without_text_gets_a_message() {
     assert!(e.message.contains("the file ends here"), "{e}");
     assert_eq!((e.line, e.column), (4, 6), "{e}");
 }
+
+#[test]
+#[ignore = "the derivation takes 47 s (release): its simplification with the square root of a \
+            non-square rational is slow; found by the property tests, for the engine's owner"]
+fn constant_sqrt_mass_derives_in_bounded_time() {
+    // Found by `mutated_models` (seed 7, scale 50). `sqrt(671/115)` alone takes 3.4 s.
+    let m = edit(FRAME1, &mass("(sqrt(671/115))^11"), "").unwrap_or_else(|e| panic!("{e}"));
+    let outcome = bounded(move || walker_derive::derive_equations(&m).map(|_| ()));
+    if let Err(e) = outcome {
+        located(&e.to_string());
+    }
+}

@@ -5,8 +5,9 @@
 //! `common::bounded`. Fixed seeds, so CI runs the same cases every time; the case counts keep
 //! the whole file within a few seconds. `WALKER_PROPTEST_SCALE=N` runs N times as many cases
 //! (and `WALKER_PROPTEST_SEED=S` other ones) for a longer search, and
-//! `WALKER_PROPTEST_STATS=1` prints how many cases loaded, failed and derived (see
-//! docs/reliability.md).
+//! `WALKER_PROPTEST_STATS=1` prints how many cases loaded, failed and derived, and
+//! `WALKER_PROPTEST_SHRINK=0` reports a failing case at once (shrinking a case that runs into
+//! the time bound takes 10 s a step; see docs/reliability.md).
 
 mod common;
 
@@ -31,7 +32,7 @@ fn config(cases: u32, seed: u64) -> Config {
     let scale = env("WALKER_PROPTEST_SCALE").unwrap_or(1) as u32;
     Config {
         cases: cases.saturating_mul(scale.max(1)),
-        max_shrink_iters: 32,
+        max_shrink_iters: env("WALKER_PROPTEST_SHRINK").unwrap_or(32) as u32,
         rng_seed: RngSeed::Fixed(seed ^ env("WALKER_PROPTEST_SEED").unwrap_or(0)),
         failure_persistence: Some(Box::new(FileFailurePersistence::WithSource("regressions"))),
         ..Config::default()
