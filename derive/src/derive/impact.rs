@@ -100,7 +100,7 @@ pub struct Impact {
 pub struct Skipped {
     /// What was skipped.
     pub step: &'static str,
-    /// The budget it exceeded [term operations] (`derivation_budget` in the model file).
+    /// The budget it exceeded [term operations] (`[limits] derivation_budget` in the model file).
     pub budget: u64,
 }
 
@@ -109,7 +109,7 @@ impl std::fmt::Display for Skipped {
         write!(
             f,
             "{} not derived symbolically: it needs more than the derivation budget of {} term operations \
-             (the generated code solves it numerically at run time; raise `derivation_budget` in the model file to derive it)",
+             (the generated code solves it numerically at run time; raise `[limits] derivation_budget` in the model file to derive it)",
             self.step, self.budget
         )
     }
@@ -337,7 +337,7 @@ pub(crate) fn derive_impact(
             .map_err(|x| subst_err(model, what, x))
     };
     let translational: Vec<usize> = blocks.iter().flat_map(|&(a, _)| [a, a + 1]).collect();
-    let budget = model.derivation_budget;
+    let budget = model.limits.derivation_budget as u64;
     let mut skipped = Vec::new();
     let skip =
         |skipped: &mut Vec<Skipped>, step: &'static str| skipped.push(Skipped { step, budget });

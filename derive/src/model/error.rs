@@ -111,17 +111,30 @@ impl Source<'_> {
             "expressions are quoted strings (`mass = \"m\"`), numbers are bare (`value = 1.0`), \
              and lists use brackets"
                 .into()
+        } else if first.contains("recursion limit") {
+            "arrays and inline tables nest too deep here: a model file needs at most two levels \
+             (`points = { hub = [\"0\", \"0\"] }`)"
+                .into()
         } else if first.starts_with("invalid length") {
             "write the expected number of elements, e.g. `hub = [\"0\", \"0\"]` for a point".into()
         } else {
             "fix the TOML syntax here (see models/crossed_frames.toml for the format)".into()
         };
-        let message = message
+        let mut message = message
             .lines()
             .map(str::trim)
             .filter(|l| !l.is_empty())
             .collect::<Vec<_>>()
             .join("; ");
+        if message.is_empty() {
+            // The TOML reader gives some syntax errors no text: say what is there.
+            message = match self.text.get(offset..).and_then(|t| t.chars().next()) {
+                None => "TOML syntax error: the file ends here, where more is expected (a \
+                         value after `=`, a closing quote or bracket)"
+                    .into(),
+                Some(c) => format!("TOML syntax error: unexpected {c:?} here"),
+            };
+        }
         self.error(offset, message, help)
     }
 }
