@@ -1,13 +1,12 @@
 //! Regenerates the dynamics of every model in ../models at build time.
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 fn main() {
-    let models = Path::new(env!("CARGO_MANIFEST_DIR")).join("../models");
-    let out = PathBuf::from(std::env::var("OUT_DIR").expect("cargo sets OUT_DIR"));
-    println!("cargo:rerun-if-changed={}", models.display());
-    let files = walker_derive::generate_dir(&models, &out)
+    // Read at run time, so a checkout moved to another folder still sees its own models/.
+    let dir = std::env::var("CARGO_MANIFEST_DIR").expect("cargo sets CARGO_MANIFEST_DIR");
+    walker_derive::Builder::new()
+        .model_dir(PathBuf::from(dir).join("../models"))
+        .runtime_crate("::walker_sim")
+        .generate()
         .unwrap_or_else(|e| panic!("\n\nmodel generation failed:\n{e}\n\n"));
-    for f in files {
-        println!("cargo:rerun-if-changed={}", f.display());
-    }
 }

@@ -1,4 +1,5 @@
-//! The one outer function that reads `models/` and writes generated files (I/O at the edge).
+//! The one outer stage that reads model files and writes generated files (I/O at the edge):
+//! [`Builder`] for build scripts, [`generate_dir`] for a folder.
 
 use crate::{derive, emit, model};
 use std::path::{Path, PathBuf};
@@ -18,6 +19,9 @@ pub enum GenerateError {
     /// A model's equations could not be derived.
     #[error("{0}")]
     Derive(#[from] derive::DeriveError),
+    /// Two model files have the same name (file stem).
+    #[error("{path}: a model named `{name}` was already generated; model names must be unique")]
+    Duplicate { name: String, path: PathBuf },
     /// The emitter produced tokens that are not a Rust file (a bug in the emitter).
     #[error("{model}: generated code does not parse: {message}")]
     Emit { model: String, message: String },
@@ -43,70 +47,181 @@ pub fn model_files(dir: &Path) -> Result<Vec<PathBuf>, GenerateError> {
 
 /// Loads, derives and emits one model file: the formatted module source.
 pub fn generate_model(path: &Path) -> Result<(String, String), GenerateError> {
-    let (name, src, _, _) = generate(path)?;
+    let (name, src, _, _) = generate(path, emit::RUNTIME_CRATE)?;
     Ok((name, src))
 }
 
 /// Name, module source, whether the model has an impact map (and so a `Walker` impl), and the
 /// file's content hash.
-fn generate(path: &Path) -> Result<(String, String, bool, u64), GenerateError> {
+fn generate(path: &Path, runtime: &str) -> Result<(String, String, bool, u64), GenerateError> {
     let m = model::load(path)?;
     let eq = derive::derive(&m)?;
-    let src = emit::emit(&eq).map_err(|e| GenerateError::Emit {
+    let src = emit::emit_with(&eq, runtime).map_err(|e| GenerateError::Emit {
         model: m.name.clone(),
         message: e.to_string(),
     })?;
     Ok((m.name, src, eq.impact.is_some(), m.source_hash))
 }
 
-/// Generates `OUT/NAME.rs` for every model in `models` and `OUT/models.rs` including them all.
-/// Files are written only when their content changes. Returns the model files read.
+/// Generates `OUT/NAME.rs` for every model in `models` and `OUT/models.rs` including them all,
+/// naming the runtime `::walker_sim`, without printing to cargo. Returns the model files read.
 pub fn generate_dir(models: &Path, out: &Path) -> Result<Vec<PathBuf>, GenerateError> {
-    let files = model_files(models)?;
-    let mut index = String::from("// @generated from models/*.toml: do not edit\n");
-    let mut names: Vec<String> = Vec::new();
-    let mut hashes: Vec<u64> = Vec::new();
-    for f in &files {
-        let (name, src, walks, hash) = generate(f)?;
-        write_if_changed(&out.join(format!("{name}.rs")), &src)?;
-        index.push_str(&format!(
-            "include!(concat!(env!(\"OUT_DIR\"), \"/{name}.rs\"));\n"
-        ));
-        // Only a model with an impact map is a walker the simulator can run.
-        if walks {
-            names.push(name);
-            hashes.push(hash);
+    Ok(Builder::new()
+        .model_dir(models)
+        .out_dir(out)
+        .cargo_metadata(false)
+        .generate()?
+        .files)
+}
+
+/// Generates walker modules from model files in a build script, as prost-build does for protos.
+///
+/// ```no_run
+/// // build.rs, inside `fn main`:
+/// let dir = std::env::var("CARGO_MANIFEST_DIR").expect("cargo sets CARGO_MANIFEST_DIR");
+/// walker_derive::Builder::new()
+///     .model_dir(std::path::Path::new(&dir).join("models"))
+///     .generate()
+///     .unwrap_or_else(|e| panic!("model generation failed:\n{e}"));
+/// // src/lib.rs: include!(concat!(env!("OUT_DIR"), "/models.rs"));
+/// ```
+///
+/// `OUT/models.rs` declares one module per model (`pub mod NAME`) and
+/// `pub static MODELS: &[&dyn Walker]`, the model-file defaults of every model with an impact map,
+/// which is what `walker_sim::cli::main` and the simulator take. Files are written only when
+/// their content changes.
+#[derive(Clone, Debug)]
+pub struct Builder {
+    dirs: Vec<PathBuf>,
+    files: Vec<PathBuf>,
+    out_dir: Option<PathBuf>,
+    runtime: String,
+    cargo: bool,
+}
+
+/// What [`Builder::generate`] read and wrote.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Generated {
+    /// The model files read, in order.
+    pub files: Vec<PathBuf>,
+    /// Names of the models in `MODELS` (those with an impact map).
+    pub walkers: Vec<String>,
+    /// The index file to `include!` (`OUT/models.rs`).
+    pub index: PathBuf,
+}
+
+impl Default for Builder {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl Builder {
+    /// No models yet; output to `$OUT_DIR`; runtime `::walker_sim`; prints
+    /// `cargo:rerun-if-changed` lines.
+    pub fn new() -> Self {
+        Self {
+            dirs: Vec::new(),
+            files: Vec::new(),
+            out_dir: None,
+            runtime: emit::RUNTIME_CRATE.to_string(),
+            cargo: true,
         }
     }
-    // The registry: model names, and a macro calling a generic function with a model's type.
-    let quoted: Vec<String> = names.iter().map(|n| format!("{n:?}")).collect();
-    index.push_str(&format!(
-        "/// Every generated walker (model with an impact map), by name.\npub const MODELS: [&str; {}] = [{}];\n",
-        names.len(),
-        quoted.join(", ")
-    ));
-    let pairs: Vec<String> = names
-        .iter()
-        .zip(&hashes)
-        .map(|(n, h)| format!("({n:?}, {h}u64)"))
-        .collect();
-    index.push_str(&format!(
-        "/// Content hash of each walker's model file as it was when this code was generated.\npub const MODEL_HASHES: [(&str, u64); {}] = [{}];\n",
-        names.len(),
-        pairs.join(", ")
-    ));
-    let arms: String = names
-        .iter()
-        .map(|n| format!("{n:?} => Some($f::<$crate::{n}::Model>($($arg),*)),\n"))
-        .collect();
-    index.push_str(&format!(
-        "/// `dispatch!(name, f(args))` calls `f::<M>(args)` with the model type called `name`;\n\
-         /// `None` if no model has that name.\n\
-         #[macro_export]\nmacro_rules! dispatch {{\n($name:expr, $f:ident($($arg:expr),*)) => {{\n\
-         match $name {{\n{arms}_ => None,\n}}\n}};\n}}\n"
-    ));
-    write_if_changed(&out.join("models.rs"), &index)?;
-    Ok(files)
+
+    /// Every `*.toml` in `dir` (sorted by name) is a model.
+    pub fn model_dir(mut self, dir: impl AsRef<Path>) -> Self {
+        self.dirs.push(dir.as_ref().to_path_buf());
+        self
+    }
+
+    /// One model file.
+    pub fn model(mut self, file: impl AsRef<Path>) -> Self {
+        self.files.push(file.as_ref().to_path_buf());
+        self
+    }
+
+    /// Where the generated files go (default: the `OUT_DIR` cargo gives a build script).
+    pub fn out_dir(mut self, dir: impl AsRef<Path>) -> Self {
+        self.out_dir = Some(dir.as_ref().to_path_buf());
+        self
+    }
+
+    /// The path generated code uses for the runtime crate (default `::walker_sim`).
+    pub fn runtime_crate(mut self, path: &str) -> Self {
+        self.runtime = path.to_string();
+        self
+    }
+
+    /// Whether to print `cargo:rerun-if-changed` for every model file and folder (default on).
+    pub fn cargo_metadata(mut self, on: bool) -> Self {
+        self.cargo = on;
+        self
+    }
+
+    /// Derives every model and writes `OUT/NAME.rs` and `OUT/models.rs`.
+    pub fn generate(&self) -> Result<Generated, GenerateError> {
+        let out = match &self.out_dir {
+            Some(d) => d.clone(),
+            None => std::env::var_os("OUT_DIR")
+                .map(PathBuf::from)
+                .ok_or_else(|| GenerateError::Io {
+                    path: PathBuf::from("$OUT_DIR"),
+                    source: std::io::Error::new(
+                        std::io::ErrorKind::NotFound,
+                        "not set: call out_dir(..) outside a build script",
+                    ),
+                })?,
+        };
+        let mut files = Vec::new();
+        for d in &self.dirs {
+            if self.cargo {
+                // A new file in the folder reruns the build script too.
+                println!("cargo:rerun-if-changed={}", d.display());
+            }
+            files.extend(model_files(d)?);
+        }
+        files.extend(self.files.iter().cloned());
+        if self.cargo {
+            for f in &files {
+                println!("cargo:rerun-if-changed={}", f.display());
+            }
+        }
+        let mut index = String::from("// @generated from walker model files: do not edit\n");
+        let mut walkers: Vec<String> = Vec::new();
+        let mut names: Vec<String> = Vec::new();
+        for f in &files {
+            let (name, src, walks, _) = generate(f, &self.runtime)?;
+            if names.contains(&name) {
+                return Err(GenerateError::Duplicate {
+                    name,
+                    path: f.clone(),
+                });
+            }
+            write_if_changed(&out.join(format!("{name}.rs")), &src)?;
+            names.push(name.clone());
+            // Relative to this index file, wherever the output folder is.
+            index.push_str(&format!("include!(\"{name}.rs\");\n"));
+            // Only a model with an impact map is a walker the simulator can run.
+            if walks {
+                walkers.push(name);
+            }
+        }
+        let entries: Vec<String> = walkers.iter().map(|n| format!("&{n}::DEFAULT")).collect();
+        index.push_str(&format!(
+            "/// Every generated walker (model with an impact map) with its model file's parameters.\n\
+             pub static MODELS: &[&dyn {}::model::Walker] = &[{}];\n",
+            self.runtime,
+            entries.join(", ")
+        ));
+        let index_path = out.join("models.rs");
+        write_if_changed(&index_path, &index)?;
+        Ok(Generated {
+            files,
+            walkers,
+            index: index_path,
+        })
+    }
 }
 
 fn write_if_changed(path: &Path, content: &str) -> Result<(), GenerateError> {

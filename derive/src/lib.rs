@@ -1,6 +1,6 @@
 //! walker-derive: reads a walker model file and derives its dynamics symbolically, then emits Rust.
 //!
-//! Pure stages, I/O only in [`generate_dir`]:
+//! Pure stages, I/O only in [`Builder`] (and [`generate_dir`]):
 //! `model::parse_model(&str) -> Model`, `derive::derive(&Model) -> Equations`,
 //! `emit::emit(&Equations) -> String`.
 
@@ -11,4 +11,4 @@ mod generate;
 pub mod model;
 
 pub use derive::{derive as derive_equations, DeriveError, Equations};
-pub use generate::{generate_dir, generate_model, model_files, GenerateError};
+pub use generate::{generate_dir, generate_model, model_files, Builder, GenerateError, Generated};

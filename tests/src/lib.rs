@@ -75,6 +75,11 @@ pub fn solve(mut a: Vec<Vec<f64>>, mut b: Vec<f64>) -> Option<Vec<f64>> {
     Some(x)
 }
 
+/// A simulator state from its components (panics beyond `walker_sim::model::MAX_STATE`).
+pub fn state(v: &[f64]) -> walker_sim::model::State {
+    walker_sim::model::State::from_slice(v).expect("a state within MAX_STATE")
+}
+
 /// Path of a model file in the workspace's `models/`.
 pub fn model_file(name: &str) -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))

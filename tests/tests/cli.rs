@@ -4,7 +4,10 @@
 use walker_sim::cli::{run, CliError};
 
 fn walker(args: &[&str]) -> Result<String, CliError> {
-    run(std::iter::once("walker").chain(args.iter().copied()))
+    run(
+        walker_generated::MODELS,
+        std::iter::once("walker").chain(args.iter().copied()),
+    )
 }
 
 #[test]

@@ -2,25 +2,24 @@
 
 use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, FRAC_PI_8};
 use walker_generated::crossed_frames as cf;
-use walker_generated::{ParamInfo, SetError, Walker};
 use walker_sim::analysis::{self, CycleError, CycleOptions};
 use walker_sim::hybrid::{self, Options, Outcome};
+use walker_sim::model::{ParamInfo, SetError, State, Walker};
+use walker_tests::state;
 
-/// A rimless wheel with eight spokes and all its mass m at the hub, written by hand.
+/// A rimless wheel with eight spokes and all its mass m at the hub, written by hand: its
+/// parameters are the model value.
 ///
 /// It tests the engine alone; `models/rimless_wheel.toml` is the same wheel derived from a file.
-#[derive(Clone, Copy, Debug, Default)]
-struct Rimless;
-
 #[derive(Clone, Copy, Debug, PartialEq)]
-struct RwParams {
+struct Rimless {
     m: f64,
     l: f64,
     g: f64,
     phi: f64,
 }
 
-impl Default for RwParams {
+impl Default for Rimless {
     fn default() -> Self {
         Self {
             m: 1.0,
@@ -33,62 +32,79 @@ impl Default for RwParams {
 
 const RW_ALPHA: f64 = FRAC_PI_8;
 
+impl Rimless {
+    fn post(&self, x: &[f64]) -> [f64; 2] {
+        [x[0] - FRAC_PI_4, (2.0 * RW_ALPHA).cos() * x[1]]
+    }
+}
+
 impl Walker for Rimless {
-    const NAME: &'static str = "rimless_wheel";
-    const DOF: usize = 1;
-    const IGNORE_SCUFFING: bool = false;
-    const MODEL_HASH: u64 = 0;
-    fn energy_loss(_p: &RwParams, _d: &[f64], _nu: f64) -> Option<f64> {
+    fn name(&self) -> &'static str {
+        "rimless_wheel"
+    }
+    fn dof(&self) -> usize {
+        1
+    }
+    fn ignore_scuffing(&self) -> bool {
+        false
+    }
+    fn model_hash(&self) -> u64 {
+        0
+    }
+    fn energy_loss(&self, _d: &[f64], _nu: f64) -> Option<f64> {
         None
     }
-    fn posture(_p: &RwParams, d: &[f64], out: &mut [f64]) {
+    fn posture(&self, d: &[f64], out: &mut [f64]) {
         out[0] = d[0];
     }
-    type State = [f64; 2];
-    type Params = RwParams;
-    fn parameters() -> &'static [ParamInfo] {
+    fn parameters(&self) -> &'static [ParamInfo] {
         &[]
     }
-    fn state_names() -> &'static [&'static str] {
+    fn state_names(&self) -> &'static [&'static str] {
         &["theta", "theta_dot"]
     }
-    fn contact_names() -> &'static [&'static str] {
+    fn contact_names(&self) -> &'static [&'static str] {
         &[
             "tip0", "tip1", "tip2", "tip3", "tip4", "tip5", "tip6", "tip7",
         ]
     }
-    fn descriptor_names() -> &'static [&'static str] {
+    fn descriptor_names(&self) -> &'static [&'static str] {
         &["alpha"]
     }
-    fn strike() -> usize {
+    fn strike(&self) -> usize {
         7
     }
-    fn get(p: &RwParams, name: &str) -> Option<f64> {
+    fn get(&self, name: &str) -> Option<f64> {
         match name {
-            "phi" => Some(p.phi),
+            "phi" => Some(self.phi),
             _ => None,
         }
     }
-    fn set(p: &mut RwParams, name: &str, v: f64) -> Result<(), SetError> {
+    fn set(&mut self, name: &str, v: f64) -> Result<(), SetError> {
         match name {
             "phi" => {
-                p.phi = v;
+                self.phi = v;
                 Ok(())
             }
             _ => Err(SetError::Unknown(name.into())),
         }
     }
-    fn flow(p: &RwParams, x: &[f64; 2], dx: &mut [f64; 2]) {
-        dx[0] = x[1];
-        dx[1] = p.g / p.l * (x[0] + p.phi).sin();
+    fn boxed(&self) -> Box<dyn Walker> {
+        Box::new(*self)
     }
-    fn energy(p: &RwParams, x: &[f64; 2]) -> [f64; 2] {
+    fn flow(&self, x: &[f64], dx: &mut [f64]) {
+        dx[0] = x[1];
+        dx[1] = self.g / self.l * (x[0] + self.phi).sin();
+    }
+    fn energy(&self, x: &[f64]) -> [f64; 2] {
+        let p = self;
         [
             0.5 * p.m * p.l * p.l * x[1] * x[1],
             p.m * p.g * p.l * (x[0] + p.phi).cos(),
         ]
     }
-    fn contact_positions(p: &RwParams, x: &[f64; 2], out: &mut [[f64; 2]]) {
+    fn contact_positions(&self, x: &[f64], out: &mut [[f64; 2]]) {
+        let p = self;
         let (hx, hz) = (p.l * x[0].sin(), p.l * x[0].cos());
         for (k, o) in out.iter_mut().enumerate() {
             let psi = x[0] + k as f64 * FRAC_PI_4;
@@ -96,23 +112,25 @@ impl Walker for Rimless {
         }
         out[0] = [0.0, 0.0];
     }
-    fn descriptors(_p: &RwParams, x: &[f64; 2], out: &mut [f64]) {
+    fn descriptors(&self, x: &[f64], out: &mut [f64]) {
         out[0] = x[0];
     }
-    fn impact(_p: &RwParams, x: &[f64; 2]) -> [f64; 2] {
-        [x[0] - FRAC_PI_4, (2.0 * RW_ALPHA).cos() * x[1]]
+    fn impact(&self, x: &[f64], out: &mut [f64]) {
+        out.copy_from_slice(&self.post(x));
     }
-    fn impact_numeric(p: &RwParams, x: &[f64; 2]) -> Option<[f64; 2]> {
-        Some(Self::impact(p, x))
+    fn impact_numeric(&self, x: &[f64], out: &mut [f64]) -> bool {
+        self.impact(x, out);
+        true
     }
-    fn ground_impulse(p: &RwParams, x: &[f64; 2]) -> [f64; 2] {
+    fn ground_impulse(&self, x: &[f64]) -> [f64; 2] {
         // m (v+ - v-) of the hub; v = l theta' (cos theta, -sin theta).
-        let post = Self::impact(p, x);
-        let v = |s: &[f64; 2]| [p.l * s[1] * s[0].cos(), -p.l * s[1] * s[0].sin()];
+        let p = self;
+        let post = self.post(x);
+        let v = |s: &[f64]| [p.l * s[1] * s[0].cos(), -p.l * s[1] * s[0].sin()];
         let (a, b) = (v(x), v(&post));
         [p.m * (b[0] - a[0]), p.m * (b[1] - a[1])]
     }
-    fn guess() -> Option<[f64; 2]> {
+    fn guess(&self) -> Option<&'static [f64]> {
         None
     }
 }
@@ -127,26 +145,19 @@ fn tight() -> Options {
 
 /// Coleman, Chatterjee & Ruina 1997 / Asano & Luo 2009 (../shared/references.md, eq. 17):
 /// K*- = dE / (1 - eps), eps = cos^2(2 alpha), dE = 2 m g l sin(alpha) sin(phi); multiplier eps.
-fn assert_rimless_closed_form<W: Walker>(
-    p: &W::Params,
-    start: &W::State,
-    m: f64,
-    g: f64,
-    l: f64,
-    phi: f64,
-) {
+fn assert_rimless_closed_form(p: &dyn Walker, start: &State, m: f64, g: f64, l: f64, phi: f64) {
     let opts = CycleOptions {
         sim: tight(),
         fd_step: 1e-5,
         tol: 1e-12,
         ..CycleOptions::default()
     };
-    let c = analysis::find_cycle::<W>(p, start, &opts).expect("a cycle");
-    let pre = match hybrid::step::<W>(p, &c.section, &opts.sim) {
+    let c = analysis::find_cycle(p, start, &opts).expect("a cycle");
+    let pre = match hybrid::step(p, &c.section, &opts.sim) {
         hybrid::StepOutcome::Strike { pre, .. } => pre,
         o => panic!("{o:?}"),
     };
-    let k_pre = W::energy(p, &pre)[0];
+    let k_pre = p.energy(&pre)[0];
     let eps = (2.0 * RW_ALPHA).cos().powi(2);
     let de = 2.0 * m * g * l * RW_ALPHA.sin() * phi.sin();
     let k_star = de / (1.0 - eps);
@@ -172,24 +183,24 @@ fn assert_rimless_closed_form<W: Walker>(
 /// The closed form with a rimless wheel written by hand here: tests the engine alone.
 #[test]
 fn rimless_wheel_fixed_point_matches_closed_form() {
-    let p = RwParams::default();
-    assert_rimless_closed_form::<Rimless>(&p, &[-RW_ALPHA, 1.5], p.m, p.g, p.l, p.phi);
+    let p = Rimless::default();
+    assert_rimless_closed_form(&p, &state(&[-RW_ALPHA, 1.5]), p.m, p.g, p.l, p.phi);
 }
 
 /// The same closed form for the rimless wheel of `models/rimless_wheel.toml`: its dynamics and
 /// impact map come out of the derivation, not from code written here.
 #[test]
 fn rimless_wheel_model_file_matches_closed_form() {
-    use walker_generated::rimless_wheel::{Model as Wheel, Params as WheelParams};
+    use walker_generated::rimless_wheel::Params as WheelParams;
     let p = WheelParams::default();
-    assert_rimless_closed_form::<Wheel>(&p, &[-RW_ALPHA, 1.5], p.m, p.g, p.l, p.phi);
+    assert_rimless_closed_form(&p, &state(&[-RW_ALPHA, 1.5]), p.m, p.g, p.l, p.phi);
 }
 
 /// First strike time against a quadrature of the energy integral,
 /// t = int_{theta0}^{alpha} dtheta / sqrt(w0^2 + 2 g/l (cos(theta0 + phi) - cos(theta + phi))).
 #[test]
 fn rimless_wheel_strike_time_matches_quadrature() {
-    let p = RwParams::default();
+    let p = Rimless::default();
     let (th0, w0) = (-RW_ALPHA, 1.2);
     let f = |th: f64| {
         1.0 / (w0 * w0 + 2.0 * p.g / p.l * ((th0 + p.phi).cos() - (th + p.phi).cos())).sqrt()
@@ -201,7 +212,7 @@ fn rimless_wheel_strike_time_matches_quadrature() {
         s += f(th0 + i as f64 * h) * if i % 2 == 1 { 4.0 } else { 2.0 };
     }
     let t_quad = s * h / 3.0;
-    match hybrid::step::<Rimless>(&p, &[th0, w0], &tight()) {
+    match hybrid::step(&p, &state(&[th0, w0]), &tight()) {
         hybrid::StepOutcome::Strike { t, pre, .. } => {
             println!("strike at {t:.15} s, quadrature {t_quad:.15} s");
             assert!((t - t_quad).abs() < 1e-10, "{t} vs {t_quad}");
@@ -215,9 +226,9 @@ fn rimless_wheel_strike_time_matches_quadrature() {
 #[test]
 fn crossed_frames_energy_conserved_without_damping() {
     let mut p = cf::Params::default();
-    cf::Model::set(&mut p, "eta", 0.0).unwrap();
-    let x0 = [-0.3, 0.3 - FRAC_PI_2, 1.5, 1.8];
-    let sim = hybrid::simulate::<cf::Model>(&p, &x0, 1, &Options::default(), true);
+    Walker::set(&mut p, "eta", 0.0).unwrap();
+    let x0 = state(&[-0.3, 0.3 - FRAC_PI_2, 1.5, 1.8]);
+    let sim = hybrid::simulate(&p, &x0, 1, &Options::default(), true);
     let traj = sim.trajectory.unwrap();
     assert!(traj.len() > 10);
     let e0 = traj[0].2;
@@ -237,9 +248,9 @@ fn crossed_frames_energy_conserved_without_damping() {
 #[test]
 fn identical_runs_are_bitwise_equal() {
     let p = cf::Params::default();
-    let x0 = [-0.4, 0.4 - FRAC_PI_2, 2.0, 2.4];
-    let a = hybrid::simulate::<cf::Model>(&p, &x0, 12, &Options::default(), false);
-    let b = hybrid::simulate::<cf::Model>(&p, &x0, 12, &Options::default(), false);
+    let x0 = state(&[-0.4, 0.4 - FRAC_PI_2, 2.0, 2.4]);
+    let a = hybrid::simulate(&p, &x0, 12, &Options::default(), false);
+    let b = hybrid::simulate(&p, &x0, 12, &Options::default(), false);
     assert!(!a.steps.is_empty());
     assert_eq!(a.outcome, b.outcome);
     assert_eq!(a.steps.len(), b.steps.len());
@@ -257,8 +268,8 @@ fn identical_runs_are_bitwise_equal() {
 #[test]
 fn rear_spoke_run_over_is_reported() {
     let p = cf::Params::default();
-    let x0 = [-0.2, 0.2 - FRAC_PI_2, 0.5, 0.4];
-    let sim = hybrid::simulate::<cf::Model>(&p, &x0, 5, &Options::default(), false);
+    let x0 = state(&[-0.2, 0.2 - FRAC_PI_2, 0.5, 0.4]);
+    let sim = hybrid::simulate(&p, &x0, 5, &Options::default(), false);
     println!("{:?}", sim.outcome);
     match sim.outcome {
         Outcome::ContactViolation { step, contact, t } => {
@@ -285,8 +296,9 @@ fn symbolic_impact_matches_numeric() {
     for _ in 0..200 {
         let a = 0.05 + 0.7 * rnd();
         let x = [a, -a, 4.0 * rnd() - 1.0, 4.0 * rnd() - 1.0];
-        let s = cf::Model::impact(&p, &x);
-        let n = cf::Model::impact_numeric(&p, &x).expect("non-singular");
+        let (mut s, mut n) = ([0.0; 4], [0.0; 4]);
+        Walker::impact(&p, &x, &mut s);
+        assert!(Walker::impact_numeric(&p, &x, &mut n), "non-singular");
         for (u, v) in s.iter().zip(&n) {
             worst = worst.max((u - v).abs() / u.abs().max(1.0));
         }
@@ -300,8 +312,8 @@ fn symbolic_impact_matches_numeric() {
 #[test]
 fn crossed_frames_cycle_at_defaults() {
     let p = cf::Params::default();
-    let guess = [-0.4, 0.4 - FRAC_PI_2, 2.0, 2.4];
-    let r = analysis::search_cycle::<cf::Model>(&p, &guess, &CycleOptions::default());
+    let guess = state(&[-0.4, 0.4 - FRAC_PI_2, 2.0, 2.4]);
+    let r = analysis::search_cycle(&p, &guess, &CycleOptions::default());
     println!("{r:?}");
     let c = match r {
         Ok(c) => c,
@@ -312,7 +324,7 @@ fn crossed_frames_cycle_at_defaults() {
     };
     assert!(c.residual < 1e-10, "{}", c.residual);
     // The fixed point is a real step: the walker takes it and comes back.
-    let sim = hybrid::simulate::<cf::Model>(&p, &c.section, 1, &Options::default(), false);
+    let sim = hybrid::simulate(&p, &c.section, 1, &Options::default(), false);
     assert_eq!(sim.outcome, Outcome::Walking);
     let back = sim.steps[0].post;
     for (u, v) in back.iter().zip(&c.section) {
@@ -330,11 +342,11 @@ fn crossed_frames_cycle_at_defaults() {
 /// about 0.735 s and half inter-leg angle about 0.271 rad, so to the last digit given.
 #[test]
 fn compass_gait_cycle_matches_goswami_1996() {
-    use walker_generated::compass_gait::{Model as Compass, Params as CompassParams};
+    use walker_generated::compass_gait::Params as CompassParams;
     let p = CompassParams::default();
     let opts = CycleOptions::default();
-    let start = analysis::posture_start::<Compass>(&p, &opts.sim).expect("a walking start");
-    let c = analysis::find_cycle::<Compass>(&p, &start, &opts).expect("a cycle");
+    let start = analysis::posture_start(&p, &opts.sim).expect("a walking start");
+    let c = analysis::find_cycle(&p, &start, &opts).expect("a cycle");
     assert!(c.residual < 1e-10, "residual {}", c.residual);
     assert!(
         (c.step_period - 0.735).abs() <= 1e-3,

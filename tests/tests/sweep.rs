@@ -2,7 +2,7 @@
 //! of `walker reproduce --quick`.
 
 use std::path::PathBuf;
-use walker_generated::crossed_frames::Model;
+use walker_generated::crossed_frames::DEFAULT as CF;
 use walker_sim::reproduce::{self, ReproduceOptions};
 use walker_sim::sweep::{self, Curve, Grid, SweepOptions, SweepPoint};
 
@@ -45,8 +45,15 @@ fn same_point(a: &SweepPoint, b: &SweepPoint) -> bool {
 
 #[test]
 fn short_sweep_points_are_cycles_or_typed_failures() {
-    let rs = sweep::run_curves::<Model>(&[r_curve(4)], &SweepOptions::default(), None, true, "t")
-        .unwrap();
+    let rs = sweep::run_curves(
+        &CF,
+        &[r_curve(4)],
+        &SweepOptions::default(),
+        None,
+        true,
+        "t",
+    )
+    .unwrap();
     let r = &rs[0];
     assert_eq!(r.points.len(), 4);
     assert_eq!(r.computed, 4);
@@ -69,18 +76,30 @@ fn interrupted_sweep_resumes_without_recomputing() {
     let file = sweep::points_path(&dir, "r");
     let curve = r_curve(3);
     let opts = SweepOptions::default();
-    let fresh =
-        sweep::run_curves::<Model>(std::slice::from_ref(&curve), &opts, Some(&file), true, "t")
-            .unwrap();
+    let fresh = sweep::run_curves(
+        &CF,
+        std::slice::from_ref(&curve),
+        &opts,
+        Some(&file),
+        true,
+        "t",
+    )
+    .unwrap();
     assert_eq!(fresh[0].computed, 3);
     let text = std::fs::read_to_string(&file).unwrap();
     assert_eq!(text.lines().count(), 3);
     let first = text.lines().next().unwrap().to_string();
     // Interrupt: keep only the first finished point.
     std::fs::write(&file, format!("{first}\n")).unwrap();
-    let again =
-        sweep::run_curves::<Model>(std::slice::from_ref(&curve), &opts, Some(&file), true, "t")
-            .unwrap();
+    let again = sweep::run_curves(
+        &CF,
+        std::slice::from_ref(&curve),
+        &opts,
+        Some(&file),
+        true,
+        "t",
+    )
+    .unwrap();
     assert_eq!(again[0].reused, 1, "the first point is taken from the file");
     assert_eq!(again[0].computed, 2);
     let text2 = std::fs::read_to_string(&file).unwrap();
@@ -94,14 +113,14 @@ fn interrupted_sweep_resumes_without_recomputing() {
         assert!(same_point(a, b), "{a:?}\n{b:?}");
     }
     // A third run reuses everything.
-    let third = sweep::run_curves::<Model>(&[curve], &opts, Some(&file), true, "t").unwrap();
+    let third = sweep::run_curves(&CF, &[curve], &opts, Some(&file), true, "t").unwrap();
     assert_eq!((third[0].reused, third[0].computed), (3, 0));
     // A different grid does not reuse these points.
     let other = Curve {
         grid: Grid::new(0.2, 0.4, 2).unwrap(),
         ..r_curve(2)
     };
-    let o = sweep::run_curves::<Model>(&[other], &opts, Some(&file), true, "t").unwrap();
+    let o = sweep::run_curves(&CF, &[other], &opts, Some(&file), true, "t").unwrap();
     assert_eq!(o[0].reused, 0);
     let _ = std::fs::remove_dir_all(&dir);
 }
@@ -143,7 +162,7 @@ fn bad_grids_are_errors() {
         param: "zz".into(),
         ..r_curve(2)
     };
-    assert!(sweep::run_curves::<Model>(&[bad], &SweepOptions::default(), None, true, "t").is_err());
+    assert!(sweep::run_curves(&CF, &[bad], &SweepOptions::default(), None, true, "t").is_err());
 }
 
 #[test]
@@ -164,7 +183,7 @@ fn reproduce_quick_writes_every_figure_and_the_report() {
         quick: true,
         quiet: true,
     };
-    let report = reproduce::reproduce(&dir, &o).unwrap();
+    let report = reproduce::reproduce(&CF, &dir, &o).unwrap();
     for name in [
         "fig6_phi030",
         "fig6_phi050",
@@ -206,7 +225,7 @@ fn fig9_heatmap_at_a_given_alpha() {
         quick: true,
         quiet: true,
     };
-    let s = reproduce::fig9(&dir, &o, Some(0.3)).unwrap();
+    let s = reproduce::fig9(&CF, &dir, &o, Some(0.3)).unwrap();
     let c2 = (0.6f64).cos().powi(2);
     assert!(s.contains(&format!("{c2:.6}")), "{s}");
     let json: serde_json::Value =
@@ -236,7 +255,8 @@ fn rerun_reuses_every_point_of_an_uneven_grid() {
     };
     let path = sweep::points_path(&dir, "reuse");
     let run = || {
-        sweep::run_curves::<walker_generated::crossed_frames::Model>(
+        sweep::run_curves(
+            &walker_generated::crossed_frames::DEFAULT,
             std::slice::from_ref(&curve),
             &SweepOptions::default(),
             Some(&path),
@@ -269,7 +289,8 @@ fn compass_gait_period_doubling_is_detected() {
         settings: vec![],
     };
     let bar = sweep::progress_bar(9, true, "test");
-    let r = sweep::run_curve::<walker_generated::compass_gait::Model>(
+    let r = sweep::run_curve(
+        &walker_generated::compass_gait::DEFAULT,
         &curve,
         &SweepOptions::default(),
         None,

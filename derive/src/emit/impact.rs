@@ -27,7 +27,7 @@ fn vector(body: Body, v: &[Expr], with_state: bool) -> TokenStream {
     })
 }
 
-pub(crate) fn items(eq: &Equations, body: Body) -> TokenStream {
+pub(crate) fn items(eq: &Equations, body: Body, rt: &TokenStream) -> TokenStream {
     let Some(imp) = &eq.impact else {
         return quote! {
             /// This model has no impact.
@@ -104,56 +104,75 @@ pub(crate) fn items(eq: &Equations, body: Body) -> TokenStream {
                     .map(|(_, v)| *v)
                     .unwrap_or(0.0)
             });
-            quote! { Some([#(#vals),*]) }
+            quote! { Some(&[#(#vals),*]) }
         }
         None => quote! { None },
     };
     let energy_loss_impl = if imp.energy_loss.is_some() {
-        quote! {
-            let mut dd = [0.0; #nd];
-            dd.copy_from_slice(d);
-            Some(energy_loss(p, &dd, nu))
-        }
+        quote! { Some(energy_loss(self, &__array(d, 0.0), nu)) }
     } else {
         quote! { None }
     };
+    let too_many = format!(
+        "model `{}` has more coordinates than the simulator's MAX_DOF",
+        eq.name
+    );
+    // The runtime passes slices; the generated functions take arrays. Copying in (missing entries
+    // NaN) and out (extra entries untouched) keeps a wrong length from panicking.
     let walker = quote! {
-        /// This model as a [`crate::Walker`].
-        #[derive(Clone, Copy, Debug, Default)]
-        pub struct Model;
-        impl crate::Walker for Model {
-            const NAME: &'static str = NAME;
-            const DOF: usize = DOF;
-            const IGNORE_SCUFFING: bool = IGNORE_SCUFFING;
-            const MODEL_HASH: u64 = MODEL_HASH;
-            type State = State;
-            type Params = Params;
-            fn parameters() -> &'static [crate::ParamInfo] { &PARAMETERS }
-            fn state_names() -> &'static [&'static str] { &STATE_NAMES }
-            fn contact_names() -> &'static [&'static str] { &CONTACTS }
-            fn descriptor_names() -> &'static [&'static str] { &DESCRIPTORS }
-            fn strike() -> usize { STRIKE }
-            fn get(p: &Params, name: &str) -> Option<f64> { p.get(name) }
-            fn set(p: &mut Params, name: &str, value: f64) -> Result<(), crate::SetError> { p.set(name, value) }
-            fn flow(p: &Params, x: &State, dx: &mut State) { flow(p, x, dx) }
-            fn energy(p: &Params, x: &State) -> [f64; 2] { energy(p, x) }
-            fn contact_positions(p: &Params, x: &State, out: &mut [[f64; 2]]) {
-                let c = contact_positions(p, x);
-                out.copy_from_slice(&c);
+        const _: () = assert!(DOF <= #rt::model::MAX_DOF, #too_many);
+        /// `v` as an array of `N` (entries beyond `v` are `fill`).
+        fn __array<const N: usize>(v: &[f64], fill: f64) -> [f64; N] {
+            let mut a = [fill; N];
+            for (a, v) in a.iter_mut().zip(v) { *a = *v; }
+            a
+        }
+        fn __copy<T: Copy>(out: &mut [T], v: &[T]) {
+            for (o, v) in out.iter_mut().zip(v) { *o = *v; }
+        }
+        impl #rt::model::Walker for Params {
+            fn name(&self) -> &'static str { NAME }
+            fn dof(&self) -> usize { DOF }
+            fn model_hash(&self) -> u64 { MODEL_HASH }
+            fn ignore_scuffing(&self) -> bool { IGNORE_SCUFFING }
+            fn parameters(&self) -> &'static [#rt::model::ParamInfo] { &PARAMETERS }
+            fn state_names(&self) -> &'static [&'static str] { &STATE_NAMES }
+            fn contact_names(&self) -> &'static [&'static str] { &CONTACTS }
+            fn descriptor_names(&self) -> &'static [&'static str] { &DESCRIPTORS }
+            fn strike(&self) -> usize { STRIKE }
+            fn get(&self, name: &str) -> Option<f64> { Params::get(self, name) }
+            fn set(&mut self, name: &str, value: f64) -> Result<(), #rt::model::SetError> {
+                Params::set(self, name, value)
             }
-            fn descriptors(p: &Params, x: &State, out: &mut [f64]) {
-                let d = descriptors(p, x);
-                out.copy_from_slice(&d);
+            fn boxed(&self) -> Box<dyn #rt::model::Walker> { Box::new(*self) }
+            fn flow(&self, x: &[f64], dx: &mut [f64]) {
+                let mut d = [0.0; 2 * DOF];
+                flow(self, &__array(x, f64::NAN), &mut d);
+                __copy(dx, &d);
             }
-            fn impact(p: &Params, x: &State) -> State { impact(p, x) }
-            fn impact_numeric(p: &Params, x: &State) -> Option<State> { impact_numeric(p, x) }
-            fn ground_impulse(p: &Params, x: &State) -> [f64; 2] { ground_impulse(p, x) }
-            fn guess() -> Option<State> { #guess }
-            fn energy_loss(p: &Params, d: &[f64], nu: f64) -> Option<f64> { #energy_loss_impl }
-            fn posture(p: &Params, d: &[f64], out: &mut [f64]) {
-                let mut dd = [0.0; #nd];
-                dd.copy_from_slice(d);
-                out.copy_from_slice(&posture(p, &dd));
+            fn energy(&self, x: &[f64]) -> [f64; 2] { energy(self, &__array(x, f64::NAN)) }
+            fn contact_positions(&self, x: &[f64], out: &mut [[f64; 2]]) {
+                __copy(out, &contact_positions(self, &__array(x, f64::NAN)));
+            }
+            fn descriptors(&self, x: &[f64], out: &mut [f64]) {
+                __copy(out, &descriptors(self, &__array(x, f64::NAN)));
+            }
+            fn impact(&self, x: &[f64], out: &mut [f64]) {
+                __copy(out, &impact(self, &__array(x, f64::NAN)));
+            }
+            fn impact_numeric(&self, x: &[f64], out: &mut [f64]) -> bool {
+                match impact_numeric(self, &__array(x, f64::NAN)) {
+                    Some(post) => { __copy(out, &post); true }
+                    None => false,
+                }
+            }
+            fn ground_impulse(&self, x: &[f64]) -> [f64; 2] {
+                ground_impulse(self, &__array(x, f64::NAN))
+            }
+            fn guess(&self) -> Option<&'static [f64]> { #guess }
+            fn energy_loss(&self, d: &[f64], nu: f64) -> Option<f64> { #energy_loss_impl }
+            fn posture(&self, d: &[f64], out: &mut [f64]) {
+                __copy(out, &posture(self, &__array(d, 0.0)));
             }
         }
     };
@@ -208,13 +227,13 @@ pub(crate) fn items(eq: &Equations, body: Body) -> TokenStream {
             let dr = relabel_jacobian(p, x);
             let mut qdm = [0.0; #big_n];
             for i in 0..#big_n { qdm[i] = (0..#n).map(|j| jp[i][j] * x[j + #n]).sum(); }
-            let a = nalgebra::SMatrix::<f64, S, S>::from_fn(|i, j| match (i < #big_n, j < #big_n) {
+            let a = #rt::nalgebra::SMatrix::<f64, S, S>::from_fn(|i, j| match (i < #big_n, j < #big_n) {
                 (true, true) => mb[i][j],
                 (true, false) => jb[j - #big_n][i],
                 (false, true) => jb[i - #big_n][j],
                 (false, false) => 0.0,
             });
-            let b = nalgebra::SVector::<f64, S>::from_fn(|i, _| {
+            let b = #rt::nalgebra::SVector::<f64, S>::from_fn(|i, _| {
                 if i < #big_n { (0..#big_n).map(|j| mb[i][j] * qdm[j]).sum() } else { 0.0 }
             });
             let sol = a.lu().solve(&b)?;

@@ -113,8 +113,8 @@ fn f64_lit(x: f64) -> TokenStream {
     }
 }
 
-/// The generated module's items for one model.
-pub fn module(eq: &Equations) -> TokenStream {
+/// The generated module's items for one model; `rt` is the runtime crate's path (`::walker_sim`).
+pub fn module(eq: &Equations, rt: &TokenStream) -> TokenStream {
     let ctx = Ctx { eq };
     let n = eq.coordinates.len();
     let n2 = 2 * n;
@@ -176,7 +176,7 @@ pub fn module(eq: &Equations) -> TokenStream {
         let (nm, unit, doc) = (&p.name, &p.unit, &p.doc);
         let v = f64_lit(p.value.unwrap_or(f64::NAN));
         let der = p.derived.as_ref().map(|e| e.to_text()).unwrap_or_default();
-        quote! { crate::ParamInfo { name: #nm, unit: #unit, doc: #doc, default: #v, derived: #der } }
+        quote! { #rt::model::ParamInfo { name: #nm, unit: #unit, doc: #doc, default: #v, derived: #der } }
     });
     let np = eq.parameters.len();
 
@@ -212,8 +212,8 @@ pub fn module(eq: &Equations) -> TokenStream {
         quote! {
             let m = mass_matrix(p, x);
             let f = forcing(p, x);
-            let mm = nalgebra::SMatrix::<f64, #n, #n>::from_fn(|i, j| m[i][j]);
-            let fv = nalgebra::SVector::<f64, #n>::from_fn(|i, _| f[i]);
+            let mm = #rt::nalgebra::SMatrix::<f64, #n, #n>::from_fn(|i, j| m[i][j]);
+            let fv = #rt::nalgebra::SVector::<f64, #n>::from_fn(|i, _| f[i]);
             match mm.lu().solve(&fv) {
                 Some(a) => core::array::from_fn(|i| a[i]),
                 None => [f64::NAN; #n],
@@ -232,7 +232,7 @@ pub fn module(eq: &Equations) -> TokenStream {
     });
     let descriptor_exprs: Vec<&Expr> = eq.descriptors.iter().map(|d| &d.expr).collect();
     let descriptors = ctx.vector_body(&descriptor_exprs, true);
-    let impact = super::impact::items(eq, &|exprs, st, shape| ctx.body(exprs, st, shape));
+    let impact = super::impact::items(eq, &|exprs, st, shape| ctx.body(exprs, st, shape), rt);
 
     let doc_state = format!(
         " Stance state `[{}]`: coordinates [rad or m], then velocities [per s].",
@@ -257,24 +257,27 @@ pub fn module(eq: &Equations) -> TokenStream {
         /// Gait descriptors evaluated at impact.
         pub const DESCRIPTORS: [&str; #nd] = [#(#descriptor_names),*];
         /// Every parameter with unit, doc and default (derived ones with their expression).
-        pub const PARAMETERS: [crate::ParamInfo; #np] = [#(#infos),*];
+        pub const PARAMETERS: [#rt::model::ParamInfo; #np] = [#(#infos),*];
         /// Derived parameters (not settable).
         pub const DERIVED: &[&str] = &[#(#derived_names),*];
 
         /// Base parameters of the model, each in its unit; `Default` gives the model file's values.
+        /// A model with an impact map is a walker: `&Params` is a `&dyn Walker` of the runtime.
         #[derive(Clone, Copy, Debug, PartialEq)]
         pub struct Params { #(#fields),* }
-        impl Default for Params { fn default() -> Self { Params { #(#defaults),* } } }
+        /// The model file's parameter values.
+        pub const DEFAULT: Params = Params { #(#defaults),* };
+        impl Default for Params { fn default() -> Self { DEFAULT } }
         impl Params {
             #(#derived)*
             /// A parameter by name (base or derived).
             pub fn get(&self, name: &str) -> Option<f64> { match name { #(#get_arms,)* _ => None } }
             /// Sets a base parameter by name.
-            pub fn set(&mut self, name: &str, value: f64) -> Result<(), crate::SetError> {
+            pub fn set(&mut self, name: &str, value: f64) -> Result<(), #rt::model::SetError> {
                 match name {
                     #(#set_arms)*
-                    _ if DERIVED.contains(&name) => Err(crate::SetError::Derived(name.to_string())),
-                    _ => Err(crate::SetError::Unknown(name.to_string())),
+                    _ if DERIVED.contains(&name) => Err(#rt::model::SetError::Derived(name.to_string())),
+                    _ => Err(#rt::model::SetError::Unknown(name.to_string())),
                 }
             }
         }

@@ -8,8 +8,8 @@
 //! structural ones are ~0 and do not affect `stable = max |lambda| < 1`.
 
 use crate::hybrid::{self, Options, Outcome, StepOutcome};
+use crate::model::{State, Walker};
 use nalgebra::{DMatrix, DVector};
-use walker_generated::Walker;
 
 /// Settings of the fixed-point search.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -40,10 +40,10 @@ impl Default for CycleOptions {
 
 /// A converged cycle.
 #[derive(Clone, Debug, PartialEq)]
-pub struct CycleResult<S> {
+pub struct CycleResult {
     pub period: usize,
     /// Post-impact state on the section (the fixed point).
-    pub section: S,
+    pub section: State,
     /// Sum over the k steps of the cycle [s] and [m]; speed = length / period.
     pub step_period: f64,
     pub step_length: f64,
@@ -89,14 +89,14 @@ impl std::fmt::Display for CycleError {
 
 impl std::error::Error for CycleError {}
 
-fn to_outcome<M: Walker>(o: &StepOutcome<M::State>, step: usize) -> Outcome {
+fn to_outcome(w: &dyn Walker, o: &StepOutcome, step: usize) -> Outcome {
     match *o {
         StepOutcome::Strike { .. } => Outcome::Walking,
         StepOutcome::FellBackward { t } => Outcome::FellBackward { step, t },
         StepOutcome::FellForward { t } => Outcome::FellForward { step, t },
         StepOutcome::ContactViolation { contact, t } => Outcome::ContactViolation {
             step,
-            contact: M::contact_names()[contact].to_string(),
+            contact: w.contact_names()[contact].to_string(),
             t,
         },
         StepOutcome::ImpulsePulls { .. } => Outcome::ImpulsePulls { step },
@@ -109,15 +109,15 @@ fn to_outcome<M: Walker>(o: &StepOutcome<M::State>, step: usize) -> Outcome {
 }
 
 /// P^k(x) with the total time and length, or the outcome that stopped it.
-pub fn poincare<M: Walker>(
-    p: &M::Params,
-    x: &M::State,
+pub fn poincare(
+    w: &dyn Walker,
+    x: &State,
     period: usize,
     opts: &Options,
-) -> Result<(M::State, f64, f64), Outcome> {
+) -> Result<(State, f64, f64), Outcome> {
     let (mut y, mut t, mut len) = (*x, 0.0, 0.0);
     for k in 0..period {
-        match hybrid::step::<M>(p, &y, opts) {
+        match hybrid::step(w, &y, opts) {
             StepOutcome::Strike {
                 t: dt,
                 post,
@@ -128,42 +128,41 @@ pub fn poincare<M: Walker>(
                 t += dt;
                 len += step_length;
             }
-            o => return Err(to_outcome::<M>(&o, k)),
+            o => return Err(to_outcome(w, &o, k)),
         }
     }
     Ok((y, t, len))
 }
 
-fn residual<S: AsRef<[f64]>>(a: &S, b: &S) -> f64 {
-    a.as_ref()
-        .iter()
-        .zip(b.as_ref())
+fn residual(a: &State, b: &State) -> f64 {
+    a.iter()
+        .zip(b.iter())
         .fold(0.0_f64, |m, (u, v)| m.max((u - v).abs()))
 }
 
-fn with<M: Walker>(x: &M::State, i: usize, v: f64) -> M::State {
+fn with(x: &State, i: usize, v: f64) -> State {
     let mut y = *x;
-    y.as_mut()[i] = v;
+    y[i] = v;
     y
 }
 
 /// Central-difference Jacobian of P^k at x.
-pub fn jacobian<M: Walker>(
-    p: &M::Params,
-    x: &M::State,
+pub fn jacobian(
+    w: &dyn Walker,
+    x: &State,
     period: usize,
     opts: &Options,
     fd_step: f64,
 ) -> Result<DMatrix<f64>, Outcome> {
-    let n = x.as_ref().len();
+    let n = x.len();
     let mut j = DMatrix::zeros(n, n);
     for i in 0..n {
-        let xi = x.as_ref()[i];
+        let xi = x[i];
         let h = fd_step * xi.abs().max(1.0);
-        let (yp, _, _) = poincare::<M>(p, &with::<M>(x, i, xi + h), period, opts)?;
-        let (ym, _, _) = poincare::<M>(p, &with::<M>(x, i, xi - h), period, opts)?;
+        let (yp, _, _) = poincare(w, &with(x, i, xi + h), period, opts)?;
+        let (ym, _, _) = poincare(w, &with(x, i, xi - h), period, opts)?;
         for r in 0..n {
-            j[(r, i)] = (yp.as_ref()[r] - ym.as_ref()[r]) / (2.0 * h);
+            j[(r, i)] = (yp[r] - ym[r]) / (2.0 * h);
         }
     }
     Ok(j)
@@ -182,22 +181,22 @@ pub fn eigenvalues(j: &DMatrix<f64>) -> Vec<(f64, f64)> {
 }
 
 /// Newton with a pseudo-inverse step on F(x) = P^k(x) - x from `guess`.
-pub fn find_cycle<M: Walker>(
-    p: &M::Params,
-    guess: &M::State,
+pub fn find_cycle(
+    w: &dyn Walker,
+    guess: &State,
     opts: &CycleOptions,
-) -> Result<CycleResult<M::State>, CycleError> {
+) -> Result<CycleResult, CycleError> {
     let k = opts.period.max(1);
-    let n = guess.as_ref().len();
+    let n = guess.len();
     let mut x = *guess;
-    let (mut px, _, _) = poincare::<M>(p, &x, k, &opts.sim).map_err(CycleError::Fell)?;
+    let (mut px, _, _) = poincare(w, &x, k, &opts.sim).map_err(CycleError::Fell)?;
     let mut res = residual(&px, &x);
     let mut it = 0;
     while res >= opts.tol && it < opts.max_iterations {
         it += 1;
-        let dp = jacobian::<M>(p, &x, k, &opts.sim, opts.fd_step).map_err(CycleError::Fell)?;
+        let dp = jacobian(w, &x, k, &opts.sim, opts.fd_step).map_err(CycleError::Fell)?;
         let df = dp - DMatrix::<f64>::identity(n, n);
-        let f = DVector::from_iterator(n, (0..n).map(|i| px.as_ref()[i] - x.as_ref()[i]));
+        let f = DVector::from_iterator(n, (0..n).map(|i| px[i] - x[i]));
         let svd = df.svd(true, true);
         let smax = svd.singular_values.max();
         let dx = match svd.solve(&f, 1e-9 * smax.max(1e-300)) {
@@ -210,9 +209,9 @@ pub fn find_cycle<M: Walker>(
         for _ in 0..12 {
             let mut xn = x;
             for i in 0..n {
-                xn.as_mut()[i] -= lambda * dx[i];
+                xn[i] -= lambda * dx[i];
             }
-            if let Ok((pn, _, _)) = poincare::<M>(p, &xn, k, &opts.sim) {
+            if let Ok((pn, _, _)) = poincare(w, &xn, k, &opts.sim) {
                 let rn = residual(&pn, &xn);
                 if rn < res {
                     x = xn;
@@ -234,18 +233,17 @@ pub fn find_cycle<M: Walker>(
             iterations: it,
         });
     }
-    let (_, step_period, step_length) =
-        poincare::<M>(p, &x, k, &opts.sim).map_err(CycleError::Fell)?;
-    let dp = jacobian::<M>(p, &x, k, &opts.sim, opts.fd_step).map_err(CycleError::Fell)?;
+    let (_, step_period, step_length) = poincare(w, &x, k, &opts.sim).map_err(CycleError::Fell)?;
+    let dp = jacobian(w, &x, k, &opts.sim, opts.fd_step).map_err(CycleError::Fell)?;
     let multipliers = eigenvalues(&dp);
     let stable = multipliers.iter().all(|(re, im)| re.hypot(*im) < 1.0);
-    let descriptors = match hybrid::step::<M>(p, &x, &opts.sim) {
+    let descriptors = match hybrid::step(w, &x, &opts.sim) {
         StepOutcome::Strike { pre, .. } => {
-            let mut d = vec![0.0; M::descriptor_names().len()];
-            M::descriptors(p, &pre, &mut d);
+            let mut d = vec![0.0; w.descriptor_names().len()];
+            w.descriptors(&pre, &mut d);
             d
         }
-        o => return Err(CycleError::Fell(to_outcome::<M>(&o, 0))),
+        o => return Err(CycleError::Fell(to_outcome(w, &o, 0))),
     };
     Ok(CycleResult {
         period: k,
@@ -263,14 +261,14 @@ pub fn find_cycle<M: Walker>(
 
 /// Multi-start: simulate `steps` steps from each start and return the last post-impact state of the
 /// first walking run.
-pub fn walking_start<M: Walker>(
-    p: &M::Params,
-    starts: &[M::State],
+pub fn walking_start(
+    w: &dyn Walker,
+    starts: &[State],
     steps: usize,
     opts: &Options,
-) -> Result<M::State, CycleError> {
+) -> Result<State, CycleError> {
     for s in starts {
-        let sim = hybrid::simulate::<M>(p, s, steps, opts, false);
+        let sim = hybrid::simulate(w, s, steps, opts, false);
         if sim.outcome.is_walking() {
             if let Some(r) = sim.steps.last() {
                 return Ok(r.post);
@@ -288,38 +286,42 @@ pub fn walking_start<M: Walker>(
 /// for a grid of descriptor values (0.05 to 0.7) and velocities (stance rate 0.5 to 3 per s, the
 /// others -2 to 1 times the stance rate), through the impact map, then a few steps of simulation; the
 /// first that keeps walking for 30 steps wins.
-pub fn posture_start<M: Walker>(p: &M::Params, opts: &Options) -> Result<M::State, CycleError> {
-    let nd = M::descriptor_names().len();
-    let dof = M::DOF;
+pub fn posture_start(w: &dyn Walker, opts: &Options) -> Result<State, CycleError> {
+    let nd = w.descriptor_names().len();
+    let dof = w.dof();
+    let Some(mut x) = State::zeros(dof) else {
+        return Err(CycleError::NoWalkingStart { tried: 0 });
+    };
     let mut starts = Vec::new();
     for d in [0.3, 0.2, 0.4, 0.1, 0.5, 0.05, 0.6, 0.7] {
-        let mut x = M::State::default();
-        M::posture(p, &vec![d; nd], &mut x.as_mut()[..dof]);
-        for w in [1.0, 2.0, 0.5, 3.0] {
+        w.posture(&vec![d; nd], &mut x[..dof]);
+        for rate in [1.0, 2.0, 0.5, 3.0] {
             for ratio in [0.5, 1.0, 0.0, -0.5, -1.0, -2.0] {
                 let mut s = x;
                 for j in dof..2 * dof {
-                    s.as_mut()[j] = if j == dof { w } else { w * ratio };
+                    s[j] = if j == dof { rate } else { rate * ratio };
                 }
-                starts.push(M::impact(p, &s));
+                let mut post = s;
+                w.impact(&s, &mut post);
+                starts.push(post);
             }
         }
     }
-    walking_start::<M>(p, &starts, 30, opts)
+    walking_start(w, &starts, 30, opts)
 }
 
-pub fn perturbed_starts<M: Walker>(base: &M::State) -> Vec<M::State> {
-    let dof = M::DOF;
+pub fn perturbed_starts(base: &State) -> Vec<State> {
+    let dof = base.dof();
     let mut v = vec![*base];
     for f in [0.8, 1.25, 0.5, 1.5, 2.0] {
         for j in dof..2 * dof {
             let mut s = *base;
-            s.as_mut()[j] *= f;
+            s[j] *= f;
             v.push(s);
         }
         let mut s = *base;
         for j in dof..2 * dof {
-            s.as_mut()[j] *= f;
+            s[j] *= f;
         }
         v.push(s);
     }
@@ -327,17 +329,17 @@ pub fn perturbed_starts<M: Walker>(base: &M::State) -> Vec<M::State> {
 }
 
 /// Search from `guess` directly, and if that fails, from the end of a multi-start walking run.
-pub fn search_cycle<M: Walker>(
-    p: &M::Params,
-    guess: &M::State,
+pub fn search_cycle(
+    w: &dyn Walker,
+    guess: &State,
     opts: &CycleOptions,
-) -> Result<CycleResult<M::State>, CycleError> {
-    match find_cycle::<M>(p, guess, opts) {
+) -> Result<CycleResult, CycleError> {
+    match find_cycle(w, guess, opts) {
         Ok(c) => Ok(c),
         Err(first) => {
-            let starts = perturbed_starts::<M>(guess);
-            match walking_start::<M>(p, &starts, 30, &opts.sim) {
-                Ok(s) => find_cycle::<M>(p, &s, opts),
+            let starts = perturbed_starts(guess);
+            match walking_start(w, &starts, 30, &opts.sim) {
+                Ok(s) => find_cycle(w, &s, opts),
                 Err(_) => Err(first),
             }
         }

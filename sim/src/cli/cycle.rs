@@ -1,10 +1,10 @@
 //! `walker cycle MODEL [--set NAME=VALUE]... [--guess name=value,...] [--period K] [--json]`.
 
-use super::simulate::{descriptors_json, model_stem, params, state, state_json, with_model};
-use super::{CliError, ModelArg};
+use super::simulate::{compiled, descriptors_json, guess_or_zero, params, state, state_json};
+use super::{CliError, ModelArg, Models};
 use crate::analysis::{self, CycleOptions};
+use crate::model::Walker;
 use serde_json::json;
-use walker_generated::Walker;
 
 #[derive(clap::Args, Debug)]
 pub struct CycleArgs {
@@ -25,14 +25,14 @@ pub struct CycleArgs {
     pub json: bool,
 }
 
-fn run_model<M: Walker>(a: &CycleArgs) -> Result<String, CliError> {
+fn run_model(w: &dyn Walker, a: &CycleArgs) -> Result<String, CliError> {
     if a.period == 0 {
         return Err(CliError::Usage("--period must be at least 1".into()));
     }
-    let p = params::<M>(&a.set)?;
-    let base = M::guess().unwrap_or_default();
+    let p = params(w, &a.set)?;
+    let base = guess_or_zero(w)?;
     let x0 = match &a.guess {
-        Some(s) => state::<M>(s, base, "--guess")?,
+        Some(s) => state(w, s, base, "--guess")?,
         None => base,
     };
     let opts = CycleOptions {
@@ -41,25 +41,25 @@ fn run_model<M: Walker>(a: &CycleArgs) -> Result<String, CliError> {
     };
     let x0 = if x0.as_ref().iter().all(|v| *v == 0.0) {
         // No guess anywhere: a multi-start search from the impact posture.
-        analysis::posture_start::<M>(&p, &opts.sim).map_err(|e| {
+        analysis::posture_start(&*p, &opts.sim).map_err(|e| {
             CliError::NoResult(format!(
                 "{}: no [cycle] guess in the model file and the multi-start search found no walking start ({e}); give one with --guess",
-                M::NAME
+                w.name()
             ))
         })?
     } else {
         x0
     };
-    let c = analysis::search_cycle::<M>(&p, &x0, &opts)
-        .map_err(|e| CliError::NoResult(format!("{}: no cycle found: {e}", M::NAME)))?;
+    let c = analysis::search_cycle(&*p, &x0, &opts)
+        .map_err(|e| CliError::NoResult(format!("{}: no cycle found: {e}", w.name())))?;
     if a.json {
         let out = json!({
             "period": c.period,
-            "section": state_json::<M>(&c.section),
+            "section": state_json(w, &c.section),
             "step_period": c.step_period,
             "step_length": c.step_length,
             "speed": c.speed,
-            "descriptors": descriptors_json::<M>(&c.descriptors),
+            "descriptors": descriptors_json(w, &c.descriptors),
             "multipliers": c.multipliers.iter().map(|(re, im)| json!({"re": re, "im": im})).collect::<Vec<_>>(),
             "stable": c.stable,
             "residual": c.residual,
@@ -68,17 +68,17 @@ fn run_model<M: Walker>(a: &CycleArgs) -> Result<String, CliError> {
     }
     let mut s = format!(
         "{} period-{} cycle\nsection (post-impact):\n",
-        M::NAME,
+        w.name(),
         c.period
     );
-    for (n, v) in M::state_names().iter().zip(c.section.as_ref()) {
+    for (n, v) in w.state_names().iter().zip(c.section.as_ref()) {
         s.push_str(&format!("  {n} = {v:.12}\n"));
     }
     s.push_str(&format!(
         "step period {:.9} s, step length {:.9} m, speed {:.9} m/s\n",
         c.step_period, c.step_length, c.speed
     ));
-    for (n, v) in M::descriptor_names().iter().zip(&c.descriptors) {
+    for (n, v) in w.descriptor_names().iter().zip(&c.descriptors) {
         s.push_str(&format!("{n} = {v:.12}\n"));
     }
     s.push_str("multipliers:");
@@ -92,7 +92,6 @@ fn run_model<M: Walker>(a: &CycleArgs) -> Result<String, CliError> {
     Ok(s)
 }
 
-pub fn run(a: &CycleArgs) -> Result<String, CliError> {
-    let stem = model_stem(&a.model)?;
-    with_model!(stem.as_str(), run_model(a))
+pub fn run(models: Models, a: &CycleArgs) -> Result<String, CliError> {
+    run_model(compiled(models, &a.model)?, a)
 }

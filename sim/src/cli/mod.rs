@@ -1,5 +1,9 @@
 //! The `walker` command line: argument parsing and dispatch; every subcommand is a function that
 //! returns its output or a typed error, and only `main` prints and sets the exit code.
+//!
+//! The compiled models come in as an argument ([`Models`]): this crate does not know them, so
+//! the command is compiled once; the `walker` binary (in walker-generated) passes its registry,
+//! `walker_sim::cli::main(&walker_generated::MODELS)`, and so can a crate generating its own.
 
 mod cycle;
 pub mod derive_cmd;
@@ -12,6 +16,9 @@ mod sweep;
 
 pub use error::CliError;
 pub use models::{model_path, ModelArg};
+
+/// The compiled walkers a command can run, found by [`crate::model::Walker::name`].
+pub type Models<'a> = &'a [&'a dyn crate::model::Walker];
 
 use clap::{Parser, Subcommand};
 
@@ -41,22 +48,22 @@ pub enum Command {
 
 /// Runs one command line (`args[0]` is the program name) and returns what it would print.
 /// Bad arguments are a `CliError::Usage` with clap's message; nothing panics.
-pub fn run<I, T>(args: I) -> Result<String, CliError>
+pub fn run<I, T>(models: Models, args: I) -> Result<String, CliError>
 where
     I: IntoIterator<Item = T>,
     T: Into<std::ffi::OsString> + Clone,
 {
     let cli = Cli::try_parse_from(args).map_err(|e| CliError::Usage(e.to_string()))?;
-    dispatch(cli.command)
+    dispatch(models, cli.command)
 }
 
 /// Runs the command line; errors go to stderr with exit code 2 (usage) or 1 (failure).
-pub fn main() -> std::process::ExitCode {
+pub fn main(models: Models) -> std::process::ExitCode {
     let cli = match Cli::try_parse() {
         Ok(c) => c,
         Err(e) => e.exit(),
     };
-    match dispatch(cli.command) {
+    match dispatch(models, cli.command) {
         Ok(out) => {
             print!("{out}");
             std::process::ExitCode::SUCCESS
@@ -68,13 +75,13 @@ pub fn main() -> std::process::ExitCode {
     }
 }
 
-fn dispatch(command: Command) -> Result<String, CliError> {
+fn dispatch(models: Models, command: Command) -> Result<String, CliError> {
     match command {
         Command::Derive(a) => derive_cmd::run(&a),
-        Command::Simulate(a) => simulate::run(&a),
-        Command::Cycle(a) => cycle::run(&a),
-        Command::Sweep(a) => sweep::run(&a),
-        Command::Surface(a) => surface::run(&a),
-        Command::Reproduce(a) => reproduce::run(&a),
+        Command::Simulate(a) => simulate::run(models, &a),
+        Command::Cycle(a) => cycle::run(models, &a),
+        Command::Sweep(a) => sweep::run(models, &a),
+        Command::Surface(a) => surface::run(models, &a),
+        Command::Reproduce(a) => reproduce::run(models, &a),
     }
 }

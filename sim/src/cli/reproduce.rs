@@ -1,7 +1,7 @@
 //! `walker reproduce --out DIR [--quick] [--quiet]`: every figure of the crossed-frames paper and
 //! DIR/report.md.
 
-use super::CliError;
+use super::{CliError, Models};
 use crate::reproduce::{self, ReproduceError, ReproduceOptions};
 
 #[derive(clap::Args, Debug)]
@@ -27,12 +27,22 @@ impl From<ReproduceError> for CliError {
     }
 }
 
-pub fn run(a: &ReproduceArgs) -> Result<String, CliError> {
+pub fn run(models: Models, a: &ReproduceArgs) -> Result<String, CliError> {
+    let cf = models
+        .iter()
+        .copied()
+        .find(|w| w.name() == "crossed_frames")
+        .ok_or_else(|| {
+            CliError::Usage(
+                "reproduce needs the crossed_frames model (models/crossed_frames.toml) in this build"
+                    .into(),
+            )
+        })?;
     let o = ReproduceOptions {
         quick: a.quick,
         quiet: a.quiet,
     };
-    reproduce::reproduce(&a.out, &o)?;
+    reproduce::reproduce(cf, &a.out, &o)?;
     Ok(format!(
         "wrote fig6_phi030, fig6_phi050, fig7, fig9, fig10, fig11 (.svg/.png/.csv/.json) and {}\n",
         a.out.join("report.md").display()

@@ -1,26 +1,9 @@
 //! `walker simulate MODEL [--steps N] [--set NAME=VALUE]... [--init name=value,...] [--json]`.
 
-use super::{model_path, CliError, ModelArg};
+use super::{model_path, CliError, ModelArg, Models};
 use crate::hybrid::{self, Options};
+use crate::model::{State, Walker};
 use serde_json::{json, Value};
-use walker_generated::Walker;
-
-/// Calls `$f::<M>($args)` with the generated model type `M` named `$name` (a model file stem),
-/// through walker-generated's `dispatch!` registry; an unknown name is a usage error.
-macro_rules! with_model {
-    ($name:expr, $f:ident ( $($arg:expr),* )) => {
-        match walker_generated::dispatch!($name, $f($($arg),*)) {
-            Some(r) => r,
-            None => Err(CliError::Usage(format!(
-                "model `{}` has no generated dynamics in this build (simulated models: {}); \
-                 a model file outside models/ must be copied there and the tool rebuilt",
-                $name,
-                walker_generated::MODELS.join(", ")
-            ))),
-        }
-    };
-}
-pub(crate) use with_model;
 
 #[derive(clap::Args, Debug)]
 pub struct SimulateArgs {
@@ -48,23 +31,26 @@ pub struct SimulateArgs {
 /// The compiled walker a command-line model argument names. The simulator runs code generated
 /// at build time, so the file must be the one that code came from: a path to another file of the
 /// same name, or a model file edited since the last build, is an error, not a silent substitute.
-pub(crate) fn model_stem(arg: &str) -> Result<String, CliError> {
+/// An unknown name is a usage error that lists the compiled walkers.
+pub(crate) fn compiled<'a>(models: Models<'a>, arg: &str) -> Result<&'a dyn Walker, CliError> {
     let path = model_path(arg)?;
     let stem = path
         .file_stem()
         .map(|s| s.to_string_lossy().into_owned())
         .unwrap_or_default();
-    let Some((_, compiled)) = walker_generated::MODEL_HASHES
-        .iter()
-        .find(|(n, _)| *n == stem)
-    else {
-        return Ok(stem); // with_model! reports the unknown walker
+    let Some(w) = models.iter().copied().find(|w| w.name() == stem) else {
+        let names: Vec<&str> = models.iter().map(|w| w.name()).collect();
+        return Err(CliError::Usage(format!(
+            "model `{stem}` has no generated dynamics in this build (simulated models: {}); \
+             a model file outside models/ must be copied there and the tool rebuilt",
+            names.join(", ")
+        )));
     };
     let text = std::fs::read_to_string(&path).map_err(|e| CliError::Io {
         path: path.display().to_string(),
         message: e.to_string(),
     })?;
-    if walker_derive::model::source_hash(&text) != *compiled {
+    if walker_derive::model::source_hash(&text) != w.model_hash() {
         return Err(CliError::Usage(format!(
             "{} differs from the model file `{stem}` was compiled from: the simulator runs generated code, \
              so copy the file to models/{stem}.toml and rebuild (cargo build --release), or give \
@@ -72,7 +58,21 @@ pub(crate) fn model_stem(arg: &str) -> Result<String, CliError> {
             path.display()
         )));
     }
-    Ok(stem)
+    Ok(w)
+}
+
+/// The model's `[cycle]` guess, or the zero state.
+pub(crate) fn guess_or_zero(w: &dyn Walker) -> Result<State, CliError> {
+    w.guess()
+        .and_then(State::from_slice)
+        .or_else(|| State::zeros(w.dof()))
+        .ok_or_else(|| {
+            CliError::Usage(format!(
+                "model `{}` has more coordinates than the simulator supports ({})",
+                w.name(),
+                crate::model::MAX_DOF
+            ))
+        })
 }
 
 fn parse_number(name: &str, v: &str) -> Result<f64, CliError> {
@@ -83,17 +83,18 @@ fn parse_number(name: &str, v: &str) -> Result<f64, CliError> {
         .ok_or_else(|| CliError::Usage(format!("`{name}={v}`: `{v}` is not a finite number")))
 }
 
-/// Parameters from `NAME=VALUE` settings, checked by `M::set`.
-pub(crate) fn params<M: Walker>(set: &[String]) -> Result<M::Params, CliError> {
-    let mut p = M::Params::default();
+/// The model with parameters from `NAME=VALUE` settings, checked by [`Walker::set`].
+pub(crate) fn params(w: &dyn Walker, set: &[String]) -> Result<Box<dyn Walker>, CliError> {
+    let mut p = w.boxed();
     for s in set {
         let (n, v) = s.split_once('=').ok_or_else(|| {
             CliError::Usage(format!("--set `{s}`: expected NAME=VALUE, e.g. eta=0.1"))
         })?;
         let n = n.trim();
         let v = parse_number(n, v)?;
-        M::set(&mut p, n, v).map_err(|e| {
-            let known: Vec<String> = M::parameters()
+        p.set(n, v).map_err(|e| {
+            let known: Vec<String> = w
+                .parameters()
                 .iter()
                 .map(|i| {
                     if i.derived.is_empty() {
@@ -105,7 +106,7 @@ pub(crate) fn params<M: Walker>(set: &[String]) -> Result<M::Params, CliError> {
                 .collect();
             CliError::Usage(format!(
                 "--set {n}: {e}; parameters of {}: {}",
-                M::NAME,
+                w.name(),
                 known.join(", ")
             ))
         })?;
@@ -114,13 +115,14 @@ pub(crate) fn params<M: Walker>(set: &[String]) -> Result<M::Params, CliError> {
 }
 
 /// A state from `name=value,...` on top of `base`.
-pub(crate) fn state<M: Walker>(
+pub(crate) fn state(
+    w: &dyn Walker,
     spec: &str,
-    base: M::State,
+    base: State,
     flag: &str,
-) -> Result<M::State, CliError> {
+) -> Result<State, CliError> {
     let mut x = base;
-    let names = M::state_names();
+    let names = w.state_names();
     for item in spec.split(',').filter(|s| !s.trim().is_empty()) {
         let (n, v) = item
             .split_once('=')
@@ -129,27 +131,27 @@ pub(crate) fn state<M: Walker>(
         let i = names.iter().position(|k| *k == n).ok_or_else(|| {
             CliError::Usage(format!(
                 "{flag}: unknown state component `{n}`; the state of {} is {}",
-                M::NAME,
+                w.name(),
                 names.join(", ")
             ))
         })?;
-        x.as_mut()[i] = parse_number(n, v)?;
+        x[i] = parse_number(n, v)?;
     }
     Ok(x)
 }
 
 /// A state as a JSON object keyed by state names.
-pub(crate) fn state_json<M: Walker>(x: &M::State) -> Value {
+pub(crate) fn state_json(w: &dyn Walker, x: &State) -> Value {
     let mut o = serde_json::Map::new();
-    for (n, v) in M::state_names().iter().zip(x.as_ref()) {
+    for (n, v) in w.state_names().iter().zip(x.as_ref()) {
         o.insert(n.to_string(), json!(v));
     }
     Value::Object(o)
 }
 
-pub(crate) fn descriptors_json<M: Walker>(d: &[f64]) -> Value {
+pub(crate) fn descriptors_json(w: &dyn Walker, d: &[f64]) -> Value {
     let mut o = serde_json::Map::new();
-    for (n, v) in M::descriptor_names().iter().zip(d) {
+    for (n, v) in w.descriptor_names().iter().zip(d) {
         o.insert(n.to_string(), json!(v));
     }
     Value::Object(o)
@@ -172,20 +174,20 @@ fn outcome_json(o: &hybrid::Outcome) -> Value {
     }
 }
 
-fn run_model<M: Walker>(a: &SimulateArgs) -> Result<String, CliError> {
-    let p = params::<M>(&a.set)?;
-    let base = M::guess().unwrap_or_default();
+fn run_model(w: &dyn Walker, a: &SimulateArgs) -> Result<String, CliError> {
+    let p = params(w, &a.set)?;
+    let base = guess_or_zero(w)?;
     let x0 = match &a.init {
-        Some(s) => state::<M>(s, base, "--init")?,
+        Some(s) => state(w, s, base, "--init")?,
         None => base,
     };
     let x0 = if x0.as_ref().iter().all(|v| *v == 0.0) {
         // No guess and no --init: start from a walking state found from the impact posture.
-        crate::analysis::posture_start::<M>(&p, &Options::default()).map_err(|e| {
+        crate::analysis::posture_start(&*p, &Options::default()).map_err(|e| {
             CliError::NoResult(format!(
                 "{}: no [cycle] guess, and no walking start found from the impact posture ({e}); give one with --init {}",
-                M::NAME,
-                M::state_names()
+                w.name(),
+                w.state_names()
                     .iter()
                     .map(|n| format!("{n}=..."))
                     .collect::<Vec<_>>()
@@ -195,21 +197,21 @@ fn run_model<M: Walker>(a: &SimulateArgs) -> Result<String, CliError> {
     } else {
         x0
     };
-    let sim = hybrid::simulate::<M>(&p, &x0, a.steps, &Options::default(), a.plot.is_some());
+    let sim = hybrid::simulate(&*p, &x0, a.steps, &Options::default(), a.plot.is_some());
     let mut written = String::new();
     if let (Some(dir), Some(tr)) = (&a.plot, &sim.trajectory) {
-        let name = format!("{}_simulation", M::NAME);
-        let title = format!("{}: {} ({} steps)", M::NAME, sim.outcome, sim.steps.len());
-        let fig = crate::reproduce::history_figure::<M>(&name, &title, tr);
-        let w = crate::plot::write_figure(&fig, dir).map_err(|e| CliError::Io {
+        let name = format!("{}_simulation", w.name());
+        let title = format!("{}: {} ({} steps)", w.name(), sim.outcome, sim.steps.len());
+        let fig = crate::reproduce::history_figure(w, &name, &title, tr);
+        let files = crate::plot::write_figure(&fig, dir).map_err(|e| CliError::Io {
             path: dir.display().to_string(),
             message: e.to_string(),
         })?;
-        for f in &w.files {
+        for f in &files.files {
             written.push_str(&format!("wrote {}\n", f.display()));
         }
     }
-    let alpha = M::descriptor_names().iter().position(|n| *n == "alpha");
+    let alpha = w.descriptor_names().iter().position(|n| *n == "alpha");
     if a.json {
         let steps: Vec<Value> = sim
             .steps
@@ -221,18 +223,18 @@ fn run_model<M: Walker>(a: &SimulateArgs) -> Result<String, CliError> {
                     "period": r.step_period,
                     "length": r.step_length,
                     "speed": r.speed,
-                    "descriptors": descriptors_json::<M>(&r.descriptors),
+                    "descriptors": descriptors_json(w, &r.descriptors),
                     "nu": if r.nu.is_finite() { json!(r.nu) } else { Value::Null },
                     "eps": r.eps,
                     "energy_before": r.energy_before,
                     "energy_after": r.energy_after,
-                    "post": state_json::<M>(&r.post),
+                    "post": state_json(w, &r.post),
                 })
             })
             .collect();
         let out = json!({
-            "model": M::NAME,
-            "initial": state_json::<M>(&x0),
+            "model": w.name(),
+            "initial": state_json(w, &x0),
             "steps": steps,
             "outcome": outcome_json(&sim.outcome),
             "plot_files": written.lines().map(|l| l.trim_start_matches("wrote ")).collect::<Vec<_>>(),
@@ -255,7 +257,6 @@ fn run_model<M: Walker>(a: &SimulateArgs) -> Result<String, CliError> {
     Ok(s)
 }
 
-pub fn run(a: &SimulateArgs) -> Result<String, CliError> {
-    let stem = model_stem(&a.model)?;
-    with_model!(stem.as_str(), run_model(a))
+pub fn run(models: Models, a: &SimulateArgs) -> Result<String, CliError> {
+    run_model(compiled(models, &a.model)?, a)
 }

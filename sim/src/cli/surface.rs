@@ -3,13 +3,13 @@
 //! (the paper's Fig. 9 is `walker surface crossed_frames --param r --from 0 --to 1`), for any model
 //! whose derivation gives an energy loss.
 
-use super::simulate::{model_stem, params, with_model};
-use super::{CliError, ModelArg};
+use super::simulate::{compiled, params};
+use super::{CliError, ModelArg, Models};
 use crate::analysis::{self, CycleOptions};
+use crate::model::{State, Walker};
 use crate::plot::{write_figure, Chart, Figure, Heatmap};
 use crate::sweep::Grid;
 use serde_json::json;
-use walker_generated::Walker;
 
 #[derive(clap::Args, Debug)]
 pub struct SurfaceArgs {
@@ -45,34 +45,36 @@ pub struct SurfaceArgs {
     pub quick: bool,
 }
 
-fn run_model<M: Walker>(a: &SurfaceArgs) -> Result<String, CliError> {
-    let base = params::<M>(&a.set)?;
+fn run_model(w: &dyn Walker, a: &SurfaceArgs) -> Result<String, CliError> {
+    let base = params(w, &a.set)?;
     let steps = if a.quick { 11 } else { a.steps };
     let grid =
         Grid::new(a.from, a.to, steps).map_err(|e| CliError::Usage(format!("surface: {e}")))?;
-    let nd = M::descriptor_names().len();
-    if nd == 0 || M::energy_loss(&base, &vec![0.3; nd], 0.5).is_none() {
+    let nd = w.descriptor_names().len();
+    if nd == 0 || base.energy_loss(&vec![0.3; nd], 0.5).is_none() {
         return Err(CliError::Usage(format!(
             "surface: model `{}` has no energy-loss coefficient (it needs an impact map and two coordinates)",
-            M::NAME
+            w.name()
         )));
     }
-    let mut probe = base;
-    M::set(&mut probe, &a.param, a.from).map_err(|e| CliError::Usage(format!("--param: {e}")))?;
+    let mut probe = base.boxed();
+    probe
+        .set(&a.param, a.from)
+        .map_err(|e| CliError::Usage(format!("--param: {e}")))?;
     let (alpha, source) = match a.alpha {
         Some(al) if al.is_finite() => (al, "given with --alpha".to_string()),
         Some(al) => return Err(CliError::Usage(format!("--alpha {al}: not a number"))),
         None => {
             let opts = CycleOptions::default();
-            let x0 = match M::guess() {
+            let x0 = match base.guess().and_then(State::from_slice) {
                 Some(g) => g,
-                None => analysis::posture_start::<M>(&base, &opts.sim).map_err(|e| {
+                None => analysis::posture_start(&*base, &opts.sim).map_err(|e| {
                     CliError::NoResult(format!(
                         "surface: no cycle to take alpha from ({e}); give --alpha"
                     ))
                 })?,
             };
-            let c = analysis::search_cycle::<M>(&base, &x0, &opts).map_err(|e| {
+            let c = analysis::search_cycle(&*base, &x0, &opts).map_err(|e| {
                 CliError::NoResult(format!(
                     "surface: no cycle to take alpha from ({e}); give --alpha"
                 ))
@@ -94,23 +96,24 @@ fn run_model<M: Walker>(a: &SurfaceArgs) -> Result<String, CliError> {
         .map(|&nu| {
             xs.iter()
                 .map(|&x| {
-                    let mut p = base;
+                    let mut p = base.boxed();
                     // The parameter name was checked above.
-                    let _ = M::set(&mut p, &a.param, x);
-                    M::energy_loss(&p, &d, nu).unwrap_or(f64::NAN)
+                    let _ = p.set(&a.param, x);
+                    p.energy_loss(&d, nu).unwrap_or(f64::NAN)
                 })
                 .collect()
         })
         .collect();
-    let unit = M::parameters()
+    let unit = w
+        .parameters()
         .iter()
         .find(|i| i.name == a.param)
         .map_or("", |i| i.unit);
     let mut out = String::new();
     if let Some(dir) = &a.out {
         let fig = Figure {
-            name: format!("{}_surface", M::NAME),
-            title: format!("{}: energy-loss coefficient eps (eq. 20) vs {} and nu, alpha = {alpha:.5} rad ({source})", M::NAME, a.param),
+            name: format!("{}_surface", w.name()),
+            title: format!("{}: energy-loss coefficient eps (eq. 20) vs {} and nu, alpha = {alpha:.5} rad ({source})", w.name(), a.param),
             chart: Chart::Heatmap(Heatmap {
                 title: String::new(),
                 x_label: format!("{} [{unit}]", a.param),
@@ -121,17 +124,17 @@ fn run_model<M: Walker>(a: &SurfaceArgs) -> Result<String, CliError> {
                 z: z.clone(),
             }),
         };
-        let w = write_figure(&fig, dir).map_err(|e| CliError::Io {
+        let files = write_figure(&fig, dir).map_err(|e| CliError::Io {
             path: dir.display().to_string(),
             message: e.to_string(),
         })?;
-        for f in &w.files {
+        for f in &files.files {
             out.push_str(&format!("wrote {}\n", f.display()));
         }
     }
     if a.json {
         let v = json!({
-            "model": M::NAME, "param": a.param, "alpha": alpha, "values": xs, "nu": nus, "epsilon": z,
+            "model": w.name(), "param": a.param, "alpha": alpha, "values": xs, "nu": nus, "epsilon": z,
         });
         return Ok(serde_json::to_string_pretty(&v).expect("JSON of numbers") + "\n");
     }
@@ -144,11 +147,10 @@ fn run_model<M: Walker>(a: &SurfaceArgs) -> Result<String, CliError> {
         });
     Ok(format!(
         "{} eps over {} in [{}, {}] and nu in [0, 1] at alpha = {alpha:.6} rad ({source}): eps in [{lo:.6}, {hi:.6}]\n{out}",
-        M::NAME, a.param, a.from, a.to
+        w.name(), a.param, a.from, a.to
     ))
 }
 
-pub fn run(a: &SurfaceArgs) -> Result<String, CliError> {
-    let stem = model_stem(&a.model)?;
-    with_model!(stem.as_str(), run_model(a))
+pub fn run(models: Models, a: &SurfaceArgs) -> Result<String, CliError> {
+    run_model(compiled(models, &a.model)?, a)
 }

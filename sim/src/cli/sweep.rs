@@ -1,10 +1,10 @@
 //! `walker sweep MODEL --param NAME --from A --to B --steps N [--set NAME=VALUE]... [--out DIR]
 //! [--json] [--quiet]`: period-1 cycles along one parameter by continuation.
 
-use super::simulate::{model_stem, params, with_model};
-use super::{CliError, ModelArg};
+use super::simulate::{compiled, params};
+use super::{CliError, ModelArg, Models};
+use crate::model::Walker;
 use crate::sweep::{self, Curve, CurveResult, Grid, SweepError, SweepOptions};
-use walker_generated::Walker;
 
 #[derive(clap::Args, Debug)]
 pub struct SweepArgs {
@@ -114,11 +114,11 @@ pub(crate) fn curve_table(r: &CurveResult) -> String {
     s
 }
 
-fn run_model<M: Walker>(a: &SweepArgs) -> Result<String, CliError> {
+fn run_model(w: &dyn Walker, a: &SweepArgs) -> Result<String, CliError> {
     let grid = Grid::new(a.from, a.to, a.steps)?;
     // Check the settings and the swept parameter the way --set does.
-    params::<M>(&a.set)?;
-    params::<M>(&[format!("{}={}", a.param, a.from)])
+    params(w, &a.set)?;
+    params(w, &[format!("{}={}", a.param, a.from)])
         .map_err(|e| CliError::Usage(format!("--param {}: {e}", a.param)))?;
     let settings: Vec<(String, f64)> = a
         .set
@@ -144,8 +144,9 @@ fn run_model<M: Walker>(a: &SweepArgs) -> Result<String, CliError> {
     let file = a
         .out
         .as_ref()
-        .map(|d| sweep::points_path(d, &format!("{}_{}", M::NAME, a.param)));
-    let rs = sweep::run_curves::<M>(
+        .map(|d| sweep::points_path(d, &format!("{}_{}", w.name(), a.param)));
+    let rs = sweep::run_curves(
+        w,
         std::slice::from_ref(&curve),
         &SweepOptions::default(),
         file.as_deref(),
@@ -155,7 +156,7 @@ fn run_model<M: Walker>(a: &SweepArgs) -> Result<String, CliError> {
     let r = &rs[0];
     if a.json {
         let out = serde_json::json!({
-            "model": M::NAME,
+            "model": w.name(),
             "param": a.param,
             "grid": r.curve.grid,
             "points": r.points,
@@ -173,7 +174,6 @@ fn run_model<M: Walker>(a: &SweepArgs) -> Result<String, CliError> {
     Ok(s)
 }
 
-pub fn run(a: &SweepArgs) -> Result<String, CliError> {
-    let stem = model_stem(&a.model)?;
-    with_model!(stem.as_str(), run_model(a))
+pub fn run(models: Models, a: &SweepArgs) -> Result<String, CliError> {
+    run_model(compiled(models, &a.model)?, a)
 }

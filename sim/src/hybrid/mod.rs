@@ -1,5 +1,6 @@
 //! Hybrid simulation of a generated walker: stance flow, heel strike, impact map, repeat.
 //!
+//! Everything here works through `&dyn Walker`, so it is compiled once whatever the models.
 //! One step runs the stance flow of [`Walker::flow`] from a post-impact state with the
 //! integrator of [`crate::integrate`], watching one guard per contact (its height z above the
 //! slope, falling through 0) plus two fall guards, and ends at the first event:
@@ -11,7 +12,7 @@
 //!   reaches the ground: [`Outcome::ContactViolation`], naming the contact. A contact that starts the
 //!   step on the ground (|z| < 1e-9) and moves into it is reported at t = 0 of the step, since the
 //!   integrator's no-re-arm rule would otherwise never arm its guard;
-//! * the stance rate (state component `DOF`, the first velocity) falls through 0: the walker stops
+//! * the stance rate (state component n, the first velocity) falls through 0: the walker stops
 //!   and rolls back, [`Outcome::FellBackward`];
 //! * the stance coordinate (state component 0) rises through pi/2: the stance spoke lies on the
 //!   slope, [`Outcome::FellForward`];
@@ -21,8 +22,10 @@
 //! The numeric core ([`step`]) allocates nothing; [`simulate`] allocates only its step records and,
 //! if asked, the trajectory.
 
-use crate::integrate::{self, Arming, Direction, Guards, Integrator, Stop, Tolerances, MAX_GUARDS};
-use walker_generated::Walker;
+use crate::integrate::{
+    self, Arming, Direction, Guards, Integrator, OdeState, Stop, Tolerances, MAX_GUARDS,
+};
+use crate::model::{State, Walker};
 
 /// Settings of the hybrid simulation.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -125,7 +128,7 @@ impl std::fmt::Display for Outcome {
 
 /// One completed step (stance phase plus heel strike).
 #[derive(Clone, Debug, PartialEq)]
-pub struct StepRecord<S> {
+pub struct StepRecord {
     /// Duration of the stance phase [s].
     pub step_period: f64,
     /// x of the striking contact at impact, along the slope [m].
@@ -142,21 +145,21 @@ pub struct StepRecord<S> {
     /// K+ / K- of the impact.
     pub eps: f64,
     /// State at the start of the step (post-impact of the previous one).
-    pub start: S,
+    pub start: State,
     /// Pre- and post-impact states.
-    pub pre: S,
-    pub post: S,
+    pub pre: State,
+    pub post: State,
 }
 
 /// The allocation-free result of [`step`].
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub enum StepOutcome<S> {
+pub enum StepOutcome {
     /// Heel strike after `t` seconds with pre-impact state `pre`, post-impact state `post`, and the
     /// striking contact's x at impact.
     Strike {
         t: f64,
-        pre: S,
-        post: S,
+        pre: State,
+        post: State,
         step_length: f64,
     },
     FellBackward {
@@ -171,7 +174,7 @@ pub enum StepOutcome<S> {
     },
     ImpulsePulls {
         t: f64,
-        pre: S,
+        pre: State,
     },
     StepLimit,
     IntegratorFailure {
@@ -183,13 +186,13 @@ pub enum StepOutcome<S> {
 pub const SCUFF_DISTANCE: f64 = 1e-6;
 
 /// Contact guards plus the two fall guards of one stance phase.
-struct StanceGuards<'a, M: Walker> {
-    p: &'a M::Params,
+struct StanceGuards<'a> {
+    w: &'a dyn Walker,
     contacts: usize,
     stance: usize,
 }
 
-impl<M: Walker> StanceGuards<'_, M> {
+impl StanceGuards<'_> {
     fn fell_backward(&self) -> usize {
         self.contacts
     }
@@ -198,18 +201,18 @@ impl<M: Walker> StanceGuards<'_, M> {
     }
 }
 
-fn contact_heights<M: Walker>(p: &M::Params, x: &M::State, out: &mut [[f64; 2]; MAX_GUARDS]) {
-    let n = M::contact_names().len();
-    M::contact_positions(p, x, &mut out[..n]);
+fn contact_heights(w: &dyn Walker, x: &State, out: &mut [[f64; 2]; MAX_GUARDS]) {
+    let n = w.contact_names().len();
+    w.contact_positions(x, &mut out[..n]);
 }
 
-impl<M: Walker> Guards<M::State> for StanceGuards<'_, M> {
+impl Guards<State> for StanceGuards<'_> {
     fn count(&self) -> usize {
         self.contacts + 2
     }
-    fn value(&self, i: usize, _t: f64, y: &M::State) -> f64 {
+    fn value(&self, i: usize, _t: f64, y: &State) -> f64 {
         if i == self.fell_backward() {
-            return y.as_ref()[M::DOF];
+            return y[y.dof()];
         }
         if i == self.fell_forward() {
             return y.as_ref()[0] - std::f64::consts::FRAC_PI_2;
@@ -218,7 +221,7 @@ impl<M: Walker> Guards<M::State> for StanceGuards<'_, M> {
             return 1.0;
         }
         let mut c = [[0.0; 2]; MAX_GUARDS];
-        contact_heights::<M>(self.p, y, &mut c);
+        contact_heights(self.w, y, &mut c);
         c[i][1]
     }
     fn direction(&self, i: usize) -> Direction {
@@ -231,37 +234,46 @@ impl<M: Walker> Guards<M::State> for StanceGuards<'_, M> {
 }
 
 /// Index of the contact at the origin (the stance contact), if any.
-pub fn stance_contact<M: Walker>(p: &M::Params, x: &M::State) -> Option<usize> {
-    let n = M::contact_names().len();
+pub fn stance_contact(w: &dyn Walker, x: &State) -> Option<usize> {
+    let n = w.contact_names().len();
+    if n > MAX_GUARDS {
+        return None;
+    }
     let mut c = [[0.0; 2]; MAX_GUARDS];
-    contact_heights::<M>(p, x, &mut c);
+    contact_heights(w, x, &mut c);
     (0..n).find(|&i| c[i][0].abs() < 1e-12 && c[i][1].abs() < 1e-12)
 }
 
 /// Kinetic plus potential energy [J].
-pub fn total_energy<M: Walker>(p: &M::Params, x: &M::State) -> f64 {
-    let [k, v] = M::energy(p, x);
+pub fn total_energy(w: &dyn Walker, x: &State) -> f64 {
+    let [k, v] = w.energy(x);
     k + v
 }
 
 /// One stance phase from `x0` and its heel strike; `observer` sees every accepted integrator
 /// point (t from 0). Allocation-free.
-pub fn step_observed<M: Walker>(
-    p: &M::Params,
-    x0: &M::State,
+pub fn step_observed(
+    w: &dyn Walker,
+    x0: &State,
     opts: &Options,
-    observer: &mut impl FnMut(f64, &M::State),
-) -> StepOutcome<M::State> {
-    let n = M::contact_names().len();
+    observer: &mut impl FnMut(f64, &State),
+) -> StepOutcome {
+    let n = w.contact_names().len();
     if n + 2 > MAX_GUARDS {
         return StepOutcome::IntegratorFailure {
             reason: "too many contacts for the integrator's guard limit",
         };
     }
-    let dof = M::DOF;
-    let stance = stance_contact::<M>(p, x0).unwrap_or(usize::MAX);
-    let guards = StanceGuards::<M> {
-        p,
+    let dof = w.dof();
+    if x0.len() != 2 * dof {
+        return StepOutcome::IntegratorFailure {
+            reason: "the state's length is not twice the model's number of coordinates",
+        };
+    }
+    let stance = stance_contact(w, x0).unwrap_or(usize::MAX);
+    let (strike, ignore_scuffing) = (w.strike(), w.ignore_scuffing());
+    let guards = StanceGuards {
+        w,
         contacts: n,
         stance,
     };
@@ -269,16 +281,16 @@ pub fn step_observed<M: Walker>(
     // Contacts that start on the ground: one moving into it is a violation right away (its guard
     // would stay disarmed by the no-re-arm rule).
     let mut c0 = [[0.0; 2]; MAX_GUARDS];
-    contact_heights::<M>(p, x0, &mut c0);
+    contact_heights(w, x0, &mut c0);
     let h = 1e-7;
     let mut xh = *x0;
     for k in 0..dof {
-        xh.as_mut()[k] += h * x0.as_ref()[dof + k];
+        xh[k] += h * x0[dof + k];
     }
     let mut ch = [[0.0; 2]; MAX_GUARDS];
-    contact_heights::<M>(p, &xh, &mut ch);
+    contact_heights(w, &xh, &mut ch);
     for i in 0..n {
-        let scuff_allowed = M::IGNORE_SCUFFING && i == M::strike() && c0[i][0] <= 0.0;
+        let scuff_allowed = ignore_scuffing && i == strike && c0[i][0] <= 0.0;
         if i != stance
             && !scuff_allowed
             && c0[i][1].abs() < 1e-9
@@ -288,8 +300,8 @@ pub fn step_observed<M: Walker>(
         }
     }
 
-    let mut integ = Integrator::<M::State>::new(opts.integrator());
-    let ode = |_t: f64, y: &M::State, dy: &mut M::State| M::flow(p, y, dy);
+    let mut integ = Integrator::<State>::new(opts.integrator());
+    let ode = |_t: f64, y: &State, dy: &mut State| w.flow(y, dy);
     let (mut t0, mut y0) = (0.0, *x0);
     let stop = loop {
         let arming = Arming::after_reset(&guards, t0, &y0);
@@ -298,13 +310,13 @@ pub fn step_observed<M: Walker>(
         // ignored (the contact passes through the ground and must come back up and land in
         // front) or a contact violation.
         if let Stop::Event { guard, t, y } = &stop {
-            if *guard == M::strike() {
+            if *guard == strike {
                 let mut c = [[0.0; 2]; MAX_GUARDS];
-                contact_heights::<M>(p, y, &mut c);
+                contact_heights(w, y, &mut c);
                 // Within 1 um of the stance contact counts as at it: the striking contact then
                 // meets the ground where the stance contact already is (a spoke passing another).
-                if c[M::strike()][0] <= SCUFF_DISTANCE {
-                    if M::IGNORE_SCUFFING && *t > t0 {
+                if c[strike][0] <= SCUFF_DISTANCE {
+                    if ignore_scuffing && *t > t0 {
                         (t0, y0) = (*t, *y);
                         continue;
                     }
@@ -323,19 +335,21 @@ pub fn step_observed<M: Walker>(
                 StepOutcome::FellBackward { t }
             } else if guard == guards.fell_forward() {
                 StepOutcome::FellForward { t }
-            } else if guard != M::strike() {
+            } else if guard != strike {
                 StepOutcome::ContactViolation { contact: guard, t }
             } else {
                 let mut c = [[0.0; 2]; MAX_GUARDS];
-                contact_heights::<M>(p, &y, &mut c);
-                if M::ground_impulse(p, &y)[1] <= 0.0 {
+                contact_heights(w, &y, &mut c);
+                if w.ground_impulse(&y)[1] <= 0.0 {
                     return StepOutcome::ImpulsePulls { t, pre: y };
                 }
+                let mut post = y.zeros_like();
+                w.impact(&y, &mut post);
                 StepOutcome::Strike {
                     t,
                     pre: y,
-                    post: M::impact(p, &y),
-                    step_length: c[M::strike()][0],
+                    post,
+                    step_length: c[strike][0],
                 }
             }
         }
@@ -351,46 +365,45 @@ pub fn step_observed<M: Walker>(
 }
 
 /// One stance phase and heel strike from the post-impact state `x0` (allocation-free).
-pub fn step<M: Walker>(p: &M::Params, x0: &M::State, opts: &Options) -> StepOutcome<M::State> {
-    step_observed::<M>(p, x0, opts, &mut |_, _| {})
+pub fn step(w: &dyn Walker, x0: &State, opts: &Options) -> StepOutcome {
+    step_observed(w, x0, opts, &mut |_, _| {})
 }
 
 /// A multi-step run.
 #[derive(Clone, Debug, PartialEq)]
-pub struct Simulation<S> {
-    pub steps: Vec<StepRecord<S>>,
+pub struct Simulation {
+    pub steps: Vec<StepRecord>,
     pub outcome: Outcome,
     /// (global time [s], state, total energy [J]) at every accepted integrator point, if recorded;
     /// at each impact both the pre- and the post-impact state appear at the same time.
-    pub trajectory: Option<Vec<(f64, S, f64)>>,
+    pub trajectory: Option<Vec<(f64, State, f64)>>,
 }
 
-fn record<M: Walker>(
-    p: &M::Params,
-    start: &M::State,
+fn record(
+    w: &dyn Walker,
+    start: &State,
     t: f64,
-    pre: &M::State,
-    post: &M::State,
+    pre: &State,
+    post: &State,
     step_length: f64,
-) -> StepRecord<M::State> {
-    let mut d = vec![0.0; M::descriptor_names().len()];
-    M::descriptors(p, pre, &mut d);
-    let dof = M::DOF;
-    let nu = if dof == 2 {
-        pre.as_ref()[3] / pre.as_ref()[2]
+) -> StepRecord {
+    let mut d = vec![0.0; w.descriptor_names().len()];
+    w.descriptors(pre, &mut d);
+    let nu = if w.dof() == 2 {
+        pre[3] / pre[2]
     } else {
         f64::NAN
     };
-    let [k0, _] = M::energy(p, pre);
-    let [k1, _] = M::energy(p, post);
+    let [k0, _] = w.energy(pre);
+    let [k1, _] = w.energy(post);
     StepRecord {
         step_period: t,
         step_length,
         speed: step_length / t,
         descriptors: d,
         nu,
-        energy_before: total_energy::<M>(p, pre),
-        energy_after: total_energy::<M>(p, post),
+        energy_before: total_energy(w, pre),
+        energy_after: total_energy(w, post),
         eps: k1 / k0,
         start: *start,
         pre: *pre,
@@ -399,24 +412,24 @@ fn record<M: Walker>(
 }
 
 /// Takes up to `steps` steps from the post-impact state `x0`.
-pub fn simulate<M: Walker>(
-    p: &M::Params,
-    x0: &M::State,
+pub fn simulate(
+    w: &dyn Walker,
+    x0: &State,
     steps: usize,
     opts: &Options,
     record_trajectory: bool,
-) -> Simulation<M::State> {
+) -> Simulation {
     // Capacity grows with the walk: `steps` is a limit, not a promise (a walker may fall at once).
     let mut records = Vec::with_capacity(steps.min(1024));
-    let mut traj: Option<Vec<(f64, M::State, f64)>> = record_trajectory.then(Vec::new);
+    let mut traj: Option<Vec<(f64, State, f64)>> = record_trajectory.then(Vec::new);
     let mut x = *x0;
     let mut t_global = 0.0;
     for k in 0..steps {
         let out = match traj.as_mut() {
-            Some(v) => step_observed::<M>(p, &x, opts, &mut |t, y| {
-                v.push((t_global + t, *y, total_energy::<M>(p, y)))
+            Some(v) => step_observed(w, &x, opts, &mut |t, y| {
+                v.push((t_global + t, *y, total_energy(w, y)))
             }),
-            None => step::<M>(p, &x, opts),
+            None => step(w, &x, opts),
         };
         let outcome = match out {
             StepOutcome::Strike {
@@ -425,10 +438,10 @@ pub fn simulate<M: Walker>(
                 post,
                 step_length,
             } => {
-                records.push(record::<M>(p, &x, t, &pre, &post, step_length));
+                records.push(record(w, &x, t, &pre, &post, step_length));
                 t_global += t;
                 if let Some(v) = traj.as_mut() {
-                    v.push((t_global, post, total_energy::<M>(p, &post)));
+                    v.push((t_global, post, total_energy(w, &post)));
                 }
                 x = post;
                 continue;
@@ -437,7 +450,7 @@ pub fn simulate<M: Walker>(
             StepOutcome::FellForward { t } => Outcome::FellForward { step: k, t },
             StepOutcome::ContactViolation { contact, t } => Outcome::ContactViolation {
                 step: k,
-                contact: M::contact_names()[contact].to_string(),
+                contact: w.contact_names()[contact].to_string(),
                 t,
             },
             StepOutcome::ImpulsePulls { .. } => Outcome::ImpulsePulls { step: k },

@@ -114,6 +114,8 @@ impl<S: OdeState> Dopri5<S> {
 
     /// Evaluate k_1 = f(t, y) (one rhs evaluation). Call before the first step.
     pub fn init(&mut self, ode: &impl Ode<S>, t: f64, y: &S) {
+        let z = y.zeros_like();
+        (self.k, self.y_stage, self.y_new, self.rcont) = ([z; 7], z, z, [z; 5]);
         ode.rhs(t, y, &mut self.k[0]);
     }
 
@@ -211,7 +213,7 @@ impl<S: OdeState> Dopri5<S> {
     /// r1 + θ(r2 + (1-θ)(r3 + θ(r4 + (1-θ) r5))).
     /// Exact at θ = 0 and reproduces y_new at θ = 1 up to rounding.
     pub fn dense(&self, theta: f64) -> S {
-        let mut out = S::default();
+        let mut out = self.y_new.zeros_like();
         let th1 = 1.0 - theta;
         for (i, o) in out.as_mut().iter_mut().enumerate() {
             let r = |k: usize| self.rcont[k].as_ref()[i];

@@ -291,8 +291,8 @@ impl<S: OdeState> Integrator<S> {
         if guards > MAX_GUARDS {
             return Err("more guards than MAX_GUARDS");
         }
-        if y0.as_ref().is_empty() || y0.as_ref().len() != S::default().as_ref().len() {
-            return Err("state length is zero or differs from S::default()");
+        if y0.as_ref().is_empty() {
+            return Err("state length is zero");
         }
         if !t0.is_finite() || t_end.is_nan() || t_end < t0 {
             return Err("need finite t0 and t_end >= t0 (forward integration only)");

@@ -1,15 +1,27 @@
 //! The state bound and the right-hand-side trait.
 //!
-//! A state is any fixed-size, `Copy` container of `f64`s; `[f64; N]` is the
-//! intended one. The integrator keeps a handful of values of this type as
-//! stage buffers, so nothing it does while stepping touches the heap.
+//! A state is any `Copy` container of `f64`s with inline storage: `[f64; N]`,
+//! or the simulator's [`crate::model::State`] whose length is set at run time
+//! within a fixed capacity. The integrator keeps a handful of values of this
+//! type as stage buffers, so nothing it does while stepping touches the heap.
 
-/// State vector bound: fixed size, no heap. `[f64; N]` satisfies it.
+/// State vector bound: inline storage, no heap. `[f64; N]` satisfies it.
 ///
-/// Every value of the type must have the same length as `S::default()`;
-/// `Integrator::solve` checks this for the initial state.
-pub trait OdeState: Copy + Default + AsRef<[f64]> + AsMut<[f64]> {}
-impl<T: Copy + Default + AsRef<[f64]> + AsMut<[f64]>> OdeState for T {}
+/// `Default` may be an empty placeholder: the integrator shapes its buffers
+/// after the initial state with [`OdeState::zeros_like`].
+pub trait OdeState: Copy + Default + AsRef<[f64]> + AsMut<[f64]> {
+    /// A zero state of the same length as `self`.
+    fn zeros_like(&self) -> Self;
+}
+
+impl<const N: usize> OdeState for [f64; N]
+where
+    [f64; N]: Default,
+{
+    fn zeros_like(&self) -> Self {
+        [0.0; N]
+    }
+}
 
 /// A right-hand side dy/dt = f(t, y). Must not fail and must not allocate.
 ///

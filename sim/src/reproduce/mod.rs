@@ -3,16 +3,17 @@
 //!
 //! Every figure is written with [`write_figure`] (SVG, PNG, CSV, JSON); each `figN` function returns
 //! the Markdown section of the report for its figure. Nothing here tunes the model to the paper:
-//! where the model disagrees, the report says so with numbers.
+//! where the model disagrees, the report says so with numbers. Every function takes the
+//! crossed-frames model (`models/crossed_frames.toml`, generated) as `cf: &dyn Walker` with its
+//! model-file parameters; the `walker` tool finds it in its registry.
 
 use crate::analysis::{find_cycle, CycleOptions};
 use crate::hybrid::{self, Options};
+use crate::model::{State, Walker};
 use crate::plot::{write_figure, Chart, Figure, Heatmap, Panel, PlotError, Series, SeriesStyle};
 use crate::sweep::{self, Curve, CurveResult, Grid, SweepError, SweepOptions, SweepPoint};
 use std::fmt::Write as _;
 use std::path::Path;
-use walker_generated::crossed_frames::{self as cf, Model};
-use walker_generated::Walker;
 
 /// Why a reproduction step failed (a failed gait is a finding, not an error).
 #[derive(Debug, thiserror::Error)]
@@ -297,12 +298,14 @@ struct DescriptorSweep<'a> {
 }
 
 fn descriptor_sweep(
+    cf: &dyn Walker,
     out: &Path,
     o: &ReproduceOptions,
     d: &DescriptorSweep,
 ) -> Result<(String, Vec<sweep::CurveResult>), ReproduceError> {
     let cs = curves(d.param, d.grid, d.fixed);
-    let rs = sweep::run_curves::<Model>(
+    let rs = sweep::run_curves(
+        cf,
         &cs,
         &SweepOptions::default(),
         Some(&sweep::points_path(out, d.name)),
@@ -323,13 +326,14 @@ fn descriptor_sweep(
 }
 
 /// Fig. 10: step period, alpha, speed against r for three eta, slope 0.3 rad.
-pub fn fig10(out: &Path, o: &ReproduceOptions) -> Result<String, ReproduceError> {
+pub fn fig10(cf: &dyn Walker, out: &Path, o: &ReproduceOptions) -> Result<String, ReproduceError> {
     let grid = if o.quick {
         Grid::new(0.2, 1.0, 3)?
     } else {
         Grid::new(0.05, 1.0, 20)?
     };
     let (mut s, rs) = descriptor_sweep(
+        cf,
         out,
         o,
         &DescriptorSweep {
@@ -362,13 +366,14 @@ pub fn fig10(out: &Path, o: &ReproduceOptions) -> Result<String, ReproduceError>
 }
 
 /// Fig. 11: the same against the slope at r = 0.3.
-pub fn fig11(out: &Path, o: &ReproduceOptions) -> Result<String, ReproduceError> {
+pub fn fig11(cf: &dyn Walker, out: &Path, o: &ReproduceOptions) -> Result<String, ReproduceError> {
     let grid = if o.quick {
         Grid::new(0.1, 0.5, 3)?
     } else {
         Grid::new(0.05, 0.5, 10)?
     };
     let (s, _) = descriptor_sweep(
+        cf,
         out,
         o,
         &DescriptorSweep {
@@ -386,14 +391,18 @@ pub fn fig11(out: &Path, o: &ReproduceOptions) -> Result<String, ReproduceError>
 }
 
 /// The default period-1 cycle (eta 0.2, phi 0.3, r 0.3) from the model's guess.
-pub fn default_cycle() -> Result<crate::analysis::CycleResult<cf::State>, ReproduceError> {
-    let g = Model::guess().ok_or_else(|| ReproduceError::Model("no [cycle] guess".into()))?;
-    find_cycle::<Model>(&cf::Params::default(), &g, &CycleOptions::default())
+pub fn default_cycle(cf: &dyn Walker) -> Result<crate::analysis::CycleResult, ReproduceError> {
+    let g = cf
+        .guess()
+        .and_then(State::from_slice)
+        .ok_or_else(|| ReproduceError::Model("no [cycle] guess".into()))?;
+    find_cycle(cf, &g, &CycleOptions::default())
         .map_err(|e| ReproduceError::Model(format!("default cycle: {e}")))
 }
 
 /// Fig. 9: eps over I (= m r^2, via r) and nu in [0, 1] at `alpha` (default: the default cycle's).
 pub fn fig9(
+    cf: &dyn Walker,
     out: &Path,
     o: &ReproduceOptions,
     alpha: Option<f64>,
@@ -401,14 +410,8 @@ pub fn fig9(
     let (alpha, nu_cycle, src) = match alpha {
         Some(a) => (a, None, "given on the command line".to_string()),
         None => {
-            let c = default_cycle()?;
-            let sim = hybrid::simulate::<Model>(
-                &cf::Params::default(),
-                &c.section,
-                1,
-                &Options::default(),
-                false,
-            );
+            let c = default_cycle(cf)?;
+            let sim = hybrid::simulate(cf, &c.section, 1, &Options::default(), false);
             let nu = sim.steps.first().map(|r| r.nu);
             (
                 c.descriptors[0],
@@ -418,13 +421,19 @@ pub fn fig9(
         }
     };
     let n = if o.quick { 11 } else { 51 };
-    let p0 = cf::Params::default();
+    let m = cf
+        .get("m")
+        .ok_or_else(|| ReproduceError::Model("no parameter m".into()))?;
     let is: Vec<f64> = (0..n).map(|i| i as f64 / (n - 1) as f64).collect();
     let nus = is.clone();
+    // The model must have a settable `r` and an energy-loss coefficient; then every point has one.
+    with_params(cf, &[("r", 0.3)])?
+        .energy_loss(&[alpha], 0.5)
+        .ok_or_else(|| ReproduceError::Model("no energy-loss coefficient".into()))?;
     let eps_at = |i: f64, nu: f64| {
-        let mut p = p0;
-        p.r = (i / p.m).sqrt();
-        cf::energy_loss(&p, &[alpha], nu)
+        let mut p = cf.boxed();
+        let _ = p.set("r", (i / m).sqrt());
+        p.energy_loss(&[alpha], nu).unwrap_or(f64::NAN)
     };
     let z: Vec<Vec<f64>> = nus
         .iter()
@@ -498,17 +507,17 @@ pub fn fig9(
 
 /// A time-history figure of any model: (a) coordinates, (b) velocities, (c) total energy, against
 /// time, from a recorded trajectory `(t [s], state, E [J])`.
-pub fn history_figure<M: Walker>(name: &str, title: &str, tr: &[(f64, M::State, f64)]) -> Figure {
+pub fn history_figure(w: &dyn Walker, name: &str, title: &str, tr: &[(f64, State, f64)]) -> Figure {
     let t: Vec<f64> = tr.iter().map(|(t, _, _)| *t).collect();
-    let col = |k: usize| tr.iter().map(|(_, x, _)| x.as_ref()[k]).collect::<Vec<_>>();
+    let col = |k: usize| tr.iter().map(|(_, x, _)| x[k]).collect::<Vec<_>>();
     let line = |label: &str, y: Vec<f64>| Series {
         label: label.into(),
         x: t.clone(),
         y,
         style: SeriesStyle::Line,
     };
-    let names = M::state_names();
-    let n = M::DOF;
+    let names = w.state_names();
+    let n = w.dof();
     Figure {
         name: name.into(),
         title: title.into(),
@@ -541,13 +550,13 @@ fn history(
     out: &Path,
     name: &str,
     title: &str,
-    p: &cf::Params,
-    x0: &cf::State,
+    p: &dyn Walker,
+    x0: &State,
     steps: usize,
-) -> Result<(String, hybrid::Simulation<cf::State>), ReproduceError> {
-    let sim = hybrid::simulate::<Model>(p, x0, steps, &Options::default(), true);
+) -> Result<(String, hybrid::Simulation), ReproduceError> {
+    let sim = hybrid::simulate(p, x0, steps, &Options::default(), true);
     let tr = sim.trajectory.clone().unwrap_or_default();
-    let fig = history_figure::<Model>(name, title, &tr);
+    let fig = history_figure(p, name, title, &tr);
     write_figure(&fig, out)?;
     let mut s = String::new();
     let k = sim.steps.len();
@@ -607,24 +616,20 @@ fn history(
 }
 
 /// Fig. 6: eta = 0, r = 0.3, at the caption's slope 0.30 and the text's 0.50.
-pub fn fig6(out: &Path, o: &ReproduceOptions) -> Result<String, ReproduceError> {
+pub fn fig6(cf: &dyn Walker, out: &Path, o: &ReproduceOptions) -> Result<String, ReproduceError> {
     let steps = if o.quick { 6 } else { 40 };
-    let g = default_cycle()?.section;
+    let g = default_cycle(cf)?.section;
     let mut s = String::from(
         "## Fig. 6: no viscous friction (eta = 0), r = 0.30 m\n\nThe text says slope 0.50 rad, the caption 0.30 rad: both are run. The paper gives no initial condition; \
          the run starts from the post-impact state of the eta = 0.2 period-1 cycle.\n",
     );
     for (phi, name) in [(0.3, "fig6_phi030"), (0.5, "fig6_phi050")] {
-        let p = cf::Params {
-            eta: 0.0,
-            phi,
-            ..Default::default()
-        };
+        let p = with_params(cf, &[("eta", 0.0), ("phi", phi)])?;
         let (txt, sim) = history(
             out,
             name,
             &format!("Fig. 6: eta = 0, r = 0.30 m, slope {phi:.2} rad, from the model's cycle guess (the paper gives no initial condition)"),
-            &p,
+            &*p,
             &g,
             steps,
         )?;
@@ -653,7 +658,7 @@ pub fn fig6(out: &Path, o: &ReproduceOptions) -> Result<String, ReproduceError> 
             );
         }
         let start = sim.steps.last().map(|r| r.post).unwrap_or(g);
-        match crate::analysis::search_cycle::<Model>(&p, &start, &CycleOptions::default()) {
+        match crate::analysis::search_cycle(&*p, &start, &CycleOptions::default()) {
             Ok(c) => {
                 let _ = writeln!(
                     s,
@@ -673,6 +678,16 @@ pub fn fig6(out: &Path, o: &ReproduceOptions) -> Result<String, ReproduceError> 
     Ok(s)
 }
 
+/// `cf` with the named parameters set.
+fn with_params(cf: &dyn Walker, set: &[(&str, f64)]) -> Result<Box<dyn Walker>, ReproduceError> {
+    let mut p = cf.boxed();
+    for (n, v) in set {
+        p.set(n, *v)
+            .map_err(|e| ReproduceError::Model(format!("{n}: {e}")))?;
+    }
+    Ok(p)
+}
+
 /// Multipliers as `re+imi, ...` with four decimals.
 fn multipliers_text(m: &[(f64, f64)]) -> String {
     m.iter()
@@ -682,18 +697,17 @@ fn multipliers_text(m: &[(f64, f64)]) -> String {
 }
 
 /// Fig. 7: eta 0.2, phi 0.3, r 0.3 from the default cycle perturbed slightly.
-pub fn fig7(out: &Path, o: &ReproduceOptions) -> Result<String, ReproduceError> {
+pub fn fig7(cf: &dyn Walker, out: &Path, o: &ReproduceOptions) -> Result<String, ReproduceError> {
     let steps = if o.quick { 8 } else { 40 };
-    let c = default_cycle()?;
+    let c = default_cycle(cf)?;
     let mut x0 = c.section;
     x0[2] *= 1.001;
     x0[3] *= 1.001;
-    let p = cf::Params::default();
     let (txt, sim) = history(
         out,
         "fig7",
         "Fig. 7: eta = 0.20, r = 0.30 m, slope 0.30 rad, from the period-1 cycle with both rates +0.1 % (the paper gives no initial condition)",
-        &p,
+        cf,
         &x0,
         steps,
     )?;
@@ -735,24 +749,28 @@ pub fn fig7(out: &Path, o: &ReproduceOptions) -> Result<String, ReproduceError> 
 }
 
 /// Writes every figure and `out/report.md`; returns the report.
-pub fn reproduce(out: &Path, o: &ReproduceOptions) -> Result<String, ReproduceError> {
+pub fn reproduce(
+    cf: &dyn Walker,
+    out: &Path,
+    o: &ReproduceOptions,
+) -> Result<String, ReproduceError> {
     std::fs::create_dir_all(out).map_err(|e| ReproduceError::Io {
         path: out.display().to_string(),
         message: e.to_string(),
     })?;
     let mut times = Vec::new();
     let mut sections = Vec::new();
-    type Job = fn(&Path, &ReproduceOptions) -> Result<String, ReproduceError>;
+    type Job = fn(&dyn Walker, &Path, &ReproduceOptions) -> Result<String, ReproduceError>;
     let jobs: [(&str, Job); 5] = [
         ("fig6", fig6),
         ("fig7", fig7),
-        ("fig9", |d, o| fig9(d, o, None)),
+        ("fig9", |cf, d, o| fig9(cf, d, o, None)),
         ("fig10", fig10),
         ("fig11", fig11),
     ];
     for (name, f) in jobs {
         let t = std::time::Instant::now();
-        sections.push(f(out, o)?);
+        sections.push(f(cf, out, o)?);
         times.push(format!("{name} {:.1} s", t.elapsed().as_secs_f64()));
     }
     let mut r = format!(

@@ -19,6 +19,7 @@
 
 use crate::analysis::{self, find_cycle, search_cycle, CycleError, CycleOptions, CycleResult};
 use crate::hybrid::{self, Outcome};
+use crate::model::{State, Walker};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use nalgebra::DMatrix;
 use rayon::prelude::*;
@@ -27,7 +28,6 @@ use std::collections::HashMap;
 use std::io::{BufRead, IsTerminal, Write};
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
-use walker_generated::Walker;
 
 /// A grid of parameter values, `from` to `to` inclusive in `points` equal steps.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -280,44 +280,40 @@ fn max_mod(m: &[(f64, f64)]) -> Option<f64> {
 }
 
 /// Parameters of a curve at `value` of its parameter.
-pub fn curve_params<M: Walker>(curve: &Curve, value: f64) -> Result<M::Params, SweepError> {
-    let mut p = M::Params::default();
+/// The model `w` with the curve's fixed settings and its parameter at `value`.
+pub fn curve_params(
+    w: &dyn Walker,
+    curve: &Curve,
+    value: f64,
+) -> Result<Box<dyn Walker>, SweepError> {
+    let mut p = w.boxed();
     for (n, v) in &curve.settings {
-        M::set(&mut p, n, *v).map_err(|e| SweepError::Parameter(format!("{n}: {e}")))?;
+        p.set(n, *v)
+            .map_err(|e| SweepError::Parameter(format!("{n}: {e}")))?;
     }
-    M::set(&mut p, &curve.param, value)
+    p.set(&curve.param, value)
         .map_err(|e| SweepError::Parameter(format!("{}: {e}", curve.param)))?;
     Ok(p)
 }
 
-fn alpha_index<M: Walker>() -> Option<usize> {
-    M::descriptor_names().iter().position(|n| *n == "alpha")
-}
-
-fn to_state<M: Walker>(v: &[f64]) -> M::State {
-    let mut s = M::State::default();
-    s.as_mut().copy_from_slice(v);
-    s
+fn alpha_index(w: &dyn Walker) -> Option<usize> {
+    w.descriptor_names().iter().position(|n| *n == "alpha")
 }
 
 /// Period-2 check around an unstable period-1 fixed point `c`.
-pub fn period2_check<M: Walker>(
-    p: &M::Params,
-    c: &CycleResult<M::State>,
-    opts: &SweepOptions,
-) -> Period2 {
+pub fn period2_check(w: &dyn Walker, c: &CycleResult, opts: &SweepOptions) -> Period2 {
     let copts = CycleOptions {
         period: 2,
         ..opts.cycle
     };
-    let n = c.section.as_ref().len();
-    let mut starts: Vec<M::State> = Vec::new();
+    let n = c.section.len();
+    let mut starts: Vec<State> = Vec::new();
     // (1) the end of a run from a slightly perturbed start (a stable 2-cycle attracts it).
     let mut x = c.section;
-    for j in M::DOF..n {
-        x.as_mut()[j] *= 1.0 + 1e-3;
+    for j in w.dof()..n {
+        x[j] *= 1.0 + 1e-3;
     }
-    let sim = hybrid::simulate::<M>(p, &x, opts.period2_run, &opts.cycle.sim, false);
+    let sim = hybrid::simulate(w, &x, opts.period2_run, &opts.cycle.sim, false);
     if sim.outcome.is_walking() {
         if let Some(r) = sim.steps.last() {
             starts.push(r.post);
@@ -326,7 +322,7 @@ pub fn period2_check<M: Walker>(
     // (2) displaced along the eigenvector of the most negative real multiplier.
     if let (Some(lam), Ok(j)) = (
         min_real(&c.multipliers),
-        analysis::jacobian::<M>(p, &c.section, 1, &opts.cycle.sim, opts.cycle.fd_step),
+        analysis::jacobian(w, &c.section, 1, &opts.cycle.sim, opts.cycle.fd_step),
     ) {
         let a = j - DMatrix::<f64>::identity(n, n) * lam;
         let svd = a.svd(false, true);
@@ -341,7 +337,7 @@ pub fn period2_check<M: Walker>(
             let v: Vec<f64> = (0..n).map(|i| vt[(k, i)]).collect();
             for s in [0.01, -0.01, 0.03, -0.03, 0.1, -0.1] {
                 let mut y = c.section;
-                for (yi, vi) in y.as_mut().iter_mut().zip(&v) {
+                for (yi, vi) in y.iter_mut().zip(&v) {
                     *yi += s * vi;
                 }
                 starts.push(y);
@@ -350,27 +346,27 @@ pub fn period2_check<M: Walker>(
     }
     let mut last_fail = String::from("no starting state could be formed");
     for s in &starts {
-        match find_cycle::<M>(p, s, &copts) {
+        match find_cycle(w, s, &copts) {
             Ok(c2) => {
                 // Distinct from the period-1 cycle?
                 let d = c2
                     .section
                     .as_ref()
                     .iter()
-                    .zip(c.section.as_ref())
+                    .zip(c.section.iter())
                     .fold(0.0_f64, |m, (a, b)| m.max((a - b).abs()));
                 if d < 1e-6 {
                     last_fail = "Newton on P^2 returned the period-1 cycle".into();
                     continue;
                 }
-                let ai = alpha_index::<M>();
+                let ai = alpha_index(w);
                 let a0 = ai.map(|i| c2.descriptors[i]);
-                let a1 = match hybrid::step::<M>(p, &c2.section, &opts.cycle.sim) {
+                let a1 = match hybrid::step(w, &c2.section, &opts.cycle.sim) {
                     hybrid::StepOutcome::Strike { post, .. } => {
-                        match hybrid::step::<M>(p, &post, &opts.cycle.sim) {
+                        match hybrid::step(w, &post, &opts.cycle.sim) {
                             hybrid::StepOutcome::Strike { pre, .. } => ai.map(|i| {
-                                let mut d = vec![0.0; M::descriptor_names().len()];
-                                M::descriptors(p, &pre, &mut d);
+                                let mut d = vec![0.0; w.descriptor_names().len()];
+                                w.descriptors(&pre, &mut d);
                                 d[i]
                             }),
                             _ => None,
@@ -405,18 +401,18 @@ pub fn period2_check<M: Walker>(
 }
 
 /// A point record from a found cycle.
-fn found_point<M: Walker>(
+fn found_point(
+    w: &dyn Walker,
     key: &str,
     index: usize,
     value: f64,
     method: &str,
-    p: &M::Params,
-    c: &CycleResult<M::State>,
+    c: &CycleResult,
     opts: &SweepOptions,
 ) -> SweepPoint {
     let mr = min_real(&c.multipliers);
     let period2 = if !c.stable && mr.is_some_and(|m| m <= opts.flip_near) {
-        Some(period2_check::<M>(p, c, opts))
+        Some(period2_check(w, c, opts))
     } else {
         None
     };
@@ -428,11 +424,11 @@ fn found_point<M: Walker>(
         method: Some(method.to_string()),
         failure_kind: None,
         failure: None,
-        section_bits: Some(c.section.as_ref().iter().map(|v| v.to_bits()).collect()),
+        section_bits: Some(c.section.iter().map(|v| v.to_bits()).collect()),
         step_period: Some(c.step_period),
         step_length: Some(c.step_length),
         speed: Some(c.speed),
-        alpha: alpha_index::<M>().map(|i| c.descriptors[i]),
+        alpha: alpha_index(w).map(|i| c.descriptors[i]),
         multipliers: c.multipliers.iter().map(|(a, b)| [*a, *b]).collect(),
         max_multiplier: max_mod(&c.multipliers),
         min_real_multiplier: mr,
@@ -443,69 +439,71 @@ fn found_point<M: Walker>(
 }
 
 /// Continuation from a fixed point `x` at `v0` to `v1`, halving the step up to `depth` times.
-fn continue_to<M: Walker>(
+fn continue_to(
+    w: &dyn Walker,
     curve: &Curve,
-    x: &M::State,
+    x: &State,
     v0: f64,
     v1: f64,
     depth: usize,
     opts: &CycleOptions,
-) -> Result<(CycleResult<M::State>, bool), CycleError> {
-    let p1 = curve_params::<M>(curve, v1).map_err(|_| CycleError::NoWalkingStart { tried: 0 })?;
-    match find_cycle::<M>(&p1, x, opts) {
+) -> Result<(CycleResult, bool), CycleError> {
+    let p1 = curve_params(w, curve, v1).map_err(|_| CycleError::NoWalkingStart { tried: 0 })?;
+    match find_cycle(&*p1, x, opts) {
         Ok(c) => Ok((c, false)),
         Err(e) if depth == 0 => Err(e),
         Err(_) => {
             let vm = 0.5 * (v0 + v1);
-            let (cm, _) = continue_to::<M>(curve, x, v0, vm, depth - 1, opts)?;
-            let (c, _) = continue_to::<M>(curve, &cm.section, vm, v1, depth - 1, opts)?;
+            let (cm, _) = continue_to(w, curve, x, v0, vm, depth - 1, opts)?;
+            let (c, _) = continue_to(w, curve, &cm.section, vm, v1, depth - 1, opts)?;
             Ok((c, true))
         }
     }
 }
 
 /// Solves one grid point from the previous fixed point (if any).
-fn solve_point<M: Walker>(
+fn solve_point(
+    w: &dyn Walker,
     curve: &Curve,
     key: &str,
     index: usize,
     value: f64,
-    prev: Option<(f64, M::State)>,
+    prev: Option<(f64, State)>,
     opts: &SweepOptions,
 ) -> SweepPoint {
-    let p = match curve_params::<M>(curve, value) {
+    let p = match curve_params(w, curve, value) {
         Ok(p) => p,
         Err(e) => return failed_point(key, index, value, "bad_parameter", &e.to_string()),
     };
     let mut first_err: Option<CycleError> = None;
     if let Some((v0, x)) = prev {
-        match continue_to::<M>(curve, &x, v0, value, opts.bisections, &opts.cycle) {
+        match continue_to(w, curve, &x, v0, value, opts.bisections, &opts.cycle) {
             Ok((c, bis)) => {
                 let m = if bis { "bisection" } else { "continuation" };
-                return found_point::<M>(key, index, value, m, &p, &c, opts);
+                return found_point(&*p, key, index, value, m, &c, opts);
             }
             Err(e) => first_err = Some(e),
         }
-        match search_cycle::<M>(&p, &x, &opts.cycle) {
-            Ok(c) => return found_point::<M>(key, index, value, "search", &p, &c, opts),
+        match search_cycle(&*p, &x, &opts.cycle) {
+            Ok(c) => return found_point(&*p, key, index, value, "search", &c, opts),
             Err(e) => {
                 first_err.get_or_insert(e);
             }
         }
     }
-    if let Some(g) = M::guess() {
-        match search_cycle::<M>(&p, &g, &opts.cycle) {
-            Ok(c) => return found_point::<M>(key, index, value, "guess", &p, &c, opts),
+    if let Some(g) = p.guess().and_then(State::from_slice) {
+        match search_cycle(&*p, &g, &opts.cycle) {
+            Ok(c) => return found_point(&*p, key, index, value, "guess", &c, opts),
             Err(e) => {
                 first_err.get_or_insert(e);
             }
         }
     }
     // No guess, or none that walks: a multi-start search from the impact posture.
-    match crate::analysis::posture_start::<M>(&p, &opts.cycle.sim)
-        .and_then(|x| search_cycle::<M>(&p, &x, &opts.cycle))
+    match crate::analysis::posture_start(&*p, &opts.cycle.sim)
+        .and_then(|x| search_cycle(&*p, &x, &opts.cycle))
     {
-        Ok(c) => return found_point::<M>(key, index, value, "posture search", &p, &c, opts),
+        Ok(c) => return found_point(&*p, key, index, value, "posture search", &c, opts),
         Err(e) => {
             first_err.get_or_insert(e);
         }
@@ -622,24 +620,26 @@ fn walk_order(values: &[f64], start: f64) -> Vec<(usize, Option<usize>)> {
 }
 
 /// Runs one curve sequentially.
-pub fn run_curve<M: Walker>(
+pub fn run_curve(
+    w: &dyn Walker,
     curve: &Curve,
     opts: &SweepOptions,
     store: Option<&PointsFile>,
     progress: &ProgressBar,
 ) -> Result<CurveResult, SweepError> {
-    curve_params::<M>(curve, curve.grid.from)?;
+    curve_params(w, curve, curve.grid.from)?;
     // The model's identity: its name and the content of its file (a changed file invalidates).
-    let key = curve.key(&format!("{}#{:016x}", M::NAME, M::MODEL_HASH), opts);
+    let key = curve.key(&format!("{}#{:016x}", w.name(), w.model_hash()), opts);
     let values = curve.grid.values();
-    let start = M::get(&M::Params::default(), &curve.param).unwrap_or(curve.grid.from);
+    let start = w.get(&curve.param).unwrap_or(curve.grid.from);
     let mut points: Vec<Option<SweepPoint>> = vec![None; values.len()];
     let (mut computed, mut reused) = (0, 0);
     for (i, from) in walk_order(&values, start) {
         let prev = from.and_then(|j| {
-            points[j]
-                .as_ref()
-                .and_then(|p| p.section().map(|s| (p.value, to_state::<M>(&s))))
+            points[j].as_ref().and_then(|p| {
+                p.section()
+                    .and_then(|s| Some((p.value, State::from_slice(&s)?)))
+            })
         });
         let pt = match store.and_then(|s| s.get(&key, i, values[i])) {
             Some(pt) => {
@@ -647,7 +647,7 @@ pub fn run_curve<M: Walker>(
                 pt
             }
             None => {
-                let pt = solve_point::<M>(curve, &key, i, values[i], prev, opts);
+                let pt = solve_point(w, curve, &key, i, values[i], prev, opts);
                 computed += 1;
                 if let Some(s) = store {
                     s.append(&pt)?;
@@ -688,7 +688,8 @@ pub fn progress_bar(total: u64, quiet: bool, what: &str) -> ProgressBar {
 }
 
 /// Runs independent curves in parallel; the points file (if any) is `dir/name.points.jsonl`.
-pub fn run_curves<M: Walker>(
+pub fn run_curves(
+    w: &dyn Walker,
     curves: &[Curve],
     opts: &SweepOptions,
     points_file: Option<&Path>,
@@ -700,7 +701,7 @@ pub fn run_curves<M: Walker>(
     let pb = progress_bar(total as u64, quiet, what);
     let r: Result<Vec<CurveResult>, SweepError> = curves
         .par_iter()
-        .map(|c| run_curve::<M>(c, opts, store.as_ref(), &pb))
+        .map(|c| run_curve(w, c, opts, store.as_ref(), &pb))
         .collect();
     pb.finish_and_clear();
     r

@@ -1,0 +1,16 @@
+//! The runtime interface between generated models and the simulator.
+//!
+//! A model is a value implementing the object-safe [`Walker`] trait (its parameters inside it),
+//! and the simulator works through `&dyn Walker`: its code is compiled once, here, whatever the
+//! models, so editing a model file recompiles only that model's generated code and what links it.
+//! States cross the interface as slices `[q; q']` of length 2n; inside the simulator they live in
+//! the fixed-capacity [`State`] (at most [`MAX_DOF`] coordinates), so the numeric core allocates
+//! nothing.
+
+mod info;
+mod state;
+mod walker;
+
+pub use info::{ParamInfo, SetError};
+pub use state::{State, MAX_DOF, MAX_STATE};
+pub use walker::Walker;

@@ -1,0 +1,62 @@
+//! The interface every model offers the simulator, object-safe so the simulator is compiled once.
+
+use super::{ParamInfo, SetError};
+
+/// A walker model with its parameters: stance dynamics, contacts and impact map.
+///
+/// Generated code implements it on each model's `Params`; a test may implement it by hand. The
+/// simulator only ever sees `&dyn Walker`. A state `x` is `[q; q']` with `x.len() == 2 * dof()`
+/// (a shorter or longer slice is a caller's bug and may panic); the numeric methods must not
+/// allocate and must not fail (NaN for a value that cannot be computed).
+pub trait Walker: Send + Sync {
+    /// Model name (the model file's stem).
+    fn name(&self) -> &'static str;
+    /// Number of generalized coordinates n (at most [`super::MAX_DOF`]).
+    fn dof(&self) -> usize;
+    /// Content hash of the model file the code was generated from (0 for a hand-written model).
+    fn model_hash(&self) -> u64;
+    /// A strike at or behind the stance contact (scuffing) is ignored rather than a violation.
+    fn ignore_scuffing(&self) -> bool;
+    /// Every parameter with unit, doc and default.
+    fn parameters(&self) -> &'static [ParamInfo];
+    /// Coordinates, then velocities `NAME_dot`.
+    fn state_names(&self) -> &'static [&'static str];
+    fn contact_names(&self) -> &'static [&'static str];
+    fn descriptor_names(&self) -> &'static [&'static str];
+    /// Index of the striking contact in `contact_names`.
+    fn strike(&self) -> usize;
+    /// A parameter by name (base or derived), in its unit.
+    fn get(&self, name: &str) -> Option<f64>;
+    /// Sets a base parameter by name, in its unit.
+    fn set(&mut self, name: &str, value: f64) -> Result<(), SetError>;
+    /// A copy of this model with its parameters.
+    fn boxed(&self) -> Box<dyn Walker>;
+    /// d/dt [q; q'] into `dx`.
+    fn flow(&self, x: &[f64], dx: &mut [f64]);
+    /// Kinetic and potential energy [J].
+    fn energy(&self, x: &[f64]) -> [f64; 2];
+    /// Contact points (x along the slope, z above it) [m]; `out.len()` = number of contacts.
+    fn contact_positions(&self, x: &[f64], out: &mut [[f64; 2]]);
+    /// Gait descriptors; `out.len()` = number of descriptors.
+    fn descriptors(&self, x: &[f64], out: &mut [f64]);
+    /// The symbolic impact map: post-impact state from the pre-impact state `x` into `out`.
+    fn impact(&self, x: &[f64], out: &mut [f64]);
+    /// The same impact solved numerically from the constraint form; `false` if singular.
+    fn impact_numeric(&self, x: &[f64], out: &mut [f64]) -> bool;
+    /// Ground impulse on the striking contact (x, z) [N s]; z > 0 pushes.
+    fn ground_impulse(&self, x: &[f64]) -> [f64; 2];
+    /// Limit-cycle guess from the model file (post-impact state), if any.
+    fn guess(&self) -> Option<&'static [f64]>;
+    /// Coordinates at the impact posture for descriptor values `d` (`d.len()` = descriptors,
+    /// `out.len()` = dof).
+    fn posture(&self, d: &[f64], out: &mut [f64]);
+    /// Energy-loss coefficient eps = K+/K- (eq. 20) at the posture of descriptors `d` for the
+    /// velocity ratio `nu`; `None` for a model without one (not two coordinates).
+    fn energy_loss(&self, d: &[f64], nu: f64) -> Option<f64>;
+}
+
+impl std::fmt::Debug for dyn Walker {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "Walker({})", self.name())
+    }
+}
