@@ -1,5 +1,7 @@
-//! walker-sim: hybrid simulation of generated walker models (stance flow and impacts), limit
-//! cycles, sweeps and plots, and the `walker` command-line tool.
+//! walker-sim: the runtime of walker models. [`model::Walker`] is the object-safe interface every
+//! generated model implements; hybrid simulation (stance flow and impacts), limit cycles, sweeps,
+//! plots and the `walker` command work through `&dyn Walker`, so this crate knows no model and is
+//! compiled once however many models there are and however often they change.
 
 pub mod analysis;
 pub mod cli;
