@@ -15,7 +15,8 @@
 //!
 //! # Pieces
 //!
-//! * [`state`]: the state bound [`OdeState`] (`[f64; N]`) and [`Ode`].
+//! * [`state`]: the state bound [`OdeState`] (`[f64; N]`, or the simulator's run-time-length
+//!   [`crate::model::State`]) and [`Ode`].
 //! * [`dopri5`]: tableau, trial step with embedded error estimate,
 //!   Hairer's step-size controller (safety 0.9, factor limits [0.2, 10],
 //!   Lund stabilisation β = 0.04), Hairer's initial step estimate, and

@@ -1,0 +1,54 @@
+//! The simulator's numeric core allocates nothing through `&dyn Walker`: one whole stance phase
+//! and heel strike of a generated model, counted with a counting global allocator.
+
+use walker_sim::hybrid::{self, Options, StepOutcome};
+use walker_sim::model::Walker;
+use walker_tests::state;
+
+/// Counts heap allocations per thread, so parallel tests do not interfere.
+mod alloc_count {
+    use std::alloc::{GlobalAlloc, Layout, System};
+    use std::cell::Cell;
+
+    thread_local! {
+        static COUNT: Cell<usize> = const { Cell::new(0) };
+    }
+
+    pub struct Counting;
+
+    // SAFETY: delegates every call to `System`; only adds a counter.
+    unsafe impl GlobalAlloc for Counting {
+        unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+            let _ = COUNT.try_with(|c| c.set(c.get() + 1));
+            // SAFETY: same contract as the caller's.
+            unsafe { System.alloc(layout) }
+        }
+        unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+            // SAFETY: `ptr` came from `System.alloc` with this layout.
+            unsafe { System.dealloc(ptr, layout) }
+        }
+    }
+
+    #[global_allocator]
+    static GLOBAL: Counting = Counting;
+
+    /// Allocations made so far on this thread.
+    pub fn on_this_thread() -> usize {
+        COUNT.with(|c| c.get())
+    }
+}
+
+#[test]
+fn a_step_through_dyn_walker_allocates_nothing() {
+    let w: &dyn Walker = &walker_generated::crossed_frames::DEFAULT;
+    let x0 = state(w.guess().expect("crossed_frames has a [cycle] guess"));
+    let opts = Options::default();
+    let before = alloc_count::on_this_thread();
+    let out = hybrid::step(w, &x0, &opts);
+    let after = alloc_count::on_this_thread();
+    assert!(matches!(out, StepOutcome::Strike { .. }), "{out:?}");
+    assert_eq!(after - before, 0, "heap allocations during one step");
+    // The counter does see an allocation on this thread.
+    let v = std::hint::black_box(vec![1u8; 8]);
+    assert!(alloc_count::on_this_thread() > after, "{}", v.len());
+}
