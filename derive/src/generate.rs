@@ -47,20 +47,38 @@ pub fn model_files(dir: &Path) -> Result<Vec<PathBuf>, GenerateError> {
 
 /// Loads, derives and emits one model file: the formatted module source.
 pub fn generate_model(path: &Path) -> Result<(String, String), GenerateError> {
-    let (name, src, _, _) = generate(path, emit::RUNTIME_CRATE)?;
-    Ok((name, src))
+    let g = generate(path, emit::RUNTIME_CRATE)?;
+    Ok((g.name, g.source))
 }
 
-/// Name, module source, whether the model has an impact map (and so a `Walker` impl), and the
-/// file's content hash.
-fn generate(path: &Path, runtime: &str) -> Result<(String, String, bool, u64), GenerateError> {
+/// One generated model.
+struct Module {
+    name: String,
+    source: String,
+    /// Whether the model has an impact map (and so a `Walker` impl).
+    walks: bool,
+    /// Symbolic steps skipped past the derivation budget (solved at run time instead).
+    skipped: Vec<String>,
+}
+
+fn generate(path: &Path, runtime: &str) -> Result<Module, GenerateError> {
     let m = model::load(path)?;
     let eq = derive::derive(&m)?;
-    let src = emit::emit_with(&eq, runtime).map_err(|e| GenerateError::Emit {
+    let source = emit::emit_with(&eq, runtime).map_err(|e| GenerateError::Emit {
         model: m.name.clone(),
         message: e.to_string(),
     })?;
-    Ok((m.name, src, eq.impact.is_some(), m.source_hash))
+    let skipped = eq
+        .impact
+        .iter()
+        .flat_map(|i| i.skipped.iter().map(|k| k.step.to_string()))
+        .collect();
+    Ok(Module {
+        name: m.name,
+        source,
+        walks: eq.impact.is_some(),
+        skipped,
+    })
 }
 
 /// Generates `OUT/NAME.rs` for every model in `models` and `OUT/models.rs` including them all,
@@ -108,6 +126,9 @@ pub struct Generated {
     pub walkers: Vec<String>,
     /// The index file to `include!` (`OUT/models.rs`).
     pub index: PathBuf,
+    /// One line per model whose derivation skipped a symbolic step past its budget (printed
+    /// once as a `cargo:warning` in a build script).
+    pub warnings: Vec<String>,
 }
 
 impl Default for Builder {
@@ -190,8 +211,26 @@ impl Builder {
         let mut index = String::from("// @generated from walker model files: do not edit\n");
         let mut walkers: Vec<String> = Vec::new();
         let mut names: Vec<String> = Vec::new();
+        let mut warnings: Vec<String> = Vec::new();
         for f in &files {
-            let (name, src, walks, _) = generate(f, &self.runtime)?;
+            let Module {
+                name,
+                source: src,
+                walks,
+                skipped,
+            } = generate(f, &self.runtime)?;
+            if !skipped.is_empty() {
+                let w = format!(
+                    "{}: past the derivation budget ([limits] derivation_budget), solved at run \
+                     time instead of symbolically: {}",
+                    f.display(),
+                    skipped.join("; ")
+                );
+                if self.cargo {
+                    println!("cargo:warning={w}");
+                }
+                warnings.push(w);
+            }
             if names.contains(&name) {
                 return Err(GenerateError::Duplicate {
                     name,
@@ -220,6 +259,7 @@ impl Builder {
             files,
             walkers,
             index: index_path,
+            warnings,
         })
     }
 }

@@ -4,6 +4,9 @@
 //! evaluations (M from the kinematics by finite differences, M symmetric positive definite,
 //! energy rate equal to the damper power).
 
+// Matrix entries are indexed `M[i][j]` as the equations read.
+#![allow(clippy::needless_range_loop)]
+
 use proptest::prelude::*;
 use walker_derive::expr::{trig, Expr, Matrix};
 use walker_derive::model::parse_model;

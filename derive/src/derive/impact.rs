@@ -108,8 +108,8 @@ impl std::fmt::Display for Skipped {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         write!(
             f,
-            "{} not derived symbolically: it needs more than the derivation budget of {} term operations \
-             (the generated code solves it numerically at run time; raise `[limits] derivation_budget` in the model file to derive it)",
+            "{} not derived symbolically (past the derivation budget of {} term operations; \
+             solved at run time; raise `[limits] derivation_budget` to derive it)",
             self.step, self.budget
         )
     }
@@ -407,6 +407,10 @@ pub(crate) fn derive_impact(
                 skip(&mut skipped, "energy-loss coefficient eps");
             }
             el
+        }
+        (None, 2) => {
+            skip(&mut skipped, "energy-loss coefficient eps");
+            None
         }
         _ => None,
     };

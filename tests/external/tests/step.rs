@@ -42,12 +42,12 @@ fn one_step_of_the_external_model_matches_the_closed_form() {
     );
 }
 
-/// The registry holds this crate's model (not the workspace's), and the command runs it from
+/// The registry holds this crate's models (not the workspace's), and the command runs one from
 /// its model file.
 #[test]
 fn the_walker_command_runs_the_external_registry() {
     let names: Vec<&str> = MODELS.iter().map(|w| w.name()).collect();
-    assert_eq!(names, ["six_spoke_wheel"]);
+    assert_eq!(names, ["compass_gait_numeric", "six_spoke_wheel"]);
     let file = concat!(env!("CARGO_MANIFEST_DIR"), "/models/six_spoke_wheel.toml");
     let out = walker_sim::cli::run(
         MODELS,
