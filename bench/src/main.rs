@@ -1,114 +1,148 @@
-//! Benchmarks, reported as ratios against a baseline measured in the same process (never as
-//! absolute timed assertions). Run: `cargo run --release -p walker-bench`.
+//! Benchmarks, reported as ratios against a baseline measured in the same run (never as absolute
+//! timed assertions).
 //!
-//! 1. Stance accelerations: the generated closed form vs evaluating the derived canonical
-//!    expressions (an interpreter: what a symbolic tool that evaluates its equations does).
-//! 2. Impact: the generated symbolic Xi vs the run-time solve of the constraint form (a 10 x 10 LU).
-//! 3. Limit cycle: one Poincare map (a full step with event location) per second, and the same
-//!    step with the interpreted accelerations as the right-hand side.
+//! - `walker-bench` (or `walker-bench kernels`): the generated code against interpreted
+//!   expressions and a run-time solve, in one process.
+//! - `walker-bench chains`: the `walker derive` process on N-link chains against SymPy's
+//!   LagrangesMethod on the same chains (docs/performance.md).
 
-use std::hint::black_box;
-use std::time::Instant;
-use walker_generated::crossed_frames as cf;
-use walker_sim::integrate::{Arming, Integrator, NoGuards, Options};
+mod chain;
+mod chains;
+mod figure;
+mod growth;
+mod kernels;
+mod measure;
+mod model_file;
+mod output;
+mod rename;
+mod report;
+mod run;
+mod sympy;
 
-fn time<F: FnMut() -> f64>(iters: usize, mut f: F) -> f64 {
-    let mut acc = 0.0;
-    let t0 = Instant::now();
-    for _ in 0..iters {
-        acc += f();
-    }
-    black_box(acc);
-    t0.elapsed().as_secs_f64() / iters as f64
+use clap::{Parser, Subcommand};
+use std::process::ExitCode;
+
+#[derive(Parser, Debug)]
+#[command(
+    name = "walker-bench",
+    about = "Benchmarks, as ratios against a baseline in the same run."
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Option<Command>,
 }
 
-/// Accelerations from the derived canonical expressions (M is diagonal for this model), evaluated
-/// by the expression interpreter at the state `y`.
-fn interpreted_accelerations(
-    eq: &walker_derive::Equations,
-    p: &cf::Params,
-    y: &cf::State,
-) -> [f64; 2] {
-    let v = |s: &str| -> Option<f64> {
-        match s {
-            "theta1" => Some(y[0]),
-            "theta2" => Some(y[1]),
-            "theta1_dot" => Some(y[2]),
-            "theta2_dot" => Some(y[3]),
-            "I" => Some(p.I()),
-            _ => p.get(s),
-        }
-    };
-    let e = |x: &walker_derive::expr::Expr| x.eval(&v).unwrap_or(f64::NAN);
-    let mut a = [0.0; 2];
-    for (i, ai) in a.iter_mut().enumerate() {
-        let f = -e(eq.gravity.get(i, 0)) - e(eq.coriolis.get(i, 0))
-            + e(eq.damping.input.get(i, 0)) * e(eq.damping.torque.get(0, 0));
-        *ai = f / e(eq.mass_matrix.get(i, i));
-    }
-    a
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// Generated code against interpreted expressions and a run-time solve (the default).
+    Kernels,
+    /// `walker derive` on N-link chains against SymPy's LagrangesMethod.
+    Chains(chains::ChainsArgs),
 }
 
-fn main() {
-    let model = walker_derive::model::load(std::path::Path::new(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../models/crossed_frames.toml"
-    )))
-    .expect("model loads");
-    let eq = walker_derive::derive_equations(&model).expect("derives");
-    let p = cf::Params::default();
-    let x: cf::State = [0.1, -0.9, 2.0, 2.5];
-    let interp = || -> f64 {
-        let a = interpreted_accelerations(&eq, black_box(&p), black_box(&x));
-        a[0] + a[1]
-    };
-    let generated = || -> f64 {
-        let a = cf::accelerations(black_box(&p), black_box(&x));
-        a[0] + a[1]
-    };
-    let ti = time(20_000, interp);
-    let tg = time(2_000_000, generated);
-    println!("accelerations: generated {:.1} ns, interpreted expressions {:.1} ns: generated is {:.0}x faster", tg * 1e9, ti * 1e9, ti / tg);
+/// Days since 1970-01-01 to a (year, month, day) of the proleptic Gregorian calendar.
+fn civil(days: i64) -> (i64, u32, u32) {
+    let z = days + 719_468;
+    let era = z.div_euclid(146_097);
+    let doe = z.rem_euclid(146_097);
+    let yoe = (doe - doe / 1460 + doe / 36_524 - doe / 146_096) / 365;
+    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
+    let mp = (5 * doy + 2) / 153;
+    let d = (doy - (153 * mp + 2) / 5 + 1) as u32;
+    let m = if mp < 10 { mp + 3 } else { mp - 9 } as u32;
+    (yoe + era * 400 + i64::from(m <= 2), m, d)
+}
 
-    let xi = || -> f64 { cf::impact(black_box(&p), black_box(&x))[2] };
-    let num = || -> f64 { cf::impact_numeric(black_box(&p), black_box(&x)).map_or(0.0, |y| y[2]) };
-    let ts = time(1_000_000, xi);
-    let tn = time(200_000, num);
-    println!("impact: symbolic Xi {:.1} ns, run-time constraint solve {:.1} ns: symbolic is {:.1}x faster", ts * 1e9, tn * 1e9, tn / ts);
+/// The date and time now, UTC.
+fn now_utc() -> String {
+    let secs = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map_or(0, |d| d.as_secs() as i64);
+    let (y, m, d) = civil(secs.div_euclid(86_400));
+    let s = secs.rem_euclid(86_400);
+    format!("{y}-{m:02}-{d:02} {:02}:{:02} UTC", s / 3600, s / 60 % 60)
+}
 
-    // One stance phase of fixed duration, generated vs interpreted right-hand side.
-    let opts = Options::default();
-    let y0: cf::State = [-0.366, -1.204, 2.28, 3.04];
-    // One stance phase of 0.29 s from y0 with the given right-hand side.
-    let phase = |integ: &mut Integrator<cf::State>,
-                 rhs: &dyn Fn(f64, &cf::State, &mut cf::State)| {
-        let ode = |t: f64, y: &cf::State, dy: &mut cf::State| rhs(t, y, dy);
-        integ
-            .solve(
-                &ode,
-                &NoGuards,
-                0.0,
-                y0,
-                0.29,
-                Arming::all(),
-                &mut |_, _| {},
-            )
-            .state()
-            .map_or(0.0, |y| y[0])
+/// The source tree's commit, with `+dirty` when it has changes.
+fn commit() -> String {
+    let git = |args: &[&str]| {
+        std::process::Command::new("git")
+            .args(args)
+            .current_dir(env!("CARGO_MANIFEST_DIR"))
+            .output()
+            .ok()
+            .filter(|o| o.status.success())
+            .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_string())
     };
-    let gen_rhs = |_t: f64, y: &cf::State, dy: &mut cf::State| cf::flow(&p, y, dy);
-    let interp_rhs = |_t: f64, y: &cf::State, dy: &mut cf::State| {
-        let a = interpreted_accelerations(&eq, &p, y);
-        *dy = [y[2], y[3], a[0], a[1]];
+    let head = git(&["rev-parse", "--short", "HEAD"]).unwrap_or_else(|| "unknown".into());
+    let dirty =
+        git(&["status", "--porcelain", "--untracked-files=no"]).is_some_and(|s| !s.is_empty());
+    if dirty {
+        format!("{head}+dirty")
+    } else {
+        head
+    }
+}
+
+fn chains(a: &chains::ChainsArgs) -> Result<(), String> {
+    let Some(res) = chains::measure_all(a)? else {
+        return Ok(());
     };
-    let mut integ = Integrator::<cf::State>::new(opts);
-    let tgen = time(200, || phase(&mut integ, &gen_rhs));
-    let steps = integ.stats();
-    let tint = time(5, || phase(&mut integ, &interp_rhs));
-    println!(
-        "one stance phase of 0.29 s (rtol 1e-10, {steps:?}): generated {:.1} us, interpreted {:.1} us: generated is {:.0}x faster",
-        tgen * 1e6,
-        tint * 1e6,
-        tint / tgen
+    let cores = std::thread::available_parallelism().map_or(0, |n| n.get());
+    let header = format!(
+        "Measured {} on commit {} ({cores} cores), walker binary {}.\n",
+        now_utc(),
+        commit(),
+        res.walker.display()
     );
+    let md = report::markdown(&res, &header);
+    let write = |name: &str, text: &str| {
+        let p = a.out.join(name);
+        std::fs::write(&p, text).map_err(|e| format!("cannot write {}: {e}", p.display()))
+    };
+    write("chains.md", &md)?;
+    write(
+        "chains.json",
+        &(serde_json::to_string_pretty(&report::json(&res)).expect("JSON of plain data") + "\n"),
+    )?;
+    let fig = figure::write(&res, "chain_growth", &a.out)?;
+    println!("{md}");
+    eprintln!(
+        "written: {}, {}, {}",
+        a.out.join("chains.md").display(),
+        a.out.join("chains.json").display(),
+        fig.files
+            .iter()
+            .map(|p| p.display().to_string())
+            .collect::<Vec<_>>()
+            .join(", ")
+    );
+    Ok(())
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    match cli.command {
+        None | Some(Command::Kernels) => {
+            kernels::run();
+            ExitCode::SUCCESS
+        }
+        Some(Command::Chains(a)) => match chains(&a) {
+            Ok(()) => ExitCode::SUCCESS,
+            Err(e) => {
+                eprintln!("error: {e}");
+                ExitCode::FAILURE
+            }
+        },
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn civil_dates() {
+        assert_eq!(super::civil(0), (1970, 1, 1));
+        assert_eq!(super::civil(20_802), (2026, 12, 15));
+        assert_eq!(super::civil(11_016), (2000, 2, 29));
+    }
 }

@@ -1,0 +1,208 @@
+//! `walker-bench chains`: the derivation's CPU time and output size on N-link chains, the
+//! renamed twins, and SymPy's LagrangesMethod on the same chains, all in one run.
+
+use crate::chain::Family;
+use crate::measure::{derive, Time};
+use crate::output::{same_equations, stance_ops};
+use crate::rename::Names;
+use crate::sympy::{self, Baseline};
+use std::path::{Path, PathBuf};
+use std::time::Duration;
+
+/// What to measure.
+#[derive(clap::Args, Debug)]
+pub struct ChainsArgs {
+    /// The `walker` binary to measure [default: the one beside this binary].
+    #[arg(long)]
+    pub walker: Option<PathBuf>,
+    /// Folder for the model files, the table, the raw results and the figure.
+    #[arg(long, default_value = "out/chains")]
+    pub out: PathBuf,
+    /// Chain lengths of the point-mass chains (stance dynamics only).
+    #[arg(long, value_delimiter = ',', default_value = "2,4,6,8,12,16,20")]
+    pub chains: Vec<usize>,
+    /// Chain lengths of the chains with inertias and a tip impact.
+    #[arg(long, value_delimiter = ',', default_value = "2,3,4,5,6")]
+    pub impact_chains: Vec<usize>,
+    /// Time limit of one `walker derive` run [s].
+    #[arg(long, default_value_t = 120.0)]
+    pub timeout: f64,
+    /// Time limit of one SymPy run [s].
+    #[arg(long, default_value_t = 120.0)]
+    pub sympy_timeout: f64,
+    /// Runs per model when a run takes under 2 s (the median is reported).
+    #[arg(long, default_value_t = 3)]
+    pub repeat: usize,
+    /// Skip the renamed twins.
+    #[arg(long)]
+    pub no_renamed: bool,
+    /// Skip SymPy even when it is installed.
+    #[arg(long)]
+    pub no_sympy: bool,
+    /// The Python interpreter for the SymPy baseline.
+    #[arg(long, default_value = "python3")]
+    pub python: String,
+    /// Only write the model files.
+    #[arg(long)]
+    pub models_only: bool,
+}
+
+/// One model's results.
+#[derive(Clone, Debug)]
+pub struct Row {
+    pub family: Family,
+    pub links: usize,
+    /// CPU time of `walker derive FILE`.
+    pub cpu: Time,
+    /// The same for the renamed twin (`None`: not measured).
+    pub renamed: Option<Time>,
+    /// Whether the twin printed the same equations: how many expressions agree, or where not.
+    pub same: Option<Result<usize, String>>,
+    /// Bytes of the text output.
+    pub bytes: Option<usize>,
+    /// Operations in the printed M, c and g.
+    pub ops: Option<usize>,
+    /// SymPy on the same chain (point-mass chains only).
+    pub sympy: Option<Baseline>,
+}
+
+/// Everything one run measured, with what it ran.
+pub struct Results {
+    pub walker: PathBuf,
+    /// Whether times are CPU times (else wall times).
+    pub cpu_time: bool,
+    pub sympy_version: Option<String>,
+    pub rows: Vec<Row>,
+}
+
+/// The walker binary: the given one, or `walker` beside this executable.
+fn walker_binary(given: &Option<PathBuf>) -> Result<PathBuf, String> {
+    let path = match given {
+        Some(p) => p.clone(),
+        None => std::env::current_exe()
+            .map_err(|e| format!("cannot find this executable: {e}"))?
+            .with_file_name(format!("walker{}", std::env::consts::EXE_SUFFIX)),
+    };
+    if path.is_file() {
+        Ok(path)
+    } else {
+        Err(format!(
+            "no walker binary at {}\nhelp: build it first (`cargo build --release -p walker-sim`) \
+             or pass --walker PATH",
+            path.display()
+        ))
+    }
+}
+
+/// Writes a model file (and its renamed twin) into `dir`; returns their paths and the names.
+fn write_models(
+    dir: &Path,
+    family: Family,
+    links: usize,
+) -> Result<(PathBuf, PathBuf, Names), String> {
+    let spec = family.spec(links);
+    let stem = family.stem(links);
+    let twin = format!("{stem}_renamed");
+    let names = Names::reversed(spec.names());
+    let write = |name: &str, text: String| -> Result<PathBuf, String> {
+        let p = dir.join(format!("{name}.toml"));
+        std::fs::write(&p, text).map_err(|e| format!("cannot write {}: {e}", p.display()))?;
+        Ok(p)
+    };
+    let a = write(&stem, spec.to_toml(&stem, &Names::identity()))?;
+    let b = write(&twin, spec.to_toml(&twin, &names))?;
+    Ok((a, b, names))
+}
+
+/// The cases in run order: point-mass chains, impact chains, the compass gait with inertias.
+fn cases(a: &ChainsArgs) -> Vec<(Family, usize)> {
+    let mut v: Vec<(Family, usize)> = a.chains.iter().map(|&n| (Family::Chain, n)).collect();
+    v.extend(a.impact_chains.iter().map(|&n| (Family::ImpactChain, n)));
+    v.push((Family::CompassGaitInertia, 2));
+    v
+}
+
+/// Measures every case, printing progress to standard error.
+pub fn measure_all(a: &ChainsArgs) -> Result<Option<Results>, String> {
+    let models = a.out.join("models");
+    std::fs::create_dir_all(&models)
+        .map_err(|e| format!("cannot create {}: {e}", models.display()))?;
+    let mut files = Vec::new();
+    for (family, links) in cases(a) {
+        files.push((family, links, write_models(&models, family, links)?));
+    }
+    if a.models_only {
+        eprintln!("model files written to {}", models.display());
+        return Ok(None);
+    }
+    let walker = walker_binary(&a.walker)?;
+    let limit = Duration::from_secs_f64(a.timeout);
+    let sympy_version = if a.no_sympy {
+        None
+    } else {
+        sympy::version(&a.python)
+    };
+    if sympy_version.is_none() && !a.no_sympy {
+        eprintln!(
+            "SymPy not found with `{}`: no SymPy baseline in this run",
+            a.python
+        );
+    }
+    let mut rows: Vec<Row> = Vec::new();
+    for (family, links, (file, twin, names)) in files {
+        // A longer chain of a family whose shorter chain was too slow is not run.
+        let slower = rows
+            .iter()
+            .find(|r| r.family == family && r.links < links && r.cpu.too_slow())
+            .map(|r| format!("N = {} ran past the limit", r.links));
+        let skip_sympy = rows
+            .iter()
+            .find(|r| {
+                r.family == family
+                    && matches!(r.sympy, Some(Baseline::TimedOut(_) | Baseline::Skipped(_)))
+            })
+            .map(|r| Baseline::Skipped(format!("N = {} ran past the limit", r.links)));
+        eprint!("{} ...", family.stem(links));
+        let (cpu, out) = match &slower {
+            Some(why) => (Time::Skipped(why.clone()), None),
+            None => derive(&walker, &file, limit, a.repeat),
+        };
+        let (renamed, same) = if a.no_renamed || slower.is_some() {
+            (None, None)
+        } else if cpu.seconds().is_none() {
+            let why = "the original did not finish".to_string();
+            (Some(Time::Skipped(why)), None)
+        } else {
+            let (t, twin_out) = derive(&walker, &twin, limit, a.repeat);
+            let same = match (&out, &twin_out) {
+                (Some(x), Some(y)) => Some(same_equations(x, y, &names)),
+                _ => None,
+            };
+            (Some(t), same)
+        };
+        let sympy = match (&sympy_version, family) {
+            (Some(_), Family::Chain) => Some(skip_sympy.unwrap_or_else(|| {
+                sympy::chain(&a.python, links, Duration::from_secs_f64(a.sympy_timeout))
+            })),
+            _ => None,
+        };
+        let row = Row {
+            family,
+            links,
+            bytes: out.as_ref().map(|o| o.len()),
+            ops: out.as_deref().and_then(stance_ops),
+            cpu,
+            renamed,
+            same,
+            sympy,
+        };
+        eprintln!(" {}", crate::report::progress(&row));
+        rows.push(row);
+    }
+    Ok(Some(Results {
+        walker,
+        cpu_time: crate::run::cpu_time_available(),
+        sympy_version,
+        rows,
+    }))
+}
