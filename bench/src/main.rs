@@ -85,14 +85,14 @@ fn commit() -> String {
 }
 
 fn chains(a: &chains::ChainsArgs) -> Result<(), String> {
+    // When and on what the run started (the tree may change while it runs).
+    let (started, source) = (now_utc(), commit());
     let Some(res) = chains::measure_all(a)? else {
         return Ok(());
     };
     let cores = std::thread::available_parallelism().map_or(0, |n| n.get());
     let header = format!(
-        "Measured {} on commit {} ({cores} cores), walker binary {}.\n",
-        now_utc(),
-        commit(),
+        "Measured {started} on commit {source} ({cores} cores), walker binary {}.\n",
         res.walker.display()
     );
     let md = report::markdown(&res, &header);

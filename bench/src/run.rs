@@ -128,7 +128,7 @@ pub fn run(cmd: &mut Command, limit: Duration) -> std::io::Result<Run> {
             child.wait()?;
             break None;
         }
-        std::thread::sleep(Duration::from_millis(2));
+        std::thread::sleep(Duration::from_millis(10));
     };
     let cpu = match (cpu0, children_cpu()) {
         (Some(a), Some(b)) => b - a,
