@@ -9,6 +9,9 @@ use crate::sympy::{self, Baseline};
 use std::path::{Path, PathBuf};
 use std::time::Duration;
 
+/// Chains up to this length have our printed M, c, g compared with SymPy's M and forcing.
+const COMPARE_UP_TO: usize = 8;
+
 /// What to measure.
 #[derive(clap::Args, Debug)]
 pub struct ChainsArgs {
@@ -180,9 +183,18 @@ pub fn measure_all(a: &ChainsArgs) -> Result<Option<Results>, String> {
             };
             (Some(t), same)
         };
+        // Our equations are held against SymPy's where that is quick.
+        let compare = match &out {
+            Some(text) if links <= COMPARE_UP_TO => {
+                let p = models.join(format!("{}.derive.txt", family.stem(links)));
+                std::fs::write(&p, text).ok().map(|_| p)
+            }
+            _ => None,
+        };
         let sympy = match (&sympy_version, family) {
             (Some(_), Family::Chain) => Some(skip_sympy.unwrap_or_else(|| {
-                sympy::chain(&a.python, links, Duration::from_secs_f64(a.sympy_timeout))
+                let limit = Duration::from_secs_f64(a.sympy_timeout);
+                sympy::chain(&a.python, links, limit, compare.as_deref())
             })),
             _ => None,
         };

@@ -69,16 +69,30 @@ fn sympy_size(b: &Option<Baseline>) -> (String, String) {
     }
 }
 
+/// Whether our M, c, g matched SymPy's M and forcing.
+fn sympy_agrees(b: &Option<Baseline>) -> &'static str {
+    match b {
+        Some(Baseline::Done {
+            agrees: Some(true), ..
+        }) => "yes",
+        Some(Baseline::Done {
+            agrees: Some(false),
+            ..
+        }) => "**no**",
+        _ => "-",
+    }
+}
+
 fn chain_table(rows: &[&Row]) -> String {
     let mut s = String::from(
         "| N | ours: CPU [s] | renamed: CPU [s] | same equations | output [bytes] | ops in M, c, g \
-         | SymPy: CPU [s] | SymPy: bytes | SymPy: ops | SymPy / ours |\n\
-         | ---: | ---: | ---: | --- | ---: | ---: | ---: | ---: | ---: | ---: |\n",
+         | SymPy: CPU [s] | SymPy: bytes | SymPy: ops | same as SymPy's | SymPy / ours |\n\
+         | ---: | ---: | ---: | --- | ---: | ---: | ---: | ---: | ---: | --- | ---: |\n",
     );
     for r in rows {
         let (sb, so) = sympy_size(&r.sympy);
         s.push_str(&format!(
-            "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n",
+            "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n",
             r.links,
             time(&r.cpu),
             r.renamed.as_ref().map_or("-".into(), time),
@@ -88,6 +102,7 @@ fn chain_table(rows: &[&Row]) -> String {
             sympy_time(&r.sympy),
             sb,
             so,
+            sympy_agrees(&r.sympy),
             ratio(r)
         ));
     }
@@ -247,9 +262,12 @@ pub fn json(res: &Results) -> serde_json::Value {
         .map(|r| {
             let sympy = match &r.sympy {
                 None => serde_json::Value::Null,
-                Some(Baseline::Done { cpu, bytes, ops }) => {
-                    json!({ "cpu_s": cpu, "bytes": bytes, "ops": ops })
-                }
+                Some(Baseline::Done {
+                    cpu,
+                    bytes,
+                    ops,
+                    agrees,
+                }) => json!({ "cpu_s": cpu, "bytes": bytes, "ops": ops, "agrees": agrees }),
                 Some(Baseline::TimedOut(limit)) => json!({ "timed_out_after_s": limit }),
                 Some(Baseline::Skipped(why)) => json!({ "not_run": why }),
                 Some(Baseline::Failed(why)) => json!({ "failed": why }),

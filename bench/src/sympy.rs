@@ -2,7 +2,7 @@
 //! sympy is present (the project never requires it).
 
 use crate::run::{run, Outcome};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::time::Duration;
 
@@ -29,8 +29,13 @@ pub fn version(python: &str) -> Option<String> {
 #[derive(Clone, Debug, PartialEq)]
 pub enum Baseline {
     /// CPU time of the derivation [s] (SymPy's import excluded), characters of str(M) +
-    /// str(forcing), and their count_ops.
-    Done { cpu: f64, bytes: usize, ops: usize },
+    /// str(forcing), their count_ops, and whether our printed equations matched (when compared).
+    Done {
+        cpu: f64,
+        bytes: usize,
+        ops: usize,
+        agrees: Option<bool>,
+    },
     /// The script ran past the limit [s].
     TimedOut(f64),
     /// Not run, with the reason.
@@ -39,10 +44,14 @@ pub enum Baseline {
     Failed(String),
 }
 
-/// Runs the script for an `n`-link chain.
-pub fn chain(python: &str, n: usize, limit: Duration) -> Baseline {
+/// Runs the script for an `n`-link chain; `compare`: our text output to hold against SymPy's
+/// mass matrix and forcing.
+pub fn chain(python: &str, n: usize, limit: Duration, compare: Option<&Path>) -> Baseline {
     let mut cmd = Command::new(python);
     cmd.arg(script()).arg(n.to_string());
+    if let Some(file) = compare {
+        cmd.arg("--compare").arg(file);
+    }
     let r = match run(&mut cmd, limit) {
         Ok(r) => r,
         Err(e) => return Baseline::Failed(format!("cannot run {python}: {e}")),
@@ -64,6 +73,7 @@ pub fn chain(python: &str, n: usize, limit: Duration) -> Baseline {
             cpu,
             bytes: bytes as usize,
             ops: ops as usize,
+            agrees: field("agrees").and_then(|v| v.as_bool()),
         },
         _ => Baseline::Failed(format!("unexpected output: {}", text.trim())),
     }

@@ -13,9 +13,15 @@ sympy.count_ops of both.
 
 Prints one JSON line per N: {"n": N, "cpu_s": ..., "bytes": ..., "ops": ..., "sympy": version}.
 Usage: python3 chain_lagrange.py 2 4 8
+
+With --compare FILE (one N only), FILE is `walker derive`'s text output for the same chain, and
+the line also says whether its M equals SymPy's mass matrix and its c + g equals minus SymPy's
+forcing, at three seeded random points (relative agreement 1e-9): "agrees": true or false.
 """
 
 import json
+import random
+import re
 import sys
 import time
 
@@ -28,6 +34,7 @@ from sympy.physics.mechanics import (
     ReferenceFrame,
     dynamicsymbols,
 )
+from sympy.parsing.sympy_parser import convert_xor, parse_expr, standard_transformations
 
 
 def chain(n):
@@ -67,7 +74,49 @@ def plain(expr, q):
     return expr.xreplace({qk: sp.Symbol(str(qk.func)) for qk in q})
 
 
+def printed_matrix(lines, name):
+    """The matrix `name` of a walker derive text output: `NAME =` then `  [e,  e]` rows."""
+    start = lines.index(f"{name} =") + 1
+    rows = []
+    for line in lines[start:]:
+        if not line.startswith("  ["):
+            break
+        rows.append(line.strip()[1:-1].split(","))
+    names = set(re.findall(r"[A-Za-z_][A-Za-z0-9_]*", " ".join(",".join(r) for r in rows)))
+    local = {k: sp.Symbol(k) for k in names if k not in ("sin", "cos", "sqrt", "pi")}
+    how = standard_transformations + (convert_xor,)
+    return sp.Matrix(
+        [[parse_expr(e, local_dict=local, transformations=how) for e in r] for r in rows]
+    )
+
+
+def agrees(path, mass, forcing):
+    """Whether walker's printed M and c + g match SymPy's M and -forcing at random points."""
+    lines = open(path, encoding="utf-8").read().splitlines()
+    ours_m = printed_matrix(lines, "M")
+    ours_f = -(printed_matrix(lines, "c") + printed_matrix(lines, "g"))
+    if ours_m.shape != mass.shape or ours_f.shape != forcing.shape:
+        return False
+    symbols = sorted(
+        ours_m.free_symbols | ours_f.free_symbols | mass.free_symbols | forcing.free_symbols,
+        key=str,
+    )
+    rng = random.Random(1)
+    for _ in range(3):
+        at = {s: sp.Float(rng.uniform(0.2, 1.2)) for s in symbols}
+        for a, b in zip(list(ours_m) + list(ours_f), list(mass) + list(forcing)):
+            x, y = float(a.xreplace(at)), float(b.xreplace(at))
+            if abs(x - y) > 1e-9 * max(1.0, abs(x), abs(y)):
+                return False
+    return True
+
+
 def main(args):
+    compare = None
+    if "--compare" in args:
+        i = args.index("--compare")
+        compare = args[i + 1]
+        args = args[:i] + args[i + 2 :]
     for n in (int(a) for a in args):
         t0 = time.process_time()
         mass, forcing, q = chain(n)
@@ -76,6 +125,8 @@ def main(args):
         size = len(str(mass)) + len(str(forcing))
         ops = int(sp.count_ops(mass) + sp.count_ops(forcing))
         row = {"n": n, "cpu_s": cpu, "bytes": size, "ops": ops, "sympy": sp.__version__}
+        if compare:
+            row["agrees"] = agrees(compare, mass, forcing)
         print(json.dumps(row), flush=True)
 
 
