@@ -161,6 +161,9 @@ fn fit_line(what: &str, pts: &[(usize, f64)], from: usize) -> String {
         Some((b, k)) => format!("N^{b:.2} (least squares over {k} points with N >= {from})"),
         None => format!("too few points with N >= {from} to fit"),
     };
+    if locals.is_empty() {
+        return format!("- {what}: {fit}\n");
+    }
     format!(
         "- {what}: {fit}; between successive N: {}\n",
         locals.join(", ")
