@@ -21,12 +21,15 @@ pub struct ChainsArgs {
     /// Folder for the model files, the table, the raw results and the figure.
     #[arg(long, default_value = "out/chains")]
     pub out: PathBuf,
-    /// Chain lengths of the point-mass chains (stance dynamics only).
-    #[arg(long, value_delimiter = ',', default_value = "2,4,6,8,12,16,20")]
-    pub chains: Vec<usize>,
-    /// Chain lengths of the chains with inertias and a tip impact.
-    #[arg(long, value_delimiter = ',', default_value = "2,3,4,5,6")]
-    pub impact_chains: Vec<usize>,
+    /// Chain lengths of the point-mass chains (stance dynamics only); `none` for none.
+    #[arg(long, value_parser = lengths, default_value = "2,4,6,8,12,16,20")]
+    pub chains: Lengths,
+    /// Chain lengths of the chains with inertias and a tip impact; `none` for none.
+    #[arg(long, value_parser = lengths, default_value = "2,3,4,5,6")]
+    pub impact_chains: Lengths,
+    /// Skip the compass gait with leg inertias.
+    #[arg(long)]
+    pub no_compass_gait: bool,
     /// Time limit of one `walker derive` run [s].
     #[arg(long, default_value_t = 120.0)]
     pub timeout: f64,
@@ -48,6 +51,24 @@ pub struct ChainsArgs {
     /// Only write the model files.
     #[arg(long)]
     pub models_only: bool,
+}
+
+/// A list of chain lengths.
+pub type Lengths = Vec<usize>;
+
+/// Parses `2,4,8` (or `none`) into chain lengths of at least 1 link.
+fn lengths(s: &str) -> Result<Lengths, String> {
+    if s.trim() == "none" || s.trim().is_empty() {
+        return Ok(Vec::new());
+    }
+    s.split(',')
+        .map(|t| match t.trim().parse::<usize>() {
+            Ok(n) if n >= 1 => Ok(n),
+            _ => Err(format!(
+                "`{t}` is not a chain length (a whole number of links, >= 1)"
+            )),
+        })
+        .collect()
 }
 
 /// One model's results.
@@ -121,7 +142,9 @@ fn write_models(
 fn cases(a: &ChainsArgs) -> Vec<(Family, usize)> {
     let mut v: Vec<(Family, usize)> = a.chains.iter().map(|&n| (Family::Chain, n)).collect();
     v.extend(a.impact_chains.iter().map(|&n| (Family::ImpactChain, n)));
-    v.push((Family::CompassGaitInertia, 2));
+    if !a.no_compass_gait {
+        v.push((Family::CompassGaitInertia, 2));
+    }
     v
 }
 
@@ -217,4 +240,15 @@ pub fn measure_all(a: &ChainsArgs) -> Result<Option<Results>, String> {
         sympy_version,
         rows,
     }))
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn chain_lengths_parse_and_bad_ones_are_refused() {
+        assert_eq!(super::lengths("2, 4,8"), Ok(vec![2, 4, 8]));
+        assert_eq!(super::lengths("none"), Ok(vec![]));
+        assert!(super::lengths("2,0").unwrap_err().contains("`0`"));
+        assert!(super::lengths("two").is_err());
+    }
 }
