@@ -45,6 +45,10 @@ pub struct ChainsArgs {
     /// Skip SymPy even when it is installed.
     #[arg(long)]
     pub no_sympy: bool,
+    /// Another `walker` binary (e.g. built from the engine before a change) to time on the same
+    /// models in the same run, with its equations compared to ours.
+    #[arg(long)]
+    pub against: Option<PathBuf>,
     /// The Python interpreter for the SymPy baseline.
     #[arg(long, default_value = "python3")]
     pub python: String,
@@ -88,11 +92,15 @@ pub struct Row {
     pub ops: Option<usize>,
     /// SymPy on the same chain (point-mass chains only).
     pub sympy: Option<Baseline>,
+    /// The `--against` binary on the same model, and whether it printed the same equations.
+    pub against: Option<(Time, Option<Result<usize, String>>)>,
 }
 
 /// Everything one run measured, with what it ran.
 pub struct Results {
     pub walker: PathBuf,
+    /// The `--against` binary.
+    pub against: Option<PathBuf>,
     /// Whether times are CPU times (else wall times).
     pub cpu_time: bool,
     pub sympy_version: Option<String>,
@@ -162,6 +170,10 @@ pub fn measure_all(a: &ChainsArgs) -> Result<Option<Results>, String> {
         return Ok(None);
     }
     let walker = walker_binary(&a.walker)?;
+    let against = match &a.against {
+        Some(p) => Some(walker_binary(&Some(p.clone()))?),
+        None => None,
+    };
     let limit = Duration::from_secs_f64(a.timeout);
     let sympy_version = if a.no_sympy {
         None
@@ -221,7 +233,27 @@ pub fn measure_all(a: &ChainsArgs) -> Result<Option<Results>, String> {
             })),
             _ => None,
         };
+        let against_run = against.as_ref().map(|bin| {
+            let slow = rows.iter().find(|r| {
+                r.family == family
+                    && r.links < links
+                    && r.against.as_ref().is_some_and(|(t, _)| t.too_slow())
+            });
+            if let Some(r) = slow {
+                return (
+                    Time::Skipped(format!("N = {} ran past the limit", r.links)),
+                    None,
+                );
+            }
+            let (t, other) = derive(bin, &file, limit, a.repeat);
+            let same = match (&out, &other) {
+                (Some(x), Some(y)) => Some(same_equations(x, y, &Names::identity())),
+                _ => None,
+            };
+            (t, same)
+        });
         let row = Row {
+            against: against_run,
             family,
             links,
             bytes: out.as_ref().map(|o| o.len()),
@@ -236,6 +268,7 @@ pub fn measure_all(a: &ChainsArgs) -> Result<Option<Results>, String> {
     }
     Ok(Some(Results {
         walker,
+        against,
         cpu_time: crate::run::cpu_time_available(),
         sympy_version,
         rows,

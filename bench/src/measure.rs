@@ -28,6 +28,14 @@ impl Time {
         }
     }
 
+    /// The limit [s] a timed-out run hit.
+    pub fn limit(&self) -> Option<f64> {
+        match self {
+            Time::TimedOut(l) => Some(*l),
+            _ => None,
+        }
+    }
+
     /// Whether the run hit the limit or was not run because a smaller one did.
     pub fn too_slow(&self) -> bool {
         matches!(self, Time::TimedOut(_) | Time::Skipped(_))

@@ -129,6 +129,33 @@ fn impact_table(rows: &[&Row]) -> String {
     s
 }
 
+fn against_table(rows: &[Row]) -> String {
+    let mut s = String::from(
+        "| model | N | ours: CPU [s] | other: CPU [s] | other / ours | same equations |\n\
+         | --- | ---: | ---: | ---: | ---: | --- |\n",
+    );
+    for r in rows {
+        let Some((t, eq)) = &r.against else { continue };
+        let ratio = match (t.seconds(), r.cpu.seconds()) {
+            (Some(o), Some(us)) if us > 0.0 => format!("{:.1}x", o / us),
+            (None, Some(us)) if matches!(t, Time::TimedOut(_)) && us > 0.0 => {
+                format!("> {:.0}x", t.limit().unwrap_or(0.0) / us)
+            }
+            _ => "-".into(),
+        };
+        s.push_str(&format!(
+            "| {} | {} | {} | {} | {} | {} |\n",
+            r.family.stem(r.links),
+            r.links,
+            time(&r.cpu),
+            time(t),
+            ratio,
+            same(eq)
+        ));
+    }
+    s
+}
+
 /// `(N, value)` of the rows where `f` gives a value.
 pub fn points(rows: &[&Row], f: impl Fn(&Row) -> Option<f64>) -> Vec<(usize, f64)> {
     rows.iter()
@@ -204,6 +231,13 @@ pub fn markdown(res: &Results, header: &str) -> String {
         "\n### Chains with inertias and a tip impact; the compass gait with leg inertias\n\n",
     );
     s.push_str(&impact_table(&impacts));
+    if let Some(other) = &res.against {
+        s.push_str(&format!(
+            "\n### Against the other walker binary {}\n\n",
+            other.display()
+        ));
+        s.push_str(&against_table(&res.rows));
+    }
     s.push_str("\n### Growth with N\n\n");
     let cpu = |r: &Row| r.cpu.seconds();
     let plain_impacts: Vec<&Row> = impacts
@@ -287,11 +321,19 @@ pub fn json(res: &Results) -> serde_json::Value {
                 "bytes": r.bytes,
                 "ops": r.ops,
                 "sympy": sympy,
+                "against": r.against.as_ref().map(|(t, eq)| json!({
+                    "time": time_json(t),
+                    "same_equations": eq.as_ref().map(|s| match s {
+                        Ok(k) => json!({ "agree": k }),
+                        Err(why) => json!({ "differ": why }),
+                    }),
+                })),
             })
         })
         .collect();
     json!({
         "walker": res.walker.display().to_string(),
+        "against": res.against.as_ref().map(|p| p.display().to_string()),
         "cpu_time": res.cpu_time,
         "sympy": res.sympy_version,
         "rows": rows,
