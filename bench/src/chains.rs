@@ -101,6 +101,8 @@ pub struct Results {
     pub walker: PathBuf,
     /// The `--against` binary.
     pub against: Option<PathBuf>,
+    /// Runs per model when a run is short.
+    pub repeat: usize,
     /// Whether times are CPU times (else wall times).
     pub cpu_time: bool,
     pub sympy_version: Option<String>,
@@ -269,6 +271,7 @@ pub fn measure_all(a: &ChainsArgs) -> Result<Option<Results>, String> {
     Ok(Some(Results {
         walker,
         against,
+        repeat: a.repeat.max(1),
         cpu_time: crate::run::cpu_time_available(),
         sympy_version,
         rows,

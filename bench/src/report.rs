@@ -214,7 +214,10 @@ pub fn markdown(res: &Results, header: &str) -> String {
     } else {
         "wall time (CPU time cannot be read on this platform) of the whole `walker derive FILE` process"
     };
-    let mut s = format!("{header}\nTimes: {clock}, median of up to 3 runs when under 2 s. ");
+    let mut s = format!(
+        "{header}\nTimes: {clock}, median of up to {} runs when under 2 s. ",
+        res.repeat
+    );
     s.push_str(
         match &res.sympy_version {
             Some(v) => format!(
