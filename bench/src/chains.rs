@@ -30,11 +30,11 @@ pub struct ChainsArgs {
     /// Skip the compass gait with leg inertias.
     #[arg(long)]
     pub no_compass_gait: bool,
-    /// Time limit of one `walker derive` run [s].
-    #[arg(long, default_value_t = 120.0)]
+    /// CPU-time limit of one `walker derive` run [s].
+    #[arg(long, value_parser = seconds, default_value = "120")]
     pub timeout: f64,
-    /// Time limit of one SymPy run [s].
-    #[arg(long, default_value_t = 120.0)]
+    /// CPU-time limit of one SymPy run [s].
+    #[arg(long, value_parser = seconds, default_value = "120")]
     pub sympy_timeout: f64,
     /// Runs per model when a run takes under 2 s (the median is reported).
     #[arg(long, default_value_t = 3)]
@@ -73,6 +73,16 @@ fn lengths(s: &str) -> Result<Lengths, String> {
             )),
         })
         .collect()
+}
+
+/// Parses a time limit: a positive number of seconds, at most a day.
+fn seconds(s: &str) -> Result<f64, String> {
+    match s.trim().parse::<f64>() {
+        Ok(v) if v > 0.0 && v <= 86_400.0 => Ok(v),
+        _ => Err(format!(
+            "`{s}` is not a time limit (seconds, > 0 and <= 86400)"
+        )),
+    }
 }
 
 /// One model's results.
@@ -286,5 +296,9 @@ mod tests {
         assert_eq!(super::lengths("none"), Ok(vec![]));
         assert!(super::lengths("2,0").unwrap_err().contains("`0`"));
         assert!(super::lengths("two").is_err());
+        assert_eq!(super::seconds("2.5"), Ok(2.5));
+        for bad in ["-1", "0", "NaN", "inf", "1e9"] {
+            assert!(super::seconds(bad).is_err(), "{bad}");
+        }
     }
 }
