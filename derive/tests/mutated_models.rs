@@ -295,10 +295,10 @@ proptest! {
             prop_oneof![Just(-1i64), 0i64..5000, Just(i64::MAX)],
         )),
     ) {
-        let good = text("crossed_frames").replace(
-            "value = 0.3\nunit = \"rad\"",
-            &format!("value = 0.3\nunit = \"rad\"\nrange = \"{range}\""),
-        );
+        let from = "value = 0.3\nunit = \"rad\"\nrange = \"[0, pi/2)\"";
+        let good = text("crossed_frames");
+        assert_eq!(good.matches(from).count(), 1);
+        let good = good.replace(from, &format!("value = 0.3\nunit = \"rad\"\nrange = \"{range}\""));
         let src = match limit {
             Some((key, value)) => format!("{good}\n[limits]\n{key} = {value}\n"),
             None => good,
