@@ -326,3 +326,24 @@ fn constant_sqrt_mass_derives_in_bounded_time() {
         located(&e.to_string());
     }
 }
+
+#[test]
+#[ignore = "the derivation runs for minutes: frame 2's pivot 2 m off its centre of mass; found by \
+            fuzzing, for the engine's owner"]
+fn pivot_off_the_centre_of_mass_derives_in_bounded_time() {
+    // Found by the `derive` fuzz target (with `I = m*r`, which alone derives at once). Frame 2
+    // hangs from frame 1's hub by its own hub, here at [0, 2] from its centre of mass.
+    let good = std::fs::read_to_string(common::GOOD).unwrap();
+    let points = "points = { hub = [\"0\", \"0\"],";
+    let second = good.rfind(points).unwrap();
+    let src = format!(
+        "{}points = {{ hub = [\"0\", \"2\"],{}",
+        &good[..second],
+        &good[second + points.len()..]
+    );
+    let m = model::parse_model(FILE, &src).unwrap_or_else(|e| panic!("{e}"));
+    let outcome = bounded(move || walker_derive::derive_equations(&m).map(|_| ()));
+    if let Err(e) = outcome {
+        located(&e.to_string());
+    }
+}
