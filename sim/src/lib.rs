@@ -1,10 +1,17 @@
-//! walker-sim: hybrid simulation of generated walker models (stance flow and impacts), limit
-//! cycles, sweeps and plots, and the `walker` command-line tool.
+//! walker-sim: the runtime of walker models. [`model::Walker`] is the object-safe interface every
+//! generated model implements; hybrid simulation (stance flow and impacts), limit cycles, sweeps,
+//! plots and the `walker` command work through `&dyn Walker`, so this crate knows no model and is
+//! compiled once however many models there are and however often they change.
 
 pub mod analysis;
 pub mod cli;
 pub mod hybrid;
 pub mod integrate;
+pub mod model;
 pub mod plot;
 pub mod reproduce;
 pub mod sweep;
+
+/// The linear algebra generated code uses (fixed-size LU), re-exported so a crate generating its
+/// own models needs no nalgebra dependency of its own.
+pub use nalgebra;

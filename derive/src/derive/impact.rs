@@ -12,7 +12,9 @@
 //! => lambda = (J_I M-bar^-1 J_I^T)^-1 J_I q'-,   q'+ = q'- - M-bar^-1 J_I^T lambda,
 //! ```
 //!
-//! with `q'- = J_phi theta'-` from the stance kinematics `q = phi(theta)`. The relabelling
+//! with `q'- = J_phi theta'-` from the stance kinematics `q = phi(theta)` (every body rigid at its
+//! current shape through the impact: a point whose local coordinates depend on the coordinates,
+//! a telescopic spoke's tip, is frozen where it is). The relabelling
 //! `theta+ = R(q)` (eq. 5-6) is written in the extended coordinates, so `theta'+ = dR/dq q'+` and
 //! `Xi = dR/dq (J_phi - M-bar^-1 J_I^T (J_I M-bar^-1 J_I^T)^-1 J_I J_phi)` (eq. 14). Substituting
 //! the impact posture `theta = theta(alpha)` gives `Xi(alpha)` (eq. 15).
@@ -21,7 +23,7 @@ use super::error::DeriveError;
 use super::kinematics::{local_points, time_derivative, Frame2d};
 use super::scope::{canon, velocity};
 use super::stance::Equations;
-use crate::expr::{Expr, Matrix};
+use crate::expr::{budget, Expr, Matrix};
 use crate::model::{AttachTo, Impact as ImpactSpec, Model};
 use std::collections::BTreeMap;
 
@@ -38,7 +40,8 @@ pub struct ExtendedImpact {
     pub constraint_rows: Vec<String>,
     /// phi(theta): the extended coordinates in the stance coordinates.
     pub stance_map: Vec<Expr>,
-    /// d phi / d theta (N x n).
+    /// J_phi (N x n): `q'- = J_phi theta'-`, each body moving rigidly at its current shape. Equal
+    /// to d phi / d theta unless a reference point's local coordinates depend on the coordinates.
     pub stance_jacobian: Matrix,
     /// M-bar(phi(theta)).
     pub mass_matrix_stance: Matrix,
@@ -71,14 +74,15 @@ pub struct Impact {
     /// The striking contact.
     pub strike: String,
     pub extended: ExtendedImpact,
-    /// Xi(theta-): theta'+ = Xi theta'- (eq. 14), as a function of the pre-impact coordinates.
-    pub xi: Matrix,
+    /// Xi(theta-): theta'+ = Xi theta'- (eq. 14), as a function of the pre-impact coordinates;
+    /// `None` when skipped (see `skipped`).
+    pub xi: Option<Matrix>,
     /// Post-impact coordinates theta+ = R(phi(theta-)) (eq. 5-6).
     pub relabel_stance: Vec<Expr>,
     /// Impulse lambda = L(theta-) theta'- (constraint rows x n) [N s per rad/s].
-    pub impulse: Matrix,
+    pub impulse: Option<Matrix>,
     /// Xi at the impact posture theta(alpha) (eq. 15).
-    pub xi_posture: Matrix,
+    pub xi_posture: Option<Matrix>,
     /// lim Xi as each body inertia parameter -> 0 (eq. 16), by parameter.
     pub xi_limits: Vec<(String, Matrix)>,
     /// The posture: each coordinate in terms of the descriptors.
@@ -86,6 +90,29 @@ pub struct Impact {
     /// Whether a strike behind the stance contact is ignored (see the model's `scuffing`).
     pub ignore_scuffing: bool,
     pub energy_loss: Option<EnergyLoss>,
+    /// Symbolic steps abandoned past the derivation budget; the generated code solves them
+    /// numerically at run time instead.
+    pub skipped: Vec<Skipped>,
+}
+
+/// A symbolic step skipped because it needed more than the model's derivation budget.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Skipped {
+    /// What was skipped.
+    pub step: &'static str,
+    /// The budget it exceeded [term operations] (`[limits] derivation_budget` in the model file).
+    pub budget: u64,
+}
+
+impl std::fmt::Display for Skipped {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "{} not derived symbolically: it needs more than the derivation budget of {} term operations \
+             (the generated code solves it numerically at run time; raise `[limits] derivation_budget` in the model file to derive it)",
+            self.step, self.budget
+        )
+    }
 }
 
 fn subst_err(model: &Model, what: &str, m: String) -> DeriveError {
@@ -133,6 +160,7 @@ pub(crate) fn derive_impact(
     // Extended coordinates and the body points in them.
     let mut names: Vec<String> = Vec::new();
     let mut stance_map: Vec<Expr> = Vec::new();
+    let mut stance_rates: Vec<Vec<Expr>> = Vec::new();
     let mut blocks: Vec<(usize, usize)> = Vec::new();
     let mut ext_points: BTreeMap<(String, String), [Expr; 2]> = BTreeMap::new();
     let mut kinetic = Expr::zero();
@@ -153,13 +181,31 @@ pub(crate) fn derive_impact(
         let ref_stance = kin
             .point(&reference)
             .expect("validated: reference point exists");
+        // Rates of the extended coordinates in the stance motion, q'- = J_phi theta'-: the body
+        // moves rigidly at its current shape, x_ref' = v_com + d(R p)/d theta_b theta_b' with the
+        // reference point's local p held fixed (d(R [u, w])/d theta = R [-w, u]), because M-bar
+        // reads v_com back as x_ref' - d(R p)/d theta_b theta_b'. For a constant p this is
+        // d phi / d theta. For a p that depends on the coordinates (a telescopic spoke's tip
+        // [-L1, 0]) d phi / d theta adds R dp/dL1 L1', and M-bar would lose the centre of
+        // mass's velocity along the spoke from the pre-impact momentum.
+        let p = &kin.local[&reference];
+        let turn = kin.frame.rotate(&[p[1].neg(), p[0].clone()]);
+        let rate = |k: usize| -> Vec<Expr> {
+            eq.coordinates
+                .iter()
+                .map(|q| kin.com[k].diff(q).add(&turn[k].mul(&kin.angle.diff(q))))
+                .collect()
+        };
         names.push(x.clone());
         stance_map.push(ref_stance[0].clone());
+        stance_rates.push(rate(0));
         names.push(z.clone());
         stance_map.push(ref_stance[1].clone());
+        stance_rates.push(rate(1));
         let angle = if has_angle {
             names.push(t.clone());
             stance_map.push(kin.angle.clone());
+            stance_rates.push(eq.coordinates.iter().map(|q| kin.angle.diff(q)).collect());
             Expr::symbol(&t)
         } else {
             Expr::zero()
@@ -257,52 +303,7 @@ pub(crate) fn derive_impact(
     };
     let mbar_s = at_stance(&mbar, "extended mass matrix")?;
     let jac_s = at_stance(&jac, "constraint Jacobian")?;
-    let mut jphi = Matrix::zeros(big_n, n);
-    for i in 0..big_n {
-        for j in 0..n {
-            jphi.set(i, j, stance_map[i].diff(&eq.coordinates[j]));
-        }
-    }
-    let (impulse, qplus) = match block_inverse(&mbar_s, &blocks) {
-        // lambda = (J M^-1 J^T)^-1 J J_phi theta'-;  q'+ = (J_phi - M^-1 J^T L) theta'-
-        Some(minv) => {
-            let minv_jt = minv.mul(&jac_s.transpose());
-            let a = jac_s.mul(&minv_jt);
-            let impulse = a
-                .solve(&jac_s.mul(&jphi))
-                .ok_or_else(|| singular(model, "the impact constraint system J M^-1 J^T"))?;
-            let qplus = jphi.sub(&minv_jt.mul(&impulse));
-            (impulse, qplus)
-        }
-        // A body with a massless angle (a point mass on spokes): solve the whole constraint form
-        // [M J^T; J 0] [q'+; lambda] = [M q'-; 0] instead (eq. 8-9 as written).
-        None => {
-            let size = big_n + m_rows;
-            let mut kkt = Matrix::zeros(size, size);
-            for i in 0..big_n {
-                for j in 0..big_n {
-                    kkt.set(i, j, mbar_s.get(i, j).clone());
-                }
-            }
-            for r in 0..m_rows {
-                for j in 0..big_n {
-                    kkt.set(big_n + r, j, jac_s.get(r, j).clone());
-                    kkt.set(j, big_n + r, jac_s.get(r, j).clone());
-                }
-            }
-            let mq = mbar_s.mul(&jphi);
-            let mut rhs = Matrix::zeros(size, n);
-            for i in 0..big_n {
-                for j in 0..n {
-                    rhs.set(i, j, mq.get(i, j).clone());
-                }
-            }
-            let sol = kkt
-                .solve(&rhs)
-                .ok_or_else(|| singular(model, "the impact constraint form [M J^T; J 0]"))?;
-            (sol.rows_range(big_n, size), sol.rows_range(0, big_n))
-        }
-    };
+    let jphi = Matrix::from_rows(stance_rates);
     // Relabelling theta+ = R(q) and theta'+ = dR/dq q'+.
     let mut relabel = Vec::new();
     for (name, e) in &spec.relabel {
@@ -323,9 +324,6 @@ pub(crate) fn derive_impact(
                 .map_err(|x| subst_err(model, "relabelling", x))
         })
         .collect::<Result<_, _>>()?;
-    let xi = drdq_s.mul(&qplus).map(Expr::reduced);
-    let impulse = impulse.map(Expr::reduced);
-
     // The impact posture theta = theta(alpha)   (eq. 15)
     let mut posture = Vec::new();
     let mut post: BTreeMap<String, Expr> = BTreeMap::new();
@@ -338,53 +336,79 @@ pub(crate) fn derive_impact(
         m.try_map(|e| e.subst(&post))
             .map_err(|x| subst_err(model, what, x))
     };
-    let xi_posture = at_posture(&xi, "Xi at the impact posture")?.map(Expr::reduced);
+    let translational: Vec<usize> = blocks.iter().flat_map(|&(a, _)| [a, a + 1]).collect();
+    let budget = model.limits.derivation_budget as u64;
+    let mut skipped = Vec::new();
+    let skip =
+        |skipped: &mut Vec<Skipped>, step: &'static str| skipped.push(Skipped { step, budget });
+    // Xi(theta-) and the impulse, in every pre-impact state (eq. 14).
+    let general = budget::within(budget, || {
+        solve_impact(
+            model,
+            &mbar_s,
+            &jac_s,
+            &jphi,
+            &drdq_s,
+            &translational,
+            &blocks,
+        )
+        .map(|(xi, impulse)| (xi.map(Expr::reduced), impulse.map(Expr::reduced)))
+    })
+    .transpose()?;
+    if general.is_none() {
+        skip(&mut skipped, "impact map Xi(theta-) and impulse");
+    }
+    let (xi, impulse) = general.unzip();
+    // Xi at the posture (eq. 15): from Xi(theta-), or solved at the posture (one angle, smaller).
+    let xi_posture = budget::within(budget, || match &xi {
+        Some(xi) => at_posture(xi, "Xi at the impact posture").map(|m| m.map(Expr::reduced)),
+        None => {
+            let (m, j, p, r) = (
+                at_posture(&mbar_s, "M-bar at the impact posture")?,
+                at_posture(&jac_s, "J_I at the impact posture")?,
+                at_posture(&jphi, "J_phi at the impact posture")?,
+                at_posture(&drdq_s, "dR/dq at the impact posture")?,
+            );
+            solve_impact(model, &m, &j, &p, &r, &translational, &blocks)
+                .map(|(xi, _)| xi.map(Expr::reduced))
+        }
+    })
+    .transpose()?;
+    if xi_posture.is_none() {
+        skip(&mut skipped, "impact map at the posture Xi(alpha)");
+    }
     let mut xi_limits = Vec::new();
-    for kin in &eq.bodies {
+    for kin in xi_posture.iter().flat_map(|_| &eq.bodies) {
         let syms = kin.inertia.symbols();
         if syms.len() == 1
             && kin.inertia == Expr::symbol(&syms[0])
             && !xi_limits.iter().any(|(s, _)| s == &syms[0])
         {
-            let lim = xi_posture
-                .try_map(|e| e.limit_zero(&syms[0]))
-                .map_err(|x| subst_err(model, "limit of Xi", x))?;
-            xi_limits.push((syms[0].clone(), lim));
+            let xp = xi_posture.as_ref().expect("iterated only when present");
+            let lim = budget::within(budget, || {
+                xp.try_map(|e| e.limit_zero(&syms[0]))
+                    .map_err(|x| subst_err(model, "limit of Xi", x))
+            })
+            .transpose()?;
+            match lim {
+                Some(lim) => xi_limits.push((syms[0].clone(), lim)),
+                None => skip(&mut skipped, "limit of Xi(alpha) as an inertia vanishes"),
+            }
         }
     }
     // Energy-loss coefficient (eq. 18-22) for two coordinates.
-    let energy_loss = if n == 2 {
-        let m_before = at_posture(&eq.mass_matrix, "M at the impact posture")?;
-        let after: BTreeMap<String, Expr> = eq
-            .coordinates
-            .iter()
-            .cloned()
-            .zip(relabel_stance.iter().map(|r| r.subst(&post)))
-            .map(|(k, v)| v.map(|v| (k, v)))
-            .collect::<Result<_, _>>()
-            .map_err(|x| subst_err(model, "post-impact posture", x))?;
-        let m_after = eq
-            .mass_matrix
-            .try_map(|e| e.subst(&after))
-            .map_err(|x| subst_err(model, "M after impact", x))?;
-        let v = Matrix::column(vec![Expr::one(), Expr::symbol("nu")]);
-        let before = v.transpose().mul(&m_before).mul(&v).get(0, 0).clone();
-        let xv = xi_posture.mul(&v);
-        let after_k = xv.transpose().mul(&m_after).mul(&xv).get(0, 0).clone();
-        let epsilon = after_k
-            .div(&before)
-            .ok_or_else(|| singular(model, "the pre-impact kinetic energy form"))?
-            .reduced();
-        let (numerator, denominator) = epsilon.numer_denom();
-        Some(EnergyLoss {
-            kinetic_before: before,
-            kinetic_after: after_k,
-            epsilon,
-            numerator,
-            denominator,
-        })
-    } else {
-        None
+    let energy_loss = match (&xi_posture, n) {
+        (Some(xi_posture), 2) => {
+            let el = budget::within(budget, || {
+                energy_loss(model, eq, xi_posture, &relabel_stance, &post)
+            })
+            .transpose()?;
+            if el.is_none() {
+                skip(&mut skipped, "energy-loss coefficient eps");
+            }
+            el
+        }
+        _ => None,
     };
     Ok(Impact {
         strike: spec.strike.clone(),
@@ -409,5 +433,185 @@ pub(crate) fn derive_impact(
         posture,
         ignore_scuffing: spec.ignore_scuffing,
         energy_loss,
+        skipped,
+    })
+}
+
+/// The impact from the projector form (eq. 8-9): `lambda = (J M^-1 J^T)^-1 J q'-`,
+/// `q'+ = q'- - M^-1 J^T lambda`, with `q'- = J_phi theta'-`; when a block of M-bar is singular
+/// (a body with a massless angle) the whole constraint form `[M J^T; J 0]` is solved instead.
+/// Returns the impulse and `q'+` per unit `theta'-`.
+fn projector_solve(
+    model: &Model,
+    mbar_s: &Matrix,
+    jac_s: &Matrix,
+    jphi: &Matrix,
+    blocks: &[(usize, usize)],
+) -> Result<(Matrix, Matrix), DeriveError> {
+    let big_n = mbar_s.rows;
+    let m_rows = jac_s.rows;
+    let n = jphi.cols;
+    Ok(match block_inverse(mbar_s, blocks) {
+        // lambda = (J M^-1 J^T)^-1 J J_phi theta'-;  q'+ = (J_phi - M^-1 J^T L) theta'-
+        Some(minv) => {
+            let minv_jt = minv.mul(&jac_s.transpose());
+            let a = jac_s.mul(&minv_jt);
+            let impulse = a
+                .solve(&jac_s.mul(jphi))
+                .ok_or_else(|| singular(model, "the impact constraint system J M^-1 J^T"))?;
+            let qplus = jphi.sub(&minv_jt.mul(&impulse));
+            (impulse, qplus)
+        }
+        // A body with a massless angle (a point mass on spokes): solve the whole constraint form
+        // [M J^T; J 0] [q'+; lambda] = [M q'-; 0] instead (eq. 8-9 as written).
+        None => {
+            let size = big_n + m_rows;
+            let mut kkt = Matrix::zeros(size, size);
+            for i in 0..big_n {
+                for j in 0..big_n {
+                    kkt.set(i, j, mbar_s.get(i, j).clone());
+                }
+            }
+            for r in 0..m_rows {
+                for j in 0..big_n {
+                    kkt.set(big_n + r, j, jac_s.get(r, j).clone());
+                    kkt.set(j, big_n + r, jac_s.get(r, j).clone());
+                }
+            }
+            let mq = mbar_s.mul(jphi);
+            let mut rhs = Matrix::zeros(size, n);
+            for i in 0..big_n {
+                for j in 0..n {
+                    rhs.set(i, j, mq.get(i, j).clone());
+                }
+            }
+            let sol = kkt
+                .solve(&rhs)
+                .ok_or_else(|| singular(model, "the impact constraint form [M J^T; J 0]"))?;
+            (sol.rows_range(big_n, size), sol.rows_range(0, big_n))
+        }
+    })
+}
+
+/// The impact on the null space of the constraints (the same solution, in a form that stays
+/// small): the velocities that satisfy every impact constraint `J q' = 0` are `q' = Z theta'+`
+/// with `[J; dR/dq] Z = [0; I]`, the post-impact stance kinematics (for a tree, `[J; dR/dq]` is
+/// triangular up to signs and `Z` is polynomial). Projecting the momentum balance
+/// `M (q'+ - q'-) = J^T lambda` onto them removes the impulse, since `J Z = 0`:
+///
+/// ```text
+/// Z^T M Z theta'+ = Z^T M J_phi theta'-   =>   Xi = M+^-1 Z^T M J_phi,  M+ = Z^T M Z,
+/// ```
+///
+/// one n x n solve whose denominator is det M+ (the projector form inverts `J M^-1 J^T`, as large
+/// as the constraints, and its entries carry every body's mass and inertia in denominators).
+/// The impulse follows from the translational rows of `J^T lambda = M (q'- - q'+)`: the x and
+/// z columns of J hold only +-1 (each joint row is a difference of two bodies' points, the
+/// strike row one body's point), a tree's incidence matrix, so that square system is solved
+/// with unit pivots. `None` where the shapes do not allow it (a relabelling with constant rows,
+/// more impact constraints than the tree has joints); the caller then uses the projector form.
+fn null_space_solve(
+    mbar_s: &Matrix,
+    jac_s: &Matrix,
+    jphi: &Matrix,
+    drdq_s: &Matrix,
+    translational: &[usize],
+) -> Option<(Matrix, Matrix)> {
+    let (big_n, m_rows, n) = (mbar_s.rows, jac_s.rows, jphi.cols);
+    if m_rows + n != big_n || translational.len() != m_rows {
+        return None;
+    }
+    let mut square = Matrix::zeros(big_n, big_n);
+    let mut rhs = Matrix::zeros(big_n, n);
+    for j in 0..big_n {
+        for r in 0..m_rows {
+            square.set(r, j, jac_s.get(r, j).clone());
+        }
+        for i in 0..n {
+            square.set(m_rows + i, j, drdq_s.get(i, j).clone());
+        }
+    }
+    for i in 0..n {
+        rhs.set(m_rows + i, i, Expr::one());
+    }
+    let z = square.solve(&rhs)?;
+    let mz = mbar_s.mul(&z);
+    let m_plus = z.transpose().mul(&mz);
+    let b = mz.transpose().mul(jphi);
+    let (y, det) = m_plus.solve_fraction_free(&b)?;
+    let xi = y.try_map(|e| e.div(&det).ok_or(())).ok()?;
+    // J_t^T lambda = [M (J_phi - Z Xi)]_t on the translational coordinates t.
+    let momentum_change = mbar_s.mul(&jphi.sub(&z.mul(&xi)));
+    let mut jt_t = Matrix::zeros(m_rows, m_rows);
+    let mut rhs_t = Matrix::zeros(m_rows, n);
+    for (row, &c) in translational.iter().enumerate() {
+        for r in 0..m_rows {
+            jt_t.set(row, r, jac_s.get(r, c).clone());
+        }
+        for j in 0..n {
+            rhs_t.set(row, j, momentum_change.get(c, j).clone());
+        }
+    }
+    let impulse = jt_t.solve(&rhs_t)?;
+    Some((xi, impulse))
+}
+
+/// Xi and the impulse per unit `theta'-`: the null-space form where its shapes allow, the
+/// projector form otherwise.
+fn solve_impact(
+    model: &Model,
+    mbar_s: &Matrix,
+    jac_s: &Matrix,
+    jphi: &Matrix,
+    drdq_s: &Matrix,
+    translational: &[usize],
+    blocks: &[(usize, usize)],
+) -> Result<(Matrix, Matrix), DeriveError> {
+    if let Some(r) = null_space_solve(mbar_s, jac_s, jphi, drdq_s, translational) {
+        return Ok(r);
+    }
+    let (impulse, qplus) = projector_solve(model, mbar_s, jac_s, jphi, blocks)?;
+    Ok((drdq_s.mul(&qplus), impulse))
+}
+
+/// eps = K+ / K- at the posture for `nu = theta2'/theta1'` (eq. 18-22).
+fn energy_loss(
+    model: &Model,
+    eq: &Equations,
+    xi_posture: &Matrix,
+    relabel_stance: &[Expr],
+    post: &BTreeMap<String, Expr>,
+) -> Result<EnergyLoss, DeriveError> {
+    let m_before = eq
+        .mass_matrix
+        .try_map(|e| e.subst(post))
+        .map_err(|x| subst_err(model, "M at the impact posture", x))?;
+    let after: BTreeMap<String, Expr> = eq
+        .coordinates
+        .iter()
+        .cloned()
+        .zip(relabel_stance.iter().map(|r| r.subst(post)))
+        .map(|(k, v)| v.map(|v| (k, v)))
+        .collect::<Result<_, _>>()
+        .map_err(|x| subst_err(model, "post-impact posture", x))?;
+    let m_after = eq
+        .mass_matrix
+        .try_map(|e| e.subst(&after))
+        .map_err(|x| subst_err(model, "M after impact", x))?;
+    let v = Matrix::column(vec![Expr::one(), Expr::symbol("nu")]);
+    let before = v.transpose().mul(&m_before).mul(&v).get(0, 0).clone();
+    let xv = xi_posture.mul(&v);
+    let after_k = xv.transpose().mul(&m_after).mul(&xv).get(0, 0).clone();
+    let epsilon = after_k
+        .div(&before)
+        .ok_or_else(|| singular(model, "the pre-impact kinetic energy form"))?
+        .reduced();
+    let (numerator, denominator) = epsilon.numer_denom();
+    Ok(EnergyLoss {
+        kinetic_before: before,
+        kinetic_after: after_k,
+        epsilon,
+        numerator,
+        denominator,
     })
 }

@@ -27,7 +27,7 @@ fn vector(body: Body, v: &[Expr], with_state: bool) -> TokenStream {
     })
 }
 
-pub(crate) fn items(eq: &Equations, body: Body) -> TokenStream {
+pub(crate) fn items(eq: &Equations, body: Body, rt: &TokenStream) -> TokenStream {
     let Some(imp) = &eq.impact else {
         return quote! {
             /// This model has no impact.
@@ -47,22 +47,55 @@ pub(crate) fn items(eq: &Equations, body: Body) -> TokenStream {
     let [sx, sz] = ext.strike_rows;
     let ignore_scuffing = imp.ignore_scuffing;
 
-    let xi = matrix(body, &imp.xi, true);
+    // Symbolic where derived; otherwise the run-time solve of the same constraint form.
+    let xi = match &imp.xi {
+        Some(xi) => matrix(body, xi, true),
+        None => quote! {{
+            let mut xi = [[f64::NAN; #n]; #n];
+            if let Some(lu) = constraint_form(p, x) {
+                let (jp, dr) = (stance_jacobian(p, x), relabel_jacobian(p, x));
+                let mb = extended_mass_matrix(p, x);
+                for j in 0..#n {
+                    let sol = lu.solve(&#rt::nalgebra::SVector::<f64, CONSTRAINT_FORM>::from_fn(|i, _| {
+                        if i < #big_n { (0..#big_n).map(|k| mb[i][k] * jp[k][j]).sum() } else { 0.0 }
+                    }));
+                    if let Some(sol) = sol {
+                        for i in 0..#n {
+                            xi[i][j] = (0..#big_n).map(|k| dr[i][k] * sol[k]).sum();
+                        }
+                    }
+                }
+            }
+            xi
+        }},
+    };
     let relabel = vector(body, &imp.relabel_stance, true);
-    // lambda = L(theta) theta'
-    let mut lambda = Vec::new();
-    for r in 0..m_rows {
-        let mut s = Expr::zero();
-        for j in 0..n {
-            s = s.add(
-                &imp.impulse
-                    .get(r, j)
-                    .mul(&Expr::symbol(&format!("{}_dot", eq.coordinates[j]))),
-            );
+    let impulse = match &imp.impulse {
+        Some(l) => {
+            // lambda = L(theta) theta'
+            let lambda: Vec<Expr> = (0..m_rows)
+                .map(|r| {
+                    let terms: Vec<Expr> = (0..n)
+                        .map(|j| {
+                            l.get(r, j)
+                                .mul(&Expr::symbol(&format!("{}_dot", eq.coordinates[j])))
+                        })
+                        .collect();
+                    Expr::sum(&terms)
+                })
+                .collect();
+            vector(body, &lambda, true)
         }
-        lambda.push(s);
-    }
-    let impulse = vector(body, &lambda, true);
+        None => quote! {{
+            let mut l = [f64::NAN; #m_rows];
+            if let Some(sol) = constraint_solve(p, x) {
+                for r in 0..#m_rows {
+                    l[r] = sol[#big_n + r];
+                }
+            }
+            l
+        }},
+    };
     let mbar = matrix(body, &ext.mass_matrix_stance, true);
     let jac = matrix(body, &ext.constraint_jacobian_stance, true);
     let jphi = matrix(body, &ext.stance_jacobian, true);
@@ -70,7 +103,15 @@ pub(crate) fn items(eq: &Equations, body: Body) -> TokenStream {
     let rows = &ext.constraint_rows;
     let ext_names = &ext.coordinates;
 
-    let xi_post = matrix(body, &imp.xi_posture, false);
+    let xi_post = match &imp.xi_posture {
+        Some(xp) => matrix(body, xp, false),
+        None => quote! {{
+            let q = posture(p, d);
+            let mut x = [0.0; 2 * #n];
+            x[..#n].copy_from_slice(&q);
+            impact_map(p, &x)
+        }},
+    };
     let posture_exprs: Vec<Expr> = imp.posture.iter().map(|(_, e)| e.clone()).collect();
     let posture = vector(body, &posture_exprs, false);
     let eps = match &imp.energy_loss {
@@ -88,6 +129,34 @@ pub(crate) fn items(eq: &Equations, body: Body) -> TokenStream {
                 pub fn energy_loss(p: &Params, d: &[f64; #nd], nu: f64) -> f64 { #e }
             }
         }
+        // Skipped past the derivation budget: the same quantities from the run-time impact.
+        None if n == 2 => quote! {
+            /// The pre-impact state at the posture `d` with velocities `[1, nu]`.
+            fn posture_state(p: &Params, d: &[f64; #nd], nu: f64) -> State {
+                let q = posture(p, d);
+                [q[0], q[1], 1.0, nu]
+            }
+            /// `v^T M(q) v` for a state `[q; v]`.
+            fn twice_kinetic(p: &Params, x: &State) -> f64 {
+                let m = mass_matrix(p, x);
+                let v = [x[2], x[3]];
+                (0..2).map(|i| (0..2).map(|j| v[i] * m[i][j] * v[j]).sum::<f64>()).sum()
+            }
+            /// `2 K- / theta1'^2 = [1 nu] M [1 nu]^T` [kg m^2] (eq. 18) at the impact posture `d`.
+            pub fn kinetic_before(p: &Params, d: &[f64; #nd], nu: f64) -> f64 {
+                twice_kinetic(p, &posture_state(p, d, nu))
+            }
+            /// `2 K+ / theta1'^2 = [1 nu] Xi^T M+ Xi [1 nu]^T` [kg m^2] (eq. 19) at the impact posture
+            /// `d`, from the run-time impact (the symbolic form was skipped).
+            pub fn kinetic_after(p: &Params, d: &[f64; #nd], nu: f64) -> f64 {
+                twice_kinetic(p, &impact(p, &posture_state(p, d, nu)))
+            }
+            /// Energy-loss coefficient eps = K+/K- (eq. 20) at the impact posture given by the
+            /// descriptors `d`, for the pre-impact velocity ratio `nu = theta2'/theta1'`.
+            pub fn energy_loss(p: &Params, d: &[f64; #nd], nu: f64) -> f64 {
+                kinetic_after(p, d, nu) / kinetic_before(p, d, nu)
+            }
+        },
         None => quote! {},
     };
     let guess = match &eq.guess {
@@ -104,56 +173,75 @@ pub(crate) fn items(eq: &Equations, body: Body) -> TokenStream {
                     .map(|(_, v)| *v)
                     .unwrap_or(0.0)
             });
-            quote! { Some([#(#vals),*]) }
+            quote! { Some(&[#(#vals),*]) }
         }
         None => quote! { None },
     };
-    let energy_loss_impl = if imp.energy_loss.is_some() {
-        quote! {
-            let mut dd = [0.0; #nd];
-            dd.copy_from_slice(d);
-            Some(energy_loss(p, &dd, nu))
-        }
+    let energy_loss_impl = if imp.energy_loss.is_some() || n == 2 {
+        quote! { Some(energy_loss(self, &__array(d, 0.0), nu)) }
     } else {
         quote! { None }
     };
+    let too_many = format!(
+        "model `{}` has more coordinates than the simulator's MAX_DOF",
+        eq.name
+    );
+    // The runtime passes slices; the generated functions take arrays. Copying in (missing entries
+    // NaN) and out (extra entries untouched) keeps a wrong length from panicking.
     let walker = quote! {
-        /// This model as a [`crate::Walker`].
-        #[derive(Clone, Copy, Debug, Default)]
-        pub struct Model;
-        impl crate::Walker for Model {
-            const NAME: &'static str = NAME;
-            const DOF: usize = DOF;
-            const IGNORE_SCUFFING: bool = IGNORE_SCUFFING;
-            const MODEL_HASH: u64 = MODEL_HASH;
-            type State = State;
-            type Params = Params;
-            fn parameters() -> &'static [crate::ParamInfo] { &PARAMETERS }
-            fn state_names() -> &'static [&'static str] { &STATE_NAMES }
-            fn contact_names() -> &'static [&'static str] { &CONTACTS }
-            fn descriptor_names() -> &'static [&'static str] { &DESCRIPTORS }
-            fn strike() -> usize { STRIKE }
-            fn get(p: &Params, name: &str) -> Option<f64> { p.get(name) }
-            fn set(p: &mut Params, name: &str, value: f64) -> Result<(), crate::SetError> { p.set(name, value) }
-            fn flow(p: &Params, x: &State, dx: &mut State) { flow(p, x, dx) }
-            fn energy(p: &Params, x: &State) -> [f64; 2] { energy(p, x) }
-            fn contact_positions(p: &Params, x: &State, out: &mut [[f64; 2]]) {
-                let c = contact_positions(p, x);
-                out.copy_from_slice(&c);
+        const _: () = assert!(DOF <= #rt::model::MAX_DOF, #too_many);
+        /// `v` as an array of `N` (entries beyond `v` are `fill`).
+        fn __array<const N: usize>(v: &[f64], fill: f64) -> [f64; N] {
+            let mut a = [fill; N];
+            for (a, v) in a.iter_mut().zip(v) { *a = *v; }
+            a
+        }
+        fn __copy<T: Copy>(out: &mut [T], v: &[T]) {
+            for (o, v) in out.iter_mut().zip(v) { *o = *v; }
+        }
+        impl #rt::model::Walker for Params {
+            fn name(&self) -> &'static str { NAME }
+            fn dof(&self) -> usize { DOF }
+            fn model_hash(&self) -> u64 { MODEL_HASH }
+            fn ignore_scuffing(&self) -> bool { IGNORE_SCUFFING }
+            fn parameters(&self) -> &'static [#rt::model::ParamInfo] { &PARAMETERS }
+            fn state_names(&self) -> &'static [&'static str] { &STATE_NAMES }
+            fn contact_names(&self) -> &'static [&'static str] { &CONTACTS }
+            fn descriptor_names(&self) -> &'static [&'static str] { &DESCRIPTORS }
+            fn strike(&self) -> usize { STRIKE }
+            fn get(&self, name: &str) -> Option<f64> { Params::get(self, name) }
+            fn set(&mut self, name: &str, value: f64) -> Result<(), #rt::model::SetError> {
+                Params::set(self, name, value)
             }
-            fn descriptors(p: &Params, x: &State, out: &mut [f64]) {
-                let d = descriptors(p, x);
-                out.copy_from_slice(&d);
+            fn boxed(&self) -> Box<dyn #rt::model::Walker> { Box::new(*self) }
+            fn flow(&self, x: &[f64], dx: &mut [f64]) {
+                let mut d = [0.0; 2 * DOF];
+                flow(self, &__array(x, f64::NAN), &mut d);
+                __copy(dx, &d);
             }
-            fn impact(p: &Params, x: &State) -> State { impact(p, x) }
-            fn impact_numeric(p: &Params, x: &State) -> Option<State> { impact_numeric(p, x) }
-            fn ground_impulse(p: &Params, x: &State) -> [f64; 2] { ground_impulse(p, x) }
-            fn guess() -> Option<State> { #guess }
-            fn energy_loss(p: &Params, d: &[f64], nu: f64) -> Option<f64> { #energy_loss_impl }
-            fn posture(p: &Params, d: &[f64], out: &mut [f64]) {
-                let mut dd = [0.0; #nd];
-                dd.copy_from_slice(d);
-                out.copy_from_slice(&posture(p, &dd));
+            fn energy(&self, x: &[f64]) -> [f64; 2] { energy(self, &__array(x, f64::NAN)) }
+            fn contact_positions(&self, x: &[f64], out: &mut [[f64; 2]]) {
+                __copy(out, &contact_positions(self, &__array(x, f64::NAN)));
+            }
+            fn descriptors(&self, x: &[f64], out: &mut [f64]) {
+                __copy(out, &descriptors(self, &__array(x, f64::NAN)));
+            }
+            fn impact(&self, x: &[f64], out: &mut [f64]) {
+                __copy(out, &impact(self, &__array(x, f64::NAN)));
+            }
+            fn impact_numeric(&self, x: &[f64], out: &mut [f64]) -> bool {
+                match impact_numeric(self, &__array(x, f64::NAN)) {
+                    Some(post) => { __copy(out, &post); true }
+                    None => false,
+                }
+            }
+            fn ground_impulse(&self, x: &[f64]) -> [f64; 2] {
+                ground_impulse(self, &__array(x, f64::NAN))
+            }
+            fn guess(&self) -> Option<&'static [f64]> { #guess }
+            fn energy_loss(&self, d: &[f64], nu: f64) -> Option<f64> { #energy_loss_impl }
+            fn posture(&self, d: &[f64], out: &mut [f64]) {
+                __copy(out, &posture(self, &__array(d, 0.0)));
             }
         }
     };
@@ -198,26 +286,40 @@ pub(crate) fn items(eq: &Equations, body: Body) -> TokenStream {
         pub fn stance_jacobian(p: &Params, x: &State) -> [[f64; #n]; #big_n] #jphi
         /// dR/dq: post-impact coordinate rates from extended velocities.
         pub fn relabel_jacobian(p: &Params, x: &State) -> [[f64; #big_n]; #n] #drdq
-        /// The same impact solved numerically at run time from the constraint form (eq. 8-9):
-        /// `[M J^T; J 0] [q'+; lambda] = [M q'-; 0]`. `None` if the system is singular.
-        pub fn impact_numeric(p: &Params, x: &State) -> Option<State> {
-            const S: usize = #big_n + #m_rows;
+        /// Size of the constraint form `[M J^T; J 0]`: extended coordinates and constraint rows.
+        const CONSTRAINT_FORM: usize = #big_n + #m_rows;
+        /// LU factors of the constraint form (eq. 8-9) `[M J^T; J 0]` at the configuration of `x`.
+        fn constraint_form(p: &Params, x: &State)
+            -> Option<#rt::nalgebra::LU<f64, #rt::nalgebra::Const<CONSTRAINT_FORM>, #rt::nalgebra::Const<CONSTRAINT_FORM>>>
+        {
             let mb = extended_mass_matrix(p, x);
             let jb = constraint_jacobian(p, x);
-            let jp = stance_jacobian(p, x);
-            let dr = relabel_jacobian(p, x);
-            let mut qdm = [0.0; #big_n];
-            for i in 0..#big_n { qdm[i] = (0..#n).map(|j| jp[i][j] * x[j + #n]).sum(); }
-            let a = nalgebra::SMatrix::<f64, S, S>::from_fn(|i, j| match (i < #big_n, j < #big_n) {
+            let a = #rt::nalgebra::SMatrix::<f64, CONSTRAINT_FORM, CONSTRAINT_FORM>::from_fn(|i, j| match (i < #big_n, j < #big_n) {
                 (true, true) => mb[i][j],
                 (true, false) => jb[j - #big_n][i],
                 (false, true) => jb[i - #big_n][j],
                 (false, false) => 0.0,
             });
-            let b = nalgebra::SVector::<f64, S>::from_fn(|i, _| {
+            let lu = a.lu();
+            lu.is_invertible().then_some(lu)
+        }
+        /// `[q'+; lambda]` from `[M J^T; J 0] [q'+; lambda] = [M q'-; 0]`, `q'- = J_phi theta'-`.
+        fn constraint_solve(p: &Params, x: &State) -> Option<#rt::nalgebra::SVector<f64, CONSTRAINT_FORM>> {
+            let lu = constraint_form(p, x)?;
+            let mb = extended_mass_matrix(p, x);
+            let jp = stance_jacobian(p, x);
+            let mut qdm = [0.0; #big_n];
+            for i in 0..#big_n { qdm[i] = (0..#n).map(|j| jp[i][j] * x[j + #n]).sum(); }
+            let b = #rt::nalgebra::SVector::<f64, CONSTRAINT_FORM>::from_fn(|i, _| {
                 if i < #big_n { (0..#big_n).map(|j| mb[i][j] * qdm[j]).sum() } else { 0.0 }
             });
-            let sol = a.lu().solve(&b)?;
+            lu.solve(&b)
+        }
+        /// The same impact solved numerically at run time from the constraint form (eq. 8-9):
+        /// `[M J^T; J 0] [q'+; lambda] = [M q'-; 0]`. `None` if the system is singular.
+        pub fn impact_numeric(p: &Params, x: &State) -> Option<State> {
+            let sol = constraint_solve(p, x)?;
+            let dr = relabel_jacobian(p, x);
             let q = relabel(p, x);
             let mut out = [0.0; 2 * #n];
             for i in 0..#n {

@@ -125,7 +125,7 @@ fn digits(r: &BigRational) -> f64 {
 }
 
 fn coeff_digits(c: &Coeff) -> f64 {
-    digits(&c.re) + digits(&c.im)
+    digits(&c.re.to_big()) + digits(&c.im.to_big())
 }
 
 fn poly_size(p: &Poly) -> Size {

@@ -51,6 +51,11 @@ pub struct Limits {
     pub points: usize,
     /// Most dampers, springs and descriptors, each. Fixed: 64.
     pub elements: usize,
+    /// Work allowed to each symbolic step of the impact derivation [term operations of the
+    /// polynomial arithmetic]; a step that needs more is skipped, the printed derivation says so,
+    /// and the generated code solves that step numerically at run time. Default 5 000 000 (a few
+    /// tenths of a second of CPU); raisable (`[limits] derivation_budget`).
+    pub derivation_budget: usize,
 }
 
 impl Default for Limits {
@@ -70,6 +75,7 @@ impl Default for Limits {
             bodies: 16,
             points: 64,
             elements: 64,
+            derivation_budget: 5_000_000,
         }
     }
 }
@@ -111,6 +117,11 @@ pub const RAISABLE: &[Ceiling] = &[
         default: 16,
         max: 64,
     },
+    Ceiling {
+        key: "derivation_budget",
+        default: 5_000_000,
+        max: 5_000_000_000,
+    },
 ];
 
 impl Limits {
@@ -128,6 +139,7 @@ impl Limits {
             "terms" => self.terms = value,
             "coordinates" => self.coordinates = value,
             "bodies" => self.bodies = value,
+            "derivation_budget" => self.derivation_budget = value,
             _ => unreachable!("`{key}` is not a raisable limit"),
         }
     }
