@@ -316,10 +316,9 @@ fn toml_error_without_text_gets_a_message() {
 }
 
 #[test]
-#[ignore = "the derivation takes 47 s (release): its simplification with the square root of a \
-            non-square rational is slow; found by the property tests, for the engine's owner"]
 fn constant_sqrt_mass_derives_in_bounded_time() {
-    // Found by `mutated_models` (seed 7, scale 50). `sqrt(671/115)` alone takes 3.4 s.
+    // Found by `mutated_models` (seed 7, scale 50): 47 s with the engine before its rewrite
+    // (`sqrt(671/115)` alone 3.4 s).
     let m = edit(FRAME1, &mass("(sqrt(671/115))^11"), "").unwrap_or_else(|e| panic!("{e}"));
     let outcome = bounded(move || walker_derive::derive_equations(&m).map(|_| ()));
     if let Err(e) = outcome {
@@ -328,11 +327,10 @@ fn constant_sqrt_mass_derives_in_bounded_time() {
 }
 
 #[test]
-#[ignore = "the derivation runs for minutes: frame 2's pivot 2 m off its centre of mass; found by \
-            fuzzing, for the engine's owner"]
 fn pivot_off_the_centre_of_mass_derives_in_bounded_time() {
-    // Found by the `derive` fuzz target (with `I = m*r`, which alone derives at once). Frame 2
-    // hangs from frame 1's hub by its own hub, here at [0, 2] from its centre of mass.
+    // Found by the `derive` fuzz target (with `I = m*r`, which alone derives at once): minutes
+    // with the engine before its rewrite. Frame 2 hangs from frame 1's hub by its own hub, here
+    // at [0, 2] from its centre of mass.
     let good = std::fs::read_to_string(common::GOOD).unwrap();
     let points = "points = { hub = [\"0\", \"0\"],";
     let second = good.rfind(points).unwrap();
