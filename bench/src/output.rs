@@ -10,7 +10,21 @@ use crate::rename::Names;
 use std::collections::hash_map::DefaultHasher;
 use std::hash::{Hash, Hasher};
 use walker_derive::expr::ast::{Ast, AstKind, BinOp};
-use walker_derive::expr::parse::parse;
+use walker_derive::expr::parse::parse_with;
+use walker_derive::model::Limits;
+
+/// Parses a printed expression. Printed sums are flat (a 20-link chain's c has hundreds of
+/// terms, each `+` a level of the parse tree), so the read-back allows deeper trees than a model
+/// file does by default; the evaluation below runs on the main thread's stack.
+fn parse(
+    text: &str,
+) -> Result<walker_derive::expr::ast::Ast, walker_derive::expr::parse::ParseError> {
+    let limits = Limits {
+        depth: 1 << 16,
+        ..Limits::default()
+    };
+    parse_with(text, &limits)
+}
 
 /// One printed expression: its place (`M[1,0]`, `K`) and its text.
 #[derive(Clone, Debug, PartialEq)]

@@ -42,10 +42,11 @@ pub struct Limits {
     pub contacts: usize,
     /// Most parameters. Fixed: 256.
     pub parameters: usize,
-    /// Most coordinates. Each one adds a row and a column to every derived matrix. Default 12;
-    /// raisable (`[limits] coordinates`).
+    /// Most coordinates. Each one adds a row and a column to every derived matrix. Default 24
+    /// (a 20-link chain derives in under a second); raisable (`[limits] coordinates`). The
+    /// simulator runs models of up to `walker_sim::model::MAX_DOF` coordinates.
     pub coordinates: usize,
-    /// Most bodies. Default 16; raisable (`[limits] bodies`).
+    /// Most bodies. Default 24; raisable (`[limits] bodies`).
     pub bodies: usize,
     /// Most named points of one body. Fixed: 64.
     pub points: usize,
@@ -71,8 +72,8 @@ impl Default for Limits {
             number_exponent: 308,
             contacts: 30,
             parameters: 256,
-            coordinates: 12,
-            bodies: 16,
+            coordinates: 24,
+            bodies: 24,
             points: 64,
             elements: 64,
             derivation_budget: 5_000_000,
@@ -109,12 +110,12 @@ pub const RAISABLE: &[Ceiling] = &[
     },
     Ceiling {
         key: "coordinates",
-        default: 12,
-        max: 32,
+        default: 24,
+        max: 64,
     },
     Ceiling {
         key: "bodies",
-        default: 16,
+        default: 24,
         max: 64,
     },
     Ceiling {

@@ -153,6 +153,9 @@ pub struct StepRecord {
 
 /// The allocation-free result of [`step`].
 #[derive(Clone, Copy, Debug, PartialEq)]
+// States are inline (no allocation per step), so the variants carrying two are large; boxing one
+// would put a heap allocation into every step.
+#[allow(clippy::large_enum_variant)]
 pub enum StepOutcome {
     /// Heel strike after `t` seconds with pre-impact state `pre`, post-impact state `post`, and the
     /// striking contact's x at impact.

@@ -7,7 +7,7 @@
 use crate::integrate::OdeState;
 
 /// Most generalized coordinates a model may have (generated code checks this at compile time).
-pub const MAX_DOF: usize = 8;
+pub const MAX_DOF: usize = 16;
 /// Most state components: coordinates and velocities.
 pub const MAX_STATE: usize = 2 * MAX_DOF;
 
