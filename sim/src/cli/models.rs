@@ -6,11 +6,18 @@ use std::path::PathBuf;
 /// A model given on the command line: `crossed_frames` or `path/to/model.toml`.
 pub type ModelArg = String;
 
-/// The workspace's models folder (compiled in), overridable with `WALKER_MODELS`.
+/// Where model names are looked up: `WALKER_MODELS` if set; else `models/` in the current folder
+/// when it has one (a checkout moved elsewhere, run from its root, finds its own models); else
+/// the workspace's models folder this binary was built from.
 pub fn models_dir() -> PathBuf {
-    std::env::var_os("WALKER_MODELS")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../models")))
+    if let Some(dir) = std::env::var_os("WALKER_MODELS") {
+        return PathBuf::from(dir);
+    }
+    let here = PathBuf::from("models");
+    if here.is_dir() {
+        return here;
+    }
+    PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../models"))
 }
 
 /// The model file for a name or path.
