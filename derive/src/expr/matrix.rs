@@ -178,15 +178,12 @@ impl Matrix {
             }
         }
         let mut prev = Expr::one();
-        let mut sign = 1;
         for k in 0..n {
             let piv = (k..n)
                 .filter(|&r| !a.get(r, k).is_zero())
                 .min_by_key(|&r| a.get(r, k).size())?;
-            if piv != k {
-                a.swap_rows(piv, k);
-                sign = -sign;
-            }
+            // A row swap flips det's sign and the numerators' alike: X is unchanged.
+            a.swap_rows(piv, k);
             let akk = a.get(k, k).clone();
             for i in 0..n {
                 if i == k {
@@ -210,7 +207,6 @@ impl Matrix {
         }
         // Every diagonal entry is now det A (up to the row swaps' sign, which cancels in X).
         let det = a.get(n - 1, n - 1).clone();
-        let _ = sign;
         let mut y = Matrix::zeros(n, b.cols);
         for i in 0..n {
             for j in 0..b.cols {
