@@ -187,3 +187,19 @@ fn a_missing_model_file_is_named_as_such() {
     let e = walker(&["derive", "/nonexistent/walker.toml"]).unwrap_err();
     assert!(e.to_string().contains("no such model file"), "{e}");
 }
+
+/// `--set r=1e155` made the Poincare map's Jacobian NaN, and nalgebra's SVD of it never
+/// returned: the cycle search now stops with a typed error.
+#[test]
+fn a_non_finite_jacobian_is_an_error_not_a_hang() {
+    let (tx, rx) = std::sync::mpsc::channel();
+    std::thread::spawn(move || {
+        let _ = tx.send(
+            walker(&["cycle", "crossed_frames", "--set", "r=1e155"]).map_err(|e| e.to_string()),
+        );
+    });
+    let out = rx
+        .recv_timeout(std::time::Duration::from_secs(60))
+        .expect("walker cycle returns");
+    assert!(out.is_err(), "no cycle at r = 1e155: {out:?}");
+}

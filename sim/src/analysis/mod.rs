@@ -67,6 +67,9 @@ pub enum CycleError {
     Fell(Outcome),
     /// The multi-start search found no walking run.
     NoWalkingStart { tried: usize },
+    /// The Poincare map or its Jacobian has a NaN or infinite entry (parameters far outside
+    /// the model's scale, such as a length of 1e155 m): no linear algebra is attempted on it.
+    NotFinite { iterations: usize },
 }
 
 impl std::fmt::Display for CycleError {
@@ -83,6 +86,10 @@ impl std::fmt::Display for CycleError {
             CycleError::NoWalkingStart { tried } => {
                 write!(f, "none of {tried} starting states gave a walking run")
             }
+            CycleError::NotFinite { iterations } => write!(
+                f,
+                "the Poincare map or its Jacobian is not finite (NaN or infinite) after {iterations} iterations: check the parameters' values"
+            ),
         }
     }
 }
@@ -197,6 +204,10 @@ pub fn find_cycle(
         let dp = jacobian(w, &x, k, &opts.sim, opts.fd_step).map_err(CycleError::Fell)?;
         let df = dp - DMatrix::<f64>::identity(n, n);
         let f = DVector::from_iterator(n, (0..n).map(|i| px[i] - x[i]));
+        // An SVD of a matrix with NaN entries does not terminate.
+        if !df.iter().chain(f.iter()).all(|v| v.is_finite()) {
+            return Err(CycleError::NotFinite { iterations: it });
+        }
         let svd = df.svd(true, true);
         let smax = svd.singular_values.max();
         let dx = match svd.solve(&f, 1e-9 * smax.max(1e-300)) {
@@ -235,6 +246,9 @@ pub fn find_cycle(
     }
     let (_, step_period, step_length) = poincare(w, &x, k, &opts.sim).map_err(CycleError::Fell)?;
     let dp = jacobian(w, &x, k, &opts.sim, opts.fd_step).map_err(CycleError::Fell)?;
+    if !dp.iter().all(|v| v.is_finite()) {
+        return Err(CycleError::NotFinite { iterations: it });
+    }
     let multipliers = eigenvalues(&dp);
     let stable = multipliers.iter().all(|(re, im)| re.hypot(*im) < 1.0);
     let descriptors = match hybrid::step(w, &x, &opts.sim) {

@@ -253,6 +253,7 @@ pub fn failure_of(e: &CycleError) -> (String, String) {
     let kind = match e {
         CycleError::NotConverged { .. } => "not_converged",
         CycleError::NoWalkingStart { .. } => "no_walking_start",
+        CycleError::NotFinite { .. } => "not_finite",
         CycleError::Fell(o) => match o {
             Outcome::Walking => "walking",
             Outcome::FellBackward { .. } => "fell_backward",
@@ -325,8 +326,9 @@ pub fn period2_check(w: &dyn Walker, c: &CycleResult, opts: &SweepOptions) -> Pe
         analysis::jacobian(w, &c.section, 1, &opts.cycle.sim, opts.cycle.fd_step),
     ) {
         let a = j - DMatrix::<f64>::identity(n, n) * lam;
-        let svd = a.svd(false, true);
-        if let Some(vt) = svd.v_t {
+        // An SVD of a matrix with NaN entries does not terminate: only a finite one is used.
+        let svd = a.iter().all(|v| v.is_finite()).then(|| a.svd(false, true));
+        if let Some((vt, svd)) = svd.and_then(|svd| Some((svd.v_t.clone()?, svd))) {
             let k = svd
                 .singular_values
                 .iter()
