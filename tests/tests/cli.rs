@@ -203,3 +203,36 @@ fn a_non_finite_jacobian_is_an_error_not_a_hang() {
         .expect("walker cycle returns");
     assert!(out.is_err(), "no cycle at r = 1e155: {out:?}");
 }
+
+/// A value outside the model file's `range` is refused, with the unit, for `--set` and for
+/// either end of a sweep grid (`--set phi=1.6` walked, `eta=-1` found a cycle, `m=-1` walked).
+#[test]
+fn values_outside_a_parameter_range_are_refused_with_the_unit() {
+    for (set, unit) in [("phi=1.6", "rad"), ("eta=-1", "N m s/rad"), ("m=-1", "kg")] {
+        let e = walker(&["cycle", "crossed_frames", "--set", set]).unwrap_err();
+        let msg = e.to_string();
+        assert!(msg.contains("outside its range"), "{set}: {msg}");
+        assert!(msg.contains(unit), "{set}: {msg}");
+        assert_eq!(e.exit_code(), 2, "{set}");
+    }
+    let dir = std::env::temp_dir().join("walker-range-sweep");
+    let e = walker(&[
+        "sweep",
+        "crossed_frames",
+        "--param",
+        "phi",
+        "--from",
+        "0.1",
+        "--to",
+        "1.6",
+        "--steps",
+        "3",
+        "--out",
+        dir.to_str().unwrap(),
+    ])
+    .unwrap_err();
+    assert!(
+        e.to_string().contains("outside its range [0, pi/2) rad"),
+        "{e}"
+    );
+}

@@ -21,6 +21,8 @@ pub struct ParameterEq {
     pub value: Option<f64>,
     /// Expression in other parameters (derived parameters).
     pub derived: Option<Expr>,
+    /// The values the model file allows, in the parameter's unit (its `range`).
+    pub range: Option<crate::model::Range>,
 }
 
 /// A ground contact point's position in the stance coordinates.
@@ -226,6 +228,7 @@ pub fn derive(model: &Model) -> Result<Equations, DeriveError> {
             doc: p.doc.clone(),
             value,
             derived,
+            range: p.range.clone(),
         });
     }
     // Every result with every common factor cancelled (a gcd, beyond the tracked factors).

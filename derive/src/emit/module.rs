@@ -176,7 +176,20 @@ pub fn module(eq: &Equations, rt: &TokenStream) -> TokenStream {
         let (nm, unit, doc) = (&p.name, &p.unit, &p.doc);
         let v = f64_lit(p.value.unwrap_or(f64::NAN));
         let der = p.derived.as_ref().map(|e| e.to_text()).unwrap_or_default();
-        quote! { #rt::model::ParamInfo { name: #nm, unit: #unit, doc: #doc, default: #v, derived: #der } }
+        let range = match &p.range {
+            Some(r) => {
+                let end = |x: f64| match x {
+                    f64::INFINITY => quote! { f64::INFINITY },
+                    f64::NEG_INFINITY => quote! { f64::NEG_INFINITY },
+                    _ => f64_lit(x),
+                };
+                let (lo, hi) = (end(r.min.value), end(r.max.value));
+                let (li, hi_in, text) = (r.min.inclusive, r.max.inclusive, &r.source);
+                quote! { Some(#rt::model::ParamRange { min: #lo, min_inclusive: #li, max: #hi, max_inclusive: #hi_in, text: #text }) }
+            }
+            None => quote! { None },
+        };
+        quote! { #rt::model::ParamInfo { name: #nm, unit: #unit, doc: #doc, default: #v, derived: #der, range: #range } }
     });
     let np = eq.parameters.len();
 
@@ -274,6 +287,9 @@ pub fn module(eq: &Equations, rt: &TokenStream) -> TokenStream {
             pub fn get(&self, name: &str) -> Option<f64> { match name { #(#get_arms,)* _ => None } }
             /// Sets a base parameter by name.
             pub fn set(&mut self, name: &str, value: f64) -> Result<(), #rt::model::SetError> {
+                if let Some(info) = PARAMETERS.iter().find(|i| i.name == name && i.derived.is_empty()) {
+                    info.check(value)?;
+                }
                 match name {
                     #(#set_arms)*
                     _ if DERIVED.contains(&name) => Err(#rt::model::SetError::Derived(name.to_string())),

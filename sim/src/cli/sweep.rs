@@ -118,8 +118,11 @@ fn run_model(w: &dyn Walker, a: &SweepArgs) -> Result<String, CliError> {
     let grid = Grid::new(a.from, a.to, a.steps)?;
     // Check the settings and the swept parameter the way --set does.
     params(w, &a.set)?;
-    params(w, &[format!("{}={}", a.param, a.from)])
-        .map_err(|e| CliError::Usage(format!("--param {}: {e}", a.param)))?;
+    // Both ends of the grid: a range is an interval, so every point between is in it too.
+    for end in [a.from, a.to] {
+        params(w, &[format!("{}={end}", a.param)])
+            .map_err(|e| CliError::Usage(format!("--param {}: {e}", a.param)))?;
+    }
     let settings: Vec<(String, f64)> = a
         .set
         .iter()

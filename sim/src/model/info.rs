@@ -11,15 +11,70 @@ pub struct ParamInfo {
     pub default: f64,
     /// Expression of a derived parameter (plain text), empty for a base one.
     pub derived: &'static str,
+    /// The values the model file allows (its `range`), if it declares one.
+    pub range: Option<ParamRange>,
+}
+
+/// A parameter's allowed values, in its unit: from `min` to `max`, each end in or out.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ParamRange {
+    /// Lower end [the parameter's unit]; `-inf` for none.
+    pub min: f64,
+    pub min_inclusive: bool,
+    /// Upper end [the parameter's unit]; `inf` for none.
+    pub max: f64,
+    pub max_inclusive: bool,
+    /// The range as the model file writes it, e.g. `[0, pi/2)`.
+    pub text: &'static str,
+}
+
+impl ParamRange {
+    /// Whether `x` lies in the range (never for NaN).
+    pub fn contains(&self, x: f64) -> bool {
+        let above = if self.min_inclusive {
+            x >= self.min
+        } else {
+            x > self.min
+        };
+        let below = if self.max_inclusive {
+            x <= self.max
+        } else {
+            x < self.max
+        };
+        above && below
+    }
+}
+
+impl ParamInfo {
+    /// `Ok` if the parameter may take `value`: a finite number within its range.
+    pub fn check(&self, value: f64) -> Result<(), SetError> {
+        let inside = value.is_finite() && self.range.is_none_or(|r| r.contains(value));
+        if inside {
+            return Ok(());
+        }
+        Err(SetError::OutOfRange {
+            name: self.name.to_string(),
+            value,
+            unit: self.unit.to_string(),
+            range: self.range.map_or("finite", |r| r.text).to_string(),
+        })
+    }
 }
 
 /// Why a parameter could not be set.
-#[derive(Clone, Debug, PartialEq, Eq)]
+#[derive(Clone, Debug, PartialEq)]
 pub enum SetError {
     /// No parameter of that name.
     Unknown(String),
     /// The parameter is derived from others and cannot be set directly.
     Derived(String),
+    /// The value is not finite or outside the parameter's range (in its unit).
+    OutOfRange {
+        name: String,
+        value: f64,
+        unit: String,
+        range: String,
+    },
 }
 
 impl std::fmt::Display for SetError {
@@ -29,6 +84,15 @@ impl std::fmt::Display for SetError {
             SetError::Derived(n) => write!(
                 f,
                 "`{n}` is derived from other parameters; set those instead"
+            ),
+            SetError::OutOfRange {
+                name,
+                value,
+                unit,
+                range,
+            } => write!(
+                f,
+                "`{name}` = {value} {unit} is outside its range {range} {unit} (the model file's `range`)"
             ),
         }
     }

@@ -11,6 +11,6 @@ mod info;
 mod state;
 mod walker;
 
-pub use info::{ParamInfo, SetError};
+pub use info::{ParamInfo, ParamRange, SetError};
 pub use state::{State, MAX_DOF, MAX_STATE};
 pub use walker::Walker;
