@@ -236,3 +236,21 @@ fn values_outside_a_parameter_range_are_refused_with_the_unit() {
         "{e}"
     );
 }
+
+/// `--init` is taken as written: empty, repeated or below-ground starts are refused (a start with
+/// frame2_tip1 1.7 cm below the ground "walked").
+#[test]
+fn bad_initial_states_are_refused() {
+    let sim = |init: &str| walker(&["simulate", "crossed_frames", "--steps", "1", "--init", init]);
+    let e = sim(",,,").unwrap_err().to_string();
+    assert!(e.contains("no name=value"), "{e}");
+    let e = sim("theta1=-0.3,theta1=-0.2").unwrap_err().to_string();
+    assert!(e.contains("given twice"), "{e}");
+    let e = sim("theta1=-0.37,theta2=-1.25,theta1_dot=2.3,theta2_dot=3.0")
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("frame2_tip1") && e.contains("below the ground"),
+        "{e}"
+    );
+}

@@ -123,6 +123,7 @@ pub(crate) fn state(
 ) -> Result<State, CliError> {
     let mut x = base;
     let names = w.state_names();
+    let mut given: Vec<&str> = Vec::new();
     for item in spec.split(',').filter(|s| !s.trim().is_empty()) {
         let (n, v) = item
             .split_once('=')
@@ -135,9 +136,37 @@ pub(crate) fn state(
                 names.join(", ")
             ))
         })?;
+        if given.contains(&n) {
+            return Err(CliError::Usage(format!(
+                "{flag}: `{n}` is given twice; give each state component once"
+            )));
+        }
+        given.push(n);
         x[i] = parse_number(n, v)?;
     }
+    if given.is_empty() {
+        return Err(CliError::Usage(format!(
+            "{flag} `{spec}`: no name=value given; the state of {} is {}",
+            w.name(),
+            names.join(", ")
+        )));
+    }
     Ok(x)
+}
+
+/// Refuses a start with a contact point below the ground (other than at the stance contact).
+fn check_above_ground(w: &dyn Walker, x: &State) -> Result<(), CliError> {
+    let names = w.contact_names();
+    let mut pos = [[0.0; 2]; 32];
+    let pos = &mut pos[..names.len().min(32)];
+    w.contact_positions(x.as_ref(), pos);
+    match pos.iter().zip(names).find(|(p, _)| p[1] < -1e-9) {
+        Some((p, n)) => Err(CliError::Usage(format!(
+            "--init puts contact `{n}` {:.3} m below the ground (z = {:.6} m): a start must have every contact at or above it",
+            -p[1], p[1]
+        ))),
+        None => Ok(()),
+    }
 }
 
 /// A state as a JSON object keyed by state names.
@@ -178,10 +207,15 @@ fn run_model(w: &dyn Walker, a: &SimulateArgs) -> Result<String, CliError> {
     let p = params(w, &a.set)?;
     let base = guess_or_zero(w)?;
     let x0 = match &a.init {
-        Some(s) => state(w, s, base, "--init")?,
+        Some(s) => {
+            let x = state(w, s, base, "--init")?;
+            check_above_ground(&*p, &x)?;
+            x
+        }
         None => base,
     };
-    let x0 = if x0.as_ref().iter().all(|v| *v == 0.0) {
+    // No --init and no guess: search (an --init of zeros is taken as given).
+    let x0 = if a.init.is_none() && x0.as_ref().iter().all(|v| *v == 0.0) {
         // No guess and no --init: start from a walking state found from the impact posture.
         crate::analysis::posture_start(&*p, &Options::default()).map_err(|e| {
             CliError::NoResult(format!(
