@@ -9,7 +9,7 @@
 use crate::rename::Names;
 use std::collections::hash_map::DefaultHasher;
 use std::hash::{Hash, Hasher};
-use walker_derive::expr::ast::{Ast, AstKind, BinOp};
+use walker_derive::expr::ast::{Ast, AstKind};
 use walker_derive::expr::parse::parse_with;
 use walker_derive::model::Limits;
 
@@ -101,34 +101,9 @@ fn sample(name: &str, k: u64) -> f64 {
     0.2 + (h.finish() >> 11) as f64 / (1u64 << 53) as f64
 }
 
-/// The value of `a` with every symbol from `value`.
+/// The value of `a` with every symbol from `value` (NaN where it has none).
 fn eval(a: &Ast, value: &dyn Fn(&str) -> f64) -> f64 {
-    match &a.kind {
-        AstKind::Number(s) => s.parse().unwrap_or(f64::NAN),
-        AstKind::Symbol(s) if s == "pi" => std::f64::consts::PI,
-        AstKind::Symbol(s) => value(s),
-        AstKind::Neg(x) => -eval(x, value),
-        AstKind::Binary(op, x, y) => {
-            let (x, y) = (eval(x, value), eval(y, value));
-            match op {
-                BinOp::Add => x + y,
-                BinOp::Sub => x - y,
-                BinOp::Mul => x * y,
-                BinOp::Div => x / y,
-                BinOp::Pow => x.powf(y),
-            }
-        }
-        AstKind::Call { name, args, .. } if args.len() == 1 => {
-            let x = eval(&args[0], value);
-            match name.as_str() {
-                "sin" => x.sin(),
-                "cos" => x.cos(),
-                "sqrt" => x.sqrt(),
-                _ => f64::NAN,
-            }
-        }
-        AstKind::Call { .. } => f64::NAN,
-    }
+    a.eval_f64(&|s| Some(value(s))).unwrap_or(f64::NAN)
 }
 
 /// Relative agreement two evaluations of the same expression must reach: printed forms that

@@ -25,7 +25,7 @@
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
-use walker_derive::expr::ast::{Ast, AstKind, BinOp};
+use walker_derive::expr::ast::Ast;
 use walker_derive::expr::{parse::parse, Expr, Matrix};
 use walker_derive::{derive_equations, model::load, Equations};
 
@@ -74,31 +74,8 @@ type Point = BTreeMap<String, f64>;
 /// A printed expression evaluated as plain f64 arithmetic, as a person copying it out of
 /// `walker derive` (and the emitted Rust, which prints the same form) computes it.
 fn eval_ast(a: &Ast, at: &Point) -> f64 {
-    match &a.kind {
-        AstKind::Number(x) => x.parse().expect("a printed number"),
-        AstKind::Symbol(s) if s == "pi" => std::f64::consts::PI,
-        AstKind::Symbol(s) => *at.get(s).unwrap_or_else(|| panic!("no value for `{s}`")),
-        AstKind::Neg(x) => -eval_ast(x, at),
-        AstKind::Binary(op, x, y) => {
-            let (x, y) = (eval_ast(x, at), eval_ast(y, at));
-            match op {
-                BinOp::Add => x + y,
-                BinOp::Sub => x - y,
-                BinOp::Mul => x * y,
-                BinOp::Div => x / y,
-                BinOp::Pow => x.powf(y),
-            }
-        }
-        AstKind::Call { name, args, .. } => {
-            let x = eval_ast(&args[0], at);
-            match name.as_str() {
-                "sin" => x.sin(),
-                "cos" => x.cos(),
-                "sqrt" => x.sqrt(),
-                f => panic!("printed function `{f}`"),
-            }
-        }
-    }
+    a.eval_f64(&|s| at.get(s).copied())
+        .unwrap_or_else(|| panic!("a printed expression that does not evaluate: {a:?}"))
 }
 
 /// A derived matrix with its printed entries read back.

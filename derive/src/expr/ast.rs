@@ -73,6 +73,38 @@ impl Ast {
         out
     }
 
+    /// The expression evaluated as plain f64 arithmetic, as it reads (no canonical form):
+    /// what a person copying a printed equation computes. `pi` needs no value; `None` when a
+    /// symbol has none, a number does not parse, or a function is not `sin`, `cos`, `sqrt`.
+    pub fn eval_f64(&self, value: &dyn Fn(&str) -> Option<f64>) -> Option<f64> {
+        Some(match &self.kind {
+            AstKind::Number(s) => s.parse().ok()?,
+            AstKind::Symbol(s) if s == "pi" => std::f64::consts::PI,
+            AstKind::Symbol(s) => value(s)?,
+            AstKind::Neg(x) => -x.eval_f64(value)?,
+            AstKind::Binary(op, x, y) => {
+                let (x, y) = (x.eval_f64(value)?, y.eval_f64(value)?);
+                match op {
+                    BinOp::Add => x + y,
+                    BinOp::Sub => x - y,
+                    BinOp::Mul => x * y,
+                    BinOp::Div => x / y,
+                    BinOp::Pow => x.powf(y),
+                }
+            }
+            AstKind::Call { name, args, .. } if args.len() == 1 => {
+                let x = args[0].eval_f64(value)?;
+                match name.as_str() {
+                    "sin" => x.sin(),
+                    "cos" => x.cos(),
+                    "sqrt" => x.sqrt(),
+                    _ => return None,
+                }
+            }
+            AstKind::Call { .. } => return None,
+        })
+    }
+
     fn visit<'a>(&'a self, f: &mut impl FnMut(&'a Ast)) {
         f(self);
         match &self.kind {
