@@ -254,3 +254,24 @@ fn bad_initial_states_are_refused() {
         "{e}"
     );
 }
+
+/// Parameters that overflow (`r = 1e160` m makes `I = m r^2` infinite) gave a recorded step with
+/// a null velocity; the non-finite impact now ends the run as an integrator failure instead.
+#[test]
+fn a_non_finite_impact_ends_the_run_without_recording_a_step() {
+    let out = walker(&[
+        "simulate",
+        "crossed_frames",
+        "--set",
+        "r=1e160",
+        "--steps",
+        "2",
+        "--json",
+    ])
+    .unwrap();
+    assert!(
+        !out.contains("null"),
+        "no non-finite number is printed: {out}"
+    );
+    assert!(out.contains("integrator_failure"), "{out}");
+}

@@ -343,11 +343,19 @@ pub fn step_observed(
             } else {
                 let mut c = [[0.0; 2]; MAX_GUARDS];
                 contact_heights(w, &y, &mut c);
-                if w.ground_impulse(&y)[1] <= 0.0 {
+                let impulse = w.ground_impulse(&y);
+                if impulse[1] <= 0.0 {
                     return StepOutcome::ImpulsePulls { t, pre: y };
                 }
                 let mut post = y.zeros_like();
                 w.impact(&y, &mut post);
+                // (A NaN impulse passes the test above: parameters that overflow, such as
+                // r = 1e160 m, make the impact itself non-finite.)
+                if !impulse[1].is_finite() || !post.as_ref().iter().all(|v| v.is_finite()) {
+                    return StepOutcome::IntegratorFailure {
+                        reason: "the impact map gave a non-finite state",
+                    };
+                }
                 StepOutcome::Strike {
                     t,
                     pre: y,
