@@ -311,3 +311,47 @@ fn compass_gait_period_doubling_is_detected() {
         .expect("a period-2 check past the crossing");
     assert!(p2.found && p2.stable == Some(true), "{p2:?}");
 }
+
+/// A non-UTF-8 byte in the points file made the sweep refuse to run, and a line cut short by a
+/// kill got the next point appended onto it: damaged lines are now skipped and counted, the
+/// valid points are reused, and new points start lines of their own.
+#[test]
+fn damaged_points_file_lines_are_skipped_and_reported() {
+    let dir = temp_dir("damaged");
+    let file = sweep::points_path(&dir, "r");
+    let curve = r_curve(3);
+    let opts = SweepOptions::default();
+    let run = || {
+        sweep::run_curves(
+            &CF,
+            std::slice::from_ref(&curve),
+            &opts,
+            Some(&file),
+            true,
+            "t",
+        )
+        .unwrap()
+    };
+    run();
+    let text = std::fs::read_to_string(&file).unwrap();
+    let lines: Vec<&str> = text.lines().collect();
+    // Line 2 gets a byte that is not UTF-8; line 3 is cut short with no newline.
+    let mut bytes = format!("{}\n", lines[0]).into_bytes();
+    bytes.extend_from_slice(b"\xff\xfe");
+    bytes.extend_from_slice(lines[1].as_bytes());
+    bytes.push(b'\n');
+    bytes.extend_from_slice(&lines[2].as_bytes()[..lines[2].len() / 2]);
+    std::fs::write(&file, bytes).unwrap();
+    let again = run();
+    assert_eq!(again[0].reused, 1, "the intact point is reused");
+    assert_eq!(again[0].computed, 2);
+    assert_eq!(again[0].unreadable_lines, 2);
+    // A rerun now reads every appended point, each on a line of its own.
+    let third = run();
+    assert_eq!((third[0].reused, third[0].computed), (3, 0));
+    assert_eq!(
+        third[0].unreadable_lines, 2,
+        "the damaged lines stay, skipped"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -57,6 +57,12 @@ pub(crate) fn curve_table(r: &CurveResult) -> String {
         r.computed,
         r.reused
     );
+    if r.unreadable_lines > 0 {
+        s.push_str(&format!(
+            "{} unreadable line(s) of the points file skipped (damaged or cut short; their points were recomputed)\n",
+            r.unreadable_lines
+        ));
+    }
     s.push_str(&format!(
         "{:>10} {:>6} {:>11} {:>11} {:>11} {:>11} {:>10} {:>10} {:>7}  period-2 / failure\n",
         r.curve.param,

@@ -25,7 +25,7 @@ use nalgebra::DMatrix;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::collections::HashMap;
-use std::io::{BufRead, IsTerminal, Write};
+use std::io::{IsTerminal, Write};
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 
@@ -216,6 +216,8 @@ pub struct CurveResult {
     pub points: Vec<SweepPoint>,
     pub computed: usize,
     pub reused: usize,
+    /// Lines of the points file that were not readable points and were skipped.
+    pub unreadable_lines: usize,
     pub doublings: Vec<Crossing>,
 }
 
@@ -544,6 +546,8 @@ pub struct PointsFile {
     file: Mutex<std::fs::File>,
     /// Points already in the file, by curve key and index.
     existing: HashMap<(String, usize), SweepPoint>,
+    /// Lines of the file that were not a readable point (damaged, cut short, not UTF-8).
+    unreadable: usize,
 }
 
 impl PointsFile {
@@ -559,25 +563,48 @@ impl PointsFile {
             }
         }
         let mut existing = HashMap::new();
+        let mut unreadable = 0;
+        let mut cut_short = false;
         if path.exists() {
-            let f = std::fs::File::open(path).map_err(io)?;
-            for line in std::io::BufReader::new(f).lines() {
-                let line = line.map_err(io)?;
-                if let Ok(pt) = serde_json::from_str::<SweepPoint>(&line) {
-                    existing.insert((pt.curve.clone(), pt.index), pt);
+            // Line by line as bytes: one damaged line (a non-UTF-8 byte, a point cut short by a
+            // kill) is skipped and counted, and the valid points around it stay usable.
+            let bytes = std::fs::read(path).map_err(io)?;
+            cut_short = !bytes.is_empty() && !bytes.ends_with(b"\n");
+            for line in bytes.split(|b| *b == b'\n') {
+                if line.iter().all(u8::is_ascii_whitespace) {
+                    continue;
+                }
+                match std::str::from_utf8(line)
+                    .ok()
+                    .and_then(|l| serde_json::from_str::<SweepPoint>(l).ok())
+                {
+                    Some(pt) => {
+                        existing.insert((pt.curve.clone(), pt.index), pt);
+                    }
+                    None => unreadable += 1,
                 }
             }
         }
-        let file = std::fs::OpenOptions::new()
+        let mut file = std::fs::OpenOptions::new()
             .create(true)
             .append(true)
             .open(path)
             .map_err(io)?;
+        if cut_short {
+            // End the cut-short line, so the next point starts a line of its own.
+            writeln!(file).map_err(io)?;
+        }
         Ok(Self {
             path: path.to_path_buf(),
             file: Mutex::new(file),
             existing,
+            unreadable,
         })
+    }
+
+    /// Lines of the file that were not a readable point when it was opened.
+    pub fn unreadable_lines(&self) -> usize {
+        self.unreadable
     }
 
     pub fn path(&self) -> &Path {
@@ -668,6 +695,7 @@ pub fn run_curve(
         points,
         computed,
         reused,
+        unreadable_lines: store.map_or(0, PointsFile::unreadable_lines),
         doublings,
     })
 }
