@@ -154,6 +154,8 @@ fn bad_grids_are_errors() {
     assert!(Grid::new(0.2, 0.2, 3).is_err());
     assert!(Grid::new(0.2, 0.5, 0).is_err());
     assert!(Grid::new(f64::NAN, 0.5, 3).is_err());
+    // Finite ends whose difference overflows gave NaN and inf grid values.
+    assert!(Grid::new(-1e308, 1e308, 7).is_err());
     let g = Grid::new(0.05, 1.0, 20).unwrap().values();
     assert_eq!(g.len(), 20);
     assert_eq!((g[0], g[19]), (0.05, 1.0));

@@ -48,7 +48,7 @@ pub enum SweepError {
     /// More grid points than a sweep can hold (each is a limit-cycle solve).
     #[error("--steps {0} is more grid points than a sweep takes (at most {MAX_POINTS})")]
     TooManyPoints(usize),
-    #[error("grid bounds must be finite numbers")]
+    #[error("grid bounds and their difference must be finite numbers")]
     NotFinite,
     #[error("{0}")]
     Parameter(String),
@@ -60,9 +60,10 @@ pub enum SweepError {
 pub const MAX_POINTS: usize = 100_000;
 
 impl Grid {
-    /// A checked grid: finite bounds, `from < to` (unless one point), `points >= 1`.
+    /// A checked grid: finite bounds and width, `from < to` (unless one point), `points >= 1`.
     pub fn new(from: f64, to: f64, points: usize) -> Result<Self, SweepError> {
-        if !from.is_finite() || !to.is_finite() {
+        // (-1e308 to 1e308: finite ends, but the width overflows and every value is NaN.)
+        if !from.is_finite() || !to.is_finite() || !(to - from).is_finite() {
             return Err(SweepError::NotFinite);
         }
         if points == 0 {
