@@ -275,3 +275,18 @@ fn a_non_finite_impact_ends_the_run_without_recording_a_step() {
     );
     assert!(out.contains("integrator_failure"), "{out}");
 }
+
+/// energy_before and energy_after measure P from different stance contacts, so their difference
+/// is not the impact loss; each step reports the loss itself, K- - K+ > 0 for a plastic impact.
+#[test]
+fn each_step_reports_its_impact_loss() {
+    let out = walker(&["simulate", "crossed_frames", "--steps", "2", "--json"]).unwrap();
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let steps = v["steps"].as_array().expect("steps");
+    assert!(!steps.is_empty());
+    for s in steps {
+        let loss = s["impact_loss"].as_f64().expect("impact_loss");
+        let eps = s["eps"].as_f64().expect("eps");
+        assert!(loss > 0.0 && eps < 1.0, "{s}");
+    }
+}

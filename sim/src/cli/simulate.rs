@@ -262,6 +262,7 @@ fn run_model(w: &dyn Walker, a: &SimulateArgs) -> Result<String, CliError> {
                     "eps": r.eps,
                     "energy_before": r.energy_before,
                     "energy_after": r.energy_after,
+                    "impact_loss": r.impact_loss,
                     "post": state_json(w, &r.post),
                 })
             })

@@ -139,9 +139,16 @@ pub struct StepRecord {
     pub descriptors: Vec<f64>,
     /// theta2_dot / theta1_dot just before impact (DOF = 2; NaN otherwise).
     pub nu: f64,
-    /// Total energy just before and just after impact [J].
+    /// Total energy K + P just before impact [J], P measured from the height of the step's
+    /// stance contact.
     pub energy_before: f64,
+    /// Total energy just after impact [J], P measured from the new stance contact: the
+    /// reference moves at the impact, so `energy_before - energy_after` is not the impact loss
+    /// (see `impact_loss`).
     pub energy_after: f64,
+    /// Kinetic energy lost in the impact, K- - K+ [J] (the configuration, and so P, does not
+    /// change through it).
+    pub impact_loss: f64,
     /// K+ / K- of the impact.
     pub eps: f64,
     /// State at the start of the step (post-impact of the previous one).
@@ -415,6 +422,7 @@ fn record(
         nu,
         energy_before: total_energy(w, pre),
         energy_after: total_energy(w, post),
+        impact_loss: k0 - k1,
         eps: k1 / k0,
         start: *start,
         pre: *pre,

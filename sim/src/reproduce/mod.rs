@@ -628,7 +628,7 @@ pub fn fig6(cf: &dyn Walker, out: &Path, o: &ReproduceOptions) -> Result<String,
         let (txt, sim) = history(
             out,
             name,
-            &format!("Fig. 6: eta = 0, r = 0.30 m, slope {phi:.2} rad, from the model's cycle guess (the paper gives no initial condition)"),
+            &format!("Fig. 6: eta = 0, r = 0.30 m, slope {phi:.2} rad, from the eta = 0.2 period-1 cycle (the paper gives no initial condition)"),
             &*p,
             &g,
             steps,
