@@ -354,7 +354,8 @@ pub(crate) fn derive_impact(
         )
         .map(|(xi, impulse)| (xi.map(Expr::reduced), impulse.map(Expr::reduced)))
     })
-    .transpose()?;
+    .transpose()
+    .map_err(|e| locate_singular(model, eq, e))?;
     if general.is_none() {
         skip(&mut skipped, "impact map Xi(theta-) and impulse");
     }
@@ -558,6 +559,55 @@ fn null_space_solve(
     }
     let impulse = jt_t.solve(&rhs_t)?;
     Some((xi, impulse))
+}
+
+/// A singular impact system located at its cause when it is the common one: a body with no
+/// inertia whose points lie off its centre of mass (so it has an angle among the extended
+/// coordinates) while every point of it that a constraint holds (its attachment, a child's
+/// attachment, the strike) is its centre of mass, so nothing sets its spin.
+fn locate_singular(model: &Model, eq: &Equations, e: DeriveError) -> DeriveError {
+    let DeriveError::Singular { file, what, .. } = &e else {
+        return e;
+    };
+    let strike = model
+        .impact
+        .as_ref()
+        .and_then(|i| model.contacts.iter().find(|c| c.name == i.strike));
+    let at_com = |k: &super::kinematics::BodyKinematics, point: &str| {
+        k.local
+            .get(point)
+            .is_none_or(|p| p[0].is_zero() && p[1].is_zero())
+    };
+    let suspect = model.bodies.iter().zip(&eq.bodies).find(|(b, k)| {
+        let held = std::iter::once(b.attach.point.as_str())
+            .chain(model.bodies.iter().filter_map(|c| match &c.attach.to {
+                AttachTo::Point { body, point } if *body == b.name => Some(point.as_str()),
+                _ => None,
+            }))
+            .chain(
+                strike
+                    .filter(|c| c.body == b.name)
+                    .map(|c| c.point.as_str()),
+            );
+        k.inertia.is_zero()
+            && k.local.values().any(|p| !p[0].is_zero() || !p[1].is_zero())
+            && held.into_iter().all(|p| at_com(k, p))
+    });
+    match suspect {
+        Some((body, _)) => DeriveError::Expression {
+            file: file.clone(),
+            position: body.inertia.position,
+            message: format!(
+                "{what} is singular: body `{}` has no inertia but points away from its centre of mass, and the impact constraints do not fix its rotation",
+                body.name
+            ),
+            help: format!(
+                "give `{}` an inertia, or put its points at its centre of mass (a point mass has no angle)",
+                body.name
+            ),
+        },
+        None => e,
+    }
 }
 
 /// Xi and the impulse per unit `theta'-`: the null-space form where its shapes allow, the
