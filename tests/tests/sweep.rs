@@ -1,10 +1,10 @@
 //! Sweeps (continuation, resumable points file, period-doubling detector) and the figure writers
 //! of `walker reproduce --quick`.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use walker_generated::crossed_frames::DEFAULT as CF;
 use walker_sim::reproduce::{self, ReproduceOptions};
-use walker_sim::sweep::{self, Curve, Grid, SweepOptions, SweepPoint};
+use walker_sim::sweep::{self, Curve, CurveResult, Grid, SweepOptions, SweepPoint};
 
 fn temp_dir(name: &str) -> PathBuf {
     let d = std::env::temp_dir().join(format!("walker-sweep-test-{name}-{}", std::process::id()));
@@ -20,6 +20,13 @@ fn r_curve(points: usize) -> Curve {
         grid: Grid::new(0.2, 0.4, points).unwrap(),
         settings: vec![("eta".into(), 0.2), ("phi".into(), 0.3)],
     }
+}
+
+/// One curve of the crossed frames swept quietly with the default options, its points kept in
+/// `file` if given.
+fn sweep_one(curve: &Curve, file: Option<&Path>) -> Vec<CurveResult> {
+    let opts = SweepOptions::default();
+    sweep::run_curves(&CF, std::slice::from_ref(curve), &opts, file, true, "t").unwrap()
 }
 
 fn close(a: Option<f64>, b: Option<f64>) -> bool {
@@ -45,15 +52,7 @@ fn same_point(a: &SweepPoint, b: &SweepPoint) -> bool {
 
 #[test]
 fn short_sweep_points_are_cycles_or_typed_failures() {
-    let rs = sweep::run_curves(
-        &CF,
-        &[r_curve(4)],
-        &SweepOptions::default(),
-        None,
-        true,
-        "t",
-    )
-    .unwrap();
+    let rs = sweep_one(&r_curve(4), None);
     let r = &rs[0];
     assert_eq!(r.points.len(), 4);
     assert_eq!(r.computed, 4);
@@ -75,31 +74,14 @@ fn interrupted_sweep_resumes_without_recomputing() {
     let dir = temp_dir("resume");
     let file = sweep::points_path(&dir, "r");
     let curve = r_curve(3);
-    let opts = SweepOptions::default();
-    let fresh = sweep::run_curves(
-        &CF,
-        std::slice::from_ref(&curve),
-        &opts,
-        Some(&file),
-        true,
-        "t",
-    )
-    .unwrap();
+    let fresh = sweep_one(&curve, Some(&file));
     assert_eq!(fresh[0].computed, 3);
     let text = std::fs::read_to_string(&file).unwrap();
     assert_eq!(text.lines().count(), 3);
     let first = text.lines().next().unwrap().to_string();
     // Interrupt: keep only the first finished point.
     std::fs::write(&file, format!("{first}\n")).unwrap();
-    let again = sweep::run_curves(
-        &CF,
-        std::slice::from_ref(&curve),
-        &opts,
-        Some(&file),
-        true,
-        "t",
-    )
-    .unwrap();
+    let again = sweep_one(&curve, Some(&file));
     assert_eq!(again[0].reused, 1, "the first point is taken from the file");
     assert_eq!(again[0].computed, 2);
     let text2 = std::fs::read_to_string(&file).unwrap();
@@ -113,14 +95,14 @@ fn interrupted_sweep_resumes_without_recomputing() {
         assert!(same_point(a, b), "{a:?}\n{b:?}");
     }
     // A third run reuses everything.
-    let third = sweep::run_curves(&CF, &[curve], &opts, Some(&file), true, "t").unwrap();
+    let third = sweep_one(&curve, Some(&file));
     assert_eq!((third[0].reused, third[0].computed), (3, 0));
     // A different grid does not reuse these points.
     let other = Curve {
         grid: Grid::new(0.2, 0.4, 2).unwrap(),
         ..r_curve(2)
     };
-    let o = sweep::run_curves(&CF, &[other], &opts, Some(&file), true, "t").unwrap();
+    let o = sweep_one(&other, Some(&file));
     assert_eq!(o[0].reused, 0);
     let _ = std::fs::remove_dir_all(&dir);
 }
@@ -322,18 +304,7 @@ fn damaged_points_file_lines_are_skipped_and_reported() {
     let dir = temp_dir("damaged");
     let file = sweep::points_path(&dir, "r");
     let curve = r_curve(3);
-    let opts = SweepOptions::default();
-    let run = || {
-        sweep::run_curves(
-            &CF,
-            std::slice::from_ref(&curve),
-            &opts,
-            Some(&file),
-            true,
-            "t",
-        )
-        .unwrap()
-    };
+    let run = || sweep_one(&curve, Some(&file));
     run();
     let text = std::fs::read_to_string(&file).unwrap();
     let lines: Vec<&str> = text.lines().collect();
