@@ -220,6 +220,16 @@ pub(crate) fn items(eq: &Equations, body: Body, rt: &TokenStream) -> TokenStream
                 __copy(dx, &d);
             }
             fn energy(&self, x: &[f64]) -> [f64; 2] { energy(self, &__array(x, f64::NAN)) }
+            fn flow_heights(&self, x: &[f64], dx: &mut [f64], z: &mut [f64]) {
+                let mut d = [0.0; 2 * DOF];
+                let mut h = [0.0; CONTACTS.len()];
+                flow_heights(self, &__array(x, f64::NAN), &mut d, &mut h);
+                __copy(dx, &d);
+                __copy(z, &h);
+            }
+            fn contact_heights(&self, x: &[f64], out: &mut [f64]) {
+                __copy(out, &contact_heights(self, &__array(x, f64::NAN)));
+            }
             fn contact_positions(&self, x: &[f64], out: &mut [[f64; 2]]) {
                 __copy(out, &contact_positions(self, &__array(x, f64::NAN)));
             }

@@ -218,13 +218,33 @@ pub fn module(eq: &Equations, rt: &TokenStream) -> TokenStream {
         forcing_exprs.push(f);
     }
     let forcing = ctx.vector_body(&forcing_exprs.iter().collect::<Vec<_>>(), true);
-    let accel = if eq.mass_matrix_is_diagonal() {
+    // M and S u - c - g in one body, and again with the contact heights: one evaluation shares
+    // every sine and cosine among the three (the flow's and the guards' work per sample).
+    let mass_exprs: Vec<&Expr> = eq.mass_matrix.data.iter().collect();
+    let height_exprs: Vec<&Expr> = eq.contacts.iter().map(|c| &c.z).collect();
+    let dynamics_exprs: Vec<&Expr> = mass_exprs.iter().copied().chain(&forcing_exprs).collect();
+    let rows = |v: &[String]| -> String {
+        let r: Vec<String> = v.chunks(n).map(|c| format!("[{}]", c.join(", "))).collect();
+        format!("[{}]", r.join(", "))
+    };
+    let dynamics = ctx.body(&dynamics_exprs, true, |v| {
+        format!("({}, [{}])", rows(&v[..n * n]), v[n * n..].join(", "))
+    });
+    let with_heights: Vec<&Expr> = dynamics_exprs.iter().copied().chain(height_exprs.iter().copied()).collect();
+    let dynamics_heights = ctx.body(&with_heights, true, |v| {
+        format!(
+            "({}, [{}], [{}])",
+            rows(&v[..n * n]),
+            v[n * n..n * n + n].join(", "),
+            v[n * n + n..].join(", ")
+        )
+    });
+    let heights = ctx.vector_body(&height_exprs, true);
+    let solve = if eq.mass_matrix_is_diagonal() {
         let idx = (0..n).map(|i| quote! { f[#i] / m[#i][#i] });
-        quote! { let m = mass_matrix(p, x); let f = forcing(p, x); [#(#idx),*] }
+        quote! { [#(#idx),*] }
     } else {
         quote! {
-            let m = mass_matrix(p, x);
-            let f = forcing(p, x);
             let mm = #rt::nalgebra::SMatrix::<f64, #n, #n>::from_fn(|i, j| m[i][j]);
             let fv = #rt::nalgebra::SVector::<f64, #n>::from_fn(|i, _| f[i]);
             match mm.lu().solve(&fv) {
@@ -310,13 +330,32 @@ pub fn module(eq: &Equations, rt: &TokenStream) -> TokenStream {
         pub fn damper_torque(p: &Params, x: &State) -> [f64; #k] #torque
         /// Generalized forces S u - c - g.
         pub fn forcing(p: &Params, x: &State) -> [f64; #n] #forcing
+        /// M(q) and S u - c - g evaluated together.
+        fn __dynamics(p: &Params, x: &State) -> ([[f64; #n]; #n], [f64; #n]) #dynamics
+        /// M(q), S u - c - g and the contact heights z [m] evaluated together.
+        fn __dynamics_heights(p: &Params, x: &State) -> ([[f64; #n]; #n], [f64; #n], [f64; #nc]) #dynamics_heights
+        /// q'' from M q'' = f; NaN if M is singular.
+        fn __solve(m: &[[f64; #n]; #n], f: &[f64; #n]) -> [f64; #n] { #solve }
         /// Accelerations q'' = M^-1 (S u - c - g); NaN if M is singular.
-        pub fn accelerations(p: &Params, x: &State) -> [f64; #n] { #accel }
+        pub fn accelerations(p: &Params, x: &State) -> [f64; #n] {
+            let (m, f) = __dynamics(p, x);
+            __solve(&m, &f)
+        }
         /// The stance flow: d/dt [q; q'] = [q'; q''].
         pub fn flow(p: &Params, x: &State, dx: &mut State) {
             let a = accelerations(p, x);
             for i in 0..#n { dx[i] = x[i + #n]; dx[i + #n] = a[i]; }
         }
+        /// The stance flow and the contact heights z [m] in one evaluation sharing their sines
+        /// and cosines (what the simulator calls where it needs both).
+        pub fn flow_heights(p: &Params, x: &State, dx: &mut State, z: &mut [f64; #nc]) {
+            let (m, f, h) = __dynamics_heights(p, x);
+            let a = __solve(&m, &f);
+            for i in 0..#n { dx[i] = x[i + #n]; dx[i + #n] = a[i]; }
+            *z = h;
+        }
+        /// Heights z of the contact points above the slope [m] (the `z` of `contact_positions`).
+        pub fn contact_heights(p: &Params, x: &State) -> [f64; #nc] #heights
         /// Kinetic and potential energy [J] (eq. 1-2).
         pub fn energy(p: &Params, x: &State) -> [f64; 2] #energy
         /// dE/dt = q'^T S u [W].

@@ -209,9 +209,17 @@ impl StanceGuards<'_> {
     fn fell_forward(&self) -> usize {
         self.contacts + 1
     }
+    /// The guards after the contact heights: the stance contact's (never fires) and the falls.
+    fn fall_guards(&self, y: &State, out: &mut [f64]) {
+        if self.stance < self.contacts {
+            out[self.stance] = 1.0;
+        }
+        out[self.fell_backward()] = y[y.dof()];
+        out[self.fell_forward()] = y.as_ref()[0] - std::f64::consts::FRAC_PI_2;
+    }
 }
 
-fn contact_heights(w: &dyn Walker, x: &State, out: &mut [[f64; 2]; MAX_GUARDS]) {
+fn contact_points(w: &dyn Walker, x: &State, out: &mut [[f64; 2]; MAX_GUARDS]) {
     let n = w.contact_names().len();
     w.contact_positions(x, &mut out[..n]);
 }
@@ -220,19 +228,14 @@ impl Guards<State> for StanceGuards<'_> {
     fn count(&self) -> usize {
         self.contacts + 2
     }
-    fn value(&self, i: usize, _t: f64, y: &State) -> f64 {
-        if i == self.fell_backward() {
-            return y[y.dof()];
-        }
-        if i == self.fell_forward() {
-            return y.as_ref()[0] - std::f64::consts::FRAC_PI_2;
-        }
-        if i == self.stance {
-            return 1.0;
-        }
-        let mut c = [[0.0; 2]; MAX_GUARDS];
-        contact_heights(self.w, y, &mut c);
-        c[i][1]
+    fn values(&self, _t: f64, y: &State, out: &mut [f64]) {
+        self.w.contact_heights(y, &mut out[..self.contacts]);
+        self.fall_guards(y, out);
+    }
+    fn rhs_and_values(&self, _t: f64, y: &State, dy: &mut State, out: &mut [f64]) -> bool {
+        self.w.flow_heights(y, dy, &mut out[..self.contacts]);
+        self.fall_guards(y, out);
+        true
     }
     fn direction(&self, i: usize) -> Direction {
         if i == self.fell_forward() {
@@ -250,7 +253,7 @@ pub fn stance_contact(w: &dyn Walker, x: &State) -> Option<usize> {
         return None;
     }
     let mut c = [[0.0; 2]; MAX_GUARDS];
-    contact_heights(w, x, &mut c);
+    contact_points(w, x, &mut c);
     (0..n).find(|&i| c[i][0].abs() < 1e-12 && c[i][1].abs() < 1e-12)
 }
 
@@ -291,14 +294,14 @@ pub fn step_observed(
     // Contacts that start on the ground: one moving into it is a violation right away (its guard
     // would stay disarmed by the no-re-arm rule).
     let mut c0 = [[0.0; 2]; MAX_GUARDS];
-    contact_heights(w, x0, &mut c0);
+    contact_points(w, x0, &mut c0);
     let h = 1e-7;
     let mut xh = *x0;
     for k in 0..dof {
         xh[k] += h * x0[dof + k];
     }
     let mut ch = [[0.0; 2]; MAX_GUARDS];
-    contact_heights(w, &xh, &mut ch);
+    contact_points(w, &xh, &mut ch);
     for i in 0..n {
         let scuff_allowed = ignore_scuffing && i == strike && c0[i][0] <= 0.0;
         if i != stance
@@ -322,7 +325,7 @@ pub fn step_observed(
         if let Stop::Event { guard, t, y } = &stop {
             if *guard == strike {
                 let mut c = [[0.0; 2]; MAX_GUARDS];
-                contact_heights(w, y, &mut c);
+                contact_points(w, y, &mut c);
                 // Within 1 um of the stance contact counts as at it: the striking contact then
                 // meets the ground where the stance contact already is (a spoke passing another).
                 if c[strike][0] <= SCUFF_DISTANCE {
@@ -349,7 +352,7 @@ pub fn step_observed(
                 StepOutcome::ContactViolation { contact: guard, t }
             } else {
                 let mut c = [[0.0; 2]; MAX_GUARDS];
-                contact_heights(w, &y, &mut c);
+                contact_points(w, &y, &mut c);
                 let impulse = w.ground_impulse(&y);
                 if impulse[1] <= 0.0 {
                     return StepOutcome::ImpulsePulls { t, pre: y };

@@ -8,6 +8,7 @@
 //! f(t + h, y_new) is the first stage of the next step, so an accepted step
 //! costs six right-hand-side evaluations.
 
+use super::events::{Guards, MAX_GUARDS};
 use super::solve::Tolerances;
 use super::state::{all_finite, Ode, OdeState};
 
@@ -92,6 +93,10 @@ pub struct Dopri5<S> {
     y_new: S,
     /// Coefficients of the continuous extension of the last accepted step.
     rcont: [S; 5],
+    /// Guard values at y_new, when the guards gave them together with f(t + h, y_new).
+    g_new: [f64; MAX_GUARDS],
+    /// Whether `g_new` holds the guard values of the last trial step's end.
+    g_new_valid: bool,
 }
 
 impl<S: OdeState> Default for Dopri5<S> {
@@ -109,6 +114,8 @@ impl<S: OdeState> Dopri5<S> {
             y_stage: z,
             y_new: z,
             rcont: [z; 5],
+            g_new: [0.0; MAX_GUARDS],
+            g_new_valid: false,
         }
     }
 
@@ -116,6 +123,7 @@ impl<S: OdeState> Dopri5<S> {
     pub fn init(&mut self, ode: &impl Ode<S>, t: f64, y: &S) {
         let z = y.zeros_like();
         (self.k, self.y_stage, self.y_new, self.rcont) = ([z; 7], z, z, [z; 5]);
+        self.g_new_valid = false;
         ode.rhs(t, y, &mut self.k[0]);
     }
 
@@ -134,25 +142,45 @@ impl<S: OdeState> Dopri5<S> {
         &self.k[6]
     }
 
+    /// Guard values at y_new of the last trial step, if the guards computed them together with
+    /// f(t + h, y_new) ([`Guards::rhs_and_values`]).
+    pub fn guards_new(&self) -> Option<&[f64; MAX_GUARDS]> {
+        self.g_new_valid.then_some(&self.g_new)
+    }
+
     /// One trial step of size `h` from (t, y) with k_1 already valid (six rhs
-    /// evaluations). Returns the RMS error norm
+    /// evaluations; the last, at y_new, together with the guards where they offer it).
+    /// Returns the RMS error norm
     /// sqrt(mean((err_i / (atol + rtol * max(|y_i|, |y_new_i|)))^2)),
     /// or `None` if a stage or y_new is not finite.
-    pub fn attempt(
+    pub fn attempt<G: Guards<S> + ?Sized>(
         &mut self,
         ode: &impl Ode<S>,
+        guards: &G,
         t: f64,
         y: &S,
         h: f64,
         tol: &Tolerances,
     ) -> Option<f64> {
+        self.g_new_valid = false;
+        let m = guards.count().min(MAX_GUARDS);
         for s in 1..7 {
             // y_stage = y + h * sum_{j<s} a_{s,j} k_j
             combine(&mut self.y_stage, y, h, &self.k, &A[s]);
             if s == 6 {
+                // The FSAL stage is evaluated at y_new itself: the step end's guard sample.
                 self.y_new = self.y_stage;
+                self.g_new_valid = m > 0
+                    && guards.rhs_and_values(
+                        t + h,
+                        &self.y_stage,
+                        &mut self.k[6],
+                        &mut self.g_new[..m],
+                    );
             }
-            ode.rhs(t + C[s] * h, &self.y_stage, &mut self.k[s]);
+            if !(s == 6 && self.g_new_valid) {
+                ode.rhs(t + C[s] * h, &self.y_stage, &mut self.k[s]);
+            }
             if !all_finite(&self.k[s]) {
                 return None;
             }

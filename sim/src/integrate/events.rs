@@ -57,13 +57,27 @@ impl Direction {
 }
 
 /// Scalar guard functions g_i(t, y); an event is g_i crossing zero in its direction.
+///
+/// All guards are evaluated together, once per sample: the guards of a walker are the heights of
+/// its contacts, which share their sines and cosines, so one call for all of them costs about as
+/// much as one for a single guard.
 pub trait Guards<S: OdeState> {
     /// Number of guards (at most `MAX_GUARDS`).
     fn count(&self) -> usize;
-    /// g_i(t, y). Must not allocate; a non-finite value stops the solve.
-    fn value(&self, i: usize, t: f64, y: &S) -> f64;
+    /// g_i(t, y) for every guard into `out[i]` (`out.len() == count()`). Must not allocate; a
+    /// non-finite value stops the solve.
+    fn values(&self, t: f64, y: &S, out: &mut [f64]);
     /// Direction in which guard `i` fires.
     fn direction(&self, i: usize) -> Direction;
+    /// The right-hand side f(t, y) into `dy` and every guard value into `out`, in one call
+    /// that shares what the two have in common (a walker's flow and its contact heights use the
+    /// same sines and cosines). The integrator calls it where it evaluates f at a step's end
+    /// point, so the guard sample there costs nothing extra. `dy` must be exactly what the
+    /// `Ode` passed with these guards writes. Returns `false` (the default) when this set of
+    /// guards does not offer it; the integrator then calls the `Ode` and [`Guards::values`].
+    fn rhs_and_values(&self, _t: f64, _y: &S, _dy: &mut S, _out: &mut [f64]) -> bool {
+        false
+    }
 }
 
 /// No guards: integrate to `t_end`.
@@ -74,9 +88,7 @@ impl<S: OdeState> Guards<S> for NoGuards {
     fn count(&self) -> usize {
         0
     }
-    fn value(&self, _i: usize, _t: f64, _y: &S) -> f64 {
-        0.0
-    }
+    fn values(&self, _t: f64, _y: &S, _out: &mut [f64]) {}
     fn direction(&self, _i: usize) -> Direction {
         Direction::Either
     }
@@ -131,9 +143,11 @@ impl Arming {
     ) -> Self {
         let threshold = clearance * max_abs(y).max(1.0);
         let mut a = Self { bits: 0, threshold };
-        for i in 0..guards.count().min(MAX_GUARDS) {
-            let g = guards.value(i, t, y);
-            a.set(i, guards.direction(i).cleared(g, threshold));
+        let m = guards.count().min(MAX_GUARDS);
+        let mut g = [0.0; MAX_GUARDS];
+        guards.values(t, y, &mut g[..m]);
+        for (i, &gi) in g.iter().enumerate().take(m) {
+            a.set(i, guards.direction(i).cleared(gi, threshold));
         }
         a
     }
@@ -215,10 +229,14 @@ pub(crate) fn scan_step<S: OdeState, G: Guards<S> + ?Sized>(
         };
         let t_b = span.time(theta_b);
         let y_b = stepper.state_at(theta_b);
+        let mut cur = [0.0; MAX_GUARDS];
+        match stepper.guards_new() {
+            Some(g) if j == samples => cur[..m].copy_from_slice(&g[..m]),
+            _ => guards.values(t_b, &y_b, &mut cur[..m]),
+        }
         // (guard, theta, time) of the earliest root in this sub-interval.
         let mut best: Option<(usize, f64, f64)> = None;
-        for (i, p) in prev.iter_mut().enumerate().take(m) {
-            let g = guards.value(i, t_b, &y_b);
+        for (i, (p, &g)) in prev.iter_mut().zip(&cur).enumerate().take(m) {
             if !g.is_finite() {
                 return Scan::NonFinite { t: t_b };
             }
@@ -228,7 +246,11 @@ pub(crate) fn scan_step<S: OdeState, G: Guards<S> + ?Sized>(
                     arming.set(i, true);
                 }
             } else if dir.crosses(*p, g) {
-                let eval = |th: f64| guards.value(i, span.time(th), &stepper.state_at(th));
+                let eval = |th: f64| {
+                    let mut g = [0.0; MAX_GUARDS];
+                    guards.values(span.time(th), &stepper.state_at(th), &mut g[..m]);
+                    g[i]
+                };
                 let theta = locate(eval, theta_a, theta_b, *p, g, span.h, tol_t);
                 let t = span.time(theta);
                 let earlier = match best {

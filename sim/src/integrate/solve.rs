@@ -196,15 +196,14 @@ impl<S: OdeState> Integrator<S> {
 
         let mut arming = armed;
         let mut prev = [0.0; MAX_GUARDS];
-        for (i, p) in prev.iter_mut().enumerate().take(m) {
-            let g = guards.value(i, t, &y);
+        guards.values(t, &y, &mut prev[..m]);
+        for (i, &g) in prev.iter().enumerate().take(m) {
             if !g.is_finite() {
                 return Stop::NonFinite { t };
             }
             if !arming.is_armed(i) && guards.direction(i).cleared(g, arming.threshold()) {
                 arming.set(i, true);
             }
-            *p = g;
         }
 
         let mut h = match opts.h_init {
@@ -231,7 +230,7 @@ impl<S: OdeState> Integrator<S> {
                 h = t_end - t;
             }
             trials += 1;
-            let err = self.stepper.attempt(ode, t, &y, h, &opts.tol);
+            let err = self.stepper.attempt(ode, guards, t, &y, h, &opts.tol);
             self.stats.rhs_evals += 6;
             let Some(err) = err else {
                 return Stop::NonFinite { t };

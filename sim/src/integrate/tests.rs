@@ -54,8 +54,10 @@ impl<const K: usize> Guards<S2> for FnGuards<K> {
     fn count(&self) -> usize {
         K
     }
-    fn value(&self, i: usize, t: f64, y: &S2) -> f64 {
-        (self.f[i])(t, y)
+    fn values(&self, t: f64, y: &S2, out: &mut [f64]) {
+        for (o, f) in out.iter_mut().zip(&self.f) {
+            *o = f(t, y);
+        }
     }
     fn direction(&self, i: usize) -> Direction {
         self.d[i]
@@ -157,7 +159,7 @@ fn dense_error(h: f64) -> f64 {
     let y0 = [t0.cos(), -t0.sin()];
     let mut st: Dopri5<S2> = Dopri5::new();
     st.init(&oscillator, t0, &y0);
-    st.attempt(&oscillator, t0, &y0, h, &Tolerances::default())
+    st.attempt(&oscillator, &NoGuards, t0, &y0, h, &Tolerances::default())
         .unwrap();
     st.prepare_dense(&y0, h);
     // End points are reproduced.
@@ -589,8 +591,8 @@ fn invalid_input_is_reported() {
         fn count(&self) -> usize {
             MAX_GUARDS + 1
         }
-        fn value(&self, _i: usize, _t: f64, y: &S2) -> f64 {
-            y[0]
+        fn values(&self, _t: f64, y: &S2, out: &mut [f64]) {
+            out.fill(y[0]);
         }
         fn direction(&self, _i: usize) -> Direction {
             Direction::Falling

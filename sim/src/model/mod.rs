@@ -14,3 +14,7 @@ mod walker;
 pub use info::{ParamInfo, ParamRange, SetError};
 pub use state::{State, MAX_DOF, MAX_STATE};
 pub use walker::Walker;
+
+/// Most contact points a model may have: the event locator watches 32 guards, two of which are
+/// the fall guards (the model-file parser enforces the same limit).
+pub const MAX_CONTACTS: usize = 30;

@@ -33,6 +33,24 @@ pub trait Walker: Send + Sync {
     fn boxed(&self) -> Box<dyn Walker>;
     /// d/dt [q; q'] into `dx`.
     fn flow(&self, x: &[f64], dx: &mut [f64]);
+    /// The flow into `dx` and the contact heights z [m] into `z` (`z.len()` = number of
+    /// contacts) in one evaluation; generated code shares their sines and cosines. The default
+    /// calls [`Walker::flow`] and [`Walker::contact_heights`].
+    fn flow_heights(&self, x: &[f64], dx: &mut [f64], z: &mut [f64]) {
+        self.flow(x, dx);
+        self.contact_heights(x, z);
+    }
+    /// Heights z of the contact points above the slope [m]; `out.len()` = number of contacts
+    /// (at most [`super::MAX_CONTACTS`]). The default takes them from
+    /// [`Walker::contact_positions`].
+    fn contact_heights(&self, x: &[f64], out: &mut [f64]) {
+        let n = out.len().min(super::MAX_CONTACTS);
+        let mut c = [[0.0; 2]; super::MAX_CONTACTS];
+        self.contact_positions(x, &mut c[..n]);
+        for (o, c) in out.iter_mut().zip(&c[..n]) {
+            *o = c[1];
+        }
+    }
     /// Kinetic and potential energy [J].
     fn energy(&self, x: &[f64]) -> [f64; 2];
     /// Contact points (x along the slope, z above it) [m]; `out.len()` = number of contacts.
