@@ -3,6 +3,8 @@
 //!
 //! - `walker-bench` (or `walker-bench kernels`): the generated code against interpreted
 //!   expressions and a run-time solve, in one process.
+//! - `walker-bench step`: one walker step against SciPy's DOP853 (bench/scipy), the generated
+//!   flow against a hand-written one, Fig. 10's sweep at 300 points.
 //! - `walker-bench chains`: the `walker derive` process on N-link chains against SymPy's
 //!   LagrangesMethod on the same chains (docs/performance.md).
 
@@ -10,6 +12,7 @@ mod chain;
 mod chains;
 mod figure;
 mod growth;
+mod hand;
 mod kernels;
 mod measure;
 mod model_file;
@@ -17,6 +20,7 @@ mod output;
 mod rename;
 mod report;
 mod run;
+mod step;
 mod sympy;
 
 use clap::{Parser, Subcommand};
@@ -38,6 +42,9 @@ enum Command {
     Kernels,
     /// `walker derive` on N-link chains against SymPy's LagrangesMethod.
     Chains(chains::ChainsArgs),
+    /// One walker step against SciPy's DOP853, the generated flow against a hand-written one,
+    /// and Fig. 10's 300-point sweep.
+    Step(step::StepArgs),
 }
 
 /// Days since 1970-01-01 to a (year, month, day) of the proleptic Gregorian calendar.
@@ -127,6 +134,13 @@ fn main() -> ExitCode {
             kernels::run();
             ExitCode::SUCCESS
         }
+        Some(Command::Step(a)) => match step::run(&a) {
+            Ok(()) => ExitCode::SUCCESS,
+            Err(e) => {
+                eprintln!("error: {e}");
+                ExitCode::FAILURE
+            }
+        },
         Some(Command::Chains(a)) => match chains(&a) {
             Ok(()) => ExitCode::SUCCESS,
             Err(e) => {

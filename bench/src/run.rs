@@ -42,8 +42,20 @@ pub fn cpu_time_available() -> bool {
     children_cpu().is_some()
 }
 
-#[cfg(all(target_os = "linux", target_pointer_width = "64"))]
+/// CPU time (user + system) this process has used so far [s], `None` where it cannot be read.
+pub fn self_cpu() -> Option<f64> {
+    rusage_cpu(RUSAGE_SELF)
+}
+
 fn children_cpu() -> Option<f64> {
+    rusage_cpu(RUSAGE_CHILDREN)
+}
+
+const RUSAGE_SELF: i32 = 0;
+const RUSAGE_CHILDREN: i32 = -1;
+
+#[cfg(all(target_os = "linux", target_pointer_width = "64"))]
+fn rusage_cpu(who: i32) -> Option<f64> {
     /// `struct timeval` on 64-bit Linux.
     #[repr(C)]
     struct Timeval {
@@ -60,21 +72,20 @@ fn children_cpu() -> Option<f64> {
     extern "C" {
         fn getrusage(who: i32, usage: *mut Rusage) -> i32;
     }
-    const RUSAGE_CHILDREN: i32 = -1;
     let mut u = Rusage {
         utime: Timeval { sec: 0, usec: 0 },
         stime: Timeval { sec: 0, usec: 0 },
         rest: [0; 14],
     };
-    // SAFETY: `u` is a valid, writable `struct rusage` of the platform's layout, and
-    // RUSAGE_CHILDREN is a valid `who`; getrusage writes only into `u`.
-    let rc = unsafe { getrusage(RUSAGE_CHILDREN, &mut u) };
+    // SAFETY: `u` is a valid, writable `struct rusage` of the platform's layout, and `who` is
+    // RUSAGE_SELF or RUSAGE_CHILDREN; getrusage writes only into `u`.
+    let rc = unsafe { getrusage(who, &mut u) };
     let secs = |t: &Timeval| t.sec as f64 + t.usec as f64 * 1e-6;
     (rc == 0).then(|| secs(&u.utime) + secs(&u.stime))
 }
 
 #[cfg(not(all(target_os = "linux", target_pointer_width = "64")))]
-fn children_cpu() -> Option<f64> {
+fn rusage_cpu(_who: i32) -> Option<f64> {
     None
 }
 

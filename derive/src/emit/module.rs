@@ -230,7 +230,11 @@ pub fn module(eq: &Equations, rt: &TokenStream) -> TokenStream {
     let dynamics = ctx.body(&dynamics_exprs, true, |v| {
         format!("({}, [{}])", rows(&v[..n * n]), v[n * n..].join(", "))
     });
-    let with_heights: Vec<&Expr> = dynamics_exprs.iter().copied().chain(height_exprs.iter().copied()).collect();
+    let with_heights: Vec<&Expr> = dynamics_exprs
+        .iter()
+        .copied()
+        .chain(height_exprs.iter().copied())
+        .collect();
     let dynamics_heights = ctx.body(&with_heights, true, |v| {
         format!(
             "({}, [{}], [{}])",

@@ -23,7 +23,7 @@
 //! if asked, the trajectory.
 
 use crate::integrate::{
-    self, Arming, Direction, Guards, Integrator, OdeState, Stop, Tolerances, MAX_GUARDS,
+    self, Arming, Direction, Guards, Integrator, OdeState, Stats, Stop, Tolerances, MAX_GUARDS,
 };
 use crate::model::{State, Walker};
 
@@ -271,6 +271,25 @@ pub fn step_observed(
     opts: &Options,
     observer: &mut impl FnMut(f64, &State),
 ) -> StepOutcome {
+    step_counted(w, x0, opts, observer, &mut Stats::default())
+}
+
+/// One step as [`step`], also returning the integrator's work: accepted and rejected steps and
+/// right-hand-side evaluations over the whole stance phase (summed over the restarts after an
+/// ignored scuff). Allocation-free.
+pub fn step_with_stats(w: &dyn Walker, x0: &State, opts: &Options) -> (StepOutcome, Stats) {
+    let mut stats = Stats::default();
+    let out = step_counted(w, x0, opts, &mut |_, _| {}, &mut stats);
+    (out, stats)
+}
+
+fn step_counted(
+    w: &dyn Walker,
+    x0: &State,
+    opts: &Options,
+    observer: &mut impl FnMut(f64, &State),
+    stats: &mut Stats,
+) -> StepOutcome {
     let n = w.contact_names().len();
     if n + 2 > MAX_GUARDS {
         return StepOutcome::IntegratorFailure {
@@ -319,6 +338,10 @@ pub fn step_observed(
     let stop = loop {
         let arming = Arming::after_reset(&guards, t0, &y0);
         let stop = integ.solve(&ode, &guards, t0, y0, opts.max_step_time, arming, observer);
+        let s = integ.stats();
+        stats.accepted += s.accepted;
+        stats.rejected += s.rejected;
+        stats.rhs_evals += s.rhs_evals;
         // A strike at or behind the stance contact is scuffing: by the model's convention either
         // ignored (the contact passes through the ground and must come back up and land in
         // front) or a contact violation.

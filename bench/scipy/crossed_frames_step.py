@@ -1,0 +1,79 @@
+#!/usr/bin/env python3
+"""SciPy baseline for `walker-bench step`: one step of the crossed-frames walker with
+scipy.integrate.solve_ivp (DOP853), as a researcher would write it today.
+
+The model is written here in closed form from the paper (F. Asano, eq. 3-4), independently of the
+project's derivation: two frames on one hub, stance spoke angle theta1 and swing frame angle theta2
+[rad] from the slope normal, masses at the hub,
+
+    (I + 2 m l^2) theta1'' = 2 m g l sin(theta1 + phi) - eta (theta1' - theta2')
+    I theta2''             = eta (theta1' - theta2')
+
+(m [kg], l [m], I [kg m^2], g [m/s^2], slope phi [rad], hip viscosity eta [N m s/rad]). The step
+ends at heel strike, one terminal event: the tip of the frame-2 spoke below the hub reaches the
+slope, z = l cos(theta1) - l cos(theta2) falling through 0 [m]. The right-hand side is a plain
+Python function of floats (the fastest form for solve_ivp with a 4-state system); the event's
+root is located by SciPy itself (brentq on the dense output, to about 4 machine epsilons).
+
+Input: one JSON object on argv[1] with "m", "l", "I", "g", "phi", "eta", "x0" (post-impact state
+[theta1, theta2, theta1_dot, theta2_dot]), "rtols" (list), "atol", "min_seconds" (time each rtol
+at least this long). Prints one JSON object: {"scipy": version, "runs": [{"rtol", "cpu_s" (CPU
+seconds per step, time.process_time), "repeats", "nfev", "t_strike", "pre" (state at the
+strike)}]}.
+"""
+
+import json
+import math
+import sys
+import time
+
+import scipy
+from scipy.integrate import solve_ivp
+
+
+def main():
+    a = json.loads(sys.argv[1])
+    m, l, inertia, g, phi, eta = (a[k] for k in ("m", "l", "I", "g", "phi", "eta"))
+    stance = inertia + 2.0 * m * l * l
+
+    def rhs(_t, y):
+        th1, _th2, w1, w2 = y
+        u = -eta * (w1 - w2)
+        return [w1, w2, (2.0 * m * g * l * math.sin(th1 + phi) + u) / stance, -u / inertia]
+
+    def strike(_t, y):
+        return l * math.cos(y[0]) - l * math.cos(y[1])
+
+    strike.terminal = True
+    strike.direction = -1.0
+
+    runs = []
+    for rtol in a["rtols"]:
+        def one():
+            return solve_ivp(rhs, (0.0, 10.0), a["x0"], method="DOP853", rtol=rtol,
+                             atol=a["atol"], events=strike)
+
+        sol = one()
+        if sol.status != 1 or len(sol.t_events[0]) != 1:
+            print(json.dumps({"error": f"no heel strike at rtol {rtol}: {sol.message}"}))
+            sys.exit(1)
+        repeats, t0 = 0, time.process_time()
+        while True:
+            one()
+            repeats += 1
+            elapsed = time.process_time() - t0
+            if elapsed >= a["min_seconds"] and repeats >= 3:
+                break
+        runs.append({
+            "rtol": rtol,
+            "cpu_s": elapsed / repeats,
+            "repeats": repeats,
+            "nfev": int(sol.nfev),
+            "t_strike": float(sol.t_events[0][0]),
+            "pre": [float(v) for v in sol.y_events[0][0]],
+        })
+    print(json.dumps({"scipy": scipy.__version__, "runs": runs}))
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,292 @@
+//! `walker-bench step`: one walker step and what is built from it, against baselines run in the
+//! same process or by a script in the same run:
+//!
+//! 1. one full step of crossed_frames from its limit cycle (impact to impact, every contact
+//!    watched) against SciPy's `solve_ivp` with DOP853, a closed-form right-hand side and one
+//!    terminal event (`bench/scipy/crossed_frames_step.py`, run when python3 has scipy), at the
+//!    same rtol and atol: CPU time per step, right-hand-side evaluations, and the strike time and
+//!    pre-impact state of both (they solve the same problem, so these agree to the tolerance);
+//! 2. the generated stance flow against the flow written by hand from the paper (`hand.rs`);
+//! 3. Fig. 10's sweep at 300 points (3 eta x 100 r, Newton and multipliers at each): its CPU time;
+//! 4. `walker batch`'s core: steps per second per core over many starts, on one thread and on all.
+//!
+//! CPU times are read with getrusage (process CPU: user + system) around repeated runs of at
+//! least `--min-seconds` each; the ratios are what counts, and no test asserts a time.
+
+use crate::hand::CrossedFrames;
+use crate::run::self_cpu;
+use std::hint::black_box;
+use std::process::Command;
+use std::time::Instant;
+use walker_generated::crossed_frames as cf;
+use walker_sim::analysis::{find_cycle, CycleOptions};
+use walker_sim::hybrid::{self, Options, StepOutcome};
+use walker_sim::model::{State, Walker};
+use walker_sim::sweep::{self, Curve, Grid, SweepOptions};
+
+#[derive(clap::Args, Debug)]
+pub struct StepArgs {
+    /// Relative tolerances to measure (comma-separated).
+    #[arg(long, value_delimiter = ',', default_values_t = vec![1e-10, 1e-6])]
+    rtol: Vec<f64>,
+    /// Absolute tolerance (rad, rad/s), the same for both.
+    #[arg(long, default_value_t = 1e-12)]
+    atol: f64,
+    /// Each timing repeats its run for at least this much CPU time [s].
+    #[arg(long, default_value_t = 0.5)]
+    min_seconds: f64,
+    /// Python with scipy for the baseline.
+    #[arg(long, default_value = "python3")]
+    python: String,
+    /// Skip the SciPy baseline.
+    #[arg(long)]
+    no_scipy: bool,
+    /// Skip the 300-point sweep.
+    #[arg(long)]
+    no_sweep: bool,
+    /// Skip the flow comparison.
+    #[arg(long)]
+    no_flows: bool,
+}
+
+/// CPU seconds now (wall seconds where CPU time cannot be read).
+fn cpu_now(wall: &Instant) -> f64 {
+    self_cpu().unwrap_or_else(|| wall.elapsed().as_secs_f64())
+}
+
+/// CPU seconds per call of `f`, repeating it for at least `min_seconds` (and 3 times). Calls run
+/// in batches that take about 10 ms, so reading the clock (a system call) weighs nothing.
+fn per_call(min_seconds: f64, mut f: impl FnMut() -> f64) -> f64 {
+    let wall = Instant::now();
+    let mut acc = 0.0;
+    let mut batch = 1usize;
+    loop {
+        let t = Instant::now();
+        for _ in 0..batch {
+            acc += f();
+        }
+        if t.elapsed().as_secs_f64() >= 0.01 || batch >= 1 << 30 {
+            break;
+        }
+        batch *= 2;
+    }
+    let (t0, mut calls) = (cpu_now(&wall), 0usize);
+    loop {
+        for _ in 0..batch {
+            acc += f();
+        }
+        calls += batch;
+        let dt = cpu_now(&wall) - t0;
+        if dt >= min_seconds && calls >= 3 {
+            black_box(acc);
+            return dt / calls as f64;
+        }
+    }
+}
+
+/// Our step at one tolerance.
+struct Ours {
+    cpu_s: f64,
+    rhs_evals: usize,
+    accepted: usize,
+    rejected: usize,
+    t_strike: f64,
+    pre: Vec<f64>,
+}
+
+fn our_step(w: &dyn Walker, x: &State, opts: &Options, min_seconds: f64) -> Result<Ours, String> {
+    let (out, stats) = hybrid::step_with_stats(w, x, opts);
+    let StepOutcome::Strike { t, pre, .. } = out else {
+        return Err(format!(
+            "the cycle's step does not end in a heel strike: {out:?}"
+        ));
+    };
+    let cpu_s = per_call(min_seconds, || match hybrid::step(w, black_box(x), opts) {
+        StepOutcome::Strike { t, .. } => t,
+        _ => f64::NAN,
+    });
+    Ok(Ours {
+        cpu_s,
+        rhs_evals: stats.rhs_evals,
+        accepted: stats.accepted,
+        rejected: stats.rejected,
+        t_strike: t,
+        pre: pre.as_ref().to_vec(),
+    })
+}
+
+/// SciPy's step at each tolerance, or why it did not run.
+fn scipy_steps(a: &StepArgs, w: &dyn Walker, x: &State) -> Result<serde_json::Value, String> {
+    let script = concat!(env!("CARGO_MANIFEST_DIR"), "/scipy/crossed_frames_step.py");
+    let get = |n: &str| {
+        w.get(n)
+            .ok_or(format!("crossed_frames has no parameter `{n}`"))
+    };
+    let input = serde_json::json!({
+        "m": get("m")?, "l": get("l")?, "I": get("I")?, "g": get("g")?,
+        "phi": get("phi")?, "eta": get("eta")?, "x0": x.as_ref(),
+        "rtols": a.rtol, "atol": a.atol, "min_seconds": a.min_seconds,
+    });
+    let out = Command::new(&a.python)
+        .arg(script)
+        .arg(input.to_string())
+        .output()
+        .map_err(|e| format!("cannot run {}: {e}", a.python))?;
+    if !out.status.success() {
+        let err = String::from_utf8_lossy(&out.stderr);
+        let last = err.lines().last().unwrap_or("").to_string();
+        return Err(format!(
+            "the SciPy script failed: {last}{}",
+            String::from_utf8_lossy(&out.stdout)
+        ));
+    }
+    serde_json::from_slice(&out.stdout).map_err(|e| format!("the SciPy script's output: {e}"))
+}
+
+/// Runs the measurements and prints them.
+pub fn run(a: &StepArgs) -> Result<(), String> {
+    let p = cf::Params::default();
+    let w: &dyn Walker = &p;
+    let guess =
+        State::from_slice(w.guess().ok_or("crossed_frames has no guess")?).ok_or("bad guess")?;
+    let cycle = find_cycle(w, &guess, &CycleOptions::default()).map_err(|e| e.to_string())?;
+    let x = cycle.section;
+    println!(
+        "crossed_frames at the model file's parameters, from its limit cycle x* = {:?}\n",
+        x.as_ref()
+    );
+
+    let scipy = if a.no_scipy {
+        Err("skipped (--no-scipy)".to_string())
+    } else {
+        scipy_steps(a, w, &x)
+    };
+    println!(
+        "## One step, impact to impact (all {} contacts watched; SciPy: one terminal event)\n",
+        w.contact_names().len()
+    );
+    println!("| rtol | ours [us] | rhs evals (acc/rej steps) | SciPy DOP853 [us] | SciPy rhs evals | SciPy / ours | strike time diff | pre-impact state diff |");
+    println!("|---|---|---|---|---|---|---|---|");
+    for (k, &rtol) in a.rtol.iter().enumerate() {
+        let opts = Options {
+            rtol,
+            atol: a.atol,
+            ..Options::default()
+        };
+        let o = our_step(w, &x, &opts, a.min_seconds)?;
+        let s = scipy.as_ref().ok().and_then(|v| v["runs"].get(k));
+        let col = |f: &dyn Fn(&serde_json::Value) -> Option<String>| {
+            s.and_then(f).unwrap_or_else(|| "-".into())
+        };
+        let s_cpu = s.and_then(|r| r["cpu_s"].as_f64());
+        println!(
+            "| {rtol:.0e} | {:.2} | {} ({}/{}) | {} | {} | {} | {} | {} |",
+            o.cpu_s * 1e6,
+            o.rhs_evals,
+            o.accepted,
+            o.rejected,
+            col(&|r| Some(format!("{:.1}", r["cpu_s"].as_f64()? * 1e6))),
+            col(&|r| Some(r["nfev"].as_u64()?.to_string())),
+            s_cpu.map_or("-".into(), |c| format!("{:.0}x", c / o.cpu_s)),
+            col(&|r| Some(format!(
+                "{:.1e}",
+                ((r["t_strike"].as_f64()? - o.t_strike) / o.t_strike).abs()
+            ))),
+            col(&|r| {
+                let pre = r["pre"].as_array()?;
+                let d = pre
+                    .iter()
+                    .zip(&o.pre)
+                    .map(|(u, v)| Some((u.as_f64()? - v).abs()))
+                    .try_fold(0.0_f64, |m, d| Some(m.max(d?)))?;
+                Some(format!("{d:.1e}"))
+            }),
+        );
+    }
+    match &scipy {
+        Ok(v) => println!(
+            "\nSciPy {}; its CPU time per step from time.process_time.",
+            v["scipy"].as_str().unwrap_or("?")
+        ),
+        Err(e) => println!("\nSciPy baseline not run: {e}"),
+    }
+
+    if !a.no_flows {
+        flows(&p, a.min_seconds);
+    }
+    if !a.no_sweep {
+        fig10_sweep(w)?;
+    }
+    Ok(())
+}
+
+/// The generated flow against the hand-written one, at the cycle's typical state.
+fn flows(p: &cf::Params, min_seconds: f64) {
+    let hand = CrossedFrames {
+        m: p.m,
+        l: p.l,
+        inertia: p.I(),
+        g: p.g,
+        phi: p.phi,
+        eta: p.eta,
+    };
+    let x: cf::State = [-0.366, -1.204, 2.28, 3.04];
+    let (mut a, mut b) = ([0.0; 4], [0.0; 4]);
+    cf::flow(p, &x, &mut a);
+    hand.flow(&x, &mut b);
+    let diff = a
+        .iter()
+        .zip(&b)
+        .fold(0.0_f64, |m, (u, v)| m.max((u - v).abs()));
+    let t_gen = per_call(min_seconds, || {
+        let mut d = [0.0; 4];
+        cf::flow(black_box(p), black_box(&x), &mut d);
+        d[2]
+    });
+    let t_hand = per_call(min_seconds, || {
+        let mut d = [0.0; 4];
+        black_box(&hand).flow(black_box(&x), &mut d);
+        d[2]
+    });
+    let mut z = [0.0; 8];
+    let t_both = per_call(min_seconds, || {
+        let mut d = [0.0; 4];
+        cf::flow_heights(black_box(p), black_box(&x), &mut d, &mut z);
+        d[2] + z[4]
+    });
+    println!("\n## Stance flow\n");
+    println!(
+        "generated {:.1} ns, hand-written from eq. 3 {:.1} ns: generated / hand = {:.2} (largest difference of the two {diff:.1e}); flow with all 8 contact heights {:.1} ns",
+        t_gen * 1e9,
+        t_hand * 1e9,
+        t_gen / t_hand,
+        t_both * 1e9
+    );
+}
+
+/// Fig. 10's sweep at 300 points, sequentially on one thread: its CPU time.
+fn fig10_sweep(w: &dyn Walker) -> Result<(), String> {
+    let grid = Grid::new(0.05, 1.0, 100).map_err(|e| e.to_string())?;
+    let curves: Vec<Curve> = walker_sim::reproduce::ETAS
+        .iter()
+        .map(|&e| Curve {
+            label: format!("eta={e}"),
+            param: "r".into(),
+            grid,
+            settings: vec![("eta".into(), e), ("phi".into(), 0.3)],
+        })
+        .collect();
+    let pb = sweep::progress_bar(0, true, "");
+    let wall = Instant::now();
+    let t0 = cpu_now(&wall);
+    let mut found = 0;
+    for c in &curves {
+        let r = sweep::run_curve(w, c, &SweepOptions::default(), None, &pb)
+            .map_err(|e| e.to_string())?;
+        found += r.points.iter().filter(|p| p.found).count();
+    }
+    let dt = cpu_now(&wall) - t0;
+    println!("\n## Fig. 10 sweep, 300 points (r = 0.05..1 m, eta = 0.1, 0.2, 0.3, slope 0.3 rad; one thread)\n");
+    println!("{dt:.3} s CPU ({:.2} ms per point), {found} of 300 points with a cycle found (Newton, multipliers, period-2 check)", dt / 300.0 * 1e3);
+    Ok(())
+}
