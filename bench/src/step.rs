@@ -248,15 +248,15 @@ fn flows(p: &cf::Params, min_seconds: f64) {
         black_box(&hand).flow(black_box(&x), &mut d);
         d[2]
     });
-    let mut z = [0.0; 8];
+    let (mut z, mut zdot) = ([0.0; 8], [0.0; 8]);
     let t_both = per_call(min_seconds, || {
         let mut d = [0.0; 4];
-        cf::flow_heights(black_box(p), black_box(&x), &mut d, &mut z);
-        d[2] + z[4]
+        cf::flow_heights(black_box(p), black_box(&x), &mut d, &mut z, &mut zdot);
+        d[2] + z[4] + zdot[4]
     });
     println!("\n## Stance flow\n");
     println!(
-        "generated {:.1} ns, hand-written from eq. 3 {:.1} ns: generated / hand = {:.2} (largest difference of the two {diff:.1e}); flow with all 8 contact heights {:.1} ns",
+        "generated {:.1} ns, hand-written from eq. 3 {:.1} ns: generated / hand = {:.2} (largest difference of the two {diff:.1e}); flow with all 8 contact heights and their rates {:.1} ns",
         t_gen * 1e9,
         t_hand * 1e9,
         t_gen / t_hand,

@@ -220,12 +220,13 @@ pub(crate) fn items(eq: &Equations, body: Body, rt: &TokenStream) -> TokenStream
                 __copy(dx, &d);
             }
             fn energy(&self, x: &[f64]) -> [f64; 2] { energy(self, &__array(x, f64::NAN)) }
-            fn flow_heights(&self, x: &[f64], dx: &mut [f64], z: &mut [f64]) {
+            fn flow_heights(&self, x: &[f64], dx: &mut [f64], z: &mut [f64], zdot: &mut [f64]) {
                 let mut d = [0.0; 2 * DOF];
-                let mut h = [0.0; CONTACTS.len()];
-                flow_heights(self, &__array(x, f64::NAN), &mut d, &mut h);
+                let (mut h, mut hd) = ([0.0; CONTACTS.len()], [0.0; CONTACTS.len()]);
+                flow_heights(self, &__array(x, f64::NAN), &mut d, &mut h, &mut hd);
                 __copy(dx, &d);
                 __copy(z, &h);
+                __copy(zdot, &hd);
             }
             fn contact_heights(&self, x: &[f64], out: &mut [f64]) {
                 __copy(out, &contact_heights(self, &__array(x, f64::NAN)));

@@ -222,6 +222,19 @@ pub fn module(eq: &Equations, rt: &TokenStream) -> TokenStream {
     // every sine and cosine among the three (the flow's and the guards' work per sample).
     let mass_exprs: Vec<&Expr> = eq.mass_matrix.data.iter().collect();
     let height_exprs: Vec<&Expr> = eq.contacts.iter().map(|c| &c.z).collect();
+    // dz/dt = sum_j dz/dq_j q_j' (the guards' rates, for the event locator's interpolation).
+    let height_rates: Vec<Expr> = eq
+        .contacts
+        .iter()
+        .map(|c| {
+            let terms: Vec<Expr> = eq
+                .coordinates
+                .iter()
+                .map(|q| c.z.diff(q).mul(&Expr::symbol(&format!("{q}_dot"))))
+                .collect();
+            Expr::sum(terms.iter())
+        })
+        .collect();
     let dynamics_exprs: Vec<&Expr> = mass_exprs.iter().copied().chain(&forcing_exprs).collect();
     let rows = |v: &[String]| -> String {
         let r: Vec<String> = v.chunks(n).map(|c| format!("[{}]", c.join(", "))).collect();
@@ -234,13 +247,16 @@ pub fn module(eq: &Equations, rt: &TokenStream) -> TokenStream {
         .iter()
         .copied()
         .chain(height_exprs.iter().copied())
+        .chain(&height_rates)
         .collect();
     let dynamics_heights = ctx.body(&with_heights, true, |v| {
+        let (mf, hz) = v.split_at(n * n + n);
         format!(
-            "({}, [{}], [{}])",
-            rows(&v[..n * n]),
-            v[n * n..n * n + n].join(", "),
-            v[n * n + n..].join(", ")
+            "({}, [{}], [{}], [{}])",
+            rows(&mf[..n * n]),
+            mf[n * n..].join(", "),
+            hz[..nc].join(", "),
+            hz[nc..].join(", ")
         )
     });
     let heights = ctx.vector_body(&height_exprs, true);
@@ -336,8 +352,9 @@ pub fn module(eq: &Equations, rt: &TokenStream) -> TokenStream {
         pub fn forcing(p: &Params, x: &State) -> [f64; #n] #forcing
         /// M(q) and S u - c - g evaluated together.
         fn __dynamics(p: &Params, x: &State) -> ([[f64; #n]; #n], [f64; #n]) #dynamics
-        /// M(q), S u - c - g and the contact heights z [m] evaluated together.
-        fn __dynamics_heights(p: &Params, x: &State) -> ([[f64; #n]; #n], [f64; #n], [f64; #nc]) #dynamics_heights
+        /// M(q), S u - c - g, the contact heights z [m] and their rates dz/dt [m/s] evaluated together.
+        #[allow(clippy::type_complexity)]
+        fn __dynamics_heights(p: &Params, x: &State) -> ([[f64; #n]; #n], [f64; #n], [f64; #nc], [f64; #nc]) #dynamics_heights
         /// q'' from M q'' = f; NaN if M is singular.
         fn __solve(m: &[[f64; #n]; #n], f: &[f64; #n]) -> [f64; #n] { #solve }
         /// Accelerations q'' = M^-1 (S u - c - g); NaN if M is singular.
@@ -350,13 +367,14 @@ pub fn module(eq: &Equations, rt: &TokenStream) -> TokenStream {
             let a = accelerations(p, x);
             for i in 0..#n { dx[i] = x[i + #n]; dx[i + #n] = a[i]; }
         }
-        /// The stance flow and the contact heights z [m] in one evaluation sharing their sines
-        /// and cosines (what the simulator calls where it needs both).
-        pub fn flow_heights(p: &Params, x: &State, dx: &mut State, z: &mut [f64; #nc]) {
-            let (m, f, h) = __dynamics_heights(p, x);
+        /// The stance flow, the contact heights z [m] and their rates dz/dt [m/s] in one
+        /// evaluation sharing their sines and cosines (what the simulator calls at each step's end).
+        pub fn flow_heights(p: &Params, x: &State, dx: &mut State, z: &mut [f64; #nc], zdot: &mut [f64; #nc]) {
+            let (m, f, h, hd) = __dynamics_heights(p, x);
             let a = __solve(&m, &f);
             for i in 0..#n { dx[i] = x[i + #n]; dx[i + #n] = a[i]; }
             *z = h;
+            *zdot = hd;
         }
         /// Heights z of the contact points above the slope [m] (the `z` of `contact_positions`).
         pub fn contact_heights(p: &Params, x: &State) -> [f64; #nc] #heights

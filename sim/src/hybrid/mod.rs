@@ -233,7 +233,9 @@ impl Guards<State> for StanceGuards<'_> {
         self.fall_guards(y, out);
     }
     fn rhs_and_values(&self, _t: f64, y: &State, dy: &mut State, out: &mut [f64]) -> bool {
-        self.w.flow_heights(y, dy, &mut out[..self.contacts]);
+        let mut rates = [0.0; MAX_GUARDS];
+        let n = self.contacts;
+        self.w.flow_heights(y, dy, &mut out[..n], &mut rates[..n]);
         self.fall_guards(y, out);
         true
     }

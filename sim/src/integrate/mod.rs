@@ -54,6 +54,8 @@
 //! thread during whole solves with a counting global allocator and require
 //! zero.
 
+#[allow(dead_code)] // Wired into the event scan with the DOP853 stepper.
+mod crossing;
 pub mod dopri5;
 pub mod events;
 pub mod solve;

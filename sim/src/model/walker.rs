@@ -33,12 +33,29 @@ pub trait Walker: Send + Sync {
     fn boxed(&self) -> Box<dyn Walker>;
     /// d/dt [q; q'] into `dx`.
     fn flow(&self, x: &[f64], dx: &mut [f64]);
-    /// The flow into `dx` and the contact heights z [m] into `z` (`z.len()` = number of
-    /// contacts) in one evaluation; generated code shares their sines and cosines. The default
-    /// calls [`Walker::flow`] and [`Walker::contact_heights`].
-    fn flow_heights(&self, x: &[f64], dx: &mut [f64], z: &mut [f64]) {
+    /// The flow into `dx`, the contact heights z [m] into `z` and their rates dz/dt [m/s] into
+    /// `zdot` (`z.len() == zdot.len()` = number of contacts) in one evaluation; generated code
+    /// shares their sines and cosines. The default calls [`Walker::flow`] and
+    /// [`Walker::contact_heights`] and takes the rates by a central difference along q'.
+    fn flow_heights(&self, x: &[f64], dx: &mut [f64], z: &mut [f64], zdot: &mut [f64]) {
         self.flow(x, dx);
         self.contact_heights(x, z);
+        let n = self.dof();
+        let h = 1e-6;
+        let (mut xp, mut xm) = ([0.0; super::MAX_STATE], [0.0; super::MAX_STATE]);
+        let (mut zp, mut zm) = ([0.0; super::MAX_CONTACTS], [0.0; super::MAX_CONTACTS]);
+        let k = z.len().min(super::MAX_CONTACTS);
+        xp[..2 * n].copy_from_slice(&x[..2 * n]);
+        xm[..2 * n].copy_from_slice(&x[..2 * n]);
+        for i in 0..n {
+            xp[i] += h * x[n + i];
+            xm[i] -= h * x[n + i];
+        }
+        self.contact_heights(&xp[..2 * n], &mut zp[..k]);
+        self.contact_heights(&xm[..2 * n], &mut zm[..k]);
+        for (r, (p, m)) in zdot.iter_mut().zip(zp.iter().zip(&zm)) {
+            *r = (p - m) / (2.0 * h);
+        }
     }
     /// Heights z of the contact points above the slope [m]; `out.len()` = number of contacts
     /// (at most [`super::MAX_CONTACTS`]). The default takes them from

@@ -1,0 +1,162 @@
+//! Where inside one step a guard may cross: the cubic Hermite interpolant of each guard.
+//!
+//! At both ends of an accepted step the integrator has every guard's value g and time rate g'
+//! for free when the guards come with the flow ([`super::Guards::rhs_and_values`]): a walker's
+//! contact heights and their rates share the flow's sines and cosines. Between the ends, in the
+//! step fraction theta in [0, 1] with step h,
+//!
+//!   g(theta) ~ p(theta) = g0 H00 + h g0' H10 + g1 H01 + h g1' H11,
+//!
+//! the cubic with those end values and slopes. Its error is O(h^4 g''''), and the scan measures
+//! it once per step: one true sample of all guards at theta = 1/2 on the dense output gives
+//! e = |g(1/2) - p(1/2)| per guard. A falling guard can then only dip to zero inside the step near
+//! a local minimum of p whose value is within a margin of the order of e: those minima are the
+//! only places where the guards are sampled besides 1/2 and the step end. A guard far from zero
+//! costs nothing more; a crossing is then bracketed between true samples and refined on the dense
+//! output as before, so the located time does not depend on the interpolant.
+
+use super::events::Direction;
+
+/// p(theta) = ((a theta + b) theta + c) theta + d on theta in [0, 1].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct Cubic {
+    a: f64,
+    b: f64,
+    c: f64,
+    d: f64,
+}
+
+impl Cubic {
+    /// The Hermite cubic with p(0) = `g0`, p(1) = `g1`, p'(0) = `s0`, p'(1) = `s1` (slopes per
+    /// unit theta: h times the time rates).
+    pub(crate) fn hermite(g0: f64, g1: f64, s0: f64, s1: f64) -> Self {
+        Self {
+            a: 2.0 * (g0 - g1) + s0 + s1,
+            b: 3.0 * (g1 - g0) - 2.0 * s0 - s1,
+            c: s0,
+            d: g0,
+        }
+    }
+
+    /// p(theta).
+    pub(crate) fn at(&self, theta: f64) -> f64 {
+        ((self.a * theta + self.b) * theta + self.c) * theta + self.d
+    }
+
+    /// Zeros of p'(theta) = 3a theta^2 + 2b theta + c strictly inside (0, 1), in increasing order.
+    pub(crate) fn critical_points(&self) -> [Option<f64>; 2] {
+        let (qa, qb, qc) = (3.0 * self.a, 2.0 * self.b, self.c);
+        let inside = |t: f64| (t > 0.0 && t < 1.0).then_some(t);
+        let scale = qa.abs().max(qb.abs()).max(qc.abs());
+        if scale == 0.0 || !scale.is_finite() {
+            return [None, None];
+        }
+        if qa.abs() <= 1e-14 * scale {
+            // Linear derivative.
+            return if qb == 0.0 {
+                [None, None]
+            } else {
+                [inside(-qc / qb), None]
+            };
+        }
+        let disc = qb * qb - 4.0 * qa * qc;
+        if disc < 0.0 {
+            return [None, None];
+        }
+        // The root without cancellation, then the other from the product of the roots.
+        let q = -0.5 * (qb + qb.signum() * disc.sqrt());
+        let (r1, r2) = if q == 0.0 {
+            (0.0, 0.0)
+        } else {
+            (q / qa, qc / q)
+        };
+        let (lo, hi) = if r1 <= r2 { (r1, r2) } else { (r2, r1) };
+        match (inside(lo), inside(hi)) {
+            (None, x) => [x, None],
+            (x, y) => [x, y],
+        }
+    }
+
+    /// Interior points of (0, 1) where the guard may reach its triggering side although it is
+    /// not there at either end: the local minima of p at or below `margin` (falling guards), the
+    /// local maxima at or above `-margin` (rising guards), both for `Either`. At most two.
+    pub(crate) fn suspects(&self, dir: Direction, margin: f64) -> [Option<f64>; 2] {
+        let mut out = [None, None];
+        let mut k = 0;
+        for t in self.critical_points().into_iter().flatten() {
+            // Second derivative 6a t + 2b: > 0 at a minimum, < 0 at a maximum.
+            let curv = 6.0 * self.a * t + 2.0 * self.b;
+            let v = self.at(t);
+            let falls = matches!(dir, Direction::Falling | Direction::Either);
+            let rises = matches!(dir, Direction::Rising | Direction::Either);
+            if (falls && curv > 0.0 && v <= margin) || (rises && curv < 0.0 && v >= -margin) {
+                out[k] = Some(t);
+                k += 1;
+            }
+        }
+        out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn hermite_matches_end_values_and_slopes_and_reproduces_cubics() {
+        // g(theta) = 2 theta^3 - 3 theta^2 + 0.5 theta + 1: its Hermite cubic is itself.
+        let g = |t: f64| ((2.0 * t - 3.0) * t + 0.5) * t + 1.0;
+        let dg = |t: f64| (6.0 * t - 6.0) * t + 0.5;
+        let p = Cubic::hermite(g(0.0), g(1.0), dg(0.0), dg(1.0));
+        for t in [0.0, 0.1, 0.37, 0.5, 0.9, 1.0] {
+            assert!((p.at(t) - g(t)).abs() < 1e-14, "{t}");
+        }
+        // Its critical points: 6t^2 - 6t + 0.5 = 0.
+        let r = (36.0_f64 - 12.0).sqrt();
+        let want = [(6.0 - r) / 12.0, (6.0 + r) / 12.0];
+        let got = p.critical_points();
+        for (w, g) in want.iter().zip(got) {
+            assert!((g.unwrap() - w).abs() < 1e-14);
+        }
+    }
+
+    #[test]
+    fn a_dip_below_zero_inside_the_step_is_a_suspect_and_a_clear_one_is_not() {
+        // A guard positive at both ends that dips to about -0.05 near theta = 0.5.
+        let g = |t: f64| 0.2 - t * (1.0 - t);
+        let dg = |t: f64| 2.0 * t - 1.0;
+        let p = Cubic::hermite(g(0.0), g(1.0), dg(0.0), dg(1.0));
+        // The minimum of 0.2 - t(1 - t) is 0.2 - 0.25 = -0.05 at 0.5.
+        let s = p.suspects(Direction::Falling, 0.0);
+        assert!((s[0].unwrap() - 0.5).abs() < 1e-12, "{s:?}");
+        assert_eq!(s[1], None);
+        // Lifted by 0.1, the minimum is +0.05: a suspect only with a margin of at least 0.05.
+        let q = Cubic::hermite(g(0.0) + 0.1, g(1.0) + 0.1, dg(0.0), dg(1.0));
+        assert_eq!(q.suspects(Direction::Falling, 0.01), [None, None]);
+        assert!(q.suspects(Direction::Falling, 0.06)[0].is_some());
+        // A rising guard ignores minima; its maxima count.
+        assert_eq!(p.suspects(Direction::Rising, 0.0), [None, None]);
+        let r = Cubic::hermite(-g(0.0), -g(1.0), -dg(0.0), -dg(1.0));
+        assert!(r.suspects(Direction::Rising, 0.0)[0].is_some());
+        assert!(r.suspects(Direction::Either, 0.0)[0].is_some());
+    }
+
+    #[test]
+    fn monotone_and_degenerate_cubics_have_no_interior_suspects() {
+        assert_eq!(
+            Cubic::hermite(1.0, -1.0, -2.0, -2.0).suspects(Direction::Falling, 0.1),
+            [None, None]
+        );
+        assert_eq!(
+            Cubic::hermite(1.0, 1.0, 0.0, 0.0).critical_points(),
+            [None, None]
+        );
+        assert_eq!(
+            Cubic::hermite(f64::NAN, 1.0, 0.0, 0.0).critical_points(),
+            [None, None]
+        );
+        // A parabola (a = 0): one interior minimum.
+        let p = Cubic::hermite(1.0, 1.0, -1.0, 1.0);
+        assert_eq!(p.critical_points(), [Some(0.5), None]);
+    }
+}
