@@ -52,3 +52,21 @@ fn a_step_through_dyn_walker_allocates_nothing() {
     let v = std::hint::black_box(vec![1u8; 8]);
     assert!(alloc_count::on_this_thread() > after, "{}", v.len());
 }
+
+#[test]
+fn a_poincare_map_evaluation_allocates_nothing() {
+    // P^2 of crossed_frames and P of the compass gait (an ignored scuff restarts the integrator
+    // inside the step).
+    let cf: &dyn Walker = &walker_generated::crossed_frames::DEFAULT;
+    let cg: &dyn Walker = &walker_generated::compass_gait::DEFAULT;
+    let opts = Options::default();
+    let x_cf = state(cf.guess().expect("crossed_frames has a [cycle] guess"));
+    let x_cg = walker_sim::analysis::posture_start(cg, &opts).expect("a compass-gait start");
+    for (w, x, k) in [(cf, x_cf, 2), (cg, x_cg, 1)] {
+        let before = alloc_count::on_this_thread();
+        let out = walker_sim::analysis::poincare(w, &x, k, &opts);
+        let after = alloc_count::on_this_thread();
+        assert!(out.is_ok(), "{}: {out:?}", w.name());
+        assert_eq!(after - before, 0, "heap allocations during P^{k} of {}", w.name());
+    }
+}
