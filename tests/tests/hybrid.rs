@@ -360,3 +360,27 @@ fn compass_gait_cycle_matches_goswami_1996() {
     );
     assert!(c.stable, "multipliers {:?}", c.multipliers);
 }
+
+/// A step that starts with the stance rate negative (the walker already rolling back) is a fall at
+/// t = 0: the fall guard starts on its triggering side and would never arm, so the walker used to
+/// roll back through the slope unnoticed (theta1 to -10 rad).
+#[test]
+fn a_step_starting_with_a_negative_stance_rate_is_a_fall_at_once() {
+    let p = cf::Params::default();
+    let x = state(&[-0.3663, -1.2045, -2.2818, -3.0378]);
+    let sim = hybrid::simulate(&p, &x, 5, &Options::default(), false);
+    assert_eq!(sim.outcome, Outcome::FellBackward { step: 0, t: 0.0 });
+    assert!(sim.steps.is_empty());
+    // At zero rate, behind the slope normal (theta1 + phi < 0) gravity pulls the stance frame back:
+    // a fall at once; ahead of it (theta1 = 0, phi = 0.3 rad) gravity pulls it forward: no fall at
+    // t = 0.
+    let x = state(&[-0.3663, -1.2045, 0.0, 0.0]);
+    let out = hybrid::step(&p, &x, &Options::default());
+    assert_eq!(out, hybrid::StepOutcome::FellBackward { t: 0.0 });
+    let x = state(&[0.0, -0.5, 0.0, 0.0]);
+    let out = hybrid::step(&p, &x, &Options::default());
+    assert!(
+        !matches!(out, hybrid::StepOutcome::FellBackward { t, .. } if t == 0.0),
+        "{out:?}"
+    );
+}

@@ -67,6 +67,11 @@ fn a_poincare_map_evaluation_allocates_nothing() {
         let out = walker_sim::analysis::poincare(w, &x, k, &opts);
         let after = alloc_count::on_this_thread();
         assert!(out.is_ok(), "{}: {out:?}", w.name());
-        assert_eq!(after - before, 0, "heap allocations during P^{k} of {}", w.name());
+        assert_eq!(
+            after - before,
+            0,
+            "heap allocations during P^{k} of {}",
+            w.name()
+        );
     }
 }

@@ -107,6 +107,10 @@ fn to_outcome(w: &dyn Walker, o: &StepOutcome, step: usize) -> Outcome {
             t,
         },
         StepOutcome::ImpulsePulls { .. } => Outcome::ImpulsePulls { step },
+        StepOutcome::ImpactGainsEnergy { eps, .. } => Outcome::ImpactGainsEnergy { step, eps },
+        StepOutcome::RelabelMismatch { distance, .. } => {
+            Outcome::RelabelMismatch { step, distance }
+        }
         StepOutcome::StepLimit => Outcome::StepLimit { step },
         StepOutcome::IntegratorFailure { reason } => Outcome::IntegratorFailure {
             step,

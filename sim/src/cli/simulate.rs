@@ -196,6 +196,12 @@ fn outcome_json(o: &hybrid::Outcome) -> Value {
             json!({"kind": "contact_violation", "step": step, "contact": contact, "t": t})
         }
         ImpulsePulls { step } => json!({"kind": "impulse_pulls", "step": step}),
+        ImpactGainsEnergy { step, eps } => {
+            json!({"kind": o.kind(), "step": step, "eps": eps})
+        }
+        RelabelMismatch { step, distance } => {
+            json!({"kind": o.kind(), "step": step, "distance": distance})
+        }
         StepLimit { step } => json!({"kind": "step_limit", "step": step}),
         IntegratorFailure { step, reason } => {
             json!({"kind": "integrator_failure", "step": step, "reason": reason})

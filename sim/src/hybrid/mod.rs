@@ -7,13 +7,18 @@
 //!
 //! * the striking contact ([`Walker::strike`]) reaches the ground: heel strike. The symbolic
 //!   impact [`Walker::impact`] gives the post-impact state, and the ground impulse on the new
-//!   stance contact must push (z component > 0), otherwise [`Outcome::ImpulsePulls`];
+//!   stance contact must push (z component > 0), otherwise [`Outcome::ImpulsePulls`]. A plastic
+//!   impact cannot gain kinetic energy, and the relabelled configuration is the same physical
+//!   configuration seen from the new stance contact (the same contact points, shifted by the step):
+//!   a model whose impact map breaks either (a relabel that straightens a bent leg, say) ends the
+//!   step with [`Outcome::ImpactGainsEnergy`] or [`Outcome::RelabelMismatch`], never a number;
 //! * any other contact (except the stance contact, the one at the origin at the start of the step)
 //!   reaches the ground: [`Outcome::ContactViolation`], naming the contact. A contact that starts the
 //!   step on the ground (|z| < 1e-9) and moves into it is reported at t = 0 of the step, since the
 //!   integrator's no-re-arm rule would otherwise never arm its guard;
 //! * the stance rate (state component n, the first velocity) falls through 0: the walker stops
-//!   and rolls back, [`Outcome::FellBackward`];
+//!   and rolls back, [`Outcome::FellBackward`] (at t = 0 when the step starts with it negative,
+//!   or at zero and decreasing: the guard could never arm);
 //! * the stance coordinate (state component 0) rises through pi/2: the stance spoke lies on the
 //!   slope, [`Outcome::FellForward`];
 //! * no event within `max_step_time` seconds (or the integrator's trial-step budget):
@@ -85,6 +90,12 @@ pub enum Outcome {
     },
     /// The ground would have to pull on the new stance contact at the heel strike.
     ImpulsePulls { step: usize },
+    /// The impact map gave more kinetic energy than before the impact (eps = K+/K- > 1): not a
+    /// plastic impact, so the model's impact (its relabel, usually) is wrong.
+    ImpactGainsEnergy { step: usize, eps: f64 },
+    /// The relabelled configuration is not the pre-impact one seen from the new stance contact:
+    /// a contact point moved by `distance` [m] through the impact.
+    RelabelMismatch { step: usize, distance: f64 },
     /// No heel strike within `max_step_time` (or the integrator's step budget).
     StepLimit { step: usize },
     /// The integrator failed (non-finite values, step-size underflow, bad input).
@@ -95,6 +106,21 @@ impl Outcome {
     /// Whether the walker was still walking.
     pub fn is_walking(&self) -> bool {
         matches!(self, Outcome::Walking)
+    }
+
+    /// A stable machine-readable name of the variant (`"fell_backward"`, ...).
+    pub fn kind(&self) -> &'static str {
+        match self {
+            Outcome::Walking => "walking",
+            Outcome::FellBackward { .. } => "fell_backward",
+            Outcome::FellForward { .. } => "fell_forward",
+            Outcome::ContactViolation { .. } => "contact_violation",
+            Outcome::ImpulsePulls { .. } => "impulse_pulls",
+            Outcome::ImpactGainsEnergy { .. } => "impact_gains_energy",
+            Outcome::RelabelMismatch { .. } => "relabel_mismatch",
+            Outcome::StepLimit { .. } => "step_limit",
+            Outcome::IntegratorFailure { .. } => "integrator_failure",
+        }
     }
 }
 
@@ -115,6 +141,14 @@ impl std::fmt::Display for Outcome {
             Outcome::ImpulsePulls { step } => write!(
                 f,
                 "the ground would pull on the new stance contact at the heel strike of step {step}"
+            ),
+            Outcome::ImpactGainsEnergy { step, eps } => write!(
+                f,
+                "the impact of step {step} gains kinetic energy (K+/K- = {eps:.6} > 1): a plastic impact cannot; check the model's relabel and impact"
+            ),
+            Outcome::RelabelMismatch { step, distance } => write!(
+                f,
+                "the relabel at the impact of step {step} moves a contact point by {distance:.3e} m: the post-impact coordinates do not describe the pre-impact configuration; check the model's [impact] relabel"
             ),
             Outcome::StepLimit { step } => {
                 write!(f, "no heel strike within the time limit in step {step}")
@@ -186,6 +220,16 @@ pub enum StepOutcome {
         t: f64,
         pre: State,
     },
+    /// K+/K- = `eps` > 1 at the impact.
+    ImpactGainsEnergy {
+        t: f64,
+        eps: f64,
+    },
+    /// A contact point moved by `distance` [m] through the relabel.
+    RelabelMismatch {
+        t: f64,
+        distance: f64,
+    },
     StepLimit,
     IntegratorFailure {
         reason: &'static str,
@@ -246,6 +290,38 @@ impl Guards<State> for StanceGuards<'_> {
             Direction::Falling
         }
     }
+}
+
+/// Relative excess of K+ over K- beyond which an impact counts as gaining energy (rounding in the
+/// impact map and the energies is ~1e-15).
+const IMPACT_ENERGY_TOL: f64 = 1e-9;
+
+/// Largest displacement of a contact point through the relabel, relative to the size of the
+/// walker's contact layout (max(1 m, largest coordinate)), that counts as none.
+const RELABEL_TOL: f64 = 1e-9;
+
+/// How far the relabel moves the contact points [m]: the pre-impact points `pre` (from the old
+/// stance contact) shifted to the new stance contact, the striking one, against the points of the
+/// post-impact state, matched as sets (the relabel permutes the contacts' names): the largest
+/// distance from a point of either set to the nearest point of the other.
+fn relabel_mismatch(w: &dyn Walker, pre: &[[f64; 2]; MAX_GUARDS], post: &State) -> f64 {
+    let n = w.contact_names().len();
+    let mut after = [[0.0; 2]; MAX_GUARDS];
+    contact_points(w, post, &mut after);
+    let o = pre[w.strike()];
+    let before = |i: usize| [pre[i][0] - o[0], pre[i][1] - o[1]];
+    let nearest = |p: [f64; 2], set: &dyn Fn(usize) -> [f64; 2]| {
+        (0..n).fold(f64::INFINITY, |m, j| {
+            let q = set(j);
+            m.min((p[0] - q[0]).hypot(p[1] - q[1]))
+        })
+    };
+    let mut worst = 0.0_f64;
+    for i in 0..n {
+        worst = worst.max(nearest(after[i], &before));
+        worst = worst.max(nearest(before(i), &|j| after[j]));
+    }
+    worst
 }
 
 /// Index of the contact at the origin (the stance contact), if any.
@@ -334,6 +410,14 @@ fn step_counted(
         }
     }
 
+    // A stance rate that starts negative, or at zero and decreasing, is a fall at once: the
+    // fall guard starts on its triggering side and could never arm.
+    let mut dx0 = x0.zeros_like();
+    w.flow(x0, &mut dx0);
+    if x0[dof] < 0.0 || (x0[dof] == 0.0 && dx0[dof] <= 0.0) {
+        return StepOutcome::FellBackward { t: 0.0 };
+    }
+
     let mut integ = Integrator::<State>::new(opts.integrator());
     let ode = |_t: f64, y: &State, dy: &mut State| w.flow(y, dy);
     let (mut t0, mut y0) = (0.0, *x0);
@@ -390,6 +474,18 @@ fn step_counted(
                     return StepOutcome::IntegratorFailure {
                         reason: "the impact map gave a non-finite state",
                     };
+                }
+                let ([k_pre, _], [k_post, _]) = (w.energy(&y), w.energy(&post));
+                let eps = k_post / k_pre;
+                if eps > 1.0 + IMPACT_ENERGY_TOL {
+                    return StepOutcome::ImpactGainsEnergy { t, eps };
+                }
+                let distance = relabel_mismatch(w, &c, &post);
+                let scale = c[..n]
+                    .iter()
+                    .fold(1.0_f64, |m, p| m.max(p[0].abs()).max(p[1].abs()));
+                if distance > RELABEL_TOL * scale {
+                    return StepOutcome::RelabelMismatch { t, distance };
                 }
                 StepOutcome::Strike {
                     t,
@@ -501,6 +597,12 @@ pub fn simulate(
                 t,
             },
             StepOutcome::ImpulsePulls { .. } => Outcome::ImpulsePulls { step: k },
+            StepOutcome::ImpactGainsEnergy { eps, .. } => {
+                Outcome::ImpactGainsEnergy { step: k, eps }
+            }
+            StepOutcome::RelabelMismatch { distance, .. } => {
+                Outcome::RelabelMismatch { step: k, distance }
+            }
             StepOutcome::StepLimit => Outcome::StepLimit { step: k },
             StepOutcome::IntegratorFailure { reason } => Outcome::IntegratorFailure {
                 step: k,

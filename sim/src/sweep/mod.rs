@@ -18,7 +18,7 @@
 //! sweep keeps its work.
 
 use crate::analysis::{self, find_cycle, search_cycle, CycleError, CycleOptions, CycleResult};
-use crate::hybrid::{self, Outcome};
+use crate::hybrid;
 use crate::model::{State, Walker};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use nalgebra::DMatrix;
@@ -257,15 +257,7 @@ pub fn failure_of(e: &CycleError) -> (String, String) {
         CycleError::NotConverged { .. } => "not_converged",
         CycleError::NoWalkingStart { .. } => "no_walking_start",
         CycleError::NotFinite { .. } => "not_finite",
-        CycleError::Fell(o) => match o {
-            Outcome::Walking => "walking",
-            Outcome::FellBackward { .. } => "fell_backward",
-            Outcome::FellForward { .. } => "fell_forward",
-            Outcome::ContactViolation { .. } => "contact_violation",
-            Outcome::ImpulsePulls { .. } => "impulse_pulls",
-            Outcome::StepLimit { .. } => "step_limit",
-            Outcome::IntegratorFailure { .. } => "integrator_failure",
-        },
+        CycleError::Fell(o) => o.kind(),
     };
     (kind.to_string(), e.to_string())
 }

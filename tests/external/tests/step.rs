@@ -47,7 +47,14 @@ fn one_step_of_the_external_model_matches_the_closed_form() {
 #[test]
 fn the_walker_command_runs_the_external_registry() {
     let names: Vec<&str> = MODELS.iter().map(|w| w.name()).collect();
-    assert_eq!(names, ["compass_gait_numeric", "six_spoke_wheel"]);
+    assert_eq!(
+        names,
+        [
+            "compass_gait_numeric",
+            "kneed_walker_attempt",
+            "six_spoke_wheel"
+        ]
+    );
     let file = concat!(env!("CARGO_MANIFEST_DIR"), "/models/six_spoke_wheel.toml");
     let out = walker_sim::cli::run(
         MODELS,
