@@ -328,3 +328,46 @@ fn damaged_points_file_lines_are_skipped_and_reported() {
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// A compass-gait sweep whose grid lies wholly above the model's own slope and around the period
+/// doubling: the multi-start search finds no walking run there (hit-and-miss from 0.0745 on), so
+/// the first point is continued from the model's own values (gamma = 3 degrees, where it walks)
+/// and the rest from their neighbours; every point has a cycle, the same one a fine continuation
+/// from 3 degrees gives.
+#[test]
+fn a_compass_gait_sweep_beyond_the_search_s_reach_is_continued_from_the_model_values() {
+    use walker_sim::analysis::{self, CycleOptions};
+    use walker_sim::model::Walker;
+    let cg = walker_generated::compass_gait::DEFAULT;
+    let curve = Curve {
+        label: "compass".into(),
+        param: "gamma".into(),
+        grid: Grid::new(0.0750492, 0.0776672, 7).unwrap(),
+        settings: vec![],
+    };
+    let bar = sweep::progress_bar(7, true, "test");
+    let r = sweep::run_curve(&cg, &curve, &SweepOptions::default(), None, &bar).unwrap();
+    for p in &r.points {
+        assert!(p.found, "gamma = {}: {:?}", p.value, p.failure);
+    }
+    assert_eq!(
+        r.points[0].method.as_deref(),
+        Some("continuation from model values")
+    );
+    // The same cycle from a continuation in 64 even steps of gamma, done here.
+    let opts = CycleOptions::default();
+    let mut w = cg.boxed();
+    let mut c = analysis::cycle_at_model_values(&cg, &opts).unwrap();
+    let g0 = cg.get("gamma").unwrap();
+    for k in 1..=64 {
+        w.set("gamma", g0 + (0.0750492 - g0) * k as f64 / 64.0)
+            .unwrap();
+        c = analysis::find_cycle(&*w, &c.section, &opts).unwrap();
+    }
+    let got = r.points[0].section().unwrap();
+    let d = got
+        .iter()
+        .zip(c.section.iter())
+        .fold(0.0_f64, |m, (a, b)| m.max((a - b).abs()));
+    assert!(d < 1e-8, "{got:?} vs {:?}", c.section);
+}

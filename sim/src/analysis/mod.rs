@@ -7,6 +7,12 @@
 //! central differences. Multipliers are the eigenvalues of DP^k at the fixed point, all reported; the
 //! structural ones are ~0 and do not affect `stable = max |lambda| < 1`.
 
+mod continuation;
+
+pub use continuation::{
+    continue_cycle, cycle_at_model_values, cycle_by_continuation, ContinuationOptions,
+};
+
 use crate::hybrid::{self, Options, Outcome, StepOutcome};
 use crate::model::{State, Walker};
 use nalgebra::{DMatrix, DVector};
@@ -70,6 +76,9 @@ pub enum CycleError {
     /// The Poincare map or its Jacobian has a NaN or infinite entry (parameters far outside
     /// the model's scale, such as a length of 1e155 m): no linear algebra is attempted on it.
     NotFinite { iterations: usize },
+    /// Continuation from the model's own parameter values stopped at `fraction` of the way (0 to
+    /// 1) to the requested values.
+    Continuation { fraction: f64, reason: String },
 }
 
 impl std::fmt::Display for CycleError {
@@ -86,6 +95,11 @@ impl std::fmt::Display for CycleError {
             CycleError::NoWalkingStart { tried } => {
                 write!(f, "none of {tried} starting states gave a walking run")
             }
+            CycleError::Continuation { fraction, reason } => write!(
+                f,
+                "continuation from the model's own parameter values stopped {:.1}% of the way to the requested ones: {reason}",
+                100.0 * fraction
+            ),
             CycleError::NotFinite { iterations } => write!(
                 f,
                 "the Poincare map or its Jacobian is not finite (NaN or infinite) after {iterations} iterations: check the parameters' values"

@@ -257,6 +257,7 @@ pub fn failure_of(e: &CycleError) -> (String, String) {
         CycleError::NotConverged { .. } => "not_converged",
         CycleError::NoWalkingStart { .. } => "no_walking_start",
         CycleError::NotFinite { .. } => "not_finite",
+        CycleError::Continuation { .. } => "continuation_stalled",
         CycleError::Fell(o) => o.kind(),
     };
     (kind.to_string(), e.to_string())
@@ -503,6 +504,27 @@ fn solve_point(
         Ok(c) => return found_point(&*p, key, index, value, "posture search", &c, opts),
         Err(e) => {
             first_err.get_or_insert(e);
+        }
+    }
+    // Past a period doubling no run settles, but the unstable cycle is there: follow it from
+    // where the model walks (its own parameter values) to this point.
+    match crate::analysis::cycle_by_continuation(w, &*p, &opts.cycle) {
+        Ok(c) => {
+            return found_point(
+                &*p,
+                key,
+                index,
+                value,
+                "continuation from model values",
+                &c,
+                opts,
+            )
+        }
+        Err(e) => {
+            first_err = Some(match first_err {
+                Some(CycleError::NoWalkingStart { .. }) | None => e,
+                Some(f) => f,
+            });
         }
     }
     let e = first_err.unwrap_or(CycleError::NoWalkingStart { tried: 0 });
