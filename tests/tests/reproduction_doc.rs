@@ -1,0 +1,202 @@
+//! docs/reproduction.md is written from a run; this test recomputes its numbers and fails when
+//! one no longer matches (a changed model, engine or integrator), so the document cannot go
+//! stale silently. Each number is read from the document after a phrase that locates it, and
+//! compared to the precision it is printed with (half a unit of its last digit).
+//!
+//! The numbers that do not depend on a sweep grid are recomputed directly (cycles, multipliers,
+//! eps); the sweep figures' end points are recomputed as single cycles at those parameter values.
+
+use walker_generated::{compass_gait as cg, crossed_frames as cf};
+use walker_sim::analysis::{self, CycleOptions, CycleResult};
+use walker_sim::model::{State, Walker};
+
+const DOC: &str = include_str!("../../docs/reproduction.md");
+
+/// The number printed right after the first occurrence of `marker` (after `from`, if given), and
+/// half a unit of its last printed digit.
+fn number_after(marker: &str) -> (f64, f64) {
+    let at = DOC
+        .find(marker)
+        .unwrap_or_else(|| panic!("docs/reproduction.md no longer contains {marker:?}"));
+    let rest = DOC[at + marker.len()..].trim_start();
+    let end = rest
+        .find(|c: char| !(c.is_ascii_digit() || c == '.' || c == '-'))
+        .unwrap_or(rest.len());
+    let text = rest[..end].trim_end_matches('.');
+    let v: f64 = text
+        .parse()
+        .unwrap_or_else(|_| panic!("after {marker:?}: {text:?} is not a number"));
+    let decimals = text.split('.').nth(1).map_or(0, str::len);
+    (v, 0.5 * 10f64.powi(-(decimals as i32)))
+}
+
+fn check(what: &str, marker: &str, computed: f64) {
+    let (doc, half_unit) = number_after(marker);
+    // Half a unit of the last digit, plus rounding slack for a value printed from a run whose
+    // last digits moved by integration error (1e-9).
+    assert!(
+        (computed - doc).abs() <= half_unit + 1e-9,
+        "{what}: docs/reproduction.md says {doc} (after {marker:?}), a fresh run gives {computed}"
+    );
+}
+
+fn cycle(w: &dyn Walker, guess: &State) -> CycleResult {
+    analysis::search_cycle(w, guess, &CycleOptions::default()).expect("a cycle")
+}
+
+fn crossed_frames(settings: &[(&str, f64)]) -> (cf::Params, CycleResult) {
+    let mut p = cf::Params::default();
+    for (n, v) in settings {
+        p.set(n, *v).unwrap();
+    }
+    let g = State::from_slice(cf::DEFAULT.guess().unwrap()).unwrap();
+    let c = cycle(&p, &g);
+    (p, c)
+}
+
+fn sorted_real_multipliers(c: &CycleResult) -> Vec<f64> {
+    c.multipliers.iter().map(|m| m.0).collect()
+}
+
+#[test]
+fn fig7_cycle_and_its_multipliers_are_those_of_the_document() {
+    let (_, c) = crossed_frames(&[]);
+    check(
+        "Fig. 7 alpha",
+        "period-1 cycle exists (alpha ",
+        c.descriptors[0],
+    );
+    check("Fig. 7 step period", "alpha 0.36632, T ", c.step_period);
+    check("Fig. 7 speed", "T 0.29241 s, v ", c.speed);
+    let m = sorted_real_multipliers(&c);
+    check("Fig. 7 leading multiplier", "but multipliers ", m[0]);
+    check("Fig. 7 second multiplier", "multipliers -1.684, ", m[1]);
+    check(
+        "Fig. 7 third multiplier",
+        "multipliers -1.684, 0.609, ",
+        m[2],
+    );
+    check(
+        "Fig. 7 start theta1",
+        "Start: the period-1 fixed point (theta1 ",
+        c.section[0],
+    );
+    check(
+        "Fig. 7 start theta2",
+        "(theta1 -0.36632, theta2 ",
+        c.section[1],
+    );
+    check(
+        "Fig. 7 start theta1_dot",
+        "theta2 -1.20447, theta1_dot ",
+        c.section[2],
+    );
+    check(
+        "Fig. 7 start theta2_dot",
+        "theta1_dot 2.28178,\ntheta2_dot ",
+        c.section[3],
+    );
+}
+
+#[test]
+fn the_flip_multiplier_table_against_eta_is_that_of_the_document() {
+    let row = DOC
+        .lines()
+        .find(|l| l.starts_with("| flip multiplier |"))
+        .expect("the eta table");
+    let etas = [0.05, 0.2, 0.5, 1.0, 2.0, 5.0, 10.0];
+    let cells: Vec<&str> = row
+        .split('|')
+        .map(str::trim)
+        .filter(|c| !c.is_empty())
+        .skip(1)
+        .collect();
+    assert_eq!(cells.len(), etas.len(), "{row}");
+    for (eta, cell) in etas.iter().zip(cells) {
+        let (_, c) = crossed_frames(&[("eta", *eta)]);
+        let doc: f64 = cell.parse().unwrap();
+        let got = sorted_real_multipliers(&c)[0];
+        assert!(
+            (got - doc).abs() <= 5e-4 + 1e-9,
+            "eta {eta}: document {doc}, fresh run {got}"
+        );
+    }
+}
+
+#[test]
+fn fig9_eps_at_the_cycle_alpha_is_that_of_the_document() {
+    let (_, c) = crossed_frames(&[]);
+    check(
+        "Fig. 9 alpha",
+        "at alpha 0.366324 (the default cycle's): eps = ",
+        {
+            let mut p = cf::Params::default();
+            p.set("r", 0.0).unwrap();
+            p.energy_loss(&c.descriptors, 0.5).unwrap()
+        },
+    );
+    check("Fig. 9's alpha", "eps from the generated `energy_loss` (eq. 20, derived from the model, not typed in) at\nalpha = ", c.descriptors[0]);
+}
+
+#[test]
+fn fig10_and_fig11_end_points_are_those_of_the_document() {
+    let at = |r: f64, eta: f64, phi: f64| crossed_frames(&[("eta", eta), ("phi", phi), ("r", r)]).1;
+    check(
+        "Fig. 10 eta 0.1 period at r 0.05",
+        "**falls** with r overall: eta 0.1 ",
+        at(0.05, 0.1, 0.3).step_period,
+    );
+    check(
+        "Fig. 10 eta 0.1 period at r 1.0",
+        "eta 0.1 0.3336 s (r 0.05) -> ",
+        at(1.0, 0.1, 0.3).step_period,
+    );
+    check(
+        "Fig. 10 eta 0.1 speed at r 0.05",
+        "**increases** monotonically: eta 0.1 ",
+        at(0.05, 0.1, 0.3).speed,
+    );
+    check(
+        "Fig. 10 eta 0.1 speed at r 1.0",
+        "eta 0.1 2.289 -> ",
+        at(1.0, 0.1, 0.3).speed,
+    );
+    check(
+        "Fig. 10 eta 0.1 alpha at r 0.05",
+        "falls then rises: eta 0.1 ",
+        at(0.05, 0.1, 0.3).descriptors[0],
+    );
+    check(
+        "Fig. 11 eta 0.2 period at phi 0.05",
+        "monotonically decreasing for all eta: eta 0.2 ",
+        at(0.3, 0.2, 0.05).step_period,
+    );
+    check(
+        "Fig. 11 eta 0.2 period at phi 0.5",
+        "eta 0.2 1.0402 s (phi 0.05) -> ",
+        at(0.3, 0.2, 0.5).step_period,
+    );
+    check(
+        "Fig. 11 eta 0.2 speed at phi 0.5",
+        "eta 0.2 0.639 -> ",
+        at(0.3, 0.2, 0.5).speed,
+    );
+}
+
+#[test]
+fn the_compass_gait_numbers_are_those_of_the_document() {
+    let p = cg::Params::default();
+    let opts = CycleOptions::default();
+    let start = analysis::posture_start(&p, &opts.sim).expect("a walking start");
+    let c = analysis::find_cycle(&p, &start, &opts).expect("a cycle");
+    check(
+        "compass gait step period",
+        "At 3 degrees (Goswami, Thuilot & Espiau\n1996, read off their figures): step period ",
+        c.step_period,
+    );
+    check(
+        "compass gait alpha",
+        "s against about 0.735 s, alpha ",
+        c.descriptors[0],
+    );
+}
