@@ -8,9 +8,11 @@
 //! f(t + h, y_new) is the first stage of the next step, so an accepted step
 //! costs six right-hand-side evaluations.
 
-use super::events::{Guards, MAX_GUARDS};
+use super::events::{DenseOutput, Guards, MAX_GUARDS};
 use super::solve::Tolerances;
 use super::state::{all_finite, Ode, OdeState};
+use super::stepper::Stepper;
+use super::stepsize::{initial_step, ControlParams};
 
 /// Nodes c_2..c_7 (c_1 = 0).
 const C: [f64; 7] = [0.0, 1.0 / 5.0, 3.0 / 10.0, 4.0 / 5.0, 8.0 / 9.0, 1.0, 1.0];
@@ -71,14 +73,18 @@ const D: [f64; 7] = [
     69997945.0 / 29380423.0,
 ];
 
-/// Step-size controller constants (Hairer's DOPRI5 defaults).
-const SAFETY: f64 = 0.9;
-/// Smallest factor h_new / h.
-const FAC_MIN: f64 = 0.2;
-/// Largest factor h_new / h.
-const FAC_MAX: f64 = 10.0;
 /// Lund stabilisation exponent (PI control); Hairer's default 0.04.
 const BETA: f64 = 0.04;
+
+/// Hairer's DOPRI5 defaults: exponent 1/5 - 0.75β, β = 0.04, safety 0.9, h_new / h in
+/// [0.2, 10].
+pub(crate) const CONTROL: ControlParams = ControlParams {
+    expo: 0.2 - BETA * 0.75,
+    beta: BETA,
+    safety: 0.9,
+    fac_min: 0.2,
+    fac_max: 10.0,
+};
 
 /// Stage buffers and dense-output coefficients of one DOPRI5 step.
 ///
@@ -270,48 +276,77 @@ impl<S: OdeState> Dopri5<S> {
         h_max: f64,
         tol: &Tolerances,
     ) -> f64 {
-        let n = y.as_ref().len() as f64;
-        let sk = |i: usize| tol.atol + tol.rtol * y.as_ref()[i].abs();
-        let (mut dnf, mut dny) = (0.0, 0.0);
-        for (i, (&f, &yi)) in self.k[0].as_ref().iter().zip(y.as_ref()).enumerate() {
-            dnf += (f / sk(i)).powi(2);
-            dny += (yi / sk(i)).powi(2);
-        }
-        dnf /= n;
-        dny /= n;
-        let mut h = if dnf <= 1e-10 || dny <= 1e-10 {
-            1e-6
-        } else {
-            0.01 * (dny / dnf).sqrt()
-        };
-        h = h.min(h_max);
-        // Explicit Euler step to estimate the second derivative.
-        combine(
-            &mut self.y_stage,
+        let (k0, rest) = self.k.split_at_mut(1);
+        initial_step(
+            ode,
+            t,
             y,
-            h,
-            &self.k,
-            &[1.0, 0.0, 0.0, 0.0, 0.0, 0.0],
-        );
-        ode.rhs(t + h, &self.y_stage, &mut self.k[1]);
-        let mut der2 = 0.0;
-        for i in 0..y.as_ref().len() {
-            let d = (self.k[1].as_ref()[i] - self.k[0].as_ref()[i]) / sk(i);
-            der2 += d * d;
-        }
-        let der2 = (der2 / n).sqrt() / h;
-        let der12 = der2.max(dnf.sqrt());
-        let h1 = if der12 <= 1e-15 {
-            (h * 1e-3).max(1e-6)
-        } else {
-            (0.01 / der12).powf(1.0 / 5.0)
-        };
-        let h_est = (100.0 * h).min(h1).min(h_max);
-        if h_est.is_finite() && h_est > 0.0 {
-            h_est
-        } else {
-            h
-        }
+            &k0[0],
+            5,
+            h_max,
+            tol,
+            &mut self.y_stage,
+            &mut rest[0],
+        )
+    }
+}
+
+impl<S: OdeState> DenseOutput<S> for Dopri5<S> {
+    fn state_at(&self, theta: f64) -> S {
+        Dopri5::state_at(self, theta)
+    }
+
+    fn guards_new(&self) -> Option<&[f64; MAX_GUARDS]> {
+        Dopri5::guards_new(self)
+    }
+}
+
+/// FSAL: the trial step's last stage is f(t + h, y_new), so accepting costs nothing more and
+/// the dense output needs no extra stage.
+impl<S: OdeState> Stepper<S> for Dopri5<S> {
+    const TRIAL_EVALS: usize = 6;
+    const END_EVALS: usize = 0;
+    const DENSE_EVALS: usize = 0;
+    const CONTROL: ControlParams = CONTROL;
+
+    fn start(&mut self, ode: &impl Ode<S>, t: f64, y: &S) {
+        self.init(ode, t, y);
+    }
+    fn first_derivative(&self) -> &S {
+        self.k1()
+    }
+    fn initial_h(&mut self, ode: &impl Ode<S>, t: f64, y: &S, h_max: f64, tol: &Tolerances) -> f64 {
+        self.initial_step(ode, t, y, h_max, tol)
+    }
+    fn try_step<G: Guards<S> + ?Sized>(
+        &mut self,
+        ode: &impl Ode<S>,
+        guards: &G,
+        t: f64,
+        y: &S,
+        h: f64,
+        tol: &Tolerances,
+    ) -> Option<f64> {
+        self.attempt(ode, guards, t, y, h, tol)
+    }
+    fn end_derivative<G: Guards<S> + ?Sized>(
+        &mut self,
+        _ode: &impl Ode<S>,
+        _guards: &G,
+        _t: f64,
+        _h: f64,
+    ) -> bool {
+        true
+    }
+    fn build_dense(&mut self, _ode: &impl Ode<S>, _t: f64, y: &S, h: f64) -> bool {
+        self.prepare_dense(y, h);
+        true
+    }
+    fn advance(&mut self) {
+        self.accept();
+    }
+    fn end_state(&self) -> &S {
+        self.y_new()
     }
 }
 
@@ -326,39 +361,5 @@ fn combine<S: OdeState>(out: &mut S, y: &S, h: f64, k: &[S; 7], w: &[f64; 6]) {
             }
         }
         *o = y[i] + h * acc;
-    }
-}
-
-/// Hairer's step-size controller with Lund stabilisation:
-/// h_new = h / clamp((err^(1/5 - 0.75β) / err_old^β) / safety, 1/10, 1/0.2).
-#[derive(Clone, Copy, Debug)]
-pub(crate) struct Controller {
-    /// Error norm of the last accepted step (at least 1e-4).
-    facold: f64,
-}
-
-impl Controller {
-    pub(crate) fn new() -> Self {
-        Self { facold: 1e-4 }
-    }
-
-    /// New step size after accepting a step of size `h` with error `err <= 1`.
-    /// Right after a rejection the step is not allowed to grow.
-    pub(crate) fn after_accept(&mut self, err: f64, h: f64, last_rejected: bool) -> f64 {
-        let fac11 = err.powf(0.2 - BETA * 0.75);
-        let fac = (fac11 / self.facold.powf(BETA) / SAFETY).clamp(1.0 / FAC_MAX, 1.0 / FAC_MIN);
-        self.facold = err.max(1e-4);
-        let h_new = h / fac;
-        if last_rejected {
-            h_new.min(h)
-        } else {
-            h_new
-        }
-    }
-
-    /// New step size after rejecting a step of size `h` with error `err > 1`.
-    pub(crate) fn after_reject(&self, err: f64, h: f64) -> f64 {
-        let fac11 = err.powf(0.2 - BETA * 0.75);
-        h / (fac11 / SAFETY).min(1.0 / FAC_MIN)
     }
 }

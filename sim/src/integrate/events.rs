@@ -8,7 +8,6 @@
 //! with the Illinois variant of regula falsi on the same continuous
 //! extension; the step is never re-integrated.
 
-use super::dopri5::Dopri5;
 use super::state::{max_abs, OdeState};
 
 /// Most guards a `Guards` implementation may declare (the size of `Arming`).
@@ -174,6 +173,16 @@ impl Arming {
     }
 }
 
+/// The continuous extension of an accepted step, as the event scan sees it (DOPRI5's order-4
+/// or DOP853's order-7 dense output).
+pub trait DenseOutput<S> {
+    /// State at fraction `theta` in [0, 1] of the step: the step's y_new itself at θ = 1.
+    fn state_at(&self, theta: f64) -> S;
+    /// Guard values at y_new, when they were computed together with f(t + h, y_new)
+    /// ([`Guards::rhs_and_values`]); the scan then takes them as the step end's sample.
+    fn guards_new(&self) -> Option<&[f64; MAX_GUARDS]>;
+}
+
 /// Time span of an accepted step.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct StepSpan {
@@ -210,7 +219,7 @@ pub(crate) enum Scan {
 /// crosses, every crossing guard is refined and the earliest root wins
 /// (roots within `tol_t` of each other: the lowest index).
 pub(crate) fn scan_step<S: OdeState, G: Guards<S> + ?Sized>(
-    stepper: &Dopri5<S>,
+    stepper: &impl DenseOutput<S>,
     guards: &G,
     span: StepSpan,
     samples: usize,

@@ -54,15 +54,20 @@
 //! thread during whole solves with a counting global allocator and require
 //! zero.
 
+pub mod dop853;
+mod dop853_tableau;
 pub mod dopri5;
 pub mod events;
 pub mod solve;
 pub mod state;
+mod stepper;
+mod stepsize;
 
 #[cfg(test)]
 mod tests;
 
+pub use dop853::Dop853;
 pub use dopri5::Dopri5;
-pub use events::{Arming, Direction, Guards, NoGuards, DEFAULT_CLEARANCE, MAX_GUARDS};
-pub use solve::{Integrator, Options, Stats, Stop, Tolerances};
+pub use events::{Arming, DenseOutput, Direction, Guards, NoGuards, DEFAULT_CLEARANCE, MAX_GUARDS};
+pub use solve::{Integrator, Method, Options, Stats, Stop, Tolerances, AUTO_DOP853_BELOW};
 pub use state::{Ode, OdeState};

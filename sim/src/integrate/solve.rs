@@ -1,9 +1,12 @@
-//! Options, results and the driver loop: adaptive DOPRI5 steps until
-//! `t_end` or the first event.
+//! Options, results and the driver loop: adaptive DOPRI5 or DOP853 steps until
+//! `t_end` or the first event, the method chosen by tolerance unless given.
 
-use super::dopri5::{Controller, Dopri5};
+use super::dop853::Dop853;
+use super::dopri5::Dopri5;
 use super::events::{scan_step, Arming, Guards, Scan, StepSpan, MAX_GUARDS};
 use super::state::{all_finite, Ode, OdeState};
+use super::stepper::Stepper;
+use super::stepsize::Controller;
 
 /// Mixed error tolerance per component: atol + rtol * |y_i|.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -19,6 +22,40 @@ impl Default for Tolerances {
         Self {
             rtol: 1e-10,
             atol: 1e-12,
+        }
+    }
+}
+
+/// Which Runge–Kutta pair steps the solution.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Method {
+    /// DOP853 when `rtol < AUTO_DOP853_BELOW`, DOPRI5 otherwise.
+    #[default]
+    Auto,
+    /// Dormand–Prince 5(4) with Shampine's order-4 dense output (FSAL, 6 evaluations a step).
+    Dopri5,
+    /// Dormand–Prince 8(5,3) with Hairer's order-7 dense output (12 evaluations an accepted
+    /// step, 11 a rejected one, 3 more for the dense output when there are guards).
+    Dop853,
+}
+
+/// `Method::Auto` takes DOP853 below this relative tolerance.
+///
+/// Measured on the harmonic oscillator over one period (atol = rtol / 100, no guards; the test
+/// `auto_threshold_counts` prints the table): DOP853 needs fewer right-hand-side evaluations
+/// than DOPRI5 from rtol ~1e-6 down, and by a wide margin from 1e-8 (see docs there); with
+/// guards each accepted DOP853 step costs 3 more evaluations for its dense output, which moves
+/// the break-even towards tighter tolerances, hence the threshold one decade below the
+/// unguarded break-even.
+pub const AUTO_DOP853_BELOW: f64 = 1e-7;
+
+impl Method {
+    /// The method used for tolerances `tol`: `Auto` resolved, the others as they are.
+    pub fn pick(self, tol: &Tolerances) -> Method {
+        match self {
+            Method::Auto if tol.rtol < AUTO_DOP853_BELOW => Method::Dop853,
+            Method::Auto => Method::Dopri5,
+            m => m,
         }
     }
 }
@@ -44,6 +81,8 @@ pub struct Options {
     /// Guard sub-samples on the dense output per accepted step (>= 1; the
     /// step end is always one of them).
     pub samples_per_step: usize,
+    /// Runge–Kutta pair (default: chosen by `tol.rtol`, see [`Method::Auto`]).
+    pub method: Method,
 }
 
 impl Default for Options {
@@ -55,6 +94,7 @@ impl Default for Options {
             max_steps: 100_000,
             event_tol: 1e-13,
             samples_per_step: 4,
+            method: Method::Auto,
         }
     }
 }
@@ -115,13 +155,37 @@ pub struct Stats {
     pub rhs_evals: usize,
 }
 
-/// Explicit Dormand–Prince 5(4) integrator with dense output and event
-/// location. Owns fixed-size stage buffers; it is `Copy` for array states,
+/// The stepper of the method in use, held inline (no heap): the integrator stays `Copy` for
+/// array states.
+#[derive(Clone, Copy, Debug)]
+enum Steppers<S> {
+    Dopri5(Dopri5<S>),
+    Dop853(Dop853<S>),
+}
+
+impl<S: OdeState> Steppers<S> {
+    fn for_method(method: Method) -> Self {
+        match method {
+            Method::Dop853 => Steppers::Dop853(Dop853::new()),
+            _ => Steppers::Dopri5(Dopri5::new()),
+        }
+    }
+
+    fn method(&self) -> Method {
+        match self {
+            Steppers::Dopri5(_) => Method::Dopri5,
+            Steppers::Dop853(_) => Method::Dop853,
+        }
+    }
+}
+
+/// Explicit Dormand–Prince integrator (5(4) or 8(5,3), see [`Method`]) with dense output and
+/// event location. Owns fixed-size stage buffers; it is `Copy` for array states,
 /// which shows structurally that it holds no heap data.
 #[derive(Clone, Copy, Debug)]
 pub struct Integrator<S> {
     options: Options,
-    stepper: Dopri5<S>,
+    stepper: Steppers<S>,
     stats: Stats,
 }
 
@@ -130,7 +194,7 @@ impl<S: OdeState> Integrator<S> {
     pub fn new(options: Options) -> Self {
         Self {
             options,
-            stepper: Dopri5::new(),
+            stepper: Steppers::for_method(options.method.pick(&options.tol)),
             stats: Stats::default(),
         }
     }
@@ -148,6 +212,11 @@ impl<S: OdeState> Integrator<S> {
     /// Accepted steps, rejected steps, rhs evaluations of the last solve.
     pub fn stats(&self) -> Stats {
         self.stats
+    }
+
+    /// The method the current options select ([`Method::Auto`] resolved).
+    pub fn method(&self) -> Method {
+        self.options.method.pick(&self.options.tol)
     }
 
     /// The rule used after a reset: see `Arming::after_reset`.
@@ -177,110 +246,19 @@ impl<S: OdeState> Integrator<S> {
         if let Err(reason) = self.validate(guards.count(), t0, &y0, t_end) {
             return Stop::InvalidInput { reason };
         }
-        if !all_finite(&y0) {
-            return Stop::NonFinite { t: t0 };
+        let method = self.method();
+        if self.stepper.method() != method {
+            self.stepper = Steppers::for_method(method);
         }
         let opts = self.options;
-        let m = guards.count();
-        let (mut t, mut y) = (t0, y0);
-        observer(t, &y);
-        if t_end == t0 {
-            return Stop::End { t, y };
-        }
-
-        self.stepper.init(ode, t, &y);
-        self.stats.rhs_evals += 1;
-        if !all_finite(self.stepper.k1()) {
-            return Stop::NonFinite { t };
-        }
-
-        let mut arming = armed;
-        let mut prev = [0.0; MAX_GUARDS];
-        guards.values(t, &y, &mut prev[..m]);
-        for (i, &g) in prev.iter().enumerate().take(m) {
-            if !g.is_finite() {
-                return Stop::NonFinite { t };
-            }
-            if !arming.is_armed(i) && guards.direction(i).cleared(g, arming.threshold()) {
-                arming.set(i, true);
-            }
-        }
-
-        let mut h = match opts.h_init {
-            Some(h) => h,
-            None => {
-                self.stats.rhs_evals += 1;
-                self.stepper.initial_step(ode, t, &y, opts.h_max, &opts.tol)
-            }
-        }
-        .min(opts.h_max);
-
-        let mut control = Controller::new();
-        let mut last_rejected = false;
-        let mut trials = 0usize;
-        loop {
-            if trials >= opts.max_steps {
-                return Stop::StepLimit { t, y };
-            }
-            if !(0.1 * h > t.abs() * f64::EPSILON && h >= f64::MIN_POSITIVE) {
-                return Stop::StepSizeUnderflow { t, y };
-            }
-            let last = t + 1.01 * h >= t_end && t_end - t <= opts.h_max;
-            if last {
-                h = t_end - t;
-            }
-            trials += 1;
-            let err = self.stepper.attempt(ode, guards, t, &y, h, &opts.tol);
-            self.stats.rhs_evals += 6;
-            let Some(err) = err else {
-                return Stop::NonFinite { t };
-            };
-            if err > 1.0 {
-                self.stats.rejected += 1;
-                h = control.after_reject(err, h);
-                last_rejected = true;
-                continue;
-            }
-
-            self.stats.accepted += 1;
-            let t_new = if last { t_end } else { t + h };
-            if m > 0 {
-                self.stepper.prepare_dense(&y, h);
-                let span = StepSpan { t, h, t_new };
-                let tol_t = opts.event_tol * t_new.abs().max(h.abs());
-                let scan = scan_step(
-                    &self.stepper,
-                    guards,
-                    span,
-                    opts.samples_per_step,
-                    &mut prev,
-                    &mut arming,
-                    tol_t,
-                );
-                match scan {
-                    Scan::Quiet => {}
-                    Scan::NonFinite { .. } => return Stop::NonFinite { t },
-                    Scan::Event { guard, theta } => {
-                        let te = span.time(theta);
-                        let ye = self.stepper.state_at(theta);
-                        observer(te, &ye);
-                        return Stop::Event {
-                            guard,
-                            t: te,
-                            y: ye,
-                        };
-                    }
-                }
-            }
-            self.stepper.accept();
-            y = *self.stepper.y_new();
-            t = t_new;
-            observer(t, &y);
-            if last {
-                return Stop::End { t, y };
-            }
-            h = control.after_accept(err, h, last_rejected).min(opts.h_max);
-            last_rejected = false;
+        let stats = &mut self.stats;
+        match &mut self.stepper {
+            Steppers::Dopri5(st) => drive(
+                st, stats, &opts, ode, guards, t0, y0, t_end, armed, observer,
+            ),
+            Steppers::Dop853(st) => drive(
+                st, stats, &opts, ode, guards, t0, y0, t_end, armed, observer,
+            ),
         }
     }
 
@@ -315,5 +293,135 @@ impl<S: OdeState> Integrator<S> {
             return Err("need a finite event_tol >= 0");
         }
         Ok(())
+    }
+}
+
+/// The driver loop for one stepper: adaptive steps from (t0, y0) until t_end, the first event or
+/// a failure, counting in `stats` the rhs evaluations that happened.
+#[allow(clippy::too_many_arguments)]
+fn drive<S: OdeState, St: Stepper<S>>(
+    stepper: &mut St,
+    stats: &mut Stats,
+    opts: &Options,
+    ode: &impl Ode<S>,
+    guards: &impl Guards<S>,
+    t0: f64,
+    y0: S,
+    t_end: f64,
+    armed: Arming,
+    observer: &mut impl FnMut(f64, &S),
+) -> Stop<S> {
+    if !all_finite(&y0) {
+        return Stop::NonFinite { t: t0 };
+    }
+    let m = guards.count();
+    let (mut t, mut y) = (t0, y0);
+    observer(t, &y);
+    if t_end == t0 {
+        return Stop::End { t, y };
+    }
+
+    stepper.start(ode, t, &y);
+    stats.rhs_evals += 1;
+    if !all_finite(stepper.first_derivative()) {
+        return Stop::NonFinite { t };
+    }
+
+    let mut arming = armed;
+    let mut prev = [0.0; MAX_GUARDS];
+    guards.values(t, &y, &mut prev[..m]);
+    for (i, &g) in prev.iter().enumerate().take(m) {
+        if !g.is_finite() {
+            return Stop::NonFinite { t };
+        }
+        if !arming.is_armed(i) && guards.direction(i).cleared(g, arming.threshold()) {
+            arming.set(i, true);
+        }
+    }
+
+    let mut h = match opts.h_init {
+        Some(h) => h,
+        None => {
+            stats.rhs_evals += 1;
+            stepper.initial_h(ode, t, &y, opts.h_max, &opts.tol)
+        }
+    }
+    .min(opts.h_max);
+
+    let mut control = Controller::new(St::CONTROL);
+    let mut last_rejected = false;
+    let mut trials = 0usize;
+    loop {
+        if trials >= opts.max_steps {
+            return Stop::StepLimit { t, y };
+        }
+        if !(0.1 * h > t.abs() * f64::EPSILON && h >= f64::MIN_POSITIVE) {
+            return Stop::StepSizeUnderflow { t, y };
+        }
+        let last = t + 1.01 * h >= t_end && t_end - t <= opts.h_max;
+        if last {
+            h = t_end - t;
+        }
+        trials += 1;
+        let err = stepper.try_step(ode, guards, t, &y, h, &opts.tol);
+        stats.rhs_evals += St::TRIAL_EVALS;
+        let Some(err) = err else {
+            return Stop::NonFinite { t };
+        };
+        if err > 1.0 {
+            stats.rejected += 1;
+            h = control.after_reject(err, h);
+            last_rejected = true;
+            continue;
+        }
+
+        stats.accepted += 1;
+        let end_finite = stepper.end_derivative(ode, guards, t, h);
+        stats.rhs_evals += St::END_EVALS;
+        if !end_finite {
+            return Stop::NonFinite { t };
+        }
+        let t_new = if last { t_end } else { t + h };
+        if m > 0 {
+            let dense_finite = stepper.build_dense(ode, t, &y, h);
+            stats.rhs_evals += St::DENSE_EVALS;
+            if !dense_finite {
+                return Stop::NonFinite { t };
+            }
+            let span = StepSpan { t, h, t_new };
+            let tol_t = opts.event_tol * t_new.abs().max(h.abs());
+            let scan = scan_step(
+                stepper,
+                guards,
+                span,
+                opts.samples_per_step,
+                &mut prev,
+                &mut arming,
+                tol_t,
+            );
+            match scan {
+                Scan::Quiet => {}
+                Scan::NonFinite { .. } => return Stop::NonFinite { t },
+                Scan::Event { guard, theta } => {
+                    let te = span.time(theta);
+                    let ye = stepper.state_at(theta);
+                    observer(te, &ye);
+                    return Stop::Event {
+                        guard,
+                        t: te,
+                        y: ye,
+                    };
+                }
+            }
+        }
+        stepper.advance();
+        y = *stepper.end_state();
+        t = t_new;
+        observer(t, &y);
+        if last {
+            return Stop::End { t, y };
+        }
+        h = control.after_accept(err, h, last_rejected).min(opts.h_max);
+        last_rejected = false;
     }
 }

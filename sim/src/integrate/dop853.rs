@@ -1,0 +1,313 @@
+//! DOP853: Dormand & Prince's explicit Runge–Kutta method of order 8 with Hairer's combined
+//! 5th/3rd-order error estimate and a 7th-order continuous extension, for tight tolerances.
+//!
+//! At rtol 1e-10 an eighth-order step is several times longer than a fifth-order one, which more
+//! than pays for its twelve stages (see [`super::solve::Method::Auto`] for the measured counts).
+//! Coefficients are in [`super::dop853_tableau`].
+//!
+//! * A trial step evaluates stages 1..=11 (k_0 = f(t, y) is known): 11 evaluations.
+//! * Error: Hairer's estimate err = err5² / sqrt(err5² + 0.01 err3²) · |h| / sqrt(n), from the
+//!   5th- and 3rd-order differences (each an RMS sum over components weighted by
+//!   atol + rtol max(|y_i|, |y_new_i|)). It behaves like the 5th-order error where the two agree
+//!   and is more careful than either alone.
+//! * Only after a step is accepted is f(t + h, y_new) evaluated (one evaluation; it is the next
+//!   step's k_0), through [`Guards::rhs_and_values`] when the guards offer it, so the step end's
+//!   guard sample is free, as with DOPRI5's FSAL stage. A rejected step costs 11 evaluations.
+//! * The dense output needs three extra stages, computed only when asked (once per accepted step
+//!   when there are guards).
+
+use super::dop853_tableau::{A, BHH, C, D, E5};
+use super::events::{DenseOutput, Guards, MAX_GUARDS};
+use super::solve::Tolerances;
+use super::state::{all_finite, Ode, OdeState};
+use super::stepper::Stepper;
+use super::stepsize::{initial_step, ControlParams};
+
+/// Stage index of f(t + h, y_new).
+const END: usize = 12;
+
+/// Hairer's DOP853 defaults: exponent 1/8 - 0.2β with β = 0, safety 0.9, h_new / h in
+/// [0.333, 6].
+pub(crate) const CONTROL: ControlParams = ControlParams {
+    expo: 1.0 / 8.0,
+    beta: 0.0,
+    safety: 0.9,
+    fac_min: 0.333,
+    fac_max: 6.0,
+};
+
+/// Stage buffers and dense-output coefficients of one DOP853 step. All storage is inline.
+#[derive(Clone, Copy, Debug)]
+pub struct Dop853<S> {
+    /// Stage derivatives k_0..k_15 (12: f(t + h, y_new); 13..=15: the dense output's extra
+    /// stages); k_0 = f(t, y) is valid between steps.
+    k: [S; 16],
+    /// Argument of the stage being evaluated.
+    y_stage: S,
+    /// 8th-order solution at t + h of the last trial step.
+    y_new: S,
+    /// Coefficients of the continuous extension of the last accepted step.
+    rcont: [S; 8],
+    /// Guard values at y_new, when the guards gave them together with f(t + h, y_new).
+    g_new: [f64; MAX_GUARDS],
+    /// Whether `g_new` holds the guard values of the last accepted step's end.
+    g_new_valid: bool,
+}
+
+impl<S: OdeState> Default for Dop853<S> {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl<S: OdeState> Dop853<S> {
+    /// Zeroed buffers.
+    pub fn new() -> Self {
+        let z = S::default();
+        Self {
+            k: [z; 16],
+            y_stage: z,
+            y_new: z,
+            rcont: [z; 8],
+            g_new: [0.0; MAX_GUARDS],
+            g_new_valid: false,
+        }
+    }
+
+    /// Evaluate k_0 = f(t, y) (one rhs evaluation). Call before the first step.
+    pub fn init(&mut self, ode: &impl Ode<S>, t: f64, y: &S) {
+        let z = y.zeros_like();
+        (self.k, self.y_stage, self.y_new, self.rcont) = ([z; 16], z, z, [z; 8]);
+        self.g_new_valid = false;
+        ode.rhs(t, y, &mut self.k[0]);
+    }
+
+    /// Solution at the end of the last trial step.
+    pub fn y_new(&self) -> &S {
+        &self.y_new
+    }
+
+    /// f(t + h, y_new) of the last accepted step (after [`Dop853::finish`]).
+    pub fn f_new(&self) -> &S {
+        &self.k[END]
+    }
+
+    /// One trial step of size `h` from (t, y) with k_0 valid: stages 1..=11 (11 evaluations)
+    /// and y_new. Returns Hairer's error norm (see the module docs), or `None` if a stage or
+    /// y_new is not finite.
+    pub fn attempt(
+        &mut self,
+        ode: &impl Ode<S>,
+        t: f64,
+        y: &S,
+        h: f64,
+        tol: &Tolerances,
+    ) -> Option<f64> {
+        self.g_new_valid = false;
+        for s in 1..END {
+            combine(&mut self.y_stage, y, h, &self.k, &A[s]);
+            ode.rhs(t + C[s] * h, &self.y_stage, &mut self.k[s]);
+            if !all_finite(&self.k[s]) {
+                return None;
+            }
+        }
+        combine(&mut self.y_new, y, h, &self.k, &A[END]);
+        if !all_finite(&self.y_new) {
+            return None;
+        }
+        let (y, y_new) = (y.as_ref(), self.y_new.as_ref());
+        let n = y.len();
+        let (mut err5, mut err3) = (0.0, 0.0);
+        for i in 0..n {
+            let k = |j: usize| self.k[j].as_ref()[i];
+            let mut e5 = 0.0;
+            let mut b = 0.0;
+            for j in 0..END {
+                if E5[j] != 0.0 {
+                    e5 += E5[j] * k(j);
+                }
+                if A[END][j] != 0.0 {
+                    b += A[END][j] * k(j);
+                }
+            }
+            let e3 = b - BHH[0] * k(0) - BHH[1] * k(8) - BHH[2] * k(11);
+            let sk = tol.atol + tol.rtol * y[i].abs().max(y_new[i].abs());
+            err5 += (e5 / sk).powi(2);
+            err3 += (e3 / sk).powi(2);
+        }
+        let mut deno = err5 + 0.01 * err3;
+        if deno <= 0.0 {
+            deno = 1.0;
+        }
+        let err = h.abs() * err5 * (1.0 / (n as f64 * deno)).sqrt();
+        err.is_finite().then_some(err)
+    }
+
+    /// After accepting the trial step from t of size h: k_12 = f(t + h, y_new) (one
+    /// evaluation), with the guard values at y_new when the guards offer them. False if
+    /// k_12 is not finite.
+    pub fn finish<G: Guards<S> + ?Sized>(
+        &mut self,
+        ode: &impl Ode<S>,
+        guards: &G,
+        t: f64,
+        h: f64,
+    ) -> bool {
+        let m = guards.count().min(MAX_GUARDS);
+        self.g_new_valid = m > 0
+            && guards.rhs_and_values(t + h, &self.y_new, &mut self.k[END], &mut self.g_new[..m]);
+        if !self.g_new_valid {
+            ode.rhs(t + h, &self.y_new, &mut self.k[END]);
+        }
+        all_finite(&self.k[END])
+    }
+
+    /// Build the 7th-order continuous extension of the accepted step from (t, y) of size h,
+    /// after [`Dop853::finish`]: the three extra stages 13..=15 (three evaluations). False if
+    /// one is not finite.
+    pub fn prepare_dense(&mut self, ode: &impl Ode<S>, t: f64, y: &S, h: f64) -> bool {
+        for s in END + 1..16 {
+            combine(&mut self.y_stage, y, h, &self.k, &A[s]);
+            ode.rhs(t + C[s] * h, &self.y_stage, &mut self.k[s]);
+            if !all_finite(&self.k[s]) {
+                return false;
+            }
+        }
+        for i in 0..y.as_ref().len() {
+            let k = |j: usize| self.k[j].as_ref()[i];
+            let y0 = y.as_ref()[i];
+            let ydiff = self.y_new.as_ref()[i] - y0;
+            let bspl = h * k(0) - ydiff;
+            self.rcont[0].as_mut()[i] = y0;
+            self.rcont[1].as_mut()[i] = ydiff;
+            self.rcont[2].as_mut()[i] = bspl;
+            self.rcont[3].as_mut()[i] = ydiff - h * k(END) - bspl;
+            for (r, d) in D.iter().enumerate() {
+                let mut acc = 0.0;
+                for (j, &w) in d.iter().enumerate() {
+                    if w != 0.0 {
+                        acc += w * k(j);
+                    }
+                }
+                self.rcont[4 + r].as_mut()[i] = h * acc;
+            }
+        }
+        true
+    }
+
+    /// Make f(t + h, y_new) the next step's k_0.
+    pub fn accept(&mut self) {
+        self.k[0] = self.k[END];
+    }
+
+    /// Dense output at t + θh, θ in [0, 1] (order 7):
+    /// r0 + θ(r1 + (1-θ)(r2 + θ(r3 + (1-θ)(r4 + θ(r5 + (1-θ)(r6 + θ r7)))))).
+    /// Exact at θ = 0 and reproduces y_new at θ = 1 up to rounding.
+    pub fn dense(&self, theta: f64) -> S {
+        let mut out = self.y_new.zeros_like();
+        let th1 = 1.0 - theta;
+        for (i, o) in out.as_mut().iter_mut().enumerate() {
+            let r = |k: usize| self.rcont[k].as_ref()[i];
+            let inner = r(4) + theta * (r(5) + th1 * (r(6) + theta * r(7)));
+            *o = r(0) + theta * (r(1) + th1 * (r(2) + theta * (r(3) + th1 * inner)));
+        }
+        out
+    }
+
+    /// Hairer's initial step estimate for order 8 (one rhs evaluation).
+    pub fn initial_step(
+        &mut self,
+        ode: &impl Ode<S>,
+        t: f64,
+        y: &S,
+        h_max: f64,
+        tol: &Tolerances,
+    ) -> f64 {
+        let (k0, rest) = self.k.split_at_mut(1);
+        initial_step(
+            ode,
+            t,
+            y,
+            &k0[0],
+            8,
+            h_max,
+            tol,
+            &mut self.y_stage,
+            &mut rest[0],
+        )
+    }
+}
+
+impl<S: OdeState> DenseOutput<S> for Dop853<S> {
+    fn state_at(&self, theta: f64) -> S {
+        if theta >= 1.0 {
+            self.y_new
+        } else {
+            self.dense(theta)
+        }
+    }
+
+    fn guards_new(&self) -> Option<&[f64; MAX_GUARDS]> {
+        self.g_new_valid.then_some(&self.g_new)
+    }
+}
+
+impl<S: OdeState> Stepper<S> for Dop853<S> {
+    const TRIAL_EVALS: usize = 11;
+    const END_EVALS: usize = 1;
+    const DENSE_EVALS: usize = 3;
+    const CONTROL: ControlParams = CONTROL;
+
+    fn start(&mut self, ode: &impl Ode<S>, t: f64, y: &S) {
+        self.init(ode, t, y);
+    }
+    fn first_derivative(&self) -> &S {
+        &self.k[0]
+    }
+    fn initial_h(&mut self, ode: &impl Ode<S>, t: f64, y: &S, h_max: f64, tol: &Tolerances) -> f64 {
+        self.initial_step(ode, t, y, h_max, tol)
+    }
+    fn try_step<G: Guards<S> + ?Sized>(
+        &mut self,
+        ode: &impl Ode<S>,
+        _guards: &G,
+        t: f64,
+        y: &S,
+        h: f64,
+        tol: &Tolerances,
+    ) -> Option<f64> {
+        self.attempt(ode, t, y, h, tol)
+    }
+    fn end_derivative<G: Guards<S> + ?Sized>(
+        &mut self,
+        ode: &impl Ode<S>,
+        guards: &G,
+        t: f64,
+        h: f64,
+    ) -> bool {
+        self.finish(ode, guards, t, h)
+    }
+    fn build_dense(&mut self, ode: &impl Ode<S>, t: f64, y: &S, h: f64) -> bool {
+        self.prepare_dense(ode, t, y, h)
+    }
+    fn advance(&mut self) {
+        self.accept();
+    }
+    fn end_state(&self) -> &S {
+        &self.y_new
+    }
+}
+
+/// out = y + h * sum_j w_j k_j (zero weights skipped).
+fn combine<S: OdeState>(out: &mut S, y: &S, h: f64, k: &[S; 16], w: &[f64; 15]) {
+    let y = y.as_ref();
+    for (i, o) in out.as_mut().iter_mut().enumerate() {
+        let mut acc = 0.0;
+        for (j, &wj) in w.iter().enumerate() {
+            if wj != 0.0 {
+                acc += wj * k[j].as_ref()[i];
+            }
+        }
+        *o = y[i] + h * acc;
+    }
+}

@@ -1,0 +1,59 @@
+//! What the driver loop needs from a Runge–Kutta pair, so that [`super::solve`] runs DOPRI5 and
+//! DOP853 through one generic loop (no `Box`, no dynamic dispatch: the integrator holds the
+//! stepper inline).
+//!
+//! A step goes: [`Stepper::try_step`] (the trial stages and the error estimate), and when
+//! accepted [`Stepper::end_derivative`] (f(t + h, y_new), with the guards' values there when
+//! they offer them), [`Stepper::build_dense`] when guards need the continuous extension, and
+//! [`Stepper::advance`]. Each reports how many right-hand-side evaluations it made, so the
+//! counts in [`super::Stats`] are the evaluations that happened.
+
+use super::events::{DenseOutput, Guards};
+use super::solve::Tolerances;
+use super::state::{Ode, OdeState};
+use super::stepsize::ControlParams;
+
+pub(crate) trait Stepper<S: OdeState>: DenseOutput<S> {
+    /// Right-hand-side evaluations of one [`Stepper::try_step`].
+    const TRIAL_EVALS: usize;
+    /// Right-hand-side evaluations of one [`Stepper::end_derivative`].
+    const END_EVALS: usize;
+    /// Right-hand-side evaluations of one [`Stepper::build_dense`].
+    const DENSE_EVALS: usize;
+    /// Step-size controller constants of this method.
+    const CONTROL: ControlParams;
+
+    /// Clear the buffers (shaped like `y`) and evaluate k_1 = f(t, y) (one evaluation).
+    fn start(&mut self, ode: &impl Ode<S>, t: f64, y: &S);
+    /// k_1 = f(t, y) at the current step start.
+    fn first_derivative(&self) -> &S;
+    /// Hairer's initial step estimate for this method's order (one evaluation).
+    fn initial_h(&mut self, ode: &impl Ode<S>, t: f64, y: &S, h_max: f64, tol: &Tolerances) -> f64;
+    /// One trial step of size `h` from (t, y): the error norm (<= 1: accept), or `None` if
+    /// something was not finite.
+    fn try_step<G: Guards<S> + ?Sized>(
+        &mut self,
+        ode: &impl Ode<S>,
+        guards: &G,
+        t: f64,
+        y: &S,
+        h: f64,
+        tol: &Tolerances,
+    ) -> Option<f64>;
+    /// After accepting the trial step: f(t + h, y_new) (the next step's k_1), together with the
+    /// guard values at y_new where the guards offer it. False if it is not finite.
+    fn end_derivative<G: Guards<S> + ?Sized>(
+        &mut self,
+        ode: &impl Ode<S>,
+        guards: &G,
+        t: f64,
+        h: f64,
+    ) -> bool;
+    /// Continuous extension of the accepted step (after `end_derivative`, before `advance`).
+    /// False if an extra stage is not finite.
+    fn build_dense(&mut self, ode: &impl Ode<S>, t: f64, y: &S, h: f64) -> bool;
+    /// Make the accepted step's end the next step's start.
+    fn advance(&mut self);
+    /// Solution at the end of the last trial step.
+    fn end_state(&self) -> &S;
+}
