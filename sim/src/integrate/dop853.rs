@@ -3,7 +3,7 @@
 //!
 //! At rtol 1e-10 an eighth-order step is several times longer than a fifth-order one, which more
 //! than pays for its twelve stages (see [`super::solve::Method::Auto`] for the measured counts).
-//! Coefficients are in [`super::dop853_tableau`].
+//! Coefficients are in `dop853_tableau`.
 //!
 //! * A trial step evaluates stages 1..=11 (k_0 = f(t, y) is known): 11 evaluations.
 //! * Error: Hairer's estimate err = err5² / sqrt(err5² + 0.01 err3²) · |h| / sqrt(n), from the

@@ -1,6 +1,8 @@
-//! Our own explicit Runge–Kutta integrator for hybrid (smooth flow + impact)
-//! simulation: Dormand–Prince 5(4) with adaptive steps, an order-4 dense
-//! output, and event location on that dense output.
+//! Our own explicit Runge–Kutta integrators for hybrid (smooth flow + impact)
+//! simulation: Dormand–Prince 5(4) for loose tolerances and DOP853
+//! (Dormand–Prince 8(5,3)) for tight ones, chosen by tolerance
+//! ([`Method::Auto`]), with adaptive steps, dense output (order 4 and 7)
+//! and event location on that dense output.
 //!
 //! # Why not a crate
 //!
@@ -18,9 +20,16 @@
 //! * [`state`]: the state bound [`OdeState`] (`[f64; N]`, or the simulator's run-time-length
 //!   [`crate::model::State`]) and [`Ode`].
 //! * [`dopri5`]: tableau, trial step with embedded error estimate,
-//!   Hairer's step-size controller (safety 0.9, factor limits [0.2, 10],
-//!   Lund stabilisation β = 0.04), Hairer's initial step estimate, and
-//!   Shampine's continuous extension (Hairer's `contd5`).
+//!   controller constants (safety 0.9, factor limits [0.2, 10],
+//!   Lund stabilisation β = 0.04), and Shampine's continuous extension
+//!   (Hairer's `contd5`).
+//! * [`dop853`] (coefficients in `dop853_tableau`): twelve stages, Hairer's
+//!   5th/3rd-order error estimate, f(t + h, y_new) only after acceptance,
+//!   the order-7 continuous extension with three extra stages built only when
+//!   guards need it (Hairer's `contd8`), controller constants (exponent 1/8,
+//!   safety 0.9, factor limits [0.333, 6], β = 0).
+//! * `stepsize`: Hairer's controller and initial step estimate, shared;
+//!   `stepper`: what the driver needs from either method.
 //! * [`events`]: [`Guards`], [`Direction`], the no-re-arm rule
 //!   ([`Arming`]), sub-sampling of each step and Illinois refinement.
 //! * [`solve`]: [`Options`], [`Stop`], [`Stats`] and [`Integrator::solve`].
@@ -31,7 +40,8 @@
 //! continuous extension, so a guard that dips below zero and comes back
 //! within one step is found when a sub-sample lands in the dip (a dip
 //! narrower than `h / samples_per_step` can still be missed; bound `h_max`
-//! if that matters). The earliest crossing in the step wins (ties: lowest
+//! if that matters: DOP853's steps are several times longer than DOPRI5's at
+//! the same tolerance, so the same `samples_per_step` samples more coarsely). The earliest crossing in the step wins (ties: lowest
 //! guard index); its time is refined to `event_tol` on the dense output and
 //! the returned state is the dense-output state there, on the triggering
 //! side of the guard. After applying a reset, pass
@@ -47,8 +57,10 @@
 //!
 //! # No allocation
 //!
-//! All buffers are inline `S` values (`[S; 7]` stages, `[S; 5]` dense
-//! coefficients, `[f64; MAX_GUARDS]` guard values); the stepping types are
+//! All buffers are inline `S` values (DOPRI5: `[S; 7]` stages, `[S; 5]` dense
+//! coefficients; DOP853: `[S; 16]` and `[S; 8]`; `[f64; MAX_GUARDS]` guard
+//! values), the integrator holds the stepper of its method inline (an enum,
+//! no `Box`); the stepping types are
 //! `Copy`, hence contain no `Vec` or `Box` (checked structurally in the
 //! tests). The tests additionally count heap allocations made on the test
 //! thread during whole solves with a counting global allocator and require

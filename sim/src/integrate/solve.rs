@@ -29,7 +29,7 @@ impl Default for Tolerances {
 /// Which Runge–Kutta pair steps the solution.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum Method {
-    /// DOP853 when `rtol < AUTO_DOP853_BELOW`, DOPRI5 otherwise.
+    /// DOP853 when `rtol < AUTO_DOP853_BELOW` (1e-7), DOPRI5 otherwise.
     #[default]
     Auto,
     /// Dormand–Prince 5(4) with Shampine's order-4 dense output (FSAL, 6 evaluations a step).
@@ -41,12 +41,27 @@ pub enum Method {
 
 /// `Method::Auto` takes DOP853 below this relative tolerance.
 ///
-/// Measured on the harmonic oscillator over one period (atol = rtol / 100, no guards; the test
-/// `auto_threshold_counts` prints the table): DOP853 needs fewer right-hand-side evaluations
-/// than DOPRI5 from rtol ~1e-6 down, and by a wide margin from 1e-8 (see docs there); with
-/// guards each accepted DOP853 step costs 3 more evaluations for its dense output, which moves
-/// the break-even towards tighter tolerances, hence the threshold one decade below the
-/// unguarded break-even.
+/// Chosen from right-hand-side evaluations counted (atol = rtol / 100), not timed:
+///
+/// * A walker step (`walker simulate MODEL --steps 10`, mean per stance phase, all contacts
+///   watched, the hybrid simulation's h_max = 0.05 s), DOPRI5 vs DOP853:
+///
+///   | rtol  | crossed_frames | compass_gait |
+///   |-------|----------------|--------------|
+///   | 1e-6  | 45 vs 94       | 61 vs 100    |
+///   | 1e-7  | 57 vs 94       | 86 vs 101    |
+///   | 1e-8  | 89 vs 95       | 129 vs 105   |
+///   | 1e-10 | 190 vs 107     | 298 vs 135   |
+///   | 1e-12 | 463 vs 124     | 729 vs 212   |
+///
+///   h_max caps DOP853's steps (a 0.29 s stance takes at least six), so at loose tolerances its
+///   12 + 3 evaluations a step lose to DOPRI5's 6; the two break even near 1e-8.
+/// * Without a step bound the eighth order wins earlier: on the harmonic oscillator over one
+///   period DOP853 is cheaper from rtol 1e-4 down (the test `cost_table_for_the_auto_threshold`
+///   prints the table), on the walkers with h_max = inf from about 1e-6 to 1e-7.
+///
+/// Hence DOP853 from one decade below 1e-7, where it is at least even in every case measured,
+/// and DOPRI5 at 1e-7 and above, where it is cheaper for the walkers as they are simulated.
 pub const AUTO_DOP853_BELOW: f64 = 1e-7;
 
 impl Method {
