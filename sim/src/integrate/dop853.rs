@@ -52,6 +52,8 @@ pub struct Dop853<S> {
     g_new: [f64; MAX_GUARDS],
     /// Whether `g_new` holds the guard values of the last accepted step's end.
     g_new_valid: bool,
+    /// Right-hand-side evaluations since `init` (including its own), counted where they are made.
+    evals: usize,
 }
 
 impl<S: OdeState> Default for Dop853<S> {
@@ -61,6 +63,11 @@ impl<S: OdeState> Default for Dop853<S> {
 }
 
 impl<S: OdeState> Dop853<S> {
+    /// Right-hand-side evaluations since [`Dop853::init`], including its own.
+    pub fn evaluations(&self) -> usize {
+        self.evals
+    }
+
     /// Zeroed buffers.
     pub fn new() -> Self {
         let z = S::default();
@@ -71,6 +78,7 @@ impl<S: OdeState> Dop853<S> {
             rcont: [z; 8],
             g_new: [0.0; MAX_GUARDS],
             g_new_valid: false,
+            evals: 0,
         }
     }
 
@@ -80,6 +88,7 @@ impl<S: OdeState> Dop853<S> {
         (self.k, self.y_stage, self.y_new, self.rcont) = ([z; 16], z, z, [z; 8]);
         self.g_new_valid = false;
         ode.rhs(t, y, &mut self.k[0]);
+        self.evals = 1;
     }
 
     /// Solution at the end of the last trial step.
@@ -107,6 +116,7 @@ impl<S: OdeState> Dop853<S> {
         for s in 1..END {
             combine(&mut self.y_stage, y, h, &self.k, &A[s]);
             ode.rhs(t + C[s] * h, &self.y_stage, &mut self.k[s]);
+            self.evals += 1;
             if !all_finite(&self.k[s]) {
                 return None;
             }
@@ -159,6 +169,7 @@ impl<S: OdeState> Dop853<S> {
         if !self.g_new_valid {
             ode.rhs(t + h, &self.y_new, &mut self.k[END]);
         }
+        self.evals += 1;
         all_finite(&self.k[END])
     }
 
@@ -169,6 +180,7 @@ impl<S: OdeState> Dop853<S> {
         for s in END + 1..16 {
             combine(&mut self.y_stage, y, h, &self.k, &A[s]);
             ode.rhs(t + C[s] * h, &self.y_stage, &mut self.k[s]);
+            self.evals += 1;
             if !all_finite(&self.k[s]) {
                 return false;
             }
@@ -224,6 +236,7 @@ impl<S: OdeState> Dop853<S> {
         tol: &Tolerances,
     ) -> f64 {
         let (k0, rest) = self.k.split_at_mut(1);
+        self.evals += 1;
         initial_step(
             ode,
             t,
@@ -253,13 +266,13 @@ impl<S: OdeState> DenseOutput<S> for Dop853<S> {
 }
 
 impl<S: OdeState> Stepper<S> for Dop853<S> {
-    const TRIAL_EVALS: usize = 11;
-    const END_EVALS: usize = 1;
-    const DENSE_EVALS: usize = 3;
     const CONTROL: ControlParams = CONTROL;
 
     fn start(&mut self, ode: &impl Ode<S>, t: f64, y: &S) {
         self.init(ode, t, y);
+    }
+    fn evaluations(&self) -> usize {
+        self.evals
     }
     fn first_derivative(&self) -> &S {
         &self.k[0]

@@ -103,6 +103,8 @@ pub struct Dopri5<S> {
     g_new: [f64; MAX_GUARDS],
     /// Whether `g_new` holds the guard values of the last trial step's end.
     g_new_valid: bool,
+    /// Right-hand-side evaluations since `init` (including its own), counted where they are made.
+    evals: usize,
 }
 
 impl<S: OdeState> Default for Dopri5<S> {
@@ -112,6 +114,11 @@ impl<S: OdeState> Default for Dopri5<S> {
 }
 
 impl<S: OdeState> Dopri5<S> {
+    /// Right-hand-side evaluations since [`Dopri5::init`], including its own.
+    pub fn evaluations(&self) -> usize {
+        self.evals
+    }
+
     /// Zeroed buffers.
     pub fn new() -> Self {
         let z = S::default();
@@ -122,6 +129,7 @@ impl<S: OdeState> Dopri5<S> {
             rcont: [z; 5],
             g_new: [0.0; MAX_GUARDS],
             g_new_valid: false,
+            evals: 0,
         }
     }
 
@@ -131,6 +139,7 @@ impl<S: OdeState> Dopri5<S> {
         (self.k, self.y_stage, self.y_new, self.rcont) = ([z; 7], z, z, [z; 5]);
         self.g_new_valid = false;
         ode.rhs(t, y, &mut self.k[0]);
+        self.evals = 1;
     }
 
     /// k_1 = f(t, y) at the current step start.
@@ -187,6 +196,7 @@ impl<S: OdeState> Dopri5<S> {
             if !(s == 6 && self.g_new_valid) {
                 ode.rhs(t + C[s] * h, &self.y_stage, &mut self.k[s]);
             }
+            self.evals += 1;
             if !all_finite(&self.k[s]) {
                 return None;
             }
@@ -277,6 +287,7 @@ impl<S: OdeState> Dopri5<S> {
         tol: &Tolerances,
     ) -> f64 {
         let (k0, rest) = self.k.split_at_mut(1);
+        self.evals += 1;
         initial_step(
             ode,
             t,
@@ -304,13 +315,13 @@ impl<S: OdeState> DenseOutput<S> for Dopri5<S> {
 /// FSAL: the trial step's last stage is f(t + h, y_new), so accepting costs nothing more and
 /// the dense output needs no extra stage.
 impl<S: OdeState> Stepper<S> for Dopri5<S> {
-    const TRIAL_EVALS: usize = 6;
-    const END_EVALS: usize = 0;
-    const DENSE_EVALS: usize = 0;
     const CONTROL: ControlParams = CONTROL;
 
     fn start(&mut self, ode: &impl Ode<S>, t: f64, y: &S) {
         self.init(ode, t, y);
+    }
+    fn evaluations(&self) -> usize {
+        self.evals
     }
     fn first_derivative(&self) -> &S {
         self.k1()

@@ -337,7 +337,7 @@ fn drive<S: OdeState, St: Stepper<S>>(
     }
 
     stepper.start(ode, t, &y);
-    stats.rhs_evals += 1;
+    stats.rhs_evals = stepper.evaluations();
     if !all_finite(stepper.first_derivative()) {
         return Stop::NonFinite { t };
     }
@@ -357,8 +357,9 @@ fn drive<S: OdeState, St: Stepper<S>>(
     let mut h = match opts.h_init {
         Some(h) => h,
         None => {
-            stats.rhs_evals += 1;
-            stepper.initial_h(ode, t, &y, opts.h_max, &opts.tol)
+            let h = stepper.initial_h(ode, t, &y, opts.h_max, &opts.tol);
+            stats.rhs_evals = stepper.evaluations();
+            h
         }
     }
     .min(opts.h_max);
@@ -379,7 +380,7 @@ fn drive<S: OdeState, St: Stepper<S>>(
         }
         trials += 1;
         let err = stepper.try_step(ode, guards, t, &y, h, &opts.tol);
-        stats.rhs_evals += St::TRIAL_EVALS;
+        stats.rhs_evals = stepper.evaluations();
         let Some(err) = err else {
             return Stop::NonFinite { t };
         };
@@ -392,14 +393,14 @@ fn drive<S: OdeState, St: Stepper<S>>(
 
         stats.accepted += 1;
         let end_finite = stepper.end_derivative(ode, guards, t, h);
-        stats.rhs_evals += St::END_EVALS;
+        stats.rhs_evals = stepper.evaluations();
         if !end_finite {
             return Stop::NonFinite { t };
         }
         let t_new = if last { t_end } else { t + h };
         if m > 0 {
             let dense_finite = stepper.build_dense(ode, t, &y, h);
-            stats.rhs_evals += St::DENSE_EVALS;
+            stats.rhs_evals = stepper.evaluations();
             if !dense_finite {
                 return Stop::NonFinite { t };
             }

@@ -5,8 +5,8 @@
 //! A step goes: [`Stepper::try_step`] (the trial stages and the error estimate), and when
 //! accepted [`Stepper::end_derivative`] (f(t + h, y_new), with the guards' values there when
 //! they offer them), [`Stepper::build_dense`] when guards need the continuous extension, and
-//! [`Stepper::advance`]. Each reports how many right-hand-side evaluations it made, so the
-//! counts in [`super::Stats`] are the evaluations that happened.
+//! [`Stepper::advance`]. The stepper counts its right-hand-side evaluations where it makes
+//! them, so the counts in [`super::Stats`] are the evaluations that happened.
 
 use super::events::{DenseOutput, Guards};
 use super::solve::Tolerances;
@@ -14,17 +14,14 @@ use super::state::{Ode, OdeState};
 use super::stepsize::ControlParams;
 
 pub(crate) trait Stepper<S: OdeState>: DenseOutput<S> {
-    /// Right-hand-side evaluations of one [`Stepper::try_step`].
-    const TRIAL_EVALS: usize;
-    /// Right-hand-side evaluations of one [`Stepper::end_derivative`].
-    const END_EVALS: usize;
-    /// Right-hand-side evaluations of one [`Stepper::build_dense`].
-    const DENSE_EVALS: usize;
     /// Step-size controller constants of this method.
     const CONTROL: ControlParams;
 
     /// Clear the buffers (shaped like `y`) and evaluate k_1 = f(t, y) (one evaluation).
     fn start(&mut self, ode: &impl Ode<S>, t: f64, y: &S);
+    /// Right-hand-side evaluations since `start` (including its own), counted where each is
+    /// made: a stage not reached because an earlier one was not finite is not counted.
+    fn evaluations(&self) -> usize;
     /// k_1 = f(t, y) at the current step start.
     fn first_derivative(&self) -> &S;
     /// Hairer's initial step estimate for this method's order (one evaluation).

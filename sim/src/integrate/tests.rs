@@ -740,3 +740,97 @@ fn no_heap_allocation_during_solve() {
         drop(v);
     }
 }
+
+/// The oscillator with a call counter, and guards that offer `rhs_and_values` (counted too).
+struct Counted {
+    calls: std::cell::Cell<usize>,
+    /// Right-hand side is NaN from this time on.
+    nan_after: f64,
+}
+
+impl Counted {
+    fn new(nan_after: f64) -> Self {
+        Self {
+            calls: std::cell::Cell::new(0),
+            nan_after,
+        }
+    }
+    fn eval(&self, t: f64, y: &S2, dy: &mut S2) {
+        self.calls.set(self.calls.get() + 1);
+        oscillator(t, y, dy);
+        if t > self.nan_after {
+            dy[0] = f64::NAN;
+        }
+    }
+}
+
+impl Ode<S2> for Counted {
+    fn rhs(&self, t: f64, y: &S2, dy: &mut S2) {
+        self.eval(t, y, dy);
+    }
+}
+
+/// A guard x + 2 (never fires) that hands out f with its value at step ends.
+struct CountedGuards<'a>(&'a Counted);
+
+impl Guards<S2> for CountedGuards<'_> {
+    fn count(&self) -> usize {
+        1
+    }
+    fn values(&self, _t: f64, y: &S2, out: &mut [f64]) {
+        out[0] = y[0] + 2.0;
+    }
+    fn direction(&self, _i: usize) -> Direction {
+        Direction::Falling
+    }
+    fn rhs_and_values(&self, t: f64, y: &S2, dy: &mut S2, out: &mut [f64]) -> bool {
+        self.0.eval(t, y, dy);
+        self.values(t, y, out);
+        true
+    }
+}
+
+#[test]
+fn rhs_evaluations_counted_are_those_made() {
+    for method in METHODS {
+        for rtol in [1e-6, 1e-10] {
+            for nan_after in [f64::INFINITY, 3.0] {
+                for guarded in [false, true] {
+                    let f = Counted::new(nan_after);
+                    let guards = CountedGuards(&f);
+                    let mut int = integrator(Options {
+                        tol: Tolerances {
+                            rtol,
+                            atol: rtol / 100.0,
+                        },
+                        method,
+                        ..Options::default()
+                    });
+                    let stop = if guarded {
+                        int.solve(&f, &guards, 0.0, [1.0, 0.0], 10.0, Arming::all(), &mut noop)
+                    } else {
+                        int.solve(
+                            &f,
+                            &NoGuards,
+                            0.0,
+                            [1.0, 0.0],
+                            10.0,
+                            Arming::all(),
+                            &mut noop,
+                        )
+                    };
+                    let case =
+                        format!("{method:?} rtol {rtol:e} NaN after {nan_after} guards {guarded}");
+                    let s = int.stats();
+                    assert_eq!(s.rhs_evals, f.calls.get(), "{case}: {s:?} {stop:?}");
+                    if nan_after.is_finite() {
+                        assert!(matches!(stop, Stop::NonFinite { .. }), "{case}: {stop:?}");
+                    } else {
+                        assert!(matches!(stop, Stop::End { .. }), "{case}: {stop:?}");
+                        assert_eq!(s.rhs_evals, expected_evals(method, &s, guarded), "{case}");
+                    }
+                }
+            }
+        }
+    }
+}
