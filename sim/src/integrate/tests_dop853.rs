@@ -72,6 +72,10 @@ fn period_cost(method: Method, rtol: f64, guarded: bool) -> (Stats, f64) {
     (s, (y[0] - t.cos()).abs().max((y[1] + t.sin()).abs()))
 }
 
+/// Prints (run with `--nocapture`) the counts behind [`AUTO_DOP853_BELOW`]'s docs, and checks
+/// each count against the formula. For comparison, SciPy 1.17's DOP853 on the same problem and
+/// tolerances (no events) makes 110, 158, 266 and 446 evaluations at rtol 1e-6, 1e-8, 1e-10
+/// and 1e-12 (measured by hand); this one 110, 170, 266 and 446.
 #[test]
 fn cost_table_for_the_auto_threshold() {
     eprintln!(
