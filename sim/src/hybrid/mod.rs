@@ -43,8 +43,12 @@ pub struct Options {
     pub max_step_time: f64,
     /// Trial-step budget of the integrator per stance phase.
     pub max_integrator_steps: usize,
-    /// Largest integrator step [s]; also bounds how short a contact dip can be and still be seen.
+    /// Largest integrator step [s] (default unbounded: contact dips inside a step are found from
+    /// the contact heights' interpolation, not by small steps).
     pub h_max: f64,
+    /// Spacing [s] of the points [`step_observed`] (and so a recorded trajectory) sees between
+    /// accepted integrator steps, taken on the dense output; 0: accepted steps only.
+    pub record_every: f64,
 }
 
 impl Default for Options {
@@ -54,13 +58,15 @@ impl Default for Options {
             atol: 1e-12,
             max_step_time: 10.0,
             max_integrator_steps: 200_000,
-            h_max: 0.05,
+            h_max: f64::INFINITY,
+            record_every: 0.005,
         }
     }
 }
 
 impl Options {
-    fn integrator(&self) -> integrate::Options {
+    /// The integrator's options; `observed`: the caller records the trajectory.
+    fn integrator(&self, observed: bool) -> integrate::Options {
         integrate::Options {
             tol: Tolerances {
                 rtol: self.rtol,
@@ -68,6 +74,7 @@ impl Options {
             },
             h_max: self.h_max,
             max_steps: self.max_integrator_steps,
+            observe_every: if observed { self.record_every } else { 0.0 },
             ..integrate::Options::default()
         }
     }
@@ -276,11 +283,25 @@ impl Guards<State> for StanceGuards<'_> {
         self.w.contact_heights(y, &mut out[..self.contacts]);
         self.fall_guards(y, out);
     }
-    fn rhs_and_values(&self, _t: f64, y: &State, dy: &mut State, out: &mut [f64]) -> bool {
-        let mut rates = [0.0; MAX_GUARDS];
+    fn rhs_and_values(
+        &self,
+        _t: f64,
+        y: &State,
+        dy: &mut State,
+        out: &mut [f64],
+        rates: &mut [f64],
+    ) -> bool {
         let n = self.contacts;
         self.w.flow_heights(y, dy, &mut out[..n], &mut rates[..n]);
         self.fall_guards(y, out);
+        // The stance guard is constant; the fall guards are the stance rate (its rate: the
+        // stance acceleration) and the stance angle past pi/2 (its rate: the stance rate).
+        if self.stance < n {
+            rates[self.stance] = 0.0;
+        }
+        let dof = y.dof();
+        rates[self.fell_backward()] = dy[dof];
+        rates[self.fell_forward()] = y[dof];
         true
     }
     fn direction(&self, i: usize) -> Direction {
@@ -310,10 +331,12 @@ fn relabel_mismatch(w: &dyn Walker, pre: &[[f64; 2]; MAX_GUARDS], post: &State) 
     contact_points(w, post, &mut after);
     let o = pre[w.strike()];
     let before = |i: usize| [pre[i][0] - o[0], pre[i][1] - o[1]];
+    // Squared distances; one square root at the end.
     let nearest = |p: [f64; 2], set: &dyn Fn(usize) -> [f64; 2]| {
         (0..n).fold(f64::INFINITY, |m, j| {
             let q = set(j);
-            m.min((p[0] - q[0]).hypot(p[1] - q[1]))
+            let (dx, dz) = (p[0] - q[0], p[1] - q[1]);
+            m.min(dx * dx + dz * dz)
         })
     };
     let mut worst = 0.0_f64;
@@ -321,7 +344,7 @@ fn relabel_mismatch(w: &dyn Walker, pre: &[[f64; 2]; MAX_GUARDS], post: &State) 
         worst = worst.max(nearest(after[i], &before));
         worst = worst.max(nearest(before(i), &|j| after[j]));
     }
-    worst
+    worst.sqrt()
 }
 
 /// Index of the contact at the origin (the stance contact), if any.
@@ -342,14 +365,15 @@ pub fn total_energy(w: &dyn Walker, x: &State) -> f64 {
 }
 
 /// One stance phase from `x0` and its heel strike; `observer` sees every accepted integrator
-/// point (t from 0). Allocation-free.
+/// point and the dense output every [`Options::record_every`] seconds (t from 0).
+/// Allocation-free.
 pub fn step_observed(
     w: &dyn Walker,
     x0: &State,
     opts: &Options,
     observer: &mut impl FnMut(f64, &State),
 ) -> StepOutcome {
-    step_counted(w, x0, opts, observer, &mut Stats::default())
+    step_counted(w, x0, opts, Some(observer), &mut Stats::default())
 }
 
 /// One step as [`step`], also returning the integrator's work: accepted and rejected steps and
@@ -357,15 +381,15 @@ pub fn step_observed(
 /// ignored scuff). Allocation-free.
 pub fn step_with_stats(w: &dyn Walker, x0: &State, opts: &Options) -> (StepOutcome, Stats) {
     let mut stats = Stats::default();
-    let out = step_counted(w, x0, opts, &mut |_, _| {}, &mut stats);
+    let out = step_counted(w, x0, opts, None::<&mut fn(f64, &State)>, &mut stats);
     (out, stats)
 }
 
-fn step_counted(
+fn step_counted<F: FnMut(f64, &State)>(
     w: &dyn Walker,
     x0: &State,
     opts: &Options,
-    observer: &mut impl FnMut(f64, &State),
+    mut observer: Option<&mut F>,
     stats: &mut Stats,
 ) -> StepOutcome {
     let n = w.contact_names().len();
@@ -418,12 +442,24 @@ fn step_counted(
         return StepOutcome::FellBackward { t: 0.0 };
     }
 
-    let mut integ = Integrator::<State>::new(opts.integrator());
+    let mut integ = Integrator::<State>::new(opts.integrator(observer.is_some()));
+
     let ode = |_t: f64, y: &State, dy: &mut State| w.flow(y, dy);
     let (mut t0, mut y0) = (0.0, *x0);
     let stop = loop {
         let arming = Arming::after_reset(&guards, t0, &y0);
-        let stop = integ.solve(&ode, &guards, t0, y0, opts.max_step_time, arming, observer);
+        let stop = match observer.as_deref_mut() {
+            Some(obs) => integ.solve(&ode, &guards, t0, y0, opts.max_step_time, arming, obs),
+            None => integ.solve(
+                &ode,
+                &guards,
+                t0,
+                y0,
+                opts.max_step_time,
+                arming,
+                &mut |_, _| {},
+            ),
+        };
         let s = integ.stats();
         stats.accepted += s.accepted;
         stats.rejected += s.rejected;

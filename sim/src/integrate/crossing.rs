@@ -81,6 +81,22 @@ impl Cubic {
     /// not there at either end: the local minima of p at or below `margin` (falling guards), the
     /// local maxima at or above `-margin` (rising guards), both for `Either`. At most two.
     pub(crate) fn suspects(&self, dir: Direction, margin: f64) -> [Option<f64>; 2] {
+        // The cubic lies in the hull of its Bernstein coefficients on [0, 1]: when all of them
+        // are above `margin` (falling) or below `-margin` (rising) there is nothing to find,
+        // which settles almost every guard of almost every step without a square root.
+        let p1 = self.d + self.c / 3.0;
+        let p2 = p1 + (self.c + self.b) / 3.0;
+        let p3 = self.a + self.b + self.c + self.d;
+        let lo = self.d.min(p1).min(p2).min(p3);
+        let hi = self.d.max(p1).max(p2).max(p3);
+        let clear = match dir {
+            Direction::Falling => lo > margin,
+            Direction::Rising => hi < -margin,
+            Direction::Either => lo > margin || hi < -margin,
+        };
+        if clear {
+            return [None, None];
+        }
         let mut out = [None, None];
         let mut k = 0;
         for t in self.critical_points().into_iter().flatten() {

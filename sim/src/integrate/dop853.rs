@@ -20,7 +20,7 @@ use super::dop853_tableau::{A, BHH, C, D, E5};
 use super::events::{DenseOutput, Guards, MAX_GUARDS};
 use super::solve::Tolerances;
 use super::state::{all_finite, Ode, OdeState};
-use super::stepper::Stepper;
+use super::stepper::{combine, Stepper};
 use super::stepsize::{initial_step, ControlParams};
 
 /// Stage index of f(t + h, y_new).
@@ -50,6 +50,8 @@ pub struct Dop853<S> {
     rcont: [S; 8],
     /// Guard values at y_new, when the guards gave them together with f(t + h, y_new).
     g_new: [f64; MAX_GUARDS],
+    /// Guard rates dg/dt at y_new, with `g_new`.
+    r_new: [f64; MAX_GUARDS],
     /// Whether `g_new` holds the guard values of the last accepted step's end.
     g_new_valid: bool,
     /// Right-hand-side evaluations since `init` (including its own), counted where they are made.
@@ -77,6 +79,7 @@ impl<S: OdeState> Dop853<S> {
             y_new: z,
             rcont: [z; 8],
             g_new: [0.0; MAX_GUARDS],
+            r_new: [0.0; MAX_GUARDS],
             g_new_valid: false,
             evals: 0,
         }
@@ -84,10 +87,32 @@ impl<S: OdeState> Dop853<S> {
 
     /// Evaluate k_0 = f(t, y) (one rhs evaluation). Call before the first step.
     pub fn init(&mut self, ode: &impl Ode<S>, t: f64, y: &S) {
+        self.init_with(ode, &super::events::NoGuards, t, y);
+    }
+
+    /// [`Dop853::init`], with the guards' values and rates at (t, y) from the same evaluation
+    /// where the guards offer it.
+    pub fn init_with<G: Guards<S> + ?Sized>(
+        &mut self,
+        ode: &impl Ode<S>,
+        guards: &G,
+        t: f64,
+        y: &S,
+    ) {
         let z = y.zeros_like();
         (self.k, self.y_stage, self.y_new, self.rcont) = ([z; 16], z, z, [z; 8]);
-        self.g_new_valid = false;
-        ode.rhs(t, y, &mut self.k[0]);
+        let m = guards.count().min(MAX_GUARDS);
+        self.g_new_valid = m > 0
+            && guards.rhs_and_values(
+                t,
+                y,
+                &mut self.k[0],
+                &mut self.g_new[..m],
+                &mut self.r_new[..m],
+            );
+        if !self.g_new_valid {
+            ode.rhs(t, y, &mut self.k[0]);
+        }
         self.evals = 1;
     }
 
@@ -165,7 +190,13 @@ impl<S: OdeState> Dop853<S> {
     ) -> bool {
         let m = guards.count().min(MAX_GUARDS);
         self.g_new_valid = m > 0
-            && guards.rhs_and_values(t + h, &self.y_new, &mut self.k[END], &mut self.g_new[..m]);
+            && guards.rhs_and_values(
+                t + h,
+                &self.y_new,
+                &mut self.k[END],
+                &mut self.g_new[..m],
+                &mut self.r_new[..m],
+            );
         if !self.g_new_valid {
             ode.rhs(t + h, &self.y_new, &mut self.k[END]);
         }
@@ -260,16 +291,16 @@ impl<S: OdeState> DenseOutput<S> for Dop853<S> {
         }
     }
 
-    fn guards_new(&self) -> Option<&[f64; MAX_GUARDS]> {
-        self.g_new_valid.then_some(&self.g_new)
+    fn guards_new(&self) -> Option<(&[f64; MAX_GUARDS], &[f64; MAX_GUARDS])> {
+        self.g_new_valid.then_some((&self.g_new, &self.r_new))
     }
 }
 
 impl<S: OdeState> Stepper<S> for Dop853<S> {
     const CONTROL: ControlParams = CONTROL;
 
-    fn start(&mut self, ode: &impl Ode<S>, t: f64, y: &S) {
-        self.init(ode, t, y);
+    fn start<G: Guards<S> + ?Sized>(&mut self, ode: &impl Ode<S>, guards: &G, t: f64, y: &S) {
+        self.init_with(ode, guards, t, y);
     }
     fn evaluations(&self) -> usize {
         self.evals
@@ -308,19 +339,5 @@ impl<S: OdeState> Stepper<S> for Dop853<S> {
     }
     fn end_state(&self) -> &S {
         &self.y_new
-    }
-}
-
-/// out = y + h * sum_j w_j k_j (zero weights skipped).
-fn combine<S: OdeState>(out: &mut S, y: &S, h: f64, k: &[S; 16], w: &[f64; 15]) {
-    let y = y.as_ref();
-    for (i, o) in out.as_mut().iter_mut().enumerate() {
-        let mut acc = 0.0;
-        for (j, &wj) in w.iter().enumerate() {
-            if wj != 0.0 {
-                acc += wj * k[j].as_ref()[i];
-            }
-        }
-        *o = y[i] + h * acc;
     }
 }

@@ -11,7 +11,7 @@
 use super::events::{DenseOutput, Guards, MAX_GUARDS};
 use super::solve::Tolerances;
 use super::state::{all_finite, Ode, OdeState};
-use super::stepper::Stepper;
+use super::stepper::{combine, Stepper};
 use super::stepsize::{initial_step, ControlParams};
 
 /// Nodes c_2..c_7 (c_1 = 0).
@@ -101,6 +101,8 @@ pub struct Dopri5<S> {
     rcont: [S; 5],
     /// Guard values at y_new, when the guards gave them together with f(t + h, y_new).
     g_new: [f64; MAX_GUARDS],
+    /// Guard rates dg/dt at y_new, with `g_new`.
+    r_new: [f64; MAX_GUARDS],
     /// Whether `g_new` holds the guard values of the last trial step's end.
     g_new_valid: bool,
     /// Right-hand-side evaluations since `init` (including its own), counted where they are made.
@@ -128,6 +130,7 @@ impl<S: OdeState> Dopri5<S> {
             y_new: z,
             rcont: [z; 5],
             g_new: [0.0; MAX_GUARDS],
+            r_new: [0.0; MAX_GUARDS],
             g_new_valid: false,
             evals: 0,
         }
@@ -135,10 +138,32 @@ impl<S: OdeState> Dopri5<S> {
 
     /// Evaluate k_1 = f(t, y) (one rhs evaluation). Call before the first step.
     pub fn init(&mut self, ode: &impl Ode<S>, t: f64, y: &S) {
+        self.init_with(ode, &super::events::NoGuards, t, y);
+    }
+
+    /// [`Dopri5::init`], with the guards' values and rates at (t, y) from the same evaluation
+    /// where the guards offer it ([`Dopri5::guards_new`] then gives them).
+    pub fn init_with<G: Guards<S> + ?Sized>(
+        &mut self,
+        ode: &impl Ode<S>,
+        guards: &G,
+        t: f64,
+        y: &S,
+    ) {
         let z = y.zeros_like();
         (self.k, self.y_stage, self.y_new, self.rcont) = ([z; 7], z, z, [z; 5]);
-        self.g_new_valid = false;
-        ode.rhs(t, y, &mut self.k[0]);
+        let m = guards.count().min(MAX_GUARDS);
+        self.g_new_valid = m > 0
+            && guards.rhs_and_values(
+                t,
+                y,
+                &mut self.k[0],
+                &mut self.g_new[..m],
+                &mut self.r_new[..m],
+            );
+        if !self.g_new_valid {
+            ode.rhs(t, y, &mut self.k[0]);
+        }
         self.evals = 1;
     }
 
@@ -159,8 +184,8 @@ impl<S: OdeState> Dopri5<S> {
 
     /// Guard values at y_new of the last trial step, if the guards computed them together with
     /// f(t + h, y_new) ([`Guards::rhs_and_values`]).
-    pub fn guards_new(&self) -> Option<&[f64; MAX_GUARDS]> {
-        self.g_new_valid.then_some(&self.g_new)
+    pub fn guards_new(&self) -> Option<(&[f64; MAX_GUARDS], &[f64; MAX_GUARDS])> {
+        self.g_new_valid.then_some((&self.g_new, &self.r_new))
     }
 
     /// One trial step of size `h` from (t, y) with k_1 already valid (six rhs
@@ -191,6 +216,7 @@ impl<S: OdeState> Dopri5<S> {
                         &self.y_stage,
                         &mut self.k[6],
                         &mut self.g_new[..m],
+                        &mut self.r_new[..m],
                     );
             }
             if !(s == 6 && self.g_new_valid) {
@@ -307,7 +333,7 @@ impl<S: OdeState> DenseOutput<S> for Dopri5<S> {
         Dopri5::state_at(self, theta)
     }
 
-    fn guards_new(&self) -> Option<&[f64; MAX_GUARDS]> {
+    fn guards_new(&self) -> Option<(&[f64; MAX_GUARDS], &[f64; MAX_GUARDS])> {
         Dopri5::guards_new(self)
     }
 }
@@ -317,8 +343,8 @@ impl<S: OdeState> DenseOutput<S> for Dopri5<S> {
 impl<S: OdeState> Stepper<S> for Dopri5<S> {
     const CONTROL: ControlParams = CONTROL;
 
-    fn start(&mut self, ode: &impl Ode<S>, t: f64, y: &S) {
-        self.init(ode, t, y);
+    fn start<G: Guards<S> + ?Sized>(&mut self, ode: &impl Ode<S>, guards: &G, t: f64, y: &S) {
+        self.init_with(ode, guards, t, y);
     }
     fn evaluations(&self) -> usize {
         self.evals
@@ -358,19 +384,5 @@ impl<S: OdeState> Stepper<S> for Dopri5<S> {
     }
     fn end_state(&self) -> &S {
         self.y_new()
-    }
-}
-
-/// out = y + h * sum_j w_j k_j (zero weights skipped).
-fn combine<S: OdeState>(out: &mut S, y: &S, h: f64, k: &[S; 7], w: &[f64; 6]) {
-    let y = y.as_ref();
-    for (i, o) in out.as_mut().iter_mut().enumerate() {
-        let mut acc = 0.0;
-        for (j, &wj) in w.iter().enumerate() {
-            if wj != 0.0 {
-                acc += wj * k[j].as_ref()[i];
-            }
-        }
-        *o = y[i] + h * acc;
     }
 }

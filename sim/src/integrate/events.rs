@@ -8,6 +8,7 @@
 //! with the Illinois variant of regula falsi on the same continuous
 //! extension; the step is never re-integrated.
 
+use super::crossing::Cubic;
 use super::state::{max_abs, OdeState};
 
 /// Most guards a `Guards` implementation may declare (the size of `Arming`).
@@ -44,6 +45,15 @@ impl Direction {
         }
     }
 
+    /// The direction with the triggering and the non-triggering sides exchanged.
+    pub fn opposite(self) -> Self {
+        match self {
+            Direction::Falling => Direction::Rising,
+            Direction::Rising => Direction::Falling,
+            Direction::Either => Direction::Either,
+        }
+    }
+
     /// Whether `value` lies on the non-triggering side by more than
     /// `threshold` (for `Either`: away from zero by more than `threshold`).
     pub fn cleared(self, value: f64, threshold: f64) -> bool {
@@ -68,13 +78,23 @@ pub trait Guards<S: OdeState> {
     fn values(&self, t: f64, y: &S, out: &mut [f64]);
     /// Direction in which guard `i` fires.
     fn direction(&self, i: usize) -> Direction;
-    /// The right-hand side f(t, y) into `dy` and every guard value into `out`, in one call
-    /// that shares what the two have in common (a walker's flow and its contact heights use the
-    /// same sines and cosines). The integrator calls it where it evaluates f at a step's end
-    /// point, so the guard sample there costs nothing extra. `dy` must be exactly what the
-    /// `Ode` passed with these guards writes. Returns `false` (the default) when this set of
-    /// guards does not offer it; the integrator then calls the `Ode` and [`Guards::values`].
-    fn rhs_and_values(&self, _t: f64, _y: &S, _dy: &mut S, _out: &mut [f64]) -> bool {
+    /// The right-hand side f(t, y) into `dy`, every guard value into `out` and every guard's
+    /// time rate dg_i/dt into `rates`, in one call that shares what they have in common (a
+    /// walker's flow, contact heights and their rates use the same sines and cosines). The
+    /// integrator calls it where it evaluates f at a step's start and end points, so the guard
+    /// samples there cost nothing extra, and with the rates it interpolates each guard across the
+    /// step ([`super::crossing`]) instead of sampling it at fixed points. `dy` must be exactly
+    /// what the `Ode` passed with these guards writes. Returns `false` (the default) when this
+    /// set of guards does not offer it; the integrator then calls the `Ode` and
+    /// [`Guards::values`], and samples each step at `samples_per_step` points.
+    fn rhs_and_values(
+        &self,
+        _t: f64,
+        _y: &S,
+        _dy: &mut S,
+        _out: &mut [f64],
+        _rates: &mut [f64],
+    ) -> bool {
         false
     }
 }
@@ -178,9 +198,10 @@ impl Arming {
 pub trait DenseOutput<S> {
     /// State at fraction `theta` in [0, 1] of the step: the step's y_new itself at θ = 1.
     fn state_at(&self, theta: f64) -> S;
-    /// Guard values at y_new, when they were computed together with f(t + h, y_new)
-    /// ([`Guards::rhs_and_values`]); the scan then takes them as the step end's sample.
-    fn guards_new(&self) -> Option<&[f64; MAX_GUARDS]>;
+    /// Guard values and rates at y_new (or, before the first step, at its start), when they were
+    /// computed together with f there ([`Guards::rhs_and_values`]); the scan then takes them as
+    /// the step end's sample and interpolates with the rates.
+    fn guards_new(&self) -> Option<(&[f64; MAX_GUARDS], &[f64; MAX_GUARDS])>;
 }
 
 /// Time span of an accepted step.
@@ -211,41 +232,107 @@ pub(crate) enum Scan {
     NonFinite { t: f64 },
 }
 
+/// The guards' values and rates at the start of the step being scanned, updated to its end.
+pub(crate) struct GuardTrack<'a> {
+    pub values: &'a mut [f64; MAX_GUARDS],
+    pub rates: &'a mut [f64; MAX_GUARDS],
+    /// Whether `rates` hold the rates at the step start.
+    pub rates_ok: &'a mut bool,
+}
+
+/// Most sample points in one step of the interpolating scan: the midpoint, the suspects, the end.
+const MAX_SAMPLES: usize = 2 * MAX_GUARDS + 2;
+
+/// A suspect is sampled where the guard's Hermite cubic comes within this many times its error
+/// at the midpoint (plus [`SUSPECT_FLOOR`]) of zero: the cubic's error is largest near the middle
+/// of the step and of that order throughout, so four times it covers it.
+const SUSPECT_MARGIN: f64 = 4.0;
+
+/// Absolute part of the suspect margin, in the guards' unit (metres for contact heights).
+const SUSPECT_FLOOR: f64 = 1e-12;
+
 /// Scan an accepted step (dense output prepared) for the earliest event.
 ///
-/// `prev` holds the guard values at the step start and is updated to those
-/// at the step end; `arming` is updated as guards clear. Samples are
-/// processed in time order; in the first sub-interval where any armed guard
-/// crosses, every crossing guard is refined and the earliest root wins
-/// (roots within `tol_t` of each other: the lowest index).
+/// The sample points: where the stepper has the guards' values and rates at both ends of the
+/// step (they come with the flow, [`Guards::rhs_and_values`]), the midpoint, every point where a
+/// guard's cubic Hermite interpolant may reach zero ([`super::crossing`]) and the end; otherwise
+/// `samples` equally spaced points. Samples are processed in time order; in the first
+/// sub-interval where any armed guard crosses, every crossing guard is refined and the earliest
+/// root wins (roots within `tol_t` of each other: the lowest index). `track` holds the guard
+/// values (and rates) at the step start and is updated to the step end; `arming` is updated as
+/// guards clear.
 pub(crate) fn scan_step<S: OdeState, G: Guards<S> + ?Sized>(
     stepper: &impl DenseOutput<S>,
     guards: &G,
     span: StepSpan,
     samples: usize,
-    prev: &mut [f64; MAX_GUARDS],
+    track: &mut GuardTrack<'_>,
     arming: &mut Arming,
     tol_t: f64,
 ) -> Scan {
     let m = guards.count();
-    let samples = samples.max(1);
-    for j in 1..=samples {
-        let theta_a = (j - 1) as f64 / samples as f64;
-        let theta_b = if j == samples {
-            1.0
-        } else {
-            j as f64 / samples as f64
-        };
+    let end = stepper.guards_new();
+    let mut thetas = [0.0; MAX_SAMPLES];
+    let mut k = 0;
+    let mut mid = [0.0; MAX_GUARDS];
+    let interpolate = *track.rates_ok && end.is_some();
+    if let (true, Some((g1, r1))) = (interpolate, end) {
+        guards.values(span.time(0.5), &stepper.state_at(0.5), &mut mid[..m]);
+        thetas[k] = 0.5;
+        k += 1;
+        for i in 0..m {
+            let (h, g0, s0) = (span.h, track.values[i], track.rates[i]);
+            let p = Cubic::hermite(g0, g1[i], h * s0, h * r1[i]);
+            let margin = SUSPECT_MARGIN * (mid[i] - p.at(0.5)).abs() + SUSPECT_FLOOR;
+            // An armed guard may dip to its triggering side inside the step; a disarmed one (on
+            // its triggering side since a reset) may come out of it and go back within the step:
+            // sampled at its excursion it arms there, and the crossing after it is bracketed.
+            let dir = guards.direction(i);
+            let look = if arming.is_armed(i) {
+                dir
+            } else {
+                dir.opposite()
+            };
+            for th in p
+                .suspects(look, margin + arming.threshold())
+                .into_iter()
+                .flatten()
+            {
+                if k < MAX_SAMPLES - 1 {
+                    thetas[k] = th;
+                    k += 1;
+                }
+            }
+        }
+        thetas[k] = 1.0;
+        k += 1;
+        thetas[..k].sort_unstable_by(f64::total_cmp);
+    } else {
+        let samples = samples.clamp(1, MAX_SAMPLES);
+        for (j, th) in thetas.iter_mut().enumerate().take(samples) {
+            *th = if j + 1 == samples {
+                1.0
+            } else {
+                (j + 1) as f64 / samples as f64
+            };
+        }
+        k = samples;
+    }
+    let mut theta_a = 0.0;
+    for &theta_b in &thetas[..k] {
+        if theta_b <= theta_a {
+            continue;
+        }
         let t_b = span.time(theta_b);
-        let y_b = stepper.state_at(theta_b);
         let mut cur = [0.0; MAX_GUARDS];
-        match stepper.guards_new() {
-            Some(g) if j == samples => cur[..m].copy_from_slice(&g[..m]),
-            _ => guards.values(t_b, &y_b, &mut cur[..m]),
+        match end {
+            Some((g, _)) if theta_b >= 1.0 => cur[..m].copy_from_slice(&g[..m]),
+            _ if interpolate && theta_b == 0.5 => cur[..m].copy_from_slice(&mid[..m]),
+            _ => guards.values(t_b, &stepper.state_at(theta_b), &mut cur[..m]),
         }
         // (guard, theta, time) of the earliest root in this sub-interval.
         let mut best: Option<(usize, f64, f64)> = None;
-        for (i, (p, &g)) in prev.iter_mut().zip(&cur).enumerate().take(m) {
+        for (i, (p, &g)) in track.values.iter_mut().zip(&cur).enumerate().take(m) {
             if !g.is_finite() {
                 return Scan::NonFinite { t: t_b };
             }
@@ -275,6 +362,14 @@ pub(crate) fn scan_step<S: OdeState, G: Guards<S> + ?Sized>(
         if let Some((guard, theta, _)) = best {
             return Scan::Event { guard, theta };
         }
+        theta_a = theta_b;
+    }
+    match end {
+        Some((_, r)) => {
+            *track.rates = *r;
+            *track.rates_ok = true;
+        }
+        None => *track.rates_ok = false,
     }
     Scan::Quiet
 }

@@ -66,7 +66,6 @@
 //! thread during whole solves with a counting global allocator and require
 //! zero.
 
-#[allow(dead_code)] // Wired into the event scan with the DOP853 stepper.
 mod crossing;
 pub mod dop853;
 mod dop853_tableau;

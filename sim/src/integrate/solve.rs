@@ -3,7 +3,9 @@
 
 use super::dop853::Dop853;
 use super::dopri5::Dopri5;
-use super::events::{scan_step, Arming, Guards, Scan, StepSpan, MAX_GUARDS};
+use super::events::{
+    scan_step, Arming, DenseOutput, GuardTrack, Guards, Scan, StepSpan, MAX_GUARDS,
+};
 use super::state::{all_finite, Ode, OdeState};
 use super::stepper::Stepper;
 use super::stepsize::Controller;
@@ -94,8 +96,14 @@ pub struct Options {
     /// step size) or until it cannot shrink in floating point.
     pub event_tol: f64,
     /// Guard sub-samples on the dense output per accepted step (>= 1; the
-    /// step end is always one of them).
+    /// step end is always one of them), for guards that do not give their
+    /// rates with the flow; guards that do are interpolated instead
+    /// ([`super::Guards::rhs_and_values`]).
     pub samples_per_step: usize,
+    /// Besides every accepted step, the observer also sees the dense output
+    /// every `observe_every` time units (0: only the accepted steps), for
+    /// smooth recorded trajectories when the steps are long.
+    pub observe_every: f64,
     /// Runge–Kutta pair (default: chosen by `tol.rtol`, see [`Method::Auto`]).
     pub method: Method,
 }
@@ -109,6 +117,7 @@ impl Default for Options {
             max_steps: 100_000,
             event_tol: 1e-13,
             samples_per_step: 4,
+            observe_every: 0.0,
             method: Method::Auto,
         }
     }
@@ -307,6 +316,9 @@ impl<S: OdeState> Integrator<S> {
         if !(o.event_tol >= 0.0 && o.event_tol.is_finite()) {
             return Err("need a finite event_tol >= 0");
         }
+        if !(o.observe_every >= 0.0 && o.observe_every.is_finite()) {
+            return Err("need a finite observe_every >= 0");
+        }
         Ok(())
     }
 }
@@ -336,15 +348,26 @@ fn drive<S: OdeState, St: Stepper<S>>(
         return Stop::End { t, y };
     }
 
-    stepper.start(ode, t, &y);
+    stepper.start(ode, guards, t, &y);
     stats.rhs_evals = stepper.evaluations();
     if !all_finite(stepper.first_derivative()) {
         return Stop::NonFinite { t };
     }
 
     let mut arming = armed;
+    // Guard values (and rates, when the guards give them with the flow) at the step start.
     let mut prev = [0.0; MAX_GUARDS];
-    guards.values(t, &y, &mut prev[..m]);
+    let mut prev_rates = [0.0; MAX_GUARDS];
+    let mut rates_ok = match stepper.guards_new() {
+        Some((g, r)) => {
+            (prev, prev_rates) = (*g, *r);
+            true
+        }
+        None => {
+            guards.values(t, &y, &mut prev[..m]);
+            false
+        }
+    };
     for (i, &g) in prev.iter().enumerate().take(m) {
         if !g.is_finite() {
             return Stop::NonFinite { t };
@@ -364,6 +387,7 @@ fn drive<S: OdeState, St: Stepper<S>>(
     }
     .min(opts.h_max);
 
+    let mut next_obs = t0 + opts.observe_every;
     let mut control = Controller::new(St::CONTROL);
     let mut last_rejected = false;
     let mut trials = 0usize;
@@ -398,20 +422,27 @@ fn drive<S: OdeState, St: Stepper<S>>(
             return Stop::NonFinite { t };
         }
         let t_new = if last { t_end } else { t + h };
-        if m > 0 {
+        let observe = opts.observe_every > 0.0;
+        if m > 0 || observe {
             let dense_finite = stepper.build_dense(ode, t, &y, h);
             stats.rhs_evals = stepper.evaluations();
             if !dense_finite {
                 return Stop::NonFinite { t };
             }
-            let span = StepSpan { t, h, t_new };
+        }
+        let span = StepSpan { t, h, t_new };
+        if m > 0 {
             let tol_t = opts.event_tol * t_new.abs().max(h.abs());
             let scan = scan_step(
                 stepper,
                 guards,
                 span,
                 opts.samples_per_step,
-                &mut prev,
+                &mut GuardTrack {
+                    values: &mut prev,
+                    rates: &mut prev_rates,
+                    rates_ok: &mut rates_ok,
+                },
                 &mut arming,
                 tol_t,
             );
@@ -421,6 +452,16 @@ fn drive<S: OdeState, St: Stepper<S>>(
                 Scan::Event { guard, theta } => {
                     let te = span.time(theta);
                     let ye = stepper.state_at(theta);
+                    if observe {
+                        observe_dense(
+                            stepper,
+                            span,
+                            te,
+                            opts.observe_every,
+                            &mut next_obs,
+                            observer,
+                        );
+                    }
                     observer(te, &ye);
                     return Stop::Event {
                         guard,
@@ -429,6 +470,16 @@ fn drive<S: OdeState, St: Stepper<S>>(
                     };
                 }
             }
+        }
+        if observe {
+            observe_dense(
+                stepper,
+                span,
+                t_new,
+                opts.observe_every,
+                &mut next_obs,
+                observer,
+            );
         }
         stepper.advance();
         y = *stepper.end_state();
@@ -439,5 +490,22 @@ fn drive<S: OdeState, St: Stepper<S>>(
         }
         h = control.after_accept(err, h, last_rejected).min(opts.h_max);
         last_rejected = false;
+    }
+}
+
+/// The observer at every multiple of `every` after t0 (`next` is the next one due) strictly
+/// before `until`, inside the accepted step `span`, on its dense output.
+fn observe_dense<S: OdeState>(
+    stepper: &impl DenseOutput<S>,
+    span: StepSpan,
+    until: f64,
+    every: f64,
+    next: &mut f64,
+    observer: &mut impl FnMut(f64, &S),
+) {
+    while *next < until {
+        let theta = ((*next - span.t) / span.h).clamp(0.0, 1.0);
+        observer(*next, &stepper.state_at(theta));
+        *next += every;
     }
 }

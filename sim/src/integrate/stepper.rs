@@ -17,8 +17,10 @@ pub(crate) trait Stepper<S: OdeState>: DenseOutput<S> {
     /// Step-size controller constants of this method.
     const CONTROL: ControlParams;
 
-    /// Clear the buffers (shaped like `y`) and evaluate k_1 = f(t, y) (one evaluation).
-    fn start(&mut self, ode: &impl Ode<S>, t: f64, y: &S);
+    /// Clear the buffers (shaped like `y`) and evaluate k_1 = f(t, y) (one evaluation), with the
+    /// guards' values and rates at (t, y) where the guards offer them
+    /// ([`DenseOutput::guards_new`] then gives them).
+    fn start<G: Guards<S> + ?Sized>(&mut self, ode: &impl Ode<S>, guards: &G, t: f64, y: &S);
     /// Right-hand-side evaluations since `start` (including its own), counted where each is
     /// made: a stage not reached because an earlier one was not finite is not counted.
     fn evaluations(&self) -> usize;
@@ -53,4 +55,27 @@ pub(crate) trait Stepper<S: OdeState>: DenseOutput<S> {
     fn advance(&mut self);
     /// Solution at the end of the last trial step.
     fn end_state(&self) -> &S;
+}
+
+/// out = y + h * sum_j w_j k_j over the stages with a nonzero weight (the sum first, then one
+/// multiply-add per component, as in Hairer's codes). No allocation: `out` is the accumulator.
+pub(crate) fn combine<S: OdeState, const K: usize, const W: usize>(
+    out: &mut S,
+    y: &S,
+    h: f64,
+    k: &[S; K],
+    w: &[f64; W],
+) {
+    let o = out.as_mut();
+    o.fill(0.0);
+    for (kj, &wj) in k.iter().zip(w) {
+        if wj != 0.0 {
+            for (oi, &v) in o.iter_mut().zip(kj.as_ref()) {
+                *oi += wj * v;
+            }
+        }
+    }
+    for (oi, &yi) in o.iter_mut().zip(y.as_ref()) {
+        *oi = yi + h * *oi;
+    }
 }

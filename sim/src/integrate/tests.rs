@@ -783,9 +783,17 @@ impl Guards<S2> for CountedGuards<'_> {
     fn direction(&self, _i: usize) -> Direction {
         Direction::Falling
     }
-    fn rhs_and_values(&self, t: f64, y: &S2, dy: &mut S2, out: &mut [f64]) -> bool {
+    fn rhs_and_values(
+        &self,
+        t: f64,
+        y: &S2,
+        dy: &mut S2,
+        out: &mut [f64],
+        rates: &mut [f64],
+    ) -> bool {
         self.0.eval(t, y, dy);
         self.values(t, y, out);
+        rates[0] = dy[0];
         true
     }
 }
