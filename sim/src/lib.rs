@@ -1,9 +1,10 @@
 //! walker-sim: the runtime of walker models. [`model::Walker`] is the object-safe interface every
 //! generated model implements; hybrid simulation (stance flow and impacts), limit cycles, sweeps,
-//! plots and the `walker` command work through `&dyn Walker`, so this crate knows no model and is
-//! compiled once however many models there are and however often they change.
+//! batches of starts, plots and the `walker` command work through `&dyn Walker`, so this crate
+//! knows no model and is compiled once however many models there are and however often they change.
 
 pub mod analysis;
+pub mod batch;
 pub mod cli;
 pub mod hybrid;
 pub mod integrate;

@@ -1,0 +1,139 @@
+//! Many starts at once: each post-impact start walks for up to K steps, the starts in parallel.
+//!
+//! Basins of attraction and Monte-Carlo runs need thousands of independent walks, not one long
+//! one. Each start runs the same loop over [`hybrid::step`] that [`hybrid::simulate`] runs (so a
+//! start gives bit for bit the outcome and final state it gives alone), without recording steps:
+//! the loop allocates nothing per step, so a start's memory does not grow with K. The starts are
+//! spread over rayon's pool (the global one, sized by `RAYON_NUM_THREADS`, or one of a given size
+//! with [`run_with_threads`]); results come back in input order whatever the scheduling.
+//!
+//! The library prints nothing: progress goes to a callback, and the caller decides what to show.
+//! Reading starts from a CSV file is in [`starts`].
+
+pub mod starts;
+
+use crate::hybrid::{self, Options, Outcome, StepOutcome};
+use crate::model::{State, Walker};
+use rayon::prelude::*;
+
+/// How one start ended.
+#[derive(Clone, Debug, PartialEq)]
+pub struct StartResult {
+    /// [`Outcome::Walking`] if all K steps were taken, else how the walk ended.
+    pub outcome: Outcome,
+    /// Steps completed (heel strikes), at most K.
+    pub steps: usize,
+    /// The last post-impact state: after the last completed step, or the start itself if none.
+    pub last: State,
+}
+
+/// What a running batch reports to its progress callback (from any of the pool's threads).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Progress {
+    /// One step (a heel strike) was completed by some start.
+    Step,
+    /// The start with this index in the input ended after `steps` steps.
+    Finished { index: usize, steps: usize },
+}
+
+/// The run-level outcome of a step that did not end in a heel strike (`k` counts from 0), as
+/// [`hybrid::simulate`] reports it; `None` for a strike. (The same mapping as simulate's, which
+/// keeps it inside its loop; the match is exhaustive, so a new outcome fails to compile here.)
+fn ended(w: &dyn Walker, k: usize, out: &StepOutcome) -> Option<Outcome> {
+    Some(match *out {
+        StepOutcome::Strike { .. } => return None,
+        StepOutcome::FellBackward { t } => Outcome::FellBackward { step: k, t },
+        StepOutcome::FellForward { t } => Outcome::FellForward { step: k, t },
+        StepOutcome::ContactViolation { contact, t } => Outcome::ContactViolation {
+            step: k,
+            contact: w.contact_names()[contact].to_string(),
+            t,
+        },
+        StepOutcome::ImpulsePulls { .. } => Outcome::ImpulsePulls { step: k },
+        StepOutcome::ImpactGainsEnergy { eps, .. } => Outcome::ImpactGainsEnergy { step: k, eps },
+        StepOutcome::RelabelMismatch { distance, .. } => {
+            Outcome::RelabelMismatch { step: k, distance }
+        }
+        StepOutcome::StepLimit => Outcome::StepLimit { step: k },
+        StepOutcome::IntegratorFailure { reason } => Outcome::IntegratorFailure {
+            step: k,
+            reason: reason.to_string(),
+        },
+    })
+}
+
+/// Walks one start for up to `steps` steps; `on_step` is called after each heel strike.
+/// Allocates nothing unless the walk ends in an outcome that names something (a contact, a
+/// failure reason).
+pub fn walk(
+    w: &dyn Walker,
+    start: &State,
+    steps: usize,
+    opts: &Options,
+    on_step: &mut impl FnMut(),
+) -> StartResult {
+    let mut x = *start;
+    for k in 0..steps {
+        let out = hybrid::step(w, &x, opts);
+        if let StepOutcome::Strike { post, .. } = out {
+            x = post;
+            on_step();
+            continue;
+        }
+        let outcome = ended(w, k, &out).unwrap_or(Outcome::Walking);
+        return StartResult {
+            outcome,
+            steps: k,
+            last: x,
+        };
+    }
+    StartResult {
+        outcome: Outcome::Walking,
+        steps,
+        last: x,
+    }
+}
+
+/// Walks every start for up to `steps` steps in parallel on the current rayon pool; the results
+/// are in the order of `starts`.
+pub fn run(
+    w: &dyn Walker,
+    starts: &[State],
+    steps: usize,
+    opts: &Options,
+    progress: &(dyn Fn(Progress) + Sync),
+) -> Vec<StartResult> {
+    starts
+        .par_iter()
+        .enumerate()
+        .map(|(index, x0)| {
+            let r = walk(w, x0, steps, opts, &mut || progress(Progress::Step));
+            progress(Progress::Finished {
+                index,
+                steps: r.steps,
+            });
+            r
+        })
+        .collect()
+}
+
+/// [`run`] on a pool of its own with `threads` threads (0: rayon's default size), whatever the
+/// global pool; fails only if the pool cannot be built.
+pub fn run_with_threads(
+    threads: usize,
+    w: &dyn Walker,
+    starts: &[State],
+    steps: usize,
+    opts: &Options,
+    progress: &(dyn Fn(Progress) + Sync),
+) -> Result<Vec<StartResult>, rayon::ThreadPoolBuildError> {
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()?;
+    Ok(pool.install(|| run(w, starts, steps, opts, progress)))
+}
+
+/// Total steps over all results.
+pub fn total_steps(results: &[StartResult]) -> usize {
+    results.iter().map(|r| r.steps).sum()
+}
