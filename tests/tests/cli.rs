@@ -1,6 +1,7 @@
 //! The `walker` command line: bad input is a clear, typed error, never a panic; outputs have the
 //! documented shape.
 
+use serde_json::Value;
 use walker_sim::cli::{run, CliError};
 
 fn walker(args: &[&str]) -> Result<String, CliError> {
@@ -289,4 +290,188 @@ fn each_step_reports_its_impact_loss() {
         let eps = s["eps"].as_f64().expect("eps");
         assert!(loss > 0.0 && eps < 1.0, "{s}");
     }
+}
+
+fn json(out: &str) -> Value {
+    serde_json::from_str(out).unwrap_or_else(|e| panic!("{e}: {out}"))
+}
+
+const NAMES: [&str; 4] = ["theta1", "theta2", "theta1_dot", "theta2_dot"];
+
+/// The period-1 cycle's section as `walker cycle crossed_frames --json` prints it.
+fn cycle_section() -> [f64; 4] {
+    let v = json(&walker(&["cycle", "crossed_frames", "--json"]).unwrap());
+    NAMES.map(|n| v["section"][n].as_f64().expect(n))
+}
+
+/// The final state of a 3-step walk from the cycle's section at the given tolerances.
+fn simulate_final(extra: &[&str]) -> Vec<f64> {
+    let c = cycle_section();
+    let init = (0..4)
+        .map(|k| format!("{}={}", NAMES[k], c[k]))
+        .collect::<Vec<_>>()
+        .join(",");
+    let mut args = vec![
+        "simulate",
+        "crossed_frames",
+        "--steps",
+        "3",
+        "--init",
+        &init,
+        "--json",
+    ];
+    args.extend_from_slice(extra);
+    let v = json(&walker(&args).unwrap());
+    assert_eq!(v["outcome"]["kind"], "walking", "{extra:?}");
+    let post = &v["steps"][2]["post"];
+    NAMES.iter().map(|n| post[n].as_f64().unwrap()).collect()
+}
+
+fn max_diff(a: &[f64], b: &[f64]) -> f64 {
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y).abs())
+        .fold(0.0, f64::max)
+}
+
+/// Three steps from the cycle at other tolerances differ from the default run by about the
+/// tolerance's size: a tighter rtol by the default's own error (rtol 1e-10 scale), a looser one
+/// by its own (1e-7 scale). The bounds are 100 times those scales: three steps of local errors,
+/// grown by multipliers of size below 2, stay far inside them unless a tolerance is ignored or
+/// misapplied.
+#[test]
+fn rtol_changes_a_walk_by_about_its_size() {
+    let default = simulate_final(&[]);
+    assert_eq!(
+        default,
+        simulate_final(&["--rtol", "1e-10", "--atol", "1e-12"]),
+        "the defaults are rtol 1e-10, atol 1e-12"
+    );
+    let tight = max_diff(&default, &simulate_final(&["--rtol", "1e-12"]));
+    let loose = max_diff(&default, &simulate_final(&["--rtol", "1e-7"]));
+    assert!(
+        tight > 0.0,
+        "another tolerance takes other integrator steps"
+    );
+    assert!(tight < 100.0 * 1e-10, "{tight:e}");
+    assert!(loose < 100.0 * 1e-7, "{loose:e}");
+    assert!(
+        loose > tight,
+        "looser is further off: {loose:e} vs {tight:e}"
+    );
+}
+
+#[test]
+fn bad_tolerances_are_usage_errors_on_simulate_cycle_and_sweep() {
+    let commands: [&[&str]; 3] = [
+        &["simulate", "crossed_frames", "--steps", "1"],
+        &["cycle", "crossed_frames"],
+        &[
+            "sweep",
+            "crossed_frames",
+            "--param",
+            "r",
+            "--from",
+            "0.1",
+            "--to",
+            "0.2",
+            "--steps",
+            "2",
+            "--quiet",
+        ],
+    ];
+    let common = ["0", "-1", "-0", "nan", "inf", "-inf", "1", "2", "fast", ""];
+    for cmd in commands {
+        for (flag, below) in [("--rtol", "1e-20"), ("--atol", "-1e-300")] {
+            for bad in common.iter().chain([&below]) {
+                let mut args = cmd.to_vec();
+                args.extend_from_slice(&[flag, *bad]);
+                let e = walker(&args).unwrap_err();
+                assert!(matches!(e, CliError::Usage(_)), "{args:?}: {e:?}");
+                assert!(e.to_string().contains(flag), "{args:?}: {e}");
+            }
+        }
+    }
+}
+
+/// A sweep's points file is keyed by rtol but not atol: another atol writes a file of its own
+/// instead of reusing points computed at the default.
+#[test]
+fn a_sweep_at_another_atol_keeps_its_own_points_file() {
+    let dir = std::env::temp_dir().join(format!("walker-atol-sweep-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let out = dir.to_str().unwrap();
+    let sweep = |extra: &[&str]| {
+        let mut args = vec![
+            "sweep",
+            "crossed_frames",
+            "--param",
+            "eta",
+            "--from",
+            "0.19",
+            "--to",
+            "0.2",
+            "--steps",
+            "2",
+            "--out",
+            out,
+            "--quiet",
+            "--json",
+        ];
+        args.extend_from_slice(extra);
+        json(&walker(&args).unwrap())
+    };
+    let default = sweep(&[]);
+    let other = sweep(&["--atol", "1e-11"]);
+    assert_eq!(other["reused"], 0, "{other}");
+    assert_ne!(default["points_file"], other["points_file"]);
+    assert!(
+        other["points_file"]
+            .as_str()
+            .unwrap()
+            .ends_with("crossed_frames_eta_atol1e-11.points.jsonl"),
+        "{other}"
+    );
+    assert_eq!(
+        sweep(&["--atol", "1e-11"])["reused"],
+        2,
+        "a rerun reuses its own points"
+    );
+}
+
+/// The tolerances reach the cycle search and the sweep, not only the parser: a looser rtol moves
+/// the fixed point and a sweep point by a small nonzero amount.
+#[test]
+fn tolerances_reach_cycle_and_sweep() {
+    let section = |extra: &[&str]| {
+        let mut args = vec!["cycle", "crossed_frames", "--json"];
+        args.extend_from_slice(extra);
+        let v = json(&walker(&args).unwrap());
+        NAMES.map(|n| v["section"][n].as_f64().expect(n))
+    };
+    let d = max_diff(&section(&[]), &section(&["--rtol", "1e-7"]));
+    assert!(d > 0.0 && d < 1e-4, "{d:e}");
+    let period = |extra: &[&str]| {
+        let mut args = vec![
+            "sweep",
+            "crossed_frames",
+            "--param",
+            "eta",
+            "--from",
+            "0.2",
+            "--to",
+            "0.21",
+            "--steps",
+            "2",
+            "--quiet",
+            "--json",
+        ];
+        args.extend_from_slice(extra);
+        let v = json(&walker(&args).unwrap());
+        v["points"][0]["step_period"]
+            .as_f64()
+            .expect("a found cycle")
+    };
+    let d = (period(&[]) - period(&["--rtol", "1e-7"])).abs();
+    assert!(d > 0.0 && d < 1e-4, "{d:e}");
 }

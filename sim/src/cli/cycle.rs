@@ -1,6 +1,7 @@
 //! `walker cycle MODEL [--set NAME=VALUE]... [--guess name=value,...] [--period K] [--json]`.
 
 use super::simulate::{compiled, descriptors_json, guess_or_zero, params, state, state_json};
+use super::tolerance::ToleranceArgs;
 use super::{CliError, ModelArg, Models};
 use crate::analysis::{self, CycleOptions};
 use crate::model::Walker;
@@ -23,6 +24,8 @@ pub struct CycleArgs {
     /// Print one JSON object.
     #[arg(long)]
     pub json: bool,
+    #[command(flatten)]
+    pub tol: ToleranceArgs,
 }
 
 fn run_model(w: &dyn Walker, a: &CycleArgs) -> Result<String, CliError> {
@@ -37,6 +40,7 @@ fn run_model(w: &dyn Walker, a: &CycleArgs) -> Result<String, CliError> {
     };
     let opts = CycleOptions {
         period: a.period,
+        sim: a.tol.options(),
         ..CycleOptions::default()
     };
     let x0 = if x0.as_ref().iter().all(|v| *v == 0.0) {

@@ -13,6 +13,7 @@ mod reproduce;
 mod simulate;
 mod surface;
 mod sweep;
+mod tolerance;
 
 pub use error::CliError;
 pub use models::{model_path, ModelArg};

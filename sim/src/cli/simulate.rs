@@ -1,7 +1,8 @@
 //! `walker simulate MODEL [--steps N] [--set NAME=VALUE]... [--init name=value,...] [--json]`.
 
+use super::tolerance::ToleranceArgs;
 use super::{model_path, CliError, ModelArg, Models};
-use crate::hybrid::{self, Options};
+use crate::hybrid;
 use crate::model::{State, Walker};
 use serde_json::{json, Value};
 
@@ -26,6 +27,8 @@ pub struct SimulateArgs {
     /// as MODEL_simulation.svg/.png/.csv/.json.
     #[arg(long, value_name = "DIR")]
     pub plot: Option<std::path::PathBuf>,
+    #[command(flatten)]
+    pub tol: ToleranceArgs,
 }
 
 /// The compiled walker a command-line model argument names. The simulator runs code generated
@@ -154,16 +157,25 @@ pub(crate) fn state(
     Ok(x)
 }
 
-/// Refuses a start with a contact point below the ground (other than at the stance contact).
-fn check_above_ground(w: &dyn Walker, x: &State) -> Result<(), CliError> {
+/// The first contact point of a start below the ground (other than at the stance contact), with
+/// its height z [m] (negative).
+pub(crate) fn below_ground(w: &dyn Walker, x: &State) -> Option<(&'static str, f64)> {
     let names = w.contact_names();
     let mut pos = [[0.0; 2]; 32];
     let pos = &mut pos[..names.len().min(32)];
     w.contact_positions(x.as_ref(), pos);
-    match pos.iter().zip(names).find(|(p, _)| p[1] < -1e-9) {
-        Some((p, n)) => Err(CliError::Usage(format!(
-            "--init puts contact `{n}` {:.3} m below the ground (z = {:.6} m): a start must have every contact at or above it",
-            -p[1], p[1]
+    pos.iter()
+        .zip(names)
+        .find(|(p, _)| p[1] < -1e-9)
+        .map(|(p, n)| (*n, p[1]))
+}
+
+/// Refuses a start with a contact point below the ground (other than at the stance contact).
+fn check_above_ground(w: &dyn Walker, x: &State) -> Result<(), CliError> {
+    match below_ground(w, x) {
+        Some((n, z)) => Err(CliError::Usage(format!(
+            "--init puts contact `{n}` {:.3} m below the ground (z = {z:.6} m): a start must have every contact at or above it",
+            -z
         ))),
         None => Ok(()),
     }
@@ -211,6 +223,7 @@ fn outcome_json(o: &hybrid::Outcome) -> Value {
 
 fn run_model(w: &dyn Walker, a: &SimulateArgs) -> Result<String, CliError> {
     let p = params(w, &a.set)?;
+    let opts = a.tol.options();
     let base = guess_or_zero(w)?;
     let x0 = match &a.init {
         Some(s) => {
@@ -223,7 +236,7 @@ fn run_model(w: &dyn Walker, a: &SimulateArgs) -> Result<String, CliError> {
     // No --init and no guess: search (an --init of zeros is taken as given).
     let x0 = if a.init.is_none() && x0.as_ref().iter().all(|v| *v == 0.0) {
         // No guess and no --init: start from a walking state found from the impact posture.
-        crate::analysis::posture_start(&*p, &Options::default()).map_err(|e| {
+        crate::analysis::posture_start(&*p, &opts).map_err(|e| {
             CliError::NoResult(format!(
                 "{}: no [cycle] guess, and no walking start found from the impact posture ({e}); give one with --init {}",
                 w.name(),
@@ -237,7 +250,7 @@ fn run_model(w: &dyn Walker, a: &SimulateArgs) -> Result<String, CliError> {
     } else {
         x0
     };
-    let sim = hybrid::simulate(&*p, &x0, a.steps, &Options::default(), a.plot.is_some());
+    let sim = hybrid::simulate(&*p, &x0, a.steps, &opts, a.plot.is_some());
     let mut written = String::new();
     if let (Some(dir), Some(tr)) = (&a.plot, &sim.trajectory) {
         let name = format!("{}_simulation", w.name());

@@ -2,7 +2,10 @@
 //! [--json] [--quiet]`: period-1 cycles along one parameter by continuation.
 
 use super::simulate::{compiled, params};
+use super::tolerance::ToleranceArgs;
 use super::{CliError, ModelArg, Models};
+use crate::analysis::CycleOptions;
+use crate::hybrid;
 use crate::model::Walker;
 use crate::sweep::{self, Curve, CurveResult, Grid, SweepError, SweepOptions};
 
@@ -34,6 +37,8 @@ pub struct SweepArgs {
     /// No progress bar.
     #[arg(long)]
     pub quiet: bool,
+    #[command(flatten)]
+    pub tol: ToleranceArgs,
 }
 
 impl From<SweepError> for CliError {
@@ -150,14 +155,28 @@ fn run_model(w: &dyn Walker, a: &SweepArgs) -> Result<String, CliError> {
         grid,
         settings,
     };
+    let opts = SweepOptions {
+        cycle: CycleOptions {
+            sim: a.tol.options(),
+            ..CycleOptions::default()
+        },
+        ..SweepOptions::default()
+    };
+    // The points file's curve key holds rtol but not atol: a sweep at another atol gets a file of
+    // its own, so it never reuses points computed at a different one.
+    let suffix = if opts.cycle.sim.atol == hybrid::Options::default().atol {
+        String::new()
+    } else {
+        format!("_atol{:e}", opts.cycle.sim.atol)
+    };
     let file = a
         .out
         .as_ref()
-        .map(|d| sweep::points_path(d, &format!("{}_{}", w.name(), a.param)));
+        .map(|d| sweep::points_path(d, &format!("{}_{}{suffix}", w.name(), a.param)));
     let rs = sweep::run_curves(
         w,
         std::slice::from_ref(&curve),
-        &SweepOptions::default(),
+        &opts,
         file.as_deref(),
         a.quiet,
         "sweep",

@@ -1,0 +1,82 @@
+//! `--rtol R --atol A`: the integrator tolerances, one declaration flattened into every command
+//! that simulates (simulate, cycle, sweep, batch).
+//!
+//! The defaults are [`Options::default`]'s, so a command without the flags runs as it always did.
+//! A value is checked when the command line is parsed: a tolerance must be a finite number in
+//! (0, 1) (a relative error of 1 or more, or an absolute one of 1 rad or rad/s, is no
+//! simulation), and rtol at least f64's relative precision, so `--rtol 0`, `--rtol -1`,
+//! `--rtol 1e-20` or `--atol nan` is a usage error, never a run.
+
+use crate::hybrid::Options;
+
+/// A tolerance read from the command line; shown in help as `1e-10`, not `0.0000000001`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Tolerance(pub f64);
+
+impl std::fmt::Display for Tolerance {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{:e}", self.0)
+    }
+}
+
+/// A finite number in (`floor`, 1) (`floor` included when above 0).
+fn parse(s: &str, floor: f64, why: &str) -> Result<Tolerance, String> {
+    let v: f64 = s
+        .trim()
+        .parse()
+        .map_err(|_| format!("`{s}` is not a number"))?;
+    if !v.is_finite() {
+        return Err(format!("`{s}` is not a finite number"));
+    }
+    if v <= 0.0 {
+        return Err(format!("a tolerance must be above 0 (e.g. 1e-8), not {s}"));
+    }
+    if v < floor {
+        return Err(format!("{s} is {why}"));
+    }
+    if v >= 1.0 {
+        return Err(format!("a tolerance must be below 1 (e.g. 1e-8), not {s}"));
+    }
+    Ok(Tolerance(v))
+}
+
+/// `--rtol`: in [f64::EPSILON, 1); a relative error below f64's own spacing cannot be asked for.
+fn parse_rtol(s: &str) -> Result<Tolerance, String> {
+    parse(
+        s,
+        f64::EPSILON,
+        "below f64's relative precision (2.2e-16): no integrator can meet it",
+    )
+}
+
+/// `--atol`: in (0, 1).
+fn parse_atol(s: &str) -> Result<Tolerance, String> {
+    parse(s, 0.0, "")
+}
+
+/// The integrator tolerances of a command.
+#[derive(clap::Args, Debug, Clone, Copy)]
+pub struct ToleranceArgs {
+    /// Relative integrator tolerance: each step's local error is kept below atol + rtol * |x_i|.
+    #[arg(long, value_name = "R", value_parser = parse_rtol, default_value_t = Tolerance(Options::default().rtol), allow_hyphen_values = true)]
+    pub rtol: Tolerance,
+    /// Absolute integrator tolerance [rad, rad/s].
+    #[arg(long, value_name = "A", value_parser = parse_atol, default_value_t = Tolerance(Options::default().atol), allow_hyphen_values = true)]
+    pub atol: Tolerance,
+}
+
+impl ToleranceArgs {
+    /// `base` with these tolerances.
+    pub fn apply(&self, base: Options) -> Options {
+        Options {
+            rtol: self.rtol.0,
+            atol: self.atol.0,
+            ..base
+        }
+    }
+
+    /// [`Options::default`] with these tolerances.
+    pub fn options(&self) -> Options {
+        self.apply(Options::default())
+    }
+}
