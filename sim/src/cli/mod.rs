@@ -5,6 +5,7 @@
 //! the command is compiled once; the `walker` binary (in walker-generated) passes its registry,
 //! `walker_sim::cli::main(&walker_generated::MODELS)`, and so can a crate generating its own.
 
+mod batch;
 mod cycle;
 pub mod derive_cmd;
 mod error;
@@ -41,6 +42,8 @@ pub enum Command {
     Cycle(cycle::CycleArgs),
     /// Sweep one parameter: period-1 cycles by continuation, stability, period-2 checks.
     Sweep(sweep::SweepArgs),
+    /// Walk many starts (a CSV file, one post-impact state a row) for up to K steps, in parallel.
+    Batch(batch::BatchArgs),
     /// The energy-loss coefficient eps over I and nu (the paper's Fig. 9) as a heatmap.
     Surface(surface::SurfaceArgs),
     /// Reproduce the crossed-frames paper's figures 6, 7, 9, 10, 11 and write a report.
@@ -82,6 +85,7 @@ fn dispatch(models: Models, command: Command) -> Result<String, CliError> {
         Command::Simulate(a) => simulate::run(models, &a),
         Command::Cycle(a) => cycle::run(models, &a),
         Command::Sweep(a) => sweep::run(models, &a),
+        Command::Batch(a) => batch::run(models, &a),
         Command::Surface(a) => surface::run(models, &a),
         Command::Reproduce(a) => reproduce::run(models, &a),
     }

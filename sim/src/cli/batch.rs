@@ -1,0 +1,222 @@
+//! `walker batch MODEL --starts FILE.csv --steps K [--set NAME=VALUE]... [--rtol R] [--atol A]
+//! [--json] [--quiet]`: every start of a CSV file walks for up to K steps, in parallel.
+//!
+//! The file is read and checked whole (names, numbers, every start above the ground) before
+//! anything runs, so a mistake on line 9000 does not cost the first 8999 walks. The work is
+//! [`crate::batch::run`] on rayon's global pool (`RAYON_NUM_THREADS` sets its size); a progress
+//! bar on stderr counts steps, hidden when stderr is not a terminal.
+
+use super::simulate::{below_ground, compiled, params};
+use super::tolerance::ToleranceArgs;
+use super::{CliError, ModelArg, Models};
+use crate::batch::{self, starts, Progress, StartResult};
+use crate::hybrid::Options;
+use crate::model::Walker;
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use serde_json::{json, Value};
+use std::io::IsTerminal;
+use std::path::PathBuf;
+
+#[derive(clap::Args, Debug)]
+pub struct BatchArgs {
+    /// Model name in models/ (e.g. crossed_frames).
+    pub model: ModelArg,
+    /// CSV file of starts: a header naming the state components (any order, e.g.
+    /// theta1,theta2,theta1_dot,theta2_dot), then one post-impact state a row; blank lines and
+    /// lines starting with # are skipped.
+    #[arg(long, value_name = "FILE.csv")]
+    pub starts: PathBuf,
+    /// Steps each start takes at most.
+    #[arg(long, value_name = "K")]
+    pub steps: usize,
+    /// Set a parameter, e.g. --set eta=0.1 (repeatable); it holds for every start.
+    #[arg(long = "set", value_name = "NAME=VALUE")]
+    pub set: Vec<String>,
+    /// Print one JSON object.
+    #[arg(long)]
+    pub json: bool,
+    /// No progress bar.
+    #[arg(long)]
+    pub quiet: bool,
+    #[command(flatten)]
+    pub tol: ToleranceArgs,
+}
+
+/// The starts of the file, checked against the model `w` (with its parameters set).
+fn read_starts(w: &dyn Walker, path: &std::path::Path) -> Result<Vec<starts::Start>, CliError> {
+    let shown = path.display().to_string();
+    let text = std::fs::read_to_string(path).map_err(|e| CliError::Io {
+        path: shown.clone(),
+        message: e.to_string(),
+    })?;
+    let s = starts::parse(w, &text).map_err(|e| CliError::Usage(format!("{shown}: {e}")))?;
+    for st in &s {
+        if let Some((contact, z)) = below_ground(w, &st.state) {
+            return Err(CliError::Usage(format!(
+                "{shown}: line {}: the start puts contact `{contact}` {:.3} m below the ground \
+                 (z = {z:.6} m): a start must have every contact at or above it",
+                st.line, -z
+            )));
+        }
+    }
+    Ok(s)
+}
+
+/// A bar over the step budget (starts x K): a start that ends early fills in what it did not walk.
+fn progress_bar(total: u64, quiet: bool) -> ProgressBar {
+    let target = if quiet || !std::io::stderr().is_terminal() {
+        ProgressDrawTarget::hidden()
+    } else {
+        ProgressDrawTarget::stderr()
+    };
+    let pb = ProgressBar::with_draw_target(Some(total), target);
+    if let Ok(style) = ProgressStyle::with_template(
+        "batch [{bar:30}] {percent}% of the step budget ({elapsed}, eta {eta})",
+    ) {
+        pb.set_style(style.progress_chars("=> "));
+    }
+    pb
+}
+
+/// Counts of each outcome kind, in order of first appearance.
+fn kinds(results: &[StartResult]) -> Vec<(&'static str, usize)> {
+    let mut v: Vec<(&'static str, usize)> = Vec::new();
+    for r in results {
+        let k = r.outcome.kind();
+        match v.iter_mut().find(|(n, _)| *n == k) {
+            Some((_, c)) => *c += 1,
+            None => v.push((k, 1)),
+        }
+    }
+    v
+}
+
+fn json_output(
+    w: &dyn Walker,
+    a: &BatchArgs,
+    opts: &Options,
+    starts: &[starts::Start],
+    results: &[StartResult],
+    seconds: f64,
+) -> String {
+    let per_start: Vec<Value> = results
+        .iter()
+        .zip(starts)
+        .enumerate()
+        .map(|(i, (r, s))| {
+            json!({
+                "index": i,
+                "line": s.line,
+                "outcome": r.outcome.kind(),
+                "detail": r.outcome.to_string(),
+                "steps": r.steps,
+                "final": r.last.as_ref(),
+            })
+        })
+        .collect();
+    let outcomes: serde_json::Map<String, Value> = kinds(results)
+        .into_iter()
+        .map(|(k, c)| (k.to_string(), json!(c)))
+        .collect();
+    let out = json!({
+        "model": w.name(),
+        "state_names": w.state_names(),
+        "max_steps": a.steps,
+        "rtol": opts.rtol,
+        "atol": opts.atol,
+        "threads": rayon::current_num_threads(),
+        "steps": batch::total_steps(results),
+        "outcomes": outcomes,
+        "wall_seconds": seconds,
+        "starts": per_start,
+    });
+    serde_json::to_string_pretty(&out).expect("JSON of numbers and strings") + "\n"
+}
+
+fn text_output(
+    w: &dyn Walker,
+    a: &BatchArgs,
+    opts: &Options,
+    starts: &[starts::Start],
+    results: &[StartResult],
+    seconds: f64,
+) -> String {
+    let mut s = format!(
+        "{}: {} start(s) from {}, up to {} step(s) each (rtol {:e}, atol {:e})\n",
+        w.name(),
+        results.len(),
+        a.starts.display(),
+        a.steps,
+        opts.rtol,
+        opts.atol
+    );
+    s.push_str(&format!(
+        "{:>7} {:>7} {:>10}  outcome\n",
+        "start", "line", "steps"
+    ));
+    for (i, (r, st)) in results.iter().zip(starts).enumerate() {
+        s.push_str(&format!(
+            "{i:>7} {:>7} {:>10}  {}\n",
+            st.line, r.steps, r.outcome
+        ));
+    }
+    let counts = kinds(results);
+    let walking = counts
+        .iter()
+        .find(|(k, _)| *k == "walking")
+        .map_or(0, |(_, c)| *c);
+    s.push_str(&format!(
+        "walked all {} steps: {walking} of {}\n",
+        a.steps,
+        results.len()
+    ));
+    let ended: Vec<String> = counts
+        .iter()
+        .filter(|(k, _)| *k != "walking")
+        .map(|(k, c)| format!("{c} {}", k.replace('_', " ")))
+        .collect();
+    if !ended.is_empty() {
+        s.push_str(&format!(
+            "ended early: {} ({})\n",
+            results.len() - walking,
+            ended.join(", ")
+        ));
+    }
+    let total = batch::total_steps(results);
+    let threads = rayon::current_num_threads();
+    let rate = total as f64 / seconds.max(1e-9);
+    s.push_str(&format!(
+        "total steps {total} in {seconds:.3} s wall time on {threads} thread(s): {rate:.0} steps/s ({:.0} per thread)\n",
+        rate / threads as f64
+    ));
+    s
+}
+
+pub fn run(models: Models, a: &BatchArgs) -> Result<String, CliError> {
+    let w = compiled(models, &a.model)?;
+    if a.steps == 0 {
+        return Err(CliError::Usage(
+            "--steps 0 takes no step: give the most steps a start may take (at least 1)".into(),
+        ));
+    }
+    let p = params(w, &a.set)?;
+    let starts = read_starts(&*p, &a.starts)?;
+    let opts = a.tol.options();
+    let states: Vec<_> = starts.iter().map(|s| s.state).collect();
+    let budget = (a.steps as u64).saturating_mul(states.len() as u64);
+    let pb = progress_bar(budget, a.quiet);
+    let k = a.steps;
+    let progress = |e: Progress| match e {
+        Progress::Step => pb.inc(1),
+        Progress::Finished { steps, .. } => pb.inc((k - steps) as u64),
+    };
+    let t0 = std::time::Instant::now();
+    let results = batch::run(&*p, &states, a.steps, &opts, &progress);
+    let seconds = t0.elapsed().as_secs_f64();
+    pb.finish_and_clear();
+    Ok(if a.json {
+        json_output(w, a, &opts, &starts, &results, seconds)
+    } else {
+        text_output(w, a, &opts, &starts, &results, seconds)
+    })
+}

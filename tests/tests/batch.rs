@@ -1,0 +1,396 @@
+//! `walker batch` and the batch core: many starts give, each, what `walker simulate` gives that
+//! start alone (bit for bit, whatever the thread count); a hostile starts file is refused whole,
+//! naming the line; `--rtol/--atol` are checked on every command that simulates.
+
+use serde_json::Value;
+use walker_sim::batch::{self, Progress};
+use walker_sim::cli::{run, CliError};
+use walker_sim::hybrid::Options;
+use walker_sim::model::{State, Walker};
+
+/// Counts heap allocations per thread, so parallel tests do not interfere.
+mod alloc_count {
+    use std::alloc::{GlobalAlloc, Layout, System};
+    use std::cell::Cell;
+
+    thread_local! {
+        static COUNT: Cell<usize> = const { Cell::new(0) };
+    }
+
+    pub struct Counting;
+
+    // SAFETY: delegates every call to `System`; only adds a counter.
+    unsafe impl GlobalAlloc for Counting {
+        unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+            let _ = COUNT.try_with(|c| c.set(c.get() + 1));
+            // SAFETY: same contract as the caller's.
+            unsafe { System.alloc(layout) }
+        }
+        unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+            // SAFETY: `ptr` came from `System.alloc` with this layout.
+            unsafe { System.dealloc(ptr, layout) }
+        }
+    }
+
+    #[global_allocator]
+    static GLOBAL: Counting = Counting;
+
+    /// Allocations made so far on this thread.
+    pub fn on_this_thread() -> usize {
+        COUNT.with(|c| c.get())
+    }
+}
+
+fn walker(args: &[&str]) -> Result<String, CliError> {
+    run(
+        walker_generated::MODELS,
+        std::iter::once("walker").chain(args.iter().copied()),
+    )
+}
+
+fn json(out: &str) -> Value {
+    serde_json::from_str(out).unwrap_or_else(|e| panic!("{e}: {out}"))
+}
+
+const NAMES: [&str; 4] = ["theta1", "theta2", "theta1_dot", "theta2_dot"];
+
+/// The period-1 cycle's section as `walker cycle crossed_frames --json` prints it.
+fn cycle_section() -> [f64; 4] {
+    let v = json(&walker(&["cycle", "crossed_frames", "--json"]).unwrap());
+    NAMES.map(|n| v["section"][n].as_f64().expect(n))
+}
+
+/// Starts of crossed_frames: on the limit cycle, a push far too weak to pass mid-stance (falls
+/// back), and the cycle's posture with 5 % more speed.
+fn starts() -> Vec<[f64; 4]> {
+    let c = cycle_section();
+    vec![
+        c,
+        [-0.36, -1.2, 0.1, 0.1],
+        [c[0], c[1], 1.05 * c[2], 1.05 * c[3]],
+    ]
+}
+
+/// A temporary file with `text`, unique per test.
+fn file(name: &str, text: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("walker-batch-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let p = dir.join(name);
+    std::fs::write(&p, text).unwrap();
+    p
+}
+
+/// CSV of `rows` with the columns in the order `order` (indices into NAMES); numbers written
+/// with Rust's shortest round-trip formatting.
+fn csv(order: [usize; 4], rows: &[[f64; 4]]) -> String {
+    let mut s = order.map(|i| NAMES[i]).join(",") + "\n";
+    for r in rows {
+        s += &order.map(|i| format!("{}", r[i])).join(",");
+        s.push('\n');
+    }
+    s
+}
+
+fn batch_json(path: &std::path::Path, steps: &str, extra: &[&str]) -> Value {
+    let mut args = vec![
+        "batch",
+        "crossed_frames",
+        "--starts",
+        path.to_str().unwrap(),
+        "--steps",
+        steps,
+        "--json",
+    ];
+    args.extend_from_slice(extra);
+    json(&walker(&args).unwrap())
+}
+
+fn floats(v: &Value) -> Vec<f64> {
+    v.as_array()
+        .expect("array")
+        .iter()
+        .map(|x| x.as_f64().expect("number"))
+        .collect()
+}
+
+#[test]
+fn each_start_gives_what_simulate_gives_it_alone() {
+    let rows = starts();
+    // Columns in another order than the state's: mapped by name.
+    let path = file("three.csv", &csv([3, 0, 2, 1], &rows));
+    let v = batch_json(&path, "12", &[]);
+    let per = v["starts"].as_array().expect("starts");
+    assert_eq!(per.len(), 3);
+    assert_eq!(per[0]["outcome"], "walking", "{}", per[0]);
+    assert_eq!(per[0]["steps"], 12);
+    assert_eq!(per[1]["outcome"], "fell_backward", "{}", per[1]);
+    assert_eq!(per[1]["steps"], 0);
+    let sum: u64 = per.iter().map(|s| s["steps"].as_u64().unwrap()).sum();
+    assert_eq!(v["steps"].as_u64(), Some(sum));
+    for (i, (r, s)) in rows.iter().zip(per).enumerate() {
+        assert_eq!(s["index"], i);
+        assert_eq!(s["line"], i + 2, "line of start {i}");
+        let init = (0..4)
+            .map(|k| format!("{}={}", NAMES[k], r[k]))
+            .collect::<Vec<_>>()
+            .join(",");
+        let alone = json(
+            &walker(&[
+                "simulate",
+                "crossed_frames",
+                "--steps",
+                "12",
+                "--init",
+                &init,
+                "--json",
+            ])
+            .unwrap(),
+        );
+        assert_eq!(s["outcome"], alone["outcome"]["kind"], "start {i}");
+        let steps = alone["steps"].as_array().unwrap();
+        assert_eq!(s["steps"].as_u64(), Some(steps.len() as u64), "start {i}");
+        let last = steps.last().map_or(&alone["initial"], |st| &st["post"]);
+        let last: Vec<f64> = NAMES.iter().map(|n| last[n].as_f64().unwrap()).collect();
+        // Bit for bit: the same loop over the same steps.
+        assert_eq!(floats(&s["final"]), last, "start {i}");
+        assert!(!s["detail"].as_str().unwrap().is_empty());
+    }
+}
+
+#[test]
+fn results_do_not_depend_on_the_thread_count() {
+    let w: &dyn Walker = &walker_generated::crossed_frames::DEFAULT;
+    let mut xs: Vec<State> = Vec::new();
+    // Enough starts that every thread gets several: the cycle's posture at speeds around it.
+    let c = cycle_section();
+    for k in 0..24 {
+        let f = 0.9 + 0.01 * k as f64;
+        xs.push(State::from_slice(&[c[0], c[1], f * c[2], f * c[3]]).unwrap());
+    }
+    let opts = Options::default();
+    let steps = std::sync::atomic::AtomicUsize::new(0);
+    let finished = std::sync::atomic::AtomicUsize::new(0);
+    let count = |e: Progress| {
+        let n = match e {
+            Progress::Step => &steps,
+            Progress::Finished { .. } => &finished,
+        };
+        n.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    };
+    let one = batch::run_with_threads(1, w, &xs, 6, &opts, &count).unwrap();
+    assert_eq!(
+        finished.load(std::sync::atomic::Ordering::Relaxed),
+        xs.len()
+    );
+    assert_eq!(
+        steps.load(std::sync::atomic::Ordering::Relaxed),
+        batch::total_steps(&one),
+        "one Step event per step"
+    );
+    for threads in [2, 3, 8] {
+        let many = batch::run_with_threads(threads, w, &xs, 6, &opts, &|_| {}).unwrap();
+        assert_eq!(many, one, "{threads} threads");
+    }
+    // Input order, not finishing order: start i's result is the walk of start i.
+    for (x, r) in xs.iter().zip(&one) {
+        assert_eq!(*r, batch::walk(w, x, 6, &opts, &mut || {}));
+    }
+}
+
+#[test]
+fn a_walk_allocates_nothing_per_step() {
+    let w: &dyn Walker = &walker_generated::crossed_frames::DEFAULT;
+    let x0 = State::from_slice(&cycle_section()).unwrap();
+    let opts = Options::default();
+    let before = alloc_count::on_this_thread();
+    let r = batch::walk(w, &x0, 5, &opts, &mut || {});
+    let after = alloc_count::on_this_thread();
+    assert!(r.outcome.is_walking(), "{:?}", r.outcome);
+    assert_eq!(r.steps, 5);
+    assert_eq!(after - before, 0, "heap allocations during a 5-step walk");
+}
+
+#[test]
+fn the_text_output_has_a_row_per_start_and_a_summary() {
+    let path = file("text.csv", &csv([0, 1, 2, 3], &starts()));
+    let out = walker(&[
+        "batch",
+        "crossed_frames",
+        "--starts",
+        path.to_str().unwrap(),
+        "--steps",
+        "4",
+    ])
+    .unwrap();
+    assert!(out.contains("fell backward in step 0"), "{out}");
+    assert!(out.contains("walked all 4 steps:"), "{out}");
+    assert!(out.contains("fell backward"), "{out}");
+    assert!(out.contains("steps/s"), "{out}");
+    let rows = out
+        .lines()
+        .filter(|l| {
+            l.split_whitespace()
+                .next()
+                .is_some_and(|f| f.parse::<usize>().is_ok())
+        })
+        .count();
+    assert_eq!(rows, 3, "{out}");
+}
+
+/// What the starts file may carry besides rows: comments, blank lines, a byte-order mark and
+/// Windows line ends.
+#[test]
+fn comments_blank_lines_and_windows_files_are_read() {
+    let c = cycle_section();
+    let text = format!(
+        "\u{feff}# starts on the cycle\r\n\r\ntheta1, theta2, theta1_dot, theta2_dot\r\n  # one\r\n{},{},{},{}\r\n\r\n",
+        c[0], c[1], c[2], c[3]
+    );
+    let v = batch_json(&file("crlf.csv", &text), "2", &[]);
+    assert_eq!(v["starts"].as_array().unwrap().len(), 1);
+    assert_eq!(v["starts"][0]["line"], 5);
+    assert_eq!(v["starts"][0]["outcome"], "walking");
+    assert_eq!(v["steps"], 2);
+}
+
+fn batch_error(name: &str, text: &str) -> String {
+    let path = file(name, text);
+    let e = walker(&[
+        "batch",
+        "crossed_frames",
+        "--starts",
+        path.to_str().unwrap(),
+        "--steps",
+        "3",
+    ])
+    .unwrap_err();
+    assert_eq!(e.exit_code(), 2, "{e}");
+    e.to_string()
+}
+
+#[test]
+fn a_bad_starts_file_is_refused_with_its_line() {
+    let state = "theta1, theta2, theta1_dot, theta2_dot";
+    let e = batch_error(
+        "unknown.csv",
+        "theta1,theta2,theta1_dot,omega\n-0.3,-1.2,2,3\n",
+    );
+    assert!(e.contains("`omega`") && e.contains(state), "{e}");
+    let e = batch_error("missing.csv", "theta1,theta2,theta1_dot\n-0.3,-1.2,2\n");
+    assert!(
+        e.contains("no column for theta2_dot") && e.contains(state),
+        "{e}"
+    );
+    let e = batch_error(
+        "twice.csv",
+        "theta1,theta2,theta1_dot,theta2_dot,theta1\n1,2,3,4,5\n",
+    );
+    assert!(e.contains("`theta1` appears twice"), "{e}");
+    let e = batch_error("semicolons.csv", "theta1;theta2;theta1_dot;theta2_dot\n");
+    assert!(e.contains("separated by commas"), "{e}");
+    // Line numbers count every line of the file, comments and blanks included.
+    let e = batch_error(
+        "number.csv",
+        "# a\ntheta1,theta2,theta1_dot,theta2_dot\n-0.36,-1.2,0.1,0.1\n\n-0.36,-1.2,fast,0.1\n",
+    );
+    assert!(e.contains("line 5") && e.contains("`fast`"), "{e}");
+    assert!(e.contains("theta1_dot"), "the column is named: {e}");
+    let e = batch_error(
+        "blank.csv",
+        "theta1,theta2,theta1_dot,theta2_dot\n-0.36,-1.2,,0.1\n",
+    );
+    assert!(
+        e.contains("line 2") && e.contains("`theta1_dot`") && e.contains("empty"),
+        "{e}"
+    );
+    let e = batch_error(
+        "fields.csv",
+        "theta1,theta2,theta1_dot,theta2_dot\n-0.36,-1.2,0.1\n",
+    );
+    assert!(e.contains("line 2") && e.contains("3 field"), "{e}");
+    for bad in ["inf", "NaN", "1e999"] {
+        let e = batch_error(
+            "finite.csv",
+            &format!(
+                "theta1,theta2,theta1_dot,theta2_dot\n-0.36,-1.2,0.1,0.1\n-0.36,-1.2,{bad},0.1\n"
+            ),
+        );
+        assert!(
+            e.contains("line 3") && e.contains("not a finite number"),
+            "{bad}: {e}"
+        );
+    }
+    let e = batch_error("empty.csv", "");
+    assert!(e.contains("no header"), "{e}");
+    let e = batch_error("comments.csv", "# nothing\n\n");
+    assert!(e.contains("no header"), "{e}");
+    let e = batch_error("header.csv", "theta1,theta2,theta1_dot,theta2_dot\n");
+    assert!(e.contains("no start"), "{e}");
+    // The cycle guess's angles with theta2 off by 0.05 rad: a spoke tip under the ground
+    // (simulate --init refuses the same start).
+    let e = batch_error(
+        "ground.csv",
+        "theta1,theta2,theta1_dot,theta2_dot\n-0.36,-1.2,0.1,0.1\n-0.37,-1.25,2.3,3.0\n",
+    );
+    assert!(
+        e.contains("line 3") && e.contains("below the ground"),
+        "{e}"
+    );
+}
+
+#[test]
+fn missing_files_and_zero_steps_are_errors() {
+    let e = walker(&[
+        "batch",
+        "crossed_frames",
+        "--starts",
+        "/nonexistent/starts.csv",
+        "--steps",
+        "3",
+    ])
+    .unwrap_err();
+    assert!(e.to_string().contains("/nonexistent/starts.csv"), "{e}");
+    let path = file("zero.csv", &csv([0, 1, 2, 3], &[[-0.36, -1.2, 0.1, 0.1]]));
+    let e = walker(&[
+        "batch",
+        "crossed_frames",
+        "--starts",
+        path.to_str().unwrap(),
+        "--steps",
+        "0",
+    ])
+    .unwrap_err();
+    assert_eq!(e.exit_code(), 2, "{e}");
+}
+
+#[test]
+fn bad_tolerances_are_usage_errors() {
+    let path = file("tol.csv", &csv([0, 1, 2, 3], &[[-0.36, -1.2, 0.1, 0.1]]));
+    let p = path.to_str().unwrap();
+    for (flag, bad) in [
+        ("--rtol", "0"),
+        ("--rtol", "-1"),
+        ("--rtol", "nan"),
+        ("--rtol", "1"),
+        ("--atol", "0"),
+        ("--atol", "inf"),
+    ] {
+        let args = [
+            "batch",
+            "crossed_frames",
+            "--starts",
+            p,
+            "--steps",
+            "1",
+            flag,
+            bad,
+        ];
+        let e = walker(&args).unwrap_err();
+        assert!(matches!(e, CliError::Usage(_)), "{args:?}: {e:?}");
+        assert!(e.to_string().contains(flag), "{args:?}: {e}");
+    }
+    // A good one is used: it is in the output.
+    let v = batch_json(&path, "1", &["--rtol", "1e-8", "--atol", "1e-9"]);
+    assert_eq!(v["rtol"], 1e-8);
+    assert_eq!(v["atol"], 1e-9);
+}
