@@ -320,6 +320,26 @@ fn a_bad_starts_file_is_refused_with_its_line() {
             "{bad}: {e}"
         );
     }
+    let path = file("latin1.csv", "");
+    std::fs::write(
+        &path,
+        b"theta1,theta2,theta1_dot,theta2_dot\n-0.36,-1.2,0.1,0.1 \xb0\n",
+    )
+    .unwrap();
+    let e = walker(&[
+        "batch",
+        "crossed_frames",
+        "--starts",
+        path.to_str().unwrap(),
+        "--steps",
+        "1",
+    ])
+    .unwrap_err();
+    assert!(
+        e.to_string().contains("line 2") && e.to_string().contains("UTF-8"),
+        "{e}"
+    );
+    assert_eq!(e.exit_code(), 2);
     let e = batch_error("empty.csv", "");
     assert!(e.contains("no header"), "{e}");
     let e = batch_error("comments.csv", "# nothing\n\n");

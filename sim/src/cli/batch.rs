@@ -45,9 +45,16 @@ pub struct BatchArgs {
 /// The starts of the file, checked against the model `w` (with its parameters set).
 fn read_starts(w: &dyn Walker, path: &std::path::Path) -> Result<Vec<starts::Start>, CliError> {
     let shown = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|e| CliError::Io {
+    let bytes = std::fs::read(path).map_err(|e| CliError::Io {
         path: shown.clone(),
         message: e.to_string(),
+    })?;
+    let text = String::from_utf8(bytes).map_err(|e| {
+        let at = e.utf8_error().valid_up_to();
+        let line = 1 + e.as_bytes()[..at].iter().filter(|b| **b == b'\n').count();
+        CliError::Usage(format!(
+            "{shown}: line {line}: byte {at} is not UTF-8: a starts file is UTF-8 (or ASCII) text"
+        ))
     })?;
     let s = starts::parse(w, &text).map_err(|e| CliError::Usage(format!("{shown}: {e}")))?;
     for st in &s {
