@@ -190,13 +190,24 @@ pub(crate) fn items(eq: &Equations, body: Body, rt: &TokenStream) -> TokenStream
     // NaN) and out (extra entries untouched) keeps a wrong length from panicking.
     let walker = quote! {
         const _: () = assert!(DOF <= #rt::model::MAX_DOF, #too_many);
-        /// `v` as an array of `N` (entries beyond `v` are `fill`).
+        /// `v` as an array of `N` (entries beyond `v` are `fill`). The usual case, `v` at least
+        /// `N` long, is a copy of a length known at compile time (no call to memcpy).
+        #[inline]
         fn __array<const N: usize>(v: &[f64], fill: f64) -> [f64; N] {
+            if let Some(a) = v.get(..N).and_then(|s| <[f64; N]>::try_from(s).ok()) {
+                return a;
+            }
             let mut a = [fill; N];
             for (a, v) in a.iter_mut().zip(v) { *a = *v; }
             a
         }
-        fn __copy<T: Copy>(out: &mut [T], v: &[T]) {
+        /// `v` into the front of `out` (as much as fits).
+        #[inline]
+        fn __copy<T: Copy, const N: usize>(out: &mut [T], v: &[T; N]) {
+            if let Some(o) = out.get_mut(..N) {
+                o.copy_from_slice(v);
+                return;
+            }
             for (o, v) in out.iter_mut().zip(v) { *o = *v; }
         }
         impl #rt::model::Walker for Params {

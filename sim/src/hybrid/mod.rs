@@ -464,6 +464,7 @@ fn step_counted<F: FnMut(f64, &State)>(
         stats.accepted += s.accepted;
         stats.rejected += s.rejected;
         stats.rhs_evals += s.rhs_evals;
+        stats.dense_steps += s.dense_steps;
         // A strike at or behind the stance contact is scuffing: by the model's convention either
         // ignored (the contact passes through the ground and must come back up and land in
         // front) or a contact violation.
@@ -544,7 +545,13 @@ fn step_counted<F: FnMut(f64, &State)>(
 
 /// One stance phase and heel strike from the post-impact state `x0` (allocation-free).
 pub fn step(w: &dyn Walker, x0: &State, opts: &Options) -> StepOutcome {
-    step_observed(w, x0, opts, &mut |_, _| {})
+    step_counted(
+        w,
+        x0,
+        opts,
+        None::<&mut fn(f64, &State)>,
+        &mut Stats::default(),
+    )
 }
 
 /// A multi-step run.

@@ -251,6 +251,58 @@ const SUSPECT_MARGIN: f64 = 4.0;
 /// Absolute part of the suspect margin, in the guards' unit (metres for contact heights).
 const SUSPECT_FLOOR: f64 = 1e-12;
 
+/// The step settled from its end points alone, without the dense output: `Some(Quiet)` (or
+/// `Some(NonFinite)`) when the guards' values and rates at both ends show that no guard can
+/// reach its triggering side inside the step, `track` and `arming` then updated to the step
+/// end; `None` when the step needs the dense output and [`scan_step`].
+///
+/// The test is [`Cubic::suspects`] on each guard's Hermite cubic with a margin from the cubic's
+/// own bend: its largest distance from the chord, about (|s0 - dg| + |s1 - dg|) / 4 for end
+/// slopes s0, s1 and change dg. The interpolation error is of order h^2 g^(4) / (48 g'') of that
+/// bend (0.2 % for a contact on a frame turning at 3 rad/s over a 0.1 s step), so a guard clear
+/// of zero by several times its bend cannot reach it; any other guard sends the step to the full
+/// scan, which measures the error at the midpoint. Most steps of a walker are far from every
+/// contact event and so cost no extra right-hand-side evaluations (DOP853's three dense stages).
+pub(crate) fn settle_without_dense<S: OdeState, G: Guards<S> + ?Sized>(
+    stepper: &impl DenseOutput<S>,
+    guards: &G,
+    span: StepSpan,
+    track: &mut GuardTrack<'_>,
+    arming: &mut Arming,
+) -> Option<Scan> {
+    let m = guards.count();
+    let (g1, r1) = stepper.guards_new()?;
+    if !*track.rates_ok {
+        return None;
+    }
+    for i in 0..m {
+        if !g1[i].is_finite() {
+            return Some(Scan::NonFinite { t: span.t_new });
+        }
+        let (g0, s0, s1) = (track.values[i], span.h * track.rates[i], span.h * r1[i]);
+        let dir = guards.direction(i);
+        let dg = g1[i] - g0;
+        let margin = SUSPECT_MARGIN * 0.25 * ((s0 - dg).abs() + (s1 - dg).abs()) + SUSPECT_FLOOR;
+        let p = Cubic::hermite(g0, g1[i], s0, s1);
+        let busy = if arming.is_armed(i) {
+            dir.crosses(g0, g1[i]) || p.suspects(dir, margin)[0].is_some()
+        } else {
+            p.suspects(dir.opposite(), margin + arming.threshold())[0].is_some()
+        };
+        if busy {
+            return None;
+        }
+    }
+    for i in 0..m {
+        if !arming.is_armed(i) && guards.direction(i).cleared(g1[i], arming.threshold()) {
+            arming.set(i, true);
+        }
+    }
+    *track.values = *g1;
+    *track.rates = *r1;
+    Some(Scan::Quiet)
+}
+
 /// Scan an accepted step (dense output prepared) for the earliest event.
 ///
 /// The sample points: where the stepper has the guards' values and rates at both ends of the

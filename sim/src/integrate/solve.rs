@@ -4,7 +4,8 @@
 use super::dop853::Dop853;
 use super::dopri5::Dopri5;
 use super::events::{
-    scan_step, Arming, DenseOutput, GuardTrack, Guards, Scan, StepSpan, MAX_GUARDS,
+    scan_step, settle_without_dense, Arming, DenseOutput, GuardTrack, Guards, Scan, StepSpan,
+    MAX_GUARDS,
 };
 use super::state::{all_finite, Ode, OdeState};
 use super::stepper::Stepper;
@@ -177,6 +178,9 @@ pub struct Stats {
     pub rejected: usize,
     /// Right-hand-side evaluations.
     pub rhs_evals: usize,
+    /// Accepted steps whose continuous extension was built (for guards near zero, event
+    /// location or observation; DOP853 spends three evaluations on each).
+    pub dense_steps: usize,
 }
 
 /// The stepper of the method in use, held inline (no heap): the integrator stays `Copy` for
@@ -423,29 +427,43 @@ fn drive<S: OdeState, St: Stepper<S>>(
         }
         let t_new = if last { t_end } else { t + h };
         let observe = opts.observe_every > 0.0;
-        if m > 0 || observe {
+        let span = StepSpan { t, h, t_new };
+        // Guards that the step's end points show to be far from zero need no dense output.
+        let settled = if m > 0 && !observe {
+            let mut track = GuardTrack {
+                values: &mut prev,
+                rates: &mut prev_rates,
+                rates_ok: &mut rates_ok,
+            };
+            settle_without_dense(stepper, guards, span, &mut track, &mut arming)
+        } else {
+            None
+        };
+        if (m > 0 && settled.is_none()) || observe {
+            stats.dense_steps += 1;
             let dense_finite = stepper.build_dense(ode, t, &y, h);
             stats.rhs_evals = stepper.evaluations();
             if !dense_finite {
                 return Stop::NonFinite { t };
             }
         }
-        let span = StepSpan { t, h, t_new };
         if m > 0 {
             let tol_t = opts.event_tol * t_new.abs().max(h.abs());
-            let scan = scan_step(
-                stepper,
-                guards,
-                span,
-                opts.samples_per_step,
-                &mut GuardTrack {
-                    values: &mut prev,
-                    rates: &mut prev_rates,
-                    rates_ok: &mut rates_ok,
-                },
-                &mut arming,
-                tol_t,
-            );
+            let scan = settled.unwrap_or_else(|| {
+                scan_step(
+                    stepper,
+                    guards,
+                    span,
+                    opts.samples_per_step,
+                    &mut GuardTrack {
+                        values: &mut prev,
+                        rates: &mut prev_rates,
+                        rates_ok: &mut rates_ok,
+                    },
+                    &mut arming,
+                    tol_t,
+                )
+            });
             match scan {
                 Scan::Quiet => {}
                 Scan::NonFinite { .. } => return Stop::NonFinite { t },

@@ -72,8 +72,12 @@ impl<const K: usize> Guards<S2> for FnGuards<K> {
 /// with guards, 3 (dense output).
 pub(super) fn expected_evals(method: Method, s: &Stats, guarded: bool) -> usize {
     let trials = s.accepted + s.rejected;
+    if !guarded {
+        assert_eq!(s.dense_steps, 0, "no guards, no dense output: {s:?}");
+    }
+    assert!(s.dense_steps <= s.accepted, "{s:?}");
     match method {
-        Method::Dop853 => 2 + 11 * trials + s.accepted * if guarded { 4 } else { 1 },
+        Method::Dop853 => 2 + 11 * trials + s.accepted + 3 * s.dense_steps,
         _ => 2 + 6 * trials,
     }
 }
