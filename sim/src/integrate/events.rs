@@ -293,8 +293,8 @@ pub(crate) fn settle_without_dense<S: OdeState, G: Guards<S> + ?Sized>(
             return None;
         }
     }
-    for i in 0..m {
-        if !arming.is_armed(i) && guards.direction(i).cleared(g1[i], arming.threshold()) {
+    for (i, &g) in g1.iter().enumerate().take(m) {
+        if !arming.is_armed(i) && guards.direction(i).cleared(g, arming.threshold()) {
             arming.set(i, true);
         }
     }
