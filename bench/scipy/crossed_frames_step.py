@@ -18,7 +18,7 @@ root is located by SciPy itself (brentq on the dense output, to about 4 machine 
 Input: one JSON object on argv[1] with "m", "l", "I", "g", "phi", "eta", "x0" (post-impact state
 [theta1, theta2, theta1_dot, theta2_dot]), "rtols" (list), "atol", "min_seconds" (time each rtol
 at least this long). Prints one JSON object: {"scipy": version, "runs": [{"rtol", "cpu_s" (CPU
-seconds per step, time.process_time), "repeats", "nfev", "t_strike", "pre" (state at the
+seconds per step, time.process_time, the median of five rounds), "repeats", "nfev", "t_strike", "pre" (state at the
 strike)}]}.
 """
 
@@ -57,16 +57,22 @@ def main():
         if sol.status != 1 or len(sol.t_events[0]) != 1:
             print(json.dumps({"error": f"no heel strike at rtol {rtol}: {sol.message}"}))
             sys.exit(1)
-        repeats, t0 = 0, time.process_time()
-        while True:
-            one()
-            repeats += 1
-            elapsed = time.process_time() - t0
-            if elapsed >= a["min_seconds"] and repeats >= 3:
-                break
+        # The median of five rounds (as the Rust side does), each at least min_seconds / 5.
+        rounds, repeats = [], 0
+        for _ in range(5):
+            n, t0 = 0, time.process_time()
+            while True:
+                one()
+                n += 1
+                elapsed = time.process_time() - t0
+                if elapsed >= a["min_seconds"] / 5 and n >= 3:
+                    break
+            rounds.append(elapsed / n)
+            repeats += n
+        rounds.sort()
         runs.append({
             "rtol": rtol,
-            "cpu_s": elapsed / repeats,
+            "cpu_s": rounds[2],
             "repeats": repeats,
             "nfev": int(sol.nfev),
             "t_strike": float(sol.t_events[0][0]),

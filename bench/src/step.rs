@@ -54,8 +54,13 @@ fn cpu_now(wall: &Instant) -> f64 {
     self_cpu().unwrap_or_else(|| wall.elapsed().as_secs_f64())
 }
 
-/// CPU seconds per call of `f`, repeating it for at least `min_seconds` (and 3 times). Calls run
-/// in batches that take about 10 ms, so reading the clock (a system call) weighs nothing.
+/// Rounds each timing is split into; the median round is reported (robust to another job
+/// taking the core for part of the run).
+const ROUNDS: usize = 5;
+
+/// CPU seconds per call of `f`: the median over [`ROUNDS`] rounds of at least
+/// `min_seconds / ROUNDS` each. Calls run in batches that take about 10 ms, so reading the clock
+/// (a system call) weighs nothing.
 fn per_call(min_seconds: f64, mut f: impl FnMut() -> f64) -> f64 {
     let wall = Instant::now();
     let mut acc = 0.0;
@@ -70,18 +75,24 @@ fn per_call(min_seconds: f64, mut f: impl FnMut() -> f64) -> f64 {
         }
         batch *= 2;
     }
-    let (t0, mut calls) = (cpu_now(&wall), 0usize);
-    loop {
-        for _ in 0..batch {
-            acc += f();
-        }
-        calls += batch;
-        let dt = cpu_now(&wall) - t0;
-        if dt >= min_seconds && calls >= 3 {
-            black_box(acc);
-            return dt / calls as f64;
+    let mut rounds = [0.0; ROUNDS];
+    for r in &mut rounds {
+        let (t0, mut calls) = (cpu_now(&wall), 0usize);
+        loop {
+            for _ in 0..batch {
+                acc += f();
+            }
+            calls += batch;
+            let dt = cpu_now(&wall) - t0;
+            if dt >= min_seconds / ROUNDS as f64 {
+                *r = dt / calls as f64;
+                break;
+            }
         }
     }
+    black_box(acc);
+    rounds.sort_by(f64::total_cmp);
+    rounds[ROUNDS / 2]
 }
 
 /// Our step at one tolerance.

@@ -191,23 +191,33 @@ pub(crate) fn items(eq: &Equations, body: Body, rt: &TokenStream) -> TokenStream
     let walker = quote! {
         const _: () = assert!(DOF <= #rt::model::MAX_DOF, #too_many);
         /// `v` as an array of `N` (entries beyond `v` are `fill`). The usual case, `v` at least
-        /// `N` long, is a copy of a length known at compile time (no call to memcpy).
+        /// `N` long, is a copy of a length known at compile time (a few moves, no memcpy call);
+        /// a short `v`, a caller's bug, takes the cold path.
         #[inline]
         fn __array<const N: usize>(v: &[f64], fill: f64) -> [f64; N] {
-            if let Some(a) = v.get(..N).and_then(|s| <[f64; N]>::try_from(s).ok()) {
-                return a;
+            match v.get(..N).and_then(|s| <&[f64; N]>::try_from(s).ok()) {
+                Some(a) => *a,
+                None => __array_short(v, fill),
             }
+        }
+        #[cold]
+        #[inline(never)]
+        fn __array_short<const N: usize>(v: &[f64], fill: f64) -> [f64; N] {
             let mut a = [fill; N];
             for (a, v) in a.iter_mut().zip(v) { *a = *v; }
             a
         }
-        /// `v` into the front of `out` (as much as fits).
+        /// `v` into the front of `out` (as much as fits; the same fast and cold paths).
         #[inline]
         fn __copy<T: Copy, const N: usize>(out: &mut [T], v: &[T; N]) {
-            if let Some(o) = out.get_mut(..N) {
-                o.copy_from_slice(v);
-                return;
+            match out.get_mut(..N).and_then(|o| <&mut [T; N]>::try_from(o).ok()) {
+                Some(o) => *o = *v,
+                None => __copy_short(out, v),
             }
+        }
+        #[cold]
+        #[inline(never)]
+        fn __copy_short<T: Copy, const N: usize>(out: &mut [T], v: &[T; N]) {
             for (o, v) in out.iter_mut().zip(v) { *o = *v; }
         }
         impl #rt::model::Walker for Params {

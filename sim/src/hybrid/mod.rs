@@ -355,7 +355,13 @@ pub fn stance_contact(w: &dyn Walker, x: &State) -> Option<usize> {
     }
     let mut c = [[0.0; 2]; MAX_GUARDS];
     contact_points(w, x, &mut c);
-    (0..n).find(|&i| c[i][0].abs() < 1e-12 && c[i][1].abs() < 1e-12)
+    at_origin(&c[..n])
+}
+
+/// Index of the contact point at the origin, if any.
+fn at_origin(c: &[[f64; 2]]) -> Option<usize> {
+    c.iter()
+        .position(|p| p[0].abs() < 1e-12 && p[1].abs() < 1e-12)
 }
 
 /// Kinetic plus potential energy [J].
@@ -404,7 +410,9 @@ fn step_counted<F: FnMut(f64, &State)>(
             reason: "the state's length is not twice the model's number of coordinates",
         };
     }
-    let stance = stance_contact(w, x0).unwrap_or(usize::MAX);
+    let mut c0 = [[0.0; 2]; MAX_GUARDS];
+    contact_points(w, x0, &mut c0);
+    let stance = at_origin(&c0[..n]).unwrap_or(usize::MAX);
     let (strike, ignore_scuffing) = (w.strike(), w.ignore_scuffing());
     let guards = StanceGuards {
         w,
@@ -413,31 +421,20 @@ fn step_counted<F: FnMut(f64, &State)>(
     };
 
     // Contacts that start on the ground: one moving into it is a violation right away (its guard
-    // would stay disarmed by the no-re-arm rule).
-    let mut c0 = [[0.0; 2]; MAX_GUARDS];
-    contact_points(w, x0, &mut c0);
-    let h = 1e-7;
-    let mut xh = *x0;
-    for k in 0..dof {
-        xh[k] += h * x0[dof + k];
-    }
-    let mut ch = [[0.0; 2]; MAX_GUARDS];
-    contact_points(w, &xh, &mut ch);
+    // would stay disarmed by the no-re-arm rule). One evaluation gives the flow and every
+    // contact's height and rate.
+    let mut dx0 = x0.zeros_like();
+    let (mut z0, mut zdot0) = ([0.0; MAX_GUARDS], [0.0; MAX_GUARDS]);
+    w.flow_heights(x0, &mut dx0, &mut z0[..n], &mut zdot0[..n]);
     for i in 0..n {
         let scuff_allowed = ignore_scuffing && i == strike && c0[i][0] <= 0.0;
-        if i != stance
-            && !scuff_allowed
-            && c0[i][1].abs() < 1e-9
-            && (ch[i][1] - c0[i][1]) / h < -1e-9
-        {
+        if i != stance && !scuff_allowed && z0[i].abs() < 1e-9 && zdot0[i] < -1e-9 {
             return StepOutcome::ContactViolation { contact: i, t: 0.0 };
         }
     }
 
     // A stance rate that starts negative, or at zero and decreasing, is a fall at once: the
     // fall guard starts on its triggering side and could never arm.
-    let mut dx0 = x0.zeros_like();
-    w.flow(x0, &mut dx0);
     if x0[dof] < 0.0 || (x0[dof] == 0.0 && dx0[dof] <= 0.0) {
         return StepOutcome::FellBackward { t: 0.0 };
     }

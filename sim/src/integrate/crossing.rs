@@ -84,8 +84,9 @@ impl Cubic {
         // The cubic lies in the hull of its Bernstein coefficients on [0, 1]: when all of them
         // are above `margin` (falling) or below `-margin` (rising) there is nothing to find,
         // which settles almost every guard of almost every step without a square root.
-        let p1 = self.d + self.c / 3.0;
-        let p2 = p1 + (self.c + self.b) / 3.0;
+        const THIRD: f64 = 1.0 / 3.0;
+        let p1 = self.d + self.c * THIRD;
+        let p2 = p1 + (self.c + self.b) * THIRD;
         let p3 = self.a + self.b + self.c + self.d;
         let lo = self.d.min(p1).min(p2).min(p3);
         let hi = self.d.max(p1).max(p2).max(p3);

@@ -58,7 +58,9 @@ pub(crate) trait Stepper<S: OdeState>: DenseOutput<S> {
 }
 
 /// out = y + h * sum_j w_j k_j over the stages with a nonzero weight (the sum first, then one
-/// multiply-add per component, as in Hairer's codes). No allocation: `out` is the accumulator.
+/// multiply-add per component, as in Hairer's codes). Components go four at a time with the
+/// sums in registers: summing stage by stage into `out` would chain every stage's store to the
+/// next stage's load. No allocation.
 pub(crate) fn combine<S: OdeState, const K: usize, const W: usize>(
     out: &mut S,
     y: &S,
@@ -66,16 +68,23 @@ pub(crate) fn combine<S: OdeState, const K: usize, const W: usize>(
     k: &[S; K],
     w: &[f64; W],
 ) {
-    let o = out.as_mut();
-    o.fill(0.0);
-    for (kj, &wj) in k.iter().zip(w) {
-        if wj != 0.0 {
-            for (oi, &v) in o.iter_mut().zip(kj.as_ref()) {
-                *oi += wj * v;
+    let (o, y) = (out.as_mut(), y.as_ref());
+    let n = o.len().min(y.len());
+    let mut i = 0;
+    while i < n {
+        let c = (n - i).min(4);
+        let mut acc = [0.0; 4];
+        for (kj, &wj) in k.iter().zip(w) {
+            if wj != 0.0 {
+                let kj = &kj.as_ref()[i..i + c];
+                for (a, &v) in acc.iter_mut().zip(kj) {
+                    *a += wj * v;
+                }
             }
         }
-    }
-    for (oi, &yi) in o.iter_mut().zip(y.as_ref()) {
-        *oi = yi + h * *oi;
+        for ((oi, &yi), &a) in o[i..i + c].iter_mut().zip(&y[i..i + c]).zip(&acc) {
+            *oi = yi + h * a;
+        }
+        i += c;
     }
 }
