@@ -249,16 +249,28 @@ fn flows(p: &cf::Params, min_seconds: f64) {
         .iter()
         .zip(&b)
         .fold(0.0_f64, |m, (u, v)| m.max((u - v).abs()));
-    let t_gen = per_call(min_seconds, || {
-        let mut d = [0.0; 4];
-        cf::flow(black_box(p), black_box(&x), &mut d);
-        d[2]
-    });
-    let t_hand = per_call(min_seconds, || {
-        let mut d = [0.0; 4];
-        black_box(&hand).flow(black_box(&x), &mut d);
-        d[2]
-    });
+    // Alternating rounds, so a load change on the machine hits both alike; the ratio is the
+    // median of the per-round ratios.
+    let mut ratios = Vec::new();
+    let (mut t_gen, mut t_hand) = (Vec::new(), Vec::new());
+    for _ in 0..9 {
+        t_gen.push(per_call(min_seconds / 9.0, || {
+            let mut d = [0.0; 4];
+            cf::flow(black_box(p), black_box(&x), &mut d);
+            d[2]
+        }));
+        t_hand.push(per_call(min_seconds / 9.0, || {
+            let mut d = [0.0; 4];
+            black_box(&hand).flow(black_box(&x), &mut d);
+            d[2]
+        }));
+        ratios.push(t_gen[t_gen.len() - 1] / t_hand[t_hand.len() - 1]);
+    }
+    let median = |v: &mut Vec<f64>| {
+        v.sort_by(f64::total_cmp);
+        v[v.len() / 2]
+    };
+    let (ratio, t_gen, t_hand) = (median(&mut ratios), median(&mut t_gen), median(&mut t_hand));
     let (mut z, mut zdot) = ([0.0; 8], [0.0; 8]);
     let t_both = per_call(min_seconds, || {
         let mut d = [0.0; 4];
@@ -267,10 +279,9 @@ fn flows(p: &cf::Params, min_seconds: f64) {
     });
     println!("\n## Stance flow\n");
     println!(
-        "generated {:.1} ns, hand-written from eq. 3 {:.1} ns: generated / hand = {:.2} (largest difference of the two {diff:.1e}); flow with all 8 contact heights and their rates {:.1} ns",
+        "generated {:.1} ns, hand-written from eq. 3 {:.1} ns: generated / hand = {ratio:.2} (median of 9 alternating rounds; largest difference of the two {diff:.1e}); flow with all 8 contact heights and their rates {:.1} ns",
         t_gen * 1e9,
         t_hand * 1e9,
-        t_gen / t_hand,
         t_both * 1e9
     );
 }

@@ -89,7 +89,80 @@ fn factor(cse: &mut Cse, f: &Factor) -> String {
     }
 }
 
+/// A factor's base (exponent 1) and its exponent.
+fn base_of(f: &Factor) -> (Factor, i32) {
+    match f {
+        Factor::Sym(s, e) => (Factor::Sym(*s, 1), *e),
+        Factor::Sqrt(u, e) => (Factor::Sqrt(u.clone(), 1), *e),
+        Factor::Cos(a, e) => (Factor::Cos(a.clone(), 1), *e),
+        Factor::Sin(a, e) => (Factor::Sin(a.clone(), 1), *e),
+    }
+}
+
+/// `f` with its exponent lowered by one (`None` at exponent 1).
+fn lowered(f: &Factor) -> Option<Factor> {
+    let (b, e) = base_of(f);
+    (e > 1).then(|| match b {
+        Factor::Sym(s, _) => Factor::Sym(s, e - 1),
+        Factor::Sqrt(u, _) => Factor::Sqrt(u, e - 1),
+        Factor::Cos(a, _) => Factor::Cos(a, e - 1),
+        Factor::Sin(a, _) => Factor::Sin(a, e - 1),
+    })
+}
+
+/// The sum, with the factor shared by the most terms taken out (greedy multivariate Horner):
+/// `eta*a - eta*b + c` becomes `eta * (a - b) + c`, one multiplication instead of two, applied
+/// again inside and outside the parentheses until no factor is shared by two terms. The value
+/// is the same sum, evaluated in fewer operations.
 fn sum(cse: &mut Cse, terms: &[Term]) -> String {
+    let mut counts: BTreeMap<Factor, usize> = BTreeMap::new();
+    for t in terms {
+        for f in &t.factors {
+            // Only positive powers are taken out.
+            let (b, e) = base_of(f);
+            if e >= 1 {
+                *counts.entry(b).or_default() += 1;
+            }
+        }
+    }
+    let best = counts
+        .into_iter()
+        .filter(|(_, n)| *n >= 2)
+        .max_by(|a, b| a.1.cmp(&b.1).then_with(|| b.0.cmp(&a.0)));
+    let Some((b, _)) = best else {
+        return flat_sum(cse, terms);
+    };
+    let (mut inner, mut rest) = (Vec::new(), Vec::new());
+    for t in terms {
+        match t.factors.iter().position(|f| {
+            let (fb, e) = base_of(f);
+            e >= 1 && fb == b
+        }) {
+            Some(i) => {
+                let mut r = t.clone();
+                match lowered(&t.factors[i]) {
+                    Some(l) => r.factors[i] = l,
+                    None => {
+                        r.factors.remove(i);
+                    }
+                }
+                inner.push(r);
+            }
+            None => rest.push(t.clone()),
+        }
+    }
+    let f = factor(cse, &b);
+    let inner = sum(cse, &inner);
+    let head = format!("{f} * ({inner})");
+    if rest.is_empty() {
+        head
+    } else {
+        format!("{head} + {}", sum(cse, &rest))
+    }
+}
+
+/// The sum term by term.
+fn flat_sum(cse: &mut Cse, terms: &[Term]) -> String {
     if terms.is_empty() {
         return "0.0".into();
     }
