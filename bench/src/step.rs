@@ -222,6 +222,7 @@ pub fn run(a: &StepArgs) -> Result<(), String> {
         Err(e) => println!("\nSciPy baseline not run: {e}"),
     }
 
+    evaluations_by_method()?;
     if !a.no_flows {
         flows(&p, a.min_seconds);
     }
@@ -310,5 +311,49 @@ fn fig10_sweep(w: &dyn Walker) -> Result<(), String> {
     let dt = cpu_now(&wall) - t0;
     println!("\n## Fig. 10 sweep, 300 points (r = 0.05..1 m, eta = 0.1, 0.2, 0.3, slope 0.3 rad; one thread)\n");
     println!("{dt:.3} s CPU ({:.2} ms per point), {found} of 300 points with a cycle found (Newton, multipliers, period-2 check)", dt / 300.0 * 1e3);
+    Ok(())
+}
+
+/// Right-hand-side evaluations per step (counted, not timed) of both methods over tolerances, on
+/// the two walkers' cycles: what `Method::Auto`'s threshold is chosen from.
+fn evaluations_by_method() -> Result<(), String> {
+    use walker_sim::integrate::Method;
+    let cf_p = cf::Params::default();
+    let cg_p = walker_generated::compass_gait::Params::default();
+    let opts = CycleOptions::default();
+    let cf_x = State::from_slice(cf_p.guess().ok_or("no guess")?).ok_or("bad guess")?;
+    let cf_x = find_cycle(&cf_p, &cf_x, &opts)
+        .map_err(|e| e.to_string())?
+        .section;
+    let cg_x = walker_sim::analysis::posture_start(&cg_p, &opts.sim).map_err(|e| e.to_string())?;
+    let cg_x = find_cycle(&cg_p, &cg_x, &opts)
+        .map_err(|e| e.to_string())?
+        .section;
+    println!("\n## Right-hand-side evaluations per step, DOPRI5 / DOP853 (counted)\n");
+    println!("| rtol | crossed_frames | compass_gait | Auto picks |");
+    println!("|---|---|---|---|");
+    for rtol in [1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-10, 1e-12] {
+        let evals = |w: &dyn Walker, x: &State, method| {
+            let o = Options {
+                rtol,
+                atol: rtol / 100.0,
+                method,
+                ..Options::default()
+            };
+            hybrid::step_with_stats(w, x, &o).1.rhs_evals
+        };
+        let pick = walker_sim::integrate::Tolerances {
+            rtol,
+            atol: rtol / 100.0,
+        };
+        println!(
+            "| {rtol:.0e} | {} / {} | {} / {} | {:?} |",
+            evals(&cf_p, &cf_x, Method::Dopri5),
+            evals(&cf_p, &cf_x, Method::Dop853),
+            evals(&cg_p, &cg_x, Method::Dopri5),
+            evals(&cg_p, &cg_x, Method::Dop853),
+            Method::Auto.pick(&pick)
+        );
+    }
     Ok(())
 }

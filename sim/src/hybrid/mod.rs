@@ -28,7 +28,8 @@
 //! if asked, the trajectory.
 
 use crate::integrate::{
-    self, Arming, Direction, Guards, Integrator, OdeState, Stats, Stop, Tolerances, MAX_GUARDS,
+    self, Arming, Direction, Guards, Integrator, Method, OdeState, Stats, Stop, Tolerances,
+    MAX_GUARDS,
 };
 use crate::model::{State, Walker};
 
@@ -49,6 +50,8 @@ pub struct Options {
     /// Spacing [s] of the points [`step_observed`] (and so a recorded trajectory) sees between
     /// accepted integrator steps, taken on the dense output; 0: accepted steps only.
     pub record_every: f64,
+    /// Runge-Kutta pair: by tolerance (the default), or DOPRI5 or DOP853 always.
+    pub method: Method,
 }
 
 impl Default for Options {
@@ -60,6 +63,7 @@ impl Default for Options {
             max_integrator_steps: 200_000,
             h_max: f64::INFINITY,
             record_every: 0.005,
+            method: Method::Auto,
         }
     }
 }
@@ -75,6 +79,7 @@ impl Options {
             h_max: self.h_max,
             max_steps: self.max_integrator_steps,
             observe_every: if observed { self.record_every } else { 0.0 },
+            method: self.method,
             ..integrate::Options::default()
         }
     }

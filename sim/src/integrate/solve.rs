@@ -32,7 +32,7 @@ impl Default for Tolerances {
 /// Which Runge–Kutta pair steps the solution.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum Method {
-    /// DOP853 when `rtol < AUTO_DOP853_BELOW` (1e-7), DOPRI5 otherwise.
+    /// DOP853 when `rtol < AUTO_DOP853_BELOW` (1e-5), DOPRI5 otherwise.
     #[default]
     Auto,
     /// Dormand–Prince 5(4) with Shampine's order-4 dense output (FSAL, 6 evaluations a step).
@@ -44,28 +44,25 @@ pub enum Method {
 
 /// `Method::Auto` takes DOP853 below this relative tolerance.
 ///
-/// Chosen from right-hand-side evaluations counted (atol = rtol / 100), not timed:
+/// Chosen from right-hand-side evaluations counted, not timed: one step of each walker from its
+/// limit cycle with every contact watched (`walker-bench step` prints the table; atol =
+/// rtol / 100, no step bound, the dense output built only near contact events), DOPRI5 / DOP853:
 ///
-/// * A walker step (`walker simulate MODEL --steps 10`, mean per stance phase, all contacts
-///   watched, the hybrid simulation's h_max = 0.05 s), DOPRI5 vs DOP853:
+/// | rtol  | crossed_frames | compass_gait |
+/// |-------|----------------|--------------|
+/// | 1e-4  | 26 / 29        | 70 / 81      |
+/// | 1e-5  | 32 / 29        | 94 / 96      |
+/// | 1e-6  | 44 / 29        | 142 / 105    |
+/// | 1e-7  | 56 / 52        | 196 / 140    |
+/// | 1e-8  | 92 / 41        | 298 / 152    |
+/// | 1e-10 | 188 / 64       | 706 / 269    |
+/// | 1e-12 | 458 / 100      | 1744 / 368   |
 ///
-///   | rtol  | crossed_frames | compass_gait |
-///   |-------|----------------|--------------|
-///   | 1e-6  | 45 vs 94       | 61 vs 100    |
-///   | 1e-7  | 57 vs 94       | 86 vs 101    |
-///   | 1e-8  | 89 vs 95       | 129 vs 105   |
-///   | 1e-10 | 190 vs 107     | 298 vs 135   |
-///   | 1e-12 | 463 vs 124     | 729 vs 212   |
-///
-///   h_max caps DOP853's steps (a 0.29 s stance takes at least six), so at loose tolerances its
-///   12 + 3 evaluations a step lose to DOPRI5's 6; the two break even near 1e-8.
-/// * Without a step bound the eighth order wins earlier: on the harmonic oscillator over one
-///   period DOP853 is cheaper from rtol 1e-4 down (the test `cost_table_for_the_auto_threshold`
-///   prints the table), on the walkers with h_max = inf from about 1e-6 to 1e-7.
-///
-/// Hence DOP853 from one decade below 1e-7, where it is at least even in every case measured,
-/// and DOPRI5 at 1e-7 and above, where it is cheaper for the walkers as they are simulated.
-pub const AUTO_DOP853_BELOW: f64 = 1e-7;
+/// The two are even at 1e-5 and DOP853 is cheaper for both walkers below it; on the harmonic
+/// oscillator over one period (the test `cost_table_for_the_auto_threshold`) DOP853 is cheaper
+/// from 1e-4 down. Hence DOP853 below 1e-5, DOPRI5 at 1e-5 and above. (With the hybrid
+/// simulation's former 0.05 s step bound the crossover was near 1e-8.)
+pub const AUTO_DOP853_BELOW: f64 = 1e-5;
 
 impl Method {
     /// The method used for tolerances `tol`: `Auto` resolved, the others as they are.

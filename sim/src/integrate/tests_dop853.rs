@@ -462,7 +462,7 @@ fn bouncing_ball_on_dop853_dense_output() {
 #[test]
 fn auto_picks_dop853_below_the_threshold() {
     let tol = |rtol: f64| Tolerances { rtol, atol: 1e-12 };
-    assert_eq!(Method::Auto.pick(&tol(1e-6)), Method::Dopri5);
+    assert_eq!(Method::Auto.pick(&tol(1e-4)), Method::Dopri5);
     assert_eq!(Method::Auto.pick(&tol(AUTO_DOP853_BELOW)), Method::Dopri5);
     assert_eq!(
         Method::Auto.pick(&tol(AUTO_DOP853_BELOW * 0.99)),
@@ -475,7 +475,7 @@ fn auto_picks_dop853_below_the_threshold() {
     }
     assert_eq!(Options::default().method, Method::Auto);
     // A solve with Auto is exactly the solve with the method it picks.
-    for (rtol, picked) in [(1e-6, Method::Dopri5), (1e-10, Method::Dop853)] {
+    for (rtol, picked) in [(1e-4, Method::Dopri5), (1e-10, Method::Dop853)] {
         let run = |method: Method| {
             let mut int: Integrator<S2> = Integrator::new(Options {
                 tol: tol(rtol),
@@ -502,7 +502,7 @@ fn auto_picks_dop853_below_the_threshold() {
     let mut int: Integrator<S2> = Integrator::new(Options::default());
     assert_eq!(int.method(), Method::Dop853);
     int.set_options(Options {
-        tol: tol(1e-6),
+        tol: tol(1e-4),
         ..Options::default()
     });
     assert_eq!(int.method(), Method::Dopri5);
