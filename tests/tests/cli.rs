@@ -394,10 +394,11 @@ fn bad_tolerances_are_usage_errors_on_simulate_cycle_and_sweep() {
     }
 }
 
-/// A sweep's points file is keyed by rtol but not atol: another atol writes a file of its own
-/// instead of reusing points computed at the default.
+/// A sweep's points are keyed by the tolerances: at another atol the same points file is read,
+/// but none of the points computed at the default atol is reused; a rerun at that atol reuses
+/// its own.
 #[test]
-fn a_sweep_at_another_atol_keeps_its_own_points_file() {
+fn a_sweep_at_another_atol_does_not_reuse_points_of_the_default() {
     let dir = std::env::temp_dir().join(format!("walker-atol-sweep-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     let out = dir.to_str().unwrap();
@@ -424,13 +425,11 @@ fn a_sweep_at_another_atol_keeps_its_own_points_file() {
     let default = sweep(&[]);
     let other = sweep(&["--atol", "1e-11"]);
     assert_eq!(other["reused"], 0, "{other}");
-    assert_ne!(default["points_file"], other["points_file"]);
-    assert!(
-        other["points_file"]
-            .as_str()
-            .unwrap()
-            .ends_with("crossed_frames_eta_atol1e-11.points.jsonl"),
-        "{other}"
+    assert_eq!(default["points_file"], other["points_file"]);
+    assert_eq!(
+        sweep(&[])["reused"],
+        2,
+        "the default's points are still there"
     );
     assert_eq!(
         sweep(&["--atol", "1e-11"])["reused"],
@@ -474,4 +473,32 @@ fn tolerances_reach_cycle_and_sweep() {
     };
     let d = (period(&[]) - period(&["--rtol", "1e-7"])).abs();
     assert!(d > 0.0 && d < 1e-4, "{d:e}");
+}
+
+/// `walker cycle compass_gait --set gamma=G` past the multi-start search's reach (gamma 0.07,
+/// 0.0745-0.077: no start walks 30 steps) follows the cycle from the model file's slope: it finds
+/// the gait the sweep finds there (alpha 0.306374 rad at gamma 0.0750492, the sweep test's first
+/// point), at a residual below the cycle tolerance.
+#[test]
+fn cycle_with_set_beyond_the_search_is_continued_from_the_model_values() {
+    for g in ["0.07", "0.0745", "0.0750492", "0.077"] {
+        let out = json(
+            &walker(&[
+                "cycle",
+                "compass_gait",
+                "--set",
+                &format!("gamma={g}"),
+                "--json",
+            ])
+            .unwrap(),
+        );
+        assert!(
+            out["residual"].as_f64().unwrap() < 1e-10,
+            "gamma {g}: {out}"
+        );
+        if g == "0.0750492" {
+            let alpha = out["descriptors"]["alpha"].as_f64().unwrap();
+            assert!((alpha - 0.306374).abs() < 5e-7, "alpha {alpha}");
+        }
+    }
 }

@@ -111,26 +111,7 @@ impl std::fmt::Display for CycleError {
 impl std::error::Error for CycleError {}
 
 fn to_outcome(w: &dyn Walker, o: &StepOutcome, step: usize) -> Outcome {
-    match *o {
-        StepOutcome::Strike { .. } => Outcome::Walking,
-        StepOutcome::FellBackward { t } => Outcome::FellBackward { step, t },
-        StepOutcome::FellForward { t } => Outcome::FellForward { step, t },
-        StepOutcome::ContactViolation { contact, t } => Outcome::ContactViolation {
-            step,
-            contact: w.contact_names()[contact].to_string(),
-            t,
-        },
-        StepOutcome::ImpulsePulls { .. } => Outcome::ImpulsePulls { step },
-        StepOutcome::ImpactGainsEnergy { eps, .. } => Outcome::ImpactGainsEnergy { step, eps },
-        StepOutcome::RelabelMismatch { distance, .. } => {
-            Outcome::RelabelMismatch { step, distance }
-        }
-        StepOutcome::StepLimit => Outcome::StepLimit { step },
-        StepOutcome::IntegratorFailure { reason } => Outcome::IntegratorFailure {
-            step,
-            reason: reason.to_string(),
-        },
-    }
+    Outcome::of_step(w, step, o).unwrap_or(Outcome::Walking)
 }
 
 /// P^k(x) with the total time and length, or the outcome that stopped it.

@@ -36,32 +36,6 @@ pub enum Progress {
     Finished { index: usize, steps: usize },
 }
 
-/// The run-level outcome of a step that did not end in a heel strike (`k` counts from 0), as
-/// [`hybrid::simulate`] reports it; `None` for a strike. (The same mapping as simulate's, which
-/// keeps it inside its loop; the match is exhaustive, so a new outcome fails to compile here.)
-fn ended(w: &dyn Walker, k: usize, out: &StepOutcome) -> Option<Outcome> {
-    Some(match *out {
-        StepOutcome::Strike { .. } => return None,
-        StepOutcome::FellBackward { t } => Outcome::FellBackward { step: k, t },
-        StepOutcome::FellForward { t } => Outcome::FellForward { step: k, t },
-        StepOutcome::ContactViolation { contact, t } => Outcome::ContactViolation {
-            step: k,
-            contact: w.contact_names()[contact].to_string(),
-            t,
-        },
-        StepOutcome::ImpulsePulls { .. } => Outcome::ImpulsePulls { step: k },
-        StepOutcome::ImpactGainsEnergy { eps, .. } => Outcome::ImpactGainsEnergy { step: k, eps },
-        StepOutcome::RelabelMismatch { distance, .. } => {
-            Outcome::RelabelMismatch { step: k, distance }
-        }
-        StepOutcome::StepLimit => Outcome::StepLimit { step: k },
-        StepOutcome::IntegratorFailure { reason } => Outcome::IntegratorFailure {
-            step: k,
-            reason: reason.to_string(),
-        },
-    })
-}
-
 /// Walks one start for up to `steps` steps; `on_step` is called after each heel strike.
 /// Allocates nothing unless the walk ends in an outcome that names something (a contact, a
 /// failure reason).
@@ -80,7 +54,7 @@ pub fn walk(
             on_step();
             continue;
         }
-        let outcome = ended(w, k, &out).unwrap_or(Outcome::Walking);
+        let outcome = Outcome::of_step(w, k, &out).unwrap_or(Outcome::Walking);
         return StartResult {
             outcome,
             steps: k,

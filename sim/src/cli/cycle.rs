@@ -43,19 +43,35 @@ fn run_model(w: &dyn Walker, a: &CycleArgs) -> Result<String, CliError> {
         sim: a.tol.options(),
         ..CycleOptions::default()
     };
-    let x0 = if x0.as_ref().iter().all(|v| *v == 0.0) {
+    let no_guess = x0.as_ref().iter().all(|v| *v == 0.0);
+    let searched = if no_guess {
         // No guess anywhere: a multi-start search from the impact posture.
-        analysis::posture_start(&*p, &opts.sim).map_err(|e| {
-            CliError::NoResult(format!(
-                "{}: no [cycle] guess in the model file and the multi-start search found no walking start ({e}); give one with --guess",
-                w.name()
-            ))
-        })?
+        analysis::posture_start(&*p, &opts.sim)
+            .map_err(|e| {
+                format!(
+                    "no [cycle] guess in the model file and the multi-start search found no walking start ({e}); give one with --guess"
+                )
+            })
+            .and_then(|x| analysis::search_cycle(&*p, &x, &opts).map_err(|e| e.to_string()))
     } else {
-        x0
+        analysis::search_cycle(&*p, &x0, &opts).map_err(|e| e.to_string())
     };
-    let c = analysis::search_cycle(&*p, &x0, &opts)
-        .map_err(|e| CliError::NoResult(format!("{}: no cycle found: {e}", w.name())))?;
+    let c = match searched {
+        Ok(c) => c,
+        // With --set and no --guess: follow the cycle from where the model file's values walk
+        // (past a period doubling no run settles, but the unstable cycle is there).
+        Err(first) if a.guess.is_none() && !a.set.is_empty() => {
+            analysis::cycle_by_continuation(w, &*p, &opts).map_err(|e| {
+                CliError::NoResult(format!(
+                    "{}: no cycle found: {first}; and by continuation from the model file's parameter values: {e}",
+                    w.name()
+                ))
+            })?
+        }
+        Err(first) => {
+            return Err(CliError::NoResult(format!("{}: {first}", w.name())));
+        }
+    };
     if a.json {
         let out = json!({
             "period": c.period,

@@ -5,7 +5,6 @@ use super::simulate::{compiled, params};
 use super::tolerance::ToleranceArgs;
 use super::{CliError, ModelArg, Models};
 use crate::analysis::CycleOptions;
-use crate::hybrid;
 use crate::model::Walker;
 use crate::sweep::{self, Curve, CurveResult, Grid, SweepError, SweepOptions};
 
@@ -162,17 +161,12 @@ fn run_model(w: &dyn Walker, a: &SweepArgs) -> Result<String, CliError> {
         },
         ..SweepOptions::default()
     };
-    // The points file's curve key holds rtol but not atol: a sweep at another atol gets a file of
-    // its own, so it never reuses points computed at a different one.
-    let suffix = if opts.cycle.sim.atol == hybrid::Options::default().atol {
-        String::new()
-    } else {
-        format!("_atol{:e}", opts.cycle.sim.atol)
-    };
+    // Points computed at other tolerances are not reused: the curve key holds rtol, atol and
+    // the integration method.
     let file = a
         .out
         .as_ref()
-        .map(|d| sweep::points_path(d, &format!("{}_{}{suffix}", w.name(), a.param)));
+        .map(|d| sweep::points_path(d, &format!("{}_{}", w.name(), a.param)));
     let rs = sweep::run_curves(
         w,
         std::slice::from_ref(&curve),

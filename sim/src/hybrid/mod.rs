@@ -120,6 +120,33 @@ impl Outcome {
         matches!(self, Outcome::Walking)
     }
 
+    /// The run-level outcome of step `k` (from 0) that did not end in a heel strike; `None` for
+    /// a strike.
+    pub fn of_step(w: &dyn Walker, k: usize, out: &StepOutcome) -> Option<Outcome> {
+        Some(match *out {
+            StepOutcome::Strike { .. } => return None,
+            StepOutcome::FellBackward { t } => Outcome::FellBackward { step: k, t },
+            StepOutcome::FellForward { t } => Outcome::FellForward { step: k, t },
+            StepOutcome::ContactViolation { contact, t } => Outcome::ContactViolation {
+                step: k,
+                contact: w.contact_names()[contact].to_string(),
+                t,
+            },
+            StepOutcome::ImpulsePulls { .. } => Outcome::ImpulsePulls { step: k },
+            StepOutcome::ImpactGainsEnergy { eps, .. } => {
+                Outcome::ImpactGainsEnergy { step: k, eps }
+            }
+            StepOutcome::RelabelMismatch { distance, .. } => {
+                Outcome::RelabelMismatch { step: k, distance }
+            }
+            StepOutcome::StepLimit => Outcome::StepLimit { step: k },
+            StepOutcome::IntegratorFailure { reason } => Outcome::IntegratorFailure {
+                step: k,
+                reason: reason.to_string(),
+            },
+        })
+    }
+
     /// A stable machine-readable name of the variant (`"fell_backward"`, ...).
     pub fn kind(&self) -> &'static str {
         match self {
@@ -634,25 +661,7 @@ pub fn simulate(
                 x = post;
                 continue;
             }
-            StepOutcome::FellBackward { t } => Outcome::FellBackward { step: k, t },
-            StepOutcome::FellForward { t } => Outcome::FellForward { step: k, t },
-            StepOutcome::ContactViolation { contact, t } => Outcome::ContactViolation {
-                step: k,
-                contact: w.contact_names()[contact].to_string(),
-                t,
-            },
-            StepOutcome::ImpulsePulls { .. } => Outcome::ImpulsePulls { step: k },
-            StepOutcome::ImpactGainsEnergy { eps, .. } => {
-                Outcome::ImpactGainsEnergy { step: k, eps }
-            }
-            StepOutcome::RelabelMismatch { distance, .. } => {
-                Outcome::RelabelMismatch { step: k, distance }
-            }
-            StepOutcome::StepLimit => Outcome::StepLimit { step: k },
-            StepOutcome::IntegratorFailure { reason } => Outcome::IntegratorFailure {
-                step: k,
-                reason: reason.to_string(),
-            },
+            other => Outcome::of_step(w, k, &other).unwrap_or(Outcome::Walking),
         };
         return Simulation {
             steps: records,

@@ -195,7 +195,7 @@ impl Curve {
             .collect();
         s.sort();
         format!(
-            "{model}|{}|{:e}..{:e}/{}|{}|tol={:e},fd={:e},rtol={:e},bis={},flip={:e}",
+            "{model}|{}|{:e}..{:e}/{}|{}|tol={:e},fd={:e},rtol={:e},atol={:e},method={:?},bis={},flip={:e}",
             self.param,
             self.grid.from,
             self.grid.to,
@@ -204,6 +204,8 @@ impl Curve {
             opts.cycle.tol,
             opts.cycle.fd_step,
             opts.cycle.sim.rtol,
+            opts.cycle.sim.atol,
+            opts.cycle.sim.method,
             opts.bisections,
             opts.flip_near
         )
