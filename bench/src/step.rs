@@ -8,7 +8,8 @@
 //!    pre-impact state of both (they solve the same problem, so these agree to the tolerance);
 //! 2. the generated stance flow against the flow written by hand from the paper (`hand.rs`);
 //! 3. Fig. 10's sweep at 300 points (3 eta x 100 r, Newton and multipliers at each): its CPU time;
-//! 4. `walker batch`'s core: steps per second per core over many starts, on one thread and on all.
+//! 4. `walker batch`'s core (`walker_sim::batch`): steps per second over many starts, on one
+//!    thread and on every core, per core and as the speed-up of all cores over one.
 //!
 //! CPU times are read with getrusage (process CPU: user + system) around repeated runs of at
 //! least `--min-seconds` each; the ratios are what counts, and no test asserts a time.
@@ -228,6 +229,56 @@ pub fn run(a: &StepArgs) -> Result<(), String> {
     }
     if !a.no_sweep {
         fig10_sweep(w)?;
+    }
+    batch_throughput(w, &x)?;
+    Ok(())
+}
+
+/// 400 starts around the cycle (velocities moved by up to 1 %), 50 steps each, through the batch
+/// core on one thread and on all cores: steps per wall second, and per CPU second (per core).
+fn batch_throughput(w: &dyn Walker, x: &State) -> Result<(), String> {
+    let dof = w.dof();
+    let starts: Vec<State> = (0..400)
+        .map(|k| {
+            let mut s = *x;
+            let f = 1.0 + 0.01 * ((k as f64 * 0.618_034).fract() * 2.0 - 1.0);
+            for j in dof..2 * dof {
+                s[j] *= f;
+            }
+            s
+        })
+        .collect();
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    println!("\n## walker batch core: 400 starts near the cycle, up to 50 steps each\n");
+    println!("| threads | steps | wall [s] | CPU [s] | steps / s | steps / CPU s (per core) |");
+    println!("|---|---|---|---|---|---|");
+    let mut rate_one = None;
+    for threads in [1, cores] {
+        let wall = Instant::now();
+        let c0 = cpu_now(&wall);
+        let r = walker_sim::batch::run_with_threads(
+            threads,
+            w,
+            &starts,
+            50,
+            &Options::default(),
+            &|_| {},
+        )
+        .map_err(|e| e.to_string())?;
+        let (dt, cpu) = (wall.elapsed().as_secs_f64(), cpu_now(&wall) - c0);
+        let steps = walker_sim::batch::total_steps(&r);
+        let rate = steps as f64 / dt;
+        rate_one.get_or_insert(rate);
+        println!(
+            "| {threads} | {steps} | {dt:.3} | {cpu:.3} | {rate:.0} | {:.0} |",
+            steps as f64 / cpu
+        );
+        if threads == cores && cores > 1 {
+            println!(
+                "\n{cores} threads against one: {:.2}x the steps per second",
+                rate / rate_one.unwrap_or(rate)
+            );
+        }
     }
     Ok(())
 }
