@@ -72,7 +72,11 @@ pub enum CycleError {
     /// The map could not be evaluated: the walker did not complete the step(s).
     Fell(Outcome),
     /// The multi-start search found no walking run.
-    NoWalkingStart { tried: usize },
+    NoWalkingStart {
+        tried: usize,
+        /// How most of the runs ended (kind and one example), when any was run.
+        commonest: Option<(usize, Outcome)>,
+    },
     /// The Poincare map or its Jacobian has a NaN or infinite entry (parameters far outside
     /// the model's scale, such as a length of 1e155 m): no linear algebra is attempted on it.
     NotFinite { iterations: usize },
@@ -92,8 +96,12 @@ impl std::fmt::Display for CycleError {
                 "the fixed-point search did not converge: residual {residual:.3e} after {iterations} iterations"
             ),
             CycleError::Fell(o) => write!(f, "the walker does not complete the cycle: {o}"),
-            CycleError::NoWalkingStart { tried } => {
-                write!(f, "none of {tried} starting states gave a walking run")
+            CycleError::NoWalkingStart { tried, commonest } => {
+                write!(f, "none of {tried} starting states gave a walking run")?;
+                match commonest {
+                    Some((n, o)) => write!(f, " ({n} of them ended so: {o})"),
+                    None => Ok(()),
+                }
             }
             CycleError::Continuation { fraction, reason } => write!(
                 f,
@@ -280,6 +288,8 @@ pub fn walking_start(
     steps: usize,
     opts: &Options,
 ) -> Result<State, CycleError> {
+    // How the failed runs ended, by kind: (count, first example).
+    let mut ends: Vec<(&'static str, usize, Outcome)> = Vec::new();
     for s in starts {
         let sim = hybrid::simulate(w, s, steps, opts, false);
         if sim.outcome.is_walking() {
@@ -287,9 +297,16 @@ pub fn walking_start(
                 return Ok(r.post);
             }
         }
+        let kind = sim.outcome.kind();
+        match ends.iter_mut().find(|e| e.0 == kind) {
+            Some(e) => e.1 += 1,
+            None => ends.push((kind, 1, sim.outcome)),
+        }
     }
+    let commonest = ends.into_iter().max_by_key(|e| e.1).map(|(_, n, o)| (n, o));
     Err(CycleError::NoWalkingStart {
         tried: starts.len(),
+        commonest,
     })
 }
 
@@ -303,7 +320,10 @@ pub fn posture_start(w: &dyn Walker, opts: &Options) -> Result<State, CycleError
     let nd = w.descriptor_names().len();
     let dof = w.dof();
     let Some(mut x) = State::zeros(dof) else {
-        return Err(CycleError::NoWalkingStart { tried: 0 });
+        return Err(CycleError::NoWalkingStart {
+            tried: 0,
+            commonest: None,
+        });
     };
     let mut starts = Vec::new();
     for d in [0.3, 0.2, 0.4, 0.1, 0.5, 0.05, 0.6, 0.7] {

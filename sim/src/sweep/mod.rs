@@ -448,7 +448,10 @@ fn continue_to(
     depth: usize,
     opts: &CycleOptions,
 ) -> Result<(CycleResult, bool), CycleError> {
-    let p1 = curve_params(w, curve, v1).map_err(|_| CycleError::NoWalkingStart { tried: 0 })?;
+    let p1 = curve_params(w, curve, v1).map_err(|_| CycleError::NoWalkingStart {
+        tried: 0,
+        commonest: None,
+    })?;
     match find_cycle(&*p1, x, opts) {
         Ok(c) => Ok((c, false)),
         Err(e) if depth == 0 => Err(e),
@@ -529,7 +532,10 @@ fn solve_point(
             });
         }
     }
-    let e = first_err.unwrap_or(CycleError::NoWalkingStart { tried: 0 });
+    let e = first_err.unwrap_or(CycleError::NoWalkingStart {
+        tried: 0,
+        commonest: None,
+    });
     let (kind, text) = failure_of(&e);
     failed_point(key, index, value, &kind, &text)
 }

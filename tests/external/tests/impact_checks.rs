@@ -34,3 +34,22 @@ fn a_relabel_that_straightens_a_bent_leg_is_a_typed_outcome_not_a_step() {
         sim.steps
     );
 }
+
+/// The report: `walker cycle` on this model converged to a meaningless fixed point (step
+/// length 0.034 m, multiplier -6.22). Its impacts now end in typed outcomes, so the search finds
+/// no cycle and says why.
+#[test]
+fn the_cycle_search_on_the_attempt_finds_no_cycle_and_says_why() {
+    let file = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/models/kneed_walker_attempt.toml"
+    );
+    let out = walker_sim::cli::run(walker_external::MODELS, ["walker", "cycle", file]);
+    let e = out.expect_err("no cycle").to_string();
+    println!("{e}");
+    // It names how most starts ended: an impact that gains energy or a relabel mismatch.
+    assert!(
+        e.contains("gains kinetic energy") || e.contains("moves a contact point"),
+        "{e}"
+    );
+}
