@@ -150,8 +150,12 @@ impl<S: OdeState> Dopri5<S> {
         t: f64,
         y: &S,
     ) {
-        let z = y.zeros_like();
-        (self.k, self.y_stage, self.y_new, self.rcont) = ([z; 7], z, z, [z; 5]);
+        // Stage buffers shaped like y; their old values are overwritten before being read.
+        for b in self.k.iter_mut().chain(&mut self.rcont) {
+            b.reshape_like(y);
+        }
+        self.y_stage.reshape_like(y);
+        self.y_new.reshape_like(y);
         let m = guards.count().min(MAX_GUARDS);
         self.g_new_valid = m > 0
             && guards.rhs_and_values(

@@ -12,6 +12,12 @@
 pub trait OdeState: Copy + Default + AsRef<[f64]> + AsMut<[f64]> {
     /// A zero state of the same length as `self`.
     fn zeros_like(&self) -> Self;
+    /// Give `self` the length of `like`; its values are then unspecified (a stage buffer is
+    /// written before it is read). The default zeroes it; a state whose length is already right
+    /// may skip that.
+    fn reshape_like(&mut self, like: &Self) {
+        *self = like.zeros_like();
+    }
 }
 
 impl<const N: usize> OdeState for [f64; N]

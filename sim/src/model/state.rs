@@ -105,6 +105,13 @@ impl OdeState for State {
             x: [0.0; MAX_STATE],
         }
     }
+    /// Zeroes only when the length changes (so components beyond `len` stay zero); a buffer
+    /// reused at the same length keeps its old values, 264 bytes not written per buffer.
+    fn reshape_like(&mut self, like: &Self) {
+        if self.len != like.len {
+            *self = like.zeros_like();
+        }
+    }
 }
 
 #[cfg(test)]
