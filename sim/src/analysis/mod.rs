@@ -58,6 +58,9 @@ pub struct CycleResult {
     pub descriptors: Vec<f64>,
     /// Eigenvalues of DP^k at the fixed point, (re, im), largest modulus first.
     pub multipliers: Vec<(f64, f64)>,
+    /// DP^k at the fixed point (central differences, [`jacobian`]), whose eigenvalues are the
+    /// multipliers.
+    pub jacobian: DMatrix<f64>,
     pub stable: bool,
     /// |P^k(x*) - x*|_inf.
     pub residual: f64,
@@ -129,15 +132,29 @@ pub fn poincare(
     period: usize,
     opts: &Options,
 ) -> Result<(State, f64, f64), Outcome> {
-    let (mut y, mut t, mut len) = (*x, 0.0, 0.0);
+    poincare_first(w, x, period, opts).map(|(y, t, len, _)| (y, t, len))
+}
+
+/// [`poincare`], also giving the pre-impact state of the first step (its descriptors are the
+/// cycle's).
+fn poincare_first(
+    w: &dyn Walker,
+    x: &State,
+    period: usize,
+    opts: &Options,
+) -> Result<(State, f64, f64, State), Outcome> {
+    let (mut y, mut t, mut len, mut first) = (*x, 0.0, 0.0, *x);
     for k in 0..period {
         match hybrid::step(w, &y, opts) {
             StepOutcome::Strike {
                 t: dt,
+                pre,
                 post,
                 step_length,
-                ..
             } => {
+                if k == 0 {
+                    first = pre;
+                }
                 y = post;
                 t += dt;
                 len += step_length;
@@ -145,7 +162,7 @@ pub fn poincare(
             o => return Err(to_outcome(w, &o, k)),
         }
     }
-    Ok((y, t, len))
+    Ok((y, t, len, first))
 }
 
 fn residual(a: &State, b: &State) -> f64 {
@@ -200,10 +217,35 @@ pub fn find_cycle(
     guess: &State,
     opts: &CycleOptions,
 ) -> Result<CycleResult, CycleError> {
+    let fp = fixed_point(w, guess, opts)?;
+    describe_cycle(w, &fp, opts)
+}
+
+/// A converged fixed point of P^k: the section state, |P^k(x) - x|_inf and Newton's iterations,
+/// with what the map's evaluation there gave: the k steps' total time [s] and length [m] and the
+/// first step's pre-impact state.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FixedPoint {
+    pub section: State,
+    pub residual: f64,
+    pub iterations: usize,
+    pub step_period: f64,
+    pub step_length: f64,
+    pub first_pre: State,
+}
+
+/// Newton's iteration of [`find_cycle`] alone: the fixed point, without its multipliers (for a
+/// caller that may discard it, such as a period-2 search that returned the period-1 cycle).
+pub fn fixed_point(
+    w: &dyn Walker,
+    guess: &State,
+    opts: &CycleOptions,
+) -> Result<FixedPoint, CycleError> {
     let k = opts.period.max(1);
     let n = guess.len();
     let mut x = *guess;
-    let (mut px, _, _) = poincare(w, &x, k, &opts.sim).map_err(CycleError::Fell)?;
+    let (mut px, mut t, mut len, mut pre) =
+        poincare_first(w, &x, k, &opts.sim).map_err(CycleError::Fell)?;
     let mut res = residual(&px, &x);
     let mut it = 0;
     while res >= opts.tol && it < opts.max_iterations {
@@ -229,11 +271,11 @@ pub fn find_cycle(
             for i in 0..n {
                 xn[i] -= lambda * dx[i];
             }
-            if let Ok((pn, _, _)) = poincare(w, &xn, k, &opts.sim) {
+            if let Ok((pn, tn, ln, fpre)) = poincare_first(w, &xn, k, &opts.sim) {
                 let rn = residual(&pn, &xn);
                 if rn < res {
                     x = xn;
-                    px = pn;
+                    (px, t, len, pre) = (pn, tn, ln, fpre);
                     res = rn;
                     accepted = true;
                     break;
@@ -251,21 +293,35 @@ pub fn find_cycle(
             iterations: it,
         });
     }
-    let (_, step_period, step_length) = poincare(w, &x, k, &opts.sim).map_err(CycleError::Fell)?;
+    Ok(FixedPoint {
+        section: x,
+        residual: res,
+        iterations: it,
+        step_period: t,
+        step_length: len,
+        first_pre: pre,
+    })
+}
+
+/// The cycle through a converged fixed point: its period and length, multipliers (eigenvalues
+/// of the central-difference Jacobian of P^k there) and descriptors at the first strike.
+pub fn describe_cycle(
+    w: &dyn Walker,
+    fp: &FixedPoint,
+    opts: &CycleOptions,
+) -> Result<CycleResult, CycleError> {
+    let k = opts.period.max(1);
+    let (x, res, it) = (fp.section, fp.residual, fp.iterations);
+    let (step_period, step_length) = (fp.step_period, fp.step_length);
     let dp = jacobian(w, &x, k, &opts.sim, opts.fd_step).map_err(CycleError::Fell)?;
     if !dp.iter().all(|v| v.is_finite()) {
         return Err(CycleError::NotFinite { iterations: it });
     }
     let multipliers = eigenvalues(&dp);
+    let jacobian = dp;
     let stable = multipliers.iter().all(|(re, im)| re.hypot(*im) < 1.0);
-    let descriptors = match hybrid::step(w, &x, &opts.sim) {
-        StepOutcome::Strike { pre, .. } => {
-            let mut d = vec![0.0; w.descriptor_names().len()];
-            w.descriptors(&pre, &mut d);
-            d
-        }
-        o => return Err(CycleError::Fell(to_outcome(w, &o, 0))),
-    };
+    let mut descriptors = vec![0.0; w.descriptor_names().len()];
+    w.descriptors(&fp.first_pre, &mut descriptors);
     Ok(CycleResult {
         period: k,
         section: x,
@@ -274,6 +330,7 @@ pub fn find_cycle(
         speed: step_length / step_period,
         descriptors,
         multipliers,
+        jacobian,
         stable,
         residual: res,
         iterations: it,

@@ -319,10 +319,13 @@ pub fn period2_check(w: &dyn Walker, c: &CycleResult, opts: &SweepOptions) -> Pe
         }
     }
     // (2) displaced along the eigenvector of the most negative real multiplier.
-    if let (Some(lam), Ok(j)) = (
-        min_real(&c.multipliers),
-        analysis::jacobian(w, &c.section, 1, &opts.cycle.sim, opts.cycle.fd_step),
-    ) {
+    // DP at the cycle is the one its multipliers came from (a period-1 cycle's, P = P^1).
+    let j = if c.period == 1 {
+        Ok(c.jacobian.clone())
+    } else {
+        analysis::jacobian(w, &c.section, 1, &opts.cycle.sim, opts.cycle.fd_step)
+    };
+    if let (Some(lam), Ok(j)) = (min_real(&c.multipliers), j) {
         let a = j - DMatrix::<f64>::identity(n, n) * lam;
         // An SVD of a matrix with NaN entries does not terminate: only a finite one is used.
         let svd = a.iter().all(|v| v.is_finite()).then(|| a.svd(false, true));
@@ -346,19 +349,26 @@ pub fn period2_check(w: &dyn Walker, c: &CycleResult, opts: &SweepOptions) -> Pe
     }
     let mut last_fail = String::from("no starting state could be formed");
     for s in &starts {
-        match find_cycle(w, s, &copts) {
-            Ok(c2) => {
-                // Distinct from the period-1 cycle?
-                let d = c2
-                    .section
-                    .as_ref()
-                    .iter()
-                    .zip(c.section.iter())
-                    .fold(0.0_f64, |m, (a, b)| m.max((a - b).abs()));
-                if d < 1e-6 {
-                    last_fail = "Newton on P^2 returned the period-1 cycle".into();
-                    continue;
-                }
+        // Newton first; the multipliers only for a fixed point distinct from the period-1 cycle.
+        let found = analysis::fixed_point(w, s, &copts).and_then(|fp| {
+            let d = fp
+                .section
+                .as_ref()
+                .iter()
+                .zip(c.section.iter())
+                .fold(0.0_f64, |m, (a, b)| m.max((a - b).abs()));
+            if d < 1e-6 {
+                Ok(None)
+            } else {
+                analysis::describe_cycle(w, &fp, &copts).map(Some)
+            }
+        });
+        match found {
+            Ok(None) => {
+                last_fail = "Newton on P^2 returned the period-1 cycle".into();
+                continue;
+            }
+            Ok(Some(c2)) => {
                 let ai = alpha_index(w);
                 let a0 = ai.map(|i| c2.descriptors[i]);
                 let a1 = match hybrid::step(w, &c2.section, &opts.cycle.sim) {
