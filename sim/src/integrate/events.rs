@@ -251,6 +251,40 @@ const SUSPECT_MARGIN: f64 = 4.0;
 /// Absolute part of the suspect margin, in the guards' unit (metres for contact heights).
 const SUSPECT_FLOOR: f64 = 1e-12;
 
+/// Half-width, in step fractions, of the window around a suspect in which the true guard's
+/// extremum is sought.
+const SUSPECT_WINDOW: f64 = 0.1;
+
+/// Golden-section iterations for a suspect's extremum: the window shrinks by 0.618 each, to
+/// 1e-4 of the step after 20 (a dip narrower than that and shallower than the interpolation
+/// error can still be missed).
+const SUSPECT_ITERS: usize = 20;
+
+/// The point of [theta - w, theta + w] (within [0, 1]) where `f` is lowest, by golden-section
+/// search (f is taken as unimodal there: it is near an extremum of the guard's cubic).
+fn lowest_near(mut f: impl FnMut(f64) -> f64, theta: f64, w: f64) -> f64 {
+    const R: f64 = 0.618_033_988_749_894_9;
+    let (mut a, mut b) = ((theta - w).max(0.0), (theta + w).min(1.0));
+    let (mut c, mut d) = (b - R * (b - a), a + R * (b - a));
+    let (mut fc, mut fd) = (f(c), f(d));
+    for _ in 0..SUSPECT_ITERS {
+        if fc < fd {
+            (b, d, fd) = (d, c, fc);
+            c = b - R * (b - a);
+            fc = f(c);
+        } else {
+            (a, c, fc) = (c, d, fd);
+            d = a + R * (b - a);
+            fd = f(d);
+        }
+    }
+    if fc < fd {
+        c
+    } else {
+        d
+    }
+}
+
 /// The step settled from its end points alone, without the dense output: `Some(Quiet)` (or
 /// `Some(NonFinite)`) when the guards' values and rates at both ends show that no guard can
 /// reach its triggering side inside the step, `track` and `arming` then updated to the step
@@ -351,7 +385,19 @@ pub(crate) fn scan_step<S: OdeState, G: Guards<S> + ?Sized>(
                 .flatten()
             {
                 if k < MAX_SAMPLES - 1 {
-                    thetas[k] = th;
+                    // The cubic places the extremum only roughly: the true guard's extremum
+                    // near it, found on the dense output, is the sample (a narrow, shallow dip
+                    // can lie beside the cubic's).
+                    let sign = match look {
+                        Direction::Rising => -1.0,
+                        _ => 1.0,
+                    };
+                    let value = |th: f64| {
+                        let mut g = [0.0; MAX_GUARDS];
+                        guards.values(span.time(th), &stepper.state_at(th), &mut g[..m]);
+                        sign * g[i]
+                    };
+                    thetas[k] = lowest_near(value, th, SUSPECT_WINDOW);
                     k += 1;
                 }
             }

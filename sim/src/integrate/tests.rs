@@ -846,3 +846,77 @@ fn rhs_evaluations_counted_are_those_made() {
         }
     }
 }
+
+/// Guards that give their rates with the flow (as a walker's do), so the scan interpolates
+/// instead of sampling: g = cos t + 1 - depth on y = cos t, which dips below zero only for
+/// |t - pi| < sqrt(2 depth), far inside one step.
+struct DipWithRates {
+    depth: f64,
+}
+
+impl Guards<S2> for DipWithRates {
+    fn count(&self) -> usize {
+        1
+    }
+    fn values(&self, _t: f64, y: &S2, out: &mut [f64]) {
+        out[0] = y[0] + 1.0 - self.depth;
+    }
+    fn direction(&self, _i: usize) -> Direction {
+        Direction::Falling
+    }
+    fn rhs_and_values(
+        &self,
+        t: f64,
+        y: &S2,
+        dy: &mut S2,
+        out: &mut [f64],
+        rates: &mut [f64],
+    ) -> bool {
+        oscillator(t, y, dy);
+        self.values(t, y, out);
+        rates[0] = dy[0];
+        true
+    }
+}
+
+#[test]
+fn a_narrow_shallow_dip_is_found_by_the_interpolating_scan() {
+    // Depth 1e-7 (0.9 ms wide) and 1e-9 (89 us wide), against steps of about 0.3 (DOP853)
+    // and 0.05 (DOPRI5) at these tolerances.
+    for method in METHODS {
+        for depth in [1e-7, 1e-9] {
+            let mut int = integrator(Options {
+                method,
+                ..Options::default()
+            });
+            let stop = int.solve(
+                &oscillator,
+                &DipWithRates { depth },
+                0.0,
+                [1.0, 0.0],
+                5.0,
+                Arming::all(),
+                &mut noop,
+            );
+            let want = PI - (1.0 - depth).acos();
+            // A state error of 1e-9 moves the root by 1e-9 over the guard's slope there,
+            // sin(want) (4.5e-4 and 4.5e-5: a slow, nearly tangent crossing).
+            let tol = 1e-9 / want.sin();
+            match stop {
+                Stop::Event { guard: 0, t, .. } => {
+                    assert!(
+                        (t - want).abs() < tol,
+                        "{method:?} depth {depth:e}: {t} vs {want}"
+                    )
+                }
+                s => panic!("{method:?} depth {depth:e}: the dip was missed: {s:?}"),
+            }
+            // Found by interpolation, not by small steps: the steps are many times the dip's
+            // width, and the dense output was built only near it.
+            let s = int.stats();
+            let width = 2.0 * (2.0 * depth).sqrt();
+            assert!(want / s.accepted as f64 > 10.0 * width, "{method:?}: {s:?}");
+            assert!(s.dense_steps <= 3, "{method:?}: {s:?}");
+        }
+    }
+}
