@@ -241,6 +241,20 @@ pub fn fixed_point(
     guess: &State,
     opts: &CycleOptions,
 ) -> Result<FixedPoint, CycleError> {
+    fixed_point_away_from(w, guess, opts, None).map(|fp| fp.expect("no point to avoid"))
+}
+
+/// [`fixed_point`], stopping with `Ok(None)` as soon as Newton's iterate is within `avoid.1` of
+/// the state `avoid.0` with a residual below the same distance: it is then converging to that
+/// known fixed point (a period-2 search returning the period-1 cycle), whose multipliers would
+/// be wasted work.
+pub fn fixed_point_away_from(
+    w: &dyn Walker,
+    guess: &State,
+    opts: &CycleOptions,
+    avoid: Option<(&State, f64)>,
+) -> Result<Option<FixedPoint>, CycleError> {
+    let near = |x: &State, res: f64| avoid.is_some_and(|(a, r)| res < r && residual(x, a) < r);
     let k = opts.period.max(1);
     let n = guess.len();
     let mut x = *guess;
@@ -278,6 +292,9 @@ pub fn fixed_point(
                     (px, t, len, pre) = (pn, tn, ln, fpre);
                     res = rn;
                     accepted = true;
+                    if near(&x, res) {
+                        return Ok(None);
+                    }
                     break;
                 }
             }
@@ -293,14 +310,14 @@ pub fn fixed_point(
             iterations: it,
         });
     }
-    Ok(FixedPoint {
+    Ok(Some(FixedPoint {
         section: x,
         residual: res,
         iterations: it,
         step_period: t,
         step_length: len,
         first_pre: pre,
-    })
+    }))
 }
 
 /// The cycle through a converged fixed point: its period and length, multipliers (eigenvalues

@@ -350,19 +350,21 @@ pub fn period2_check(w: &dyn Walker, c: &CycleResult, opts: &SweepOptions) -> Pe
     let mut last_fail = String::from("no starting state could be formed");
     for s in &starts {
         // Newton first; the multipliers only for a fixed point distinct from the period-1 cycle.
-        let found = analysis::fixed_point(w, s, &copts).and_then(|fp| {
-            let d = fp
-                .section
-                .as_ref()
-                .iter()
-                .zip(c.section.iter())
-                .fold(0.0_f64, |m, (a, b)| m.max((a - b).abs()));
-            if d < 1e-6 {
-                Ok(None)
-            } else {
-                analysis::describe_cycle(w, &fp, &copts).map(Some)
-            }
-        });
+        let found = analysis::fixed_point_away_from(w, s, &copts, Some((&c.section, 1e-6)))
+            .and_then(|fp| {
+                let Some(fp) = fp else { return Ok(None) };
+                let d = fp
+                    .section
+                    .as_ref()
+                    .iter()
+                    .zip(c.section.iter())
+                    .fold(0.0_f64, |m, (a, b)| m.max((a - b).abs()));
+                if d < 1e-6 {
+                    Ok(None)
+                } else {
+                    analysis::describe_cycle(w, &fp, &copts).map(Some)
+                }
+            });
         match found {
             Ok(None) => {
                 last_fail = "Newton on P^2 returned the period-1 cycle".into();
