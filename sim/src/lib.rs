@@ -3,6 +3,8 @@
 //! batches of starts, plots and the `walker` command work through `&dyn Walker`, so this crate
 //! knows no model and is compiled once however many models there are and however often they change.
 
+#![warn(missing_docs)]
+
 pub mod analysis;
 pub mod batch;
 pub mod cli;

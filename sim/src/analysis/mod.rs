@@ -47,23 +47,28 @@ impl Default for CycleOptions {
 /// A converged cycle.
 #[derive(Clone, Debug, PartialEq)]
 pub struct CycleResult {
+    /// Period k: the number of steps in the cycle.
     pub period: usize,
-    /// Post-impact state on the section (the fixed point).
+    /// Post-impact state `[q; q']` on the section (the fixed point).
     pub section: State,
-    /// Sum over the k steps of the cycle [s] and [m]; speed = length / period.
+    /// Sum of the k steps' periods [s].
     pub step_period: f64,
+    /// Sum of the k steps' lengths along the slope [m].
     pub step_length: f64,
+    /// step_length / step_period [m/s].
     pub speed: f64,
-    /// Descriptors at the first heel strike of the cycle.
+    /// Descriptors at the first heel strike of the cycle (e.g. alpha [rad]).
     pub descriptors: Vec<f64>,
     /// Eigenvalues of DP^k at the fixed point, (re, im), largest modulus first.
     pub multipliers: Vec<(f64, f64)>,
     /// DP^k at the fixed point (central differences, [`jacobian`]), whose eigenvalues are the
     /// multipliers.
     pub jacobian: DMatrix<f64>,
+    /// Whether every multiplier lies inside the unit circle (max |lambda| < 1).
     pub stable: bool,
-    /// |P^k(x*) - x*|_inf.
+    /// |P^k(x*) - x*|_inf, in state units (rad or m, then per s).
     pub residual: f64,
+    /// Newton iterations taken.
     pub iterations: usize,
 }
 
@@ -71,21 +76,35 @@ pub struct CycleResult {
 #[derive(Clone, Debug, PartialEq)]
 pub enum CycleError {
     /// Newton stopped without reaching the tolerance.
-    NotConverged { residual: f64, iterations: usize },
+    NotConverged {
+        /// |P^k(x) - x|_inf at the last accepted iterate, in state units (rad or m, then per s).
+        residual: f64,
+        /// Newton iterations taken.
+        iterations: usize,
+    },
     /// The map could not be evaluated: the walker did not complete the step(s).
     Fell(Outcome),
     /// The multi-start search found no walking run.
     NoWalkingStart {
+        /// Number of starting states run.
         tried: usize,
         /// How most of the runs ended (kind and one example), when any was run.
         commonest: Option<(usize, Outcome)>,
     },
     /// The Poincare map or its Jacobian has a NaN or infinite entry (parameters far outside
     /// the model's scale, such as a length of 1e155 m): no linear algebra is attempted on it.
-    NotFinite { iterations: usize },
+    NotFinite {
+        /// Newton iterations taken before it.
+        iterations: usize,
+    },
     /// Continuation from the model's own parameter values stopped at `fraction` of the way (0 to
     /// 1) to the requested values.
-    Continuation { fraction: f64, reason: String },
+    Continuation {
+        /// Share of the way reached, 0 to 1.
+        fraction: f64,
+        /// Why the continuation stopped.
+        reason: String,
+    },
 }
 
 impl std::fmt::Display for CycleError {
@@ -222,15 +241,21 @@ pub fn find_cycle(
 }
 
 /// A converged fixed point of P^k: the section state, |P^k(x) - x|_inf and Newton's iterations,
-/// with what the map's evaluation there gave: the k steps' total time [s] and length [m] and the
-/// first step's pre-impact state.
+/// with what the map's evaluation there gave: the k steps' total time [s] and length [m]
+/// and the first step's pre-impact state.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct FixedPoint {
+    /// Post-impact state `[q; q']` on the section (the fixed point).
     pub section: State,
+    /// |P^k(x) - x|_inf at the fixed point, in state units (rad or m, then per s).
     pub residual: f64,
+    /// Newton iterations taken.
     pub iterations: usize,
+    /// Total time of the k steps [s].
     pub step_period: f64,
+    /// Total length of the k steps along the slope [m].
     pub step_length: f64,
+    /// Pre-impact state `[q; q']` of the first step (rad or m, then per s).
     pub first_pre: State,
 }
 
@@ -400,6 +425,8 @@ pub fn posture_start(w: &dyn Walker, opts: &Options) -> Result<State, CycleError
     walking_start(w, &starts, 30, opts)
 }
 
+/// Starts around `base`: itself, then for each factor 0.8, 1.25, 0.5, 1.5 and 2 each velocity
+/// component scaled by it alone and all velocities scaled by it together (the configuration kept).
 pub fn perturbed_starts(base: &State) -> Vec<State> {
     let dof = base.dof();
     let mut v = vec![*base];

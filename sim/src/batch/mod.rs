@@ -33,7 +33,12 @@ pub enum Progress {
     /// One step (a heel strike) was completed by some start.
     Step,
     /// The start with this index in the input ended after `steps` steps.
-    Finished { index: usize, steps: usize },
+    Finished {
+        /// Index of the start in the input.
+        index: usize,
+        /// Steps (heel strikes) it completed.
+        steps: usize,
+    },
 }
 
 /// Walks one start for up to `steps` steps; `on_step` is called after each heel strike.

@@ -22,15 +22,26 @@ pub struct Start {
 pub enum StartsError {
     /// No header line (the text is empty, blank or only comments).
     #[error("no header line: the first line that is not blank or a # comment must name the state components, e.g. {names}")]
-    Empty { names: String },
+    Empty {
+        /// The model's state components, listed as the header should name them.
+        names: String,
+    },
     /// A header names the same column twice.
     #[error("line {line}: column `{name}` appears twice in the header")]
-    DuplicateColumn { line: usize, name: String },
+    DuplicateColumn {
+        /// Line of the file (1-based).
+        line: usize,
+        /// The column name as written in the header.
+        name: String,
+    },
     /// A header field is empty (e.g. a trailing comma).
     #[error("line {line}: header field {field} is empty; the header must name state components, e.g. {names}")]
     EmptyColumn {
+        /// Line of the file (1-based).
         line: usize,
+        /// Position of the field in the header (1-based).
         field: usize,
+        /// The model's state components, listed as the header should name them.
         names: String,
     },
     /// A header names something that is not a state component of the model.
@@ -38,9 +49,13 @@ pub enum StartsError {
         "line {line}: `{name}` is not a state component of {model}; its state is {names}{hint}"
     )]
     UnknownColumn {
+        /// Line of the file (1-based).
         line: usize,
+        /// The column name as written in the header.
         name: String,
+        /// Name of the model.
         model: String,
+        /// The model's state components, listed as the header should name them.
         names: String,
         /// A note when the header looks separated by something other than commas.
         hint: String,
@@ -48,44 +63,69 @@ pub enum StartsError {
     /// A state component has no column.
     #[error("line {line}: the header has no column for {missing}; the state of {model} is {names}, every component needs a column")]
     MissingColumn {
+        /// Line of the file (1-based).
         line: usize,
+        /// The state components that have no column, listed.
         missing: String,
+        /// Name of the model.
         model: String,
+        /// The model's state components, listed as the header should name them.
         names: String,
     },
     /// A row has more or fewer fields than the header.
     #[error("line {line}: {found} field(s), but the header (line {header}) has {expected}")]
     FieldCount {
+        /// Line of the file (1-based).
         line: usize,
+        /// Fields on the row.
         found: usize,
+        /// Line of the header (1-based).
         header: usize,
+        /// Fields in the header.
         expected: usize,
     },
     /// A field is empty.
     #[error("line {line}, column `{column}`: the field is empty; every start needs a number in every column")]
-    EmptyField { line: usize, column: String },
+    EmptyField {
+        /// Line of the file (1-based).
+        line: usize,
+        /// The state component of the field's column.
+        column: String,
+    },
     /// A field is not a number.
     #[error("line {line}, column `{column}`: `{text}` is not a number")]
     NotANumber {
+        /// Line of the file (1-based).
         line: usize,
+        /// The state component of the field's column.
         column: String,
+        /// The field as written.
         text: String,
     },
     /// A field is a number but not a finite one (inf, NaN, or out of f64's range).
     #[error("line {line}, column `{column}`: `{text}` is not a finite number")]
     NotFinite {
+        /// Line of the file (1-based).
         line: usize,
+        /// The state component of the field's column.
         column: String,
+        /// The field as written.
         text: String,
     },
     /// A header but no row.
     #[error(
         "the header (line {header}) is followed by no start: give one post-impact state a row"
     )]
-    NoRows { header: usize },
+    NoRows {
+        /// Line of the header (1-based).
+        header: usize,
+    },
     /// The model has more coordinates than the simulator's fixed state holds.
     #[error("model {model} has more state components than the simulator supports")]
-    TooLarge { model: String },
+    TooLarge {
+        /// Name of the model.
+        model: String,
+    },
 }
 
 /// The lines that carry data: (1-based line number, text without its line end).

@@ -18,6 +18,7 @@ pub enum Format {
     Rust,
 }
 
+/// Arguments of `walker derive`.
 #[derive(clap::Args, Debug)]
 pub struct DeriveArgs {
     /// Model name in models/ (e.g. crossed_frames) or path to a model file.
@@ -34,6 +35,7 @@ pub fn equations(model: &str) -> Result<Equations, CliError> {
     Ok(walker_derive::derive_equations(&m).map_err(walker_derive::GenerateError::from)?)
 }
 
+/// `walker derive`: the derived equations of the model in the requested format.
 pub fn run(a: &DeriveArgs) -> Result<String, CliError> {
     let eq = equations(&a.model)?;
     Ok(match a.format {

@@ -5,7 +5,12 @@
 pub enum CliError {
     /// The model name or path does not name a model file.
     #[error("unknown model `{name}`: known models are {known}; or give a path to a .toml file")]
-    UnknownModel { name: String, known: String },
+    UnknownModel {
+        /// The name or path given.
+        name: String,
+        /// The known model names, listed.
+        known: String,
+    },
     /// A model file failed to load or derive.
     #[error("{0}")]
     Generate(#[from] walker_derive::GenerateError),
@@ -14,7 +19,12 @@ pub enum CliError {
     Usage(String),
     /// Writing an output failed.
     #[error("{path}: {message}")]
-    Io { path: String, message: String },
+    Io {
+        /// The file.
+        path: String,
+        /// The I/O error's text.
+        message: String,
+    },
     /// The computation ended without a result (a walker that falls, a solver that does not converge).
     #[error("{0}")]
     NoResult(String),

@@ -28,10 +28,12 @@ use clap::{Parser, Subcommand};
 #[derive(Parser, Debug)]
 #[command(name = "walker", version, about)]
 pub struct Cli {
+    /// The subcommand to run.
     #[command(subcommand)]
     pub command: Command,
 }
 
+/// The subcommands of `walker`.
 #[derive(Subcommand, Debug)]
 pub enum Command {
     /// Print the derived equations of a model (mass matrix, gravity, input, energy, impact map).

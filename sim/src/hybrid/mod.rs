@@ -91,27 +91,61 @@ pub enum Outcome {
     /// The requested number of steps was taken.
     Walking,
     /// The stance rate reached 0 at time `t` [s] into the step: the walker rolls back.
-    FellBackward { step: usize, t: f64 },
+    FellBackward {
+        /// Step in which it happened, from 0.
+        step: usize,
+        /// Time into the step [s].
+        t: f64,
+    },
     /// The stance coordinate reached pi/2 at time `t` [s] into the step.
-    FellForward { step: usize, t: f64 },
+    FellForward {
+        /// Step in which it happened, from 0.
+        step: usize,
+        /// Time into the step [s].
+        t: f64,
+    },
     /// Contact `contact` (other than the stance and striking ones) reached the ground at `t` [s].
     ContactViolation {
+        /// Step in which it happened, from 0.
         step: usize,
+        /// Name of the contact, as in the model file.
         contact: String,
+        /// Time into the step [s].
         t: f64,
     },
     /// The ground would have to pull on the new stance contact at the heel strike.
-    ImpulsePulls { step: usize },
+    ImpulsePulls {
+        /// Step in which it happened, from 0.
+        step: usize,
+    },
     /// The impact map gave more kinetic energy than before the impact (eps = K+/K- > 1): not a
     /// plastic impact, so the model's impact (its relabel, usually) is wrong.
-    ImpactGainsEnergy { step: usize, eps: f64 },
+    ImpactGainsEnergy {
+        /// Step in which it happened, from 0.
+        step: usize,
+        /// K+ / K- of the impact (> 1).
+        eps: f64,
+    },
     /// The relabelled configuration is not the pre-impact one seen from the new stance contact:
     /// a contact point moved by `distance` [m] through the impact.
-    RelabelMismatch { step: usize, distance: f64 },
+    RelabelMismatch {
+        /// Step in which it happened, from 0.
+        step: usize,
+        /// Largest distance a contact point moved through the relabel [m].
+        distance: f64,
+    },
     /// No heel strike within `max_step_time` (or the integrator's step budget).
-    StepLimit { step: usize },
+    StepLimit {
+        /// Step in which it happened, from 0.
+        step: usize,
+    },
     /// The integrator failed (non-finite values, step-size underflow, bad input).
-    IntegratorFailure { step: usize, reason: String },
+    IntegratorFailure {
+        /// Step in which it happened, from 0.
+        step: usize,
+        /// What went wrong, in the integrator's words.
+        reason: String,
+    },
 }
 
 impl Outcome {
@@ -226,8 +260,9 @@ pub struct StepRecord {
     pub eps: f64,
     /// State at the start of the step (post-impact of the previous one).
     pub start: State,
-    /// Pre- and post-impact states.
+    /// Pre-impact state `[q; q']` (rad or m, then per s), just before the heel strike.
     pub pre: State,
+    /// Post-impact state `[q; q']` (rad or m, then per s): the start of the next step.
     pub post: State,
 }
 
@@ -240,37 +275,58 @@ pub enum StepOutcome {
     /// Heel strike after `t` seconds with pre-impact state `pre`, post-impact state `post`, and the
     /// striking contact's x at impact.
     Strike {
+        /// Time into the step [s].
         t: f64,
+        /// Pre-impact state `[q; q']` (rad or m, then per s).
         pre: State,
+        /// Post-impact state `[q; q']`, relabelled to the new stance contact.
         post: State,
+        /// x of the striking contact at impact, along the slope [m].
         step_length: f64,
     },
+    /// The stance rate fell through 0: the walker rolls back.
     FellBackward {
+        /// Time into the step [s].
         t: f64,
     },
+    /// The stance coordinate rose through pi/2: the stance spoke lies on the slope.
     FellForward {
+        /// Time into the step [s].
         t: f64,
     },
+    /// A contact other than the stance and striking ones reached the ground.
     ContactViolation {
+        /// Index of the contact in [`Walker::contact_names`].
         contact: usize,
+        /// Time into the step [s].
         t: f64,
     },
+    /// The ground impulse on the new stance contact would pull (z component <= 0).
     ImpulsePulls {
+        /// Time into the step [s].
         t: f64,
+        /// Pre-impact state `[q; q']` (rad or m, then per s).
         pre: State,
     },
     /// K+/K- = `eps` > 1 at the impact.
     ImpactGainsEnergy {
+        /// Time into the step [s].
         t: f64,
+        /// K+ / K- of the impact.
         eps: f64,
     },
     /// A contact point moved by `distance` [m] through the relabel.
     RelabelMismatch {
+        /// Time into the step [s].
         t: f64,
+        /// Largest distance a contact point moved through the relabel [m].
         distance: f64,
     },
+    /// No heel strike within `max_step_time` (or the integrator's trial-step budget).
     StepLimit,
+    /// The integrator failed (non-finite values, step-size underflow, bad input).
     IntegratorFailure {
+        /// What went wrong, in the integrator's words.
         reason: &'static str,
     },
 }
@@ -586,10 +642,12 @@ pub fn step(w: &dyn Walker, x0: &State, opts: &Options) -> StepOutcome {
 /// A multi-step run.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Simulation {
+    /// Completed steps, in order.
     pub steps: Vec<StepRecord>,
+    /// How the run ended.
     pub outcome: Outcome,
-    /// (global time [s], state, total energy [J]) at every accepted integrator point, if recorded;
-    /// at each impact both the pre- and the post-impact state appear at the same time.
+    /// (global time [s], state, total energy [J]) at every accepted integrator point, if
+    /// recorded; at each impact both the pre- and the post-impact state appear at the same time.
     pub trajectory: Option<Vec<(f64, State, f64)>>,
 }
 

@@ -127,18 +127,46 @@ pub enum Stop<S> {
     /// Guard `guard` fired at time t with state y (earliest guard in the
     /// step wins; ties: lowest index). y is the dense-output state at t,
     /// which lies on the triggering side of the guard (or on it).
-    Event { guard: usize, t: f64, y: S },
+    Event {
+        /// Index of the guard that fired.
+        guard: usize,
+        /// Time of the event (the ODE's time unit; [s] for a walker).
+        t: f64,
+        /// State at the event.
+        y: S,
+    },
     /// Reached t_end without an event.
-    End { t: f64, y: S },
+    End {
+        /// The end time reached.
+        t: f64,
+        /// State at `t`.
+        y: S,
+    },
     /// `max_steps` trial steps were taken; (t, y) is the last accepted point.
-    StepLimit { t: f64, y: S },
+    StepLimit {
+        /// Time of the last accepted point.
+        t: f64,
+        /// State at `t`.
+        y: S,
+    },
     /// The step size fell below the resolution of t at (t, y).
-    StepSizeUnderflow { t: f64, y: S },
+    StepSizeUnderflow {
+        /// Time where the step size underflowed.
+        t: f64,
+        /// State at `t`.
+        y: S,
+    },
     /// The rhs, a guard or the initial state was not finite in the step
     /// starting at t (the last point where the solution was finite).
-    NonFinite { t: f64 },
+    NonFinite {
+        /// Start of the step where a value was not finite.
+        t: f64,
+    },
     /// Bad arguments or options (e.g. t_end < t0, too many guards).
-    InvalidInput { reason: &'static str },
+    InvalidInput {
+        /// Which argument or option is bad.
+        reason: &'static str,
+    },
 }
 
 impl<S> Stop<S> {

@@ -3,9 +3,11 @@
 /// A model parameter as the model file declares it.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ParamInfo {
+    /// Name, as written in the model file.
     pub name: &'static str,
     /// Unit, as written in the model file (`kg`, `N m s/rad`).
     pub unit: &'static str,
+    /// One-line description, as written in the model file.
     pub doc: &'static str,
     /// Default value in `unit`; NaN for a derived parameter.
     pub default: f64,
@@ -20,9 +22,11 @@ pub struct ParamInfo {
 pub struct ParamRange {
     /// Lower end [the parameter's unit]; `-inf` for none.
     pub min: f64,
+    /// Whether `min` itself is in the range.
     pub min_inclusive: bool,
     /// Upper end [the parameter's unit]; `inf` for none.
     pub max: f64,
+    /// Whether `max` itself is in the range.
     pub max_inclusive: bool,
     /// The range as the model file writes it, e.g. `[0, pi/2)`.
     pub text: &'static str,
@@ -70,9 +74,13 @@ pub enum SetError {
     Derived(String),
     /// The value is not finite or outside the parameter's range (in its unit).
     OutOfRange {
+        /// Name of the parameter.
         name: String,
+        /// The rejected value, in the parameter's unit.
         value: f64,
+        /// The parameter's unit, as written in the model file.
         unit: String,
+        /// The allowed range as the model file writes it (`finite` when it declares none).
         range: String,
     },
 }

@@ -21,7 +21,10 @@ pub trait Walker: Send + Sync {
     fn parameters(&self) -> &'static [ParamInfo];
     /// Coordinates, then velocities `NAME_dot`.
     fn state_names(&self) -> &'static [&'static str];
+    /// Names of the contact points, in the model file's order (the guards' order).
     fn contact_names(&self) -> &'static [&'static str];
+    /// Names of the gait descriptors evaluated at heel strike (e.g. `alpha`), in the order of
+    /// [`Walker::descriptors`].
     fn descriptor_names(&self) -> &'static [&'static str];
     /// Index of the striking contact in `contact_names`.
     fn strike(&self) -> usize;

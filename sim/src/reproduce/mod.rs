@@ -18,12 +18,22 @@ use std::path::Path;
 /// Why a reproduction step failed (a failed gait is a finding, not an error).
 #[derive(Debug, thiserror::Error)]
 pub enum ReproduceError {
+    /// Writing a figure failed.
     #[error(transparent)]
     Plot(#[from] PlotError),
+    /// A sweep was rejected (its grid, a parameter, its points file).
     #[error(transparent)]
     Sweep(#[from] SweepError),
+    /// Writing the report or another output failed.
     #[error("{path}: {message}")]
-    Io { path: String, message: String },
+    Io {
+        /// The file.
+        path: String,
+        /// The I/O error's text.
+        message: String,
+    },
+    /// The model lacks what a figure needs (a parameter, its `[cycle]` guess, a cycle there) or
+    /// rejected a setting; the text says which.
     #[error("{0}")]
     Model(String),
 }

@@ -32,7 +32,9 @@ use std::sync::Mutex;
 /// A grid of parameter values, `from` to `to` inclusive in `points` equal steps.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Grid {
+    /// First grid value (in the swept parameter's unit).
     pub from: f64,
+    /// Last grid value (in the swept parameter's unit).
     pub to: f64,
     /// Number of grid points (1 gives `from` alone).
     pub points: usize,
@@ -41,19 +43,34 @@ pub struct Grid {
 /// Why a grid or curve specification is rejected.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum SweepError {
+    /// The grid's first value is not below its last (and it has more than one point).
     #[error("--from {from} must be below --to {to}")]
-    EmptyRange { from: f64, to: f64 },
+    EmptyRange {
+        /// First grid value.
+        from: f64,
+        /// Last grid value.
+        to: f64,
+    },
+    /// A grid of no points.
     #[error("--steps must be at least 1 (the number of grid points)")]
     NoPoints,
     /// More grid points than a sweep can hold (each is a limit-cycle solve).
     #[error("--steps {0} is more grid points than a sweep takes (at most {MAX_POINTS})")]
     TooManyPoints(usize),
+    /// A grid bound, or the grid's width, is NaN or infinite.
     #[error("grid bounds and their difference must be finite numbers")]
     NotFinite,
+    /// A parameter name or `NAME=VALUE` setting the model rejects; the text says why.
     #[error("{0}")]
     Parameter(String),
+    /// The points file could not be read or written.
     #[error("{path}: {message}")]
-    Io { path: String, message: String },
+    Io {
+        /// The points file.
+        path: String,
+        /// The I/O error's text.
+        message: String,
+    },
 }
 
 /// The largest grid a sweep or surface accepts.
@@ -99,6 +116,7 @@ impl Grid {
 /// Settings of a sweep.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SweepOptions {
+    /// Newton, search and simulation settings of each cycle solve.
     pub cycle: CycleOptions,
     /// Times the parameter step is halved when continuation to a grid point fails.
     pub bisections: usize,
@@ -122,14 +140,19 @@ impl Default for SweepOptions {
 /// The period-2 check of an unstable point.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Period2 {
+    /// Whether a period-2 cycle distinct from the period-1 one was found.
     pub found: bool,
+    /// Whether the 2-cycle is stable (every multiplier of DP^2 inside the unit circle).
     pub stable: Option<bool>,
+    /// Largest multiplier modulus of the 2-cycle.
     pub max_multiplier: Option<f64>,
-    /// Total time and length of the two steps.
+    /// Total time of the two steps [s].
     pub period: Option<f64>,
+    /// Total length of the two steps along the slope [m].
     pub length: Option<f64>,
-    /// Descriptor `alpha` at the two heel strikes of the 2-cycle.
+    /// Descriptor `alpha` at the two heel strikes of the 2-cycle [rad].
     pub alphas: Option<[f64; 2]>,
+    /// |P^2(x*) - x*|_inf of the 2-cycle, in state units (rad or m, then per s).
     pub residual: Option<f64>,
     /// Why no (distinct) 2-cycle was found.
     pub failure: Option<String>,
@@ -140,28 +163,41 @@ pub struct Period2 {
 pub struct SweepPoint {
     /// Key of the curve this point belongs to (see [`Curve::key`]).
     pub curve: String,
+    /// Position of the point in the curve's grid, from 0.
     pub index: usize,
+    /// Value of the swept parameter (in the parameter's own unit).
     pub value: f64,
+    /// Whether a period-1 cycle was found.
     pub found: bool,
     /// How it was found: `continuation`, `bisection`, `search` or `guess`.
     pub method: Option<String>,
     /// Failure kind (`fell_backward`, `fell_forward`, `contact_violation`, `impulse_pulls`,
     /// `step_limit`, `integrator_failure`, `not_converged`, `no_walking_start`) and its text.
     pub failure_kind: Option<String>,
+    /// Text of the failure (see `failure_kind`).
     pub failure: Option<String>,
     /// The fixed point, as f64 bit patterns (exact when a sweep resumes from it).
     pub section_bits: Option<Vec<u64>>,
+    /// Step period of the period-1 cycle [s].
     pub step_period: Option<f64>,
+    /// Step length of the period-1 cycle, along the slope [m].
     pub step_length: Option<f64>,
+    /// step_length / step_period [m/s].
     pub speed: Option<f64>,
+    /// Descriptor `alpha` at the heel strike [rad], when the model has one.
     pub alpha: Option<f64>,
     /// Multipliers (re, im), largest modulus first.
     pub multipliers: Vec<[f64; 2]>,
+    /// Largest multiplier modulus.
     pub max_multiplier: Option<f64>,
     /// Most negative real multiplier (the one a flip bifurcation moves through -1).
     pub min_real_multiplier: Option<f64>,
+    /// Whether every multiplier lies inside the unit circle.
     pub stable: Option<bool>,
+    /// |P(x*) - x*|_inf of the fixed point, in state units (rad or m, then per s).
     pub residual: Option<f64>,
+    /// The period-2 check, for an unstable point whose most negative real multiplier is at or
+    /// below [`SweepOptions::flip_near`].
     pub period2: Option<Period2>,
 }
 
@@ -179,7 +215,9 @@ impl SweepPoint {
 pub struct Curve {
     /// Display label, e.g. `eta=0.1`.
     pub label: String,
+    /// Name of the swept parameter, as in the model file.
     pub param: String,
+    /// Grid of the swept parameter's values (in the parameter's own unit).
     pub grid: Grid,
     /// Fixed `NAME=VALUE` settings applied before the swept parameter.
     pub settings: Vec<(String, f64)>,
@@ -215,12 +253,17 @@ impl Curve {
 /// The points of one curve in grid order, and how many were computed (not reused from the file).
 #[derive(Clone, Debug, PartialEq)]
 pub struct CurveResult {
+    /// The curve these points belong to.
     pub curve: Curve,
+    /// One point per grid value, in grid order.
     pub points: Vec<SweepPoint>,
+    /// Points computed in this run.
     pub computed: usize,
+    /// Points reused from the points file.
     pub reused: usize,
     /// Lines of the points file that were not readable points and were skipped.
     pub unreadable_lines: usize,
+    /// Grid intervals where the most negative real multiplier crosses -1 (see [`period_doubling`]).
     pub doublings: Vec<Crossing>,
 }
 
@@ -640,6 +683,7 @@ impl PointsFile {
         self.unreadable
     }
 
+    /// Where the points file is.
     pub fn path(&self) -> &Path {
         &self.path
     }
