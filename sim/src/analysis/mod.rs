@@ -51,13 +51,13 @@ pub struct CycleResult {
     pub period: usize,
     /// Post-impact state `[q; q']` on the section (the fixed point).
     pub section: State,
-    /// Sum of the k steps' periods [s].
+    /// Sum of the k steps' periods \[s\].
     pub step_period: f64,
-    /// Sum of the k steps' lengths along the slope [m].
+    /// Sum of the k steps' lengths along the slope \[m\].
     pub step_length: f64,
     /// step_length / step_period [m/s].
     pub speed: f64,
-    /// Descriptors at the first heel strike of the cycle (e.g. alpha [rad]).
+    /// Descriptors at the first heel strike of the cycle (e.g. alpha \[rad\]).
     pub descriptors: Vec<f64>,
     /// Eigenvalues of DP^k at the fixed point, (re, im), largest modulus first.
     pub multipliers: Vec<(f64, f64)>,
@@ -241,7 +241,7 @@ pub fn find_cycle(
 }
 
 /// A converged fixed point of P^k: the section state, |P^k(x) - x|_inf and Newton's iterations,
-/// with what the map's evaluation there gave: the k steps' total time [s] and length [m]
+/// with what the map's evaluation there gave: the k steps' total time \[s\] and length \[m\]
 /// and the first step's pre-impact state.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct FixedPoint {
@@ -251,9 +251,9 @@ pub struct FixedPoint {
     pub residual: f64,
     /// Newton iterations taken.
     pub iterations: usize,
-    /// Total time of the k steps [s].
+    /// Total time of the k steps \[s\].
     pub step_period: f64,
-    /// Total length of the k steps along the slope [m].
+    /// Total length of the k steps along the slope \[m\].
     pub step_length: f64,
     /// Pre-impact state `[q; q']` of the first step (rad or m, then per s).
     pub first_pre: State,

@@ -40,14 +40,14 @@ pub struct Options {
     pub rtol: f64,
     /// Absolute integrator tolerance (state units: rad, rad/s).
     pub atol: f64,
-    /// Longest stance phase [s] before the step counts as [`Outcome::StepLimit`].
+    /// Longest stance phase \[s\] before the step counts as [`Outcome::StepLimit`].
     pub max_step_time: f64,
     /// Trial-step budget of the integrator per stance phase.
     pub max_integrator_steps: usize,
-    /// Largest integrator step [s] (default unbounded: contact dips inside a step are found from
+    /// Largest integrator step \[s\] (default unbounded: contact dips inside a step are found from
     /// the contact heights' interpolation, not by small steps).
     pub h_max: f64,
-    /// Spacing [s] of the points [`step_observed`] (and so a recorded trajectory) sees between
+    /// Spacing \[s\] of the points [`step_observed`] (and so a recorded trajectory) sees between
     /// accepted integrator steps, taken on the dense output; 0: accepted steps only.
     pub record_every: f64,
     /// Runge-Kutta pair: by tolerance (the default), or DOPRI5 or DOP853 always.
@@ -90,27 +90,27 @@ impl Options {
 pub enum Outcome {
     /// The requested number of steps was taken.
     Walking,
-    /// The stance rate reached 0 at time `t` [s] into the step: the walker rolls back.
+    /// The stance rate reached 0 at time `t` \[s\] into the step: the walker rolls back.
     FellBackward {
         /// Step in which it happened, from 0.
         step: usize,
-        /// Time into the step [s].
+        /// Time into the step \[s\].
         t: f64,
     },
-    /// The stance coordinate reached pi/2 at time `t` [s] into the step.
+    /// The stance coordinate reached pi/2 at time `t` \[s\] into the step.
     FellForward {
         /// Step in which it happened, from 0.
         step: usize,
-        /// Time into the step [s].
+        /// Time into the step \[s\].
         t: f64,
     },
-    /// Contact `contact` (other than the stance and striking ones) reached the ground at `t` [s].
+    /// Contact `contact` (other than the stance and striking ones) reached the ground at `t` \[s\].
     ContactViolation {
         /// Step in which it happened, from 0.
         step: usize,
         /// Name of the contact, as in the model file.
         contact: String,
-        /// Time into the step [s].
+        /// Time into the step \[s\].
         t: f64,
     },
     /// The ground would have to pull on the new stance contact at the heel strike.
@@ -127,11 +127,11 @@ pub enum Outcome {
         eps: f64,
     },
     /// The relabelled configuration is not the pre-impact one seen from the new stance contact:
-    /// a contact point moved by `distance` [m] through the impact.
+    /// a contact point moved by `distance` \[m\] through the impact.
     RelabelMismatch {
         /// Step in which it happened, from 0.
         step: usize,
-        /// Largest distance a contact point moved through the relabel [m].
+        /// Largest distance a contact point moved through the relabel \[m\].
         distance: f64,
     },
     /// No heel strike within `max_step_time` (or the integrator's step budget).
@@ -236,24 +236,24 @@ impl std::fmt::Display for Outcome {
 /// One completed step (stance phase plus heel strike).
 #[derive(Clone, Debug, PartialEq)]
 pub struct StepRecord {
-    /// Duration of the stance phase [s].
+    /// Duration of the stance phase \[s\].
     pub step_period: f64,
-    /// x of the striking contact at impact, along the slope [m].
+    /// x of the striking contact at impact, along the slope \[m\].
     pub step_length: f64,
     /// step_length / step_period [m/s].
     pub speed: f64,
-    /// Descriptors at the pre-impact state (e.g. alpha [rad]).
+    /// Descriptors at the pre-impact state (e.g. alpha \[rad\]).
     pub descriptors: Vec<f64>,
     /// theta2_dot / theta1_dot just before impact (DOF = 2; NaN otherwise).
     pub nu: f64,
-    /// Total energy K + P just before impact [J], P measured from the height of the step's
+    /// Total energy K + P just before impact \[J\], P measured from the height of the step's
     /// stance contact.
     pub energy_before: f64,
-    /// Total energy just after impact [J], P measured from the new stance contact: the
+    /// Total energy just after impact \[J\], P measured from the new stance contact: the
     /// reference moves at the impact, so `energy_before - energy_after` is not the impact loss
     /// (see `impact_loss`).
     pub energy_after: f64,
-    /// Kinetic energy lost in the impact, K- - K+ [J] (the configuration, and so P, does not
+    /// Kinetic energy lost in the impact, K- - K+ \[J\] (the configuration, and so P, does not
     /// change through it).
     pub impact_loss: f64,
     /// K+ / K- of the impact.
@@ -275,51 +275,51 @@ pub enum StepOutcome {
     /// Heel strike after `t` seconds with pre-impact state `pre`, post-impact state `post`, and the
     /// striking contact's x at impact.
     Strike {
-        /// Time into the step [s].
+        /// Time into the step \[s\].
         t: f64,
         /// Pre-impact state `[q; q']` (rad or m, then per s).
         pre: State,
         /// Post-impact state `[q; q']`, relabelled to the new stance contact.
         post: State,
-        /// x of the striking contact at impact, along the slope [m].
+        /// x of the striking contact at impact, along the slope \[m\].
         step_length: f64,
     },
     /// The stance rate fell through 0: the walker rolls back.
     FellBackward {
-        /// Time into the step [s].
+        /// Time into the step \[s\].
         t: f64,
     },
     /// The stance coordinate rose through pi/2: the stance spoke lies on the slope.
     FellForward {
-        /// Time into the step [s].
+        /// Time into the step \[s\].
         t: f64,
     },
     /// A contact other than the stance and striking ones reached the ground.
     ContactViolation {
         /// Index of the contact in [`Walker::contact_names`].
         contact: usize,
-        /// Time into the step [s].
+        /// Time into the step \[s\].
         t: f64,
     },
     /// The ground impulse on the new stance contact would pull (z component <= 0).
     ImpulsePulls {
-        /// Time into the step [s].
+        /// Time into the step \[s\].
         t: f64,
         /// Pre-impact state `[q; q']` (rad or m, then per s).
         pre: State,
     },
     /// K+/K- = `eps` > 1 at the impact.
     ImpactGainsEnergy {
-        /// Time into the step [s].
+        /// Time into the step \[s\].
         t: f64,
         /// K+ / K- of the impact.
         eps: f64,
     },
-    /// A contact point moved by `distance` [m] through the relabel.
+    /// A contact point moved by `distance` \[m\] through the relabel.
     RelabelMismatch {
-        /// Time into the step [s].
+        /// Time into the step \[s\].
         t: f64,
-        /// Largest distance a contact point moved through the relabel [m].
+        /// Largest distance a contact point moved through the relabel \[m\].
         distance: f64,
     },
     /// No heel strike within `max_step_time` (or the integrator's trial-step budget).
@@ -331,7 +331,7 @@ pub enum StepOutcome {
     },
 }
 
-/// A strike closer than this to the stance contact, or behind it, is scuffing [m].
+/// A strike closer than this to the stance contact, or behind it, is scuffing \[m\].
 pub const SCUFF_DISTANCE: f64 = 1e-6;
 
 /// Contact guards plus the two fall guards of one stance phase.
@@ -452,7 +452,7 @@ fn at_origin(c: &[[f64; 2]]) -> Option<usize> {
         .position(|p| p[0].abs() < 1e-12 && p[1].abs() < 1e-12)
 }
 
-/// Kinetic plus potential energy [J].
+/// Kinetic plus potential energy \[J\].
 pub fn total_energy(w: &dyn Walker, x: &State) -> f64 {
     let [k, v] = w.energy(x);
     k + v
@@ -646,7 +646,7 @@ pub struct Simulation {
     pub steps: Vec<StepRecord>,
     /// How the run ended.
     pub outcome: Outcome,
-    /// (global time [s], state, total energy [J]) at every accepted integrator point, if
+    /// (global time \[s\], state, total energy \[J\]) at every accepted integrator point, if
     /// recorded; at each impact both the pre- and the post-impact state appear at the same time.
     pub trajectory: Option<Vec<(f64, State, f64)>>,
 }

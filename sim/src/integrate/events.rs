@@ -83,9 +83,9 @@ pub trait Guards<S: OdeState> {
     /// walker's flow, contact heights and their rates use the same sines and cosines). The
     /// integrator calls it where it evaluates f at a step's start and end points, so the guard
     /// samples there cost nothing extra, and with the rates it interpolates each guard across the
-    /// step ([`super::crossing`]) instead of sampling it at fixed points. `dy` must be exactly
-    /// what the `Ode` passed with these guards writes. Returns `false` (the default) when this
-    /// set of guards does not offer it; the integrator then calls the `Ode` and
+    /// step (the private `crossing` module) instead of sampling it at fixed points. `dy` must be
+    /// exactly what the `Ode` passed with these guards writes. Returns `false` (the default) when
+    /// this set of guards does not offer it; the integrator then calls the `Ode` and
     /// [`Guards::values`], and samples each step at `samples_per_step` points.
     fn rhs_and_values(
         &self,

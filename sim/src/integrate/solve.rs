@@ -130,7 +130,7 @@ pub enum Stop<S> {
     Event {
         /// Index of the guard that fired.
         guard: usize,
-        /// Time of the event (the ODE's time unit; [s] for a walker).
+        /// Time of the event (the ODE's time unit; \[s\] for a walker).
         t: f64,
         /// State at the event.
         y: S,

@@ -36,7 +36,7 @@ pub trait Walker: Send + Sync {
     fn boxed(&self) -> Box<dyn Walker>;
     /// d/dt [q; q'] into `dx`.
     fn flow(&self, x: &[f64], dx: &mut [f64]);
-    /// The flow into `dx`, the contact heights z [m] into `z` and their rates dz/dt [m/s] into
+    /// The flow into `dx`, the contact heights z \[m\] into `z` and their rates dz/dt [m/s] into
     /// `zdot` (`z.len() == zdot.len()` = number of contacts) in one evaluation; generated code
     /// shares their sines and cosines. The default calls [`Walker::flow`] and
     /// [`Walker::contact_heights`] and takes the rates by a central difference along q'.
@@ -60,7 +60,7 @@ pub trait Walker: Send + Sync {
             *r = (p - m) / (2.0 * h);
         }
     }
-    /// Heights z of the contact points above the slope [m]; `out.len()` = number of contacts
+    /// Heights z of the contact points above the slope \[m\]; `out.len()` = number of contacts
     /// (at most [`super::MAX_CONTACTS`]). The default takes them from
     /// [`Walker::contact_positions`].
     fn contact_heights(&self, x: &[f64], out: &mut [f64]) {
@@ -71,9 +71,9 @@ pub trait Walker: Send + Sync {
             *o = c[1];
         }
     }
-    /// Kinetic and potential energy [J].
+    /// Kinetic and potential energy \[J\].
     fn energy(&self, x: &[f64]) -> [f64; 2];
-    /// Contact points (x along the slope, z above it) [m]; `out.len()` = number of contacts.
+    /// Contact points (x along the slope, z above it) \[m\]; `out.len()` = number of contacts.
     fn contact_positions(&self, x: &[f64], out: &mut [[f64; 2]]);
     /// Gait descriptors; `out.len()` = number of descriptors.
     fn descriptors(&self, x: &[f64], out: &mut [f64]);

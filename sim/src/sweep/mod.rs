@@ -146,11 +146,11 @@ pub struct Period2 {
     pub stable: Option<bool>,
     /// Largest multiplier modulus of the 2-cycle.
     pub max_multiplier: Option<f64>,
-    /// Total time of the two steps [s].
+    /// Total time of the two steps \[s\].
     pub period: Option<f64>,
-    /// Total length of the two steps along the slope [m].
+    /// Total length of the two steps along the slope \[m\].
     pub length: Option<f64>,
-    /// Descriptor `alpha` at the two heel strikes of the 2-cycle [rad].
+    /// Descriptor `alpha` at the two heel strikes of the 2-cycle \[rad\].
     pub alphas: Option<[f64; 2]>,
     /// |P^2(x*) - x*|_inf of the 2-cycle, in state units (rad or m, then per s).
     pub residual: Option<f64>,
@@ -178,13 +178,13 @@ pub struct SweepPoint {
     pub failure: Option<String>,
     /// The fixed point, as f64 bit patterns (exact when a sweep resumes from it).
     pub section_bits: Option<Vec<u64>>,
-    /// Step period of the period-1 cycle [s].
+    /// Step period of the period-1 cycle \[s\].
     pub step_period: Option<f64>,
-    /// Step length of the period-1 cycle, along the slope [m].
+    /// Step length of the period-1 cycle, along the slope \[m\].
     pub step_length: Option<f64>,
     /// step_length / step_period [m/s].
     pub speed: Option<f64>,
-    /// Descriptor `alpha` at the heel strike [rad], when the model has one.
+    /// Descriptor `alpha` at the heel strike \[rad\], when the model has one.
     pub alpha: Option<f64>,
     /// Multipliers (re, im), largest modulus first.
     pub multipliers: Vec<[f64; 2]>,
