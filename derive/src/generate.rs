@@ -10,7 +10,9 @@ pub enum GenerateError {
     /// The models folder or an output file could not be read or written.
     #[error("{path}: {source}")]
     Io {
+        /// The file or folder.
         path: PathBuf,
+        /// The I/O error.
         source: std::io::Error,
     },
     /// A model file is malformed.
@@ -21,10 +23,20 @@ pub enum GenerateError {
     Derive(#[from] derive::DeriveError),
     /// Two model files have the same name (file stem).
     #[error("{path}: a model named `{name}` was already generated; model names must be unique")]
-    Duplicate { name: String, path: PathBuf },
+    Duplicate {
+        /// The model name both files have.
+        name: String,
+        /// The file or folder.
+        path: PathBuf,
+    },
     /// The emitter produced tokens that are not a Rust file (a bug in the emitter).
     #[error("{model}: generated code does not parse: {message}")]
-    Emit { model: String, message: String },
+    Emit {
+        /// The model's name.
+        model: String,
+        /// The parser's error text.
+        message: String,
+    },
 }
 
 fn io(path: &Path) -> impl FnOnce(std::io::Error) -> GenerateError + '_ {

@@ -4,6 +4,8 @@
 //! `model::parse_model(&str) -> Model`, `derive::derive(&Model) -> Equations`,
 //! `emit::emit(&Equations) -> String`.
 
+#![warn(missing_docs)]
+
 pub mod derive;
 pub mod emit;
 pub mod expr;

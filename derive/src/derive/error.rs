@@ -9,19 +9,31 @@ pub enum DeriveError {
     /// that is not linear in the angles, an exponent that is not a constant, ...).
     #[error("{file}:{}:{}: {message}\n  help: {help}", position.line, position.column)]
     Expression {
+        /// The model file.
         file: String,
+        /// Where in the file the expression is.
         position: Position,
+        /// What is wrong.
         message: String,
+        /// What to do about it.
         help: String,
     },
     /// The stance mass matrix or the impact system is singular.
     #[error("{file}: {what} is singular: {help}")]
     Singular {
+        /// The model file.
         file: String,
+        /// Which matrix or system (e.g. `the stance mass matrix`).
         what: String,
+        /// What to do about it.
         help: String,
     },
     /// A substitution needed by the derivation failed.
     #[error("{file}: {message}")]
-    Substitution { file: String, message: String },
+    Substitution {
+        /// The model file.
+        file: String,
+        /// What is wrong.
+        message: String,
+    },
 }

@@ -64,7 +64,9 @@ pub struct EnergyLoss {
     pub kinetic_after: Expr,
     /// eps = N_eps / D_eps (eq. 20).
     pub epsilon: Expr,
+    /// N_eps, the numerator of eps (eq. 20).
     pub numerator: Expr,
+    /// D_eps, the denominator of eps (eq. 20).
     pub denominator: Expr,
 }
 
@@ -73,6 +75,7 @@ pub struct EnergyLoss {
 pub struct Impact {
     /// The striking contact.
     pub strike: String,
+    /// The impact in the extended coordinates, from which Xi is reduced.
     pub extended: ExtendedImpact,
     /// Xi(theta-): theta'+ = Xi theta'- (eq. 14), as a function of the pre-impact coordinates;
     /// `None` when skipped (see `skipped`).
@@ -89,6 +92,7 @@ pub struct Impact {
     pub posture: Vec<(String, Expr)>,
     /// Whether a strike behind the stance contact is ignored (see the model's `scuffing`).
     pub ignore_scuffing: bool,
+    /// The energy-loss coefficient eps(nu) (eq. 18-22); two coordinates only.
     pub energy_loss: Option<EnergyLoss>,
     /// Symbolic steps abandoned past the derivation budget; the generated code solves them
     /// numerically at run time instead.

@@ -14,11 +14,14 @@ use std::collections::BTreeMap;
 /// `e(theta)` and `f(theta)` of one body angle.
 #[derive(Clone, Debug)]
 pub struct Frame2d {
+    /// `e(theta) = (sin theta, cos theta)`: the body axis, up the body, when theta = 0.
     pub e: [Expr; 2],
+    /// `f(theta) = (cos theta, -sin theta)`: forward, +x, when theta = 0.
     pub f: [Expr; 2],
 }
 
 impl Frame2d {
+    /// The frame of `angle` [rad]; `Err` when its sine or cosine cannot be taken symbolically.
     pub fn new(angle: &Expr) -> Result<Self, String> {
         let (s, c) = (trig::sin(angle)?, trig::cos(angle)?);
         Ok(Frame2d {
@@ -38,8 +41,11 @@ impl Frame2d {
 /// A body's pose as functions of the generalized coordinates (or of extended coordinates).
 #[derive(Clone, Debug)]
 pub struct BodyKinematics {
+    /// Body name, as in the model file.
     pub name: String,
+    /// Mass [kg], an expression of parameters.
     pub mass: Expr,
+    /// Moment of inertia about the centre of mass [kg m^2], an expression of parameters.
     pub inertia: Expr,
     /// Body angle [rad] from the slope normal.
     pub angle: Expr,
@@ -47,6 +53,7 @@ pub struct BodyKinematics {
     pub com: [Expr; 2],
     /// Local coordinates `[u, w]` [m] of the named points (`com` included).
     pub local: BTreeMap<String, [Expr; 2]>,
+    /// `e(angle)` and `f(angle)` of the body angle.
     pub frame: Frame2d,
 }
 

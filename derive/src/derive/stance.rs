@@ -14,8 +14,11 @@ use crate::model::{Model, ParameterValue, SpringLength};
 /// A parameter with its default and, for a derived one, its expression.
 #[derive(Clone, Debug)]
 pub struct ParameterEq {
+    /// Parameter name, as in the model file.
     pub name: String,
+    /// Unit, as written in the model file (`kg`, `N m s/rad`).
     pub unit: String,
+    /// One-line description, from the model file.
     pub doc: String,
     /// Default value (base parameters) in the parameter's unit.
     pub value: Option<f64>,
@@ -28,7 +31,9 @@ pub struct ParameterEq {
 /// A ground contact point's position in the stance coordinates.
 #[derive(Clone, Debug)]
 pub struct ContactEq {
+    /// Contact name, as in the model file.
     pub name: String,
+    /// The body the contact point belongs to.
     pub body: String,
     /// Distance along the slope from the stance contact [m], positive downhill.
     pub x: Expr,
@@ -39,9 +44,13 @@ pub struct ContactEq {
 /// A gait descriptor (eq. 7) in the coordinates.
 #[derive(Clone, Debug)]
 pub struct DescriptorEq {
+    /// Descriptor name, as in the model file.
     pub name: String,
+    /// Unit, as written in the model file (`rad`).
     pub unit: String,
+    /// One-line description, from the model file.
     pub doc: String,
+    /// The descriptor as an expression of the coordinates and parameters.
     pub expr: Expr,
 }
 
@@ -52,20 +61,28 @@ pub struct Damping {
     pub input: Matrix,
     /// Damper torques u_H (dampers x 1) [N m].
     pub torque: Matrix,
+    /// Damper names, one per column of S.
     pub names: Vec<String>,
 }
 
 /// Everything derived from one model.
 #[derive(Clone, Debug)]
 pub struct Equations {
+    /// Model name (the model file's stem).
     pub name: String,
+    /// The file name the model was read from, as given.
     pub file: String,
     /// Content hash of the model file (see [`crate::model::Model::source_hash`]).
     pub source_hash: u64,
+    /// One-line description of the model, from the model file.
     pub doc: String,
+    /// Every parameter, base and derived, in the model file's order.
     pub parameters: Vec<ParameterEq>,
+    /// Generalized coordinate names q, in the model file's order.
     pub coordinates: Vec<String>,
+    /// Unit of each coordinate, as written in the model file (e.g. `rad`).
     pub coordinate_units: Vec<String>,
+    /// One-line description of each coordinate, from the model file.
     pub coordinate_docs: Vec<String>,
     /// Kinetic energy K [J] (eq. 1).
     pub kinetic: Expr,
@@ -77,18 +94,24 @@ pub struct Equations {
     pub coriolis: Matrix,
     /// Gravity vector g(q, phi) (n x 1) (eq. 3).
     pub gravity: Matrix,
+    /// Damper inputs and torques.
     pub damping: Damping,
     /// dE/dt = q'^T S u [W].
     pub energy_rate: Expr,
+    /// Ground contact points, in the model file's order.
     pub contacts: Vec<ContactEq>,
+    /// Gait descriptors, in the model file's order.
     pub descriptors: Vec<DescriptorEq>,
+    /// Pose of every body in the stance coordinates.
     pub bodies: Vec<BodyKinematics>,
+    /// The impact map, when the model has an `[impact]`.
     pub impact: Option<Impact>,
     /// Initial guess for a limit cycle (state name, value), from the model file.
     pub guess: Option<Vec<(String, f64)>>,
 }
 
 impl Equations {
+    /// Velocity names `NAME_dot`, one per coordinate.
     pub fn velocities(&self) -> Vec<String> {
         self.coordinates.iter().map(|q| velocity(q)).collect()
     }

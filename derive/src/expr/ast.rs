@@ -4,16 +4,22 @@
 /// Byte range `start..end` inside the expression's source string.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
 pub struct Span {
+    /// Byte offset of the first byte.
     pub start: usize,
+    /// Byte offset one past the last byte.
     pub end: usize,
 }
 
 /// Binary operators of the model expression language.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum BinOp {
+    /// `+`.
     Add,
+    /// `-`.
     Sub,
+    /// `*`.
     Mul,
+    /// `/`.
     Div,
     /// `^`, right-associative; the exponent must be an integer or a half-integer constant.
     Pow,
@@ -29,11 +35,15 @@ pub enum AstKind {
     Symbol(String),
     /// Unary minus.
     Neg(Box<Ast>),
+    /// `left op right`.
     Binary(BinOp, Box<Ast>, Box<Ast>),
     /// A function call `name(args)`; `name_span` covers the name only.
     Call {
+        /// The function's name (`sin`, `cos`, `sqrt`, ...).
         name: String,
+        /// Byte range of the name alone.
         name_span: Span,
+        /// The arguments, in order.
         args: Vec<Ast>,
     },
 }
@@ -41,7 +51,9 @@ pub enum AstKind {
 /// A parsed expression with its source span.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Ast {
+    /// What the node is.
     pub kind: AstKind,
+    /// Where the expression is in its source string.
     pub span: Span,
 }
 

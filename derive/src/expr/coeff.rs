@@ -11,26 +11,34 @@ use std::ops::{Add, Mul, Neg, Sub};
 /// A Gaussian rational number `re + i im`.
 #[derive(Clone, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
 pub struct Coeff {
+    /// Real part.
     pub re: Q,
+    /// Imaginary part.
     pub im: Q,
 }
 
 impl Coeff {
+    /// 0.
     pub fn zero() -> Self {
         Coeff::real_q(Q::ZERO)
     }
+    /// 1.
     pub fn one() -> Self {
         Coeff::real_q(Q::ONE)
     }
+    /// The real number `re`.
     pub fn real(re: BigRational) -> Self {
         Coeff::real_q(Q::from_big(re))
     }
+    /// The real number `re`.
     pub fn real_q(re: Q) -> Self {
         Coeff { re, im: Q::ZERO }
     }
+    /// The real integer `n`.
     pub fn int(n: i64) -> Self {
         Coeff::real_q(Q::int(n))
     }
+    /// The real rational `p / q` (`q != 0`).
     pub fn ratio(p: i64, q: i64) -> Self {
         Coeff::real_q(Q::ratio(p, q))
     }
@@ -42,15 +50,19 @@ impl Coeff {
     pub fn imag_q(k: Q) -> Self {
         Coeff { re: Q::ZERO, im: k }
     }
+    /// Whether it is exactly 0.
     pub fn is_zero(&self) -> bool {
         self.re.is_zero() && self.im.is_zero()
     }
+    /// Whether it is exactly 1.
     pub fn is_one(&self) -> bool {
         self.re.is_one() && self.im.is_zero()
     }
+    /// Whether the imaginary part is zero.
     pub fn is_real(&self) -> bool {
         self.im.is_zero()
     }
+    /// The complex conjugate `re - i im`.
     pub fn conj(&self) -> Self {
         Coeff {
             re: self.re.clone(),
@@ -69,6 +81,7 @@ impl Coeff {
             im: -(&self.im * &n_inv),
         })
     }
+    /// `k` times this.
     pub fn scale(&self, k: &Q) -> Self {
         Coeff {
             re: &self.re * k,
@@ -92,6 +105,7 @@ impl Coeff {
             self.im.signum()
         }
     }
+    /// `(re, im)` as the nearest f64 values.
     pub fn to_f64_pair(&self) -> (f64, f64) {
         (self.re.to_f64(), self.im.to_f64())
     }

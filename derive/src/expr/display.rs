@@ -21,16 +21,22 @@ pub type Angle = Vec<(Name, i32)>;
 /// One factor of a display term.
 #[derive(Clone, Debug, PartialEq, Eq, PartialOrd, Ord)]
 pub enum Factor {
+    /// A symbol to the integer power `k`.
     Sym(Name, i32),
+    /// `sqrt(expr)^k`.
     Sqrt(Arc<Expr>, i32),
+    /// `cos(angle)^k`.
     Cos(Angle, i32),
+    /// `sin(angle)^k`.
     Sin(Angle, i32),
 }
 
 /// `coeff * product of factors`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Term {
+    /// The rational coefficient.
     pub coeff: BigRational,
+    /// The factors, multiplied.
     pub factors: Vec<Factor>,
 }
 
@@ -189,9 +195,11 @@ fn degree(t: &Term) -> i32 {
 
 /// The display form of a whole expression: numerator terms, integer denominator, factors.
 pub struct Display {
+    /// The numerator, a sum of terms.
     pub numerator: Vec<Term>,
     /// Positive integer part of the denominator.
     pub den_int: BigInt,
+    /// The rest of the denominator: each factor a sum of terms, with its power.
     pub den_factors: Vec<(Vec<Term>, u32)>,
 }
 

@@ -5,12 +5,16 @@ use super::rational::Expr;
 /// A `rows x cols` matrix of expressions, row-major.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Matrix {
+    /// Number of rows.
     pub rows: usize,
+    /// Number of columns.
     pub cols: usize,
+    /// The entries, row after row (`rows * cols` of them).
     pub data: Vec<Expr>,
 }
 
 impl Matrix {
+    /// A `rows x cols` matrix of zeros.
     pub fn zeros(rows: usize, cols: usize) -> Self {
         Matrix {
             rows,
@@ -18,6 +22,7 @@ impl Matrix {
             data: vec![Expr::zero(); rows * cols],
         }
     }
+    /// The n x n identity.
     pub fn identity(n: usize) -> Self {
         let mut m = Matrix::zeros(n, n);
         for i in 0..n {
@@ -25,6 +30,7 @@ impl Matrix {
         }
         m
     }
+    /// The matrix of these rows (all of one length); 0 x 0 for none.
     pub fn from_rows(rows: Vec<Vec<Expr>>) -> Self {
         let r = rows.len();
         let c = rows.first().map_or(0, |x| x.len());
@@ -34,6 +40,7 @@ impl Matrix {
             data: rows.into_iter().flatten().collect(),
         }
     }
+    /// A column vector of `v`.
     pub fn column(v: Vec<Expr>) -> Self {
         Matrix {
             rows: v.len(),
@@ -41,12 +48,15 @@ impl Matrix {
             data: v,
         }
     }
+    /// Entry (i, j), from 0.
     pub fn get(&self, i: usize, j: usize) -> &Expr {
         &self.data[i * self.cols + j]
     }
+    /// Sets entry (i, j), from 0.
     pub fn set(&mut self, i: usize, j: usize, e: Expr) {
         self.data[i * self.cols + j] = e;
     }
+    /// The transpose.
     pub fn transpose(&self) -> Matrix {
         let mut t = Matrix::zeros(self.cols, self.rows);
         for i in 0..self.rows {
@@ -56,6 +66,7 @@ impl Matrix {
         }
         t
     }
+    /// The product `self * o` (`self.cols == o.rows`; panics otherwise).
     pub fn mul(&self, o: &Matrix) -> Matrix {
         assert_eq!(self.cols, o.rows, "matrix shapes");
         let mut r = Matrix::zeros(self.rows, o.cols);
@@ -73,9 +84,11 @@ impl Matrix {
         }
         r
     }
+    /// `self + o`, entry by entry (same shape; panics otherwise).
     pub fn add(&self, o: &Matrix) -> Matrix {
         self.entrywise(o, Expr::add)
     }
+    /// `self - o`, entry by entry (same shape; panics otherwise).
     pub fn sub(&self, o: &Matrix) -> Matrix {
         self.entrywise(o, Expr::sub)
     }
@@ -93,6 +106,7 @@ impl Matrix {
                 .collect(),
         }
     }
+    /// `f` applied to every entry.
     pub fn map(&self, f: impl Fn(&Expr) -> Expr) -> Matrix {
         Matrix {
             rows: self.rows,
@@ -100,6 +114,7 @@ impl Matrix {
             data: self.data.iter().map(f).collect(),
         }
     }
+    /// `f` applied to every entry, stopping at the first error.
     pub fn try_map<E>(&self, f: impl Fn(&Expr) -> Result<Expr, E>) -> Result<Matrix, E> {
         Ok(Matrix {
             rows: self.rows,

@@ -23,6 +23,7 @@ pub struct Name {
 }
 
 impl Name {
+    /// The interned name of `text` (one copy of each text for the whole run).
     pub fn new(text: &str) -> Name {
         static TABLE: OnceLock<Mutex<HashSet<&'static str>>> = OnceLock::new();
         let table = TABLE.get_or_init(|| Mutex::new(HashSet::new()));
@@ -48,6 +49,7 @@ impl Name {
             text,
         }
     }
+    /// The name's text.
     pub fn as_str(&self) -> &'static str {
         self.text
     }

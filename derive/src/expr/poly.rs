@@ -26,6 +26,7 @@ pub enum Var {
 }
 
 impl Var {
+    /// The symbol `name` as a variable.
     pub fn sym(name: &str) -> Var {
         Var::Sym(Name::new(name))
     }
@@ -36,9 +37,11 @@ impl Var {
 pub struct Monomial(pub Vec<(Var, i32)>);
 
 impl Monomial {
+    /// 1 (no variables).
     pub fn one() -> Self {
         Monomial(Vec::new())
     }
+    /// `v^e` (1 when `e == 0`).
     pub fn var(v: Var, e: i32) -> Self {
         if e == 0 {
             Monomial::one()
@@ -46,9 +49,11 @@ impl Monomial {
             Monomial(vec![(v, e)])
         }
     }
+    /// Whether it is 1 (no variables).
     pub fn is_one(&self) -> bool {
         self.0.is_empty()
     }
+    /// Exponent of `v` (0 when absent).
     pub fn exponent(&self, v: &Var) -> i32 {
         self.0
             .iter()
@@ -172,15 +177,19 @@ impl PartialOrd for Monomial {
 pub struct Poly(pub BTreeMap<Monomial, Coeff>);
 
 impl Poly {
+    /// 0 (no terms).
     pub fn zero() -> Self {
         Poly(BTreeMap::new())
     }
+    /// The constant `c`.
     pub fn constant(c: Coeff) -> Self {
         Poly::term(Monomial::one(), c)
     }
+    /// 1.
     pub fn one() -> Self {
         Poly::constant(Coeff::one())
     }
+    /// `c * m` (zero when `c` is).
     pub fn term(m: Monomial, c: Coeff) -> Self {
         let mut p = Poly::zero();
         if !c.is_zero() {
@@ -188,9 +197,11 @@ impl Poly {
         }
         p
     }
+    /// The variable `v` itself.
     pub fn var(v: Var) -> Self {
         Poly::term(Monomial::var(v, 1), Coeff::one())
     }
+    /// Whether it has no terms.
     pub fn is_zero(&self) -> bool {
         self.0.is_empty()
     }
@@ -202,9 +213,11 @@ impl Poly {
             _ => None,
         }
     }
+    /// The greatest monomial (in the monomial order) and its coefficient; `None` for zero.
     pub fn leading(&self) -> Option<(&Monomial, &Coeff)> {
         self.0.iter().next_back()
     }
+    /// Adds `c * m` in place, dropping the term if it cancels.
     pub fn add_term(&mut self, m: Monomial, c: Coeff) {
         if c.is_zero() {
             return;
@@ -223,6 +236,7 @@ impl Poly {
             }
         }
     }
+    /// `self + o`.
     pub fn add(&self, o: &Poly) -> Poly {
         let (big, small) = if self.0.len() >= o.0.len() {
             (self, o)
@@ -256,6 +270,7 @@ impl Poly {
             self.add_term(k, co * c);
         }
     }
+    /// `self - o`.
     pub fn sub(&self, o: &Poly) -> Poly {
         if budget::charge((self.0.len() + o.0.len()) as u64) {
             return Poly::zero();
@@ -266,9 +281,11 @@ impl Poly {
         }
         r
     }
+    /// `-self`.
     pub fn neg(&self) -> Poly {
         Poly(self.0.iter().map(|(m, c)| (m.clone(), -c)).collect())
     }
+    /// `self * o`.
     pub fn mul(&self, o: &Poly) -> Poly {
         if budget::charge((self.0.len() * o.0.len()) as u64) {
             return Poly::zero();
@@ -281,6 +298,7 @@ impl Poly {
         }
         r
     }
+    /// `self * c * m`.
     pub fn mul_term(&self, m: &Monomial, c: &Coeff) -> Poly {
         if c.is_zero() || budget::charge(self.0.len() as u64) {
             return Poly::zero();
@@ -304,6 +322,7 @@ impl Poly {
             *v = &*v * c;
         }
     }
+    /// `self^k` by repeated multiplication (1 for k = 0).
     pub fn pow(&self, k: u32) -> Poly {
         let mut r = Poly::one();
         for _ in 0..k {

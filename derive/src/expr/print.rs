@@ -9,7 +9,9 @@ use num_traits::{One, Signed};
 /// Output flavour.
 #[derive(Clone, Copy, PartialEq, Eq, Debug)]
 pub enum Style {
+    /// Plain infix text, as [`Expr::to_text`] prints it.
     Text,
+    /// LaTeX math, as [`Expr::to_latex`] prints it.
     Latex,
 }
 

@@ -33,9 +33,12 @@ fn gcd_u128(mut a: u128, mut b: u128) -> u128 {
 }
 
 impl Q {
+    /// 0.
     pub const ZERO: Q = Q::Small(0, 1);
+    /// 1.
     pub const ONE: Q = Q::Small(1, 1);
 
+    /// The integer `n`.
     pub fn int(n: i64) -> Q {
         Q::Small(n, 1)
     }
@@ -74,6 +77,7 @@ impl Q {
         }
     }
 
+    /// The same number as a big rational.
     pub fn to_big(&self) -> BigRational {
         match self {
             Q::Small(n, d) => BigRational::new_raw(BigInt::from(*n), BigInt::from(*d)),
@@ -81,12 +85,15 @@ impl Q {
         }
     }
 
+    /// Whether it is exactly 0.
     pub fn is_zero(&self) -> bool {
         matches!(self, Q::Small(0, _))
     }
+    /// Whether it is exactly 1.
     pub fn is_one(&self) -> bool {
         matches!(self, Q::Small(1, 1))
     }
+    /// Whether the denominator is 1.
     pub fn is_integer(&self) -> bool {
         match self {
             Q::Small(_, d) => *d == 1,
@@ -108,12 +115,15 @@ impl Q {
             }
         }
     }
+    /// Whether it is above 0.
     pub fn is_positive(&self) -> bool {
         self.signum() > 0
     }
+    /// Whether it is below 0.
     pub fn is_negative(&self) -> bool {
         self.signum() < 0
     }
+    /// |self|.
     pub fn abs(&self) -> Q {
         if self.is_negative() {
             -self

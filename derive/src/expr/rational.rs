@@ -32,6 +32,7 @@ impl Default for Expr {
 }
 
 impl Expr {
+    /// The constant 0.
     pub fn zero() -> Self {
         Expr {
             coeff: Coeff::zero(),
@@ -39,15 +40,19 @@ impl Expr {
             den: Vec::new(),
         }
     }
+    /// The constant 1.
     pub fn one() -> Self {
         Expr::int(1)
     }
+    /// The integer constant `n`.
     pub fn int(n: i64) -> Self {
         Expr::from_coeff(Coeff::int(n))
     }
+    /// The rational constant `r`.
     pub fn rational(r: BigRational) -> Self {
         Expr::from_coeff(Coeff::real(r))
     }
+    /// The rational constant `p / q` (`q != 0`).
     pub fn ratio(p: i64, q: i64) -> Self {
         Expr::from_coeff(Coeff::ratio(p, q))
     }
@@ -82,6 +87,7 @@ impl Expr {
         Expr::from_poly(Poly::var(Var::Sqrt(intern(u))))
     }
 
+    /// Whether it is identically zero (its canonical numerator has no terms).
     pub fn is_zero(&self) -> bool {
         self.num.is_zero()
     }
@@ -133,6 +139,7 @@ impl Expr {
             .collect()
     }
 
+    /// `self + o`, in canonical form.
     pub fn add(&self, o: &Expr) -> Expr {
         if self.is_zero() {
             return o.clone();
@@ -190,6 +197,7 @@ impl Expr {
         }
         out
     }
+    /// `-self`.
     pub fn neg(&self) -> Expr {
         Expr {
             coeff: -&self.coeff,
@@ -197,9 +205,11 @@ impl Expr {
             den: self.den.clone(),
         }
     }
+    /// `self - o`, in canonical form.
     pub fn sub(&self, o: &Expr) -> Expr {
         self.add(&o.neg())
     }
+    /// `self * o`, in canonical form.
     pub fn mul(&self, o: &Expr) -> Expr {
         if self.is_zero() || o.is_zero() {
             return Expr::zero();
@@ -238,6 +248,7 @@ impl Expr {
         }
         Some(r)
     }
+    /// `k * self`.
     pub fn scale(&self, k: i64) -> Expr {
         self.mul(&Expr::int(k))
     }

@@ -87,7 +87,9 @@ impl Default for Limits {
 pub struct Ceiling {
     /// The key in `[limits]`, e.g. `depth`.
     pub key: &'static str,
+    /// The value when the model file does not set it.
     pub default: usize,
+    /// The highest value a model file may set.
     pub max: usize,
 }
 

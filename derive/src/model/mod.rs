@@ -24,7 +24,9 @@ pub use range::{Bound, Range};
 /// A line and column in a model file, both 1-based; the column counts characters.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
 pub struct Position {
+    /// Line, from 1.
     pub line: usize,
+    /// Column, from 1, counting characters.
     pub column: usize,
 }
 
@@ -93,11 +95,13 @@ pub enum ParameterValue {
 /// A named constant.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Parameter {
+    /// Parameter name, as in the model file.
     pub name: String,
     /// The value, in `unit`.
     pub value: ParameterValue,
     /// The parameter's unit as written, e.g. `kg m^2`.
     pub unit: String,
+    /// One-line description.
     pub doc: String,
     /// Where the parameter's name is in the file.
     pub position: Position,
@@ -109,9 +113,11 @@ pub struct Parameter {
 /// A generalised coordinate; its velocity is named `NAME_dot`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Coordinate {
+    /// Coordinate name, as in the model file.
     pub name: String,
     /// The coordinate's unit as written, e.g. `rad`.
     pub unit: String,
+    /// One-line description.
     pub doc: String,
 }
 
@@ -127,6 +133,7 @@ pub struct Gravity {
 /// A rigid body in the plane.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Body {
+    /// Body name, as in the model file.
     pub name: String,
     /// Mass, kg; an expression of parameters.
     pub mass: Expression,
@@ -152,7 +159,12 @@ pub enum AttachTo {
     /// A fixed pivot on the ground (only the stance root).
     Ground,
     /// A point of an earlier body.
-    Point { body: String, point: String },
+    Point {
+        /// The earlier body.
+        body: String,
+        /// Its point, or `com`.
+        point: String,
+    },
 }
 
 /// A body's attachment: a pin joint from one of its points to ground or another body's point.
@@ -160,12 +172,14 @@ pub enum AttachTo {
 pub struct Attach {
     /// This body's point, or `com` for the centre of mass.
     pub point: String,
+    /// The ground, or the point of an earlier body, it is pinned to.
     pub to: AttachTo,
 }
 
 /// A viscous rotational damper on the relative angular velocity of two bodies.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Damper {
+    /// Damper name, as in the model file.
     pub name: String,
     /// Damping coefficient, N m s/rad; an expression of parameters.
     pub coefficient: Expression,
@@ -176,6 +190,7 @@ pub struct Damper {
 /// A linear spring.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Spring {
+    /// Spring name, as in the model file.
     pub name: String,
     /// Stiffness, N/m; an expression of parameters.
     pub stiffness: Expression,
@@ -197,7 +212,9 @@ pub enum SpringLength {
 /// A point that may touch the ground.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Contact {
+    /// Contact name, as in the model file.
     pub name: String,
+    /// The body the point belongs to.
     pub body: String,
     /// A point of `body`, or `com`.
     pub point: String,
@@ -206,10 +223,13 @@ pub struct Contact {
 /// A named expression of parameters and coordinates, in `unit`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Descriptor {
+    /// Descriptor name, as in the model file.
     pub name: String,
+    /// The descriptor's expression, as parsed.
     pub expr: Expression,
     /// The descriptor's unit as written.
     pub unit: String,
+    /// One-line description.
     pub doc: String,
 }
 

@@ -21,7 +21,9 @@ pub struct Bound {
 /// The values a parameter may take, in its unit: from `min` to `max`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Range {
+    /// Lower end.
     pub min: Bound,
+    /// Upper end.
     pub max: Bound,
     /// The range exactly as written, e.g. `[0, pi/2)`.
     pub source: String,
