@@ -21,7 +21,7 @@ pub struct Frame2d {
 }
 
 impl Frame2d {
-    /// The frame of `angle` [rad]; `Err` when its sine or cosine cannot be taken symbolically.
+    /// The frame of `angle` \[rad\]; `Err` when its sine or cosine cannot be taken symbolically.
     pub fn new(angle: &Expr) -> Result<Self, String> {
         let (s, c) = (trig::sin(angle)?, trig::cos(angle)?);
         Ok(Frame2d {
@@ -43,15 +43,15 @@ impl Frame2d {
 pub struct BodyKinematics {
     /// Body name, as in the model file.
     pub name: String,
-    /// Mass [kg], an expression of parameters.
+    /// Mass \[kg\], an expression of parameters.
     pub mass: Expr,
     /// Moment of inertia about the centre of mass [kg m^2], an expression of parameters.
     pub inertia: Expr,
-    /// Body angle [rad] from the slope normal.
+    /// Body angle \[rad\] from the slope normal.
     pub angle: Expr,
-    /// Centre of mass (x, z) [m].
+    /// Centre of mass (x, z) \[m\].
     pub com: [Expr; 2],
-    /// Local coordinates `[u, w]` [m] of the named points (`com` included).
+    /// Local coordinates `[u, w]` \[m\] of the named points (`com` included).
     pub local: BTreeMap<String, [Expr; 2]>,
     /// `e(angle)` and `f(angle)` of the body angle.
     pub frame: Frame2d,

@@ -35,9 +35,9 @@ pub struct ContactEq {
     pub name: String,
     /// The body the contact point belongs to.
     pub body: String,
-    /// Distance along the slope from the stance contact [m], positive downhill.
+    /// Distance along the slope from the stance contact \[m\], positive downhill.
     pub x: Expr,
-    /// Height above the slope surface [m].
+    /// Height above the slope surface \[m\].
     pub z: Expr,
 }
 
@@ -84,9 +84,9 @@ pub struct Equations {
     pub coordinate_units: Vec<String>,
     /// One-line description of each coordinate, from the model file.
     pub coordinate_docs: Vec<String>,
-    /// Kinetic energy K [J] (eq. 1).
+    /// Kinetic energy K \[J\] (eq. 1).
     pub kinetic: Expr,
-    /// Potential energy P [J] (eq. 2), zero at the stance contact's height.
+    /// Potential energy P \[J\] (eq. 2), zero at the stance contact's height.
     pub potential: Expr,
     /// Mass matrix M (n x n) [kg m^2 for angles] (eq. 3).
     pub mass_matrix: Matrix,
@@ -96,7 +96,7 @@ pub struct Equations {
     pub gravity: Matrix,
     /// Damper inputs and torques.
     pub damping: Damping,
-    /// dE/dt = q'^T S u [W].
+    /// dE/dt = q'^T S u \[W\].
     pub energy_rate: Expr,
     /// Ground contact points, in the model file's order.
     pub contacts: Vec<ContactEq>,

@@ -26,8 +26,8 @@
 //! the derivations we ship put the cost in coefficient arithmetic, name comparison and needless
 //! copies, which these address without changing a printed equation.
 //!
-//! Pieces: [`ast`] (parsed form), `parse` (text -> ast), [`from_ast`] (ast -> canonical),
-//! [`calculus`] (d/dx, substitution, limits), [`display`]/[`print`] (text and LaTeX),
+//! Pieces: [`ast`] (parsed form), `parse` (text -> ast), [`mod@from_ast`] (ast -> canonical),
+//! [`calculus`] (d/dx, substitution, limits), [`display`]/[`mod@print`] (text and LaTeX),
 //! [`eval`] (numbers), [`matrix`] (exact linear algebra).
 
 pub mod ast;
