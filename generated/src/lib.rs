@@ -7,6 +7,8 @@
 //! their model-file parameters. Edit a model file and `cargo build` regenerates its module: only
 //! this crate and the `walker` binary recompile, the simulator does not.
 
+#![warn(missing_docs)]
+
 pub use walker_sim::model::{ParamInfo, SetError, Walker};
 
 include!(concat!(env!("OUT_DIR"), "/models.rs"));
