@@ -21,7 +21,10 @@ pub trait Walker: Send + Sync {
     fn parameters(&self) -> &'static [ParamInfo];
     /// Coordinates, then velocities `NAME_dot`.
     fn state_names(&self) -> &'static [&'static str];
+    /// Names of the contact points, in the model file's order (the guards' order).
     fn contact_names(&self) -> &'static [&'static str];
+    /// Names of the gait descriptors evaluated at heel strike (e.g. `alpha`), in the order of
+    /// [`Walker::descriptors`].
     fn descriptor_names(&self) -> &'static [&'static str];
     /// Index of the striking contact in `contact_names`.
     fn strike(&self) -> usize;
@@ -33,7 +36,7 @@ pub trait Walker: Send + Sync {
     fn boxed(&self) -> Box<dyn Walker>;
     /// d/dt [q; q'] into `dx`.
     fn flow(&self, x: &[f64], dx: &mut [f64]);
-    /// The flow into `dx`, the contact heights z [m] into `z` and their rates dz/dt [m/s] into
+    /// The flow into `dx`, the contact heights z \[m\] into `z` and their rates dz/dt [m/s] into
     /// `zdot` (`z.len() == zdot.len()` = number of contacts) in one evaluation; generated code
     /// shares their sines and cosines. The default calls [`Walker::flow`] and
     /// [`Walker::contact_heights`] and takes the rates by a central difference along q'.
@@ -57,7 +60,7 @@ pub trait Walker: Send + Sync {
             *r = (p - m) / (2.0 * h);
         }
     }
-    /// Heights z of the contact points above the slope [m]; `out.len()` = number of contacts
+    /// Heights z of the contact points above the slope \[m\]; `out.len()` = number of contacts
     /// (at most [`super::MAX_CONTACTS`]). The default takes them from
     /// [`Walker::contact_positions`].
     fn contact_heights(&self, x: &[f64], out: &mut [f64]) {
@@ -68,9 +71,9 @@ pub trait Walker: Send + Sync {
             *o = c[1];
         }
     }
-    /// Kinetic and potential energy [J].
+    /// Kinetic and potential energy \[J\].
     fn energy(&self, x: &[f64]) -> [f64; 2];
-    /// Contact points (x along the slope, z above it) [m]; `out.len()` = number of contacts.
+    /// Contact points (x along the slope, z above it) \[m\]; `out.len()` = number of contacts.
     fn contact_positions(&self, x: &[f64], out: &mut [[f64; 2]]);
     /// Gait descriptors; `out.len()` = number of descriptors.
     fn descriptors(&self, x: &[f64], out: &mut [f64]);
