@@ -349,12 +349,12 @@ impl StanceGuards<'_> {
         self.contacts + 1
     }
     /// The guards after the contact heights: the stance contact's (never fires) and the falls.
-    fn fall_guards(&self, y: &State, out: &mut [f64]) {
+    fn fall_guards(&self, y: &[f64], out: &mut [f64]) {
         if self.stance < self.contacts {
             out[self.stance] = 1.0;
         }
-        out[self.fell_backward()] = y[y.dof()];
-        out[self.fell_forward()] = y.as_ref()[0] - std::f64::consts::FRAC_PI_2;
+        out[self.fell_backward()] = y[y.len() / 2];
+        out[self.fell_forward()] = y[0] - std::f64::consts::FRAC_PI_2;
     }
 }
 
@@ -363,23 +363,25 @@ fn contact_points(w: &dyn Walker, x: &State, out: &mut [[f64; 2]; MAX_GUARDS]) {
     w.contact_positions(x, &mut out[..n]);
 }
 
-impl Guards<State> for StanceGuards<'_> {
+impl<S: OdeState> Guards<S> for StanceGuards<'_> {
     fn count(&self) -> usize {
         self.contacts + 2
     }
-    fn values(&self, _t: f64, y: &State, out: &mut [f64]) {
-        self.w.contact_heights(y, &mut out[..self.contacts]);
-        self.fall_guards(y, out);
+    fn values(&self, _t: f64, y: &S, out: &mut [f64]) {
+        self.w
+            .contact_heights(y.as_ref(), &mut out[..self.contacts]);
+        self.fall_guards(y.as_ref(), out);
     }
     fn rhs_and_values(
         &self,
         _t: f64,
-        y: &State,
-        dy: &mut State,
+        y: &S,
+        dy: &mut S,
         out: &mut [f64],
         rates: &mut [f64],
     ) -> bool {
         let n = self.contacts;
+        let (y, dy) = (y.as_ref(), dy.as_mut());
         self.w.flow_heights(y, dy, &mut out[..n], &mut rates[..n]);
         self.fall_guards(y, out);
         // The stance guard is constant; the fall guards are the stance rate (its rate: the
@@ -387,7 +389,7 @@ impl Guards<State> for StanceGuards<'_> {
         if self.stance < n {
             rates[self.stance] = 0.0;
         }
-        let dof = y.dof();
+        let dof = y.len() / 2;
         rates[self.fell_backward()] = dy[dof];
         rates[self.fell_forward()] = y[dof];
         true
@@ -483,7 +485,7 @@ fn step_counted<F: FnMut(f64, &State)>(
     w: &dyn Walker,
     x0: &State,
     opts: &Options,
-    mut observer: Option<&mut F>,
+    observer: Option<&mut F>,
     stats: &mut Stats,
 ) -> StepOutcome {
     let n = w.contact_names().len();
@@ -527,51 +529,20 @@ fn step_counted<F: FnMut(f64, &State)>(
         return StepOutcome::FellBackward { t: 0.0 };
     }
 
-    let mut integ = Integrator::<State>::new(opts.integrator(observer.is_some()));
-
-    let ode = |_t: f64, y: &State, dy: &mut State| w.flow(y, dy);
-    let (mut t0, mut y0) = (0.0, *x0);
-    let stop = loop {
-        let arming = Arming::after_reset(&guards, t0, &y0);
-        let stop = match observer.as_deref_mut() {
-            Some(obs) => integ.solve(&ode, &guards, t0, y0, opts.max_step_time, arming, obs),
-            None => integ.solve(
-                &ode,
-                &guards,
-                t0,
-                y0,
-                opts.max_step_time,
-                arming,
-                &mut |_, _| {},
-            ),
-        };
-        let s = integ.stats();
-        stats.accepted += s.accepted;
-        stats.rejected += s.rejected;
-        stats.rhs_evals += s.rhs_evals;
-        stats.dense_steps += s.dense_steps;
-        // A strike at or behind the stance contact is scuffing: by the model's convention either
-        // ignored (the contact passes through the ground and must come back up and land in
-        // front) or a contact violation.
-        if let Stop::Event { guard, t, y } = &stop {
-            if *guard == strike {
-                let mut c = [[0.0; 2]; MAX_GUARDS];
-                contact_points(w, y, &mut c);
-                // Within 1 um of the stance contact counts as at it: the striking contact then
-                // meets the ground where the stance contact already is (a spoke passing another).
-                if c[strike][0] <= SCUFF_DISTANCE {
-                    if ignore_scuffing && *t > t0 {
-                        (t0, y0) = (*t, *y);
-                        continue;
-                    }
-                    return StepOutcome::ContactViolation {
-                        contact: *guard,
-                        t: *t,
-                    };
-                }
-            }
-        }
-        break stop;
+    // The stance phase in a state type of the model's own size where there is one: a fixed
+    // array is copied and looped over at its compile-time length (the fixed-capacity State of
+    // 32 values costs about three times as much per integrator step).
+    let obs = observer.map(|o| o as &mut Observer<'_>);
+    let phase = match dof {
+        1 => stance_phase(w, &guards, array::<2>(x0), opts, obs, stats),
+        2 => stance_phase(w, &guards, array::<4>(x0), opts, obs, stats),
+        3 => stance_phase(w, &guards, array::<6>(x0), opts, obs, stats),
+        4 => stance_phase(w, &guards, array::<8>(x0), opts, obs, stats),
+        _ => stance_phase(w, &guards, *x0, opts, obs, stats),
+    };
+    let stop = match phase {
+        Ok(stop) => stop,
+        Err((contact, t)) => return StepOutcome::ContactViolation { contact, t },
     };
     match stop {
         Stop::Event { guard, t, y } => {
@@ -625,6 +596,97 @@ fn step_counted<F: FnMut(f64, &State)>(
             reason: "non-finite state or guard",
         },
         Stop::InvalidInput { reason } => StepOutcome::IntegratorFailure { reason },
+    }
+}
+
+/// What sees the integrator's points of a stance phase: (time into the step [s], state).
+type Observer<'a> = dyn FnMut(f64, &State) + 'a;
+
+/// `x` as an array of `N` (its length is N: the model's 2n).
+fn array<const N: usize>(x: &State) -> [f64; N] {
+    let mut a = [0.0; N];
+    for (a, v) in a.iter_mut().zip(x.iter()) {
+        *a = *v;
+    }
+    a
+}
+
+/// `y` as a [`State`] (its length is at most `MAX_STATE`: it came from one).
+fn to_state<S: OdeState>(y: &S) -> State {
+    State::from_slice(y.as_ref()).unwrap_or_default()
+}
+
+/// The integrator's stop in the simulator's [`State`].
+fn stop_to_state<S: OdeState>(stop: Stop<S>) -> Stop<State> {
+    match stop {
+        Stop::Event { guard, t, y } => Stop::Event {
+            guard,
+            t,
+            y: to_state(&y),
+        },
+        Stop::End { t, y } => Stop::End { t, y: to_state(&y) },
+        Stop::StepLimit { t, y } => Stop::StepLimit { t, y: to_state(&y) },
+        Stop::StepSizeUnderflow { t, y } => Stop::StepSizeUnderflow { t, y: to_state(&y) },
+        Stop::NonFinite { t } => Stop::NonFinite { t },
+        Stop::InvalidInput { reason } => Stop::InvalidInput { reason },
+    }
+}
+
+/// The stance flow from `x0` to the first event that ends the step, in the state type `S`:
+/// restarted after an ignored scuff, `Err((contact, t))` for a scuff that is a violation.
+fn stance_phase<S: OdeState>(
+    w: &dyn Walker,
+    guards: &StanceGuards<'_>,
+    x0: S,
+    opts: &Options,
+    mut observer: Option<&mut Observer<'_>>,
+    stats: &mut Stats,
+) -> Result<Stop<State>, (usize, f64)> {
+    let (strike, ignore_scuffing) = (w.strike(), w.ignore_scuffing());
+    let mut integ = Integrator::<S>::new(opts.integrator(observer.is_some()));
+    let ode = |_t: f64, y: &S, dy: &mut S| w.flow(y.as_ref(), dy.as_mut());
+    let (mut t0, mut y0) = (0.0, x0);
+    loop {
+        let arming = Arming::after_reset(guards, t0, &y0);
+        let stop = match observer.as_deref_mut() {
+            Some(obs) => {
+                let mut see = |t: f64, y: &S| obs(t, &to_state(y));
+                integ.solve(&ode, guards, t0, y0, opts.max_step_time, arming, &mut see)
+            }
+            None => integ.solve(
+                &ode,
+                guards,
+                t0,
+                y0,
+                opts.max_step_time,
+                arming,
+                &mut |_, _| {},
+            ),
+        };
+        let s = integ.stats();
+        stats.accepted += s.accepted;
+        stats.rejected += s.rejected;
+        stats.rhs_evals += s.rhs_evals;
+        stats.dense_steps += s.dense_steps;
+        // A strike at or behind the stance contact is scuffing: by the model's convention either
+        // ignored (the contact passes through the ground and must come back up and land in
+        // front) or a contact violation.
+        if let Stop::Event { guard, t, y } = &stop {
+            if *guard == strike {
+                let mut c = [[0.0; 2]; MAX_GUARDS];
+                contact_points(w, &to_state(y), &mut c);
+                // Within 1 um of the stance contact counts as at it: the striking contact then
+                // meets the ground where the stance contact already is (a spoke passing another).
+                if c[strike][0] <= SCUFF_DISTANCE {
+                    if ignore_scuffing && *t > t0 {
+                        (t0, y0) = (*t, *y);
+                        continue;
+                    }
+                    return Err((*guard, *t));
+                }
+            }
+        }
+        return Ok(stop_to_state(stop));
     }
 }
 
