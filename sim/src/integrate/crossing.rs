@@ -29,6 +29,7 @@ pub(crate) struct Cubic {
 impl Cubic {
     /// The Hermite cubic with p(0) = `g0`, p(1) = `g1`, p'(0) = `s0`, p'(1) = `s1` (slopes per
     /// unit theta: h times the time rates).
+    #[inline]
     pub(crate) fn hermite(g0: f64, g1: f64, s0: f64, s1: f64) -> Self {
         Self {
             a: 2.0 * (g0 - g1) + s0 + s1,
@@ -39,11 +40,13 @@ impl Cubic {
     }
 
     /// p(theta).
+    #[inline]
     pub(crate) fn at(&self, theta: f64) -> f64 {
         ((self.a * theta + self.b) * theta + self.c) * theta + self.d
     }
 
     /// Zeros of p'(theta) = 3a theta^2 + 2b theta + c strictly inside (0, 1), in increasing order.
+    #[inline]
     pub(crate) fn critical_points(&self) -> [Option<f64>; 2] {
         let (qa, qb, qc) = (3.0 * self.a, 2.0 * self.b, self.c);
         let inside = |t: f64| (t > 0.0 && t < 1.0).then_some(t);
@@ -80,6 +83,7 @@ impl Cubic {
     /// Interior points of (0, 1) where the guard may reach its triggering side although it is
     /// not there at either end: the local minima of p at or below `margin` (falling guards), the
     /// local maxima at or above `-margin` (rising guards), both for `Either`. At most two.
+    #[inline]
     pub(crate) fn suspects(&self, dir: Direction, margin: f64) -> [Option<f64>; 2] {
         // The cubic lies in the hull of its Bernstein coefficients on [0, 1]: when all of them
         // are above `margin` (falling) or below `-margin` (rising) there is nothing to find,
