@@ -20,7 +20,7 @@ use super::dop853_tableau::{A, BHH, C, D, E5};
 use super::events::{DenseOutput, Guards, MAX_GUARDS};
 use super::solve::Tolerances;
 use super::state::{all_finite, Ode, OdeState};
-use super::stepper::{combine, Stepper};
+use super::stepper::{combine, GuardSample, Stepper};
 use super::stepsize::{initial_step, ControlParams};
 
 /// Stage index of f(t + h, y_new).
@@ -48,12 +48,9 @@ pub struct Dop853<S> {
     y_new: S,
     /// Coefficients of the continuous extension of the last accepted step.
     rcont: [S; 8],
-    /// Guard values at y_new, when the guards gave them together with f(t + h, y_new).
-    g_new: [f64; MAX_GUARDS],
-    /// Guard rates dg/dt at y_new, with `g_new`.
-    r_new: [f64; MAX_GUARDS],
-    /// Whether `g_new` holds the guard values of the last accepted step's end.
-    g_new_valid: bool,
+    /// The guards' values and rates at y_new (before the first step: at its start), when they
+    /// came with f there.
+    g_new: GuardSample,
     /// Right-hand-side evaluations since `init` (including its own), counted where they are made.
     evals: usize,
 }
@@ -78,9 +75,7 @@ impl<S: OdeState> Dop853<S> {
             y_stage: z,
             y_new: z,
             rcont: [z; 8],
-            g_new: [0.0; MAX_GUARDS],
-            r_new: [0.0; MAX_GUARDS],
-            g_new_valid: false,
+            g_new: GuardSample::NONE,
             evals: 0,
         }
     }
@@ -105,18 +100,7 @@ impl<S: OdeState> Dop853<S> {
         }
         self.y_stage.reshape_like(y);
         self.y_new.reshape_like(y);
-        let m = guards.count().min(MAX_GUARDS);
-        self.g_new_valid = m > 0
-            && guards.rhs_and_values(
-                t,
-                y,
-                &mut self.k[0],
-                &mut self.g_new[..m],
-                &mut self.r_new[..m],
-            );
-        if !self.g_new_valid {
-            ode.rhs(t, y, &mut self.k[0]);
-        }
+        self.g_new.evaluate(ode, guards, t, y, &mut self.k[0]);
         self.evals = 1;
     }
 
@@ -141,7 +125,7 @@ impl<S: OdeState> Dop853<S> {
         h: f64,
         tol: &Tolerances,
     ) -> Option<f64> {
-        self.g_new_valid = false;
+        self.g_new.clear();
         for s in 1..END {
             combine(&mut self.y_stage, y, h, &self.k, &A[s]);
             ode.rhs(t + C[s] * h, &self.y_stage, &mut self.k[s]);
@@ -192,18 +176,8 @@ impl<S: OdeState> Dop853<S> {
         t: f64,
         h: f64,
     ) -> bool {
-        let m = guards.count().min(MAX_GUARDS);
-        self.g_new_valid = m > 0
-            && guards.rhs_and_values(
-                t + h,
-                &self.y_new,
-                &mut self.k[END],
-                &mut self.g_new[..m],
-                &mut self.r_new[..m],
-            );
-        if !self.g_new_valid {
-            ode.rhs(t + h, &self.y_new, &mut self.k[END]);
-        }
+        self.g_new
+            .evaluate(ode, guards, t + h, &self.y_new, &mut self.k[END]);
         self.evals += 1;
         all_finite(&self.k[END])
     }
@@ -296,7 +270,7 @@ impl<S: OdeState> DenseOutput<S> for Dop853<S> {
     }
 
     fn guards_new(&self) -> Option<(&[f64; MAX_GUARDS], &[f64; MAX_GUARDS])> {
-        self.g_new_valid.then_some((&self.g_new, &self.r_new))
+        self.g_new.get()
     }
 }
 

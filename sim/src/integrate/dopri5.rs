@@ -11,7 +11,7 @@
 use super::events::{DenseOutput, Guards, MAX_GUARDS};
 use super::solve::Tolerances;
 use super::state::{all_finite, Ode, OdeState};
-use super::stepper::{combine, Stepper};
+use super::stepper::{combine, GuardSample, Stepper};
 use super::stepsize::{initial_step, ControlParams};
 
 /// Nodes c_2..c_7 (c_1 = 0).
@@ -99,12 +99,9 @@ pub struct Dopri5<S> {
     y_new: S,
     /// Coefficients of the continuous extension of the last accepted step.
     rcont: [S; 5],
-    /// Guard values at y_new, when the guards gave them together with f(t + h, y_new).
-    g_new: [f64; MAX_GUARDS],
-    /// Guard rates dg/dt at y_new, with `g_new`.
-    r_new: [f64; MAX_GUARDS],
-    /// Whether `g_new` holds the guard values of the last trial step's end.
-    g_new_valid: bool,
+    /// The guards' values and rates at y_new (before the first step: at its start), when they
+    /// came with f there.
+    g_new: GuardSample,
     /// Right-hand-side evaluations since `init` (including its own), counted where they are made.
     evals: usize,
 }
@@ -129,9 +126,7 @@ impl<S: OdeState> Dopri5<S> {
             y_stage: z,
             y_new: z,
             rcont: [z; 5],
-            g_new: [0.0; MAX_GUARDS],
-            r_new: [0.0; MAX_GUARDS],
-            g_new_valid: false,
+            g_new: GuardSample::NONE,
             evals: 0,
         }
     }
@@ -156,18 +151,7 @@ impl<S: OdeState> Dopri5<S> {
         }
         self.y_stage.reshape_like(y);
         self.y_new.reshape_like(y);
-        let m = guards.count().min(MAX_GUARDS);
-        self.g_new_valid = m > 0
-            && guards.rhs_and_values(
-                t,
-                y,
-                &mut self.k[0],
-                &mut self.g_new[..m],
-                &mut self.r_new[..m],
-            );
-        if !self.g_new_valid {
-            ode.rhs(t, y, &mut self.k[0]);
-        }
+        self.g_new.evaluate(ode, guards, t, y, &mut self.k[0]);
         self.evals = 1;
     }
 
@@ -189,7 +173,7 @@ impl<S: OdeState> Dopri5<S> {
     /// Guard values at y_new of the last trial step, if the guards computed them together with
     /// f(t + h, y_new) ([`Guards::rhs_and_values`]).
     pub fn guards_new(&self) -> Option<(&[f64; MAX_GUARDS], &[f64; MAX_GUARDS])> {
-        self.g_new_valid.then_some((&self.g_new, &self.r_new))
+        self.g_new.get()
     }
 
     /// One trial step of size `h` from (t, y) with k_1 already valid (six rhs
@@ -206,24 +190,16 @@ impl<S: OdeState> Dopri5<S> {
         h: f64,
         tol: &Tolerances,
     ) -> Option<f64> {
-        self.g_new_valid = false;
-        let m = guards.count().min(MAX_GUARDS);
+        self.g_new.clear();
         for s in 1..7 {
             // y_stage = y + h * sum_{j<s} a_{s,j} k_j
             combine(&mut self.y_stage, y, h, &self.k, &A[s]);
             if s == 6 {
                 // The FSAL stage is evaluated at y_new itself: the step end's guard sample.
                 self.y_new = self.y_stage;
-                self.g_new_valid = m > 0
-                    && guards.rhs_and_values(
-                        t + h,
-                        &self.y_stage,
-                        &mut self.k[6],
-                        &mut self.g_new[..m],
-                        &mut self.r_new[..m],
-                    );
-            }
-            if !(s == 6 && self.g_new_valid) {
+                self.g_new
+                    .evaluate(ode, guards, t + h, &self.y_stage, &mut self.k[6]);
+            } else {
                 ode.rhs(t + C[s] * h, &self.y_stage, &mut self.k[s]);
             }
             self.evals += 1;

@@ -8,7 +8,7 @@
 //! [`Stepper::advance`]. The stepper counts its right-hand-side evaluations where it makes
 //! them, so the counts in [`super::Stats`] are the evaluations that happened.
 
-use super::events::{DenseOutput, Guards};
+use super::events::{DenseOutput, Guards, MAX_GUARDS};
 use super::solve::Tolerances;
 use super::state::{Ode, OdeState};
 use super::stepsize::ControlParams;
@@ -86,5 +86,51 @@ pub(crate) fn combine<S: OdeState, const K: usize, const W: usize>(
             *oi = yi + h * a;
         }
         i += c;
+    }
+}
+
+/// The guards' values and time rates at one point (a step's start or end), when the guards
+/// gave them together with the right-hand side there ([`Guards::rhs_and_values`]).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct GuardSample {
+    values: [f64; MAX_GUARDS],
+    rates: [f64; MAX_GUARDS],
+    valid: bool,
+}
+
+impl GuardSample {
+    /// No sample.
+    pub(crate) const NONE: Self = Self {
+        values: [0.0; MAX_GUARDS],
+        rates: [0.0; MAX_GUARDS],
+        valid: false,
+    };
+
+    /// f(t, y) into `dy` (one evaluation), through the guards where they offer it, so this
+    /// sample then holds their values and rates at (t, y); otherwise through `ode`.
+    pub(crate) fn evaluate<S: OdeState, G: Guards<S> + ?Sized>(
+        &mut self,
+        ode: &impl Ode<S>,
+        guards: &G,
+        t: f64,
+        y: &S,
+        dy: &mut S,
+    ) {
+        let m = guards.count().min(MAX_GUARDS);
+        self.valid =
+            m > 0 && guards.rhs_and_values(t, y, dy, &mut self.values[..m], &mut self.rates[..m]);
+        if !self.valid {
+            ode.rhs(t, y, dy);
+        }
+    }
+
+    /// Forget the sample (the point it was taken at is no longer current).
+    pub(crate) fn clear(&mut self) {
+        self.valid = false;
+    }
+
+    /// The values and rates, if the last evaluation gave them.
+    pub(crate) fn get(&self) -> Option<(&[f64; MAX_GUARDS], &[f64; MAX_GUARDS])> {
+        self.valid.then_some((&self.values, &self.rates))
     }
 }
