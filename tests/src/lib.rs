@@ -3,6 +3,9 @@
 
 use std::path::PathBuf;
 
+pub mod alloc_count;
+pub mod cli;
+
 /// xorshift64* : a tiny seeded generator, so every test sees the same "random" points.
 #[derive(Clone, Debug)]
 pub struct Rng(u64);

@@ -4,61 +4,14 @@
 
 use serde_json::Value;
 use walker_sim::batch::{self, Progress};
-use walker_sim::cli::{run, CliError};
+use walker_sim::cli::CliError;
 use walker_sim::hybrid::Options;
 use walker_sim::model::{State, Walker};
+use walker_tests::alloc_count;
+use walker_tests::cli::{cycle_section, json, walker, NAMES};
 
-/// Counts heap allocations per thread, so parallel tests do not interfere.
-mod alloc_count {
-    use std::alloc::{GlobalAlloc, Layout, System};
-    use std::cell::Cell;
-
-    thread_local! {
-        static COUNT: Cell<usize> = const { Cell::new(0) };
-    }
-
-    pub struct Counting;
-
-    // SAFETY: delegates every call to `System`; only adds a counter.
-    unsafe impl GlobalAlloc for Counting {
-        unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-            let _ = COUNT.try_with(|c| c.set(c.get() + 1));
-            // SAFETY: same contract as the caller's.
-            unsafe { System.alloc(layout) }
-        }
-        unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-            // SAFETY: `ptr` came from `System.alloc` with this layout.
-            unsafe { System.dealloc(ptr, layout) }
-        }
-    }
-
-    #[global_allocator]
-    static GLOBAL: Counting = Counting;
-
-    /// Allocations made so far on this thread.
-    pub fn on_this_thread() -> usize {
-        COUNT.with(|c| c.get())
-    }
-}
-
-fn walker(args: &[&str]) -> Result<String, CliError> {
-    run(
-        walker_generated::MODELS,
-        std::iter::once("walker").chain(args.iter().copied()),
-    )
-}
-
-fn json(out: &str) -> Value {
-    serde_json::from_str(out).unwrap_or_else(|e| panic!("{e}: {out}"))
-}
-
-const NAMES: [&str; 4] = ["theta1", "theta2", "theta1_dot", "theta2_dot"];
-
-/// The period-1 cycle's section as `walker cycle crossed_frames --json` prints it.
-fn cycle_section() -> [f64; 4] {
-    let v = json(&walker(&["cycle", "crossed_frames", "--json"]).unwrap());
-    NAMES.map(|n| v["section"][n].as_f64().expect(n))
-}
+#[global_allocator]
+static GLOBAL: alloc_count::Counting = alloc_count::Counting;
 
 /// Starts of crossed_frames: on the limit cycle, a push far too weak to pass mid-stance (falls
 /// back), and the cycle's posture with 5 % more speed.

@@ -1,15 +1,8 @@
 //! The `walker` command line: bad input is a clear, typed error, never a panic; outputs have the
 //! documented shape.
 
-use serde_json::Value;
-use walker_sim::cli::{run, CliError};
-
-fn walker(args: &[&str]) -> Result<String, CliError> {
-    run(
-        walker_generated::MODELS,
-        std::iter::once("walker").chain(args.iter().copied()),
-    )
-}
+use walker_sim::cli::CliError;
+use walker_tests::cli::{cycle_section, json, walker, NAMES};
 
 #[test]
 fn unknown_model_lists_the_known_ones() {
@@ -290,18 +283,6 @@ fn each_step_reports_its_impact_loss() {
         let eps = s["eps"].as_f64().expect("eps");
         assert!(loss > 0.0 && eps < 1.0, "{s}");
     }
-}
-
-fn json(out: &str) -> Value {
-    serde_json::from_str(out).unwrap_or_else(|e| panic!("{e}: {out}"))
-}
-
-const NAMES: [&str; 4] = ["theta1", "theta2", "theta1_dot", "theta2_dot"];
-
-/// The period-1 cycle's section as `walker cycle crossed_frames --json` prints it.
-fn cycle_section() -> [f64; 4] {
-    let v = json(&walker(&["cycle", "crossed_frames", "--json"]).unwrap());
-    NAMES.map(|n| v["section"][n].as_f64().expect(n))
 }
 
 /// The final state of a 3-step walk from the cycle's section at the given tolerances.

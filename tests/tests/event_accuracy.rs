@@ -11,20 +11,6 @@ use walker_sim::analysis::{self, CycleOptions};
 use walker_sim::hybrid::{self, Options, StepOutcome};
 use walker_sim::model::{State, Walker};
 
-/// A small deterministic generator (64-bit LCG, top bits), so the starts are the same every run.
-struct Lcg(u64);
-
-impl Lcg {
-    /// Uniform in [-1, 1).
-    fn next(&mut self) -> f64 {
-        self.0 = self
-            .0
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        (self.0 >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
-    }
-}
-
 fn reference() -> Options {
     Options {
         rtol: 1e-13,
@@ -117,13 +103,13 @@ fn compare(w: &dyn Walker, starts: &[State], t_tol: f64, x_tol: f64) -> (usize, 
 
 /// `count` starts around `centre`, each component moved by up to `spread[i]`.
 fn starts(centre: &[f64], spread: &[f64], count: usize, seed: u64) -> Vec<State> {
-    let mut rng = Lcg(seed);
+    let mut rng = walker_tests::Rng::new(seed);
     (0..count)
         .map(|_| {
             let v: Vec<f64> = centre
                 .iter()
                 .zip(spread)
-                .map(|(c, s)| c + s * rng.next())
+                .map(|(c, s)| c + s * rng.range(-1.0, 1.0))
                 .collect();
             State::from_slice(&v).expect("state fits")
         })

@@ -3,40 +3,10 @@
 
 use walker_sim::hybrid::{self, Options, StepOutcome};
 use walker_sim::model::Walker;
-use walker_tests::state;
+use walker_tests::{alloc_count, state};
 
-/// Counts heap allocations per thread, so parallel tests do not interfere.
-mod alloc_count {
-    use std::alloc::{GlobalAlloc, Layout, System};
-    use std::cell::Cell;
-
-    thread_local! {
-        static COUNT: Cell<usize> = const { Cell::new(0) };
-    }
-
-    pub struct Counting;
-
-    // SAFETY: delegates every call to `System`; only adds a counter.
-    unsafe impl GlobalAlloc for Counting {
-        unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-            let _ = COUNT.try_with(|c| c.set(c.get() + 1));
-            // SAFETY: same contract as the caller's.
-            unsafe { System.alloc(layout) }
-        }
-        unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-            // SAFETY: `ptr` came from `System.alloc` with this layout.
-            unsafe { System.dealloc(ptr, layout) }
-        }
-    }
-
-    #[global_allocator]
-    static GLOBAL: Counting = Counting;
-
-    /// Allocations made so far on this thread.
-    pub fn on_this_thread() -> usize {
-        COUNT.with(|c| c.get())
-    }
-}
+#[global_allocator]
+static GLOBAL: alloc_count::Counting = alloc_count::Counting;
 
 #[test]
 fn a_step_through_dyn_walker_allocates_nothing() {
