@@ -140,10 +140,6 @@ impl std::fmt::Display for CycleError {
 
 impl std::error::Error for CycleError {}
 
-fn to_outcome(w: &dyn Walker, o: &StepOutcome, step: usize) -> Outcome {
-    Outcome::of_step(w, step, o).unwrap_or(Outcome::Walking)
-}
-
 /// P^k(x) with the total time and length, or the outcome that stopped it.
 pub fn poincare(
     w: &dyn Walker,
@@ -178,7 +174,7 @@ fn poincare_first(
                 t += dt;
                 len += step_length;
             }
-            o => return Err(to_outcome(w, &o, k)),
+            o => return Err(Outcome::of_step(w, k, &o).unwrap_or(Outcome::Walking)),
         }
     }
     Ok((y, t, len, first))

@@ -37,12 +37,12 @@ pub(super) mod alloc_count {
     }
 }
 
-type S2 = [f64; 2];
+pub(super) type S2 = [f64; 2];
 
 /// Both methods: every test that integrates runs with each.
 pub(super) const METHODS: [Method; 2] = [Method::Dopri5, Method::Dop853];
 
-fn oscillator(_t: f64, y: &S2, dy: &mut S2) {
+pub(super) fn oscillator(_t: f64, y: &S2, dy: &mut S2) {
     dy[0] = y[1];
     dy[1] = -y[0];
 }

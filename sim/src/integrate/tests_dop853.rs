@@ -4,16 +4,9 @@
 
 use super::dop853::Dop853;
 use super::dop853_tableau::{A, BHH, C, D, E5};
-use super::tests::{alloc_count, expected_evals, METHODS};
+use super::tests::{alloc_count, expected_evals, oscillator, METHODS, S2};
 use super::*;
 use std::f64::consts::PI;
-
-type S2 = [f64; 2];
-
-fn oscillator(_t: f64, y: &S2, dy: &mut S2) {
-    dy[0] = y[1];
-    dy[1] = -y[0];
-}
 
 /// A guard that never fires (x stays above -2): the solve builds the dense output every step.
 struct Never;
@@ -30,6 +23,17 @@ impl Guards<S2> for Never {
     }
 }
 
+/// The oscillator from (1, 0) to `t_end`, watched by [`Never`] (`guarded`) or by no guard.
+fn oscillator_solve(int: &mut Integrator<S2>, guarded: bool, t_end: f64) -> Stop<S2> {
+    let y0 = [1.0, 0.0];
+    let obs = &mut |_: f64, _: &S2| {};
+    if guarded {
+        int.solve(&oscillator, &Never, 0.0, y0, t_end, Arming::all(), obs)
+    } else {
+        int.solve(&oscillator, &NoGuards, 0.0, y0, t_end, Arming::all(), obs)
+    }
+}
+
 /// (accepted, rejected, rhs evaluations, max error) of one oscillator period at `rtol`
 /// (atol = rtol / 100), with or without guards.
 fn period_cost(method: Method, rtol: f64, guarded: bool) -> (Stats, f64) {
@@ -43,27 +47,7 @@ fn period_cost(method: Method, rtol: f64, guarded: bool) -> (Stats, f64) {
     };
     let mut int: Integrator<S2> = Integrator::new(opts);
     let t_end = 2.0 * PI;
-    let stop = if guarded {
-        int.solve(
-            &oscillator,
-            &Never,
-            0.0,
-            [1.0, 0.0],
-            t_end,
-            Arming::all(),
-            &mut |_, _| {},
-        )
-    } else {
-        int.solve(
-            &oscillator,
-            &NoGuards,
-            0.0,
-            [1.0, 0.0],
-            t_end,
-            Arming::all(),
-            &mut |_, _| {},
-        )
-    };
+    let stop = oscillator_solve(&mut int, guarded, t_end);
     let Stop::End { t, y } = stop else {
         panic!("{method:?} rtol {rtol:e}: {stop:?}");
     };
@@ -313,27 +297,7 @@ fn oscillator_ten_periods_at_rtol_1e10_costs_less_than_dopri5() {
             };
             assert_eq!(opts.tol.rtol, 1e-10);
             let mut int: Integrator<S2> = Integrator::new(opts);
-            let stop = if guarded {
-                int.solve(
-                    &oscillator,
-                    &Never,
-                    0.0,
-                    [1.0, 0.0],
-                    t_end,
-                    Arming::all(),
-                    &mut |_, _| {},
-                )
-            } else {
-                int.solve(
-                    &oscillator,
-                    &NoGuards,
-                    0.0,
-                    [1.0, 0.0],
-                    t_end,
-                    Arming::all(),
-                    &mut |_, _| {},
-                )
-            };
+            let stop = oscillator_solve(&mut int, guarded, t_end);
             let Stop::End { t, y } = stop else {
                 panic!("{method:?}: {stop:?}");
             };
@@ -482,15 +446,7 @@ fn auto_picks_dop853_below_the_threshold() {
                 method,
                 ..Options::default()
             });
-            let stop = int.solve(
-                &oscillator,
-                &Never,
-                0.0,
-                [1.0, 0.0],
-                5.0,
-                Arming::all(),
-                &mut |_, _| {},
-            );
+            let stop = oscillator_solve(&mut int, true, 5.0);
             (int.method(), stop, int.stats())
         };
         let (m, stop, stats) = run(Method::Auto);
@@ -530,15 +486,7 @@ fn no_heap_allocation_in_a_dop853_solve_with_guards() {
         ..Options::default()
     });
     let before = alloc_count::on_this_thread();
-    let stop = int.solve(
-        &oscillator,
-        &Never,
-        0.0,
-        [1.0, 0.0],
-        50.0,
-        Arming::all(),
-        &mut |_, _| {},
-    );
+    let stop = oscillator_solve(&mut int, true, 50.0);
     let after = alloc_count::on_this_thread();
     assert!(matches!(stop, Stop::End { .. }), "{stop:?}");
     assert!(int.stats().accepted > 10);
