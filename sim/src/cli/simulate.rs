@@ -200,25 +200,20 @@ pub(crate) fn descriptors_json(w: &dyn Walker, d: &[f64]) -> Value {
 
 fn outcome_json(o: &hybrid::Outcome) -> Value {
     use hybrid::Outcome::*;
-    match o {
-        Walking => json!({"kind": "walking"}),
-        FellBackward { step, t } => json!({"kind": "fell_backward", "step": step, "t": t}),
-        FellForward { step, t } => json!({"kind": "fell_forward", "step": step, "t": t}),
+    // The kind names come from `Outcome::kind`, the one list of them; the fields per variant.
+    let mut v = match o {
+        Walking => json!({}),
+        FellBackward { step, t } | FellForward { step, t } => json!({"step": step, "t": t}),
         ContactViolation { step, contact, t } => {
-            json!({"kind": "contact_violation", "step": step, "contact": contact, "t": t})
+            json!({"step": step, "contact": contact, "t": t})
         }
-        ImpulsePulls { step } => json!({"kind": "impulse_pulls", "step": step}),
-        ImpactGainsEnergy { step, eps } => {
-            json!({"kind": o.kind(), "step": step, "eps": eps})
-        }
-        RelabelMismatch { step, distance } => {
-            json!({"kind": o.kind(), "step": step, "distance": distance})
-        }
-        StepLimit { step } => json!({"kind": "step_limit", "step": step}),
-        IntegratorFailure { step, reason } => {
-            json!({"kind": "integrator_failure", "step": step, "reason": reason})
-        }
-    }
+        ImpulsePulls { step } | StepLimit { step } => json!({"step": step}),
+        ImpactGainsEnergy { step, eps } => json!({"step": step, "eps": eps}),
+        RelabelMismatch { step, distance } => json!({"step": step, "distance": distance}),
+        IntegratorFailure { step, reason } => json!({"step": step, "reason": reason}),
+    };
+    v["kind"] = json!(o.kind());
+    v
 }
 
 fn run_model(w: &dyn Walker, a: &SimulateArgs) -> Result<String, CliError> {
