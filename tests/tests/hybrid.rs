@@ -384,3 +384,19 @@ fn a_step_starting_with_a_negative_stance_rate_is_a_fall_at_once() {
         "{out:?}"
     );
 }
+
+/// With r = 0 (I = 0, the paper's limit of eq. 16, allowed by the model file for the energy-loss
+/// surface) the swing frame has no inertia: the stance accelerations cannot be computed, and the
+/// step says so before it starts instead of an unexplained non-finite state.
+#[test]
+fn a_singular_mass_matrix_at_the_start_is_a_named_failure() {
+    let mut p = cf::Params::default();
+    Walker::set(&mut p, "r", 0.0).unwrap();
+    let x = state(&[-0.3663, -1.2045, 2.2818, 3.0378]);
+    match hybrid::step(&p, &x, &Options::default()) {
+        hybrid::StepOutcome::IntegratorFailure { reason } => {
+            assert!(reason.contains("mass matrix is singular"), "{reason}")
+        }
+        o => panic!("{o:?}"),
+    }
+}

@@ -523,6 +523,15 @@ fn step_counted<F: FnMut(f64, &State)>(
         }
     }
 
+    // Accelerations that cannot be computed at the start (a mass matrix without inverse, such as
+    // crossed_frames with r = 0: the swing frame has no inertia and its damper torque no
+    // finite effect) end the step before it starts, saying why.
+    if !dx0.iter().all(|v| v.is_finite()) {
+        return StepOutcome::IntegratorFailure {
+            reason: "the stance accelerations are not finite at the start state: the mass matrix is singular (a body without mass or inertia, such as a zero radius or inertia parameter) or a parameter is out of scale",
+        };
+    }
+
     // A stance rate that starts negative, or at zero and decreasing, is a fall at once: the
     // fall guard starts on its triggering side and could never arm.
     if x0[dof] < 0.0 || (x0[dof] == 0.0 && dx0[dof] <= 0.0) {
