@@ -28,6 +28,19 @@ pub enum DeriveError {
         /// What to do about it.
         help: String,
     },
+    /// The limit of a parameter declared `limit = 0` could not be taken (an infinite limit, a
+    /// singular leading-order mass matrix, the parameter inside a sine or a square root).
+    #[error("{file}:{}:{}: {message}\n  help: {help}", position.line, position.column)]
+    Limit {
+        /// The model file.
+        file: String,
+        /// Where the limit parameter is declared.
+        position: Position,
+        /// What is wrong.
+        message: String,
+        /// What to do about it.
+        help: String,
+    },
     /// A substitution needed by the derivation failed.
     #[error("{file}: {message}")]
     Substitution {

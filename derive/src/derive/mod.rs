@@ -7,10 +7,12 @@
 mod error;
 mod impact;
 mod kinematics;
+mod limit;
 mod scope;
 mod stance;
 
 pub use error::DeriveError;
 pub use impact::{EnergyLoss, ExtendedImpact, Impact};
 pub use kinematics::{BodyKinematics, Frame2d};
+pub use limit::Limit;
 pub use stance::{derive, ContactEq, Damping, DescriptorEq, Equations, ParameterEq};

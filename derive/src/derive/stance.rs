@@ -7,6 +7,7 @@
 use super::error::DeriveError;
 use super::impact::{derive_impact, Impact};
 use super::kinematics::{stance_kinematics, time_derivative, BodyKinematics};
+use super::limit::{take_limit, Limit};
 use super::scope::{canon, velocity};
 use crate::expr::{Expr, Matrix};
 use crate::model::{Model, ParameterValue, SpringLength};
@@ -108,6 +109,9 @@ pub struct Equations {
     pub impact: Option<Impact>,
     /// Initial guess for a limit cycle (state name, value), from the model file.
     pub guess: Option<Vec<(String, f64)>>,
+    /// The limit the equations were taken to, when a parameter is declared `limit = 0`: then
+    /// every equation above is its leading order (see [`Limit`]).
+    pub limit: Option<Limit>,
 }
 
 impl Equations {
@@ -244,6 +248,8 @@ pub fn derive(model: &Model) -> Result<Equations, DeriveError> {
         let (value, derived) = match &p.value {
             ParameterValue::Value(v) => (Some(*v), None),
             ParameterValue::Derived(e) => (None, Some(canon(model, e)?)),
+            // Substituted away by `take_limit`, with the derived parameters that use it.
+            ParameterValue::Limit(v) => (Some(*v), None),
         };
         parameters.push(ParameterEq {
             name: p.name.clone(),
@@ -282,10 +288,12 @@ pub fn derive(model: &Model) -> Result<Equations, DeriveError> {
         bodies,
         impact: None,
         guess: model.guess.clone(),
+        limit: None,
     };
     if let Some(imp) = &model.impact {
         eq.impact = Some(derive_impact(model, &eq, imp)?);
     }
+    take_limit(model, &mut eq)?;
     Ok(eq)
 }
 

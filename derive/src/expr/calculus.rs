@@ -52,6 +52,19 @@ impl Expr {
         self.subst(&m)
     }
 
+    /// The order of `self` in `name` as `name -> 0`: the lowest exponent of `name` in the
+    /// numerator minus that of the denominator (`beta^2 M / (1 + beta)` has order 2). `None` for
+    /// zero. Only `name` as a plain symbol counts (not inside a phase or a square root).
+    pub fn order_in(&self, name: &str) -> Option<i32> {
+        if self.is_zero() {
+            return None;
+        }
+        let v = Var::sym(name);
+        let low = |p: &Poly| p.0.keys().map(|m| m.exponent(&v)).min().unwrap_or(0);
+        let den: i32 = self.den.iter().map(|(f, e)| low(f) * *e as i32).sum();
+        Some(low(&self.num) - den)
+    }
+
     /// `lim_{name -> 0} self`: the ratio of the lowest-order terms in `name` of the numerator and
     /// denominator. `Err` when the limit is infinite.
     pub fn limit_zero(&self, name: &str) -> Result<Expr, String> {

@@ -90,6 +90,10 @@ pub enum ParameterValue {
     /// An expression of other parameters and `pi`, in the parameter's unit; derived parameters
     /// form no cycle.
     Derived(Expression),
+    /// A parameter whose limit the derivation takes (`limit = 0` in the model file): the
+    /// equations are the leading order as the parameter tends to the value (only 0 is
+    /// supported), and neither it nor a derived parameter that depends on it exists at run time.
+    Limit(f64),
 }
 
 /// A named constant.

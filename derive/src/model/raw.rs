@@ -36,6 +36,8 @@ pub(crate) struct RawParameter {
     pub name: Str,
     pub value: Option<Spanned<f64>>,
     pub expr: Option<Str>,
+    /// `limit = 0`: the derivation takes the limit of this parameter (see `derive/limit.rs`).
+    pub limit: Option<Spanned<f64>>,
     pub unit: String,
     pub doc: String,
     /// The valid range in interval notation, `"(0, inf)"` (see `range.rs`).

@@ -7,11 +7,12 @@ use super::error::{ModelError, Source};
 use super::ident::rust_ident;
 use super::limits::{Limits, RAISABLE};
 use super::range::parse_range;
-use super::raw::{RawBody, RawModel, Str};
+use super::raw::{RawBody, RawModel, RawParameter, Str};
 use super::*;
 use crate::expr::from_ast::{from_ast, from_ast_limited};
 use crate::expr::parse::parse_with;
 use crate::expr::Expr;
+use toml::Spanned;
 
 /// The functions expressions may call; each takes one argument.
 const FUNCTIONS: &[&str] = &["sin", "cos", "sqrt"];
@@ -539,7 +540,9 @@ impl<'a> Validator<'a> {
         };
         let mut out = Vec::new();
         for (p, name) in raw.parameter.iter().zip(&names) {
-            let value =
+            let value = if let Some(limit) = &p.limit {
+                self.limit_value(p, name, limit)?
+            } else {
                 match (&p.value, &p.expr) {
                     (Some(_), Some(expr)) => return Err(self.at(
                         expr,
@@ -569,7 +572,8 @@ impl<'a> Validator<'a> {
                         ParameterValue::Value(*v.get_ref())
                     }
                     (None, Some(expr)) => ParameterValue::Derived(self.expression(expr, &scope)?),
-                };
+                }
+            };
             let range = p
                 .range
                 .as_ref()
@@ -624,6 +628,37 @@ impl<'a> Validator<'a> {
         }
         self.check_ranges(raw, &out)?;
         Ok(out)
+    }
+
+    /// A parameter declared `limit = 0`: neither `value` nor `expr` beside it, and the limit 0
+    /// (the derivation keeps the lowest order in the parameter; another limit point would need
+    /// a shift the file can write itself, `beta = b - b0`).
+    fn limit_value(
+        &self,
+        p: &RawParameter,
+        name: &str,
+        limit: &Spanned<f64>,
+    ) -> Result<ParameterValue, ModelError> {
+        if p.value.is_some() || p.expr.is_some() {
+            return Err(self.src.error(
+                limit.span().start,
+                format!("parameter `{name}` has `limit` beside `value` or `expr`"),
+                "a limit parameter has no value: keep `limit = 0` alone, or remove it to give \
+                 the parameter a value",
+            ));
+        }
+        if *limit.get_ref() != 0.0 {
+            return Err(self.src.error(
+                limit.span().start,
+                format!(
+                    "parameter `{name}` has the limit {}; only the limit 0 is supported",
+                    limit.get_ref()
+                ),
+                "write `limit = 0` for a parameter that tends to 0 (a mass ratio m/M -> 0); for \
+                 another limit use a parameter that tends to 0 (1/k for k -> inf)",
+            ));
+        }
+        Ok(ParameterValue::Limit(0.0))
     }
 
     /// Checks every parameter's default (a derived one: its value at the defaults) against its
@@ -940,6 +975,8 @@ fn defaults(params: &[Parameter]) -> HashMap<&str, f64> {
                     derived.push((&p.name, c));
                 }
             }
+            // No value: what depends on it is left out (checked on the limit's equations).
+            ParameterValue::Limit(_) => {}
         }
     }
     // Derived parameters form no cycle: each pass evaluates at least one more, or none can be.

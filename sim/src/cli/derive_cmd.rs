@@ -118,6 +118,14 @@ pub fn to_json(eq: &Equations) -> Value {
         "contacts": eq.contacts.iter().map(|c| json!({"name": c.name, "x": c.x.to_text(), "z": c.z.to_text()})).collect::<Vec<_>>(),
         "descriptors": eq.descriptors.iter().map(|d| json!({"name": d.name, "unit": d.unit, "expression": d.expr.to_text()})).collect::<Vec<_>>(),
     });
+    if let Some(l) = &eq.limit {
+        out["limit"] = json!({
+            "parameter": l.parameter,
+            "value": l.value,
+            "eliminated": l.eliminated,
+            "row_orders": l.row_orders,
+        });
+    }
     if let Some(imp) = &eq.impact {
         let mut o = json!({
             "strike": imp.strike,
@@ -159,6 +167,23 @@ fn text_matrix(name: &str, m: &Matrix) -> String {
     s
 }
 
+/// The limit a model's equations were taken to, in one paragraph.
+fn limit_text(l: &walker_derive::derive::Limit) -> String {
+    let orders: Vec<String> = l.row_orders.iter().map(|k| k.to_string()).collect();
+    let eliminated = if l.eliminated.is_empty() {
+        String::new()
+    } else {
+        format!(" ({} written out in it)", l.eliminated.join(", "))
+    };
+    format!(
+        "limit: {p} -> {v}{eliminated}: each equation of motion divided by {p}^k at its lowest \
+         order k = [{}], then {p} = {v}; K, P, the impact map and eps are their limits\n\n",
+        orders.join(", "),
+        p = l.parameter,
+        v = l.value,
+    )
+}
+
 /// Human-readable equations, one block per quantity.
 pub fn to_text(eq: &Equations) -> String {
     let mut s = format!(
@@ -167,6 +192,9 @@ pub fn to_text(eq: &Equations) -> String {
         eq.doc,
         eq.coordinates.join(", ")
     );
+    if let Some(l) = &eq.limit {
+        s.push_str(&limit_text(l));
+    }
     s.push_str(&format!(
         "K = {}\nP = {}\n\n",
         eq.kinetic.to_text(),
