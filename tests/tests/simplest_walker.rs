@@ -134,13 +134,13 @@ fn limit_energy_is_conserved_by_the_limit_flow() {
 #[test]
 fn finite_beta_tends_to_the_limit() {
     let text = std::fs::read_to_string(model_file("simplest_walker")).unwrap();
-    assert!(text.contains("limit = 0"));
+    assert!(text.contains("\nlimit = 0\n"));
     let mut rng = Rng::new(84);
     let points: Vec<(sw::Params, sw::State)> = (0..50)
         .map(|_| (random_params(&mut rng), random_state(&mut rng)))
         .collect();
     for beta in [1e-3, 1e-6] {
-        let src = text.replace("limit = 0", &format!("value = {beta:e}"));
+        let src = text.replacen("\nlimit = 0\n", &format!("\nvalue = {beta:e}\n"), 1);
         let model = walker_derive::model::parse_model("simplest_walker.toml", &src).unwrap();
         let eq = walker_derive::derive_equations(&model).unwrap();
         assert!(eq.limit.is_none());
@@ -271,4 +271,47 @@ fn small_slope_gait_follows_garcias_asymptotics() {
         (th - 0.970956 * gamma.cbrt()) / gamma
     );
     assert!((diff / t).abs() < 1e-3, "theta* {th} vs {t}");
+}
+
+/// The model file with `find` replaced by `with`, derived: its error text.
+fn derive_error(find: &str, with: &str) -> String {
+    let text = std::fs::read_to_string(model_file("simplest_walker")).unwrap();
+    assert!(text.contains(find), "{find:?} is in the model file");
+    let src = text.replacen(find, with, 1);
+    match walker_derive::model::parse_model("simplest_walker.toml", &src) {
+        Err(e) => e.to_string(),
+        Ok(m) => match walker_derive::derive_equations(&m) {
+            Err(e) => e.to_string(),
+            Ok(_) => panic!("{with:?} was accepted"),
+        },
+    }
+}
+
+/// A hip damper on the massless swing leg: its torque is of order beta^0 where the swing leg's
+/// inertia is of order beta, so the leading-order swing row has no acceleration in it.
+#[test]
+fn a_limit_that_leaves_a_massless_coordinate_is_a_located_error() {
+    let damper = "[[damper]]\nname = \"hip\"\ncoefficient = \"0.1\"\nbetween = [\"leg1\", \"leg2\"]\n\n[[contact]]";
+    let e = derive_error("[[contact]]", damper);
+    assert!(
+        e.contains("limit beta -> 0 leaves a singular mass matrix"),
+        "{e}"
+    );
+    assert!(
+        e.starts_with("simplest_walker.toml:22:"),
+        "located at beta: {e}"
+    );
+    assert!(e.contains("help:"), "{e}");
+}
+
+#[test]
+fn a_limit_other_than_zero_or_beside_a_value_is_refused() {
+    let e = derive_error("\nlimit = 0\n", "\nlimit = 1\n");
+    assert!(e.contains("only the limit 0 is supported"), "{e}");
+    assert!(
+        e.starts_with("simplest_walker.toml:23:9:"),
+        "located at the limit: {e}"
+    );
+    let e = derive_error("\nlimit = 0\n", "\nlimit = 0\nvalue = 0.1\n");
+    assert!(e.contains("has `limit` beside `value` or `expr`"), "{e}");
 }
