@@ -172,8 +172,8 @@ fn finite_beta_tends_to_the_limit() {
             let xi_lim = sw::impact_map(p, x);
             for i in 0..2 {
                 worst = worst.max((a[i] - lim[i]).abs());
-                for j in 0..2 {
-                    worst = worst.max((ev(xi.get(i, j)) - xi_lim[i][j]).abs());
+                for (j, lim_ij) in xi_lim[i].iter().enumerate() {
+                    worst = worst.max((ev(xi.get(i, j)) - lim_ij).abs());
                 }
             }
         }
