@@ -27,7 +27,8 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 use walker_derive::expr::ast::Ast;
 use walker_derive::expr::{parse::parse, Expr, Matrix};
-use walker_derive::{derive_equations, model::load, Equations};
+use walker_derive::model::{load, ParameterValue};
+use walker_derive::{derive_equations, Equations};
 
 const TOL: f64 = 1e-8;
 /// Samples per model.
@@ -394,7 +395,16 @@ fn every_models_impact_map_matches_the_numeric_constraint_solve() {
     for (k, file) in model_files().iter().enumerate() {
         let stem = file.file_stem().unwrap().to_string_lossy().to_string();
         let t = Instant::now();
-        let model = load(file).unwrap_or_else(|e| panic!("{e}"));
+        let mut model = load(file).unwrap_or_else(|e| panic!("{e}"));
+        // A parameter declared `limit = 0` (simplest_walker's beta) is given a finite value
+        // here: the extended form's identities hold for the model at that value, whereas at the
+        // limit the stance rows are rescaled and the constraint form is singular (its limit is
+        // checked against the paper's in tests/tests/simplest_walker.rs).
+        for p in &mut model.parameters {
+            if matches!(p.value, ParameterValue::Limit(_)) {
+                p.value = ParameterValue::Value(0.1);
+            }
+        }
         let eq = derive_equations(&model).unwrap_or_else(|e| panic!("{e}"));
         let Some(imp) = &eq.impact else {
             eprintln!("{stem}: no impact");

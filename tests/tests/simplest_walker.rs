@@ -315,3 +315,28 @@ fn a_limit_other_than_zero_or_beside_a_value_is_refused() {
     let e = derive_error("\nlimit = 0\n", "\nlimit = 0\nvalue = 0.1\n");
     assert!(e.contains("has `limit` beside `value` or `expr`"), "{e}");
 }
+
+/// The command on the limit model: `derive --format json` names the limit and has no beta or m
+/// among the parameters; `simulate` walks (the energy checks of the hybrid simulator, K+ <= K- at
+/// each impact with the limit's K, do not misfire), each impact keeping eps = cos^2(2 alpha) of
+/// the kinetic energy; `cycle` finds the stable gait.
+#[test]
+fn the_walker_command_runs_the_limit_model() {
+    use walker_tests::cli::{json, walker};
+    let d = json(&walker(&["derive", "simplest_walker", "--format", "json"]).unwrap());
+    assert_eq!(d["limit"]["parameter"], "beta");
+    assert_eq!(d["limit"]["row_orders"], serde_json::json!([0, 1]));
+    let params = d["parameters"].as_object().unwrap();
+    assert!(!params.contains_key("beta") && !params.contains_key("m"));
+    let s = json(&walker(&["simulate", "simplest_walker", "--steps", "10", "--json"]).unwrap());
+    assert_eq!(s["outcome"]["kind"], "walking", "{s}");
+    for st in s["steps"].as_array().unwrap() {
+        let (eps, alpha) = (st["eps"].as_f64().unwrap(), st["descriptors"]["alpha"].as_f64().unwrap());
+        assert_close(eps, (2.0 * alpha).cos().powi(2), 1e-12, "eps = cos^2(2 alpha)");
+    }
+    assert_eq!(s["steps"].as_array().unwrap().len(), 10);
+    let c = json(&walker(&["cycle", "simplest_walker", "--json"]).unwrap());
+    assert_eq!(c["stable"], true);
+    let th = -c["section"]["theta1"].as_f64().unwrap();
+    assert!((th - 0.20031090049483).abs() < 1e-9, "default tolerances: {th}");
+}
