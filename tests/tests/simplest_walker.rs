@@ -331,12 +331,70 @@ fn the_walker_command_runs_the_limit_model() {
     let s = json(&walker(&["simulate", "simplest_walker", "--steps", "10", "--json"]).unwrap());
     assert_eq!(s["outcome"]["kind"], "walking", "{s}");
     for st in s["steps"].as_array().unwrap() {
-        let (eps, alpha) = (st["eps"].as_f64().unwrap(), st["descriptors"]["alpha"].as_f64().unwrap());
-        assert_close(eps, (2.0 * alpha).cos().powi(2), 1e-12, "eps = cos^2(2 alpha)");
+        let (eps, alpha) = (
+            st["eps"].as_f64().unwrap(),
+            st["descriptors"]["alpha"].as_f64().unwrap(),
+        );
+        assert_close(
+            eps,
+            (2.0 * alpha).cos().powi(2),
+            1e-12,
+            "eps = cos^2(2 alpha)",
+        );
     }
     assert_eq!(s["steps"].as_array().unwrap().len(), 10);
     let c = json(&walker(&["cycle", "simplest_walker", "--json"]).unwrap());
     assert_eq!(c["stable"], true);
     let th = -c["section"]["theta1"].as_f64().unwrap();
-    assert!((th - 0.20031090049483).abs() < 1e-9, "default tolerances: {th}");
+    assert!(
+        (th - 0.20031090049483).abs() < 1e-9,
+        "default tolerances: {th}"
+    );
+}
+
+/// The period-one gait's flip multiplier reaches -1 (period doubling) at the slope Garcia et al.
+/// give as the end of stable period-one walking, 0.0151 (../shared/references.md), to the half
+/// unit of its last digit. The stable gait is followed from the model file's gamma = 0.009 (each
+/// cycle the guess of the next), then the crossing is bisected to 1e-6 rad.
+#[test]
+fn period_doubling_begins_at_garcias_slope() {
+    let at = |gamma: f64, guess: &[f64]| -> CycleResult {
+        let p = sw::Params {
+            gamma,
+            ..sw::Params::default()
+        };
+        let c = gait(&p, guess);
+        assert!(
+            -c.section[0] > 0.2,
+            "the long-period gait at gamma = {gamma}"
+        );
+        c
+    };
+    let flip = |c: &CycleResult| {
+        c.multipliers
+            .iter()
+            .map(|m| m.0)
+            .fold(f64::INFINITY, f64::min)
+    };
+    let mut guess = sw::Params::default().guess().unwrap().to_vec();
+    for gamma in [0.009, 0.011, 0.013, 0.0145] {
+        guess = at(gamma, &guess).section.as_ref().to_vec();
+    }
+    let (mut lo, mut hi) = (0.0145, 0.0155);
+    assert!(flip(&at(lo, &guess)) > -1.0 && flip(&at(hi, &guess)) < -1.0);
+    while hi - lo > 1e-6 {
+        let mid = 0.5 * (lo + hi);
+        let c = at(mid, &guess);
+        if flip(&c) > -1.0 {
+            lo = mid;
+            guess = c.section.as_ref().to_vec();
+        } else {
+            hi = mid;
+        }
+    }
+    eprintln!(
+        "simplest walker period doubling at gamma = {:.6}",
+        0.5 * (lo + hi)
+    );
+    assert!((0.5 * (lo + hi) - 0.0151).abs() < 5e-5, "at {lo}..{hi}");
 }

@@ -254,6 +254,9 @@ fn latex_matrix(m: &Matrix) -> String {
 /// LaTeX display equations.
 pub fn to_latex(eq: &Equations) -> String {
     let mut s = String::new();
+    if let Some(l) = &eq.limit {
+        s.push_str(&format!("% {}", limit_text(l)));
+    }
     s.push_str(&format!("K = {}\n\n", eq.kinetic.to_latex()));
     s.push_str(&format!("P = {}\n\n", eq.potential.to_latex()));
     s.push_str(&format!("M = {}\n\n", latex_matrix(&eq.mass_matrix)));
