@@ -314,6 +314,20 @@ fn a_limit_other_than_zero_or_beside_a_value_is_refused() {
     );
     let e = derive_error("\nlimit = 0\n", "\nlimit = 0\nvalue = 0.1\n");
     assert!(e.contains("has `limit` beside `value` or `expr`"), "{e}");
+    let e = derive_error("slope = \"gamma\"", "slope = \"gamma + beta\"");
+    assert!(
+        e.contains("depends on `beta` inside a sine, cosine or square root"),
+        "{e}"
+    );
+    // A spring of stiffness 1/beta dominates both rows (order beta^-1), where no inertia is: the
+    // stiff limit would be a constraint, which this does not derive.
+    let spring = "[[spring]]\nname = \"s\"\nstiffness = \"1/beta\"\nrest_length = \"l\"\nbetween = [\"leg1.com\", \"leg2.com\"]\n\n[[contact]]";
+    let e = derive_error("[[contact]]", spring);
+    assert!(e.starts_with("simplest_walker.toml:22:9:"), "{e}");
+    assert!(
+        e.contains("orders [-1, -1]") && e.contains("singular mass matrix"),
+        "{e}"
+    );
 }
 
 /// The command on the limit model: `derive --format json` names the limit and has no beta or m
