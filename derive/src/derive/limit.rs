@@ -7,11 +7,11 @@
 //! (M's row, c_i, g_i and (S u)_i together) is a rational function of beta; with k_i its lowest
 //! order in beta, the row divided by beta^k_i has a finite, nonzero limit at beta = 0, and those
 //! rows are the limit equations (for the simplest walker: the stance row at order beta^0, the
-//! swing row at order beta^1: Garcia's eq. 4 and 5). Dividing a row by a nonzero factor does not
-//! change the solutions for beta > 0, and the accelerations of the limit rows are the limit of
-//! the accelerations whenever the leading-order mass matrix is non-singular, which is checked
-//! here (exactly, by symbolic elimination): otherwise the limit is singular (a massless body with
-//! nothing to set its acceleration) and the derivation says so. The scaled M is no longer
+//! swing row at order beta^1: Garcia et al.'s equations of motion). Dividing a row by a nonzero
+//! factor does not change the solutions for beta > 0, and the accelerations of the limit rows
+//! are the limit of the accelerations whenever the leading-order mass matrix is non-singular,
+//! which is checked here (exactly, by symbolic elimination): otherwise the limit is singular (a
+//! massless body with nothing to set its acceleration) and the derivation says so. The scaled M is no longer
 //! symmetric; the generated code solves it by LU, as any non-diagonal M.
 //!
 //! Everything else is the plain limit at beta = 0 of the finite-beta result, each entry a
@@ -19,8 +19,8 @@
 //! and the power (so the energy of the limit is that of the bodies that keep their mass: the
 //! swing foot's kinetic energy vanishes), and the impact map Xi, the impulse and eps, derived at
 //! finite beta from the extended-coordinate form and then taken to the limit (the limit of the
-//! map, which for the simplest walker is Garcia's eq. 6-9). The extended-form matrices are taken
-//! to the limit too (a foot of mass 0): their run-time solve (`impact_numeric`) is singular there,
+//! map, which for the simplest walker is Garcia et al.'s jump conditions). The extended-form
+//! matrices are taken to the limit too (a foot of mass 0): their run-time solve (`impact_numeric`) is singular there,
 //! so a model with a limit needs the symbolic impact map (no step may be skipped past the
 //! derivation budget). The limit parameter and the derived parameters that depend on it are
 //! substituted away and do not exist at run time.
@@ -34,9 +34,9 @@ use std::collections::BTreeMap;
 /// The limit a model's equations were taken to.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Limit {
-    /// The parameter declared `limit = 0` (dimensionless or in its unit).
+    /// The parameter declared `limit = 0`, as named in the model file.
     pub parameter: String,
-    /// Its limit value (0).
+    /// Its limit value, in the parameter's unit (always 0).
     pub value: f64,
     /// Derived parameters that depended on it, substituted before the limit (`m = beta*M`).
     pub eliminated: Vec<String>,
