@@ -1,29 +1,29 @@
-//! The limit of a parameter declared `limit = 0` in the model file, taken in the derivation
-//! (Garcia et al. 1998's simplest walker: foot mass `m = beta*M`, beta -> 0).
+//! The limit of a parameter declared `limit = 0` in the model file, taken in the derivation (Garcia
+//! et al. 1998's simplest walker: foot mass `m = beta*M`, beta -> 0).
 //!
-//! Setting beta = 0 in `M(q) q'' + c + g = S u` would not do: the swing leg's whole equation is
-//! of order beta, so at beta = 0 its row is identically zero and M is singular. The limit of the
-//! motion is the leading order of each equation instead. Each row i of the equations of motion
-//! (M's row, c_i, g_i and (S u)_i together) is a rational function of beta; with k_i its lowest
-//! order in beta, the row divided by beta^k_i has a finite, nonzero limit at beta = 0, and those
-//! rows are the limit equations (for the simplest walker: the stance row at order beta^0, the
-//! swing row at order beta^1: Garcia et al.'s equations of motion). Dividing a row by a nonzero
-//! factor does not change the solutions for beta > 0, and the accelerations of the limit rows
-//! are the limit of the accelerations whenever the leading-order mass matrix is non-singular,
-//! which is checked here (exactly, by symbolic elimination): otherwise the limit is singular (a
-//! massless body with nothing to set its acceleration) and the derivation says so. The scaled M is no longer
+//! Setting beta = 0 in `M(q) q'' + c + g = S u` would not do: the swing leg's whole equation is of
+//! order beta, so at beta = 0 its row is identically zero and M is singular. The limit of the
+//! motion is the leading order of each equation instead. Each row i of the equations of motion (M's
+//! row, c_i, g_i and (S u)_i together) is a rational function of beta; with k_i its lowest order in
+//! beta, the row divided by beta^k_i has a finite, nonzero limit at beta = 0, and those rows are
+//! the limit equations (for the simplest walker: the stance row at order beta^0, the swing row at
+//! order beta^1: Garcia et al.'s equations of motion). Dividing a row by a nonzero factor does not
+//! change the solutions for beta > 0, and the accelerations of the limit rows are the limit of the
+//! accelerations whenever the leading-order mass matrix is non-singular, which is checked here
+//! (exactly, by symbolic elimination): otherwise the limit is singular (a massless body with
+//! nothing to set its acceleration) and the derivation says so. The scaled M is no longer
 //! symmetric; the generated code solves it by LU, as any non-diagonal M.
 //!
-//! Everything else is the plain limit at beta = 0 of the finite-beta result, each entry a
-//! rational function of beta (an infinite limit is an error): the kinetic and potential energies
-//! and the power (so the energy of the limit is that of the bodies that keep their mass: the
-//! swing foot's kinetic energy vanishes), and the impact map Xi, the impulse and eps, derived at
-//! finite beta from the extended-coordinate form and then taken to the limit (the limit of the
-//! map, which for the simplest walker is Garcia et al.'s jump conditions). The extended-form
-//! matrices are taken to the limit too (a foot of mass 0): their run-time solve (`impact_numeric`) is singular there,
-//! so a model with a limit needs the symbolic impact map (no step may be skipped past the
-//! derivation budget). The limit parameter and the derived parameters that depend on it are
-//! substituted away and do not exist at run time.
+//! Everything else is the plain limit at beta = 0 of the finite-beta result, each entry a rational
+//! function of beta (an infinite limit is an error): the kinetic and potential energies and the
+//! power (so the energy of the limit is that of the bodies that keep their mass: the swing foot's
+//! kinetic energy vanishes), and the impact map Xi, the impulse and eps, derived at finite beta
+//! from the extended-coordinate form and then taken to the limit (the limit of the map, which for
+//! the simplest walker is Garcia et al.'s jump conditions). The extended-form matrices are taken to
+//! the limit too (a foot of mass 0): their run-time solve (`impact_numeric`) is singular there, so
+//! a model with a limit needs the symbolic impact map (no step may be skipped past the derivation
+//! budget). The limit parameter and the derived parameters that depend on it are substituted away
+//! and do not exist at run time.
 
 use super::error::DeriveError;
 use super::stance::Equations;
