@@ -333,3 +333,28 @@ fn reciprocal_of_an_imaginary_phase() {
         assert_eq!(e.mul(&e.recip().unwrap()), Expr::one(), "e^(i ({x}))");
     }
 }
+
+/// `order_in` and `limit_zero`, the two halves of a `limit = 0` derivation: the lowest order of
+/// a rational function in a symbol (numerator minus denominator), and the ratio of the lowest
+/// terms; a phase of the symbol does not count as a power of it.
+#[test]
+fn order_and_limit_in_a_symbol() {
+    let cases: [(&str, Option<i32>, &str); 6] = [
+        ("b*M*l^2 + M*l^2", Some(0), "M*l^2"),
+        ("b*M*l^2*cos(x)", Some(1), "0"),
+        ("b^2*M/(b + M)", Some(2), "0"),
+        ("(b*M + b^2)/(b*l)", Some(0), "M/l"),
+        ("cos(b + x)", Some(0), "cos(b + x)"),
+        ("0", None, "0"),
+    ];
+    for (text, order, limit) in cases {
+        let e = read(text);
+        assert_eq!(e.order_in("b"), order, "order of {text}");
+        assert_eq!(e.limit_zero("b").unwrap(), read(limit), "limit of {text}");
+    }
+    assert!(
+        read("M/b").limit_zero("b").is_err(),
+        "1/b has no finite limit"
+    );
+    assert_eq!(read("M/b").order_in("b"), Some(-1));
+}
