@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# One shard of a `walker atlas` grid per Slurm array task (docs/cluster.md).
+# One shard of a `walker atlas` grid per Slurm array task (docs/cluster.md); with COMMAND=basin,
+# of a `walker basin` grid.
 #
 # Usually submitted by scripts/slurm/submit-atlas, which sets the variables below, the array size, the
 # log paths and the merge job. By hand (from the directory the logs should go to):
@@ -8,15 +9,18 @@
 #     WALKER=/path/to/walker sbatch --array=0-15 scripts/slurm/atlas.sbatch
 #
 # Variables (exported into the job: sbatch passes the submitting shell's environment):
+#   COMMAND  atlas (default) or basin
 #   MODEL    model name (as `walker atlas MODEL`), required
-#   PARAMS   grid axes, space-separated NAME=START:STOP:COUNT (each becomes one --param), required
+#   PARAMS   grid axes, space-separated NAME=START:STOP:COUNT (each becomes one --param, or one
+#            --vary for a basin), required
 #   OUT      output directory; shards go to OUT/shards/, required
 #   WALKER   the walker binary (default: walker on PATH)
 #   SHARDS   total number of shards N. When set, task ID computes `--shard ID/N`; this is what lets one
 #            failed index be re-submitted alone (`--array=5` with SHARDS=16). When unset, walker reads
 #            the array from Slurm's SLURM_ARRAY_TASK_ID and SLURM_ARRAY_TASK_COUNT (the array must then
 #            be 0..N-1, whole).
-#   ATLAS_ARGS  extra arguments for `walker atlas` (e.g. "--set phi=0.2"), split on spaces
+#   ATLAS_ARGS  extra arguments for `walker atlas` or `walker basin` (e.g. "--set phi=0.2"), split
+#            on spaces
 #
 # The defaults below (4 tasks, 1 CPU, 2 hours) are overridden by sbatch's command line.
 #SBATCH --job-name=walker-atlas
@@ -32,10 +36,16 @@ set -euo pipefail
 : "${OUT:?OUT is not set (the output directory)}"
 : "${SLURM_ARRAY_TASK_ID:?not an array task: submit with sbatch --array=0-(N-1)}"
 WALKER=${WALKER:-walker}
+COMMAND=${COMMAND:-atlas}
+case $COMMAND in
+  atlas) axis_flag=--param ;;
+  basin) axis_flag=--vary ;;
+  *) echo "COMMAND=$COMMAND: not a grid command (atlas or basin)" >&2; exit 2 ;;
+esac
 
-args=(atlas "$MODEL")
+args=("$COMMAND" "$MODEL")
 read -r -a axes <<<"$PARAMS"
-for axis in "${axes[@]}"; do args+=(--param "$axis"); done
+for axis in "${axes[@]}"; do args+=("$axis_flag" "$axis"); done
 args+=(--out "$OUT/shards" --quiet)
 if [[ -n ${SHARDS:-} ]]; then
   if ((SLURM_ARRAY_TASK_ID >= SHARDS)); then

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The merge step after scripts/slurm/atlas.sbatch: `walker merge OUT OUT/shards/*.shard-*-of-*.jsonl`,
 # which checks model hash, grid and completeness and writes OUT/<name>.{csv,json,svg,png} as an unsharded
-# atlas would (docs/cluster.md). submit-atlas submits it with --dependency=afterok:<array job>, so it
+# atlas (or basin) would (docs/cluster.md). submit-atlas submits it with --dependency=afterok:<array job>, so it
 # runs only once every task has succeeded.
 #
 # Variables: OUT (required), WALKER (default: walker on PATH).
