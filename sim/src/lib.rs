@@ -8,6 +8,7 @@
 pub mod analysis;
 pub mod batch;
 pub mod cli;
+pub mod grid;
 pub mod hybrid;
 pub mod integrate;
 pub mod model;
