@@ -51,8 +51,30 @@ pub fn walk(
     opts: &Options,
     on_step: &mut impl FnMut(),
 ) -> StartResult {
+    walk_until(w, start, steps, opts, on_step, |_| false).0
+}
+
+/// [`walk`] that also stops (still [`Outcome::Walking`]) at the first post-impact state, the
+/// start included, for which `stop` holds; the flag says whether it did. A basin of attraction
+/// stops a start once it is at the cycle.
+pub fn walk_until(
+    w: &dyn Walker,
+    start: &State,
+    steps: usize,
+    opts: &Options,
+    on_step: &mut impl FnMut(),
+    stop: impl Fn(&State) -> bool,
+) -> (StartResult, bool) {
     let mut x = *start;
     for k in 0..steps {
+        if stop(&x) {
+            let r = StartResult {
+                outcome: Outcome::Walking,
+                steps: k,
+                last: x,
+            };
+            return (r, true);
+        }
         let out = hybrid::step(w, &x, opts);
         if let StepOutcome::Strike { post, .. } = out {
             x = post;
@@ -60,17 +82,20 @@ pub fn walk(
             continue;
         }
         let outcome = Outcome::of_step(w, k, &out).unwrap_or(Outcome::Walking);
-        return StartResult {
+        let r = StartResult {
             outcome,
             steps: k,
             last: x,
         };
+        return (r, false);
     }
-    StartResult {
+    let stopped = stop(&x);
+    let r = StartResult {
         outcome: Outcome::Walking,
         steps,
         last: x,
-    }
+    };
+    (r, stopped)
 }
 
 /// Walks every start for up to `steps` steps in parallel on the current rayon pool; the results

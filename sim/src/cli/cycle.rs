@@ -3,7 +3,7 @@
 use super::simulate::{compiled, descriptors_json, guess_or_zero, params, state, state_json};
 use super::tolerance::ToleranceArgs;
 use super::{CliError, ModelArg, Models};
-use crate::analysis::{self, CycleOptions};
+use crate::analysis::{self, CycleOptions, CycleResult};
 use crate::model::Walker;
 use serde_json::json;
 
@@ -28,50 +28,62 @@ pub struct CycleArgs {
     pub tol: ToleranceArgs,
 }
 
-fn run_model(w: &dyn Walker, a: &CycleArgs) -> Result<String, CliError> {
-    if a.period == 0 {
-        return Err(CliError::Usage("--period must be at least 1".into()));
-    }
-    let p = params(w, &a.set)?;
+/// The cycle `walker cycle` finds: a search from `--guess` (on top of the model's guess), from
+/// the model's guess, or (no guess at all) a multi-start search from the impact posture; with
+/// settings and no `--guess`, continuation from the model file's values when that fails. `w` is
+/// the model at its file's values, `p` with the settings applied.
+pub(crate) fn find(
+    w: &dyn Walker,
+    p: &dyn Walker,
+    guess: Option<&str>,
+    has_settings: bool,
+    opts: &CycleOptions,
+) -> Result<CycleResult, CliError> {
     let base = guess_or_zero(w)?;
-    let x0 = match &a.guess {
+    let x0 = match guess {
         Some(s) => state(w, s, base, "--guess")?,
         None => base,
-    };
-    let opts = CycleOptions {
-        period: a.period,
-        sim: a.tol.options(),
-        ..CycleOptions::default()
     };
     let no_guess = x0.as_ref().iter().all(|v| *v == 0.0);
     let searched = if no_guess {
         // No guess anywhere: a multi-start search from the impact posture.
-        analysis::posture_start(&*p, &opts.sim)
+        analysis::posture_start(p, &opts.sim)
             .map_err(|e| {
                 format!(
                     "no [cycle] guess in the model file and the multi-start search found no walking start ({e}); give one with --guess"
                 )
             })
-            .and_then(|x| analysis::search_cycle(&*p, &x, &opts).map_err(|e| e.to_string()))
+            .and_then(|x| analysis::search_cycle(p, &x, opts).map_err(|e| e.to_string()))
     } else {
-        analysis::search_cycle(&*p, &x0, &opts).map_err(|e| e.to_string())
+        analysis::search_cycle(p, &x0, opts).map_err(|e| e.to_string())
     };
-    let c = match searched {
-        Ok(c) => c,
+    match searched {
+        Ok(c) => Ok(c),
         // With --set and no --guess: follow the cycle from where the model file's values walk
         // (past a period doubling no run settles, but the unstable cycle is there).
-        Err(first) if a.guess.is_none() && !a.set.is_empty() => {
-            analysis::cycle_by_continuation(w, &*p, &opts).map_err(|e| {
+        Err(first) if guess.is_none() && has_settings => {
+            analysis::cycle_by_continuation(w, p, opts).map_err(|e| {
                 CliError::NoResult(format!(
                     "{}: no cycle found: {first}; and by continuation from the model file's parameter values: {e}",
                     w.name()
                 ))
-            })?
+            })
         }
-        Err(first) => {
-            return Err(CliError::NoResult(format!("{}: {first}", w.name())));
-        }
+        Err(first) => Err(CliError::NoResult(format!("{}: {first}", w.name()))),
+    }
+}
+
+fn run_model(w: &dyn Walker, a: &CycleArgs) -> Result<String, CliError> {
+    if a.period == 0 {
+        return Err(CliError::Usage("--period must be at least 1".into()));
+    }
+    let p = params(w, &a.set)?;
+    let opts = CycleOptions {
+        period: a.period,
+        sim: a.tol.options(),
+        ..CycleOptions::default()
     };
+    let c = find(w, &*p, a.guess.as_deref(), !a.set.is_empty(), &opts)?;
     if a.json {
         let out = json!({
             "period": c.period,

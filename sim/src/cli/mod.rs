@@ -5,10 +5,13 @@
 //! the command is compiled once; the `walker` binary (in walker-generated) passes its registry,
 //! `walker_sim::cli::main(&walker_generated::MODELS)`, and so can a crate generating its own.
 
+mod atlas;
+mod basin;
 mod batch;
 mod cycle;
 pub mod derive_cmd;
 mod error;
+mod merge;
 mod models;
 mod reproduce;
 mod simulate;
@@ -48,6 +51,12 @@ pub enum Command {
     Batch(batch::BatchArgs),
     /// The energy-loss coefficient eps over I and nu (the paper's Fig. 9) as a heatmap.
     Surface(surface::SurfaceArgs),
+    /// The period-1 cycle over a 2-D or 3-D parameter grid: multipliers, stability, typed failures.
+    Atlas(atlas::AtlasArgs),
+    /// The basin of attraction of the period-1 cycle on a 2-D slice of the Poincare section.
+    Basin(basin::BasinArgs),
+    /// Merge the shard files of a sharded atlas or basin into the unsharded run's files.
+    Merge(merge::MergeArgs),
     /// Reproduce the crossed-frames paper's figures 6, 7, 9, 10, 11 and write a report.
     Reproduce(reproduce::ReproduceArgs),
 }
@@ -89,6 +98,9 @@ fn dispatch(models: Models, command: Command) -> Result<String, CliError> {
         Command::Sweep(a) => sweep::run(models, &a),
         Command::Batch(a) => batch::run(models, &a),
         Command::Surface(a) => surface::run(models, &a),
+        Command::Atlas(a) => atlas::run(models, &a),
+        Command::Basin(a) => basin::run(models, &a),
+        Command::Merge(a) => merge::run(models, &a),
         Command::Reproduce(a) => reproduce::run(models, &a),
     }
 }

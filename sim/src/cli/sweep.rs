@@ -124,6 +124,19 @@ pub(crate) fn curve_table(r: &CurveResult) -> String {
     s
 }
 
+/// `--set NAME=VALUE` arguments (already checked by `params`) as (name, value) pairs.
+pub(crate) fn settings(set: &[String]) -> Vec<(String, f64)> {
+    set.iter()
+        .filter_map(|s| s.split_once('='))
+        .map(|(n, v)| {
+            (
+                n.trim().to_string(),
+                v.trim().parse::<f64>().unwrap_or(f64::NAN),
+            )
+        })
+        .collect()
+}
+
 fn run_model(w: &dyn Walker, a: &SweepArgs) -> Result<String, CliError> {
     let grid = Grid::new(a.from, a.to, a.steps)?;
     // Check the settings and the swept parameter the way --set does.
@@ -133,17 +146,7 @@ fn run_model(w: &dyn Walker, a: &SweepArgs) -> Result<String, CliError> {
         params(w, &[format!("{}={end}", a.param)])
             .map_err(|e| CliError::Usage(format!("--param {}: {e}", a.param)))?;
     }
-    let settings: Vec<(String, f64)> = a
-        .set
-        .iter()
-        .filter_map(|s| s.split_once('='))
-        .map(|(n, v)| {
-            (
-                n.trim().to_string(),
-                v.trim().parse::<f64>().unwrap_or(f64::NAN),
-            )
-        })
-        .collect();
+    let settings = settings(&a.set);
     let curve = Curve {
         label: if a.set.is_empty() {
             "defaults".into()

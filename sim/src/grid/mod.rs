@@ -8,3 +8,16 @@
 //! renders exactly what the unsharded run renders, through the same function.
 
 pub mod shard;
+pub mod atlas;
+pub mod basin;
+pub mod header;
+
+use crate::model::Walker;
+
+/// Axis description: a parameter with its unit (`r [m]`), or a state component as named.
+pub fn axis_label(w: &dyn Walker, name: &str) -> String {
+    match w.parameters().iter().find(|p| p.name == name) {
+        Some(p) if !p.unit.is_empty() => format!("{name} [{}]", p.unit),
+        _ => name.to_string(),
+    }
+}

@@ -24,7 +24,7 @@ pub(crate) fn heatmap_size(title: &str) -> (u32, u32) {
 
 /// Cell edges from cell centres: midpoints inside, half a spacing beyond each end.
 /// A non-finite centre makes its neighbouring edges non-finite (those cells are skipped).
-fn cell_edges(c: &[f64]) -> Vec<f64> {
+pub(crate) fn cell_edges(c: &[f64]) -> Vec<f64> {
     match c {
         [] => Vec::new(),
         [v] => {

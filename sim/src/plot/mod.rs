@@ -36,6 +36,7 @@ mod draw;
 mod error;
 mod figure;
 mod font;
+mod grid_map;
 mod heatmap;
 mod nan_json;
 mod range;
@@ -45,5 +46,6 @@ mod ticks;
 mod write;
 
 pub use error::PlotError;
+pub use grid_map::{write_grid_map, GridMap, MapCell, MapPanel, MapScale};
 pub use figure::{Chart, Figure, Heatmap, Panel, Series, SeriesStyle, Written};
 pub use write::write_figure;

@@ -618,17 +618,30 @@ fn failed_point(key: &str, index: usize, value: f64, kind: &str, text: &str) -> 
     }
 }
 
-/// An append-only points file shared by the curves of one sweep.
-pub struct PointsFile {
+/// A record of a points file: found again by a key string and an index.
+pub trait Record: Serialize + serde::de::DeserializeOwned + Clone {
+    /// The key (the run the record belongs to) and the index of the record in it.
+    fn record_key(&self) -> (String, usize);
+}
+
+impl Record for SweepPoint {
+    fn record_key(&self) -> (String, usize) {
+        (self.curve.clone(), self.index)
+    }
+}
+
+/// An append-only points file shared by the curves of one sweep (or the work units of another
+/// grid command: any [`Record`]).
+pub struct PointsFile<T: Record = SweepPoint> {
     path: PathBuf,
     file: Mutex<std::fs::File>,
-    /// Points already in the file, by curve key and index.
-    existing: HashMap<(String, usize), SweepPoint>,
+    /// Points already in the file, by key and index.
+    existing: HashMap<(String, usize), T>,
     /// Lines of the file that were not a readable point (damaged, cut short, not UTF-8).
     unreadable: usize,
 }
 
-impl PointsFile {
+impl<T: Record> PointsFile<T> {
     /// Opens (creating) `path` and reads the points already in it; unreadable lines are skipped.
     pub fn open(path: &Path) -> Result<Self, SweepError> {
         let io = |e: std::io::Error| SweepError::Io {
@@ -654,10 +667,10 @@ impl PointsFile {
                 }
                 match std::str::from_utf8(line)
                     .ok()
-                    .and_then(|l| serde_json::from_str::<SweepPoint>(l).ok())
+                    .and_then(|l| serde_json::from_str::<T>(l).ok())
                 {
                     Some(pt) => {
-                        existing.insert((pt.curve.clone(), pt.index), pt);
+                        existing.insert(pt.record_key(), pt);
                     }
                     None => unreadable += 1,
                 }
@@ -690,14 +703,13 @@ impl PointsFile {
         &self.path
     }
 
-    fn get(&self, key: &str, index: usize, value: f64) -> Option<SweepPoint> {
-        self.existing
-            .get(&(key.to_string(), index))
-            .filter(|p| p.value == value)
-            .cloned()
+    /// The record of `key` and `index` read when the file was opened.
+    pub fn lookup(&self, key: &str, index: usize) -> Option<&T> {
+        self.existing.get(&(key.to_string(), index))
     }
 
-    fn append(&self, p: &SweepPoint) -> Result<(), SweepError> {
+    /// Appends a record as one line and flushes it.
+    pub fn append(&self, p: &T) -> Result<(), SweepError> {
         let line = serde_json::to_string(p).expect("JSON of a point");
         let mut f = self.file.lock().unwrap_or_else(|e| e.into_inner());
         writeln!(f, "{line}")
@@ -706,6 +718,12 @@ impl PointsFile {
                 path: self.path.display().to_string(),
                 message: e.to_string(),
             })
+    }
+}
+
+impl PointsFile<SweepPoint> {
+    fn get(&self, key: &str, index: usize, value: f64) -> Option<SweepPoint> {
+        self.lookup(key, index).filter(|p| p.value == value).cloned()
     }
 }
 

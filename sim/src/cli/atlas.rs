@@ -1,0 +1,268 @@
+//! `walker atlas MODEL --param A=START:STOP:N --param B=START:STOP:M [--param C=START:STOP:L]
+//! [--set NAME=VALUE]... [--out DIR] [--json] [--quiet] [--shard I/N]`: the period-1 cycle over
+//! a 2-D or 3-D parameter grid (see [`crate::grid::atlas`]).
+//!
+//! With `--out DIR` it writes DIR/MODEL_atlas_A_B[_C].{svg,png,csv,json} and the resumable points
+//! file DIR/MODEL_atlas_A_B[_C].points.jsonl. With `--shard I/N` (or a Slurm array task's
+//! environment) it computes only its share of the lines into
+//! DIR/MODEL_atlas_A_B[_C].shard-I-of-N.jsonl, draws nothing and prints that path; `walker merge`
+//! puts the shards together.
+
+use super::simulate::{compiled, params};
+use super::sweep::settings;
+use super::tolerance::ToleranceArgs;
+use super::{CliError, ModelArg, Models};
+use crate::grid::atlas::{self, AtlasSpec, Axis};
+use crate::grid::header::{shard_path, GridError, Header};
+use crate::grid::shard::Shard;
+use crate::model::Walker;
+use crate::sweep::{self, SweepPoint};
+use serde_json::json;
+use std::path::{Path, PathBuf};
+
+#[derive(clap::Args, Debug)]
+pub struct AtlasArgs {
+    /// Model name in models/ (e.g. crossed_frames).
+    pub model: ModelArg,
+    /// A grid axis NAME=START:STOP:N (two or three times; each line of the grid runs along the
+    /// first), e.g. --param r=0.1:0.5:12 --param eta=0:0.4:12.
+    #[arg(long = "param", value_name = "NAME=START:STOP:N", allow_hyphen_values = true)]
+    pub param: Vec<String>,
+    /// Fix another parameter, e.g. --set phi=0.2 (repeatable).
+    #[arg(long = "set", value_name = "NAME=VALUE")]
+    pub set: Vec<String>,
+    /// Write the figure, data and resumable points file into DIR.
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Print one JSON object.
+    #[arg(long)]
+    pub json: bool,
+    /// No progress bar.
+    #[arg(long)]
+    pub quiet: bool,
+    /// Compute only share I of N (0 <= I < N) into DIR/NAME.shard-I-of-N.jsonl (needs --out);
+    /// without it, a Slurm array task's SLURM_ARRAY_TASK_* variables give the share.
+    #[arg(long, value_name = "I/N")]
+    pub shard: Option<String>,
+    #[command(flatten)]
+    pub tol: ToleranceArgs,
+}
+
+impl From<GridError> for CliError {
+    fn from(e: GridError) -> Self {
+        match e {
+            GridError::Usage(m) | GridError::Merge(m) => CliError::Usage(m),
+            GridError::Io { path, message } => CliError::Io { path, message },
+            GridError::NoResult(m) => CliError::NoResult(m),
+        }
+    }
+}
+
+/// The shard of a grid command: `--shard`, else the Slurm array environment; it needs `--out`.
+pub(crate) fn shard_of(flag: Option<&str>, out: Option<&Path>) -> Result<Option<Shard>, CliError> {
+    let shard = Shard::resolve(flag, |n| std::env::var(n).ok())
+        .map_err(|e| CliError::Usage(e.to_string()))?;
+    if shard.is_some() && out.is_none() {
+        return Err(CliError::Usage(
+            "a shard (--shard, or a Slurm array task) writes its points into DIR/NAME.shard-I-of-N.jsonl: give --out DIR".into(),
+        ));
+    }
+    Ok(shard)
+}
+
+/// The axes of `flags` (`flag` NAME=START:STOP:N each), `min..=max` of them, names distinct and
+/// not also fixed with --set.
+pub(crate) fn axes(
+    flags: &[String],
+    flag: &str,
+    counts: (usize, usize),
+    set: &[(String, f64)],
+) -> Result<Vec<Axis>, CliError> {
+    let axes: Vec<Axis> = flags
+        .iter()
+        .map(|s| Axis::parse(s, flag))
+        .collect::<Result<_, _>>()?;
+    if axes.len() < counts.0 || axes.len() > counts.1 {
+        return Err(CliError::Usage(format!(
+            "give {} to {} {flag} NAME=START:STOP:N axes, not {}",
+            counts.0,
+            counts.1,
+            axes.len()
+        )));
+    }
+    for (i, a) in axes.iter().enumerate() {
+        if axes[..i].iter().any(|b| b.name == a.name) {
+            return Err(CliError::Usage(format!("{flag} {} is given twice", a.name)));
+        }
+        if set.iter().any(|(n, _)| *n == a.name) {
+            return Err(CliError::Usage(format!(
+                "{} is both a {flag} axis and fixed with --set",
+                a.name
+            )));
+        }
+    }
+    Ok(axes)
+}
+
+/// A short account of a complete atlas.
+fn summary(w: &dyn Walker, spec: &AtlasSpec, units: &[Vec<SweepPoint>]) -> String {
+    let all: Vec<&SweepPoint> = units.iter().flatten().collect();
+    let dims: Vec<String> = spec
+        .axes
+        .iter()
+        .map(|a| format!("{} {}..{} ({})", a.name, a.grid.from, a.grid.to, a.grid.points))
+        .collect();
+    let mut s = format!(
+        "{} atlas over {}: {} grid points\n",
+        w.name(),
+        dims.join(" x "),
+        all.len()
+    );
+    let mut kinds: Vec<(String, usize)> = Vec::new();
+    for p in &all {
+        let k = atlas::point_kind(p);
+        match kinds.iter_mut().find(|(n, _)| *n == k) {
+            Some((_, c)) => *c += 1,
+            None => kinds.push((k, 1)),
+        }
+    }
+    kinds.sort();
+    for (k, c) in &kinds {
+        s.push_str(&format!("  {k}: {c}\n"));
+    }
+    let best = units
+        .iter()
+        .enumerate()
+        .flat_map(|(u, l)| l.iter().map(move |p| (u, p)))
+        .filter_map(|(u, p)| p.max_multiplier.map(|m| (m, u, p)))
+        .min_by(|a, b| a.0.total_cmp(&b.0));
+    if let Some((m, u, p)) = best {
+        s.push_str(&format!(
+            "smallest largest |multiplier|: {m:.6} at {}={}, {}\n",
+            spec.axes[0].name,
+            p.value,
+            spec.curve(u).label
+        ));
+    }
+    s
+}
+
+fn run_model(w: &dyn Walker, a: &AtlasArgs) -> Result<String, CliError> {
+    params(w, &a.set)?;
+    let set = settings(&a.set);
+    let axes = axes(&a.param, "--param", (2, 3), &set)?;
+    for ax in &axes {
+        for end in [ax.grid.from, ax.grid.to] {
+            params(w, &[format!("{}={end}", ax.name)])
+                .map_err(|e| CliError::Usage(format!("--param {}: {e}", ax.name)))?;
+        }
+    }
+    let spec = AtlasSpec::new(axes, set, a.tol.rtol.0, a.tol.atol.0);
+    let shard = shard_of(a.shard.as_deref(), a.out.as_deref())?;
+    let name = spec.name(w.name());
+    let opts = spec.sweep_options();
+    if let (Some(sh), Some(dir)) = (shard, &a.out) {
+        let path = shard_path(dir, &name, [sh.index, sh.count]);
+        let header = Header {
+            kind: "atlas".into(),
+            model: w.name().into(),
+            model_hash: format!("{:016x}", w.model_hash()),
+            spec: serde_json::to_value(&spec).expect("JSON of a spec"),
+            shard: [sh.index, sh.count],
+        };
+        header.prepare(&path)?;
+        let curves: Vec<_> = sh.units(spec.units()).into_iter().map(|u| spec.curve(u)).collect();
+        let rs = sweep::run_curves(w, &curves, &opts, Some(&path), a.quiet, "atlas shard")?;
+        let (computed, reused) = rs
+            .iter()
+            .fold((0, 0), |(c, r), x| (c + x.computed, r + x.reused));
+        if a.json {
+            let out = json!({
+                "shard_file": path.display().to_string(),
+                "shard": [sh.index, sh.count],
+                "units": curves.len(),
+                "computed": computed,
+                "reused": reused,
+            });
+            return Ok(serde_json::to_string_pretty(&out).expect("JSON") + "\n");
+        }
+        return Ok(format!("{}\n", path.display()));
+    }
+    let file = a.out.as_ref().map(|d| sweep::points_path(d, &name));
+    let curves: Vec<_> = (0..spec.units()).map(|u| spec.curve(u)).collect();
+    let rs = sweep::run_curves(w, &curves, &opts, file.as_deref(), a.quiet, "atlas")?;
+    let units: Vec<Vec<SweepPoint>> = rs.iter().map(|r| r.points.clone()).collect();
+    let (computed, reused) = rs
+        .iter()
+        .fold((0, 0), |(c, r), x| (c + x.computed, r + x.reused));
+    let files = match &a.out {
+        Some(d) => atlas::render(w, &spec, &units, d)?,
+        None => Vec::new(),
+    };
+    let shown: Vec<String> = files.iter().map(|f| f.display().to_string()).collect();
+    if a.json {
+        let mut out = atlas::data_json(w, &spec, &units);
+        out["computed"] = json!(computed);
+        out["reused"] = json!(reused);
+        out["files"] = json!(shown);
+        out["points_file"] = json!(file.as_ref().map(|p| p.display().to_string()));
+        return Ok(serde_json::to_string_pretty(&out).expect("JSON") + "\n");
+    }
+    let mut s = summary(w, &spec, &units);
+    s.push_str(&format!(
+        "{computed} point(s) computed, {reused} reused from the points file\n"
+    ));
+    for f in shown.iter().chain(file.iter().map(|p| p.display().to_string()).collect::<Vec<_>>().iter()) {
+        s.push_str(&format!("wrote {f}\n"));
+    }
+    Ok(s)
+}
+
+pub fn run(models: Models, a: &AtlasArgs) -> Result<String, CliError> {
+    run_model(compiled(models, &a.model)?, a)
+}
+
+/// Merges the atlas shard files `files` (checked, see [`crate::grid::header::check_shards`])
+/// into `out`: the unsharded run's figure, data files and a points file sorted by grid index.
+pub(crate) fn merge(
+    w: &dyn Walker,
+    header: &Header,
+    files: &[crate::grid::header::ShardFile],
+    out: &Path,
+) -> Result<Vec<PathBuf>, CliError> {
+    let spec: AtlasSpec = serde_json::from_value(header.spec.clone())
+        .map_err(|e| CliError::Usage(format!("the shards' atlas spec is unreadable: {e}")))?;
+    let ours = format!("{:?}", spec.sweep_options());
+    if spec.options != ours {
+        return Err(CliError::Usage(format!(
+            "the shards were computed with sweep options {} but this walker's are {ours}: merge with the build that computed them",
+            spec.options
+        )));
+    }
+    let points = files
+        .iter()
+        .flat_map(|f| f.lines.iter())
+        .filter_map(|l| serde_json::from_str::<SweepPoint>(l).ok());
+    let n = header.shard[1];
+    let owner = |u: usize| {
+        let path = files
+            .iter()
+            .find(|f| f.header.shard[0] == u % n)
+            .map_or(String::new(), |f| f.path.display().to_string());
+        format!("shard {} of {n} ({path})", u % n)
+    };
+    let units = atlas::collect(w, &spec, points, owner)?;
+    let mut written = atlas::render(w, &spec, &units, out)?;
+    let merged = sweep::points_path(out, &spec.name(w.name()));
+    let text: String = units
+        .iter()
+        .flatten()
+        .map(|p| serde_json::to_string(p).expect("JSON of a point") + "\n")
+        .collect();
+    std::fs::write(&merged, text).map_err(|e| CliError::Io {
+        path: merged.display().to_string(),
+        message: e.to_string(),
+    })?;
+    written.push(merged);
+    Ok(written)
+}

@@ -1,0 +1,210 @@
+//! `walker basin MODEL --vary NAME=START:STOP:N --vary NAME=START:STOP:M [--steps K]
+//! [--set NAME=VALUE]... [--out DIR] [--json] [--quiet] [--shard I/N]`: which starts on a 2-D
+//! slice of the Poincare section through the period-1 cycle reach it (see [`crate::grid::basin`]).
+//!
+//! The cycle is found as `walker cycle` finds it. Files, resuming and sharding are as for
+//! `walker atlas`: DIR/MODEL_basin_X_Y.{svg,png,csv,json} and .points.jsonl, or with a shard
+//! DIR/MODEL_basin_X_Y.shard-I-of-N.jsonl, merged by `walker merge`.
+
+use super::atlas::{axes, shard_of};
+use super::simulate::{below_ground, compiled, params};
+use super::sweep::settings;
+use super::tolerance::ToleranceArgs;
+use super::{CliError, ModelArg, Models};
+use crate::analysis::CycleOptions;
+use crate::grid::basin::{self, BasinPoint, BasinSpec, REACH};
+use crate::grid::header::{shard_path, Header, ShardFile};
+use crate::model::{State, Walker};
+use crate::sweep::{self, PointsFile};
+use serde_json::json;
+use std::path::{Path, PathBuf};
+
+#[derive(clap::Args, Debug)]
+pub struct BasinArgs {
+    /// Model name in models/ (e.g. compass_gait).
+    pub model: ModelArg,
+    /// A varied state component NAME=START:STOP:N in absolute post-impact values (twice: the
+    /// horizontal, then the vertical axis), e.g. --vary theta1=-0.4:-0.1:20.
+    #[arg(long = "vary", value_name = "NAME=START:STOP:N", allow_hyphen_values = true)]
+    pub vary: Vec<String>,
+    /// Steps each start may take to reach the cycle.
+    #[arg(long, value_name = "K", default_value_t = 50)]
+    pub steps: usize,
+    /// Set a parameter, e.g. --set gamma=0.06 (repeatable).
+    #[arg(long = "set", value_name = "NAME=VALUE")]
+    pub set: Vec<String>,
+    /// Write the figure, data and resumable points file into DIR.
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Print one JSON object.
+    #[arg(long)]
+    pub json: bool,
+    /// No progress bar.
+    #[arg(long)]
+    pub quiet: bool,
+    /// Compute only share I of N (0 <= I < N) into DIR/NAME.shard-I-of-N.jsonl (needs --out);
+    /// without it, a Slurm array task's SLURM_ARRAY_TASK_* variables give the share.
+    #[arg(long, value_name = "I/N")]
+    pub shard: Option<String>,
+    #[command(flatten)]
+    pub tol: ToleranceArgs,
+}
+
+fn header(w: &dyn Walker, spec: &BasinSpec, shard: [usize; 2]) -> Header {
+    Header {
+        kind: "basin".into(),
+        model: w.name().into(),
+        model_hash: format!("{:016x}", w.model_hash()),
+        spec: serde_json::to_value(spec).expect("JSON of a spec"),
+        shard,
+    }
+}
+
+fn summary(w: &dyn Walker, spec: &BasinSpec, points: &[BasinPoint]) -> String {
+    let mut s = format!(
+        "{} basin over {} x {} ({} starts, {} steps at most)\n",
+        w.name(),
+        spec.axes[0].name,
+        spec.axes[1].name,
+        points.len(),
+        spec.steps
+    );
+    if let Some(x) = spec.fixed() {
+        let fp: Vec<String> = w
+            .state_names()
+            .iter()
+            .zip(x.iter())
+            .map(|(n, v)| format!("{n} = {v:.9}"))
+            .collect();
+        s.push_str(&format!("fixed point: {}\n", fp.join(", ")));
+    }
+    for (k, c) in basin::counts(points) {
+        s.push_str(&format!("  {k}: {c}\n"));
+    }
+    s
+}
+
+fn run_model(w: &dyn Walker, a: &BasinArgs) -> Result<String, CliError> {
+    if a.steps == 0 {
+        return Err(CliError::Usage(
+            "--steps 0 takes no step: give the most steps a start may take (at least 1)".into(),
+        ));
+    }
+    let p = params(w, &a.set)?;
+    let set = settings(&a.set);
+    let axes = axes(&a.vary, "--vary", (2, 2), &[])?;
+    let shard = shard_of(a.shard.as_deref(), a.out.as_deref())?;
+    let opts = a.tol.options();
+    let copts = CycleOptions {
+        sim: opts,
+        ..CycleOptions::default()
+    };
+    let mut spec = BasinSpec {
+        axes,
+        steps: a.steps,
+        settings: set,
+        rtol: opts.rtol,
+        atol: opts.atol,
+        reach: REACH,
+        fixed_point: Vec::new(),
+    };
+    // The state names are checked before the cycle search (which may take a while).
+    basin::check_components(w, &spec)?;
+    let c = super::cycle::find(w, &*p, None, !a.set.is_empty(), &copts)?;
+    spec.fixed_point = c.section.iter().map(|v| v.to_bits()).collect();
+    let name = spec.name(w.name());
+    let invalid = |x: &State| below_ground(&*p, x).is_some();
+    let (units, file) = match (shard, &a.out) {
+        (Some(sh), Some(dir)) => {
+            let path = shard_path(dir, &name, [sh.index, sh.count]);
+            header(w, &spec, [sh.index, sh.count]).prepare(&path)?;
+            (sh.units(spec.units()), Some(path))
+        }
+        _ => (
+            (0..spec.units()).collect(),
+            a.out.as_ref().map(|d| sweep::points_path(d, &name)),
+        ),
+    };
+    let store = file.as_deref().map(PointsFile::<BasinPoint>::open).transpose()?;
+    let total = units.len() * spec.axes[0].grid.points;
+    let pb = sweep::progress_bar(total as u64, a.quiet, "basin");
+    let (points, computed) = basin::run(&*p, &spec, &units, store.as_ref(), &invalid, &pb)?;
+    pb.finish_and_clear();
+    let reused = points.len() - computed;
+    if let (Some(sh), Some(path)) = (shard, &file) {
+        if a.json {
+            let out = json!({
+                "shard_file": path.display().to_string(),
+                "shard": [sh.index, sh.count],
+                "units": units.len(),
+                "computed": computed,
+                "reused": reused,
+            });
+            return Ok(serde_json::to_string_pretty(&out).expect("JSON") + "\n");
+        }
+        return Ok(format!("{}\n", path.display()));
+    }
+    let files = match &a.out {
+        Some(d) => basin::render(w, &spec, &points, d)?,
+        None => Vec::new(),
+    };
+    let mut shown: Vec<String> = files.iter().map(|f| f.display().to_string()).collect();
+    if a.json {
+        let mut out = basin::data_json(w, &spec, &points);
+        out["computed"] = json!(computed);
+        out["reused"] = json!(reused);
+        out["files"] = json!(shown);
+        out["points_file"] = json!(file.as_ref().map(|p| p.display().to_string()));
+        return Ok(serde_json::to_string_pretty(&out).expect("JSON") + "\n");
+    }
+    let mut s = summary(w, &spec, &points);
+    s.push_str(&format!(
+        "{computed} start(s) computed, {reused} reused from the points file\n"
+    ));
+    shown.extend(file.iter().map(|p| p.display().to_string()));
+    for f in shown {
+        s.push_str(&format!("wrote {f}\n"));
+    }
+    Ok(s)
+}
+
+pub fn run(models: Models, a: &BasinArgs) -> Result<String, CliError> {
+    run_model(compiled(models, &a.model)?, a)
+}
+
+/// Merges basin shard files (already checked) into `out`, as [`super::atlas::merge`] does.
+pub(crate) fn merge(
+    w: &dyn Walker,
+    header: &Header,
+    files: &[ShardFile],
+    out: &Path,
+) -> Result<Vec<PathBuf>, CliError> {
+    let spec: BasinSpec = serde_json::from_value(header.spec.clone())
+        .map_err(|e| CliError::Usage(format!("the shards' basin spec is unreadable: {e}")))?;
+    basin::check_components(w, &spec)?;
+    let points = files
+        .iter()
+        .flat_map(|f| f.lines.iter())
+        .filter_map(|l| serde_json::from_str::<BasinPoint>(l).ok());
+    let n = header.shard[1];
+    let owner = |u: usize| {
+        let path = files
+            .iter()
+            .find(|f| f.header.shard[0] == u % n)
+            .map_or(String::new(), |f| f.path.display().to_string());
+        format!("shard {} of {n} ({path})", u % n)
+    };
+    let points = basin::collect(w, &spec, points, owner)?;
+    let mut written = basin::render(w, &spec, &points, out)?;
+    let merged = sweep::points_path(out, &spec.name(w.name()));
+    let text: String = points
+        .iter()
+        .map(|p| serde_json::to_string(p).expect("JSON of a point") + "\n")
+        .collect();
+    std::fs::write(&merged, text).map_err(|e| CliError::Io {
+        path: merged.display().to_string(),
+        message: e.to_string(),
+    })?;
+    written.push(merged);
+    Ok(written)
+}

@@ -1,0 +1,390 @@
+//! The period-1 cycle over a 2-D or 3-D parameter grid.
+//!
+//! Each line of the grid along its first axis (the other axes fixed) is a sweep curve
+//! ([`crate::sweep::Curve`]): its points are found by continuation from their grid neighbour
+//! along the line, by bisection of the step, then by search ([`crate::sweep::run_curve`]). A line
+//! is the atlas's work unit: lines are independent (so they run in parallel, and a shard owns
+//! whole lines), and resuming one reuses the sweep's points file. Unit `u` is the line at index
+//! `(u % M, u / M)` of the second and third axes (M points on the second).
+//!
+//! The data files are a function of the grid and the points alone (sorted by grid index, floats
+//! in Rust's shortest round-trip form), so a merged sharded run writes them byte for byte as the
+//! unsharded run does.
+
+use super::header::{io_error, GridError};
+use crate::analysis::CycleOptions;
+use crate::model::Walker;
+use crate::plot::{write_grid_map, GridMap, MapCell, MapPanel, MapScale};
+use crate::sweep::{Curve, Grid, SweepOptions, SweepPoint};
+use serde::{Deserialize, Serialize};
+use serde_json::{json, Value};
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+/// One axis of a grid: a name (a parameter, or a state component for a basin) over a range.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Axis {
+    /// The parameter (or state component) name.
+    pub name: String,
+    /// Its grid.
+    pub grid: Grid,
+}
+
+impl Axis {
+    /// `NAME=START:STOP:N`, as `--param` and `--vary` take it.
+    pub fn parse(s: &str, flag: &str) -> Result<Self, GridError> {
+        let bad = |why: &str| {
+            GridError::Usage(format!(
+                "{flag} `{s}`: {why} (expected NAME=START:STOP:N, e.g. {flag} r=0.1:0.5:12)"
+            ))
+        };
+        let (name, range) = s.split_once('=').ok_or_else(|| bad("no `=`"))?;
+        let parts: Vec<&str> = range.split(':').collect();
+        let [from, to, n] = parts.as_slice() else {
+            return Err(bad("the range is not START:STOP:N"));
+        };
+        let num = |t: &str| t.trim().parse::<f64>().map_err(|_| bad("START and STOP must be numbers"));
+        let n: usize = n
+            .trim()
+            .parse()
+            .map_err(|_| bad("N must be a whole number"))?;
+        let grid = Grid::new(num(from)?, num(to)?, n)
+            .map_err(|e| bad(&e.to_string().replace("--from", "START").replace("--to", "STOP").replace("--steps", "N")))?;
+        let name = name.trim();
+        if name.is_empty() {
+            return Err(bad("no name before `=`"));
+        }
+        Ok(Self {
+            name: name.to_string(),
+            grid,
+        })
+    }
+}
+
+/// Everything that determines an atlas's result.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct AtlasSpec {
+    /// Two or three axes; the first is the one each line (work unit) runs along.
+    pub axes: Vec<Axis>,
+    /// Other parameters fixed with `--set`.
+    pub settings: Vec<(String, f64)>,
+    /// Relative integrator tolerance.
+    pub rtol: f64,
+    /// Absolute integrator tolerance \[rad, rad/s\].
+    pub atol: f64,
+    /// The sweep options in full (their Debug text): another build's defaults are another spec.
+    pub options: String,
+}
+
+impl AtlasSpec {
+    /// A spec from the axes, settings and integrator tolerances (other options default).
+    pub fn new(axes: Vec<Axis>, settings: Vec<(String, f64)>, rtol: f64, atol: f64) -> Self {
+        let mut s = Self {
+            axes,
+            settings,
+            rtol,
+            atol,
+            options: String::new(),
+        };
+        s.options = format!("{:?}", s.sweep_options());
+        s
+    }
+
+    /// The sweep options of every line.
+    pub fn sweep_options(&self) -> SweepOptions {
+        let base = CycleOptions::default();
+        SweepOptions {
+            cycle: CycleOptions {
+                sim: crate::hybrid::Options {
+                    rtol: self.rtol,
+                    atol: self.atol,
+                    ..base.sim
+                },
+                ..base
+            },
+            ..SweepOptions::default()
+        }
+    }
+
+    /// File stem: MODEL_atlas_A_B[_C].
+    pub fn name(&self, model: &str) -> String {
+        let axes: Vec<&str> = self.axes.iter().map(|a| a.name.as_str()).collect();
+        format!("{model}_atlas_{}", axes.join("_"))
+    }
+
+    /// Points of axis `k` (1 for an axis the grid does not have).
+    fn points(&self, k: usize) -> usize {
+        self.axes.get(k).map_or(1, |a| a.grid.points)
+    }
+
+    /// Number of work units (lines along the first axis).
+    pub fn units(&self) -> usize {
+        self.points(1) * self.points(2)
+    }
+
+    /// Indices on the second and third axes of unit `u`.
+    pub fn unit_index(&self, u: usize) -> (usize, usize) {
+        (u % self.points(1), u / self.points(1))
+    }
+
+    /// The line of unit `u`.
+    pub fn curve(&self, u: usize) -> Curve {
+        let (j, k) = self.unit_index(u);
+        let mut settings = self.settings.clone();
+        let mut label = Vec::new();
+        for (axis, i) in self.axes.iter().skip(1).zip([j, k]) {
+            let v = axis.grid.values()[i];
+            settings.push((axis.name.clone(), v));
+            label.push(format!("{}={v}", axis.name));
+        }
+        Curve {
+            label: label.join(","),
+            param: self.axes[0].name.clone(),
+            grid: self.axes[0].grid,
+            settings,
+        }
+    }
+
+    /// The key of unit `u`'s points in a points file.
+    pub fn curve_key(&self, w: &dyn Walker, u: usize) -> String {
+        self.curve(u).key(
+            &format!("{}#{:016x}", w.name(), w.model_hash()),
+            &self.sweep_options(),
+        )
+    }
+}
+
+/// What a grid point is: `stable`, `unstable`, or its failure kind.
+pub fn point_kind(p: &SweepPoint) -> String {
+    match (p.found, p.stable) {
+        (true, Some(true)) => "stable".into(),
+        (true, _) => "unstable".into(),
+        _ => p.failure_kind.clone().unwrap_or_else(|| "failed".into()),
+    }
+}
+
+/// The points of every unit (`units[u]` in grid order along the first axis), as one JSON object:
+/// the axes and, per grid point (sorted by grid index, last axis slowest), its values, kind,
+/// multipliers' largest modulus, stability and fixed point.
+pub fn data_json(w: &dyn Walker, spec: &AtlasSpec, units: &[Vec<SweepPoint>]) -> Value {
+    let mut points = Vec::new();
+    for (u, line) in units.iter().enumerate() {
+        let (j, k) = spec.unit_index(u);
+        let c = spec.curve(u);
+        for p in line {
+            let mut values = serde_json::Map::new();
+            values.insert(spec.axes[0].name.clone(), json!(p.value));
+            for (n, v) in c.settings.iter().skip(spec.settings.len()) {
+                values.insert(n.clone(), json!(v));
+            }
+            let index: Vec<usize> = [p.index, j, k].into_iter().take(spec.axes.len()).collect();
+            let fixed = p.section().map(|s| {
+                w.state_names()
+                    .iter()
+                    .zip(s)
+                    .map(|(n, v)| (n.to_string(), json!(v)))
+                    .collect::<serde_json::Map<_, _>>()
+            });
+            points.push(json!({
+                "index": index,
+                "values": values,
+                "found": p.found,
+                "kind": point_kind(p),
+                "method": p.method,
+                "failure": p.failure,
+                "max_multiplier": p.max_multiplier,
+                "stable": p.stable,
+                "fixed_point": fixed,
+            }));
+        }
+    }
+    json!({
+        "model": w.name(),
+        "axes": spec.axes,
+        "settings": spec.settings,
+        "rtol": spec.rtol,
+        "atol": spec.atol,
+        "points": points,
+    })
+}
+
+/// CSV of the points: the axis values, kind, method, largest multiplier modulus, stability and
+/// the fixed point's components; one row per grid point in grid order (empty field: none).
+pub fn data_csv(w: &dyn Walker, spec: &AtlasSpec, units: &[Vec<SweepPoint>]) -> String {
+    let mut s = String::new();
+    let names: Vec<&str> = spec.axes.iter().map(|a| a.name.as_str()).collect();
+    let _ = writeln!(
+        s,
+        "{},kind,method,max_multiplier,stable,{}",
+        names.join(","),
+        w.state_names().join(",")
+    );
+    let opt = |v: Option<f64>| v.map_or(String::new(), |x| format!("{x:?}"));
+    for (u, line) in units.iter().enumerate() {
+        let c = spec.curve(u);
+        let fixed: Vec<String> = c
+            .settings
+            .iter()
+            .skip(spec.settings.len())
+            .map(|(_, v)| format!("{v:?}"))
+            .collect();
+        for p in line {
+            let mut row = vec![format!("{:?}", p.value)];
+            row.extend(fixed.iter().cloned());
+            row.push(point_kind(p));
+            row.push(p.method.clone().unwrap_or_default().replace(',', ";"));
+            row.push(opt(p.max_multiplier));
+            row.push(p.stable.map_or(String::new(), |b| b.to_string()));
+            match p.section() {
+                Some(x) => row.extend(x.iter().map(|v| format!("{v:?}"))),
+                None => row.extend(w.state_names().iter().map(|_| String::new())),
+            }
+            let _ = writeln!(s, "{}", row.join(","));
+        }
+    }
+    s
+}
+
+/// Colour of a failure kind (the same kind has the same colour in every figure).
+pub fn failure_colour(kind: &str) -> [u8; 3] {
+    match kind {
+        "fell_forward" => [214, 39, 40],
+        "fell_backward" => [255, 127, 14],
+        "contact_violation" => [227, 119, 194],
+        "not_converged" => [127, 127, 127],
+        "no_walking_start" => [190, 190, 190],
+        "impulse_pulls" => [140, 86, 75],
+        "integrator_failure" => [23, 190, 207],
+        "step_limit" => [188, 189, 34],
+        "walking" | "other" => [31, 119, 180],
+        _ => [80, 80, 80],
+    }
+}
+
+/// Legend text of a kind.
+pub fn kind_label(kind: &str) -> String {
+    match kind {
+        "contact_violation" => "contact violation (scuffing)".into(),
+        k => k.replace('_', " "),
+    }
+}
+
+/// log10 of the largest multiplier modulus, clipped to this range on the colour scale.
+const LOG_RANGE: (f64, f64) = (-1.0, 2.0);
+
+/// The figure: colour = log10 of the largest multiplier modulus, the stable cells outlined,
+/// failures in their kind's colour; one panel per value of a third axis.
+pub fn figure(w: &dyn Walker, spec: &AtlasSpec, units: &[Vec<SweepPoint>]) -> GridMap {
+    let (a, b) = (&spec.axes[0], &spec.axes[1]);
+    let (nb, nc) = (spec.points(1), spec.points(2));
+    let mut kinds: Vec<String> = Vec::new();
+    for p in units.iter().flatten().filter(|p| !p.found) {
+        let k = point_kind(p);
+        if !kinds.contains(&k) {
+            kinds.push(k);
+        }
+    }
+    kinds.sort();
+    let mut panels = Vec::new();
+    for k in 0..nc {
+        let mut cells = vec![vec![MapCell::Empty; a.grid.points]; nb];
+        for (j, row) in cells.iter_mut().enumerate() {
+            for p in &units[j + nb * k] {
+                row[p.index] = match (p.found, p.max_multiplier) {
+                    (true, Some(m)) => MapCell::Value {
+                        value: m.log10().clamp(LOG_RANGE.0, LOG_RANGE.1),
+                        outlined: p.stable == Some(true),
+                    },
+                    _ => MapCell::Category {
+                        k: kinds.iter().position(|x| *x == point_kind(p)).unwrap_or(0),
+                        outlined: false,
+                    },
+                };
+            }
+        }
+        let title = match spec.axes.get(2) {
+            Some(c) => format!("{} = {}", c.name, c.grid.values()[k]),
+            None => String::new(),
+        };
+        panels.push(MapPanel { title, cells });
+    }
+    GridMap {
+        name: spec.name(w.name()),
+        title: format!("{}: period-1 cycle over {} and {}", w.name(), a.name, b.name),
+        x_label: super::axis_label(w, &a.name),
+        y_label: super::axis_label(w, &b.name),
+        x: a.grid.values(),
+        y: b.grid.values(),
+        scale: Some(MapScale {
+            label: "log10 of the largest |multiplier|".into(),
+            lo: LOG_RANGE.0,
+            hi: LOG_RANGE.1,
+            reference: Some((0.0, "|multiplier| = 1".into())),
+        }),
+        categories: kinds
+            .iter()
+            .map(|k| (kind_label(k), failure_colour(k)))
+            .collect(),
+        outline_label: "stable (all |multiplier| < 1)".into(),
+        mark: None,
+        panels,
+    }
+}
+
+/// Writes DIR/NAME.{svg,png,csv,json} of the atlas; the one render of unsharded and merged runs.
+pub fn render(
+    w: &dyn Walker,
+    spec: &AtlasSpec,
+    units: &[Vec<SweepPoint>],
+    dir: &Path,
+) -> Result<Vec<PathBuf>, GridError> {
+    let mut files = write_grid_map(&figure(w, spec, units), dir)?;
+    let name = spec.name(w.name());
+    let csv = dir.join(format!("{name}.csv"));
+    std::fs::write(&csv, data_csv(w, spec, units)).map_err(io_error(&csv))?;
+    let js = dir.join(format!("{name}.json"));
+    let text = serde_json::to_string_pretty(&data_json(w, spec, units)).expect("JSON") + "\n";
+    std::fs::write(&js, text).map_err(io_error(&js))?;
+    files.extend([csv, js]);
+    Ok(files)
+}
+
+/// The points of a complete atlas from point lines (of shard files or a points file): every
+/// unit's every grid point, or an error naming the first unit that is incomplete.
+pub fn collect(
+    w: &dyn Walker,
+    spec: &AtlasSpec,
+    points: impl IntoIterator<Item = SweepPoint>,
+    owner: impl Fn(usize) -> String,
+) -> Result<Vec<Vec<SweepPoint>>, GridError> {
+    let mut by_key: std::collections::HashMap<(String, usize), SweepPoint> = Default::default();
+    for p in points {
+        by_key.insert((p.curve.clone(), p.index), p);
+    }
+    let values = spec.axes[0].grid.values();
+    let mut units = Vec::with_capacity(spec.units());
+    for u in 0..spec.units() {
+        let key = spec.curve_key(w, u);
+        let line: Vec<SweepPoint> = values
+            .iter()
+            .enumerate()
+            .filter_map(|(i, v)| {
+                by_key
+                    .remove(&(key.clone(), i))
+                    .filter(|p| p.value == *v)
+            })
+            .collect();
+        if line.len() != values.len() {
+            return Err(GridError::Merge(format!(
+                "line {} ({}) has {} of its {} points: {} is incomplete (rerun it to finish)",
+                u,
+                spec.curve(u).label,
+                line.len(),
+                values.len(),
+                owner(u)
+            )));
+        }
+        units.push(line);
+    }
+    Ok(units)
+}

@@ -1,0 +1,369 @@
+//! The basin of attraction of a period-1 cycle on a 2-D slice of the Poincare section.
+//!
+//! Two named components of the post-impact state vary over a grid (absolute values); the others
+//! stay at the cycle's fixed point x*. Each start walks up to K steps ([`crate::batch::walk_until`])
+//! and is classified: `reached` (|x_k - x*|_inf below [`BasinSpec::reach`] after k steps, k
+//! recorded), a fall or other failure by its [`crate::hybrid::Outcome::kind`], `other` (still
+//! walking after K steps but not at the cycle), or `below_ground` (no valid start). A row of the
+//! grid is a work unit (row j: the second component's j-th value); points are resumed singly.
+
+use super::atlas::{failure_colour, kind_label, Axis};
+use super::header::{io_error, GridError};
+use crate::batch;
+use crate::hybrid::Outcome;
+use crate::model::{State, Walker};
+use crate::plot::{write_grid_map, GridMap, MapCell, MapPanel};
+use crate::sweep::{PointsFile, Record};
+use indicatif::ProgressBar;
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+use serde_json::{json, Value};
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+/// Everything that determines a basin's result.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct BasinSpec {
+    /// The two varied state components: the first along the horizontal axis, the second along the
+    /// vertical (a row, the work unit, is one value of the second).
+    pub axes: Vec<Axis>,
+    /// Steps each start walks at most.
+    pub steps: usize,
+    /// Parameters fixed with `--set`.
+    pub settings: Vec<(String, f64)>,
+    /// Relative integrator tolerance.
+    pub rtol: f64,
+    /// Absolute integrator tolerance \[rad, rad/s\].
+    pub atol: f64,
+    /// A start has reached the cycle when |x_k - x*|_inf is below this (state units).
+    pub reach: f64,
+    /// The cycle's fixed point x*, as f64 bit patterns (exact through JSON).
+    pub fixed_point: Vec<u64>,
+}
+
+/// The tolerance of "reached the cycle", |x_k - x*|_inf (state units).
+pub const REACH: f64 = 1e-6;
+
+/// One start's class.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct BasinPoint {
+    /// Key of the run ([`BasinSpec::key`]).
+    pub key: String,
+    /// Flat grid index: row * (points of the first axis) + column.
+    pub index: usize,
+    /// `reached`, `other`, `below_ground` or the outcome kind of a fall or failure.
+    pub class: String,
+    /// Steps walked (for `reached`: the steps it took to reach the cycle).
+    pub steps: usize,
+}
+
+impl Record for BasinPoint {
+    fn record_key(&self) -> (String, usize) {
+        (self.key.clone(), self.index)
+    }
+}
+
+impl BasinSpec {
+    /// File stem: MODEL_basin_X_Y.
+    pub fn name(&self, model: &str) -> String {
+        format!("{model}_basin_{}_{}", self.axes[0].name, self.axes[1].name)
+    }
+
+    /// The fixed point.
+    pub fn fixed(&self) -> Option<State> {
+        let v: Vec<f64> = self.fixed_point.iter().map(|b| f64::from_bits(*b)).collect();
+        State::from_slice(&v)
+    }
+
+    /// Number of work units (rows).
+    pub fn units(&self) -> usize {
+        self.axes[1].grid.points
+    }
+
+    /// Identifies this run's points in a points file: the model and its hash, and the spec
+    /// (FNV-1a of its JSON, so a line stays short).
+    pub fn key(&self, w: &dyn Walker) -> String {
+        let text = serde_json::to_string(self).expect("JSON of a spec");
+        let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+        for b in text.bytes() {
+            h ^= u64::from(b);
+            h = h.wrapping_mul(0x0100_0000_01b3);
+        }
+        format!("{}#{:016x}|{h:016x}", w.name(), w.model_hash())
+    }
+
+    /// Indices of the varied components in the state.
+    pub fn components(&self, w: &dyn Walker) -> Result<[usize; 2], GridError> {
+        let find = |n: &str| {
+            w.state_names().iter().position(|s| *s == n).ok_or_else(|| {
+                GridError::Usage(format!(
+                    "--vary {n}: not a state component of {}; its state is {}",
+                    w.name(),
+                    w.state_names().join(", ")
+                ))
+            })
+        };
+        Ok([find(&self.axes[0].name)?, find(&self.axes[1].name)?])
+    }
+
+    /// The start at grid index `index`.
+    fn start(&self, at: [usize; 2], x: &State, index: usize) -> State {
+        let n = self.axes[0].grid.points;
+        let mut s = *x;
+        s[at[0]] = self.axes[0].grid.values()[index % n];
+        s[at[1]] = self.axes[1].grid.values()[index / n];
+        s
+    }
+}
+
+/// Checks that the varied components are state components of `w`.
+pub fn check_components(w: &dyn Walker, spec: &BasinSpec) -> Result<(), GridError> {
+    spec.components(w).map(|_| ())
+}
+
+/// Walks one start and classifies it.
+fn classify(
+    w: &dyn Walker,
+    spec: &BasinSpec,
+    x: &State,
+    fixed: &State,
+    invalid: &(dyn Fn(&State) -> bool + Sync),
+) -> (String, usize) {
+    if invalid(x) {
+        return ("below_ground".into(), 0);
+    }
+    let opts = crate::hybrid::Options {
+        rtol: spec.rtol,
+        atol: spec.atol,
+        ..crate::hybrid::Options::default()
+    };
+    let near = |y: &State| {
+        y.iter()
+            .zip(fixed.iter())
+            .all(|(a, b)| (a - b).abs() < spec.reach)
+    };
+    let (r, reached) = batch::walk_until(w, x, spec.steps, &opts, &mut || {}, near);
+    match (reached, &r.outcome) {
+        (true, _) => ("reached".into(), r.steps),
+        (false, Outcome::Walking) => ("other".into(), r.steps),
+        (false, o) => (o.kind().to_string(), r.steps),
+    }
+}
+
+/// Computes (or reuses from `store`) the points of `units` (rows) in parallel, in grid order.
+/// `w` is the model with the settings applied; `invalid` says whether a start is no start (a
+/// contact below the ground).
+pub fn run(
+    w: &dyn Walker,
+    spec: &BasinSpec,
+    units: &[usize],
+    store: Option<&PointsFile<BasinPoint>>,
+    invalid: &(dyn Fn(&State) -> bool + Sync),
+    progress: &ProgressBar,
+) -> Result<(Vec<BasinPoint>, usize), GridError> {
+    let at = spec.components(w)?;
+    let fixed = spec
+        .fixed()
+        .ok_or_else(|| GridError::Usage("the spec's fixed point is not a state".into()))?;
+    let key = spec.key(w);
+    let n = spec.axes[0].grid.points;
+    let indices: Vec<usize> = units
+        .iter()
+        .flat_map(|j| (0..n).map(move |i| j * n + i))
+        .collect();
+    let computed = std::sync::atomic::AtomicUsize::new(0);
+    let points: Result<Vec<BasinPoint>, GridError> = indices
+        .par_iter()
+        .map(|&index| {
+            let found = store.and_then(|s| s.lookup(&key, index)).cloned();
+            let p = match found {
+                Some(p) => p,
+                None => {
+                    let x = spec.start(at, &fixed, index);
+                    let (class, steps) = classify(w, spec, &x, &fixed, invalid);
+                    let p = BasinPoint {
+                        key: key.clone(),
+                        index,
+                        class,
+                        steps,
+                    };
+                    if let Some(s) = store {
+                        s.append(&p)?;
+                    }
+                    computed.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                    p
+                }
+            };
+            progress.inc(1);
+            Ok(p)
+        })
+        .collect();
+    Ok((points?, computed.into_inner()))
+}
+
+/// The complete grid's points from point lines, or an error naming the first incomplete row.
+pub fn collect(
+    w: &dyn Walker,
+    spec: &BasinSpec,
+    points: impl IntoIterator<Item = BasinPoint>,
+    owner: impl Fn(usize) -> String,
+) -> Result<Vec<BasinPoint>, GridError> {
+    let key = spec.key(w);
+    let mut by_index: std::collections::HashMap<usize, BasinPoint> = Default::default();
+    for p in points.into_iter().filter(|p| p.key == key) {
+        by_index.insert(p.index, p);
+    }
+    let n = spec.axes[0].grid.points;
+    let mut out = Vec::new();
+    for j in 0..spec.units() {
+        let row: Vec<BasinPoint> = (0..n).filter_map(|i| by_index.remove(&(j * n + i))).collect();
+        if row.len() != n {
+            return Err(GridError::Merge(format!(
+                "row {j} ({} = {}) has {} of its {n} starts: {} is incomplete (rerun it to finish)",
+                spec.axes[1].name,
+                spec.axes[1].grid.values()[j],
+                row.len(),
+                owner(j)
+            )));
+        }
+        out.extend(row);
+    }
+    Ok(out)
+}
+
+/// Counts of each class, sorted by class.
+pub fn counts(points: &[BasinPoint]) -> Vec<(String, usize)> {
+    let mut v: Vec<(String, usize)> = Vec::new();
+    for p in points {
+        match v.iter_mut().find(|(k, _)| *k == p.class) {
+            Some((_, c)) => *c += 1,
+            None => v.push((p.class.clone(), 1)),
+        }
+    }
+    v.sort();
+    v
+}
+
+/// The data as one JSON object: axes, fixed point, step budget and, per start in grid order,
+/// its values, class and steps.
+pub fn data_json(w: &dyn Walker, spec: &BasinSpec, points: &[BasinPoint]) -> Value {
+    let (xs, ys) = (spec.axes[0].grid.values(), spec.axes[1].grid.values());
+    let n = xs.len();
+    let fixed: serde_json::Map<String, Value> = spec
+        .fixed()
+        .map(|x| {
+            w.state_names()
+                .iter()
+                .zip(x.iter())
+                .map(|(k, v)| (k.to_string(), json!(v)))
+                .collect()
+        })
+        .unwrap_or_default();
+    let pts: Vec<Value> = points
+        .iter()
+        .map(|p| {
+            let (i, j) = (p.index % n, p.index / n);
+            json!({
+                "index": [i, j],
+                "values": {spec.axes[0].name.clone(): xs[i], spec.axes[1].name.clone(): ys[j]},
+                "class": p.class,
+                "steps": p.steps,
+            })
+        })
+        .collect();
+    let counts: serde_json::Map<String, Value> = counts(points)
+        .into_iter()
+        .map(|(k, c)| (k, json!(c)))
+        .collect();
+    json!({
+        "model": w.name(),
+        "axes": spec.axes,
+        "max_steps": spec.steps,
+        "reach": spec.reach,
+        "settings": spec.settings,
+        "rtol": spec.rtol,
+        "atol": spec.atol,
+        "fixed_point": fixed,
+        "counts": counts,
+        "points": pts,
+    })
+}
+
+/// CSV: the two components, class and steps; one row per start in grid order.
+pub fn data_csv(spec: &BasinSpec, points: &[BasinPoint]) -> String {
+    let (xs, ys) = (spec.axes[0].grid.values(), spec.axes[1].grid.values());
+    let n = xs.len();
+    let mut s = format!("{},{},class,steps\n", spec.axes[0].name, spec.axes[1].name);
+    for p in points {
+        let (i, j) = (p.index % n, p.index / n);
+        let _ = writeln!(s, "{:?},{:?},{},{}", xs[i], ys[j], p.class, p.steps);
+    }
+    s
+}
+
+/// The figure: one colour per class, the fixed point marked.
+pub fn figure(w: &dyn Walker, spec: &BasinSpec, points: &[BasinPoint]) -> GridMap {
+    let (xs, ys) = (spec.axes[0].grid.values(), spec.axes[1].grid.values());
+    let n = xs.len();
+    let mut classes: Vec<String> = counts(points).into_iter().map(|(k, _)| k).collect();
+    // The cycle's basin first in the legend.
+    classes.sort_by_key(|k| (k != "reached", k.clone()));
+    let mut cells = vec![vec![MapCell::Empty; n]; ys.len()];
+    for p in points {
+        let k = classes.iter().position(|c| *c == p.class).unwrap_or(0);
+        cells[p.index / n][p.index % n] = MapCell::Category { k, outlined: false };
+    }
+    let label = |k: &str| match k {
+        "reached" => format!("reached the cycle (within {} steps)", spec.steps),
+        "other" => format!("walking, not at the cycle after {} steps", spec.steps),
+        "below_ground" => "no start (a contact below the ground)".into(),
+        k => kind_label(k),
+    };
+    let colour = |k: &str| match k {
+        "reached" => [44, 160, 44],
+        "below_ground" => [235, 235, 235],
+        k => failure_colour(k),
+    };
+    let at = spec.components(w).ok();
+    let mark = spec.fixed().zip(at).map(|(x, at)| {
+        (x[at[0]], x[at[1]], "the cycle's fixed point".to_string())
+    });
+    GridMap {
+        name: spec.name(w.name()),
+        title: format!(
+            "{}: basin of the period-1 cycle, {} steps at most",
+            w.name(),
+            spec.steps
+        ),
+        x_label: format!("{} after heel strike", spec.axes[0].name),
+        y_label: format!("{} after heel strike", spec.axes[1].name),
+        x: xs,
+        y: ys,
+        scale: None,
+        categories: classes.iter().map(|k| (label(k), colour(k))).collect(),
+        outline_label: String::new(),
+        mark,
+        panels: vec![MapPanel {
+            title: String::new(),
+            cells,
+        }],
+    }
+}
+
+/// Writes DIR/NAME.{svg,png,csv,json} of the basin; the one render of unsharded and merged runs.
+pub fn render(
+    w: &dyn Walker,
+    spec: &BasinSpec,
+    points: &[BasinPoint],
+    dir: &Path,
+) -> Result<Vec<PathBuf>, GridError> {
+    let mut files = write_grid_map(&figure(w, spec, points), dir)?;
+    let name = spec.name(w.name());
+    let csv = dir.join(format!("{name}.csv"));
+    std::fs::write(&csv, data_csv(spec, points)).map_err(io_error(&csv))?;
+    let js = dir.join(format!("{name}.json"));
+    let text = serde_json::to_string_pretty(&data_json(w, spec, points)).expect("JSON") + "\n";
+    std::fs::write(&js, text).map_err(io_error(&js))?;
+    files.extend([csv, js]);
+    Ok(files)
+}

@@ -1,0 +1,367 @@
+//! A map over a 2-D grid whose cells are either a value (continuous colour) or a category
+//! (a typed failure, a basin's outcome), one panel per value of a third axis.
+//!
+//! Grid commands need more than [`super::Heatmap`]: a failed cell is not a missing value but a
+//! kind of failure with its own colour in a legend, a region (the stable cycles) is outlined, and
+//! a point (a cycle's fixed point) is marked. The data files of a grid command are its own (a
+//! deterministic table of its grid points); this draws the SVG and PNG only.
+
+use super::colour::viridis;
+use super::draw::{txt, with_title, TITLE_HEIGHT, WIDTH};
+use super::font::{ensure_registered, FAMILY};
+use super::heatmap::cell_edges;
+use super::range::{finite_bounds, widen};
+use super::ticks::tick_label;
+use super::PlotError;
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use std::path::{Path, PathBuf};
+
+/// One cell of a map.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum MapCell {
+    /// A value on the map's colour scale (clipped to it); `outlined` cells are enclosed by a line.
+    Value {
+        /// The value, in the scale's unit.
+        value: f64,
+        /// Whether the cell belongs to the outlined region.
+        outlined: bool,
+    },
+    /// Category `k` of [`GridMap::categories`]; `outlined` as for a value.
+    Category {
+        /// Index into the categories.
+        k: usize,
+        /// Whether the cell belongs to the outlined region.
+        outlined: bool,
+    },
+    /// Nothing to draw.
+    Empty,
+}
+
+/// The continuous colour scale of value cells.
+#[derive(Clone, Debug, PartialEq)]
+pub struct MapScale {
+    /// Colour bar description.
+    pub label: String,
+    /// Lowest value of the scale (values below are drawn in its colour).
+    pub lo: f64,
+    /// Highest value of the scale (values above are drawn in its colour).
+    pub hi: f64,
+    /// A level marked on the colour bar with its text (e.g. |multiplier| = 1).
+    pub reference: Option<(f64, String)>,
+}
+
+/// One panel: `cells[iy][ix]` over the map's `x` and `y`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct MapPanel {
+    /// Caption above the panel.
+    pub title: String,
+    /// `y.len()` rows of `x.len()` cells.
+    pub cells: Vec<Vec<MapCell>>,
+}
+
+/// A figure of one or more map panels sharing axes, scale and legend.
+#[derive(Clone, Debug, PartialEq)]
+pub struct GridMap {
+    /// File stem: NAME.svg and NAME.png.
+    pub name: String,
+    /// Title above everything.
+    pub title: String,
+    /// Horizontal axis description.
+    pub x_label: String,
+    /// Vertical axis description.
+    pub y_label: String,
+    /// Cell centres along the horizontal axis (ascending).
+    pub x: Vec<f64>,
+    /// Cell centres along the vertical axis (ascending).
+    pub y: Vec<f64>,
+    /// Colour scale of value cells, if any.
+    pub scale: Option<MapScale>,
+    /// Legend text and colour (RGB) of each category.
+    pub categories: Vec<(String, [u8; 3])>,
+    /// Legend text of the outline, when any cell is outlined.
+    pub outline_label: String,
+    /// A marked point (x, y) and its legend text.
+    pub mark: Option<(f64, f64, String)>,
+    /// The panels, top to bottom.
+    pub panels: Vec<MapPanel>,
+}
+
+/// Height of one panel.
+const PANEL_HEIGHT: u32 = 560;
+/// Width of the column with the colour bar and the legend.
+const SIDE: u32 = 230;
+/// Height of the colour bar's area (the legend is below it).
+const BAR_HEIGHT: u32 = 380;
+/// Width of the colour bar with its tick labels and description.
+const BAR_COLUMN: u32 = 130;
+/// Colour steps in the bar.
+const BAR_STEPS: usize = 96;
+
+fn rgb(c: [u8; 3]) -> RGBColor {
+    RGBColor(c[0], c[1], c[2])
+}
+
+fn size(m: &GridMap) -> (u32, u32) {
+    let n = u32::try_from(m.panels.len().max(1)).unwrap_or(64).min(64);
+    let band = if m.title.is_empty() { 0 } else { TITLE_HEIGHT };
+    (WIDTH + SIDE - 130, PANEL_HEIGHT * n + band)
+}
+
+/// Whether cell (ix, iy) exists and is outlined.
+fn outlined(cells: &[Vec<MapCell>], ix: isize, iy: isize) -> bool {
+    if ix < 0 || iy < 0 {
+        return false;
+    }
+    match cells.get(iy as usize).and_then(|r| r.get(ix as usize)) {
+        Some(MapCell::Value { outlined, .. }) | Some(MapCell::Category { outlined, .. }) => {
+            *outlined
+        }
+        _ => false,
+    }
+}
+
+/// Segments of the outlined region's boundary: every cell edge between an outlined cell and one
+/// that is not (or the grid's edge).
+fn outline_segments(cells: &[Vec<MapCell>], xe: &[f64], ye: &[f64]) -> Vec<[(f64, f64); 2]> {
+    let mut s = Vec::new();
+    for (iy, row) in cells.iter().enumerate() {
+        for ix in 0..row.len() {
+            let (i, j) = (ix as isize, iy as isize);
+            if !outlined(cells, i, j) {
+                continue;
+            }
+            let (x0, x1, y0, y1) = (xe[ix], xe[ix + 1], ye[iy], ye[iy + 1]);
+            if !outlined(cells, i - 1, j) {
+                s.push([(x0, y0), (x0, y1)]);
+            }
+            if !outlined(cells, i + 1, j) {
+                s.push([(x1, y0), (x1, y1)]);
+            }
+            if !outlined(cells, i, j - 1) {
+                s.push([(x0, y0), (x1, y0)]);
+            }
+            if !outlined(cells, i, j + 1) {
+                s.push([(x0, y1), (x1, y1)]);
+            }
+        }
+    }
+    s
+}
+
+fn draw_panel<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    m: &GridMap,
+    p: &MapPanel,
+) -> Result<(), String> {
+    let (xe, ye) = (cell_edges(&m.x), cell_edges(&m.y));
+    let (x0, x1) = widen(finite_bounds(xe.iter().copied()));
+    let (y0, y1) = widen(finite_bounds(ye.iter().copied()));
+    let mut chart = ChartBuilder::on(area)
+        .caption(&p.title, (FAMILY, 18))
+        .margin(10)
+        .x_label_area_size(46)
+        .y_label_area_size(74)
+        .build_cartesian_2d(x0..x1, y0..y1)
+        .map_err(txt)?;
+    chart
+        .configure_mesh()
+        .disable_mesh()
+        .x_desc(&m.x_label)
+        .y_desc(&m.y_label)
+        .x_label_formatter(&|v| tick_label(*v, x1 - x0))
+        .y_label_formatter(&|v| tick_label(*v, y1 - y0))
+        .label_style((FAMILY, 14))
+        .axis_desc_style((FAMILY, 16))
+        .draw()
+        .map_err(txt)?;
+    let colour = |c: &MapCell| -> Option<RGBColor> {
+        match *c {
+            MapCell::Value { value, .. } => {
+                let s = m.scale.as_ref()?;
+                value
+                    .is_finite()
+                    .then(|| viridis((value - s.lo) / (s.hi - s.lo)))
+            }
+            MapCell::Category { k, .. } => m.categories.get(k).map(|c| rgb(c.1)),
+            MapCell::Empty => None,
+        }
+    };
+    let cells = p.cells.iter().enumerate().flat_map(|(iy, row)| {
+        let (xe, ye) = (&xe, &ye);
+        row.iter().enumerate().filter_map(move |(ix, c)| {
+            let (a, b) = (*xe.get(ix)?, *xe.get(ix + 1)?);
+            let (lo, hi) = (*ye.get(iy)?, *ye.get(iy + 1)?);
+            Some(Rectangle::new([(a, lo), (b, hi)], colour(c)?.filled()))
+        })
+    });
+    chart.draw_series(cells).map_err(txt)?;
+    // A cased line (white on black) shows on the dark and the light end of the colour map.
+    let edges = outline_segments(&p.cells, &xe, &ye);
+    for style in [BLACK.stroke_width(5), WHITE.stroke_width(2)] {
+        chart
+            .draw_series(edges.iter().map(|s| PathElement::new(s.to_vec(), style)))
+            .map_err(txt)?;
+    }
+    if let Some((x, y, _)) = &m.mark {
+        chart
+            .draw_series([
+                Cross::new((*x, *y), 9, BLACK.stroke_width(4)),
+                Cross::new((*x, *y), 8, WHITE.stroke_width(2)),
+            ])
+            .map_err(txt)?;
+    }
+    Ok(())
+}
+
+fn draw_side<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, m: &GridMap) -> Result<(), String> {
+    let legend_top = if let Some(s) = &m.scale {
+        let (top, _) = area.split_vertically(BAR_HEIGHT);
+        let (bar, _) = top.split_horizontally(BAR_COLUMN);
+        let (lo, hi) = widen(Some((s.lo, s.hi)));
+        let mut scale = ChartBuilder::on(&bar)
+            .margin_top(40)
+            .margin_bottom(10)
+            .margin_left(8)
+            .margin_right(6)
+            .set_label_area_size(LabelAreaPosition::Right, 70)
+            .build_cartesian_2d(0.0..1.0, lo..hi)
+            .map_err(txt)?;
+        scale
+            .configure_mesh()
+            .disable_mesh()
+            .disable_x_axis()
+            .y_desc(&s.label)
+            .y_label_formatter(&|v| tick_label(*v, hi - lo))
+            .label_style((FAMILY, 14))
+            .axis_desc_style((FAMILY, 16))
+            .draw()
+            .map_err(txt)?;
+        let step = (hi - lo) / BAR_STEPS as f64;
+        scale
+            .draw_series((0..BAR_STEPS).map(|k| {
+                let v = lo + step * k as f64;
+                let c = viridis((k as f64 + 0.5) / BAR_STEPS as f64);
+                Rectangle::new([(0.0, v), (1.0, v + step)], c.filled())
+            }))
+            .map_err(txt)?;
+        if let Some((r, _)) = &s.reference {
+            scale
+                .draw_series([PathElement::new(
+                    vec![(0.0, *r), (1.0, *r)],
+                    RED.stroke_width(3),
+                )])
+                .map_err(txt)?;
+        }
+        BAR_HEIGHT as i32 + 10
+    } else {
+        40
+    };
+    let mut entries: Vec<(String, ShapeStyle, bool)> = Vec::new();
+    if let Some((_, t)) = m.scale.as_ref().and_then(|s| s.reference.as_ref()) {
+        entries.push((t.clone(), RED.stroke_width(3), true));
+    }
+    let any_outline = m.panels.iter().any(|p| {
+        p.cells.iter().flatten().any(|c| {
+            matches!(
+                c,
+                MapCell::Value { outlined: true, .. } | MapCell::Category { outlined: true, .. }
+            )
+        })
+    });
+    if any_outline && !m.outline_label.is_empty() {
+        entries.push((m.outline_label.clone(), BLACK.stroke_width(5), true));
+    }
+    for (t, c) in &m.categories {
+        entries.push((t.clone(), rgb(*c).filled(), false));
+    }
+    let font = (FAMILY, 15).into_font();
+    for (i, (t, style, line)) in entries.iter().enumerate() {
+        let y = legend_top + 24 * i as i32;
+        if *line {
+            area.draw(&PathElement::new(vec![(10, y + 8), (34, y + 8)], *style))
+                .map_err(txt)?;
+            if style.stroke_width == 5 {
+                area.draw(&PathElement::new(
+                    vec![(10, y + 8), (34, y + 8)],
+                    WHITE.stroke_width(2),
+                ))
+                .map_err(txt)?;
+            }
+        } else {
+            area.draw(&Rectangle::new([(12, y), (32, y + 16)], *style))
+                .map_err(txt)?;
+            area.draw(&Rectangle::new([(12, y), (32, y + 16)], BLACK.stroke_width(1)))
+                .map_err(txt)?;
+        }
+        area.draw(&Text::new(t.clone(), (42, y), font.clone()))
+            .map_err(txt)?;
+    }
+    if let Some((_, _, t)) = &m.mark {
+        let y = legend_top + 24 * entries.len() as i32;
+        area.draw(&Cross::new((22, y + 8), 8, BLACK.stroke_width(3)))
+            .map_err(txt)?;
+        area.draw(&Text::new(t.clone(), (42, y), font.clone()))
+            .map_err(txt)?;
+    }
+    Ok(())
+}
+
+fn render<DB: DrawingBackend>(root: DrawingArea<DB, Shift>, m: &GridMap) -> Result<(), String> {
+    let area = with_title(&root, &m.title)?;
+    let (w, _) = area.dim_in_pixel();
+    let (main, side) = area.split_horizontally(w.saturating_sub(SIDE));
+    let n = m.panels.len().max(1);
+    for (p, cell) in m.panels.iter().zip(main.split_evenly((n, 1))) {
+        draw_panel(&cell, m, p)?;
+    }
+    draw_side(&side, m)?;
+    root.present().map_err(txt)
+}
+
+/// Writes DIR/NAME.svg and DIR/NAME.png (creating DIR) and returns their paths.
+pub fn write_grid_map(m: &GridMap, dir: &Path) -> Result<Vec<PathBuf>, PlotError> {
+    let bad = m.name.is_empty() || m.name.contains(['/', '\\']) || m.name.starts_with('.');
+    let shape_ok = m.panels.iter().all(|p| {
+        p.cells.len() == m.y.len() && p.cells.iter().all(|r| r.len() == m.x.len())
+    });
+    if bad {
+        return Err(PlotError::BadName {
+            name: m.name.clone(),
+        });
+    }
+    if m.x.is_empty() || m.y.is_empty() || m.panels.is_empty() || !shape_ok {
+        return Err(PlotError::Empty {
+            figure: m.name.clone(),
+            what: "a grid map needs panels of y.len() rows of x.len() cells",
+        });
+    }
+    ensure_registered()?;
+    std::fs::create_dir_all(dir).map_err(|source| PlotError::Io {
+        path: dir.to_owned(),
+        source,
+    })?;
+    let (svg, png) = (
+        dir.join(format!("{}.svg", m.name)),
+        dir.join(format!("{}.png", m.name)),
+    );
+    let size = size(m);
+    let mut text = String::new();
+    render(SVGBackend::with_string(&mut text, size).into_drawing_area(), m).map_err(
+        |message| PlotError::Draw {
+            path: svg.clone(),
+            message,
+        },
+    )?;
+    std::fs::write(&svg, &text).map_err(|source| PlotError::Io {
+        path: svg.clone(),
+        source,
+    })?;
+    render(BitMapBackend::new(&png, size).into_drawing_area(), m).map_err(|message| {
+        PlotError::Draw {
+            path: png.clone(),
+            message,
+        }
+    })?;
+    Ok(vec![svg, png])
+}
