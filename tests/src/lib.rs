@@ -5,6 +5,7 @@ use std::path::PathBuf;
 
 pub mod alloc_count;
 pub mod cli;
+pub mod grid;
 
 /// xorshift64* : a tiny seeded generator, so every test sees the same "random" points.
 #[derive(Clone, Debug)]

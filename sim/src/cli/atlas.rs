@@ -26,7 +26,11 @@ pub struct AtlasArgs {
     pub model: ModelArg,
     /// A grid axis NAME=START:STOP:N (two or three times; each line of the grid runs along the
     /// first), e.g. --param r=0.1:0.5:12 --param eta=0:0.4:12.
-    #[arg(long = "param", value_name = "NAME=START:STOP:N", allow_hyphen_values = true)]
+    #[arg(
+        long = "param",
+        value_name = "NAME=START:STOP:N",
+        allow_hyphen_values = true
+    )]
     pub param: Vec<String>,
     /// Fix another parameter, e.g. --set phi=0.2 (repeatable).
     #[arg(long = "set", value_name = "NAME=VALUE")]
@@ -110,7 +114,12 @@ fn summary(w: &dyn Walker, spec: &AtlasSpec, units: &[Vec<SweepPoint>]) -> Strin
     let dims: Vec<String> = spec
         .axes
         .iter()
-        .map(|a| format!("{} {}..{} ({})", a.name, a.grid.from, a.grid.to, a.grid.points))
+        .map(|a| {
+            format!(
+                "{} {}..{} ({})",
+                a.name, a.grid.from, a.grid.to, a.grid.points
+            )
+        })
         .collect();
     let mut s = format!(
         "{} atlas over {}: {} grid points\n",
@@ -171,7 +180,11 @@ fn run_model(w: &dyn Walker, a: &AtlasArgs) -> Result<String, CliError> {
             shard: [sh.index, sh.count],
         };
         header.prepare(&path)?;
-        let curves: Vec<_> = sh.units(spec.units()).into_iter().map(|u| spec.curve(u)).collect();
+        let curves: Vec<_> = sh
+            .units(spec.units())
+            .into_iter()
+            .map(|u| spec.curve(u))
+            .collect();
         let rs = sweep::run_curves(w, &curves, &opts, Some(&path), a.quiet, "atlas shard")?;
         let (computed, reused) = rs
             .iter()
@@ -212,7 +225,12 @@ fn run_model(w: &dyn Walker, a: &AtlasArgs) -> Result<String, CliError> {
     s.push_str(&format!(
         "{computed} point(s) computed, {reused} reused from the points file\n"
     ));
-    for f in shown.iter().chain(file.iter().map(|p| p.display().to_string()).collect::<Vec<_>>().iter()) {
+    for f in shown.iter().chain(
+        file.iter()
+            .map(|p| p.display().to_string())
+            .collect::<Vec<_>>()
+            .iter(),
+    ) {
         s.push_str(&format!("wrote {f}\n"));
     }
     Ok(s)

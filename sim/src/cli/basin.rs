@@ -25,7 +25,11 @@ pub struct BasinArgs {
     pub model: ModelArg,
     /// A varied state component NAME=START:STOP:N in absolute post-impact values (twice: the
     /// horizontal, then the vertical axis), e.g. --vary theta1=-0.4:-0.1:20.
-    #[arg(long = "vary", value_name = "NAME=START:STOP:N", allow_hyphen_values = true)]
+    #[arg(
+        long = "vary",
+        value_name = "NAME=START:STOP:N",
+        allow_hyphen_values = true
+    )]
     pub vary: Vec<String>,
     /// Steps each start may take to reach the cycle.
     #[arg(long, value_name = "K", default_value_t = 50)]
@@ -125,7 +129,10 @@ fn run_model(w: &dyn Walker, a: &BasinArgs) -> Result<String, CliError> {
             a.out.as_ref().map(|d| sweep::points_path(d, &name)),
         ),
     };
-    let store = file.as_deref().map(PointsFile::<BasinPoint>::open).transpose()?;
+    let store = file
+        .as_deref()
+        .map(PointsFile::<BasinPoint>::open)
+        .transpose()?;
     let total = units.len() * spec.axes[0].grid.points;
     let pb = sweep::progress_bar(total as u64, a.quiet, "basin");
     let (points, computed) = basin::run(&*p, &spec, &units, store.as_ref(), &invalid, &pb)?;

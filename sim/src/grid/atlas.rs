@@ -43,13 +43,22 @@ impl Axis {
         let [from, to, n] = parts.as_slice() else {
             return Err(bad("the range is not START:STOP:N"));
         };
-        let num = |t: &str| t.trim().parse::<f64>().map_err(|_| bad("START and STOP must be numbers"));
+        let num = |t: &str| {
+            t.trim()
+                .parse::<f64>()
+                .map_err(|_| bad("START and STOP must be numbers"))
+        };
         let n: usize = n
             .trim()
             .parse()
             .map_err(|_| bad("N must be a whole number"))?;
-        let grid = Grid::new(num(from)?, num(to)?, n)
-            .map_err(|e| bad(&e.to_string().replace("--from", "START").replace("--to", "STOP").replace("--steps", "N")))?;
+        let grid = Grid::new(num(from)?, num(to)?, n).map_err(|e| {
+            bad(&e
+                .to_string()
+                .replace("--from", "START")
+                .replace("--to", "STOP")
+                .replace("--steps", "N"))
+        })?;
         let name = name.trim();
         if name.is_empty() {
             return Err(bad("no name before `=`"));
@@ -310,7 +319,12 @@ pub fn figure(w: &dyn Walker, spec: &AtlasSpec, units: &[Vec<SweepPoint>]) -> Gr
     }
     GridMap {
         name: spec.name(w.name()),
-        title: format!("{}: period-1 cycle over {} and {}", w.name(), a.name, b.name),
+        title: format!(
+            "{}: period-1 cycle over {} and {}",
+            w.name(),
+            a.name,
+            b.name
+        ),
         x_label: super::axis_label(w, &a.name),
         y_label: super::axis_label(w, &b.name),
         x: a.grid.values(),
@@ -368,11 +382,7 @@ pub fn collect(
         let line: Vec<SweepPoint> = values
             .iter()
             .enumerate()
-            .filter_map(|(i, v)| {
-                by_key
-                    .remove(&(key.clone(), i))
-                    .filter(|p| p.value == *v)
-            })
+            .filter_map(|(i, v)| by_key.remove(&(key.clone(), i)).filter(|p| p.value == *v))
             .collect();
         if line.len() != values.len() {
             return Err(GridError::Merge(format!(

@@ -71,7 +71,11 @@ impl BasinSpec {
 
     /// The fixed point.
     pub fn fixed(&self) -> Option<State> {
-        let v: Vec<f64> = self.fixed_point.iter().map(|b| f64::from_bits(*b)).collect();
+        let v: Vec<f64> = self
+            .fixed_point
+            .iter()
+            .map(|b| f64::from_bits(*b))
+            .collect();
         State::from_slice(&v)
     }
 
@@ -216,7 +220,9 @@ pub fn collect(
     let n = spec.axes[0].grid.points;
     let mut out = Vec::new();
     for j in 0..spec.units() {
-        let row: Vec<BasinPoint> = (0..n).filter_map(|i| by_index.remove(&(j * n + i))).collect();
+        let row: Vec<BasinPoint> = (0..n)
+            .filter_map(|i| by_index.remove(&(j * n + i)))
+            .collect();
         if row.len() != n {
             return Err(GridError::Merge(format!(
                 "row {j} ({} = {}) has {} of its {n} starts: {} is incomplete (rerun it to finish)",
@@ -325,9 +331,10 @@ pub fn figure(w: &dyn Walker, spec: &BasinSpec, points: &[BasinPoint]) -> GridMa
         k => failure_colour(k),
     };
     let at = spec.components(w).ok();
-    let mark = spec.fixed().zip(at).map(|(x, at)| {
-        (x[at[0]], x[at[1]], "the cycle's fixed point".to_string())
-    });
+    let mark = spec
+        .fixed()
+        .zip(at)
+        .map(|(x, at)| (x[at[0]], x[at[1]], "the cycle's fixed point".to_string()));
     GridMap {
         name: spec.name(w.name()),
         title: format!(

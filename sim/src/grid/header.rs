@@ -95,7 +95,8 @@ impl Header {
             let line = serde_json::to_string(self).expect("JSON of a header");
             return std::fs::write(path, format!("{line}\n")).map_err(&io);
         }
-        let found = parse(first).map_err(|m| GridError::Usage(format!("{}: {m}", path.display())))?;
+        let found =
+            parse(first).map_err(|m| GridError::Usage(format!("{}: {m}", path.display())))?;
         if let Some(why) = self.difference(&found) {
             return Err(GridError::Usage(format!(
                 "{} is the shard file of another run ({why}): remove it or give another --out",
@@ -120,10 +121,7 @@ impl Header {
             return d("model hash", &self.model_hash, &other.model_hash);
         }
         if self.spec != other.spec {
-            return Some(format!(
-                "spec {} here, {} there",
-                self.spec, other.spec
-            ));
+            return Some(format!("spec {} here, {} there", self.spec, other.spec));
         }
         if self.shard != other.shard {
             return d("shard", &self.shard, &other.shard);

@@ -7,10 +7,10 @@
 //! shard); `walker merge` checks the shard files against each other and the compiled model and
 //! renders exactly what the unsharded run renders, through the same function.
 
-pub mod shard;
 pub mod atlas;
 pub mod basin;
 pub mod header;
+pub mod shard;
 
 use crate::model::Walker;
 

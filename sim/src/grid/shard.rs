@@ -157,7 +157,10 @@ mod tests {
     #[test]
     fn slurm_environment() {
         assert_eq!(Shard::from_env(env(&[])), Ok(None));
-        let with_count = [("SLURM_ARRAY_TASK_ID", "2"), ("SLURM_ARRAY_TASK_COUNT", "4")];
+        let with_count = [
+            ("SLURM_ARRAY_TASK_ID", "2"),
+            ("SLURM_ARRAY_TASK_COUNT", "4"),
+        ];
         assert_eq!(
             Shard::from_env(env(&with_count)),
             Ok(Some(Shard { index: 2, count: 4 }))

@@ -291,8 +291,11 @@ fn draw_side<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, m: &GridMap) -> 
         } else {
             area.draw(&Rectangle::new([(12, y), (32, y + 16)], *style))
                 .map_err(txt)?;
-            area.draw(&Rectangle::new([(12, y), (32, y + 16)], BLACK.stroke_width(1)))
-                .map_err(txt)?;
+            area.draw(&Rectangle::new(
+                [(12, y), (32, y + 16)],
+                BLACK.stroke_width(1),
+            ))
+            .map_err(txt)?;
         }
         area.draw(&Text::new(t.clone(), (42, y), font.clone()))
             .map_err(txt)?;
@@ -322,9 +325,10 @@ fn render<DB: DrawingBackend>(root: DrawingArea<DB, Shift>, m: &GridMap) -> Resu
 /// Writes DIR/NAME.svg and DIR/NAME.png (creating DIR) and returns their paths.
 pub fn write_grid_map(m: &GridMap, dir: &Path) -> Result<Vec<PathBuf>, PlotError> {
     let bad = m.name.is_empty() || m.name.contains(['/', '\\']) || m.name.starts_with('.');
-    let shape_ok = m.panels.iter().all(|p| {
-        p.cells.len() == m.y.len() && p.cells.iter().all(|r| r.len() == m.x.len())
-    });
+    let shape_ok = m
+        .panels
+        .iter()
+        .all(|p| p.cells.len() == m.y.len() && p.cells.iter().all(|r| r.len() == m.x.len()));
     if bad {
         return Err(PlotError::BadName {
             name: m.name.clone(),
@@ -347,12 +351,14 @@ pub fn write_grid_map(m: &GridMap, dir: &Path) -> Result<Vec<PathBuf>, PlotError
     );
     let size = size(m);
     let mut text = String::new();
-    render(SVGBackend::with_string(&mut text, size).into_drawing_area(), m).map_err(
-        |message| PlotError::Draw {
-            path: svg.clone(),
-            message,
-        },
-    )?;
+    render(
+        SVGBackend::with_string(&mut text, size).into_drawing_area(),
+        m,
+    )
+    .map_err(|message| PlotError::Draw {
+        path: svg.clone(),
+        message,
+    })?;
     std::fs::write(&svg, &text).map_err(|source| PlotError::Io {
         path: svg.clone(),
         source,

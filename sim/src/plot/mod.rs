@@ -46,6 +46,6 @@ mod ticks;
 mod write;
 
 pub use error::PlotError;
-pub use grid_map::{write_grid_map, GridMap, MapCell, MapPanel, MapScale};
 pub use figure::{Chart, Figure, Heatmap, Panel, Series, SeriesStyle, Written};
+pub use grid_map::{write_grid_map, GridMap, MapCell, MapPanel, MapScale};
 pub use write::write_figure;

@@ -1,0 +1,60 @@
+//! Helpers of the grid-command tests (atlas, basin): temporary directories, running every shard
+//! of a grid, comparing output files byte for byte.
+
+use crate::cli::walker;
+use std::path::{Path, PathBuf};
+
+/// A fresh, empty directory under the system's temporary directory.
+pub fn temp_dir(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("walker-grid-test-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+/// `walker ARGS... --out DIR --quiet --shard I/N` for every I; the shard files, in shard order.
+pub fn run_shards(args: &[&str], dir: &Path, n: usize) -> Vec<PathBuf> {
+    let out = dir.to_str().unwrap();
+    (0..n)
+        .map(|i| {
+            let shard = format!("{i}/{n}");
+            let mut a = args.to_vec();
+            a.extend(["--out", out, "--quiet", "--shard", &shard]);
+            let printed = walker(&a).unwrap();
+            let path = PathBuf::from(printed.trim());
+            assert!(path.exists(), "{printed}");
+            assert!(
+                path.to_str()
+                    .unwrap()
+                    .ends_with(&format!(".shard-{i}-of-{n}.jsonl")),
+                "{printed}"
+            );
+            path
+        })
+        .collect()
+}
+
+/// `walker merge OUT FILES...`.
+pub fn merge(out: &Path, files: &[PathBuf]) -> Result<String, walker_sim::cli::CliError> {
+    let mut a = vec!["merge".to_string(), out.display().to_string()];
+    a.extend(files.iter().map(|f| f.display().to_string()));
+    let a: Vec<&str> = a.iter().map(String::as_str).collect();
+    walker(&a)
+}
+
+/// Asserts DIR_A/STEM.EXT and DIR_B/STEM.EXT are byte-identical for every extension.
+pub fn assert_same_files(a: &Path, b: &Path, stem: &str, exts: &[&str]) {
+    for e in exts {
+        let (fa, fb) = (a.join(format!("{stem}.{e}")), b.join(format!("{stem}.{e}")));
+        let (da, db) = (std::fs::read(&fa).unwrap(), std::fs::read(&fb).unwrap());
+        assert!(da == db, "{} and {} differ", fa.display(), fb.display());
+    }
+}
+
+/// Replaces the first occurrence of `from` in the first line (the header) of a shard file.
+pub fn edit_header(path: &Path, from: &str, to: &str) {
+    let text = std::fs::read_to_string(path).unwrap();
+    let (head, rest) = text.split_once('\n').unwrap();
+    assert!(head.contains(from), "{head} has no {from}");
+    std::fs::write(path, format!("{}\n{rest}", head.replacen(from, to, 1))).unwrap();
+}

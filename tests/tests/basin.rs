@@ -1,0 +1,123 @@
+//! `walker basin` on the compass gait (its stable cycle at 3 degrees): the fixed point reaches
+//! the cycle, a nearby start reaches it after some steps, a far one falls; shards merge into the
+//! unsharded result byte for byte, and an interrupted shard resumes.
+
+use std::path::PathBuf;
+use walker_tests::cli::{json, walker};
+use walker_tests::grid::{assert_same_files, merge, run_shards, temp_dir};
+
+const FILES: [&str; 4] = ["csv", "json", "svg", "png"];
+
+/// The compass gait's fixed point (theta1_dot, theta2_dot), as `walker cycle` prints it.
+fn fixed_velocities() -> (f64, f64) {
+    let v = json(&walker(&["cycle", "compass_gait", "--json"]).unwrap());
+    let s = &v["section"];
+    (
+        s["theta1_dot"].as_f64().unwrap(),
+        s["theta2_dot"].as_f64().unwrap(),
+    )
+}
+
+#[test]
+fn the_fixed_point_reaches_the_cycle_and_a_far_start_falls() {
+    let (w1, w2) = fixed_velocities();
+    // theta1_dot from the fixed point's own value up by 0.02 per cell to 0.5 above it.
+    let a = format!("theta1_dot={w1}:{}:26", w1 + 0.5);
+    let b = format!("theta2_dot={w2}:{w2}:1");
+    let v = json(
+        &walker(&[
+            "basin",
+            "compass_gait",
+            "--vary",
+            &a,
+            "--vary",
+            &b,
+            "--json",
+            "--quiet",
+        ])
+        .unwrap(),
+    );
+    let pts = v["points"].as_array().unwrap();
+    assert_eq!(pts.len(), 26);
+    assert_eq!(v["fixed_point"]["theta1_dot"].as_f64(), Some(w1));
+    assert_eq!(pts[0]["class"], "reached");
+    assert_eq!(pts[0]["steps"], 0);
+    assert_eq!(pts[1]["class"], "reached");
+    assert!(pts[1]["steps"].as_u64().unwrap() > 0);
+    let far = pts[25]["class"].as_str().unwrap();
+    assert!(far.starts_with("fell"), "{far}");
+}
+
+const GRID: [&str; 6] = [
+    "basin",
+    "compass_gait",
+    "--vary",
+    "theta1_dot=0.8:1.4:6",
+    "--vary",
+    "theta2_dot=-0.2:1.0:4",
+];
+const STEM: &str = "compass_gait_basin_theta1_dot_theta2_dot";
+
+#[test]
+fn sharded_basin_merges_into_the_unsharded_one_and_resumes() {
+    let whole = temp_dir("basin-whole");
+    let mut a = GRID.to_vec();
+    a.extend(["--out", whole.to_str().unwrap(), "--quiet"]);
+    let said = walker(&a).unwrap();
+    assert!(said.contains("reached"), "{said}");
+    let dir = temp_dir("basin-shards");
+    let files = run_shards(&GRID, &dir, 3);
+    let out = temp_dir("basin-merged");
+    merge(&out, &files).unwrap();
+    assert_same_files(&whole, &out, STEM, &FILES);
+    let e = merge(&out, &files[1..]).unwrap_err().to_string();
+    assert!(e.contains("missing"), "{e}");
+
+    // Shard 0 of 3 owns rows 0 and 3 (12 starts); cut it to its header and 4 points.
+    let path: PathBuf = files[0].clone();
+    let text = std::fs::read_to_string(&path).unwrap();
+    let kept: Vec<&str> = text.lines().take(5).collect();
+    std::fs::write(&path, kept.join("\n") + "\n").unwrap();
+    let mut r = GRID.to_vec();
+    r.extend([
+        "--out",
+        dir.to_str().unwrap(),
+        "--quiet",
+        "--shard",
+        "0/3",
+        "--json",
+    ]);
+    let again = json(&walker(&r).unwrap());
+    assert_eq!(again["computed"], 8);
+    assert_eq!(again["reused"], 4);
+    let out2 = temp_dir("basin-merged-again");
+    merge(&out2, &files).unwrap();
+    assert_same_files(&whole, &out2, STEM, &FILES);
+}
+
+#[test]
+fn bad_basin_arguments_are_errors() {
+    for args in [
+        &["basin", "compass_gait", "--vary", "theta1_dot=0.8:1.4:6"][..],
+        &[
+            "basin",
+            "compass_gait",
+            "--vary",
+            "nope=0:1:2",
+            "--vary",
+            "theta2_dot=0:1:2",
+        ],
+        &[
+            "basin",
+            "compass_gait",
+            "--vary",
+            "theta1_dot=0.8:1.4:6",
+            "--vary",
+            "theta2_dot=0:1:2",
+            "--steps",
+            "0",
+        ],
+    ] {
+        assert!(walker(args).is_err(), "{args:?}");
+    }
+}
