@@ -200,3 +200,25 @@ fn the_compass_gait_numbers_are_those_of_the_document() {
         c.descriptors[0],
     );
 }
+
+#[test]
+fn the_atlas_verdict_s_smallest_multipliers_are_those_of_the_document() {
+    let largest = |c: &CycleResult| {
+        c.multipliers
+            .iter()
+            .map(|(re, im)| re.hypot(*im))
+            .fold(0.0, f64::max)
+    };
+    let (_, c) = crossed_frames(&[("r", 0.01), ("eta", 3.0)]);
+    check(
+        "smallest |multiplier| at r 0.01, eta 3",
+        "--set r=0.01 --set eta=3` gives the largest |multiplier| ",
+        largest(&c),
+    );
+    let (_, c) = crossed_frames(&[("r", 0.01)]);
+    check(
+        "smallest |multiplier| at r 0.01, eta 0.2",
+        "model's eta 0.2 N m s/rad it is ",
+        largest(&c),
+    );
+}

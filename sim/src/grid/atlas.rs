@@ -278,8 +278,21 @@ pub fn kind_label(kind: &str) -> String {
     }
 }
 
-/// log10 of the largest multiplier modulus, clipped to this range on the colour scale.
+/// log10 of the largest multiplier modulus is clipped to this range on the colour scale.
 const LOG_RANGE: (f64, f64) = (-1.0, 2.0);
+
+/// The colour scale's range of log10 |multiplier|: the data's, within [`LOG_RANGE`], and always
+/// reaching a little past 0 on both sides so |multiplier| = 1 is on the bar.
+fn log_scale(units: &[Vec<SweepPoint>]) -> (f64, f64) {
+    let logs = units
+        .iter()
+        .flatten()
+        .filter_map(|p| p.max_multiplier)
+        .map(f64::log10)
+        .filter(|v| v.is_finite());
+    let (lo, hi) = logs.fold((-0.05_f64, 0.05_f64), |(a, b), v| (a.min(v), b.max(v)));
+    (lo.max(LOG_RANGE.0), hi.min(LOG_RANGE.1))
+}
 
 /// The figure: colour = log10 of the largest multiplier modulus, the stable cells outlined,
 /// failures in their kind's colour; one panel per value of a third axis.
@@ -294,6 +307,7 @@ pub fn figure(w: &dyn Walker, spec: &AtlasSpec, units: &[Vec<SweepPoint>]) -> Gr
         }
     }
     kinds.sort();
+    let (lo, hi) = log_scale(units);
     let mut panels = Vec::new();
     for k in 0..nc {
         let mut cells = vec![vec![MapCell::Empty; a.grid.points]; nb];
@@ -301,7 +315,7 @@ pub fn figure(w: &dyn Walker, spec: &AtlasSpec, units: &[Vec<SweepPoint>]) -> Gr
             for p in &units[j + nb * k] {
                 row[p.index] = match (p.found, p.max_multiplier) {
                     (true, Some(m)) => MapCell::Value {
-                        value: m.log10().clamp(LOG_RANGE.0, LOG_RANGE.1),
+                        value: m.log10().clamp(lo, hi),
                         outlined: p.stable == Some(true),
                     },
                     _ => MapCell::Category {
@@ -331,8 +345,8 @@ pub fn figure(w: &dyn Walker, spec: &AtlasSpec, units: &[Vec<SweepPoint>]) -> Gr
         y: b.grid.values(),
         scale: Some(MapScale {
             label: "log10 of the largest |multiplier|".into(),
-            lo: LOG_RANGE.0,
-            hi: LOG_RANGE.1,
+            lo,
+            hi,
             reference: Some((0.0, "|multiplier| = 1".into())),
         }),
         categories: kinds

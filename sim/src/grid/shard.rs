@@ -212,7 +212,7 @@ mod tests {
     #[test]
     fn shares_are_disjoint_and_cover() {
         let n = 3;
-        let mut seen = vec![0; 10];
+        let mut seen = [0; 10];
         for i in 0..n {
             for u in (Shard { index: i, count: n }).units(10) {
                 seen[u] += 1;
