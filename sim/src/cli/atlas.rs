@@ -8,16 +8,16 @@
 //! DIR/MODEL_atlas_A_B[_C].shard-I-of-N.jsonl, draws nothing and prints that path; `walker merge`
 //! puts the shards together.
 
+use super::grid_common::{
+    axes, owner, run_report, shard_of, shard_points, shard_report, write_points, GridRunArgs,
+};
 use super::simulate::{compiled, params};
 use super::sweep::settings;
-use super::tolerance::ToleranceArgs;
 use super::{CliError, ModelArg, Models};
-use crate::grid::atlas::{self, AtlasSpec, Axis};
+use crate::grid::atlas::{self, AtlasSpec};
 use crate::grid::header::{shard_path, GridError, Header};
-use crate::grid::shard::Shard;
 use crate::model::Walker;
 use crate::sweep::{self, SweepPoint};
-use serde_json::json;
 use std::path::{Path, PathBuf};
 
 #[derive(clap::Args, Debug)]
@@ -35,21 +35,8 @@ pub struct AtlasArgs {
     /// Fix another parameter, e.g. --set phi=0.2 (repeatable).
     #[arg(long = "set", value_name = "NAME=VALUE")]
     pub set: Vec<String>,
-    /// Write the figure, data and resumable points file into DIR.
-    #[arg(long)]
-    pub out: Option<PathBuf>,
-    /// Print one JSON object.
-    #[arg(long)]
-    pub json: bool,
-    /// No progress bar.
-    #[arg(long)]
-    pub quiet: bool,
-    /// Compute only share I of N (0 <= I < N) into DIR/NAME.shard-I-of-N.jsonl (needs --out);
-    /// without it, a Slurm array task's SLURM_ARRAY_TASK_* variables give the share.
-    #[arg(long, value_name = "I/N")]
-    pub shard: Option<String>,
     #[command(flatten)]
-    pub tol: ToleranceArgs,
+    pub run: GridRunArgs,
 }
 
 impl From<GridError> for CliError {
@@ -60,52 +47,6 @@ impl From<GridError> for CliError {
             GridError::NoResult(m) => CliError::NoResult(m),
         }
     }
-}
-
-/// The shard of a grid command: `--shard`, else the Slurm array environment; it needs `--out`.
-pub(crate) fn shard_of(flag: Option<&str>, out: Option<&Path>) -> Result<Option<Shard>, CliError> {
-    let shard = Shard::resolve(flag, |n| std::env::var(n).ok())
-        .map_err(|e| CliError::Usage(e.to_string()))?;
-    if shard.is_some() && out.is_none() {
-        return Err(CliError::Usage(
-            "a shard (--shard, or a Slurm array task) writes its points into DIR/NAME.shard-I-of-N.jsonl: give --out DIR".into(),
-        ));
-    }
-    Ok(shard)
-}
-
-/// The axes of `flags` (`flag` NAME=START:STOP:N each), `min..=max` of them, names distinct and
-/// not also fixed with --set.
-pub(crate) fn axes(
-    flags: &[String],
-    flag: &str,
-    counts: (usize, usize),
-    set: &[(String, f64)],
-) -> Result<Vec<Axis>, CliError> {
-    let axes: Vec<Axis> = flags
-        .iter()
-        .map(|s| Axis::parse(s, flag))
-        .collect::<Result<_, _>>()?;
-    if axes.len() < counts.0 || axes.len() > counts.1 {
-        return Err(CliError::Usage(format!(
-            "give {} to {} {flag} NAME=START:STOP:N axes, not {}",
-            counts.0,
-            counts.1,
-            axes.len()
-        )));
-    }
-    for (i, a) in axes.iter().enumerate() {
-        if axes[..i].iter().any(|b| b.name == a.name) {
-            return Err(CliError::Usage(format!("{flag} {} is given twice", a.name)));
-        }
-        if set.iter().any(|(n, _)| *n == a.name) {
-            return Err(CliError::Usage(format!(
-                "{} is both a {flag} axis and fixed with --set",
-                a.name
-            )));
-        }
-    }
-    Ok(axes)
 }
 
 /// A short account of a complete atlas.
@@ -166,11 +107,11 @@ fn run_model(w: &dyn Walker, a: &AtlasArgs) -> Result<String, CliError> {
                 .map_err(|e| CliError::Usage(format!("--param {}: {e}", ax.name)))?;
         }
     }
-    let spec = AtlasSpec::new(axes, set, a.tol.rtol.0, a.tol.atol.0);
-    let shard = shard_of(a.shard.as_deref(), a.out.as_deref())?;
+    let spec = AtlasSpec::new(axes, set, a.run.tol.rtol.0, a.run.tol.atol.0);
+    let shard = shard_of(a.run.shard.as_deref(), a.run.out.as_deref())?;
     let name = spec.name(w.name());
     let opts = spec.sweep_options();
-    if let (Some(sh), Some(dir)) = (shard, &a.out) {
+    if let (Some(sh), Some(dir)) = (shard, &a.run.out) {
         let path = shard_path(dir, &name, [sh.index, sh.count]);
         let header = Header {
             kind: "atlas".into(),
@@ -185,55 +126,31 @@ fn run_model(w: &dyn Walker, a: &AtlasArgs) -> Result<String, CliError> {
             .into_iter()
             .map(|u| spec.curve(u))
             .collect();
-        let rs = sweep::run_curves(w, &curves, &opts, Some(&path), a.quiet, "atlas shard")?;
-        let (computed, reused) = rs
+        let rs = sweep::run_curves(w, &curves, &opts, Some(&path), a.run.quiet, "atlas shard")?;
+        let counts = rs
             .iter()
             .fold((0, 0), |(c, r), x| (c + x.computed, r + x.reused));
-        if a.json {
-            let out = json!({
-                "shard_file": path.display().to_string(),
-                "shard": [sh.index, sh.count],
-                "units": curves.len(),
-                "computed": computed,
-                "reused": reused,
-            });
-            return Ok(serde_json::to_string_pretty(&out).expect("JSON") + "\n");
-        }
-        return Ok(format!("{}\n", path.display()));
+        return Ok(shard_report(&path, sh, curves.len(), counts, a.run.json));
     }
-    let file = a.out.as_ref().map(|d| sweep::points_path(d, &name));
+    let file = a.run.out.as_ref().map(|d| sweep::points_path(d, &name));
     let curves: Vec<_> = (0..spec.units()).map(|u| spec.curve(u)).collect();
-    let rs = sweep::run_curves(w, &curves, &opts, file.as_deref(), a.quiet, "atlas")?;
+    let rs = sweep::run_curves(w, &curves, &opts, file.as_deref(), a.run.quiet, "atlas")?;
     let units: Vec<Vec<SweepPoint>> = rs.iter().map(|r| r.points.clone()).collect();
-    let (computed, reused) = rs
+    let counts = rs
         .iter()
         .fold((0, 0), |(c, r), x| (c + x.computed, r + x.reused));
-    let files = match &a.out {
+    let files = match &a.run.out {
         Some(d) => atlas::render(w, &spec, &units, d)?,
         None => Vec::new(),
     };
-    let shown: Vec<String> = files.iter().map(|f| f.display().to_string()).collect();
-    if a.json {
-        let mut out = atlas::data_json(w, &spec, &units);
-        out["computed"] = json!(computed);
-        out["reused"] = json!(reused);
-        out["files"] = json!(shown);
-        out["points_file"] = json!(file.as_ref().map(|p| p.display().to_string()));
-        return Ok(serde_json::to_string_pretty(&out).expect("JSON") + "\n");
-    }
-    let mut s = summary(w, &spec, &units);
-    s.push_str(&format!(
-        "{computed} point(s) computed, {reused} reused from the points file\n"
-    ));
-    for f in shown.iter().chain(
-        file.iter()
-            .map(|p| p.display().to_string())
-            .collect::<Vec<_>>()
-            .iter(),
-    ) {
-        s.push_str(&format!("wrote {f}\n"));
-    }
-    Ok(s)
+    Ok(run_report(
+        atlas::data_json(w, &spec, &units),
+        summary(w, &spec, &units),
+        counts,
+        &files,
+        file.as_deref(),
+        a.run.json,
+    ))
 }
 
 pub fn run(models: Models, a: &AtlasArgs) -> Result<String, CliError> {
@@ -257,30 +174,13 @@ pub(crate) fn merge(
             spec.options
         )));
     }
-    let points = files
-        .iter()
-        .flat_map(|f| f.lines.iter())
-        .filter_map(|l| serde_json::from_str::<SweepPoint>(l).ok());
-    let n = header.shard[1];
-    let owner = |u: usize| {
-        let path = files
-            .iter()
-            .find(|f| f.header.shard[0] == u % n)
-            .map_or(String::new(), |f| f.path.display().to_string());
-        format!("shard {} of {n} ({path})", u % n)
-    };
+    let points = shard_points::<SweepPoint>(files);
+    let owner = owner(files, header.shard[1]);
     let units = atlas::collect(w, &spec, points, owner)?;
     let mut written = atlas::render(w, &spec, &units, out)?;
     let merged = sweep::points_path(out, &spec.name(w.name()));
-    let text: String = units
-        .iter()
-        .flatten()
-        .map(|p| serde_json::to_string(p).expect("JSON of a point") + "\n")
-        .collect();
-    std::fs::write(&merged, text).map_err(|e| CliError::Io {
-        path: merged.display().to_string(),
-        message: e.to_string(),
-    })?;
+    let all: Vec<SweepPoint> = units.into_iter().flatten().collect();
+    write_points(&merged, &all)?;
     written.push(merged);
     Ok(written)
 }

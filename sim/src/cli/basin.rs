@@ -6,17 +6,17 @@
 //! `walker atlas`: DIR/MODEL_basin_X_Y.{svg,png,csv,json} and .points.jsonl, or with a shard
 //! DIR/MODEL_basin_X_Y.shard-I-of-N.jsonl, merged by `walker merge`.
 
-use super::atlas::{axes, shard_of};
+use super::grid_common::{
+    axes, owner, run_report, shard_of, shard_points, shard_report, write_points, GridRunArgs,
+};
 use super::simulate::{below_ground, compiled, params};
 use super::sweep::settings;
-use super::tolerance::ToleranceArgs;
 use super::{CliError, ModelArg, Models};
 use crate::analysis::CycleOptions;
 use crate::grid::basin::{self, BasinPoint, BasinSpec, REACH};
 use crate::grid::header::{shard_path, Header, ShardFile};
 use crate::model::{State, Walker};
 use crate::sweep::{self, PointsFile};
-use serde_json::json;
 use std::path::{Path, PathBuf};
 
 #[derive(clap::Args, Debug)]
@@ -37,21 +37,8 @@ pub struct BasinArgs {
     /// Set a parameter, e.g. --set gamma=0.06 (repeatable).
     #[arg(long = "set", value_name = "NAME=VALUE")]
     pub set: Vec<String>,
-    /// Write the figure, data and resumable points file into DIR.
-    #[arg(long)]
-    pub out: Option<PathBuf>,
-    /// Print one JSON object.
-    #[arg(long)]
-    pub json: bool,
-    /// No progress bar.
-    #[arg(long)]
-    pub quiet: bool,
-    /// Compute only share I of N (0 <= I < N) into DIR/NAME.shard-I-of-N.jsonl (needs --out);
-    /// without it, a Slurm array task's SLURM_ARRAY_TASK_* variables give the share.
-    #[arg(long, value_name = "I/N")]
-    pub shard: Option<String>,
     #[command(flatten)]
-    pub tol: ToleranceArgs,
+    pub run: GridRunArgs,
 }
 
 fn header(w: &dyn Walker, spec: &BasinSpec, shard: [usize; 2]) -> Header {
@@ -97,8 +84,8 @@ fn run_model(w: &dyn Walker, a: &BasinArgs) -> Result<String, CliError> {
     let p = params(w, &a.set)?;
     let set = settings(&a.set);
     let axes = axes(&a.vary, "--vary", (2, 2), &[])?;
-    let shard = shard_of(a.shard.as_deref(), a.out.as_deref())?;
-    let opts = a.tol.options();
+    let shard = shard_of(a.run.shard.as_deref(), a.run.out.as_deref())?;
+    let opts = a.run.tol.options();
     let copts = CycleOptions {
         sim: opts,
         ..CycleOptions::default()
@@ -118,7 +105,7 @@ fn run_model(w: &dyn Walker, a: &BasinArgs) -> Result<String, CliError> {
     spec.fixed_point = c.section.iter().map(|v| v.to_bits()).collect();
     let name = spec.name(w.name());
     let invalid = |x: &State| below_ground(&*p, x).is_some();
-    let (units, file) = match (shard, &a.out) {
+    let (units, file) = match (shard, &a.run.out) {
         (Some(sh), Some(dir)) => {
             let path = shard_path(dir, &name, [sh.index, sh.count]);
             header(w, &spec, [sh.index, sh.count]).prepare(&path)?;
@@ -126,7 +113,7 @@ fn run_model(w: &dyn Walker, a: &BasinArgs) -> Result<String, CliError> {
         }
         _ => (
             (0..spec.units()).collect(),
-            a.out.as_ref().map(|d| sweep::points_path(d, &name)),
+            a.run.out.as_ref().map(|d| sweep::points_path(d, &name)),
         ),
     };
     let store = file
@@ -134,45 +121,25 @@ fn run_model(w: &dyn Walker, a: &BasinArgs) -> Result<String, CliError> {
         .map(PointsFile::<BasinPoint>::open)
         .transpose()?;
     let total = units.len() * spec.axes[0].grid.points;
-    let pb = sweep::progress_bar(total as u64, a.quiet, "basin");
+    let pb = sweep::progress_bar(total as u64, a.run.quiet, "basin");
     let (points, computed) = basin::run(&*p, &spec, &units, store.as_ref(), &invalid, &pb)?;
     pb.finish_and_clear();
-    let reused = points.len() - computed;
+    let counts = (computed, points.len() - computed);
     if let (Some(sh), Some(path)) = (shard, &file) {
-        if a.json {
-            let out = json!({
-                "shard_file": path.display().to_string(),
-                "shard": [sh.index, sh.count],
-                "units": units.len(),
-                "computed": computed,
-                "reused": reused,
-            });
-            return Ok(serde_json::to_string_pretty(&out).expect("JSON") + "\n");
-        }
-        return Ok(format!("{}\n", path.display()));
+        return Ok(shard_report(path, sh, units.len(), counts, a.run.json));
     }
-    let files = match &a.out {
+    let files = match &a.run.out {
         Some(d) => basin::render(w, &spec, &points, d)?,
         None => Vec::new(),
     };
-    let mut shown: Vec<String> = files.iter().map(|f| f.display().to_string()).collect();
-    if a.json {
-        let mut out = basin::data_json(w, &spec, &points);
-        out["computed"] = json!(computed);
-        out["reused"] = json!(reused);
-        out["files"] = json!(shown);
-        out["points_file"] = json!(file.as_ref().map(|p| p.display().to_string()));
-        return Ok(serde_json::to_string_pretty(&out).expect("JSON") + "\n");
-    }
-    let mut s = summary(w, &spec, &points);
-    s.push_str(&format!(
-        "{computed} start(s) computed, {reused} reused from the points file\n"
-    ));
-    shown.extend(file.iter().map(|p| p.display().to_string()));
-    for f in shown {
-        s.push_str(&format!("wrote {f}\n"));
-    }
-    Ok(s)
+    Ok(run_report(
+        basin::data_json(w, &spec, &points),
+        summary(w, &spec, &points),
+        counts,
+        &files,
+        file.as_deref(),
+        a.run.json,
+    ))
 }
 
 pub fn run(models: Models, a: &BasinArgs) -> Result<String, CliError> {
@@ -189,29 +156,12 @@ pub(crate) fn merge(
     let spec: BasinSpec = serde_json::from_value(header.spec.clone())
         .map_err(|e| CliError::Usage(format!("the shards' basin spec is unreadable: {e}")))?;
     basin::check_components(w, &spec)?;
-    let points = files
-        .iter()
-        .flat_map(|f| f.lines.iter())
-        .filter_map(|l| serde_json::from_str::<BasinPoint>(l).ok());
-    let n = header.shard[1];
-    let owner = |u: usize| {
-        let path = files
-            .iter()
-            .find(|f| f.header.shard[0] == u % n)
-            .map_or(String::new(), |f| f.path.display().to_string());
-        format!("shard {} of {n} ({path})", u % n)
-    };
+    let points = shard_points::<BasinPoint>(files);
+    let owner = owner(files, header.shard[1]);
     let points = basin::collect(w, &spec, points, owner)?;
     let mut written = basin::render(w, &spec, &points, out)?;
     let merged = sweep::points_path(out, &spec.name(w.name()));
-    let text: String = points
-        .iter()
-        .map(|p| serde_json::to_string(p).expect("JSON of a point") + "\n")
-        .collect();
-    std::fs::write(&merged, text).map_err(|e| CliError::Io {
-        path: merged.display().to_string(),
-        message: e.to_string(),
-    })?;
+    write_points(&merged, &points)?;
     written.push(merged);
     Ok(written)
 }

@@ -11,6 +11,7 @@ mod batch;
 mod cycle;
 pub mod derive_cmd;
 mod error;
+mod grid_common;
 mod merge;
 mod models;
 mod reproduce;

@@ -1,0 +1,166 @@
+//! What `walker atlas` and `walker basin` share around their computations: the shard a run
+//! computes, its axes, what it prints, and the reading and writing of points in a merge.
+
+use super::tolerance::ToleranceArgs;
+use super::CliError;
+use crate::grid::atlas::Axis;
+use crate::grid::header::ShardFile;
+use crate::grid::shard::Shard;
+use serde_json::{json, Value};
+use std::path::{Path, PathBuf};
+
+/// The flags of every grid command after its axes and settings: output, shard, tolerances.
+#[derive(clap::Args, Debug)]
+pub struct GridRunArgs {
+    /// Write the figure, data and resumable points file into DIR.
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Print one JSON object.
+    #[arg(long)]
+    pub json: bool,
+    /// No progress bar.
+    #[arg(long)]
+    pub quiet: bool,
+    /// Compute only share I of N (0 <= I < N) into DIR/NAME.shard-I-of-N.jsonl (needs --out);
+    /// without it, a Slurm array task's SLURM_ARRAY_TASK_* variables give the share.
+    #[arg(long, value_name = "I/N")]
+    pub shard: Option<String>,
+    #[command(flatten)]
+    pub tol: ToleranceArgs,
+}
+
+/// The shard of a grid command: `--shard`, else the Slurm array environment; it needs `--out`.
+pub(crate) fn shard_of(flag: Option<&str>, out: Option<&Path>) -> Result<Option<Shard>, CliError> {
+    let shard = Shard::resolve(flag, |n| std::env::var(n).ok())
+        .map_err(|e| CliError::Usage(e.to_string()))?;
+    if shard.is_some() && out.is_none() {
+        return Err(CliError::Usage(
+            "a shard (--shard, or a Slurm array task) writes its points into DIR/NAME.shard-I-of-N.jsonl: give --out DIR".into(),
+        ));
+    }
+    Ok(shard)
+}
+
+/// The axes of `flags` (`flag` NAME=START:STOP:N each), `counts.0..=counts.1` of them, names
+/// distinct and not also fixed with --set.
+pub(crate) fn axes(
+    flags: &[String],
+    flag: &str,
+    counts: (usize, usize),
+    set: &[(String, f64)],
+) -> Result<Vec<Axis>, CliError> {
+    let axes: Vec<Axis> = flags
+        .iter()
+        .map(|s| Axis::parse(s, flag))
+        .collect::<Result<_, _>>()?;
+    if axes.len() < counts.0 || axes.len() > counts.1 {
+        return Err(CliError::Usage(format!(
+            "give {} to {} {flag} NAME=START:STOP:N axes, not {}",
+            counts.0,
+            counts.1,
+            axes.len()
+        )));
+    }
+    for (i, a) in axes.iter().enumerate() {
+        if axes[..i].iter().any(|b| b.name == a.name) {
+            return Err(CliError::Usage(format!("{flag} {} is given twice", a.name)));
+        }
+        if set.iter().any(|(n, _)| *n == a.name) {
+            return Err(CliError::Usage(format!(
+                "{} is both a {flag} axis and fixed with --set",
+                a.name
+            )));
+        }
+    }
+    Ok(axes)
+}
+
+/// What a shard run prints: its file's path, or with `--json` the path, shard and counts.
+pub(crate) fn shard_report(
+    path: &Path,
+    shard: Shard,
+    units: usize,
+    (computed, reused): (usize, usize),
+    as_json: bool,
+) -> String {
+    if !as_json {
+        return format!("{}\n", path.display());
+    }
+    let out = json!({
+        "shard_file": path.display().to_string(),
+        "shard": [shard.index, shard.count],
+        "units": units,
+        "computed": computed,
+        "reused": reused,
+    });
+    serde_json::to_string_pretty(&out).expect("JSON") + "\n"
+}
+
+/// What an unsharded run prints: the data object with the counts and files added (`--json`),
+/// or the summary, the counts and the files written.
+pub(crate) fn run_report(
+    data: Value,
+    summary: String,
+    (computed, reused): (usize, usize),
+    files: &[PathBuf],
+    points_file: Option<&Path>,
+    as_json: bool,
+) -> String {
+    let shown: Vec<String> = files.iter().map(|f| f.display().to_string()).collect();
+    if as_json {
+        let mut out = data;
+        out["computed"] = json!(computed);
+        out["reused"] = json!(reused);
+        out["files"] = json!(shown);
+        out["points_file"] = json!(points_file.map(|p| p.display().to_string()));
+        return serde_json::to_string_pretty(&out).expect("JSON") + "\n";
+    }
+    let mut s = summary;
+    s.push_str(&format!(
+        "{computed} computed, {reused} reused from the points file\n"
+    ));
+    for f in shown
+        .iter()
+        .cloned()
+        .chain(points_file.map(|p| p.display().to_string()))
+    {
+        s.push_str(&format!("wrote {f}\n"));
+    }
+    s
+}
+
+/// The readable records of every shard file's point lines.
+pub(crate) fn shard_points<T: serde::de::DeserializeOwned>(
+    files: &[ShardFile],
+) -> impl Iterator<Item = T> + '_ {
+    files
+        .iter()
+        .flat_map(|f| f.lines.iter())
+        .filter_map(|l| serde_json::from_str::<T>(l).ok())
+}
+
+/// Names the shard (and its file) that owns work unit `u` of an `n`-shard run.
+pub(crate) fn owner(files: &[ShardFile], n: usize) -> impl Fn(usize) -> String + '_ {
+    move |u| {
+        let path = files
+            .iter()
+            .find(|f| f.header.shard[0] == u % n)
+            .map_or(String::new(), |f| f.path.display().to_string());
+        format!("shard {} of {n} ({path})", u % n)
+    }
+}
+
+/// Writes the merged points file `path`: one record a line, in the order given.
+pub(crate) fn write_points<T: serde::Serialize>(
+    path: &Path,
+    records: &[T],
+) -> Result<(), CliError> {
+    let text: String = records
+        .iter()
+        .map(|p| serde_json::to_string(p).expect("JSON of a point") + "\n")
+        .collect();
+    std::fs::write(path, text).map_err(|e| CliError::Io {
+        path: path.display().to_string(),
+        message: e.to_string(),
+    })
+}
