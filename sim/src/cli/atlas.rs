@@ -90,7 +90,7 @@ fn summary(w: &dyn Walker, spec: &AtlasSpec, units: &[Vec<SweepPoint>]) -> Strin
         s.push_str(&format!(
             "smallest largest |multiplier|: {m:.6} at {}={}, {}\n",
             spec.axes[0].name,
-            p.value,
+            crate::grid::short(p.value),
             spec.curve(u).label
         ));
     }

@@ -144,10 +144,10 @@ impl AtlasSpec {
         for (axis, i) in self.axes.iter().skip(1).zip([j, k]) {
             let v = axis.grid.values()[i];
             settings.push((axis.name.clone(), v));
-            label.push(format!("{}={v}", axis.name));
+            label.push(format!("{}={}", axis.name, super::short(v)));
         }
         Curve {
-            label: label.join(","),
+            label: label.join(", "),
             param: self.axes[0].name.clone(),
             grid: self.axes[0].grid,
             settings,
@@ -326,7 +326,7 @@ pub fn figure(w: &dyn Walker, spec: &AtlasSpec, units: &[Vec<SweepPoint>]) -> Gr
             }
         }
         let title = match spec.axes.get(2) {
-            Some(c) => format!("{} = {}", c.name, c.grid.values()[k]),
+            Some(c) => format!("{} = {}", c.name, super::short(c.grid.values()[k])),
             None => String::new(),
         };
         panels.push(MapPanel { title, cells });
@@ -411,4 +411,51 @@ pub fn collect(
         units.push(line);
     }
     Ok(units)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn axes_parse_or_say_why_not() {
+        let a = Axis::parse("r=0.1:0.5:5", "--param").unwrap();
+        assert_eq!((a.name.as_str(), a.grid.points), ("r", 5));
+        assert_eq!(a.grid.values()[4], 0.5);
+        for bad in [
+            "r",
+            "r=0.1:0.5",
+            "r=a:0.5:3",
+            "r=0.1:0.5:x",
+            "=0:1:2",
+            "r=1:0:3",
+            "r=0:1:0",
+        ] {
+            let e = Axis::parse(bad, "--param").unwrap_err().to_string();
+            assert!(
+                e.contains("--param") && e.contains("NAME=START:STOP:N"),
+                "{e}"
+            );
+        }
+    }
+
+    #[test]
+    fn units_are_lines_along_the_first_axis() {
+        let ax = |s| Axis::parse(s, "--param").unwrap();
+        let spec = AtlasSpec::new(
+            vec![ax("a=0:1:4"), ax("b=0:1:3"), ax("c=0:1:2")],
+            vec![("d".into(), 1.0)],
+            1e-10,
+            1e-12,
+        );
+        assert_eq!(spec.units(), 6);
+        assert_eq!(spec.unit_index(4), (1, 1));
+        let c = spec.curve(4);
+        assert_eq!(c.param, "a");
+        assert_eq!(
+            c.settings,
+            vec![("d".into(), 1.0), ("b".into(), 0.5), ("c".into(), 1.0)]
+        );
+        assert_eq!(spec.name("m"), "m_atlas_a_b_c");
+    }
 }

@@ -21,3 +21,10 @@ pub fn axis_label(w: &dyn Walker, name: &str) -> String {
         _ => name.to_string(),
     }
 }
+
+/// A grid value for a caption: rounded to 10 significant digits, so 0.44999999999999996 reads
+/// 0.45 (the data files keep the exact value).
+pub fn short(v: f64) -> String {
+    let r: f64 = format!("{v:.9e}").parse().unwrap_or(v);
+    format!("{r}")
+}

@@ -371,3 +371,25 @@ pub fn write_grid_map(m: &GridMap, dir: &Path) -> Result<Vec<PathBuf>, PlotError
     })?;
     Ok(vec![svg, png])
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_outline_encloses_the_outlined_cells() {
+        let v = |outlined| MapCell::Value {
+            value: 0.0,
+            outlined,
+        };
+        let edges = [0.0, 1.0, 2.0];
+        // One outlined cell: its four sides.
+        let one = vec![vec![v(true), v(false)], vec![v(false), MapCell::Empty]];
+        assert_eq!(outline_segments(&one, &edges, &edges).len(), 4);
+        // Two side by side: six outer sides, not the one between them.
+        let two = vec![vec![v(true), v(true)], vec![v(false), v(false)]];
+        let s = outline_segments(&two, &edges, &edges);
+        assert_eq!(s.len(), 6);
+        assert!(!s.contains(&[(1.0, 0.0), (1.0, 1.0)]));
+    }
+}
