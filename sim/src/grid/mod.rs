@@ -1,0 +1,30 @@
+//! Grid commands over two or three axes (`walker atlas`, `walker basin`), split into shards.
+//!
+//! Each grid command cuts its grid into *work units* (an atlas: one line along its first axis; a
+//! basin: one row of starts) and computes the units a [`shard::Shard`] owns, appending every
+//! finished result to a points file so an interrupted run keeps its work. A sharded run's points
+//! file starts with a [`header::Header`] (command kind, model and its hash, the whole spec, the
+//! shard); `walker merge` checks the shard files against each other and the compiled model and
+//! renders exactly what the unsharded run renders, through the same function.
+
+pub mod atlas;
+pub mod basin;
+pub mod header;
+pub mod shard;
+
+use crate::model::Walker;
+
+/// Axis description: a parameter with its unit (`r [m]`), or a state component as named.
+pub fn axis_label(w: &dyn Walker, name: &str) -> String {
+    match w.parameters().iter().find(|p| p.name == name) {
+        Some(p) if !p.unit.is_empty() => format!("{name} [{}]", p.unit),
+        _ => name.to_string(),
+    }
+}
+
+/// A grid value for a caption: rounded to 10 significant digits, so 0.44999999999999996 reads
+/// 0.45 (the data files keep the exact value).
+pub fn short(v: f64) -> String {
+    let r: f64 = format!("{v:.9e}").parse().unwrap_or(v);
+    format!("{r}")
+}
