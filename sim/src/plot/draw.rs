@@ -1,19 +1,43 @@
 //! Drawing stacked panels of line and marker series.
+//!
+//! Sizes of text are in pixels per em (see [`font::size`](super::font::size)): figure title
+//! 20 (wrapped, never below 16, see `wrap.rs`), panel captions 17, axis descriptions 15, tick
+//! labels and legend 14, at the default 900 px width. Every text is shown through
+//! [`symbols`] (Greek letters and subscripts).
 
 use super::colour::series_colour;
-use super::font::FAMILY;
+use super::font::{size, FAMILY};
+use super::label::symbols;
+use super::legend::{
+    box_size, choose_place, covered_points, dashes, draw_legend, Corner, Place, REFERENCE,
+};
 use super::range::axis_range;
-use super::ticks::{legend_corner, tick_label};
+use super::ticks::tick_label;
+use super::wrap::{band_height, text_width, title_layout, LINE_HEIGHT};
 use super::{Panel, Series, SeriesStyle};
 use plotters::coord::Shift;
 use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 /// Image width in pixels (SVG user units alike).
 pub(crate) const WIDTH: u32 = 900;
 /// Height of one panel.
-pub(crate) const PANEL_HEIGHT: u32 = 300;
-/// Height of the figure title band, when there is a title.
-pub(crate) const TITLE_HEIGHT: u32 = 40;
+pub(crate) const PANEL_HEIGHT: u32 = 320;
+
+/// Panel caption size, px per em (reduced to fit the width, not below [`MIN_CAPTION_EM`]).
+pub(crate) const CAPTION_EM: f64 = 17.0;
+/// Smallest panel caption size, px per em.
+const MIN_CAPTION_EM: f64 = 13.0;
+/// Axis description size, px per em.
+pub(crate) const AXIS_EM: f64 = 15.0;
+/// Tick label size, px per em.
+pub(crate) const TICK_EM: f64 = 14.0;
+/// Height of the tick-label and description band under the axes, in pixels.
+pub(crate) const X_LABEL_AREA: u32 = 52;
+/// Width of the tick-label and description band left of the axes, in pixels.
+pub(crate) const Y_LABEL_AREA: u32 = 84;
+/// Margin around a chart, in pixels.
+const MARGIN: u32 = 8;
 
 /// Grid line colour.
 pub(crate) const GRID: RGBColor = RGBColor(225, 225, 225);
@@ -21,10 +45,19 @@ pub(crate) const GRID: RGBColor = RGBColor(225, 225, 225);
 /// Marker radius in pixels.
 const MARKER: i32 = 3;
 
+/// Height of the title band of a figure `width` pixels wide (0 without a title).
+pub(crate) fn title_band(title: &str, width: u32) -> u32 {
+    if title.is_empty() {
+        return 0;
+    }
+    let (em, lines) = title_layout(&symbols(title), f64::from(width));
+    band_height(em, lines.len())
+}
+
 /// Image size for a figure of `n` panels.
 pub(crate) fn panels_size(title: &str, n: usize) -> (u32, u32) {
     let n = u32::try_from(n.max(1)).unwrap_or(u32::MAX / PANEL_HEIGHT);
-    let band = if title.is_empty() { 0 } else { TITLE_HEIGHT };
+    let band = title_band(title, WIDTH);
     (WIDTH, PANEL_HEIGHT.saturating_mul(n).saturating_add(band))
 }
 
@@ -33,20 +66,42 @@ pub(crate) fn txt<E: std::fmt::Display>(e: E) -> String {
     e.to_string()
 }
 
-/// Fills the area white and draws the figure title, returning the area below it.
+/// The largest size from `em` down to `min` at which `text` fits `width` pixels.
+pub(crate) fn fit_em(text: &str, width: f64, em: f64, min: f64) -> f64 {
+    let mut e = em;
+    while e > min && text_width(text, e) > width {
+        e -= 0.5;
+    }
+    e.max(min)
+}
+
+/// Fills the area white and draws the figure title (wrapped onto lines, see `wrap.rs`),
+/// returning the area below it.
 pub(crate) fn with_title<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     title: &str,
 ) -> Result<DrawingArea<DB, Shift>, String> {
     root.fill(&WHITE).map_err(txt)?;
     if title.is_empty() {
-        Ok(root.clone())
-    } else {
-        // About 0.5 em per character: shrink a long title to fit the width (not below 11 px).
-        let chars = title.chars().count().max(1) as f64;
-        let size = (f64::from(WIDTH) / (0.52 * chars)).clamp(11.0, 24.0);
-        root.titled(title, (FAMILY, size)).map_err(txt)
+        return Ok(root.clone());
     }
+    let width = root.dim_in_pixel().0;
+    let (em, lines) = title_layout(&symbols(title), f64::from(width));
+    let font = (FAMILY, size(em))
+        .into_font()
+        .color(&BLACK)
+        .pos(Pos::new(HPos::Center, VPos::Top));
+    for (i, line) in lines.iter().enumerate() {
+        let y = (0.4 * em + i as f64 * LINE_HEIGHT * em).round() as i32;
+        root.draw(&Text::new(
+            line.clone(),
+            (width as i32 / 2, y),
+            font.clone(),
+        ))
+        .map_err(txt)?;
+    }
+    let (_, below) = root.split_vertically(band_height(em, lines.len()));
+    Ok(below)
 }
 
 /// Draws the panels one below the other under the figure title.
@@ -87,7 +142,8 @@ fn finite_runs(s: &Series) -> Vec<Vec<(f64, f64)>> {
     runs
 }
 
-/// Draws one panel: frame, grid, axis labels, series and (for several series) a legend.
+/// Draws one panel: frame, grid, axis labels, series and (for several series) a legend, in a
+/// corner free of data or right of the axes (see `legend.rs`).
 fn draw_panel<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     panel: &Panel,
@@ -102,22 +158,45 @@ fn draw_panel<DB: DrawingBackend>(
         .flat_map(|s| finite_points(s).map(|p| p.1));
     let (x_range, y_range) = (axis_range(xs), axis_range(ys));
     let (x_span, y_span) = (x_range.end - x_range.start, y_range.end - y_range.start);
-    let all_points = panel.series.iter().flat_map(finite_points);
-    let corner = legend_corner(all_points, &x_range, &y_range);
 
-    let mut chart = ChartBuilder::on(area)
-        .caption(&panel.title, (FAMILY, 18))
-        .margin(8)
-        .x_label_area_size(42)
-        .y_label_area_size(70)
+    let (aw, ah) = area.dim_in_pixel();
+    let caption = symbols(&panel.title);
+    let caption_em = fit_em(&caption, f64::from(aw) - 20.0, CAPTION_EM, MIN_CAPTION_EM);
+    let legend = panel.series.len() > 1;
+    let (lw, lh) = box_size(&panel.series);
+    let plot_w = f64::from(aw) - f64::from(Y_LABEL_AREA + 2 * MARGIN);
+    let plot_h = f64::from(ah) - 1.6 * caption_em - f64::from(X_LABEL_AREA + 2 * MARGIN);
+    let place = if legend {
+        let cover = (
+            f64::from(lw + 16) / plot_w.max(1.0),
+            f64::from(lh + 16) / plot_h.max(1.0),
+        );
+        let pts = covered_points(&panel.series);
+        choose_place(pts.into_iter(), &x_range, &y_range, cover)
+    } else {
+        Place::Inside(Corner::UpperRight)
+    };
+    let strip = u32::try_from(lw + 16).unwrap_or(0);
+    let chart_area = if legend && place == Place::Outside && strip < aw / 2 {
+        area.split_horizontally(aw - strip).0
+    } else {
+        area.clone()
+    };
+
+    let mut chart = ChartBuilder::on(&chart_area)
+        .caption(&caption, (FAMILY, size(caption_em)))
+        .margin(MARGIN)
+        .x_label_area_size(X_LABEL_AREA)
+        .y_label_area_size(Y_LABEL_AREA)
         .build_cartesian_2d(x_range, y_range)
         .map_err(txt)?;
+    let (x_desc, y_desc) = (symbols(&panel.x_label), symbols(&panel.y_label));
     chart
         .configure_mesh()
-        .x_desc(&panel.x_label)
-        .y_desc(&panel.y_label)
-        .label_style((FAMILY, 13))
-        .axis_desc_style((FAMILY, 15))
+        .x_desc(&x_desc)
+        .y_desc(&y_desc)
+        .label_style((FAMILY, size(TICK_EM)))
+        .axis_desc_style((FAMILY, size(AXIS_EM)))
         .x_label_formatter(&|v| tick_label(*v, x_span))
         .y_label_formatter(&|v| tick_label(*v, y_span))
         .bold_line_style(GRID)
@@ -125,34 +204,43 @@ fn draw_panel<DB: DrawingBackend>(
         .draw()
         .map_err(txt)?;
 
-    let legend = panel.series.len() > 1;
+    let base = area.get_base_pixel();
     for (i, s) in panel.series.iter().enumerate() {
         let colour = series_colour(i);
         match s.style {
             SeriesStyle::Line => {
                 let style = colour.stroke_width(2);
-                let mut runs = finite_runs(s).into_iter();
-                let first = runs.next().unwrap_or_default();
-                let isolated = |run: &Vec<(f64, f64)>| match run.as_slice() {
-                    // A single point, or several at one place: a line would be invisible.
-                    [p, rest @ ..] if rest.iter().all(|q| q == p) => {
-                        Some(Circle::new(*p, MARKER, colour.filled()))
+                for run in finite_runs(s) {
+                    if let [p, rest @ ..] = run.as_slice() {
+                        if rest.iter().all(|q| q == p) {
+                            // A single point, or several at one place: a line would be invisible.
+                            chart
+                                .draw_series(std::iter::once(Circle::new(
+                                    *p,
+                                    MARKER,
+                                    colour.filled(),
+                                )))
+                                .map_err(txt)?;
+                        }
                     }
-                    _ => None,
-                };
-                chart.draw_series(isolated(&first)).map_err(txt)?;
-                let anno = chart
-                    .draw_series(LineSeries::new(first, style))
-                    .map_err(txt)?;
-                if legend {
-                    anno.label(&s.label)
-                        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], style));
-                }
-                for run in runs {
-                    chart.draw_series(isolated(&run)).map_err(txt)?;
                     chart
                         .draw_series(LineSeries::new(run, style))
                         .map_err(txt)?;
+                }
+            }
+            SeriesStyle::Dashed => {
+                for run in finite_runs(s) {
+                    let px: Vec<(i32, i32)> = run
+                        .iter()
+                        .map(|p| {
+                            let (x, y) = chart.backend_coord(p);
+                            (x - base.0, y - base.1)
+                        })
+                        .collect();
+                    for seg in dashes(&px) {
+                        area.draw(&PathElement::new(seg.to_vec(), REFERENCE.stroke_width(2)))
+                            .map_err(txt)?;
+                    }
                 }
             }
             SeriesStyle::Points | SeriesStyle::HollowPoints => {
@@ -162,23 +250,22 @@ fn draw_panel<DB: DrawingBackend>(
                     colour.stroke_width(1)
                 };
                 let marks = finite_points(s).map(|p| Circle::new(p, MARKER, style));
-                let anno = chart.draw_series(marks).map_err(txt)?;
-                if legend {
-                    anno.label(&s.label)
-                        .legend(move |(x, y)| Circle::new((x + 10, y), MARKER, style));
-                }
+                chart.draw_series(marks).map_err(txt)?;
             }
         }
     }
     if legend {
-        chart
-            .configure_series_labels()
-            .position(corner)
-            .label_font((FAMILY, 13))
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .draw()
-            .map_err(txt)?;
+        let (xr, yr) = chart.plotting_area().get_pixel_range();
+        let (left, right) = (xr.start - base.0, xr.end - base.0);
+        let (top, bottom) = (yr.start - base.1, yr.end - base.1);
+        let at = match place {
+            Place::Inside(Corner::UpperRight) => (right - lw - 8, top + 8),
+            Place::Inside(Corner::UpperLeft) => (left + 8, top + 8),
+            Place::Inside(Corner::LowerRight) => (right - lw - 8, bottom - lh - 8),
+            Place::Inside(Corner::LowerLeft) => (left + 8, bottom - lh - 8),
+            Place::Outside => (right + 8, top),
+        };
+        draw_legend(area, &panel.series, at)?;
     }
     Ok(())
 }

@@ -15,6 +15,9 @@ pub enum SeriesStyle {
     Points,
     /// Hollow circular markers (e.g. unstable gaits).
     HollowPoints,
+    /// A dashed grey line through the finite points: a reference such as |multiplier| = 1
+    /// (see [`Series::reference`]).
+    Dashed,
 }
 
 /// One data series: `y[i]` against `x[i]`. Both vectors must have the same length.
@@ -30,6 +33,23 @@ pub struct Series {
     pub y: Vec<f64>,
     /// Marker or line.
     pub style: SeriesStyle,
+}
+
+impl Series {
+    /// A horizontal dashed reference line at `y` across the finite range of `x` (e.g. the
+    /// |multiplier| = 1 line of a stability panel). With no finite `x`, it spans `0..1`.
+    pub fn reference(label: &str, y: f64, x: &[f64]) -> Series {
+        let finite = x.iter().copied().filter(|v| v.is_finite());
+        let lo = finite.clone().fold(f64::INFINITY, f64::min);
+        let hi = finite.fold(f64::NEG_INFINITY, f64::max);
+        let (lo, hi) = if lo <= hi { (lo, hi) } else { (0.0, 1.0) };
+        Series {
+            label: label.into(),
+            x: vec![lo, hi],
+            y: vec![y, y],
+            style: SeriesStyle::Dashed,
+        }
+    }
 }
 
 /// One set of axes with any number of series (a paper's "(a)", "(b)", ...).
@@ -66,6 +86,11 @@ pub struct Heatmap {
     /// Non-finite values leave their cell blank.
     #[serde(with = "crate::plot::nan_json::grid")]
     pub z: Vec<Vec<f64>>,
+    /// Levels of `z` at which contour lines are drawn over the cells (marching squares on the
+    /// cell centres, each level labelled with its value at the colour bar); empty for none.
+    /// For a stability map, `vec![1.0]` outlines the |multiplier| = 1 boundary.
+    #[serde(default)]
+    pub contours: Vec<f64>,
 }
 
 /// What a figure shows.

@@ -1,25 +1,34 @@
-//! Drawing a heatmap with a colour bar.
+//! Drawing a heatmap with a colour bar and contour lines.
+//!
+//! Contour lines (the levels in [`Heatmap::contours`]) are found by marching squares on the
+//! cell centres (`contour.rs`), drawn black over the cells, labelled with their level at the
+//! segment nearest the middle of the plot, and marked on the colour bar as a line at their value.
 
 use super::colour::viridis;
-use super::draw::{txt, with_title, TITLE_HEIGHT, WIDTH};
-use super::font::FAMILY;
+use super::contour::contour_segments;
+use super::draw::{
+    fit_em, title_band, txt, with_title, AXIS_EM, CAPTION_EM, TICK_EM, WIDTH, X_LABEL_AREA,
+    Y_LABEL_AREA,
+};
+use super::font::{size, FAMILY};
+use super::label::symbols;
 use super::range::{finite_bounds, widen};
 use super::ticks::tick_label;
 use super::Heatmap;
 use plotters::coord::Shift;
 use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 /// Height of the heatmap itself.
 const HEIGHT: u32 = 600;
 /// Width of the colour bar area at the right.
-const BAR_WIDTH: u32 = 130;
+const BAR_WIDTH: u32 = 150;
 /// Number of colour steps in the bar.
 const BAR_STEPS: usize = 128;
 
 /// Image size for a heatmap figure.
 pub(crate) fn heatmap_size(title: &str) -> (u32, u32) {
-    let band = if title.is_empty() { 0 } else { TITLE_HEIGHT };
-    (WIDTH, HEIGHT + band)
+    (WIDTH, HEIGHT + title_band(title, WIDTH))
 }
 
 /// Cell edges from cell centres: midpoints inside, half a spacing beyond each end.
@@ -52,8 +61,15 @@ pub(crate) fn draw_heatmap<DB: DrawingBackend>(
     let area = if h.title.is_empty() {
         area
     } else {
-        area.titled(&h.title, (FAMILY, 18)).map_err(txt)?
+        let caption = symbols(&h.title);
+        let em = fit_em(&caption, f64::from(WIDTH) - 20.0, CAPTION_EM, 13.0);
+        area.titled(&caption, (FAMILY, size(em))).map_err(txt)?
     };
+    let (x_desc, y_desc, z_desc) = (
+        symbols(&h.x_label),
+        symbols(&h.y_label),
+        symbols(&h.z_label),
+    );
     let (main, bar) = area.split_horizontally(WIDTH - BAR_WIDTH);
 
     let (xe, ye) = (cell_edges(&h.x), cell_edges(&h.y));
@@ -63,19 +79,19 @@ pub(crate) fn draw_heatmap<DB: DrawingBackend>(
 
     let mut chart = ChartBuilder::on(&main)
         .margin(10)
-        .x_label_area_size(42)
-        .y_label_area_size(70)
+        .x_label_area_size(X_LABEL_AREA)
+        .y_label_area_size(Y_LABEL_AREA)
         .build_cartesian_2d(x0..x1, y0..y1)
         .map_err(txt)?;
     chart
         .configure_mesh()
         .disable_mesh()
-        .x_desc(&h.x_label)
-        .y_desc(&h.y_label)
+        .x_desc(&x_desc)
+        .y_desc(&y_desc)
         .x_label_formatter(&|v| tick_label(*v, x1 - x0))
         .y_label_formatter(&|v| tick_label(*v, y1 - y0))
-        .label_style((FAMILY, 13))
-        .axis_desc_style((FAMILY, 15))
+        .label_style((FAMILY, size(TICK_EM)))
+        .axis_desc_style((FAMILY, size(AXIS_EM)))
         .draw()
         .map_err(txt)?;
     let cells = h.z.iter().enumerate().flat_map(|(iy, row)| {
@@ -91,24 +107,49 @@ pub(crate) fn draw_heatmap<DB: DrawingBackend>(
         })
     });
     chart.draw_series(cells).map_err(txt)?;
+    let label_font = (FAMILY, size(13.0))
+        .into_font()
+        .color(&BLACK)
+        .pos(Pos::new(HPos::Center, VPos::Bottom));
+    for &level in &h.contours {
+        let segs = contour_segments(&h.x, &h.y, &h.z, level);
+        let lines = segs
+            .iter()
+            .map(|s| PathElement::new(s.to_vec(), BLACK.stroke_width(2)));
+        chart.draw_series(lines).map_err(txt)?;
+        let (xm, ym) = ((x0 + x1) / 2.0, (y0 + y1) / 2.0);
+        let near_middle = segs
+            .iter()
+            .map(|[p, q]| ((p.0 + q.0) / 2.0, (p.1 + q.1) / 2.0))
+            .min_by(|a, b| {
+                let d = |p: &(f64, f64)| ((p.0 - xm) / (x1 - x0)).hypot((p.1 - ym) / (y1 - y0));
+                d(a).total_cmp(&d(b))
+            });
+        if let Some(p) = near_middle {
+            let text = tick_label(level, z1 - z0);
+            chart
+                .draw_series(std::iter::once(Text::new(text, p, label_font.clone())))
+                .map_err(txt)?;
+        }
+    }
 
     let mut scale = ChartBuilder::on(&bar)
         .margin_top(10)
         .margin_bottom(10)
         .margin_left(8)
         .margin_right(4)
-        .x_label_area_size(42)
-        .set_label_area_size(LabelAreaPosition::Right, 60)
+        .x_label_area_size(X_LABEL_AREA)
+        .set_label_area_size(LabelAreaPosition::Right, 72)
         .build_cartesian_2d(0.0..1.0, z0..z1)
         .map_err(txt)?;
     scale
         .configure_mesh()
         .disable_mesh()
         .disable_x_axis()
-        .y_desc(&h.z_label)
+        .y_desc(&z_desc)
         .y_label_formatter(&|v| tick_label(*v, z1 - z0))
-        .label_style((FAMILY, 13))
-        .axis_desc_style((FAMILY, 15))
+        .label_style((FAMILY, size(TICK_EM)))
+        .axis_desc_style((FAMILY, size(AXIS_EM)))
         .draw()
         .map_err(txt)?;
     let step = (z1 - z0) / BAR_STEPS as f64;
@@ -118,5 +159,11 @@ pub(crate) fn draw_heatmap<DB: DrawingBackend>(
         Rectangle::new([(0.0, lo), (1.0, lo + step)], colour.filled())
     });
     scale.draw_series(bands).map_err(txt)?;
+    let marks = h
+        .contours
+        .iter()
+        .filter(|v| v.is_finite() && (z0..=z1).contains(*v))
+        .map(|&v| PathElement::new(vec![(0.0, v), (1.0, v)], BLACK.stroke_width(2)));
+    scale.draw_series(marks).map_err(txt)?;
     Ok(())
 }

@@ -226,6 +226,7 @@ fn plot_heatmap_writes_its_files() {
             x,
             y,
             z,
+            contours: vec![0.5],
         }),
     };
     let written = write_figure(&fig, &dir).expect("heatmap");
@@ -276,6 +277,7 @@ fn plot_bad_input_is_an_error_not_a_panic() {
         x: vec![0.0, 1.0],
         y: vec![0.0],
         z: vec![vec![1.0]],
+        contours: vec![1.0],
     });
     assert!(matches!(
         write_figure(&fig, &dir),
@@ -327,6 +329,7 @@ fn plot_degenerate_ranges_draw() {
             x: vec![1.0],
             y: vec![f64::NAN],
             z: vec![vec![f64::NAN]],
+            contours: vec![],
         }),
     };
     write_figure(&heat, &dir).expect("one NaN cell");

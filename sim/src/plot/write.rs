@@ -2,6 +2,7 @@
 
 use super::draw::{draw_panels, panels_size, txt};
 use super::heatmap::{draw_heatmap, heatmap_size};
+use super::supersample::{downsample, Supersampled, K};
 use super::{data, font, Chart, Figure, PlotError, Written};
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -107,12 +108,24 @@ pub fn write_figure(fig: &Figure, dir: &Path) -> Result<Written, PlotError> {
     })?;
     write_text(&svg, &text)?;
 
-    render(BitMapBackend::new(&png, size).into_drawing_area(), fig).map_err(|message| {
-        PlotError::Draw {
-            path: png.clone(),
-            message,
-        }
-    })?;
+    let png_path = png.clone();
+    let png_error = |message: String| PlotError::Draw {
+        path: png_path.clone(),
+        message,
+    };
+    let (w, h) = size;
+    let mut big = vec![0u8; (w * K) as usize * (h * K) as usize * 3];
+    {
+        let inner = BitMapBackend::with_buffer(&mut big, (w * K, h * K));
+        render(Supersampled::new(inner, size).into_drawing_area(), fig).map_err(png_error)?;
+    }
+    let small = downsample(&big, size);
+    {
+        let mut out = BitMapBackend::new(&png, size);
+        out.blit_bitmap((0, 0), size, &small)
+            .and_then(|()| out.present())
+            .map_err(|e| png_error(e.to_string()))?;
+    }
 
     write_text(&csv, &data::csv(fig))?;
     write_text(&json, &data::json(fig)?)?;
