@@ -17,7 +17,7 @@ mod sweep;
 mod tolerance;
 
 pub use error::CliError;
-pub use models::{model_path, ModelArg};
+pub use models::{model_path, models_dir, ModelArg};
 
 /// The compiled walkers a command can run, found by [`crate::model::Walker::name`].
 pub type Models<'a> = &'a [&'a dyn crate::model::Walker];

@@ -7,7 +7,7 @@ use super::simulate::{compiled, params};
 use super::{CliError, ModelArg, Models};
 use crate::analysis::{self, CycleOptions};
 use crate::model::{State, Walker};
-use crate::plot::{write_figure, Chart, Figure, Heatmap};
+use crate::plot::{described_label, levels_of, write_figure, Chart, Figure, Heatmap};
 use crate::sweep::Grid;
 use serde_json::json;
 
@@ -34,7 +34,8 @@ pub struct SurfaceArgs {
     /// Set another parameter, e.g. --set l=0.8 (repeatable).
     #[arg(long = "set", value_name = "NAME=VALUE")]
     pub set: Vec<String>,
-    /// Write DIR/MODEL_surface.svg/.png/.csv/.json.
+    /// Write DIR/MODEL_surface.svg/.png/.csv/.json (eps = const contours over the map; the
+    /// horizontal axis is labelled with the parameter's name, description and unit).
     #[arg(long)]
     pub out: Option<std::path::PathBuf>,
     /// Print one JSON object (the grid and eps).
@@ -104,11 +105,12 @@ fn run_model(w: &dyn Walker, a: &SurfaceArgs) -> Result<String, CliError> {
                 .collect()
         })
         .collect();
-    let unit = w
-        .parameters()
-        .iter()
-        .find(|i| i.name == a.param)
-        .map_or("", |i| i.unit);
+    let info = w.parameters().iter().find(|i| i.name == a.param);
+    let x_label = described_label(
+        &a.param,
+        info.map_or("", |i| i.doc),
+        info.map_or("", |i| i.unit),
+    );
     let mut out = String::new();
     if let Some(dir) = &a.out {
         let fig = Figure {
@@ -116,12 +118,13 @@ fn run_model(w: &dyn Walker, a: &SurfaceArgs) -> Result<String, CliError> {
             title: format!("{}: energy-loss coefficient eps (eq. 20) vs {} and nu, alpha = {alpha:.5} rad ({source})", w.name(), a.param),
             chart: Chart::Heatmap(Heatmap {
                 title: String::new(),
-                x_label: format!("{} [{unit}]", a.param),
+                x_label,
                 y_label: "nu = theta2'/theta1' before impact".into(),
                 z_label: "eps = K+/K-".into(),
                 x: xs.clone(),
                 y: nus.clone(),
                 z: z.clone(),
+                contours: levels_of(&z, 6),
             }),
         };
         let files = write_figure(&fig, dir).map_err(|e| CliError::Io {

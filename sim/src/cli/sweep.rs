@@ -1,11 +1,14 @@
 //! `walker sweep MODEL --param NAME --from A --to B --steps N [--set NAME=VALUE]... [--out DIR]
-//! [--json] [--quiet]`: period-1 cycles along one parameter by continuation.
+//! [--json] [--quiet]`: period-1 cycles along one parameter by continuation; with `--out`, the
+//! points file and the sweep's figure.
 
 use super::simulate::{compiled, params};
 use super::tolerance::ToleranceArgs;
 use super::{CliError, ModelArg, Models};
 use crate::analysis::CycleOptions;
 use crate::model::Walker;
+use crate::plot::{axis_label, described_label, write_figure};
+use crate::reproduce::{self, DescriptorPanels};
 use crate::sweep::{self, Curve, CurveResult, Grid, SweepError, SweepOptions};
 
 #[derive(clap::Args, Debug)]
@@ -27,7 +30,10 @@ pub struct SweepArgs {
     /// Fix another parameter, e.g. --set eta=0.1 (repeatable).
     #[arg(long = "set", value_name = "NAME=VALUE")]
     pub set: Vec<String>,
-    /// Write DIR/MODEL_PARAM.points.jsonl (resumable: a rerun reuses the points in it).
+    /// Write DIR/MODEL_PARAM.points.jsonl (resumable: a rerun reuses the points in it) and the
+    /// sweep's figure DIR/MODEL_PARAM.svg/.png/.csv/.json (step period, first descriptor,
+    /// speed, largest |multiplier| with the |multiplier| = 1 line, smallest real multiplier with
+    /// lines at -1 and 1; stable points filled, unstable hollow).
     #[arg(long)]
     pub out: Option<std::path::PathBuf>,
     /// Print one JSON object.
@@ -176,6 +182,10 @@ fn run_model(w: &dyn Walker, a: &SweepArgs) -> Result<String, CliError> {
         "sweep",
     )?;
     let r = &rs[0];
+    let figure_files = match &a.out {
+        Some(dir) => write_sweep_figure(w, a, &rs, dir)?,
+        None => Vec::new(),
+    };
     if a.json {
         let out = serde_json::json!({
             "model": w.name(),
@@ -186,6 +196,7 @@ fn run_model(w: &dyn Walker, a: &SweepArgs) -> Result<String, CliError> {
             "computed": r.computed,
             "reused": r.reused,
             "points_file": file.as_ref().map(|p| p.display().to_string()),
+            "figure_files": figure_files.iter().map(|p| p.display().to_string()).collect::<Vec<_>>(),
         });
         return Ok(serde_json::to_string_pretty(&out).expect("JSON") + "\n");
     }
@@ -193,7 +204,61 @@ fn run_model(w: &dyn Walker, a: &SweepArgs) -> Result<String, CliError> {
     if let Some(f) = &file {
         s.push_str(&format!("points: {}\n", f.display()));
     }
+    for f in &figure_files {
+        s.push_str(&format!("wrote {}\n", f.display()));
+    }
     Ok(s)
+}
+
+/// Writes the sweep's figure into `dir` as MODEL_PARAM.svg/.png/.csv/.json; returns the files.
+fn write_sweep_figure(
+    w: &dyn Walker,
+    a: &SweepArgs,
+    rs: &[CurveResult],
+    dir: &std::path::Path,
+) -> Result<Vec<std::path::PathBuf>, CliError> {
+    let info = w.parameters().iter().find(|i| i.name == a.param);
+    let x_label = described_label(
+        &a.param,
+        info.map_or("", |i| i.doc),
+        info.map_or("", |i| i.unit),
+    );
+    let (d_name, d_unit, d_doc) = reproduce::first_descriptor(w).unwrap_or_default();
+    let d_label = axis_label(&d_name, &d_unit);
+    let d_title = if d_doc.is_empty() {
+        format!("descriptor {d_name}")
+    } else {
+        let doc = d_doc.trim().trim_end_matches('.');
+        let mut c = doc.chars();
+        match c.next() {
+            Some(f) => f.to_lowercase().chain(c).collect(),
+            None => String::new(),
+        }
+    };
+    let settings = if a.set.is_empty() {
+        "model file values".to_string()
+    } else {
+        a.set.join(", ")
+    };
+    let title = format!(
+        "{}: period-1 cycles against {} ({settings}); filled = stable, hollow = unstable",
+        w.name(),
+        a.param
+    );
+    let panels = DescriptorPanels {
+        x_label: &x_label,
+        descriptor_label: &d_label,
+        descriptor_title: &d_title,
+        length: true,
+        min_real: true,
+    };
+    let fig =
+        reproduce::descriptor_figure(&format!("{}_{}", w.name(), a.param), &title, rs, &panels);
+    let written = write_figure(&fig, dir).map_err(|e| CliError::Io {
+        path: dir.display().to_string(),
+        message: e.to_string(),
+    })?;
+    Ok(written.files)
 }
 
 pub fn run(models: Models, a: &SweepArgs) -> Result<String, CliError> {

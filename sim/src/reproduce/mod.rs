@@ -127,46 +127,105 @@ fn split_stable(
     ]
 }
 
-fn descriptor_figure(
+/// What a descriptor figure shows besides step period, descriptor, speed and the largest
+/// multiplier modulus (always there, with its |multiplier| = 1 line).
+#[derive(Clone, Copy, Debug)]
+pub struct DescriptorPanels<'a> {
+    /// Horizontal axis label (the swept quantity with its unit).
+    pub x_label: &'a str,
+    /// Vertical axis label of the first descriptor, e.g. `alpha [rad]`.
+    pub descriptor_label: &'a str,
+    /// Caption of the descriptor panel, e.g. `half inter-leg angle at impact`.
+    pub descriptor_title: &'a str,
+    /// A step length panel.
+    pub length: bool,
+    /// A smallest-real-multiplier panel with dashed lines at 1 and -1 (a flip crosses -1).
+    pub min_real: bool,
+}
+
+/// A figure of sweep curves: step period, first descriptor, speed, (step length), largest
+/// |multiplier| with its dashed |multiplier| = 1 line, (smallest real multiplier with lines at
+/// -1 and 1); stable points filled, unstable ones hollow.
+pub fn descriptor_figure(
     name: &str,
     title: &str,
-    x_label: &str,
     curves: &[CurveResult],
-    with_length: bool,
+    d: &DescriptorPanels,
 ) -> Figure {
     type Getter = fn(&SweepPoint) -> Option<f64>;
-    let mut panels: Vec<(&str, &str, Getter)> = vec![
-        ("(a) step period", "step period [s]", |p| p.step_period),
-        ("(b) half inter-leg angle at impact", "alpha [rad]", |p| {
-            p.alpha
-        }),
-        ("(c) walking speed", "speed [m/s]", |p| p.speed),
+    /// Caption, vertical axis label, the value shown, reference lines (label, height).
+    type PanelSpec<'r> = (String, String, Getter, Vec<(&'r str, f64)>);
+    let mut panels: Vec<PanelSpec> = vec![
+        (
+            "step period".into(),
+            "step period T [s]".into(),
+            |p| p.step_period,
+            vec![],
+        ),
+        (
+            d.descriptor_title.into(),
+            d.descriptor_label.into(),
+            |p| p.alpha,
+            vec![],
+        ),
+        (
+            "walking speed".into(),
+            "speed [m/s]".into(),
+            |p| p.speed,
+            vec![],
+        ),
     ];
-    if with_length {
-        panels.push(("(d) step length", "step length [m]", |p| p.step_length));
+    if d.length {
+        panels.push((
+            "step length".into(),
+            "step length [m]".into(),
+            |p| p.step_length,
+            vec![],
+        ));
     }
     panels.push((
-        "largest |multiplier| (stable below 1)",
-        "max |multiplier|",
+        "largest |multiplier| (stable below the dashed line at 1)".into(),
+        "max |multiplier|".into(),
         |p| p.max_multiplier,
+        vec![("|multiplier| = 1", 1.0)],
     ));
+    if d.min_real {
+        panels.push((
+            "smallest real part of a multiplier (a flip crosses -1)".into(),
+            "min Re(multiplier)".into(),
+            |p| p.min_real_multiplier,
+            vec![("Re = -1", -1.0), ("Re = 1", 1.0)],
+        ));
+    }
     Figure {
         name: name.into(),
         title: title.into(),
         chart: Chart::Panels(
             panels
                 .into_iter()
-                .map(|(t, y, f)| Panel {
-                    title: t.into(),
-                    x_label: x_label.into(),
-                    y_label: y.into(),
-                    series: curves
+                .enumerate()
+                .map(|(i, (t, y, f, refs))| {
+                    let mut series: Vec<Series> = curves
                         .iter()
                         .flat_map(|c| split_stable(&c.curve.label, &c.points, f))
                         // A series with nothing to draw (no stable point anywhere) would take a
                         // colour and a legend entry for nothing.
                         .filter(|s| s.y.iter().any(|v| v.is_finite()))
-                        .collect(),
+                        .collect();
+                    let xs: Vec<f64> = curves
+                        .iter()
+                        .flat_map(|c| c.points.iter().map(|p| p.value))
+                        .collect();
+                    for (label, y) in refs {
+                        series.push(Series::reference(label, y, &xs));
+                    }
+                    let letter = char::from(b'a' + i as u8);
+                    Panel {
+                        title: format!("({letter}) {t}"),
+                        x_label: d.x_label.into(),
+                        y_label: y,
+                        series,
+                    }
                 })
                 .collect(),
         ),
@@ -322,7 +381,14 @@ fn descriptor_sweep(
         o.quiet,
         d.name,
     )?;
-    let fig = descriptor_figure(d.name, d.title, d.x_label, &rs, d.slope_axis);
+    let panels = DescriptorPanels {
+        x_label: d.x_label,
+        descriptor_label: "alpha [rad]",
+        descriptor_title: "half inter-leg angle at impact",
+        length: d.slope_axis,
+        min_real: false,
+    };
+    let fig = descriptor_figure(d.name, d.title, &rs, &panels);
     write_figure(&fig, out)?;
     let mut s = String::from(d.header);
     for c in &rs {
@@ -456,11 +522,12 @@ pub fn fig9(
         ),
         chart: Chart::Heatmap(Heatmap {
             title: String::new(),
-            x_label: "I [kg m^2]".into(),
+            x_label: "I = m r^2 [kg m^2]".into(),
             y_label: "nu = theta2'/theta1' before impact".into(),
             z_label: "eps = K+/K-".into(),
             x: is.clone(),
             y: nus.clone(),
+            contours: crate::plot::levels_of(&z, 6),
             z,
         }),
     };
@@ -515,8 +582,48 @@ pub fn fig9(
     Ok(s)
 }
 
+/// The model file of the same name as `w` in the models folder ([`crate::cli::models_dir`]), if
+/// it can be read and matches `w` (the compiled model does not carry its coordinates' and
+/// descriptors' units and docs; the file does).
+fn model_file(w: &dyn Walker) -> Option<walker_derive::model::Model> {
+    let path = crate::cli::models_dir().join(format!("{}.toml", w.name()));
+    walker_derive::model::load(&path)
+        .ok()
+        .filter(|m| m.coordinates.len() == w.dof())
+}
+
+/// The unit of each generalized coordinate of `w`, as its model file writes it (`rad`, `m`);
+/// empty when the model file cannot be read (see [`model_file`]).
+pub fn coordinate_units(w: &dyn Walker) -> Vec<String> {
+    model_file(w)
+        .map(|m| m.coordinates.into_iter().map(|c| c.unit).collect())
+        .unwrap_or_default()
+}
+
+/// The first descriptor of `w` as `(name, unit, doc)` from its model file (`alpha`, `rad`, `Half
+/// inter-leg angle at impact (eq. 7).`); the name alone, with empty unit and doc, when the file
+/// cannot be read; `None` for a model without descriptors.
+pub fn first_descriptor(w: &dyn Walker) -> Option<(String, String, String)> {
+    let name = w.descriptor_names().first()?.to_string();
+    let from_file = model_file(w)
+        .and_then(|m| m.descriptors.into_iter().find(|d| d.name == name))
+        .map(|d| (d.name, d.unit, d.doc));
+    Some(from_file.unwrap_or((name, String::new(), String::new())))
+}
+
+/// An axis label for several quantities: `theta1, theta2 [rad]` when they share one unit;
+/// without a unit when the units differ or are unknown (each legend entry then names its own).
+fn joint_label(names: &[String], units: &[String]) -> String {
+    let joined = names.join(", ");
+    match units.first() {
+        Some(u) if !u.is_empty() && units.iter().all(|v| v == u) => format!("{joined} [{u}]"),
+        _ => joined,
+    }
+}
+
 /// A time-history figure of any model: (a) coordinates, (b) velocities, (c) total energy, against
-/// time, from a recorded trajectory `(t [s], state, E [J])`.
+/// time, from a recorded trajectory `(t [s], state, E [J])`. Axis labels name the coordinates
+/// with their units from the model file (see [`coordinate_units`]).
 pub fn history_figure(w: &dyn Walker, name: &str, title: &str, tr: &[(f64, State, f64)]) -> Figure {
     let t: Vec<f64> = tr.iter().map(|(t, _, _)| *t).collect();
     let col = |k: usize| tr.iter().map(|(_, x, _)| x[k]).collect::<Vec<_>>();
@@ -528,27 +635,39 @@ pub fn history_figure(w: &dyn Walker, name: &str, title: &str, tr: &[(f64, State
     };
     let names = w.state_names();
     let n = w.dof();
+    let units = coordinate_units(w);
+    let rates: Vec<String> = units.iter().map(|u| format!("{u}/s")).collect();
+    let shared = |u: &[String]| u.first().is_some_and(|f| u.iter().all(|v| v == f));
+    // With differing units, each legend entry carries its own.
+    let entry = |k: usize, u: &[String]| match u.get(k % n.max(1)) {
+        Some(unit) if !shared(u) => format!("{} [{unit}]", names[k]),
+        _ => names[k].to_string(),
+    };
+    let coords: Vec<String> = (0..n).map(|k| names[k].to_string()).collect();
+    let vels: Vec<String> = (n..2 * n).map(|k| names[k].to_string()).collect();
     Figure {
         name: name.into(),
         title: title.into(),
         chart: Chart::Panels(vec![
             Panel {
                 title: "(a) coordinates".into(),
-                x_label: "time [s]".into(),
-                y_label: "coordinate [rad or m]".into(),
-                series: (0..n).map(|k| line(names[k], col(k))).collect(),
+                x_label: "time t [s]".into(),
+                y_label: joint_label(&coords, &units),
+                series: (0..n).map(|k| line(&entry(k, &units), col(k))).collect(),
             },
             Panel {
                 title: "(b) velocities".into(),
-                x_label: "time [s]".into(),
-                y_label: "rate [rad/s or m/s]".into(),
-                series: (n..2 * n).map(|k| line(names[k], col(k))).collect(),
+                x_label: "time t [s]".into(),
+                y_label: joint_label(&vels, &rates),
+                series: (n..2 * n)
+                    .map(|k| line(&entry(k, &rates), col(k)))
+                    .collect(),
             },
             Panel {
                 title: "(c) total mechanical energy (potential from the current stance contact)"
                     .into(),
-                x_label: "time [s]".into(),
-                y_label: "E [J]".into(),
+                x_label: "time t [s]".into(),
+                y_label: "energy E [J]".into(),
                 series: vec![line("E", tr.iter().map(|(_, _, e)| *e).collect())],
             },
         ]),
