@@ -79,7 +79,7 @@ fn cycle_json_has_the_documented_keys() {
     let out = walker(&["cycle", "crossed_frames", "--json"]).unwrap();
     let v: serde_json::Value = serde_json::from_str(&out).unwrap();
     for key in [
-        "period",
+        "steps_per_cycle",
         "section",
         "step_period",
         "step_length",
@@ -91,6 +91,9 @@ fn cycle_json_has_the_documented_keys() {
     ] {
         assert!(v.get(key).is_some(), "missing {key}");
     }
+    // The k of a period-k cycle has a name that cannot be read as the step period in seconds.
+    assert!(v.get("period").is_none());
+    assert_eq!(v["steps_per_cycle"].as_u64(), Some(1));
     assert!(v["section"].get("theta1_dot").is_some());
     assert!(v["descriptors"].get("alpha").is_some());
     assert!(v["multipliers"][0].get("re").is_some());

@@ -18,10 +18,13 @@ pub struct CycleArgs {
     /// (on top of the model's [cycle] guess).
     #[arg(long)]
     pub guess: Option<String>,
-    /// Period k of the cycle (fixed point of P^k).
-    #[arg(long, default_value_t = 1)]
+    /// Period k of the cycle: the number of steps per cycle (a fixed point of P^k); not the step
+    /// period in seconds. `--steps-per-cycle` is the same flag.
+    #[arg(long, alias = "steps-per-cycle", default_value_t = 1)]
     pub period: usize,
-    /// Print one JSON object.
+    /// Print one JSON object: `steps_per_cycle` (the k of a period-k cycle), `section`,
+    /// `step_period` [s], `step_length` [m], `speed` [m/s], `descriptors`, `multipliers`,
+    /// `stable`, `residual`.
     #[arg(long)]
     pub json: bool,
     #[command(flatten)]
@@ -74,7 +77,7 @@ fn run_model(w: &dyn Walker, a: &CycleArgs) -> Result<String, CliError> {
     };
     if a.json {
         let out = json!({
-            "period": c.period,
+            "steps_per_cycle": c.period,
             "section": state_json(w, &c.section),
             "step_period": c.step_period,
             "step_length": c.step_length,
@@ -87,9 +90,11 @@ fn run_model(w: &dyn Walker, a: &CycleArgs) -> Result<String, CliError> {
         return Ok(serde_json::to_string_pretty(&out).expect("JSON of numbers") + "\n");
     }
     let mut s = format!(
-        "{} period-{} cycle\nsection (post-impact):\n",
+        "{} period-{} cycle ({} step{} per cycle)\nsection (post-impact):\n",
         w.name(),
-        c.period
+        c.period,
+        c.period,
+        if c.period == 1 { "" } else { "s" }
     );
     for (n, v) in w.state_names().iter().zip(c.section.as_ref()) {
         s.push_str(&format!("  {n} = {v:.12}\n"));

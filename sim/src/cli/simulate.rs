@@ -268,7 +268,7 @@ fn run_model(w: &dyn Walker, a: &SimulateArgs) -> Result<String, CliError> {
             .map(|(k, r)| {
                 json!({
                     "step": k,
-                    "period": r.step_period,
+                    "step_period": r.step_period,
                     "length": r.step_length,
                     "speed": r.speed,
                     "descriptors": descriptors_json(w, &r.descriptors),
