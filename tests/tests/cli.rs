@@ -486,3 +486,67 @@ fn cycle_with_set_beyond_the_search_is_continued_from_the_model_values() {
         }
     }
 }
+
+/// `walker reproduce` ends with its verdict table: a header, then one row per claim, each judged
+/// yes, partly or no.
+#[test]
+fn reproduce_ends_with_its_verdict_table() {
+    let dir =
+        std::env::temp_dir().join(format!("walker-reproduce-verdicts-{}", std::process::id()));
+    let out = walker(&[
+        "reproduce",
+        "--quick",
+        "--quiet",
+        "--out",
+        dir.to_str().unwrap(),
+    ])
+    .unwrap();
+    let lines: Vec<&str> = out.lines().collect();
+    let head = lines
+        .iter()
+        .position(|l| l.starts_with("figure  agree?  claim"))
+        .expect("a verdict table header");
+    let rows = &lines[head + 1..];
+    assert!(rows.len() >= 10, "{out}");
+    for r in rows {
+        let agree = r.split_whitespace().nth(1).unwrap_or_default();
+        assert!(["yes", "partly", "no"].contains(&agree), "row {r:?}");
+        assert!(r.starts_with("fig"), "row {r:?}");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// `walker sweep --out` writes the sweep's figure beside its points file.
+#[test]
+fn sweep_writes_its_figure() {
+    let dir = std::env::temp_dir().join(format!("walker-sweep-figure-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let d = dir.to_str().unwrap();
+    let args = [
+        "sweep",
+        "crossed_frames",
+        "--param",
+        "r",
+        "--from",
+        "0.2",
+        "--to",
+        "0.4",
+    ];
+    let out = walker(&[&args[..], &["--steps", "2", "--quiet", "--out", d]].concat()).unwrap();
+    for ext in ["svg", "png", "csv", "json"] {
+        let f = dir.join(format!("crossed_frames_r.{ext}"));
+        assert!(f.is_file(), "{} missing:\n{out}", f.display());
+        assert!(out.contains(&f.display().to_string()));
+    }
+    let fig: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("crossed_frames_r.json")).unwrap())
+            .unwrap();
+    let panels = fig["chart"]["Panels"].as_array().expect("panels");
+    // The largest-|multiplier| panel carries the dashed |multiplier| = 1 line.
+    let reference = panels
+        .iter()
+        .flat_map(|p| p["series"].as_array().unwrap())
+        .find(|s| s["style"] == "Dashed" && s["y"][0].as_f64() == Some(1.0));
+    assert!(reference.is_some(), "no |multiplier| = 1 line");
+    let _ = std::fs::remove_dir_all(&dir);
+}

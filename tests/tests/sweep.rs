@@ -197,6 +197,26 @@ fn reproduce_quick_writes_every_figure_and_the_report() {
     ] {
         assert!(md.contains(h), "report lacks {h}");
     }
+    // The verdict table comes first; every figure has verdicts, each judged yes, partly or no.
+    let (again, verdicts) = reproduce::reproduce_judged(&CF, &dir, &o).unwrap();
+    assert!(again.contains("## Verdicts"));
+    assert!(again.find("## Verdicts") < again.find("## Fig. 6"));
+    for fig in ["fig6", "fig7", "fig9", "fig10", "fig11"] {
+        assert!(
+            verdicts.iter().any(|v| v.figure == fig),
+            "no verdict for {fig}"
+        );
+    }
+    let table = reproduce::plain_table(&verdicts);
+    assert_eq!(table.lines().count(), verdicts.len() + 1);
+    for v in &verdicts {
+        assert!(
+            again.contains(&format!("| {} | {} | ", v.claim, v.figure)),
+            "report lacks the row of {:?}",
+            v.claim
+        );
+        assert!(table.contains(&v.claim));
+    }
     // eps(I = 0) = cos^2(2 alpha) at the default cycle's alpha, as the report states.
     assert!(md.contains("claim: eps(I=0) = cos^2(2 alpha)"));
     let _ = std::fs::remove_dir_all(&dir);

@@ -1,5 +1,5 @@
 //! `walker reproduce --out DIR [--quick] [--quiet]`: every figure of the crossed-frames paper and
-//! DIR/report.md.
+//! DIR/report.md; ends by printing the report's verdict table (claim, agree?, our numbers).
 
 use super::{CliError, Models};
 use crate::reproduce::{self, ReproduceError, ReproduceOptions};
@@ -42,9 +42,10 @@ pub fn run(models: Models, a: &ReproduceArgs) -> Result<String, CliError> {
         quick: a.quick,
         quiet: a.quiet,
     };
-    reproduce::reproduce(cf, &a.out, &o)?;
+    let (_, verdicts) = reproduce::reproduce_judged(cf, &a.out, &o)?;
     Ok(format!(
-        "wrote fig6_phi030, fig6_phi050, fig7, fig9, fig10, fig11 (.svg/.png/.csv/.json) and {}\n",
-        a.out.join("report.md").display()
+        "wrote fig6_phi030, fig6_phi050, fig7, fig9, fig10, fig11 (.svg/.png/.csv/.json) and {}\n\nverdicts (claims of the paper against this run; detail in the report):\n{}",
+        a.out.join("report.md").display(),
+        reproduce::plain_table(&verdicts)
     ))
 }

@@ -15,6 +15,15 @@ use crate::sweep::{self, Curve, CurveResult, Grid, SweepError, SweepOptions, Swe
 use std::fmt::Write as _;
 use std::path::Path;
 
+mod verdict;
+use verdict::direction;
+pub use verdict::{markdown_table, plain_table, Agreement, Verdict};
+
+/// Largest energy change within one stance phase that still counts as none, relative to the
+/// walker's energy: the integrator's default relative tolerance (1e-10) allows errors of this
+/// order over the thousands of steps of a stance phase. Stated in the verdicts that use it.
+const ENERGY_TOL: f64 = 1e-7;
+
 /// Why a reproduction step failed (a failed gait is a finding, not an error).
 #[derive(Debug, thiserror::Error)]
 pub enum ReproduceError {
@@ -403,6 +412,16 @@ fn descriptor_sweep(
 
 /// Fig. 10: step period, alpha, speed against r for three eta, slope 0.3 rad.
 pub fn fig10(cf: &dyn Walker, out: &Path, o: &ReproduceOptions) -> Result<String, ReproduceError> {
+    fig10_judged(cf, out, o, &mut Vec::new())
+}
+
+/// [`fig10`], pushing its verdicts onto `v`.
+fn fig10_judged(
+    cf: &dyn Walker,
+    out: &Path,
+    o: &ReproduceOptions,
+    v: &mut Vec<Verdict>,
+) -> Result<String, ReproduceError> {
     let grid = if o.quick {
         Grid::new(0.2, 1.0, 3)?
     } else {
@@ -437,18 +456,83 @@ pub fn fig10(cf: &dyn Walker, out: &Path, o: &ReproduceOptions) -> Result<String
             lo.iter().filter(|p| p.stable == Some(true)).count(),
             lo.len()
         );
+        let hi_stable = hi.iter().filter(|p| p.stable == Some(true)).count();
+        let lo_stable = lo.iter().filter(|p| p.stable == Some(true)).count();
+        v.push(Verdict::new(
+            "fig10",
+            "eta = 0.10: no stable gait for r >= 0.90, stable otherwise",
+            format!(
+                "stable at r >= 0.9: {hi_stable} of {}; below 0.9: {lo_stable} of {}",
+                hi.len(),
+                lo.len()
+            ),
+            if hi_stable == 0 && lo_stable == lo.len() {
+                Agreement::Yes
+            } else if hi_stable == 0 || lo_stable == lo.len() {
+                Agreement::Partly
+            } else {
+                Agreement::No
+            },
+        ));
     }
+    let trends: [TrendClaim; 3] = [
+        (
+            "step period increases monotonically with r",
+            |p| p.step_period,
+            "monotonically increasing",
+        ),
+        (
+            "alpha increases with r",
+            |p| p.alpha,
+            "monotonically increasing",
+        ),
+        (
+            "speed decreases monotonically with r",
+            |p| p.speed,
+            "monotonically decreasing",
+        ),
+    ];
+    for (claim, f, want) in trends {
+        v.push(trend_verdict("fig10", claim, &rs, f, want));
+    }
+    let flips: usize = rs.iter().map(|c| c.doublings.len()).sum();
+    v.push(Verdict::new(
+        "fig10",
+        "period doubling as r -> 0",
+        format!(
+            "{flips} multiplier crossing(s) of -1 on the grid; smallest real multiplier at the smallest r: {}",
+            rs.iter()
+                .map(|c| format!(
+                    "{} {}",
+                    c.curve.label,
+                    fmt(c.points.first().and_then(|p| p.min_real_multiplier))
+                ))
+                .collect::<Vec<_>>()
+                .join(", ")
+        ),
+        Agreement::of(flips > 0),
+    ));
     Ok(s)
 }
 
 /// Fig. 11: the same against the slope at r = 0.3.
 pub fn fig11(cf: &dyn Walker, out: &Path, o: &ReproduceOptions) -> Result<String, ReproduceError> {
+    fig11_judged(cf, out, o, &mut Vec::new())
+}
+
+/// [`fig11`], pushing its verdicts onto `v`.
+fn fig11_judged(
+    cf: &dyn Walker,
+    out: &Path,
+    o: &ReproduceOptions,
+    v: &mut Vec<Verdict>,
+) -> Result<String, ReproduceError> {
     let grid = if o.quick {
         Grid::new(0.1, 0.5, 3)?
     } else {
         Grid::new(0.05, 0.5, 10)?
     };
-    let (s, _) = descriptor_sweep(
+    let (s, rs) = descriptor_sweep(
         cf,
         out,
         o,
@@ -463,6 +547,40 @@ pub fn fig11(cf: &dyn Walker, out: &Path, o: &ReproduceOptions) -> Result<String
             slope_axis: true,
         },
     )?;
+    let trends: [TrendClaim; 3] = [
+        (
+            "step period decreases with the slope",
+            |p| p.step_period,
+            "monotonically decreasing",
+        ),
+        (
+            "step length increases with the slope",
+            |p| p.step_length,
+            "monotonically increasing",
+        ),
+        (
+            "speed increases with the slope",
+            |p| p.speed,
+            "monotonically increasing",
+        ),
+    ];
+    for (claim, f, want) in trends {
+        v.push(trend_verdict("fig11", claim, &rs, f, want));
+    }
+    let flips: usize = rs.iter().map(|c| c.doublings.len()).sum();
+    let stable: usize = rs
+        .iter()
+        .map(|c| c.points.iter().filter(|p| p.stable == Some(true)).count())
+        .sum();
+    let points: usize = rs.iter().map(|c| c.points.len()).sum();
+    v.push(Verdict::new(
+        "fig11",
+        "no period doubling along the slope",
+        format!(
+            "{flips} multiplier crossing(s) of -1 on the grid; {stable} of {points} points stable"
+        ),
+        Agreement::of(flips == 0),
+    ));
     Ok(s)
 }
 
@@ -482,6 +600,17 @@ pub fn fig9(
     out: &Path,
     o: &ReproduceOptions,
     alpha: Option<f64>,
+) -> Result<String, ReproduceError> {
+    fig9_judged(cf, out, o, alpha, &mut Vec::new())
+}
+
+/// [`fig9`], pushing its verdicts onto `v`.
+fn fig9_judged(
+    cf: &dyn Walker,
+    out: &Path,
+    o: &ReproduceOptions,
+    alpha: Option<f64>,
+    v: &mut Vec<Verdict>,
 ) -> Result<String, ReproduceError> {
     let (alpha, nu_cycle, src) = match alpha {
         Some(a) => (a, None, "given on the command line".to_string()),
@@ -579,6 +708,42 @@ pub fn fig9(
             eps_at(0.09, nu)
         );
     }
+    let off = (l0 - c2).abs().max((h0 - c2).abs());
+    v.push(Verdict::new(
+        "fig9",
+        "eps(I = 0) = cos^2(2 alpha), independent of nu",
+        format!(
+            "at alpha {alpha:.6}: eps over nu in [{l0:.6}, {h0:.6}], cos^2(2 alpha) = {c2:.6} (tolerance 1e-12)"
+        ),
+        Agreement::of(off <= 1e-12),
+    ));
+    v.push(Verdict::new(
+        "fig9",
+        "eps almost maximal near nu = 1 regardless of I",
+        format!("eps(nu = 1) is the largest over nu for {argmax_is_nu1} of {n} I values"),
+        Agreement::of(argmax_is_nu1 == n),
+    ));
+    let is_w = [0.0, 0.09, 0.25, 0.5, 1.0];
+    let widths: Vec<f64> = is_w
+        .iter()
+        .map(|&i| {
+            let (l, h) = range(i);
+            h - l
+        })
+        .collect();
+    v.push(Verdict::new(
+        "fig9",
+        "eps strongly affected by nu (SLR) when I is large",
+        format!(
+            "width of eps over nu in [0, 1]: {}",
+            is_w.iter()
+                .zip(&widths)
+                .map(|(i, w)| format!("{w:.3} at I = {i}"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        ),
+        Agreement::of(widths.windows(2).all(|w| w[1] > w[0])),
+    ));
     Ok(s)
 }
 
@@ -682,7 +847,7 @@ fn history(
     p: &dyn Walker,
     x0: &State,
     steps: usize,
-) -> Result<(String, hybrid::Simulation), ReproduceError> {
+) -> Result<(String, hybrid::Simulation, StanceEnergy), ReproduceError> {
     let sim = hybrid::simulate(p, x0, steps, &Options::default(), true);
     let tr = sim.trajectory.clone().unwrap_or_default();
     let fig = history_figure(p, name, title, &tr);
@@ -741,11 +906,79 @@ fn history(
         s,
         "- during stance phases: largest energy rise between samples {max_rise:.3e} J; largest change within one stance {max_span:.3e} J"
     );
-    Ok((s, sim))
+    let scale = tr.first().map_or(f64::NAN, |t| t.2.abs());
+    Ok((
+        s,
+        sim,
+        StanceEnergy {
+            max_rise,
+            max_span,
+            scale,
+        },
+    ))
+}
+
+/// Energy during the stance phases of a run [J].
+#[derive(Clone, Copy, Debug)]
+struct StanceEnergy {
+    /// Largest rise between consecutive samples of one stance phase.
+    max_rise: f64,
+    /// Largest change from a stance phase's start within it.
+    max_span: f64,
+    /// The energy at the start of the run (the scale of [`ENERGY_TOL`]).
+    scale: f64,
+}
+
+/// A trend claim: its text, the value it is about, the trend it states.
+type TrendClaim = (&'static str, fn(&SweepPoint) -> Option<f64>, &'static str);
+
+/// A verdict on a trend claim: every curve's trend of `f` against the swept parameter must be
+/// `want` ("monotonically increasing" or "monotonically decreasing").
+fn trend_verdict(
+    figure: &str,
+    claim: &str,
+    rs: &[CurveResult],
+    f: fn(&SweepPoint) -> Option<f64>,
+    want: &str,
+) -> Verdict {
+    let dirs: Vec<(String, String)> = rs
+        .iter()
+        .map(|c| {
+            let x: Vec<f64> = c.points.iter().map(|p| p.value).collect();
+            let y: Vec<Option<f64>> = c.points.iter().map(f).collect();
+            (c.curve.label.clone(), direction(&trend(&x, &y)).to_string())
+        })
+        .collect();
+    let hits = dirs.iter().filter(|(_, d)| d == want).count();
+    let agrees = if hits == dirs.len() && hits > 0 {
+        Agreement::Yes
+    } else if hits > 0 {
+        Agreement::Partly
+    } else {
+        Agreement::No
+    };
+    let ours = dirs
+        .iter()
+        .map(|(l, d)| format!("{l}: {d}"))
+        .collect::<Vec<_>>()
+        .join("; ");
+    Verdict::new(figure, claim, ours, agrees)
 }
 
 /// Fig. 6: eta = 0, r = 0.3, at the caption's slope 0.30 and the text's 0.50.
 pub fn fig6(cf: &dyn Walker, out: &Path, o: &ReproduceOptions) -> Result<String, ReproduceError> {
+    fig6_judged(cf, out, o, &mut Vec::new())
+}
+
+/// [`fig6`], pushing its verdicts onto `v`.
+fn fig6_judged(
+    cf: &dyn Walker,
+    out: &Path,
+    o: &ReproduceOptions,
+    v: &mut Vec<Verdict>,
+) -> Result<String, ReproduceError> {
+    let (mut rate_dev, mut span, mut scale) = (0.0_f64, 0.0_f64, f64::INFINITY);
+    let mut runs: Vec<(String, bool)> = Vec::new();
     let steps = if o.quick { 6 } else { 40 };
     let g = default_cycle(cf)?.section;
     let mut s = String::from(
@@ -754,7 +987,7 @@ pub fn fig6(cf: &dyn Walker, out: &Path, o: &ReproduceOptions) -> Result<String,
     );
     for (phi, name) in [(0.3, "fig6_phi030"), (0.5, "fig6_phi050")] {
         let p = with_params(cf, &[("eta", 0.0), ("phi", phi)])?;
-        let (txt, sim) = history(
+        let (txt, sim, energy) = history(
             out,
             name,
             &format!("Fig. 6: eta = 0, r = 0.30 m, slope {phi:.2} rad, from the eta = 0.2 period-1 cycle (the paper gives no initial condition)"),
@@ -785,7 +1018,11 @@ pub fn fig6(cf: &dyn Walker, out: &Path, o: &ReproduceOptions) -> Result<String,
                 s,
                 "- theta2_dot changes by at most {dev:.3e} rad/s within a stance phase (the swing frame gets no torque)"
             );
+            rate_dev = rate_dev.max(dev);
         }
+        span = span.max(energy.max_span);
+        scale = scale.min(energy.scale);
+        let walked = format!("{} of {steps} steps", sim.steps.len());
         let start = sim.steps.last().map(|r| r.post).unwrap_or(g);
         match crate::analysis::search_cycle(&*p, &start, &CycleOptions::default()) {
             Ok(c) => {
@@ -798,12 +1035,50 @@ pub fn fig6(cf: &dyn Walker, out: &Path, o: &ReproduceOptions) -> Result<String,
                     multipliers_text(&c.multipliers),
                     if c.stable { "stable" } else { "unstable" }
                 );
+                let what = if c.stable { "a stable" } else { "an unstable" };
+                let converged = c.stable && sim.steps.len() == steps;
+                runs.push((
+                    format!("slope {phi:.2}: {walked}, {what} period-1 cycle"),
+                    converged,
+                ));
             }
             Err(e) => {
                 let _ = writeln!(s, "- no period-1 cycle found at eta = 0: {e}");
+                runs.push((
+                    format!("slope {phi:.2}: {walked}, no period-1 cycle"),
+                    false,
+                ));
             }
         }
     }
+    v.push(Verdict::new(
+        "fig6",
+        "eta = 0: the swing frame keeps its angle rate during stance",
+        format!("theta2_dot changes by at most {rate_dev:.1e} rad/s within a stance (tolerance 1e-9 rad/s)"),
+        Agreement::of(rate_dev <= 1e-9),
+    ));
+    v.push(Verdict::new(
+        "fig6",
+        "eta = 0: energy constant during stance",
+        format!(
+            "largest change within one stance {span:.1e} J of E = {scale:.1} J (tolerance {ENERGY_TOL:.0e} E)"
+        ),
+        Agreement::of(span <= ENERGY_TOL * scale),
+    ));
+    let good = runs.iter().filter(|r| r.1).count();
+    v.push(Verdict::new(
+        "fig6",
+        "eta = 0: converges to a steady gait",
+        runs.iter()
+            .map(|r| r.0.as_str())
+            .collect::<Vec<_>>()
+            .join("; "),
+        match good {
+            0 => Agreement::No,
+            g if g == runs.len() => Agreement::Yes,
+            _ => Agreement::Partly,
+        },
+    ));
     Ok(s)
 }
 
@@ -827,12 +1102,22 @@ fn multipliers_text(m: &[(f64, f64)]) -> String {
 
 /// Fig. 7: eta 0.2, phi 0.3, r 0.3 from the default cycle perturbed slightly.
 pub fn fig7(cf: &dyn Walker, out: &Path, o: &ReproduceOptions) -> Result<String, ReproduceError> {
+    fig7_judged(cf, out, o, &mut Vec::new())
+}
+
+/// [`fig7`], pushing its verdicts onto `v`.
+fn fig7_judged(
+    cf: &dyn Walker,
+    out: &Path,
+    o: &ReproduceOptions,
+    v: &mut Vec<Verdict>,
+) -> Result<String, ReproduceError> {
     let steps = if o.quick { 8 } else { 40 };
     let c = default_cycle(cf)?;
     let mut x0 = c.section;
     x0[2] *= 1.001;
     x0[3] *= 1.001;
-    let (txt, sim) = history(
+    let (txt, sim, energy) = history(
         out,
         "fig7",
         "Fig. 7: eta = 0.20, r = 0.30 m, slope 0.30 rad, from the period-1 cycle with both rates +0.1 % (the paper gives no initial condition)",
@@ -874,6 +1159,32 @@ pub fn fig7(cf: &dyn Walker, out: &Path, o: &ReproduceOptions) -> Result<String,
         dev.join(", "),
         c.multipliers[0].0.hypot(c.multipliers[0].1)
     );
+    let largest = c
+        .multipliers
+        .iter()
+        .map(|m| m.0.hypot(m.1))
+        .fold(0.0, f64::max);
+    v.push(Verdict::new(
+        "fig7",
+        "a stable limit cycle at eta 0.2, phi 0.3, r 0.3",
+        format!(
+            "period-1 cycle found (alpha {:.5} rad, T {:.5} s), largest |multiplier| {largest:.4}: {}; the run from it walks {} of {steps} steps",
+            c.descriptors[0],
+            c.step_period,
+            if c.stable { "stable" } else { "unstable" },
+            sim.steps.len()
+        ),
+        Agreement::of(c.stable),
+    ));
+    v.push(Verdict::new(
+        "fig7",
+        "energy decreases monotonically during stance",
+        format!(
+            "largest rise between samples of one stance {:.1e} J of E = {:.1} J (tolerance {ENERGY_TOL:.0e} E)",
+            energy.max_rise, energy.scale
+        ),
+        Agreement::of(energy.max_rise <= ENERGY_TOL * energy.scale),
+    ));
     Ok(s)
 }
 
@@ -883,23 +1194,38 @@ pub fn reproduce(
     out: &Path,
     o: &ReproduceOptions,
 ) -> Result<String, ReproduceError> {
+    reproduce_judged(cf, out, o).map(|(report, _)| report)
+}
+
+/// [`reproduce`], returning the verdicts (also the report's first table) with the report.
+pub fn reproduce_judged(
+    cf: &dyn Walker,
+    out: &Path,
+    o: &ReproduceOptions,
+) -> Result<(String, Vec<Verdict>), ReproduceError> {
     std::fs::create_dir_all(out).map_err(|e| ReproduceError::Io {
         path: out.display().to_string(),
         message: e.to_string(),
     })?;
     let mut times = Vec::new();
     let mut sections = Vec::new();
-    type Job = fn(&dyn Walker, &Path, &ReproduceOptions) -> Result<String, ReproduceError>;
+    let mut verdicts = Vec::new();
+    type Job = fn(
+        &dyn Walker,
+        &Path,
+        &ReproduceOptions,
+        &mut Vec<Verdict>,
+    ) -> Result<String, ReproduceError>;
     let jobs: [(&str, Job); 5] = [
-        ("fig6", fig6),
-        ("fig7", fig7),
-        ("fig9", |cf, d, o| fig9(cf, d, o, None)),
-        ("fig10", fig10),
-        ("fig11", fig11),
+        ("fig6", fig6_judged),
+        ("fig7", fig7_judged),
+        ("fig9", |cf, d, o, v| fig9_judged(cf, d, o, None, v)),
+        ("fig10", fig10_judged),
+        ("fig11", fig11_judged),
     ];
     for (name, f) in jobs {
         let t = std::time::Instant::now();
-        sections.push(f(cf, out, o)?);
+        sections.push(f(cf, out, o, &mut verdicts)?);
         times.push(format!("{name} {:.1} s", t.elapsed().as_secs_f64()));
     }
     let mut r = format!(
@@ -908,11 +1234,16 @@ pub fn reproduce(
         if o.quick { " --quick" } else { "" },
         times.join(", ")
     );
+    let _ = writeln!(
+        r,
+        "## Verdicts\n\nEach claim of the paper against this run's numbers (judged in code; the sections below give the detail).\n\n{}",
+        markdown_table(&verdicts)
+    );
     r.push_str(&sections.join("\n"));
     let path = out.join("report.md");
     std::fs::write(&path, &r).map_err(|e| ReproduceError::Io {
         path: path.display().to_string(),
         message: e.to_string(),
     })?;
-    Ok(r)
+    Ok((r, verdicts))
 }
