@@ -4,6 +4,10 @@
 //! 20 (wrapped, never below 16, see `wrap.rs`), panel captions 17, axis descriptions 15, tick
 //! labels and legend 14, at the default 900 px width. Every text is shown through
 //! [`symbols`] (Greek letters and subscripts).
+//!
+//! Every length here is in pixels of the final image; the drawing functions take a [`Scale`]
+//! and multiply lengths and font sizes by it, so the PNG can be drawn `K` times as large and
+//! reduced (anti-aliasing, see `supersample.rs`) while the SVG is drawn at scale 1.
 
 use super::colour::series_colour;
 use super::font::{size, FAMILY};
@@ -45,6 +49,33 @@ pub(crate) const GRID: RGBColor = RGBColor(225, 225, 225);
 /// Marker radius in pixels.
 const MARKER: i32 = 3;
 
+/// How many device pixels one image pixel is drawn with (1 for SVG, `K` for the PNG's buffer).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) struct Scale(pub(crate) u32);
+
+impl Scale {
+    /// A length in device pixels.
+    pub(crate) fn i(self, v: i32) -> i32 {
+        v * self.0 as i32
+    }
+    /// A length in device pixels.
+    pub(crate) fn u(self, v: u32) -> u32 {
+        v * self.0
+    }
+    /// A length in device pixels.
+    pub(crate) fn f(self, v: f64) -> f64 {
+        v * f64::from(self.0)
+    }
+    /// The `plotters` font size for `em` image pixels per em.
+    pub(crate) fn font(self, em: f64) -> f64 {
+        self.f(size(em))
+    }
+    /// A device length back in image pixels.
+    pub(crate) fn back(self, v: u32) -> f64 {
+        f64::from(v) / f64::from(self.0)
+    }
+}
+
 /// Height of the title band of a figure `width` pixels wide (0 without a title).
 pub(crate) fn title_band(title: &str, width: u32) -> u32 {
     if title.is_empty() {
@@ -80,19 +111,20 @@ pub(crate) fn fit_em(text: &str, width: f64, em: f64, min: f64) -> f64 {
 pub(crate) fn with_title<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     title: &str,
+    k: Scale,
 ) -> Result<DrawingArea<DB, Shift>, String> {
     root.fill(&WHITE).map_err(txt)?;
     if title.is_empty() {
         return Ok(root.clone());
     }
     let width = root.dim_in_pixel().0;
-    let (em, lines) = title_layout(&symbols(title), f64::from(width));
-    let font = (FAMILY, size(em))
+    let (em, lines) = title_layout(&symbols(title), k.back(width));
+    let font = (FAMILY, k.font(em))
         .into_font()
         .color(&BLACK)
         .pos(Pos::new(HPos::Center, VPos::Top));
     for (i, line) in lines.iter().enumerate() {
-        let y = (0.4 * em + i as f64 * LINE_HEIGHT * em).round() as i32;
+        let y = k.f(0.4 * em + i as f64 * LINE_HEIGHT * em).round() as i32;
         root.draw(&Text::new(
             line.clone(),
             (width as i32 / 2, y),
@@ -100,7 +132,7 @@ pub(crate) fn with_title<DB: DrawingBackend>(
         ))
         .map_err(txt)?;
     }
-    let (_, below) = root.split_vertically(band_height(em, lines.len()));
+    let (_, below) = root.split_vertically(k.u(band_height(em, lines.len())));
     Ok(below)
 }
 
@@ -109,10 +141,11 @@ pub(crate) fn draw_panels<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     title: &str,
     panels: &[Panel],
+    k: Scale,
 ) -> Result<(), String> {
-    let area = with_title(root, title)?;
+    let area = with_title(root, title, k)?;
     for (panel, cell) in panels.iter().zip(area.split_evenly((panels.len(), 1))) {
-        draw_panel(&cell, panel)?;
+        draw_panel(&cell, panel, k)?;
     }
     Ok(())
 }
@@ -147,6 +180,7 @@ fn finite_runs(s: &Series) -> Vec<Vec<(f64, f64)>> {
 fn draw_panel<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     panel: &Panel,
+    k: Scale,
 ) -> Result<(), String> {
     let xs = panel
         .series
@@ -161,11 +195,12 @@ fn draw_panel<DB: DrawingBackend>(
 
     let (aw, ah) = area.dim_in_pixel();
     let caption = symbols(&panel.title);
-    let caption_em = fit_em(&caption, f64::from(aw) - 20.0, CAPTION_EM, MIN_CAPTION_EM);
+    let caption_em = fit_em(&caption, k.back(aw) - 20.0, CAPTION_EM, MIN_CAPTION_EM);
     let legend = panel.series.len() > 1;
     let (lw, lh) = box_size(&panel.series);
-    let plot_w = f64::from(aw) - f64::from(Y_LABEL_AREA + 2 * MARGIN);
-    let plot_h = f64::from(ah) - 1.6 * caption_em - f64::from(X_LABEL_AREA + 2 * MARGIN);
+    // Legend box and plot area in image pixels.
+    let plot_w = k.back(aw) - f64::from(Y_LABEL_AREA + 2 * MARGIN);
+    let plot_h = k.back(ah) - 1.6 * caption_em - f64::from(X_LABEL_AREA + 2 * MARGIN);
     let place = if legend {
         let cover = (
             f64::from(lw + 16) / plot_w.max(1.0),
@@ -176,7 +211,7 @@ fn draw_panel<DB: DrawingBackend>(
     } else {
         Place::Inside(Corner::UpperRight)
     };
-    let strip = u32::try_from(lw + 16).unwrap_or(0);
+    let strip = k.u(u32::try_from(lw + 16).unwrap_or(0));
     let chart_area = if legend && place == Place::Outside && strip < aw / 2 {
         area.split_horizontally(aw - strip).0
     } else {
@@ -184,10 +219,10 @@ fn draw_panel<DB: DrawingBackend>(
     };
 
     let mut chart = ChartBuilder::on(&chart_area)
-        .caption(&caption, (FAMILY, size(caption_em)))
-        .margin(MARGIN)
-        .x_label_area_size(X_LABEL_AREA)
-        .y_label_area_size(Y_LABEL_AREA)
+        .caption(&caption, (FAMILY, k.font(caption_em)))
+        .margin(k.u(MARGIN))
+        .x_label_area_size(k.u(X_LABEL_AREA))
+        .y_label_area_size(k.u(Y_LABEL_AREA))
         .build_cartesian_2d(x_range, y_range)
         .map_err(txt)?;
     let (x_desc, y_desc) = (symbols(&panel.x_label), symbols(&panel.y_label));
@@ -195,11 +230,13 @@ fn draw_panel<DB: DrawingBackend>(
         .configure_mesh()
         .x_desc(&x_desc)
         .y_desc(&y_desc)
-        .label_style((FAMILY, size(TICK_EM)))
-        .axis_desc_style((FAMILY, size(AXIS_EM)))
+        .label_style((FAMILY, k.font(TICK_EM)))
+        .axis_desc_style((FAMILY, k.font(AXIS_EM)))
         .x_label_formatter(&|v| tick_label(*v, x_span))
         .y_label_formatter(&|v| tick_label(*v, y_span))
-        .bold_line_style(GRID)
+        .axis_style(BLACK.stroke_width(k.u(1)))
+        .set_all_tick_mark_size(k.i(5))
+        .bold_line_style(GRID.stroke_width(k.u(1)))
         .light_line_style(TRANSPARENT)
         .draw()
         .map_err(txt)?;
@@ -209,7 +246,7 @@ fn draw_panel<DB: DrawingBackend>(
         let colour = series_colour(i);
         match s.style {
             SeriesStyle::Line => {
-                let style = colour.stroke_width(2);
+                let style = colour.stroke_width(k.u(2));
                 for run in finite_runs(s) {
                     if let [p, rest @ ..] = run.as_slice() {
                         if rest.iter().all(|q| q == p) {
@@ -217,7 +254,7 @@ fn draw_panel<DB: DrawingBackend>(
                             chart
                                 .draw_series(std::iter::once(Circle::new(
                                     *p,
-                                    MARKER,
+                                    k.i(MARKER),
                                     colour.filled(),
                                 )))
                                 .map_err(txt)?;
@@ -237,9 +274,12 @@ fn draw_panel<DB: DrawingBackend>(
                             (x - base.0, y - base.1)
                         })
                         .collect();
-                    for seg in dashes(&px) {
-                        area.draw(&PathElement::new(seg.to_vec(), REFERENCE.stroke_width(2)))
-                            .map_err(txt)?;
+                    for seg in dashes(&px, k) {
+                        area.draw(&PathElement::new(
+                            seg.to_vec(),
+                            REFERENCE.stroke_width(k.u(2)),
+                        ))
+                        .map_err(txt)?;
                     }
                 }
             }
@@ -247,9 +287,9 @@ fn draw_panel<DB: DrawingBackend>(
                 let style = if s.style == SeriesStyle::Points {
                     colour.filled()
                 } else {
-                    colour.stroke_width(1)
+                    colour.stroke_width(k.u(1))
                 };
-                let marks = finite_points(s).map(|p| Circle::new(p, MARKER, style));
+                let marks = finite_points(s).map(|p| Circle::new(p, k.i(MARKER), style));
                 chart.draw_series(marks).map_err(txt)?;
             }
         }
@@ -258,14 +298,15 @@ fn draw_panel<DB: DrawingBackend>(
         let (xr, yr) = chart.plotting_area().get_pixel_range();
         let (left, right) = (xr.start - base.0, xr.end - base.0);
         let (top, bottom) = (yr.start - base.1, yr.end - base.1);
+        let (lw, lh, gap) = (k.i(lw), k.i(lh), k.i(8));
         let at = match place {
-            Place::Inside(Corner::UpperRight) => (right - lw - 8, top + 8),
-            Place::Inside(Corner::UpperLeft) => (left + 8, top + 8),
-            Place::Inside(Corner::LowerRight) => (right - lw - 8, bottom - lh - 8),
-            Place::Inside(Corner::LowerLeft) => (left + 8, bottom - lh - 8),
-            Place::Outside => (right + 8, top),
+            Place::Inside(Corner::UpperRight) => (right - lw - gap, top + gap),
+            Place::Inside(Corner::UpperLeft) => (left + gap, top + gap),
+            Place::Inside(Corner::LowerRight) => (right - lw - gap, bottom - lh - gap),
+            Place::Inside(Corner::LowerLeft) => (left + gap, bottom - lh - gap),
+            Place::Outside => (right + gap, top),
         };
-        draw_legend(area, &panel.series, at)?;
+        draw_legend(area, &panel.series, at, k)?;
     }
     Ok(())
 }

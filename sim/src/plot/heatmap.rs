@@ -7,10 +7,10 @@
 use super::colour::viridis;
 use super::contour::contour_segments;
 use super::draw::{
-    fit_em, title_band, txt, with_title, AXIS_EM, CAPTION_EM, TICK_EM, WIDTH, X_LABEL_AREA,
+    fit_em, title_band, txt, with_title, Scale, AXIS_EM, CAPTION_EM, TICK_EM, WIDTH, X_LABEL_AREA,
     Y_LABEL_AREA,
 };
-use super::font::{size, FAMILY};
+use super::font::FAMILY;
 use super::label::symbols;
 use super::range::{finite_bounds, widen};
 use super::ticks::tick_label;
@@ -56,21 +56,22 @@ pub(crate) fn draw_heatmap<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     title: &str,
     h: &Heatmap,
+    k: Scale,
 ) -> Result<(), String> {
-    let area = with_title(root, title)?;
+    let area = with_title(root, title, k)?;
     let area = if h.title.is_empty() {
         area
     } else {
         let caption = symbols(&h.title);
         let em = fit_em(&caption, f64::from(WIDTH) - 20.0, CAPTION_EM, 13.0);
-        area.titled(&caption, (FAMILY, size(em))).map_err(txt)?
+        area.titled(&caption, (FAMILY, k.font(em))).map_err(txt)?
     };
     let (x_desc, y_desc, z_desc) = (
         symbols(&h.x_label),
         symbols(&h.y_label),
         symbols(&h.z_label),
     );
-    let (main, bar) = area.split_horizontally(WIDTH - BAR_WIDTH);
+    let (main, bar) = area.split_horizontally(k.u(WIDTH - BAR_WIDTH));
 
     let (xe, ye) = (cell_edges(&h.x), cell_edges(&h.y));
     let (x0, x1) = widen(finite_bounds(xe.iter().copied()));
@@ -78,9 +79,9 @@ pub(crate) fn draw_heatmap<DB: DrawingBackend>(
     let (z0, z1) = widen(finite_bounds(h.z.iter().flatten().copied()));
 
     let mut chart = ChartBuilder::on(&main)
-        .margin(10)
-        .x_label_area_size(X_LABEL_AREA)
-        .y_label_area_size(Y_LABEL_AREA)
+        .margin(k.u(10))
+        .x_label_area_size(k.u(X_LABEL_AREA))
+        .y_label_area_size(k.u(Y_LABEL_AREA))
         .build_cartesian_2d(x0..x1, y0..y1)
         .map_err(txt)?;
     chart
@@ -90,8 +91,10 @@ pub(crate) fn draw_heatmap<DB: DrawingBackend>(
         .y_desc(&y_desc)
         .x_label_formatter(&|v| tick_label(*v, x1 - x0))
         .y_label_formatter(&|v| tick_label(*v, y1 - y0))
-        .label_style((FAMILY, size(TICK_EM)))
-        .axis_desc_style((FAMILY, size(AXIS_EM)))
+        .label_style((FAMILY, k.font(TICK_EM)))
+        .axis_desc_style((FAMILY, k.font(AXIS_EM)))
+        .axis_style(BLACK.stroke_width(k.u(1)))
+        .set_all_tick_mark_size(k.i(5))
         .draw()
         .map_err(txt)?;
     let cells = h.z.iter().enumerate().flat_map(|(iy, row)| {
@@ -107,7 +110,7 @@ pub(crate) fn draw_heatmap<DB: DrawingBackend>(
         })
     });
     chart.draw_series(cells).map_err(txt)?;
-    let label_font = (FAMILY, size(13.0))
+    let label_font = (FAMILY, k.font(13.0))
         .into_font()
         .color(&BLACK)
         .pos(Pos::new(HPos::Center, VPos::Bottom));
@@ -115,7 +118,7 @@ pub(crate) fn draw_heatmap<DB: DrawingBackend>(
         let segs = contour_segments(&h.x, &h.y, &h.z, level);
         let lines = segs
             .iter()
-            .map(|s| PathElement::new(s.to_vec(), BLACK.stroke_width(2)));
+            .map(|s| PathElement::new(s.to_vec(), BLACK.stroke_width(k.u(2))));
         chart.draw_series(lines).map_err(txt)?;
         let (xm, ym) = ((x0 + x1) / 2.0, (y0 + y1) / 2.0);
         let near_middle = segs
@@ -134,12 +137,12 @@ pub(crate) fn draw_heatmap<DB: DrawingBackend>(
     }
 
     let mut scale = ChartBuilder::on(&bar)
-        .margin_top(10)
-        .margin_bottom(10)
-        .margin_left(8)
-        .margin_right(4)
-        .x_label_area_size(X_LABEL_AREA)
-        .set_label_area_size(LabelAreaPosition::Right, 72)
+        .margin_top(k.u(10))
+        .margin_bottom(k.u(10))
+        .margin_left(k.u(8))
+        .margin_right(k.u(4))
+        .x_label_area_size(k.u(X_LABEL_AREA))
+        .set_label_area_size(LabelAreaPosition::Right, k.u(72))
         .build_cartesian_2d(0.0..1.0, z0..z1)
         .map_err(txt)?;
     scale
@@ -148,14 +151,16 @@ pub(crate) fn draw_heatmap<DB: DrawingBackend>(
         .disable_x_axis()
         .y_desc(&z_desc)
         .y_label_formatter(&|v| tick_label(*v, z1 - z0))
-        .label_style((FAMILY, size(TICK_EM)))
-        .axis_desc_style((FAMILY, size(AXIS_EM)))
+        .label_style((FAMILY, k.font(TICK_EM)))
+        .axis_desc_style((FAMILY, k.font(AXIS_EM)))
+        .axis_style(BLACK.stroke_width(k.u(1)))
+        .set_all_tick_mark_size(k.i(5))
         .draw()
         .map_err(txt)?;
     let step = (z1 - z0) / BAR_STEPS as f64;
-    let bands = (0..BAR_STEPS).map(|k| {
-        let lo = z0 + step * k as f64;
-        let colour = viridis((k as f64 + 0.5) / BAR_STEPS as f64);
+    let bands = (0..BAR_STEPS).map(|b| {
+        let lo = z0 + step * b as f64;
+        let colour = viridis((b as f64 + 0.5) / BAR_STEPS as f64);
         Rectangle::new([(0.0, lo), (1.0, lo + step)], colour.filled())
     });
     scale.draw_series(bands).map_err(txt)?;
@@ -163,7 +168,7 @@ pub(crate) fn draw_heatmap<DB: DrawingBackend>(
         .contours
         .iter()
         .filter(|v| v.is_finite() && (z0..=z1).contains(*v))
-        .map(|&v| PathElement::new(vec![(0.0, v), (1.0, v)], BLACK.stroke_width(2)));
+        .map(|&v| PathElement::new(vec![(0.0, v), (1.0, v)], BLACK.stroke_width(k.u(2))));
     scale.draw_series(marks).map_err(txt)?;
     Ok(())
 }

@@ -8,7 +8,8 @@
 //! places share one drawing.
 
 use super::colour::series_colour;
-use super::font::{size, FAMILY};
+use super::draw::Scale;
+use super::font::FAMILY;
 use super::label::symbols;
 use super::wrap::text_width;
 use super::{Series, SeriesStyle};
@@ -122,11 +123,12 @@ pub(crate) const DASH: (f64, f64) = (7.0, 5.0);
 /// Colour of dashed reference lines.
 pub(crate) const REFERENCE: RGBColor = RGBColor(90, 90, 90);
 
-/// The on-segments of a dashed polyline given in pixel coordinates.
-pub(crate) fn dashes(path: &[(i32, i32)]) -> Vec<[(i32, i32); 2]> {
+/// The on-segments of a dashed polyline given in device pixels (the dash pattern scaled by `k`).
+pub(crate) fn dashes(path: &[(i32, i32)], k: Scale) -> Vec<[(i32, i32); 2]> {
     let mut out = Vec::new();
     let mut phase = 0.0; // distance into the current on+off period
-    let period = DASH.0 + DASH.1;
+    let (on, off) = (k.f(DASH.0), k.f(DASH.1));
+    let period = on + off;
     for w in path.windows(2) {
         let (a, b) = (w[0], w[1]);
         let (dx, dy) = (f64::from(b.0 - a.0), f64::from(b.1 - a.1));
@@ -141,8 +143,8 @@ pub(crate) fn dashes(path: &[(i32, i32)]) -> Vec<[(i32, i32); 2]> {
         let mut s = 0.0;
         while s < len {
             let in_period = phase % period;
-            if in_period < DASH.0 {
-                let end = (s + DASH.0 - in_period).min(len);
+            if in_period < on {
+                let end = (s + on - in_period).min(len);
                 out.push([at(s), at(end)]);
                 phase += end - s;
                 s = end;
@@ -156,14 +158,18 @@ pub(crate) fn dashes(path: &[(i32, i32)]) -> Vec<[(i32, i32); 2]> {
     out
 }
 
-/// Draws the legend for `series` with its upper-left corner at `(x, y)` (pixels in `area`).
+/// Draws the legend for `series` with its upper-left corner at `(x, y)` (device pixels in
+/// `area`), every length scaled by `k`.
 pub(crate) fn draw_legend<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     series: &[Series],
     (x, y): (i32, i32),
+    k: Scale,
 ) -> Result<(), String> {
     let txt = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
     let (w, h) = box_size(series);
+    let (w, h) = (k.i(w), k.i(h));
+    let (pad, row, sample) = (k.i(PAD), k.i(ROW), k.i(SAMPLE));
     area.draw(&Rectangle::new(
         [(x, y), (x + w, y + h)],
         WHITE.mix(0.9).filled(),
@@ -171,41 +177,48 @@ pub(crate) fn draw_legend<DB: DrawingBackend>(
     .map_err(txt)?;
     area.draw(&Rectangle::new(
         [(x, y), (x + w, y + h)],
-        BLACK.stroke_width(1),
+        BLACK.stroke_width(k.u(1)),
     ))
     .map_err(txt)?;
-    let font = (FAMILY, size(LEGEND_EM)).into_font().color(&BLACK);
+    let font = (FAMILY, k.font(LEGEND_EM)).into_font().color(&BLACK);
     for (i, s) in series.iter().enumerate() {
-        let cy = y + PAD + ROW * i as i32 + ROW / 2;
-        let (x0, x1) = (x + PAD, x + PAD + SAMPLE);
+        let cy = y + pad + row * i as i32 + row / 2;
+        let (x0, x1) = (x + pad, x + pad + sample);
         let colour = series_colour(i);
         match s.style {
             SeriesStyle::Line => {
                 area.draw(&PathElement::new(
                     vec![(x0, cy), (x1, cy)],
-                    colour.stroke_width(2),
+                    colour.stroke_width(k.u(2)),
                 ))
                 .map_err(txt)?;
             }
             SeriesStyle::Dashed => {
-                for seg in dashes(&[(x0, cy), (x1, cy)]) {
-                    area.draw(&PathElement::new(seg.to_vec(), REFERENCE.stroke_width(2)))
-                        .map_err(txt)?;
+                for seg in dashes(&[(x0, cy), (x1, cy)], k) {
+                    area.draw(&PathElement::new(
+                        seg.to_vec(),
+                        REFERENCE.stroke_width(k.u(2)),
+                    ))
+                    .map_err(txt)?;
                 }
             }
             SeriesStyle::Points => {
-                area.draw(&Circle::new(((x0 + x1) / 2, cy), 4, colour.filled()))
+                area.draw(&Circle::new(((x0 + x1) / 2, cy), k.i(4), colour.filled()))
                     .map_err(txt)?;
             }
             SeriesStyle::HollowPoints => {
-                area.draw(&Circle::new(((x0 + x1) / 2, cy), 4, colour.stroke_width(1)))
-                    .map_err(txt)?;
+                area.draw(&Circle::new(
+                    ((x0 + x1) / 2, cy),
+                    k.i(4),
+                    colour.stroke_width(k.u(1)),
+                ))
+                .map_err(txt)?;
             }
         }
         let label = symbols(&s.label);
         area.draw(&Text::new(
             label,
-            (x1 + 8, cy),
+            (x1 + k.i(8), cy),
             font.pos(Pos::new(HPos::Left, VPos::Center)),
         ))
         .map_err(txt)?;
@@ -262,7 +275,7 @@ mod tests {
 
     #[test]
     fn dashes_alternate_along_a_line() {
-        let d = dashes(&[(0, 0), (30, 0)]);
+        let d = dashes(&[(0, 0), (30, 0)], Scale(1));
         // on 0..7, off 7..12, on 12..19, off, on 24..30
         assert_eq!(
             d,

@@ -335,3 +335,44 @@ fn plot_degenerate_ranges_draw() {
     write_figure(&heat, &dir).expect("one NaN cell");
     clean(&dir);
 }
+
+#[test]
+fn plot_svg_shows_symbols_and_json_keeps_names() {
+    let dir = temp_dir("symbols");
+    let fig = Figure {
+        name: "sym".into(),
+        title: "eta = 0.2".into(),
+        chart: Chart::Panels(vec![Panel {
+            title: "(a) coordinates".into(),
+            x_label: "time t [s]".into(),
+            y_label: "theta1, theta2 [rad]".into(),
+            series: vec![
+                series(
+                    "theta1_dot",
+                    vec![0.0, 1.0],
+                    vec![0.5, 2.0],
+                    SeriesStyle::Line,
+                ),
+                Series::reference("|multiplier| = 1", 1.0, &[0.0, 1.0]),
+            ],
+        }]),
+    };
+    let written = write_figure(&fig, &dir).expect("write");
+    let svg = String::from_utf8(read(&written.files[0])).expect("utf8");
+    // The SVG escapes the prime as an XML entity.
+    let svg = svg.replace("&apos;", "'").replace("&#39;", "'");
+    for shown in ["η = 0.2", "θ₁, θ₂ [rad]", "θ₁'"] {
+        assert!(svg.contains(shown), "SVG lacks {shown:?}");
+    }
+    let json = String::from_utf8(read(&written.files[3])).expect("utf8");
+    assert!(json.contains("theta1_dot") && json.contains("\"Dashed\""));
+    clean(&dir);
+}
+
+#[test]
+fn plot_heatmap_contours_default_to_none() {
+    let text =
+        r#"{"title":"","x_label":"a","y_label":"b","z_label":"c","x":[0.0],"y":[0.0],"z":[[1.0]]}"#;
+    let h: Heatmap = serde_json::from_str(text).expect("a heatmap without contours");
+    assert!(h.contours.is_empty());
+}

@@ -1,8 +1,8 @@
 //! [`write_figure`]: validation, then SVG, PNG, CSV and JSON files.
 
-use super::draw::{draw_panels, panels_size, txt};
+use super::draw::{draw_panels, panels_size, txt, Scale};
 use super::heatmap::{draw_heatmap, heatmap_size};
-use super::supersample::{downsample, Supersampled, K};
+use super::supersample::{downsample, K};
 use super::{data, font, Chart, Figure, PlotError, Written};
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -65,10 +65,14 @@ fn size(fig: &Figure) -> (u32, u32) {
 }
 
 /// Draws the figure on any backend and presents it.
-fn render<DB: DrawingBackend>(root: DrawingArea<DB, Shift>, fig: &Figure) -> Result<(), String> {
+fn render<DB: DrawingBackend>(
+    root: DrawingArea<DB, Shift>,
+    fig: &Figure,
+    k: Scale,
+) -> Result<(), String> {
     match &fig.chart {
-        Chart::Panels(p) => draw_panels(&root, &fig.title, p)?,
-        Chart::Heatmap(h) => draw_heatmap(&root, &fig.title, h)?,
+        Chart::Panels(p) => draw_panels(&root, &fig.title, p, k)?,
+        Chart::Heatmap(h) => draw_heatmap(&root, &fig.title, h, k)?,
     }
     root.present().map_err(txt)
 }
@@ -101,6 +105,7 @@ pub fn write_figure(fig: &Figure, dir: &Path) -> Result<Written, PlotError> {
     render(
         SVGBackend::with_string(&mut text, size).into_drawing_area(),
         fig,
+        Scale(1),
     )
     .map_err(|message| PlotError::Draw {
         path: svg.clone(),
@@ -116,8 +121,8 @@ pub fn write_figure(fig: &Figure, dir: &Path) -> Result<Written, PlotError> {
     let (w, h) = size;
     let mut big = vec![0u8; (w * K) as usize * (h * K) as usize * 3];
     {
-        let inner = BitMapBackend::with_buffer(&mut big, (w * K, h * K));
-        render(Supersampled::new(inner, size).into_drawing_area(), fig).map_err(png_error)?;
+        let big_area = BitMapBackend::with_buffer(&mut big, (w * K, h * K)).into_drawing_area();
+        render(big_area, fig, Scale(K)).map_err(png_error)?;
     }
     let small = downsample(&big, size);
     {
