@@ -130,6 +130,30 @@ pub(crate) fn draw_heatmap<DB: DrawingBackend>(
             });
         if let Some(p) = near_middle {
             let text = tick_label(level, z1 - z0);
+            // A white halo (the label drawn white, shifted a pixel each way) keeps it readable
+            // over the black line and any cell colour.
+            let (xr, yr) = chart.plotting_area().get_pixel_range();
+            let per_px = (
+                (x1 - x0) / f64::from((xr.end - xr.start).max(1)),
+                (y1 - y0) / f64::from((yr.end - yr.start).max(1)),
+            );
+            let halo = label_font.clone().color(&WHITE);
+            let r = k.f(1.5);
+            let around = [
+                (-1.0, -1.0),
+                (-1.0, 1.0),
+                (1.0, -1.0),
+                (1.0, 1.0),
+                (0.0, 1.5),
+                (0.0, -1.5),
+                (1.5, 0.0),
+                (-1.5, 0.0),
+            ]
+            .map(|(dx, dy)| {
+                let at = (p.0 + dx * r * per_px.0, p.1 + dy * r * per_px.1);
+                Text::new(text.clone(), at, halo.clone())
+            });
+            chart.draw_series(around).map_err(txt)?;
             chart
                 .draw_series(std::iter::once(Text::new(text, p, label_font.clone())))
                 .map_err(txt)?;

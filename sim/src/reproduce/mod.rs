@@ -437,7 +437,7 @@ fn fig10_judged(
             grid,
             fixed: ("phi", 0.3),
             title: "Fig. 10: gait descriptors vs r, slope 0.30 rad, eta = 0.1, 0.2, 0.3 N m s/rad (the paper does not name its three eta values); filled = stable, hollow = unstable",
-            x_label: "r [m]",
+                        x_label: "mass radius r [m]",
             header: "## Fig. 10: gait descriptors against r (slope 0.30 rad)\n\nFiles: `fig10.svg`, `fig10.png`, `fig10.csv`, `fig10.json`; points `fig10.points.jsonl`. \
                      The paper's three eta values are not named; eta = 0.1, 0.2, 0.3 are used.\n",
             slope_axis: false,
