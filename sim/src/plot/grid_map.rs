@@ -7,11 +7,16 @@
 //! deterministic table of its grid points); this draws the SVG and PNG only.
 
 use super::colour::viridis;
-use super::draw::{txt, with_title, TITLE_HEIGHT, WIDTH};
+use super::draw::{
+    title_band, txt, with_title, Scale, AXIS_EM, CAPTION_EM, TICK_EM, WIDTH, X_LABEL_AREA,
+    Y_LABEL_AREA,
+};
 use super::font::{ensure_registered, FAMILY};
 use super::heatmap::cell_edges;
+use super::label::symbols;
 use super::range::{finite_bounds, widen};
 use super::ticks::tick_label;
+use super::write::{write_images, Drawing};
 use super::PlotError;
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -104,8 +109,8 @@ fn rgb(c: [u8; 3]) -> RGBColor {
 
 fn size(m: &GridMap) -> (u32, u32) {
     let n = u32::try_from(m.panels.len().max(1)).unwrap_or(64).min(64);
-    let band = if m.title.is_empty() { 0 } else { TITLE_HEIGHT };
-    (WIDTH + SIDE - 130, PANEL_HEIGHT * n + band)
+    let width = WIDTH + SIDE - 130;
+    (width, PANEL_HEIGHT * n + title_band(&m.title, width))
 }
 
 /// Whether cell (ix, iy) exists and is outlined.
@@ -153,26 +158,29 @@ fn draw_panel<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     m: &GridMap,
     p: &MapPanel,
+    k: Scale,
 ) -> Result<(), String> {
     let (xe, ye) = (cell_edges(&m.x), cell_edges(&m.y));
     let (x0, x1) = widen(finite_bounds(xe.iter().copied()));
     let (y0, y1) = widen(finite_bounds(ye.iter().copied()));
     let mut chart = ChartBuilder::on(area)
-        .caption(&p.title, (FAMILY, 18))
-        .margin(10)
-        .x_label_area_size(46)
-        .y_label_area_size(74)
+        .caption(symbols(&p.title), (FAMILY, k.font(CAPTION_EM)))
+        .margin(k.u(10))
+        .x_label_area_size(k.u(X_LABEL_AREA))
+        .y_label_area_size(k.u(Y_LABEL_AREA))
         .build_cartesian_2d(x0..x1, y0..y1)
         .map_err(txt)?;
     chart
         .configure_mesh()
         .disable_mesh()
-        .x_desc(&m.x_label)
-        .y_desc(&m.y_label)
+        .x_desc(symbols(&m.x_label))
+        .y_desc(symbols(&m.y_label))
         .x_label_formatter(&|v| tick_label(*v, x1 - x0))
         .y_label_formatter(&|v| tick_label(*v, y1 - y0))
-        .label_style((FAMILY, 14))
-        .axis_desc_style((FAMILY, 16))
+        .label_style((FAMILY, k.font(TICK_EM)))
+        .axis_desc_style((FAMILY, k.font(AXIS_EM)))
+        .axis_style(BLACK.stroke_width(k.u(1)))
+        .set_all_tick_mark_size(k.i(5))
         .draw()
         .map_err(txt)?;
     let colour = |c: &MapCell| -> Option<RGBColor> {
@@ -198,7 +206,7 @@ fn draw_panel<DB: DrawingBackend>(
     chart.draw_series(cells).map_err(txt)?;
     // A cased line (white on black) shows on the dark and the light end of the colour map.
     let edges = outline_segments(&p.cells, &xe, &ye);
-    for style in [BLACK.stroke_width(5), WHITE.stroke_width(2)] {
+    for style in [BLACK.stroke_width(k.u(5)), WHITE.stroke_width(k.u(2))] {
         chart
             .draw_series(edges.iter().map(|s| PathElement::new(s.to_vec(), style)))
             .map_err(txt)?;
@@ -206,35 +214,41 @@ fn draw_panel<DB: DrawingBackend>(
     if let Some((x, y, _)) = &m.mark {
         chart
             .draw_series([
-                Cross::new((*x, *y), 9, BLACK.stroke_width(4)),
-                Cross::new((*x, *y), 8, WHITE.stroke_width(2)),
+                Cross::new((*x, *y), k.i(9), BLACK.stroke_width(k.u(4))),
+                Cross::new((*x, *y), k.i(8), WHITE.stroke_width(k.u(2))),
             ])
             .map_err(txt)?;
     }
     Ok(())
 }
 
-fn draw_side<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, m: &GridMap) -> Result<(), String> {
+fn draw_side<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    m: &GridMap,
+    k: Scale,
+) -> Result<(), String> {
     let legend_top = if let Some(s) = &m.scale {
-        let (top, _) = area.split_vertically(BAR_HEIGHT);
-        let (bar, _) = top.split_horizontally(BAR_COLUMN);
+        let (top, _) = area.split_vertically(k.u(BAR_HEIGHT));
+        let (bar, _) = top.split_horizontally(k.u(BAR_COLUMN));
         let (lo, hi) = widen(Some((s.lo, s.hi)));
         let mut scale = ChartBuilder::on(&bar)
-            .margin_top(40)
-            .margin_bottom(10)
-            .margin_left(8)
-            .margin_right(6)
-            .set_label_area_size(LabelAreaPosition::Right, 70)
+            .margin_top(k.u(40))
+            .margin_bottom(k.u(10))
+            .margin_left(k.u(8))
+            .margin_right(k.u(6))
+            .set_label_area_size(LabelAreaPosition::Right, k.u(70))
             .build_cartesian_2d(0.0..1.0, lo..hi)
             .map_err(txt)?;
         scale
             .configure_mesh()
             .disable_mesh()
             .disable_x_axis()
-            .y_desc(&s.label)
+            .y_desc(symbols(&s.label))
             .y_label_formatter(&|v| tick_label(*v, hi - lo))
-            .label_style((FAMILY, 14))
-            .axis_desc_style((FAMILY, 16))
+            .label_style((FAMILY, k.font(TICK_EM)))
+            .axis_desc_style((FAMILY, k.font(AXIS_EM)))
+            .axis_style(BLACK.stroke_width(k.u(1)))
+            .set_all_tick_mark_size(k.i(5))
             .draw()
             .map_err(txt)?;
         let step = (hi - lo) / BAR_STEPS as f64;
@@ -249,17 +263,17 @@ fn draw_side<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, m: &GridMap) -> 
             scale
                 .draw_series([PathElement::new(
                     vec![(0.0, *r), (1.0, *r)],
-                    RED.stroke_width(3),
+                    RED.stroke_width(k.u(3)),
                 )])
                 .map_err(txt)?;
         }
-        BAR_HEIGHT as i32 + 10
+        k.i(BAR_HEIGHT as i32 + 10)
     } else {
-        40
+        k.i(40)
     };
     let mut entries: Vec<(String, ShapeStyle, bool)> = Vec::new();
     if let Some((_, t)) = m.scale.as_ref().and_then(|s| s.reference.as_ref()) {
-        entries.push((t.clone(), RED.stroke_width(3), true));
+        entries.push((symbols(t), RED.stroke_width(k.u(3)), true));
     }
     let any_outline = m.panels.iter().any(|p| {
         p.cells.iter().flatten().any(|c| {
@@ -270,56 +284,67 @@ fn draw_side<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, m: &GridMap) -> 
         })
     });
     if any_outline && !m.outline_label.is_empty() {
-        entries.push((m.outline_label.clone(), BLACK.stroke_width(5), true));
+        entries.push((symbols(&m.outline_label), BLACK.stroke_width(k.u(5)), true));
     }
     for (t, c) in &m.categories {
-        entries.push((t.clone(), rgb(*c).filled(), false));
+        entries.push((symbols(t), rgb(*c).filled(), false));
     }
-    let font = (FAMILY, 15).into_font();
+    let font = (FAMILY, k.font(TICK_EM)).into_font();
     for (i, (t, style, line)) in entries.iter().enumerate() {
-        let y = legend_top + 24 * i as i32;
+        let y = legend_top + k.i(24) * i as i32;
+        let stroke = [(k.i(10), y + k.i(8)), (k.i(34), y + k.i(8))];
         if *line {
-            area.draw(&PathElement::new(vec![(10, y + 8), (34, y + 8)], *style))
+            area.draw(&PathElement::new(stroke.to_vec(), *style))
                 .map_err(txt)?;
-            if style.stroke_width == 5 {
+            if style.stroke_width == k.u(5) {
                 area.draw(&PathElement::new(
-                    vec![(10, y + 8), (34, y + 8)],
-                    WHITE.stroke_width(2),
+                    stroke.to_vec(),
+                    WHITE.stroke_width(k.u(2)),
                 ))
                 .map_err(txt)?;
             }
         } else {
-            area.draw(&Rectangle::new([(12, y), (32, y + 16)], *style))
+            let square = [(k.i(12), y), (k.i(32), y + k.i(16))];
+            area.draw(&Rectangle::new(square, *style)).map_err(txt)?;
+            area.draw(&Rectangle::new(square, BLACK.stroke_width(k.u(1))))
                 .map_err(txt)?;
-            area.draw(&Rectangle::new(
-                [(12, y), (32, y + 16)],
-                BLACK.stroke_width(1),
-            ))
-            .map_err(txt)?;
         }
-        area.draw(&Text::new(t.clone(), (42, y), font.clone()))
+        area.draw(&Text::new(t.clone(), (k.i(42), y), font.clone()))
             .map_err(txt)?;
     }
     if let Some((_, _, t)) = &m.mark {
-        let y = legend_top + 24 * entries.len() as i32;
-        area.draw(&Cross::new((22, y + 8), 8, BLACK.stroke_width(3)))
-            .map_err(txt)?;
-        area.draw(&Text::new(t.clone(), (42, y), font.clone()))
+        let y = legend_top + k.i(24) * entries.len() as i32;
+        area.draw(&Cross::new(
+            (k.i(22), y + k.i(8)),
+            k.i(8),
+            BLACK.stroke_width(k.u(3)),
+        ))
+        .map_err(txt)?;
+        area.draw(&Text::new(symbols(t), (k.i(42), y), font.clone()))
             .map_err(txt)?;
     }
     Ok(())
 }
 
-fn render<DB: DrawingBackend>(root: DrawingArea<DB, Shift>, m: &GridMap) -> Result<(), String> {
-    let area = with_title(&root, &m.title)?;
-    let (w, _) = area.dim_in_pixel();
-    let (main, side) = area.split_horizontally(w.saturating_sub(SIDE));
-    let n = m.panels.len().max(1);
-    for (p, cell) in m.panels.iter().zip(main.split_evenly((n, 1))) {
-        draw_panel(&cell, m, p)?;
+impl Drawing for GridMap {
+    fn size(&self) -> (u32, u32) {
+        size(self)
     }
-    draw_side(&side, m)?;
-    root.present().map_err(txt)
+    fn render<DB: DrawingBackend>(
+        &self,
+        root: DrawingArea<DB, Shift>,
+        k: Scale,
+    ) -> Result<(), String> {
+        let area = with_title(&root, &self.title, k)?;
+        let (w, _) = area.dim_in_pixel();
+        let (main, side) = area.split_horizontally(w.saturating_sub(k.u(SIDE)));
+        let n = self.panels.len().max(1);
+        for (p, cell) in self.panels.iter().zip(main.split_evenly((n, 1))) {
+            draw_panel(&cell, self, p, k)?;
+        }
+        draw_side(&side, self, k)?;
+        root.present().map_err(txt)
+    }
 }
 
 /// Writes DIR/NAME.svg and DIR/NAME.png (creating DIR) and returns their paths.
@@ -349,26 +374,7 @@ pub fn write_grid_map(m: &GridMap, dir: &Path) -> Result<Vec<PathBuf>, PlotError
         dir.join(format!("{}.svg", m.name)),
         dir.join(format!("{}.png", m.name)),
     );
-    let size = size(m);
-    let mut text = String::new();
-    render(
-        SVGBackend::with_string(&mut text, size).into_drawing_area(),
-        m,
-    )
-    .map_err(|message| PlotError::Draw {
-        path: svg.clone(),
-        message,
-    })?;
-    std::fs::write(&svg, &text).map_err(|source| PlotError::Io {
-        path: svg.clone(),
-        source,
-    })?;
-    render(BitMapBackend::new(&png, size).into_drawing_area(), m).map_err(|message| {
-        PlotError::Draw {
-            path: png.clone(),
-            message,
-        }
-    })?;
+    write_images(m, &svg, &png)?;
     Ok(vec![svg, png])
 }
 

@@ -226,6 +226,7 @@ fn plot_heatmap_writes_its_files() {
             x,
             y,
             z,
+            contours: vec![0.5],
         }),
     };
     let written = write_figure(&fig, &dir).expect("heatmap");
@@ -276,6 +277,7 @@ fn plot_bad_input_is_an_error_not_a_panic() {
         x: vec![0.0, 1.0],
         y: vec![0.0],
         z: vec![vec![1.0]],
+        contours: vec![1.0],
     });
     assert!(matches!(
         write_figure(&fig, &dir),
@@ -327,8 +329,50 @@ fn plot_degenerate_ranges_draw() {
             x: vec![1.0],
             y: vec![f64::NAN],
             z: vec![vec![f64::NAN]],
+            contours: vec![],
         }),
     };
     write_figure(&heat, &dir).expect("one NaN cell");
     clean(&dir);
+}
+
+#[test]
+fn plot_svg_shows_symbols_and_json_keeps_names() {
+    let dir = temp_dir("symbols");
+    let fig = Figure {
+        name: "sym".into(),
+        title: "eta = 0.2".into(),
+        chart: Chart::Panels(vec![Panel {
+            title: "(a) coordinates".into(),
+            x_label: "time t [s]".into(),
+            y_label: "theta1, theta2 [rad]".into(),
+            series: vec![
+                series(
+                    "theta1_dot",
+                    vec![0.0, 1.0],
+                    vec![0.5, 2.0],
+                    SeriesStyle::Line,
+                ),
+                Series::reference("|multiplier| = 1", 1.0, &[0.0, 1.0]),
+            ],
+        }]),
+    };
+    let written = write_figure(&fig, &dir).expect("write");
+    let svg = String::from_utf8(read(&written.files[0])).expect("utf8");
+    // The SVG escapes the prime as an XML entity.
+    let svg = svg.replace("&apos;", "'").replace("&#39;", "'");
+    for shown in ["η = 0.2", "θ₁, θ₂ [rad]", "θ₁'"] {
+        assert!(svg.contains(shown), "SVG lacks {shown:?}");
+    }
+    let json = String::from_utf8(read(&written.files[3])).expect("utf8");
+    assert!(json.contains("theta1_dot") && json.contains("\"Dashed\""));
+    clean(&dir);
+}
+
+#[test]
+fn plot_heatmap_contours_default_to_none() {
+    let text =
+        r#"{"title":"","x_label":"a","y_label":"b","z_label":"c","x":[0.0],"y":[0.0],"z":[[1.0]]}"#;
+    let h: Heatmap = serde_json::from_str(text).expect("a heatmap without contours");
+    assert!(h.contours.is_empty());
 }

@@ -1,7 +1,8 @@
 //! [`write_figure`]: validation, then SVG, PNG, CSV and JSON files.
 
-use super::draw::{draw_panels, panels_size, txt};
+use super::draw::{draw_panels, panels_size, txt, Scale};
 use super::heatmap::{draw_heatmap, heatmap_size};
+use super::supersample::{downsample, K};
 use super::{data, font, Chart, Figure, PlotError, Written};
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -63,13 +64,66 @@ fn size(fig: &Figure) -> (u32, u32) {
     }
 }
 
-/// Draws the figure on any backend and presents it.
-fn render<DB: DrawingBackend>(root: DrawingArea<DB, Shift>, fig: &Figure) -> Result<(), String> {
-    match &fig.chart {
-        Chart::Panels(p) => draw_panels(&root, &fig.title, p)?,
-        Chart::Heatmap(h) => draw_heatmap(&root, &fig.title, h)?,
+/// Something drawn the same way on the SVG backend (at scale 1) and on the PNG's oversampled
+/// buffer (at scale [`K`]): a [`Figure`] or a grid map.
+pub(crate) trait Drawing {
+    /// Image size in pixels.
+    fn size(&self) -> (u32, u32);
+    /// Draws on any backend, every length multiplied by `k`, and presents it.
+    fn render<DB: DrawingBackend>(
+        &self,
+        root: DrawingArea<DB, Shift>,
+        k: Scale,
+    ) -> Result<(), String>;
+}
+
+impl Drawing for Figure {
+    fn size(&self) -> (u32, u32) {
+        size(self)
     }
-    root.present().map_err(txt)
+    fn render<DB: DrawingBackend>(
+        &self,
+        root: DrawingArea<DB, Shift>,
+        k: Scale,
+    ) -> Result<(), String> {
+        match &self.chart {
+            Chart::Panels(p) => draw_panels(&root, &self.title, p, k)?,
+            Chart::Heatmap(h) => draw_heatmap(&root, &self.title, h, k)?,
+        }
+        root.present().map_err(txt)
+    }
+}
+
+/// Writes the SVG (vector, scale 1) and the anti-aliased PNG (drawn at [`K`] times the size and
+/// box-filtered, see `supersample.rs`) of a drawing.
+pub(crate) fn write_images(d: &impl Drawing, svg: &Path, png: &Path) -> Result<(), PlotError> {
+    let size = d.size();
+    let mut text = String::new();
+    d.render(
+        SVGBackend::with_string(&mut text, size).into_drawing_area(),
+        Scale(1),
+    )
+    .map_err(|message| PlotError::Draw {
+        path: svg.to_owned(),
+        message,
+    })?;
+    write_text(svg, &text)?;
+
+    let png_error = |message: String| PlotError::Draw {
+        path: png.to_owned(),
+        message,
+    };
+    let (w, h) = size;
+    let mut big = vec![0u8; (w * K) as usize * (h * K) as usize * 3];
+    {
+        let big_area = BitMapBackend::with_buffer(&mut big, (w * K, h * K)).into_drawing_area();
+        d.render(big_area, Scale(K)).map_err(png_error)?;
+    }
+    let small = downsample(&big, size);
+    let mut out = BitMapBackend::new(png, size);
+    out.blit_bitmap((0, 0), size, &small)
+        .and_then(|()| out.present())
+        .map_err(|e| png_error(e.to_string()))
 }
 
 /// Writes `text` to `path`, reporting the path on failure.
@@ -94,26 +148,7 @@ pub fn write_figure(fig: &Figure, dir: &Path) -> Result<Written, PlotError> {
     })?;
     let file = |ext: &str| -> PathBuf { dir.join(format!("{}.{ext}", fig.name)) };
     let (svg, png, csv, json) = (file("svg"), file("png"), file("csv"), file("json"));
-    let size = size(fig);
-
-    let mut text = String::new();
-    render(
-        SVGBackend::with_string(&mut text, size).into_drawing_area(),
-        fig,
-    )
-    .map_err(|message| PlotError::Draw {
-        path: svg.clone(),
-        message,
-    })?;
-    write_text(&svg, &text)?;
-
-    render(BitMapBackend::new(&png, size).into_drawing_area(), fig).map_err(|message| {
-        PlotError::Draw {
-            path: png.clone(),
-            message,
-        }
-    })?;
-
+    write_images(fig, &svg, &png)?;
     write_text(&csv, &data::csv(fig))?;
     write_text(&json, &data::json(fig)?)?;
     Ok(Written {

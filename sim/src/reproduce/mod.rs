@@ -15,6 +15,15 @@ use crate::sweep::{self, Curve, CurveResult, Grid, SweepError, SweepOptions, Swe
 use std::fmt::Write as _;
 use std::path::Path;
 
+mod verdict;
+use verdict::direction;
+pub use verdict::{markdown_table, plain_table, Agreement, Verdict};
+
+/// Largest energy change within one stance phase that still counts as none, relative to the
+/// walker's energy: the integrator's default relative tolerance (1e-10) allows errors of this
+/// order over the thousands of steps of a stance phase. Stated in the verdicts that use it.
+const ENERGY_TOL: f64 = 1e-7;
+
 /// Why a reproduction step failed (a failed gait is a finding, not an error).
 #[derive(Debug, thiserror::Error)]
 pub enum ReproduceError {
@@ -127,46 +136,105 @@ fn split_stable(
     ]
 }
 
-fn descriptor_figure(
+/// What a descriptor figure shows besides step period, descriptor, speed and the largest
+/// multiplier modulus (always there, with its |multiplier| = 1 line).
+#[derive(Clone, Copy, Debug)]
+pub struct DescriptorPanels<'a> {
+    /// Horizontal axis label (the swept quantity with its unit).
+    pub x_label: &'a str,
+    /// Vertical axis label of the first descriptor, e.g. `alpha [rad]`.
+    pub descriptor_label: &'a str,
+    /// Caption of the descriptor panel, e.g. `half inter-leg angle at impact`.
+    pub descriptor_title: &'a str,
+    /// A step length panel.
+    pub length: bool,
+    /// A smallest-real-multiplier panel with dashed lines at 1 and -1 (a flip crosses -1).
+    pub min_real: bool,
+}
+
+/// A figure of sweep curves: step period, first descriptor, speed, (step length), largest
+/// |multiplier| with its dashed |multiplier| = 1 line, (smallest real multiplier with lines at
+/// -1 and 1); stable points filled, unstable ones hollow.
+pub fn descriptor_figure(
     name: &str,
     title: &str,
-    x_label: &str,
     curves: &[CurveResult],
-    with_length: bool,
+    d: &DescriptorPanels,
 ) -> Figure {
     type Getter = fn(&SweepPoint) -> Option<f64>;
-    let mut panels: Vec<(&str, &str, Getter)> = vec![
-        ("(a) step period", "step period [s]", |p| p.step_period),
-        ("(b) half inter-leg angle at impact", "alpha [rad]", |p| {
-            p.alpha
-        }),
-        ("(c) walking speed", "speed [m/s]", |p| p.speed),
+    /// Caption, vertical axis label, the value shown, reference lines (label, height).
+    type PanelSpec<'r> = (String, String, Getter, Vec<(&'r str, f64)>);
+    let mut panels: Vec<PanelSpec> = vec![
+        (
+            "step period".into(),
+            "step period T [s]".into(),
+            |p| p.step_period,
+            vec![],
+        ),
+        (
+            d.descriptor_title.into(),
+            d.descriptor_label.into(),
+            |p| p.alpha,
+            vec![],
+        ),
+        (
+            "walking speed".into(),
+            "speed [m/s]".into(),
+            |p| p.speed,
+            vec![],
+        ),
     ];
-    if with_length {
-        panels.push(("(d) step length", "step length [m]", |p| p.step_length));
+    if d.length {
+        panels.push((
+            "step length".into(),
+            "step length [m]".into(),
+            |p| p.step_length,
+            vec![],
+        ));
     }
     panels.push((
-        "largest |multiplier| (stable below 1)",
-        "max |multiplier|",
+        "largest |multiplier| (stable below the dashed line at 1)".into(),
+        "max |multiplier|".into(),
         |p| p.max_multiplier,
+        vec![("|multiplier| = 1", 1.0)],
     ));
+    if d.min_real {
+        panels.push((
+            "smallest real part of a multiplier (a flip crosses -1)".into(),
+            "min Re(multiplier)".into(),
+            |p| p.min_real_multiplier,
+            vec![("Re = -1", -1.0), ("Re = 1", 1.0)],
+        ));
+    }
     Figure {
         name: name.into(),
         title: title.into(),
         chart: Chart::Panels(
             panels
                 .into_iter()
-                .map(|(t, y, f)| Panel {
-                    title: t.into(),
-                    x_label: x_label.into(),
-                    y_label: y.into(),
-                    series: curves
+                .enumerate()
+                .map(|(i, (t, y, f, refs))| {
+                    let mut series: Vec<Series> = curves
                         .iter()
                         .flat_map(|c| split_stable(&c.curve.label, &c.points, f))
                         // A series with nothing to draw (no stable point anywhere) would take a
                         // colour and a legend entry for nothing.
                         .filter(|s| s.y.iter().any(|v| v.is_finite()))
-                        .collect(),
+                        .collect();
+                    let xs: Vec<f64> = curves
+                        .iter()
+                        .flat_map(|c| c.points.iter().map(|p| p.value))
+                        .collect();
+                    for (label, y) in refs {
+                        series.push(Series::reference(label, y, &xs));
+                    }
+                    let letter = char::from(b'a' + i as u8);
+                    Panel {
+                        title: format!("({letter}) {t}"),
+                        x_label: d.x_label.into(),
+                        y_label: y,
+                        series,
+                    }
                 })
                 .collect(),
         ),
@@ -322,7 +390,14 @@ fn descriptor_sweep(
         o.quiet,
         d.name,
     )?;
-    let fig = descriptor_figure(d.name, d.title, d.x_label, &rs, d.slope_axis);
+    let panels = DescriptorPanels {
+        x_label: d.x_label,
+        descriptor_label: "alpha [rad]",
+        descriptor_title: "half inter-leg angle at impact",
+        length: d.slope_axis,
+        min_real: false,
+    };
+    let fig = descriptor_figure(d.name, d.title, &rs, &panels);
     write_figure(&fig, out)?;
     let mut s = String::from(d.header);
     for c in &rs {
@@ -337,6 +412,16 @@ fn descriptor_sweep(
 
 /// Fig. 10: step period, alpha, speed against r for three eta, slope 0.3 rad.
 pub fn fig10(cf: &dyn Walker, out: &Path, o: &ReproduceOptions) -> Result<String, ReproduceError> {
+    fig10_judged(cf, out, o, &mut Vec::new())
+}
+
+/// [`fig10`], pushing its verdicts onto `v`.
+fn fig10_judged(
+    cf: &dyn Walker,
+    out: &Path,
+    o: &ReproduceOptions,
+    v: &mut Vec<Verdict>,
+) -> Result<String, ReproduceError> {
     let grid = if o.quick {
         Grid::new(0.2, 1.0, 3)?
     } else {
@@ -352,7 +437,7 @@ pub fn fig10(cf: &dyn Walker, out: &Path, o: &ReproduceOptions) -> Result<String
             grid,
             fixed: ("phi", 0.3),
             title: "Fig. 10: gait descriptors vs r, slope 0.30 rad, eta = 0.1, 0.2, 0.3 N m s/rad (the paper does not name its three eta values); filled = stable, hollow = unstable",
-            x_label: "r [m]",
+                        x_label: "mass radius r [m]",
             header: "## Fig. 10: gait descriptors against r (slope 0.30 rad)\n\nFiles: `fig10.svg`, `fig10.png`, `fig10.csv`, `fig10.json`; points `fig10.points.jsonl`. \
                      The paper's three eta values are not named; eta = 0.1, 0.2, 0.3 are used.\n",
             slope_axis: false,
@@ -371,18 +456,83 @@ pub fn fig10(cf: &dyn Walker, out: &Path, o: &ReproduceOptions) -> Result<String
             lo.iter().filter(|p| p.stable == Some(true)).count(),
             lo.len()
         );
+        let hi_stable = hi.iter().filter(|p| p.stable == Some(true)).count();
+        let lo_stable = lo.iter().filter(|p| p.stable == Some(true)).count();
+        v.push(Verdict::new(
+            "fig10",
+            "eta = 0.10: no stable gait for r >= 0.90, stable otherwise",
+            format!(
+                "stable at r >= 0.9: {hi_stable} of {}; below 0.9: {lo_stable} of {}",
+                hi.len(),
+                lo.len()
+            ),
+            if hi_stable == 0 && lo_stable == lo.len() {
+                Agreement::Yes
+            } else if hi_stable == 0 || lo_stable == lo.len() {
+                Agreement::Partly
+            } else {
+                Agreement::No
+            },
+        ));
     }
+    let trends: [TrendClaim; 3] = [
+        (
+            "step period increases monotonically with r",
+            |p| p.step_period,
+            "monotonically increasing",
+        ),
+        (
+            "alpha increases with r",
+            |p| p.alpha,
+            "monotonically increasing",
+        ),
+        (
+            "speed decreases monotonically with r",
+            |p| p.speed,
+            "monotonically decreasing",
+        ),
+    ];
+    for (claim, f, want) in trends {
+        v.push(trend_verdict("fig10", claim, &rs, f, want));
+    }
+    let flips: usize = rs.iter().map(|c| c.doublings.len()).sum();
+    v.push(Verdict::new(
+        "fig10",
+        "period doubling as r -> 0",
+        format!(
+            "{flips} multiplier crossing(s) of -1 on the grid; smallest real multiplier at the smallest r: {}",
+            rs.iter()
+                .map(|c| format!(
+                    "{} {}",
+                    c.curve.label,
+                    fmt(c.points.first().and_then(|p| p.min_real_multiplier))
+                ))
+                .collect::<Vec<_>>()
+                .join(", ")
+        ),
+        Agreement::of(flips > 0),
+    ));
     Ok(s)
 }
 
 /// Fig. 11: the same against the slope at r = 0.3.
 pub fn fig11(cf: &dyn Walker, out: &Path, o: &ReproduceOptions) -> Result<String, ReproduceError> {
+    fig11_judged(cf, out, o, &mut Vec::new())
+}
+
+/// [`fig11`], pushing its verdicts onto `v`.
+fn fig11_judged(
+    cf: &dyn Walker,
+    out: &Path,
+    o: &ReproduceOptions,
+    v: &mut Vec<Verdict>,
+) -> Result<String, ReproduceError> {
     let grid = if o.quick {
         Grid::new(0.1, 0.5, 3)?
     } else {
         Grid::new(0.05, 0.5, 10)?
     };
-    let (s, _) = descriptor_sweep(
+    let (s, rs) = descriptor_sweep(
         cf,
         out,
         o,
@@ -397,6 +547,40 @@ pub fn fig11(cf: &dyn Walker, out: &Path, o: &ReproduceOptions) -> Result<String
             slope_axis: true,
         },
     )?;
+    let trends: [TrendClaim; 3] = [
+        (
+            "step period decreases with the slope",
+            |p| p.step_period,
+            "monotonically decreasing",
+        ),
+        (
+            "step length increases with the slope",
+            |p| p.step_length,
+            "monotonically increasing",
+        ),
+        (
+            "speed increases with the slope",
+            |p| p.speed,
+            "monotonically increasing",
+        ),
+    ];
+    for (claim, f, want) in trends {
+        v.push(trend_verdict("fig11", claim, &rs, f, want));
+    }
+    let flips: usize = rs.iter().map(|c| c.doublings.len()).sum();
+    let stable: usize = rs
+        .iter()
+        .map(|c| c.points.iter().filter(|p| p.stable == Some(true)).count())
+        .sum();
+    let points: usize = rs.iter().map(|c| c.points.len()).sum();
+    v.push(Verdict::new(
+        "fig11",
+        "no period doubling along the slope",
+        format!(
+            "{flips} multiplier crossing(s) of -1 on the grid; {stable} of {points} points stable"
+        ),
+        Agreement::of(flips == 0),
+    ));
     Ok(s)
 }
 
@@ -416,6 +600,17 @@ pub fn fig9(
     out: &Path,
     o: &ReproduceOptions,
     alpha: Option<f64>,
+) -> Result<String, ReproduceError> {
+    fig9_judged(cf, out, o, alpha, &mut Vec::new())
+}
+
+/// [`fig9`], pushing its verdicts onto `v`.
+fn fig9_judged(
+    cf: &dyn Walker,
+    out: &Path,
+    o: &ReproduceOptions,
+    alpha: Option<f64>,
+    v: &mut Vec<Verdict>,
 ) -> Result<String, ReproduceError> {
     let (alpha, nu_cycle, src) = match alpha {
         Some(a) => (a, None, "given on the command line".to_string()),
@@ -456,11 +651,12 @@ pub fn fig9(
         ),
         chart: Chart::Heatmap(Heatmap {
             title: String::new(),
-            x_label: "I [kg m^2]".into(),
+            x_label: "I = m r^2 [kg m^2]".into(),
             y_label: "nu = theta2'/theta1' before impact".into(),
             z_label: "eps = K+/K-".into(),
             x: is.clone(),
             y: nus.clone(),
+            contours: crate::plot::levels_of(&z, 6),
             z,
         }),
     };
@@ -512,11 +708,87 @@ pub fn fig9(
             eps_at(0.09, nu)
         );
     }
+    let off = (l0 - c2).abs().max((h0 - c2).abs());
+    v.push(Verdict::new(
+        "fig9",
+        "eps(I = 0) = cos^2(2 alpha), independent of nu",
+        format!(
+            "at alpha {alpha:.6}: eps over nu in [{l0:.6}, {h0:.6}], cos^2(2 alpha) = {c2:.6} (tolerance 1e-12)"
+        ),
+        Agreement::of(off <= 1e-12),
+    ));
+    v.push(Verdict::new(
+        "fig9",
+        "eps almost maximal near nu = 1 regardless of I",
+        format!("eps(nu = 1) is the largest over nu for {argmax_is_nu1} of {n} I values"),
+        Agreement::of(argmax_is_nu1 == n),
+    ));
+    let is_w = [0.0, 0.09, 0.25, 0.5, 1.0];
+    let widths: Vec<f64> = is_w
+        .iter()
+        .map(|&i| {
+            let (l, h) = range(i);
+            h - l
+        })
+        .collect();
+    v.push(Verdict::new(
+        "fig9",
+        "eps strongly affected by nu (SLR) when I is large",
+        format!(
+            "width of eps over nu in [0, 1]: {}",
+            is_w.iter()
+                .zip(&widths)
+                .map(|(i, w)| format!("{w:.3} at I = {i}"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        ),
+        Agreement::of(widths.windows(2).all(|w| w[1] > w[0])),
+    ));
     Ok(s)
 }
 
+/// The model file of the same name as `w` in the models folder ([`crate::cli::models_dir`]), if
+/// it can be read and matches `w` (the compiled model does not carry its coordinates' and
+/// descriptors' units and docs; the file does).
+fn model_file(w: &dyn Walker) -> Option<walker_derive::model::Model> {
+    let path = crate::cli::models_dir().join(format!("{}.toml", w.name()));
+    walker_derive::model::load(&path)
+        .ok()
+        .filter(|m| m.coordinates.len() == w.dof())
+}
+
+/// The unit of each generalized coordinate of `w`, as its model file writes it (`rad`, `m`);
+/// empty when the model file cannot be read (see [`model_file`]).
+pub fn coordinate_units(w: &dyn Walker) -> Vec<String> {
+    model_file(w)
+        .map(|m| m.coordinates.into_iter().map(|c| c.unit).collect())
+        .unwrap_or_default()
+}
+
+/// The first descriptor of `w` as `(name, unit, doc)` from its model file (`alpha`, `rad`, `Half
+/// inter-leg angle at impact (eq. 7).`); the name alone, with empty unit and doc, when the file
+/// cannot be read; `None` for a model without descriptors.
+pub fn first_descriptor(w: &dyn Walker) -> Option<(String, String, String)> {
+    let name = w.descriptor_names().first()?.to_string();
+    let from_file = model_file(w)
+        .and_then(|m| m.descriptors.into_iter().find(|d| d.name == name))
+        .map(|d| (d.name, d.unit, d.doc));
+    Some(from_file.unwrap_or((name, String::new(), String::new())))
+}
+
+/// An axis label for several quantities: `theta1, theta2 [rad]` when they share one unit;
+/// without a unit when the units differ or are unknown (each legend entry then names its own).
+fn joint_label(names: &[String], units: &[String]) -> String {
+    let joined = names.join(", ");
+    match units.first() {
+        Some(u) if !u.is_empty() && units.iter().all(|v| v == u) => format!("{joined} [{u}]"),
+        _ => joined,
+    }
+}
+
 /// A time-history figure of any model: (a) coordinates, (b) velocities, (c) total energy, against
-/// time, from a recorded trajectory `(t [s], state, E [J])`.
+/// time, from a recorded trajectory `(t [s], state, E [J])`. Axis labels name the coordinates
+/// with their units from the model file (see [`coordinate_units`]).
 pub fn history_figure(w: &dyn Walker, name: &str, title: &str, tr: &[(f64, State, f64)]) -> Figure {
     let t: Vec<f64> = tr.iter().map(|(t, _, _)| *t).collect();
     let col = |k: usize| tr.iter().map(|(_, x, _)| x[k]).collect::<Vec<_>>();
@@ -528,27 +800,39 @@ pub fn history_figure(w: &dyn Walker, name: &str, title: &str, tr: &[(f64, State
     };
     let names = w.state_names();
     let n = w.dof();
+    let units = coordinate_units(w);
+    let rates: Vec<String> = units.iter().map(|u| format!("{u}/s")).collect();
+    let shared = |u: &[String]| u.first().is_some_and(|f| u.iter().all(|v| v == f));
+    // With differing units, each legend entry carries its own.
+    let entry = |k: usize, u: &[String]| match u.get(k % n.max(1)) {
+        Some(unit) if !shared(u) => format!("{} [{unit}]", names[k]),
+        _ => names[k].to_string(),
+    };
+    let coords: Vec<String> = (0..n).map(|k| names[k].to_string()).collect();
+    let vels: Vec<String> = (n..2 * n).map(|k| names[k].to_string()).collect();
     Figure {
         name: name.into(),
         title: title.into(),
         chart: Chart::Panels(vec![
             Panel {
                 title: "(a) coordinates".into(),
-                x_label: "time [s]".into(),
-                y_label: "coordinate [rad or m]".into(),
-                series: (0..n).map(|k| line(names[k], col(k))).collect(),
+                x_label: "time t [s]".into(),
+                y_label: joint_label(&coords, &units),
+                series: (0..n).map(|k| line(&entry(k, &units), col(k))).collect(),
             },
             Panel {
                 title: "(b) velocities".into(),
-                x_label: "time [s]".into(),
-                y_label: "rate [rad/s or m/s]".into(),
-                series: (n..2 * n).map(|k| line(names[k], col(k))).collect(),
+                x_label: "time t [s]".into(),
+                y_label: joint_label(&vels, &rates),
+                series: (n..2 * n)
+                    .map(|k| line(&entry(k, &rates), col(k)))
+                    .collect(),
             },
             Panel {
                 title: "(c) total mechanical energy (potential from the current stance contact)"
                     .into(),
-                x_label: "time [s]".into(),
-                y_label: "E [J]".into(),
+                x_label: "time t [s]".into(),
+                y_label: "energy E [J]".into(),
                 series: vec![line("E", tr.iter().map(|(_, _, e)| *e).collect())],
             },
         ]),
@@ -563,7 +847,7 @@ fn history(
     p: &dyn Walker,
     x0: &State,
     steps: usize,
-) -> Result<(String, hybrid::Simulation), ReproduceError> {
+) -> Result<(String, hybrid::Simulation, StanceEnergy), ReproduceError> {
     let sim = hybrid::simulate(p, x0, steps, &Options::default(), true);
     let tr = sim.trajectory.clone().unwrap_or_default();
     let fig = history_figure(p, name, title, &tr);
@@ -622,11 +906,79 @@ fn history(
         s,
         "- during stance phases: largest energy rise between samples {max_rise:.3e} J; largest change within one stance {max_span:.3e} J"
     );
-    Ok((s, sim))
+    let scale = tr.first().map_or(f64::NAN, |t| t.2.abs());
+    Ok((
+        s,
+        sim,
+        StanceEnergy {
+            max_rise,
+            max_span,
+            scale,
+        },
+    ))
+}
+
+/// Energy during the stance phases of a run [J].
+#[derive(Clone, Copy, Debug)]
+struct StanceEnergy {
+    /// Largest rise between consecutive samples of one stance phase.
+    max_rise: f64,
+    /// Largest change from a stance phase's start within it.
+    max_span: f64,
+    /// The energy at the start of the run (the scale of [`ENERGY_TOL`]).
+    scale: f64,
+}
+
+/// A trend claim: its text, the value it is about, the trend it states.
+type TrendClaim = (&'static str, fn(&SweepPoint) -> Option<f64>, &'static str);
+
+/// A verdict on a trend claim: every curve's trend of `f` against the swept parameter must be
+/// `want` ("monotonically increasing" or "monotonically decreasing").
+fn trend_verdict(
+    figure: &str,
+    claim: &str,
+    rs: &[CurveResult],
+    f: fn(&SweepPoint) -> Option<f64>,
+    want: &str,
+) -> Verdict {
+    let dirs: Vec<(String, String)> = rs
+        .iter()
+        .map(|c| {
+            let x: Vec<f64> = c.points.iter().map(|p| p.value).collect();
+            let y: Vec<Option<f64>> = c.points.iter().map(f).collect();
+            (c.curve.label.clone(), direction(&trend(&x, &y)).to_string())
+        })
+        .collect();
+    let hits = dirs.iter().filter(|(_, d)| d == want).count();
+    let agrees = if hits == dirs.len() && hits > 0 {
+        Agreement::Yes
+    } else if hits > 0 {
+        Agreement::Partly
+    } else {
+        Agreement::No
+    };
+    let ours = dirs
+        .iter()
+        .map(|(l, d)| format!("{l}: {d}"))
+        .collect::<Vec<_>>()
+        .join("; ");
+    Verdict::new(figure, claim, ours, agrees)
 }
 
 /// Fig. 6: eta = 0, r = 0.3, at the caption's slope 0.30 and the text's 0.50.
 pub fn fig6(cf: &dyn Walker, out: &Path, o: &ReproduceOptions) -> Result<String, ReproduceError> {
+    fig6_judged(cf, out, o, &mut Vec::new())
+}
+
+/// [`fig6`], pushing its verdicts onto `v`.
+fn fig6_judged(
+    cf: &dyn Walker,
+    out: &Path,
+    o: &ReproduceOptions,
+    v: &mut Vec<Verdict>,
+) -> Result<String, ReproduceError> {
+    let (mut rate_dev, mut span, mut scale) = (0.0_f64, 0.0_f64, f64::INFINITY);
+    let mut runs: Vec<(String, bool)> = Vec::new();
     let steps = if o.quick { 6 } else { 40 };
     let g = default_cycle(cf)?.section;
     let mut s = String::from(
@@ -635,7 +987,7 @@ pub fn fig6(cf: &dyn Walker, out: &Path, o: &ReproduceOptions) -> Result<String,
     );
     for (phi, name) in [(0.3, "fig6_phi030"), (0.5, "fig6_phi050")] {
         let p = with_params(cf, &[("eta", 0.0), ("phi", phi)])?;
-        let (txt, sim) = history(
+        let (txt, sim, energy) = history(
             out,
             name,
             &format!("Fig. 6: eta = 0, r = 0.30 m, slope {phi:.2} rad, from the eta = 0.2 period-1 cycle (the paper gives no initial condition)"),
@@ -666,7 +1018,11 @@ pub fn fig6(cf: &dyn Walker, out: &Path, o: &ReproduceOptions) -> Result<String,
                 s,
                 "- theta2_dot changes by at most {dev:.3e} rad/s within a stance phase (the swing frame gets no torque)"
             );
+            rate_dev = rate_dev.max(dev);
         }
+        span = span.max(energy.max_span);
+        scale = scale.min(energy.scale);
+        let walked = format!("{} of {steps} steps", sim.steps.len());
         let start = sim.steps.last().map(|r| r.post).unwrap_or(g);
         match crate::analysis::search_cycle(&*p, &start, &CycleOptions::default()) {
             Ok(c) => {
@@ -679,12 +1035,50 @@ pub fn fig6(cf: &dyn Walker, out: &Path, o: &ReproduceOptions) -> Result<String,
                     multipliers_text(&c.multipliers),
                     if c.stable { "stable" } else { "unstable" }
                 );
+                let what = if c.stable { "a stable" } else { "an unstable" };
+                let converged = c.stable && sim.steps.len() == steps;
+                runs.push((
+                    format!("slope {phi:.2}: {walked}, {what} period-1 cycle"),
+                    converged,
+                ));
             }
             Err(e) => {
                 let _ = writeln!(s, "- no period-1 cycle found at eta = 0: {e}");
+                runs.push((
+                    format!("slope {phi:.2}: {walked}, no period-1 cycle"),
+                    false,
+                ));
             }
         }
     }
+    v.push(Verdict::new(
+        "fig6",
+        "eta = 0: the swing frame keeps its angle rate during stance",
+        format!("theta2_dot changes by at most {rate_dev:.1e} rad/s within a stance (tolerance 1e-9 rad/s)"),
+        Agreement::of(rate_dev <= 1e-9),
+    ));
+    v.push(Verdict::new(
+        "fig6",
+        "eta = 0: energy constant during stance",
+        format!(
+            "largest change within one stance {span:.1e} J of E = {scale:.1} J (tolerance {ENERGY_TOL:.0e} E)"
+        ),
+        Agreement::of(span <= ENERGY_TOL * scale),
+    ));
+    let good = runs.iter().filter(|r| r.1).count();
+    v.push(Verdict::new(
+        "fig6",
+        "eta = 0: converges to a steady gait",
+        runs.iter()
+            .map(|r| r.0.as_str())
+            .collect::<Vec<_>>()
+            .join("; "),
+        match good {
+            0 => Agreement::No,
+            g if g == runs.len() => Agreement::Yes,
+            _ => Agreement::Partly,
+        },
+    ));
     Ok(s)
 }
 
@@ -708,12 +1102,22 @@ fn multipliers_text(m: &[(f64, f64)]) -> String {
 
 /// Fig. 7: eta 0.2, phi 0.3, r 0.3 from the default cycle perturbed slightly.
 pub fn fig7(cf: &dyn Walker, out: &Path, o: &ReproduceOptions) -> Result<String, ReproduceError> {
+    fig7_judged(cf, out, o, &mut Vec::new())
+}
+
+/// [`fig7`], pushing its verdicts onto `v`.
+fn fig7_judged(
+    cf: &dyn Walker,
+    out: &Path,
+    o: &ReproduceOptions,
+    v: &mut Vec<Verdict>,
+) -> Result<String, ReproduceError> {
     let steps = if o.quick { 8 } else { 40 };
     let c = default_cycle(cf)?;
     let mut x0 = c.section;
     x0[2] *= 1.001;
     x0[3] *= 1.001;
-    let (txt, sim) = history(
+    let (txt, sim, energy) = history(
         out,
         "fig7",
         "Fig. 7: eta = 0.20, r = 0.30 m, slope 0.30 rad, from the period-1 cycle with both rates +0.1 % (the paper gives no initial condition)",
@@ -755,6 +1159,32 @@ pub fn fig7(cf: &dyn Walker, out: &Path, o: &ReproduceOptions) -> Result<String,
         dev.join(", "),
         c.multipliers[0].0.hypot(c.multipliers[0].1)
     );
+    let largest = c
+        .multipliers
+        .iter()
+        .map(|m| m.0.hypot(m.1))
+        .fold(0.0, f64::max);
+    v.push(Verdict::new(
+        "fig7",
+        "a stable limit cycle at eta 0.2, phi 0.3, r 0.3",
+        format!(
+            "period-1 cycle found (alpha {:.5} rad, T {:.5} s), largest |multiplier| {largest:.4}: {}; the run from it walks {} of {steps} steps",
+            c.descriptors[0],
+            c.step_period,
+            if c.stable { "stable" } else { "unstable" },
+            sim.steps.len()
+        ),
+        Agreement::of(c.stable),
+    ));
+    v.push(Verdict::new(
+        "fig7",
+        "energy decreases monotonically during stance",
+        format!(
+            "largest rise between samples of one stance {:.1e} J of E = {:.1} J (tolerance {ENERGY_TOL:.0e} E)",
+            energy.max_rise, energy.scale
+        ),
+        Agreement::of(energy.max_rise <= ENERGY_TOL * energy.scale),
+    ));
     Ok(s)
 }
 
@@ -764,23 +1194,38 @@ pub fn reproduce(
     out: &Path,
     o: &ReproduceOptions,
 ) -> Result<String, ReproduceError> {
+    reproduce_judged(cf, out, o).map(|(report, _)| report)
+}
+
+/// [`reproduce`], returning the verdicts (also the report's first table) with the report.
+pub fn reproduce_judged(
+    cf: &dyn Walker,
+    out: &Path,
+    o: &ReproduceOptions,
+) -> Result<(String, Vec<Verdict>), ReproduceError> {
     std::fs::create_dir_all(out).map_err(|e| ReproduceError::Io {
         path: out.display().to_string(),
         message: e.to_string(),
     })?;
     let mut times = Vec::new();
     let mut sections = Vec::new();
-    type Job = fn(&dyn Walker, &Path, &ReproduceOptions) -> Result<String, ReproduceError>;
+    let mut verdicts = Vec::new();
+    type Job = fn(
+        &dyn Walker,
+        &Path,
+        &ReproduceOptions,
+        &mut Vec<Verdict>,
+    ) -> Result<String, ReproduceError>;
     let jobs: [(&str, Job); 5] = [
-        ("fig6", fig6),
-        ("fig7", fig7),
-        ("fig9", |cf, d, o| fig9(cf, d, o, None)),
-        ("fig10", fig10),
-        ("fig11", fig11),
+        ("fig6", fig6_judged),
+        ("fig7", fig7_judged),
+        ("fig9", |cf, d, o, v| fig9_judged(cf, d, o, None, v)),
+        ("fig10", fig10_judged),
+        ("fig11", fig11_judged),
     ];
     for (name, f) in jobs {
         let t = std::time::Instant::now();
-        sections.push(f(cf, out, o)?);
+        sections.push(f(cf, out, o, &mut verdicts)?);
         times.push(format!("{name} {:.1} s", t.elapsed().as_secs_f64()));
     }
     let mut r = format!(
@@ -789,11 +1234,16 @@ pub fn reproduce(
         if o.quick { " --quick" } else { "" },
         times.join(", ")
     );
+    let _ = writeln!(
+        r,
+        "## Verdicts\n\nEach claim of the paper against this run's numbers (judged in code; the sections below give the detail).\n\n{}",
+        markdown_table(&verdicts)
+    );
     r.push_str(&sections.join("\n"));
     let path = out.join("report.md");
     std::fs::write(&path, &r).map_err(|e| ReproduceError::Io {
         path: path.display().to_string(),
         message: e.to_string(),
     })?;
-    Ok(r)
+    Ok((r, verdicts))
 }
