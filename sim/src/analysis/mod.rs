@@ -7,6 +7,7 @@
 //! central differences. Multipliers are the eigenvalues of DP^k at the fixed point, all reported; the
 //! structural ones are ~0 and do not affect `stable = max |lambda| < 1`.
 
+pub mod arclength;
 mod continuation;
 
 pub use continuation::{
