@@ -212,12 +212,7 @@ fn eval(map: &Map, x: &DVector<f64>, p: f64) -> Result<DVector<f64>, MapFailure>
 }
 
 /// [D_x P, d_p P] at (x, p) by central differences: an n x (n + 1) matrix.
-fn jacobian(
-    map: &Map,
-    x: &DVector<f64>,
-    p: f64,
-    fd: f64,
-) -> Result<DMatrix<f64>, MapFailure> {
+fn jacobian(map: &Map, x: &DVector<f64>, p: f64, fd: f64) -> Result<DMatrix<f64>, MapFailure> {
     let n = x.len();
     let mut j = DMatrix::zeros(n, n + 1);
     for i in 0..=n {

@@ -10,7 +10,10 @@ use super::*;
 
 fn quad(v: &DVector<f64>, mu: f64) -> Result<DVector<f64>, MapFailure> {
     let x = v[0];
-    Ok(DVector::from_vec(vec![x + mu - x * x, 0.5 * v[1] + 0.2 * x]))
+    Ok(DVector::from_vec(vec![
+        x + mu - x * x,
+        0.5 * v[1] + 0.2 * x,
+    ]))
 }
 
 fn twice(v: &DVector<f64>, mu: f64) -> Result<DVector<f64>, MapFailure> {
@@ -59,11 +62,19 @@ fn the_fold_and_the_flip_are_located_to_1e_8() {
     let fold = &folds[0].point;
     assert!(fold.p.abs() < 1e-8, "fold at mu = {}", fold.p);
     assert!(fold.x[0].abs() < 1e-4, "fold at x = {}", fold.x[0]);
-    let m = fold.multipliers.iter().map(|m| m.0).fold(f64::NAN, f64::max);
+    let m = fold
+        .multipliers
+        .iter()
+        .map(|m| m.0)
+        .fold(f64::NAN, f64::max);
     assert!((m - 1.0).abs() < 1e-4, "{:?}", fold.multipliers);
     let flip = &flips[0].point;
     assert!((flip.p - 1.0).abs() < 1e-8, "flip at mu = {}", flip.p);
-    let m = flip.multipliers.iter().map(|m| m.0).fold(f64::NAN, f64::min);
+    let m = flip
+        .multipliers
+        .iter()
+        .map(|m| m.0)
+        .fold(f64::NAN, f64::min);
     assert!((m + 1.0).abs() < 1e-6, "{:?}", flip.multipliers);
 }
 
@@ -96,7 +107,11 @@ fn branch_switching_at_the_flip_finds_the_2_cycle_and_its_flip() {
         .map(|s| s.point.p)
         .collect();
     assert_eq!(flips.len(), 1, "{sp2:?}");
-    assert!((flips[0] - 1.5).abs() < 1e-8, "period-4 flip at {}", flips[0]);
+    assert!(
+        (flips[0] - 1.5).abs() < 1e-8,
+        "period-4 flip at {}",
+        flips[0]
+    );
 }
 
 #[test]

@@ -8,6 +8,7 @@
 //! structural ones are ~0 and do not affect `stable = max |lambda| < 1`.
 
 pub mod arclength;
+pub mod bifurcation;
 mod continuation;
 
 pub use continuation::{

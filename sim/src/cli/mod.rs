@@ -6,6 +6,7 @@
 //! `walker_sim::cli::main(&walker_generated::MODELS)`, and so can a crate generating its own.
 
 mod batch;
+mod bifurcation;
 mod cycle;
 pub mod derive_cmd;
 mod error;
@@ -48,6 +49,9 @@ pub enum Command {
     Batch(batch::BatchArgs),
     /// The energy-loss coefficient eps over I and nu (the paper's Fig. 9) as a heatmap.
     Surface(surface::SurfaceArgs),
+    /// Bifurcation diagram along one parameter: simulated steady states, the continued period-1,
+    /// 2 and 4 branches, flips and folds located.
+    Bifurcation(bifurcation::BifurcationArgs),
     /// Reproduce the crossed-frames paper's figures 6, 7, 9, 10, 11 and write a report.
     Reproduce(reproduce::ReproduceArgs),
 }
@@ -90,5 +94,6 @@ fn dispatch(models: Models, command: Command) -> Result<String, CliError> {
         Command::Batch(a) => batch::run(models, &a),
         Command::Surface(a) => surface::run(models, &a),
         Command::Reproduce(a) => reproduce::run(models, &a),
+        Command::Bifurcation(a) => bifurcation::run(models, &a),
     }
 }

@@ -1,0 +1,442 @@
+//! `walker bifurcation MODEL --param NAME=START:STOP:COUNT [--set NAME=VALUE].. [--transient K]
+//! [--keep K] [--out DIR] [--json] [--quiet]`: the brute-force bifurcation diagram beside the
+//! continued period-1, 2 and 4 branches, their flips and folds located
+//! ([`crate::analysis::bifurcation`] computes; this file parses, stores, plots and prints).
+//!
+//! With `--out DIR` the diagram's values go to DIR/MODEL_PARAM.bifurcation.jsonl as they are
+//! finished, one JSON line each with the run's key (model and its file's hash, parameter, grid,
+//! settings, transient, keep, tolerances); a rerun with the same key reuses them. The branches
+//! are recomputed each run (seconds). The figure is DIR/MODEL_bifurcation_PARAM.svg/.png/.csv/.json.
+
+use super::simulate::{compiled, params};
+use super::tolerance::ToleranceArgs;
+use super::{CliError, ModelArg, Models};
+use crate::analysis::bifurcation::{self, Bifurcation, BifurcationOptions, DiagramPoint, Setup};
+use crate::analysis::CycleOptions;
+use crate::model::Walker;
+use crate::plot::{write_figure, Chart, Figure, Panel, Series, SeriesStyle};
+use crate::sweep::{self, Grid};
+use serde::{Deserialize, Serialize};
+use std::cell::RefCell;
+use std::collections::HashMap;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+#[derive(clap::Args, Debug)]
+pub struct BifurcationArgs {
+    /// Model name in models/ (e.g. compass_gait).
+    pub model: ModelArg,
+    /// The parameter and its grid: NAME=START:STOP:COUNT, e.g. gamma=0.07:0.09:41 (COUNT values,
+    /// START and STOP included, in the parameter's unit).
+    #[arg(long, value_name = "NAME=START:STOP:COUNT", allow_hyphen_values = true)]
+    pub param: String,
+    /// Fix another parameter, e.g. --set eta=0.1 (repeatable).
+    #[arg(long = "set", value_name = "NAME=VALUE")]
+    pub set: Vec<String>,
+    /// Steps dropped at each value of the diagram before recording.
+    #[arg(long, default_value_t = 100)]
+    pub transient: usize,
+    /// Heel strikes recorded at each value of the diagram after the transient.
+    #[arg(long, default_value_t = 32)]
+    pub keep: usize,
+    /// Write the figure and the resumable points file of the diagram to this folder.
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Print one JSON object.
+    #[arg(long)]
+    pub json: bool,
+    /// No progress bar.
+    #[arg(long)]
+    pub quiet: bool,
+    #[command(flatten)]
+    pub tol: ToleranceArgs,
+}
+
+/// `NAME=START:STOP:COUNT`, checked: a name, finite bounds, START < STOP (or equal with COUNT 1),
+/// COUNT at least 1.
+pub(crate) fn parse_param(spec: &str) -> Result<(String, Grid), CliError> {
+    let usage = |why: &str| {
+        CliError::Usage(format!(
+            "--param `{spec}`: {why}; expected NAME=START:STOP:COUNT, e.g. gamma=0.07:0.09:41"
+        ))
+    };
+    let (name, range) = spec.split_once('=').ok_or_else(|| usage("no `=`"))?;
+    let name = name.trim();
+    if name.is_empty() {
+        return Err(usage("no parameter name"));
+    }
+    let parts: Vec<&str> = range.split(':').map(str::trim).collect();
+    let [a, b, n] = parts[..] else {
+        return Err(usage("not three `:`-separated fields"));
+    };
+    let num = |s: &str| {
+        s.parse::<f64>()
+            .ok()
+            .filter(|v| v.is_finite())
+            .ok_or_else(|| usage(&format!("`{s}` is not a finite number")))
+    };
+    let (from, to) = (num(a)?, num(b)?);
+    let count: usize = n
+        .parse()
+        .map_err(|_| usage(&format!("COUNT `{n}` is not a whole number")))?;
+    let grid = Grid::new(from, to, count).map_err(|e| {
+        usage(&match e {
+            sweep::SweepError::NoPoints => "COUNT must be at least 1".to_string(),
+            sweep::SweepError::EmptyRange { .. } => "START must be below STOP".to_string(),
+            e => e.to_string(),
+        })
+    })?;
+    Ok((name.to_string(), grid))
+}
+
+/// One line of the points file: the run's key and a finished value of the diagram.
+#[derive(Serialize, Deserialize)]
+struct Line {
+    key: String,
+    #[serde(flatten)]
+    point: DiagramPoint,
+}
+
+fn io(path: &Path) -> impl Fn(std::io::Error) -> CliError + '_ {
+    move |e| CliError::Io {
+        path: path.display().to_string(),
+        message: e.to_string(),
+    }
+}
+
+/// The points of `key` already in the file (unreadable lines skipped), and the file open for
+/// appending (a line cut short by a kill ended first).
+fn open_points(
+    path: &Path,
+    key: &str,
+) -> Result<(HashMap<usize, DiagramPoint>, std::fs::File), CliError> {
+    if let Some(d) = path.parent() {
+        std::fs::create_dir_all(d).map_err(io(path))?;
+    }
+    let mut known = HashMap::new();
+    let bytes = if path.exists() {
+        std::fs::read(path).map_err(io(path))?
+    } else {
+        Vec::new()
+    };
+    for line in bytes.split(|b| *b == b'\n') {
+        let l = std::str::from_utf8(line)
+            .ok()
+            .and_then(|l| serde_json::from_str::<Line>(l).ok());
+        if let Some(l) = l.filter(|l| l.key == key) {
+            known.insert(l.point.index, l.point);
+        }
+    }
+    let mut f = std::fs::OpenOptions::new()
+        .create(true)
+        .append(true)
+        .open(path)
+        .map_err(io(path))?;
+    if !bytes.is_empty() && !bytes.ends_with(b"\n") {
+        writeln!(f).map_err(io(path))?;
+    }
+    Ok((known, f))
+}
+
+fn key(
+    w: &dyn Walker,
+    name: &str,
+    grid: &Grid,
+    a: &BifurcationArgs,
+    o: &BifurcationOptions,
+) -> String {
+    let mut set = a.set.clone();
+    set.sort();
+    format!(
+        "{}#{:016x}|{name}|{:e}..{:e}/{}|{}|transient={},keep={}|rtol={:e},atol={:e},method={:?}",
+        w.name(),
+        w.model_hash(),
+        grid.from,
+        grid.to,
+        grid.points,
+        set.join(","),
+        o.transient,
+        o.keep,
+        o.cycle.sim.rtol,
+        o.cycle.sim.atol,
+        o.cycle.sim.method
+    )
+}
+
+fn unit(w: &dyn Walker, name: &str) -> &'static str {
+    w.parameters()
+        .iter()
+        .find(|i| i.name == name)
+        .map_or("", |i| i.unit)
+}
+
+/// A series of one branch: every step's descriptor against the parameter, the k curves
+/// separated by NaN; `keep` selects the points drawn (with a neighbour kept, so the stable and
+/// unstable parts join).
+fn branch_series(
+    b: &bifurcation::BranchResult,
+    label: String,
+    keep: &dyn Fn(bool) -> bool,
+) -> Series {
+    let (mut x, mut y) = (Vec::new(), Vec::new());
+    let pts = &b.points;
+    for j in 0..b.period {
+        for (i, p) in pts.iter().enumerate() {
+            let near = keep(p.stable) || (i > 0 && keep(pts[i - 1].stable));
+            x.push(p.value);
+            y.push(if near { p.descriptors[j] } else { f64::NAN });
+        }
+        x.push(f64::NAN);
+        y.push(f64::NAN);
+    }
+    Series {
+        label,
+        x,
+        y,
+        style: SeriesStyle::Line,
+    }
+}
+
+fn figure(w: &dyn Walker, name: &str, r: &Bifurcation) -> Figure {
+    let mut series = Vec::new();
+    let (mut dx, mut dy) = (Vec::new(), Vec::new());
+    for p in &r.diagram {
+        for d in &p.descriptors {
+            dx.push(p.value);
+            dy.push(*d);
+        }
+    }
+    series.push(Series {
+        label: "simulated (after the transient)".into(),
+        x: dx,
+        y: dy,
+        style: SeriesStyle::Points,
+    });
+    for b in &r.branches {
+        series.push(branch_series(
+            b,
+            format!("period-{} stable", b.period),
+            &|s| s,
+        ));
+        series.push(branch_series(
+            b,
+            format!("period-{} unstable", b.period),
+            &|s| !s,
+        ));
+    }
+    for (label, pick) in [("flips", true), ("folds", false)] {
+        let pts: Vec<(f64, f64)> = r
+            .branches
+            .iter()
+            .flat_map(|b| if pick { &b.flips } else { &b.folds })
+            .map(|l| (l.value, l.descriptor))
+            .collect();
+        series.push(Series {
+            label: label.into(),
+            x: pts.iter().map(|p| p.0).collect(),
+            y: pts.iter().map(|p| p.1).collect(),
+            style: SeriesStyle::HollowPoints,
+        });
+    }
+    Figure {
+        name: format!("{}_bifurcation_{name}", w.name()),
+        title: format!("{}: bifurcation diagram in {name}", w.name()),
+        chart: Chart::Panels(vec![Panel {
+            title: String::new(),
+            x_label: format!("{name} [{}]", unit(w, name)),
+            y_label: format!("{} at heel strike", r.descriptor),
+            series,
+        }]),
+    }
+}
+
+fn located_json(l: &bifurcation::Located) -> serde_json::Value {
+    serde_json::json!({
+        "value": l.value,
+        "multipliers": l.multipliers,
+        "descriptor": l.descriptor,
+    })
+}
+
+fn summary(name: &str, r: &Bifurcation, reused: usize) -> String {
+    let mut s = String::new();
+    for f in &r.start_failures {
+        s.push_str(&format!(
+            "no period-{} branch: {} ({})\n",
+            f.period, f.text, f.kind
+        ));
+    }
+    for b in &r.branches {
+        s.push_str(&format!(
+            "period-{} branch: {} points, {name} {:.6} to {:.6}; ended: {}\n",
+            b.period,
+            b.points.len(),
+            b.points.first().map_or(f64::NAN, |p| p.value),
+            b.points.last().map_or(f64::NAN, |p| p.value),
+            b.end
+        ));
+        for (what, list) in [("flip", &b.flips), ("fold", &b.folds)] {
+            for l in list {
+                let m: Vec<String> = l
+                    .multipliers
+                    .iter()
+                    .take(3)
+                    .map(|m| format!("{:.5}{:+.5}i", m[0], m[1]))
+                    .collect();
+                s.push_str(&format!(
+                    "  {what} at {name} = {:.9} ({} {:.6}; multipliers {})\n",
+                    l.value,
+                    r.descriptor,
+                    l.descriptor,
+                    m.join(", ")
+                ));
+            }
+        }
+        for f in &b.location_failures {
+            s.push_str(&format!("  not located: {f}\n"));
+        }
+    }
+    let falls = r
+        .diagram
+        .iter()
+        .filter(|p| p.failure_kind.is_some())
+        .count();
+    s.push_str(&format!(
+        "diagram: {} values ({} reused), {} without a walk to the end\n",
+        r.diagram.len(),
+        reused,
+        falls
+    ));
+    if let Some(p) = r.diagram.iter().find(|p| p.distinct > 8) {
+        s.push_str(&format!(
+            "  first value with more than 8 distinct {} values (a spread): {name} = {}\n",
+            r.descriptor, p.value
+        ));
+    }
+    s
+}
+
+fn run_model(w: &dyn Walker, a: &BifurcationArgs) -> Result<String, CliError> {
+    let (name, grid) = parse_param(&a.param)?;
+    if a.keep == 0 {
+        return Err(CliError::Usage("--keep must be at least 1".into()));
+    }
+    let base = params(w, &a.set)?;
+    for end in [grid.from, grid.to] {
+        params(&*base, &[format!("{name}={end}")])
+            .map_err(|e| CliError::Usage(format!("--param {name}: {e}")))?;
+    }
+    let o = BifurcationOptions {
+        cycle: CycleOptions {
+            sim: a.tol.options(),
+            ..CycleOptions::default()
+        },
+        transient: a.transient,
+        keep: a.keep,
+        ..BifurcationOptions::default()
+    };
+    let values = grid.values();
+    let setup = Setup {
+        walker: &*base,
+        param: &name,
+        values: &values,
+    };
+    let k = key(w, &name, &grid, a, &o);
+    let file = a
+        .out
+        .as_ref()
+        .map(|d| d.join(format!("{}_{name}.bifurcation.jsonl", w.name())));
+    let (known, store) = match &file {
+        Some(f) => {
+            let (k, f) = open_points(f, &k)?;
+            (k, Some(RefCell::new(f)))
+        }
+        None => (HashMap::new(), None),
+    };
+    let write_err: RefCell<Option<CliError>> = RefCell::new(None);
+    let reused = RefCell::new(0usize);
+    let bar = sweep::progress_bar(values.len() as u64, a.quiet, "bifurcation");
+    let progress = |stage: &str, done: usize, total: usize| {
+        bar.set_message(stage.to_string());
+        bar.set_length(total as u64);
+        bar.set_position(done as u64);
+    };
+    let lookup = |i: usize, v: f64| known.get(&i).filter(|p| p.value == v).cloned();
+    let mut done = |p: &DiagramPoint, computed: bool| {
+        if !computed {
+            *reused.borrow_mut() += 1;
+            return;
+        }
+        if let (Some(f), Some(path)) = (&store, &file) {
+            let line = serde_json::to_string(&Line {
+                key: k.clone(),
+                point: p.clone(),
+            })
+            .expect("JSON of a point");
+            let mut f = f.borrow_mut();
+            if let Err(e) = writeln!(f, "{line}").and_then(|_| f.flush()) {
+                write_err.borrow_mut().get_or_insert(io(path)(e));
+            }
+        }
+    };
+    let r = bifurcation::run(&setup, &o, &lookup, &mut done, &progress);
+    bar.finish_and_clear();
+    if let Some(e) = write_err.into_inner() {
+        return Err(e);
+    }
+    let mut written = Vec::new();
+    if let Some(dir) = &a.out {
+        let files = write_figure(&figure(w, &name, &r), dir).map_err(|e| CliError::Io {
+            path: dir.display().to_string(),
+            message: e.to_string(),
+        })?;
+        written = files.files;
+    }
+    let reused = reused.into_inner();
+    if a.json {
+        let by_period = |k: usize| r.branches.iter().find(|b| b.period == k);
+        let flips_of = |k: usize| {
+            by_period(k).map_or(Vec::new(), |b| b.flips.iter().map(located_json).collect())
+        };
+        let out = serde_json::json!({
+            "model": w.name(),
+            "param": name,
+            "grid": grid,
+            "descriptor": r.descriptor,
+            "flips": flips_of(1),
+            "folds": by_period(1).map_or(Vec::new(), |b| b.folds.iter().map(located_json).collect()),
+            "branch": by_period(1).map_or(Vec::new(), |b| b.points.iter().map(|p| serde_json::json!({
+                "value": p.value,
+                "descriptor": p.descriptors[0],
+                "max_multiplier": p.max_multiplier,
+                "stable": p.stable,
+            })).collect()),
+            "period2_flips": flips_of(2),
+            "period4": flips_of(4),
+            "branches": r.branches,
+            "start_failures": r.start_failures,
+            "diagram": r.diagram.iter().map(|p| serde_json::json!({
+                "value": p.value,
+                "descriptors": p.descriptors,
+                "distinct": p.distinct,
+                "failure_kind": p.failure_kind,
+            })).collect::<Vec<_>>(),
+            "reused": reused,
+            "points_file": file.as_ref().map(|p| p.display().to_string()),
+            "files": written.iter().map(|p| p.display().to_string()).collect::<Vec<_>>(),
+        });
+        return Ok(serde_json::to_string_pretty(&out).expect("JSON") + "\n");
+    }
+    let mut s = summary(&name, &r, reused);
+    if let Some(f) = &file {
+        s.push_str(&format!("points: {}\n", f.display()));
+    }
+    for f in &written {
+        s.push_str(&format!("wrote {}\n", f.display()));
+    }
+    Ok(s)
+}
+
+pub fn run(models: Models, a: &BifurcationArgs) -> Result<String, CliError> {
+    run_model(compiled(models, &a.model)?, a)
+}

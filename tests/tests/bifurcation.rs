@@ -1,0 +1,153 @@
+//! `walker bifurcation` on the compass gait: the located first flip against the sweep's period
+//! doubling computed here on a fine grid, the period-2 branch's own flip above it, bad `--param`
+//! specs as usage errors, and the resumable points file of the brute-force diagram.
+
+use walker_sim::cli::CliError;
+use walker_sim::sweep::{self, Curve, Grid, SweepOptions};
+use walker_tests::cli::{json, walker};
+
+const DEG: f64 = std::f64::consts::PI / 180.0;
+
+fn temp_dir(name: &str) -> std::path::PathBuf {
+    let d = std::env::temp_dir().join(format!("walker-bif-test-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+/// The sweep's period doubling (the most negative real multiplier crossing -1, interpolated
+/// between grid points 1e-4 rad apart), in rad.
+fn sweep_doubling() -> f64 {
+    let curve = Curve {
+        label: "compass".into(),
+        param: "gamma".into(),
+        grid: Grid::new(0.0760, 0.0772, 13).unwrap(),
+        settings: vec![],
+    };
+    let bar = sweep::progress_bar(13, true, "test");
+    let r = sweep::run_curve(
+        &walker_generated::compass_gait::DEFAULT,
+        &curve,
+        &SweepOptions::default(),
+        None,
+        &bar,
+    )
+    .unwrap();
+    assert_eq!(r.doublings.len(), 1, "{:?}", r.doublings);
+    r.doublings[0].at
+}
+
+#[test]
+fn the_compass_gait_s_first_flip_is_the_sweep_s_period_doubling() {
+    let out = walker(&[
+        "bifurcation",
+        "compass_gait",
+        "--param",
+        "gamma=0.074:0.088:15",
+        "--keep",
+        "8",
+        "--json",
+        "--quiet",
+    ])
+    .unwrap();
+    let v = json(&out);
+    let flips = v["flips"].as_array().unwrap();
+    assert_eq!(flips.len(), 1, "{:?}", v["flips"]);
+    let flip = flips[0]["value"].as_f64().unwrap();
+    let swept = sweep_doubling();
+    assert!(
+        (flip - swept).abs() < 0.01 * DEG,
+        "flip at {} degrees, the sweep's at {} degrees",
+        flip / DEG,
+        swept / DEG
+    );
+    // A real multiplier -1 there, the others inside the unit circle.
+    let m = flips[0]["multipliers"].as_array().unwrap();
+    let re = |i: usize| m[i][0].as_f64().unwrap();
+    assert!((re(0) + 1.0).abs() < 1e-4, "{m:?}");
+    assert!(m[1..]
+        .iter()
+        .all(|z| z[0].as_f64().unwrap().hypot(z[1].as_f64().unwrap()) < 1.0));
+    assert!(v["folds"].as_array().unwrap().is_empty());
+    // The period-1 branch: stable below the flip, unstable above.
+    for p in v["branch"].as_array().unwrap() {
+        let x = p["value"].as_f64().unwrap();
+        if (x - flip).abs() > 1e-4 {
+            assert_eq!(p["stable"].as_bool(), Some(x < flip), "{p}");
+        }
+    }
+    // The period-2 branch starts at the flip and doubles again above it.
+    let p2 = v["period2_flips"].as_array().unwrap();
+    assert_eq!(p2.len(), 1, "{:?}", v["period2_flips"]);
+    let p2 = p2[0]["value"].as_f64().unwrap();
+    assert!(
+        p2 > flip + 0.1 * DEG,
+        "period-2 flip at {} degrees",
+        p2 / DEG
+    );
+    // The simulation agrees: one alpha below the flip, two between the flips.
+    for p in v["diagram"].as_array().unwrap() {
+        let x = p["value"].as_f64().unwrap();
+        let n = p["distinct"].as_u64().unwrap();
+        if x < flip - 0.001 {
+            assert_eq!(n, 1, "{p}");
+        } else if x > flip + 0.002 && x < p2 - 0.001 {
+            assert_eq!(n, 2, "{p}");
+        }
+    }
+}
+
+#[test]
+fn bad_param_specs_are_usage_errors() {
+    for spec in [
+        "gamma",
+        "gamma=0.07:0.08",
+        "gamma=0.07:0.08:0",
+        "gamma=0.07:0.08:x",
+        "gamma=nan:0.08:3",
+        "gamma=0.07:inf:3",
+        "gamma=0.08:0.07:3",
+        "=0.07:0.08:3",
+        "nope=0.07:0.08:3",
+        "gamma=-1:0.08:3",
+    ] {
+        match walker(&["bifurcation", "compass_gait", "--param", spec, "--quiet"]) {
+            Err(CliError::Usage(m)) => assert!(!m.is_empty()),
+            r => panic!("--param {spec}: {r:?}"),
+        }
+    }
+}
+
+#[test]
+fn the_diagram_s_points_file_is_reused_and_falls_are_typed() {
+    let dir = temp_dir("resume");
+    let d = dir.to_str().unwrap();
+    // Past about 5.2 degrees the compass gait falls: those values carry the fall's kind.
+    let args = [
+        "bifurcation",
+        "compass_gait",
+        "--param",
+        "gamma=0.090:0.094:3",
+        "--transient",
+        "30",
+        "--keep",
+        "8",
+        "--out",
+        d,
+        "--json",
+        "--quiet",
+    ];
+    let first = json(&walker(&args).unwrap());
+    assert_eq!(first["reused"], 0);
+    let last = &first["diagram"][2];
+    assert_eq!(last["failure_kind"], "fell_forward", "{last}");
+    let again = json(&walker(&args).unwrap());
+    assert_eq!(again["reused"], 3);
+    assert_eq!(first["diagram"], again["diagram"]);
+    for ext in ["svg", "png", "csv", "json"] {
+        assert!(dir
+            .join(format!("compass_gait_bifurcation_gamma.{ext}"))
+            .exists());
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
