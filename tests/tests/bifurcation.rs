@@ -144,6 +144,15 @@ fn the_diagram_s_points_file_is_reused_and_falls_are_typed() {
     let again = json(&walker(&args).unwrap());
     assert_eq!(again["reused"], 3);
     assert_eq!(first["diagram"], again["diagram"]);
+    // A run killed while writing its last value: that line is cut short, the others reused.
+    let file = dir.join("compass_gait_gamma.bifurcation.jsonl");
+    let text = std::fs::read_to_string(&file).unwrap();
+    let cut = text.trim_end().len() - 20;
+    std::fs::write(&file, &text[..cut]).unwrap();
+    let resumed = json(&walker(&args).unwrap());
+    assert_eq!(resumed["reused"], 2);
+    assert_eq!(first["diagram"], resumed["diagram"]);
+    assert_eq!(json(&walker(&args).unwrap())["reused"], 3);
     for ext in ["svg", "png", "csv", "json"] {
         assert!(dir
             .join(format!("compass_gait_bifurcation_gamma.{ext}"))

@@ -9,8 +9,8 @@
 //! kind; the next value restarts from the continued period-1 cycle nearest it (or the guess).
 //!
 //! The *branches* are what a simulation cannot show: the unstable cycles too. The period-1 cycle
-//! at the first grid value comes from the model's own values by [`cycle_by_continuation`]; it
-//! is then continued in (fixed point, parameter) by pseudo-arclength continuation
+//! at the grid value nearest the model's own value comes from the model's own values by
+//! [`cycle_by_continuation`]; it is then continued both ways in (fixed point, parameter) by pseudo-arclength continuation
 //! ([`super::arclength`]) on the walker's Poincare map, so folds are passed, and its flips (a
 //! real multiplier through -1) and folds (through +1) are located by bisection. At the first
 //! flip the period-2 branch is found by Newton on P^2 from the flip point displaced along the
@@ -110,10 +110,11 @@ pub struct BranchResult {
     pub period: usize,
     /// Points along the branch.
     pub points: Vec<BranchSample>,
-    /// Why the branch ended: `left_range`, `max_points` or `step_too_small`.
-    pub end_kind: String,
+    /// Why the branch ended at its low-parameter end and at its high one: `left_range`,
+    /// `max_points` or `step_too_small` (or `flip` for a doubled branch's start).
+    pub end_kinds: [String; 2],
     /// The same in words, with the last failure.
-    pub end: String,
+    pub ends: [String; 2],
     /// Flips located on it.
     pub flips: Vec<Located>,
     /// Folds located on it.
@@ -266,12 +267,14 @@ fn arclength_options(s: &Setup, o: &BifurcationOptions) -> ArclengthOptions {
     }
 }
 
-/// The branch of P^k from `start`, with its flips and folds located; also its points and the
-/// located flips' points (for the next doubling).
+/// The branch of P^k from `start`, continued towards higher parameter values and, when `both`,
+/// also towards lower ones (the two halves joined in order of the parameter); with its flips and
+/// folds located; also its points and the located flips' points (for the next doubling).
 fn follow(
     s: &Setup,
     k: usize,
     start: BranchPoint,
+    both: bool,
     ao: &ArclengthOptions,
     o: &BifurcationOptions,
     progress: &Progress,
@@ -284,7 +287,31 @@ fn follow(
         let f = if hi > lo { (p - lo) / (hi - lo) } else { 1.0 };
         progress(&stage, (f.clamp(0.0, 1.0) * n as f64) as usize, n);
     };
-    let branch = arclength::continue_branch(&map, start, ao, &tick);
+    let (mut points, low_end) = if both {
+        let mut down = start.clone();
+        down.tangent = -down.tangent;
+        let b = arclength::continue_branch(&map, down, ao, &tick);
+        let pts: Vec<BranchPoint> = b
+            .points
+            .into_iter()
+            .skip(1)
+            .rev()
+            .map(|mut p| {
+                (p.tangent, p.s) = (-p.tangent, -p.s);
+                p
+            })
+            .collect();
+        (pts, (b.end.kind().to_string(), b.end.to_string()))
+    } else {
+        let at = format!("starts at the period-{} flip", k / 2);
+        (Vec::new(), ("flip".to_string(), at))
+    };
+    let up = arclength::continue_branch(&map, start, ao, &tick);
+    points.extend(up.points);
+    let branch = arclength::Branch {
+        points,
+        end: up.end,
+    };
     progress(&format!("period-{k} flips and folds"), n, n);
     let (sp, failed) = arclength::specials(&map, &branch, ao);
     let pick = |kind| {
@@ -305,8 +332,8 @@ fn follow(
                 stable: p.stable(),
             })
             .collect(),
-        end_kind: branch.end.kind().into(),
-        end: branch.end.to_string(),
+        end_kinds: [low_end.0, branch.end.kind().into()],
+        ends: [low_end.1, branch.end.to_string()],
         flips: pick(SpecialKind::Flip),
         folds: pick(SpecialKind::Fold),
         location_failures: failed
@@ -330,16 +357,23 @@ fn start_failure(period: usize, e: MapFailure) -> StartFailure {
     }
 }
 
-/// The continued branches, period 1 from the first grid value, then one per doubling (at the
-/// first flip of the last), with the failures that stopped the doublings; also the period-1
+/// The continued branches: period 1 from the grid value nearest the model's own value of the
+/// parameter (where its cycle is known) both ways, then one per doubling (at the first flip of
+/// the last, towards higher values), with the failures that stopped the doublings; also the period-1
 /// branch's (parameter, fixed point) pairs, where the diagram restarts after a fall.
 pub fn branches(
     s: &Setup,
     o: &BifurcationOptions,
     progress: &Progress,
 ) -> (Vec<BranchResult>, Vec<StartFailure>, Vec<(f64, State)>) {
-    let p0 = s.values[0];
-    progress("period-1 cycle at the first value", 0, 1);
+    let own = s.walker.get(s.param).unwrap_or(s.values[0]);
+    let p0 = s
+        .values
+        .iter()
+        .copied()
+        .min_by(|a, b| (a - own).abs().total_cmp(&(b - own).abs()))
+        .unwrap_or(s.values[0]);
+    progress("period-1 cycle", 0, 1);
     let start = at(s.walker, s.param, p0).and_then(|to| {
         cycle_by_continuation(s.walker, &*to, &o.cycle).map_err(|e| {
             let (kind, text) = crate::sweep::failure_of(&e);
@@ -356,7 +390,7 @@ pub fn branches(
         Ok(p) => p,
         Err(e) => return (Vec::new(), vec![start_failure(1, e)], Vec::new()),
     };
-    let (r, points, mut flips) = follow(s, 1, first, &ao, o, progress);
+    let (r, points, mut flips) = follow(s, 1, first, true, &ao, o, progress);
     let restarts = points
         .iter()
         .filter_map(|p| Some((p.p, State::from_slice(p.x.as_slice())?)))
@@ -375,7 +409,7 @@ pub fn branches(
         };
         match arclength::switch_at_flip(&mk, &m2k, flip, &sw, &ao) {
             Ok(st) => {
-                let (r, _, f) = follow(s, 2 * k, st, &ao, o, progress);
+                let (r, _, f) = follow(s, 2 * k, st, false, &ao, o, progress);
                 out.push(r);
                 flips = f;
                 k *= 2;

@@ -268,12 +268,13 @@ fn summary(name: &str, r: &Bifurcation, reused: usize) -> String {
     }
     for b in &r.branches {
         s.push_str(&format!(
-            "period-{} branch: {} points, {name} {:.6} to {:.6}; ended: {}\n",
+            "period-{} branch: {} points, {name} {:.6} ({}) to {:.6} ({})\n",
             b.period,
             b.points.len(),
             b.points.first().map_or(f64::NAN, |p| p.value),
+            b.ends[0],
             b.points.last().map_or(f64::NAN, |p| p.value),
-            b.end
+            b.ends[1]
         ));
         for (what, list) in [("flip", &b.flips), ("fold", &b.folds)] {
             for l in list {
