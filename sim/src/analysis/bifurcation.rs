@@ -99,6 +99,8 @@ pub struct Located {
     pub multipliers: Vec<[f64; 2]>,
     /// The descriptor at the cycle's first heel strike there.
     pub descriptor: f64,
+    /// The descriptor at each of the period-k cycle's k heel strikes there.
+    pub orbit: Vec<f64>,
     /// The fixed point there (post-impact state).
     pub section: Vec<f64>,
 }
@@ -238,11 +240,13 @@ fn cycle_descriptors(
     out
 }
 
-fn located(s: &Setup, pt: &BranchPoint, o: &BifurcationOptions) -> Located {
+fn located(s: &Setup, pt: &BranchPoint, k: usize, o: &BifurcationOptions) -> Located {
+    let orbit = cycle_descriptors(s, &pt.x, pt.p, k, o);
     Located {
         value: pt.p,
         multipliers: pt.multipliers.iter().map(|(a, b)| [*a, *b]).collect(),
-        descriptor: cycle_descriptors(s, &pt.x, pt.p, 1, o)[0],
+        descriptor: orbit[0],
+        orbit,
         section: pt.x.iter().copied().collect(),
     }
 }
@@ -317,7 +321,7 @@ fn follow(
     let pick = |kind| {
         sp.iter()
             .filter(|x| x.kind == kind)
-            .map(|x| located(s, &x.point, o))
+            .map(|x| located(s, &x.point, k, o))
             .collect()
     };
     let r = BranchResult {

@@ -172,15 +172,22 @@ fn unit(w: &dyn Walker, name: &str) -> &'static str {
 
 /// A series of one branch: every step's descriptor against the parameter, the k curves
 /// separated by NaN; `keep` selects the points drawn (with a neighbour kept, so the stable and
-/// unstable parts join).
+/// unstable parts join). `from`, the flip a doubled branch starts at, begins each curve.
 fn branch_series(
     b: &bifurcation::BranchResult,
+    from: Option<&bifurcation::Located>,
     label: String,
     keep: &dyn Fn(bool) -> bool,
 ) -> Series {
     let (mut x, mut y) = (Vec::new(), Vec::new());
     let pts = &b.points;
     for j in 0..b.period {
+        if let (Some(f), Some(p)) = (from, pts.first()) {
+            x.push(f.value);
+            // Curve j continues the j-th strike of the flip's own cycle.
+            let d = f.orbit.get(j % f.orbit.len().max(1)).copied();
+            y.push(d.filter(|_| keep(p.stable)).unwrap_or(f64::NAN));
+        }
         for (i, p) in pts.iter().enumerate() {
             let near = keep(p.stable) || (i > 0 && keep(pts[i - 1].stable));
             x.push(p.value);
@@ -213,16 +220,15 @@ fn figure(w: &dyn Walker, name: &str, r: &Bifurcation) -> Figure {
         style: SeriesStyle::Points,
     });
     for b in &r.branches {
-        series.push(branch_series(
-            b,
-            format!("period-{} stable", b.period),
-            &|s| s,
-        ));
-        series.push(branch_series(
-            b,
-            format!("period-{} unstable", b.period),
-            &|s| !s,
-        ));
+        // A doubled branch starts at the first flip of the branch of half its period.
+        let from = r
+            .branches
+            .iter()
+            .find(|h| 2 * h.period == b.period)
+            .and_then(|h| h.flips.first());
+        let label = |what: &str| format!("period-{} {what}", b.period);
+        series.push(branch_series(b, from, label("stable"), &|s| s));
+        series.push(branch_series(b, from, label("unstable"), &|s| !s));
     }
     for (label, pick) in [("flips", true), ("folds", false)] {
         let pts: Vec<(f64, f64)> = r
