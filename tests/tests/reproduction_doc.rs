@@ -200,3 +200,35 @@ fn the_compass_gait_numbers_are_those_of_the_document() {
         c.descriptors[0],
     );
 }
+
+/// The compass gait's located flips, from the bifurcation command the document names (the
+/// brute-force diagram is cut to one step: the branches do not depend on it).
+#[test]
+fn the_compass_gait_flips_are_those_of_the_document() {
+    let out = walker_tests::cli::walker(&[
+        "bifurcation",
+        "compass_gait",
+        "--param",
+        "gamma=0.070:0.095:101",
+        "--transient",
+        "0",
+        "--keep",
+        "1",
+        "--json",
+        "--quiet",
+    ])
+    .unwrap();
+    let v = walker_tests::cli::json(&out);
+    let first = |key: &str| v[key][0]["value"].as_f64().unwrap_or(f64::NAN);
+    check(
+        "period-1 flip",
+        "through a flip located at gamma = ",
+        first("flips"),
+    );
+    check(
+        "period-2 flip",
+        "finds its flip (period 4) at",
+        first("period2_flips"),
+    );
+    check("period-4 flip", "flip (period 8) at", first("period4"));
+}

@@ -370,13 +370,16 @@ pub fn branches(
     o: &BifurcationOptions,
     progress: &Progress,
 ) -> (Vec<BranchResult>, Vec<StartFailure>, Vec<(f64, State)>) {
-    let own = s.walker.get(s.param).unwrap_or(s.values[0]);
+    let Some(&first_value) = s.values.first() else {
+        return (Vec::new(), Vec::new(), Vec::new());
+    };
+    let own = s.walker.get(s.param).unwrap_or(first_value);
     let p0 = s
         .values
         .iter()
         .copied()
         .min_by(|a, b| (a - own).abs().total_cmp(&(b - own).abs()))
-        .unwrap_or(s.values[0]);
+        .unwrap_or(first_value);
     progress("period-1 cycle", 0, 1);
     let start = at(s.walker, s.param, p0).and_then(|to| {
         cycle_by_continuation(s.walker, &*to, &o.cycle).map_err(|e| {
@@ -563,7 +566,7 @@ pub fn diagram(
     out
 }
 
-/// The branches, then the brute-force diagram (restarting from the period-1 branch after a
+/// The branches, then the brute-force diagram (nothing for an empty grid) (restarting from the period-1 branch after a
 /// fall); `known` and `done` as for [`diagram`].
 pub fn run(
     s: &Setup,
@@ -572,6 +575,14 @@ pub fn run(
     done: &mut dyn FnMut(&DiagramPoint, bool),
     progress: &Progress,
 ) -> Bifurcation {
+    if s.values.is_empty() {
+        return Bifurcation {
+            descriptor: descriptor_name(s.walker).into(),
+            branches: Vec::new(),
+            start_failures: Vec::new(),
+            diagram: Vec::new(),
+        };
+    }
     let (branches, start_failures, restarts) = branches(s, o, progress);
     let diagram = diagram(s, &restarts, o, known, done, progress);
     Bifurcation {
