@@ -530,10 +530,29 @@ pub struct Switch<'a> {
     pub distinct: f64,
 }
 
+/// Whether the fixed point `pt` of `map2`, found `dp` past the flip `at`, lies on the branch born
+/// there: followed to a quarter of the distance, its distance to the flip's fixed point shrinks
+/// (like sqrt(|p - p*|) on the born branch, by about half) rather than staying (another family
+/// of fixed points of P^2, which a flip also leaves in reach of Newton).
+fn born_at(
+    map2: &Map,
+    pt: &BranchPoint,
+    at: &BranchPoint,
+    dp: f64,
+    opts: &ArclengthOptions,
+) -> bool {
+    let d1 = inf_norm(&(&pt.x - &at.x));
+    match fixed_point(map2, &pt.x, at.p + 0.25 * dp, dp, opts) {
+        Ok(q) => inf_norm(&(&q.x - &at.x)) < 0.8 * d1,
+        Err(_) => false,
+    }
+}
+
 /// A fixed point of `map2` (P applied twice, or P^k twice) off the branch of `map1` (P), near
 /// the flip `at` of `map1`: Newton at p = at.p +/- `dp` (first the side `dir` points to) from
-/// at.x +/- delta v for each delta, v the flip eigenvector. Its tangent points away from the
-/// flip in p.
+/// at.x +/- delta v for each delta, v the flip eigenvector; a point counts when it is not a fixed
+/// point of `map1` and it lies on the branch born at the flip (see `born_at`). Its tangent points
+/// away from the flip in p.
 pub fn switch_at_flip(
     map1: &Map,
     map2: &Map,
@@ -552,13 +571,19 @@ pub fn switch_at_flip(
                 match fixed_point(map2, &x0, p, s, opts) {
                     Ok(pt) => {
                         let away = inf_norm(&(eval(map1, &pt.x, pt.p)? - &pt.x));
-                        if away > sw.distinct {
+                        if away <= sw.distinct {
+                            last = failure(
+                                "returned_to_branch",
+                                "Newton on the doubled map returned to the branch",
+                            );
+                        } else if born_at(map2, &pt, at, s * sw.dp, opts) {
                             return Ok(pt);
+                        } else {
+                            last = failure(
+                                "not_connected",
+                                "the doubled map's fixed point found does not shrink onto the flip",
+                            );
                         }
-                        last = failure(
-                            "returned_to_branch",
-                            "Newton on the doubled map returned to the branch",
-                        );
                     }
                     Err(e) => last = e,
                 }
