@@ -1,5 +1,5 @@
 //! `walker bifurcation MODEL --param NAME=START:STOP:COUNT [--set NAME=VALUE].. [--transient K]
-//! [--keep K] [--out DIR] [--json] [--quiet]`: the brute-force bifurcation diagram beside the
+//! [--keep K] [--out DIR] [--json] [--quiet] [--rtol R] [--atol A]`: the brute-force bifurcation diagram beside the
 //! continued period-1, 2 and 4 branches, their flips and folds located
 //! ([`crate::analysis::bifurcation`] computes; this file parses, stores, plots and prints).
 //!
