@@ -138,3 +138,22 @@ fn a_map_that_fails_ends_the_branch_with_its_reason() {
     let e = fixed_point(&nan, &DVector::from_vec(vec![0.0, 0.0]), 0.0, 1.0, &o).unwrap_err();
     assert_eq!(e.kind, "not_finite");
 }
+
+#[test]
+fn branch_switching_tried_first_on_the_side_without_a_2_cycle_finds_the_other() {
+    let (b, o) = branch();
+    let (sp, _) = specials(&quad, &b, &o);
+    let flip = sp.iter().find(|s| s.kind == SpecialKind::Flip).unwrap();
+    // Below mu = 1 there is no 2-cycle: Newton on P^2 there returns to the fixed point or fails.
+    let sw = Switch {
+        dp: 0.01,
+        dir: -1.0,
+        deltas: &[0.1, 0.03],
+        distinct: 1e-6,
+    };
+    let start = switch_at_flip(&quad, &twice, &flip.point, &sw, &opts((0.5, 1.7))).unwrap();
+    assert!((start.p - 1.01).abs() < 1e-9, "{start:?}");
+    assert!(((start.x[0] - 1.0).abs() - 0.1).abs() < 1e-8, "{start:?}");
+    // Its tangent points away from the flip.
+    assert!(start.tangent[2] > 0.0);
+}
