@@ -8,6 +8,7 @@
 mod atlas;
 mod basin;
 mod batch;
+mod bifurcation;
 mod cycle;
 pub mod derive_cmd;
 mod error;
@@ -58,6 +59,9 @@ pub enum Command {
     Basin(basin::BasinArgs),
     /// Merge the shard files of a sharded atlas or basin into the unsharded run's files.
     Merge(merge::MergeArgs),
+    /// Bifurcation diagram along one parameter: simulated steady states, the continued period-1,
+    /// 2 and 4 branches, flips and folds located.
+    Bifurcation(bifurcation::BifurcationArgs),
     /// Reproduce the crossed-frames paper's figures 6, 7, 9, 10, 11 and write a report.
     Reproduce(reproduce::ReproduceArgs),
 }
@@ -103,5 +107,6 @@ fn dispatch(models: Models, command: Command) -> Result<String, CliError> {
         Command::Basin(a) => basin::run(models, &a),
         Command::Merge(a) => merge::run(models, &a),
         Command::Reproduce(a) => reproduce::run(models, &a),
+        Command::Bifurcation(a) => bifurcation::run(models, &a),
     }
 }
