@@ -19,6 +19,7 @@ use super::range::axis_range;
 use super::ticks::tick_label;
 use super::wrap::{band_height, text_width, title_layout, LINE_HEIGHT};
 use super::{Panel, Series, SeriesStyle};
+use plotters::chart::MeshStyle;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
@@ -104,6 +105,17 @@ pub(crate) fn fit_em(text: &str, width: f64, em: f64, min: f64) -> f64 {
         e -= 0.5;
     }
     e.max(min)
+}
+
+/// The tick labels, axis descriptions, axis lines and tick marks every chart shares, at scale `k`.
+pub(crate) fn axes_style<'m, 'a, 'b, X: Ranged, Y: Ranged, DB: DrawingBackend>(
+    mesh: &'m mut MeshStyle<'a, 'b, X, Y, DB>,
+    k: Scale,
+) -> &'m mut MeshStyle<'a, 'b, X, Y, DB> {
+    mesh.label_style((FAMILY, k.font(TICK_EM)))
+        .axis_desc_style((FAMILY, k.font(AXIS_EM)))
+        .axis_style(BLACK.stroke_width(k.u(1)))
+        .set_all_tick_mark_size(k.i(5))
 }
 
 /// Fills the area white and draws the figure title (wrapped onto lines, see `wrap.rs`),
@@ -226,20 +238,19 @@ fn draw_panel<DB: DrawingBackend>(
         .build_cartesian_2d(x_range, y_range)
         .map_err(txt)?;
     let (x_desc, y_desc) = (symbols(&panel.x_label), symbols(&panel.y_label));
-    chart
-        .configure_mesh()
-        .x_desc(&x_desc)
-        .y_desc(&y_desc)
-        .label_style((FAMILY, k.font(TICK_EM)))
-        .axis_desc_style((FAMILY, k.font(AXIS_EM)))
-        .x_label_formatter(&|v| tick_label(*v, x_span))
-        .y_label_formatter(&|v| tick_label(*v, y_span))
-        .axis_style(BLACK.stroke_width(k.u(1)))
-        .set_all_tick_mark_size(k.i(5))
-        .bold_line_style(GRID.stroke_width(k.u(1)))
-        .light_line_style(TRANSPARENT)
-        .draw()
-        .map_err(txt)?;
+    axes_style(
+        chart
+            .configure_mesh()
+            .x_desc(&x_desc)
+            .y_desc(&y_desc)
+            .x_label_formatter(&|v| tick_label(*v, x_span))
+            .y_label_formatter(&|v| tick_label(*v, y_span)),
+        k,
+    )
+    .bold_line_style(GRID.stroke_width(k.u(1)))
+    .light_line_style(TRANSPARENT)
+    .draw()
+    .map_err(txt)?;
 
     let base = area.get_base_pixel();
     for (i, s) in panel.series.iter().enumerate() {

@@ -8,7 +8,7 @@
 
 use super::colour::viridis;
 use super::draw::{
-    title_band, txt, with_title, Scale, AXIS_EM, CAPTION_EM, TICK_EM, WIDTH, X_LABEL_AREA,
+    axes_style, title_band, txt, with_title, Scale, CAPTION_EM, TICK_EM, WIDTH, X_LABEL_AREA,
     Y_LABEL_AREA,
 };
 use super::font::{ensure_registered, FAMILY};
@@ -170,19 +170,18 @@ fn draw_panel<DB: DrawingBackend>(
         .y_label_area_size(k.u(Y_LABEL_AREA))
         .build_cartesian_2d(x0..x1, y0..y1)
         .map_err(txt)?;
-    chart
-        .configure_mesh()
-        .disable_mesh()
-        .x_desc(symbols(&m.x_label))
-        .y_desc(symbols(&m.y_label))
-        .x_label_formatter(&|v| tick_label(*v, x1 - x0))
-        .y_label_formatter(&|v| tick_label(*v, y1 - y0))
-        .label_style((FAMILY, k.font(TICK_EM)))
-        .axis_desc_style((FAMILY, k.font(AXIS_EM)))
-        .axis_style(BLACK.stroke_width(k.u(1)))
-        .set_all_tick_mark_size(k.i(5))
-        .draw()
-        .map_err(txt)?;
+    axes_style(
+        chart
+            .configure_mesh()
+            .disable_mesh()
+            .x_desc(symbols(&m.x_label))
+            .y_desc(symbols(&m.y_label))
+            .x_label_formatter(&|v| tick_label(*v, x1 - x0))
+            .y_label_formatter(&|v| tick_label(*v, y1 - y0)),
+        k,
+    )
+    .draw()
+    .map_err(txt)?;
     let colour = |c: &MapCell| -> Option<RGBColor> {
         match *c {
             MapCell::Value { value, .. } => {
@@ -239,18 +238,17 @@ fn draw_side<DB: DrawingBackend>(
             .set_label_area_size(LabelAreaPosition::Right, k.u(70))
             .build_cartesian_2d(0.0..1.0, lo..hi)
             .map_err(txt)?;
-        scale
-            .configure_mesh()
-            .disable_mesh()
-            .disable_x_axis()
-            .y_desc(symbols(&s.label))
-            .y_label_formatter(&|v| tick_label(*v, hi - lo))
-            .label_style((FAMILY, k.font(TICK_EM)))
-            .axis_desc_style((FAMILY, k.font(AXIS_EM)))
-            .axis_style(BLACK.stroke_width(k.u(1)))
-            .set_all_tick_mark_size(k.i(5))
-            .draw()
-            .map_err(txt)?;
+        axes_style(
+            scale
+                .configure_mesh()
+                .disable_mesh()
+                .disable_x_axis()
+                .y_desc(symbols(&s.label))
+                .y_label_formatter(&|v| tick_label(*v, hi - lo)),
+            k,
+        )
+        .draw()
+        .map_err(txt)?;
         let step = (hi - lo) / BAR_STEPS as f64;
         scale
             .draw_series((0..BAR_STEPS).map(|k| {

@@ -7,7 +7,7 @@
 use super::colour::viridis;
 use super::contour::contour_segments;
 use super::draw::{
-    fit_em, title_band, txt, with_title, Scale, AXIS_EM, CAPTION_EM, TICK_EM, WIDTH, X_LABEL_AREA,
+    axes_style, fit_em, title_band, txt, with_title, Scale, CAPTION_EM, WIDTH, X_LABEL_AREA,
     Y_LABEL_AREA,
 };
 use super::font::FAMILY;
@@ -84,19 +84,18 @@ pub(crate) fn draw_heatmap<DB: DrawingBackend>(
         .y_label_area_size(k.u(Y_LABEL_AREA))
         .build_cartesian_2d(x0..x1, y0..y1)
         .map_err(txt)?;
-    chart
-        .configure_mesh()
-        .disable_mesh()
-        .x_desc(&x_desc)
-        .y_desc(&y_desc)
-        .x_label_formatter(&|v| tick_label(*v, x1 - x0))
-        .y_label_formatter(&|v| tick_label(*v, y1 - y0))
-        .label_style((FAMILY, k.font(TICK_EM)))
-        .axis_desc_style((FAMILY, k.font(AXIS_EM)))
-        .axis_style(BLACK.stroke_width(k.u(1)))
-        .set_all_tick_mark_size(k.i(5))
-        .draw()
-        .map_err(txt)?;
+    axes_style(
+        chart
+            .configure_mesh()
+            .disable_mesh()
+            .x_desc(&x_desc)
+            .y_desc(&y_desc)
+            .x_label_formatter(&|v| tick_label(*v, x1 - x0))
+            .y_label_formatter(&|v| tick_label(*v, y1 - y0)),
+        k,
+    )
+    .draw()
+    .map_err(txt)?;
     let cells = h.z.iter().enumerate().flat_map(|(iy, row)| {
         let (xe, ye) = (&xe, &ye);
         row.iter().enumerate().filter_map(move |(ix, &z)| {
@@ -169,18 +168,17 @@ pub(crate) fn draw_heatmap<DB: DrawingBackend>(
         .set_label_area_size(LabelAreaPosition::Right, k.u(72))
         .build_cartesian_2d(0.0..1.0, z0..z1)
         .map_err(txt)?;
-    scale
-        .configure_mesh()
-        .disable_mesh()
-        .disable_x_axis()
-        .y_desc(&z_desc)
-        .y_label_formatter(&|v| tick_label(*v, z1 - z0))
-        .label_style((FAMILY, k.font(TICK_EM)))
-        .axis_desc_style((FAMILY, k.font(AXIS_EM)))
-        .axis_style(BLACK.stroke_width(k.u(1)))
-        .set_all_tick_mark_size(k.i(5))
-        .draw()
-        .map_err(txt)?;
+    axes_style(
+        scale
+            .configure_mesh()
+            .disable_mesh()
+            .disable_x_axis()
+            .y_desc(&z_desc)
+            .y_label_formatter(&|v| tick_label(*v, z1 - z0)),
+        k,
+    )
+    .draw()
+    .map_err(txt)?;
     let step = (z1 - z0) / BAR_STEPS as f64;
     let bands = (0..BAR_STEPS).map(|b| {
         let lo = z0 + step * b as f64;
