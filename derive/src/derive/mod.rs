@@ -8,6 +8,7 @@ mod error;
 mod impact;
 mod kinematics;
 mod limit;
+mod reaction;
 mod scope;
 mod stance;
 
@@ -15,4 +16,5 @@ pub use error::DeriveError;
 pub use impact::{EnergyLoss, ExtendedImpact, Impact};
 pub use kinematics::{BodyKinematics, Frame2d};
 pub use limit::Limit;
+pub use reaction::acceleration;
 pub use stance::{derive, ContactEq, Damping, DescriptorEq, Equations, ParameterEq};

@@ -8,6 +8,7 @@ use super::error::DeriveError;
 use super::impact::{derive_impact, Impact};
 use super::kinematics::{stance_kinematics, time_derivative, BodyKinematics};
 use super::limit::{take_limit, Limit};
+use super::reaction::stance_reaction;
 use super::scope::{canon, velocity};
 use crate::expr::{Expr, Matrix};
 use crate::model::{Model, ParameterValue, SpringLength};
@@ -109,6 +110,10 @@ pub struct Equations {
     pub impact: Option<Impact>,
     /// Initial guess for a limit cycle (state name, value), from the model file.
     pub guess: Option<Vec<(String, f64)>>,
+    /// The ground's force on the stance contact (along the slope, normal to it) \[N\], an
+    /// expression of q, q' and the accelerations q'' (symbols `NAME_ddot`, see
+    /// [`super::acceleration`]); z > 0 pushes. From the balance of linear momentum (`reaction.rs`).
+    pub stance_reaction: [Expr; 2],
     /// The limit the equations were taken to, when a parameter is declared `limit = 0`: then
     /// every equation above is its leading order (see [`Limit`]).
     pub limit: Option<Limit>,
@@ -288,12 +293,15 @@ pub fn derive(model: &Model) -> Result<Equations, DeriveError> {
         bodies,
         impact: None,
         guess: model.guess.clone(),
+        stance_reaction: [Expr::zero(), Expr::zero()],
         limit: None,
     };
     if let Some(imp) = &model.impact {
         eq.impact = Some(derive_impact(model, &eq, imp)?);
     }
     take_limit(model, &mut eq)?;
+    // After the limit: the bodies' masses and positions are then their limits.
+    eq.stance_reaction = stance_reaction(&eq.bodies, &eq.coordinates, &g, &ss, &cs);
     Ok(eq)
 }
 

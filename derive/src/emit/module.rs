@@ -40,6 +40,15 @@ impl Ctx<'_> {
             .collect();
         if with_state {
             s.push_str("let __x = x;\n");
+            let accelerations = self
+                .eq
+                .coordinates
+                .iter()
+                .any(|q| used.contains(&crate::derive::acceleration(q)));
+            if accelerations {
+                // Only `stance_reaction` takes the accelerations, as `qdd`.
+                s.push_str("let __a = qdd;\n");
+            }
         } else if !descriptors.is_empty() {
             // Functions of the impact posture take the descriptors as `d`.
             s.push_str("let __d = d;\n");
@@ -66,6 +75,10 @@ impl Ctx<'_> {
                 let v = format!("{q}_dot");
                 if used.contains(&v) {
                     s.push_str(&format!("let {} = __x[{}];\n", ident(&v), i + n));
+                }
+                let a = crate::derive::acceleration(q);
+                if used.contains(&a) {
+                    s.push_str(&format!("let {} = __a[{i}];\n", ident(&a)));
                 }
             }
         }
@@ -285,6 +298,7 @@ pub fn module(eq: &Equations, rt: &TokenStream) -> TokenStream {
     });
     let descriptor_exprs: Vec<&Expr> = eq.descriptors.iter().map(|d| &d.expr).collect();
     let descriptors = ctx.vector_body(&descriptor_exprs, true);
+    let reaction = ctx.vector_body(&[&eq.stance_reaction[0], &eq.stance_reaction[1]], true);
     let impact = super::impact::items(eq, &|exprs, st, shape| ctx.body(exprs, st, shape), rt);
 
     let doc_state = format!(
@@ -386,6 +400,9 @@ pub fn module(eq: &Equations, rt: &TokenStream) -> TokenStream {
         pub fn contact_positions(p: &Params, x: &State) -> [[f64; 2]; #nc] #contacts
         /// Gait descriptors at the state.
         pub fn descriptors(p: &Params, x: &State) -> [f64; #nd] #descriptors
+        /// The ground's force on the stance contact (along the slope, normal to it) [N] at the
+        /// state and its accelerations `qdd` (from `accelerations`); z > 0 pushes.
+        pub fn stance_reaction(p: &Params, x: &State, qdd: &[f64; #n]) -> [f64; 2] #reaction
         #impact
     }
 }

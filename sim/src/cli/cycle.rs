@@ -24,7 +24,9 @@ pub struct CycleArgs {
     pub period: usize,
     /// Print one JSON object: `steps_per_cycle` (the k of a period-k cycle), `section`,
     /// `step_period` [s], `step_length` [m], `speed` [m/s], `descriptors`, `multipliers`,
-    /// `stable`, `residual`.
+    /// `stable`, `residual`, `min_normal_force` (`value` [N], `t` [s] from the cycle's start,
+    /// `step`, `contact`: the smallest normal force of the stance contact over the cycle; below 0
+    /// the ground would have to pull).
     #[arg(long)]
     pub json: bool,
     #[command(flatten)]
@@ -98,6 +100,7 @@ fn run_model(w: &dyn Walker, a: &CycleArgs) -> Result<String, CliError> {
             "multipliers": c.multipliers.iter().map(|(re, im)| json!({"re": re, "im": im})).collect::<Vec<_>>(),
             "stable": c.stable,
             "residual": c.residual,
+            "min_normal_force": normal_force_json(&*p, &c, &opts),
         });
         return Ok(serde_json::to_string_pretty(&out).expect("JSON of numbers") + "\n");
     }
@@ -126,7 +129,29 @@ fn run_model(w: &dyn Walker, a: &CycleArgs) -> Result<String, CliError> {
         "\nstable: {}\nresidual: {:.3e} after {} Newton iterations\n",
         c.stable, c.residual, c.iterations
     ));
+    if let Some(f) = analysis::min_normal_force(&*p, &c.section, c.period, &opts.sim) {
+        s.push_str(&format!(
+            "smallest normal force of the stance contact: {:.6} N ({}, step {}, t = {:.6} s){}\n",
+            f.value,
+            f.contact,
+            f.step,
+            f.t,
+            if f.value < 0.0 {
+                ": the ground would have to pull"
+            } else {
+                ""
+            }
+        ));
+    }
     Ok(s)
+}
+
+/// The smallest stance normal force over the cycle's steps, or null without one.
+fn normal_force_json(w: &dyn Walker, c: &CycleResult, opts: &CycleOptions) -> serde_json::Value {
+    match analysis::min_normal_force(w, &c.section, c.period, &opts.sim) {
+        Some(f) => json!({"value": f.value, "t": f.t, "step": f.step, "contact": f.contact}),
+        None => serde_json::Value::Null,
+    }
 }
 
 pub fn run(models: Models, a: &CycleArgs) -> Result<String, CliError> {

@@ -115,6 +115,7 @@ pub fn to_json(eq: &Equations) -> Value {
         "damper_torque": col_text(&eq.damping.torque),
         "energy": { "kinetic": eq.kinetic.to_text(), "potential": eq.potential.to_text() },
         "energy_rate": eq.energy_rate.to_text(),
+        "stance_reaction": { "x": eq.stance_reaction[0].to_text(), "z": eq.stance_reaction[1].to_text() },
         "contacts": eq.contacts.iter().map(|c| json!({"name": c.name, "x": c.x.to_text(), "z": c.z.to_text()})).collect::<Vec<_>>(),
         "descriptors": eq.descriptors.iter().map(|d| json!({"name": d.name, "unit": d.unit, "expression": d.expr.to_text()})).collect::<Vec<_>>(),
     });
@@ -210,6 +211,11 @@ pub fn to_text(eq: &Equations) -> String {
         s.push_str(&text_matrix("u", &eq.damping.torque));
     }
     s.push_str(&format!("dE/dt = {}\n", eq.energy_rate.to_text()));
+    s.push_str(&format!(
+        "ground force on the stance contact, sum m (a - g) (x along, z normal to the slope; NAME_ddot = q''):\n  F_x = {}\n  F_z = {}\n",
+        eq.stance_reaction[0].to_text(),
+        eq.stance_reaction[1].to_text()
+    ));
     if let Some(imp) = &eq.impact {
         s.push_str(&format!("\nimpact: {} strikes\n", imp.strike));
         s.push_str(&text_matrix("M_bar", &imp.extended.mass_matrix));
@@ -263,6 +269,11 @@ pub fn to_latex(eq: &Equations) -> String {
     s.push_str(&format!("g = {}\n\n", latex_matrix(&eq.gravity)));
     s.push_str(&format!("S = {}\n\n", latex_matrix(&eq.damping.input)));
     s.push_str(&format!("u_H = {}\n\n", latex_matrix(&eq.damping.torque)));
+    s.push_str(&format!(
+        "F_x = {}\n\nF_z = {}\n\n",
+        eq.stance_reaction[0].to_latex(),
+        eq.stance_reaction[1].to_latex()
+    ));
     if let Some(imp) = &eq.impact {
         s.push_str(&format!(
             "\\bar{{M}} = {}\n\n",

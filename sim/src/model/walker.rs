@@ -83,6 +83,14 @@ pub trait Walker: Send + Sync {
     fn impact_numeric(&self, x: &[f64], out: &mut [f64]) -> bool;
     /// Ground impulse on the striking contact (x, z) [N s]; z > 0 pushes.
     fn ground_impulse(&self, x: &[f64]) -> [f64; 2];
+    /// The ground's force on the stance contact (x along the slope, z normal to it) \[N\] at the
+    /// state `x`, with the stance accelerations; z > 0 pushes (the ground can only push). From
+    /// the balance of linear momentum of the whole walker (derive's `reaction.rs`). NaN for a
+    /// model that does not provide it (the default).
+    fn stance_reaction(&self, x: &[f64]) -> [f64; 2] {
+        let _ = x;
+        [f64::NAN; 2]
+    }
     /// Limit-cycle guess from the model file (post-impact state), if any.
     fn guess(&self) -> Option<&'static [f64]>;
     /// Coordinates at the impact posture for descriptor values `d` (`d.len()` = descriptors,
