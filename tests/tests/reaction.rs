@@ -161,3 +161,70 @@ fn the_cycle_reports_its_smallest_normal_force() {
     // At the end of the stance (the step period is 0.2924 s).
     assert!((0.25..=0.2925).contains(&t), "{cf}");
 }
+
+/// With `unilateral` the step ends where the stance normal force falls through 0: the located
+/// time agrees with the sign change of the force sampled every 1e-5 s along the same stance run
+/// with a holding contact, and the state there has no normal force left.
+#[test]
+fn a_unilateral_contact_lifts_off_where_the_normal_force_vanishes() {
+    use walker_sim::analysis::{search_cycle, CycleOptions};
+    use walker_sim::hybrid::{step, step_observed, Options, StepOutcome};
+    let w = *walker_generated::MODELS
+        .iter()
+        .find(|w| w.name() == "crossed_frames")
+        .unwrap();
+    let x0 = walker_tests::state(w.guess().unwrap());
+    let cycle = search_cycle(w, &x0, &CycleOptions::default()).unwrap();
+    let lifted = step(
+        w,
+        &cycle.section,
+        &Options {
+            unilateral: true,
+            ..Options::default()
+        },
+    );
+    let StepOutcome::GroundPulls { contact, t } = lifted else {
+        panic!("expected a lift-off, got {lifted:?}");
+    };
+    assert_eq!(w.contact_names()[contact], "frame1_tip0");
+    let sampled = Options {
+        record_every: 1e-5,
+        ..Options::default()
+    };
+    let mut first_negative = None;
+    let mut at_t = (f64::INFINITY, f64::NAN);
+    step_observed(w, &cycle.section, &sampled, &mut |s, y| {
+        let fz = w.stance_reaction(y.as_ref())[1];
+        if fz < 0.0 && first_negative.is_none() {
+            first_negative = Some(s);
+        }
+        if (s - t).abs() < at_t.0 {
+            at_t = ((s - t).abs(), fz);
+        }
+    });
+    let first_negative = first_negative.expect("the holding run's force turns negative");
+    assert!(
+        (first_negative - t).abs() <= 1.5e-5,
+        "located {t} s, sampled sign change at {first_negative} s"
+    );
+    // Within 1e-5 s of the zero the force is within 1e-5 s times its rate (~100 N/s) of 0.
+    assert!(at_t.1.abs() < 2e-3, "force near the located time: {at_t:?}");
+    // The compass gait's ground always pushes: its cycle is the same with the option.
+    let cg = *walker_generated::MODELS
+        .iter()
+        .find(|w| w.name() == "compass_gait")
+        .unwrap();
+    let x = walker_sim::analysis::posture_start(cg, &Options::default()).unwrap();
+    let (a, b) = (
+        step(cg, &x, &Options::default()),
+        step(
+            cg,
+            &x,
+            &Options {
+                unilateral: true,
+                ..Options::default()
+            },
+        ),
+    );
+    assert_eq!(a, b);
+}

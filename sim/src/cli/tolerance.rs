@@ -1,5 +1,6 @@
-//! `--rtol R --atol A`: the integrator tolerances, one declaration flattened into every command
-//! that simulates (simulate, cycle, sweep, batch).
+//! `--rtol R --atol A [--unilateral]`: the integrator tolerances and whether the ground can only
+//! push, one declaration flattened into every command that simulates (simulate, cycle, sweep,
+//! batch, atlas, basin, bifurcation).
 //!
 //! The defaults are [`Options::default`]'s, so a command without the flags runs as it always did.
 //! A value is checked when the command line is parsed: a tolerance must be a finite number in
@@ -63,6 +64,11 @@ pub struct ToleranceArgs {
     /// Absolute integrator tolerance [rad, rad/s].
     #[arg(long, value_name = "A", value_parser = parse_atol, default_value_t = Tolerance(Options::default().atol), allow_hyphen_values = true)]
     pub atol: Tolerance,
+    /// The ground can only push: a stance contact whose normal force falls through 0 ends the
+    /// step (`ground_pulls`: it lifts off, and the model has no phase to go on in). Without it
+    /// the stance contact holds whatever its force, as in the paper.
+    #[arg(long)]
+    pub unilateral: bool,
 }
 
 impl ToleranceArgs {
@@ -71,6 +77,7 @@ impl ToleranceArgs {
         Options {
             rtol: self.rtol.0,
             atol: self.atol.0,
+            unilateral: self.unilateral,
             ..base
         }
     }

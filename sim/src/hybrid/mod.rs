@@ -21,6 +21,12 @@
 //!   or at zero and decreasing: the guard could never arm);
 //! * the stance coordinate (state component 0) rises through pi/2: the stance spoke lies on the
 //!   slope, [`Outcome::FellForward`];
+//! * with [`Options::unilateral`], the stance contact's normal force
+//!   ([`Walker::stance_reaction`]) falls through 0: the ground would have to pull, the contact
+//!   lifts off, and a one-phase model has no phase to go on in: [`Outcome::GroundPulls`] (at
+//!   t = 0 when the step starts with it negative). Off by default: the paper's gaits are
+//!   computed with a stance contact that holds (bilateral), and their smallest normal force is
+//!   reported instead ([`crate::analysis::min_normal_force`]);
 //! * no event within `max_step_time` seconds (or the integrator's trial-step budget):
 //!   [`Outcome::StepLimit`]; any other integrator failure: [`Outcome::IntegratorFailure`].
 //!
@@ -52,6 +58,9 @@ pub struct Options {
     pub record_every: f64,
     /// Runge-Kutta pair: by tolerance (the default), or DOPRI5 or DOP853 always.
     pub method: Method,
+    /// The ground can only push: a stance normal force falling through 0 ends the step
+    /// ([`Outcome::GroundPulls`]). Default `false`: the stance contact holds whatever its force.
+    pub unilateral: bool,
 }
 
 impl Default for Options {
@@ -64,6 +73,7 @@ impl Default for Options {
             h_max: f64::INFINITY,
             record_every: 0.005,
             method: Method::Auto,
+            unilateral: false,
         }
     }
 }
@@ -118,6 +128,16 @@ pub enum Outcome {
         /// Step in which it happened, from 0.
         step: usize,
     },
+    /// The stance contact's normal force fell through 0 at `t` \[s\] ([`Options::unilateral`]):
+    /// the contact lifts off, and the model has no phase to go on in.
+    GroundPulls {
+        /// Step in which it happened, from 0.
+        step: usize,
+        /// Name of the stance contact, as in the model file.
+        contact: String,
+        /// Time into the step \[s\].
+        t: f64,
+    },
     /// The impact map gave more kinetic energy than before the impact (eps = K+/K- > 1): not a
     /// plastic impact, so the model's impact (its relabel, usually) is wrong.
     ImpactGainsEnergy {
@@ -167,6 +187,11 @@ impl Outcome {
                 t,
             },
             StepOutcome::ImpulsePulls { .. } => Outcome::ImpulsePulls { step: k },
+            StepOutcome::GroundPulls { contact, t } => Outcome::GroundPulls {
+                step: k,
+                contact: w.contact_names()[contact].to_string(),
+                t,
+            },
             StepOutcome::ImpactGainsEnergy { eps, .. } => {
                 Outcome::ImpactGainsEnergy { step: k, eps }
             }
@@ -189,6 +214,7 @@ impl Outcome {
             Outcome::FellForward { .. } => "fell_forward",
             Outcome::ContactViolation { .. } => "contact_violation",
             Outcome::ImpulsePulls { .. } => "impulse_pulls",
+            Outcome::GroundPulls { .. } => "ground_pulls",
             Outcome::ImpactGainsEnergy { .. } => "impact_gains_energy",
             Outcome::RelabelMismatch { .. } => "relabel_mismatch",
             Outcome::StepLimit { .. } => "step_limit",
@@ -214,6 +240,10 @@ impl std::fmt::Display for Outcome {
             Outcome::ImpulsePulls { step } => write!(
                 f,
                 "the ground would pull on the new stance contact at the heel strike of step {step}"
+            ),
+            Outcome::GroundPulls { step, contact, t } => write!(
+                f,
+                "the ground would have to pull on the stance contact `{contact}` in step {step} at t = {t:.6} s: it lifts off, and the model has no phase to go on in"
             ),
             Outcome::ImpactGainsEnergy { step, eps } => write!(
                 f,
@@ -308,6 +338,13 @@ pub enum StepOutcome {
         /// Pre-impact state `[q; q']` (rad or m, then per s).
         pre: State,
     },
+    /// The stance contact's normal force fell through 0 ([`Options::unilateral`]).
+    GroundPulls {
+        /// Index of the stance contact in [`Walker::contact_names`].
+        contact: usize,
+        /// Time into the step \[s\].
+        t: f64,
+    },
     /// K+/K- = `eps` > 1 at the impact.
     ImpactGainsEnergy {
         /// Time into the step \[s\].
@@ -339,6 +376,8 @@ struct StanceGuards<'a> {
     w: &'a dyn Walker,
     contacts: usize,
     stance: usize,
+    /// Whether the stance normal force is a guard ([`Options::unilateral`]).
+    unilateral: bool,
 }
 
 impl StanceGuards<'_> {
@@ -347,6 +386,29 @@ impl StanceGuards<'_> {
     }
     fn fell_forward(&self) -> usize {
         self.contacts + 1
+    }
+    /// The stance normal force's guard, after the falls (present when unilateral).
+    fn ground_force(&self) -> usize {
+        self.contacts + 2
+    }
+    /// The stance normal force \[N\] at `y`.
+    fn normal_force(&self, y: &[f64]) -> f64 {
+        self.w.stance_reaction(y)[1]
+    }
+    /// The normal force's rate \[N/s\] along the flow `dy` at `y`: a central difference over
+    /// +-`NORMAL_FORCE_DT` of time (the force depends on the accelerations, so its exact rate
+    /// would need the jerk).
+    fn normal_force_rate(&self, y: &[f64], dy: &[f64]) -> f64 {
+        let n = y.len();
+        let (mut yp, mut ym) = (
+            [0.0; crate::model::MAX_STATE],
+            [0.0; crate::model::MAX_STATE],
+        );
+        for i in 0..n {
+            yp[i] = y[i] + NORMAL_FORCE_DT * dy[i];
+            ym[i] = y[i] - NORMAL_FORCE_DT * dy[i];
+        }
+        (self.normal_force(&yp[..n]) - self.normal_force(&ym[..n])) / (2.0 * NORMAL_FORCE_DT)
     }
     /// The guards after the contact heights: the stance contact's (never fires) and the falls.
     fn fall_guards(&self, y: &[f64], out: &mut [f64]) {
@@ -365,12 +427,15 @@ fn contact_points(w: &dyn Walker, x: &State, out: &mut [[f64; 2]; MAX_GUARDS]) {
 
 impl<S: OdeState> Guards<S> for StanceGuards<'_> {
     fn count(&self) -> usize {
-        self.contacts + 2
+        self.contacts + 2 + usize::from(self.unilateral)
     }
     fn values(&self, _t: f64, y: &S, out: &mut [f64]) {
         self.w
             .contact_heights(y.as_ref(), &mut out[..self.contacts]);
         self.fall_guards(y.as_ref(), out);
+        if self.unilateral {
+            out[self.ground_force()] = self.normal_force(y.as_ref());
+        }
     }
     fn rhs_and_values(
         &self,
@@ -392,6 +457,10 @@ impl<S: OdeState> Guards<S> for StanceGuards<'_> {
         let dof = y.len() / 2;
         rates[self.fell_backward()] = dy[dof];
         rates[self.fell_forward()] = y[dof];
+        if self.unilateral {
+            out[self.ground_force()] = self.normal_force(y);
+            rates[self.ground_force()] = self.normal_force_rate(y, dy);
+        }
         true
     }
     fn direction(&self, i: usize) -> Direction {
@@ -402,6 +471,10 @@ impl<S: OdeState> Guards<S> for StanceGuards<'_> {
         }
     }
 }
+
+/// Time step \[s\] of the normal force's central-difference rate (its truncation error ~ dt^2
+/// F''' / 6, rounding ~ 1e-16 F / dt: both far below what locating its zero needs).
+const NORMAL_FORCE_DT: f64 = 1e-6;
 
 /// Relative excess of K+ over K- beyond which an impact counts as gaining energy (rounding in the
 /// impact map and the energies is ~1e-15).
@@ -489,7 +562,7 @@ fn step_counted<F: FnMut(f64, &State)>(
     stats: &mut Stats,
 ) -> StepOutcome {
     let n = w.contact_names().len();
-    if n + 2 > MAX_GUARDS {
+    if n + 3 > MAX_GUARDS {
         return StepOutcome::IntegratorFailure {
             reason: "too many contacts for the integrator's guard limit",
         };
@@ -508,6 +581,7 @@ fn step_counted<F: FnMut(f64, &State)>(
         w,
         contacts: n,
         stance,
+        unilateral: opts.unilateral,
     };
 
     // Contacts that start on the ground: one moving into it is a violation right away (its guard
@@ -537,6 +611,16 @@ fn step_counted<F: FnMut(f64, &State)>(
     if x0[dof] < 0.0 || (x0[dof] == 0.0 && dx0[dof] <= 0.0) {
         return StepOutcome::FellBackward { t: 0.0 };
     }
+    // Likewise a normal force that starts negative (or at zero and falling) lifts off at once.
+    if guards.unilateral && stance < n {
+        let f = guards.normal_force(x0);
+        if f < 0.0 || (f == 0.0 && guards.normal_force_rate(x0, &dx0) <= 0.0) {
+            return StepOutcome::GroundPulls {
+                contact: stance,
+                t: 0.0,
+            };
+        }
+    }
 
     // The stance phase in a state type of the model's own size where there is one: a fixed
     // array is copied and looped over at its compile-time length (the fixed-capacity State of
@@ -559,6 +643,8 @@ fn step_counted<F: FnMut(f64, &State)>(
                 StepOutcome::FellBackward { t }
             } else if guard == guards.fell_forward() {
                 StepOutcome::FellForward { t }
+            } else if guards.unilateral && guard == guards.ground_force() {
+                StepOutcome::GroundPulls { contact: stance, t }
             } else if guard != strike {
                 StepOutcome::ContactViolation { contact: guard, t }
             } else {
