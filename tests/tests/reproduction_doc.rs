@@ -254,3 +254,40 @@ fn the_compass_gait_flips_are_those_of_the_document() {
     );
     check("period-4 flip", "flip (period 8) at", first("period4"));
 }
+
+/// The Fig. 7 gait's stance normal force: its smallest value and where a unilateral contact
+/// lifts off.
+#[test]
+fn the_fig7_gait_s_normal_force_is_that_of_the_document() {
+    use walker_sim::hybrid::{step, Options, StepOutcome};
+    let (p, c) = crossed_frames(&[]);
+    let f = analysis::min_normal_force(&p, &c.section, 1, &Options::default()).unwrap();
+    check(
+        "Fig. 7 smallest normal force",
+        "s stance and reaches\n  ",
+        f.value,
+    );
+    let unilateral = Options {
+        unilateral: true,
+        ..Options::default()
+    };
+    let StepOutcome::GroundPulls { t, .. } = step(&p, &c.section, &unilateral) else {
+        panic!("the Fig. 7 gait lifts off");
+    };
+    check("Fig. 7 lift-off time", "falls through 0 at t = ", t);
+}
+
+/// The other models' smallest normal forces, from `walker cycle --json`.
+#[test]
+fn the_other_models_normal_forces_are_those_of_the_document() {
+    for (model, marker) in [
+        ("compass_gait", "3 degrees keeps at least "),
+        ("rimless_wheel", "the rimless wheel "),
+        ("simplest_walker", "the simplest walker "),
+    ] {
+        let out = walker_tests::cli::walker(&["cycle", model, "--json"]).unwrap();
+        let v = walker_tests::cli::json(&out);
+        let f = v["min_normal_force"]["value"].as_f64().unwrap();
+        check(&format!("{model} smallest normal force"), marker, f);
+    }
+}
