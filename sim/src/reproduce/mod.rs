@@ -15,6 +15,7 @@ use crate::sweep::{self, Curve, CurveResult, Grid, SweepError, SweepOptions, Swe
 use std::fmt::Write as _;
 use std::path::Path;
 
+mod feasible;
 mod verdict;
 use verdict::direction;
 pub use verdict::{markdown_table, plain_table, Agreement, Verdict};
@@ -512,6 +513,7 @@ fn fig10_judged(
         ),
         Agreement::of(flips > 0),
     ));
+    v.push(feasible::sweep_verdict("fig10", cf, &rs));
     Ok(s)
 }
 
@@ -581,6 +583,7 @@ fn fig11_judged(
         ),
         Agreement::of(flips == 0),
     ));
+    v.push(feasible::sweep_verdict("fig11", cf, &rs));
     Ok(s)
 }
 
@@ -1185,6 +1188,7 @@ fn fig7_judged(
         ),
         Agreement::of(energy.max_rise <= ENERGY_TOL * energy.scale),
     ));
+    v.push(feasible::cycle_verdict("fig7", cf, &c.section));
     Ok(s)
 }
 
