@@ -224,13 +224,14 @@ impl Builder {
         let mut walkers: Vec<String> = Vec::new();
         let mut names: Vec<String> = Vec::new();
         let mut warnings: Vec<String> = Vec::new();
+        let fingerprint = generator_fingerprint();
         for f in &files {
-            let Module {
+            let Cached {
                 name,
                 source: src,
                 walks,
                 skipped,
-            } = generate(f, &self.runtime)?;
+            } = self.generate_cached(f, &out, fingerprint)?;
             if !skipped.is_empty() {
                 let w = format!(
                     "{}: past the derivation budget ([limits] derivation_budget), solved at run \
@@ -249,7 +250,9 @@ impl Builder {
                     path: f.clone(),
                 });
             }
-            write_if_changed(&out.join(format!("{name}.rs")), &src)?;
+            if let Some(src) = &src {
+                write_if_changed(&out.join(format!("{name}.rs")), src)?;
+            }
             names.push(name.clone());
             // Relative to this index file, wherever the output folder is.
             index.push_str(&format!("include!(\"{name}.rs\");\n"));
@@ -274,6 +277,99 @@ impl Builder {
             warnings,
         })
     }
+}
+
+/// A model's generated module: its source when it was derived now, `None` when the module in
+/// the output folder is up to date (see [`Builder::generate_cached`]).
+struct Cached {
+    name: String,
+    source: Option<String>,
+    walks: bool,
+    skipped: Vec<String>,
+}
+
+/// A content hash of the running executable (the build script, with this crate's derivation and
+/// emitter compiled in): generated files made by another version of the generator are never
+/// reused. `None` when it cannot be read (then nothing is reused).
+fn generator_fingerprint() -> Option<u64> {
+    let exe = std::env::current_exe().ok()?;
+    let bytes = std::fs::read(exe).ok()?;
+    Some(model::source_hash_bytes(&bytes))
+}
+
+impl Builder {
+    /// The module of model file `f`: reused from the output folder when a cache note there says
+    /// it was generated from the same file content by the same generator for the same runtime
+    /// path, otherwise derived and emitted (and the note written).
+    ///
+    /// Why: a build script reruns whenever any model file changes, and re-deriving every model
+    /// then costs the sum of their derivations; with the note only the edited model is derived
+    /// again. The note (`OUT/cache/STEM.note`, one value a line: key, model name, whether it
+    /// walks, then the skipped steps) is written after the module, so an interrupted build leaves
+    /// no note for a module it did not finish.
+    fn generate_cached(
+        &self,
+        f: &Path,
+        out: &Path,
+        fingerprint: Option<u64>,
+    ) -> Result<Cached, GenerateError> {
+        let stem = f.file_stem().map(|s| s.to_string_lossy().into_owned());
+        let key = match (fingerprint, stem.as_ref(), std::fs::read(f)) {
+            (Some(g), Some(_), Ok(bytes)) => Some(format!(
+                "{:016x} {g:016x} {}",
+                model::source_hash_bytes(&bytes),
+                self.runtime
+            )),
+            _ => None,
+        };
+        let note = stem.map(|s| out.join("cache").join(format!("{s}.note")));
+        if let (Some(key), Some(note)) = (&key, &note) {
+            if let Some(c) = read_note(note, key, out) {
+                return Ok(c);
+            }
+        }
+        let m = generate(f, &self.runtime)?;
+        let cached = Cached {
+            name: m.name,
+            source: Some(m.source),
+            walks: m.walks,
+            skipped: m.skipped,
+        };
+        if let (Some(key), Some(note)) = (&key, &note) {
+            // The module first, then its note.
+            let src = cached.source.as_deref().unwrap_or_default();
+            write_if_changed(&out.join(format!("{}.rs", cached.name)), src)?;
+            let mut text = format!("{key}\n{}\n{}\n", cached.name, cached.walks);
+            for k in &cached.skipped {
+                text.push_str(k);
+                text.push('\n');
+            }
+            let dir = out.join("cache");
+            std::fs::create_dir_all(&dir).map_err(io(&dir))?;
+            write_if_changed(note, &text)?;
+        }
+        Ok(cached)
+    }
+}
+
+/// The module a cache note describes, if the note's key is `key` and the module file exists.
+fn read_note(note: &Path, key: &str, out: &Path) -> Option<Cached> {
+    let text = std::fs::read_to_string(note).ok()?;
+    let mut lines = text.lines();
+    if lines.next()? != key {
+        return None;
+    }
+    let name = lines.next()?.to_string();
+    let walks = lines.next()?.parse().ok()?;
+    if !out.join(format!("{name}.rs")).is_file() {
+        return None;
+    }
+    Some(Cached {
+        name,
+        source: None,
+        walks,
+        skipped: lines.map(str::to_string).collect(),
+    })
 }
 
 fn write_if_changed(path: &Path, content: &str) -> Result<(), GenerateError> {

@@ -295,6 +295,11 @@ pub fn source_hash(text: &str) -> u64 {
     fnv1a(text.as_bytes())
 }
 
+/// The same content hash of any bytes (the generator's cache keys, see `generate.rs`).
+pub fn source_hash_bytes(bytes: &[u8]) -> u64 {
+    fnv1a(bytes)
+}
+
 /// 64-bit FNV-1a: a small, stable content hash (not cryptographic).
 fn fnv1a(bytes: &[u8]) -> u64 {
     bytes.iter().fold(0xcbf2_9ce4_8422_2325u64, |h, b| {
