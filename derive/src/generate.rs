@@ -206,6 +206,7 @@ impl Builder {
                     ),
                 })?,
         };
+        std::fs::create_dir_all(&out).map_err(io(&out))?;
         let mut files = Vec::new();
         for d in &self.dirs {
             if self.cargo {
