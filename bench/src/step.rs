@@ -357,7 +357,7 @@ fn fig10_sweep(w: &dyn Walker) -> Result<(), String> {
     for c in &curves {
         let r = sweep::run_curve(w, c, &SweepOptions::default(), None, &pb)
             .map_err(|e| e.to_string())?;
-        found += r.points.iter().filter(|p| p.found).count();
+        found += r.points.iter().filter(|p| p.found()).count();
     }
     let dt = cpu_now(&wall) - t0;
     println!("\n## Fig. 10 sweep, 300 points (r = 0.05..1 m, eta = 0.1, 0.2, 0.3, slope 0.3 rad; one thread)\n");

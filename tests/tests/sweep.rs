@@ -4,7 +4,10 @@
 use std::path::{Path, PathBuf};
 use walker_generated::crossed_frames::DEFAULT as CF;
 use walker_sim::reproduce::{self, ReproduceOptions};
-use walker_sim::sweep::{self, Curve, CurveResult, Grid, SweepOptions, SweepPoint};
+use walker_sim::sweep::{
+    self, Curve, CurveResult, FailureKind, Grid, Method, PointFailure, PointOutcome, SweepOptions,
+    SweepPoint,
+};
 
 fn temp_dir(name: &str) -> PathBuf {
     let d = std::env::temp_dir().join(format!("walker-sweep-test-{name}-{}", std::process::id()));
@@ -40,14 +43,14 @@ fn close(a: Option<f64>, b: Option<f64>) -> bool {
 fn same_point(a: &SweepPoint, b: &SweepPoint) -> bool {
     a.index == b.index
         && a.value == b.value
-        && a.found == b.found
-        && a.failure_kind == b.failure_kind
-        && a.section_bits == b.section_bits
-        && close(a.step_period, b.step_period)
-        && close(a.alpha, b.alpha)
-        && close(a.speed, b.speed)
-        && close(a.max_multiplier, b.max_multiplier)
-        && a.stable == b.stable
+        && a.found() == b.found()
+        && a.failure().map(|f| f.kind) == b.failure().map(|f| f.kind)
+        && a.cycle().map(|c| &c.section_bits) == b.cycle().map(|c| &c.section_bits)
+        && close(a.step_period(), b.step_period())
+        && close(a.alpha(), b.alpha())
+        && close(a.speed(), b.speed())
+        && close(a.max_multiplier(), b.max_multiplier())
+        && a.stable() == b.stable()
 }
 
 #[test]
@@ -57,16 +60,17 @@ fn short_sweep_points_are_cycles_or_typed_failures() {
     assert_eq!(r.points.len(), 4);
     assert_eq!(r.computed, 4);
     for p in &r.points {
-        if p.found {
-            assert!(p.residual.unwrap() < 1e-10, "{p:?}");
-            assert!(p.step_period.unwrap() > 0.0 && p.alpha.unwrap() > 0.0);
-            assert_eq!(p.stable, Some(p.max_multiplier.unwrap() < 1.0));
-        } else {
-            assert!(p.failure_kind.is_some() && p.failure.is_some(), "{p:?}");
+        match &p.outcome {
+            PointOutcome::Found(c) => {
+                assert!(c.residual < 1e-10, "{p:?}");
+                assert!(c.step_period > 0.0 && p.alpha().unwrap() > 0.0);
+                assert_eq!(c.stable, c.max_multiplier < 1.0);
+            }
+            PointOutcome::Failed(f) => assert!(!f.text.is_empty(), "{p:?}"),
         }
     }
     // The defaults' cycle (r = 0.3 is not on this grid, but nearby points all have one).
-    assert!(r.points.iter().all(|p| p.found));
+    assert!(r.points.iter().all(SweepPoint::found));
 }
 
 #[test]
@@ -302,18 +306,19 @@ fn compass_gait_period_doubling_is_detected() {
     )
     .unwrap();
     let values: Vec<f64> = r.points.iter().map(|p| p.value).collect();
-    let min_re: Vec<Option<f64>> = r.points.iter().map(|p| p.min_real_multiplier).collect();
+    let min_re: Vec<Option<f64>> = r
+        .points
+        .iter()
+        .map(SweepPoint::min_real_multiplier)
+        .collect();
     let crossings = sweep::period_doubling(&values, &min_re);
     assert_eq!(crossings.len(), 1, "{crossings:?}");
     let at = crossings[0].at / deg;
     assert!((4.2..4.4).contains(&at), "crossing at {at} degrees");
     let last = r.points.last().unwrap();
-    assert_eq!(last.stable, Some(false));
-    let p2 = last
-        .period2
-        .as_ref()
-        .expect("a period-2 check past the crossing");
-    assert!(p2.found && p2.stable == Some(true), "{p2:?}");
+    assert_eq!(last.stable(), Some(false));
+    let p2 = last.period2().expect("a period-2 check past the crossing");
+    assert!(p2.cycle().is_some_and(|c| c.stable), "{p2:?}");
 }
 
 /// A non-UTF-8 byte in the points file made the sweep refuse to run, and a line cut short by a
@@ -368,11 +373,11 @@ fn a_compass_gait_sweep_beyond_the_search_s_reach_is_continued_from_the_model_va
     let bar = sweep::progress_bar(7, true, "test");
     let r = sweep::run_curve(&cg, &curve, &SweepOptions::default(), None, &bar).unwrap();
     for p in &r.points {
-        assert!(p.found, "gamma = {}: {:?}", p.value, p.failure);
+        assert!(p.found(), "gamma = {}: {:?}", p.value, p.failure());
     }
     assert_eq!(
-        r.points[0].method.as_deref(),
-        Some("continuation from model values")
+        r.points[0].cycle().map(|c| c.method),
+        Some(Method::FromModelValues)
     );
     // The same cycle from a continuation in 64 even steps of gamma, done here.
     let opts = CycleOptions::default();
@@ -390,4 +395,58 @@ fn a_compass_gait_sweep_beyond_the_search_s_reach_is_continued_from_the_model_va
         .zip(c.section.iter())
         .fold(0.0_f64, |m, (a, b)| m.max((a - b).abs()));
     assert!(d < 1e-8, "{got:?} vs {:?}", c.section);
+}
+
+/// A failure kind's JSON name is the name tables, data files and colours use, and a simulation
+/// outcome keeps its own kind name as a failure kind.
+#[test]
+fn failure_kinds_keep_their_names() {
+    for k in FailureKind::ALL {
+        let json = serde_json::to_string(&k).unwrap();
+        assert_eq!(json, format!("\"{}\"", k.as_str()));
+        assert_eq!(serde_json::from_str::<FailureKind>(&json).unwrap(), k);
+    }
+    let o = walker_sim::hybrid::Outcome::ContactViolation {
+        step: 0,
+        contact: "foot".into(),
+        t: 0.0,
+    };
+    assert_eq!(FailureKind::of_outcome(&o).as_str(), o.kind());
+}
+
+/// A point is tagged by its outcome; a line of the earlier points-file shape (a `found` flag and
+/// optional fields, no `outcome`) is not a point, so a sweep skips it and recomputes the point.
+#[test]
+fn a_point_round_trips_and_an_old_line_is_not_a_point() {
+    let p = SweepPoint {
+        curve: "k".into(),
+        index: 3,
+        value: 0.25,
+        outcome: PointOutcome::Failed(PointFailure {
+            kind: FailureKind::FellForward,
+            text: "fell forward in step 1 at t = 0.1 s".into(),
+        }),
+    };
+    let line = serde_json::to_string(&p).unwrap();
+    assert!(line.contains("\"outcome\":\"failed\""), "{line}");
+    assert!(line.contains("\"failure_kind\":\"fell_forward\""), "{line}");
+    assert_eq!(serde_json::from_str::<SweepPoint>(&line).unwrap(), p);
+    let old = r#"{"curve":"k","index":3,"value":0.25,"found":false,"method":null,"failure_kind":"fell_forward","failure":"x","section_bits":null,"step_period":null,"step_length":null,"speed":null,"alpha":null,"multipliers":[],"max_multiplier":null,"min_real_multiplier":null,"stable":null,"residual":null,"period2":null}"#;
+    assert!(serde_json::from_str::<SweepPoint>(old).is_err());
+    let old_found = r#"{"curve":"k","index":0,"value":0.25,"found":true,"method":"continuation","failure_kind":null,"failure":null,"section_bits":[1,2],"step_period":1.0,"step_length":0.5,"speed":0.5,"alpha":0.3,"multipliers":[[0.5,0.0]],"max_multiplier":0.5,"min_real_multiplier":0.5,"stable":true,"residual":1e-12,"period2":null}"#;
+    assert!(serde_json::from_str::<SweepPoint>(old_found).is_err());
+}
+
+/// A points file holding lines of the earlier shape: they are counted as unreadable and their
+/// points recomputed (not reused), and the file's new lines are read back on a rerun.
+#[test]
+fn an_old_points_file_is_recomputed_not_misread() {
+    let dir = temp_dir("old-points");
+    let file = dir.join("old.points.jsonl");
+    let old = r#"{"curve":"k","index":0,"value":0.25,"found":true,"method":"continuation","failure_kind":null,"failure":null,"section_bits":[1,2],"step_period":1.0,"step_length":0.5,"speed":0.5,"alpha":0.3,"multipliers":[[0.5,0.0]],"max_multiplier":0.5,"min_real_multiplier":0.5,"stable":true,"residual":1e-12,"period2":null}"#;
+    std::fs::write(&file, format!("{old}\n{old}\n")).unwrap();
+    let store = sweep::PointsFile::<SweepPoint>::open(&file).unwrap();
+    assert_eq!(store.unreadable_lines(), 2);
+    assert!(store.lookup("k", 0).is_none());
+    let _ = std::fs::remove_dir_all(&dir);
 }

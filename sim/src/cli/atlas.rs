@@ -84,7 +84,7 @@ fn summary(w: &dyn Walker, spec: &AtlasSpec, units: &[Vec<SweepPoint>]) -> Strin
         .iter()
         .enumerate()
         .flat_map(|(u, l)| l.iter().map(move |p| (u, p)))
-        .filter_map(|(u, p)| p.max_multiplier.map(|m| (m, u, p)))
+        .filter_map(|(u, p)| p.max_multiplier().map(|m| (m, u, p)))
         .min_by(|a, b| a.0.total_cmp(&b.0));
     if let Some((m, u, p)) = best {
         s.push_str(&format!(

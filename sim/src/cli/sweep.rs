@@ -9,7 +9,7 @@ use crate::analysis::CycleOptions;
 use crate::model::Walker;
 use crate::plot::{axis_label, described_label, write_figure};
 use crate::reproduce::{self, DescriptorPanels};
-use crate::sweep::{self, Curve, CurveResult, Grid, SweepError, SweepOptions};
+use crate::sweep::{self, Curve, CurveResult, Grid, Period2, SweepError, SweepOptions};
 
 #[derive(clap::Args, Debug)]
 pub struct SweepArgs {
@@ -87,34 +87,27 @@ pub(crate) fn curve_table(r: &CurveResult) -> String {
     ));
     let f = |v: Option<f64>| v.map_or("-".to_string(), |x| format!("{x:.6}"));
     for p in &r.points {
-        let extra = if let Some(p2) = &p.period2 {
-            if p2.found {
-                format!(
-                    "2-cycle {} (max|mu| {})",
-                    if p2.stable == Some(true) {
-                        "stable"
-                    } else {
-                        "unstable"
-                    },
-                    f(p2.max_multiplier)
-                )
-            } else {
-                format!("no 2-cycle: {}", p2.failure.clone().unwrap_or_default())
-            }
-        } else {
-            p.failure.clone().unwrap_or_default()
+        let extra = match (p.period2(), p.failure()) {
+            (Some(Period2::Found(c2)), _) => format!(
+                "2-cycle {} (max|mu| {})",
+                if c2.stable { "stable" } else { "unstable" },
+                f(Some(c2.max_multiplier))
+            ),
+            (Some(Period2::NotFound { failure }), _) => format!("no 2-cycle: {failure}"),
+            (None, Some(e)) => e.text.clone(),
+            (None, None) => String::new(),
         };
         s.push_str(&format!(
             "{:>10.5} {:>6} {:>11} {:>11} {:>11} {:>11} {:>10} {:>10} {:>7}  {}\n",
             p.value,
-            p.found,
-            f(p.step_period),
-            f(p.alpha),
-            f(p.speed),
-            f(p.step_length),
-            f(p.max_multiplier),
-            f(p.min_real_multiplier),
-            p.stable.map_or("-".into(), |b| b.to_string()),
+            p.found(),
+            f(p.step_period()),
+            f(p.alpha()),
+            f(p.speed()),
+            f(p.step_length()),
+            f(p.max_multiplier()),
+            f(p.min_real_multiplier()),
+            p.stable().map_or("-".into(), |b| b.to_string()),
             extra
         ));
     }

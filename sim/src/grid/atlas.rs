@@ -163,13 +163,9 @@ impl AtlasSpec {
     }
 }
 
-/// What a grid point is: `stable`, `unstable`, or its failure kind.
+/// What a grid point is: `stable`, `unstable`, or its failure kind (see [`SweepPoint::kind`]).
 pub fn point_kind(p: &SweepPoint) -> String {
-    match (p.found, p.stable) {
-        (true, Some(true)) => "stable".into(),
-        (true, _) => "unstable".into(),
-        _ => p.failure_kind.clone().unwrap_or_else(|| "failed".into()),
-    }
+    p.kind().to_string()
 }
 
 /// The points of every unit (`units[u]` in grid order along the first axis), as one JSON object:
@@ -197,12 +193,12 @@ pub fn data_json(w: &dyn Walker, spec: &AtlasSpec, units: &[Vec<SweepPoint>]) ->
             points.push(json!({
                 "index": index,
                 "values": values,
-                "found": p.found,
+                "found": p.found(),
                 "kind": point_kind(p),
-                "method": p.method,
-                "failure": p.failure,
-                "max_multiplier": p.max_multiplier,
-                "stable": p.stable,
+                "method": p.cycle().map(|c| c.method.as_str()),
+                "failure": p.failure().map(|f| &f.text),
+                "max_multiplier": p.max_multiplier(),
+                "stable": p.stable(),
                 "fixed_point": fixed,
             }));
         }
@@ -241,9 +237,10 @@ pub fn data_csv(w: &dyn Walker, spec: &AtlasSpec, units: &[Vec<SweepPoint>]) -> 
             let mut row = vec![format!("{:?}", p.value)];
             row.extend(fixed.iter().cloned());
             row.push(point_kind(p));
-            row.push(p.method.clone().unwrap_or_default().replace(',', ";"));
-            row.push(opt(p.max_multiplier));
-            row.push(p.stable.map_or(String::new(), |b| b.to_string()));
+            let method = p.cycle().map_or("", |c| c.method.as_str());
+            row.push(method.replace(',', ";"));
+            row.push(opt(p.max_multiplier()));
+            row.push(p.stable().map_or(String::new(), |b| b.to_string()));
             match p.section() {
                 Some(x) => row.extend(x.iter().map(|v| format!("{v:?}"))),
                 None => row.extend(w.state_names().iter().map(|_| String::new())),
@@ -287,7 +284,7 @@ fn log_scale(units: &[Vec<SweepPoint>]) -> (f64, f64) {
     let logs = units
         .iter()
         .flatten()
-        .filter_map(|p| p.max_multiplier)
+        .filter_map(SweepPoint::max_multiplier)
         .map(f64::log10)
         .filter(|v| v.is_finite());
     let (lo, hi) = logs.fold((-0.05_f64, 0.05_f64), |(a, b), v| (a.min(v), b.max(v)));
@@ -300,7 +297,7 @@ pub fn figure(w: &dyn Walker, spec: &AtlasSpec, units: &[Vec<SweepPoint>]) -> Gr
     let (a, b) = (&spec.axes[0], &spec.axes[1]);
     let (nb, nc) = (spec.points(1), spec.points(2));
     let mut kinds: Vec<String> = Vec::new();
-    for p in units.iter().flatten().filter(|p| !p.found) {
+    for p in units.iter().flatten().filter(|p| !p.found()) {
         let k = point_kind(p);
         if !kinds.contains(&k) {
             kinds.push(k);
@@ -313,10 +310,10 @@ pub fn figure(w: &dyn Walker, spec: &AtlasSpec, units: &[Vec<SweepPoint>]) -> Gr
         let mut cells = vec![vec![MapCell::Empty; a.grid.points]; nb];
         for (j, row) in cells.iter_mut().enumerate() {
             for p in &units[j + nb * k] {
-                row[p.index] = match (p.found, p.max_multiplier) {
-                    (true, Some(m)) => MapCell::Value {
-                        value: m.log10().clamp(lo, hi),
-                        outlined: p.stable == Some(true),
+                row[p.index] = match p.cycle() {
+                    Some(c) => MapCell::Value {
+                        value: c.max_multiplier.log10().clamp(lo, hi),
+                        outlined: c.stable,
                     },
                     _ => MapCell::Category {
                         k: kinds.iter().position(|x| *x == point_kind(p)).unwrap_or(0),

@@ -11,7 +11,7 @@ use crate::analysis::{find_cycle, CycleOptions};
 use crate::hybrid::{self, Options};
 use crate::model::{State, Walker};
 use crate::plot::{write_figure, Chart, Figure, Heatmap, Panel, PlotError, Series, SeriesStyle};
-use crate::sweep::{self, Curve, CurveResult, Grid, SweepError, SweepOptions, SweepPoint};
+use crate::sweep::{self, Curve, CurveResult, Grid, Period2, SweepError, SweepOptions, SweepPoint};
 use std::fmt::Write as _;
 use std::path::Path;
 
@@ -112,7 +112,7 @@ fn split_stable(
     let pick = |want: bool| -> Vec<f64> {
         pts.iter()
             .map(|p| {
-                if p.stable == Some(want) {
+                if p.stable() == Some(want) {
                     f(p).unwrap_or(f64::NAN)
                 } else {
                     f64::NAN
@@ -168,19 +168,19 @@ pub fn descriptor_figure(
         (
             "step period".into(),
             "step period T [s]".into(),
-            |p| p.step_period,
+            |p| p.step_period(),
             vec![],
         ),
         (
             d.descriptor_title.into(),
             d.descriptor_label.into(),
-            |p| p.alpha,
+            |p| p.alpha(),
             vec![],
         ),
         (
             "walking speed".into(),
             "speed [m/s]".into(),
-            |p| p.speed,
+            |p| p.speed(),
             vec![],
         ),
     ];
@@ -188,21 +188,21 @@ pub fn descriptor_figure(
         panels.push((
             "step length".into(),
             "step length [m]".into(),
-            |p| p.step_length,
+            |p| p.step_length(),
             vec![],
         ));
     }
     panels.push((
         "largest |multiplier| (stable below the dashed line at 1)".into(),
         "max |multiplier|".into(),
-        |p| p.max_multiplier,
+        |p| p.max_multiplier(),
         vec![("|multiplier| = 1", 1.0)],
     ));
     if d.min_real {
         panels.push((
             "smallest real part of a multiplier (a flip crosses -1)".into(),
             "min Re(multiplier)".into(),
-            |p| p.min_real_multiplier,
+            |p| p.min_real_multiplier(),
             vec![("Re = -1", -1.0), ("Re = 1", 1.0)],
         ));
     }
@@ -243,11 +243,11 @@ pub fn descriptor_figure(
 
 fn curve_report(s: &mut String, c: &CurveResult, param: &str) {
     let x: Vec<f64> = c.points.iter().map(|p| p.value).collect();
-    let found = c.points.iter().filter(|p| p.found).count();
+    let found = c.points.iter().filter(|p| p.found()).count();
     let stable: Vec<f64> = c
         .points
         .iter()
-        .filter(|p| p.stable == Some(true))
+        .filter(|p| p.stable() == Some(true))
         .map(|p| p.value)
         .collect();
     let _ = writeln!(
@@ -266,14 +266,14 @@ fn curve_report(s: &mut String, c: &CurveResult, param: &str) {
         c.reused
     );
     let col = |f: fn(&SweepPoint) -> Option<f64>| c.points.iter().map(f).collect::<Vec<_>>();
-    let _ = writeln!(s, "- step period: {}", trend(&x, &col(|p| p.step_period)));
-    let _ = writeln!(s, "- alpha: {}", trend(&x, &col(|p| p.alpha)));
-    let _ = writeln!(s, "- speed: {}", trend(&x, &col(|p| p.speed)));
-    let _ = writeln!(s, "- step length: {}", trend(&x, &col(|p| p.step_length)));
+    let _ = writeln!(s, "- step period: {}", trend(&x, &col(|p| p.step_period())));
+    let _ = writeln!(s, "- alpha: {}", trend(&x, &col(|p| p.alpha())));
+    let _ = writeln!(s, "- speed: {}", trend(&x, &col(|p| p.speed())));
+    let _ = writeln!(s, "- step length: {}", trend(&x, &col(|p| p.step_length())));
     let _ = writeln!(
         s,
         "- max |multiplier|: {}",
-        trend(&x, &col(|p| p.max_multiplier))
+        trend(&x, &col(|p| p.max_multiplier()))
     );
     if c.doublings.is_empty() {
         let _ = writeln!(
@@ -291,22 +291,17 @@ fn curve_report(s: &mut String, c: &CurveResult, param: &str) {
     let p2: Vec<String> = c
         .points
         .iter()
-        .filter_map(|p| p.period2.as_ref().map(|q| (p.value, q)))
-        .filter(|(_, q)| q.found)
+        .filter_map(|p| p.period2().and_then(Period2::cycle).map(|q| (p.value, q)))
         .map(|(v, q)| {
             format!(
                 "{param} = {v:.3}: {} 2-cycle, max |mu| {}, alphas {:?}",
-                if q.stable == Some(true) {
-                    "stable"
-                } else {
-                    "unstable"
-                },
-                fmt(q.max_multiplier),
+                if q.stable { "stable" } else { "unstable" },
+                fmt(Some(q.max_multiplier)),
                 q.alphas
             )
         })
         .collect();
-    let tried = c.points.iter().filter(|p| p.period2.is_some()).count();
+    let tried = c.points.iter().filter(|p| p.period2().is_some()).count();
     let _ = writeln!(
         s,
         "- period-2 check at {tried} points with a multiplier <= -0.9: {}",
@@ -316,13 +311,11 @@ fn curve_report(s: &mut String, c: &CurveResult, param: &str) {
             p2.join("; ")
         }
     );
-    for p in c.points.iter().filter(|p| !p.found) {
+    for (p, f) in c.points.iter().filter_map(|p| Some((p, p.failure()?))) {
         let _ = writeln!(
             s,
             "- no cycle at {param} = {:.3}: {} ({})",
-            p.value,
-            p.failure.clone().unwrap_or_default(),
-            p.failure_kind.clone().unwrap_or_default()
+            p.value, f.text, f.kind
         );
     }
 }
@@ -337,16 +330,14 @@ fn sweep_table(s: &mut String, c: &CurveResult, param: &str) {
             s,
             "| {:.3} | {} | {} | {} | {} | {} | {} | {} |",
             p.value,
-            fmt(p.step_period),
-            fmt(p.alpha),
-            fmt(p.speed),
-            fmt(p.step_length),
-            fmt(p.max_multiplier),
-            fmt(p.min_real_multiplier),
-            p.stable.map_or_else(
-                || p.failure_kind.clone().unwrap_or("-".into()),
-                |b| b.to_string()
-            )
+            fmt(p.step_period()),
+            fmt(p.alpha()),
+            fmt(p.speed()),
+            fmt(p.step_length()),
+            fmt(p.max_multiplier()),
+            fmt(p.min_real_multiplier()),
+            p.stable()
+                .map_or_else(|| p.kind().to_string(), |b| b.to_string())
         );
     }
 }
@@ -450,14 +441,14 @@ fn fig10_judged(
         let _ = writeln!(
             s,
             "\nClaim \"eta = 0.10: no stable gait for r >= 0.90\": at r >= 0.9, {} of {} points have a cycle, {} stable; below 0.9, {} of {} stable.",
-            hi.iter().filter(|p| p.found).count(),
+            hi.iter().filter(|p| p.found()).count(),
             hi.len(),
-            hi.iter().filter(|p| p.stable == Some(true)).count(),
-            lo.iter().filter(|p| p.stable == Some(true)).count(),
+            hi.iter().filter(|p| p.stable() == Some(true)).count(),
+            lo.iter().filter(|p| p.stable() == Some(true)).count(),
             lo.len()
         );
-        let hi_stable = hi.iter().filter(|p| p.stable == Some(true)).count();
-        let lo_stable = lo.iter().filter(|p| p.stable == Some(true)).count();
+        let hi_stable = hi.iter().filter(|p| p.stable() == Some(true)).count();
+        let lo_stable = lo.iter().filter(|p| p.stable() == Some(true)).count();
         v.push(Verdict::new(
             "fig10",
             "eta = 0.10: no stable gait for r >= 0.90, stable otherwise",
@@ -478,17 +469,17 @@ fn fig10_judged(
     let trends: [TrendClaim; 3] = [
         (
             "step period increases monotonically with r",
-            |p| p.step_period,
+            |p| p.step_period(),
             "monotonically increasing",
         ),
         (
             "alpha increases with r",
-            |p| p.alpha,
+            |p| p.alpha(),
             "monotonically increasing",
         ),
         (
             "speed decreases monotonically with r",
-            |p| p.speed,
+            |p| p.speed(),
             "monotonically decreasing",
         ),
     ];
@@ -505,7 +496,7 @@ fn fig10_judged(
                 .map(|c| format!(
                     "{} {}",
                     c.curve.label,
-                    fmt(c.points.first().and_then(|p| p.min_real_multiplier))
+                    fmt(c.points.first().and_then(|p| p.min_real_multiplier()))
                 ))
                 .collect::<Vec<_>>()
                 .join(", ")
@@ -550,17 +541,17 @@ fn fig11_judged(
     let trends: [TrendClaim; 3] = [
         (
             "step period decreases with the slope",
-            |p| p.step_period,
+            |p| p.step_period(),
             "monotonically decreasing",
         ),
         (
             "step length increases with the slope",
-            |p| p.step_length,
+            |p| p.step_length(),
             "monotonically increasing",
         ),
         (
             "speed increases with the slope",
-            |p| p.speed,
+            |p| p.speed(),
             "monotonically increasing",
         ),
     ];
@@ -570,7 +561,7 @@ fn fig11_judged(
     let flips: usize = rs.iter().map(|c| c.doublings.len()).sum();
     let stable: usize = rs
         .iter()
-        .map(|c| c.points.iter().filter(|p| p.stable == Some(true)).count())
+        .map(|c| c.points.iter().filter(|p| p.stable() == Some(true)).count())
         .sum();
     let points: usize = rs.iter().map(|c| c.points.len()).sum();
     v.push(Verdict::new(

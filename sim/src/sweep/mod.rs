@@ -29,6 +29,11 @@ use std::io::{IsTerminal, Write};
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 
+mod point;
+pub use point::{
+    Cycle2, FailureKind, FoundCycle, Method, Period2, PointFailure, PointOutcome, SweepPoint,
+};
+
 /// A grid of parameter values, `from` to `to` inclusive in `points` equal steps.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Grid {
@@ -137,79 +142,6 @@ impl Default for SweepOptions {
     }
 }
 
-/// The period-2 check of an unstable point.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct Period2 {
-    /// Whether a period-2 cycle distinct from the period-1 one was found.
-    pub found: bool,
-    /// Whether the 2-cycle is stable (every multiplier of DP^2 inside the unit circle).
-    pub stable: Option<bool>,
-    /// Largest multiplier modulus of the 2-cycle.
-    pub max_multiplier: Option<f64>,
-    /// Total time of the two steps \[s\].
-    pub period: Option<f64>,
-    /// Total length of the two steps along the slope \[m\].
-    pub length: Option<f64>,
-    /// Descriptor `alpha` at the two heel strikes of the 2-cycle \[rad\].
-    pub alphas: Option<[f64; 2]>,
-    /// |P^2(x*) - x*|_inf of the 2-cycle, in state units (rad or m, then per s).
-    pub residual: Option<f64>,
-    /// Why no (distinct) 2-cycle was found.
-    pub failure: Option<String>,
-}
-
-/// One grid point of a curve.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct SweepPoint {
-    /// Key of the curve this point belongs to (see [`Curve::key`]).
-    pub curve: String,
-    /// Position of the point in the curve's grid, from 0.
-    pub index: usize,
-    /// Value of the swept parameter (in the parameter's own unit).
-    pub value: f64,
-    /// Whether a period-1 cycle was found.
-    pub found: bool,
-    /// How it was found: `continuation`, `bisection`, `search` or `guess`.
-    pub method: Option<String>,
-    /// Failure kind (`fell_backward`, `fell_forward`, `contact_violation`, `impulse_pulls`,
-    /// `step_limit`, `integrator_failure`, `not_converged`, `no_walking_start`) and its text.
-    pub failure_kind: Option<String>,
-    /// Text of the failure (see `failure_kind`).
-    pub failure: Option<String>,
-    /// The fixed point, as f64 bit patterns (exact when a sweep resumes from it).
-    pub section_bits: Option<Vec<u64>>,
-    /// Step period of the period-1 cycle \[s\].
-    pub step_period: Option<f64>,
-    /// Step length of the period-1 cycle, along the slope \[m\].
-    pub step_length: Option<f64>,
-    /// step_length / step_period [m/s].
-    pub speed: Option<f64>,
-    /// Descriptor `alpha` at the heel strike \[rad\], when the model has one.
-    pub alpha: Option<f64>,
-    /// Multipliers (re, im), largest modulus first.
-    pub multipliers: Vec<[f64; 2]>,
-    /// Largest multiplier modulus.
-    pub max_multiplier: Option<f64>,
-    /// Most negative real multiplier (the one a flip bifurcation moves through -1).
-    pub min_real_multiplier: Option<f64>,
-    /// Whether every multiplier lies inside the unit circle.
-    pub stable: Option<bool>,
-    /// |P(x*) - x*|_inf of the fixed point, in state units (rad or m, then per s).
-    pub residual: Option<f64>,
-    /// The period-2 check, for an unstable point whose most negative real multiplier is at or
-    /// below [`SweepOptions::flip_near`].
-    pub period2: Option<Period2>,
-}
-
-impl SweepPoint {
-    /// The fixed point, if found.
-    pub fn section(&self) -> Option<Vec<f64>> {
-        self.section_bits
-            .as_ref()
-            .map(|b| b.iter().map(|u| f64::from_bits(*u)).collect())
-    }
-}
-
 /// One curve: a parameter over a grid with fixed settings.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Curve {
@@ -296,16 +228,10 @@ pub fn period_doubling(values: &[f64], min_real: &[Option<f64>]) -> Vec<Crossing
     out
 }
 
-/// Failure kind and text of a cycle error.
+/// Failure kind (its name) and text of a cycle error (see [`PointFailure::of`]).
 pub fn failure_of(e: &CycleError) -> (String, String) {
-    let kind = match e {
-        CycleError::NotConverged { .. } => "not_converged",
-        CycleError::NoWalkingStart { .. } => "no_walking_start",
-        CycleError::NotFinite { .. } => "not_finite",
-        CycleError::Continuation { .. } => "continuation_stalled",
-        CycleError::Fell(o) => o.kind(),
-    };
-    (kind.to_string(), e.to_string())
+    let f = PointFailure::of(e);
+    (f.kind.as_str().to_string(), f.text)
 }
 
 fn min_real(m: &[(f64, f64)]) -> Option<f64> {
@@ -315,10 +241,9 @@ fn min_real(m: &[(f64, f64)]) -> Option<f64> {
         .min_by(f64::total_cmp)
 }
 
-fn max_mod(m: &[(f64, f64)]) -> Option<f64> {
-    m.iter()
-        .map(|(re, im)| re.hypot(*im))
-        .max_by(f64::total_cmp)
+/// The largest modulus (0 for no multipliers: a modulus is never negative).
+fn max_mod(m: &[(f64, f64)]) -> f64 {
+    m.iter().map(|(re, im)| re.hypot(*im)).fold(0.0, f64::max)
 }
 
 /// Parameters of a curve at `value` of its parameter.
@@ -429,30 +354,19 @@ pub fn period2_check(w: &dyn Walker, c: &CycleResult, opts: &SweepOptions) -> Pe
                     }
                     _ => None,
                 };
-                return Period2 {
-                    found: true,
-                    stable: Some(c2.stable),
+                return Period2::Found(Cycle2 {
+                    stable: c2.stable,
                     max_multiplier: max_mod(&c2.multipliers),
-                    period: Some(c2.step_period),
-                    length: Some(c2.step_length),
+                    period: c2.step_period,
+                    length: c2.step_length,
                     alphas: a0.zip(a1).map(|(a, b)| [a, b]),
-                    residual: Some(c2.residual),
-                    failure: None,
-                };
+                    residual: c2.residual,
+                });
             }
             Err(e) => last_fail = e.to_string(),
         }
     }
-    Period2 {
-        found: false,
-        stable: None,
-        max_multiplier: None,
-        period: None,
-        length: None,
-        alphas: None,
-        residual: None,
-        failure: Some(last_fail),
-    }
+    Period2::NotFound { failure: last_fail }
 }
 
 /// A point record from a found cycle.
@@ -461,7 +375,7 @@ fn found_point(
     key: &str,
     index: usize,
     value: f64,
-    method: &str,
+    method: Method,
     c: &CycleResult,
     opts: &SweepOptions,
 ) -> SweepPoint {
@@ -471,25 +385,30 @@ fn found_point(
     } else {
         None
     };
+    let descriptors = w
+        .descriptor_names()
+        .iter()
+        .zip(&c.descriptors)
+        .map(|(n, v)| (n.to_string(), *v))
+        .collect();
     SweepPoint {
         curve: key.to_string(),
         index,
         value,
-        found: true,
-        method: Some(method.to_string()),
-        failure_kind: None,
-        failure: None,
-        section_bits: Some(c.section.iter().map(|v| v.to_bits()).collect()),
-        step_period: Some(c.step_period),
-        step_length: Some(c.step_length),
-        speed: Some(c.speed),
-        alpha: alpha_index(w).map(|i| c.descriptors[i]),
-        multipliers: c.multipliers.iter().map(|(a, b)| [*a, *b]).collect(),
-        max_multiplier: max_mod(&c.multipliers),
-        min_real_multiplier: mr,
-        stable: Some(c.stable),
-        residual: Some(c.residual),
-        period2,
+        outcome: PointOutcome::Found(FoundCycle {
+            method,
+            section_bits: c.section.iter().map(|v| v.to_bits()).collect(),
+            step_period: c.step_period,
+            step_length: c.step_length,
+            speed: c.speed,
+            descriptors,
+            multipliers: c.multipliers.iter().map(|(a, b)| [*a, *b]).collect(),
+            max_multiplier: max_mod(&c.multipliers),
+            min_real_multiplier: mr,
+            stable: c.stable,
+            residual: c.residual,
+            period2,
+        }),
     }
 }
 
@@ -531,19 +450,29 @@ fn solve_point(
 ) -> SweepPoint {
     let p = match curve_params(w, curve, value) {
         Ok(p) => p,
-        Err(e) => return failed_point(key, index, value, "bad_parameter", &e.to_string()),
+        Err(e) => {
+            let f = PointFailure {
+                kind: FailureKind::BadParameter,
+                text: e.to_string(),
+            };
+            return failed_point(key, index, value, f);
+        }
     };
     let mut first_err: Option<CycleError> = None;
     if let Some((v0, x)) = prev {
         match continue_to(w, curve, &x, v0, value, opts.bisections, &opts.cycle) {
             Ok((c, bis)) => {
-                let m = if bis { "bisection" } else { "continuation" };
+                let m = if bis {
+                    Method::Bisection
+                } else {
+                    Method::Continuation
+                };
                 return found_point(&*p, key, index, value, m, &c, opts);
             }
             Err(e) => first_err = Some(e),
         }
         match search_cycle(&*p, &x, &opts.cycle) {
-            Ok(c) => return found_point(&*p, key, index, value, "search", &c, opts),
+            Ok(c) => return found_point(&*p, key, index, value, Method::Search, &c, opts),
             Err(e) => {
                 first_err.get_or_insert(e);
             }
@@ -551,7 +480,7 @@ fn solve_point(
     }
     if let Some(g) = p.guess().and_then(State::from_slice) {
         match search_cycle(&*p, &g, &opts.cycle) {
-            Ok(c) => return found_point(&*p, key, index, value, "guess", &c, opts),
+            Ok(c) => return found_point(&*p, key, index, value, Method::Guess, &c, opts),
             Err(e) => {
                 first_err.get_or_insert(e);
             }
@@ -561,7 +490,7 @@ fn solve_point(
     match crate::analysis::posture_start(&*p, &opts.cycle.sim)
         .and_then(|x| search_cycle(&*p, &x, &opts.cycle))
     {
-        Ok(c) => return found_point(&*p, key, index, value, "posture search", &c, opts),
+        Ok(c) => return found_point(&*p, key, index, value, Method::PostureSearch, &c, opts),
         Err(e) => {
             first_err.get_or_insert(e);
         }
@@ -569,17 +498,7 @@ fn solve_point(
     // Past a period doubling no run settles, but the unstable cycle is there: follow it from
     // where the model walks (its own parameter values) to this point.
     match crate::analysis::cycle_by_continuation(w, &*p, &opts.cycle) {
-        Ok(c) => {
-            return found_point(
-                &*p,
-                key,
-                index,
-                value,
-                "continuation from model values",
-                &c,
-                opts,
-            )
-        }
+        Ok(c) => return found_point(&*p, key, index, value, Method::FromModelValues, &c, opts),
         Err(e) => {
             first_err = Some(match first_err {
                 Some(CycleError::NoWalkingStart { .. }) | None => e,
@@ -591,30 +510,15 @@ fn solve_point(
         tried: 0,
         commonest: None,
     });
-    let (kind, text) = failure_of(&e);
-    failed_point(key, index, value, &kind, &text)
+    failed_point(key, index, value, PointFailure::of(&e))
 }
 
-fn failed_point(key: &str, index: usize, value: f64, kind: &str, text: &str) -> SweepPoint {
+fn failed_point(key: &str, index: usize, value: f64, f: PointFailure) -> SweepPoint {
     SweepPoint {
         curve: key.to_string(),
         index,
         value,
-        found: false,
-        method: None,
-        failure_kind: Some(kind.to_string()),
-        failure: Some(text.to_string()),
-        section_bits: None,
-        step_period: None,
-        step_length: None,
-        speed: None,
-        alpha: None,
-        multipliers: Vec::new(),
-        max_multiplier: None,
-        min_real_multiplier: None,
-        stable: None,
-        residual: None,
-        period2: None,
+        outcome: PointOutcome::Failed(f),
     }
 }
 
@@ -787,7 +691,7 @@ pub fn run_curve(
         points[i] = Some(pt);
     }
     let points: Vec<SweepPoint> = points.into_iter().flatten().collect();
-    let mr: Vec<Option<f64>> = points.iter().map(|p| p.min_real_multiplier).collect();
+    let mr: Vec<Option<f64>> = points.iter().map(SweepPoint::min_real_multiplier).collect();
     let doublings = period_doubling(&values, &mr);
     Ok(CurveResult {
         curve: curve.clone(),
