@@ -262,7 +262,7 @@ fn batch_throughput(w: &dyn Walker, x: &State) -> Result<(), String> {
             &starts,
             50,
             &Options::default(),
-            &|_| {},
+            &walker_sim::progress::NoProgress,
         )
         .map_err(|e| e.to_string())?;
         let (dt, cpu) = (wall.elapsed().as_secs_f64(), cpu_now(&wall) - c0);
@@ -350,13 +350,18 @@ fn fig10_sweep(w: &dyn Walker) -> Result<(), String> {
             settings: vec![("eta".into(), e), ("phi".into(), 0.3)],
         })
         .collect();
-    let pb = sweep::progress_bar(0, true, "");
     let wall = Instant::now();
     let t0 = cpu_now(&wall);
     let mut found = 0;
     for c in &curves {
-        let r = sweep::run_curve(w, c, &SweepOptions::default(), None, &pb)
-            .map_err(|e| e.to_string())?;
+        let r = sweep::run_curve(
+            w,
+            c,
+            &SweepOptions::default(),
+            None,
+            &walker_sim::progress::NoProgress,
+        )
+        .map_err(|e| e.to_string())?;
         found += r.points.iter().filter(|p| p.found()).count();
     }
     let dt = cpu_now(&wall) - t0;

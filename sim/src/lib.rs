@@ -13,6 +13,7 @@ pub mod hybrid;
 pub mod integrate;
 pub mod model;
 pub mod plot;
+pub mod progress;
 pub mod reproduce;
 pub mod sweep;
 

@@ -3,10 +3,12 @@
 //! naming the line; `--rtol/--atol` are checked on every command that simulates.
 
 use serde_json::Value;
-use walker_sim::batch::{self, Progress};
+use std::sync::atomic::{AtomicU64, Ordering};
+use walker_sim::batch;
 use walker_sim::cli::CliError;
 use walker_sim::hybrid::Options;
 use walker_sim::model::{State, Walker};
+use walker_sim::progress::{NoProgress, Progress};
 use walker_tests::alloc_count;
 use walker_tests::cli::{cycle_section, json, walker, NAMES};
 
@@ -110,6 +112,27 @@ fn each_start_gives_what_simulate_gives_it_alone() {
     }
 }
 
+/// Counts what a batch reports.
+#[derive(Default)]
+struct Count {
+    total: AtomicU64,
+    done: AtomicU64,
+    finished: AtomicU64,
+}
+
+impl Progress for Count {
+    fn start(&self, _: &str, total: u64) {
+        self.total.store(total, Ordering::Relaxed);
+        self.done.store(0, Ordering::Relaxed);
+    }
+    fn advance(&self, n: u64) {
+        self.done.fetch_add(n, Ordering::Relaxed);
+    }
+    fn finish(&self) {
+        self.finished.fetch_add(1, Ordering::Relaxed);
+    }
+}
+
 #[test]
 fn results_do_not_depend_on_the_thread_count() {
     let w: &dyn Walker = &walker_generated::crossed_frames::DEFAULT;
@@ -121,27 +144,22 @@ fn results_do_not_depend_on_the_thread_count() {
         xs.push(State::from_slice(&[c[0], c[1], f * c[2], f * c[3]]).unwrap());
     }
     let opts = Options::default();
-    let steps = std::sync::atomic::AtomicUsize::new(0);
-    let finished = std::sync::atomic::AtomicUsize::new(0);
-    let count = |e: Progress| {
-        let n = match e {
-            Progress::Step => &steps,
-            Progress::Finished { .. } => &finished,
-        };
-        n.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-    };
+    let count = Count::default();
     let one = batch::run_with_threads(1, w, &xs, 6, &opts, &count).unwrap();
+    let budget = 6 * xs.len() as u64;
     assert_eq!(
-        finished.load(std::sync::atomic::Ordering::Relaxed),
-        xs.len()
+        count.total.load(Ordering::Relaxed),
+        budget,
+        "the step budget"
     );
     assert_eq!(
-        steps.load(std::sync::atomic::Ordering::Relaxed),
-        batch::total_steps(&one),
-        "one Step event per step"
+        count.done.load(Ordering::Relaxed),
+        budget,
+        "walked steps and the steps a start that ended early did not walk"
     );
+    assert_eq!(count.finished.load(Ordering::Relaxed), 1);
     for threads in [2, 3, 8] {
-        let many = batch::run_with_threads(threads, w, &xs, 6, &opts, &|_| {}).unwrap();
+        let many = batch::run_with_threads(threads, w, &xs, 6, &opts, &NoProgress).unwrap();
         assert_eq!(many, one, "{threads} threads");
     }
     // Input order, not finishing order: start i's result is the walk of start i.

@@ -24,13 +24,12 @@ fn sweep_doubling() -> f64 {
         grid: Grid::new(0.0760, 0.0772, 13).unwrap(),
         settings: vec![],
     };
-    let bar = sweep::progress_bar(13, true, "test");
     let r = sweep::run_curve(
         &walker_generated::compass_gait::DEFAULT,
         &curve,
         &SweepOptions::default(),
         None,
-        &bar,
+        &walker_sim::progress::NoProgress,
     )
     .unwrap();
     assert_eq!(r.doublings.len(), 1, "{:?}", r.doublings);

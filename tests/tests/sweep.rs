@@ -3,6 +3,7 @@
 
 use std::path::{Path, PathBuf};
 use walker_generated::crossed_frames::DEFAULT as CF;
+use walker_sim::progress::NoProgress;
 use walker_sim::reproduce::{self, ReproduceOptions};
 use walker_sim::sweep::{
     self, Curve, CurveResult, FailureKind, Grid, Method, PointFailure, PointOutcome, SweepOptions,
@@ -29,7 +30,15 @@ fn r_curve(points: usize) -> Curve {
 /// `file` if given.
 fn sweep_one(curve: &Curve, file: Option<&Path>) -> Vec<CurveResult> {
     let opts = SweepOptions::default();
-    sweep::run_curves(&CF, std::slice::from_ref(curve), &opts, file, true, "t").unwrap()
+    sweep::run_curves(
+        &CF,
+        std::slice::from_ref(curve),
+        &opts,
+        file,
+        &NoProgress,
+        "t",
+    )
+    .unwrap()
 }
 
 fn close(a: Option<f64>, b: Option<f64>) -> bool {
@@ -150,7 +159,15 @@ fn bad_grids_are_errors() {
         param: "zz".into(),
         ..r_curve(2)
     };
-    assert!(sweep::run_curves(&CF, &[bad], &SweepOptions::default(), None, true, "t").is_err());
+    assert!(sweep::run_curves(
+        &CF,
+        &[bad],
+        &SweepOptions::default(),
+        None,
+        &NoProgress,
+        "t"
+    )
+    .is_err());
 }
 
 #[test]
@@ -169,7 +186,7 @@ fn reproduce_quick_writes_every_figure_and_the_report() {
     let dir = temp_dir("reproduce");
     let o = ReproduceOptions {
         quick: true,
-        quiet: true,
+        progress: &NoProgress,
     };
     let report = reproduce::reproduce(&CF, &dir, &o).unwrap();
     for name in [
@@ -231,7 +248,7 @@ fn fig9_heatmap_at_a_given_alpha() {
     let dir = temp_dir("fig9");
     let o = ReproduceOptions {
         quick: true,
-        quiet: true,
+        progress: &NoProgress,
     };
     let s = reproduce::fig9(&CF, &dir, &o, Some(0.3)).unwrap();
     let c2 = (0.6f64).cos().powi(2);
@@ -268,7 +285,7 @@ fn rerun_reuses_every_point_of_an_uneven_grid() {
             std::slice::from_ref(&curve),
             &SweepOptions::default(),
             Some(&path),
-            true,
+            &NoProgress,
             "reuse",
         )
         .unwrap()
@@ -296,13 +313,12 @@ fn compass_gait_period_doubling_is_detected() {
         grid: Grid::new(3.0 * deg, 4.6 * deg, 9).unwrap(),
         settings: vec![],
     };
-    let bar = sweep::progress_bar(9, true, "test");
     let r = sweep::run_curve(
         &walker_generated::compass_gait::DEFAULT,
         &curve,
         &SweepOptions::default(),
         None,
-        &bar,
+        &NoProgress,
     )
     .unwrap();
     let values: Vec<f64> = r.points.iter().map(|p| p.value).collect();
@@ -370,8 +386,7 @@ fn a_compass_gait_sweep_beyond_the_search_s_reach_is_continued_from_the_model_va
         grid: Grid::new(0.0750492, 0.0776672, 7).unwrap(),
         settings: vec![],
     };
-    let bar = sweep::progress_bar(7, true, "test");
-    let r = sweep::run_curve(&cg, &curve, &SweepOptions::default(), None, &bar).unwrap();
+    let r = sweep::run_curve(&cg, &curve, &SweepOptions::default(), None, &NoProgress).unwrap();
     for p in &r.points {
         assert!(p.found(), "gamma = {}: {:?}", p.value, p.failure());
     }
@@ -449,4 +464,37 @@ fn an_old_points_file_is_recomputed_not_misread() {
     assert_eq!(store.unreadable_lines(), 2);
     assert!(store.lookup("k", 0).is_none());
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// The library reports progress through `walker_sim::progress::Progress`; only the command line
+/// (sim/src/cli) draws bars: no other source file of the sim crate names indicatif.
+#[test]
+fn no_module_outside_the_cli_uses_indicatif() {
+    fn walk(dir: &Path, out: &mut Vec<PathBuf>) {
+        for e in std::fs::read_dir(dir).unwrap() {
+            let p = e.unwrap().path();
+            if p.is_dir() {
+                walk(&p, out);
+            } else if p.extension().is_some_and(|x| x == "rs") {
+                out.push(p);
+            }
+        }
+    }
+    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("../sim/src");
+    let cli = src.join("cli");
+    let mut files = Vec::new();
+    walk(&src, &mut files);
+    assert!(files.len() > 10, "{}: {} files", src.display(), files.len());
+    let users: Vec<String> = files
+        .iter()
+        .filter(|p| !p.starts_with(&cli))
+        .filter(|p| {
+            let text = std::fs::read_to_string(p).unwrap();
+            text.lines()
+                .filter(|l| !l.trim_start().starts_with("//"))
+                .any(|l| l.contains("indicatif"))
+        })
+        .map(|p| p.display().to_string())
+        .collect();
+    assert!(users.is_empty(), "indicatif outside sim/src/cli: {users:?}");
 }

@@ -18,7 +18,8 @@
 //! that cannot be continued ends with a typed reason (the walker falls, Newton does not
 //! converge), never a panic.
 //!
-//! This module computes only: no files, no progress bar (progress goes to a callback).
+//! This module computes only: no files, no progress bar (progress goes to a
+//! [`crate::progress::Progress`]).
 
 use super::arclength::{self, ArclengthOptions, BranchPoint, MapFailure, SpecialKind, Switch};
 use super::{cycle_by_continuation, posture_start, CycleOptions};
@@ -159,8 +160,8 @@ pub struct Setup<'a> {
     pub values: &'a [f64],
 }
 
-/// Progress: (stage, done, total).
-pub type Progress<'a> = dyn Fn(&str, usize, usize) + 'a;
+/// Where progress goes: each stage reports its position ([`crate::progress::Progress::at`]).
+pub type Progress<'a> = dyn crate::progress::Progress + 'a;
 
 /// The descriptor recorded: the model's first, else the first state component (its name).
 pub fn descriptor_name(w: &dyn Walker) -> &'static str {
@@ -289,7 +290,7 @@ fn follow(
     let stage = format!("period-{k} branch");
     let tick = |p: f64| {
         let f = if hi > lo { (p - lo) / (hi - lo) } else { 1.0 };
-        progress(&stage, (f.clamp(0.0, 1.0) * n as f64) as usize, n);
+        progress.at(&stage, (f.clamp(0.0, 1.0) * n as f64) as u64, n as u64);
     };
     let (mut points, low_end) = if both {
         let mut down = start.clone();
@@ -316,7 +317,7 @@ fn follow(
         points,
         end: up.end,
     };
-    progress(&format!("period-{k} flips and folds"), n, n);
+    progress.at(&format!("period-{k} flips and folds"), n as u64, n as u64);
     let (sp, failed) = arclength::specials(&map, &branch, ao);
     let pick = |kind| {
         sp.iter()
@@ -380,7 +381,7 @@ pub fn branches(
         .copied()
         .min_by(|a, b| (a - own).abs().total_cmp(&(b - own).abs()))
         .unwrap_or(first_value);
-    progress("period-1 cycle", 0, 1);
+    progress.at("period-1 cycle", 0, 1);
     let start = at(s.walker, s.param, p0).and_then(|to| {
         cycle_by_continuation(s.walker, &*to, &o.cycle).map_err(|e| {
             let (kind, text) = crate::sweep::failure_of(&e);
@@ -537,7 +538,7 @@ pub fn diagram(
     let n = s.values.len();
     let mut out: Vec<DiagramPoint> = Vec::with_capacity(n);
     for (i, &v) in s.values.iter().enumerate() {
-        progress("brute-force diagram", i, n);
+        progress.at("brute-force diagram", i as u64, n as u64);
         if let Some(p) = known(i, v) {
             done(&p, false);
             out.push(p);
@@ -562,7 +563,7 @@ pub fn diagram(
         done(&p, true);
         out.push(p);
     }
-    progress("brute-force diagram", n, n);
+    progress.at("brute-force diagram", n as u64, n as u64);
     out
 }
 

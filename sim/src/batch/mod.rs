@@ -7,13 +7,15 @@
 //! spread over rayon's pool (the global one, sized by `RAYON_NUM_THREADS`, or one of a given size
 //! with [`run_with_threads`]); results come back in input order whatever the scheduling.
 //!
-//! The library prints nothing: progress goes to a callback, and the caller decides what to show.
+//! The library prints nothing: progress goes to a [`Progress`], and the caller decides what to
+//! show.
 //! Reading starts from a CSV file is in [`starts`].
 
 pub mod starts;
 
 use crate::hybrid::{self, Options, Outcome, StepOutcome};
 use crate::model::{State, Walker};
+use crate::progress::Progress;
 use rayon::prelude::*;
 
 /// How one start ended.
@@ -25,20 +27,6 @@ pub struct StartResult {
     pub steps: usize,
     /// The last post-impact state: after the last completed step, or the start itself if none.
     pub last: State,
-}
-
-/// What a running batch reports to its progress callback (from any of the pool's threads).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Progress {
-    /// One step (a heel strike) was completed by some start.
-    Step,
-    /// The start with this index in the input ended after `steps` steps.
-    Finished {
-        /// Index of the start in the input.
-        index: usize,
-        /// Steps (heel strikes) it completed.
-        steps: usize,
-    },
 }
 
 /// Walks one start for up to `steps` steps; `on_step` is called after each heel strike.
@@ -99,26 +87,26 @@ pub fn walk_until(
 }
 
 /// Walks every start for up to `steps` steps in parallel on the current rayon pool; the results
-/// are in the order of `starts`.
+/// are in the order of `starts`. `progress` counts the step budget (starts x `steps`), stage
+/// "batch": one per heel strike, and a start that ends early adds the steps it did not walk.
 pub fn run(
     w: &dyn Walker,
     starts: &[State],
     steps: usize,
     opts: &Options,
-    progress: &(dyn Fn(Progress) + Sync),
+    progress: &dyn Progress,
 ) -> Vec<StartResult> {
-    starts
+    progress.start("batch", (steps as u64).saturating_mul(starts.len() as u64));
+    let r = starts
         .par_iter()
-        .enumerate()
-        .map(|(index, x0)| {
-            let r = walk(w, x0, steps, opts, &mut || progress(Progress::Step));
-            progress(Progress::Finished {
-                index,
-                steps: r.steps,
-            });
+        .map(|x0| {
+            let r = walk(w, x0, steps, opts, &mut || progress.advance(1));
+            progress.advance((steps - r.steps) as u64);
             r
         })
-        .collect()
+        .collect();
+    progress.finish();
+    r
 }
 
 /// [`run`] on a pool of its own with `threads` threads (0: rayon's default size), whatever the
@@ -129,7 +117,7 @@ pub fn run_with_threads(
     starts: &[State],
     steps: usize,
     opts: &Options,
-    progress: &(dyn Fn(Progress) + Sync),
+    progress: &dyn Progress,
 ) -> Result<Vec<StartResult>, rayon::ThreadPoolBuildError> {
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)

@@ -11,6 +11,7 @@
 use super::grid_common::{
     axes, owner, run_report, shard_of, shard_points, shard_report, write_points, GridRunArgs,
 };
+use super::progress::Bar;
 use super::simulate::{compiled, params};
 use super::sweep::settings;
 use super::{CliError, ModelArg, Models};
@@ -126,7 +127,14 @@ fn run_model(w: &dyn Walker, a: &AtlasArgs) -> Result<String, CliError> {
             .into_iter()
             .map(|u| spec.curve(u))
             .collect();
-        let rs = sweep::run_curves(w, &curves, &opts, Some(&path), a.run.quiet, "atlas shard")?;
+        let rs = sweep::run_curves(
+            w,
+            &curves,
+            &opts,
+            Some(&path),
+            &Bar::points(a.run.quiet),
+            "atlas shard",
+        )?;
         let counts = rs
             .iter()
             .fold((0, 0), |(c, r), x| (c + x.computed, r + x.reused));
@@ -134,7 +142,14 @@ fn run_model(w: &dyn Walker, a: &AtlasArgs) -> Result<String, CliError> {
     }
     let file = a.run.out.as_ref().map(|d| sweep::points_path(d, &name));
     let curves: Vec<_> = (0..spec.units()).map(|u| spec.curve(u)).collect();
-    let rs = sweep::run_curves(w, &curves, &opts, file.as_deref(), a.run.quiet, "atlas")?;
+    let rs = sweep::run_curves(
+        w,
+        &curves,
+        &opts,
+        file.as_deref(),
+        &Bar::points(a.run.quiet),
+        "atlas",
+    )?;
     let units: Vec<Vec<SweepPoint>> = rs.iter().map(|r| r.points.clone()).collect();
     let counts = rs
         .iter()

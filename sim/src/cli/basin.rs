@@ -9,6 +9,7 @@
 use super::grid_common::{
     axes, owner, run_report, shard_of, shard_points, shard_report, write_points, GridRunArgs,
 };
+use super::progress::Bar;
 use super::simulate::{below_ground, compiled, params};
 use super::sweep::settings;
 use super::{CliError, ModelArg, Models};
@@ -120,10 +121,8 @@ fn run_model(w: &dyn Walker, a: &BasinArgs) -> Result<String, CliError> {
         .as_deref()
         .map(PointsFile::<BasinPoint>::open)
         .transpose()?;
-    let total = units.len() * spec.axes[0].grid.points;
-    let pb = sweep::progress_bar(total as u64, a.run.quiet, "basin");
-    let (points, computed) = basin::run(&*p, &spec, &units, store.as_ref(), &invalid, &pb)?;
-    pb.finish_and_clear();
+    let bar = Bar::points(a.run.quiet);
+    let (points, computed) = basin::run(&*p, &spec, &units, store.as_ref(), &invalid, &bar)?;
     let counts = (computed, points.len() - computed);
     if let (Some(sh), Some(path)) = (shard, &file) {
         return Ok(shard_report(path, sh, units.len(), counts, a.run.json));

@@ -6,15 +6,14 @@
 //! [`crate::batch::run`] on rayon's global pool (`RAYON_NUM_THREADS` sets its size); a progress
 //! bar on stderr counts steps, hidden when stderr is not a terminal.
 
+use super::progress::Bar;
 use super::simulate::{below_ground, compiled, params};
 use super::tolerance::ToleranceArgs;
 use super::{CliError, ModelArg, Models};
-use crate::batch::{self, starts, Progress, StartResult};
+use crate::batch::{self, starts, StartResult};
 use crate::hybrid::Options;
 use crate::model::Walker;
-use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use serde_json::{json, Value};
-use std::io::IsTerminal;
 use std::path::PathBuf;
 
 #[derive(clap::Args, Debug)]
@@ -70,19 +69,11 @@ fn read_starts(w: &dyn Walker, path: &std::path::Path) -> Result<Vec<starts::Sta
 }
 
 /// A bar over the step budget (starts x K): a start that ends early fills in what it did not walk.
-fn progress_bar(total: u64, quiet: bool) -> ProgressBar {
-    let target = if quiet || !std::io::stderr().is_terminal() {
-        ProgressDrawTarget::hidden()
-    } else {
-        ProgressDrawTarget::stderr()
-    };
-    let pb = ProgressBar::with_draw_target(Some(total), target);
-    if let Ok(style) = ProgressStyle::with_template(
+fn progress_bar(quiet: bool) -> Bar {
+    Bar::with_template(
+        quiet,
         "batch [{bar:30}] {percent}% of the step budget ({elapsed}, eta {eta})",
-    ) {
-        pb.set_style(style.progress_chars("=> "));
-    }
-    pb
+    )
 }
 
 /// Counts of each outcome kind, in order of first appearance.
@@ -210,17 +201,9 @@ pub fn run(models: Models, a: &BatchArgs) -> Result<String, CliError> {
     let starts = read_starts(&*p, &a.starts)?;
     let opts = a.tol.options();
     let states: Vec<_> = starts.iter().map(|s| s.state).collect();
-    let budget = (a.steps as u64).saturating_mul(states.len() as u64);
-    let pb = progress_bar(budget, a.quiet);
-    let k = a.steps;
-    let progress = |e: Progress| match e {
-        Progress::Step => pb.inc(1),
-        Progress::Finished { steps, .. } => pb.inc((k - steps) as u64),
-    };
     let t0 = std::time::Instant::now();
-    let results = batch::run(&*p, &states, a.steps, &opts, &progress);
+    let results = batch::run(&*p, &states, a.steps, &opts, &progress_bar(a.quiet));
     let seconds = t0.elapsed().as_secs_f64();
-    pb.finish_and_clear();
     Ok(if a.json {
         json_output(w, a, &opts, &starts, &results, seconds)
     } else {

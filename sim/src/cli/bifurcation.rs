@@ -8,6 +8,7 @@
 //! settings, transient, keep, tolerances); a rerun with the same key reuses them. The branches
 //! are recomputed each run (seconds). The figure is DIR/MODEL_bifurcation_PARAM.svg/.png/.csv/.json.
 
+use super::progress::Bar;
 use super::simulate::{compiled, params};
 use super::tolerance::ToleranceArgs;
 use super::{CliError, ModelArg, Models};
@@ -15,6 +16,7 @@ use crate::analysis::bifurcation::{self, Bifurcation, BifurcationOptions, Diagra
 use crate::analysis::CycleOptions;
 use crate::model::Walker;
 use crate::plot::{write_figure, Chart, Figure, Panel, Series, SeriesStyle};
+use crate::progress::Progress as _;
 use crate::sweep::{self, Grid};
 use serde::{Deserialize, Serialize};
 use std::cell::RefCell;
@@ -362,12 +364,7 @@ fn run_model(w: &dyn Walker, a: &BifurcationArgs) -> Result<String, CliError> {
     };
     let write_err: RefCell<Option<CliError>> = RefCell::new(None);
     let reused = RefCell::new(0usize);
-    let bar = sweep::progress_bar(values.len() as u64, a.quiet, "bifurcation");
-    let progress = |stage: &str, done: usize, total: usize| {
-        bar.set_message(stage.to_string());
-        bar.set_length(total as u64);
-        bar.set_position(done as u64);
-    };
+    let progress = Bar::points(a.quiet);
     let lookup = |i: usize, v: f64| known.get(&i).filter(|p| p.value == v).cloned();
     let mut done = |p: &DiagramPoint, computed: bool| {
         if !computed {
@@ -387,7 +384,7 @@ fn run_model(w: &dyn Walker, a: &BifurcationArgs) -> Result<String, CliError> {
         }
     };
     let r = bifurcation::run(&setup, &o, &lookup, &mut done, &progress);
-    bar.finish_and_clear();
+    progress.finish();
     if let Some(e) = write_err.into_inner() {
         return Err(e);
     }

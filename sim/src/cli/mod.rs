@@ -15,6 +15,7 @@ mod error;
 mod grid_common;
 mod merge;
 mod models;
+mod progress;
 mod reproduce;
 mod simulate;
 mod surface;

@@ -1,6 +1,7 @@
 //! `walker reproduce --out DIR [--quick] [--quiet]`: every figure of the crossed-frames paper and
 //! DIR/report.md; ends by printing the report's verdict table (claim, agree?, our numbers).
 
+use super::progress::Bar;
 use super::{CliError, Models};
 use crate::reproduce::{self, ReproduceError, ReproduceOptions};
 
@@ -40,7 +41,7 @@ pub fn run(models: Models, a: &ReproduceArgs) -> Result<String, CliError> {
         })?;
     let o = ReproduceOptions {
         quick: a.quick,
-        quiet: a.quiet,
+        progress: &Bar::points(a.quiet),
     };
     let (_, verdicts) = reproduce::reproduce_judged(cf, &a.out, &o)?;
     Ok(format!(

@@ -2,6 +2,7 @@
 //! [--json] [--quiet]`: period-1 cycles along one parameter by continuation; with `--out`, the
 //! points file and the sweep's figure.
 
+use super::progress::Bar;
 use super::simulate::{compiled, params};
 use super::tolerance::ToleranceArgs;
 use super::{CliError, ModelArg, Models};
@@ -174,7 +175,7 @@ fn run_model(w: &dyn Walker, a: &SweepArgs) -> Result<String, CliError> {
         std::slice::from_ref(&curve),
         &opts,
         file.as_deref(),
-        a.quiet,
+        &Bar::points(a.quiet),
         "sweep",
     )?;
     let r = &rs[0];

@@ -13,8 +13,8 @@ use crate::batch;
 use crate::hybrid::Outcome;
 use crate::model::{State, Walker};
 use crate::plot::{write_grid_map, GridMap, MapCell, MapPanel};
+use crate::progress::Progress;
 use crate::sweep::{PointsFile, Record};
-use indicatif::ProgressBar;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use serde_json::{json, Value};
@@ -154,7 +154,8 @@ fn classify(
     }
 }
 
-/// Computes (or reuses from `store`) the points of `units` (rows) in parallel, in grid order.
+/// Computes (or reuses from `store`) the points of `units` (rows) in parallel, in grid order,
+/// reporting them to `progress` as stage "basin".
 /// `w` is the model with the settings applied; `invalid` says whether a start is no start (a
 /// contact below the ground).
 pub fn run(
@@ -163,7 +164,7 @@ pub fn run(
     units: &[usize],
     store: Option<&PointsFile<BasinPoint>>,
     invalid: &(dyn Fn(&State) -> bool + Sync),
-    progress: &ProgressBar,
+    progress: &dyn Progress,
 ) -> Result<(Vec<BasinPoint>, usize), GridError> {
     let at = spec.components(w)?;
     let fixed = spec
@@ -175,6 +176,7 @@ pub fn run(
         .iter()
         .flat_map(|j| (0..n).map(move |i| j * n + i))
         .collect();
+    progress.start("basin", indices.len() as u64);
     let computed = std::sync::atomic::AtomicUsize::new(0);
     let points: Result<Vec<BasinPoint>, GridError> = indices
         .par_iter()
@@ -198,10 +200,11 @@ pub fn run(
                     p
                 }
             };
-            progress.inc(1);
+            progress.advance(1);
             Ok(p)
         })
         .collect();
+    progress.finish();
     Ok((points?, computed.into_inner()))
 }
 

@@ -11,6 +11,7 @@ use crate::analysis::{find_cycle, CycleOptions};
 use crate::hybrid::{self, Options};
 use crate::model::{State, Walker};
 use crate::plot::{write_figure, Chart, Figure, Heatmap, Panel, PlotError, Series, SeriesStyle};
+use crate::progress::Progress;
 use crate::sweep::{self, Curve, CurveResult, Grid, Period2, SweepError, SweepOptions, SweepPoint};
 use std::fmt::Write as _;
 use std::path::Path;
@@ -48,12 +49,12 @@ pub enum ReproduceError {
 }
 
 /// Settings of a reproduction run.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
-pub struct ReproduceOptions {
+#[derive(Clone, Copy)]
+pub struct ReproduceOptions<'a> {
     /// Coarse grids and short runs (CI and tests).
     pub quick: bool,
-    /// No progress bars.
-    pub quiet: bool,
+    /// Where the sweeps report their progress (one stage per figure).
+    pub progress: &'a dyn Progress,
 }
 
 /// The three eta values of Figs. 10 and 11 (the paper does not name them; 0.1 is mentioned in its
@@ -378,7 +379,7 @@ fn descriptor_sweep(
         &cs,
         &SweepOptions::default(),
         Some(&sweep::points_path(out, d.name)),
-        o.quiet,
+        o.progress,
         d.name,
     )?;
     let panels = DescriptorPanels {

@@ -20,12 +20,12 @@
 use crate::analysis::{self, find_cycle, search_cycle, CycleError, CycleOptions, CycleResult};
 use crate::hybrid;
 use crate::model::{State, Walker};
-use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use crate::progress::Progress;
 use nalgebra::DMatrix;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::collections::HashMap;
-use std::io::{IsTerminal, Write};
+use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 
@@ -651,13 +651,13 @@ fn walk_order(values: &[f64], start: f64) -> Vec<(usize, Option<usize>)> {
     o
 }
 
-/// Runs one curve sequentially.
+/// Runs one curve sequentially, advancing `progress` by one per grid point.
 pub fn run_curve(
     w: &dyn Walker,
     curve: &Curve,
     opts: &SweepOptions,
     store: Option<&PointsFile>,
-    progress: &ProgressBar,
+    progress: &dyn Progress,
 ) -> Result<CurveResult, SweepError> {
     curve_params(w, curve, curve.grid.from)?;
     // The model's identity: its name and the content of its file (a changed file invalidates).
@@ -687,7 +687,7 @@ pub fn run_curve(
                 pt
             }
         };
-        progress.inc(1);
+        progress.advance(1);
         points[i] = Some(pt);
     }
     let points: Vec<SweepPoint> = points.into_iter().flatten().collect();
@@ -703,40 +703,24 @@ pub fn run_curve(
     })
 }
 
-/// A progress bar on stderr, hidden when stderr is not a terminal or when `quiet`.
-pub fn progress_bar(total: u64, quiet: bool, what: &str) -> ProgressBar {
-    let target = if quiet || !std::io::stderr().is_terminal() {
-        ProgressDrawTarget::hidden()
-    } else {
-        ProgressDrawTarget::stderr()
-    };
-    let pb = ProgressBar::with_draw_target(Some(total), target);
-    if let Ok(style) =
-        ProgressStyle::with_template("{msg} [{bar:30}] {pos}/{len} points ({elapsed})")
-    {
-        pb.set_style(style.progress_chars("=> "));
-    }
-    pb.set_message(what.to_string());
-    pb
-}
-
-/// Runs independent curves in parallel; the points file (if any) is `dir/name.points.jsonl`.
+/// Runs independent curves in parallel, reporting them to `progress` as stage `what` of every
+/// curve's grid points; the points file (if any) is `dir/name.points.jsonl`.
 pub fn run_curves(
     w: &dyn Walker,
     curves: &[Curve],
     opts: &SweepOptions,
     points_file: Option<&Path>,
-    quiet: bool,
+    progress: &dyn Progress,
     what: &str,
 ) -> Result<Vec<CurveResult>, SweepError> {
     let store = points_file.map(PointsFile::open).transpose()?;
     let total: usize = curves.iter().map(|c| c.grid.points).sum();
-    let pb = progress_bar(total as u64, quiet, what);
+    progress.start(what, total as u64);
     let r: Result<Vec<CurveResult>, SweepError> = curves
         .par_iter()
-        .map(|c| run_curve(w, c, opts, store.as_ref(), &pb))
+        .map(|c| run_curve(w, c, opts, store.as_ref(), progress))
         .collect();
-    pb.finish_and_clear();
+    progress.finish();
     r
 }
 

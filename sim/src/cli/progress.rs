@@ -1,0 +1,53 @@
+//! The command line's progress bar: the library reports through [`crate::progress::Progress`],
+//! and this adapter draws it with indicatif on stderr (hidden when stderr is not a terminal or
+//! with `--quiet`). The only use of indicatif in the crate.
+
+use crate::progress::Progress;
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use std::io::IsTerminal;
+
+/// An indicatif bar behind [`Progress`].
+pub(crate) struct Bar(ProgressBar);
+
+impl Bar {
+    /// A bar counting grid points: `stage [=====>    ] 12/40 points (3s)`.
+    pub(crate) fn points(quiet: bool) -> Self {
+        Self::with_template(quiet, "{msg} [{bar:30}] {pos}/{len} points ({elapsed})")
+    }
+
+    /// A bar drawn with an indicatif `template` (the bar style's characters are `=> `).
+    pub(crate) fn with_template(quiet: bool, template: &str) -> Self {
+        let target = if quiet || !std::io::stderr().is_terminal() {
+            ProgressDrawTarget::hidden()
+        } else {
+            ProgressDrawTarget::stderr()
+        };
+        let pb = ProgressBar::with_draw_target(Some(0), target);
+        if let Ok(style) = ProgressStyle::with_template(template) {
+            pb.set_style(style.progress_chars("=> "));
+        }
+        Self(pb)
+    }
+}
+
+impl Progress for Bar {
+    fn start(&self, what: &str, total: u64) {
+        self.0.reset();
+        self.0.set_message(what.to_string());
+        self.0.set_length(total);
+    }
+
+    fn advance(&self, n: u64) {
+        self.0.inc(n);
+    }
+
+    fn at(&self, what: &str, done: u64, total: u64) {
+        self.0.set_message(what.to_string());
+        self.0.set_length(total);
+        self.0.set_position(done);
+    }
+
+    fn finish(&self) {
+        self.0.finish_and_clear();
+    }
+}
