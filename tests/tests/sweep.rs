@@ -498,3 +498,51 @@ fn no_module_outside_the_cli_uses_indicatif() {
         .collect();
     assert!(users.is_empty(), "indicatif outside sim/src/cli: {users:?}");
 }
+
+/// A rejected grid says what is wrong in the grid's terms (the library knows no command line);
+/// `walker sweep` says it in its flags, and an atlas axis in its spec's `START:STOP:N`.
+#[test]
+fn grid_errors_speak_the_library_s_terms_and_each_command_its_own() {
+    for (from, to, n) in [
+        (0.5, 0.2, 3),
+        (0.2, 0.5, 0),
+        (0.2, 0.5, sweep::MAX_POINTS + 1),
+    ] {
+        let e = Grid::new(from, to, n).unwrap_err().to_string();
+        assert!(!e.contains("--"), "{e}");
+        assert!(e.contains("grid"), "{e}");
+    }
+    let sweep_err = |from: &str, to: &str, n: &str| {
+        walker_tests::cli::walker(&[
+            "sweep",
+            "crossed_frames",
+            "--param",
+            "r",
+            "--from",
+            from,
+            "--to",
+            to,
+            "--steps",
+            n,
+            "--quiet",
+        ])
+        .unwrap_err()
+        .to_string()
+    };
+    let e = sweep_err("0.5", "0.2", "3");
+    assert!(e.contains("--from 0.5 must be below --to 0.2"), "{e}");
+    let e = sweep_err("0.2", "0.5", "0");
+    assert!(e.contains("--steps must be at least 1"), "{e}");
+    let e = walker_tests::cli::walker(&[
+        "atlas",
+        "compass_gait",
+        "--param",
+        "gamma=0.09:0.02:5",
+        "--param",
+        "mh=8:12:3",
+        "--quiet",
+    ])
+    .unwrap_err()
+    .to_string();
+    assert!(e.contains("START 0.09 must be below STOP 0.02"), "{e}");
+}

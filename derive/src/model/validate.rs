@@ -775,7 +775,7 @@ impl<'a> Validator<'a> {
             } else {
                 "give the body a positive mass (a massless body makes the stance mass matrix and \
                  the impact's constraint form singular); give its parameter a range \
-                 `range = \"(0, inf)\"` so that `--set` is checked too"
+                 `range = \"(0, inf)\"` so that a value set at run time is checked too"
                     .to_string()
             },
         ))

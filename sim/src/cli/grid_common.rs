@@ -31,8 +31,12 @@ pub struct GridRunArgs {
 
 /// The shard of a grid command: `--shard`, else the Slurm array environment; it needs `--out`.
 pub(crate) fn shard_of(flag: Option<&str>, out: Option<&Path>) -> Result<Option<Shard>, CliError> {
-    let shard = Shard::resolve(flag, |n| std::env::var(n).ok())
-        .map_err(|e| CliError::Usage(e.to_string()))?;
+    let shard = Shard::resolve(flag, |n| std::env::var(n).ok()).map_err(|e| {
+        CliError::Usage(match flag {
+            Some(_) => format!("--shard: {e}"),
+            None => e.to_string(),
+        })
+    })?;
     if shard.is_some() && out.is_none() {
         return Err(CliError::Usage(
             "a shard (--shard, or a Slurm array task) writes its points into DIR/NAME.shard-I-of-N.jsonl: give --out DIR".into(),

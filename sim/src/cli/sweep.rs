@@ -56,6 +56,19 @@ impl From<SweepError> for CliError {
     }
 }
 
+/// A rejected grid in the terms of `walker sweep`'s flags.
+fn grid_flags(e: SweepError) -> CliError {
+    CliError::Usage(match e {
+        SweepError::EmptyRange { from, to } => format!("--from {from} must be below --to {to}"),
+        SweepError::NoPoints => "--steps must be at least 1 (the number of grid points)".into(),
+        SweepError::TooManyPoints(n) => format!(
+            "--steps {n} is more grid points than a sweep takes (at most {})",
+            sweep::MAX_POINTS
+        ),
+        e => return e.into(),
+    })
+}
+
 /// Human-readable table of one curve.
 pub(crate) fn curve_table(r: &CurveResult) -> String {
     let mut s = format!(
@@ -138,7 +151,7 @@ pub(crate) fn settings(set: &[String]) -> Vec<(String, f64)> {
 }
 
 fn run_model(w: &dyn Walker, a: &SweepArgs) -> Result<String, CliError> {
-    let grid = Grid::new(a.from, a.to, a.steps)?;
+    let grid = Grid::new(a.from, a.to, a.steps).map_err(grid_flags)?;
     // Check the settings and the swept parameter the way --set does.
     params(w, &a.set)?;
     // Both ends of the grid: a range is an interval, so every point between is in it too.

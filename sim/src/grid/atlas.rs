@@ -15,7 +15,7 @@ use super::header::{io_error, GridError};
 use crate::analysis::CycleOptions;
 use crate::model::Walker;
 use crate::plot::{write_grid_map, GridMap, MapCell, MapPanel, MapScale};
-use crate::sweep::{Curve, Grid, SweepOptions, SweepPoint};
+use crate::sweep::{Curve, Grid, SweepError, SweepOptions, SweepPoint, MAX_POINTS};
 use serde::{Deserialize, Serialize};
 use serde_json::{json, Value};
 use std::fmt::Write as _;
@@ -53,11 +53,16 @@ impl Axis {
             .parse()
             .map_err(|_| bad("N must be a whole number"))?;
         let grid = Grid::new(num(from)?, num(to)?, n).map_err(|e| {
-            bad(&e
-                .to_string()
-                .replace("--from", "START")
-                .replace("--to", "STOP")
-                .replace("--steps", "N"))
+            bad(&match e {
+                SweepError::EmptyRange { from, to } => {
+                    format!("START {from} must be below STOP {to}")
+                }
+                SweepError::NoPoints => "N must be at least 1 (the number of grid points)".into(),
+                SweepError::TooManyPoints(n) => {
+                    format!("N {n} is more grid points than a sweep takes (at most {MAX_POINTS})")
+                }
+                e => e.to_string(),
+            })
         })?;
         let name = name.trim();
         if name.is_empty() {

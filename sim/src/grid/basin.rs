@@ -101,7 +101,7 @@ impl BasinSpec {
         let find = |n: &str| {
             w.state_names().iter().position(|s| *s == n).ok_or_else(|| {
                 GridError::Usage(format!(
-                    "--vary {n}: not a state component of {}; its state is {}",
+                    "`{n}` is not a state component of {}; its state is {}",
                     w.name(),
                     w.state_names().join(", ")
                 ))

@@ -99,7 +99,7 @@ impl Header {
             parse(first).map_err(|m| GridError::Usage(format!("{}: {m}", path.display())))?;
         if let Some(why) = self.difference(&found) {
             return Err(GridError::Usage(format!(
-                "{} is the shard file of another run ({why}): remove it or give another --out",
+                "{} is the shard file of another run ({why}): remove it or write this run into another directory",
                 path.display()
             )));
         }

@@ -22,8 +22,8 @@ pub struct Shard {
 /// Why a shard specification is rejected.
 #[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
 pub enum ShardError {
-    /// `--shard` is not `I/N` with whole numbers.
-    #[error("--shard `{0}` is not I/N with whole numbers I and N (e.g. --shard 0/4)")]
+    /// A shard is not `I/N` with whole numbers.
+    #[error("shard `{0}` is not I/N with whole numbers I and N (e.g. 0/4)")]
     Malformed(String),
     /// N is 0 or I is not below N.
     #[error("{what}: shard {index} of {count} does not exist (need 0 <= I < N, N >= 1)")]
@@ -44,7 +44,7 @@ pub enum ShardError {
         value: String,
     },
     /// SLURM_ARRAY_TASK_ID without the variables that give the number of tasks.
-    #[error("SLURM_ARRAY_TASK_ID is set but neither SLURM_ARRAY_TASK_COUNT nor SLURM_ARRAY_TASK_MIN and SLURM_ARRAY_TASK_MAX are: the number of shards is unknown (give --shard I/N)")]
+    #[error("SLURM_ARRAY_TASK_ID is set but neither SLURM_ARRAY_TASK_COUNT nor SLURM_ARRAY_TASK_MIN and SLURM_ARRAY_TASK_MAX are: the number of shards is unknown (name the shard as I/N)")]
     NoCount,
 }
 
@@ -67,12 +67,12 @@ impl Shard {
         })
     }
 
-    /// `I/N`, as `--shard` takes it.
+    /// `I/N` (as the command line's `--shard` takes it).
     pub fn parse(s: &str) -> Result<Self, ShardError> {
         let bad = || ShardError::Malformed(s.to_string());
         let (i, n) = s.split_once('/').ok_or_else(bad)?;
         let num = |t: &str| t.trim().parse::<i64>().map_err(|_| bad());
-        Self::new(num(i)?, num(n)?, &format!("--shard {s}"))
+        Self::new(num(i)?, num(n)?, &format!("shard {s}"))
     }
 
     /// The share a Slurm job array's environment names, or `None` outside an array job.

@@ -49,7 +49,7 @@ pub struct Grid {
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum SweepError {
     /// The grid's first value is not below its last (and it has more than one point).
-    #[error("--from {from} must be below --to {to}")]
+    #[error("the grid's first value {from} must be below its last {to}")]
     EmptyRange {
         /// First grid value.
         from: f64,
@@ -57,10 +57,10 @@ pub enum SweepError {
         to: f64,
     },
     /// A grid of no points.
-    #[error("--steps must be at least 1 (the number of grid points)")]
+    #[error("a grid needs at least 1 point")]
     NoPoints,
     /// More grid points than a sweep can hold (each is a limit-cycle solve).
-    #[error("--steps {0} is more grid points than a sweep takes (at most {MAX_POINTS})")]
+    #[error("{0} grid points are more than a sweep takes (at most {MAX_POINTS})")]
     TooManyPoints(usize),
     /// A grid bound, or the grid's width, is NaN or infinite.
     #[error("grid bounds and their difference must be finite numbers")]
