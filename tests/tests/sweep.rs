@@ -3,8 +3,12 @@
 
 use std::path::{Path, PathBuf};
 use walker_generated::crossed_frames::DEFAULT as CF;
+use walker_sim::progress::NoProgress;
 use walker_sim::reproduce::{self, ReproduceOptions};
-use walker_sim::sweep::{self, Curve, CurveResult, Grid, SweepOptions, SweepPoint};
+use walker_sim::sweep::{
+    self, Curve, CurveResult, FailureKind, Grid, Method, PointFailure, PointOutcome, SweepOptions,
+    SweepPoint,
+};
 
 fn temp_dir(name: &str) -> PathBuf {
     let d = std::env::temp_dir().join(format!("walker-sweep-test-{name}-{}", std::process::id()));
@@ -26,7 +30,15 @@ fn r_curve(points: usize) -> Curve {
 /// `file` if given.
 fn sweep_one(curve: &Curve, file: Option<&Path>) -> Vec<CurveResult> {
     let opts = SweepOptions::default();
-    sweep::run_curves(&CF, std::slice::from_ref(curve), &opts, file, true, "t").unwrap()
+    sweep::run_curves(
+        &CF,
+        std::slice::from_ref(curve),
+        &opts,
+        file,
+        &NoProgress,
+        "t",
+    )
+    .unwrap()
 }
 
 fn close(a: Option<f64>, b: Option<f64>) -> bool {
@@ -40,14 +52,14 @@ fn close(a: Option<f64>, b: Option<f64>) -> bool {
 fn same_point(a: &SweepPoint, b: &SweepPoint) -> bool {
     a.index == b.index
         && a.value == b.value
-        && a.found == b.found
-        && a.failure_kind == b.failure_kind
-        && a.section_bits == b.section_bits
-        && close(a.step_period, b.step_period)
-        && close(a.alpha, b.alpha)
-        && close(a.speed, b.speed)
-        && close(a.max_multiplier, b.max_multiplier)
-        && a.stable == b.stable
+        && a.found() == b.found()
+        && a.failure().map(|f| f.kind) == b.failure().map(|f| f.kind)
+        && a.cycle().map(|c| &c.section_bits) == b.cycle().map(|c| &c.section_bits)
+        && close(a.step_period(), b.step_period())
+        && close(a.alpha(), b.alpha())
+        && close(a.speed(), b.speed())
+        && close(a.max_multiplier(), b.max_multiplier())
+        && a.stable() == b.stable()
 }
 
 #[test]
@@ -57,16 +69,17 @@ fn short_sweep_points_are_cycles_or_typed_failures() {
     assert_eq!(r.points.len(), 4);
     assert_eq!(r.computed, 4);
     for p in &r.points {
-        if p.found {
-            assert!(p.residual.unwrap() < 1e-10, "{p:?}");
-            assert!(p.step_period.unwrap() > 0.0 && p.alpha.unwrap() > 0.0);
-            assert_eq!(p.stable, Some(p.max_multiplier.unwrap() < 1.0));
-        } else {
-            assert!(p.failure_kind.is_some() && p.failure.is_some(), "{p:?}");
+        match &p.outcome {
+            PointOutcome::Found(c) => {
+                assert!(c.residual < 1e-10, "{p:?}");
+                assert!(c.step_period > 0.0 && p.alpha().unwrap() > 0.0);
+                assert_eq!(c.stable, c.max_multiplier < 1.0);
+            }
+            PointOutcome::Failed(f) => assert!(!f.text.is_empty(), "{p:?}"),
         }
     }
     // The defaults' cycle (r = 0.3 is not on this grid, but nearby points all have one).
-    assert!(r.points.iter().all(|p| p.found));
+    assert!(r.points.iter().all(SweepPoint::found));
 }
 
 #[test]
@@ -146,7 +159,15 @@ fn bad_grids_are_errors() {
         param: "zz".into(),
         ..r_curve(2)
     };
-    assert!(sweep::run_curves(&CF, &[bad], &SweepOptions::default(), None, true, "t").is_err());
+    assert!(sweep::run_curves(
+        &CF,
+        &[bad],
+        &SweepOptions::default(),
+        None,
+        &NoProgress,
+        "t"
+    )
+    .is_err());
 }
 
 #[test]
@@ -165,7 +186,7 @@ fn reproduce_quick_writes_every_figure_and_the_report() {
     let dir = temp_dir("reproduce");
     let o = ReproduceOptions {
         quick: true,
-        quiet: true,
+        progress: &NoProgress,
     };
     let report = reproduce::reproduce(&CF, &dir, &o).unwrap();
     for name in [
@@ -227,7 +248,7 @@ fn fig9_heatmap_at_a_given_alpha() {
     let dir = temp_dir("fig9");
     let o = ReproduceOptions {
         quick: true,
-        quiet: true,
+        progress: &NoProgress,
     };
     let s = reproduce::fig9(&CF, &dir, &o, Some(0.3)).unwrap();
     let c2 = (0.6f64).cos().powi(2);
@@ -264,7 +285,7 @@ fn rerun_reuses_every_point_of_an_uneven_grid() {
             std::slice::from_ref(&curve),
             &SweepOptions::default(),
             Some(&path),
-            true,
+            &NoProgress,
             "reuse",
         )
         .unwrap()
@@ -292,28 +313,28 @@ fn compass_gait_period_doubling_is_detected() {
         grid: Grid::new(3.0 * deg, 4.6 * deg, 9).unwrap(),
         settings: vec![],
     };
-    let bar = sweep::progress_bar(9, true, "test");
     let r = sweep::run_curve(
         &walker_generated::compass_gait::DEFAULT,
         &curve,
         &SweepOptions::default(),
         None,
-        &bar,
+        &NoProgress,
     )
     .unwrap();
     let values: Vec<f64> = r.points.iter().map(|p| p.value).collect();
-    let min_re: Vec<Option<f64>> = r.points.iter().map(|p| p.min_real_multiplier).collect();
+    let min_re: Vec<Option<f64>> = r
+        .points
+        .iter()
+        .map(SweepPoint::min_real_multiplier)
+        .collect();
     let crossings = sweep::period_doubling(&values, &min_re);
     assert_eq!(crossings.len(), 1, "{crossings:?}");
     let at = crossings[0].at / deg;
     assert!((4.2..4.4).contains(&at), "crossing at {at} degrees");
     let last = r.points.last().unwrap();
-    assert_eq!(last.stable, Some(false));
-    let p2 = last
-        .period2
-        .as_ref()
-        .expect("a period-2 check past the crossing");
-    assert!(p2.found && p2.stable == Some(true), "{p2:?}");
+    assert_eq!(last.stable(), Some(false));
+    let p2 = last.period2().expect("a period-2 check past the crossing");
+    assert!(p2.cycle().is_some_and(|c| c.stable), "{p2:?}");
 }
 
 /// A non-UTF-8 byte in the points file made the sweep refuse to run, and a line cut short by a
@@ -365,14 +386,13 @@ fn a_compass_gait_sweep_beyond_the_search_s_reach_is_continued_from_the_model_va
         grid: Grid::new(0.0750492, 0.0776672, 7).unwrap(),
         settings: vec![],
     };
-    let bar = sweep::progress_bar(7, true, "test");
-    let r = sweep::run_curve(&cg, &curve, &SweepOptions::default(), None, &bar).unwrap();
+    let r = sweep::run_curve(&cg, &curve, &SweepOptions::default(), None, &NoProgress).unwrap();
     for p in &r.points {
-        assert!(p.found, "gamma = {}: {:?}", p.value, p.failure);
+        assert!(p.found(), "gamma = {}: {:?}", p.value, p.failure());
     }
     assert_eq!(
-        r.points[0].method.as_deref(),
-        Some("continuation from model values")
+        r.points[0].cycle().map(|c| c.method),
+        Some(Method::FromModelValues)
     );
     // The same cycle from a continuation in 64 even steps of gamma, done here.
     let opts = CycleOptions::default();
@@ -390,4 +410,139 @@ fn a_compass_gait_sweep_beyond_the_search_s_reach_is_continued_from_the_model_va
         .zip(c.section.iter())
         .fold(0.0_f64, |m, (a, b)| m.max((a - b).abs()));
     assert!(d < 1e-8, "{got:?} vs {:?}", c.section);
+}
+
+/// A failure kind's JSON name is the name tables, data files and colours use, and a simulation
+/// outcome keeps its own kind name as a failure kind.
+#[test]
+fn failure_kinds_keep_their_names() {
+    for k in FailureKind::ALL {
+        let json = serde_json::to_string(&k).unwrap();
+        assert_eq!(json, format!("\"{}\"", k.as_str()));
+        assert_eq!(serde_json::from_str::<FailureKind>(&json).unwrap(), k);
+    }
+    let o = walker_sim::hybrid::Outcome::ContactViolation {
+        step: 0,
+        contact: "foot".into(),
+        t: 0.0,
+    };
+    assert_eq!(FailureKind::of_outcome(&o).as_str(), o.kind());
+}
+
+/// A point is tagged by its outcome; a line of the earlier points-file shape (a `found` flag and
+/// optional fields, no `outcome`) is not a point, so a sweep skips it and recomputes the point.
+#[test]
+fn a_point_round_trips_and_an_old_line_is_not_a_point() {
+    let p = SweepPoint {
+        curve: "k".into(),
+        index: 3,
+        value: 0.25,
+        outcome: PointOutcome::Failed(PointFailure {
+            kind: FailureKind::FellForward,
+            text: "fell forward in step 1 at t = 0.1 s".into(),
+        }),
+    };
+    let line = serde_json::to_string(&p).unwrap();
+    assert!(line.contains("\"outcome\":\"failed\""), "{line}");
+    assert!(line.contains("\"failure_kind\":\"fell_forward\""), "{line}");
+    assert_eq!(serde_json::from_str::<SweepPoint>(&line).unwrap(), p);
+    let old = r#"{"curve":"k","index":3,"value":0.25,"found":false,"method":null,"failure_kind":"fell_forward","failure":"x","section_bits":null,"step_period":null,"step_length":null,"speed":null,"alpha":null,"multipliers":[],"max_multiplier":null,"min_real_multiplier":null,"stable":null,"residual":null,"period2":null}"#;
+    assert!(serde_json::from_str::<SweepPoint>(old).is_err());
+    let old_found = r#"{"curve":"k","index":0,"value":0.25,"found":true,"method":"continuation","failure_kind":null,"failure":null,"section_bits":[1,2],"step_period":1.0,"step_length":0.5,"speed":0.5,"alpha":0.3,"multipliers":[[0.5,0.0]],"max_multiplier":0.5,"min_real_multiplier":0.5,"stable":true,"residual":1e-12,"period2":null}"#;
+    assert!(serde_json::from_str::<SweepPoint>(old_found).is_err());
+}
+
+/// A points file holding lines of the earlier shape: they are counted as unreadable and their
+/// points recomputed (not reused), and the file's new lines are read back on a rerun.
+#[test]
+fn an_old_points_file_is_recomputed_not_misread() {
+    let dir = temp_dir("old-points");
+    let file = dir.join("old.points.jsonl");
+    let old = r#"{"curve":"k","index":0,"value":0.25,"found":true,"method":"continuation","failure_kind":null,"failure":null,"section_bits":[1,2],"step_period":1.0,"step_length":0.5,"speed":0.5,"alpha":0.3,"multipliers":[[0.5,0.0]],"max_multiplier":0.5,"min_real_multiplier":0.5,"stable":true,"residual":1e-12,"period2":null}"#;
+    std::fs::write(&file, format!("{old}\n{old}\n")).unwrap();
+    let store = sweep::PointsFile::<SweepPoint>::open(&file).unwrap();
+    assert_eq!(store.unreadable_lines(), 2);
+    assert!(store.lookup("k", 0).is_none());
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// The library reports progress through `walker_sim::progress::Progress`; only the command line
+/// (sim/src/cli) draws bars: no other source file of the sim crate names indicatif.
+#[test]
+fn no_module_outside_the_cli_uses_indicatif() {
+    fn walk(dir: &Path, out: &mut Vec<PathBuf>) {
+        for e in std::fs::read_dir(dir).unwrap() {
+            let p = e.unwrap().path();
+            if p.is_dir() {
+                walk(&p, out);
+            } else if p.extension().is_some_and(|x| x == "rs") {
+                out.push(p);
+            }
+        }
+    }
+    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("../sim/src");
+    let cli = src.join("cli");
+    let mut files = Vec::new();
+    walk(&src, &mut files);
+    assert!(files.len() > 10, "{}: {} files", src.display(), files.len());
+    let users: Vec<String> = files
+        .iter()
+        .filter(|p| !p.starts_with(&cli))
+        .filter(|p| {
+            let text = std::fs::read_to_string(p).unwrap();
+            text.lines()
+                .filter(|l| !l.trim_start().starts_with("//"))
+                .any(|l| l.contains("indicatif"))
+        })
+        .map(|p| p.display().to_string())
+        .collect();
+    assert!(users.is_empty(), "indicatif outside sim/src/cli: {users:?}");
+}
+
+/// A rejected grid says what is wrong in the grid's terms (the library knows no command line);
+/// `walker sweep` says it in its flags, and an atlas axis in its spec's `START:STOP:N`.
+#[test]
+fn grid_errors_speak_the_library_s_terms_and_each_command_its_own() {
+    for (from, to, n) in [
+        (0.5, 0.2, 3),
+        (0.2, 0.5, 0),
+        (0.2, 0.5, sweep::MAX_POINTS + 1),
+    ] {
+        let e = Grid::new(from, to, n).unwrap_err().to_string();
+        assert!(!e.contains("--"), "{e}");
+        assert!(e.contains("grid"), "{e}");
+    }
+    let sweep_err = |from: &str, to: &str, n: &str| {
+        walker_tests::cli::walker(&[
+            "sweep",
+            "crossed_frames",
+            "--param",
+            "r",
+            "--from",
+            from,
+            "--to",
+            to,
+            "--steps",
+            n,
+            "--quiet",
+        ])
+        .unwrap_err()
+        .to_string()
+    };
+    let e = sweep_err("0.5", "0.2", "3");
+    assert!(e.contains("--from 0.5 must be below --to 0.2"), "{e}");
+    let e = sweep_err("0.2", "0.5", "0");
+    assert!(e.contains("--steps must be at least 1"), "{e}");
+    let e = walker_tests::cli::walker(&[
+        "atlas",
+        "compass_gait",
+        "--param",
+        "gamma=0.09:0.02:5",
+        "--param",
+        "mh=8:12:3",
+        "--quiet",
+    ])
+    .unwrap_err()
+    .to_string();
+    assert!(e.contains("START 0.09 must be below STOP 0.02"), "{e}");
 }

@@ -2,6 +2,7 @@
 //! [--json] [--quiet]`: period-1 cycles along one parameter by continuation; with `--out`, the
 //! points file and the sweep's figure.
 
+use super::progress::Bar;
 use super::simulate::{compiled, params};
 use super::tolerance::ToleranceArgs;
 use super::{CliError, ModelArg, Models};
@@ -9,7 +10,7 @@ use crate::analysis::CycleOptions;
 use crate::model::Walker;
 use crate::plot::{axis_label, described_label, write_figure};
 use crate::reproduce::{self, DescriptorPanels};
-use crate::sweep::{self, Curve, CurveResult, Grid, SweepError, SweepOptions};
+use crate::sweep::{self, Curve, CurveResult, Grid, Period2, SweepError, SweepOptions};
 
 #[derive(clap::Args, Debug)]
 pub struct SweepArgs {
@@ -55,6 +56,19 @@ impl From<SweepError> for CliError {
     }
 }
 
+/// A rejected grid in the terms of `walker sweep`'s flags.
+fn grid_flags(e: SweepError) -> CliError {
+    CliError::Usage(match e {
+        SweepError::EmptyRange { from, to } => format!("--from {from} must be below --to {to}"),
+        SweepError::NoPoints => "--steps must be at least 1 (the number of grid points)".into(),
+        SweepError::TooManyPoints(n) => format!(
+            "--steps {n} is more grid points than a sweep takes (at most {})",
+            sweep::MAX_POINTS
+        ),
+        e => return e.into(),
+    })
+}
+
 /// Human-readable table of one curve.
 pub(crate) fn curve_table(r: &CurveResult) -> String {
     let mut s = format!(
@@ -87,34 +101,27 @@ pub(crate) fn curve_table(r: &CurveResult) -> String {
     ));
     let f = |v: Option<f64>| v.map_or("-".to_string(), |x| format!("{x:.6}"));
     for p in &r.points {
-        let extra = if let Some(p2) = &p.period2 {
-            if p2.found {
-                format!(
-                    "2-cycle {} (max|mu| {})",
-                    if p2.stable == Some(true) {
-                        "stable"
-                    } else {
-                        "unstable"
-                    },
-                    f(p2.max_multiplier)
-                )
-            } else {
-                format!("no 2-cycle: {}", p2.failure.clone().unwrap_or_default())
-            }
-        } else {
-            p.failure.clone().unwrap_or_default()
+        let extra = match (p.period2(), p.failure()) {
+            (Some(Period2::Found(c2)), _) => format!(
+                "2-cycle {} (max|mu| {})",
+                if c2.stable { "stable" } else { "unstable" },
+                f(Some(c2.max_multiplier))
+            ),
+            (Some(Period2::NotFound { failure }), _) => format!("no 2-cycle: {failure}"),
+            (None, Some(e)) => e.text.clone(),
+            (None, None) => String::new(),
         };
         s.push_str(&format!(
             "{:>10.5} {:>6} {:>11} {:>11} {:>11} {:>11} {:>10} {:>10} {:>7}  {}\n",
             p.value,
-            p.found,
-            f(p.step_period),
-            f(p.alpha),
-            f(p.speed),
-            f(p.step_length),
-            f(p.max_multiplier),
-            f(p.min_real_multiplier),
-            p.stable.map_or("-".into(), |b| b.to_string()),
+            p.found(),
+            f(p.step_period()),
+            f(p.alpha()),
+            f(p.speed()),
+            f(p.step_length()),
+            f(p.max_multiplier()),
+            f(p.min_real_multiplier()),
+            p.stable().map_or("-".into(), |b| b.to_string()),
             extra
         ));
     }
@@ -144,7 +151,7 @@ pub(crate) fn settings(set: &[String]) -> Vec<(String, f64)> {
 }
 
 fn run_model(w: &dyn Walker, a: &SweepArgs) -> Result<String, CliError> {
-    let grid = Grid::new(a.from, a.to, a.steps)?;
+    let grid = Grid::new(a.from, a.to, a.steps).map_err(grid_flags)?;
     // Check the settings and the swept parameter the way --set does.
     params(w, &a.set)?;
     // Both ends of the grid: a range is an interval, so every point between is in it too.
@@ -181,7 +188,7 @@ fn run_model(w: &dyn Walker, a: &SweepArgs) -> Result<String, CliError> {
         std::slice::from_ref(&curve),
         &opts,
         file.as_deref(),
-        a.quiet,
+        &Bar::points(a.quiet),
         "sweep",
     )?;
     let r = &rs[0];
