@@ -165,6 +165,8 @@ pub enum FailureKind {
     ContactViolation,
     /// An impact impulse would pull the ground.
     ImpulsePulls,
+    /// The stance normal force fell through 0 (a unilateral contact lifts off).
+    GroundPulls,
     /// An impact would add energy.
     ImpactGainsEnergy,
     /// The step's relabelling did not map the state back onto the section.
@@ -187,11 +189,12 @@ pub enum FailureKind {
 
 impl FailureKind {
     /// Every kind, in declaration order.
-    pub const ALL: [FailureKind; 13] = [
+    pub const ALL: [FailureKind; 14] = [
         FailureKind::FellBackward,
         FailureKind::FellForward,
         FailureKind::ContactViolation,
         FailureKind::ImpulsePulls,
+        FailureKind::GroundPulls,
         FailureKind::ImpactGainsEnergy,
         FailureKind::RelabelMismatch,
         FailureKind::StepLimit,
@@ -211,6 +214,7 @@ impl FailureKind {
             FailureKind::FellForward => "fell_forward",
             FailureKind::ContactViolation => "contact_violation",
             FailureKind::ImpulsePulls => "impulse_pulls",
+            FailureKind::GroundPulls => "ground_pulls",
             FailureKind::ImpactGainsEnergy => "impact_gains_energy",
             FailureKind::RelabelMismatch => "relabel_mismatch",
             FailureKind::StepLimit => "step_limit",
@@ -230,6 +234,7 @@ impl FailureKind {
             Outcome::FellForward { .. } => FailureKind::FellForward,
             Outcome::ContactViolation { .. } => FailureKind::ContactViolation,
             Outcome::ImpulsePulls { .. } => FailureKind::ImpulsePulls,
+            Outcome::GroundPulls { .. } => FailureKind::GroundPulls,
             Outcome::ImpactGainsEnergy { .. } => FailureKind::ImpactGainsEnergy,
             Outcome::RelabelMismatch { .. } => FailureKind::RelabelMismatch,
             Outcome::StepLimit { .. } => FailureKind::StepLimit,
