@@ -160,3 +160,48 @@ fn the_diagram_s_points_file_is_reused_and_falls_are_typed() {
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// Garcia et al. (1998): the simplest walker's period-1 gait is stable for gamma < 0.0151, then
+/// doubles, is chaotic near 0.0189 and does not walk above about 0.019. Checked to the precision
+/// the paper gives its numbers with.
+#[test]
+fn the_simplest_walker_doubles_at_0_0151_is_chaotic_near_0_0189_and_falls_past_0_019() {
+    let v = json(
+        &walker(&[
+            "bifurcation",
+            "simplest_walker",
+            "--param",
+            "gamma=0.004:0.0195:63",
+            "--json",
+            "--quiet",
+        ])
+        .unwrap(),
+    );
+    let flip = v["flips"][0]["value"].as_f64().unwrap();
+    assert!((flip - 0.0151).abs() < 5e-5, "first flip at gamma {flip}");
+    let branch = v["branch"].as_array().unwrap();
+    let below: Vec<_> = branch
+        .iter()
+        .filter(|p| p["value"].as_f64().unwrap() < flip - 1e-4)
+        .collect();
+    assert!(below.len() > 5, "{below:?}");
+    assert!(below.iter().all(|p| p["stable"] == true), "{below:?}");
+    let diagram = v["diagram"].as_array().unwrap();
+    let at = |g: f64| {
+        diagram
+            .iter()
+            .min_by(|a, b| {
+                let d = |p: &serde_json::Value| (p["value"].as_f64().unwrap() - g).abs();
+                d(a).total_cmp(&d(b))
+            })
+            .unwrap()
+    };
+    for g in [0.005, 0.01, 0.014] {
+        assert_eq!(at(g)["distinct"], 1, "{}", at(g));
+    }
+    // The grid value just below 0.0189 (0.01875): a spread of many values.
+    let chaos = at(0.01875);
+    assert!(chaos["distinct"].as_u64().unwrap() > 8, "{chaos}");
+    let last = at(0.0195);
+    assert!(last["failure_kind"].is_string(), "{last}");
+}

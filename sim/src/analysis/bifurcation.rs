@@ -2,11 +2,20 @@
 //! continued period-1, period-2 and period-4 branches with their flips and folds.
 //!
 //! The *brute-force diagram* is what a simulation shows: at each parameter value of the grid the
-//! walker starts from where it ended at the previous value (the first from the model's cycle
-//! guess, else the posture search), `transient` steps are dropped and the descriptor (the
-//! model's first, e.g. alpha) of the next `keep` heel strikes recorded. One value means a
-//! period-1 gait, two a period-2 one, a spread chaos. A fall ends that value, with its typed
-//! kind; the next value restarts from the continued period-1 cycle nearest it (or the guess).
+//! walker starts from where it ended at the previous value, `transient` steps are dropped and the
+//! descriptor (the model's first, e.g. alpha) of the next `keep` heel strikes recorded. One value
+//! means a period-1 gait, two a period-2 one, a spread chaos. A fall ends that value, with its
+//! typed kind; the next value restarts from the continued period-1 cycle nearest it (or the guess).
+//!
+//! The grid is cut into blocks of `block` consecutive values, and the first value of each block
+//! does not continue the previous block: it starts from a continued cycle at that value (Newton
+//! at that value from the nearest branch point): the stable one of the period-1, 2 and 4
+//! branches when one is stable there, else the highest period's (an unstable cycle, left within
+//! the transient; started exactly on an unstable period-1 cycle whose multiplier is near -1 the
+//! walk would stay on it for the whole transient and hide the period-2 gait), else as after a
+//! fall. So a block depends only on the branches, never on an earlier block, and the blocks can
+//! be computed apart (`--shard`) with the same result as in one run: the block size does not
+//! depend on how the work is split.
 //!
 //! The *branches* are what a simulation cannot show: the unstable cycles too. The period-1 cycle
 //! at the grid value nearest the model's own value comes from the model's own values by
@@ -43,6 +52,9 @@ pub struct BifurcationOptions {
     pub distinct_tol: f64,
     /// The located points' bracket (a chord in (state, parameter)) is below this.
     pub locate_tol: f64,
+    /// Consecutive values of the diagram that continue each other (at least 1); each block's
+    /// first value starts from the period-1 branch.
+    pub block: usize,
 }
 
 impl Default for BifurcationOptions {
@@ -54,6 +66,7 @@ impl Default for BifurcationOptions {
             max_period: 4,
             distinct_tol: 1e-4,
             locate_tol: 1e-9,
+            block: 16,
         }
     }
 }
@@ -361,15 +374,35 @@ fn start_failure(period: usize, e: MapFailure) -> StartFailure {
     }
 }
 
+/// The (parameter, fixed point) pairs of one continued period-k branch.
+#[derive(Clone, Debug, Default)]
+pub struct BranchStates {
+    /// k.
+    pub period: usize,
+    /// The branch's points in order.
+    pub points: Vec<(f64, State)>,
+}
+
+fn states(period: usize, points: &[BranchPoint]) -> BranchStates {
+    BranchStates {
+        period,
+        points: points
+            .iter()
+            .filter_map(|p| Some((p.p, State::from_slice(p.x.as_slice())?)))
+            .collect(),
+    }
+}
+
 /// The continued branches: period 1 from the grid value nearest the model's own value of the
 /// parameter (where its cycle is known) both ways, then one per doubling (at the first flip of
-/// the last, towards higher values), with the failures that stopped the doublings; also the period-1
-/// branch's (parameter, fixed point) pairs, where the diagram restarts after a fall.
+/// the last, towards higher values), with the failures that stopped the doublings; also every
+/// branch's (parameter, fixed point) pairs, period 1 first, where the diagram's blocks start and
+/// (period 1) where it restarts after a fall.
 pub fn branches(
     s: &Setup,
     o: &BifurcationOptions,
     progress: &Progress,
-) -> (Vec<BranchResult>, Vec<StartFailure>, Vec<(f64, State)>) {
+) -> (Vec<BranchResult>, Vec<StartFailure>, Vec<BranchStates>) {
     let Some(&first_value) = s.values.first() else {
         return (Vec::new(), Vec::new(), Vec::new());
     };
@@ -398,10 +431,7 @@ pub fn branches(
         Err(e) => return (Vec::new(), vec![start_failure(1, e)], Vec::new()),
     };
     let (r, points, mut flips) = follow(s, 1, first, true, &ao, o, progress);
-    let restarts = points
-        .iter()
-        .filter_map(|p| Some((p.p, State::from_slice(p.x.as_slice())?)))
-        .collect();
+    let mut restarts = vec![states(1, &points)];
     let mut out = vec![r];
     let mut fails = Vec::new();
     let mut k = 1;
@@ -416,7 +446,8 @@ pub fn branches(
         };
         match arclength::switch_at_flip(&mk, &m2k, flip, &sw, &ao) {
             Ok(st) => {
-                let (r, _, f) = follow(s, 2 * k, st, false, &ao, o, progress);
+                let (r, pts, f) = follow(s, 2 * k, st, false, &ao, o, progress);
+                restarts.push(states(2 * k, &pts));
                 out.push(r);
                 flips = f;
                 k *= 2;
@@ -524,53 +555,122 @@ fn restart(
     }
 }
 
-/// The brute-force diagram. `known(index, value)` gives a point finished by an earlier run (it
-/// is reused, not recomputed); `done(point, computed)` receives every point in grid order.
+/// Where the first value of a block starts: the continued cycle at `value` (Newton on P^k at
+/// `value` from the branch's point nearest in the parameter) of the first branch, period 1
+/// first, that reaches `value` with a stable cycle there; without a stable one the cycle of the
+/// highest period found (unstable, it is left within the transient); without any, as after a
+/// fall ([`restart`]).
+fn block_start(
+    s: &Setup,
+    value: f64,
+    branches: &[BranchStates],
+    o: &BifurcationOptions,
+    first: bool,
+) -> Option<State> {
+    let ao = arclength_options(s, o);
+    let mut found = None;
+    for b in branches {
+        let (lo, hi) = b
+            .points
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, c), r| {
+                (a.min(r.0), c.max(r.0))
+            });
+        let near = b
+            .points
+            .iter()
+            .min_by(|x, y| (x.0 - value).abs().total_cmp(&(y.0 - value).abs()))
+            .filter(|_| lo <= value && value <= hi);
+        let Some(near) = near else { continue };
+        let map = walker_map(s, b.period, o);
+        let x0 = DVector::from_column_slice(&near.1);
+        let Ok(fp) = arclength::fixed_point(&map, &x0, value, 1.0, &ao) else {
+            continue;
+        };
+        let Some(x) = State::from_slice(fp.x.as_slice()) else {
+            continue;
+        };
+        if fp.stable() {
+            return Some(x);
+        }
+        found = Some(x);
+    }
+    let period1 = branches.first().map_or(&[][..], |b| &b.points[..]);
+    found.or_else(|| restart(s, value, period1, o, first))
+}
+
+/// The value indices of block `block` of an `n`-value grid (a work unit of a sharded run).
+pub fn block_range(o: &BifurcationOptions, n: usize, block: usize) -> std::ops::Range<usize> {
+    let b = o.block.max(1);
+    (block * b).min(n)..((block + 1) * b).min(n)
+}
+
+/// Number of blocks of an `n`-value grid.
+pub fn blocks(o: &BifurcationOptions, n: usize) -> usize {
+    n.div_ceil(o.block.max(1))
+}
+
+/// The brute-force diagram over the blocks `owned` accepts (by block index), in grid order.
+/// `known(index, value)` gives a point finished by an earlier run (it is reused, not
+/// recomputed); `done(point, computed)` receives every point in grid order.
 pub fn diagram(
     s: &Setup,
-    restarts: &[(f64, State)],
+    branches: &[BranchStates],
     o: &BifurcationOptions,
+    owned: &dyn Fn(usize) -> bool,
     known: &dyn Fn(usize, f64) -> Option<DiagramPoint>,
     done: &mut dyn FnMut(&DiagramPoint, bool),
     progress: &Progress,
 ) -> Vec<DiagramPoint> {
     let n = s.values.len();
-    let mut out: Vec<DiagramPoint> = Vec::with_capacity(n);
-    for (i, &v) in s.values.iter().enumerate() {
-        progress("brute-force diagram", i, n);
-        if let Some(p) = known(i, v) {
-            done(&p, false);
+    let restarts = branches.first().map_or(&[][..], |b| &b.points[..]);
+    let units: Vec<usize> = (0..blocks(o, n)).filter(|b| owned(*b)).collect();
+    let total: usize = units.iter().map(|b| block_range(o, n, *b).len()).sum();
+    let mut out: Vec<DiagramPoint> = Vec::with_capacity(total);
+    for b in units {
+        let range = block_range(o, n, b);
+        let first = range.start;
+        for i in range {
+            progress("brute-force diagram", out.len(), total);
+            let v = s.values[i];
+            if let Some(p) = known(i, v) {
+                done(&p, false);
+                out.push(p);
+                continue;
+            }
+            let start = if i == first {
+                block_start(s, v, branches, o, i == 0)
+            } else {
+                out.last()
+                    .and_then(end_state)
+                    .or_else(|| restart(s, v, restarts, o, false))
+            };
+            let p = match start {
+                Some(x) => diagram_point(s, i, v, &x, o),
+                None => DiagramPoint {
+                    index: i,
+                    value: v,
+                    descriptors: Vec::new(),
+                    distinct: 0,
+                    failure_kind: Some("no_walking_start".into()),
+                    failure: Some("no start: no cycle, guess or walking posture".into()),
+                    end_bits: None,
+                },
+            };
+            done(&p, true);
             out.push(p);
-            continue;
         }
-        let start = out
-            .last()
-            .and_then(end_state)
-            .or_else(|| restart(s, v, restarts, o, i == 0));
-        let p = match start {
-            Some(x) => diagram_point(s, i, v, &x, o),
-            None => DiagramPoint {
-                index: i,
-                value: v,
-                descriptors: Vec::new(),
-                distinct: 0,
-                failure_kind: Some("no_walking_start".into()),
-                failure: Some("no start: no cycle, guess or walking posture".into()),
-                end_bits: None,
-            },
-        };
-        done(&p, true);
-        out.push(p);
     }
-    progress("brute-force diagram", n, n);
+    progress("brute-force diagram", total, total);
     out
 }
 
-/// The branches, then the brute-force diagram (nothing for an empty grid) (restarting from the period-1 branch after a
-/// fall); `known` and `done` as for [`diagram`].
+/// The branches, then the brute-force diagram over the blocks `owned` accepts (nothing for an
+/// empty grid); `known` and `done` as for [`diagram`].
 pub fn run(
     s: &Setup,
     o: &BifurcationOptions,
+    owned: &dyn Fn(usize) -> bool,
     known: &dyn Fn(usize, f64) -> Option<DiagramPoint>,
     done: &mut dyn FnMut(&DiagramPoint, bool),
     progress: &Progress,
@@ -584,7 +684,7 @@ pub fn run(
         };
     }
     let (branches, start_failures, restarts) = branches(s, o, progress);
-    let diagram = diagram(s, &restarts, o, known, done, progress);
+    let diagram = diagram(s, &restarts, o, owned, known, done, progress);
     Bifurcation {
         descriptor: descriptor_name(s.walker).into(),
         branches,

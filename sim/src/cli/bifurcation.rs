@@ -1,25 +1,25 @@
 //! `walker bifurcation MODEL --param NAME=START:STOP:COUNT [--set NAME=VALUE].. [--transient K]
-//! [--keep K] [--out DIR] [--json] [--quiet] [--rtol R] [--atol A]`: the brute-force bifurcation diagram beside the
-//! continued period-1, 2 and 4 branches, their flips and folds located
-//! ([`crate::analysis::bifurcation`] computes; this file parses, stores, plots and prints).
+//! [--keep K] [--block B] [--out DIR] [--json] [--quiet] [--shard I/N] [--rtol R] [--atol A]`: the
+//! brute-force bifurcation diagram beside the continued period-1, 2 and 4 branches, their flips
+//! and folds located ([`crate::analysis::bifurcation`] computes; this file parses, plots and
+//! prints; [`super::bifurcation_shard`] stores, shards and merges).
 //!
 //! With `--out DIR` the diagram's values go to DIR/MODEL_PARAM.bifurcation.jsonl as they are
 //! finished, one JSON line each with the run's key (model and its file's hash, parameter, grid,
-//! settings, transient, keep, tolerances); a rerun with the same key reuses them. The branches
-//! are recomputed each run (seconds). The figure is DIR/MODEL_bifurcation_PARAM.svg/.png/.csv/.json.
+//! settings, transient, keep, block, tolerances); a rerun with the same key reuses them. The
+//! branches are recomputed each run (seconds). The figure is
+//! DIR/MODEL_bifurcation_PARAM.svg/.png/.csv/.json. With `--shard I/N` (or a Slurm array task's
+//! environment) only the shard's blocks are computed, into
+//! DIR/MODEL_PARAM.bifurcation.shard-I-of-N.jsonl, and `walker merge` draws the figure.
 
+use super::bifurcation_shard::{run_shard, run_whole, BifurcationSpec};
+use super::grid_common::{shard_of, GridRunArgs};
 use super::simulate::{compiled, params};
-use super::tolerance::ToleranceArgs;
 use super::{CliError, ModelArg, Models};
-use crate::analysis::bifurcation::{self, Bifurcation, BifurcationOptions, DiagramPoint, Setup};
-use crate::analysis::CycleOptions;
+use crate::analysis::bifurcation::{self, Bifurcation, BifurcationOptions};
 use crate::model::Walker;
 use crate::plot::{write_figure, Chart, Figure, Panel, Series, SeriesStyle};
 use crate::sweep::{self, Grid};
-use serde::{Deserialize, Serialize};
-use std::cell::RefCell;
-use std::collections::HashMap;
-use std::io::Write;
 use std::path::{Path, PathBuf};
 
 #[derive(clap::Args, Debug)]
@@ -39,17 +39,12 @@ pub struct BifurcationArgs {
     /// Heel strikes recorded at each value of the diagram after the transient.
     #[arg(long, default_value_t = 32)]
     pub keep: usize,
-    /// Write the figure and the resumable points file of the diagram to this folder.
-    #[arg(long)]
-    pub out: Option<PathBuf>,
-    /// Print one JSON object.
-    #[arg(long)]
-    pub json: bool,
-    /// No progress bar.
-    #[arg(long)]
-    pub quiet: bool,
+    /// Values per block of the diagram: each value starts from the previous one's end, except a
+    /// block's first, which starts from the period-1 branch (the unit of `--shard`).
+    #[arg(long, default_value_t = BifurcationOptions::default().block)]
+    pub block: usize,
     #[command(flatten)]
-    pub tol: ToleranceArgs,
+    pub run: GridRunArgs,
 }
 
 /// `NAME=START:STOP:COUNT`, checked: a name, finite bounds, START < STOP (or equal with COUNT 1),
@@ -87,80 +82,6 @@ pub(crate) fn parse_param(spec: &str) -> Result<(String, Grid), CliError> {
         })
     })?;
     Ok((name.to_string(), grid))
-}
-
-/// One line of the points file: the run's key and a finished value of the diagram.
-#[derive(Serialize, Deserialize)]
-struct Line {
-    key: String,
-    #[serde(flatten)]
-    point: DiagramPoint,
-}
-
-fn io(path: &Path) -> impl Fn(std::io::Error) -> CliError + '_ {
-    move |e| CliError::Io {
-        path: path.display().to_string(),
-        message: e.to_string(),
-    }
-}
-
-/// The points of `key` already in the file (unreadable lines skipped), and the file open for
-/// appending (a line cut short by a kill ended first).
-fn open_points(
-    path: &Path,
-    key: &str,
-) -> Result<(HashMap<usize, DiagramPoint>, std::fs::File), CliError> {
-    if let Some(d) = path.parent() {
-        std::fs::create_dir_all(d).map_err(io(path))?;
-    }
-    let mut known = HashMap::new();
-    let bytes = if path.exists() {
-        std::fs::read(path).map_err(io(path))?
-    } else {
-        Vec::new()
-    };
-    for line in bytes.split(|b| *b == b'\n') {
-        let l = std::str::from_utf8(line)
-            .ok()
-            .and_then(|l| serde_json::from_str::<Line>(l).ok());
-        if let Some(l) = l.filter(|l| l.key == key) {
-            known.insert(l.point.index, l.point);
-        }
-    }
-    let mut f = std::fs::OpenOptions::new()
-        .create(true)
-        .append(true)
-        .open(path)
-        .map_err(io(path))?;
-    if !bytes.is_empty() && !bytes.ends_with(b"\n") {
-        writeln!(f).map_err(io(path))?;
-    }
-    Ok((known, f))
-}
-
-fn key(
-    w: &dyn Walker,
-    name: &str,
-    grid: &Grid,
-    a: &BifurcationArgs,
-    o: &BifurcationOptions,
-) -> String {
-    let mut set = a.set.clone();
-    set.sort();
-    format!(
-        "{}#{:016x}|{name}|{:e}..{:e}/{}|{}|transient={},keep={}|rtol={:e},atol={:e},method={:?}",
-        w.name(),
-        w.model_hash(),
-        grid.from,
-        grid.to,
-        grid.points,
-        set.join(","),
-        o.transient,
-        o.keep,
-        o.cycle.sim.rtol,
-        o.cycle.sim.atol,
-        o.cycle.sim.method
-    )
 }
 
 fn unit(w: &dyn Walker, name: &str) -> &'static str {
@@ -323,84 +244,54 @@ fn summary(name: &str, r: &Bifurcation, reused: usize) -> String {
     s
 }
 
+/// The figure of `r` into `dir` (an unsharded run and a merge both draw through here).
+pub(crate) fn render(
+    w: &dyn Walker,
+    name: &str,
+    r: &Bifurcation,
+    dir: &Path,
+) -> Result<Vec<PathBuf>, CliError> {
+    let files = write_figure(&figure(w, name, r), dir).map_err(|e| CliError::Io {
+        path: dir.display().to_string(),
+        message: e.to_string(),
+    })?;
+    Ok(files.files)
+}
+
 fn run_model(w: &dyn Walker, a: &BifurcationArgs) -> Result<String, CliError> {
     let (name, grid) = parse_param(&a.param)?;
     if a.keep == 0 {
         return Err(CliError::Usage("--keep must be at least 1".into()));
+    }
+    if a.block == 0 {
+        return Err(CliError::Usage("--block must be at least 1".into()));
     }
     let base = params(w, &a.set)?;
     for end in [grid.from, grid.to] {
         params(&*base, &[format!("{name}={end}")])
             .map_err(|e| CliError::Usage(format!("--param {name}: {e}")))?;
     }
-    let o = BifurcationOptions {
-        cycle: CycleOptions {
-            sim: a.tol.options(),
-            ..CycleOptions::default()
-        },
-        transient: a.transient,
-        keep: a.keep,
-        ..BifurcationOptions::default()
-    };
-    let values = grid.values();
-    let setup = Setup {
-        walker: &*base,
-        param: &name,
-        values: &values,
-    };
-    let k = key(w, &name, &grid, a, &o);
-    let file = a
-        .out
-        .as_ref()
-        .map(|d| d.join(format!("{}_{name}.bifurcation.jsonl", w.name())));
-    let (known, store) = match &file {
-        Some(f) => {
-            let (k, f) = open_points(f, &k)?;
-            (k, Some(RefCell::new(f)))
-        }
-        None => (HashMap::new(), None),
-    };
-    let write_err: RefCell<Option<CliError>> = RefCell::new(None);
-    let reused = RefCell::new(0usize);
-    let bar = sweep::progress_bar(values.len() as u64, a.quiet, "bifurcation");
-    let progress = |stage: &str, done: usize, total: usize| {
-        bar.set_message(stage.to_string());
-        bar.set_length(total as u64);
-        bar.set_position(done as u64);
-    };
-    let lookup = |i: usize, v: f64| known.get(&i).filter(|p| p.value == v).cloned();
-    let mut done = |p: &DiagramPoint, computed: bool| {
-        if !computed {
-            *reused.borrow_mut() += 1;
-            return;
-        }
-        if let (Some(f), Some(path)) = (&store, &file) {
-            let line = serde_json::to_string(&Line {
-                key: k.clone(),
-                point: p.clone(),
-            })
-            .expect("JSON of a point");
-            let mut f = f.borrow_mut();
-            if let Err(e) = writeln!(f, "{line}").and_then(|_| f.flush()) {
-                write_err.borrow_mut().get_or_insert(io(path)(e));
-            }
-        }
-    };
-    let r = bifurcation::run(&setup, &o, &lookup, &mut done, &progress);
-    bar.finish_and_clear();
-    if let Some(e) = write_err.into_inner() {
-        return Err(e);
+    let shard = shard_of(a.run.shard.as_deref(), a.run.out.as_deref())?;
+    let spec = BifurcationSpec::new(
+        w,
+        name.clone(),
+        grid,
+        a.set.clone(),
+        a.transient,
+        a.keep,
+        a.block,
+        a.run.tol.options(),
+    );
+    if let (Some(sh), Some(dir)) = (shard, &a.run.out) {
+        return run_shard(w, &*base, &spec, sh, dir, a.run.quiet, a.run.json);
     }
-    let mut written = Vec::new();
-    if let Some(dir) = &a.out {
-        let files = write_figure(&figure(w, &name, &r), dir).map_err(|e| CliError::Io {
-            path: dir.display().to_string(),
-            message: e.to_string(),
-        })?;
-        written = files.files;
-    }
-    let reused = reused.into_inner();
-    if a.json {
+    let (c, file) = run_whole(w, &*base, &spec, a.run.out.as_deref(), a.run.quiet)?;
+    let (r, reused) = (c.result, c.reused);
+    let written = match &a.run.out {
+        Some(dir) => render(w, &name, &r, dir)?,
+        None => Vec::new(),
+    };
+    if a.run.json {
         let by_period = |k: usize| r.branches.iter().find(|b| b.period == k);
         let flips_of = |k: usize| {
             by_period(k).map_or(Vec::new(), |b| b.flips.iter().map(located_json).collect())
@@ -409,6 +300,7 @@ fn run_model(w: &dyn Walker, a: &BifurcationArgs) -> Result<String, CliError> {
             "model": w.name(),
             "param": name,
             "grid": grid,
+            "block": a.block,
             "descriptor": r.descriptor,
             "flips": flips_of(1),
             "folds": by_period(1).map_or(Vec::new(), |b| b.folds.iter().map(located_json).collect()),

@@ -34,6 +34,7 @@ pub fn run(models: Models, a: &MergeArgs) -> Result<String, CliError> {
     let written = match header.kind.as_str() {
         "atlas" => super::atlas::merge(w, &header, &files, &a.out)?,
         "basin" => super::basin::merge(w, &header, &files, &a.out)?,
+        "bifurcation" => super::bifurcation_shard::merge(w, &header, &files, &a.out)?,
         k => {
             return Err(CliError::Usage(format!(
                 "{}: shard files of `{k}`, which merge does not know",

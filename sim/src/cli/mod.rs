@@ -9,6 +9,7 @@ mod atlas;
 mod basin;
 mod batch;
 mod bifurcation;
+mod bifurcation_shard;
 mod cycle;
 pub mod derive_cmd;
 mod error;
