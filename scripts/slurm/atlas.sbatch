@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # One shard of a `walker atlas` grid per Slurm array task (docs/cluster.md); with COMMAND=basin,
-# of a `walker basin` grid.
+# of a `walker basin` grid; with COMMAND=bifurcation, of a `walker bifurcation` diagram (PARAMS is
+# then its one NAME=START:STOP:COUNT).
 #
 # Usually submitted by scripts/slurm/submit-atlas, which sets the variables below, the array size, the
 # log paths and the merge job. By hand (from the directory the logs should go to):
@@ -9,17 +10,17 @@
 #     WALKER=/path/to/walker sbatch --array=0-15 scripts/slurm/atlas.sbatch
 #
 # Variables (exported into the job: sbatch passes the submitting shell's environment):
-#   COMMAND  atlas (default) or basin
+#   COMMAND  atlas (default), basin or bifurcation
 #   MODEL    model name (as `walker atlas MODEL`), required
 #   PARAMS   grid axes, space-separated NAME=START:STOP:COUNT (each becomes one --param, or one
-#            --vary for a basin), required
+#            --vary for a basin; a bifurcation takes one), required
 #   OUT      output directory; shards go to OUT/shards/, required
 #   WALKER   the walker binary (default: walker on PATH)
 #   SHARDS   total number of shards N. When set, task ID computes `--shard ID/N`; this is what lets one
 #            failed index be re-submitted alone (`--array=5` with SHARDS=16). When unset, walker reads
 #            the array from Slurm's SLURM_ARRAY_TASK_ID and SLURM_ARRAY_TASK_COUNT (the array must then
 #            be 0..N-1, whole).
-#   ATLAS_ARGS  extra arguments for `walker atlas` or `walker basin` (e.g. "--set phi=0.2"), split
+#   ATLAS_ARGS  extra arguments for `walker atlas`, `basin` or `bifurcation` (e.g. "--set phi=0.2"), split
 #            on spaces
 #
 # The defaults below (4 tasks, 1 CPU, 2 hours) are overridden by sbatch's command line.
@@ -40,7 +41,8 @@ COMMAND=${COMMAND:-atlas}
 case $COMMAND in
   atlas) axis_flag=--param ;;
   basin) axis_flag=--vary ;;
-  *) echo "COMMAND=$COMMAND: not a grid command (atlas or basin)" >&2; exit 2 ;;
+  bifurcation) axis_flag=--param ;;
+  *) echo "COMMAND=$COMMAND: not a grid command (atlas, basin or bifurcation)" >&2; exit 2 ;;
 esac
 
 args=("$COMMAND" "$MODEL")
