@@ -199,6 +199,11 @@ fn the_simplest_walker_doubles_at_0_0151_is_chaotic_near_0_0189_and_falls_past_0
     for g in [0.005, 0.01, 0.014] {
         assert_eq!(at(g)["distinct"], 1, "{}", at(g));
     }
+    // Period doubling: two values between the flip and the period-2 branch's own flip (0.016
+    // starts a block of the diagram, on the stable period-2 cycle).
+    for g in [0.016, 0.017] {
+        assert_eq!(at(g)["distinct"], 2, "{}", at(g));
+    }
     // The grid value just below 0.0189 (0.01875): a spread of many values.
     let chaos = at(0.01875);
     assert!(chaos["distinct"].as_u64().unwrap() > 8, "{chaos}");

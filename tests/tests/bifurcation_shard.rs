@@ -6,12 +6,13 @@ use std::path::{Path, PathBuf};
 use walker_tests::cli::{json, walker};
 use walker_tests::grid::{assert_same_files, edit_header, merge, run_shards, temp_dir};
 
-/// 15 values in blocks of 4 (4 blocks, the last of 3), across the compass gait's first flip.
+/// 15 values in blocks of 4 (4 blocks, the last of 3), across the compass gait's first flip (at
+/// 0.0766): the last block starts on the period-2 branch.
 const GRID: [&str; 10] = [
     "bifurcation",
     "compass_gait",
     "--param",
-    "gamma=0.074:0.088:15",
+    "gamma=0.070:0.080:15",
     "--block",
     "4",
     "--transient",
@@ -26,8 +27,10 @@ const POINTS: &str = "compass_gait_gamma.bifurcation";
 fn unsharded(name: &str) -> PathBuf {
     let dir = temp_dir(name);
     let mut a = GRID.to_vec();
-    a.extend(["--out", dir.to_str().unwrap(), "--quiet"]);
-    walker(&a).unwrap();
+    a.extend(["--out", dir.to_str().unwrap(), "--quiet", "--json"]);
+    let v = json(&walker(&a).unwrap());
+    // The last block's first value (0.0786) starts on the stable period-2 cycle.
+    assert_eq!(v["diagram"][12]["distinct"], 2, "{}", v["diagram"][12]);
     dir
 }
 

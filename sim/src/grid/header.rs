@@ -12,7 +12,7 @@ use std::path::{Path, PathBuf};
 /// First line of a shard file.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Header {
-    /// The command: `atlas` or `basin`.
+    /// The command: `atlas`, `basin` or `bifurcation`.
     pub kind: String,
     /// Model name.
     pub model: String,

@@ -1,7 +1,8 @@
 //! Grid commands over two or three axes (`walker atlas`, `walker basin`), split into shards.
 //!
 //! Each grid command cuts its grid into *work units* (an atlas: one line along its first axis; a
-//! basin: one row of starts) and computes the units a [`shard::Shard`] owns, appending every
+//! basin: one row of starts; `walker bifurcation`, which uses the same shards and headers, one
+//! block of its diagram's values) and computes the units a [`shard::Shard`] owns, appending every
 //! finished result to a points file so an interrupted run keeps its work. A sharded run's points
 //! file starts with a [`header::Header`] (command kind, model and its hash, the whole spec, the
 //! shard); `walker merge` checks the shard files against each other and the compiled model and
