@@ -692,3 +692,28 @@ pub fn run(
         diagram,
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn blocks_cover_the_grid_once_in_order() {
+        let o = |block| BifurcationOptions {
+            block,
+            ..BifurcationOptions::default()
+        };
+        assert_eq!(blocks(&o(16), 0), 0);
+        assert_eq!(blocks(&o(16), 16), 1);
+        assert_eq!(blocks(&o(16), 33), 3);
+        assert_eq!(block_range(&o(16), 33, 2), 32..33);
+        // A block size of 0 is read as 1 (the command line refuses it).
+        assert_eq!(blocks(&o(0), 3), 3);
+        for (b, n) in [(1, 5), (4, 15), (16, 63), (100, 7)] {
+            let all: Vec<usize> = (0..blocks(&o(b), n))
+                .flat_map(|k| block_range(&o(b), n, k))
+                .collect();
+            assert_eq!(all, (0..n).collect::<Vec<_>>(), "block {b}, {n} values");
+        }
+    }
+}
