@@ -53,7 +53,7 @@ pub struct BifurcationOptions {
     /// The located points' bracket (a chord in (state, parameter)) is below this.
     pub locate_tol: f64,
     /// Consecutive values of the diagram that continue each other (at least 1); each block's
-    /// first value starts from the period-1 branch.
+    /// first value starts from a continued cycle there (the module doc says which).
     pub block: usize,
 }
 
