@@ -40,7 +40,7 @@ pub struct BifurcationArgs {
     #[arg(long, default_value_t = 32)]
     pub keep: usize,
     /// Values per block of the diagram: each value starts from the previous one's end, except a
-    /// block's first, which starts from the period-1 branch (the unit of `--shard`).
+    /// block's first, which starts from the stable continued cycle there (the unit of `--shard`).
     #[arg(long, default_value_t = BifurcationOptions::default().block)]
     pub block: usize,
     #[command(flatten)]
