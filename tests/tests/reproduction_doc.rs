@@ -282,8 +282,8 @@ fn the_fig7_gait_s_normal_force_is_that_of_the_document() {
 fn the_other_models_normal_forces_are_those_of_the_document() {
     for (model, marker) in [
         ("compass_gait", "3 degrees keeps at least "),
-        ("rimless_wheel", "the rimless wheel "),
-        ("simplest_walker", "the simplest walker "),
+        ("rimless_wheel", "weight 196.2 N), the rimless wheel "),
+        ("simplest_walker", " N, the simplest walker "),
     ] {
         let out = walker_tests::cli::walker(&["cycle", model, "--json"]).unwrap();
         let v = walker_tests::cli::json(&out);
