@@ -411,7 +411,7 @@ pub fn branches(
         .copied()
         .min_by(|a, b| (a - own).abs().total_cmp(&(b - own).abs()))
         .unwrap_or(first_value);
-    progress.at("period-1 cycle", 0 as u64, 1 as u64);
+    progress.at("period-1 cycle", 0, 1);
     let start = at(s.walker, s.param, p0).and_then(|to| {
         cycle_by_continuation(s.walker, &*to, &o.cycle).map_err(|e| {
             let (kind, text) = crate::sweep::failure_of(&e);
