@@ -232,17 +232,8 @@ fn jacobian(map: &Map, x: &DVector<f64>, p: f64, fd: f64) -> Result<DMatrix<f64>
     Ok(j)
 }
 
-/// Eigenvalues (re, im), largest modulus first.
-pub fn eigenvalues(j: &DMatrix<f64>) -> Vec<(f64, f64)> {
-    let mut ev: Vec<(f64, f64)> = j
-        .clone()
-        .complex_eigenvalues()
-        .iter()
-        .map(|c| (c.re, c.im))
-        .collect();
-    ev.sort_by(|a, b| b.0.hypot(b.1).total_cmp(&a.0.hypot(a.1)));
-    ev
-}
+/// Eigenvalues (re, im), largest modulus first (the multipliers of `walker cycle`).
+pub use super::eigenvalues;
 
 /// Solves the bordered system [G_x G_p; c^T] z = rhs (least squares if it is singular).
 fn bordered_solve(
