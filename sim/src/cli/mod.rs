@@ -87,8 +87,19 @@ pub fn main(models: Models) -> std::process::ExitCode {
     };
     match dispatch(models, cli.command) {
         Ok(out) => {
-            print!("{out}");
-            std::process::ExitCode::SUCCESS
+            // A reader that stops early (`walker ... | head`) closes the pipe: that is not an
+            // error of the run (print! would panic on it).
+            use std::io::Write as _;
+            match std::io::stdout().lock().write_all(out.as_bytes()) {
+                Ok(()) => std::process::ExitCode::SUCCESS,
+                Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => {
+                    std::process::ExitCode::SUCCESS
+                }
+                Err(e) => {
+                    eprintln!("error: writing the output: {e}");
+                    std::process::ExitCode::from(1)
+                }
+            }
         }
         Err(e) => {
             eprintln!("error: {e}");
