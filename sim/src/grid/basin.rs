@@ -345,8 +345,8 @@ pub fn figure(w: &dyn Walker, spec: &BasinSpec, points: &[BasinPoint]) -> GridMa
             w.name(),
             spec.steps
         ),
-        x_label: format!("{} after heel strike", spec.axes[0].name),
-        y_label: format!("{} after heel strike", spec.axes[1].name),
+        x_label: state_label(w, &spec.axes[0].name),
+        y_label: state_label(w, &spec.axes[1].name),
         x: xs,
         y: ys,
         scale: None,
@@ -376,4 +376,28 @@ pub fn render(
     std::fs::write(&js, text).map_err(io_error(&js))?;
     files.extend([csv, js]);
     Ok(files)
+}
+
+/// `NAME after heel strike [unit]`, the unit of a state component from the model file (a
+/// coordinate's, or per second for its rate `NAME_dot`); no unit when the file has none.
+fn state_label(w: &dyn Walker, name: &str) -> String {
+    let units = crate::reproduce::coordinate_units(w);
+    let (base, rate) = match name.strip_suffix("_dot") {
+        Some(b) => (b, true),
+        None => (name, false),
+    };
+    let unit = w
+        .state_names()
+        .iter()
+        .position(|s| *s == base)
+        .and_then(|i| units.get(i))
+        .filter(|u| !u.is_empty())
+        .map(|u| {
+            if rate {
+                format!(" [{u}/s]")
+            } else {
+                format!(" [{u}]")
+            }
+        });
+    format!("{name} after heel strike{}", unit.unwrap_or_default())
 }

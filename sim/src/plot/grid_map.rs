@@ -16,6 +16,7 @@ use super::heatmap::cell_edges;
 use super::label::symbols;
 use super::range::{finite_bounds, widen};
 use super::ticks::tick_label;
+use super::wrap::text_width;
 use super::write::{write_images, Drawing};
 use super::PlotError;
 use plotters::coord::Shift;
@@ -109,8 +110,28 @@ fn rgb(c: [u8; 3]) -> RGBColor {
 
 fn size(m: &GridMap) -> (u32, u32) {
     let n = u32::try_from(m.panels.len().max(1)).unwrap_or(64).min(64);
-    let width = WIDTH + SIDE - 130;
+    let width = WIDTH + side_width(m) - 130;
     (width, PANEL_HEIGHT * n + title_band(&m.title, width))
+}
+
+/// Width of the side column: [`SIDE`], or wider for the longest legend entry (its text starts
+/// 42 px in, at the legend's font size).
+fn side_width(m: &GridMap) -> u32 {
+    let texts = m
+        .categories
+        .iter()
+        .map(|(t, _)| t.as_str())
+        .chain(std::iter::once(m.outline_label.as_str()))
+        .chain(m.mark.iter().map(|(_, _, t)| t.as_str()))
+        .chain(
+            m.scale
+                .iter()
+                .filter_map(|s| s.reference.as_ref().map(|r| r.1.as_str())),
+        );
+    let widest = texts
+        .map(|t| text_width(&symbols(t), TICK_EM))
+        .fold(0.0, f64::max);
+    SIDE.max((42.0 + widest + 12.0).ceil() as u32)
 }
 
 /// Whether cell (ix, iy) exists and is outlined.
@@ -335,7 +356,7 @@ impl Drawing for GridMap {
     ) -> Result<(), String> {
         let area = with_title(&root, &self.title, k)?;
         let (w, _) = area.dim_in_pixel();
-        let (main, side) = area.split_horizontally(w.saturating_sub(k.u(SIDE)));
+        let (main, side) = area.split_horizontally(w.saturating_sub(k.u(side_width(self))));
         let n = self.panels.len().max(1);
         for (p, cell) in self.panels.iter().zip(main.split_evenly((n, 1))) {
             draw_panel(&cell, self, p, k)?;
