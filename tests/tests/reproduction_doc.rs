@@ -291,3 +291,25 @@ fn the_other_models_normal_forces_are_those_of_the_document() {
         check(&format!("{model} smallest normal force"), marker, f);
     }
 }
+
+/// The simplest walker's basin slice, from the command the document names.
+#[test]
+fn the_simplest_walker_s_basin_is_that_of_the_document() {
+    let out = walker_tests::cli::walker(&[
+        "basin",
+        "simplest_walker",
+        "--vary",
+        "theta1_dot=0.1:0.3:40",
+        "--vary",
+        "theta2_dot=0:0.4:40",
+        "--json",
+        "--quiet",
+    ])
+    .unwrap();
+    let v = walker_tests::cli::json(&out);
+    check(
+        "simplest walker basin",
+        "50 steps at most) has ",
+        v["counts"]["reached"].as_f64().unwrap(),
+    );
+}
