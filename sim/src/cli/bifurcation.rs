@@ -162,7 +162,11 @@ fn figure(w: &dyn Walker, name: &str, r: &Bifurcation) -> Figure {
             label: label.into(),
             x: pts.iter().map(|p| p.0).collect(),
             y: pts.iter().map(|p| p.1).collect(),
-            style: SeriesStyle::HollowPoints,
+            style: if pick {
+                SeriesStyle::Rings
+            } else {
+                SeriesStyle::Squares
+            },
         });
     }
     Figure {
@@ -171,7 +175,13 @@ fn figure(w: &dyn Walker, name: &str, r: &Bifurcation) -> Figure {
         chart: Chart::Panels(vec![Panel {
             title: String::new(),
             x_label: format!("{name} [{}]", unit(w, name)),
-            y_label: format!("{} at heel strike", r.descriptor),
+            y_label: {
+                // The descriptor's unit from the model file, when it has one.
+                let unit = crate::reproduce::first_descriptor(w)
+                    .filter(|(n, u, _)| *n == r.descriptor && !u.is_empty())
+                    .map_or(String::new(), |(_, u, _)| format!(" [{u}]"));
+                format!("{} at heel strike{unit}", r.descriptor)
+            },
             series,
         }]),
     }

@@ -50,6 +50,9 @@ pub(crate) const GRID: RGBColor = RGBColor(225, 225, 225);
 /// Marker radius in pixels.
 const MARKER: i32 = 3;
 
+/// Radius of a [`SeriesStyle::Rings`] mark in pixels.
+pub(crate) const RING: i32 = 7;
+
 /// How many device pixels one image pixel is drawn with (1 for SVG, `K` for the PNG's buffer).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub(crate) struct Scale(pub(crate) u32);
@@ -293,6 +296,19 @@ fn draw_panel<DB: DrawingBackend>(
                         .map_err(txt)?;
                     }
                 }
+            }
+            SeriesStyle::Rings => {
+                let marks =
+                    finite_points(s).map(|p| Circle::new(p, k.i(RING), BLACK.stroke_width(k.u(2))));
+                chart.draw_series(marks).map_err(txt)?;
+            }
+            SeriesStyle::Squares => {
+                let r = k.i(RING - 1);
+                let marks = finite_points(s).map(|p| {
+                    EmptyElement::at(p)
+                        + Rectangle::new([(-r, -r), (r, r)], BLACK.stroke_width(k.u(2)))
+                });
+                chart.draw_series(marks).map_err(txt)?;
             }
             SeriesStyle::Points | SeriesStyle::HollowPoints => {
                 let style = if s.style == SeriesStyle::Points {

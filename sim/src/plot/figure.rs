@@ -15,6 +15,11 @@ pub enum SeriesStyle {
     Points,
     /// Hollow circular markers (e.g. unstable gaits).
     HollowPoints,
+    /// Large black rings drawn over the series before them: special points such as a
+    /// bifurcation diagram's flips.
+    Rings,
+    /// Large black hollow squares, likewise (a bifurcation diagram's folds).
+    Squares,
     /// A dashed grey line through the finite points: a reference such as |multiplier| = 1
     /// (see [`Series::reference`]).
     Dashed,

@@ -214,6 +214,22 @@ pub(crate) fn draw_legend<DB: DrawingBackend>(
                 ))
                 .map_err(txt)?;
             }
+            SeriesStyle::Squares => {
+                let (cx, r) = ((x0 + x1) / 2, k.i(super::draw::RING - 1));
+                area.draw(&Rectangle::new(
+                    [(cx - r, cy - r), (cx + r, cy + r)],
+                    BLACK.stroke_width(k.u(2)),
+                ))
+                .map_err(txt)?;
+            }
+            SeriesStyle::Rings => {
+                area.draw(&Circle::new(
+                    ((x0 + x1) / 2, cy),
+                    k.i(super::draw::RING),
+                    BLACK.stroke_width(k.u(2)),
+                ))
+                .map_err(txt)?;
+            }
         }
         let label = symbols(&s.label);
         area.draw(&Text::new(
