@@ -229,7 +229,6 @@ impl Builder {
         for f in &files {
             let Cached {
                 name,
-                source: src,
                 walks,
                 skipped,
             } = self.generate_cached(f, &out, fingerprint)?;
@@ -250,9 +249,6 @@ impl Builder {
                     name,
                     path: f.clone(),
                 });
-            }
-            if let Some(src) = &src {
-                write_if_changed(&out.join(format!("{name}.rs")), src)?;
             }
             names.push(name.clone());
             // Relative to this index file, wherever the output folder is.
@@ -280,11 +276,9 @@ impl Builder {
     }
 }
 
-/// A model's generated module: its source when it was derived now, `None` when the module in
-/// the output folder is up to date (see [`Builder::generate_cached`]).
+/// A model's generated module, written to `OUT/NAME.rs` (see [`Builder::generate_cached`]).
 struct Cached {
     name: String,
-    source: Option<String>,
     walks: bool,
     skipped: Vec<String>,
 }
@@ -299,9 +293,9 @@ fn generator_fingerprint() -> Option<u64> {
 }
 
 impl Builder {
-    /// The module of model file `f`: reused from the output folder when a cache note there says
-    /// it was generated from the same file content by the same generator for the same runtime
-    /// path, otherwise derived and emitted (and the note written).
+    /// The module of model file `f` in the output folder: kept when a cache note there says it
+    /// was generated from the same file content by the same generator for the same runtime path,
+    /// otherwise derived, emitted and written (then the note).
     ///
     /// Why: a build script reruns whenever any model file changes, and re-deriving every model
     /// then costs the sum of their derivations; with the note only the edited model is derived
@@ -330,16 +324,14 @@ impl Builder {
             }
         }
         let m = generate(f, &self.runtime)?;
+        // The module first, then its note.
+        write_if_changed(&out.join(format!("{}.rs", m.name)), &m.source)?;
         let cached = Cached {
             name: m.name,
-            source: Some(m.source),
             walks: m.walks,
             skipped: m.skipped,
         };
         if let (Some(key), Some(note)) = (&key, &note) {
-            // The module first, then its note.
-            let src = cached.source.as_deref().unwrap_or_default();
-            write_if_changed(&out.join(format!("{}.rs", cached.name)), src)?;
             let mut text = format!("{key}\n{}\n{}\n", cached.name, cached.walks);
             for k in &cached.skipped {
                 text.push_str(k);
@@ -367,7 +359,6 @@ fn read_note(note: &Path, key: &str, out: &Path) -> Option<Cached> {
     }
     Some(Cached {
         name,
-        source: None,
         walks,
         skipped: lines.map(str::to_string).collect(),
     })
