@@ -270,9 +270,8 @@ pub(crate) fn items(eq: &Equations, body: Body, rt: &TokenStream) -> TokenStream
             fn ground_impulse(&self, x: &[f64]) -> [f64; 2] {
                 ground_impulse(self, &__array(x, f64::NAN))
             }
-            fn stance_reaction(&self, x: &[f64]) -> [f64; 2] {
-                let s = __array(x, f64::NAN);
-                stance_reaction(self, &s, &accelerations(self, &s))
+            fn stance_reaction_with(&self, x: &[f64], qdd: &[f64]) -> [f64; 2] {
+                stance_reaction(self, &__array(x, f64::NAN), &__array(qdd, f64::NAN))
             }
             fn guess(&self) -> Option<&'static [f64]> { #guess }
             fn energy_loss(&self, d: &[f64], nu: f64) -> Option<f64> { #energy_loss_impl }

@@ -44,8 +44,9 @@ pub fn min_normal_force(
         let mut low = (f64::INFINITY, 0.0);
         let mut watch = |t: f64, y: &State| {
             let fz = w.stance_reaction(y.as_ref())[1];
-            if fz < low.0 || fz.is_nan() {
-                low = (if fz.is_nan() { f64::NAN } else { fz }, t);
+            // A NaN force stays the minimum: the step then has no force to report.
+            if fz.is_nan() || fz < low.0 {
+                low = (fz, t);
             }
         };
         let StepOutcome::Strike { t, pre, post, .. } =

@@ -395,6 +395,11 @@ impl StanceGuards<'_> {
     fn normal_force(&self, y: &[f64]) -> f64 {
         self.w.stance_reaction(y)[1]
     }
+    /// The stance normal force \[N\] at `y` whose flow `dy` is known (no flow evaluation).
+    fn normal_force_with(&self, y: &[f64], dy: &[f64]) -> f64 {
+        let n = y.len() / 2;
+        self.w.stance_reaction_with(y, &dy[n..])[1]
+    }
     /// The normal force's rate \[N/s\] along the flow `dy` at `y`: a central difference over
     /// +-`NORMAL_FORCE_DT` of time (the force depends on the accelerations, so its exact rate
     /// would need the jerk).
@@ -458,7 +463,7 @@ impl<S: OdeState> Guards<S> for StanceGuards<'_> {
         rates[self.fell_backward()] = dy[dof];
         rates[self.fell_forward()] = y[dof];
         if self.unilateral {
-            out[self.ground_force()] = self.normal_force(y);
+            out[self.ground_force()] = self.normal_force_with(y, dy);
             rates[self.ground_force()] = self.normal_force_rate(y, dy);
         }
         true
@@ -613,7 +618,7 @@ fn step_counted<F: FnMut(f64, &State)>(
     }
     // Likewise a normal force that starts negative (or at zero and falling) lifts off at once.
     if guards.unilateral && stance < n {
-        let f = guards.normal_force(x0);
+        let f = guards.normal_force_with(x0, &dx0);
         if f < 0.0 || (f == 0.0 && guards.normal_force_rate(x0, &dx0) <= 0.0) {
             return StepOutcome::GroundPulls {
                 contact: stance,

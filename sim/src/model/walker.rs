@@ -84,12 +84,20 @@ pub trait Walker: Send + Sync {
     /// Ground impulse on the striking contact (x, z) [N s]; z > 0 pushes.
     fn ground_impulse(&self, x: &[f64]) -> [f64; 2];
     /// The ground's force on the stance contact (x along the slope, z normal to it) \[N\] at the
-    /// state `x`, with the stance accelerations; z > 0 pushes (the ground can only push). From
-    /// the balance of linear momentum of the whole walker (derive's `reaction.rs`). NaN for a
-    /// model that does not provide it (the default).
-    fn stance_reaction(&self, x: &[f64]) -> [f64; 2] {
-        let _ = x;
+    /// state `x` moving with the accelerations `qdd` (`qdd.len()` = dof, the stance flow's
+    /// q''); z > 0 pushes (the ground can only push). From the balance of linear momentum of the
+    /// whole walker (derive's `reaction.rs`). NaN for a model that does not provide it (the
+    /// default).
+    fn stance_reaction_with(&self, x: &[f64], qdd: &[f64]) -> [f64; 2] {
+        let _ = (x, qdd);
         [f64::NAN; 2]
+    }
+    /// [`Walker::stance_reaction_with`] at the stance accelerations of `x` (one flow evaluation).
+    fn stance_reaction(&self, x: &[f64]) -> [f64; 2] {
+        let n = self.dof();
+        let mut dx = [0.0; super::MAX_STATE];
+        self.flow(x, &mut dx[..2 * n]);
+        self.stance_reaction_with(x, &dx[n..2 * n])
     }
     /// Limit-cycle guess from the model file (post-impact state), if any.
     fn guess(&self) -> Option<&'static [f64]>;
