@@ -334,6 +334,8 @@ pub fn figure(w: &dyn Walker, spec: &BasinSpec, points: &[BasinPoint]) -> GridMa
         k => failure_colour(k),
     };
     let at = spec.components(w).ok();
+    // The coordinates' units, read from the model file once for both axes.
+    let units = crate::reproduce::coordinate_units(w);
     let mark = spec
         .fixed()
         .zip(at)
@@ -345,8 +347,8 @@ pub fn figure(w: &dyn Walker, spec: &BasinSpec, points: &[BasinPoint]) -> GridMa
             w.name(),
             spec.steps
         ),
-        x_label: state_label(w, &spec.axes[0].name),
-        y_label: state_label(w, &spec.axes[1].name),
+        x_label: state_label(w, &units, &spec.axes[0].name),
+        y_label: state_label(w, &units, &spec.axes[1].name),
         x: xs,
         y: ys,
         scale: None,
@@ -378,10 +380,9 @@ pub fn render(
     Ok(files)
 }
 
-/// `NAME after heel strike [unit]`, the unit of a state component from the model file (a
-/// coordinate's, or per second for its rate `NAME_dot`); no unit when the file has none.
-fn state_label(w: &dyn Walker, name: &str) -> String {
-    let units = crate::reproduce::coordinate_units(w);
+/// `NAME after heel strike [unit]`, the unit of a state component from the coordinates' `units`
+/// (a coordinate's, or per second for its rate `NAME_dot`); no unit when there is none.
+fn state_label(w: &dyn Walker, units: &[String], name: &str) -> String {
     let (base, rate) = match name.strip_suffix("_dot") {
         Some(b) => (b, true),
         None => (name, false),
