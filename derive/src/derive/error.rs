@@ -41,6 +41,17 @@ pub enum DeriveError {
         /// What to do about it.
         help: String,
     },
+    /// The phase graph cannot be derived: a lock that is not linear in the coordinates, a joint
+    /// between bodies without an angle, a relabel that does not close the step.
+    #[error("{file}: {message}\n  help: {help}")]
+    Graph {
+        /// The model file.
+        file: String,
+        /// What is wrong.
+        message: String,
+        /// What to do about it.
+        help: String,
+    },
     /// A substitution needed by the derivation failed.
     #[error("{file}: {message}")]
     Substitution {

@@ -155,12 +155,51 @@ fn block_inverse(mbar: &Matrix, blocks: &[(usize, usize)]) -> Option<Matrix> {
     Some(minv)
 }
 
+/// What a plastic impact holds: the heel strike of `[impact]` (a new contact pinned, the old
+/// stance contact released, a relabel) or a transition inside the step (the stance contact stays
+/// pinned, joints lock, the coordinates keep their meaning).
+pub(crate) struct Plastic<'a> {
+    /// The contact the impact pins (heel strike), or `None`: the stance contact stays pinned.
+    pub strike: Option<&'a str>,
+    /// Joints held at their stops through the impact (their relative angle rate 0 after it).
+    pub locks: &'a [String],
+    /// theta+ = R(q), or `None`: each coordinate stays the angle it is.
+    pub relabel: Option<&'a [(String, crate::model::Expression)]>,
+    /// The impact posture (empty: none; then no Xi(alpha) and no eps).
+    pub posture: &'a [(String, crate::model::Expression)],
+    /// Whether a strike behind the stance contact is ignored.
+    pub ignore_scuffing: bool,
+}
+
+impl<'a> Plastic<'a> {
+    /// The heel strike of the model's `[impact]`.
+    pub fn heel_strike(spec: &'a ImpactSpec) -> Self {
+        Plastic {
+            strike: Some(&spec.strike),
+            locks: &spec.hold,
+            relabel: Some(&spec.relabel),
+            posture: &spec.posture,
+            ignore_scuffing: spec.ignore_scuffing,
+        }
+    }
+}
+
+fn graph_err(model: &Model, message: String, help: &str) -> DeriveError {
+    DeriveError::Graph {
+        file: model.file.clone(),
+        message,
+        help: help.into(),
+    }
+}
+
 pub(crate) fn derive_impact(
     model: &Model,
     eq: &Equations,
-    spec: &ImpactSpec,
+    spec: &Plastic,
 ) -> Result<Impact, DeriveError> {
     let n = eq.coordinates.len();
+    // Each body's extended angle symbol, where it has one.
+    let mut angle_of: BTreeMap<String, String> = BTreeMap::new();
     // Extended coordinates and the body points in them.
     let mut names: Vec<String> = Vec::new();
     let mut stance_map: Vec<Expr> = Vec::new();
@@ -207,6 +246,7 @@ pub(crate) fn derive_impact(
         stance_map.push(ref_stance[1].clone());
         stance_rates.push(rate(1));
         let angle = if has_angle {
+            angle_of.insert(body.name.clone(), t.clone());
             names.push(t.clone());
             stance_map.push(kin.angle.clone());
             stance_rates.push(eq.coordinates.iter().map(|q| kin.angle.diff(q)).collect());
@@ -275,16 +315,83 @@ pub(crate) fn derive_impact(
             }
         }
     }
-    let contact = model
-        .contacts
+    // Welds: a body whose angle differs from its parent's by a constant (no coordinate between
+    // them) turns with it through the impact, as it does in the stance kinematics.
+    for (body, kin) in model.bodies.iter().zip(&eq.bodies) {
+        let AttachTo::Point { body: pb, .. } = &body.attach.to else {
+            continue;
+        };
+        let parent = eq.bodies.iter().find(|b| &b.name == pb).expect("validated");
+        let rel = kin.angle.sub(&parent.angle);
+        let constant = !rel.symbols().iter().any(|s| eq.coordinates.contains(s));
+        if let (true, Some(a), Some(b)) = (constant, angle_of.get(&body.name), angle_of.get(pb)) {
+            rows.push((
+                format!("weld {} turns with {}", body.name, pb),
+                Expr::symbol(a).sub(&Expr::symbol(b)),
+            ));
+        }
+    }
+    // Locked joints: the relative angle's rate is 0 after the impact.
+    for lock in spec.locks {
+        let joint = model
+            .joints
+            .iter()
+            .find(|j| &j.name == lock)
+            .expect("validated");
+        let ends: Vec<&String> = joint
+            .between
+            .iter()
+            .map(|b| {
+                angle_of.get(b).ok_or_else(|| {
+                    graph_err(
+                        model,
+                        format!("joint `{lock}`: body `{b}` has no angle of its own in the impact (a point mass)"),
+                        "a joint locks the relative angle of two bodies that turn: give the body a point away from its centre of mass or an inertia",
+                    )
+                })
+            })
+            .collect::<Result<_, _>>()?;
+        rows.push((
+            format!("lock {lock}"),
+            Expr::symbol(ends[1]).sub(&Expr::symbol(ends[0])),
+        ));
+    }
+    let root = model
+        .bodies
         .iter()
-        .find(|c| c.name == spec.strike)
-        .expect("validated: strike contact exists");
+        .find(|b| b.attach.to == AttachTo::Ground)
+        .expect("validated: a root body");
+    let contact = match spec.strike {
+        Some(strike) => model
+            .contacts
+            .iter()
+            .find(|c| c.name == strike)
+            .expect("validated: strike contact exists"),
+        None => model
+            .contacts
+            .iter()
+            .find(|c| c.body == root.name && c.point == root.attach.point)
+            .ok_or_else(|| {
+                graph_err(
+                    model,
+                    format!(
+                        "a transition keeps the stance contact {}.{} pinned, but no contact is declared there",
+                        root.name, root.attach.point
+                    ),
+                    "declare the stance foot as a `[[contact]]` (its impulse is reported)",
+                )
+            })?,
+    };
     let strike_rows = [rows.len(), rows.len() + 1];
     let tip = &ext_points[&(contact.body.clone(), contact.point.clone())];
+    let held = if spec.strike.is_some() {
+        "at rest"
+    } else {
+        "stays"
+    };
     for (k, axis) in ["x", "z"].iter().enumerate() {
         rows.push((
-            format!("contact {} at rest ({axis})", contact.name),
+            format!("contact {} {held} ({axis})", contact.name),
             tip[k].clone(),
         ));
     }
@@ -310,9 +417,30 @@ pub(crate) fn derive_impact(
     let jphi = Matrix::from_rows(stance_rates);
     // Relabelling theta+ = R(q) and theta'+ = dR/dq q'+.
     let mut relabel = Vec::new();
-    for (name, e) in &spec.relabel {
-        let _ = name;
-        relabel.push(canon(model, e)?);
+    match spec.relabel {
+        Some(r) => {
+            for (_, e) in r {
+                relabel.push(canon(model, e)?);
+            }
+        }
+        // Each coordinate is the extended angle of the body that turns with exactly it.
+        None => {
+            for q in &eq.coordinates {
+                let body = model
+                    .bodies
+                    .iter()
+                    .zip(&eq.bodies)
+                    .find(|(b, k)| k.angle == Expr::symbol(q) && angle_of.contains_key(&b.name))
+                    .ok_or_else(|| {
+                        graph_err(
+                            model,
+                            format!("coordinate `{q}` is not the angle of one body, so a transition cannot map it through the impact"),
+                            "make each coordinate the `angle` of some body (a relative angle as the difference of two bodies' angles)",
+                        )
+                    })?;
+                relabel.push(Expr::symbol(&angle_of[&body.0.name]));
+            }
+        }
     }
     let mut drdq = Matrix::zeros(n, big_n);
     for (i, r) in relabel.iter().enumerate() {
@@ -331,7 +459,7 @@ pub(crate) fn derive_impact(
     // The impact posture theta = theta(alpha)   (eq. 15)
     let mut posture = Vec::new();
     let mut post: BTreeMap<String, Expr> = BTreeMap::new();
-    for (name, e) in &spec.posture {
+    for (name, e) in spec.posture {
         let v = canon(model, e)?;
         post.insert(name.clone(), v.clone());
         posture.push((name.clone(), v));
@@ -365,21 +493,26 @@ pub(crate) fn derive_impact(
     }
     let (xi, impulse) = general.unzip();
     // Xi at the posture (eq. 15): from Xi(theta-), or solved at the posture (one angle, smaller).
-    let xi_posture = budget::within(budget, || match &xi {
-        Some(xi) => at_posture(xi, "Xi at the impact posture").map(|m| m.map(Expr::reduced)),
-        None => {
-            let (m, j, p, r) = (
-                at_posture(&mbar_s, "M-bar at the impact posture")?,
-                at_posture(&jac_s, "J_I at the impact posture")?,
-                at_posture(&jphi, "J_phi at the impact posture")?,
-                at_posture(&drdq_s, "dR/dq at the impact posture")?,
-            );
-            solve_impact(model, &m, &j, &p, &r, &translational, &blocks)
-                .map(|(xi, _)| xi.map(Expr::reduced))
-        }
-    })
-    .transpose()?;
-    if xi_posture.is_none() {
+    let has_posture = !spec.posture.is_empty();
+    let xi_posture = if !has_posture {
+        None
+    } else {
+        budget::within(budget, || match &xi {
+            Some(xi) => at_posture(xi, "Xi at the impact posture").map(|m| m.map(Expr::reduced)),
+            None => {
+                let (m, j, p, r) = (
+                    at_posture(&mbar_s, "M-bar at the impact posture")?,
+                    at_posture(&jac_s, "J_I at the impact posture")?,
+                    at_posture(&jphi, "J_phi at the impact posture")?,
+                    at_posture(&drdq_s, "dR/dq at the impact posture")?,
+                );
+                solve_impact(model, &m, &j, &p, &r, &translational, &blocks)
+                    .map(|(xi, _)| xi.map(Expr::reduced))
+            }
+        })
+        .transpose()?
+    };
+    if xi_posture.is_none() && has_posture {
         skip(&mut skipped, "impact map at the posture Xi(alpha)");
     }
     let mut xi_limits = Vec::new();
@@ -413,14 +546,14 @@ pub(crate) fn derive_impact(
             }
             el
         }
-        (None, 2) => {
+        (None, 2) if has_posture => {
             skip(&mut skipped, "energy-loss coefficient eps");
             None
         }
         _ => None,
     };
     Ok(Impact {
-        strike: spec.strike.clone(),
+        strike: contact.name.clone(),
         extended: ExtendedImpact {
             coordinates: names,
             mass_matrix: mbar,

@@ -65,6 +65,15 @@ pub(crate) fn take_limit(model: &Model, eq: &mut Equations) -> Result<(), Derive
             "keep `limit = 0` on one parameter (the limits of two parameters depend on how they tend to 0 together)",
         ));
     }
+    if !eq.transitions.is_empty() {
+        return Err(lim.error(
+            format!(
+                "parameter `{}` is declared as a limit in a model with transitions between phases; the limit of a phase graph is not supported yet",
+                first.name
+            ),
+            "give the parameter a small value instead of `limit = 0`, or use one phase",
+        ));
+    }
     let n = eq.coordinates.len();
     let ndamp = eq.damping.names.len();
     let beta = &first.name;

@@ -5,9 +5,10 @@
 //! `w_d`: `-dR/dq' = S u`, `S_id = dw_d/dq'_i`, `u_d = -c_d w_d`. Then `dE/dt = q'^T S u`.
 
 use super::error::DeriveError;
-use super::impact::{derive_impact, Impact};
+use super::impact::{derive_impact, Impact, Plastic};
 use super::kinematics::{stance_kinematics, time_derivative, BodyKinematics};
 use super::limit::{take_limit, Limit};
+use super::phase::{joints, phases, transitions, JointEq, PhaseEq, TransitionEq};
 use super::reaction::stance_reaction;
 use super::scope::{canon, velocity};
 use crate::expr::{Expr, Matrix};
@@ -108,6 +109,15 @@ pub struct Equations {
     pub bodies: Vec<BodyKinematics>,
     /// The impact map, when the model has an `[impact]`.
     pub impact: Option<Impact>,
+    /// Joints that phases lock, with their angles in the coordinates.
+    pub joints: Vec<JointEq>,
+    /// The phases of a step, each in its minimal coordinates (one, `stance`, for a one-phase
+    /// model).
+    pub phases: Vec<PhaseEq>,
+    /// Transitions inside the step, each with its plastic reset.
+    pub transitions: Vec<TransitionEq>,
+    /// Index in `phases` of the phase the heel strike ends.
+    pub strike_phase: usize,
     /// Initial guess for a limit cycle (state name, value), from the model file.
     pub guess: Option<Vec<(String, f64)>>,
     /// The ground's force on the stance contact (along the slope, normal to it) \[N\], an
@@ -292,14 +302,25 @@ pub fn derive(model: &Model) -> Result<Equations, DeriveError> {
         descriptors,
         bodies,
         impact: None,
+        joints: Vec::new(),
+        phases: Vec::new(),
+        transitions: Vec::new(),
+        strike_phase: model
+            .impact
+            .as_ref()
+            .and_then(|i| model.phases.iter().position(|p| p.name == i.from))
+            .unwrap_or(0),
         guess: model.guess.clone(),
         stance_reaction: [Expr::zero(), Expr::zero()],
         limit: None,
     };
     if let Some(imp) = &model.impact {
-        eq.impact = Some(derive_impact(model, &eq, imp)?);
+        eq.impact = Some(derive_impact(model, &eq, &Plastic::heel_strike(imp))?);
     }
+    eq.transitions = transitions(model, &eq)?;
     take_limit(model, &mut eq)?;
+    eq.joints = joints(model, &eq);
+    eq.phases = phases(model, &eq, &eq.joints)?;
     // After the limit: the bodies' masses and positions are then their limits.
     eq.stance_reaction = stance_reaction(&eq.bodies, &eq.coordinates, &g, &ss, &cs);
     Ok(eq)

@@ -1,7 +1,7 @@
 //! Generated items of the impact map: the symbolic Xi, impulse and relabelling, the energy-loss
 //! coefficient, and the run-time solve of the same extended-coordinate constraint form.
 
-use crate::derive::Equations;
+use crate::derive::{Equations, Impact};
 use crate::expr::{Expr, Matrix};
 use proc_macro2::TokenStream;
 use quote::quote;
@@ -27,26 +27,20 @@ fn vector(body: Body, v: &[Expr], with_state: bool) -> TokenStream {
     })
 }
 
-pub(crate) fn items(eq: &Equations, body: Body, rt: &TokenStream) -> TokenStream {
-    let Some(imp) = &eq.impact else {
-        return quote! {
-            /// This model has no impact.
-            pub const HAS_IMPACT: bool = false;
-        };
-    };
+/// The items of one plastic impact (the heel strike's, or a transition's in its own module): the
+/// symbolic Xi, relabel and impulse where derived, the extended-coordinate constraint form and its
+/// run-time solve.
+pub(crate) fn reset_items(
+    eq: &Equations,
+    imp: &Impact,
+    body: Body,
+    rt: &TokenStream,
+) -> TokenStream {
     let n = eq.coordinates.len();
     let ext = &imp.extended;
     let big_n = ext.coordinates.len();
     let m_rows = ext.constraint_rows.len();
-    let nd = eq.descriptors.len();
-    let strike = eq
-        .contacts
-        .iter()
-        .position(|c| c.name == imp.strike)
-        .unwrap_or(0);
     let [sx, sz] = ext.strike_rows;
-    let ignore_scuffing = imp.ignore_scuffing;
-
     // Symbolic where derived; otherwise the run-time solve of the same constraint form.
     let xi = match &imp.xi {
         Some(xi) => matrix(body, xi, true),
@@ -102,6 +96,108 @@ pub(crate) fn items(eq: &Equations, body: Body, rt: &TokenStream) -> TokenStream
     let drdq = matrix(body, &ext.relabel_jacobian_stance, true);
     let rows = &ext.constraint_rows;
     let ext_names = &ext.coordinates;
+
+    quote! {
+        /// Extended coordinates of the impact model (eq. 10).
+        pub const EXTENDED_COORDINATES: [&str; #big_n] = [#(#ext_names),*];
+        /// What each impact constraint row holds (eq. 13).
+        pub const CONSTRAINT_ROWS: [&str; #m_rows] = [#(#rows),*];
+        /// Xi(theta-): theta'+ = Xi theta'- (eq. 14), from the symbolic derivation.
+        pub fn impact_map(p: &Params, x: &State) -> [[f64; #n]; #n] #xi
+        /// Post-impact coordinates theta+ (eq. 5-6).
+        pub fn relabel(p: &Params, x: &State) -> [f64; #n] #relabel
+        /// Impulse lambda [N s] of each constraint row (eq. 8).
+        pub fn impulse(p: &Params, x: &State) -> [f64; #m_rows] #impulse
+        /// Impulse of the ground on the striking contact (x, z) [N s]; z > 0 pushes.
+        pub fn ground_impulse(p: &Params, x: &State) -> [f64; 2] {
+            let l = impulse(p, x);
+            [-l[#sx], -l[#sz]]
+        }
+        /// The symbolic impact: relabelled coordinates and Xi applied to the velocities.
+        pub fn impact(p: &Params, x: &State) -> State {
+            let q = relabel(p, x);
+            let xi = impact_map(p, x);
+            let mut out = [0.0; 2 * #n];
+            for i in 0..#n {
+                out[i] = q[i];
+                out[i + #n] = (0..#n).map(|j| xi[i][j] * x[j + #n]).sum();
+            }
+            out
+        }
+        /// M-bar at the stance configuration (eq. 11-12).
+        pub fn extended_mass_matrix(p: &Params, x: &State) -> [[f64; #big_n]; #big_n] #mbar
+        /// J_I at the stance configuration (eq. 13).
+        pub fn constraint_jacobian(p: &Params, x: &State) -> [[f64; #big_n]; #m_rows] #jac
+        /// d phi / d theta: extended velocities from stance velocities.
+        pub fn stance_jacobian(p: &Params, x: &State) -> [[f64; #n]; #big_n] #jphi
+        /// dR/dq: post-impact coordinate rates from extended velocities.
+        pub fn relabel_jacobian(p: &Params, x: &State) -> [[f64; #big_n]; #n] #drdq
+        /// Size of the constraint form `[M J^T; J 0]`: extended coordinates and constraint rows.
+        const CONSTRAINT_FORM: usize = #big_n + #m_rows;
+        /// LU factors of the constraint form (eq. 8-9) `[M J^T; J 0]` at the configuration of `x`.
+        fn constraint_form(p: &Params, x: &State)
+            -> Option<#rt::nalgebra::LU<f64, #rt::nalgebra::Const<CONSTRAINT_FORM>, #rt::nalgebra::Const<CONSTRAINT_FORM>>>
+        {
+            let mb = extended_mass_matrix(p, x);
+            let jb = constraint_jacobian(p, x);
+            let a = #rt::nalgebra::SMatrix::<f64, CONSTRAINT_FORM, CONSTRAINT_FORM>::from_fn(|i, j| match (i < #big_n, j < #big_n) {
+                (true, true) => mb[i][j],
+                (true, false) => jb[j - #big_n][i],
+                (false, true) => jb[i - #big_n][j],
+                (false, false) => 0.0,
+            });
+            let lu = a.lu();
+            lu.is_invertible().then_some(lu)
+        }
+        /// `[q'+; lambda]` from `[M J^T; J 0] [q'+; lambda] = [M q'-; 0]`, `q'- = J_phi theta'-`.
+        fn constraint_solve(p: &Params, x: &State) -> Option<#rt::nalgebra::SVector<f64, CONSTRAINT_FORM>> {
+            let lu = constraint_form(p, x)?;
+            let mb = extended_mass_matrix(p, x);
+            let jp = stance_jacobian(p, x);
+            let mut qdm = [0.0; #big_n];
+            for i in 0..#big_n { qdm[i] = (0..#n).map(|j| jp[i][j] * x[j + #n]).sum(); }
+            let b = #rt::nalgebra::SVector::<f64, CONSTRAINT_FORM>::from_fn(|i, _| {
+                if i < #big_n { (0..#big_n).map(|j| mb[i][j] * qdm[j]).sum() } else { 0.0 }
+            });
+            lu.solve(&b)
+        }
+        /// The same impact solved numerically at run time from the constraint form (eq. 8-9):
+        /// `[M J^T; J 0] [q'+; lambda] = [M q'-; 0]`. `None` if the system is singular.
+        pub fn impact_numeric(p: &Params, x: &State) -> Option<State> {
+            let sol = constraint_solve(p, x)?;
+            let dr = relabel_jacobian(p, x);
+            let q = relabel(p, x);
+            let mut out = [0.0; 2 * #n];
+            for i in 0..#n {
+                out[i] = q[i];
+                out[i + #n] = (0..#big_n).map(|j| dr[i][j] * sol[j]).sum();
+            }
+            Some(out)
+        }
+    }
+}
+
+pub(crate) fn items(
+    eq: &Equations,
+    body: Body,
+    rt: &TokenStream,
+    graph_methods: TokenStream,
+) -> TokenStream {
+    let Some(imp) = &eq.impact else {
+        return quote! {
+            /// This model has no impact.
+            pub const HAS_IMPACT: bool = false;
+        };
+    };
+    let n = eq.coordinates.len();
+    let nd = eq.descriptors.len();
+    let strike = eq
+        .contacts
+        .iter()
+        .position(|c| c.name == imp.strike)
+        .unwrap_or(0);
+    let ignore_scuffing = imp.ignore_scuffing;
+    let reset = reset_items(eq, imp, body, rt);
 
     let xi_post = match &imp.xi_posture {
         Some(xp) => matrix(body, xp, false),
@@ -278,6 +374,7 @@ pub(crate) fn items(eq: &Equations, body: Body, rt: &TokenStream) -> TokenStream
             fn posture(&self, d: &[f64], out: &mut [f64]) {
                 __copy(out, &posture(self, &__array(d, 0.0)));
             }
+            #graph_methods
         }
     };
     quote! {
@@ -287,82 +384,7 @@ pub(crate) fn items(eq: &Equations, body: Body, rt: &TokenStream) -> TokenStream
         pub const IGNORE_SCUFFING: bool = #ignore_scuffing;
         /// Index in [`CONTACTS`] of the contact that strikes at heel strike.
         pub const STRIKE: usize = #strike;
-        /// Extended coordinates of the impact model (eq. 10).
-        pub const EXTENDED_COORDINATES: [&str; #big_n] = [#(#ext_names),*];
-        /// What each impact constraint row holds (eq. 13).
-        pub const CONSTRAINT_ROWS: [&str; #m_rows] = [#(#rows),*];
-        /// Xi(theta-): theta'+ = Xi theta'- (eq. 14), from the symbolic derivation.
-        pub fn impact_map(p: &Params, x: &State) -> [[f64; #n]; #n] #xi
-        /// Post-impact coordinates theta+ (eq. 5-6).
-        pub fn relabel(p: &Params, x: &State) -> [f64; #n] #relabel
-        /// Impulse lambda [N s] of each constraint row (eq. 8).
-        pub fn impulse(p: &Params, x: &State) -> [f64; #m_rows] #impulse
-        /// Impulse of the ground on the striking contact (x, z) [N s]; z > 0 pushes.
-        pub fn ground_impulse(p: &Params, x: &State) -> [f64; 2] {
-            let l = impulse(p, x);
-            [-l[#sx], -l[#sz]]
-        }
-        /// The symbolic impact: relabelled coordinates and Xi applied to the velocities.
-        pub fn impact(p: &Params, x: &State) -> State {
-            let q = relabel(p, x);
-            let xi = impact_map(p, x);
-            let mut out = [0.0; 2 * #n];
-            for i in 0..#n {
-                out[i] = q[i];
-                out[i + #n] = (0..#n).map(|j| xi[i][j] * x[j + #n]).sum();
-            }
-            out
-        }
-        /// M-bar at the stance configuration (eq. 11-12).
-        pub fn extended_mass_matrix(p: &Params, x: &State) -> [[f64; #big_n]; #big_n] #mbar
-        /// J_I at the stance configuration (eq. 13).
-        pub fn constraint_jacobian(p: &Params, x: &State) -> [[f64; #big_n]; #m_rows] #jac
-        /// d phi / d theta: extended velocities from stance velocities.
-        pub fn stance_jacobian(p: &Params, x: &State) -> [[f64; #n]; #big_n] #jphi
-        /// dR/dq: post-impact coordinate rates from extended velocities.
-        pub fn relabel_jacobian(p: &Params, x: &State) -> [[f64; #big_n]; #n] #drdq
-        /// Size of the constraint form `[M J^T; J 0]`: extended coordinates and constraint rows.
-        const CONSTRAINT_FORM: usize = #big_n + #m_rows;
-        /// LU factors of the constraint form (eq. 8-9) `[M J^T; J 0]` at the configuration of `x`.
-        fn constraint_form(p: &Params, x: &State)
-            -> Option<#rt::nalgebra::LU<f64, #rt::nalgebra::Const<CONSTRAINT_FORM>, #rt::nalgebra::Const<CONSTRAINT_FORM>>>
-        {
-            let mb = extended_mass_matrix(p, x);
-            let jb = constraint_jacobian(p, x);
-            let a = #rt::nalgebra::SMatrix::<f64, CONSTRAINT_FORM, CONSTRAINT_FORM>::from_fn(|i, j| match (i < #big_n, j < #big_n) {
-                (true, true) => mb[i][j],
-                (true, false) => jb[j - #big_n][i],
-                (false, true) => jb[i - #big_n][j],
-                (false, false) => 0.0,
-            });
-            let lu = a.lu();
-            lu.is_invertible().then_some(lu)
-        }
-        /// `[q'+; lambda]` from `[M J^T; J 0] [q'+; lambda] = [M q'-; 0]`, `q'- = J_phi theta'-`.
-        fn constraint_solve(p: &Params, x: &State) -> Option<#rt::nalgebra::SVector<f64, CONSTRAINT_FORM>> {
-            let lu = constraint_form(p, x)?;
-            let mb = extended_mass_matrix(p, x);
-            let jp = stance_jacobian(p, x);
-            let mut qdm = [0.0; #big_n];
-            for i in 0..#big_n { qdm[i] = (0..#n).map(|j| jp[i][j] * x[j + #n]).sum(); }
-            let b = #rt::nalgebra::SVector::<f64, CONSTRAINT_FORM>::from_fn(|i, _| {
-                if i < #big_n { (0..#big_n).map(|j| mb[i][j] * qdm[j]).sum() } else { 0.0 }
-            });
-            lu.solve(&b)
-        }
-        /// The same impact solved numerically at run time from the constraint form (eq. 8-9):
-        /// `[M J^T; J 0] [q'+; lambda] = [M q'-; 0]`. `None` if the system is singular.
-        pub fn impact_numeric(p: &Params, x: &State) -> Option<State> {
-            let sol = constraint_solve(p, x)?;
-            let dr = relabel_jacobian(p, x);
-            let q = relabel(p, x);
-            let mut out = [0.0; 2 * #n];
-            for i in 0..#n {
-                out[i] = q[i];
-                out[i + #n] = (0..#big_n).map(|j| dr[i][j] * sol[j]).sum();
-            }
-            Some(out)
-        }
+        #reset
         /// The impact posture: coordinates at impact from the descriptors `d`.
         pub fn posture(p: &Params, d: &[f64; #nd]) -> [f64; #n] { #posture }
         /// Xi at the impact posture given by the descriptors `d` (eq. 15).

@@ -3,6 +3,7 @@
 
 mod impact;
 mod module;
+mod phases;
 mod rust_expr;
 
 pub use rust_expr::{to_rust, Cse};

@@ -299,7 +299,10 @@ pub fn module(eq: &Equations, rt: &TokenStream) -> TokenStream {
     let descriptor_exprs: Vec<&Expr> = eq.descriptors.iter().map(|d| &d.expr).collect();
     let descriptors = ctx.vector_body(&descriptor_exprs, true);
     let reaction = ctx.vector_body(&[&eq.stance_reaction[0], &eq.stance_reaction[1]], true);
-    let impact = super::impact::items(eq, &|exprs, st, shape| ctx.body(exprs, st, shape), rt);
+    let body =
+        |exprs: &[&Expr], st: bool, shape: &dyn Fn(&[String]) -> String| ctx.body(exprs, st, shape);
+    let (graph, graph_methods) = super::phases::items(eq, &body, rt);
+    let impact = super::impact::items(eq, &body, rt, graph_methods);
 
     let doc_state = format!(
         " Stance state `[{}]`: coordinates [rad or m], then velocities [per s].",
@@ -403,6 +406,7 @@ pub fn module(eq: &Equations, rt: &TokenStream) -> TokenStream {
         /// The ground's force on the stance contact (along the slope, normal to it) [N] at the
         /// state and its accelerations `qdd` (from `accelerations`); z > 0 pushes.
         pub fn stance_reaction(p: &Params, x: &State, qdd: &[f64; #n]) -> [f64; 2] #reaction
+        #graph
         #impact
     }
 }

@@ -72,6 +72,13 @@ pub struct Model {
     pub contacts: Vec<Contact>,
     /// Named expressions of the coordinates, used to describe postures.
     pub descriptors: Vec<Descriptor>,
+    /// Joints that phases lock and transitions watch (empty for a one-phase model).
+    pub joints: Vec<Joint>,
+    /// The continuous phases of a step, the first just after the heel strike (the Poincare
+    /// section's); a model without `[[phase]]` has the one phase `stance`.
+    pub phases: Vec<Phase>,
+    /// Transitions inside the step (the heel strike `[impact]` ends it).
+    pub transitions: Vec<Transition>,
     /// The impact map, if the model has one.
     pub impact: Option<Impact>,
     /// A starting guess for a periodic cycle: state names (coordinates, then `NAME_dot`
@@ -254,6 +261,58 @@ pub struct Impact {
     /// `true` (`scuffing = "ignore"`) lets the contact pass through the ground, the convention of
     /// compass-gait studies for the swing foot near mid-stance.
     pub ignore_scuffing: bool,
+    /// The phase the heel strike ends.
+    pub from: String,
+    /// Joints held at their stops through the impact.
+    pub hold: Vec<String>,
+}
+
+/// Which side of its stop at 0 a joint angle stays on.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Stop {
+    /// The angle stays >= 0; the stop is reached falling through 0.
+    Min,
+    /// The angle stays <= 0; the stop is reached rising through 0.
+    Max,
+}
+
+/// A joint: the relative angle between two bodies \[rad\], `angle(between[1]) - angle(between[0])`,
+/// with a one-sided stop at 0 (a knee that straightens and cannot hyperextend).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Joint {
+    /// Joint name, as in the model file.
+    pub name: String,
+    /// The two bodies: the angle is the second's minus the first's.
+    pub between: [String; 2],
+    /// The side of 0 the angle stays on.
+    pub stop: Stop,
+    /// One-line description, from the model file.
+    pub doc: String,
+}
+
+/// A continuous phase: the tree with `locked` joints held at their stops.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Phase {
+    /// Phase name, as in the model file.
+    pub name: String,
+    /// One-line description, from the model file.
+    pub doc: String,
+    /// Joints held at their stops in this phase.
+    pub locked: Vec<String>,
+}
+
+/// A transition inside the step: when `joint` reaches its stop in phase `from`, a plastic impact
+/// locks it (with `to`'s other locks) and the step goes on in phase `to`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Transition {
+    /// Transition name, as in the model file.
+    pub name: String,
+    /// The phase it ends.
+    pub from: String,
+    /// The phase it starts.
+    pub to: String,
+    /// The joint whose stop is its guard.
+    pub joint: String,
 }
 
 /// Reads and validates the model file at `path`.

@@ -24,6 +24,12 @@ pub(crate) struct RawModel {
     pub contact: Vec<RawContact>,
     #[serde(default)]
     pub descriptor: Vec<RawDescriptor>,
+    #[serde(default)]
+    pub joint: Vec<RawJoint>,
+    #[serde(default)]
+    pub phase: Vec<RawPhase>,
+    #[serde(default)]
+    pub transition: Vec<RawTransition>,
     pub impact: Option<RawImpact>,
     pub cycle: Option<RawCycle>,
     /// Raised limits, `[limits] depth = 512` (see `limits.rs`).
@@ -120,6 +126,54 @@ pub(crate) struct RawImpact {
     pub relabel: Spanned<BTreeMap<Str, Str>>,
     pub posture: Spanned<BTreeMap<Str, Str>>,
     pub scuffing: Option<Str>,
+    /// The phase the heel strike ends (default: the only phase).
+    pub from: Option<Str>,
+    /// Joints held at their stop through the impact.
+    #[serde(default)]
+    pub hold: Vec<Str>,
+}
+
+/// A joint whose relative angle phases can lock and transitions can watch (see `graph.rs`).
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RawJoint {
+    pub name: Str,
+    /// `[A, B]`: the joint angle is B's angle minus A's.
+    pub between: [Str; 2],
+    /// `"min"` (the angle stays >= 0) or `"max"` (it stays <= 0): the one-sided stop at 0.
+    pub stop: Str,
+    #[serde(default)]
+    pub doc: String,
+}
+
+/// A continuous phase: the model's tree with some joints locked at their stops.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RawPhase {
+    pub name: Str,
+    #[serde(default)]
+    pub doc: String,
+    #[serde(default)]
+    pub locked: Vec<Str>,
+}
+
+/// A transition inside the step: a guard and a plastic reset into another phase.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RawTransition {
+    pub name: Str,
+    pub from: Str,
+    pub to: Str,
+    /// The joint whose stop is the guard (`guard = { joint = "knee2" }`).
+    pub guard: RawGuard,
+}
+
+/// What fires a transition.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RawGuard {
+    /// A joint reaching its stop.
+    pub joint: Str,
 }
 
 #[derive(Deserialize)]

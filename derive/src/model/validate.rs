@@ -14,6 +14,8 @@ use crate::expr::parse::parse_with;
 use crate::expr::Expr;
 use toml::Spanned;
 
+mod graph;
+
 /// The functions expressions may call; each takes one argument.
 const FUNCTIONS: &[&str] = &["sin", "cos", "sqrt"];
 
@@ -1214,6 +1216,8 @@ pub(crate) fn validate(src: &Source, raw: RawModel) -> Result<Model, ModelError>
         });
     }
 
+    let strike_at = raw.impact.as_ref().map_or(&raw.name, |i| &i.strike);
+    let graph = v.graph(&raw, &body_names, strike_at)?;
     let impact = match &raw.impact {
         None => None,
         Some(imp) => {
@@ -1274,6 +1278,8 @@ pub(crate) fn validate(src: &Source, raw: RawModel) -> Result<Model, ModelError>
                     )),
                 };
             Some(Impact {
+                from: graph.strike_from.clone(),
+                hold: graph.strike_hold.clone(),
                 ignore_scuffing,
                 strike: strike.clone(),
                 relabel: v.per_coordinate(&imp.relabel, "relabel", &coord_names, &relabel_scope)?,
@@ -1330,6 +1336,9 @@ pub(crate) fn validate(src: &Source, raw: RawModel) -> Result<Model, ModelError>
         springs,
         contacts,
         descriptors,
+        joints: graph.joints,
+        phases: graph.phases,
+        transitions: graph.transitions,
         impact,
         guess,
         limits,

@@ -170,6 +170,7 @@ fn poincare_first(
                 pre,
                 post,
                 step_length,
+                ..
             } => {
                 if k == 0 {
                     first = pre;

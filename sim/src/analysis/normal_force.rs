@@ -42,19 +42,23 @@ pub fn min_normal_force(
     for step in 0..steps {
         let contact = w.contact_names()[hybrid::stance_contact(w, &x)?];
         let mut low = (f64::INFINITY, 0.0);
-        let mut watch = |t: f64, y: &State| {
-            let fz = w.stance_reaction(y.as_ref())[1];
+        // The force at the accelerations of the phase whose flow produced the point.
+        let mut watch = |phase: usize, t: f64, y: &State| {
+            let n = w.dof();
+            let mut dy = [0.0; crate::model::MAX_STATE];
+            w.phase_flow(phase, y.as_ref(), &mut dy[..2 * n]);
+            let fz = w.stance_reaction_with(y.as_ref(), &dy[n..2 * n])[1];
             // A NaN force stays the minimum: the step then has no force to report.
             if fz.is_nan() || fz < low.0 {
                 low = (fz, t);
             }
         };
         let StepOutcome::Strike { t, pre, post, .. } =
-            hybrid::step_observed(w, &x, &opts, &mut watch)
+            hybrid::step_observed_phases(w, &x, &opts, &mut watch)
         else {
             return None;
         };
-        watch(t, &pre);
+        watch(w.strike_phase(), t, &pre);
         if !low.0.is_finite() {
             return None;
         }

@@ -208,6 +208,13 @@ fn outcome_json(o: &hybrid::Outcome) -> Value {
             json!({"step": step, "contact": contact, "t": t})
         }
         ImpulsePulls { step } | StepLimit { step } => json!({"step": step}),
+        TransitionPulls {
+            step,
+            transition,
+            t,
+        } => {
+            json!({"step": step, "transition": transition, "t": t})
+        }
         ImpactGainsEnergy { step, eps } => json!({"step": step, "eps": eps}),
         RelabelMismatch { step, distance } => json!({"step": step, "distance": distance}),
         IntegratorFailure { step, reason } => json!({"step": step, "reason": reason}),

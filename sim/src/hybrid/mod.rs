@@ -37,7 +37,10 @@ use crate::integrate::{
     self, Arming, Direction, Guards, Integrator, Method, OdeState, Stats, Stop, Tolerances,
     MAX_GUARDS,
 };
-use crate::model::{State, Walker};
+use crate::model::{State, Walker, MAX_JOINTS};
+
+mod phase_log;
+pub use phase_log::{PhaseLog, PhaseSpan, MAX_PHASE_SPANS};
 
 /// Settings of the hybrid simulation.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -128,6 +131,16 @@ pub enum Outcome {
         /// Step in which it happened, from 0.
         step: usize,
     },
+    /// The ground would have to pull on the stance contact through the plastic reset of a
+    /// transition inside the step (a knee strike).
+    TransitionPulls {
+        /// Step in which it happened, from 0.
+        step: usize,
+        /// Name of the transition, as in the model file.
+        transition: String,
+        /// Time into the step \[s\].
+        t: f64,
+    },
     /// The stance contact's normal force fell through 0 at `t` \[s\] ([`Options::unilateral`]):
     /// the contact lifts off, and the model has no phase to go on in.
     GroundPulls {
@@ -187,6 +200,11 @@ impl Outcome {
                 t,
             },
             StepOutcome::ImpulsePulls { .. } => Outcome::ImpulsePulls { step: k },
+            StepOutcome::TransitionPulls { transition, t } => Outcome::TransitionPulls {
+                step: k,
+                transition: w.transitions()[transition].name.to_string(),
+                t,
+            },
             StepOutcome::GroundPulls { contact, t } => Outcome::GroundPulls {
                 step: k,
                 contact: w.contact_names()[contact].to_string(),
@@ -214,6 +232,7 @@ impl Outcome {
             Outcome::FellForward { .. } => "fell_forward",
             Outcome::ContactViolation { .. } => "contact_violation",
             Outcome::ImpulsePulls { .. } => "impulse_pulls",
+            Outcome::TransitionPulls { .. } => "transition_pulls",
             Outcome::GroundPulls { .. } => "ground_pulls",
             Outcome::ImpactGainsEnergy { .. } => "impact_gains_energy",
             Outcome::RelabelMismatch { .. } => "relabel_mismatch",
@@ -240,6 +259,10 @@ impl std::fmt::Display for Outcome {
             Outcome::ImpulsePulls { step } => write!(
                 f,
                 "the ground would pull on the new stance contact at the heel strike of step {step}"
+            ),
+            Outcome::TransitionPulls { step, transition, t } => write!(
+                f,
+                "the ground would pull on the stance contact at the `{transition}` impact of step {step} (t = {t:.6} s)"
             ),
             Outcome::GroundPulls { step, contact, t } => write!(
                 f,
@@ -294,6 +317,8 @@ pub struct StepRecord {
     pub pre: State,
     /// Post-impact state `[q; q']` (rad or m, then per s): the start of the next step.
     pub post: State,
+    /// The phases of the step in order with their times (one for a one-phase model).
+    pub phases: Vec<PhaseSpan>,
 }
 
 /// The allocation-free result of [`step`].
@@ -313,6 +338,9 @@ pub enum StepOutcome {
         post: State,
         /// x of the striking contact at impact, along the slope \[m\].
         step_length: f64,
+        /// The phases of the step with their end times (one, ending at `t`, for a one-phase
+        /// model).
+        phases: PhaseLog,
     },
     /// The stance rate fell through 0: the walker rolls back.
     FellBackward {
@@ -337,6 +365,13 @@ pub enum StepOutcome {
         t: f64,
         /// Pre-impact state `[q; q']` (rad or m, then per s).
         pre: State,
+    },
+    /// The ground impulse on the stance contact through a transition's reset would pull.
+    TransitionPulls {
+        /// Index of the transition in [`Walker::transitions`].
+        transition: usize,
+        /// Time into the step \[s\].
+        t: f64,
     },
     /// The stance contact's normal force fell through 0 ([`Options::unilateral`]).
     GroundPulls {
@@ -371,16 +406,78 @@ pub enum StepOutcome {
 /// A strike closer than this to the stance contact, or behind it, is scuffing \[m\].
 pub const SCUFF_DISTANCE: f64 = 1e-6;
 
-/// Contact guards plus the two fall guards of one stance phase.
+/// Contact guards plus the two fall guards of one phase, and the joint stops of the transitions
+/// out of it.
 struct StanceGuards<'a> {
     w: &'a dyn Walker,
     contacts: usize,
     stance: usize,
     /// Whether the stance normal force is a guard ([`Options::unilateral`]).
     unilateral: bool,
+    /// The phase whose flow runs.
+    phase: usize,
+    /// Per joint guard (after the others): the joint's index and the transition it fires.
+    stops: [(usize, usize); MAX_JOINTS],
+    /// Number of joint guards.
+    n_stops: usize,
+    /// Number of joints of the model.
+    n_joints: usize,
 }
 
-impl StanceGuards<'_> {
+impl<'a> StanceGuards<'a> {
+    fn new(
+        w: &'a dyn Walker,
+        contacts: usize,
+        stance: usize,
+        unilateral: bool,
+        phase: usize,
+    ) -> Self {
+        let mut stops = [(0, 0); MAX_JOINTS];
+        let mut n_stops = 0;
+        for (k, t) in w.transitions().iter().enumerate() {
+            if t.from == phase && n_stops < MAX_JOINTS {
+                stops[n_stops] = (t.joint, k);
+                n_stops += 1;
+            }
+        }
+        StanceGuards {
+            w,
+            contacts,
+            stance,
+            unilateral,
+            phase,
+            stops,
+            n_stops,
+            n_joints: w.joints().len().min(MAX_JOINTS),
+        }
+    }
+    /// The first joint guard's index.
+    fn first_stop(&self) -> usize {
+        self.contacts + 2 + usize::from(self.unilateral)
+    }
+    /// The transition guard `guard` fires, if it is a joint stop.
+    fn transition_of(&self, guard: usize) -> Option<usize> {
+        let i = guard.checked_sub(self.first_stop())?;
+        (i < self.n_stops).then(|| self.stops[i].1)
+    }
+    /// The joint stop guards' values (the joint angles) and rates into `out`/`rates`.
+    fn stop_values(&self, y: &[f64], out: &mut [f64], rates: Option<&mut [f64]>) {
+        if self.n_stops == 0 {
+            return;
+        }
+        let (mut a, mut r) = ([0.0; MAX_JOINTS], [0.0; MAX_JOINTS]);
+        self.w
+            .joint_angles(y, &mut a[..self.n_joints], &mut r[..self.n_joints]);
+        let first = self.first_stop();
+        for i in 0..self.n_stops {
+            out[first + i] = a[self.stops[i].0];
+        }
+        if let Some(rates) = rates {
+            for i in 0..self.n_stops {
+                rates[first + i] = r[self.stops[i].0];
+            }
+        }
+    }
     fn fell_backward(&self) -> usize {
         self.contacts
     }
@@ -391,9 +488,12 @@ impl StanceGuards<'_> {
     fn ground_force(&self) -> usize {
         self.contacts + 2
     }
-    /// The stance normal force \[N\] at `y`.
+    /// The stance normal force \[N\] at `y` (one evaluation of the phase's flow).
     fn normal_force(&self, y: &[f64]) -> f64 {
-        self.w.stance_reaction(y)[1]
+        let n = y.len() / 2;
+        let mut dy = [0.0; crate::model::MAX_STATE];
+        self.w.phase_flow(self.phase, y, &mut dy[..2 * n]);
+        self.w.stance_reaction_with(y, &dy[n..2 * n])[1]
     }
     /// The stance normal force \[N\] at `y` whose flow `dy` is known (no flow evaluation).
     fn normal_force_with(&self, y: &[f64], dy: &[f64]) -> f64 {
@@ -432,7 +532,7 @@ fn contact_points(w: &dyn Walker, x: &State, out: &mut [[f64; 2]; MAX_GUARDS]) {
 
 impl<S: OdeState> Guards<S> for StanceGuards<'_> {
     fn count(&self) -> usize {
-        self.contacts + 2 + usize::from(self.unilateral)
+        self.first_stop() + self.n_stops
     }
     fn values(&self, _t: f64, y: &S, out: &mut [f64]) {
         self.w
@@ -441,6 +541,7 @@ impl<S: OdeState> Guards<S> for StanceGuards<'_> {
         if self.unilateral {
             out[self.ground_force()] = self.normal_force(y.as_ref());
         }
+        self.stop_values(y.as_ref(), out, None);
     }
     fn rhs_and_values(
         &self,
@@ -452,7 +553,8 @@ impl<S: OdeState> Guards<S> for StanceGuards<'_> {
     ) -> bool {
         let n = self.contacts;
         let (y, dy) = (y.as_ref(), dy.as_mut());
-        self.w.flow_heights(y, dy, &mut out[..n], &mut rates[..n]);
+        self.w
+            .phase_flow_heights(self.phase, y, dy, &mut out[..n], &mut rates[..n]);
         self.fall_guards(y, out);
         // The stance guard is constant; the fall guards are the stance rate (its rate: the
         // stance acceleration) and the stance angle past pi/2 (its rate: the stance rate).
@@ -466,10 +568,15 @@ impl<S: OdeState> Guards<S> for StanceGuards<'_> {
             out[self.ground_force()] = self.normal_force_with(y, dy);
             rates[self.ground_force()] = self.normal_force_rate(y, dy);
         }
+        self.stop_values(y, out, Some(rates));
         true
     }
     fn direction(&self, i: usize) -> Direction {
-        if i == self.fell_forward() {
+        // A joint with its stop at a maximum reaches it rising.
+        let stop_max = i >= self.first_stop()
+            && i < self.first_stop() + self.n_stops
+            && !self.w.joints()[self.stops[i - self.first_stop()].0].stop_min;
+        if i == self.fell_forward() || stop_max {
             Direction::Rising
         } else {
             Direction::Falling
@@ -547,6 +654,19 @@ pub fn step_observed(
     opts: &Options,
     observer: &mut impl FnMut(f64, &State),
 ) -> StepOutcome {
+    let mut see = |_: usize, t: f64, y: &State| observer(t, y);
+    step_counted(w, x0, opts, Some(&mut see), &mut Stats::default())
+}
+
+/// [`step_observed`] with the observer also told the phase (an index of
+/// [`Walker::phase_names`]) whose flow produced each point; a reset's pre- and post-reset states
+/// both appear, at the same time, with their phases. Allocation-free.
+pub fn step_observed_phases(
+    w: &dyn Walker,
+    x0: &State,
+    opts: &Options,
+    observer: &mut impl FnMut(usize, f64, &State),
+) -> StepOutcome {
     step_counted(w, x0, opts, Some(observer), &mut Stats::default())
 }
 
@@ -555,11 +675,11 @@ pub fn step_observed(
 /// ignored scuff). Allocation-free.
 pub fn step_with_stats(w: &dyn Walker, x0: &State, opts: &Options) -> (StepOutcome, Stats) {
     let mut stats = Stats::default();
-    let out = step_counted(w, x0, opts, None::<&mut fn(f64, &State)>, &mut stats);
+    let out = step_counted(w, x0, opts, None::<&mut fn(usize, f64, &State)>, &mut stats);
     (out, stats)
 }
 
-fn step_counted<F: FnMut(f64, &State)>(
+fn step_counted<F: FnMut(usize, f64, &State)>(
     w: &dyn Walker,
     x0: &State,
     opts: &Options,
@@ -582,21 +702,22 @@ fn step_counted<F: FnMut(f64, &State)>(
     contact_points(w, x0, &mut c0);
     let stance = at_origin(&c0[..n]).unwrap_or(usize::MAX);
     let (strike, ignore_scuffing) = (w.strike(), w.ignore_scuffing());
-    let guards = StanceGuards {
-        w,
-        contacts: n,
-        stance,
-        unilateral: opts.unilateral,
-    };
+    let guards = StanceGuards::new(w, n, stance, opts.unilateral, 0);
+    if guards.first_stop() + guards.n_stops > MAX_GUARDS {
+        return StepOutcome::IntegratorFailure {
+            reason: "too many contacts and joint stops for the integrator's guard limit",
+        };
+    }
 
     // Contacts that start on the ground: one moving into it is a violation right away (its guard
     // would stay disarmed by the no-re-arm rule). One evaluation gives the flow and every
     // contact's height and rate.
     let mut dx0 = x0.zeros_like();
     let (mut z0, mut zdot0) = ([0.0; MAX_GUARDS], [0.0; MAX_GUARDS]);
-    w.flow_heights(x0, &mut dx0, &mut z0[..n], &mut zdot0[..n]);
+    w.phase_flow_heights(0, x0, &mut dx0, &mut z0[..n], &mut zdot0[..n]);
+    let strikes_first = w.strike_phase() == 0;
     for i in 0..n {
-        let scuff_allowed = ignore_scuffing && i == strike && c0[i][0] <= 0.0;
+        let scuff_allowed = ignore_scuffing && strikes_first && i == strike && c0[i][0] <= 0.0;
         if i != stance && !scuff_allowed && z0[i].abs() < 1e-9 && zdot0[i] < -1e-9 {
             return StepOutcome::ContactViolation { contact: i, t: 0.0 };
         }
@@ -627,80 +748,136 @@ fn step_counted<F: FnMut(f64, &State)>(
         }
     }
 
-    // The stance phase in a state type of the model's own size where there is one: a fixed
-    // array is copied and looped over at its compile-time length (the fixed-capacity State of
-    // 32 values costs about three times as much per integrator step).
-    let obs = observer.map(|o| o as &mut Observer<'_>);
-    let phase = match dof {
-        1 => stance_phase(w, &guards, array::<2>(x0), opts, obs, stats),
-        2 => stance_phase(w, &guards, array::<4>(x0), opts, obs, stats),
-        3 => stance_phase(w, &guards, array::<6>(x0), opts, obs, stats),
-        4 => stance_phase(w, &guards, array::<8>(x0), opts, obs, stats),
-        _ => stance_phase(w, &guards, *x0, opts, obs, stats),
-    };
-    let stop = match phase {
-        Ok(stop) => stop,
-        Err((contact, t)) => return StepOutcome::ContactViolation { contact, t },
-    };
-    match stop {
-        Stop::Event { guard, t, y } => {
-            if guard == guards.fell_backward() {
-                StepOutcome::FellBackward { t }
-            } else if guard == guards.fell_forward() {
-                StepOutcome::FellForward { t }
-            } else if guards.unilateral && guard == guards.ground_force() {
-                StepOutcome::GroundPulls { contact: stance, t }
-            } else if guard != strike {
-                StepOutcome::ContactViolation { contact: guard, t }
-            } else {
-                let mut c = [[0.0; 2]; MAX_GUARDS];
-                contact_points(w, &y, &mut c);
-                let impulse = w.ground_impulse(&y);
-                if impulse[1] <= 0.0 {
-                    return StepOutcome::ImpulsePulls { t, pre: y };
-                }
-                let mut post = y.zeros_like();
-                w.impact(&y, &mut post);
-                // (A NaN impulse passes the test above: parameters that overflow, such as
-                // r = 1e160 m, make the impact itself non-finite.)
-                if !impulse[1].is_finite() || !post.as_ref().iter().all(|v| v.is_finite()) {
-                    return StepOutcome::IntegratorFailure {
-                        reason: "the impact map gave a non-finite state",
-                    };
-                }
-                let ([k_pre, _], [k_post, _]) = (w.energy(&y), w.energy(&post));
-                let eps = k_post / k_pre;
-                if eps > 1.0 + IMPACT_ENERGY_TOL {
-                    return StepOutcome::ImpactGainsEnergy { t, eps };
-                }
-                let distance = relabel_mismatch(w, &c, &post);
-                let scale = c[..n]
-                    .iter()
-                    .fold(1.0_f64, |m, p| m.max(p[0].abs()).max(p[1].abs()));
-                if distance > RELABEL_TOL * scale {
-                    return StepOutcome::RelabelMismatch { t, distance };
-                }
-                StepOutcome::Strike {
-                    t,
-                    pre: y,
-                    post,
-                    step_length: c[strike][0],
+    // Phase by phase: each runs its flow until an event; a joint stop's transition resets the
+    // state and the next phase starts where it ended; the heel strike ends the step.
+    let mut obs = observer.map(|o| o as &mut Observer<'_>);
+    let (mut guards, mut t_start, mut y0, mut log) = (guards, 0.0, *x0, PhaseLog::default());
+    loop {
+        // The phase in a state type of the model's own size where there is one: a fixed
+        // array is copied and looped over at its compile-time length (the fixed-capacity State of
+        // 32 values costs about three times as much per integrator step).
+        let o = obs.as_deref_mut();
+        let phase = match dof {
+            1 => stance_phase(w, &guards, array::<2>(&y0), t_start, opts, o, stats),
+            2 => stance_phase(w, &guards, array::<4>(&y0), t_start, opts, o, stats),
+            3 => stance_phase(w, &guards, array::<6>(&y0), t_start, opts, o, stats),
+            4 => stance_phase(w, &guards, array::<8>(&y0), t_start, opts, o, stats),
+            _ => stance_phase(w, &guards, y0, t_start, opts, o, stats),
+        };
+        let stop = match phase {
+            Ok(stop) => stop,
+            Err((contact, t)) => return StepOutcome::ContactViolation { contact, t },
+        };
+        let (guard, t, y) = match stop {
+            Stop::Event { guard, t, y } => (guard, t, y),
+            Stop::End { .. } | Stop::StepLimit { .. } => return StepOutcome::StepLimit,
+            Stop::StepSizeUnderflow { .. } => {
+                return StepOutcome::IntegratorFailure {
+                    reason: "step size underflow",
                 }
             }
+            Stop::NonFinite { .. } => {
+                return StepOutcome::IntegratorFailure {
+                    reason: "non-finite state or guard",
+                }
+            }
+            Stop::InvalidInput { reason } => return StepOutcome::IntegratorFailure { reason },
+        };
+        if guard == guards.fell_backward() {
+            return StepOutcome::FellBackward { t };
+        } else if guard == guards.fell_forward() {
+            return StepOutcome::FellForward { t };
+        } else if guards.unilateral && guard == guards.ground_force() {
+            return StepOutcome::GroundPulls { contact: stance, t };
         }
-        Stop::End { .. } | Stop::StepLimit { .. } => StepOutcome::StepLimit,
-        Stop::StepSizeUnderflow { .. } => StepOutcome::IntegratorFailure {
-            reason: "step size underflow",
-        },
-        Stop::NonFinite { .. } => StepOutcome::IntegratorFailure {
-            reason: "non-finite state or guard",
-        },
-        Stop::InvalidInput { reason } => StepOutcome::IntegratorFailure { reason },
+        if !log.push(guards.phase, t) {
+            return StepOutcome::IntegratorFailure {
+                reason: "more phases in one step than the simulator records (a phase graph that cycles inside the step)",
+            };
+        }
+        if let Some(k) = guards.transition_of(guard) {
+            match transition(w, k, t, &y) {
+                Ok(post) => {
+                    let to = w.transitions()[k].to;
+                    (guards, t_start, y0) = (
+                        StanceGuards::new(w, n, stance, opts.unilateral, to),
+                        t,
+                        post,
+                    );
+                    continue;
+                }
+                Err(out) => return out,
+            }
+        }
+        if guard != strike || guards.phase != w.strike_phase() {
+            return StepOutcome::ContactViolation { contact: guard, t };
+        }
+        return heel_strike(w, t, y, log);
+    }
+}
+
+/// The plastic reset of transition `k` at `t` from `y`: the post-reset state, or the step's end
+/// when the reset is singular, pulls on the ground or gains energy.
+fn transition(w: &dyn Walker, k: usize, t: f64, y: &State) -> Result<State, StepOutcome> {
+    let mut post = y.zeros_like();
+    if !w.transition_reset(k, y, &mut post) {
+        return Err(StepOutcome::IntegratorFailure {
+            reason: "a transition's reset is singular or not finite",
+        });
+    }
+    if w.transition_impulse(k, y)[1] < 0.0 {
+        return Err(StepOutcome::TransitionPulls { transition: k, t });
+    }
+    let ([k_pre, _], [k_post, _]) = (w.energy(y), w.energy(&post));
+    let eps = k_post / k_pre;
+    if eps > 1.0 + IMPACT_ENERGY_TOL {
+        return Err(StepOutcome::ImpactGainsEnergy { t, eps });
+    }
+    Ok(post)
+}
+
+/// The heel strike at `t` from the pre-impact state `y`, ending the step.
+fn heel_strike(w: &dyn Walker, t: f64, y: State, phases: PhaseLog) -> StepOutcome {
+    let n = w.contact_names().len();
+    let strike = w.strike();
+    let mut c = [[0.0; 2]; MAX_GUARDS];
+    contact_points(w, &y, &mut c);
+    let impulse = w.ground_impulse(&y);
+    if impulse[1] <= 0.0 {
+        return StepOutcome::ImpulsePulls { t, pre: y };
+    }
+    let mut post = y.zeros_like();
+    w.impact(&y, &mut post);
+    // (A NaN impulse passes the test above: parameters that overflow, such as
+    // r = 1e160 m, make the impact itself non-finite.)
+    if !impulse[1].is_finite() || !post.as_ref().iter().all(|v| v.is_finite()) {
+        return StepOutcome::IntegratorFailure {
+            reason: "the impact map gave a non-finite state",
+        };
+    }
+    let ([k_pre, _], [k_post, _]) = (w.energy(&y), w.energy(&post));
+    let eps = k_post / k_pre;
+    if eps > 1.0 + IMPACT_ENERGY_TOL {
+        return StepOutcome::ImpactGainsEnergy { t, eps };
+    }
+    let distance = relabel_mismatch(w, &c, &post);
+    let scale = c[..n]
+        .iter()
+        .fold(1.0_f64, |m, p| m.max(p[0].abs()).max(p[1].abs()));
+    if distance > RELABEL_TOL * scale {
+        return StepOutcome::RelabelMismatch { t, distance };
+    }
+    StepOutcome::Strike {
+        t,
+        pre: y,
+        post,
+        step_length: c[strike][0],
+        phases,
     }
 }
 
 /// What sees the integrator's points of a stance phase: (time into the step [s], state).
-type Observer<'a> = dyn FnMut(f64, &State) + 'a;
+type Observer<'a> = dyn FnMut(usize, f64, &State) + 'a;
 
 /// `x` as an array of `N` (its length is N: the model's 2n).
 fn array<const N: usize>(x: &State) -> [f64; N] {
@@ -738,19 +915,24 @@ fn stance_phase<S: OdeState>(
     w: &dyn Walker,
     guards: &StanceGuards<'_>,
     x0: S,
+    t_start: f64,
     opts: &Options,
     mut observer: Option<&mut Observer<'_>>,
     stats: &mut Stats,
 ) -> Result<Stop<State>, (usize, f64)> {
     let (strike, ignore_scuffing) = (w.strike(), w.ignore_scuffing());
     let mut integ = Integrator::<S>::new(opts.integrator(observer.is_some()));
-    let ode = |_t: f64, y: &S, dy: &mut S| w.flow(y.as_ref(), dy.as_mut());
-    let (mut t0, mut y0) = (0.0, x0);
+    let phase = guards.phase;
+    let ode = |_t: f64, y: &S, dy: &mut S| w.phase_flow(phase, y.as_ref(), dy.as_mut());
+    let (mut t0, mut y0) = (t_start, x0);
+    // Only the phase the heel strike ends has the strike guard; elsewhere the striking contact
+    // must clear the ground.
+    let strikes_here = phase == w.strike_phase();
     loop {
         let arming = Arming::after_reset(guards, t0, &y0);
         let stop = match observer.as_deref_mut() {
             Some(obs) => {
-                let mut see = |t: f64, y: &S| obs(t, &to_state(y));
+                let mut see = |t: f64, y: &S| obs(phase, t, &to_state(y));
                 integ.solve(&ode, guards, t0, y0, opts.max_step_time, arming, &mut see)
             }
             None => integ.solve(
@@ -772,7 +954,7 @@ fn stance_phase<S: OdeState>(
         // ignored (the contact passes through the ground and must come back up and land in
         // front) or a contact violation.
         if let Stop::Event { guard, t, y } = &stop {
-            if *guard == strike {
+            if *guard == strike && strikes_here {
                 let mut c = [[0.0; 2]; MAX_GUARDS];
                 contact_points(w, &to_state(y), &mut c);
                 // Within 1 um of the stance contact counts as at it: the striking contact then
@@ -796,7 +978,7 @@ pub fn step(w: &dyn Walker, x0: &State, opts: &Options) -> StepOutcome {
         w,
         x0,
         opts,
-        None::<&mut fn(f64, &State)>,
+        None::<&mut fn(usize, f64, &State)>,
         &mut Stats::default(),
     )
 }
@@ -820,6 +1002,7 @@ fn record(
     pre: &State,
     post: &State,
     step_length: f64,
+    phases: &PhaseLog,
 ) -> StepRecord {
     let mut d = vec![0.0; w.descriptor_names().len()];
     w.descriptors(pre, &mut d);
@@ -843,6 +1026,7 @@ fn record(
         start: *start,
         pre: *pre,
         post: *post,
+        phases: phases.spans().collect(),
     }
 }
 
@@ -872,8 +1056,9 @@ pub fn simulate(
                 pre,
                 post,
                 step_length,
+                phases,
             } => {
-                records.push(record(w, &x, t, &pre, &post, step_length));
+                records.push(record(w, &x, t, &pre, &post, step_length, &phases));
                 t_global += t;
                 if let Some(v) = traj.as_mut() {
                     v.push((t_global, post, total_energy(w, &post)));

@@ -8,10 +8,12 @@
 //! nothing.
 
 mod info;
+mod phase;
 mod state;
 mod walker;
 
 pub use info::{ParamInfo, ParamRange, SetError};
+pub use phase::{JointInfo, TransitionInfo, MAX_JOINTS, ONE_PHASE};
 pub use state::{State, MAX_DOF, MAX_STATE};
 pub use walker::Walker;
 

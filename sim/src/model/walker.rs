@@ -1,6 +1,6 @@
 //! The interface every model offers the simulator, object-safe so the simulator is compiled once.
 
-use super::{ParamInfo, SetError};
+use super::{JointInfo, ParamInfo, SetError, TransitionInfo};
 
 /// A walker model with its parameters: stance dynamics, contacts and impact map.
 ///
@@ -98,6 +98,63 @@ pub trait Walker: Send + Sync {
         let mut dx = [0.0; super::MAX_STATE];
         self.flow(x, &mut dx[..2 * n]);
         self.stance_reaction_with(x, &dx[n..2 * n])
+    }
+    /// The phases of a step, the first just after the heel strike (default: one, `stance`).
+    fn phase_names(&self) -> &'static [&'static str] {
+        &super::ONE_PHASE
+    }
+    /// The phase the heel strike ([`Walker::impact`]) ends (default 0).
+    fn strike_phase(&self) -> usize {
+        0
+    }
+    /// Joints whose stops guard transitions (default none; at most [`super::MAX_JOINTS`]).
+    fn joints(&self) -> &'static [JointInfo] {
+        &[]
+    }
+    /// Transitions inside the step (default none).
+    fn transitions(&self) -> &'static [TransitionInfo] {
+        &[]
+    }
+    /// The joint angles \[rad\] into `angle` and their rates \[rad/s\] into `rate` (each
+    /// `joints().len()` long).
+    fn joint_angles(&self, x: &[f64], angle: &mut [f64], rate: &mut [f64]) {
+        let _ = (x, angle, rate);
+    }
+    /// The flow of phase `phase` (its locked joints held) into `dx`, with the contact heights
+    /// and rates as [`Walker::flow_heights`]. The state stays the full `[q; q']`: a locked
+    /// coordinate follows the free ones. The default (one phase): [`Walker::flow_heights`].
+    fn phase_flow_heights(
+        &self,
+        phase: usize,
+        x: &[f64],
+        dx: &mut [f64],
+        z: &mut [f64],
+        zdot: &mut [f64],
+    ) {
+        let _ = phase;
+        self.flow_heights(x, dx, z, zdot);
+    }
+    /// The flow of phase `phase` into `dx` (the default: [`Walker::flow`]).
+    fn phase_flow(&self, phase: usize, x: &[f64], dx: &mut [f64]) {
+        let _ = phase;
+        self.flow(x, dx);
+    }
+    /// The plastic reset of transition `k` (symbolic where derived, else the run-time solve of
+    /// the same constraint form) from `x` into `out`; `false` if its constraint form is singular
+    /// (or the model has no transition `k`).
+    fn transition_reset(&self, k: usize, x: &[f64], out: &mut [f64]) -> bool {
+        let _ = (k, x, out);
+        false
+    }
+    /// The same reset from the run-time solve of the constraint form; `false` if singular.
+    fn transition_reset_numeric(&self, k: usize, x: &[f64], out: &mut [f64]) -> bool {
+        self.transition_reset(k, x, out)
+    }
+    /// The ground's impulse on the stance contact through transition `k` (x, z) [N s]; z > 0
+    /// pushes.
+    fn transition_impulse(&self, k: usize, x: &[f64]) -> [f64; 2] {
+        let _ = (k, x);
+        [f64::NAN; 2]
     }
     /// Limit-cycle guess from the model file (post-impact state), if any.
     fn guess(&self) -> Option<&'static [f64]>;

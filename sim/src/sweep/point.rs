@@ -233,7 +233,10 @@ impl FailureKind {
             Outcome::FellBackward { .. } => FailureKind::FellBackward,
             Outcome::FellForward { .. } => FailureKind::FellForward,
             Outcome::ContactViolation { .. } => FailureKind::ContactViolation,
-            Outcome::ImpulsePulls { .. } => FailureKind::ImpulsePulls,
+            // A plastic impact that would pull, at the heel strike or inside the step.
+            Outcome::ImpulsePulls { .. } | Outcome::TransitionPulls { .. } => {
+                FailureKind::ImpulsePulls
+            }
             Outcome::GroundPulls { .. } => FailureKind::GroundPulls,
             Outcome::ImpactGainsEnergy { .. } => FailureKind::ImpactGainsEnergy,
             Outcome::RelabelMismatch { .. } => FailureKind::RelabelMismatch,

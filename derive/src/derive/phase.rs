@@ -1,0 +1,283 @@
+//! The phases of a step in their own minimal coordinates, and the transitions between them.
+//!
+//! A phase locks some joints at their stops. A joint angle r(q) = angle(B) - angle(A) that is
+//! linear in the coordinates with constant coefficients, r = sum_i a_i q_i + c, held at 0,
+//! eliminates one coordinate: q_e = -(c + sum_{i != e} a_i q_i) / a_e (the last one r depends on).
+//! The phase's configurations are then q = Z v + q0 with the free coordinates v and a constant Z
+//! (n x m), and its Lagrangian L(Z v + q0, Z v') gives, by the chain rule (delta q = Z delta v),
+//!
+//! ```text
+//! M_v = Z^T M(q) Z,   c_v = Z^T c(q, q'),   g_v = Z^T g(q),   S_v = Z^T S,   q' = Z v'
+//! ```
+//!
+//! each entry with the eliminated coordinates substituted, so it is an expression of the phase's
+//! own coordinates. The simulator keeps the full state `[q; q']` (the eliminated coordinates
+//! follow the free ones), so a step is one state space from phase to phase; the energies and
+//! contact points of a phase are the model's, evaluated where the locks hold.
+//!
+//! A transition (a joint reaching its stop) is a plastic impact from the extended-coordinate
+//! form (`impact.rs`) with the stance contact kept pinned and the target phase's locks added.
+
+use std::collections::BTreeMap;
+
+use super::error::DeriveError;
+use super::impact::{derive_impact, Impact, Plastic};
+use super::scope::velocity;
+use super::stance::Equations;
+use crate::expr::{Expr, Matrix};
+use crate::model::{Model, Stop};
+
+/// A joint: its angle in the coordinates and its stop.
+#[derive(Clone, Debug)]
+pub struct JointEq {
+    /// Joint name, as in the model file.
+    pub name: String,
+    /// The joint angle r(q) \[rad\]: the second body's angle minus the first's.
+    pub angle: Expr,
+    /// The side of 0 the angle stays on.
+    pub stop: Stop,
+}
+
+/// One continuous phase in its minimal coordinates.
+#[derive(Clone, Debug)]
+pub struct PhaseEq {
+    /// Phase name, as in the model file (`stance` for a one-phase model).
+    pub name: String,
+    /// One-line description, from the model file.
+    pub doc: String,
+    /// Joints held at their stops.
+    pub locked: Vec<String>,
+    /// Indices (into the model's coordinates) of the phase's own coordinates v.
+    pub free: Vec<usize>,
+    /// The eliminated coordinates, each as an expression of the free ones: (index, q_e).
+    pub slaved: Vec<(usize, Expr)>,
+    /// Z (n x m), constant: q' = Z v'.
+    pub basis: Matrix,
+    /// M_v = Z^T M Z (m x m).
+    pub mass_matrix: Matrix,
+    /// c_v = Z^T c (m x 1).
+    pub coriolis: Matrix,
+    /// g_v = Z^T g (m x 1).
+    pub gravity: Matrix,
+    /// S_v = Z^T S (m x dampers).
+    pub input: Matrix,
+    /// Damper torques u with the eliminated coordinates substituted (dampers x 1) \[N m\].
+    pub torque: Matrix,
+}
+
+impl PhaseEq {
+    /// Whether the phase locks nothing (its flow is the model's).
+    pub fn is_free(&self) -> bool {
+        self.slaved.is_empty()
+    }
+}
+
+/// A transition inside the step.
+#[derive(Clone, Debug)]
+pub struct TransitionEq {
+    /// Transition name, as in the model file.
+    pub name: String,
+    /// Index of the phase it ends.
+    pub from: usize,
+    /// Index of the phase it starts.
+    pub to: usize,
+    /// Index of the joint whose stop is the guard.
+    pub joint: usize,
+    /// The plastic impact that locks the joint (identity relabel, the stance contact pinned).
+    pub reset: Impact,
+}
+
+fn graph_err(model: &Model, message: String, help: &str) -> DeriveError {
+    DeriveError::Graph {
+        file: model.file.clone(),
+        message,
+        help: help.into(),
+    }
+}
+
+/// Each joint's angle in the stance coordinates.
+pub(crate) fn joints(model: &Model, eq: &Equations) -> Vec<JointEq> {
+    let angle = |b: &str| {
+        eq.bodies
+            .iter()
+            .find(|k| k.name == b)
+            .map(|k| k.angle.clone())
+            .expect("validated: joint bodies exist")
+    };
+    model
+        .joints
+        .iter()
+        .map(|j| JointEq {
+            name: j.name.clone(),
+            angle: angle(&j.between[1]).sub(&angle(&j.between[0])),
+            stop: j.stop,
+        })
+        .collect()
+}
+
+/// The phase `p` of the model in its minimal coordinates.
+fn phase(
+    model: &Model,
+    eq: &Equations,
+    joints: &[JointEq],
+    p: &crate::model::Phase,
+) -> Result<PhaseEq, DeriveError> {
+    let coords = &eq.coordinates;
+    let n = coords.len();
+    // q_e for each eliminated coordinate, in the coordinates still free.
+    let mut slaved: Vec<(usize, Expr)> = Vec::new();
+    let mut sub: BTreeMap<String, Expr> = BTreeMap::new();
+    for lock in &p.locked {
+        let j = joints.iter().find(|j| &j.name == lock).expect("validated");
+        let r = j.angle.subst(&sub).map_err(|m| graph_err(model, m, ""))?;
+        let not_linear = || {
+            graph_err(
+                model,
+                format!(
+                    "phase `{}` locks joint `{lock}`, whose angle {} is not linear in the coordinates with constant coefficients",
+                    p.name, j.angle
+                ),
+                "a lock eliminates one coordinate: make the joint angle a difference of coordinates (each body's `angle` a coordinate)",
+            )
+        };
+        let mut coeff = Vec::new();
+        let mut rest = r.clone();
+        for q in coords {
+            let a = r.diff(q);
+            if a.as_rational().is_none() {
+                return Err(not_linear());
+            }
+            rest = rest.sub(&a.mul(&Expr::symbol(q)));
+            coeff.push(a);
+        }
+        if rest.as_rational().is_none() {
+            return Err(not_linear());
+        }
+        let Some(e) = (0..n).rev().find(|&i| !coeff[i].is_zero()) else {
+            return Err(graph_err(
+                model,
+                format!(
+                    "phase `{}` locks joint `{lock}`, whose angle no longer depends on a free coordinate (locked twice?)",
+                    p.name
+                ),
+                "lock joints whose angles are independent",
+            ));
+        };
+        // q_e = -(rest + sum_{i != e} a_i q_i) / a_e
+        let mut num = rest;
+        for (i, q) in coords.iter().enumerate() {
+            if i != e {
+                num = num.add(&coeff[i].mul(&Expr::symbol(q)));
+            }
+        }
+        let qe = num
+            .neg()
+            .div(&coeff[e])
+            .expect("a nonzero rational coefficient");
+        let one = BTreeMap::from([(coords[e].clone(), qe.clone())]);
+        for (_, s) in slaved.iter_mut() {
+            *s = s.subst(&one).map_err(|m| graph_err(model, m, ""))?;
+        }
+        for s in sub.values_mut() {
+            *s = s.subst(&one).map_err(|m| graph_err(model, m, ""))?;
+        }
+        sub.insert(coords[e].clone(), qe.clone());
+        sub.insert(velocity(&coords[e]), velocity_of(&qe, coords));
+        slaved.push((e, qe));
+    }
+    slaved.sort_by_key(|(i, _)| *i);
+    let free: Vec<usize> = (0..n)
+        .filter(|i| !slaved.iter().any(|(e, _)| e == i))
+        .collect();
+    let m = free.len();
+    // Z: column k is d q / d v_k.
+    let mut basis = Matrix::zeros(n, m);
+    for i in 0..n {
+        for (k, &f) in free.iter().enumerate() {
+            let entry = match slaved.iter().find(|(e, _)| *e == i) {
+                Some((_, qe)) => qe.diff(&coords[f]),
+                None => Expr::int(i64::from(i == f)),
+            };
+            basis.set(i, k, entry);
+        }
+    }
+    let at = |mat: &Matrix| {
+        mat.try_map(|e| e.subst(&sub))
+            .map_err(|m| graph_err(model, m, ""))
+    };
+    let zt = basis.transpose();
+    let reduce = |mat: Matrix| mat.map(Expr::reduced);
+    Ok(PhaseEq {
+        name: p.name.clone(),
+        doc: p.doc.clone(),
+        locked: p.locked.clone(),
+        mass_matrix: reduce(zt.mul(&at(&eq.mass_matrix)?).mul(&basis)),
+        coriolis: reduce(zt.mul(&at(&eq.coriolis)?)),
+        gravity: reduce(zt.mul(&at(&eq.gravity)?)),
+        input: reduce(zt.mul(&at(&eq.damping.input)?)),
+        torque: reduce(at(&eq.damping.torque)?),
+        free,
+        slaved,
+        basis,
+    })
+}
+
+/// d/dt of an expression of the coordinates, as velocities.
+fn velocity_of(e: &Expr, coords: &[String]) -> Expr {
+    let terms: Vec<Expr> = coords
+        .iter()
+        .map(|q| e.diff(q).mul(&Expr::symbol(&velocity(q))))
+        .collect();
+    Expr::sum(&terms)
+}
+
+/// Every phase of the model.
+pub(crate) fn phases(
+    model: &Model,
+    eq: &Equations,
+    joints: &[JointEq],
+) -> Result<Vec<PhaseEq>, DeriveError> {
+    model
+        .phases
+        .iter()
+        .map(|p| phase(model, eq, joints, p))
+        .collect()
+}
+
+/// Every transition inside the step, each with its plastic reset.
+pub(crate) fn transitions(model: &Model, eq: &Equations) -> Result<Vec<TransitionEq>, DeriveError> {
+    let index = |name: &str| {
+        model
+            .phases
+            .iter()
+            .position(|p| p.name == name)
+            .expect("validated")
+    };
+    let mut out = Vec::new();
+    for t in &model.transitions {
+        let to = index(&t.to);
+        let reset = derive_impact(
+            model,
+            eq,
+            &Plastic {
+                strike: None,
+                locks: &model.phases[to].locked,
+                relabel: None,
+                posture: &[],
+                ignore_scuffing: false,
+            },
+        )?;
+        out.push(TransitionEq {
+            name: t.name.clone(),
+            from: index(&t.from),
+            to,
+            joint: model
+                .joints
+                .iter()
+                .position(|j| j.name == t.joint)
+                .expect("validated"),
+            reset,
+        });
+    }
+    Ok(out)
+}

@@ -1,0 +1,244 @@
+//! Generated items of a phase graph: the phase, joint and transition tables, each locked phase's
+//! flow in its minimal coordinates (module `phase_NAME`), each transition's plastic reset (module
+//! `transition_NAME`), and the `Walker` methods that dispatch on them. A one-phase model gets
+//! none of it (the runtime's defaults are its one phase), so its generated code is unchanged.
+
+use crate::derive::Equations;
+use crate::expr::Expr;
+use crate::model::Stop;
+use proc_macro2::TokenStream;
+use quote::{format_ident, quote};
+
+use super::impact::{matrix, reset_items};
+
+type Body<'a> = &'a dyn Fn(&[&Expr], bool, &dyn Fn(&[String]) -> String) -> TokenStream;
+
+/// Whether the model has more than its one stance phase to emit.
+pub(crate) fn has_graph(eq: &Equations) -> bool {
+    eq.phases.len() > 1 || !eq.joints.is_empty() || !eq.transitions.is_empty()
+}
+
+/// The phase graph's items and the `Walker` methods (inside its impl) that use them.
+pub(crate) fn items(eq: &Equations, body: Body, rt: &TokenStream) -> (TokenStream, TokenStream) {
+    if !has_graph(eq) {
+        return (quote! {}, quote! {});
+    }
+    let n = eq.coordinates.len();
+    let nc = eq.contacts.len();
+    let np = eq.phases.len();
+    let nj = eq.joints.len();
+    let nt = eq.transitions.len();
+    let phase_names: Vec<&str> = eq.phases.iter().map(|p| p.name.as_str()).collect();
+    let strike_phase = eq.strike_phase;
+    let joints = eq.joints.iter().map(|j| {
+        let (name, min) = (&j.name, j.stop == Stop::Min);
+        quote! { #rt::model::JointInfo { name: #name, stop_min: #min } }
+    });
+    let transitions = eq.transitions.iter().map(|t| {
+        let (name, from, to, joint) = (&t.name, t.from, t.to, t.joint);
+        quote! { #rt::model::TransitionInfo { name: #name, from: #from, to: #to, joint: #joint } }
+    });
+    let velocities = eq.velocities();
+    let rate = |e: &Expr| {
+        let terms: Vec<Expr> = eq
+            .coordinates
+            .iter()
+            .zip(&velocities)
+            .map(|(q, v)| e.diff(q).mul(&Expr::symbol(v)))
+            .collect();
+        Expr::sum(&terms)
+    };
+    let joint_rates: Vec<Expr> = eq.joints.iter().map(|j| rate(&j.angle)).collect();
+    let joint_exprs: Vec<&Expr> = eq
+        .joints
+        .iter()
+        .map(|j| &j.angle)
+        .chain(&joint_rates)
+        .collect();
+    let joint_body = body(&joint_exprs, true, &|v: &[String]| {
+        format!("([{}], [{}])", v[..nj].join(", "), v[nj..].join(", "))
+    });
+    let height_rates: Vec<Expr> = eq.contacts.iter().map(|c| rate(&c.z)).collect();
+    let hz: Vec<&Expr> = eq
+        .contacts
+        .iter()
+        .map(|c| &c.z)
+        .chain(&height_rates)
+        .collect();
+    let heights_body = body(&hz, true, &|v: &[String]| {
+        format!("([{}], [{}])", v[..nc].join(", "), v[nc..].join(", "))
+    });
+
+    let mut modules = Vec::new();
+    let mut flow_arms = Vec::new();
+    let mut flow_heights_arms = Vec::new();
+    for (i, ph) in eq.phases.iter().enumerate() {
+        if ph.is_free() {
+            continue;
+        }
+        let m = ph.free.len();
+        let k = eq.damping.names.len();
+        let module = format_ident!("phase_{}", ph.name);
+        let free = &ph.free;
+        // f_v = S_v u - c_v - g_v
+        let forcing: Vec<Expr> = (0..m)
+            .map(|r| {
+                let mut f = ph.coriolis.get(r, 0).add(ph.gravity.get(r, 0)).neg();
+                for d in 0..k {
+                    f = f.add(&ph.input.get(r, d).mul(ph.torque.get(d, 0)));
+                }
+                f
+            })
+            .collect();
+        let mut exprs: Vec<&Expr> = ph.mass_matrix.data.iter().collect();
+        exprs.extend(forcing.iter());
+        let dynamics = body(&exprs, true, &|v: &[String]| {
+            let rows: Vec<String> = v[..m * m]
+                .chunks(m)
+                .map(|c| format!("[{}]", c.join(", ")))
+                .collect();
+            format!("([{}], [{}])", rows.join(", "), v[m * m..].join(", "))
+        });
+        let mass = matrix(body, &ph.mass_matrix, true);
+        let basis = matrix(body, &ph.basis, false);
+        let doc = format!(
+            " Phase `{}`: {} Locked: {}. Its flow in its own coordinates v = q[{:?}], q' = Z v'.",
+            ph.name,
+            ph.doc,
+            ph.locked.join(", "),
+            ph.free
+        );
+        modules.push(quote! {
+            #[doc = #doc]
+            pub mod #module {
+                use super::*;
+                /// Indices in the state of the phase's own coordinates v.
+                pub const FREE: [usize; #m] = [#(#free),*];
+                /// The phase's mass matrix M_v = Z^T M Z.
+                pub fn mass_matrix(p: &Params, x: &State) -> [[f64; #m]; #m] #mass
+                /// Z: q' = Z v' (constant).
+                pub fn basis(p: &Params) -> [[f64; #m]; #n] #basis
+                /// M_v and Z^T (S u - c - g) evaluated together.
+                fn __dynamics(p: &Params, x: &State) -> ([[f64; #m]; #m], [f64; #m]) #dynamics
+                /// q'' = Z M_v^-1 Z^T (S u - c - g); NaN if M_v is singular.
+                pub fn accelerations(p: &Params, x: &State) -> [f64; #n] {
+                    let (m, f) = __dynamics(p, x);
+                    let mm = #rt::nalgebra::SMatrix::<f64, #m, #m>::from_fn(|i, j| m[i][j]);
+                    let fv = #rt::nalgebra::SVector::<f64, #m>::from_fn(|i, _| f[i]);
+                    let z = basis(p);
+                    match mm.lu().solve(&fv) {
+                        Some(v) => core::array::from_fn(|i| (0..#m).map(|j| z[i][j] * v[j]).sum()),
+                        None => [f64::NAN; #n],
+                    }
+                }
+                /// The phase's flow: d/dt [q; q'] = [q'; q''].
+                pub fn flow(p: &Params, x: &State, dx: &mut State) {
+                    let a = accelerations(p, x);
+                    for i in 0..#n { dx[i] = x[i + #n]; dx[i + #n] = a[i]; }
+                }
+                /// The flow, the contact heights z [m] and their rates [m/s].
+                pub fn flow_heights(p: &Params, x: &State, dx: &mut State, z: &mut [f64; #nc], zdot: &mut [f64; #nc]) {
+                    flow(p, x, dx);
+                    let (h, hd) = __heights_rates(p, x);
+                    *z = h;
+                    *zdot = hd;
+                }
+            }
+        });
+        flow_arms.push(quote! { #i => #module::flow(self, &__array(x, f64::NAN), &mut d), });
+        flow_heights_arms.push(
+            quote! { #i => #module::flow_heights(self, &__array(x, f64::NAN), &mut d, &mut h, &mut hd), },
+        );
+    }
+    let mut reset_arms = Vec::new();
+    let mut numeric_arms = Vec::new();
+    let mut impulse_arms = Vec::new();
+    for (k, t) in eq.transitions.iter().enumerate() {
+        let module = format_ident!("transition_{}", t.name);
+        let reset = reset_items(eq, &t.reset, body, rt);
+        let doc = format!(
+            " Transition `{}` ({} -> {}): the plastic impact locking joint `{}`, the stance contact pinned.",
+            t.name, eq.phases[t.from].name, eq.phases[t.to].name, eq.joints[t.joint].name
+        );
+        modules.push(quote! {
+            #[doc = #doc]
+            pub mod #module {
+                use super::*;
+                #reset
+            }
+        });
+        reset_arms.push(quote! { #k => #module::impact(self, &__array(x, f64::NAN)), });
+        numeric_arms.push(quote! { #k => #module::impact_numeric(self, &__array(x, f64::NAN)), });
+        impulse_arms.push(quote! { #k => #module::ground_impulse(self, &__array(x, f64::NAN)), });
+    }
+    let items = quote! {
+        /// The phases of a step; the first starts just after the heel strike.
+        pub const PHASES: [&str; #np] = [#(#phase_names),*];
+        /// Index in [`PHASES`] of the phase the heel strike ends.
+        pub const STRIKE_PHASE: usize = #strike_phase;
+        /// Joints whose stops guard transitions.
+        pub const JOINTS: [#rt::model::JointInfo; #nj] = [#(#joints),*];
+        /// Transitions inside the step.
+        pub const TRANSITIONS: [#rt::model::TransitionInfo; #nt] = [#(#transitions),*];
+        /// The joint angles [rad] and their rates [rad/s].
+        pub fn joint_angles(p: &Params, x: &State) -> ([f64; #nj], [f64; #nj]) #joint_body
+        /// The contact heights z [m] and their rates dz/dt [m/s].
+        fn __heights_rates(p: &Params, x: &State) -> ([f64; #nc], [f64; #nc]) #heights_body
+        #(#modules)*
+    };
+    let methods = quote! {
+        fn phase_names(&self) -> &'static [&'static str] { &PHASES }
+        fn strike_phase(&self) -> usize { STRIKE_PHASE }
+        fn joints(&self) -> &'static [#rt::model::JointInfo] { &JOINTS }
+        fn transitions(&self) -> &'static [#rt::model::TransitionInfo] { &TRANSITIONS }
+        fn joint_angles(&self, x: &[f64], angle: &mut [f64], rate: &mut [f64]) {
+            let (a, r) = joint_angles(self, &__array(x, f64::NAN));
+            __copy(angle, &a);
+            __copy(rate, &r);
+        }
+        fn phase_flow(&self, phase: usize, x: &[f64], dx: &mut [f64]) {
+            let mut d = [0.0; 2 * DOF];
+            match phase {
+                #(#flow_arms)*
+                _ => flow(self, &__array(x, f64::NAN), &mut d),
+            }
+            __copy(dx, &d);
+        }
+        fn phase_flow_heights(&self, phase: usize, x: &[f64], dx: &mut [f64], z: &mut [f64], zdot: &mut [f64]) {
+            let mut d = [0.0; 2 * DOF];
+            let (mut h, mut hd) = ([0.0; CONTACTS.len()], [0.0; CONTACTS.len()]);
+            match phase {
+                #(#flow_heights_arms)*
+                _ => flow_heights(self, &__array(x, f64::NAN), &mut d, &mut h, &mut hd),
+            }
+            __copy(dx, &d);
+            __copy(z, &h);
+            __copy(zdot, &hd);
+        }
+        fn transition_reset(&self, k: usize, x: &[f64], out: &mut [f64]) -> bool {
+            let post: State = match k {
+                #(#reset_arms)*
+                _ => return false,
+            };
+            __copy(out, &post);
+            post.iter().all(|v| v.is_finite())
+        }
+        fn transition_reset_numeric(&self, k: usize, x: &[f64], out: &mut [f64]) -> bool {
+            let post: Option<State> = match k {
+                #(#numeric_arms)*
+                _ => None,
+            };
+            match post {
+                Some(post) => { __copy(out, &post); true }
+                None => false,
+            }
+        }
+        fn transition_impulse(&self, k: usize, x: &[f64]) -> [f64; 2] {
+            match k {
+                #(#impulse_arms)*
+                _ => [f64::NAN; 2],
+            }
+        }
+    };
+    (items, methods)
+}

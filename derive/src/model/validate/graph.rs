@@ -1,0 +1,273 @@
+//! The phase graph of a step: joints, phases, transitions, and the heel strike that closes the step.
+//!
+//! A model without `[[phase]]` has one phase, `stance`, ended by its `[impact]`: the one-phase
+//! files need no new table. With phases, the step starts in the first phase (the Poincare
+//! section's, just after the heel strike), runs through `[[transition]]`s (a joint reaching its
+//! stop, locked by a plastic impact), and ends with the `[impact]` from the phase it names
+//! (`from`), whose relabel maps the end of the step back onto the first phase. Checked here: every
+//! name resolves (joints, bodies, phases), every phase has a way out, every phase is reached from
+//! the first, and the step can close (the heel strike's phase is reached).
+
+use std::collections::HashMap;
+
+use super::super::raw::{RawModel, Str};
+use super::super::{Joint, Phase, Stop, Transition};
+use super::{did_you_mean, list, Validator};
+use crate::model::ModelError;
+
+/// The validated graph and the heel strike's phase and held joints.
+pub(super) struct Graph {
+    pub joints: Vec<Joint>,
+    pub phases: Vec<Phase>,
+    pub transitions: Vec<Transition>,
+    /// The phase the `[impact]` ends, and the joints it holds.
+    pub strike_from: String,
+    pub strike_hold: Vec<String>,
+}
+
+impl Validator<'_> {
+    /// A name from `known`, or an error at `s` saying what it should name.
+    fn known_name(&self, s: &Str, what: &str, known: &[&str]) -> Result<String, ModelError> {
+        let name = s.get_ref();
+        if known.contains(&name.as_str()) {
+            return Ok(name.clone());
+        }
+        Err(self.at(
+            s,
+            format!("unknown {what} `{name}`"),
+            if known.is_empty() {
+                format!("the model declares no {what}; add a `[[{what}]]` table")
+            } else {
+                format!(
+                    "{}known {what}s are: {}",
+                    did_you_mean(name, known),
+                    list(known)
+                )
+            },
+        ))
+    }
+
+    fn joints(&self, raw: &RawModel, bodies: &[&str]) -> Result<Vec<Joint>, ModelError> {
+        let mut seen = HashMap::new();
+        let mut out = Vec::new();
+        for j in &raw.joint {
+            let name = self.ident(&j.name, "joint")?;
+            self.unique(&mut seen, &j.name, "joint", &name)?;
+            let a = self.known_name(&j.between[0], "body", bodies)?;
+            let b = self.known_name(&j.between[1], "body", bodies)?;
+            if a == b {
+                return Err(self.at(
+                    &j.between[1],
+                    format!("joint `{name}` is between `{a}` and itself"),
+                    "a joint angle is the second body's angle minus the first's: name two bodies",
+                ));
+            }
+            let stop = match j.stop.get_ref().as_str() {
+                "min" => Stop::Min,
+                "max" => Stop::Max,
+                other => {
+                    return Err(self.at(
+                        &j.stop,
+                        format!("unknown joint stop `{other}`"),
+                        "write `stop = \"min\"` (the angle stays >= 0, a knee that cannot \
+                         hyperextend) or `stop = \"max\"` (it stays <= 0)",
+                    ))
+                }
+            };
+            out.push(Joint {
+                name,
+                between: [a, b],
+                stop,
+                doc: j.doc.clone(),
+            });
+        }
+        Ok(out)
+    }
+
+    /// Validates the phase graph; `strike_at` locates errors about the `[impact]` as a whole.
+    pub(super) fn graph(
+        &self,
+        raw: &RawModel,
+        bodies: &[&str],
+        strike_at: &Str,
+    ) -> Result<Graph, ModelError> {
+        let joints = self.joints(raw, bodies)?;
+        let joint_names: Vec<&str> = joints.iter().map(|j| j.name.as_str()).collect();
+        let imp = raw.impact.as_ref();
+        if raw.phase.is_empty() {
+            if let Some(t) = raw.transition.first() {
+                return Err(self.at(
+                    &t.name,
+                    format!(
+                        "transition `{}` but the model has no phases",
+                        t.name.get_ref()
+                    ),
+                    "declare the phases it joins with `[[phase]]` tables (name, locked)",
+                ));
+            }
+            if let Some(from) = imp.and_then(|i| i.from.as_ref()) {
+                return Err(self.at(
+                    from,
+                    format!(
+                        "impact from `{}` but the model has no phases",
+                        from.get_ref()
+                    ),
+                    "a one-phase model's impact ends its only phase: remove `from`, or declare \
+                     the phases with `[[phase]]` tables",
+                ));
+            }
+            let hold = self.holds(imp.map_or(&[][..], |i| &i.hold), &joint_names)?;
+            return Ok(Graph {
+                joints,
+                phases: vec![Phase {
+                    name: "stance".into(),
+                    doc: "The stance phase (the model's only phase).".into(),
+                    locked: Vec::new(),
+                }],
+                transitions: Vec::new(),
+                strike_from: "stance".into(),
+                strike_hold: hold,
+            });
+        }
+        let mut seen = HashMap::new();
+        let mut phases = Vec::new();
+        for p in &raw.phase {
+            let name = self.ident(&p.name, "phase")?;
+            self.unique(&mut seen, &p.name, "phase", &name)?;
+            let mut locked: Vec<String> = Vec::new();
+            for l in &p.locked {
+                let j = self.known_name(l, "joint", &joint_names)?;
+                if locked.contains(&j) {
+                    return Err(self.at(
+                        l,
+                        format!("joint `{j}` is locked twice in phase `{name}`"),
+                        "name each locked joint once",
+                    ));
+                }
+                locked.push(j);
+            }
+            phases.push(Phase {
+                name,
+                doc: p.doc.clone(),
+                locked,
+            });
+        }
+        let phase_names: Vec<&str> = phases.iter().map(|p| p.name.as_str()).collect();
+        let mut seen = HashMap::new();
+        let mut transitions = Vec::new();
+        for t in &raw.transition {
+            let name = self.ident(&t.name, "transition")?;
+            self.unique(&mut seen, &t.name, "transition", &name)?;
+            let from = self.known_name(&t.from, "phase", &phase_names)?;
+            let to = self.known_name(&t.to, "phase", &phase_names)?;
+            let joint = self.known_name(&t.guard.joint, "joint", &joint_names)?;
+            let locked_in = |p: &str| {
+                phases
+                    .iter()
+                    .find(|q| q.name == p)
+                    .is_some_and(|q| q.locked.contains(&joint))
+            };
+            if locked_in(&from) {
+                return Err(self.at(
+                    &t.guard.joint,
+                    format!("joint `{joint}` is already locked in phase `{from}`: it cannot reach its stop there"),
+                    "guard the transition with a joint that is free in its `from` phase",
+                ));
+            }
+            if !locked_in(&to) {
+                return Err(self.at(
+                    &t.to,
+                    format!("transition `{name}` reaches the stop of `{joint}`, but phase `{to}` does not lock it"),
+                    format!("add \"{joint}\" to `locked` of phase `{to}`: the joint's stop is a plastic lock"),
+                ));
+            }
+            transitions.push(Transition {
+                name,
+                from,
+                to,
+                joint,
+            });
+        }
+        let Some(imp) = imp else {
+            return Err(self.src.error(
+                0,
+                "the model has phases but no `[impact]` to end the step",
+                "add an `[impact]` with `from = \"PHASE\"`: the heel strike that closes the step",
+            ));
+        };
+        let strike_from = match &imp.from {
+            Some(f) => self.known_name(f, "phase", &phase_names)?,
+            None if phases.len() == 1 => phases[0].name.clone(),
+            None => {
+                return Err(self.at(
+                    strike_at,
+                    "the impact does not say which phase it ends",
+                    format!(
+                        "add `from = \"PHASE\"` to `[impact]`, one of: {}",
+                        list(&phase_names)
+                    ),
+                ))
+            }
+        };
+        let strike_hold = self.holds(&imp.hold, &joint_names)?;
+        // Every phase has a way out; every phase is reached from the first; the step closes.
+        for (p, raw_p) in phases.iter().zip(&raw.phase) {
+            let out = transitions.iter().any(|t| t.from == p.name) || strike_from == p.name;
+            if !out {
+                return Err(self.at(
+                    &raw_p.name,
+                    format!("phase `{}` has no way out", p.name),
+                    format!(
+                        "add a `[[transition]]` with `from = \"{}\"`, or end the step there with \
+                         `[impact] from = \"{}\"`",
+                        p.name, p.name
+                    ),
+                ));
+            }
+        }
+        let mut reached = vec![false; phases.len()];
+        reached[0] = true;
+        let index = |n: &str| phases.iter().position(|p| p.name == n).expect("validated");
+        loop {
+            let mut grew = false;
+            for t in &transitions {
+                if reached[index(&t.from)] && !reached[index(&t.to)] {
+                    reached[index(&t.to)] = true;
+                    grew = true;
+                }
+            }
+            if !grew {
+                break;
+            }
+        }
+        if let Some(p) = (0..phases.len()).find(|&p| !reached[p]) {
+            return Err(self.at(
+                &raw.phase[p].name,
+                format!(
+                    "phase `{}` is never reached from the first phase `{}`",
+                    phases[p].name, phases[0].name
+                ),
+                "the step starts in the first `[[phase]]`; add a transition into this phase, or \
+                 remove it",
+            ));
+        }
+        Ok(Graph {
+            joints,
+            phases,
+            transitions,
+            strike_from,
+            strike_hold,
+        })
+    }
+
+    fn holds(&self, hold: &[Str], joints: &[&str]) -> Result<Vec<String>, ModelError> {
+        let mut out: Vec<String> = Vec::new();
+        for h in hold {
+            let j = self.known_name(h, "joint", joints)?;
+            if !out.contains(&j) {
+                out.push(j);
+            }
+        }
+        Ok(out)
+    }
+}

@@ -1,0 +1,33 @@
+//! The phase graph of a step as data: joints with one-sided stops, and the transitions inside a
+//! step (a joint reaching its stop, locked by a plastic impact). The step starts in phase 0 (the
+//! Poincare section's, just after the heel strike) and ends with the heel strike from
+//! [`super::Walker::strike_phase`]. A one-phase model has no joints and no transitions.
+
+/// A joint: a relative angle between two bodies \[rad\] with a one-sided stop at 0.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct JointInfo {
+    /// Joint name, as in the model file.
+    pub name: &'static str,
+    /// The angle stays >= 0 (the stop is reached falling through 0); `false`: it stays <= 0.
+    pub stop_min: bool,
+}
+
+/// A transition inside the step: when `joint` reaches its stop in phase `from`, the plastic reset
+/// of [`super::Walker::transition_reset`] locks it and the step goes on in phase `to`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct TransitionInfo {
+    /// Transition name, as in the model file.
+    pub name: &'static str,
+    /// Index of the phase it ends.
+    pub from: usize,
+    /// Index of the phase it starts.
+    pub to: usize,
+    /// Index of the joint (in [`super::Walker::joints`]) whose stop is its guard.
+    pub joint: usize,
+}
+
+/// The phase names of a one-phase model.
+pub const ONE_PHASE: [&str; 1] = ["stance"];
+
+/// Most joints a model may have (the hybrid loop's guard arrays are fixed-size).
+pub const MAX_JOINTS: usize = 8;
