@@ -47,7 +47,7 @@ import numpy as np
 import scipy
 import sympy as sp
 from scipy.integrate import solve_ivp
-from scipy.optimize import brentq
+from scipy.optimize import brentq, minimize_scalar
 
 # Parameters (Hsu Chen 2007): lengths [m], masses [kg], g [m/s^2], slope [rad].
 A1, B1, A2, B2 = 0.375, 0.125, 0.175, 0.325
@@ -323,6 +323,43 @@ def newton_euler_qdd(coef, x):
     return np.linalg.solve(M, b)
 
 
+def stance_reaction(coef, x, qdd):
+    """Ground force on the stance foot [N] in the slope frame (x downhill, z normal, up):
+    sum m (a - g) over the point masses, a = sum_k c_k (qdd_k (cos, -sin) - w_k^2 (sin, cos))."""
+    n = coef.shape[1]
+    q, w = x[:n], x[n:]
+    gvec = np.array([GX, GZ])
+    force = np.zeros(2)
+    for m, c in zip(MASSES, coef):
+        a = sum(c[k] * (qdd[k] * np.array([math.cos(q[k]), -math.sin(q[k])])
+                        - w[k] ** 2 * np.array([math.sin(q[k]), math.cos(q[k])])) for k in range(n))
+        force += m * (a - gvec)
+    return force
+
+
+def reaction_report(name, sol, t_end, n=4001):
+    """Smallest normal ground force on the stance foot in a phase [N] (refined with a bounded
+    scalar minimisation around the lowest sample), and the largest |F_x / F_z| (the friction
+    coefficient the gait needs)."""
+    coef = COEF3 if name == "3" else COEF2
+    dim = 2 * coef.shape[1]
+
+    def force(t):
+        x = sol.sol(t)[:dim]
+        return stance_reaction(coef, x, flow(name, x)[dim // 2:])
+
+    ts = np.linspace(0.0, t_end, n)
+    fs = np.array([force(t) for t in ts])
+    i = int(np.argmin(fs[:, 1]))
+    lo, hi = ts[max(i - 1, 0)], ts[min(i + 1, n - 1)]
+    r = minimize_scalar(lambda t: force(t)[1], bounds=(lo, hi), method="bounded",
+                        options={"xatol": 1e-12})
+    t_min, f_min = (r.x, r.fun) if r.fun < fs[i, 1] else (ts[i], fs[i, 1])
+    return {"min_normal_force_N": float(f_min), "time_s": float(t_min),
+            "normal_force_start_N": float(fs[0, 1]), "normal_force_end_N": float(fs[-1, 1]),
+            "max_abs_tangential_over_normal": float(np.max(np.abs(fs[:, 0] / fs[:, 1])))}
+
+
 def self_checks(n_states=200, seed=8):
     """Largest |q''_lagrange - q''_newton_euler| [rad/s^2] and largest relative energy rate
     |grad E . f| / (|E| + 1) [1/s] along each phase's flow (0 for a passive walker) at seeded
@@ -584,6 +621,30 @@ def two_link_foot(sol2, t_h, n=4001):
             "foot_above_ground_throughout": bool(np.all(z > 0.0))}
 
 
+def spot_values(st):
+    """Numbers a derivation can be compared with without integrating: mass matrices,
+    accelerations and energies of each phase at states of the fixed-point step, and states
+    along that step at fixed times (from the DOP853 dense output)."""
+    x3 = st["x0"]
+    x2 = st["x_knee_plus"]
+    return {
+        "three_link_at_fixed_point": {
+            "state": [float(v) for v in x3],
+            "mass_matrix_kg_m2": np.array(F["M3"](*x3), dtype=float).tolist(),
+            "qdd_rad_per_s2": [float(v) for v in flow("3", x3)[3:]],
+            "energy_J": energy("3", x3)},
+        "two_link_after_knee_strike": {
+            "state": [float(v) for v in x2],
+            "mass_matrix_kg_m2": np.array(F["M2"](*x2), dtype=float).tolist(),
+            "qdd_rad_per_s2": [float(v) for v in flow("2", x2)[2:]],
+            "energy_J": energy("2", x2)},
+        "three_link_states_at_t_s": {f"{t:.2f}": [float(v) for v in st["sol3"].sol(t)[:6]]
+                                     for t in (0.1, 0.2, 0.3)},
+        "two_link_states_at_t_after_knee_strike_s": {
+            f"{t:.2f}": [float(v) for v in st["sol2"].sol(t)[:4]] for t in (0.1, 0.2)},
+    }
+
+
 def eig_list(Jm):
     ev = np.linalg.eigvals(Jm)
     ev = sorted(ev, key=lambda c: -abs(c))
@@ -631,6 +692,8 @@ def main():
     xh = st["x_heel_minus"]
     e_h = (energy("2", xh), energy("3", st["x_heel_plus"]))  # energies relative to each foot
 
+    f3 = reaction_report("3", st["sol3"], st["t_knee"])
+    f2 = reaction_report("2", st["sol2"], st["t_heel"])
     report = {
         "model": "point-foot kneed walker, McGeer 1990 / Hsu Chen 2007",
         "conventions": {
@@ -679,6 +742,19 @@ def main():
                 (e_h[0] - F["E2"](xh[0], xh[1], 0.0, 0.0))
                 - (e_h[1] - F["E3"](*st["x_heel_plus"][:3], 0.0, 0.0, 0.0))),
         },
+        "stance_ground_force": {
+            "note": "force of the ground on the stance foot, slope frame; time from the phase start",
+            "three_link_phase": f3,
+            "two_link_phase": f2,
+            "total_weight_N": float((MH + 2 * MT + 2 * MS) * G),
+        },
+        "min_normal_force": (
+            {"N": f3["min_normal_force_N"], "time_s": f3["time_s"], "phase": "three_link",
+             "contact": "stance foot"}
+            if f3["min_normal_force_N"] <= f2["min_normal_force_N"] else
+            {"N": f2["min_normal_force_N"], "time_s": st["t_knee"] + f2["time_s"],
+             "phase": "two_link", "contact": "stance foot"}),
+        "spot_values": spot_values(st),
         "momenta": {
             "knee_strike": knee_momenta(st["x_knee_minus"], st["x_knee_plus"]),
             "heel_strike": heel_momenta(xh, st["x_heel_plus"]),
