@@ -38,8 +38,13 @@ impl Validator<'_> {
             if known.is_empty() {
                 format!("the model declares no {what}; add a `[[{what}]]` table")
             } else {
+                let plural = if what == "body" {
+                    "bodies".to_string()
+                } else {
+                    format!("{what}s")
+                };
                 format!(
-                    "{}known {what}s are: {}",
+                    "{}known {plural} are: {}",
                     did_you_mean(name, known),
                     list(known)
                 )
