@@ -341,7 +341,7 @@ fn flows(p: &cf::Params, min_seconds: f64) {
 /// Fig. 10's sweep at 300 points, sequentially on one thread: its CPU time.
 fn fig10_sweep(w: &dyn Walker) -> Result<(), String> {
     let grid = Grid::new(0.05, 1.0, 100).map_err(|e| e.to_string())?;
-    let curves: Vec<Curve> = walker_sim::reproduce::ETAS
+    let curves: Vec<Curve> = walker_cli::reproduce::ETAS
         .iter()
         .map(|&e| Curve {
             label: format!("eta={e}"),

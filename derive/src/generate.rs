@@ -118,7 +118,7 @@ pub fn generate_dir(models: &Path, out: &Path) -> Result<Vec<PathBuf>, GenerateE
 ///
 /// `OUT/models.rs` declares one module per model (`pub mod NAME`) and
 /// `pub static MODELS: &[&dyn Walker]`, the model-file defaults of every model with an impact map,
-/// which is what `walker_sim::cli::main` and the simulator take. Files are written only when
+/// which is what `walker_cli::cli::main` and the simulator take. Files are written only when
 /// their content changes.
 #[derive(Clone, Debug)]
 pub struct Builder {

@@ -4,8 +4,9 @@
 //! commands' runs ([`crate::grid::basin::run`], an atlas through the sweep), a batch of starts
 //! ([`crate::batch::run`]) and a bifurcation diagram ([`crate::analysis::bifurcation::run`])
 //! report what they have done through [`Progress`], from any of rayon's threads. The `walker`
-//! command plugs an indicatif bar in (its one adapter, in `cli`); tests and benchmarks pass
-//! [`NoProgress`]. No module outside `sim/src/cli` uses indicatif (a test greps for it).
+//! command (walker-cli, sim/cli) plugs an indicatif bar in (its one adapter, `cli/progress.rs`);
+//! tests and benchmarks pass [`NoProgress`]. No module of this crate uses indicatif (a test greps
+//! for it).
 
 /// Where a long run is. Every method has a do-nothing default, so an observer implements only
 /// what it shows.

@@ -1,7 +1,7 @@
 //! Running the `walker` command in-process over the workspace's models, as the CLI tests do.
 
 use serde_json::Value;
-use walker_sim::cli::{run, CliError};
+use walker_cli::cli::{run, CliError};
 
 /// `walker ARGS...` over `walker_generated::MODELS`: what it would print, or its error.
 pub fn walker(args: &[&str]) -> Result<String, CliError> {

@@ -35,7 +35,7 @@ pub fn run_shards(args: &[&str], dir: &Path, n: usize) -> Vec<PathBuf> {
 }
 
 /// `walker merge OUT FILES...`.
-pub fn merge(out: &Path, files: &[PathBuf]) -> Result<String, walker_sim::cli::CliError> {
+pub fn merge(out: &Path, files: &[PathBuf]) -> Result<String, walker_cli::cli::CliError> {
     let mut a = vec!["merge".to_string(), out.display().to_string()];
     a.extend(files.iter().map(|f| f.display().to_string()));
     let a: Vec<&str> = a.iter().map(String::as_str).collect();

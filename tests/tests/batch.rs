@@ -4,8 +4,8 @@
 
 use serde_json::Value;
 use std::sync::atomic::{AtomicU64, Ordering};
+use walker_cli::cli::CliError;
 use walker_sim::batch;
-use walker_sim::cli::CliError;
 use walker_sim::hybrid::Options;
 use walker_sim::model::{State, Walker};
 use walker_sim::progress::{NoProgress, Progress};

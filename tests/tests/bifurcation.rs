@@ -2,7 +2,7 @@
 //! doubling computed here on a fine grid, the period-2 branch's own flip above it, bad `--param`
 //! specs as usage errors, and the resumable points file of the brute-force diagram.
 
-use walker_sim::cli::CliError;
+use walker_cli::cli::CliError;
 use walker_sim::sweep::{self, Curve, Grid, SweepOptions};
 use walker_tests::cli::{json, walker};
 

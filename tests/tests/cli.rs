@@ -1,7 +1,7 @@
 //! The `walker` command line: bad input is a clear, typed error, never a panic; outputs have the
 //! documented shape.
 
-use walker_sim::cli::CliError;
+use walker_cli::cli::CliError;
 use walker_tests::cli::{cycle_section, json, walker, NAMES};
 
 #[test]

@@ -450,7 +450,7 @@ fn compass_gait_impact_matches_goswami_1996() {
 #[test]
 fn compass_gait_printed_derivation() {
     let eq = equations("compass_gait");
-    insta::assert_snapshot!(walker_sim::cli::derive_cmd::to_text(&eq));
+    insta::assert_snapshot!(walker_cli::cli::derive_cmd::to_text(&eq));
 }
 
 /// The impulse: the only external impulse at heel strike acts at the new contact, so the ground

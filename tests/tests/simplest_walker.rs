@@ -42,7 +42,7 @@ fn random_state(rng: &mut Rng) -> sw::State {
 #[test]
 fn simplest_walker_printed_derivation() {
     let eq = equations("simplest_walker");
-    insta::assert_snapshot!(walker_sim::cli::derive_cmd::to_text(&eq));
+    insta::assert_snapshot!(walker_cli::cli::derive_cmd::to_text(&eq));
 }
 
 /// The limit that was taken: beta and the foot mass m = beta*M are gone, the stance row kept

@@ -2,9 +2,9 @@
 //! of `walker reproduce --quick`.
 
 use std::path::{Path, PathBuf};
+use walker_cli::reproduce::{self, ReproduceOptions};
 use walker_generated::crossed_frames::DEFAULT as CF;
 use walker_sim::progress::NoProgress;
-use walker_sim::reproduce::{self, ReproduceOptions};
 use walker_sim::sweep::{
     self, Curve, CurveResult, FailureKind, Grid, Method, PointFailure, PointOutcome, SweepOptions,
     SweepPoint,
@@ -467,9 +467,9 @@ fn an_old_points_file_is_recomputed_not_misread() {
 }
 
 /// The library reports progress through `walker_sim::progress::Progress`; only the command line
-/// (sim/src/cli) draws bars: no other source file of the sim crate names indicatif.
+/// (walker-cli, sim/cli) draws bars: no source file of the sim crate names indicatif.
 #[test]
-fn no_module_outside_the_cli_uses_indicatif() {
+fn no_module_of_the_library_uses_indicatif() {
     fn walk(dir: &Path, out: &mut Vec<PathBuf>) {
         for e in std::fs::read_dir(dir).unwrap() {
             let p = e.unwrap().path();
@@ -481,13 +481,11 @@ fn no_module_outside_the_cli_uses_indicatif() {
         }
     }
     let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("../sim/src");
-    let cli = src.join("cli");
     let mut files = Vec::new();
     walk(&src, &mut files);
     assert!(files.len() > 10, "{}: {} files", src.display(), files.len());
     let users: Vec<String> = files
         .iter()
-        .filter(|p| !p.starts_with(&cli))
         .filter(|p| {
             let text = std::fs::read_to_string(p).unwrap();
             text.lines()
@@ -496,7 +494,7 @@ fn no_module_outside_the_cli_uses_indicatif() {
         })
         .map(|p| p.display().to_string())
         .collect();
-    assert!(users.is_empty(), "indicatif outside sim/src/cli: {users:?}");
+    assert!(users.is_empty(), "indicatif in sim/src: {users:?}");
 }
 
 /// A rejected grid says what is wrong in the grid's terms (the library knows no command line);

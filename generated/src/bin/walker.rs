@@ -1,4 +1,4 @@
 //! The `walker` command over the models of this workspace: see `walker --help`.
 fn main() -> std::process::ExitCode {
-    walker_sim::cli::main(walker_generated::MODELS)
+    walker_cli::cli::main(walker_generated::MODELS)
 }

@@ -310,8 +310,15 @@ pub fn data_csv(spec: &BasinSpec, points: &[BasinPoint]) -> String {
     s
 }
 
-/// The figure: one colour per class, the fixed point marked.
-pub fn figure(w: &dyn Walker, spec: &BasinSpec, points: &[BasinPoint]) -> GridMap {
+/// The figure: one colour per class, the fixed point marked. `coordinate_units` are the units of
+/// the generalized coordinates as the model file writes them (`rad`, `m`; the compiled model does
+/// not carry them), for the axis labels; empty when unknown (the labels then name no unit).
+pub fn figure(
+    w: &dyn Walker,
+    spec: &BasinSpec,
+    points: &[BasinPoint],
+    coordinate_units: &[String],
+) -> GridMap {
     let (xs, ys) = (spec.axes[0].grid.values(), spec.axes[1].grid.values());
     let n = xs.len();
     let mut classes: Vec<String> = counts(points).into_iter().map(|(k, _)| k).collect();
@@ -334,8 +341,6 @@ pub fn figure(w: &dyn Walker, spec: &BasinSpec, points: &[BasinPoint]) -> GridMa
         k => failure_colour(k),
     };
     let at = spec.components(w).ok();
-    // The coordinates' units, read from the model file once for both axes.
-    let units = crate::reproduce::coordinate_units(w);
     let mark = spec
         .fixed()
         .zip(at)
@@ -347,8 +352,8 @@ pub fn figure(w: &dyn Walker, spec: &BasinSpec, points: &[BasinPoint]) -> GridMa
             w.name(),
             spec.steps
         ),
-        x_label: state_label(w, &units, &spec.axes[0].name),
-        y_label: state_label(w, &units, &spec.axes[1].name),
+        x_label: state_label(w, coordinate_units, &spec.axes[0].name),
+        y_label: state_label(w, coordinate_units, &spec.axes[1].name),
         x: xs,
         y: ys,
         scale: None,
@@ -363,13 +368,15 @@ pub fn figure(w: &dyn Walker, spec: &BasinSpec, points: &[BasinPoint]) -> GridMa
 }
 
 /// Writes DIR/NAME.{svg,png,csv,json} of the basin; the one render of unsharded and merged runs.
+/// `coordinate_units` as for [`figure`].
 pub fn render(
     w: &dyn Walker,
     spec: &BasinSpec,
     points: &[BasinPoint],
+    coordinate_units: &[String],
     dir: &Path,
 ) -> Result<Vec<PathBuf>, GridError> {
-    let mut files = write_grid_map(&figure(w, spec, points), dir)?;
+    let mut files = write_grid_map(&figure(w, spec, points, coordinate_units), dir)?;
     let name = spec.name(w.name());
     let csv = dir.join(format!("{name}.csv"));
     std::fs::write(&csv, data_csv(spec, points)).map_err(io_error(&csv))?;

@@ -44,7 +44,7 @@ fn the_cycle_search_on_the_attempt_finds_no_cycle_and_says_why() {
         env!("CARGO_MANIFEST_DIR"),
         "/models/kneed_walker_attempt.toml"
     );
-    let out = walker_sim::cli::run(walker_external::MODELS, ["walker", "cycle", file]);
+    let out = walker_cli::cli::run(walker_external::MODELS, ["walker", "cycle", file]);
     let e = out.expect_err("no cycle").to_string();
     println!("{e}");
     // It names how most starts ended: an impact that gains energy or a relabel mismatch.

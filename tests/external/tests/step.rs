@@ -56,7 +56,7 @@ fn the_walker_command_runs_the_external_registry() {
         ]
     );
     let file = concat!(env!("CARGO_MANIFEST_DIR"), "/models/six_spoke_wheel.toml");
-    let out = walker_sim::cli::run(
+    let out = walker_cli::cli::run(
         MODELS,
         [
             "walker",
@@ -78,6 +78,6 @@ fn the_walker_command_runs_the_external_registry() {
         3
     );
     // The workspace's models are not in this registry.
-    let err = walker_sim::cli::run(MODELS, ["walker", "simulate", "crossed_frames"]).unwrap_err();
+    let err = walker_cli::cli::run(MODELS, ["walker", "simulate", "crossed_frames"]).unwrap_err();
     assert!(err.to_string().contains("six_spoke_wheel"), "{err}");
 }

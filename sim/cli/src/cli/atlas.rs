@@ -1,6 +1,6 @@
 //! `walker atlas MODEL --param A=START:STOP:N --param B=START:STOP:M [--param C=START:STOP:L]
 //! [--set NAME=VALUE]... [--out DIR] [--json] [--quiet] [--shard I/N]`: the period-1 cycle over
-//! a 2-D or 3-D parameter grid (see [`crate::grid::atlas`]).
+//! a 2-D or 3-D parameter grid (see [`walker_sim::grid::atlas`]).
 //!
 //! With `--out DIR` it writes DIR/MODEL_atlas_A_B[_C].{svg,png,csv,json} and the resumable points
 //! file DIR/MODEL_atlas_A_B[_C].points.jsonl. With `--shard I/N` (or a Slurm array task's
@@ -15,11 +15,11 @@ use super::progress::Bar;
 use super::simulate::{compiled, params};
 use super::sweep::settings;
 use super::{CliError, ModelArg, Models};
-use crate::grid::atlas::{self, AtlasSpec};
-use crate::grid::header::{shard_path, GridError, Header};
-use crate::model::Walker;
-use crate::sweep::{self, SweepPoint};
 use std::path::{Path, PathBuf};
+use walker_sim::grid::atlas::{self, AtlasSpec};
+use walker_sim::grid::header::{shard_path, GridError, Header};
+use walker_sim::model::Walker;
+use walker_sim::sweep::{self, SweepPoint};
 
 #[derive(clap::Args, Debug)]
 pub struct AtlasArgs {
@@ -91,7 +91,7 @@ fn summary(w: &dyn Walker, spec: &AtlasSpec, units: &[Vec<SweepPoint>]) -> Strin
         s.push_str(&format!(
             "smallest largest |multiplier|: {m:.6} at {}={}, {}\n",
             spec.axes[0].name,
-            crate::grid::short(p.value),
+            walker_sim::grid::short(p.value),
             spec.curve(u).label
         ));
     }
@@ -172,12 +172,12 @@ pub fn run(models: Models, a: &AtlasArgs) -> Result<String, CliError> {
     run_model(compiled(models, &a.model)?, a)
 }
 
-/// Merges the atlas shard files `files` (checked, see [`crate::grid::header::check_shards`])
+/// Merges the atlas shard files `files` (checked, see [`walker_sim::grid::header::check_shards`])
 /// into `out`: the unsharded run's figure, data files and a points file sorted by grid index.
 pub(crate) fn merge(
     w: &dyn Walker,
     header: &Header,
-    files: &[crate::grid::header::ShardFile],
+    files: &[walker_sim::grid::header::ShardFile],
     out: &Path,
 ) -> Result<Vec<PathBuf>, CliError> {
     let spec: AtlasSpec = serde_json::from_value(header.spec.clone())

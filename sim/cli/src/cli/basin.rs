@@ -1,6 +1,7 @@
 //! `walker basin MODEL --vary NAME=START:STOP:N --vary NAME=START:STOP:M [--steps K]
 //! [--set NAME=VALUE]... [--out DIR] [--json] [--quiet] [--shard I/N]`: which starts on a 2-D
-//! slice of the Poincare section through the period-1 cycle reach it (see [`crate::grid::basin`]).
+//! slice of the Poincare section through the period-1 cycle reach it (see
+//! [`walker_sim::grid::basin`]).
 //!
 //! The cycle is found as `walker cycle` finds it. Files, resuming and sharding are as for
 //! `walker atlas`: DIR/MODEL_basin_X_Y.{svg,png,csv,json} and .points.jsonl, or with a shard
@@ -13,12 +14,13 @@ use super::progress::Bar;
 use super::simulate::{below_ground, compiled, params};
 use super::sweep::settings;
 use super::{CliError, ModelArg, Models};
-use crate::analysis::CycleOptions;
-use crate::grid::basin::{self, BasinPoint, BasinSpec, REACH};
-use crate::grid::header::{shard_path, Header, ShardFile};
-use crate::model::{State, Walker};
-use crate::sweep::{self, PointsFile};
+use crate::reproduce::coordinate_units;
 use std::path::{Path, PathBuf};
+use walker_sim::analysis::CycleOptions;
+use walker_sim::grid::basin::{self, BasinPoint, BasinSpec, REACH};
+use walker_sim::grid::header::{shard_path, Header, ShardFile};
+use walker_sim::model::{State, Walker};
+use walker_sim::sweep::{self, PointsFile};
 
 #[derive(clap::Args, Debug)]
 pub struct BasinArgs {
@@ -128,7 +130,7 @@ fn run_model(w: &dyn Walker, a: &BasinArgs) -> Result<String, CliError> {
         return Ok(shard_report(path, sh, units.len(), counts, a.run.json));
     }
     let files = match &a.run.out {
-        Some(d) => basin::render(w, &spec, &points, d)?,
+        Some(d) => basin::render(w, &spec, &points, &coordinate_units(w), d)?,
         None => Vec::new(),
     };
     Ok(run_report(
@@ -158,7 +160,7 @@ pub(crate) fn merge(
     let points = shard_points::<BasinPoint>(files);
     let owner = owner(files, header.shard[1]);
     let points = basin::collect(w, &spec, points, owner)?;
-    let mut written = basin::render(w, &spec, &points, out)?;
+    let mut written = basin::render(w, &spec, &points, &coordinate_units(w), out)?;
     let merged = sweep::points_path(out, &spec.name(w.name()));
     write_points(&merged, &points)?;
     written.push(merged);

@@ -3,18 +3,18 @@
 //!
 //! The file is read and checked whole (names, numbers, every start above the ground) before
 //! anything runs, so a mistake on line 9000 does not cost the first 8999 walks. The work is
-//! [`crate::batch::run`] on rayon's global pool (`RAYON_NUM_THREADS` sets its size); a progress
-//! bar on stderr counts steps, hidden when stderr is not a terminal.
+//! [`walker_sim::batch::run`] on rayon's global pool (`RAYON_NUM_THREADS` sets its size); a
+//! progress bar on stderr counts steps, hidden when stderr is not a terminal.
 
 use super::progress::Bar;
 use super::simulate::{below_ground, compiled, params};
 use super::tolerance::ToleranceArgs;
 use super::{CliError, ModelArg, Models};
-use crate::batch::{self, starts, StartResult};
-use crate::hybrid::Options;
-use crate::model::Walker;
 use serde_json::{json, Value};
 use std::path::PathBuf;
+use walker_sim::batch::{self, starts, StartResult};
+use walker_sim::hybrid::Options;
+use walker_sim::model::Walker;
 
 #[derive(clap::Args, Debug)]
 pub struct BatchArgs {

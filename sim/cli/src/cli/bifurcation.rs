@@ -1,7 +1,7 @@
 //! `walker bifurcation MODEL --param NAME=START:STOP:COUNT [--set NAME=VALUE].. [--transient K]
 //! [--keep K] [--block B] [--out DIR] [--json] [--quiet] [--shard I/N] [--rtol R] [--atol A]`: the
 //! brute-force bifurcation diagram beside the continued period-1, 2 and 4 branches, their flips
-//! and folds located ([`crate::analysis::bifurcation`] computes; this file parses, plots and
+//! and folds located ([`walker_sim::analysis::bifurcation`] computes; this file parses, plots and
 //! prints; [`super::bifurcation_shard`] stores, shards and merges).
 //!
 //! With `--out DIR` the diagram's values go to DIR/MODEL_PARAM.bifurcation.jsonl as they are
@@ -16,11 +16,11 @@ use super::bifurcation_shard::{run_shard, run_whole, BifurcationSpec};
 use super::grid_common::{shard_of, GridRunArgs};
 use super::simulate::{compiled, params};
 use super::{CliError, ModelArg, Models};
-use crate::analysis::bifurcation::{self, Bifurcation, BifurcationOptions};
-use crate::model::Walker;
-use crate::plot::{write_figure, Chart, Figure, Panel, Series, SeriesStyle};
-use crate::sweep::{self, Grid};
 use std::path::{Path, PathBuf};
+use walker_sim::analysis::bifurcation::{self, Bifurcation, BifurcationOptions};
+use walker_sim::model::Walker;
+use walker_sim::plot::{write_figure, Chart, Figure, Panel, Series, SeriesStyle};
+use walker_sim::sweep::{self, Grid};
 
 #[derive(clap::Args, Debug)]
 pub struct BifurcationArgs {

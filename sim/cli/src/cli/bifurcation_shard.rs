@@ -2,33 +2,33 @@
 //! one shard's share of the diagram and the merge of the shards.
 //!
 //! The diagram's work units are its blocks of consecutive values (see
-//! [`crate::analysis::bifurcation`]): block b belongs to shard b % N. Every shard, and the merge,
-//! computes the continued branches itself: they take about a second, are deterministic, and
+//! [`walker_sim::analysis::bifurcation`]): block b belongs to shard b % N. Every shard, and the
+//! merge, computes the continued branches itself: they take about a second, are deterministic, and
 //! every block's first value needs them, so making them a unit of their own would make every
 //! other shard wait for it (a job dependency inside the array) to save a second each. A shard's
 //! file is DIR/MODEL_PARAM.bifurcation.shard-I-of-N.jsonl: the grid framework's header
-//! ([`crate::grid::header`]), then the points in the unsharded points file's own line format,
+//! ([`walker_sim::grid::header`]), then the points in the unsharded points file's own line format,
 //! so the merge writes that file byte for byte.
 
 use super::grid_common::{owner, shard_points, shard_report, write_points};
 use super::progress::Bar;
 use super::simulate::params;
 use super::CliError;
-use crate::analysis::bifurcation::{
-    self, block_range, blocks, Bifurcation, BifurcationOptions, DiagramPoint, Setup,
-};
-use crate::analysis::CycleOptions;
-use crate::grid::header::{shard_path, Header, ShardFile};
-use crate::grid::shard::Shard;
-use crate::hybrid::Options;
-use crate::model::Walker;
-use crate::progress::Progress;
-use crate::sweep::Grid;
 use serde::{Deserialize, Serialize};
 use std::cell::RefCell;
 use std::collections::HashMap;
 use std::io::Write;
 use std::path::{Path, PathBuf};
+use walker_sim::analysis::bifurcation::{
+    self, block_range, blocks, Bifurcation, BifurcationOptions, DiagramPoint, Setup,
+};
+use walker_sim::analysis::CycleOptions;
+use walker_sim::grid::header::{shard_path, Header, ShardFile};
+use walker_sim::grid::shard::Shard;
+use walker_sim::hybrid::Options;
+use walker_sim::model::Walker;
+use walker_sim::progress::Progress;
+use walker_sim::sweep::Grid;
 
 /// Everything that decides a bifurcation run's result: a shard header's spec.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]

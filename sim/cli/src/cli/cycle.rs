@@ -3,9 +3,9 @@
 use super::simulate::{compiled, descriptors_json, guess_or_zero, params, state, state_json};
 use super::tolerance::ToleranceArgs;
 use super::{CliError, ModelArg, Models};
-use crate::analysis::{self, CycleOptions, CycleResult};
-use crate::model::Walker;
 use serde_json::json;
+use walker_sim::analysis::{self, CycleOptions, CycleResult};
+use walker_sim::model::Walker;
 
 #[derive(clap::Args, Debug)]
 pub struct CycleArgs {

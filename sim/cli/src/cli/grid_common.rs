@@ -3,11 +3,11 @@
 
 use super::tolerance::ToleranceArgs;
 use super::CliError;
-use crate::grid::atlas::Axis;
-use crate::grid::header::ShardFile;
-use crate::grid::shard::Shard;
 use serde_json::{json, Value};
 use std::path::{Path, PathBuf};
+use walker_sim::grid::atlas::Axis;
+use walker_sim::grid::header::ShardFile;
+use walker_sim::grid::shard::Shard;
 
 /// The flags of every grid command after its axes and settings: output, shard, tolerances.
 #[derive(clap::Args, Debug)]

@@ -7,8 +7,8 @@
 
 use super::simulate::compiled;
 use super::{CliError, Models};
-use crate::grid::header::{check_shards, ShardFile};
 use std::path::PathBuf;
+use walker_sim::grid::header::{check_shards, ShardFile};
 
 #[derive(clap::Args, Debug)]
 pub struct MergeArgs {

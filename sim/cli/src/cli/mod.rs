@@ -3,7 +3,7 @@
 //!
 //! The compiled models come in as an argument ([`Models`]): this crate does not know them, so
 //! the command is compiled once; the `walker` binary (in walker-generated) passes its registry,
-//! `walker_sim::cli::main(&walker_generated::MODELS)`, and so can a crate generating its own.
+//! `walker_cli::cli::main(walker_generated::MODELS)`, and so can a crate generating its own.
 
 mod atlas;
 mod basin;
@@ -26,8 +26,8 @@ mod tolerance;
 pub use error::CliError;
 pub use models::{model_path, models_dir, ModelArg};
 
-/// The compiled walkers a command can run, found by [`crate::model::Walker::name`].
-pub type Models<'a> = &'a [&'a dyn crate::model::Walker];
+/// The compiled walkers a command can run, found by [`walker_sim::model::Walker::name`].
+pub type Models<'a> = &'a [&'a dyn walker_sim::model::Walker];
 
 use clap::{Parser, Subcommand};
 

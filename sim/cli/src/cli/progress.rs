@@ -1,10 +1,10 @@
-//! The command line's progress bar: the library reports through [`crate::progress::Progress`],
+//! The command line's progress bar: the library reports through [`walker_sim::progress::Progress`],
 //! and this adapter draws it with indicatif on stderr (hidden when stderr is not a terminal or
 //! with `--quiet`). The only use of indicatif in the crate.
 
-use crate::progress::Progress;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::io::IsTerminal;
+use walker_sim::progress::Progress;
 
 /// An indicatif bar behind [`Progress`].
 pub(crate) struct Bar(ProgressBar);

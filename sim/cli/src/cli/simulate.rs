@@ -2,9 +2,9 @@
 
 use super::tolerance::ToleranceArgs;
 use super::{model_path, CliError, ModelArg, Models};
-use crate::hybrid;
-use crate::model::{State, Walker};
 use serde_json::{json, Value};
+use walker_sim::hybrid;
+use walker_sim::model::{State, Walker};
 
 #[derive(clap::Args, Debug)]
 pub struct SimulateArgs {
@@ -73,7 +73,7 @@ pub(crate) fn guess_or_zero(w: &dyn Walker) -> Result<State, CliError> {
             CliError::Usage(format!(
                 "model `{}` has more coordinates than the simulator supports ({})",
                 w.name(),
-                crate::model::MAX_DOF
+                walker_sim::model::MAX_DOF
             ))
         })
 }
@@ -231,7 +231,7 @@ fn run_model(w: &dyn Walker, a: &SimulateArgs) -> Result<String, CliError> {
     // No --init and no guess: search (an --init of zeros is taken as given).
     let x0 = if a.init.is_none() && x0.as_ref().iter().all(|v| *v == 0.0) {
         // No guess and no --init: start from a walking state found from the impact posture.
-        crate::analysis::posture_start(&*p, &opts).map_err(|e| {
+        walker_sim::analysis::posture_start(&*p, &opts).map_err(|e| {
             CliError::NoResult(format!(
                 "{}: no [cycle] guess, and no walking start found from the impact posture ({e}); give one with --init {}",
                 w.name(),
@@ -251,7 +251,7 @@ fn run_model(w: &dyn Walker, a: &SimulateArgs) -> Result<String, CliError> {
         let name = format!("{}_simulation", w.name());
         let title = format!("{}: {} ({} steps)", w.name(), sim.outcome, sim.steps.len());
         let fig = crate::reproduce::history_figure(w, &name, &title, tr);
-        let files = crate::plot::write_figure(&fig, dir).map_err(|e| CliError::Io {
+        let files = walker_sim::plot::write_figure(&fig, dir).map_err(|e| CliError::Io {
             path: dir.display().to_string(),
             message: e.to_string(),
         })?;

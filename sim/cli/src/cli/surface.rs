@@ -5,11 +5,11 @@
 
 use super::simulate::{compiled, params};
 use super::{CliError, ModelArg, Models};
-use crate::analysis::{self, CycleOptions};
-use crate::model::{State, Walker};
-use crate::plot::{described_label, levels_of, write_figure, Chart, Figure, Heatmap};
-use crate::sweep::Grid;
 use serde_json::json;
+use walker_sim::analysis::{self, CycleOptions};
+use walker_sim::model::{State, Walker};
+use walker_sim::plot::{described_label, levels_of, write_figure, Chart, Figure, Heatmap};
+use walker_sim::sweep::Grid;
 
 #[derive(clap::Args, Debug)]
 pub struct SurfaceArgs {

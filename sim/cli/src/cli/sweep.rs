@@ -6,11 +6,11 @@ use super::progress::Bar;
 use super::simulate::{compiled, params};
 use super::tolerance::ToleranceArgs;
 use super::{CliError, ModelArg, Models};
-use crate::analysis::CycleOptions;
-use crate::model::Walker;
-use crate::plot::{axis_label, described_label, write_figure};
 use crate::reproduce::{self, DescriptorPanels};
-use crate::sweep::{self, Curve, CurveResult, Grid, Period2, SweepError, SweepOptions};
+use walker_sim::analysis::CycleOptions;
+use walker_sim::model::Walker;
+use walker_sim::plot::{axis_label, described_label, write_figure};
+use walker_sim::sweep::{self, Curve, CurveResult, Grid, Period2, SweepError, SweepOptions};
 
 #[derive(clap::Args, Debug)]
 pub struct SweepArgs {

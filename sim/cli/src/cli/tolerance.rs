@@ -8,7 +8,7 @@
 //! simulation), and rtol at least f64's relative precision, so `--rtol 0`, `--rtol -1`,
 //! `--rtol 1e-20` or `--atol nan` is a usage error, never a run.
 
-use crate::hybrid::Options;
+use walker_sim::hybrid::Options;
 
 /// A tolerance read from the command line; shown in help as `1e-10`, not `0.0000000001`.
 #[derive(Clone, Copy, Debug, PartialEq)]

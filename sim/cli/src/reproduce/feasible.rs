@@ -3,10 +3,10 @@
 //! over each cycle's step ([`min_normal_force`], the derived momentum balance).
 
 use super::verdict::{Agreement, Verdict};
-use crate::analysis::min_normal_force;
-use crate::hybrid::Options;
-use crate::model::{State, Walker};
-use crate::sweep::{self, CurveResult};
+use walker_sim::analysis::min_normal_force;
+use walker_sim::hybrid::Options;
+use walker_sim::model::{State, Walker};
+use walker_sim::sweep::{self, CurveResult};
 
 /// The claim every feasibility verdict checks.
 pub(crate) const CLAIM: &str =

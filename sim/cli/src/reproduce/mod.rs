@@ -7,14 +7,18 @@
 //! crossed-frames model (`models/crossed_frames.toml`, generated) as `cf: &dyn Walker` with its
 //! model-file parameters; the `walker` tool finds it in its registry.
 
-use crate::analysis::{find_cycle, CycleOptions};
-use crate::hybrid::{self, Options};
-use crate::model::{State, Walker};
-use crate::plot::{write_figure, Chart, Figure, Heatmap, Panel, PlotError, Series, SeriesStyle};
-use crate::progress::Progress;
-use crate::sweep::{self, Curve, CurveResult, Grid, Period2, SweepError, SweepOptions, SweepPoint};
 use std::fmt::Write as _;
 use std::path::Path;
+use walker_sim::analysis::{find_cycle, CycleOptions};
+use walker_sim::hybrid::{self, Options};
+use walker_sim::model::{State, Walker};
+use walker_sim::plot::{
+    write_figure, Chart, Figure, Heatmap, Panel, PlotError, Series, SeriesStyle,
+};
+use walker_sim::progress::Progress;
+use walker_sim::sweep::{
+    self, Curve, CurveResult, Grid, Period2, SweepError, SweepOptions, SweepPoint,
+};
 
 mod feasible;
 mod verdict;
@@ -580,7 +584,7 @@ fn fig11_judged(
 }
 
 /// The default period-1 cycle (eta 0.2, phi 0.3, r 0.3) from the model's guess.
-pub fn default_cycle(cf: &dyn Walker) -> Result<crate::analysis::CycleResult, ReproduceError> {
+pub fn default_cycle(cf: &dyn Walker) -> Result<walker_sim::analysis::CycleResult, ReproduceError> {
     let g = cf
         .guess()
         .and_then(State::from_slice)
@@ -651,7 +655,7 @@ fn fig9_judged(
             z_label: "eps = K+/K-".into(),
             x: is.clone(),
             y: nus.clone(),
-            contours: crate::plot::levels_of(&z, 6),
+            contours: walker_sim::plot::levels_of(&z, 6),
             z,
         }),
     };
@@ -1019,7 +1023,7 @@ fn fig6_judged(
         scale = scale.min(energy.scale);
         let walked = format!("{} of {steps} steps", sim.steps.len());
         let start = sim.steps.last().map(|r| r.post).unwrap_or(g);
-        match crate::analysis::search_cycle(&*p, &start, &CycleOptions::default()) {
+        match walker_sim::analysis::search_cycle(&*p, &start, &CycleOptions::default()) {
             Ok(c) => {
                 let _ = writeln!(
                     s,
