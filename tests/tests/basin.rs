@@ -65,6 +65,10 @@ fn sharded_basin_merges_into_the_unsharded_one_and_resumes() {
     a.extend(["--out", whole.to_str().unwrap(), "--quiet"]);
     let said = walker(&a).unwrap();
     assert!(said.contains("reached"), "{said}");
+    // Both axis labels carry the unit of the model file's coordinates (rad, per second for a
+    // rate): the command reads it and hands it to the library's figure, which knows no file.
+    let svg = std::fs::read_to_string(whole.join(format!("{STEM}.svg"))).unwrap();
+    assert_eq!(svg.matches("heel strike [rad/s]").count(), 2, "{STEM}.svg");
     let dir = temp_dir("basin-shards");
     let files = run_shards(&GRID, &dir, 3);
     let out = temp_dir("basin-merged");
