@@ -796,18 +796,17 @@ fn step_counted<F: FnMut(usize, f64, &State)>(
             };
         }
         if let Some(k) = guards.transition_of(guard) {
-            match transition(w, k, t, &y) {
-                Ok(post) => {
-                    let to = w.transitions()[k].to;
-                    (guards, t_start, y0) = (
-                        StanceGuards::new(w, n, stance, opts.unilateral, to),
-                        t,
-                        post,
-                    );
-                    continue;
-                }
-                Err(out) => return out,
+            let mut post = y.zeros_like();
+            if let Some(end) = transition(w, k, t, &y, &mut post) {
+                return end;
             }
+            let to = w.transitions()[k].to;
+            (guards, t_start, y0) = (
+                StanceGuards::new(w, n, stance, opts.unilateral, to),
+                t,
+                post,
+            );
+            continue;
         }
         if guard != strike || guards.phase != w.strike_phase() {
             return StepOutcome::ContactViolation { contact: guard, t };
@@ -816,24 +815,29 @@ fn step_counted<F: FnMut(usize, f64, &State)>(
     }
 }
 
-/// The plastic reset of transition `k` at `t` from `y`: the post-reset state, or the step's end
-/// when the reset is singular, pulls on the ground or gains energy.
-fn transition(w: &dyn Walker, k: usize, t: f64, y: &State) -> Result<State, StepOutcome> {
-    let mut post = y.zeros_like();
-    if !w.transition_reset(k, y, &mut post) {
-        return Err(StepOutcome::IntegratorFailure {
+/// The plastic reset of transition `k` at `t` from `y` into `post`; the step's end when the reset
+/// is singular, pulls on the ground or gains energy.
+fn transition(
+    w: &dyn Walker,
+    k: usize,
+    t: f64,
+    y: &State,
+    post: &mut State,
+) -> Option<StepOutcome> {
+    if !w.transition_reset(k, y, post) {
+        return Some(StepOutcome::IntegratorFailure {
             reason: "a transition's reset is singular or not finite",
         });
     }
     if w.transition_impulse(k, y)[1] < 0.0 {
-        return Err(StepOutcome::TransitionPulls { transition: k, t });
+        return Some(StepOutcome::TransitionPulls { transition: k, t });
     }
-    let ([k_pre, _], [k_post, _]) = (w.energy(y), w.energy(&post));
+    let ([k_pre, _], [k_post, _]) = (w.energy(y), w.energy(post));
     let eps = k_post / k_pre;
     if eps > 1.0 + IMPACT_ENERGY_TOL {
-        return Err(StepOutcome::ImpactGainsEnergy { t, eps });
+        return Some(StepOutcome::ImpactGainsEnergy { t, eps });
     }
-    Ok(post)
+    None
 }
 
 /// The heel strike at `t` from the pre-impact state `y`, ending the step.
