@@ -5,7 +5,8 @@
 //! states near the impact posture, with every derived expression printed and read back as plain
 //! f64 arithmetic (what a person copying `walker derive` and the emitted Rust compute):
 //!
-//! - the symbolic Xi and impulse equal an f64 solve of `[M J^T; J 0] [q'+; lambda] = [M J_phi; 0]`
+//! - the symbolic Xi and impulse of the heel strike and of every transition's reset (a knee
+//!   strike) equal an f64 solve of `[M J^T; J 0] [q'+; lambda] = [M J_phi; 0]`
 //!   built from the derived M-bar, J_I, J_phi and dR/dq (eq. 8-9, 14), whose `q'+` satisfies
 //!   `J_I q'+ = 0`;
 //! - the extended form carries the stance motion's kinetic energy: `J_phi^T M-bar J_phi = M`;
@@ -25,6 +26,7 @@
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
+use walker_derive::derive::Impact;
 use walker_derive::expr::ast::Ast;
 use walker_derive::expr::{parse::parse, Expr, Matrix};
 use walker_derive::model::{load, ParameterValue};
@@ -253,13 +255,14 @@ struct Forms {
 }
 
 impl Forms {
-    fn new(eq: &Equations) -> Self {
-        let imp = eq.impact.as_ref().expect("a model with an impact");
+    /// The forms of the plastic impact `imp` of `eq` (its heel strike, or a transition's reset,
+    /// named `label`).
+    fn new(eq: &Equations, imp: &Impact, label: &str) -> Self {
         let ext = &imp.extended;
-        let name = |what: &str| format!("{}: {what}", eq.name);
+        let name = |what: &str| format!("{}{label}: {what}", eq.name);
         let posture: Vec<Expr> = imp.posture.iter().map(|(_, e)| e.clone()).collect();
         Forms {
-            name: eq.name.clone(),
+            name: format!("{}{label}", eq.name),
             n: eq.coordinates.len(),
             extended: ext.coordinates.clone(),
             stance_mass_matrix: Printed::new(&name("M"), &eq.mass_matrix),
@@ -410,7 +413,14 @@ fn every_models_impact_map_matches_the_numeric_constraint_solve() {
             eprintln!("{stem}: no impact");
             continue;
         };
-        let forms = Forms::new(&eq);
+        let forms = Forms::new(&eq, imp, "");
+        // Each transition's reset (a knee strike: the stance contact kept pinned, a joint locked),
+        // checked at the same points.
+        let resets: Vec<Forms> = eq
+            .transitions
+            .iter()
+            .map(|t| Forms::new(&eq, &t.reset, &format!(" {}", t.name)))
+            .collect();
         let mut rng = Rng::new(1 + k as u64);
         for _ in 0..SAMPLES {
             let mut at = parameters(&eq, &mut rng);
@@ -426,6 +436,14 @@ fn every_models_impact_map_matches_the_numeric_constraint_solve() {
             }
             forms.check(&near);
             forms.check_limits(&at);
+            for r in &resets {
+                r.check(&near);
+            }
+        }
+        for (r, t) in resets.iter().zip(&eq.transitions) {
+            if r.xi.is_some() {
+                checked.push(format!("{stem} {}", t.name));
+            }
         }
         eprintln!("{stem}: derived and checked in {:.2?}", t.elapsed());
         for s in &imp.skipped {
@@ -443,6 +461,8 @@ fn every_models_impact_map_matches_the_numeric_constraint_solve() {
         "crossed_frames",
         "rimless_wheel",
         "slip_cart",
+        "kneed_lumped",
+        "kneed_lumped knee_strike",
     ] {
         assert!(
             checked.iter().any(|s| s == must),

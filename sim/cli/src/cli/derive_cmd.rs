@@ -62,7 +62,7 @@ fn entries_in(m: &Matrix, st: Style) -> Vec<Vec<String>> {
         .collect()
 }
 
-fn mat_text(m: &Matrix) -> Value {
+pub(crate) fn mat_text(m: &Matrix) -> Value {
     serde_json::to_value(entries_in(m, Style::Text)).expect("JSON of strings")
 }
 
@@ -157,10 +157,15 @@ pub fn to_json(eq: &Equations) -> Value {
         }
         out["impacts"] = Value::Array(vec![o]);
     }
+    if super::derive_phases::has_graph(eq) {
+        let (phases, transitions) = super::derive_phases::to_json(eq);
+        out["phases"] = phases;
+        out["transitions"] = transitions;
+    }
     out
 }
 
-fn text_matrix(name: &str, m: &Matrix) -> String {
+pub(crate) fn text_matrix(name: &str, m: &Matrix) -> String {
     let mut s = format!("{name} =\n");
     for row in entries_in(m, Style::Text) {
         s.push_str(&format!("  [{}]\n", row.join(",  ")));
@@ -243,10 +248,13 @@ pub fn to_text(eq: &Equations) -> String {
             ));
         }
     }
+    if super::derive_phases::has_graph(eq) {
+        s.push_str(&super::derive_phases::to_text(eq));
+    }
     s
 }
 
-fn latex_matrix(m: &Matrix) -> String {
+pub(crate) fn latex_matrix(m: &Matrix) -> String {
     let rows: Vec<String> = entries_in(m, Style::Latex)
         .into_iter()
         .map(|r| r.join(" & "))
@@ -296,6 +304,9 @@ pub fn to_latex(eq: &Equations) -> String {
                 el.epsilon.denominator_string(Style::Latex)
             ));
         }
+    }
+    if super::derive_phases::has_graph(eq) {
+        s.push_str(&super::derive_phases::to_latex(eq));
     }
     s
 }

@@ -12,6 +12,7 @@ mod bifurcation;
 mod bifurcation_shard;
 mod cycle;
 pub mod derive_cmd;
+mod derive_phases;
 mod error;
 mod grid_common;
 mod merge;

@@ -1,0 +1,162 @@
+//! The phase graph's part of `walker derive`: each phase in its own coordinates and each
+//! transition's reset, in text, LaTeX and JSON. Printed only for a model with phases, so a
+//! one-phase model's output is what it was.
+
+use serde_json::{json, Value};
+use walker_derive::derive::{Impact, PhaseEq};
+use walker_derive::expr::Matrix;
+use walker_derive::Equations;
+
+use super::derive_cmd::{latex_matrix, mat_text, text_matrix};
+
+/// Whether the model has more than one stance phase to print.
+pub fn has_graph(eq: &Equations) -> bool {
+    eq.phases.len() > 1 || !eq.transitions.is_empty()
+}
+
+fn own_coordinates(eq: &Equations, ph: &PhaseEq) -> Vec<String> {
+    ph.free.iter().map(|&i| eq.coordinates[i].clone()).collect()
+}
+
+fn column(m: &Matrix) -> Value {
+    Value::Array(m.data.iter().map(|e| Value::String(e.to_text())).collect())
+}
+
+/// The reset of a plastic impact as JSON.
+fn reset_json(imp: &Impact) -> Value {
+    let mut o = json!({
+        "extended_coordinates": imp.extended.coordinates,
+        "extended_mass_matrix": mat_text(&imp.extended.mass_matrix),
+        "constraint_jacobian": mat_text(&imp.extended.constraint_jacobian),
+        "constraint_rows": imp.extended.constraint_rows,
+        "xi_pre_impact_state": imp.xi.as_ref().map(mat_text),
+        "post_coordinates": imp.relabel_stance.iter().map(|e| e.to_text()).collect::<Vec<_>>(),
+    });
+    if !imp.skipped.is_empty() {
+        o["skipped"] = imp
+            .skipped
+            .iter()
+            .map(|k| Value::String(k.to_string()))
+            .collect();
+    }
+    o
+}
+
+/// `"phases"` and `"transitions"` of `walker derive --format json` (the heel strike last).
+pub fn to_json(eq: &Equations) -> (Value, Value) {
+    let phases = eq
+        .phases
+        .iter()
+        .map(|ph| {
+            json!({
+                "name": ph.name,
+                "doc": ph.doc,
+                "locked": ph.locked,
+                "coordinates": own_coordinates(eq, ph),
+                "eliminated": ph.slaved.iter().map(|(i, e)| (eq.coordinates[*i].clone(), Value::String(e.to_text()))).collect::<serde_json::Map<_, _>>(),
+                "basis": mat_text(&ph.basis),
+                "mass_matrix": mat_text(&ph.mass_matrix),
+                "coriolis": column(&ph.coriolis),
+                "gravity": column(&ph.gravity),
+                "input": mat_text(&ph.input),
+            })
+        })
+        .collect();
+    let mut transitions: Vec<Value> = eq
+        .transitions
+        .iter()
+        .map(|t| {
+            let mut o = reset_json(&t.reset);
+            o["name"] = json!(t.name);
+            o["from"] = json!(eq.phases[t.from].name);
+            o["to"] = json!(eq.phases[t.to].name);
+            o["guard"] = json!({ "joint": eq.joints[t.joint].name });
+            o["pinned"] = json!(t.reset.strike);
+            o
+        })
+        .collect();
+    if let Some(imp) = &eq.impact {
+        let mut o = reset_json(imp);
+        o["name"] = json!("heel_strike");
+        o["from"] = json!(eq.phases[eq.strike_phase].name);
+        o["to"] = json!(eq.phases[0].name);
+        o["guard"] = json!({ "strike": imp.strike });
+        o["pinned"] = json!(imp.strike);
+        o["relabel"] = json!(true);
+        transitions.push(o);
+    }
+    (Value::Array(phases), Value::Array(transitions))
+}
+
+fn locked(ph: &PhaseEq) -> String {
+    if ph.locked.is_empty() {
+        "nothing locked".into()
+    } else {
+        format!("locked: {}", ph.locked.join(", "))
+    }
+}
+
+/// The phases and transitions as text.
+pub fn to_text(eq: &Equations) -> String {
+    let mut s = String::new();
+    for ph in &eq.phases {
+        s.push_str(&format!(
+            "\nphase {} ({}), own coordinates {}: {}\n",
+            ph.name,
+            locked(ph),
+            own_coordinates(eq, ph).join(", "),
+            ph.doc
+        ));
+        for (i, e) in &ph.slaved {
+            s.push_str(&format!("  {} = {}\n", eq.coordinates[*i], e.to_text()));
+        }
+        if ph.is_free() {
+            s.push_str("  M, c, g, S: the model's (above)\n");
+            continue;
+        }
+        s.push_str(&text_matrix("Z", &ph.basis));
+        s.push_str(&text_matrix("M_v = Z^T M Z", &ph.mass_matrix));
+        s.push_str(&text_matrix("c_v = Z^T c", &ph.coriolis));
+        s.push_str(&text_matrix("g_v = Z^T g", &ph.gravity));
+    }
+    for t in &eq.transitions {
+        s.push_str(&format!(
+            "\ntransition {}: {} -> {} when joint {} reaches its stop; plastic, {} stays pinned, constraints:\n",
+            t.name, eq.phases[t.from].name, eq.phases[t.to].name, eq.joints[t.joint].name, t.reset.strike
+        ));
+        for r in &t.reset.extended.constraint_rows {
+            s.push_str(&format!("  {r}\n"));
+        }
+        for k in &t.reset.skipped {
+            s.push_str(&format!("skipped: {k}\n"));
+        }
+        if let Some(xi) = &t.reset.xi {
+            s.push_str(&text_matrix("Xi", xi));
+        }
+    }
+    s
+}
+
+/// The phases and transitions as LaTeX.
+pub fn to_latex(eq: &Equations) -> String {
+    let mut s = String::new();
+    for ph in eq.phases.iter().filter(|p| !p.is_free()) {
+        s.push_str(&format!("% phase {} ({})\n", ph.name, locked(ph)));
+        s.push_str(&format!("Z = {}\n\n", latex_matrix(&ph.basis)));
+        s.push_str(&format!("M_v = {}\n\n", latex_matrix(&ph.mass_matrix)));
+        s.push_str(&format!("g_v = {}\n\n", latex_matrix(&ph.gravity)));
+    }
+    for t in &eq.transitions {
+        s.push_str(&format!(
+            "% transition {}: {} -> {}\nJ_I = {}\n\n",
+            t.name,
+            eq.phases[t.from].name,
+            eq.phases[t.to].name,
+            latex_matrix(&t.reset.extended.constraint_jacobian)
+        ));
+        if let Some(xi) = &t.reset.xi {
+            s.push_str(&format!("\\Xi = {}\n\n", latex_matrix(xi)));
+        }
+    }
+    s
+}
