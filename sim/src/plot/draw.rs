@@ -207,6 +207,7 @@ fn draw_panel<DB: DrawingBackend>(
         .flat_map(|s| finite_points(s).map(|p| p.1));
     let (x_range, y_range) = (axis_range(xs), axis_range(ys));
     let (x_span, y_span) = (x_range.end - x_range.start, y_range.end - y_range.start);
+    let (y_low, y_high) = (y_range.start, y_range.end);
 
     let (aw, ah) = area.dim_in_pixel();
     let caption = symbols(&panel.title);
@@ -309,6 +310,15 @@ fn draw_panel<DB: DrawingBackend>(
                         + Rectangle::new([(-r, -r), (r, r)], BLACK.stroke_width(k.u(2)))
                 });
                 chart.draw_series(marks).map_err(txt)?;
+            }
+            SeriesStyle::Shade => {
+                let bands =
+                    s.x.chunks_exact(2)
+                        .filter(|b| b[0].is_finite() && b[1].is_finite());
+                let bands = bands.map(|b| {
+                    Rectangle::new([(b[0], y_low), (b[1], y_high)], colour.mix(0.15).filled())
+                });
+                chart.draw_series(bands).map_err(txt)?;
             }
             SeriesStyle::Points | SeriesStyle::HollowPoints => {
                 let style = if s.style == SeriesStyle::Points {

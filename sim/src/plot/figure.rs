@@ -23,6 +23,9 @@ pub enum SeriesStyle {
     /// A dashed grey line through the finite points: a reference such as |multiplier| = 1
     /// (see [`Series::reference`]).
     Dashed,
+    /// Light bands over the panel's whole height from `x[2i]` to `x[2i + 1]` (`y` ignored),
+    /// drawn under the other series: the time spans of a phase.
+    Shade,
 }
 
 /// One data series: `y[i]` against `x[i]`. Both vectors must have the same length.

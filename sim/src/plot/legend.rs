@@ -214,6 +214,13 @@ pub(crate) fn draw_legend<DB: DrawingBackend>(
                 ))
                 .map_err(txt)?;
             }
+            SeriesStyle::Shade => {
+                area.draw(&Rectangle::new(
+                    [(x0, cy - k.i(5)), (x1, cy + k.i(5))],
+                    colour.mix(0.15).filled(),
+                ))
+                .map_err(txt)?;
+            }
             SeriesStyle::Squares => {
                 let (cx, r) = ((x0 + x1) / 2, k.i(super::draw::RING - 1));
                 area.draw(&Rectangle::new(

@@ -5,6 +5,7 @@ use super::tolerance::ToleranceArgs;
 use super::{CliError, ModelArg, Models};
 use serde_json::json;
 use walker_sim::analysis::{self, CycleOptions, CycleResult};
+use walker_sim::hybrid;
 use walker_sim::model::Walker;
 
 #[derive(clap::Args, Debug)]
@@ -101,6 +102,7 @@ fn run_model(w: &dyn Walker, a: &CycleArgs) -> Result<String, CliError> {
             "stable": c.stable,
             "residual": c.residual,
             "min_normal_force": normal_force_json(&*p, &c, &opts),
+            "phases": phases(&*p, &c, &opts).iter().map(|(k, name, d)| json!({"step": k, "name": name, "duration": d})).collect::<Vec<_>>(),
         });
         return Ok(serde_json::to_string_pretty(&out).expect("JSON of numbers") + "\n");
     }
@@ -120,6 +122,21 @@ fn run_model(w: &dyn Walker, a: &CycleArgs) -> Result<String, CliError> {
     ));
     for (n, v) in w.descriptor_names().iter().zip(&c.descriptors) {
         s.push_str(&format!("{n} = {v:.12}\n"));
+    }
+    let spans = phases(&*p, &c, &opts);
+    if spans.len() > c.period {
+        s.push_str("phases:");
+        for (k, name, d) in &spans {
+            s.push_str(&format!(
+                " {name} {d:.9} s{}",
+                if c.period > 1 {
+                    format!(" (step {k})")
+                } else {
+                    String::new()
+                }
+            ));
+        }
+        s.push('\n');
     }
     s.push_str("multipliers:");
     for (re, im) in &c.multipliers {
@@ -144,6 +161,21 @@ fn run_model(w: &dyn Walker, a: &CycleArgs) -> Result<String, CliError> {
         ));
     }
     Ok(s)
+}
+
+/// Each step's phases over the cycle: (step from 0, phase name, duration \[s\]).
+fn phases(w: &dyn Walker, c: &CycleResult, opts: &CycleOptions) -> Vec<(usize, &'static str, f64)> {
+    let run = hybrid::simulate(w, &c.section, c.period, &opts.sim, false);
+    let names = w.phase_names();
+    run.steps
+        .iter()
+        .enumerate()
+        .flat_map(|(k, r)| {
+            r.phases
+                .iter()
+                .map(move |p| (k, names[p.phase], p.duration()))
+        })
+        .collect()
 }
 
 /// The smallest stance normal force over the cycle's steps, or null without one.

@@ -257,7 +257,8 @@ fn run_model(w: &dyn Walker, a: &SimulateArgs) -> Result<String, CliError> {
     if let (Some(dir), Some(tr)) = (&a.plot, &sim.trajectory) {
         let name = format!("{}_simulation", w.name());
         let title = format!("{}: {} ({} steps)", w.name(), sim.outcome, sim.steps.len());
-        let fig = crate::reproduce::history_figure(w, &name, &title, tr);
+        let mut fig = crate::reproduce::history_figure(w, &name, &title, tr);
+        crate::reproduce::shade_phases(&mut fig, w, &sim.steps);
         let files = walker_sim::plot::write_figure(&fig, dir).map_err(|e| CliError::Io {
             path: dir.display().to_string(),
             message: e.to_string(),
@@ -285,6 +286,7 @@ fn run_model(w: &dyn Walker, a: &SimulateArgs) -> Result<String, CliError> {
                     "energy_after": r.energy_after,
                     "impact_loss": r.impact_loss,
                     "post": state_json(w, &r.post),
+                    "phases": r.phases.iter().map(|p| json!({"name": w.phase_names()[p.phase], "start": p.start, "end": p.end})).collect::<Vec<_>>(),
                 })
             })
             .collect();
@@ -307,6 +309,14 @@ fn run_model(w: &dyn Walker, a: &SimulateArgs) -> Result<String, CliError> {
             "{k:>5} {:>12.6} {:>12.6} {:>12.6} {:>12.6} {:>12.6} {:>12.6}\n",
             r.step_period, r.step_length, r.speed, al, r.nu, r.eps
         ));
+        if w.phase_names().len() > 1 {
+            let spans: Vec<String> = r
+                .phases
+                .iter()
+                .map(|p| format!("{} {:.6}-{:.6} s", w.phase_names()[p.phase], p.start, p.end))
+                .collect();
+            s.push_str(&format!("      phases: {}\n", spans.join(", ")));
+        }
     }
     s.push_str(&format!("outcome: {}\n", sim.outcome));
     s.push_str(&written);

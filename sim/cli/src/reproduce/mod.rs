@@ -838,6 +838,39 @@ pub fn history_figure(w: &dyn Walker, name: &str, title: &str, tr: &[(f64, State
     }
 }
 
+/// `fig`'s panels with the phases of a run shaded under the curves, one band series per phase
+/// (a model with one phase is left as it is). `steps`: the run's steps, each with its phase
+/// spans from the step's start; the steps follow one another in time from 0.
+pub fn shade_phases(fig: &mut Figure, w: &dyn Walker, steps: &[hybrid::StepRecord]) {
+    let names = w.phase_names();
+    if names.len() < 2 {
+        return;
+    }
+    let mut bands: Vec<Vec<f64>> = vec![Vec::new(); names.len()];
+    let mut t0 = 0.0;
+    for r in steps {
+        for p in &r.phases {
+            bands[p.phase].extend([t0 + p.start, t0 + p.end]);
+        }
+        t0 += r.step_period;
+    }
+    let shades: Vec<Series> = names
+        .iter()
+        .zip(bands)
+        .map(|(n, x)| Series {
+            label: format!("phase {n}"),
+            y: vec![f64::NAN; x.len()],
+            x,
+            style: SeriesStyle::Shade,
+        })
+        .collect();
+    if let Chart::Panels(panels) = &mut fig.chart {
+        for panel in panels {
+            panel.series.splice(0..0, shades.iter().cloned());
+        }
+    }
+}
+
 /// A time-history figure (theta1, theta2, rates, energy) and the run's report lines.
 fn history(
     out: &Path,
