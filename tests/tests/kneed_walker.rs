@@ -507,3 +507,46 @@ fn the_gait_needs_no_pull() {
     assert!(m.value > 0.0);
     assert_eq!(m.contact, "foot1");
 }
+
+/// The command line reports the phases: `walker cycle --json` with each phase's duration,
+/// `walker simulate --json` with each step's phase spans, `walker derive --format json` with
+/// every phase and transition.
+#[test]
+fn the_commands_report_the_phases() {
+    use walker_tests::cli::{json, walker};
+    let r = reference();
+    let v = json(&walker(&["cycle", "kneed_walker", "--json"]).unwrap());
+    let phases = v["phases"].as_array().unwrap();
+    let names: Vec<&str> = phases.iter().map(|p| p["name"].as_str().unwrap()).collect();
+    assert_eq!(names, ["three_link", "two_link"]);
+    let knee = r["knee_strike_time_s"].as_f64().unwrap();
+    let two = r["two_link_phase_duration_s"].as_f64().unwrap();
+    assert_close(phases[0]["duration"].as_f64().unwrap(), knee, 1e-9, "three-link phase");
+    assert_close(phases[1]["duration"].as_f64().unwrap(), two, 1e-9, "two-link phase");
+    // A one-phase model has its one phase, lasting the whole step.
+    let v = json(&walker(&["cycle", "compass_gait", "--json"]).unwrap());
+    let p = &v["phases"].as_array().unwrap()[0];
+    assert_eq!(p["name"], "stance");
+    assert_eq!(p["duration"], v["step_period"]);
+
+    let v = json(&walker(&["simulate", "kneed_walker", "--steps", "2", "--json"]).unwrap());
+    for step in v["steps"].as_array().unwrap() {
+        let spans = step["phases"].as_array().unwrap();
+        assert_eq!(spans.len(), 2);
+        assert_eq!(spans[0]["end"], spans[1]["start"]);
+        assert_eq!(spans[1]["end"], step["step_period"]);
+    }
+
+    let v = json(&walker(&["derive", "kneed_walker", "--format", "json"]).unwrap());
+    let phases = v["phases"].as_array().unwrap();
+    assert_eq!(phases[1]["eliminated"]["theta3"], "theta2");
+    assert_eq!(phases[1]["mass_matrix"].as_array().unwrap().len(), 2);
+    let t = v["transitions"].as_array().unwrap();
+    let names: Vec<&str> = t.iter().map(|p| p["name"].as_str().unwrap()).collect();
+    assert_eq!(names, ["knee_strike", "heel_strike"]);
+    assert_eq!(t[0]["guard"]["joint"], "knee2");
+    assert!(t[0]["constraint_rows"].as_array().unwrap().iter().any(|r| r == "lock knee2"));
+    // The one-phase models print no phase graph.
+    let v = json(&walker(&["derive", "compass_gait", "--format", "json"]).unwrap());
+    assert!(v.get("phases").is_none() && v.get("transitions").is_none());
+}
