@@ -521,8 +521,18 @@ fn the_commands_report_the_phases() {
     assert_eq!(names, ["three_link", "two_link"]);
     let knee = r["knee_strike_time_s"].as_f64().unwrap();
     let two = r["two_link_phase_duration_s"].as_f64().unwrap();
-    assert_close(phases[0]["duration"].as_f64().unwrap(), knee, 1e-9, "three-link phase");
-    assert_close(phases[1]["duration"].as_f64().unwrap(), two, 1e-9, "two-link phase");
+    assert_close(
+        phases[0]["duration"].as_f64().unwrap(),
+        knee,
+        1e-9,
+        "three-link phase",
+    );
+    assert_close(
+        phases[1]["duration"].as_f64().unwrap(),
+        two,
+        1e-9,
+        "two-link phase",
+    );
     // A one-phase model has its one phase, lasting the whole step.
     let v = json(&walker(&["cycle", "compass_gait", "--json"]).unwrap());
     let p = &v["phases"].as_array().unwrap()[0];
@@ -545,7 +555,11 @@ fn the_commands_report_the_phases() {
     let names: Vec<&str> = t.iter().map(|p| p["name"].as_str().unwrap()).collect();
     assert_eq!(names, ["knee_strike", "heel_strike"]);
     assert_eq!(t[0]["guard"]["joint"], "knee2");
-    assert!(t[0]["constraint_rows"].as_array().unwrap().iter().any(|r| r == "lock knee2"));
+    assert!(t[0]["constraint_rows"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .any(|r| r == "lock knee2"));
     // The one-phase models print no phase graph.
     let v = json(&walker(&["derive", "compass_gait", "--format", "json"]).unwrap());
     assert!(v.get("phases").is_none() && v.get("transitions").is_none());

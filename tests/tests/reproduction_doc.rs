@@ -313,3 +313,63 @@ fn the_simplest_walker_s_basin_is_that_of_the_document() {
         v["counts"]["reached"].as_f64().unwrap(),
     );
 }
+
+/// The kneed walker's gait, from `walker cycle kneed_walker --json`.
+#[test]
+fn the_kneed_walkers_gait_is_that_of_the_document() {
+    let v = walker_tests::cli::json(
+        &walker_tests::cli::walker(&["cycle", "kneed_walker", "--json"]).unwrap(),
+    );
+    let f = |p: &[&str]| p.iter().fold(&v, |v, k| &v[*k]).as_f64().unwrap();
+    check(
+        "kneed theta1",
+        "kneed walker section theta1 = ",
+        f(&["section", "theta1"]),
+    );
+    check(
+        "kneed theta2",
+        "rad, theta2 = theta3 = ",
+        f(&["section", "theta2"]),
+    );
+    check(
+        "kneed stance rate",
+        "kneed walker stance rate ",
+        f(&["section", "theta1_dot"]),
+    );
+    check(
+        "kneed swing rate",
+        "rad/s, swing rates ",
+        f(&["section", "theta2_dot"]),
+    );
+    check(
+        "kneed period",
+        "kneed walker step period ",
+        f(&["step_period"]),
+    );
+    check(
+        "kneed knee strike",
+        "kneed walker knee strike at ",
+        v["phases"][0]["duration"].as_f64().unwrap(),
+    );
+    let mu = &v["multipliers"][0];
+    check(
+        "kneed multiplier re",
+        "kneed walker multipliers ",
+        mu["re"].as_f64().unwrap(),
+    );
+    check(
+        "kneed multiplier im",
+        "0.352574 +- ",
+        mu["im"].as_f64().unwrap().abs(),
+    );
+    check(
+        "kneed real multiplier",
+        "(modulus 0.655) and real ",
+        v["multipliers"][2]["re"].as_f64().unwrap(),
+    );
+    check(
+        "kneed normal force",
+        "kneed walker normal force ",
+        f(&["min_normal_force", "value"]),
+    );
+}
