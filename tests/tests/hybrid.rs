@@ -400,3 +400,135 @@ fn a_singular_mass_matrix_at_the_start_is_a_named_failure() {
         o => panic!("{o:?}"),
     }
 }
+
+/// The rimless wheel in the mirrored coordinate q = -theta, declaring (or not) its stance angle
+/// as `-q` through [`Walker::stance_angle`]: the simulator reads falls from the declared angle,
+/// not from state component 0.
+#[derive(Clone, Copy)]
+struct Mirrored {
+    wheel: Rimless,
+    declares: bool,
+}
+
+impl Mirrored {
+    fn flip(x: &[f64]) -> [f64; 2] {
+        [-x[0], -x[1]]
+    }
+}
+
+impl Walker for Mirrored {
+    fn name(&self) -> &'static str {
+        "mirrored_rimless_wheel"
+    }
+    fn dof(&self) -> usize {
+        1
+    }
+    fn ignore_scuffing(&self) -> bool {
+        false
+    }
+    fn model_hash(&self) -> u64 {
+        0
+    }
+    fn energy_loss(&self, _d: &[f64], _nu: f64) -> Option<f64> {
+        None
+    }
+    fn posture(&self, d: &[f64], out: &mut [f64]) {
+        out[0] = -d[0];
+    }
+    fn parameters(&self) -> &'static [ParamInfo] {
+        &[]
+    }
+    fn state_names(&self) -> &'static [&'static str] {
+        &["q", "q_dot"]
+    }
+    fn contact_names(&self) -> &'static [&'static str] {
+        self.wheel.contact_names()
+    }
+    fn descriptor_names(&self) -> &'static [&'static str] {
+        &["alpha"]
+    }
+    fn strike(&self) -> usize {
+        self.wheel.strike()
+    }
+    fn get(&self, name: &str) -> Option<f64> {
+        self.wheel.get(name)
+    }
+    fn set(&mut self, name: &str, v: f64) -> Result<(), SetError> {
+        self.wheel.set(name, v)
+    }
+    fn boxed(&self) -> Box<dyn Walker> {
+        Box::new(*self)
+    }
+    fn flow(&self, x: &[f64], dx: &mut [f64]) {
+        let mut d = [0.0; 2];
+        self.wheel.flow(&Self::flip(x), &mut d);
+        dx.copy_from_slice(&Self::flip(&d));
+    }
+    fn energy(&self, x: &[f64]) -> [f64; 2] {
+        self.wheel.energy(&Self::flip(x))
+    }
+    fn contact_positions(&self, x: &[f64], out: &mut [[f64; 2]]) {
+        self.wheel.contact_positions(&Self::flip(x), out);
+    }
+    fn descriptors(&self, x: &[f64], out: &mut [f64]) {
+        out[0] = -x[0];
+    }
+    fn impact(&self, x: &[f64], out: &mut [f64]) {
+        let mut p = [0.0; 2];
+        self.wheel.impact(&Self::flip(x), &mut p);
+        out.copy_from_slice(&Self::flip(&p));
+    }
+    fn impact_numeric(&self, x: &[f64], out: &mut [f64]) -> bool {
+        self.impact(x, out);
+        true
+    }
+    fn ground_impulse(&self, x: &[f64]) -> [f64; 2] {
+        self.wheel.ground_impulse(&Self::flip(x))
+    }
+    fn guess(&self) -> Option<&'static [f64]> {
+        None
+    }
+    fn stance_angle(&self) -> Option<(&'static [f64], f64)> {
+        self.declares.then_some((&[-1.0], 0.0))
+    }
+}
+
+#[test]
+fn falls_are_read_from_the_declared_stance_angle() {
+    let wheel = Rimless::default();
+    let x = [-0.3, 1.5];
+    let plain = hybrid::step(&wheel, &state(&x), &tight());
+    let hybrid::StepOutcome::Strike { t, .. } = plain else {
+        panic!("the wheel steps: {plain:?}")
+    };
+    let declared = Mirrored {
+        wheel,
+        declares: true,
+    };
+    match hybrid::step(&declared, &state(&Mirrored::flip(&x)), &tight()) {
+        hybrid::StepOutcome::Strike { t: tm, .. } => assert!((t - tm).abs() < 1e-12),
+        other => panic!("the mirrored wheel steps too: {other:?}"),
+    }
+    // Without the declaration its first coordinate's negative rate reads as rolling back.
+    let undeclared = Mirrored {
+        wheel,
+        declares: false,
+    };
+    let out = hybrid::step(&undeclared, &state(&Mirrored::flip(&x)), &tight());
+    assert_eq!(out, hybrid::StepOutcome::FellBackward { t: 0.0 });
+    // And a slow start rolls back: at the same time in both coordinates.
+    let slow = [-0.3, 0.2];
+    let (a, b) = (
+        hybrid::step(&wheel, &state(&slow), &tight()),
+        hybrid::step(&declared, &state(&Mirrored::flip(&slow)), &tight()),
+    );
+    match (a, b) {
+        (
+            hybrid::StepOutcome::FellBackward { t: ta },
+            hybrid::StepOutcome::FellBackward { t: tb },
+        ) => {
+            assert!(ta > 0.0 && (ta - tb).abs() < 1e-12)
+        }
+        other => panic!("both roll back: {other:?}"),
+    }
+}

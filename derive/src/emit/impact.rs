@@ -278,6 +278,15 @@ pub(crate) fn items(
     } else {
         quote! { None }
     };
+    let stance_method = if super::module::has_stance_angle(eq) {
+        quote! {
+            fn stance_angle(&self) -> Option<(&'static [f64], f64)> {
+                Some((&STANCE_ANGLE, __stance_offset(self)))
+            }
+        }
+    } else {
+        quote! {}
+    };
     let too_many = format!(
         "model `{}` has more coordinates than the simulator's MAX_DOF",
         eq.name
@@ -375,6 +384,7 @@ pub(crate) fn items(
                 __copy(out, &posture(self, &__array(d, 0.0)));
             }
             #graph_methods
+            #stance_method
         }
     };
     quote! {

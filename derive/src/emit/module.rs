@@ -126,6 +126,49 @@ fn f64_lit(x: f64) -> TokenStream {
     }
 }
 
+/// The stance (root) body's angle as `sum_i a_i q_i + c` (`STANCE_ANGLE` = a, `__stance_offset` = c):
+/// what the simulator reads falls from. Empty when the angle is not linear in the coordinates
+/// with constant coefficients (the simulator then reads the first coordinate).
+pub(crate) fn stance_linear(eq: &Equations) -> Option<(Vec<f64>, Expr)> {
+    let root = eq.bodies.first()?;
+    let mut rest = root.angle.clone();
+    let mut a = Vec::new();
+    for q in &eq.coordinates {
+        let d = root.angle.diff(q);
+        if !d.symbols().is_empty() {
+            return None;
+        }
+        a.push(d.eval(&|_| None)?);
+        rest = rest.sub(&d.mul(&Expr::symbol(q)));
+    }
+    if rest.symbols().iter().any(|s| eq.coordinates.contains(s)) {
+        return None;
+    }
+    Some((a, rest))
+}
+
+/// Whether the generated module has `STANCE_ANGLE` (see [`stance_linear`]).
+pub(crate) fn has_stance_angle(eq: &Equations) -> bool {
+    stance_linear(eq).is_some()
+}
+
+fn stance_angle(
+    eq: &Equations,
+    body: &dyn Fn(&[&Expr], bool, &dyn Fn(&[String]) -> String) -> TokenStream,
+) -> TokenStream {
+    let Some((a, rest)) = stance_linear(eq) else {
+        return quote! {};
+    };
+    let n = a.len();
+    let offset = body(&[&rest], false, &|v: &[String]| v[0].clone());
+    quote! {
+        /// The stance body's angle sum_i a_i q_i + c [rad]: the coefficients a.
+        pub const STANCE_ANGLE: [f64; #n] = [#(#a),*];
+        /// The stance body's angle's constant part c [rad].
+        fn __stance_offset(p: &Params) -> f64 #offset
+    }
+}
+
 /// The generated module's items for one model; `rt` is the runtime crate's path (`::walker_sim`).
 pub fn module(eq: &Equations, rt: &TokenStream) -> TokenStream {
     let ctx = Ctx { eq };
@@ -302,6 +345,7 @@ pub fn module(eq: &Equations, rt: &TokenStream) -> TokenStream {
     let body =
         |exprs: &[&Expr], st: bool, shape: &dyn Fn(&[String]) -> String| ctx.body(exprs, st, shape);
     let (graph, graph_methods) = super::phases::items(eq, &body, rt);
+    let stance_angle = stance_angle(eq, &body);
     let impact = super::impact::items(eq, &body, rt, graph_methods);
 
     let doc_state = format!(
@@ -406,6 +450,7 @@ pub fn module(eq: &Equations, rt: &TokenStream) -> TokenStream {
         /// The ground's force on the stance contact (along the slope, normal to it) [N] at the
         /// state and its accelerations `qdd` (from `accelerations`); z > 0 pushes.
         pub fn stance_reaction(p: &Params, x: &State, qdd: &[f64; #n]) -> [f64; 2] #reaction
+        #stance_angle
         #graph
         #impact
     }

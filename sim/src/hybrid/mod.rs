@@ -16,11 +16,12 @@
 //!   reaches the ground: [`Outcome::ContactViolation`], naming the contact. A contact that starts the
 //!   step on the ground (|z| < 1e-9) and moves into it is reported at t = 0 of the step, since the
 //!   integrator's no-re-arm rule would otherwise never arm its guard;
-//! * the stance rate (state component n, the first velocity) falls through 0: the walker stops
-//!   and rolls back, [`Outcome::FellBackward`] (at t = 0 when the step starts with it negative,
-//!   or at zero and decreasing: the guard could never arm);
-//! * the stance coordinate (state component 0) rises through pi/2: the stance spoke lies on the
-//!   slope, [`Outcome::FellForward`];
+//! * the stance body's angle rate ([`Walker::stance_angle`], the model's root body; the first
+//!   coordinate for a model that gives none) falls through 0: the walker stops and rolls back,
+//!   [`Outcome::FellBackward`] (at t = 0 when the step starts with it negative, or at zero and
+//!   decreasing: the guard could never arm);
+//! * the stance body's angle rises through pi/2: the stance spoke lies on the slope,
+//!   [`Outcome::FellForward`];
 //! * with [`Options::unilateral`], the stance contact's normal force
 //!   ([`Walker::stance_reaction`]) falls through 0: the ground would have to pull, the contact
 //!   lifts off, and a one-phase model has no phase to go on in: [`Outcome::GroundPulls`] (at
@@ -422,6 +423,39 @@ struct StanceGuards<'a> {
     n_stops: usize,
     /// Number of joints of the model.
     n_joints: usize,
+    /// The stance body's angle: coefficients on the coordinates and offset \[rad\].
+    stance_angle: StanceAngle,
+}
+
+/// The stance body's angle `sum_i a[i] q[i] + c` \[rad\], from [`Walker::stance_angle`].
+#[derive(Clone, Copy)]
+struct StanceAngle {
+    a: Option<&'static [f64]>,
+    c: f64,
+}
+
+impl StanceAngle {
+    fn of(w: &dyn Walker) -> Self {
+        match w.stance_angle() {
+            Some((a, c)) if a.len() == w.dof() => StanceAngle { a: Some(a), c },
+            _ => StanceAngle { a: None, c: 0.0 },
+        }
+    }
+    /// `sum_i a[i] v[i]` over the coordinates' part of `v` (the first coordinate without `a`).
+    fn dot(&self, v: &[f64]) -> f64 {
+        match self.a {
+            Some(a) => a.iter().zip(v).map(|(a, v)| a * v).sum(),
+            None => v[0],
+        }
+    }
+    /// The angle \[rad\] at the state `y`.
+    fn angle(&self, y: &[f64]) -> f64 {
+        self.dot(y) + self.c
+    }
+    /// Its rate \[rad/s\] at the state `y`.
+    fn rate(&self, y: &[f64]) -> f64 {
+        self.dot(&y[y.len() / 2..])
+    }
 }
 
 impl<'a> StanceGuards<'a> {
@@ -449,6 +483,7 @@ impl<'a> StanceGuards<'a> {
             stops,
             n_stops,
             n_joints: w.joints().len().min(MAX_JOINTS),
+            stance_angle: StanceAngle::of(w),
         }
     }
     /// The first joint guard's index.
@@ -520,8 +555,8 @@ impl<'a> StanceGuards<'a> {
         if self.stance < self.contacts {
             out[self.stance] = 1.0;
         }
-        out[self.fell_backward()] = y[y.len() / 2];
-        out[self.fell_forward()] = y[0] - std::f64::consts::FRAC_PI_2;
+        out[self.fell_backward()] = self.stance_angle.rate(y);
+        out[self.fell_forward()] = self.stance_angle.angle(y) - std::f64::consts::FRAC_PI_2;
     }
 }
 
@@ -561,9 +596,8 @@ impl<S: OdeState> Guards<S> for StanceGuards<'_> {
         if self.stance < n {
             rates[self.stance] = 0.0;
         }
-        let dof = y.len() / 2;
-        rates[self.fell_backward()] = dy[dof];
-        rates[self.fell_forward()] = y[dof];
+        rates[self.fell_backward()] = self.stance_angle.rate(dy);
+        rates[self.fell_forward()] = self.stance_angle.rate(y);
         if self.unilateral {
             out[self.ground_force()] = self.normal_force_with(y, dy);
             rates[self.ground_force()] = self.normal_force_rate(y, dy);
@@ -734,7 +768,8 @@ fn step_counted<F: FnMut(usize, f64, &State)>(
 
     // A stance rate that starts negative, or at zero and decreasing, is a fall at once: the
     // fall guard starts on its triggering side and could never arm.
-    if x0[dof] < 0.0 || (x0[dof] == 0.0 && dx0[dof] <= 0.0) {
+    let (rate0, acc0) = (guards.stance_angle.rate(x0), guards.stance_angle.rate(&dx0));
+    if rate0 < 0.0 || (rate0 == 0.0 && acc0 <= 0.0) {
         return StepOutcome::FellBackward { t: 0.0 };
     }
     // Likewise a normal force that starts negative (or at zero and falling) lifts off at once.

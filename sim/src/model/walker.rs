@@ -99,6 +99,12 @@ pub trait Walker: Send + Sync {
         self.flow(x, &mut dx[..2 * n]);
         self.stance_reaction_with(x, &dx[n..2 * n])
     }
+    /// The stance body's angle \[rad\] as `sum_i a[i] q[i] + c`, `Some((a, c))`: the simulator
+    /// reads a fall backward from its rate reaching 0 and a fall forward from it passing pi/2.
+    /// `None` (the default): the first coordinate.
+    fn stance_angle(&self) -> Option<(&'static [f64], f64)> {
+        None
+    }
     /// The phases of a step, the first just after the heel strike (default: one, `stance`).
     fn phase_names(&self) -> &'static [&'static str] {
         &super::ONE_PHASE
