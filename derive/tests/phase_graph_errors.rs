@@ -185,3 +185,14 @@ fn a_bad_joint() {
         "knee2",
     );
 }
+
+#[test]
+fn a_section_naming_an_unknown_phase() {
+    fails_at(
+        "[cycle]\n",
+        "[cycle]\nsection = \"flight\"\n",
+        "flight\"\n",
+        "unknown phase `flight`",
+        "known phases are: three_link, two_link",
+    );
+}

@@ -118,6 +118,8 @@ pub struct Equations {
     pub transitions: Vec<TransitionEq>,
     /// Index in `phases` of the phase the heel strike ends.
     pub strike_phase: usize,
+    /// Index in `phases` of the phase whose start is the Poincare section.
+    pub section_phase: usize,
     /// Initial guess for a limit cycle (state name, value), from the model file.
     pub guess: Option<Vec<(String, f64)>>,
     /// The ground's force on the stance contact (along the slope, normal to it) \[N\], an
@@ -310,6 +312,7 @@ pub fn derive(model: &Model) -> Result<Equations, DeriveError> {
             .as_ref()
             .and_then(|i| model.phases.iter().position(|p| p.name == i.from))
             .unwrap_or(0),
+        section_phase: model.section,
         guess: model.guess.clone(),
         stance_reaction: [Expr::zero(), Expr::zero()],
         limit: None,

@@ -30,6 +30,7 @@ pub(crate) fn items(eq: &Equations, body: Body, rt: &TokenStream) -> (TokenStrea
     let nt = eq.transitions.len();
     let phase_names: Vec<&str> = eq.phases.iter().map(|p| p.name.as_str()).collect();
     let strike_phase = eq.strike_phase;
+    let section_phase = eq.section_phase;
     let joints = eq.joints.iter().map(|j| {
         let (name, min) = (&j.name, j.stop == Stop::Min);
         quote! { #rt::model::JointInfo { name: #name, stop_min: #min } }
@@ -72,6 +73,7 @@ pub(crate) fn items(eq: &Equations, body: Body, rt: &TokenStream) -> (TokenStrea
     let mut modules = Vec::new();
     let mut flow_arms = Vec::new();
     let mut flow_heights_arms = Vec::new();
+    let mut project_arms = Vec::new();
     for (i, ph) in eq.phases.iter().enumerate() {
         if ph.is_free() {
             continue;
@@ -98,6 +100,22 @@ pub(crate) fn items(eq: &Equations, body: Body, rt: &TokenStream) -> (TokenStrea
                 .map(|c| format!("[{}]", c.join(", ")))
                 .collect();
             format!("([{}], [{}])", rows.join(", "), v[m * m..].join(", "))
+        });
+        // The phase's manifold: each eliminated coordinate from the free ones, and its rate.
+        let mut proj: Vec<Expr> = Vec::new();
+        for (i, q) in eq.coordinates.iter().enumerate() {
+            proj.push(match ph.slaved.iter().find(|(e, _)| *e == i) {
+                Some((_, qe)) => qe.clone(),
+                None => Expr::symbol(q),
+            });
+        }
+        for i in 0..n {
+            let r = rate(&proj[i]);
+            proj.push(r);
+        }
+        let proj_refs: Vec<&Expr> = proj.iter().collect();
+        let project = body(&proj_refs, true, &|v: &[String]| {
+            format!("[{}]", v.join(", "))
         });
         let mass = matrix(body, &ph.mass_matrix, true);
         let basis = matrix(body, &ph.basis, false);
@@ -131,6 +149,9 @@ pub(crate) fn items(eq: &Equations, body: Body, rt: &TokenStream) -> (TokenStrea
                         None => [f64::NAN; #n],
                     }
                 }
+                /// `x` on the phase's manifold: the eliminated coordinates and their rates set from
+                /// the free ones.
+                pub fn project(p: &Params, x: &State) -> State #project
                 /// The phase's flow: d/dt [q; q'] = [q'; q''].
                 pub fn flow(p: &Params, x: &State, dx: &mut State) {
                     let a = accelerations(p, x);
@@ -146,6 +167,8 @@ pub(crate) fn items(eq: &Equations, body: Body, rt: &TokenStream) -> (TokenStrea
             }
         });
         flow_arms.push(quote! { #i => #module::flow(self, &__array(x, f64::NAN), &mut d), });
+        project_arms
+            .push(quote! { #i => __copy(x, &#module::project(self, &__array(x, f64::NAN))), });
         flow_heights_arms.push(
             quote! { #i => #module::flow_heights(self, &__array(x, f64::NAN), &mut d, &mut h, &mut hd), },
         );
@@ -176,6 +199,8 @@ pub(crate) fn items(eq: &Equations, body: Body, rt: &TokenStream) -> (TokenStrea
         pub const PHASES: [&str; #np] = [#(#phase_names),*];
         /// Index in [`PHASES`] of the phase the heel strike ends.
         pub const STRIKE_PHASE: usize = #strike_phase;
+        /// Index in [`PHASES`] of the phase whose start is the Poincare section.
+        pub const SECTION_PHASE: usize = #section_phase;
         /// Joints whose stops guard transitions.
         pub const JOINTS: [#rt::model::JointInfo; #nj] = [#(#joints),*];
         /// Transitions inside the step.
@@ -189,12 +214,19 @@ pub(crate) fn items(eq: &Equations, body: Body, rt: &TokenStream) -> (TokenStrea
     let methods = quote! {
         fn phase_names(&self) -> &'static [&'static str] { &PHASES }
         fn strike_phase(&self) -> usize { STRIKE_PHASE }
+        fn section_phase(&self) -> usize { SECTION_PHASE }
         fn joints(&self) -> &'static [#rt::model::JointInfo] { &JOINTS }
         fn transitions(&self) -> &'static [#rt::model::TransitionInfo] { &TRANSITIONS }
         fn joint_angles(&self, x: &[f64], angle: &mut [f64], rate: &mut [f64]) {
             let (a, r) = joint_angles(self, &__array(x, f64::NAN));
             __copy(angle, &a);
             __copy(rate, &r);
+        }
+        fn phase_project(&self, phase: usize, x: &mut [f64]) {
+            match phase {
+                #(#project_arms)*
+                _ => {}
+            }
         }
         fn phase_flow(&self, phase: usize, x: &[f64], dx: &mut [f64]) {
             let mut d = [0.0; 2 * DOF];

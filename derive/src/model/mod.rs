@@ -79,6 +79,9 @@ pub struct Model {
     pub phases: Vec<Phase>,
     /// Transitions inside the step (the heel strike `[impact]` ends it).
     pub transitions: Vec<Transition>,
+    /// Index in `phases` of the phase whose start is the Poincare section (`[cycle] section`;
+    /// default 0, just after the heel strike).
+    pub section: usize,
     /// The impact map, if the model has one.
     pub impact: Option<Impact>,
     /// A starting guess for a periodic cycle: state names (coordinates, then `NAME_dot`

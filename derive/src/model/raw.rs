@@ -180,4 +180,7 @@ pub(crate) struct RawGuard {
 #[serde(deny_unknown_fields)]
 pub(crate) struct RawCycle {
     pub guess: Option<BTreeMap<Str, Spanned<f64>>>,
+    /// The phase whose start is the Poincare section (default: the first, just after the heel
+    /// strike).
+    pub section: Option<Str>,
 }

@@ -1288,6 +1288,7 @@ pub(crate) fn validate(src: &Source, raw: RawModel) -> Result<Model, ModelError>
         }
     };
 
+    let section = v.section(&raw, &graph)?;
     let guess = match raw.cycle.as_ref().and_then(|c| c.guess.as_ref()) {
         None => None,
         Some(map) => {
@@ -1336,6 +1337,7 @@ pub(crate) fn validate(src: &Source, raw: RawModel) -> Result<Model, ModelError>
         springs,
         contacts,
         descriptors,
+        section,
         joints: graph.joints,
         phases: graph.phases,
         transitions: graph.transitions,

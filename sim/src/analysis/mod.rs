@@ -436,7 +436,10 @@ pub fn posture_start(w: &dyn Walker, opts: &Options) -> Result<State, CycleError
                 }
                 let mut post = s;
                 w.impact(&s, &mut post);
-                starts.push(post);
+                // On to the model's section when it lies inside the step.
+                if let Ok(x) = hybrid::to_section(w, &post, opts) {
+                    starts.push(x);
+                }
             }
         }
     }

@@ -720,6 +720,34 @@ fn step_counted<F: FnMut(usize, f64, &State)>(
     observer: Option<&mut F>,
     stats: &mut Stats,
 ) -> StepOutcome {
+    run_phases(w, x0, w.section_phase(), false, opts, observer, stats)
+}
+
+/// From the post-heel-strike state `x0` (phase 0) to the model's Poincare section
+/// ([`Walker::section_phase`]): the state just after the reset into that phase, or how the
+/// partial step ended. The state itself for a section just after the heel strike (the default).
+pub fn to_section(w: &dyn Walker, x0: &State, opts: &Options) -> Result<State, StepOutcome> {
+    if w.section_phase() == 0 {
+        return Ok(*x0);
+    }
+    let none = None::<&mut fn(usize, f64, &State)>;
+    match run_phases(w, x0, 0, true, opts, none, &mut Stats::default()) {
+        StepOutcome::Strike { post, .. } => Ok(post),
+        other => Err(other),
+    }
+}
+
+/// A step from `x0` in phase `start` to the reset into the section phase after a heel strike
+/// (`struck`: the heel strike already happened, as for [`to_section`]).
+fn run_phases<F: FnMut(usize, f64, &State)>(
+    w: &dyn Walker,
+    x0: &State,
+    start: usize,
+    struck: bool,
+    opts: &Options,
+    observer: Option<&mut F>,
+    stats: &mut Stats,
+) -> StepOutcome {
     let n = w.contact_names().len();
     if n + 3 > MAX_GUARDS {
         return StepOutcome::IntegratorFailure {
@@ -732,11 +760,17 @@ fn step_counted<F: FnMut(usize, f64, &State)>(
             reason: "the state's length is not twice the model's number of coordinates",
         };
     }
+    // A start in a phase with locks is moved onto its manifold (the return map's perturbations
+    // in Newton's differences may leave it).
+    let mut start_state = *x0;
+    w.phase_project(start, &mut start_state);
+    let x0 = &start_state;
     let mut c0 = [[0.0; 2]; MAX_GUARDS];
     contact_points(w, x0, &mut c0);
     let stance = at_origin(&c0[..n]).unwrap_or(usize::MAX);
     let (strike, ignore_scuffing) = (w.strike(), w.ignore_scuffing());
-    let guards = StanceGuards::new(w, n, stance, opts.unilateral, 0);
+    let section = w.section_phase();
+    let guards = StanceGuards::new(w, n, stance, opts.unilateral, start);
     if guards.first_stop() + guards.n_stops > MAX_GUARDS {
         return StepOutcome::IntegratorFailure {
             reason: "too many contacts and joint stops for the integrator's guard limit",
@@ -748,8 +782,8 @@ fn step_counted<F: FnMut(usize, f64, &State)>(
     // contact's height and rate.
     let mut dx0 = x0.zeros_like();
     let (mut z0, mut zdot0) = ([0.0; MAX_GUARDS], [0.0; MAX_GUARDS]);
-    w.phase_flow_heights(0, x0, &mut dx0, &mut z0[..n], &mut zdot0[..n]);
-    let strikes_first = w.strike_phase() == 0;
+    w.phase_flow_heights(start, x0, &mut dx0, &mut z0[..n], &mut zdot0[..n]);
+    let strikes_first = w.strike_phase() == start;
     for i in 0..n {
         let scuff_allowed = ignore_scuffing && strikes_first && i == strike && c0[i][0] <= 0.0;
         if i != stance && !scuff_allowed && z0[i].abs() < 1e-9 && zdot0[i] < -1e-9 {
@@ -787,6 +821,9 @@ fn step_counted<F: FnMut(usize, f64, &State)>(
     // state and the next phase starts where it ended; the heel strike ends the step.
     let mut obs = observer.map(|o| o as &mut Observer<'_>);
     let (mut guards, mut t_start, mut y0, mut log) = (guards, 0.0, *x0, PhaseLog::default());
+    // The heel strike's pre-impact state and step length, once it happened (a section inside the
+    // step: the step goes on past it to the section).
+    let mut strike_done: Option<(State, f64)> = struck.then(|| (*x0, 0.0));
     loop {
         // The phase in a state type of the model's own size where there is one: a fixed
         // array is copied and looped over at its compile-time length (the fixed-capacity State of
@@ -836,8 +873,20 @@ fn step_counted<F: FnMut(usize, f64, &State)>(
                 return end;
             }
             let to = w.transitions()[k].to;
+            // Exactly on the new phase's manifold (the guard left the lock within the event
+            // tolerance).
+            w.phase_project(to, post.as_mut());
+            if let (true, Some((pre, step_length))) = (to == section, strike_done) {
+                return StepOutcome::Strike {
+                    t,
+                    pre,
+                    post,
+                    step_length,
+                    phases: log,
+                };
+            }
             (guards, t_start, y0) = (
-                StanceGuards::new(w, n, stance, opts.unilateral, to),
+                StanceGuards::new(w, n, guards.stance, opts.unilateral, to),
                 t,
                 post,
             );
@@ -846,7 +895,26 @@ fn step_counted<F: FnMut(usize, f64, &State)>(
         if guard != strike || guards.phase != w.strike_phase() {
             return StepOutcome::ContactViolation { contact: guard, t };
         }
-        return heel_strike(w, t, y, log);
+        let out = heel_strike(w, t, y, log);
+        if section == 0 {
+            return out;
+        }
+        // A section inside the step: on from the heel strike in the first phase, the new stance
+        // contact at the origin.
+        let StepOutcome::Strike {
+            pre,
+            post,
+            step_length,
+            ..
+        } = out
+        else {
+            return out;
+        };
+        strike_done = Some((pre, step_length));
+        let mut c = [[0.0; 2]; MAX_GUARDS];
+        contact_points(w, &post, &mut c);
+        let stance = at_origin(&c[..n]).unwrap_or(usize::MAX);
+        (guards, t_start, y0) = (StanceGuards::new(w, n, stance, opts.unilateral, 0), t, post);
     }
 }
 
@@ -1050,8 +1118,13 @@ fn record(
     } else {
         f64::NAN
     };
+    // The heel strike's own post-impact state: `post` unless the section is inside the step.
+    let mut struck = *post;
+    if w.section_phase() != 0 {
+        w.impact(pre, &mut struck);
+    }
     let [k0, _] = w.energy(pre);
-    let [k1, _] = w.energy(post);
+    let [k1, _] = w.energy(&struck);
     StepRecord {
         step_period: t,
         step_length,
@@ -1059,7 +1132,7 @@ fn record(
         descriptors: d,
         nu,
         energy_before: total_energy(w, pre),
-        energy_after: total_energy(w, post),
+        energy_after: total_energy(w, &struck),
         impact_loss: k0 - k1,
         eps: k1 / k0,
         start: *start,

@@ -109,6 +109,11 @@ pub trait Walker: Send + Sync {
     fn phase_names(&self) -> &'static [&'static str] {
         &super::ONE_PHASE
     }
+    /// The phase whose start is the Poincare section (default 0: just after the heel strike, the
+    /// step's last reset). A step runs from there through the heel strike back to it.
+    fn section_phase(&self) -> usize {
+        0
+    }
     /// The phase the heel strike ([`Walker::impact`]) ends (default 0).
     fn strike_phase(&self) -> usize {
         0
@@ -139,6 +144,11 @@ pub trait Walker: Send + Sync {
     ) {
         let _ = phase;
         self.flow_heights(x, dx, z, zdot);
+    }
+    /// `x` moved onto phase `phase`'s manifold: its locked coordinates and their rates set from
+    /// the free ones (the default, and a phase without locks: unchanged).
+    fn phase_project(&self, phase: usize, x: &mut [f64]) {
+        let _ = (phase, x);
     }
     /// The flow of phase `phase` into `dx` (the default: [`Walker::flow`]).
     fn phase_flow(&self, phase: usize, x: &[f64], dx: &mut [f64]) {

@@ -265,6 +265,28 @@ impl Validator<'_> {
         })
     }
 
+    /// The `[cycle] section` phase's index: the first phase, or one a transition starts (the
+    /// section is just after a reset).
+    pub(super) fn section(&self, raw: &RawModel, graph: &Graph) -> Result<usize, ModelError> {
+        let Some(s) = raw.cycle.as_ref().and_then(|c| c.section.as_ref()) else {
+            return Ok(0);
+        };
+        let names: Vec<&str> = graph.phases.iter().map(|p| p.name.as_str()).collect();
+        let name = self.known_name(s, "phase", &names)?;
+        let index = names.iter().position(|n| *n == name).expect("known");
+        if index != 0 && !graph.transitions.iter().any(|t| t.to == name) {
+            return Err(self.at(
+                s,
+                format!("phase `{name}` does not start with a reset, so it cannot carry the Poincare section"),
+                format!(
+                    "the section is just after a reset: the first phase `{}` (after the heel strike) or a phase a transition leads into",
+                    names[0]
+                ),
+            ));
+        }
+        Ok(index)
+    }
+
     fn holds(&self, hold: &[Str], joints: &[&str]) -> Result<Vec<String>, ModelError> {
         let mut out: Vec<String> = Vec::new();
         for h in hold {
