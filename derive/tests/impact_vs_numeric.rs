@@ -419,7 +419,7 @@ fn every_models_impact_map_matches_the_numeric_constraint_solve() {
         let resets: Vec<Forms> = eq
             .transitions
             .iter()
-            .map(|t| Forms::new(&eq, &t.reset, &format!(" {}", t.name)))
+            .filter_map(|t| Some(Forms::new(&eq, t.reset.as_ref()?, &format!(" {}", t.name))))
             .collect();
         let mut rng = Rng::new(1 + k as u64);
         for _ in 0..SAMPLES {
@@ -440,7 +440,8 @@ fn every_models_impact_map_matches_the_numeric_constraint_solve() {
                 r.check(&near);
             }
         }
-        for (r, t) in resets.iter().zip(&eq.transitions) {
+        let plastic = eq.transitions.iter().filter(|t| t.reset.is_some());
+        for (r, t) in resets.iter().zip(plastic) {
             if r.xi.is_some() {
                 checked.push(format!("{stem} {}", t.name));
             }

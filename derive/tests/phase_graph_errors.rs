@@ -58,7 +58,7 @@ fn the_kneed_walker_reads_as_a_graph() {
     assert_eq!(m.phases[1].locked, ["knee2"]);
     assert_eq!(m.joints[0].between, ["thigh2", "shank2"]);
     assert_eq!(m.joints[0].stop, Stop::Min);
-    assert_eq!(m.transitions[0].joint, "knee2");
+    assert_eq!(m.transitions[0].guard, model::Guard::Joint("knee2".into()));
     let imp = m.impact.as_ref().unwrap();
     assert_eq!(
         (imp.from.as_str(), imp.hold.as_slice()),
@@ -195,4 +195,41 @@ fn a_section_naming_an_unknown_phase() {
         "unknown phase `flight`",
         "known phases are: three_link, two_link",
     );
+}
+
+#[test]
+fn bad_expression_guards() {
+    let joint = "guard = { joint = \"knee2\" }";
+    fails_at(
+        joint,
+        "guard = { expr = \"theta1\" }",
+        "theta1\" }",
+        "an expression guard needs a direction",
+        "direction = \"rising\"",
+    );
+    fails_at(
+        joint,
+        "guard = { expr = \"theta1\", direction = \"up\" }",
+        "up\" }",
+        "unknown guard direction `up`",
+        "direction = \"falling\"",
+    );
+    fails_at(
+        joint,
+        "guard = { expr = \"theta4\", direction = \"rising\" }",
+        "theta4",
+        "theta4",
+        "theta1",
+    );
+    let (e, _) = edit(
+        joint,
+        "guard = { joint = \"knee2\", expr = \"theta1\", direction = \"rising\" }",
+    );
+    assert!(e.message.contains("needs exactly one guard"), "{e}");
+    // A descriptor may appear in a guard: it reads as the descriptor's expression.
+    let src = source().replace(
+        joint,
+        "guard = { expr = \"alpha - 0.1\", direction = \"falling\" }",
+    );
+    model::parse_model("models/kneed_walker.toml", &src).unwrap_or_else(|e| panic!("{e}"));
 }

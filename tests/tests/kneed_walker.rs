@@ -169,7 +169,13 @@ fn kneed_walker_printed_phases() {
             "transition {}: {} -> {}, constraints:\n",
             t.name, eq.phases[t.from].name, eq.phases[t.to].name
         ));
-        for r in &t.reset.extended.constraint_rows {
+        for r in &t
+            .reset
+            .as_ref()
+            .expect("a plastic knee strike")
+            .extended
+            .constraint_rows
+        {
             s.push_str(&format!("  {r}\n"));
         }
     }

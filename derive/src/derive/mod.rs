@@ -17,6 +17,6 @@ pub use error::DeriveError;
 pub use impact::{EnergyLoss, ExtendedImpact, Impact};
 pub use kinematics::{BodyKinematics, Frame2d};
 pub use limit::Limit;
-pub use phase::{JointEq, PhaseEq, TransitionEq};
+pub use phase::{GuardEq, JointEq, PhaseEq, TransitionEq};
 pub use reaction::acceleration;
 pub use stance::{derive, ContactEq, Damping, DescriptorEq, Equations, ParameterEq};

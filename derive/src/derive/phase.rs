@@ -22,10 +22,10 @@ use std::collections::BTreeMap;
 
 use super::error::DeriveError;
 use super::impact::{derive_impact, Impact, Plastic};
-use super::scope::velocity;
+use super::scope::{canon, velocity};
 use super::stance::Equations;
 use crate::expr::{Expr, Matrix};
-use crate::model::{Model, Stop};
+use crate::model::{Guard, Model, Stop};
 
 /// A joint: its angle in the coordinates and its stop.
 #[derive(Clone, Debug)]
@@ -81,10 +81,36 @@ pub struct TransitionEq {
     pub from: usize,
     /// Index of the phase it starts.
     pub to: usize,
-    /// Index of the joint whose stop is the guard.
-    pub joint: usize,
-    /// The plastic impact that locks the joint (identity relabel, the stance contact pinned).
-    pub reset: Impact,
+    /// What fires it.
+    pub guard: GuardEq,
+    /// The plastic impact adding the target phase's new locks (identity relabel, the stance
+    /// contact pinned); `None` when the target locks nothing new: the transition only releases
+    /// constraints, and the state goes on continuously.
+    pub reset: Option<Impact>,
+}
+
+/// A transition's guard.
+#[derive(Clone, Debug)]
+pub enum GuardEq {
+    /// Index of the joint reaching its stop.
+    Joint(usize),
+    /// An expression of the coordinates crossing 0 (descriptors substituted).
+    Expr {
+        /// The guard function.
+        expr: Expr,
+        /// Fires rising through 0, or falling.
+        rising: bool,
+    },
+}
+
+impl GuardEq {
+    /// The guard function g(q) (a joint's angle, or the expression) and whether it fires rising.
+    pub fn function(&self, joints: &[JointEq]) -> (Expr, bool) {
+        match self {
+            GuardEq::Joint(j) => (joints[*j].angle.clone(), joints[*j].stop == Stop::Max),
+            GuardEq::Expr { expr, rising } => (expr.clone(), *rising),
+        }
+    }
 }
 
 fn graph_err(model: &Model, message: String, help: &str) -> DeriveError {
@@ -255,27 +281,55 @@ pub(crate) fn transitions(model: &Model, eq: &Equations) -> Result<Vec<Transitio
     };
     let mut out = Vec::new();
     for t in &model.transitions {
-        let to = index(&t.to);
-        let reset = derive_impact(
-            model,
-            eq,
-            &Plastic {
-                strike: None,
-                locks: &model.phases[to].locked,
-                relabel: None,
-                posture: &[],
-                ignore_scuffing: false,
-            },
-        )?;
+        let (from, to) = (index(&t.from), index(&t.to));
+        let adds = model.phases[to]
+            .locked
+            .iter()
+            .any(|l| !model.phases[from].locked.contains(l));
+        let reset = if adds {
+            Some(derive_impact(
+                model,
+                eq,
+                &Plastic {
+                    strike: None,
+                    locks: &model.phases[to].locked,
+                    relabel: None,
+                    posture: &[],
+                    ignore_scuffing: false,
+                },
+            )?)
+        } else {
+            None
+        };
+        let guard = match &t.guard {
+            Guard::Joint(j) => GuardEq::Joint(
+                model
+                    .joints
+                    .iter()
+                    .position(|k| &k.name == j)
+                    .expect("validated"),
+            ),
+            Guard::Expr { expr, rising } => {
+                // Descriptors by their expressions in the coordinates.
+                let d: BTreeMap<String, Expr> = model
+                    .descriptors
+                    .iter()
+                    .map(|d| Ok((d.name.clone(), canon(model, &d.expr)?)))
+                    .collect::<Result<_, DeriveError>>()?;
+                let e = canon(model, expr)?
+                    .subst(&d)
+                    .map_err(|m| graph_err(model, m, ""))?;
+                GuardEq::Expr {
+                    expr: e,
+                    rising: *rising,
+                }
+            }
+        };
         out.push(TransitionEq {
             name: t.name.clone(),
-            from: index(&t.from),
+            from,
             to,
-            joint: model
-                .joints
-                .iter()
-                .position(|j| j.name == t.joint)
-                .expect("validated"),
+            guard,
             reset,
         });
     }

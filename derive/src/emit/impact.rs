@@ -6,7 +6,8 @@ use crate::expr::{Expr, Matrix};
 use proc_macro2::TokenStream;
 use quote::quote;
 
-type Body<'a> = &'a dyn Fn(&[&Expr], bool, &dyn Fn(&[String]) -> String) -> TokenStream;
+/// What evaluates expressions into a generated function body (`Ctx::body`).
+pub(crate) type Body<'a> = &'a dyn Fn(&[&Expr], bool, &dyn Fn(&[String]) -> String) -> TokenStream;
 
 /// A function body returning the matrix `m` as nested arrays.
 pub(crate) fn matrix(body: Body, m: &Matrix, with_state: bool) -> TokenStream {

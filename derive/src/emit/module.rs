@@ -152,10 +152,7 @@ pub(crate) fn has_stance_angle(eq: &Equations) -> bool {
     stance_linear(eq).is_some()
 }
 
-fn stance_angle(
-    eq: &Equations,
-    body: &dyn Fn(&[&Expr], bool, &dyn Fn(&[String]) -> String) -> TokenStream,
-) -> TokenStream {
+fn stance_angle(eq: &Equations, body: super::impact::Body) -> TokenStream {
     let Some((a, rest)) = stance_linear(eq) else {
         return quote! {};
     };

@@ -9,9 +9,7 @@ use crate::model::Stop;
 use proc_macro2::TokenStream;
 use quote::{format_ident, quote};
 
-use super::impact::{matrix, reset_items};
-
-type Body<'a> = &'a dyn Fn(&[&Expr], bool, &dyn Fn(&[String]) -> String) -> TokenStream;
+use super::impact::{matrix, reset_items, Body};
 
 /// Whether the model has more than its one stance phase to emit.
 pub(crate) fn has_graph(eq: &Equations) -> bool {
@@ -36,8 +34,9 @@ pub(crate) fn items(eq: &Equations, body: Body, rt: &TokenStream) -> (TokenStrea
         quote! { #rt::model::JointInfo { name: #name, stop_min: #min } }
     });
     let transitions = eq.transitions.iter().map(|t| {
-        let (name, from, to, joint) = (&t.name, t.from, t.to, t.joint);
-        quote! { #rt::model::TransitionInfo { name: #name, from: #from, to: #to, joint: #joint } }
+        let (name, from, to) = (&t.name, t.from, t.to);
+        let (rising, plastic) = (t.guard.function(&eq.joints).1, t.reset.is_some());
+        quote! { #rt::model::TransitionInfo { name: #name, from: #from, to: #to, rising: #rising, plastic: #plastic } }
     });
     let velocities = eq.velocities();
     let rate = |e: &Expr| {
@@ -176,23 +175,61 @@ pub(crate) fn items(eq: &Equations, body: Body, rt: &TokenStream) -> (TokenStrea
     let mut reset_arms = Vec::new();
     let mut numeric_arms = Vec::new();
     let mut impulse_arms = Vec::new();
+    let mut guard_arms = Vec::new();
     for (k, t) in eq.transitions.iter().enumerate() {
         let module = format_ident!("transition_{}", t.name);
-        let reset = reset_items(eq, &t.reset, body, rt);
-        let doc = format!(
-            " Transition `{}` ({} -> {}): the plastic impact locking joint `{}`, the stance contact pinned.",
-            t.name, eq.phases[t.from].name, eq.phases[t.to].name, eq.joints[t.joint].name
-        );
+        let (g, rising) = t.guard.function(&eq.joints);
+        let g_rate = rate(&g);
+        let guard = body(&[&g, &g_rate], true, &|v: &[String]| {
+            format!("[{}, {}]", v[0], v[1])
+        });
+        let what = match &t.guard {
+            crate::derive::GuardEq::Joint(j) => {
+                format!("joint `{}` reaches its stop", eq.joints[*j].name)
+            }
+            crate::derive::GuardEq::Expr { .. } => format!(
+                "`{}` crosses 0 {}",
+                g.to_text(),
+                if rising { "rising" } else { "falling" }
+            ),
+        };
+        let (doc, reset) = match &t.reset {
+            Some(r) => (
+                format!(
+                    " Transition `{}` ({} -> {}) when {what}: the plastic impact adding the locks of `{}`, the stance contact pinned.",
+                    t.name, eq.phases[t.from].name, eq.phases[t.to].name, eq.phases[t.to].name
+                ),
+                reset_items(eq, r, body, rt),
+            ),
+            None => (
+                format!(
+                    " Transition `{}` ({} -> {}) when {what}: constraints released, the state goes on continuously.",
+                    t.name, eq.phases[t.from].name, eq.phases[t.to].name
+                ),
+                quote! {},
+            ),
+        };
         modules.push(quote! {
             #[doc = #doc]
             pub mod #module {
                 use super::*;
+                /// The guard function and its rate along the flow.
+                pub fn guard(p: &Params, x: &State) -> [f64; 2] #guard
                 #reset
             }
         });
-        reset_arms.push(quote! { #k => #module::impact(self, &__array(x, f64::NAN)), });
-        numeric_arms.push(quote! { #k => #module::impact_numeric(self, &__array(x, f64::NAN)), });
-        impulse_arms.push(quote! { #k => #module::ground_impulse(self, &__array(x, f64::NAN)), });
+        guard_arms.push(quote! { #k => #module::guard(self, &__array(x, f64::NAN)), });
+        if t.reset.is_some() {
+            reset_arms.push(quote! { #k => #module::impact(self, &__array(x, f64::NAN)), });
+            numeric_arms
+                .push(quote! { #k => #module::impact_numeric(self, &__array(x, f64::NAN)), });
+            impulse_arms
+                .push(quote! { #k => #module::ground_impulse(self, &__array(x, f64::NAN)), });
+        } else {
+            reset_arms.push(quote! { #k => __array(x, f64::NAN), });
+            numeric_arms.push(quote! { #k => Some(__array(x, f64::NAN)), });
+            impulse_arms.push(quote! { #k => [0.0, 0.0], });
+        }
     }
     let items = quote! {
         /// The phases of a step; the first starts just after the heel strike.
@@ -263,6 +300,12 @@ pub(crate) fn items(eq: &Equations, body: Body, rt: &TokenStream) -> (TokenStrea
             match post {
                 Some(post) => { __copy(out, &post); true }
                 None => false,
+            }
+        }
+        fn transition_guard(&self, k: usize, x: &[f64]) -> [f64; 2] {
+            match k {
+                #(#guard_arms)*
+                _ => [f64::NAN; 2],
             }
         }
         fn transition_impulse(&self, k: usize, x: &[f64]) -> [f64; 2] {

@@ -304,8 +304,9 @@ pub struct Phase {
     pub locked: Vec<String>,
 }
 
-/// A transition inside the step: when `joint` reaches its stop in phase `from`, a plastic impact
-/// locks it (with `to`'s other locks) and the step goes on in phase `to`.
+/// A transition inside the step: when its guard fires in phase `from`, the step goes on in phase
+/// `to`, through a plastic impact when `to` locks a joint `from` does not (adding constraints),
+/// continuously otherwise (releasing them).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Transition {
     /// Transition name, as in the model file.
@@ -314,8 +315,22 @@ pub struct Transition {
     pub from: String,
     /// The phase it starts.
     pub to: String,
-    /// The joint whose stop is its guard.
-    pub joint: String,
+    /// What fires it.
+    pub guard: Guard,
+}
+
+/// What fires a transition.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Guard {
+    /// The joint reaches its stop.
+    Joint(String),
+    /// An expression of the coordinates (and descriptors) crosses 0 in the given direction.
+    Expr {
+        /// The guard function.
+        expr: Expression,
+        /// Fires rising through 0 (`true`) or falling through it.
+        rising: bool,
+    },
 }
 
 /// Reads and validates the model file at `path`.

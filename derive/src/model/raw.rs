@@ -173,7 +173,11 @@ pub(crate) struct RawTransition {
 #[serde(deny_unknown_fields)]
 pub(crate) struct RawGuard {
     /// A joint reaching its stop.
-    pub joint: Str,
+    pub joint: Option<Str>,
+    /// Or an expression of the coordinates and descriptors crossing 0 ...
+    pub expr: Option<Str>,
+    /// ... `"rising"` or `"falling"`.
+    pub direction: Option<Str>,
 }
 
 #[derive(Deserialize)]

@@ -1217,7 +1217,18 @@ pub(crate) fn validate(src: &Source, raw: RawModel) -> Result<Model, ModelError>
     }
 
     let strike_at = raw.impact.as_ref().map_or(&raw.name, |i| &i.strike);
-    let graph = v.graph(&raw, &body_names, strike_at)?;
+    let guard_scope = Scope {
+        groups: vec![
+            ("parameters", param_names.clone()),
+            ("coordinates", coord_names.clone()),
+            (
+                "descriptors",
+                descriptors.iter().map(|d| d.name.as_str()).collect(),
+            ),
+        ],
+        bodies: None,
+    };
+    let graph = v.graph(&raw, &body_names, strike_at, &guard_scope)?;
     let impact = match &raw.impact {
         None => None,
         Some(imp) => {

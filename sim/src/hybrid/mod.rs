@@ -407,8 +407,8 @@ pub enum StepOutcome {
 /// A strike closer than this to the stance contact, or behind it, is scuffing \[m\].
 pub const SCUFF_DISTANCE: f64 = 1e-6;
 
-/// Contact guards plus the two fall guards of one phase, and the joint stops of the transitions
-/// out of it.
+/// Contact guards plus the two fall guards of one phase, and the guards of the transitions out
+/// of it.
 struct StanceGuards<'a> {
     w: &'a dyn Walker,
     contacts: usize,
@@ -417,12 +417,10 @@ struct StanceGuards<'a> {
     unilateral: bool,
     /// The phase whose flow runs.
     phase: usize,
-    /// Per joint guard (after the others): the joint's index and the transition it fires.
-    stops: [(usize, usize); MAX_JOINTS],
-    /// Number of joint guards.
+    /// Per transition guard (after the others): the transition it fires.
+    stops: [usize; MAX_JOINTS],
+    /// Number of transition guards.
     n_stops: usize,
-    /// Number of joints of the model.
-    n_joints: usize,
     /// The stance body's angle: coefficients on the coordinates and offset \[rad\].
     stance_angle: StanceAngle,
 }
@@ -466,11 +464,11 @@ impl<'a> StanceGuards<'a> {
         unilateral: bool,
         phase: usize,
     ) -> Self {
-        let mut stops = [(0, 0); MAX_JOINTS];
+        let mut stops = [0; MAX_JOINTS];
         let mut n_stops = 0;
         for (k, t) in w.transitions().iter().enumerate() {
             if t.from == phase && n_stops < MAX_JOINTS {
-                stops[n_stops] = (t.joint, k);
+                stops[n_stops] = k;
                 n_stops += 1;
             }
         }
@@ -482,7 +480,6 @@ impl<'a> StanceGuards<'a> {
             phase,
             stops,
             n_stops,
-            n_joints: w.joints().len().min(MAX_JOINTS),
             stance_angle: StanceAngle::of(w),
         }
     }
@@ -490,26 +487,19 @@ impl<'a> StanceGuards<'a> {
     fn first_stop(&self) -> usize {
         self.contacts + 2 + usize::from(self.unilateral)
     }
-    /// The transition guard `guard` fires, if it is a joint stop.
+    /// The transition guard `guard` fires, if it is one.
     fn transition_of(&self, guard: usize) -> Option<usize> {
         let i = guard.checked_sub(self.first_stop())?;
-        (i < self.n_stops).then(|| self.stops[i].1)
+        (i < self.n_stops).then(|| self.stops[i])
     }
-    /// The joint stop guards' values (the joint angles) and rates into `out`/`rates`.
-    fn stop_values(&self, y: &[f64], out: &mut [f64], rates: Option<&mut [f64]>) {
-        if self.n_stops == 0 {
-            return;
-        }
-        let (mut a, mut r) = ([0.0; MAX_JOINTS], [0.0; MAX_JOINTS]);
-        self.w
-            .joint_angles(y, &mut a[..self.n_joints], &mut r[..self.n_joints]);
+    /// The transition guards' values and rates into `out`/`rates`.
+    fn stop_values(&self, y: &[f64], out: &mut [f64], mut rates: Option<&mut [f64]>) {
         let first = self.first_stop();
         for i in 0..self.n_stops {
-            out[first + i] = a[self.stops[i].0];
-        }
-        if let Some(rates) = rates {
-            for i in 0..self.n_stops {
-                rates[first + i] = r[self.stops[i].0];
+            let [g, r] = self.w.transition_guard(self.stops[i], y);
+            out[first + i] = g;
+            if let Some(rates) = rates.as_deref_mut() {
+                rates[first + i] = r;
             }
         }
     }
@@ -606,11 +596,10 @@ impl<S: OdeState> Guards<S> for StanceGuards<'_> {
         true
     }
     fn direction(&self, i: usize) -> Direction {
-        // A joint with its stop at a maximum reaches it rising.
-        let stop_max = i >= self.first_stop()
-            && i < self.first_stop() + self.n_stops
-            && !self.w.joints()[self.stops[i - self.first_stop()].0].stop_min;
-        if i == self.fell_forward() || stop_max {
+        let rising = self
+            .transition_of(i)
+            .is_some_and(|k| self.w.transitions()[k].rising);
+        if i == self.fell_forward() || rising {
             Direction::Rising
         } else {
             Direction::Falling
@@ -726,14 +715,14 @@ fn step_counted<F: FnMut(usize, f64, &State)>(
 /// From the post-heel-strike state `x0` (phase 0) to the model's Poincare section
 /// ([`Walker::section_phase`]): the state just after the reset into that phase, or how the
 /// partial step ended. The state itself for a section just after the heel strike (the default).
-pub fn to_section(w: &dyn Walker, x0: &State, opts: &Options) -> Result<State, StepOutcome> {
+pub fn to_section(w: &dyn Walker, x0: &State, opts: &Options) -> Result<State, Box<StepOutcome>> {
     if w.section_phase() == 0 {
         return Ok(*x0);
     }
     let none = None::<&mut fn(usize, f64, &State)>;
     match run_phases(w, x0, 0, true, opts, none, &mut Stats::default()) {
         StepOutcome::Strike { post, .. } => Ok(post),
-        other => Err(other),
+        other => Err(Box::new(other)),
     }
 }
 
@@ -823,7 +812,7 @@ fn run_phases<F: FnMut(usize, f64, &State)>(
     let (mut guards, mut t_start, mut y0, mut log) = (guards, 0.0, *x0, PhaseLog::default());
     // The heel strike's pre-impact state and step length, once it happened (a section inside the
     // step: the step goes on past it to the section).
-    let mut strike_done: Option<(State, f64)> = struck.then(|| (*x0, 0.0));
+    let mut strike_done: Option<(State, f64)> = struck.then_some((*x0, 0.0));
     loop {
         // The phase in a state type of the model's own size where there is one: a fixed
         // array is copied and looped over at its compile-time length (the fixed-capacity State of
@@ -927,6 +916,11 @@ fn transition(
     y: &State,
     post: &mut State,
 ) -> Option<StepOutcome> {
+    if !w.transitions()[k].plastic {
+        // Constraints released: the state goes on.
+        *post = *y;
+        return None;
+    }
     if !w.transition_reset(k, y, post) {
         return Some(StepOutcome::IntegratorFailure {
             reason: "a transition's reset is singular or not finite",

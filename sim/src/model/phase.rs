@@ -12,8 +12,10 @@ pub struct JointInfo {
     pub stop_min: bool,
 }
 
-/// A transition inside the step: when `joint` reaches its stop in phase `from`, the plastic reset
-/// of [`super::Walker::transition_reset`] locks it and the step goes on in phase `to`.
+/// A transition inside the step: when its guard ([`super::Walker::transition_guard`], a joint's
+/// angle reaching its stop or a model-file expression) crosses 0 in phase `from`, the step goes on
+/// in phase `to`, through the plastic reset of [`super::Walker::transition_reset`] when `to` adds
+/// locks, continuously when it only releases them.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct TransitionInfo {
     /// Transition name, as in the model file.
@@ -22,8 +24,10 @@ pub struct TransitionInfo {
     pub from: usize,
     /// Index of the phase it starts.
     pub to: usize,
-    /// Index of the joint (in [`super::Walker::joints`]) whose stop is its guard.
-    pub joint: usize,
+    /// The guard fires rising through 0 (`false`: falling).
+    pub rising: bool,
+    /// A plastic reset (the target adds locks); `false`: continuous.
+    pub plastic: bool,
 }
 
 /// The phase names of a one-phase model.

@@ -166,6 +166,12 @@ pub trait Walker: Send + Sync {
     fn transition_reset_numeric(&self, k: usize, x: &[f64], out: &mut [f64]) -> bool {
         self.transition_reset(k, x, out)
     }
+    /// Transition `k`'s guard function and its rate along the flow at `x` (the transition fires
+    /// as it crosses 0 in [`TransitionInfo::rising`]'s direction); NaN without one.
+    fn transition_guard(&self, k: usize, x: &[f64]) -> [f64; 2] {
+        let _ = (k, x);
+        [f64::NAN; 2]
+    }
     /// The ground's impulse on the stance contact through transition `k` (x, z) [N s]; z > 0
     /// pushes.
     fn transition_impulse(&self, k: usize, x: &[f64]) -> [f64; 2] {

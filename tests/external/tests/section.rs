@@ -78,3 +78,64 @@ fn the_section_after_the_knee_strike_sees_the_same_gait() {
     let order: Vec<usize> = phases.spans().map(|s| s.phase).collect();
     assert_eq!(order, [1, 0]);
 }
+
+/// An expression guard and a continuous release (tests/external/models/kneed_walker_latched.toml):
+/// the swing knee is held straight after the heel strike until theta1 rises through -0.2 rad, then
+/// released without a reset; the knee strike and the heel strike follow as in the kneed walker.
+#[test]
+fn an_expression_guard_releases_the_knee_continuously() {
+    use walker_external::kneed_walker_latched as lw;
+    let (k, w) = (kw::Params::default(), lw::Params::default());
+    assert_eq!(w.phase_names(), ["early", "three_link", "two_link"]);
+    let t = w.transitions();
+    assert!(!t[0].plastic && t[0].rising && t[1].plastic);
+    let x0 = analysis::find_cycle(
+        &k,
+        &State::from_slice(k.guess().unwrap()).unwrap(),
+        &CycleOptions::default(),
+    )
+    .expect("the kneed gait")
+    .section;
+    // Every point of the step with its phase; the release's two sides at the same time.
+    let mut seen: Vec<(usize, f64, State)> = Vec::new();
+    let out = hybrid::step_observed_phases(&w, &x0, &Options::default(), &mut |p, t, y| {
+        seen.push((p, t, *y))
+    });
+    let StepOutcome::Strike { phases, .. } = out else {
+        panic!("a step: {out:?}")
+    };
+    let order: Vec<usize> = phases.spans().map(|s| s.phase).collect();
+    assert_eq!(order, [0, 1, 2]);
+    let t_release = phases.spans().next().unwrap().end;
+    let before = seen
+        .iter()
+        .rev()
+        .find(|(p, t, _)| *p == 0 && *t == t_release)
+        .expect("the release's pre-state");
+    let after = seen
+        .iter()
+        .find(|(p, t, _)| *p == 1 && *t == t_release)
+        .expect("the release's post-state");
+    close(before.2[0], -0.2, 1e-10, "theta1 at the release");
+    for i in 0..6 {
+        assert_eq!(
+            before.2[i], after.2[i],
+            "a continuous release keeps component {i}"
+        );
+    }
+    // Until then the knee was held: theta3 = theta2 and equal rates.
+    for (p, _, y) in seen.iter().filter(|(p, _, _)| *p == 0) {
+        assert!(
+            (y[2] - y[1]).abs() < 1e-12 && (y[5] - y[4]).abs() < 1e-9,
+            "phase {p}: {y:?}"
+        );
+    }
+    // Energy is conserved through the release (no impact) and lost at the knee strike.
+    let e = |x: &State| hybrid::total_energy(&w, x);
+    close(
+        e(&before.2),
+        e(&after.2),
+        1e-14,
+        "energy through the release",
+    );
+}

@@ -11,8 +11,8 @@
 use std::collections::HashMap;
 
 use super::super::raw::{RawModel, Str};
-use super::super::{Joint, Phase, Stop, Transition};
-use super::{did_you_mean, list, Validator};
+use super::super::{Guard, Joint, Phase, Stop, Transition};
+use super::{did_you_mean, list, Scope, Validator};
 use crate::model::ModelError;
 
 /// The validated graph and the heel strike's phase and held joints.
@@ -95,6 +95,7 @@ impl Validator<'_> {
         raw: &RawModel,
         bodies: &[&str],
         strike_at: &Str,
+        state: &Scope,
     ) -> Result<Graph, ModelError> {
         let joints = self.joints(raw, bodies)?;
         let joint_names: Vec<&str> = joints.iter().map(|j| j.name.as_str()).collect();
@@ -165,32 +166,12 @@ impl Validator<'_> {
             self.unique(&mut seen, &t.name, "transition", &name)?;
             let from = self.known_name(&t.from, "phase", &phase_names)?;
             let to = self.known_name(&t.to, "phase", &phase_names)?;
-            let joint = self.known_name(&t.guard.joint, "joint", &joint_names)?;
-            let locked_in = |p: &str| {
-                phases
-                    .iter()
-                    .find(|q| q.name == p)
-                    .is_some_and(|q| q.locked.contains(&joint))
-            };
-            if locked_in(&from) {
-                return Err(self.at(
-                    &t.guard.joint,
-                    format!("joint `{joint}` is already locked in phase `{from}`: it cannot reach its stop there"),
-                    "guard the transition with a joint that is free in its `from` phase",
-                ));
-            }
-            if !locked_in(&to) {
-                return Err(self.at(
-                    &t.to,
-                    format!("transition `{name}` reaches the stop of `{joint}`, but phase `{to}` does not lock it"),
-                    format!("add \"{joint}\" to `locked` of phase `{to}`: the joint's stop is a plastic lock"),
-                ));
-            }
+            let guard = self.guard(t, &name, &from, &to, &phases, &joint_names, state)?;
             transitions.push(Transition {
                 name,
                 from,
                 to,
-                joint,
+                guard,
             });
         }
         let Some(imp) = imp else {
@@ -263,6 +244,75 @@ impl Validator<'_> {
             strike_from,
             strike_hold,
         })
+    }
+
+    /// A transition's guard: a joint stop (free in `from`, locked in `to`), or an expression
+    /// crossing 0 in a direction.
+    #[allow(clippy::too_many_arguments)]
+    fn guard(
+        &self,
+        t: &super::super::raw::RawTransition,
+        name: &str,
+        from: &str,
+        to: &str,
+        phases: &[Phase],
+        joint_names: &[&str],
+        state: &Scope,
+    ) -> Result<Guard, ModelError> {
+        let g = &t.guard;
+        let locked_in = |p: &str, joint: &str| {
+            phases
+                .iter()
+                .find(|q| q.name == p)
+                .is_some_and(|q| q.locked.iter().any(|l| l == joint))
+        };
+        match (&g.joint, &g.expr) {
+            (Some(j), None) => {
+                if let Some(d) = &g.direction {
+                    return Err(self.at(
+                        d,
+                        "a joint guard has no direction",
+                        "the joint's `stop` says from which side it reaches 0; remove `direction`",
+                    ));
+                }
+                let joint = self.known_name(j, "joint", joint_names)?;
+                if locked_in(from, &joint) {
+                    return Err(self.at(
+                        j,
+                        format!("joint `{joint}` is already locked in phase `{from}`: it cannot reach its stop there"),
+                        "guard the transition with a joint that is free in its `from` phase",
+                    ));
+                }
+                if !locked_in(to, &joint) {
+                    return Err(self.at(
+                        &t.to,
+                        format!("transition `{name}` reaches the stop of `{joint}`, but phase `{to}` does not lock it"),
+                        format!("add \"{joint}\" to `locked` of phase `{to}`: the joint's stop is a plastic lock"),
+                    ));
+                }
+                Ok(Guard::Joint(joint))
+            }
+            (None, Some(e)) => {
+                let expr = self.expression(e, state)?;
+                let rising = match g.direction.as_ref().map(|d| d.get_ref().as_str()) {
+                    Some("rising") => true,
+                    Some("falling") => false,
+                    other => {
+                        let help = "write `direction = \"rising\"` or `direction = \"falling\"`: the guard fires as `expr` crosses 0 that way";
+                        return Err(match (other, &g.direction) {
+                            (Some(o), Some(d)) => self.at(d, format!("unknown guard direction `{o}`"), help),
+                            _ => self.at(e, "an expression guard needs a direction", help),
+                        });
+                    }
+                };
+                Ok(Guard::Expr { expr, rising })
+            }
+            _ => Err(self.at(
+                &t.name,
+                format!("transition `{name}` needs exactly one guard"),
+                "write `guard = { joint = \"JOINT\" }` (a joint reaching its stop) or `guard = { expr = \"EXPR\", direction = \"rising\" }` (an expression of the coordinates crossing 0)",
+            )),
+        }
     }
 
     /// The `[cycle] section` phase's index: the first phase, or one a transition starts (the

@@ -3,7 +3,7 @@
 //! one-phase model's output is what it was.
 
 use serde_json::{json, Value};
-use walker_derive::derive::{Impact, PhaseEq};
+use walker_derive::derive::{GuardEq, Impact, PhaseEq};
 use walker_derive::expr::Matrix;
 use walker_derive::Equations;
 
@@ -66,12 +66,19 @@ pub fn to_json(eq: &Equations) -> (Value, Value) {
         .transitions
         .iter()
         .map(|t| {
-            let mut o = reset_json(&t.reset);
+            let mut o = match &t.reset {
+                Some(r) => {
+                    let mut o = reset_json(r);
+                    o["pinned"] = json!(r.strike);
+                    o["reset"] = json!("plastic");
+                    o
+                }
+                None => json!({ "reset": "continuous" }),
+            };
             o["name"] = json!(t.name);
             o["from"] = json!(eq.phases[t.from].name);
             o["to"] = json!(eq.phases[t.to].name);
-            o["guard"] = json!({ "joint": eq.joints[t.joint].name });
-            o["pinned"] = json!(t.reset.strike);
+            o["guard"] = guard_json(eq, &t.guard);
             o
         })
         .collect();
@@ -86,6 +93,27 @@ pub fn to_json(eq: &Equations) -> (Value, Value) {
         transitions.push(o);
     }
     (Value::Array(phases), Value::Array(transitions))
+}
+
+fn guard_json(eq: &Equations, g: &GuardEq) -> Value {
+    match g {
+        GuardEq::Joint(j) => json!({ "joint": eq.joints[*j].name }),
+        GuardEq::Expr { expr, rising } => json!({
+            "expr": expr.to_text(),
+            "direction": if *rising { "rising" } else { "falling" },
+        }),
+    }
+}
+
+fn guard_text(eq: &Equations, g: &GuardEq) -> String {
+    match g {
+        GuardEq::Joint(j) => format!("joint {} reaches its stop", eq.joints[*j].name),
+        GuardEq::Expr { expr, rising } => format!(
+            "{} crosses 0 {}",
+            expr.to_text(),
+            if *rising { "rising" } else { "falling" }
+        ),
+    }
 }
 
 fn locked(ph: &PhaseEq) -> String {
@@ -120,17 +148,28 @@ pub fn to_text(eq: &Equations) -> String {
         s.push_str(&text_matrix("g_v = Z^T g", &ph.gravity));
     }
     for t in &eq.transitions {
+        let head = format!(
+            "\ntransition {}: {} -> {} when {}",
+            t.name,
+            eq.phases[t.from].name,
+            eq.phases[t.to].name,
+            guard_text(eq, &t.guard)
+        );
+        let Some(reset) = &t.reset else {
+            s.push_str(&format!("{head}; continuous (constraints released)\n"));
+            continue;
+        };
         s.push_str(&format!(
-            "\ntransition {}: {} -> {} when joint {} reaches its stop; plastic, {} stays pinned, constraints:\n",
-            t.name, eq.phases[t.from].name, eq.phases[t.to].name, eq.joints[t.joint].name, t.reset.strike
+            "{head}; plastic, {} stays pinned, constraints:\n",
+            reset.strike
         ));
-        for r in &t.reset.extended.constraint_rows {
+        for r in &reset.extended.constraint_rows {
             s.push_str(&format!("  {r}\n"));
         }
-        for k in &t.reset.skipped {
+        for k in &reset.skipped {
             s.push_str(&format!("skipped: {k}\n"));
         }
-        if let Some(xi) = &t.reset.xi {
+        if let Some(xi) = &reset.xi {
             s.push_str(&text_matrix("Xi", xi));
         }
     }
@@ -147,14 +186,21 @@ pub fn to_latex(eq: &Equations) -> String {
         s.push_str(&format!("g_v = {}\n\n", latex_matrix(&ph.gravity)));
     }
     for t in &eq.transitions {
+        let Some(reset) = &t.reset else {
+            s.push_str(&format!(
+                "% transition {}: {} -> {}, continuous\n\n",
+                t.name, eq.phases[t.from].name, eq.phases[t.to].name
+            ));
+            continue;
+        };
         s.push_str(&format!(
             "% transition {}: {} -> {}\nJ_I = {}\n\n",
             t.name,
             eq.phases[t.from].name,
             eq.phases[t.to].name,
-            latex_matrix(&t.reset.extended.constraint_jacobian)
+            latex_matrix(&reset.extended.constraint_jacobian)
         ));
-        if let Some(xi) = &t.reset.xi {
+        if let Some(xi) = &reset.xi {
             s.push_str(&format!("\\Xi = {}\n\n", latex_matrix(xi)));
         }
     }
