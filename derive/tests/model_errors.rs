@@ -558,12 +558,16 @@ fn nothing_panics_on_odd_input() {
     }
 }
 
+/// `nu` is not reserved any more (the energy-loss ratio is a declared name,
+/// energy_loss_declaration.rs), but crossed_frames declares its ratio `nu`: a parameter of that
+/// name is the duplicate, reported at the ratio.
 #[test]
-fn nu_and_double_underscore_names_are_reserved() {
+fn the_ratio_name_is_taken_and_double_underscore_names_are_reserved() {
     let good = std::fs::read_to_string(GOOD).unwrap();
     let src = good.replacen("name = \"eta\"", "name = \"nu\"", 1);
     let e = model::parse_model("crossed_frames.toml", &src).unwrap_err();
-    assert!(e.message.contains("`nu` is reserved"), "{e}");
+    assert!(e.message.contains("duplicate name `nu`"), "{e}");
+    assert!(e.message.contains("already used by the parameter"), "{e}");
     let src = good.replacen("name = \"eta\"", "name = \"__eta\"", 1);
     let e = model::parse_model("crossed_frames.toml", &src).unwrap_err();
     assert!(e.message.contains("starts with `__`"), "{e}");

@@ -92,8 +92,12 @@ pub struct Impact {
     pub posture: Vec<(String, Expr)>,
     /// Whether a strike behind the stance contact is ignored (see the model's `scuffing`).
     pub ignore_scuffing: bool,
-    /// The energy-loss coefficient eps(nu) (eq. 18-22); two coordinates only.
+    /// The energy-loss coefficient eps(nu) (eq. 18-22), derived only when the model file
+    /// declares its velocity ratio (`[impact] energy_loss`); `None` also when skipped.
     pub energy_loss: Option<EnergyLoss>,
+    /// The declared velocity ratio of eps (heel strike only), kept for the emitter also when eps
+    /// was skipped (the generated code then computes eps from the run-time impact).
+    pub velocity_ratio: Option<crate::model::VelocityRatio>,
     /// Symbolic steps abandoned past the derivation budget; the generated code solves them
     /// numerically at run time instead.
     pub skipped: Vec<Skipped>,
@@ -534,11 +538,16 @@ pub(crate) fn derive_impact(
             }
         }
     }
-    // Energy-loss coefficient (eq. 18-22) for two coordinates.
-    let energy_loss = match (&xi_posture, n) {
-        (Some(xi_posture), 2) => {
+    // Energy-loss coefficient (eq. 18-22): only for the heel strike of a model that declares
+    // its velocity ratio (validation checked it names the model's two coordinates).
+    let velocity_ratio = match spec.strike {
+        Some(_) => model.impact.as_ref().and_then(|i| i.energy_loss.clone()),
+        None => None,
+    };
+    let energy_loss = match (&xi_posture, &velocity_ratio) {
+        (Some(xi_posture), Some(vr)) => {
             let el = budget::within(budget, || {
-                energy_loss(model, eq, xi_posture, &relabel_stance, &post)
+                energy_loss(model, eq, xi_posture, &relabel_stance, &post, vr)
             })
             .transpose()?;
             if el.is_none() {
@@ -546,7 +555,7 @@ pub(crate) fn derive_impact(
             }
             el
         }
-        (None, 2) if has_posture => {
+        (None, Some(_)) if has_posture => {
             skip(&mut skipped, "energy-loss coefficient eps");
             None
         }
@@ -575,6 +584,7 @@ pub(crate) fn derive_impact(
         posture,
         ignore_scuffing: spec.ignore_scuffing,
         energy_loss,
+        velocity_ratio,
         skipped,
     })
 }
@@ -765,13 +775,15 @@ fn solve_impact(
     Ok((drdq_s.mul(&qplus), impulse))
 }
 
-/// eps = K+ / K- at the posture for `nu = theta2'/theta1'` (eq. 18-22).
+/// eps = K+ / K- at the posture for the declared ratio `nu = q_b'/q_a'` (eq. 18-22): the
+/// pre-impact velocities are `q_a' = 1, q_b' = nu` (eps does not depend on their scale).
 fn energy_loss(
     model: &Model,
     eq: &Equations,
     xi_posture: &Matrix,
     relabel_stance: &[Expr],
     post: &BTreeMap<String, Expr>,
+    ratio: &crate::model::VelocityRatio,
 ) -> Result<EnergyLoss, DeriveError> {
     let m_before = eq
         .mass_matrix
@@ -789,7 +801,10 @@ fn energy_loss(
         .mass_matrix
         .try_map(|e| e.subst(&after))
         .map_err(|x| subst_err(model, "M after impact", x))?;
-    let v = Matrix::column(vec![Expr::one(), Expr::symbol("nu")]);
+    let mut v = vec![Expr::zero(); eq.coordinates.len()];
+    v[ratio.rates[0]] = Expr::one();
+    v[ratio.rates[1]] = Expr::symbol(&ratio.ratio);
+    let v = Matrix::column(v);
     let before = v.transpose().mul(&m_before).mul(&v).get(0, 0).clone();
     let xv = xi_posture.mul(&v);
     let after_k = xv.transpose().mul(&m_after).mul(&xv).get(0, 0).clone();

@@ -210,51 +210,7 @@ pub(crate) fn items(
     };
     let posture_exprs: Vec<Expr> = imp.posture.iter().map(|(_, e)| e.clone()).collect();
     let posture = vector(body, &posture_exprs, false);
-    let eps = match &imp.energy_loss {
-        Some(el) => {
-            let e = body(&[&el.epsilon], false, &|v: &[String]| v[0].clone());
-            let kb = body(&[&el.kinetic_before], false, &|v: &[String]| v[0].clone());
-            let ka = body(&[&el.kinetic_after], false, &|v: &[String]| v[0].clone());
-            quote! {
-                /// `2 K- / theta1'^2 = [1 nu] M [1 nu]^T` [kg m^2] (eq. 18) at the impact posture `d`.
-                pub fn kinetic_before(p: &Params, d: &[f64; #nd], nu: f64) -> f64 { #kb }
-                /// `2 K+ / theta1'^2 = [1 nu] Xi^T M+ Xi [1 nu]^T` [kg m^2] (eq. 19) at the impact posture `d`.
-                pub fn kinetic_after(p: &Params, d: &[f64; #nd], nu: f64) -> f64 { #ka }
-                /// Energy-loss coefficient eps = K+/K- (eq. 20) at the impact posture given by the
-                /// descriptors `d`, for the pre-impact velocity ratio `nu = theta2'/theta1'`.
-                pub fn energy_loss(p: &Params, d: &[f64; #nd], nu: f64) -> f64 { #e }
-            }
-        }
-        // Skipped past the derivation budget: the same quantities from the run-time impact.
-        None if n == 2 => quote! {
-            /// The pre-impact state at the posture `d` with velocities `[1, nu]`.
-            fn posture_state(p: &Params, d: &[f64; #nd], nu: f64) -> State {
-                let q = posture(p, d);
-                [q[0], q[1], 1.0, nu]
-            }
-            /// `v^T M(q) v` for a state `[q; v]`.
-            fn twice_kinetic(p: &Params, x: &State) -> f64 {
-                let m = mass_matrix(p, x);
-                let v = [x[2], x[3]];
-                (0..2).map(|i| (0..2).map(|j| v[i] * m[i][j] * v[j]).sum::<f64>()).sum()
-            }
-            /// `2 K- / theta1'^2 = [1 nu] M [1 nu]^T` [kg m^2] (eq. 18) at the impact posture `d`.
-            pub fn kinetic_before(p: &Params, d: &[f64; #nd], nu: f64) -> f64 {
-                twice_kinetic(p, &posture_state(p, d, nu))
-            }
-            /// `2 K+ / theta1'^2 = [1 nu] Xi^T M+ Xi [1 nu]^T` [kg m^2] (eq. 19) at the impact posture
-            /// `d`, from the run-time impact (the symbolic form was skipped).
-            pub fn kinetic_after(p: &Params, d: &[f64; #nd], nu: f64) -> f64 {
-                twice_kinetic(p, &impact(p, &posture_state(p, d, nu)))
-            }
-            /// Energy-loss coefficient eps = K+/K- (eq. 20) at the impact posture given by the
-            /// descriptors `d`, for the pre-impact velocity ratio `nu = theta2'/theta1'`.
-            pub fn energy_loss(p: &Params, d: &[f64; #nd], nu: f64) -> f64 {
-                kinetic_after(p, d, nu) / kinetic_before(p, d, nu)
-            }
-        },
-        None => quote! {},
-    };
+    let eps = eps_items(eq, imp, body);
     let guess = match &eq.guess {
         Some(g) => {
             let names: Vec<String> = eq
@@ -273,10 +229,17 @@ pub(crate) fn items(
         }
         None => quote! { None },
     };
-    let energy_loss_impl = if imp.energy_loss.is_some() || n == 2 {
-        quote! { Some(energy_loss(self, &__array(d, 0.0), nu)) }
-    } else {
-        quote! { None }
+    // eps exists exactly when the model file declares its velocity ratio (symbolic, or from the
+    // run-time impact when skipped).
+    let (energy_loss_impl, velocity_ratio) = match &imp.velocity_ratio {
+        Some(vr) => {
+            let (name, [a, b]) = (&vr.ratio, vr.rates);
+            (
+                quote! { Some(energy_loss(self, &__array(d, 0.0), nu)) },
+                quote! { Some(#rt::model::VelocityRatio { name: #name, rates: [#a, #b] }) },
+            )
+        }
+        None => (quote! { None }, quote! { None }),
     };
     let too_many = format!(
         "model `{}` has more coordinates than the simulator's MAX_DOF",
@@ -325,6 +288,7 @@ pub(crate) fn items(
             fn state_names(&self) -> &'static [&'static str] { &STATE_NAMES }
             fn contact_names(&self) -> &'static [&'static str] { &CONTACTS }
             fn descriptor_names(&self) -> &'static [&'static str] { &DESCRIPTORS }
+            fn descriptor_units(&self) -> &'static [&'static str] { &DESCRIPTOR_UNITS }
             fn strike(&self) -> usize { STRIKE }
             fn get(&self, name: &str) -> Option<f64> { Params::get(self, name) }
             fn set(&mut self, name: &str, value: f64) -> Result<(), #rt::model::SetError> {
@@ -371,6 +335,7 @@ pub(crate) fn items(
             }
             fn guess(&self) -> Option<&'static [f64]> { #guess }
             fn energy_loss(&self, d: &[f64], nu: f64) -> Option<f64> { #energy_loss_impl }
+            fn velocity_ratio(&self) -> Option<#rt::model::VelocityRatio> { #velocity_ratio }
             fn posture(&self, d: &[f64], out: &mut [f64]) {
                 __copy(out, &posture(self, &__array(d, 0.0)));
             }
@@ -391,5 +356,87 @@ pub(crate) fn items(
         pub fn impact_map_posture(p: &Params, d: &[f64; #nd]) -> [[f64; #n]; #n] { #xi_post }
         #eps
         #walker
+    }
+}
+
+/// The energy-loss functions (eq. 18-20) for a model that declares its velocity ratio, from the
+/// symbolic eps or, skipped past the derivation budget, from the run-time impact. Each takes the
+/// ratio as `nu`; a ratio of another name is `__nu` in the expressions (no model name starts with
+/// `__`), so no parameter or argument shadows it.
+fn eps_items(eq: &Equations, imp: &Impact, body: Body) -> TokenStream {
+    let Some(vr) = &imp.velocity_ratio else {
+        return quote! {};
+    };
+    let n = eq.coordinates.len();
+    let nd = eq.descriptors.len();
+    let named = |e: &Expr| -> Expr {
+        if vr.ratio == "nu" {
+            return e.clone();
+        }
+        e.subst1(&vr.ratio, &Expr::symbol("__nu"))
+            .unwrap_or_else(|x| panic!("renaming the ratio `{}`: {x}", vr.ratio))
+    };
+    let bind = (vr.ratio != "nu").then(|| quote! { let __nu = nu; });
+    let ratio_doc = format!(
+        " `{} = {}'/{}'` (the model file's `energy_loss`)",
+        vr.ratio, eq.coordinates[vr.rates[1]], eq.coordinates[vr.rates[0]]
+    );
+    match &imp.energy_loss {
+        Some(el) => {
+            let one = |e: &Expr| body(&[&named(e)], false, &|v: &[String]| v[0].clone());
+            let (e, kb, ka) = (
+                one(&el.epsilon),
+                one(&el.kinetic_before),
+                one(&el.kinetic_after),
+            );
+            quote! {
+                /// `2 K- / theta1'^2 = [1 nu] M [1 nu]^T` [kg m^2] (eq. 18) at the impact posture `d`.
+                pub fn kinetic_before(p: &Params, d: &[f64; #nd], nu: f64) -> f64 { #bind #kb }
+                /// `2 K+ / theta1'^2 = [1 nu] Xi^T M+ Xi [1 nu]^T` [kg m^2] (eq. 19) at the impact posture `d`.
+                pub fn kinetic_after(p: &Params, d: &[f64; #nd], nu: f64) -> f64 { #bind #ka }
+                /// Energy-loss coefficient eps = K+/K- (eq. 20) at the impact posture given by the
+                /// descriptors `d`, for the pre-impact velocity ratio
+                #[doc = #ratio_doc]
+                pub fn energy_loss(p: &Params, d: &[f64; #nd], nu: f64) -> f64 { #bind #e }
+            }
+        }
+        // Skipped past the derivation budget: the same quantities from the run-time impact.
+        None => {
+            let (a, b) = (vr.rates[0] + n, vr.rates[1] + n);
+            let idx: Vec<usize> = (0..n).collect();
+            quote! {
+                /// The pre-impact state at the posture `d` with the declared ratio's velocities
+                /// (the first rate 1, the second `nu`).
+                fn posture_state(p: &Params, d: &[f64; #nd], nu: f64) -> State {
+                    let q = posture(p, d);
+                    let mut x = [0.0; 2 * #n];
+                    #( x[#idx] = q[#idx]; )*
+                    x[#a] = 1.0;
+                    x[#b] = nu;
+                    x
+                }
+                /// `v^T M(q) v` for a state `[q; v]`.
+                fn twice_kinetic(p: &Params, x: &State) -> f64 {
+                    let m = mass_matrix(p, x);
+                    let v = &x[#n..];
+                    (0..#n).map(|i| (0..#n).map(|j| v[i] * m[i][j] * v[j]).sum::<f64>()).sum()
+                }
+                /// `2 K- / theta1'^2 = [1 nu] M [1 nu]^T` [kg m^2] (eq. 18) at the impact posture `d`.
+                pub fn kinetic_before(p: &Params, d: &[f64; #nd], nu: f64) -> f64 {
+                    twice_kinetic(p, &posture_state(p, d, nu))
+                }
+                /// `2 K+ / theta1'^2 = [1 nu] Xi^T M+ Xi [1 nu]^T` [kg m^2] (eq. 19) at the impact posture
+                /// `d`, from the run-time impact (the symbolic form was skipped).
+                pub fn kinetic_after(p: &Params, d: &[f64; #nd], nu: f64) -> f64 {
+                    twice_kinetic(p, &impact(p, &posture_state(p, d, nu)))
+                }
+                /// Energy-loss coefficient eps = K+/K- (eq. 20) at the impact posture given by the
+                /// descriptors `d`, for the pre-impact velocity ratio
+                #[doc = #ratio_doc]
+                pub fn energy_loss(p: &Params, d: &[f64; #nd], nu: f64) -> f64 {
+                    kinetic_after(p, d, nu) / kinetic_before(p, d, nu)
+                }
+            }
+        }
     }
 }

@@ -215,6 +215,7 @@ pub fn module(eq: &Equations, rt: &TokenStream) -> TokenStream {
         .collect();
     let contact_names: Vec<&str> = eq.contacts.iter().map(|c| c.name.as_str()).collect();
     let descriptor_names: Vec<&str> = eq.descriptors.iter().map(|d| d.name.as_str()).collect();
+    let descriptor_units: Vec<&str> = eq.descriptors.iter().map(|d| d.unit.as_str()).collect();
 
     let mass = ctx.matrix_body(&eq.mass_matrix, true);
     let coriolis = ctx.vector_body(&eq.coriolis.data.iter().collect::<Vec<_>>(), true);
@@ -326,6 +327,8 @@ pub fn module(eq: &Equations, rt: &TokenStream) -> TokenStream {
         pub const CONTACTS: [&str; #nc] = [#(#contact_names),*];
         /// Gait descriptors evaluated at impact.
         pub const DESCRIPTORS: [&str; #nd] = [#(#descriptor_names),*];
+        /// The descriptors' units, as the model file writes them.
+        pub const DESCRIPTOR_UNITS: [&str; #nd] = [#(#descriptor_units),*];
         /// Every parameter with unit, doc and default (derived ones with their expression).
         pub const PARAMETERS: [#rt::model::ParamInfo; #np] = [#(#infos),*];
         /// Derived parameters (not settable).

@@ -265,6 +265,22 @@ pub struct Impact {
     pub from: String,
     /// Joints held at their stops through the impact.
     pub hold: Vec<String>,
+    /// The velocity ratio the energy-loss coefficient eps (eq. 18-22) is a function of, if the
+    /// file declares one (`energy_loss = { ratio = "nu", rates = ["theta1", "theta2"] }`); without
+    /// it no eps is derived.
+    pub energy_loss: Option<VelocityRatio>,
+}
+
+/// The pre-impact velocity ratio of the energy-loss coefficient: `ratio = q_b' / q_a'` for
+/// `rates = [a, b]` (dimensionless when both coordinates have one unit). The two coordinates are
+/// all of the model's: the ratio fixes the pre-impact velocities up to their common scale, which
+/// eps = K+/K- does not depend on.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct VelocityRatio {
+    /// The ratio's name, a symbol of eps (`nu`); no parameter, coordinate or descriptor has it.
+    pub ratio: String,
+    /// Indices in [`Model::coordinates`] of the denominator's and the numerator's coordinate.
+    pub rates: [usize; 2],
 }
 
 /// Which side of its stop at 0 a joint angle stays on.

@@ -131,6 +131,17 @@ pub(crate) struct RawImpact {
     /// Joints held at their stop through the impact.
     #[serde(default)]
     pub hold: Vec<Str>,
+    /// The velocity ratio of the energy-loss coefficient eps (see `validate/energy_loss.rs`).
+    pub energy_loss: Option<Spanned<RawEnergyLoss>>,
+}
+
+/// `energy_loss = { ratio = "nu", rates = ["theta1", "theta2"] }`: eps as a function of the
+/// pre-impact velocity ratio `nu = theta2' / theta1'`.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RawEnergyLoss {
+    pub ratio: Str,
+    pub rates: Spanned<Vec<Str>>,
 }
 
 /// A joint whose relative angle phases can lock and transitions can watch (see `graph.rs`).

@@ -14,6 +14,7 @@ use crate::expr::parse::parse_with;
 use crate::expr::Expr;
 use toml::Spanned;
 
+mod energy_loss;
 mod graph;
 
 /// The functions expressions may call; each takes one argument.
@@ -322,13 +323,6 @@ impl<'a> Validator<'a> {
                 s,
                 format!("the {kind} name `pi` is reserved for the constant"),
                 "choose another name; `pi` is always available in expressions",
-            ));
-        }
-        if name == "nu" {
-            return Err(self.at(
-                s,
-                format!("the {kind} name `nu` is reserved"),
-                "`nu` is the pre-impact velocity ratio theta2'/theta1' of the energy-loss coefficient (eq. 18-22); choose another name",
             ));
         }
         if name.starts_with("__") {
@@ -1092,6 +1086,13 @@ pub(crate) fn validate(src: &Source, raw: RawModel) -> Result<Model, ModelError>
         .iter()
         .map(|d| v.namespace(&mut seen, &d.name, "descriptor"))
         .collect::<Result<_, _>>()?;
+    let coord_list: Vec<&str> = coordinates.iter().map(|c| c.name.as_str()).collect();
+    // The energy-loss ratio is a symbol of eps beside the parameters and descriptors: it shares
+    // their namespace.
+    let energy_loss = match raw.impact.as_ref().and_then(|i| i.energy_loss.as_ref()) {
+        Some(el) => Some(v.energy_loss(el, &mut seen, &coord_list)?),
+        None => None,
+    };
 
     let param_names: Vec<&str> = parameters.iter().map(|p| p.name.as_str()).collect();
     let coord_names: Vec<&str> = coordinates.iter().map(|c| c.name.as_str()).collect();
@@ -1281,6 +1282,7 @@ pub(crate) fn validate(src: &Source, raw: RawModel) -> Result<Model, ModelError>
                 from: graph.strike_from.clone(),
                 hold: graph.strike_hold.clone(),
                 ignore_scuffing,
+                energy_loss: energy_loss.clone(),
                 strike: strike.clone(),
                 relabel: v.per_coordinate(&imp.relabel, "relabel", &coord_names, &relabel_scope)?,
                 posture: v.per_coordinate(&imp.posture, "posture", &coord_names, &posture_scope)?,

@@ -297,7 +297,8 @@ pub struct StepRecord {
     pub speed: f64,
     /// Descriptors at the pre-impact state (e.g. alpha \[rad\]).
     pub descriptors: Vec<f64>,
-    /// theta2_dot / theta1_dot just before impact (DOF = 2; NaN otherwise).
+    /// The declared velocity ratio of eps just before impact ([`Walker::velocity_ratio`],
+    /// `theta2_dot / theta1_dot` for the paper's walker); NaN for a model without one.
     pub nu: f64,
     /// Total energy K + P just before impact \[J\], P measured from the height of the step's
     /// stance contact.
@@ -1010,11 +1011,7 @@ fn record(
 ) -> StepRecord {
     let mut d = vec![0.0; w.descriptor_names().len()];
     w.descriptors(pre, &mut d);
-    let nu = if w.dof() == 2 {
-        pre[3] / pre[2]
-    } else {
-        f64::NAN
-    };
+    let nu = w.velocity_ratio().map_or(f64::NAN, |r| r.of(w.dof(), pre));
     let [k0, _] = w.energy(pre);
     let [k1, _] = w.energy(post);
     StepRecord {

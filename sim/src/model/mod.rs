@@ -7,11 +7,13 @@
 //! the fixed-capacity [`State`] (at most [`MAX_DOF`] coordinates), so the numeric core allocates
 //! nothing.
 
+mod gait;
 mod info;
 mod phase;
 mod state;
 mod walker;
 
+pub use gait::{GaitDescriptor, VelocityRatio};
 pub use info::{ParamInfo, ParamRange, SetError};
 pub use phase::{JointInfo, TransitionInfo, MAX_JOINTS, ONE_PHASE};
 pub use state::{State, MAX_DOF, MAX_STATE};

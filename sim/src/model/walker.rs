@@ -26,6 +26,11 @@ pub trait Walker: Send + Sync {
     /// Names of the gait descriptors evaluated at heel strike (e.g. `alpha`), in the order of
     /// [`Walker::descriptors`].
     fn descriptor_names(&self) -> &'static [&'static str];
+    /// The descriptors' units as the model file writes them, in the order of
+    /// [`Walker::descriptor_names`] (default: none known).
+    fn descriptor_units(&self) -> &'static [&'static str] {
+        &[]
+    }
     /// Index of the striking contact in `contact_names`.
     fn strike(&self) -> usize;
     /// A parameter by name (base or derived), in its unit.
@@ -162,8 +167,14 @@ pub trait Walker: Send + Sync {
     /// `out.len()` = dof).
     fn posture(&self, d: &[f64], out: &mut [f64]);
     /// Energy-loss coefficient eps = K+/K- (eq. 20) at the posture of descriptors `d` for the
-    /// velocity ratio `nu`; `None` for a model without one (not two coordinates).
+    /// velocity ratio `nu` ([`Walker::velocity_ratio`]); `None` for a model whose file declares
+    /// no ratio (`[impact] energy_loss`).
     fn energy_loss(&self, d: &[f64], nu: f64) -> Option<f64>;
+    /// The velocity ratio the model file declares for eps (`nu = theta2'/theta1'`); `None`
+    /// (the default) without one.
+    fn velocity_ratio(&self) -> Option<super::VelocityRatio> {
+        None
+    }
 }
 
 impl std::fmt::Debug for dyn Walker {

@@ -263,10 +263,6 @@ pub fn curve_params(
     Ok(p)
 }
 
-fn alpha_index(w: &dyn Walker) -> Option<usize> {
-    w.descriptor_names().iter().position(|n| *n == "alpha")
-}
-
 /// Period-2 check around an unstable period-1 fixed point `c`.
 pub fn period2_check(w: &dyn Walker, c: &CycleResult, opts: &SweepOptions) -> Period2 {
     let copts = CycleOptions {
@@ -339,7 +335,7 @@ pub fn period2_check(w: &dyn Walker, c: &CycleResult, opts: &SweepOptions) -> Pe
                 continue;
             }
             Ok(Some(c2)) => {
-                let ai = alpha_index(w);
+                let ai = crate::model::GaitDescriptor::of(w).map(|g| g.index);
                 let a0 = ai.map(|i| c2.descriptors[i]);
                 let a1 = match hybrid::step(w, &c2.section, &opts.cycle.sim) {
                     hybrid::StepOutcome::Strike { post, .. } => {

@@ -289,7 +289,8 @@ pub struct Cycle2 {
     pub period: f64,
     /// Total length of the two steps along the slope \[m\].
     pub length: f64,
-    /// Descriptor `alpha` at the two heel strikes \[rad\], when the model has one.
+    /// The gait descriptor (the model's first, [`crate::model::GaitDescriptor`]; alpha \[rad\]
+    /// for the paper's walker) at the two heel strikes, in its unit, when the model has one.
     pub alphas: Option<[f64; 2]>,
     /// |P^2(x*) - x*|_inf of the 2-cycle, in state units (rad or m, then per s).
     pub residual: f64,
@@ -337,9 +338,11 @@ impl SweepPoint {
         self.cycle().map(|c| c.speed)
     }
 
-    /// Descriptor `alpha` at the heel strike \[rad\], if found and the model has one.
-    pub fn alpha(&self) -> Option<f64> {
-        self.cycle().and_then(|c| c.descriptor("alpha"))
+    /// The descriptor `name` at the heel strike (in its unit), if found and the model has it;
+    /// the gait's is [`crate::model::GaitDescriptor`]'s name (`alpha` \[rad\] for the paper's
+    /// walker).
+    pub fn descriptor(&self, name: &str) -> Option<f64> {
+        self.cycle().and_then(|c| c.descriptor(name))
     }
 
     /// Largest multiplier modulus, if found.

@@ -4,7 +4,7 @@ use super::tolerance::ToleranceArgs;
 use super::{model_path, CliError, ModelArg, Models};
 use serde_json::{json, Value};
 use walker_sim::hybrid;
-use walker_sim::model::{State, Walker};
+use walker_sim::model::{GaitDescriptor, State, Walker};
 
 #[derive(clap::Args, Debug)]
 pub struct SimulateArgs {
@@ -267,7 +267,11 @@ fn run_model(w: &dyn Walker, a: &SimulateArgs) -> Result<String, CliError> {
             written.push_str(&format!("wrote {}\n", f.display()));
         }
     }
-    let alpha = w.descriptor_names().iter().position(|n| *n == "alpha");
+    // The gait descriptor and the energy-loss ratio as the model file names them (alpha, nu for
+    // the paper's walker); a model without one prints NaN in its column.
+    let gait = GaitDescriptor::of(w);
+    let ratio = w.velocity_ratio();
+    let ratio_name = ratio.map_or("nu", |r| r.name);
     if a.json {
         let steps: Vec<Value> = sim
             .steps
@@ -280,7 +284,7 @@ fn run_model(w: &dyn Walker, a: &SimulateArgs) -> Result<String, CliError> {
                     "length": r.step_length,
                     "speed": r.speed,
                     "descriptors": descriptors_json(w, &r.descriptors),
-                    "nu": if r.nu.is_finite() { json!(r.nu) } else { Value::Null },
+                    ratio_name: if r.nu.is_finite() { json!(r.nu) } else { Value::Null },
                     "eps": r.eps,
                     "energy_before": r.energy_before,
                     "energy_after": r.energy_after,
@@ -301,10 +305,16 @@ fn run_model(w: &dyn Walker, a: &SimulateArgs) -> Result<String, CliError> {
     }
     let mut s = format!(
         "{:>5} {:>12} {:>12} {:>12} {:>12} {:>12} {:>12}\n",
-        "step", "period[s]", "length[m]", "speed[m/s]", "alpha[rad]", "nu", "eps"
+        "step",
+        "period[s]",
+        "length[m]",
+        "speed[m/s]",
+        gait.map_or("descriptor".into(), |g| g.column()),
+        ratio_name,
+        "eps"
     );
     for (k, r) in sim.steps.iter().enumerate() {
-        let al = alpha.map(|i| r.descriptors[i]).unwrap_or(f64::NAN);
+        let al = gait.map_or(f64::NAN, |g| r.descriptors[g.index]);
         s.push_str(&format!(
             "{k:>5} {:>12.6} {:>12.6} {:>12.6} {:>12.6} {:>12.6} {:>12.6}\n",
             r.step_period, r.step_length, r.speed, al, r.nu, r.eps

@@ -1,13 +1,14 @@
 //! `walker surface MODEL --param NAME --from A --to B [--steps N] [--alpha A] [--set ..] [--out DIR] [--json]`:
 //! the energy-loss coefficient eps (eq. 20) over one parameter and the velocity ratio nu in [0, 1]
 //! (the paper's Fig. 9 is `walker surface crossed_frames --param r --from 0 --to 1`), for any model
-//! whose derivation gives an energy loss.
+//! whose file declares the velocity ratio of its energy loss (`[impact] energy_loss`); the ratio and
+//! the gait descriptor (the model's first) are labelled with the names the file gives them.
 
 use super::simulate::{compiled, params};
 use super::{CliError, ModelArg, Models};
 use serde_json::json;
 use walker_sim::analysis::{self, CycleOptions};
-use walker_sim::model::{State, Walker};
+use walker_sim::model::{GaitDescriptor, State, Walker};
 use walker_sim::plot::{described_label, levels_of, write_figure, Chart, Figure, Heatmap};
 use walker_sim::sweep::Grid;
 
@@ -27,8 +28,9 @@ pub struct SurfaceArgs {
     /// Grid points along each axis.
     #[arg(long, default_value_t = 51)]
     pub steps: usize,
-    /// Half inter-leg angle at impact [rad] (the first descriptor); default: that of the model's
-    /// period-1 cycle at the other parameters.
+    /// The gait descriptor at impact, in its unit (the model's first descriptor: the half
+    /// inter-leg angle alpha [rad] for the paper's walker); default: that of the model's period-1
+    /// cycle at the other parameters.
     #[arg(long, allow_hyphen_values = true)]
     pub alpha: Option<f64>,
     /// Set another parameter, e.g. --set l=0.8 (repeatable).
@@ -52,12 +54,27 @@ fn run_model(w: &dyn Walker, a: &SurfaceArgs) -> Result<String, CliError> {
     let grid =
         Grid::new(a.from, a.to, steps).map_err(|e| CliError::Usage(format!("surface: {e}")))?;
     let nd = w.descriptor_names().len();
-    if nd == 0 || base.energy_loss(&vec![0.3; nd], 0.5).is_none() {
+    let Some(ratio) = w.velocity_ratio() else {
         return Err(CliError::Usage(format!(
-            "surface: model `{}` has no energy-loss coefficient (it needs an impact map and two coordinates)",
+            "surface: model `{}` declares no energy-loss ratio, so it has no energy-loss coefficient \
+             (declare one in its model file's [impact]: energy_loss = {{ ratio = \"nu\", rates = [\"theta1\", \"theta2\"] }})",
+            w.name()
+        )));
+    };
+    let Some(gait) = GaitDescriptor::of(w) else {
+        return Err(CliError::Usage(format!(
+            "surface: model `{}` has no descriptor, so no impact posture to evaluate eps at",
+            w.name()
+        )));
+    };
+    if base.energy_loss(&vec![0.3; nd], 0.5).is_none() {
+        return Err(CliError::Usage(format!(
+            "surface: model `{}` has no energy-loss coefficient",
             w.name()
         )));
     }
+    let (dn, du) = (gait.name, gait.unit);
+    let rn = ratio.name;
     let mut probe = base.boxed();
     probe
         .set(&a.param, a.from)
@@ -71,13 +88,13 @@ fn run_model(w: &dyn Walker, a: &SurfaceArgs) -> Result<String, CliError> {
                 Some(g) => g,
                 None => analysis::posture_start(&*base, &opts.sim).map_err(|e| {
                     CliError::NoResult(format!(
-                        "surface: no cycle to take alpha from ({e}); give --alpha"
+                        "surface: no cycle to take {dn} from ({e}); give --alpha"
                     ))
                 })?,
             };
             let c = analysis::search_cycle(&*base, &x0, &opts).map_err(|e| {
                 CliError::NoResult(format!(
-                    "surface: no cycle to take alpha from ({e}); give --alpha"
+                    "surface: no cycle to take {dn} from ({e}); give --alpha"
                 ))
             })?;
             (
@@ -115,11 +132,11 @@ fn run_model(w: &dyn Walker, a: &SurfaceArgs) -> Result<String, CliError> {
     if let Some(dir) = &a.out {
         let fig = Figure {
             name: format!("{}_surface", w.name()),
-            title: format!("{}: energy-loss coefficient eps (eq. 20) vs {} and nu, alpha = {alpha:.5} rad ({source})", w.name(), a.param),
+            title: format!("{}: energy-loss coefficient eps (eq. 20) vs {} and {rn}, {dn} = {alpha:.5} {du} ({source})", w.name(), a.param),
             chart: Chart::Heatmap(Heatmap {
                 title: String::new(),
                 x_label,
-                y_label: "nu = theta2'/theta1' before impact".into(),
+                y_label: format!("{} before impact", ratio.describe(w.state_names())),
                 z_label: "eps = K+/K-".into(),
                 x: xs.clone(),
                 y: nus.clone(),
@@ -137,7 +154,7 @@ fn run_model(w: &dyn Walker, a: &SurfaceArgs) -> Result<String, CliError> {
     }
     if a.json {
         let v = json!({
-            "model": w.name(), "param": a.param, "alpha": alpha, "values": xs, "nu": nus, "epsilon": z,
+            "model": w.name(), "param": a.param, dn: alpha, "values": xs, rn: nus, "epsilon": z,
         });
         return Ok(serde_json::to_string_pretty(&v).expect("JSON of numbers") + "\n");
     }
@@ -149,7 +166,7 @@ fn run_model(w: &dyn Walker, a: &SurfaceArgs) -> Result<String, CliError> {
             (l.min(v), h.max(v))
         });
     Ok(format!(
-        "{} eps over {} in [{}, {}] and nu in [0, 1] at alpha = {alpha:.6} rad ({source}): eps in [{lo:.6}, {hi:.6}]\n{out}",
+        "{} eps over {} in [{}, {}] and {rn} in [0, 1] at {dn} = {alpha:.6} {du} ({source}): eps in [{lo:.6}, {hi:.6}]\n{out}",
         w.name(), a.param, a.from, a.to
     ))
 }

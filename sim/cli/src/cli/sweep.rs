@@ -8,7 +8,7 @@ use super::tolerance::ToleranceArgs;
 use super::{CliError, ModelArg, Models};
 use crate::reproduce::{self, DescriptorPanels};
 use walker_sim::analysis::CycleOptions;
-use walker_sim::model::Walker;
+use walker_sim::model::{GaitDescriptor, Walker};
 use walker_sim::plot::{axis_label, described_label, write_figure};
 use walker_sim::sweep::{self, Curve, CurveResult, Grid, Period2, SweepError, SweepOptions};
 
@@ -69,8 +69,9 @@ fn grid_flags(e: SweepError) -> CliError {
     })
 }
 
-/// Human-readable table of one curve.
-pub(crate) fn curve_table(r: &CurveResult) -> String {
+/// Human-readable table of one curve; the descriptor column is the model's gait descriptor
+/// (its first, named as its model file names it), `-` for a model without one.
+pub(crate) fn curve_table(r: &CurveResult, gait: Option<GaitDescriptor>) -> String {
     let mut s = format!(
         "{}: {} from {} to {} ({} points; {} computed, {} reused from the points file)\n",
         r.curve.label,
@@ -92,7 +93,7 @@ pub(crate) fn curve_table(r: &CurveResult) -> String {
         r.curve.param,
         "found",
         "period[s]",
-        "alpha",
+        gait.map_or("descriptor", |g| g.name),
         "speed",
         "length",
         "max|mu|",
@@ -116,7 +117,7 @@ pub(crate) fn curve_table(r: &CurveResult) -> String {
             p.value,
             p.found(),
             f(p.step_period()),
-            f(p.alpha()),
+            f(gait.and_then(|g| p.descriptor(g.name))),
             f(p.speed()),
             f(p.step_length()),
             f(p.max_multiplier()),
@@ -210,7 +211,7 @@ fn run_model(w: &dyn Walker, a: &SweepArgs) -> Result<String, CliError> {
         });
         return Ok(serde_json::to_string_pretty(&out).expect("JSON") + "\n");
     }
-    let mut s = curve_table(r);
+    let mut s = curve_table(r, GaitDescriptor::of(w));
     if let Some(f) = &file {
         s.push_str(&format!("points: {}\n", f.display()));
     }
@@ -234,6 +235,7 @@ fn write_sweep_figure(
         info.map_or("", |i| i.unit),
     );
     let (d_name, d_unit, d_doc) = reproduce::first_descriptor(w).unwrap_or_default();
+    let gait = GaitDescriptor::of(w);
     let d_label = axis_label(&d_name, &d_unit);
     let d_title = if d_doc.is_empty() {
         format!("descriptor {d_name}")
@@ -257,6 +259,7 @@ fn write_sweep_figure(
     );
     let panels = DescriptorPanels {
         x_label: &x_label,
+        descriptor: gait.map_or("", |g| g.name),
         descriptor_label: &d_label,
         descriptor_title: &d_title,
         length: true,

@@ -109,6 +109,14 @@ pub fn trend(x: &[f64], y: &[Option<f64>]) -> String {
     }
 }
 
+/// The paper's gait descriptor: crossed_frames' first (eq. 7), the one these figures plot.
+const ALPHA: &str = "alpha";
+
+/// The paper's alpha \[rad\] of a sweep point, if found.
+fn alpha(p: &SweepPoint) -> Option<f64> {
+    p.descriptor(ALPHA)
+}
+
 fn split_stable(
     label: &str,
     pts: &[SweepPoint],
@@ -148,6 +156,8 @@ fn split_stable(
 pub struct DescriptorPanels<'a> {
     /// Horizontal axis label (the swept quantity with its unit).
     pub x_label: &'a str,
+    /// The gait descriptor's name (the model's first descriptor, e.g. `alpha`): the value shown.
+    pub descriptor: &'a str,
     /// Vertical axis label of the first descriptor, e.g. `alpha [rad]`.
     pub descriptor_label: &'a str,
     /// Caption of the descriptor panel, e.g. `half inter-leg angle at impact`.
@@ -167,26 +177,26 @@ pub fn descriptor_figure(
     curves: &[CurveResult],
     d: &DescriptorPanels,
 ) -> Figure {
-    type Getter = fn(&SweepPoint) -> Option<f64>;
+    type Getter<'g> = Box<dyn Fn(&SweepPoint) -> Option<f64> + 'g>;
     /// Caption, vertical axis label, the value shown, reference lines (label, height).
-    type PanelSpec<'r> = (String, String, Getter, Vec<(&'r str, f64)>);
+    type PanelSpec<'r> = (String, String, Getter<'r>, Vec<(&'r str, f64)>);
     let mut panels: Vec<PanelSpec> = vec![
         (
             "step period".into(),
             "step period T [s]".into(),
-            |p| p.step_period(),
+            Box::new(|p: &SweepPoint| p.step_period()),
             vec![],
         ),
         (
             d.descriptor_title.into(),
             d.descriptor_label.into(),
-            |p| p.alpha(),
+            Box::new(|p: &SweepPoint| p.descriptor(d.descriptor)),
             vec![],
         ),
         (
             "walking speed".into(),
             "speed [m/s]".into(),
-            |p| p.speed(),
+            Box::new(|p: &SweepPoint| p.speed()),
             vec![],
         ),
     ];
@@ -194,21 +204,21 @@ pub fn descriptor_figure(
         panels.push((
             "step length".into(),
             "step length [m]".into(),
-            |p| p.step_length(),
+            Box::new(|p: &SweepPoint| p.step_length()),
             vec![],
         ));
     }
     panels.push((
         "largest |multiplier| (stable below the dashed line at 1)".into(),
         "max |multiplier|".into(),
-        |p| p.max_multiplier(),
+        Box::new(|p: &SweepPoint| p.max_multiplier()),
         vec![("|multiplier| = 1", 1.0)],
     ));
     if d.min_real {
         panels.push((
             "smallest real part of a multiplier (a flip crosses -1)".into(),
             "min Re(multiplier)".into(),
-            |p| p.min_real_multiplier(),
+            Box::new(|p: &SweepPoint| p.min_real_multiplier()),
             vec![("Re = -1", -1.0), ("Re = 1", 1.0)],
         ));
     }
@@ -222,7 +232,7 @@ pub fn descriptor_figure(
                 .map(|(i, (t, y, f, refs))| {
                     let mut series: Vec<Series> = curves
                         .iter()
-                        .flat_map(|c| split_stable(&c.curve.label, &c.points, f))
+                        .flat_map(|c| split_stable(&c.curve.label, &c.points, &f))
                         // A series with nothing to draw (no stable point anywhere) would take a
                         // colour and a legend entry for nothing.
                         .filter(|s| s.y.iter().any(|v| v.is_finite()))
@@ -273,7 +283,7 @@ fn curve_report(s: &mut String, c: &CurveResult, param: &str) {
     );
     let col = |f: fn(&SweepPoint) -> Option<f64>| c.points.iter().map(f).collect::<Vec<_>>();
     let _ = writeln!(s, "- step period: {}", trend(&x, &col(|p| p.step_period())));
-    let _ = writeln!(s, "- alpha: {}", trend(&x, &col(|p| p.alpha())));
+    let _ = writeln!(s, "- alpha: {}", trend(&x, &col(alpha)));
     let _ = writeln!(s, "- speed: {}", trend(&x, &col(|p| p.speed())));
     let _ = writeln!(s, "- step length: {}", trend(&x, &col(|p| p.step_length())));
     let _ = writeln!(
@@ -337,7 +347,7 @@ fn sweep_table(s: &mut String, c: &CurveResult, param: &str) {
             "| {:.3} | {} | {} | {} | {} | {} | {} | {} |",
             p.value,
             fmt(p.step_period()),
-            fmt(p.alpha()),
+            fmt(alpha(p)),
             fmt(p.speed()),
             fmt(p.step_length()),
             fmt(p.max_multiplier()),
@@ -389,6 +399,7 @@ fn descriptor_sweep(
     )?;
     let panels = DescriptorPanels {
         x_label: d.x_label,
+        descriptor: ALPHA,
         descriptor_label: "alpha [rad]",
         descriptor_title: "half inter-leg angle at impact",
         length: d.slope_axis,
@@ -478,11 +489,7 @@ fn fig10_judged(
             |p| p.step_period(),
             "monotonically increasing",
         ),
-        (
-            "alpha increases with r",
-            |p| p.alpha(),
-            "monotonically increasing",
-        ),
+        ("alpha increases with r", alpha, "monotonically increasing"),
         (
             "speed decreases monotonically with r",
             |p| p.speed(),
