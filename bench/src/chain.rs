@@ -153,6 +153,7 @@ fn chain(n: usize, impact: bool) -> ModelSpec {
             relabel,
             posture,
             scuffing: None,
+            energy_loss: (n == 2).then(|| ("nu".into(), ["q1".into(), "q2".into()])),
         });
     }
     let what = if impact {
@@ -273,6 +274,7 @@ fn compass_gait_inertia() -> ModelSpec {
             relabel: pairs([("theta1", "leg2.theta"), ("theta2", "leg1.theta")]),
             posture: pairs([("theta1", "alpha"), ("theta2", "-alpha")]),
             scuffing: Some("ignore"),
+            energy_loss: Some(("nu".into(), ["theta1".into(), "theta2".into()])),
         }),
     }
 }

@@ -56,6 +56,9 @@ pub struct Impact {
     pub posture: Vec<(String, String)>,
     /// `Some("ignore")` lets the swing foot pass through the ground.
     pub scuffing: Option<&'static str>,
+    /// The energy-loss ratio and its two rates (`nu`, `[theta1, theta2]`): eps is derived only
+    /// where declared, as for the two-coordinate models before the declaration existed.
+    pub energy_loss: Option<(String, [String; 2])>,
 }
 
 /// A whole model.
@@ -91,6 +94,11 @@ impl ModelSpec {
         }
         v.extend(self.contacts.iter().map(|c| c.name.as_str()));
         v.extend(self.descriptors.iter().map(|d| d.name.as_str()));
+        v.extend(
+            self.impact
+                .iter()
+                .flat_map(|i| i.energy_loss.iter().map(|(r, _)| r.as_str())),
+        );
         v
     }
 
@@ -178,6 +186,14 @@ impl ModelSpec {
                 t.push_str(&format!("scuffing = {}\n", q(s)));
             }
             t.push_str(&format!("posture = {}\n", table(&imp.posture)));
+            if let Some((ratio, [a, b])) = &imp.energy_loss {
+                t.push_str(&format!(
+                    "energy_loss = {{ ratio = {}, rates = [{}, {}] }}\n",
+                    n(ratio),
+                    n(a),
+                    n(b)
+                ));
+            }
         }
         t
     }

@@ -56,7 +56,7 @@ fn same_point(a: &SweepPoint, b: &SweepPoint) -> bool {
         && a.failure().map(|f| f.kind) == b.failure().map(|f| f.kind)
         && a.cycle().map(|c| &c.section_bits) == b.cycle().map(|c| &c.section_bits)
         && close(a.step_period(), b.step_period())
-        && close(a.alpha(), b.alpha())
+        && close(a.descriptor("alpha"), b.descriptor("alpha"))
         && close(a.speed(), b.speed())
         && close(a.max_multiplier(), b.max_multiplier())
         && a.stable() == b.stable()
@@ -72,7 +72,7 @@ fn short_sweep_points_are_cycles_or_typed_failures() {
         match &p.outcome {
             PointOutcome::Found(c) => {
                 assert!(c.residual < 1e-10, "{p:?}");
-                assert!(c.step_period > 0.0 && p.alpha().unwrap() > 0.0);
+                assert!(c.step_period > 0.0 && p.descriptor("alpha").unwrap() > 0.0);
                 assert_eq!(c.stable, c.max_multiplier < 1.0);
             }
             PointOutcome::Failed(f) => assert!(!f.text.is_empty(), "{p:?}"),

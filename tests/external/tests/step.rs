@@ -50,7 +50,9 @@ fn the_walker_command_runs_the_external_registry() {
     assert_eq!(
         names,
         [
+            "compass_gait_no_eps",
             "compass_gait_numeric",
+            "compass_gait_renamed",
             "kneed_walker_attempt",
             "six_spoke_wheel"
         ]
