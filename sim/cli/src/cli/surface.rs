@@ -55,9 +55,20 @@ fn run_model(w: &dyn Walker, a: &SurfaceArgs) -> Result<String, CliError> {
         Grid::new(a.from, a.to, steps).map_err(|e| CliError::Usage(format!("surface: {e}")))?;
     let nd = w.descriptor_names().len();
     let Some(ratio) = w.velocity_ratio() else {
+        let how = if w.dof() == 2 {
+            let q = w.state_names();
+            format!(
+                "declare one in its model file's [impact]: energy_loss = {{ ratio = \"nu\", rates = [\"{}\", \"{}\"] }}",
+                q[0], q[1]
+            )
+        } else {
+            format!(
+                "a ratio is declared for two-coordinate models; it has {}",
+                w.dof()
+            )
+        };
         return Err(CliError::Usage(format!(
-            "surface: model `{}` declares no energy-loss ratio, so it has no energy-loss coefficient \
-             (declare one in its model file's [impact]: energy_loss = {{ ratio = \"nu\", rates = [\"theta1\", \"theta2\"] }})",
+            "surface: model `{}` declares no energy-loss ratio, so it has no energy-loss coefficient ({how})",
             w.name()
         )));
     };
