@@ -50,8 +50,12 @@ fn the_walker_command_runs_the_external_registry() {
     assert_eq!(
         names,
         [
+            "compass_gait_no_eps",
             "compass_gait_numeric",
+            "compass_gait_renamed",
             "kneed_walker_attempt",
+            "kneed_walker_latched",
+            "kneed_walker_midstep",
             "six_spoke_wheel"
         ]
     );
