@@ -9,6 +9,10 @@
 //!   strike) equal an f64 solve of `[M J^T; J 0] [q'+; lambda] = [M J_phi; 0]`
 //!   built from the derived M-bar, J_I, J_phi and dR/dq (eq. 8-9, 14), whose `q'+` satisfies
 //!   `J_I q'+ = 0`;
+//! - Xi at the impact posture equals that solve at the posture's coordinates (where Xi(theta-)
+//!   ran past the budget, Xi(alpha) is solved at the posture: by the floating-base form of
+//!   `derive/src/derive/floating_base.rs`, as the kneed walker's maps and the lowered-budget
+//!   `impact_chain3` fixture are, which the list at the end requires to be checked);
 //! - the extended form carries the stance motion's kinetic energy: `J_phi^T M-bar J_phi = M`;
 //! - the symbolic post-impact coordinates `R(phi(theta))` equal `R` at the numeric `phi(theta)`;
 //! - each printed limit `lim_{p -> 0} Xi` is what Xi at the posture approaches as `p` shrinks;
@@ -28,7 +32,8 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 use walker_derive::derive::Impact;
 use walker_derive::expr::ast::Ast;
-use walker_derive::expr::{parse::parse, Expr, Matrix};
+use walker_derive::expr::{parse::parse_with, Expr, Matrix};
+use walker_derive::model::Limits;
 use walker_derive::model::{load, ParameterValue};
 use walker_derive::{derive_equations, Equations};
 
@@ -90,12 +95,18 @@ struct Printed {
 
 impl Printed {
     fn new(what: &str, exact: &Matrix) -> Self {
+        let read_back = Limits {
+            depth: usize::MAX,
+            ..Limits::default()
+        };
         let text = exact
             .data
             .iter()
             .map(|e| {
                 let t = e.to_text();
-                parse(&t)
+                // The floating-base maps (the kneed walker's) are sums of hundreds of terms,
+                // each `+` one level of the model files' depth limit: read back without it.
+                parse_with(&t, &read_back)
                     .unwrap_or_else(|err| panic!("{what}: printed `{t}` does not parse: {err}"))
             })
             .collect();
@@ -249,6 +260,8 @@ struct Forms {
     relabel: Printed,
     relabel_stance: Printed,
     posture: Printed,
+    /// The coordinates the posture gives, in `posture`'s order.
+    posture_names: Vec<String>,
     xi_posture: Option<Printed>,
     /// `lim_{p -> 0} Xi` for each inertia parameter `p`.
     limits: Vec<(String, Printed)>,
@@ -279,6 +292,7 @@ impl Forms {
             relabel: Printed::column(&name("R"), &ext.relabel),
             relabel_stance: Printed::column(&name("R(phi)"), &imp.relabel_stance),
             posture: Printed::column(&name("posture"), &posture),
+            posture_names: imp.posture.iter().map(|(q, _)| q.clone()).collect(),
             xi_posture: imp
                 .xi_posture
                 .as_ref()
@@ -296,8 +310,9 @@ impl Forms {
         }
     }
 
-    /// The checks listed in the module doc, at one point.
-    fn check(&self, at: &Point) {
+    /// The run-time solve of the per-body constraint form at one point: `(Xi, lambda)` per
+    /// unit theta'-, with `J_I q'+ = 0` checked.
+    fn numeric(&self, at: &Point) -> (Vec<Vec<f64>>, Vec<Vec<f64>>) {
         let name = &self.name;
         let n = self.n;
         let m = self.mass_matrix.at(at);
@@ -305,15 +320,6 @@ impl Forms {
         let jphi = self.stance_jacobian.at(at);
         let dr = self.relabel_jacobian.at(at);
         let (big_n, rows) = (m.len(), j.len());
-        // The extended form sees the stance motion's kinetic energy: J_phi^T M-bar J_phi = M.
-        let jphi_t: Vec<Vec<f64>> = (0..n)
-            .map(|c| jphi.iter().map(|r| r[c]).collect())
-            .collect();
-        assert_matrix_close(
-            &matmul(&jphi_t, &matmul(&m, &jphi)),
-            &self.stance_mass_matrix.at(at),
-            &format!("{name}: J_phi^T M-bar J_phi vs M at {at:?}"),
-        );
         // [M J^T; J 0] [q'+; lambda] = [M J_phi; 0], one column per stance velocity (eq. 8-9).
         let size = big_n + rows;
         let mut a = vec![vec![0.0; size]; size];
@@ -334,9 +340,27 @@ impl Forms {
         // The solve itself: the constraints hold after impact.
         let jq = matmul(&j, &qplus);
         assert_matrix_close(&jq, &vec![vec![0.0; n]; rows], &format!("{name}: J_I q'+"));
-        // Xi = dR/dq q'+ (eq. 14) and the impulse.
+        // Xi = dR/dq q'+ (eq. 14).
+        (matmul(&dr, &qplus), impulse)
+    }
+
+    /// The checks listed in the module doc, at one point.
+    fn check(&self, at: &Point) {
+        let name = &self.name;
+        let n = self.n;
+        let m = self.mass_matrix.at(at);
+        let jphi = self.stance_jacobian.at(at);
+        // The extended form sees the stance motion's kinetic energy: J_phi^T M-bar J_phi = M.
+        let jphi_t: Vec<Vec<f64>> = (0..n)
+            .map(|c| jphi.iter().map(|r| r[c]).collect())
+            .collect();
+        assert_matrix_close(
+            &matmul(&jphi_t, &matmul(&m, &jphi)),
+            &self.stance_mass_matrix.at(at),
+            &format!("{name}: J_phi^T M-bar J_phi vs M at {at:?}"),
+        );
+        let (xi, impulse) = self.numeric(at);
         if let Some(sym) = &self.xi {
-            let xi = matmul(&dr, &qplus);
             assert_matrix_close(&sym.at(at), &xi, &format!("{name}: Xi at {at:?}"));
         }
         if let Some(sym) = &self.impulse {
@@ -369,6 +393,25 @@ impl Forms {
             p.check_forms(at);
         }
         self.relabel.check_forms(&ext_at);
+    }
+
+    /// Xi at the posture (eq. 15) against the run-time solve at the posture's coordinates: the
+    /// check of a Xi(alpha) solved at the posture where Xi(theta-) was skipped (the
+    /// floating-base solve), and of the substitution where it was not.
+    fn check_posture(&self, at: &Point) {
+        let Some(xi_posture) = &self.xi_posture else {
+            return;
+        };
+        let mut here = at.clone();
+        for (q, v) in self.posture_names.iter().zip(self.posture.at(at)) {
+            here.insert(q.clone(), v[0]);
+        }
+        let (xi, _) = self.numeric(&here);
+        assert_matrix_close(
+            &xi_posture.at(at),
+            &xi,
+            &format!("{}: Xi at the posture at {here:?}", self.name),
+        );
     }
 
     /// `lim_{p -> 0} Xi` against Xi at the posture with `p` a 1e-9 fraction of its value. Xi is
@@ -436,6 +479,7 @@ fn every_models_impact_map_matches_the_numeric_constraint_solve() {
             }
             forms.check(&near);
             forms.check_limits(&at);
+            forms.check_posture(&at);
             for r in &resets {
                 r.check(&near);
             }
@@ -452,6 +496,9 @@ fn every_models_impact_map_matches_the_numeric_constraint_solve() {
                 s.step
             );
         }
+        if forms.xi_posture.is_some() {
+            checked.push(format!("{stem} at the posture"));
+        }
         if forms.xi.is_some() {
             checked.push(stem);
         }
@@ -463,6 +510,11 @@ fn every_models_impact_map_matches_the_numeric_constraint_solve() {
         "slip_cart",
         "kneed_lumped",
         "kneed_lumped knee_strike",
+        // Solved in the floating-base form (the per-body solve runs past the budget).
+        "kneed_walker",
+        "kneed_walker knee_strike",
+        "kneed_walker at the posture",
+        "impact_chain3 at the posture",
     ] {
         assert!(
             checked.iter().any(|s| s == must),

@@ -20,6 +20,7 @@
 //! the impact posture `theta = theta(alpha)` gives `Xi(alpha)` (eq. 15).
 
 use super::error::DeriveError;
+use super::floating_base::FloatingBase;
 use super::kinematics::{local_points, time_derivative, Frame2d};
 use super::scope::{canon, velocity};
 use super::stance::Equations;
@@ -473,6 +474,25 @@ pub(crate) fn derive_impact(
     let mut skipped = Vec::new();
     let skip =
         |skipped: &mut Vec<Skipped>, step: &'static str| skipped.push(Skipped { step, budget });
+    // The same impact in the tree's own coordinates with a floating base (floating_base.rs), a
+    // much smaller system, used where the per-body form runs past the budget.
+    let fb = FloatingBase {
+        coordinates: &eq.coordinates,
+        bodies: &eq.bodies,
+        contact: (&contact.body, &contact.point),
+        locks: spec
+            .locks
+            .iter()
+            .map(|lock| {
+                let j = model.joints.iter().find(|j| &j.name == lock);
+                let j = j.expect("validated");
+                (j.between[0].as_str(), j.between[1].as_str())
+            })
+            .collect(),
+        relabel_jacobian: &drdq_s,
+        stance_jacobian: &jphi,
+        x_rows: blocks.iter().map(|&(a, _)| a).collect(),
+    };
     // Xi(theta-) and the impulse, in every pre-impact state (eq. 14).
     let general = budget::within(budget, || {
         solve_impact(
@@ -488,27 +508,56 @@ pub(crate) fn derive_impact(
     })
     .transpose()
     .map_err(|e| locate_singular(model, eq, e))?;
-    if general.is_none() {
-        skip(&mut skipped, "impact map Xi(theta-) and impulse");
-    }
-    let (xi, impulse) = general.unzip();
+    let (xi, impulse) = match general {
+        Some((xi, impulse)) => (Some(xi), Some(impulse)),
+        // Past the budget in the per-body form: the same map in the tree's own coordinates with
+        // a floating base (floating_base.rs), a much smaller system, where the forms agree.
+        None => {
+            let solved = if fb.rigid() {
+                budget::within(budget, || fb.solve(None)).flatten()
+            } else {
+                None
+            };
+            match solved {
+                Some(solved) => {
+                    let impulse = budget::within(budget, || {
+                        impulse_over(&mbar_s, &jac_s, &jphi, &solved, &translational)
+                    })
+                    .flatten();
+                    if impulse.is_none() {
+                        skip(&mut skipped, "impulse");
+                    }
+                    (Some(solved.xi), impulse)
+                }
+                None => {
+                    skip(&mut skipped, "impact map Xi(theta-) and impulse");
+                    (None, None)
+                }
+            }
+        }
+    };
     // Xi at the posture (eq. 15): from Xi(theta-), or solved at the posture (one angle, smaller).
     let has_posture = !spec.posture.is_empty();
+    let per_body_at_posture = || {
+        let (m, j, p, r) = (
+            at_posture(&mbar_s, "M-bar at the impact posture")?,
+            at_posture(&jac_s, "J_I at the impact posture")?,
+            at_posture(&jphi, "J_phi at the impact posture")?,
+            at_posture(&drdq_s, "dR/dq at the impact posture")?,
+        );
+        solve_impact(model, &m, &j, &p, &r, &translational, &blocks)
+            .map(|(xi, _)| xi.map(Expr::reduced))
+    };
     let xi_posture = if !has_posture {
         None
     } else {
         budget::within(budget, || match &xi {
             Some(xi) => at_posture(xi, "Xi at the impact posture").map(|m| m.map(Expr::reduced)),
-            None => {
-                let (m, j, p, r) = (
-                    at_posture(&mbar_s, "M-bar at the impact posture")?,
-                    at_posture(&jac_s, "J_I at the impact posture")?,
-                    at_posture(&jphi, "J_phi at the impact posture")?,
-                    at_posture(&drdq_s, "dR/dq at the impact posture")?,
-                );
-                solve_impact(model, &m, &j, &p, &r, &translational, &blocks)
-                    .map(|(xi, _)| xi.map(Expr::reduced))
-            }
+            None if fb.rigid() => match fb.solve(Some(&post)) {
+                Some(solved) => Ok(solved.xi),
+                None => per_body_at_posture(),
+            },
+            None => per_body_at_posture(),
         })
         .transpose()?
     };
@@ -682,8 +731,29 @@ fn null_space_solve(
     let b = mz.transpose().mul(jphi);
     let (y, det) = m_plus.solve_fraction_free(&b)?;
     let xi = y.try_map(|e| e.div(&det).ok_or(())).ok()?;
+    let impulse = tree_impulse(mbar_s, jac_s, jphi, &z.mul(&xi), translational)?;
+    Some((xi, impulse))
+}
+
+/// The impulse per unit `theta'-` from `q'+` (per unit `theta'-`): the translational rows of
+/// `J^T lambda = M (q'- - q'+)`, whose x and z columns of J hold only +-1 (each joint row a
+/// difference of two bodies' points, the strike row one body's point: a tree's incidence
+/// matrix), a square system solved with unit pivots. `None` where J has other rows than the
+/// translational coordinates (welds, locks).
+fn tree_impulse(
+    mbar_s: &Matrix,
+    jac_s: &Matrix,
+    jphi: &Matrix,
+    qplus: &Matrix,
+    translational: &[usize],
+) -> Option<Matrix> {
+    let m_rows = jac_s.rows;
+    if translational.len() != m_rows {
+        return None;
+    }
     // J_t^T lambda = [M (J_phi - Z Xi)]_t on the translational coordinates t.
-    let momentum_change = mbar_s.mul(&jphi.sub(&z.mul(&xi)));
+    let momentum_change = mbar_s.mul(&jphi.sub(qplus));
+    let n = jphi.cols;
     let mut jt_t = Matrix::zeros(m_rows, m_rows);
     let mut rhs_t = Matrix::zeros(m_rows, n);
     for (row, &c) in translational.iter().enumerate() {
@@ -694,8 +764,73 @@ fn null_space_solve(
             rhs_t.set(row, j, momentum_change.get(c, j).clone());
         }
     }
-    let impulse = jt_t.solve(&rhs_t)?;
-    Some((xi, impulse))
+    jt_t.solve(&rhs_t)
+}
+
+/// The impulse per unit `theta'-` from the floating-base solve: `J^T lambda = M (q'- - q'+)`
+/// with `q'+ = Q / d`, so `J^T (d lambda) = M (d J_phi - Q)`, polynomial where M-bar is, solved
+/// fraction-free on the translational rows and, where J has more rows (welds and locks), as many
+/// angle rows: the first choice (in coordinate order) that makes the system square and
+/// nonsingular. The whole system is consistent (q'+ is the impact's solution), so any such
+/// choice gives the one lambda. The rational functions are formed and reduced once, at the end.
+fn impulse_over(
+    mbar_s: &Matrix,
+    jac_s: &Matrix,
+    jphi: &Matrix,
+    solved: &super::floating_base::Solved,
+    translational: &[usize],
+) -> Option<Matrix> {
+    let (m_rows, n) = (jac_s.rows, jphi.cols);
+    let d = &solved.denominator;
+    let angles: Vec<usize> = (0..mbar_s.rows)
+        .filter(|c| !translational.contains(c))
+        .collect();
+    let extra = m_rows.checked_sub(translational.len())?;
+    if extra > angles.len() {
+        return None;
+    }
+    let momentum = mbar_s.mul(&jphi.map(|e| e.mul(d)).sub(&solved.qplus_numerator));
+    let mut pick: Vec<usize> = (0..extra).collect();
+    loop {
+        let rows: Vec<usize> = translational
+            .iter()
+            .copied()
+            .chain(pick.iter().map(|&k| angles[k]))
+            .collect();
+        // The square of J^T's rows, inverted first: its entries are the tree's moment arms
+        // (small), while the right-hand side carries det M+.
+        let mut jt = Matrix::zeros(m_rows, m_rows);
+        let mut rhs = Matrix::zeros(m_rows, n);
+        for (row, &c) in rows.iter().enumerate() {
+            for k in 0..m_rows {
+                jt.set(row, k, jac_s.get(k, c).clone());
+            }
+            for j in 0..n {
+                rhs.set(row, j, momentum.get(c, j).clone());
+            }
+        }
+        let inv = jt.inverse();
+        if let Some(inv) = inv {
+            let num = inv.mul(&rhs);
+            return num
+                .try_map(|e| e.div(d).map(|e| e.reduced()).ok_or(()))
+                .ok();
+        }
+        let mut i = extra;
+        loop {
+            if i == 0 {
+                return None;
+            }
+            i -= 1;
+            if pick[i] < angles.len() - extra + i {
+                break;
+            }
+        }
+        pick[i] += 1;
+        for k in i + 1..extra {
+            pick[k] = pick[k - 1] + 1;
+        }
+    }
 }
 
 /// A singular impact system located at its cause when it is the common one: a body with no

@@ -5,6 +5,7 @@
 #![allow(clippy::needless_range_loop)]
 
 mod error;
+mod floating_base;
 mod impact;
 mod kinematics;
 mod limit;
