@@ -25,6 +25,12 @@
 //! `None`). The caller keeps the per-body form for printing (the paper's M-bar and J_I) and for
 //! the run-time solve, and uses this solve where the per-body one runs past the budget; the test
 //! `derive/tests/impact_vs_numeric.rs` checks it against the per-body run-time solve.
+//!
+//! Only Xi comes from here: the per-body impulse (every joint's, which this form never sees) would
+//! follow from the momentum balance over det M+, but for the kneed walker that is 36 entries of
+//! hundreds of terms each, 1.6 MB of generated Rust against 0.2 MB for the whole rest of the
+//! model (measured), for a quantity that is only reported; it stays with the run-time solve
+//! (printed as skipped).
 
 use super::kinematics::BodyKinematics;
 use crate::expr::{Expr, Matrix};
@@ -48,19 +54,7 @@ pub(crate) struct FloatingBase<'a> {
     pub x_rows: Vec<usize>,
 }
 
-/// The floating-base solve's results.
-pub(crate) struct Solved {
-    /// Xi (n x n), reduced.
-    pub xi: Matrix,
-    /// `q'+ = qplus_numerator / denominator` per unit theta'- in the per-body coordinates
-    /// (N x n): the numerator is polynomial where M_f is, so the impulse is solved without
-    /// forming rational functions until the end.
-    pub qplus_numerator: Matrix,
-    /// det M+ (up to sign, the same in the numerator).
-    pub denominator: Expr,
-}
-
-/// `u` for a row vector: d e / d theta_j for each coordinate.
+/// d e / d theta_j for each coordinate.
 fn gradient(e: &Expr, coordinates: &[String]) -> Vec<Expr> {
     coordinates.iter().map(|q| e.diff(q)).collect()
 }
@@ -216,11 +210,11 @@ impl FloatingBase<'_> {
         }
     }
 
-    /// Xi(theta-) and `q'+` in the per-body coordinates, or `None` where the system is singular
-    /// (the forms do not match).
+    /// Xi(theta-) (n x n, reduced), or `None` where the system is singular (the forms do not
+    /// match).
     /// With `at`, every matrix is first taken at that substitution (the impact posture
     /// theta(alpha)).
-    pub fn solve(&self, at: Option<&BTreeMap<String, Expr>>) -> Option<Solved> {
+    pub fn solve(&self, at: Option<&BTreeMap<String, Expr>>) -> Option<Matrix> {
         let n = self.coordinates.len();
         let here = |m: Matrix| match at {
             Some(at) => m.try_map(|e| e.subst(at)).ok(),
@@ -245,10 +239,6 @@ impl FloatingBase<'_> {
         } else {
             over(drf.mul(&z).mul(&y))?
         };
-        Some(Solved {
-            xi: xi.map(Expr::reduced),
-            qplus_numerator: dphi.mul(&z).mul(&y),
-            denominator: det,
-        })
+        Some(xi.map(Expr::reduced))
     }
 }

@@ -519,15 +519,10 @@ pub(crate) fn derive_impact(
                 None
             };
             match solved {
-                Some(solved) => {
-                    let impulse = budget::within(budget, || {
-                        impulse_over(&mbar_s, &jac_s, &jphi, &solved, &translational)
-                    })
-                    .flatten();
-                    if impulse.is_none() {
-                        skip(&mut skipped, "impulse");
-                    }
-                    (Some(solved.xi), impulse)
+                // The impulse stays with the run-time solve (see floating_base.rs).
+                Some(xi) => {
+                    skip(&mut skipped, "impulse");
+                    (Some(xi), None)
                 }
                 None => {
                     skip(&mut skipped, "impact map Xi(theta-) and impulse");
@@ -554,7 +549,7 @@ pub(crate) fn derive_impact(
         budget::within(budget, || match &xi {
             Some(xi) => at_posture(xi, "Xi at the impact posture").map(|m| m.map(Expr::reduced)),
             None if fb.rigid() => match fb.solve(Some(&post)) {
-                Some(solved) => Ok(solved.xi),
+                Some(xi) => Ok(xi),
                 None => per_body_at_posture(),
             },
             None => per_body_at_posture(),
@@ -765,72 +760,6 @@ fn tree_impulse(
         }
     }
     jt_t.solve(&rhs_t)
-}
-
-/// The impulse per unit `theta'-` from the floating-base solve: `J^T lambda = M (q'- - q'+)`
-/// with `q'+ = Q / d`, so `J^T (d lambda) = M (d J_phi - Q)`, polynomial where M-bar is, solved
-/// fraction-free on the translational rows and, where J has more rows (welds and locks), as many
-/// angle rows: the first choice (in coordinate order) that makes the system square and
-/// nonsingular. The whole system is consistent (q'+ is the impact's solution), so any such
-/// choice gives the one lambda. The rational functions are formed and reduced once, at the end.
-fn impulse_over(
-    mbar_s: &Matrix,
-    jac_s: &Matrix,
-    jphi: &Matrix,
-    solved: &super::floating_base::Solved,
-    translational: &[usize],
-) -> Option<Matrix> {
-    let (m_rows, n) = (jac_s.rows, jphi.cols);
-    let d = &solved.denominator;
-    let angles: Vec<usize> = (0..mbar_s.rows)
-        .filter(|c| !translational.contains(c))
-        .collect();
-    let extra = m_rows.checked_sub(translational.len())?;
-    if extra > angles.len() {
-        return None;
-    }
-    let momentum = mbar_s.mul(&jphi.map(|e| e.mul(d)).sub(&solved.qplus_numerator));
-    let mut pick: Vec<usize> = (0..extra).collect();
-    loop {
-        let rows: Vec<usize> = translational
-            .iter()
-            .copied()
-            .chain(pick.iter().map(|&k| angles[k]))
-            .collect();
-        // The square of J^T's rows, inverted first: its entries are the tree's moment arms
-        // (small), while the right-hand side carries det M+.
-        let mut jt = Matrix::zeros(m_rows, m_rows);
-        let mut rhs = Matrix::zeros(m_rows, n);
-        for (row, &c) in rows.iter().enumerate() {
-            for k in 0..m_rows {
-                jt.set(row, k, jac_s.get(k, c).clone());
-            }
-            for j in 0..n {
-                rhs.set(row, j, momentum.get(c, j).clone());
-            }
-        }
-        let inv = jt.inverse();
-        if let Some(inv) = inv {
-            let num = inv.mul(&rhs);
-            return num
-                .try_map(|e| e.div(d).map(|e| e.reduced()).ok_or(()))
-                .ok();
-        }
-        let mut i = extra;
-        loop {
-            if i == 0 {
-                return None;
-            }
-            i -= 1;
-            if pick[i] < angles.len() - extra + i {
-                break;
-            }
-        }
-        pick[i] += 1;
-        for k in i + 1..extra {
-            pick[k] = pick[k - 1] + 1;
-        }
-    }
 }
 
 /// A singular impact system located at its cause when it is the common one: a body with no
