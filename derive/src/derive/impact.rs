@@ -513,7 +513,12 @@ pub(crate) fn derive_impact(
         // Past the budget in the per-body form: the same map in the tree's own coordinates with
         // a floating base (floating_base.rs), a much smaller system, where the forms agree.
         None => {
-            let solved = if fb.rigid() {
+            // Where the per-body solve is the null-space one (no welds, no locks) it already
+            // solves the post-impact mass matrix M+ = Z^T M-bar Z, the same n x n system this
+            // form would solve: only where it needs the projector form does this one gain.
+            let null_space_shaped =
+                jac_s.rows + n == mbar_s.rows && translational.len() == jac_s.rows;
+            let solved = if fb.rigid() && !null_space_shaped {
                 budget::within(budget, || fb.solve(None)).flatten()
             } else {
                 None
