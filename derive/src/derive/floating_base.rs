@@ -23,7 +23,10 @@
 //! that have an angle in the per-body form as freely as that form's welds leave them (as many
 //! coordinates as angled bodies less welds; `M_f` singular otherwise, which the solve reports as
 //! `None`). The caller keeps the per-body form for printing (the paper's M-bar and J_I) and for
-//! the run-time solve, and uses this solve where the per-body one runs past the budget; the test
+//! the run-time solve, and uses this solve where the per-body one runs past the budget: for
+//! Xi(theta-) only where the per-body solve needed its projector form (welds, locks; without them
+//! it is the null-space solve of the same n x n post-impact mass matrix and gains nothing here),
+//! for Xi at the posture first, the per-body solve taking what is left of the budget; the test
 //! `derive/tests/impact_vs_numeric.rs` checks it against the per-body run-time solve.
 //!
 //! Only Xi comes from here: the per-body impulse (every joint's, which this form never sees) would
