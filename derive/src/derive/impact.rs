@@ -20,6 +20,7 @@
 //! the impact posture `theta = theta(alpha)` gives `Xi(alpha)` (eq. 15).
 
 use super::error::DeriveError;
+use super::floating_base::FloatingBase;
 use super::kinematics::{local_points, time_derivative, Frame2d};
 use super::scope::{canon, velocity};
 use super::stance::Equations;
@@ -477,6 +478,25 @@ pub(crate) fn derive_impact(
     let mut skipped = Vec::new();
     let skip =
         |skipped: &mut Vec<Skipped>, step: &'static str| skipped.push(Skipped { step, budget });
+    // The same impact in the tree's own coordinates with a floating base (floating_base.rs), a
+    // much smaller system, used where the per-body form runs past the budget.
+    let fb = FloatingBase {
+        coordinates: &eq.coordinates,
+        bodies: &eq.bodies,
+        contact: (&contact.body, &contact.point),
+        locks: spec
+            .locks
+            .iter()
+            .map(|lock| {
+                let j = model.joints.iter().find(|j| &j.name == lock);
+                let j = j.expect("validated");
+                (j.between[0].as_str(), j.between[1].as_str())
+            })
+            .collect(),
+        relabel_jacobian: &drdq_s,
+        stance_jacobian: &jphi,
+        x_rows: blocks.iter().map(|&(a, _)| a).collect(),
+    };
     // Xi(theta-) and the impulse, in every pre-impact state (eq. 14).
     let general = budget::within(budget, || {
         solve_impact(
@@ -492,27 +512,56 @@ pub(crate) fn derive_impact(
     })
     .transpose()
     .map_err(|e| locate_singular(model, eq, e))?;
-    if general.is_none() {
-        skip(&mut skipped, "impact map Xi(theta-) and impulse");
-    }
-    let (xi, impulse) = general.unzip();
+    let (xi, impulse) = match general {
+        Some((xi, impulse)) => (Some(xi), Some(impulse)),
+        // Past the budget in the per-body form: the same map in the tree's own coordinates with
+        // a floating base (floating_base.rs), a much smaller system, where the forms agree.
+        None => {
+            // Where the per-body solve is the null-space one (no welds, no locks) it already
+            // solves the post-impact mass matrix M+ = Z^T M-bar Z, the same n x n system this
+            // form would solve: only where it needs the projector form does this one gain.
+            let null_space_shaped =
+                jac_s.rows + n == mbar_s.rows && translational.len() == jac_s.rows;
+            let solved = if fb.rigid() && !null_space_shaped {
+                budget::within(budget, || fb.solve(None)).flatten()
+            } else {
+                None
+            };
+            match solved {
+                // The impulse stays with the run-time solve (see floating_base.rs).
+                Some(xi) => {
+                    skip(&mut skipped, "impulse");
+                    (Some(xi), None)
+                }
+                None => {
+                    skip(&mut skipped, "impact map Xi(theta-) and impulse");
+                    (None, None)
+                }
+            }
+        }
+    };
     // Xi at the posture (eq. 15): from Xi(theta-), or solved at the posture (one angle, smaller).
     let has_posture = !spec.posture.is_empty();
+    let per_body_at_posture = || {
+        let (m, j, p, r) = (
+            at_posture(&mbar_s, "M-bar at the impact posture")?,
+            at_posture(&jac_s, "J_I at the impact posture")?,
+            at_posture(&jphi, "J_phi at the impact posture")?,
+            at_posture(&drdq_s, "dR/dq at the impact posture")?,
+        );
+        solve_impact(model, &m, &j, &p, &r, &translational, &blocks)
+            .map(|(xi, _)| xi.map(Expr::reduced))
+    };
     let xi_posture = if !has_posture {
         None
     } else {
         budget::within(budget, || match &xi {
             Some(xi) => at_posture(xi, "Xi at the impact posture").map(|m| m.map(Expr::reduced)),
-            None => {
-                let (m, j, p, r) = (
-                    at_posture(&mbar_s, "M-bar at the impact posture")?,
-                    at_posture(&jac_s, "J_I at the impact posture")?,
-                    at_posture(&jphi, "J_phi at the impact posture")?,
-                    at_posture(&drdq_s, "dR/dq at the impact posture")?,
-                );
-                solve_impact(model, &m, &j, &p, &r, &translational, &blocks)
-                    .map(|(xi, _)| xi.map(Expr::reduced))
-            }
+            None if fb.rigid() => match fb.solve(Some(&post)) {
+                Some(xi) => Ok(xi),
+                None => per_body_at_posture(),
+            },
+            None => per_body_at_posture(),
         })
         .transpose()?
     };
@@ -692,8 +741,29 @@ fn null_space_solve(
     let b = mz.transpose().mul(jphi);
     let (y, det) = m_plus.solve_fraction_free(&b)?;
     let xi = y.try_map(|e| e.div(&det).ok_or(())).ok()?;
+    let impulse = tree_impulse(mbar_s, jac_s, jphi, &z.mul(&xi), translational)?;
+    Some((xi, impulse))
+}
+
+/// The impulse per unit `theta'-` from `q'+` (per unit `theta'-`): the translational rows of
+/// `J^T lambda = M (q'- - q'+)`, whose x and z columns of J hold only +-1 (each joint row a
+/// difference of two bodies' points, the strike row one body's point: a tree's incidence
+/// matrix), a square system solved with unit pivots. `None` where J has other rows than the
+/// translational coordinates (welds, locks).
+fn tree_impulse(
+    mbar_s: &Matrix,
+    jac_s: &Matrix,
+    jphi: &Matrix,
+    qplus: &Matrix,
+    translational: &[usize],
+) -> Option<Matrix> {
+    let m_rows = jac_s.rows;
+    if translational.len() != m_rows {
+        return None;
+    }
     // J_t^T lambda = [M (J_phi - Z Xi)]_t on the translational coordinates t.
-    let momentum_change = mbar_s.mul(&jphi.sub(&z.mul(&xi)));
+    let momentum_change = mbar_s.mul(&jphi.sub(qplus));
+    let n = jphi.cols;
     let mut jt_t = Matrix::zeros(m_rows, m_rows);
     let mut rhs_t = Matrix::zeros(m_rows, n);
     for (row, &c) in translational.iter().enumerate() {
@@ -704,8 +774,7 @@ fn null_space_solve(
             rhs_t.set(row, j, momentum_change.get(c, j).clone());
         }
     }
-    let impulse = jt_t.solve(&rhs_t)?;
-    Some((xi, impulse))
+    jt_t.solve(&rhs_t)
 }
 
 /// A singular impact system located at its cause when it is the common one: a body with no
