@@ -48,26 +48,17 @@ pub(crate) fn items(eq: &Equations, body: Body, rt: &TokenStream) -> (TokenStrea
             .collect();
         Expr::sum(&terms)
     };
-    let joint_rates: Vec<Expr> = eq.joints.iter().map(|j| rate(&j.angle)).collect();
-    let joint_exprs: Vec<&Expr> = eq
-        .joints
-        .iter()
-        .map(|j| &j.angle)
-        .chain(&joint_rates)
-        .collect();
-    let joint_body = body(&joint_exprs, true, &|v: &[String]| {
-        format!("([{}], [{}])", v[..nj].join(", "), v[nj..].join(", "))
-    });
-    let height_rates: Vec<Expr> = eq.contacts.iter().map(|c| rate(&c.z)).collect();
-    let hz: Vec<&Expr> = eq
-        .contacts
-        .iter()
-        .map(|c| &c.z)
-        .chain(&height_rates)
-        .collect();
-    let heights_body = body(&hz, true, &|v: &[String]| {
-        format!("([{}], [{}])", v[..nc].join(", "), v[nc..].join(", "))
-    });
+    // Values and their rates along the flow, as a pair of arrays.
+    let with_rates = |values: Vec<&Expr>| {
+        let k = values.len();
+        let rates: Vec<Expr> = values.iter().map(|e| rate(e)).collect();
+        let all: Vec<&Expr> = values.into_iter().chain(&rates).collect();
+        body(&all, true, &|v: &[String]| {
+            format!("([{}], [{}])", v[..k].join(", "), v[k..].join(", "))
+        })
+    };
+    let joint_body = with_rates(eq.joints.iter().map(|j| &j.angle).collect());
+    let heights_body = with_rates(eq.contacts.iter().map(|c| &c.z).collect());
 
     let mut modules = Vec::new();
     let mut flow_arms = Vec::new();
