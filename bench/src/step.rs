@@ -48,6 +48,10 @@ pub struct StepArgs {
     /// Skip the flow comparison.
     #[arg(long)]
     no_flows: bool,
+    /// Only take this many steps from the cycle at the first rtol and print nothing else: a
+    /// steady run of the measured step alone, for a profiler (`perf record`, callgrind).
+    #[arg(long)]
+    profile_steps: Option<usize>,
 }
 
 /// CPU seconds now (wall seconds where CPU time cannot be read).
@@ -163,6 +167,21 @@ pub fn run(a: &StepArgs) -> Result<(), String> {
         State::from_slice(w.guess().ok_or("crossed_frames has no guess")?).ok_or("bad guess")?;
     let cycle = find_cycle(w, &guess, &CycleOptions::default()).map_err(|e| e.to_string())?;
     let x = cycle.section;
+    if let Some(steps) = a.profile_steps {
+        let opts = Options {
+            rtol: a.rtol.first().copied().unwrap_or(1e-10),
+            atol: a.atol,
+            ..Options::default()
+        };
+        let t: f64 = (0..steps)
+            .map(|_| match hybrid::step(w, black_box(&x), &opts) {
+                StepOutcome::Strike { t, .. } => t,
+                _ => f64::NAN,
+            })
+            .sum();
+        black_box(t);
+        return Ok(());
+    }
     println!(
         "crossed_frames at the model file's parameters, from its limit cycle x* = {:?}\n",
         x.as_ref()
