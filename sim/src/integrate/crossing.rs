@@ -29,7 +29,7 @@ pub(crate) struct Cubic {
 impl Cubic {
     /// The Hermite cubic with p(0) = `g0`, p(1) = `g1`, p'(0) = `s0`, p'(1) = `s1` (slopes per
     /// unit theta: h times the time rates).
-    #[inline]
+    #[inline(always)]
     pub(crate) fn hermite(g0: f64, g1: f64, s0: f64, s1: f64) -> Self {
         Self {
             a: 2.0 * (g0 - g1) + s0 + s1,
@@ -80,26 +80,32 @@ impl Cubic {
         }
     }
 
+    /// Whether the cubic stays off its triggering side by more than `margin` on all of [0, 1]
+    /// for a guard firing in `dir`, by a bound alone: it lies in the hull of its Bernstein
+    /// coefficients, so when all of them are above `margin` (falling) or below `-margin`
+    /// (rising) there is nothing to find. This settles almost every guard of almost every step
+    /// with a few additions and no square root; [`Cubic::suspects`] is then empty.
+    #[inline(always)]
+    pub(crate) fn clear(&self, dir: Direction, margin: f64) -> bool {
+        const THIRD: f64 = 1.0 / 3.0;
+        let p1 = self.d + self.c * THIRD;
+        let p2 = p1 + (self.c + self.b) * THIRD;
+        let p3 = self.a + self.b + self.c + self.d;
+        match dir {
+            Direction::Falling => self.d.min(p1).min(p2).min(p3) > margin,
+            Direction::Rising => self.d.max(p1).max(p2).max(p3) < -margin,
+            Direction::Either => {
+                self.d.min(p1).min(p2).min(p3) > margin || self.d.max(p1).max(p2).max(p3) < -margin
+            }
+        }
+    }
+
     /// Interior points of (0, 1) where the guard may reach its triggering side although it is
     /// not there at either end: the local minima of p at or below `margin` (falling guards), the
     /// local maxima at or above `-margin` (rising guards), both for `Either`. At most two.
     #[inline]
     pub(crate) fn suspects(&self, dir: Direction, margin: f64) -> [Option<f64>; 2] {
-        // The cubic lies in the hull of its Bernstein coefficients on [0, 1]: when all of them
-        // are above `margin` (falling) or below `-margin` (rising) there is nothing to find,
-        // which settles almost every guard of almost every step without a square root.
-        const THIRD: f64 = 1.0 / 3.0;
-        let p1 = self.d + self.c * THIRD;
-        let p2 = p1 + (self.c + self.b) * THIRD;
-        let p3 = self.a + self.b + self.c + self.d;
-        let lo = self.d.min(p1).min(p2).min(p3);
-        let hi = self.d.max(p1).max(p2).max(p3);
-        let clear = match dir {
-            Direction::Falling => lo > margin,
-            Direction::Rising => hi < -margin,
-            Direction::Either => lo > margin || hi < -margin,
-        };
-        if clear {
+        if self.clear(dir, margin) {
             return [None, None];
         }
         let mut out = [None, None];

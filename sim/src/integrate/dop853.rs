@@ -127,14 +127,14 @@ impl<S: OdeState> Dop853<S> {
     ) -> Option<f64> {
         self.g_new.clear();
         for s in 1..END {
-            combine(&mut self.y_stage, y, h, &self.k, &A[s]);
+            combine(&mut self.y_stage, y, h, &self.k[..s], &A[s][..s]);
             ode.rhs(t + C[s] * h, &self.y_stage, &mut self.k[s]);
             self.evals += 1;
             if !all_finite(&self.k[s]) {
                 return None;
             }
         }
-        combine(&mut self.y_new, y, h, &self.k, &A[END]);
+        combine(&mut self.y_new, y, h, &self.k[..END], &A[END][..END]);
         if !all_finite(&self.y_new) {
             return None;
         }
@@ -187,7 +187,7 @@ impl<S: OdeState> Dop853<S> {
     /// one is not finite.
     pub fn prepare_dense(&mut self, ode: &impl Ode<S>, t: f64, y: &S, h: f64) -> bool {
         for s in END + 1..16 {
-            combine(&mut self.y_stage, y, h, &self.k, &A[s]);
+            combine(&mut self.y_stage, y, h, &self.k[..s], &A[s][..s]);
             ode.rhs(t + C[s] * h, &self.y_stage, &mut self.k[s]);
             self.evals += 1;
             if !all_finite(&self.k[s]) {

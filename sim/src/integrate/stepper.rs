@@ -60,14 +60,11 @@ pub(crate) trait Stepper<S: OdeState>: DenseOutput<S> {
 /// out = y + h * sum_j w_j k_j over the stages with a nonzero weight (the sum first, then one
 /// multiply-add per component, as in Hairer's codes). Components go four at a time with the
 /// sums in registers: summing stage by stage into `out` would chain every stage's store to the
-/// next stage's load. No allocation.
-pub(crate) fn combine<S: OdeState, const K: usize, const W: usize>(
-    out: &mut S,
-    y: &S,
-    h: f64,
-    k: &[S; K],
-    w: &[f64; W],
-) {
+/// next stage's load. The stages are those of `k` and `w` both have (an explicit method's stage
+/// s passes only its first s, so the zero weights after them are not even tested). No
+/// allocation.
+#[inline]
+pub(crate) fn combine<S: OdeState>(out: &mut S, y: &S, h: f64, k: &[S], w: &[f64]) {
     let (o, y) = (out.as_mut(), y.as_ref());
     let n = o.len().min(y.len());
     let mut i = 0;
