@@ -656,6 +656,31 @@ fn relabel_mismatch(w: &dyn Walker, pre: &[[f64; 2]; MAX_GUARDS], post: &State) 
     worst.sqrt()
 }
 
+/// Whether [`relabel_mismatch`] is certainly at most `tol` \[m\]: every point of either set has
+/// a point of the other within `tol * sqrt(1 - 1e-12)` (squared distances, the search for each
+/// point stopping at the first such neighbour). True implies `relabel_mismatch <= tol` (a square
+/// root is rounded correctly, so the margin covers it); false says only that the mismatch must
+/// be computed.
+fn relabel_within(w: &dyn Walker, pre: &[[f64; 2]; MAX_GUARDS], post: &State, tol: f64) -> bool {
+    let n = w.contact_names().len();
+    let mut after = [[0.0; 2]; MAX_GUARDS];
+    contact_points(w, post, &mut after);
+    let o = pre[w.strike()];
+    let mut before = [[0.0; 2]; MAX_GUARDS];
+    for (b, p) in before.iter_mut().zip(pre).take(n) {
+        *b = [p[0] - o[0], p[1] - o[1]];
+    }
+    let t2 = tol * tol * (1.0 - 1e-12);
+    let near = |p: &[f64; 2], set: &[[f64; 2]]| {
+        set.iter().any(|q| {
+            let (dx, dz) = (p[0] - q[0], p[1] - q[1]);
+            dx * dx + dz * dz <= t2
+        })
+    };
+    let (before, after) = (&before[..n], &after[..n]);
+    after.iter().all(|p| near(p, before)) && before.iter().all(|p| near(p, after))
+}
+
 /// Index of the contact at the origin (the stance contact), if any.
 pub fn stance_contact(w: &dyn Walker, x: &State) -> Option<usize> {
     let n = w.contact_names().len();
@@ -967,12 +992,17 @@ fn heel_strike(w: &dyn Walker, t: f64, y: State, phases: PhaseLog) -> StepOutcom
     if eps > 1.0 + IMPACT_ENERGY_TOL {
         return StepOutcome::ImpactGainsEnergy { t, eps };
     }
-    let distance = relabel_mismatch(w, &c, &post);
     let scale = c[..n]
         .iter()
         .fold(1.0_f64, |m, p| m.max(p[0].abs()).max(p[1].abs()));
-    if distance > RELABEL_TOL * scale {
-        return StepOutcome::RelabelMismatch { t, distance };
+    let tol = RELABEL_TOL * scale;
+    // The quick test settles every strike whose relabel is right; only the others need the
+    // mismatch itself (the same decision: see `relabel_within`).
+    if !relabel_within(w, &c, &post, tol) {
+        let distance = relabel_mismatch(w, &c, &post);
+        if distance > tol {
+            return StepOutcome::RelabelMismatch { t, distance };
+        }
     }
     StepOutcome::Strike {
         t,
@@ -1036,7 +1066,8 @@ fn stance_phase<S: OdeState>(
     // must clear the ground.
     let strikes_here = phase == w.strike_phase();
     loop {
-        let arming = Arming::after_reset(guards, t0, &y0);
+        // The guards' values at (t0, y0) come with the solve's first flow evaluation.
+        let arming = Arming::after_reset_in_solve(&y0);
         let stop = match observer.as_deref_mut() {
             Some(obs) => {
                 let mut see = |t: f64, y: &S| obs(phase, t, &to_state(y));

@@ -150,6 +150,18 @@ impl Arming {
         Self::after_reset_with(guards, t, y, DEFAULT_CLEARANCE)
     }
 
+    /// [`Arming::after_reset`] at a state `y` with each guard's test left to the solve that
+    /// starts there: no guard armed yet, the threshold that of `after_reset`. A solve arms every
+    /// guard that is cleared at its start point from the guard values it takes there anyway (with
+    /// the flow, [`Guards::rhs_and_values`]), so a solve started with this arms exactly the guards
+    /// `after_reset` would, without evaluating the guards a second time.
+    pub fn after_reset_in_solve<S: OdeState>(y: &S) -> Self {
+        Self {
+            bits: 0,
+            threshold: DEFAULT_CLEARANCE * max_abs(y).max(1.0),
+        }
+    }
+
     /// Arming after a reset at (t, y): the threshold is
     /// `clearance * max(1, max_i |y_i|)` (guards are assumed to be of the
     /// order of the state), and guard i is armed iff g_i(t, y) is already on
@@ -318,10 +330,13 @@ pub(crate) fn settle_without_dense<S: OdeState, G: Guards<S> + ?Sized>(
         let dg = g1[i] - g0;
         let margin = SUSPECT_MARGIN * 0.25 * ((s0 - dg).abs() + (s1 - dg).abs()) + SUSPECT_FLOOR;
         let p = Cubic::hermite(g0, g1[i], s0, s1);
+        // The bound first (inline, no root): most guards of most steps end here.
         let busy = if arming.is_armed(i) {
-            dir.crosses(g0, g1[i]) || p.suspects(dir, margin)[0].is_some()
+            dir.crosses(g0, g1[i])
+                || (!p.clear(dir, margin) && p.suspects(dir, margin)[0].is_some())
         } else {
-            p.suspects(dir.opposite(), margin + arming.threshold())[0].is_some()
+            let (look, margin) = (dir.opposite(), margin + arming.threshold());
+            !p.clear(look, margin) && p.suspects(look, margin)[0].is_some()
         };
         if busy {
             return None;
@@ -332,8 +347,9 @@ pub(crate) fn settle_without_dense<S: OdeState, G: Guards<S> + ?Sized>(
             arming.set(i, true);
         }
     }
-    *track.values = *g1;
-    *track.rates = *r1;
+    // Only the guards in use (a full copy moves 2 x 32 values).
+    track.values[..m].copy_from_slice(&g1[..m]);
+    track.rates[..m].copy_from_slice(&r1[..m]);
     Some(Scan::Quiet)
 }
 
@@ -379,6 +395,9 @@ pub(crate) fn scan_step<S: OdeState, G: Guards<S> + ?Sized>(
             } else {
                 dir.opposite()
             };
+            if p.clear(look, margin + arming.threshold()) {
+                continue;
+            }
             for th in p
                 .suspects(look, margin + arming.threshold())
                 .into_iter()

@@ -351,6 +351,22 @@ fn no_rearm_until_cleared() {
         };
         let t_exact = 2.0 * PI + eps.atan();
         assert!((t - t_exact).abs() < 1e-9, "{t} vs {t_exact}");
+        // The reset's arming left to the solve (from the guard values it takes at its start)
+        // ends the same way, to the bit.
+        let deferred = Arming::after_reset_in_solve(&y0);
+        assert!(!deferred.is_armed(0));
+        assert_eq!(deferred.threshold(), arming.threshold());
+        let again = int.solve(&oscillator, &guards, 0.0, y0, 10.0, deferred, &mut noop);
+        assert_eq!(again, stop);
+        // A reset clear of zero: armed at the solve's start, the same first crossing.
+        let y1 = [0.5, -1.0];
+        assert!(Arming::after_reset(&guards, 0.0, &y1).is_armed(0));
+        let now = Arming::after_reset(&guards, 0.0, &y1);
+        let want = int.solve(&oscillator, &guards, 0.0, y1, 10.0, now, &mut noop);
+        assert!(matches!(want, Stop::Event { guard: 0, .. }), "{want:?}");
+        let deferred = Arming::after_reset_in_solve(&y1);
+        let got = int.solve(&oscillator, &guards, 0.0, y1, 10.0, deferred, &mut noop);
+        assert_eq!(got, want);
     }
 }
 
