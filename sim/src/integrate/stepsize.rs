@@ -41,13 +41,29 @@ impl Controller {
         }
     }
 
+    /// err^expo: for DOP853's 1/8 three square roots (each correctly rounded, so within about
+    /// an ulp of the power, at a fraction of `powf`'s cost, which was 4 % of a walker step).
+    #[inline]
+    fn power(&self, err: f64) -> f64 {
+        if self.params.expo == 0.125 {
+            err.sqrt().sqrt().sqrt()
+        } else {
+            err.powf(self.params.expo)
+        }
+    }
+
     /// New step size after accepting a step of size `h` with error `err <= 1`.
     /// Right after a rejection the step is not allowed to grow.
     pub(crate) fn after_accept(&mut self, err: f64, h: f64, last_rejected: bool) -> f64 {
         let p = &self.params;
-        let fac11 = err.powf(p.expo);
-        let fac =
-            (fac11 / self.facold.powf(p.beta) / p.safety).clamp(1.0 / p.fac_max, 1.0 / p.fac_min);
+        let fac11 = self.power(err);
+        // x^0 = 1 for every x: without stabilisation (DOP853) no power is taken.
+        let lund = if p.beta == 0.0 {
+            1.0
+        } else {
+            self.facold.powf(p.beta)
+        };
+        let fac = (fac11 / lund / p.safety).clamp(1.0 / p.fac_max, 1.0 / p.fac_min);
         self.facold = err.max(1e-4);
         let h_new = h / fac;
         if last_rejected {
@@ -60,7 +76,7 @@ impl Controller {
     /// New step size after rejecting a step of size `h` with error `err > 1`.
     pub(crate) fn after_reject(&self, err: f64, h: f64) -> f64 {
         let p = &self.params;
-        let fac11 = err.powf(p.expo);
+        let fac11 = self.power(err);
         h / (fac11 / p.safety).min(1.0 / p.fac_min)
     }
 }
@@ -118,5 +134,31 @@ pub(crate) fn initial_step<S: OdeState>(
         h_est
     } else {
         h
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn eighth_root_by_square_roots_matches_the_power() {
+        let c = Controller::new(crate::integrate::dop853::CONTROL);
+        for k in 0..2000 {
+            let err = 10f64.powf(-12.0 + 14.0 * f64::from(k) / 2000.0);
+            let (got, want) = (c.power(err), err.powf(0.125));
+            assert!(
+                (got - want).abs() <= 4.0 * f64::EPSILON * want,
+                "{err}: {got} vs {want}"
+            );
+        }
+        // Without stabilisation the accepted step's factor is that of the bare power.
+        let mut c = Controller::new(crate::integrate::dop853::CONTROL);
+        let h = c.after_accept(0.3, 0.01, false);
+        let want = 0.01 / (0.3f64.powf(0.125) / 0.9).clamp(1.0 / 6.0, 1.0 / 0.333);
+        assert!(
+            (h - want).abs() <= 4.0 * f64::EPSILON * want,
+            "{h} vs {want}"
+        );
     }
 }
