@@ -126,14 +126,12 @@ impl<S: OdeState> Dop853<S> {
         tol: &Tolerances,
     ) -> Option<f64> {
         self.g_new.clear();
-        for s in 1..END {
-            combine(&mut self.y_stage, y, h, &self.k[..s], &A[s][..s]);
-            ode.rhs(t + C[s] * h, &self.y_stage, &mut self.k[s]);
-            self.evals += 1;
-            if !all_finite(&self.k[s]) {
-                return None;
-            }
+        // Stage by stage with the stage index a constant, so each combination's weights are
+        // constants and its zero weights drop out at compile time (20 of the 78).
+        macro_rules! stages {
+            ($($s:literal)*) => { $( self.stage::<$s>(ode, t, y, h)?; )* };
         }
+        stages!(1 2 3 4 5 6 7 8 9 10 11);
         combine(&mut self.y_new, y, h, &self.k[..END], &A[END][..END]);
         if !all_finite(&self.y_new) {
             return None;
@@ -166,6 +164,16 @@ impl<S: OdeState> Dop853<S> {
         err.is_finite().then_some(err)
     }
 
+    /// Stage `J` of a step from (t, y) of size h: its argument from the stages before it, then
+    /// k_J = f there (one evaluation); `None` if k_J is not finite.
+    #[inline(always)]
+    fn stage<const J: usize>(&mut self, ode: &impl Ode<S>, t: f64, y: &S, h: f64) -> Option<()> {
+        combine(&mut self.y_stage, y, h, &self.k[..J], &A[J][..J]);
+        ode.rhs(t + C[J] * h, &self.y_stage, &mut self.k[J]);
+        self.evals += 1;
+        all_finite(&self.k[J]).then_some(())
+    }
+
     /// After accepting the trial step from t of size h: k_12 = f(t + h, y_new) (one
     /// evaluation), with the guard values at y_new when the guards offer them. False if
     /// k_12 is not finite.
@@ -186,13 +194,13 @@ impl<S: OdeState> Dop853<S> {
     /// after [`Dop853::finish`]: the three extra stages 13..=15 (three evaluations). False if
     /// one is not finite.
     pub fn prepare_dense(&mut self, ode: &impl Ode<S>, t: f64, y: &S, h: f64) -> bool {
-        for s in END + 1..16 {
-            combine(&mut self.y_stage, y, h, &self.k[..s], &A[s][..s]);
-            ode.rhs(t + C[s] * h, &self.y_stage, &mut self.k[s]);
-            self.evals += 1;
-            if !all_finite(&self.k[s]) {
-                return false;
-            }
+        let extra = (|| {
+            self.stage::<13>(ode, t, y, h)?;
+            self.stage::<14>(ode, t, y, h)?;
+            self.stage::<15>(ode, t, y, h)
+        })();
+        if extra.is_none() {
+            return false;
         }
         for i in 0..y.as_ref().len() {
             let k = |j: usize| self.k[j].as_ref()[i];

@@ -62,8 +62,9 @@ pub(crate) trait Stepper<S: OdeState>: DenseOutput<S> {
 /// sums in registers: summing stage by stage into `out` would chain every stage's store to the
 /// next stage's load. The stages are those of `k` and `w` both have (an explicit method's stage
 /// s passes only its first s, so the zero weights after them are not even tested). No
-/// allocation.
-#[inline]
+/// allocation. Always inlined: with the stage and its weights constants, the zero weights drop
+/// out at compile time.
+#[inline(always)]
 pub(crate) fn combine<S: OdeState>(out: &mut S, y: &S, h: f64, k: &[S], w: &[f64]) {
     let (o, y) = (out.as_mut(), y.as_ref());
     let n = o.len().min(y.len());
