@@ -62,6 +62,17 @@ fn entries_in(m: &Matrix, st: Style) -> Vec<Vec<String>> {
         .collect()
 }
 
+/// `"skipped"`: the symbolic steps of an impact abandoned past the derivation budget, if any.
+pub(crate) fn add_skipped(o: &mut Value, imp: &walker_derive::derive::Impact) {
+    if !imp.skipped.is_empty() {
+        o["skipped"] = imp
+            .skipped
+            .iter()
+            .map(|k| Value::String(k.to_string()))
+            .collect();
+    }
+}
+
 pub(crate) fn mat_text(m: &Matrix) -> Value {
     serde_json::to_value(entries_in(m, Style::Text)).expect("JSON of strings")
 }
@@ -140,13 +151,7 @@ pub fn to_json(eq: &Equations) -> Value {
             "constraint_rows": imp.extended.constraint_rows,
             "xi_limits": imp.xi_limits.iter().map(|(s, m)| (s.clone(), mat_text(m))).collect::<serde_json::Map<_, _>>(),
         });
-        if !imp.skipped.is_empty() {
-            o["skipped"] = imp
-                .skipped
-                .iter()
-                .map(|k| Value::String(k.to_string()))
-                .collect();
-        }
+        add_skipped(&mut o, imp);
         if let Some(el) = &imp.energy_loss {
             o["epsilon"] = json!({
                 "numerator": el.epsilon.numerator_string(Style::Text),

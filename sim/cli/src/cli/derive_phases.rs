@@ -7,7 +7,7 @@ use walker_derive::derive::{GuardEq, Impact, PhaseEq};
 use walker_derive::expr::Matrix;
 use walker_derive::Equations;
 
-use super::derive_cmd::{latex_matrix, mat_text, text_matrix};
+use super::derive_cmd::{add_skipped, latex_matrix, mat_text, text_matrix};
 
 /// Whether the model has more than one stance phase to print.
 pub fn has_graph(eq: &Equations) -> bool {
@@ -32,13 +32,7 @@ fn reset_json(imp: &Impact) -> Value {
         "xi_pre_impact_state": imp.xi.as_ref().map(mat_text),
         "post_coordinates": imp.relabel_stance.iter().map(|e| e.to_text()).collect::<Vec<_>>(),
     });
-    if !imp.skipped.is_empty() {
-        o["skipped"] = imp
-            .skipped
-            .iter()
-            .map(|k| Value::String(k.to_string()))
-            .collect();
-    }
+    add_skipped(&mut o, imp);
     o
 }
 
