@@ -16,8 +16,10 @@ mod stance;
 
 pub use error::DeriveError;
 pub use impact::{EnergyLoss, ExtendedImpact, Impact};
+pub(crate) use kinematics::time_derivative;
 pub use kinematics::{BodyKinematics, Frame2d};
 pub use limit::Limit;
+pub(crate) use phase::linear_in;
 pub use phase::{GuardEq, JointEq, PhaseEq, TransitionEq};
 pub use reaction::acceleration;
 pub use stance::{derive, ContactEq, Damping, DescriptorEq, Equations, ParameterEq};

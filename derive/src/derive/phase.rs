@@ -22,6 +22,7 @@ use std::collections::BTreeMap;
 
 use super::error::DeriveError;
 use super::impact::{derive_impact, Impact, Plastic};
+use super::kinematics::time_derivative;
 use super::scope::{canon, velocity};
 use super::stance::Equations;
 use crate::expr::{Expr, Matrix};
@@ -150,8 +151,7 @@ fn phase(
 ) -> Result<PhaseEq, DeriveError> {
     let coords = &eq.coordinates;
     let n = coords.len();
-    // q_e for each eliminated coordinate, in the coordinates still free.
-    let mut slaved: Vec<(usize, Expr)> = Vec::new();
+    // Each eliminated coordinate q_e and its rate, in the coordinates still free.
     let mut sub: BTreeMap<String, Expr> = BTreeMap::new();
     for lock in &p.locked {
         let j = joints.iter().find(|j| &j.name == lock).expect("validated");
@@ -166,19 +166,10 @@ fn phase(
                 "a lock eliminates one coordinate: make the joint angle a difference of coordinates (each body's `angle` a coordinate)",
             )
         };
-        let mut coeff = Vec::new();
-        let mut rest = r.clone();
-        for q in coords {
-            let a = r.diff(q);
-            if a.as_rational().is_none() {
-                return Err(not_linear());
-            }
-            rest = rest.sub(&a.mul(&Expr::symbol(q)));
-            coeff.push(a);
-        }
-        if rest.as_rational().is_none() {
+        let Some((coeff, rest)) = linear_in(&r, coords).filter(|(_, c)| c.as_rational().is_some())
+        else {
             return Err(not_linear());
-        }
+        };
         let Some(e) = (0..n).rev().find(|&i| !coeff[i].is_zero()) else {
             return Err(graph_err(
                 model,
@@ -200,18 +191,19 @@ fn phase(
             .neg()
             .div(&coeff[e])
             .expect("a nonzero rational coefficient");
-        let one = BTreeMap::from([(coords[e].clone(), qe.clone())]);
-        for (_, s) in slaved.iter_mut() {
-            *s = s.subst(&one).map_err(|m| graph_err(model, m, ""))?;
-        }
+        // The earlier eliminations' positions and rates in the coordinates still free.
+        let one = BTreeMap::from([
+            (coords[e].clone(), qe.clone()),
+            (velocity(&coords[e]), time_derivative(&qe, coords)),
+        ]);
         for s in sub.values_mut() {
             *s = s.subst(&one).map_err(|m| graph_err(model, m, ""))?;
         }
-        sub.insert(coords[e].clone(), qe.clone());
-        sub.insert(velocity(&coords[e]), velocity_of(&qe, coords));
-        slaved.push((e, qe));
+        sub.extend(one);
     }
-    slaved.sort_by_key(|(i, _)| *i);
+    let slaved: Vec<(usize, Expr)> = (0..n)
+        .filter_map(|i| Some((i, sub.get(&coords[i])?.clone())))
+        .collect();
     let free: Vec<usize> = (0..n)
         .filter(|i| !slaved.iter().any(|(e, _)| e == i))
         .collect();
@@ -248,13 +240,18 @@ fn phase(
     })
 }
 
-/// d/dt of an expression of the coordinates, as velocities.
-fn velocity_of(e: &Expr, coords: &[String]) -> Expr {
-    let terms: Vec<Expr> = coords
-        .iter()
-        .map(|q| e.diff(q).mul(&Expr::symbol(&velocity(q))))
-        .collect();
-    Expr::sum(&terms)
+/// `e = sum_i a_i q_i + c` with rational constants a_i and a c free of the coordinates `coords`:
+/// `Some((a, c))`, or `None` when `e` is not linear in them with constant coefficients.
+pub(crate) fn linear_in(e: &Expr, coords: &[String]) -> Option<(Vec<Expr>, Expr)> {
+    let mut rest = e.clone();
+    let mut a = Vec::with_capacity(coords.len());
+    for q in coords {
+        let d = e.diff(q);
+        d.as_rational()?;
+        rest = rest.sub(&d.mul(&Expr::symbol(q)));
+        a.push(d);
+    }
+    (!rest.symbols().iter().any(|s| coords.contains(s))).then_some((a, rest))
 }
 
 /// Every phase of the model.

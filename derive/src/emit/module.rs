@@ -130,20 +130,8 @@ fn f64_lit(x: f64) -> TokenStream {
 /// what the simulator reads falls from. Empty when the angle is not linear in the coordinates
 /// with constant coefficients (the simulator then reads the first coordinate).
 pub(crate) fn stance_linear(eq: &Equations) -> Option<(Vec<f64>, Expr)> {
-    let root = eq.bodies.first()?;
-    let mut rest = root.angle.clone();
-    let mut a = Vec::new();
-    for q in &eq.coordinates {
-        let d = root.angle.diff(q);
-        if !d.symbols().is_empty() {
-            return None;
-        }
-        a.push(d.eval(&|_| None)?);
-        rest = rest.sub(&d.mul(&Expr::symbol(q)));
-    }
-    if rest.symbols().iter().any(|s| eq.coordinates.contains(s)) {
-        return None;
-    }
+    let (a, rest) = crate::derive::linear_in(&eq.bodies.first()?.angle, &eq.coordinates)?;
+    let a = a.iter().map(|a| a.eval(&|_| None)).collect::<Option<_>>()?;
     Some((a, rest))
 }
 

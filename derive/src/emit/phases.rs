@@ -3,7 +3,7 @@
 //! `transition_NAME`), and the `Walker` methods that dispatch on them. A one-phase model gets
 //! none of it (the runtime's defaults are its one phase), so its generated code is unchanged.
 
-use crate::derive::Equations;
+use crate::derive::{time_derivative, Equations};
 use crate::expr::Expr;
 use crate::model::Stop;
 use proc_macro2::TokenStream;
@@ -11,14 +11,9 @@ use quote::{format_ident, quote};
 
 use super::impact::{matrix, reset_items, Body};
 
-/// Whether the model has more than its one stance phase to emit.
-pub(crate) fn has_graph(eq: &Equations) -> bool {
-    eq.phases.len() > 1 || !eq.joints.is_empty() || !eq.transitions.is_empty()
-}
-
 /// The phase graph's items and the `Walker` methods (inside its impl) that use them.
 pub(crate) fn items(eq: &Equations, body: Body, rt: &TokenStream) -> (TokenStream, TokenStream) {
-    if !has_graph(eq) {
+    if !eq.has_phase_graph() {
         return (quote! {}, quote! {});
     }
     let n = eq.coordinates.len();
@@ -38,16 +33,7 @@ pub(crate) fn items(eq: &Equations, body: Body, rt: &TokenStream) -> (TokenStrea
         let (rising, plastic) = (t.guard.function(&eq.joints).1, t.reset.is_some());
         quote! { #rt::model::TransitionInfo { name: #name, from: #from, to: #to, rising: #rising, plastic: #plastic } }
     });
-    let velocities = eq.velocities();
-    let rate = |e: &Expr| {
-        let terms: Vec<Expr> = eq
-            .coordinates
-            .iter()
-            .zip(&velocities)
-            .map(|(q, v)| e.diff(q).mul(&Expr::symbol(v)))
-            .collect();
-        Expr::sum(&terms)
-    };
+    let rate = |e: &Expr| time_derivative(e, &eq.coordinates);
     // Values and their rates along the flow, as a pair of arrays.
     let with_rates = |values: Vec<&Expr>| {
         let k = values.len();
@@ -57,7 +43,6 @@ pub(crate) fn items(eq: &Equations, body: Body, rt: &TokenStream) -> (TokenStrea
             format!("([{}], [{}])", v[..k].join(", "), v[k..].join(", "))
         })
     };
-    let joint_body = with_rates(eq.joints.iter().map(|j| &j.angle).collect());
     let heights_body = with_rates(eq.contacts.iter().map(|c| &c.z).collect());
 
     let mut modules = Vec::new();
@@ -233,8 +218,6 @@ pub(crate) fn items(eq: &Equations, body: Body, rt: &TokenStream) -> (TokenStrea
         pub const JOINTS: [#rt::model::JointInfo; #nj] = [#(#joints),*];
         /// Transitions inside the step.
         pub const TRANSITIONS: [#rt::model::TransitionInfo; #nt] = [#(#transitions),*];
-        /// The joint angles [rad] and their rates [rad/s].
-        pub fn joint_angles(p: &Params, x: &State) -> ([f64; #nj], [f64; #nj]) #joint_body
         /// The contact heights z [m] and their rates dz/dt [m/s].
         fn __heights_rates(p: &Params, x: &State) -> ([f64; #nc], [f64; #nc]) #heights_body
         #(#modules)*
@@ -245,11 +228,6 @@ pub(crate) fn items(eq: &Equations, body: Body, rt: &TokenStream) -> (TokenStrea
         fn section_phase(&self) -> usize { SECTION_PHASE }
         fn joints(&self) -> &'static [#rt::model::JointInfo] { &JOINTS }
         fn transitions(&self) -> &'static [#rt::model::TransitionInfo] { &TRANSITIONS }
-        fn joint_angles(&self, x: &[f64], angle: &mut [f64], rate: &mut [f64]) {
-            let (a, r) = joint_angles(self, &__array(x, f64::NAN));
-            __copy(angle, &a);
-            __copy(rate, &r);
-        }
         fn phase_project(&self, phase: usize, x: &mut [f64]) {
             match phase {
                 #(#project_arms)*

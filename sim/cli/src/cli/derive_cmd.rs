@@ -162,7 +162,7 @@ pub fn to_json(eq: &Equations) -> Value {
         }
         out["impacts"] = Value::Array(vec![o]);
     }
-    if super::derive_phases::has_graph(eq) {
+    if eq.has_phase_graph() {
         let (phases, transitions) = super::derive_phases::to_json(eq);
         out["phases"] = phases;
         out["transitions"] = transitions;
@@ -253,7 +253,7 @@ pub fn to_text(eq: &Equations) -> String {
             ));
         }
     }
-    if super::derive_phases::has_graph(eq) {
+    if eq.has_phase_graph() {
         s.push_str(&super::derive_phases::to_text(eq));
     }
     s
@@ -310,7 +310,7 @@ pub fn to_latex(eq: &Equations) -> String {
             ));
         }
     }
-    if super::derive_phases::has_graph(eq) {
+    if eq.has_phase_graph() {
         s.push_str(&super::derive_phases::to_latex(eq));
     }
     s

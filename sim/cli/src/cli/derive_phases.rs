@@ -9,11 +9,6 @@ use walker_derive::Equations;
 
 use super::derive_cmd::{add_skipped, latex_matrix, mat_text, text_matrix};
 
-/// Whether the model has more than one stance phase to print.
-pub fn has_graph(eq: &Equations) -> bool {
-    eq.phases.len() > 1 || !eq.transitions.is_empty()
-}
-
 fn own_coordinates(eq: &Equations, ph: &PhaseEq) -> Vec<String> {
     ph.free.iter().map(|&i| eq.coordinates[i].clone()).collect()
 }
