@@ -44,10 +44,7 @@ pub fn min_normal_force(
         let mut low = (f64::INFINITY, 0.0);
         // The force at the accelerations of the phase whose flow produced the point.
         let mut watch = |phase: usize, t: f64, y: &State| {
-            let n = w.dof();
-            let mut dy = [0.0; crate::model::MAX_STATE];
-            w.phase_flow(phase, y.as_ref(), &mut dy[..2 * n]);
-            let fz = w.stance_reaction_with(y.as_ref(), &dy[n..2 * n])[1];
+            let fz = w.stance_reaction_in(phase, y.as_ref())[1];
             // A NaN force stays the minimum: the step then has no force to report.
             if fz.is_nan() || fz < low.0 {
                 low = (fz, t);

@@ -38,7 +38,7 @@ use crate::integrate::{
     self, Arming, Direction, Guards, Integrator, Method, OdeState, Stats, Stop, Tolerances,
     MAX_GUARDS,
 };
-use crate::model::{State, Walker, MAX_JOINTS};
+use crate::model::{State, Walker, MAX_EXITS};
 
 mod phase_log;
 pub use phase_log::{PhaseLog, PhaseSpan, MAX_PHASE_SPANS};
@@ -419,7 +419,7 @@ struct StanceGuards<'a> {
     /// The phase whose flow runs.
     phase: usize,
     /// Per transition guard (after the others): the transition it fires.
-    stops: [usize; MAX_JOINTS],
+    stops: [usize; MAX_EXITS],
     /// Number of transition guards.
     n_stops: usize,
     /// The stance body's angle: coefficients on the coordinates and offset \[rad\].
@@ -458,22 +458,24 @@ impl StanceAngle {
 }
 
 impl<'a> StanceGuards<'a> {
+    /// The guards of phase `phase`; `None` when they do not fit the integrator's guard arrays
+    /// (more than [`MAX_EXITS`] transitions out of the phase, or [`MAX_GUARDS`] guards in all).
     fn new(
         w: &'a dyn Walker,
         contacts: usize,
         stance: usize,
         unilateral: bool,
         phase: usize,
-    ) -> Self {
-        let mut stops = [0; MAX_JOINTS];
+    ) -> Option<Self> {
+        let mut stops = [0; MAX_EXITS];
         let mut n_stops = 0;
         for (k, t) in w.transitions().iter().enumerate() {
-            if t.from == phase && n_stops < MAX_JOINTS {
-                stops[n_stops] = k;
+            if t.from == phase {
+                *stops.get_mut(n_stops)? = k;
                 n_stops += 1;
             }
         }
-        StanceGuards {
+        let guards = StanceGuards {
             w,
             contacts,
             stance,
@@ -482,9 +484,10 @@ impl<'a> StanceGuards<'a> {
             stops,
             n_stops,
             stance_angle: StanceAngle::of(w),
-        }
+        };
+        (guards.first_stop() + guards.n_stops <= MAX_GUARDS).then_some(guards)
     }
-    /// The first joint guard's index.
+    /// The first transition guard's index.
     fn first_stop(&self) -> usize {
         self.contacts + 2 + usize::from(self.unilateral)
     }
@@ -516,10 +519,7 @@ impl<'a> StanceGuards<'a> {
     }
     /// The stance normal force \[N\] at `y` (one evaluation of the phase's flow).
     fn normal_force(&self, y: &[f64]) -> f64 {
-        let n = y.len() / 2;
-        let mut dy = [0.0; crate::model::MAX_STATE];
-        self.w.phase_flow(self.phase, y, &mut dy[..2 * n]);
-        self.w.stance_reaction_with(y, &dy[n..2 * n])[1]
+        self.w.stance_reaction_in(self.phase, y)[1]
     }
     /// The stance normal force \[N\] at `y` whose flow `dy` is known (no flow evaluation).
     fn normal_force_with(&self, y: &[f64], dy: &[f64]) -> f64 {
@@ -785,12 +785,9 @@ fn run_phases<F: FnMut(usize, f64, &State)>(
     let stance = at_origin(&c0[..n]).unwrap_or(usize::MAX);
     let (strike, ignore_scuffing) = (w.strike(), w.ignore_scuffing());
     let section = w.section_phase();
-    let guards = StanceGuards::new(w, n, stance, opts.unilateral, start);
-    if guards.first_stop() + guards.n_stops > MAX_GUARDS {
-        return StepOutcome::IntegratorFailure {
-            reason: "too many contacts and joint stops for the integrator's guard limit",
-        };
-    }
+    let Some(guards) = StanceGuards::new(w, n, stance, opts.unilateral, start) else {
+        return TOO_MANY_GUARDS;
+    };
 
     // Contacts that start on the ground: one moving into it is a violation right away (its guard
     // would stay disarmed by the no-re-arm rule). One evaluation gives the flow and every
@@ -888,6 +885,9 @@ fn run_phases<F: FnMut(usize, f64, &State)>(
                 return end;
             }
             let to = w.transitions()[k].to;
+            let Some(next) = StanceGuards::new(w, n, guards.stance, opts.unilateral, to) else {
+                return TOO_MANY_GUARDS;
+            };
             // Exactly on the new phase's manifold (the guard left the lock within the event
             // tolerance).
             w.phase_project(to, post.as_mut());
@@ -900,11 +900,7 @@ fn run_phases<F: FnMut(usize, f64, &State)>(
                     phases: log,
                 };
             }
-            (guards, t_start, y0) = (
-                StanceGuards::new(w, n, guards.stance, opts.unilateral, to),
-                t,
-                post,
-            );
+            (guards, t_start, y0) = (next, t, post);
             continue;
         }
         if guard != strike || guards.phase != w.strike_phase() {
@@ -926,10 +922,11 @@ fn run_phases<F: FnMut(usize, f64, &State)>(
             return out;
         };
         strike_done = Some((pre, step_length));
-        let mut c = [[0.0; 2]; MAX_GUARDS];
-        contact_points(w, &post, &mut c);
-        let stance = at_origin(&c[..n]).unwrap_or(usize::MAX);
-        (guards, t_start, y0) = (StanceGuards::new(w, n, stance, opts.unilateral, 0), t, post);
+        let stance = stance_contact(w, &post).unwrap_or(usize::MAX);
+        let Some(first) = StanceGuards::new(w, n, stance, opts.unilateral, 0) else {
+            return TOO_MANY_GUARDS;
+        };
+        (guards, t_start, y0) = (first, t, post);
     }
 }
 
@@ -955,13 +952,21 @@ fn transition(
     if w.transition_impulse(k, y)[1] < 0.0 {
         return Some(StepOutcome::TransitionPulls { transition: k, t });
     }
-    let ([k_pre, _], [k_post, _]) = (w.energy(y), w.energy(post));
-    let eps = k_post / k_pre;
-    if eps > 1.0 + IMPACT_ENERGY_TOL {
-        return Some(StepOutcome::ImpactGainsEnergy { t, eps });
-    }
-    None
+    gains_energy(w, t, y, post)
 }
+
+/// [`StepOutcome::ImpactGainsEnergy`] when the plastic impact at `t` from `pre` to `post` gains
+/// kinetic energy (K+/K- > 1 beyond rounding).
+fn gains_energy(w: &dyn Walker, t: f64, pre: &State, post: &State) -> Option<StepOutcome> {
+    let ([k_pre, _], [k_post, _]) = (w.energy(pre), w.energy(post));
+    let eps = k_post / k_pre;
+    (eps > 1.0 + IMPACT_ENERGY_TOL).then_some(StepOutcome::ImpactGainsEnergy { t, eps })
+}
+
+/// A phase's guards do not fit the integrator's arrays (see [`StanceGuards::new`]).
+const TOO_MANY_GUARDS: StepOutcome = StepOutcome::IntegratorFailure {
+    reason: "too many contacts and transition guards in a phase for the integrator's guard limit",
+};
 
 /// The heel strike at `t` from the pre-impact state `y`, ending the step.
 fn heel_strike(w: &dyn Walker, t: f64, y: State, phases: PhaseLog) -> StepOutcome {
@@ -982,10 +987,8 @@ fn heel_strike(w: &dyn Walker, t: f64, y: State, phases: PhaseLog) -> StepOutcom
             reason: "the impact map gave a non-finite state",
         };
     }
-    let ([k_pre, _], [k_post, _]) = (w.energy(&y), w.energy(&post));
-    let eps = k_post / k_pre;
-    if eps > 1.0 + IMPACT_ENERGY_TOL {
-        return StepOutcome::ImpactGainsEnergy { t, eps };
+    if let Some(gains) = gains_energy(w, t, &y, &post) {
+        return gains;
     }
     let scale = c[..n]
         .iter()

@@ -33,5 +33,6 @@ pub struct TransitionInfo {
 /// The phase names of a one-phase model.
 pub const ONE_PHASE: [&str; 1] = ["stance"];
 
-/// Most joints a model may have (the hybrid loop's guard arrays are fixed-size).
-pub const MAX_JOINTS: usize = 8;
+/// Most transitions out of one phase (the hybrid loop's guard arrays are fixed-size); a phase
+/// with more ends its step with an integrator failure that says so.
+pub const MAX_EXITS: usize = 8;

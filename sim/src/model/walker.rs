@@ -97,12 +97,17 @@ pub trait Walker: Send + Sync {
         let _ = (x, qdd);
         [f64::NAN; 2]
     }
-    /// [`Walker::stance_reaction_with`] at the stance accelerations of `x` (one flow evaluation).
-    fn stance_reaction(&self, x: &[f64]) -> [f64; 2] {
+    /// [`Walker::stance_reaction_with`] at the accelerations of phase `phase`'s flow at `x` (one
+    /// flow evaluation).
+    fn stance_reaction_in(&self, phase: usize, x: &[f64]) -> [f64; 2] {
         let n = self.dof();
         let mut dx = [0.0; super::MAX_STATE];
-        self.flow(x, &mut dx[..2 * n]);
+        self.phase_flow(phase, x, &mut dx[..2 * n]);
         self.stance_reaction_with(x, &dx[n..2 * n])
+    }
+    /// [`Walker::stance_reaction_in`] the first phase (a one-phase model's stance).
+    fn stance_reaction(&self, x: &[f64]) -> [f64; 2] {
+        self.stance_reaction_in(0, x)
     }
     /// The stance body's angle \[rad\] as `sum_i a[i] q[i] + c`, `Some((a, c))`: the simulator
     /// reads a fall backward from its rate reaching 0 and a fall forward from it passing pi/2.
@@ -123,18 +128,13 @@ pub trait Walker: Send + Sync {
     fn strike_phase(&self) -> usize {
         0
     }
-    /// Joints whose stops guard transitions (default none; at most [`super::MAX_JOINTS`]).
+    /// Joints whose stops guard transitions (default none).
     fn joints(&self) -> &'static [JointInfo] {
         &[]
     }
     /// Transitions inside the step (default none).
     fn transitions(&self) -> &'static [TransitionInfo] {
         &[]
-    }
-    /// The joint angles \[rad\] into `angle` and their rates \[rad/s\] into `rate` (each
-    /// `joints().len()` long).
-    fn joint_angles(&self, x: &[f64], angle: &mut [f64], rate: &mut [f64]) {
-        let _ = (x, angle, rate);
     }
     /// The flow of phase `phase` (its locked joints held) into `dx`, with the contact heights
     /// and rates as [`Walker::flow_heights`]. The state stays the full `[q; q']`: a locked
