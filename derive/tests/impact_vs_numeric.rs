@@ -265,6 +265,13 @@ struct Forms {
     xi_posture: Option<Printed>,
     /// `lim_{p -> 0} Xi` for each inertia parameter `p`.
     limits: Vec<(String, Printed)>,
+    /// Per coordinate: a ground anchor (its row of M is the unit row of `q_a'' = 0`, not
+    /// kinetic energy).
+    anchors: Vec<bool>,
+    /// No impulse: Xi is dR/dq J_phi (`reset = "continuous"`).
+    continuous: bool,
+    /// The striking contact's place (`strike.x`, `strike.z` of the relabel).
+    strike_point: Printed,
 }
 
 impl Forms {
@@ -277,6 +284,19 @@ impl Forms {
         Forms {
             name: format!("{}{label}", eq.name),
             n: eq.coordinates.len(),
+            anchors: eq.anchors.clone(),
+            continuous: imp.continuous,
+            strike_point: {
+                let c = eq
+                    .contacts
+                    .iter()
+                    .find(|c| c.name == imp.strike)
+                    .expect("a contact");
+                Printed::new(
+                    &name("strike point"),
+                    &Matrix::column(vec![c.x.clone(), c.z.clone()]),
+                )
+            },
             extended: ext.coordinates.clone(),
             stance_mass_matrix: Printed::new(&name("M"), &eq.mass_matrix),
             mass_matrix: Printed::new(&name("M-bar"), &ext.mass_matrix_stance),
@@ -320,6 +340,10 @@ impl Forms {
         let jphi = self.stance_jacobian.at(at);
         let dr = self.relabel_jacobian.at(at);
         let (big_n, rows) = (m.len(), j.len());
+        if self.continuous {
+            // No impulse: the extended velocities go through, theta'+ = dR/dq J_phi theta'-.
+            return (matmul(&dr, &jphi), vec![vec![0.0; n]; rows]);
+        }
         // [M J^T; J 0] [q'+; lambda] = [M J_phi; 0], one column per stance velocity (eq. 8-9).
         let size = big_n + rows;
         let mut a = vec![vec![0.0; size]; size];
@@ -354,9 +378,18 @@ impl Forms {
         let jphi_t: Vec<Vec<f64>> = (0..n)
             .map(|c| jphi.iter().map(|r| r[c]).collect())
             .collect();
+        // (An anchor's unit row of M is q_a'' = 0, no kinetic energy: compared without it.)
+        let mut stance_m = self.stance_mass_matrix.at(at);
+        for (i, row) in stance_m.iter_mut().enumerate() {
+            for (j, v) in row.iter_mut().enumerate() {
+                if self.anchors[i] || self.anchors[j] {
+                    *v = 0.0;
+                }
+            }
+        }
         assert_matrix_close(
             &matmul(&jphi_t, &matmul(&m, &jphi)),
-            &self.stance_mass_matrix.at(at),
+            &stance_m,
             &format!("{name}: J_phi^T M-bar J_phi vs M at {at:?}"),
         );
         let (xi, impulse) = self.numeric(at);
@@ -370,6 +403,12 @@ impl Forms {
         let mut ext_at = at.clone();
         for (q, v) in self.extended.iter().zip(self.stance_map.at(at)) {
             ext_at.insert(q.clone(), v[0]);
+        }
+        for (q, v) in ["strike.x", "strike.z"]
+            .iter()
+            .zip(self.strike_point.at(at))
+        {
+            ext_at.insert(q.to_string(), v[0]);
         }
         assert_matrix_close(
             &self.relabel_stance.at(at),

@@ -40,8 +40,10 @@ fn the_stance_reaction_is_newton_s_law_for_the_whole_walker() {
         let eq = equations(name);
         let model = walker_derive::model::load(&model_file(name)).expect("model loads");
         let param = |s: &str| {
+            // A parameter, or a number (the spring-mass walker's level ground, slope "0").
             w.get(s.trim())
-                .unwrap_or_else(|| panic!("{name}: gravity `{s}` is a parameter name"))
+                .or_else(|| s.trim().parse().ok())
+                .unwrap_or_else(|| panic!("{name}: gravity `{s}` is a parameter or a number"))
         };
         let (g, slope) = (
             param(&model.gravity.g.source),
@@ -85,13 +87,18 @@ fn the_stance_reaction_is_newton_s_law_for_the_whole_walker() {
             for (i, v) in x.iter_mut().enumerate() {
                 *v += if i < n { 0.05 } else { 0.3 } * rng.range(-1.0, 1.0);
             }
+            // An anchor (a foot's place on the ground) does not move.
+            for i in (0..n).filter(|&i| eq.anchors[i]) {
+                x[n + i] = 0.0;
+            }
             let f = w.stance_reaction(&x);
             // Second differences at h and h/2, Richardson-extrapolated (error O(h^4)).
             let second = |h: f64, k: usize| {
                 let (xp, xm) = (after(*w, &x, h), after(*w, &x, -h));
                 (moment(&xp, k) - 2.0 * moment(&x, k) + moment(&xm, k)) / (h * h)
             };
-            let h = 4e-3;
+            // (The spring-mass walker's legs, sqrt(2 k / m) = 19 rad/s, need the smaller step.)
+            let h = 1e-3;
             for k in 0..2 {
                 let a = (4.0 * second(h / 2.0, k) - second(h, k)) / 3.0;
                 let expected = a - total_mass * gravity[k];

@@ -102,6 +102,8 @@ pub struct Impact {
     /// Symbolic steps abandoned past the derivation budget; the generated code solves them
     /// numerically at run time instead.
     pub skipped: Vec<Skipped>,
+    /// No impulse: the map is the relabel alone, `Xi = dR/dq J_phi`.
+    pub continuous: bool,
 }
 
 /// A symbolic step skipped because it needed more than the model's derivation budget.
@@ -174,6 +176,8 @@ pub(crate) struct Plastic<'a> {
     pub posture: &'a [(String, crate::model::Expression)],
     /// Whether a strike behind the stance contact is ignored.
     pub ignore_scuffing: bool,
+    /// No impulse: the map is the relabel alone (`[impact] reset = "continuous"`).
+    pub continuous: bool,
 }
 
 impl<'a> Plastic<'a> {
@@ -185,6 +189,7 @@ impl<'a> Plastic<'a> {
             relabel: Some(&spec.relabel),
             posture: &spec.posture,
             ignore_scuffing: spec.ignore_scuffing,
+            continuous: spec.continuous,
         }
     }
 }
@@ -454,13 +459,48 @@ pub(crate) fn derive_impact(
         }
     }
     let drdq_s = at_stance(&drdq, "relabelling Jacobian")?;
+    // `strike.x`, `strike.z`: the striking contact's place, the new origin. Held through the
+    // event, it is a constant of dR/dq; in the positions it is the contact's place before it.
+    let strike_at = match spec.strike {
+        Some(s) => {
+            let c = eq.contacts.iter().find(|c| c.name == s).expect("validated");
+            BTreeMap::from([
+                ("strike.x".to_string(), c.x.clone()),
+                ("strike.z".to_string(), c.z.clone()),
+            ])
+        }
+        None => BTreeMap::new(),
+    };
     let relabel_stance: Vec<Expr> = relabel
         .iter()
         .map(|r| {
             r.subst(&phi)
+                .and_then(|r| r.subst(&strike_at))
                 .map_err(|x| subst_err(model, "relabelling", x))
         })
         .collect::<Result<_, _>>()?;
+    let extended = ExtendedImpact {
+        coordinates: names,
+        mass_matrix: mbar,
+        constraint_jacobian: jac,
+        constraint_rows: rows.into_iter().map(|(s, _)| s).collect(),
+        stance_map,
+        stance_jacobian: jphi,
+        mass_matrix_stance: mbar_s,
+        constraint_jacobian_stance: jac_s,
+        relabel,
+        relabel_jacobian_stance: drdq_s,
+        strike_rows,
+    };
+    if spec.continuous {
+        return continuous_impact(contact.name.clone(), extended, relabel_stance, spec, model);
+    }
+    let (mbar_s, jac_s, jphi, drdq_s) = (
+        &extended.mass_matrix_stance,
+        &extended.constraint_jacobian_stance,
+        &extended.stance_jacobian,
+        &extended.relabel_jacobian_stance,
+    );
     // The impact posture theta = theta(alpha)   (eq. 15)
     let mut posture = Vec::new();
     let mut post: BTreeMap<String, Expr> = BTreeMap::new();
@@ -493,22 +533,14 @@ pub(crate) fn derive_impact(
                 (j.between[0].as_str(), j.between[1].as_str())
             })
             .collect(),
-        relabel_jacobian: &drdq_s,
-        stance_jacobian: &jphi,
+        relabel_jacobian: drdq_s,
+        stance_jacobian: jphi,
         x_rows: blocks.iter().map(|&(a, _)| a).collect(),
     };
     // Xi(theta-) and the impulse, in every pre-impact state (eq. 14).
     let general = budget::within(budget, || {
-        solve_impact(
-            model,
-            &mbar_s,
-            &jac_s,
-            &jphi,
-            &drdq_s,
-            &translational,
-            &blocks,
-        )
-        .map(|(xi, impulse)| (xi.map(Expr::reduced), impulse.map(Expr::reduced)))
+        solve_impact(model, mbar_s, jac_s, jphi, drdq_s, &translational, &blocks)
+            .map(|(xi, impulse)| (xi.map(Expr::reduced), impulse.map(Expr::reduced)))
     })
     .transpose()
     .map_err(|e| locate_singular(model, eq, e))?;
@@ -544,10 +576,10 @@ pub(crate) fn derive_impact(
     let has_posture = !spec.posture.is_empty();
     let per_body_at_posture = || {
         let (m, j, p, r) = (
-            at_posture(&mbar_s, "M-bar at the impact posture")?,
-            at_posture(&jac_s, "J_I at the impact posture")?,
-            at_posture(&jphi, "J_phi at the impact posture")?,
-            at_posture(&drdq_s, "dR/dq at the impact posture")?,
+            at_posture(mbar_s, "M-bar at the impact posture")?,
+            at_posture(jac_s, "J_I at the impact posture")?,
+            at_posture(jphi, "J_phi at the impact posture")?,
+            at_posture(drdq_s, "dR/dq at the impact posture")?,
         );
         solve_impact(model, &m, &j, &p, &r, &translational, &blocks)
             .map(|(xi, _)| xi.map(Expr::reduced))
@@ -612,19 +644,7 @@ pub(crate) fn derive_impact(
     };
     Ok(Impact {
         strike: contact.name.clone(),
-        extended: ExtendedImpact {
-            coordinates: names,
-            mass_matrix: mbar,
-            constraint_jacobian: jac,
-            constraint_rows: rows.into_iter().map(|(s, _)| s).collect(),
-            stance_map,
-            stance_jacobian: jphi,
-            mass_matrix_stance: mbar_s,
-            constraint_jacobian_stance: jac_s,
-            relabel,
-            relabel_jacobian_stance: drdq_s,
-            strike_rows,
-        },
+        extended,
         xi,
         relabel_stance,
         impulse,
@@ -635,6 +655,54 @@ pub(crate) fn derive_impact(
         energy_loss,
         velocity_ratio,
         skipped,
+        continuous: false,
+    })
+}
+
+/// An event without impulse: the extended velocities go through unchanged, `theta'+ = dR/dq
+/// J_phi theta'-`, so `Xi = dR/dq J_phi`; the impulse is zero.
+fn continuous_impact(
+    strike: String,
+    extended: ExtendedImpact,
+    relabel_stance: Vec<Expr>,
+    spec: &Plastic,
+    model: &Model,
+) -> Result<Impact, DeriveError> {
+    let xi = extended
+        .relabel_jacobian_stance
+        .mul(&extended.stance_jacobian)
+        .map(Expr::reduced);
+    let n = xi.cols;
+    let mut posture = Vec::new();
+    let mut post: BTreeMap<String, Expr> = BTreeMap::new();
+    for (name, e) in spec.posture {
+        let v = canon(model, e)?;
+        post.insert(name.clone(), v.clone());
+        posture.push((name.clone(), v));
+    }
+    let xi_posture = if spec.posture.is_empty() {
+        None
+    } else {
+        Some(
+            xi.try_map(|e| e.subst(&post))
+                .map_err(|x| subst_err(model, "Xi at the impact posture", x))?
+                .map(Expr::reduced),
+        )
+    };
+    Ok(Impact {
+        strike,
+        impulse: Some(Matrix::zeros(extended.constraint_rows.len(), n)),
+        extended,
+        xi: Some(xi),
+        relabel_stance,
+        xi_posture,
+        xi_limits: Vec::new(),
+        posture,
+        ignore_scuffing: spec.ignore_scuffing,
+        energy_loss: None,
+        velocity_ratio: None,
+        skipped: Vec::new(),
+        continuous: true,
     })
 }
 

@@ -22,4 +22,6 @@ pub use limit::Limit;
 pub(crate) use phase::linear_in;
 pub use phase::{GuardEq, JointEq, PhaseEq, TransitionEq};
 pub use reaction::acceleration;
-pub use stance::{derive, ContactEq, Damping, DescriptorEq, Equations, ParameterEq};
+pub use stance::{
+    derive, ContactEq, Damping, DescriptorEq, Equations, FallEq, ParameterEq, SpringEq,
+};

@@ -64,12 +64,23 @@ pub struct PhaseEq {
     pub input: Matrix,
     /// Damper torques u with the eliminated coordinates substituted (dampers x 1) \[N m\].
     pub torque: Matrix,
+    /// The springs acting in the phase, by name.
+    pub springs: Vec<String>,
+    /// The phase's potential energy P \[J\]: gravity and its springs, in the model's
+    /// coordinates.
+    pub potential: Expr,
+    /// Indices (into the model's contacts) of the contacts watched in the phase.
+    pub contacts: Vec<usize>,
 }
 
 impl PhaseEq {
-    /// Whether the phase locks nothing (its flow is the model's).
+    /// Whether the phase locks nothing.
     pub fn is_free(&self) -> bool {
         self.slaved.is_empty()
+    }
+    /// Whether the phase's flow is the model's: it locks nothing and every spring acts.
+    pub fn has_model_flow(&self, eq: &Equations) -> bool {
+        self.is_free() && self.springs.len() == eq.springs.len()
     }
 }
 
@@ -225,13 +236,37 @@ fn phase(
     };
     let zt = basis.transpose();
     let reduce = |mat: Matrix| mat.map(Expr::reduced);
+    // The phase's own springs: g = dP_gravity/dq + the sum of their gradients (the model's g
+    // when every spring acts).
+    let own_springs = p.springs.len() != eq.springs.len();
+    let (gravity, potential) = if own_springs {
+        let mut g = eq.gravity_field.clone();
+        let mut v = eq.gravity_potential.clone();
+        for s in eq.springs.iter().filter(|s| p.springs.contains(&s.name)) {
+            g = g.add(&s.gradient);
+            v = v.add(&s.potential);
+        }
+        (g.map(Expr::reduced), v)
+    } else {
+        (eq.gravity.clone(), eq.potential.clone())
+    };
+    let contacts = eq
+        .contacts
+        .iter()
+        .enumerate()
+        .filter(|(_, c)| p.contacts.contains(&c.name))
+        .map(|(i, _)| i)
+        .collect();
     Ok(PhaseEq {
         name: p.name.clone(),
         doc: p.doc.clone(),
         locked: p.locked.clone(),
         mass_matrix: reduce(zt.mul(&at(&eq.mass_matrix)?).mul(&basis)),
         coriolis: reduce(zt.mul(&at(&eq.coriolis)?)),
-        gravity: reduce(zt.mul(&at(&eq.gravity)?)),
+        gravity: reduce(zt.mul(&at(&gravity)?)),
+        springs: p.springs.clone(),
+        potential,
+        contacts,
         input: reduce(zt.mul(&at(&eq.damping.input)?)),
         torque: reduce(at(&eq.damping.torque)?),
         free,
@@ -267,15 +302,49 @@ pub(crate) fn phases(
         .collect()
 }
 
+/// The index of the (validated) phase `name`.
+fn phase_index(model: &Model, name: &str) -> usize {
+    model
+        .phases
+        .iter()
+        .position(|p| p.name == name)
+        .expect("validated")
+}
+
+/// Every `[[fall]]` guard, descriptors substituted.
+pub(crate) fn falls(model: &Model) -> Result<Vec<super::stance::FallEq>, DeriveError> {
+    let index = |name: &str| phase_index(model, name);
+    let mut out = Vec::new();
+    for f in &model.falls {
+        let Guard::Expr { expr, rising } = &f.guard else {
+            unreachable!("validated: a fall's guard is an expression");
+        };
+        out.push(super::stance::FallEq {
+            name: f.name.clone(),
+            doc: f.doc.clone(),
+            phases: f.phases.iter().map(|p| index(p)).collect(),
+            expr: guard_expr(model, expr)?,
+            rising: *rising,
+        });
+    }
+    Ok(out)
+}
+
+/// An expression guard in the coordinates: the descriptors by their expressions.
+fn guard_expr(model: &Model, expr: &crate::model::Expression) -> Result<Expr, DeriveError> {
+    let d: BTreeMap<String, Expr> = model
+        .descriptors
+        .iter()
+        .map(|d| Ok((d.name.clone(), canon(model, &d.expr)?)))
+        .collect::<Result<_, DeriveError>>()?;
+    canon(model, expr)?
+        .subst(&d)
+        .map_err(|m| graph_err(model, m, ""))
+}
+
 /// Every transition inside the step, each with its plastic reset.
 pub(crate) fn transitions(model: &Model, eq: &Equations) -> Result<Vec<TransitionEq>, DeriveError> {
-    let index = |name: &str| {
-        model
-            .phases
-            .iter()
-            .position(|p| p.name == name)
-            .expect("validated")
-    };
+    let index = |name: &str| phase_index(model, name);
     let mut out = Vec::new();
     for t in &model.transitions {
         let (from, to) = (index(&t.from), index(&t.to));
@@ -293,6 +362,7 @@ pub(crate) fn transitions(model: &Model, eq: &Equations) -> Result<Vec<Transitio
                     relabel: None,
                     posture: &[],
                     ignore_scuffing: false,
+                    continuous: false,
                 },
             )?)
         } else {
@@ -306,21 +376,10 @@ pub(crate) fn transitions(model: &Model, eq: &Equations) -> Result<Vec<Transitio
                     .position(|k| &k.name == j)
                     .expect("validated"),
             ),
-            Guard::Expr { expr, rising } => {
-                // Descriptors by their expressions in the coordinates.
-                let d: BTreeMap<String, Expr> = model
-                    .descriptors
-                    .iter()
-                    .map(|d| Ok((d.name.clone(), canon(model, &d.expr)?)))
-                    .collect::<Result<_, DeriveError>>()?;
-                let e = canon(model, expr)?
-                    .subst(&d)
-                    .map_err(|m| graph_err(model, m, ""))?;
-                GuardEq::Expr {
-                    expr: e,
-                    rising: *rising,
-                }
-            }
+            Guard::Expr { expr, rising } => GuardEq::Expr {
+                expr: guard_expr(model, expr)?,
+                rising: *rising,
+            },
         };
         out.push(TransitionEq {
             name: t.name.clone(),

@@ -8,7 +8,7 @@ use super::error::DeriveError;
 use super::impact::{derive_impact, Impact, Plastic};
 use super::kinematics::{stance_kinematics, time_derivative, BodyKinematics};
 use super::limit::{take_limit, Limit};
-use super::phase::{joints, phases, transitions, JointEq, PhaseEq, TransitionEq};
+use super::phase::{falls, joints, phases, transitions, JointEq, PhaseEq, TransitionEq};
 use super::reaction::stance_reaction;
 use super::scope::{canon, velocity};
 use crate::expr::{Expr, Matrix};
@@ -57,6 +57,35 @@ pub struct DescriptorEq {
     pub expr: Expr,
 }
 
+/// A linear spring's length and potential in the coordinates.
+#[derive(Clone, Debug)]
+pub struct SpringEq {
+    /// Spring name, as in the model file.
+    pub name: String,
+    /// Its length L(q) \[m\].
+    pub length: Expr,
+    /// Its potential k (L - L0)^2 / 2 \[J\].
+    pub potential: Expr,
+    /// dV/dq (n x 1), zero in the anchors' rows, where phases act with their own springs
+    /// (zero otherwise).
+    pub gradient: Matrix,
+}
+
+/// A guard that ends the step as a named fall.
+#[derive(Clone, Debug)]
+pub struct FallEq {
+    /// Fall name, as in the model file.
+    pub name: String,
+    /// One-line description, from the model file.
+    pub doc: String,
+    /// Indices of the phases it is watched in.
+    pub phases: Vec<usize>,
+    /// The guard function of the coordinates (descriptors substituted).
+    pub expr: Expr,
+    /// Fires rising through 0, or falling.
+    pub rising: bool,
+}
+
 /// The damper part of eq. (3): `S u_H`.
 #[derive(Clone, Debug)]
 pub struct Damping {
@@ -91,6 +120,19 @@ pub struct Equations {
     pub kinetic: Expr,
     /// Potential energy P \[J\] (eq. 2), zero at the stance contact's height.
     pub potential: Expr,
+    /// The gravitational part of P \[J\] (P without the springs).
+    pub gravity_potential: Expr,
+    /// Each spring's length and potential, in the model file's order.
+    pub springs: Vec<SpringEq>,
+    /// The gradient of `gravity_potential` (n x 1) \[N or N m\], where phases act with their own
+    /// springs (zero otherwise: `gravity` serves).
+    pub gravity_field: Matrix,
+    /// Guards that end the step as named falls.
+    pub falls: Vec<FallEq>,
+    /// The total energy \[J\] the cycle search holds (`[cycle] energy`), in the parameters.
+    pub cycle_energy: Option<Expr>,
+    /// Per coordinate: whether it is a ground anchor (held by the flow, `q_a'' = 0`).
+    pub anchors: Vec<bool>,
     /// Mass matrix M (n x n) [kg m^2 for angles] (eq. 3).
     pub mass_matrix: Matrix,
     /// Coriolis and centrifugal terms c(q, q') (n x 1).
@@ -141,6 +183,10 @@ impl Equations {
     pub fn has_phase_graph(&self) -> bool {
         self.phases.len() > 1 || !self.joints.is_empty() || !self.transitions.is_empty()
     }
+    /// Whether some coordinate is a ground anchor.
+    pub fn has_anchors(&self) -> bool {
+        self.anchors.iter().any(|a| *a)
+    }
     /// Whether M is diagonal (then the accelerations are emitted in closed form).
     pub fn mass_matrix_is_diagonal(&self) -> bool {
         let n = self.coordinates.len();
@@ -180,6 +226,8 @@ pub fn derive(model: &Model) -> Result<Equations, DeriveError> {
         let h = b.com[1].mul(&cs).sub(&b.com[0].mul(&ss));
         potential = potential.add(&b.mass.mul(&g).mul(&h));
     }
+    let gravity_potential = potential.clone();
+    let mut springs = Vec::new();
     for s in &model.springs {
         let k = canon(model, &s.stiffness)?;
         let l0 = canon(model, &s.rest_length)?;
@@ -194,8 +242,37 @@ pub fn derive(model: &Model) -> Result<Equations, DeriveError> {
             }
         };
         let stretch = len.sub(&l0);
-        potential = potential.add(&k.mul(&stretch).mul(&stretch).mul(&Expr::ratio(1, 2)));
+        let v = k.mul(&stretch).mul(&stretch).mul(&Expr::ratio(1, 2));
+        potential = potential.add(&v);
+        springs.push(SpringEq {
+            name: s.name.clone(),
+            length: len,
+            potential: v,
+            gradient: Matrix::zeros(n, 1),
+        });
     }
+    // An anchor is held by the ground: the potential's gradient along it is no generalized
+    // force (its row is q_a'' = 0, below).
+    let anchor: Vec<bool> = model.coordinates.iter().map(|c| c.anchor).collect();
+    let gradient = |v: &Expr| {
+        let mut m = Matrix::zeros(n, 1);
+        for i in (0..n).filter(|&i| !anchor[i]) {
+            m.set(i, 0, v.diff(&coordinates[i]).reduced());
+        }
+        m
+    };
+    let phase_springs = model
+        .phases
+        .iter()
+        .any(|p| p.springs.len() != model.springs.len());
+    let gravity_field = if phase_springs {
+        for s in &mut springs {
+            s.gradient = gradient(&s.potential);
+        }
+        gradient(&gravity_potential)
+    } else {
+        Matrix::zeros(n, 1)
+    };
 
     // Generalized momenta p_i = dK/dq'_i, each differentiated once per coordinate.
     let momenta: Vec<Expr> = velocities.iter().map(|v| kinetic.diff(v)).collect();
@@ -222,8 +299,17 @@ pub fn derive(model: &Model) -> Result<Equations, DeriveError> {
         coriolis.set(i, 0, Expr::sum(&terms));
     }
     let mut gravity = Matrix::zeros(n, 1);
-    for i in 0..n {
+    for i in (0..n).filter(|&i| !anchor[i]) {
         gravity.set(i, 0, potential.diff(&coordinates[i]));
+    }
+    // Anchors: q_a'' = 0 (a unit row of M; nothing else acts on them).
+    for i in (0..n).filter(|&i| anchor[i]) {
+        for j in 0..n {
+            mass_matrix.set(i, j, Expr::zero());
+            mass_matrix.set(j, i, Expr::zero());
+        }
+        mass_matrix.set(i, i, Expr::int(1));
+        coriolis.set(i, 0, Expr::zero());
     }
     // Dampers: w_d = angle rate of body a minus that of body b.
     let mut input = Matrix::zeros(n, model.dampers.len());
@@ -238,7 +324,7 @@ pub fn derive(model: &Model) -> Result<Equations, DeriveError> {
         };
         let rel = angle(&damper.between[0]).sub(&angle(&damper.between[1]));
         let rate = time_derivative(&rel, &coordinates);
-        for i in 0..n {
+        for i in (0..n).filter(|&i| !anchor[i]) {
             input.set(i, d, rate.diff(&velocities[i]));
         }
         torque.set(d, 0, canon(model, &damper.coefficient)?.mul(&rate).neg());
@@ -296,6 +382,15 @@ pub fn derive(model: &Model) -> Result<Equations, DeriveError> {
         coordinate_docs: model.coordinates.iter().map(|c| c.doc.clone()).collect(),
         kinetic,
         potential,
+        gravity_potential,
+        springs,
+        gravity_field,
+        falls: Vec::new(),
+        cycle_energy: match &model.cycle_energy {
+            Some(e) => Some(canon(model, e)?),
+            None => None,
+        },
+        anchors: anchor,
         mass_matrix,
         coriolis,
         gravity,
@@ -326,6 +421,7 @@ pub fn derive(model: &Model) -> Result<Equations, DeriveError> {
         eq.impact = Some(derive_impact(model, &eq, &Plastic::heel_strike(imp))?);
     }
     eq.transitions = transitions(model, &eq)?;
+    eq.falls = falls(model)?;
     take_limit(model, &mut eq)?;
     eq.joints = joints(model, &eq);
     eq.phases = phases(model, &eq, &eq.joints)?;

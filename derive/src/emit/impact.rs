@@ -97,6 +97,13 @@ pub(crate) fn reset_items(
     let drdq = matrix(body, &ext.relabel_jacobian_stance, true);
     let rows = &ext.constraint_rows;
     let ext_names = &ext.coordinates;
+    let numeric = numeric_items(imp, n, big_n);
+    // A continuous map does not use the constraint form (kept for `walker derive`'s matrices).
+    let dead = if imp.continuous {
+        quote! { #[allow(dead_code)] }
+    } else {
+        quote! {}
+    };
 
     quote! {
         /// Extended coordinates of the impact model (eq. 10).
@@ -136,6 +143,7 @@ pub(crate) fn reset_items(
         /// Size of the constraint form `[M J^T; J 0]`: extended coordinates and constraint rows.
         const CONSTRAINT_FORM: usize = #big_n + #m_rows;
         /// LU factors of the constraint form (eq. 8-9) `[M J^T; J 0]` at the configuration of `x`.
+        #dead
         fn constraint_form(p: &Params, x: &State)
             -> Option<#rt::nalgebra::LU<f64, #rt::nalgebra::Const<CONSTRAINT_FORM>, #rt::nalgebra::Const<CONSTRAINT_FORM>>>
         {
@@ -151,6 +159,7 @@ pub(crate) fn reset_items(
             lu.is_invertible().then_some(lu)
         }
         /// `[q'+; lambda]` from `[M J^T; J 0] [q'+; lambda] = [M q'-; 0]`, `q'- = J_phi theta'-`.
+        #dead
         fn constraint_solve(p: &Params, x: &State) -> Option<#rt::nalgebra::SVector<f64, CONSTRAINT_FORM>> {
             let lu = constraint_form(p, x)?;
             let mb = extended_mass_matrix(p, x);
@@ -162,6 +171,28 @@ pub(crate) fn reset_items(
             });
             lu.solve(&b)
         }
+        #numeric
+    }
+}
+
+/// The run-time solve of a plastic impact's constraint form, or (continuous: no impulse) the
+/// relabel alone.
+fn numeric_items(imp: &Impact, n: usize, big_n: usize) -> TokenStream {
+    if imp.continuous {
+        return quote! {
+            /// The same map at run time: the relabel and dR/dq J_phi applied to the velocities.
+            pub fn impact_numeric(p: &Params, x: &State) -> Option<State> {
+                let (dr, jp, q) = (relabel_jacobian(p, x), stance_jacobian(p, x), relabel(p, x));
+                let mut out = [0.0; 2 * #n];
+                for i in 0..#n {
+                    out[i] = q[i];
+                    out[i + #n] = (0..#big_n).map(|k| dr[i][k] * (0..#n).map(|j| jp[k][j] * x[j + #n]).sum::<f64>()).sum();
+                }
+                Some(out)
+            }
+        };
+    }
+    quote! {
         /// The same impact solved numerically at run time from the constraint form (eq. 8-9):
         /// `[M J^T; J 0] [q'+; lambda] = [M q'-; 0]`. `None` if the system is singular.
         pub fn impact_numeric(p: &Params, x: &State) -> Option<State> {
@@ -250,6 +281,18 @@ pub(crate) fn items(
         }
     } else {
         quote! {}
+    };
+    let continuous_method = if imp.continuous {
+        quote! { fn impact_is_continuous(&self) -> bool { true } }
+    } else {
+        quote! {}
+    };
+    let cycle_energy = match &eq.cycle_energy {
+        Some(e) => {
+            let v = body(&[e], false, &|v: &[String]| v[0].clone());
+            quote! { fn cycle_energy(&self) -> Option<f64> { let p = self; Some(#v) } }
+        }
+        None => quote! {},
     };
     let too_many = format!(
         "model `{}` has more coordinates than the simulator's MAX_DOF",
@@ -345,6 +388,8 @@ pub(crate) fn items(
             }
             fn guess(&self) -> Option<&'static [f64]> { #guess }
             fn energy_loss(&self, d: &[f64], nu: f64) -> Option<f64> { #energy_loss_impl }
+            #continuous_method
+            #cycle_energy
             fn velocity_ratio(&self) -> Option<#rt::model::VelocityRatio> { #velocity_ratio }
             fn posture(&self, d: &[f64], out: &mut [f64]) {
                 __copy(out, &posture(self, &__array(d, 0.0)));

@@ -131,8 +131,9 @@ fn f64_lit(x: f64) -> TokenStream {
 /// with constant coefficients (the simulator then reads the first coordinate).
 pub(crate) fn stance_linear(eq: &Equations) -> Option<(Vec<f64>, Expr)> {
     let (a, rest) = crate::derive::linear_in(&eq.bodies.first()?.angle, &eq.coordinates)?;
-    let a = a.iter().map(|a| a.eval(&|_| None)).collect::<Option<_>>()?;
-    Some((a, rest))
+    let a: Vec<f64> = a.iter().map(|a| a.eval(&|_| None)).collect::<Option<_>>()?;
+    // An angle that no coordinate moves (a point mass's) says nothing about falls.
+    a.iter().any(|a| *a != 0.0).then_some((a, rest))
 }
 
 /// Whether the generated module has `STANCE_ANGLE` (see [`stance_linear`]).

@@ -49,8 +49,9 @@ pub(crate) fn items(eq: &Equations, body: Body, rt: &TokenStream) -> (TokenStrea
     let mut flow_arms = Vec::new();
     let mut flow_heights_arms = Vec::new();
     let mut project_arms = Vec::new();
+    let mut energy_arms = Vec::new();
     for (i, ph) in eq.phases.iter().enumerate() {
-        if ph.is_free() {
+        if ph.has_model_flow(eq) {
             continue;
         }
         let m = ph.free.len();
@@ -92,13 +93,17 @@ pub(crate) fn items(eq: &Equations, body: Body, rt: &TokenStream) -> (TokenStrea
         let project = body(&proj_refs, true, &|v: &[String]| {
             format!("[{}]", v.join(", "))
         });
+        let energy = body(&[&eq.kinetic, &ph.potential], true, &|v: &[String]| {
+            format!("[{}, {}]", v[0], v[1])
+        });
         let mass = matrix(body, &ph.mass_matrix, true);
         let basis = matrix(body, &ph.basis, false);
         let doc = format!(
-            " Phase `{}`: {} Locked: {}. Its flow in its own coordinates v = q[{:?}], q' = Z v'.",
+            " Phase `{}`: {} Locked: {}. Springs: {}. Its flow in its own coordinates v = q[{:?}], q' = Z v'.",
             ph.name,
             ph.doc,
-            ph.locked.join(", "),
+            if ph.locked.is_empty() { "none".into() } else { ph.locked.join(", ") },
+            if ph.springs.is_empty() { "none".into() } else { ph.springs.join(", ") },
             ph.free
         );
         modules.push(quote! {
@@ -107,6 +112,8 @@ pub(crate) fn items(eq: &Equations, body: Body, rt: &TokenStream) -> (TokenStrea
                 use super::*;
                 /// Indices in the state of the phase's own coordinates v.
                 pub const FREE: [usize; #m] = [#(#free),*];
+                /// Kinetic and potential energy [J] (the potential of the phase's springs).
+                pub fn energy(p: &Params, x: &State) -> [f64; 2] #energy
                 /// The phase's mass matrix M_v = Z^T M Z.
                 pub fn mass_matrix(p: &Params, x: &State) -> [[f64; #m]; #m] #mass
                 /// Z: q' = Z v' (constant).
@@ -141,6 +148,7 @@ pub(crate) fn items(eq: &Equations, body: Body, rt: &TokenStream) -> (TokenStrea
                 }
             }
         });
+        energy_arms.push(quote! { #i => #module::energy(self, &__array(x, f64::NAN)), });
         flow_arms.push(quote! { #i => #module::flow(self, &__array(x, f64::NAN), &mut d), });
         project_arms
             .push(quote! { #i => __copy(x, &#module::project(self, &__array(x, f64::NAN))), });
@@ -207,6 +215,40 @@ pub(crate) fn items(eq: &Equations, body: Body, rt: &TokenStream) -> (TokenStrea
             impulse_arms.push(quote! { #k => [0.0, 0.0], });
         }
     }
+    let mut fall_arms = Vec::new();
+    let falls = eq.falls.iter().enumerate().map(|(k, f)| {
+        let g_rate = rate(&f.expr);
+        let guard = body(&[&f.expr, &g_rate], true, &|v: &[String]| {
+            format!("[{}, {}]", v[0], v[1])
+        });
+        let module = format_ident!("fall_{}", f.name);
+        let doc = format!(
+            " Fall `{}` when `{}` crosses 0 {}: {}",
+            f.name,
+            f.expr.to_text(),
+            if f.rising { "rising" } else { "falling" },
+            f.doc
+        );
+        fall_arms.push(quote! { #k => #module::guard(self, &__array(x, f64::NAN)), });
+        quote! {
+            #[doc = #doc]
+            pub mod #module {
+                use super::*;
+                /// The guard function and its rate along the flow.
+                pub fn guard(p: &Params, x: &State) -> [f64; 2] #guard
+            }
+        }
+    });
+    let falls: Vec<TokenStream> = falls.collect();
+    let nf = eq.falls.len();
+    let fall_infos = eq.falls.iter().map(|f| {
+        let (name, doc, phases, rising) = (&f.name, &f.doc, &f.phases, f.rising);
+        quote! { #rt::model::FallInfo { name: #name, doc: #doc, phases: &[#(#phases),*], rising: #rising } }
+    });
+    let watched = eq.phases.iter().map(|ph| {
+        let w = (0..nc).map(|c| ph.contacts.contains(&c));
+        quote! { [#(#w),*] }
+    });
     let items = quote! {
         /// The phases of a step; the first starts just after the heel strike.
         pub const PHASES: [&str; #np] = [#(#phase_names),*];
@@ -218,9 +260,14 @@ pub(crate) fn items(eq: &Equations, body: Body, rt: &TokenStream) -> (TokenStrea
         pub const JOINTS: [#rt::model::JointInfo; #nj] = [#(#joints),*];
         /// Transitions inside the step.
         pub const TRANSITIONS: [#rt::model::TransitionInfo; #nt] = [#(#transitions),*];
+        /// Guards that end the step as named falls.
+        pub const FALLS: [#rt::model::FallInfo; #nf] = [#(#fall_infos),*];
+        /// Per phase, per contact: whether the phase watches it.
+        pub const WATCHED: [[bool; #nc]; #np] = [#(#watched),*];
         /// The contact heights z [m] and their rates dz/dt [m/s].
         fn __heights_rates(p: &Params, x: &State) -> ([f64; #nc], [f64; #nc]) #heights_body
         #(#modules)*
+        #(#falls)*
     };
     let methods = quote! {
         fn phase_names(&self) -> &'static [&'static str] { &PHASES }
@@ -228,6 +275,22 @@ pub(crate) fn items(eq: &Equations, body: Body, rt: &TokenStream) -> (TokenStrea
         fn section_phase(&self) -> usize { SECTION_PHASE }
         fn joints(&self) -> &'static [#rt::model::JointInfo] { &JOINTS }
         fn transitions(&self) -> &'static [#rt::model::TransitionInfo] { &TRANSITIONS }
+        fn falls(&self) -> &'static [#rt::model::FallInfo] { &FALLS }
+        fn fall_guard(&self, k: usize, x: &[f64]) -> [f64; 2] {
+            match k {
+                #(#fall_arms)*
+                _ => [f64::NAN; 2],
+            }
+        }
+        fn watches(&self, phase: usize, contact: usize) -> bool {
+            WATCHED.get(phase).and_then(|w| w.get(contact)).copied().unwrap_or(true)
+        }
+        fn phase_energy(&self, phase: usize, x: &[f64]) -> [f64; 2] {
+            match phase {
+                #(#energy_arms)*
+                _ => energy(self, &__array(x, f64::NAN)),
+            }
+        }
         fn phase_project(&self, phase: usize, x: &mut [f64]) {
             match phase {
                 #(#project_arms)*

@@ -79,6 +79,11 @@ pub struct Model {
     pub phases: Vec<Phase>,
     /// Transitions inside the step (the heel strike `[impact]` ends it).
     pub transitions: Vec<Transition>,
+    /// Guards that end the step as named falls (`[[fall]]`).
+    pub falls: Vec<Fall>,
+    /// The total energy \[J\] the cycle search holds (`[cycle] energy`), an expression of
+    /// parameters; `None` for a model that loses energy at impact.
+    pub cycle_energy: Option<Expression>,
     /// Index in `phases` of the phase whose start is the Poincare section (`[cycle] section`;
     /// default 0, just after the heel strike).
     pub section: usize,
@@ -133,6 +138,10 @@ pub struct Coordinate {
     pub unit: String,
     /// One-line description.
     pub doc: String,
+    /// A ground anchor (`anchor = true`): the place of a foot on the ground, in the
+    /// coordinate's unit. It is not a degree of freedom: the flow holds it (its rate is 0), the
+    /// relabel sets it, and its row of the equations of motion is `q_a'' = 0`.
+    pub anchor: bool,
 }
 
 /// Gravity in the slope's frame (x down the slope, z normal to it).
@@ -268,6 +277,9 @@ pub struct Impact {
     pub from: String,
     /// Joints held at their stops through the impact.
     pub hold: Vec<String>,
+    /// `reset = "continuous"`: the event has no impulse (a massless spring leg touching down);
+    /// the map is the relabel alone, velocities carried through it.
+    pub continuous: bool,
     /// The velocity ratio the energy-loss coefficient eps (eq. 18-22) is a function of, if the
     /// file declares one (`energy_loss = { ratio = "nu", rates = ["theta1", "theta2"] }`); without
     /// it no eps is derived.
@@ -318,6 +330,26 @@ pub struct Phase {
     pub doc: String,
     /// Joints held at their stops in this phase.
     pub locked: Vec<String>,
+    /// The springs acting in this phase (their potential counts in its flow and its energy);
+    /// every spring unless the file lists them.
+    pub springs: Vec<String>,
+    /// The contacts watched in this phase (must stay above ground; the heel strike's contact
+    /// strikes); every contact unless the file lists them.
+    pub contacts: Vec<String>,
+}
+
+/// A guard that ends the step as a fall with a name: the walker leaves the gait the model
+/// describes (a spring leg that would pull on the ground, say).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Fall {
+    /// Fall name, as in the model file.
+    pub name: String,
+    /// The phases it is watched in.
+    pub phases: Vec<String>,
+    /// What fires it: an expression of the coordinates crossing 0.
+    pub guard: Guard,
+    /// One-line description, from the model file.
+    pub doc: String,
 }
 
 /// A transition inside the step: when its guard fires in phase `from`, the step goes on in phase

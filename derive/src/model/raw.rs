@@ -30,6 +30,8 @@ pub(crate) struct RawModel {
     pub phase: Vec<RawPhase>,
     #[serde(default)]
     pub transition: Vec<RawTransition>,
+    #[serde(default)]
+    pub fall: Vec<RawFall>,
     pub impact: Option<RawImpact>,
     pub cycle: Option<RawCycle>,
     /// Raised limits, `[limits] depth = 512` (see `limits.rs`).
@@ -56,6 +58,10 @@ pub(crate) struct RawCoordinate {
     pub name: Str,
     pub unit: String,
     pub doc: String,
+    /// `anchor = true`: a ground anchor (a foot's place on the ground), held by the flow and set
+    /// by the relabel (see `validate.rs`).
+    #[serde(default)]
+    pub anchor: bool,
 }
 
 #[derive(Deserialize)]
@@ -133,6 +139,8 @@ pub(crate) struct RawImpact {
     pub hold: Vec<Str>,
     /// The velocity ratio of the energy-loss coefficient eps (see `validate/energy_loss.rs`).
     pub energy_loss: Option<Spanned<RawEnergyLoss>>,
+    /// `"plastic"` (default) or `"continuous"`: no impulse, the map is the relabel alone.
+    pub reset: Option<Str>,
 }
 
 /// `energy_loss = { ratio = "nu", rates = ["theta1", "theta2"] }`: eps as a function of the
@@ -166,6 +174,23 @@ pub(crate) struct RawPhase {
     pub doc: String,
     #[serde(default)]
     pub locked: Vec<Str>,
+    /// The springs acting in this phase (default: every spring).
+    pub springs: Option<Vec<Str>>,
+    /// The contacts watched in this phase (default: every contact).
+    pub contacts: Option<Vec<Str>>,
+}
+
+/// A guard that ends the step as a named fall (`[[fall]]`).
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RawFall {
+    pub name: Str,
+    /// The phases it is watched in.
+    #[serde(rename = "in")]
+    pub phases: Vec<Str>,
+    pub guard: RawGuard,
+    #[serde(default)]
+    pub doc: String,
 }
 
 /// A transition inside the step: a guard and a plastic reset into another phase.
@@ -198,4 +223,7 @@ pub(crate) struct RawCycle {
     /// The phase whose start is the Poincare section (default: the first, just after the heel
     /// strike).
     pub section: Option<Str>,
+    /// The total energy \[J\] the cycle search holds, an expression of parameters (conservative
+    /// models: their cycles form a family by energy).
+    pub energy: Option<Str>,
 }

@@ -20,6 +20,9 @@ mod graph;
 /// The functions expressions may call; each takes one argument.
 const FUNCTIONS: &[&str] = &["sin", "cos", "sqrt"];
 
+/// The striking contact's place in `[impact] relabel` (`strike.x`, `strike.z`).
+const STRIKE: &str = "strike";
+
 /// The extended coordinates of a body, as in `frame2.theta`.
 const EXTENDED: &[&str] = &["theta", "x", "z"];
 
@@ -1072,7 +1075,18 @@ pub(crate) fn validate(src: &Source, raw: RawModel) -> Result<Model, ModelError>
             name: v.namespace(&mut seen, &c.name, "coordinate")?,
             unit: c.unit.clone(),
             doc: c.doc.clone(),
+            anchor: c.anchor,
         });
+    }
+    if let Some(c) = raw.coordinate.iter().find(|c| c.anchor) {
+        if raw.coordinate.iter().all(|c| c.anchor) {
+            return Err(v.at(
+                &c.name,
+                "every coordinate is an anchor: the model has no degree of freedom",
+                "an anchor (`anchor = true`) is a foot's place on the ground, held by the flow; \
+                 declare the bodies' coordinates as well",
+            ));
+        }
     }
     if coordinates.is_empty() {
         return Err(src.error(
@@ -1229,7 +1243,16 @@ pub(crate) fn validate(src: &Source, raw: RawModel) -> Result<Model, ModelError>
         ],
         bodies: None,
     };
-    let graph = v.graph(&raw, &body_names, strike_at, &guard_scope)?;
+    let spring_names: Vec<&str> = springs.iter().map(|s| s.name.as_str()).collect();
+    let contact_list: Vec<&str> = contacts.iter().map(|c| c.name.as_str()).collect();
+    let graph = v.graph(
+        &raw,
+        &body_names,
+        strike_at,
+        &guard_scope,
+        &spring_names,
+        &contact_list,
+    )?;
     let impact = match &raw.impact {
         None => None,
         Some(imp) => {
@@ -1265,9 +1288,20 @@ pub(crate) fn validate(src: &Source, raw: RawModel) -> Result<Model, ModelError>
                     ),
                 ));
             }
+            // Besides the bodies' extended coordinates: the anchors (held through the event) and
+            // `strike.x`, `strike.z`, the striking contact's place (the new origin).
+            let anchors: Vec<&str> = coordinates
+                .iter()
+                .filter(|c| c.anchor)
+                .map(|c| c.name.as_str())
+                .collect();
+            let mut relabel_bodies = body_names.clone();
+            if !relabel_bodies.contains(&STRIKE) {
+                relabel_bodies.push(STRIKE);
+            }
             let relabel_scope = Scope {
-                groups: vec![("parameters", param_names.clone())],
-                bodies: Some(body_names.clone()),
+                groups: vec![("parameters", param_names.clone()), ("anchors", anchors)],
+                bodies: Some(relabel_bodies),
             };
             let posture_scope = Scope {
                 groups: vec![
@@ -1289,7 +1323,36 @@ pub(crate) fn validate(src: &Source, raw: RawModel) -> Result<Model, ModelError>
                         "write `scuffing = \"violation\"` (the default) or `scuffing = \"ignore\"`",
                     )),
                 };
+            let continuous = match imp.reset.as_ref().map(|s| s.get_ref().as_str()) {
+                None | Some("plastic") => false,
+                Some("continuous") => true,
+                Some(other) => {
+                    return Err(v.at(
+                        imp.reset.as_ref().expect("matched Some"),
+                        format!("unknown impact reset `{other}`"),
+                        "write `reset = \"plastic\"` (the default: an inelastic impact) or \
+                         `reset = \"continuous\"` (no impulse: a massless leg touching down)",
+                    ))
+                }
+            };
+            if continuous {
+                if let Some(el) = &imp.energy_loss {
+                    return Err(v.src.error(
+                        el.span().start,
+                        "a continuous impact loses no energy: it has no eps",
+                        "remove `energy_loss`, or make the impact plastic",
+                    ));
+                }
+                if let Some(h) = imp.hold.first() {
+                    return Err(v.at(
+                        h,
+                        "a continuous impact holds no joints (it has no impulse)",
+                        "remove `hold`, or make the impact plastic",
+                    ));
+                }
+            }
             Some(Impact {
+                continuous,
                 from: graph.strike_from.clone(),
                 hold: graph.strike_hold.clone(),
                 ignore_scuffing,
@@ -1302,6 +1365,10 @@ pub(crate) fn validate(src: &Source, raw: RawModel) -> Result<Model, ModelError>
     };
 
     let section = v.section(&raw, &graph)?;
+    let cycle_energy = match raw.cycle.as_ref().and_then(|c| c.energy.as_ref()) {
+        Some(e) => Some(v.expression(e, &params)?),
+        None => None,
+    };
     let guess = match raw.cycle.as_ref().and_then(|c| c.guess.as_ref()) {
         None => None,
         Some(map) => {
@@ -1354,6 +1421,8 @@ pub(crate) fn validate(src: &Source, raw: RawModel) -> Result<Model, ModelError>
         joints: graph.joints,
         phases: graph.phases,
         transitions: graph.transitions,
+        falls: graph.falls,
+        cycle_energy,
         impact,
         guess,
         limits,

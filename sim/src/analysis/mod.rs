@@ -63,8 +63,13 @@ pub struct CycleResult {
     pub speed: f64,
     /// Descriptors at the first heel strike of the cycle (e.g. alpha \[rad\]).
     pub descriptors: Vec<f64>,
-    /// Eigenvalues of DP^k at the fixed point, (re, im), largest modulus first.
+    /// Eigenvalues of DP^k at the fixed point, (re, im), largest modulus first; for a
+    /// conservative model ([`Walker::cycle_energy`]) without the energy's own multiplier.
     pub multipliers: Vec<(f64, f64)>,
+    /// A conservative model's multiplier along the energy (1 up to the differences' error:
+    /// `H(P(x)) = H(x)` makes grad H a left eigenvector of DP with eigenvalue 1), kept apart
+    /// from the others, which decide stability on the energy level. `None` otherwise.
+    pub energy_multiplier: Option<(f64, f64)>,
     /// DP^k at the fixed point (central differences, [`jacobian`]), whose eigenvalues are the
     /// multipliers.
     pub jacobian: DMatrix<f64>,
@@ -286,13 +291,41 @@ pub fn fixed_point_away_from(
     let mut x = *guess;
     let (mut px, mut t, mut len, mut pre) =
         poincare_first(w, &x, k, &opts.sim).map_err(CycleError::Fell)?;
-    let mut res = residual(&px, &x);
+    // A conservative model's cycles form a family by energy: its file names the energy to
+    // hold, one more equation H(x) = E (relative, so that it weighs like the state's residual).
+    let pin = w.cycle_energy().map(|e| (e, e.abs().max(1.0)));
+    let section = w.section_phase();
+    let energy_error = |x: &State| match pin {
+        Some((e, scale)) => {
+            let [kin, pot] = w.phase_energy(section, x.as_ref());
+            (kin + pot - e) / scale
+        }
+        None => 0.0,
+    };
+    let total = |px: &State, x: &State| residual(px, x).max(energy_error(x).abs());
+    let rows = n + usize::from(pin.is_some());
+    let mut res = total(&px, &x);
     let mut it = 0;
     while res >= opts.tol && it < opts.max_iterations {
         it += 1;
         let dp = jacobian(w, &x, k, &opts.sim, opts.fd_step).map_err(CycleError::Fell)?;
-        let df = dp - DMatrix::<f64>::identity(n, n);
-        let f = DVector::from_iterator(n, (0..n).map(|i| px[i] - x[i]));
+        let mut df = DMatrix::<f64>::zeros(rows, n);
+        df.view_mut((0, 0), (n, n))
+            .copy_from(&(dp - DMatrix::<f64>::identity(n, n)));
+        let mut f =
+            DVector::from_iterator(rows, (0..n).map(|i| px[i] - x[i]).chain([0.0]).take(rows));
+        if pin.is_some() {
+            // The energy's gradient by central differences (no map evaluation).
+            for i in 0..n {
+                let h = opts.fd_step * x[i].abs().max(1.0);
+                let (ep, em) = (
+                    energy_error(&with(&x, i, x[i] + h)),
+                    energy_error(&with(&x, i, x[i] - h)),
+                );
+                df[(n, i)] = (ep - em) / (2.0 * h);
+            }
+            f[n] = energy_error(&x);
+        }
         // An SVD of a matrix with NaN entries does not terminate.
         if !df.iter().chain(f.iter()).all(|v| v.is_finite()) {
             return Err(CycleError::NotFinite { iterations: it });
@@ -312,7 +345,7 @@ pub fn fixed_point_away_from(
                 xn[i] -= lambda * dx[i];
             }
             if let Ok((pn, tn, ln, fpre)) = poincare_first(w, &xn, k, &opts.sim) {
-                let rn = residual(&pn, &xn);
+                let rn = total(&pn, &xn);
                 if rn < res {
                     x = xn;
                     (px, t, len, pre) = (pn, tn, ln, fpre);
@@ -360,7 +393,19 @@ pub fn describe_cycle(
     if !dp.iter().all(|v| v.is_finite()) {
         return Err(CycleError::NotFinite { iterations: it });
     }
-    let multipliers = eigenvalues(&dp);
+    let mut multipliers = eigenvalues(&dp);
+    // A conservative map has the multiplier 1 along the energy: it neither grows nor decays
+    // there, and says nothing about stability on the energy level.
+    let energy_multiplier = match w.cycle_energy() {
+        Some(_) if !multipliers.is_empty() => {
+            let near_one = |m: &(f64, f64)| (m.0 - 1.0).hypot(m.1);
+            let i = (0..multipliers.len())
+                .min_by(|&a, &b| near_one(&multipliers[a]).total_cmp(&near_one(&multipliers[b])))
+                .expect("not empty");
+            Some(multipliers.remove(i))
+        }
+        _ => None,
+    };
     let jacobian = dp;
     let stable = multipliers.iter().all(|(re, im)| re.hypot(*im) < 1.0);
     let mut descriptors = vec![0.0; w.descriptor_names().len()];
@@ -373,6 +418,7 @@ pub fn describe_cycle(
         speed: step_length / step_period,
         descriptors,
         multipliers,
+        energy_multiplier,
         jacobian,
         stable,
         residual: res,

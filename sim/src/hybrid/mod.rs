@@ -118,6 +118,17 @@ pub enum Outcome {
         /// Time into the step \[s\].
         t: f64,
     },
+    /// A fall the model file names (`[[fall]]`) fired at time `t` \[s\] into the step.
+    Fall {
+        /// Step in which it happened, from 0.
+        step: usize,
+        /// Name of the fall, as in the model file.
+        fall: String,
+        /// What it means, from the model file.
+        doc: String,
+        /// Time into the step \[s\].
+        t: f64,
+    },
     /// Contact `contact` (other than the stance and striking ones) reached the ground at `t` \[s\].
     ContactViolation {
         /// Step in which it happened, from 0.
@@ -195,6 +206,12 @@ impl Outcome {
             StepOutcome::Strike { .. } => return None,
             StepOutcome::FellBackward { t } => Outcome::FellBackward { step: k, t },
             StepOutcome::FellForward { t } => Outcome::FellForward { step: k, t },
+            StepOutcome::Fall { fall, t } => Outcome::Fall {
+                step: k,
+                fall: w.falls()[fall].name.to_string(),
+                doc: w.falls()[fall].doc.to_string(),
+                t,
+            },
             StepOutcome::ContactViolation { contact, t } => Outcome::ContactViolation {
                 step: k,
                 contact: w.contact_names()[contact].to_string(),
@@ -231,6 +248,7 @@ impl Outcome {
             Outcome::Walking => "walking",
             Outcome::FellBackward { .. } => "fell_backward",
             Outcome::FellForward { .. } => "fell_forward",
+            Outcome::Fall { .. } => "fall",
             Outcome::ContactViolation { .. } => "contact_violation",
             Outcome::ImpulsePulls { .. } => "impulse_pulls",
             Outcome::TransitionPulls { .. } => "transition_pulls",
@@ -252,6 +270,14 @@ impl std::fmt::Display for Outcome {
             }
             Outcome::FellForward { step, t } => {
                 write!(f, "fell forward in step {step} at t = {t:.6} s")
+            }
+            Outcome::Fall { step, fall, doc, t } => {
+                write!(f, "fall `{fall}` in step {step} at t = {t:.6} s")?;
+                if doc.is_empty() {
+                    Ok(())
+                } else {
+                    write!(f, " ({doc})")
+                }
             }
             Outcome::ContactViolation { step, contact, t } => write!(
                 f,
@@ -354,6 +380,13 @@ pub enum StepOutcome {
         /// Time into the step \[s\].
         t: f64,
     },
+    /// The guard of the model's fall `fall` (an index of [`Walker::falls`]) fired.
+    Fall {
+        /// Index of the fall in [`Walker::falls`].
+        fall: usize,
+        /// Time into the step \[s\].
+        t: f64,
+    },
     /// A contact other than the stance and striking ones reached the ground.
     ContactViolation {
         /// Index of the contact in [`Walker::contact_names`].
@@ -422,6 +455,12 @@ struct StanceGuards<'a> {
     stops: [usize; MAX_EXITS],
     /// Number of transition guards.
     n_stops: usize,
+    /// Per fall guard (after the transitions'): the fall it fires.
+    falls: [usize; MAX_EXITS],
+    /// Number of fall guards.
+    n_falls: usize,
+    /// Contacts the phase does not watch (bit i: contact i), their guards held at 1.
+    unwatched: u32,
     /// The stance body's angle: coefficients on the coordinates and offset \[rad\].
     stance_angle: StanceAngle,
 }
@@ -475,6 +514,17 @@ impl<'a> StanceGuards<'a> {
                 n_stops += 1;
             }
         }
+        let mut falls = [0; MAX_EXITS];
+        let mut n_falls = 0;
+        for (k, f) in w.falls().iter().enumerate() {
+            if f.phases.contains(&phase) {
+                *falls.get_mut(n_falls)? = k;
+                n_falls += 1;
+            }
+        }
+        let unwatched = (0..contacts.min(32))
+            .filter(|&c| !w.watches(phase, c))
+            .fold(0u32, |m, c| m | (1 << c));
         let guards = StanceGuards {
             w,
             contacts,
@@ -483,9 +533,12 @@ impl<'a> StanceGuards<'a> {
             phase,
             stops,
             n_stops,
+            falls,
+            n_falls,
+            unwatched,
             stance_angle: StanceAngle::of(w),
         };
-        (guards.first_stop() + guards.n_stops <= MAX_GUARDS).then_some(guards)
+        (guards.first_stop() + guards.n_stops + guards.n_falls <= MAX_GUARDS).then_some(guards)
     }
     /// The first transition guard's index.
     fn first_stop(&self) -> usize {
@@ -496,7 +549,12 @@ impl<'a> StanceGuards<'a> {
         let i = guard.checked_sub(self.first_stop())?;
         (i < self.n_stops).then(|| self.stops[i])
     }
-    /// The transition guards' values and rates into `out`/`rates`.
+    /// The fall `guard` fires, if it is a fall's.
+    fn fall_of(&self, guard: usize) -> Option<usize> {
+        let i = guard.checked_sub(self.first_stop() + self.n_stops)?;
+        (i < self.n_falls).then(|| self.falls[i])
+    }
+    /// The transition and fall guards' values and rates into `out`/`rates`.
     fn stop_values(&self, y: &[f64], out: &mut [f64], mut rates: Option<&mut [f64]>) {
         let first = self.first_stop();
         for i in 0..self.n_stops {
@@ -506,6 +564,18 @@ impl<'a> StanceGuards<'a> {
                 rates[first + i] = r;
             }
         }
+        let first = first + self.n_stops;
+        for i in 0..self.n_falls {
+            let [g, r] = self.w.fall_guard(self.falls[i], y);
+            out[first + i] = g;
+            if let Some(rates) = rates.as_deref_mut() {
+                rates[first + i] = r;
+            }
+        }
+    }
+    /// Whether the phase watches contact `c`.
+    fn watched(&self, c: usize) -> bool {
+        c >= 32 || self.unwatched & (1 << c) == 0
     }
     fn fell_backward(&self) -> usize {
         self.contacts
@@ -546,6 +616,9 @@ impl<'a> StanceGuards<'a> {
         if self.stance < self.contacts {
             out[self.stance] = 1.0;
         }
+        for c in (0..self.contacts).filter(|&c| !self.watched(c)) {
+            out[c] = 1.0;
+        }
         out[self.fell_backward()] = self.stance_angle.rate(y);
         out[self.fell_forward()] = self.stance_angle.angle(y) - std::f64::consts::FRAC_PI_2;
     }
@@ -558,7 +631,7 @@ fn contact_points(w: &dyn Walker, x: &State, out: &mut [[f64; 2]; MAX_GUARDS]) {
 
 impl<S: OdeState> Guards<S> for StanceGuards<'_> {
     fn count(&self) -> usize {
-        self.first_stop() + self.n_stops
+        self.first_stop() + self.n_stops + self.n_falls
     }
     fn values(&self, _t: f64, y: &S, out: &mut [f64]) {
         self.w
@@ -587,6 +660,9 @@ impl<S: OdeState> Guards<S> for StanceGuards<'_> {
         if self.stance < n {
             rates[self.stance] = 0.0;
         }
+        for c in (0..n).filter(|&c| !self.watched(c)) {
+            rates[c] = 0.0;
+        }
         rates[self.fell_backward()] = self.stance_angle.rate(dy);
         rates[self.fell_forward()] = self.stance_angle.rate(y);
         if self.unilateral {
@@ -599,7 +675,8 @@ impl<S: OdeState> Guards<S> for StanceGuards<'_> {
     fn direction(&self, i: usize) -> Direction {
         let rising = self
             .transition_of(i)
-            .is_some_and(|k| self.w.transitions()[k].rising);
+            .is_some_and(|k| self.w.transitions()[k].rising)
+            || self.fall_of(i).is_some_and(|k| self.w.falls()[k].rising);
         if i == self.fell_forward() || rising {
             Direction::Rising
         } else {
@@ -798,7 +875,12 @@ fn run_phases<F: FnMut(usize, f64, &State)>(
     let strikes_first = w.strike_phase() == start;
     for i in 0..n {
         let scuff_allowed = ignore_scuffing && strikes_first && i == strike && c0[i][0] <= 0.0;
-        if i != stance && !scuff_allowed && z0[i].abs() < 1e-9 && zdot0[i] < -1e-9 {
+        if i != stance
+            && guards.watched(i)
+            && !scuff_allowed
+            && z0[i].abs() < 1e-9
+            && zdot0[i] < -1e-9
+        {
             return StepOutcome::ContactViolation { contact: i, t: 0.0 };
         }
     }
@@ -873,6 +955,8 @@ fn run_phases<F: FnMut(usize, f64, &State)>(
             return StepOutcome::FellForward { t };
         } else if guards.unilateral && guard == guards.ground_force() {
             return StepOutcome::GroundPulls { contact: stance, t };
+        } else if let Some(fall) = guards.fall_of(guard) {
+            return StepOutcome::Fall { fall, t };
         }
         if !log.push(guards.phase, t) {
             return StepOutcome::IntegratorFailure {
@@ -974,7 +1058,12 @@ fn heel_strike(w: &dyn Walker, t: f64, y: State, phases: PhaseLog) -> StepOutcom
     let strike = w.strike();
     let mut c = [[0.0; 2]; MAX_GUARDS];
     contact_points(w, &y, &mut c);
-    let impulse = w.ground_impulse(&y);
+    // A continuous event (a massless leg touching down) has no impulse to check.
+    let impulse = if w.impact_is_continuous() {
+        [0.0, 1.0]
+    } else {
+        w.ground_impulse(&y)
+    };
     if impulse[1] <= 0.0 {
         return StepOutcome::ImpulsePulls { t, pre: y };
     }

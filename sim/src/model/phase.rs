@@ -30,6 +30,20 @@ pub struct TransitionInfo {
     pub plastic: bool,
 }
 
+/// A guard that ends the step as a named fall ([`super::Walker::fall_guard`]): the walker leaves
+/// the gait the model describes (a spring leg that would pull on the ground).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct FallInfo {
+    /// Fall name, as in the model file.
+    pub name: &'static str,
+    /// What it means, from the model file.
+    pub doc: &'static str,
+    /// Indices of the phases it is watched in.
+    pub phases: &'static [usize],
+    /// The guard fires rising through 0 (`false`: falling).
+    pub rising: bool,
+}
+
 /// The phase names of a one-phase model.
 pub const ONE_PHASE: [&str; 1] = ["stance"];
 

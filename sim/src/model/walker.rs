@@ -1,6 +1,6 @@
 //! The interface every model offers the simulator, object-safe so the simulator is compiled once.
 
-use super::{JointInfo, ParamInfo, SetError, TransitionInfo};
+use super::{FallInfo, JointInfo, ParamInfo, SetError, TransitionInfo};
 
 /// A walker model with its parameters: stance dynamics, contacts and impact map.
 ///
@@ -182,6 +182,37 @@ pub trait Walker: Send + Sync {
     fn transition_impulse(&self, k: usize, x: &[f64]) -> [f64; 2] {
         let _ = (k, x);
         [f64::NAN; 2]
+    }
+    /// Guards that end the step as named falls (default none).
+    fn falls(&self) -> &'static [FallInfo] {
+        &[]
+    }
+    /// Fall `k`'s guard function and its rate along the flow at `x`; NaN without one.
+    fn fall_guard(&self, k: usize, x: &[f64]) -> [f64; 2] {
+        let _ = (k, x);
+        [f64::NAN; 2]
+    }
+    /// Whether phase `phase` watches contact `contact` (it must stay above ground there; the
+    /// striking contact strikes there). Default: every contact in every phase.
+    fn watches(&self, phase: usize, contact: usize) -> bool {
+        let _ = (phase, contact);
+        true
+    }
+    /// Kinetic and potential energy \[J\] in phase `phase` (its springs' potential; default
+    /// [`Walker::energy`]).
+    fn phase_energy(&self, phase: usize, x: &[f64]) -> [f64; 2] {
+        let _ = phase;
+        self.energy(x)
+    }
+    /// Whether the heel strike is continuous: no impulse, the map is the relabel alone (a
+    /// massless spring leg touching down). Default: plastic.
+    fn impact_is_continuous(&self) -> bool {
+        false
+    }
+    /// The total energy \[J\] a cycle search holds on the section (`[cycle] energy` of a
+    /// conservative model, whose cycles form a family by energy); `None` (the default): none.
+    fn cycle_energy(&self) -> Option<f64> {
+        None
     }
     /// Limit-cycle guess from the model file (post-impact state), if any.
     fn guess(&self) -> Option<&'static [f64]>;

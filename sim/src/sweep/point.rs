@@ -185,11 +185,13 @@ pub enum FailureKind {
     ContinuationStalled,
     /// The model rejected the point's parameter values.
     BadParameter,
+    /// A fall the model file names (`[[fall]]`, such as a spring leg that would pull).
+    Fall,
 }
 
 impl FailureKind {
     /// Every kind, in declaration order.
-    pub const ALL: [FailureKind; 14] = [
+    pub const ALL: [FailureKind; 15] = [
         FailureKind::FellBackward,
         FailureKind::FellForward,
         FailureKind::ContactViolation,
@@ -204,6 +206,7 @@ impl FailureKind {
         FailureKind::NotFinite,
         FailureKind::ContinuationStalled,
         FailureKind::BadParameter,
+        FailureKind::Fall,
     ];
 
     /// The kind's name, as in the points file, tables and the grid data files (a simulation
@@ -224,6 +227,7 @@ impl FailureKind {
             FailureKind::NotFinite => "not_finite",
             FailureKind::ContinuationStalled => "continuation_stalled",
             FailureKind::BadParameter => "bad_parameter",
+            FailureKind::Fall => "fall",
         }
     }
 
@@ -232,6 +236,7 @@ impl FailureKind {
         match o {
             Outcome::FellBackward { .. } => FailureKind::FellBackward,
             Outcome::FellForward { .. } => FailureKind::FellForward,
+            Outcome::Fall { .. } => FailureKind::Fall,
             Outcome::ContactViolation { .. } => FailureKind::ContactViolation,
             // A plastic impact that would pull, at the heel strike or inside the step.
             Outcome::ImpulsePulls { .. } | Outcome::TransitionPulls { .. } => {

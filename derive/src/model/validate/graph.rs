@@ -10,8 +10,8 @@
 
 use std::collections::HashMap;
 
-use super::super::raw::{RawModel, Str};
-use super::super::{Guard, Joint, Phase, Stop, Transition};
+use super::super::raw::{RawGuard, RawModel, Str};
+use super::super::{Fall, Guard, Joint, Phase, Stop, Transition};
 use super::{did_you_mean, list, Scope, Validator};
 use crate::model::ModelError;
 
@@ -20,6 +20,7 @@ pub(super) struct Graph {
     pub joints: Vec<Joint>,
     pub phases: Vec<Phase>,
     pub transitions: Vec<Transition>,
+    pub falls: Vec<Fall>,
     /// The phase the `[impact]` ends, and the joints it holds.
     pub strike_from: String,
     pub strike_hold: Vec<String>,
@@ -96,7 +97,10 @@ impl Validator<'_> {
         bodies: &[&str],
         strike_at: &Str,
         state: &Scope,
+        springs: &[&str],
+        contacts: &[&str],
     ) -> Result<Graph, ModelError> {
+        let all = |names: &[&str]| names.iter().map(|s| s.to_string()).collect::<Vec<_>>();
         let joints = self.joints(raw, bodies)?;
         let joint_names: Vec<&str> = joints.iter().map(|j| j.name.as_str()).collect();
         let imp = raw.impact.as_ref();
@@ -109,6 +113,13 @@ impl Validator<'_> {
                         t.name.get_ref()
                     ),
                     "declare the phases it joins with `[[phase]]` tables (name, locked)",
+                ));
+            }
+            if let Some(f) = raw.fall.first() {
+                return Err(self.at(
+                    &f.name,
+                    format!("fall `{}` but the model has no phases", f.name.get_ref()),
+                    "declare the phases it is watched in with `[[phase]]` tables",
                 ));
             }
             if let Some(from) = imp.and_then(|i| i.from.as_ref()) {
@@ -129,8 +140,11 @@ impl Validator<'_> {
                     name: "stance".into(),
                     doc: "The stance phase (the model's only phase).".into(),
                     locked: Vec::new(),
+                    springs: all(springs),
+                    contacts: all(contacts),
                 }],
                 transitions: Vec::new(),
+                falls: Vec::new(),
                 strike_from: "stance".into(),
                 strike_hold: hold,
             });
@@ -152,10 +166,20 @@ impl Validator<'_> {
                 }
                 locked.push(j);
             }
+            let springs = match &p.springs {
+                Some(list) => self.subset(list, "spring", springs, &name)?,
+                None => all(springs),
+            };
+            let contacts = match &p.contacts {
+                Some(list) => self.subset(list, "contact", contacts, &name)?,
+                None => all(contacts),
+            };
             phases.push(Phase {
                 name,
                 doc: p.doc.clone(),
                 locked,
+                springs,
+                contacts,
             });
         }
         let phase_names: Vec<&str> = phases.iter().map(|p| p.name.as_str()).collect();
@@ -172,6 +196,48 @@ impl Validator<'_> {
                 from,
                 to,
                 guard,
+            });
+        }
+        let mut seen = HashMap::new();
+        let mut falls = Vec::new();
+        for f in &raw.fall {
+            let name = self.ident(&f.name, "fall")?;
+            self.unique(&mut seen, &f.name, "fall", &name)?;
+            if f.phases.is_empty() {
+                return Err(self.at(
+                    &f.name,
+                    format!("fall `{name}` is watched in no phase"),
+                    format!(
+                        "write `in = [\"PHASE\", ...]`, phases among: {}",
+                        list(&phase_names)
+                    ),
+                ));
+            }
+            let mut in_phases = Vec::new();
+            for p in &f.phases {
+                let p = self.known_name(p, "phase", &phase_names)?;
+                if !in_phases.contains(&p) {
+                    in_phases.push(p);
+                }
+            }
+            let guard = match (&f.guard.joint, &f.guard.expr) {
+                (None, Some(e)) => Guard::Expr {
+                    expr: self.expression(e, state)?,
+                    rising: self.direction(&f.guard, e)?,
+                },
+                _ => {
+                    return Err(self.at(
+                        &f.name,
+                        format!("fall `{name}` needs an expression guard"),
+                        "write `guard = { expr = \"EXPR\", direction = \"rising\" }`: the step ends as this fall when EXPR crosses 0 that way",
+                    ))
+                }
+            };
+            falls.push(Fall {
+                name,
+                phases: in_phases,
+                guard,
+                doc: f.doc.clone(),
             });
         }
         let Some(imp) = imp else {
@@ -241,6 +307,7 @@ impl Validator<'_> {
             joints,
             phases,
             transitions,
+            falls,
             strike_from,
             strike_hold,
         })
@@ -294,17 +361,7 @@ impl Validator<'_> {
             }
             (None, Some(e)) => {
                 let expr = self.expression(e, state)?;
-                let rising = match g.direction.as_ref().map(|d| d.get_ref().as_str()) {
-                    Some("rising") => true,
-                    Some("falling") => false,
-                    other => {
-                        let help = "write `direction = \"rising\"` or `direction = \"falling\"`: the guard fires as `expr` crosses 0 that way";
-                        return Err(match (other, &g.direction) {
-                            (Some(o), Some(d)) => self.at(d, format!("unknown guard direction `{o}`"), help),
-                            _ => self.at(e, "an expression guard needs a direction", help),
-                        });
-                    }
-                };
+                let rising = self.direction(g, e)?;
                 Ok(Guard::Expr { expr, rising })
             }
             _ => Err(self.at(
@@ -335,6 +392,48 @@ impl Validator<'_> {
             ));
         }
         Ok(index)
+    }
+
+    /// An expression guard's direction: rising (true) or falling.
+    fn direction(&self, g: &RawGuard, e: &Str) -> Result<bool, ModelError> {
+        match g.direction.as_ref().map(|d| d.get_ref().as_str()) {
+            Some("rising") => Ok(true),
+            Some("falling") => Ok(false),
+            other => {
+                let help = "write `direction = \"rising\"` or `direction = \"falling\"`: the guard fires as `expr` crosses 0 that way";
+                Err(match (other, &g.direction) {
+                    (Some(o), Some(d)) => {
+                        self.at(d, format!("unknown guard direction `{o}`"), help)
+                    }
+                    _ => self.at(e, "an expression guard needs a direction", help),
+                })
+            }
+        }
+    }
+
+    /// The names of `list`, each one of `known` (a phase's springs or contacts), once each.
+    fn subset(
+        &self,
+        list: &[Str],
+        what: &str,
+        known: &[&str],
+        phase: &str,
+    ) -> Result<Vec<String>, ModelError> {
+        let mut out: Vec<String> = Vec::new();
+        for s in list {
+            let name = self.known_name(s, what, known)?;
+            if out.contains(&name) {
+                return Err(self.at(
+                    s,
+                    format!("{what} `{name}` is listed twice in phase `{phase}`"),
+                    format!("name each {what} once"),
+                ));
+            }
+            out.push(name);
+        }
+        // In the model file's order.
+        out.sort_by_key(|n| known.iter().position(|k| k == n));
+        Ok(out)
     }
 
     fn holds(&self, hold: &[Str], joints: &[&str]) -> Result<Vec<String>, ModelError> {

@@ -91,7 +91,7 @@ fn run_model(w: &dyn Walker, a: &CycleArgs) -> Result<String, CliError> {
     };
     let c = find(w, &*p, a.guess.as_deref(), !a.set.is_empty(), &opts)?;
     if a.json {
-        let out = json!({
+        let mut out = json!({
             "steps_per_cycle": c.period,
             "section": state_json(w, &c.section),
             "step_period": c.step_period,
@@ -104,6 +104,12 @@ fn run_model(w: &dyn Walker, a: &CycleArgs) -> Result<String, CliError> {
             "min_normal_force": normal_force_json(&*p, &c, &opts),
             "phases": phases(&*p, &c, &opts).iter().map(|(k, name, d)| json!({"step": k, "name": name, "duration": d})).collect::<Vec<_>>(),
         });
+        if let Some((re, im)) = c.energy_multiplier {
+            // A conservative model: its total energy on the section and the multiplier along it.
+            let [kin, pot] = p.phase_energy(p.section_phase(), c.section.as_ref());
+            out["energy"] = json!(kin + pot);
+            out["energy_multiplier"] = json!({"re": re, "im": im});
+        }
         return Ok(serde_json::to_string_pretty(&out).expect("JSON of numbers") + "\n");
     }
     let mut s = format!(
@@ -141,6 +147,13 @@ fn run_model(w: &dyn Walker, a: &CycleArgs) -> Result<String, CliError> {
     s.push_str("multipliers:");
     for (re, im) in &c.multipliers {
         s.push_str(&format!(" {re:.6}{im:+.6}i"));
+    }
+    if let Some((re, im)) = c.energy_multiplier {
+        let [kin, pot] = p.phase_energy(p.section_phase(), c.section.as_ref());
+        s.push_str(&format!(
+            "\nenergy {:.9} J held; its multiplier {re:.6}{im:+.6}i (conservative: 1, not counted for stability)",
+            kin + pot
+        ));
     }
     s.push_str(&format!(
         "\nstable: {}\nresidual: {:.3e} after {} Newton iterations\n",

@@ -227,7 +227,15 @@ pub fn to_text(eq: &Equations) -> String {
         eq.stance_reaction[1].to_text()
     ));
     if let Some(imp) = &eq.impact {
-        s.push_str(&format!("\nimpact: {} strikes\n", imp.strike));
+        s.push_str(&format!(
+            "\nimpact: {} strikes{}\n",
+            imp.strike,
+            if imp.continuous {
+                " (continuous: no impulse, the relabel alone)"
+            } else {
+                ""
+            }
+        ));
         s.push_str(&text_matrix("M_bar", &imp.extended.mass_matrix));
         s.push_str(&text_matrix("J_I", &imp.extended.constraint_jacobian));
         let posture: Vec<String> = imp

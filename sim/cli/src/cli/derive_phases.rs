@@ -48,6 +48,9 @@ pub fn to_json(eq: &Equations) -> (Value, Value) {
                 "coriolis": column(&ph.coriolis),
                 "gravity": column(&ph.gravity),
                 "input": mat_text(&ph.input),
+                "springs": ph.springs,
+                "potential": ph.potential.to_text(),
+                "contacts": ph.contacts.iter().map(|&c| eq.contacts[c].name.clone()).collect::<Vec<_>>(),
             })
         })
         .collect();
@@ -79,7 +82,21 @@ pub fn to_json(eq: &Equations) -> (Value, Value) {
         o["guard"] = json!({ "strike": imp.strike });
         o["pinned"] = json!(imp.strike);
         o["relabel"] = json!(true);
+        o["reset"] = json!(if imp.continuous {
+            "continuous"
+        } else {
+            "plastic"
+        });
         transitions.push(o);
+    }
+    for f in &eq.falls {
+        transitions.push(json!({
+            "name": f.name,
+            "fall": true,
+            "doc": f.doc,
+            "in": f.phases.iter().map(|&p| eq.phases[p].name.clone()).collect::<Vec<_>>(),
+            "guard": guard_json(eq, &GuardEq::Expr { expr: f.expr.clone(), rising: f.rising }),
+        }));
     }
     (Value::Array(phases), Value::Array(transitions))
 }
@@ -127,7 +144,33 @@ pub fn to_text(eq: &Equations) -> String {
         for (i, e) in &ph.slaved {
             s.push_str(&format!("  {} = {}\n", eq.coordinates[*i], e.to_text()));
         }
-        if ph.is_free() {
+        if ph.springs.len() != eq.springs.len() {
+            let names = if ph.springs.is_empty() {
+                "none".to_string()
+            } else {
+                ph.springs.join(", ")
+            };
+            s.push_str(&format!(
+                "  springs: {names}\n  P = {}\n",
+                ph.potential.to_text()
+            ));
+        }
+        if ph.contacts.len() != eq.contacts.len() {
+            let names: Vec<&str> = ph
+                .contacts
+                .iter()
+                .map(|&c| eq.contacts[c].name.as_str())
+                .collect();
+            s.push_str(&format!(
+                "  contacts watched: {}\n",
+                if names.is_empty() {
+                    "none".into()
+                } else {
+                    names.join(", ")
+                }
+            ));
+        }
+        if ph.has_model_flow(eq) {
             s.push_str("  M, c, g, S: the model's (above)\n");
             continue;
         }
@@ -162,13 +205,33 @@ pub fn to_text(eq: &Equations) -> String {
             s.push_str(&text_matrix("Xi", xi));
         }
     }
+    for f in &eq.falls {
+        let phases: Vec<&str> = f
+            .phases
+            .iter()
+            .map(|&p| eq.phases[p].name.as_str())
+            .collect();
+        s.push_str(&format!(
+            "\nfall {} in {} when {}: {}\n",
+            f.name,
+            phases.join(", "),
+            guard_text(
+                eq,
+                &GuardEq::Expr {
+                    expr: f.expr.clone(),
+                    rising: f.rising
+                }
+            ),
+            f.doc
+        ));
+    }
     s
 }
 
 /// The phases and transitions as LaTeX.
 pub fn to_latex(eq: &Equations) -> String {
     let mut s = String::new();
-    for ph in eq.phases.iter().filter(|p| !p.is_free()) {
+    for ph in eq.phases.iter().filter(|p| !p.has_model_flow(eq)) {
         s.push_str(&format!("% phase {} ({})\n", ph.name, locked(ph)));
         s.push_str(&format!("Z = {}\n\n", latex_matrix(&ph.basis)));
         s.push_str(&format!("M_v = {}\n\n", latex_matrix(&ph.mass_matrix)));

@@ -204,6 +204,7 @@ fn outcome_json(o: &hybrid::Outcome) -> Value {
     let mut v = match o {
         Walking => json!({}),
         FellBackward { step, t } | FellForward { step, t } => json!({"step": step, "t": t}),
+        Fall { step, fall, doc, t } => json!({"step": step, "fall": fall, "doc": doc, "t": t}),
         ContactViolation { step, contact, t } | GroundPulls { step, contact, t } => {
             json!({"step": step, "contact": contact, "t": t})
         }
