@@ -1,0 +1,144 @@
+//! The spring-leg additions to the model file (anchors, a phase's own springs and contacts,
+//! `[[fall]]`, a continuous impact, `[cycle] energy`) read as the docs say, and a wrong entry is
+//! a located error with a help line: models/spring_mass_walker.toml with one edit each.
+
+use walker_derive::model::{self, ModelError};
+
+const SMW: &str = concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/../models/spring_mass_walker.toml"
+);
+
+fn source() -> String {
+    std::fs::read_to_string(SMW).expect("models/spring_mass_walker.toml")
+}
+
+/// The model with `from` replaced by `to` (occurring exactly once); must fail.
+fn edit(from: &str, to: &str) -> (ModelError, String) {
+    let good = source();
+    assert_eq!(good.matches(from).count(), 1, "{from:?} must occur once");
+    let src = good.replace(from, to);
+    match model::parse_model("models/spring_mass_walker.toml", &src) {
+        Ok(_) => panic!("editing {from:?} to {to:?} still loads"),
+        Err(e) => (e, src),
+    }
+}
+
+/// The edit fails on the line of `needle`, its message containing `message` and its help `help`.
+#[track_caller]
+fn fails_at(from: &str, to: &str, needle: &str, message: &str, help: &str) {
+    let (e, src) = edit(from, to);
+    let at = src.find(needle).expect("needle in the edited model");
+    assert_eq!(e.line, src[..at].matches('\n').count() + 1, "line of: {e}");
+    assert!(
+        e.message.contains(message),
+        "message lacks {message:?}: {e}"
+    );
+    assert!(e.help.contains(help), "help lacks {help:?}: {e}");
+}
+
+#[test]
+fn the_spring_mass_walker_reads_as_documented() {
+    let m = model::load(std::path::Path::new(SMW)).unwrap_or_else(|e| panic!("{e}"));
+    let anchors: Vec<bool> = m.coordinates.iter().map(|c| c.anchor).collect();
+    assert_eq!(anchors, [false, false, true]);
+    assert_eq!(m.phases[0].springs, ["stance_leg", "rear_leg"]);
+    assert_eq!(m.phases[1].springs, ["stance_leg"]);
+    assert_eq!(m.phases[0].contacts, ["hip"]);
+    // A phase without `contacts` watches them all.
+    assert_eq!(m.phases[1].contacts, ["swing_foot", "hip"]);
+    let falls: Vec<(&str, &[String])> = m
+        .falls
+        .iter()
+        .map(|f| (f.name.as_str(), f.phases.as_slice()))
+        .collect();
+    assert_eq!(falls[0].0, "stance_leg_slack");
+    assert_eq!(falls[0].1, ["single_rise", "single_fall"]);
+    assert!(m.impact.as_ref().expect("an impact").continuous);
+    assert!(m.cycle_energy.is_some());
+}
+
+#[test]
+fn a_phase_naming_an_unknown_spring_or_contact() {
+    fails_at(
+        r#"springs = ["stance_leg", "rear_leg"]"#,
+        r#"springs = ["stance_leg", "rear_lag"]"#,
+        "rear_lag",
+        "unknown spring `rear_lag`",
+        "did you mean `rear_leg`?",
+    );
+    fails_at(
+        r#"contacts = ["hip"]"#,
+        r#"contacts = ["knee"]"#,
+        "knee",
+        "unknown contact `knee`",
+        "known contacts are: swing_foot, hip",
+    );
+    fails_at(
+        r#"contacts = ["hip"]"#,
+        r#"contacts = ["hip", "hip"]"#,
+        r#""hip", "hip""#,
+        "listed twice in phase `double`",
+        "name each contact once",
+    );
+}
+
+#[test]
+fn a_bad_fall() {
+    fails_at(
+        r#"in = ["double"]"#,
+        r#"in = ["flight"]"#,
+        r#""flight""#,
+        "unknown phase `flight`",
+        "known phases are: double, single_rise, single_fall",
+    );
+    fails_at(
+        r#"in = ["double"]"#,
+        "in = []",
+        "front_leg_slack",
+        "watched in no phase",
+        "in = [",
+    );
+    fails_at(
+        r#"guard = { expr = "x^2 + z^2 - l0^2", direction = "rising" }
+doc = "The front leg"#,
+        r#"guard = { expr = "x^2 + z^2 - l0^2", direction = "up" }
+doc = "The front leg"#,
+        r#""up""#,
+        "unknown guard direction `up`",
+        "direction = \"rising\"",
+    );
+}
+
+#[test]
+fn a_bad_reset_or_relabel() {
+    fails_at(
+        r#"reset = "continuous""#,
+        r#"reset = "elastic""#,
+        "elastic",
+        "unknown impact reset `elastic`",
+        "reset = \"continuous\"",
+    );
+    fails_at(
+        r#"xr = "-strike.x" }"#,
+        r#"xr = "-strike.y" }"#,
+        "-strike.y",
+        "unknown extended coordinate `strike.y`",
+        "",
+    );
+}
+
+#[test]
+fn only_anchors_is_no_model() {
+    let src = source();
+    let all = src.replace(
+        "name = \"z\"\nunit = \"m\"\n",
+        "name = \"z\"\nunit = \"m\"\nanchor = true\n",
+    );
+    let all = all.replace(
+        "name = \"x\"\nunit = \"m\"\n",
+        "name = \"x\"\nunit = \"m\"\nanchor = true\n",
+    );
+    let e = model::parse_model("models/spring_mass_walker.toml", &all).expect_err("no freedom");
+    assert!(e.message.contains("every coordinate is an anchor"), "{e}");
+}

@@ -1,0 +1,263 @@
+//! The bipedal spring-mass walker of Geyer, Seyfarth & Blickhan (2006), derived from
+//! models/spring_mass_walker.toml: a point mass on two massless spring legs, a phase graph of
+//! single support, touchdown without impulse (the relabel), double support with the rear foot as
+//! a ground anchor, and the rear leg's lift-off.
+//!
+//! Checked against what is not the generator: the independent SciPy implementation in
+//! bench/reference/spring_mass_walker.py (its own equations of motion, DOP853 at 1e-12, its own
+//! event location, multipliers from the variational equations; its output
+//! bench/reference/spring_mass_walker.json is read here), and the energy written by hand here.
+
+use std::sync::OnceLock;
+
+use serde_json::Value;
+use walker_generated::spring_mass_walker as smw;
+use walker_sim::analysis::{self, CycleOptions, CycleResult};
+use walker_sim::hybrid::{self, Options, Outcome, StepOutcome};
+use walker_sim::model::Walker;
+use walker_tests::{assert_close, state};
+
+fn reference() -> &'static Value {
+    static R: OnceLock<Value> = OnceLock::new();
+    R.get_or_init(|| {
+        let path = concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../bench/reference/spring_mass_walker.json"
+        );
+        let text = std::fs::read_to_string(path).expect("bench/reference/spring_mass_walker.json");
+        serde_json::from_str(&text).expect("reference JSON")
+    })
+}
+
+/// The reference's (only) fixed point.
+fn fixed() -> &'static Value {
+    &reference()["fixed_points"][0]
+}
+
+fn num(v: &Value) -> f64 {
+    v.as_f64().expect("a number")
+}
+
+fn cycle() -> &'static CycleResult {
+    static C: OnceLock<CycleResult> = OnceLock::new();
+    C.get_or_init(|| {
+        let w = smw::Params::default();
+        let guess = state(w.guess().expect("the model file's guess"));
+        analysis::find_cycle(&w, &guess, &CycleOptions::default()).expect("the walking gait")
+    })
+}
+
+/// Total energy by hand [J]: kinetic, gravity from the ground, and each loaded leg's spring.
+fn energy_by_hand(p: &smw::Params, x: &[f64], rear_loaded: bool) -> f64 {
+    let (px, pz, xr, vx, vz) = (x[0], x[1], x[2], x[3], x[4]);
+    let spring = |l: f64| 0.5 * p.k * (p.l0 - l).powi(2);
+    let mut e = 0.5 * p.m * (vx * vx + vz * vz) + p.m * p.g * pz + spring(px.hypot(pz));
+    if rear_loaded {
+        e += spring((px - xr).hypot(pz));
+    }
+    e
+}
+
+#[test]
+fn the_walk_matches_the_independent_reference() {
+    let c = cycle();
+    let r = fixed();
+    // The section is mid-stance (x = 0) with the energy held at E = 816.192 J.
+    assert!(
+        c.section[0].abs() < 1e-12,
+        "x on the section: {}",
+        c.section[0]
+    );
+    assert_close(
+        c.section[1],
+        num(&r["apex_z0_m"]),
+        1e-8,
+        "apex height z0 [m]",
+    );
+    assert_close(
+        c.section[3],
+        num(&r["apex_vx0_m_per_s"]),
+        1e-8,
+        "apex speed [m/s]",
+    );
+    assert!(
+        c.section[4].abs() < 1e-8,
+        "apex vertical speed {}",
+        c.section[4]
+    );
+    assert_close(
+        c.step_period,
+        num(&r["step_period_s"]),
+        1e-8,
+        "step period [s]",
+    );
+    assert_close(
+        c.step_length,
+        num(&r["step_length_m"]),
+        1e-8,
+        "step length [m]",
+    );
+    assert_close(
+        c.speed,
+        num(&r["mean_speed_m_per_s"]),
+        1e-8,
+        "mean speed [m/s]",
+    );
+    // Multipliers on the energy level: central differences here, variational equations there
+    // (the reference's own second-order differences differ from those by up to 7e-7).
+    let want = &r["multipliers_energy_level_2d"];
+    let mut ours: Vec<(f64, f64)> = c
+        .multipliers
+        .iter()
+        .copied()
+        .filter(|m| m.0.hypot(m.1) > 1e-3)
+        .collect();
+    ours.sort_by(|a, b| a.1.total_cmp(&b.1));
+    assert_eq!(
+        ours.len(),
+        2,
+        "two nonzero multipliers on the energy level: {ours:?}"
+    );
+    for (o, w) in ours.iter().zip([&want[1], &want[0]]) {
+        assert_close(o.0, num(&w["re"]), 1e-5, "multiplier (re)");
+        assert_close(o.1, num(&w["im"]), 1e-5, "multiplier (im)");
+    }
+    let (er, ei) = c.energy_multiplier.expect("a conservative model");
+    assert!((er - 1.0).hypot(ei) < 1e-5, "energy multiplier {er} {ei}");
+    assert!(c.stable, "stable on the energy level (|lambda| = 0.9728)");
+}
+
+#[test]
+fn phase_durations_match_the_reference() {
+    let w = smw::Params::default();
+    let c = cycle();
+    let run = hybrid::simulate(&w, &c.section, 1, &Options::default(), false);
+    let spans = &run.steps[0].phases;
+    let names: Vec<&str> = spans.iter().map(|s| w.phase_names()[s.phase]).collect();
+    assert_eq!(names, ["single_fall", "double", "single_rise"]);
+    let r = fixed();
+    let split = &r["single_support_split_s"];
+    assert_close(
+        spans[0].duration(),
+        num(&split["midstance_to_touchdown"]),
+        1e-8,
+        "mid-stance to touchdown [s]",
+    );
+    assert_close(
+        spans[1].duration(),
+        num(&r["double_support_duration_s"]),
+        1e-8,
+        "double support [s]",
+    );
+    assert_close(
+        spans[2].duration(),
+        num(&split["liftoff_to_midstance"]),
+        1e-8,
+        "lift-off to mid-stance [s]",
+    );
+}
+
+#[test]
+fn energy_is_conserved_through_every_phase_switch() {
+    let w = smw::Params::default();
+    let c = cycle();
+    let e0 = 816.192;
+    let (mut worst, mut worst_hand, mut seen) = (0.0_f64, 0.0_f64, [false; 3]);
+    let out =
+        hybrid::step_observed_phases(&w, &c.section, &Options::default(), &mut |phase, _t, y| {
+            let [k, v] = w.phase_energy(phase, y.as_ref());
+            worst = worst.max((k + v - e0).abs());
+            // The rear leg carries load only in double support (phase 0).
+            worst_hand = worst_hand.max((energy_by_hand(&w, y.as_ref(), phase == 0) - e0).abs());
+            seen[phase] = true;
+        });
+    assert!(matches!(out, StepOutcome::Strike { .. }), "{out:?}");
+    assert_eq!(seen, [true; 3], "every phase observed");
+    assert!(
+        worst / e0 < 1e-9,
+        "largest relative energy error {:.3e}",
+        worst / e0
+    );
+    assert!(worst_hand / e0 < 1e-9, "by hand: {:.3e}", worst_hand / e0);
+}
+
+#[test]
+fn touchdown_relabels_and_the_rear_foot_stays_put() {
+    let w = smw::Params::default();
+    let c = cycle();
+    let mut rear: Vec<f64> = Vec::new();
+    let mut rates: Vec<f64> = Vec::new();
+    // The last state of the first phase (single_fall, 2) and the first of double support (0):
+    // the touchdown's pre- and post-relabel states.
+    let (mut pre, mut post) = (None, None);
+    let out =
+        hybrid::step_observed_phases(&w, &c.section, &Options::default(), &mut |phase, _t, y| {
+            if phase == 0 {
+                post.get_or_insert(*y);
+                rear.push(y[2]);
+                rates.push(y[5]);
+            } else if post.is_none() {
+                pre = Some(*y);
+            }
+        });
+    assert!(matches!(out, StepOutcome::Strike { .. }), "{out:?}");
+    let (pre, post) = (pre.expect("single support"), post.expect("double support"));
+    // Touchdown: the swing foot at rest length and angle of attack; after the relabel the old
+    // stance foot is the rear anchor, a step length behind, and the mass is where it was.
+    let (a0, l0) = (w.a0, w.l0);
+    assert_close(pre[1], l0 * a0.sin(), 1e-12, "touchdown height [m]");
+    let step = pre[0] + l0 * a0.cos();
+    assert_close(post[0], pre[0] - step, 1e-12, "x after the relabel [m]");
+    assert_close(post[2], -step, 1e-12, "rear anchor [m]");
+    assert_eq!(
+        (post[3], post[4], post[5]),
+        (pre[3], pre[4], 0.0),
+        "velocities go through"
+    );
+    assert!(!rear.is_empty());
+    assert!(
+        rear.iter().all(|r| *r == rear[0]),
+        "the rear foot moved in double support"
+    );
+    assert!(rates.iter().all(|r| *r == 0.0), "the anchor's rate is 0");
+    // The reference's state at touchdown, in the stance foot's frame.
+    let td = &fixed()["state_at_touchdown_frame_A"];
+    for (i, k) in [0usize, 1, 3, 4].iter().enumerate() {
+        assert_close(pre[*k], num(&td[i]), 1e-8, "state at touchdown");
+    }
+}
+
+#[test]
+fn a_stance_leg_that_would_pull_is_a_named_fall() {
+    let w = smw::Params::default();
+    // Fast enough at mid-stance that the stance leg reaches rest length before touchdown: the
+    // walker would take off, and the model has no flight phase.
+    let x0 = state(&[0.0, 0.99, 0.0, 3.0, 0.6, 0.0]);
+    let run = hybrid::simulate(&w, &x0, 3, &Options::default(), false);
+    match &run.outcome {
+        Outcome::Fall { fall, step, .. } => {
+            assert_eq!(fall, "stance_leg_slack");
+            assert_eq!(*step, 0);
+        }
+        other => panic!("expected the stance leg's fall, got {other}"),
+    }
+    assert!(
+        run.outcome.to_string().contains("would pull"),
+        "{}",
+        run.outcome
+    );
+}
+
+#[test]
+fn the_continuous_touchdown_equals_its_run_time_form() {
+    let w = smw::Params::default();
+    let c = cycle();
+    let StepOutcome::Strike { pre, .. } = hybrid::step(&w, &c.section, &Options::default()) else {
+        panic!("a step")
+    };
+    let (mut a, mut b) = ([0.0; 6], [0.0; 6]);
+    w.impact(pre.as_ref(), &mut a);
+    assert!(w.impact_numeric(pre.as_ref(), &mut b));
+    assert_eq!(a, b);
+    assert!(w.impact_is_continuous());
+}
