@@ -492,15 +492,6 @@ pub(crate) fn derive_impact(
         relabel_jacobian_stance: drdq_s,
         strike_rows,
     };
-    if spec.continuous {
-        return continuous_impact(contact.name.clone(), extended, relabel_stance, spec, model);
-    }
-    let (mbar_s, jac_s, jphi, drdq_s) = (
-        &extended.mass_matrix_stance,
-        &extended.constraint_jacobian_stance,
-        &extended.stance_jacobian,
-        &extended.relabel_jacobian_stance,
-    );
     // The impact posture theta = theta(alpha)   (eq. 15)
     let mut posture = Vec::new();
     let mut post: BTreeMap<String, Expr> = BTreeMap::new();
@@ -509,6 +500,24 @@ pub(crate) fn derive_impact(
         post.insert(name.clone(), v.clone());
         posture.push((name.clone(), v));
     }
+    if spec.continuous {
+        let strike = contact.name.clone();
+        return continuous_impact(
+            strike,
+            extended,
+            relabel_stance,
+            posture,
+            &post,
+            spec,
+            model,
+        );
+    }
+    let (mbar_s, jac_s, jphi, drdq_s) = (
+        &extended.mass_matrix_stance,
+        &extended.constraint_jacobian_stance,
+        &extended.stance_jacobian,
+        &extended.relabel_jacobian_stance,
+    );
     let at_posture = |m: &Matrix, what: &str| {
         m.try_map(|e| e.subst(&post))
             .map_err(|x| subst_err(model, what, x))
@@ -661,10 +670,13 @@ pub(crate) fn derive_impact(
 
 /// An event without impulse: the extended velocities go through unchanged, `theta'+ = dR/dq
 /// J_phi theta'-`, so `Xi = dR/dq J_phi`; the impulse is zero.
+/// `posture` and `post` are the impact posture as a list and as a substitution.
 fn continuous_impact(
     strike: String,
     extended: ExtendedImpact,
     relabel_stance: Vec<Expr>,
+    posture: Vec<(String, Expr)>,
+    post: &BTreeMap<String, Expr>,
     spec: &Plastic,
     model: &Model,
 ) -> Result<Impact, DeriveError> {
@@ -673,18 +685,11 @@ fn continuous_impact(
         .mul(&extended.stance_jacobian)
         .map(Expr::reduced);
     let n = xi.cols;
-    let mut posture = Vec::new();
-    let mut post: BTreeMap<String, Expr> = BTreeMap::new();
-    for (name, e) in spec.posture {
-        let v = canon(model, e)?;
-        post.insert(name.clone(), v.clone());
-        posture.push((name.clone(), v));
-    }
-    let xi_posture = if spec.posture.is_empty() {
+    let xi_posture = if posture.is_empty() {
         None
     } else {
         Some(
-            xi.try_map(|e| e.subst(&post))
+            xi.try_map(|e| e.subst(post))
                 .map_err(|x| subst_err(model, "Xi at the impact posture", x))?
                 .map(Expr::reduced),
         )

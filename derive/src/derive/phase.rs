@@ -24,7 +24,7 @@ use super::error::DeriveError;
 use super::impact::{derive_impact, Impact, Plastic};
 use super::kinematics::time_derivative;
 use super::scope::{canon, velocity};
-use super::stance::Equations;
+use super::stance::{potential_gradient, Equations};
 use crate::expr::{Expr, Matrix};
 use crate::model::{Guard, Model, Stop};
 
@@ -78,9 +78,14 @@ impl PhaseEq {
     pub fn is_free(&self) -> bool {
         self.slaved.is_empty()
     }
+    /// Whether only some of the model's springs act in the phase (its potential and g are then
+    /// its own).
+    pub fn has_own_springs(&self, eq: &Equations) -> bool {
+        self.springs.len() != eq.springs.len()
+    }
     /// Whether the phase's flow is the model's: it locks nothing and every spring acts.
     pub fn has_model_flow(&self, eq: &Equations) -> bool {
-        self.is_free() && self.springs.len() == eq.springs.len()
+        self.is_free() && !self.has_own_springs(eq)
     }
 }
 
@@ -236,17 +241,14 @@ fn phase(
     };
     let zt = basis.transpose();
     let reduce = |mat: Matrix| mat.map(Expr::reduced);
-    // The phase's own springs: g = dP_gravity/dq + the sum of their gradients (the model's g
-    // when every spring acts).
-    let own_springs = p.springs.len() != eq.springs.len();
-    let (gravity, potential) = if own_springs {
-        let mut g = eq.gravity_field.clone();
+    // The phase's own springs: P = P_gravity + theirs, g = dP/dq (the model's P and g when
+    // every spring acts).
+    let (gravity, potential) = if p.springs.len() != eq.springs.len() {
         let mut v = eq.gravity_potential.clone();
         for s in eq.springs.iter().filter(|s| p.springs.contains(&s.name)) {
-            g = g.add(&s.gradient);
             v = v.add(&s.potential);
         }
-        (g.map(Expr::reduced), v)
+        (potential_gradient(&v, coords, &eq.anchors), v)
     } else {
         (eq.gravity.clone(), eq.potential.clone())
     };

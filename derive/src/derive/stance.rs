@@ -57,18 +57,13 @@ pub struct DescriptorEq {
     pub expr: Expr,
 }
 
-/// A linear spring's length and potential in the coordinates.
+/// A linear spring's potential in the coordinates.
 #[derive(Clone, Debug)]
 pub struct SpringEq {
     /// Spring name, as in the model file.
     pub name: String,
-    /// Its length L(q) \[m\].
-    pub length: Expr,
     /// Its potential k (L - L0)^2 / 2 \[J\].
     pub potential: Expr,
-    /// dV/dq (n x 1), zero in the anchors' rows, where phases act with their own springs
-    /// (zero otherwise).
-    pub gradient: Matrix,
 }
 
 /// A guard that ends the step as a named fall.
@@ -84,6 +79,16 @@ pub struct FallEq {
     pub expr: Expr,
     /// Fires rising through 0, or falling.
     pub rising: bool,
+}
+
+impl FallEq {
+    /// The fall's guard as a transition's expression guard.
+    pub fn guard(&self) -> super::phase::GuardEq {
+        super::phase::GuardEq::Expr {
+            expr: self.expr.clone(),
+            rising: self.rising,
+        }
+    }
 }
 
 /// The damper part of eq. (3): `S u_H`.
@@ -122,11 +127,8 @@ pub struct Equations {
     pub potential: Expr,
     /// The gravitational part of P \[J\] (P without the springs).
     pub gravity_potential: Expr,
-    /// Each spring's length and potential, in the model file's order.
+    /// Each spring's potential, in the model file's order.
     pub springs: Vec<SpringEq>,
-    /// The gradient of `gravity_potential` (n x 1) \[N or N m\], where phases act with their own
-    /// springs (zero otherwise: `gravity` serves).
-    pub gravity_field: Matrix,
     /// Guards that end the step as named falls.
     pub falls: Vec<FallEq>,
     /// The total energy \[J\] the cycle search holds (`[cycle] energy`), in the parameters.
@@ -182,10 +184,6 @@ impl Equations {
     /// then the generated code and `walker derive` carry its phase graph.
     pub fn has_phase_graph(&self) -> bool {
         self.phases.len() > 1 || !self.joints.is_empty() || !self.transitions.is_empty()
-    }
-    /// Whether some coordinate is a ground anchor.
-    pub fn has_anchors(&self) -> bool {
-        self.anchors.iter().any(|a| *a)
     }
     /// Whether M is diagonal (then the accelerations are emitted in closed form).
     pub fn mass_matrix_is_diagonal(&self) -> bool {
@@ -246,33 +244,10 @@ pub fn derive(model: &Model) -> Result<Equations, DeriveError> {
         potential = potential.add(&v);
         springs.push(SpringEq {
             name: s.name.clone(),
-            length: len,
             potential: v,
-            gradient: Matrix::zeros(n, 1),
         });
     }
-    // An anchor is held by the ground: the potential's gradient along it is no generalized
-    // force (its row is q_a'' = 0, below).
     let anchor: Vec<bool> = model.coordinates.iter().map(|c| c.anchor).collect();
-    let gradient = |v: &Expr| {
-        let mut m = Matrix::zeros(n, 1);
-        for i in (0..n).filter(|&i| !anchor[i]) {
-            m.set(i, 0, v.diff(&coordinates[i]).reduced());
-        }
-        m
-    };
-    let phase_springs = model
-        .phases
-        .iter()
-        .any(|p| p.springs.len() != model.springs.len());
-    let gravity_field = if phase_springs {
-        for s in &mut springs {
-            s.gradient = gradient(&s.potential);
-        }
-        gradient(&gravity_potential)
-    } else {
-        Matrix::zeros(n, 1)
-    };
 
     // Generalized momenta p_i = dK/dq'_i, each differentiated once per coordinate.
     let momenta: Vec<Expr> = velocities.iter().map(|v| kinetic.diff(v)).collect();
@@ -298,10 +273,7 @@ pub fn derive(model: &Model) -> Result<Equations, DeriveError> {
         terms.push(kinetic.diff(&coordinates[i]).neg());
         coriolis.set(i, 0, Expr::sum(&terms));
     }
-    let mut gravity = Matrix::zeros(n, 1);
-    for i in (0..n).filter(|&i| !anchor[i]) {
-        gravity.set(i, 0, potential.diff(&coordinates[i]));
-    }
+    let gravity = potential_gradient(&potential, &coordinates, &anchor);
     // Anchors: q_a'' = 0 (a unit row of M; nothing else acts on them).
     for i in (0..n).filter(|&i| anchor[i]) {
         for j in 0..n {
@@ -384,7 +356,6 @@ pub fn derive(model: &Model) -> Result<Equations, DeriveError> {
         potential,
         gravity_potential,
         springs,
-        gravity_field,
         falls: Vec::new(),
         cycle_energy: match &model.cycle_energy {
             Some(e) => Some(canon(model, e)?),
@@ -428,6 +399,20 @@ pub fn derive(model: &Model) -> Result<Equations, DeriveError> {
     // After the limit: the bodies' masses and positions are then their limits.
     eq.stance_reaction = stance_reaction(&eq.bodies, &eq.coordinates, &g, &ss, &cs);
     Ok(eq)
+}
+
+/// `g = dP/dq` (n x 1) \[N or N m\]: zero in an anchor's row, which the ground holds (its
+/// equation is `q_a'' = 0`), so no potential force acts along it.
+pub(crate) fn potential_gradient(
+    potential: &Expr,
+    coordinates: &[String],
+    anchors: &[bool],
+) -> Matrix {
+    let mut g = Matrix::zeros(coordinates.len(), 1);
+    for (i, q) in coordinates.iter().enumerate().filter(|(i, _)| !anchors[*i]) {
+        g.set(i, 0, potential.diff(q));
+    }
+    g
 }
 
 fn point_of(bodies: &[BodyKinematics], body: &str, point: &str) -> [Expr; 2] {

@@ -43,6 +43,13 @@ pub(crate) fn items(eq: &Equations, body: Body, rt: &TokenStream) -> (TokenStrea
             format!("([{}], [{}])", v[..k].join(", "), v[k..].join(", "))
         })
     };
+    // A guard function g(q) and its rate along the flow, as `[g, g']`.
+    let guard_body = |g: &Expr| {
+        let g_rate = rate(g);
+        body(&[g, &g_rate], true, &|v: &[String]| {
+            format!("[{}, {}]", v[0], v[1])
+        })
+    };
     let heights_body = with_rates(eq.contacts.iter().map(|c| &c.z).collect());
 
     let mut modules = Vec::new();
@@ -163,10 +170,7 @@ pub(crate) fn items(eq: &Equations, body: Body, rt: &TokenStream) -> (TokenStrea
     for (k, t) in eq.transitions.iter().enumerate() {
         let module = format_ident!("transition_{}", t.name);
         let (g, rising) = t.guard.function(&eq.joints);
-        let g_rate = rate(&g);
-        let guard = body(&[&g, &g_rate], true, &|v: &[String]| {
-            format!("[{}, {}]", v[0], v[1])
-        });
+        let guard = guard_body(&g);
         let what = match &t.guard {
             crate::derive::GuardEq::Joint(j) => {
                 format!("joint `{}` reaches its stop", eq.joints[*j].name)
@@ -217,10 +221,7 @@ pub(crate) fn items(eq: &Equations, body: Body, rt: &TokenStream) -> (TokenStrea
     }
     let mut fall_arms = Vec::new();
     let falls = eq.falls.iter().enumerate().map(|(k, f)| {
-        let g_rate = rate(&f.expr);
-        let guard = body(&[&f.expr, &g_rate], true, &|v: &[String]| {
-            format!("[{}, {}]", v[0], v[1])
-        });
+        let guard = guard_body(&f.expr);
         let module = format_ident!("fall_{}", f.name);
         let doc = format!(
             " Fall `{}` when `{}` crosses 0 {}: {}",

@@ -577,6 +577,15 @@ impl<'a> StanceGuards<'a> {
     fn watched(&self, c: usize) -> bool {
         c >= 32 || self.unwatched & (1 << c) == 0
     }
+    /// `f` of each contact the phase does not watch (its set bits only: nothing per guard
+    /// evaluation for a phase that watches all).
+    fn for_each_unwatched(&self, mut f: impl FnMut(usize)) {
+        let mut bits = self.unwatched;
+        while bits != 0 {
+            f(bits.trailing_zeros() as usize);
+            bits &= bits - 1;
+        }
+    }
     fn fell_backward(&self) -> usize {
         self.contacts
     }
@@ -616,9 +625,7 @@ impl<'a> StanceGuards<'a> {
         if self.stance < self.contacts {
             out[self.stance] = 1.0;
         }
-        for c in (0..self.contacts).filter(|&c| !self.watched(c)) {
-            out[c] = 1.0;
-        }
+        self.for_each_unwatched(|c| out[c] = 1.0);
         out[self.fell_backward()] = self.stance_angle.rate(y);
         out[self.fell_forward()] = self.stance_angle.angle(y) - std::f64::consts::FRAC_PI_2;
     }
@@ -660,9 +667,7 @@ impl<S: OdeState> Guards<S> for StanceGuards<'_> {
         if self.stance < n {
             rates[self.stance] = 0.0;
         }
-        for c in (0..n).filter(|&c| !self.watched(c)) {
-            rates[c] = 0.0;
-        }
+        self.for_each_unwatched(|c| rates[c] = 0.0);
         rates[self.fell_backward()] = self.stance_angle.rate(dy);
         rates[self.fell_forward()] = self.stance_angle.rate(y);
         if self.unilateral {

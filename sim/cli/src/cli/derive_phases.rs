@@ -3,7 +3,7 @@
 //! one-phase model's output is what it was.
 
 use serde_json::{json, Value};
-use walker_derive::derive::{GuardEq, Impact, PhaseEq};
+use walker_derive::derive::{FallEq, GuardEq, Impact, PhaseEq};
 use walker_derive::expr::Matrix;
 use walker_derive::Equations;
 
@@ -50,7 +50,7 @@ pub fn to_json(eq: &Equations) -> (Value, Value) {
                 "input": mat_text(&ph.input),
                 "springs": ph.springs,
                 "potential": ph.potential.to_text(),
-                "contacts": ph.contacts.iter().map(|&c| eq.contacts[c].name.clone()).collect::<Vec<_>>(),
+                "contacts": watched(eq, ph),
             })
         })
         .collect();
@@ -94,8 +94,8 @@ pub fn to_json(eq: &Equations) -> (Value, Value) {
             "name": f.name,
             "fall": true,
             "doc": f.doc,
-            "in": f.phases.iter().map(|&p| eq.phases[p].name.clone()).collect::<Vec<_>>(),
-            "guard": guard_json(eq, &GuardEq::Expr { expr: f.expr.clone(), rising: f.rising }),
+            "in": fall_phases(eq, f),
+            "guard": guard_json(eq, &f.guard()),
         }));
     }
     (Value::Array(phases), Value::Array(transitions))
@@ -122,6 +122,31 @@ fn guard_text(eq: &Equations, g: &GuardEq) -> String {
     }
 }
 
+/// The names of the contacts phase `ph` watches.
+fn watched(eq: &Equations, ph: &PhaseEq) -> Vec<String> {
+    ph.contacts
+        .iter()
+        .map(|&c| eq.contacts[c].name.clone())
+        .collect()
+}
+
+/// The names of the phases fall `f` is watched in.
+fn fall_phases(eq: &Equations, f: &FallEq) -> Vec<String> {
+    f.phases
+        .iter()
+        .map(|&p| eq.phases[p].name.clone())
+        .collect()
+}
+
+/// Names joined by commas, `none` for none.
+fn listed(names: &[String]) -> String {
+    if names.is_empty() {
+        "none".into()
+    } else {
+        names.join(", ")
+    }
+}
+
 fn locked(ph: &PhaseEq) -> String {
     if ph.locked.is_empty() {
         "nothing locked".into()
@@ -144,30 +169,17 @@ pub fn to_text(eq: &Equations) -> String {
         for (i, e) in &ph.slaved {
             s.push_str(&format!("  {} = {}\n", eq.coordinates[*i], e.to_text()));
         }
-        if ph.springs.len() != eq.springs.len() {
-            let names = if ph.springs.is_empty() {
-                "none".to_string()
-            } else {
-                ph.springs.join(", ")
-            };
+        if ph.has_own_springs(eq) {
             s.push_str(&format!(
-                "  springs: {names}\n  P = {}\n",
+                "  springs: {}\n  P = {}\n",
+                listed(&ph.springs),
                 ph.potential.to_text()
             ));
         }
         if ph.contacts.len() != eq.contacts.len() {
-            let names: Vec<&str> = ph
-                .contacts
-                .iter()
-                .map(|&c| eq.contacts[c].name.as_str())
-                .collect();
             s.push_str(&format!(
                 "  contacts watched: {}\n",
-                if names.is_empty() {
-                    "none".into()
-                } else {
-                    names.join(", ")
-                }
+                listed(&watched(eq, ph))
             ));
         }
         if ph.has_model_flow(eq) {
@@ -206,22 +218,11 @@ pub fn to_text(eq: &Equations) -> String {
         }
     }
     for f in &eq.falls {
-        let phases: Vec<&str> = f
-            .phases
-            .iter()
-            .map(|&p| eq.phases[p].name.as_str())
-            .collect();
         s.push_str(&format!(
             "\nfall {} in {} when {}: {}\n",
             f.name,
-            phases.join(", "),
-            guard_text(
-                eq,
-                &GuardEq::Expr {
-                    expr: f.expr.clone(),
-                    rising: f.rising
-                }
-            ),
+            fall_phases(eq, f).join(", "),
+            guard_text(eq, &f.guard()),
             f.doc
         ));
     }
