@@ -261,3 +261,37 @@ fn the_continuous_touchdown_equals_its_run_time_form() {
     assert_eq!(a, b);
     assert!(w.impact_is_continuous());
 }
+
+#[test]
+fn a_simulation_reports_each_phase_s_energy() {
+    let w = smw::Params::default();
+    let c = cycle();
+    let run = hybrid::simulate(&w, &c.section, 2, &Options::default(), true);
+    assert!(run.outcome.is_walking(), "{}", run.outcome);
+    let e0 = 816.192;
+    // The recorded trajectory's energy counts only the springs of the phase each point is in
+    // (the rear leg's stale anchor in single support carries no energy).
+    let traj = run.trajectory.expect("recorded");
+    let worst = traj
+        .iter()
+        .fold(0.0_f64, |m, (_, _, e)| m.max((e - e0).abs()));
+    assert!(
+        worst / e0 < 1e-9,
+        "trajectory energy off by {:.3e} J",
+        worst
+    );
+    // The touchdown is continuous on level ground: nothing lost, P from the same ground.
+    for r in &run.steps {
+        assert!(
+            (r.energy_before - e0).abs() / e0 < 1e-9,
+            "before {}",
+            r.energy_before
+        );
+        assert!(
+            (r.energy_after - e0).abs() / e0 < 1e-9,
+            "after {}",
+            r.energy_after
+        );
+        assert!(r.impact_loss.abs() < 1e-9, "loss {}", r.impact_loss);
+    }
+}

@@ -770,9 +770,16 @@ fn at_origin(c: &[[f64; 2]]) -> Option<usize> {
         .position(|p| p[0].abs() < 1e-12 && p[1].abs() < 1e-12)
 }
 
-/// Kinetic plus potential energy \[J\].
+/// Kinetic plus potential energy \[J\] (the model's, every spring counted).
 pub fn total_energy(w: &dyn Walker, x: &State) -> f64 {
     let [k, v] = w.energy(x);
+    k + v
+}
+
+/// Kinetic plus potential energy \[J\] in phase `phase`: only the springs acting there
+/// ([`Walker::phase_energy`]; a spring leg whose foot is up has no energy).
+pub fn total_energy_in(w: &dyn Walker, phase: usize, x: &State) -> f64 {
+    let [k, v] = w.phase_energy(phase, x.as_ref());
     k + v
 }
 
@@ -1250,8 +1257,8 @@ fn record(
         speed: step_length / t,
         descriptors: d,
         nu,
-        energy_before: total_energy(w, pre),
-        energy_after: total_energy(w, &struck),
+        energy_before: total_energy_in(w, w.strike_phase(), pre),
+        energy_after: total_energy_in(w, 0, &struck),
         impact_loss: k0 - k1,
         eps: k1 / k0,
         start: *start,
@@ -1276,8 +1283,8 @@ pub fn simulate(
     let mut t_global = 0.0;
     for k in 0..steps {
         let out = match traj.as_mut() {
-            Some(v) => step_observed(w, &x, opts, &mut |t, y| {
-                v.push((t_global + t, *y, total_energy(w, y)))
+            Some(v) => step_observed_phases(w, &x, opts, &mut |phase, t, y| {
+                v.push((t_global + t, *y, total_energy_in(w, phase, y)))
             }),
             None => step(w, &x, opts),
         };
@@ -1292,7 +1299,7 @@ pub fn simulate(
                 records.push(record(w, &x, t, &pre, &post, step_length, &phases));
                 t_global += t;
                 if let Some(v) = traj.as_mut() {
-                    v.push((t_global, post, total_energy(w, &post)));
+                    v.push((t_global, post, total_energy_in(w, w.section_phase(), &post)));
                 }
                 x = post;
                 continue;
