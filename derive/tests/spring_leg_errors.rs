@@ -129,6 +129,17 @@ fn a_bad_reset_or_relabel() {
 }
 
 #[test]
+fn a_strike_phase_that_does_not_watch_the_striking_contact() {
+    fails_at(
+        "doc = \"Single support from mid-stance to the swing leg's touchdown.\"\nsprings = [\"stance_leg\"]",
+        "doc = \"Single support from mid-stance to the swing leg's touchdown.\"\nsprings = [\"stance_leg\"]\ncontacts = [\"hip\"]",
+        "strike = \"swing_foot\"",
+        "which phase `single_fall` does not watch",
+        "add \"swing_foot\" to `contacts` of phase `single_fall`",
+    );
+}
+
+#[test]
 fn only_anchors_is_no_model() {
     let src = source();
     let all = src.replace(

@@ -1269,6 +1269,23 @@ pub(crate) fn validate(src: &Source, raw: RawModel) -> Result<Model, ModelError>
                     ),
                 ));
             };
+            // The heel strike fires on the striking contact's height in its phase: that phase
+            // must watch it.
+            let from = graph
+                .phases
+                .iter()
+                .find(|p| p.name == graph.strike_from)
+                .expect("validated");
+            if !from.contacts.contains(strike) {
+                return Err(v.at(
+                    &imp.strike,
+                    format!(
+                        "the impact strikes with `{strike}`, which phase `{}` does not watch",
+                        from.name
+                    ),
+                    format!("add \"{strike}\" to `contacts` of phase `{}`", from.name),
+                ));
+            }
             // The stance contact itself cannot strike (it is already on the ground); any other
             // contact can, on a swing body or on the stance body itself (a rimless wheel's next spoke).
             if contact.body == body_names[root] && contact.point == bodies[root].attach.point {
