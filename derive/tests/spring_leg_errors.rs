@@ -153,3 +153,75 @@ fn only_anchors_is_no_model() {
     let e = model::parse_model("models/spring_mass_walker.toml", &all).expect_err("no freedom");
     assert!(e.message.contains("every coordinate is an anchor"), "{e}");
 }
+
+/// A one-phase point mass on a spring (no transitions, so the limit is otherwise allowed) whose
+/// phase lists its springs, with a limit parameter `beta`.
+const ONE_PHASE_LIMIT: &str = r#"
+name = "bob"
+doc = "A point mass on a spring leg, one phase."
+[[parameter]]
+name = "beta"
+limit = 0
+unit = "1"
+doc = "A limit parameter."
+[[parameter]]
+name = "m"
+expr = "1 + beta"
+unit = "kg"
+doc = "Mass."
+[[parameter]]
+name = "g"
+value = 9.81
+unit = "m/s^2"
+doc = "Gravity."
+[[coordinate]]
+name = "x"
+unit = "m"
+doc = "Ahead of the foot."
+[[coordinate]]
+name = "z"
+unit = "m"
+doc = "Height."
+[gravity]
+g = "g"
+slope = "0"
+[[body]]
+name = "mass"
+mass = "m"
+inertia = "0"
+angle = "0"
+points = { foot = ["-z", "-x"], swing_foot = ["-0.9", "0.4"] }
+attach = { point = "foot", to = "ground" }
+[[spring]]
+name = "leg"
+stiffness = "1000"
+rest_length = "1"
+length = "sqrt(x^2 + z^2)"
+[[contact]]
+name = "swing_foot"
+at = "mass.swing_foot"
+[[phase]]
+name = "stance"
+springs = []
+[impact]
+from = "stance"
+strike = "swing_foot"
+reset = "continuous"
+relabel = { x = "mass.x - strike.x", z = "mass.z - strike.z" }
+posture = { x = "0", z = "0.9" }
+"#;
+
+#[test]
+fn own_springs_in_a_limit_model_are_refused() {
+    let m = model::parse_model("bob.toml", ONE_PHASE_LIMIT).unwrap_or_else(|e| panic!("{e}"));
+    let e = walker_derive::derive_equations(&m).expect_err("refused");
+    let text = e.to_string();
+    assert!(
+        text.contains("phase `stance` has its own springs in a model declared as a limit"),
+        "{text}"
+    );
+    assert!(
+        text.contains("let every spring act in every phase"),
+        "{text}"
+    );
+}

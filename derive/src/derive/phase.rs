@@ -243,7 +243,19 @@ fn phase(
     let reduce = |mat: Matrix| mat.map(Expr::reduced);
     // The phase's own springs: P = P_gravity + theirs, g = dP/dq (the model's P and g when
     // every spring acts).
-    let (gravity, potential) = if p.springs.len() != eq.springs.len() {
+    let own_springs = p.springs.len() != eq.springs.len();
+    if own_springs && eq.limit.is_some() {
+        return Err(graph_err(
+            model,
+            format!(
+                "phase `{}` has its own springs in a model declared as a limit (`limit = 0`)",
+                p.name
+            ),
+            "the limit is taken of the model's equations, not of a phase's own potential: \
+             let every spring act in every phase, or give the parameter a small value",
+        ));
+    }
+    let (gravity, potential) = if own_springs {
         let mut v = eq.gravity_potential.clone();
         for s in eq.springs.iter().filter(|s| p.springs.contains(&s.name)) {
             v = v.add(&s.potential);
