@@ -75,7 +75,8 @@ pub struct CycleResult {
     pub jacobian: DMatrix<f64>,
     /// Whether every multiplier lies inside the unit circle (max |lambda| < 1).
     pub stable: bool,
-    /// |P^k(x*) - x*|_inf, in state units (rad or m, then per s).
+    /// |P^k(x*) - x*|_inf, in state units (rad or m, then per s); for a conservative model the
+    /// larger of it and the relative energy error |H(x*) - E| / max(|E|, 1 J).
     pub residual: f64,
     /// Newton iterations taken.
     pub iterations: usize,
@@ -253,7 +254,8 @@ pub fn find_cycle(
 pub struct FixedPoint {
     /// Post-impact state `[q; q']` on the section (the fixed point).
     pub section: State,
-    /// |P^k(x) - x|_inf at the fixed point, in state units (rad or m, then per s).
+    /// |P^k(x) - x|_inf at the fixed point, in state units (rad or m, then per s); for a
+    /// conservative model the larger of it and the relative energy error.
     pub residual: f64,
     /// Newton iterations taken.
     pub iterations: usize,

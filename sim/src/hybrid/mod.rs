@@ -1071,19 +1071,19 @@ fn heel_strike(w: &dyn Walker, t: f64, y: State, phases: PhaseLog) -> StepOutcom
     let mut c = [[0.0; 2]; MAX_GUARDS];
     contact_points(w, &y, &mut c);
     // A continuous event (a massless leg touching down) has no impulse to check.
-    let impulse = if w.impact_is_continuous() {
-        [0.0, 1.0]
+    let impulse_z = if w.impact_is_continuous() {
+        None
     } else {
-        w.ground_impulse(&y)
+        Some(w.ground_impulse(&y)[1])
     };
-    if impulse[1] <= 0.0 {
+    if impulse_z.is_some_and(|z| z <= 0.0) {
         return StepOutcome::ImpulsePulls { t, pre: y };
     }
     let mut post = y.zeros_like();
     w.impact(&y, &mut post);
     // (A NaN impulse passes the test above: parameters that overflow, such as
     // r = 1e160 m, make the impact itself non-finite.)
-    if !impulse[1].is_finite() || !post.as_ref().iter().all(|v| v.is_finite()) {
+    if !impulse_z.is_none_or(f64::is_finite) || !post.as_ref().iter().all(|v| v.is_finite()) {
         return StepOutcome::IntegratorFailure {
             reason: "the impact map gave a non-finite state",
         };
