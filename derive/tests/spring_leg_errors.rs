@@ -119,13 +119,15 @@ fn a_bad_reset_or_relabel() {
         "unknown impact reset `elastic`",
         "reset = \"continuous\"",
     );
-    fails_at(
-        r#"xr = "-strike.x" }"#,
-        r#"xr = "-strike.y" }"#,
-        "-strike.y",
-        "unknown extended coordinate `strike.y`",
-        "",
-    );
+    for field in ["y", "theta"] {
+        fails_at(
+            r#"xr = "-strike.x" }"#,
+            &format!(r#"xr = "-strike.{field}" }}"#),
+            &format!("-strike.{field}"),
+            &format!("unknown coordinate `strike.{field}` of the striking contact"),
+            "its place is strike.x and strike.z",
+        );
+    }
 }
 
 #[test]

@@ -32,6 +32,9 @@ struct Scope<'a> {
     groups: Vec<(&'static str, Vec<&'a str>)>,
     /// Bodies whose extended coordinates `BODY.theta`, `BODY.x`, `BODY.z` are allowed.
     bodies: Option<Vec<&'a str>>,
+    /// Whether the striking contact's place `strike.x`, `strike.z` is allowed (the relabel's;
+    /// a body named `strike` hides it).
+    strike: bool,
 }
 
 /// Joins names for a help text, shortening long lists.
@@ -124,6 +127,16 @@ impl Scope<'_> {
                     ),
                 ));
             };
+            if body == STRIKE && self.strike && !bodies.contains(&body) {
+                return match field {
+                    "x" | "z" => Ok(()),
+                    _ => Err((
+                        format!("unknown coordinate `{sym}` of the striking contact"),
+                        "the striking contact is a point: its place is strike.x and strike.z"
+                            .into(),
+                    )),
+                };
+            }
             if !bodies.contains(&body) {
                 return Err((
                     format!("unknown body `{body}` in `{sym}`"),
@@ -536,6 +549,7 @@ impl<'a> Validator<'a> {
         let scope = Scope {
             groups: vec![("parameters", names.iter().map(String::as_str).collect())],
             bodies: None,
+            strike: false,
         };
         let mut out = Vec::new();
         for (p, name) in raw.parameter.iter().zip(&names) {
@@ -1113,6 +1127,7 @@ pub(crate) fn validate(src: &Source, raw: RawModel) -> Result<Model, ModelError>
     let params = Scope {
         groups: vec![("parameters", param_names.clone())],
         bodies: None,
+        strike: false,
     };
     let state = Scope {
         groups: vec![
@@ -1120,6 +1135,7 @@ pub(crate) fn validate(src: &Source, raw: RawModel) -> Result<Model, ModelError>
             ("coordinates", coord_names.clone()),
         ],
         bodies: None,
+        strike: false,
     };
 
     let gravity = Gravity {
@@ -1242,6 +1258,7 @@ pub(crate) fn validate(src: &Source, raw: RawModel) -> Result<Model, ModelError>
             ),
         ],
         bodies: None,
+        strike: false,
     };
     let spring_names: Vec<&str> = springs.iter().map(|s| s.name.as_str()).collect();
     let contact_list: Vec<&str> = contacts.iter().map(|c| c.name.as_str()).collect();
@@ -1312,13 +1329,10 @@ pub(crate) fn validate(src: &Source, raw: RawModel) -> Result<Model, ModelError>
                 .filter(|c| c.anchor)
                 .map(|c| c.name.as_str())
                 .collect();
-            let mut relabel_bodies = body_names.clone();
-            if !relabel_bodies.contains(&STRIKE) {
-                relabel_bodies.push(STRIKE);
-            }
             let relabel_scope = Scope {
                 groups: vec![("parameters", param_names.clone()), ("anchors", anchors)],
-                bodies: Some(relabel_bodies),
+                bodies: Some(body_names.clone()),
+                strike: true,
             };
             let posture_scope = Scope {
                 groups: vec![
@@ -1329,6 +1343,7 @@ pub(crate) fn validate(src: &Source, raw: RawModel) -> Result<Model, ModelError>
                     ),
                 ],
                 bodies: None,
+                strike: false,
             };
             let ignore_scuffing =
                 match imp.scuffing.as_ref().map(|s| s.get_ref().as_str()) {
