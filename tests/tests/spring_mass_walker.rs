@@ -295,3 +295,96 @@ fn a_simulation_reports_each_phase_s_energy() {
         assert!(r.impact_loss.abs() < 1e-9, "loss {}", r.impact_loss);
     }
 }
+
+#[test]
+fn the_largest_leg_compression_matches_the_reference() {
+    let w = smw::Params::default();
+    let c = cycle();
+    let r = fixed();
+    let all = analysis::spring_compressions(&w, &c.section, 1, &Options::default())
+        .expect("a walking step");
+    let names: Vec<&str> = all.iter().map(|k| k.spring).collect();
+    assert_eq!(names, ["stance_leg", "rear_leg"]);
+    // The front (stance) leg in double support carries the largest compression; sampled every
+    // 1e-4 s here (missed by about k/m * 0.06 m * (1e-4 s)^2 / 8 = 1e-8 m), refined by the
+    // reference.
+    let front = &all[0];
+    assert_close(
+        front.max_compression,
+        num(&r["max_leg_compression_m"]),
+        1e-7,
+        "largest compression [m]",
+    );
+    let at = &r["max_leg_compression_at"];
+    assert_eq!(at["phase"], "double_support");
+    assert_close(
+        front.t,
+        num(&at["time_from_midstance_s"]),
+        1e-4,
+        "its time from mid-stance [s]",
+    );
+    assert_eq!(front.rest_length, w.l0);
+    // By symmetry the rear leg reaches the same compression, mirrored about the middle of
+    // double support.
+    assert_close(
+        all[1].max_compression,
+        front.max_compression,
+        1e-7,
+        "rear leg's largest compression",
+    );
+}
+
+#[test]
+fn simulate_plots_the_spring_lengths_while_they_act() {
+    let dir = std::env::temp_dir().join(format!("smw_plot_{}", std::process::id()));
+    let out = walker_tests::cli::walker(&[
+        "simulate",
+        "spring_mass_walker",
+        "--steps",
+        "2",
+        "--plot",
+        dir.to_str().expect("a UTF-8 path"),
+    ])
+    .expect("simulate --plot");
+    assert!(out.contains("spring_mass_walker_simulation.png"), "{out}");
+    let fig = std::fs::read_to_string(dir.join("spring_mass_walker_simulation.json"))
+        .expect("figure JSON");
+    let fig = walker_tests::cli::json(&fig);
+    let text = fig.to_string();
+    assert!(
+        text.contains("spring lengths while they act"),
+        "no spring panel"
+    );
+    // The rear leg is drawn only in double support: its points in single support are breaks.
+    let w = smw::Params::default();
+    let (tr, steps) = {
+        let run = hybrid::simulate(&w, &cycle().section, 2, &Options::default(), true);
+        (run.trajectory.expect("recorded"), run.steps)
+    };
+    let mut f = walker_cli::reproduce::history_figure(&w, "f", "f", &tr);
+    walker_cli::reproduce::add_spring_lengths(&mut f, &w, &tr, &steps);
+    let walker_sim::plot::Chart::Panels(panels) = &f.chart else {
+        panic!("panels")
+    };
+    let springs = panels.last().expect("a panel");
+    let rear = springs
+        .series
+        .iter()
+        .find(|s| s.label == "rear_leg")
+        .expect("rear leg");
+    let drawn = rear.y.iter().filter(|v| v.is_finite()).count();
+    assert!(
+        drawn > 0 && drawn < rear.y.len(),
+        "{drawn} of {}",
+        rear.y.len()
+    );
+    for (t, l) in rear.x.iter().zip(&rear.y) {
+        if l.is_finite() {
+            assert!(
+                *l <= w.l0 + 1e-9,
+                "a loaded rear leg longer than its rest length at t = {t}"
+            );
+        }
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}

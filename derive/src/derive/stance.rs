@@ -57,11 +57,15 @@ pub struct DescriptorEq {
     pub expr: Expr,
 }
 
-/// A linear spring's potential in the coordinates.
+/// A linear spring's length and potential in the coordinates.
 #[derive(Clone, Debug)]
 pub struct SpringEq {
     /// Spring name, as in the model file.
     pub name: String,
+    /// Its length L(q) \[m\].
+    pub length: Expr,
+    /// Its rest length L0 \[m\], in the parameters.
+    pub rest_length: Expr,
     /// Its potential k (L - L0)^2 / 2 \[J\].
     pub potential: Expr,
 }
@@ -244,6 +248,8 @@ pub fn derive(model: &Model) -> Result<Equations, DeriveError> {
         potential = potential.add(&v);
         springs.push(SpringEq {
             name: s.name.clone(),
+            length: len,
+            rest_length: l0,
             potential: v,
         });
     }

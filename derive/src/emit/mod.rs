@@ -5,6 +5,7 @@ mod impact;
 mod module;
 mod phases;
 mod rust_expr;
+mod springs;
 
 pub use rust_expr::{to_rust, Cse};
 

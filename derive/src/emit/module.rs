@@ -332,8 +332,10 @@ pub fn module(eq: &Equations, rt: &TokenStream) -> TokenStream {
     let body =
         |exprs: &[&Expr], st: bool, shape: &dyn Fn(&[String]) -> String| ctx.body(exprs, st, shape);
     let (graph, graph_methods) = super::phases::items(eq, &body, rt);
+    let (springs, spring_methods) = super::springs::items(eq, &body);
     let stance_angle = stance_angle(eq, &body);
-    let impact = super::impact::items(eq, &body, rt, graph_methods);
+    let methods = quote! { #graph_methods #spring_methods };
+    let impact = super::impact::items(eq, &body, rt, methods);
 
     let doc_state = format!(
         " Stance state `[{}]`: coordinates [rad or m], then velocities [per s].",
@@ -441,6 +443,7 @@ pub fn module(eq: &Equations, rt: &TokenStream) -> TokenStream {
         pub fn stance_reaction(p: &Params, x: &State, qdd: &[f64; #n]) -> [f64; 2] #reaction
         #stance_angle
         #graph
+        #springs
         #impact
     }
 }

@@ -2,15 +2,14 @@
 //! is feasible without the ground pulling.
 //!
 //! The force is the generated [`Walker::stance_reaction`] (the balance of linear momentum of the
-//! whole walker, derive's `reaction.rs`), evaluated at every accepted integrator point and on the
-//! dense output every [`SAMPLE`] seconds of each stance, and at its pre-impact state. Between
-//! samples the minimum of a smooth force is missed by at most about F'' SAMPLE^2 / 8.
+//! whole walker, derive's `reaction.rs`), evaluated at the samples of [`super::sampled`] (every
+//! accepted integrator point, the dense output every [`SAMPLE`] seconds of each stance, and each
+//! pre-impact state).
 
-use crate::hybrid::{self, Options, StepOutcome};
+use super::sampled::sample_steps;
+pub use super::sampled::SAMPLE;
+use crate::hybrid::{self, Options};
 use crate::model::{State, Walker};
-
-/// Sampling interval on the dense output \[s\].
-pub const SAMPLE: f64 = 1e-4;
 
 /// The smallest normal force over a run of steps.
 #[derive(Clone, Debug, PartialEq)]
@@ -26,48 +25,38 @@ pub struct NormalForceMin {
 }
 
 /// The smallest stance normal force over `steps` steps from the post-impact state `x0`;
-/// `None` when a step does not end in a heel strike or the model gives no force (NaN).
+/// `None` when a step does not end in a heel strike, a step has no stance contact, or the model
+/// gives no force (NaN).
 pub fn min_normal_force(
     w: &dyn Walker,
     x0: &State,
     steps: usize,
     opts: &Options,
 ) -> Option<NormalForceMin> {
-    let opts = Options {
-        record_every: opts.record_every.min(SAMPLE),
-        ..*opts
-    };
     let mut best: Option<NormalForceMin> = None;
-    let (mut x, mut t0) = (*x0, 0.0);
-    for step in 0..steps {
-        let contact = w.contact_names()[hybrid::stance_contact(w, &x)?];
-        let mut low = (f64::INFINITY, 0.0);
-        // The force at the accelerations of the phase whose flow produced the point.
-        let mut watch = |phase: usize, t: f64, y: &State| {
-            let fz = w.stance_reaction_in(phase, y.as_ref())[1];
-            // A NaN force stays the minimum: the step then has no force to report.
-            if fz.is_nan() || fz < low.0 {
-                low = (fz, t);
-            }
-        };
-        let StepOutcome::Strike { t, pre, post, .. } =
-            hybrid::step_observed_phases(w, &x, &opts, &mut watch)
-        else {
-            return None;
-        };
-        watch(w.strike_phase(), t, &pre);
-        if !low.0.is_finite() {
-            return None;
+    // The stance contact of the step being sampled (None: a step without one).
+    let mut contact: Option<(usize, Option<&'static str>)> = None;
+    let (mut no_contact, mut no_force) = (false, false);
+    let done = sample_steps(w, x0, steps, opts, &mut |s| {
+        if contact.is_none_or(|(k, _)| k != s.step) {
+            let c = hybrid::stance_contact(w, s.start).map(|i| w.contact_names()[i]);
+            no_contact |= c.is_none();
+            contact = Some((s.step, c));
         }
-        if best.as_ref().is_none_or(|b| low.0 < b.value) {
+        // The force at the accelerations of the phase whose flow produced the point.
+        let fz = w.stance_reaction_in(s.phase, s.y.as_ref())[1];
+        no_force |= !fz.is_finite();
+        let Some((_, Some(name))) = contact else {
+            return;
+        };
+        if best.as_ref().is_none_or(|b| fz < b.value) {
             best = Some(NormalForceMin {
-                value: low.0,
-                t: t0 + low.1,
-                step,
-                contact,
+                value: fz,
+                t: s.t,
+                step: s.step,
+                contact: name,
             });
         }
-        (x, t0) = (post, t0 + t);
-    }
-    best
+    });
+    (done && !no_contact && !no_force).then_some(best).flatten()
 }

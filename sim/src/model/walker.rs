@@ -214,6 +214,23 @@ pub trait Walker: Send + Sync {
     fn cycle_energy(&self) -> Option<f64> {
         None
     }
+    /// The springs' names, in the model file's order (default none).
+    fn spring_names(&self) -> &'static [&'static str] {
+        &[]
+    }
+    /// Each spring's length L \[m\] at `x` into `out` (`out.len()` = springs).
+    fn spring_lengths(&self, x: &[f64], out: &mut [f64]) {
+        let _ = (x, out);
+    }
+    /// Each spring's rest length L0 \[m\] into `out` (`out.len()` = springs).
+    fn spring_rest_lengths(&self, out: &mut [f64]) {
+        let _ = out;
+    }
+    /// Whether spring `spring` acts in phase `phase` (its potential counts there).
+    fn spring_acts(&self, phase: usize, spring: usize) -> bool {
+        let _ = (phase, spring);
+        true
+    }
     /// Limit-cycle guess from the model file (post-impact state), if any.
     fn guess(&self) -> Option<&'static [f64]>;
     /// Coordinates at the impact posture for descriptor values `d` (`d.len()` = descriptors,

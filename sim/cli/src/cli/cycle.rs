@@ -27,7 +27,9 @@ pub struct CycleArgs {
     /// `step_period` [s], `step_length` [m], `speed` [m/s], `descriptors`, `multipliers`,
     /// `stable`, `residual`, `min_normal_force` (`value` [N], `t` [s] from the cycle's start,
     /// `step`, `contact`: the smallest normal force of the stance contact over the cycle; below 0
-    /// the ground would have to pull).
+    /// the ground would have to pull), `phases` (each with its duration [s]); a model with springs
+    /// adds `springs` (each spring's `rest_length` and largest `max_compression` [m] while it
+    /// acts, with `t` and `step`), a conservative one `energy` [J] and `energy_multiplier`.
     #[arg(long)]
     pub json: bool,
     #[command(flatten)]
@@ -104,6 +106,9 @@ fn run_model(w: &dyn Walker, a: &CycleArgs) -> Result<String, CliError> {
             "min_normal_force": normal_force_json(&*p, &c, &opts),
             "phases": phases(&*p, &c, &opts).iter().map(|(k, name, d)| json!({"step": k, "name": name, "duration": d})).collect::<Vec<_>>(),
         });
+        if !p.spring_names().is_empty() {
+            out["springs"] = springs_json(&*p, &c, &opts);
+        }
         if let Some((re, im)) = c.energy_multiplier {
             // A conservative model: its total energy on the section and the multiplier along it.
             let [kin, pot] = p.phase_energy(p.section_phase(), c.section.as_ref());
@@ -159,6 +164,13 @@ fn run_model(w: &dyn Walker, a: &CycleArgs) -> Result<String, CliError> {
         "\nstable: {}\nresidual: {:.3e} after {} Newton iterations\n",
         c.stable, c.residual, c.iterations
     ));
+    for k in analysis::spring_compressions(&*p, &c.section, c.period, &opts.sim).unwrap_or_default()
+    {
+        s.push_str(&format!(
+            "spring {}: largest compression {:.9} m of its rest length {} m (step {}, t = {:.6} s)\n",
+            k.spring, k.max_compression, k.rest_length, k.step, k.t
+        ));
+    }
     if let Some(f) = analysis::min_normal_force(&*p, &c.section, c.period, &opts.sim) {
         s.push_str(&format!(
             "smallest normal force of the stance contact: {:.6} N ({}, step {}, t = {:.6} s){}\n",
@@ -187,6 +199,16 @@ fn phases(w: &dyn Walker, c: &CycleResult, opts: &CycleOptions) -> Vec<(usize, &
             r.phases
                 .iter()
                 .map(move |p| (k, names[p.phase], p.duration()))
+        })
+        .collect()
+}
+
+/// Each spring's largest compression over the cycle's steps, while it acts.
+fn springs_json(w: &dyn Walker, c: &CycleResult, opts: &CycleOptions) -> serde_json::Value {
+    let all = analysis::spring_compressions(w, &c.section, c.period, &opts.sim).unwrap_or_default();
+    all.iter()
+        .map(|k| {
+            json!({"name": k.spring, "rest_length": k.rest_length, "max_compression": k.max_compression, "t": k.t, "step": k.step})
         })
         .collect()
 }

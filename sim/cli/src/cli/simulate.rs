@@ -259,6 +259,7 @@ fn run_model(w: &dyn Walker, a: &SimulateArgs) -> Result<String, CliError> {
         let name = format!("{}_simulation", w.name());
         let title = format!("{}: {} ({} steps)", w.name(), sim.outcome, sim.steps.len());
         let mut fig = crate::reproduce::history_figure(w, &name, &title, tr);
+        crate::reproduce::add_spring_lengths(&mut fig, &*p, tr, &sim.steps);
         crate::reproduce::shade_phases(&mut fig, w, &sim.steps);
         let files = walker_sim::plot::write_figure(&fig, dir).map_err(|e| CliError::Io {
             path: dir.display().to_string(),

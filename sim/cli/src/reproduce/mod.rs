@@ -854,12 +854,8 @@ pub fn shade_phases(fig: &mut Figure, w: &dyn Walker, steps: &[hybrid::StepRecor
         return;
     }
     let mut bands: Vec<Vec<f64>> = vec![Vec::new(); names.len()];
-    let mut t0 = 0.0;
-    for r in steps {
-        for p in &r.phases {
-            bands[p.phase].extend([t0 + p.start, t0 + p.end]);
-        }
-        t0 += r.step_period;
+    for (phase, start, end) in run_phases(steps) {
+        bands[phase].extend([start, end]);
     }
     let shades: Vec<Series> = names
         .iter()
@@ -876,6 +872,80 @@ pub fn shade_phases(fig: &mut Figure, w: &dyn Walker, steps: &[hybrid::StepRecor
             panel.series.splice(0..0, shades.iter().cloned());
         }
     }
+}
+
+/// The phases of a run's steps in order, as (phase, start, end) in time from the run's start
+/// \[s\]; the steps follow one another in time from 0.
+fn run_phases(steps: &[hybrid::StepRecord]) -> Vec<(usize, f64, f64)> {
+    let mut out = Vec::new();
+    let mut t0 = 0.0;
+    for r in steps {
+        out.extend(r.phases.iter().map(|p| (p.phase, t0 + p.start, t0 + p.end)));
+        t0 += r.step_period;
+    }
+    out
+}
+
+/// A panel of the springs' lengths over a run (`tr`: time \[s\], state, energy), each drawn
+/// only while it acts in the phase of the point (a spring leg whose foot is up is left out, as is
+/// the part of a step the run did not complete); nothing for a model without springs.
+pub fn add_spring_lengths(
+    fig: &mut Figure,
+    w: &dyn Walker,
+    tr: &[(f64, State, f64)],
+    steps: &[hybrid::StepRecord],
+) {
+    let names = w.spring_names();
+    let Chart::Panels(panels) = &mut fig.chart else {
+        return;
+    };
+    if names.is_empty() {
+        return;
+    }
+    let spans = run_phases(steps);
+    // The phase at time t: at a reset's time, the one it ends (`after`: the one it starts).
+    let phase_at = |t: f64, after: bool| {
+        let mut has = spans.iter().filter(|(_, a, b)| (*a..=*b).contains(&t));
+        let span = if after { has.next_back() } else { has.next() };
+        span.map(|(p, _, _)| *p)
+    };
+    let mut lengths = vec![Vec::with_capacity(tr.len()); names.len()];
+    let mut t = Vec::with_capacity(tr.len());
+    let mut len = vec![f64::NAN; names.len()];
+    for (i, (ti, x, _)) in tr.iter().enumerate() {
+        // A reset's pre- and post-reset states share their time; where the state jumps (the
+        // relabel gives the springs' roles to other legs) the lines are broken.
+        let after_reset = i > 0 && tr[i - 1].0 == *ti;
+        if after_reset && tr[i - 1].1 != *x {
+            t.push(f64::NAN);
+            lengths.iter_mut().for_each(|l| l.push(f64::NAN));
+        }
+        w.spring_lengths(x.as_ref(), &mut len);
+        let phase = phase_at(*ti, after_reset);
+        t.push(*ti);
+        for (k, l) in lengths.iter_mut().enumerate() {
+            let acts = phase.is_some_and(|p| w.spring_acts(p, k));
+            l.push(if acts { len[k] } else { f64::NAN });
+        }
+    }
+    panels.push(Panel {
+        title: format!(
+            "({}) spring lengths while they act",
+            (b'a' + panels.len() as u8) as char
+        ),
+        x_label: "time t [s]".into(),
+        y_label: "length L [m]".into(),
+        series: names
+            .iter()
+            .zip(lengths)
+            .map(|(n, y)| Series {
+                label: n.to_string(),
+                x: t.clone(),
+                y,
+                style: SeriesStyle::Line,
+            })
+            .collect(),
+    });
 }
 
 /// A time-history figure (theta1, theta2, rates, energy) and the run's report lines.

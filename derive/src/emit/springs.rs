@@ -1,0 +1,55 @@
+//! Generated spring items of a model with springs: their names, lengths L(q) and rest lengths,
+//! and which phases they act in, with the `Walker` methods that serve them (the simulator plots
+//! and reports spring lengths and compressions from these). A model without springs gets none of
+//! it, so its generated code is unchanged.
+
+use crate::derive::Equations;
+use crate::expr::Expr;
+use proc_macro2::TokenStream;
+use quote::quote;
+
+use super::impact::Body;
+
+/// The spring items and the `Walker` methods (inside its impl) that use them.
+pub(crate) fn items(eq: &Equations, body: Body) -> (TokenStream, TokenStream) {
+    if eq.springs.is_empty() {
+        return (quote! {}, quote! {});
+    }
+    let ns = eq.springs.len();
+    let np = eq.phases.len();
+    let names = eq.springs.iter().map(|s| s.name.as_str());
+    let vector = |exprs: Vec<&Expr>, with_state: bool| {
+        body(&exprs, with_state, &|v: &[String]| {
+            format!("[{}]", v.join(", "))
+        })
+    };
+    let lengths = vector(eq.springs.iter().map(|s| &s.length).collect(), true);
+    let rest = vector(eq.springs.iter().map(|s| &s.rest_length).collect(), false);
+    let acts = eq.phases.iter().map(|ph| {
+        let row = eq.springs.iter().map(|s| ph.springs.contains(&s.name));
+        quote! { [#(#row),*] }
+    });
+    let items = quote! {
+        /// The springs, in the model file's order.
+        pub const SPRINGS: [&str; #ns] = [#(#names),*];
+        /// Per phase, per spring: whether the spring acts in the phase.
+        pub const SPRING_ACTS: [[bool; #ns]; #np] = [#(#acts),*];
+        /// Each spring's length L(q) [m].
+        pub fn spring_lengths(p: &Params, x: &State) -> [f64; #ns] #lengths
+        /// Each spring's rest length L0 [m].
+        pub fn spring_rest_lengths(p: &Params) -> [f64; #ns] #rest
+    };
+    let methods = quote! {
+        fn spring_names(&self) -> &'static [&'static str] { &SPRINGS }
+        fn spring_lengths(&self, x: &[f64], out: &mut [f64]) {
+            __copy(out, &spring_lengths(self, &__array(x, f64::NAN)));
+        }
+        fn spring_rest_lengths(&self, out: &mut [f64]) {
+            __copy(out, &spring_rest_lengths(self));
+        }
+        fn spring_acts(&self, phase: usize, spring: usize) -> bool {
+            SPRING_ACTS.get(phase).and_then(|r| r.get(spring)).copied().unwrap_or(false)
+        }
+    };
+    (items, methods)
+}
