@@ -515,7 +515,8 @@ fn springs() {
     let src = good.replacen("\n[[contact]]", &format!("{spring}\n[[contact]]"), 1);
     let e = model::parse_model("crossed_frames.toml", &src).unwrap_err();
     assert!(
-        e.message.contains("exactly one of `length` and `between`"),
+        e.message
+            .contains("exactly one of `length`, `between` and `spoke`"),
         "{e}"
     );
 }

@@ -7,12 +7,13 @@
 use walker_sim::model::{Walker, MAX_STATE};
 use walker_tests::{equations, model_file, Rng};
 
-/// One RK4 step of the walker's flow over `h` \[s\] (negative: backwards).
+/// One RK4 step of the walker's flow in its first phase (the one `stance_reaction` reads)
+/// over `h` \[s\] (negative: backwards).
 fn rk4(w: &dyn Walker, x: &[f64], h: f64) -> Vec<f64> {
     let n = x.len();
     let f = |y: &[f64]| {
         let mut d = [0.0; MAX_STATE];
-        w.flow(y, &mut d[..n]);
+        w.phase_flow(0, y, &mut d[..n]);
         d[..n].to_vec()
     };
     let add = |y: &[f64], k: &[f64], s: f64| -> Vec<f64> {
@@ -71,6 +72,11 @@ fn the_stance_reaction_is_newton_s_law_for_the_whole_walker() {
             .iter()
             .map(|b| b.mass.eval(&|s: &str| w.get(s)).unwrap())
             .sum();
+        let stiffness: f64 = eq
+            .springs
+            .iter()
+            .map(|s| s.stiffness.eval(&|p: &str| w.get(p)).unwrap())
+            .sum();
         // Near the model's cycle guess, or its impact posture at descriptors 0.3 moving at -1 /s.
         let start: Vec<f64> = match w.guess() {
             Some(g) => g.to_vec(),
@@ -97,12 +103,15 @@ fn the_stance_reaction_is_newton_s_law_for_the_whole_walker() {
                 let (xp, xm) = (after(*w, &x, h), after(*w, &x, -h));
                 (moment(&xp, k) - 2.0 * moment(&x, k) + moment(&xm, k)) / (h * h)
             };
-            // (The spring-mass walker's legs, sqrt(2 k / m) = 19 rad/s, need the smaller step.)
-            let h = 1e-3;
+            // (The spring-mass walker's legs, sqrt(2 k / m) = 19 rad/s, need the smaller step;
+            // stiffer springs a step that keeps h * omega below 0.005, omega^2 = sum k / sum m:
+            // the telescopic walker's spokes turn its frames, of small inertia, faster still.)
+            let omega = (stiffness / total_mass).sqrt();
+            let h = 1e-3_f64.min(0.005 / omega.max(1e-9));
             for k in 0..2 {
                 let a = (4.0 * second(h / 2.0, k) - second(h, k)) / 3.0;
                 let expected = a - total_mass * gravity[k];
-                let scale = total_mass * g;
+                let scale = (total_mass * g).max(expected.abs());
                 assert!(
                     (f[k] - expected).abs() <= 1e-8 * scale,
                     "{name} at {x:?}: component {k}: derived {} N, Newton by differences {expected} N",

@@ -52,8 +52,13 @@ pub struct ExtendedImpact {
     pub relabel: Vec<Expr>,
     /// dR/dq at phi(theta) (n x N).
     pub relabel_jacobian_stance: Matrix,
-    /// Rows of lambda that belong to the striking contact (x, z).
+    /// Rows of lambda that belong to the striking contact (x, z); for a telescopic strike both
+    /// are its one row across the spoke.
     pub strike_rows: [usize; 2],
+    /// A telescopic strike: the gradient `(u_z, -u_x)` of its row with respect to the contact
+    /// point at the stance (the ground's impulse on the tip is `-lambda` times it); `None`: the
+    /// rows are the contact's x and z.
+    pub strike_across: Option<[Expr; 2]>,
 }
 
 /// The energy-loss coefficient (eq. 18-22), for two coordinates with `nu = theta2'/theta1'`.
@@ -178,12 +183,22 @@ pub(crate) struct Plastic<'a> {
     pub ignore_scuffing: bool,
     /// No impulse: the map is the relabel alone (`[impact] reset = "continuous"`).
     pub continuous: bool,
+    /// The striking contact engages across its spoke only (`reset = "telescopic"`).
+    pub telescopic: bool,
+    /// Loaded telescopic spokes that keep their constraint through the impact (the `from`
+    /// phase's).
+    pub kept: Vec<(&'a str, &'a super::stance::SpokeEq)>,
 }
 
 impl<'a> Plastic<'a> {
     /// The heel strike of the model's `[impact]`.
-    pub fn heel_strike(spec: &'a ImpactSpec) -> Self {
+    pub fn heel_strike(
+        spec: &'a ImpactSpec,
+        kept: Vec<(&'a str, &'a super::stance::SpokeEq)>,
+    ) -> Self {
         Plastic {
+            telescopic: spec.telescopic,
+            kept,
             strike: Some(&spec.strike),
             locks: &spec.hold,
             relabel: Some(&spec.relabel),
@@ -392,24 +407,63 @@ pub(crate) fn derive_impact(
                 )
             })?,
     };
-    let strike_rows = [rows.len(), rows.len() + 1];
-    let tip = &ext_points[&(contact.body.clone(), contact.point.clone())];
-    let held = if spec.strike.is_some() {
-        "at rest"
-    } else {
-        "stays"
+    // A loaded telescopic spoke: the hub c stays on the spoke's line through the anchor A,
+    // `(c - A) x u = 0` with u = R(theta) p the spoke's offset (`stance.rs`), A held through the
+    // impact (a constant of the extended coordinates).
+    let across = |body: &str, point: &str, anchor: [Expr; 2]| {
+        let c = &ext_points[&(body.to_string(), "com".to_string())];
+        let tip = &ext_points[&(body.to_string(), point.to_string())];
+        let u = [tip[0].sub(&c[0]), tip[1].sub(&c[1])];
+        let row = c[0]
+            .sub(&anchor[0])
+            .mul(&u[1])
+            .sub(&c[1].sub(&anchor[1]).mul(&u[0]));
+        (row, [u[1].clone(), u[0].neg()])
     };
-    for (k, axis) in ["x", "z"].iter().enumerate() {
-        rows.push((
-            format!("contact {} {held} ({axis})", contact.name),
-            tip[k].clone(),
-        ));
+    for (name, sp) in &spec.kept {
+        let (row, _) = across(&sp.body, &sp.point, [sp.anchor.clone(), Expr::zero()]);
+        rows.push((format!("spoke {name} keeps its tip (across)"), row));
+    }
+    let strike_rows;
+    let mut strike_anchor = BTreeMap::new();
+    let mut strike_across = None;
+    let tip = &ext_points[&(contact.body.clone(), contact.point.clone())];
+    if spec.telescopic {
+        // Across the striking spoke only, its anchor the tip's place at the impact: written
+        // with stand-ins `__ax`, `__az` held constant, then put at the tip after the Jacobian.
+        strike_rows = [rows.len(), rows.len()];
+        let (row, dir) = across(
+            &contact.body,
+            &contact.point,
+            [Expr::symbol("__ax"), Expr::symbol("__az")],
+        );
+        strike_anchor.insert("__ax".to_string(), tip[0].clone());
+        strike_anchor.insert("__az".to_string(), tip[1].clone());
+        rows.push((format!("spoke {} at rest (across)", contact.name), row));
+        strike_across = Some(dir);
+    } else {
+        strike_rows = [rows.len(), rows.len() + 1];
+        let held = if spec.strike.is_some() {
+            "at rest"
+        } else {
+            "stays"
+        };
+        for (k, axis) in ["x", "z"].iter().enumerate() {
+            rows.push((
+                format!("contact {} {held} ({axis})", contact.name),
+                tip[k].clone(),
+            ));
+        }
     }
     let m_rows = rows.len();
     let mut jac = Matrix::zeros(m_rows, big_n);
     for (r, (_, c)) in rows.iter().enumerate() {
         for (j, q) in names.iter().enumerate() {
-            jac.set(r, j, c.diff(q));
+            let d = c
+                .diff(q)
+                .subst(&strike_anchor)
+                .map_err(|x| subst_err(model, "spoke constraint", x))?;
+            jac.set(r, j, d);
         }
     }
     // Substitute the stance kinematics q = phi(theta).
@@ -491,6 +545,15 @@ pub(crate) fn derive_impact(
         relabel,
         relabel_jacobian_stance: drdq_s,
         strike_rows,
+        strike_across: match strike_across {
+            Some([a, b]) => Some([
+                a.subst(&phi)
+                    .map_err(|x| subst_err(model, "spoke direction", x))?,
+                b.subst(&phi)
+                    .map_err(|x| subst_err(model, "spoke direction", x))?,
+            ]),
+            None => None,
+        },
     };
     // The impact posture theta = theta(alpha)   (eq. 15)
     let mut posture = Vec::new();
@@ -563,11 +626,12 @@ pub(crate) fn derive_impact(
             // form would solve: only where it needs the projector form does this one gain.
             let null_space_shaped =
                 jac_s.rows + n == mbar_s.rows && translational.len() == jac_s.rows;
-            let solved = if fb.rigid() && !null_space_shaped {
-                budget::within(budget, || fb.solve(None)).flatten()
-            } else {
-                None
-            };
+            let solved =
+                if fb.rigid() && !null_space_shaped && spec.kept.is_empty() && !spec.telescopic {
+                    budget::within(budget, || fb.solve(None)).flatten()
+                } else {
+                    None
+                };
             match solved {
                 // The impulse stays with the run-time solve (see floating_base.rs).
                 Some(xi) => {
@@ -598,10 +662,12 @@ pub(crate) fn derive_impact(
     } else {
         budget::within(budget, || match &xi {
             Some(xi) => at_posture(xi, "Xi at the impact posture").map(|m| m.map(Expr::reduced)),
-            None if fb.rigid() => match fb.solve(Some(&post)) {
-                Some(xi) => Ok(xi),
-                None => per_body_at_posture(),
-            },
+            None if fb.rigid() && spec.kept.is_empty() && !spec.telescopic => {
+                match fb.solve(Some(&post)) {
+                    Some(xi) => Ok(xi),
+                    None => per_body_at_posture(),
+                }
+            }
             None => per_body_at_posture(),
         })
         .transpose()?

@@ -103,7 +103,11 @@ pub fn stance_kinematics(model: &Model) -> Result<Vec<BodyKinematics>, DeriveErr
         let own_world = frame.rotate(&own);
         // The attach point sits at `anchor`; the centre of mass is `anchor - R(theta) own`.
         let anchor = match &body.attach.to {
-            AttachTo::Ground => [Expr::zero(), Expr::zero()],
+            // The root's attach point at the origin, or where `at` puts it (a floating base).
+            AttachTo::Ground => match &body.ground_at {
+                Some([x, z]) => [canon(model, x)?, canon(model, z)?],
+                None => [Expr::zero(), Expr::zero()],
+            },
             AttachTo::Point { body: b, point } => {
                 let parent = out
                     .iter()

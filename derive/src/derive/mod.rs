@@ -20,8 +20,8 @@ pub(crate) use kinematics::time_derivative;
 pub use kinematics::{BodyKinematics, Frame2d};
 pub use limit::Limit;
 pub(crate) use phase::linear_in;
-pub use phase::{GuardEq, JointEq, PhaseEq, TransitionEq};
+pub use phase::{ConstraintEq, GuardEq, JointEq, PhaseEq, TransitionEq};
 pub use reaction::acceleration;
 pub use stance::{
-    derive, ContactEq, Damping, DescriptorEq, Equations, FallEq, ParameterEq, SpringEq,
+    derive, ContactEq, Damping, DescriptorEq, Equations, FallEq, ParameterEq, SpokeEq, SpringEq,
 };

@@ -71,6 +71,28 @@ pub struct PhaseEq {
     pub potential: Expr,
     /// Indices (into the model's contacts) of the contacts watched in the phase.
     pub contacts: Vec<usize>,
+    /// The constraints of the phase's loaded telescopic spokes (empty: a tree phase).
+    pub constraints: Vec<ConstraintEq>,
+}
+
+/// A loaded telescopic spoke's constraint in a phase, for the run-time constrained dynamics
+///
+/// ```text
+/// [M J^T; J 0] [q''; lambda] = [f; -J' q' - 2 w J q' - w^2 C]
+/// ```
+///
+/// (`f = S u - c - g`, `w` the drift control's rate): J is dC/dq with the anchors' columns zero
+/// (an anchor is no degree of freedom), `J' q' = sum_j d(J q')/dq_j q'_j`.
+#[derive(Clone, Debug)]
+pub struct ConstraintEq {
+    /// Index into the model's springs of the spoke.
+    pub spring: usize,
+    /// C(q) \[m\].
+    pub value: Expr,
+    /// dC/dq (n entries; 0 at anchors).
+    pub jacobian: Vec<Expr>,
+    /// J' q' \[m/s^2\], an expression of q and q'.
+    pub bias: Expr,
 }
 
 impl PhaseEq {
@@ -83,9 +105,10 @@ impl PhaseEq {
     pub fn has_own_springs(&self, eq: &Equations) -> bool {
         self.springs.len() != eq.springs.len()
     }
-    /// Whether the phase's flow is the model's: it locks nothing and every spring acts.
+    /// Whether the phase's flow is the model's: it locks nothing, every spring acts and no
+    /// spoke is loaded.
     pub fn has_model_flow(&self, eq: &Equations) -> bool {
-        self.is_free() && !self.has_own_springs(eq)
+        self.is_free() && !self.has_own_springs(eq) && self.constraints.is_empty()
     }
 }
 
@@ -264,11 +287,67 @@ fn phase(
     } else {
         (eq.gravity.clone(), eq.potential.clone())
     };
+    // The loaded spokes: their constraints, and their tips are not watched (a loaded tip is
+    // on the ground; its rest-length point is below it while the spring is compressed).
+    let spokes: Vec<(usize, &super::stance::SpokeEq)> = eq
+        .springs
+        .iter()
+        .enumerate()
+        .filter(|(_, s)| p.springs.contains(&s.name))
+        .filter_map(|(i, s)| Some((i, s.spoke.as_ref()?)))
+        .collect();
+    if !spokes.is_empty() && !p.locked.is_empty() {
+        return Err(graph_err(
+            model,
+            format!(
+                "phase `{}` locks joints and loads a telescopic spoke",
+                p.name
+            ),
+            "a phase is either a tree with locks or a closed loop of loaded spokes; lock the \
+             joints in a phase without spokes",
+        ));
+    }
+    let free_coords: Vec<String> = coords
+        .iter()
+        .zip(&eq.anchors)
+        .filter(|(_, a)| !**a)
+        .map(|(q, _)| q.clone())
+        .collect();
+    let constraints = spokes
+        .iter()
+        .map(|&(i, sp)| {
+            let jacobian: Vec<Expr> = coords
+                .iter()
+                .zip(&eq.anchors)
+                .map(|(q, &a)| {
+                    if a {
+                        Expr::zero()
+                    } else {
+                        sp.constraint.diff(q)
+                    }
+                })
+                .collect();
+            // J q' = dC/dt; J' q' = its derivative along q at fixed q'.
+            let jq = time_derivative(&sp.constraint, &free_coords);
+            ConstraintEq {
+                spring: i,
+                value: sp.constraint.clone(),
+                jacobian,
+                bias: time_derivative(&jq, &free_coords),
+            }
+        })
+        .collect();
     let contacts = eq
         .contacts
         .iter()
         .enumerate()
         .filter(|(_, c)| p.contacts.contains(&c.name))
+        .filter(|(_, c)| {
+            !spokes.iter().any(|(_, sp)| {
+                let k = model.contacts.iter().find(|k| k.name == c.name);
+                k.is_some_and(|k| k.body == sp.body && k.point == sp.point)
+            })
+        })
         .map(|(i, _)| i)
         .collect();
     Ok(PhaseEq {
@@ -281,6 +360,7 @@ fn phase(
         springs: p.springs.clone(),
         potential,
         contacts,
+        constraints,
         input: reduce(zt.mul(&at(&eq.damping.input)?)),
         torque: reduce(at(&eq.damping.torque)?),
         free,
@@ -326,22 +406,50 @@ fn phase_index(model: &Model, name: &str) -> usize {
 }
 
 /// Every `[[fall]]` guard, descriptors substituted.
-pub(crate) fn falls(model: &Model) -> Result<Vec<super::stance::FallEq>, DeriveError> {
+pub(crate) fn falls(
+    model: &Model,
+    eq: &Equations,
+) -> Result<Vec<super::stance::FallEq>, DeriveError> {
     let index = |name: &str| phase_index(model, name);
     let mut out = Vec::new();
     for f in &model.falls {
-        let Guard::Expr { expr, rising } = &f.guard else {
-            unreachable!("validated: a fall's guard is an expression");
+        let GuardEq::Expr { expr, rising } = guard_eq(model, eq, &f.guard)? else {
+            unreachable!("validated: a fall's guard is an expression or a lift-off");
         };
         out.push(super::stance::FallEq {
             name: f.name.clone(),
             doc: f.doc.clone(),
             phases: f.phases.iter().map(|p| index(p)).collect(),
-            expr: guard_expr(model, expr)?,
-            rising: *rising,
+            expr,
+            rising,
         });
     }
     Ok(out)
+}
+
+/// A guard in the coordinates: a joint's stop, an expression (descriptors substituted), or a
+/// spoke's lift-off `L - L0` rising through 0.
+fn guard_eq(model: &Model, eq: &Equations, g: &Guard) -> Result<GuardEq, DeriveError> {
+    Ok(match g {
+        Guard::Joint(j) => GuardEq::Joint(
+            model
+                .joints
+                .iter()
+                .position(|k| &k.name == j)
+                .expect("validated"),
+        ),
+        Guard::Expr { expr, rising } => GuardEq::Expr {
+            expr: guard_expr(model, expr)?,
+            rising: *rising,
+        },
+        Guard::LiftOff(s) => {
+            let s = eq.springs.iter().find(|k| &k.name == s).expect("validated");
+            GuardEq::Expr {
+                expr: s.length.sub(&s.rest_length),
+                rising: true,
+            }
+        }
+    })
 }
 
 /// An expression guard in the coordinates: the descriptors by their expressions.
@@ -362,6 +470,38 @@ pub(crate) fn transitions(model: &Model, eq: &Equations) -> Result<Vec<Transitio
     let mut out = Vec::new();
     for t in &model.transitions {
         let (from, to) = (index(&t.from), index(&t.to));
+        let is_spoke = |name: &String| {
+            eq.springs
+                .iter()
+                .any(|s| &s.name == name && s.spoke.is_some())
+        };
+        let loads = model.phases[to]
+            .springs
+            .iter()
+            .find(|s| is_spoke(s) && !model.phases[from].springs.contains(s));
+        if let Some(s) = loads {
+            return Err(graph_err(
+                model,
+                format!(
+                    "transition `{}` loads the telescopic spoke `{s}`, which phase `{}` does not",
+                    t.name, t.from
+                ),
+                "a spoke is loaded by the heel strike (`[impact] reset = \"telescopic\"`) and \
+                 released by a transition (`guard = { lift_off = \"SPOKE\" }`)",
+            ));
+        }
+        if let Guard::LiftOff(s) = &t.guard {
+            if model.phases[to].springs.contains(s) || !model.phases[from].springs.contains(s) {
+                return Err(graph_err(
+                    model,
+                    format!(
+                        "transition `{}` lifts off `{s}`: it must be loaded in `{}` and not in `{}`",
+                        t.name, t.from, t.to
+                    ),
+                    "list the spoke in the `springs` of the phase it lifts off from only",
+                ));
+            }
+        }
         let adds = model.phases[to]
             .locked
             .iter()
@@ -377,24 +517,14 @@ pub(crate) fn transitions(model: &Model, eq: &Equations) -> Result<Vec<Transitio
                     posture: &[],
                     ignore_scuffing: false,
                     continuous: false,
+                    telescopic: false,
+                    kept: Vec::new(),
                 },
             )?)
         } else {
             None
         };
-        let guard = match &t.guard {
-            Guard::Joint(j) => GuardEq::Joint(
-                model
-                    .joints
-                    .iter()
-                    .position(|k| &k.name == j)
-                    .expect("validated"),
-            ),
-            Guard::Expr { expr, rising } => GuardEq::Expr {
-                expr: guard_expr(model, expr)?,
-                rising: *rising,
-            },
-        };
+        let guard = guard_eq(model, eq, &t.guard)?;
         out.push(TransitionEq {
             name: t.name.clone(),
             from,

@@ -66,8 +66,42 @@ pub struct SpringEq {
     pub length: Expr,
     /// Its rest length L0 \[m\], in the parameters.
     pub rest_length: Expr,
+    /// Its stiffness k \[N/m\], in the parameters.
+    pub stiffness: Expr,
     /// Its potential k (L - L0)^2 / 2 \[J\].
     pub potential: Expr,
+    /// A telescopic spoke's constraint and directions; `None` for another spring.
+    pub spoke: Option<SpokeEq>,
+}
+
+/// A telescopic spoke: the spoke of `body` from its centre of mass c towards its tip point p
+/// (at rest length L0), its tip held at the anchor A = (a, 0) while the spring acts.
+///
+/// With u = R(theta) p the spoke's world offset (|u| = L0), the spring's length is the hub's
+/// distance from the anchor along the spoke, `L = (A - c) . u / L0`, and the tip does not slip:
+/// the hub stays on the spoke's line through A, `C = ((c_x - a) u_z - c_z u_x) / L0 = 0` (the
+/// hub's distance from that line \[m\], one constraint across the spoke; nothing along it, the
+/// spring takes that).
+#[derive(Clone, Debug)]
+pub struct SpokeEq {
+    /// The body the spoke belongs to.
+    pub body: String,
+    /// Its tip at rest length, a point of `body`.
+    pub point: String,
+    /// The tip's place a on the ground \[m\] while it is down.
+    pub anchor: Expr,
+    /// The constraint C(q) across the spoke \[m\].
+    pub constraint: Expr,
+    /// The unit vector u / L0 from the hub towards the tip (x, z).
+    pub along: [Expr; 2],
+}
+
+impl SpokeEq {
+    /// dC/dc: the unit vector across the spoke (x, z) along which the constraint's force acts
+    /// on the body (`(u_z, -u_x) / L0`).
+    pub fn across(&self) -> [Expr; 2] {
+        [self.along[1].clone(), self.along[0].neg()]
+    }
 }
 
 /// A guard that ends the step as a named fall.
@@ -233,8 +267,39 @@ pub fn derive(model: &Model) -> Result<Equations, DeriveError> {
     for s in &model.springs {
         let k = canon(model, &s.stiffness)?;
         let l0 = canon(model, &s.rest_length)?;
+        let mut spoke = None;
         let len = match &s.length {
             SpringLength::Expression(e) => canon(model, e)?,
+            SpringLength::Spoke {
+                body,
+                point,
+                anchor,
+            } => {
+                let kin = bodies.iter().find(|b| &b.name == body).expect("validated");
+                let u = kin.frame.rotate(&kin.local[point]);
+                let a = canon(model, anchor)?;
+                let inv = Expr::int(1)
+                    .div(&l0)
+                    .ok_or_else(|| DeriveError::Expression {
+                        file: model.file.clone(),
+                        position: s.rest_length.position,
+                        message: format!("spring `{}`: the spoke's rest length is 0", s.name),
+                        help: "a telescopic spoke's rest length is its hub-to-tip length".into(),
+                    })?;
+                let along = [u[0].mul(&inv), u[1].mul(&inv)];
+                let (cx, cz) = (&kin.com[0], &kin.com[1]);
+                // L = (A - c) . u / L0,  C = ((c_x - a) u_z - c_z u_x) / L0
+                let len = a.sub(cx).mul(&along[0]).sub(&cz.mul(&along[1]));
+                let constraint = cx.sub(&a).mul(&along[1]).sub(&cz.mul(&along[0]));
+                spoke = Some(SpokeEq {
+                    body: body.clone(),
+                    point: point.clone(),
+                    anchor: a,
+                    constraint,
+                    along,
+                });
+                len
+            }
             SpringLength::Between([(b1, p1), (b2, p2)]) => {
                 let pa = point_of(&bodies, b1, p1);
                 let pb = point_of(&bodies, b2, p2);
@@ -250,7 +315,9 @@ pub fn derive(model: &Model) -> Result<Equations, DeriveError> {
             name: s.name.clone(),
             length: len,
             rest_length: l0,
+            stiffness: k,
             potential: v,
+            spoke,
         });
     }
     let anchor: Vec<bool> = model.coordinates.iter().map(|c| c.anchor).collect();
@@ -395,10 +462,18 @@ pub fn derive(model: &Model) -> Result<Equations, DeriveError> {
         limit: None,
     };
     if let Some(imp) = &model.impact {
-        eq.impact = Some(derive_impact(model, &eq, &Plastic::heel_strike(imp))?);
+        // The `from` phase's loaded spokes keep their tips through the heel strike.
+        let from = model.phases.iter().find(|p| p.name == imp.from);
+        let kept = eq
+            .springs
+            .iter()
+            .filter(|s| from.is_some_and(|p| p.springs.contains(&s.name)))
+            .filter_map(|s| Some((s.name.as_str(), s.spoke.as_ref()?)))
+            .collect();
+        eq.impact = Some(derive_impact(model, &eq, &Plastic::heel_strike(imp, kept))?);
     }
     eq.transitions = transitions(model, &eq)?;
-    eq.falls = falls(model)?;
+    eq.falls = falls(model, &eq)?;
     take_limit(model, &mut eq)?;
     eq.joints = joints(model, &eq);
     eq.phases = phases(model, &eq, &eq.joints)?;

@@ -91,6 +91,21 @@ pub(crate) fn reset_items(
             l
         }},
     };
+    // A telescopic strike's one row across the spoke: the impulse along its gradient.
+    let ground_impulse = match &ext.strike_across {
+        Some([ax, az]) => {
+            let dir = vector(body, &[ax.clone(), az.clone()], true);
+            quote! {{
+                let l = impulse(p, x);
+                let d: [f64; 2] = #dir;
+                [-l[#sx] * d[0], -l[#sx] * d[1]]
+            }}
+        }
+        None => quote! {{
+            let l = impulse(p, x);
+            [-l[#sx], -l[#sz]]
+        }},
+    };
     let mbar = matrix(body, &ext.mass_matrix_stance, true);
     let jac = matrix(body, &ext.constraint_jacobian_stance, true);
     let jphi = matrix(body, &ext.stance_jacobian, true);
@@ -117,10 +132,7 @@ pub(crate) fn reset_items(
         /// Impulse lambda [N s] of each constraint row (eq. 8).
         pub fn impulse(p: &Params, x: &State) -> [f64; #m_rows] #impulse
         /// Impulse of the ground on the striking contact (x, z) [N s]; z > 0 pushes.
-        pub fn ground_impulse(p: &Params, x: &State) -> [f64; 2] {
-            let l = impulse(p, x);
-            [-l[#sx], -l[#sz]]
-        }
+        pub fn ground_impulse(p: &Params, x: &State) -> [f64; 2] #ground_impulse
         /// The symbolic impact: relabelled coordinates and Xi applied to the velocities.
         pub fn impact(p: &Params, x: &State) -> State {
             let q = relabel(p, x);

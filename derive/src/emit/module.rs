@@ -129,8 +129,23 @@ fn f64_lit(x: f64) -> TokenStream {
 /// The stance (root) body's angle as `sum_i a_i q_i + c` (`STANCE_ANGLE` = a, `__stance_offset` = c):
 /// what the simulator reads falls from. Empty when the angle is not linear in the coordinates
 /// with constant coefficients (the simulator then reads the first coordinate).
+///
+/// A floating root (attached at `at`, its place moved by coordinates of its own: the telescopic
+/// walker's free hub) has no stance pivot to fall about, and its angle rate reaching 0 (the
+/// frames rocking while both spokes hold) is no fall either: the simulator reads the first
+/// coordinate (the hub's x, a fall backward the hub stopping), as for a point mass.
 pub(crate) fn stance_linear(eq: &Equations) -> Option<(Vec<f64>, Expr)> {
-    let (a, rest) = crate::derive::linear_in(&eq.bodies.first()?.angle, &eq.coordinates)?;
+    let root = eq.bodies.first()?;
+    let turns: Vec<String> = root.angle.symbols();
+    let floating = root
+        .com
+        .iter()
+        .flat_map(|c| c.symbols())
+        .any(|s| eq.coordinates.contains(&s) && !turns.contains(&s));
+    if floating {
+        return None;
+    }
+    let (a, rest) = crate::derive::linear_in(&root.angle, &eq.coordinates)?;
     let a: Vec<f64> = a.iter().map(|a| a.eval(&|_| None)).collect::<Option<_>>()?;
     // An angle that no coordinate moves (a point mass's) says nothing about falls.
     a.iter().any(|a| *a != 0.0).then_some((a, rest))

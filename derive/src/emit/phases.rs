@@ -57,8 +57,27 @@ pub(crate) fn items(eq: &Equations, body: Body, rt: &TokenStream) -> (TokenStrea
     let mut flow_heights_arms = Vec::new();
     let mut project_arms = Vec::new();
     let mut energy_arms = Vec::new();
+    let mut spoke_arms = Vec::new();
     for (i, ph) in eq.phases.iter().enumerate() {
         if ph.has_model_flow(eq) {
+            continue;
+        }
+        if !ph.constraints.is_empty() {
+            let module = format_ident!("phase_{}", ph.name);
+            modules.push(constrained_module(eq, ph, body, rt));
+            energy_arms.push(quote! { #i => #module::energy(self, &__array(x, f64::NAN)), });
+            flow_arms.push(quote! { #i => #module::flow(self, &__array(x, f64::NAN), &mut d), });
+            flow_heights_arms.push(
+                quote! { #i => #module::flow_heights(self, &__array(x, f64::NAN), &mut d, &mut h, &mut hd), },
+            );
+            spoke_arms.push(quote! {
+                #i => {
+                    let f = #module::spoke_forces(self, &__array(x, f64::NAN));
+                    for (k, &s) in #module::SPOKES.iter().enumerate() {
+                        if let Some(o) = out.get_mut(s) { *o = f[k]; }
+                    }
+                }
+            });
             continue;
         }
         let m = ph.free.len();
@@ -317,6 +336,13 @@ pub(crate) fn items(eq: &Equations, body: Body, rt: &TokenStream) -> (TokenStrea
             __copy(z, &h);
             __copy(zdot, &hd);
         }
+        fn spoke_forces(&self, phase: usize, x: &[f64], out: &mut [[f64; 2]]) {
+            out.fill([f64::NAN; 2]);
+            match phase {
+                #(#spoke_arms)*
+                _ => {}
+            }
+        }
         fn transition_reset(&self, k: usize, x: &[f64], out: &mut [f64]) -> bool {
             let post: State = match k {
                 #(#reset_arms)*
@@ -349,4 +375,140 @@ pub(crate) fn items(eq: &Equations, body: Body, rt: &TokenStream) -> (TokenStrea
         }
     };
     (items, methods)
+}
+
+/// The module of a phase with loaded telescopic spokes: its M, forcing and constraint rows in one
+/// evaluation, the run-time constrained solve (`walker_sim::model::constrained`), and the
+/// ground's force on each loaded tip.
+fn constrained_module(
+    eq: &Equations,
+    ph: &crate::derive::PhaseEq,
+    body: Body,
+    rt: &TokenStream,
+) -> TokenStream {
+    let n = eq.coordinates.len();
+    let l = ph.constraints.len();
+    let k = eq.damping.names.len();
+    let module = format_ident!("phase_{}", ph.name);
+    // f = S u - c - g (the phase's own springs in g)
+    let forcing: Vec<Expr> = (0..n)
+        .map(|r| {
+            let mut f = ph.coriolis.get(r, 0).add(ph.gravity.get(r, 0)).neg();
+            for d in 0..k {
+                f = f.add(&ph.input.get(r, d).mul(ph.torque.get(d, 0)));
+            }
+            f
+        })
+        .collect();
+    let nc = eq.contacts.len();
+    let rate = |e: &Expr| time_derivative(e, &eq.coordinates);
+    let mut exprs: Vec<&Expr> = ph.mass_matrix.data.iter().collect();
+    exprs.extend(forcing.iter());
+    for c in &ph.constraints {
+        exprs.extend(c.jacobian.iter());
+    }
+    let rates: Vec<Expr> = ph.constraints.iter().map(|c| rate(&c.value)).collect();
+    exprs.extend(ph.constraints.iter().map(|c| &c.bias));
+    exprs.extend(rates.iter());
+    exprs.extend(ph.constraints.iter().map(|c| &c.value));
+    let dynamics = body(&exprs, true, &|v: &[String]| {
+        let rows = |v: &[String], w: usize| -> String {
+            let r: Vec<String> = v.chunks(w).map(|c| format!("[{}]", c.join(", "))).collect();
+            format!("[{}]", r.join(", "))
+        };
+        let (mm, rest) = v.split_at(n * n);
+        let (f, rest) = rest.split_at(n);
+        let (j, rest) = rest.split_at(n * l);
+        let (b, rest) = rest.split_at(l);
+        let (r, c) = rest.split_at(l);
+        format!(
+            "({}, [{}], {}, [{}], [{}], [{}])",
+            rows(mm, n),
+            f.join(", "),
+            rows(j, n),
+            b.join(", "),
+            r.join(", "),
+            c.join(", ")
+        )
+    });
+    // The ground's force on a loaded tip is the leg's force on the walker (a massless leg):
+    // the spring's along the spoke, k (L - L0) u/L0, and the constraint's, -lambda dC/dc.
+    let mut terms: Vec<Expr> = Vec::new();
+    for c in &ph.constraints {
+        let s = &eq.springs[c.spring];
+        let sp = s.spoke.as_ref().expect("a constraint is a spoke's");
+        let pull = s.stiffness.mul(&s.length.sub(&s.rest_length));
+        terms.extend(sp.across());
+        terms.extend(sp.along.iter().map(|a| a.mul(&pull)));
+    }
+    let term_refs: Vec<&Expr> = terms.iter().collect();
+    let spoke_terms = body(&term_refs, true, &|v: &[String]| {
+        let pairs: Vec<String> = v
+            .chunks(4)
+            .map(|c| format!("([{}, {}], [{}, {}])", c[0], c[1], c[2], c[3]))
+            .collect();
+        format!("[{}]", pairs.join(", "))
+    });
+    let spokes: Vec<usize> = ph.constraints.iter().map(|c| c.spring).collect();
+    let names: Vec<&str> = ph
+        .constraints
+        .iter()
+        .map(|c| eq.springs[c.spring].name.as_str())
+        .collect();
+    let energy = body(&[&eq.kinetic, &ph.potential], true, &|v: &[String]| {
+        format!("[{}, {}]", v[0], v[1])
+    });
+    let doc = format!(
+        " Phase `{}`: {} Loaded spokes: {}; the flow is the constrained dynamics [M J^T; J 0] solved at run time with drift control.",
+        ph.name,
+        ph.doc,
+        names.join(", ")
+    );
+    quote! {
+        #[doc = #doc]
+        pub mod #module {
+            use super::*;
+            /// Indices in [`SPRINGS`] of the loaded spokes, in constraint order.
+            pub const SPOKES: [usize; #l] = [#(#spokes),*];
+            /// Kinetic and potential energy [J] (the potential of the phase's springs).
+            pub fn energy(p: &Params, x: &State) -> [f64; 2] #energy
+            /// M, f = S u - c - g, J = dC/dq and [J' q', J q', C], evaluated together.
+            #[allow(clippy::type_complexity)]
+            fn __dynamics(p: &Params, x: &State) -> ([[f64; #n]; #n], [f64; #n], [[f64; #n]; #l], [f64; #l], [f64; #l], [f64; #l]) #dynamics
+            /// (q'', lambda) of the constrained dynamics; `None` if singular.
+            pub fn solve(p: &Params, x: &State) -> Option<([f64; #n], [f64; #l])> {
+                let (m, f, j, b, r, c) = __dynamics(p, x);
+                #rt::model::constrained::accelerations(&m, &f, &j, [&b, &r, &c])
+            }
+            /// q''; NaN if the constrained system is singular.
+            pub fn accelerations(p: &Params, x: &State) -> [f64; #n] {
+                solve(p, x).map_or([f64::NAN; #n], |s| s.0)
+            }
+            /// Per loaded spoke: the unit vector across it dC/dc and its spring's force on the
+            /// walker k (L - L0) u / L0 [N], (x, z) each.
+            fn __spoke_terms(p: &Params, x: &State) -> [([f64; 2], [f64; 2]); #l] #spoke_terms
+            /// The ground's force on each loaded tip (x along the slope, z normal to it) [N];
+            /// z > 0 pushes.
+            pub fn spoke_forces(p: &Params, x: &State) -> [[f64; 2]; #l] {
+                let lambda = solve(p, x).map_or([f64::NAN; #l], |s| s.1);
+                let t = __spoke_terms(p, x);
+                core::array::from_fn(|k| {
+                    let (across, spring) = t[k];
+                    [spring[0] + lambda[k] * across[0], spring[1] + lambda[k] * across[1]]
+                })
+            }
+            /// The phase's flow: d/dt [q; q'] = [q'; q''].
+            pub fn flow(p: &Params, x: &State, dx: &mut State) {
+                let a = accelerations(p, x);
+                for i in 0..#n { dx[i] = x[i + #n]; dx[i + #n] = a[i]; }
+            }
+            /// The flow, the contact heights z [m] and their rates [m/s].
+            pub fn flow_heights(p: &Params, x: &State, dx: &mut State, z: &mut [f64; #nc], zdot: &mut [f64; #nc]) {
+                flow(p, x, dx);
+                let (h, hd) = __heights_rates(p, x);
+                *z = h;
+                *zdot = hd;
+            }
+        }
+    }
 }

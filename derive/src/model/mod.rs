@@ -174,6 +174,10 @@ pub struct Body {
     /// The point whose position gives the body's extended coordinates `x`, `z`
     /// (`BODY.x`, `BODY.z`); `None` means the centre of mass.
     pub extended_reference: Option<String>,
+    /// The root only: the ground point (x, z) \[m\] its attach point sits at, expressions of
+    /// parameters and coordinates (`attach = { ..., at = ["x", "z"] }`: a floating base);
+    /// `None` is the origin.
+    pub ground_at: Option<[Expression; 2]>,
 }
 
 /// What a body is attached to.
@@ -230,6 +234,18 @@ pub enum SpringLength {
     Expression(Expression),
     /// The distance between two body points, each `(body, point)`.
     Between([(String, String); 2]),
+    /// A telescopic spoke of `body` from its centre of mass towards `point` (the tip at rest
+    /// length), whose tip is held at `(anchor, 0)` on the ground while the spring acts: the
+    /// length is the hub's distance from the anchor along the spoke, and the hub stays on the
+    /// spoke's line through the anchor (one constraint across the spoke).
+    Spoke {
+        /// The body the spoke belongs to.
+        body: String,
+        /// Its tip at rest length, a point of `body`.
+        point: String,
+        /// The tip's place x on the ground \[m\], an expression of parameters and coordinates.
+        anchor: Expression,
+    },
 }
 
 /// A point that may touch the ground.
@@ -280,6 +296,10 @@ pub struct Impact {
     /// `reset = "continuous"`: the event has no impulse (a massless spring leg touching down);
     /// the map is the relabel alone, velocities carried through it.
     pub continuous: bool,
+    /// `reset = "telescopic"`: the striking contact is a telescopic spoke's tip (the spoke from
+    /// its body's centre of mass to it) that engages across the spoke only, and the `from`
+    /// phase's loaded spokes keep their constraints through the impact.
+    pub telescopic: bool,
     /// The velocity ratio the energy-loss coefficient eps (eq. 18-22) is a function of, if the
     /// file declares one (`energy_loss = { ratio = "nu", rates = ["theta1", "theta2"] }`); without
     /// it no eps is derived.
@@ -379,6 +399,8 @@ pub enum Guard {
         /// Fires rising through 0 (`true`) or falling through it.
         rising: bool,
     },
+    /// A telescopic spoke's spring (by name) is back at rest length while extending.
+    LiftOff(String),
 }
 
 /// Reads and validates the model file at `path`.

@@ -89,6 +89,9 @@ pub(crate) struct RawBody {
 pub(crate) struct RawAttach {
     pub point: Str,
     pub to: Str,
+    /// `at = ["x", "z"]`: the ground point the root's attach point sits at (default the origin;
+    /// coordinates there make a floating base).
+    pub at: Option<[Str; 2]>,
 }
 
 #[derive(Deserialize)]
@@ -107,6 +110,11 @@ pub(crate) struct RawSpring {
     pub rest_length: Str,
     pub length: Option<Str>,
     pub between: Option<[Str; 2]>,
+    /// `spoke = "BODY.POINT"`: a telescopic spoke from the body's centre of mass to that tip,
+    /// whose tip is held at `anchor` on the ground while the spring acts.
+    pub spoke: Option<Str>,
+    /// The spoke tip's place x on the ground [m] while it is down.
+    pub anchor: Option<Str>,
 }
 
 #[derive(Deserialize)]
@@ -214,6 +222,8 @@ pub(crate) struct RawGuard {
     pub expr: Option<Str>,
     /// ... `"rising"` or `"falling"`.
     pub direction: Option<Str>,
+    /// Or a telescopic spoke's spring back at rest length while extending.
+    pub lift_off: Option<Str>,
 }
 
 #[derive(Deserialize)]

@@ -815,6 +815,20 @@ impl<'a> Validator<'a> {
                 ));
             }
             let point = self.point_of(&b.attach.point, &info[i], "its attach point")?;
+            let ground_at = match &b.attach.at {
+                Some([x, z]) if b.attach.to.get_ref() == "ground" => {
+                    Some([self.expression(x, state)?, self.expression(z, state)?])
+                }
+                Some([x, _]) => {
+                    return Err(self.at(
+                        x,
+                        format!("body `{name}` is attached to a body point, which has no `at`"),
+                        "only the root (`to = \"ground\"`) takes `at = [\"X\", \"Z\"]`: the \
+                         ground point its attach point sits at",
+                    ))
+                }
+                None => None,
+            };
             let to = if b.attach.to.get_ref() == "ground" {
                 if let Some(r) = root {
                     return Err(self.at(
@@ -871,6 +885,7 @@ impl<'a> Validator<'a> {
                 points,
                 attach: Attach { point, to },
                 extended_reference,
+                ground_at,
             });
         }
         if root.is_none() {
@@ -1198,9 +1213,32 @@ pub(crate) fn validate(src: &Source, raw: RawModel) -> Result<Model, ModelError>
     for s in &raw.spring {
         let name = v.ident(&s.name, "spring")?;
         v.unique(&mut seen, &s.name, "spring", &name)?;
-        let length = match (&s.length, &s.between) {
-            (Some(l), None) => SpringLength::Expression(v.expression(l, &state)?),
-            (None, Some([a, b])) => {
+        if s.anchor.is_some() != s.spoke.is_some() {
+            return Err(v.at(
+                &s.name,
+                format!("spring `{name}`: `spoke` and `anchor` go together"),
+                "a telescopic spoke needs both: `spoke = \"BODY.TIP\"` and `anchor = \"X\"` \
+                 (the tip's place on the ground while it is down)",
+            ));
+        }
+        let length = match (&s.length, &s.between, &s.spoke) {
+            (Some(l), None, None) => SpringLength::Expression(v.expression(l, &state)?),
+            (None, None, Some(tip)) => {
+                let (ib, point) = v.body_point(tip, &info, "spoke tip")?;
+                if point == "com" {
+                    return Err(v.at(
+                        tip,
+                        format!("spring `{name}`: the spoke runs from the centre of mass to its tip, which cannot be `com`"),
+                        "name the tip at rest length, a point of the body away from its centre of mass",
+                    ));
+                }
+                SpringLength::Spoke {
+                    body: body_names[ib].to_string(),
+                    point,
+                    anchor: v.expression(s.anchor.as_ref().expect("checked together"), &state)?,
+                }
+            }
+            (None, Some([a, b]), None) => {
                 let (ia, pa) = v.body_point(a, &info, "spring end")?;
                 let (ib, pb) = v.body_point(b, &info, "spring end")?;
                 SpringLength::Between([
@@ -1211,8 +1249,9 @@ pub(crate) fn validate(src: &Source, raw: RawModel) -> Result<Model, ModelError>
             _ => {
                 return Err(v.at(
                     &s.name,
-                    format!("spring `{name}` needs exactly one of `length` and `between`"),
-                    "write `length = \"EXPR\"` or `between = [\"BODY.POINT\", \"BODY.POINT\"]`",
+                    format!("spring `{name}` needs exactly one of `length`, `between` and `spoke`"),
+                    "write `length = \"EXPR\"`, `between = [\"BODY.POINT\", \"BODY.POINT\"]` or \
+                     `spoke = \"BODY.TIP\"` with `anchor = \"X\"`",
                 ))
             }
         };
@@ -1262,12 +1301,17 @@ pub(crate) fn validate(src: &Source, raw: RawModel) -> Result<Model, ModelError>
     };
     let spring_names: Vec<&str> = springs.iter().map(|s| s.name.as_str()).collect();
     let contact_list: Vec<&str> = contacts.iter().map(|c| c.name.as_str()).collect();
+    let spoke_names: Vec<&str> = springs
+        .iter()
+        .filter(|s| matches!(s.length, SpringLength::Spoke { .. }))
+        .map(|s| s.name.as_str())
+        .collect();
     let graph = v.graph(
         &raw,
         &body_names,
         strike_at,
         &guard_scope,
-        &spring_names,
+        [&spring_names, &spoke_names],
         &contact_list,
     )?;
     let impact = match &raw.impact {
@@ -1355,15 +1399,17 @@ pub(crate) fn validate(src: &Source, raw: RawModel) -> Result<Model, ModelError>
                         "write `scuffing = \"violation\"` (the default) or `scuffing = \"ignore\"`",
                     )),
                 };
-            let continuous = match imp.reset.as_ref().map(|s| s.get_ref().as_str()) {
-                None | Some("plastic") => false,
-                Some("continuous") => true,
+            let (continuous, telescopic) = match imp.reset.as_ref().map(|s| s.get_ref().as_str()) {
+                None | Some("plastic") => (false, false),
+                Some("continuous") => (true, false),
+                Some("telescopic") => (false, true),
                 Some(other) => {
                     return Err(v.at(
                         imp.reset.as_ref().expect("matched Some"),
                         format!("unknown impact reset `{other}`"),
-                        "write `reset = \"plastic\"` (the default: an inelastic impact) or \
-                         `reset = \"continuous\"` (no impulse: a massless leg touching down)",
+                        "write `reset = \"plastic\"` (the default: an inelastic impact), \
+                         `reset = \"continuous\"` (no impulse: a massless leg touching down) or \
+                         `reset = \"telescopic\"` (a telescopic spoke engaging across itself)",
                     ))
                 }
             };
@@ -1383,8 +1429,18 @@ pub(crate) fn validate(src: &Source, raw: RawModel) -> Result<Model, ModelError>
                     ));
                 }
             }
+            if telescopic {
+                if let Some(h) = imp.hold.first() {
+                    return Err(v.at(
+                        h,
+                        "a telescopic impact holds no joints",
+                        "remove `hold`, or make the impact plastic",
+                    ));
+                }
+            }
             Some(Impact {
                 continuous,
+                telescopic,
                 from: graph.strike_from.clone(),
                 hold: graph.strike_hold.clone(),
                 ignore_scuffing,

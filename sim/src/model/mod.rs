@@ -7,6 +7,7 @@
 //! the fixed-capacity [`State`] (at most [`MAX_DOF`] coordinates), so the numeric core allocates
 //! nothing.
 
+pub mod constrained;
 mod gait;
 mod info;
 mod phase;

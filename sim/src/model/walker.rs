@@ -231,6 +231,15 @@ pub trait Walker: Send + Sync {
         let _ = (phase, spring);
         true
     }
+    /// The ground's force (x along the slope, z normal to it) \[N\] on each loaded telescopic
+    /// spoke's tip in phase `phase` at `x` into `out` (`out.len()` = springs, in
+    /// [`Walker::spring_names`]' order; z > 0 pushes): its spring's force along the spoke and
+    /// the no-slip constraint's across it. NaN for a spring that is not a spoke loaded there
+    /// (the default: every entry).
+    fn spoke_forces(&self, phase: usize, x: &[f64], out: &mut [[f64; 2]]) {
+        let _ = (phase, x);
+        out.fill([f64::NAN; 2]);
+    }
     /// Limit-cycle guess from the model file (post-impact state), if any.
     fn guess(&self) -> Option<&'static [f64]>;
     /// Coordinates at the impact posture for descriptor values `d` (`d.len()` = descriptors,

@@ -97,7 +97,7 @@ impl Validator<'_> {
         bodies: &[&str],
         strike_at: &Str,
         state: &Scope,
-        springs: &[&str],
+        [springs, spokes]: [&[&str]; 2],
         contacts: &[&str],
     ) -> Result<Graph, ModelError> {
         let all = |names: &[&str]| names.iter().map(|s| s.to_string()).collect::<Vec<_>>();
@@ -190,7 +190,7 @@ impl Validator<'_> {
             self.unique(&mut seen, &t.name, "transition", &name)?;
             let from = self.known_name(&t.from, "phase", &phase_names)?;
             let to = self.known_name(&t.to, "phase", &phase_names)?;
-            let guard = self.guard(t, &name, &from, &to, &phases, &joint_names, state)?;
+            let guard = self.guard(t, &name, &from, &to, &phases, &joint_names, state, spokes)?;
             transitions.push(Transition {
                 name,
                 from,
@@ -220,11 +220,12 @@ impl Validator<'_> {
                     in_phases.push(p);
                 }
             }
-            let guard = match (&f.guard.joint, &f.guard.expr) {
-                (None, Some(e)) => Guard::Expr {
+            let guard = match (&f.guard.joint, &f.guard.expr, &f.guard.lift_off) {
+                (None, Some(e), None) => Guard::Expr {
                     expr: self.expression(e, state)?,
                     rising: self.direction(&f.guard, e)?,
                 },
+                (None, None, Some(s)) => self.lift_off(&f.guard, s, spokes)?,
                 _ => {
                     return Err(self.at(
                         &f.name,
@@ -325,15 +326,19 @@ impl Validator<'_> {
         phases: &[Phase],
         joint_names: &[&str],
         state: &Scope,
+        spokes: &[&str],
     ) -> Result<Guard, ModelError> {
         let g = &t.guard;
+        if let (None, None, Some(s)) = (&g.joint, &g.expr, &g.lift_off) {
+            return self.lift_off(g, s, spokes);
+        }
         let locked_in = |p: &str, joint: &str| {
             phases
                 .iter()
                 .find(|q| q.name == p)
                 .is_some_and(|q| q.locked.iter().any(|l| l == joint))
         };
-        match (&g.joint, &g.expr) {
+        match (&g.joint, &g.expr.as_ref().filter(|_| g.lift_off.is_none())) {
             (Some(j), None) => {
                 if let Some(d) = &g.direction {
                     return Err(self.at(
@@ -392,6 +397,23 @@ impl Validator<'_> {
             ));
         }
         Ok(index)
+    }
+
+    /// `lift_off = "SPRING"`: a telescopic spoke's spring back at rest length while extending
+    /// (no direction: it fires as the length rises through the rest length).
+    fn lift_off(&self, g: &RawGuard, s: &Str, spokes: &[&str]) -> Result<Guard, ModelError> {
+        if let Some(d) = &g.direction {
+            return Err(self.at(
+                d,
+                "a lift-off guard has no direction",
+                "it fires as the spoke's length rises through its rest length; remove `direction`",
+            ));
+        }
+        Ok(Guard::LiftOff(self.known_name(
+            s,
+            "telescopic spoke",
+            spokes,
+        )?))
     }
 
     /// An expression guard's direction: rising (true) or falling.

@@ -158,16 +158,19 @@ pub(crate) fn state(
 }
 
 /// The first contact point of a start below the ground (other than at the stance contact), with
-/// its height z [m] (negative).
+/// its height z [m] (negative). Only the contacts the section phase watches count: a loaded
+/// telescopic spoke's rest-length tip is below the ground while its spring is compressed.
 pub(crate) fn below_ground(w: &dyn Walker, x: &State) -> Option<(&'static str, f64)> {
     let names = w.contact_names();
     let mut pos = [[0.0; 2]; 32];
     let pos = &mut pos[..names.len().min(32)];
     w.contact_positions(x.as_ref(), pos);
+    let section = w.section_phase();
     pos.iter()
         .zip(names)
-        .find(|(p, _)| p[1] < -1e-9)
-        .map(|(p, n)| (*n, p[1]))
+        .enumerate()
+        .find(|(c, (p, _))| p[1] < -1e-9 && w.watches(section, *c))
+        .map(|(_, (p, n))| (*n, p[1]))
 }
 
 /// Refuses a start with a contact point below the ground (other than at the stance contact).
