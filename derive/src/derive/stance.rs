@@ -68,6 +68,9 @@ pub struct SpringEq {
     pub rest_length: Expr,
     /// Its stiffness k \[N/m\], in the parameters.
     pub stiffness: Expr,
+    /// A telescopic spoke's damping coefficient c \[N s/m\] along it (0: undamped): the
+    /// Rayleigh function `c L'^2 / 2` while it acts.
+    pub damping: Expr,
     /// Its potential k (L - L0)^2 / 2 \[J\].
     pub potential: Expr,
     /// A telescopic spoke's constraint and directions; `None` for another spring.
@@ -316,6 +319,10 @@ pub fn derive(model: &Model) -> Result<Equations, DeriveError> {
             length: len,
             rest_length: l0,
             stiffness: k,
+            damping: match &s.damping {
+                Some(c) => canon(model, c)?,
+                None => Expr::zero(),
+            },
             potential: v,
             spoke,
         });

@@ -402,6 +402,24 @@ fn constrained_module(
         .collect();
     let nc = eq.contacts.len();
     let rate = |e: &Expr| time_derivative(e, &eq.coordinates);
+    // A loaded spoke's damper, Rayleigh c L'^2 / 2: the force -c L' dL/dq (none on an anchor).
+    let forcing: Vec<Expr> = forcing
+        .into_iter()
+        .enumerate()
+        .map(|(r, f)| {
+            if eq.anchors[r] {
+                return f;
+            }
+            ph.constraints.iter().fold(f, |f, c| {
+                let s = &eq.springs[c.spring];
+                if s.damping.is_zero() {
+                    return f;
+                }
+                let dl = s.length.diff(&eq.coordinates[r]);
+                f.sub(&s.damping.mul(&rate(&s.length)).mul(&dl))
+            })
+        })
+        .collect();
     let mut exprs: Vec<&Expr> = ph.mass_matrix.data.iter().collect();
     exprs.extend(forcing.iter());
     for c in &ph.constraints {
@@ -432,12 +450,17 @@ fn constrained_module(
         )
     });
     // The ground's force on a loaded tip is the leg's force on the walker (a massless leg):
-    // the spring's along the spoke, k (L - L0) u/L0, and the constraint's, -lambda dC/dc.
+    // the spring's and damper's along the spoke, (k (L - L0) + c L') u/L0, and the
+    // constraint's, -lambda dC/dc (the solve's constraint forces are -J^T lambda).
     let mut terms: Vec<Expr> = Vec::new();
     for c in &ph.constraints {
         let s = &eq.springs[c.spring];
         let sp = s.spoke.as_ref().expect("a constraint is a spoke's");
-        let pull = s.stiffness.mul(&s.length.sub(&s.rest_length));
+        // The leg's force on the hub along the spoke: k (L - L0) + c L' (dL/dc = -u/L0).
+        let pull = s
+            .stiffness
+            .mul(&s.length.sub(&s.rest_length))
+            .add(&s.damping.mul(&rate(&s.length)));
         terms.extend(sp.across());
         terms.extend(sp.along.iter().map(|a| a.mul(&pull)));
     }
@@ -494,7 +517,7 @@ fn constrained_module(
                 let t = __spoke_terms(p, x);
                 core::array::from_fn(|k| {
                     let (across, spring) = t[k];
-                    [spring[0] + lambda[k] * across[0], spring[1] + lambda[k] * across[1]]
+                    [spring[0] - lambda[k] * across[0], spring[1] - lambda[k] * across[1]]
                 })
             }
             /// The phase's flow: d/dt [q; q'] = [q'; q''].

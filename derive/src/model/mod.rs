@@ -225,6 +225,9 @@ pub struct Spring {
     pub rest_length: Expression,
     /// The spring's current length.
     pub length: SpringLength,
+    /// A telescopic spoke's viscous damper along the spoke, N s/m (an expression of
+    /// parameters; `None`: undamped).
+    pub damping: Option<Expression>,
 }
 
 /// How a spring's length is given.

@@ -115,6 +115,8 @@ pub(crate) struct RawSpring {
     pub spoke: Option<Str>,
     /// The spoke tip's place x on the ground [m] while it is down.
     pub anchor: Option<Str>,
+    /// A telescopic spoke's viscous damper along it [N s/m] (default none).
+    pub damping: Option<Str>,
 }
 
 #[derive(Deserialize)]

@@ -1255,7 +1255,20 @@ pub(crate) fn validate(src: &Source, raw: RawModel) -> Result<Model, ModelError>
                 ))
             }
         };
+        let damping = match &s.damping {
+            Some(c) if matches!(length, SpringLength::Spoke { .. }) => {
+                Some(v.expression(c, &params)?)
+            }
+            Some(c) => return Err(v.at(
+                c,
+                format!("spring `{name}`: `damping` is for telescopic spokes"),
+                "a damper along the spring acts on a telescopic spoke (`spoke = \"BODY.TIP\"`); \
+                     damp a joint with a `[[damper]]`",
+            )),
+            None => None,
+        };
         springs.push(Spring {
+            damping,
             name,
             stiffness: v.expression(&s.stiffness, &params)?,
             rest_length: v.expression(&s.rest_length, &params)?,

@@ -109,6 +109,17 @@ fn run_model(w: &dyn Walker, a: &CycleArgs) -> Result<String, CliError> {
         if !p.spring_names().is_empty() {
             out["springs"] = springs_json(&*p, &c, &opts);
         }
+        let spokes =
+            analysis::spoke_forces(&*p, &c.section, c.period, &opts.sim).unwrap_or_default();
+        if !spokes.is_empty() {
+            out["spokes"] = json!(spokes
+                .iter()
+                .map(|k| {
+                    let at = |a: &analysis::AtTime| json!({"value": a.value, "t": a.t, "step": a.step});
+                    json!({"name": k.spoke, "min_normal_force": at(&k.min_normal), "max_friction_ratio": at(&k.max_friction_ratio)})
+                })
+                .collect::<Vec<_>>());
+        }
         if let Some((re, im)) = c.energy_multiplier {
             // A conservative model: its total energy on the section and the multiplier along it.
             let [kin, pot] = p.phase_energy(p.section_phase(), c.section.as_ref());
@@ -117,8 +128,12 @@ fn run_model(w: &dyn Walker, a: &CycleArgs) -> Result<String, CliError> {
         }
         return Ok(serde_json::to_string_pretty(&out).expect("JSON of numbers") + "\n");
     }
+    let section = match p.section_phase() {
+        0 => "post-impact".to_string(),
+        k => format!("start of phase {}", p.phase_names()[k]),
+    };
     let mut s = format!(
-        "{} period-{} cycle ({} step{} per cycle)\nsection (post-impact):\n",
+        "{} period-{} cycle ({} step{} per cycle)\nsection ({section}):\n",
         w.name(),
         c.period,
         c.period,
@@ -169,6 +184,20 @@ fn run_model(w: &dyn Walker, a: &CycleArgs) -> Result<String, CliError> {
         s.push_str(&format!(
             "spring {}: largest compression {:.9} m of its rest length {} m (step {}, t = {:.6} s)\n",
             k.spring, k.max_compression, k.rest_length, k.step, k.t
+        ));
+    }
+    for k in analysis::spoke_forces(&*p, &c.section, c.period, &opts.sim).unwrap_or_default() {
+        let (n, r) = (k.min_normal, k.max_friction_ratio);
+        s.push_str(&format!(
+            "spoke {}: smallest normal force {:.6} N (step {}, t = {:.6} s){}; largest friction ratio |F_t/F_n| {:.6} (step {}, t = {:.6} s)\n",
+            k.spoke,
+            n.value,
+            n.step,
+            n.t,
+            if n.value < 0.0 { ": the ground would have to pull" } else { "" },
+            r.value,
+            r.step,
+            r.t
         ));
     }
     if let Some(f) = analysis::min_normal_force(&*p, &c.section, c.period, &opts.sim) {

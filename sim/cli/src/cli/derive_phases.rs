@@ -51,6 +51,7 @@ pub fn to_json(eq: &Equations) -> (Value, Value) {
                 "springs": ph.springs,
                 "potential": ph.potential.to_text(),
                 "contacts": watched(eq, ph),
+                "constraints": constraints_json(eq, ph),
             })
         })
         .collect();
@@ -84,6 +85,8 @@ pub fn to_json(eq: &Equations) -> (Value, Value) {
         o["relabel"] = json!(true);
         o["reset"] = json!(if imp.continuous {
             "continuous"
+        } else if imp.extended.strike_across.is_some() {
+            "telescopic"
         } else {
             "plastic"
         });
@@ -99,6 +102,71 @@ pub fn to_json(eq: &Equations) -> (Value, Value) {
         }));
     }
     (Value::Array(phases), Value::Array(transitions))
+}
+
+/// Each loaded spoke's constraint of a phase as JSON: its spring, length, anchor, C, dC/dq and
+/// J' q'.
+fn constraints_json(eq: &Equations, ph: &PhaseEq) -> Value {
+    ph.constraints
+        .iter()
+        .map(|c| {
+            let s = &eq.springs[c.spring];
+            let texts =
+                |v: &[walker_derive::expr::Expr]| v.iter().map(|e| e.to_text()).collect::<Vec<_>>();
+            json!({
+                "spoke": s.name,
+                "length": s.length.to_text(),
+                "rest_length": s.rest_length.to_text(),
+                "stiffness": s.stiffness.to_text(),
+                "damping": s.damping.to_text(),
+                "anchor": s.spoke.as_ref().map(|sp| sp.anchor.to_text()),
+                "constraint": c.value.to_text(),
+                "jacobian": texts(&c.jacobian),
+                "bias": c.bias.to_text(),
+            })
+        })
+        .collect()
+}
+
+/// Each loaded spoke's constraint of a phase as text.
+fn constraints_text(eq: &Equations, ph: &PhaseEq) -> String {
+    let mut s = String::new();
+    if ph.constraints.is_empty() {
+        return s;
+    }
+    s.push_str(
+        "  flow: [M J^T; J 0] [q''; lambda] = [S u - c - g; -J' q' - 2 w J q' - w^2 C], solved at \
+         run time (w: drift control); the ground's force on a loaded tip: \
+         (k (L - L0) + c L') u/L0 - lambda dC/dc\n",
+    );
+    for c in &ph.constraints {
+        let sp = &eq.springs[c.spring];
+        let anchor = sp
+            .spoke
+            .as_ref()
+            .map_or(String::new(), |k| k.anchor.to_text());
+        s.push_str(&format!(
+            "  spoke {} loaded, tip held at ({anchor}, 0):
+    L = {}, L0 = {}, k = {}, c = {}
+    C = {}
+    dC/dq = [{}]
+    J' q' = {}
+",
+            sp.name,
+            sp.length.to_text(),
+            sp.rest_length.to_text(),
+            sp.stiffness.to_text(),
+            sp.damping.to_text(),
+            c.value.to_text(),
+            c.jacobian
+                .iter()
+                .map(|e| e.to_text())
+                .collect::<Vec<_>>()
+                .join(", "),
+            c.bias.to_text()
+        ));
+    }
+    s
 }
 
 fn guard_json(eq: &Equations, g: &GuardEq) -> Value {
@@ -186,6 +254,12 @@ pub fn to_text(eq: &Equations) -> String {
             s.push_str("  M, c, g, S: the model's (above)\n");
             continue;
         }
+        s.push_str(&constraints_text(eq, ph));
+        if !ph.constraints.is_empty() {
+            s.push_str("  M, c: the model's (above)\n");
+            s.push_str(&text_matrix("g", &ph.gravity));
+            continue;
+        }
         s.push_str(&text_matrix("Z", &ph.basis));
         s.push_str(&text_matrix("M_v = Z^T M Z", &ph.mass_matrix));
         s.push_str(&text_matrix("c_v = Z^T c", &ph.coriolis));
@@ -234,6 +308,15 @@ pub fn to_latex(eq: &Equations) -> String {
     let mut s = String::new();
     for ph in eq.phases.iter().filter(|p| !p.has_model_flow(eq)) {
         s.push_str(&format!("% phase {} ({})\n", ph.name, locked(ph)));
+        for c in &ph.constraints {
+            let row = Matrix::from_rows(vec![c.jacobian.clone()]);
+            s.push_str(&format!(
+                "% spoke {} loaded\nC = {}\n\n\\frac{{\\partial C}}{{\\partial q}} = {}\n\n",
+                eq.springs[c.spring].name,
+                c.value.to_latex(),
+                latex_matrix(&row)
+            ));
+        }
         s.push_str(&format!("Z = {}\n\n", latex_matrix(&ph.basis)));
         s.push_str(&format!("M_v = {}\n\n", latex_matrix(&ph.mass_matrix)));
         s.push_str(&format!("g_v = {}\n\n", latex_matrix(&ph.gravity)));

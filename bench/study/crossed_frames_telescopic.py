@@ -1,0 +1,148 @@
+#!/usr/bin/env python3
+"""The telescopic crossed-frames walker over slope and spoke stiffness (issue 9's study).
+
+For each slope phi and stiffness k (eta = 0.2 N m s/rad, r = 0.3 m, the model file's other
+values) and each spoke damping (c = 0, the model's default, and c at a damping ratio zeta of the
+hub bouncing on one spoke, c = 2 zeta sqrt(2 m k)), it asks `walker cycle` for a period-1 gait of
+the model's sequence (double support -> rear lift-off -> single support -> touchdown), started
+from the rigid walker's gait at the same slope (`walker cycle crossed_frames --set phi=...`) put
+on the telescopic section: the front spoke compressed by the static load, turning about its tip,
+the rear spoke at rest length with its tip on the ground. Where no cycle is found it runs
+`walker simulate` from that start and reports the event that ends the sequence. It also follows
+the rigid limit (k large at a fixed damping ratio) and prints markdown tables for
+docs/reproduction.md and one JSON object (--json).
+
+Run from the repository root after `cargo build --release`:
+    python3 bench/study/crossed_frames_telescopic.py [--json OUT.json]
+"""
+
+import argparse
+import json
+import math
+import subprocess
+import sys
+
+WALKER = "target/release/walker"
+MODEL = "crossed_frames_telescopic"
+M, L = 1.0, 1.0  # kg, m: the model file's defaults (m, l)
+G = 9.81
+SLOPES = [0.05, 0.1, 0.15, 0.2, 0.25, 0.3]
+STIFFNESS = [20000.0, 10000.0, 5000.0, 2000.0, 1000.0]
+
+
+def run(args):
+    """Runs the walker tool; returns (exit code, stdout, stderr)."""
+    p = subprocess.run([WALKER] + args, capture_output=True, text=True)
+    return p.returncode, p.stdout, p.stderr
+
+
+def rigid(phi):
+    """The rigid walker's period-1 gait at slope phi (walker cycle crossed_frames --json)."""
+    code, out, err = run(["cycle", "crossed_frames", "--set", f"phi={phi}", "--json"])
+    if code != 0:
+        raise SystemExit(f"rigid cycle at phi {phi}: {err}")
+    return json.loads(out)
+
+
+def start(rig, phi, k):
+    """The rigid gait's post-impact state on the telescopic section (just after the rear spoke's
+    lift-off): the front spoke, angle theta1, compressed by the static load along it less the
+    centripetal part, 2 m (g cos(theta1 + ...) - l theta1'^2) / k, the hub turning about the tip;
+    the rear spoke's tip on the ground at rest length (theta2 from the hub's height)."""
+    s = rig["section"]
+    t1, w1, w2 = s["theta1"], s["theta1_dot"], s["theta2_dot"]
+    length = L - (2 * M * G * math.cos(t1) * math.cos(phi) - 2 * M * L * w1 ** 2) / k
+    x, z = length * math.sin(t1), length * math.cos(t1)
+    t2 = math.acos(z / L) - math.pi / 2
+    v = dict(x=x, z=z, theta1=t1, theta2=t2, a2=0.0, x_dot=length * w1 * math.cos(t1),
+             z_dot=-length * w1 * math.sin(t1), theta1_dot=w1, theta2_dot=w2)
+    return ",".join(f"{n}={val!r}" for n, val in v.items())
+
+
+def study(phi, k, c, rig):
+    """One point: the cycle's numbers, or why there is none."""
+    sets = ["--set", f"phi={phi}", "--set", f"k={k}", "--set", f"c={c}"]
+    guess = start(rig, phi, k)
+    code, out, err = run(["cycle", MODEL, *sets, "--guess", guess, "--json"])
+    point = dict(phi=phi, k=k, c=c)
+    if code == 0:
+        d = json.loads(out)
+        spokes = {s["name"]: s for s in d.get("spokes", [])}
+        durations = {p["name"]: p["duration"] for p in d["phases"]}
+        mods = sorted((abs(complex(m["re"], m["im"])) for m in d["multipliers"]), reverse=True)
+        point.update(
+            found=True, period=d["step_period"], single=durations.get("single"),
+            double=durations.get("double"), alpha=d["descriptors"]["alpha"], speed=d["speed"],
+            max_compression=max(s["max_compression"] for s in d["springs"]),
+            min_normal={n: s["min_normal_force"]["value"] for n, s in spokes.items()},
+            max_friction={n: s["max_friction_ratio"]["value"] for n, s in spokes.items()},
+            multipliers=d["multipliers"], largest=mods[0], stable=d["stable"])
+        return point
+    code, out, _ = run(["simulate", MODEL, *sets, "--init", guess, "--steps", "20", "--json"])
+    why = json.loads(out)["outcome"] if code in (0, 1) and out.strip() else {"kind": "error"}
+    point.update(found=False, error=err.strip().splitlines()[-1] if err.strip() else "",
+                 outcome=why)
+    return point
+
+
+def damping(k, zeta):
+    """c = 2 zeta sqrt(2 m k) [N s/m]: zeta of the hub (mass 2 m) bouncing on one spoke."""
+    return 2 * zeta * math.sqrt(2 * M * k)
+
+
+def why(p):
+    o = p["outcome"]
+    name = o.get("fall") or o.get("contact") or ""
+    return f"{o.get('kind')} {name} in step {o.get('step')} at t = {o.get('t', float('nan')):.4f} s"
+
+
+def table(points, rigids):
+    rows = ["| phi | k [N/m] | c [N s/m] | gait | T [s] | single / double [s] | alpha [rad] "
+            "| speed [m/s] | max compression [m] | min normal force front / rear [N] "
+            "| max friction ratio front | largest abs multiplier | stable |",
+            "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    for p in points:
+        r = rigids[p["phi"]]
+        if p["found"]:
+            mn = p["min_normal"]
+            rows.append(
+                f"| {p['phi']} | {p['k']:.0f} | {p['c']:.1f} | yes | {p['period']:.5f} "
+                f"(rigid {r['step_period']:.5f}) | {p['single']:.5f} / {p['double']:.6f} "
+                f"| {p['alpha']:.5f} (rigid {r['descriptors']['alpha']:.5f}) | {p['speed']:.4f} "
+                f"| {p['max_compression']:.5f} | {mn.get('front', float('nan')):.3f} / "
+                f"{mn.get('rear', float('nan')):.3f} | {p['max_friction'].get('front', float('nan')):.3f} "
+                f"| {p['largest']:.4f} | {p['stable']} |")
+        else:
+            rows.append(f"| {p['phi']} | {p['k']:.0f} | {p['c']:.1f} | no: {why(p)} "
+                        "| | | | | | | | | |")
+    return "\n".join(rows)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--json", help="write every point as JSON here")
+    ap.add_argument("--zeta", type=float, default=1.0, help="damping ratio of the damped study")
+    a = ap.parse_args()
+    rigids = {phi: rigid(phi) for phi in SLOPES}
+    out = {"undamped": [], "damped": [], "rigid_limit": [], "rigid": rigids}
+    for phi in SLOPES:
+        for k in STIFFNESS:
+            out["undamped"].append(study(phi, k, 0.0, rigids[phi]))
+            out["damped"].append(study(phi, k, damping(k, a.zeta), rigids[phi]))
+            print(f"phi {phi} k {k}: undamped {out['undamped'][-1]['found']}, "
+                  f"damped {out['damped'][-1]['found']}", file=sys.stderr)
+    for k in [1e3, 1e4, 1e5, 1e6]:
+        out["rigid_limit"].append(study(0.2, k, damping(k, a.zeta), rigids[0.2]))
+    print("## Undamped spokes (c = 0)\n")
+    print(table(out["undamped"], rigids))
+    print(f"\n## Damped spokes (zeta = {a.zeta})\n")
+    print(table(out["damped"], rigids))
+    print(f"\n## Rigid limit at phi = 0.2 (zeta = {a.zeta})\n")
+    print(table(out["rigid_limit"], rigids))
+    if a.json:
+        with open(a.json, "w") as f:
+            json.dump(out, f, indent=1)
+
+
+if __name__ == "__main__":
+    main()
