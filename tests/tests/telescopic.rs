@@ -1,0 +1,374 @@
+//! The crossed-frames walker with telescopic spokes (models/crossed_frames_telescopic.toml and
+//! its running variant): loaded spokes as run-time constraints, the touchdown across the new
+//! spoke, lift-off at rest length, flight.
+//!
+//! Checked against what is not the generator: the touchdown's momentum balance and constraint
+//! rows written here by hand, Newton's law for the whole walker (the tip forces against the
+//! momentum balance), the energy, and the rigid walker (models/crossed_frames.toml).
+
+use walker_generated::crossed_frames_telescopic as tel;
+use walker_generated::crossed_frames_telescopic_running as run;
+use walker_sim::analysis::{self, CycleOptions, CycleResult};
+use walker_sim::hybrid::{self, Options, Outcome, StepOutcome};
+use walker_sim::model::{State, Walker};
+use walker_tests::{state, Rng};
+
+/// The model at slope `phi` [rad], stiffness `k` [N/m] and spoke damping `c` [N s/m].
+fn walker(phi: f64, k: f64, c: f64) -> tel::Params {
+    let mut w = tel::Params::default();
+    for (n, v) in [("phi", phi), ("k", k), ("c", c)] {
+        w.set(n, v).expect("a valid parameter");
+    }
+    w
+}
+
+/// The rigid walker's gait at `phi` put on the telescopic section (as
+/// bench/study/crossed_frames_telescopic.py does): the front spoke compressed by its static
+/// load, turning about its tip; the rear spoke's tip on the ground at rest length.
+fn start_from_rigid(w: &tel::Params) -> State {
+    let mut rigid = walker_generated::crossed_frames::Params::default();
+    rigid.set("phi", w.phi).unwrap();
+    let g = state(rigid.guess().unwrap());
+    let c = analysis::find_cycle(&rigid, &g, &CycleOptions::default()).expect("the rigid gait");
+    let (t1, w1, w2) = (c.section[0], c.section[2], c.section[3]);
+    let s = w.l - (2.0 * w.m * w.g * t1.cos() * w.phi.cos() - 2.0 * w.m * w.l * w1 * w1) / w.k;
+    let (x, z) = (s * t1.sin(), s * t1.cos());
+    let t2 = (z / w.l).acos() - std::f64::consts::FRAC_PI_2;
+    state(&[
+        x,
+        z,
+        t1,
+        t2,
+        0.0,
+        s * w1 * t1.cos(),
+        -s * w1 * t1.sin(),
+        w1,
+        w2,
+        0.0,
+    ])
+}
+
+fn first_step(w: &dyn Walker, x0: &State) -> (f64, State, State) {
+    match hybrid::step(w, x0, &Options::default()) {
+        StepOutcome::Strike { t, pre, post, .. } => (t, pre, post),
+        other => panic!("the step does not end at the section: {other:?}"),
+    }
+}
+
+/// Through the touchdown the front spoke keeps its tip, the new spoke engages across itself, the
+/// impulse is a combination of those two constraint rows (written here by hand), and kinetic
+/// energy is lost.
+#[test]
+fn touchdown_is_the_plastic_impact_across_the_new_spoke() {
+    let w = walker(0.2, 10000.0, 0.0);
+    let (_, pre, _) = first_step(&w, &start_from_rigid(&w));
+    let mut post = [0.0; 10];
+    w.impact(pre.as_ref(), &mut post);
+    let (x, z, t1, t2) = (pre[0], pre[1], pre[2], pre[3]);
+    let l = w.l;
+    // The touchdown tip (frame 2's swing spoke at rest length) is on the ground.
+    assert!(
+        (z - l * t2.cos()).abs() < 1e-9,
+        "tip height {}",
+        z - l * t2.cos()
+    );
+    // Undo the relabel (theta1+ = frame2, theta2+ = frame1 - pi/2; the hub shifted along x): the
+    // post-impact velocities in the pre-impact labels.
+    let vpre = [pre[5], pre[6], pre[7], pre[8]];
+    let vpost = [post[5], post[6], post[8], post[7]];
+    // Rows in (x, z, theta1, theta2): the front spoke's no-slip row d/dq (-x cos t1 + z sin t1),
+    // and the new spoke's across row with its anchor A at the tip: (c - A) x u, u = -l e(t2).
+    let front = [-t1.cos(), t1.sin(), x * t1.sin() + z * t1.cos(), 0.0];
+    let new = [-l * t2.cos(), l * t2.sin(), 0.0, l * l];
+    let dot = |a: &[f64; 4], b: &[f64; 4]| a.iter().zip(b).map(|(p, q)| p * q).sum::<f64>();
+    assert!(
+        dot(&front, &vpost).abs() < 1e-9,
+        "front row {}",
+        dot(&front, &vpost)
+    );
+    assert!(
+        dot(&new, &vpost).abs() < 1e-9,
+        "new row {}",
+        dot(&new, &vpost)
+    );
+    // M (q'+ - q'-) = J^T Lambda: the least-squares Lambda leaves no residual.
+    let m = [2.0 * w.m, 2.0 * w.m, w.m * w.r * w.r, w.m * w.r * w.r];
+    let dp: Vec<f64> = (0..4).map(|i| m[i] * (vpost[i] - vpre[i])).collect();
+    let a = [
+        [dot(&front, &front), dot(&front, &new)],
+        [dot(&new, &front), dot(&new, &new)],
+    ];
+    let b = [
+        front.iter().zip(&dp).map(|(p, q)| p * q).sum::<f64>(),
+        new.iter().zip(&dp).map(|(p, q)| p * q).sum::<f64>(),
+    ];
+    let det = a[0][0] * a[1][1] - a[0][1] * a[1][0];
+    let lam = [
+        (b[0] * a[1][1] - b[1] * a[0][1]) / det,
+        (a[0][0] * b[1] - a[1][0] * b[0]) / det,
+    ];
+    for i in 0..4 {
+        let r = dp[i] - lam[0] * front[i] - lam[1] * new[i];
+        assert!(r.abs() < 1e-9, "momentum balance row {i}: residual {r}");
+    }
+    let kin = |v: &[f64; 4]| 0.5 * (0..4).map(|i| m[i] * v[i] * v[i]).sum::<f64>();
+    assert!(
+        kin(&vpost) < kin(&vpre),
+        "{} -> {}",
+        kin(&vpre),
+        kin(&vpost)
+    );
+    // The symbolic map equals the run-time solve of the same constraint form.
+    let mut numeric = [0.0; 10];
+    assert!(w.impact_numeric(pre.as_ref(), &mut numeric));
+    for i in 0..10 {
+        assert!((numeric[i] - post[i]).abs() < 1e-10, "component {i}");
+    }
+    // After the relabel both spokes of double support hold: the new front tip at the origin
+    // and the rear one at a2 (the constraint values of the model's own phase).
+    let (xp, zp, t1p, t2p, a2) = (post[0], post[1], post[2], post[3], post[4]);
+    assert!((-xp * t1p.cos() + zp * t1p.sin()).abs() < 1e-9);
+    assert!(((xp - a2) * t2p.sin() + zp * t2p.cos()).abs() < 1e-9);
+}
+
+/// Without dampers (hip and spokes) the energy of each phase's flow is conserved to 1e-9
+/// relative through single support, and after the touchdown through double support, across the
+/// rear spoke's lift-off (a continuous switch) and through the next single support.
+#[test]
+fn energy_is_conserved_across_every_continuous_switch() {
+    let mut w = walker(0.2, 10000.0, 0.0);
+    w.set("eta", 0.0).unwrap();
+    let x0 = start_from_rigid(&w);
+    let mut seen: Vec<(usize, f64, f64)> = Vec::new();
+    let opts = Options {
+        record_every: 1e-3,
+        ..Options::default()
+    };
+    let out = hybrid::step_observed_phases(&w, &x0, &opts, &mut |phase, t, y| {
+        seen.push((phase, t, hybrid::total_energy_in(&w, phase, y)))
+    });
+    let StepOutcome::Strike { post, .. } = out else {
+        panic!("{out:?}")
+    };
+    // The touchdown is where double support (phase 0) first appears.
+    let first_double = seen.iter().position(|s| s.0 == 0).expect("double support");
+    let (before, after) = seen.split_at(first_double);
+    let single = before[0].2;
+    for (_, t, e) in before {
+        assert!(
+            (e - single).abs() <= 1e-9 * single.abs(),
+            "single support at {t}: {e} vs {single}"
+        );
+    }
+    let loop_start = after[0].2;
+    for (_, t, e) in after {
+        assert!(
+            (e - loop_start).abs() <= 1e-9 * loop_start.abs(),
+            "double support at {t}: {e} vs {loop_start}"
+        );
+    }
+    // The step ends at the rear spoke's lift-off (the section): the next single support goes on
+    // with the same energy until the front spoke leaves the ground.
+    let mut next = Vec::new();
+    let out = hybrid::step_observed_phases(&w, &post, &opts, &mut |phase, t, y| {
+        next.push((phase, t, hybrid::total_energy_in(&w, phase, y)))
+    });
+    assert!(matches!(out, StepOutcome::Fall { .. }), "{out:?}");
+    assert!(next.len() > 5 && next.iter().all(|s| s.0 == 1));
+    for (_, t, e) in &next {
+        assert!(
+            (e - loop_start).abs() <= 1e-9 * loop_start.abs(),
+            "after the lift-off at {t}: {e} vs {loop_start}"
+        );
+    }
+}
+
+/// Over a step: every loaded spoke's tip stays where it was put (the no-slip constraint holds
+/// to 1e-9 m: the drift control works), no loaded spoke is longer than its rest length (it lifts
+/// off there), no unloaded tip is below the ground, and without a damper the spring never pulls.
+#[test]
+fn loaded_tips_hold_and_unloaded_tips_stay_above_ground() {
+    let w = walker(0.2, 10000.0, 0.0);
+    let x0 = start_from_rigid(&w);
+    let eq = walker_tests::equations("crossed_frames_telescopic");
+    let names = w.contact_names();
+    let mut checked = 0;
+    let mut out = |phase: usize, t: f64, y: &State| {
+        let ph = &eq.phases[phase];
+        let value = |s: &str| {
+            eq.coordinates
+                .iter()
+                .position(|q| q == s)
+                .map(|i| y[i])
+                .or_else(|| w.get(s))
+        };
+        for c in &ph.constraints {
+            let drift = c.value.eval(&value).unwrap();
+            assert!(drift.abs() < 1e-9, "phase {} at {t}: C = {drift}", ph.name);
+            let s = &eq.springs[c.spring];
+            let len = s.length.eval(&value).unwrap();
+            assert!(len <= w.l + 1e-9, "{} stretched to {len} at {t}", s.name);
+        }
+        let mut z = [0.0; 8];
+        w.contact_heights(y.as_ref(), &mut z);
+        for (k, h) in z.iter().enumerate() {
+            if w.watches(phase, k) {
+                assert!(*h > -1e-9, "{} at {h} m in {} at {t}", names[k], ph.name);
+            }
+        }
+        checked += 1;
+    };
+    let r = hybrid::step_observed_phases(&w, &x0, &Options::default(), &mut out);
+    assert!(matches!(r, StepOutcome::Strike { .. }), "{r:?}");
+    assert!(checked > 50);
+}
+
+/// The ground's forces on the loaded tips (spring along the spoke, the multiplier across it)
+/// add up to what Newton's law asks of the whole walker, sum m (a - g) (derive's momentum
+/// balance), in double and in single support, at random states.
+#[test]
+fn tip_forces_add_up_to_the_walker_s_momentum_balance() {
+    let w = walker(0.2, 10000.0, 150.0);
+    let x0 = start_from_rigid(&w);
+    let mut rng = Rng::new(915);
+    for phase in 0..2 {
+        for _ in 0..20 {
+            let mut x = x0;
+            for i in 0..4 {
+                x[i] += 0.02 * rng.range(-1.0, 1.0);
+                x[5 + i] += 0.3 * rng.range(-1.0, 1.0);
+            }
+            x[4] = -0.7 + 0.05 * rng.range(-1.0, 1.0);
+            let mut f = [[0.0; 2]; 2];
+            w.spoke_forces(phase, x.as_ref(), &mut f);
+            let loaded: Vec<[f64; 2]> = f.iter().copied().filter(|g| g[0].is_finite()).collect();
+            assert_eq!(loaded.len(), 2 - phase, "phase {phase}: {f:?}");
+            let total = loaded
+                .iter()
+                .fold([0.0, 0.0], |s, g| [s[0] + g[0], s[1] + g[1]]);
+            let newton = w.stance_reaction_in(phase, x.as_ref());
+            for k in 0..2 {
+                let scale = newton[k].abs().max(2.0 * w.m * w.g);
+                assert!(
+                    (total[k] - newton[k]).abs() < 1e-9 * scale,
+                    "phase {phase} component {k}: tips {} N, Newton {} N",
+                    total[k],
+                    newton[k]
+                );
+            }
+        }
+    }
+}
+
+/// Undamped spokes give back at once what the touchdown stores in the new spoke: from the
+/// rigid walker's gait the front spoke is back at rest length, extending, about half a spring
+/// period after the touchdown, and the step ends in the named fall (flight).
+#[test]
+fn undamped_spokes_throw_the_walker_into_flight() {
+    let w = walker(0.2, 10000.0, 0.0);
+    let sim = hybrid::simulate(&w, &start_from_rigid(&w), 5, &Options::default(), false);
+    match &sim.outcome {
+        Outcome::Fall { fall, step, t, .. } => {
+            assert_eq!(fall, "front_lift_off");
+            assert_eq!(*step, 1);
+            assert!(*t < 0.1, "{t}");
+        }
+        other => panic!("{other:?}"),
+    }
+}
+
+fn damped_cycle(phi: f64, k: f64) -> CycleResult {
+    // Critical damping of the hub (2 m) bouncing on one spoke.
+    let c = 2.0 * (2.0 * k).sqrt();
+    let w = walker(phi, k, c);
+    analysis::find_cycle(&w, &start_from_rigid(&w), &CycleOptions::default())
+        .unwrap_or_else(|e| panic!("k = {k}: {e}"))
+}
+
+/// With critically damped spokes, as the spokes stiffen the gait's half inter-leg angle at
+/// touchdown and step period approach the rigid walker's (docs/reproduction.md has the table).
+#[test]
+fn stiff_damped_spokes_approach_the_rigid_walker() {
+    let mut rigid = walker_generated::crossed_frames::Params::default();
+    rigid.set("phi", 0.2).unwrap();
+    let g = state(rigid.guess().unwrap());
+    let r = analysis::find_cycle(&rigid, &g, &CycleOptions::default()).unwrap();
+    let mut last = (f64::INFINITY, f64::INFINITY);
+    for k in [1e4, 1e5, 1e6] {
+        let c = damped_cycle(0.2, k);
+        let err = (
+            (c.descriptors[0] - r.descriptors[0]).abs(),
+            (c.step_period - r.step_period).abs(),
+        );
+        assert!(
+            err.0 < last.0 && err.1 < last.1,
+            "k = {k}: {err:?} after {last:?}"
+        );
+        last = err;
+    }
+}
+
+/// The running variant: in flight nothing holds the frames, so the hub falls with gravity and,
+/// without the hip damper, the energy is conserved.
+#[test]
+fn flight_is_ballistic() {
+    let mut w = run::Params::default();
+    w.set("eta", 0.0).unwrap();
+    let x = state(&[0.1, 1.2, -0.3, -1.2, 1.5, 0.2, 2.0, 3.0]);
+    let flight = 1;
+    let mut dx = [0.0; 8];
+    w.phase_flow(flight, x.as_ref(), &mut dx);
+    let (gx, gz) = (w.g * w.phi.sin(), -w.g * w.phi.cos());
+    assert!(
+        (dx[4] - gx).abs() < 1e-12 && (dx[5] - gz).abs() < 1e-12,
+        "{dx:?}"
+    );
+    assert!(dx[6].abs() < 1e-12 && dx[7].abs() < 1e-12);
+}
+
+/// The derived spoke terms, for review: each spring's length, each loaded spoke's constraint,
+/// its Jacobian and J' q' per phase, and the touchdown's constraint rows.
+#[test]
+fn crossed_frames_telescopic_printed_spokes() {
+    let eq = walker_tests::equations("crossed_frames_telescopic");
+    let mut s = String::new();
+    for sp in &eq.springs {
+        s.push_str(&format!(
+            "spring {}: L = {}, L0 = {}, k = {}, c = {}\n",
+            sp.name,
+            sp.length.to_text(),
+            sp.rest_length.to_text(),
+            sp.stiffness.to_text(),
+            sp.damping.to_text()
+        ));
+    }
+    for ph in &eq.phases {
+        s.push_str(&format!(
+            "phase {}: P = {}\n",
+            ph.name,
+            ph.potential.to_text()
+        ));
+        for c in &ph.constraints {
+            s.push_str(&format!(
+                "  spoke {}: C = {}\n  dC/dq = [{}]\n  J' q' = {}\n",
+                eq.springs[c.spring].name,
+                c.value.to_text(),
+                c.jacobian
+                    .iter()
+                    .map(|e| e.to_text())
+                    .collect::<Vec<_>>()
+                    .join(", "),
+                c.bias.to_text()
+            ));
+        }
+    }
+    let imp = eq.impact.as_ref().expect("the touchdown");
+    s.push_str("touchdown constraint rows:\n");
+    for (k, r) in imp.extended.constraint_rows.iter().enumerate() {
+        let row: Vec<String> = (0..imp.extended.constraint_jacobian.cols)
+            .map(|j| imp.extended.constraint_jacobian.get(k, j).to_text())
+            .collect();
+        s.push_str(&format!("  {r}: [{}]\n", row.join(", ")));
+    }
+    insta::assert_snapshot!(s);
+}
