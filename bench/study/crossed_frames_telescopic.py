@@ -93,7 +93,47 @@ def damping(k, zeta):
 def why(p):
     o = p["outcome"]
     name = o.get("fall") or o.get("contact") or ""
-    return f"{o.get('kind')} {name} in step {o.get('step')} at t = {o.get('t', float('nan')):.4f} s"
+    at = f" at {o['t']:.4f} s" if "t" in o else ""
+    return f"{o.get('kind')} {name} (step {o.get('step')}{at})".replace("  ", " ")
+
+
+def matrix(points):
+    """Where no point has a gait: slope by stiffness, each cell the event that ends the run."""
+    ks = sorted({p["k"] for p in points}, reverse=True)
+    rows = ["| phi \\ k [N/m] | " + " | ".join(f"{k:.0f}" for k in ks) + " |",
+            "|---|" + "---|" * len(ks)]
+    for phi in sorted({p["phi"] for p in points}):
+        cells = [why(p) if not p["found"] else "gait"
+                 for k in ks for p in points if p["phi"] == phi and p["k"] == k]
+        rows.append(f"| {phi} | " + " | ".join(cells) + " |")
+    return "\n".join(rows)
+
+
+def rigid_table(rigids):
+    rows = ["| phi | T [s] | alpha [rad] | speed [m/s] | min normal force [N] | largest abs multiplier |",
+            "|---|---|---|---|---|---|"]
+    for phi, r in rigids.items():
+        mods = max(abs(complex(m["re"], m["im"])) for m in r["multipliers"])
+        rows.append(f"| {phi} | {r['step_period']:.5f} | {r['descriptors']['alpha']:.5f} "
+                    f"| {r['speed']:.4f} | {r['min_normal_force']['value']:.3f} | {mods:.4f} |")
+    return "\n".join(rows)
+
+
+def running(phi, k, rig):
+    """The running variant from the rigid gait at rest length (the front spoke just touched
+    down): a cycle, or why not."""
+    s = rig["section"]
+    t1, t2, w1, w2 = s["theta1"], s["theta2"], s["theta1_dot"], s["theta2_dot"]
+    v = dict(x=L * math.sin(t1), z=L * math.cos(t1), theta1=t1, theta2=t2,
+             x_dot=L * w1 * math.cos(t1), z_dot=-L * w1 * math.sin(t1), theta1_dot=w1,
+             theta2_dot=w2)
+    guess = ",".join(f"{n}={val!r}" for n, val in v.items())
+    code, out, err = run(["cycle", MODEL + "_running", "--set", f"phi={phi}", "--set", f"k={k}",
+                          "--guess", guess, "--json"])
+    if code == 0:
+        d = json.loads(out)
+        return dict(phi=phi, k=k, found=True, period=d["step_period"], stable=d["stable"])
+    return dict(phi=phi, k=k, found=False, why=err.strip().splitlines()[-1])
 
 
 def table(points, rigids):
@@ -133,12 +173,26 @@ def main():
                   f"damped {out['damped'][-1]['found']}", file=sys.stderr)
     for k in [1e3, 1e4, 1e5, 1e6]:
         out["rigid_limit"].append(study(0.2, k, damping(k, a.zeta), rigids[0.2]))
+    out["running"] = [running(phi, k, rigid(phi)) for phi in [0.2, 0.3, 0.4, 0.5]
+                      for k in [20000.0, 5000.0, 1000.0]]
+    print("## The rigid walker (models/crossed_frames.toml)\n")
+    print(rigid_table(rigids))
+    print()
     print("## Undamped spokes (c = 0)\n")
-    print(table(out["undamped"], rigids))
+    if any(p["found"] for p in out["undamped"]):
+        print(table(out["undamped"], rigids))
+    else:
+        print(matrix(out["undamped"]))
     print(f"\n## Damped spokes (zeta = {a.zeta})\n")
     print(table(out["damped"], rigids))
     print(f"\n## Rigid limit at phi = 0.2 (zeta = {a.zeta})\n")
     print(table(out["rigid_limit"], rigids))
+    print("\n## Running (models/crossed_frames_telescopic_running.toml, c = 0)\n")
+    print("| phi | k [N/m] | cycle |\n|---|---|---|")
+    for p in out["running"]:
+        what = (f"yes: T {p['period']:.5f} s, stable {p['stable']}" if p["found"]
+                else p["why"].replace("|", "/"))
+        print(f"| {p['phi']} | {p['k']:.0f} | {what} |")
     if a.json:
         with open(a.json, "w") as f:
             json.dump(out, f, indent=1)

@@ -135,6 +135,12 @@ fn a_bad_lift_off_or_floating_base() {
 
 #[test]
 fn spokes_are_loaded_by_the_heel_strike_and_released_by_a_lift_off() {
+    // An anchor that moves with a degree of freedom.
+    underivable(
+        "anchor = \"a2\"",
+        "anchor = \"a2 + x\"",
+        "anchor moves with the coordinate `x`",
+    );
     // A transition into a phase that loads a spoke the other does not.
     underivable(
         "[[transition]]\nname = \"rear_lift_off\"",

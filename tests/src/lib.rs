@@ -6,6 +6,7 @@ use std::path::PathBuf;
 pub mod alloc_count;
 pub mod cli;
 pub mod grid;
+pub mod telescopic;
 
 /// xorshift64* : a tiny seeded generator, so every test sees the same "random" points.
 #[derive(Clone, Debug)]

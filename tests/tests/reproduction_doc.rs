@@ -373,3 +373,39 @@ fn the_kneed_walkers_gait_is_that_of_the_document() {
         f(&["min_normal_force", "value"]),
     );
 }
+
+/// The telescopic crossed frames' numbers that the study's conclusions rest on: the first
+/// touchdown's energy ratio and double support from the rigid gait's start, the rigid limit's
+/// alpha at k = 1e6 N/m and the least unstable damped gait.
+#[test]
+fn the_telescopic_walker_s_numbers_are_those_of_the_document() {
+    use walker_sim::hybrid::{self, Options};
+    use walker_tests::telescopic::{damped_cycle, start_from_rigid, walker};
+    let w = walker(0.2, 10000.0, 0.0);
+    let run = hybrid::simulate(&w, &start_from_rigid(&w), 1, &Options::default(), false);
+    let step = &run.steps[0];
+    check("first touchdown K+/K-", "(K+/K- = ", step.eps);
+    let double = step
+        .phases
+        .iter()
+        .find(|p| p.phase == 0)
+        .expect("double support");
+    check("first double support [s]", "6 ms: ", double.duration());
+    let c = damped_cycle(0.2, 1e6);
+    check(
+        "rigid limit alpha at 1e6 N/m",
+        "alpha 0.38421, 0.37316,",
+        c.descriptors[0],
+    );
+    let c = damped_cycle(0.25, 1000.0);
+    let largest = c
+        .multipliers
+        .iter()
+        .map(|(re, im)| re.hypot(*im))
+        .fold(0.0, f64::max);
+    check(
+        "least unstable damped gait",
+        "Their largest multiplier modulus lies between ",
+        largest,
+    );
+}

@@ -6,47 +6,11 @@
 //! rows written here by hand, Newton's law for the whole walker (the tip forces against the
 //! momentum balance), the energy, and the rigid walker (models/crossed_frames.toml).
 
-use walker_generated::crossed_frames_telescopic as tel;
 use walker_generated::crossed_frames_telescopic_running as run;
-use walker_sim::analysis::{self, CycleOptions, CycleResult};
 use walker_sim::hybrid::{self, Options, Outcome, StepOutcome};
 use walker_sim::model::{State, Walker};
+use walker_tests::telescopic::{damped_cycle, rigid_cycle, start_from_rigid, walker};
 use walker_tests::{state, Rng};
-
-/// The model at slope `phi` [rad], stiffness `k` [N/m] and spoke damping `c` [N s/m].
-fn walker(phi: f64, k: f64, c: f64) -> tel::Params {
-    let mut w = tel::Params::default();
-    for (n, v) in [("phi", phi), ("k", k), ("c", c)] {
-        w.set(n, v).expect("a valid parameter");
-    }
-    w
-}
-
-/// The rigid walker's gait at `phi` put on the telescopic section (as
-/// bench/study/crossed_frames_telescopic.py does): the front spoke compressed by its static
-/// load, turning about its tip; the rear spoke's tip on the ground at rest length.
-fn start_from_rigid(w: &tel::Params) -> State {
-    let mut rigid = walker_generated::crossed_frames::Params::default();
-    rigid.set("phi", w.phi).unwrap();
-    let g = state(rigid.guess().unwrap());
-    let c = analysis::find_cycle(&rigid, &g, &CycleOptions::default()).expect("the rigid gait");
-    let (t1, w1, w2) = (c.section[0], c.section[2], c.section[3]);
-    let s = w.l - (2.0 * w.m * w.g * t1.cos() * w.phi.cos() - 2.0 * w.m * w.l * w1 * w1) / w.k;
-    let (x, z) = (s * t1.sin(), s * t1.cos());
-    let t2 = (z / w.l).acos() - std::f64::consts::FRAC_PI_2;
-    state(&[
-        x,
-        z,
-        t1,
-        t2,
-        0.0,
-        s * w1 * t1.cos(),
-        -s * w1 * t1.sin(),
-        w1,
-        w2,
-        0.0,
-    ])
-}
 
 fn first_step(w: &dyn Walker, x0: &State) -> (f64, State, State) {
     match hybrid::step(w, x0, &Options::default()) {
@@ -277,22 +241,11 @@ fn undamped_spokes_throw_the_walker_into_flight() {
     }
 }
 
-fn damped_cycle(phi: f64, k: f64) -> CycleResult {
-    // Critical damping of the hub (2 m) bouncing on one spoke.
-    let c = 2.0 * (2.0 * k).sqrt();
-    let w = walker(phi, k, c);
-    analysis::find_cycle(&w, &start_from_rigid(&w), &CycleOptions::default())
-        .unwrap_or_else(|e| panic!("k = {k}: {e}"))
-}
-
 /// With critically damped spokes, as the spokes stiffen the gait's half inter-leg angle at
 /// touchdown and step period approach the rigid walker's (docs/reproduction.md has the table).
 #[test]
 fn stiff_damped_spokes_approach_the_rigid_walker() {
-    let mut rigid = walker_generated::crossed_frames::Params::default();
-    rigid.set("phi", 0.2).unwrap();
-    let g = state(rigid.guess().unwrap());
-    let r = analysis::find_cycle(&rigid, &g, &CycleOptions::default()).unwrap();
+    let r = rigid_cycle(0.2);
     let mut last = (f64::INFINITY, f64::INFINITY);
     for k in [1e4, 1e5, 1e6] {
         let c = damped_cycle(0.2, k);

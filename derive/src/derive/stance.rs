@@ -281,6 +281,24 @@ pub fn derive(model: &Model) -> Result<Equations, DeriveError> {
                 let kin = bodies.iter().find(|b| &b.name == body).expect("validated");
                 let u = kin.frame.rotate(&kin.local[point]);
                 let a = canon(model, anchor)?;
+                // The tip stays where it was put: its place moves with no degree of freedom.
+                let moving = model
+                    .coordinates
+                    .iter()
+                    .find(|q| !q.anchor && a.symbols().contains(&q.name));
+                if let Some(q) = moving {
+                    return Err(DeriveError::Expression {
+                        file: model.file.clone(),
+                        position: anchor.position,
+                        message: format!(
+                            "spring `{}`: the spoke's anchor moves with the coordinate `{}`",
+                            s.name, q.name
+                        ),
+                        help: "a loaded tip stays where it touched down: write its place in \
+                               parameters and anchors (`[[coordinate]] anchor = true`, set by the relabel)"
+                            .into(),
+                    });
+                }
                 let inv = Expr::int(1)
                     .div(&l0)
                     .ok_or_else(|| DeriveError::Expression {
