@@ -112,8 +112,12 @@ fn the_stance_reaction_is_newton_s_law_for_the_whole_walker() {
                 let a = (4.0 * second(h / 2.0, k) - second(h, k)) / 3.0;
                 let expected = a - total_mass * gravity[k];
                 let scale = (total_mass * g).max(expected.abs());
+                // The differences' own rounding: the Richardson pair sums about 24 rounded
+                // moments of size |sum m c| over (h/2)^2.
+                let moment_size = moment(&x, k).abs() + total_mass;
+                let rounding = 24.0 * f64::EPSILON * moment_size / (h * h / 4.0);
                 assert!(
-                    (f[k] - expected).abs() <= 1e-8 * scale,
+                    (f[k] - expected).abs() <= 1e-8 * scale + rounding,
                     "{name} at {x:?}: component {k}: derived {} N, Newton by differences {expected} N",
                     f[k]
                 );

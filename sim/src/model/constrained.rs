@@ -77,13 +77,15 @@ fn solve_in_place(a: &mut [[f64; CAP]; CAP], b: &mut [f64; CAP], size: usize) ->
         }
         a.swap(k, p);
         b.swap(k, p);
-        for r in k + 1..size {
-            let l = a[r][k] / a[k][k];
+        let (pivot_row, rest) = a.split_at_mut(k + 1);
+        let pivot = &pivot_row[k];
+        for (i, row) in rest[..size - k - 1].iter_mut().enumerate() {
+            let l = row[k] / pivot[k];
             if l != 0.0 {
-                for c in k..size {
-                    a[r][c] -= l * a[k][c];
+                for (x, p) in row[k..size].iter_mut().zip(&pivot[k..size]) {
+                    *x -= l * p;
                 }
-                b[r] -= l * b[k];
+                b[k + 1 + i] -= l * b[k];
             }
         }
     }
