@@ -85,6 +85,24 @@ def study(phi, k, c, rig):
     return point
 
 
+def towards_undamped(phi, k, rig, factor=0.9):
+    """Continuation of the critically damped gait towards c = 0: c shrinks by `factor` at each
+    point, each search starting from the previous cycle; returns the smallest c with a gait, its
+    numbers, and what ends the branch at the next c."""
+    guess, c, last = start(rig, phi, k), damping(k, 1.0), None
+    while c > 1e-3:
+        sets = ["--set", f"phi={phi}", "--set", f"k={k}", "--set", f"c={c}"]
+        code, out, err = run(["cycle", MODEL, *sets, "--guess", guess, "--json"])
+        if code != 0:
+            return dict(phi=phi, k=k, last=last, next_c=c, why=err.strip().splitlines()[-1])
+        d = json.loads(out)
+        guess = ",".join(f"{n}={v!r}" for n, v in d["section"].items())
+        last = dict(c=c, period=d["step_period"], alpha=d["descriptors"]["alpha"],
+                    largest=max(abs(complex(m["re"], m["im"])) for m in d["multipliers"]))
+        c *= factor
+    return dict(phi=phi, k=k, last=last, next_c=0.0, why="reached c = 0")
+
+
 def damping(k, zeta):
     """c = 2 zeta sqrt(2 m k) [N s/m]: zeta of the hub (mass 2 m) bouncing on one spoke."""
     return 2 * zeta * math.sqrt(2 * M * k)
@@ -173,6 +191,8 @@ def main():
                   f"damped {out['damped'][-1]['found']}", file=sys.stderr)
     for k in [1e3, 1e4, 1e5, 1e6]:
         out["rigid_limit"].append(study(0.2, k, damping(k, a.zeta), rigids[0.2]))
+    out["towards_undamped"] = [towards_undamped(phi, k, rigids[phi])
+                                for phi, k in [(0.2, 10000.0), (0.25, 2000.0), (0.3, 1000.0)]]
     out["running"] = [running(phi, k, rigid(phi)) for phi in [0.2, 0.3, 0.4, 0.5]
                       for k in [20000.0, 5000.0, 1000.0]]
     print("## The rigid walker (models/crossed_frames.toml)\n")
@@ -187,6 +207,14 @@ def main():
     print(table(out["damped"], rigids))
     print(f"\n## Rigid limit at phi = 0.2 (zeta = {a.zeta})\n")
     print(table(out["rigid_limit"], rigids))
+    print("\n## Continuing the damped gait towards c = 0\n")
+    print("| phi | k [N/m] | smallest c with a gait [N s/m] | its T [s], alpha [rad], largest abs multiplier "
+          "| at the next c |\n|---|---|---|---|---|")
+    for p in out["towards_undamped"]:
+        last = p["last"]
+        print(f"| {p['phi']} | {p['k']:.0f} | {last['c']:.2f} | {last['period']:.5f}, "
+              f"{last['alpha']:.5f}, {last['largest']:.4f} | c {p['next_c']:.2f}: "
+              f"{p['why'].replace('|', '/')} |")
     print("\n## Running (models/crossed_frames_telescopic_running.toml, c = 0)\n")
     print("| phi | k [N/m] | cycle |\n|---|---|---|")
     for p in out["running"]:
