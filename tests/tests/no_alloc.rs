@@ -45,3 +45,18 @@ fn a_poincare_map_evaluation_allocates_nothing() {
         );
     }
 }
+
+/// A step of the telescopic walker (single support, touchdown, double support solved as the
+/// constrained dynamics at run time, lift-off) allocates nothing either.
+#[test]
+fn a_constrained_step_allocates_nothing() {
+    let w = walker_tests::telescopic::walker(0.2, 10000.0, 0.0);
+    let x0 = walker_tests::telescopic::start_from_rigid(&w);
+    let w: &dyn Walker = &w;
+    let opts = Options::default();
+    let before = alloc_count::on_this_thread();
+    let out = hybrid::step(w, &x0, &opts);
+    let after = alloc_count::on_this_thread();
+    assert!(matches!(out, StepOutcome::Strike { .. }), "{out:?}");
+    assert_eq!(after - before, 0, "heap allocations during one constrained step");
+}
