@@ -200,6 +200,11 @@ def make_events(model, phase):
 
 
 def run_phase(model, phase, y0, X0, stats=True):
+    s0 = model.springs(y0) - model.p["l"]
+    for i, name in ((0, "front_lift_off"), (1, "rear_lift_off"))[:1 if phase == "single" else 2]:
+        if s0[i] > 1e-12:  # a loaded spring starting in tension: it is off at once
+            return {"phase": phase, "event": name, "t": 0.0, "y0": np.array(y0), "y": np.array(y0),
+                    "stats": {}}
     evs = make_events(model, phase)
     sol = solve_ivp(model.rhs(phase), (0.0, T_MAX), y0, method=METHOD, rtol=RTOL, atol=ATOL,
                     events=evs, dense_output=True)

@@ -58,5 +58,9 @@ fn a_constrained_step_allocates_nothing() {
     let out = hybrid::step(w, &x0, &opts);
     let after = alloc_count::on_this_thread();
     assert!(matches!(out, StepOutcome::Strike { .. }), "{out:?}");
-    assert_eq!(after - before, 0, "heap allocations during one constrained step");
+    assert_eq!(
+        after - before,
+        0,
+        "heap allocations during one constrained step"
+    );
 }

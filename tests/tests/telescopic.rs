@@ -325,3 +325,79 @@ fn crossed_frames_telescopic_printed_spokes() {
     }
     insta::assert_snapshot!(s);
 }
+
+/// One step (single support, touchdown, double support, rear lift-off) against the independent
+/// SciPy implementation bench/reference/crossed_frames_telescopic.py (its own equations of the
+/// constrained dynamics, DOP853 at 1e-12, its own event location and touchdown impact), whose
+/// output for this start is bench/reference/crossed_frames_telescopic.json.
+#[test]
+fn a_step_matches_the_independent_reference() {
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../bench/reference/crossed_frames_telescopic.json"
+    );
+    let r: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(path).expect("the reference")).unwrap();
+    let step = &r["steps"][0];
+    let num = |v: &serde_json::Value| v.as_f64().expect("a number");
+    let vec =
+        |v: &serde_json::Value| -> Vec<f64> { v.as_array().unwrap().iter().map(num).collect() };
+    let w = walker(0.2, 10000.0, 0.0);
+    let x0 = start_from_rigid(&w);
+    // The reference ran from this start (its --state).
+    let sim = hybrid::simulate(&w, &x0, 1, &Options::default(), false);
+    let rec = &sim.steps[0];
+    let touchdown = rec.phases[0].end;
+    assert!(
+        (touchdown - num(&step["events"][0]["t_step_s"])).abs() < 1e-9,
+        "touchdown {touchdown}"
+    );
+    assert!(
+        (rec.step_period - num(&step["step_time_s"])).abs() < 1e-9,
+        "lift-off {}",
+        rec.step_period
+    );
+    assert!(
+        (rec.eps - num(&step["impact"]["K_plus_over_K_minus"])).abs() < 1e-9,
+        "K+/K- {}",
+        rec.eps
+    );
+    for (i, (a, b)) in rec
+        .pre
+        .iter()
+        .zip(vec(&step["impact"]["pre_impact_state"]))
+        .enumerate()
+    {
+        assert!((a - b).abs() < 1e-8, "pre-impact component {i}: {a} vs {b}");
+    }
+    let (_, _, post) = first_step(&w, &x0);
+    for (i, (a, b)) in post.iter().zip(vec(&step["end_state"])).enumerate() {
+        assert!(
+            (a - b).abs() < 1e-8,
+            "state at the lift-off, component {i}: {a} vs {b}"
+        );
+    }
+    // The tips' smallest normal forces: both are below 0 in double support (the front one
+    // just after the touchdown, the rear one at its lift-off, where its spring is unloaded and
+    // the no-slip force across the spoke has a normal part that pulls).
+    let forces = walker_sim::analysis::spoke_forces(&w, &x0, 1, &Options::default()).unwrap();
+    let double = &step["phases"][1];
+    for (name, want) in [
+        (
+            "front",
+            num(&double["front"]["min_normal_force_N"]["value"]),
+        ),
+        ("rear", num(&double["rear"]["min_normal_force_N"]["value"])),
+    ] {
+        let got = forces
+            .iter()
+            .find(|f| f.spoke == name)
+            .unwrap()
+            .min_normal
+            .value;
+        assert!(
+            (got - want).abs() < 1e-6,
+            "{name}: smallest normal force {got} N, reference {want} N"
+        );
+    }
+}
