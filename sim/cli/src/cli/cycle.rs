@@ -189,15 +189,17 @@ fn run_model(w: &dyn Walker, a: &CycleArgs) -> Result<String, CliError> {
     for k in analysis::spoke_forces(&*p, &c.section, c.period, &opts.sim).unwrap_or_default() {
         let (n, r) = (k.min_normal, k.max_friction_ratio);
         s.push_str(&format!(
-            "spoke {}: smallest normal force {:.6} N (step {}, t = {:.6} s){}; largest friction ratio |F_t/F_n| {:.6} (step {}, t = {:.6} s)\n",
+            "spoke {}: smallest normal force {:.6} N (step {}, t = {:.6} s){}; largest friction ratio |F_t/F_n| {}\n",
             k.spoke,
             n.value,
             n.step,
             n.t,
             if n.value < 0.0 { ": the ground would have to pull" } else { "" },
-            r.value,
-            r.step,
-            r.t
+            if r.value.is_nan() {
+                "none: the normal force is never positive".to_string()
+            } else {
+                format!("{:.6} (step {}, t = {:.6} s)", r.value, r.step, r.t)
+            }
         ));
     }
     if let Some(f) = analysis::min_normal_force(&*p, &c.section, c.period, &opts.sim) {
