@@ -54,6 +54,14 @@ p = (s1, th1, s1', th1', th2') (a2 is irrelevant in single). Jacobian by central
 Energy E = K + V (gravity in the step's starting frame across the relabel); the damper's work
 D = int eta (th1' - th2')^2 dt is integrated as an extra state, so E + D is constant in a phase.
 
+Findings (defaults; the brief's rounded start, projected by 6.7e-5): single 0.36470327194 s,
+touchdown, double 0.00768873765 s (sensitive to the start: d t_double / d z0 = -1.7), rear lift-off;
+the next single ends by a front lift-off 0.0382084 s into it. No period-1 cycle of
+this sequence was found for k in [1000, 20000], phi in [0.05, 0.3] (eta = 0.2, r = 0.3): the new
+spoke lands moving 1.2-1.6 m/s along itself, which the across-only impact keeps (K+/K- ~ 0.999);
+its spring gives it back and the front spoke is at rest length again about half a spring period
+(pi sqrt(2m/k)) into the next single (`scan --samples N` for the search).
+
 Run:  python3 crossed_frames_telescopic.py step --state x,z,th1,th2,a2,xd,zd,t1d,t2d --start single
       python3 crossed_frames_telescopic.py cycle --guess x,z,th1,th2,a2,xd,zd,t1d,t2d
       python3 crossed_frames_telescopic.py scan [--samples N]   (default start over k and phi)
@@ -469,13 +477,11 @@ def random_search(model, n, rng):
             A, psi = rng.uniform(0, 1) * seq, rng.uniform(0, 2 * math.pi)
             p[0], p[2] = P["l"] - seq + A * math.cos(psi), A * wk * math.sin(psi)
         try:
-            p1 = poincare(model, p)[0]
-            key = "one_step_ok"
+            p1, key = poincare(model, p)[0], "two_steps_ok"
             try:
                 poincare(model, p1)
-                key = "two_steps_ok"
-            except StepFailure as err:
-                pass
+            except StepFailure:
+                key = "one_step_ok"
             best.append((float(np.max(np.abs(p1 - p))), p.tolist(), key))
         except StepFailure as err:
             key = str(err).split(" at ")[0]
