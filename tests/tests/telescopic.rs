@@ -401,3 +401,29 @@ fn a_step_matches_the_independent_reference() {
         );
     }
 }
+
+/// With the ground only pushing (`Options::unilateral`) the loaded tips' normal forces are
+/// watched: from the rigid gait's start the new front tip's force is below 0 just after the
+/// touchdown (-0.123 N, as the reference finds), so the step ends there as `GroundPulls` at
+/// that tip; without it the step goes on to the rear lift-off.
+#[test]
+fn a_pulling_tip_ends_the_step_when_the_ground_only_pushes() {
+    let w = walker(0.2, 10000.0, 0.0);
+    let x0 = start_from_rigid(&w);
+    // Without it: the step ends at the rear lift-off.
+    let (lift_off, _, _) = first_step(&w, &x0);
+    let opts = Options {
+        unilateral: true,
+        ..Options::default()
+    };
+    match hybrid::step(&w, &x0, &opts) {
+        StepOutcome::GroundPulls { contact, t } => {
+            assert_eq!(w.contact_names()[contact], "frame1_tip0");
+            // The touchdown ends single support; the pull is at once in double support.
+            let sim = hybrid::simulate(&w, &x0, 1, &Options::default(), false);
+            assert!((t - sim.steps[0].phases[0].end).abs() < 1e-12, "{t}");
+            assert!(t < lift_off);
+        }
+        other => panic!("{other:?}"),
+    }
+}

@@ -97,6 +97,8 @@ pub struct SpokeEq {
     pub constraint: Expr,
     /// The unit vector u / L0 from the hub towards the tip (x, z).
     pub along: [Expr; 2],
+    /// Index into the model's contacts of the contact at the tip, if one is declared there.
+    pub contact: Option<usize>,
 }
 
 impl SpokeEq {
@@ -313,6 +315,10 @@ pub fn derive(model: &Model) -> Result<Equations, DeriveError> {
                 let len = a.sub(cx).mul(&along[0]).sub(&cz.mul(&along[1]));
                 let constraint = cx.sub(&a).mul(&along[1]).sub(&cz.mul(&along[0]));
                 spoke = Some(SpokeEq {
+                    contact: model
+                        .contacts
+                        .iter()
+                        .position(|c| &c.body == body && &c.point == point),
                     body: body.clone(),
                     point: point.clone(),
                     anchor: a,

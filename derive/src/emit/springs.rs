@@ -29,7 +29,16 @@ pub(crate) fn items(eq: &Equations, body: Body) -> (TokenStream, TokenStream) {
         let row = eq.springs.iter().map(|s| ph.springs.contains(&s.name));
         quote! { [#(#row),*] }
     });
+    let tips = eq
+        .springs
+        .iter()
+        .map(|s| match s.spoke.as_ref().and_then(|k| k.contact) {
+            Some(c) => quote! { Some(#c) },
+            None => quote! { None },
+        });
     let items = quote! {
+        /// Per spring: the contact at its tip, for a telescopic spoke that has one.
+        pub const SPOKE_CONTACTS: [Option<usize>; #ns] = [#(#tips),*];
         /// The springs, in the model file's order.
         pub const SPRINGS: [&str; #ns] = [#(#names),*];
         /// Per phase, per spring: whether the spring acts in the phase.
@@ -46,6 +55,9 @@ pub(crate) fn items(eq: &Equations, body: Body) -> (TokenStream, TokenStream) {
         }
         fn spring_rest_lengths(&self, out: &mut [f64]) {
             __copy(out, &spring_rest_lengths(self));
+        }
+        fn spoke_contact(&self, spring: usize) -> Option<usize> {
+            SPOKE_CONTACTS.get(spring).copied().flatten()
         }
         fn spring_acts(&self, phase: usize, spring: usize) -> bool {
             SPRING_ACTS.get(phase).and_then(|r| r.get(spring)).copied().unwrap_or(false)

@@ -62,7 +62,8 @@ pub struct Options {
     pub record_every: f64,
     /// Runge-Kutta pair: by tolerance (the default), or DOPRI5 or DOP853 always.
     pub method: Method,
-    /// The ground can only push: a stance normal force falling through 0 ends the step
+    /// The ground can only push: a stance normal force (or a loaded telescopic spoke tip's)
+    /// falling through 0, or starting below 0 in a phase, ends the step
     /// ([`Outcome::GroundPulls`]). Default `false`: the stance contact holds whatever its force.
     pub unilateral: bool,
 }
@@ -463,6 +464,9 @@ struct StanceGuards<'a> {
     unwatched: u32,
     /// The stance body's angle: coefficients on the coordinates and offset \[rad\].
     stance_angle: StanceAngle,
+    /// The telescopic spokes loaded in the phase that have a contact at their tip (bit k:
+    /// spring k): with [`Options::unilateral`] their smallest normal force is the guard.
+    spokes: u32,
 }
 
 /// The stance body's angle `sum_i a[i] q[i] + c` \[rad\], from [`Walker::stance_angle`].
@@ -537,6 +541,9 @@ impl<'a> StanceGuards<'a> {
             n_falls,
             unwatched,
             stance_angle: StanceAngle::of(w),
+            spokes: (0..w.spring_names().len().min(32))
+                .filter(|&k| w.spring_acts(phase, k) && w.spoke_contact(k).is_some())
+                .fold(0u32, |m, k| m | (1 << k)),
         };
         (guards.first_stop() + guards.n_stops + guards.n_falls <= MAX_GUARDS).then_some(guards)
     }
@@ -598,10 +605,46 @@ impl<'a> StanceGuards<'a> {
     }
     /// The stance normal force \[N\] at `y` (one evaluation of the phase's flow).
     fn normal_force(&self, y: &[f64]) -> f64 {
+        if self.spokes != 0 {
+            return self.spoke_normal(y).0;
+        }
         self.w.stance_reaction_in(self.phase, y)[1]
     }
-    /// The stance normal force \[N\] at `y` whose flow `dy` is known (no flow evaluation).
+    /// The smallest normal force \[N\] of the loaded spokes' tips at `y`, and the contact at
+    /// that tip (from the phase's constrained solve).
+    fn spoke_normal(&self, y: &[f64]) -> (f64, usize) {
+        let mut f = [[f64::NAN; 2]; 32];
+        let ns = self.w.spring_names().len().min(32);
+        self.w.spoke_forces(self.phase, y, &mut f[..ns]);
+        (0..ns)
+            .filter(|k| self.spokes & (1 << k) != 0)
+            .map(|k| (f[k][1], self.w.spoke_contact(k).unwrap_or(self.stance)))
+            .fold((f64::INFINITY, self.stance), |best, c| {
+                if c.0 < best.0 || c.0.is_nan() {
+                    c
+                } else {
+                    best
+                }
+            })
+    }
+    /// Whether the phase has a normal force to watch: a stance contact at the origin, or loaded
+    /// telescopic spokes.
+    fn has_normal_force(&self) -> bool {
+        self.stance < self.contacts || self.spokes != 0
+    }
+    /// The contact whose normal force is the guard at `y`.
+    fn pulling_contact(&self, y: &[f64]) -> usize {
+        if self.spokes != 0 {
+            return self.spoke_normal(y).1;
+        }
+        self.stance
+    }
+    /// The stance normal force \[N\] at `y` whose flow `dy` is known (no flow evaluation; the
+    /// loaded spokes' forces solve their phase's constrained dynamics again).
     fn normal_force_with(&self, y: &[f64], dy: &[f64]) -> f64 {
+        if self.spokes != 0 {
+            return self.spoke_normal(y).0;
+        }
         let n = y.len() / 2;
         self.w.stance_reaction_with(y, &dy[n..])[1]
     }
@@ -913,11 +956,11 @@ fn run_phases<F: FnMut(usize, f64, &State)>(
         return StepOutcome::FellBackward { t: 0.0 };
     }
     // Likewise a normal force that starts negative (or at zero and falling) lifts off at once.
-    if guards.unilateral && stance < n {
+    if guards.unilateral && guards.has_normal_force() {
         let f = guards.normal_force_with(x0, &dx0);
         if f < 0.0 || (f == 0.0 && guards.normal_force_rate(x0, &dx0) <= 0.0) {
             return StepOutcome::GroundPulls {
-                contact: stance,
+                contact: guards.pulling_contact(x0.as_ref()),
                 t: 0.0,
             };
         }
@@ -966,7 +1009,10 @@ fn run_phases<F: FnMut(usize, f64, &State)>(
         } else if guard == guards.fell_forward() {
             return StepOutcome::FellForward { t };
         } else if guards.unilateral && guard == guards.ground_force() {
-            return StepOutcome::GroundPulls { contact: stance, t };
+            return StepOutcome::GroundPulls {
+                contact: guards.pulling_contact(y.as_ref()),
+                t,
+            };
         } else if let Some(fall) = guards.fall_of(guard) {
             return StepOutcome::Fall { fall, t };
         }
@@ -987,6 +1033,9 @@ fn run_phases<F: FnMut(usize, f64, &State)>(
             // Exactly on the new phase's manifold (the guard left the lock within the event
             // tolerance).
             w.phase_project(to, post.as_mut());
+            if let Some(end) = pulls_at_once(&next, &post, t) {
+                return end;
+            }
             if let (true, Some((pre, step_length))) = (to == section, strike_done) {
                 return StepOutcome::Strike {
                     t,
@@ -1022,6 +1071,9 @@ fn run_phases<F: FnMut(usize, f64, &State)>(
         let Some(first) = StanceGuards::new(w, n, stance, opts.unilateral, 0) else {
             return TOO_MANY_GUARDS;
         };
+        if let Some(end) = pulls_at_once(&first, &post, t) {
+            return end;
+        }
         (guards, t_start, y0) = (first, t, post);
     }
 }
@@ -1057,6 +1109,24 @@ fn gains_energy(w: &dyn Walker, t: f64, pre: &State, post: &State) -> Option<Ste
     let ([k_pre, _], [k_post, _]) = (w.energy(pre), w.energy(post));
     let eps = k_post / k_pre;
     (eps > 1.0 + IMPACT_ENERGY_TOL).then_some(StepOutcome::ImpactGainsEnergy { t, eps })
+}
+
+/// With [`Options::unilateral`], a phase entered at `t` from `y` whose watched normal force
+/// starts below 0 (or at 0 and falling): the ground would pull at once, an event the guard
+/// (armed by a crossing) could not see.
+fn pulls_at_once(guards: &StanceGuards, y: &State, t: f64) -> Option<StepOutcome> {
+    if !(guards.unilateral && guards.has_normal_force()) {
+        return None;
+    }
+    let mut dy = y.zeros_like();
+    guards.w.phase_flow(guards.phase, y.as_ref(), dy.as_mut());
+    let f = guards.normal_force_with(y.as_ref(), dy.as_ref());
+    (f < 0.0 || (f == 0.0 && guards.normal_force_rate(y.as_ref(), dy.as_ref()) <= 0.0)).then(|| {
+        StepOutcome::GroundPulls {
+            contact: guards.pulling_contact(y.as_ref()),
+            t,
+        }
+    })
 }
 
 /// A phase's guards do not fit the integrator's arrays (see [`StanceGuards::new`]).

@@ -240,6 +240,12 @@ pub trait Walker: Send + Sync {
         let _ = (phase, x);
         out.fill([f64::NAN; 2]);
     }
+    /// The contact (an index of [`Walker::contact_names`]) at the tip of spring `spring` when it
+    /// is a telescopic spoke with a contact declared there (default: none).
+    fn spoke_contact(&self, spring: usize) -> Option<usize> {
+        let _ = spring;
+        None
+    }
     /// Limit-cycle guess from the model file (post-impact state), if any.
     fn guess(&self) -> Option<&'static [f64]>;
     /// Coordinates at the impact posture for descriptor values `d` (`d.len()` = descriptors,

@@ -64,9 +64,10 @@ pub struct ToleranceArgs {
     /// Absolute integrator tolerance [rad, rad/s].
     #[arg(long, value_name = "A", value_parser = parse_atol, default_value_t = Tolerance(Options::default().atol), allow_hyphen_values = true)]
     pub atol: Tolerance,
-    /// The ground can only push: a stance contact whose normal force falls through 0 ends the
-    /// step (`ground_pulls`: it lifts off, and the model has no phase to go on in). Without it
-    /// the stance contact holds whatever its force, as in the paper.
+    /// The ground can only push: a stance contact (or a loaded telescopic spoke's tip) whose
+    /// normal force falls through 0 ends the step (`ground_pulls`: it lifts off, and the model has
+    /// no phase to go on in). Without it the stance contact holds whatever its force, as in the
+    /// paper.
     #[arg(long)]
     pub unilateral: bool,
 }
