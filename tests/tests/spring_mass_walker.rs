@@ -388,3 +388,22 @@ fn simulate_plots_the_spring_lengths_while_they_act() {
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// The ground's smallest total normal force over the step (no foot is pinned at the origin, so
+/// `min_normal_force` is the whole walker's momentum balance): the reference's 402.8809 N at
+/// mid-stance, where the single stance leg carries the mass alone (its smallest leg force).
+#[test]
+fn the_smallest_ground_force_matches_the_reference() {
+    let c = cycle();
+    let w = smw::Params::default();
+    let f = analysis::min_normal_force(&w, &c.section, 1, &Options::default()).expect("a force");
+    assert_eq!(f.contact, analysis::TOTAL);
+    let want = num(&fixed()["min_total_vertical_ground_force_N"]);
+    assert!(
+        (f.value - want).abs() < 1e-6 * want,
+        "{} N against the reference's {want} N",
+        f.value
+    );
+    // At mid-stance: the section.
+    assert!(f.t.abs() < 1e-9, "at {} s", f.t);
+}

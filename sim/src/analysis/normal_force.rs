@@ -4,7 +4,10 @@
 //! The force is the generated [`Walker::stance_reaction`] (the balance of linear momentum of the
 //! whole walker, derive's `reaction.rs`), evaluated at the samples of [`super::sampled`] (every
 //! accepted integrator point, the dense output every [`SAMPLE`] seconds of each stance, and each
-//! pre-impact state).
+//! pre-impact state). A walker with no contact pinned at the origin (spring legs on ground
+//! anchors, telescopic spokes) has no one stance contact: the same balance is then the ground's
+//! total force on it, reported as [`TOTAL`] (its feet's forces one by one are
+//! [`super::spoke_forces`]' for telescopic spokes).
 
 use super::sampled::sample_steps;
 pub use super::sampled::SAMPLE;
@@ -24,9 +27,13 @@ pub struct NormalForceMin {
     pub contact: &'static str,
 }
 
-/// The smallest stance normal force over `steps` steps from the post-impact state `x0`;
-/// `None` when a step does not end in a heel strike, a step has no stance contact, or the model
-/// gives no force (NaN).
+/// The name [`NormalForceMin::contact`] gives the ground's total normal force on a walker with
+/// no contact at the origin.
+pub const TOTAL: &str = "all ground contacts";
+
+/// The smallest stance normal force over `steps` steps from the post-impact state `x0` (the
+/// total where no contact is at the origin); `None` when a step does not end in a heel strike or
+/// the model gives no force (NaN).
 pub fn min_normal_force(
     w: &dyn Walker,
     x0: &State,
@@ -36,12 +43,11 @@ pub fn min_normal_force(
     let mut best: Option<NormalForceMin> = None;
     // The stance contact of the step being sampled (None: a step without one).
     let mut contact: Option<(usize, Option<&'static str>)> = None;
-    let (mut no_contact, mut no_force) = (false, false);
+    let mut no_force = false;
     let done = sample_steps(w, x0, steps, opts, &mut |s| {
         if contact.is_none_or(|(k, _)| k != s.step) {
-            let c = hybrid::stance_contact(w, s.start).map(|i| w.contact_names()[i]);
-            no_contact |= c.is_none();
-            contact = Some((s.step, c));
+            let c = hybrid::stance_contact(w, s.start).map_or(TOTAL, |i| w.contact_names()[i]);
+            contact = Some((s.step, Some(c)));
         }
         // The force at the accelerations of the phase whose flow produced the point.
         let fz = w.stance_reaction_in(s.phase, s.y.as_ref())[1];
@@ -58,5 +64,5 @@ pub fn min_normal_force(
             });
         }
     });
-    (done && !no_contact && !no_force).then_some(best).flatten()
+    (done && !no_force).then_some(best).flatten()
 }

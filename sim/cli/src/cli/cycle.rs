@@ -26,10 +26,13 @@ pub struct CycleArgs {
     /// Print one JSON object: `steps_per_cycle` (the k of a period-k cycle), `section`,
     /// `step_period` [s], `step_length` [m], `speed` [m/s], `descriptors`, `multipliers`,
     /// `stable`, `residual`, `min_normal_force` (`value` [N], `t` [s] from the cycle's start,
-    /// `step`, `contact`: the smallest normal force of the stance contact over the cycle; below 0
-    /// the ground would have to pull), `phases` (each with its duration [s]); a model with springs
-    /// adds `springs` (each spring's `rest_length` and largest `max_compression` [m] while it
-    /// acts, with `t` and `step`), a conservative one `energy` [J] and `energy_multiplier`.
+    /// `step`, `contact`: the smallest normal force of the stance contact over the cycle, or of
+    /// the ground's total, contact "all ground contacts", where no contact is at the origin;
+    /// below 0 the ground would have to pull), `phases` (each with its duration [s]); a model
+    /// with springs adds `springs` (each spring's `rest_length` and largest `max_compression` [m]
+    /// while it acts, with `t` and `step`), one with telescopic spokes `spokes` (each loaded tip's
+    /// `min_normal_force` [N] and `max_friction_ratio`), a conservative one `energy` [J] and
+    /// `energy_multiplier`.
     #[arg(long)]
     pub json: bool,
     #[command(flatten)]
@@ -203,8 +206,13 @@ fn run_model(w: &dyn Walker, a: &CycleArgs) -> Result<String, CliError> {
         ));
     }
     if let Some(f) = analysis::min_normal_force(&*p, &c.section, c.period, &opts.sim) {
+        let whose = if f.contact == analysis::TOTAL {
+            "the ground's total"
+        } else {
+            "the stance contact's"
+        };
         s.push_str(&format!(
-            "smallest normal force of the stance contact: {:.6} N ({}, step {}, t = {:.6} s){}\n",
+            "smallest normal force, {whose}: {:.6} N ({}, step {}, t = {:.6} s){}\n",
             f.value,
             f.contact,
             f.step,
