@@ -81,19 +81,9 @@ pub(crate) fn items(eq: &Equations, body: Body, rt: &TokenStream) -> (TokenStrea
             continue;
         }
         let m = ph.free.len();
-        let k = eq.damping.names.len();
         let module = format_ident!("phase_{}", ph.name);
         let free = &ph.free;
-        // f_v = S_v u - c_v - g_v
-        let forcing: Vec<Expr> = (0..m)
-            .map(|r| {
-                let mut f = ph.coriolis.get(r, 0).add(ph.gravity.get(r, 0)).neg();
-                for d in 0..k {
-                    f = f.add(&ph.input.get(r, d).mul(ph.torque.get(d, 0)));
-                }
-                f
-            })
-            .collect();
+        let forcing = phase_forcing(eq, ph);
         let mut exprs: Vec<&Expr> = ph.mass_matrix.data.iter().collect();
         exprs.extend(forcing.iter());
         let dynamics = body(&exprs, true, &|v: &[String]| {
@@ -377,6 +367,21 @@ pub(crate) fn items(eq: &Equations, body: Body, rt: &TokenStream) -> (TokenStrea
     (items, methods)
 }
 
+/// A phase's forcing in its own coordinates, `f_v = S_v u - c_v - g_v` (one entry per row of its
+/// M_v).
+fn phase_forcing(eq: &Equations, ph: &crate::derive::PhaseEq) -> Vec<Expr> {
+    let k = eq.damping.names.len();
+    (0..ph.coriolis.rows)
+        .map(|r| {
+            let mut f = ph.coriolis.get(r, 0).add(ph.gravity.get(r, 0)).neg();
+            for d in 0..k {
+                f = f.add(&ph.input.get(r, d).mul(ph.torque.get(d, 0)));
+            }
+            f
+        })
+        .collect()
+}
+
 /// The module of a phase with loaded telescopic spokes: its M, forcing and constraint rows in one
 /// evaluation, the run-time constrained solve (`walker_sim::model::constrained`), and the
 /// ground's force on each loaded tip.
@@ -388,18 +393,9 @@ fn constrained_module(
 ) -> TokenStream {
     let n = eq.coordinates.len();
     let l = ph.constraints.len();
-    let k = eq.damping.names.len();
     let module = format_ident!("phase_{}", ph.name);
-    // f = S u - c - g (the phase's own springs in g)
-    let forcing: Vec<Expr> = (0..n)
-        .map(|r| {
-            let mut f = ph.coriolis.get(r, 0).add(ph.gravity.get(r, 0)).neg();
-            for d in 0..k {
-                f = f.add(&ph.input.get(r, d).mul(ph.torque.get(d, 0)));
-            }
-            f
-        })
-        .collect();
+    // f = S u - c - g (the phase's own springs in g; free, so its own coordinates are all of q)
+    let forcing = phase_forcing(eq, ph);
     let nc = eq.contacts.len();
     let rate = |e: &Expr| time_derivative(e, &eq.coordinates);
     // A loaded spoke's damper, Rayleigh c L'^2 / 2: the force -c L' dL/dq (none on an anchor).
