@@ -62,14 +62,15 @@ pub(crate) fn items(eq: &Equations, body: Body, rt: &TokenStream) -> (TokenStrea
         if ph.has_model_flow(eq) {
             continue;
         }
+        // Every phase module has its energy, flow and flow with heights.
+        let module = format_ident!("phase_{}", ph.name);
+        energy_arms.push(quote! { #i => #module::energy(self, &__array(x, f64::NAN)), });
+        flow_arms.push(quote! { #i => #module::flow(self, &__array(x, f64::NAN), &mut d), });
+        flow_heights_arms.push(
+            quote! { #i => #module::flow_heights(self, &__array(x, f64::NAN), &mut d, &mut h, &mut hd), },
+        );
         if !ph.constraints.is_empty() {
-            let module = format_ident!("phase_{}", ph.name);
             modules.push(constrained_module(eq, ph, body, rt));
-            energy_arms.push(quote! { #i => #module::energy(self, &__array(x, f64::NAN)), });
-            flow_arms.push(quote! { #i => #module::flow(self, &__array(x, f64::NAN), &mut d), });
-            flow_heights_arms.push(
-                quote! { #i => #module::flow_heights(self, &__array(x, f64::NAN), &mut d, &mut h, &mut hd), },
-            );
             spoke_arms.push(quote! {
                 #i => {
                     let f = #module::spoke_forces(self, &__array(x, f64::NAN));
@@ -81,7 +82,6 @@ pub(crate) fn items(eq: &Equations, body: Body, rt: &TokenStream) -> (TokenStrea
             continue;
         }
         let m = ph.free.len();
-        let module = format_ident!("phase_{}", ph.name);
         let free = &ph.free;
         let forcing = phase_forcing(eq, ph);
         let mut exprs: Vec<&Expr> = ph.mass_matrix.data.iter().collect();
@@ -114,6 +114,7 @@ pub(crate) fn items(eq: &Equations, body: Body, rt: &TokenStream) -> (TokenStrea
         });
         let mass = matrix(body, &ph.mass_matrix, true);
         let basis = matrix(body, &ph.basis, false);
+        let flows = flow_items(n, nc);
         let doc = format!(
             " Phase `{}`: {} Locked: {}. Springs: {}. Its flow in its own coordinates v = q[{:?}], q' = Z v'.",
             ph.name,
@@ -150,27 +151,11 @@ pub(crate) fn items(eq: &Equations, body: Body, rt: &TokenStream) -> (TokenStrea
                 /// `x` on the phase's manifold: the eliminated coordinates and their rates set from
                 /// the free ones.
                 pub fn project(p: &Params, x: &State) -> State #project
-                /// The phase's flow: d/dt [q; q'] = [q'; q''].
-                pub fn flow(p: &Params, x: &State, dx: &mut State) {
-                    let a = accelerations(p, x);
-                    for i in 0..#n { dx[i] = x[i + #n]; dx[i + #n] = a[i]; }
-                }
-                /// The flow, the contact heights z [m] and their rates [m/s].
-                pub fn flow_heights(p: &Params, x: &State, dx: &mut State, z: &mut [f64; #nc], zdot: &mut [f64; #nc]) {
-                    flow(p, x, dx);
-                    let (h, hd) = __heights_rates(p, x);
-                    *z = h;
-                    *zdot = hd;
-                }
+                #flows
             }
         });
-        energy_arms.push(quote! { #i => #module::energy(self, &__array(x, f64::NAN)), });
-        flow_arms.push(quote! { #i => #module::flow(self, &__array(x, f64::NAN), &mut d), });
         project_arms
             .push(quote! { #i => __copy(x, &#module::project(self, &__array(x, f64::NAN))), });
-        flow_heights_arms.push(
-            quote! { #i => #module::flow_heights(self, &__array(x, f64::NAN), &mut d, &mut h, &mut hd), },
-        );
     }
     let mut reset_arms = Vec::new();
     let mut numeric_arms = Vec::new();
@@ -367,6 +352,25 @@ pub(crate) fn items(eq: &Equations, body: Body, rt: &TokenStream) -> (TokenStrea
     (items, methods)
 }
 
+/// A phase module's `flow` (from its `accelerations`) and `flow_heights` (with the model's
+/// contact heights and rates).
+fn flow_items(n: usize, nc: usize) -> TokenStream {
+    quote! {
+        /// The phase's flow: d/dt [q; q'] = [q'; q''].
+        pub fn flow(p: &Params, x: &State, dx: &mut State) {
+            let a = accelerations(p, x);
+            for i in 0..#n { dx[i] = x[i + #n]; dx[i + #n] = a[i]; }
+        }
+        /// The flow, the contact heights z [m] and their rates [m/s].
+        pub fn flow_heights(p: &Params, x: &State, dx: &mut State, z: &mut [f64; #nc], zdot: &mut [f64; #nc]) {
+            flow(p, x, dx);
+            let (h, hd) = __heights_rates(p, x);
+            *z = h;
+            *zdot = hd;
+        }
+    }
+}
+
 /// A phase's forcing in its own coordinates, `f_v = S_v u - c_v - g_v` (one entry per row of its
 /// M_v).
 fn phase_forcing(eq: &Equations, ph: &crate::derive::PhaseEq) -> Vec<Expr> {
@@ -468,6 +472,7 @@ fn constrained_module(
             .collect();
         format!("[{}]", pairs.join(", "))
     });
+    let flows = flow_items(n, nc);
     let spokes: Vec<usize> = ph.constraints.iter().map(|c| c.spring).collect();
     let names: Vec<&str> = ph
         .constraints
@@ -516,18 +521,7 @@ fn constrained_module(
                     [spring[0] - lambda[k] * across[0], spring[1] - lambda[k] * across[1]]
                 })
             }
-            /// The phase's flow: d/dt [q; q'] = [q'; q''].
-            pub fn flow(p: &Params, x: &State, dx: &mut State) {
-                let a = accelerations(p, x);
-                for i in 0..#n { dx[i] = x[i + #n]; dx[i + #n] = a[i]; }
-            }
-            /// The flow, the contact heights z [m] and their rates [m/s].
-            pub fn flow_heights(p: &Params, x: &State, dx: &mut State, z: &mut [f64; #nc], zdot: &mut [f64; #nc]) {
-                flow(p, x, dx);
-                let (h, hd) = __heights_rates(p, x);
-                *z = h;
-                *zdot = hd;
-            }
+            #flows
         }
     }
 }
