@@ -467,6 +467,9 @@ struct StanceGuards<'a> {
     /// The telescopic spokes loaded in the phase that have a contact at their tip (bit k:
     /// spring k): with [`Options::unilateral`] their smallest normal force is the guard.
     spokes: u32,
+    /// The guards that fire rising (bit i: guard i), the others falling: fixed for the phase,
+    /// so [`Guards::direction`], asked for every guard at every sample, reads a bit.
+    rising: u32,
 }
 
 /// The stance body's angle `sum_i a[i] q[i] + c` \[rad\], from [`Walker::stance_angle`].
@@ -529,7 +532,7 @@ impl<'a> StanceGuards<'a> {
         let unwatched = (0..contacts.min(32))
             .filter(|&c| !w.watches(phase, c))
             .fold(0u32, |m, c| m | (1 << c));
-        let guards = StanceGuards {
+        let mut guards = StanceGuards {
             w,
             contacts,
             stance,
@@ -544,8 +547,25 @@ impl<'a> StanceGuards<'a> {
             spokes: (0..w.spring_names().len().min(32))
                 .filter(|&k| w.spring_acts(phase, k) && w.spoke_contact(k).is_some())
                 .fold(0u32, |m, k| m | (1 << k)),
+            rising: 0,
         };
-        (guards.first_stop() + guards.n_stops + guards.n_falls <= MAX_GUARDS).then_some(guards)
+        let count = guards.first_stop() + guards.n_stops + guards.n_falls;
+        if count > MAX_GUARDS {
+            return None;
+        }
+        guards.rising = (0..count)
+            .filter(|&i| guards.fires_rising(i))
+            .fold(0u32, |m, i| m | (1 << i));
+        Some(guards)
+    }
+    /// Whether guard `i` fires rising: the forward fall (the stance angle passing pi/2) and the
+    /// transitions and falls the model file declares rising.
+    fn fires_rising(&self, i: usize) -> bool {
+        i == self.fell_forward()
+            || self
+                .transition_of(i)
+                .is_some_and(|k| self.w.transitions()[k].rising)
+            || self.fall_of(i).is_some_and(|k| self.w.falls()[k].rising)
     }
     /// The first transition guard's index.
     fn first_stop(&self) -> usize {
@@ -721,11 +741,7 @@ impl<S: OdeState> Guards<S> for StanceGuards<'_> {
         true
     }
     fn direction(&self, i: usize) -> Direction {
-        let rising = self
-            .transition_of(i)
-            .is_some_and(|k| self.w.transitions()[k].rising)
-            || self.fall_of(i).is_some_and(|k| self.w.falls()[k].rising);
-        if i == self.fell_forward() || rising {
+        if i < MAX_GUARDS && self.rising & (1 << i) != 0 {
             Direction::Rising
         } else {
             Direction::Falling
