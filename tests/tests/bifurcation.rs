@@ -121,7 +121,9 @@ fn bad_param_specs_are_usage_errors() {
 fn the_diagram_s_points_file_is_reused_and_falls_are_typed() {
     let dir = temp_dir("resume");
     let d = dir.to_str().unwrap();
-    // Past about 5.2 degrees the compass gait falls: those values carry the fall's kind.
+    // Past about 5.2 degrees the compass gait fails: those values carry the failure's kind. With
+    // the ground only pushing (compass_gait declares no `[ground]`), the stance foot would have
+    // to be pulled down before the walker falls forward; `--bilateral` gives the fall itself.
     let args = [
         "bifurcation",
         "compass_gait",
@@ -139,7 +141,12 @@ fn the_diagram_s_points_file_is_reused_and_falls_are_typed() {
     let first = json(&walker(&args).unwrap());
     assert_eq!(first["reused"], 0);
     let last = &first["diagram"][2];
-    assert_eq!(last["failure_kind"], "fell_forward", "{last}");
+    assert_eq!(last["failure_kind"], "ground_pulls", "{last}");
+    let mut pinned = args.to_vec();
+    pinned.retain(|a| *a != "--out" && *a != d);
+    pinned.push("--bilateral");
+    let bilateral = json(&walker(&pinned).unwrap());
+    assert_eq!(bilateral["diagram"][2]["failure_kind"], "fell_forward");
     let again = json(&walker(&args).unwrap());
     assert_eq!(again["reused"], 3);
     assert_eq!(first["diagram"], again["diagram"]);

@@ -550,3 +550,41 @@ fn sweep_writes_its_figure() {
     assert!(reference.is_some(), "no |multiplier| = 1 line");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// The ground contact comes from the model file: crossed_frames declares the paper's bilateral
+/// pin, so its gait (whose stance normal force falls through 0 late in each stance) walks by
+/// default; `--unilateral` lets the ground only push and the same step ends as `ground_pulls`; a
+/// model that declares nothing is unilateral. Both flags at once are a usage error.
+#[test]
+fn the_ground_contact_is_the_model_files_unless_a_flag_overrides_it() {
+    let x = cycle_section();
+    let init = format!(
+        "theta1={},theta2={},theta1_dot={},theta2_dot={}",
+        x[0], x[1], x[2], x[3]
+    );
+    let run = |extra: &[&str]| {
+        let mut args = vec![
+            "simulate",
+            "crossed_frames",
+            "--steps",
+            "1",
+            "--json",
+            "--init",
+            &init,
+        ];
+        args.extend_from_slice(extra);
+        json(&walker(&args).unwrap())["outcome"]["kind"].clone()
+    };
+    assert_eq!(run(&[]), "walking");
+    assert_eq!(run(&["--bilateral"]), "walking");
+    assert_eq!(run(&["--unilateral"]), "ground_pulls");
+    let both = ["simulate", "crossed_frames", "--unilateral", "--bilateral"];
+    assert!(matches!(walker(&both), Err(CliError::Usage(_))));
+
+    use walker_sim::hybrid::Options;
+    use walker_sim::model::Walker;
+    let cf = walker_generated::crossed_frames::Params::default();
+    let cg = walker_generated::compass_gait::Params::default();
+    assert!(cf.bilateral_ground() && !Options::for_walker(&cf).unilateral);
+    assert!(!cg.bilateral_ground() && Options::for_walker(&cg).unilateral);
+}

@@ -176,6 +176,8 @@ pub struct Equations {
     pub falls: Vec<FallEq>,
     /// The total energy \[J\] the cycle search holds (`[cycle] energy`), in the parameters.
     pub cycle_energy: Option<Expr>,
+    /// Whether the ground may pull on a contact (`[ground] contact = "bilateral"`).
+    pub bilateral_ground: bool,
     /// Per coordinate: whether it is a ground anchor (held by the flow, `q_a'' = 0`).
     pub anchors: Vec<bool>,
     /// Mass matrix M (n x n) [kg m^2 for angles] (eq. 3).
@@ -465,6 +467,7 @@ pub fn derive(model: &Model) -> Result<Equations, DeriveError> {
             Some(e) => Some(canon(model, e)?),
             None => None,
         },
+        bilateral_ground: model.bilateral_ground,
         anchors: anchor,
         mass_matrix,
         coriolis,

@@ -299,6 +299,11 @@ pub(crate) fn items(
     } else {
         quote! {}
     };
+    let bilateral_method = if eq.bilateral_ground {
+        quote! { fn bilateral_ground(&self) -> bool { true } }
+    } else {
+        quote! {}
+    };
     let cycle_energy = match &eq.cycle_energy {
         Some(e) => {
             let v = body(&[e], false, &|v: &[String]| v[0].clone());
@@ -401,6 +406,7 @@ pub(crate) fn items(
             fn guess(&self) -> Option<&'static [f64]> { #guess }
             fn energy_loss(&self, d: &[f64], nu: f64) -> Option<f64> { #energy_loss_impl }
             #continuous_method
+            #bilateral_method
             #cycle_energy
             fn velocity_ratio(&self) -> Option<#rt::model::VelocityRatio> { #velocity_ratio }
             fn posture(&self, d: &[f64], out: &mut [f64]) {

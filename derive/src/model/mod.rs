@@ -84,6 +84,10 @@ pub struct Model {
     /// The total energy \[J\] the cycle search holds (`[cycle] energy`), an expression of
     /// parameters; `None` for a model that loses energy at impact.
     pub cycle_energy: Option<Expression>,
+    /// Whether a contact on the ground holds whatever its force (`[ground] contact =
+    /// "bilateral"`, the crossed-frames paper's assumption); `false` (the default,
+    /// "unilateral"): the ground only pushes, and the simulator watches the normal force.
+    pub bilateral_ground: bool,
     /// Index in `phases` of the phase whose start is the Poincare section (`[cycle] section`;
     /// default 0, just after the heel strike).
     pub section: usize,

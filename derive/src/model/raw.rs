@@ -34,6 +34,8 @@ pub(crate) struct RawModel {
     pub fall: Vec<RawFall>,
     pub impact: Option<RawImpact>,
     pub cycle: Option<RawCycle>,
+    /// `[ground] contact = "unilateral" | "bilateral"`: whether the ground may pull.
+    pub ground: Option<RawGround>,
     /// Raised limits, `[limits] depth = 512` (see `limits.rs`).
     pub limits: Option<BTreeMap<Str, Spanned<i64>>>,
 }
@@ -226,6 +228,14 @@ pub(crate) struct RawGuard {
     pub direction: Option<Str>,
     /// Or a telescopic spoke's spring back at rest length while extending.
     pub lift_off: Option<Str>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RawGround {
+    /// `"unilateral"` (default: the ground only pushes) or `"bilateral"` (a stance contact holds
+    /// whatever its force, as the crossed-frames paper assumes).
+    pub contact: Option<Str>,
 }
 
 #[derive(Deserialize)]

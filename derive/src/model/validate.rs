@@ -1466,6 +1466,20 @@ pub(crate) fn validate(src: &Source, raw: RawModel) -> Result<Model, ModelError>
     };
 
     let section = v.section(&raw, &graph)?;
+    let bilateral_ground = match raw.ground.as_ref().and_then(|g| g.contact.as_ref()) {
+        None => false,
+        Some(c) => match c.get_ref().as_str() {
+            "unilateral" => false,
+            "bilateral" => true,
+            other => {
+                return Err(v.at(
+                    c,
+                    format!("unknown ground contact `{other}`"),
+                    "write `contact = \"unilateral\"` (the default: the ground only pushes) or `contact = \"bilateral\"` (a stance contact holds whatever its force)",
+                ))
+            }
+        },
+    };
     let cycle_energy = match raw.cycle.as_ref().and_then(|c| c.energy.as_ref()) {
         Some(e) => Some(v.expression(e, &params)?),
         None => None,
@@ -1524,6 +1538,7 @@ pub(crate) fn validate(src: &Source, raw: RawModel) -> Result<Model, ModelError>
         transitions: graph.transitions,
         falls: graph.falls,
         cycle_energy,
+        bilateral_ground,
         impact,
         guess,
         limits,

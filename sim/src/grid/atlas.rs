@@ -86,18 +86,28 @@ pub struct AtlasSpec {
     pub rtol: f64,
     /// Absolute integrator tolerance \[rad, rad/s\].
     pub atol: f64,
+    /// Whether the ground only pushes ([`crate::hybrid::Options::unilateral`]); absent in the
+    /// headers of shards written before it was recorded, which ran bilateral.
+    #[serde(default)]
+    pub unilateral: bool,
     /// The sweep options in full (their Debug text): another build's defaults are another spec.
     pub options: String,
 }
 
 impl AtlasSpec {
-    /// A spec from the axes, settings and integrator tolerances (other options default).
-    pub fn new(axes: Vec<Axis>, settings: Vec<(String, f64)>, rtol: f64, atol: f64) -> Self {
+    /// A spec from the axes, settings, integrator tolerances and ground contact of `sim` (its
+    /// other options are not used: they default).
+    pub fn new(
+        axes: Vec<Axis>,
+        settings: Vec<(String, f64)>,
+        sim: &crate::hybrid::Options,
+    ) -> Self {
         let mut s = Self {
             axes,
             settings,
-            rtol,
-            atol,
+            rtol: sim.rtol,
+            atol: sim.atol,
+            unilateral: sim.unilateral,
             options: String::new(),
         };
         s.options = format!("{:?}", s.sweep_options());
@@ -112,6 +122,7 @@ impl AtlasSpec {
                 sim: crate::hybrid::Options {
                     rtol: self.rtol,
                     atol: self.atol,
+                    unilateral: self.unilateral,
                     ..base.sim
                 },
                 ..base
@@ -214,6 +225,7 @@ pub fn data_json(w: &dyn Walker, spec: &AtlasSpec, units: &[Vec<SweepPoint>]) ->
         "settings": spec.settings,
         "rtol": spec.rtol,
         "atol": spec.atol,
+        "unilateral": spec.unilateral,
         "points": points,
     })
 }
@@ -447,8 +459,7 @@ mod tests {
         let spec = AtlasSpec::new(
             vec![ax("a=0:1:4"), ax("b=0:1:3"), ax("c=0:1:2")],
             vec![("d".into(), 1.0)],
-            1e-10,
-            1e-12,
+            &crate::hybrid::Options::default(),
         );
         assert_eq!(spec.units(), 6);
         assert_eq!(spec.unit_index(4), (1, 1));

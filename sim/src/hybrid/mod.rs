@@ -64,7 +64,9 @@ pub struct Options {
     pub method: Method,
     /// The ground can only push: a stance normal force (or a loaded telescopic spoke tip's)
     /// falling through 0, or starting below 0 in a phase, ends the step
-    /// ([`Outcome::GroundPulls`]). Default `false`: the stance contact holds whatever its force.
+    /// ([`Outcome::GroundPulls`]). Default `false` here: the stance contact holds whatever its
+    /// force; [`Options::for_walker`] takes it from the model file (`[ground] contact`), as
+    /// every `walker` command does.
     pub unilateral: bool,
 }
 
@@ -84,6 +86,15 @@ impl Default for Options {
 }
 
 impl Options {
+    /// The defaults with the model's ground contact: unilateral (the normal force watched)
+    /// unless the model file declares it bilateral ([`Walker::bilateral_ground`]).
+    pub fn for_walker(w: &dyn Walker) -> Self {
+        Self {
+            unilateral: !w.bilateral_ground(),
+            ..Self::default()
+        }
+    }
+
     /// The integrator's options; `observed`: the caller records the trajectory.
     fn integrator(&self, observed: bool) -> integrate::Options {
         integrate::Options {

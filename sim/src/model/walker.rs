@@ -209,6 +209,13 @@ pub trait Walker: Send + Sync {
     fn impact_is_continuous(&self) -> bool {
         false
     }
+    /// Whether the model's ground contact is bilateral (`[ground] contact = "bilateral"`): a
+    /// stance contact holds whatever its normal force, as the crossed-frames paper assumes.
+    /// Default `false`: the ground only pushes, and [`crate::hybrid::Options::for_walker`] watches
+    /// the normal force.
+    fn bilateral_ground(&self) -> bool {
+        false
+    }
     /// The total energy \[J\] a cycle search holds on the section (`[cycle] energy` of a
     /// conservative model, whose cycles form a family by energy); `None` (the default): none.
     fn cycle_energy(&self) -> Option<f64> {

@@ -37,14 +37,18 @@ fn a_relabel_that_straightens_a_bent_leg_is_a_typed_outcome_not_a_step() {
 
 /// The report: `walker cycle` on this model converged to a meaningless fixed point (step
 /// length 0.034 m, multiplier -6.22). Its impacts now end in typed outcomes, so the search finds
-/// no cycle and says why.
+/// no cycle and says why. (`--bilateral`: with the ground only pushing, the model file's default,
+/// most starts end earlier, lifting off the stance foot, and the impacts are not reached.)
 #[test]
 fn the_cycle_search_on_the_attempt_finds_no_cycle_and_says_why() {
     let file = concat!(
         env!("CARGO_MANIFEST_DIR"),
         "/models/kneed_walker_attempt.toml"
     );
-    let out = walker_cli::cli::run(walker_external::MODELS, ["walker", "cycle", file]);
+    let out = walker_cli::cli::run(
+        walker_external::MODELS,
+        ["walker", "cycle", file, "--bilateral"],
+    );
     let e = out.expect_err("no cycle").to_string();
     println!("{e}");
     // It names how most starts ended: an impact that gains energy or a relabel mismatch.

@@ -70,6 +70,10 @@ fn the_walker_command_runs_the_external_registry() {
             "3",
             "--init",
             "theta=-0.5235987755982988,theta_dot=1.5",
+            // At this speed the hub passes over the stance spoke faster than gravity holds it
+            // down (the normal force falls through 0 at 0.5958 s): pinned, as the file's
+            // wheel is meant to roll, not hop.
+            "--bilateral",
         ],
     )
     .unwrap_or_else(|e| panic!("{e}"));

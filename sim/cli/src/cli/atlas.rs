@@ -108,7 +108,7 @@ fn run_model(w: &dyn Walker, a: &AtlasArgs) -> Result<String, CliError> {
                 .map_err(|e| CliError::Usage(format!("--param {}: {e}", ax.name)))?;
         }
     }
-    let spec = AtlasSpec::new(axes, set, a.run.tol.rtol.0, a.run.tol.atol.0);
+    let spec = AtlasSpec::new(axes, set, &a.run.tol.options(w));
     let shard = shard_of(a.run.shard.as_deref(), a.run.out.as_deref())?;
     let name = spec.name(w.name());
     let opts = spec.sweep_options();

@@ -88,7 +88,7 @@ fn run_model(w: &dyn Walker, a: &BasinArgs) -> Result<String, CliError> {
     let set = settings(&a.set);
     let axes = axes(&a.vary, "--vary", (2, 2), &[])?;
     let shard = shard_of(a.run.shard.as_deref(), a.run.out.as_deref())?;
-    let opts = a.run.tol.options();
+    let opts = a.run.tol.options(w);
     let copts = CycleOptions {
         sim: opts,
         ..CycleOptions::default()

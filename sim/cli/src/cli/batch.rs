@@ -199,7 +199,7 @@ pub fn run(models: Models, a: &BatchArgs) -> Result<String, CliError> {
     }
     let p = params(w, &a.set)?;
     let starts = read_starts(&*p, &a.starts)?;
-    let opts = a.tol.options();
+    let opts = a.tol.options(w);
     let states: Vec<_> = starts.iter().map(|s| s.state).collect();
     let t0 = std::time::Instant::now();
     let results = batch::run(&*p, &states, a.steps, &opts, &progress_bar(a.quiet));

@@ -290,7 +290,7 @@ fn run_model(w: &dyn Walker, a: &BifurcationArgs) -> Result<String, CliError> {
         a.transient,
         a.keep,
         a.block,
-        a.run.tol.options(),
+        a.run.tol.options(w),
     );
     if let (Some(sh), Some(dir)) = (shard, &a.run.out) {
         return run_shard(w, &*base, &spec, sh, dir, a.run.quiet, a.run.json);

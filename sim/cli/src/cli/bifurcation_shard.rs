@@ -48,6 +48,8 @@ pub(crate) struct BifurcationSpec {
     /// Integrator tolerances.
     pub rtol: f64,
     pub atol: f64,
+    /// Whether the ground only pushes (`Options::unilateral`).
+    pub unilateral: bool,
     /// The key every point line carries (model, its hash, and all of the above).
     pub key: String,
 }
@@ -74,6 +76,7 @@ impl BifurcationSpec {
             block,
             rtol: tol.rtol,
             atol: tol.atol,
+            unilateral: tol.unilateral,
             key: String::new(),
         };
         s.key = s.make_key(w);
@@ -85,7 +88,7 @@ impl BifurcationSpec {
         let mut set = self.set.clone();
         set.sort();
         format!(
-            "{}#{:016x}|{}|{:e}..{:e}/{}|{}|transient={},keep={},block={}|rtol={:e},atol={:e},method={:?}",
+            "{}#{:016x}|{}|{:e}..{:e}/{}|{}|transient={},keep={},block={}|rtol={:e},atol={:e},method={:?}{}",
             w.name(),
             w.model_hash(),
             self.param,
@@ -98,7 +101,10 @@ impl BifurcationSpec {
             self.block,
             o.cycle.sim.rtol,
             o.cycle.sim.atol,
-            o.cycle.sim.method
+            o.cycle.sim.method,
+            // Only a unilateral run's key says so: a bilateral one keeps the key (and so the
+            // shards) of the runs from before the ground contact was recorded.
+            if o.cycle.sim.unilateral { ",unilateral" } else { "" }
         )
     }
 
@@ -109,6 +115,7 @@ impl BifurcationSpec {
                 sim: Options {
                     rtol: self.rtol,
                     atol: self.atol,
+                    unilateral: self.unilateral,
                     ..Options::default()
                 },
                 ..CycleOptions::default()

@@ -91,7 +91,7 @@ fn run_model(w: &dyn Walker, a: &CycleArgs) -> Result<String, CliError> {
     let p = params(w, &a.set)?;
     let opts = CycleOptions {
         period: a.period,
-        sim: a.tol.options(),
+        sim: a.tol.options(w),
         ..CycleOptions::default()
     };
     let c = find(w, &*p, a.guess.as_deref(), !a.set.is_empty(), &opts)?;

@@ -229,7 +229,7 @@ fn outcome_json(o: &hybrid::Outcome) -> Value {
 
 fn run_model(w: &dyn Walker, a: &SimulateArgs) -> Result<String, CliError> {
     let p = params(w, &a.set)?;
-    let opts = a.tol.options();
+    let opts = a.tol.options(w);
     let base = guess_or_zero(w)?;
     let x0 = match &a.init {
         Some(s) => {

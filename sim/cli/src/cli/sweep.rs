@@ -173,7 +173,7 @@ fn run_model(w: &dyn Walker, a: &SweepArgs) -> Result<String, CliError> {
     };
     let opts = SweepOptions {
         cycle: CycleOptions {
-            sim: a.tol.options(),
+            sim: a.tol.options(w),
             ..CycleOptions::default()
         },
         ..SweepOptions::default()

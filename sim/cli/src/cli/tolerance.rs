@@ -1,14 +1,17 @@
-//! `--rtol R --atol A [--unilateral]`: the integrator tolerances and whether the ground can only
+//! `--rtol R --atol A [--unilateral | --bilateral]`: the integrator tolerances and whether the ground can only
 //! push, one declaration flattened into every command that simulates (simulate, cycle, sweep,
 //! batch, atlas, basin, bifurcation).
 //!
-//! The defaults are [`Options::default`]'s, so a command without the flags runs as it always did.
+//! The tolerances default to [`Options::default`]'s; the ground contact is the model file's
+//! (`[ground] contact`, unilateral unless declared bilateral), and `--unilateral` or
+//! `--bilateral` overrides it.
 //! A value is checked when the command line is parsed: a tolerance must be a finite number in
 //! (0, 1) (a relative error of 1 or more, or an absolute one of 1 rad or rad/s, is no
 //! simulation), and rtol at least f64's relative precision, so `--rtol 0`, `--rtol -1`,
 //! `--rtol 1e-20` or `--atol nan` is a usage error, never a run.
 
 use walker_sim::hybrid::Options;
+use walker_sim::model::Walker;
 
 /// A tolerance read from the command line; shown in help as `1e-10`, not `0.0000000001`.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -66,25 +69,30 @@ pub struct ToleranceArgs {
     pub atol: Tolerance,
     /// The ground can only push: a stance contact (or a loaded telescopic spoke's tip) whose
     /// normal force falls through 0 ends the step (`ground_pulls`: it lifts off, and the model has
-    /// no phase to go on in). Without it the stance contact holds whatever its force, as in the
-    /// paper.
-    #[arg(long)]
+    /// no phase to go on in). This is the default unless the model file declares `[ground]
+    /// contact = "bilateral"` (crossed_frames does, as the paper pins the stance tip).
+    #[arg(long, conflicts_with = "bilateral")]
     pub unilateral: bool,
+    /// The stance contact holds whatever its normal force (the ground may pull), whatever the
+    /// model file declares.
+    #[arg(long)]
+    pub bilateral: bool,
 }
 
 impl ToleranceArgs {
-    /// `base` with these tolerances.
-    pub fn apply(&self, base: Options) -> Options {
+    /// `base` with these tolerances and the ground contact of model `w`: its file's (`[ground]
+    /// contact`) unless `--unilateral` or `--bilateral` says otherwise.
+    pub fn apply(&self, base: Options, w: &dyn Walker) -> Options {
         Options {
             rtol: self.rtol.0,
             atol: self.atol.0,
-            unilateral: self.unilateral,
+            unilateral: self.unilateral || (!self.bilateral && !w.bilateral_ground()),
             ..base
         }
     }
 
-    /// [`Options::default`] with these tolerances.
-    pub fn options(&self) -> Options {
-        self.apply(Options::default())
+    /// [`Options::default`] with these tolerances and `w`'s ground contact.
+    pub fn options(&self, w: &dyn Walker) -> Options {
+        self.apply(Options::default(), w)
     }
 }
