@@ -1,5 +1,5 @@
 //! One model's measurement: the CPU time of the whole `walker derive FILE` process, repeated when
-//! it is short, and what it printed.
+//! it is short (the median of the runs), and what it printed.
 
 use crate::run::{run, Outcome};
 use std::path::Path;
@@ -45,6 +45,14 @@ impl Time {
 /// Runs shorter than this [s] are repeated, to take the median of `repeat` runs.
 const REPEAT_BELOW: f64 = 2.0;
 
+/// Runs of a few milliseconds are repeated further, until the runs add up to this much CPU
+/// time [s] (or [`MOST_RUNS`] runs): the process's own start-up (about 1 ms) and the clock's
+/// granularity make one or three such runs a noisy sample.
+const SHORT_TOTAL: f64 = 0.5;
+
+/// Most runs of one model.
+const MOST_RUNS: usize = 60;
+
 /// Times `walker derive FILE` (text output); returns the time and the first run's output.
 pub fn derive(
     walker: &Path,
@@ -54,7 +62,9 @@ pub fn derive(
 ) -> (Time, Option<String>) {
     let mut cpus = Vec::new();
     let mut output = None;
-    while cpus.len() < repeat.max(1) {
+    while cpus.len() < repeat.max(1)
+        || (cpus.iter().sum::<f64>() < SHORT_TOTAL && cpus.len() < MOST_RUNS)
+    {
         let mut cmd = Command::new(walker);
         cmd.arg("derive").arg(file);
         let r = match run(&mut cmd, limit) {

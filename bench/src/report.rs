@@ -215,7 +215,7 @@ pub fn markdown(res: &Results, header: &str) -> String {
         "wall time (CPU time cannot be read on this platform) of the whole `walker derive FILE` process"
     };
     let mut s = format!(
-        "{header}\nTimes: {clock}, median of up to {} runs when under 2 s. ",
+        "{header}\nTimes: {clock}: the median of {} runs when under 2 s, and of as many as add up to 0.5 s (at most 60) when a run takes milliseconds. ",
         res.repeat
     );
     s.push_str(
