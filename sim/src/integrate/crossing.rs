@@ -45,6 +45,47 @@ impl Cubic {
         ((self.a * theta + self.b) * theta + self.c) * theta + self.d
     }
 
+    /// p'(theta), per unit theta.
+    #[inline]
+    pub(crate) fn slope(&self, theta: f64) -> f64 {
+        (3.0 * self.a * theta + 2.0 * self.b) * theta + self.c
+    }
+
+    /// A zero of p strictly inside (`lo`, `hi`) and p's slope there, when p changes sign
+    /// between them: Newton's method on the cubic, kept inside the shrinking bracket by
+    /// bisection (no guard is evaluated). `None` when p does not change sign there. The result
+    /// is only as good as the cubic: the first guess of [`super::events::locate`].
+    pub(crate) fn root_in(&self, lo: f64, hi: f64) -> Option<(f64, f64)> {
+        let (mut a, mut b) = (lo, hi);
+        let (pa, pb) = (self.at(a), self.at(b));
+        // (NaN ends fail this too.)
+        let changes_sign = pa * pb < 0.0;
+        if !changes_sign {
+            return None;
+        }
+        let rising = pb > 0.0;
+        let mut t = a + (b - a) * (pa / (pa - pb));
+        for _ in 0..16 {
+            if !(t > a && t < b) {
+                t = 0.5 * (a + b);
+            }
+            let v = self.at(t);
+            if (v > 0.0) == rising {
+                b = t;
+            } else {
+                a = t;
+            }
+            let s = self.slope(t);
+            let next = t - v / s;
+            if (next - t).abs() <= 1e-15 * (1.0 + t.abs()) || b - a <= 1e-15 {
+                t = next;
+                break;
+            }
+            t = next;
+        }
+        (t > lo && t < hi).then(|| (t, self.slope(t)))
+    }
+
     /// Zeros of p'(theta) = 3a theta^2 + 2b theta + c strictly inside (0, 1), in increasing order.
     #[inline]
     pub(crate) fn critical_points(&self) -> [Option<f64>; 2] {
@@ -166,6 +207,24 @@ mod tests {
         let r = Cubic::hermite(-g(0.0), -g(1.0), -dg(0.0), -dg(1.0));
         assert!(r.suspects(Direction::Rising, 0.0)[0].is_some());
         assert!(r.suspects(Direction::Either, 0.0)[0].is_some());
+    }
+
+    #[test]
+    fn root_in_finds_the_cubic_s_zero_and_its_slope_only_where_it_changes_sign() {
+        // p = (theta - 0.3)(theta - 0.8)(theta + 1): zeros at 0.3 and 0.8 in [0, 1].
+        let p = |t: f64| (t - 0.3) * (t - 0.8) * (t + 1.0);
+        let dp = |t: f64| (t - 0.8) * (t + 1.0) + (t - 0.3) * (t + 1.0) + (t - 0.3) * (t - 0.8);
+        let c = Cubic::hermite(p(0.0), p(1.0), dp(0.0), dp(1.0));
+        let (t, s) = c.root_in(0.0, 0.5).unwrap();
+        assert!(
+            (t - 0.3).abs() < 1e-14 && (s - dp(0.3)).abs() < 1e-12,
+            "{t} {s}"
+        );
+        let (t, _) = c.root_in(0.5, 1.0).unwrap();
+        assert!((t - 0.8).abs() < 1e-14, "{t}");
+        // No sign change: no root claimed.
+        assert_eq!(c.root_in(0.35, 0.75), None);
+        assert_eq!(c.root_in(0.0, 1.0), None);
     }
 
     #[test]

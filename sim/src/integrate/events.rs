@@ -5,8 +5,9 @@
 //! points of the continuous extension (the step end uses y_new itself), so a
 //! guard that dips below zero and comes back inside one step is caught as
 //! long as a sub-sample lands in the dip. A bracketed crossing is refined
-//! with the Illinois variant of regula falsi on the same continuous
-//! extension; the step is never re-integrated.
+//! on the same continuous extension ([`locate`]: from the root of the
+//! guard's cubic interpolant, by secant steps kept inside the bracket, with
+//! bisection as the fallback); the step is never re-integrated.
 
 use super::crossing::Cubic;
 use super::state::{max_abs, OdeState};
@@ -378,6 +379,13 @@ pub(crate) fn scan_step<S: OdeState, G: Guards<S> + ?Sized>(
     let mut k = 0;
     let mut mid = [0.0; MAX_GUARDS];
     let interpolate = *track.rates_ok && end.is_some();
+    // The guards at the step start: `track.values` moves on with the samples, and a crossing's
+    // first guess comes from the cubic between the step's ends.
+    let start = if interpolate {
+        *track.values
+    } else {
+        [0.0; MAX_GUARDS]
+    };
     if let (true, Some((g1, r1))) = (interpolate, end) {
         guards.values(span.time(0.5), &stepper.state_at(0.5), &mut mid[..m]);
         thetas[k] = 0.5;
@@ -464,7 +472,21 @@ pub(crate) fn scan_step<S: OdeState, G: Guards<S> + ?Sized>(
                     guards.values(span.time(th), &stepper.state_at(th), &mut g[..m]);
                     g[i]
                 };
-                let theta = locate(eval, theta_a, theta_b, *p, g, span.h, tol_t);
+                // The guard's cubic between the step's ends places the root to about its
+                // interpolation error: the refinement starts there, with the cubic's slope.
+                let guess = match end {
+                    Some((g1, r1)) if interpolate => {
+                        let c = Cubic::hermite(
+                            start[i],
+                            g1[i],
+                            span.h * track.rates[i],
+                            span.h * r1[i],
+                        );
+                        c.root_in(theta_a, theta_b)
+                    }
+                    _ => None,
+                };
+                let theta = locate(eval, theta_a, theta_b, *p, g, guess, span.h, tol_t);
                 let t = span.time(theta);
                 let earlier = match best {
                     None => true,
@@ -491,18 +513,31 @@ pub(crate) fn scan_step<S: OdeState, G: Guards<S> + ?Sized>(
     Scan::Quiet
 }
 
-/// Illinois (modified regula falsi) on θ ∈ [a, b] with g(a) = `ga` strictly
-/// on the pre-crossing side and g(b) = `gb` on the triggering side (or 0).
-/// Stops when the bracket is at most `tol_t` wide in time (|h| (b - a)), or
-/// cannot shrink further in floating point, and returns the end on the
-/// triggering side, so the returned point has crossed and a sign change
-/// brackets it. An exact zero is returned as is.
+/// The crossing of g in θ ∈ [a, b], with g(a) = `ga` strictly on the pre-crossing side and
+/// g(b) = `gb` on the triggering side (or 0), a < b. Stops when the bracket is at most `tol_t`
+/// wide in time (|h| (b - a)), or cannot shrink further in floating point, and returns the end
+/// on the triggering side, so the returned point has crossed and a sign change brackets it. An
+/// exact zero is returned as is.
+///
+/// The points tried: `guess` first when given (the root of the guard's cubic interpolant, with
+/// the cubic's slope there per unit θ), then a Newton step from it with that slope, then
+/// secants through the last two points (superlinear: the error of each is about the product of
+/// the last two), each kept strictly inside the bracket of true values. A secant correction
+/// below half the tolerance means its point p is far closer to the root than that: the next
+/// point mirrors the last one across p, which closes the bracket around the root (so the
+/// located time is as good as the secant's, usually near rounding, not merely within the
+/// tolerance: multipliers by finite differences of the Poincare map need that). Where the
+/// steps between successive points have not halved in three points, the next is the bracket's
+/// midpoint (so at worst this is bisection). Every point is a true evaluation on the dense output: the guess only saves
+/// evaluations.
+#[allow(clippy::too_many_arguments)]
 pub(crate) fn locate(
     mut g: impl FnMut(f64) -> f64,
     mut a: f64,
     mut b: f64,
-    mut ga: f64,
-    mut gb: f64,
+    ga: f64,
+    gb: f64,
+    guess: Option<(f64, f64)>,
     h: f64,
     tol_t: f64,
 ) -> f64 {
@@ -510,14 +545,47 @@ pub(crate) fn locate(
         return b;
     }
     let pre = ga.signum();
-    // Which end was replaced last: +1 = a, -1 = b, 0 = none yet.
-    let mut side = 0i8;
-    for _ in 0..MAX_REFINE_ITERS {
+    // Half the time tolerance, in step fractions.
+    let nudge = 0.5 * tol_t / h.abs();
+    // The last two points evaluated, for the secant: at first the bracket's ends.
+    let (mut x0, mut f0, mut x1, mut f1) = (a, ga, b, gb);
+    // The step between the last two points three points ago, and points since.
+    let (mut step_ref, mut since) = (b - a, 0usize);
+    for k in 0..MAX_REFINE_ITERS {
         if (b - a) * h.abs() <= tol_t {
             break;
         }
-        // Secant through the (possibly Illinois-halved) end values.
-        let mut m = a + (b - a) * (ga / (ga - gb));
+        let secant = |x0: f64, f0: f64, x1: f64, f1: f64| {
+            (f1 != f0).then(|| x1 - f1 * (x1 - x0) / (f1 - f0))
+        };
+        let proposal = match (k, guess) {
+            (0, Some((t, _))) => Some(t),
+            (1, Some((_, slope))) if slope.is_finite() && slope != 0.0 => Some(x1 - f1 / slope),
+            _ => secant(x0, f0, x1, f1),
+        };
+        let mut m = match proposal {
+            // A correction below half the tolerance: the root is about at p, much closer to it
+            // than x1 is (the secant converges superlinearly). The point as far past p as x1 is
+            // before it (at least a few ulps) lies beyond the root and closes the bracket to
+            // twice the correction, with the root near its middle.
+            Some(p) if k > 0 && (p - x1).abs() < nudge => {
+                let d = (p - x1).abs().max(4.0 * f64::EPSILON * p.abs().max(1.0));
+                if x1 == a {
+                    p + d
+                } else {
+                    p - d
+                }
+            }
+            Some(p) => p,
+            None => 0.5 * (a + b),
+        };
+        if since >= 3 {
+            // The steps have not halved in three points: not converging, bisect.
+            if (x1 - x0).abs() > 0.5 * step_ref {
+                m = 0.5 * (a + b);
+            }
+            (step_ref, since) = ((x1 - x0).abs(), 0);
+        }
         if !(m > a && m < b) {
             m = 0.5 * (a + b);
             if !(m > a && m < b) {
@@ -530,19 +598,69 @@ pub(crate) fn locate(
         }
         if gm * pre > 0.0 {
             a = m;
-            ga = gm;
-            if side == 1 {
-                gb *= 0.5;
-            }
-            side = 1;
         } else {
             b = m;
-            gb = gm;
-            if side == -1 {
-                ga *= 0.5;
-            }
-            side = -1;
         }
+        (x0, f0, x1, f1) = (x1, f1, m, gm);
+        since += 1;
     }
     b
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A falling guard on the step fraction theta: g = cos(2 theta) - 0.3 + 0.05 theta^3,
+    /// root near 0.63.
+    fn guard(t: f64) -> f64 {
+        (2.0 * t).cos() - 0.3 + 0.05 * t * t * t
+    }
+
+    /// `locate` on [0.2, 1] with step h and tolerance tol: (theta, evaluations).
+    fn run(guess: Option<(f64, f64)>, h: f64, tol: f64) -> (f64, usize) {
+        let mut n = 0;
+        let th = locate(
+            |t| {
+                n += 1;
+                guard(t)
+            },
+            0.2,
+            1.0,
+            guard(0.2),
+            guard(1.0),
+            guess,
+            h,
+            tol,
+        );
+        (th, n)
+    }
+
+    #[test]
+    fn the_located_point_has_crossed_and_is_within_the_tolerance_with_or_without_a_guess() {
+        // The root by bisection to rounding.
+        let (mut a, mut b) = (0.2_f64, 1.0_f64);
+        for _ in 0..200 {
+            let m = 0.5 * (a + b);
+            if guard(m) > 0.0 {
+                a = m
+            } else {
+                b = m
+            }
+        }
+        let root = 0.5 * (a + b);
+        let (h, tol) = (0.3, 1e-13);
+        let slope = |t: f64| -2.0 * (2.0 * t).sin() + 0.15 * t * t;
+        let plain = run(None, h, tol);
+        // A guess off by 1e-3 (a loose step's interpolation error) with a slope off by 2 %.
+        let guessed = run(Some((root + 1e-3, 1.02 * slope(root + 1e-3))), h, tol);
+        // A guess outside the bracket is not used.
+        let outside = run(Some((1.5, slope(1.5))), h, tol);
+        for (th, n) in [plain, guessed, outside] {
+            assert!(guard(th) <= 0.0, "not crossed at {th} after {n}");
+            assert!((th - root).abs() * h <= tol, "{th} vs {root}");
+        }
+        assert!(guessed.1 < plain.1, "{guessed:?} vs {plain:?}");
+        assert!(guessed.1 <= 6, "{guessed:?}");
+    }
 }

@@ -31,7 +31,7 @@
 //! * `stepsize`: Hairer's controller and initial step estimate, shared;
 //!   `stepper`: what the driver needs from either method.
 //! * [`events`]: [`Guards`], [`Direction`], the no-re-arm rule
-//!   ([`Arming`]), sub-sampling of each step and Illinois refinement.
+//!   ([`Arming`]), sub-sampling of each step and the refinement of a crossing.
 //! * [`solve`]: [`Options`], [`Stop`], [`Stats`] and [`Integrator::solve`].
 //!
 //! # Events and resets
