@@ -523,10 +523,12 @@ pub(crate) fn scan_step<S: OdeState, G: Guards<S> + ?Sized>(
 /// the cubic's slope there per unit θ), then a Newton step from it with that slope, then
 /// secants through the last two points (superlinear: the error of each is about the product of
 /// the last two), each kept strictly inside the bracket of true values. A secant correction
-/// below half the tolerance means its point p is far closer to the root than that: the next
-/// point mirrors the last one across p, which closes the bracket around the root (so the
-/// located time is as good as the secant's, usually near rounding, not merely within the
-/// tolerance: multipliers by finite differences of the Poincare map need that). Where the
+/// below a thousandth of the tolerance (or at rounding level) means its point p is at least
+/// that close to the root: the next point mirrors the last one across p, which closes the
+/// bracket around the root far inside the tolerance. (Mirroring at half the tolerance saved
+/// one more evaluation but left the located time anywhere within the tolerance, noise that
+/// multipliers by finite differences of the Poincare map pick up: a documented multiplier moved
+/// in its seventh digit.) Where the
 /// steps between successive points have not halved in three points, the next is the bracket's
 /// midpoint (so at worst this is bisection). Every point is a true evaluation on the dense output: the guess only saves
 /// evaluations.
@@ -545,8 +547,14 @@ pub(crate) fn locate(
         return b;
     }
     let pre = ga.signum();
-    // Half the time tolerance, in step fractions.
-    let nudge = 0.5 * tol_t / h.abs();
+    // A secant correction below this [step fractions] counts as converged: a thousandth of the
+    // time tolerance, or a few rounding units of theta. Converging further than the tolerance
+    // asks costs about one secant step and makes the located time (and so the Poincare map)
+    // smooth in the initial state to near rounding, which multipliers by finite differences
+    // need (a located time anywhere inside the tolerance would put 1e-14 s of noise into a map
+    // differenced at 1e-7).
+    let converged =
+        (1e-3 * tol_t / h.abs()).max(8.0 * f64::EPSILON * a.abs().max(b.abs()).max(1.0));
     // The last two points evaluated, for the secant: at first the bracket's ends.
     let (mut x0, mut f0, mut x1, mut f1) = (a, ga, b, gb);
     // The step between the last two points three points ago, and points since.
@@ -568,7 +576,7 @@ pub(crate) fn locate(
             // than x1 is (the secant converges superlinearly). The point as far past p as x1 is
             // before it (at least a few ulps) lies beyond the root and closes the bracket to
             // twice the correction, with the root near its middle.
-            Some(p) if k > 0 && (p - x1).abs() < nudge => {
+            Some(p) if k > 0 && (p - x1).abs() < converged => {
                 let d = (p - x1).abs().max(4.0 * f64::EPSILON * p.abs().max(1.0));
                 if x1 == a {
                     p + d
@@ -595,6 +603,10 @@ pub(crate) fn locate(
         let gm = g(m);
         if gm == 0.0 {
             return m;
+        }
+        if gm.is_nan() {
+            // No side to put it on: the bracket so far is the answer (b has a true value).
+            break;
         }
         if gm * pre > 0.0 {
             a = m;
@@ -662,5 +674,14 @@ mod tests {
         }
         assert!(guessed.1 < plain.1, "{guessed:?} vs {plain:?}");
         assert!(guessed.1 <= 6, "{guessed:?}");
+        // The guess outside the bracket is skipped: the same points as without one... except
+        // the Newton step from the bracket end, so at most one more.
+        assert!(outside.1 <= plain.1 + 1, "{outside:?} vs {plain:?}");
+        // A step integrated backwards in time (h < 0) and a NaN guess: still crossed, within
+        // the tolerance.
+        for guess in [None, Some((f64::NAN, f64::NAN))] {
+            let (th, _) = run(guess, -h, tol);
+            assert!(guard(th) <= 0.0 && (th - root).abs() * h <= tol, "{th}");
+        }
     }
 }
