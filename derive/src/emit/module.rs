@@ -319,7 +319,10 @@ pub fn module(eq: &Equations, rt: &TokenStream) -> TokenStream {
     });
     let heights = ctx.vector_body(&height_exprs, true);
     let solve = if eq.mass_matrix_is_diagonal() {
-        let idx = (0..n).map(|i| quote! { f[#i] / m[#i][#i] });
+        // Times the reciprocal rather than divided by M's entry: M's entries are ready long
+        // before f (which waits on the sines), so the division runs beside them and only a
+        // multiplication is left on the flow's critical path.
+        let idx = (0..n).map(|i| quote! { f[#i] * (1.0 / m[#i][#i]) });
         quote! { [#(#idx),*] }
     } else {
         quote! {
