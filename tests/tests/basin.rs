@@ -44,7 +44,24 @@ fn the_fixed_point_reaches_the_cycle_and_a_far_start_falls() {
     assert_eq!(pts[0]["steps"], 0);
     assert_eq!(pts[1]["class"], "reached");
     assert!(pts[1]["steps"].as_u64().unwrap() > 0);
-    let far = pts[25]["class"].as_str().unwrap();
+    // Half a rad/s faster, the stance foot would have to be pulled down (compass_gait declares
+    // no `[ground]`: the ground only pushes); held with --bilateral, the walker falls instead.
+    assert_eq!(pts[25]["class"], "ground_pulls");
+    let pinned = json(
+        &walker(&[
+            "basin",
+            "compass_gait",
+            "--vary",
+            &a,
+            "--vary",
+            &b,
+            "--json",
+            "--quiet",
+            "--bilateral",
+        ])
+        .unwrap(),
+    );
+    let far = pinned["points"][25]["class"].as_str().unwrap();
     assert!(far.starts_with("fell"), "{far}");
 }
 

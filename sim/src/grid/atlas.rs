@@ -86,9 +86,10 @@ pub struct AtlasSpec {
     pub rtol: f64,
     /// Absolute integrator tolerance \[rad, rad/s\].
     pub atol: f64,
-    /// Whether the ground only pushes ([`crate::hybrid::Options::unilateral`]); absent in the
-    /// headers of shards written before it was recorded, which ran bilateral.
-    #[serde(default)]
+    /// Whether the ground only pushes ([`crate::hybrid::Options::unilateral`]). Written only
+    /// when true, so a bilateral spec's header is that of shards from before it was recorded
+    /// (which ran bilateral), and they resume and merge with it.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
     pub unilateral: bool,
     /// The sweep options in full (their Debug text): another build's defaults are another spec.
     pub options: String,
@@ -119,12 +120,7 @@ impl AtlasSpec {
         let base = CycleOptions::default();
         SweepOptions {
             cycle: CycleOptions {
-                sim: crate::hybrid::Options {
-                    rtol: self.rtol,
-                    atol: self.atol,
-                    unilateral: self.unilateral,
-                    ..base.sim
-                },
+                sim: crate::hybrid::Options::with_tolerances(self.rtol, self.atol, self.unilateral),
                 ..base
             },
             ..SweepOptions::default()
@@ -451,6 +447,26 @@ mod tests {
                 "{e}"
             );
         }
+    }
+
+    #[test]
+    fn a_bilateral_spec_reads_and_writes_as_before_the_contact_was_recorded() {
+        let ax = |s| Axis::parse(s, "--param").unwrap();
+        let sim = crate::hybrid::Options::default();
+        let spec = AtlasSpec::new(vec![ax("a=0:1:4"), ax("b=0:1:3")], vec![], &sim);
+        let text = serde_json::to_string(&spec).unwrap();
+        assert!(!text.contains("unilateral\""), "{text}");
+        // An old header (no key) reads as bilateral, the same spec.
+        let back: AtlasSpec = serde_json::from_str(&text).unwrap();
+        assert_eq!(back, spec);
+        let pushing = crate::hybrid::Options {
+            unilateral: true,
+            ..sim
+        };
+        let u = AtlasSpec::new(spec.axes.clone(), vec![], &pushing);
+        assert!(serde_json::to_string(&u).unwrap().contains("\"unilateral\":true"));
+        assert_ne!(u, spec);
+        assert!(u.sweep_options().cycle.sim.unilateral);
     }
 
     #[test]

@@ -35,6 +35,11 @@ pub struct BasinSpec {
     pub rtol: f64,
     /// Absolute integrator tolerance \[rad, rad/s\].
     pub atol: f64,
+    /// Whether the ground only pushes ([`crate::hybrid::Options::unilateral`]). Written only
+    /// when true, so a bilateral spec's JSON, key and header are those of runs from before it
+    /// was recorded.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub unilateral: bool,
     /// A start has reached the cycle when |x_k - x*|_inf is below this (state units).
     pub reach: f64,
     /// The cycle's fixed point x*, as f64 bit patterns (exact through JSON).
@@ -136,11 +141,7 @@ fn classify(
     if invalid(x) {
         return ("below_ground".into(), 0);
     }
-    let opts = crate::hybrid::Options {
-        rtol: spec.rtol,
-        atol: spec.atol,
-        ..crate::hybrid::Options::default()
-    };
+    let opts = crate::hybrid::Options::with_tolerances(spec.rtol, spec.atol, spec.unilateral);
     let near = |y: &State| {
         y.iter()
             .zip(fixed.iter())

@@ -25,9 +25,11 @@
 //! * with [`Options::unilateral`], the stance contact's normal force
 //!   ([`Walker::stance_reaction`]) falls through 0: the ground would have to pull, the contact
 //!   lifts off, and a one-phase model has no phase to go on in: [`Outcome::GroundPulls`] (at
-//!   t = 0 when the step starts with it negative). Off by default: the paper's gaits are
-//!   computed with a stance contact that holds (bilateral), and their smallest normal force is
-//!   reported instead ([`crate::analysis::min_normal_force`]);
+//!   t = 0 when the step starts with it negative). [`Options::for_walker`] turns it on unless
+//!   the model file declares its ground contact bilateral (`[ground] contact`), and every
+//!   `walker` command uses that; `Options::default()` keeps the contact held (the paper's
+//!   gaits are computed so, and their smallest normal force is reported instead,
+//!   [`crate::analysis::min_normal_force`]);
 //! * no event within `max_step_time` seconds (or the integrator's trial-step budget):
 //!   [`Outcome::StepLimit`]; any other integrator failure: [`Outcome::IntegratorFailure`].
 //!
@@ -91,6 +93,17 @@ impl Options {
     pub fn for_walker(w: &dyn Walker) -> Self {
         Self {
             unilateral: !w.bilateral_ground(),
+            ..Self::default()
+        }
+    }
+
+    /// The defaults with these tolerances and ground contact: what a sharded run's spec
+    /// (atlas, basin, bifurcation) records of the simulation.
+    pub fn with_tolerances(rtol: f64, atol: f64, unilateral: bool) -> Self {
+        Self {
+            rtol,
+            atol,
+            unilateral,
             ..Self::default()
         }
     }

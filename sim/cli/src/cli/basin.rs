@@ -99,6 +99,7 @@ fn run_model(w: &dyn Walker, a: &BasinArgs) -> Result<String, CliError> {
         settings: set,
         rtol: opts.rtol,
         atol: opts.atol,
+        unilateral: opts.unilateral,
         reach: REACH,
         fixed_point: Vec::new(),
     };

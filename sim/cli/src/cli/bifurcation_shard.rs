@@ -48,7 +48,9 @@ pub(crate) struct BifurcationSpec {
     /// Integrator tolerances.
     pub rtol: f64,
     pub atol: f64,
-    /// Whether the ground only pushes (`Options::unilateral`).
+    /// Whether the ground only pushes (`Options::unilateral`). Written only when true, so the
+    /// shards of bilateral runs from before it was recorded still merge.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
     pub unilateral: bool,
     /// The key every point line carries (model, its hash, and all of the above).
     pub key: String,
@@ -112,12 +114,7 @@ impl BifurcationSpec {
     pub fn options(&self) -> BifurcationOptions {
         BifurcationOptions {
             cycle: CycleOptions {
-                sim: Options {
-                    rtol: self.rtol,
-                    atol: self.atol,
-                    unilateral: self.unilateral,
-                    ..Options::default()
-                },
+                sim: Options::with_tolerances(self.rtol, self.atol, self.unilateral),
                 ..CycleOptions::default()
             },
             transient: self.transient,

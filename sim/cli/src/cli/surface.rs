@@ -94,7 +94,10 @@ fn run_model(w: &dyn Walker, a: &SurfaceArgs) -> Result<String, CliError> {
         Some(al) if al.is_finite() => (al, "given with --alpha".to_string()),
         Some(al) => return Err(CliError::Usage(format!("--alpha {al}: not a number"))),
         None => {
-            let opts = CycleOptions::default();
+            let opts = CycleOptions {
+                sim: walker_sim::hybrid::Options::for_walker(&*base),
+                ..CycleOptions::default()
+            };
             let x0 = match base.guess().and_then(State::from_slice) {
                 Some(g) => g,
                 None => analysis::posture_start(&*base, &opts.sim).map_err(|e| {
