@@ -36,7 +36,8 @@ pub struct ChainsArgs {
     /// CPU-time limit of one SymPy run [s].
     #[arg(long, value_parser = seconds, default_value = "120")]
     pub sympy_timeout: f64,
-    /// Runs per model when a run takes under 2 s (the median is reported).
+    /// Fewest runs per model when a run takes under 2 s (the median is reported); runs of a few
+    /// milliseconds are repeated further, until they add up to 0.5 s of CPU (at most 60).
     #[arg(long, default_value_t = 3)]
     pub repeat: usize,
     /// Skip the renamed twins.
