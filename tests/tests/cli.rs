@@ -587,4 +587,12 @@ fn the_ground_contact_is_the_model_files_unless_a_flag_overrides_it() {
     let cg = walker_generated::compass_gait::Params::default();
     assert!(cf.bilateral_ground() && !Options::for_walker(&cf).unilateral);
     assert!(!cg.bilateral_ground() && Options::for_walker(&cg).unilateral);
+    // `walker cycle` says which it searched with.
+    let contact = |args: &[&str]| json(&walker(args).unwrap())["ground_contact"].clone();
+    assert_eq!(contact(&["cycle", "crossed_frames", "--json"]), "bilateral");
+    assert_eq!(contact(&["cycle", "compass_gait", "--json"]), "unilateral");
+    assert_eq!(
+        contact(&["cycle", "compass_gait", "--json", "--bilateral"]),
+        "bilateral"
+    );
 }

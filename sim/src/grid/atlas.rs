@@ -464,7 +464,9 @@ mod tests {
             ..sim
         };
         let u = AtlasSpec::new(spec.axes.clone(), vec![], &pushing);
-        assert!(serde_json::to_string(&u).unwrap().contains("\"unilateral\":true"));
+        assert!(serde_json::to_string(&u)
+            .unwrap()
+            .contains("\"unilateral\":true"));
         assert_ne!(u, spec);
         assert!(u.sweep_options().cycle.sim.unilateral);
     }

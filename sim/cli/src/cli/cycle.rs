@@ -25,7 +25,10 @@ pub struct CycleArgs {
     pub period: usize,
     /// Print one JSON object: `steps_per_cycle` (the k of a period-k cycle), `section`,
     /// `step_period` [s], `step_length` [m], `speed` [m/s], `descriptors`, `multipliers`,
-    /// `stable`, `residual`, `min_normal_force` (`value` [N], `t` [s] from the cycle's start,
+    /// `stable`, `residual`, `ground_contact` (`unilateral`: the cycle was searched with the
+    /// ground only pushing; `bilateral`: with the stance contact held whatever its force, from the
+    /// model file or `--unilateral` / `--bilateral`), `min_normal_force` (`value` [N], `t` [s]
+    /// from the cycle's start,
     /// `step`, `contact`: the smallest normal force of the stance contact over the cycle, or of
     /// the ground's total, contact "all ground contacts", where no contact is at the origin;
     /// below 0 the ground would have to pull), `phases` (each with its duration [s]); a model
@@ -107,6 +110,7 @@ fn run_model(w: &dyn Walker, a: &CycleArgs) -> Result<String, CliError> {
             "stable": c.stable,
             "residual": c.residual,
             "min_normal_force": normal_force_json(&*p, &c, &opts),
+            "ground_contact": ground_contact(opts.sim.unilateral),
             "phases": phases(&*p, &c, &opts).iter().map(|(k, name, d)| json!({"step": k, "name": name, "duration": d})).collect::<Vec<_>>(),
         });
         if !p.spring_names().is_empty() {
@@ -212,6 +216,14 @@ fn run_model(w: &dyn Walker, a: &CycleArgs) -> Result<String, CliError> {
             "the stance contact's"
         };
         s.push_str(&format!(
+            "ground contact: {}\n",
+            if opts.sim.unilateral {
+                "unilateral (the ground only pushes)"
+            } else {
+                "bilateral (held whatever its force)"
+            }
+        ));
+        s.push_str(&format!(
             "smallest normal force, {whose}: {:.6} N ({}, step {}, t = {:.6} s){}\n",
             f.value,
             f.contact,
@@ -262,4 +274,13 @@ fn normal_force_json(w: &dyn Walker, c: &CycleResult, opts: &CycleOptions) -> se
 
 pub fn run(models: Models, a: &CycleArgs) -> Result<String, CliError> {
     run_model(compiled(models, &a.model)?, a)
+}
+
+/// The ground contact a cycle was searched with, as `--json` names it.
+fn ground_contact(unilateral: bool) -> &'static str {
+    if unilateral {
+        "unilateral"
+    } else {
+        "bilateral"
+    }
 }
