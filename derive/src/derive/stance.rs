@@ -44,6 +44,24 @@ pub struct ContactEq {
     pub z: Expr,
 }
 
+impl ContactEq {
+    /// The contact's Jacobian, rows d x/dq and d z/dq over `coordinates` (all of the model's,
+    /// anchors included): its velocity is J q' \[m/s\]. Derived from `x` and `z` when asked, so it
+    /// always belongs to them (a limit taken on the model rewrites them).
+    pub fn jacobian(&self, coordinates: &[String]) -> [Vec<Expr>; 2] {
+        [&self.x, &self.z].map(|p| coordinates.iter().map(|q| p.diff(q)).collect())
+    }
+
+    /// J' q' \[m/s^2\]: the contact's acceleration at q'' = 0, the part a contact constraint's
+    /// acceleration row `J q'' + J' q' = 0` does not take from q'' (`sum_k d(J q')/dq_k q'_k`).
+    pub fn bias(&self, coordinates: &[String]) -> [Expr; 2] {
+        [&self.x, &self.z].map(|p| {
+            let velocity = super::kinematics::time_derivative(p, coordinates);
+            super::kinematics::time_derivative(&velocity, coordinates)
+        })
+    }
+}
+
 /// A gait descriptor (eq. 7) in the coordinates.
 #[derive(Clone, Debug)]
 pub struct DescriptorEq {

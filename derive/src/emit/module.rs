@@ -344,6 +344,36 @@ pub fn module(eq: &Equations, rt: &TokenStream) -> TokenStream {
             .collect();
         format!("[{}]", rows.join(", "))
     });
+    // Per contact: J = d(x, z)/dq (2 x n) and J' q'.
+    let jacobians: Vec<[Vec<Expr>; 2]> = eq
+        .contacts
+        .iter()
+        .map(|c| c.jacobian(&eq.coordinates))
+        .collect();
+    let jacobian_exprs: Vec<&Expr> = jacobians.iter().flat_map(|j| j.iter().flatten()).collect();
+    let contact_jacobians = ctx.body(&jacobian_exprs, true, |v| {
+        let per_contact: Vec<String> = v
+            .chunks(2 * n.max(1))
+            .map(|c| {
+                let (x, z) = c.split_at(n);
+                format!("[[{}], [{}]]", x.join(", "), z.join(", "))
+            })
+            .collect();
+        format!("[{}]", per_contact.join(", "))
+    });
+    let biases: Vec<[Expr; 2]> = eq
+        .contacts
+        .iter()
+        .map(|c| c.bias(&eq.coordinates))
+        .collect();
+    let bias_exprs: Vec<&Expr> = biases.iter().flatten().collect();
+    let contact_bias = ctx.body(&bias_exprs, true, |v| {
+        let rows: Vec<String> = v
+            .chunks(2)
+            .map(|c| format!("[{}, {}]", c[0], c[1]))
+            .collect();
+        format!("[{}]", rows.join(", "))
+    });
     let descriptor_exprs: Vec<&Expr> = eq.descriptors.iter().map(|d| &d.expr).collect();
     let descriptors = ctx.vector_body(&descriptor_exprs, true);
     let reaction = ctx.vector_body(&[&eq.stance_reaction[0], &eq.stance_reaction[1]], true);
@@ -454,6 +484,14 @@ pub fn module(eq: &Equations, rt: &TokenStream) -> TokenStream {
         pub fn energy_rate(p: &Params, x: &State) -> f64 #energy_rate
         /// Contact points (x along the slope, z above it) [m], stance contact at the origin.
         pub fn contact_positions(p: &Params, x: &State) -> [[f64; 2]; #nc] #contacts
+        /// Each contact's Jacobian J = d(x, z)/dq, rows x and z over the coordinates (its
+        /// velocity is J q' [m/s]): what a constraint holding the contact on the ground
+        /// differentiates to.
+        #[allow(clippy::type_complexity)]
+        pub fn contact_jacobians(p: &Params, x: &State) -> [[[f64; #n]; 2]; #nc] #contact_jacobians
+        /// Each contact's J' q' [m/s^2] (x, z): its acceleration when q'' = 0, so that its
+        /// acceleration is J q'' + J' q'.
+        pub fn contact_bias(p: &Params, x: &State) -> [[f64; 2]; #nc] #contact_bias
         /// Gait descriptors at the state.
         pub fn descriptors(p: &Params, x: &State) -> [f64; #nd] #descriptors
         /// The ground's force on the stance contact (along the slope, normal to it) [N] at the

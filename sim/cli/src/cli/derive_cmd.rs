@@ -127,7 +127,14 @@ pub fn to_json(eq: &Equations) -> Value {
         "energy": { "kinetic": eq.kinetic.to_text(), "potential": eq.potential.to_text() },
         "energy_rate": eq.energy_rate.to_text(),
         "stance_reaction": { "x": eq.stance_reaction[0].to_text(), "z": eq.stance_reaction[1].to_text() },
-        "contacts": eq.contacts.iter().map(|c| json!({"name": c.name, "x": c.x.to_text(), "z": c.z.to_text()})).collect::<Vec<_>>(),
+        "contacts": eq.contacts.iter().map(|c| {
+            let j = c.jacobian(&eq.coordinates);
+            let b = c.bias(&eq.coordinates);
+            let row = |r: &[Expr]| r.iter().map(|e| e.to_text()).collect::<Vec<_>>();
+            json!({"name": c.name, "x": c.x.to_text(), "z": c.z.to_text(),
+                   "jacobian": [row(&j[0]), row(&j[1])],
+                   "bias": [b[0].to_text(), b[1].to_text()]})
+        }).collect::<Vec<_>>(),
         "descriptors": eq.descriptors.iter().map(|d| json!({"name": d.name, "unit": d.unit, "expression": d.expr.to_text()})).collect::<Vec<_>>(),
     });
     if let Some(l) = &eq.limit {
@@ -221,6 +228,7 @@ pub fn to_text(eq: &Equations) -> String {
         s.push_str(&text_matrix("u", &eq.damping.torque));
     }
     s.push_str(&format!("dE/dt = {}\n", eq.energy_rate.to_text()));
+    s.push_str(&contacts_text(eq));
     s.push_str(&format!(
         "ground force on the stance contact, sum m (a - g) (x along, z normal to the slope; NAME_ddot = q''):\n  F_x = {}\n  F_z = {}\n",
         eq.stance_reaction[0].to_text(),
@@ -320,6 +328,42 @@ pub fn to_latex(eq: &Equations) -> String {
     }
     if eq.has_phase_graph() {
         s.push_str(&super::derive_phases::to_latex(eq));
+    }
+    s
+}
+
+/// Each contact's position, Jacobian J = d(x, z)/dq and J' q' (its acceleration at q'' = 0), the
+/// terms a constraint holding it on the ground is made of; zero entries left out.
+fn contacts_text(eq: &Equations) -> String {
+    let mut s = String::from(
+        "contacts (x along, z normal to the slope [m]; J = d(x, z)/dq, velocity J q'; J' q' [m/s^2], acceleration J q'' + J' q'):\n",
+    );
+    for c in &eq.contacts {
+        s.push_str(&format!(
+            "  {}: x = {}, z = {}\n",
+            c.name,
+            c.x.to_text(),
+            c.z.to_text()
+        ));
+        let j = c.jacobian(&eq.coordinates);
+        for (axis, row) in ["x", "z"].iter().zip(&j) {
+            let entries: Vec<String> = eq
+                .coordinates
+                .iter()
+                .zip(row)
+                .filter(|(_, e)| !e.is_zero())
+                .map(|(q, e)| format!("d{axis}/d{q} = {}", e.to_text()))
+                .collect();
+            if !entries.is_empty() {
+                s.push_str(&format!("    {}\n", entries.join(", ")));
+            }
+        }
+        let b = c.bias(&eq.coordinates);
+        s.push_str(&format!(
+            "    J' q' = [{}, {}]\n",
+            b[0].to_text(),
+            b[1].to_text()
+        ));
     }
     s
 }

@@ -1,0 +1,98 @@
+//! Every contact's Jacobian J = d(x, z)/dq and J' q' as the generator emits them
+//! (`contact_jacobians`, `contact_bias`), against central differences of the generated contact
+//! positions on random states of every model: J by differencing along each coordinate, J' q' by
+//! differencing J q' along q' (q moving with its velocity, q' held). Also the velocity J q'
+//! against the positions differenced along the same motion.
+
+use walker_tests::Rng;
+
+/// Step of the central differences [rad or m]: truncation ~ h^2, rounding ~ 1e-16 / h.
+const H: f64 = 1e-5;
+/// Agreement asked, relative to max(1, |value|).
+const TOL: f64 = 1e-7;
+
+macro_rules! check_model {
+    ($module:ident, $span:expr) => {{
+        use walker_generated::$module as m;
+        let p = m::Params::default();
+        let n = m::DOF;
+        let mut rng = Rng::new(0x5eed ^ n as u64);
+        let close = |a: f64, b: f64, what: &str| {
+            assert!(
+                (a - b).abs() <= TOL * a.abs().max(b.abs()).max(1.0),
+                "{}: {what}: emitted {a}, differences {b}",
+                stringify!($module)
+            );
+        };
+        for _ in 0..20 {
+            let mut x: m::State = [0.0; 2 * m::DOF];
+            for v in x.iter_mut() {
+                *v = rng.range(-$span, $span);
+            }
+            let j = m::contact_jacobians(&p, &x);
+            let bias = m::contact_bias(&p, &x);
+            for k in 0..n {
+                let (mut hi, mut lo) = (x, x);
+                hi[k] += H;
+                lo[k] -= H;
+                let (ph, pl) = (m::contact_positions(&p, &hi), m::contact_positions(&p, &lo));
+                for c in 0..m::CONTACTS.len() {
+                    for axis in 0..2 {
+                        let fd = (ph[c][axis] - pl[c][axis]) / (2.0 * H);
+                        close(
+                            j[c][axis][k],
+                            fd,
+                            &format!("J of {} row {axis} col {k}", m::CONTACTS[c]),
+                        );
+                    }
+                }
+            }
+            // Along the motion q(t) = q + t q': d/dt (J q') = J' q' (q' held), and
+            // d/dt position = J q'.
+            let moved = |t: f64| {
+                let mut y = x;
+                for k in 0..n {
+                    y[k] += t * x[n + k];
+                }
+                y
+            };
+            let jv = |y: &m::State| {
+                let jy = m::contact_jacobians(&p, y);
+                jy.map(|c| c.map(|row| (0..n).map(|k| row[k] * x[n + k]).sum::<f64>()))
+            };
+            let (fwd, back) = (moved(H), moved(-H));
+            let (jf, jb, here) = (jv(&fwd), jv(&back), jv(&x));
+            let (pf, pb) = (
+                m::contact_positions(&p, &fwd),
+                m::contact_positions(&p, &back),
+            );
+            for c in 0..m::CONTACTS.len() {
+                for axis in 0..2 {
+                    let name = m::CONTACTS[c];
+                    close(
+                        bias[c][axis],
+                        (jf[c][axis] - jb[c][axis]) / (2.0 * H),
+                        &format!("J' q' of {name} row {axis}"),
+                    );
+                    close(
+                        here[c][axis],
+                        (pf[c][axis] - pb[c][axis]) / (2.0 * H),
+                        &format!("J q' of {name} row {axis}"),
+                    );
+                }
+            }
+        }
+    }};
+}
+
+#[test]
+fn contact_jacobians_and_bias_agree_with_differences_of_the_positions() {
+    check_model!(crossed_frames, 2.0);
+    check_model!(compass_gait, 2.0);
+    check_model!(rimless_wheel, 2.0);
+    check_model!(simplest_walker, 2.0);
+    check_model!(kneed_walker, 2.0);
+    check_model!(spring_mass_walker, 1.0);
+    check_model!(crossed_frames_telescopic, 1.0);
+    check_model!(crossed_frames_telescopic_running, 1.0);
+}
