@@ -24,8 +24,8 @@ fn the_fixed_point_reaches_the_cycle_and_a_far_start_falls() {
     // theta1_dot from the fixed point's own value up by 0.02 per cell to 0.5 above it.
     let a = format!("theta1_dot={w1}:{}:26", w1 + 0.5);
     let b = format!("theta2_dot={w2}:{w2}:1");
-    let v = json(
-        &walker(&[
+    let run = |extra: &[&str]| {
+        let mut args = vec![
             "basin",
             "compass_gait",
             "--vary",
@@ -34,9 +34,11 @@ fn the_fixed_point_reaches_the_cycle_and_a_far_start_falls() {
             &b,
             "--json",
             "--quiet",
-        ])
-        .unwrap(),
-    );
+        ];
+        args.extend_from_slice(extra);
+        json(&walker(&args).unwrap())
+    };
+    let v = run(&[]);
     let pts = v["points"].as_array().unwrap();
     assert_eq!(pts.len(), 26);
     assert_eq!(v["fixed_point"]["theta1_dot"].as_f64(), Some(w1));
@@ -47,20 +49,7 @@ fn the_fixed_point_reaches_the_cycle_and_a_far_start_falls() {
     // Half a rad/s faster, the stance foot would have to be pulled down (compass_gait declares
     // no `[ground]`: the ground only pushes); held with --bilateral, the walker falls instead.
     assert_eq!(pts[25]["class"], "ground_pulls");
-    let pinned = json(
-        &walker(&[
-            "basin",
-            "compass_gait",
-            "--vary",
-            &a,
-            "--vary",
-            &b,
-            "--json",
-            "--quiet",
-            "--bilateral",
-        ])
-        .unwrap(),
-    );
+    let pinned = run(&["--bilateral"]);
     let far = pinned["points"][25]["class"].as_str().unwrap();
     assert!(far.starts_with("fell"), "{far}");
 }

@@ -336,14 +336,16 @@ pub fn module(eq: &Equations, rt: &TokenStream) -> TokenStream {
     };
     let energy = ctx.vector_body(&[&eq.kinetic, &eq.potential], true);
     let energy_rate = ctx.body(&[&eq.energy_rate], true, |v| v[0].clone());
-    let contact_exprs: Vec<&Expr> = eq.contacts.iter().flat_map(|c| [&c.x, &c.z]).collect();
-    let contacts = ctx.body(&contact_exprs, true, |v| {
+    // `[[x, z], ...]`, one pair per contact.
+    let pairs = |v: &[String]| {
         let rows: Vec<String> = v
             .chunks(2)
             .map(|c| format!("[{}, {}]", c[0], c[1]))
             .collect();
         format!("[{}]", rows.join(", "))
-    });
+    };
+    let contact_exprs: Vec<&Expr> = eq.contacts.iter().flat_map(|c| [&c.x, &c.z]).collect();
+    let contacts = ctx.body(&contact_exprs, true, pairs);
     // Per contact: J = d(x, z)/dq (2 x n) and J' q'.
     let jacobians: Vec<[Vec<Expr>; 2]> = eq
         .contacts
@@ -367,13 +369,7 @@ pub fn module(eq: &Equations, rt: &TokenStream) -> TokenStream {
         .map(|c| c.bias(&eq.coordinates))
         .collect();
     let bias_exprs: Vec<&Expr> = biases.iter().flatten().collect();
-    let contact_bias = ctx.body(&bias_exprs, true, |v| {
-        let rows: Vec<String> = v
-            .chunks(2)
-            .map(|c| format!("[{}, {}]", c[0], c[1]))
-            .collect();
-        format!("[{}]", rows.join(", "))
-    });
+    let contact_bias = ctx.body(&bias_exprs, true, pairs);
     let descriptor_exprs: Vec<&Expr> = eq.descriptors.iter().map(|d| &d.expr).collect();
     let descriptors = ctx.vector_body(&descriptor_exprs, true);
     let reaction = ctx.vector_body(&[&eq.stance_reaction[0], &eq.stance_reaction[1]], true);
