@@ -27,7 +27,7 @@
 //!   lifts off, and a one-phase model has no phase to go on in: [`Outcome::GroundPulls`] (at
 //!   t = 0 when the step starts with it negative). [`Options::for_walker`] turns it on unless
 //!   the model file declares its ground contact bilateral (`[ground] contact`), and every
-//!   `walker` command uses that; `Options::default()` keeps the contact held (the paper's
+//!   simulating `walker` command but `reproduce` uses that; `Options::default()` keeps the contact held (the paper's
 //!   gaits are computed so, and their smallest normal force is reported instead,
 //!   [`crate::analysis::min_normal_force`]);
 //! * no event within `max_step_time` seconds (or the integrator's trial-step budget):
@@ -68,7 +68,7 @@ pub struct Options {
     /// falling through 0, or starting below 0 in a phase, ends the step
     /// ([`Outcome::GroundPulls`]). Default `false` here: the stance contact holds whatever its
     /// force; [`Options::for_walker`] takes it from the model file (`[ground] contact`), as
-    /// every `walker` command does.
+    /// every simulating `walker` command but `reproduce` does.
     pub unilateral: bool,
 }
 

@@ -528,10 +528,9 @@ pub(crate) fn scan_step<S: OdeState, G: Guards<S> + ?Sized>(
 /// bracket around the root far inside the tolerance. (Mirroring at half the tolerance saved
 /// one more evaluation but left the located time anywhere within the tolerance, noise that
 /// multipliers by finite differences of the Poincare map pick up: a documented multiplier moved
-/// in its seventh digit.) Where the
-/// steps between successive points have not halved in three points, the next is the bracket's
-/// midpoint (so at worst this is bisection). Every point is a true evaluation on the dense output: the guess only saves
-/// evaluations.
+/// in its seventh digit.) Where the steps between successive points have not halved in three
+/// points, the next is the bracket's midpoint (so at worst this is bisection). Every point is a
+/// true evaluation on the dense output: the guess only saves evaluations.
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn locate(
     mut g: impl FnMut(f64) -> f64,
@@ -563,19 +562,17 @@ pub(crate) fn locate(
         if (b - a) * h.abs() <= tol_t {
             break;
         }
-        let secant = |x0: f64, f0: f64, x1: f64, f1: f64| {
-            (f1 != f0).then(|| x1 - f1 * (x1 - x0) / (f1 - f0))
-        };
         let proposal = match (k, guess) {
             (0, Some((t, _))) => Some(t),
             (1, Some((_, slope))) if slope.is_finite() && slope != 0.0 => Some(x1 - f1 / slope),
-            _ => secant(x0, f0, x1, f1),
+            // The secant through the last two points.
+            _ => (f1 != f0).then(|| x1 - f1 * (x1 - x0) / (f1 - f0)),
         };
         let mut m = match proposal {
-            // A correction below half the tolerance: the root is about at p, much closer to it
-            // than x1 is (the secant converges superlinearly). The point as far past p as x1 is
-            // before it (at least a few ulps) lies beyond the root and closes the bracket to
-            // twice the correction, with the root near its middle.
+            // A converged correction: the root is about at p, much closer to it than x1 is (the
+            // secant converges superlinearly). The point as far past p as x1 is before it (at
+            // least a few ulps) lies beyond the root and closes the bracket to twice the
+            // correction, with the root near its middle.
             Some(p) if k > 0 && (p - x1).abs() < converged => {
                 let d = (p - x1).abs().max(4.0 * f64::EPSILON * p.abs().max(1.0));
                 if x1 == a {

@@ -1,6 +1,6 @@
-//! `--rtol R --atol A [--unilateral | --bilateral]`: the integrator tolerances and whether the ground can only
-//! push, one declaration flattened into every command that simulates (simulate, cycle, sweep,
-//! batch, atlas, basin, bifurcation).
+//! `--rtol R --atol A [--unilateral | --bilateral]`: the integrator tolerances and whether the
+//! ground can only push, one declaration flattened into every command that simulates (simulate,
+//! cycle, sweep, batch, atlas, basin, bifurcation).
 //!
 //! The tolerances default to [`Options::default`]'s; the ground contact is the model file's
 //! (`[ground] contact`, unilateral unless declared bilateral), and `--unilateral` or
