@@ -382,6 +382,9 @@ pub(crate) fn items(
             fn contact_heights(&self, x: &[f64], out: &mut [f64]) {
                 __copy(out, &contact_heights(self, &__array(x, f64::NAN)));
             }
+            fn contact_height(&self, c: usize, x: &[f64]) -> f64 {
+                contact_height(self, &__array(x, f64::NAN), c)
+            }
             fn contact_positions(&self, x: &[f64], out: &mut [[f64; 2]]) {
                 __copy(out, &contact_positions(self, &__array(x, f64::NAN)));
             }

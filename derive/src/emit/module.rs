@@ -318,6 +318,12 @@ pub fn module(eq: &Equations, rt: &TokenStream) -> TokenStream {
         )
     });
     let heights = ctx.vector_body(&height_exprs, true);
+    // One contact's height alone (the event refinement's guard): only its own sines.
+    let height_arms = height_exprs.iter().enumerate().map(|(c, e)| {
+        let body = ctx.body(&[*e], true, |v| v[0].clone());
+        quote! { #c => #body, }
+    });
+    let height_of = quote! { { match c { #(#height_arms)* _ => f64::NAN } } };
     let solve = if eq.mass_matrix_is_diagonal() {
         // Times the reciprocal rather than divided by M's entry: M's entries are ready long
         // before f (which waits on the sines), so the division runs beside them and only a
@@ -474,6 +480,8 @@ pub fn module(eq: &Equations, rt: &TokenStream) -> TokenStream {
         }
         /// Heights z of the contact points above the slope [m] (the `z` of `contact_positions`).
         pub fn contact_heights(p: &Params, x: &State) -> [f64; #nc] #heights
+        /// Height z of contact `c` above the slope [m] alone (NaN for no such contact).
+        pub fn contact_height(p: &Params, x: &State, c: usize) -> f64 #height_of
         /// Kinetic and potential energy [J] (eq. 1-2).
         pub fn energy(p: &Params, x: &State) -> [f64; 2] #energy
         /// dE/dt = q'^T S u [W].

@@ -764,6 +764,25 @@ impl<S: OdeState> Guards<S> for StanceGuards<'_> {
         self.stop_values(y, out, Some(rates));
         true
     }
+    fn value(&self, i: usize, _t: f64, y: &S) -> f64 {
+        let y = y.as_ref();
+        if i < self.contacts {
+            // The stance contact's and the unwatched contacts' guards are held at 1.
+            return if i == self.stance || !self.watched(i) {
+                1.0
+            } else {
+                self.w.contact_height(i, y)
+            };
+        }
+        let mut g = [f64::NAN; MAX_GUARDS];
+        let m = <Self as Guards<S>>::count(self).min(MAX_GUARDS);
+        self.fall_guards(y, &mut g[..m]);
+        if self.unilateral && i == self.ground_force() {
+            return self.normal_force(y);
+        }
+        self.stop_values(y, &mut g[..m], None);
+        g.get(i).copied().unwrap_or(f64::NAN)
+    }
     fn direction(&self, i: usize) -> Direction {
         if i < MAX_GUARDS && self.rising & (1 << i) != 0 {
             Direction::Rising

@@ -79,6 +79,15 @@ pub trait Guards<S: OdeState> {
     fn values(&self, t: f64, y: &S, out: &mut [f64]);
     /// Direction in which guard `i` fires.
     fn direction(&self, i: usize) -> Direction;
+    /// g_i(t, y) of guard `i` alone: what the root refinement of a crossing of that guard
+    /// evaluates. The default takes it from [`Guards::values`]; an implementation whose guards
+    /// can be evaluated one at a time for less (one contact's sines) overrides it.
+    fn value(&self, i: usize, t: f64, y: &S) -> f64 {
+        let m = self.count().min(MAX_GUARDS);
+        let mut g = [f64::NAN; MAX_GUARDS];
+        self.values(t, y, &mut g[..m]);
+        g.get(i).copied().unwrap_or(f64::NAN)
+    }
     /// The right-hand side f(t, y) into `dy`, every guard value into `out` and every guard's
     /// time rate dg_i/dt into `rates`, in one call that shares what they have in common (a
     /// walker's flow, contact heights and their rates use the same sines and cosines). The
@@ -259,10 +268,10 @@ const MAX_SAMPLES: usize = 2 * MAX_GUARDS + 2;
 /// A suspect is sampled where the guard's Hermite cubic comes within this many times its error
 /// at the midpoint (plus [`SUSPECT_FLOOR`]) of zero: the cubic's error is largest near the middle
 /// of the step and of that order throughout, so four times it covers it.
-const SUSPECT_MARGIN: f64 = 4.0;
+pub(crate) const SUSPECT_MARGIN: f64 = 4.0;
 
 /// Absolute part of the suspect margin, in the guards' unit (metres for contact heights).
-const SUSPECT_FLOOR: f64 = 1e-12;
+pub(crate) const SUSPECT_FLOOR: f64 = 1e-12;
 
 /// Half-width, in step fractions, of the window around a suspect in which the true guard's
 /// extremum is sought.
@@ -296,62 +305,6 @@ fn lowest_near(mut f: impl FnMut(f64) -> f64, theta: f64, w: f64) -> f64 {
     } else {
         d
     }
-}
-
-/// The step settled from its end points alone, without the dense output: `Some(Quiet)` (or
-/// `Some(NonFinite)`) when the guards' values and rates at both ends show that no guard can
-/// reach its triggering side inside the step, `track` and `arming` then updated to the step
-/// end; `None` when the step needs the dense output and [`scan_step`].
-///
-/// The test is [`Cubic::suspects`] on each guard's Hermite cubic with a margin from the cubic's
-/// own bend: its largest distance from the chord, about (|s0 - dg| + |s1 - dg|) / 4 for end
-/// slopes s0, s1 and change dg. The interpolation error is of order h^2 g^(4) / (48 g'') of that
-/// bend (0.2 % for a contact on a frame turning at 3 rad/s over a 0.1 s step), so a guard clear
-/// of zero by several times its bend cannot reach it; any other guard sends the step to the full
-/// scan, which measures the error at the midpoint. Most steps of a walker are far from every
-/// contact event and so cost no extra right-hand-side evaluations (DOP853's three dense stages).
-pub(crate) fn settle_without_dense<S: OdeState, G: Guards<S> + ?Sized>(
-    stepper: &impl DenseOutput<S>,
-    guards: &G,
-    span: StepSpan,
-    track: &mut GuardTrack<'_>,
-    arming: &mut Arming,
-) -> Option<Scan> {
-    let m = guards.count();
-    let (g1, r1) = stepper.guards_new()?;
-    if !*track.rates_ok {
-        return None;
-    }
-    for i in 0..m {
-        if !g1[i].is_finite() {
-            return Some(Scan::NonFinite { t: span.t_new });
-        }
-        let (g0, s0, s1) = (track.values[i], span.h * track.rates[i], span.h * r1[i]);
-        let dir = guards.direction(i);
-        let dg = g1[i] - g0;
-        let margin = SUSPECT_MARGIN * 0.25 * ((s0 - dg).abs() + (s1 - dg).abs()) + SUSPECT_FLOOR;
-        let p = Cubic::hermite(g0, g1[i], s0, s1);
-        // The bound first (inline, no root): most guards of most steps end here.
-        let busy = if arming.is_armed(i) {
-            dir.crosses(g0, g1[i])
-                || (!p.clear(dir, margin) && p.suspects(dir, margin)[0].is_some())
-        } else {
-            let (look, margin) = (dir.opposite(), margin + arming.threshold());
-            !p.clear(look, margin) && p.suspects(look, margin)[0].is_some()
-        };
-        if busy {
-            return None;
-        }
-    }
-    for (i, &g) in g1.iter().enumerate().take(m) {
-        if !arming.is_armed(i) && guards.direction(i).cleared(g, arming.threshold()) {
-            arming.set(i, true);
-        }
-    }
-    // Only the guards in use (a full copy moves 2 x 32 values).
-    track.values[..m].copy_from_slice(&g1[..m]);
-    track.rates[..m].copy_from_slice(&r1[..m]);
-    Some(Scan::Quiet)
 }
 
 /// Scan an accepted step (dense output prepared) for the earliest event.
@@ -419,11 +372,8 @@ pub(crate) fn scan_step<S: OdeState, G: Guards<S> + ?Sized>(
                         Direction::Rising => -1.0,
                         _ => 1.0,
                     };
-                    let value = |th: f64| {
-                        let mut g = [0.0; MAX_GUARDS];
-                        guards.values(span.time(th), &stepper.state_at(th), &mut g[..m]);
-                        sign * g[i]
-                    };
+                    let value =
+                        |th: f64| sign * guards.value(i, span.time(th), &stepper.state_at(th));
                     thetas[k] = lowest_near(value, th, SUSPECT_WINDOW);
                     k += 1;
                 }
@@ -467,11 +417,7 @@ pub(crate) fn scan_step<S: OdeState, G: Guards<S> + ?Sized>(
                     arming.set(i, true);
                 }
             } else if dir.crosses(*p, g) {
-                let eval = |th: f64| {
-                    let mut g = [0.0; MAX_GUARDS];
-                    guards.values(span.time(th), &stepper.state_at(th), &mut g[..m]);
-                    g[i]
-                };
+                let eval = |th: f64| guards.value(i, span.time(th), &stepper.state_at(th));
                 // The guard's cubic between the step's ends places the root to about its
                 // interpolation error: the refinement starts there, with the cubic's slope.
                 let guess = match end {

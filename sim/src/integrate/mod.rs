@@ -71,6 +71,7 @@ pub mod dop853;
 mod dop853_tableau;
 pub mod dopri5;
 pub mod events;
+mod settle;
 pub mod solve;
 pub mod state;
 mod stepper;

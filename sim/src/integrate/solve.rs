@@ -4,9 +4,9 @@
 use super::dop853::Dop853;
 use super::dopri5::Dopri5;
 use super::events::{
-    scan_step, settle_without_dense, Arming, DenseOutput, GuardTrack, Guards, Scan, StepSpan,
-    MAX_GUARDS,
+    scan_step, Arming, DenseOutput, GuardTrack, Guards, Scan, StepSpan, MAX_GUARDS,
 };
+use super::settle::{refine_crossings, settle_without_dense, Settled};
 use super::state::{all_finite, Ode, OdeState};
 use super::stepper::Stepper;
 use super::stepsize::Controller;
@@ -462,9 +462,9 @@ fn drive<S: OdeState, St: Stepper<S>>(
             };
             settle_without_dense(stepper, guards, span, &mut track, &mut arming)
         } else {
-            None
+            Settled::Scan
         };
-        if (m > 0 && settled.is_none()) || observe {
+        if (m > 0 && !matches!(settled, Settled::Done(_))) || observe {
             stats.dense_steps += 1;
             let dense_finite = stepper.build_dense(ode, t, &y, h);
             stats.rhs_evals = stepper.evaluations();
@@ -474,21 +474,26 @@ fn drive<S: OdeState, St: Stepper<S>>(
         }
         if m > 0 {
             let tol_t = opts.event_tol * t_new.abs().max(h.abs());
-            let scan = settled.unwrap_or_else(|| {
-                scan_step(
+            let mut track = GuardTrack {
+                values: &mut prev,
+                rates: &mut prev_rates,
+                rates_ok: &mut rates_ok,
+            };
+            let scan = match settled {
+                Settled::Done(scan) => scan,
+                Settled::Crossings(crossing) => {
+                    refine_crossings(stepper, guards, span, &track, crossing, tol_t)
+                }
+                Settled::Scan => scan_step(
                     stepper,
                     guards,
                     span,
                     opts.samples_per_step,
-                    &mut GuardTrack {
-                        values: &mut prev,
-                        rates: &mut prev_rates,
-                        rates_ok: &mut rates_ok,
-                    },
+                    &mut track,
                     &mut arming,
                     tol_t,
-                )
-            });
+                ),
+            };
             match scan {
                 Scan::Quiet => {}
                 Scan::NonFinite { .. } => return Stop::NonFinite { t },

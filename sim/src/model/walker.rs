@@ -76,6 +76,14 @@ pub trait Walker: Send + Sync {
             *o = c[1];
         }
     }
+    /// Height of contact `c` above the slope \[m\] alone (NaN for no such contact): the event
+    /// refinement's guard, which needs one contact's sines only. The default evaluates them all.
+    fn contact_height(&self, c: usize, x: &[f64]) -> f64 {
+        let n = self.contact_names().len().min(super::MAX_CONTACTS);
+        let mut z = [f64::NAN; super::MAX_CONTACTS];
+        self.contact_heights(x, &mut z[..n]);
+        z.get(c).copied().unwrap_or(f64::NAN)
+    }
     /// Kinetic and potential energy \[J\].
     fn energy(&self, x: &[f64]) -> [f64; 2];
     /// Contact points (x along the slope, z above it) \[m\]; `out.len()` = number of contacts.

@@ -1,0 +1,131 @@
+//! Steps settled from their end points alone: the guards' values and rates at both ends of an
+//! accepted step (they come with the flow, [`Guards::rhs_and_values`]) decide most steps without
+//! the dense output, and a step whose only busy guards simply cross skips the full scan.
+//!
+//! The test is [`Cubic::suspects`] on each guard's Hermite cubic with a margin from the cubic's
+//! own bend: its largest distance from the chord, about (|s0 - dg| + |s1 - dg|) / 4 for end
+//! slopes s0, s1 and change dg. The interpolation error is of order h^2 g^(4) / (48 g'') of that
+//! bend (0.2 % for a contact on a frame turning at 3 rad/s over a 0.1 s step), so a guard clear
+//! of zero by several times its bend cannot reach it inside the step. Most steps of a walker are
+//! far from every contact event and so cost no extra right-hand-side evaluations (DOP853's
+//! three dense stages). Of the rest, most end at the striking contact: it crosses the ground
+//! between the step's ends along a cubic without a turn near zero, every other guard clear, and
+//! then the crossing is refined at once on the dense output. The full scan (its midpoint
+//! sample, the error it measures there, the suspects) is left for the steps where some guard
+//! turns near zero.
+
+use super::crossing::Cubic;
+use super::events::{
+    locate, Arming, DenseOutput, Direction, GuardTrack, Guards, Scan, StepSpan, SUSPECT_FLOOR,
+    SUSPECT_MARGIN,
+};
+use super::state::OdeState;
+
+/// What the end points of an accepted step decide.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) enum Settled {
+    /// Decided without the dense output: `Quiet` (the track and arming moved to the step end)
+    /// or `NonFinite`.
+    Done(Scan),
+    /// Every guard is clear except the armed guards of this mask (bit i: guard i): each goes
+    /// from its pre-crossing side at the step start to its triggering side at the end along a
+    /// cubic with no turn within the margin of zero, so it has one crossing in the step. They
+    /// are refined on the dense output ([`refine_crossings`]) without a scan.
+    Crossings(u32),
+    /// The step needs the dense output and the full scan.
+    Scan,
+}
+
+/// The step decided from its end points: see [`Settled`] and the module doc. `track` holds the
+/// guards' values and rates at the step start.
+pub(crate) fn settle_without_dense<S: OdeState, G: Guards<S> + ?Sized>(
+    stepper: &impl DenseOutput<S>,
+    guards: &G,
+    span: StepSpan,
+    track: &mut GuardTrack<'_>,
+    arming: &mut Arming,
+) -> Settled {
+    let m = guards.count();
+    let Some((g1, r1)) = stepper.guards_new() else {
+        return Settled::Scan;
+    };
+    if !*track.rates_ok {
+        return Settled::Scan;
+    }
+    let mut crossing = 0u32;
+    for i in 0..m {
+        if !g1[i].is_finite() {
+            return Settled::Done(Scan::NonFinite { t: span.t_new });
+        }
+        let (g0, s0, s1) = (track.values[i], span.h * track.rates[i], span.h * r1[i]);
+        let dir = guards.direction(i);
+        let dg = g1[i] - g0;
+        let margin = SUSPECT_MARGIN * 0.25 * ((s0 - dg).abs() + (s1 - dg).abs()) + SUSPECT_FLOOR;
+        let p = Cubic::hermite(g0, g1[i], s0, s1);
+        // The bound first (inline, no root): most guards of most steps end here.
+        if arming.is_armed(i) {
+            if dir.crosses(g0, g1[i]) {
+                // One crossing when the cubic turns nowhere near zero (a turn below the margin
+                // could hide two more crossings, or a dip on the far side).
+                if p.suspects(Direction::Either, margin) != [None, None] {
+                    return Settled::Scan;
+                }
+                crossing |= 1 << i;
+            } else if !p.clear(dir, margin) && p.suspects(dir, margin)[0].is_some() {
+                return Settled::Scan;
+            }
+        } else {
+            let (look, margin) = (dir.opposite(), margin + arming.threshold());
+            if !p.clear(look, margin) && p.suspects(look, margin)[0].is_some() {
+                return Settled::Scan;
+            }
+        }
+    }
+    if crossing != 0 {
+        return Settled::Crossings(crossing);
+    }
+    for (i, &g) in g1.iter().enumerate().take(m) {
+        if !arming.is_armed(i) && guards.direction(i).cleared(g, arming.threshold()) {
+            arming.set(i, true);
+        }
+    }
+    // Only the guards in use (a full copy moves 2 x 32 values).
+    track.values[..m].copy_from_slice(&g1[..m]);
+    track.rates[..m].copy_from_slice(&r1[..m]);
+    Settled::Done(Scan::Quiet)
+}
+
+/// The earliest crossing of the guards in `crossing` (from [`settle_without_dense`]) on the
+/// step's dense output: each refined by [`locate`] over the whole step from the root of its
+/// cubic, the earliest root winning (roots within `tol_t` of each other: the lowest index), as
+/// in the scan. `track` holds the values and rates at the step start.
+pub(crate) fn refine_crossings<S: OdeState, G: Guards<S> + ?Sized>(
+    stepper: &impl DenseOutput<S>,
+    guards: &G,
+    span: StepSpan,
+    track: &GuardTrack<'_>,
+    crossing: u32,
+    tol_t: f64,
+) -> Scan {
+    let Some((g1, r1)) = stepper.guards_new() else {
+        return Scan::Quiet;
+    };
+    let mut best: Option<(usize, f64, f64)> = None;
+    let mut bits = crossing;
+    while bits != 0 {
+        let i = bits.trailing_zeros() as usize;
+        bits &= bits - 1;
+        let (g0, s0, s1) = (track.values[i], span.h * track.rates[i], span.h * r1[i]);
+        let guess = Cubic::hermite(g0, g1[i], s0, s1).root_in(0.0, 1.0);
+        let eval = |th: f64| guards.value(i, span.time(th), &stepper.state_at(th));
+        let theta = locate(eval, 0.0, 1.0, g0, g1[i], guess, span.h, tol_t);
+        let t = span.time(theta);
+        if best.is_none_or(|(_, _, tb)| t < tb - tol_t) {
+            best = Some((i, theta, t));
+        }
+    }
+    match best {
+        Some((guard, theta, _)) => Scan::Event { guard, theta },
+        None => Scan::Quiet,
+    }
+}
