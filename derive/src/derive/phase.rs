@@ -350,19 +350,42 @@ fn phase(
         })
         .map(|(i, _)| i)
         .collect();
+    // Without locks Z = I and nothing is substituted: the phase's M, c, S and u are the model's
+    // own (reduced already), and so is g with every spring acting.
+    let project = |mat: &Matrix| -> Result<Matrix, DeriveError> {
+        if sub.is_empty() {
+            Ok(mat.clone())
+        } else {
+            Ok(reduce(zt.mul(&at(mat)?)))
+        }
+    };
+    let mass_matrix = if sub.is_empty() {
+        eq.mass_matrix.clone()
+    } else {
+        reduce(zt.mul(&at(&eq.mass_matrix)?).mul(&basis))
+    };
+    let gravity = if sub.is_empty() && own_springs {
+        reduce(gravity)
+    } else {
+        project(&gravity)?
+    };
     Ok(PhaseEq {
         name: p.name.clone(),
         doc: p.doc.clone(),
         locked: p.locked.clone(),
-        mass_matrix: reduce(zt.mul(&at(&eq.mass_matrix)?).mul(&basis)),
-        coriolis: reduce(zt.mul(&at(&eq.coriolis)?)),
-        gravity: reduce(zt.mul(&at(&gravity)?)),
+        mass_matrix,
+        coriolis: project(&eq.coriolis)?,
+        gravity,
         springs: p.springs.clone(),
         potential,
         contacts,
         constraints,
-        input: reduce(zt.mul(&at(&eq.damping.input)?)),
-        torque: reduce(at(&eq.damping.torque)?),
+        input: project(&eq.damping.input)?,
+        torque: if sub.is_empty() {
+            eq.damping.torque.clone()
+        } else {
+            reduce(at(&eq.damping.torque)?)
+        },
         free,
         slaved,
         basis,

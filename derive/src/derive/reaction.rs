@@ -7,7 +7,7 @@
 //!   F = sum_i m_i (a_i - g_vec),   g_vec = g (sin slope, -cos slope)   (x down the slope, z up
 //!   from it: the gravity of P = sum m g (z cos slope - x sin slope)),
 //!
-//! with a_i = d/dt v_i = (dv_i/dq) q' + (dv_i/dq') q'' the acceleration of body i's centre of
+//! with a_i = d/dt v_i = (dv_i/dq) q' + (dc_i/dq) q'' the acceleration of body i's centre of
 //! mass, v_i = (dc_i/dq) q'. F is an expression in q, q' and q'' (symbols `NAME_ddot`); at run
 //! time q'' is the flow's. Its z component is the normal force (positive: the ground pushes),
 //! the one that may not turn negative for a gait to be feasible without the ground pulling. A
@@ -22,19 +22,30 @@ pub fn acceleration(q: &str) -> String {
     format!("{q}_ddot")
 }
 
-/// d/dt of an expression of q and q', along q' and q''.
-fn rate_with_accelerations(f: &Expr, coordinates: &[String]) -> Expr {
-    let mut terms = vec![time_derivative(f, coordinates)];
-    for q in coordinates {
-        let d = f.diff(&velocity(q));
-        if !d.is_zero() {
-            terms.push(d.mul(&Expr::symbol(&acceleration(q))));
-        }
-    }
+/// d^2/dt^2 of an expression `f` of q alone, along q' and q'': with v = sum_j (df/dq_j) q'_j,
+/// its rate is sum_j dv/dq_j q'_j + sum_j (df/dq_j) q''_j (dv/dq'_j is df/dq_j, taken from the
+/// gradient rather than differentiated again).
+fn second_rate(f: &Expr, coordinates: &[String]) -> Expr {
+    let gradient: Vec<Expr> = coordinates.iter().map(|q| f.diff(q)).collect();
+    let along = |rates: &dyn Fn(&str) -> String| -> Vec<Expr> {
+        gradient
+            .iter()
+            .zip(coordinates)
+            .filter(|(d, _)| !d.is_zero())
+            .map(|(d, q)| d.mul(&Expr::symbol(&rates(q))))
+            .collect()
+    };
+    let v = Expr::sum(&along(&|q: &str| velocity(q)));
+    let mut terms = vec![time_derivative(&v, coordinates)];
+    terms.extend(along(&|q: &str| acceleration(q)));
     Expr::sum(&terms)
 }
 
 /// The ground's force (along the slope, normal to it) \[N\] on the stance contact.
+///
+/// The sum over the bodies is taken before differentiating: F = d^2/dt^2 (sum_i m_i c_i) -
+/// (sum_i m_i) g_vec is the same force as the sum of each body's m_i (a_i - g_vec), with one
+/// pair of time derivatives for the whole walker instead of one per body.
 pub fn stance_reaction(
     bodies: &[BodyKinematics],
     coordinates: &[String],
@@ -43,13 +54,18 @@ pub fn stance_reaction(
     cos_slope: &Expr,
 ) -> [Expr; 2] {
     let gravity = [g.mul(sin_slope), g.mul(cos_slope).neg()];
-    let mut force = [Expr::zero(), Expr::zero()];
-    for b in bodies.iter().filter(|b| !b.mass.is_zero()) {
-        for (k, f) in force.iter_mut().enumerate() {
-            let v = time_derivative(&b.com[k], coordinates);
-            let a = rate_with_accelerations(&v, coordinates);
-            *f = f.add(&b.mass.mul(&a.sub(&gravity[k])));
-        }
-    }
-    force.map(|f| f.reduced())
+    let massive: Vec<&BodyKinematics> = bodies.iter().filter(|b| !b.mass.is_zero()).collect();
+    let total_mass = Expr::sum(
+        massive
+            .iter()
+            .map(|b| b.mass.clone())
+            .collect::<Vec<_>>()
+            .iter(),
+    );
+    [0, 1].map(|k| {
+        // The first moment of mass, sum_i m_i c_i [kg m].
+        let moment: Vec<Expr> = massive.iter().map(|b| b.mass.mul(&b.com[k])).collect();
+        let a = second_rate(&Expr::sum(moment.iter()), coordinates);
+        a.sub(&total_mass.mul(&gravity[k])).reduced()
+    })
 }
