@@ -1044,8 +1044,8 @@ fn run_phases<F: FnMut(usize, f64, &State)>(
             4 => stance_phase(w, &guards, array::<8>(&y0), t_start, opts, o, stats),
             _ => stance_phase(w, &guards, y0, t_start, opts, o, stats),
         };
-        let stop = match phase {
-            Ok(stop) => stop,
+        let (stop, strike_points) = match phase {
+            Ok(end) => (end.stop, end.strike_points),
             Err((contact, t)) => return StepOutcome::ContactViolation { contact, t },
         };
         let (guard, t, y) = match stop {
@@ -1110,7 +1110,7 @@ fn run_phases<F: FnMut(usize, f64, &State)>(
         if guard != strike || guards.phase != w.strike_phase() {
             return StepOutcome::ContactViolation { contact: guard, t };
         }
-        let out = heel_strike(w, t, y, log);
+        let out = heel_strike(w, t, y, strike_points, log);
         if section == 0 {
             return out;
         }
@@ -1193,12 +1193,22 @@ const TOO_MANY_GUARDS: StepOutcome = StepOutcome::IntegratorFailure {
     reason: "too many contacts and transition guards in a phase for the integrator's guard limit",
 };
 
-/// The heel strike at `t` from the pre-impact state `y`, ending the step.
-fn heel_strike(w: &dyn Walker, t: f64, y: State, phases: PhaseLog) -> StepOutcome {
+/// The heel strike at `t` from the pre-impact state `y` (its contact points `points`, when
+/// known), ending the step.
+fn heel_strike(
+    w: &dyn Walker,
+    t: f64,
+    y: State,
+    points: Option<[[f64; 2]; MAX_GUARDS]>,
+    phases: PhaseLog,
+) -> StepOutcome {
     let n = w.contact_names().len();
     let strike = w.strike();
-    let mut c = [[0.0; 2]; MAX_GUARDS];
-    contact_points(w, &y, &mut c);
+    let c = points.unwrap_or_else(|| {
+        let mut c = [[0.0; 2]; MAX_GUARDS];
+        contact_points(w, &y, &mut c);
+        c
+    });
     // A continuous event (a massless leg touching down) has no impulse to check.
     let impulse_z = if w.impact_is_continuous() {
         None
@@ -1274,6 +1284,14 @@ fn stop_to_state<S: OdeState>(stop: Stop<S>) -> Stop<State> {
     }
 }
 
+/// How a phase's flow ended, with the contact points at a heel strike (the scuff test computes
+/// them; the strike needs them again).
+struct PhaseStop {
+    stop: Stop<State>,
+    /// The contact points at the stop \[m\], when it is the strike contact's event.
+    strike_points: Option<[[f64; 2]; MAX_GUARDS]>,
+}
+
 /// The stance flow from `x0` to the first event that ends the step, in the state type `S`:
 /// restarted after an ignored scuff, `Err((contact, t))` for a scuff that is a violation.
 fn stance_phase<S: OdeState>(
@@ -1284,7 +1302,7 @@ fn stance_phase<S: OdeState>(
     opts: &Options,
     mut observer: Option<&mut Observer<'_>>,
     stats: &mut Stats,
-) -> Result<Stop<State>, (usize, f64)> {
+) -> Result<PhaseStop, (usize, f64)> {
     let (strike, ignore_scuffing) = (w.strike(), w.ignore_scuffing());
     let mut integ = Integrator::<S>::new(opts.integrator(observer.is_some()));
     let phase = guards.phase;
@@ -1332,9 +1350,16 @@ fn stance_phase<S: OdeState>(
                     }
                     return Err((*guard, *t));
                 }
+                return Ok(PhaseStop {
+                    stop: stop_to_state(stop),
+                    strike_points: Some(c),
+                });
             }
         }
-        return Ok(stop_to_state(stop));
+        return Ok(PhaseStop {
+            stop: stop_to_state(stop),
+            strike_points: None,
+        });
     }
 }
 

@@ -141,6 +141,30 @@ impl Cubic {
         }
     }
 
+    /// [`Cubic::clear`] of the Hermite cubic with end values `g0`, `g1` and end slopes `s0`, `s1`
+    /// (per unit theta), without building it: its Bernstein coefficients are g0, g0 + s0/3,
+    /// g1 - s1/3 and g1 (the control points of a cubic Hermite segment), so the hull test needs
+    /// two multiply-adds. The quick test of every guard at every step's end.
+    #[inline(always)]
+    pub(crate) fn hermite_clear(
+        g0: f64,
+        g1: f64,
+        s0: f64,
+        s1: f64,
+        dir: Direction,
+        margin: f64,
+    ) -> bool {
+        const THIRD: f64 = 1.0 / 3.0;
+        let (b1, b2) = (g0 + s0 * THIRD, g1 - s1 * THIRD);
+        let lo = || g0.min(b1).min(b2).min(g1);
+        let hi = || g0.max(b1).max(b2).max(g1);
+        match dir {
+            Direction::Falling => lo() > margin,
+            Direction::Rising => hi() < -margin,
+            Direction::Either => lo() > margin || hi() < -margin,
+        }
+    }
+
     /// Interior points of (0, 1) where the guard may reach its triggering side although it is
     /// not there at either end: the local minima of p at or below `margin` (falling guards), the
     /// local maxima at or above `-margin` (rising guards), both for `Either`. At most two.
@@ -186,6 +210,33 @@ mod tests {
         for (w, g) in want.iter().zip(got) {
             assert!((g.unwrap() - w).abs() < 1e-14);
         }
+    }
+
+    #[test]
+    fn the_hermite_hull_test_agrees_with_the_cubics_own() {
+        // Random end values and slopes, margins around the hull's extremes: the two tests give
+        // the same answer except within rounding of the margin.
+        let mut seed = 0x2545_f491_4f6c_dd1d_u64;
+        let mut next = || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        };
+        let (mut agree, mut clear) = (0, 0);
+        for _ in 0..20000 {
+            let (g0, g1, s0, s1, margin) =
+                (next(), next(), 3.0 * next(), 3.0 * next(), 0.2 * next());
+            for dir in [Direction::Falling, Direction::Rising, Direction::Either] {
+                let quick = Cubic::hermite_clear(g0, g1, s0, s1, dir, margin);
+                let full = Cubic::hermite(g0, g1, s0, s1).clear(dir, margin);
+                agree += usize::from(quick == full);
+                clear += usize::from(quick);
+            }
+        }
+        assert_eq!(agree, 60000);
+        // Both answers occur (the test is not vacuous).
+        assert!(clear > 5000 && clear < 55000, "{clear}");
     }
 
     #[test]

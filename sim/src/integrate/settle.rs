@@ -61,24 +61,30 @@ pub(crate) fn settle_without_dense<S: OdeState, G: Guards<S> + ?Sized>(
         let dir = guards.direction(i);
         let dg = g1[i] - g0;
         let margin = SUSPECT_MARGIN * 0.25 * ((s0 - dg).abs() + (s1 - dg).abs()) + SUSPECT_FLOOR;
-        let p = Cubic::hermite(g0, g1[i], s0, s1);
-        // The bound first (inline, no root): most guards of most steps end here.
-        if arming.is_armed(i) {
-            if dir.crosses(g0, g1[i]) {
-                // One crossing when the cubic turns nowhere near zero (a turn below the margin
-                // could hide two more crossings, or a dip on the far side).
-                if p.suspects(Direction::Either, margin) != [None, None] {
-                    return Settled::Scan;
-                }
-                crossing |= 1 << i;
-            } else if !p.clear(dir, margin) && p.suspects(dir, margin)[0].is_some() {
-                return Settled::Scan;
-            }
+        let armed = arming.is_armed(i);
+        // The hull bound first, from the end values and slopes alone: most guards of most
+        // steps end here.
+        let (look, look_margin) = if armed {
+            (dir, margin)
         } else {
-            let (look, margin) = (dir.opposite(), margin + arming.threshold());
-            if !p.clear(look, margin) && p.suspects(look, margin)[0].is_some() {
+            (dir.opposite(), margin + arming.threshold())
+        };
+        let crosses = armed && dir.crosses(g0, g1[i]);
+        if !crosses && Cubic::hermite_clear(g0, g1[i], s0, s1, look, look_margin) {
+            continue;
+        }
+        let p = Cubic::hermite(g0, g1[i], s0, s1);
+        if crosses {
+            // One crossing when the cubic turns nowhere near zero (a turn below the margin could
+            // hide two more crossings, or a dip on the far side).
+            if p.suspects(Direction::Either, margin) != [None, None] {
                 return Settled::Scan;
             }
+            crossing |= 1 << i;
+        } else if p.suspects(look, look_margin)[0].is_some() {
+            // A dip of an armed guard to its triggering side, or a disarmed one coming out of
+            // it (it may arm and cross back within the step): the full scan samples it.
+            return Settled::Scan;
         }
     }
     if crossing != 0 {
