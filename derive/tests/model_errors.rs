@@ -516,7 +516,7 @@ fn springs() {
     let e = model::parse_model("crossed_frames.toml", &src).unwrap_err();
     assert!(
         e.message
-            .contains("exactly one of `length`, `between` and `spoke`"),
+            .contains("exactly one of `length`, `between`, `spoke` and `leg`"),
         "{e}"
     );
 }

@@ -227,3 +227,61 @@ fn own_springs_in_a_limit_model_are_refused() {
         "{text}"
     );
 }
+
+#[test]
+fn a_spring_leg_needs_its_foot_and_a_foot_that_stays_put() {
+    fails_at(
+        "foot = \"xr\"",
+        "",
+        "name = \"rear_leg\"",
+        "`leg` and `foot` go together",
+        "foot = \"X\"",
+    );
+    fails_at(
+        "leg = \"mass.com\"\nfoot = \"xr\"",
+        "leg = \"mass.com\"\nfoot = \"xr\"\nlength = \"z\"",
+        "name = \"rear_leg\"",
+        "exactly one of `length`, `between`, `spoke` and `leg`",
+        "leg = \"BODY.POINT\"",
+    );
+    fails_at(
+        "leg = \"mass.com\"\nfoot = \"xr\"",
+        "leg = \"mass.knee\"\nfoot = \"xr\"",
+        "mass.knee",
+        "knee",
+        "",
+    );
+    // A foot that moves with a degree of freedom (not an anchor): refused by the derivation,
+    // located at the foot.
+    let src = source().replace("foot = \"xr\"", "foot = \"xr + z\"");
+    let m = model::parse_model("models/spring_mass_walker.toml", &src).expect("parses");
+    let e = walker_derive::derive_equations(&m).expect_err("a moving foot");
+    let text = e.to_string();
+    assert!(
+        text.contains("the leg's foot moves with the coordinate `z`"),
+        "{text}"
+    );
+    let line = src[..src.find("foot = \"xr + z\"").unwrap()]
+        .matches('\n')
+        .count()
+        + 1;
+    assert!(
+        text.contains(&format!(":{line}:")),
+        "located at line {line}: {text}"
+    );
+}
+
+#[test]
+fn the_legs_are_the_springs_the_file_had_as_lengths() {
+    // Written as legs, the springs have the lengths the file used to spell out.
+    let eq = walker_derive::derive_equations(
+        &model::load(std::path::Path::new(SMW)).unwrap_or_else(|e| panic!("{e}")),
+    )
+    .unwrap_or_else(|e| panic!("{e}"));
+    let lengths: Vec<String> = eq.springs.iter().map(|s| s.length.to_text()).collect();
+    assert_eq!(
+        lengths,
+        ["sqrt(x^2 + z^2)", "sqrt(-2*x*xr + x^2 + xr^2 + z^2)"]
+    );
+    assert!(eq.springs.iter().all(|s| s.leg_force.is_some()));
+}

@@ -407,3 +407,104 @@ fn the_smallest_ground_force_matches_the_reference() {
     // At mid-stance: the section.
     assert!(f.t.abs() < 1e-9, "at {} s", f.t);
 }
+
+#[test]
+fn each_legs_ground_force_is_its_springs_push_and_they_sum_to_the_total() {
+    let w = smw::Params::default();
+    let c = cycle();
+    let names = w.spring_names();
+    assert_eq!(names, ["stance_leg", "rear_leg"]);
+    let (mut worst_hand, mut worst_total, mut samples) = (0.0_f64, 0.0_f64, [0usize; 3]);
+    let out =
+        hybrid::step_observed_phases(&w, &c.section, &Options::default(), &mut |phase, _t, y| {
+            let mut f = [[f64::NAN; 2]; 2];
+            w.leg_forces(phase, y.as_ref(), &mut f);
+            // By hand: a leg from the foot (a, 0) to the mass at (x, z) pushes k (l0 - L) along
+            // itself, L = |(x - a, z)|; the rear leg acts in double support (phase 0) only.
+            let (x, z, xr) = (y[0], y[1], y[2]);
+            let push = |a: f64| {
+                let l = (x - a).hypot(z);
+                let s = w.k * (w.l0 - l) / l;
+                [s * (x - a), s * z]
+            };
+            let by_hand = [Some(push(0.0)), (phase == 0).then(|| push(xr))];
+            let mut sum = [0.0, 0.0];
+            for (k, want) in by_hand.iter().enumerate() {
+                match want {
+                    Some(want) => {
+                        for i in 0..2 {
+                            worst_hand = worst_hand.max((f[k][i] - want[i]).abs());
+                            sum[i] += f[k][i];
+                        }
+                    }
+                    None => assert!(f[k].iter().all(|v| v.is_nan()), "{phase}: {f:?}"),
+                }
+            }
+            // Newton for the whole walker: the ground's total force m (a - g).
+            let total = w.stance_reaction_in(phase, y.as_ref());
+            for i in 0..2 {
+                worst_total = worst_total.max((sum[i] - total[i]).abs());
+            }
+            samples[phase] += 1;
+        });
+    assert!(matches!(out, StepOutcome::Strike { .. }), "{out:?}");
+    assert!(samples.iter().all(|&n| n > 3), "{samples:?}");
+    assert!(
+        worst_hand < 1e-9,
+        "against the hand-written push: {worst_hand:.3e} N"
+    );
+    assert!(
+        worst_total < 1e-8,
+        "against the momentum balance: {worst_total:.3e} N"
+    );
+}
+
+#[test]
+fn walker_cycle_reports_each_legs_force_and_friction_ratio() {
+    let w = smw::Params::default();
+    let out = walker_tests::cli::walker(&["cycle", "spring_mass_walker", "--json"]);
+    let v = walker_tests::cli::json(&out.expect("walker cycle"));
+    let legs = v["legs"].as_array().expect("legs");
+    assert_eq!(legs.len(), 2);
+    for leg in legs {
+        // A leg touches down and lifts off at rest length: no force there, and never a pull.
+        let n = num(&leg["min_normal_force"]["value"]);
+        assert!((0.0..1e-6).contains(&n), "{leg}");
+        // Its steepest incline is at touchdown and lift-off, the angle of attack a0 from the
+        // ground: |F_x / F_z| = cot(a0) there. The largest ratio is sampled just inside the
+        // phase (the ratio is 0/0 at rest length), within 0.1 % of it.
+        let r = num(&leg["max_friction_ratio"]["value"]);
+        let cot = 1.0 / w.a0.tan();
+        assert!((r / cot - 1.0).abs() < 1e-3, "{r} against cot(a0) = {cot}");
+    }
+}
+
+/// The derived spring-leg terms, for review: each leg's length, potential and the ground's force
+/// through it, and each phase's potential.
+#[test]
+fn spring_mass_walker_printed_legs() {
+    let eq = walker_tests::equations("spring_mass_walker");
+    let mut s = String::new();
+    for sp in &eq.springs {
+        let [fx, fz] = sp.leg_force.as_ref().expect("a leg");
+        s.push_str(&format!(
+            "leg {}: L = {}, L0 = {}, k = {}\n  V = {}\n  F_x = {}\n  F_z = {}\n",
+            sp.name,
+            sp.length.to_text(),
+            sp.rest_length.to_text(),
+            sp.stiffness.to_text(),
+            sp.potential.to_text(),
+            fx.to_text(),
+            fz.to_text()
+        ));
+    }
+    for ph in &eq.phases {
+        s.push_str(&format!(
+            "phase {} (springs {}): P = {}\n",
+            ph.name,
+            ph.springs.join(", "),
+            ph.potential.to_text()
+        ));
+    }
+    insta::assert_snapshot!(s);
+}

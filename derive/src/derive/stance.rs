@@ -93,6 +93,10 @@ pub struct SpringEq {
     pub potential: Expr,
     /// A telescopic spoke's constraint and directions; `None` for another spring.
     pub spoke: Option<SpokeEq>,
+    /// A spring leg's ground force on the walker (x, z) \[N\] while it acts, `k (L0 - L) (P -
+    /// F) / L` for the attachment point P and the foot F (z > 0: the ground pushes); `None` for
+    /// another spring.
+    pub leg_force: Option<[Expr; 2]>,
 }
 
 /// A telescopic spoke: the spoke of `body` from its centre of mass c towards its tip point p
@@ -293,8 +297,54 @@ pub fn derive(model: &Model) -> Result<Equations, DeriveError> {
         let k = canon(model, &s.stiffness)?;
         let l0 = canon(model, &s.rest_length)?;
         let mut spoke = None;
+        let mut leg_force = None;
+        // A place on the ground that stays where it was put: it moves with no degree of freedom.
+        let fixed = |place: &crate::model::Expression, what: &str| -> Result<Expr, DeriveError> {
+            let a = canon(model, place)?;
+            let moving = model
+                .coordinates
+                .iter()
+                .find(|q| !q.anchor && a.symbols().contains(&q.name));
+            match moving {
+                Some(q) => Err(DeriveError::Expression {
+                    file: model.file.clone(),
+                    position: place.position,
+                    message: format!(
+                        "spring `{}`: the {what} moves with the coordinate `{}`",
+                        s.name, q.name
+                    ),
+                    help: "a foot on the ground stays where it touched down: write its place in \
+                           parameters and anchors (`[[coordinate]] anchor = true`, set by the relabel)"
+                        .into(),
+                }),
+                None => Ok(a),
+            }
+        };
         let len = match &s.length {
             SpringLength::Expression(e) => canon(model, e)?,
+            SpringLength::Leg { body, point, foot } => {
+                let p = point_of(&bodies, body, point);
+                let a = fixed(foot, "leg's foot")?;
+                let (dx, dz) = (p[0].sub(&a), p[1].clone());
+                let len = Expr::sqrt(dx.mul(&dx).add(&dz.mul(&dz)));
+                // F = -dV/dP = k (L0 - L) (P - F) / L: the spring's push along the leg, which
+                // the massless leg passes from the ground to the walker.
+                let per_length =
+                    l0.sub(&len)
+                        .mul(&k)
+                        .div(&len)
+                        .ok_or_else(|| DeriveError::Expression {
+                            file: model.file.clone(),
+                            position: foot.position,
+                            message: format!(
+                                "spring `{}`: the leg's length is identically 0",
+                                s.name
+                            ),
+                            help: "attach the leg at a point away from its foot".into(),
+                        })?;
+                leg_force = Some([per_length.mul(&dx), per_length.mul(&dz)]);
+                len
+            }
             SpringLength::Spoke {
                 body,
                 point,
@@ -302,25 +352,7 @@ pub fn derive(model: &Model) -> Result<Equations, DeriveError> {
             } => {
                 let kin = bodies.iter().find(|b| &b.name == body).expect("validated");
                 let u = kin.frame.rotate(&kin.local[point]);
-                let a = canon(model, anchor)?;
-                // The tip stays where it was put: its place moves with no degree of freedom.
-                let moving = model
-                    .coordinates
-                    .iter()
-                    .find(|q| !q.anchor && a.symbols().contains(&q.name));
-                if let Some(q) = moving {
-                    return Err(DeriveError::Expression {
-                        file: model.file.clone(),
-                        position: anchor.position,
-                        message: format!(
-                            "spring `{}`: the spoke's anchor moves with the coordinate `{}`",
-                            s.name, q.name
-                        ),
-                        help: "a loaded tip stays where it touched down: write its place in \
-                               parameters and anchors (`[[coordinate]] anchor = true`, set by the relabel)"
-                            .into(),
-                    });
-                }
+                let a = fixed(anchor, "spoke's anchor")?;
                 let inv = Expr::int(1)
                     .div(&l0)
                     .ok_or_else(|| DeriveError::Expression {
@@ -369,6 +401,7 @@ pub fn derive(model: &Model) -> Result<Equations, DeriveError> {
             },
             potential: v,
             spoke,
+            leg_force,
         });
     }
     let anchor: Vec<bool> = model.coordinates.iter().map(|c| c.anchor).collect();

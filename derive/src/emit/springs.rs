@@ -36,6 +36,21 @@ pub(crate) fn items(eq: &Equations, body: Body) -> (TokenStream, TokenStream) {
             Some(c) => quote! { Some(#c) },
             None => quote! { None },
         });
+    // Each leg's ground force (x, z) [N]; NaN for a spring that is no leg.
+    let legs: Vec<usize> = (0..ns)
+        .filter(|&i| eq.springs[i].leg_force.is_some())
+        .collect();
+    let leg_exprs: Vec<&Expr> = legs
+        .iter()
+        .flat_map(|&i| eq.springs[i].leg_force.iter().flatten())
+        .collect();
+    let leg_forces = body(&leg_exprs, true, &|v: &[String]| {
+        let mut rows = vec!["[f64::NAN, f64::NAN]".to_string(); ns];
+        for (k, &i) in legs.iter().enumerate() {
+            rows[i] = format!("[{}, {}]", v[2 * k], v[2 * k + 1]);
+        }
+        format!("[{}]", rows.join(", "))
+    });
     let items = quote! {
         /// Per spring: the contact at its tip, for a telescopic spoke that has one.
         pub const SPOKE_CONTACTS: [Option<usize>; #ns] = [#(#tips),*];
@@ -47,6 +62,10 @@ pub(crate) fn items(eq: &Equations, body: Body) -> (TokenStream, TokenStream) {
         pub fn spring_lengths(p: &Params, x: &State) -> [f64; #ns] #lengths
         /// Each spring's rest length L0 [m].
         pub fn spring_rest_lengths(p: &Params) -> [f64; #ns] #rest
+        /// Each spring leg's ground force on the walker (x, z) [N] while it acts, k (L0 - L)
+        /// (P - F) / L for its attachment point P and foot F (z > 0 pushes); NaN for a spring
+        /// that is no leg.
+        pub fn leg_forces(p: &Params, x: &State) -> [[f64; 2]; #ns] #leg_forces
     };
     let methods = quote! {
         fn spring_names(&self) -> &'static [&'static str] { &SPRINGS }
@@ -58,6 +77,12 @@ pub(crate) fn items(eq: &Equations, body: Body) -> (TokenStream, TokenStream) {
         }
         fn spoke_contact(&self, spring: usize) -> Option<usize> {
             SPOKE_CONTACTS.get(spring).copied().flatten()
+        }
+        fn leg_forces(&self, phase: usize, x: &[f64], out: &mut [[f64; 2]]) {
+            let f = leg_forces(self, &__array(x, f64::NAN));
+            for (k, (o, f)) in out.iter_mut().zip(f).enumerate() {
+                *o = if self.spring_acts(phase, k) { f } else { [f64::NAN; 2] };
+            }
         }
         fn spring_acts(&self, phase: usize, spring: usize) -> bool {
             SPRING_ACTS.get(phase).and_then(|r| r.get(spring)).copied().unwrap_or(false)

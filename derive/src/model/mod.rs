@@ -253,6 +253,17 @@ pub enum SpringLength {
         /// The tip's place x on the ground \[m\], an expression of parameters and coordinates.
         anchor: Expression,
     },
+    /// A massless spring leg from a body point to its foot at `(foot, 0)` on the ground (a
+    /// spring-mass walker's leg): the length is the point's distance from the foot, and the
+    /// ground's force through the leg is the spring's, along it.
+    Leg {
+        /// The body the leg is attached to.
+        body: String,
+        /// The attachment point of `body` (`com` for its centre of mass).
+        point: String,
+        /// The foot's place x on the ground \[m\], an expression of parameters and anchors.
+        foot: Expression,
+    },
 }
 
 /// A point that may touch the ground.

@@ -119,6 +119,10 @@ pub(crate) struct RawSpring {
     pub anchor: Option<Str>,
     /// A telescopic spoke's viscous damper along it [N s/m] (default none).
     pub damping: Option<Str>,
+    /// `leg = "BODY.POINT"`: a massless spring leg from that point to its foot on the ground.
+    pub leg: Option<Str>,
+    /// The leg's foot's place x on the ground [m].
+    pub foot: Option<Str>,
 }
 
 #[derive(Deserialize)]

@@ -1221,9 +1221,25 @@ pub(crate) fn validate(src: &Source, raw: RawModel) -> Result<Model, ModelError>
                  (the tip's place on the ground while it is down)",
             ));
         }
-        let length = match (&s.length, &s.between, &s.spoke) {
-            (Some(l), None, None) => SpringLength::Expression(v.expression(l, &state)?),
-            (None, None, Some(tip)) => {
+        if s.foot.is_some() != s.leg.is_some() {
+            return Err(v.at(
+                &s.name,
+                format!("spring `{name}`: `leg` and `foot` go together"),
+                "a spring leg needs both: `leg = \"BODY.POINT\"` (where it is attached) and \
+                 `foot = \"X\"` (its foot's place on the ground)",
+            ));
+        }
+        let length = match (&s.length, &s.between, &s.spoke, &s.leg) {
+            (Some(l), None, None, None) => SpringLength::Expression(v.expression(l, &state)?),
+            (None, None, None, Some(at)) => {
+                let (ib, point) = v.body_point(at, &info, "leg attachment")?;
+                SpringLength::Leg {
+                    body: body_names[ib].to_string(),
+                    point,
+                    foot: v.expression(s.foot.as_ref().expect("checked together"), &state)?,
+                }
+            }
+            (None, None, Some(tip), None) => {
                 let (ib, point) = v.body_point(tip, &info, "spoke tip")?;
                 if point == "com" {
                     return Err(v.at(
@@ -1238,7 +1254,7 @@ pub(crate) fn validate(src: &Source, raw: RawModel) -> Result<Model, ModelError>
                     anchor: v.expression(s.anchor.as_ref().expect("checked together"), &state)?,
                 }
             }
-            (None, Some([a, b]), None) => {
+            (None, Some([a, b]), None, None) => {
                 let (ia, pa) = v.body_point(a, &info, "spring end")?;
                 let (ib, pb) = v.body_point(b, &info, "spring end")?;
                 SpringLength::Between([
@@ -1249,9 +1265,12 @@ pub(crate) fn validate(src: &Source, raw: RawModel) -> Result<Model, ModelError>
             _ => {
                 return Err(v.at(
                     &s.name,
-                    format!("spring `{name}` needs exactly one of `length`, `between` and `spoke`"),
-                    "write `length = \"EXPR\"`, `between = [\"BODY.POINT\", \"BODY.POINT\"]` or \
-                     `spoke = \"BODY.TIP\"` with `anchor = \"X\"`",
+                    format!(
+                    "spring `{name}` needs exactly one of `length`, `between`, `spoke` and `leg`"
+                ),
+                    "write `length = \"EXPR\"`, `between = [\"BODY.POINT\", \"BODY.POINT\"]`, \
+                     `spoke = \"BODY.TIP\"` with `anchor = \"X\"`, or `leg = \"BODY.POINT\"` with \
+                     `foot = \"X\"`",
                 ))
             }
         };

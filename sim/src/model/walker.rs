@@ -255,6 +255,15 @@ pub trait Walker: Send + Sync {
         let _ = (phase, x);
         out.fill([f64::NAN; 2]);
     }
+    /// The ground's force (x along the slope, z normal to it) \[N\] through each spring leg
+    /// (`leg = "BODY.POINT"`, `foot = "X"` in the model file) that acts in phase `phase` at `x`
+    /// into `out` (`out.len()` = springs, in [`Walker::spring_names`]' order; z > 0 pushes): the
+    /// spring's push `k (L0 - L)` along the leg. NaN for a spring that is no leg or does not act
+    /// there (the default: every entry).
+    fn leg_forces(&self, phase: usize, x: &[f64], out: &mut [[f64; 2]]) {
+        let _ = (phase, x);
+        out.fill([f64::NAN; 2]);
+    }
     /// The contact (an index of [`Walker::contact_names`]) at the tip of spring `spring` when it
     /// is a telescopic spoke with a contact declared there (default: none).
     fn spoke_contact(&self, spring: usize) -> Option<usize> {

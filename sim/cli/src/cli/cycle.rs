@@ -34,7 +34,8 @@ pub struct CycleArgs {
     /// below 0 the ground would have to pull), `phases` (each with its duration [s]); a model
     /// with springs adds `springs` (each spring's `rest_length` and largest `max_compression` [m]
     /// while it acts, with `t` and `step`), one with telescopic spokes `spokes` (each loaded tip's
-    /// `min_normal_force` [N] and `max_friction_ratio`), a conservative one `energy` [J] and
+    /// `min_normal_force` [N] and `max_friction_ratio`), one with spring legs `legs` (the same
+    /// for each leg's foot while it acts), a conservative one `energy` [J] and
     /// `energy_multiplier`.
     #[arg(long)]
     pub json: bool,
@@ -116,16 +117,26 @@ fn run_model(w: &dyn Walker, a: &CycleArgs) -> Result<String, CliError> {
         if !p.spring_names().is_empty() {
             out["springs"] = springs_json(&*p, &c, &opts);
         }
-        let spokes =
-            analysis::spoke_forces(&*p, &c.section, c.period, &opts.sim).unwrap_or_default();
-        if !spokes.is_empty() {
-            out["spokes"] = json!(spokes
-                .iter()
-                .map(|k| {
-                    let at = |a: &analysis::AtTime| json!({"value": a.value, "t": a.t, "step": a.step});
-                    json!({"name": k.spoke, "min_normal_force": at(&k.min_normal), "max_friction_ratio": at(&k.max_friction_ratio)})
-                })
-                .collect::<Vec<_>>());
+        for (key, forces) in [
+            (
+                "spokes",
+                analysis::spoke_forces(&*p, &c.section, c.period, &opts.sim),
+            ),
+            (
+                "legs",
+                analysis::leg_forces(&*p, &c.section, c.period, &opts.sim),
+            ),
+        ] {
+            let forces = forces.unwrap_or_default();
+            if !forces.is_empty() {
+                out[key] = json!(forces
+                    .iter()
+                    .map(|k| {
+                        let at = |a: &analysis::AtTime| json!({"value": a.value, "t": a.t, "step": a.step});
+                        json!({"name": k.spoke, "min_normal_force": at(&k.min_normal), "max_friction_ratio": at(&k.max_friction_ratio)})
+                    })
+                    .collect::<Vec<_>>());
+            }
         }
         if let Some((re, im)) = c.energy_multiplier {
             // A conservative model: its total energy on the section and the multiplier along it.
@@ -193,10 +204,13 @@ fn run_model(w: &dyn Walker, a: &CycleArgs) -> Result<String, CliError> {
             k.spring, k.max_compression, k.rest_length, k.step, k.t
         ));
     }
-    for k in analysis::spoke_forces(&*p, &c.section, c.period, &opts.sim).unwrap_or_default() {
+    let spokes = analysis::spoke_forces(&*p, &c.section, c.period, &opts.sim).unwrap_or_default();
+    let legs = analysis::leg_forces(&*p, &c.section, c.period, &opts.sim).unwrap_or_default();
+    let kinds = spokes.iter().map(|k| ("spoke", k));
+    for (kind, k) in kinds.chain(legs.iter().map(|k| ("leg", k))) {
         let (n, r) = (k.min_normal, k.max_friction_ratio);
         s.push_str(&format!(
-            "spoke {}: smallest normal force {:.6} N (step {}, t = {:.6} s){}; largest friction ratio |F_t/F_n| {}\n",
+            "{kind} {}: smallest normal force {:.6} N (step {}, t = {:.6} s){}; largest friction ratio |F_t/F_n| {}\n",
             k.spoke,
             n.value,
             n.step,

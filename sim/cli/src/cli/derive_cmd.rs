@@ -137,6 +137,13 @@ pub fn to_json(eq: &Equations) -> Value {
         }).collect::<Vec<_>>(),
         "descriptors": eq.descriptors.iter().map(|d| json!({"name": d.name, "unit": d.unit, "expression": d.expr.to_text()})).collect::<Vec<_>>(),
     });
+    let legs = legs(eq);
+    if !legs.is_empty() {
+        out["legs"] = json!(legs
+            .iter()
+            .map(|(name, f)| json!({"name": name, "force": [f[0].to_text(), f[1].to_text()]}))
+            .collect::<Vec<_>>());
+    }
     if let Some(l) = &eq.limit {
         out["limit"] = json!({
             "parameter": l.parameter,
@@ -229,6 +236,7 @@ pub fn to_text(eq: &Equations) -> String {
     }
     s.push_str(&format!("dE/dt = {}\n", eq.energy_rate.to_text()));
     s.push_str(&contacts_text(eq));
+    s.push_str(&legs_text(eq));
     s.push_str(&format!(
         "ground force on the stance contact, sum m (a - g) (x along, z normal to the slope; NAME_ddot = q''):\n  F_x = {}\n  F_z = {}\n",
         eq.stance_reaction[0].to_text(),
@@ -328,6 +336,33 @@ pub fn to_latex(eq: &Equations) -> String {
     }
     if eq.has_phase_graph() {
         s.push_str(&super::derive_phases::to_latex(eq));
+    }
+    s
+}
+
+/// The spring legs (`leg`, `foot` in the model file) with the ground's force through each.
+fn legs(eq: &Equations) -> Vec<(&str, &[Expr; 2])> {
+    eq.springs
+        .iter()
+        .filter_map(|s| Some((s.name.as_str(), s.leg_force.as_ref()?)))
+        .collect()
+}
+
+/// The ground's force through each spring leg while it acts; empty without legs.
+fn legs_text(eq: &Equations) -> String {
+    let legs = legs(eq);
+    if legs.is_empty() {
+        return String::new();
+    }
+    let mut s = String::from(
+        "spring legs: the ground's force through each while it acts, k (L0 - L) (P - F)/L for the attachment point P and the foot F [N]:\n",
+    );
+    for (name, f) in legs {
+        s.push_str(&format!(
+            "  {name}: F_x = {}\n    F_z = {}\n",
+            f[0].to_text(),
+            f[1].to_text()
+        ));
     }
     s
 }
