@@ -570,3 +570,29 @@ fn the_commands_report_the_phases() {
     let v = json(&walker(&["derive", "compass_gait", "--format", "json"]).unwrap());
     assert!(v.get("phases").is_none() && v.get("transitions").is_none());
 }
+
+#[test]
+fn the_locked_phase_s_contact_points_are_the_model_s_where_the_knee_holds() {
+    // The two-link phase's contact positions, emitted in its own coordinates (the locked knee's
+    // angle substituted), against the model's at the same configuration with the knee held: the
+    // generated function reads only the free coordinates, so a state whose locked entry is wrong
+    // gives the same points.
+    let w = walker();
+    let mut rng = Rng::new(17);
+    for _ in 0..50 {
+        let x: [f64; 6] = std::array::from_fn(|_| rng.range(-0.6, 0.6));
+        let held = [x[0], x[1], x[1], x[3], x[4], x[4]];
+        let mut model = [[0.0; 2]; 2];
+        w.contact_positions(&held, &mut model);
+        let phase = kw::phase_two_link::contact_positions(&w, &x);
+        assert_eq!(phase.len(), w.contact_names().len());
+        for (c, (a, b)) in phase.iter().zip(&model).enumerate() {
+            for k in 0..2 {
+                assert!(
+                    (a[k] - b[k]).abs() < 1e-14,
+                    "contact {c} axis {k}: {a:?} against {b:?} at {x:?}"
+                );
+            }
+        }
+    }
+}

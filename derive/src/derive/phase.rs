@@ -12,8 +12,10 @@
 //!
 //! each entry with the eliminated coordinates substituted, so it is an expression of the phase's
 //! own coordinates. The simulator keeps the full state `[q; q']` (the eliminated coordinates
-//! follow the free ones), so a step is one state space from phase to phase; the energies and
-//! contact points of a phase are the model's, evaluated where the locks hold.
+//! follow the free ones), so a step is one state space from phase to phase; the energies of a
+//! phase are the model's, evaluated where the locks hold, and its contact points are the model's
+//! with the eliminated coordinates substituted (`PhaseEq::contact_points`, emitted in each locked
+//! phase's module as `contact_positions` of its own coordinates).
 //!
 //! A transition (a joint reaching its stop) is a plastic impact from the extended-coordinate
 //! form (`impact.rs`) with the stance contact kept pinned and the target phase's locks added.
@@ -73,6 +75,9 @@ pub struct PhaseEq {
     pub contacts: Vec<usize>,
     /// The constraints of the phase's loaded telescopic spokes (empty: a tree phase).
     pub constraints: Vec<ConstraintEq>,
+    /// Every contact's point (x, z) \[m\] in the phase's own coordinates: the model's, with the
+    /// eliminated coordinates substituted (the model's own without locks).
+    pub contact_points: Vec<[Expr; 2]>,
 }
 
 /// A loaded telescopic spoke's constraint in a phase, for the run-time constrained dynamics
@@ -369,7 +374,23 @@ fn phase(
     } else {
         project(&gravity)?
     };
+    let contact_points = eq
+        .contacts
+        .iter()
+        .map(|c| -> Result<[Expr; 2], DeriveError> {
+            if sub.is_empty() {
+                return Ok([c.x.clone(), c.z.clone()]);
+            }
+            let on = |e: &Expr| {
+                e.subst(&sub)
+                    .map(|e| e.reduced())
+                    .map_err(|m| graph_err(model, m, ""))
+            };
+            Ok([on(&c.x)?, on(&c.z)?])
+        })
+        .collect::<Result<Vec<_>, _>>()?;
     Ok(PhaseEq {
+        contact_points,
         name: p.name.clone(),
         doc: p.doc.clone(),
         locked: p.locked.clone(),

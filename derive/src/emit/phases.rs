@@ -112,6 +112,11 @@ pub(crate) fn items(eq: &Equations, body: Body, rt: &TokenStream) -> (TokenStrea
         let energy = body(&[&eq.kinetic, &ph.potential], true, &|v: &[String]| {
             format!("[{}, {}]", v[0], v[1])
         });
+        let points: Vec<&Expr> = ph.contact_points.iter().flatten().collect();
+        let contact_positions = body(&points, true, &|v: &[String]| {
+            let pairs: Vec<String> = v.chunks(2).map(|c| format!("[{}]", c.join(", "))).collect();
+            format!("[{}]", pairs.join(", "))
+        });
         let mass = matrix(body, &ph.mass_matrix, true);
         let basis = matrix(body, &ph.basis, false);
         let flows = flow_items(n, nc);
@@ -151,6 +156,9 @@ pub(crate) fn items(eq: &Equations, body: Body, rt: &TokenStream) -> (TokenStrea
                 /// `x` on the phase's manifold: the eliminated coordinates and their rates set from
                 /// the free ones.
                 pub fn project(p: &Params, x: &State) -> State #project
+                /// Every contact's point (x, z) [m] from the phase's own coordinates alone (the
+                /// eliminated ones substituted).
+                pub fn contact_positions(p: &Params, x: &State) -> [[f64; 2]; #nc] #contact_positions
                 #flows
             }
         });
