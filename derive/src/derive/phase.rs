@@ -19,6 +19,18 @@
 //!
 //! A transition (a joint reaching its stop) is a plastic impact from the extended-coordinate
 //! form (`impact.rs`) with the stance contact kept pinned and the target phase's locks added.
+//!
+//! Not built yet: a rigid contact that lifts off into flight. A tree pinned at its stance foot has
+//! no flight coordinates, so such a model floats its root (`attach = { ..., at = ["x", "z"] }`,
+//! as the telescopic walker does) and pins the stance contact by two constraint rows, its x and
+//! z, in the phases that hold it: the constrained flow of `ConstraintEq` with two rows per pinned
+//! contact instead of one per spoke, the ground's force on it `-lambda`, a lift-off guard on the
+//! normal multiplier falling through 0 (evaluated by the simulator from the phase's solve, its
+//! rate by central differences, as the unilateral normal force is), and a heel strike that may
+//! come from the pinned phase or from flight (`[impact] from` a list: the extended-coordinate
+//! impact pins the striking contact's x and z in both, the same map). The check: the pinned
+//! floating-base stance reproduces the tree's (crossed_frames) motion, and its normal
+//! multiplier the tree's `stance_reaction`.
 
 use std::collections::BTreeMap;
 

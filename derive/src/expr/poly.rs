@@ -382,7 +382,19 @@ impl Poly {
                 return None;
             }
             let tc = &rc * &lc_inv;
-            rem = rem.sub(&dd.mul_term(&tm, &tc));
+            // rem -= tm tc dd, in place: a copy of the remainder per quotient term made the
+            // division quadratic in the remainder's size (and its time depend on the term order,
+            // which decides how large the remainder grows). The budget is charged as for `sub`.
+            let step = dd.mul_term(&tm, &tc);
+            if budget::charge((rem.0.len() + step.0.len()) as u64) {
+                // As `sub` past the budget: the result no longer counts (the caller sees the
+                // budget spent and discards the step).
+                rem = Poly::zero();
+            } else {
+                for (m, c) in &step.0 {
+                    rem.add_term(m.clone(), -c);
+                }
+            }
             q.add_term(tm, tc);
         }
         // self = nn * sn and d = dd * sd, so self / d = q * sn / sd.

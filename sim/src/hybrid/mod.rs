@@ -537,11 +537,14 @@ impl<'a> StanceGuards<'a> {
         unilateral: bool,
         phase: usize,
     ) -> Option<Self> {
+        // The transitions and falls out of the phase, and which of them fire rising.
+        let (mut stops_rising, mut falls_rising) = (0u32, 0u32);
         let mut stops = [0; MAX_EXITS];
         let mut n_stops = 0;
         for (k, t) in w.transitions().iter().enumerate() {
             if t.from == phase {
                 *stops.get_mut(n_stops)? = k;
+                stops_rising |= u32::from(t.rising) << n_stops;
                 n_stops += 1;
             }
         }
@@ -550,6 +553,7 @@ impl<'a> StanceGuards<'a> {
         for (k, f) in w.falls().iter().enumerate() {
             if f.phases.contains(&phase) {
                 *falls.get_mut(n_falls)? = k;
+                falls_rising |= u32::from(f.rising) << n_falls;
                 n_falls += 1;
             }
         }
@@ -577,19 +581,14 @@ impl<'a> StanceGuards<'a> {
         if count > MAX_GUARDS {
             return None;
         }
-        guards.rising = (0..count)
-            .filter(|&i| guards.fires_rising(i))
-            .fold(0u32, |m, i| m | (1 << i));
+        // Rising: the forward fall (the stance angle passing pi/2) and the transitions and falls
+        // the model file declares rising.
+        let first = guards.first_stop();
+        let shifted = |bits: u32, by: usize| bits.checked_shl(by as u32).unwrap_or(0);
+        guards.rising = shifted(1, guards.fell_forward())
+            | shifted(stops_rising, first)
+            | shifted(falls_rising, first + n_stops);
         Some(guards)
-    }
-    /// Whether guard `i` fires rising: the forward fall (the stance angle passing pi/2) and the
-    /// transitions and falls the model file declares rising.
-    fn fires_rising(&self, i: usize) -> bool {
-        i == self.fell_forward()
-            || self
-                .transition_of(i)
-                .is_some_and(|k| self.w.transitions()[k].rising)
-            || self.fall_of(i).is_some_and(|k| self.w.falls()[k].rising)
     }
     /// The first transition guard's index.
     fn first_stop(&self) -> usize {
@@ -1032,20 +1031,26 @@ fn run_phases<F: FnMut(usize, f64, &State)>(
     // The heel strike's pre-impact state and step length, once it happened (a section inside the
     // step: the step goes on past it to the section).
     let mut strike_done: Option<(State, f64)> = struck.then_some((*x0, 0.0));
+    let mut strike_points = StrikePoints {
+        points: [[0.0; 2]; MAX_GUARDS],
+        valid: false,
+    };
     loop {
         // The phase in a state type of the model's own size where there is one: a fixed
         // array is copied and looped over at its compile-time length (the fixed-capacity State of
         // 32 values costs about three times as much per integrator step).
         let o = obs.as_deref_mut();
+        let sp = &mut strike_points;
+        sp.valid = false;
         let phase = match dof {
-            1 => stance_phase(w, &guards, array::<2>(&y0), t_start, opts, o, stats),
-            2 => stance_phase(w, &guards, array::<4>(&y0), t_start, opts, o, stats),
-            3 => stance_phase(w, &guards, array::<6>(&y0), t_start, opts, o, stats),
-            4 => stance_phase(w, &guards, array::<8>(&y0), t_start, opts, o, stats),
-            _ => stance_phase(w, &guards, y0, t_start, opts, o, stats),
+            1 => stance_phase(w, &guards, array::<2>(&y0), t_start, opts, o, stats, sp),
+            2 => stance_phase(w, &guards, array::<4>(&y0), t_start, opts, o, stats, sp),
+            3 => stance_phase(w, &guards, array::<6>(&y0), t_start, opts, o, stats, sp),
+            4 => stance_phase(w, &guards, array::<8>(&y0), t_start, opts, o, stats, sp),
+            _ => stance_phase(w, &guards, y0, t_start, opts, o, stats, sp),
         };
-        let (stop, strike_points) = match phase {
-            Ok(end) => (end.stop, end.strike_points),
+        let stop = match phase {
+            Ok(stop) => stop,
             Err((contact, t)) => return StepOutcome::ContactViolation { contact, t },
         };
         let (guard, t, y) = match stop {
@@ -1110,7 +1115,8 @@ fn run_phases<F: FnMut(usize, f64, &State)>(
         if guard != strike || guards.phase != w.strike_phase() {
             return StepOutcome::ContactViolation { contact: guard, t };
         }
-        let out = heel_strike(w, t, y, strike_points, log);
+        let points = strike_points.valid.then_some(&strike_points.points);
+        let out = heel_strike(w, t, y, points, log);
         if section == 0 {
             return out;
         }
@@ -1199,16 +1205,19 @@ fn heel_strike(
     w: &dyn Walker,
     t: f64,
     y: State,
-    points: Option<[[f64; 2]; MAX_GUARDS]>,
+    points: Option<&[[f64; 2]; MAX_GUARDS]>,
     phases: PhaseLog,
 ) -> StepOutcome {
     let n = w.contact_names().len();
     let strike = w.strike();
-    let c = points.unwrap_or_else(|| {
-        let mut c = [[0.0; 2]; MAX_GUARDS];
-        contact_points(w, &y, &mut c);
-        c
-    });
+    let mut own = [[0.0; 2]; MAX_GUARDS];
+    let c = match points {
+        Some(c) => c,
+        None => {
+            contact_points(w, &y, &mut own);
+            &own
+        }
+    };
     // A continuous event (a massless leg touching down) has no impulse to check.
     let impulse_z = if w.impact_is_continuous() {
         None
@@ -1236,8 +1245,8 @@ fn heel_strike(
     let tol = RELABEL_TOL * scale;
     // The quick test settles every strike whose relabel is right; only the others need the
     // mismatch itself (the same decision: see `relabel_within`).
-    if !relabel_within(w, &c, &post, tol) {
-        let distance = relabel_mismatch(w, &c, &post);
+    if !relabel_within(w, c, &post, tol) {
+        let distance = relabel_mismatch(w, c, &post);
         if distance > tol {
             return StepOutcome::RelabelMismatch { t, distance };
         }
@@ -1284,16 +1293,16 @@ fn stop_to_state<S: OdeState>(stop: Stop<S>) -> Stop<State> {
     }
 }
 
-/// How a phase's flow ended, with the contact points at a heel strike (the scuff test computes
-/// them; the strike needs them again).
-struct PhaseStop {
-    stop: Stop<State>,
-    /// The contact points at the stop \[m\], when it is the strike contact's event.
-    strike_points: Option<[[f64; 2]; MAX_GUARDS]>,
+/// The contact points at a heel strike \[m\] (the scuff test computes them; the strike needs them
+/// again), `valid` once computed at the phase's final stop.
+struct StrikePoints {
+    points: [[f64; 2]; MAX_GUARDS],
+    valid: bool,
 }
 
 /// The stance flow from `x0` to the first event that ends the step, in the state type `S`:
 /// restarted after an ignored scuff, `Err((contact, t))` for a scuff that is a violation.
+#[allow(clippy::too_many_arguments)]
 fn stance_phase<S: OdeState>(
     w: &dyn Walker,
     guards: &StanceGuards<'_>,
@@ -1302,7 +1311,8 @@ fn stance_phase<S: OdeState>(
     opts: &Options,
     mut observer: Option<&mut Observer<'_>>,
     stats: &mut Stats,
-) -> Result<PhaseStop, (usize, f64)> {
+    strike_points: &mut StrikePoints,
+) -> Result<Stop<State>, (usize, f64)> {
     let (strike, ignore_scuffing) = (w.strike(), w.ignore_scuffing());
     let mut integ = Integrator::<S>::new(opts.integrator(observer.is_some()));
     let phase = guards.phase;
@@ -1339,27 +1349,22 @@ fn stance_phase<S: OdeState>(
         // front) or a contact violation.
         if let Stop::Event { guard, t, y } = &stop {
             if *guard == strike && strikes_here {
-                let mut c = [[0.0; 2]; MAX_GUARDS];
-                contact_points(w, &to_state(y), &mut c);
+                let c = &mut strike_points.points;
+                contact_points(w, &to_state(y), c);
+                strike_points.valid = true;
                 // Within 1 um of the stance contact counts as at it: the striking contact then
                 // meets the ground where the stance contact already is (a spoke passing another).
                 if c[strike][0] <= SCUFF_DISTANCE {
+                    strike_points.valid = false;
                     if ignore_scuffing && *t > t0 {
                         (t0, y0) = (*t, *y);
                         continue;
                     }
                     return Err((*guard, *t));
                 }
-                return Ok(PhaseStop {
-                    stop: stop_to_state(stop),
-                    strike_points: Some(c),
-                });
             }
         }
-        return Ok(PhaseStop {
-            stop: stop_to_state(stop),
-            strike_points: None,
-        });
+        return Ok(stop_to_state(stop));
     }
 }
 
