@@ -365,8 +365,15 @@ impl Poly {
         // Shift both into ordinary polynomials (phase exponents >= 0), divide there.
         let sd = d.min_phase_monomial();
         let sn = self.min_phase_monomial();
-        let dd = d.div_monomial(&sd);
-        let nn = self.div_monomial(&sn);
+        fn shifted<'p>(p: &'p Poly, by: &Monomial) -> std::borrow::Cow<'p, Poly> {
+            if by.is_one() {
+                std::borrow::Cow::Borrowed(p)
+            } else {
+                std::borrow::Cow::Owned(p.div_monomial(by))
+            }
+        }
+        let dd = shifted(d, &sd);
+        let nn = shifted(self, &sn).into_owned();
         let (lm, lc) = dd.leading().map(|(m, c)| (m.clone(), c.clone()))?;
         let lc_inv = lc.inv()?;
         let mut rem = nn;
@@ -402,10 +409,20 @@ impl Poly {
     }
     /// The lowest power of each phase over all terms (a unit of the Laurent ring).
     pub fn min_phase_monomial(&self) -> Monomial {
-        let m = self.min_monomial();
+        // One pass over the terms: per phase, how many terms have it and its lowest exponent
+        // there (a term without it has exponent 0).
+        let mut seen: BTreeMap<&Var, (usize, i32)> = BTreeMap::new();
+        for m in self.0.keys() {
+            for (v, e) in m.0.iter().filter(|(v, _)| matches!(v, Var::Phase(_))) {
+                let s = seen.entry(v).or_insert((0, i32::MAX));
+                *s = (s.0 + 1, s.1.min(*e));
+            }
+        }
+        let terms = self.0.len();
         Monomial(
-            m.0.into_iter()
-                .filter(|(v, _)| matches!(v, Var::Phase(_)))
+            seen.into_iter()
+                .map(|(v, (n, e))| (v.clone(), if n < terms { e.min(0) } else { e }))
+                .filter(|(_, e)| *e != 0)
                 .collect(),
         )
     }
