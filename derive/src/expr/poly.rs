@@ -374,24 +374,55 @@ impl Poly {
         }
         let dd = shifted(d, &sd);
         let nn = shifted(self, &sn).into_owned();
+        // Long division from both ends of the term order at once. With rem = dd q, the leading
+        // term of rem is lead(dd) lead(q) and its trailing term trail(dd) trail(q) (a term
+        // order is multiplicative), so each end gives one quotient term, and a quotient term t
+        // found at the top with t trail(dd) below trail(rem) (or at the bottom with t lead(dd)
+        // above lead(rem)) proves that dd does not divide. A failing trial division thus ends
+        // at whichever end fails first; from one end only, how long it ran depended on the term
+        // order, so on the names (renaming reverses the order and swaps the two ends).
         let (lm, lc) = dd.leading().map(|(m, c)| (m.clone(), c.clone()))?;
-        let lc_inv = lc.inv()?;
+        let (bm, bc) = dd.0.iter().next().map(|(m, c)| (m.clone(), c.clone()))?;
+        let (lc_inv, bc_inv) = (lc.inv()?, bc.inv()?);
         let mut rem = nn;
         let mut q = Poly::zero();
         let mut steps = 0usize;
-        while let Some((rm, rc)) = rem.leading().map(|(m, c)| (m.clone(), c.clone())) {
+        let mut from_top = true;
+        loop {
+            let end = if from_top {
+                rem.leading()
+            } else {
+                rem.0.iter().next()
+            };
+            let Some((rm, rc)) = end.map(|(m, c)| (m.clone(), c.clone())) else {
+                break;
+            };
             steps += 1;
             if steps > 100_000 || budget::charge(rem.0.len() as u64) {
                 return None;
             }
-            let tm = rm.div(&lm)?;
+            let (own, other, inv) = if from_top {
+                (&lm, &bm, &lc_inv)
+            } else {
+                (&bm, &lm, &bc_inv)
+            };
+            let tm = rm.div(own)?;
             if tm.0.iter().any(|(_, e)| *e < 0) {
                 return None;
             }
-            let tc = &rc * &lc_inv;
+            // The other end of t dd must stay within rem's ends.
+            let reach = tm.mul(other);
+            let within = if from_top {
+                rem.0.keys().next().is_some_and(|b| reach >= *b)
+            } else {
+                rem.leading().is_some_and(|(t, _)| reach <= *t)
+            };
+            if !within {
+                return None;
+            }
+            let tc = &rc * inv;
             // rem -= tm tc dd, in place: a copy of the remainder per quotient term made the
-            // division quadratic in the remainder's size (and its time depend on the term order,
-            // which decides how large the remainder grows). The budget is charged as for `sub`.
+            // division quadratic in the remainder's size. The budget is charged as for `sub`.
             let step = dd.mul_term(&tm, &tc);
             if budget::charge((rem.0.len() + step.0.len()) as u64) {
                 // As `sub` past the budget: the result no longer counts (the caller sees the
@@ -403,6 +434,7 @@ impl Poly {
                 }
             }
             q.add_term(tm, tc);
+            from_top = !from_top;
         }
         // self = nn * sn and d = dd * sd, so self / d = q * sn / sd.
         Some(q.mul_term(&sn.div_laurent(&sd), &Coeff::one()))
