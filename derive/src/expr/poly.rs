@@ -485,3 +485,50 @@ impl Monomial {
         self.combine(o, -1)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    /// A random polynomial in x, y and the phase e^{ia} (exponents -1..=1): small integer
+    /// coefficients.
+    fn poly(terms: std::ops::Range<usize>) -> impl Strategy<Value = Poly> {
+        prop::collection::vec((-3i64..=3, 0i32..3, 0i32..2, -1i32..=1), terms).prop_map(|ts| {
+            let mut p = Poly::zero();
+            for (c, ex, ey, ea) in ts {
+                let mut m = Monomial::one();
+                for (v, e) in [
+                    (Var::sym("x"), ex),
+                    (Var::sym("y"), ey),
+                    (Var::Phase(Name::new("a")), ea),
+                ] {
+                    if e != 0 {
+                        m = m.mul(&Monomial::var(v, e));
+                    }
+                }
+                p.add_term(m, Coeff::int(c));
+            }
+            p
+        })
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(128))]
+
+        /// A product divides by either factor back to the other, from both ends of the term
+        /// order; a product plus 1 is no multiple of a factor with two or more terms (it would
+        /// divide 1, and only a monomial does in the Laurent ring).
+        #[test]
+        fn exact_division_of_products_and_of_non_multiples(a in poly(1..6), b in poly(1..5)) {
+            prop_assume!(!a.is_zero() && !b.is_zero());
+            let ab = a.mul(&b);
+            prop_assert_eq!(ab.exact_div(&b), Some(a.clone()));
+            prop_assert_eq!(ab.exact_div(&a), Some(b.clone()));
+            if b.0.len() >= 2 {
+                let off = ab.add(&Poly::constant(Coeff::int(1)));
+                prop_assert_eq!(off.exact_div(&b), None);
+            }
+        }
+    }
+}
