@@ -366,7 +366,13 @@ fn simulate_plots_the_spring_lengths_while_they_act() {
     let walker_sim::plot::Chart::Panels(panels) = &f.chart else {
         panic!("panels")
     };
-    let springs = panels.last().expect("a panel");
+    let panel = |title: &str| {
+        panels
+            .iter()
+            .find(|p| p.title.contains(title))
+            .unwrap_or_else(|| panic!("no panel {title:?}"))
+    };
+    let springs = panel("spring lengths while they act");
     let rear = springs
         .series
         .iter()
@@ -385,6 +391,32 @@ fn simulate_plots_the_spring_lengths_while_they_act() {
                 "a loaded rear leg longer than its rest length at t = {t}"
             );
         }
+    }
+    // The legs' normal forces: drawn exactly where the lengths are (while each leg acts), never
+    // a pull, and the largest that of the most compressed leg (k (l0 - L) z / L grows as L
+    // shrinks: at its shortest, L = 0.9395 m, about 845 N).
+    assert!(
+        text.contains("normal force through each leg"),
+        "no leg panel"
+    );
+    let forces = panel("normal force through each leg");
+    for (lengths, pushes) in springs.series.iter().zip(&forces.series) {
+        assert_eq!(lengths.label, pushes.label);
+        let finite = |v: &[f64]| v.iter().map(|x| x.is_finite()).collect::<Vec<_>>();
+        assert_eq!(finite(&lengths.y), finite(&pushes.y), "{}", lengths.label);
+        let drawn: Vec<f64> = pushes.y.iter().copied().filter(|f| f.is_finite()).collect();
+        assert!(!drawn.is_empty(), "{}", lengths.label);
+        assert!(
+            drawn.iter().all(|f| *f >= -1e-9),
+            "{}: a pull",
+            lengths.label
+        );
+        let peak = drawn.iter().fold(0.0_f64, |m, f| m.max(*f));
+        assert!(
+            (800.0..900.0).contains(&peak),
+            "{}: peak {peak} N",
+            lengths.label
+        );
     }
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -16,7 +16,7 @@ use super::legend::{
     box_size, choose_place, covered_points, dashes, draw_legend, Corner, Place, REFERENCE,
 };
 use super::range::axis_range;
-use super::ticks::tick_label;
+use super::ticks::{axis_offset, offset_tick_label, tick_label};
 use super::wrap::{band_height, text_width, title_layout, LINE_HEIGHT};
 use super::{Panel, Series, SeriesStyle};
 use plotters::chart::MeshStyle;
@@ -208,6 +208,7 @@ fn draw_panel<DB: DrawingBackend>(
     let (x_range, y_range) = (axis_range(xs), axis_range(ys));
     let (x_span, y_span) = (x_range.end - x_range.start, y_range.end - y_range.start);
     let (y_low, y_high) = (y_range.start, y_range.end);
+    let (x_low, x_high) = (x_range.start, x_range.end);
 
     let (aw, ah) = area.dim_in_pixel();
     let caption = symbols(&panel.title);
@@ -241,14 +242,28 @@ fn draw_panel<DB: DrawingBackend>(
         .y_label_area_size(k.u(Y_LABEL_AREA))
         .build_cartesian_2d(x_range, y_range)
         .map_err(txt)?;
-    let (x_desc, y_desc) = (symbols(&panel.x_label), symbols(&panel.y_label));
+    // An axis whose span is tiny beside its values labels its ticks from an offset, which its
+    // description names.
+    let (x_off, y_off) = (axis_offset(x_low, x_high), axis_offset(y_low, y_high));
+    let described = |label: &str, off: &Option<(f64, String)>| match off {
+        Some((_, text)) => symbols(&format!("{label} - {text}")),
+        None => symbols(label),
+    };
+    let (x_desc, y_desc) = (
+        described(&panel.x_label, &x_off),
+        described(&panel.y_label, &y_off),
+    );
+    let label = |v: f64, off: &Option<(f64, String)>, span: f64| match off {
+        Some((o, _)) => offset_tick_label(v, *o, span),
+        None => tick_label(v, span),
+    };
     axes_style(
         chart
             .configure_mesh()
             .x_desc(&x_desc)
             .y_desc(&y_desc)
-            .x_label_formatter(&|v| tick_label(*v, x_span))
-            .y_label_formatter(&|v| tick_label(*v, y_span)),
+            .x_label_formatter(&|v| label(*v, &x_off, x_span))
+            .y_label_formatter(&|v| label(*v, &y_off, y_span)),
         k,
     )
     .bold_line_style(GRID.stroke_width(k.u(1)))

@@ -888,12 +888,70 @@ fn run_phases(steps: &[hybrid::StepRecord]) -> Vec<(usize, f64, f64)> {
 
 /// A panel of the springs' lengths over a run (`tr`: time \[s\], state, energy), each drawn
 /// only while it acts in the phase of the point (a spring leg whose foot is up is left out, as is
-/// the part of a step the run did not complete); nothing for a model without springs.
+/// the part of a step the run did not complete), and for a model with spring legs a panel of the
+/// ground's normal force through each leg while it acts; nothing for a model without springs.
 pub fn add_spring_lengths(
     fig: &mut Figure,
     w: &dyn Walker,
     tr: &[(f64, State, f64)],
     steps: &[hybrid::StepRecord],
+) {
+    let names = w.spring_names();
+    let mut len = vec![f64::NAN; names.len()];
+    add_spring_panel(
+        fig,
+        w,
+        tr,
+        steps,
+        ["spring lengths while they act", "length L [m]"],
+        &mut |phase, x, out| {
+            w.spring_lengths(x, &mut len);
+            for (k, o) in out.iter_mut().enumerate() {
+                *o = if w.spring_acts(phase, k) {
+                    len[k]
+                } else {
+                    f64::NAN
+                };
+            }
+        },
+    );
+    let mut forces = vec![[f64::NAN; 2]; names.len()];
+    let has_legs = tr.iter().any(|(_, x, _)| {
+        (0..w.phase_names().len().max(1)).any(|p| {
+            w.leg_forces(p, x.as_ref(), &mut forces);
+            forces.iter().any(|f| f[1].is_finite())
+        })
+    });
+    if has_legs {
+        add_spring_panel(
+            fig,
+            w,
+            tr,
+            steps,
+            [
+                "ground's normal force through each leg while it acts",
+                "normal force F_z [N]",
+            ],
+            &mut |phase, x, out| {
+                w.leg_forces(phase, x, &mut forces);
+                for (o, f) in out.iter_mut().zip(&forces) {
+                    *o = f[1];
+                }
+            },
+        );
+    }
+}
+
+/// A panel with one line per spring of `value(phase, state, out)` (NaN: not drawn there) over a
+/// run, the lines broken where the relabel hands a spring's role to another leg; `[title,
+/// y_label]`.
+fn add_spring_panel(
+    fig: &mut Figure,
+    w: &dyn Walker,
+    tr: &[(f64, State, f64)],
+    steps: &[hybrid::StepRecord],
+    [title, y_label]: [&str; 2],
+    value: &mut dyn FnMut(usize, &[f64], &mut [f64]),
 ) {
     let names = w.spring_names();
     let Chart::Panels(panels) = &mut fig.chart else {
@@ -909,35 +967,33 @@ pub fn add_spring_lengths(
         let span = if after { has.next_back() } else { has.next() };
         span.map(|(p, _, _)| *p)
     };
-    let mut lengths = vec![Vec::with_capacity(tr.len()); names.len()];
+    let mut lines = vec![Vec::with_capacity(tr.len()); names.len()];
     let mut t = Vec::with_capacity(tr.len());
-    let mut len = vec![f64::NAN; names.len()];
+    let mut at = vec![f64::NAN; names.len()];
     for (i, (ti, x, _)) in tr.iter().enumerate() {
         // A reset's pre- and post-reset states share their time; where the state jumps (the
         // relabel gives the springs' roles to other legs) the lines are broken.
         let after_reset = i > 0 && tr[i - 1].0 == *ti;
         if after_reset && tr[i - 1].1 != *x {
             t.push(f64::NAN);
-            lengths.iter_mut().for_each(|l| l.push(f64::NAN));
+            lines.iter_mut().for_each(|l| l.push(f64::NAN));
         }
-        w.spring_lengths(x.as_ref(), &mut len);
-        let phase = phase_at(*ti, after_reset);
+        at.fill(f64::NAN);
+        if let Some(phase) = phase_at(*ti, after_reset) {
+            value(phase, x.as_ref(), &mut at);
+        }
         t.push(*ti);
-        for (k, l) in lengths.iter_mut().enumerate() {
-            let acts = phase.is_some_and(|p| w.spring_acts(p, k));
-            l.push(if acts { len[k] } else { f64::NAN });
+        for (l, v) in lines.iter_mut().zip(&at) {
+            l.push(*v);
         }
     }
     panels.push(Panel {
-        title: format!(
-            "({}) spring lengths while they act",
-            (b'a' + panels.len() as u8) as char
-        ),
+        title: format!("({}) {title}", (b'a' + panels.len() as u8) as char),
         x_label: "time t [s]".into(),
-        y_label: "length L [m]".into(),
+        y_label: y_label.into(),
         series: names
             .iter()
-            .zip(lengths)
+            .zip(lines)
             .map(|(n, y)| Series {
                 label: n.to_string(),
                 x: t.clone(),
