@@ -942,6 +942,9 @@ pub fn add_spring_lengths(
     }
 }
 
+/// Per spring, the value drawn at a point of phase `phase` and state `x` into `out` (NaN: none).
+type SpringValues<'a> = &'a mut dyn FnMut(usize, &[f64], &mut [f64]);
+
 /// A panel with one line per spring of `value(phase, state, out)` (NaN: not drawn there) over a
 /// run, the lines broken where the relabel hands a spring's role to another leg; `[title,
 /// y_label]`.
@@ -951,7 +954,7 @@ fn add_spring_panel(
     tr: &[(f64, State, f64)],
     steps: &[hybrid::StepRecord],
     [title, y_label]: [&str; 2],
-    value: &mut dyn FnMut(usize, &[f64], &mut [f64]),
+    value: SpringValues<'_>,
 ) {
     let names = w.spring_names();
     let Chart::Panels(panels) = &mut fig.chart else {
