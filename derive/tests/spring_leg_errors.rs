@@ -248,8 +248,8 @@ fn a_spring_leg_needs_its_foot_and_a_foot_that_stays_put() {
         "leg = \"mass.com\"\nfoot = \"xr\"",
         "leg = \"mass.knee\"\nfoot = \"xr\"",
         "mass.knee",
-        "knee",
-        "",
+        "unknown point `knee` of body `mass` in leg attachment",
+        "the points of `mass` are: com, foot, swing_foot",
     );
     // A foot that moves with a degree of freedom (not an anchor): refused by the derivation,
     // located at the foot.

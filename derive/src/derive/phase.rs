@@ -367,8 +367,9 @@ fn phase(
         })
         .map(|(i, _)| i)
         .collect();
-    // Without locks Z = I and nothing is substituted: the phase's M, c, S and u are the model's
-    // own (reduced already), and so is g with every spring acting.
+    // Without locks Z = I and nothing is substituted: the phase's M and c are the model's own
+    // (reduced already), and so is g with every spring acting; S and u are reduced as the
+    // projection reduced them.
     let project = |mat: &Matrix| -> Result<Matrix, DeriveError> {
         if sub.is_empty() {
             Ok(mat.clone())
@@ -413,12 +414,12 @@ fn phase(
         potential,
         contacts,
         constraints,
-        input: project(&eq.damping.input)?,
-        torque: if sub.is_empty() {
-            eq.damping.torque.clone()
+        input: if sub.is_empty() {
+            reduce(eq.damping.input.clone())
         } else {
-            reduce(at(&eq.damping.torque)?)
+            project(&eq.damping.input)?
         },
+        torque: reduce(at(&eq.damping.torque)?),
         free,
         slaved,
         basis,

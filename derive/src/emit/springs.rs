@@ -85,6 +85,10 @@ pub(crate) fn items(eq: &Equations, body: Body) -> (TokenStream, TokenStream) {
             }
         }
         fn spring_acts(&self, phase: usize, spring: usize) -> bool {
+            // A model without phases has its one stance phase, where every spring acts.
+            if SPRING_ACTS.is_empty() {
+                return phase == 0 && spring < SPRINGS.len();
+            }
             SPRING_ACTS.get(phase).and_then(|r| r.get(spring)).copied().unwrap_or(false)
         }
     };

@@ -379,8 +379,10 @@ impl Poly {
         // order is multiplicative), so each end gives one quotient term, and a quotient term t
         // found at the top with t trail(dd) below trail(rem) (or at the bottom with t lead(dd)
         // above lead(rem)) proves that dd does not divide. A failing trial division thus ends
-        // at whichever end fails first; from one end only, how long it ran depended on the term
-        // order, so on the names (renaming reverses the order and swaps the two ends).
+        // at whichever end fails first. From one end only, how long it ran depended on the term
+        // order, so on the names; from both, much less (measured: the impact chain of two links
+        // and its renamed twin, 370M and 160M instructions before, 127M each after), though not
+        // in general (a renaming does not simply reverse a lexicographic order).
         let (lm, lc) = dd.leading().map(|(m, c)| (m.clone(), c.clone()))?;
         let (bm, bc) = dd.0.iter().next().map(|(m, c)| (m.clone(), c.clone()))?;
         let (lc_inv, bc_inv) = (lc.inv()?, bc.inv()?);

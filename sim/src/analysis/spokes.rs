@@ -72,6 +72,10 @@ fn extremes(
 ) -> Option<Vec<SpokeForces>> {
     let names = w.spring_names();
     let ns = names.len().min(MAX_CONTACTS);
+    if ns == 0 {
+        // No springs: nothing to sample (a run of the gait would find no force).
+        return Some(Vec::new());
+    }
     let mut best: Vec<Option<SpokeForces>> = vec![None; ns];
     let mut f = [[f64::NAN; 2]; MAX_CONTACTS];
     let done = sample_steps(w, x0, steps, opts, &mut |s| {

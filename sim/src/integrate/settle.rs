@@ -9,8 +9,9 @@
 //! of zero by several times its bend cannot reach it inside the step. Most steps of a walker are
 //! far from every contact event and so cost no extra right-hand-side evaluations (DOP853's
 //! three dense stages). Of the rest, most end at the striking contact: it crosses the ground
-//! between the step's ends along a cubic without a turn near zero, every other guard clear, and
-//! then the crossing is refined at once on the dense output. The full scan (its midpoint
+//! between the step's ends along a monotone cubic (no turn inside the step that comes within the
+//! margin of zero on either side, which for a crossing cubic leaves no turn at all), every other
+//! guard clear, and then the crossing is refined at once on the dense output. The full scan (its midpoint
 //! sample, the error it measures there, the suspects) is left for the steps where some guard
 //! turns near zero.
 
@@ -29,7 +30,7 @@ pub(crate) enum Settled {
     Done(Scan),
     /// Every guard is clear except the armed guards of this mask (bit i: guard i): each goes
     /// from its pre-crossing side at the step start to its triggering side at the end along a
-    /// cubic with no turn within the margin of zero, so it has one crossing in the step. They
+    /// monotone cubic, so it has one crossing in the step. They
     /// are refined on the dense output ([`refine_crossings`]) without a scan.
     Crossings(u32),
     /// The step needs the dense output and the full scan.
@@ -61,6 +62,11 @@ pub(crate) fn settle_without_dense<S: OdeState, G: Guards<S> + ?Sized>(
         let dir = guards.direction(i);
         let dg = g1[i] - g0;
         let margin = SUSPECT_MARGIN * 0.25 * ((s0 - dg).abs() + (s1 - dg).abs()) + SUSPECT_FLOOR;
+        if !margin.is_finite() {
+            // A rate that is not finite (a central difference through a bad state) bounds
+            // nothing: the scan samples the step.
+            return Settled::Scan;
+        }
         let armed = arming.is_armed(i);
         // The hull bound first, from the end values and slopes alone: most guards of most
         // steps end here.
@@ -75,8 +81,9 @@ pub(crate) fn settle_without_dense<S: OdeState, G: Guards<S> + ?Sized>(
         }
         let p = Cubic::hermite(g0, g1[i], s0, s1);
         if crosses {
-            // One crossing when the cubic turns nowhere near zero (a turn below the margin could
-            // hide two more crossings, or a dip on the far side).
+            // One crossing when the cubic does not turn inside the step (every turn of a
+            // crossing cubic is flagged here: a maximum lies above the start, a minimum comes
+            // with a maximum): conservative, since only some turns hide two more crossings.
             if p.suspects(Direction::Either, margin) != [None, None] {
                 return Settled::Scan;
             }

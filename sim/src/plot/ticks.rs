@@ -26,7 +26,8 @@ pub(crate) fn axis_offset(lo: f64, hi: f64) -> Option<(f64, String)> {
     if !(span > 0.0 && span.is_finite() && size.is_finite() && span < 1e-5 * size) {
         return None;
     }
-    // A decade above the span's: the offset has a digit fewer, its ticks stay within the span.
+    // A decade above the span's: the offset has a digit fewer (it may lie outside the range;
+    // the labels then reach a few spans, still exact).
     let decade = span.log10().floor() + 1.0;
     let unit = 10f64.powf(decade);
     let offset = (0.5 * (lo + hi) / unit).round() * unit;
@@ -56,16 +57,17 @@ mod tests {
 
     #[test]
     fn a_tiny_span_is_labelled_from_an_offset_and_an_ordinary_one_is_not() {
-        let (lo, hi) = (815.942_248_000_1, 815.942_248_000_9);
+        // The middle, 815.9422480003, rounds to the decade above the span's (1e-9), not a tie.
+        let (lo, hi) = (815.942_248_000_1, 815.942_248_000_5);
         let (offset, text) = axis_offset(lo, hi).expect("an offset");
-        assert!((offset - 815.942_248_001).abs() < 1e-12, "{offset}");
-        assert_eq!(text, "815.942248001");
+        assert!((offset - 815.942_248).abs() < 1e-12, "{offset}");
+        assert_eq!(text, "815.942248");
         // From the offset the ticks read apart.
         let labels: Vec<String> = [lo, 0.5 * (lo + hi), hi]
             .iter()
             .map(|v| offset_tick_label(*v, offset, hi - lo))
             .collect();
-        assert_eq!(labels, ["-9e-10", "-5e-10", "-1e-10"]);
+        assert_eq!(labels, ["1e-10", "3e-10", "5e-10"]);
         assert_eq!(axis_offset(0.0, 1.0), None);
         assert_eq!(axis_offset(-0.4, 1.2), None);
         assert_eq!(axis_offset(5.0, 5.0), None);

@@ -56,7 +56,8 @@ fn the_walker_command_runs_the_external_registry() {
             "kneed_walker_attempt",
             "kneed_walker_latched",
             "kneed_walker_midstep",
-            "six_spoke_wheel"
+            "six_spoke_wheel",
+            "slip_leg"
         ]
     );
     let file = concat!(env!("CARGO_MANIFEST_DIR"), "/models/six_spoke_wheel.toml");
