@@ -62,11 +62,6 @@ pub(crate) fn settle_without_dense<S: OdeState, G: Guards<S> + ?Sized>(
         let dir = guards.direction(i);
         let dg = g1[i] - g0;
         let margin = SUSPECT_MARGIN * 0.25 * ((s0 - dg).abs() + (s1 - dg).abs()) + SUSPECT_FLOOR;
-        if !margin.is_finite() {
-            // A rate that is not finite (a central difference through a bad state) bounds
-            // nothing: the scan samples the step.
-            return Settled::Scan;
-        }
         let armed = arming.is_armed(i);
         // The hull bound first, from the end values and slopes alone: most guards of most
         // steps end here.
@@ -78,6 +73,11 @@ pub(crate) fn settle_without_dense<S: OdeState, G: Guards<S> + ?Sized>(
         let crosses = armed && dir.crosses(g0, g1[i]);
         if !crosses && Cubic::hermite_clear(g0, g1[i], s0, s1, look, look_margin) {
             continue;
+        }
+        if !margin.is_finite() {
+            // A rate that is not finite (a central difference through a bad state) bounds
+            // nothing: the scan samples the step. (A NaN margin never passes the hull test.)
+            return Settled::Scan;
         }
         let p = Cubic::hermite(g0, g1[i], s0, s1);
         if crosses {
