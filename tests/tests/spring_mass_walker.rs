@@ -540,3 +540,25 @@ fn spring_mass_walker_printed_legs() {
     }
     insta::assert_snapshot!(s);
 }
+
+#[test]
+fn walker_derive_prints_the_legs_forces_in_every_format() {
+    let run = |format: &str| {
+        walker_tests::cli::walker(&["derive", "spring_mass_walker", "--format", format])
+            .unwrap_or_else(|e| panic!("{format}: {e}"))
+    };
+    let text = run("text");
+    assert!(text.contains("spring legs:"), "{text}");
+    assert!(text.contains("  stance_leg: F_x = ") && text.contains("  rear_leg: F_x = "));
+    let json = walker_tests::cli::json(&run("json"));
+    let legs = json["legs"].as_array().expect("legs");
+    let names: Vec<&str> = legs.iter().map(|l| l["name"].as_str().unwrap()).collect();
+    assert_eq!(names, ["stance_leg", "rear_leg"]);
+    assert!(legs
+        .iter()
+        .all(|l| l["force"].as_array().is_some_and(|f| f.len() == 2)));
+    let latex = run("latex");
+    assert!(latex.contains(r"F_{z,\mathrm{rear\_leg}} = "), "{latex}");
+    let rust = run("rust");
+    assert!(rust.contains("pub fn leg_forces("), "generated leg_forces");
+}

@@ -311,6 +311,15 @@ pub fn to_latex(eq: &Equations) -> String {
         eq.stance_reaction[0].to_latex(),
         eq.stance_reaction[1].to_latex()
     ));
+    for (name, f) in legs(eq) {
+        // The ground's force through each spring leg while it acts.
+        let name = name.replace('_', "\\_");
+        s.push_str(&format!(
+            "F_{{x,\\mathrm{{{name}}}}} = {}\n\nF_{{z,\\mathrm{{{name}}}}} = {}\n\n",
+            f[0].to_latex(),
+            f[1].to_latex()
+        ));
+    }
     if let Some(imp) = &eq.impact {
         s.push_str(&format!(
             "\\bar{{M}} = {}\n\n",
