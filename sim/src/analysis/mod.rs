@@ -19,7 +19,7 @@ pub use continuation::{
     continue_cycle, cycle_at_model_values, cycle_by_continuation, ContinuationOptions,
 };
 pub use normal_force::{min_normal_force, NormalForceMin, SAMPLE as NORMAL_FORCE_SAMPLE, TOTAL};
-pub use spokes::{leg_forces, spoke_forces, AtTime, SpokeForces};
+pub use spokes::{ground_forces, leg_forces, spoke_forces, AtTime, GroundForces, SpokeForces};
 pub use springs::{spring_compressions, SpringCompression};
 
 use crate::hybrid::{self, Options, Outcome, StepOutcome};

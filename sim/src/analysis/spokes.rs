@@ -39,9 +39,7 @@ pub fn spoke_forces(
     steps: usize,
     opts: &Options,
 ) -> Option<Vec<SpokeForces>> {
-    extremes(w, x0, steps, opts, &|phase, y, out| {
-        w.spoke_forces(phase, y, out)
-    })
+    ground_forces(w, x0, steps, opts).map(|g| g.spokes)
 }
 
 /// Each spring leg's ground force extremes over `steps` steps from `x0`, while it acts
@@ -53,56 +51,68 @@ pub fn leg_forces(
     steps: usize,
     opts: &Options,
 ) -> Option<Vec<SpokeForces>> {
-    extremes(w, x0, steps, opts, &|phase, y, out| {
-        w.leg_forces(phase, y, out)
-    })
+    ground_forces(w, x0, steps, opts).map(|g| g.legs)
 }
 
-/// Per-spring ground forces (x, z) \[N\] of phase `phase` at the state into `out` (NaN: none).
-type ForcesIn<'a> = &'a dyn Fn(usize, &[f64], &mut [[f64; 2]]);
+/// The ground force extremes of the loaded spokes' tips and of the spring legs' feet, from one
+/// sampled run.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct GroundForces {
+    /// Per loaded telescopic spoke ([`Walker::spoke_forces`]).
+    pub spokes: Vec<SpokeForces>,
+    /// Per spring leg ([`Walker::leg_forces`]).
+    pub legs: Vec<SpokeForces>,
+}
 
-/// The extremes of the per-spring ground forces `forces(phase, y, out)` gives (NaN: none there)
-/// over the samples of `steps` steps.
-fn extremes(
+/// [`spoke_forces`] and [`leg_forces`] from one sampled run of `steps` steps from `x0`; `None`
+/// when a step does not end in a heel strike.
+pub fn ground_forces(
     w: &dyn Walker,
     x0: &State,
     steps: usize,
     opts: &Options,
-    forces: ForcesIn<'_>,
-) -> Option<Vec<SpokeForces>> {
+) -> Option<GroundForces> {
     let names = w.spring_names();
     let ns = names.len().min(MAX_CONTACTS);
     if ns == 0 {
         // No springs: nothing to sample (a run of the gait would find no force).
-        return Some(Vec::new());
+        return Some(GroundForces::default());
     }
-    let mut best: Vec<Option<SpokeForces>> = vec![None; ns];
+    // Per kind (spokes, legs), per spring: the extremes so far.
+    let mut best: [Vec<Option<SpokeForces>>; 2] = [vec![None; ns], vec![None; ns]];
     let mut f = [[f64::NAN; 2]; MAX_CONTACTS];
     let done = sample_steps(w, x0, steps, opts, &mut |s| {
-        forces(s.phase, s.y.as_ref(), &mut f[..ns]);
-        for (k, b) in best.iter_mut().enumerate() {
-            let [fx, fz] = f[k];
-            if !fz.is_finite() {
-                continue;
+        for (kind, best) in best.iter_mut().enumerate() {
+            if kind == 0 {
+                w.spoke_forces(s.phase, s.y.as_ref(), &mut f[..ns]);
+            } else {
+                w.leg_forces(s.phase, s.y.as_ref(), &mut f[..ns]);
             }
-            let at = |value| AtTime {
-                value,
-                t: s.t,
-                step: s.step,
-            };
-            let ratio = if fz > 0.0 { (fx / fz).abs() } else { f64::NAN };
-            let b = b.get_or_insert(SpokeForces {
-                spoke: names[k],
-                min_normal: at(fz),
-                max_friction_ratio: at(ratio),
-            });
-            if fz < b.min_normal.value {
-                b.min_normal = at(fz);
-            }
-            if ratio > b.max_friction_ratio.value || b.max_friction_ratio.value.is_nan() {
-                b.max_friction_ratio = at(ratio);
+            for (k, b) in best.iter_mut().enumerate() {
+                let [fx, fz] = f[k];
+                if !fz.is_finite() {
+                    continue;
+                }
+                let at = |value| AtTime {
+                    value,
+                    t: s.t,
+                    step: s.step,
+                };
+                let ratio = if fz > 0.0 { (fx / fz).abs() } else { f64::NAN };
+                let b = b.get_or_insert(SpokeForces {
+                    spoke: names[k],
+                    min_normal: at(fz),
+                    max_friction_ratio: at(ratio),
+                });
+                if fz < b.min_normal.value {
+                    b.min_normal = at(fz);
+                }
+                if ratio > b.max_friction_ratio.value || b.max_friction_ratio.value.is_nan() {
+                    b.max_friction_ratio = at(ratio);
+                }
             }
         }
     });
-    done.then(|| best.into_iter().flatten().collect())
+    let [spokes, legs] = best.map(|b| b.into_iter().flatten().collect());
+    done.then_some(GroundForces { spokes, legs })
 }

@@ -117,17 +117,9 @@ fn run_model(w: &dyn Walker, a: &CycleArgs) -> Result<String, CliError> {
         if !p.spring_names().is_empty() {
             out["springs"] = springs_json(&*p, &c, &opts);
         }
-        for (key, forces) in [
-            (
-                "spokes",
-                analysis::spoke_forces(&*p, &c.section, c.period, &opts.sim),
-            ),
-            (
-                "legs",
-                analysis::leg_forces(&*p, &c.section, c.period, &opts.sim),
-            ),
-        ] {
-            let forces = forces.unwrap_or_default();
+        let ground =
+            analysis::ground_forces(&*p, &c.section, c.period, &opts.sim).unwrap_or_default();
+        for (key, forces) in [("spokes", ground.spokes), ("legs", ground.legs)] {
             if !forces.is_empty() {
                 out[key] = json!(forces
                     .iter()
@@ -204,10 +196,9 @@ fn run_model(w: &dyn Walker, a: &CycleArgs) -> Result<String, CliError> {
             k.spring, k.max_compression, k.rest_length, k.step, k.t
         ));
     }
-    let spokes = analysis::spoke_forces(&*p, &c.section, c.period, &opts.sim).unwrap_or_default();
-    let legs = analysis::leg_forces(&*p, &c.section, c.period, &opts.sim).unwrap_or_default();
-    let kinds = spokes.iter().map(|k| ("spoke", k));
-    for (kind, k) in kinds.chain(legs.iter().map(|k| ("leg", k))) {
+    let ground = analysis::ground_forces(&*p, &c.section, c.period, &opts.sim).unwrap_or_default();
+    let kinds = ground.spokes.iter().map(|k| ("spoke", k));
+    for (kind, k) in kinds.chain(ground.legs.iter().map(|k| ("leg", k))) {
         let (n, r) = (k.min_normal, k.max_friction_ratio);
         s.push_str(&format!(
             "{kind} {}: smallest normal force {:.6} N (step {}, t = {:.6} s){}; largest friction ratio |F_t/F_n| {}\n",

@@ -914,32 +914,27 @@ pub fn add_spring_lengths(
                 };
             }
         },
+        true,
     );
+    // The legs' forces: a panel only where some spring is a leg.
     let mut forces = vec![[f64::NAN; 2]; names.len()];
-    let has_legs = tr.iter().any(|(_, x, _)| {
-        (0..w.phase_names().len().max(1)).any(|p| {
-            w.leg_forces(p, x.as_ref(), &mut forces);
-            forces.iter().any(|f| f[1].is_finite())
-        })
-    });
-    if has_legs {
-        add_spring_panel(
-            fig,
-            w,
-            tr,
-            steps,
-            [
-                "ground's normal force through each leg while it acts",
-                "normal force F_z [N]",
-            ],
-            &mut |phase, x, out| {
-                w.leg_forces(phase, x, &mut forces);
-                for (o, f) in out.iter_mut().zip(&forces) {
-                    *o = f[1];
-                }
-            },
-        );
-    }
+    add_spring_panel(
+        fig,
+        w,
+        tr,
+        steps,
+        [
+            "ground's normal force through each leg while it acts",
+            "normal force F_z [N]",
+        ],
+        &mut |phase, x, out| {
+            w.leg_forces(phase, x, &mut forces);
+            for (o, f) in out.iter_mut().zip(&forces) {
+                *o = f[1];
+            }
+        },
+        false,
+    );
 }
 
 /// Per spring, the value drawn at a point of phase `phase` and state `x` into `out` (NaN: none).
@@ -947,7 +942,8 @@ type SpringValues<'a> = &'a mut dyn FnMut(usize, &[f64], &mut [f64]);
 
 /// A panel with one line per spring of `value(phase, state, out)` (NaN: not drawn there) over a
 /// run, the lines broken where the relabel hands a spring's role to another leg; `[title,
-/// y_label]`.
+/// y_label]`. Without `always`, a panel with nothing drawn is left out (a model whose springs
+/// are no legs has no leg forces).
 fn add_spring_panel(
     fig: &mut Figure,
     w: &dyn Walker,
@@ -955,6 +951,7 @@ fn add_spring_panel(
     steps: &[hybrid::StepRecord],
     [title, y_label]: [&str; 2],
     value: SpringValues<'_>,
+    always: bool,
 ) {
     let names = w.spring_names();
     let Chart::Panels(panels) = &mut fig.chart else {
@@ -989,6 +986,9 @@ fn add_spring_panel(
         for (l, v) in lines.iter_mut().zip(&at) {
             l.push(*v);
         }
+    }
+    if !always && !lines.iter().flatten().any(|v| v.is_finite()) {
+        return;
     }
     panels.push(Panel {
         title: format!("({}) {title}", (b'a' + panels.len() as u8) as char),
