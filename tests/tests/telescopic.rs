@@ -169,7 +169,7 @@ fn loaded_tips_hold_and_unloaded_tips_stay_above_ground() {
         for c in &ph.constraints {
             let drift = c.value.eval(&value).unwrap();
             assert!(drift.abs() < 1e-9, "phase {} at {t}: C = {drift}", ph.name);
-            let s = &eq.springs[c.spring];
+            let s = &eq.springs[c.spoke().expect("a spoke row")];
             let len = s.length.eval(&value).unwrap();
             assert!(len <= w.l + 1e-9, "{} stretched to {len} at {t}", s.name);
         }
@@ -304,7 +304,7 @@ fn crossed_frames_telescopic_printed_spokes() {
         for c in &ph.constraints {
             s.push_str(&format!(
                 "  spoke {}: C = {}\n  dC/dq = [{}]\n  J' q' = {}\n",
-                eq.springs[c.spring].name,
+                eq.springs[c.spoke().expect("a spoke row")].name,
                 c.value.to_text(),
                 c.jacobian
                     .iter()

@@ -20,7 +20,7 @@ pub(crate) use kinematics::time_derivative;
 pub use kinematics::{BodyKinematics, Frame2d};
 pub use limit::Limit;
 pub(crate) use phase::linear_in;
-pub use phase::{ConstraintEq, GuardEq, JointEq, PhaseEq, TransitionEq};
+pub use phase::{ConstraintEq, GuardEq, Held, JointEq, PhaseEq, TransitionEq};
 pub use reaction::acceleration;
 pub use stance::{
     derive, ContactEq, Damping, DescriptorEq, Equations, FallEq, ParameterEq, SpokeEq, SpringEq,

@@ -20,17 +20,18 @@
 //! A transition (a joint reaching its stop) is a plastic impact from the extended-coordinate
 //! form (`impact.rs`) with the stance contact kept pinned and the target phase's locks added.
 //!
-//! Not built yet: a rigid contact that lifts off into flight. A tree pinned at its stance foot has
-//! no flight coordinates, so such a model floats its root (`attach = { ..., at = ["x", "z"] }`,
-//! as the telescopic walker does) and pins the stance contact by two constraint rows, its x and
-//! z, in the phases that hold it: the constrained flow of `ConstraintEq` with two rows per pinned
-//! contact instead of one per spoke, the ground's force on it `-lambda`, a lift-off guard on the
-//! normal multiplier falling through 0 (evaluated by the simulator from the phase's solve, its
-//! rate by central differences, as the unilateral normal force is), and a heel strike that may
-//! come from the pinned phase or from flight (`[impact] from` a list: the extended-coordinate
-//! impact pins the striking contact's x and z in both, the same map). The check: the pinned
-//! floating-base stance reproduces the tree's (crossed_frames) motion, and its normal
-//! multiplier the tree's `stance_reaction`.
+//! A rigid contact that lifts off into flight: a tree pinned at its stance foot has no flight
+//! coordinates, so such a model floats its root (`attach = { ..., at = ["x", "z"] }`, as the
+//! telescopic walker does) and pins the stance contact at the origin by two constraint rows,
+//! its x and z (`pinned = ["CONTACT"]` in the phases that hold it): the constrained flow of
+//! [`ConstraintEq`] with `C = (x_P, z_P)`, so `dC/dP = I` and the ground's force on the point is
+//! `-lambda`. Its lift-off (`guard = { lift_off = "CONTACT" }`) is a transition whose guard is
+//! that force's normal part falling through 0 ([`GuardEq::Unpin`]; the simulator takes its rate
+//! by central differences, as it does the unilateral normal force's) and whose reset is
+//! continuous (the rows are released). The heel strike may end several phases (`[impact] from =
+//! ["stance", "flight"]`): the extended-coordinate impact pins the striking contact's x and z
+//! and releases the old stance contact in either, so it is one map. A pin is engaged only by the
+//! heel strike, whose relabel puts the striking contact at the origin.
 
 use std::collections::BTreeMap;
 
@@ -102,8 +103,8 @@ pub struct PhaseEq {
 /// (an anchor is no degree of freedom), `J' q' = sum_j d(J q')/dq_j q'_j`.
 #[derive(Clone, Debug)]
 pub struct ConstraintEq {
-    /// Index into the model's springs of the spoke.
-    pub spring: usize,
+    /// What the row holds.
+    pub held: Held,
     /// C(q) \[m\].
     pub value: Expr,
     /// dC/dq (n entries; 0 at anchors).
@@ -112,7 +113,44 @@ pub struct ConstraintEq {
     pub bias: Expr,
 }
 
+/// What a constraint row of a phase holds.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Held {
+    /// A loaded telescopic spoke (index into the model's springs): its hub on the line through
+    /// its anchored tip.
+    Spoke(usize),
+    /// A pinned contact (index into the model's contacts) at the origin: its `axis` coordinate
+    /// (0: x along the slope, 1: z normal to it) held at 0.
+    Pin {
+        /// Index into the model's contacts.
+        contact: usize,
+        /// 0: x, 1: z.
+        axis: usize,
+    },
+}
+
+impl ConstraintEq {
+    /// The spring of a spoke's row.
+    pub fn spoke(&self) -> Option<usize> {
+        match self.held {
+            Held::Spoke(s) => Some(s),
+            Held::Pin { .. } => None,
+        }
+    }
+}
+
 impl PhaseEq {
+    /// Indices (into the model's contacts) of the contacts the phase pins, in row order.
+    pub fn pinned(&self) -> Vec<usize> {
+        self.constraints
+            .iter()
+            .filter_map(|c| match c.held {
+                Held::Pin { contact, axis: 0 } => Some(contact),
+                _ => None,
+            })
+            .collect()
+    }
+
     /// Whether the phase locks nothing.
     pub fn is_free(&self) -> bool {
         self.slaved.is_empty()
@@ -151,6 +189,9 @@ pub struct TransitionEq {
 pub enum GuardEq {
     /// Index of the joint reaching its stop.
     Joint(usize),
+    /// A pinned contact (index into the model's contacts) lifts off: the ground's normal force
+    /// on it, from the phase's run-time solve, falls through 0.
+    Unpin(usize),
     /// An expression of the coordinates crossing 0 (descriptors substituted).
     Expr {
         /// The guard function.
@@ -161,11 +202,13 @@ pub enum GuardEq {
 }
 
 impl GuardEq {
-    /// The guard function g(q) (a joint's angle, or the expression) and whether it fires rising.
-    pub fn function(&self, joints: &[JointEq]) -> (Expr, bool) {
+    /// The guard function g(q) (a joint's angle, or the expression) and whether it fires rising;
+    /// `None` for a lift-off of a pinned contact (its guard is a force of the run-time solve).
+    pub fn function(&self, joints: &[JointEq]) -> Option<(Expr, bool)> {
         match self {
-            GuardEq::Joint(j) => (joints[*j].angle.clone(), joints[*j].stop == Stop::Max),
-            GuardEq::Expr { expr, rising } => (expr.clone(), *rising),
+            GuardEq::Joint(j) => Some((joints[*j].angle.clone(), joints[*j].stop == Stop::Max)),
+            GuardEq::Expr { expr, rising } => Some((expr.clone(), *rising)),
+            GuardEq::Unpin(_) => None,
         }
     }
 }
@@ -313,6 +356,27 @@ fn phase(
         .filter(|(_, s)| p.springs.contains(&s.name))
         .filter_map(|(i, s)| Some((i, s.spoke.as_ref()?)))
         .collect();
+    let pins: Vec<usize> = p
+        .pinned
+        .iter()
+        .map(|c| {
+            eq.contacts
+                .iter()
+                .position(|k| &k.name == c)
+                .expect("validated")
+        })
+        .collect();
+    if !pins.is_empty() && !model.bodies.iter().any(|b| b.ground_at.is_some()) {
+        return Err(graph_err(
+            model,
+            format!(
+                "phase `{}` pins a contact, but the model's root is pinned at its attach point",
+                p.name
+            ),
+            "a pinned contact holds a walker whose root floats: give the root body \
+             `attach = { point = \"P\", to = \"ground\", at = [\"x\", \"z\"] }` (two coordinates)",
+        ));
+    }
     if !spokes.is_empty() && !p.locked.is_empty() {
         return Err(graph_err(
             model,
@@ -330,35 +394,48 @@ fn phase(
         .filter(|(_, a)| !**a)
         .map(|(q, _)| q.clone())
         .collect();
-    let constraints = spokes
+    let row = |held: Held, value: &Expr| {
+        let jacobian: Vec<Expr> = coords
+            .iter()
+            .zip(&eq.anchors)
+            .map(|(q, &a)| if a { Expr::zero() } else { value.diff(q) })
+            .collect();
+        // J q' = dC/dt; J' q' = its derivative along q at fixed q'.
+        let jq = time_derivative(value, &free_coords);
+        ConstraintEq {
+            held,
+            value: value.clone(),
+            jacobian,
+            bias: time_derivative(&jq, &free_coords),
+        }
+    };
+    let mut constraints: Vec<ConstraintEq> = spokes
         .iter()
-        .map(|&(i, sp)| {
-            let jacobian: Vec<Expr> = coords
-                .iter()
-                .zip(&eq.anchors)
-                .map(|(q, &a)| {
-                    if a {
-                        Expr::zero()
-                    } else {
-                        sp.constraint.diff(q)
-                    }
-                })
-                .collect();
-            // J q' = dC/dt; J' q' = its derivative along q at fixed q'.
-            let jq = time_derivative(&sp.constraint, &free_coords);
-            ConstraintEq {
-                spring: i,
-                value: sp.constraint.clone(),
-                jacobian,
-                bias: time_derivative(&jq, &free_coords),
-            }
-        })
+        .map(|&(i, sp)| row(Held::Spoke(i), &sp.constraint))
         .collect();
+    // A pinned contact at the origin: its x and z, each held at 0.
+    for &c in &pins {
+        let k = &eq.contacts[c];
+        constraints.push(row(
+            Held::Pin {
+                contact: c,
+                axis: 0,
+            },
+            &k.x,
+        ));
+        constraints.push(row(
+            Held::Pin {
+                contact: c,
+                axis: 1,
+            },
+            &k.z,
+        ));
+    }
     let contacts = eq
         .contacts
         .iter()
         .enumerate()
-        .filter(|(_, c)| p.contacts.contains(&c.name))
+        .filter(|(_, c)| p.contacts.contains(&c.name) && !p.pinned.contains(&c.name))
         .filter(|(_, c)| {
             !spokes.iter().any(|(_, sp)| {
                 let k = model.contacts.iter().find(|k| k.name == c.name);
@@ -499,6 +576,12 @@ fn guard_eq(model: &Model, eq: &Equations, g: &Guard) -> Result<GuardEq, DeriveE
             expr: guard_expr(model, expr)?,
             rising: *rising,
         },
+        Guard::Unpin(c) => GuardEq::Unpin(
+            eq.contacts
+                .iter()
+                .position(|k| &k.name == c)
+                .expect("validated"),
+        ),
         Guard::LiftOff(s) => {
             let s = eq.springs.iter().find(|k| &k.name == s).expect("validated");
             GuardEq::Expr {

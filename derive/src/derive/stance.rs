@@ -229,6 +229,8 @@ pub struct Equations {
     pub transitions: Vec<TransitionEq>,
     /// Index in `phases` of the phase the heel strike ends.
     pub strike_phase: usize,
+    /// Every phase the heel strike ends (`strike_phase` first; `[impact] from` a list).
+    pub strike_phases: Vec<usize>,
     /// Index in `phases` of the phase whose start is the Poincare section.
     pub section_phase: usize,
     /// Initial guess for a limit cycle (state name, value), from the model file.
@@ -541,6 +543,13 @@ pub fn derive(model: &Model) -> Result<Equations, DeriveError> {
             .as_ref()
             .and_then(|i| model.phases.iter().position(|p| p.name == i.from))
             .unwrap_or(0),
+        strike_phases: match &model.impact {
+            Some(i) => std::iter::once(&i.from)
+                .chain(&i.also_from)
+                .filter_map(|f| model.phases.iter().position(|p| &p.name == f))
+                .collect(),
+            None => vec![0],
+        },
         section_phase: model.section,
         guess: model.guess.clone(),
         stance_reaction: [Expr::zero(), Expr::zero()],
@@ -555,6 +564,34 @@ pub fn derive(model: &Model) -> Result<Equations, DeriveError> {
             .filter(|s| from.is_some_and(|p| p.springs.contains(&s.name)))
             .filter_map(|s| Some((s.name.as_str(), s.spoke.as_ref()?)))
             .collect();
+        // One map from every `from` phase: each must load the same spokes.
+        let loaded = |p: &crate::model::Phase| -> Vec<String> {
+            p.springs
+                .iter()
+                .filter(|s| {
+                    eq.springs
+                        .iter()
+                        .any(|k| &k.name == *s && k.spoke.is_some())
+                })
+                .cloned()
+                .collect()
+        };
+        for other in model
+            .phases
+            .iter()
+            .filter(|p| imp.also_from.contains(&p.name))
+        {
+            if from.map(loaded) != Some(loaded(other)) {
+                return Err(DeriveError::Graph {
+                    file: model.file.clone(),
+                    message: format!(
+                        "the impact ends phases `{}` and `{}`, which load different telescopic spokes",
+                        imp.from, other.name
+                    ),
+                    help: "the heel strike is one map: list in `from` only phases whose loaded spokes are the same".into(),
+                });
+            }
+        }
         eq.impact = Some(derive_impact(model, &eq, &Plastic::heel_strike(imp, kept))?);
     }
     eq.transitions = transitions(model, &eq)?;

@@ -30,8 +30,10 @@ pub(crate) fn items(eq: &Equations, body: Body, rt: &TokenStream) -> (TokenStrea
     });
     let transitions = eq.transitions.iter().map(|t| {
         let (name, from, to) = (&t.name, t.from, t.to);
-        let (rising, plastic) = (t.guard.function(&eq.joints).1, t.reset.is_some());
-        quote! { #rt::model::TransitionInfo { name: #name, from: #from, to: #to, rising: #rising, plastic: #plastic } }
+        let function = t.guard.function(&eq.joints);
+        let (rising, plastic) = (function.as_ref().is_some_and(|f| f.1), t.reset.is_some());
+        let force = function.is_none();
+        quote! { #rt::model::TransitionInfo { name: #name, from: #from, to: #to, rising: #rising, plastic: #plastic, force_guard: #force } }
     });
     let rate = |e: &Expr| time_derivative(e, &eq.coordinates);
     // Values and their rates along the flow, as a pair of arrays.
@@ -58,6 +60,7 @@ pub(crate) fn items(eq: &Equations, body: Body, rt: &TokenStream) -> (TokenStrea
     let mut project_arms = Vec::new();
     let mut energy_arms = Vec::new();
     let mut spoke_arms = Vec::new();
+    let mut pin_arms = Vec::new();
     for (i, ph) in eq.phases.iter().enumerate() {
         if ph.has_model_flow(eq) {
             continue;
@@ -79,6 +82,22 @@ pub(crate) fn items(eq: &Equations, body: Body, rt: &TokenStream) -> (TokenStrea
                     }
                 }
             });
+            if !ph.pinned().is_empty() {
+                project_arms.push(quote! {
+                    #i => #rt::model::constrained::onto_manifold(x, |y| {
+                        let (_, _, j, _, _, c) = #module::__dynamics(self, &__array(y, f64::NAN));
+                        (j, c)
+                    }),
+                });
+                pin_arms.push(quote! {
+                    #i => {
+                        let f = #module::pin_forces(self, &__array(x, f64::NAN));
+                        for (k, &c) in #module::PINS.iter().enumerate() {
+                            if let Some(o) = out.get_mut(c) { *o = f[k]; }
+                        }
+                    }
+                });
+            }
             continue;
         }
         let m = ph.free.len();
@@ -171,17 +190,27 @@ pub(crate) fn items(eq: &Equations, body: Body, rt: &TokenStream) -> (TokenStrea
     let mut guard_arms = Vec::new();
     for (k, t) in eq.transitions.iter().enumerate() {
         let module = format_ident!("transition_{}", t.name);
-        let (g, rising) = t.guard.function(&eq.joints);
-        let guard = guard_body(&g);
-        let what = match &t.guard {
-            crate::derive::GuardEq::Joint(j) => {
-                format!("joint `{}` reaches its stop", eq.joints[*j].name)
+        let (guard, what) = match (&t.guard, t.guard.function(&eq.joints)) {
+            (crate::derive::GuardEq::Unpin(c), _) => {
+                // The ground's normal force on the pinned contact, from the phase's solve; its
+                // rate needs the jerk, so the simulator takes it by a central difference.
+                let from = &eq.phases[t.from];
+                let k = from
+                    .pinned()
+                    .iter()
+                    .position(|p| p == c)
+                    .expect("validated: pinned in `from`");
+                let phase = format_ident!("phase_{}", from.name);
+                (
+                    quote! {{ [#phase::pin_forces(p, x)[#k][1], f64::NAN] }},
+                    format!(
+                        "contact `{}` lifts off (its normal force falls through 0)",
+                        eq.contacts[*c].name
+                    ),
+                )
             }
-            crate::derive::GuardEq::Expr { .. } => format!(
-                "`{}` crosses 0 {}",
-                g.to_text(),
-                if rising { "rising" } else { "falling" }
-            ),
+            (_, Some((g, rising))) => (guard_body(&g), guard_text(eq, &t.guard, &g, rising)),
+            (_, None) => unreachable!("only a lift-off of a pinned contact has no guard function"),
         };
         let (doc, reset) = match &t.reset {
             Some(r) => (
@@ -248,6 +277,14 @@ pub(crate) fn items(eq: &Equations, body: Body, rt: &TokenStream) -> (TokenStrea
         let (name, doc, phases, rising) = (&f.name, &f.doc, &f.phases, f.rising);
         quote! { #rt::model::FallInfo { name: #name, doc: #doc, phases: &[#(#phases),*], rising: #rising } }
     });
+    let pinned = eq.phases.iter().map(|ph| {
+        let pins = ph.pinned();
+        let w = (0..nc).map(|c| pins.contains(&c));
+        quote! { [#(#w),*] }
+    });
+    let pins_contacts = eq.phases.iter().any(|ph| !ph.pinned().is_empty());
+    let strike_phases = &eq.strike_phases;
+    let ns = strike_phases.len();
     let watched = eq.phases.iter().map(|ph| {
         let w = (0..nc).map(|c| ph.contacts.contains(&c));
         quote! { [#(#w),*] }
@@ -267,6 +304,10 @@ pub(crate) fn items(eq: &Equations, body: Body, rt: &TokenStream) -> (TokenStrea
         pub const FALLS: [#rt::model::FallInfo; #nf] = [#(#fall_infos),*];
         /// Per phase, per contact: whether the phase watches it.
         pub const WATCHED: [[bool; #nc]; #np] = [#(#watched),*];
+        /// Per phase, per contact: whether the phase pins it at the origin.
+        pub const PINNED: [[bool; #nc]; #np] = [#(#pinned),*];
+        /// Indices in [`PHASES`] of every phase the heel strike ends ([`STRIKE_PHASE`] first).
+        pub const STRIKE_PHASES: [usize; #ns] = [#(#strike_phases),*];
         /// The contact heights z [m] and their rates dz/dt [m/s].
         fn __heights_rates(p: &Params, x: &State) -> ([f64; #nc], [f64; #nc]) #heights_body
         #(#modules)*
@@ -275,6 +316,11 @@ pub(crate) fn items(eq: &Equations, body: Body, rt: &TokenStream) -> (TokenStrea
     let methods = quote! {
         fn phase_names(&self) -> &'static [&'static str] { &PHASES }
         fn strike_phase(&self) -> usize { STRIKE_PHASE }
+        fn strikes_in(&self, phase: usize) -> bool { STRIKE_PHASES.contains(&phase) }
+        fn pins_contacts(&self) -> bool { #pins_contacts }
+        fn pinned(&self, phase: usize, contact: usize) -> bool {
+            PINNED.get(phase).and_then(|w| w.get(contact)).copied().unwrap_or(false)
+        }
         fn section_phase(&self) -> usize { SECTION_PHASE }
         fn joints(&self) -> &'static [#rt::model::JointInfo] { &JOINTS }
         fn transitions(&self) -> &'static [#rt::model::TransitionInfo] { &TRANSITIONS }
@@ -326,6 +372,13 @@ pub(crate) fn items(eq: &Equations, body: Body, rt: &TokenStream) -> (TokenStrea
                 _ => {}
             }
         }
+        fn pin_forces(&self, phase: usize, x: &[f64], out: &mut [[f64; 2]]) {
+            out.fill([f64::NAN; 2]);
+            match phase {
+                #(#pin_arms)*
+                _ => {}
+            }
+        }
         fn transition_reset(&self, k: usize, x: &[f64], out: &mut [f64]) -> bool {
             let post: State = match k {
                 #(#reset_arms)*
@@ -358,6 +411,20 @@ pub(crate) fn items(eq: &Equations, body: Body, rt: &TokenStream) -> (TokenStrea
         }
     };
     (items, methods)
+}
+
+/// A transition guard's words for the generated docs.
+fn guard_text(eq: &Equations, g: &crate::derive::GuardEq, f: &Expr, rising: bool) -> String {
+    match g {
+        crate::derive::GuardEq::Joint(j) => {
+            format!("joint `{}` reaches its stop", eq.joints[*j].name)
+        }
+        _ => format!(
+            "`{}` crosses 0 {}",
+            f.to_text(),
+            if rising { "rising" } else { "falling" }
+        ),
+    }
 }
 
 /// A phase module's `flow` (from its `accelerations`) and `flow_heights` (with the model's
@@ -418,14 +485,17 @@ fn constrained_module(
             if eq.anchors[r] {
                 return f;
             }
-            ph.constraints.iter().fold(f, |f, c| {
-                let s = &eq.springs[c.spring];
-                if s.damping.is_zero() {
-                    return f;
-                }
-                let dl = s.length.diff(&eq.coordinates[r]);
-                f.sub(&s.damping.mul(&rate(&s.length)).mul(&dl))
-            })
+            ph.constraints
+                .iter()
+                .filter_map(|c| c.spoke())
+                .fold(f, |f, c| {
+                    let s = &eq.springs[c];
+                    if s.damping.is_zero() {
+                        return f;
+                    }
+                    let dl = s.length.diff(&eq.coordinates[r]);
+                    f.sub(&s.damping.mul(&rate(&s.length)).mul(&dl))
+                })
         })
         .collect();
     let mut exprs: Vec<&Expr> = ph.mass_matrix.data.iter().collect();
@@ -461,8 +531,8 @@ fn constrained_module(
     // the spring's and damper's along the spoke, (k (L - L0) + c L') u/L0, and the
     // constraint's, -lambda dC/dc (the solve's constraint forces are -J^T lambda).
     let mut terms: Vec<Expr> = Vec::new();
-    for c in &ph.constraints {
-        let s = &eq.springs[c.spring];
+    for c in ph.constraints.iter().filter_map(|c| c.spoke()) {
+        let s = &eq.springs[c];
         let sp = s.spoke.as_ref().expect("a constraint is a spoke's");
         // The leg's force on the hub along the spoke: k (L - L0) + c L' (dL/dc = -u/L0).
         let pull = s
@@ -481,17 +551,24 @@ fn constrained_module(
         format!("[{}]", pairs.join(", "))
     });
     let flows = flow_items(n, nc);
-    let spokes: Vec<usize> = ph.constraints.iter().map(|c| c.spring).collect();
-    let names: Vec<&str> = ph
-        .constraints
+    // Rows: the loaded spokes' first (one each), then the pinned contacts' (x, z each).
+    let spokes: Vec<usize> = ph.constraints.iter().filter_map(|c| c.spoke()).collect();
+    let ns = spokes.len();
+    let pins = ph.pinned();
+    let np = pins.len();
+    let names: Vec<String> = spokes
         .iter()
-        .map(|c| eq.springs[c.spring].name.as_str())
+        .map(|&c| eq.springs[c].name.clone())
+        .chain(
+            pins.iter()
+                .map(|&c| format!("{} (pinned)", eq.contacts[c].name)),
+        )
         .collect();
     let energy = body(&[&eq.kinetic, &ph.potential], true, &|v: &[String]| {
         format!("[{}, {}]", v[0], v[1])
     });
     let doc = format!(
-        " Phase `{}`: {} Loaded spokes: {}; the flow is the constrained dynamics [M J^T; J 0] solved at run time with drift control.",
+        " Phase `{}`: {} Held: {}; the flow is the constrained dynamics [M J^T; J 0] solved at run time with drift control.",
         ph.name,
         ph.doc,
         names.join(", ")
@@ -501,12 +578,15 @@ fn constrained_module(
         pub mod #module {
             use super::*;
             /// Indices in [`SPRINGS`] of the loaded spokes, in constraint order.
-            pub const SPOKES: [usize; #l] = [#(#spokes),*];
+            pub const SPOKES: [usize; #ns] = [#(#spokes),*];
+            /// Indices in [`CONTACTS`] of the pinned contacts, in constraint order (two rows
+            /// each, after the spokes').
+            pub const PINS: [usize; #np] = [#(#pins),*];
             /// Kinetic and potential energy [J] (the potential of the phase's springs).
             pub fn energy(p: &Params, x: &State) -> [f64; 2] #energy
             /// M, f = S u - c - g, J = dC/dq and [J' q', J q', C], evaluated together.
             #[allow(clippy::type_complexity)]
-            fn __dynamics(p: &Params, x: &State) -> ([[f64; #n]; #n], [f64; #n], [[f64; #n]; #l], [f64; #l], [f64; #l], [f64; #l]) #dynamics
+            pub(crate) fn __dynamics(p: &Params, x: &State) -> ([[f64; #n]; #n], [f64; #n], [[f64; #n]; #l], [f64; #l], [f64; #l], [f64; #l]) #dynamics
             /// (q'', lambda) of the constrained dynamics; `None` if singular.
             pub fn solve(p: &Params, x: &State) -> Option<([f64; #n], [f64; #l])> {
                 let (m, f, j, b, r, c) = __dynamics(p, x);
@@ -518,16 +598,23 @@ fn constrained_module(
             }
             /// Per loaded spoke: the unit vector across it dC/dc and its spring's force on the
             /// walker k (L - L0) u / L0 [N], (x, z) each.
-            fn __spoke_terms(p: &Params, x: &State) -> [([f64; 2], [f64; 2]); #l] #spoke_terms
+            fn __spoke_terms(p: &Params, x: &State) -> [([f64; 2], [f64; 2]); #ns] #spoke_terms
             /// The ground's force on each loaded tip (x along the slope, z normal to it) [N];
             /// z > 0 pushes.
-            pub fn spoke_forces(p: &Params, x: &State) -> [[f64; 2]; #l] {
+            pub fn spoke_forces(p: &Params, x: &State) -> [[f64; 2]; #ns] {
                 let lambda = solve(p, x).map_or([f64::NAN; #l], |s| s.1);
                 let t = __spoke_terms(p, x);
                 core::array::from_fn(|k| {
                     let (across, spring) = t[k];
                     [spring[0] - lambda[k] * across[0], spring[1] - lambda[k] * across[1]]
                 })
+            }
+            /// The ground's force on each pinned contact (x along the slope, z normal to it)
+            /// [N], z > 0 pushes: its rows hold the point's x and z (dC/dP = I), so the force
+            /// -J^T lambda on the walker is the force -lambda at the point.
+            pub fn pin_forces(p: &Params, x: &State) -> [[f64; 2]; #np] {
+                let lambda = solve(p, x).map_or([f64::NAN; #l], |s| s.1);
+                core::array::from_fn(|k| [-lambda[#ns + 2 * k], -lambda[#ns + 2 * k + 1]])
             }
             #flows
         }

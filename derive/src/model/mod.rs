@@ -309,6 +309,9 @@ pub struct Impact {
     pub ignore_scuffing: bool,
     /// The phase the heel strike ends.
     pub from: String,
+    /// Further phases the same heel strike ends (`from = ["stance", "flight"]`): the
+    /// extended-coordinate impact is the same map from each (empty: only `from`).
+    pub also_from: Vec<String>,
     /// Joints held at their stops through the impact.
     pub hold: Vec<String>,
     /// `reset = "continuous"`: the event has no impulse (a massless spring leg touching down);
@@ -374,6 +377,10 @@ pub struct Phase {
     /// The contacts watched in this phase (must stay above ground; the heel strike's contact
     /// strikes); every contact unless the file lists them.
     pub contacts: Vec<String>,
+    /// Contacts held on the ground at the origin of the ground frame in this phase (their x and
+    /// z, two constraint rows each, solved at run time): a rigid stance foot of a model whose
+    /// root floats. Empty unless the file lists them.
+    pub pinned: Vec<String>,
 }
 
 /// A guard that ends the step as a fall with a name: the walker leaves the gait the model
@@ -419,6 +426,8 @@ pub enum Guard {
     },
     /// A telescopic spoke's spring (by name) is back at rest length while extending.
     LiftOff(String),
+    /// A pinned contact (by name) lifts off: the ground's normal force on it falls through 0.
+    Unpin(String),
 }
 
 /// Reads and validates the model file at `path`.

@@ -148,8 +148,9 @@ pub(crate) struct RawImpact {
     pub relabel: Spanned<BTreeMap<Str, Str>>,
     pub posture: Spanned<BTreeMap<Str, Str>>,
     pub scuffing: Option<Str>,
-    /// The phase the heel strike ends (default: the only phase).
-    pub from: Option<Str>,
+    /// The phase the heel strike ends (default: the only phase), or a list of phases it may
+    /// end (`from = ["stance", "flight"]`): a string or an array of strings.
+    pub from: Option<Spanned<toml::Value>>,
     /// Joints held at their stop through the impact.
     #[serde(default)]
     pub hold: Vec<Str>,
@@ -194,6 +195,9 @@ pub(crate) struct RawPhase {
     pub springs: Option<Vec<Str>>,
     /// The contacts watched in this phase (default: every contact).
     pub contacts: Option<Vec<Str>>,
+    /// Contacts held on the ground at the origin in this phase, x and z (default: none).
+    #[serde(default)]
+    pub pinned: Vec<Str>,
 }
 
 /// A guard that ends the step as a named fall (`[[fall]]`).

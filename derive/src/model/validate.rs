@@ -1364,19 +1364,24 @@ pub(crate) fn validate(src: &Source, raw: RawModel) -> Result<Model, ModelError>
             };
             // The heel strike fires on the striking contact's height in its phase: that phase
             // must watch it.
-            let from = graph
+            for from in graph
                 .phases
                 .iter()
-                .find(|p| p.name == graph.strike_from)
-                .expect("validated");
-            if !from.contacts.contains(strike) {
+                .filter(|p| p.name == graph.strike_from || graph.strike_also_from.contains(&p.name))
+            {
+                if from.contacts.contains(strike) && !from.pinned.contains(strike) {
+                    continue;
+                }
                 return Err(v.at(
                     &imp.strike,
                     format!(
                         "the impact strikes with `{strike}`, which phase `{}` does not watch",
                         from.name
                     ),
-                    format!("add \"{strike}\" to `contacts` of phase `{}`", from.name),
+                    format!(
+                        "add \"{strike}\" to `contacts` of phase `{}` (and not to its `pinned`)",
+                        from.name
+                    ),
                 ));
             }
             // The stance contact itself cannot strike (it is already on the ground); any other
@@ -1474,6 +1479,7 @@ pub(crate) fn validate(src: &Source, raw: RawModel) -> Result<Model, ModelError>
                 continuous,
                 telescopic,
                 from: graph.strike_from.clone(),
+                also_from: graph.strike_also_from.clone(),
                 hold: graph.strike_hold.clone(),
                 ignore_scuffing,
                 energy_loss: energy_loss.clone(),

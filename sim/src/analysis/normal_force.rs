@@ -7,7 +7,9 @@
 //! pre-impact state). A walker with no contact pinned at the origin (spring legs on ground
 //! anchors, telescopic spokes) has no one stance contact: the same balance is then the ground's
 //! total force on it, reported as [`TOTAL`] (its feet's forces one by one are
-//! [`super::spoke_forces`]' for telescopic spokes).
+//! [`super::spoke_forces`]' for telescopic spokes). A model whose phases pin contacts
+//! ([`Walker::pins_contacts`]) reports each pinned contact's force from its phase's solve
+//! ([`Walker::pin_forces`]), and none in a phase that pins nothing (flight).
 
 use super::sampled::sample_steps;
 pub use super::sampled::SAMPLE;
@@ -44,7 +46,27 @@ pub fn min_normal_force(
     // The stance contact of the step being sampled (None: a step without one).
     let mut contact: Option<(usize, Option<&'static str>)> = None;
     let mut no_force = false;
+    let pins = w.pins_contacts();
+    let n = w.contact_names().len().min(crate::model::MAX_CONTACTS);
     let done = sample_steps(w, x0, steps, opts, &mut |s| {
+        if pins {
+            // Each contact the phase pins, from its solve; a phase that pins none (flight)
+            // has no ground force.
+            let mut f = [[f64::NAN; 2]; crate::model::MAX_CONTACTS];
+            w.pin_forces(s.phase, s.y.as_ref(), &mut f[..n]);
+            for c in (0..n).filter(|&c| w.pinned(s.phase, c)) {
+                no_force |= !f[c][1].is_finite();
+                if best.as_ref().is_none_or(|b| f[c][1] < b.value) {
+                    best = Some(NormalForceMin {
+                        value: f[c][1],
+                        t: s.t,
+                        step: s.step,
+                        contact: w.contact_names()[c],
+                    });
+                }
+            }
+            return;
+        }
         if contact.is_none_or(|(k, _)| k != s.step) {
             let c = hybrid::stance_contact(w, s.start).map_or(TOTAL, |i| w.contact_names()[i]);
             contact = Some((s.step, Some(c)));

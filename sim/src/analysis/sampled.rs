@@ -49,12 +49,17 @@ pub(crate) fn sample_steps(
                 y,
             })
         };
-        let StepOutcome::Strike { t, pre, post, .. } =
-            hybrid::step_observed_phases(w, &x, &opts, &mut watch)
+        let StepOutcome::Strike {
+            t,
+            pre,
+            post,
+            phases,
+            ..
+        } = hybrid::step_observed_phases(w, &x, &opts, &mut watch)
         else {
             return false;
         };
-        watch(w.strike_phase(), t, &pre);
+        watch(hybrid::strike_phase(w, &phases), t, &pre);
         (x, t0) = (post, t0 + t);
     }
     true

@@ -178,6 +178,20 @@ pub enum Outcome {
         /// Time into the step \[s\].
         t: f64,
     },
+    /// A pinned contact's normal force fell through 0 at `t` \[s\], but released (its lift-off
+    /// transition) it would move into the ground: at zero normal force it still carries the
+    /// tangential force `tangential` \[N\], which needs unbounded friction, so the contact would
+    /// slip rather than lift off (slip is not modelled).
+    LiftOffSlips {
+        /// Step in which it happened, from 0.
+        step: usize,
+        /// Name of the contact, as in the model file.
+        contact: String,
+        /// Time into the step \[s\].
+        t: f64,
+        /// The ground's tangential force on it at the lift-off (x along the slope) \[N\].
+        tangential: f64,
+    },
     /// The stance contact's normal force fell through 0 at `t` \[s\] ([`Options::unilateral`]):
     /// the contact lifts off, and the model has no phase to go on in.
     GroundPulls {
@@ -248,9 +262,27 @@ impl Outcome {
                 transition: w.transitions()[transition].name.to_string(),
                 t,
             },
+            StepOutcome::LiftOffSlips {
+                contact,
+                t,
+                tangential,
+            } => Outcome::LiftOffSlips {
+                step: k,
+                contact: w
+                    .contact_names()
+                    .get(contact)
+                    .map_or("?", |c| c)
+                    .to_string(),
+                t,
+                tangential,
+            },
             StepOutcome::GroundPulls { contact, t } => Outcome::GroundPulls {
                 step: k,
-                contact: w.contact_names()[contact].to_string(),
+                contact: w
+                    .contact_names()
+                    .get(contact)
+                    .map_or("the ground contacts", |c| c)
+                    .to_string(),
                 t,
             },
             StepOutcome::ImpactGainsEnergy { eps, .. } => {
@@ -278,6 +310,7 @@ impl Outcome {
             Outcome::ImpulsePulls { .. } => "impulse_pulls",
             Outcome::TransitionPulls { .. } => "transition_pulls",
             Outcome::GroundPulls { .. } => "ground_pulls",
+            Outcome::LiftOffSlips { .. } => "lift_off_slips",
             Outcome::ImpactGainsEnergy { .. } => "impact_gains_energy",
             Outcome::RelabelMismatch { .. } => "relabel_mismatch",
             Outcome::StepLimit { .. } => "step_limit",
@@ -315,6 +348,15 @@ impl std::fmt::Display for Outcome {
             Outcome::TransitionPulls { step, transition, t } => write!(
                 f,
                 "the ground would pull on the stance contact at the `{transition}` impact of step {step} (t = {t:.6} s)"
+            ),
+            Outcome::LiftOffSlips {
+                step,
+                contact,
+                t,
+                tangential,
+            } => write!(
+                f,
+                "contact `{contact}` cannot lift off in step {step} at t = {t:.6} s: its normal force reaches 0 with a tangential force of {tangential:.6} N, and released it would move into the ground (it would slip, which the model does not describe)"
             ),
             Outcome::GroundPulls { step, contact, t } => write!(
                 f,
@@ -433,6 +475,16 @@ pub enum StepOutcome {
         /// Time into the step \[s\].
         t: f64,
     },
+    /// A pinned contact's lift-off would move it into the ground (see
+    /// [`Outcome::LiftOffSlips`]).
+    LiftOffSlips {
+        /// Index of the contact in [`Walker::contact_names`].
+        contact: usize,
+        /// Time into the step \[s\].
+        t: f64,
+        /// The ground's tangential force on it at the lift-off \[N\].
+        tangential: f64,
+    },
     /// The stance contact's normal force fell through 0 ([`Options::unilateral`]).
     GroundPulls {
         /// Index of the stance contact in [`Walker::contact_names`].
@@ -494,6 +546,14 @@ struct StanceGuards<'a> {
     /// The guards that fire rising (bit i: guard i), the others falling: fixed for the phase,
     /// so [`Guards::direction`], asked for every guard at every sample, reads a bit.
     rising: u32,
+    /// The contacts pinned in the phase that no transition out of it lifts off (bit c: contact
+    /// c): with [`Options::unilateral`] their normal forces join the guard.
+    pins: u32,
+    /// The transition guards that are forces of the phase's solve (bit i: the i-th transition
+    /// out of the phase): their rates are central differences along the flow.
+    force_stops: u32,
+    /// The model pins contacts ([`Walker::pins_contacts`]): no contact is held but its pins.
+    pins_model: bool,
 }
 
 /// The stance body's angle `sum_i a[i] q[i] + c` \[rad\], from [`Walker::stance_angle`].
@@ -540,14 +600,26 @@ impl<'a> StanceGuards<'a> {
         // The transitions and falls out of the phase, and which of them fire rising.
         let (mut stops_rising, mut falls_rising) = (0u32, 0u32);
         let mut stops = [0; MAX_EXITS];
-        let mut n_stops = 0;
+        let (mut n_stops, mut force_stops) = (0, 0u32);
         for (k, t) in w.transitions().iter().enumerate() {
             if t.from == phase {
                 *stops.get_mut(n_stops)? = k;
                 stops_rising |= u32::from(t.rising) << n_stops;
+                force_stops |= u32::from(t.force_guard) << n_stops;
                 n_stops += 1;
             }
         }
+        // A pinned contact whose lift-off is a transition leaves the ground through it; the
+        // others are watched by the unilateral guard. (The generated lift-off guards of a phase
+        // are its pinned contacts' only force guards.)
+        let lifted = |c: usize| {
+            w.transitions()
+                .iter()
+                .any(|t| t.from == phase && t.force_guard && !w.pinned(t.to, c))
+        };
+        let pins = (0..contacts.min(32))
+            .filter(|&c| w.pinned(phase, c) && !lifted(c))
+            .fold(0u32, |m, c| m | (1 << c));
         let mut falls = [0; MAX_EXITS];
         let mut n_falls = 0;
         for (k, f) in w.falls().iter().enumerate() {
@@ -576,6 +648,9 @@ impl<'a> StanceGuards<'a> {
                 .filter(|&k| w.spring_acts(phase, k) && w.spoke_contact(k).is_some())
                 .fold(0u32, |m, k| m | (1 << k)),
             rising: 0,
+            pins,
+            force_stops,
+            pins_model: w.pins_contacts(),
         };
         let count = guards.first_stop() + guards.n_stops + guards.n_falls;
         if count > MAX_GUARDS {
@@ -604,24 +679,49 @@ impl<'a> StanceGuards<'a> {
         let i = guard.checked_sub(self.first_stop() + self.n_stops)?;
         (i < self.n_falls).then(|| self.falls[i])
     }
-    /// The transition and fall guards' values and rates into `out`/`rates`.
-    fn stop_values(&self, y: &[f64], out: &mut [f64], mut rates: Option<&mut [f64]>) {
+    /// The transition and fall guards' values into `out`, and with the flow `dy` at `y` their
+    /// rates into `rates`.
+    fn stop_values(&self, y: &[f64], out: &mut [f64], mut rates: Option<(&mut [f64], &[f64])>) {
         let first = self.first_stop();
         for i in 0..self.n_stops {
-            let [g, r] = self.w.transition_guard(self.stops[i], y);
+            let k = self.stops[i];
+            let [g, r] = self.w.transition_guard(k, y);
             out[first + i] = g;
-            if let Some(rates) = rates.as_deref_mut() {
-                rates[first + i] = r;
+            if let Some((rates, dy)) = rates.as_mut() {
+                rates[first + i] = if self.force_stops & (1 << i) != 0 {
+                    let force = |y: &[f64]| self.w.transition_guard(k, y)[0];
+                    central_rate(y, dy, force)
+                } else {
+                    r
+                };
             }
         }
         let first = first + self.n_stops;
         for i in 0..self.n_falls {
             let [g, r] = self.w.fall_guard(self.falls[i], y);
             out[first + i] = g;
-            if let Some(rates) = rates.as_deref_mut() {
+            if let Some((rates, _)) = rates.as_mut() {
                 rates[first + i] = r;
             }
         }
+    }
+    /// The guard of a lift-off transition out of the phase whose pinned contact's normal force
+    /// is already below 0 at `y` (or at 0 and falling): it fires at once.
+    fn lifts_at_once(&self, y: &State) -> Option<usize> {
+        if self.force_stops == 0 {
+            return None;
+        }
+        let mut dy = y.zeros_like();
+        self.w.phase_flow(self.phase, y.as_ref(), dy.as_mut());
+        (0..self.n_stops)
+            .filter(|i| self.force_stops & (1 << i) != 0)
+            .find(|&i| {
+                let k = self.stops[i];
+                let force = |y: &[f64]| self.w.transition_guard(k, y)[0];
+                let f = force(y.as_ref());
+                f < 0.0 || (f == 0.0 && central_rate(y.as_ref(), dy.as_ref(), force) <= 0.0)
+            })
+            .map(|i| self.first_stop() + i)
     }
     /// Whether the phase watches contact `c`.
     fn watched(&self, c: usize) -> bool {
@@ -648,8 +748,13 @@ impl<'a> StanceGuards<'a> {
     }
     /// The stance normal force \[N\] at `y` (one evaluation of the phase's flow).
     fn normal_force(&self, y: &[f64]) -> f64 {
-        if self.spokes != 0 {
+        if self.spokes != 0 || self.pins != 0 {
             return self.spoke_normal(y).0;
+        }
+        if self.pins_model {
+            // Nothing held here that the guard watches: it is held at 1 (a lifted pin is a
+            // transition's guard, a phase without pins has no ground force).
+            return 1.0;
         }
         self.w.stance_reaction_in(self.phase, y)[1]
     }
@@ -659,9 +764,19 @@ impl<'a> StanceGuards<'a> {
         let mut f = [[f64::NAN; 2]; 32];
         let ns = self.w.spring_names().len().min(32);
         self.w.spoke_forces(self.phase, y, &mut f[..ns]);
+        let mut p = [[f64::NAN; 2]; 32];
+        if self.pins != 0 {
+            self.w
+                .pin_forces(self.phase, y, &mut p[..self.contacts.min(32)]);
+        }
         (0..ns)
             .filter(|k| self.spokes & (1 << k) != 0)
             .map(|k| (f[k][1], self.w.spoke_contact(k).unwrap_or(self.stance)))
+            .chain(
+                (0..self.contacts.min(32))
+                    .filter(|c| self.pins & (1 << c) != 0)
+                    .map(|c| (p[c][1], c)),
+            )
             .fold((f64::INFINITY, self.stance), |best, c| {
                 if c.0 < best.0 || c.0.is_nan() {
                     c
@@ -673,11 +788,11 @@ impl<'a> StanceGuards<'a> {
     /// Whether the phase has a normal force to watch: a stance contact at the origin, or loaded
     /// telescopic spokes.
     fn has_normal_force(&self) -> bool {
-        self.stance < self.contacts || self.spokes != 0
+        self.stance < self.contacts || self.spokes != 0 || self.pins != 0
     }
     /// The contact whose normal force is the guard at `y`.
     fn pulling_contact(&self, y: &[f64]) -> usize {
-        if self.spokes != 0 {
+        if self.spokes != 0 || self.pins != 0 {
             return self.spoke_normal(y).1;
         }
         self.stance
@@ -685,8 +800,8 @@ impl<'a> StanceGuards<'a> {
     /// The stance normal force \[N\] at `y` whose flow `dy` is known (no flow evaluation; the
     /// loaded spokes' forces solve their phase's constrained dynamics again).
     fn normal_force_with(&self, y: &[f64], dy: &[f64]) -> f64 {
-        if self.spokes != 0 {
-            return self.spoke_normal(y).0;
+        if self.spokes != 0 || self.pins != 0 || self.pins_model {
+            return self.normal_force(y);
         }
         let n = y.len() / 2;
         self.w.stance_reaction_with(y, &dy[n..])[1]
@@ -695,16 +810,7 @@ impl<'a> StanceGuards<'a> {
     /// +-`NORMAL_FORCE_DT` of time (the force depends on the accelerations, so its exact rate
     /// would need the jerk).
     fn normal_force_rate(&self, y: &[f64], dy: &[f64]) -> f64 {
-        let n = y.len();
-        let (mut yp, mut ym) = (
-            [0.0; crate::model::MAX_STATE],
-            [0.0; crate::model::MAX_STATE],
-        );
-        for i in 0..n {
-            yp[i] = y[i] + NORMAL_FORCE_DT * dy[i];
-            ym[i] = y[i] - NORMAL_FORCE_DT * dy[i];
-        }
-        (self.normal_force(&yp[..n]) - self.normal_force(&ym[..n])) / (2.0 * NORMAL_FORCE_DT)
+        central_rate(y, dy, |y| self.normal_force(y))
     }
     /// The guards after the contact heights: the stance contact's (never fires) and the falls.
     fn fall_guards(&self, y: &[f64], out: &mut [f64]) {
@@ -760,7 +866,7 @@ impl<S: OdeState> Guards<S> for StanceGuards<'_> {
             out[self.ground_force()] = self.normal_force_with(y, dy);
             rates[self.ground_force()] = self.normal_force_rate(y, dy);
         }
-        self.stop_values(y, out, Some(rates));
+        self.stop_values(y, out, Some((rates, dy)));
         true
     }
     fn value(&self, i: usize, _t: f64, y: &S) -> f64 {
@@ -789,6 +895,21 @@ impl<S: OdeState> Guards<S> for StanceGuards<'_> {
             Direction::Falling
         }
     }
+}
+
+/// The rate of `force` along the flow `dy` at `y`: a central difference over +-`NORMAL_FORCE_DT`
+/// of time (a force depends on the accelerations, so its exact rate would need the jerk).
+fn central_rate(y: &[f64], dy: &[f64], force: impl Fn(&[f64]) -> f64) -> f64 {
+    let n = y.len();
+    let (mut yp, mut ym) = (
+        [0.0; crate::model::MAX_STATE],
+        [0.0; crate::model::MAX_STATE],
+    );
+    for i in 0..n {
+        yp[i] = y[i] + NORMAL_FORCE_DT * dy[i];
+        ym[i] = y[i] - NORMAL_FORCE_DT * dy[i];
+    }
+    (force(&yp[..n]) - force(&ym[..n])) / (2.0 * NORMAL_FORCE_DT)
 }
 
 /// Time step \[s\] of the normal force's central-difference rate (its truncation error ~ dt^2
@@ -972,7 +1093,10 @@ fn run_phases<F: FnMut(usize, f64, &State)>(
     let x0 = &start_state;
     let mut c0 = [[0.0; 2]; MAX_GUARDS];
     contact_points(w, x0, &mut c0);
-    let stance = at_origin(&c0[..n]).unwrap_or(usize::MAX);
+    // A model that pins contacts holds one only where a phase pins it.
+    let stance = at_origin(&c0[..n])
+        .filter(|_| !w.pins_contacts())
+        .unwrap_or(usize::MAX);
     let (strike, ignore_scuffing) = (w.strike(), w.ignore_scuffing());
     let section = w.section_phase();
     let Some(guards) = StanceGuards::new(w, n, stance, opts.unilateral, start) else {
@@ -985,7 +1109,7 @@ fn run_phases<F: FnMut(usize, f64, &State)>(
     let mut dx0 = x0.zeros_like();
     let (mut z0, mut zdot0) = ([0.0; MAX_GUARDS], [0.0; MAX_GUARDS]);
     w.phase_flow_heights(start, x0, &mut dx0, &mut z0[..n], &mut zdot0[..n]);
-    let strikes_first = w.strike_phase() == start;
+    let strikes_first = w.strikes_in(start);
     for i in 0..n {
         let scuff_allowed = ignore_scuffing && strikes_first && i == strike && c0[i][0] <= 0.0;
         if i != stance
@@ -1042,12 +1166,22 @@ fn run_phases<F: FnMut(usize, f64, &State)>(
         let o = obs.as_deref_mut();
         let sp = &mut strike_points;
         sp.valid = false;
-        let phase = match dof {
-            1 => stance_phase(w, &guards, array::<2>(&y0), t_start, opts, o, stats, sp),
-            2 => stance_phase(w, &guards, array::<4>(&y0), t_start, opts, o, stats, sp),
-            3 => stance_phase(w, &guards, array::<6>(&y0), t_start, opts, o, stats, sp),
-            4 => stance_phase(w, &guards, array::<8>(&y0), t_start, opts, o, stats, sp),
-            _ => stance_phase(w, &guards, y0, t_start, opts, o, stats, sp),
+        // A pinned contact whose normal force is already below 0 where the phase starts (a
+        // heel strike into a stance the ground cannot hold) lifts off at once.
+        let phase = if let Some(guard) = guards.lifts_at_once(&y0) {
+            Ok(Stop::Event {
+                guard,
+                t: t_start,
+                y: y0,
+            })
+        } else {
+            match dof {
+                1 => stance_phase(w, &guards, array::<2>(&y0), t_start, opts, o, stats, sp),
+                2 => stance_phase(w, &guards, array::<4>(&y0), t_start, opts, o, stats, sp),
+                3 => stance_phase(w, &guards, array::<6>(&y0), t_start, opts, o, stats, sp),
+                4 => stance_phase(w, &guards, array::<8>(&y0), t_start, opts, o, stats, sp),
+                _ => stance_phase(w, &guards, y0, t_start, opts, o, stats, sp),
+            }
         };
         let stop = match phase {
             Ok(stop) => stop,
@@ -1091,6 +1225,11 @@ fn run_phases<F: FnMut(usize, f64, &State)>(
                 return end;
             }
             let to = w.transitions()[k].to;
+            if w.transitions()[k].force_guard {
+                if let Some(end) = slips_at_lift_off(w, guards.phase, to, t, &post) {
+                    return end;
+                }
+            }
             let Some(next) = StanceGuards::new(w, n, guards.stance, opts.unilateral, to) else {
                 return TOO_MANY_GUARDS;
             };
@@ -1112,7 +1251,7 @@ fn run_phases<F: FnMut(usize, f64, &State)>(
             (guards, t_start, y0) = (next, t, post);
             continue;
         }
-        if guard != strike || guards.phase != w.strike_phase() {
+        if guard != strike || !w.strikes_in(guards.phase) {
             return StepOutcome::ContactViolation { contact: guard, t };
         }
         let points = strike_points.valid.then_some(&strike_points.points);
@@ -1132,7 +1271,9 @@ fn run_phases<F: FnMut(usize, f64, &State)>(
             return out;
         };
         strike_done = Some((pre, step_length));
-        let stance = stance_contact(w, &post).unwrap_or(usize::MAX);
+        let stance = stance_contact(w, &post)
+            .filter(|_| !w.pins_contacts())
+            .unwrap_or(usize::MAX);
         let Some(first) = StanceGuards::new(w, n, stance, opts.unilateral, 0) else {
             return TOO_MANY_GUARDS;
         };
@@ -1174,6 +1315,50 @@ fn gains_energy(w: &dyn Walker, t: f64, pre: &State, post: &State) -> Option<Ste
     let ([k_pre, _], [k_post, _]) = (w.energy(pre), w.energy(post));
     let eps = k_post / k_pre;
     (eps > 1.0 + IMPACT_ENERGY_TOL).then_some(StepOutcome::ImpactGainsEnergy { t, eps })
+}
+
+/// The released contacts' height acceleration below which a lift-off moves a contact into the
+/// ground [m/s^2]: at a consistent lift-off it is 0 (the normal and the tangential force vanish
+/// together) and grows from there; the central difference is good to about 1e-9.
+const LIFT_OFF_TOL: f64 = 1e-6;
+
+/// At a lift-off at `t` from phase `from` into `to` (state `y`, continuous): each contact `from`
+/// pins and `to` releases must move up, or at least not into the ground (its height's
+/// acceleration in `to` at least `-LIFT_OFF_TOL`); otherwise the step ends as
+/// [`StepOutcome::LiftOffSlips`].
+fn slips_at_lift_off(
+    w: &dyn Walker,
+    from: usize,
+    to: usize,
+    t: f64,
+    y: &State,
+) -> Option<StepOutcome> {
+    let n = w.contact_names().len().min(MAX_GUARDS);
+    let mut dy = y.zeros_like();
+    let (mut z, mut zdot) = ([0.0; MAX_GUARDS], [0.0; MAX_GUARDS]);
+    w.phase_flow_heights(to, y.as_ref(), dy.as_mut(), &mut z[..n], &mut zdot[..n]);
+    let mut forces = [[f64::NAN; 2]; MAX_GUARDS];
+    w.pin_forces(from, y.as_ref(), &mut forces[..n]);
+    for c in (0..n).filter(|&c| w.pinned(from, c) && !w.pinned(to, c)) {
+        let rate = |y: &[f64]| {
+            let (mut d, mut z, mut zdot) = (
+                [0.0; crate::model::MAX_STATE],
+                [0.0; MAX_GUARDS],
+                [0.0; MAX_GUARDS],
+            );
+            w.phase_flow_heights(to, y, &mut d[..y.len()], &mut z[..n], &mut zdot[..n]);
+            zdot[c]
+        };
+        let zdd = central_rate(y.as_ref(), dy.as_ref(), rate);
+        if zdd < -LIFT_OFF_TOL || zdd.is_nan() {
+            return Some(StepOutcome::LiftOffSlips {
+                contact: c,
+                t,
+                tangential: forces[c][0],
+            });
+        }
+    }
+    None
 }
 
 /// With [`Options::unilateral`], a phase entered at `t` from `y` whose watched normal force
@@ -1320,7 +1505,7 @@ fn stance_phase<S: OdeState>(
     let (mut t0, mut y0) = (t_start, x0);
     // Only the phase the heel strike ends has the strike guard; elsewhere the striking contact
     // must clear the ground.
-    let strikes_here = phase == w.strike_phase();
+    let strikes_here = w.strikes_in(phase);
     loop {
         // The guards' values at (t0, y0) come with the solve's first flow evaluation.
         let arming = Arming::after_reset_in_solve(&y0);
@@ -1379,6 +1564,12 @@ pub fn step(w: &dyn Walker, x0: &State, opts: &Options) -> StepOutcome {
     )
 }
 
+/// The phase a step's heel strike ended: the last of its log (the model's
+/// [`Walker::strike_phase`] for an empty log).
+pub fn strike_phase(w: &dyn Walker, phases: &PhaseLog) -> usize {
+    phases.spans().last().map_or(w.strike_phase(), |s| s.phase)
+}
+
 /// A multi-step run.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Simulation {
@@ -1416,7 +1607,7 @@ fn record(
         speed: step_length / t,
         descriptors: d,
         nu,
-        energy_before: total_energy_in(w, w.strike_phase(), pre),
+        energy_before: total_energy_in(w, strike_phase(w, phases), pre),
         energy_after: total_energy_in(w, 0, &struck),
         impact_loss: k0 - k1,
         eps: k1 / k0,

@@ -60,6 +60,61 @@ pub fn accelerations<const N: usize, const L: usize>(
     ))
 }
 
+/// The least correction of `v` (n values) that makes `J v = r` for the L rows of `j`:
+/// `v -= J^T (J J^T)^-1 (J v - r)`. With `r = C(q) - J q` it is a Gauss-Newton step of the
+/// positions onto `C(q) = 0`; with `r = 0` the velocities' projection onto `J q' = 0`. `false`
+/// (and `v` unchanged) where `J J^T` is singular.
+pub fn least_correction<const N: usize, const L: usize>(
+    j: &[[f64; N]; L],
+    r: &[f64; L],
+    v: &mut [f64; N],
+) -> bool {
+    const { assert!(L <= CAP, "too many constraints") };
+    let mut a = [[0.0; CAP]; CAP];
+    let mut b = [0.0; CAP];
+    for (k, row) in j.iter().enumerate() {
+        for (c, other) in j.iter().enumerate() {
+            a[k][c] = row.iter().zip(other).map(|(x, y)| x * y).sum();
+        }
+        b[k] = row.iter().zip(v.iter()).map(|(x, y)| x * y).sum::<f64>() - r[k];
+    }
+    if solve_in_place(&mut a, &mut b, L).is_none() {
+        return false;
+    }
+    for (i, vi) in v.iter_mut().enumerate() {
+        *vi -= (0..L).map(|k| j[k][i] * b[k]).sum::<f64>();
+    }
+    true
+}
+
+/// `x = [q; q']` (2n values) moved onto the constraint manifold `C(q) = 0`, `J q' = 0` from the
+/// rows `rows(q)` = (J, C): a few Gauss-Newton steps of the positions, then the velocities
+/// projected. Used where a phase with pinned contacts starts (a guess or a perturbed start off
+/// the manifold would otherwise be pulled back by the drift control, an artificial motion).
+pub fn onto_manifold<const N: usize, const L: usize>(
+    x: &mut [f64],
+    rows: impl Fn(&[f64]) -> ([[f64; N]; L], [f64; L]),
+) {
+    let mut q = [0.0; N];
+    q.copy_from_slice(&x[..N]);
+    for _ in 0..8 {
+        let (j, c) = rows(x);
+        // J dq = -C: r = J q - C.
+        let r: [f64; L] =
+            core::array::from_fn(|k| j[k].iter().zip(&q).map(|(a, b)| a * b).sum::<f64>() - c[k]);
+        if c.iter().all(|c| c.abs() < 1e-15) || !least_correction(&j, &r, &mut q) {
+            break;
+        }
+        x[..N].copy_from_slice(&q);
+    }
+    let (j, _) = rows(x);
+    let mut v = [0.0; N];
+    v.copy_from_slice(&x[N..2 * N]);
+    if least_correction(&j, &[0.0; L], &mut v) {
+        x[N..2 * N].copy_from_slice(&v);
+    }
+}
+
 /// Gaussian elimination with partial pivoting on the leading `size` block (the system is
 /// symmetric indefinite, so it pivots); `b` becomes the solution. `None` if a pivot is below
 /// 1e-13 of the largest entry or anything is not finite.
@@ -121,6 +176,21 @@ mod tests {
         let (qdd, _) =
             accelerations(&m, &[0.0, 0.0], &[[1.0, 0.0]], [&[0.0], &[0.0], &[0.1]]).unwrap();
         assert!((qdd[0] + DRIFT_RATE * DRIFT_RATE * 0.1).abs() < 1e-12);
+    }
+
+    /// A point held on the circle x^2 + z^2 = 1 by C = (x^2 + z^2 - 1)/2: from (1.2, 0.1) moving
+    /// (0.3, 1), it lands on the circle with its velocity tangent to it.
+    #[test]
+    fn onto_the_circle() {
+        let mut x = [1.2, 0.1, 0.3, 1.0];
+        let rows = |x: &[f64]| ([[x[0], x[1]]], [(x[0] * x[0] + x[1] * x[1] - 1.0) / 2.0]);
+        onto_manifold::<2, 1>(&mut x, rows);
+        assert!((x[0].hypot(x[1]) - 1.0).abs() < 1e-14, "{x:?}");
+        assert!((x[0] * x[2] + x[1] * x[3]).abs() < 1e-14, "{x:?}");
+        // The least correction keeps the tangential part: (0.3, 1) less its radial part.
+        let (u, w) = (x[0], x[1]);
+        let tangential = -0.3 * w + 1.0 * u;
+        assert!((x[2] + tangential * w).abs() < 1e-12 && (x[3] - tangential * u).abs() < 1e-12);
     }
 
     #[test]

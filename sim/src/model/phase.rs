@@ -28,6 +28,10 @@ pub struct TransitionInfo {
     pub rising: bool,
     /// A plastic reset (the target adds locks); `false`: continuous.
     pub plastic: bool,
+    /// The guard is a force of the phase's run-time solve (a pinned contact's normal force,
+    /// `lift_off = "CONTACT"`): it depends on the accelerations, so its rate (NaN from
+    /// [`super::Walker::transition_guard`]) is taken by a central difference along the flow.
+    pub force_guard: bool,
 }
 
 /// A guard that ends the step as a named fall ([`super::Walker::fall_guard`]): the walker leaves

@@ -136,6 +136,30 @@ pub trait Walker: Send + Sync {
     fn strike_phase(&self) -> usize {
         0
     }
+    /// Whether the heel strike ends phase `phase` (`[impact] from` may list several; default:
+    /// [`Walker::strike_phase`] only).
+    fn strikes_in(&self, phase: usize) -> bool {
+        phase == self.strike_phase()
+    }
+    /// Whether some phase pins contacts at the origin ([`Walker::pinned`]): the model's root
+    /// floats, and a contact at the origin is held only where a phase pins it. Default `false`:
+    /// the contact at the origin at a step's start is the stance contact of every phase.
+    fn pins_contacts(&self) -> bool {
+        false
+    }
+    /// Whether phase `phase` pins contact `contact` at the origin (two constraint rows of its
+    /// run-time solve). Default `false`.
+    fn pinned(&self, phase: usize, contact: usize) -> bool {
+        let _ = (phase, contact);
+        false
+    }
+    /// The ground's force (x along the slope, z normal to it) \[N\] on each contact pinned in
+    /// phase `phase` at `x` into `out` (`out.len()` = contacts; z > 0 pushes), from the phase's
+    /// constrained solve. NaN for a contact not pinned there (the default: every entry).
+    fn pin_forces(&self, phase: usize, x: &[f64], out: &mut [[f64; 2]]) {
+        let _ = (phase, x);
+        out.fill([f64::NAN; 2]);
+    }
     /// Joints whose stops guard transitions (default none).
     fn joints(&self) -> &'static [JointInfo] {
         &[]

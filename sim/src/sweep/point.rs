@@ -187,11 +187,14 @@ pub enum FailureKind {
     BadParameter,
     /// A fall the model file names (`[[fall]]`, such as a spring leg that would pull).
     Fall,
+    /// A pinned contact reached zero normal force with a tangential force: released it would
+    /// move into the ground, so it would slip (not modelled) rather than lift off.
+    LiftOffSlips,
 }
 
 impl FailureKind {
     /// Every kind, in declaration order.
-    pub const ALL: [FailureKind; 15] = [
+    pub const ALL: [FailureKind; 16] = [
         FailureKind::FellBackward,
         FailureKind::FellForward,
         FailureKind::ContactViolation,
@@ -207,6 +210,7 @@ impl FailureKind {
         FailureKind::ContinuationStalled,
         FailureKind::BadParameter,
         FailureKind::Fall,
+        FailureKind::LiftOffSlips,
     ];
 
     /// The kind's name, as in the points file, tables and the grid data files (a simulation
@@ -228,6 +232,7 @@ impl FailureKind {
             FailureKind::ContinuationStalled => "continuation_stalled",
             FailureKind::BadParameter => "bad_parameter",
             FailureKind::Fall => "fall",
+            FailureKind::LiftOffSlips => "lift_off_slips",
         }
     }
 
@@ -243,6 +248,7 @@ impl FailureKind {
                 FailureKind::ImpulsePulls
             }
             Outcome::GroundPulls { .. } => FailureKind::GroundPulls,
+            Outcome::LiftOffSlips { .. } => FailureKind::LiftOffSlips,
             Outcome::ImpactGainsEnergy { .. } => FailureKind::ImpactGainsEnergy,
             Outcome::RelabelMismatch { .. } => FailureKind::RelabelMismatch,
             Outcome::StepLimit { .. } => FailureKind::StepLimit,

@@ -23,6 +23,8 @@ pub(super) struct Graph {
     pub falls: Vec<Fall>,
     /// The phase the `[impact]` ends, and the joints it holds.
     pub strike_from: String,
+    /// Further phases the `[impact]` ends (`from` a list).
+    pub strike_also_from: Vec<String>,
     pub strike_hold: Vec<String>,
 }
 
@@ -123,11 +125,11 @@ impl Validator<'_> {
                 ));
             }
             if let Some(from) = imp.and_then(|i| i.from.as_ref()) {
-                return Err(self.at(
-                    from,
+                return Err(self.src.error(
+                    from.span().start,
                     format!(
                         "impact from `{}` but the model has no phases",
-                        from.get_ref()
+                        from.get_ref().as_str().unwrap_or("...")
                     ),
                     "a one-phase model's impact ends its only phase: remove `from`, or declare \
                      the phases with `[[phase]]` tables",
@@ -142,10 +144,12 @@ impl Validator<'_> {
                     locked: Vec::new(),
                     springs: all(springs),
                     contacts: all(contacts),
+                    pinned: Vec::new(),
                 }],
                 transitions: Vec::new(),
                 falls: Vec::new(),
                 strike_from: "stance".into(),
+                strike_also_from: Vec::new(),
                 strike_hold: hold,
             });
         }
@@ -170,6 +174,15 @@ impl Validator<'_> {
                 Some(list) => self.subset(list, "spring", springs, &name)?,
                 None => all(springs),
             };
+            let pinned = self.subset(&p.pinned, "contact", contacts, &name)?;
+            if let (Some(l), false) = (p.pinned.first(), locked.is_empty()) {
+                return Err(self.at(
+                    l,
+                    format!("phase `{name}` pins a contact and locks joints"),
+                    "a phase with pinned contacts is a closed loop solved at run time: lock the \
+                     joints in a phase without pins",
+                ));
+            }
             let contacts = match &p.contacts {
                 Some(list) => self.subset(list, "contact", contacts, &name)?,
                 None => all(contacts),
@@ -180,6 +193,7 @@ impl Validator<'_> {
                 locked,
                 springs,
                 contacts,
+                pinned,
             });
         }
         let phase_names: Vec<&str> = phases.iter().map(|p| p.name.as_str()).collect();
@@ -191,6 +205,26 @@ impl Validator<'_> {
             let from = self.known_name(&t.from, "phase", &phase_names)?;
             let to = self.known_name(&t.to, "phase", &phase_names)?;
             let guard = self.guard(t, &name, &from, &to, &phases, &joint_names, state, spokes)?;
+            let pins = |p: &str| &phases.iter().find(|q| q.name == p).expect("known").pinned;
+            if let Some(c) = pins(&to).iter().find(|c| !pins(&from).contains(c)) {
+                return Err(self.at(
+                    &t.to,
+                    format!(
+                        "transition `{name}` pins contact `{c}`, which phase `{from}` does not"
+                    ),
+                    "a contact is pinned by the heel strike (it lands at the origin through the \
+                     relabel) and released by a transition (`guard = { lift_off = \"CONTACT\" }`)",
+                ));
+            }
+            if let Some(c) = pins(&from).iter().find(|c| !pins(&to).contains(c)) {
+                if guard != Guard::Unpin(c.clone()) {
+                    return Err(self.at(
+                        &t.name,
+                        format!("transition `{name}` releases the pinned contact `{c}` without its lift-off"),
+                        format!("guard it with `guard = {{ lift_off = \"{c}\" }}`: a pinned contact leaves the ground when its normal force falls through 0"),
+                    ));
+                }
+            }
             transitions.push(Transition {
                 name,
                 from,
@@ -248,8 +282,20 @@ impl Validator<'_> {
                 "add an `[impact]` with `from = \"PHASE\"`: the heel strike that closes the step",
             ));
         };
-        let strike_from = match &imp.from {
-            Some(f) => self.known_name(f, "phase", &phase_names)?,
+        let from_list = imp.from.as_ref().map(|f| self.phase_list(f)).transpose()?;
+        let mut strike_also_from = Vec::new();
+        let strike_from = match &from_list {
+            Some(list) => {
+                let mut names: Vec<String> = Vec::new();
+                for f in list {
+                    let p = self.known_name(f, "phase", &phase_names)?;
+                    if !names.contains(&p) {
+                        names.push(p);
+                    }
+                }
+                strike_also_from = names.split_off(1);
+                names.remove(0)
+            }
             None if phases.len() == 1 => phases[0].name.clone(),
             None => {
                 return Err(self.at(
@@ -265,7 +311,9 @@ impl Validator<'_> {
         let strike_hold = self.holds(&imp.hold, &joint_names)?;
         // Every phase has a way out; every phase is reached from the first; the step closes.
         for (p, raw_p) in phases.iter().zip(&raw.phase) {
-            let out = transitions.iter().any(|t| t.from == p.name) || strike_from == p.name;
+            let out = transitions.iter().any(|t| t.from == p.name)
+                || strike_from == p.name
+                || strike_also_from.contains(&p.name);
             if !out {
                 return Err(self.at(
                     &raw_p.name,
@@ -310,8 +358,34 @@ impl Validator<'_> {
             transitions,
             falls,
             strike_from,
+            strike_also_from,
             strike_hold,
         })
+    }
+
+    /// `from = "PHASE"` or `from = ["PHASE", ...]` as names, each located at the value.
+    fn phase_list(&self, f: &toml::Spanned<toml::Value>) -> Result<Vec<Str>, ModelError> {
+        let at = |s: String| Str::new(f.span(), s);
+        let help = "write `from = \"PHASE\"` or `from = [\"PHASE\", ...]`: the phases the heel strike ends";
+        match f.get_ref() {
+            toml::Value::String(s) => Ok(vec![at(s.clone())]),
+            toml::Value::Array(a) if !a.is_empty() => a
+                .iter()
+                .map(|v| match v {
+                    toml::Value::String(s) => Ok(at(s.clone())),
+                    _ => Err(self.src.error(
+                        f.span().start,
+                        "impact `from` lists a value that is not a phase name",
+                        help,
+                    )),
+                })
+                .collect(),
+            _ => Err(self.src.error(
+                f.span().start,
+                "impact `from` is not a phase name or a list of them",
+                help,
+            )),
+        }
     }
 
     /// A transition's guard: a joint stop (free in `from`, locked in `to`), or an expression
@@ -330,6 +404,28 @@ impl Validator<'_> {
     ) -> Result<Guard, ModelError> {
         let g = &t.guard;
         if let (None, None, Some(s)) = (&g.joint, &g.expr, &g.lift_off) {
+            let pinned = &phases
+                .iter()
+                .find(|q| q.name == from)
+                .expect("known")
+                .pinned;
+            if pinned.contains(s.get_ref()) {
+                if let Some(d) = &g.direction {
+                    return Err(self.at(
+                        d,
+                        "a lift-off guard has no direction",
+                        "it fires as the contact's normal force falls through 0; remove `direction`",
+                    ));
+                }
+                return Ok(Guard::Unpin(s.get_ref().clone()));
+            }
+            if phases.iter().any(|q| q.pinned.contains(s.get_ref())) {
+                return Err(self.at(
+                    s,
+                    format!("transition `{name}` lifts off `{}`, which phase `{from}` does not pin", s.get_ref()),
+                    format!("add \"{}\" to `pinned` of phase `{from}`, or start the transition from a phase that pins it", s.get_ref()),
+                ));
+            }
             return self.lift_off(g, s, spokes);
         }
         let locked_in = |p: &str, joint: &str| {

@@ -244,12 +244,22 @@ pub fn to_text(eq: &Equations) -> String {
     ));
     if let Some(imp) = &eq.impact {
         s.push_str(&format!(
-            "\nimpact: {} strikes{}\n",
+            "\nimpact: {} strikes{}{}\n",
             imp.strike,
             if imp.continuous {
                 " (continuous: no impulse, the relabel alone)"
             } else {
                 ""
+            },
+            if eq.strike_phases.len() > 1 {
+                let names: Vec<&str> = eq
+                    .strike_phases
+                    .iter()
+                    .map(|&p| eq.phases[p].name.as_str())
+                    .collect();
+                format!(", the same map from {}", names.join(" or "))
+            } else {
+                String::new()
             }
         ));
         s.push_str(&text_matrix("M_bar", &imp.extended.mass_matrix));

@@ -3,7 +3,7 @@
 //! one-phase model's output is what it was.
 
 use serde_json::{json, Value};
-use walker_derive::derive::{FallEq, GuardEq, Impact, PhaseEq};
+use walker_derive::derive::{FallEq, GuardEq, Held, Impact, PhaseEq};
 use walker_derive::expr::Matrix;
 use walker_derive::Equations;
 
@@ -79,6 +79,14 @@ pub fn to_json(eq: &Equations) -> (Value, Value) {
         let mut o = reset_json(imp);
         o["name"] = json!("heel_strike");
         o["from"] = json!(eq.phases[eq.strike_phase].name);
+        if eq.strike_phases.len() > 1 {
+            let names: Vec<&str> = eq
+                .strike_phases
+                .iter()
+                .map(|&p| eq.phases[p].name.as_str())
+                .collect();
+            o["from_any"] = json!(names);
+        }
         o["to"] = json!(eq.phases[0].name);
         o["guard"] = json!({ "strike": imp.strike });
         o["pinned"] = json!(imp.strike);
@@ -110,9 +118,17 @@ fn constraints_json(eq: &Equations, ph: &PhaseEq) -> Value {
     ph.constraints
         .iter()
         .map(|c| {
-            let s = &eq.springs[c.spring];
             let texts =
                 |v: &[walker_derive::expr::Expr]| v.iter().map(|e| e.to_text()).collect::<Vec<_>>();
+            let Some(k) = c.spoke() else {
+                return json!({
+                    "pinned": pin_name(eq, c),
+                    "constraint": c.value.to_text(),
+                    "jacobian": texts(&c.jacobian),
+                    "bias": c.bias.to_text(),
+                });
+            };
+            let s = &eq.springs[k];
             json!({
                 "spoke": s.name,
                 "length": s.length.to_text(),
@@ -136,11 +152,31 @@ fn constraints_text(eq: &Equations, ph: &PhaseEq) -> String {
     }
     s.push_str(
         "  flow: [M J^T; J 0] [q''; lambda] = [S u - c - g; -J' q' - 2 w J q' - w^2 C], solved at \
-         run time (w: drift control); the ground's force on a loaded tip: \
-         (k (L - L0) + c L') u/L0 - lambda dC/dc\n",
+         run time (w: drift control)",
     );
+    if ph.constraints.iter().any(|c| c.spoke().is_some()) {
+        s.push_str("; the ground's force on a loaded tip: (k (L - L0) + c L') u/L0 - lambda dC/dc");
+    }
+    if !ph.pinned().is_empty() {
+        s.push_str("; the ground's force on a pinned contact: -(lambda_x, lambda_z)");
+    }
+    s.push('\n');
     for c in &ph.constraints {
-        let sp = &eq.springs[c.spring];
+        let Some(k) = c.spoke() else {
+            s.push_str(&format!(
+                "  contact {} pinned at the origin:\n    C = {}\n    dC/dq = [{}]\n    J' q' = {}\n",
+                pin_name(eq, c),
+                c.value.to_text(),
+                c.jacobian
+                    .iter()
+                    .map(|e| e.to_text())
+                    .collect::<Vec<_>>()
+                    .join(", "),
+                c.bias.to_text()
+            ));
+            continue;
+        };
+        let sp = &eq.springs[k];
         let anchor = sp
             .spoke
             .as_ref()
@@ -169,9 +205,24 @@ fn constraints_text(eq: &Equations, ph: &PhaseEq) -> String {
     s
 }
 
+/// A pinned contact's row as `NAME (x)` or `NAME (z)`.
+fn pin_name(eq: &Equations, c: &walker_derive::derive::ConstraintEq) -> String {
+    match c.held {
+        Held::Pin { contact, axis } => {
+            format!(
+                "{} ({})",
+                eq.contacts[contact].name,
+                ["x", "z"][axis.min(1)]
+            )
+        }
+        Held::Spoke(k) => eq.springs[k].name.clone(),
+    }
+}
+
 fn guard_json(eq: &Equations, g: &GuardEq) -> Value {
     match g {
         GuardEq::Joint(j) => json!({ "joint": eq.joints[*j].name }),
+        GuardEq::Unpin(c) => json!({ "lift_off": eq.contacts[*c].name, "force": "normal" }),
         GuardEq::Expr { expr, rising } => json!({
             "expr": expr.to_text(),
             "direction": if *rising { "rising" } else { "falling" },
@@ -182,6 +233,10 @@ fn guard_json(eq: &Equations, g: &GuardEq) -> Value {
 fn guard_text(eq: &Equations, g: &GuardEq) -> String {
     match g {
         GuardEq::Joint(j) => format!("joint {} reaches its stop", eq.joints[*j].name),
+        GuardEq::Unpin(c) => format!(
+            "the normal force on contact {} falls through 0 (lift-off)",
+            eq.contacts[*c].name
+        ),
         GuardEq::Expr { expr, rising } => format!(
             "{} crosses 0 {}",
             expr.to_text(),
@@ -310,9 +365,12 @@ pub fn to_latex(eq: &Equations) -> String {
         s.push_str(&format!("% phase {} ({})\n", ph.name, locked(ph)));
         for c in &ph.constraints {
             let row = Matrix::from_rows(vec![c.jacobian.clone()]);
+            let what = match c.spoke() {
+                Some(k) => format!("spoke {} loaded", eq.springs[k].name),
+                None => format!("contact {} pinned", pin_name(eq, c)),
+            };
             s.push_str(&format!(
-                "% spoke {} loaded\nC = {}\n\n\\frac{{\\partial C}}{{\\partial q}} = {}\n\n",
-                eq.springs[c.spring].name,
+                "% {what}\nC = {}\n\n\\frac{{\\partial C}}{{\\partial q}} = {}\n\n",
                 c.value.to_latex(),
                 latex_matrix(&row)
             ));

@@ -219,6 +219,12 @@ fn outcome_json(o: &hybrid::Outcome) -> Value {
         } => {
             json!({"step": step, "transition": transition, "t": t})
         }
+        LiftOffSlips {
+            step,
+            contact,
+            t,
+            tangential,
+        } => json!({"step": step, "contact": contact, "t": t, "tangential_force": tangential}),
         ImpactGainsEnergy { step, eps } => json!({"step": step, "eps": eps}),
         RelabelMismatch { step, distance } => json!({"step": step, "distance": distance}),
         IntegratorFailure { step, reason } => json!({"step": step, "reason": reason}),

@@ -1,0 +1,176 @@
+//! Pinned contacts in the model file (`pinned = [...]` in a phase, `guard = { lift_off =
+//! "CONTACT" }`, `[impact] from` a list) read as the docs say, and a wrong entry is a clear,
+//! located error: models/crossed_frames_flight.toml with one edit each.
+
+use walker_derive::derive::{GuardEq, Held};
+use walker_derive::model;
+
+const FLIGHT: &str = concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/../models/crossed_frames_flight.toml"
+);
+
+fn edited(from: &str, to: &str) -> String {
+    let good = std::fs::read_to_string(FLIGHT).expect("the model file");
+    assert_eq!(good.matches(from).count(), 1, "{from:?} must occur once");
+    good.replace(from, to)
+}
+
+/// The edit fails when read, at the line of `needle`, with `message` and `help` in its text.
+#[track_caller]
+fn refused(from: &str, to: &str, needle: &str, message: &str, help: &str) {
+    let src = edited(from, to);
+    let e = model::parse_model("models/crossed_frames_flight.toml", &src)
+        .err()
+        .unwrap_or_else(|| panic!("editing {from:?} to {to:?} still loads"));
+    let at = src.find(needle).expect("needle in the edited model");
+    assert_eq!(e.line, src[..at].matches('\n').count() + 1, "line of: {e}");
+    assert!(
+        e.message.contains(message),
+        "message lacks {message:?}: {e}"
+    );
+    assert!(e.help.contains(help), "help lacks {help:?}: {e}");
+}
+
+#[test]
+fn the_flight_walker_reads_as_documented() {
+    let m = model::load(std::path::Path::new(FLIGHT)).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(m.phases[0].pinned, ["frame1_tip0"]);
+    assert!(m.phases[1].pinned.is_empty());
+    assert_eq!(
+        m.transitions[0].guard,
+        model::Guard::Unpin("frame1_tip0".into())
+    );
+    let imp = m.impact.as_ref().unwrap();
+    assert_eq!(
+        (imp.from.as_str(), &imp.also_from[..]),
+        ("stance", &["flight".to_string()][..])
+    );
+    let eq = walker_derive::derive_equations(&m).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(eq.strike_phases, [0, 1]);
+    // Stance holds the tip's x and z; the tip is not watched there; flight holds nothing.
+    let rows: Vec<Held> = eq.phases[0].constraints.iter().map(|c| c.held).collect();
+    assert_eq!(
+        rows,
+        [
+            Held::Pin {
+                contact: 0,
+                axis: 0
+            },
+            Held::Pin {
+                contact: 0,
+                axis: 1
+            }
+        ]
+    );
+    assert!(!eq.phases[0].contacts.contains(&0) && eq.phases[1].contacts.contains(&0));
+    assert!(eq.phases[1].constraints.is_empty());
+    assert!(matches!(eq.transitions[0].guard, GuardEq::Unpin(0)));
+    assert!(
+        eq.transitions[0].reset.is_none(),
+        "a lift-off is continuous"
+    );
+}
+
+#[test]
+fn a_bad_pin_or_lift_off() {
+    refused(
+        "pinned = [\"frame1_tip0\"]",
+        "pinned = [\"frame1_tip9\"]",
+        "pinned = [\"frame1_tip9\"]",
+        "unknown contact `frame1_tip9`",
+        "frame1_tip0",
+    );
+    refused(
+        "guard = { lift_off = \"frame1_tip0\" }",
+        "guard = { lift_off = \"frame1_tip0\", direction = \"falling\" }",
+        "direction = \"falling\" }",
+        "a lift-off guard has no direction",
+        "normal force",
+    );
+    // The lift-off names a contact that the `from` phase does not pin.
+    refused(
+        "from = \"stance\"\nto = \"flight\"",
+        "from = \"flight\"\nto = \"stance\"",
+        "lift_off = \"frame1_tip0\"",
+        "lifts off `frame1_tip0`, which phase `flight` does not pin",
+        "add \"frame1_tip0\" to `pinned` of phase `flight`",
+    );
+    // A transition into a phase that pins a contact its `from` does not.
+    refused(
+        "from = \"stance\"\nto = \"flight\"\n# The ground's normal force on the pinned tip falls through 0: it would have to pull.\nguard = { lift_off = \"frame1_tip0\" }",
+        "from = \"flight\"\nto = \"stance\"\nguard = { expr = \"theta1\", direction = \"rising\" }",
+        "to = \"stance\"",
+        "pins contact `frame1_tip0`, which phase `flight` does not",
+        "pinned by the heel strike",
+    );
+    // A transition that releases the pin some other way.
+    refused(
+        "guard = { lift_off = \"frame1_tip0\" }",
+        "guard = { expr = \"theta1\", direction = \"rising\" }",
+        "name = \"lift_off\"",
+        "releases the pinned contact `frame1_tip0` without its lift-off",
+        "lift_off = \"frame1_tip0\" }`",
+    );
+}
+
+#[test]
+fn a_bad_impact_from() {
+    refused(
+        "from = [\"stance\", \"flight\"]",
+        "from = [\"stance\", \"fligth\"]",
+        "from = [\"stance\", \"fligth\"]",
+        "unknown phase `fligth`",
+        "did you mean `flight`",
+    );
+    refused(
+        "from = [\"stance\", \"flight\"]",
+        "from = [\"stance\", 3]",
+        "from = [\"stance\", 3]",
+        "not a phase name",
+        "from = [",
+    );
+    refused(
+        "from = [\"stance\", \"flight\"]",
+        "from = []",
+        "from = []",
+        "not a phase name or a list of them",
+        "from = [",
+    );
+    // The striking contact pinned where the strike ends the phase.
+    refused(
+        "pinned = [\"frame1_tip0\"]",
+        "pinned = [\"frame1_tip0\", \"frame2_tip0\"]",
+        "strike = \"frame2_tip0\"",
+        "which phase `stance` does not watch",
+        "not to its `pinned`",
+    );
+}
+
+#[test]
+fn a_pin_needs_a_floating_root() {
+    let src = edited(
+        "attach = { point = \"hub\", to = \"ground\", at = [\"x\", \"z\"] }",
+        "attach = { point = \"tip0\", to = \"ground\" }",
+    )
+    .replace("[[coordinate]]\nname = \"x\"\nunit = \"m\"\ndoc = \"Hub position along the slope, from the stance tip (the origin).\"\n\n", "")
+    .replace("[[coordinate]]\nname = \"z\"\nunit = \"m\"\ndoc = \"Hub height above the slope.\"\n\n", "")
+    .replace("relabel = { x = \"frame2.x - strike.x\", z = \"frame2.z\", ", "relabel = { ")
+    .replace("posture = { x = \"l*sin(alpha)\", z = \"l*cos(alpha)\", ", "posture = { ")
+    .replace("guess = { x = -0.35593, z = 0.93451, ", "guess = { ")
+    .replace("x_dot = 1.75643, z_dot = 0.66899, ", "");
+    let m = model::parse_model("models/crossed_frames_flight.toml", &src)
+        .unwrap_or_else(|e| panic!("{e}"));
+    let Err(e) = walker_derive::derive_equations(&m) else {
+        panic!("a pinned contact on a pinned root derives");
+    };
+    let text = e.to_string();
+    assert!(
+        text.contains("pins a contact, but the model's root is pinned"),
+        "{text}"
+    );
+    assert!(
+        text.contains("at = [\\\"x\\\", \\\"z\\\"]") || text.contains("at = [\"x\", \"z\"]"),
+        "{text}"
+    );
+}
