@@ -314,3 +314,66 @@ fn cli_reports_the_pinned_force_and_the_flight() {
     assert_eq!(o["kind"], "lift_off_slips", "{o}");
     assert!(o["tangential_force"].as_f64().unwrap() < 0.0);
 }
+
+/// Invariants on random states: in stance (on the pin's manifold) and in flight the energy's
+/// rate along the flow is the hip damper's power, -eta (theta1' - theta2')^2 (the pin's force
+/// does no work); through the heel strike the new stance tip comes to rest and the angular
+/// momentum about it is kept (the impulse acts there; the hip's is internal).
+#[test]
+fn invariants_on_random_states() {
+    let mut rng = walker_tests::Rng::new(8);
+    let f = flight::Params::default();
+    let l = f.l;
+    for _ in 0..200 {
+        let s = [
+            rng.range(-0.6, 0.6),
+            rng.range(-1.6, 0.2),
+            rng.range(-3.0, 3.0),
+            rng.range(-3.0, 3.0),
+        ];
+        let free = state(&[
+            rng.range(-1.0, 1.0),
+            rng.range(0.2, 1.5),
+            s[0],
+            s[1],
+            rng.range(-3.0, 3.0),
+            rng.range(-3.0, 3.0),
+            s[2],
+            s[3],
+        ]);
+        for (phase, x) in [(0, floating(l, &s)), (1, free)] {
+            let mut dx = [0.0; 8];
+            f.phase_flow(phase, x.as_ref(), &mut dx);
+            let h = 1e-6;
+            let e = |k: f64| {
+                let y: Vec<f64> = (0..8).map(|i| x[i] + k * h * dx[i]).collect();
+                let [kin, pot] = f.phase_energy(phase, &y);
+                kin + pot
+            };
+            let rate = (e(1.0) - e(-1.0)) / (2.0 * h);
+            let power = -f.eta * (s[2] - s[3]).powi(2);
+            assert_close(rate, power, 1e-6 * (1.0 + power.abs()), "energy rate");
+        }
+        // The heel strike from a flight state: frame 2's swing tip is p.
+        let pre = free;
+        let mut post = [0.0; 8];
+        f.impact(pre.as_ref(), &mut post);
+        let p = [pre[0] - l * pre[3].sin(), pre[1] - l * pre[3].cos()];
+        // Angular momentum about a point o: the hub (mass 2m) and each frame's spin, the angles
+        // turning clockwise in the (x, z) plane.
+        let momentum = |y: &[f64], o: [f64; 2]| {
+            let (rx, rz) = (y[0] - o[0], y[1] - o[1]);
+            2.0 * f.m * (rx * y[5] - rz * y[4]) - f.I() * (y[6] + y[7])
+        };
+        assert_close(
+            // The relabel shifts x by the strike's x, not z (it is at z = 0 at a real strike).
+            momentum(&post, [0.0, p[1]]),
+            momentum(pre.as_ref(), p),
+            1e-9,
+            "angular momentum about the new tip",
+        );
+        let (t1, w1) = (post[2], post[6]);
+        assert_close(post[4] - l * w1 * t1.cos(), 0.0, 1e-9, "new tip x velocity");
+        assert_close(post[5] + l * w1 * t1.sin(), 0.0, 1e-9, "new tip z velocity");
+    }
+}

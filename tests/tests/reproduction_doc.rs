@@ -409,3 +409,82 @@ fn the_telescopic_walker_s_numbers_are_those_of_the_document() {
         largest,
     );
 }
+
+/// The pinned walker on a ground that only pushes (models/crossed_frames_flight.toml): its
+/// gait at phi 0.2, the rigid gait's feasibility edge, the lift-off at phi 0.3 that would slip,
+/// a fast start's flight and the bounding gait.
+#[test]
+fn the_flight_walker_s_numbers_are_those_of_the_document() {
+    use walker_generated::crossed_frames_flight as fl;
+    use walker_sim::hybrid::{step, Options, StepOutcome};
+    let at = |phi: f64| {
+        let mut w = fl::Params::default();
+        w.set("phi", phi).unwrap();
+        w
+    };
+    // The rigid walker's [theta1, theta2, theta1', theta2'] with the tip at the origin.
+    let lift = |w: &fl::Params, s: [f64; 4]| {
+        let (t1, w1, l) = (s[0], s[2], w.l);
+        let x = [l * t1.sin(), l * t1.cos(), t1, s[1]];
+        let v = [l * w1 * t1.cos(), -l * w1 * t1.sin(), w1, s[3]];
+        walker_tests::state(&[x[0], x[1], x[2], x[3], v[0], v[1], v[2], v[3]])
+    };
+    let w = at(0.2);
+    let g = walker_tests::state(w.guess().unwrap());
+    let c = analysis::find_cycle(&w, &g, &CycleOptions::default()).unwrap();
+    check(
+        "phi 0.2 step period",
+        "At phi 0.2: step period ",
+        c.step_period,
+    );
+    let f = analysis::min_normal_force(&w, &c.section, 1, &Options::for_walker(&w)).unwrap();
+    check(
+        "phi 0.2 normal force",
+        "0.365292705 s, smallest normal force ",
+        f.value,
+    );
+    // The rigid gait's normal force at the feasibility edge.
+    let (edge, ce) = crossed_frames(&[("phi", 0.2605)]);
+    let fe = analysis::min_normal_force(&edge, &ce.section, 1, &Options::default()).unwrap();
+    check(
+        "edge normal force",
+        "normal force up to phi = 0.26050 rad\n  (",
+        fe.value,
+    );
+    // Phi 0.3: the lift-off that would slip, from the rigid gait's section.
+    let (_, c3) = crossed_frames(&[]);
+    let s = c3.section;
+    let w3 = at(0.3);
+    let StepOutcome::LiftOffSlips { t, tangential, .. } = step(
+        &w3,
+        &lift(&w3, [s[0], s[1], s[2], s[3]]),
+        &Options::for_walker(&w3),
+    ) else {
+        panic!("the lift-off at phi 0.3 slips");
+    };
+    check("lift-off time", "force reaches 0 at t = ", t);
+    check("tangential force", "tangential force of ", tangential);
+    // The fast start's lift-off and heel strike from flight.
+    let fast = lift(&w3, [-0.37, -1.2, 3.0, 3.9]);
+    let StepOutcome::Strike { t, phases, .. } = step(&w3, &fast, &Options::for_walker(&w3)) else {
+        panic!("the fast start flies to a heel strike");
+    };
+    let first = phases.spans().next().unwrap();
+    check("fast lift-off", "the tip lifts off at\n  ", first.end);
+    check("fast strike", "heel strike from\n  flight at ", t);
+    // The bounding gait.
+    let b = analysis::find_cycle(
+        &w3,
+        &lift(&w3, [-0.37, -1.2, 3.5, 4.55]),
+        &CycleOptions::default(),
+    )
+    .unwrap();
+    check("bounding period", "At phi 0.3: step period ", b.step_period);
+    check("bounding length", "0.2225568 s (the flight time, checked against a\n  bisection of the closed-form flight), step length ", b.step_length);
+    check("bounding speed", "0.8221168 m, speed ", b.speed);
+    check(
+        "bounding multiplier",
+        "speed 3.693964 m/s, multipliers\n  ",
+        b.multipliers[0].0,
+    );
+}
