@@ -115,6 +115,26 @@ fn a_bad_pin_or_lift_off() {
 }
 
 #[test]
+fn a_lift_off_releases_exactly_its_contact() {
+    // Into a phase that still pins it.
+    refused(
+        "name = \"flight\"\ndoc = \"No tip on the ground: the hub and both frames fly.\"",
+        "name = \"flight\"\ndoc = \"No tip on the ground: the hub and both frames fly.\"\npinned = [\"frame1_tip0\"]",
+        "to = \"flight\"",
+        "lifts off `frame1_tip0`, but phase `flight` still pins it",
+        "remove \"frame1_tip0\" from `pinned` of phase `flight`",
+    );
+    // Two pins released by one lift-off.
+    refused(
+        "pinned = [\"frame1_tip0\"]",
+        "pinned = [\"frame1_tip0\", \"frame1_tip1\"]",
+        "name = \"lift_off\"",
+        "releases the pinned contact `frame1_tip1` without its lift-off",
+        "one transition each",
+    );
+}
+
+#[test]
 fn a_bad_impact_from() {
     refused(
         "from = [\"stance\", \"flight\"]",
@@ -137,14 +157,35 @@ fn a_bad_impact_from() {
         "not a phase name or a list of them",
         "from = [",
     );
-    // The striking contact pinned where the strike ends the phase.
-    refused(
+    // The striking contact pinned where the strike ends the phase (in stance and in flight).
+    let src = edited(
         "pinned = [\"frame1_tip0\"]",
         "pinned = [\"frame1_tip0\", \"frame2_tip0\"]",
-        "strike = \"frame2_tip0\"",
-        "which phase `stance` does not watch",
-        "not to its `pinned`",
+    )
+    .replace(
+        "the hub and both frames fly.\"",
+        "the hub and both frames fly.\"\npinned = [\"frame2_tip0\"]",
     );
+    let e = model::parse_model("models/crossed_frames_flight.toml", &src).expect_err("refused");
+    let at = src.find("strike = \"frame2_tip0\"").unwrap();
+    assert_eq!(e.line, src[..at].matches('\n').count() + 1, "{e}");
+    assert!(
+        e.message.contains("which phase `stance` does not watch"),
+        "{e}"
+    );
+    assert!(e.help.contains("not to its `pinned`"), "{e}");
+}
+
+#[test]
+fn a_pin_needs_a_root_free_in_x_and_z() {
+    // A hub on a rail at height 1: one coordinate only.
+    let src = edited("at = [\"x\", \"z\"]", "at = [\"x\", \"1\"]");
+    let m = model::parse_model("models/crossed_frames_flight.toml", &src)
+        .unwrap_or_else(|e| panic!("{e}"));
+    let Err(e) = walker_derive::derive_equations(&m) else {
+        panic!("a pinned contact on a hub on a rail derives");
+    };
+    assert!(e.to_string().contains("does not float"), "{e}");
 }
 
 #[test]
@@ -166,11 +207,8 @@ fn a_pin_needs_a_floating_root() {
     };
     let text = e.to_string();
     assert!(
-        text.contains("pins a contact, but the model's root is pinned"),
+        text.contains("pins a contact, but the model's root does not float"),
         "{text}"
     );
-    assert!(
-        text.contains("at = [\\\"x\\\", \\\"z\\\"]") || text.contains("at = [\"x\", \"z\"]"),
-        "{text}"
-    );
+    assert!(text.contains("(two coordinates)"), "{text}");
 }

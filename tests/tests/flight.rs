@@ -64,7 +64,7 @@ fn walks_as_the_rigid_walker_where_the_ground_pushes() {
         let mut b: Vec<f64> = cf.multipliers.iter().map(mag).collect();
         a.sort_by(|x, y| y.total_cmp(x));
         b.sort_by(|x, y| y.total_cmp(x));
-        for k in 0..3 {
+        for k in 0..4 {
             assert_close(b[k], a[k], 1e-6, "multiplier");
         }
         assert!(b[4..].iter().all(|m| *m < 1e-6), "{b:?}");
@@ -229,6 +229,7 @@ fn the_bounding_gait_is_all_flight() {
         "frames a quarter right angle apart",
     );
     assert_close(s[6], s[7], 1e-9, "frames turning together");
+    assert_close(s[2], -f.phi, 1e-9, "the touching spoke upright");
     let StepOutcome::Strike { phases, .. } = hybrid::step(&f, &s, &Options::for_walker(&f)) else {
         panic!();
     };
@@ -376,4 +377,24 @@ fn invariants_on_random_states() {
         assert_close(post[4] - l * w1 * t1.cos(), 0.0, 1e-9, "new tip x velocity");
         assert_close(post[5] + l * w1 * t1.sin(), 0.0, 1e-9, "new tip z velocity");
     }
+}
+
+/// A start whose pinned tip is far from the origin is refused by the command line (the
+/// simulator would move it onto the pin); the heel strike's relabel puts the pinned contact at
+/// the origin (else `relabel_mismatch`).
+#[test]
+fn a_start_off_its_pin_is_refused() {
+    let e = walker_tests::cli::walker(&["simulate", "crossed_frames_flight", "--init", "z=1.5"])
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("pins it at the origin"), "{e}");
+    let f = flight::Params::default();
+    let StepOutcome::Strike { post, .. } =
+        hybrid::step(&f, &state(f.guess().unwrap()), &Options::for_walker(&f))
+    else {
+        panic!("a step");
+    };
+    let mut c = [[0.0; 2]; 8];
+    f.contact_positions(post.as_ref(), &mut c);
+    assert!(c[0][0].hypot(c[0][1]) < 1e-12, "{:?}", c[0]);
 }

@@ -472,6 +472,39 @@ fn the_flight_walker_s_numbers_are_those_of_the_document() {
     let first = phases.spans().next().unwrap();
     check("fast lift-off", "the tip lifts off at\n  ", first.end);
     check("fast strike", "heel strike from\n  flight at ", t);
+    let mut last = None;
+    walker_sim::hybrid::step_observed_phases(
+        &w3,
+        &fast,
+        &Options::for_walker(&w3),
+        &mut |p, _, y| {
+            if p == 0 {
+                last = Some(*y);
+            }
+        },
+    );
+    let mut pin = [[0.0; 2]; 8];
+    w3.pin_forces(0, last.unwrap().as_ref(), &mut pin);
+    check(
+        "fast lift-off tangential force",
+        "the tip still carries a tangential force of\n  ",
+        pin[0][0],
+    );
+    // The rigid gait just past the edge.
+    let (edge2, ce2) = crossed_frames(&[("phi", 0.2606)]);
+    let fe2 = analysis::min_normal_force(&edge2, &ce2.section, 1, &Options::default()).unwrap();
+    check("past the edge normal force", "N at 0.2605, ", fe2.value);
+    // The cycle search at phi 0.265, as the document quotes it.
+    let e = walker_tests::cli::walker(&["cycle", "crossed_frames_flight", "--set", "phi=0.265"])
+        .unwrap_err()
+        .to_string();
+    for quoted in ["lift off at t = 0.315455 s", "tangential force -0.579490 N"] {
+        assert!(DOC.contains(quoted), "the document quotes {quoted:?}");
+    }
+    assert!(
+        e.contains("at t = 0.315455 s") && e.contains("-0.579490 N"),
+        "{e}"
+    );
     // The bounding gait.
     let b = analysis::find_cycle(
         &w3,
@@ -482,9 +515,13 @@ fn the_flight_walker_s_numbers_are_those_of_the_document() {
     check("bounding period", "At phi 0.3: step period ", b.step_period);
     check("bounding length", "0.2225568 s (the flight time, checked against a\n  bisection of the closed-form flight), step length ", b.step_length);
     check("bounding speed", "0.8221168 m, speed ", b.speed);
+    let m: Vec<f64> = b.multipliers.iter().map(|m| m.0).collect();
     check(
-        "bounding multiplier",
+        "bounding multiplier 1",
         "speed 3.693964 m/s, multipliers\n  ",
-        b.multipliers[0].0,
+        m[0],
     );
+    check("bounding multiplier 2", "multipliers\n  1.342190, ", m[1]);
+    check("bounding multiplier 3", "1.342190, -1.123537, ", m[2]);
+    check("bounding multiplier 4", "-1.123537, 0.263932, ", m[3]);
 }

@@ -427,3 +427,35 @@ fn a_pulling_tip_ends_the_step_when_the_ground_only_pushes() {
         other => panic!("{other:?}"),
     }
 }
+
+/// With the Poincare section inside the step (just after the rear lift-off), the step goes on
+/// past the heel strike; the strike's phase is the one it ended (single support), not the last
+/// phase of the log, and the step record's energy before the strike is that phase's.
+#[test]
+fn the_strike_phase_is_the_one_the_heel_strike_ended() {
+    let w = damped_cycle_walker();
+    let c = walker_tests::telescopic::damped_cycle(0.25, 1000.0);
+    let StepOutcome::Strike { pre, phases, .. } = hybrid::step(&w, &c.section, &Options::default())
+    else {
+        panic!("a step");
+    };
+    let single = w.phase_names().iter().position(|p| *p == "single").unwrap();
+    assert_eq!(hybrid::strike_phase(&w, &phases), single);
+    let names: Vec<usize> = phases.spans().map(|s| s.phase).collect();
+    assert_ne!(
+        *names.last().unwrap(),
+        single,
+        "the log goes on past the strike: {names:?}"
+    );
+    let sim = hybrid::simulate(&w, &c.section, 1, &Options::default(), false);
+    assert_eq!(sim.steps.len(), 1);
+    assert_eq!(
+        sim.steps[0].energy_before,
+        hybrid::total_energy_in(&w, single, &pre)
+    );
+}
+
+fn damped_cycle_walker() -> walker_generated::crossed_frames_telescopic::Params {
+    let m = walker_generated::crossed_frames_telescopic::Params::default().m;
+    walker(0.25, 1000.0, 2.0 * (2.0 * m * 1000.0_f64).sqrt())
+}

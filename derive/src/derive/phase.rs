@@ -366,11 +366,27 @@ fn phase(
                 .expect("validated")
         })
         .collect();
-    if !pins.is_empty() && !model.bodies.iter().any(|b| b.ground_at.is_some()) {
+    // The root floats when its ground point moves with two different coordinates.
+    let floats = model.bodies.iter().any(|b| {
+        let Some(at) = &b.ground_at else {
+            return false;
+        };
+        let moves = |e: &crate::model::Expression| -> Vec<String> {
+            e.ast
+                .symbols()
+                .into_iter()
+                .map(|(s, _)| s.to_string())
+                .filter(|s| coords.contains(s))
+                .collect()
+        };
+        let (a, b) = (moves(&at[0]), moves(&at[1]));
+        !a.is_empty() && !b.is_empty() && a != b
+    });
+    if !pins.is_empty() && !floats {
         return Err(graph_err(
             model,
             format!(
-                "phase `{}` pins a contact, but the model's root is pinned at its attach point",
+                "phase `{}` pins a contact, but the model's root does not float (its attach point is not at two coordinates)",
                 p.name
             ),
             "a pinned contact holds a walker whose root floats: give the root body \

@@ -179,9 +179,9 @@ pub enum Outcome {
         t: f64,
     },
     /// A pinned contact's normal force fell through 0 at `t` \[s\], but released (its lift-off
-    /// transition) it would move into the ground: at zero normal force it still carries the
-    /// tangential force `tangential` \[N\], which needs unbounded friction, so the contact would
-    /// slip rather than lift off (slip is not modelled).
+    /// transition) its height would accelerate into the ground, so it cannot lift off there. At
+    /// zero normal force it still carries the tangential force `tangential` \[N\]: with Coulomb
+    /// friction it would have slipped before, and slip is not modelled.
     LiftOffSlips {
         /// Step in which it happened, from 0.
         step: usize,
@@ -617,8 +617,9 @@ impl<'a> StanceGuards<'a> {
                 .iter()
                 .any(|t| t.from == phase && t.force_guard && !w.pinned(t.to, c))
         };
+        let pins_model = w.pins_contacts();
         let pins = (0..contacts.min(32))
-            .filter(|&c| w.pinned(phase, c) && !lifted(c))
+            .filter(|&c| pins_model && w.pinned(phase, c) && !lifted(c))
             .fold(0u32, |m, c| m | (1 << c));
         let mut falls = [0; MAX_EXITS];
         let mut n_falls = 0;
@@ -650,7 +651,7 @@ impl<'a> StanceGuards<'a> {
             rising: 0,
             pins,
             force_stops,
-            pins_model: w.pins_contacts(),
+            pins_model,
         };
         let count = guards.first_stop() + guards.n_stops + guards.n_falls;
         if count > MAX_GUARDS {
@@ -1255,6 +1256,7 @@ fn run_phases<F: FnMut(usize, f64, &State)>(
             return StepOutcome::ContactViolation { contact: guard, t };
         }
         let points = strike_points.valid.then_some(&strike_points.points);
+        log.mark_strike();
         let out = heel_strike(w, t, y, points, log);
         if section == 0 {
             return out;
@@ -1317,9 +1319,9 @@ fn gains_energy(w: &dyn Walker, t: f64, pre: &State, post: &State) -> Option<Ste
     (eps > 1.0 + IMPACT_ENERGY_TOL).then_some(StepOutcome::ImpactGainsEnergy { t, eps })
 }
 
-/// The released contacts' height acceleration below which a lift-off moves a contact into the
-/// ground [m/s^2]: at a consistent lift-off it is 0 (the normal and the tangential force vanish
-/// together) and grows from there; the central difference is good to about 1e-9.
+/// The released contacts' height acceleration \[m/s^2\] below which a lift-off would press a
+/// contact into the ground: the central difference of its height rate is good to about 1e-9, and
+/// a released contact that leaves the ground tangentially starts with 0.
 const LIFT_OFF_TOL: f64 = 1e-6;
 
 /// At a lift-off at `t` from phase `from` into `to` (state `y`, continuous): each contact `from`
@@ -1428,6 +1430,18 @@ fn heel_strike(
         .iter()
         .fold(1.0_f64, |m, p| m.max(p[0].abs()).max(p[1].abs()));
     let tol = RELABEL_TOL * scale;
+    // The contacts the first phase pins must be where the relabel puts the striking one: at the
+    // origin (the next step's start is projected onto them, which would drag any other there).
+    if w.pins_contacts() {
+        let mut after = [[0.0; 2]; MAX_GUARDS];
+        contact_points(w, &post, &mut after);
+        let off = (0..n)
+            .filter(|&k| w.pinned(0, k))
+            .fold(0.0_f64, |m, k| m.max(after[k][0].hypot(after[k][1])));
+        if off > tol {
+            return StepOutcome::RelabelMismatch { t, distance: off };
+        }
+    }
     // The quick test settles every strike whose relabel is right; only the others need the
     // mismatch itself (the same decision: see `relabel_within`).
     if !relabel_within(w, c, &post, tol) {
@@ -1564,10 +1578,10 @@ pub fn step(w: &dyn Walker, x0: &State, opts: &Options) -> StepOutcome {
     )
 }
 
-/// The phase a step's heel strike ended: the last of its log (the model's
-/// [`Walker::strike_phase`] for an empty log).
+/// The phase a step's heel strike ended, from its log (the model's [`Walker::strike_phase`]
+/// where the log has none).
 pub fn strike_phase(w: &dyn Walker, phases: &PhaseLog) -> usize {
-    phases.spans().last().map_or(w.strike_phase(), |s| s.phase)
+    phases.strike_phase().unwrap_or(w.strike_phase())
 }
 
 /// A multi-step run.

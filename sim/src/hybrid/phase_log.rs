@@ -10,6 +10,8 @@ pub struct PhaseLog {
     len: usize,
     phase: [usize; MAX_PHASE_SPANS],
     end: [f64; MAX_PHASE_SPANS],
+    /// 1 + the index of the span the heel strike ended (0: none recorded).
+    struck: usize,
 }
 
 /// One phase of a step: its index in [`crate::model::Walker::phase_names`] and its time span.
@@ -40,6 +42,17 @@ impl PhaseLog {
         self.end[self.len] = t;
         self.len += 1;
         true
+    }
+
+    /// Marks the last recorded span as the one the heel strike ended.
+    pub(crate) fn mark_strike(&mut self) {
+        self.struck = self.len;
+    }
+
+    /// The phase the heel strike ended, once recorded (a step whose Poincare section is inside
+    /// it goes on past the heel strike, so this need not be the last span's).
+    pub fn strike_phase(&self) -> Option<usize> {
+        self.struck.checked_sub(1).map(|i| self.phase[i])
     }
 
     /// The spans in order.

@@ -216,12 +216,22 @@ impl Validator<'_> {
                      relabel) and released by a transition (`guard = { lift_off = \"CONTACT\" }`)",
                 ));
             }
-            if let Some(c) = pins(&from).iter().find(|c| !pins(&to).contains(c)) {
+            // A transition releases exactly the pinned contact its guard lifts off.
+            for c in pins(&from).iter().filter(|c| !pins(&to).contains(c)) {
                 if guard != Guard::Unpin(c.clone()) {
                     return Err(self.at(
                         &t.name,
                         format!("transition `{name}` releases the pinned contact `{c}` without its lift-off"),
-                        format!("guard it with `guard = {{ lift_off = \"{c}\" }}`: a pinned contact leaves the ground when its normal force falls through 0"),
+                        format!("guard it with `guard = {{ lift_off = \"{c}\" }}` and keep every other pinned contact in `pinned` of phase `{to}`: a pinned contact leaves the ground when its normal force falls through 0, one transition each"),
+                    ));
+                }
+            }
+            if let Guard::Unpin(c) = &guard {
+                if pins(&to).contains(c) {
+                    return Err(self.at(
+                        &t.to,
+                        format!("transition `{name}` lifts off `{c}`, but phase `{to}` still pins it"),
+                        format!("remove \"{c}\" from `pinned` of phase `{to}`: the lift-off releases it"),
                     ));
                 }
             }

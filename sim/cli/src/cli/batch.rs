@@ -7,7 +7,7 @@
 //! progress bar on stderr counts steps, hidden when stderr is not a terminal.
 
 use super::progress::Bar;
-use super::simulate::{below_ground, compiled, params};
+use super::simulate::{below_ground, compiled, off_pin, params};
 use super::tolerance::ToleranceArgs;
 use super::{CliError, ModelArg, Models};
 use serde_json::{json, Value};
@@ -57,6 +57,13 @@ fn read_starts(w: &dyn Walker, path: &std::path::Path) -> Result<Vec<starts::Sta
     })?;
     let s = starts::parse(w, &text).map_err(|e| CliError::Usage(format!("{shown}: {e}")))?;
     for st in &s {
+        if let Some((contact, p)) = off_pin(w, &st.state) {
+            return Err(CliError::Usage(format!(
+                "{shown}: line {}: the start puts contact `{contact}` at x = {:.6}, z = {:.6} m, \
+                 but the first phase pins it at the origin: give the coordinates that put it there",
+                st.line, p[0], p[1]
+            )));
+        }
         if let Some((contact, z)) = below_ground(w, &st.state) {
             return Err(CliError::Usage(format!(
                 "{shown}: line {}: the start puts contact `{contact}` {:.3} m below the ground \

@@ -173,8 +173,38 @@ pub(crate) fn below_ground(w: &dyn Walker, x: &State) -> Option<(&'static str, f
         .map(|(_, (p, n))| (*n, p[1]))
 }
 
-/// Refuses a start with a contact point below the ground (other than at the stance contact).
+/// The first contact the section's phase pins that `x` puts more than 1e-4 m from the origin,
+/// with its place (x, z) \[m\] (the simulator would move the start onto its pins).
+pub(crate) fn off_pin(w: &dyn Walker, x: &State) -> Option<(&'static str, [f64; 2])> {
+    if !w.pins_contacts() {
+        return None;
+    }
+    let names = w.contact_names();
+    let mut pos = [[0.0; 2]; 32];
+    let pos = &mut pos[..names.len().min(32)];
+    w.contact_positions(x.as_ref(), pos);
+    let section = w.section_phase();
+    pos.iter()
+        .zip(names)
+        .enumerate()
+        .find(|(c, (p, _))| {
+            let d = p[0].hypot(p[1]);
+            w.pinned(section, *c) && (d > 1e-4 || d.is_nan())
+        })
+        .map(|(_, (p, n))| (*n, *p))
+}
+
+/// Refuses a start with a contact point below the ground (other than at the stance contact),
+/// or a pinned contact away from the origin.
 fn check_above_ground(w: &dyn Walker, x: &State) -> Result<(), CliError> {
+    if let Some((n, p)) = off_pin(w, x) {
+        return Err(CliError::Usage(format!(
+            "--init puts contact `{n}` at x = {:.6}, z = {:.6} m, but phase `{}` pins it at the origin: give the coordinates that put it there",
+            p[0],
+            p[1],
+            w.phase_names()[w.section_phase()]
+        )));
+    }
     match below_ground(w, x) {
         Some((n, z)) => Err(CliError::Usage(format!(
             "--init puts contact `{n}` {:.3} m below the ground (z = {z:.6} m): a start must have every contact at or above it",
