@@ -287,6 +287,26 @@ fn cli_reports_the_pinned_force_and_the_flight() {
         "smallest normal force",
     );
     assert_eq!(v["ground_contact"], "unilateral");
+    // The friction ratio the pinned tip needs, largest just after the heel strike: the rigid
+    // walker's reaction there.
+    let pin = &v["pins"][0];
+    assert_eq!(pin["name"], "frame1_tip0");
+    assert_eq!(pin["max_friction_ratio"]["t"].as_f64(), Some(0.0));
+    let (_, r) = pair(0.2);
+    let c = rigid_cycle(&r);
+    let reaction = r.stance_reaction(c.section.as_ref());
+    assert_close(
+        pin["max_friction_ratio"]["value"].as_f64().unwrap(),
+        (reaction[0] / reaction[1]).abs(),
+        1e-7,
+        "friction ratio",
+    );
+    assert_close(
+        pin["min_normal_force"]["value"].as_f64().unwrap(),
+        a["value"].as_f64().unwrap(),
+        1e-12,
+        "the pin's smallest normal force is min_normal_force",
+    );
     assert_eq!(v["phases"][0]["name"], "stance");
     let sim = walker_tests::cli::walker(&[
         "simulate",

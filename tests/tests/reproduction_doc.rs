@@ -443,6 +443,14 @@ fn the_flight_walker_s_numbers_are_those_of_the_document() {
         "0.365292705 s, smallest normal force ",
         f.value,
     );
+    let pins = analysis::ground_forces(&w, &c.section, 1, &Options::for_walker(&w))
+        .unwrap()
+        .pins;
+    check(
+        "phi 0.2 friction ratio",
+        "the largest friction ratio |F_t/F_n| the tip needs is ",
+        pins[0].max_friction_ratio.value,
+    );
     // The rigid gait's normal force at the feasibility edge.
     let (edge, ce) = crossed_frames(&[("phi", 0.2605)]);
     let fe = analysis::min_normal_force(&edge, &ce.section, 1, &Options::default()).unwrap();

@@ -3,7 +3,8 @@
 //! largest friction ratio |F_t / F_n| the foot needs not to slip, from the samples of
 //! [`super::sampled`] and [`Walker::spoke_forces`] (the spring's and damper's force along the
 //! spoke plus the no-slip constraint's across it, from the phase's constrained solve) or
-//! [`Walker::leg_forces`] (a massless spring leg's push along itself).
+//! [`Walker::leg_forces`] (a massless spring leg's push along itself), and on each pinned
+//! contact from [`Walker::pin_forces`] (its phase's constrained solve).
 
 use super::sampled::sample_steps;
 use crate::hybrid::Options;
@@ -62,6 +63,9 @@ pub struct GroundForces {
     pub spokes: Vec<SpokeForces>,
     /// Per spring leg ([`Walker::leg_forces`]).
     pub legs: Vec<SpokeForces>,
+    /// Per pinned contact, while it is pinned ([`Walker::pin_forces`]; `spoke` is the contact's
+    /// name).
+    pub pins: Vec<SpokeForces>,
 }
 
 /// [`spoke_forces`] and [`leg_forces`] from one sampled run of `steps` steps from `x0`; `None`
@@ -72,22 +76,38 @@ pub fn ground_forces(
     steps: usize,
     opts: &Options,
 ) -> Option<GroundForces> {
-    let names = w.spring_names();
-    let ns = names.len().min(MAX_CONTACTS);
-    if ns == 0 {
-        // No springs: nothing to sample (a run of the gait would find no force).
+    let springs = w.spring_names();
+    let ns = springs.len().min(MAX_CONTACTS);
+    // Pinned contacts are reported per contact.
+    let contacts = w.contact_names();
+    let np = if w.pins_contacts() {
+        contacts.len().min(MAX_CONTACTS)
+    } else {
+        0
+    };
+    if ns == 0 && np == 0 {
+        // No springs, no pins: nothing to sample (a run of the gait would find no force).
         return Some(GroundForces::default());
     }
-    // Per kind (spokes, legs), per spring: the extremes so far.
-    let mut best: [Vec<Option<SpokeForces>>; 2] = [vec![None; ns], vec![None; ns]];
+    // Per kind (spokes, legs, pins), per spring or contact: the extremes so far.
+    let mut best: [Vec<Option<SpokeForces>>; 3] = [vec![None; ns], vec![None; ns], vec![None; np]];
     let mut f = [[f64::NAN; 2]; MAX_CONTACTS];
     let done = sample_steps(w, x0, steps, opts, &mut |s| {
         for (kind, best) in best.iter_mut().enumerate() {
-            if kind == 0 {
-                w.spoke_forces(s.phase, s.y.as_ref(), &mut f[..ns]);
-            } else {
-                w.leg_forces(s.phase, s.y.as_ref(), &mut f[..ns]);
-            }
+            let names = match kind {
+                0 => {
+                    w.spoke_forces(s.phase, s.y.as_ref(), &mut f[..ns]);
+                    springs
+                }
+                1 => {
+                    w.leg_forces(s.phase, s.y.as_ref(), &mut f[..ns]);
+                    springs
+                }
+                _ => {
+                    w.pin_forces(s.phase, s.y.as_ref(), &mut f[..np]);
+                    contacts
+                }
+            };
             for (k, b) in best.iter_mut().enumerate() {
                 let [fx, fz] = f[k];
                 if !fz.is_finite() {
@@ -113,6 +133,6 @@ pub fn ground_forces(
             }
         }
     });
-    let [spokes, legs] = best.map(|b| b.into_iter().flatten().collect());
-    done.then_some(GroundForces { spokes, legs })
+    let [spokes, legs, pins] = best.map(|b| b.into_iter().flatten().collect());
+    done.then_some(GroundForces { spokes, legs, pins })
 }

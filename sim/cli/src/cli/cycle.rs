@@ -35,8 +35,8 @@ pub struct CycleArgs {
     /// with springs adds `springs` (each spring's `rest_length` and largest `max_compression` [m]
     /// while it acts, with `t` and `step`), one with telescopic spokes `spokes` (each loaded tip's
     /// `min_normal_force` [N] and `max_friction_ratio`), one with spring legs `legs` (the same
-    /// for each leg's foot while it acts), a conservative one `energy` [J] and
-    /// `energy_multiplier`.
+    /// for each leg's foot while it acts), one with pinned contacts `pins` (the same for each
+    /// while it is pinned), a conservative one `energy` [J] and `energy_multiplier`.
     #[arg(long)]
     pub json: bool,
     #[command(flatten)]
@@ -119,7 +119,11 @@ fn run_model(w: &dyn Walker, a: &CycleArgs) -> Result<String, CliError> {
         }
         let ground =
             analysis::ground_forces(&*p, &c.section, c.period, &opts.sim).unwrap_or_default();
-        for (key, forces) in [("spokes", ground.spokes), ("legs", ground.legs)] {
+        for (key, forces) in [
+            ("spokes", ground.spokes),
+            ("legs", ground.legs),
+            ("pins", ground.pins),
+        ] {
             if !forces.is_empty() {
                 out[key] = json!(forces
                     .iter()
@@ -198,7 +202,8 @@ fn run_model(w: &dyn Walker, a: &CycleArgs) -> Result<String, CliError> {
     }
     let ground = analysis::ground_forces(&*p, &c.section, c.period, &opts.sim).unwrap_or_default();
     let kinds = ground.spokes.iter().map(|k| ("spoke", k));
-    for (kind, k) in kinds.chain(ground.legs.iter().map(|k| ("leg", k))) {
+    let kinds = kinds.chain(ground.legs.iter().map(|k| ("leg", k)));
+    for (kind, k) in kinds.chain(ground.pins.iter().map(|k| ("pinned contact", k))) {
         let (n, r) = (k.min_normal, k.max_friction_ratio);
         s.push_str(&format!(
             "{kind} {}: smallest normal force {:.6} N (step {}, t = {:.6} s){}; largest friction ratio |F_t/F_n| {}\n",
