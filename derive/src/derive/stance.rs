@@ -252,7 +252,11 @@ impl Equations {
     /// Whether the model has more than its one stance phase (phases, joints or transitions):
     /// then the generated code and `walker derive` carry its phase graph.
     pub fn has_phase_graph(&self) -> bool {
-        self.phases.len() > 1 || !self.joints.is_empty() || !self.transitions.is_empty()
+        // A single phase holding constraints (pinned contacts, loaded spokes) has its own flow.
+        self.phases.len() > 1
+            || !self.joints.is_empty()
+            || !self.transitions.is_empty()
+            || self.phases.iter().any(|p| !p.constraints.is_empty())
     }
     /// Whether M is diagonal (then the accelerations are emitted in closed form).
     pub fn mass_matrix_is_diagonal(&self) -> bool {

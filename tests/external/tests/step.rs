@@ -53,6 +53,7 @@ fn the_walker_command_runs_the_external_registry() {
             "compass_gait_no_eps",
             "compass_gait_numeric",
             "compass_gait_renamed",
+            "crossed_frames_pinned",
             "kneed_walker_attempt",
             "kneed_walker_latched",
             "kneed_walker_midstep",
