@@ -313,6 +313,44 @@ pub(crate) fn items(eq: &Equations, body: Body, rt: &TokenStream) -> (TokenStrea
         #(#modules)*
         #(#falls)*
     };
+    // Without transitions the runtime's defaults stand (a match with no arms but `_` would leave
+    // the code after it unreachable).
+    let transition_methods = if eq.transitions.is_empty() {
+        quote! {}
+    } else {
+        quote! {
+        fn transition_reset(&self, k: usize, x: &[f64], out: &mut [f64]) -> bool {
+            let post: State = match k {
+                #(#reset_arms)*
+                _ => return false,
+            };
+            __copy(out, &post);
+            post.iter().all(|v| v.is_finite())
+        }
+        fn transition_reset_numeric(&self, k: usize, x: &[f64], out: &mut [f64]) -> bool {
+            let post: Option<State> = match k {
+                #(#numeric_arms)*
+                _ => None,
+            };
+            match post {
+                Some(post) => { __copy(out, &post); true }
+                None => false,
+            }
+        }
+        fn transition_guard(&self, k: usize, x: &[f64]) -> [f64; 2] {
+            match k {
+                #(#guard_arms)*
+                _ => [f64::NAN; 2],
+            }
+        }
+        fn transition_impulse(&self, k: usize, x: &[f64]) -> [f64; 2] {
+            match k {
+                #(#impulse_arms)*
+                _ => [f64::NAN; 2],
+            }
+        }
+        }
+    };
     let methods = quote! {
         fn phase_names(&self) -> &'static [&'static str] { &PHASES }
         fn strike_phase(&self) -> usize { STRIKE_PHASE }
@@ -379,36 +417,7 @@ pub(crate) fn items(eq: &Equations, body: Body, rt: &TokenStream) -> (TokenStrea
                 _ => {}
             }
         }
-        fn transition_reset(&self, k: usize, x: &[f64], out: &mut [f64]) -> bool {
-            let post: State = match k {
-                #(#reset_arms)*
-                _ => return false,
-            };
-            __copy(out, &post);
-            post.iter().all(|v| v.is_finite())
-        }
-        fn transition_reset_numeric(&self, k: usize, x: &[f64], out: &mut [f64]) -> bool {
-            let post: Option<State> = match k {
-                #(#numeric_arms)*
-                _ => None,
-            };
-            match post {
-                Some(post) => { __copy(out, &post); true }
-                None => false,
-            }
-        }
-        fn transition_guard(&self, k: usize, x: &[f64]) -> [f64; 2] {
-            match k {
-                #(#guard_arms)*
-                _ => [f64::NAN; 2],
-            }
-        }
-        fn transition_impulse(&self, k: usize, x: &[f64]) -> [f64; 2] {
-            match k {
-                #(#impulse_arms)*
-                _ => [f64::NAN; 2],
-            }
-        }
+        #transition_methods
     };
     (items, methods)
 }
