@@ -618,9 +618,13 @@ impl<'a> StanceGuards<'a> {
                 .any(|t| t.from == phase && t.force_guard && !w.pinned(t.to, c))
         };
         let pins_model = w.pins_contacts();
-        let pins = (0..contacts.min(32))
-            .filter(|&c| pins_model && w.pinned(phase, c) && !lifted(c))
-            .fold(0u32, |m, c| m | (1 << c));
+        let pins = if pins_model {
+            (0..contacts.min(32))
+                .filter(|&c| w.pinned(phase, c) && !lifted(c))
+                .fold(0u32, |m, c| m | (1 << c))
+        } else {
+            0
+        };
         let mut falls = [0; MAX_EXITS];
         let mut n_falls = 0;
         for (k, f) in w.falls().iter().enumerate() {
@@ -1167,22 +1171,12 @@ fn run_phases<F: FnMut(usize, f64, &State)>(
         let o = obs.as_deref_mut();
         let sp = &mut strike_points;
         sp.valid = false;
-        // A pinned contact whose normal force is already below 0 where the phase starts (a
-        // heel strike into a stance the ground cannot hold) lifts off at once.
-        let phase = if let Some(guard) = guards.lifts_at_once(&y0) {
-            Ok(Stop::Event {
-                guard,
-                t: t_start,
-                y: y0,
-            })
-        } else {
-            match dof {
-                1 => stance_phase(w, &guards, array::<2>(&y0), t_start, opts, o, stats, sp),
-                2 => stance_phase(w, &guards, array::<4>(&y0), t_start, opts, o, stats, sp),
-                3 => stance_phase(w, &guards, array::<6>(&y0), t_start, opts, o, stats, sp),
-                4 => stance_phase(w, &guards, array::<8>(&y0), t_start, opts, o, stats, sp),
-                _ => stance_phase(w, &guards, y0, t_start, opts, o, stats, sp),
-            }
+        let phase = match dof {
+            1 => stance_phase(w, &guards, array::<2>(&y0), t_start, opts, o, stats, sp),
+            2 => stance_phase(w, &guards, array::<4>(&y0), t_start, opts, o, stats, sp),
+            3 => stance_phase(w, &guards, array::<6>(&y0), t_start, opts, o, stats, sp),
+            4 => stance_phase(w, &guards, array::<8>(&y0), t_start, opts, o, stats, sp),
+            _ => stance_phase(w, &guards, y0, t_start, opts, o, stats, sp),
         };
         let stop = match phase {
             Ok(stop) => stop,
@@ -1520,6 +1514,17 @@ fn stance_phase<S: OdeState>(
     // Only the phase the heel strike ends has the strike guard; elsewhere the striking contact
     // must clear the ground.
     let strikes_here = w.strikes_in(phase);
+    // A pinned contact whose normal force is already below 0 where the phase starts (a heel
+    // strike into a stance the ground cannot hold) lifts off at once.
+    if guards.force_stops != 0 {
+        if let Some(guard) = guards.lifts_at_once(&to_state(&x0)) {
+            return Ok(Stop::Event {
+                guard,
+                t: t_start,
+                y: to_state(&x0),
+            });
+        }
+    }
     loop {
         // The guards' values at (t0, y0) come with the solve's first flow evaluation.
         let arming = Arming::after_reset_in_solve(&y0);
