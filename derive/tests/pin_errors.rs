@@ -212,3 +212,42 @@ fn a_pin_needs_a_floating_root() {
     );
     assert!(text.contains("(two coordinates)"), "{text}");
 }
+
+/// Whether a root floats is read from its ground point's Jacobian: `at = ["x + z", "x - z"]`
+/// floats; `["x + z", "z + x"]` and `["x", "x*x"]` move along one line or curve only.
+#[test]
+fn a_floating_root_moves_in_two_directions() {
+    let derives = |at: &str| {
+        let src = edited("at = [\"x\", \"z\"]", at);
+        let m = model::parse_model("models/crossed_frames_flight.toml", &src)
+            .unwrap_or_else(|e| panic!("{e}"));
+        walker_derive::derive_equations(&m).map_err(|e| e.to_string())
+    };
+    assert!(derives("at = [\"x + z\", \"x - z\"]").is_ok());
+    for at in ["at = [\"x + z\", \"z + x\"]", "at = [\"x\", \"x*x\"]"] {
+        let e = derives(at).expect_err(at);
+        assert!(e.contains("does not float"), "{at}: {e}");
+    }
+}
+
+/// Each pinned contact is held at the origin, so a phase pins one (here the stance alone, with
+/// two).
+#[test]
+fn a_phase_pins_one_contact() {
+    let good = edited(
+        "pinned = [\"frame1_tip0\"]",
+        "pinned = [\"frame1_tip0\", \"frame1_tip1\"]",
+    );
+    let (a, b) = (
+        good.find("[[phase]]\nname = \"flight\"").unwrap(),
+        good.find("[impact]").unwrap(),
+    );
+    let src = format!("{}{}", &good[..a], &good[b..])
+        .replace("from = [\"stance\", \"flight\"]", "from = \"stance\"");
+    let m = model::parse_model("models/crossed_frames_flight.toml", &src)
+        .unwrap_or_else(|e| panic!("{e}"));
+    let Err(e) = walker_derive::derive_equations(&m) else {
+        panic!("two pinned contacts derive");
+    };
+    assert!(e.to_string().contains("pins 2 contacts"), "{e}");
+}

@@ -418,3 +418,137 @@ fn a_start_off_its_pin_is_refused() {
     f.contact_positions(post.as_ref(), &mut c);
     assert!(c[0][0].hypot(c[0][1]) < 1e-12, "{:?}", c[0]);
 }
+
+/// The flight walker with its stance pin named on another contact (frame1_tip1) than the one the
+/// relabel puts at the origin: everything else delegated. The heel strike then leaves the first
+/// phase's pinned contact off the origin, and the step ends as `relabel_mismatch` rather than
+/// dragging the walker onto it at the next start.
+#[derive(Clone)]
+struct PinsAnother(flight::Params);
+
+impl Walker for PinsAnother {
+    fn name(&self) -> &'static str {
+        "pins_another"
+    }
+    fn dof(&self) -> usize {
+        self.0.dof()
+    }
+    fn model_hash(&self) -> u64 {
+        0
+    }
+    fn ignore_scuffing(&self) -> bool {
+        self.0.ignore_scuffing()
+    }
+    fn parameters(&self) -> &'static [walker_sim::model::ParamInfo] {
+        self.0.parameters()
+    }
+    fn state_names(&self) -> &'static [&'static str] {
+        self.0.state_names()
+    }
+    fn contact_names(&self) -> &'static [&'static str] {
+        self.0.contact_names()
+    }
+    fn descriptor_names(&self) -> &'static [&'static str] {
+        self.0.descriptor_names()
+    }
+    fn strike(&self) -> usize {
+        self.0.strike()
+    }
+    fn get(&self, name: &str) -> Option<f64> {
+        self.0.get(name)
+    }
+    fn set(&mut self, name: &str, value: f64) -> Result<(), walker_sim::model::SetError> {
+        self.0.set(name, value)
+    }
+    fn boxed(&self) -> Box<dyn Walker> {
+        Box::new(self.clone())
+    }
+    fn flow(&self, x: &[f64], dx: &mut [f64]) {
+        self.0.flow(x, dx)
+    }
+    fn energy(&self, x: &[f64]) -> [f64; 2] {
+        self.0.energy(x)
+    }
+    fn contact_positions(&self, x: &[f64], out: &mut [[f64; 2]]) {
+        self.0.contact_positions(x, out)
+    }
+    fn descriptors(&self, x: &[f64], out: &mut [f64]) {
+        self.0.descriptors(x, out)
+    }
+    fn impact(&self, x: &[f64], out: &mut [f64]) {
+        self.0.impact(x, out)
+    }
+    fn impact_numeric(&self, x: &[f64], out: &mut [f64]) -> bool {
+        self.0.impact_numeric(x, out)
+    }
+    fn ground_impulse(&self, x: &[f64]) -> [f64; 2] {
+        self.0.ground_impulse(x)
+    }
+    fn guess(&self) -> Option<&'static [f64]> {
+        self.0.guess()
+    }
+    fn posture(&self, d: &[f64], out: &mut [f64]) {
+        self.0.posture(d, out)
+    }
+    fn energy_loss(&self, d: &[f64], nu: f64) -> Option<f64> {
+        self.0.energy_loss(d, nu)
+    }
+    fn stance_angle(&self) -> Option<(&'static [f64], f64)> {
+        self.0.stance_angle()
+    }
+    fn phase_names(&self) -> &'static [&'static str] {
+        self.0.phase_names()
+    }
+    fn transitions(&self) -> &'static [walker_sim::model::TransitionInfo] {
+        self.0.transitions()
+    }
+    fn strikes_in(&self, phase: usize) -> bool {
+        self.0.strikes_in(phase)
+    }
+    fn pins_contacts(&self) -> bool {
+        true
+    }
+    fn pinned(&self, phase: usize, contact: usize) -> bool {
+        phase == 0 && contact == 1
+    }
+    fn phase_flow_heights(
+        &self,
+        p: usize,
+        x: &[f64],
+        dx: &mut [f64],
+        z: &mut [f64],
+        zd: &mut [f64],
+    ) {
+        self.0.phase_flow_heights(p, x, dx, z, zd)
+    }
+    fn phase_flow(&self, phase: usize, x: &[f64], dx: &mut [f64]) {
+        self.0.phase_flow(phase, x, dx)
+    }
+    fn phase_project(&self, phase: usize, x: &mut [f64]) {
+        self.0.phase_project(phase, x)
+    }
+    fn transition_guard(&self, k: usize, x: &[f64]) -> [f64; 2] {
+        self.0.transition_guard(k, x)
+    }
+    fn watches(&self, phase: usize, contact: usize) -> bool {
+        self.0.watches(phase, contact)
+    }
+    fn phase_energy(&self, phase: usize, x: &[f64]) -> [f64; 2] {
+        self.0.phase_energy(phase, x)
+    }
+}
+
+#[test]
+fn a_relabel_that_misses_the_pinned_contact_is_a_mismatch() {
+    let w = PinsAnother(flight::Params::default());
+    let x0 = state(w.guess().unwrap());
+    match hybrid::step(&w, &x0, &Options::for_walker(&w)) {
+        StepOutcome::RelabelMismatch { distance, .. } => assert!(distance > 0.1, "{distance}"),
+        other => panic!("{other:?}"),
+    }
+    // The model itself pins the contact the relabel puts at the origin.
+    assert!(matches!(
+        hybrid::step(&w.0, &x0, &Options::for_walker(&w.0)),
+        StepOutcome::Strike { .. }
+    ));
+}

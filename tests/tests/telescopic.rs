@@ -447,6 +447,15 @@ fn the_strike_phase_is_the_one_the_heel_strike_ended() {
         single,
         "the log goes on past the strike: {names:?}"
     );
+    let double = w.phase_names().iter().position(|p| *p == "double").unwrap();
+    let (e_single, e_double) = (
+        hybrid::total_energy_in(&w, single, &pre),
+        hybrid::total_energy_in(&w, double, &pre),
+    );
+    assert!(
+        (e_single - e_double).abs() > 1.0,
+        "the phases' energies differ at the strike: {e_single} J, {e_double} J"
+    );
     let sim = hybrid::simulate(&w, &c.section, 1, &Options::default(), false);
     assert_eq!(sim.steps.len(), 1);
     assert_eq!(

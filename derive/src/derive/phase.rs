@@ -366,22 +366,29 @@ fn phase(
                 .expect("validated")
         })
         .collect();
-    // The root floats when its ground point moves with two different coordinates.
-    let floats = model.bodies.iter().any(|b| {
-        let Some(at) = &b.ground_at else {
-            return false;
-        };
-        let moves = |e: &crate::model::Expression| -> Vec<String> {
-            e.ast
-                .symbols()
-                .into_iter()
-                .map(|(s, _)| s.to_string())
-                .filter(|s| coords.contains(s))
-                .collect()
-        };
-        let (a, b) = (moves(&at[0]), moves(&at[1]));
-        !a.is_empty() && !b.is_empty() && a != b
-    });
+    // The root floats when its ground point's Jacobian d(at)/dq has rank 2 (some 2 x 2 minor is
+    // not identically 0): it moves freely in x and z.
+    let mut floats = false;
+    if !pins.is_empty() {
+        for at in model.bodies.iter().filter_map(|b| b.ground_at.as_ref()) {
+            let (a, b) = (canon(model, &at[0])?, canon(model, &at[1])?);
+            let (da, db): (Vec<Expr>, Vec<Expr>) =
+                coords.iter().map(|q| (a.diff(q), b.diff(q))).unzip();
+            floats |= (0..n)
+                .any(|i| (i + 1..n).any(|j| !da[i].mul(&db[j]).sub(&da[j].mul(&db[i])).is_zero()));
+        }
+    }
+    if pins.len() > 1 {
+        return Err(graph_err(
+            model,
+            format!(
+                "phase `{}` pins {} contacts, but each pinned contact is held at the origin",
+                p.name,
+                pins.len()
+            ),
+            "pin one contact per phase (the stance foot the heel strike's relabel puts at the origin)",
+        ));
+    }
     if !pins.is_empty() && !floats {
         return Err(graph_err(
             model,

@@ -59,7 +59,13 @@ pub(crate) fn sample_steps(
         else {
             return false;
         };
-        watch(hybrid::strike_phase(w, &phases), t, &pre);
+        // The pre-impact state, at the heel strike (before the step's end when the section is
+        // inside the step).
+        watch(
+            hybrid::strike_phase(w, &phases),
+            phases.strike_time().unwrap_or(t),
+            &pre,
+        );
         (x, t0) = (post, t0 + t);
     }
     true

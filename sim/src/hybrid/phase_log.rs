@@ -55,6 +55,11 @@ impl PhaseLog {
         self.struck.checked_sub(1).map(|i| self.phase[i])
     }
 
+    /// The time into the step \[s\] of the heel strike, once recorded.
+    pub fn strike_time(&self) -> Option<f64> {
+        self.struck.checked_sub(1).map(|i| self.end[i])
+    }
+
     /// The spans in order.
     pub fn spans(&self) -> impl Iterator<Item = PhaseSpan> + '_ {
         (0..self.len).map(|i| PhaseSpan {

@@ -11,7 +11,7 @@ use super::grid_common::{
     axes, owner, run_report, shard_of, shard_points, shard_report, write_points, GridRunArgs,
 };
 use super::progress::Bar;
-use super::simulate::{below_ground, compiled, params};
+use super::simulate::{below_ground, compiled, off_pin, params};
 use super::sweep::settings;
 use super::{CliError, ModelArg, Models};
 use crate::reproduce::coordinate_units;
@@ -108,7 +108,9 @@ fn run_model(w: &dyn Walker, a: &BasinArgs) -> Result<String, CliError> {
     let c = super::cycle::find(w, &*p, None, !a.set.is_empty(), &copts)?;
     spec.fixed_point = c.section.iter().map(|v| v.to_bits()).collect();
     let name = spec.name(w.name());
-    let invalid = |x: &State| below_ground(&*p, x).is_some();
+    // A cell below the ground, or one whose pinned contact is off the origin (the simulator
+    // would move it onto the pin: not the state the cell is labelled with).
+    let invalid = |x: &State| below_ground(&*p, x).is_some() || off_pin(&*p, x).is_some();
     let (units, file) = match (shard, &a.run.out) {
         (Some(sh), Some(dir)) => {
             let path = shard_path(dir, &name, [sh.index, sh.count]);

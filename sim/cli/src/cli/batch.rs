@@ -60,8 +60,11 @@ fn read_starts(w: &dyn Walker, path: &std::path::Path) -> Result<Vec<starts::Sta
         if let Some((contact, p)) = off_pin(w, &st.state) {
             return Err(CliError::Usage(format!(
                 "{shown}: line {}: the start puts contact `{contact}` at x = {:.6}, z = {:.6} m, \
-                 but the first phase pins it at the origin: give the coordinates that put it there",
-                st.line, p[0], p[1]
+                 but phase `{}` pins it at the origin: give the coordinates that put it there",
+                st.line,
+                p[0],
+                p[1],
+                w.phase_names()[w.section_phase()]
             )));
         }
         if let Some((contact, z)) = below_ground(w, &st.state) {
