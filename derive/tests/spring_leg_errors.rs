@@ -2,7 +2,7 @@
 //! `[[fall]]`, a continuous impact, `[cycle] energy`) read as the docs say, and a wrong entry is
 //! a located error with a help line: models/spring_mass_walker.toml with one edit each.
 
-use walker_derive::model::{self, ModelError};
+use walker_derive::model;
 
 const SMW: &str = concat!(
     env!("CARGO_MANIFEST_DIR"),
@@ -13,28 +13,19 @@ fn source() -> String {
     std::fs::read_to_string(SMW).expect("models/spring_mass_walker.toml")
 }
 
-/// The model with `from` replaced by `to` (occurring exactly once); must fail.
-fn edit(from: &str, to: &str) -> (ModelError, String) {
-    let good = source();
-    assert_eq!(good.matches(from).count(), 1, "{from:?} must occur once");
-    let src = good.replace(from, to);
-    match model::parse_model("models/spring_mass_walker.toml", &src) {
-        Ok(_) => panic!("editing {from:?} to {to:?} still loads"),
-        Err(e) => (e, src),
-    }
-}
+mod common;
 
 /// The edit fails on the line of `needle`, its message containing `message` and its help `help`.
 #[track_caller]
 fn fails_at(from: &str, to: &str, needle: &str, message: &str, help: &str) {
-    let (e, src) = edit(from, to);
-    let at = src.find(needle).expect("needle in the edited model");
-    assert_eq!(e.line, src[..at].matches('\n').count() + 1, "line of: {e}");
-    assert!(
-        e.message.contains(message),
-        "message lacks {message:?}: {e}"
+    let src = common::edited_file(SMW, from, to);
+    common::fails_at_line(
+        "models/spring_mass_walker.toml",
+        &src,
+        needle,
+        message,
+        help,
     );
-    assert!(e.help.contains(help), "help lacks {help:?}: {e}");
 }
 
 #[test]

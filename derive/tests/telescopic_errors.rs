@@ -10,26 +10,23 @@ const TEL: &str = concat!(
     "/../models/crossed_frames_telescopic.toml"
 );
 
+mod common;
+
 fn edited(from: &str, to: &str) -> String {
-    let good = std::fs::read_to_string(TEL).expect("the model file");
-    assert_eq!(good.matches(from).count(), 1, "{from:?} must occur once");
-    good.replace(from, to)
+    common::edited_file(TEL, from, to)
 }
 
 /// The edit fails when read, at the line of `needle`, with `message` and `help` in its text.
 #[track_caller]
 fn refused(from: &str, to: &str, needle: &str, message: &str, help: &str) {
     let src = edited(from, to);
-    let e = model::parse_model("models/crossed_frames_telescopic.toml", &src)
-        .err()
-        .unwrap_or_else(|| panic!("editing {from:?} to {to:?} still loads"));
-    let at = src.find(needle).expect("needle in the edited model");
-    assert_eq!(e.line, src[..at].matches('\n').count() + 1, "line of: {e}");
-    assert!(
-        e.message.contains(message),
-        "message lacks {message:?}: {e}"
+    common::fails_at_line(
+        "models/crossed_frames_telescopic.toml",
+        &src,
+        needle,
+        message,
+        help,
     );
-    assert!(e.help.contains(help), "help lacks {help:?}: {e}");
 }
 
 /// The edit reads but does not derive, with `message` in the error.

@@ -258,6 +258,13 @@ impl Equations {
             || !self.transitions.is_empty()
             || self.phases.iter().any(|p| !p.constraints.is_empty())
     }
+    /// The names of the phases the heel strike ends ([`Equations::strike_phases`]).
+    pub fn strike_phase_names(&self) -> Vec<&str> {
+        self.strike_phases
+            .iter()
+            .map(|&p| self.phases[p].name.as_str())
+            .collect()
+    }
     /// Whether M is diagonal (then the accelerations are emitted in closed form).
     pub fn mass_matrix_is_diagonal(&self) -> bool {
         let n = self.coordinates.len();

@@ -73,3 +73,28 @@ pub fn bounded<T: Send + 'static>(f: impl FnOnce() -> T + Send + 'static) -> T {
         Err(mpsc::RecvTimeoutError::Disconnected) => panic!("panicked"),
     }
 }
+
+/// The model file at `path` (under the workspace) with `from` (which must occur once) replaced
+/// by `to`.
+pub fn edited_file(path: &str, from: &str, to: &str) -> String {
+    let good = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{path}: {e}"));
+    assert_eq!(good.matches(from).count(), 1, "{from:?} must occur once");
+    good.replace(from, to)
+}
+
+/// The edited source `src` (shown as `file`) fails to load at the line of `needle`, with
+/// `message` in its message and `help` in its help.
+#[track_caller]
+pub fn fails_at_line(file: &str, src: &str, needle: &str, message: &str, help: &str) {
+    let e = match model::parse_model(file, src) {
+        Ok(_) => panic!("the edit still loads (needle {needle:?})"),
+        Err(e) => e,
+    };
+    let at = src.find(needle).expect("needle in the edited model");
+    assert_eq!(e.line, src[..at].matches('\n').count() + 1, "line of: {e}");
+    assert!(
+        e.message.contains(message),
+        "message lacks {message:?}: {e}"
+    );
+    assert!(e.help.contains(help), "help lacks {help:?}: {e}");
+}

@@ -252,12 +252,10 @@ pub fn to_text(eq: &Equations) -> String {
                 ""
             },
             if eq.strike_phases.len() > 1 {
-                let names: Vec<&str> = eq
-                    .strike_phases
-                    .iter()
-                    .map(|&p| eq.phases[p].name.as_str())
-                    .collect();
-                format!(", the same map from {}", names.join(" or "))
+                format!(
+                    ", the same map from {}",
+                    eq.strike_phase_names().join(" or ")
+                )
             } else {
                 String::new()
             }

@@ -80,12 +80,7 @@ pub fn to_json(eq: &Equations) -> (Value, Value) {
         o["name"] = json!("heel_strike");
         o["from"] = json!(eq.phases[eq.strike_phase].name);
         if eq.strike_phases.len() > 1 {
-            let names: Vec<&str> = eq
-                .strike_phases
-                .iter()
-                .map(|&p| eq.phases[p].name.as_str())
-                .collect();
-            o["from_any"] = json!(names);
+            o["from_any"] = json!(eq.strike_phase_names());
         }
         o["to"] = json!(eq.phases[0].name);
         o["guard"] = json!({ "strike": imp.strike });
@@ -167,11 +162,7 @@ fn constraints_text(eq: &Equations, ph: &PhaseEq) -> String {
                 "  contact {} pinned at the origin:\n    C = {}\n    dC/dq = [{}]\n    J' q' = {}\n",
                 pin_name(eq, c),
                 c.value.to_text(),
-                c.jacobian
-                    .iter()
-                    .map(|e| e.to_text())
-                    .collect::<Vec<_>>()
-                    .join(", "),
+                joined(&c.jacobian),
                 c.bias.to_text()
             ));
             continue;
@@ -194,15 +185,16 @@ fn constraints_text(eq: &Equations, ph: &PhaseEq) -> String {
             sp.stiffness.to_text(),
             sp.damping.to_text(),
             c.value.to_text(),
-            c.jacobian
-                .iter()
-                .map(|e| e.to_text())
-                .collect::<Vec<_>>()
-                .join(", "),
+            joined(&c.jacobian),
             c.bias.to_text()
         ));
     }
     s
+}
+
+/// Expressions as text, comma-separated.
+fn joined(v: &[walker_derive::expr::Expr]) -> String {
+    v.iter().map(|e| e.to_text()).collect::<Vec<_>>().join(", ")
 }
 
 /// A pinned contact's row as `NAME (x)` or `NAME (z)`.

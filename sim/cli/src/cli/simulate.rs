@@ -161,16 +161,8 @@ pub(crate) fn state(
 /// its height z [m] (negative). Only the contacts the section phase watches count: a loaded
 /// telescopic spoke's rest-length tip is below the ground while its spring is compressed.
 pub(crate) fn below_ground(w: &dyn Walker, x: &State) -> Option<(&'static str, f64)> {
-    let names = w.contact_names();
-    let mut pos = [[0.0; 2]; 32];
-    let pos = &mut pos[..names.len().min(32)];
-    w.contact_positions(x.as_ref(), pos);
     let section = w.section_phase();
-    pos.iter()
-        .zip(names)
-        .enumerate()
-        .find(|(c, (p, _))| p[1] < -1e-9 && w.watches(section, *c))
-        .map(|(_, (p, n))| (*n, p[1]))
+    first_contact(w, x, |c, p| p[1] < -1e-9 && w.watches(section, c)).map(|(n, p)| (n, p[1]))
 }
 
 /// The first contact the section's phase pins that `x` puts more than 1e-4 m from the origin,
@@ -179,18 +171,27 @@ pub(crate) fn off_pin(w: &dyn Walker, x: &State) -> Option<(&'static str, [f64; 
     if !w.pins_contacts() {
         return None;
     }
+    let section = w.section_phase();
+    first_contact(w, x, |c, p| {
+        let d = p[0].hypot(p[1]);
+        w.pinned(section, c) && (d > 1e-4 || d.is_nan())
+    })
+}
+
+/// The first contact (by index) whose point at `x` passes `test`, with its name and point.
+fn first_contact(
+    w: &dyn Walker,
+    x: &State,
+    test: impl Fn(usize, [f64; 2]) -> bool,
+) -> Option<(&'static str, [f64; 2])> {
     let names = w.contact_names();
     let mut pos = [[0.0; 2]; 32];
     let pos = &mut pos[..names.len().min(32)];
     w.contact_positions(x.as_ref(), pos);
-    let section = w.section_phase();
     pos.iter()
         .zip(names)
         .enumerate()
-        .find(|(c, (p, _))| {
-            let d = p[0].hypot(p[1]);
-            w.pinned(section, *c) && (d > 1e-4 || d.is_nan())
-        })
+        .find(|(c, (p, _))| test(*c, **p))
         .map(|(_, (p, n))| (*n, *p))
 }
 
