@@ -227,9 +227,8 @@ pub struct Equations {
     pub phases: Vec<PhaseEq>,
     /// Transitions inside the step, each with its plastic reset.
     pub transitions: Vec<TransitionEq>,
-    /// Index in `phases` of the phase the heel strike ends.
-    pub strike_phase: usize,
-    /// Every phase the heel strike ends (`strike_phase` first; `[impact] from` a list).
+    /// Every phase the heel strike ends, indices in `phases` (the model file's `[impact] from`
+    /// first; `from` may be a list); `[0]` for a model without an impact.
     pub strike_phases: Vec<usize>,
     /// Index in `phases` of the phase whose start is the Poincare section.
     pub section_phase: usize,
@@ -257,6 +256,10 @@ impl Equations {
             || !self.joints.is_empty()
             || !self.transitions.is_empty()
             || self.phases.iter().any(|p| !p.constraints.is_empty())
+    }
+    /// Index in `phases` of the phase the heel strike ends (the first of `strike_phases`).
+    pub fn strike_phase(&self) -> usize {
+        self.strike_phases.first().copied().unwrap_or(0)
     }
     /// The names of the phases the heel strike ends ([`Equations::strike_phases`]).
     pub fn strike_phase_names(&self) -> Vec<&str> {
@@ -549,16 +552,12 @@ pub fn derive(model: &Model) -> Result<Equations, DeriveError> {
         joints: Vec::new(),
         phases: Vec::new(),
         transitions: Vec::new(),
-        strike_phase: model
-            .impact
-            .as_ref()
-            .and_then(|i| model.phases.iter().position(|p| p.name == i.from))
-            .unwrap_or(0),
         strike_phases: match &model.impact {
             Some(i) => std::iter::once(&i.from)
                 .chain(&i.also_from)
-                .filter_map(|f| model.phases.iter().position(|p| &p.name == f))
-                .collect(),
+                .map(|f| model.phases.iter().position(|p| &p.name == f))
+                .collect::<Option<Vec<usize>>>()
+                .unwrap_or_else(|| vec![0]),
             None => vec![0],
         },
         section_phase: model.section,
@@ -568,31 +567,24 @@ pub fn derive(model: &Model) -> Result<Equations, DeriveError> {
     };
     if let Some(imp) = &model.impact {
         // The `from` phase's loaded spokes keep their tips through the heel strike.
-        let from = model.phases.iter().find(|p| p.name == imp.from);
-        let kept = eq
-            .springs
-            .iter()
-            .filter(|s| from.is_some_and(|p| p.springs.contains(&s.name)))
-            .filter_map(|s| Some((s.name.as_str(), s.spoke.as_ref()?)))
-            .collect();
-        // One map from every `from` phase: each must load the same spokes.
-        let loaded = |p: &crate::model::Phase| -> Vec<String> {
-            p.springs
+        let loaded = |p: &crate::model::Phase| -> Vec<(&str, &SpokeEq)> {
+            eq.springs
                 .iter()
-                .filter(|s| {
-                    eq.springs
-                        .iter()
-                        .any(|k| &k.name == *s && k.spoke.is_some())
-                })
-                .cloned()
+                .filter(|s| p.springs.contains(&s.name))
+                .filter_map(|s| Some((s.name.as_str(), s.spoke.as_ref()?)))
                 .collect()
         };
+        let from = model.phases.iter().find(|p| p.name == imp.from);
+        let kept = from.map(loaded).unwrap_or_default();
+        let names =
+            |k: &[(&str, &SpokeEq)]| k.iter().map(|(n, _)| n.to_string()).collect::<Vec<_>>();
+        // One map from every `from` phase: each must load the same spokes.
         for other in model
             .phases
             .iter()
             .filter(|p| imp.also_from.contains(&p.name))
         {
-            if from.map(loaded) != Some(loaded(other)) {
+            if names(&kept) != names(&loaded(other)) {
                 return Err(DeriveError::Graph {
                     file: model.file.clone(),
                     message: format!(

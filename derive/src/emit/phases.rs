@@ -22,7 +22,7 @@ pub(crate) fn items(eq: &Equations, body: Body, rt: &TokenStream) -> (TokenStrea
     let nj = eq.joints.len();
     let nt = eq.transitions.len();
     let phase_names: Vec<&str> = eq.phases.iter().map(|p| p.name.as_str()).collect();
-    let strike_phase = eq.strike_phase;
+    let strike_phase = eq.strike_phase();
     let section_phase = eq.section_phase;
     let joints = eq.joints.iter().map(|j| {
         let (name, min) = (&j.name, j.stop == Stop::Min);

@@ -68,8 +68,8 @@ pub struct GroundForces {
     pub pins: Vec<SpokeForces>,
 }
 
-/// [`spoke_forces`] and [`leg_forces`] from one sampled run of `steps` steps from `x0`; `None`
-/// when a step does not end in a heel strike.
+/// [`spoke_forces`], [`leg_forces`] and the pinned contacts' extremes from one sampled run of
+/// `steps` steps from `x0`; `None` when a step does not end in a heel strike.
 pub fn ground_forces(
     w: &dyn Walker,
     x0: &State,

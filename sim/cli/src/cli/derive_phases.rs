@@ -78,7 +78,7 @@ pub fn to_json(eq: &Equations) -> (Value, Value) {
     if let Some(imp) = &eq.impact {
         let mut o = reset_json(imp);
         o["name"] = json!("heel_strike");
-        o["from"] = json!(eq.phases[eq.strike_phase].name);
+        o["from"] = json!(eq.phases[eq.strike_phase()].name);
         if eq.strike_phases.len() > 1 {
             o["from_any"] = json!(eq.strike_phase_names());
         }
