@@ -112,6 +112,17 @@ fn a_bad_pin_or_lift_off() {
 }
 
 #[test]
+fn a_lift_off_naming_an_unknown_contact() {
+    refused(
+        "guard = { lift_off = \"frame1_tip0\" }",
+        "guard = { lift_off = \"frame1_tipO\" }",
+        "lift_off = \"frame1_tipO\"",
+        "neither a telescopic spoke nor a contact phase `stance` pins",
+        "did you mean `frame1_tip0`",
+    );
+}
+
+#[test]
 fn a_lift_off_releases_exactly_its_contact() {
     // Into a phase that still pins it.
     refused(

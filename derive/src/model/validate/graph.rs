@@ -436,6 +436,26 @@ impl Validator<'_> {
                     format!("add \"{}\" to `pinned` of phase `{from}`, or start the transition from a phase that pins it", s.get_ref()),
                 ));
             }
+            if !pinned.is_empty() && !spokes.contains(&s.get_ref().as_str()) {
+                // Neither a spoke nor the phase's pinned contact: name both kinds.
+                let known: Vec<&str> = spokes
+                    .iter()
+                    .copied()
+                    .chain(pinned.iter().map(String::as_str))
+                    .collect();
+                return Err(self.at(
+                    s,
+                    format!(
+                        "transition `{name}` lifts off `{}`, neither a telescopic spoke nor a contact phase `{from}` pins",
+                        s.get_ref()
+                    ),
+                    format!(
+                        "{}lift off one of: {}",
+                        did_you_mean(s.get_ref(), &known),
+                        list(&known)
+                    ),
+                ));
+            }
             return self.lift_off(g, s, spokes);
         }
         let locked_in = |p: &str, joint: &str| {
