@@ -19,7 +19,7 @@ use std::sync::Arc;
 pub type Angle = Vec<(Name, i32)>;
 
 /// One factor of a display term.
-#[derive(Clone, Debug, PartialEq, Eq, PartialOrd, Ord)]
+#[derive(Clone, Debug, PartialEq, Eq)]
 pub enum Factor {
     /// A symbol to the integer power `k`.
     Sym(Name, i32),
@@ -29,6 +29,38 @@ pub enum Factor {
     Cos(Angle, i32),
     /// `sin(angle)^k`.
     Sin(Angle, i32),
+}
+
+impl Factor {
+    fn rank(&self) -> u8 {
+        match self {
+            Factor::Sym(..) => 0,
+            Factor::Sqrt(..) => 1,
+            Factor::Cos(..) => 2,
+            Factor::Sin(..) => 3,
+        }
+    }
+}
+
+/// Symbols before `sqrt` atoms before cosines before sines, each kind by name (texts), argument
+/// ([`Expr::cmp_lex`]) or angle, then by power: a printed order that depends on the names and
+/// expressions alone, not on the monomial weights.
+impl Ord for Factor {
+    fn cmp(&self, o: &Factor) -> std::cmp::Ordering {
+        match (self, o) {
+            (Factor::Sym(a, i), Factor::Sym(b, j)) => a.cmp(b).then(i.cmp(j)),
+            (Factor::Sqrt(a, i), Factor::Sqrt(b, j)) => a.cmp_lex(b).then(i.cmp(j)),
+            (Factor::Cos(a, i), Factor::Cos(b, j)) | (Factor::Sin(a, i), Factor::Sin(b, j)) => {
+                a.cmp(b).then(i.cmp(j))
+            }
+            _ => self.rank().cmp(&o.rank()),
+        }
+    }
+}
+impl PartialOrd for Factor {
+    fn partial_cmp(&self, o: &Factor) -> Option<std::cmp::Ordering> {
+        Some(self.cmp(o))
+    }
 }
 
 /// `coeff * product of factors`.
@@ -134,6 +166,9 @@ pub(crate) fn terms(p: &Poly, scale: &super::coeff::Coeff, base: Option<&Angle>)
                 Var::Phase(_) => unreachable!("split off"),
             })
             .collect();
+        // In the printed order (the monomial's own is by variable, where `sqrt` atoms compare
+        // as canonical expressions).
+        fs.sort();
         match (trig, base) {
             (None, _) => *acc.entry((fs, 0, 0)).or_insert_with(BigRational::zero) += c,
             (Some((is_cos, a)), Some(b)) => {
@@ -239,7 +274,7 @@ impl Expr {
         let (cn, numerator) = primitive_terms(terms(&self.num, &one, base.as_ref()));
         let mut r = self.coeff.re.to_big() * cn;
         let mut den_factors = Vec::new();
-        for (f, e) in &self.den {
+        for (f, e) in self.den_lex() {
             let (cd, t) = primitive_terms(terms(f, &one, base.as_ref()));
             for _ in 0..*e {
                 r /= &cd;

@@ -1,4 +1,7 @@
 //! Numeric evaluation of the canonical form (tests, reports, and checks of generated code).
+//!
+//! Terms and factors are summed and divided in the printed (lexicographic) order, so that a
+//! reported value does not depend on the monomial order's weights in its last bits.
 
 use super::poly::{Poly, Var};
 use super::rational::Expr;
@@ -11,7 +14,7 @@ impl Expr {
         let (cr, ci) = self.coeff.to_f64_pair();
         debug_assert!(ci == 0.0, "canonical coefficients are real");
         let mut v = nr * cr;
-        for (f, e) in &self.den {
+        for (f, e) in self.den_lex() {
             let (fr, _) = eval_poly(f, value)?;
             v /= fr.powi(*e as i32);
         }
@@ -27,7 +30,7 @@ impl Expr {
         let (mut re, mut im) = eval_poly(&self.num, value)?;
         let (cr, ci) = self.coeff.to_f64_pair();
         (re, im) = (re * cr - im * ci, re * ci + im * cr);
-        for (f, e) in &self.den {
+        for (f, e) in self.den_lex() {
             let (fr, fi) = eval_poly(f, value)?;
             for _ in 0..*e {
                 // (re + i im) / (fr + i fi)
@@ -49,7 +52,7 @@ fn eval_poly(p: &Poly, value: &dyn Fn(&str) -> Option<f64>) -> Option<(f64, f64)
         }
     };
     let (mut re, mut im) = (0.0, 0.0);
-    for (m, c) in &p.0 {
+    for (m, c) in p.terms_lex() {
         let (mut tr, mut ti) = c.to_f64_pair();
         for (v, e) in &m.0 {
             let (fr, fi) = match v {

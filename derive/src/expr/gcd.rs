@@ -148,7 +148,7 @@ fn recentre(p: &Poly) -> Option<Poly> {
             }
         }
     }
-    Some(p.div_monomial(&Monomial(shift)))
+    Some(p.div_monomial(&Monomial::new(shift)))
 }
 
 /// The complex conjugate polynomial: conjugate coefficients, negated phase exponents.

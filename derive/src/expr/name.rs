@@ -19,6 +19,8 @@ use std::sync::{Mutex, OnceLock};
 pub struct Name {
     /// The first eight bytes, big-endian, zero-padded: the text order for different prefixes.
     key: u64,
+    /// The weight of the name's variables in the monomial order (see [`Name::weight`]).
+    weight: u32,
     text: &'static str,
 }
 
@@ -46,13 +48,30 @@ impl Name {
         }
         Name {
             key: u64::from_be_bytes(bytes),
+            weight: fnv1a(text.as_bytes()),
             text,
         }
+    }
+    /// A fixed pseudo-random weight in `1..2^20` from the text alone (FNV-1a), the name's share
+    /// of a monomial's weight in the monomial order (`poly::Monomial`): two names almost never
+    /// share it, and it does not depend on where the name sorts among the others.
+    pub fn weight(&self) -> u32 {
+        self.weight
     }
     /// The name's text.
     pub fn as_str(&self) -> &'static str {
         self.text
     }
+}
+
+/// FNV-1a of `bytes`, folded to 20 bits and made nonzero.
+fn fnv1a(bytes: &[u8]) -> u32 {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for b in bytes {
+        h ^= u64::from(*b);
+        h = h.wrapping_mul(0x0000_0100_0000_01b3);
+    }
+    (((h >> 40) ^ h) as u32 & 0x000f_ffff) | 1
 }
 
 impl PartialEq for Name {

@@ -30,23 +30,43 @@ impl Var {
     pub fn sym(name: &str) -> Var {
         Var::Sym(Name::new(name))
     }
+    /// The variable's weight in the monomial order: its name's (scrambled for a phase, so that
+    /// `theta` and `e^{i theta}` differ), 0 for a `sqrt` atom (such monomials are ordered by
+    /// their variables alone).
+    pub fn weight(&self) -> i64 {
+        match self {
+            Var::Sym(n) => i64::from(n.weight()),
+            Var::Phase(n) => i64::from(n.weight().wrapping_mul(0x9e37_79b9) >> 12 | 1),
+            Var::Sqrt(_) => 0,
+        }
+    }
 }
 
-/// A monomial: variables with nonzero exponents, sorted by variable.
+/// A monomial: variables with nonzero exponents, sorted by variable, and its weight in the
+/// monomial order (the sum of exponent times variable weight, [`Var::weight`]), kept with it.
+///
+/// Read the variables through `.0`; build a monomial with [`Monomial::new`], which computes
+/// the weight.
 #[derive(Clone, Debug, PartialEq, Eq, Hash, Default)]
-pub struct Monomial(pub Vec<(Var, i32)>);
+pub struct Monomial(pub Vec<(Var, i32)>, i64);
 
 impl Monomial {
+    /// The monomial of `vars` (sorted by variable, nonzero exponents).
+    pub fn new(vars: Vec<(Var, i32)>) -> Self {
+        // |weight| < 2^20 and |e| < 2^31: below 2^12 variables the sum cannot overflow.
+        let w = vars.iter().map(|(v, e)| i64::from(*e) * v.weight()).sum();
+        Monomial(vars, w)
+    }
     /// 1 (no variables).
     pub fn one() -> Self {
-        Monomial(Vec::new())
+        Monomial::new(Vec::new())
     }
     /// `v^e` (1 when `e == 0`).
     pub fn var(v: Var, e: i32) -> Self {
         if e == 0 {
             Monomial::one()
         } else {
-            Monomial(vec![(v, e)])
+            Monomial::new(vec![(v, e)])
         }
     }
     /// Whether it is 1 (no variables).
@@ -112,11 +132,12 @@ impl Monomial {
                 }
             }
         }
-        Monomial(out)
+        // Weights are linear in the exponents.
+        Monomial(out, self.1 + i64::from(sign) * o.1)
     }
     /// The same monomial with every phase exponent negated (complex conjugation of the phases).
     pub fn conj(&self) -> Monomial {
-        Monomial(
+        Monomial::new(
             self.0
                 .iter()
                 .map(|(v, e)| match v {
@@ -136,14 +157,33 @@ impl Monomial {
                 _ => rest.push((v.clone(), *e)),
             }
         }
-        (Monomial(rest), phase)
+        (Monomial::new(rest), phase)
     }
 }
 
-/// Lexicographic order on dense exponent vectors (a monomial order: compatible with products),
-/// over the variable order `Var: Ord`.
+/// The monomial order: by weight, then lexicographic on dense exponent vectors over the
+/// variable order `Var: Ord`. Both are compatible with products (weights add, as exponents
+/// do), so it is a monomial order, and a total order on exponent vectors of any sign.
+///
+/// Why the weight first: the lexicographic order alone runs along both variable lists until
+/// they differ, and the terms of a mass matrix share long prefixes (every term of an entry
+/// has the same lengths and masses first), so that walk was a third of a derivation's time,
+/// and how long it was depended on which names sort first: renaming a model's symbols changed
+/// its derivation time 1.7-fold. Weights from the names' texts almost never tie, so a
+/// comparison is one integer comparison, whatever the names are.
 impl Ord for Monomial {
     fn cmp(&self, o: &Self) -> Ordering {
+        if self.1 != o.1 {
+            return self.1.cmp(&o.1);
+        }
+        self.cmp_lex(o)
+    }
+}
+
+impl Monomial {
+    /// The lexicographic order on dense exponent vectors over `Var: Ord` alone (the order the
+    /// printers sort by, so that printed equations do not depend on the weights).
+    pub fn cmp_lex(&self, o: &Self) -> Ordering {
         let (a, b) = (&self.0, &o.0);
         let (mut i, mut j) = (0, 0);
         loop {
@@ -352,7 +392,26 @@ impl Poly {
                 out.push((v, e));
             }
         }
-        Monomial(out)
+        Monomial::new(out)
+    }
+    /// The terms compared in sequence in the lexicographic monomial order
+    /// ([`Monomial::cmp_lex`]), each by monomial and then coefficient, a shorter sequence
+    /// first: the order the printers sort polynomials by, independent of the weights.
+    pub fn cmp_lex(&self, o: &Poly) -> Ordering {
+        let (a, b) = (self.terms_lex(), o.terms_lex());
+        for (x, y) in a.iter().zip(&b) {
+            let c = x.0.cmp_lex(y.0).then_with(|| x.1.cmp(y.1));
+            if c != Ordering::Equal {
+                return c;
+            }
+        }
+        a.len().cmp(&b.len())
+    }
+    /// The terms in the lexicographic monomial order.
+    pub fn terms_lex(&self) -> Vec<(&Monomial, &Coeff)> {
+        let mut v: Vec<(&Monomial, &Coeff)> = self.0.iter().collect();
+        v.sort_by(|x, y| x.0.cmp_lex(y.0));
+        v
     }
     /// Exact division by `d`; `None` if `d` does not divide `self` in the Laurent ring.
     pub fn exact_div(&self, d: &Poly) -> Option<Poly> {
@@ -453,7 +512,7 @@ impl Poly {
             }
         }
         let terms = self.0.len();
-        Monomial(
+        Monomial::new(
             seen.into_iter()
                 .map(|(v, (n, e))| (v.clone(), if n < terms { e.min(0) } else { e }))
                 .filter(|(_, e)| *e != 0)
@@ -513,6 +572,41 @@ mod tests {
             }
             p
         })
+    }
+
+    /// A random monomial in x, y and the phases of a and b, exponents of either sign for the
+    /// phases.
+    fn monomial() -> impl Strategy<Value = Monomial> {
+        (0i32..4, 0i32..4, -3i32..=3, -3i32..=3).prop_map(|(ex, ey, ea, eb)| {
+            let mut m = Monomial::one();
+            for (v, e) in [
+                (Var::sym("x"), ex),
+                (Var::sym("y"), ey),
+                (Var::Phase(Name::new("a")), ea),
+                (Var::Phase(Name::new("b")), eb),
+            ] {
+                m = m.mul(&Monomial::var(v, e));
+            }
+            m
+        })
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(256))]
+
+        /// The weighted order is a monomial order: total, equal only for equal monomials, and
+        /// kept by products (`a < b` implies `a c < b c`), which exact division and the
+        /// leading terms rely on; a product's kept weight is the one computed afresh.
+        #[test]
+        fn the_order_is_a_monomial_order(a in monomial(), b in monomial(), c in monomial()) {
+            prop_assert_eq!(a.cmp(&b) == Ordering::Equal, a == b);
+            prop_assert_eq!(a.cmp(&b), b.cmp(&a).reverse());
+            prop_assert_eq!(a.mul(&c).cmp(&b.mul(&c)), a.cmp(&b));
+            let ac = a.mul(&c);
+            prop_assert_eq!(&ac, &Monomial::new(ac.0.clone()));
+            // The printers' lexicographic order is one too.
+            prop_assert_eq!(a.mul(&c).cmp_lex(&b.mul(&c)), a.cmp_lex(&b));
+        }
     }
 
     proptest! {

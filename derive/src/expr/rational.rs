@@ -32,6 +32,30 @@ impl Default for Expr {
 }
 
 impl Expr {
+    /// Coefficient, numerator and denominator factors compared in the lexicographic monomial
+    /// order ([`Poly::cmp_lex`]), the factors in that order: the order the printers sort
+    /// expressions by (`sqrt` arguments), independent of the monomial weights.
+    pub(crate) fn cmp_lex(&self, o: &Expr) -> std::cmp::Ordering {
+        self.coeff
+            .cmp(&o.coeff)
+            .then_with(|| self.num.cmp_lex(&o.num))
+            .then_with(|| {
+                let (a, b) = (self.den_lex(), o.den_lex());
+                for (x, y) in a.iter().zip(&b) {
+                    let c = x.0.cmp_lex(&y.0).then_with(|| x.1.cmp(&y.1));
+                    if c != std::cmp::Ordering::Equal {
+                        return c;
+                    }
+                }
+                a.len().cmp(&b.len())
+            })
+    }
+    /// The denominator factors in the lexicographic monomial order (the printed order).
+    pub(crate) fn den_lex(&self) -> Vec<&(Poly, u32)> {
+        let mut v: Vec<&(Poly, u32)> = self.den.iter().collect();
+        v.sort_by(|x, y| x.0.cmp_lex(&y.0).then_with(|| x.1.cmp(&y.1)));
+        v
+    }
     /// The constant 0.
     pub fn zero() -> Self {
         Expr {
@@ -282,7 +306,7 @@ impl Expr {
             // Symbol content becomes factors of its own; phases are units and stay in the
             // factor, centred (exponent ranges symmetric about 0) so that a real factor stays a
             // real trigonometric polynomial.
-            let content = Monomial(
+            let content = Monomial::new(
                 f.min_monomial()
                     .0
                     .into_iter()
@@ -452,7 +476,7 @@ fn reduce_sqrt(p: &Poly) -> Poly {
                 _ => rest.push((v.clone(), *e)),
             }
         }
-        out = out.add(&extra.mul_term(&Monomial(rest), c));
+        out = out.add(&extra.mul_term(&Monomial::new(rest), c));
     }
     out
 }
@@ -469,14 +493,14 @@ fn centred(p: &Poly) -> (Poly, Monomial) {
             }
         }
     }
-    let unit = Monomial(shift);
+    let unit = Monomial::new(shift);
     (p.div_monomial(&unit), unit)
 }
 
 impl Monomial {
     /// Every exponent times `k`.
     fn pow_laurent(&self, k: i32) -> Monomial {
-        Monomial(
+        Monomial::new(
             self.0
                 .iter()
                 .map(|(v, e)| (v.clone(), e * k))
