@@ -445,6 +445,12 @@ impl Poly {
         let (lm, lc) = dd.leading().map(|(m, c)| (m.clone(), c.clone()))?;
         let (bm, bc) = dd.0.iter().next().map(|(m, c)| (m.clone(), c.clone()))?;
         let (lc_inv, bc_inv) = (lc.inv()?, bc.inv()?);
+        // The budget is charged the dividend's size where the remainder's was (twice a step,
+        // as for the comparison at the top and for the `sub`): about as much, but fixed, so a
+        // division that succeeds costs |q| (2 |nn| + |dd|) whatever the term order. The
+        // remainder's size along the way depends on the order, so on the names, and with it
+        // whether a derivation near its budget finished.
+        let size = nn.0.len() as u64;
         let mut rem = nn;
         let mut q = Poly::zero();
         let mut steps = 0usize;
@@ -459,7 +465,7 @@ impl Poly {
                 break;
             };
             steps += 1;
-            if steps > 100_000 || budget::charge(rem.0.len() as u64) {
+            if steps > 100_000 || budget::charge(size) {
                 return None;
             }
             let (own, other, inv) = if from_top {
@@ -483,9 +489,9 @@ impl Poly {
             }
             let tc = &rc * inv;
             // rem -= tm tc dd, in place: a copy of the remainder per quotient term made the
-            // division quadratic in the remainder's size. The budget is charged as for `sub`.
+            // division quadratic in the remainder's size.
             let step = dd.mul_term(&tm, &tc);
-            if budget::charge((rem.0.len() + step.0.len()) as u64) {
+            if budget::charge(size + step.0.len() as u64) {
                 // As `sub` past the budget: the result no longer counts (the caller sees the
                 // budget spent and discards the step).
                 rem = Poly::zero();
