@@ -143,7 +143,8 @@ fn poly_diff(p: &Poly, name: &str) -> Expr {
 fn poly_subst(p: &Poly, map: &BTreeMap<String, Expr>) -> Result<Expr, String> {
     let mut cache: BTreeMap<(Var, i32), Expr> = BTreeMap::new();
     let mut out = Expr::zero();
-    for (m, c) in &p.0 {
+    // In the printed order: an error names the first failing phase a reader sees.
+    for (m, c) in p.terms_lex() {
         let mut t = Expr::from_coeff(c.clone());
         for (v, e) in &m.0 {
             if let Some(x) = cache.get(&(v.clone(), *e)) {

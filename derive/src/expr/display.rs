@@ -49,6 +49,7 @@ impl Ord for Factor {
     fn cmp(&self, o: &Factor) -> std::cmp::Ordering {
         match (self, o) {
             (Factor::Sym(a, i), Factor::Sym(b, j)) => a.cmp(b).then(i.cmp(j)),
+            (Factor::Sqrt(a, i), Factor::Sqrt(b, j)) if std::sync::Arc::ptr_eq(a, b) => i.cmp(j),
             (Factor::Sqrt(a, i), Factor::Sqrt(b, j)) => a.cmp_lex(b).then(i.cmp(j)),
             (Factor::Cos(a, i), Factor::Cos(b, j)) | (Factor::Sin(a, i), Factor::Sin(b, j)) => {
                 a.cmp(b).then(i.cmp(j))
@@ -166,9 +167,6 @@ pub(crate) fn terms(p: &Poly, scale: &super::coeff::Coeff, base: Option<&Angle>)
                 Var::Phase(_) => unreachable!("split off"),
             })
             .collect();
-        // In the printed order (the monomial's own is by variable, where `sqrt` atoms compare
-        // as canonical expressions).
-        fs.sort();
         match (trig, base) {
             (None, _) => *acc.entry((fs, 0, 0)).or_insert_with(BigRational::zero) += c,
             (Some((is_cos, a)), Some(b)) => {
@@ -274,7 +272,7 @@ impl Expr {
         let (cn, numerator) = primitive_terms(terms(&self.num, &one, base.as_ref()));
         let mut r = self.coeff.re.to_big() * cn;
         let mut den_factors = Vec::new();
-        for (f, e) in self.den_lex() {
+        for (f, e) in &self.den {
             let (cd, t) = primitive_terms(terms(f, &one, base.as_ref()));
             for _ in 0..*e {
                 r /= &cd;

@@ -1,7 +1,8 @@
 //! Numeric evaluation of the canonical form (tests, reports, and checks of generated code).
 //!
-//! Terms and factors are summed and divided in the printed (lexicographic) order, so that a
-//! reported value does not depend on the monomial order's weights in its last bits.
+//! Terms are summed, and denominator factors divided, in the lexicographic monomial order (the
+//! terms' order before the weighted order of poly.rs), so that a reported value does not depend
+//! on the weights in its last bits.
 
 use super::poly::{Poly, Var};
 use super::rational::Expr;
@@ -14,7 +15,7 @@ impl Expr {
         let (cr, ci) = self.coeff.to_f64_pair();
         debug_assert!(ci == 0.0, "canonical coefficients are real");
         let mut v = nr * cr;
-        for (f, e) in self.den_lex() {
+        for (f, e) in &self.den {
             let (fr, _) = eval_poly(f, value)?;
             v /= fr.powi(*e as i32);
         }
@@ -30,7 +31,7 @@ impl Expr {
         let (mut re, mut im) = eval_poly(&self.num, value)?;
         let (cr, ci) = self.coeff.to_f64_pair();
         (re, im) = (re * cr - im * ci, re * ci + im * cr);
-        for (f, e) in self.den_lex() {
+        for (f, e) in &self.den {
             let (fr, fi) = eval_poly(f, value)?;
             for _ in 0..*e {
                 // (re + i im) / (fr + i fi)

@@ -4,8 +4,10 @@
 //! lists of variables), and a profile of the N-link chain put a third of the derivation in string
 //! comparison, reference counting and freeing of `Arc<str>` names. A `Name` is a copyable pointer
 //! to the one interned copy of its text, so equality is a pointer comparison; its order is the
-//! order of the texts (kept, so canonical forms and printed equations do not change), decided
-//! by the first eight bytes packed into an integer, and by the texts only past them.
+//! order of the texts (the order variables are listed and printed in), decided
+//! by the first eight bytes packed into an integer, and by the texts only past them. Each name
+//! also carries a weight hashed from its text, its share of a monomial's place in the monomial
+//! order (poly.rs), which leaves the text order to ties and to the printers.
 //! Interned texts live for the whole process: their number is bounded by the distinct names
 //! of the models a process derives.
 

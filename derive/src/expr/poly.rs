@@ -5,6 +5,20 @@
 //! negative; symbol and atom exponents are not. Because `cos` and `sin` of integer combinations
 //! of angles become monomials in the phases, a product of sines and cosines *is* a sum of
 //! monomials: equal trigonometric polynomials have equal term maps, so the form is canonical.
+//!
+//! The terms are kept in a weighted monomial order (see `impl Ord for Monomial`): each name has
+//! a fixed pseudo-random weight from its text, a monomial the sum of exponent times weight, and
+//! the lexicographic order over the variables only breaks ties. Comparing two monomials is then
+//! one integer comparison whatever the names are, where the lexicographic walk along both
+//! variable lists cost a third of a derivation and more for some namings than others (monomials
+//! that differ only in `sqrt` atoms, which weigh nothing, still tie and walk). What is printed
+//! does not follow the weights: the display sorts a term's factors by name and argument and
+//! its terms by degree and factors, as before; an expression's denominator factors are kept in
+//! the lexicographic order ([`Poly::cmp_lex`]), which is also the order the normalisation
+//! cancels in; numeric evaluation sums in it (eval.rs). What the weights do change is internal:
+//! the order of the term maps, and so the signs `primitive` gives factors (normalised again for
+//! printing) and the order in which a derivation's steps meet terms, so how much work a step
+//! takes, and near its budget whether it finishes.
 
 use super::budget;
 use super::coeff::Coeff;
@@ -15,7 +29,7 @@ use std::collections::BTreeMap;
 use std::sync::Arc;
 
 /// One variable of the polynomial ring.
-#[derive(Clone, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
 pub enum Var {
     /// A symbol as a polynomial variable (`m`, `l`, `theta1_dot`, and an angle outside trig).
     Sym(Name),
@@ -25,14 +39,46 @@ pub enum Var {
     Sqrt(Arc<Expr>),
 }
 
+/// Symbols, then phases, then `sqrt` atoms; symbols and phases by name (text), atoms by their
+/// arguments in the lexicographic order ([`Expr::cmp_lex`]), so that the order of variables
+/// (inside a monomial, and so in printing) does not depend on the monomial weights. Equal atoms
+/// share one allocation (hash-consed), which is tested first.
+impl Ord for Var {
+    fn cmp(&self, o: &Var) -> Ordering {
+        match (self, o) {
+            (Var::Sym(a), Var::Sym(b)) | (Var::Phase(a), Var::Phase(b)) => a.cmp(b),
+            (Var::Sqrt(a), Var::Sqrt(b)) => {
+                if Arc::ptr_eq(a, b) {
+                    Ordering::Equal
+                } else {
+                    a.cmp_lex(b)
+                }
+            }
+            _ => self.rank().cmp(&o.rank()),
+        }
+    }
+}
+impl PartialOrd for Var {
+    fn partial_cmp(&self, o: &Var) -> Option<Ordering> {
+        Some(self.cmp(o))
+    }
+}
+
 impl Var {
+    fn rank(&self) -> u8 {
+        match self {
+            Var::Sym(_) => 0,
+            Var::Phase(_) => 1,
+            Var::Sqrt(_) => 2,
+        }
+    }
     /// The symbol `name` as a variable.
     pub fn sym(name: &str) -> Var {
         Var::Sym(Name::new(name))
     }
     /// The variable's weight in the monomial order: its name's (scrambled for a phase, so that
-    /// `theta` and `e^{i theta}` differ), 0 for a `sqrt` atom (such monomials are ordered by
-    /// their variables alone).
+    /// `theta` and `e^{i theta}` differ), 0 for a `sqrt` atom (an atom adds nothing to the
+    /// weight: monomials that differ only in atoms tie on it and are ordered lexicographically).
     pub fn weight(&self) -> i64 {
         match self {
             Var::Sym(n) => i64::from(n.weight()),
@@ -170,7 +216,8 @@ impl Monomial {
 /// has the same lengths and masses first), so that walk was a third of a derivation's time,
 /// and how long it was depended on which names sort first: renaming a model's symbols changed
 /// its derivation time 1.7-fold. Weights from the names' texts almost never tie, so a
-/// comparison is one integer comparison, whatever the names are.
+/// comparison is mostly one integer comparison (`sqrt` atoms weigh nothing: monomials that
+/// differ only in them tie).
 impl Ord for Monomial {
     fn cmp(&self, o: &Self) -> Ordering {
         if self.1 != o.1 {
@@ -446,8 +493,10 @@ impl Poly {
         let (bm, bc) = dd.0.iter().next().map(|(m, c)| (m.clone(), c.clone()))?;
         let (lc_inv, bc_inv) = (lc.inv()?, bc.inv()?);
         // The budget is charged the dividend's size where the remainder's was (twice a step,
-        // as for the comparison at the top and for the `sub`): about as much, but fixed, so a
-        // division that succeeds costs |q| (2 |nn| + |dd|) whatever the term order. The
+        // at the top and for the subtraction, which also pays |dd|, and `mul_term` |dd| more):
+        // about as much, but fixed, so a division that succeeds costs |q| (2 |nn| + 2 |dd|)
+        // plus |q| whatever the term order (a failing one still stops after an
+        // order-dependent number of steps). The
         // remainder's size along the way depends on the order, so on the names, and with it
         // whether a derivation near its budget finished.
         let size = nn.0.len() as u64;
@@ -489,7 +538,7 @@ impl Poly {
             }
             let tc = &rc * inv;
             // rem -= tm tc dd, in place: a copy of the remainder per quotient term made the
-            // division quadratic in the remainder's size.
+            // division quadratic in the remainder's size. Charged `size + |dd|`.
             let step = dd.mul_term(&tm, &tc);
             if budget::charge(size + step.0.len() as u64) {
                 // As `sub` past the budget: the result no longer counts (the caller sees the
@@ -580,21 +629,32 @@ mod tests {
         })
     }
 
-    /// A random monomial in x, y and the phases of a and b, exponents of either sign for the
-    /// phases.
+    /// The atom `sqrt(u + k)` as a variable.
+    fn atom(k: i64) -> Var {
+        let e = Expr::sqrt(Expr::symbol("u").add(&Expr::int(k)));
+        let m = e.num.0.keys().next().expect("one term");
+        m.0[0].0.clone()
+    }
+
+    /// A random monomial in x, y, the phases of a and b (exponents of either sign) and two
+    /// `sqrt` atoms, which weigh nothing (so that ties on the weight occur).
     fn monomial() -> impl Strategy<Value = Monomial> {
-        (0i32..4, 0i32..4, -3i32..=3, -3i32..=3).prop_map(|(ex, ey, ea, eb)| {
-            let mut m = Monomial::one();
-            for (v, e) in [
-                (Var::sym("x"), ex),
-                (Var::sym("y"), ey),
-                (Var::Phase(Name::new("a")), ea),
-                (Var::Phase(Name::new("b")), eb),
-            ] {
-                m = m.mul(&Monomial::var(v, e));
-            }
-            m
-        })
+        (0i32..4, 0i32..4, -3i32..=3, -3i32..=3, 0i32..3, 0i32..3).prop_map(
+            |(ex, ey, ea, eb, s1, s2)| {
+                let mut m = Monomial::one();
+                for (v, e) in [
+                    (Var::sym("x"), ex),
+                    (Var::sym("y"), ey),
+                    (Var::Phase(Name::new("a")), ea),
+                    (Var::Phase(Name::new("b")), eb),
+                    (atom(1), s1),
+                    (atom(2), s2),
+                ] {
+                    m = m.mul(&Monomial::var(v, e));
+                }
+                m
+            },
+        )
     }
 
     proptest! {

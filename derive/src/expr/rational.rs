@@ -21,7 +21,8 @@ use std::sync::Arc;
 pub struct Expr {
     pub(crate) coeff: Coeff,
     pub(crate) num: Poly,
-    /// Primitive, pairwise distinct denominator factors with their multiplicities.
+    /// Primitive, pairwise distinct denominator factors with their multiplicities, in the
+    /// lexicographic order ([`Poly::cmp_lex`]).
     pub(crate) den: Vec<(Poly, u32)>,
 }
 
@@ -40,8 +41,8 @@ impl Expr {
             .cmp(&o.coeff)
             .then_with(|| self.num.cmp_lex(&o.num))
             .then_with(|| {
-                let (a, b) = (self.den_lex(), o.den_lex());
-                for (x, y) in a.iter().zip(&b) {
+                let (a, b) = (&self.den, &o.den);
+                for (x, y) in a.iter().zip(b) {
                     let c = x.0.cmp_lex(&y.0).then_with(|| x.1.cmp(&y.1));
                     if c != std::cmp::Ordering::Equal {
                         return c;
@@ -50,12 +51,7 @@ impl Expr {
                 a.len().cmp(&b.len())
             })
     }
-    /// The denominator factors in the lexicographic monomial order (the printed order).
-    pub(crate) fn den_lex(&self) -> Vec<&(Poly, u32)> {
-        let mut v: Vec<&(Poly, u32)> = self.den.iter().collect();
-        v.sort_by(|x, y| x.0.cmp_lex(&y.0).then_with(|| x.1.cmp(&y.1)));
-        v
-    }
+
     /// The constant 0.
     pub fn zero() -> Self {
         Expr {
@@ -125,7 +121,8 @@ impl Expr {
         v.is_real().then(|| v.re.to_big())
     }
     /// Numerator and denominator as separate expressions, each with integer content;
-    /// `numerator / denominator == self`.
+    /// `numerator / denominator == self`. Their signs follow the monomial order's leading terms
+    /// (a printer normalises them again).
     pub fn numer_denom(&self) -> (Expr, Expr) {
         let c = self.coeff.re.to_big();
         let mut num = Expr {
@@ -146,7 +143,8 @@ impl Expr {
         }
         (num, den)
     }
-    /// The denominator's factors with multiplicities (primitive polynomials as expressions).
+    /// The denominator's factors with multiplicities (primitive polynomials as expressions, each
+    /// signed by its leading term in the monomial order), in the lexicographic order.
     pub fn denominator_factors(&self) -> Vec<(Expr, u32)> {
         self.den
             .iter()
@@ -368,8 +366,10 @@ impl Expr {
             }
         }
         factors.retain(|(_, e)| *e > 0);
-        factors.retain(|(_, e)| *e > 0);
-        factors.sort();
+        // In the lexicographic order, not the weighted one: the cancellations above and
+        // `reduced` take the factors in this order, and their result (which of two ways a
+        // shared factor is split) follows it; so it stays what it was before the weights.
+        factors.sort_by(|x, y| x.0.cmp_lex(&y.0).then_with(|| x.1.cmp(&y.1)));
         // 4. Numerator content into the coefficient.
         let (c, num) = primitive(&num);
         Expr {
