@@ -66,9 +66,25 @@ impl Name {
     }
 }
 
-/// FNV-1a of `bytes`, folded to 20 bits and made nonzero.
+/// The environment variable that salts every name's weight, so that a process derives in
+/// another term order: only for the test that what is printed does not depend on the order
+/// (tests/tests/term_order.rs). Read once per process; unset or unparsable, no salt.
+pub const TERM_ORDER_SALT: &str = "WALKER_TERM_ORDER_SALT";
+
+fn salt() -> u64 {
+    static SALT: OnceLock<u64> = OnceLock::new();
+    *SALT.get_or_init(|| {
+        std::env::var(TERM_ORDER_SALT)
+            .ok()
+            .and_then(|s| s.parse().ok())
+            .unwrap_or(0)
+    })
+}
+
+/// FNV-1a of `bytes` (its start salted, see [`TERM_ORDER_SALT`]), folded to 20 bits and made
+/// nonzero.
 fn fnv1a(bytes: &[u8]) -> u32 {
-    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325 ^ salt();
     for b in bytes {
         h ^= u64::from(*b);
         h = h.wrapping_mul(0x0000_0100_0000_01b3);
