@@ -272,7 +272,7 @@ impl Expr {
         let (cn, numerator) = primitive_terms(terms(&self.num, &one, base.as_ref()));
         let mut r = self.coeff.re.to_big() * cn;
         let mut den_factors = Vec::new();
-        for (f, e) in &self.den {
+        for (f, e) in self.den_lex() {
             let (cd, t) = primitive_terms(terms(f, &one, base.as_ref()));
             for _ in 0..*e {
                 r /= &cd;

@@ -15,7 +15,7 @@ impl Expr {
         let (cr, ci) = self.coeff.to_f64_pair();
         debug_assert!(ci == 0.0, "canonical coefficients are real");
         let mut v = nr * cr;
-        for (f, e) in &self.den {
+        for (f, e) in self.den_lex() {
             let (fr, _) = eval_poly(f, value)?;
             v /= fr.powi(*e as i32);
         }
@@ -31,7 +31,7 @@ impl Expr {
         let (mut re, mut im) = eval_poly(&self.num, value)?;
         let (cr, ci) = self.coeff.to_f64_pair();
         (re, im) = (re * cr - im * ci, re * ci + im * cr);
-        for (f, e) in &self.den {
+        for (f, e) in self.den_lex() {
             let (fr, fi) = eval_poly(f, value)?;
             for _ in 0..*e {
                 // (re + i im) / (fr + i fi)

@@ -13,9 +13,9 @@
 //! variable lists cost a third of a derivation and more for some namings than others (monomials
 //! that differ only in `sqrt` atoms, which weigh nothing, still tie and walk). What is printed
 //! does not follow the weights: the display sorts a term's factors by name and argument and
-//! its terms by degree and factors, as before; an expression's denominator factors are kept in
-//! the lexicographic order ([`Poly::cmp_lex`]), which is also the order the normalisation
-//! cancels in; numeric evaluation sums in it (eval.rs). What the weights do change is internal:
+//! its terms by degree and factors, as before; an expression's denominator factors print in
+//! the lexicographic order ([`Poly::cmp_lex`]; the normalisation keeps them by size, rational.rs);
+//! numeric evaluation sums and divides in it (eval.rs). What the weights do change is internal:
 //! the order of the term maps, and so the signs `primitive` gives factors (normalised again for
 //! printing) and the order in which a derivation's steps meet terms, so how much work a step
 //! takes, and near its budget whether it finishes.

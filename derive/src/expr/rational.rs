@@ -21,8 +21,8 @@ use std::sync::Arc;
 pub struct Expr {
     pub(crate) coeff: Coeff,
     pub(crate) num: Poly,
-    /// Primitive, pairwise distinct denominator factors with their multiplicities, in the
-    /// lexicographic order ([`Poly::cmp_lex`]).
+    /// Primitive, pairwise distinct denominator factors with their multiplicities, by size and
+    /// then the monomial order ([`Expr::den_lex`] gives them in the printed order).
     pub(crate) den: Vec<(Poly, u32)>,
 }
 
@@ -41,8 +41,8 @@ impl Expr {
             .cmp(&o.coeff)
             .then_with(|| self.num.cmp_lex(&o.num))
             .then_with(|| {
-                let (a, b) = (&self.den, &o.den);
-                for (x, y) in a.iter().zip(b) {
+                let (a, b) = (self.den_lex(), o.den_lex());
+                for (x, y) in a.iter().zip(&b) {
                     let c = x.0.cmp_lex(&y.0).then_with(|| x.1.cmp(&y.1));
                     if c != std::cmp::Ordering::Equal {
                         return c;
@@ -52,6 +52,12 @@ impl Expr {
             })
     }
 
+    /// The denominator factors in the lexicographic order (the printed order).
+    pub(crate) fn den_lex(&self) -> Vec<&(Poly, u32)> {
+        let mut v: Vec<&(Poly, u32)> = self.den.iter().collect();
+        v.sort_by(|x, y| x.0.cmp_lex(&y.0).then_with(|| x.1.cmp(&y.1)));
+        v
+    }
     /// The constant 0.
     pub fn zero() -> Self {
         Expr {
@@ -146,8 +152,8 @@ impl Expr {
     /// The denominator's factors with multiplicities (primitive polynomials as expressions, each
     /// signed by its leading term in the monomial order), in the lexicographic order.
     pub fn denominator_factors(&self) -> Vec<(Expr, u32)> {
-        self.den
-            .iter()
+        self.den_lex()
+            .into_iter()
             .map(|(f, e)| {
                 (
                     Expr {
@@ -366,10 +372,12 @@ impl Expr {
             }
         }
         factors.retain(|(_, e)| *e > 0);
-        // In the lexicographic order, not the weighted one: the cancellations above and
-        // `reduced` take the factors in this order, and their result (which of two ways a
-        // shared factor is split) follows it; so it stays what it was before the weights.
-        factors.sort_by(|x, y| x.0.cmp_lex(&y.0).then_with(|| x.1.cmp(&y.1)));
+        // By size (terms), then the monomial order. The cancellations above and `reduced`
+        // take the factors in this order, and which forms an elimination carries along
+        // follows it. In the lexicographic order, that is by name, a renamed impact chain took
+        // 1.56x the instructions of its original; by size first, the same (docs/performance.md).
+        // The printers and evaluation take the lexicographic order (`den_lex`).
+        factors.sort_by(|x, y| (x.0 .0.len(), &x.0, x.1).cmp(&(y.0 .0.len(), &y.0, y.1)));
         // 4. Numerator content into the coefficient.
         let (c, num) = primitive(&num);
         Expr {
