@@ -220,6 +220,12 @@ impl Builder {
             for f in &files {
                 println!("cargo:rerun-if-changed={}", f.display());
             }
+            // The term-order salt changes the work of a derivation (and near its budget which
+            // steps are solved symbolically): a changed salt derives again.
+            println!(
+                "cargo:rerun-if-env-changed={}",
+                crate::expr::name::TERM_ORDER_SALT
+            );
         }
         let mut index = String::from("// @generated from walker model files: do not edit\n");
         let mut walkers: Vec<String> = Vec::new();

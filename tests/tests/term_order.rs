@@ -57,20 +57,31 @@ fn printed_derivations() -> String {
     out
 }
 
-/// The child: prints every derivation into the file `OUT` names (a no-op in a normal run).
+/// The weights of a few names: what the salt changes (so that the test can tell it took effect).
+fn weights() -> String {
+    ["m", "l", "theta1", "theta2", "eta", "phi"]
+        .map(|n| walker_derive::expr::name::Name::new(n).weight().to_string())
+        .join(" ")
+}
+
+/// The child: prints every derivation into the file `OUT` names, after a line of name weights
+/// (a no-op in a normal run).
 #[test]
 fn child_prints_every_derivation() {
     if let Some(file) = std::env::var_os(OUT) {
-        std::fs::write(&file, printed_derivations()).expect("write the derivations");
+        let text = format!("{}\n{}", weights(), printed_derivations());
+        std::fs::write(&file, text).expect("write the derivations");
     }
 }
 
-/// The derivations printed by a child process whose term order is salted by `salt`.
-fn printed_with_salt(salt: &str) -> String {
+/// The name weights and the derivations printed by a child process whose term order is
+/// salted by `salt`.
+fn printed_with_salt(salt: &str) -> (String, String) {
     let file = std::env::temp_dir().join(format!(
         "walker-term-order-{}-{salt}.txt",
         std::process::id()
     ));
+    let _ = std::fs::remove_file(&file);
     let child = Command::new(std::env::current_exe().expect("this test binary"))
         .args([
             "--exact",
@@ -88,9 +99,14 @@ fn printed_with_salt(salt: &str) -> String {
         String::from_utf8_lossy(&child.stdout),
         String::from_utf8_lossy(&child.stderr)
     );
+    assert!(
+        String::from_utf8_lossy(&child.stdout).contains("1 passed"),
+        "the child ran its test"
+    );
     let text = std::fs::read_to_string(&file).expect("the child's derivations");
     let _ = std::fs::remove_file(&file);
-    text
+    let (weights, printed) = text.split_once('\n').expect("a line of weights");
+    (weights.to_string(), printed.to_string())
 }
 
 #[test]
@@ -98,11 +114,14 @@ fn printed_derivations_do_not_depend_on_the_term_order() {
     if std::env::var_os(OUT).is_some() {
         return; // inside a child
     }
-    let plain = printed_with_salt("0");
-    let salted = printed_with_salt("7919");
-    assert!(
-        plain.contains("== crossed_frames.toml rust"),
-        "every model printed"
+    let (w_plain, plain) = printed_with_salt("0");
+    let (w_salted, salted) = printed_with_salt("7919");
+    assert_ne!(w_plain, w_salted, "the salt changes the weights");
+    let sections = plain.lines().filter(|l| l.starts_with("== ")).count();
+    assert_eq!(
+        sections,
+        4 * model_files().len(),
+        "every model in every format"
     );
     if plain != salted {
         // Name the first section that differs, and its first differing line.

@@ -143,7 +143,8 @@ fn poly_diff(p: &Poly, name: &str) -> Expr {
 fn poly_subst(p: &Poly, map: &BTreeMap<String, Expr>) -> Result<Expr, String> {
     let mut cache: BTreeMap<(Var, i32), Expr> = BTreeMap::new();
     let mut out = Expr::zero();
-    // In the printed order: an error names the first failing phase a reader sees.
+    // In the lexicographic order (as before the weighted order), so that which failing phase
+    // an error names does not depend on the weights.
     for (m, c) in p.terms_lex() {
         let mut t = Expr::from_coeff(c.clone());
         for (v, e) in &m.0 {

@@ -43,7 +43,7 @@ impl Factor {
 }
 
 /// Symbols before `sqrt` atoms before cosines before sines, each kind by name (texts), argument
-/// ([`Expr::cmp_lex`]) or angle, then by power: a printed order that depends on the names and
+/// (`Expr::cmp_lex`) or angle, then by power: a printed order that depends on the names and
 /// expressions alone, not on the monomial weights.
 impl Ord for Factor {
     fn cmp(&self, o: &Factor) -> std::cmp::Ordering {

@@ -268,7 +268,9 @@ impl Convert<'_> {
     /// The bound of the numerator of `x` brought onto the common denominator of `x` and `y`.
     fn lifted(x: &Expr, y: &Expr) -> Size {
         let mut s = size(x);
-        for (f, e) in &y.den {
+        // In the lexicographic order: the bound depends on the order of the factors, and a
+        // refusal's text must not depend on the monomial weights.
+        for (f, e) in y.den_lex() {
             let have = x.den.iter().find(|(g, _)| g == f).map_or(0, |g| g.1);
             if *e > have {
                 let fs = poly_size(f).pow(e - have, Size::ONE);
@@ -295,7 +297,7 @@ impl Convert<'_> {
         if self.limits.is_some() {
             let mut s = Size::ONE;
             s.digits = size(x).digits;
-            for (f, e) in &x.den {
+            for (f, e) in x.den_lex() {
                 s = s.mul(poly_size(f).pow(*e, Size::ONE), Size::ONE);
             }
             self.check(s, span, "this quotient")?;

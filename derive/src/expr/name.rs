@@ -6,7 +6,7 @@
 //! to the one interned copy of its text, so equality is a pointer comparison; its order is the
 //! order of the texts (the order variables are listed and printed in), decided
 //! by the first eight bytes packed into an integer, and by the texts only past them. Each name
-//! also carries a weight hashed from its text, its share of a monomial's place in the monomial
+//! also carries a weight hashed from its text (see [`TERM_ORDER_SALT`]), its share of a monomial's place in the monomial
 //! order (poly.rs), which leaves the text order to ties and to the printers.
 //! Interned texts live for the whole process: their number is bounded by the distinct names
 //! of the models a process derives.
@@ -54,7 +54,8 @@ impl Name {
             text,
         }
     }
-    /// A fixed pseudo-random weight in `1..2^20` from the text alone (FNV-1a), the name's share
+    /// A fixed pseudo-random weight in `1..2^20` from the text alone (FNV-1a; salted by
+    /// [`TERM_ORDER_SALT`] when that is set), the name's share
     /// of a monomial's weight in the monomial order (`poly::Monomial`): two names almost never
     /// share it, and it does not depend on where the name sorts among the others.
     pub fn weight(&self) -> u32 {
@@ -67,8 +68,12 @@ impl Name {
 }
 
 /// The environment variable that salts every name's weight, so that a process derives in
-/// another term order: only for the test that what is printed does not depend on the order
-/// (tests/tests/term_order.rs). Read once per process; unset or unparsable, no salt.
+/// another term order: for the test that what is printed does not depend on the order
+/// (tests/tests/term_order.rs), which also checks that the salt took effect. Read at the
+/// first [`Name::new`] of a process; unset or not an unsigned integer, no salt. A salt changes
+/// how much work a derivation takes and, near its budget, which steps are solved symbolically
+/// (build scripts rerun when it changes).
+#[doc(hidden)]
 pub const TERM_ORDER_SALT: &str = "WALKER_TERM_ORDER_SALT";
 
 fn salt() -> u64 {

@@ -7,15 +7,17 @@
 //! monomials: equal trigonometric polynomials have equal term maps, so the form is canonical.
 //!
 //! The terms are kept in a weighted monomial order (see `impl Ord for Monomial`): each name has
-//! a fixed pseudo-random weight from its text, a monomial the sum of exponent times weight, and
+//! a fixed pseudo-random weight from its text (salted for a test by
+//! [`super::name::TERM_ORDER_SALT`]), a monomial the sum of exponent times weight, and
 //! the lexicographic order over the variables only breaks ties. Comparing two monomials is then
 //! one integer comparison whatever the names are, where the lexicographic walk along both
 //! variable lists cost a third of a derivation and more for some namings than others (monomials
 //! that differ only in `sqrt` atoms, which weigh nothing, still tie and walk). What is printed
-//! does not follow the weights: the display sorts a term's factors by name and argument and
-//! its terms by degree and factors, as before; an expression's denominator factors print in
-//! the lexicographic order ([`Poly::cmp_lex`]; the normalisation keeps them by size, rational.rs);
-//! numeric evaluation sums and divides in it (eval.rs). What the weights do change is internal:
+//! is kept from following the weights (and tests/tests/term_order.rs checks it): the display
+//! sorts a term's factors by name and argument and its terms by degree and factors, as before;
+//! an expression's denominator factors print in the lexicographic order ([`Poly::cmp_lex`]; the
+//! normalisation keeps them by size, then that order, rational.rs); numeric evaluation, error
+//! texts and input size bounds take that order too. What the weights do change is internal:
 //! the order of the term maps, and so the signs `primitive` gives factors (normalised again for
 //! printing) and the order in which a derivation's steps meet terms, so how much work a step
 //! takes, and near its budget whether it finishes.
@@ -40,7 +42,7 @@ pub enum Var {
 }
 
 /// Symbols, then phases, then `sqrt` atoms; symbols and phases by name (text), atoms by their
-/// arguments in the lexicographic order ([`Expr::cmp_lex`]), so that the order of variables
+/// arguments in the lexicographic order (`Expr::cmp_lex`), so that the order of variables
 /// (inside a monomial, and so in printing) does not depend on the monomial weights. Equal atoms
 /// share one allocation (hash-consed), which is tested first.
 impl Ord for Var {

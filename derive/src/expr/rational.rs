@@ -21,8 +21,9 @@ use std::sync::Arc;
 pub struct Expr {
     pub(crate) coeff: Coeff,
     pub(crate) num: Poly,
-    /// Primitive, pairwise distinct denominator factors with their multiplicities, by size and
-    /// then the monomial order ([`Expr::den_lex`] gives them in the printed order).
+    /// Primitive, pairwise distinct denominator factors with their multiplicities, by number
+    /// of terms and then the lexicographic order (`Expr::den_lex` gives them in the printed
+    /// order: iterate that for anything printed or reported).
     pub(crate) den: Vec<(Poly, u32)>,
 }
 
@@ -58,6 +59,7 @@ impl Expr {
         v.sort_by(|x, y| x.0.cmp_lex(&y.0).then_with(|| x.1.cmp(&y.1)));
         v
     }
+
     /// The constant 0.
     pub fn zero() -> Self {
         Expr {
@@ -372,12 +374,18 @@ impl Expr {
             }
         }
         factors.retain(|(_, e)| *e > 0);
-        // By size (terms), then the monomial order. The cancellations above and `reduced`
-        // take the factors in this order, and which forms an elimination carries along
-        // follows it. In the lexicographic order, that is by name, a renamed impact chain took
-        // 1.56x the instructions of its original; by size first, the same (docs/performance.md).
-        // The printers and evaluation take the lexicographic order (`den_lex`).
-        factors.sort_by(|x, y| (x.0 .0.len(), &x.0, x.1).cmp(&(y.0 .0.len(), &y.0, y.1)));
+        // By size (terms), then the lexicographic order: the order the next normalisation and
+        // `reduced` meet the factors in, and which of two forms they keep of a factor shared by
+        // two others follows it. By name alone (the lexicographic order first), a renamed
+        // impact chain took 1.56x the instructions of its original; by size first, the same
+        // (docs/performance.md). Ties by name rather than by the weighted order keep the forms
+        // independent of the weights. The printers and evaluation take the lexicographic
+        // order (`den_lex`).
+        factors.sort_by(|x, y| {
+            (x.0 .0.len().cmp(&y.0 .0.len()))
+                .then_with(|| x.0.cmp_lex(&y.0))
+                .then(x.1.cmp(&y.1))
+        });
         // 4. Numerator content into the coefficient.
         let (c, num) = primitive(&num);
         Expr {

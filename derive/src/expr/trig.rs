@@ -17,7 +17,8 @@ pub fn phase_of(x: &Expr) -> Result<Expr, String> {
         return Err("a trigonometric argument must be a linear combination of angles (no division by symbols)".into());
     }
     let mut out = Poly::constant(Coeff::one());
-    // In the printed order, so that an error names the term a reader sees first.
+    // In the lexicographic order (as before the weighted order), so that which term an error
+    // names does not depend on the weights.
     for (m, c) in x.num.terms_lex() {
         let c = &x.coeff * c;
         if !c.is_real() {
