@@ -261,6 +261,16 @@ impl PartialOrd for Monomial {
     }
 }
 
+/// Two sequences compared element by element with `cmp`, a shorter prefix first (the order
+/// `Ord` gives slices, with a comparator of one's own).
+pub(crate) fn cmp_seq<T>(a: &[T], b: &[T], cmp: impl Fn(&T, &T) -> Ordering) -> Ordering {
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| cmp(x, y))
+        .find(|c| *c != Ordering::Equal)
+        .unwrap_or_else(|| a.len().cmp(&b.len()))
+}
+
 /// A Laurent polynomial: monomial -> nonzero coefficient.
 #[derive(Clone, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Default)]
 pub struct Poly(pub BTreeMap<Monomial, Coeff>);
@@ -447,14 +457,9 @@ impl Poly {
     /// ([`Monomial::cmp_lex`]), each by monomial and then coefficient, a shorter sequence
     /// first: the order the printers sort polynomials by, independent of the weights.
     pub fn cmp_lex(&self, o: &Poly) -> Ordering {
-        let (a, b) = (self.terms_lex(), o.terms_lex());
-        for (x, y) in a.iter().zip(&b) {
-            let c = x.0.cmp_lex(y.0).then_with(|| x.1.cmp(y.1));
-            if c != Ordering::Equal {
-                return c;
-            }
-        }
-        a.len().cmp(&b.len())
+        cmp_seq(&self.terms_lex(), &o.terms_lex(), |x, y| {
+            x.0.cmp_lex(y.0).then_with(|| x.1.cmp(y.1))
+        })
     }
     /// The terms in the lexicographic monomial order.
     pub fn terms_lex(&self) -> Vec<(&Monomial, &Coeff)> {
@@ -498,9 +503,8 @@ impl Poly {
         // at the top and for the subtraction, which also pays |dd|, and `mul_term` |dd| more):
         // about as much, but fixed, so a division that succeeds costs |q| (2 |nn| + 2 |dd|)
         // plus |q| whatever the term order (a failing one still stops after an
-        // order-dependent number of steps). The
-        // remainder's size along the way depends on the order, so on the names, and with it
-        // whether a derivation near its budget finished.
+        // order-dependent number of steps). The remainder's size along the way depends on the
+        // order, so on the names, and with it whether a derivation near its budget finished.
         let size = nn.0.len() as u64;
         let mut rem = nn;
         let mut q = Poly::zero();

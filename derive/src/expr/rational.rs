@@ -9,7 +9,7 @@
 //! denominator stays factored, which is how a person reads it (`(I + 2*l^2*m)`).
 
 use super::coeff::Coeff;
-use super::poly::{Monomial, Poly, Var};
+use super::poly::{cmp_seq, Monomial, Poly, Var};
 use super::q::Q;
 use num_bigint::BigInt;
 use num_rational::BigRational;
@@ -27,6 +27,11 @@ pub struct Expr {
     pub(crate) den: Vec<(Poly, u32)>,
 }
 
+/// Denominator factors (polynomial, multiplicity) in the lexicographic order.
+fn factor_cmp_lex(x: &(Poly, u32), y: &(Poly, u32)) -> std::cmp::Ordering {
+    x.0.cmp_lex(&y.0).then_with(|| x.1.cmp(&y.1))
+}
+
 impl Default for Expr {
     fn default() -> Self {
         Expr::zero()
@@ -41,22 +46,13 @@ impl Expr {
         self.coeff
             .cmp(&o.coeff)
             .then_with(|| self.num.cmp_lex(&o.num))
-            .then_with(|| {
-                let (a, b) = (self.den_lex(), o.den_lex());
-                for (x, y) in a.iter().zip(&b) {
-                    let c = x.0.cmp_lex(&y.0).then_with(|| x.1.cmp(&y.1));
-                    if c != std::cmp::Ordering::Equal {
-                        return c;
-                    }
-                }
-                a.len().cmp(&b.len())
-            })
+            .then_with(|| cmp_seq(&self.den_lex(), &o.den_lex(), |x, y| factor_cmp_lex(x, y)))
     }
 
     /// The denominator factors in the lexicographic order (the printed order).
     pub(crate) fn den_lex(&self) -> Vec<&(Poly, u32)> {
         let mut v: Vec<&(Poly, u32)> = self.den.iter().collect();
-        v.sort_by(|x, y| x.0.cmp_lex(&y.0).then_with(|| x.1.cmp(&y.1)));
+        v.sort_by(|x, y| factor_cmp_lex(x, y));
         v
     }
 
@@ -382,9 +378,10 @@ impl Expr {
         // independent of the weights. The printers and evaluation take the lexicographic
         // order (`den_lex`).
         factors.sort_by(|x, y| {
-            (x.0 .0.len().cmp(&y.0 .0.len()))
-                .then_with(|| x.0.cmp_lex(&y.0))
-                .then(x.1.cmp(&y.1))
+            x.0 .0
+                .len()
+                .cmp(&y.0 .0.len())
+                .then_with(|| factor_cmp_lex(x, y))
         });
         // 4. Numerator content into the coefficient.
         let (c, num) = primitive(&num);
