@@ -82,9 +82,9 @@ fn generate(path: &Path, runtime: &str) -> Result<Module, GenerateError> {
     })?;
     let skipped = eq
         .impact
-        .iter()
-        .flat_map(|i| i.skipped.iter().map(|k| k.step.to_string()))
-        .collect();
+        .as_ref()
+        .map(|i| i.skipped_steps())
+        .unwrap_or_default();
     Ok(Module {
         name: m.name,
         source,

@@ -13,6 +13,9 @@
 //!   ran past the budget, Xi(alpha) is solved at the posture: by the floating-base form of
 //!   `derive/src/derive/floating_base.rs`, as the kneed walker's maps and the lowered-budget
 //!   `impact_chain3` fixture are, which the list at the end requires to be checked);
+//! - where the flat Xi was past the budget, its printed null-space factors solve to it:
+//!   `M+^-1 B` equals that solve, in every pre-impact state and at the posture (the
+//!   `impact_chain5` fixture, whose flat Xi(alpha) would print hundreds of kilobytes);
 //! - the extended form carries the stance motion's kinetic energy: `J_phi^T M-bar J_phi = M`;
 //! - the symbolic post-impact coordinates `R(phi(theta))` equal `R` at the numeric `phi(theta)`;
 //! - each printed limit `lim_{p -> 0} Xi` is what Xi at the posture approaches as `p` shrinks;
@@ -263,6 +266,10 @@ struct Forms {
     /// The coordinates the posture gives, in `posture`'s order.
     posture_names: Vec<String>,
     xi_posture: Option<Printed>,
+    /// The null-space factors `(M+, B)` of `M+ Xi = B` in every pre-impact state and at the
+    /// posture, where the flat Xi was past the budget.
+    xi_factors: Option<(Printed, Printed)>,
+    xi_posture_factors: Option<(Printed, Printed)>,
     /// `lim_{p -> 0} Xi` for each inertia parameter `p`.
     limits: Vec<(String, Printed)>,
     /// Per coordinate: a ground anchor (its row of M is the unit row of `q_a'' = 0`, not
@@ -317,6 +324,18 @@ impl Forms {
                 .xi_posture
                 .as_ref()
                 .map(|m| Printed::new(&name("Xi at the posture"), m)),
+            xi_factors: imp.xi_factors.as_ref().map(|f| {
+                (
+                    Printed::new(&name("M+"), &f.mass_after),
+                    Printed::new(&name("B"), &f.momentum),
+                )
+            }),
+            xi_posture_factors: imp.xi_posture_factors.as_ref().map(|f| {
+                (
+                    Printed::new(&name("M+ at the posture"), &f.mass_after),
+                    Printed::new(&name("B at the posture"), &f.momentum),
+                )
+            }),
             limits: imp
                 .xi_limits
                 .iter()
@@ -396,6 +415,15 @@ impl Forms {
         if let Some(sym) = &self.xi {
             assert_matrix_close(&sym.at(at), &xi, &format!("{name}: Xi at {at:?}"));
         }
+        if let Some((mp, b)) = &self.xi_factors {
+            assert_matrix_close(
+                &solve(mp.at(at), b.at(at)),
+                &xi,
+                &format!("{name}: M+^-1 B at {at:?}"),
+            );
+            mp.check_forms(at);
+            b.check_forms(at);
+        }
         if let Some(sym) = &self.impulse {
             assert_matrix_close(&sym.at(at), &impulse, &format!("{name}: impulse at {at:?}"));
         }
@@ -438,19 +466,29 @@ impl Forms {
     /// check of a Xi(alpha) solved at the posture where Xi(theta-) was skipped (the
     /// floating-base solve), and of the substitution where it was not.
     fn check_posture(&self, at: &Point) {
-        let Some(xi_posture) = &self.xi_posture else {
-            return;
-        };
         let mut here = at.clone();
         for (q, v) in self.posture_names.iter().zip(self.posture.at(at)) {
             here.insert(q.clone(), v[0]);
         }
-        let (xi, _) = self.numeric(&here);
-        assert_matrix_close(
-            &xi_posture.at(at),
-            &xi,
-            &format!("{}: Xi at the posture at {here:?}", self.name),
-        );
+        if let Some(xi_posture) = &self.xi_posture {
+            let (xi, _) = self.numeric(&here);
+            assert_matrix_close(
+                &xi_posture.at(at),
+                &xi,
+                &format!("{}: Xi at the posture at {here:?}", self.name),
+            );
+        }
+        // The factors at the posture: M+(alpha)^-1 B(alpha) is the solve there.
+        if let Some((mp, b)) = &self.xi_posture_factors {
+            let (xi, _) = self.numeric(&here);
+            assert_matrix_close(
+                &solve(mp.at(at), b.at(at)),
+                &xi,
+                &format!("{}: M+^-1 B at the posture at {here:?}", self.name),
+            );
+            mp.check_forms(at);
+            b.check_forms(at);
+        }
     }
 
     /// `lim_{p -> 0} Xi` against Xi at the posture with `p` a 1e-9 fraction of its value. Xi is
@@ -539,6 +577,12 @@ fn every_models_impact_map_matches_the_numeric_constraint_solve() {
         if forms.xi_posture.is_some() {
             checked.push(format!("{stem} at the posture"));
         }
+        if forms.xi_factors.is_some() {
+            checked.push(format!("{stem} factors"));
+        }
+        if forms.xi_posture_factors.is_some() {
+            checked.push(format!("{stem} factors at the posture"));
+        }
         if forms.xi.is_some() {
             checked.push(stem);
         }
@@ -555,6 +599,9 @@ fn every_models_impact_map_matches_the_numeric_constraint_solve() {
         "kneed_walker knee_strike",
         "kneed_walker at the posture",
         "impact_chain3 at the posture",
+        // Xi past the budget, its null-space factors M+ Xi = B within it.
+        "impact_chain5 factors",
+        "impact_chain5 factors at the posture",
     ] {
         assert!(
             checked.iter().any(|s| s == must),

@@ -520,3 +520,21 @@ fn crossed_frames_kinetic_energy_forms_match_the_states() {
         );
     }
 }
+
+/// A 5-link chain with inertias whose flat Xi is past the default budget (the fixture
+/// `derive/tests/models/impact_chain5.toml`): `walker derive` prints Xi at the posture as its
+/// null-space factors `M_plus Xi = B`, for review; derive/tests/impact_vs_numeric.rs checks that
+/// they solve to the constraint form's Xi, and tests/external/tests/impact_factors.rs the
+/// generated code that solves them.
+#[test]
+fn impact_chain5_printed_null_space_factors() {
+    let file = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../derive/tests/models/impact_chain5.toml"
+    );
+    let model = walker_derive::model::load(std::path::Path::new(file)).expect("the fixture loads");
+    let eq = walker_derive::derive_equations(&model).expect("the fixture derives");
+    let text = walker_cli::cli::derive_cmd::to_text(&eq);
+    let impact = &text[text.find("\nimpact:").expect("an impact section")..];
+    insta::assert_snapshot!(impact);
+}

@@ -76,6 +76,30 @@ pub struct EnergyLoss {
     pub denominator: Expr,
 }
 
+/// Xi in its null-space form `M+ Xi = B` (see `null_space_form`), kept where the flat Xi runs
+/// past the derivation budget: both factors are the size of the stance mass matrix and about as
+/// long, while the entries of `Xi = M+^-1 B` carry det M+ in every denominator and grow with the
+/// number of links as that determinant does (a 4-link chain's flat Xi(alpha) prints 367 KB).
+#[derive(Clone, Debug)]
+pub struct NullSpaceForm {
+    /// `M+ = Z^T M-bar Z` (n x n): the mass matrix of the post-impact stance in the post-impact
+    /// rates, `2 K+ = theta'+^T M+ theta'+` [kg m^2 where both coordinates are angles].
+    pub mass_after: Matrix,
+    /// `B = Z^T M-bar J_phi` (n x n): the generalised momentum the impact keeps, per unit
+    /// `theta'-` (`M+ theta'+ = B theta'-`) [kg m^2 where both coordinates are angles].
+    pub momentum: Matrix,
+}
+
+impl NullSpaceForm {
+    /// Both factors with `f` applied to each entry.
+    pub fn try_map<E>(&self, f: impl Fn(&Expr) -> Result<Expr, E>) -> Result<NullSpaceForm, E> {
+        Ok(NullSpaceForm {
+            mass_after: self.mass_after.try_map(&f)?,
+            momentum: self.momentum.try_map(&f)?,
+        })
+    }
+}
+
 /// The impact map.
 #[derive(Clone, Debug)]
 pub struct Impact {
@@ -92,6 +116,11 @@ pub struct Impact {
     pub impulse: Option<Matrix>,
     /// Xi at the impact posture theta(alpha) (eq. 15).
     pub xi_posture: Option<Matrix>,
+    /// Where Xi(theta-) is past the budget: its factors `M+ Xi = B` in every pre-impact state,
+    /// when they are within it (the generated code solves the n x n system at run time).
+    pub xi_factors: Option<NullSpaceForm>,
+    /// The same factors at the impact posture, where Xi(alpha) is past the budget.
+    pub xi_posture_factors: Option<NullSpaceForm>,
     /// lim Xi as each body inertia parameter -> 0 (eq. 16), by parameter.
     pub xi_limits: Vec<(String, Matrix)>,
     /// The posture: each coordinate in terms of the descriptors.
@@ -118,6 +147,33 @@ pub struct Skipped {
     pub step: &'static str,
     /// The budget it exceeded [term operations] (`[limits] derivation_budget` in the model file).
     pub budget: u64,
+}
+
+/// The skipped step of Xi(theta-) (with the impulse).
+const XI_STEP: &str = "impact map Xi(theta-) and impulse";
+/// The skipped step of Xi(alpha).
+const XI_POSTURE_STEP: &str = "impact map at the posture Xi(alpha)";
+
+impl Impact {
+    /// Each skipped step by name, with how the generated code stands in for it where that is
+    /// not the whole constraint form's solve: Xi from its symbolic factors `M+ Xi = B`.
+    pub fn skipped_steps(&self) -> Vec<String> {
+        self.skipped
+            .iter()
+            .map(|k| {
+                let factored = match k.step {
+                    XI_STEP => self.xi_factors.is_some(),
+                    XI_POSTURE_STEP => self.xi_posture_factors.is_some(),
+                    _ => false,
+                };
+                if factored {
+                    format!("{} (Xi solved from its symbolic factors M+ Xi = B)", k.step)
+                } else {
+                    k.step.to_string()
+                }
+            })
+            .collect()
+    }
 }
 
 impl std::fmt::Display for Skipped {
@@ -639,11 +695,26 @@ pub(crate) fn derive_impact(
                     (Some(xi), None)
                 }
                 None => {
-                    skip(&mut skipped, "impact map Xi(theta-) and impulse");
+                    skip(&mut skipped, XI_STEP);
                     (None, None)
                 }
             }
         }
+    };
+    // Past the budget, Xi keeps its null-space factors M+ Xi = B where they fit within it: the
+    // generated code solves that n x n system at run time.
+    let factors = |m: &Matrix, j: &Matrix, p: &Matrix, r: &Matrix| {
+        budget::within(budget, || {
+            null_space_form(m, j, p, r, &translational).map(|(_, f)| NullSpaceForm {
+                mass_after: f.mass_after.map(Expr::reduced),
+                momentum: f.momentum.map(Expr::reduced),
+            })
+        })
+        .flatten()
+    };
+    let xi_factors = match xi {
+        Some(_) => None,
+        None => factors(mbar_s, jac_s, jphi, drdq_s),
     };
     // Xi at the posture (eq. 15): from Xi(theta-), or solved at the posture (one angle, smaller).
     let has_posture = !spec.posture.is_empty();
@@ -673,8 +744,23 @@ pub(crate) fn derive_impact(
         .transpose()?
     };
     if xi_posture.is_none() && has_posture {
-        skip(&mut skipped, "impact map at the posture Xi(alpha)");
+        skip(&mut skipped, XI_POSTURE_STEP);
     }
+    let xi_posture_factors = match (&xi_posture, &xi_factors) {
+        (Some(_), _) => None,
+        _ if !has_posture => None,
+        (None, Some(f)) => budget::within(budget, || {
+            f.try_map(|e| e.subst(&post).map(|e| e.reduced()))
+                .map_err(|x| subst_err(model, "M+ and B at the impact posture", x))
+        })
+        .transpose()?,
+        (None, None) => factors(
+            &at_posture(mbar_s, "M-bar at the impact posture")?,
+            &at_posture(jac_s, "J_I at the impact posture")?,
+            &at_posture(jphi, "J_phi at the impact posture")?,
+            &at_posture(drdq_s, "dR/dq at the impact posture")?,
+        ),
+    };
     let mut xi_limits = Vec::new();
     for kin in xi_posture.iter().flat_map(|_| &eq.bodies) {
         let syms = kin.inertia.symbols();
@@ -724,6 +810,8 @@ pub(crate) fn derive_impact(
         relabel_stance,
         impulse,
         xi_posture,
+        xi_factors,
+        xi_posture_factors,
         xi_limits,
         posture,
         ignore_scuffing: spec.ignore_scuffing,
@@ -767,6 +855,8 @@ fn continuous_impact(
         xi: Some(xi),
         relabel_stance,
         xi_posture,
+        xi_factors: None,
+        xi_posture_factors: None,
         xi_limits: Vec::new(),
         posture,
         ignore_scuffing: spec.ignore_scuffing,
@@ -857,6 +947,22 @@ fn null_space_solve(
     drdq_s: &Matrix,
     translational: &[usize],
 ) -> Option<(Matrix, Matrix)> {
+    let (z, form) = null_space_form(mbar_s, jac_s, jphi, drdq_s, translational)?;
+    let (y, det) = form.mass_after.solve_fraction_free(&form.momentum)?;
+    let xi = y.try_map(|e| e.div(&det).ok_or(())).ok()?;
+    let impulse = tree_impulse(mbar_s, jac_s, jphi, &z.mul(&xi), translational)?;
+    Some((xi, impulse))
+}
+
+/// The null space `Z` of the impact constraints (see [`null_space_solve`]) and the factors of
+/// `M+ Xi = B`: `M+ = Z^T M Z`, `B = Z^T M J_phi`. `None` where the shapes do not allow it.
+fn null_space_form(
+    mbar_s: &Matrix,
+    jac_s: &Matrix,
+    jphi: &Matrix,
+    drdq_s: &Matrix,
+    translational: &[usize],
+) -> Option<(Matrix, NullSpaceForm)> {
     let (big_n, m_rows, n) = (mbar_s.rows, jac_s.rows, jphi.cols);
     if m_rows + n != big_n || translational.len() != m_rows {
         return None;
@@ -876,12 +982,15 @@ fn null_space_solve(
     }
     let z = square.solve(&rhs)?;
     let mz = mbar_s.mul(&z);
-    let m_plus = z.transpose().mul(&mz);
-    let b = mz.transpose().mul(jphi);
-    let (y, det) = m_plus.solve_fraction_free(&b)?;
-    let xi = y.try_map(|e| e.div(&det).ok_or(())).ok()?;
-    let impulse = tree_impulse(mbar_s, jac_s, jphi, &z.mul(&xi), translational)?;
-    Some((xi, impulse))
+    let mass_after = z.transpose().mul(&mz);
+    let momentum = mz.transpose().mul(jphi);
+    Some((
+        z,
+        NullSpaceForm {
+            mass_after,
+            momentum,
+        },
+    ))
 }
 
 /// The impulse per unit `theta'-` from `q'+` (per unit `theta'-`): the translational rows of

@@ -43,9 +43,25 @@ pub(crate) fn reset_items(
     let m_rows = ext.constraint_rows.len();
     let [sx, sz] = ext.strike_rows;
     // Symbolic where derived; otherwise the run-time solve of the same constraint form.
-    let xi = match &imp.xi {
-        Some(xi) => matrix(body, xi, true),
-        None => quote! {{
+    let xi = match (&imp.xi, &imp.xi_factors) {
+        (Some(xi), _) => matrix(body, xi, true),
+        // M+ Xi = B (the null-space form): one n x n LU solve.
+        (None, Some(f)) => {
+            let (mp, b) = (
+                matrix(body, &f.mass_after, true),
+                matrix(body, &f.momentum, true),
+            );
+            quote! {{
+                let (mp, b): ([[f64; #n]; #n], [[f64; #n]; #n]) = (#mp, #b);
+                let lu = #rt::nalgebra::SMatrix::<f64, #n, #n>::from_fn(|i, j| mp[i][j]).lu();
+                let rhs = #rt::nalgebra::SMatrix::<f64, #n, #n>::from_fn(|i, j| b[i][j]);
+                match lu.solve(&rhs) {
+                    Some(xi) => ::core::array::from_fn(|i| ::core::array::from_fn(|j| xi[(i, j)])),
+                    None => [[f64::NAN; #n]; #n],
+                }
+            }}
+        }
+        (None, None) => quote! {{
             let mut xi = [[f64::NAN; #n]; #n];
             if let Some(lu) = constraint_form(p, x) {
                 let (jp, dr) = (stance_jacobian(p, x), relabel_jacobian(p, x));
@@ -125,7 +141,8 @@ pub(crate) fn reset_items(
         pub const EXTENDED_COORDINATES: [&str; #big_n] = [#(#ext_names),*];
         /// What each impact constraint row holds (eq. 13).
         pub const CONSTRAINT_ROWS: [&str; #m_rows] = [#(#rows),*];
-        /// Xi(theta-): theta'+ = Xi theta'- (eq. 14), from the symbolic derivation.
+        /// Xi(theta-): theta'+ = Xi theta'- (eq. 14), from the symbolic derivation (or its
+        /// factors M+ Xi = B, or the constraint form, solved here where it was past the budget).
         pub fn impact_map(p: &Params, x: &State) -> [[f64; #n]; #n] #xi
         /// Post-impact coordinates theta+ (eq. 5-6).
         pub fn relabel(p: &Params, x: &State) -> [f64; #n] #relabel

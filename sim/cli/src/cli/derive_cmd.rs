@@ -166,6 +166,13 @@ pub fn to_json(eq: &Equations) -> Value {
             "xi_limits": imp.xi_limits.iter().map(|(s, m)| (s.clone(), mat_text(m))).collect::<serde_json::Map<_, _>>(),
         });
         add_skipped(&mut o, imp);
+        let factors = |f: &walker_derive::derive::NullSpaceForm| json!({"mass_after": mat_text(&f.mass_after), "momentum": mat_text(&f.momentum)});
+        if let Some(f) = &imp.xi_factors {
+            o["xi_pre_impact_state_factors"] = factors(f);
+        }
+        if let Some(f) = &imp.xi_posture_factors {
+            o["xi_factors"] = factors(f);
+        }
         if let Some(el) = &imp.energy_loss {
             o["epsilon"] = json!({
                 "numerator": el.epsilon.numerator_string(Style::Text),
@@ -183,6 +190,9 @@ pub fn to_json(eq: &Equations) -> Value {
     }
     out
 }
+
+/// What the factors of Xi at the posture are, before they are printed.
+const FACTORS_TEXT: &str = "Xi at the posture in its null-space form, M_plus Xi = B (M_plus = Z^T M_bar Z, B = Z^T M_bar J_phi, Z the velocities the impact constraints allow; the n x n solve is made at run time):\n";
 
 pub(crate) fn text_matrix(name: &str, m: &Matrix) -> String {
     let mut s = format!("{name} =\n");
@@ -274,6 +284,11 @@ pub fn to_text(eq: &Equations) -> String {
         if let Some(xi) = &imp.xi_posture {
             s.push_str(&text_matrix("Xi", xi));
         }
+        if let Some(f) = &imp.xi_posture_factors {
+            s.push_str(FACTORS_TEXT);
+            s.push_str(&text_matrix("M_plus", &f.mass_after));
+            s.push_str(&text_matrix("B", &f.momentum));
+        }
         for (p, m) in &imp.xi_limits {
             s.push_str(&text_matrix(&format!("lim {p}->0 Xi"), m));
         }
@@ -342,6 +357,14 @@ pub fn to_latex(eq: &Equations) -> String {
         }
         if let Some(xi) = &imp.xi_posture {
             s.push_str(&format!("\\Xi = {}\n\n", latex_matrix(xi)));
+        }
+        if let Some(f) = &imp.xi_posture_factors {
+            s.push_str(&format!("% {}", FACTORS_TEXT));
+            s.push_str(&format!(
+                "M_+ = {}\n\nB = {}\n\n",
+                latex_matrix(&f.mass_after),
+                latex_matrix(&f.momentum)
+            ));
         }
         if let Some(el) = &imp.energy_loss {
             s.push_str(&format!(
