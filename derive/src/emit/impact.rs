@@ -80,6 +80,15 @@ pub(crate) fn reset_items(
             xi
         }},
     };
+    let xi_doc = match (&imp.xi, &imp.xi_factors) {
+        (Some(_), _) => " Xi(theta-): theta'+ = Xi theta'- (eq. 14), from the symbolic derivation.",
+        (None, Some(_)) => {
+            " Xi(theta-): theta'+ = Xi theta'- (eq. 14), solved here from its symbolic factors M+ Xi = B (the flat Xi is past the derivation budget)."
+        }
+        (None, None) => {
+            " Xi(theta-): theta'+ = Xi theta'- (eq. 14), solved here from the constraint form (past the derivation budget)."
+        }
+    };
     let relabel = vector(body, &imp.relabel_stance, true);
     let impulse = match &imp.impulse {
         Some(l) => {
@@ -141,8 +150,7 @@ pub(crate) fn reset_items(
         pub const EXTENDED_COORDINATES: [&str; #big_n] = [#(#ext_names),*];
         /// What each impact constraint row holds (eq. 13).
         pub const CONSTRAINT_ROWS: [&str; #m_rows] = [#(#rows),*];
-        /// Xi(theta-): theta'+ = Xi theta'- (eq. 14), from the symbolic derivation (or its
-        /// factors M+ Xi = B, or the constraint form, solved here where it was past the budget).
+        #[doc = #xi_doc]
         pub fn impact_map(p: &Params, x: &State) -> [[f64; #n]; #n] #xi
         /// Post-impact coordinates theta+ (eq. 5-6).
         pub fn relabel(p: &Params, x: &State) -> [f64; #n] #relabel

@@ -25,11 +25,45 @@ pub enum Q {
     Big(Box<BigRational>),
 }
 
+/// gcd(a, b) (gcd(0, b) = b). Coefficients mostly fit 64 bits, where this is Stein's binary gcd
+/// on machine words: a 128-bit `%` is a library call of several dozen cycles, and the 64-bit
+/// loop needs no division at all (measured: `Q`'s gcds were 6 % of a 2-link chain's derivation).
 fn gcd_u128(mut a: u128, mut b: u128) -> u128 {
+    if let (Ok(a), Ok(b)) = (u64::try_from(a), u64::try_from(b)) {
+        return gcd_u64(a, b) as u128;
+    }
     while b != 0 {
         (a, b) = (b, a % b);
     }
     a
+}
+
+/// Stein's binary gcd: gcd(a, b) = 2^k gcd(a', b') with the common factors of two taken out,
+/// then odd a' and b' replaced by their difference (even, halved until odd) and the smaller.
+fn gcd_u64(mut a: u64, mut b: u64) -> u64 {
+    if a == 0 || b == 0 {
+        return a | b;
+    }
+    let k = (a | b).trailing_zeros();
+    a >>= a.trailing_zeros();
+    loop {
+        b >>= b.trailing_zeros();
+        if a > b {
+            std::mem::swap(&mut a, &mut b);
+        }
+        b -= a;
+        if b == 0 {
+            return a << k;
+        }
+    }
+}
+
+/// `a / b` for `b` dividing `a`, in 64 bits where both fit.
+fn div_exact_u128(a: u128, b: u128) -> u128 {
+    match (u64::try_from(a), u64::try_from(b)) {
+        (Ok(a), Ok(b)) => (a / b) as u128,
+        _ => a / b,
+    }
 }
 
 impl Q {
@@ -51,15 +85,19 @@ impl Q {
 
     /// `n / d` (`d != 0`) from 128-bit parts, reduced; big when it does not fit.
     fn from_i128(n: i128, d: i128) -> Q {
-        let (mut n, mut d) = if d < 0 { (-n, -d) } else { (n, d) };
+        let (n, d) = if d < 0 { (-n, -d) } else { (n, d) };
         if n == 0 {
             return Q::ZERO;
         }
-        let g = gcd_u128(n.unsigned_abs(), d as u128) as i128;
-        if g > 1 {
-            n /= g;
-            d /= g;
-        }
+        let (na, da) = (n.unsigned_abs(), d as u128);
+        let g = gcd_u128(na, da);
+        let (na, da) = if g > 1 {
+            (div_exact_u128(na, g), div_exact_u128(da, g))
+        } else {
+            (na, da)
+        };
+        // |n| / g <= |n| and d / g <= d, so both fit i128 again (d > 0 came from an i128).
+        let (n, d) = (if n < 0 { -(na as i128) } else { na as i128 }, da as i128);
         match (i64::try_from(n), i64::try_from(d)) {
             (Ok(n), Ok(d)) => Q::Small(n, d),
             _ => Q::Big(Box::new(BigRational::new_raw(
@@ -273,7 +311,8 @@ impl Neg for Q {
 /// nonzero values: the content `gcd / lcm` that makes `x * lcm / gcd` coprime integers.
 pub(crate) fn content<'a>(values: impl Iterator<Item = &'a Q>) -> (BigInt, BigInt) {
     let mut small = true;
-    let (mut g, mut l): (i128, i128) = (0, 1);
+    // In machine words while the lcm fits i64 (|n| and d of a small value do).
+    let (mut g, mut l): (u64, u64) = (0, 1);
     let mut big_g = BigInt::zero();
     let mut big_l = BigInt::one();
     for v in values {
@@ -282,9 +321,10 @@ pub(crate) fn content<'a>(values: impl Iterator<Item = &'a Q>) -> (BigInt, BigIn
         }
         if small {
             if let Q::Small(n, d) = v {
-                let ng = gcd_u128(g as u128, n.unsigned_abs() as u128) as i128;
-                let dl = l / gcd_u128(l as u128, *d as u128) as i128 * *d as i128;
-                if dl <= i64::MAX as i128 {
+                let ng = gcd_u64(g, n.unsigned_abs());
+                let d = d.unsigned_abs();
+                let dl = (l / gcd_u64(l, d)).checked_mul(d);
+                if let Some(dl) = dl.filter(|&dl| dl <= i64::MAX as u64) {
                     g = ng;
                     l = dl;
                     continue;
@@ -328,6 +368,23 @@ mod tests {
             prop_assert_eq!((&x * &y).to_big(), &bx * &by);
             if !y.is_zero() {
                 prop_assert_eq!(&x / &y, Q::from_big(&bx / &by));
+            }
+        }
+    }
+
+    proptest! {
+        /// The binary gcd is Euclid's, on small and on full-width words (with their common
+        /// powers of two drawn large, where its shifts do the work).
+        #[test]
+        fn the_binary_gcd_is_euclids(a in any::<u64>(), b in any::<u64>(), k in 0u32..40) {
+            let euclid = |mut a: u128, mut b: u128| {
+                while b != 0 {
+                    (a, b) = (b, a % b);
+                }
+                a
+            };
+            for (a, b) in [(a, b), (a >> 40, b >> 40), (a.wrapping_shl(k), b.wrapping_shl(k))] {
+                prop_assert_eq!(gcd_u64(a, b) as u128, euclid(a as u128, b as u128));
             }
         }
     }
