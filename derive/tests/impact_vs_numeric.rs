@@ -352,6 +352,12 @@ impl Forms {
     /// The run-time solve of the per-body constraint form at one point: `(Xi, lambda)` per
     /// unit theta'-, with `J_I q'+ = 0` checked.
     fn numeric(&self, at: &Point) -> (Vec<Vec<f64>>, Vec<Vec<f64>>) {
+        let (xi, impulse, _) = self.numeric_with_velocities(at);
+        (xi, impulse)
+    }
+
+    /// [`Forms::numeric`] with the post-impact extended velocities `q'+` per unit theta'-.
+    fn numeric_with_velocities(&self, at: &Point) -> (Vec<Vec<f64>>, Vec<Vec<f64>>, Vec<Vec<f64>>) {
         let name = &self.name;
         let n = self.n;
         let m = self.mass_matrix.at(at);
@@ -361,7 +367,7 @@ impl Forms {
         let (big_n, rows) = (m.len(), j.len());
         if self.continuous {
             // No impulse: the extended velocities go through, theta'+ = dR/dq J_phi theta'-.
-            return (matmul(&dr, &jphi), vec![vec![0.0; n]; rows]);
+            return (matmul(&dr, &jphi), vec![vec![0.0; n]; rows], jphi);
         }
         // [M J^T; J 0] [q'+; lambda] = [M J_phi; 0], one column per stance velocity (eq. 8-9).
         let size = big_n + rows;
@@ -384,7 +390,7 @@ impl Forms {
         let jq = matmul(&j, &qplus);
         assert_matrix_close(&jq, &vec![vec![0.0; n]; rows], &format!("{name}: J_I q'+"));
         // Xi = dR/dq q'+ (eq. 14).
-        (matmul(&dr, &qplus), impulse)
+        (matmul(&dr, &qplus), impulse, qplus)
     }
 
     /// The checks listed in the module doc, at one point.
@@ -420,6 +426,21 @@ impl Forms {
                 &solve(mp.at(at), b.at(at)),
                 &xi,
                 &format!("{name}: M+^-1 B at {at:?}"),
+            );
+            // M+ is the post-impact mass matrix: Xi^T M+ Xi = q'+^T M-bar q'+ (twice the
+            // kinetic energy after the impact, per unit theta'- squared).
+            let (_, _, qplus) = self.numeric_with_velocities(at);
+            let t = |a: &[Vec<f64>]| -> Vec<Vec<f64>> {
+                (0..a[0].len())
+                    .map(|c| a.iter().map(|r| r[c]).collect())
+                    .collect()
+            };
+            assert_matrix_close(
+                &matmul(&t(&xi), &matmul(&mp.at(at), &xi)),
+                &matmul(&t(&qplus), &matmul(&m, &qplus)),
+                &format!(
+                    "{name}: Xi^T M+ Xi against the kinetic energy after the impact at {at:?}"
+                ),
             );
             mp.check_forms(at);
             b.check_forms(at);
@@ -600,6 +621,7 @@ fn every_models_impact_map_matches_the_numeric_constraint_solve() {
         "kneed_walker at the posture",
         "impact_chain3 at the posture",
         // Xi past the budget, its null-space factors M+ Xi = B within it.
+        "impact_chain3 factors",
         "impact_chain5 factors",
         "impact_chain5 factors at the posture",
     ] {

@@ -155,18 +155,21 @@ const XI_STEP: &str = "impact map Xi(theta-) and impulse";
 const XI_POSTURE_STEP: &str = "impact map at the posture Xi(alpha)";
 
 impl Impact {
+    /// Whether the generated code solves the skipped step `k` from the symbolic factors
+    /// `M+ Xi = B` (not the whole constraint form): both Xi(theta-) and Xi(alpha) come from
+    /// the generated `impact_map`, which solves `xi_factors` where they exist (Xi(alpha) is
+    /// `impact_map` at the posture's state).
+    pub fn solved_from_factors(&self, k: &Skipped) -> bool {
+        matches!(k.step, XI_STEP | XI_POSTURE_STEP) && self.xi_factors.is_some()
+    }
+
     /// Each skipped step by name, with how the generated code stands in for it where that is
     /// not the whole constraint form's solve: Xi from its symbolic factors `M+ Xi = B`.
     pub fn skipped_steps(&self) -> Vec<String> {
         self.skipped
             .iter()
             .map(|k| {
-                let factored = match k.step {
-                    XI_STEP => self.xi_factors.is_some(),
-                    XI_POSTURE_STEP => self.xi_posture_factors.is_some(),
-                    _ => false,
-                };
-                if factored {
+                if self.solved_from_factors(k) {
                     format!("{} (Xi solved from its symbolic factors M+ Xi = B)", k.step)
                 } else {
                     k.step.to_string()

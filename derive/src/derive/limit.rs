@@ -168,6 +168,7 @@ pub(crate) fn take_limit(model: &Model, eq: &mut Equations) -> Result<(), Derive
         }
     }
     if let Some(imp) = &mut eq.impact {
+        // (Factors of Xi exist only where Xi was skipped, so a limit model never has them.)
         if let Some(s) = imp.skipped.first() {
             return Err(lim.error(
                 format!(
@@ -209,10 +210,6 @@ pub(crate) fn take_limit(model: &Model, eq: &mut Equations) -> Result<(), Derive
             .as_ref()
             .map(|x| m(x, "the impact map at the posture"))
             .transpose()?;
-        // M+ may turn singular in the limit, where M+^-1 B is not the limit of Xi: the
-        // run-time solve of the limit's constraint form stands in for the factors.
-        imp.xi_factors = None;
-        imp.xi_posture_factors = None;
         for (_, x) in &mut imp.xi_limits {
             *x = m(x, "a limit of the impact map")?;
         }

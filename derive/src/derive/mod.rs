@@ -15,7 +15,7 @@ mod scope;
 mod stance;
 
 pub use error::DeriveError;
-pub use impact::{EnergyLoss, ExtendedImpact, Impact, NullSpaceForm};
+pub use impact::{EnergyLoss, ExtendedImpact, Impact, NullSpaceForm, Skipped};
 pub(crate) use kinematics::time_derivative;
 pub use kinematics::{BodyKinematics, Frame2d};
 pub use limit::Limit;

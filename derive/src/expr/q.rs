@@ -96,7 +96,8 @@ impl Q {
         } else {
             (na, da)
         };
-        // |n| / g <= |n| and d / g <= d, so both fit i128 again (d > 0 came from an i128).
+        // |n| / g <= |n| and d / g <= d, so both fit i128 again (|n| < 2^127: the callers' sums
+        // and products of two i64 values, as for `-n` above; d > 0 came from an i128).
         let (n, d) = (if n < 0 { -(na as i128) } else { na as i128 }, da as i128);
         match (i64::try_from(n), i64::try_from(d)) {
             (Ok(n), Ok(d)) => Q::Small(n, d),

@@ -166,7 +166,7 @@ pub fn to_json(eq: &Equations) -> Value {
             "xi_limits": imp.xi_limits.iter().map(|(s, m)| (s.clone(), mat_text(m))).collect::<serde_json::Map<_, _>>(),
         });
         add_skipped(&mut o, imp);
-        let factors = |f: &walker_derive::derive::NullSpaceForm| json!({"mass_after": mat_text(&f.mass_after), "momentum": mat_text(&f.momentum)});
+        let factors = |f: &walker_derive::derive::NullSpaceForm| json!({"M_plus": mat_text(&f.mass_after), "B": mat_text(&f.momentum)});
         if let Some(f) = &imp.xi_factors {
             o["xi_pre_impact_state_factors"] = factors(f);
         }
@@ -191,8 +191,35 @@ pub fn to_json(eq: &Equations) -> Value {
     out
 }
 
-/// What the factors of Xi at the posture are, before they are printed.
-const FACTORS_TEXT: &str = "Xi at the posture in its null-space form, M_plus Xi = B (M_plus = Z^T M_bar Z, B = Z^T M_bar J_phi, Z the velocities the impact constraints allow; the n x n solve is made at run time):\n";
+/// What the factors of Xi are, before they are printed (after "Xi at the posture" or "Xi in
+/// every pre-impact state").
+const FACTORS_TEXT: &str = " (theta'+ = Xi theta'-) as its null-space factors, M_plus Xi = B: M_plus = Z^T M_bar Z, the post-impact mass matrix (2 K+ = theta'+^T M_plus theta'+), and B = Z^T M_bar J_phi, the momentum the impact keeps, where Z ([J_I; dR/dq] Z = [0; I]) gives the extended velocities the impact constraints allow from theta'+ and J_phi the stance's extended velocities from theta'-; the n x n solve is made at run time:\n";
+
+/// The factors of Xi to print: at the posture, or in every pre-impact state where the model has
+/// no posture factors; with the words for which.
+fn factors_to_print(
+    imp: &walker_derive::derive::Impact,
+) -> Option<(&'static str, &walker_derive::derive::NullSpaceForm)> {
+    match (&imp.xi_posture_factors, &imp.xi_factors) {
+        (Some(f), _) => Some(("at the posture", f)),
+        (None, Some(f)) if imp.xi_posture.is_none() && imp.xi.is_none() => {
+            Some(("in every pre-impact state", f))
+        }
+        _ => None,
+    }
+}
+
+/// After a skipped step that the generated code solves from the printed factors, that note.
+fn factored_note(
+    imp: &walker_derive::derive::Impact,
+    k: &walker_derive::derive::Skipped,
+) -> &'static str {
+    if imp.solved_from_factors(k) && factors_to_print(imp).is_some() {
+        " Xi is printed below as its symbolic factors, M_plus Xi = B, which the generated code solves."
+    } else {
+        ""
+    }
+}
 
 pub(crate) fn text_matrix(name: &str, m: &Matrix) -> String {
     let mut s = format!("{name} =\n");
@@ -279,13 +306,13 @@ pub fn to_text(eq: &Equations) -> String {
             .collect();
         s.push_str(&format!("posture: {}\n", posture.join(", ")));
         for k in &imp.skipped {
-            s.push_str(&format!("skipped: {k}\n"));
+            s.push_str(&format!("skipped: {k}{}\n", factored_note(imp, k)));
         }
         if let Some(xi) = &imp.xi_posture {
             s.push_str(&text_matrix("Xi", xi));
         }
-        if let Some(f) = &imp.xi_posture_factors {
-            s.push_str(FACTORS_TEXT);
+        if let Some((at, f)) = factors_to_print(imp) {
+            s.push_str(&format!("Xi {at}{FACTORS_TEXT}"));
             s.push_str(&text_matrix("M_plus", &f.mass_after));
             s.push_str(&text_matrix("B", &f.momentum));
         }
@@ -353,13 +380,13 @@ pub fn to_latex(eq: &Equations) -> String {
             latex_matrix(&imp.extended.constraint_jacobian)
         ));
         for k in &imp.skipped {
-            s.push_str(&format!("% skipped: {k}\n\n"));
+            s.push_str(&format!("% skipped: {k}{}\n\n", factored_note(imp, k)));
         }
         if let Some(xi) = &imp.xi_posture {
             s.push_str(&format!("\\Xi = {}\n\n", latex_matrix(xi)));
         }
-        if let Some(f) = &imp.xi_posture_factors {
-            s.push_str(&format!("% {}", FACTORS_TEXT));
+        if let Some((at, f)) = factors_to_print(imp) {
+            s.push_str(&format!("% \\Xi {at}{FACTORS_TEXT}"));
             s.push_str(&format!(
                 "M_+ = {}\n\nB = {}\n\n",
                 latex_matrix(&f.mass_after),
