@@ -42,6 +42,10 @@ pub struct StepArgs {
     /// Skip the SciPy baseline.
     #[arg(long)]
     no_scipy: bool,
+    /// Alternate SciPy's run and ours this many times; each round's ratio is taken from the two
+    /// runs next to each other, and the median round is reported with the range.
+    #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(u32).range(1..=50))]
+    pairs: u32,
     /// Skip the 300-point sweep.
     #[arg(long)]
     no_sweep: bool,
@@ -187,38 +191,79 @@ pub fn run(a: &StepArgs) -> Result<(), String> {
         x.as_ref()
     );
 
-    let scipy = if a.no_scipy {
-        Err("skipped (--no-scipy)".to_string())
-    } else {
-        scipy_steps(a, w, &x)
-    };
+    // SciPy's run, then ours, `pairs` times: the machine's speed drifts over seconds (other
+    // jobs, its clock), and a ratio of two runs next to each other sees the same machine.
+    let pairs = if a.no_scipy { 1 } else { a.pairs as usize };
+    let mut scipy_runs = Vec::new();
+    let mut our_runs: Vec<Vec<Ours>> = Vec::new();
+    for _ in 0..pairs {
+        scipy_runs.push(if a.no_scipy {
+            Err("skipped (--no-scipy)".to_string())
+        } else {
+            scipy_steps(a, w, &x)
+        });
+        let mut round = Vec::new();
+        for &rtol in &a.rtol {
+            let opts = Options {
+                rtol,
+                atol: a.atol,
+                ..Options::default()
+            };
+            round.push(our_step(w, &x, &opts, a.min_seconds)?);
+        }
+        our_runs.push(round);
+    }
+    let scipy = scipy_runs.swap_remove(0);
     println!(
         "## One step, impact to impact (all {} contacts watched; SciPy: one terminal event)\n",
         w.contact_names().len()
     );
-    println!("| rtol | ours [us] | rhs evals (acc/rej steps) | SciPy DOP853 [us] | SciPy rhs evals | SciPy / ours | strike time diff | pre-impact state diff |");
+    println!("| rtol | ours [us] | rhs evals (acc/rej steps) | SciPy DOP853 [us] | SciPy rhs evals | SciPy / ours (range over the pairs) | strike time diff | pre-impact state diff |");
     println!("|---|---|---|---|---|---|---|---|");
+    let median = |mut v: Vec<f64>| -> Option<f64> {
+        v.sort_by(f64::total_cmp);
+        (!v.is_empty()).then(|| v[v.len() / 2])
+    };
     for (k, &rtol) in a.rtol.iter().enumerate() {
-        let opts = Options {
-            rtol,
-            atol: a.atol,
-            ..Options::default()
-        };
-        let o = our_step(w, &x, &opts, a.min_seconds)?;
+        let o = &our_runs[0][k];
         let s = scipy.as_ref().ok().and_then(|v| v["runs"].get(k));
         let col = |f: &dyn Fn(&serde_json::Value) -> Option<String>| {
             s.and_then(f).unwrap_or_else(|| "-".into())
         };
-        let s_cpu = s.and_then(|r| r["cpu_s"].as_f64());
+        // Per pair: SciPy's CPU time and ours (the first pair's SciPy run is `scipy`).
+        let pair_cpu: Vec<(Option<f64>, f64)> = std::iter::once(&scipy)
+            .chain(&scipy_runs)
+            .zip(&our_runs)
+            .map(|(sr, or)| {
+                let sc = sr.as_ref().ok().and_then(|v| v["runs"][k]["cpu_s"].as_f64());
+                (sc, or[k].cpu_s)
+            })
+            .collect();
+        let ours_cpu = median(pair_cpu.iter().map(|p| p.1).collect()).unwrap_or(o.cpu_s);
+        let scipy_cpu = median(pair_cpu.iter().filter_map(|p| p.0).collect());
+        let ratios: Vec<f64> = pair_cpu
+            .iter()
+            .filter_map(|&(sc, oc)| Some(sc? / oc))
+            .collect();
+        let (lo, hi) = ratios
+            .iter()
+            .fold((f64::INFINITY, 0.0_f64), |(l, h), &r| (l.min(r), h.max(r)));
+        let ratio = median(ratios.clone()).map_or("-".into(), |r| {
+            if ratios.len() > 1 {
+                format!("{r:.0}x ({lo:.0}-{hi:.0}x, {} pairs)", ratios.len())
+            } else {
+                format!("{r:.0}x")
+            }
+        });
         println!(
             "| {rtol:.0e} | {:.2} | {} ({}/{}) | {} | {} | {} | {} | {} |",
-            o.cpu_s * 1e6,
+            ours_cpu * 1e6,
             o.rhs_evals,
             o.accepted,
             o.rejected,
-            col(&|r| Some(format!("{:.1}", r["cpu_s"].as_f64()? * 1e6))),
+            scipy_cpu.map_or("-".into(), |c| format!("{:.1}", c * 1e6)),
             col(&|r| Some(r["nfev"].as_u64()?.to_string())),
-            s_cpu.map_or("-".into(), |c| format!("{:.0}x", c / o.cpu_s)),
+            ratio,
             col(&|r| Some(format!(
                 "{:.1e}",
                 ((r["t_strike"].as_f64()? - o.t_strike) / o.t_strike).abs()
@@ -236,7 +281,7 @@ pub fn run(a: &StepArgs) -> Result<(), String> {
     }
     match &scipy {
         Ok(v) => println!(
-            "\nSciPy {}; its CPU time per step from time.process_time.",
+            "\nSciPy {}; its CPU time per step from time.process_time. SciPy's run and ours alternate in pairs (`--pairs`); the times are the medians over the pairs, the ratio the median pair's.",
             v["scipy"].as_str().unwrap_or("?")
         ),
         Err(e) => println!("\nSciPy baseline not run: {e}"),

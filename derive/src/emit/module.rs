@@ -440,6 +440,16 @@ pub fn module(eq: &Equations, rt: &TokenStream) -> TokenStream {
             }
         }
 
+        /// sin x (x in rad): the runtime's inlined series (`model::trig`), about half of
+        /// libm's instructions in the generated equations.
+        #[allow(dead_code)]
+        #[inline(always)]
+        fn __sin(x: f64) -> f64 { #rt::model::trig::sin(x) }
+        /// cos x (x in rad), as `__sin`.
+        #[allow(dead_code)]
+        #[inline(always)]
+        fn __cos(x: f64) -> f64 { #rt::model::trig::cos(x) }
+
         /// Mass matrix M(q) (eq. 3).
         pub fn mass_matrix(p: &Params, x: &State) -> [[f64; #n]; #n] #mass
         /// Coriolis and centrifugal terms c(q, q').

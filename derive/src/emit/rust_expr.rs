@@ -79,11 +79,11 @@ fn factor(cse: &mut Cse, f: &Factor) -> String {
             power(cse, s, *e)
         }
         Factor::Cos(a, e) => {
-            let c = cse.bind("c", format!("({}).cos()", angle(a)));
+            let c = cse.bind("c", format!("__cos({})", angle(a)));
             power(cse, c, *e)
         }
         Factor::Sin(a, e) => {
-            let s = cse.bind("s", format!("({}).sin()", angle(a)));
+            let s = cse.bind("s", format!("__sin({})", angle(a)));
             power(cse, s, *e)
         }
     }

@@ -12,6 +12,7 @@ mod gait;
 mod info;
 mod phase;
 mod state;
+pub mod trig;
 mod walker;
 
 pub use gait::{GaitDescriptor, VelocityRatio};

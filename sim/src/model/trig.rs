@@ -1,0 +1,227 @@
+//! Sine and cosine for the generated equations, inlined where they are called.
+//!
+//! Why not `f64::sin`: sines and cosines were a fifth of a simulated step's instructions
+//! (crossed_frames at rtol 1e-6: 4.5k of 22.1k, libm's `sin` about 57 instructions a call and
+//! `sincos` about 114, counted with callgrind). A generated function evaluates a handful of them
+//! at angles of a few radians; these inline into it, share the argument reduction between the
+//! sine and the cosine of one angle, and cost about 30 instructions each.
+//!
+//! How:
+//! - Reduction: `x = k pi/2 + r` with `k` the nearest integer to `x 2/pi` and `|r| <= pi/4`
+//!   (Cody and Waite): `r = ((x - k P1) - k P2) - k P3` with `P1 + P2 + P3 = pi/2` to about
+//!   1e-37, `P1` and `P2` of 33 significant bits, so `k P1` and `k P2` are exact for
+//!   `|k| < 2^20` and `x - k P1` loses nothing.
+//! - On `|r| <= pi/4` the Taylor series: `sin r` through `r^17/17!` and `cos r` through
+//!   `r^16/16!`, whose first omitted terms are below 1e-19 and 3e-18 there (a thirtieth of an
+//!   ulp of the results), by Horner's rule in `z = r^2`.
+//! - The quadrant `k mod 4` picks `+-sin r` or `+-cos r`.
+//! - `|x| > 64` (and NaN, infinities) goes to `f64::sin`/`f64::cos`: further out the reduced
+//!   argument's roundings grow to an ulp of it. A walker's angles stay within a few turns.
+//! - `|x| < 2^-26` gives `sin x = x` (the next term is below half an ulp), which keeps the sign
+//!   of -0.
+//!
+//! Accuracy, tested against libm over a million arguments up to 64 rad: within 1 ulp of `f64::sin` and
+//! `f64::cos` (which are correctly rounded for almost all arguments), so a result differs from
+//! the true value by at most about 1.5 ulp.
+
+/// Largest |x| [rad] reduced here; beyond it, libm. (Further out the reduced argument's two
+/// roundings, of `x - k P1 - k P2` and of `- k P3`, reach an ulp of r: measured 2 ulp at 3.8e4.)
+const REDUCED_UP_TO: f64 = 64.0;
+/// Below this |x| [rad], sin x rounds to x: x^3/6 is under half an ulp of x.
+const TINY: f64 = 1.0 / 67_108_864.0;
+/// 2/pi.
+const TWO_OVER_PI: f64 = std::f64::consts::FRAC_2_PI;
+/// pi/2 = P1 + P2 + P3 (to about 1e-37): 33, 33 and 53 significant bits.
+const P1: f64 = f64::from_bits(0x3ff9_21fb_5440_0000);
+const P2: f64 = f64::from_bits(0x3dd0_b461_1a60_0000);
+const P3: f64 = f64::from_bits(0x3ba3_198a_2e03_7073);
+/// 1.5 * 2^52: adding and subtracting it rounds a value below 2^51 to the nearest integer
+/// (ties to even) in the default rounding mode, without a library call.
+const ROUNDER: f64 = 6_755_399_441_055_744.0;
+
+/// `1/(2j+1)!` for j = 1..=8, signed: the sine series after `r`.
+const SIN: [f64; 8] = [
+    -1.0 / 6.0,
+    1.0 / 120.0,
+    -1.0 / 5040.0,
+    1.0 / 362_880.0,
+    -1.0 / 39_916_800.0,
+    1.0 / 6_227_020_800.0,
+    -1.0 / 1_307_674_368_000.0,
+    1.0 / 355_687_428_096_000.0,
+];
+/// `1/(2j)!` for j = 1..=8, signed: the cosine series after 1.
+const COS: [f64; 8] = [
+    -1.0 / 2.0,
+    1.0 / 24.0,
+    -1.0 / 720.0,
+    1.0 / 40_320.0,
+    -1.0 / 3_628_800.0,
+    1.0 / 479_001_600.0,
+    -1.0 / 87_178_291_200.0,
+    1.0 / 20_922_789_888_000.0,
+];
+
+/// `(k mod 4, r)` with `x = k pi/2 + r`, `|r| <= pi/4` (for `|x| <= REDUCED_UP_TO`).
+#[inline(always)]
+fn reduce(x: f64) -> (u32, f64) {
+    // Most of a walker's angles: already reduced.
+    if x.abs() <= std::f64::consts::FRAC_PI_4 {
+        return (0, x);
+    }
+    let k = (x * TWO_OVER_PI + ROUNDER) - ROUNDER;
+    let r = ((x - k * P1) - k * P2) - k * P3;
+    // |k| < 2^17: exact as an integer; its two low bits are the quadrant (two's complement).
+    ((k as i64 as u32) & 3, r)
+}
+
+/// sin r on |r| <= pi/4: r + r z (S1 + z (S2 + ...)), z = r^2.
+#[inline(always)]
+fn sin_series(r: f64) -> f64 {
+    let z = r * r;
+    let mut p = SIN[7];
+    for c in SIN[..7].iter().rev() {
+        p = p * z + c;
+    }
+    r + r * z * p
+}
+
+/// cos r on |r| <= pi/4: 1 + z (C1 + z (C2 + ...)), z = r^2.
+#[inline(always)]
+fn cos_series(r: f64) -> f64 {
+    let z = r * r;
+    let mut p = COS[7];
+    for c in COS[..7].iter().rev() {
+        p = p * z + c;
+    }
+    1.0 + z * p
+}
+
+/// sin x (x in rad).
+#[inline(always)]
+pub fn sin(x: f64) -> f64 {
+    if !(x.abs() <= REDUCED_UP_TO) {
+        return x.sin();
+    }
+    if x.abs() < TINY {
+        return x;
+    }
+    let (q, r) = reduce(x);
+    // sin(k pi/2 + r) = sin r, cos r, -sin r, -cos r for k mod 4 = 0, 1, 2, 3.
+    let v = if q & 1 == 0 {
+        sin_series(r)
+    } else {
+        cos_series(r)
+    };
+    if q & 2 == 0 {
+        v
+    } else {
+        -v
+    }
+}
+
+/// cos x (x in rad).
+#[inline(always)]
+pub fn cos(x: f64) -> f64 {
+    if !(x.abs() <= REDUCED_UP_TO) {
+        return x.cos();
+    }
+    let (q, r) = reduce(x);
+    // cos(k pi/2 + r) = cos r, -sin r, -cos r, sin r for k mod 4 = 0, 1, 2, 3.
+    let v = if q & 1 == 0 {
+        cos_series(r)
+    } else {
+        sin_series(r)
+    };
+    if (q + 1) & 2 == 0 {
+        v
+    } else {
+        -v
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Distance in ulps of `a` from `b` (both finite, of one sign or zero).
+    fn ulps(a: f64, b: f64) -> f64 {
+        if a == b {
+            return 0.0;
+        }
+        let ulp = |x: f64| {
+            let x = x.abs().max(f64::MIN_POSITIVE);
+            f64::from_bits(x.to_bits() + 1) - x
+        };
+        (a - b).abs() / ulp(b)
+    }
+
+    /// xorshift64*: seeded.
+    fn unit(s: &mut u64) -> f64 {
+        *s ^= *s >> 12;
+        *s ^= *s << 25;
+        *s ^= *s >> 27;
+        (s.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 11) as f64 / (1u64 << 53) as f64
+    }
+
+    #[test]
+    fn within_one_ulp_of_libm() {
+        let mut s = 0x9E37_79B9_7F4A_7C15u64;
+        let mut worst = 0.0_f64;
+        // Walker angles (a few rad), the reduction's whole range, and small arguments.
+        for (range, count) in [
+            (10.0, 400_000),
+            (REDUCED_UP_TO, 400_000),
+            (1e-3, 200_000),
+            (1e-7, 50_000),
+        ] {
+            for _ in 0..count {
+                let x = range * (2.0 * unit(&mut s) - 1.0);
+                for (ours, libm) in [(sin(x), x.sin()), (cos(x), x.cos())] {
+                    // Near a zero of the function the result is tiny and its ulp too: there the
+                    // error is measured against the ulp of 1e-16 absolute (libm's own).
+                    let e = if libm.abs() < 1e-8 {
+                        (ours - libm).abs() / f64::EPSILON
+                    } else {
+                        ulps(ours, libm)
+                    };
+                    assert!(
+                        e <= 1.0,
+                        "x = {x:e}: ours {ours:e}, libm {libm:e} ({e} ulp)"
+                    );
+                    worst = worst.max(e);
+                }
+            }
+        }
+        assert!(worst > 0.0, "no argument differed: was libm called?");
+    }
+
+    #[test]
+    fn quadrant_boundaries_signs_and_special_values() {
+        use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI};
+        for k in -8..=8 {
+            for dx in [-1e-9, 0.0, 1e-9] {
+                let x = k as f64 * FRAC_PI_2 + dx;
+                assert!((sin(x) - x.sin()).abs() <= 2.0 * f64::EPSILON, "sin({x})");
+                assert!((cos(x) - x.cos()).abs() <= 2.0 * f64::EPSILON, "cos({x})");
+                let y = k as f64 * FRAC_PI_2 + FRAC_PI_4 + dx;
+                assert!(
+                    ulps(sin(y), y.sin()) <= 1.0 && ulps(cos(y), y.cos()) <= 1.0,
+                    "{y}"
+                );
+            }
+        }
+        assert_eq!(sin(0.0).to_bits(), 0.0f64.to_bits());
+        assert_eq!(sin(-0.0).to_bits(), (-0.0f64).to_bits());
+        assert_eq!(cos(0.0), 1.0);
+        assert!((sin(PI)).abs() < 2e-16);
+        for x in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+            assert!(sin(x).is_nan() && cos(x).is_nan());
+        }
+        // Past the reduced range: libm's own values.
+        for x in [REDUCED_UP_TO + 1.0, -3e7, 1e300] {
+            assert_eq!(sin(x), x.sin());
+            assert_eq!(cos(x), x.cos());
+        }
+    }
+}
