@@ -440,8 +440,8 @@ pub fn module(eq: &Equations, rt: &TokenStream) -> TokenStream {
             }
         }
 
-        /// sin x (x in rad): the runtime's inlined series (`model::trig`), about half of
-        /// libm's instructions in the generated equations.
+        /// sin x (x in rad): the runtime's inlined series (`model::trig`), cheaper than libm's
+        /// call in the generated equations.
         #[allow(dead_code)]
         #[inline(always)]
         fn __sin(x: f64) -> f64 { #rt::model::trig::sin(x) }
