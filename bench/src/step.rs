@@ -213,16 +213,19 @@ pub fn run(a: &StepArgs) -> Result<(), String> {
         }
         our_runs.push(round);
     }
-    let scipy = scipy_runs.swap_remove(0);
+    // (`remove`, not `swap_remove`: the later pairs keep their order.)
+    let scipy = scipy_runs.remove(0);
     println!(
         "## One step, impact to impact (all {} contacts watched; SciPy: one terminal event)\n",
         w.contact_names().len()
     );
     println!("| rtol | ours [us] | rhs evals (acc/rej steps) | SciPy DOP853 [us] | SciPy rhs evals | SciPy / ours (range over the pairs) | strike time diff | pre-impact state diff |");
     println!("|---|---|---|---|---|---|---|---|");
+    // The middle value, or the mean of the two middle values of an even count.
     let median = |mut v: Vec<f64>| -> Option<f64> {
         v.sort_by(f64::total_cmp);
-        (!v.is_empty()).then(|| v[v.len() / 2])
+        let n = v.len();
+        (n > 0).then(|| (v[(n - 1) / 2] + v[n / 2]) / 2.0)
     };
     for (k, &rtol) in a.rtol.iter().enumerate() {
         let o = &our_runs[0][k];
@@ -235,7 +238,10 @@ pub fn run(a: &StepArgs) -> Result<(), String> {
             .chain(&scipy_runs)
             .zip(&our_runs)
             .map(|(sr, or)| {
-                let sc = sr.as_ref().ok().and_then(|v| v["runs"][k]["cpu_s"].as_f64());
+                let sc = sr
+                    .as_ref()
+                    .ok()
+                    .and_then(|v| v["runs"][k]["cpu_s"].as_f64());
                 (sc, or[k].cpu_s)
             })
             .collect();

@@ -81,6 +81,8 @@ fn model_files() -> Vec<PathBuf> {
 
 /// Values of every symbol at one point: parameters, coordinates, descriptors.
 type Point = BTreeMap<String, f64>;
+/// A numeric matrix, row by row.
+type Rows = Vec<Vec<f64>>;
 
 /// A printed expression evaluated as plain f64 arithmetic, as a person copying it out of
 /// `walker derive` (and the emitted Rust, which prints the same form) computes it.
@@ -357,7 +359,7 @@ impl Forms {
     }
 
     /// [`Forms::numeric`] with the post-impact extended velocities `q'+` per unit theta'-.
-    fn numeric_with_velocities(&self, at: &Point) -> (Vec<Vec<f64>>, Vec<Vec<f64>>, Vec<Vec<f64>>) {
+    fn numeric_with_velocities(&self, at: &Point) -> (Rows, Rows, Rows) {
         let name = &self.name;
         let n = self.n;
         let m = self.mass_matrix.at(at);

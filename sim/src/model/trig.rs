@@ -21,9 +21,13 @@
 //! - `|x| < 2^-26` gives `sin x = x` (the next term is below half an ulp), which keeps the sign
 //!   of -0.
 //!
-//! Accuracy, tested against libm over a million arguments up to 64 rad: within 1 ulp of `f64::sin` and
-//! `f64::cos` (which are correctly rounded for almost all arguments), so a result differs from
-//! the true value by at most about 1.5 ulp.
+//! Accuracy: at most about 1.5 ulp from the true value, so within 2 ulp of `f64::sin` and
+//! `f64::cos` (glibc's are correctly rounded for almost all arguments). The reduced argument is
+//! one double without its rounding's tail, and its half-ulp error becomes about one ulp of the
+//! result where |r| sits just above a power of two; `1 + z p` adds a little to the cosine. A
+//! review measured 1.496 ulp at worst over 6e7 random and 1.2e8 targeted arguments, and about
+//! 17 % of results one ulp from libm's. The tests check 2 ulp against libm over a million
+//! arguments and at every multiple of pi/4 up to 64 rad.
 
 /// Largest |x| [rad] reduced here; beyond it, libm. (Further out the reduced argument's two
 /// roundings, of `x - k P1 - k P2` and of `- k P3`, reach an ulp of r: measured 2 ulp at 3.8e4.)
@@ -101,7 +105,8 @@ fn cos_series(r: f64) -> f64 {
 /// sin x (x in rad).
 #[inline(always)]
 pub fn sin(x: f64) -> f64 {
-    if !(x.abs() <= REDUCED_UP_TO) {
+    // (NaN fails the comparison and goes to libm too.)
+    if x.abs() > REDUCED_UP_TO || x.is_nan() {
         return x.sin();
     }
     if x.abs() < TINY {
@@ -124,7 +129,7 @@ pub fn sin(x: f64) -> f64 {
 /// cos x (x in rad).
 #[inline(always)]
 pub fn cos(x: f64) -> f64 {
-    if !(x.abs() <= REDUCED_UP_TO) {
+    if x.abs() > REDUCED_UP_TO || x.is_nan() {
         return x.cos();
     }
     let (q, r) = reduce(x);
@@ -144,17 +149,18 @@ pub fn cos(x: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use std::f64::consts::{FRAC_PI_4, PI};
 
-    /// Distance in ulps of `a` from `b` (both finite, of one sign or zero).
+    /// Distance in ulps of `a` from `b` (finite), in the smaller of the two ulps around |b|
+    /// (below a power of two it is half the one above), so an error is never undercounted.
     fn ulps(a: f64, b: f64) -> f64 {
         if a == b {
             return 0.0;
         }
-        let ulp = |x: f64| {
-            let x = x.abs().max(f64::MIN_POSITIVE);
-            f64::from_bits(x.to_bits() + 1) - x
-        };
-        (a - b).abs() / ulp(b)
+        let x = b.abs().max(f64::MIN_POSITIVE);
+        let up = f64::from_bits(x.to_bits() + 1) - x;
+        let down = x - f64::from_bits(x.to_bits() - 1);
+        (a - b).abs() / up.min(down)
     }
 
     /// xorshift64*: seeded.
@@ -166,9 +172,9 @@ mod tests {
     }
 
     #[test]
-    fn within_one_ulp_of_libm() {
+    fn within_two_ulp_of_libm() {
         let mut s = 0x9E37_79B9_7F4A_7C15u64;
-        let mut worst = 0.0_f64;
+        let (mut worst, mut differ) = (0.0_f64, 0usize);
         // Walker angles (a few rad), the reduction's whole range, and small arguments.
         for (range, count) in [
             (10.0, 400_000),
@@ -179,43 +185,46 @@ mod tests {
             for _ in 0..count {
                 let x = range * (2.0 * unit(&mut s) - 1.0);
                 for (ours, libm) in [(sin(x), x.sin()), (cos(x), x.cos())] {
-                    // Near a zero of the function the result is tiny and its ulp too: there the
-                    // error is measured against the ulp of 1e-16 absolute (libm's own).
-                    let e = if libm.abs() < 1e-8 {
-                        (ours - libm).abs() / f64::EPSILON
-                    } else {
-                        ulps(ours, libm)
-                    };
+                    let e = ulps(ours, libm);
                     assert!(
-                        e <= 1.0,
+                        e <= 2.0,
                         "x = {x:e}: ours {ours:e}, libm {libm:e} ({e} ulp)"
                     );
                     worst = worst.max(e);
+                    differ += usize::from(e > 0.0);
                 }
             }
         }
-        assert!(worst > 0.0, "no argument differed: was libm called?");
+        // Some results differ (libm is not what is being called), and most do not.
+        assert!(worst > 0.0 && differ < 2 * 1_050_000 / 3, "{differ} differ");
     }
 
     #[test]
-    fn quadrant_boundaries_signs_and_special_values() {
-        use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI};
-        for k in -8..=8 {
-            for dx in [-1e-9, 0.0, 1e-9] {
-                let x = k as f64 * FRAC_PI_2 + dx;
-                assert!((sin(x) - x.sin()).abs() <= 2.0 * f64::EPSILON, "sin({x})");
-                assert!((cos(x) - x.cos()).abs() <= 2.0 * f64::EPSILON, "cos({x})");
-                let y = k as f64 * FRAC_PI_2 + FRAC_PI_4 + dx;
-                assert!(
-                    ulps(sin(y), y.sin()) <= 1.0 && ulps(cos(y), y.cos()) <= 1.0,
-                    "{y}"
-                );
+    fn every_multiple_of_a_quarter_turn_signs_and_special_values() {
+        // The quadrant boundaries (sin or cos tiny there: compared in relative ulps), the ends of
+        // the series' interval, and their neighbours, within the reduced range.
+        for k in -81..=81 {
+            let c = k as f64 * FRAC_PI_4;
+            for x in [c - 1e-9, c, c + 1e-9, f64::from_bits(c.to_bits() + 1)] {
+                if x.abs() > REDUCED_UP_TO {
+                    continue;
+                }
+                assert!(ulps(sin(x), x.sin()) <= 2.0, "sin({x:e}) = {:e}", sin(x));
+                assert!(ulps(cos(x), x.cos()) <= 2.0, "cos({x:e}) = {:e}", cos(x));
             }
         }
+        // A worst case a review found: two doubles from libm (1.49 ulp from the true value).
+        let x = 53.154712663749024;
+        assert!((ulps(sin(x), x.sin()) - 2.0).abs() < 1e-9, "{:e}", sin(x));
         assert_eq!(sin(0.0).to_bits(), 0.0f64.to_bits());
         assert_eq!(sin(-0.0).to_bits(), (-0.0f64).to_bits());
         assert_eq!(cos(0.0), 1.0);
-        assert!((sin(PI)).abs() < 2e-16);
+        assert!(ulps(sin(PI), PI.sin()) <= 2.0 && sin(PI) > 1e-16);
+        // Odd and even exactly (the guards of mirrored spokes compare as they should).
+        for x in [0.3, 1.1, 2.5, 40.0] {
+            assert_eq!(sin(-x), -sin(x));
+            assert_eq!(cos(-x), cos(x));
+        }
         for x in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
             assert!(sin(x).is_nan() && cos(x).is_nan());
         }
