@@ -4,8 +4,8 @@
 //! (crossed_frames at rtol 1e-6: 4.5k of 22.1k, libm's `sin` about 57 instructions a call and
 //! `sincos` about 114, counted with callgrind). A generated function evaluates a handful of them
 //! at angles of a few radians; these inline into it, share the argument reduction between the
-//! sine and the cosine of one angle and skip it for |x| <= pi/4. The step then takes 7.4 % fewer
-//! instructions at rtol 1e-6 and 10 % fewer at 1e-10 (docs/simulation-speed.md).
+//! sine and the cosine of one angle and skip it for |x| <= pi/4. The step then takes 6.9 % fewer
+//! instructions at rtol 1e-6 and 9.6 % fewer at 1e-10 (docs/simulation-speed.md).
 //!
 //! How:
 //! - Reduction: `x = k pi/2 + r` with `k` the nearest integer to `x 2/pi` and `|r| <= pi/4`
