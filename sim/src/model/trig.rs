@@ -80,26 +80,24 @@ fn reduce(x: f64) -> (u32, f64) {
     ((k as i64 as u32) & 3, r)
 }
 
+/// c[0] + z (c[1] + z (c[2] + ...)) by Horner's rule.
+#[inline(always)]
+fn horner(c: &[f64; 8], z: f64) -> f64 {
+    c[..7].iter().rev().fold(c[7], |p, &k| p * z + k)
+}
+
 /// sin r on |r| <= pi/4: r + r z (S1 + z (S2 + ...)), z = r^2.
 #[inline(always)]
 fn sin_series(r: f64) -> f64 {
     let z = r * r;
-    let mut p = SIN[7];
-    for c in SIN[..7].iter().rev() {
-        p = p * z + c;
-    }
-    r + r * z * p
+    r + r * z * horner(&SIN, z)
 }
 
 /// cos r on |r| <= pi/4: 1 + z (C1 + z (C2 + ...)), z = r^2.
 #[inline(always)]
 fn cos_series(r: f64) -> f64 {
     let z = r * r;
-    let mut p = COS[7];
-    for c in COS[..7].iter().rev() {
-        p = p * z + c;
-    }
-    1.0 + z * p
+    1.0 + z * horner(&COS, z)
 }
 
 /// sin x (x in rad).
