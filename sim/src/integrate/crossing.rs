@@ -26,6 +26,21 @@ pub(crate) struct Cubic {
     d: f64,
 }
 
+/// Whether all four Bernstein coefficients `b` of a cubic are above `margin` (falling guards),
+/// below `-margin` (rising), or either, so that the cubic is too. Four comparisons rather than a
+/// chain of `min`s (each of which must look for NaN): the same answer for numbers, and a NaN
+/// coefficient is never clear.
+#[inline(always)]
+fn hull_clear(b: [f64; 4], dir: Direction, margin: f64) -> bool {
+    let above = || b.iter().all(|&v| v > margin);
+    let below = || b.iter().all(|&v| v < -margin);
+    match dir {
+        Direction::Falling => above(),
+        Direction::Rising => below(),
+        Direction::Either => above() || below(),
+    }
+}
+
 impl Cubic {
     /// The Hermite cubic with p(0) = `g0`, p(1) = `g1`, p'(0) = `s0`, p'(1) = `s1` (slopes per
     /// unit theta: h times the time rates).
@@ -132,13 +147,7 @@ impl Cubic {
         let p1 = self.d + self.c * THIRD;
         let p2 = p1 + (self.c + self.b) * THIRD;
         let p3 = self.a + self.b + self.c + self.d;
-        match dir {
-            Direction::Falling => self.d.min(p1).min(p2).min(p3) > margin,
-            Direction::Rising => self.d.max(p1).max(p2).max(p3) < -margin,
-            Direction::Either => {
-                self.d.min(p1).min(p2).min(p3) > margin || self.d.max(p1).max(p2).max(p3) < -margin
-            }
-        }
+        hull_clear([self.d, p1, p2, p3], dir, margin)
     }
 
     /// [`Cubic::clear`] of the Hermite cubic with end values `g0`, `g1` and end slopes `s0`, `s1`
@@ -155,14 +164,7 @@ impl Cubic {
         margin: f64,
     ) -> bool {
         const THIRD: f64 = 1.0 / 3.0;
-        let (b1, b2) = (g0 + s0 * THIRD, g1 - s1 * THIRD);
-        let lo = || g0.min(b1).min(b2).min(g1);
-        let hi = || g0.max(b1).max(b2).max(g1);
-        match dir {
-            Direction::Falling => lo() > margin,
-            Direction::Rising => hi() < -margin,
-            Direction::Either => lo() > margin || hi() < -margin,
-        }
+        hull_clear([g0, g0 + s0 * THIRD, g1 - s1 * THIRD, g1], dir, margin)
     }
 
     /// Interior points of (0, 1) where the guard may reach its triggering side although it is
