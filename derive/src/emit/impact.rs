@@ -47,12 +47,21 @@ pub(crate) fn reset_items(
         (Some(xi), _) => matrix(body, xi, true),
         // M+ Xi = B (the null-space form): one n x n LU solve.
         (None, Some(f)) => {
-            let (mp, b) = (
-                matrix(body, &f.mass_after, true),
-                matrix(body, &f.momentum, true),
-            );
+            // Both factors in one body, so their sines and shared powers are computed once (as
+            // M and the forcing in `__dynamics`).
+            let refs: Vec<&Expr> = f.mass_after.data.iter().chain(&f.momentum.data).collect();
+            let factors = body(&refs, true, &|v: &[String]| {
+                let rows = |m: &[String]| {
+                    let r: Vec<String> = m
+                        .chunks(n)
+                        .map(|row| format!("[{}]", row.join(", ")))
+                        .collect();
+                    format!("[{}]", r.join(", "))
+                };
+                format!("({}, {})", rows(&v[..n * n]), rows(&v[n * n..]))
+            });
             quote! {{
-                let (mp, b): ([[f64; #n]; #n], [[f64; #n]; #n]) = (#mp, #b);
+                let (mp, b): ([[f64; #n]; #n], [[f64; #n]; #n]) = #factors;
                 let lu = #rt::nalgebra::SMatrix::<f64, #n, #n>::from_fn(|i, j| mp[i][j]).lu();
                 let rhs = #rt::nalgebra::SMatrix::<f64, #n, #n>::from_fn(|i, j| b[i][j]);
                 match lu.solve(&rhs) {
