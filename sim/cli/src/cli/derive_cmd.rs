@@ -209,15 +209,17 @@ fn factors_to_print(
     }
 }
 
-/// After a skipped step that the generated code solves from the printed factors, that note.
+/// After a skipped step that the generated code solves from symbolic factors, where factors are
+/// printed: which (at the posture, or in every pre-impact state).
 fn factored_note(
     imp: &walker_derive::derive::Impact,
     k: &walker_derive::derive::Skipped,
-) -> &'static str {
-    if imp.solved_from_factors(k) && factors_to_print(imp).is_some() {
-        " Xi is printed below as its symbolic factors, M_plus Xi = B, which the generated code solves."
-    } else {
-        ""
+) -> String {
+    match factors_to_print(imp) {
+        Some((at, _)) if imp.solved_from_factors(k) => format!(
+            " The generated code solves Xi from its symbolic factors M_plus Xi = B; they are printed below {at}."
+        ),
+        _ => String::new(),
     }
 }
 
