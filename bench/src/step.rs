@@ -213,8 +213,8 @@ pub fn run(a: &StepArgs) -> Result<(), String> {
         }
         our_runs.push(round);
     }
-    // (`remove`, not `swap_remove`: the later pairs keep their order.)
-    let scipy = scipy_runs.remove(0);
+    // The first pair's SciPy run gives the evaluation counts and the accuracy columns.
+    let scipy = &scipy_runs[0];
     println!(
         "## One step, impact to impact (all {} contacts watched; SciPy: one terminal event)\n",
         w.contact_names().len()
@@ -233,9 +233,9 @@ pub fn run(a: &StepArgs) -> Result<(), String> {
         let col = |f: &dyn Fn(&serde_json::Value) -> Option<String>| {
             s.and_then(f).unwrap_or_else(|| "-".into())
         };
-        // Per pair: SciPy's CPU time and ours (the first pair's SciPy run is `scipy`).
-        let pair_cpu: Vec<(Option<f64>, f64)> = std::iter::once(&scipy)
-            .chain(&scipy_runs)
+        // Per pair: SciPy's CPU time and ours.
+        let pair_cpu: Vec<(Option<f64>, f64)> = scipy_runs
+            .iter()
             .zip(&our_runs)
             .map(|(sr, or)| {
                 let sc = sr
@@ -285,7 +285,7 @@ pub fn run(a: &StepArgs) -> Result<(), String> {
             }),
         );
     }
-    match &scipy {
+    match scipy {
         Ok(v) => println!(
             "\nSciPy {}; its CPU time per step from time.process_time. SciPy's run and ours alternate in pairs (`--pairs`); the times are the medians over the pairs, the ratio the median pair's.",
             v["scipy"].as_str().unwrap_or("?")
