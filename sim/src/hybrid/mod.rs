@@ -37,8 +37,8 @@
 //! if asked, the trajectory.
 
 use crate::integrate::{
-    self, Arming, Direction, Guards, Integrator, Method, OdeState, Stats, Stop, Tolerances,
-    MAX_GUARDS,
+    self, Arming, Direction, Guards, Integrator, Method, OdeState, StartSample, Stats, Stop,
+    Tolerances, MAX_GUARDS,
 };
 use crate::model::{State, Walker, MAX_EXITS};
 
@@ -960,6 +960,13 @@ fn relabel_mismatch(w: &dyn Walker, pre: &[[f64; 2]; MAX_GUARDS], post: &State) 
 /// point stopping at the first such neighbour). True implies `relabel_mismatch <= tol` (a square
 /// root is rounded correctly, so the margin covers it); false says only that the mismatch must
 /// be computed.
+///
+/// The usual case is settled in one direction: each point after the relabel takes the first
+/// point before it that is near and not yet taken. When all n find one, the pairs are a
+/// bijection between the two sets of n points, so every point before has its partner after
+/// within the distance too, and the second search is not needed. Only when that greedy pairing
+/// fails (which proves nothing: two points after may be near one point before) are both
+/// directions searched as described above.
 fn relabel_within(w: &dyn Walker, pre: &[[f64; 2]; MAX_GUARDS], post: &State, tol: f64) -> bool {
     let n = w.contact_names().len();
     let mut after = [[0.0; 2]; MAX_GUARDS];
@@ -977,7 +984,17 @@ fn relabel_within(w: &dyn Walker, pre: &[[f64; 2]; MAX_GUARDS], post: &State, to
         })
     };
     let (before, after) = (&before[..n], &after[..n]);
-    after.iter().all(|p| near(p, before)) && before.iter().all(|p| near(p, after))
+    let close = |p: &[f64; 2], q: &[f64; 2]| {
+        let (dx, dz) = (p[0] - q[0], p[1] - q[1]);
+        dx * dx + dz * dz <= t2
+    };
+    // Bit j: point j before is taken (n <= MAX_GUARDS = 32).
+    let mut taken = 0u32;
+    let paired = after.iter().all(|p| {
+        let free = (0..n).find(|&j| taken & (1 << j) == 0 && close(p, &before[j]));
+        free.map(|j| taken |= 1 << j).is_some()
+    });
+    paired || (after.iter().all(|p| near(p, before)) && before.iter().all(|p| near(p, after)))
 }
 
 /// Index of the contact at the origin (the stance contact), if any.
@@ -1110,10 +1127,13 @@ fn run_phases<F: FnMut(usize, f64, &State)>(
 
     // Contacts that start on the ground: one moving into it is a violation right away (its guard
     // would stay disarmed by the no-re-arm rule). One evaluation gives the flow and every
-    // contact's height and rate.
+    // guard's value and rate (the contacts' heights first); the first phase's solve starts from
+    // it rather than evaluating the same point again.
     let mut dx0 = x0.zeros_like();
     let (mut z0, mut zdot0) = ([0.0; MAX_GUARDS], [0.0; MAX_GUARDS]);
-    w.phase_flow_heights(start, x0, &mut dx0, &mut z0[..n], &mut zdot0[..n]);
+    let m = Guards::<State>::count(&guards);
+    guards.rhs_and_values(0.0, x0, &mut dx0, &mut z0[..m], &mut zdot0[..m]);
+    stats.rhs_evals += 1;
     let strikes_first = w.strikes_in(start);
     for i in 0..n {
         let scuff_allowed = ignore_scuffing && strikes_first && i == strike && c0[i][0] <= 0.0;
@@ -1164,6 +1184,12 @@ fn run_phases<F: FnMut(usize, f64, &State)>(
         points: [[0.0; 2]; MAX_GUARDS],
         valid: false,
     };
+    // The start's sample, for the first phase's solve only.
+    let mut first = Some(StartSample {
+        dy: dx0.as_ref(),
+        values: &z0,
+        rates: &zdot0,
+    });
     loop {
         // The phase in a state type of the model's own size where there is one: a fixed
         // array is copied and looped over at its compile-time length (the fixed-capacity State of
@@ -1171,12 +1197,13 @@ fn run_phases<F: FnMut(usize, f64, &State)>(
         let o = obs.as_deref_mut();
         let sp = &mut strike_points;
         sp.valid = false;
+        let f = first.take();
         let phase = match dof {
-            1 => stance_phase(w, &guards, array::<2>(&y0), t_start, opts, o, stats, sp),
-            2 => stance_phase(w, &guards, array::<4>(&y0), t_start, opts, o, stats, sp),
-            3 => stance_phase(w, &guards, array::<6>(&y0), t_start, opts, o, stats, sp),
-            4 => stance_phase(w, &guards, array::<8>(&y0), t_start, opts, o, stats, sp),
-            _ => stance_phase(w, &guards, y0, t_start, opts, o, stats, sp),
+            1 => stance_phase(w, &guards, array::<2>(&y0), t_start, f, opts, o, stats, sp),
+            2 => stance_phase(w, &guards, array::<4>(&y0), t_start, f, opts, o, stats, sp),
+            3 => stance_phase(w, &guards, array::<6>(&y0), t_start, f, opts, o, stats, sp),
+            4 => stance_phase(w, &guards, array::<8>(&y0), t_start, f, opts, o, stats, sp),
+            _ => stance_phase(w, &guards, y0, t_start, f, opts, o, stats, sp),
         };
         let stop = match phase {
             Ok(stop) => stop,
@@ -1391,11 +1418,14 @@ fn heel_strike(
 ) -> StepOutcome {
     let n = w.contact_names().len();
     let strike = w.strike();
-    let mut own = [[0.0; 2]; MAX_GUARDS];
+    // Filled only when the scuff test did not leave the points.
+    let own;
     let c = match points {
         Some(c) => c,
         None => {
-            contact_points(w, &y, &mut own);
+            let mut p = [[0.0; 2]; MAX_GUARDS];
+            contact_points(w, &y, &mut p);
+            own = p;
             &own
         }
     };
@@ -1501,6 +1531,7 @@ fn stance_phase<S: OdeState>(
     guards: &StanceGuards<'_>,
     x0: S,
     t_start: f64,
+    mut first: Option<StartSample<'_>>,
     opts: &Options,
     mut observer: Option<&mut Observer<'_>>,
     stats: &mut Stats,
@@ -1528,17 +1559,21 @@ fn stance_phase<S: OdeState>(
     loop {
         // The guards' values at (t0, y0) come with the solve's first flow evaluation.
         let arming = Arming::after_reset_in_solve(&y0);
+        // The caller's sample is at (t_start, x0): only the first solve starts there.
+        let f = first.take();
+        let end = opts.max_step_time;
         let stop = match observer.as_deref_mut() {
             Some(obs) => {
                 let mut see = |t: f64, y: &S| obs(phase, t, &to_state(y));
-                integ.solve(&ode, guards, t0, y0, opts.max_step_time, arming, &mut see)
+                integ.solve_from(&ode, guards, t0, y0, f.as_ref(), end, arming, &mut see)
             }
-            None => integ.solve(
+            None => integ.solve_from(
                 &ode,
                 guards,
                 t0,
                 y0,
-                opts.max_step_time,
+                f.as_ref(),
+                end,
                 arming,
                 &mut |_, _| {},
             ),

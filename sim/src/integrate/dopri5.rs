@@ -11,7 +11,7 @@
 use super::events::{DenseOutput, Guards, MAX_GUARDS};
 use super::solve::Tolerances;
 use super::state::{all_finite, Ode, OdeState};
-use super::stepper::{combine, GuardSample, Stepper};
+use super::stepper::{combine, GuardSample, StartSample, Stepper};
 use super::stepsize::{initial_step, ControlParams};
 
 /// Nodes c_2..c_7 (c_1 = 0).
@@ -145,14 +145,25 @@ impl<S: OdeState> Dopri5<S> {
         t: f64,
         y: &S,
     ) {
-        // Stage buffers shaped like y; their old values are overwritten before being read.
+        self.shape_like(y);
+        self.g_new.evaluate(ode, guards, t, y, &mut self.k[0]);
+        self.evals = 1;
+    }
+
+    /// [`Dopri5::init_with`] from the caller's sample at (t, y): no evaluation.
+    pub(crate) fn init_from(&mut self, y: &S, first: &StartSample<'_>) {
+        self.shape_like(y);
+        self.g_new.take(first, &mut self.k[0]);
+        self.evals = 0;
+    }
+
+    /// Stage buffers shaped like y; their old values are overwritten before being read.
+    fn shape_like(&mut self, y: &S) {
         for b in self.k.iter_mut().chain(&mut self.rcont) {
             b.reshape_like(y);
         }
         self.y_stage.reshape_like(y);
         self.y_new.reshape_like(y);
-        self.g_new.evaluate(ode, guards, t, y, &mut self.k[0]);
-        self.evals = 1;
     }
 
     /// k_1 = f(t, y) at the current step start.
@@ -325,6 +336,9 @@ impl<S: OdeState> Stepper<S> for Dopri5<S> {
 
     fn start<G: Guards<S> + ?Sized>(&mut self, ode: &impl Ode<S>, guards: &G, t: f64, y: &S) {
         self.init_with(ode, guards, t, y);
+    }
+    fn start_from(&mut self, y: &S, first: &StartSample<'_>) {
+        self.init_from(y, first);
     }
     fn evaluations(&self) -> usize {
         self.evals

@@ -85,5 +85,6 @@ pub use dopri5::Dopri5;
 pub use events::{Arming, DenseOutput, Direction, Guards, NoGuards, DEFAULT_CLEARANCE, MAX_GUARDS};
 pub use solve::{Integrator, Method, Options, Stats, Stop, Tolerances, AUTO_DOP853_BELOW};
 pub use state::{Ode, OdeState};
+pub(crate) use stepper::StartSample;
 #[cfg(test)]
 mod tests_dop853;

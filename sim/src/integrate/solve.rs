@@ -8,7 +8,7 @@ use super::events::{
 };
 use super::settle::{refine_crossings, settle_without_dense, Settled};
 use super::state::{all_finite, Ode, OdeState};
-use super::stepper::Stepper;
+use super::stepper::{StartSample, Stepper};
 use super::stepsize::Controller;
 
 /// Mixed error tolerance per component: atol + rtol * |y_i|.
@@ -295,10 +295,29 @@ impl<S: OdeState> Integrator<S> {
         armed: Arming,
         observer: &mut impl FnMut(f64, &S),
     ) -> Stop<S> {
+        self.solve_from(ode, guards, t0, y0, None, t_end, armed, observer)
+    }
+
+    /// [`Integrator::solve`], starting from the caller's f(t0, y0) and guard sample `first` where
+    /// given (see [`StartSample`]): one evaluation fewer, the same solution. A sample of another
+    /// length than y0 is not used.
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn solve_from(
+        &mut self,
+        ode: &impl Ode<S>,
+        guards: &impl Guards<S>,
+        t0: f64,
+        y0: S,
+        first: Option<&StartSample<'_>>,
+        t_end: f64,
+        armed: Arming,
+        observer: &mut impl FnMut(f64, &S),
+    ) -> Stop<S> {
         self.stats = Stats::default();
         if let Err(reason) = self.validate(guards.count(), t0, &y0, t_end) {
             return Stop::InvalidInput { reason };
         }
+        let first = first.filter(|f| f.dy.len() == y0.as_ref().len());
         let method = self.method();
         if self.stepper.method() != method {
             self.stepper = Steppers::for_method(method);
@@ -307,10 +326,10 @@ impl<S: OdeState> Integrator<S> {
         let stats = &mut self.stats;
         match &mut self.stepper {
             Steppers::Dopri5(st) => drive(
-                st, stats, &opts, ode, guards, t0, y0, t_end, armed, observer,
+                st, stats, &opts, ode, guards, t0, y0, first, t_end, armed, observer,
             ),
             Steppers::Dop853(st) => drive(
-                st, stats, &opts, ode, guards, t0, y0, t_end, armed, observer,
+                st, stats, &opts, ode, guards, t0, y0, first, t_end, armed, observer,
             ),
         }
     }
@@ -363,6 +382,7 @@ fn drive<S: OdeState, St: Stepper<S>>(
     guards: &impl Guards<S>,
     t0: f64,
     y0: S,
+    first: Option<&StartSample<'_>>,
     t_end: f64,
     armed: Arming,
     observer: &mut impl FnMut(f64, &S),
@@ -377,7 +397,10 @@ fn drive<S: OdeState, St: Stepper<S>>(
         return Stop::End { t, y };
     }
 
-    stepper.start(ode, guards, t, &y);
+    match first {
+        Some(first) => stepper.start_from(&y, first),
+        None => stepper.start(ode, guards, t, &y),
+    }
     stats.rhs_evals = stepper.evaluations();
     if !all_finite(stepper.first_derivative()) {
         return Stop::NonFinite { t };

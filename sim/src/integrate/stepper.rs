@@ -21,6 +21,8 @@ pub(crate) trait Stepper<S: OdeState>: DenseOutput<S> {
     /// guards' values and rates at (t, y) where the guards offer them
     /// ([`DenseOutput::guards_new`] then gives them).
     fn start<G: Guards<S> + ?Sized>(&mut self, ode: &impl Ode<S>, guards: &G, t: f64, y: &S);
+    /// [`Stepper::start`] from a sample the caller already took at the start (no evaluation).
+    fn start_from(&mut self, y: &S, first: &StartSample<'_>);
     /// Right-hand-side evaluations since `start` (including its own), counted where each is
     /// made: a stage not reached because an earlier one was not finite is not counted.
     fn evaluations(&self) -> usize;
@@ -87,6 +89,20 @@ pub(crate) fn combine<S: OdeState>(out: &mut S, y: &S, h: f64, k: &[S], w: &[f64
     }
 }
 
+/// f(t0, y0) and the guards' values and rates there, evaluated by a caller that needed them before
+/// the solve (the hybrid simulator checks the contacts at a step's start): the solve starts from
+/// them instead of evaluating f at the same point again. They must be what
+/// [`Guards::rhs_and_values`] gives at (t0, y0), with `true`.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct StartSample<'a> {
+    /// f(t0, y0), as long as y0.
+    pub(crate) dy: &'a [f64],
+    /// The guards' values at (t0, y0) (the first `count` are used).
+    pub(crate) values: &'a [f64; MAX_GUARDS],
+    /// Their time rates there.
+    pub(crate) rates: &'a [f64; MAX_GUARDS],
+}
+
 /// The guards' values and time rates at one point (a step's start or end), when the guards
 /// gave them together with the right-hand side there ([`Guards::rhs_and_values`]).
 #[derive(Clone, Copy, Debug)]
@@ -120,6 +136,13 @@ impl GuardSample {
         if !self.valid {
             ode.rhs(t, y, dy);
         }
+    }
+
+    /// The caller's sample `first`: f into `dy`, and the guards' values and rates.
+    pub(crate) fn take<S: OdeState>(&mut self, first: &StartSample<'_>, dy: &mut S) {
+        dy.as_mut().copy_from_slice(first.dy);
+        (self.values, self.rates) = (*first.values, *first.rates);
+        self.valid = true;
     }
 
     /// Forget the sample (the point it was taken at is no longer current).
