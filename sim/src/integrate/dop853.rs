@@ -100,9 +100,9 @@ impl<S: OdeState> Dop853<S> {
     }
 
     /// [`Dop853::init_with`] from the caller's sample at (t, y): no evaluation.
-    pub(crate) fn init_from(&mut self, y: &S, first: &StartSample<'_>) {
+    pub(crate) fn init_from(&mut self, y: &S, first: &StartSample<'_>, m: usize) {
         self.shape_like(y);
-        self.g_new.take(first, &mut self.k[0]);
+        self.g_new.take(first, m, &mut self.k[0]);
         self.evals = 0;
     }
 
@@ -299,8 +299,8 @@ impl<S: OdeState> Stepper<S> for Dop853<S> {
     fn start<G: Guards<S> + ?Sized>(&mut self, ode: &impl Ode<S>, guards: &G, t: f64, y: &S) {
         self.init_with(ode, guards, t, y);
     }
-    fn start_from(&mut self, y: &S, first: &StartSample<'_>) {
-        self.init_from(y, first);
+    fn start_from(&mut self, y: &S, first: &StartSample<'_>, m: usize) {
+        self.init_from(y, first, m);
     }
     fn evaluations(&self) -> usize {
         self.evals

@@ -217,6 +217,7 @@ enum Steppers<S> {
 }
 
 impl<S: OdeState> Steppers<S> {
+    #[inline]
     fn for_method(method: Method) -> Self {
         match method {
             Method::Dop853 => Steppers::Dop853(Dop853::new()),
@@ -244,6 +245,7 @@ pub struct Integrator<S> {
 
 impl<S: OdeState> Integrator<S> {
     /// An integrator with the given options.
+    #[inline]
     pub fn new(options: Options) -> Self {
         Self {
             options,
@@ -390,15 +392,15 @@ fn drive<S: OdeState, St: Stepper<S>>(
     if !all_finite(&y0) {
         return Stop::NonFinite { t: t0 };
     }
-    let m = guards.count();
     let (mut t, mut y) = (t0, y0);
     observer(t, &y);
     if t_end == t0 {
         return Stop::End { t, y };
     }
 
+    let m = guards.count();
     match first {
-        Some(first) => stepper.start_from(&y, first),
+        Some(first) => stepper.start_from(&y, first, m),
         None => stepper.start(ode, guards, t, &y),
     }
     stats.rhs_evals = stepper.evaluations();
@@ -412,7 +414,9 @@ fn drive<S: OdeState, St: Stepper<S>>(
     let mut prev_rates = [0.0; MAX_GUARDS];
     let mut rates_ok = match stepper.guards_new() {
         Some((g, r)) => {
-            (prev, prev_rates) = (*g, *r);
+            // Only the guards in use (a full copy moves 2 x 32 values).
+            prev[..m].copy_from_slice(&g[..m]);
+            prev_rates[..m].copy_from_slice(&r[..m]);
             true
         }
         None => {

@@ -27,6 +27,8 @@ where
     fn zeros_like(&self) -> Self {
         [0.0; N]
     }
+    /// An array has its length already: nothing to do.
+    fn reshape_like(&mut self, _like: &Self) {}
 }
 
 /// A right-hand side dy/dt = f(t, y). Must not fail and must not allocate.

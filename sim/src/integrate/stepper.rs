@@ -21,8 +21,9 @@ pub(crate) trait Stepper<S: OdeState>: DenseOutput<S> {
     /// guards' values and rates at (t, y) where the guards offer them
     /// ([`DenseOutput::guards_new`] then gives them).
     fn start<G: Guards<S> + ?Sized>(&mut self, ode: &impl Ode<S>, guards: &G, t: f64, y: &S);
-    /// [`Stepper::start`] from a sample the caller already took at the start (no evaluation).
-    fn start_from(&mut self, y: &S, first: &StartSample<'_>);
+    /// [`Stepper::start`] from a sample of `m` guards the caller already took at the start (no
+    /// evaluation).
+    fn start_from(&mut self, y: &S, first: &StartSample<'_>, m: usize);
     /// Right-hand-side evaluations since `start` (including its own), counted where each is
     /// made: a stage not reached because an earlier one was not finite is not counted.
     fn evaluations(&self) -> usize;
@@ -138,11 +139,13 @@ impl GuardSample {
         }
     }
 
-    /// The caller's sample `first`: f into `dy`, and the guards' values and rates.
-    pub(crate) fn take<S: OdeState>(&mut self, first: &StartSample<'_>, dy: &mut S) {
+    /// The caller's sample `first` of `m` guards: f into `dy`, and the guards' values and rates.
+    pub(crate) fn take<S: OdeState>(&mut self, first: &StartSample<'_>, m: usize, dy: &mut S) {
+        let m = m.min(MAX_GUARDS);
         dy.as_mut().copy_from_slice(first.dy);
-        (self.values, self.rates) = (*first.values, *first.rates);
-        self.valid = true;
+        self.values[..m].copy_from_slice(&first.values[..m]);
+        self.rates[..m].copy_from_slice(&first.rates[..m]);
+        self.valid = m > 0;
     }
 
     /// Forget the sample (the point it was taken at is no longer current).
