@@ -20,7 +20,7 @@ use super::dop853_tableau::{A, BHH, C, D, E5};
 use super::events::{DenseOutput, Guards, MAX_GUARDS};
 use super::solve::Tolerances;
 use super::state::{all_finite, Ode, OdeState};
-use super::stepper::{combine, GuardSample, StartSample, Stepper};
+use super::stepper::{combine, combine_keeping_sum, GuardSample, StartSample, Stepper};
 use super::stepsize::{initial_step, ControlParams};
 
 /// Stage index of f(t + h, y_new).
@@ -143,26 +143,31 @@ impl<S: OdeState> Dop853<S> {
             ($($s:literal)*) => { $( self.stage::<$s>(ode, t, y, h)?; )* };
         }
         stages!(1 2 3 4 5 6 7 8 9 10 11);
-        combine(&mut self.y_new, y, h, &self.k[..END], &A[END][..END]);
+        // y_new = y + h b with b = sum_j A[END][j] k_j, which the 3rd-order error needs again.
+        let mut b = y.zeros_like();
+        combine_keeping_sum(
+            &mut self.y_new,
+            Some(&mut b),
+            y,
+            h,
+            &self.k[..END],
+            &A[END][..END],
+        );
         if !all_finite(&self.y_new) {
             return None;
         }
-        let (y, y_new) = (y.as_ref(), self.y_new.as_ref());
+        let (y, y_new, b) = (y.as_ref(), self.y_new.as_ref(), b.as_ref());
         let n = y.len();
         let (mut err5, mut err3) = (0.0, 0.0);
         for i in 0..n {
             let k = |j: usize| self.k[j].as_ref()[i];
             let mut e5 = 0.0;
-            let mut b = 0.0;
             for j in 0..END {
                 if E5[j] != 0.0 {
                     e5 += E5[j] * k(j);
                 }
-                if A[END][j] != 0.0 {
-                    b += A[END][j] * k(j);
-                }
             }
-            let e3 = b - BHH[0] * k(0) - BHH[1] * k(8) - BHH[2] * k(11);
+            let e3 = b[i] - BHH[0] * k(0) - BHH[1] * k(8) - BHH[2] * k(11);
             let sk = tol.atol + tol.rtol * y[i].abs().max(y_new[i].abs());
             err5 += (e5 / sk).powi(2);
             err3 += (e3 / sk).powi(2);

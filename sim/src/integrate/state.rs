@@ -47,7 +47,8 @@ impl<S: OdeState, F: Fn(f64, &S, &mut S)> Ode<S> for F {
     }
 }
 
-/// Whether every component is finite.
+/// Whether every component is finite (inlined: it runs after every stage).
+#[inline(always)]
 pub(crate) fn all_finite<S: OdeState>(y: &S) -> bool {
     y.as_ref().iter().all(|v| v.is_finite())
 }

@@ -69,6 +69,21 @@ pub(crate) trait Stepper<S: OdeState>: DenseOutput<S> {
 /// out at compile time.
 #[inline(always)]
 pub(crate) fn combine<S: OdeState>(out: &mut S, y: &S, h: f64, k: &[S], w: &[f64]) {
+    combine_keeping_sum(out, None, y, h, k, w);
+}
+
+/// [`combine`], also writing the weighted sum sum_j w_j k_j itself into `sum` when given (a
+/// method whose error estimate needs that sum again takes it from here, computed once and in the
+/// same order).
+#[inline(always)]
+pub(crate) fn combine_keeping_sum<S: OdeState>(
+    out: &mut S,
+    mut sum: Option<&mut S>,
+    y: &S,
+    h: f64,
+    k: &[S],
+    w: &[f64],
+) {
     let (o, y) = (out.as_mut(), y.as_ref());
     let n = o.len().min(y.len());
     let mut i = 0;
@@ -85,6 +100,9 @@ pub(crate) fn combine<S: OdeState>(out: &mut S, y: &S, h: f64, k: &[S], w: &[f64
         }
         for ((oi, &yi), &a) in o[i..i + c].iter_mut().zip(&y[i..i + c]).zip(&acc) {
             *oi = yi + h * a;
+        }
+        if let Some(s) = sum.as_deref_mut() {
+            s.as_mut()[i..i + c].copy_from_slice(&acc[..c]);
         }
         i += c;
     }
