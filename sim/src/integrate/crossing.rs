@@ -167,6 +167,22 @@ impl Cubic {
         hull_clear([g0, g0 + s0 * THIRD, g1 - s1 * THIRD, g1], dir, margin)
     }
 
+    /// Whether the Hermite cubic with end slopes `s0`, `s1` (per unit theta) certainly has no
+    /// interior point for [`Cubic::suspects`] in `dir`, from the slopes' signs alone: p' is a
+    /// quadratic with p'(0) = s0 and p'(1) = s1, so s0 > 0 > s1 gives it exactly one zero
+    /// inside (0, 1), where p turns from rising to falling: a maximum and no minimum, so a
+    /// falling guard has no dip to look for. Likewise s0 < 0 < s1 (a single minimum) for a
+    /// rising guard. `Either` is never settled here. This spares the square root of the
+    /// critical points for a guard far from zero whose bend keeps the hull test from settling it.
+    #[inline(always)]
+    pub(crate) fn hermite_turns_away(s0: f64, s1: f64, dir: Direction) -> bool {
+        match dir {
+            Direction::Falling => s0 > 0.0 && s1 < 0.0,
+            Direction::Rising => s0 < 0.0 && s1 > 0.0,
+            Direction::Either => false,
+        }
+    }
+
     /// Interior points of (0, 1) where the guard may reach its triggering side although it is
     /// not there at either end: the local minima of p at or below `margin` (falling guards), the
     /// local maxima at or above `-margin` (rising guards), both for `Either`. At most two.
@@ -195,6 +211,35 @@ impl Cubic {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_single_turn_away_from_the_trigger_has_no_suspects() {
+        // Over a grid of end values and slopes of both signs, wherever the slopes' signs say the
+        // cubic turns only away from the triggering side, suspects (at any margin) finds nothing;
+        // and the test does fire on some cubics (it is not vacuous).
+        let vals = [-1.0, -0.1, 0.0, 0.05, 0.3, 2.0];
+        let slopes = [-3.0, -0.7, -1e-3, 1e-3, 0.4, 2.5];
+        let mut settled = 0;
+        for &g0 in &vals {
+            for &g1 in &vals {
+                for &s0 in &slopes {
+                    for &s1 in &slopes {
+                        let p = Cubic::hermite(g0, g1, s0, s1);
+                        for dir in [Direction::Falling, Direction::Rising] {
+                            if Cubic::hermite_turns_away(s0, s1, dir) {
+                                settled += 1;
+                                for margin in [0.0, 0.01, 1.0, 10.0] {
+                                    assert_eq!(p.suspects(dir, margin), [None, None]);
+                                }
+                            }
+                        }
+                        assert!(!Cubic::hermite_turns_away(s0, s1, Direction::Either));
+                    }
+                }
+            }
+        }
+        assert_eq!(settled, 2 * 6 * 6 * 3 * 3);
+    }
 
     #[test]
     fn hermite_matches_end_values_and_slopes_and_reproduces_cubics() {

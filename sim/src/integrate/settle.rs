@@ -88,7 +88,9 @@ pub(crate) fn settle_without_dense<S: OdeState, G: Guards<S> + ?Sized>(
                 return Settled::Scan;
             }
             crossing |= 1 << i;
-        } else if p.suspects(look, look_margin)[0].is_some() {
+        } else if !Cubic::hermite_turns_away(s0, s1, look)
+            && p.suspects(look, look_margin)[0].is_some()
+        {
             // A dip of an armed guard to its triggering side, or a disarmed one coming out of
             // it (it may arm and cross back within the step): the full scan samples it.
             return Settled::Scan;
