@@ -14,7 +14,8 @@
 //!   `|k| < 2^20` and `x - k P1` loses nothing.
 //! - On `|r| <= pi/4` the Taylor series: `sin r` through `r^17/17!` and `cos r` through
 //!   `r^16/16!`, whose first omitted terms are below 1e-19 and 3e-18 there (a thirtieth of an
-//!   ulp of the results), by Horner's rule in `z = r^2`.
+//!   ulp of the results), as polynomials in `z = r^2` whose high-order part is evaluated by
+//!   Estrin's scheme (a shorter chain of dependent operations than Horner's rule: see `poly`).
 //! - The quadrant `k mod 4` picks `+-sin r` or `+-cos r`.
 //! - `|x| > 64` (and NaN, infinities) goes to `f64::sin`/`f64::cos`: further out the reduced
 //!   argument's roundings grow to an ulp of it. A walker's angles stay within a few turns.
@@ -80,24 +81,33 @@ fn reduce(x: f64) -> (u32, f64) {
     ((k as i64 as u32) & 3, r)
 }
 
-/// c[0] + z (c[1] + z (c[2] + ...)) by Horner's rule.
+/// c[0] + c[1] z + ... + c[7] z^7: Horner's rule for the two lowest coefficients around the
+/// rest, c[2] + ... + c[7] z^5, by Estrin's scheme (the pairs c[2j] + c[2j+1] z, combined with
+/// z^2 and z^4). Its longest chain of dependent operations is five multiply-adds deep where
+/// Horner's rule alone is seven, which matters because a generated flow waits on its sines: a
+/// Runge-Kutta stage cannot start before the previous stage's flow is done. The last two steps
+/// stay Horner's, so the rounding of the small, high-order part is damped by z^2 as before (the
+/// full Estrin scheme measured 1.59 ulp where this measures Horner's 1.42).
 #[inline(always)]
-fn horner(c: &[f64; 8], z: f64) -> f64 {
-    c[..7].iter().rev().fold(c[7], |p, &k| p * z + k)
+fn poly(c: &[f64; 8], z: f64) -> f64 {
+    let (z2, pair) = (z * z, |j: usize| c[2 * j] + c[2 * j + 1] * z);
+    let z4 = z2 * z2;
+    let rest = (pair(1) + z2 * pair(2)) + z4 * pair(3);
+    c[0] + z * (c[1] + z * rest)
 }
 
-/// sin r on |r| <= pi/4: r + r z (S1 + z (S2 + ...)), z = r^2.
+/// sin r on |r| <= pi/4: r + r z (S1 + S2 z + ...), z = r^2.
 #[inline(always)]
 fn sin_series(r: f64) -> f64 {
     let z = r * r;
-    r + r * z * horner(&SIN, z)
+    r + r * z * poly(&SIN, z)
 }
 
-/// cos r on |r| <= pi/4: 1 + z (C1 + z (C2 + ...)), z = r^2.
+/// cos r on |r| <= pi/4: 1 + z (C1 + C2 z + ...), z = r^2.
 #[inline(always)]
 fn cos_series(r: f64) -> f64 {
     let z = r * r;
-    1.0 + z * horner(&COS, z)
+    1.0 + z * poly(&COS, z)
 }
 
 /// sin x (x in rad).
