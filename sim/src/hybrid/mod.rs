@@ -1113,8 +1113,14 @@ fn run_phases<F: FnMut(usize, f64, &State)>(
     let mut start_state = *x0;
     w.phase_project(start, &mut start_state);
     let x0 = &start_state;
-    let mut c0 = [[0.0; 2]; MAX_GUARDS];
-    contact_points(w, x0, &mut c0);
+    // The start's contact points, in the buffer the heel strike's points later take (one
+    // zeroed array, not two): they are not valid as those until a strike writes them.
+    let mut strike_points = StrikePoints {
+        points: [[0.0; 2]; MAX_GUARDS],
+        valid: false,
+    };
+    let c0 = &mut strike_points.points;
+    contact_points(w, x0, c0);
     // A model that pins contacts holds one only where a phase pins it.
     let stance = at_origin(&c0[..n])
         .filter(|_| !w.pins_contacts())
@@ -1179,11 +1185,7 @@ fn run_phases<F: FnMut(usize, f64, &State)>(
     let (mut guards, mut t_start, mut y0, mut log) = (guards, 0.0, *x0, PhaseLog::default());
     // The heel strike's pre-impact state and step length, once it happened (a section inside the
     // step: the step goes on past it to the section).
-    let mut strike_done: Option<(State, f64)> = struck.then_some((*x0, 0.0));
-    let mut strike_points = StrikePoints {
-        points: [[0.0; 2]; MAX_GUARDS],
-        valid: false,
-    };
+    let mut strike_done: Option<(State, f64)> = struck.then(|| (*x0, 0.0));
     // The start's sample, for the first phase's solve only.
     let mut first = Some(StartSample {
         dy: dx0.as_ref(),
