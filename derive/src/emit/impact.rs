@@ -370,6 +370,23 @@ pub(crate) fn items(
             for (a, v) in a.iter_mut().zip(v) { *a = *v; }
             a
         }
+        /// `v`'s first `N` entries as an array: borrowed when `v` has them (the usual case: no
+        /// copy, which the step would wait on), else copied into `buf` as `__array` does.
+        #[inline(always)]
+        fn __arg<'a, const N: usize>(v: &'a [f64], fill: f64, buf: &'a mut [f64; N]) -> &'a [f64; N] {
+            match v.get(..N).and_then(|s| <&[f64; N]>::try_from(s).ok()) {
+                Some(a) => a,
+                None => {
+                    *buf = __array_short(v, fill);
+                    buf
+                }
+            }
+        }
+        /// `out`'s first `N` entries as an array to write in place, when it has them.
+        #[inline(always)]
+        fn __out<T, const N: usize>(out: &mut [T]) -> Option<&mut [T; N]> {
+            out.get_mut(..N).and_then(|o| <&mut [T; N]>::try_from(o).ok())
+        }
         /// `v` into the front of `out` (as much as fits; the same fast and cold paths).
         #[inline]
         fn __copy<T: Copy, const N: usize>(out: &mut [T], v: &[T; N]) {
@@ -400,33 +417,49 @@ pub(crate) fn items(
             }
             fn boxed(&self) -> Box<dyn #rt::model::Walker> { Box::new(*self) }
             fn flow(&self, x: &[f64], dx: &mut [f64]) {
-                let mut d = [0.0; 2 * DOF];
-                flow(self, &__array(x, f64::NAN), &mut d);
-                __copy(dx, &d);
+                // In place where the lengths are right (the usual case): no copies in or out.
+                let mut buf = [0.0; 2 * DOF];
+                let x = __arg(x, f64::NAN, &mut buf);
+                match __out(dx) {
+                    Some(d) => flow(self, x, d),
+                    None => {
+                        let mut d = [0.0; 2 * DOF];
+                        flow(self, x, &mut d);
+                        __copy(dx, &d);
+                    }
+                }
             }
-            fn energy(&self, x: &[f64]) -> [f64; 2] { energy(self, &__array(x, f64::NAN)) }
+            fn energy(&self, x: &[f64]) -> [f64; 2] {
+                energy(self, __arg(x, f64::NAN, &mut [0.0; 2 * DOF]))
+            }
             fn flow_heights(&self, x: &[f64], dx: &mut [f64], z: &mut [f64], zdot: &mut [f64]) {
+                let mut buf = [0.0; 2 * DOF];
+                let x = __arg(x, f64::NAN, &mut buf);
+                if let (Some(d), Some(h), Some(hd)) = (__out(dx), __out(z), __out(zdot)) {
+                    return flow_heights(self, x, d, h, hd);
+                }
                 let mut d = [0.0; 2 * DOF];
                 let (mut h, mut hd) = ([0.0; CONTACTS.len()], [0.0; CONTACTS.len()]);
-                flow_heights(self, &__array(x, f64::NAN), &mut d, &mut h, &mut hd);
+                flow_heights(self, x, &mut d, &mut h, &mut hd);
                 __copy(dx, &d);
                 __copy(z, &h);
                 __copy(zdot, &hd);
             }
             fn contact_heights(&self, x: &[f64], out: &mut [f64]) {
-                __copy(out, &contact_heights(self, &__array(x, f64::NAN)));
+                __copy(out, &contact_heights(self, __arg(x, f64::NAN, &mut [0.0; 2 * DOF])));
             }
             fn contact_height(&self, c: usize, x: &[f64]) -> f64 {
-                contact_height(self, &__array(x, f64::NAN), c)
+                contact_height(self, __arg(x, f64::NAN, &mut [0.0; 2 * DOF]), c)
             }
             fn contact_positions(&self, x: &[f64], out: &mut [[f64; 2]]) {
-                __copy(out, &contact_positions(self, &__array(x, f64::NAN)));
+                let p = contact_positions(self, __arg(x, f64::NAN, &mut [0.0; 2 * DOF]));
+                __copy(out, &p);
             }
             fn descriptors(&self, x: &[f64], out: &mut [f64]) {
                 __copy(out, &descriptors(self, &__array(x, f64::NAN)));
             }
             fn impact(&self, x: &[f64], out: &mut [f64]) {
-                __copy(out, &impact(self, &__array(x, f64::NAN)));
+                __copy(out, &impact(self, __arg(x, f64::NAN, &mut [0.0; 2 * DOF])));
             }
             fn impact_numeric(&self, x: &[f64], out: &mut [f64]) -> bool {
                 match impact_numeric(self, &__array(x, f64::NAN)) {
@@ -435,7 +468,7 @@ pub(crate) fn items(
                 }
             }
             fn ground_impulse(&self, x: &[f64]) -> [f64; 2] {
-                ground_impulse(self, &__array(x, f64::NAN))
+                ground_impulse(self, __arg(x, f64::NAN, &mut [0.0; 2 * DOF]))
             }
             fn stance_reaction_with(&self, x: &[f64], qdd: &[f64]) -> [f64; 2] {
                 stance_reaction(self, &__array(x, f64::NAN), &__array(qdd, f64::NAN))

@@ -67,11 +67,9 @@ pub(crate) fn items(eq: &Equations, body: Body, rt: &TokenStream) -> (TokenStrea
         }
         // Every phase module has its energy, flow and flow with heights.
         let module = format_ident!("phase_{}", ph.name);
-        energy_arms.push(quote! { #i => #module::energy(self, &__array(x, f64::NAN)), });
-        flow_arms.push(quote! { #i => #module::flow(self, &__array(x, f64::NAN), &mut d), });
-        flow_heights_arms.push(
-            quote! { #i => #module::flow_heights(self, &__array(x, f64::NAN), &mut d, &mut h, &mut hd), },
-        );
+        energy_arms.push(quote! { #i => #module::energy(self, x), });
+        flow_arms.push(quote! { #i => #module::flow(self, x, d), });
+        flow_heights_arms.push(quote! { #i => #module::flow_heights(self, x, d, h, hd), });
         if !ph.constraints.is_empty() {
             modules.push(constrained_module(eq, ph, body, rt));
             spoke_arms.push(quote! {
@@ -373,9 +371,11 @@ pub(crate) fn items(eq: &Equations, body: Body, rt: &TokenStream) -> (TokenStrea
             WATCHED.get(phase).and_then(|w| w.get(contact)).copied().unwrap_or(true)
         }
         fn phase_energy(&self, phase: usize, x: &[f64]) -> [f64; 2] {
+            let mut buf = [0.0; 2 * DOF];
+            let x = __arg(x, f64::NAN, &mut buf);
             match phase {
                 #(#energy_arms)*
-                _ => energy(self, &__array(x, f64::NAN)),
+                _ => energy(self, x),
             }
         }
         fn phase_project(&self, phase: usize, x: &mut [f64]) {
@@ -385,23 +385,39 @@ pub(crate) fn items(eq: &Equations, body: Body, rt: &TokenStream) -> (TokenStrea
             }
         }
         fn phase_flow(&self, phase: usize, x: &[f64], dx: &mut [f64]) {
-            let mut d = [0.0; 2 * DOF];
+            // In place where the lengths are right (the usual case): no copies in or out.
+            let mut buf = [0.0; 2 * DOF];
+            let x = __arg(x, f64::NAN, &mut buf);
+            let mut own = [0.0; 2 * DOF];
+            let (d, copy) = match __out(dx) {
+                Some(d) => (d, false),
+                None => (&mut own, true),
+            };
             match phase {
                 #(#flow_arms)*
-                _ => flow(self, &__array(x, f64::NAN), &mut d),
+                _ => flow(self, x, d),
             }
-            __copy(dx, &d);
+            if copy {
+                __copy(dx, &own);
+            }
         }
         fn phase_flow_heights(&self, phase: usize, x: &[f64], dx: &mut [f64], z: &mut [f64], zdot: &mut [f64]) {
-            let mut d = [0.0; 2 * DOF];
-            let (mut h, mut hd) = ([0.0; CONTACTS.len()], [0.0; CONTACTS.len()]);
+            let mut buf = [0.0; 2 * DOF];
+            let x = __arg(x, f64::NAN, &mut buf);
+            let mut own = ([0.0; 2 * DOF], [0.0; CONTACTS.len()], [0.0; CONTACTS.len()]);
+            let (d, h, hd, copy) = match (__out(dx), __out(z), __out(zdot)) {
+                (Some(d), Some(h), Some(hd)) => (d, h, hd, false),
+                _ => (&mut own.0, &mut own.1, &mut own.2, true),
+            };
             match phase {
                 #(#flow_heights_arms)*
-                _ => flow_heights(self, &__array(x, f64::NAN), &mut d, &mut h, &mut hd),
+                _ => flow_heights(self, x, d, h, hd),
             }
-            __copy(dx, &d);
-            __copy(z, &h);
-            __copy(zdot, &hd);
+            if copy {
+                __copy(dx, &own.0);
+                __copy(z, &own.1);
+                __copy(zdot, &own.2);
+            }
         }
         fn spoke_forces(&self, phase: usize, x: &[f64], out: &mut [[f64; 2]]) {
             out.fill([f64::NAN; 2]);
