@@ -60,21 +60,25 @@ pub(crate) trait Stepper<S: OdeState>: DenseOutput<S> {
     fn end_state(&self) -> &S;
 }
 
-/// out = y + h * sum_j w_j k_j over the stages with a nonzero weight (the sum first, then one
-/// multiply-add per component, as in Hairer's codes). Components go four at a time with the
-/// sums in registers: summing stage by stage into `out` would chain every stage's store to the
-/// next stage's load. The stages are those of `k` and `w` both have (an explicit method's stage
-/// s passes only its first s, so the zero weights after them are not even tested). No
-/// allocation. Always inlined: with the stage and its weights constants, the zero weights drop
-/// out at compile time.
+/// out = y + h * sum_j w_j k_j over the stages with a nonzero weight. Components go four at a
+/// time with the sums in registers: summing stage by stage into `out` would chain every stage's
+/// store to the next stage's load. The stages are those of `k` and `w` both have (an explicit
+/// method's stage s passes only its first s, so the zero weights after them are not even
+/// tested). No allocation. Always inlined: with the stage and its weights constants, the zero
+/// weights drop out at compile time.
+///
+/// The last stage with a nonzero weight is added after the others are scaled and added to y:
+/// out = (y + h sum_{j<l} w_j k_j) + (h w_l) k_l. Its k_l is the derivative just evaluated, the
+/// one the next stage waits for, and this way only one multiply and one add stand between it and
+/// `out` (two of each as Hairer's codes sum: the same value but for rounding).
 #[inline(always)]
 pub(crate) fn combine<S: OdeState>(out: &mut S, y: &S, h: f64, k: &[S], w: &[f64]) {
     combine_keeping_sum(out, None, y, h, k, w);
 }
 
 /// [`combine`], also writing the weighted sum sum_j w_j k_j itself into `sum` when given (a
-/// method whose error estimate needs that sum again takes it from here, computed once and in the
-/// same order).
+/// method whose error estimate needs that sum again takes it from here, computed once and in
+/// stage order).
 #[inline(always)]
 pub(crate) fn combine_keeping_sum<S: OdeState>(
     out: &mut S,
@@ -86,23 +90,44 @@ pub(crate) fn combine_keeping_sum<S: OdeState>(
 ) {
     let (o, y) = (out.as_mut(), y.as_ref());
     let n = o.len().min(y.len());
+    let stages = k.len().min(w.len());
+    // The last stage with a weight (a constant where the weights are).
+    let last = w[..stages].iter().rposition(|&x| x != 0.0);
+    let h_last = last.map_or(0.0, |l| h * w[l]);
     let mut i = 0;
     while i < n {
         let c = (n - i).min(4);
         let mut acc = [0.0; 4];
-        for (kj, &wj) in k.iter().zip(w) {
-            if wj != 0.0 {
+        for (j, (kj, &wj)) in k.iter().zip(w).enumerate() {
+            if wj != 0.0 && Some(j) != last {
                 let kj = &kj.as_ref()[i..i + c];
                 for (a, &v) in acc.iter_mut().zip(kj) {
                     *a += wj * v;
                 }
             }
         }
-        for ((oi, &yi), &a) in o[i..i + c].iter_mut().zip(&y[i..i + c]).zip(&acc) {
-            *oi = yi + h * a;
-        }
-        if let Some(s) = sum.as_deref_mut() {
-            s.as_mut()[i..i + c].copy_from_slice(&acc[..c]);
+        match last {
+            Some(l) => {
+                let kl = &k[l].as_ref()[i..i + c];
+                for (((oi, &yi), &a), &v) in
+                    o[i..i + c].iter_mut().zip(&y[i..i + c]).zip(&acc).zip(kl)
+                {
+                    *oi = (yi + h * a) + h_last * v;
+                }
+                if let Some(s) = sum.as_deref_mut() {
+                    for ((si, &a), &v) in s.as_mut()[i..i + c].iter_mut().zip(&acc).zip(kl) {
+                        *si = a + w[l] * v;
+                    }
+                }
+            }
+            None => {
+                for ((oi, &yi), &a) in o[i..i + c].iter_mut().zip(&y[i..i + c]).zip(&acc) {
+                    *oi = yi + h * a;
+                }
+                if let Some(s) = sum.as_deref_mut() {
+                    s.as_mut()[i..i + c].copy_from_slice(&acc[..c]);
+                }
+            }
         }
         i += c;
     }
