@@ -1185,7 +1185,7 @@ fn run_phases<F: FnMut(usize, f64, &State)>(
     let (mut guards, mut t_start, mut y0, mut log) = (guards, 0.0, *x0, PhaseLog::default());
     // The heel strike's pre-impact state and step length, once it happened (a section inside the
     // step: the step goes on past it to the section).
-    let mut strike_done: Option<(State, f64)> = struck.then(|| (*x0, 0.0));
+    let mut strike_done: Option<(State, f64)> = if struck { Some((*x0, 0.0)) } else { None };
     // The start's sample, for the first phase's solve only.
     let mut first = Some(StartSample {
         dy: dx0.as_ref(),

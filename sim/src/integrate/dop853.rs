@@ -162,6 +162,9 @@ impl<S: OdeState> Dop853<S> {
         for i in 0..n {
             let k = |j: usize| self.k[j].as_ref()[i];
             let mut e5 = 0.0;
+            // Indexed by the constant range (not an iterator over E5) so that the loop unrolls
+            // and the zero weights drop out at compile time.
+            #[allow(clippy::needless_range_loop)]
             for j in 0..END {
                 if E5[j] != 0.0 {
                     e5 += E5[j] * k(j);
