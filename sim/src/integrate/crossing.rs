@@ -183,6 +183,29 @@ impl Cubic {
         }
     }
 
+    /// Whether p is monotone on [0, 1]: p' has no zero inside, so p has no interior minimum or
+    /// maximum and [`Cubic::suspects`] is empty in every direction. p' is the quadratic
+    /// 3a t^2 + 2b t + c; with p'(0) and p'(1) of one strict sign it keeps that sign on [0, 1]
+    /// unless its vertex lies inside and is of the other sign (or too close to zero to tell
+    /// from rounding). A guard far from zero whose cubic is monotone across a long step (a
+    /// spoke swinging down, or up) is settled here without the square root of its critical
+    /// points.
+    #[inline]
+    pub(crate) fn monotone(&self) -> bool {
+        let (qa, qb, c) = (3.0 * self.a, 2.0 * self.b, self.c);
+        let d1 = qa + qb + c;
+        if !((c > 0.0 && d1 > 0.0) || (c < 0.0 && d1 < 0.0)) {
+            return false;
+        }
+        let vertex = -qb / (2.0 * qa);
+        if !(qa != 0.0 && vertex > 0.0 && vertex < 1.0) {
+            return true;
+        }
+        // p' at its vertex, of the ends' sign by more than rounding.
+        let pv = c - qb * qb / (4.0 * qa);
+        pv * c.signum() > 1e-12 * c.abs().max(d1.abs()).max(qb.abs())
+    }
+
     /// Interior points of (0, 1) where the guard may reach its triggering side although it is
     /// not there at either end: the local minima of p at or below `margin` (falling guards), the
     /// local maxima at or above `-margin` (rising guards), both for `Either`. At most two.
@@ -211,6 +234,45 @@ impl Cubic {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_monotone_cubic_has_no_critical_points_or_suspects() {
+        // Random Hermite cubics: wherever `monotone` says so, there is no critical point inside
+        // and no suspect at any margin in any direction; and it says so for many of them, also
+        // with end slopes of one sign whose p' vertex lies inside (0, 1).
+        let mut s = 0x2545_F491_4F6C_DD1Du64;
+        let mut unit = || {
+            s ^= s >> 12;
+            s ^= s << 25;
+            s ^= s >> 27;
+            (s.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 11) as f64 / (1u64 << 53) as f64 * 4.0 - 2.0
+        };
+        let (mut monotone, mut vertex_inside) = (0, 0);
+        for _ in 0..200_000 {
+            let p = Cubic::hermite(unit(), unit(), unit(), unit());
+            if !p.monotone() {
+                continue;
+            }
+            monotone += 1;
+            let v = -p.b / (3.0 * p.a);
+            vertex_inside += usize::from(v > 0.0 && v < 1.0);
+            assert_eq!(p.critical_points(), [None, None], "{p:?}");
+            for dir in [Direction::Falling, Direction::Rising, Direction::Either] {
+                for margin in [0.0, 0.1, 1.0, 10.0] {
+                    assert_eq!(p.suspects(dir, margin), [None, None], "{p:?}");
+                }
+            }
+        }
+        assert!(
+            monotone > 20_000 && vertex_inside > 1_000,
+            "{monotone} {vertex_inside}"
+        );
+        // Not monotone: a turn inside, a slope of zero or of two signs at the ends, NaN.
+        assert!(!Cubic::hermite(0.0, 0.0, 1.0, 1.0).monotone());
+        assert!(!Cubic::hermite(1.0, 0.0, 0.0, -1.0).monotone());
+        assert!(!Cubic::hermite(1.0, 0.0, 1.0, -1.0).monotone());
+        assert!(!Cubic::hermite(f64::NAN, 0.0, -1.0, -1.0).monotone());
+    }
 
     #[test]
     fn a_single_turn_away_from_the_trigger_has_no_suspects() {

@@ -89,6 +89,7 @@ pub(crate) fn settle_without_dense<S: OdeState, G: Guards<S> + ?Sized>(
             }
             crossing |= 1 << i;
         } else if !Cubic::hermite_turns_away(s0, s1, look)
+            && !p.monotone()
             && p.suspects(look, look_margin)[0].is_some()
         {
             // A dip of an armed guard to its triggering side, or a disarmed one coming out of
