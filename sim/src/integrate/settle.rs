@@ -84,7 +84,7 @@ pub(crate) fn settle_without_dense<S: OdeState, G: Guards<S> + ?Sized>(
             // One crossing when the cubic does not turn inside the step (every turn of a
             // crossing cubic is flagged here: a maximum lies above the start, a minimum comes
             // with a maximum): conservative, since only some turns hide two more crossings.
-            if p.suspects(Direction::Either, margin) != [None, None] {
+            if !p.monotone() && p.suspects(Direction::Either, margin) != [None, None] {
                 return Settled::Scan;
             }
             crossing |= 1 << i;
