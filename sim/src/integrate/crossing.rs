@@ -167,6 +167,14 @@ impl Cubic {
         hull_clear([g0, g0 + s0 * THIRD, g1 - s1 * THIRD, g1], dir, margin)
     }
 
+    /// [`Cubic::hermite_clear`] for a falling guard: the four Bernstein coefficients above
+    /// `margin`. (A rising guard negated is a falling one: the caller negates its values.)
+    #[inline(always)]
+    pub(crate) fn hermite_clear_falling(g0: f64, g1: f64, s0: f64, s1: f64, margin: f64) -> bool {
+        const THIRD: f64 = 1.0 / 3.0;
+        g0 > margin && g0 + s0 * THIRD > margin && g1 - s1 * THIRD > margin && g1 > margin
+    }
+
     /// Whether the Hermite cubic with end slopes `s0`, `s1` (per unit theta) certainly has no
     /// interior point for [`Cubic::suspects`] in `dir`, from the slopes' signs alone: p' is a
     /// quadratic with p'(0) = s0 and p'(1) = s1, so s0 > 0 > s1 gives it exactly one zero

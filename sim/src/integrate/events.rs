@@ -46,6 +46,17 @@ impl Direction {
         }
     }
 
+    /// The sign that turns a guard firing this way into one firing falling: 1 for `Falling`,
+    /// -1 for `Rising`, none for `Either`.
+    #[inline(always)]
+    pub(crate) fn falling_side(self) -> Option<f64> {
+        match self {
+            Direction::Falling => Some(1.0),
+            Direction::Rising => Some(-1.0),
+            Direction::Either => None,
+        }
+    }
+
     /// The direction with the triggering and the non-triggering sides exchanged.
     pub fn opposite(self) -> Self {
         match self {
@@ -207,6 +218,11 @@ impl Arming {
                 self.bits &= !(1 << i);
             }
         }
+    }
+
+    /// The armed guards (bit i: guard i).
+    pub(crate) fn bits(&self) -> u32 {
+        self.bits
     }
 
     /// Clearance a disarmed guard must pass before it is armed.

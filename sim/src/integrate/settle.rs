@@ -54,6 +54,7 @@ pub(crate) fn settle_without_dense<S: OdeState, G: Guards<S> + ?Sized>(
         return Settled::Scan;
     }
     let mut crossing = 0u32;
+    let (armed_bits, threshold) = (arming.bits(), arming.threshold());
     for i in 0..m {
         if !g1[i].is_finite() {
             return Settled::Done(Scan::NonFinite { t: span.t_new });
@@ -62,9 +63,25 @@ pub(crate) fn settle_without_dense<S: OdeState, G: Guards<S> + ?Sized>(
         let dir = guards.direction(i);
         let dg = g1[i] - g0;
         let margin = SUSPECT_MARGIN * 0.25 * ((s0 - dg).abs() + (s1 - dg).abs()) + SUSPECT_FLOOR;
-        let armed = arming.is_armed(i);
         // The hull bound first, from the end values and slopes alone: most guards of most
-        // steps end here.
+        // steps end here. A guard firing one way is turned into one firing falling by `side`
+        // (a negation, exact), so that this is a few comparisons of one kind; the same tests
+        // as below, whose general form a guard that is not clear here goes through.
+        if let Some(side) = dir.falling_side() {
+            let armed = i < 32 && armed_bits & (1 << i) != 0;
+            let crosses = armed && side * g0 > 0.0 && side * g1[i] <= 0.0;
+            let (look, lm) = if armed {
+                (side, margin)
+            } else {
+                (-side, margin + threshold)
+            };
+            if !crosses
+                && Cubic::hermite_clear_falling(look * g0, look * g1[i], look * s0, look * s1, lm)
+            {
+                continue;
+            }
+        }
+        let armed = arming.is_armed(i);
         let (look, look_margin) = if armed {
             (dir, margin)
         } else {
