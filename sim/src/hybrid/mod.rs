@@ -988,11 +988,19 @@ fn relabel_within(w: &dyn Walker, pre: &[[f64; 2]; MAX_GUARDS], post: &State, to
         let (dx, dz) = (p[0] - q[0], p[1] - q[1]);
         dx * dx + dz * dz <= t2
     };
-    // Bit j: point j before is taken (n <= MAX_GUARDS = 32).
-    let mut taken = 0u32;
+    // Bit j: point j before is taken (n <= MAX_GUARDS = 32). Each search starts after the
+    // previous partner and wraps around: a relabel that renumbers the contacts by a shift (the
+    // frames exchanged) then finds each next partner at the first try.
+    let (mut taken, mut next) = (0u32, 0usize);
     let paired = after.iter().all(|p| {
-        let free = (0..n).find(|&j| taken & (1 << j) == 0 && close(p, &before[j]));
-        free.map(|j| taken |= 1 << j).is_some()
+        let free = (0..n)
+            .map(|d| (next + d) % n)
+            .find(|&j| taken & (1 << j) == 0 && close(p, &before[j]));
+        free.map(|j| {
+            taken |= 1 << j;
+            next = j + 1;
+        })
+        .is_some()
     });
     paired || (after.iter().all(|p| near(p, before)) && before.iter().all(|p| near(p, after)))
 }
