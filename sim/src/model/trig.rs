@@ -27,10 +27,11 @@
 //! one double without its rounding's tail, and its half-ulp error becomes about one ulp of the
 //! result where |r| sits just above a power of two; `1 + z p` adds a little to the cosine. A
 //! review measured 1.496 ulp at worst over 6e7 random and 1.2e8 targeted arguments, and about
-//! 17 % of results one ulp from libm's. That was Horner's rule for the whole series; the present
-//! evaluation (`poly`) was compared with it against mpmath on 2.6e5 arguments (random, and
-//! targeted at reduced arguments near pi/4 and just above powers of two): worst 1.485 ulp for
-//! both, at the same argument. (Estrin's scheme for the whole series measured 1.59.) The tests check 2 ulp against libm over a million
+//! 17 % of results one ulp from libm's. That was Horner's rule for the whole series. The present
+//! evaluation (`poly`) was compared with Horner's rule against mpmath on a smaller sample, 2.6e5
+//! arguments (random, and targeted at reduced arguments near pi/4 and just above powers of
+//! two): worst 1.485 ulp for both, at the same argument. (Estrin's scheme for the whole series
+//! measured 1.59.) The tests check 2 ulp against libm over a million
 //! arguments and at every multiple of pi/4 up to 64 rad.
 
 /// Largest |x| [rad] reduced here; beyond it, libm. (Further out the reduced argument's two
