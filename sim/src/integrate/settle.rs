@@ -46,7 +46,7 @@ pub(crate) fn settle_without_dense<S: OdeState, G: Guards<S> + ?Sized>(
     track: &mut GuardTrack<'_>,
     arming: &mut Arming,
 ) -> Settled {
-    let m = guards.count();
+    let m = guards.count().min(super::events::MAX_GUARDS); // (the solve refuses more)
     let Some((g1, r1)) = stepper.guards_new() else {
         return Settled::Scan;
     };
@@ -55,7 +55,39 @@ pub(crate) fn settle_without_dense<S: OdeState, G: Guards<S> + ?Sized>(
     }
     let mut crossing = 0u32;
     let (armed_bits, threshold) = (arming.bits(), arming.threshold());
+    // The hull bound first, for every guard in use, from the end values and slopes alone: most
+    // guards of most steps end here. A guard firing one way is turned into one firing falling by
+    // `side` (a negation, exact), so that this is a few comparisons of one kind, without a branch
+    // per guard (`&` rather than `&&`). A guard it does not clear (bit i of `busy`: also a
+    // non-finite value or rate, and every guard firing either way, whose `side` is NaN) goes
+    // through the general tests below, in index order as before.
+    let mut busy = 0u32;
     for i in 0..m {
+        let (g0, g1i) = (track.values[i], g1[i]);
+        let (s0, s1) = (span.h * track.rates[i], span.h * r1[i]);
+        let side = guards.direction(i).falling_side().unwrap_or(f64::NAN);
+        let armed = armed_bits & (1 << i) != 0;
+        let dg = g1i - g0;
+        let margin = SUSPECT_MARGIN * 0.25 * ((s0 - dg).abs() + (s1 - dg).abs()) + SUSPECT_FLOOR;
+        let crosses = armed & (side * g0 > 0.0) & (side * g1i <= 0.0);
+        let (look, lm) = if armed {
+            (side, margin)
+        } else {
+            (-side, margin + threshold)
+        };
+        let clear = !crosses
+            & Cubic::hermite_clear_falling(look * g0, look * g1i, look * s0, look * s1, lm);
+        busy |= u32::from(!clear) << i;
+    }
+    let mut bits = busy;
+    let next = |bits: &mut u32| {
+        (*bits != 0).then(|| {
+            let i = bits.trailing_zeros() as usize;
+            *bits &= *bits - 1;
+            i
+        })
+    };
+    while let Some(i) = next(&mut bits) {
         if !g1[i].is_finite() {
             return Settled::Done(Scan::NonFinite { t: span.t_new });
         }
@@ -63,24 +95,6 @@ pub(crate) fn settle_without_dense<S: OdeState, G: Guards<S> + ?Sized>(
         let dir = guards.direction(i);
         let dg = g1[i] - g0;
         let margin = SUSPECT_MARGIN * 0.25 * ((s0 - dg).abs() + (s1 - dg).abs()) + SUSPECT_FLOOR;
-        // The hull bound first, from the end values and slopes alone: most guards of most
-        // steps end here. A guard firing one way is turned into one firing falling by `side`
-        // (a negation, exact), so that this is a few comparisons of one kind; the same tests
-        // as below, whose general form a guard that is not clear here goes through.
-        if let Some(side) = dir.falling_side() {
-            let armed = i < 32 && armed_bits & (1 << i) != 0;
-            let crosses = armed && side * g0 > 0.0 && side * g1[i] <= 0.0;
-            let (look, lm) = if armed {
-                (side, margin)
-            } else {
-                (-side, margin + threshold)
-            };
-            if !crosses
-                && Cubic::hermite_clear_falling(look * g0, look * g1[i], look * s0, look * s1, lm)
-            {
-                continue;
-            }
-        }
         let armed = arming.is_armed(i);
         let (look, look_margin) = if armed {
             (dir, margin)
@@ -117,8 +131,10 @@ pub(crate) fn settle_without_dense<S: OdeState, G: Guards<S> + ?Sized>(
     if crossing != 0 {
         return Settled::Crossings(crossing);
     }
-    for (i, &g) in g1.iter().enumerate().take(m) {
-        if !arming.is_armed(i) && guards.direction(i).cleared(g, arming.threshold()) {
+    // Only the disarmed guards can arm (usually none or one).
+    let mut disarmed = !armed_bits & u32::MAX.checked_shr(32 - m as u32).unwrap_or(0);
+    while let Some(i) = next(&mut disarmed) {
+        if guards.direction(i).cleared(g1[i], threshold) {
             arming.set(i, true);
         }
     }
