@@ -275,6 +275,16 @@ pub(crate) fn items(
         .position(|c| c.name == imp.strike)
         .unwrap_or(0);
     let ignore_scuffing = imp.ignore_scuffing;
+    // The contact whose point is the origin at every state (x and z identically zero: the stance
+    // contact of a model written relative to it).
+    let origin = match eq
+        .contacts
+        .iter()
+        .position(|c| c.x.is_zero() && c.z.is_zero())
+    {
+        Some(k) => quote! { Some(#k) },
+        None => quote! { None },
+    };
     let reset = reset_items(eq, imp, body, rt);
 
     let xi_post = match &imp.xi_posture {
@@ -411,6 +421,7 @@ pub(crate) fn items(
             fn descriptor_names(&self) -> &'static [&'static str] { &DESCRIPTORS }
             fn descriptor_units(&self) -> &'static [&'static str] { &DESCRIPTOR_UNITS }
             fn strike(&self) -> usize { STRIKE }
+            fn origin_contact(&self) -> Option<usize> { ORIGIN_CONTACT }
             fn get(&self, name: &str) -> Option<f64> { Params::get(self, name) }
             fn set(&mut self, name: &str, value: f64) -> Result<(), #rt::model::SetError> {
                 Params::set(self, name, value)
@@ -493,6 +504,8 @@ pub(crate) fn items(
         pub const IGNORE_SCUFFING: bool = #ignore_scuffing;
         /// Index in [`CONTACTS`] of the contact that strikes at heel strike.
         pub const STRIKE: usize = #strike;
+        /// Index in [`CONTACTS`] of the contact at the origin at every state, if one is.
+        pub const ORIGIN_CONTACT: Option<usize> = #origin;
         #reset
         /// The impact posture: coordinates at impact from the descriptors `d`.
         pub fn posture(p: &Params, d: &[f64; #nd]) -> [f64; #n] { #posture }

@@ -1128,12 +1128,24 @@ fn run_phases<F: FnMut(usize, f64, &State)>(
         valid: false,
     };
     let c0 = &mut strike_points.points;
-    contact_points(w, x0, c0);
-    // A model that pins contacts holds one only where a phase pins it.
-    let stance = at_origin(&c0[..n])
-        .filter(|_| !w.pins_contacts())
-        .unwrap_or(usize::MAX);
     let (strike, ignore_scuffing) = (w.strike(), w.ignore_scuffing());
+    let strikes_first = w.strikes_in(start);
+    // The stance contact is the first contact at the origin; a model that pins contacts holds
+    // one only where a phase pins it. Where the derivation shows the first contact to be at the
+    // origin at every state, that is it, and the points are computed only for the scuff rule
+    // (which asks where the striking contact is).
+    let (pins, first_at_origin) = (w.pins_contacts(), w.origin_contact() == Some(0));
+    let scuff_rule = ignore_scuffing && strikes_first;
+    if scuff_rule || !(pins || first_at_origin) {
+        contact_points(w, x0, c0);
+    }
+    let stance = if pins {
+        usize::MAX
+    } else if first_at_origin {
+        0
+    } else {
+        at_origin(&c0[..n]).unwrap_or(usize::MAX)
+    };
     let section = w.section_phase();
     let Some(guards) = StanceGuards::new(w, n, stance, opts.unilateral, start) else {
         return TOO_MANY_GUARDS;
@@ -1148,9 +1160,8 @@ fn run_phases<F: FnMut(usize, f64, &State)>(
     let m = Guards::<State>::count(&guards);
     guards.rhs_and_values(0.0, x0, &mut dx0, &mut z0[..m], &mut zdot0[..m]);
     stats.rhs_evals += 1;
-    let strikes_first = w.strikes_in(start);
     for i in 0..n {
-        let scuff_allowed = ignore_scuffing && strikes_first && i == strike && c0[i][0] <= 0.0;
+        let scuff_allowed = scuff_rule && i == strike && c0[i][0] <= 0.0;
         if i != stance
             && guards.watched(i)
             && !scuff_allowed

@@ -33,6 +33,12 @@ pub trait Walker: Send + Sync {
     }
     /// Index of the striking contact in `contact_names`.
     fn strike(&self) -> usize;
+    /// The contact whose point is the origin at every state (the stance contact of a model
+    /// whose contact points are written relative to it, as the derivation finds), if any. The
+    /// default says none.
+    fn origin_contact(&self) -> Option<usize> {
+        None
+    }
     /// A parameter by name (base or derived), in its unit.
     fn get(&self, name: &str) -> Option<f64>;
     /// Sets a base parameter by name, in its unit.
