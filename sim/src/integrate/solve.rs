@@ -247,10 +247,20 @@ impl<S: OdeState> Integrator<S> {
     /// An integrator with the given options.
     #[inline]
     pub fn new(options: Options) -> Self {
-        Self {
-            options,
-            stepper: Steppers::for_method(options.method.pick(&options.tol)),
-            stats: Stats::default(),
+        // Each method's stepper built where the integrator is (its buffers are about a kilobyte,
+        // and a stepper built apart and moved in is copied).
+        let stats = Stats::default();
+        match options.method.pick(&options.tol) {
+            Method::Dop853 => Self {
+                options,
+                stepper: Steppers::Dop853(Dop853::new()),
+                stats,
+            },
+            _ => Self {
+                options,
+                stepper: Steppers::Dopri5(Dopri5::new()),
+                stats,
+            },
         }
     }
 
