@@ -972,37 +972,32 @@ fn relabel_within(w: &dyn Walker, pre: &[[f64; 2]; MAX_GUARDS], post: &State, to
     let mut after = [[0.0; 2]; MAX_GUARDS];
     contact_points(w, post, &mut after);
     let o = pre[w.strike()];
-    let mut before = [[0.0; 2]; MAX_GUARDS];
-    for (b, p) in before.iter_mut().zip(pre).take(n) {
-        *b = [p[0] - o[0], p[1] - o[1]];
-    }
+    // Point j before the relabel, shifted to the new stance contact (computed where compared:
+    // each is compared about once).
+    let before = |j: usize| [pre[j][0] - o[0], pre[j][1] - o[1]];
     let t2 = tol * tol * (1.0 - 1e-12);
-    let near = |p: &[f64; 2], set: &[[f64; 2]]| {
-        set.iter().any(|q| {
-            let (dx, dz) = (p[0] - q[0], p[1] - q[1]);
-            dx * dx + dz * dz <= t2
-        })
-    };
-    let (before, after) = (&before[..n], &after[..n]);
     let close = |p: &[f64; 2], q: &[f64; 2]| {
         let (dx, dz) = (p[0] - q[0], p[1] - q[1]);
         dx * dx + dz * dz <= t2
     };
+    let after = &after[..n];
     // Bit j: point j before is taken (n <= MAX_GUARDS = 32). Each search starts after the
     // previous partner and wraps around: a relabel that renumbers the contacts by a shift (the
     // frames exchanged) then finds each next partner at the first try.
     let (mut taken, mut next) = (0u32, 0usize);
     let paired = after.iter().all(|p| {
-        let free = (0..n)
-            .map(|d| (next + d) % n)
-            .find(|&j| taken & (1 << j) == 0 && close(p, &before[j]));
+        let free = (next..n)
+            .chain(0..next)
+            .find(|&j| taken & (1 << j) == 0 && close(p, &before(j)));
         free.map(|j| {
             taken |= 1 << j;
             next = j + 1;
         })
         .is_some()
     });
-    paired || (after.iter().all(|p| near(p, before)) && before.iter().all(|p| near(p, after)))
+    paired
+        || (after.iter().all(|p| (0..n).any(|j| close(p, &before(j))))
+            && (0..n).all(|j| after.iter().any(|q| close(&before(j), q))))
 }
 
 /// Index of the contact at the origin (the stance contact), if any.
