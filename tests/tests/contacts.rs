@@ -96,3 +96,43 @@ fn contact_jacobians_and_bias_agree_with_differences_of_the_positions() {
     check_model!(crossed_frames_telescopic, 1.0);
     check_model!(crossed_frames_telescopic_running, 1.0);
 }
+
+/// `ORIGIN_CONTACT` (what lets a step skip computing every contact point to find its stance
+/// contact) against the generated positions on random states: the contact it names is exactly
+/// at the origin at each, and every earlier contact is away from it at some state, so the
+/// search a step would otherwise make (the first contact at the origin) finds the same one.
+macro_rules! check_origin {
+    ($module:ident, $want:expr) => {{
+        use walker_generated::$module as m;
+        let p = m::Params::default();
+        assert_eq!(m::ORIGIN_CONTACT, $want, "{}", stringify!($module));
+        let mut rng = Rng::new(0x0e1 ^ m::DOF as u64);
+        let mut moved = [false; m::CONTACTS.len()];
+        for _ in 0..50 {
+            let mut x: m::State = [0.0; 2 * m::DOF];
+            for v in x.iter_mut() {
+                *v = rng.range(-2.0, 2.0);
+            }
+            let c = m::contact_positions(&p, &x);
+            if let Some(k) = m::ORIGIN_CONTACT {
+                assert_eq!(c[k], [0.0, 0.0], "{}: {x:?}", stringify!($module));
+            }
+            for (moved, c) in moved.iter_mut().zip(&c) {
+                *moved |= c[0].abs() >= 1e-12 || c[1].abs() >= 1e-12;
+            }
+        }
+        let first_fixed = moved.iter().position(|m| !m);
+        assert_eq!(first_fixed, m::ORIGIN_CONTACT, "{}", stringify!($module));
+    }};
+}
+
+#[test]
+fn the_origin_contact_is_the_first_contact_at_the_origin_at_every_state() {
+    check_origin!(crossed_frames, Some(0));
+    check_origin!(compass_gait, Some(0));
+    check_origin!(rimless_wheel, Some(0));
+    check_origin!(simplest_walker, Some(0));
+    check_origin!(kneed_walker, Some(0));
+    check_origin!(crossed_frames_telescopic, None);
+    check_origin!(spring_mass_walker, None);
+}
