@@ -106,6 +106,14 @@ macro_rules! check_origin {
         use walker_generated::$module as m;
         let p = m::Params::default();
         assert_eq!(m::ORIGIN_CONTACT, $want, "{}", stringify!($module));
+        // What a step reads: the constant through the `Walker` trait.
+        let w: &dyn walker_sim::model::Walker = &p;
+        assert_eq!(
+            w.origin_contact(),
+            m::ORIGIN_CONTACT,
+            "{}",
+            stringify!($module)
+        );
         let mut rng = Rng::new(0x0e1 ^ m::DOF as u64);
         let mut moved = [false; m::CONTACTS.len()];
         for _ in 0..50 {
@@ -135,4 +143,6 @@ fn the_origin_contact_is_the_first_contact_at_the_origin_at_every_state() {
     check_origin!(kneed_walker, Some(0));
     check_origin!(crossed_frames_telescopic, None);
     check_origin!(spring_mass_walker, None);
+    check_origin!(crossed_frames_flight, None);
+    check_origin!(crossed_frames_telescopic_running, None);
 }
