@@ -1006,6 +1006,11 @@ pub fn stance_contact(w: &dyn Walker, x: &State) -> Option<usize> {
     if n > MAX_GUARDS {
         return None;
     }
+    // The first contact, where the derivation shows it to be at the origin at every state: what
+    // the search of the points below would find, without computing them.
+    if n > 0 && w.origin_contact() == Some(0) {
+        return Some(0);
+    }
     let mut c = [[0.0; 2]; MAX_GUARDS];
     contact_points(w, x, &mut c);
     at_origin(&c[..n])
@@ -1125,21 +1130,18 @@ fn run_phases<F: FnMut(usize, f64, &State)>(
     let c0 = &mut strike_points.points;
     let (strike, ignore_scuffing) = (w.strike(), w.ignore_scuffing());
     let strikes_first = w.strikes_in(start);
-    // The stance contact is the first contact at the origin; a model that pins contacts holds
-    // one only where a phase pins it. Where the derivation shows the first contact to be at the
-    // origin at every state, that is it, and the points are computed only for the scuff rule
-    // (which asks where the striking contact is).
-    let (pins, first_at_origin) = (w.pins_contacts(), w.origin_contact() == Some(0));
+    // The points are needed here only for the scuff rule (where the striking contact is).
     let scuff_rule = ignore_scuffing && strikes_first;
-    if scuff_rule || !(pins || first_at_origin) {
+    if scuff_rule {
         contact_points(w, x0, c0);
     }
-    let stance = if pins {
+    // A model that pins contacts holds one only where a phase pins it.
+    let stance = if w.pins_contacts() {
         usize::MAX
-    } else if first_at_origin {
-        0
-    } else {
+    } else if scuff_rule {
         at_origin(&c0[..n]).unwrap_or(usize::MAX)
+    } else {
+        stance_contact(w, x0).unwrap_or(usize::MAX)
     };
     let section = w.section_phase();
     let Some(guards) = StanceGuards::new(w, n, stance, opts.unilateral, start) else {
