@@ -61,14 +61,21 @@ pub(crate) fn settle_without_dense<S: OdeState, G: Guards<S> + ?Sized>(
     // per guard (`&` rather than `&&`). A guard it does not clear (bit i of `busy`: also a
     // non-finite value or rate, and every guard firing either way, whose `side` is NaN) goes
     // through the general tests below, in index order as before.
+    //
+    // Guard i's value at the step start, its end slopes per unit theta and its margin.
+    let ends = |i: usize| {
+        let (g0, s0, s1) = (track.values[i], span.h * track.rates[i], span.h * r1[i]);
+        let dg = g1[i] - g0;
+        let margin = SUSPECT_MARGIN * 0.25 * ((s0 - dg).abs() + (s1 - dg).abs()) + SUSPECT_FLOOR;
+        (g0, s0, s1, margin)
+    };
     let mut busy = 0u32;
+    // Indexed: the iterator form of this loop measured 120 to 190 more instructions a step.
+    #[allow(clippy::needless_range_loop)]
     for i in 0..m {
-        let (g0, g1i) = (track.values[i], g1[i]);
-        let (s0, s1) = (span.h * track.rates[i], span.h * r1[i]);
+        let ((g0, s0, s1, margin), g1i) = (ends(i), g1[i]);
         let side = guards.direction(i).falling_side().unwrap_or(f64::NAN);
         let armed = armed_bits & (1 << i) != 0;
-        let dg = g1i - g0;
-        let margin = SUSPECT_MARGIN * 0.25 * ((s0 - dg).abs() + (s1 - dg).abs()) + SUSPECT_FLOOR;
         let crosses = armed & (side * g0 > 0.0) & (side * g1i <= 0.0);
         let (look, lm) = if armed {
             (side, margin)
@@ -91,10 +98,8 @@ pub(crate) fn settle_without_dense<S: OdeState, G: Guards<S> + ?Sized>(
         if !g1[i].is_finite() {
             return Settled::Done(Scan::NonFinite { t: span.t_new });
         }
-        let (g0, s0, s1) = (track.values[i], span.h * track.rates[i], span.h * r1[i]);
+        let (g0, s0, s1, margin) = ends(i);
         let dir = guards.direction(i);
-        let dg = g1[i] - g0;
-        let margin = SUSPECT_MARGIN * 0.25 * ((s0 - dg).abs() + (s1 - dg).abs()) + SUSPECT_FLOOR;
         let armed = arming.is_armed(i);
         let (look, look_margin) = if armed {
             (dir, margin)
@@ -102,7 +107,11 @@ pub(crate) fn settle_without_dense<S: OdeState, G: Guards<S> + ?Sized>(
             (dir.opposite(), margin + arming.threshold())
         };
         let crosses = armed && dir.crosses(g0, g1[i]);
-        if !crosses && Cubic::hermite_clear(g0, g1[i], s0, s1, look, look_margin) {
+        // (A guard firing one way is here because it failed this test in the pass above.)
+        if dir == Direction::Either
+            && !crosses
+            && Cubic::hermite_clear(g0, g1[i], s0, s1, look, look_margin)
+        {
             continue;
         }
         if !margin.is_finite() {
