@@ -1296,7 +1296,7 @@ fn run_phases<F: FnMut(usize, f64, &State)>(
         }
         let points = strike_points.valid.then_some(&strike_points.points);
         log.mark_strike();
-        let out = heel_strike(w, t, y, points, log);
+        let out = heel_strike(w, t, &y, points, log);
         if section == 0 {
             return out;
         }
@@ -1430,7 +1430,7 @@ const TOO_MANY_GUARDS: StepOutcome = StepOutcome::IntegratorFailure {
 fn heel_strike(
     w: &dyn Walker,
     t: f64,
-    y: State,
+    y: &State,
     points: Option<&[[f64; 2]; MAX_GUARDS]>,
     phases: PhaseLog,
 ) -> StepOutcome {
@@ -1442,7 +1442,7 @@ fn heel_strike(
         Some(c) => c,
         None => {
             let mut p = [[0.0; 2]; MAX_GUARDS];
-            contact_points(w, &y, &mut p);
+            contact_points(w, y, &mut p);
             own = p;
             &own
         }
@@ -1451,13 +1451,13 @@ fn heel_strike(
     let impulse_z = if w.impact_is_continuous() {
         None
     } else {
-        Some(w.ground_impulse(&y)[1])
+        Some(w.ground_impulse(y)[1])
     };
     if impulse_z.is_some_and(|z| z <= 0.0) {
-        return StepOutcome::ImpulsePulls { t, pre: y };
+        return StepOutcome::ImpulsePulls { t, pre: *y };
     }
     let mut post = y.zeros_like();
-    w.impact(&y, &mut post);
+    w.impact(y, &mut post);
     // (A NaN impulse passes the test above: parameters that overflow, such as
     // r = 1e160 m, make the impact itself non-finite.)
     if !impulse_z.is_none_or(f64::is_finite) || !post.as_ref().iter().all(|v| v.is_finite()) {
@@ -1465,7 +1465,7 @@ fn heel_strike(
             reason: "the impact map gave a non-finite state",
         };
     }
-    if let Some(gains) = gains_energy(w, t, &y, &post) {
+    if let Some(gains) = gains_energy(w, t, y, &post) {
         return gains;
     }
     let scale = c[..n]
@@ -1494,7 +1494,7 @@ fn heel_strike(
     }
     StepOutcome::Strike {
         t,
-        pre: y,
+        pre: *y,
         post,
         step_length: c[strike][0],
         phases,
