@@ -828,7 +828,7 @@ impl<'a> StanceGuards<'a> {
     }
 }
 
-fn contact_points(w: &dyn Walker, x: &State, out: &mut [[f64; 2]; MAX_GUARDS]) {
+fn contact_points(w: &dyn Walker, x: &[f64], out: &mut [[f64; 2]; MAX_GUARDS]) {
     let n = w.contact_names().len();
     w.contact_positions(x, &mut out[..n]);
 }
@@ -1607,7 +1607,7 @@ fn stance_phase<S: OdeState>(
         if let Stop::Event { guard, t, y } = &stop {
             if *guard == strike && strikes_here {
                 let c = &mut strike_points.points;
-                contact_points(w, &to_state(y), c);
+                contact_points(w, y.as_ref(), c);
                 strike_points.valid = true;
                 // Within 1 um of the stance contact counts as at it: the striking contact then
                 // meets the ground where the stance contact already is (a spoke passing another).
