@@ -634,9 +634,7 @@ impl<'a> StanceGuards<'a> {
                 n_falls += 1;
             }
         }
-        let unwatched = (0..contacts.min(32))
-            .filter(|&c| !w.watches(phase, c))
-            .fold(0u32, |m, c| m | (1 << c));
+        let unwatched = w.unwatched_contacts(phase);
         let mut guards = StanceGuards {
             w,
             contacts,

@@ -236,6 +236,13 @@ pub trait Walker: Send + Sync {
         let _ = (phase, contact);
         true
     }
+    /// The contacts phase `phase` does not watch ([`Walker::watches`]), bit c for contact c
+    /// (the first 32 contacts): one call where a step's set-up would make one per contact.
+    fn unwatched_contacts(&self, phase: usize) -> u32 {
+        (0..self.contact_names().len().min(32))
+            .filter(|&c| !self.watches(phase, c))
+            .fold(0u32, |m, c| m | (1 << c))
+    }
     /// Kinetic and potential energy \[J\] in phase `phase` (its springs' potential; default
     /// [`Walker::energy`]).
     fn phase_energy(&self, phase: usize, x: &[f64]) -> [f64; 2] {
