@@ -19,8 +19,9 @@
 use super::dop853_tableau::{A, BHH, C, D, E5};
 use super::events::{DenseOutput, Guards, MAX_GUARDS};
 use super::solve::Tolerances;
+use super::stages::Stages;
 use super::state::{all_finite, Ode, OdeState};
-use super::stepper::{combine, combine_keeping_sum, GuardSample, StartSample, Stepper};
+use super::stepper::{combine, combine_keeping_sum, StartSample, Stepper};
 use super::stepsize::{initial_step, ControlParams};
 
 /// Stage index of f(t + h, y_new).
@@ -39,20 +40,9 @@ pub(crate) const CONTROL: ControlParams = ControlParams {
 /// Stage buffers and dense-output coefficients of one DOP853 step. All storage is inline.
 #[derive(Clone, Copy, Debug)]
 pub struct Dop853<S> {
-    /// Stage derivatives k_0..k_15 (12: f(t + h, y_new); 13..=15: the dense output's extra
-    /// stages); k_0 = f(t, y) is valid between steps.
-    k: [S; 16],
-    /// Argument of the stage being evaluated.
-    y_stage: S,
-    /// 8th-order solution at t + h of the last trial step.
-    y_new: S,
-    /// Coefficients of the continuous extension of the last accepted step.
-    rcont: [S; 8],
-    /// The guards' values and rates at y_new (before the first step: at its start), when they
-    /// came with f there.
-    g_new: GuardSample,
-    /// Right-hand-side evaluations since `init` (including its own), counted where they are made.
-    evals: usize,
+    /// The stage buffers: k_0..k_15 (12: f(t + h, y_new); 13..=15: the dense output's extra
+    /// stages), the 8th-order trial solution, the order-7 dense output's 8 coefficients.
+    st: Stages<S, 16, 8>,
 }
 
 impl<S: OdeState> Default for Dop853<S> {
@@ -64,65 +54,27 @@ impl<S: OdeState> Default for Dop853<S> {
 impl<S: OdeState> Dop853<S> {
     /// Right-hand-side evaluations since [`Dop853::init`], including its own.
     pub fn evaluations(&self) -> usize {
-        self.evals
+        self.st.evals
     }
 
     /// Zeroed buffers.
     pub fn new() -> Self {
-        let z = S::default();
-        Self {
-            k: [z; 16],
-            y_stage: z,
-            y_new: z,
-            rcont: [z; 8],
-            g_new: GuardSample::NONE,
-            evals: 0,
-        }
+        Self { st: Stages::new() }
     }
 
     /// Evaluate k_0 = f(t, y) (one rhs evaluation). Call before the first step.
     pub fn init(&mut self, ode: &impl Ode<S>, t: f64, y: &S) {
-        self.init_with(ode, &super::events::NoGuards, t, y);
-    }
-
-    /// [`Dop853::init`], with the guards' values and rates at (t, y) from the same evaluation
-    /// where the guards offer it.
-    pub fn init_with<G: Guards<S> + ?Sized>(
-        &mut self,
-        ode: &impl Ode<S>,
-        guards: &G,
-        t: f64,
-        y: &S,
-    ) {
-        self.shape_like(y);
-        self.g_new.evaluate(ode, guards, t, y, &mut self.k[0]);
-        self.evals = 1;
-    }
-
-    /// [`Dop853::init_with`] from the caller's sample at (t, y): no evaluation.
-    pub(crate) fn init_from(&mut self, y: &S, first: &StartSample<'_>, m: usize) {
-        self.shape_like(y);
-        self.g_new.take(first, m, &mut self.k[0]);
-        self.evals = 0;
-    }
-
-    /// Stage buffers shaped like y; their old values are overwritten before being read.
-    fn shape_like(&mut self, y: &S) {
-        for b in self.k.iter_mut().chain(&mut self.rcont) {
-            b.reshape_like(y);
-        }
-        self.y_stage.reshape_like(y);
-        self.y_new.reshape_like(y);
+        self.st.init_with(ode, &super::events::NoGuards, t, y);
     }
 
     /// Solution at the end of the last trial step.
     pub fn y_new(&self) -> &S {
-        &self.y_new
+        &self.st.y_new
     }
 
     /// f(t + h, y_new) of the last accepted step (after [`Dop853::finish`]).
     pub fn f_new(&self) -> &S {
-        &self.k[END]
+        &self.st.k[END]
     }
 
     /// One trial step of size `h` from (t, y) with k_0 valid: stages 1..=11 (11 evaluations)
@@ -136,7 +88,7 @@ impl<S: OdeState> Dop853<S> {
         h: f64,
         tol: &Tolerances,
     ) -> Option<f64> {
-        self.g_new.clear();
+        self.st.g_new.clear();
         // Stage by stage with the stage index a constant, so each combination's weights are
         // constants and its zero weights drop out at compile time (20 of the 78).
         macro_rules! stages {
@@ -146,21 +98,21 @@ impl<S: OdeState> Dop853<S> {
         // y_new = y + h b with b = sum_j A[END][j] k_j, which the 3rd-order error needs again.
         let mut b = y.zeros_like();
         combine_keeping_sum(
-            &mut self.y_new,
+            &mut self.st.y_new,
             Some(&mut b),
             y,
             h,
-            &self.k[..END],
+            &self.st.k[..END],
             &A[END][..END],
         );
-        if !all_finite(&self.y_new) {
+        if !all_finite(&self.st.y_new) {
             return None;
         }
-        let (y, y_new, b) = (y.as_ref(), self.y_new.as_ref(), b.as_ref());
+        let (y, y_new, b) = (y.as_ref(), self.st.y_new.as_ref(), b.as_ref());
         let n = y.len();
         let (mut err5, mut err3) = (0.0, 0.0);
         for i in 0..n {
-            let k = |j: usize| self.k[j].as_ref()[i];
+            let k = |j: usize| self.st.k[j].as_ref()[i];
             let mut e5 = 0.0;
             // Indexed by the constant range (not an iterator over E5) so that the loop unrolls
             // and the zero weights drop out at compile time.
@@ -187,10 +139,10 @@ impl<S: OdeState> Dop853<S> {
     /// k_J = f there (one evaluation); `None` if k_J is not finite.
     #[inline(always)]
     fn stage<const J: usize>(&mut self, ode: &impl Ode<S>, t: f64, y: &S, h: f64) -> Option<()> {
-        combine(&mut self.y_stage, y, h, &self.k[..J], &A[J][..J]);
-        ode.rhs(t + C[J] * h, &self.y_stage, &mut self.k[J]);
-        self.evals += 1;
-        all_finite(&self.k[J]).then_some(())
+        combine(&mut self.st.y_stage, y, h, &self.st.k[..J], &A[J][..J]);
+        ode.rhs(t + C[J] * h, &self.st.y_stage, &mut self.st.k[J]);
+        self.st.evals += 1;
+        all_finite(&self.st.k[J]).then_some(())
     }
 
     /// After accepting the trial step from t of size h: k_12 = f(t + h, y_new) (one
@@ -203,10 +155,11 @@ impl<S: OdeState> Dop853<S> {
         t: f64,
         h: f64,
     ) -> bool {
-        self.g_new
-            .evaluate(ode, guards, t + h, &self.y_new, &mut self.k[END]);
-        self.evals += 1;
-        all_finite(&self.k[END])
+        self.st
+            .g_new
+            .evaluate(ode, guards, t + h, &self.st.y_new, &mut self.st.k[END]);
+        self.st.evals += 1;
+        all_finite(&self.st.k[END])
     }
 
     /// Build the 7th-order continuous extension of the accepted step from (t, y) of size h,
@@ -222,14 +175,14 @@ impl<S: OdeState> Dop853<S> {
             return false;
         }
         for i in 0..y.as_ref().len() {
-            let k = |j: usize| self.k[j].as_ref()[i];
+            let k = |j: usize| self.st.k[j].as_ref()[i];
             let y0 = y.as_ref()[i];
-            let ydiff = self.y_new.as_ref()[i] - y0;
+            let ydiff = self.st.y_new.as_ref()[i] - y0;
             let bspl = h * k(0) - ydiff;
-            self.rcont[0].as_mut()[i] = y0;
-            self.rcont[1].as_mut()[i] = ydiff;
-            self.rcont[2].as_mut()[i] = bspl;
-            self.rcont[3].as_mut()[i] = ydiff - h * k(END) - bspl;
+            self.st.rcont[0].as_mut()[i] = y0;
+            self.st.rcont[1].as_mut()[i] = ydiff;
+            self.st.rcont[2].as_mut()[i] = bspl;
+            self.st.rcont[3].as_mut()[i] = ydiff - h * k(END) - bspl;
             for (r, d) in D.iter().enumerate() {
                 let mut acc = 0.0;
                 for (j, &w) in d.iter().enumerate() {
@@ -237,7 +190,7 @@ impl<S: OdeState> Dop853<S> {
                         acc += w * k(j);
                     }
                 }
-                self.rcont[4 + r].as_mut()[i] = h * acc;
+                self.st.rcont[4 + r].as_mut()[i] = h * acc;
             }
         }
         true
@@ -245,17 +198,17 @@ impl<S: OdeState> Dop853<S> {
 
     /// Make f(t + h, y_new) the next step's k_0.
     pub fn accept(&mut self) {
-        self.k[0] = self.k[END];
+        self.st.k[0] = self.st.k[END];
     }
 
     /// Dense output at t + θh, θ in [0, 1] (order 7):
     /// r0 + θ(r1 + (1-θ)(r2 + θ(r3 + (1-θ)(r4 + θ(r5 + (1-θ)(r6 + θ r7)))))).
     /// Exact at θ = 0 and reproduces y_new at θ = 1 up to rounding.
     pub fn dense(&self, theta: f64) -> S {
-        let mut out = self.y_new.zeros_like();
+        let mut out = self.st.y_new.zeros_like();
         let th1 = 1.0 - theta;
         for (i, o) in out.as_mut().iter_mut().enumerate() {
-            let r = |k: usize| self.rcont[k].as_ref()[i];
+            let r = |k: usize| self.st.rcont[k].as_ref()[i];
             let inner = r(4) + theta * (r(5) + th1 * (r(6) + theta * r(7)));
             *o = r(0) + theta * (r(1) + th1 * (r(2) + theta * (r(3) + th1 * inner)));
         }
@@ -271,8 +224,8 @@ impl<S: OdeState> Dop853<S> {
         h_max: f64,
         tol: &Tolerances,
     ) -> f64 {
-        let (k0, rest) = self.k.split_at_mut(1);
-        self.evals += 1;
+        let (k0, rest) = self.st.k.split_at_mut(1);
+        self.st.evals += 1;
         initial_step(
             ode,
             t,
@@ -281,7 +234,7 @@ impl<S: OdeState> Dop853<S> {
             8,
             h_max,
             tol,
-            &mut self.y_stage,
+            &mut self.st.y_stage,
             &mut rest[0],
         )
     }
@@ -290,14 +243,14 @@ impl<S: OdeState> Dop853<S> {
 impl<S: OdeState> DenseOutput<S> for Dop853<S> {
     fn state_at(&self, theta: f64) -> S {
         if theta >= 1.0 {
-            self.y_new
+            self.st.y_new
         } else {
             self.dense(theta)
         }
     }
 
     fn guards_new(&self) -> Option<(&[f64; MAX_GUARDS], &[f64; MAX_GUARDS])> {
-        self.g_new.get()
+        self.st.g_new.get()
     }
 }
 
@@ -305,16 +258,16 @@ impl<S: OdeState> Stepper<S> for Dop853<S> {
     const CONTROL: ControlParams = CONTROL;
 
     fn start<G: Guards<S> + ?Sized>(&mut self, ode: &impl Ode<S>, guards: &G, t: f64, y: &S) {
-        self.init_with(ode, guards, t, y);
+        self.st.init_with(ode, guards, t, y);
     }
     fn start_from(&mut self, y: &S, first: &StartSample<'_>, m: usize) {
-        self.init_from(y, first, m);
+        self.st.init_from(y, first, m);
     }
     fn evaluations(&self) -> usize {
-        self.evals
+        self.st.evals
     }
     fn first_derivative(&self) -> &S {
-        &self.k[0]
+        &self.st.k[0]
     }
     fn initial_h(&mut self, ode: &impl Ode<S>, t: f64, y: &S, h_max: f64, tol: &Tolerances) -> f64 {
         self.initial_step(ode, t, y, h_max, tol)
@@ -346,6 +299,6 @@ impl<S: OdeState> Stepper<S> for Dop853<S> {
         self.accept();
     }
     fn end_state(&self) -> &S {
-        &self.y_new
+        &self.st.y_new
     }
 }

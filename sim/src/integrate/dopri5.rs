@@ -10,8 +10,9 @@
 
 use super::events::{DenseOutput, Guards, MAX_GUARDS};
 use super::solve::Tolerances;
+use super::stages::Stages;
 use super::state::{all_finite, Ode, OdeState};
-use super::stepper::{combine, GuardSample, StartSample, Stepper};
+use super::stepper::{combine, StartSample, Stepper};
 use super::stepsize::{initial_step, ControlParams};
 
 /// Nodes c_2..c_7 (c_1 = 0).
@@ -91,19 +92,9 @@ pub(crate) const CONTROL: ControlParams = ControlParams {
 /// All storage is inline (`[S; 7]`, `[S; 5]`): no heap.
 #[derive(Clone, Copy, Debug)]
 pub struct Dopri5<S> {
-    /// Stage derivatives k_1..k_7; k_1 = f(t, y) is valid between steps.
-    k: [S; 7],
-    /// Argument of the stage being evaluated.
-    y_stage: S,
-    /// 5th-order solution at t + h of the last trial step.
-    y_new: S,
-    /// Coefficients of the continuous extension of the last accepted step.
-    rcont: [S; 5],
-    /// The guards' values and rates at y_new (before the first step: at its start), when they
-    /// came with f there.
-    g_new: GuardSample,
-    /// Right-hand-side evaluations since `init` (including its own), counted where they are made.
-    evals: usize,
+    /// The stage buffers: k_1..k_7 (k_7: f(t + h, y_new)), the 5th-order trial solution, the
+    /// dense output's 5 coefficients.
+    st: Stages<S, 7, 5>,
 }
 
 impl<S: OdeState> Default for Dopri5<S> {
@@ -115,76 +106,38 @@ impl<S: OdeState> Default for Dopri5<S> {
 impl<S: OdeState> Dopri5<S> {
     /// Right-hand-side evaluations since [`Dopri5::init`], including its own.
     pub fn evaluations(&self) -> usize {
-        self.evals
+        self.st.evals
     }
 
     /// Zeroed buffers.
     pub fn new() -> Self {
-        let z = S::default();
-        Self {
-            k: [z; 7],
-            y_stage: z,
-            y_new: z,
-            rcont: [z; 5],
-            g_new: GuardSample::NONE,
-            evals: 0,
-        }
+        Self { st: Stages::new() }
     }
 
     /// Evaluate k_1 = f(t, y) (one rhs evaluation). Call before the first step.
     pub fn init(&mut self, ode: &impl Ode<S>, t: f64, y: &S) {
-        self.init_with(ode, &super::events::NoGuards, t, y);
-    }
-
-    /// [`Dopri5::init`], with the guards' values and rates at (t, y) from the same evaluation
-    /// where the guards offer it ([`Dopri5::guards_new`] then gives them).
-    pub fn init_with<G: Guards<S> + ?Sized>(
-        &mut self,
-        ode: &impl Ode<S>,
-        guards: &G,
-        t: f64,
-        y: &S,
-    ) {
-        self.shape_like(y);
-        self.g_new.evaluate(ode, guards, t, y, &mut self.k[0]);
-        self.evals = 1;
-    }
-
-    /// [`Dopri5::init_with`] from the caller's sample at (t, y): no evaluation.
-    pub(crate) fn init_from(&mut self, y: &S, first: &StartSample<'_>, m: usize) {
-        self.shape_like(y);
-        self.g_new.take(first, m, &mut self.k[0]);
-        self.evals = 0;
-    }
-
-    /// Stage buffers shaped like y; their old values are overwritten before being read.
-    fn shape_like(&mut self, y: &S) {
-        for b in self.k.iter_mut().chain(&mut self.rcont) {
-            b.reshape_like(y);
-        }
-        self.y_stage.reshape_like(y);
-        self.y_new.reshape_like(y);
+        self.st.init_with(ode, &super::events::NoGuards, t, y);
     }
 
     /// k_1 = f(t, y) at the current step start.
     pub fn k1(&self) -> &S {
-        &self.k[0]
+        &self.st.k[0]
     }
 
     /// Solution at the end of the last trial step.
     pub fn y_new(&self) -> &S {
-        &self.y_new
+        &self.st.y_new
     }
 
     /// f(t + h, y_new) of the last trial step.
     pub fn f_new(&self) -> &S {
-        &self.k[6]
+        &self.st.k[6]
     }
 
     /// Guard values at y_new of the last trial step, if the guards computed them together with
     /// f(t + h, y_new) ([`Guards::rhs_and_values`]).
     pub fn guards_new(&self) -> Option<(&[f64; MAX_GUARDS], &[f64; MAX_GUARDS])> {
-        self.g_new.get()
+        self.st.g_new.get()
     }
 
     /// One trial step of size `h` from (t, y) with k_1 already valid (six rhs
@@ -201,35 +154,36 @@ impl<S: OdeState> Dopri5<S> {
         h: f64,
         tol: &Tolerances,
     ) -> Option<f64> {
-        self.g_new.clear();
+        self.st.g_new.clear();
         for s in 1..7 {
             // y_stage = y + h * sum_{j<s} a_{s,j} k_j
-            combine(&mut self.y_stage, y, h, &self.k, &A[s]);
+            combine(&mut self.st.y_stage, y, h, &self.st.k, &A[s]);
             if s == 6 {
                 // The FSAL stage is evaluated at y_new itself: the step end's guard sample.
-                self.y_new = self.y_stage;
-                self.g_new
-                    .evaluate(ode, guards, t + h, &self.y_stage, &mut self.k[6]);
+                self.st.y_new = self.st.y_stage;
+                self.st
+                    .g_new
+                    .evaluate(ode, guards, t + h, &self.st.y_stage, &mut self.st.k[6]);
             } else {
-                ode.rhs(t + C[s] * h, &self.y_stage, &mut self.k[s]);
+                ode.rhs(t + C[s] * h, &self.st.y_stage, &mut self.st.k[s]);
             }
-            self.evals += 1;
-            if !all_finite(&self.k[s]) {
+            self.st.evals += 1;
+            if !all_finite(&self.st.k[s]) {
                 return None;
             }
         }
-        if !all_finite(&self.y_new) {
+        if !all_finite(&self.st.y_new) {
             return None;
         }
         let y = y.as_ref();
-        let y_new = self.y_new.as_ref();
+        let y_new = self.st.y_new.as_ref();
         let n = y.len();
         let mut sum = 0.0;
         for i in 0..n {
             let mut e = 0.0;
             for (j, &w) in E.iter().enumerate() {
                 if w != 0.0 {
-                    e += w * self.k[j].as_ref()[i];
+                    e += w * self.st.k[j].as_ref()[i];
                 }
             }
             let sk = tol.atol + tol.rtol * y[i].abs().max(y_new[i].abs());
@@ -242,7 +196,7 @@ impl<S: OdeState> Dopri5<S> {
 
     /// After accepting a step: make f(t + h, y_new) the next step's k_1 (FSAL).
     pub fn accept(&mut self) {
-        self.k[0] = self.k[6];
+        self.st.k[0] = self.st.k[6];
     }
 
     /// Build the continuous extension of the last trial step taken from `y`
@@ -251,22 +205,22 @@ impl<S: OdeState> Dopri5<S> {
         let n = y.as_ref().len();
         for i in 0..n {
             let y0 = y.as_ref()[i];
-            let y1 = self.y_new.as_ref()[i];
-            let k1 = self.k[0].as_ref()[i];
-            let k7 = self.k[6].as_ref()[i];
+            let y1 = self.st.y_new.as_ref()[i];
+            let k1 = self.st.k[0].as_ref()[i];
+            let k7 = self.st.k[6].as_ref()[i];
             let ydiff = y1 - y0;
             let bspl = h * k1 - ydiff;
             let mut d = 0.0;
             for (j, &w) in D.iter().enumerate() {
                 if w != 0.0 {
-                    d += w * self.k[j].as_ref()[i];
+                    d += w * self.st.k[j].as_ref()[i];
                 }
             }
-            self.rcont[0].as_mut()[i] = y0;
-            self.rcont[1].as_mut()[i] = ydiff;
-            self.rcont[2].as_mut()[i] = bspl;
-            self.rcont[3].as_mut()[i] = ydiff - h * k7 - bspl;
-            self.rcont[4].as_mut()[i] = h * d;
+            self.st.rcont[0].as_mut()[i] = y0;
+            self.st.rcont[1].as_mut()[i] = ydiff;
+            self.st.rcont[2].as_mut()[i] = bspl;
+            self.st.rcont[3].as_mut()[i] = ydiff - h * k7 - bspl;
+            self.st.rcont[4].as_mut()[i] = h * d;
         }
     }
 
@@ -274,10 +228,10 @@ impl<S: OdeState> Dopri5<S> {
     /// r1 + θ(r2 + (1-θ)(r3 + θ(r4 + (1-θ) r5))).
     /// Exact at θ = 0 and reproduces y_new at θ = 1 up to rounding.
     pub fn dense(&self, theta: f64) -> S {
-        let mut out = self.y_new.zeros_like();
+        let mut out = self.st.y_new.zeros_like();
         let th1 = 1.0 - theta;
         for (i, o) in out.as_mut().iter_mut().enumerate() {
-            let r = |k: usize| self.rcont[k].as_ref()[i];
+            let r = |k: usize| self.st.rcont[k].as_ref()[i];
             *o = r(0) + theta * (r(1) + th1 * (r(2) + theta * (r(3) + th1 * r(4))));
         }
         out
@@ -286,7 +240,7 @@ impl<S: OdeState> Dopri5<S> {
     /// `y_new` exactly at θ = 1, the dense output otherwise.
     pub fn state_at(&self, theta: f64) -> S {
         if theta >= 1.0 {
-            self.y_new
+            self.st.y_new
         } else {
             self.dense(theta)
         }
@@ -303,8 +257,8 @@ impl<S: OdeState> Dopri5<S> {
         h_max: f64,
         tol: &Tolerances,
     ) -> f64 {
-        let (k0, rest) = self.k.split_at_mut(1);
-        self.evals += 1;
+        let (k0, rest) = self.st.k.split_at_mut(1);
+        self.st.evals += 1;
         initial_step(
             ode,
             t,
@@ -313,7 +267,7 @@ impl<S: OdeState> Dopri5<S> {
             5,
             h_max,
             tol,
-            &mut self.y_stage,
+            &mut self.st.y_stage,
             &mut rest[0],
         )
     }
@@ -335,13 +289,13 @@ impl<S: OdeState> Stepper<S> for Dopri5<S> {
     const CONTROL: ControlParams = CONTROL;
 
     fn start<G: Guards<S> + ?Sized>(&mut self, ode: &impl Ode<S>, guards: &G, t: f64, y: &S) {
-        self.init_with(ode, guards, t, y);
+        self.st.init_with(ode, guards, t, y);
     }
     fn start_from(&mut self, y: &S, first: &StartSample<'_>, m: usize) {
-        self.init_from(y, first, m);
+        self.st.init_from(y, first, m);
     }
     fn evaluations(&self) -> usize {
-        self.evals
+        self.st.evals
     }
     fn first_derivative(&self) -> &S {
         self.k1()

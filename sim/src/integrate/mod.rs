@@ -73,6 +73,7 @@ pub mod dopri5;
 pub mod events;
 mod settle;
 pub mod solve;
+mod stages;
 pub mod state;
 mod stepper;
 mod stepsize;
