@@ -146,3 +146,68 @@ fn the_origin_contact_is_the_first_contact_at_the_origin_at_every_state() {
     check_origin!(crossed_frames_flight, None);
     check_origin!(crossed_frames_telescopic_running, None);
 }
+
+/// `RELABEL_PARTNERS` (what lets a heel strike skip its numeric relabel check) against the
+/// generated positions and impact on random states: where the derivation claims a pairing, each
+/// contact after the impact is at its partner's point before it, moved to the striking contact,
+/// to rounding; the trait reports the same claim. The models whose relabel holds only on a
+/// phase's manifold (a locked knee, a spoke at rest length) or whose phase is not a multiple of
+/// pi/2 claim none, and keep the run-time check.
+macro_rules! check_relabel {
+    ($module:ident, $want:expr) => {{
+        use walker_generated::$module as m;
+        let p = m::Params::default();
+        let want: Option<&[usize]> = $want;
+        assert_eq!(
+            m::RELABEL_PARTNERS.as_ref().map(|k| &k[..]),
+            want,
+            "{}",
+            stringify!($module)
+        );
+        let w: &dyn walker_sim::model::Walker = &p;
+        assert_eq!(
+            w.relabel_is_exact(),
+            want.is_some(),
+            "{}",
+            stringify!($module)
+        );
+        if let Some(k) = m::RELABEL_PARTNERS {
+            let mut rng = Rng::new(0x4e1 ^ m::DOF as u64);
+            for _ in 0..50 {
+                let mut x: m::State = [0.0; 2 * m::DOF];
+                for v in x.iter_mut() {
+                    *v = rng.range(-2.0, 2.0);
+                }
+                let (before, after) = (
+                    m::contact_positions(&p, &x),
+                    m::contact_positions(&p, &m::impact(&p, &x)),
+                );
+                let o = before[m::STRIKE];
+                for (j, a) in after.iter().enumerate() {
+                    let b = before[k[j]];
+                    for (a, b) in a.iter().zip([b[0] - o[0], b[1] - o[1]]) {
+                        assert!(
+                            (a - b).abs() <= 1e-13 * b.abs().max(1.0),
+                            "{}: contact {j} at {a}, contact {} before at {b}: {x:?}",
+                            stringify!($module),
+                            k[j]
+                        );
+                    }
+                }
+            }
+        }
+    }};
+}
+
+#[test]
+fn a_relabel_the_derivation_proves_moves_every_contact_onto_its_partner() {
+    check_relabel!(crossed_frames, Some(&[4, 5, 6, 7, 3, 0, 1, 2]));
+    check_relabel!(compass_gait, Some(&[1, 0]));
+    check_relabel!(simplest_walker, Some(&[1, 0]));
+    check_relabel!(spring_mass_walker, Some(&[0, 1]));
+    check_relabel!(rimless_wheel, None);
+    check_relabel!(kneed_walker, None);
+    check_relabel!(crossed_frames_telescopic, None);
+    check_relabel!(crossed_frames_flight, None);
+    check_relabel!(crossed_frames_telescopic_running, None);
+}

@@ -11,6 +11,7 @@ mod kinematics;
 mod limit;
 mod phase;
 mod reaction;
+mod relabel;
 mod scope;
 mod stance;
 

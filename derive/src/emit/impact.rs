@@ -285,6 +285,13 @@ pub(crate) fn items(
         Some(k) => quote! { Some(#k) },
         None => quote! { None },
     };
+    // Each contact after the strike as a contact before it, where the derivation proves the
+    // pairing (the heel strike then need not check the relabel with numbers).
+    let (partners, relabel_exact) = match eq.relabel_partners() {
+        Some(k) => (quote! { Some([#(#k),*]) }, true),
+        None => (quote! { None }, false),
+    };
+    let nc = eq.contacts.len();
     let reset = reset_items(eq, imp, body, rt);
 
     let xi_post = match &imp.xi_posture {
@@ -422,6 +429,7 @@ pub(crate) fn items(
             fn descriptor_units(&self) -> &'static [&'static str] { &DESCRIPTOR_UNITS }
             fn strike(&self) -> usize { STRIKE }
             fn origin_contact(&self) -> Option<usize> { ORIGIN_CONTACT }
+            fn relabel_is_exact(&self) -> bool { #relabel_exact }
             fn get(&self, name: &str) -> Option<f64> { Params::get(self, name) }
             fn set(&mut self, name: &str, value: f64) -> Result<(), #rt::model::SetError> {
                 Params::set(self, name, value)
@@ -466,6 +474,9 @@ pub(crate) fn items(
                 let p = contact_positions(self, __arg(x, f64::NAN, &mut [0.0; 2 * DOF]));
                 __copy(out, &p);
             }
+            fn contact_position(&self, c: usize, x: &[f64]) -> [f64; 2] {
+                contact_position(self, __arg(x, f64::NAN, &mut [0.0; 2 * DOF]), c)
+            }
             fn descriptors(&self, x: &[f64], out: &mut [f64]) {
                 __copy(out, &descriptors(self, &__array(x, f64::NAN)));
             }
@@ -506,6 +517,10 @@ pub(crate) fn items(
         pub const STRIKE: usize = #strike;
         /// Index in [`CONTACTS`] of the contact at the origin at every state, if one is.
         pub const ORIGIN_CONTACT: Option<usize> = #origin;
+        /// For each contact after the heel strike, the contact before it that it is, moved to
+        /// the new stance contact, where the derivation proves it for every state
+        /// (`p_j(R(theta)) = p_k(theta) - p_strike(theta)` identically); `None` where it does not.
+        pub const RELABEL_PARTNERS: Option<[usize; #nc]> = #partners;
         #reset
         /// The impact posture: coordinates at impact from the descriptors `d`.
         pub fn posture(p: &Params, d: &[f64; #nd]) -> [f64; #n] { #posture }

@@ -352,6 +352,12 @@ pub fn module(eq: &Equations, rt: &TokenStream) -> TokenStream {
     };
     let contact_exprs: Vec<&Expr> = eq.contacts.iter().flat_map(|c| [&c.x, &c.z]).collect();
     let contacts = ctx.body(&contact_exprs, true, pairs);
+    // One contact's point alone (the heel strike's step length and scuff test): its own sines.
+    let position_arms = eq.contacts.iter().enumerate().map(|(k, c)| {
+        let body = ctx.body(&[&c.x, &c.z], true, |v| format!("[{}, {}]", v[0], v[1]));
+        quote! { #k => #body, }
+    });
+    let position_of = quote! { { match c { #(#position_arms)* _ => [f64::NAN; 2] } } };
     // Per contact: J = d(x, z)/dq (2 x n) and J' q'.
     let jacobians: Vec<[Vec<Expr>; 2]> = eq
         .contacts
@@ -498,6 +504,9 @@ pub fn module(eq: &Equations, rt: &TokenStream) -> TokenStream {
         pub fn energy_rate(p: &Params, x: &State) -> f64 #energy_rate
         /// Contact points (x along the slope, z above it) [m], stance contact at the origin.
         pub fn contact_positions(p: &Params, x: &State) -> [[f64; 2]; #nc] #contacts
+        /// Contact `c`'s point (x along the slope, z above it) [m] alone (NaN for no such
+        /// contact).
+        pub fn contact_position(p: &Params, x: &State, c: usize) -> [f64; 2] #position_of
         /// Each contact's Jacobian J = d(x, z)/dq, rows x and z over the coordinates (its
         /// velocity is J q' [m/s]): what a constraint holding the contact on the ground
         /// differentiates to.

@@ -1123,7 +1123,7 @@ fn run_phases<F: FnMut(usize, f64, &State)>(
     // zeroed array, not two): they are not valid as those until a strike writes them.
     let mut strike_points = StrikePoints {
         points: [[0.0; 2]; MAX_GUARDS],
-        valid: false,
+        known: Known::Nothing,
     };
     let c0 = &mut strike_points.points;
     let (strike, ignore_scuffing) = (w.strike(), w.ignore_scuffing());
@@ -1212,7 +1212,7 @@ fn run_phases<F: FnMut(usize, f64, &State)>(
         // 32 values costs about three times as much per integrator step).
         let o = obs.as_deref_mut();
         let sp = &mut strike_points;
-        sp.valid = false;
+        sp.known = Known::Nothing;
         let f = first.take();
         let phase = match dof {
             1 => stance_phase(w, &guards, array::<2>(&y0), t_start, f, opts, o, stats, sp),
@@ -1292,9 +1292,8 @@ fn run_phases<F: FnMut(usize, f64, &State)>(
         if guard != strike || !w.strikes_in(guards.phase) {
             return StepOutcome::ContactViolation { contact: guard, t };
         }
-        let points = strike_points.valid.then_some(&strike_points.points);
         log.mark_strike();
-        let out = heel_strike(w, t, &y, points, log);
+        let out = heel_strike(w, t, &y, &strike_points, log);
         if section == 0 {
             return out;
         }
@@ -1423,24 +1422,30 @@ const TOO_MANY_GUARDS: StepOutcome = StepOutcome::IntegratorFailure {
     reason: "too many contacts and transition guards in a phase for the integrator's guard limit",
 };
 
-/// The heel strike at `t` from the pre-impact state `y` (its contact points `points`, when
-/// known), ending the step.
+/// The heel strike at `t` from the pre-impact state `y` (its contact points in `known`, as far
+/// as the scuff test computed them), ending the step.
 fn heel_strike(
     w: &dyn Walker,
     t: f64,
     y: &State,
-    points: Option<&[[f64; 2]; MAX_GUARDS]>,
+    known: &StrikePoints,
     phases: PhaseLog,
 ) -> StepOutcome {
     let n = w.contact_names().len();
     let strike = w.strike();
-    // Filled only when the scuff test did not leave the points.
+    let all = needs_all_points(w);
+    // Filled only when the scuff test did not leave the points the strike needs (all of them, or
+    // the striking contact's alone).
     let own;
-    let c = match points {
-        Some(c) => c,
-        None => {
+    let c = match (known.known, all) {
+        (Known::All, _) | (Known::Strike, false) => &known.points,
+        _ => {
             let mut p = [[0.0; 2]; MAX_GUARDS];
-            contact_points(w, y, &mut p);
+            if all {
+                contact_points(w, y, &mut p);
+            } else {
+                p[strike] = w.contact_position(strike, y.as_ref());
+            }
             own = p;
             &own
         }
@@ -1466,10 +1471,13 @@ fn heel_strike(
     if let Some(gains) = gains_energy(w, t, y, &post) {
         return gains;
     }
-    let scale = c[..n]
-        .iter()
-        .fold(1.0_f64, |m, p| m.max(p[0].abs()).max(p[1].abs()));
-    let tol = RELABEL_TOL * scale;
+    // (Only where the points are all known.)
+    let tol = || {
+        let scale = c[..n]
+            .iter()
+            .fold(1.0_f64, |m, p| m.max(p[0].abs()).max(p[1].abs()));
+        RELABEL_TOL * scale
+    };
     // The contacts the first phase pins must be where the relabel puts the striking one: at the
     // origin (the next step's start is projected onto them, which would drag any other there).
     if w.pins_contacts() {
@@ -1478,15 +1486,17 @@ fn heel_strike(
         let off = (0..n)
             .filter(|&k| w.pinned(0, k))
             .fold(0.0_f64, |m, k| m.max(after[k][0].hypot(after[k][1])));
-        if off > tol {
+        if off > tol() {
             return StepOutcome::RelabelMismatch { t, distance: off };
         }
     }
     // The quick test settles every strike whose relabel is right; only the others need the
-    // mismatch itself (the same decision: see `relabel_within`).
-    if !relabel_within(w, c, &post, tol) {
+    // mismatch itself (the same decision: see `relabel_within`). Where the derivation proves
+    // the relabel (`Walker::relabel_is_exact`), the points match to rounding at every finite
+    // state and the test is skipped.
+    if !w.relabel_is_exact() && !relabel_within(w, c, &post, tol()) {
         let distance = relabel_mismatch(w, c, &post);
-        if distance > tol {
+        if distance > tol() {
             return StepOutcome::RelabelMismatch { t, distance };
         }
     }
@@ -1533,10 +1543,25 @@ fn stop_to_state<S: OdeState>(stop: Stop<S>) -> Stop<State> {
 }
 
 /// The contact points at a heel strike \[m\] (the scuff test computes them; the strike needs them
-/// again), `valid` once computed at the phase's final stop.
+/// again), as far as `known` says, once computed at the phase's final stop.
 struct StrikePoints {
     points: [[f64; 2]; MAX_GUARDS],
-    valid: bool,
+    known: Known,
+}
+
+/// Which of [`StrikePoints`]' points hold the strike's.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Known {
+    Nothing,
+    /// The striking contact's alone.
+    Strike,
+    All,
+}
+
+/// Whether a heel strike needs every contact point, not the striking one's alone: for the
+/// relabel check, unless the derivation proves the relabel, and for the pinned contacts.
+fn needs_all_points(w: &dyn Walker) -> bool {
+    w.pins_contacts() || !w.relabel_is_exact()
 }
 
 /// The stance flow from `x0` to the first event that ends the step, in the state type `S`:
@@ -1605,12 +1630,17 @@ fn stance_phase<S: OdeState>(
         if let Stop::Event { guard, t, y } = &stop {
             if *guard == strike && strikes_here {
                 let c = &mut strike_points.points;
-                contact_points(w, y.as_ref(), c);
-                strike_points.valid = true;
+                strike_points.known = if needs_all_points(w) {
+                    contact_points(w, y.as_ref(), c);
+                    Known::All
+                } else {
+                    c[strike] = w.contact_position(strike, y.as_ref());
+                    Known::Strike
+                };
                 // Within 1 um of the stance contact counts as at it: the striking contact then
                 // meets the ground where the stance contact already is (a spoke passing another).
                 if c[strike][0] <= SCUFF_DISTANCE {
-                    strike_points.valid = false;
+                    strike_points.known = Known::Nothing;
                     if ignore_scuffing && *t > t0 {
                         (t0, y0) = (*t, *y);
                         continue;

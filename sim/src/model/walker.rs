@@ -39,6 +39,13 @@ pub trait Walker: Send + Sync {
     fn origin_contact(&self) -> Option<usize> {
         None
     }
+    /// Whether the derivation proves that the heel strike's relabel maps the contact points
+    /// onto themselves (each after the strike is one before it, moved to the new stance
+    /// contact) at every state, so that the strike need not check it with numbers. The default
+    /// says no: the strike checks.
+    fn relabel_is_exact(&self) -> bool {
+        false
+    }
     /// A parameter by name (base or derived), in its unit.
     fn get(&self, name: &str) -> Option<f64>;
     /// Sets a base parameter by name, in its unit.
@@ -94,6 +101,15 @@ pub trait Walker: Send + Sync {
     fn energy(&self, x: &[f64]) -> [f64; 2];
     /// Contact points (x along the slope, z above it) \[m\]; `out.len()` = number of contacts.
     fn contact_positions(&self, x: &[f64], out: &mut [[f64; 2]]);
+    /// Contact `c`'s point (x along the slope, z above it) \[m\] alone (NaN for no such
+    /// contact): what the heel strike needs of a relabel the derivation proves. The default
+    /// evaluates them all.
+    fn contact_position(&self, c: usize, x: &[f64]) -> [f64; 2] {
+        let n = self.contact_names().len().min(super::MAX_CONTACTS);
+        let mut p = [[f64::NAN; 2]; super::MAX_CONTACTS];
+        self.contact_positions(x, &mut p[..n]);
+        p.get(c).filter(|_| c < n).copied().unwrap_or([f64::NAN; 2])
+    }
     /// Gait descriptors; `out.len()` = number of descriptors.
     fn descriptors(&self, x: &[f64], out: &mut [f64]);
     /// The symbolic impact map: post-impact state from the pre-impact state `x` into `out`.

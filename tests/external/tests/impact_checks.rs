@@ -9,6 +9,8 @@ use walker_sim::model::State;
 #[test]
 fn a_relabel_that_straightens_a_bent_leg_is_a_typed_outcome_not_a_step() {
     let p = kw::Params::default();
+    // The derivation cannot prove this relabel (it is wrong), so the strike checks it.
+    assert_eq!(kw::RELABEL_PARTNERS, None);
     // Stance leg behind the vertical and moving forward, the swing knee bent by 0.4 rad.
     let x = State::from_slice(&[-0.2, 0.25, 0.65, 1.0, -0.5, -0.5]).unwrap();
     let sim = hybrid::simulate(&p, &x, 3, &Options::default(), false);

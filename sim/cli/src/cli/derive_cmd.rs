@@ -159,6 +159,8 @@ pub fn to_json(eq: &Equations) -> Value {
             "xi": imp.xi_posture.as_ref().map(mat_text),
             "xi_pre_impact_state": imp.xi.as_ref().map(mat_text),
             "relabel": imp.relabel_stance.iter().map(|e| e.to_text()).collect::<Vec<_>>(),
+            // Contact name after the strike -> the contact before it it is (proved), or null.
+            "relabel_partners": eq.relabel_partners().map(|k| k.iter().enumerate().map(|(j, &k)| (eq.contacts[j].name.clone(), Value::String(eq.contacts[k].name.clone()))).collect::<serde_json::Map<_, _>>()),
             "extended_coordinates": imp.extended.coordinates,
             "extended_mass_matrix": mat_text(&imp.extended.mass_matrix),
             "constraint_jacobian": mat_text(&imp.extended.constraint_jacobian),
@@ -307,6 +309,7 @@ pub fn to_text(eq: &Equations) -> String {
             .map(|(n, e)| format!("{n} = {}", e.to_text()))
             .collect();
         s.push_str(&format!("posture: {}\n", posture.join(", ")));
+        s.push_str(&relabel_text(eq));
         for k in &imp.skipped {
             s.push_str(&format!("skipped: {k}{}\n", factored_note(imp, k)));
         }
@@ -333,6 +336,25 @@ pub fn to_text(eq: &Equations) -> String {
         s.push_str(&super::derive_phases::to_text(eq));
     }
     s
+}
+
+/// Which contact each is after the strike, where the derivation proves it
+/// ([`Equations::relabel_partners`]).
+fn relabel_text(eq: &Equations) -> String {
+    match eq.relabel_partners() {
+        Some(k) => {
+            let pairs: Vec<String> = k
+                .iter()
+                .enumerate()
+                .map(|(j, &k)| format!("{} = {}", eq.contacts[j].name, eq.contacts[k].name))
+                .collect();
+            format!(
+                "contacts after the strike (each the one before it named here, moved to the new stance contact, at every state): {}\n",
+                pairs.join(", ")
+            )
+        }
+        None => "contacts after the strike: not proved to be the contacts before it at every state; each strike checks them with numbers\n".to_string(),
+    }
 }
 
 pub(crate) fn latex_matrix(m: &Matrix) -> String {
