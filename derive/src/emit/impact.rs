@@ -451,6 +451,9 @@ pub(crate) fn items(
             fn energy(&self, x: &[f64]) -> [f64; 2] {
                 energy(self, __arg(x, f64::NAN, &mut [0.0; 2 * DOF]))
             }
+            fn kinetic_energy(&self, x: &[f64]) -> f64 {
+                kinetic_energy(self, __arg(x, f64::NAN, &mut [0.0; 2 * DOF]))
+            }
             fn flow_heights(&self, x: &[f64], dx: &mut [f64], z: &mut [f64], zdot: &mut [f64]) {
                 let mut buf = [0.0; 2 * DOF];
                 let x = __arg(x, f64::NAN, &mut buf);
@@ -474,8 +477,8 @@ pub(crate) fn items(
                 let p = contact_positions(self, __arg(x, f64::NAN, &mut [0.0; 2 * DOF]));
                 __copy(out, &p);
             }
-            fn contact_position(&self, c: usize, x: &[f64]) -> [f64; 2] {
-                contact_position(self, __arg(x, f64::NAN, &mut [0.0; 2 * DOF]), c)
+            fn contact_x(&self, c: usize, x: &[f64]) -> f64 {
+                contact_x(self, __arg(x, f64::NAN, &mut [0.0; 2 * DOF]), c)
             }
             fn descriptors(&self, x: &[f64], out: &mut [f64]) {
                 __copy(out, &descriptors(self, &__array(x, f64::NAN)));

@@ -341,6 +341,7 @@ pub fn module(eq: &Equations, rt: &TokenStream) -> TokenStream {
         }
     };
     let energy = ctx.vector_body(&[&eq.kinetic, &eq.potential], true);
+    let kinetic = ctx.body(&[&eq.kinetic], true, |v| v[0].clone());
     let energy_rate = ctx.body(&[&eq.energy_rate], true, |v| v[0].clone());
     // `[[x, z], ...]`, one pair per contact.
     let pairs = |v: &[String]| {
@@ -352,12 +353,13 @@ pub fn module(eq: &Equations, rt: &TokenStream) -> TokenStream {
     };
     let contact_exprs: Vec<&Expr> = eq.contacts.iter().flat_map(|c| [&c.x, &c.z]).collect();
     let contacts = ctx.body(&contact_exprs, true, pairs);
-    // One contact's point alone (the heel strike's step length and scuff test): its own sines.
-    let position_arms = eq.contacts.iter().enumerate().map(|(k, c)| {
-        let body = ctx.body(&[&c.x, &c.z], true, |v| format!("[{}, {}]", v[0], v[1]));
+    // One contact's distance along the slope alone (the heel strike's step length and scuff
+    // test): its own sines.
+    let x_arms = eq.contacts.iter().enumerate().map(|(k, c)| {
+        let body = ctx.body(&[&c.x], true, |v| v[0].clone());
         quote! { #k => #body, }
     });
-    let position_of = quote! { { match c { #(#position_arms)* _ => [f64::NAN; 2] } } };
+    let x_of = quote! { { match c { #(#x_arms)* _ => f64::NAN } } };
     // Per contact: J = d(x, z)/dq (2 x n) and J' q'.
     let jacobians: Vec<[Vec<Expr>; 2]> = eq
         .contacts
@@ -500,13 +502,15 @@ pub fn module(eq: &Equations, rt: &TokenStream) -> TokenStream {
         pub fn contact_height(p: &Params, x: &State, c: usize) -> f64 #height_of
         /// Kinetic and potential energy [J] (eq. 1-2).
         pub fn energy(p: &Params, x: &State) -> [f64; 2] #energy
+        /// Kinetic energy [J] alone (the first of `energy`; the heel strike's energy check).
+        pub fn kinetic_energy(p: &Params, x: &State) -> f64 #kinetic
         /// dE/dt = q'^T S u [W].
         pub fn energy_rate(p: &Params, x: &State) -> f64 #energy_rate
         /// Contact points (x along the slope, z above it) [m], stance contact at the origin.
         pub fn contact_positions(p: &Params, x: &State) -> [[f64; 2]; #nc] #contacts
-        /// Contact `c`'s point (x along the slope, z above it) [m] alone (NaN for no such
-        /// contact).
-        pub fn contact_position(p: &Params, x: &State, c: usize) -> [f64; 2] #position_of
+        /// Distance along the slope of contact `c` from the stance contact [m] alone (the `x`
+        /// of `contact_positions`; NaN for no such contact).
+        pub fn contact_x(p: &Params, x: &State, c: usize) -> f64 #x_of
         /// Each contact's Jacobian J = d(x, z)/dq, rows x and z over the coordinates (its
         /// velocity is J q' [m/s]): what a constraint holding the contact on the ground
         /// differentiates to.

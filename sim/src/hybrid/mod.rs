@@ -1350,7 +1350,7 @@ fn transition(
 /// [`StepOutcome::ImpactGainsEnergy`] when the plastic impact at `t` from `pre` to `post` gains
 /// kinetic energy (K+/K- > 1 beyond rounding).
 fn gains_energy(w: &dyn Walker, t: f64, pre: &State, post: &State) -> Option<StepOutcome> {
-    let ([k_pre, _], [k_post, _]) = (w.energy(pre), w.energy(post));
+    let (k_pre, k_post) = (w.kinetic_energy(pre), w.kinetic_energy(post));
     let eps = k_post / k_pre;
     (eps > 1.0 + IMPACT_ENERGY_TOL).then_some(StepOutcome::ImpactGainsEnergy { t, eps })
 }
@@ -1435,7 +1435,7 @@ fn heel_strike(
     let strike = w.strike();
     let all = needs_all_points(w);
     // Filled only when the scuff test did not leave the points the strike needs (all of them, or
-    // the striking contact's alone).
+    // the striking contact's distance along the slope alone).
     let own;
     let c = match (known.known, all) {
         (Known::All, _) | (Known::Strike, false) => &known.points,
@@ -1444,7 +1444,7 @@ fn heel_strike(
             if all {
                 contact_points(w, y, &mut p);
             } else {
-                p[strike] = w.contact_position(strike, y.as_ref());
+                p[strike][0] = w.contact_x(strike, y.as_ref());
             }
             own = p;
             &own
@@ -1553,7 +1553,7 @@ struct StrikePoints {
 #[derive(Clone, Copy, Debug, PartialEq)]
 enum Known {
     Nothing,
-    /// The striking contact's alone.
+    /// The striking contact's distance along the slope alone.
     Strike,
     All,
 }
@@ -1634,7 +1634,7 @@ fn stance_phase<S: OdeState>(
                     contact_points(w, y.as_ref(), c);
                     Known::All
                 } else {
-                    c[strike] = w.contact_position(strike, y.as_ref());
+                    c[strike][0] = w.contact_x(strike, y.as_ref());
                     Known::Strike
                 };
                 // Within 1 um of the stance contact counts as at it: the striking contact then

@@ -41,15 +41,10 @@ impl Controller {
         }
     }
 
-    /// err^expo: for DOP853's 1/8 three square roots (each correctly rounded, so within about
-    /// an ulp of the power, at a fraction of `powf`'s cost, which was 4 % of a walker step).
+    /// err^expo (see [`power`]).
     #[inline]
     fn power(&self, err: f64) -> f64 {
-        if self.params.expo == 0.125 {
-            err.sqrt().sqrt().sqrt()
-        } else {
-            err.powf(self.params.expo)
-        }
+        power(err, self.params.expo)
     }
 
     /// New step size after accepting a step of size `h` with error `err <= 1`.
@@ -78,6 +73,17 @@ impl Controller {
         let p = &self.params;
         let fac11 = self.power(err);
         h / (fac11 / p.safety).min(1.0 / p.fac_min)
+    }
+}
+
+/// x^e for x >= 0: for DOP853's e = 1/8 three square roots (each correctly rounded, so within
+/// about an ulp of the power, at a fraction of `powf`'s cost, which was 4 % of a walker step).
+#[inline]
+fn power(x: f64, e: f64) -> f64 {
+    if e == 0.125 {
+        x.sqrt().sqrt().sqrt()
+    } else {
+        x.powf(e)
     }
 }
 
@@ -127,7 +133,7 @@ pub(crate) fn initial_step<S: OdeState>(
     let h1 = if der12 <= 1e-15 {
         (h * 1e-3).max(1e-6)
     } else {
-        (0.01 / der12).powf(1.0 / f64::from(order))
+        power(0.01 / der12, 1.0 / f64::from(order))
     };
     let h_est = (100.0 * h).min(h1).min(h_max);
     if h_est.is_finite() && h_est > 0.0 {

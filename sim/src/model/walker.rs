@@ -99,16 +99,24 @@ pub trait Walker: Send + Sync {
     }
     /// Kinetic and potential energy \[J\].
     fn energy(&self, x: &[f64]) -> [f64; 2];
+    /// Kinetic energy \[J\] alone (the first of [`Walker::energy`], which the default takes).
+    fn kinetic_energy(&self, x: &[f64]) -> f64 {
+        self.energy(x)[0]
+    }
     /// Contact points (x along the slope, z above it) \[m\]; `out.len()` = number of contacts.
     fn contact_positions(&self, x: &[f64], out: &mut [[f64; 2]]);
-    /// Contact `c`'s point (x along the slope, z above it) \[m\] alone (NaN for no such
-    /// contact): what the heel strike needs of a relabel the derivation proves. The default
-    /// evaluates them all.
-    fn contact_position(&self, c: usize, x: &[f64]) -> [f64; 2] {
+    /// Distance along the slope of contact `c` from the stance contact \[m\] alone (the `x` of
+    /// [`Walker::contact_positions`]; NaN for no such contact): what the heel strike needs of the
+    /// points where the derivation proves its relabel. The default evaluates them all.
+    fn contact_x(&self, c: usize, x: &[f64]) -> f64 {
         let n = self.contact_names().len().min(super::MAX_CONTACTS);
         let mut p = [[f64::NAN; 2]; super::MAX_CONTACTS];
         self.contact_positions(x, &mut p[..n]);
-        p.get(c).filter(|_| c < n).copied().unwrap_or([f64::NAN; 2])
+        if c < n {
+            p[c][0]
+        } else {
+            f64::NAN
+        }
     }
     /// Gait descriptors; `out.len()` = number of descriptors.
     fn descriptors(&self, x: &[f64], out: &mut [f64]);
