@@ -399,6 +399,47 @@ pub(crate) fn items(
                 }
             }
         }
+        /// `v` as an array when it is exactly the model's state (the usual case).
+        #[inline(always)]
+        fn __exact(v: &[f64]) -> Option<&[f64; 2 * DOF]> {
+            <&[f64; 2 * DOF]>::try_from(v).ok()
+        }
+        /// `f` of `x` as the model's state: borrowed when `x` is exactly that long (the usual
+        /// case: no buffer to fill), else copied as `__array` does, on a cold path.
+        #[inline(always)]
+        fn __with<R>(x: &[f64], f: impl FnOnce(&State) -> R) -> R {
+            match __exact(x) {
+                Some(x) => f(x),
+                None => __with_short(x, f),
+            }
+        }
+        #[cold]
+        #[inline(never)]
+        fn __with_short<R>(x: &[f64], f: impl FnOnce(&State) -> R) -> R {
+            f(&__array(x, f64::NAN))
+        }
+        /// `Walker::flow` for arguments of another length than the state's (a caller's bug, or
+        /// a longer buffer): through copies.
+        #[cold]
+        #[inline(never)]
+        fn __flow_short(p: &Params, x: &[f64], dx: &mut [f64]) {
+            let x = __array(x, f64::NAN);
+            let mut d = [0.0; 2 * DOF];
+            flow(p, &x, &mut d);
+            __copy(dx, &d);
+        }
+        /// `Walker::flow_heights` for arguments of other lengths, as `__flow_short`.
+        #[cold]
+        #[inline(never)]
+        fn __flow_heights_short(p: &Params, x: &[f64], dx: &mut [f64], z: &mut [f64], zdot: &mut [f64]) {
+            let x = __array(x, f64::NAN);
+            let mut d = [0.0; 2 * DOF];
+            let (mut h, mut hd) = ([0.0; CONTACTS.len()], [0.0; CONTACTS.len()]);
+            flow_heights(p, &x, &mut d, &mut h, &mut hd);
+            __copy(dx, &d);
+            __copy(z, &h);
+            __copy(zdot, &hd);
+        }
         /// `out`'s first `N` entries as an array to write in place, when it has them.
         #[inline(always)]
         fn __out<T, const N: usize>(out: &mut [T]) -> Option<&mut [T; N]> {
@@ -436,55 +477,43 @@ pub(crate) fn items(
             }
             fn boxed(&self) -> Box<dyn #rt::model::Walker> { Box::new(*self) }
             fn flow(&self, x: &[f64], dx: &mut [f64]) {
-                // In place where the lengths are right (the usual case): no copies in or out.
-                let mut buf = [0.0; 2 * DOF];
-                let x = __arg(x, f64::NAN, &mut buf);
-                match __out(dx) {
-                    Some(d) => flow(self, x, d),
-                    None => {
-                        let mut d = [0.0; 2 * DOF];
-                        flow(self, x, &mut d);
-                        __copy(dx, &d);
-                    }
+                // In place where the lengths are right (the usual case): no copies in or out,
+                // and no buffer or spilled register on the way to the generated flow.
+                match (__exact(x), __out(dx)) {
+                    (Some(x), Some(d)) => flow(self, x, d),
+                    _ => __flow_short(self, x, dx),
                 }
             }
             fn energy(&self, x: &[f64]) -> [f64; 2] {
-                energy(self, __arg(x, f64::NAN, &mut [0.0; 2 * DOF]))
+                __with(x, |x| energy(self, x))
             }
             fn kinetic_energy(&self, x: &[f64]) -> f64 {
-                kinetic_energy(self, __arg(x, f64::NAN, &mut [0.0; 2 * DOF]))
+                __with(x, |x| kinetic_energy(self, x))
             }
             fn flow_heights(&self, x: &[f64], dx: &mut [f64], z: &mut [f64], zdot: &mut [f64]) {
-                let mut buf = [0.0; 2 * DOF];
-                let x = __arg(x, f64::NAN, &mut buf);
-                if let (Some(d), Some(h), Some(hd)) = (__out(dx), __out(z), __out(zdot)) {
-                    return flow_heights(self, x, d, h, hd);
+                match (__exact(x), __out(dx), __out(z), __out(zdot)) {
+                    (Some(x), Some(d), Some(h), Some(hd)) => flow_heights(self, x, d, h, hd),
+                    _ => __flow_heights_short(self, x, dx, z, zdot),
                 }
-                let mut d = [0.0; 2 * DOF];
-                let (mut h, mut hd) = ([0.0; CONTACTS.len()], [0.0; CONTACTS.len()]);
-                flow_heights(self, x, &mut d, &mut h, &mut hd);
-                __copy(dx, &d);
-                __copy(z, &h);
-                __copy(zdot, &hd);
             }
             fn contact_heights(&self, x: &[f64], out: &mut [f64]) {
-                __copy(out, &contact_heights(self, __arg(x, f64::NAN, &mut [0.0; 2 * DOF])));
+                __copy(out, &__with(x, |x| contact_heights(self, x)));
             }
             fn contact_height(&self, c: usize, x: &[f64]) -> f64 {
-                contact_height(self, __arg(x, f64::NAN, &mut [0.0; 2 * DOF]), c)
+                __with(x, |x| contact_height(self, x, c))
             }
             fn contact_positions(&self, x: &[f64], out: &mut [[f64; 2]]) {
-                let p = contact_positions(self, __arg(x, f64::NAN, &mut [0.0; 2 * DOF]));
+                let p = __with(x, |x| contact_positions(self, x));
                 __copy(out, &p);
             }
             fn contact_x(&self, c: usize, x: &[f64]) -> f64 {
-                contact_x(self, __arg(x, f64::NAN, &mut [0.0; 2 * DOF]), c)
+                __with(x, |x| contact_x(self, x, c))
             }
             fn descriptors(&self, x: &[f64], out: &mut [f64]) {
                 __copy(out, &descriptors(self, &__array(x, f64::NAN)));
             }
             fn impact(&self, x: &[f64], out: &mut [f64]) {
-                __copy(out, &impact(self, __arg(x, f64::NAN, &mut [0.0; 2 * DOF])));
+                __copy(out, &__with(x, |x| impact(self, x)));
             }
             fn impact_numeric(&self, x: &[f64], out: &mut [f64]) -> bool {
                 match impact_numeric(self, &__array(x, f64::NAN)) {
@@ -493,7 +522,7 @@ pub(crate) fn items(
                 }
             }
             fn ground_impulse(&self, x: &[f64]) -> [f64; 2] {
-                ground_impulse(self, __arg(x, f64::NAN, &mut [0.0; 2 * DOF]))
+                __with(x, |x| ground_impulse(self, x))
             }
             fn stance_reaction_with(&self, x: &[f64], qdd: &[f64]) -> [f64; 2] {
                 stance_reaction(self, &__array(x, f64::NAN), &__array(qdd, f64::NAN))

@@ -1142,7 +1142,7 @@ fn run_phases<F: FnMut(usize, f64, &State)>(
         stance_contact(w, x0).unwrap_or(usize::MAX)
     };
     let section = w.section_phase();
-    let Some(guards) = StanceGuards::new(w, n, stance, opts.unilateral, start) else {
+    let Some(mut guards) = StanceGuards::new(w, n, stance, opts.unilateral, start) else {
         return TOO_MANY_GUARDS;
     };
 
@@ -1196,7 +1196,8 @@ fn run_phases<F: FnMut(usize, f64, &State)>(
     // Phase by phase: each runs its flow until an event; a joint stop's transition resets the
     // state and the next phase starts where it ended; the heel strike ends the step.
     let mut obs = observer.map(|o| o as &mut Observer<'_>);
-    let (mut guards, mut t_start, mut y0, mut log) = (guards, 0.0, *x0, PhaseLog::default());
+    // (The guards stay where they were built: no move into a tuple.)
+    let (mut t_start, mut y0, mut log) = (0.0, *x0, PhaseLog::default());
     // The heel strike's pre-impact state and step length, once it happened (a section inside the
     // step: the step goes on past it to the section).
     let mut strike_done: Option<(State, f64)> = if struck { Some((*x0, 0.0)) } else { None };
