@@ -304,11 +304,14 @@ pub fn run(a: &StepArgs) -> Result<(), String> {
     Ok(())
 }
 
-/// 400 starts around the cycle (velocities moved by up to 1 %), 50 steps each, through the batch
+/// 4000 starts around the cycle (velocities moved by up to 1 %), 50 steps each, through the batch
 /// core on one thread and on all cores: steps per wall second, and per CPU second (per core).
+/// (At 400 starts a run took 0.02 s, so short that the threads' start-up and the machine's noise
+/// decided the ratio.)
 fn batch_throughput(w: &dyn Walker, x: &State) -> Result<(), String> {
+    const BATCH_STARTS: usize = 4000;
     let dof = w.dof();
-    let starts: Vec<State> = (0..400)
+    let starts: Vec<State> = (0..BATCH_STARTS)
         .map(|k| {
             let mut s = *x;
             let f = 1.0 + 0.01 * ((k as f64 * 0.618_034).fract() * 2.0 - 1.0);
@@ -319,7 +322,9 @@ fn batch_throughput(w: &dyn Walker, x: &State) -> Result<(), String> {
         })
         .collect();
     let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
-    println!("\n## walker batch core: 400 starts near the cycle, up to 50 steps each\n");
+    println!(
+        "\n## walker batch core: {BATCH_STARTS} starts near the cycle, up to 50 steps each\n"
+    );
     println!("| threads | steps | wall [s] | CPU [s] | steps / s | steps / CPU s (per core) |");
     println!("|---|---|---|---|---|---|");
     let mut rate_one = None;

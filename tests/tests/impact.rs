@@ -538,3 +538,58 @@ fn impact_chain5_printed_null_space_factors() {
     let impact = &text[text.find("\nimpact:").expect("an impact section")..];
     insta::assert_snapshot!(impact);
 }
+
+/// The heel strike's single-purpose functions (`strike_normal_impulse`, `kinetic_energy`,
+/// `contact_x`: what the strike computes where it needs no more) against the full ones they
+/// stand for, on random states of every model with an impact: the same numbers, bit for bit
+/// (the same expressions, only without the rows the strike does not read).
+macro_rules! check_strike_parts {
+    ($module:ident) => {{
+        use walker_generated::$module as m;
+        let p = m::Params::default();
+        let w: &dyn walker_sim::model::Walker = &p;
+        let mut rng = Rng::new(0x5717 ^ m::DOF as u64);
+        for _ in 0..50 {
+            let mut x: m::State = [0.0; 2 * m::DOF];
+            for v in x.iter_mut() {
+                *v = rng.range(-2.0, 2.0);
+            }
+            let what = stringify!($module);
+            let (z, full) = (
+                m::strike_normal_impulse(&p, &x),
+                m::ground_impulse(&p, &x)[1],
+            );
+            assert!(
+                z.to_bits() == full.to_bits() || (z.is_nan() && full.is_nan()),
+                "{what}: {z} vs {full}"
+            );
+            assert_eq!(w.strike_normal_impulse(&x).to_bits(), z.to_bits(), "{what}");
+            let (k, e) = (m::kinetic_energy(&p, &x), m::energy(&p, &x)[0]);
+            assert_eq!(k.to_bits(), e.to_bits(), "{what}: {k} vs {e}");
+            assert_eq!(w.kinetic_energy(&x).to_bits(), k.to_bits(), "{what}");
+            let c = m::contact_positions(&p, &x);
+            for (i, c) in c.iter().enumerate() {
+                assert_eq!(
+                    m::contact_x(&p, &x, i).to_bits(),
+                    c[0].to_bits(),
+                    "{what} {i}"
+                );
+                assert_eq!(w.contact_x(i, &x).to_bits(), c[0].to_bits(), "{what} {i}");
+            }
+            assert!(w.contact_x(c.len(), &x).is_nan(), "{what}: no such contact");
+        }
+    }};
+}
+
+#[test]
+fn the_strikes_single_purpose_functions_are_the_full_ones() {
+    check_strike_parts!(crossed_frames);
+    check_strike_parts!(compass_gait);
+    check_strike_parts!(rimless_wheel);
+    check_strike_parts!(simplest_walker);
+    check_strike_parts!(kneed_walker);
+    check_strike_parts!(spring_mass_walker);
+    check_strike_parts!(crossed_frames_telescopic);
+    check_strike_parts!(crossed_frames_flight);
+    check_strike_parts!(crossed_frames_telescopic_running);
+}

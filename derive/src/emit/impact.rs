@@ -99,22 +99,22 @@ pub(crate) fn reset_items(
         }
     };
     let relabel = vector(body, &imp.relabel_stance, true);
-    let impulse = match &imp.impulse {
-        Some(l) => {
-            // lambda = L(theta) theta'
-            let lambda: Vec<Expr> = (0..m_rows)
-                .map(|r| {
-                    let terms: Vec<Expr> = (0..n)
-                        .map(|j| {
-                            l.get(r, j)
-                                .mul(&Expr::symbol(&format!("{}_dot", eq.coordinates[j])))
-                        })
-                        .collect();
-                    Expr::sum(&terms)
-                })
-                .collect();
-            vector(body, &lambda, true)
-        }
+    // lambda = L(theta) theta', where derived.
+    let lambda: Option<Vec<Expr>> = imp.impulse.as_ref().map(|l| {
+        (0..m_rows)
+            .map(|r| {
+                let terms: Vec<Expr> = (0..n)
+                    .map(|j| {
+                        l.get(r, j)
+                            .mul(&Expr::symbol(&format!("{}_dot", eq.coordinates[j])))
+                    })
+                    .collect();
+                Expr::sum(&terms)
+            })
+            .collect()
+    });
+    let impulse = match &lambda {
+        Some(lambda) => vector(body, lambda, true),
         None => quote! {{
             let mut l = [f64::NAN; #m_rows];
             if let Some(sol) = constraint_solve(p, x) {
@@ -139,6 +139,15 @@ pub(crate) fn reset_items(
             let l = impulse(p, x);
             [-l[#sx], -l[#sz]]
         }},
+    };
+    // The ground's normal impulse alone (the heel strike's check that it pushes): its own row's
+    // sines where the striking contact's rows are its x and z, else from `ground_impulse`.
+    let normal_impulse = match (&lambda, &ext.strike_across) {
+        (Some(lambda), None) => {
+            let row = body(&[&lambda[sz]], true, &|v: &[String]| v[0].clone());
+            quote! {{ -#row }}
+        }
+        _ => quote! {{ ground_impulse(p, x)[1] }},
     };
     let mbar = matrix(body, &ext.mass_matrix_stance, true);
     let jac = matrix(body, &ext.constraint_jacobian_stance, true);
@@ -167,6 +176,8 @@ pub(crate) fn reset_items(
         pub fn impulse(p: &Params, x: &State) -> [f64; #m_rows] #impulse
         /// Impulse of the ground on the striking contact (x, z) [N s]; z > 0 pushes.
         pub fn ground_impulse(p: &Params, x: &State) -> [f64; 2] #ground_impulse
+        /// The z of `ground_impulse` [N s] alone; > 0 pushes.
+        pub fn strike_normal_impulse(p: &Params, x: &State) -> f64 #normal_impulse
         /// The symbolic impact: relabelled coordinates and Xi applied to the velocities.
         pub fn impact(p: &Params, x: &State) -> State {
             let q = relabel(p, x);
@@ -523,6 +534,9 @@ pub(crate) fn items(
             }
             fn ground_impulse(&self, x: &[f64]) -> [f64; 2] {
                 __with(x, |x| ground_impulse(self, x))
+            }
+            fn strike_normal_impulse(&self, x: &[f64]) -> f64 {
+                __with(x, |x| strike_normal_impulse(self, x))
             }
             fn stance_reaction_with(&self, x: &[f64], qdd: &[f64]) -> [f64; 2] {
                 stance_reaction(self, &__array(x, f64::NAN), &__array(qdd, f64::NAN))

@@ -1455,7 +1455,7 @@ fn heel_strike(
     let impulse_z = if w.impact_is_continuous() {
         None
     } else {
-        Some(w.ground_impulse(y)[1])
+        Some(w.strike_normal_impulse(y))
     };
     if impulse_z.is_some_and(|z| z <= 0.0) {
         return StepOutcome::ImpulsePulls { t, pre: *y };

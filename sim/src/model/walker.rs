@@ -126,6 +126,11 @@ pub trait Walker: Send + Sync {
     fn impact_numeric(&self, x: &[f64], out: &mut [f64]) -> bool;
     /// Ground impulse on the striking contact (x, z) [N s]; z > 0 pushes.
     fn ground_impulse(&self, x: &[f64]) -> [f64; 2];
+    /// The normal (z) part of [`Walker::ground_impulse`] \[N s\] alone, > 0 pushing: the heel
+    /// strike's check. The default takes it from `ground_impulse`.
+    fn strike_normal_impulse(&self, x: &[f64]) -> f64 {
+        self.ground_impulse(x)[1]
+    }
     /// The ground's force on the stance contact (x along the slope, z normal to it) \[N\] at the
     /// state `x` moving with the accelerations `qdd` (`qdd.len()` = dof, the stance flow's
     /// q''); z > 0 pushes (the ground can only push). From the balance of linear momentum of the
