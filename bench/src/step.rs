@@ -322,9 +322,7 @@ fn batch_throughput(w: &dyn Walker, x: &State) -> Result<(), String> {
         })
         .collect();
     let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
-    println!(
-        "\n## walker batch core: {BATCH_STARTS} starts near the cycle, up to 50 steps each\n"
-    );
+    println!("\n## walker batch core: {BATCH_STARTS} starts near the cycle, up to 50 steps each\n");
     println!("| threads | steps | wall [s] | CPU [s] | steps / s | steps / CPU s (per core) |");
     println!("|---|---|---|---|---|---|");
     let mut rate_one = None;

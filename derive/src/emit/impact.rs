@@ -303,6 +303,26 @@ pub(crate) fn items(
         None => (quote! { None }, false),
     };
     let nc = eq.contacts.len();
+    // A model of one phase: its phase flow is the flow, called from the integrator's stages
+    // without the trait's default in between (a model with a phase graph has its own).
+    let one_phase_flow = if eq.has_phase_graph() {
+        quote! {}
+    } else {
+        quote! {
+            fn phase_flow(&self, _phase: usize, x: &[f64], dx: &mut [f64]) {
+                match (__exact(x), __out(dx)) {
+                    (Some(x), Some(d)) => flow(self, x, d),
+                    _ => __flow_short(self, x, dx),
+                }
+            }
+            fn phase_flow_heights(&self, _phase: usize, x: &[f64], dx: &mut [f64], z: &mut [f64], zdot: &mut [f64]) {
+                match (__exact(x), __out(dx), __out(z), __out(zdot)) {
+                    (Some(x), Some(d), Some(h), Some(hd)) => flow_heights(self, x, d, h, hd),
+                    _ => __flow_heights_short(self, x, dx, z, zdot),
+                }
+            }
+        }
+    };
     let reset = reset_items(eq, imp, body, rt);
 
     let xi_post = match &imp.xi_posture {
@@ -551,6 +571,7 @@ pub(crate) fn items(
                 __copy(out, &posture(self, &__array(d, 0.0)));
             }
             #graph_methods
+            #one_phase_flow
             #stance_method
         }
     };
