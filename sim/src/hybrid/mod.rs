@@ -560,21 +560,41 @@ struct StanceGuards<'a> {
 #[derive(Clone, Copy)]
 struct StanceAngle {
     a: Option<&'static [f64]>,
+    /// The coordinate `a` picks alone (a 1 there, 0 elsewhere: the usual stance angle, one
+    /// coordinate), so that the sum is that coordinate. (Only a non-finite other coordinate
+    /// would tell the two apart, and the integrator stops at a non-finite state.)
+    unit: Option<usize>,
     c: f64,
 }
 
 impl StanceAngle {
     fn of(w: &dyn Walker) -> Self {
         match w.stance_angle() {
-            Some((a, c)) if a.len() == w.dof() => StanceAngle { a: Some(a), c },
-            _ => StanceAngle { a: None, c: 0.0 },
+            Some((a, c)) if a.len() == w.dof() => {
+                let ones = a.iter().filter(|&&v| v == 1.0).count();
+                let zeros = a.iter().filter(|&&v| v == 0.0).count();
+                let unit = (ones == 1 && zeros + 1 == a.len())
+                    .then(|| a.iter().position(|&v| v == 1.0))
+                    .flatten();
+                StanceAngle {
+                    a: Some(a),
+                    unit,
+                    c,
+                }
+            }
+            _ => StanceAngle {
+                a: None,
+                unit: Some(0),
+                c: 0.0,
+            },
         }
     }
     /// `sum_i a[i] v[i]` over the coordinates' part of `v` (the first coordinate without `a`).
     fn dot(&self, v: &[f64]) -> f64 {
-        match self.a {
-            Some(a) => a.iter().zip(v).map(|(a, v)| a * v).sum(),
-            None => v[0],
+        match (self.unit, self.a) {
+            (Some(k), _) => v[k],
+            (None, Some(a)) => a.iter().zip(v).map(|(a, v)| a * v).sum(),
+            (None, None) => v[0],
         }
     }
     /// The angle \[rad\] at the state `y`.
