@@ -570,23 +570,29 @@ struct StanceAngle {
 impl StanceAngle {
     fn of(w: &dyn Walker) -> Self {
         match w.stance_angle() {
-            Some((a, c)) if a.len() == w.dof() => {
-                let ones = a.iter().filter(|&&v| v == 1.0).count();
-                let zeros = a.iter().filter(|&&v| v == 0.0).count();
-                let unit = (ones == 1 && zeros + 1 == a.len())
-                    .then(|| a.iter().position(|&v| v == 1.0))
-                    .flatten();
-                StanceAngle {
-                    a: Some(a),
-                    unit,
-                    c,
-                }
-            }
+            Some((a, c)) if a.len() == w.dof() => Self::from_weights(a, c),
             _ => StanceAngle {
                 a: None,
                 unit: Some(0),
                 c: 0.0,
             },
+        }
+    }
+    /// The angle `sum_i a[i] q[i] + c`.
+    fn from_weights(a: &'static [f64], c: f64) -> Self {
+        // One pass: the first 1 is the unit's coordinate if every other weight is 0.
+        let (mut unit, mut others) = (None, false);
+        for (k, &v) in a.iter().enumerate() {
+            if v == 1.0 && unit.is_none() {
+                unit = Some(k);
+            } else if v != 0.0 {
+                others = true;
+            }
+        }
+        StanceAngle {
+            a: Some(a),
+            unit: unit.filter(|_| !others),
+            c,
         }
     }
     /// `sum_i a[i] v[i]` over the coordinates' part of `v` (the first coordinate without `a`).
@@ -1787,5 +1793,34 @@ pub fn simulate(
         steps: records,
         outcome: Outcome::Walking,
         trajectory: traj,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::StanceAngle;
+
+    /// The shortcut for a stance angle that is one coordinate gives the weighted sum's value, and
+    /// is taken only where the weights are a single 1 among 0s.
+    #[test]
+    fn a_stance_angle_of_one_coordinate_reads_it_and_others_sum() {
+        let cases: [(&'static [f64], Option<usize>); 6] = [
+            (&[1.0, 0.0], Some(0)),
+            (&[0.0, 1.0], Some(1)),
+            (&[0.0, 0.0, 1.0], Some(2)),
+            (&[1.0, 1.0], None),
+            (&[1.0, -0.5, 0.0], None),
+            (&[0.0, 0.0], None),
+        ];
+        let y = [0.3, -1.2, 0.7, 2.5, -3.0, 0.25];
+        for (a, unit) in cases {
+            let s = StanceAngle::from_weights(a, 0.1);
+            assert_eq!(s.unit, unit, "{a:?}");
+            let n = a.len();
+            let sum: f64 = a.iter().zip(&y).map(|(a, v)| a * v).sum();
+            let rate: f64 = a.iter().zip(&y[n..]).map(|(a, v)| a * v).sum();
+            assert_eq!(s.angle(&y[..2 * n]), sum + 0.1, "{a:?}");
+            assert_eq!(s.rate(&y[..2 * n]), rate, "{a:?}");
+        }
     }
 }
