@@ -10,10 +10,14 @@
 //! generated code says so (`RELABEL_PARTNERS`). A constant phase in R (`theta1 - pi/2`) is a
 //! power of i in the phase form (`trig::phase_of`), so the zero test is exact. Anything the
 //! substitution cannot take (a relabel nonlinear inside a sine, a square root that does not
-//! cancel) leaves the answer `None`, and the run-time check in place.
+//! cancel) leaves the answer `None`, and the run-time check in place. The search runs under its
+//! own work budget ([`budget::within`], the default derivation budget), so that a spent enclosing
+//! budget (under which every polynomial operation returns zero, and every difference would look
+//! zero) cannot make it claim a pairing; past its own budget the answer is `None`.
 
 use super::stance::Equations;
-use crate::expr::Expr;
+use crate::expr::{budget, Expr};
+use crate::model::Limits;
 use std::collections::BTreeMap;
 
 impl Equations {
@@ -21,6 +25,12 @@ impl Equations {
     /// (`p_j(R(theta)) = p_k(theta) - p_strike(theta)` identically), one-to-one; `None` when the
     /// model has no impact or the pairing is not proved (see the module doc).
     pub fn relabel_partners(&self) -> Option<Vec<usize>> {
+        let limit = Limits::default().derivation_budget as u64;
+        budget::within(limit, || self.prove_relabel()).flatten()
+    }
+
+    /// [`Equations::relabel_partners`] without its budget.
+    fn prove_relabel(&self) -> Option<Vec<usize>> {
         let imp = self.impact.as_ref()?;
         if imp.relabel_stance.len() != self.coordinates.len() {
             return None;
