@@ -1468,11 +1468,7 @@ fn heel_strike(
         (Known::All, _) | (Known::Strike, false) => &known.points,
         _ => {
             let mut p = [[0.0; 2]; MAX_GUARDS];
-            if all {
-                contact_points(w, y, &mut p);
-            } else {
-                p[strike][0] = w.contact_x(strike, y.as_ref());
-            }
+            fill_strike_points(w, y, &mut p);
             own = p;
             &own
         }
@@ -1591,6 +1587,19 @@ fn needs_all_points(w: &dyn Walker) -> bool {
     w.pins_contacts() || !w.relabel_is_exact()
 }
 
+/// The points a heel strike needs at `y` into `c`: every contact's, or the striking contact's
+/// distance along the slope alone ([`needs_all_points`]); says which `c` then holds.
+fn fill_strike_points(w: &dyn Walker, y: &[f64], c: &mut [[f64; 2]; MAX_GUARDS]) -> Known {
+    if needs_all_points(w) {
+        contact_points(w, y, c);
+        Known::All
+    } else {
+        let strike = w.strike();
+        c[strike][0] = w.contact_x(strike, y);
+        Known::Strike
+    }
+}
+
 /// The stance flow from `x0` to the first event that ends the step, in the state type `S`:
 /// restarted after an ignored scuff, `Err((contact, t))` for a scuff that is a violation.
 #[allow(clippy::too_many_arguments)]
@@ -1657,13 +1666,7 @@ fn stance_phase<S: OdeState>(
         if let Stop::Event { guard, t, y } = &stop {
             if *guard == strike && strikes_here {
                 let c = &mut strike_points.points;
-                strike_points.known = if needs_all_points(w) {
-                    contact_points(w, y.as_ref(), c);
-                    Known::All
-                } else {
-                    c[strike][0] = w.contact_x(strike, y.as_ref());
-                    Known::Strike
-                };
+                strike_points.known = fill_strike_points(w, y.as_ref(), c);
                 // Within 1 um of the stance contact counts as at it: the striking contact then
                 // meets the ground where the stance contact already is (a spoke passing another).
                 if c[strike][0] <= SCUFF_DISTANCE {
