@@ -310,16 +310,10 @@ pub(crate) fn items(
     } else {
         quote! {
             fn phase_flow(&self, _phase: usize, x: &[f64], dx: &mut [f64]) {
-                match (__exact(x), __out(dx)) {
-                    (Some(x), Some(d)) => flow(self, x, d),
-                    _ => __flow_short(self, x, dx),
-                }
+                __in_place(|x, d| flow(self, x, d), x, dx)
             }
             fn phase_flow_heights(&self, _phase: usize, x: &[f64], dx: &mut [f64], z: &mut [f64], zdot: &mut [f64]) {
-                match (__exact(x), __out(dx), __out(z), __out(zdot)) {
-                    (Some(x), Some(d), Some(h), Some(hd)) => flow_heights(self, x, d, h, hd),
-                    _ => __flow_heights_short(self, x, dx, z, zdot),
-                }
+                __in_place_heights(|x, d, h, hd| flow_heights(self, x, d, h, hd), x, dx, z, zdot)
             }
         }
     };
@@ -418,18 +412,6 @@ pub(crate) fn items(
             for (a, v) in a.iter_mut().zip(v) { *a = *v; }
             a
         }
-        /// `v`'s first `N` entries as an array: borrowed when `v` has them (the usual case: no
-        /// copy, which the step would wait on), else copied into `buf` as `__array` does.
-        #[inline(always)]
-        fn __arg<'a, const N: usize>(v: &'a [f64], fill: f64, buf: &'a mut [f64; N]) -> &'a [f64; N] {
-            match v.get(..N).and_then(|s| <&[f64; N]>::try_from(s).ok()) {
-                Some(a) => a,
-                None => {
-                    *buf = __array_short(v, fill);
-                    buf
-                }
-            }
-        }
         /// `v` as an array when it is exactly the model's state (the usual case).
         #[inline(always)]
         fn __exact(v: &[f64]) -> Option<&[f64; 2 * DOF]> {
@@ -449,24 +431,51 @@ pub(crate) fn items(
         fn __with_short<R>(x: &[f64], f: impl FnOnce(&State) -> R) -> R {
             f(&__array(x, f64::NAN))
         }
-        /// `Walker::flow` for arguments of another length than the state's (a caller's bug, or
-        /// a longer buffer): through copies.
+        /// A flow `f` from the slices `x` into `dx`: in place where both have the model's length
+        /// (the usual case: no buffer, and no registers spilled for the copying path), else
+        /// through copies on a cold path (`__array`, `__copy`).
+        #[inline(always)]
+        fn __in_place(f: impl FnOnce(&State, &mut State), x: &[f64], dx: &mut [f64]) {
+            match (__exact(x), __out(dx)) {
+                (Some(x), Some(d)) => f(x, d),
+                _ => __in_place_short(f, x, dx),
+            }
+        }
         #[cold]
         #[inline(never)]
-        fn __flow_short(p: &Params, x: &[f64], dx: &mut [f64]) {
+        fn __in_place_short(f: impl FnOnce(&State, &mut State), x: &[f64], dx: &mut [f64]) {
             let x = __array(x, f64::NAN);
             let mut d = [0.0; 2 * DOF];
-            flow(p, &x, &mut d);
+            f(&x, &mut d);
             __copy(dx, &d);
         }
-        /// `Walker::flow_heights` for arguments of other lengths, as `__flow_short`.
+        /// `__in_place` for a flow with the contact heights `z` and their rates `zdot`.
+        #[inline(always)]
+        fn __in_place_heights(
+            f: impl FnOnce(&State, &mut State, &mut [f64; CONTACTS.len()], &mut [f64; CONTACTS.len()]),
+            x: &[f64],
+            dx: &mut [f64],
+            z: &mut [f64],
+            zdot: &mut [f64],
+        ) {
+            match (__exact(x), __out(dx), __out(z), __out(zdot)) {
+                (Some(x), Some(d), Some(h), Some(hd)) => f(x, d, h, hd),
+                _ => __in_place_heights_short(f, x, dx, z, zdot),
+            }
+        }
         #[cold]
         #[inline(never)]
-        fn __flow_heights_short(p: &Params, x: &[f64], dx: &mut [f64], z: &mut [f64], zdot: &mut [f64]) {
+        fn __in_place_heights_short(
+            f: impl FnOnce(&State, &mut State, &mut [f64; CONTACTS.len()], &mut [f64; CONTACTS.len()]),
+            x: &[f64],
+            dx: &mut [f64],
+            z: &mut [f64],
+            zdot: &mut [f64],
+        ) {
             let x = __array(x, f64::NAN);
             let mut d = [0.0; 2 * DOF];
             let (mut h, mut hd) = ([0.0; CONTACTS.len()], [0.0; CONTACTS.len()]);
-            flow_heights(p, &x, &mut d, &mut h, &mut hd);
+            f(&x, &mut d, &mut h, &mut hd);
             __copy(dx, &d);
             __copy(z, &h);
             __copy(zdot, &hd);
@@ -508,12 +517,7 @@ pub(crate) fn items(
             }
             fn boxed(&self) -> Box<dyn #rt::model::Walker> { Box::new(*self) }
             fn flow(&self, x: &[f64], dx: &mut [f64]) {
-                // In place where the lengths are right (the usual case): no copies in or out,
-                // and no buffer or spilled register on the way to the generated flow.
-                match (__exact(x), __out(dx)) {
-                    (Some(x), Some(d)) => flow(self, x, d),
-                    _ => __flow_short(self, x, dx),
-                }
+                __in_place(|x, d| flow(self, x, d), x, dx)
             }
             fn energy(&self, x: &[f64]) -> [f64; 2] {
                 __with(x, |x| energy(self, x))
@@ -522,10 +526,7 @@ pub(crate) fn items(
                 __with(x, |x| kinetic_energy(self, x))
             }
             fn flow_heights(&self, x: &[f64], dx: &mut [f64], z: &mut [f64], zdot: &mut [f64]) {
-                match (__exact(x), __out(dx), __out(z), __out(zdot)) {
-                    (Some(x), Some(d), Some(h), Some(hd)) => flow_heights(self, x, d, h, hd),
-                    _ => __flow_heights_short(self, x, dx, z, zdot),
-                }
+                __in_place_heights(|x, d, h, hd| flow_heights(self, x, d, h, hd), x, dx, z, zdot)
             }
             fn contact_heights(&self, x: &[f64], out: &mut [f64]) {
                 __copy(out, &__with(x, |x| contact_heights(self, x)));

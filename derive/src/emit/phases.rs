@@ -371,12 +371,10 @@ pub(crate) fn items(eq: &Equations, body: Body, rt: &TokenStream) -> (TokenStrea
             WATCHED.get(phase).and_then(|w| w.get(contact)).copied().unwrap_or(true)
         }
         fn phase_energy(&self, phase: usize, x: &[f64]) -> [f64; 2] {
-            let mut buf = [0.0; 2 * DOF];
-            let x = __arg(x, f64::NAN, &mut buf);
-            match phase {
+            __with(x, |x| match phase {
                 #(#energy_arms)*
                 _ => energy(self, x),
-            }
+            })
         }
         fn phase_project(&self, phase: usize, x: &mut [f64]) {
             match phase {
@@ -385,39 +383,18 @@ pub(crate) fn items(eq: &Equations, body: Body, rt: &TokenStream) -> (TokenStrea
             }
         }
         fn phase_flow(&self, phase: usize, x: &[f64], dx: &mut [f64]) {
-            // In place where the lengths are right (the usual case): no copies in or out.
-            let mut buf = [0.0; 2 * DOF];
-            let x = __arg(x, f64::NAN, &mut buf);
-            let mut own = [0.0; 2 * DOF];
-            let (d, copy) = match __out(dx) {
-                Some(d) => (d, false),
-                None => (&mut own, true),
-            };
-            match phase {
+            let f = |x: &State, d: &mut State| match phase {
                 #(#flow_arms)*
                 _ => flow(self, x, d),
-            }
-            if copy {
-                __copy(dx, &own);
-            }
+            };
+            __in_place(f, x, dx)
         }
         fn phase_flow_heights(&self, phase: usize, x: &[f64], dx: &mut [f64], z: &mut [f64], zdot: &mut [f64]) {
-            let mut buf = [0.0; 2 * DOF];
-            let x = __arg(x, f64::NAN, &mut buf);
-            let mut own = ([0.0; 2 * DOF], [0.0; CONTACTS.len()], [0.0; CONTACTS.len()]);
-            let (d, h, hd, copy) = match (__out(dx), __out(z), __out(zdot)) {
-                (Some(d), Some(h), Some(hd)) => (d, h, hd, false),
-                _ => (&mut own.0, &mut own.1, &mut own.2, true),
-            };
-            match phase {
+            let f = |x: &State, d: &mut State, h: &mut [f64; CONTACTS.len()], hd: &mut [f64; CONTACTS.len()]| match phase {
                 #(#flow_heights_arms)*
                 _ => flow_heights(self, x, d, h, hd),
-            }
-            if copy {
-                __copy(dx, &own.0);
-                __copy(z, &own.1);
-                __copy(zdot, &own.2);
-            }
+            };
+            __in_place_heights(f, x, dx, z, zdot)
         }
         fn spoke_forces(&self, phase: usize, x: &[f64], out: &mut [[f64; 2]]) {
             out.fill([f64::NAN; 2]);
