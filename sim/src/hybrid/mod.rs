@@ -1142,28 +1142,29 @@ fn run_phases<F: FnMut(usize, f64, &State)>(
     }
     // A start in a phase with locks is moved onto its manifold (the return map's perturbations
     // in Newton's differences may leave it).
-    let mut start_state = *x0;
-    w.phase_project(start, &mut start_state);
-    let x0 = &start_state;
+    // (Projected where the phases start from, `y0`: one copy of the state, not two.)
+    let mut y0 = *x0;
+    w.phase_project(start, &mut y0);
+    let x0 = &y0;
     // The start's contact points, in the buffer the heel strike's points later take (one
     // zeroed array, not two): they are not valid as those until a strike writes them.
-    let mut strike_points = StrikePoints {
-        points: [[0.0; 2]; MAX_GUARDS],
-        known: Known::Nothing,
-    };
-    let c0 = &mut strike_points.points;
+    let mut strike_points = StrikePoints::none();
     let (strike, ignore_scuffing) = (w.strike(), w.ignore_scuffing());
     let strikes_first = w.strikes_in(start);
     // The points are needed here only for the scuff rule (where the striking contact is).
     let scuff_rule = ignore_scuffing && strikes_first;
-    if scuff_rule {
-        contact_points(w, x0, c0);
-    }
+    let c0: &[[f64; 2]] = if scuff_rule {
+        let c = strike_points.all_points();
+        contact_points(w, x0, c);
+        &c[..n]
+    } else {
+        &[]
+    };
     // A model that pins contacts holds one only where a phase pins it.
     let stance = if w.pins_contacts() {
         usize::MAX
     } else if scuff_rule {
-        at_origin(&c0[..n]).unwrap_or(usize::MAX)
+        at_origin(c0).unwrap_or(usize::MAX)
     } else {
         stance_contact(w, x0).unwrap_or(usize::MAX)
     };
@@ -1223,7 +1224,7 @@ fn run_phases<F: FnMut(usize, f64, &State)>(
     // state and the next phase starts where it ended; the heel strike ends the step.
     let mut obs = observer.map(|o| o as &mut Observer<'_>);
     // (The guards stay where they were built: no move into a tuple.)
-    let (mut t_start, mut y0, mut log) = (0.0, *x0, PhaseLog::default());
+    let (mut t_start, mut log) = (0.0, PhaseLog::default());
     // The heel strike's pre-impact state and step length, once it happened (a section inside the
     // step: the step goes on past it to the section).
     let mut strike_done: Option<(State, f64)> = if struck { Some((*x0, 0.0)) } else { None };
@@ -1252,8 +1253,9 @@ fn run_phases<F: FnMut(usize, f64, &State)>(
             Ok(stop) => stop,
             Err((contact, t)) => return StepOutcome::ContactViolation { contact, t },
         };
-        let (guard, t, y) = match stop {
-            Stop::Event { guard, t, y } => (guard, t, y),
+        // (The event's state borrowed where it lies, not moved out.)
+        let (guard, t, y) = match &stop {
+            &Stop::Event { guard, t, ref y } => (guard, t, y),
             Stop::End { .. } | Stop::StepLimit { .. } => return StepOutcome::StepLimit,
             Stop::StepSizeUnderflow { .. } => {
                 return StepOutcome::IntegratorFailure {
@@ -1286,7 +1288,7 @@ fn run_phases<F: FnMut(usize, f64, &State)>(
         }
         if let Some(k) = guards.transition_of(guard) {
             let mut post = y.zeros_like();
-            if let Some(end) = transition(w, k, t, &y, &mut post) {
+            if let Some(end) = transition(w, k, t, y, &mut post) {
                 return end;
             }
             let to = w.transitions()[k].to;
@@ -1320,7 +1322,7 @@ fn run_phases<F: FnMut(usize, f64, &State)>(
             return StepOutcome::ContactViolation { contact: guard, t };
         }
         log.mark_strike();
-        let out = heel_strike(w, t, &y, &strike_points, log);
+        let out = heel_strike(w, t, y, &strike_points, log);
         if section == 0 {
             return out;
         }
@@ -1458,20 +1460,24 @@ fn heel_strike(
     known: &StrikePoints,
     phases: PhaseLog,
 ) -> StepOutcome {
-    let n = w.contact_names().len();
     let strike = w.strike();
-    let all = needs_all_points(w);
-    // Filled only when the scuff test did not leave the points the strike needs (all of them, or
-    // the striking contact's distance along the slope alone).
+    // Every contact point where the strike needs them, else the striking contact's distance
+    // along the slope alone; computed only where the scuff test did not leave them.
     let own;
-    let c = match (known.known, all) {
-        (Known::All, _) | (Known::Strike, false) => &known.points,
-        _ => {
-            let mut p = [[0.0; 2]; MAX_GUARDS];
-            fill_strike_points(w, y, &mut p);
-            own = p;
-            &own
+    let points = match (needs_all_points(w), known.known, known.all.as_ref()) {
+        (false, ..) => None,
+        (true, Known::All, Some(c)) => Some(c),
+        (true, ..) => {
+            let mut c = [[0.0; 2]; MAX_GUARDS];
+            contact_points(w, y, &mut c);
+            own = c;
+            Some(&own)
         }
+    };
+    let step_length = match points {
+        Some(c) => c[strike][0],
+        None if known.known == Known::Strike => known.strike_x,
+        None => w.contact_x(strike, y),
     };
     // A continuous event (a massless leg touching down) has no impulse to check.
     let impulse_z = if w.impact_is_continuous() {
@@ -1494,7 +1500,32 @@ fn heel_strike(
     if let Some(gains) = gains_energy(w, t, y, &post) {
         return gains;
     }
-    // (Only where the points are all known.)
+    // The relabel's checks, which need every point (`needs_all_points`).
+    if let Some(c) = points {
+        if let Some(mismatch) = relabel_checks(w, t, c, &post) {
+            return mismatch;
+        }
+    }
+    StepOutcome::Strike {
+        t,
+        pre: *y,
+        post,
+        step_length,
+        phases,
+    }
+}
+
+/// The heel strike's relabel checks at `t` from the contact points `c` before the impact to
+/// the state `post` after it: [`StepOutcome::RelabelMismatch`] where the relabel does not put
+/// the contacts where they were (pinned contacts at the origin; every contact on a contact's
+/// point unless the derivation proves the relabel).
+fn relabel_checks(
+    w: &dyn Walker,
+    t: f64,
+    c: &[[f64; 2]; MAX_GUARDS],
+    post: &State,
+) -> Option<StepOutcome> {
+    let n = w.contact_names().len();
     let tol = || {
         let scale = c[..n]
             .iter()
@@ -1505,31 +1536,25 @@ fn heel_strike(
     // origin (the next step's start is projected onto them, which would drag any other there).
     if w.pins_contacts() {
         let mut after = [[0.0; 2]; MAX_GUARDS];
-        contact_points(w, &post, &mut after);
+        contact_points(w, post, &mut after);
         let off = (0..n)
             .filter(|&k| w.pinned(0, k))
             .fold(0.0_f64, |m, k| m.max(after[k][0].hypot(after[k][1])));
         if off > tol() {
-            return StepOutcome::RelabelMismatch { t, distance: off };
+            return Some(StepOutcome::RelabelMismatch { t, distance: off });
         }
     }
     // The quick test settles every strike whose relabel is right; only the others need the
     // mismatch itself (the same decision: see `relabel_within`). Where the derivation proves
     // the relabel (`Walker::relabel_is_exact`), the points match to rounding at every finite
     // state and the test is skipped.
-    if !w.relabel_is_exact() && !relabel_within(w, c, &post, tol()) {
-        let distance = relabel_mismatch(w, c, &post);
+    if !w.relabel_is_exact() && !relabel_within(w, c, post, tol()) {
+        let distance = relabel_mismatch(w, c, post);
         if distance > tol() {
-            return StepOutcome::RelabelMismatch { t, distance };
+            return Some(StepOutcome::RelabelMismatch { t, distance });
         }
     }
-    StepOutcome::Strike {
-        t,
-        pre: *y,
-        post,
-        step_length: c[strike][0],
-        phases,
-    }
+    None
 }
 
 /// What sees the integrator's points of a stance phase: (time into the step [s], state).
@@ -1568,8 +1593,44 @@ fn stop_to_state<S: OdeState>(stop: Stop<S>) -> Stop<State> {
 /// The contact points at a heel strike \[m\] (the scuff test computes them; the strike needs them
 /// again), as far as `known` says, once computed at the phase's final stop.
 struct StrikePoints {
-    points: [[f64; 2]; MAX_GUARDS],
+    /// Every contact's point, where a strike needs them ([`needs_all_points`]) or the scuff
+    /// rule does: not built (512 zeroed bytes) in a step that needs only `strike_x`.
+    all: Option<[[f64; 2]; MAX_GUARDS]>,
+    /// The striking contact's distance along the slope [m].
+    strike_x: f64,
     known: Known,
+}
+
+impl StrikePoints {
+    /// Nothing known yet.
+    fn none() -> Self {
+        Self {
+            all: None,
+            strike_x: f64::NAN,
+            known: Known::Nothing,
+        }
+    }
+
+    /// The buffer of every contact's point (zeroed the first time).
+    fn all_points(&mut self) -> &mut [[f64; 2]; MAX_GUARDS] {
+        self.all.get_or_insert([[0.0; 2]; MAX_GUARDS])
+    }
+
+    /// The points a heel strike needs at `y`: every contact's, or the striking contact's
+    /// distance along the slope alone ([`needs_all_points`]). Returns that distance [m].
+    fn fill(&mut self, w: &dyn Walker, y: &[f64]) -> f64 {
+        let strike = w.strike();
+        if needs_all_points(w) {
+            let c = self.all_points();
+            contact_points(w, y, c);
+            self.strike_x = c[strike][0];
+            self.known = Known::All;
+        } else {
+            self.strike_x = w.contact_x(strike, y);
+            self.known = Known::Strike;
+        }
+        self.strike_x
+    }
 }
 
 /// Which of [`StrikePoints`]' points hold the strike's.
@@ -1585,19 +1646,6 @@ enum Known {
 /// relabel check, unless the derivation proves the relabel, and for the pinned contacts.
 fn needs_all_points(w: &dyn Walker) -> bool {
     w.pins_contacts() || !w.relabel_is_exact()
-}
-
-/// The points a heel strike needs at `y` into `c`: every contact's, or the striking contact's
-/// distance along the slope alone ([`needs_all_points`]); says which `c` then holds.
-fn fill_strike_points(w: &dyn Walker, y: &[f64], c: &mut [[f64; 2]; MAX_GUARDS]) -> Known {
-    if needs_all_points(w) {
-        contact_points(w, y, c);
-        Known::All
-    } else {
-        let strike = w.strike();
-        c[strike][0] = w.contact_x(strike, y);
-        Known::Strike
-    }
 }
 
 /// The stance flow from `x0` to the first event that ends the step, in the state type `S`:
@@ -1665,11 +1713,9 @@ fn stance_phase<S: OdeState>(
         // front) or a contact violation.
         if let Stop::Event { guard, t, y } = &stop {
             if *guard == strike && strikes_here {
-                let c = &mut strike_points.points;
-                strike_points.known = fill_strike_points(w, y.as_ref(), c);
                 // Within 1 um of the stance contact counts as at it: the striking contact then
                 // meets the ground where the stance contact already is (a spoke passing another).
-                if c[strike][0] <= SCUFF_DISTANCE {
+                if strike_points.fill(w, y.as_ref()) <= SCUFF_DISTANCE {
                     strike_points.known = Known::Nothing;
                     if ignore_scuffing && *t > t0 {
                         (t0, y0) = (*t, *y);
