@@ -12,10 +12,16 @@
 //!   (Cody and Waite): `r = ((x - k P1) - k P2) - k P3` with `P1 + P2 + P3 = pi/2` to about
 //!   1e-37, `P1` and `P2` of 33 significant bits, so `k P1` and `k P2` are exact for
 //!   `|k| < 2^20` and `x - k P1` loses nothing.
-//! - On `|r| <= pi/4` the Taylor series: `sin r` through `r^17/17!` and `cos r` through
-//!   `r^16/16!`, whose first omitted terms are below 1e-19 and 3e-18 there (a thirtieth of an
-//!   ulp of the results), as polynomials in `z = r^2` whose high-order part is evaluated by
-//!   Estrin's scheme (a shorter chain of dependent operations than Horner's rule: see `poly`).
+//! - On `|r| <= pi/4` polynomials in `z = r^2`: `sin r = r + r z P(z)` with P of degree 5 (the
+//!   r^3 .. r^13 terms) and `cos r = 1 + z Q(z)` with Q of degree 6 (r^2 .. r^14), minimax for
+//!   the relative error on the interval (a Remez exchange, `bench/trig_minimax.py`, which
+//!   prints these coefficients and their error): at most 3.8e-18 and 5.7e-20 with the
+//!   coefficients rounded to doubles, a thirtieth of an ulp and less. The Taylor series through
+//!   `r^17/17!` and `r^16/16!` had errors of the same size (1e-19 and 3e-18) with two and one
+//!   more terms, which cost a step 2.2 % of its instructions at rtol 1e-6 and 2.6 % at 1e-10
+//!   (docs/simulation-speed.md).
+//!   The high-order part is evaluated by Estrin's scheme (a shorter chain of dependent
+//!   operations than Horner's rule: see `poly6`).
 //! - The quadrant `k mod 4` picks `+-sin r` or `+-cos r`.
 //! - `|x| > 64` (and NaN, infinities) goes to `f64::sin`/`f64::cos`: further out the reduced
 //!   argument's roundings grow to an ulp of it. A walker's angles stay within a few turns.
@@ -27,12 +33,15 @@
 //! one double without its rounding's tail, and its half-ulp error becomes about one ulp of the
 //! result where |r| sits just above a power of two; `1 + z p` adds a little to the cosine. A
 //! review measured 1.496 ulp at worst over 6e7 random and 1.2e8 targeted arguments, and about
-//! 17 % of results one ulp from libm's. That was Horner's rule for the whole series. The present
-//! evaluation (`poly`) was compared with Horner's rule against mpmath on a smaller sample, 2.6e5
-//! arguments (random, and targeted at reduced arguments near pi/4 and just above powers of
-//! two): worst 1.485 ulp for both, at the same argument. (Estrin's scheme for the whole series
-//! measured 1.59.) The tests check 2 ulp against libm over a million
-//! arguments and at every multiple of pi/4 up to 64 rad.
+//! 17 % of results one ulp from libm's. That was Horner's rule for the whole series. Estrin's
+//! scheme above the two lowest terms was compared with Horner's rule against mpmath on a
+//! smaller sample, 2.6e5 arguments (random, and targeted at reduced arguments near pi/4 and
+//! just above powers of two): worst 1.485 ulp for both, at the same argument. (Estrin's scheme
+//! for the whole series measured 1.59.) The minimax polynomials, against mpmath on 76,000
+//! arguments (60,000 random in +-10 rad, 16,000 targeted near the quadrants' ends and just
+//! above powers of two): worst 1.457 ulp (sine) and 1.469 (cosine), where the Taylor series
+//! measured 1.489 and 1.477 on the same arguments. The tests check 2 ulp against libm over a
+//! million arguments and at every multiple of pi/4 up to 64 rad.
 
 /// Largest |x| [rad] reduced here; beyond it, libm. (Further out the reduced argument's two
 /// roundings, of `x - k P1 - k P2` and of `- k P3`, reach an ulp of r: measured 2 ulp at 3.8e4.)
@@ -49,27 +58,27 @@ const P3: f64 = f64::from_bits(0x3ba3_198a_2e03_7073);
 /// (ties to even) in the default rounding mode, without a library call.
 const ROUNDER: f64 = 6_755_399_441_055_744.0;
 
-/// `1/(2j+1)!` for j = 1..=8, signed: the sine series after `r`.
-const SIN: [f64; 8] = [
-    -1.0 / 6.0,
-    1.0 / 120.0,
-    -1.0 / 5040.0,
-    1.0 / 362_880.0,
-    -1.0 / 39_916_800.0,
-    1.0 / 6_227_020_800.0,
-    -1.0 / 1_307_674_368_000.0,
-    1.0 / 355_687_428_096_000.0,
+/// The sine's polynomial after `r`, in z = r^2 (the r^3 .. r^13 terms): minimax for the relative
+/// error of sin r on |r| <= pi/4, 3.8e-18 at most with these doubles (`bench/trig_minimax.py`).
+/// Close to the Taylor coefficients -1/3!, 1/5!, ...: the highest ones absorb the truncation.
+const SIN: [f64; 6] = [
+    -0.1666666666666663,
+    0.00833333333332184,
+    -0.00019841269829358528,
+    2.755731353851424e-06,
+    -2.5050734389260418e-08,
+    1.5895433289762055e-10,
 ];
-/// `1/(2j)!` for j = 1..=8, signed: the cosine series after 1.
-const COS: [f64; 8] = [
-    -1.0 / 2.0,
-    1.0 / 24.0,
-    -1.0 / 720.0,
-    1.0 / 40_320.0,
-    -1.0 / 3_628_800.0,
-    1.0 / 479_001_600.0,
-    -1.0 / 87_178_291_200.0,
-    1.0 / 20_922_789_888_000.0,
+/// The cosine's polynomial after 1, in z (the r^2 .. r^14 terms): minimax for the relative error
+/// of cos r on |r| <= pi/4, 5.7e-20 at most with these doubles (`bench/trig_minimax.py`).
+const COS: [f64; 7] = [
+    -0.5,
+    0.041666666666666595,
+    -0.0013888888888873342,
+    2.480158728900208e-05,
+    -2.7557314217038866e-07,
+    2.0875705396031378e-09,
+    -1.1358749240148646e-11,
 ];
 
 /// `(k mod 4, r)` with `x = k pi/2 + r`, `|r| <= pi/4` (for `|x| <= REDUCED_UP_TO`).
@@ -85,18 +94,24 @@ fn reduce(x: f64) -> (u32, f64) {
     ((k as i64 as u32) & 3, r)
 }
 
-/// c[0] + c[1] z + ... + c[7] z^7: Horner's rule for the two lowest coefficients around the
-/// rest, c[2] + ... + c[7] z^5, by Estrin's scheme (the pairs c[2j] + c[2j+1] z, combined with
-/// z^2 and z^4). Its longest chain of dependent operations is five multiply-adds deep where
-/// Horner's rule alone is seven, which matters because a generated flow waits on its sines: a
-/// Runge-Kutta stage cannot start before the previous stage's flow is done. The last two steps
-/// stay Horner's, so the rounding of the small, high-order part is damped by z^2 as before (the
-/// full Estrin scheme measured 1.59 ulp where this measures Horner's 1.42).
+/// c[0] + c[1] z + ... + c[5] z^5: Horner's rule for the two lowest coefficients around the
+/// rest, c[2] + ... + c[5] z^3, by Estrin's scheme (the pairs c[2] + c[3] z and c[4] + c[5] z,
+/// combined with z^2). Its longest chain of dependent operations is four multiply-adds deep
+/// where Horner's rule alone is five, which matters because a generated flow waits on its
+/// sines: a Runge-Kutta stage cannot start before the previous stage's flow is done. The last
+/// two steps stay Horner's, so the rounding of the small, high-order part is damped by z^2 (the
+/// full Estrin scheme measured 1.59 ulp where this measured Horner's 1.42, with the series).
 #[inline(always)]
-fn poly(c: &[f64; 8], z: f64) -> f64 {
-    let (z2, pair) = (z * z, |j: usize| c[2 * j] + c[2 * j + 1] * z);
-    let z4 = z2 * z2;
-    let rest = (pair(1) + z2 * pair(2)) + z4 * pair(3);
+fn poly6(c: &[f64; 6], z: f64) -> f64 {
+    let rest = (c[2] + c[3] * z) + (z * z) * (c[4] + c[5] * z);
+    c[0] + z * (c[1] + z * rest)
+}
+
+/// c[0] + c[1] z + ... + c[6] z^6, as [`poly6`] with c[6] z^2 added to the last pair.
+#[inline(always)]
+fn poly7(c: &[f64; 7], z: f64) -> f64 {
+    let z2 = z * z;
+    let rest = (c[2] + c[3] * z) + z2 * ((c[4] + c[5] * z) + z2 * c[6]);
     c[0] + z * (c[1] + z * rest)
 }
 
@@ -104,14 +119,14 @@ fn poly(c: &[f64; 8], z: f64) -> f64 {
 #[inline(always)]
 fn sin_series(r: f64) -> f64 {
     let z = r * r;
-    r + r * z * poly(&SIN, z)
+    r + r * z * poly6(&SIN, z)
 }
 
 /// cos r on |r| <= pi/4: 1 + z (C1 + C2 z + ...), z = r^2.
 #[inline(always)]
 fn cos_series(r: f64) -> f64 {
     let z = r * r;
-    1.0 + z * poly(&COS, z)
+    1.0 + z * poly7(&COS, z)
 }
 
 /// sin x (x in rad).
@@ -225,9 +240,10 @@ mod tests {
                 assert!(ulps(cos(x), x.cos()) <= 2.0, "cos({x:e}) = {:e}", cos(x));
             }
         }
-        // A worst case a review found: two doubles from libm (1.49 ulp from the true value).
+        // A worst case a review found for the Taylor series: two doubles from libm (1.49 ulp
+        // from the true value), still within two of libm with the minimax polynomials.
         let x = 53.154712663749024;
-        assert!((ulps(sin(x), x.sin()) - 2.0).abs() < 1e-9, "{:e}", sin(x));
+        assert!(ulps(sin(x), x.sin()) <= 2.0, "{:e}", sin(x));
         assert_eq!(sin(0.0).to_bits(), 0.0f64.to_bits());
         assert_eq!(sin(-0.0).to_bits(), (-0.0f64).to_bits());
         assert_eq!(cos(0.0), 1.0);
