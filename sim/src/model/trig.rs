@@ -14,7 +14,7 @@
 //!   `|k| < 2^20` and `x - k P1` loses nothing.
 //! - On `|r| <= pi/4` polynomials in `z = r^2`: `sin r = r + r z P(z)` with P of degree 5 (the
 //!   r^3 .. r^13 terms) and `cos r = 1 + z Q(z)` with Q of degree 6 (r^2 .. r^14), minimax for
-//!   the relative error on the interval (a Remez exchange, `bench/trig_minimax.py`, which
+//!   the relative error on the interval (a Remez exchange, `bench/trig/minimax.py`, which
 //!   prints these coefficients and their error): at most 3.8e-18 and 5.7e-20 with the
 //!   coefficients rounded to doubles, a thirtieth of an ulp and less. The Taylor series through
 //!   `r^17/17!` and `r^16/16!` had errors of the same size (1e-19 and 3e-18) with two and one
@@ -59,7 +59,7 @@ const P3: f64 = f64::from_bits(0x3ba3_198a_2e03_7073);
 const ROUNDER: f64 = 6_755_399_441_055_744.0;
 
 /// The sine's polynomial after `r`, in z = r^2 (the r^3 .. r^13 terms): minimax for the relative
-/// error of sin r on |r| <= pi/4, 3.8e-18 at most with these doubles (`bench/trig_minimax.py`).
+/// error of sin r on |r| <= pi/4, 3.8e-18 at most with these doubles (`bench/trig/minimax.py`).
 /// Close to the Taylor coefficients -1/3!, 1/5!, ...: the highest ones absorb the truncation.
 const SIN: [f64; 6] = [
     -0.1666666666666663,
@@ -70,7 +70,7 @@ const SIN: [f64; 6] = [
     1.5895433289762055e-10,
 ];
 /// The cosine's polynomial after 1, in z (the r^2 .. r^14 terms): minimax for the relative error
-/// of cos r on |r| <= pi/4, 5.7e-20 at most with these doubles (`bench/trig_minimax.py`).
+/// of cos r on |r| <= pi/4, 5.7e-20 at most with these doubles (`bench/trig/minimax.py`).
 const COS: [f64; 7] = [
     -0.5,
     0.041666666666666595,

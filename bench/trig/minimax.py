@@ -10,7 +10,7 @@ literals), and the largest relative error with the rounded coefficients, evaluat
 mpmath at 60 digits) on a dense grid: it must stay far below the half ulp (1.1e-16) that the
 double result rounds to.
 
-Run: python3 bench/trig_minimax.py   (needs mpmath, which sympy brings; about four minutes)
+Run: python3 bench/trig/minimax.py   (needs mpmath, which sympy brings; about four minutes)
 """
 
 import mpmath as mp
