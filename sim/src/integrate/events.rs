@@ -477,8 +477,7 @@ pub(crate) fn scan_step<S: OdeState, G: Guards<S> + ?Sized>(
 
 /// The crossing of g in θ ∈ [a, b], with g(a) = `ga` strictly on the pre-crossing side and
 /// g(b) = `gb` on the triggering side (or 0), a < b. Stops when the bracket is at most `tol_t`
-/// wide in time (|h| (b - a)), when a converged correction (below) starts from the triggering
-/// side, or when the bracket cannot shrink further in floating point, and returns the end
+/// wide in time (|h| (b - a)), or cannot shrink further in floating point, and returns the end
 /// on the triggering side, so the returned point has crossed and a sign change brackets it. An
 /// exact zero is returned as is.
 ///
@@ -487,10 +486,8 @@ pub(crate) fn scan_step<S: OdeState, G: Guards<S> + ?Sized>(
 /// secants through the last two points (superlinear: the error of each is about the product of
 /// the last two), each kept strictly inside the bracket of true values. A secant correction
 /// below a thousandth of the tolerance (or at rounding level) means its point p is at least
-/// that close to the root. If the last point has crossed, it is the answer (it lies within the
-/// correction of the root, and the point mirrored across p would only confirm it); otherwise
-/// the next point mirrors the last one across p, which closes the bracket around the root far
-/// inside the tolerance. (Mirroring at half the tolerance saved
+/// that close to the root: the next point mirrors the last one across p, which closes the
+/// bracket around the root far inside the tolerance. (Mirroring at half the tolerance saved
 /// one more evaluation but left the located time anywhere within the tolerance, noise that
 /// multipliers by finite differences of the Poincare map pick up: a documented multiplier moved
 /// in its seventh digit.) Where the steps between successive points have not halved in three
@@ -539,13 +536,12 @@ pub(crate) fn locate(
             // least a few ulps) lies beyond the root and closes the bracket to twice the
             // correction, with the root near its middle.
             Some(p) if k > 0 && (p - x1).abs() < converged => {
-                if x1 == b {
-                    // The last point has crossed and the root is within rounding of it: it is
-                    // the answer the mirrored point below would confirm (and leave as b).
-                    break;
-                }
                 let d = (p - x1).abs().max(4.0 * f64::EPSILON * p.abs().max(1.0));
-                p + d
+                if x1 == a {
+                    p + d
+                } else {
+                    p - d
+                }
             }
             Some(p) => p,
             None => 0.5 * (a + b),
@@ -640,21 +636,6 @@ mod tests {
         // The guess outside the bracket is skipped: the same points as without one... except
         // the Newton step from the bracket end, so at most one more.
         assert!(outside.1 <= plain.1 + 1, "{outside:?} vs {plain:?}");
-        // A guess 1e-9 past the root with a slope 1e-6 too steep (a tight step's cubic): the
-        // Newton step lands about 1e-15 past the root, on the crossed side, and the secant's
-        // correction from there is at rounding. That point is the answer, without a point
-        // mirrored across the root to close the bracket: two evaluations.
-        let near = run(
-            Some((root + 1e-9, (1.0 + 1e-6) * slope(root + 1e-9))),
-            h,
-            tol,
-        );
-        assert!(guard(near.0) <= 0.0, "{near:?}");
-        assert!(
-            (near.0 - root).abs() <= 8.0 * f64::EPSILON,
-            "{near:?} vs {root}"
-        );
-        assert_eq!(near.1, 2, "{near:?}");
         // A step integrated backwards in time (h < 0) and a NaN guess: still crossed, within
         // the tolerance.
         for guess in [None, Some((f64::NAN, f64::NAN))] {
