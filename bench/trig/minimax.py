@@ -69,7 +69,7 @@ def remez(target, degree, rounds=30):
             k = j
         if len(ext) < n:
             break
-        # Keep n alternating extrema with the largest errors at the ends trimmed away.
+        # Keep n alternating extrema: drop the end one with the smaller error until n remain.
         while len(ext) > n:
             if abs(err(ext[0])) < abs(err(ext[-1])):
                 ext.pop(0)

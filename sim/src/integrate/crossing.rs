@@ -70,10 +70,12 @@ impl Cubic {
     /// between them: Newton's method on the cubic, kept inside the shrinking bracket by
     /// bisection (no guard is evaluated). `None` when p does not change sign there. The result
     /// is only as good as the cubic: the first guess of [`super::events::locate`]. So it stops
-    /// at a Newton correction below `ROOT_STEP`: the point after it is about C ROOT_STEP^2 from
-    /// the cubic's zero (C = p''/2p', of order one over a step), 1e-12 and less, far inside the
-    /// cubic's own distance from the guard's crossing (1e-3 to 1e-8 of the step, and only
-    /// corrected by the evaluations that follow); one more correction would only reach rounding.
+    /// at a Newton correction below `ROOT_STEP (1 + |t|)`: the point after it is about
+    /// C (1 + |t|)^2 ROOT_STEP^2 from the cubic's zero (C = |p''/2p'|, of order one over a step),
+    /// a few 1e-12, far inside the cubic's own distance from the guard's crossing (1e-3 to 1e-8
+    /// of the step at the tolerances measured, and corrected by the evaluations that follow);
+    /// one more correction would only reach rounding. (Near a double zero, where Newton's method
+    /// converges linearly, the stop may leave it some 1e-6 off: still only a guess.)
     pub(crate) fn root_in(&self, lo: f64, hi: f64) -> Option<(f64, f64)> {
         /// Newton's correction [step fractions] after which the cubic's zero counts as found.
         const ROOT_STEP: f64 = 1e-6;
@@ -383,23 +385,23 @@ mod tests {
         assert!(r.suspects(Direction::Either, 0.0)[0].is_some());
     }
 
-    /// The square of `root_in`'s stopping correction.
-    const ROOT_STEP_SQUARED: f64 = 1e-12;
-
     #[test]
     fn root_in_finds_the_cubic_s_zero_and_its_slope_only_where_it_changes_sign() {
         // p = (theta - 0.3)(theta - 0.8)(theta + 1): zeros at 0.3 and 0.8 in [0, 1].
         let p = |t: f64| (t - 0.3) * (t - 0.8) * (t + 1.0);
         let dp = |t: f64| (t - 0.8) * (t + 1.0) + (t - 0.3) * (t + 1.0) + (t - 0.3) * (t - 0.8);
         let c = Cubic::hermite(p(0.0), p(1.0), dp(0.0), dp(1.0));
-        // To about C ROOT_STEP^2 at most (C = |p''/2p'| is 1.5 and 2.3 at the two zeros).
+        // Within what the stop allows, C (1 + t)^2 ROOT_STEP^2 with C = |p''/2p'| (1.23 and
+        // 2.56 at the two zeros), and twice that for the higher-order terms.
+        let d2p = |t: f64| 6.0 * t - 0.2;
+        let allowed = |t: f64| 2.0 * (d2p(t) / (2.0 * dp(t))).abs() * (1.0 + t).powi(2) * 1e-12;
         let (t, s) = c.root_in(0.0, 0.5).unwrap();
         assert!(
-            (t - 0.3).abs() < 3.0 * ROOT_STEP_SQUARED && (s - dp(0.3)).abs() < 1e-10,
+            (t - 0.3).abs() < allowed(0.3) && (s - dp(0.3)).abs() < 1e-10,
             "{t} {s}"
         );
         let (t, _) = c.root_in(0.5, 1.0).unwrap();
-        assert!((t - 0.8).abs() < 3.0 * ROOT_STEP_SQUARED, "{t}");
+        assert!((t - 0.8).abs() < allowed(0.8), "{t}");
         // No sign change: no root claimed.
         assert_eq!(c.root_in(0.35, 0.75), None);
         assert_eq!(c.root_in(0.0, 1.0), None);

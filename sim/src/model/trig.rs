@@ -17,11 +17,10 @@
 //!   the relative error on the interval (a Remez exchange, `bench/trig/minimax.py`, which
 //!   prints these coefficients and their error): at most 3.8e-18 and 5.7e-20 with the
 //!   coefficients rounded to doubles, a thirtieth of an ulp and less. The Taylor series through
-//!   `r^17/17!` and `r^16/16!` had errors of the same size (1e-19 and 3e-18) with two and one
-//!   more terms, which cost a step 2.2 % of its instructions at rtol 1e-6 and 2.6 % at 1e-10
-//!   (docs/simulation-speed.md).
-//!   The high-order part is evaluated by Estrin's scheme (a shorter chain of dependent
-//!   operations than Horner's rule: see `poly6`).
+//!   `r^17/17!` and `r^16/16!` had errors of 1.2e-19 and 2.8e-18 (also far below an ulp) with
+//!   two and one more terms, which cost a step 2.2 % of its instructions at rtol 1e-6 and
+//!   2.6 % at 1e-10 (docs/simulation-speed.md). The high-order part is evaluated by Estrin's
+//!   scheme (a shorter chain of dependent operations than Horner's rule: see `poly6`).
 //! - The quadrant `k mod 4` picks `+-sin r` or `+-cos r`.
 //! - `|x| > 64` (and NaN, infinities) goes to `f64::sin`/`f64::cos`: further out the reduced
 //!   argument's roundings grow to an ulp of it. A walker's angles stay within a few turns.
