@@ -1460,25 +1460,20 @@ fn heel_strike(
     known: &StrikePoints,
     phases: PhaseLog,
 ) -> StepOutcome {
-    let strike = w.strike();
-    // Every contact point where the strike needs them, else the striking contact's distance
-    // along the slope alone; computed only where the scuff test did not leave them.
+    // The points the strike needs (every contact's where `needs_all_points`, else the striking
+    // contact's distance along the slope alone), filled here only where the scuff test did not
+    // leave them.
     let own;
-    let points = match (needs_all_points(w), known.known, known.all.as_ref()) {
-        (false, ..) => None,
-        (true, Known::All, Some(c)) => Some(c),
-        (true, ..) => {
-            let mut c = [[0.0; 2]; MAX_GUARDS];
-            contact_points(w, y, &mut c);
-            own = c;
-            Some(&own)
-        }
+    let known = if known.known == Known::Nothing {
+        let mut filled = StrikePoints::none();
+        filled.fill(w, y);
+        own = filled;
+        &own
+    } else {
+        known
     };
-    let step_length = match points {
-        Some(c) => c[strike][0],
-        None if known.known == Known::Strike => known.strike_x,
-        None => w.contact_x(strike, y),
-    };
+    let step_length = known.strike_x;
+    let points = known.all.as_ref().filter(|_| known.known == Known::All);
     // A continuous event (a massless leg touching down) has no impulse to check.
     let impulse_z = if w.impact_is_continuous() {
         None
