@@ -11,11 +11,12 @@ parameter of a step kept in the state with rate 0). Axes of a body angle th: e =
 f = (cos th, -sin th). Tips at rest length l: frame 1 front hub - l e(th1) (loaded), others
 hub - l f(th1), hub + l e(th1), hub + l f(th1); frame 2 rear hub - l f(th2), swing hub - l e(th2),
 others hub + l e(th2), hub + l f(th2). A spoke is telescopic: its massless tip slides on it against
-a linear spring k of rest length l (no spring damping).
+a linear spring k of rest length l and, while loaded, a linear damper c along it (c = 0 by default).
 
 Equations (SymPy, from L = K - V and the Rayleigh function R):
     K = m (x'^2 + z'^2) + I (th1'^2 + th2'^2) / 2          (both masses, 2m, at the hub)
-    V = 2 m g (z cos phi - x sin phi) + sum_loaded k (s_i - l)^2 / 2,   R = eta (th1' - th2')^2 / 2
+    V = 2 m g (z cos phi - x sin phi) + sum_loaded k (s_i - l)^2 / 2,
+    R = eta (th1' - th2')^2 / 2 + sum_loaded c s_i'^2 / 2,   s_i' = grad s_i . q'
 A loaded spoke (unit u hub -> tip, tip A on the ground): spring length s = (A - c) . u, no-slip
 constraint C = (c - A) x u = (c_x - A_x) u_z - (c_z - A_z) u_x = 0 (hub on the spoke's line):
     front u1 = -e(th1), A1 = (0, 0):  s1 = x sin th1 + z cos th1,        C1 = -x cos th1 + z sin th1
@@ -26,11 +27,11 @@ spoke (ds/dth = -C = 0 on the constraint). Each phase, index 1:
     [M -J^T; J 0] [q''; mu] = [Q; -q'^T Hess(C) q'],  Q = dL/dq - dR/dq',  J = dC/dq (loaded rows),
 M = diag(2m, 2m, I, I) constant (no velocity-product terms). No stabilization; the drift of C and
 J q' at the integrator's mesh points is reported. Ground force at a loaded tip (the tip is massless,
-so it equals the leg's force on the hub): F = k (l - s) (-u) + mu (dC/dx, dC/dz); normal force F_z,
+so it equals the leg's force on the hub): F = (k (l - s) - c s') (-u) + mu (dC/dx, dC/dz); normal force F_z,
 friction ratio |F_x / F_z|.
 Cross-checks (`step` runs them): single support again in polar coordinates (s1, th1, th2), hub at
 s1 e(th1), equations by hand:
-    2m (s1'' - s1 th1'^2) = -2 m g cos(th1 + phi) - k (s1 - l),  I th2'' = eta (th1' - th2'),
+    2m (s1'' - s1 th1'^2) = -2 m g cos(th1 + phi) - k (s1 - l) - c s1',  I th2'' = eta (th1' - th2'),
     (2 m s1^2 + I) th1'' + 4 m s1 s1' th1' = 2 m g s1 sin(th1 + phi) - eta (th1' - th2');
 double support again in (th1, th2) alone (SymPy, a second Lagrangian), the hub at the crossing of
 the two spoke lines: s1 = a2 sin th2 / cos(th1 - th2), s2 = -a2 cos th1 / cos(th1 - th2), c = s1 e(th1).
@@ -52,7 +53,8 @@ x = s1 sin th1, z = s1 cos th1. Just after the rear lift-off the rear tip is at 
 ground, z + l sin th2 = 0, so th2 = -asin(s1 cos th1 / l): Newton works in the 5-D chart
 p = (s1, th1, s1', th1', th2') (a2 is irrelevant in single). Jacobian by central differences.
 Energy E = K + V (gravity in the step's starting frame across the relabel); the damper's work
-D = int eta (th1' - th2')^2 dt is integrated as an extra state, so E + D is constant in a phase.
+D = int eta (th1' - th2')^2 + c sum_loaded s_i'^2 dt (= 2 R) is integrated as an extra state, so
+E + D is constant in a phase.
 
 Findings (defaults; the brief's rounded start, projected by 6.7e-5): single 0.36470327194 s,
 touchdown, double 0.00768873765 s (sensitive to the start: d t_double / d z0 = -1.7), rear lift-off;
@@ -61,11 +63,16 @@ this sequence was found for k in [1000, 20000], phi in [0.05, 0.3] (eta = 0.2, r
 spoke lands moving 1.2-1.6 m/s along itself, which the across-only impact keeps (K+/K- ~ 0.999);
 its spring gives it back and the front spoke is at rest length again about half a spring period
 (pi sqrt(2m/k)) into the next single (`scan --samples N` for the search).
+With critically damped spokes (c = 2 sqrt(2 m k)) period-1 gaits exist; from the Rust tool's
+fixed points as guesses (`cycle --guess ... --set phi=0.25,k=1000,c=89.44271909999159`, and phi
+0.2, k 10000, c 282.842712474619; outputs in crossed_frames_telescopic_cycle_phi*.json) Newton
+converges in one iteration to the same gaits: T 0.4939480827 s and 0.4358575366 s, largest
+multipliers -1.5604850 and -1.7459432 (both unstable).
 
 Run:  python3 crossed_frames_telescopic.py step --state x,z,th1,th2,a2,xd,zd,t1d,t2d --start single
       python3 crossed_frames_telescopic.py cycle --guess x,z,th1,th2,a2,xd,zd,t1d,t2d
       python3 crossed_frames_telescopic.py scan [--samples N]   (default start over k and phi)
-Options: --set k=5000,phi=0.1,eta=0.2; --steps N (step: chain N steps); --method DOP853|Radau;
+Options: --set k=5000,phi=0.1,eta=0.2,c=0; --steps N (step: chain N steps); --method DOP853|Radau;
 --json (JSON is the only output). The given state is first projected onto the phase's constraints
 (least M-weighted change of q, then of q').
 """
@@ -79,13 +86,13 @@ import sympy as sp
 from scipy.integrate import solve_ivp
 from scipy.optimize import minimize_scalar
 
-DEFAULTS = dict(m=1.0, l=1.0, r=0.3, eta=0.2, phi=0.2, g=9.81, k=10000.0)
+DEFAULTS = dict(m=1.0, l=1.0, r=0.3, eta=0.2, phi=0.2, g=9.81, k=10000.0, c=0.0)
 RTOL = ATOL = 1e-12
 METHOD = "DOP853"
 T_MAX = 5.0
 N_SAMPLE = 2001  # dense-output samples per phase for the force / compression extrema
 DEFAULT_START = [-0.35531, 0.93290, -0.363914, -1.20511, 0.0, 1.75346, 0.66785, 1.879516, 2.495650]
-PSYM = sp.symbols("m l r eta phi g k", positive=True)
+PSYM = sp.symbols("m l r eta phi g k c", nonnegative=True)
 
 
 class StepFailure(Exception):
@@ -95,7 +102,7 @@ class StepFailure(Exception):
 def derive():
     x, z, t1, t2, a2, A3x, A3z = sp.symbols("x z theta1 theta2 a2 A3x A3z", real=True)
     qd = sp.symbols("xd zd t1d t2d", real=True)
-    m, l, r, eta, phi, g, k = PSYM
+    m, l, r, eta, phi, g, k, cd = PSYM
     q = [x, z, t1, t2]
     e = lambda th: sp.Matrix([sp.sin(th), sp.cos(th)])
     f = lambda th: sp.Matrix([sp.cos(th), -sp.sin(th)])
@@ -106,11 +113,13 @@ def derive():
         ("new", -e(t2), sp.Matrix([A3x, A3z])))}
     K = m * (qd[0] ** 2 + qd[1] ** 2) + m * r ** 2 * (qd[2] ** 2 + qd[3] ** 2) / 2
     Vg = 2 * m * g * (z * sp.cos(phi) - x * sp.sin(phi))
-    R = eta * (qd[2] - qd[3]) ** 2 / 2
+    # The rate of a spoke's length along the motion, s' = grad s . q'.
+    rate = lambda n: sum(sp.diff(legs[n][0], qi) * qdi for qi, qdi in zip(q, qd))
     args = (x, z, t1, t2, a2) + tuple(qd) + PSYM
     out = {"M": sp.lambdify((m, r), sp.hessian(K, qd), "numpy")}
     for phase, loaded in (("single", ["front"]), ("double", ["front", "rear"])):
         V = Vg + sum(k * (legs[n][0] - l) ** 2 / 2 for n in loaded)
+        R = eta * (qd[2] - qd[3]) ** 2 / 2 + sum(cd * rate(n) ** 2 / 2 for n in loaded)
         # Euler-Lagrange: d/dt dL/dq' - dL/dq = -dR/dq' + J^T mu; K has no q: d/dt dL/dq' = M q''
         Q = sp.Matrix([sp.diff(K - V, qi) - sp.diff(R, qdi) for qi, qdi in zip(q, qd)])
         J = sp.Matrix([[sp.diff(legs[n][1], qi) for qi in q] for n in loaded])
@@ -118,8 +127,10 @@ def derive():
                              for j, qj in enumerate(q)) for n in loaded])
         C = sp.Matrix([legs[n][1] for n in loaded])
         out[phase] = {n: sp.lambdify(args, ex, "numpy") for n, ex in
-                      (("Q", Q), ("J", J), ("Jdq", Jdq), ("C", C), ("E", K + V), ("K", K))}
+                      (("Q", Q), ("J", J), ("Jdq", Jdq), ("C", C), ("E", K + V), ("K", K),
+                                       ("P", 2 * R))}
     out["s"] = sp.lambdify(args, sp.Matrix([legs["front"][0], legs["rear"][0]]), "numpy")
+    out["sd"] = sp.lambdify(args, sp.Matrix([rate("front"), rate("rear")]), "numpy")
     J3 = sp.Matrix([[sp.diff(legs["new"][1], qi) for qi in q]])  # impact row, A3 frozen
     out["J3"] = sp.lambdify((x, z, t1, t2, A3x, A3z), J3, "numpy")
     return out
@@ -150,12 +161,14 @@ class Model:
         return sol[:4], sol[4:]
 
     def rhs(self, phase):
-        eta = self.p["eta"]
         return lambda t, y: np.concatenate([y[5:9], [0.0], self.accel(phase, y)[0],
-                                            [eta * (y[7] - y[8]) ** 2]])
+                                            self.ev(phase, "P", y)])
 
     def springs(self, y):
         return np.array(EQ["s"](*(tuple(y[:9]) + self.pv)), dtype=float).ravel()
+
+    def spring_rates(self, y):
+        return np.array(EQ["sd"](*(tuple(y[:9]) + self.pv)), dtype=float).ravel()
 
     def energy(self, phase, y, X0=0.0):
         """E in the frame of the step's start (the local origin sits at X0 there)."""
@@ -163,11 +176,13 @@ class Model:
         return float(self.ev(phase, "E", y)[0]) - 2 * P["m"] * P["g"] * math.sin(P["phi"]) * X0
 
     def leg_forces(self, phase, y):
-        """Ground force on each loaded tip, (F_x, F_z) = k (l - s)(-u) + mu (dC/dx, dC/dz)."""
+        """Ground force on each loaded tip, (F_x, F_z) = (k (l - s) - c s')(-u) + mu (dC/dx, dC/dz)."""
         _, mu = self.accel(phase, y)
         J, s, k, l = self.J(phase, y), self.springs(y), self.p["k"], self.p["l"]
+        sd, c = self.spring_rates(y), self.p["c"]
         minus_u = [(math.sin(y[2]), math.cos(y[2])), (math.cos(y[3]), -math.sin(y[3]))]
-        return [k * (l - s[i]) * np.array(minus_u[i]) + mu[i] * J[i, :2] for i in range(len(mu))]
+        return [(k * (l - s[i]) - c * sd[i]) * np.array(minus_u[i]) + mu[i] * J[i, :2]
+                for i in range(len(mu))]
 
     def project(self, phase, y):
         """Least M-weighted change of q, then of q', onto C = 0, J q' = 0 (a2 held)."""
@@ -397,6 +412,7 @@ def cross_check(model, st):
     """Re-integrate each phase of a step in other coordinates (see the docstring)."""
     P = model.p
     m, I, g, k, l, eta, phi = P["m"], P["m"] * P["r"] ** 2, P["g"], P["k"], P["l"], P["eta"], P["phi"]
+    cs = P["c"]  # the spokes' damping
     out = []
     a, b, ad, bd, a2 = sp.symbols("a b ad bd a2", real=True)
     den = sp.cos(a - b)
@@ -407,7 +423,10 @@ def cross_check(model, st):
     L = K - 2 * m * g * (c[1] * math.cos(phi) - c[0] * math.sin(phi)) - k * ((s1 - l) ** 2 + (s2 - l) ** 2) / 2
     q, w = [a, b], [ad, bd]
     Q = [sp.diff(L, q[i]) - sum(sp.diff(L, w[i], q[j]) * w[j] for j in range(2)) for i in range(2)]
-    Q = sp.Matrix(Q) + sp.Matrix([-eta * (ad - bd), eta * (ad - bd)])
+    # The dampers: the hip's, and each spoke's c s_i'^2 / 2 of the Rayleigh function.
+    rates = [sum(sp.diff(si, q[j]) * w[j] for j in range(2)) for si in (s1, s2)]
+    Q = sp.Matrix(Q) + sp.Matrix([-eta * (ad - bd), eta * (ad - bd)]) - sp.Matrix(
+        [sum(cs * ri * sp.diff(ri, w[j]) for ri in rates) for j in range(2)])
     fM, fQ = (sp.lambdify((a, b, ad, bd, a2), X, "numpy") for X in (sp.hessian(K, w), Q))
     fs2 = sp.lambdify((a, b, a2), s2, "numpy")
     for ph in st["phases"]:
@@ -415,7 +434,8 @@ def cross_check(model, st):
         if ph["phase"] == "single":
             def f(t, u):
                 s, th1, th2, sd, t1d, t2d = u
-                return [sd, t1d, t2d, s * t1d ** 2 - g * math.cos(th1 + phi) - k * (s - l) / (2 * m),
+                return [sd, t1d, t2d,
+                        s * t1d ** 2 - g * math.cos(th1 + phi) - (k * (s - l) + cs * sd) / (2 * m),
                         (2 * m * g * s * math.sin(th1 + phi) - eta * (t1d - t2d) - 4 * m * s * sd * t1d)
                         / (2 * m * s * s + I), eta * (t1d - t2d) / I]
             p = chart_from_state(y0)
@@ -502,7 +522,7 @@ def main():
     ap.add_argument("--state", default=",".join(map(str, DEFAULT_START)))
     ap.add_argument("--guess", default=None, help="cycle: start state (default --state)")
     ap.add_argument("--start", choices=["single", "double"], default="single")
-    ap.add_argument("--set", default="", help="comma-separated name=value (m, l, r, eta, phi, g, k)")
+    ap.add_argument("--set", default="", help="comma-separated name=value (m, l, r, eta, phi, g, k, c)")
     ap.add_argument("--steps", type=int, default=1, help="step: chain this many steps")
     ap.add_argument("--samples", type=int, default=0, help="scan: random section points per (k, phi)")
     ap.add_argument("--method", default="DOP853", choices=["DOP853", "Radau"])

@@ -433,7 +433,7 @@ fn a_pulling_tip_ends_the_step_when_the_ground_only_pushes() {
 /// phase of the log, and the step record's energy before the strike is that phase's.
 #[test]
 fn the_strike_phase_is_the_one_the_heel_strike_ended() {
-    let w = damped_cycle_walker();
+    let w = damped_walker(0.25, 1000.0);
     let c = walker_tests::telescopic::damped_cycle(0.25, 1000.0);
     let StepOutcome::Strike { pre, phases, .. } = hybrid::step(&w, &c.section, &Options::default())
     else {
@@ -464,7 +464,100 @@ fn the_strike_phase_is_the_one_the_heel_strike_ended() {
     );
 }
 
-fn damped_cycle_walker() -> walker_generated::crossed_frames_telescopic::Params {
+
+/// The two damped gaits of docs/reproduction.md's table that bear most on the paper's question
+/// (the least unstable one, phi 0.25 and k 1000 N/m, and phi 0.2, k 10000 N/m, both with
+/// critically damped spokes) against the SciPy implementation
+/// bench/reference/crossed_frames_telescopic.py: its own Newton search on its own 5-D section
+/// chart, its own central-difference multipliers (its output is
+/// bench/reference/crossed_frames_telescopic_cycle_phi*.json, from `cycle --guess` at our fixed
+/// point). The fixed point, period, phase durations, alpha, the multipliers, the largest
+/// compression and the tips' smallest normal forces must agree.
+#[test]
+fn damped_gaits_match_the_independent_reference() {
+    let num = |v: &serde_json::Value| v.as_f64().expect("a number");
+    for (file, phi, k) in [
+        ("crossed_frames_telescopic_cycle_phi0.25_k1000.json", 0.25, 1000.0),
+        ("crossed_frames_telescopic_cycle_phi0.2_k10000.json", 0.2, 10000.0),
+    ] {
+        let path = format!("{}/../bench/reference/{file}", env!("CARGO_MANIFEST_DIR"));
+        let r: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(&path).expect("the reference")).unwrap();
+        let w = damped_walker(phi, k);
+        for (name, ours) in [("phi", w.phi), ("k", w.k), ("c", w.c), ("eta", w.eta)] {
+            assert_eq!(num(&r["parameters"][name]), ours, "{file}: parameter {name}");
+        }
+        let r = &r["cycle"];
+        assert_eq!(r["exists"], true, "{file}");
+        let ours = walker_tests::telescopic::damped_cycle(phi, k);
+        let close = |what: &str, a: f64, b: f64, tol: f64| {
+            assert!((a - b).abs() <= tol, "{file}: {what}: ours {a}, reference {b}");
+        };
+        // The fixed point: the reference's state is (q, q') without a2's rate.
+        let fixed = r["fixed_point_state"].as_array().unwrap();
+        // (Both orders are x, z, theta1, theta2, a2, then the rates.)
+        for (i, b) in fixed.iter().enumerate() {
+            close(&format!("section component {i}"), ours.section[i], num(b), 1e-8);
+        }
+        close("step period [s]", ours.step_period, num(&r["step_period_s"]), 1e-9);
+        close("alpha [rad]", ours.descriptors[0], num(&r["step"]["impact"]["alpha_rad"]), 1e-9);
+        let sim = hybrid::simulate(&w, &ours.section, 1, &Options::default(), false);
+        let spans = &sim.steps[0].phases;
+        close("single support [s]", spans[0].duration(), num(&r["single_s"]), 1e-9);
+        close("double support [s]", spans[1].duration(), num(&r["double_s"]), 1e-9);
+        // Multipliers: the reference's chart has 5 dimensions, our state 10 (the rest are the
+        // section's and the constraints' zeros). Both are central differences; the reference's
+        // step sizes 1e-6 and 1e-5 differ by below 5e-8, and ours agree with its to below 5e-8 (the
+        // four at phi 0.25, the three above 1e-5 at phi 0.2, whose fourth and ours are zeros
+        // of rounding, 5e-10 and 3e-7).
+        let theirs: Vec<(f64, f64)> = r["multipliers"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|m| (num(&m["re"]), num(&m["im"])))
+            .collect();
+        for (i, (a, b)) in ours.multipliers.iter().zip(&theirs).take(4).enumerate() {
+            let d = (a.0 - b.0).hypot(a.1 - b.1);
+            assert!(d < 1e-6, "{file}: multiplier {i}: ours {a:?}, reference {b:?}");
+        }
+        for (re, im) in ours.multipliers.iter().skip(4) {
+            assert!(re.hypot(*im) < 1e-6, "{file}: a fifth multiplier ({re}, {im})");
+        }
+        assert!(!ours.stable && r["stable"] == false, "{file}: unstable");
+        // The front spring's largest compression and the tips' smallest normal forces. The
+        // reference refines each extremum on its dense output; ours are sampled every 1e-4 s
+        // (analysis::NORMAL_FORCE_SAMPLE), which misses an interior extremum by f'' 1e-8 / 8
+        // (measured: 5e-8 m and 2.3e-5 N at phi 0.2; the rear tip's, at its lift-off, 4e-8 N).
+        let phases = r["step"]["phases"].as_array().unwrap();
+        let extreme = |leg: &str, what: &str, pick: fn(f64, f64) -> f64, start: f64| {
+            phases
+                .iter()
+                .filter_map(|p| p.get(leg))
+                .map(|l| num(&l[what]["value"]))
+                .fold(start, pick)
+        };
+        let springs =
+            walker_sim::analysis::spring_compressions(&w, &ours.section, 1, &Options::default())
+                .unwrap();
+        let front = springs.iter().find(|s| s.spring == "front").unwrap();
+        close(
+            "front spring's largest compression [m]",
+            front.max_compression,
+            extreme("front", "max_compression_m", f64::max, f64::NEG_INFINITY),
+            2e-7,
+        );
+        let forces =
+            walker_sim::analysis::spoke_forces(&w, &ours.section, 1, &Options::default()).unwrap();
+        for leg in ["front", "rear"] {
+            let got = forces.iter().find(|f| f.spoke == leg).unwrap().min_normal.value;
+            let want = extreme(leg, "min_normal_force_N", f64::min, f64::INFINITY);
+            close(&format!("{leg} tip's smallest normal force [N]"), got, want, 1e-4);
+        }
+    }
+}
+
+/// The model at `phi`, `k` with critically damped spokes, as [`walker_tests::telescopic::damped_cycle`].
+fn damped_walker(phi: f64, k: f64) -> walker_generated::crossed_frames_telescopic::Params {
     let m = walker_generated::crossed_frames_telescopic::Params::default().m;
-    walker(0.25, 1000.0, 2.0 * (2.0 * m * 1000.0_f64).sqrt())
+    walker(phi, k, 2.0 * (2.0 * m * k).sqrt())
 }
