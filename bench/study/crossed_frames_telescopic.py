@@ -137,9 +137,9 @@ def rigid_table(rigids):
     return "\n".join(rows)
 
 
-def running(phi, k, rig):
-    """The running variant from the rigid gait at rest length (the front spoke just touched
-    down): a cycle, or why not."""
+def running(phi, k, rig, c=0.0):
+    """The running variant with spoke damping c [N s/m] from the rigid gait at rest length (the
+    front spoke just touched down): a cycle, or why not."""
     s = rig["section"]
     t1, t2, w1, w2 = s["theta1"], s["theta2"], s["theta1_dot"], s["theta2_dot"]
     v = dict(x=L * math.sin(t1), z=L * math.cos(t1), theta1=t1, theta2=t2,
@@ -147,11 +147,18 @@ def running(phi, k, rig):
              theta2_dot=w2)
     guess = ",".join(f"{n}={val!r}" for n, val in v.items())
     code, out, err = run(["cycle", MODEL + "_running", "--set", f"phi={phi}", "--set", f"k={k}",
-                          "--guess", guess, "--json"])
+                          "--set", f"c={c}", "--guess", guess, "--json"])
     if code == 0:
         d = json.loads(out)
-        return dict(phi=phi, k=k, found=True, period=d["step_period"], stable=d["stable"])
-    return dict(phi=phi, k=k, found=False, why=err.strip().splitlines()[-1])
+        durations = {p["name"]: p["duration"] for p in d["phases"]}
+        return dict(phi=phi, k=k, c=c, found=True, period=d["step_period"],
+                    single=durations.get("single"), flight=durations.get("flight"),
+                    speed=d["speed"], alpha=d["descriptors"]["alpha"],
+                    theta1_dot=d["section"]["theta1_dot"],
+                    min_normal=d["min_normal_force"]["value"],
+                    largest=max(abs(complex(m["re"], m["im"])) for m in d["multipliers"]),
+                    stable=d["stable"])
+    return dict(phi=phi, k=k, c=c, found=False, why=err.strip().splitlines()[-1])
 
 
 def table(points, rigids):
@@ -193,7 +200,8 @@ def main():
         out["rigid_limit"].append(study(0.2, k, damping(k, a.zeta), rigids[0.2]))
     out["towards_undamped"] = [towards_undamped(phi, k, rigids[phi])
                                 for phi, k in [(0.2, 10000.0), (0.25, 2000.0), (0.3, 1000.0)]]
-    out["running"] = [running(phi, k, rigid(phi)) for phi in [0.2, 0.3, 0.4, 0.5]
+    out["running"] = [running(phi, k, rigids.get(phi) or rigid(phi), damping(k, zeta))
+                      for zeta in [0.0, 0.3, 1.0] for phi in [0.2, 0.3, 0.4, 0.5]
                       for k in [20000.0, 5000.0, 1000.0]]
     print("## The rigid walker (models/crossed_frames.toml)\n")
     print(rigid_table(rigids))
@@ -215,12 +223,19 @@ def main():
         print(f"| {p['phi']} | {p['k']:.0f} | {last['c']:.2f} | {last['period']:.5f}, "
               f"{last['alpha']:.5f}, {last['largest']:.4f} | c {p['next_c']:.2f}: "
               f"{p['why'].replace('|', '/')} |")
-    print("\n## Running (models/crossed_frames_telescopic_running.toml, c = 0)\n")
-    print("| phi | k [N/m] | cycle |\n|---|---|---|")
+    print("\n## Running (models/crossed_frames_telescopic_running.toml; c = 0 and zeta 0.3, 1)\n")
+    print("| phi | k [N/m] | c [N s/m] | cycle | T [s] | single / flight [s] | speed [m/s] "
+          "| theta1' [rad/s] | alpha [rad] | min normal force [N] | largest abs multiplier | stable |"
+          "\n|---|---|---|---|---|---|---|---|---|---|---|---|")
     for p in out["running"]:
-        what = (f"yes: T {p['period']:.5f} s, stable {p['stable']}" if p["found"]
-                else p["why"].replace("|", "/"))
-        print(f"| {p['phi']} | {p['k']:.0f} | {what} |")
+        if p["found"]:
+            print(f"| {p['phi']} | {p['k']:.0f} | {p['c']:.1f} | yes | {p['period']:.5f} "
+                  f"| {p['single']:.5f} / {p['flight']:.5f} | {p['speed']:.3f} "
+                  f"| {p['theta1_dot']:.3f} | {p['alpha']:.5f} | {p['min_normal']:.3f} "
+                  f"| {p['largest']:.4f} | {p['stable']} |")
+        else:
+            print(f"| {p['phi']} | {p['k']:.0f} | {p['c']:.1f} | {p['why'].replace('|', '/')} "
+                  "| | | | | | | | |")
     if a.json:
         with open(a.json, "w") as f:
             json.dump(out, f, indent=1)
