@@ -19,6 +19,7 @@ Run from the repository root after `cargo build --release`:
 import argparse
 import json
 import math
+import re
 import subprocess
 import sys
 
@@ -161,6 +162,21 @@ def running(phi, k, rig, c=0.0):
     return dict(phi=phi, k=k, c=c, found=False, why=err.strip().splitlines()[-1])
 
 
+def short_why(why):
+    """A failed running search's reason, shortened for a table cell."""
+    m = re.search(r"contact `(\w+)` reached the ground in step 0 at t = ([\d.]+) s", why)
+    if m:
+        t = float(m.group(2))
+        return (f"frame2_tip0 lands before take-off ({t:.3f} s)" if m.group(1) == "frame2_tip0"
+                else f"{m.group(1)} lands again ({t:.3f} s)")
+    m = re.search(r"residual ([\d.e+-]+) after (\d+) iterations", why)
+    if m:
+        return f"Newton: residual {m.group(1)} after {m.group(2)} iterations"
+    if "pull on the new stance contact" in why:
+        return "impulse_pulls"
+    return why.replace("|", "/")
+
+
 def table(points, rigids):
     rows = ["| phi | k [N/m] | c [N s/m] | gait | T [s] | single / double [s] | alpha [rad] "
             "| speed [m/s] | max compression [m] | min normal force front / rear [N] "
@@ -223,19 +239,25 @@ def main():
         print(f"| {p['phi']} | {p['k']:.0f} | {last['c']:.2f} | {last['period']:.5f}, "
               f"{last['alpha']:.5f}, {last['largest']:.4f} | c {p['next_c']:.2f}: "
               f"{p['why'].replace('|', '/')} |")
-    print("\n## Running (models/crossed_frames_telescopic_running.toml; c = 0 and zeta 0.3, 1)\n")
-    print("| phi | k [N/m] | c [N s/m] | cycle | T [s] | single / flight [s] | speed [m/s] "
-          "| theta1' [rad/s] | alpha [rad] | min normal force [N] | largest abs multiplier | stable |"
-          "\n|---|---|---|---|---|---|---|---|---|---|---|---|")
-    for p in out["running"]:
+    print("\n## Running (models/crossed_frames_telescopic_running.toml, c = 0)\n")
+    print("| phi | k [N/m] | cycle |\n|---|---|---|")
+    for p in (p for p in out["running"] if p["c"] == 0.0):
+        what = (f"yes: T {p['period']:.5f} s, stable {p['stable']}" if p["found"]
+                else p["why"].replace("|", "/"))
+        print(f"| {p['phi']} | {p['k']:.0f} | {what} |")
+    print("\n## Running with damped spokes (zeta 0.3 and 1)\n")
+    print("| phi | k [N/m] | zeta (c [N s/m]) | gait | T [s] | single / flight [s] | speed [m/s] "
+          "| alpha [rad] | min normal force [N] | largest abs multiplier | stable |"
+          "\n|---|---|---|---|---|---|---|---|---|---|---|")
+    for p in (p for p in out["running"] if p["c"] > 0.0):
+        zeta = p["c"] / damping(p["k"], 1.0)
+        head = f"| {p['phi']} | {p['k']:.0f} | {zeta:.1f} ({p['c']:.1f}) |"
         if p["found"]:
-            print(f"| {p['phi']} | {p['k']:.0f} | {p['c']:.1f} | yes | {p['period']:.5f} "
-                  f"| {p['single']:.5f} / {p['flight']:.5f} | {p['speed']:.3f} "
-                  f"| {p['theta1_dot']:.3f} | {p['alpha']:.5f} | {p['min_normal']:.3f} "
+            print(f"{head} yes | {p['period']:.5f} | {p['single']:.5f} / {p['flight']:.5f} "
+                  f"| {p['speed']:.3f} | {p['alpha']:.5f} | {p['min_normal']:.3f} "
                   f"| {p['largest']:.4f} | {p['stable']} |")
         else:
-            print(f"| {p['phi']} | {p['k']:.0f} | {p['c']:.1f} | {p['why'].replace('|', '/')} "
-                  "| | | | | | | | |")
+            print(f"{head} no: {short_why(p['why'])} | | | | | | | |")
     if a.json:
         with open(a.json, "w") as f:
             json.dump(out, f, indent=1)

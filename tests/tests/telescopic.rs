@@ -464,7 +464,6 @@ fn the_strike_phase_is_the_one_the_heel_strike_ended() {
     );
 }
 
-
 /// The two damped gaits of docs/reproduction.md's table that bear most on the paper's question
 /// (the least unstable one, phi 0.25 and k 1000 N/m, and phi 0.2, k 10000 N/m, both with
 /// critically damped spokes) against the SciPy implementation
@@ -477,57 +476,126 @@ fn the_strike_phase_is_the_one_the_heel_strike_ended() {
 fn damped_gaits_match_the_independent_reference() {
     let num = |v: &serde_json::Value| v.as_f64().expect("a number");
     for (file, phi, k) in [
-        ("crossed_frames_telescopic_cycle_phi0.25_k1000.json", 0.25, 1000.0),
-        ("crossed_frames_telescopic_cycle_phi0.2_k10000.json", 0.2, 10000.0),
+        (
+            "crossed_frames_telescopic_cycle_phi0.25_k1000.json",
+            0.25,
+            1000.0,
+        ),
+        (
+            "crossed_frames_telescopic_cycle_phi0.2_k10000.json",
+            0.2,
+            10000.0,
+        ),
     ] {
         let path = format!("{}/../bench/reference/{file}", env!("CARGO_MANIFEST_DIR"));
         let r: serde_json::Value =
             serde_json::from_str(&std::fs::read_to_string(&path).expect("the reference")).unwrap();
         let w = damped_walker(phi, k);
-        for (name, ours) in [("phi", w.phi), ("k", w.k), ("c", w.c), ("eta", w.eta)] {
-            assert_eq!(num(&r["parameters"][name]), ours, "{file}: parameter {name}");
+        let params = [
+            ("phi", w.phi),
+            ("k", w.k),
+            ("c", w.c),
+            ("eta", w.eta),
+            ("m", w.m),
+            ("l", w.l),
+            ("r", w.r),
+            ("g", w.g),
+        ];
+        for (name, ours) in params {
+            assert_eq!(
+                num(&r["parameters"][name]),
+                ours,
+                "{file}: parameter {name}"
+            );
         }
         let r = &r["cycle"];
         assert_eq!(r["exists"], true, "{file}");
         let ours = walker_tests::telescopic::damped_cycle(phi, k);
         let close = |what: &str, a: f64, b: f64, tol: f64| {
-            assert!((a - b).abs() <= tol, "{file}: {what}: ours {a}, reference {b}");
+            assert!(
+                (a - b).abs() <= tol,
+                "{file}: {what}: ours {a}, reference {b}"
+            );
         };
-        // The fixed point: the reference's state is (q, q') without a2's rate.
+        // The fixed point: the reference's state is (q, q') without a2's rate; both orders are
+        // x, z, theta1, theta2, a2, then the rates. (Measured: 2.2e-10 at most; the times and
+        // alpha to 3e-11.)
         let fixed = r["fixed_point_state"].as_array().unwrap();
-        // (Both orders are x, z, theta1, theta2, a2, then the rates.)
+        assert_eq!(fixed.len(), 9, "{file}: the reference's state");
         for (i, b) in fixed.iter().enumerate() {
-            close(&format!("section component {i}"), ours.section[i], num(b), 1e-8);
+            close(
+                &format!("section component {i}"),
+                ours.section[i],
+                num(b),
+                1e-9,
+            );
         }
-        close("step period [s]", ours.step_period, num(&r["step_period_s"]), 1e-9);
-        close("alpha [rad]", ours.descriptors[0], num(&r["step"]["impact"]["alpha_rad"]), 1e-9);
+        close(
+            "step period [s]",
+            ours.step_period,
+            num(&r["step_period_s"]),
+            2e-10,
+        );
+        close(
+            "alpha [rad]",
+            ours.descriptors[0],
+            num(&r["step"]["impact"]["alpha_rad"]),
+            2e-10,
+        );
         let sim = hybrid::simulate(&w, &ours.section, 1, &Options::default(), false);
         let spans = &sim.steps[0].phases;
-        close("single support [s]", spans[0].duration(), num(&r["single_s"]), 1e-9);
-        close("double support [s]", spans[1].duration(), num(&r["double_s"]), 1e-9);
+        close(
+            "single support [s]",
+            spans[0].duration(),
+            num(&r["single_s"]),
+            2e-10,
+        );
+        close(
+            "double support [s]",
+            spans[1].duration(),
+            num(&r["double_s"]),
+            2e-10,
+        );
         // Multipliers: the reference's chart has 5 dimensions, our state 10 (the rest are the
-        // section's and the constraints' zeros). Both are central differences; the reference's
-        // step sizes 1e-6 and 1e-5 differ by below 5e-8, and ours agree with its to below 5e-8 (the
-        // four at phi 0.25, the three above 1e-5 at phi 0.2, whose fourth and ours are zeros
-        // of rounding, 5e-10 and 3e-7).
+        // section's and the constraints' zeros). Both are central differences (the reference's
+        // Jacobians at steps 1e-6 and 1e-5 differ by 4.3e-8 at most). The ones above 1e-5 (four
+        // at phi 0.25, three at phi 0.2) agree to 4.3e-8; the others are zeros of rounding on
+        // both sides (below 3.3e-7).
         let theirs: Vec<(f64, f64)> = r["multipliers"]
             .as_array()
             .unwrap()
             .iter()
             .map(|m| (num(&m["re"]), num(&m["im"])))
             .collect();
-        for (i, (a, b)) in ours.multipliers.iter().zip(&theirs).take(4).enumerate() {
+        assert_eq!(theirs.len(), 5, "{file}: the reference's multipliers");
+        let big = |m: &[(f64, f64)]| m.iter().filter(|(re, im)| re.hypot(*im) > 1e-5).count();
+        let n = big(&theirs);
+        assert!(n >= 3, "{file}: {theirs:?}");
+        assert_eq!(big(&ours.multipliers), n, "{file}: {:?}", ours.multipliers);
+        for (i, (a, b)) in ours.multipliers.iter().zip(&theirs).take(n).enumerate() {
             let d = (a.0 - b.0).hypot(a.1 - b.1);
-            assert!(d < 1e-6, "{file}: multiplier {i}: ours {a:?}, reference {b:?}");
+            assert!(
+                d < 2e-7,
+                "{file}: multiplier {i}: ours {a:?}, reference {b:?}"
+            );
         }
-        for (re, im) in ours.multipliers.iter().skip(4) {
-            assert!(re.hypot(*im) < 1e-6, "{file}: a fifth multiplier ({re}, {im})");
+        for (re, im) in ours
+            .multipliers
+            .iter()
+            .chain(&theirs)
+            .filter(|m| big(&[**m]) == 0)
+        {
+            assert!(
+                re.hypot(*im) < 1e-6,
+                "{file}: a zero multiplier ({re}, {im})"
+            );
         }
         assert!(!ours.stable && r["stable"] == false, "{file}: unstable");
         // The front spring's largest compression and the tips' smallest normal forces. The
         // reference refines each extremum on its dense output; ours are sampled every 1e-4 s
         // (analysis::NORMAL_FORCE_SAMPLE), which misses an interior extremum by f'' 1e-8 / 8
-        // (measured: 5e-8 m and 2.3e-5 N at phi 0.2; the rear tip's, at its lift-off, 4e-8 N).
+        // (measured: 5e-8 m and 2.3e-5 N at phi 0.2). The rear tip's is at its lift-off, an
+        // event both locate (measured: 4e-8 N).
         let phases = r["step"]["phases"].as_array().unwrap();
         let extreme = |leg: &str, what: &str, pick: fn(f64, f64) -> f64, start: f64| {
             phases
@@ -548,10 +616,20 @@ fn damped_gaits_match_the_independent_reference() {
         );
         let forces =
             walker_sim::analysis::spoke_forces(&w, &ours.section, 1, &Options::default()).unwrap();
-        for leg in ["front", "rear"] {
-            let got = forces.iter().find(|f| f.spoke == leg).unwrap().min_normal.value;
+        for (leg, tol) in [("front", 1e-4), ("rear", 1e-6)] {
+            let got = forces
+                .iter()
+                .find(|f| f.spoke == leg)
+                .unwrap()
+                .min_normal
+                .value;
             let want = extreme(leg, "min_normal_force_N", f64::min, f64::INFINITY);
-            close(&format!("{leg} tip's smallest normal force [N]"), got, want, 1e-4);
+            close(
+                &format!("{leg} tip's smallest normal force [N]"),
+                got,
+                want,
+                tol,
+            );
         }
     }
 }
