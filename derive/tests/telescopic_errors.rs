@@ -153,3 +153,44 @@ fn spokes_are_loaded_by_the_heel_strike_and_released_by_a_lift_off() {
         "lifts off `rear`",
     );
 }
+
+/// Springs no walker can have are refused at their line, with the value at the defaults: a
+/// negative stiffness, rest length or damper, a spoke whose tip is not at its rest length from
+/// the hub (the derivation's unit vector along it would be wrong: every length was halved), and
+/// a guess that is not a number.
+#[test]
+fn impossible_springs_and_guesses() {
+    refused(
+        "stiffness = \"k\"\nrest_length = \"l\"\nspoke = \"frame1.tip0\"",
+        "stiffness = \"-k\"\nrest_length = \"l\"\nspoke = \"frame1.tip0\"",
+        "stiffness = \"-k\"",
+        "spring `front` has the stiffness -10000 N/m",
+        "positive stiffness",
+    );
+    refused(
+        "rest_length = \"l\"\nspoke = \"frame1.tip0\"",
+        "rest_length = \"-l\"\nspoke = \"frame1.tip0\"",
+        "rest_length = \"-l\"",
+        "spring `front` has the rest length -1 m",
+        "a length of 0 or more",
+    );
+    refused(
+        "damping = \"c\"\n\n[[spring]]",
+        "damping = \"-1\"\n\n[[spring]]",
+        "damping = \"-1\"",
+        "spring `front` has the damping coefficient -1 N s/m",
+        "zero or a positive coefficient",
+    );
+    refused(
+        "guess = { x = -0.35793",
+        "guess = { x = nan",
+        "guess = { x = nan",
+        "`x` in the cycle guess is NaN",
+        "give every component a number",
+    );
+    underivable(
+        "rest_length = \"l\"\nspoke = \"frame1.tip0\"",
+        "rest_length = \"2*l\"\nspoke = \"frame1.tip0\"",
+        "the spoke's tip `frame1.tip0` is not at the rest length from the hub",
+    );
+}

@@ -252,6 +252,118 @@ fn bad_initial_states_are_refused() {
     );
 }
 
+/// Starts that no walker can be in are refused before a step, naming what is wrong: a spring
+/// leg stretched past its rest length (it would pull the mass into the ground: the run "fell
+/// backward"), a loaded telescopic spoke with the hub 0.62 m off its line (drift control made up
+/// a trajectory), and a contact a few micrometres below the ground, whose depth read 0.000 m.
+#[test]
+fn impossible_starts_are_refused_with_what_is_wrong() {
+    let e = walker(&[
+        "simulate",
+        "spring_mass_walker",
+        "--steps",
+        "1",
+        "--init",
+        "z=1.5",
+    ])
+    .unwrap_err()
+    .to_string();
+    assert!(
+        e.contains("stance_leg") && e.contains("0.500000 m past its rest length"),
+        "{e}"
+    );
+    let tel = |init: &str| {
+        walker(&[
+            "simulate",
+            "crossed_frames_telescopic",
+            "--set",
+            "phi=0.2",
+            "--steps",
+            "1",
+            "--init",
+            init,
+        ])
+    };
+    let e = tel("theta1=0.3").unwrap_err().to_string();
+    assert!(
+        e.contains("spoke `front`") && e.contains("0.617661 m off the line"),
+        "{e}"
+    );
+    // A spoke stretched along its line: the hub 1.5 m from the tip.
+    let e = tel("x=0,z=1.5,theta1=0").unwrap_err().to_string();
+    assert!(e.contains("stretches spring `front`"), "{e}");
+    let e = walker(&["simulate", "kneed_walker", "--init", "theta1_dot=1.1014"])
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("2.358e-5 m below the ground") && e.contains("[cycle] guess"),
+        "{e}"
+    );
+}
+
+/// Settings that would be silently dropped are errors: a step count of 0, a parameter given
+/// twice, a sweep's own parameter fixed with --set, a one-point grid between two values, an
+/// angle of 1e300 rad, and a period-2 search that found the period-1 cycle (it was printed as a
+/// period-2 cycle, with per-cycle times as the step's).
+#[test]
+fn settings_that_would_be_dropped_are_errors() {
+    let usage = |args: &[&str], want: &str| {
+        let e = walker(args).unwrap_err();
+        assert!(matches!(e, CliError::Usage(_)), "{args:?}: {e:?}");
+        assert!(e.to_string().contains(want), "{args:?}: {e}");
+    };
+    usage(
+        &["simulate", "kneed_walker", "--steps", "0"],
+        "--steps must be at least 1",
+    );
+    usage(
+        &[
+            "simulate",
+            "kneed_walker",
+            "--set",
+            "gamma=0.01",
+            "--set",
+            "gamma=0.02",
+        ],
+        "given twice",
+    );
+    let sweep = [
+        "sweep",
+        "kneed_walker",
+        "--param",
+        "gamma",
+        "--from",
+        "0.05",
+        "--to",
+        "0.06",
+    ];
+    usage(
+        &[&sweep[..], &["--steps", "3", "--set", "gamma=0.1"]].concat(),
+        "fixes the parameter",
+    );
+    usage(
+        &[&sweep[..], &["--steps", "1"]].concat(),
+        "--steps 1 is the one value",
+    );
+    let surface = [
+        "surface",
+        "crossed_frames",
+        "--param",
+        "r",
+        "--from",
+        "0",
+        "--to",
+        "0.3",
+    ];
+    usage(
+        &[&surface[..], &["--alpha", "1e300", "--quick"]].concat(),
+        "between -pi and pi",
+    );
+    let e = walker(&["cycle", "kneed_walker", "--period", "2"]).unwrap_err();
+    assert!(matches!(e, CliError::NoResult(_)), "{e:?}");
+    assert!(e.to_string().contains("returned a period-1 cycle"), "{e}");
+}
+
 /// Parameters that overflow (`r = 1e160` m makes `I = m r^2` infinite) gave a recorded step with
 /// a null velocity; the non-finite impact now ends the run as an integrator failure instead.
 #[test]

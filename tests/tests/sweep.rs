@@ -148,6 +148,9 @@ fn bad_grids_are_errors() {
     assert!(Grid::new(0.5, 0.2, 3).is_err());
     assert!(Grid::new(0.2, 0.2, 3).is_err());
     assert!(Grid::new(0.2, 0.5, 0).is_err());
+    // One point is one value: a range of one point would drop its last value.
+    assert!(Grid::new(0.2, 0.5, 1).is_err());
+    assert_eq!(Grid::new(0.2, 0.2, 1).unwrap().values(), vec![0.2]);
     assert!(Grid::new(f64::NAN, 0.5, 3).is_err());
     // Finite ends whose difference overflows gave NaN and inf grid values.
     assert!(Grid::new(-1e308, 1e308, 7).is_err());

@@ -377,6 +377,23 @@ pub fn derive(model: &Model) -> Result<Equations, DeriveError> {
                         message: format!("spring `{}`: the spoke's rest length is 0", s.name),
                         help: "a telescopic spoke's rest length is its hub-to-tip length".into(),
                     })?;
+                // u / L0 is the spoke's unit vector only if the tip sits at the rest length from
+                // the hub: |p|^2 = L0^2 for its local point p, identically in the parameters.
+                let p = &kin.local[point];
+                let off = p[0].mul(&p[0]).add(&p[1].mul(&p[1])).sub(&l0.mul(&l0));
+                if !off.is_zero() {
+                    return Err(DeriveError::Expression {
+                        file: model.file.clone(),
+                        position: s.rest_length.position,
+                        message: format!(
+                            "spring `{}`: the spoke's tip `{body}.{point}` is not at the rest length from the hub (({})^2 + ({})^2 - ({})^2 = {off}, not 0)",
+                            s.name, p[0], p[1], l0
+                        ),
+                        help: "a telescopic spoke's rest length is its hub-to-tip length: write the \
+                               tip's point at that distance from the body's centre of mass"
+                            .into(),
+                    });
+                }
                 let along = [u[0].mul(&inv), u[1].mul(&inv)];
                 let (cx, cz) = (&kin.com[0], &kin.com[1]);
                 // L = (A - c) . u / L0,  C = ((c_x - a) u_z - c_z u_x) / L0

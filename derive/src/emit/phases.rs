@@ -60,6 +60,7 @@ pub(crate) fn items(eq: &Equations, body: Body, rt: &TokenStream) -> (TokenStrea
     let mut project_arms = Vec::new();
     let mut energy_arms = Vec::new();
     let mut spoke_arms = Vec::new();
+    let mut offset_arms = Vec::new();
     let mut pin_arms = Vec::new();
     for (i, ph) in eq.phases.iter().enumerate() {
         if ph.has_model_flow(eq) {
@@ -77,6 +78,14 @@ pub(crate) fn items(eq: &Equations, body: Body, rt: &TokenStream) -> (TokenStrea
                     let f = #module::spoke_forces(self, &__array(x, f64::NAN));
                     for (k, &s) in #module::SPOKES.iter().enumerate() {
                         if let Some(o) = out.get_mut(s) { *o = f[k]; }
+                    }
+                }
+            });
+            offset_arms.push(quote! {
+                #i => {
+                    let c = #module::spoke_offsets(self, &__array(x, f64::NAN));
+                    for (k, &s) in #module::SPOKES.iter().enumerate() {
+                        if let Some(o) = out.get_mut(s) { *o = c[k]; }
                     }
                 }
             });
@@ -403,6 +412,13 @@ pub(crate) fn items(eq: &Equations, body: Body, rt: &TokenStream) -> (TokenStrea
                 _ => {}
             }
         }
+        fn spoke_offsets(&self, phase: usize, x: &[f64], out: &mut [f64]) {
+            out.fill(f64::NAN);
+            match phase {
+                #(#offset_arms)*
+                _ => {}
+            }
+        }
         fn pin_forces(&self, phase: usize, x: &[f64], out: &mut [[f64; 2]]) {
             out.fill([f64::NAN; 2]);
             match phase {
@@ -610,6 +626,12 @@ fn constrained_module(
                     let (across, spring) = t[k];
                     [spring[0] - lambda[k] * across[0], spring[1] - lambda[k] * across[1]]
                 })
+            }
+            /// Each loaded spoke's no-slip constraint C [m] (0 with the hub on the line through
+            /// its anchored tip along it).
+            pub fn spoke_offsets(p: &Params, x: &State) -> [f64; #ns] {
+                let c = __dynamics(p, x).5;
+                core::array::from_fn(|k| c[k])
             }
             /// The ground's force on each pinned contact (x along the slope, z normal to it)
             /// [N], z > 0 pushes: its rows hold the point's x and z (dC/dP = I), so the force

@@ -741,18 +741,20 @@ impl<'a> Validator<'a> {
         Ok(out)
     }
 
-    /// Checks a body's mass (`zero_ok = false`: positive) or inertia (`zero_ok`: not negative)
-    /// at the parameters' defaults; a zero mass makes the impact's constraint form singular.
+    /// Checks a physical quantity of `owner` ("body `frame1`", "spring `front`": a mass, an
+    /// inertia, a stiffness...) at the parameters' defaults: positive (`zero_ok = false`) or not
+    /// negative (`zero_ok`); `help` says what to write instead.
     #[allow(clippy::too_many_arguments)]
     fn physical(
         &self,
         s: &Str,
         e: &Expression,
         values: &HashMap<&str, f64>,
-        body: &str,
+        owner: &str,
         what: &str,
         unit: &str,
         zero_ok: bool,
+        help: &str,
     ) -> Result<(), ModelError> {
         let Ok(canon) = from_ast(&e.ast, &as_symbol) else {
             return Ok(());
@@ -782,15 +784,8 @@ impl<'a> Validator<'a> {
         };
         Err(self.at(
             s,
-            format!("body `{body}` has the {what} {v} {unit}{at}; a {what} must be {need}"),
-            if zero_ok {
-                "give a zero or positive moment of inertia (0 for a point mass)".to_string()
-            } else {
-                "give the body a positive mass (a massless body makes the stance mass matrix and \
-                 the impact's constraint form singular); give its parameter a range \
-                 `range = \"(0, inf)\"` so that a value set at run time is checked too"
-                    .to_string()
-            },
+            format!("{owner} has the {what} {v} {unit}{at}; a {what} must be {need}"),
+            help.to_string(),
         ))
     }
 
@@ -873,9 +868,28 @@ impl<'a> Validator<'a> {
                 .transpose()?;
             let mass = self.expression(&b.mass, params)?;
             let inertia = self.expression(&b.inertia, params)?;
-            self.physical(&b.mass, &mass, values, name, "mass", "kg", false)?;
+            let owner = format!("body `{name}`");
             self.physical(
-                &b.inertia, &inertia, values, name, "inertia", "kg m^2", true,
+                &b.mass,
+                &mass,
+                values,
+                &owner,
+                "mass",
+                "kg",
+                false,
+                "give the body a positive mass (a massless body makes the stance mass matrix and \
+                 the impact's constraint form singular); give its parameter a range \
+                 `range = \"(0, inf)\"` so that a value set at run time is checked too",
+            )?;
+            self.physical(
+                &b.inertia,
+                &inertia,
+                values,
+                &owner,
+                "inertia",
+                "kg m^2",
+                true,
+                "give a zero or positive moment of inertia (0 for a point mass)",
             )?;
             out.push(Body {
                 name: name.to_string(),
@@ -1286,11 +1300,52 @@ pub(crate) fn validate(src: &Source, raw: RawModel) -> Result<Model, ModelError>
             )),
             None => None,
         };
+        let (stiffness, rest_length) = (
+            v.expression(&s.stiffness, &params)?,
+            v.expression(&s.rest_length, &params)?,
+        );
+        // Each at the defaults (a value set at run time is checked by its parameter's range).
+        let owner = format!("spring `{name}`");
+        let range = "; give its parameter a range (`range = \"(0, inf)\"`) so that a value set at run time is checked too";
+        v.physical(
+            &s.stiffness,
+            &stiffness,
+            &values,
+            &owner,
+            "stiffness",
+            "N/m",
+            false,
+            &format!("a spring pushes back against its stretch: give a positive stiffness{range}"),
+        )?;
+        v.physical(
+            &s.rest_length,
+            &rest_length,
+            &values,
+            &owner,
+            "rest length",
+            "m",
+            true,
+            &format!(
+                "give a length of 0 or more (a telescopic spoke's is its hub-to-tip length){range}"
+            ),
+        )?;
+        if let (Some(c), Some(e)) = (&s.damping, &damping) {
+            v.physical(
+                c,
+                e,
+                &values,
+                &owner,
+                "damping coefficient",
+                "N s/m",
+                true,
+                "a damper takes energy out: give zero or a positive coefficient",
+            )?;
+        }
         springs.push(Spring {
             damping,
             name,
-            stiffness: v.expression(&s.stiffness, &params)?,
-            rest_length: v.expression(&s.rest_length, &params)?,
+            stiffness,
+            rest_length,
             length,
         });
     }
@@ -1518,7 +1573,18 @@ pub(crate) fn validate(src: &Source, raw: RawModel) -> Result<Model, ModelError>
                 .chain(coord_names.iter().map(|c| format!("{c}_dot")))
                 .collect();
             let state_refs: Vec<&str> = states.iter().map(String::as_str).collect();
-            for key in map.keys() {
+            for (key, x) in map {
+                if !x.get_ref().is_finite() {
+                    return Err(v.at(
+                        key,
+                        format!(
+                            "`{}` in the cycle guess is {}, not a finite number",
+                            key.get_ref(),
+                            x.get_ref()
+                        ),
+                        "a guess is a state to start the cycle search from: give every component a number".to_string(),
+                    ));
+                }
                 if !states.contains(key.get_ref()) {
                     return Err(v.at(
                         key,

@@ -321,6 +321,14 @@ pub trait Walker: Send + Sync {
         let _ = (phase, x);
         out.fill([f64::NAN; 2]);
     }
+    /// Each loaded telescopic spoke's no-slip constraint C \[m\] in phase `phase` at `x` into
+    /// `out` (`out.len()` = springs, in [`Walker::spring_names`]' order): the hub's distance
+    /// (signed) from the line through the spoke's anchored tip along the spoke, 0 on the
+    /// constraint. NaN for a spring that is not a spoke loaded there (the default: every entry).
+    fn spoke_offsets(&self, phase: usize, x: &[f64], out: &mut [f64]) {
+        let _ = (phase, x);
+        out.fill(f64::NAN);
+    }
     /// The ground's force (x along the slope, z normal to it) \[N\] through each spring leg
     /// (`leg = "BODY.POINT"`, `foot = "X"` in the model file) that acts in phase `phase` at `x`
     /// into `out` (`out.len()` = springs, in [`Walker::spring_names`]' order; z > 0 pushes): the

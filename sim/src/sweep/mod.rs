@@ -59,6 +59,14 @@ pub enum SweepError {
     /// A grid of no points.
     #[error("a grid needs at least 1 point")]
     NoPoints,
+    /// A grid of one point between two different values (the last would be dropped).
+    #[error("a grid of 1 point is the one value {from}, so its last value must be the same, not {to}: give 2 or more points for a range")]
+    OnePoint {
+        /// First grid value.
+        from: f64,
+        /// Last grid value.
+        to: f64,
+    },
     /// More grid points than a sweep can hold (each is a limit-cycle solve).
     #[error("{0} grid points are more than a sweep takes (at most {MAX_POINTS})")]
     TooManyPoints(usize),
@@ -93,6 +101,9 @@ impl Grid {
         }
         if points > MAX_POINTS {
             return Err(SweepError::TooManyPoints(points));
+        }
+        if points == 1 && from != to {
+            return Err(SweepError::OnePoint { from, to });
         }
         if from >= to && !(points == 1 && from == to) {
             return Err(SweepError::EmptyRange { from, to });

@@ -11,7 +11,8 @@ use super::grid_common::{
     axes, owner, run_report, shard_of, shard_points, shard_report, write_points, GridRunArgs,
 };
 use super::progress::Bar;
-use super::simulate::{below_ground, compiled, off_pin, params};
+use super::simulate::{compiled, params};
+use super::start::{below_ground, off_pin};
 use super::sweep::settings;
 use super::{CliError, ModelArg, Models};
 use crate::reproduce::coordinate_units;

@@ -7,7 +7,7 @@
 //! progress bar on stderr counts steps, hidden when stderr is not a terminal.
 
 use super::progress::Bar;
-use super::simulate::{below_ground, compiled, off_pin, params};
+use super::simulate::{compiled, params};
 use super::tolerance::ToleranceArgs;
 use super::{CliError, ModelArg, Models};
 use serde_json::{json, Value};
@@ -57,21 +57,10 @@ fn read_starts(w: &dyn Walker, path: &std::path::Path) -> Result<Vec<starts::Sta
     })?;
     let s = starts::parse(w, &text).map_err(|e| CliError::Usage(format!("{shown}: {e}")))?;
     for st in &s {
-        if let Some((contact, p)) = off_pin(w, &st.state) {
+        if let Some(why) = super::start::problem(w, &st.state) {
             return Err(CliError::Usage(format!(
-                "{shown}: line {}: the start puts contact `{contact}` at x = {:.6}, z = {:.6} m, \
-                 but phase `{}` pins it at the origin: give the coordinates that put it there",
-                st.line,
-                p[0],
-                p[1],
-                w.phase_names()[w.section_phase()]
-            )));
-        }
-        if let Some((contact, z)) = below_ground(w, &st.state) {
-            return Err(CliError::Usage(format!(
-                "{shown}: line {}: the start puts contact `{contact}` {:.3} m below the ground \
-                 (z = {z:.6} m): a start must have every contact at or above it",
-                st.line, -z
+                "{shown}: line {}: the start {why}",
+                st.line
             )));
         }
     }

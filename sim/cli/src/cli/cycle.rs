@@ -88,6 +88,26 @@ pub(crate) fn find(
     }
 }
 
+/// The shortest proper period j of the period-k cycle `c` (a divisor of k) whose j steps
+/// already bring the section state back (to 1e-6 in every component), with that distance.
+fn shorter_period(w: &dyn Walker, c: &CycleResult, opts: &hybrid::Options) -> Option<(usize, f64)> {
+    let k = c.period;
+    (1..k).filter(|j| k.is_multiple_of(*j)).find_map(|j| {
+        let mut x = c.section;
+        for _ in 0..j {
+            match hybrid::step(w, &x, opts) {
+                hybrid::StepOutcome::Strike { post, .. } => x = post,
+                _ => return None,
+            }
+        }
+        let d = x
+            .iter()
+            .zip(c.section.iter())
+            .fold(0.0_f64, |m, (a, b)| m.max((a - b).abs()));
+        (d < 1e-6).then_some((j, d))
+    })
+}
+
 fn run_model(w: &dyn Walker, a: &CycleArgs) -> Result<String, CliError> {
     if a.period == 0 {
         return Err(CliError::Usage("--period must be at least 1".into()));
@@ -99,6 +119,14 @@ fn run_model(w: &dyn Walker, a: &CycleArgs) -> Result<String, CliError> {
         ..CycleOptions::default()
     };
     let c = find(w, &*p, a.guess.as_deref(), !a.set.is_empty(), &opts)?;
+    if let Some((j, d)) = shorter_period(&*p, &c, &opts.sim) {
+        return Err(CliError::NoResult(format!(
+            "{}: Newton on P^{k} returned a period-{j} cycle (|P^{j}(x*) - x*| = {d:.1e}), not a period-{k} one: `walker cycle {} --period {j}` describes it; a period-{k} cycle needs a --guess near it",
+            w.name(),
+            w.name(),
+            k = c.period
+        )));
+    }
     if a.json {
         let mut out = json!({
             "steps_per_cycle": c.period,

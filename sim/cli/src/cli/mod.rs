@@ -20,6 +20,7 @@ mod models;
 mod progress;
 mod reproduce;
 mod simulate;
+mod start;
 mod surface;
 mod sweep;
 mod tolerance;

@@ -89,11 +89,18 @@ fn parse_number(name: &str, v: &str) -> Result<f64, CliError> {
 /// The model with parameters from `NAME=VALUE` settings, checked by [`Walker::set`].
 pub(crate) fn params(w: &dyn Walker, set: &[String]) -> Result<Box<dyn Walker>, CliError> {
     let mut p = w.boxed();
+    let mut given: Vec<&str> = Vec::new();
     for s in set {
         let (n, v) = s.split_once('=').ok_or_else(|| {
             CliError::Usage(format!("--set `{s}`: expected NAME=VALUE, e.g. eta=0.1"))
         })?;
         let n = n.trim();
+        if given.contains(&n) {
+            return Err(CliError::Usage(format!(
+                "--set {n} is given twice; give each parameter once"
+            )));
+        }
+        given.push(n);
         let v = parse_number(n, v)?;
         p.set(n, v).map_err(|e| {
             let known: Vec<String> = w
@@ -157,59 +164,14 @@ pub(crate) fn state(
     Ok(x)
 }
 
-/// The first contact point of a start below the ground (other than at the stance contact), with
-/// its height z [m] (negative). Only the contacts the section phase watches count: a loaded
-/// telescopic spoke's rest-length tip is below the ground while its spring is compressed.
-pub(crate) fn below_ground(w: &dyn Walker, x: &State) -> Option<(&'static str, f64)> {
-    let section = w.section_phase();
-    first_contact(w, x, |c, p| p[1] < -1e-9 && w.watches(section, c)).map(|(n, p)| (n, p[1]))
-}
-
-/// The first contact the section's phase pins that `x` puts more than 1e-4 m from the origin,
-/// with its place (x, z) \[m\] (the simulator would move the start onto its pins).
-pub(crate) fn off_pin(w: &dyn Walker, x: &State) -> Option<(&'static str, [f64; 2])> {
-    if !w.pins_contacts() {
-        return None;
-    }
-    let section = w.section_phase();
-    first_contact(w, x, |c, p| {
-        let d = p[0].hypot(p[1]);
-        w.pinned(section, c) && (d > 1e-4 || d.is_nan())
-    })
-}
-
-/// The first contact (by index) whose point at `x` passes `test`, with its name and point.
-fn first_contact(
-    w: &dyn Walker,
-    x: &State,
-    test: impl Fn(usize, [f64; 2]) -> bool,
-) -> Option<(&'static str, [f64; 2])> {
-    let names = w.contact_names();
-    let mut pos = [[0.0; 2]; 32];
-    let pos = &mut pos[..names.len().min(32)];
-    w.contact_positions(x.as_ref(), pos);
-    pos.iter()
-        .zip(names)
-        .enumerate()
-        .find(|(c, (p, _))| test(*c, **p))
-        .map(|(_, (p, n))| (*n, *p))
-}
-
-/// Refuses a start with a contact point below the ground (other than at the stance contact),
-/// or a pinned contact away from the origin.
-fn check_above_ground(w: &dyn Walker, x: &State) -> Result<(), CliError> {
-    if let Some((n, p)) = off_pin(w, x) {
-        return Err(CliError::Usage(format!(
-            "--init puts contact `{n}` at x = {:.6}, z = {:.6} m, but phase `{}` pins it at the origin: give the coordinates that put it there",
-            p[0],
-            p[1],
-            w.phase_names()[w.section_phase()]
-        )));
-    }
-    match below_ground(w, x) {
-        Some((n, z)) => Err(CliError::Usage(format!(
-            "--init puts contact `{n}` {:.3} m below the ground (z = {z:.6} m): a start must have every contact at or above it",
-            -z
+/// Refuses an impossible start (see [`super::start::problem`]).
+fn check_start(w: &dyn Walker, x: &State) -> Result<(), CliError> {
+    match super::start::problem(w, x) {
+        Some(why) if w.guess().is_some() => Err(CliError::Usage(format!(
+            "--init {why} (the components --init does not name come from the model's [cycle] guess)"
+        ))),
+        Some(why) => Err(CliError::Usage(format!(
+            "--init {why} (the components --init does not name are 0)"
         ))),
         None => Ok(()),
     }
@@ -265,13 +227,18 @@ fn outcome_json(o: &hybrid::Outcome) -> Value {
 }
 
 fn run_model(w: &dyn Walker, a: &SimulateArgs) -> Result<String, CliError> {
+    if a.steps == 0 {
+        return Err(CliError::Usage(
+            "--steps must be at least 1 (the number of steps to take)".into(),
+        ));
+    }
     let p = params(w, &a.set)?;
     let opts = a.tol.options(w);
     let base = guess_or_zero(w)?;
     let x0 = match &a.init {
         Some(s) => {
             let x = state(w, s, base, "--init")?;
-            check_above_ground(&*p, &x)?;
+            check_start(&*p, &x)?;
             x
         }
         None => base,

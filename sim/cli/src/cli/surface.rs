@@ -91,6 +91,13 @@ fn run_model(w: &dyn Walker, a: &SurfaceArgs) -> Result<String, CliError> {
         .set(&a.param, a.from)
         .map_err(|e| CliError::Usage(format!("--param: {e}")))?;
     let (alpha, source) = match a.alpha {
+        // An angle beyond a half turn is the same posture as one within it, but the derived
+        // map sees only its sines: ask for the one within.
+        Some(al) if du == "rad" && al.abs() > std::f64::consts::PI => {
+            return Err(CliError::Usage(format!(
+                "--alpha {al}: {dn} is an angle [rad]; give one between -pi and pi"
+            )))
+        }
         Some(al) if al.is_finite() => (al, "given with --alpha".to_string()),
         Some(al) => return Err(CliError::Usage(format!("--alpha {al}: not a number"))),
         None => {

@@ -61,6 +61,9 @@ fn grid_flags(e: SweepError) -> CliError {
     CliError::Usage(match e {
         SweepError::EmptyRange { from, to } => format!("--from {from} must be below --to {to}"),
         SweepError::NoPoints => "--steps must be at least 1 (the number of grid points)".into(),
+        SweepError::OnePoint { from, to } => format!(
+            "--steps 1 is the one value --from {from}, so --to must be the same, not {to}: give --steps 2 or more for a range"
+        ),
         SweepError::TooManyPoints(n) => format!(
             "--steps {n} is more grid points than a sweep takes (at most {})",
             sweep::MAX_POINTS
@@ -155,6 +158,12 @@ fn run_model(w: &dyn Walker, a: &SweepArgs) -> Result<String, CliError> {
     let grid = Grid::new(a.from, a.to, a.steps).map_err(grid_flags)?;
     // Check the settings and the swept parameter the way --set does.
     params(w, &a.set)?;
+    if settings(&a.set).iter().any(|(n, _)| *n == a.param) {
+        return Err(CliError::Usage(format!(
+            "--set {} fixes the parameter the sweep varies (--param {}): leave it out, or sweep another",
+            a.param, a.param
+        )));
+    }
     // Both ends of the grid: a range is an interval, so every point between is in it too.
     for end in [a.from, a.to] {
         params(w, &[format!("{}={end}", a.param)])

@@ -1,0 +1,151 @@
+//! What makes a start impossible, checked before any step (`walker simulate --init` and the
+//! starts of `walker batch`): a contact below the ground, a pinned contact off the origin, a
+//! loaded telescopic spoke whose hub is off the spoke's line, or a spring leg or loaded spoke
+//! stretched past its rest length (it would pull on the ground). Each is checked in the section
+//! phase, the phase a start is in.
+
+use walker_sim::model::{State, Walker};
+
+/// Room a pinned contact or a spoke's hub may be off (the simulator moves a pin's start onto
+/// it, and a spoke's drift control pulls the hub back; beyond it the start is another state) \[m\].
+const OFF_LINE: f64 = 1e-4;
+
+/// Room below the ground, and past the rest length, for a start's rounding \[m\].
+const ROUNDING: f64 = 1e-9;
+
+/// The first contact point of a start below the ground (other than at the stance contact), with
+/// its height z [m] (negative). Only the contacts the section phase watches count: a loaded
+/// telescopic spoke's rest-length tip is below the ground while its spring is compressed.
+pub(crate) fn below_ground(w: &dyn Walker, x: &State) -> Option<(&'static str, f64)> {
+    let section = w.section_phase();
+    first_contact(w, x, |c, p| p[1] < -ROUNDING && w.watches(section, c)).map(|(n, p)| (n, p[1]))
+}
+
+/// The first contact the section's phase pins that `x` puts more than 1e-4 m from the origin,
+/// with its place (x, z) \[m\] (the simulator would move the start onto its pins).
+pub(crate) fn off_pin(w: &dyn Walker, x: &State) -> Option<(&'static str, [f64; 2])> {
+    if !w.pins_contacts() {
+        return None;
+    }
+    let section = w.section_phase();
+    first_contact(w, x, |c, p| {
+        let d = p[0].hypot(p[1]);
+        w.pinned(section, c) && (d > OFF_LINE || d.is_nan())
+    })
+}
+
+/// The first contact (by index) whose point at `x` passes `test`, with its name and point.
+fn first_contact(
+    w: &dyn Walker,
+    x: &State,
+    test: impl Fn(usize, [f64; 2]) -> bool,
+) -> Option<(&'static str, [f64; 2])> {
+    let names = w.contact_names();
+    let mut pos = [[0.0; 2]; 32];
+    let pos = &mut pos[..names.len().min(32)];
+    w.contact_positions(x.as_ref(), pos);
+    pos.iter()
+        .zip(names)
+        .enumerate()
+        .find(|(c, (p, _))| test(*c, **p))
+        .map(|(_, (p, n))| (*n, *p))
+}
+
+/// The first spoke loaded in the section phase whose no-slip constraint `x` misses by more
+/// than 1e-4 m, with its name and the constraint's value C \[m\].
+pub(crate) fn off_spoke(w: &dyn Walker, x: &State) -> Option<(&'static str, f64)> {
+    let names = w.spring_names();
+    let mut c = vec![f64::NAN; names.len()];
+    w.spoke_offsets(w.section_phase(), x.as_ref(), &mut c);
+    // A loaded spoke's C is a number (NaN for the others); a NaN start gives NaN everywhere and
+    // is refused when it is read.
+    names
+        .iter()
+        .zip(c)
+        .find(|(_, c)| c.abs() > OFF_LINE)
+        .map(|(n, c)| (*n, c))
+}
+
+/// The first spring that bears on the ground in the section phase (a spring leg acting there,
+/// or a loaded spoke) and that `x` stretches past its rest length, with its name, length and
+/// rest length \[m\]: a stretched leg or spoke would pull on the ground.
+pub(crate) fn stretched(w: &dyn Walker, x: &State) -> Option<(&'static str, f64, f64)> {
+    let names = w.spring_names();
+    let section = w.section_phase();
+    let (mut len, mut rest) = (vec![f64::NAN; names.len()], vec![f64::NAN; names.len()]);
+    let (mut legs, mut spokes) = (
+        vec![[f64::NAN; 2]; names.len()],
+        vec![f64::NAN; names.len()],
+    );
+    w.spring_lengths(x.as_ref(), &mut len);
+    w.spring_rest_lengths(&mut rest);
+    w.leg_forces(section, x.as_ref(), &mut legs);
+    w.spoke_offsets(section, x.as_ref(), &mut spokes);
+    (0..names.len())
+        .find(|&k| {
+            let bears = w.spring_acts(section, k) && (!legs[k][1].is_nan() || !spokes[k].is_nan());
+            bears && len[k] > rest[k] + ROUNDING * rest[k].abs().max(1.0)
+        })
+        .map(|k| (names[k], len[k], rest[k]))
+}
+
+/// What is impossible about the start `x`, as the rest of a sentence that begins with the
+/// start's name ("--init", "the start"); `None` for a possible start.
+pub(crate) fn problem(w: &dyn Walker, x: &State) -> Option<String> {
+    let phase = w
+        .phase_names()
+        .get(w.section_phase())
+        .copied()
+        .unwrap_or("stance");
+    if let Some((n, p)) = off_pin(w, x) {
+        return Some(format!(
+            "puts contact `{n}` at x = {:.6}, z = {:.6} m, but phase `{phase}` pins it at the origin: give the coordinates that put it there",
+            p[0], p[1]
+        ));
+    }
+    if let Some((n, z)) = below_ground(w, x) {
+        return Some(format!(
+            "puts contact `{n}` {} m below the ground (z = {} m): a start must have every contact at or above it",
+            length(-z),
+            length(z)
+        ));
+    }
+    if let Some((n, c)) = off_spoke(w, x) {
+        return Some(format!(
+            "puts the hub {} m off the line of spoke `{n}` through its tip on the ground (its no-slip constraint C = {} m in phase `{phase}`): give the coordinates that put the hub on it",
+            length(c.abs()),
+            length(c)
+        ));
+    }
+    if let Some((n, l, l0)) = stretched(w, x) {
+        return Some(format!(
+            "stretches spring `{n}` to {} m, {} m past its rest length {} m, in phase `{phase}`, where it bears on the ground: a leg or spoke cannot pull, so a start has it at most at its rest length",
+            length(l),
+            length(l - l0),
+            length(l0)
+        ));
+    }
+    None
+}
+
+/// A length \[m\] for a message: six decimals, or three significant digits below a millimetre
+/// (so that 2.4e-5 m does not read 0.000 m).
+fn length(v: f64) -> String {
+    if v.abs() >= 1e-3 || v == 0.0 || !v.is_finite() {
+        format!("{v:.6}")
+    } else {
+        format!("{v:.3e}")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::length;
+
+    #[test]
+    fn small_lengths_keep_their_digits() {
+        assert_eq!(length(2.4e-5), "2.400e-5");
+        assert_eq!(length(-0.618), "-0.618000");
+        assert_eq!(length(0.0), "0.000000");
+    }
+}
