@@ -371,7 +371,10 @@ impl std::fmt::Display for Outcome {
                 "the relabel at the impact of step {step} moves a contact point by {distance:.3e} m: the post-impact coordinates do not describe the pre-impact configuration; check the model's [impact] relabel"
             ),
             Outcome::StepLimit { step } => {
-                write!(f, "no heel strike within the time limit in step {step}")
+                write!(
+                    f,
+                    "no heel strike within the step's limits in step {step}: a phase ran for its longest time (`max_step_time`, 10 s by default) or used up its integrator-step budget (200,000 trial steps by default; a stiff phase, such as a nearly massless body's, uses it up first)"
+                )
             }
             Outcome::IntegratorFailure { step, reason } => {
                 write!(f, "integrator failure in step {step}: {reason}")

@@ -17,8 +17,11 @@ pub fn models_dir() -> PathBuf {
     if here.is_dir() {
         return here;
     }
-    PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../../models"))
+    PathBuf::from(BUILTIN)
 }
+
+/// The workspace's models folder this binary was built from.
+const BUILTIN: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../models");
 
 /// The model file for a name or path.
 pub fn model_path(arg: &str) -> Result<PathBuf, CliError> {
@@ -32,16 +35,33 @@ pub fn model_path(arg: &str) -> Result<PathBuf, CliError> {
             message: "no such model file".into(),
         });
     }
-    let candidate = models_dir().join(format!("{arg}.toml"));
-    if candidate.is_file() {
-        return Ok(candidate);
+    // A `models/` folder in the current one that lacks the name (a user's own folder of model
+    // files) does not hide the built-in models: they are looked up after it.
+    let builtin = PathBuf::from(BUILTIN);
+    let mut dirs = vec![models_dir()];
+    if std::env::var_os("WALKER_MODELS").is_none() && dirs[0] != builtin {
+        dirs.push(builtin);
     }
-    let known = walker_derive::model_files(&models_dir())
-        .unwrap_or_default()
+    if let Some(found) = dirs
         .iter()
+        .map(|d| d.join(format!("{arg}.toml")))
+        .find(|c| c.is_file())
+    {
+        return Ok(found);
+    }
+    let mut known: Vec<String> = dirs
+        .iter()
+        .flat_map(|d| walker_derive::model_files(d).unwrap_or_default())
         .filter_map(|f| f.file_stem().map(|s| s.to_string_lossy().into_owned()))
-        .collect::<Vec<_>>()
-        .join(", ");
+        .collect();
+    known.sort();
+    known.dedup();
+    let known = if known.is_empty() {
+        let shown: Vec<String> = dirs.iter().map(|d| d.display().to_string()).collect();
+        format!("none (no model files in {})", shown.join(" or "))
+    } else {
+        known.join(", ")
+    };
     Err(CliError::UnknownModel {
         name: arg.to_string(),
         known,
