@@ -255,7 +255,8 @@ fn bad_initial_states_are_refused() {
 /// Starts that no walker can be in are refused before a step, naming what is wrong: a spring
 /// leg stretched past its rest length (it would pull the mass into the ground: the run "fell
 /// backward"), a loaded telescopic spoke with the hub 0.62 m off its line (drift control made up
-/// a trajectory), and a contact a few micrometres below the ground, whose depth read 0.000 m.
+/// a trajectory). A start within 0.1 mm of possible (rounded) is taken: the kneed walker's own
+/// guess has a foot 2.4e-5 m below the ground, and every --init on top of it was refused.
 #[test]
 fn impossible_starts_are_refused_with_what_is_wrong() {
     let e = walker(&[
@@ -292,13 +293,38 @@ fn impossible_starts_are_refused_with_what_is_wrong() {
     // A spoke stretched along its line: the hub 1.5 m from the tip.
     let e = tel("x=0,z=1.5,theta1=0").unwrap_err().to_string();
     assert!(e.contains("stretches spring `front`"), "{e}");
-    let e = walker(&["simulate", "kneed_walker", "--init", "theta1_dot=1.1014"])
-        .unwrap_err()
-        .to_string();
+    walker(&[
+        "simulate",
+        "kneed_walker",
+        "--steps",
+        "1",
+        "--init",
+        "theta1_dot=1.1014",
+    ])
+    .unwrap();
+    let e = walker(&[
+        "simulate",
+        "spring_mass_walker",
+        "--steps",
+        "1",
+        "--init",
+        "z=1.01",
+    ])
+    .unwrap_err()
+    .to_string();
     assert!(
-        e.contains("2.358e-5 m below the ground") && e.contains("[cycle] guess"),
+        e.contains("0.010000 m past") && e.contains("[cycle] guess"),
         "{e}"
     );
+    walker(&[
+        "simulate",
+        "spring_mass_walker",
+        "--steps",
+        "1",
+        "--init",
+        "z=1.00001",
+    ])
+    .unwrap();
 }
 
 /// Settings that would be silently dropped are errors: a step count of 0, a parameter given
@@ -339,6 +365,35 @@ fn settings_that_would_be_dropped_are_errors() {
     ];
     usage(
         &[&sweep[..], &["--steps", "3", "--set", "gamma=0.1"]].concat(),
+        "fixes the parameter",
+    );
+    usage(
+        &[
+            "surface",
+            "crossed_frames",
+            "--param",
+            "r",
+            "--from",
+            "0",
+            "--to",
+            "0.3",
+            "--set",
+            "r=0.5",
+            "--quick",
+            "--alpha",
+            "0.3",
+        ],
+        "fixes the parameter",
+    );
+    usage(
+        &[
+            "bifurcation",
+            "compass_gait",
+            "--param",
+            "gamma=0.01:0.02:3",
+            "--set",
+            "gamma=0.015",
+        ],
         "fixes the parameter",
     );
     usage(

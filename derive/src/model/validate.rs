@@ -1307,6 +1307,11 @@ pub(crate) fn validate(src: &Source, raw: RawModel) -> Result<Model, ModelError>
         // Each at the defaults (a value set at run time is checked by its parameter's range).
         let owner = format!("spring `{name}`");
         let range = "; give its parameter a range (`range = \"(0, inf)\"`) so that a value set at run time is checked too";
+        // A spring between points may be off (k = 0); a spoke or leg without one carries nothing.
+        let bears = matches!(
+            length,
+            SpringLength::Spoke { .. } | SpringLength::Leg { .. }
+        );
         v.physical(
             &s.stiffness,
             &stiffness,
@@ -1314,8 +1319,12 @@ pub(crate) fn validate(src: &Source, raw: RawModel) -> Result<Model, ModelError>
             &owner,
             "stiffness",
             "N/m",
-            false,
-            &format!("a spring pushes back against its stretch: give a positive stiffness{range}"),
+            !bears,
+            &if bears {
+                format!("a telescopic spoke or spring leg bears on the ground through its spring: give a positive stiffness{range}")
+            } else {
+                "a spring pushes back against its stretch: give a stiffness of 0 (off) or more".to_string()
+            },
         )?;
         v.physical(
             &s.rest_length,

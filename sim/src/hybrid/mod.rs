@@ -358,10 +358,19 @@ impl std::fmt::Display for Outcome {
                 f,
                 "contact `{contact}` cannot lift off in step {step} at t = {t:.6} s: its normal force reaches 0 with a tangential force of {tangential:.6} N, and released it would move into the ground (it would slip, which the model does not describe)"
             ),
-            Outcome::GroundPulls { step, contact, t } => write!(
-                f,
-                "the ground would have to pull on the stance contact `{contact}` in step {step} at t = {t:.6} s: it lifts off, and the model has no phase to go on in"
-            ),
+            Outcome::GroundPulls { step, contact, t } => {
+                // (A walker with no single stance contact, such as one on spring legs, has the
+                // ground's total normal force checked.)
+                let on = if contact == "the ground contacts" {
+                    "the walker (the ground contacts' total normal force)".to_string()
+                } else {
+                    format!("contact `{contact}`")
+                };
+                write!(
+                    f,
+                    "the ground would have to pull on {on} in step {step} at t = {t:.6} s: it lifts off, and the model has no phase to go on in"
+                )
+            }
             Outcome::ImpactGainsEnergy { step, eps } => write!(
                 f,
                 "the impact of step {step} gains kinetic energy (K+/K- = {eps:.6} > 1): a plastic impact cannot; check the model's relabel and impact"
@@ -371,9 +380,11 @@ impl std::fmt::Display for Outcome {
                 "the relabel at the impact of step {step} moves a contact point by {distance:.3e} m: the post-impact coordinates do not describe the pre-impact configuration; check the model's [impact] relabel"
             ),
             Outcome::StepLimit { step } => {
+                let d = Options::default();
                 write!(
                     f,
-                    "no heel strike within the step's limits in step {step}: a phase ran for its longest time (`max_step_time`, 10 s by default) or used up its integrator-step budget (200,000 trial steps by default; a stiff phase, such as a nearly massless body's, uses it up first)"
+                    "no heel strike within the step's limits in step {step}: a phase ran for its longest time (`max_step_time`, {} s by default) or used up its integrator-step budget ({} trial steps by default; a stiff phase, such as a nearly massless body's, uses it up first)",
+                    d.max_step_time, d.max_integrator_steps
                 )
             }
             Outcome::IntegratorFailure { step, reason } => {

@@ -121,7 +121,7 @@ fn run_model(w: &dyn Walker, a: &CycleArgs) -> Result<String, CliError> {
     let c = find(w, &*p, a.guess.as_deref(), !a.set.is_empty(), &opts)?;
     if let Some((j, d)) = shorter_period(&*p, &c, &opts.sim) {
         return Err(CliError::NoResult(format!(
-            "{}: Newton on P^{k} returned a period-{j} cycle (|P^{j}(x*) - x*| = {d:.1e}), not a period-{k} one: `walker cycle {} --period {j}` describes it; a period-{k} cycle needs a --guess near it",
+            "{}: Newton on P^{k} returned a period-{j} cycle (|P^{j}(x*) - x*| = {d:.1e}), not a period-{k} one: `walker cycle {} --period {j}` with the same settings describes it; a period-{k} cycle needs a --guess near it",
             w.name(),
             w.name(),
             k = c.period

@@ -6,9 +6,10 @@ use std::path::PathBuf;
 /// A model given on the command line: `crossed_frames` or `path/to/model.toml`.
 pub type ModelArg = String;
 
-/// Where model names are looked up: `WALKER_MODELS` if set; else `models/` in the current folder
-/// when it has one (a checkout moved elsewhere, run from its root, finds its own models); else
-/// the workspace's models folder this binary was built from.
+/// Where model names are looked up first: `WALKER_MODELS` if set; else `models/` in the current
+/// folder when it has one (a checkout moved elsewhere, run from its root, finds its own models);
+/// else the workspace's models folder this binary was built from. Without `WALKER_MODELS`,
+/// [`model_path`] looks in that workspace folder too when the first lacks the name.
 pub fn models_dir() -> PathBuf {
     if let Some(dir) = std::env::var_os("WALKER_MODELS") {
         return PathBuf::from(dir);

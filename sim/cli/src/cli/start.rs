@@ -6,19 +6,20 @@
 
 use walker_sim::model::{State, Walker};
 
-/// Room a pinned contact or a spoke's hub may be off (the simulator moves a pin's start onto
-/// it, and a spoke's drift control pulls the hub back; beyond it the start is another state) \[m\].
-const OFF_LINE: f64 = 1e-4;
-
-/// Room below the ground, and past the rest length, for a start's rounding \[m\].
-const ROUNDING: f64 = 1e-9;
+/// Room for a start written to a few decimals \[m\]: a pinned contact or a spoke's hub may be
+/// this far off (the simulator moves a pin's start onto it, and a spoke's drift control pulls
+/// the hub back), a contact this far below the ground (the shipped guesses of kneed_walker and
+/// crossed_frames_flight have one 2.4e-5 m and 2.9e-8 m below), a leg or spoke this far past its
+/// rest length, per metre of it (a running gait's section has its spoke at rest length). Beyond
+/// it the start is another state.
+const ROOM: f64 = 1e-4;
 
 /// The first contact point of a start below the ground (other than at the stance contact), with
 /// its height z [m] (negative). Only the contacts the section phase watches count: a loaded
 /// telescopic spoke's rest-length tip is below the ground while its spring is compressed.
 pub(crate) fn below_ground(w: &dyn Walker, x: &State) -> Option<(&'static str, f64)> {
     let section = w.section_phase();
-    first_contact(w, x, |c, p| p[1] < -ROUNDING && w.watches(section, c)).map(|(n, p)| (n, p[1]))
+    first_contact(w, x, |c, p| p[1] < -ROOM && w.watches(section, c)).map(|(n, p)| (n, p[1]))
 }
 
 /// The first contact the section's phase pins that `x` puts more than 1e-4 m from the origin,
@@ -30,7 +31,7 @@ pub(crate) fn off_pin(w: &dyn Walker, x: &State) -> Option<(&'static str, [f64; 
     let section = w.section_phase();
     first_contact(w, x, |c, p| {
         let d = p[0].hypot(p[1]);
-        w.pinned(section, c) && (d > OFF_LINE || d.is_nan())
+        w.pinned(section, c) && (d > ROOM || d.is_nan())
     })
 }
 
@@ -62,7 +63,7 @@ pub(crate) fn off_spoke(w: &dyn Walker, x: &State) -> Option<(&'static str, f64)
     names
         .iter()
         .zip(c)
-        .find(|(_, c)| c.abs() > OFF_LINE)
+        .find(|(_, c)| c.abs() > ROOM)
         .map(|(n, c)| (*n, c))
 }
 
@@ -84,7 +85,7 @@ pub(crate) fn stretched(w: &dyn Walker, x: &State) -> Option<(&'static str, f64,
     (0..names.len())
         .find(|&k| {
             let bears = w.spring_acts(section, k) && (!legs[k][1].is_nan() || !spokes[k].is_nan());
-            bears && len[k] > rest[k] + ROUNDING * rest[k].abs().max(1.0)
+            bears && len[k] > rest[k] + ROOM * rest[k].abs().max(1.0)
         })
         .map(|k| (names[k], len[k], rest[k]))
 }
@@ -129,9 +130,9 @@ pub(crate) fn problem(w: &dyn Walker, x: &State) -> Option<String> {
 }
 
 /// A length \[m\] for a message: six decimals, or three significant digits below a millimetre
-/// (so that 2.4e-5 m does not read 0.000 m).
+/// (so that 2.4e-5 m does not read 0.000 m) and from a thousand kilometres up.
 fn length(v: f64) -> String {
-    if v.abs() >= 1e-3 || v == 0.0 || !v.is_finite() {
+    if (1e-3..1e6).contains(&v.abs()) || v == 0.0 || !v.is_finite() {
         format!("{v:.6}")
     } else {
         format!("{v:.3e}")
@@ -147,5 +148,6 @@ mod tests {
         assert_eq!(length(2.4e-5), "2.400e-5");
         assert_eq!(length(-0.618), "-0.618000");
         assert_eq!(length(0.0), "0.000000");
+        assert_eq!(length(9.3e305), "9.300e305");
     }
 }

@@ -50,6 +50,7 @@ pub struct SurfaceArgs {
 
 fn run_model(w: &dyn Walker, a: &SurfaceArgs) -> Result<String, CliError> {
     let base = params(w, &a.set)?;
+    super::sweep::not_fixed(&a.param, &a.set)?;
     let steps = if a.quick { 11 } else { a.steps };
     let grid =
         Grid::new(a.from, a.to, steps).map_err(|e| CliError::Usage(format!("surface: {e}")))?;

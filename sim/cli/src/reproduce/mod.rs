@@ -753,11 +753,11 @@ fn fig9_judged(
     Ok(s)
 }
 
-/// The model file of the same name as `w` in the models folder ([`crate::cli::models_dir`]), if
-/// it can be read and matches `w` (the compiled model does not carry its coordinates' and
-/// descriptors' units and docs; the file does).
+/// The model file of the same name as `w` where [`crate::cli::model_path`] finds it, if it can
+/// be read and matches `w` (the compiled model does not carry its coordinates' and descriptors'
+/// units and docs; the file does).
 fn model_file(w: &dyn Walker) -> Option<walker_derive::model::Model> {
-    let path = crate::cli::models_dir().join(format!("{}.toml", w.name()));
+    let path = crate::cli::model_path(w.name()).ok()?;
     walker_derive::model::load(&path)
         .ok()
         .filter(|m| m.coordinates.len() == w.dof())
