@@ -174,8 +174,12 @@ fn absurd_step_counts_are_errors_not_aborts() {
     ])
     .unwrap_err();
     assert!(e.to_string().contains("grid points"), "{e}");
-    // A huge step limit is a limit, not an allocation: the walker falls long before.
-    let out = walker(&["simulate", "crossed_frames", "--steps", "100000000000"]).unwrap();
+    // simulate keeps a record of every step: a walker on a stable gait (the kneed walker)
+    // asked for 10^11 steps grew without bound and printed nothing. Above 10^6 it is refused,
+    // pointing to `walker batch`; a fall ends a long run early, as before.
+    let e = walker(&["simulate", "kneed_walker", "--steps", "100000000000"]).unwrap_err();
+    assert!(e.to_string().contains("walker batch"), "{e}");
+    let out = walker(&["simulate", "crossed_frames", "--steps", "1000000"]).unwrap();
     assert!(out.contains("outcome"), "{out}");
 }
 
@@ -302,6 +306,25 @@ fn impossible_starts_are_refused_with_what_is_wrong() {
         "theta1_dot=1.1014",
     ])
     .unwrap();
+    // A basin's cells get the same checks: moving x and z off the damped gait's fixed point
+    // takes the hub off the front spoke's line (or a contact below the ground).
+    let out = walker(&[
+        "basin",
+        "crossed_frames_telescopic",
+        "--set",
+        "phi=0.2",
+        "--set",
+        "c=282.842712474619",
+        "--vary",
+        "x=-0.40:-0.33:4",
+        "--vary",
+        "z=0.90:0.95:3",
+        "--steps",
+        "3",
+        "--quiet",
+    ])
+    .unwrap();
+    assert!(out.contains("no_start: 8"), "{out}");
     let e = walker(&[
         "simulate",
         "spring_mass_walker",

@@ -4,7 +4,9 @@
 //! stay at the cycle's fixed point x*. Each start walks up to K steps ([`crate::batch::walk_until`])
 //! and is classified: `reached` (|x_k - x*|_inf below [`BasinSpec::reach`] after k steps, k
 //! recorded), a fall or other failure by its [`crate::hybrid::Outcome::kind`], `other` (still
-//! walking after K steps but not at the cycle), or `below_ground` (no valid start). A row of the
+//! walking after K steps but not at the cycle), or no valid start: `below_ground` (a contact
+//! below the ground) or `no_start` (a telescopic spoke's hub off its line, a leg or spoke
+//! stretched past its rest length). A row of the
 //! grid is a work unit (row j: the second component's j-th value); points are resumed singly.
 
 use super::atlas::{failure_colour, kind_label, Axis};
@@ -56,7 +58,7 @@ pub struct BasinPoint {
     pub key: String,
     /// Flat grid index: row * (points of the first axis) + column.
     pub index: usize,
-    /// `reached`, `other`, `below_ground` or the outcome kind of a fall or failure.
+    /// `reached`, `other`, `below_ground`, `no_start` or the outcome kind of a fall or failure.
     pub class: String,
     /// Steps walked (for `reached`: the steps it took to reach the cycle).
     pub steps: usize,
@@ -136,10 +138,10 @@ fn classify(
     spec: &BasinSpec,
     x: &State,
     fixed: &State,
-    invalid: &(dyn Fn(&State) -> bool + Sync),
+    invalid: &(dyn Fn(&State) -> Option<&'static str> + Sync),
 ) -> (String, usize) {
-    if invalid(x) {
-        return ("below_ground".into(), 0);
+    if let Some(class) = invalid(x) {
+        return (class.into(), 0);
     }
     let opts = crate::hybrid::Options::with_tolerances(spec.rtol, spec.atol, spec.unilateral);
     let near = |y: &State| {
@@ -157,14 +159,15 @@ fn classify(
 
 /// Computes (or reuses from `store`) the points of `units` (rows) in parallel, in grid order,
 /// reporting them to `progress` as stage "basin".
-/// `w` is the model with the settings applied; `invalid` says whether a start is no start (a
-/// contact below the ground).
+/// `w` is the model with the settings applied; `invalid` gives the class of a start that is no
+/// start: `below_ground` (a contact below the ground, or a pinned one off the origin) or
+/// `no_start` (a loaded spoke's hub off its line, a leg or loaded spoke stretched).
 pub fn run(
     w: &dyn Walker,
     spec: &BasinSpec,
     units: &[usize],
     store: Option<&PointsFile<BasinPoint>>,
-    invalid: &(dyn Fn(&State) -> bool + Sync),
+    invalid: &(dyn Fn(&State) -> Option<&'static str> + Sync),
     progress: &dyn Progress,
 ) -> Result<(Vec<BasinPoint>, usize), GridError> {
     let at = spec.components(w)?;
@@ -334,11 +337,13 @@ pub fn figure(
         "reached" => format!("reached the cycle (within {} steps)", spec.steps),
         "other" => format!("walking, not at the cycle after {} steps", spec.steps),
         "below_ground" => "no start (a contact below the ground)".into(),
+        "no_start" => "no start (a spoke's hub off its line, or a leg or spoke stretched)".into(),
         k => kind_label(k),
     };
     let colour = |k: &str| match k {
         "reached" => [44, 160, 44],
         "below_ground" => [235, 235, 235],
+        "no_start" => [215, 215, 215],
         k => failure_colour(k),
     };
     let at = spec.components(w).ok();

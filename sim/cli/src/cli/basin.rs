@@ -12,7 +12,7 @@ use super::grid_common::{
 };
 use super::progress::Bar;
 use super::simulate::{compiled, params};
-use super::start::{below_ground, off_pin};
+use super::start::{below_ground, off_pin, off_spoke, stretched};
 use super::sweep::settings;
 use super::{CliError, ModelArg, Models};
 use crate::reproduce::coordinate_units;
@@ -111,7 +111,18 @@ fn run_model(w: &dyn Walker, a: &BasinArgs) -> Result<String, CliError> {
     let name = spec.name(w.name());
     // A cell below the ground, or one whose pinned contact is off the origin (the simulator
     // would move it onto the pin: not the state the cell is labelled with).
-    let invalid = |x: &State| below_ground(&*p, x).is_some() || off_pin(&*p, x).is_some();
+    // A cell that is no start: below the ground (or a pin off the origin), or a telescopic
+    // spoke's hub off its line or a leg or spoke stretched (drift control would make up a
+    // trajectory from it).
+    let invalid = |x: &State| {
+        if below_ground(&*p, x).is_some() || off_pin(&*p, x).is_some() {
+            Some("below_ground")
+        } else if off_spoke(&*p, x).is_some() || stretched(&*p, x).is_some() {
+            Some("no_start")
+        } else {
+            None
+        }
+    };
     let (units, file) = match (shard, &a.run.out) {
         (Some(sh), Some(dir)) => {
             let path = shard_path(dir, &name, [sh.index, sh.count]);

@@ -10,7 +10,7 @@ use walker_sim::model::{GaitDescriptor, State, Walker};
 pub struct SimulateArgs {
     /// Model name in models/ (e.g. crossed_frames).
     pub model: ModelArg,
-    /// Number of steps to take.
+    /// Number of steps to take (1 to 1,000,000; a fall ends the run earlier).
     #[arg(long, default_value_t = 10)]
     pub steps: usize,
     /// Set a parameter, e.g. --set eta=0.1 (repeatable).
@@ -226,11 +226,23 @@ fn outcome_json(o: &hybrid::Outcome) -> Value {
     v
 }
 
+/// The most steps `walker simulate` takes: it keeps every step's record (and prints a row of
+/// each), so a stable walker asked for 10^11 steps grew without bound (140 MB in 10 s) and
+/// printed nothing.
+const MAX_STEPS: usize = 1_000_000;
+
 fn run_model(w: &dyn Walker, a: &SimulateArgs) -> Result<String, CliError> {
     if a.steps == 0 {
         return Err(CliError::Usage(
             "--steps must be at least 1 (the number of steps to take)".into(),
         ));
+    }
+    if a.steps > MAX_STEPS {
+        return Err(CliError::Usage(format!(
+            "--steps {} is more steps than simulate keeps (at most {MAX_STEPS}: each is a row of its output, about 1 kB in memory, and a walker on a stable gait walks them all); for a longer run use `walker batch {} --starts FILE --steps K`, which keeps each start's outcome alone",
+            a.steps,
+            w.name()
+        )));
     }
     let p = params(w, &a.set)?;
     let opts = a.tol.options(w);
