@@ -306,6 +306,21 @@ fn impossible_starts_are_refused_with_what_is_wrong() {
         "theta1_dot=1.1014",
     ])
     .unwrap();
+    // A knee hyperextended past its stop (the knee angle theta3 - theta2 = -0.15 rad).
+    let e = walker(&[
+        "simulate",
+        "kneed_walker",
+        "--steps",
+        "1",
+        "--init",
+        "theta2=0.6,theta3=0.45",
+    ])
+    .unwrap_err()
+    .to_string();
+    assert!(
+        e.contains("0.150000 rad past its stop") && e.contains("knee_strike"),
+        "{e}"
+    );
     // A basin's cells get the same checks: moving x and z off the damped gait's fixed point
     // takes the hub off the front spoke's line (or a contact below the ground).
     let out = walker(&[

@@ -33,7 +33,8 @@ pub(crate) fn items(eq: &Equations, body: Body, rt: &TokenStream) -> (TokenStrea
         let function = t.guard.function(&eq.joints);
         let (rising, plastic) = (function.as_ref().is_some_and(|f| f.1), t.reset.is_some());
         let force = function.is_none();
-        quote! { #rt::model::TransitionInfo { name: #name, from: #from, to: #to, rising: #rising, plastic: #plastic, force_guard: #force } }
+        let stop = matches!(t.guard, crate::derive::GuardEq::Joint(_));
+        quote! { #rt::model::TransitionInfo { name: #name, from: #from, to: #to, rising: #rising, plastic: #plastic, force_guard: #force, joint_stop: #stop } }
     });
     let rate = |e: &Expr| time_derivative(e, &eq.coordinates);
     // Values and their rates along the flow, as a pair of arrays.

@@ -333,12 +333,14 @@ pub fn figure(
         let k = classes.iter().position(|c| *c == p.class).unwrap_or(0);
         cells[p.index / n][p.index % n] = MapCell::Category { k, outlined: false };
     }
-    let label = |k: &str| match k {
+    let label = |k: &str| {
+        match k {
         "reached" => format!("reached the cycle (within {} steps)", spec.steps),
         "other" => format!("walking, not at the cycle after {} steps", spec.steps),
         "below_ground" => "no start (a contact below the ground)".into(),
-        "no_start" => "no start (a spoke's hub off its line, or a leg or spoke stretched)".into(),
+        "no_start" => "no start (a spoke's hub off its line, a joint past its stop, or a leg or spoke stretched)".into(),
         k => kind_label(k),
+    }
     };
     let colour = |k: &str| match k {
         "reached" => [44, 160, 44],

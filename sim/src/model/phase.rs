@@ -28,6 +28,9 @@ pub struct TransitionInfo {
     pub rising: bool,
     /// A plastic reset (the target adds locks); `false`: continuous.
     pub plastic: bool,
+    /// The guard is a joint reaching its stop (`guard = { joint = ... }`): a state past it (on
+    /// the side the guard fires into) is not one the walker can be in.
+    pub joint_stop: bool,
     /// The guard is a force of the phase's run-time solve (a pinned contact's normal force,
     /// `lift_off = "CONTACT"`): it depends on the accelerations, so its rate (NaN from
     /// [`super::Walker::transition_guard`]) is taken by a central difference along the flow.

@@ -12,7 +12,7 @@ use super::grid_common::{
 };
 use super::progress::Bar;
 use super::simulate::{compiled, params};
-use super::start::{below_ground, off_pin, off_spoke, stretched};
+use super::start::{below_ground, off_pin, off_spoke, past_stop, stretched};
 use super::sweep::settings;
 use super::{CliError, ModelArg, Models};
 use crate::reproduce::coordinate_units;
@@ -117,7 +117,10 @@ fn run_model(w: &dyn Walker, a: &BasinArgs) -> Result<String, CliError> {
     let invalid = |x: &State| {
         if below_ground(&*p, x).is_some() || off_pin(&*p, x).is_some() {
             Some("below_ground")
-        } else if off_spoke(&*p, x).is_some() || stretched(&*p, x).is_some() {
+        } else if off_spoke(&*p, x).is_some()
+            || stretched(&*p, x).is_some()
+            || past_stop(&*p, x).is_some()
+        {
             Some("no_start")
         } else {
             None

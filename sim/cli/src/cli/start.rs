@@ -1,8 +1,8 @@
 //! What makes a start impossible, checked before any step (`walker simulate --init` and the
 //! starts of `walker batch`): a contact below the ground, a pinned contact off the origin, a
-//! loaded telescopic spoke whose hub is off the spoke's line, or a spring leg or loaded spoke
-//! stretched past its rest length (it would pull on the ground). Each is checked in the section
-//! phase, the phase a start is in.
+//! loaded telescopic spoke whose hub is off the spoke's line, a joint past its stop, or a spring
+//! leg or loaded spoke stretched past its rest length (it would pull on the ground). Each is
+//! checked in the section phase, the phase a start is in.
 
 use walker_sim::model::{State, Walker};
 
@@ -90,6 +90,21 @@ pub(crate) fn stretched(w: &dyn Walker, x: &State) -> Option<(&'static str, f64,
         .map(|k| (names[k], len[k], rest[k]))
 }
 
+/// The first joint stop of the section phase (a transition out of it whose guard is a joint
+/// reaching its stop) that `x` puts past the stop by more than 1e-4 rad, with the transition's
+/// name and its guard's value \[rad\].
+pub(crate) fn past_stop(w: &dyn Walker, x: &State) -> Option<(&'static str, f64)> {
+    let section = w.section_phase();
+    w.transitions().iter().enumerate().find_map(|(k, t)| {
+        if t.from != section || !t.joint_stop {
+            return None;
+        }
+        let g = w.transition_guard(k, x.as_ref())[0];
+        let past = if t.rising { g > ROOM } else { g < -ROOM };
+        past.then_some((t.name, g))
+    })
+}
+
 /// What is impossible about the start `x`, as the rest of a sentence that begins with the
 /// start's name ("--init", "the start"); `None` for a possible start.
 pub(crate) fn problem(w: &dyn Walker, x: &State) -> Option<String> {
@@ -116,6 +131,12 @@ pub(crate) fn problem(w: &dyn Walker, x: &State) -> Option<String> {
             "puts the hub {} m off the line of spoke `{n}` through its tip on the ground (its no-slip constraint C = {} m in phase `{phase}`): give the coordinates that put the hub on it",
             length(c.abs()),
             length(c)
+        ));
+    }
+    if let Some((n, g)) = past_stop(w, x) {
+        return Some(format!(
+            "puts a joint {:.6} rad past its stop (the guard of transition `{n}` is {g:.6} rad in phase `{phase}`, on the side it fires into): a joint cannot start past its stop",
+            g.abs()
         ));
     }
     if let Some((n, l, l0)) = stretched(w, x) {
