@@ -263,16 +263,11 @@ fn bad_initial_states_are_refused() {
 /// guess has a foot 2.4e-5 m below the ground, and every --init on top of it was refused.
 #[test]
 fn impossible_starts_are_refused_with_what_is_wrong() {
-    let e = walker(&[
-        "simulate",
-        "spring_mass_walker",
-        "--steps",
-        "1",
-        "--init",
-        "z=1.5",
-    ])
-    .unwrap_err()
-    .to_string();
+    let one_step =
+        |model: &str, init: &str| walker(&["simulate", model, "--steps", "1", "--init", init]);
+    let e = one_step("spring_mass_walker", "z=1.5")
+        .unwrap_err()
+        .to_string();
     assert!(
         e.contains("stance_leg") && e.contains("0.500000 m past its rest length"),
         "{e}"
@@ -297,26 +292,11 @@ fn impossible_starts_are_refused_with_what_is_wrong() {
     // A spoke stretched along its line: the hub 1.5 m from the tip.
     let e = tel("x=0,z=1.5,theta1=0").unwrap_err().to_string();
     assert!(e.contains("stretches spring `front`"), "{e}");
-    walker(&[
-        "simulate",
-        "kneed_walker",
-        "--steps",
-        "1",
-        "--init",
-        "theta1_dot=1.1014",
-    ])
-    .unwrap();
+    one_step("kneed_walker", "theta1_dot=1.1014").unwrap();
     // A knee hyperextended past its stop (the knee angle theta3 - theta2 = -0.15 rad).
-    let e = walker(&[
-        "simulate",
-        "kneed_walker",
-        "--steps",
-        "1",
-        "--init",
-        "theta2=0.6,theta3=0.45",
-    ])
-    .unwrap_err()
-    .to_string();
+    let e = one_step("kneed_walker", "theta2=0.6,theta3=0.45")
+        .unwrap_err()
+        .to_string();
     assert!(
         e.contains("0.150000 rad past its stop") && e.contains("knee_strike"),
         "{e}"
@@ -340,29 +320,14 @@ fn impossible_starts_are_refused_with_what_is_wrong() {
     ])
     .unwrap();
     assert!(out.contains("no_start: 8"), "{out}");
-    let e = walker(&[
-        "simulate",
-        "spring_mass_walker",
-        "--steps",
-        "1",
-        "--init",
-        "z=1.01",
-    ])
-    .unwrap_err()
-    .to_string();
+    let e = one_step("spring_mass_walker", "z=1.01")
+        .unwrap_err()
+        .to_string();
     assert!(
         e.contains("0.010000 m past") && e.contains("[cycle] guess"),
         "{e}"
     );
-    walker(&[
-        "simulate",
-        "spring_mass_walker",
-        "--steps",
-        "1",
-        "--init",
-        "z=1.00001",
-    ])
-    .unwrap();
+    one_step("spring_mass_walker", "z=1.00001").unwrap();
 }
 
 /// Settings that would be silently dropped are errors: a step count of 0, a parameter given
