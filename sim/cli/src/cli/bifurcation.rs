@@ -277,7 +277,7 @@ fn run_model(w: &dyn Walker, a: &BifurcationArgs) -> Result<String, CliError> {
         return Err(CliError::Usage("--block must be at least 1".into()));
     }
     let base = params(w, &a.set)?;
-    super::sweep::not_fixed(&name, &a.set)?;
+    super::grid_common::not_fixed(&name, "--param", &super::sweep::settings(&a.set))?;
     for end in [grid.from, grid.to] {
         params(&*base, &[format!("{name}={end}")])
             .map_err(|e| CliError::Usage(format!("--param {name}: {e}")))?;

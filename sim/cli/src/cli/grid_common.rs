@@ -69,14 +69,20 @@ pub(crate) fn axes(
         if axes[..i].iter().any(|b| b.name == a.name) {
             return Err(CliError::Usage(format!("{flag} {} is given twice", a.name)));
         }
-        if set.iter().any(|(n, _)| *n == a.name) {
-            return Err(CliError::Usage(format!(
-                "{} is both a {flag} axis and fixed with --set",
-                a.name
-            )));
-        }
+        not_fixed(&a.name, flag, set)?;
     }
     Ok(axes)
+}
+
+/// Refuses a `--set` of a parameter the grid varies (`FLAG NAME`, settings as (name, value)):
+/// each grid point would overwrite it without a word.
+pub(crate) fn not_fixed(param: &str, flag: &str, set: &[(String, f64)]) -> Result<(), CliError> {
+    if set.iter().any(|(n, _)| n == param) {
+        return Err(CliError::Usage(format!(
+            "--set {param} fixes the parameter the grid varies ({flag} {param}): leave it out, or vary another"
+        )));
+    }
+    Ok(())
 }
 
 /// What a shard run prints: its file's path, or with `--json` the path, shard and counts.

@@ -50,7 +50,7 @@ pub struct SurfaceArgs {
 
 fn run_model(w: &dyn Walker, a: &SurfaceArgs) -> Result<String, CliError> {
     let base = params(w, &a.set)?;
-    super::sweep::not_fixed(&a.param, &a.set)?;
+    super::grid_common::not_fixed(&a.param, "--param", &super::sweep::settings(&a.set))?;
     let steps = if a.quick { 11 } else { a.steps };
     let grid =
         Grid::new(a.from, a.to, steps).map_err(|e| CliError::Usage(format!("surface: {e}")))?;

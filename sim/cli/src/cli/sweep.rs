@@ -141,17 +141,6 @@ pub(crate) fn curve_table(r: &CurveResult, gait: Option<GaitDescriptor>) -> Stri
     s
 }
 
-/// Refuses a `--set` of the parameter a grid varies (`--param NAME`): each grid point would
-/// overwrite it without a word.
-pub(crate) fn not_fixed(param: &str, set: &[String]) -> Result<(), CliError> {
-    if settings(set).iter().any(|(n, _)| n == param) {
-        return Err(CliError::Usage(format!(
-            "--set {param} fixes the parameter the grid varies (--param {param}): leave it out, or vary another"
-        )));
-    }
-    Ok(())
-}
-
 /// `--set NAME=VALUE` arguments (already checked by `params`) as (name, value) pairs.
 pub(crate) fn settings(set: &[String]) -> Vec<(String, f64)> {
     set.iter()
@@ -169,7 +158,7 @@ fn run_model(w: &dyn Walker, a: &SweepArgs) -> Result<String, CliError> {
     let grid = Grid::new(a.from, a.to, a.steps).map_err(grid_flags)?;
     // Check the settings and the swept parameter the way --set does.
     params(w, &a.set)?;
-    not_fixed(&a.param, &a.set)?;
+    super::grid_common::not_fixed(&a.param, "--param", &settings(&a.set))?;
     // Both ends of the grid: a range is an interval, so every point between is in it too.
     for end in [a.from, a.to] {
         params(w, &[format!("{}={end}", a.param)])
