@@ -639,3 +639,58 @@ fn damped_walker(phi: f64, k: f64) -> walker_generated::crossed_frames_telescopi
     let m = walker_generated::crossed_frames_telescopic::Params::default().m;
     walker(phi, k, 2.0 * (2.0 * m * k).sqrt())
 }
+
+/// The running variant with damped spokes has a period-1 running gait on a steep slope (phi
+/// 0.5, k 1000 N/m, damping ratio 1), found from the rigid gait's start at rest length as in
+/// bench/study: single support, take-off, flight, touchdown. Its numbers are docs/
+/// reproduction.md's (to the digits printed there): unstable, and the ground pulls on the front
+/// tip at take-off, where the spring is unloaded and the damper pulls.
+#[test]
+fn a_damped_running_gait_on_a_steep_slope() {
+    let mut w = run::Params::default();
+    let m = w.m;
+    for (n, v) in [
+        ("phi", 0.5),
+        ("k", 1000.0),
+        ("c", 2.0 * (2.0 * m * 1000.0_f64).sqrt()),
+    ] {
+        w.set(n, v).unwrap();
+    }
+    let r = rigid_cycle(0.5);
+    let (t1, t2, w1, w2) = (r.section[0], r.section[1], r.section[2], r.section[3]);
+    let l = w.l;
+    let guess = state(&[
+        l * t1.sin(),
+        l * t1.cos(),
+        t1,
+        t2,
+        l * w1 * t1.cos(),
+        -l * w1 * t1.sin(),
+        w1,
+        w2,
+    ]);
+    let c = walker_sim::analysis::find_cycle(&w, &guess, &Default::default()).unwrap();
+    let close = |what: &str, got: f64, want: f64, tol: f64| {
+        assert!((got - want).abs() <= tol, "{what}: {got}, the docs {want}");
+    };
+    close("period [s]", c.step_period, 0.17371, 5e-6);
+    close("alpha [rad]", c.descriptors[0], 0.38971, 5e-6);
+    let largest = c.multipliers[0].0.hypot(c.multipliers[0].1);
+    close("largest |multiplier|", largest, 1.1481, 5e-5);
+    assert!(!c.stable);
+    let sim = hybrid::simulate(&w, &c.section, 1, &Options::default(), false);
+    let spans = &sim.steps[0].phases;
+    let names: Vec<&str> = spans.iter().map(|s| w.phase_names()[s.phase]).collect();
+    assert_eq!(names, ["single", "flight"]);
+    close("single support [s]", spans[0].duration(), 0.13557, 5e-6);
+    close("flight [s]", spans[1].duration(), 0.03814, 5e-6);
+    let f = walker_sim::analysis::spoke_forces(&w, &c.section, 1, &Options::default()).unwrap();
+    let front = f.iter().find(|s| s.spoke == "front").unwrap();
+    close(
+        "front tip's smallest normal force [N]",
+        front.min_normal.value,
+        -32.861,
+        5e-4,
+    );
+    close("at take-off [s]", front.min_normal.t, spans[0].end, 1e-9);
+}
