@@ -85,6 +85,23 @@ pub fn state(v: &[f64]) -> walker_sim::model::State {
     walker_sim::model::State::from_slice(v).expect("a state within MAX_STATE")
 }
 
+/// The rigid crossed-frames walker's state `[theta1, theta2, theta1', theta2']` in floating
+/// coordinates (x, z, theta1, theta2 and their rates): the stance tip at the origin, the hub at
+/// l (sin theta1, cos theta1), spoke length `l` \[m\].
+pub fn floating(l: f64, s: &[f64]) -> walker_sim::model::State {
+    let (t1, t2, w1, w2) = (s[0], s[1], s[2], s[3]);
+    state(&[
+        l * t1.sin(),
+        l * t1.cos(),
+        t1,
+        t2,
+        l * w1 * t1.cos(),
+        -l * w1 * t1.sin(),
+        w1,
+        w2,
+    ])
+}
+
 /// Path of a model file in the workspace's `models/`.
 pub fn model_file(name: &str) -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))

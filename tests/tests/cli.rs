@@ -370,22 +370,22 @@ fn settings_that_would_be_dropped_are_errors() {
         &[&sweep[..], &["--steps", "3", "--set", "gamma=0.1"]].concat(),
         "fixes the parameter",
     );
+    let surface = [
+        "surface",
+        "crossed_frames",
+        "--param",
+        "r",
+        "--from",
+        "0",
+        "--to",
+        "0.3",
+    ];
     usage(
         &[
-            "surface",
-            "crossed_frames",
-            "--param",
-            "r",
-            "--from",
-            "0",
-            "--to",
-            "0.3",
-            "--set",
-            "r=0.5",
-            "--quick",
-            "--alpha",
-            "0.3",
-        ],
+            &surface[..],
+            &["--set", "r=0.5", "--quick", "--alpha", "0.3"],
+        ]
+        .concat(),
         "fixes the parameter",
     );
     usage(
@@ -403,16 +403,6 @@ fn settings_that_would_be_dropped_are_errors() {
         &[&sweep[..], &["--steps", "1"]].concat(),
         "--steps 1 is the one value",
     );
-    let surface = [
-        "surface",
-        "crossed_frames",
-        "--param",
-        "r",
-        "--from",
-        "0",
-        "--to",
-        "0.3",
-    ];
     usage(
         &[&surface[..], &["--alpha", "1e300", "--quick"]].concat(),
         "between -pi and pi",

@@ -13,29 +13,13 @@ use walker_generated::crossed_frames_flight as flight;
 use walker_sim::analysis::{self, CycleOptions};
 use walker_sim::hybrid::{self, Options, Outcome, StepOutcome};
 use walker_sim::model::{State, Walker};
-use walker_tests::{assert_close, state};
+use walker_tests::{assert_close, floating, state};
 
 fn pair(phi: f64) -> (flight::Params, rigid::Params) {
     let (mut f, mut r) = (flight::Params::default(), rigid::Params::default());
     f.set("phi", phi).unwrap();
     r.set("phi", phi).unwrap();
     (f, r)
-}
-
-/// The rigid walker's state `[theta1, theta2, theta1', theta2']` in the floating coordinates:
-/// the stance tip at the origin, the hub at l (sin theta1, cos theta1).
-fn floating(l: f64, s: &[f64]) -> State {
-    let (t1, t2, w1, w2) = (s[0], s[1], s[2], s[3]);
-    state(&[
-        l * t1.sin(),
-        l * t1.cos(),
-        t1,
-        t2,
-        l * w1 * t1.cos(),
-        -l * w1 * t1.sin(),
-        w1,
-        w2,
-    ])
 }
 
 fn rigid_cycle(r: &rigid::Params) -> analysis::CycleResult {

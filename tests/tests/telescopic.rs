@@ -656,19 +656,7 @@ fn a_damped_running_gait_on_a_steep_slope() {
     ] {
         w.set(n, v).unwrap();
     }
-    let r = rigid_cycle(0.5);
-    let (t1, t2, w1, w2) = (r.section[0], r.section[1], r.section[2], r.section[3]);
-    let l = w.l;
-    let guess = state(&[
-        l * t1.sin(),
-        l * t1.cos(),
-        t1,
-        t2,
-        l * w1 * t1.cos(),
-        -l * w1 * t1.sin(),
-        w1,
-        w2,
-    ]);
+    let guess = walker_tests::floating(w.l, rigid_cycle(0.5).section.as_ref());
     let c = walker_sim::analysis::find_cycle(&w, &guess, &Default::default()).unwrap();
     let close = |what: &str, got: f64, want: f64, tol: f64| {
         assert!((got - want).abs() <= tol, "{what}: {got}, the docs {want}");
