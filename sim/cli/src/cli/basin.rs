@@ -12,7 +12,6 @@ use super::grid_common::{
 };
 use super::progress::Bar;
 use super::simulate::{compiled, params};
-use super::start::{below_ground, off_pin, off_spoke, past_stop, stretched};
 use super::sweep::settings;
 use super::{CliError, ModelArg, Models};
 use crate::reproduce::coordinate_units;
@@ -114,18 +113,7 @@ fn run_model(w: &dyn Walker, a: &BasinArgs) -> Result<String, CliError> {
     // A cell that is no start: below the ground (or a pin off the origin), or a telescopic
     // spoke's hub off its line or a leg or spoke stretched (drift control would make up a
     // trajectory from it).
-    let invalid = |x: &State| {
-        if below_ground(&*p, x).is_some() || off_pin(&*p, x).is_some() {
-            Some("below_ground")
-        } else if off_spoke(&*p, x).is_some()
-            || stretched(&*p, x).is_some()
-            || past_stop(&*p, x).is_some()
-        {
-            Some("no_start")
-        } else {
-            None
-        }
-    };
+    let invalid = |x: &State| super::start::class(&*p, x);
     let (units, file) = match (shard, &a.run.out) {
         (Some(sh), Some(dir)) => {
             let path = shard_path(dir, &name, [sh.index, sh.count]);

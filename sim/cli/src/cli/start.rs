@@ -17,14 +17,14 @@ const ROOM: f64 = 1e-4;
 /// The first contact point of a start below the ground (other than at the stance contact), with
 /// its height z [m] (negative). Only the contacts the section phase watches count: a loaded
 /// telescopic spoke's rest-length tip is below the ground while its spring is compressed.
-pub(crate) fn below_ground(w: &dyn Walker, x: &State) -> Option<(&'static str, f64)> {
+fn below_ground(w: &dyn Walker, x: &State) -> Option<(&'static str, f64)> {
     let section = w.section_phase();
     first_contact(w, x, |c, p| p[1] < -ROOM && w.watches(section, c)).map(|(n, p)| (n, p[1]))
 }
 
 /// The first contact the section's phase pins that `x` puts more than 1e-4 m from the origin,
 /// with its place (x, z) \[m\] (the simulator would move the start onto its pins).
-pub(crate) fn off_pin(w: &dyn Walker, x: &State) -> Option<(&'static str, [f64; 2])> {
+fn off_pin(w: &dyn Walker, x: &State) -> Option<(&'static str, [f64; 2])> {
     if !w.pins_contacts() {
         return None;
     }
@@ -54,7 +54,7 @@ fn first_contact(
 
 /// The first spoke loaded in the section phase whose no-slip constraint `x` misses by more
 /// than 1e-4 m, with its name and the constraint's value C \[m\].
-pub(crate) fn off_spoke(w: &dyn Walker, x: &State) -> Option<(&'static str, f64)> {
+fn off_spoke(w: &dyn Walker, x: &State) -> Option<(&'static str, f64)> {
     let names = w.spring_names();
     let mut c = vec![f64::NAN; names.len()];
     w.spoke_offsets(w.section_phase(), x.as_ref(), &mut c);
@@ -70,7 +70,7 @@ pub(crate) fn off_spoke(w: &dyn Walker, x: &State) -> Option<(&'static str, f64)
 /// The first spring that bears on the ground in the section phase (a spring leg acting there,
 /// or a loaded spoke) and that `x` stretches past its rest length, with its name, length and
 /// rest length \[m\]: a stretched leg or spoke would pull on the ground.
-pub(crate) fn stretched(w: &dyn Walker, x: &State) -> Option<(&'static str, f64, f64)> {
+fn stretched(w: &dyn Walker, x: &State) -> Option<(&'static str, f64, f64)> {
     let names = w.spring_names();
     let section = w.section_phase();
     let (mut len, mut rest) = (vec![f64::NAN; names.len()], vec![f64::NAN; names.len()]);
@@ -93,7 +93,7 @@ pub(crate) fn stretched(w: &dyn Walker, x: &State) -> Option<(&'static str, f64,
 /// The first joint stop of the section phase (a transition out of it whose guard is a joint
 /// reaching its stop) that `x` puts past the stop by more than 1e-4 rad, with the transition's
 /// name and its guard's value \[rad\].
-pub(crate) fn past_stop(w: &dyn Walker, x: &State) -> Option<(&'static str, f64)> {
+fn past_stop(w: &dyn Walker, x: &State) -> Option<(&'static str, f64)> {
     let section = w.section_phase();
     w.transitions().iter().enumerate().find_map(|(k, t)| {
         if t.from != section || !t.joint_stop {
@@ -148,6 +148,17 @@ pub(crate) fn problem(w: &dyn Walker, x: &State) -> Option<String> {
         ));
     }
     None
+}
+
+/// The class of a start that is no start, for a grid of starts (`walker basin`): `below_ground`
+/// (a contact below the ground, or a pinned one off the origin) or `no_start` (any other
+/// [`problem`]); `None` for a possible start.
+pub(crate) fn class(w: &dyn Walker, x: &State) -> Option<&'static str> {
+    if below_ground(w, x).is_some() || off_pin(w, x).is_some() {
+        Some("below_ground")
+    } else {
+        problem(w, x).map(|_| "no_start")
+    }
 }
 
 /// A length \[m\] for a message: six decimals, or three significant digits below a millimetre
