@@ -12,6 +12,11 @@
 
 use super::{find_cycle, posture_start, search_cycle, CycleError, CycleOptions, CycleResult};
 use crate::model::{State, Walker};
+use crate::progress::{NoProgress, Progress};
+
+/// The stage name and resolution of the continuation's progress: s in thousandths.
+const STAGE: &str = "continuation from the model file's values";
+const PER_MILLE: u64 = 1000;
 
 /// Settings of the continuation in s in [0, 1].
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -81,13 +86,16 @@ pub fn cycle_at_model_values(
 }
 
 /// The cycle of `to`, continued from the cycle `start` of `from` (the same model at other
-/// parameter values). On failure the error says how far along the line it got.
+/// parameter values). On failure the error says how far along the line it got. `progress` hears
+/// how far along the line the last fixed point is (s in thousandths): near a stiff end of the line
+/// (a frame's inertia going to 0) one Newton solve can take seconds.
 pub fn continue_cycle(
     from: &dyn Walker,
     start: &CycleResult,
     to: &dyn Walker,
     opts: &CycleOptions,
     c: &ContinuationOptions,
+    progress: &dyn Progress,
 ) -> Result<CycleResult, CycleError> {
     let diff = differing(from, to);
     if diff.is_empty() {
@@ -95,6 +103,7 @@ pub fn continue_cycle(
     }
     let (mut s, mut ds, mut x) = (0.0_f64, c.first_step.min(c.max_step), start.section);
     loop {
+        progress.at(STAGE, (s * PER_MILLE as f64) as u64, PER_MILLE);
         let s1 = (s + ds).min(1.0);
         let w = at(to, &diff, s1)?;
         match find_cycle(&*w, &x, opts) {
@@ -122,6 +131,24 @@ pub fn cycle_by_continuation(
     to: &dyn Walker,
     opts: &CycleOptions,
 ) -> Result<CycleResult, CycleError> {
+    cycle_by_continuation_reporting(from, to, opts, &NoProgress)
+}
+
+/// [`cycle_by_continuation`], telling `progress` how far along the line it is.
+pub fn cycle_by_continuation_reporting(
+    from: &dyn Walker,
+    to: &dyn Walker,
+    opts: &CycleOptions,
+    progress: &dyn Progress,
+) -> Result<CycleResult, CycleError> {
+    progress.at(STAGE, 0, PER_MILLE);
     let start = cycle_at_model_values(from, opts)?;
-    continue_cycle(from, &start, to, opts, &ContinuationOptions::default())
+    continue_cycle(
+        from,
+        &start,
+        to,
+        opts,
+        &ContinuationOptions::default(),
+        progress,
+    )
 }

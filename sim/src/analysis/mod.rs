@@ -16,7 +16,8 @@ mod spokes;
 mod springs;
 
 pub use continuation::{
-    continue_cycle, cycle_at_model_values, cycle_by_continuation, ContinuationOptions,
+    continue_cycle, cycle_at_model_values, cycle_by_continuation, cycle_by_continuation_reporting,
+    ContinuationOptions,
 };
 pub use normal_force::{min_normal_force, NormalForceMin, SAMPLE as NORMAL_FORCE_SAMPLE, TOTAL};
 pub use spokes::{ground_forces, leg_forces, spoke_forces, AtTime, GroundForces, SpokeForces};

@@ -105,7 +105,14 @@ fn run_model(w: &dyn Walker, a: &BasinArgs) -> Result<String, CliError> {
     };
     // The state names are checked before the cycle search (which may take a while).
     basin::check_components(w, &spec)?;
-    let c = super::cycle::find(w, &*p, None, !a.set.is_empty(), &copts)?;
+    let c = super::cycle::find(
+        w,
+        &*p,
+        None,
+        !a.set.is_empty(),
+        &copts,
+        &Bar::fraction(a.run.quiet),
+    )?;
     spec.fixed_point = c.section.iter().map(|v| v.to_bits()).collect();
     let name = spec.name(w.name());
     // A cell below the ground, or one whose pinned contact is off the origin (the simulator

@@ -2,11 +2,13 @@
 
 use super::simulate::{compiled, descriptors_json, guess_or_zero, params, state, state_json};
 use super::tolerance::ToleranceArgs;
+use super::progress::Bar;
 use super::{CliError, ModelArg, Models};
 use serde_json::json;
 use walker_sim::analysis::{self, CycleOptions, CycleResult};
 use walker_sim::hybrid;
 use walker_sim::model::Walker;
+use walker_sim::progress::Progress;
 
 #[derive(clap::Args, Debug)]
 pub struct CycleArgs {
@@ -39,6 +41,10 @@ pub struct CycleArgs {
     /// while it is pinned), a conservative one `energy` [J] and `energy_multiplier`.
     #[arg(long)]
     pub json: bool,
+    /// No progress bar (it is drawn on stderr, only when stderr is a terminal, while a cycle is
+    /// continued from the model file's values to the --set ones).
+    #[arg(long)]
+    pub quiet: bool,
     #[command(flatten)]
     pub tol: ToleranceArgs,
 }
@@ -53,6 +59,7 @@ pub(crate) fn find(
     guess: Option<&str>,
     has_settings: bool,
     opts: &CycleOptions,
+    progress: &dyn Progress,
 ) -> Result<CycleResult, CliError> {
     let base = guess_or_zero(w)?;
     let x0 = match guess {
@@ -77,7 +84,9 @@ pub(crate) fn find(
         // With --set and no --guess: follow the cycle from where the model file's values walk
         // (past a period doubling no run settles, but the unstable cycle is there).
         Err(first) if guess.is_none() && has_settings => {
-            analysis::cycle_by_continuation(w, p, opts).map_err(|e| {
+            let found = analysis::cycle_by_continuation_reporting(w, p, opts, progress);
+            progress.finish();
+            found.map_err(|e| {
                 CliError::NoResult(format!(
                     "{}: no cycle found: {first}; and by continuation from the model file's parameter values: {e}",
                     w.name()
@@ -118,7 +127,8 @@ fn run_model(w: &dyn Walker, a: &CycleArgs) -> Result<String, CliError> {
         sim: a.tol.options(w),
         ..CycleOptions::default()
     };
-    let c = find(w, &*p, a.guess.as_deref(), !a.set.is_empty(), &opts)?;
+    let bar = Bar::fraction(a.quiet);
+    let c = find(w, &*p, a.guess.as_deref(), !a.set.is_empty(), &opts, &bar)?;
     if let Some((j, d)) = shorter_period(&*p, &c, &opts.sim) {
         return Err(CliError::NoResult(format!(
             "{}: Newton on P^{k} returned a period-{j} cycle (|P^{j}(x*) - x*| = {d:.1e}), not a period-{k} one: `walker cycle {} --period {j}` with the same settings describes it; a period-{k} cycle needs a --guess near it",

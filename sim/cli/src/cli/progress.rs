@@ -15,6 +15,12 @@ impl Bar {
         Self::with_template(quiet, "{msg} [{bar:30}] {pos}/{len} points ({elapsed})")
     }
 
+    /// A bar of a run that knows its fraction done, in thousandths (a percentage would show
+    /// 100 at 0.999): `stage [=====>    ] 420/1000 of the way (3s)`.
+    pub(crate) fn fraction(quiet: bool) -> Self {
+        Self::with_template(quiet, "{msg} [{bar:30}] {pos}/{len} of the way ({elapsed})")
+    }
+
     /// A bar drawn with an indicatif `template` (the bar style's characters are `=> `).
     pub(crate) fn with_template(quiet: bool, template: &str) -> Self {
         let target = if quiet || !std::io::stderr().is_terminal() {
@@ -42,9 +48,14 @@ impl Progress for Bar {
     }
 
     fn at(&self, what: &str, done: u64, total: u64) {
-        self.0.set_message(what.to_string());
+        // A new stage starts its clock; its size and position are set before its name, so the
+        // bar is never drawn with the new name and the old (or no) size.
+        if self.0.message() != what {
+            self.0.reset();
+        }
         self.0.set_length(total);
         self.0.set_position(done);
+        self.0.set_message(what.to_string());
     }
 
     fn finish(&self) {
