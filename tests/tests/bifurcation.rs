@@ -60,6 +60,16 @@ fn the_compass_gait_s_first_flip_is_the_sweep_s_period_doubling() {
         flip / DEG,
         swept / DEG
     );
+    // The independent reference (bench/reference/compass_gait.py: continuation and a secant on
+    // mu + 1 = 0 to 1e-10 rad) puts the flip at 0.0766356316 rad and the period-2 branch's at
+    // 0.0857664701 rad; ours on this grid differ by about 1e-10 (docs/reproduction.md: the
+    // located flips move by less than 1e-8 rad with the grid and the tolerance).
+    let r = walker_tests::reference("compass_gait.json");
+    let reference_flip = r["first_flip"]["gamma"].as_f64().unwrap();
+    assert!(
+        (flip - reference_flip).abs() < 1e-8,
+        "flip at {flip} rad, the reference's at {reference_flip} rad"
+    );
     // A real multiplier -1 there, the others inside the unit circle.
     let m = flips[0]["multipliers"].as_array().unwrap();
     let re = |i: usize| m[i][0].as_f64().unwrap();
@@ -79,10 +89,10 @@ fn the_compass_gait_s_first_flip_is_the_sweep_s_period_doubling() {
     let p2 = v["period2_flips"].as_array().unwrap();
     assert_eq!(p2.len(), 1, "{:?}", v["period2_flips"]);
     let p2 = p2[0]["value"].as_f64().unwrap();
+    let reference_p2 = r["period2_branch"]["flip"]["gamma"].as_f64().unwrap();
     assert!(
-        p2 > flip + 0.1 * DEG,
-        "period-2 flip at {} degrees",
-        p2 / DEG
+        (p2 - reference_p2).abs() < 1e-8,
+        "period-2 flip at {p2} rad, the reference's at {reference_p2} rad"
     );
     // The simulation agrees: one alpha below the flip, two between the flips.
     for p in v["diagram"].as_array().unwrap() {
