@@ -19,14 +19,7 @@ use walker_tests::{assert_close, equations, state, Rng};
 
 fn reference() -> &'static Value {
     static R: OnceLock<Value> = OnceLock::new();
-    R.get_or_init(|| {
-        let path = concat!(
-            env!("CARGO_MANIFEST_DIR"),
-            "/../bench/reference/kneed_walker.json"
-        );
-        let text = std::fs::read_to_string(path).expect("bench/reference/kneed_walker.json");
-        serde_json::from_str(&text).expect("reference JSON")
-    })
+    R.get_or_init(|| walker_tests::reference("kneed_walker.json"))
 }
 
 fn numbers(v: &Value) -> Vec<f64> {

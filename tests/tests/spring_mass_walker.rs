@@ -19,14 +19,7 @@ use walker_tests::{assert_close, state};
 
 fn reference() -> &'static Value {
     static R: OnceLock<Value> = OnceLock::new();
-    R.get_or_init(|| {
-        let path = concat!(
-            env!("CARGO_MANIFEST_DIR"),
-            "/../bench/reference/spring_mass_walker.json"
-        );
-        let text = std::fs::read_to_string(path).expect("bench/reference/spring_mass_walker.json");
-        serde_json::from_str(&text).expect("reference JSON")
-    })
+    R.get_or_init(|| walker_tests::reference("spring_mass_walker.json"))
 }
 
 /// The reference's (only) fixed point.

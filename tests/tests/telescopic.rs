@@ -332,12 +332,7 @@ fn crossed_frames_telescopic_printed_spokes() {
 /// output for this start is bench/reference/crossed_frames_telescopic.json.
 #[test]
 fn a_step_matches_the_independent_reference() {
-    let path = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../bench/reference/crossed_frames_telescopic.json"
-    );
-    let r: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(path).expect("the reference")).unwrap();
+    let r = walker_tests::reference("crossed_frames_telescopic.json");
     let step = &r["steps"][0];
     let num = |v: &serde_json::Value| v.as_f64().expect("a number");
     let vec =
@@ -487,9 +482,7 @@ fn damped_gaits_match_the_independent_reference() {
             10000.0,
         ),
     ] {
-        let path = format!("{}/../bench/reference/{file}", env!("CARGO_MANIFEST_DIR"));
-        let r: serde_json::Value =
-            serde_json::from_str(&std::fs::read_to_string(&path).expect("the reference")).unwrap();
+        let r = walker_tests::reference(file);
         let w = damped_walker(phi, k);
         let params = [
             ("phi", w.phi),
