@@ -1,8 +1,8 @@
-//! `walker cycle MODEL [--set NAME=VALUE]... [--guess name=value,...] [--period K] [--json]`.
+//! `walker cycle MODEL [--set NAME=VALUE]... [--guess name=value,...] [--period K] [--json] [--quiet]`.
 
+use super::progress::Bar;
 use super::simulate::{compiled, descriptors_json, guess_or_zero, params, state, state_json};
 use super::tolerance::ToleranceArgs;
-use super::progress::Bar;
 use super::{CliError, ModelArg, Models};
 use serde_json::json;
 use walker_sim::analysis::{self, CycleOptions, CycleResult};
