@@ -547,3 +547,46 @@ fn grid_errors_speak_the_library_s_terms_and_each_command_its_own() {
     .to_string();
     assert!(e.contains("START 0.09 must be below STOP 0.02"), "{e}");
 }
+
+/// A points file written with the ground holding (the model's bilateral contact) is not reused
+/// by the same sweep with `--unilateral`: its points (cycles whose stance tip pulls before the
+/// strike) are not the unilateral run's (`ground_pulls` at every point), and were reused under
+/// its label before the ground mode was part of the points' key.
+#[test]
+fn a_points_file_of_the_other_ground_mode_is_not_reused() {
+    use walker_tests::cli::{json, walker};
+    let dir = temp_dir("ground_mode");
+    let out = dir.to_str().unwrap();
+    let run = |extra: &[&str]| {
+        let mut args = vec![
+            "sweep",
+            "crossed_frames",
+            "--param",
+            "r",
+            "--from",
+            "0.05",
+            "--to",
+            "0.6",
+            "--steps",
+            "2",
+            "--quiet",
+            "--json",
+        ];
+        args.extend(extra);
+        json(&walker(&args).unwrap())
+    };
+    let held = run(&["--out", out]);
+    assert_eq!(held["computed"], 2);
+    let pushing = run(&["--out", out, "--unilateral"]);
+    assert_eq!(
+        (&pushing["computed"], &pushing["reused"]),
+        (&2.into(), &0.into())
+    );
+    let fresh = run(&["--unilateral"]);
+    assert_eq!(pushing["points"], fresh["points"]);
+    assert_ne!(pushing["points"], held["points"]);
+    // Each mode's rerun reuses its own points.
+    assert_eq!(run(&["--out", out])["reused"], 2);
+    assert_eq!(run(&["--out", out, "--unilateral"])["reused"], 2);
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -167,7 +167,9 @@ pub struct Curve {
 }
 
 impl Curve {
-    /// Identifies the curve in a points file: model, parameter, grid, settings, options.
+    /// Identifies the curve in a points file: model, parameter, grid, settings, and every option
+    /// a point's result depends on (a point computed with the ground holding is not reused for a
+    /// run where it only pushes, nor one of another step budget).
     pub fn key(&self, model: &str, opts: &SweepOptions) -> String {
         let mut s: Vec<String> = self
             .settings
@@ -175,20 +177,28 @@ impl Curve {
             .map(|(n, v)| format!("{n}={v:e}"))
             .collect();
         s.sort();
+        let (c, sim) = (&opts.cycle, &opts.cycle.sim);
         format!(
-            "{model}|{}|{:e}..{:e}/{}|{}|tol={:e},fd={:e},rtol={:e},atol={:e},method={:?},bis={},flip={:e}",
+            "{model}|{}|{:e}..{:e}/{}|{}|tol={:e},fd={:e},iter={},k={},rtol={:e},atol={:e},method={:?},ground={},t_max={:e},budget={},h_max={:e},bis={},flip={:e},p2run={}",
             self.param,
             self.grid.from,
             self.grid.to,
             self.grid.points,
             s.join(","),
-            opts.cycle.tol,
-            opts.cycle.fd_step,
-            opts.cycle.sim.rtol,
-            opts.cycle.sim.atol,
-            opts.cycle.sim.method,
+            c.tol,
+            c.fd_step,
+            c.max_iterations,
+            c.period,
+            sim.rtol,
+            sim.atol,
+            sim.method,
+            if sim.unilateral { "unilateral" } else { "bilateral" },
+            sim.max_step_time,
+            sim.max_integrator_steps,
+            sim.h_max,
             opts.bisections,
-            opts.flip_near
+            opts.flip_near,
+            opts.period2_run
         )
     }
 }
