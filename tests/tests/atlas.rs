@@ -206,6 +206,31 @@ fn a_shard_refuses_to_resume_another_run_s_file_and_needs_out() {
     ] {
         assert!(walker(axes).is_err(), "{axes:?}");
     }
+    // Each axis within its limit, their product not: refused before anything is allocated (this
+    // grid of 10^15 points aborted on a 960 GB allocation), for an atlas and a basin alike.
+    for grid in [
+        &[
+            "atlas",
+            "compass_gait",
+            "--param",
+            "gamma=0.07:0.08:100000",
+            "--param",
+            "m=1:5:100000",
+            "--param",
+            "mh=5:10:100000",
+        ][..],
+        &[
+            "basin",
+            "compass_gait",
+            "--vary",
+            "theta1_dot=0.6:1.6:1001",
+            "--vary",
+            "theta2_dot=0:1:1000",
+        ],
+    ] {
+        let e = walker(grid).unwrap_err().to_string();
+        assert!(e.contains("at most 1000000 in all"), "{grid:?}: {e}");
+    }
 }
 
 #[test]

@@ -15,6 +15,11 @@ pub mod shard;
 
 use crate::model::Walker;
 
+/// Most points an atlas or basin grid may have in all (the product of its axes' N): each point's
+/// result is held in memory until the grid's files are written, and a grid of 10^5 points per
+/// axis asked for 10^15 of them (an allocation of 960 GB that aborted the run).
+pub const MAX_GRID_POINTS: usize = 1_000_000;
+
 /// Axis description: a parameter with its unit (`r [m]`), or a state component as named.
 pub fn axis_label(w: &dyn Walker, name: &str) -> String {
     match w.parameters().iter().find(|p| p.name == name) {

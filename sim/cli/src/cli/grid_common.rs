@@ -8,6 +8,7 @@ use std::path::{Path, PathBuf};
 use walker_sim::grid::atlas::Axis;
 use walker_sim::grid::header::ShardFile;
 use walker_sim::grid::shard::Shard;
+use walker_sim::grid::MAX_GRID_POINTS;
 
 /// The flags of every grid command after its axes and settings: output, shard, tolerances.
 #[derive(clap::Args, Debug)]
@@ -63,6 +64,16 @@ pub(crate) fn axes(
             counts.0,
             counts.1,
             axes.len()
+        )));
+    }
+    let total = axes
+        .iter()
+        .try_fold(1usize, |n, a| n.checked_mul(a.grid.points));
+    if total.is_none_or(|n| n > MAX_GRID_POINTS) {
+        let sizes: Vec<String> = axes.iter().map(|a| a.grid.points.to_string()).collect();
+        return Err(CliError::Usage(format!(
+            "a grid of {} points is more than a run takes (at most {MAX_GRID_POINTS} in all, the product of the axes' N): use fewer points per axis",
+            sizes.join(" x ")
         )));
     }
     for (i, a) in axes.iter().enumerate() {
