@@ -345,3 +345,23 @@ fn pivot_off_the_centre_of_mass_derives_in_bounded_time() {
         located(&e.to_string());
     }
 }
+
+/// A derived parameter whose value at the defaults is not a number is refused at its expression,
+/// range or none: an inertia 1/(r - 0.3) at r = 0.3 (inf) or sqrt(r - 1) (NaN) was read, and its
+/// value printed as `null`.
+#[test]
+fn a_derived_parameter_that_is_not_a_number_at_the_defaults_is_refused() {
+    for (expr, value) in [("m/(r - 0.3)", "inf"), ("m*sqrt(r - 1)", "NaN")] {
+        for range in ["range = \"[0, inf)\"\n", ""] {
+            let e = edit_err(
+                "expr = \"m*r^2\"\nunit = \"kg m^2\"\nrange = \"[0, inf)\"\n",
+                &format!("expr = \"{expr}\"\nunit = \"kg m^2\"\n{range}"),
+            );
+            let shown = e.to_string();
+            assert!(
+                shown.contains(&format!("`I` = {value} kg m^2")) && shown.contains("finite"),
+                "{expr}, {range:?}: {shown}"
+            );
+        }
+    }
+}

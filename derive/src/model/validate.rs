@@ -679,11 +679,20 @@ impl<'a> Validator<'a> {
     fn check_ranges(&self, raw: &RawModel, params: &[Parameter]) -> Result<(), ModelError> {
         let values = defaults(params);
         for (p, r) in params.iter().zip(&raw.parameter) {
-            let Some(range) = &p.range else { continue };
             let Some(&v) = values.get(p.name.as_str()) else {
                 continue;
             };
-            if let Err(message) = range.check(&p.name, v, &p.unit) {
+            // A derived value that is not a number (1/(a - 0.5) at a = 0.5, sqrt(a - 1) at
+            // a = 0.5) is refused with or without a range: no range contains it.
+            let checked = match &p.range {
+                Some(range) => range.check(&p.name, v, &p.unit),
+                None if !v.is_finite() => Err(format!(
+                    "parameter `{}` = {v} {} is not a finite number",
+                    p.name, p.unit
+                )),
+                None => Ok(()),
+            };
+            if let Err(message) = checked {
                 let at = match (&r.value, &r.expr) {
                     (Some(value), _) => value.span().start,
                     (None, Some(expr)) => self.start(expr),
@@ -694,14 +703,18 @@ impl<'a> Validator<'a> {
                 } else {
                     "its default"
                 };
-                return Err(self.src.error(
-                    at,
-                    format!("{message} ({what})"),
-                    format!(
+                let help = match &p.range {
+                    Some(range) if v.is_finite() => format!(
                         "give a value in {range} {}, or widen the range if the value is physical",
                         p.unit
                     ),
-                ));
+                    _ => {
+                        "write an expression that is a finite number at the other parameters' \
+                          defaults (no division by zero, no root or logarithm of a negative number)"
+                            .to_string()
+                    }
+                };
+                return Err(self.src.error(at, format!("{message} ({what})"), help));
             }
         }
         Ok(())
@@ -1035,9 +1048,8 @@ fn defaults(params: &[Parameter]) -> HashMap<&str, f64> {
                     values.get(n).copied()
                 }
             }) {
-                if v.is_finite() {
-                    values.insert(name, v);
-                }
+                // Kept when not finite too: `check_ranges` refuses it at this parameter.
+                values.insert(name, v);
             }
         }
         if values.len() == before {
