@@ -43,13 +43,22 @@ fn lit(x: f64) -> String {
     }
 }
 
+/// A model symbol as the generated code names it: a Rust keyword with its trailing `_` (`type`
+/// is `type_`), as every binding and field of it is named (`crate::model::rust_ident`).
+fn symbol(s: &str) -> String {
+    crate::model::rust_ident(s).unwrap_or_else(|_| s.to_string())
+}
+
 fn angle(a: &Angle) -> String {
     let parts: Vec<String> = a
         .iter()
-        .map(|(s, k)| match k {
-            1 => s.to_string(),
-            -1 => format!("-{s}"),
-            _ => format!("{}.0 * {s}", k),
+        .map(|(s, k)| {
+            let s = symbol(s);
+            match k {
+                1 => s,
+                -1 => format!("-{s}"),
+                _ => format!("{}.0 * {s}", k),
+            }
         })
         .collect();
     parts.join(" + ").replace("+ -", "- ")
@@ -69,7 +78,7 @@ fn factor(cse: &mut Cse, f: &Factor) -> String {
             let base = if &**s == "pi" {
                 "::core::f64::consts::PI".to_string()
             } else {
-                s.to_string()
+                symbol(s)
             };
             power(cse, base, *e)
         }

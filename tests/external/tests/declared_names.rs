@@ -203,3 +203,42 @@ fn surface_uses_the_declared_names_and_refuses_a_model_without_a_ratio() {
     );
     assert_eq!(e.exit_code(), 2);
 }
+
+/// A model whose parameters and coordinates are all Rust keywords (`type`, `self`, `fn`,
+/// `crate`, `match`, `loop`) compiles (this crate's build would fail otherwise: the expressions
+/// once used the bare keyword where the bindings had the trailing `_`), keeps its names at the
+/// interface, and walks as the same model with ordinary names.
+#[test]
+fn keyword_names_compile_and_walk_as_ordinary_ones() {
+    use walker_external::compass_gait_keywords as keywords;
+    let k = keywords::Params::default();
+    assert_eq!(
+        k.state_names(),
+        ["match", "loop", "match_dot", "loop_dot"].as_slice()
+    );
+    let names: Vec<&str> = k.parameters().iter().map(|p| p.name).collect();
+    assert_eq!(names, ["crate", "type", "fn", "self", "g", "gamma"]);
+    assert_eq!(k.get("type"), Some(10.0));
+    let opts = Options::default();
+    let a = hybrid::simulate(&k, &start(), 3, &opts, false);
+    let b = hybrid::simulate(&plain::Params::default(), &start(), 3, &opts, false);
+    assert_eq!(a.steps.len(), 3, "{}", a.outcome);
+    // The same equations, their terms in another order (the canonical form orders symbols by
+    // name): equal to rounding.
+    for (x, y) in a.steps.iter().zip(&b.steps) {
+        for (u, v) in x.post.iter().zip(y.post.iter()) {
+            assert!((u - v).abs() < 1e-12, "{:?} vs {:?}", x.post, y.post);
+        }
+        assert!((x.step_period - y.step_period).abs() < 1e-12);
+    }
+    // And through the command line, by its names.
+    let out = walker(&[
+        "simulate",
+        "compass_gait_keywords",
+        "--steps",
+        "2",
+        "--set",
+        "type=9",
+    ]);
+    assert!(out.is_ok(), "{out:?}");
+}
