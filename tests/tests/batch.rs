@@ -307,7 +307,8 @@ fn a_bad_starts_file_is_refused_with_its_line() {
     ])
     .unwrap_err();
     assert!(
-        e.to_string().contains("line 2") && e.to_string().contains("UTF-8"),
+        e.to_string()
+            .contains("line 2, column 20: not UTF-8 (byte 0xb0)"),
         "{e}"
     );
     assert_eq!(e.exit_code(), 2);
@@ -352,6 +353,19 @@ fn missing_files_and_zero_steps_are_errors() {
     ])
     .unwrap_err();
     assert_eq!(e.exit_code(), 2, "{e}");
+    // A device that never ends is read to a limit, not until memory runs out.
+    if std::path::Path::new("/dev/zero").exists() {
+        let e = walker(&[
+            "batch",
+            "crossed_frames",
+            "--starts",
+            "/dev/zero",
+            "--steps",
+            "1",
+        ])
+        .unwrap_err();
+        assert!(e.to_string().contains("not a starts file"), "{e}");
+    }
 }
 
 #[test]

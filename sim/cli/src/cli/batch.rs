@@ -41,18 +41,42 @@ pub struct BatchArgs {
     pub tol: ToleranceArgs,
 }
 
+/// The largest starts file read [bytes]: a million starts of four components take about 80 MB;
+/// a device or a wrong path to a large file (`--starts /dev/zero`) is refused at this size
+/// rather than read until memory runs out.
+const MAX_STARTS_BYTES: u64 = 256 << 20;
+
 /// The starts of the file, checked against the model `w` (with its parameters set).
 fn read_starts(w: &dyn Walker, path: &std::path::Path) -> Result<Vec<starts::Start>, CliError> {
+    use std::io::Read;
     let shown = path.display().to_string();
-    let bytes = std::fs::read(path).map_err(|e| CliError::Io {
+    let io = |e: std::io::Error| CliError::Io {
         path: shown.clone(),
         message: e.to_string(),
-    })?;
+    };
+    let mut bytes = Vec::new();
+    std::fs::File::open(path)
+        .map_err(io)?
+        .take(MAX_STARTS_BYTES + 1)
+        .read_to_end(&mut bytes)
+        .map_err(io)?;
+    if bytes.len() as u64 > MAX_STARTS_BYTES {
+        return Err(CliError::Usage(format!(
+            "{shown}: more than {} MiB: not a starts file (a million starts take about 80 MB); split a larger set of starts into several runs",
+            MAX_STARTS_BYTES >> 20
+        )));
+    }
     let text = String::from_utf8(bytes).map_err(|e| {
         let at = e.utf8_error().valid_up_to();
+        let line_start = e.as_bytes()[..at]
+            .iter()
+            .rposition(|b| *b == b'\n')
+            .map_or(0, |i| i + 1);
         let line = 1 + e.as_bytes()[..at].iter().filter(|b| **b == b'\n').count();
         CliError::Usage(format!(
-            "{shown}: line {line}: byte {at} is not UTF-8: a starts file is UTF-8 (or ASCII) text"
+            "{shown}: line {line}, column {}: not UTF-8 (byte 0x{:02x}): a starts file is UTF-8 (or ASCII) text",
+            at - line_start + 1,
+            e.as_bytes()[at]
         ))
     })?;
     let s = starts::parse(w, &text).map_err(|e| CliError::Usage(format!("{shown}: {e}")))?;
