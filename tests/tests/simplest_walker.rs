@@ -228,8 +228,12 @@ fn period_one_gait_matches_garcia_to_1e_9() {
     assert!((thd + 0.19983247291764).abs() < 1e-9, "theta'* = {thd:.15}");
     assert!(c.stable, "the gait is stable: {:?}", c.multipliers);
     let doc = include_str!("../../docs/reproduction.md");
+    // The first number after `marker` in the simplest walker's section (other sections quote
+    // multipliers too).
+    let section = &doc[doc.find("## The simplest walker").expect("its section")..];
     let number = |marker: &str| -> f64 {
-        let at = doc.find(marker).expect("the simplest walker's section") + marker.len();
+        let at = section.find(marker).expect("the simplest walker's section") + marker.len();
+        let doc = section;
         let rest = doc[at..].trim_start();
         let end = rest
             .find(|c: char| !(c.is_ascii_digit() || c == '.' || c == '-'))
