@@ -365,3 +365,27 @@ fn a_derived_parameter_that_is_not_a_number_at_the_defaults_is_refused() {
         }
     }
 }
+
+/// The compass gait with its stance leg's hip point at `b*sin(k*theta1)`: its impact's
+/// simplification ran 15 minutes without end for k = 1 (a pseudo-remainder sequence whose
+/// coefficients grew without bound inside one gcd), and printing the k = 1000 energy took 13 s
+/// (cos(theta1)^1000 by Chebyshev polynomials). Both now derive, emit and print well inside the
+/// bound.
+#[test]
+fn a_point_at_a_sine_of_its_angle_derives_and_prints_in_bounded_time() {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../models/compass_gait.toml");
+    let from = "points = { foot = [\"-a\", \"0\"], hip = [\"b\", \"0\"] }\nattach = { point = \"foot\", to = \"ground\" }";
+    for hip in ["b*sin(theta1)", "b*(1+theta1)", "b*sin(1000*theta1)"] {
+        let to = from.replace("[\"b\", \"0\"]", &format!("[\"{hip}\", \"0\"]"));
+        let src = common::edited_file(path, from, &to);
+        let text = bounded(move || {
+            let m = model::parse_model("models/compass_gait.toml", &src)?;
+            let eq = walker_derive::derive_equations(&m).map_err(|e| e.to_string());
+            let eq = eq.unwrap_or_else(|e| panic!("{e}"));
+            walker_derive::emit::emit(&eq).unwrap_or_else(|e| panic!("{e}"));
+            Ok::<_, model::ModelError>(format!("{} {}", eq.kinetic, eq.potential))
+        })
+        .unwrap_or_else(|e| panic!("{hip}: {e}"));
+        assert!(text.contains("theta1"), "{hip}: {text}");
+    }
+}

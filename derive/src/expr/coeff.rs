@@ -51,6 +51,11 @@ impl Coeff {
         Coeff { re: Q::ZERO, im: k }
     }
     /// Whether it is exactly 0.
+    /// Bits of both parts' numerators and denominators (see [`Q::bits`]).
+    pub fn bits(&self) -> u64 {
+        self.re.bits() + self.im.bits()
+    }
+
     pub fn is_zero(&self) -> bool {
         self.re.is_zero() && self.im.is_zero()
     }

@@ -102,8 +102,14 @@ fn fourier_terms(p: &Poly, scale: &super::coeff::Coeff) -> Vec<FourierTerm> {
     out
 }
 
-/// The base combination `x` if every angle in `angles` is an integer multiple of it
-/// (the largest such `x`).
+/// Largest multiple of a base angle written as a power of its cosine and sine (cos(2 alpha) as
+/// 2 cos(alpha)^2 - 1): the Chebyshev polynomial of a multiple n has n/2 terms with coefficients
+/// of n bits, so a model with sin(1000 theta) spent its time (and 2.8 MB of text) printing
+/// cos(theta)^1000 expansions. Past it an expression prints with its multiple angles.
+const MAX_BASE_MULTIPLE: i32 = 16;
+
+/// The base combination `x` if every angle in `angles` is an integer multiple of it, at most
+/// [`MAX_BASE_MULTIPLE`] (the largest such `x`).
 pub fn common_base(angles: &[Angle]) -> Option<Angle> {
     let first = angles.first()?;
     let g0 = first.iter().fold(0i32, |g, (_, k)| g.gcd(k));
@@ -114,7 +120,7 @@ pub fn common_base(angles: &[Angle]) -> Option<Angle> {
             return None;
         }
         let n = a[0].1 / dir[0].1;
-        if a.iter().zip(&dir).any(|(x, y)| x.1 != n * y.1) {
+        if a.iter().zip(&dir).any(|(x, y)| x.1 != n * y.1) || n.abs() > MAX_BASE_MULTIPLE {
             return None;
         }
         g = g.gcd(&n);

@@ -52,17 +52,30 @@ fn content(p: &Poly, x: &Var, budget: &mut usize) -> Option<Poly> {
     Some(g.unwrap_or_else(Poly::one))
 }
 
-/// `a = lc(b)^k a - lc(a) x^(da - db) b` until `deg a < deg b`: the pseudo-remainder.
+/// Largest coefficient a pseudo-remainder may carry [bits] before the gcd gives up. Pseudo-
+/// remainder sequences can swell coefficients exponentially: a compass gait with one point at
+/// `b*sin(theta1)` grew them without bound (15 minutes, all in bignum gcds, and no end), though
+/// the budget counts terms. A model's own coefficients have a few dozen bits; giving up only
+/// leaves a common factor uncancelled, which is still the same rational function.
+const MAX_REMAINDER_BITS: u64 = 1024;
+
+/// `a = lc(b)^k a - lc(a) x^(da - db) b` until `deg a < deg b`: the pseudo-remainder. `None`
+/// past the budget, or when its coefficients outgrow [`MAX_REMAINDER_BITS`].
 fn pseudo_remainder(a: &Poly, b: &Poly, x: &Var, budget: &mut usize) -> Option<Poly> {
     let db = degree(b, x);
     let lb = leading_coefficient(b, x);
     let mut r = a.clone();
     while !r.is_zero() && degree(&r, x) >= db {
-        *budget = budget.checked_sub(1 + r.0.len())?;
-        let dr = degree(&r, x);
         let lr = leading_coefficient(&r, x);
+        // The step's term products: what its multiplications cost (with sin(1000 theta) in a
+        // model one step multiplied thousands of terms by thousands).
+        *budget = budget.checked_sub(1 + r.0.len() * lb.0.len() + b.0.len() * lr.0.len())?;
+        let dr = degree(&r, x);
         let shift = Monomial::var(x.clone(), dr - db);
         r = r.mul(&lb).sub(&b.mul(&lr).mul_term(&shift, &Coeff::one()));
+        if r.0.values().any(|c| c.bits() > MAX_REMAINDER_BITS) {
+            return None;
+        }
     }
     Some(r)
 }

@@ -72,6 +72,18 @@ impl Q {
     /// 1.
     pub const ONE: Q = Q::Small(1, 1);
 
+    /// Bits of the numerator and the denominator together: the size that sets the cost of
+    /// arithmetic on this number.
+    pub fn bits(&self) -> u64 {
+        match self {
+            Q::Small(n, d) => {
+                u64::from(64 - n.unsigned_abs().leading_zeros())
+                    + u64::from(64 - d.unsigned_abs().leading_zeros())
+            }
+            Q::Big(r) => r.numer().bits() + r.denom().bits(),
+        }
+    }
+
     /// The integer `n`.
     pub fn int(n: i64) -> Q {
         Q::Small(n, 1)
