@@ -233,3 +233,17 @@ fn bad_expression_guards() {
     );
     model::parse_model("models/kneed_walker.toml", &src).unwrap_or_else(|e| panic!("{e}"));
 }
+
+#[test]
+fn a_phase_that_never_reaches_the_heel_strike() {
+    // The impact ends the three-link phase; the two-link phase leads only into a third phase and
+    // back: once in either, the step could never strike (a probe's graph, read before as valid).
+    let trap = "[[phase]]\nname = \"p3\"\nlocked = [\"knee2\"]\n\n[[transition]]\nname = \"t_in\"\nfrom = \"two_link\"\nto = \"p3\"\nguard = { expr = \"theta1\", direction = \"rising\" }\n\n[[transition]]\nname = \"t_back\"\nfrom = \"p3\"\nto = \"two_link\"\nguard = { expr = \"theta1\", direction = \"falling\" }\n\n[impact]\nfrom = \"three_link\"";
+    fails_at(
+        "[impact]\nfrom = \"two_link\"",
+        trap,
+        "two_link\"\ndoc",
+        "from phase `two_link` the step never reaches the heel strike (`[impact] from = \"three_link\"`): its transitions lead only among two_link, p3",
+        "add a transition from one of these phases towards the phase the impact ends",
+    );
+}

@@ -362,6 +362,40 @@ impl Validator<'_> {
                  remove it",
             ));
         }
+        // Every phase reaches the heel strike: a phase whose transitions lead only into phases
+        // that never strike would be walked round until the phase's time ran out.
+        let mut strikes: Vec<bool> = phases
+            .iter()
+            .map(|p| strike_from == p.name || strike_also_from.contains(&p.name))
+            .collect();
+        loop {
+            let mut grew = false;
+            for t in &transitions {
+                if strikes[index(&t.to)] && !strikes[index(&t.from)] {
+                    strikes[index(&t.from)] = true;
+                    grew = true;
+                }
+            }
+            if !grew {
+                break;
+            }
+        }
+        if let Some(p) = (0..phases.len()).find(|&p| !strikes[p]) {
+            let trapped: Vec<&str> = (0..phases.len())
+                .filter(|&q| !strikes[q])
+                .map(|q| phases[q].name.as_str())
+                .collect();
+            return Err(self.at(
+                &raw.phase[p].name,
+                format!(
+                    "from phase `{}` the step never reaches the heel strike (`[impact] from = \"{strike_from}\"`): its transitions lead only among {}",
+                    phases[p].name,
+                    list(&trapped)
+                ),
+                "add a transition from one of these phases towards the phase the impact ends, or \
+                 end the step in one of them with `[impact] from = [...]`",
+            ));
+        }
         Ok(Graph {
             joints,
             phases,
