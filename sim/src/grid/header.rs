@@ -82,7 +82,7 @@ impl Header {
     pub fn prepare(&self, path: &Path) -> Result<(), GridError> {
         let io = io_error(path);
         if let Some(d) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
-            std::fs::create_dir_all(d).map_err(&io)?;
+            crate::folder::create(d).map_err(io_error(d))?;
         }
         let bytes = if path.exists() {
             std::fs::read(path).map_err(&io)?

@@ -385,7 +385,7 @@ pub fn write_grid_map(m: &GridMap, dir: &Path) -> Result<Vec<PathBuf>, PlotError
         });
     }
     ensure_registered()?;
-    std::fs::create_dir_all(dir).map_err(|source| PlotError::Io {
+    crate::folder::create(dir).map_err(|source| PlotError::Io {
         path: dir.to_owned(),
         source,
     })?;

@@ -142,7 +142,7 @@ fn write_text(path: &Path, text: &str) -> Result<(), PlotError> {
 pub fn write_figure(fig: &Figure, dir: &Path) -> Result<Written, PlotError> {
     validate(fig)?;
     font::ensure_registered()?;
-    fs::create_dir_all(dir).map_err(|source| PlotError::Io {
+    crate::folder::create(dir).map_err(|source| PlotError::Io {
         path: dir.to_owned(),
         source,
     })?;

@@ -571,7 +571,10 @@ impl<T: Record> PointsFile<T> {
         };
         if let Some(d) = path.parent() {
             if !d.as_os_str().is_empty() {
-                std::fs::create_dir_all(d).map_err(io)?;
+                crate::folder::create(d).map_err(|e| SweepError::Io {
+                    path: d.display().to_string(),
+                    message: e.to_string(),
+                })?;
             }
         }
         let mut existing = HashMap::new();

@@ -261,10 +261,7 @@ pub(crate) fn render(
     r: &Bifurcation,
     dir: &Path,
 ) -> Result<Vec<PathBuf>, CliError> {
-    let files = write_figure(&figure(w, name, r), dir).map_err(|e| CliError::Io {
-        path: dir.display().to_string(),
-        message: e.to_string(),
-    })?;
+    let files = write_figure(&figure(w, name, r), dir)?;
     Ok(files.files)
 }
 

@@ -157,7 +157,7 @@ fn open_points(
     key: &str,
 ) -> Result<(HashMap<usize, DiagramPoint>, std::fs::File), CliError> {
     if let Some(d) = path.parent() {
-        std::fs::create_dir_all(d).map_err(io(path))?;
+        walker_sim::folder::create(d).map_err(io(d))?;
     }
     let mut known = HashMap::new();
     let bytes = if path.exists() {

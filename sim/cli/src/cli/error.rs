@@ -30,6 +30,25 @@ pub enum CliError {
     NoResult(String),
 }
 
+/// A figure that could not be written: the file or folder and the reason, once each (the
+/// figure's own defects, which no input causes, as a failed computation).
+impl From<walker_sim::plot::PlotError> for CliError {
+    fn from(e: walker_sim::plot::PlotError) -> Self {
+        use walker_sim::plot::PlotError;
+        match e {
+            PlotError::Io { path, source } => CliError::Io {
+                path: path.display().to_string(),
+                message: source.to_string(),
+            },
+            PlotError::Draw { path, message } => CliError::Io {
+                path: path.display().to_string(),
+                message: format!("drawing the figure: {message}"),
+            },
+            other => CliError::NoResult(other.to_string()),
+        }
+    }
+}
+
 impl CliError {
     /// 2 for bad input, 1 for a failed computation or I/O.
     pub fn exit_code(&self) -> u8 {

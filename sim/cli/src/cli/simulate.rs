@@ -280,10 +280,7 @@ fn run_model(w: &dyn Walker, a: &SimulateArgs) -> Result<String, CliError> {
         let mut fig = crate::reproduce::history_figure(w, &name, &title, tr);
         crate::reproduce::add_spring_lengths(&mut fig, &*p, tr, &sim.steps);
         crate::reproduce::shade_phases(&mut fig, w, &sim.steps);
-        let files = walker_sim::plot::write_figure(&fig, dir).map_err(|e| CliError::Io {
-            path: dir.display().to_string(),
-            message: e.to_string(),
-        })?;
+        let files = walker_sim::plot::write_figure(&fig, dir)?;
         for f in &files.files {
             written.push_str(&format!("wrote {}\n", f.display()));
         }

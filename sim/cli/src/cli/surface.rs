@@ -166,10 +166,7 @@ fn run_model(w: &dyn Walker, a: &SurfaceArgs) -> Result<String, CliError> {
                 contours: levels_of(&z, 6),
             }),
         };
-        let files = write_figure(&fig, dir).map_err(|e| CliError::Io {
-            path: dir.display().to_string(),
-            message: e.to_string(),
-        })?;
+        let files = write_figure(&fig, dir)?;
         for f in &files.files {
             out.push_str(&format!("wrote {}\n", f.display()));
         }

@@ -271,10 +271,7 @@ fn write_sweep_figure(
     };
     let fig =
         reproduce::descriptor_figure(&format!("{}_{}", w.name(), a.param), &title, rs, &panels);
-    let written = write_figure(&fig, dir).map_err(|e| CliError::Io {
-        path: dir.display().to_string(),
-        message: e.to_string(),
-    })?;
+    let written = write_figure(&fig, dir)?;
     Ok(written.files)
 }
 

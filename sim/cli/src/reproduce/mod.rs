@@ -1372,7 +1372,7 @@ pub fn reproduce_judged(
     out: &Path,
     o: &ReproduceOptions,
 ) -> Result<(String, Vec<Verdict>), ReproduceError> {
-    std::fs::create_dir_all(out).map_err(|e| ReproduceError::Io {
+    walker_sim::folder::create(out).map_err(|e| ReproduceError::Io {
         path: out.display().to_string(),
         message: e.to_string(),
     })?;
