@@ -1,5 +1,6 @@
-//! Printing: plain infix text that SymPy and Mathematica read back (`* / + - ^ sin cos sqrt`),
-//! and LaTeX. Both print the [`Display`](super::display::Display) form.
+//! Printing: plain infix text in SymPy's syntax (`* / + - ^ sin cos sqrt`; SymPy reads it
+//! back with the model's names given as symbols), and LaTeX. Both print the
+//! [`Display`](super::display::Display) form.
 
 use super::display::{Angle, Factor, Term};
 use super::rational::Expr;

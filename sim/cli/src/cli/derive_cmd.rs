@@ -8,7 +8,7 @@ use walker_derive::Equations;
 /// Output format of `walker derive`.
 #[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Format {
-    /// Plain infix text (SymPy and Mathematica read it back).
+    /// Plain infix text in SymPy's syntax (read it back with every model name given as a symbol: README).
     Text,
     /// LaTeX.
     Latex,
