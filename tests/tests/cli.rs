@@ -756,3 +756,52 @@ fn the_ground_contact_is_the_model_files_unless_a_flag_overrides_it() {
         "bilateral"
     );
 }
+
+/// `--out` naming a file is an error naming it, once, and saying what is wrong, for every
+/// command that writes a folder (it was the points file inside it with "File exists", or the
+/// path twice).
+#[test]
+fn an_out_folder_that_is_a_file_is_named_once() {
+    let file = std::env::temp_dir().join(format!("walker-out-file-{}", std::process::id()));
+    std::fs::write(&file, "not a folder").unwrap();
+    let f = file.to_str().unwrap();
+    let commands: [&[&str]; 4] = [
+        &[
+            "sweep",
+            "compass_gait",
+            "--param",
+            "gamma",
+            "--from",
+            "0.02",
+            "--to",
+            "0.05",
+            "--steps",
+            "2",
+            "--quiet",
+            "--out",
+            f,
+        ],
+        &["surface", "crossed_frames", "--quick", "--out", f],
+        &["simulate", "compass_gait", "--steps", "1", "--plot", f],
+        &[
+            "basin",
+            "compass_gait",
+            "--vary",
+            "theta1_dot=0.8:1.4:3",
+            "--vary",
+            "theta2_dot=0.2:0.5:3",
+            "--quiet",
+            "--out",
+            f,
+        ],
+    ];
+    for args in commands {
+        let e = walker(args).unwrap_err().to_string();
+        assert_eq!(
+            e,
+            format!("{f}: exists and is not a folder (the output goes into a folder)"),
+            "{args:?}"
+        );
+    }
+    let _ = std::fs::remove_file(&file);
+}
