@@ -103,6 +103,27 @@ fn sharded_basin_merges_into_the_unsharded_one_and_resumes() {
     let out2 = temp_dir("basin-merged-again");
     merge(&out2, &files).unwrap();
     assert_same_files(&whole, &out2, STEM, &FILES);
+
+    // A point line with a class no run writes (edited, or from another program) is not read:
+    // the rerun computes that start again, and the merge is the unsharded run's once more.
+    let text = std::fs::read_to_string(&path).unwrap();
+    let mut lines: Vec<String> = text.lines().map(str::to_string).collect();
+    let class = |l: &str| {
+        l.split("\"class\":\"")
+            .nth(1)
+            .map(|r| r.split('"').next().unwrap().to_string())
+    };
+    let was = class(&lines[1]).expect("a point line");
+    lines[1] = lines[1].replace(&format!("\"class\":\"{was}\""), "\"class\":\"flying\"");
+    std::fs::write(&path, lines.join("\n") + "\n").unwrap();
+    let third = json(&walker(&r).unwrap());
+    assert_eq!(
+        (&third["computed"], &third["reused"]),
+        (&1.into(), &11.into())
+    );
+    let out3 = temp_dir("basin-merged-third");
+    merge(&out3, &files).unwrap();
+    assert_same_files(&whole, &out3, STEM, &FILES);
 }
 
 #[test]

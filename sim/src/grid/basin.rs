@@ -59,9 +59,28 @@ pub struct BasinPoint {
     /// Flat grid index: row * (points of the first axis) + column.
     pub index: usize,
     /// `reached`, `other`, `below_ground`, `no_start` or the outcome kind of a fall or failure.
+    /// A line of a points or shard file with any other class is not read (it is recomputed), so
+    /// an edited or foreign line cannot put an unknown class into the map.
+    #[serde(deserialize_with = "known_class")]
     pub class: String,
     /// Steps walked (for `reached`: the steps it took to reach the cycle).
     pub steps: usize,
+}
+
+/// The classes a cell can have: the four of the basin and the outcome kinds of a walk.
+fn is_class(c: &str) -> bool {
+    ["reached", "other", "below_ground", "no_start"].contains(&c) || Outcome::KINDS.contains(&c)
+}
+
+fn known_class<'de, D: serde::Deserializer<'de>>(d: D) -> Result<String, D::Error> {
+    let c = String::deserialize(d)?;
+    if is_class(&c) {
+        Ok(c)
+    } else {
+        Err(serde::de::Error::custom(format!(
+            "unknown basin class `{c}`"
+        )))
+    }
 }
 
 impl Record for BasinPoint {

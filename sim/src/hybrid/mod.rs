@@ -299,6 +299,24 @@ impl Outcome {
         })
     }
 
+    /// Every [`Outcome::kind`], for readers of files that store kinds as text (a basin's points
+    /// file: a line with any other kind is not one of ours).
+    pub const KINDS: [&'static str; 13] = [
+        "walking",
+        "fell_backward",
+        "fell_forward",
+        "fall",
+        "contact_violation",
+        "impulse_pulls",
+        "transition_pulls",
+        "ground_pulls",
+        "lift_off_slips",
+        "impact_gains_energy",
+        "relabel_mismatch",
+        "step_limit",
+        "integrator_failure",
+    ];
+
     /// A stable machine-readable name of the variant (`"fell_backward"`, ...).
     pub fn kind(&self) -> &'static str {
         match self {
@@ -1213,7 +1231,7 @@ fn run_phases<F: FnMut(usize, f64, &State)>(
     // finite effect) end the step before it starts, saying why.
     if !dx0.iter().all(|v| v.is_finite()) {
         return StepOutcome::IntegratorFailure {
-            reason: "the stance accelerations are not finite at the start state: the mass matrix is singular (a body without mass or inertia, such as a zero radius or inertia parameter) or a parameter is out of scale",
+            reason: "the stance accelerations are not finite at the start state: the mass matrix is singular (a body without mass or inertia, such as a zero radius or inertia parameter), or a parameter or the start state is out of scale (a rate of 1e300 rad/s squares to infinity)",
         };
     }
 
@@ -1856,7 +1874,55 @@ pub fn simulate(
 
 #[cfg(test)]
 mod tests {
-    use super::StanceAngle;
+    use super::{Outcome, StanceAngle};
+
+    /// `Outcome::KINDS` lists every variant's kind, once.
+    #[test]
+    fn every_outcome_kind_is_listed() {
+        let (s, c, t) = (0, String::new(), 0.0);
+        let all = [
+            Outcome::Walking,
+            Outcome::FellBackward { step: s, t },
+            Outcome::FellForward { step: s, t },
+            Outcome::Fall {
+                step: s,
+                fall: c.clone(),
+                doc: c.clone(),
+                t,
+            },
+            Outcome::ContactViolation {
+                step: s,
+                contact: c.clone(),
+                t,
+            },
+            Outcome::ImpulsePulls { step: s },
+            Outcome::TransitionPulls {
+                step: s,
+                transition: c.clone(),
+                t,
+            },
+            Outcome::LiftOffSlips {
+                step: s,
+                contact: c.clone(),
+                t,
+                tangential: t,
+            },
+            Outcome::GroundPulls {
+                step: s,
+                contact: c.clone(),
+                t,
+            },
+            Outcome::ImpactGainsEnergy { step: s, eps: t },
+            Outcome::RelabelMismatch {
+                step: s,
+                distance: t,
+            },
+            Outcome::StepLimit { step: s },
+            Outcome::IntegratorFailure { step: s, reason: c },
+        ];
+        let kinds: Vec<&str> = all.iter().map(Outcome::kind).collect();
+        assert_eq!(kinds, Outcome::KINDS);
+    }
 
     /// The shortcut for a stance angle that is one coordinate gives the weighted sum's value, and
     /// is taken only where the weights are a single 1 among 0s.
