@@ -121,12 +121,61 @@ impl Header {
             return d("model hash", &self.model_hash, &other.model_hash);
         }
         if self.spec != other.spec {
-            return Some(format!("spec {} here, {} there", self.spec, other.spec));
+            return Some(spec_difference(&self.spec, &other.spec));
         }
         if self.shard != other.shard {
             return d("shard", &self.shard, &other.shard);
         }
         None
+    }
+}
+
+/// The entries two specs differ in, each as `name A here, B there` (a long value shortened):
+/// the whole spec of both, its options' Debug text included, was a kilobyte a side.
+fn spec_difference(a: &Value, b: &Value) -> String {
+    let short = |v: Option<&Value>| -> String {
+        let t = v.map_or("nothing".to_string(), Value::to_string);
+        if t.chars().count() > 80 {
+            format!("{}...", t.chars().take(77).collect::<String>())
+        } else {
+            t
+        }
+    };
+    match (a.as_object(), b.as_object()) {
+        (Some(x), Some(y)) => {
+            let mut keys: Vec<&String> = x.keys().chain(y.keys()).collect();
+            keys.sort();
+            keys.dedup();
+            let parts: Vec<String> = keys
+                .into_iter()
+                .filter(|k| x.get(*k) != y.get(*k))
+                .map(|k| {
+                    match (
+                        x.get(k).and_then(Value::as_str),
+                        y.get(k).and_then(Value::as_str),
+                    ) {
+                        // Two long texts (an options' Debug form): where they start to differ.
+                        (Some(p), Some(q)) if p.len() > 80 || q.len() > 80 => {
+                            let at = p
+                                .char_indices()
+                                .zip(q.chars())
+                                .find(|((_, c), d)| c != d)
+                                .map_or(p.len().min(q.len()), |((i, _), _)| i);
+                            let from = p[..at].char_indices().rev().nth(30).map_or(0, |(i, _)| i);
+                            let window = |t: &str| t[from..].chars().take(60).collect::<String>();
+                            format!(
+                                "{k} \"...{}...\" here, \"...{}...\" there",
+                                window(p),
+                                window(q)
+                            )
+                        }
+                        _ => format!("{k} {} here, {} there", short(x.get(k)), short(y.get(k))),
+                    }
+                })
+                .collect();
+            parts.join("; ")
+        }
+        _ => format!("spec {} here, {} there", short(Some(a)), short(Some(b))),
     }
 }
 
