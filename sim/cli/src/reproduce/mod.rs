@@ -1041,11 +1041,19 @@ fn history(
             .iter()
             .enumerate()
             .filter(|(i, _)| *i < 3 || *i + 2 >= k)
-            .map(|(i, r)| format!("{}:{:.4}->{:.4}", i + 1, r.energy_before, r.energy_after))
+            .map(|(i, r)| {
+                format!(
+                    "{}:{:.4}->{:.4} (K lost {:.4})",
+                    i + 1,
+                    r.energy_before,
+                    r.energy_after,
+                    r.impact_loss
+                )
+            })
             .collect();
         let _ = writeln!(
             s,
-            "- energy before->after impact by step [J]: {}",
+            "- energy K + P before->after impact by step [J], P from the stance contact (the old one before, the new one after: the datum moves down the slope with each step, so the totals can rise), and the kinetic energy the impact loses: {}",
             e.join(", ")
         );
         let last = &sim.steps[k - 1];
