@@ -50,12 +50,12 @@ impl Coeff {
     pub fn imag_q(k: Q) -> Self {
         Coeff { re: Q::ZERO, im: k }
     }
-    /// Whether it is exactly 0.
     /// Bits of both parts' numerators and denominators (see [`Q::bits`]).
     pub fn bits(&self) -> u64 {
         self.re.bits() + self.im.bits()
     }
 
+    /// Whether it is exactly 0.
     pub fn is_zero(&self) -> bool {
         self.re.is_zero() && self.im.is_zero()
     }
