@@ -130,53 +130,42 @@ impl Header {
     }
 }
 
-/// The entries two specs differ in, each as `name A here, B there` (a long value shortened):
-/// the whole spec of both, its options' Debug text included, was a kilobyte a side.
+/// The entries two specs differ in, each as `spec: name A here, B there`, a long value shown
+/// from a little before where the two first differ: the whole spec of both, its options' Debug
+/// text included, was a kilobyte a side.
 fn spec_difference(a: &Value, b: &Value) -> String {
-    let short = |v: Option<&Value>| -> String {
-        let t = v.map_or("nothing".to_string(), Value::to_string);
-        if t.chars().count() > 80 {
-            format!("{}...", t.chars().take(77).collect::<String>())
-        } else {
-            t
-        }
+    let text = |v: Option<&Value>| match v {
+        None => "nothing".to_string(),
+        Some(Value::String(s)) => s.clone(),
+        Some(v) => v.to_string(),
     };
-    match (a.as_object(), b.as_object()) {
+    let pair = |p: String, q: String| {
+        if p.chars().count() <= 80 && q.chars().count() <= 80 {
+            return format!("{p} here, {q} there");
+        }
+        let at = p
+            .char_indices()
+            .zip(q.chars())
+            .find(|((_, c), d)| c != d)
+            .map_or(p.len().min(q.len()), |((i, _), _)| i);
+        // The same text up to `at` in both, so `from` is a character boundary of both.
+        let from = p[..at].char_indices().rev().nth(30).map_or(0, |(i, _)| i);
+        let window = |t: &str| t[from..].chars().take(60).collect::<String>();
+        format!("...{}... here, ...{}... there", window(&p), window(&q))
+    };
+    let parts: Vec<String> = match (a.as_object(), b.as_object()) {
         (Some(x), Some(y)) => {
             let mut keys: Vec<&String> = x.keys().chain(y.keys()).collect();
             keys.sort();
             keys.dedup();
-            let parts: Vec<String> = keys
-                .into_iter()
+            keys.into_iter()
                 .filter(|k| x.get(*k) != y.get(*k))
-                .map(|k| {
-                    match (
-                        x.get(k).and_then(Value::as_str),
-                        y.get(k).and_then(Value::as_str),
-                    ) {
-                        // Two long texts (an options' Debug form): where they start to differ.
-                        (Some(p), Some(q)) if p.len() > 80 || q.len() > 80 => {
-                            let at = p
-                                .char_indices()
-                                .zip(q.chars())
-                                .find(|((_, c), d)| c != d)
-                                .map_or(p.len().min(q.len()), |((i, _), _)| i);
-                            let from = p[..at].char_indices().rev().nth(30).map_or(0, |(i, _)| i);
-                            let window = |t: &str| t[from..].chars().take(60).collect::<String>();
-                            format!(
-                                "{k} \"...{}...\" here, \"...{}...\" there",
-                                window(p),
-                                window(q)
-                            )
-                        }
-                        _ => format!("{k} {} here, {} there", short(x.get(k)), short(y.get(k))),
-                    }
-                })
-                .collect();
-            parts.join("; ")
+                .map(|k| format!("{k} {}", pair(text(x.get(k)), text(y.get(k)))))
+                .collect()
         }
-        _ => format!("spec {} here, {} there", short(Some(a)), short(Some(b))),
-    }
+        _ => vec![pair(text(Some(a)), text(Some(b)))],
+    };
+    format!("spec: {}", parts.join("; "))
 }
 
 fn parse(line: &[u8]) -> Result<Header, String> {
