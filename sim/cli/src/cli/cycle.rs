@@ -97,6 +97,12 @@ pub(crate) fn find(
     }
 }
 
+/// ` UNIT` after a printed value, or nothing where the unit is unknown or none.
+fn unit_suffix(unit: Option<&String>) -> String {
+    unit.filter(|u| !u.is_empty())
+        .map_or(String::new(), |u| format!(" {u}"))
+}
+
 /// The shortest proper period j of the period-k cycle `c` (a divisor of k) whose j steps
 /// already bring the section state back (to 1e-6 in every component), with that distance.
 fn shorter_period(w: &dyn Walker, c: &CycleResult, opts: &hybrid::Options) -> Option<(usize, f64)> {
@@ -191,15 +197,17 @@ fn run_model(w: &dyn Walker, a: &CycleArgs) -> Result<String, CliError> {
         c.period,
         if c.period == 1 { "" } else { "s" }
     );
-    for (n, v) in w.state_names().iter().zip(c.section.as_ref()) {
-        s.push_str(&format!("  {n} = {v:.12}\n"));
+    let units = crate::reproduce::state_units(w);
+    for (k, (n, v)) in w.state_names().iter().zip(c.section.as_ref()).enumerate() {
+        s.push_str(&format!("  {n} = {v:.12}{}\n", unit_suffix(units.get(k))));
     }
     s.push_str(&format!(
         "step period {:.9} s, step length {:.9} m, speed {:.9} m/s\n",
         c.step_period, c.step_length, c.speed
     ));
-    for (n, v) in w.descriptor_names().iter().zip(&c.descriptors) {
-        s.push_str(&format!("{n} = {v:.12}\n"));
+    for (k, (n, v)) in w.descriptor_names().iter().zip(&c.descriptors).enumerate() {
+        let unit = w.descriptor_units().get(k).map(|u| u.to_string());
+        s.push_str(&format!("{n} = {v:.12}{}\n", unit_suffix(unit.as_ref())));
     }
     let spans = phases(&*p, &c, &opts);
     if spans.len() > c.period {
@@ -218,7 +226,12 @@ fn run_model(w: &dyn Walker, a: &CycleArgs) -> Result<String, CliError> {
     }
     s.push_str("multipliers:");
     for (re, im) in &c.multipliers {
-        s.push_str(&format!(" {re:.6}{im:+.6}i"));
+        let (re, im) = (
+            super::unsigned_zero(format!("{re:.6}")),
+            super::unsigned_zero(format!("{im:.6}")),
+        );
+        let sign = if im.starts_with('-') { "" } else { "+" };
+        s.push_str(&format!(" {re}{sign}{im}i"));
     }
     if let Some((re, im)) = c.energy_multiplier {
         let [kin, pot] = p.phase_energy(p.section_phase(), c.section.as_ref());

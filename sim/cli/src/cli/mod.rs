@@ -125,3 +125,12 @@ fn dispatch(models: Models, command: Command) -> Result<String, CliError> {
         Command::Bifurcation(a) => bifurcation::run(models, &a),
     }
 }
+
+/// A number printed to fixed decimals without the sign of a value that rounds to zero
+/// (`-0.000000` is `0.000000`: a multiplier of -1e-10 is not negative in a table of six digits).
+pub(crate) fn unsigned_zero(text: String) -> String {
+    match text.strip_prefix('-') {
+        Some(rest) if rest.chars().all(|c| c == '0' || c == '.') => rest.to_string(),
+        _ => text,
+    }
+}

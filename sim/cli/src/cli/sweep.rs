@@ -72,9 +72,21 @@ fn grid_flags(e: SweepError) -> CliError {
     })
 }
 
-/// Human-readable table of one curve; the descriptor column is the model's gait descriptor
-/// (its first, named as its model file names it), `-` for a model without one.
-pub(crate) fn curve_table(r: &CurveResult, gait: Option<GaitDescriptor>) -> String {
+/// Human-readable table of one curve of `w`; the descriptor column is the model's gait
+/// descriptor (its first, named as its model file names it), `-` for a model without one; every
+/// column head names its unit.
+pub(crate) fn curve_table(r: &CurveResult, w: &dyn Walker) -> String {
+    let gait = GaitDescriptor::of(w);
+    let unit = w
+        .parameters()
+        .iter()
+        .find(|p| p.name == r.curve.param)
+        .map_or("", |p| p.unit);
+    let param = if unit.is_empty() {
+        r.curve.param.clone()
+    } else {
+        format!("{}[{unit}]", r.curve.param)
+    };
     let mut s = format!(
         "{}: {} from {} to {} ({} points; {} computed, {} reused from the points file)\n",
         r.curve.label,
@@ -93,17 +105,17 @@ pub(crate) fn curve_table(r: &CurveResult, gait: Option<GaitDescriptor>) -> Stri
     }
     s.push_str(&format!(
         "{:>10} {:>6} {:>11} {:>11} {:>11} {:>11} {:>10} {:>10} {:>7}  period-2 / failure\n",
-        r.curve.param,
+        param,
         "found",
         "period[s]",
-        gait.map_or("descriptor", |g| g.name),
-        "speed",
-        "length",
+        gait.map_or("descriptor".into(), |g| g.column()),
+        "speed[m/s]",
+        "length[m]",
         "max|mu|",
         "min re mu",
         "stable"
     ));
-    let f = |v: Option<f64>| v.map_or("-".to_string(), |x| format!("{x:.6}"));
+    let f = |v: Option<f64>| v.map_or("-".to_string(), |x| super::unsigned_zero(format!("{x:.6}")));
     for p in &r.points {
         let extra = match (p.period2(), p.failure()) {
             (Some(Period2::Found(c2)), _) => format!(
@@ -215,7 +227,7 @@ fn run_model(w: &dyn Walker, a: &SweepArgs) -> Result<String, CliError> {
         });
         return Ok(serde_json::to_string_pretty(&out).expect("JSON") + "\n");
     }
-    let mut s = curve_table(r, GaitDescriptor::of(w));
+    let mut s = curve_table(r, w);
     if let Some(f) = &file {
         s.push_str(&format!("points: {}\n", f.display()));
     }

@@ -771,6 +771,14 @@ pub fn coordinate_units(w: &dyn Walker) -> Vec<String> {
         .unwrap_or_default()
 }
 
+/// The unit of each state component of `w`: its coordinates' (see [`coordinate_units`]), then
+/// theirs per second for the velocities; empty when the model file cannot be read.
+pub fn state_units(w: &dyn Walker) -> Vec<String> {
+    let q = coordinate_units(w);
+    let rates = q.iter().map(|u| format!("{u}/s")).collect::<Vec<_>>();
+    q.iter().cloned().chain(rates).collect()
+}
+
 /// The first descriptor of `w` as `(name, unit, doc)` from its model file (`alpha`, `rad`, `Half
 /// inter-leg angle at impact (eq. 7).`); the name alone, with empty unit and doc, when the file
 /// cannot be read; `None` for a model without descriptors.
