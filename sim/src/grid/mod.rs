@@ -29,8 +29,13 @@ pub fn axis_label(w: &dyn Walker, name: &str) -> String {
 }
 
 /// A grid value for a caption: rounded to 10 significant digits, so 0.44999999999999996 reads
-/// 0.45 (the data files keep the exact value).
+/// 0.45 (the data files keep the exact value); very large or small values in exponent form
+/// (1e308, not 309 digits).
 pub fn short(v: f64) -> String {
     let r: f64 = format!("{v:.9e}").parse().unwrap_or(v);
-    format!("{r}")
+    if r != 0.0 && r.is_finite() && !(1e-5..1e7).contains(&r.abs()) {
+        format!("{r:e}")
+    } else {
+        format!("{r}")
+    }
 }

@@ -53,13 +53,30 @@ impl From<GridError> for CliError {
 /// A short account of a complete atlas.
 fn summary(w: &dyn Walker, spec: &AtlasSpec, units: &[Vec<SweepPoint>]) -> String {
     let all: Vec<&SweepPoint> = units.iter().flatten().collect();
+    // `NAME=VALUE UNIT`, the unit from the model's parameter information.
+    let unit = |name: &str| {
+        w.parameters()
+            .iter()
+            .find(|p| p.name == name)
+            .map_or(String::new(), |p| {
+                if p.unit.is_empty() {
+                    String::new()
+                } else {
+                    format!(" {}", p.unit)
+                }
+            })
+    };
     let dims: Vec<String> = spec
         .axes
         .iter()
         .map(|a| {
             format!(
-                "{} {}..{} ({})",
-                a.name, a.grid.from, a.grid.to, a.grid.points
+                "{} {}..{}{} ({})",
+                a.name,
+                walker_sim::grid::short(a.grid.from),
+                walker_sim::grid::short(a.grid.to),
+                unit(&a.name),
+                a.grid.points
             )
         })
         .collect();
@@ -88,11 +105,22 @@ fn summary(w: &dyn Walker, spec: &AtlasSpec, units: &[Vec<SweepPoint>]) -> Strin
         .filter_map(|(u, p)| p.max_multiplier().map(|m| (m, u, p)))
         .min_by(|a, b| a.0.total_cmp(&b.0));
     if let Some((m, u, p)) = best {
-        s.push_str(&format!(
-            "smallest largest |multiplier|: {m:.6} at {}={}, {}\n",
-            spec.axes[0].name,
+        let first = &spec.axes[0].name;
+        let mut at = vec![format!(
+            "{first}={}{}",
             walker_sim::grid::short(p.value),
-            spec.curve(u).label
+            unit(first)
+        )];
+        at.extend(
+            spec.curve(u)
+                .settings
+                .iter()
+                .filter(|(n, _)| spec.axes.iter().any(|a| &a.name == n))
+                .map(|(n, v)| format!("{n}={}{}", walker_sim::grid::short(*v), unit(n))),
+        );
+        s.push_str(&format!(
+            "smallest largest |multiplier|: {m:.6} at {}\n",
+            at.join(", ")
         ));
     }
     s

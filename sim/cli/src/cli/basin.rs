@@ -64,11 +64,16 @@ fn summary(w: &dyn Walker, spec: &BasinSpec, points: &[BasinPoint]) -> String {
         spec.steps
     );
     if let Some(x) = spec.fixed() {
+        let units = crate::reproduce::state_units(w);
         let fp: Vec<String> = w
             .state_names()
             .iter()
             .zip(x.iter())
-            .map(|(n, v)| format!("{n} = {v:.9}"))
+            .enumerate()
+            .map(|(k, (n, v))| match units.get(k).filter(|u| !u.is_empty()) {
+                Some(u) => format!("{n} = {v:.9} {u}"),
+                None => format!("{n} = {v:.9}"),
+            })
             .collect();
         s.push_str(&format!("fixed point: {}\n", fp.join(", ")));
     }
