@@ -10,7 +10,9 @@ on the telescopic section: the front spoke compressed by the static load, turnin
 the rear spoke at rest length with its tip on the ground. Where no cycle is found it runs
 `walker simulate` from that start and reports the event that ends the sequence. It also follows
 the rigid limit (k large at a fixed damping ratio) and prints markdown tables for
-docs/reproduction.md and one JSON object (--json).
+docs/reproduction.md and one JSON object (--json). The gait tables hold the tips whatever their
+force (`--bilateral`); the first table asks the same with the model's own ground, which only
+pushes, and names the contact that would have to pull.
 
 Run from the repository root after `cargo build --release`:
     python3 bench/study/crossed_frames_telescopic.py [--json OUT.json]
@@ -64,7 +66,7 @@ def study(phi, k, c, rig):
     """One point: the cycle's numbers, or why there is none."""
     sets = ["--set", f"phi={phi}", "--set", f"k={k}", "--set", f"c={c}"]
     guess = start(rig, phi, k)
-    code, out, err = run(["cycle", MODEL, *sets, "--guess", guess, "--json"])
+    code, out, err = run(["cycle", MODEL, *sets, "--guess", guess, "--json", "--bilateral"])
     point = dict(phi=phi, k=k, c=c)
     if code == 0:
         d = json.loads(out)
@@ -79,7 +81,8 @@ def study(phi, k, c, rig):
             max_friction={n: s["max_friction_ratio"]["value"] for n, s in spokes.items()},
             multipliers=d["multipliers"], largest=mods[0], stable=d["stable"])
         return point
-    code, out, _ = run(["simulate", MODEL, *sets, "--init", guess, "--steps", "20", "--json"])
+    code, out, _ = run(["simulate", MODEL, *sets, "--init", guess, "--steps", "20", "--json",
+                        "--bilateral"])
     why = json.loads(out)["outcome"] if code in (0, 1) and out.strip() else {"kind": "error"}
     point.update(found=False, error=err.strip().splitlines()[-1] if err.strip() else "",
                  outcome=why)
@@ -93,7 +96,7 @@ def towards_undamped(phi, k, rig, factor=0.9):
     guess, c, last = start(rig, phi, k), damping(k, 1.0), None
     while c > 1e-3:
         sets = ["--set", f"phi={phi}", "--set", f"k={k}", "--set", f"c={c}"]
-        code, out, err = run(["cycle", MODEL, *sets, "--guess", guess, "--json"])
+        code, out, err = run(["cycle", MODEL, *sets, "--guess", guess, "--json", "--bilateral"])
         if code != 0:
             return dict(phi=phi, k=k, last=last, next_c=c, why=err.strip().splitlines()[-1])
         d = json.loads(out)
@@ -102,6 +105,25 @@ def towards_undamped(phi, k, rig, factor=0.9):
                     largest=max(abs(complex(m["re"], m["im"])) for m in d["multipliers"]))
         c *= factor
     return dict(phi=phi, k=k, last=last, next_c=0.0, why="reached c = 0")
+
+
+def pushing(phi, k, c, rig):
+    """One point with the model's own ground, which only pushes: a gait, or the contact that
+    would have to pull, and when."""
+    sets = ["--set", f"phi={phi}", "--set", f"k={k}", "--set", f"c={c}"]
+    code, out, err = run(["cycle", MODEL, *sets, "--guess", start(rig, phi, k), "--json"])
+    if code == 0:
+        return dict(phi=phi, k=k, c=c, found=True)
+    line = err.strip().splitlines()[-1] if err.strip() else ""
+    m = re.search(r"pull on contact `(\w+)` in step (\d+) at t = ([\d.]+) s", line)
+    f = re.search(r"fall `(\w+)` in step (\d+) at t = ([\d.]+) s", line)
+    if m:
+        why = f"ground_pulls {m.group(1)} (step {m.group(2)} at {float(m.group(3)):.4f} s)"
+    elif f:
+        why = f"fall {f.group(1)} (step {f.group(2)} at {float(f.group(3)):.4f} s)"
+    else:
+        why = short_why(line)
+    return dict(phi=phi, k=k, c=c, found=False, why=why)
 
 
 def damping(k, zeta):
@@ -148,7 +170,7 @@ def running(phi, k, rig, c=0.0):
              theta2_dot=w2)
     guess = ",".join(f"{n}={val!r}" for n, val in v.items())
     code, out, err = run(["cycle", MODEL + "_running", "--set", f"phi={phi}", "--set", f"k={k}",
-                          "--set", f"c={c}", "--guess", guess, "--json"])
+                          "--set", f"c={c}", "--guess", guess, "--json", "--bilateral"])
     if code == 0:
         d = json.loads(out)
         durations = {p["name"]: p["duration"] for p in d["phases"]}
@@ -212,6 +234,8 @@ def main():
             out["damped"].append(study(phi, k, damping(k, a.zeta), rigids[phi]))
             print(f"phi {phi} k {k}: undamped {out['undamped'][-1]['found']}, "
                   f"damped {out['damped'][-1]['found']}", file=sys.stderr)
+    out["pushing"] = [pushing(phi, k, c, rigids[phi]) for phi in SLOPES for k in STIFFNESS
+                      for c in (0.0, damping(k, a.zeta))]
     for k in [1e3, 1e4, 1e5, 1e6]:
         out["rigid_limit"].append(study(0.2, k, damping(k, a.zeta), rigids[0.2]))
     out["towards_undamped"] = [towards_undamped(phi, k, rigids[phi])
@@ -219,6 +243,17 @@ def main():
     out["running"] = [running(phi, k, rigids.get(phi) or rigid(phi), damping(k, zeta))
                       for zeta in [0.0, 0.3, 1.0] for phi in [0.2, 0.3, 0.4, 0.5]
                       for k in [20000.0, 5000.0, 1000.0]]
+    print("## The model's own ground, which only pushes (no --bilateral)\n")
+    ks = STIFFNESS
+    print("| phi \\ k [N/m] | " + " | ".join(f"{k:.0f} (c 0 / zeta {a.zeta})" for k in ks) + " |")
+    print("|---|" + "---|" * len(ks))
+    for phi in SLOPES:
+        cells = []
+        for k in ks:
+            two = [p for p in out["pushing"] if p["phi"] == phi and p["k"] == k]
+            cells.append(" / ".join("gait" if p["found"] else p["why"] for p in two))
+        print(f"| {phi} | " + " | ".join(cells) + " |")
+    print()
     print("## The rigid walker (models/crossed_frames.toml)\n")
     print(rigid_table(rigids))
     print()

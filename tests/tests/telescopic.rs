@@ -675,3 +675,43 @@ fn a_damped_running_gait_on_a_steep_slope() {
     );
     close("at take-off [s]", front.min_normal.t, spans[0].end, 1e-9);
 }
+
+/// The model's ground only pushes, as the tips never pull: the least unstable damped
+/// gait (phi 0.25, k 1000 N/m, damping ratio 1) does not exist with it, its rear tip would have
+/// to pull at its lift-off; with the tips held (`--bilateral`) it does, and `walker cycle` says
+/// how hard the ground pulls (the number docs/reproduction.md and the reference give).
+#[test]
+fn the_tips_never_pull_by_default_and_are_held_on_request() {
+    use walker_tests::cli::{json, walker};
+    let sets = [
+        "--set",
+        "c=89.44271909999159",
+        "--set",
+        "phi=0.25",
+        "--set",
+        "k=1000",
+    ];
+    let mut args = vec!["cycle", "crossed_frames_telescopic"];
+    args.extend(sets);
+    let e = walker(&args).unwrap_err().to_string();
+    assert!(
+        e.contains(
+            "the ground would have to pull on contact `frame2_tip1` in step 0 at t = 0.2926"
+        ),
+        "{e}"
+    );
+    args.extend(["--bilateral", "--json"]);
+    let v = json(&walker(&args).unwrap());
+    assert_eq!(v["ground_contact"], "bilateral");
+    let rear = v["spokes"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|s| s["name"] == "rear")
+        .unwrap();
+    let pull = rear["min_normal_force"]["value"].as_f64().unwrap();
+    assert!(
+        (pull + 45.343616).abs() < 1e-5,
+        "rear tip's smallest normal force {pull} N"
+    );
+}
