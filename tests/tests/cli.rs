@@ -302,10 +302,12 @@ fn impossible_starts_are_refused_with_what_is_wrong() {
         "{e}"
     );
     // A basin's cells get the same checks: moving x and z off the damped gait's fixed point
-    // takes the hub off the front spoke's line (or a contact below the ground).
+    // takes the hub off the front spoke's line (or a contact below the ground). The gait needs
+    // the ground to hold its rear tip at lift-off (`--bilateral`; the model's tips only push).
     let out = walker(&[
         "basin",
         "crossed_frames_telescopic",
+        "--bilateral",
         "--set",
         "phi=0.2",
         "--set",
@@ -795,7 +797,24 @@ fn an_out_folder_that_is_a_file_is_named_once() {
             f,
         ],
     ];
-    for args in commands {
+    // And merging an atlas's shards into it.
+    let shards = std::env::temp_dir().join(format!("walker-out-shards-{}", std::process::id()));
+    let files = walker_tests::grid::run_shards(
+        &[
+            "atlas",
+            "compass_gait",
+            "--param",
+            "gamma=0.02:0.05:2",
+            "--param",
+            "mh=8:12:2",
+        ],
+        &shards,
+        2,
+    );
+    let names: Vec<&str> = files.iter().map(|p| p.to_str().unwrap()).collect();
+    let mut merge = vec!["merge", f];
+    merge.extend(&names);
+    for args in commands.iter().copied().chain([merge.as_slice()]) {
         let e = walker(args).unwrap_err().to_string();
         assert_eq!(
             e,
@@ -804,4 +823,5 @@ fn an_out_folder_that_is_a_file_is_named_once() {
         );
     }
     let _ = std::fs::remove_file(&file);
+    let _ = std::fs::remove_dir_all(&shards);
 }

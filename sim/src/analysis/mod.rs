@@ -134,6 +134,10 @@ impl std::fmt::Display for CycleError {
                 "the fixed-point search did not converge: residual {residual:.3e} after {iterations} iterations"
             ),
             CycleError::Fell(o) => write!(f, "the walker does not complete the cycle: {o}"),
+            CycleError::NoWalkingStart { tried: 0, .. } => write!(
+                f,
+                "no starting state could be made: none of the impact-posture states reached the model's section"
+            ),
             CycleError::NoWalkingStart { tried, commonest } => {
                 write!(f, "none of {tried} starting states gave a walking run")?;
                 match commonest {
