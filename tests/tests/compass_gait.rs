@@ -44,7 +44,7 @@ fn by_modulus(v: &Value) -> Vec<(f64, f64)> {
 /// against the reference, to just above the differences measured when the reference was written
 /// (fixed points 1.5e-10, times and lengths 5e-11, multipliers 2.1e-8: ours are central
 /// differences on the map at rtol 1e-10, the reference's from the variational equations; the
-/// stance foot's smallest normal force 1.1e-8 N).
+/// stance foot's smallest normal force 1.1e-8 N, at gamma 0.05; 2.9e-9 N at 3 degrees).
 fn check(r: &Value, set: Option<f64>) {
     let gamma = r["gamma"].as_f64().unwrap();
     let arg = set.map(|g| format!("gamma={g}"));
@@ -94,11 +94,14 @@ fn check(r: &Value, set: Option<f64>) {
         "{}",
         at("stable")
     );
-    assert_close(
+    let (ours, theirs) = (
         v["min_normal_force"]["value"].as_f64().unwrap(),
         r["min_normal_force"].as_f64().unwrap(),
-        5e-8,
-        &at("smallest normal force [N]"),
+    );
+    assert!(
+        (ours - theirs).abs() < 3e-8,
+        "{}: {ours} N, the reference's {theirs} N",
+        at("smallest normal force")
     );
 }
 

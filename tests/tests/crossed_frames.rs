@@ -39,8 +39,9 @@ fn by_modulus(v: &Value) -> Vec<(f64, f64)> {
 
 /// One point against the reference, to just above the differences measured when the reference
 /// was written (at our default rtol 1e-10): fixed points 3.2e-10 (where our Newton stops at a
-/// residual of 1e-10, which the reference's map confirms), times, angles and speeds 5e-10,
-/// multipliers 2.4e-8 (phi 0.05), K+/K- 1.8e-11, the normal force 4e-9 N.
+/// residual of 1e-10, which the reference's map confirms; the test's 1e-9 is relative above
+/// 1), times, angles and speeds 1.9e-10 relative, multipliers 2.4e-8 (phi 0.05), K+/K-
+/// 1.8e-11, the normal force 4e-9 N.
 fn check(r: &Value) {
     let set = settings(&r["parameters"]);
     let at = |what: &str| format!("{what} at {}", set.join(", "));
@@ -95,11 +96,14 @@ fn check(r: &Value) {
         at("stable")
     );
     let force = &r["min_normal_force"];
-    assert_close(
+    let (ours, theirs) = (
         v["min_normal_force"]["value"].as_f64().unwrap(),
         force["N"].as_f64().unwrap(),
-        2e-8,
-        &at("smallest normal force [N]"),
+    );
+    assert!(
+        (ours - theirs).abs() < 1e-8,
+        "{}: {ours} N, the reference's {theirs} N",
+        at("smallest normal force")
     );
     assert_close(
         v["min_normal_force"]["t"].as_f64().unwrap(),

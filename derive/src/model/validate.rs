@@ -685,11 +685,11 @@ impl<'a> Validator<'a> {
             // A derived value that is not a number (1/(a - 0.5) at a = 0.5, sqrt(a - 1) at
             // a = 0.5) is refused with or without a range: no range contains it.
             let checked = match &p.range {
-                Some(range) => range.check(&p.name, v, &p.unit),
-                None if !v.is_finite() => Err(format!(
+                _ if !v.is_finite() => Err(format!(
                     "parameter `{}` = {v} {} is not a finite number",
                     p.name, p.unit
                 )),
+                Some(range) => range.check(&p.name, v, &p.unit),
                 None => Ok(()),
             };
             if let Err(message) = checked {
@@ -1016,7 +1016,8 @@ fn read_limits(src: &Source, raw: &RawModel) -> Result<Limits, ModelError> {
 }
 
 /// The default value of every parameter: base ones as given, derived ones evaluated from them
-/// (those whose value cannot be computed, e.g. through a division by zero, are left out).
+/// (an infinite or NaN value kept, for `check_ranges` to refuse; one that depends on a parameter
+/// without a value, a limit, left out).
 fn defaults(params: &[Parameter]) -> HashMap<&str, f64> {
     let mut values: HashMap<&str, f64> = HashMap::new();
     let mut derived: Vec<(&str, Expr)> = Vec::new();

@@ -57,9 +57,16 @@ impl From<crate::sweep::SweepError> for GridError {
 
 impl From<crate::plot::PlotError> for GridError {
     fn from(e: crate::plot::PlotError) -> Self {
-        GridError::Io {
-            path: "figure".into(),
-            message: e.to_string(),
+        match e {
+            // The file or folder and the reason, once each.
+            crate::plot::PlotError::Io { path, source } => GridError::Io {
+                path: path.display().to_string(),
+                message: source.to_string(),
+            },
+            e => GridError::Io {
+                path: "figure".into(),
+                message: e.to_string(),
+            },
         }
     }
 }

@@ -1920,12 +1920,30 @@ mod tests {
             Outcome::StepLimit { step: s },
             Outcome::IntegratorFailure { step: s, reason: c },
         ];
+        // Every variant is in `all`: this match has no wildcard, so a new variant does not
+        // compile until it is added here (and to `all` and `KINDS`).
+        for o in &all {
+            match o {
+                Outcome::Walking
+                | Outcome::FellBackward { .. }
+                | Outcome::FellForward { .. }
+                | Outcome::Fall { .. }
+                | Outcome::ContactViolation { .. }
+                | Outcome::ImpulsePulls { .. }
+                | Outcome::TransitionPulls { .. }
+                | Outcome::LiftOffSlips { .. }
+                | Outcome::GroundPulls { .. }
+                | Outcome::ImpactGainsEnergy { .. }
+                | Outcome::RelabelMismatch { .. }
+                | Outcome::StepLimit { .. }
+                | Outcome::IntegratorFailure { .. } => {}
+            }
+        }
         let mut kinds: Vec<&str> = all.iter().map(Outcome::kind).collect();
         let mut listed = Outcome::KINDS.to_vec();
         kinds.sort_unstable();
         listed.sort_unstable();
-        listed.dedup();
-        assert_eq!(kinds, listed);
+        assert_eq!(kinds, listed, "each kind once");
     }
 
     /// The shortcut for a stance angle that is one coordinate gives the weighted sum's value, and
