@@ -243,7 +243,7 @@ fn a_phase_that_never_reaches_the_heel_strike() {
         "[impact]\nfrom = \"two_link\"",
         trap,
         "two_link\"\ndoc",
-        "from phase `two_link` the step never reaches the heel strike (`[impact] from = \"three_link\"`): its transitions lead only among two_link, p3",
+        "from phase `two_link` the step never reaches the heel strike (`[impact] from = three_link`): its transitions lead only among two_link, p3",
         "add a transition from one of these phases towards the phase the impact ends",
     );
 }

@@ -6,6 +6,8 @@ use std::path::PathBuf;
 pub mod alloc_count;
 pub mod cli;
 pub mod grid;
+pub mod reference;
+pub use reference::reference;
 pub mod telescopic;
 
 /// xorshift64* : a tiny seeded generator, so every test sees the same "random" points.
@@ -100,16 +102,6 @@ pub fn floating(l: f64, s: &[f64]) -> walker_sim::model::State {
         w1,
         w2,
     ])
-}
-
-/// The committed output of an independent reference implementation, bench/reference/FILE (the
-/// scripts there are written apart from derive/ and sim/; the tests compare with their numbers).
-pub fn reference(file: &str) -> serde_json::Value {
-    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../bench/reference")
-        .join(file);
-    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-    serde_json::from_str(&text).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
 }
 
 /// Path of a model file in the workspace's `models/`.

@@ -13,33 +13,6 @@ use walker_tests::cli::{json, walker};
 /// The state components in the reference's order.
 const NAMES: [&str; 4] = ["theta1", "theta2", "theta1_dot", "theta2_dot"];
 
-fn numbers(v: &Value) -> Vec<f64> {
-    v.as_array()
-        .expect("an array")
-        .iter()
-        .map(|x| x.as_f64().expect("a number"))
-        .collect()
-}
-
-/// Complex numbers [re, im] or {re, im}, largest modulus first, the upper half-plane's first.
-fn by_modulus(v: &Value) -> Vec<(f64, f64)> {
-    let mut z: Vec<(f64, f64)> = v
-        .as_array()
-        .expect("an array")
-        .iter()
-        .map(|m| match m {
-            Value::Array(a) => (a[0].as_f64().unwrap(), a[1].as_f64().unwrap()),
-            _ => (m["re"].as_f64().unwrap(), m["im"].as_f64().unwrap()),
-        })
-        .collect();
-    z.sort_by(|a, b| {
-        (b.0.hypot(b.1))
-            .total_cmp(&a.0.hypot(a.1))
-            .then(b.1.total_cmp(&a.1))
-    });
-    z
-}
-
 /// `walker cycle compass_gait --json` at the reference's point (3 degrees: the model's own value)
 /// against the reference, to just above the differences measured when the reference was written
 /// (fixed points 1.5e-10, times and lengths 5e-11, multipliers 2.1e-8: ours are central
@@ -54,7 +27,7 @@ fn check(r: &Value, set: Option<f64>) {
     }
     let v = json(&walker(&args).unwrap());
     let at = |what: &str| format!("{what} at gamma {gamma}");
-    let x = numbers(&r["fixed_point"]);
+    let x = walker_tests::reference::numbers(&r["fixed_point"]);
     for (n, b) in NAMES.iter().zip(&x) {
         let a = v["section"][n].as_f64().unwrap();
         assert_close(a, *b, 5e-10, &at(n));
@@ -77,17 +50,12 @@ fn check(r: &Value, set: Option<f64>) {
         2e-10,
         &at("alpha [rad]"),
     );
-    let (ours, theirs) = (
-        by_modulus(&v["multipliers"]),
-        by_modulus(&r["multipliers_variational"]),
+    walker_tests::reference::assert_multipliers(
+        &v["multipliers"],
+        &r["multipliers_variational"],
+        5e-8,
+        &format!("gamma {gamma}"),
     );
-    assert_eq!(ours.len(), theirs.len());
-    for (k, (o, t)) in ours.iter().zip(&theirs).enumerate() {
-        assert!(
-            (o.0 - t.0).hypot(o.1 - t.1) < 5e-8,
-            "multiplier {k} at gamma {gamma}: {o:?}, the reference's {t:?}"
-        );
-    }
     assert_eq!(
         v["stable"].as_bool(),
         r["stable"].as_bool(),

@@ -21,22 +21,6 @@ fn settings(p: &Value) -> Vec<String> {
         .collect()
 }
 
-/// Multipliers [{re, im}], largest modulus first, the upper half-plane's first.
-fn by_modulus(v: &Value) -> Vec<(f64, f64)> {
-    let mut z: Vec<(f64, f64)> = v
-        .as_array()
-        .expect("multipliers")
-        .iter()
-        .map(|m| (m["re"].as_f64().unwrap(), m["im"].as_f64().unwrap()))
-        .collect();
-    z.sort_by(|a, b| {
-        (b.0.hypot(b.1))
-            .total_cmp(&a.0.hypot(a.1))
-            .then(b.1.total_cmp(&a.1))
-    });
-    z
-}
-
 /// One point against the reference, to just above the differences measured when the reference
 /// was written (at our default rtol 1e-10): fixed points 3.2e-10 (where our Newton stops at a
 /// residual of 1e-10, which the reference's map confirms; the test's 1e-9 is relative above
@@ -50,12 +34,7 @@ fn check(r: &Value) {
         args.extend(["--set", s]);
     }
     let v = json(&walker(&args).unwrap());
-    let x: Vec<f64> = r["fixed_point"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|x| x.as_f64().unwrap())
-        .collect();
+    let x = walker_tests::reference::numbers(&r["fixed_point"]);
     for (n, b) in NAMES.iter().zip(&x) {
         assert_close(v["section"][n].as_f64().unwrap(), *b, 1e-9, &at(n));
     }
@@ -77,18 +56,12 @@ fn check(r: &Value) {
         1e-9,
         &at("alpha [rad]"),
     );
-    let (ours, theirs) = (
-        by_modulus(&v["multipliers"]),
-        by_modulus(&r["multipliers_variational"]),
+    walker_tests::reference::assert_multipliers(
+        &v["multipliers"],
+        &r["multipliers_variational"],
+        1e-7,
+        &set.join(", "),
     );
-    assert_eq!(ours.len(), theirs.len());
-    for (k, (o, t)) in ours.iter().zip(&theirs).enumerate() {
-        assert!(
-            (o.0 - t.0).hypot(o.1 - t.1) < 1e-7,
-            "{}: ours {o:?}, the reference's {t:?}",
-            at(&format!("multiplier {k}"))
-        );
-    }
     assert_eq!(
         v["stable"].as_bool(),
         r["stable"].as_bool(),

@@ -15,19 +15,12 @@ use walker_generated::kneed_walker as kw;
 use walker_sim::analysis::{self, CycleOptions, CycleResult};
 use walker_sim::hybrid::{self, Options, StepOutcome};
 use walker_sim::model::Walker;
+use walker_tests::reference::numbers;
 use walker_tests::{assert_close, equations, state, Rng};
 
 fn reference() -> &'static Value {
     static R: OnceLock<Value> = OnceLock::new();
     R.get_or_init(|| walker_tests::reference("kneed_walker.json"))
-}
-
-fn numbers(v: &Value) -> Vec<f64> {
-    v.as_array()
-        .expect("an array")
-        .iter()
-        .map(|x| x.as_f64().expect("a number"))
-        .collect()
 }
 
 fn walker() -> kw::Params {

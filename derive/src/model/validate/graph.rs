@@ -336,21 +336,14 @@ impl Validator<'_> {
                 ));
             }
         }
+        let index = |n: &str| phases.iter().position(|p| p.name == n).expect("validated");
+        let edges: Vec<(usize, usize)> = transitions
+            .iter()
+            .map(|t| (index(&t.from), index(&t.to)))
+            .collect();
         let mut reached = vec![false; phases.len()];
         reached[0] = true;
-        let index = |n: &str| phases.iter().position(|p| p.name == n).expect("validated");
-        loop {
-            let mut grew = false;
-            for t in &transitions {
-                if reached[index(&t.from)] && !reached[index(&t.to)] {
-                    reached[index(&t.to)] = true;
-                    grew = true;
-                }
-            }
-            if !grew {
-                break;
-            }
-        }
+        spread(&mut reached, &edges);
         if let Some(p) = (0..phases.len()).find(|&p| !reached[p]) {
             return Err(self.at(
                 &raw.phase[p].name,
@@ -362,34 +355,33 @@ impl Validator<'_> {
                  remove it",
             ));
         }
-        // Every phase reaches the heel strike: a phase whose transitions lead only into phases
-        // that never strike would be walked round until the phase's time ran out.
+        // Every phase reaches the heel strike (the phases that do, spread backwards along the
+        // transitions): a phase whose transitions lead only into phases that never strike would
+        // be walked round until the phase's time ran out.
+        let struck: Vec<&str> = std::iter::once(strike_from.as_str())
+            .chain(strike_also_from.iter().map(String::as_str))
+            .collect();
         let mut strikes: Vec<bool> = phases
             .iter()
-            .map(|p| strike_from == p.name || strike_also_from.contains(&p.name))
+            .map(|p| struck.contains(&p.name.as_str()))
             .collect();
-        loop {
-            let mut grew = false;
-            for t in &transitions {
-                if strikes[index(&t.to)] && !strikes[index(&t.from)] {
-                    strikes[index(&t.from)] = true;
-                    grew = true;
-                }
-            }
-            if !grew {
-                break;
-            }
-        }
+        let backwards: Vec<(usize, usize)> = edges.iter().map(|&(a, b)| (b, a)).collect();
+        spread(&mut strikes, &backwards);
         if let Some(p) = (0..phases.len()).find(|&p| !strikes[p]) {
+            // Where the step can go from there: phases that never strike either.
+            let mut ahead = vec![false; phases.len()];
+            ahead[p] = true;
+            spread(&mut ahead, &edges);
             let trapped: Vec<&str> = (0..phases.len())
-                .filter(|&q| !strikes[q])
+                .filter(|&q| ahead[q])
                 .map(|q| phases[q].name.as_str())
                 .collect();
             return Err(self.at(
                 &raw.phase[p].name,
                 format!(
-                    "from phase `{}` the step never reaches the heel strike (`[impact] from = \"{strike_from}\"`): its transitions lead only among {}",
+                    "from phase `{}` the step never reaches the heel strike (`[impact] from = {}`): its transitions lead only among {}",
                     phases[p].name,
+                    list(&struck),
                     list(&trapped)
                 ),
                 "add a transition from one of these phases towards the phase the impact ends, or \
@@ -627,5 +619,21 @@ impl Validator<'_> {
             }
         }
         Ok(out)
+    }
+}
+
+/// Marks every phase reachable along `edges` (from, to) from those already marked.
+fn spread(marked: &mut [bool], edges: &[(usize, usize)]) {
+    loop {
+        let mut grew = false;
+        for &(from, to) in edges {
+            if marked[from] && !marked[to] {
+                marked[to] = true;
+                grew = true;
+            }
+        }
+        if !grew {
+            break;
+        }
     }
 }
