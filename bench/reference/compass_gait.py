@@ -588,8 +588,8 @@ def locate_flip(x_lo, g_lo, x_hi, g_hi, k=1, tol=1e-10):
             if side >= 2:
                 f_lo *= 0.5
         if abs(g_hi - g_lo) < tol or f == 0.0:
-            break
-    return g, xg
+            return g, xg
+    raise StepError(f"flip not located to {tol} rad in 60 secant steps (bracket {g_lo}..{g_hi})")
 
 
 def main():
