@@ -151,6 +151,35 @@ fn merge_rejects_missing_duplicate_foreign_and_incomplete_shards() {
         "{e}"
     );
 
+    // Headers edited alike to a grid no run would take: refused before anything is allocated,
+    // an axis of more points than a sweep takes and a product of axes above the grid cap.
+    let edited = |from: &str, to: &str, tag: &str| -> Vec<PathBuf> {
+        files
+            .iter()
+            .enumerate()
+            .map(|(i, f)| {
+                let p = other.join(format!("{tag}{i}.jsonl"));
+                std::fs::copy(f, &p).unwrap();
+                edit_header(&p, from, to);
+                p
+            })
+            .collect()
+    };
+    let e = err(&edited("\"points\":5", "\"points\":1000000000000", "axis"));
+    assert!(
+        e.contains("spec is unreadable") && e.contains("more than a sweep takes"),
+        "{e}"
+    );
+    let both: Vec<PathBuf> = edited("\"points\":5", "\"points\":100000", "grid");
+    for p in &both {
+        edit_header(p, "\"points\":3", "\"points\":100000");
+    }
+    let e = err(&both);
+    assert!(
+        e.contains("100000 x 100000 points is more than a run takes"),
+        "{e}"
+    );
+
     // Not a shard file at all.
     let junk = other.join("junk.jsonl");
     std::fs::write(&junk, "hello\n").unwrap();

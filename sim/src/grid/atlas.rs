@@ -395,6 +395,7 @@ pub fn collect(
     points: impl IntoIterator<Item = SweepPoint>,
     owner: impl Fn(usize) -> String,
 ) -> Result<Vec<Vec<SweepPoint>>, GridError> {
+    super::checked_size(&spec.axes)?;
     let mut by_key: std::collections::HashMap<(String, usize), SweepPoint> = Default::default();
     for p in points {
         by_key.insert((p.curve.clone(), p.index), p);

@@ -189,6 +189,7 @@ pub fn run(
     invalid: &(dyn Fn(&State) -> Option<&'static str> + Sync),
     progress: &dyn Progress,
 ) -> Result<(Vec<BasinPoint>, usize), GridError> {
+    super::checked_size(&spec.axes)?;
     let at = spec.components(w)?;
     let fixed = spec
         .fixed()
@@ -238,6 +239,7 @@ pub fn collect(
     points: impl IntoIterator<Item = BasinPoint>,
     owner: impl Fn(usize) -> String,
 ) -> Result<Vec<BasinPoint>, GridError> {
+    super::checked_size(&spec.axes)?;
     let key = spec.key(w);
     let mut by_index: std::collections::HashMap<usize, BasinPoint> = Default::default();
     for p in points.into_iter().filter(|p| p.key == key) {

@@ -14,11 +14,32 @@ pub mod header;
 pub mod shard;
 
 use crate::model::Walker;
+use header::GridError;
 
 /// Most points an atlas or basin grid may have in all (the product of its axes' N): each point's
 /// result is held in memory until the grid's files are written, and a grid of 10^5 points per
 /// axis asked for 10^15 of them (an allocation of 960 GB that aborted the run).
 pub const MAX_GRID_POINTS: usize = 1_000_000;
+
+/// The number of points of a grid over `axes` (the product of their N), or a usage error where
+/// it is above [`MAX_GRID_POINTS`] (or overflows): checked where a grid is given on the command
+/// line and again where one is read back from a spec (a shard header, a points file), whose
+/// axes nothing else bounds.
+pub fn checked_size(axes: &[atlas::Axis]) -> Result<usize, GridError> {
+    let total = axes
+        .iter()
+        .try_fold(1usize, |n, a| n.checked_mul(a.grid.points));
+    match total {
+        Some(n) if n <= MAX_GRID_POINTS => Ok(n),
+        _ => {
+            let sizes: Vec<String> = axes.iter().map(|a| a.grid.points.to_string()).collect();
+            Err(GridError::Usage(format!(
+                "a grid of {} points is more than a run takes (at most {MAX_GRID_POINTS} in all, the product of the axes' N): use fewer points per axis",
+                sizes.join(" x ")
+            )))
+        }
+    }
+}
 
 /// Axis description: a parameter with its unit (`r [m]`), or a state component as named.
 pub fn axis_label(w: &dyn Walker, name: &str) -> String {

@@ -34,8 +34,10 @@ pub use point::{
     Cycle2, FailureKind, FoundCycle, Method, Period2, PointFailure, PointOutcome, SweepPoint,
 };
 
-/// A grid of parameter values, `from` to `to` inclusive in `points` equal steps.
+/// A grid of parameter values, `from` to `to` inclusive in `points` equal steps. Read back (from
+/// a shard header's spec) through [`Grid::new`]'s checks, as it is built from the command line.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(try_from = "UncheckedGrid")]
 pub struct Grid {
     /// First grid value (in the swept parameter's unit).
     pub from: f64,
@@ -88,6 +90,21 @@ pub enum SweepError {
 
 /// The largest grid a sweep or surface accepts.
 pub const MAX_POINTS: usize = 100_000;
+
+/// A grid as written, before [`Grid::new`] checks it.
+#[derive(Deserialize)]
+struct UncheckedGrid {
+    from: f64,
+    to: f64,
+    points: usize,
+}
+
+impl TryFrom<UncheckedGrid> for Grid {
+    type Error = SweepError;
+    fn try_from(g: UncheckedGrid) -> Result<Self, SweepError> {
+        Grid::new(g.from, g.to, g.points)
+    }
+}
 
 impl Grid {
     /// A checked grid: finite bounds and width, `from < to` (unless one point), `points >= 1`.

@@ -8,7 +8,6 @@ use std::path::{Path, PathBuf};
 use walker_sim::grid::atlas::Axis;
 use walker_sim::grid::header::ShardFile;
 use walker_sim::grid::shard::Shard;
-use walker_sim::grid::MAX_GRID_POINTS;
 
 /// The flags of every grid command after its axes and settings: output, shard, tolerances.
 #[derive(clap::Args, Debug)]
@@ -66,16 +65,7 @@ pub(crate) fn axes(
             axes.len()
         )));
     }
-    let total = axes
-        .iter()
-        .try_fold(1usize, |n, a| n.checked_mul(a.grid.points));
-    if total.is_none_or(|n| n > MAX_GRID_POINTS) {
-        let sizes: Vec<String> = axes.iter().map(|a| a.grid.points.to_string()).collect();
-        return Err(CliError::Usage(format!(
-            "a grid of {} points is more than a run takes (at most {MAX_GRID_POINTS} in all, the product of the axes' N): use fewer points per axis",
-            sizes.join(" x ")
-        )));
-    }
+    walker_sim::grid::checked_size(&axes)?;
     for (i, a) in axes.iter().enumerate() {
         if axes[..i].iter().any(|b| b.name == a.name) {
             return Err(CliError::Usage(format!("{flag} {} is given twice", a.name)));
