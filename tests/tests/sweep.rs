@@ -590,3 +590,54 @@ fn a_points_file_of_the_other_ground_mode_is_not_reused() {
     assert_eq!(run(&["--out", out, "--unilateral"])["reused"], 2);
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn the_sweep_table_keeps_its_columns_for_large_and_small_values() {
+    // g of 20000 m/s^2 (ten characters at five decimals) and slopes of 1e-4 rad (no digit at
+    // five decimals): every row's `found` ends under the header's, and the small value reads
+    // as itself.
+    let table = |param: &str, from: &str, to: &str, n: &str| {
+        walker_tests::cli::walker(&[
+            "sweep",
+            "compass_gait",
+            "--param",
+            param,
+            "--from",
+            from,
+            "--to",
+            to,
+            "--steps",
+            n,
+            "--quiet",
+        ])
+        .unwrap()
+    };
+    // Where the second column ends: the end of a line's second word.
+    let second_end = |l: &str| {
+        let start = l.len() - l.trim_start().len();
+        let first = start + l[start..].find(' ').unwrap();
+        let rest = &l[first..];
+        let second = first + rest.len() - rest.trim_start().len();
+        second + l[second..].find(' ').unwrap()
+    };
+    for out in [
+        table("g", "9.81", "20000", "2"),
+        table("gamma", "0", "0.0002", "3"),
+    ] {
+        let lines: Vec<&str> = out
+            .lines()
+            .skip(1)
+            .take_while(|l| !l.starts_with("no "))
+            .collect();
+        assert!(lines.len() >= 3, "{out}");
+        assert!(
+            lines.iter().all(|l| second_end(l) == second_end(lines[0])),
+            "{out}"
+        );
+    }
+    let small = table("gamma", "0", "0.0002", "3");
+    assert!(
+        small.contains("\n1.00000e-4 ") && small.contains("\n2.00000e-4 "),
+        "{small}"
+    );
+}

@@ -157,7 +157,7 @@ fn sweep_shows_the_gait_descriptor_by_its_name() {
         .find(|l| l.contains("period[s]"))
         .expect("a table header");
     assert!(
-        header.split_whitespace().any(|c| c == "half_angle"),
+        header.split_whitespace().any(|c| c == "half_angle[rad]"),
         "{out}"
     );
     let rows: Vec<&str> = out
@@ -172,6 +172,13 @@ fn sweep_shows_the_gait_descriptor_by_its_name() {
             .parse()
             .unwrap_or_else(|_| panic!("half_angle column: {r}"));
         assert!(d > 0.0, "{r}");
+        // The column is as wide as its head: the value ends under it.
+        let head_end = header.find("half_angle[rad]").unwrap() + "half_angle[rad]".len();
+        let value_end = r[..head_end].trim_end().len();
+        assert!(
+            value_end == head_end && r[..head_end].ends_with(cols[3]),
+            "{header}\n{r}"
+        );
     }
 }
 

@@ -103,12 +103,32 @@ pub(crate) fn curve_table(r: &CurveResult, w: &dyn Walker) -> String {
             r.unreadable_lines
         ));
     }
+    // The swept value: five decimals, or five significant digits in exponent form where the
+    // decimals would show none (a damping of 1e-7 N s/m is not 0.00000); the column as wide as
+    // its widest entry, so a stiffness of 20000.00000 N/m keeps the table aligned.
+    let value = |v: f64| {
+        if v != 0.0 && v.abs() < 1e-3 {
+            format!("{v:.5e}")
+        } else {
+            super::unsigned_zero(format!("{v:.5}"))
+        }
+    };
+    let width = r
+        .points
+        .iter()
+        .map(|p| value(p.value).len())
+        .chain([param.len(), 10])
+        .max()
+        .unwrap_or(10);
+    // The descriptor's head as declared (`half_angle[rad]`): its column as wide as that.
+    let descriptor = gait.map_or("descriptor".into(), |g| g.column());
+    let dw = descriptor.len().max(11);
     s.push_str(&format!(
-        "{:>10} {:>6} {:>11} {:>11} {:>11} {:>11} {:>10} {:>10} {:>7}  period-2 / failure\n",
+        "{:>width$} {:>6} {:>11} {:>dw$} {:>11} {:>11} {:>10} {:>10} {:>7}  period-2 / failure\n",
         param,
         "found",
         "period[s]",
-        gait.map_or("descriptor".into(), |g| g.column()),
+        descriptor,
         "speed[m/s]",
         "length[m]",
         "max|mu|",
@@ -128,8 +148,8 @@ pub(crate) fn curve_table(r: &CurveResult, w: &dyn Walker) -> String {
             (None, None) => String::new(),
         };
         s.push_str(&format!(
-            "{:>10.5} {:>6} {:>11} {:>11} {:>11} {:>11} {:>10} {:>10} {:>7}  {}\n",
-            p.value,
+            "{:>width$} {:>6} {:>11} {:>dw$} {:>11} {:>11} {:>10} {:>10} {:>7}  {}\n",
+            value(p.value),
             p.found(),
             f(p.step_period()),
             f(gait.and_then(|g| p.descriptor(g.name))),
