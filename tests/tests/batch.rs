@@ -312,6 +312,20 @@ fn a_bad_starts_file_is_refused_with_its_line() {
         "{e}"
     );
     assert_eq!(e.exit_code(), 2);
+    // Columns count characters, not bytes: each `θ` (two bytes) is one column.
+    let mut bytes = "θθθ ".as_bytes().to_vec();
+    bytes.push(0xb0);
+    std::fs::write(&path, bytes).unwrap();
+    let e = walker(&[
+        "batch",
+        "crossed_frames",
+        "--starts",
+        path.to_str().unwrap(),
+        "--steps",
+        "1",
+    ])
+    .unwrap_err();
+    assert!(e.to_string().contains("line 1, column 5: not UTF-8"), "{e}");
     let e = batch_error("empty.csv", "");
     assert!(e.contains("no header"), "{e}");
     let e = batch_error("comments.csv", "# nothing\n\n");

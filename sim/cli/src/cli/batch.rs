@@ -73,9 +73,13 @@ fn read_starts(w: &dyn Walker, path: &std::path::Path) -> Result<Vec<starts::Sta
             .rposition(|b| *b == b'\n')
             .map_or(0, |i| i + 1);
         let line = 1 + e.as_bytes()[..at].iter().filter(|b| **b == b'\n').count();
+        // The column in characters, as an editor counts it: the line up to the bad byte is
+        // valid UTF-8 (`valid_up_to`), so its characters can be counted.
+        let column = 1 + String::from_utf8_lossy(&e.as_bytes()[line_start..at])
+            .chars()
+            .count();
         CliError::Usage(format!(
-            "{shown}: line {line}, column {}: not UTF-8 (byte 0x{:02x}): a starts file is UTF-8 (or ASCII) text",
-            at - line_start + 1,
+            "{shown}: line {line}, column {column}: not UTF-8 (byte 0x{:02x}): a starts file is UTF-8 (or ASCII) text",
             e.as_bytes()[at]
         ))
     })?;
