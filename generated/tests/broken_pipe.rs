@@ -1,5 +1,6 @@
 //! The `walker` binary itself: a reader that closes the pipe early (`walker ... | head -1`) ends
-//! the run quietly with exit code 0, not with a panic.
+//! the run quietly with exit code 0, not with a panic; a RAYON_NUM_THREADS that is no thread count
+//! is a usage error before the command runs.
 
 use std::io::Read;
 use std::process::{Command, Stdio};
@@ -24,4 +25,33 @@ fn a_closed_stdout_is_not_a_panic() {
     let status = child.wait().unwrap();
     assert!(!stderr.contains("panicked"), "stderr: {stderr}");
     assert!(status.success(), "exit {status:?}, stderr: {stderr}");
+}
+
+#[test]
+fn a_thread_count_that_is_no_count_is_an_error_before_the_run() {
+    // (100000 threads hung the run starting them; `abc` fell back to every core unsaid.)
+    for (value, says) in [
+        ("abc", "is not a number of threads"),
+        ("100000", "at most 1024"),
+    ] {
+        let out = Command::new(env!("CARGO_BIN_EXE_walker"))
+            .args(["cycle", "compass_gait"])
+            .env("RAYON_NUM_THREADS", value)
+            .output()
+            .expect("the walker binary runs");
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{value}: {stderr}");
+        assert!(stderr.contains(says), "{value}: {stderr}");
+        assert!(out.stdout.is_empty(), "{value}");
+    }
+    let out = Command::new(env!("CARGO_BIN_EXE_walker"))
+        .args(["cycle", "compass_gait", "--json"])
+        .env("RAYON_NUM_THREADS", "1")
+        .output()
+        .expect("the walker binary runs");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
 }

@@ -23,6 +23,7 @@ mod simulate;
 mod start;
 mod surface;
 mod sweep;
+mod threads;
 mod tolerance;
 
 pub use error::CliError;
@@ -87,7 +88,7 @@ pub fn main(models: Models) -> std::process::ExitCode {
         Ok(c) => c,
         Err(e) => e.exit(),
     };
-    match dispatch(models, cli.command) {
+    match threads::global_pool().and_then(|()| dispatch(models, cli.command)) {
         Ok(out) => {
             // A reader that stops early (`walker ... | head`) closes the pipe: that is not an
             // error of the run (print! would panic on it).
