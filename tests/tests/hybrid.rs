@@ -263,6 +263,39 @@ fn identical_runs_are_bitwise_equal() {
     }
 }
 
+/// `simulate_reporting` reports one unit per step taken, out of the steps asked for, and the
+/// same walk as `simulate`: the 11 steps of a run that falls in its twelfth, none of a run
+/// that falls in its first.
+#[test]
+fn a_simulation_reports_each_step_it_takes() {
+    use std::sync::Mutex;
+    #[derive(Default)]
+    struct Seen(Mutex<(u64, u64, u64)>);
+    impl walker_sim::progress::Progress for Seen {
+        fn start(&self, _: &str, total: u64) {
+            self.0.lock().unwrap().0 = total;
+        }
+        fn advance(&self, n: u64) {
+            self.0.lock().unwrap().1 += n;
+        }
+        fn finish(&self) {
+            self.0.lock().unwrap().2 += 1;
+        }
+    }
+    let p = cf::Params::default();
+    for (x0, walked) in [
+        (state(&[-0.4, 0.4 - FRAC_PI_2, 2.0, 2.4]), 11),
+        (state(&[-0.2, 0.2 - FRAC_PI_2, 0.5, 0.4]), 0),
+    ] {
+        let seen = Seen::default();
+        let sim = hybrid::simulate_reporting(&p, &x0, 12, &Options::default(), false, &seen);
+        let plain = hybrid::simulate(&p, &x0, 12, &Options::default(), false);
+        assert_eq!(sim.outcome, plain.outcome);
+        assert_eq!(sim.steps.len(), walked);
+        assert_eq!(*seen.0.lock().unwrap(), (12, walked as u64, 1));
+    }
+}
+
 /// The swing frame barely spins, so the stance frame carries the hub forward over the swing
 /// frame's rear spoke (frame2_tip1), which reaches the ground before the swing spoke does.
 #[test]

@@ -1829,6 +1829,40 @@ pub fn simulate(
     opts: &Options,
     record_trajectory: bool,
 ) -> Simulation {
+    simulate_reporting(
+        w,
+        x0,
+        steps,
+        opts,
+        record_trajectory,
+        &crate::progress::NoProgress,
+    )
+}
+
+/// [`simulate`], reporting each step taken to `progress` (stage "simulate", `steps` units; a
+/// fall ends the stage early).
+pub fn simulate_reporting(
+    w: &dyn Walker,
+    x0: &State,
+    steps: usize,
+    opts: &Options,
+    record_trajectory: bool,
+    progress: &dyn crate::progress::Progress,
+) -> Simulation {
+    progress.start("simulate", steps as u64);
+    let sim = simulate_steps(w, x0, steps, opts, record_trajectory, progress);
+    progress.finish();
+    sim
+}
+
+fn simulate_steps(
+    w: &dyn Walker,
+    x0: &State,
+    steps: usize,
+    opts: &Options,
+    record_trajectory: bool,
+    progress: &dyn crate::progress::Progress,
+) -> Simulation {
     // Capacity grows with the walk: `steps` is a limit, not a promise (a walker may fall at once).
     let mut records = Vec::with_capacity(steps.min(1024));
     let mut traj: Option<Vec<(f64, State, f64)>> = record_trajectory.then(Vec::new);
@@ -1855,6 +1889,7 @@ pub fn simulate(
                     v.push((t_global, post, total_energy_in(w, w.section_phase(), &post)));
                 }
                 x = post;
+                progress.advance(1);
                 continue;
             }
             other => Outcome::of_step(w, k, &other).unwrap_or(Outcome::Walking),

@@ -27,6 +27,9 @@ pub struct SimulateArgs {
     /// as MODEL_simulation.svg/.png/.csv/.json.
     #[arg(long, value_name = "DIR")]
     pub plot: Option<std::path::PathBuf>,
+    /// No progress bar (it is drawn on stderr when stderr is a terminal).
+    #[arg(long)]
+    pub quiet: bool,
     #[command(flatten)]
     pub tol: ToleranceArgs,
 }
@@ -272,7 +275,11 @@ fn run_model(w: &dyn Walker, a: &SimulateArgs) -> Result<String, CliError> {
     } else {
         x0
     };
-    let sim = hybrid::simulate(&*p, &x0, a.steps, &opts, a.plot.is_some());
+    let bar = super::progress::Bar::with_template(
+        a.quiet,
+        "{msg} [{bar:30}] {pos}/{len} steps ({elapsed}, eta {eta})",
+    );
+    let sim = hybrid::simulate_reporting(&*p, &x0, a.steps, &opts, a.plot.is_some(), &bar);
     let mut written = String::new();
     if let (Some(dir), Some(tr)) = (&a.plot, &sim.trajectory) {
         let name = format!("{}_simulation", w.name());
