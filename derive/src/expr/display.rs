@@ -114,16 +114,23 @@ pub fn common_base(angles: &[Angle]) -> Option<Angle> {
     let first = angles.first()?;
     let g0 = first.iter().fold(0i32, |g, (_, k)| g.gcd(k));
     let dir: Angle = first.iter().map(|(s, k)| (*s, k / g0)).collect();
-    let mut g = 0i32;
+    let mut multiples = Vec::with_capacity(angles.len());
     for a in angles {
         if a.len() != dir.len() || a.iter().zip(&dir).any(|(x, y)| x.0 != y.0) {
             return None;
         }
         let n = a[0].1 / dir[0].1;
-        if a.iter().zip(&dir).any(|(x, y)| x.1 != n * y.1) || n.abs() > MAX_BASE_MULTIPLE {
+        if a.iter().zip(&dir).any(|(x, y)| x.1 != n * y.1) {
             return None;
         }
-        g = g.gcd(&n);
+        multiples.push(n);
+    }
+    // The base is the direction times the multiples' gcd; the cap is on the multiples of the
+    // base (20 theta and 40 theta print as cos(20 theta) and its double, not as degree-40
+    // polynomials in cos(theta), nor refused for 40 > 16).
+    let g = multiples.iter().fold(0i32, |g, n| g.gcd(n));
+    if g == 0 || multiples.iter().any(|n| (n / g).abs() > MAX_BASE_MULTIPLE) {
+        return None;
     }
     Some(dir.into_iter().map(|(s, k)| (s, k * g)).collect())
 }
@@ -333,5 +340,26 @@ impl Expr {
     pub fn print_base(exprs: &[&Expr]) -> Option<Angle> {
         let all: Vec<Angle> = exprs.iter().flat_map(|e| e.angles()).collect();
         common_base(&all)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_base_is_the_multiples_gcd_and_the_cap_counts_multiples_of_it() {
+        let th = Name::new("theta");
+        let ph = Name::new("phi");
+        let a = |k: i32| -> Angle { vec![(th, k)] };
+        let pair = |k: i32, j: i32| -> Angle { vec![(th, k), (ph, j)] };
+        assert_eq!(common_base(&[a(2), a(4)]), Some(a(2)));
+        assert_eq!(common_base(&[a(20), a(40)]), Some(a(20)));
+        assert_eq!(common_base(&[a(3), a(48)]), Some(a(3)));
+        assert_eq!(common_base(&[a(1), a(17)]), None);
+        assert_eq!(common_base(&[a(3), a(51)]), None);
+        assert_eq!(common_base(&[pair(1, 1), pair(2, 2)]), Some(pair(1, 1)));
+        assert_eq!(common_base(&[pair(1, 1), pair(1, 2)]), None);
+        assert_eq!(common_base(&[]), None);
     }
 }
