@@ -58,3 +58,32 @@ pub fn edit_header(path: &Path, from: &str, to: &str) {
     assert!(head.contains(from), "{head} has no {from}");
     std::fs::write(path, format!("{}\n{rest}", head.replacen(from, to, 1))).unwrap();
 }
+
+/// Rewrites the spec of a shard file's header (its first line, JSON) with `edit`.
+pub fn edit_spec(path: &Path, edit: impl Fn(&mut serde_json::Value)) {
+    let text = std::fs::read_to_string(path).unwrap();
+    let (head, rest) = text.split_once('\n').unwrap();
+    let mut h: serde_json::Value = serde_json::from_str(head).unwrap();
+    edit(&mut h["spec"]);
+    std::fs::write(path, format!("{h}\n{rest}")).unwrap();
+}
+
+/// Copies of the shard files `files` into `dir` (named TAG0.jsonl, ...), every header's spec
+/// rewritten alike with `edit`: shards that agree with each other on a spec no command builds.
+pub fn with_spec(
+    files: &[PathBuf],
+    dir: &Path,
+    tag: &str,
+    edit: impl Fn(&mut serde_json::Value),
+) -> Vec<PathBuf> {
+    files
+        .iter()
+        .enumerate()
+        .map(|(i, f)| {
+            let p = dir.join(format!("{tag}{i}.jsonl"));
+            std::fs::copy(f, &p).unwrap();
+            edit_spec(&p, &edit);
+            p
+        })
+        .collect()
+}

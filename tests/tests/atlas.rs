@@ -5,7 +5,7 @@
 use std::path::PathBuf;
 use walker_sim::grid::shard::Shard;
 use walker_tests::cli::{json, walker};
-use walker_tests::grid::{assert_same_files, edit_header, merge, run_shards, temp_dir};
+use walker_tests::grid::{assert_same_files, edit_header, merge, run_shards, temp_dir, with_spec};
 
 const GRID: [&str; 6] = [
     "atlas",
@@ -179,6 +179,32 @@ fn merge_rejects_missing_duplicate_foreign_and_incomplete_shards() {
         e.contains("100000 x 100000 points is more than a run takes"),
         "{e}"
     );
+
+    // Axes no atlas has, alike in every header: none, a name twice, four.
+    let axes = |edit: fn(&mut Vec<serde_json::Value>), tag: &str| {
+        let shards = with_spec(&files, &other, tag, |spec| {
+            edit(spec["axes"].as_array_mut().unwrap())
+        });
+        err(&shards)
+    };
+    let e = axes(|a| a.clear(), "none");
+    assert!(
+        e.contains("the grid has 0 axes; this kind of grid has 2 to 3"),
+        "{e}"
+    );
+    let e = axes(|a| a.push(a[1].clone()), "twice");
+    assert!(e.contains("the grid varies `mh` on two axes"), "{e}");
+    let e = axes(
+        |a| {
+            for name in ["m", "a"] {
+                let mut x = a[1].clone();
+                x["name"] = name.into();
+                a.push(x);
+            }
+        },
+        "four",
+    );
+    assert!(e.contains("the grid has 4 axes"), "{e}");
 
     // Not a shard file at all.
     let junk = other.join("junk.jsonl");

@@ -4,7 +4,7 @@
 
 use std::path::PathBuf;
 use walker_tests::cli::{json, walker};
-use walker_tests::grid::{assert_same_files, merge, run_shards, temp_dir};
+use walker_tests::grid::{assert_same_files, merge, run_shards, temp_dir, with_spec};
 
 const FILES: [&str; 4] = ["csv", "json", "svg", "png"];
 
@@ -82,6 +82,25 @@ fn sharded_basin_merges_into_the_unsharded_one_and_resumes() {
     assert_same_files(&whole, &out, STEM, &FILES);
     let e = merge(&out, &files[1..]).unwrap_err().to_string();
     assert!(e.contains("missing"), "{e}");
+    // Headers edited alike to one axis, or to a component on both: refused, not indexed.
+    let edited = temp_dir("basin-edited");
+    let one = with_spec(&files, &edited, "one", |spec| {
+        spec["axes"].as_array_mut().unwrap().pop();
+    });
+    let e = merge(&out, &one).unwrap_err().to_string();
+    assert!(
+        e.contains("the grid has 1 axis; this kind of grid has 2"),
+        "{e}"
+    );
+    let twice = with_spec(&files, &edited, "twice", |spec| {
+        let first = spec["axes"][0].clone();
+        spec["axes"][1] = first;
+    });
+    let e = merge(&out, &twice).unwrap_err().to_string();
+    assert!(
+        e.contains("the grid varies `theta1_dot` on two axes"),
+        "{e}"
+    );
 
     // Shard 0 of 3 owns rows 0 and 3 (12 starts); cut it to its header and 4 points.
     let path: PathBuf = files[0].clone();

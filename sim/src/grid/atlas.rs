@@ -115,6 +115,12 @@ impl AtlasSpec {
         s
     }
 
+    /// The spec as `walker atlas` builds it: two or three distinct axes, at most
+    /// [`super::MAX_GRID_POINTS`] points in all (see [`super::check_axes`]).
+    pub fn check(&self) -> Result<usize, GridError> {
+        super::check_axes(&self.axes, 2, 3)
+    }
+
     /// The sweep options of every line.
     pub fn sweep_options(&self) -> SweepOptions {
         let base = CycleOptions::default();
@@ -395,7 +401,7 @@ pub fn collect(
     points: impl IntoIterator<Item = SweepPoint>,
     owner: impl Fn(usize) -> String,
 ) -> Result<Vec<Vec<SweepPoint>>, GridError> {
-    super::checked_size(&spec.axes)?;
+    spec.check()?;
     let mut by_key: std::collections::HashMap<(String, usize), SweepPoint> = Default::default();
     for p in points {
         by_key.insert((p.curve.clone(), p.index), p);

@@ -122,8 +122,15 @@ impl BasinSpec {
         format!("{}#{:016x}|{h:016x}", w.name(), w.model_hash())
     }
 
+    /// The spec as `walker basin` builds it: two distinct axes, at most
+    /// [`super::MAX_GRID_POINTS`] starts in all (see [`super::check_axes`]).
+    pub fn check(&self) -> Result<usize, GridError> {
+        super::check_axes(&self.axes, 2, 2)
+    }
+
     /// Indices of the varied components in the state.
     pub fn components(&self, w: &dyn Walker) -> Result<[usize; 2], GridError> {
+        self.check()?;
         let find = |n: &str| {
             w.state_names().iter().position(|s| *s == n).ok_or_else(|| {
                 GridError::Usage(format!(
@@ -189,7 +196,7 @@ pub fn run(
     invalid: &(dyn Fn(&State) -> Option<&'static str> + Sync),
     progress: &dyn Progress,
 ) -> Result<(Vec<BasinPoint>, usize), GridError> {
-    super::checked_size(&spec.axes)?;
+    spec.check()?;
     let at = spec.components(w)?;
     let fixed = spec
         .fixed()
@@ -239,7 +246,7 @@ pub fn collect(
     points: impl IntoIterator<Item = BasinPoint>,
     owner: impl Fn(usize) -> String,
 ) -> Result<Vec<BasinPoint>, GridError> {
-    super::checked_size(&spec.axes)?;
+    spec.check()?;
     let key = spec.key(w);
     let mut by_index: std::collections::HashMap<usize, BasinPoint> = Default::default();
     for p in points.into_iter().filter(|p| p.key == key) {

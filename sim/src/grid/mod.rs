@@ -26,6 +26,9 @@ pub const MAX_GRID_POINTS: usize = 1_000_000;
 /// line and again where one is read back from a spec (a shard header, a points file), whose
 /// axes nothing else bounds.
 pub fn checked_size(axes: &[atlas::Axis]) -> Result<usize, GridError> {
+    if axes.is_empty() {
+        return Err(GridError::Usage("a grid needs at least one axis".into()));
+    }
     let total = axes
         .iter()
         .try_fold(1usize, |n, a| n.checked_mul(a.grid.points));
@@ -59,4 +62,31 @@ pub fn short(v: f64) -> String {
     } else {
         format!("{r}")
     }
+}
+
+/// A grid spec read back (from a shard header) as its command would have built it: `min` to
+/// `max` axes, no name twice, at most [`MAX_GRID_POINTS`] in all. The command line checks each
+/// in its own words first; this keeps an edited header from indexing an axis it does not have.
+pub fn check_axes(axes: &[atlas::Axis], min: usize, max: usize) -> Result<usize, GridError> {
+    if axes.len() < min || axes.len() > max {
+        return Err(GridError::Usage(format!(
+            "the grid has {} {}; this kind of grid has {}",
+            axes.len(),
+            if axes.len() == 1 { "axis" } else { "axes" },
+            if min == max {
+                min.to_string()
+            } else {
+                format!("{min} to {max}")
+            }
+        )));
+    }
+    for (i, a) in axes.iter().enumerate() {
+        if axes[..i].iter().any(|b| b.name == a.name) {
+            return Err(GridError::Usage(format!(
+                "the grid varies `{}` on two axes",
+                a.name
+            )));
+        }
+    }
+    checked_size(axes)
 }
