@@ -641,3 +641,28 @@ fn the_sweep_table_keeps_its_columns_for_large_and_small_values() {
         "{small}"
     );
 }
+
+#[test]
+fn a_grid_is_read_back_through_its_checks() {
+    let read = |text: &str| serde_json::from_str::<Grid>(text).map_err(|e| e.to_string());
+    assert_eq!(
+        read(r#"{"from":0.1,"to":0.5,"points":5}"#),
+        Ok(Grid::new(0.1, 0.5, 5).unwrap())
+    );
+    for (text, says) in [
+        (r#"{"from":0.5,"to":0.1,"points":5}"#, "must be below"),
+        (r#"{"from":0.1,"to":0.5,"points":0}"#, "at least 1 point"),
+        (
+            r#"{"from":0.1,"to":0.5,"points":1000000}"#,
+            "more than a sweep takes",
+        ),
+    ] {
+        let e = read(text).unwrap_err();
+        assert!(e.contains(says), "{text}: {e}");
+    }
+    // A one-point grid between two values, as shards written before it was refused hold it:
+    // read as written (the value `from` alone; `to` is part of their points' key).
+    let old = read(r#"{"from":0.1,"to":0.5,"points":1}"#).unwrap();
+    assert_eq!((old.from, old.to, old.points), (0.1, 0.5, 1));
+    assert_eq!(old.values(), vec![0.1]);
+}

@@ -102,7 +102,16 @@ struct UncheckedGrid {
 impl TryFrom<UncheckedGrid> for Grid {
     type Error = SweepError;
     fn try_from(g: UncheckedGrid) -> Result<Self, SweepError> {
-        Grid::new(g.from, g.to, g.points)
+        match Grid::new(g.from, g.to, g.points) {
+            // Shards written before a one-point grid between two values was refused (it is the
+            // value `from` alone) still merge, with `to` as written: it is part of their key.
+            Err(SweepError::OnePoint { from, to }) => Ok(Self {
+                from,
+                to,
+                points: 1,
+            }),
+            checked => checked,
+        }
     }
 }
 
