@@ -103,9 +103,8 @@ pub(crate) fn curve_table(r: &CurveResult, w: &dyn Walker) -> String {
             r.unreadable_lines
         ));
     }
-    // The swept value: five decimals, or five significant digits in exponent form where the
-    // decimals would show none (a damping of 1e-7 N s/m is not 0.00000); the column as wide as
-    // its widest entry, so a stiffness of 20000.00000 N/m keeps the table aligned.
+    // The swept value: five decimals, or in exponent form (five decimals of the mantissa)
+    // where the decimals would show no digit (a damping of 1e-7 N s/m is not 0.00000).
     let value = |v: f64| {
         if v != 0.0 && v.abs() < 1e-3 {
             format!("{v:.5e}")
@@ -113,61 +112,77 @@ pub(crate) fn curve_table(r: &CurveResult, w: &dyn Walker) -> String {
             super::unsigned_zero(format!("{v:.5}"))
         }
     };
-    let width = r
+    let f = |v: Option<f64>| v.map_or("-".to_string(), |x| super::unsigned_zero(format!("{x:.6}")));
+    let head: [String; 9] = [
+        param,
+        "found".into(),
+        "period[s]".into(),
+        gait.map_or("descriptor".into(), |g| g.column()),
+        "speed[m/s]".into(),
+        "length[m]".into(),
+        "max|mu|".into(),
+        "min re mu".into(),
+        "stable".into(),
+    ];
+    let rows: Vec<([String; 9], String)> = r
         .points
         .iter()
-        .map(|p| value(p.value).len())
-        .chain([param.len(), 10])
-        .max()
-        .unwrap_or(10);
-    // The descriptor's head as declared (`half_angle[rad]`): its column as wide as that.
-    let descriptor = gait.map_or("descriptor".into(), |g| g.column());
-    let dw = descriptor.len().max(11);
-    s.push_str(&format!(
-        "{:>width$} {:>6} {:>11} {:>dw$} {:>11} {:>11} {:>10} {:>10} {:>7}  period-2 / failure\n",
-        param,
-        "found",
-        "period[s]",
-        descriptor,
-        "speed[m/s]",
-        "length[m]",
-        "max|mu|",
-        "min re mu",
-        "stable"
-    ));
-    let f = |v: Option<f64>| v.map_or("-".to_string(), |x| super::unsigned_zero(format!("{x:.6}")));
-    for p in &r.points {
-        let extra = match (p.period2(), p.failure()) {
-            (Some(Period2::Found(c2)), _) => format!(
-                "2-cycle {} (max|mu| {})",
-                if c2.stable { "stable" } else { "unstable" },
-                f(Some(c2.max_multiplier))
-            ),
-            (Some(Period2::NotFound { failure }), _) => format!("no 2-cycle: {failure}"),
-            (None, Some(e)) => e.text.clone(),
-            (None, None) => String::new(),
-        };
-        s.push_str(&format!(
-            "{:>width$} {:>6} {:>11} {:>dw$} {:>11} {:>11} {:>10} {:>10} {:>7}  {}\n",
-            value(p.value),
-            p.found(),
-            f(p.step_period()),
-            f(gait.and_then(|g| p.descriptor(g.name))),
-            f(p.speed()),
-            f(p.step_length()),
-            f(p.max_multiplier()),
-            f(p.min_real_multiplier()),
-            p.stable().map_or("-".into(), |b| b.to_string()),
-            extra
-        ));
+        .map(|p| {
+            let extra = match (p.period2(), p.failure()) {
+                (Some(Period2::Found(c2)), _) => format!(
+                    "2-cycle {} (max|mu| {})",
+                    if c2.stable { "stable" } else { "unstable" },
+                    f(Some(c2.max_multiplier))
+                ),
+                (Some(Period2::NotFound { failure }), _) => format!("no 2-cycle: {failure}"),
+                (None, Some(e)) => e.text.clone(),
+                (None, None) => String::new(),
+            };
+            let cells = [
+                value(p.value),
+                p.found().to_string(),
+                f(p.step_period()),
+                f(gait.and_then(|g| p.descriptor(g.name))),
+                f(p.speed()),
+                f(p.step_length()),
+                f(p.max_multiplier()),
+                f(p.min_real_multiplier()),
+                p.stable().map_or("-".into(), |b| b.to_string()),
+            ];
+            (cells, extra)
+        })
+        .collect();
+    // Each column as wide as its widest entry (at least its usual width), so a stiffness of
+    // 20000.00000 N/m, a head like half_angle[rad] or a multiplier of -123.456789 keeps the
+    // table aligned.
+    let mut widths = [10, 6, 11, 11, 11, 11, 10, 10, 7];
+    for cells in std::iter::once(&head).chain(rows.iter().map(|(c, _)| c)) {
+        for (w, c) in widths.iter_mut().zip(cells) {
+            *w = (*w).max(c.chars().count());
+        }
+    }
+    let line = |cells: &[String; 9], extra: &str| {
+        let cols: Vec<String> = cells
+            .iter()
+            .zip(widths)
+            .map(|(c, w)| format!("{c:>w$}"))
+            .collect();
+        format!("{}  {extra}\n", cols.join(" "))
+    };
+    s.push_str(&line(&head, "period-2 / failure"));
+    for (cells, extra) in &rows {
+        s.push_str(&line(cells, extra));
     }
     if r.doublings.is_empty() {
         s.push_str("no multiplier crosses -1 between found neighbours\n");
     }
     for d in &r.doublings {
         s.push_str(&format!(
-            "period doubling: a multiplier crosses -1 between {} = {} and {} (interpolated {:.5})\n",
-            r.curve.param, d.between[0], d.between[1], d.at
+            "period doubling: a multiplier crosses -1 between {} = {} and {} (interpolated {})\n",
+            r.curve.param,
+            d.between[0],
+            d.between[1],
+            value(d.at)
         ));
     }
     s
