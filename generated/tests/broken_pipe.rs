@@ -44,14 +44,17 @@ fn a_thread_count_that_is_no_count_is_an_error_before_the_run() {
         assert!(stderr.contains(says), "{value}: {stderr}");
         assert!(out.stdout.is_empty(), "{value}");
     }
-    let out = Command::new(env!("CARGO_BIN_EXE_walker"))
-        .args(["cycle", "compass_gait", "--json"])
-        .env("RAYON_NUM_THREADS", "1")
-        .output()
-        .expect("the walker binary runs");
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    // A count, and an empty value (unset, as rayon and `${VAR:-default}` read it), run.
+    for value in ["1", ""] {
+        let out = Command::new(env!("CARGO_BIN_EXE_walker"))
+            .args(["cycle", "compass_gait", "--json"])
+            .env("RAYON_NUM_THREADS", value)
+            .output()
+            .expect("the walker binary runs");
+        assert!(
+            out.status.success(),
+            "{value:?}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+    }
 }

@@ -30,8 +30,11 @@ pub fn parse(value: &str) -> Result<usize, CliError> {
 /// Builds rayon's global pool from `RAYON_NUM_THREADS` (unset: rayon's default, every core).
 /// Called once, by the binary's `main`, before the command runs.
 pub fn global_pool() -> Result<(), CliError> {
-    let Some(value) = std::env::var_os("RAYON_NUM_THREADS") else {
-        return Ok(());
+    // Empty (as `RAYON_NUM_THREADS= walker ...` or an unset shell variable exported) is unset,
+    // as rayon and a shell's `${VAR:-default}` read it.
+    let value = match std::env::var_os("RAYON_NUM_THREADS") {
+        Some(v) if !v.to_string_lossy().trim().is_empty() => v,
+        _ => return Ok(()),
     };
     let n = parse(&value.to_string_lossy())?;
     rayon::ThreadPoolBuilder::new()
@@ -54,7 +57,7 @@ mod tests {
         assert_eq!(parse(" 2 ").unwrap(), 2);
         assert_eq!(parse("0").unwrap(), 0);
         assert_eq!(parse("1024").unwrap(), 1024);
-        for bad in ["abc", "-3", "2.5", ""] {
+        for bad in ["abc", "-3", "2.5"] {
             let e = parse(bad).unwrap_err().to_string();
             assert!(e.contains("is not a number of threads"), "{bad}: {e}");
         }
