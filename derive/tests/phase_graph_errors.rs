@@ -243,7 +243,41 @@ fn a_phase_that_never_reaches_the_heel_strike() {
         "[impact]\nfrom = \"two_link\"",
         trap,
         "two_link\"\ndoc",
-        "from phase `two_link` the step never reaches the heel strike (`[impact] from = three_link`): its transitions lead only among two_link, p3",
+        "from phase `two_link` the step never reaches the heel strike (`[impact] from = \"three_link\"`): its transitions lead only among two_link, p3",
+        "add a transition from one of these phases towards the phase the impact ends",
+    );
+}
+
+#[test]
+fn each_trapped_phase_names_its_own_trap_and_every_struck_phase() {
+    // Two traps, {two_link, p3} and {p4, p5}, and a heel strike from a list of phases: the error
+    // at the first trapped phase lists the phases reachable from it, not every trapped phase,
+    // and the impact's `from` as the file writes it.
+    let phase = |n: &str| format!("[[phase]]\nname = \"{n}\"\nlocked = [\"knee2\"]\n\n");
+    let go = |n: &str, from: &str, to: &str, dir: &str| {
+        format!(
+            "[[transition]]\nname = \"{n}\"\nfrom = \"{from}\"\nto = \"{to}\"\nguard = {{ expr = \"theta1\", direction = \"{dir}\" }}\n\n"
+        )
+    };
+    let graph = [
+        phase("p3"),
+        phase("p4"),
+        phase("p5"),
+        phase("p6"),
+        go("t_in", "two_link", "p3", "rising"),
+        go("t_back", "p3", "two_link", "falling"),
+        go("t_side", "three_link", "p4", "falling"),
+        go("t_45", "p4", "p5", "rising"),
+        go("t_54", "p5", "p4", "falling"),
+        go("t_6", "three_link", "p6", "rising"),
+        "[impact]\nfrom = [\"three_link\", \"p6\"]".to_string(),
+    ]
+    .concat();
+    fails_at(
+        "[impact]\nfrom = \"two_link\"",
+        &graph,
+        "two_link\"\ndoc",
+        "from phase `two_link` the step never reaches the heel strike (`[impact] from = [\"three_link\", \"p6\"]`): its transitions lead only among two_link, p3",
         "add a transition from one of these phases towards the phase the impact ends",
     );
 }

@@ -113,6 +113,9 @@ const MAX_BASE_MULTIPLE: i32 = 16;
 pub fn common_base(angles: &[Angle]) -> Option<Angle> {
     let first = angles.first()?;
     let g0 = first.iter().fold(0i32, |g, (_, k)| g.gcd(k));
+    if g0 == 0 {
+        return None; // an empty (or zero) combination is no angle
+    }
     let dir: Angle = first.iter().map(|(s, k)| (*s, k / g0)).collect();
     let mut multiples = Vec::with_capacity(angles.len());
     for a in angles {
@@ -361,5 +364,6 @@ mod tests {
         assert_eq!(common_base(&[pair(1, 1), pair(2, 2)]), Some(pair(1, 1)));
         assert_eq!(common_base(&[pair(1, 1), pair(1, 2)]), None);
         assert_eq!(common_base(&[]), None);
+        assert_eq!(common_base(&[vec![]]), None);
     }
 }

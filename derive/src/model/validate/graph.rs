@@ -376,12 +376,17 @@ impl Validator<'_> {
                 .filter(|&q| ahead[q])
                 .map(|q| phases[q].name.as_str())
                 .collect();
+            // The impact's `from` as the file can write it: a phase, or a list of them.
+            let quoted: Vec<String> = struck.iter().map(|n| format!("\"{n}\"")).collect();
+            let from = match quoted.as_slice() {
+                [one] => one.clone(),
+                all => format!("[{}]", all.join(", ")),
+            };
             return Err(self.at(
                 &raw.phase[p].name,
                 format!(
-                    "from phase `{}` the step never reaches the heel strike (`[impact] from = {}`): its transitions lead only among {}",
+                    "from phase `{}` the step never reaches the heel strike (`[impact] from = {from}`): its transitions lead only among {}",
                     phases[p].name,
-                    list(&struck),
                     list(&trapped)
                 ),
                 "add a transition from one of these phases towards the phase the impact ends, or \
