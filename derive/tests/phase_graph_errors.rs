@@ -281,3 +281,16 @@ fn each_trapped_phase_names_its_own_trap_and_every_struck_phase() {
         "add a transition from one of these phases towards the phase the impact ends",
     );
 }
+
+#[test]
+fn a_lift_off_in_a_model_without_spokes() {
+    // A spring leg or a rigid foot has no lift_off guard: the help says what lift_off names and
+    // how a leg's lift-off is written (it asked for a `[[telescopic spoke]]` table before).
+    fails_at(
+        "guard = { joint = \"knee2\" }",
+        "guard = { lift_off = \"foot2\" }",
+        "foot2\" }",
+        "`lift_off = \"foot2\"` names no telescopic spoke: the model has none",
+        "a `[[spring]]` with `spoke` and `anchor`",
+    );
+}

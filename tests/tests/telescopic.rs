@@ -279,6 +279,22 @@ fn flight_is_ballistic() {
     assert!(dx[6].abs() < 1e-12 && dx[7].abs() < 1e-12);
 }
 
+/// `walker derive` says that its S, u and dE/dt are the joints' where spokes carry dampers
+/// (it said "the model has no dampers" and dE/dt = 0 for a model with spoke damping alone).
+#[test]
+fn walker_derive_names_the_spoke_dampers_apart_from_the_joints() {
+    let text = walker_tests::cli::walker(&["derive", "crossed_frames_telescopic"]).unwrap();
+    assert!(
+        text.contains("dE/dt (the joint dampers'; each loaded spoke's damper adds -c L'^2) = "),
+        "{text}"
+    );
+    let rigid = walker_tests::cli::walker(&["derive", "compass_gait"]).unwrap();
+    assert!(
+        rigid.contains("S, u: none (the model has no joint dampers)\ndE/dt = 0\n"),
+        "{rigid}"
+    );
+}
+
 /// The derived spoke terms, for review: each spring's length, each loaded spoke's constraint,
 /// its Jacobian and J' q' per phase, and the touchdown's constraint rows.
 #[test]

@@ -566,6 +566,20 @@ impl Validator<'_> {
                 "it fires as the spoke's length rises through its rest length; remove `direction`",
             ));
         }
+        if spokes.is_empty() {
+            // (known_name would ask for a `[[telescopic spoke]]` table, which the format does
+            // not have.)
+            return Err(self.at(
+                s,
+                format!(
+                    "`lift_off = \"{}\"` names no telescopic spoke: the model has none",
+                    s.get_ref()
+                ),
+                "lift_off names a telescopic spoke (a `[[spring]]` with `spoke` and `anchor`) or a \
+                 contact the phase pins; a spring leg's lift-off is the condition on its length, \
+                 e.g. `guard = { expr = \"(x - xr)^2 + z^2 - l0^2\", direction = \"rising\" }`",
+            ));
+        }
         Ok(Guard::LiftOff(self.known_name(
             s,
             "telescopic spoke",

@@ -269,13 +269,31 @@ pub fn to_text(eq: &Equations) -> String {
     s.push_str(&text_matrix("M", &eq.mass_matrix));
     s.push_str(&text_matrix("c", &eq.coriolis));
     s.push_str(&text_matrix("g", &eq.gravity));
+    // Dampers along telescopic spokes act in the phases that load them (their Rayleigh terms
+    // are printed with each loaded spoke, c below): S, u and dE/dt here are the joints'.
+    let spoke_dampers = eq
+        .springs
+        .iter()
+        .any(|sp| sp.spoke.is_some() && !sp.damping.is_zero());
+    let also = if spoke_dampers {
+        "; the spokes' dampers act in the phases that load them (c, below)"
+    } else {
+        ""
+    };
     if eq.damping.names.is_empty() {
-        s.push_str("S, u: none (the model has no dampers)\n");
+        s.push_str(&format!(
+            "S, u: none (the model has no joint dampers{also})\n"
+        ));
     } else {
         s.push_str(&text_matrix("S", &eq.damping.input));
         s.push_str(&text_matrix("u", &eq.damping.torque));
     }
-    s.push_str(&format!("dE/dt = {}\n", eq.energy_rate.to_text()));
+    let rate = if spoke_dampers {
+        "dE/dt (the joint dampers'; each loaded spoke's damper adds -c L'^2)"
+    } else {
+        "dE/dt"
+    };
+    s.push_str(&format!("{rate} = {}\n", eq.energy_rate.to_text()));
     s.push_str(&contacts_text(eq));
     s.push_str(&legs_text(eq));
     s.push_str(&format!(
