@@ -156,7 +156,8 @@ pub(crate) struct RawImpact {
     pub hold: Vec<Str>,
     /// The velocity ratio of the energy-loss coefficient eps (see `validate/energy_loss.rs`).
     pub energy_loss: Option<Spanned<RawEnergyLoss>>,
-    /// `"plastic"` (default) or `"continuous"`: no impulse, the map is the relabel alone.
+    /// `"plastic"` (default), `"continuous"` (no impulse: the map is the relabel alone) or
+    /// `"telescopic"` (the striking spoke engages across itself only).
     pub reset: Option<Str>,
 }
 
