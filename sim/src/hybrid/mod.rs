@@ -1850,24 +1850,12 @@ pub fn simulate_reporting(
     progress: &dyn crate::progress::Progress,
 ) -> Simulation {
     progress.start("simulate", steps as u64);
-    let sim = simulate_steps(w, x0, steps, opts, record_trajectory, progress);
-    progress.finish();
-    sim
-}
-
-fn simulate_steps(
-    w: &dyn Walker,
-    x0: &State,
-    steps: usize,
-    opts: &Options,
-    record_trajectory: bool,
-    progress: &dyn crate::progress::Progress,
-) -> Simulation {
     // Capacity grows with the walk: `steps` is a limit, not a promise (a walker may fall at once).
     let mut records = Vec::with_capacity(steps.min(1024));
     let mut traj: Option<Vec<(f64, State, f64)>> = record_trajectory.then(Vec::new);
     let mut x = *x0;
     let mut t_global = 0.0;
+    let mut outcome = Outcome::Walking;
     for k in 0..steps {
         let out = match traj.as_mut() {
             Some(v) => step_observed_phases(w, &x, opts, &mut |phase, t, y| {
@@ -1875,34 +1863,29 @@ fn simulate_steps(
             }),
             None => step(w, &x, opts),
         };
-        let outcome = match out {
-            StepOutcome::Strike {
-                t,
-                pre,
-                post,
-                step_length,
-                phases,
-            } => {
-                records.push(record(w, &x, t, &pre, &post, step_length, &phases));
-                t_global += t;
-                if let Some(v) = traj.as_mut() {
-                    v.push((t_global, post, total_energy_in(w, w.section_phase(), &post)));
-                }
-                x = post;
-                progress.advance(1);
-                continue;
-            }
-            other => Outcome::of_step(w, k, &other).unwrap_or(Outcome::Walking),
+        let StepOutcome::Strike {
+            t,
+            pre,
+            post,
+            step_length,
+            phases,
+        } = out
+        else {
+            outcome = Outcome::of_step(w, k, &out).unwrap_or(Outcome::Walking);
+            break;
         };
-        return Simulation {
-            steps: records,
-            outcome,
-            trajectory: traj,
-        };
+        records.push(record(w, &x, t, &pre, &post, step_length, &phases));
+        t_global += t;
+        if let Some(v) = traj.as_mut() {
+            v.push((t_global, post, total_energy_in(w, w.section_phase(), &post)));
+        }
+        x = post;
+        progress.advance(1);
     }
+    progress.finish();
     Simulation {
         steps: records,
-        outcome: Outcome::Walking,
+        outcome,
         trajectory: traj,
     }
 }
