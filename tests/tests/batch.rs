@@ -28,10 +28,15 @@ fn starts() -> Vec<[f64; 4]> {
 
 /// A temporary file with `text`, unique per test.
 fn file(name: &str, text: &str) -> std::path::PathBuf {
+    file_of_bytes(name, text.as_bytes())
+}
+
+/// A temporary file with `bytes` (text or not), unique per test.
+fn file_of_bytes(name: &str, bytes: &[u8]) -> std::path::PathBuf {
     let dir = std::env::temp_dir().join(format!("walker-batch-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let p = dir.join(name);
-    std::fs::write(&p, text).unwrap();
+    std::fs::write(&p, bytes).unwrap();
     p
 }
 
@@ -225,7 +230,12 @@ fn comments_blank_lines_and_windows_files_are_read() {
 }
 
 fn batch_error(name: &str, text: &str) -> String {
-    let path = file(name, text);
+    batch_error_of_bytes(name, text.as_bytes())
+}
+
+/// The usage error of `walker batch` on a starts file of `bytes`.
+fn batch_error_of_bytes(name: &str, bytes: &[u8]) -> String {
+    let path = file_of_bytes(name, bytes);
     let e = walker(&[
         "batch",
         "crossed_frames",
@@ -291,41 +301,19 @@ fn a_bad_starts_file_is_refused_with_its_line() {
             "{bad}: {e}"
         );
     }
-    let path = file("latin1.csv", "");
-    std::fs::write(
-        &path,
+    let e = batch_error_of_bytes(
+        "latin1.csv",
         b"theta1,theta2,theta1_dot,theta2_dot\n-0.36,-1.2,0.1,0.1 \xb0\n",
-    )
-    .unwrap();
-    let e = walker(&[
-        "batch",
-        "crossed_frames",
-        "--starts",
-        path.to_str().unwrap(),
-        "--steps",
-        "1",
-    ])
-    .unwrap_err();
+    );
     assert!(
-        e.to_string()
-            .contains("line 2, column 20: not UTF-8 (byte 0xb0)"),
+        e.contains("line 2, column 20: not UTF-8 (byte 0xb0)"),
         "{e}"
     );
-    assert_eq!(e.exit_code(), 2);
     // Columns count characters, not bytes: each `θ` (two bytes) is one column.
     let mut bytes = "θθθ ".as_bytes().to_vec();
     bytes.push(0xb0);
-    std::fs::write(&path, bytes).unwrap();
-    let e = walker(&[
-        "batch",
-        "crossed_frames",
-        "--starts",
-        path.to_str().unwrap(),
-        "--steps",
-        "1",
-    ])
-    .unwrap_err();
-    assert!(e.to_string().contains("line 1, column 5: not UTF-8"), "{e}");
+    let e = batch_error_of_bytes("theta.csv", &bytes);
+    assert!(e.contains("line 1, column 5: not UTF-8"), "{e}");
     let e = batch_error("empty.csv", "");
     assert!(e.contains("no header"), "{e}");
     let e = batch_error("comments.csv", "# nothing\n\n");

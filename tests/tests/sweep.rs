@@ -10,6 +10,17 @@ use walker_sim::sweep::{
     SweepPoint,
 };
 
+/// `walker sweep MODEL --param PARAM --from A --to B --steps N --quiet`.
+fn sweep_cli(
+    model: &str,
+    param: &str,
+    [from, to, n]: [&str; 3],
+) -> Result<String, walker_cli::cli::CliError> {
+    walker_tests::cli::walker(&[
+        "sweep", model, "--param", param, "--from", from, "--to", to, "--steps", n, "--quiet",
+    ])
+}
+
 fn temp_dir(name: &str) -> PathBuf {
     let d = std::env::temp_dir().join(format!("walker-sweep-test-{name}-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&d);
@@ -514,21 +525,9 @@ fn grid_errors_speak_the_library_s_terms_and_each_command_its_own() {
         assert!(e.contains("grid"), "{e}");
     }
     let sweep_err = |from: &str, to: &str, n: &str| {
-        walker_tests::cli::walker(&[
-            "sweep",
-            "crossed_frames",
-            "--param",
-            "r",
-            "--from",
-            from,
-            "--to",
-            to,
-            "--steps",
-            n,
-            "--quiet",
-        ])
-        .unwrap_err()
-        .to_string()
+        sweep_cli("crossed_frames", "r", [from, to, n])
+            .unwrap_err()
+            .to_string()
     };
     let e = sweep_err("0.5", "0.2", "3");
     assert!(e.contains("--from 0.5 must be below --to 0.2"), "{e}");
@@ -597,20 +596,7 @@ fn the_sweep_table_keeps_its_columns_for_large_and_small_values() {
     // five decimals): every row's `found` ends under the header's, and the small value reads
     // as itself.
     let table = |param: &str, from: &str, to: &str, n: &str| {
-        walker_tests::cli::walker(&[
-            "sweep",
-            "compass_gait",
-            "--param",
-            param,
-            "--from",
-            from,
-            "--to",
-            to,
-            "--steps",
-            n,
-            "--quiet",
-        ])
-        .unwrap()
+        sweep_cli("compass_gait", param, [from, to, n]).unwrap()
     };
     // Where the second column ends: the end of a line's second word.
     let second_end = |l: &str| {
