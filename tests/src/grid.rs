@@ -68,13 +68,13 @@ pub fn edit_spec(path: &Path, edit: impl Fn(&mut serde_json::Value)) {
     std::fs::write(path, format!("{h}\n{rest}")).unwrap();
 }
 
-/// Copies of the shard files `files` into `dir` (named TAG0.jsonl, ...), every header's spec
-/// rewritten alike with `edit`: shards that agree with each other on a spec no command builds.
-pub fn with_spec(
+/// Copies of the shard files `files` into `dir` (named TAG0.jsonl, ...), each then edited by
+/// `edit` (its path): shards that agree with each other on an edited header.
+pub fn edited_copies(
     files: &[PathBuf],
     dir: &Path,
     tag: &str,
-    edit: impl Fn(&mut serde_json::Value),
+    edit: impl Fn(&Path),
 ) -> Vec<PathBuf> {
     files
         .iter()
@@ -82,8 +82,19 @@ pub fn with_spec(
         .map(|(i, f)| {
             let p = dir.join(format!("{tag}{i}.jsonl"));
             std::fs::copy(f, &p).unwrap();
-            edit_spec(&p, &edit);
+            edit(&p);
             p
         })
         .collect()
+}
+
+/// [`edited_copies`] with every header's spec rewritten alike by `edit`: shards that agree with
+/// each other on a spec no command builds.
+pub fn with_spec(
+    files: &[PathBuf],
+    dir: &Path,
+    tag: &str,
+    edit: impl Fn(&mut serde_json::Value),
+) -> Vec<PathBuf> {
+    edited_copies(files, dir, tag, |p| edit_spec(p, &edit))
 }

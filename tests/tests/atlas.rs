@@ -5,7 +5,9 @@
 use std::path::PathBuf;
 use walker_sim::grid::shard::Shard;
 use walker_tests::cli::{json, walker};
-use walker_tests::grid::{assert_same_files, edit_header, merge, run_shards, temp_dir, with_spec};
+use walker_tests::grid::{
+    assert_same_files, edit_header, edited_copies, merge, run_shards, temp_dir, with_spec,
+};
 
 const GRID: [&str; 6] = [
     "atlas",
@@ -127,16 +129,9 @@ fn merge_rejects_missing_duplicate_foreign_and_incomplete_shards() {
     edit_header(&o, &hash, "0123456789abcdef");
     let e = err(&[files[0].clone(), files[1].clone(), o.clone()]);
     assert!(e.contains("foreign") && e.contains("model hash"), "{e}");
-    let all: Vec<PathBuf> = files
-        .iter()
-        .enumerate()
-        .map(|(i, f)| {
-            let p = other.join(format!("h{i}.jsonl"));
-            std::fs::copy(f, &p).unwrap();
-            edit_header(&p, &hash, "0123456789abcdef");
-            p
-        })
-        .collect();
+    let all = edited_copies(&files, &other, "h", |p| {
+        edit_header(p, &hash, "0123456789abcdef")
+    });
     let e = err(&all);
     assert!(e.contains("the model file changed"), "{e}");
 
@@ -153,17 +148,8 @@ fn merge_rejects_missing_duplicate_foreign_and_incomplete_shards() {
 
     // Headers edited alike to a grid no run would take: refused before anything is allocated,
     // an axis of more points than a sweep takes and a product of axes above the grid cap.
-    let edited = |from: &str, to: &str, tag: &str| -> Vec<PathBuf> {
-        files
-            .iter()
-            .enumerate()
-            .map(|(i, f)| {
-                let p = other.join(format!("{tag}{i}.jsonl"));
-                std::fs::copy(f, &p).unwrap();
-                edit_header(&p, from, to);
-                p
-            })
-            .collect()
+    let edited = |from: &str, to: &str, tag: &str| {
+        edited_copies(&files, &other, tag, |p| edit_header(p, from, to))
     };
     let e = err(&edited("\"points\":5", "\"points\":1000000000000", "axis"));
     assert!(
