@@ -1938,30 +1938,30 @@ mod tests {
             Outcome::StepLimit { step: s },
             Outcome::IntegratorFailure { step: s, reason: c },
         ];
-        // Every variant is in `all`: this match has no wildcard, so a new variant does not
-        // compile until it is added here (and to `all` and `KINDS`).
+        // This match has no wildcard, so a new variant does not compile until it has an arm
+        // here; the arm's index is the variant's place in `KINDS`, which must hold its kind,
+        // and every place must be hit once by `all`: so the variant is in `all` and `KINDS` too.
+        let mut seen = [0usize; Outcome::KINDS.len()];
         for o in &all {
-            match o {
-                Outcome::Walking
-                | Outcome::FellBackward { .. }
-                | Outcome::FellForward { .. }
-                | Outcome::Fall { .. }
-                | Outcome::ContactViolation { .. }
-                | Outcome::ImpulsePulls { .. }
-                | Outcome::TransitionPulls { .. }
-                | Outcome::LiftOffSlips { .. }
-                | Outcome::GroundPulls { .. }
-                | Outcome::ImpactGainsEnergy { .. }
-                | Outcome::RelabelMismatch { .. }
-                | Outcome::StepLimit { .. }
-                | Outcome::IntegratorFailure { .. } => {}
-            }
+            let i = match o {
+                Outcome::Walking => 0,
+                Outcome::FellBackward { .. } => 1,
+                Outcome::FellForward { .. } => 2,
+                Outcome::Fall { .. } => 3,
+                Outcome::ContactViolation { .. } => 4,
+                Outcome::ImpulsePulls { .. } => 5,
+                Outcome::TransitionPulls { .. } => 6,
+                Outcome::GroundPulls { .. } => 7,
+                Outcome::LiftOffSlips { .. } => 8,
+                Outcome::ImpactGainsEnergy { .. } => 9,
+                Outcome::RelabelMismatch { .. } => 10,
+                Outcome::StepLimit { .. } => 11,
+                Outcome::IntegratorFailure { .. } => 12,
+            };
+            assert_eq!(Outcome::KINDS[i], o.kind());
+            seen[i] += 1;
         }
-        let mut kinds: Vec<&str> = all.iter().map(Outcome::kind).collect();
-        let mut listed = Outcome::KINDS.to_vec();
-        kinds.sort_unstable();
-        listed.sort_unstable();
-        assert_eq!(kinds, listed, "each kind once");
+        assert!(seen.iter().all(|n| *n == 1), "each kind once: {seen:?}");
     }
 
     /// The shortcut for a stance angle that is one coordinate gives the weighted sum's value, and
