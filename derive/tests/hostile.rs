@@ -52,7 +52,12 @@ fn raised_depth_admits_a_deeper_expression() {
 
 #[test]
 fn deepest_allowed_expression_fits_a_small_stack() {
-    // At the ceiling of `depth`, parsing and conversion (and dropping the tree) fit 1 MiB.
+    // At the ceiling of `depth`, parsing and conversion (and dropping the tree) fit 4 MiB, half
+    // the 8 MiB main thread on which build scripts and the `walker` binary derive. Measured
+    // (release build, 2026-12-24): 1023 nested parentheses need about 1.95 MiB (the parser's
+    // six frames a level, 1.9 kB), the sqrt chain 1.45 MiB, the others 1.2 MiB. This said 1 MiB
+    // until then and passed only in a full run, where glibc handed the thread a cached 2 MiB
+    // stack of an earlier test's; run alone, or in another order, it overflowed.
     let max = Limits::ceiling("depth").unwrap().max;
     let limits = Limits {
         depth: max,
@@ -71,7 +76,7 @@ fn deepest_allowed_expression_fits_a_small_stack() {
     ] {
         let t = text.clone();
         let ok = std::thread::Builder::new()
-            .stack_size(1 << 20)
+            .stack_size(4 << 20)
             .spawn(move || {
                 use walker_derive::expr::{from_ast::from_ast_limited, parse::parse_with, Expr};
                 let ast = parse_with(&t, &limits).map_err(|e| e.message)?;
