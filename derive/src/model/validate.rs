@@ -684,38 +684,36 @@ impl<'a> Validator<'a> {
             };
             // A derived value that is not a number (1/(a - 0.5) at a = 0.5, sqrt(a - 1) at
             // a = 0.5) is refused with or without a range: no range contains it.
-            let checked = match &p.range {
-                _ if !v.is_finite() => Err(format!(
-                    "parameter `{}` = {v} {} is not a finite number",
-                    p.name, p.unit
-                )),
-                Some(range) => range.check(&p.name, v, &p.unit),
-                None => Ok(()),
-            };
-            if let Err(message) = checked {
-                let at = match (&r.value, &r.expr) {
-                    (Some(value), _) => value.span().start,
-                    (None, Some(expr)) => self.start(expr),
-                    (None, None) => self.start(&r.name),
-                };
-                let what = if r.expr.is_some() {
-                    "its value at the other parameters' defaults"
-                } else {
-                    "its default"
-                };
-                let help = match &p.range {
-                    Some(range) if v.is_finite() => format!(
-                        "give a value in {range} {}, or widen the range if the value is physical",
-                        p.unit
+            let (message, help) = match (&p.range, v.is_finite()) {
+                (_, false) => (
+                    format!("parameter `{}` = {v} {} is not a finite number", p.name, p.unit),
+                    "write an expression that is a finite number at the other parameters' \
+                     defaults (no division by zero, no square root of a negative number)"
+                        .to_string(),
+                ),
+                (Some(range), true) => match range.check(&p.name, v, &p.unit) {
+                    Err(message) => (
+                        message,
+                        format!(
+                            "give a value in {range} {}, or widen the range if the value is physical",
+                            p.unit
+                        ),
                     ),
-                    _ => {
-                        "write an expression that is a finite number at the other parameters' \
-                          defaults (no division by zero, no root or logarithm of a negative number)"
-                            .to_string()
-                    }
-                };
-                return Err(self.src.error(at, format!("{message} ({what})"), help));
-            }
+                    Ok(()) => continue,
+                },
+                (None, true) => continue,
+            };
+            let at = match (&r.value, &r.expr) {
+                (Some(value), _) => value.span().start,
+                (None, Some(expr)) => self.start(expr),
+                (None, None) => self.start(&r.name),
+            };
+            let what = if r.expr.is_some() {
+                "its value at the other parameters' defaults"
+            } else {
+                "its default"
+            };
+            return Err(self.src.error(at, format!("{message} ({what})"), help));
         }
         Ok(())
     }
