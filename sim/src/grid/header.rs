@@ -55,18 +55,22 @@ impl From<crate::sweep::SweepError> for GridError {
     }
 }
 
+/// A figure that could not be written: the file or folder and the reason, once each (the
+/// figure's own defects, which no input causes, as a failed computation). The command line's
+/// error takes it from here.
 impl From<crate::plot::PlotError> for GridError {
     fn from(e: crate::plot::PlotError) -> Self {
+        use crate::plot::PlotError;
         match e {
-            // The file or folder and the reason, once each.
-            crate::plot::PlotError::Io { path, source } => GridError::Io {
+            PlotError::Io { path, source } => GridError::Io {
                 path: path.display().to_string(),
                 message: source.to_string(),
             },
-            e => GridError::Io {
-                path: "figure".into(),
-                message: e.to_string(),
+            PlotError::Draw { path, message } => GridError::Io {
+                path: path.display().to_string(),
+                message: format!("drawing the figure: {message}"),
             },
+            other => GridError::NoResult(other.to_string()),
         }
     }
 }

@@ -30,22 +30,11 @@ pub enum CliError {
     NoResult(String),
 }
 
-/// A figure that could not be written: the file or folder and the reason, once each (the
-/// figure's own defects, which no input causes, as a failed computation).
+/// A figure that could not be written, as [`walker_sim::grid::header::GridError`] words it (the
+/// file or folder and the reason, once each).
 impl From<walker_sim::plot::PlotError> for CliError {
     fn from(e: walker_sim::plot::PlotError) -> Self {
-        use walker_sim::plot::PlotError;
-        match e {
-            PlotError::Io { path, source } => CliError::Io {
-                path: path.display().to_string(),
-                message: source.to_string(),
-            },
-            PlotError::Draw { path, message } => CliError::Io {
-                path: path.display().to_string(),
-                message: format!("drawing the figure: {message}"),
-            },
-            other => CliError::NoResult(other.to_string()),
-        }
+        walker_sim::grid::header::GridError::from(e).into()
     }
 }
 
