@@ -44,11 +44,19 @@ pub fn checked_size(axes: &[atlas::Axis]) -> Result<usize, GridError> {
     }
 }
 
+/// The unit of `w`'s parameter `name` (`""` for no unit, or no such parameter).
+pub fn param_unit(w: &dyn Walker, name: &str) -> &'static str {
+    w.parameters()
+        .iter()
+        .find(|p| p.name == name)
+        .map_or("", |p| p.unit)
+}
+
 /// Axis description: a parameter with its unit (`r [m]`), or a state component as named.
 pub fn axis_label(w: &dyn Walker, name: &str) -> String {
-    match w.parameters().iter().find(|p| p.name == name) {
-        Some(p) if !p.unit.is_empty() => format!("{name} [{}]", p.unit),
-        _ => name.to_string(),
+    match param_unit(w, name) {
+        "" => name.to_string(),
+        unit => format!("{name} [{unit}]"),
     }
 }
 

@@ -31,11 +31,16 @@ impl GaitDescriptor {
 
     /// A column heading, `alpha[rad]` (the name alone without a unit).
     pub fn column(&self) -> String {
-        if self.unit.is_empty() {
-            self.name.to_string()
-        } else {
-            format!("{}[{}]", self.name, self.unit)
-        }
+        column(self.name, self.unit)
+    }
+}
+
+/// A column heading of a quantity: `name[unit]`, or the name alone without a unit.
+pub fn column(name: &str, unit: &str) -> String {
+    if unit.is_empty() {
+        name.to_string()
+    } else {
+        format!("{name}[{unit}]")
     }
 }
 

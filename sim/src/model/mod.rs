@@ -15,7 +15,7 @@ mod state;
 pub mod trig;
 mod walker;
 
-pub use gait::{GaitDescriptor, VelocityRatio};
+pub use gait::{column, GaitDescriptor, VelocityRatio};
 pub use info::{ParamInfo, ParamRange, SetError};
 pub use phase::{FallInfo, JointInfo, TransitionInfo, MAX_EXITS, ONE_PHASE};
 pub use state::{State, MAX_DOF, MAX_STATE};

@@ -54,18 +54,7 @@ impl From<GridError> for CliError {
 fn summary(w: &dyn Walker, spec: &AtlasSpec, units: &[Vec<SweepPoint>]) -> String {
     let all: Vec<&SweepPoint> = units.iter().flatten().collect();
     // `NAME=VALUE UNIT`, the unit from the model's parameter information.
-    let unit = |name: &str| {
-        w.parameters()
-            .iter()
-            .find(|p| p.name == name)
-            .map_or(String::new(), |p| {
-                if p.unit.is_empty() {
-                    String::new()
-                } else {
-                    format!(" {}", p.unit)
-                }
-            })
-    };
+    let unit = |name: &str| super::unit_suffix(walker_sim::grid::param_unit(w, name));
     let dims: Vec<String> = spec
         .axes
         .iter()

@@ -70,9 +70,9 @@ fn summary(w: &dyn Walker, spec: &BasinSpec, points: &[BasinPoint]) -> String {
             .iter()
             .zip(x.iter())
             .enumerate()
-            .map(|(k, (n, v))| match units.get(k).filter(|u| !u.is_empty()) {
-                Some(u) => format!("{n} = {v:.9} {u}"),
-                None => format!("{n} = {v:.9}"),
+            .map(|(k, (n, v))| {
+                let unit = units.get(k).map_or("", String::as_str);
+                format!("{n} = {v:.9}{}", super::unit_suffix(unit))
             })
             .collect();
         s.push_str(&format!("fixed point: {}\n", fp.join(", ")));

@@ -98,11 +98,6 @@ pub(crate) fn find(
 }
 
 /// ` UNIT` after a printed value, or nothing where the unit is unknown or none.
-fn unit_suffix(unit: Option<&String>) -> String {
-    unit.filter(|u| !u.is_empty())
-        .map_or(String::new(), |u| format!(" {u}"))
-}
-
 /// The shortest proper period j of the period-k cycle `c` (a divisor of k) whose j steps
 /// already bring the section state back (to 1e-6 in every component), with that distance.
 fn shorter_period(w: &dyn Walker, c: &CycleResult, opts: &hybrid::Options) -> Option<(usize, f64)> {
@@ -199,15 +194,18 @@ fn run_model(w: &dyn Walker, a: &CycleArgs) -> Result<String, CliError> {
     );
     let units = crate::reproduce::state_units(w);
     for (k, (n, v)) in w.state_names().iter().zip(c.section.as_ref()).enumerate() {
-        s.push_str(&format!("  {n} = {v:.12}{}\n", unit_suffix(units.get(k))));
+        s.push_str(&format!(
+            "  {n} = {v:.12}{}\n",
+            super::unit_suffix(units.get(k).map_or("", String::as_str))
+        ));
     }
     s.push_str(&format!(
         "step period {:.9} s, step length {:.9} m, speed {:.9} m/s\n",
         c.step_period, c.step_length, c.speed
     ));
     for (k, (n, v)) in w.descriptor_names().iter().zip(&c.descriptors).enumerate() {
-        let unit = w.descriptor_units().get(k).map(|u| u.to_string());
-        s.push_str(&format!("{n} = {v:.12}{}\n", unit_suffix(unit.as_ref())));
+        let unit = w.descriptor_units().get(k).copied().unwrap_or("");
+        s.push_str(&format!("{n} = {v:.12}{}\n", super::unit_suffix(unit)));
     }
     let spans = phases(&*p, &c, &opts);
     if spans.len() > c.period {

@@ -127,6 +127,15 @@ fn dispatch(models: Models, command: Command) -> Result<String, CliError> {
     }
 }
 
+/// ` UNIT` after a value, or nothing for a quantity without a unit.
+pub(crate) fn unit_suffix(unit: &str) -> String {
+    if unit.is_empty() {
+        String::new()
+    } else {
+        format!(" {unit}")
+    }
+}
+
 /// A number printed to fixed decimals without the sign of a value that rounds to zero
 /// (`-0.000000` is `0.000000`: a multiplier of -1e-10 is not negative in a table of six digits).
 pub(crate) fn unsigned_zero(text: String) -> String {

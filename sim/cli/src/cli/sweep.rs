@@ -77,16 +77,10 @@ fn grid_flags(e: SweepError) -> CliError {
 /// column head names its unit.
 pub(crate) fn curve_table(r: &CurveResult, w: &dyn Walker) -> String {
     let gait = GaitDescriptor::of(w);
-    let unit = w
-        .parameters()
-        .iter()
-        .find(|p| p.name == r.curve.param)
-        .map_or("", |p| p.unit);
-    let param = if unit.is_empty() {
-        r.curve.param.clone()
-    } else {
-        format!("{}[{unit}]", r.curve.param)
-    };
+    let param = walker_sim::model::column(
+        &r.curve.param,
+        walker_sim::grid::param_unit(w, &r.curve.param),
+    );
     let mut s = format!(
         "{}: {} from {} to {} ({} points; {} computed, {} reused from the points file)\n",
         r.curve.label,
