@@ -120,11 +120,10 @@ fn run_model(w: &dyn Walker, a: &BasinArgs) -> Result<String, CliError> {
     )?;
     spec.fixed_point = c.section.iter().map(|v| v.to_bits()).collect();
     let name = spec.name(w.name());
-    // A cell below the ground, or one whose pinned contact is off the origin (the simulator
-    // would move it onto the pin: not the state the cell is labelled with).
-    // A cell that is no start: below the ground (or a pin off the origin), or a telescopic
-    // spoke's hub off its line or a leg or spoke stretched (drift control would make up a
-    // trajectory from it).
+    // A cell that is no start: below the ground, or a pinned contact off the origin (the
+    // simulator would move it onto the pin: not the state the cell is labelled with), or a
+    // telescopic spoke's hub off its line, a joint past its stop, a leg or spoke stretched
+    // (drift control would make up a trajectory from it).
     let invalid = |x: &State| super::start::class(&*p, x);
     let (units, file) = match (shard, &a.run.out) {
         (Some(sh), Some(dir)) => {

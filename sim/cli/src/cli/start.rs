@@ -105,60 +105,75 @@ fn past_stop(w: &dyn Walker, x: &State) -> Option<(&'static str, f64)> {
     })
 }
 
+/// What is impossible about a start, found by the checks above (in the order they are tried).
+enum Problem {
+    /// A pinned contact off the origin [m].
+    OffPin(&'static str, [f64; 2]),
+    /// A contact below the ground, at height z [m].
+    BelowGround(&'static str, f64),
+    /// A loaded spoke's hub off its line, by C [m].
+    OffSpoke(&'static str, f64),
+    /// A joint past its stop: the guard's value [rad].
+    PastStop(&'static str, f64),
+    /// A spring stretched to L past its rest length L0 [m].
+    Stretched(&'static str, f64, f64),
+}
+
+/// The first problem of the start `x`, or `None` for a possible start.
+fn find_problem(w: &dyn Walker, x: &State) -> Option<Problem> {
+    off_pin(w, x)
+        .map(|(n, p)| Problem::OffPin(n, p))
+        .or_else(|| below_ground(w, x).map(|(n, z)| Problem::BelowGround(n, z)))
+        .or_else(|| off_spoke(w, x).map(|(n, c)| Problem::OffSpoke(n, c)))
+        .or_else(|| past_stop(w, x).map(|(n, g)| Problem::PastStop(n, g)))
+        .or_else(|| stretched(w, x).map(|(n, l, l0)| Problem::Stretched(n, l, l0)))
+}
+
 /// What is impossible about the start `x`, as the rest of a sentence that begins with the
 /// start's name ("--init", "the start"); `None` for a possible start.
 pub(crate) fn problem(w: &dyn Walker, x: &State) -> Option<String> {
+    let problem = find_problem(w, x)?;
     let phase = w
         .phase_names()
         .get(w.section_phase())
         .copied()
         .unwrap_or("stance");
-    if let Some((n, p)) = off_pin(w, x) {
-        return Some(format!(
+    Some(match problem {
+        Problem::OffPin(n, p) => format!(
             "puts contact `{n}` at x = {:.6}, z = {:.6} m, but phase `{phase}` pins it at the origin: give the coordinates that put it there",
             p[0], p[1]
-        ));
-    }
-    if let Some((n, z)) = below_ground(w, x) {
-        return Some(format!(
+        ),
+        Problem::BelowGround(n, z) => format!(
             "puts contact `{n}` {} m below the ground (z = {} m): a start must have every contact at or above it",
             length(-z),
             length(z)
-        ));
-    }
-    if let Some((n, c)) = off_spoke(w, x) {
-        return Some(format!(
+        ),
+        Problem::OffSpoke(n, c) => format!(
             "puts the hub {} m off the line of spoke `{n}` through its tip on the ground (its no-slip constraint C = {} m in phase `{phase}`): give the coordinates that put the hub on it",
             length(c.abs()),
             length(c)
-        ));
-    }
-    if let Some((n, g)) = past_stop(w, x) {
-        return Some(format!(
+        ),
+        Problem::PastStop(n, g) => format!(
             "puts a joint {:.6} rad past its stop (the guard of transition `{n}` is {g:.6} rad in phase `{phase}`, on the side it fires into): a joint cannot start past its stop",
             g.abs()
-        ));
-    }
-    if let Some((n, l, l0)) = stretched(w, x) {
-        return Some(format!(
+        ),
+        Problem::Stretched(n, l, l0) => format!(
             "stretches spring `{n}` to {} m, {} m past its rest length {} m, in phase `{phase}`, where it bears on the ground: a leg or spoke cannot pull, so a start has it at most at its rest length",
             length(l),
             length(l - l0),
             length(l0)
-        ));
-    }
-    None
+        ),
+    })
 }
 
 /// The class of a start that is no start, for a grid of starts (`walker basin`): `below_ground`
 /// (a contact below the ground, or a pinned one off the origin) or `no_start` (any other
-/// [`problem`]); `None` for a possible start.
+/// [`problem`]); `None` for a possible start. Each check runs once, and no message is built.
 pub(crate) fn class(w: &dyn Walker, x: &State) -> Option<&'static str> {
-    if below_ground(w, x).is_some() || off_pin(w, x).is_some() {
-        Some("below_ground")
-    } else {
-        problem(w, x).map(|_| "no_start")
-    }
+    Some(match find_problem(w, x)? {
+        Problem::OffPin(..) | Problem::BelowGround(..) => "below_ground",
+        Problem::OffSpoke(..) | Problem::PastStop(..) | Problem::Stretched(..) => "no_start",
+    })
 }
 
 /// A length \[m\] for a message: six decimals, or three significant digits below a millimetre
