@@ -93,6 +93,30 @@ fn short_sweep_points_are_cycles_or_typed_failures() {
     assert!(r.points.iter().all(SweepPoint::found));
 }
 
+/// The one simulator option a curve's key leaves out, `record_every` (how often an observed run
+/// records its trajectory), changes no point: a sweep's runs observe nothing. (Putting it in the
+/// key would make every existing points file recompute.)
+#[test]
+fn a_points_key_leaves_out_only_what_no_point_depends_on() {
+    let curve = r_curve(2);
+    let mut fine = SweepOptions::default();
+    fine.cycle.sim.record_every = 1e-5;
+    let key = |o: &SweepOptions| curve.key("crossed_frames", o);
+    assert_eq!(key(&fine), key(&SweepOptions::default()));
+    let run = |o: &SweepOptions| {
+        sweep::run_curves(&CF, std::slice::from_ref(&curve), o, None, &NoProgress, "t").unwrap()
+    };
+    let (a, b) = (run(&SweepOptions::default()), run(&fine));
+    assert!(a[0].points.iter().all(SweepPoint::found));
+    for (p, q) in a[0].points.iter().zip(&b[0].points) {
+        assert!(same_point(p, q), "{p:?}\n{q:?}");
+        assert_eq!(
+            p.cycle().map(|c| c.max_multiplier),
+            q.cycle().map(|c| c.max_multiplier)
+        );
+    }
+}
+
 #[test]
 fn interrupted_sweep_resumes_without_recomputing() {
     let dir = temp_dir("resume");

@@ -195,7 +195,9 @@ pub struct Curve {
 impl Curve {
     /// Identifies the curve in a points file: model, parameter, grid, settings, and every option
     /// a point's result depends on (a point computed with the ground holding is not reused for a
-    /// run where it only pushes, nor one of another step budget).
+    /// run where it only pushes, nor one of another step budget). Left out:
+    /// [`crate::hybrid::Options::record_every`], the spacing of an observed run's recorded
+    /// trajectory, since a sweep's runs observe nothing (a test checks the points agree).
     pub fn key(&self, model: &str, opts: &SweepOptions) -> String {
         let mut s: Vec<String> = self
             .settings
