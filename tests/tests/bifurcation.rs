@@ -226,3 +226,18 @@ fn the_simplest_walker_doubles_at_0_0151_is_chaotic_near_0_0189_and_falls_past_0
     let last = at(0.0195);
     assert!(last["failure_kind"].is_string(), "{last}");
 }
+
+/// The summary names the spread's grid value as the grid spells it (0.0185), not as the sum that
+/// computed it (0.018500000000000003).
+#[test]
+fn the_summary_names_a_grid_value_as_written() {
+    let out = walker(&[
+        "bifurcation",
+        "simplest_walker",
+        "--param",
+        "gamma=0.004:0.0195:63",
+        "--quiet",
+    ])
+    .unwrap();
+    assert!(out.contains("values (a spread): gamma = 0.0185\n"), "{out}");
+}

@@ -187,6 +187,15 @@ fn absurd_step_counts_are_errors_not_aborts() {
 fn a_missing_model_file_is_named_as_such() {
     let e = walker(&["derive", "/nonexistent/walker.toml"]).unwrap_err();
     assert!(e.to_string().contains("no such model file"), "{e}");
+    // A directory whose name ends in .toml is called one.
+    let dir = std::env::temp_dir().join(format!("walker-dir-{}.toml", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let e = walker(&["derive", dir.to_str().unwrap()]).unwrap_err();
+    let _ = std::fs::remove_dir(&dir);
+    assert!(
+        e.to_string().contains("a directory, not a model file"),
+        "{e}"
+    );
 }
 
 /// `--set r=1e155` made the Poincare map's Jacobian NaN, and nalgebra's SVD of it never
@@ -824,4 +833,42 @@ fn an_out_folder_that_is_a_file_is_named_once() {
     }
     let _ = std::fs::remove_file(&file);
     let _ = std::fs::remove_dir_all(&shards);
+}
+
+/// The model-file errors docs/reliability.md and docs/model-format.md quote, line and column
+/// included, are what the tool says for models/crossed_frames.toml edited as they describe (a
+/// slope of 2 rad; the first frame's mass 0).
+#[test]
+fn the_documented_model_errors_are_the_tool_s() {
+    let root = concat!(env!("CARGO_MANIFEST_DIR"), "/..");
+    let model = std::fs::read_to_string(format!("{root}/models/crossed_frames.toml")).unwrap();
+    let docs = [
+        std::fs::read_to_string(format!("{root}/docs/reliability.md")).unwrap(),
+        std::fs::read_to_string(format!("{root}/docs/model-format.md")).unwrap(),
+    ];
+    let dir = std::env::temp_dir().join(format!("walker-doc-errors-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("crossed_frames.toml");
+    // The edited model's error, from "crossed_frames.toml:" on (the docs give the path as
+    // models/crossed_frames.toml).
+    let error_of = |edited: &str| {
+        std::fs::write(&file, edited).unwrap();
+        let e = walker(&["derive", file.to_str().unwrap()])
+            .unwrap_err()
+            .to_string();
+        let at = e.find("crossed_frames.toml:").expect("a located error");
+        e[at..].lines().next().unwrap().to_string()
+    };
+    // phi's value: the first `value = ` after its name.
+    let phi = model.find("name = \"phi\"").unwrap();
+    let value = phi + model[phi..].find("value = 0.3").unwrap();
+    let slope = format!("{}value = 2{}", &model[..value], &model[value + 11..]);
+    let mass = model.replacen("mass = \"m\"", "mass = \"0\"", 1);
+    for (what, edited, doc_count) in [("phi = 2", slope, 2), ("mass 0", mass, 1)] {
+        let e = error_of(&edited);
+        let quoted = format!("models/{e}");
+        let found = docs.iter().filter(|d| d.contains(&quoted)).count();
+        assert_eq!(found, doc_count, "{what}: the docs should quote `{quoted}`");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
 }

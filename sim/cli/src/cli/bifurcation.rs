@@ -248,7 +248,8 @@ fn summary(name: &str, r: &Bifurcation, reused: usize) -> String {
     if let Some(p) = r.diagram.iter().find(|p| p.distinct > 8) {
         s.push_str(&format!(
             "  first value with more than 8 distinct {} values (a spread): {name} = {}\n",
-            r.descriptor, p.value
+            r.descriptor,
+            walker_sim::grid::short(p.value)
         ));
     }
     s

@@ -31,9 +31,14 @@ pub fn model_path(arg: &str) -> Result<PathBuf, CliError> {
         if p.is_file() {
             return Ok(p);
         }
+        let message = if p.is_dir() {
+            "a directory, not a model file"
+        } else {
+            "no such model file"
+        };
         return Err(CliError::Io {
             path: arg.to_string(),
-            message: "no such model file".into(),
+            message: message.into(),
         });
     }
     // A `models/` folder in the current one that lacks the name (a user's own folder of model

@@ -174,8 +174,8 @@ pub(crate) fn curve_table(r: &CurveResult, w: &dyn Walker) -> String {
         s.push_str(&format!(
             "period doubling: a multiplier crosses -1 between {} = {} and {} (interpolated {})\n",
             r.curve.param,
-            d.between[0],
-            d.between[1],
+            walker_sim::grid::short(d.between[0]),
+            walker_sim::grid::short(d.between[1]),
             value(d.at)
         ));
     }
