@@ -35,7 +35,7 @@ pub struct BasinSpec {
     pub settings: Vec<(String, f64)>,
     /// Relative integrator tolerance.
     pub rtol: f64,
-    /// Absolute integrator tolerance \[rad, rad/s\].
+    /// Absolute integrator tolerance, in each state component's unit.
     pub atol: f64,
     /// Whether the ground only pushes ([`crate::hybrid::Options::unilateral`]). Written only
     /// when true, so a bilateral spec's JSON, key and header are those of runs from before it

@@ -50,7 +50,8 @@ pub use phase_log::{PhaseLog, PhaseSpan, MAX_PHASE_SPANS};
 pub struct Options {
     /// Relative integrator tolerance.
     pub rtol: f64,
-    /// Absolute integrator tolerance (state units: rad, rad/s).
+    /// Absolute integrator tolerance, in each state component's unit (rad or m for a coordinate,
+    /// rad/s or m/s for a velocity).
     pub atol: f64,
     /// Longest stance phase \[s\] before the step counts as [`Outcome::StepLimit`].
     pub max_step_time: f64,

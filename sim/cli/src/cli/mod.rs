@@ -56,7 +56,8 @@ pub enum Command {
     Sweep(sweep::SweepArgs),
     /// Walk many starts (a CSV file, one post-impact state a row) for up to K steps, in parallel.
     Batch(batch::BatchArgs),
-    /// The energy-loss coefficient eps over I and nu (the paper's Fig. 9) as a heatmap.
+    /// The energy-loss coefficient eps over a parameter (default r; the paper's Fig. 9 has I) and
+    /// nu, as a heatmap.
     Surface(surface::SurfaceArgs),
     /// The period-1 cycle over a 2-D or 3-D parameter grid: multipliers, stability, typed failures.
     Atlas(atlas::AtlasArgs),

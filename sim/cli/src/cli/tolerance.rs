@@ -64,7 +64,8 @@ pub struct ToleranceArgs {
     /// Relative integrator tolerance: each step's local error is kept below atol + rtol * |x_i|.
     #[arg(long, value_name = "R", value_parser = parse_rtol, default_value_t = Tolerance(Options::default().rtol), allow_hyphen_values = true)]
     pub rtol: Tolerance,
-    /// Absolute integrator tolerance [rad, rad/s].
+    /// Absolute integrator tolerance, in each state component's unit (rad or m for a coordinate,
+    /// rad/s or m/s for a velocity).
     #[arg(long, value_name = "A", value_parser = parse_atol, default_value_t = Tolerance(Options::default().atol), allow_hyphen_values = true)]
     pub atol: Tolerance,
     /// The ground can only push: a stance contact (or a loaded telescopic spoke's tip) whose
