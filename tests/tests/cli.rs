@@ -872,3 +872,56 @@ fn the_documented_model_errors_are_the_tool_s() {
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// A count past what a command takes is a usage error before anything runs (`--keep 2^64 - 1`
+/// once wrapped `--transient + --keep` to a small number and gave an empty diagram, which its
+/// points file then kept; the others ran for hours or asked for more memory than there is).
+#[test]
+fn counts_past_their_bounds_are_usage_errors() {
+    let diagram = [
+        "bifurcation",
+        "compass_gait",
+        "--param",
+        "gamma=0.05:0.06:3",
+        "--quiet",
+    ];
+    let basin = [
+        "basin",
+        "compass_gait",
+        "--vary",
+        "theta1_dot=0.6:1.6:3",
+        "--vary",
+        "theta2_dot=-0.5:1.5:3",
+        "--quiet",
+    ];
+    let cases: [Vec<&str>; 6] = [
+        [&diagram[..], &["--keep", "18446744073709551615"]].concat(),
+        [
+            &diagram[..],
+            &["--transient", "18446744073709551584", "--keep", "64"],
+        ]
+        .concat(),
+        vec!["cycle", "compass_gait", "--period", "1001"],
+        [&basin[..], &["--steps", "1000001"]].concat(),
+        vec!["surface", "crossed_frames", "--steps", "1001"],
+        vec![
+            "batch",
+            "crossed_frames",
+            "--starts",
+            "/nonexistent.csv",
+            "--steps",
+            "1000000001",
+        ],
+    ];
+    for args in &cases {
+        match walker(args) {
+            Err(CliError::Usage(m)) => {
+                assert!(
+                    m.contains("is more than this command takes"),
+                    "{args:?}: {m}"
+                )
+            }
+            other => panic!("{args:?}: {other:?}"),
+        }
+    }
+}

@@ -497,7 +497,13 @@ fn diagram_point(
             return p;
         }
     };
-    let sim = hybrid::simulate(&*w, start, o.transient + o.keep, &o.cycle.sim, false);
+    let sim = hybrid::simulate(
+        &*w,
+        start,
+        o.transient.saturating_add(o.keep),
+        &o.cycle.sim,
+        false,
+    );
     if !sim.outcome.is_walking() {
         p.failure_kind = Some(sim.outcome.kind().into());
         p.failure = Some(sim.outcome.to_string());

@@ -89,6 +89,12 @@ fn run_model(w: &dyn Walker, a: &BasinArgs) -> Result<String, CliError> {
             "--steps 0 takes no step: give the most steps a start may take (at least 1)".into(),
         ));
     }
+    super::limits::at_most(
+        "--steps",
+        a.steps,
+        super::limits::MAX_BASIN_STEPS,
+        "a start not at the cycle after that many steps is classed `other`",
+    )?;
     let p = params(w, &a.set)?;
     let set = settings(&a.set);
     let axes = axes(&a.vary, "--vary", (2, 2), &[])?;

@@ -224,6 +224,12 @@ pub fn run(models: Models, a: &BatchArgs) -> Result<String, CliError> {
             "--steps 0 takes no step: give the most steps a start may take (at least 1)".into(),
         ));
     }
+    super::limits::at_most(
+        "--steps",
+        a.steps,
+        super::limits::MAX_BATCH_STEPS,
+        "a billion steps of the crossed frames take about half an hour of one core",
+    )?;
     let p = params(w, &a.set)?;
     let starts = read_starts(&*p, &a.starts)?;
     let opts = a.tol.options(w);

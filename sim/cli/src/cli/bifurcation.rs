@@ -271,6 +271,14 @@ fn run_model(w: &dyn Walker, a: &BifurcationArgs) -> Result<String, CliError> {
     if a.keep == 0 {
         return Err(CliError::Usage("--keep must be at least 1".into()));
     }
+    // Checked as a sum that cannot wrap: the two together are the steps walked at each value.
+    let walked = a.transient.saturating_add(a.keep);
+    super::limits::at_most(
+        "--transient + --keep",
+        walked,
+        super::limits::MAX_DIAGRAM_STEPS,
+        "the steps walked at each value, the kept ones held in memory",
+    )?;
     if a.block == 0 {
         return Err(CliError::Usage("--block must be at least 1".into()));
     }

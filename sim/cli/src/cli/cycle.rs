@@ -122,6 +122,12 @@ fn run_model(w: &dyn Walker, a: &CycleArgs) -> Result<String, CliError> {
     if a.period == 0 {
         return Err(CliError::Usage("--period must be at least 1".into()));
     }
+    super::limits::at_most(
+        "--period",
+        a.period,
+        super::limits::MAX_PERIOD,
+        "each Newton iteration on P^k walks k steps for every column of its Jacobian",
+    )?;
     let p = params(w, &a.set)?;
     let opts = CycleOptions {
         period: a.period,

@@ -15,6 +15,7 @@ pub mod derive_cmd;
 mod derive_phases;
 mod error;
 mod grid_common;
+mod limits;
 mod merge;
 mod models;
 mod progress;

@@ -52,6 +52,23 @@ fn run_model(w: &dyn Walker, a: &SurfaceArgs) -> Result<String, CliError> {
     let base = params(w, &a.set)?;
     super::grid_common::not_fixed(&a.param, "--param", &super::sweep::settings(&a.set))?;
     let steps = if a.quick { 11 } else { a.steps };
+    // The surface is steps x steps cells, held in memory with their figure: the grid commands'
+    // bound on the cells in all.
+    let cells = steps.checked_mul(steps).unwrap_or(usize::MAX);
+    super::limits::at_most(
+        "--steps",
+        steps,
+        walker_sim::grid::MAX_GRID_POINTS.isqrt(),
+        &format!(
+            "the surface has steps x steps = {} cells, and a grid at most {}",
+            if cells == usize::MAX {
+                "more than 2^64".to_string()
+            } else {
+                cells.to_string()
+            },
+            walker_sim::grid::MAX_GRID_POINTS
+        ),
+    )?;
     let grid =
         Grid::new(a.from, a.to, steps).map_err(|e| CliError::Usage(format!("surface: {e}")))?;
     let nd = w.descriptor_names().len();
