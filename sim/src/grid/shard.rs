@@ -5,8 +5,11 @@
 //! I and N alone (no coordination between the processes). When `--shard` is not given, a Slurm
 //! job array names the share through its environment: SLURM_ARRAY_TASK_ID with
 //! SLURM_ARRAY_TASK_COUNT (offset by SLURM_ARRAY_TASK_MIN when that is set), or with
-//! SLURM_ARRAY_TASK_MIN and SLURM_ARRAY_TASK_MAX. The environment comes in as a lookup function,
-//! so the parsing is tested without touching the process's variables.
+//! SLURM_ARRAY_TASK_MIN and SLURM_ARRAY_TASK_MAX; an array with a step (`--array=0-6:2`: IDs 0,
+//! 2, 4, 6) divides by SLURM_ARRAY_TASK_STEP, so its tasks are shards 0..3 of 4. An array of
+//! listed IDs (`--array=1,3,7`) that are no such progression names no share from its
+//! environment: it is an error that asks for `--shard I/N`. The environment comes in as a lookup
+//! function, so the parsing is tested without touching the process's variables.
 
 use serde::{Deserialize, Serialize};
 
@@ -46,6 +49,21 @@ pub enum ShardError {
     /// SLURM_ARRAY_TASK_ID without the variables that give the number of tasks.
     #[error("SLURM_ARRAY_TASK_ID is set but neither SLURM_ARRAY_TASK_COUNT nor SLURM_ARRAY_TASK_MIN and SLURM_ARRAY_TASK_MAX are: the number of shards is unknown (name the shard as I/N)")]
     NoCount,
+    /// An array whose task IDs are not MIN, MIN + STEP, ..., MAX (a list of IDs, or an ID off the
+    /// step): its environment does not say which share a task is.
+    #[error("the Slurm array's task IDs are not MIN, MIN + STEP, ..., MAX (SLURM_ARRAY_TASK_ID {id}, MIN {min}, MAX {max}, STEP {step}, COUNT {count}): an array of listed IDs such as --array=1,3,7 names no share; give --shard I/N in the job script")]
+    Irregular {
+        /// SLURM_ARRAY_TASK_ID.
+        id: i64,
+        /// SLURM_ARRAY_TASK_MIN (0 when not set).
+        min: i64,
+        /// SLURM_ARRAY_TASK_MAX (or `?`: not set), as text.
+        max: String,
+        /// SLURM_ARRAY_TASK_STEP (1 when not set).
+        step: i64,
+        /// SLURM_ARRAY_TASK_COUNT (or `?`), as text.
+        count: String,
+    },
 }
 
 impl Shard {
@@ -94,15 +112,37 @@ impl Shard {
         let Some(id) = var("SLURM_ARRAY_TASK_ID")? else {
             return Ok(None);
         };
-        let min = var("SLURM_ARRAY_TASK_MIN")?;
+        let (min, max) = (var("SLURM_ARRAY_TASK_MIN")?, var("SLURM_ARRAY_TASK_MAX")?);
+        let given_count = var("SLURM_ARRAY_TASK_COUNT")?;
+        let step = var("SLURM_ARRAY_TASK_STEP")?.unwrap_or(1);
         let what = "the Slurm array environment";
-        if let Some(count) = var("SLURM_ARRAY_TASK_COUNT")? {
-            return Self::new(id - min.unwrap_or(0), count, what).map(Some);
+        // The task IDs are min, min + step, ..., max: their number, where min and max say it.
+        let span = match (min, max) {
+            (Some(lo), Some(hi)) if step >= 1 && hi >= lo => Some((hi - lo) / step + 1),
+            _ => None,
+        };
+        let count = match (given_count, span) {
+            (Some(c), _) => c,
+            (None, Some(s)) => s,
+            (None, None) if min.is_some() && max.is_some() => 0,
+            (None, None) => return Err(ShardError::NoCount),
+        };
+        let offset = id - min.unwrap_or(0);
+        let regular = step >= 1
+            && offset % step == 0
+            && span.is_none_or(|s| s == count)
+            && max.is_none_or(|hi| min.is_none() || (hi - min.unwrap_or(0)) % step == 0);
+        if !regular && offset >= 0 {
+            let text = |v: Option<i64>| v.map_or("?".to_string(), |v| v.to_string());
+            return Err(ShardError::Irregular {
+                id,
+                min: min.unwrap_or(0),
+                max: text(max),
+                step,
+                count: text(given_count),
+            });
         }
-        match (min, var("SLURM_ARRAY_TASK_MAX")?) {
-            (Some(min), Some(max)) => Self::new(id - min, max - min + 1, what).map(Some),
-            _ => Err(ShardError::NoCount),
-        }
+        Self::new(offset.div_euclid(step.max(1)), count, what).map(Some)
     }
 
     /// `--shard` if given, else the Slurm environment's share, else `None` (the whole grid).
@@ -202,6 +242,49 @@ mod tests {
             ])),
             Err(ShardError::OutOfRange { .. })
         ));
+        // An array with a step, --array=0-6:2: IDs 0, 2, 4, 6 are shards 0..=3 of 4, with or
+        // without the count.
+        for id in [0, 2, 4, 6] {
+            let id = id.to_string();
+            let stepped = [
+                ("SLURM_ARRAY_TASK_ID", id.as_str()),
+                ("SLURM_ARRAY_TASK_COUNT", "4"),
+                ("SLURM_ARRAY_TASK_MIN", "0"),
+                ("SLURM_ARRAY_TASK_MAX", "6"),
+                ("SLURM_ARRAY_TASK_STEP", "2"),
+            ];
+            let want = Ok(Some(Shard {
+                index: id.parse::<usize>().unwrap() / 2,
+                count: 4,
+            }));
+            assert_eq!(Shard::from_env(env(&stepped)), want);
+            assert_eq!(
+                Shard::from_env(env(&stepped[..1]
+                    .iter()
+                    .chain(&stepped[2..])
+                    .copied()
+                    .collect::<Vec<_>>())),
+                want
+            );
+        }
+        // A list of IDs, --array=1,3,7 (three tasks between 1 and 7), and an ID off the step:
+        // no share can be told.
+        for (id, step) in [("3", "1"), ("3", "2"), ("5", "3")] {
+            let listed = [
+                ("SLURM_ARRAY_TASK_ID", id),
+                ("SLURM_ARRAY_TASK_COUNT", "3"),
+                ("SLURM_ARRAY_TASK_MIN", "1"),
+                ("SLURM_ARRAY_TASK_MAX", "7"),
+                ("SLURM_ARRAY_TASK_STEP", step),
+            ];
+            assert!(
+                matches!(
+                    Shard::from_env(env(&listed)),
+                    Err(ShardError::Irregular { .. })
+                ),
+                "{listed:?}"
+            );
+        }
         // --shard wins over the environment.
         assert_eq!(
             Shard::resolve(Some("0/2"), env(&with_count)),
