@@ -925,3 +925,25 @@ fn counts_past_their_bounds_are_usage_errors() {
         }
     }
 }
+
+/// A surface whose cells overflow (r up to 1e80 m: I = m r^2 squared is past f64) says how many
+/// have no finite eps; its range is of the others.
+#[test]
+fn a_surface_says_which_cells_have_no_finite_eps() {
+    let out = walker(&[
+        "surface",
+        "crossed_frames",
+        "--quick",
+        "--param",
+        "r",
+        "--from",
+        "0",
+        "--to",
+        "1e80",
+    ])
+    .unwrap();
+    assert!(out.contains("r in [0, 1e80]"), "{out}");
+    assert!(out.contains("of 121 cells have no finite eps"), "{out}");
+    let fine = walker(&["surface", "crossed_frames", "--quick"]).unwrap();
+    assert!(!fine.contains("no finite eps"), "{fine}");
+}

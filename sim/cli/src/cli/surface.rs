@@ -201,9 +201,26 @@ fn run_model(w: &dyn Walker, a: &SurfaceArgs) -> Result<String, CliError> {
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), &v| {
             (l.min(v), h.max(v))
         });
+    // Cells without a finite eps (a parameter so large that its terms overflow, or a singular
+    // constraint form) are said, not left out of the range unseen.
+    let cells = z.iter().map(Vec::len).sum::<usize>();
+    let missing = z.iter().flatten().filter(|v| !v.is_finite()).count();
+    let range = if missing == cells {
+        "no cell has a finite eps".to_string()
+    } else {
+        format!("eps in [{lo:.6}, {hi:.6}]")
+    };
+    let gaps = if missing > 0 && missing < cells {
+        format!("; {missing} of {cells} cells have no finite eps (null in the JSON, NaN in the CSV): the expression overflows f64 there, or the constraint form is singular")
+    } else {
+        String::new()
+    };
     Ok(format!(
-        "{} eps over {} in [{}, {}] and {rn} in [0, 1] at {dn} = {alpha:.6} {du} ({source}): eps in [{lo:.6}, {hi:.6}]\n{out}",
-        w.name(), a.param, a.from, a.to
+        "{} eps over {} in [{}, {}] and {rn} in [0, 1] at {dn} = {alpha:.6} {du} ({source}): {range}{gaps}\n{out}",
+        w.name(),
+        a.param,
+        walker_sim::grid::short(a.from),
+        walker_sim::grid::short(a.to)
     ))
 }
 
