@@ -379,6 +379,8 @@ fn bad_tolerances_are_usage_errors() {
         ("--rtol", "-1"),
         ("--rtol", "nan"),
         ("--rtol", "1"),
+        ("--rtol", "0.5"),
+        ("--atol", "0.02"),
         ("--atol", "0"),
         ("--atol", "inf"),
     ] {

@@ -244,9 +244,11 @@ fn run_model(w: &dyn Walker, a: &CycleArgs) -> Result<String, CliError> {
             kin + pot
         ));
     }
+    // The residual measures Newton's solve on the map as integrated; how near that is to the
+    // true cycle is the integrator's tolerance.
     s.push_str(&format!(
-        "\nstable: {}\nresidual: {:.3e} after {} Newton iterations\n",
-        c.stable, c.residual, c.iterations
+        "\nstable: {}\nresidual: {:.3e} after {} Newton iterations (on the map integrated at rtol {:e}, atol {:e}, which bound the cycle's accuracy)\n",
+        c.stable, c.residual, c.iterations, opts.sim.rtol, opts.sim.atol
     ));
     for k in analysis::spring_compressions(&*p, &c.section, c.period, &opts.sim).unwrap_or_default()
     {

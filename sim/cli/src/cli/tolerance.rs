@@ -6,9 +6,11 @@
 //! (`[ground] contact`, unilateral unless declared bilateral), and `--unilateral` or
 //! `--bilateral` overrides it.
 //! A value is checked when the command line is parsed: a tolerance must be a finite number in
-//! (0, 1) (a relative error of 1 or more, or an absolute one of 1 rad or rad/s, is no
-//! simulation), and rtol at least f64's relative precision, so `--rtol 0`, `--rtol -1`,
-//! `--rtol 1e-20` or `--atol nan` is a usage error, never a run.
+//! (0, 1e-2] (looser, a step's local error is a percent of the state or a hundredth of a rad or
+//! m: `--rtol 0.5` found the compass gait's cycle 1 % off and printed it to twelve digits, and
+//! `--rtol 0.9 --atol 0.9` found no walking start), and rtol at least f64's relative precision,
+//! so `--rtol 0`, `--rtol -1`, `--rtol 0.1`, `--rtol 1e-20` or `--atol nan` is a usage error,
+//! never a run.
 
 use walker_sim::hybrid::Options;
 use walker_sim::model::Walker;
@@ -23,7 +25,10 @@ impl std::fmt::Display for Tolerance {
     }
 }
 
-/// A finite number in (`floor`, 1) (`floor` included when above 0).
+/// The loosest tolerance a run takes (relative, and absolute in the state's units).
+pub const LOOSEST: f64 = 1e-2;
+
+/// A finite number in (`floor`, [`LOOSEST`]] (`floor` included when above 0).
 fn parse(s: &str, floor: f64, why: &str) -> Result<Tolerance, String> {
     let v: f64 = s
         .trim()
@@ -38,13 +43,15 @@ fn parse(s: &str, floor: f64, why: &str) -> Result<Tolerance, String> {
     if v < floor {
         return Err(format!("{s} is {why}"));
     }
-    if v >= 1.0 {
-        return Err(format!("a tolerance must be below 1 (e.g. 1e-8), not {s}"));
+    if v > LOOSEST {
+        return Err(format!(
+            "a tolerance must be at most {LOOSEST:e} (e.g. 1e-6 for a quick run, 1e-10 is the default), not {s}: looser, each step's error is a percent of the state, and no printed number of the gait would mean anything"
+        ));
     }
     Ok(Tolerance(v))
 }
 
-/// `--rtol`: in [f64::EPSILON, 1); a relative error below f64's own spacing cannot be asked for.
+/// `--rtol`: in [f64::EPSILON, 1e-2]; a relative error below f64's own spacing cannot be asked for.
 fn parse_rtol(s: &str) -> Result<Tolerance, String> {
     parse(
         s,
@@ -53,7 +60,7 @@ fn parse_rtol(s: &str) -> Result<Tolerance, String> {
     )
 }
 
-/// `--atol`: in (0, 1).
+/// `--atol`: in (0, 1e-2].
 fn parse_atol(s: &str) -> Result<Tolerance, String> {
     parse(s, 0.0, "")
 }
