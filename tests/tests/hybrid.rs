@@ -565,3 +565,21 @@ fn falls_are_read_from_the_declared_stance_angle() {
         other => panic!("both roll back: {other:?}"),
     }
 }
+
+/// A start whose stance angle is already past pi/2 (the compass gait's cycle with theta1 a whole
+/// turn on) has fallen forward at once, as one with a negative stance rate has fallen backward;
+/// it used to walk on with its fall guard disarmed and alpha a half turn off.
+#[test]
+fn a_start_past_the_fall_line_falls_forward_at_once() {
+    let w = walker_generated::compass_gait::Params::default();
+    let turned = state(&[-0.271 + std::f64::consts::TAU, 0.271, 1.0924, 0.3774]);
+    let out = hybrid::step(&w, &turned, &Options::for_walker(&w));
+    assert!(
+        matches!(out, hybrid::StepOutcome::FellForward { t } if t == 0.0),
+        "{out:?}"
+    );
+    // The same state a turn back walks.
+    let start = state(&[-0.271, 0.271, 1.0924, 0.3774]);
+    let out = hybrid::step(&w, &start, &Options::for_walker(&w));
+    assert!(matches!(out, hybrid::StepOutcome::Strike { .. }), "{out:?}");
+}

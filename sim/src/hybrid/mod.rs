@@ -1242,6 +1242,12 @@ fn run_phases<F: FnMut(usize, f64, &State)>(
     if rate0 < 0.0 || (rate0 == 0.0 && acc0 <= 0.0) {
         return StepOutcome::FellBackward { t: 0.0 };
     }
+    // Likewise a stance angle already at or past pi/2 is a fall forward at once (a start a
+    // whole turn off, theta1 = -0.271 + 2 pi, walked on with its fall guard disarmed and its
+    // descriptors a half turn off).
+    if guards.stance_angle.angle(x0) >= std::f64::consts::FRAC_PI_2 {
+        return StepOutcome::FellForward { t: 0.0 };
+    }
     // Likewise a normal force that starts negative (or at zero and falling) lifts off at once.
     if guards.unilateral && guards.has_normal_force() {
         let f = guards.normal_force_with(x0, &dx0);

@@ -54,13 +54,13 @@ fn run_model(w: &dyn Walker, a: &SurfaceArgs) -> Result<String, CliError> {
     let steps = if a.quick { 11 } else { a.steps };
     // The surface is steps x steps cells, held in memory with their figure: the grid commands'
     // bound on the cells in all.
-    let cells = steps.checked_mul(steps).unwrap_or(usize::MAX);
+    let cells = steps.saturating_mul(steps);
     super::limits::at_most(
         "--steps",
         steps,
         walker_sim::grid::MAX_GRID_POINTS.isqrt(),
         &format!(
-            "the surface has steps x steps = {} cells, and a grid at most {}",
+            "the surface has steps x steps = {} cells, and a run takes at most {} grid points",
             if cells == usize::MAX {
                 "more than 2^64".to_string()
             } else {
