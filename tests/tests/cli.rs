@@ -947,3 +947,13 @@ fn a_surface_says_which_cells_have_no_finite_eps() {
     let fine = walker(&["surface", "crossed_frames", "--quick"]).unwrap();
     assert!(!fine.contains("no finite eps"), "{fine}");
 }
+
+/// A column a model has no value for (the rimless wheel has no energy-loss ratio nu) reads `-`
+/// in walker simulate's table, not NaN (the JSON has null).
+#[test]
+fn a_value_a_model_lacks_reads_as_a_dash() {
+    let out = walker(&["simulate", "rimless_wheel", "--steps", "2"]).unwrap();
+    assert!(!out.contains("NaN"), "{out}");
+    let row = out.lines().nth(1).unwrap();
+    assert_eq!(row.split_whitespace().nth(5), Some("-"), "{out}");
+}

@@ -293,7 +293,7 @@ fn run_model(w: &dyn Walker, a: &SimulateArgs) -> Result<String, CliError> {
         }
     }
     // The gait descriptor and the energy-loss ratio as the model file names them (alpha, nu for
-    // the paper's walker); a model without one prints NaN in its column.
+    // the paper's walker); a model without one prints `-` in its column (null in the JSON).
     let gait = GaitDescriptor::of(w);
     let ratio = w.velocity_ratio();
     let ratio_name = ratio.map_or("nu", |r| r.name);
@@ -338,11 +338,24 @@ fn run_model(w: &dyn Walker, a: &SimulateArgs) -> Result<String, CliError> {
         ratio_name,
         "eps"
     );
+    // A value the model does not have (no descriptor, no energy-loss ratio): `-`.
+    let cell = |v: f64| {
+        if v.is_nan() {
+            format!("{:>12}", "-")
+        } else {
+            format!("{v:>12.6}")
+        }
+    };
     for (k, r) in sim.steps.iter().enumerate() {
         let al = gait.map_or(f64::NAN, |g| r.descriptors[g.index]);
         s.push_str(&format!(
-            "{k:>5} {:>12.6} {:>12.6} {:>12.6} {:>12.6} {:>12.6} {:>12.6}\n",
-            r.step_period, r.step_length, r.speed, al, r.nu, r.eps
+            "{k:>5} {:>12.6} {:>12.6} {:>12.6} {} {} {}\n",
+            r.step_period,
+            r.step_length,
+            r.speed,
+            cell(al),
+            cell(r.nu),
+            cell(r.eps)
         ));
         if w.phase_names().len() > 1 {
             let spans: Vec<String> = r
