@@ -131,7 +131,7 @@ impl Shard {
         let regular = step >= 1
             && offset % step == 0
             && span.is_none_or(|s| s == count)
-            && max.is_none_or(|hi| min.is_none() || (hi - min.unwrap_or(0)) % step == 0);
+            && min.zip(max).is_none_or(|(lo, hi)| (hi - lo) % step == 0);
         if !regular && offset >= 0 {
             let text = |v: Option<i64>| v.map_or("?".to_string(), |v| v.to_string());
             return Err(ShardError::Irregular {
