@@ -52,6 +52,16 @@ pub enum DeriveError {
         /// What to do about it.
         help: String,
     },
+    /// A derived equation is no number at the parameters' defaults (see `at_defaults.rs`).
+    #[error("{file}: {message}\n  help: {help}")]
+    AtDefaults {
+        /// The model file.
+        file: String,
+        /// Which equation, and where it was evaluated.
+        message: String,
+        /// What to do about it.
+        help: String,
+    },
     /// A substitution needed by the derivation failed.
     #[error("{file}: {message}")]
     Substitution {

@@ -4,6 +4,7 @@
 // Matrix entries are built as `M[i][j]` from the i-th and j-th coordinate, as the equations read.
 #![allow(clippy::needless_range_loop)]
 
+mod at_defaults;
 mod error;
 mod floating_base;
 mod impact;

@@ -20,6 +20,7 @@ pub use error::ModelError;
 pub use ident::rust_ident;
 pub use limits::{Ceiling, Limits, RAISABLE};
 pub use range::{Bound, Range};
+pub(crate) use validate::defaults as default_values;
 
 /// A line and column in a model file, both 1-based; the column counts characters.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]

@@ -777,27 +777,44 @@ impl<'a> Validator<'a> {
         if !bad && v.is_finite() {
             return Ok(());
         }
-        let used: Vec<String> = e
-            .ast
-            .symbols()
-            .into_iter()
-            .filter_map(|(n, _)| values.get(n).map(|v| format!("{n} = {v}")))
-            .collect();
-        let at = if used.is_empty() {
-            String::new()
-        } else {
-            format!(" at the parameters' defaults (with {})", used.join(", "))
+        let need = match (v.is_finite(), zero_ok) {
+            (false, _) => "a finite number",
+            (true, true) => "zero or positive",
+            (true, false) => "positive",
         };
-        let need = if zero_ok {
-            "zero or positive"
-        } else {
-            "positive"
-        };
+        let at = at_defaults(e, values);
         Err(self.at(
             s,
             format!("{owner} has the {what} {v} {unit}{at}; a {what} must be {need}"),
             help.to_string(),
         ))
+    }
+
+    /// Checks that an expression of the parameters is a finite number at their defaults (a
+    /// slope `asin(2)` is not).
+    fn finite(
+        &self,
+        s: &Str,
+        e: &Expression,
+        values: &HashMap<&str, f64>,
+        what: &str,
+        help: &str,
+    ) -> Result<(), ModelError> {
+        let Ok(canon) = from_ast(&e.ast, &as_symbol) else {
+            return Ok(());
+        };
+        match canon.eval(&|n| values.get(n).copied()) {
+            Some(v) if !v.is_finite() => Err(self.at(
+                s,
+                format!(
+                    "{what} `{}` is {v}{}, not a finite number",
+                    e.source,
+                    at_defaults(e, values)
+                ),
+                help.to_string(),
+            )),
+            _ => Ok(()),
+        }
     }
 
     #[allow(clippy::too_many_arguments)]
@@ -1013,10 +1030,26 @@ fn read_limits(src: &Source, raw: &RawModel) -> Result<Limits, ModelError> {
     Ok(limits)
 }
 
+/// ` at the parameters' defaults (with a = 0.5, g = 9.81)`: the values an expression was
+/// evaluated at, for a message (empty when it uses no parameter).
+fn at_defaults(e: &Expression, values: &HashMap<&str, f64>) -> String {
+    let used: Vec<String> = e
+        .ast
+        .symbols()
+        .into_iter()
+        .filter_map(|(n, _)| values.get(n).map(|v| format!("{n} = {v}")))
+        .collect();
+    if used.is_empty() {
+        String::new()
+    } else {
+        format!(" at the parameters' defaults (with {})", used.join(", "))
+    }
+}
+
 /// The default value of every parameter: base ones as given, derived ones evaluated from them
 /// (an infinite or NaN value kept, for `check_ranges` to refuse; one that depends on a parameter
 /// without a value, a limit, left out).
-fn defaults(params: &[Parameter]) -> HashMap<&str, f64> {
+pub(crate) fn defaults(params: &[Parameter]) -> HashMap<&str, f64> {
     let mut values: HashMap<&str, f64> = HashMap::new();
     let mut derived: Vec<(&str, Expr)> = Vec::new();
     for p in params {
@@ -1192,6 +1225,25 @@ pub(crate) fn validate(src: &Source, raw: RawModel) -> Result<Model, ModelError>
     }
     let info = v.bodies_info(&raw.body)?;
     let values = defaults(&parameters);
+    // Gravity at the defaults (a value set at run time is checked by its parameter's range).
+    v.physical(
+        &raw.gravity.g,
+        &gravity.g,
+        &values,
+        "`[gravity]`",
+        "gravitational acceleration g",
+        "m/s^2",
+        true,
+        "give g as a number or parameter of at least 0 (9.81 m/s^2 on Earth); to walk uphill, \
+         give a negative slope rather than a negative g",
+    )?;
+    v.finite(
+        &raw.gravity.slope,
+        &gravity.slope,
+        &values,
+        "the `[gravity]` slope",
+        "give the slope angle in rad as a finite number (0.05 for about 2.9 degrees downhill)",
+    )?;
     let bodies = v.bodies(&raw.body, &info, &params, &state, &values)?;
     let body_names: Vec<&str> = info.iter().map(|b| b.name).collect();
     let root = bodies
