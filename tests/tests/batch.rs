@@ -403,3 +403,99 @@ fn bad_tolerances_are_usage_errors() {
     assert_eq!(v["rtol"], 1e-8);
     assert_eq!(v["atol"], 1e-9);
 }
+
+/// The per-start part of a batch's JSON (what a resumed run must give as a fresh one does).
+fn per_start(v: &Value) -> Vec<Value> {
+    v["starts"].as_array().expect("starts").clone()
+}
+
+#[test]
+fn a_batch_with_out_keeps_each_start_and_a_run_started_again_walks_only_the_missing_ones() {
+    let path = file("kept.csv", &csv([0, 1, 2, 3], &starts()));
+    let dir = std::env::temp_dir().join(format!("walker-batch-kept-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let out = ["--out", dir.to_str().unwrap()];
+    let fresh = batch_json(&path, "6", &[]);
+    let first = batch_json(&path, "6", &out);
+    assert_eq!(per_start(&first), per_start(&fresh));
+    assert_eq!((first["walked"].as_u64(), first["reused"].as_u64()), (Some(3), Some(0)));
+    let points = dir.join("crossed_frames_batch_kept.points.jsonl");
+    let lines: Vec<String> = std::fs::read_to_string(&points)
+        .unwrap()
+        .lines()
+        .map(String::from)
+        .collect();
+    assert_eq!(lines.len(), 3);
+    let csv_out = std::fs::read_to_string(dir.join("crossed_frames_batch_kept.csv")).unwrap();
+    assert!(csv_out.starts_with("index,line,outcome,steps,final_theta1,"), "{csv_out}");
+    assert_eq!(csv_out.lines().count(), 4, "{csv_out}");
+
+    // Again: everything read back, nothing walked, the same results.
+    let again = batch_json(&path, "6", &out);
+    assert_eq!(per_start(&again), per_start(&fresh));
+    assert_eq!((again["walked"].as_u64(), again["reused"].as_u64()), (Some(0), Some(3)));
+
+    // Interrupted after one start, in the middle of writing the second: one read back, the
+    // cut line skipped, two walked, the same results.
+    let start1 = lines.iter().find(|l| l.contains("\"index\":1,")).unwrap();
+    std::fs::write(&points, format!("{start1}\n{}", &lines[0][..40])).unwrap();
+    let resumed = batch_json(&path, "6", &out);
+    assert_eq!(per_start(&resumed), per_start(&fresh));
+    assert_eq!((resumed["walked"].as_u64(), resumed["reused"].as_u64()), (Some(2), Some(1)));
+
+    // A record edited by hand (walking, but after 3 of the 6 steps) is walked again.
+    let edited: String = std::fs::read_to_string(&points)
+        .unwrap()
+        .lines()
+        .filter(|l| l.starts_with('{') && l.ends_with('}'))
+        .map(|l| l.replace("\"steps\":6,", "\"steps\":3,") + "\n")
+        .collect();
+    std::fs::write(&points, edited).unwrap();
+    let checked = batch_json(&path, "6", &out);
+    assert_eq!(per_start(&checked), per_start(&fresh));
+    let walking = per_start(&fresh)
+        .iter()
+        .filter(|s| s["outcome"] == "walking")
+        .count();
+    assert!(walking >= 1);
+    assert_eq!(checked["walked"].as_u64(), Some(walking as u64));
+
+    // Other settings are another run: a parameter set, another step budget.
+    let other = batch_json(&path, "6", &["--out", dir.to_str().unwrap(), "--set", "eta=0.05"]);
+    assert_eq!(other["walked"].as_u64(), Some(3));
+    let other = batch_json(&path, "5", &out);
+    assert_eq!(other["walked"].as_u64(), Some(3));
+
+    // A changed row of the starts file is walked again; the others are read back.
+    let mut rows = starts();
+    rows[2][2] *= 1.01;
+    std::fs::write(&path, csv([0, 1, 2, 3], &rows)).unwrap();
+    let changed = batch_json(&path, "6", &out);
+    assert_eq!((changed["walked"].as_u64(), changed["reused"].as_u64()), (Some(1), Some(2)));
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn the_text_output_says_where_the_starts_are_kept() {
+    let path = file("kepttext.csv", &csv([0, 1, 2, 3], &starts()));
+    let dir = std::env::temp_dir().join(format!("walker-batch-kepttext-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let args = [
+        "batch",
+        "crossed_frames",
+        "--starts",
+        path.to_str().unwrap(),
+        "--steps",
+        "2",
+        "--out",
+        dir.to_str().unwrap(),
+    ];
+    let first = walker(&args).unwrap();
+    assert!(first.contains("3 start(s) walked now, 0 read back"), "{first}");
+    assert!(first.contains("steps/s"), "{first}");
+    let again = walker(&args).unwrap();
+    assert!(again.contains("0 start(s) walked now, 3 read back"), "{again}");
+    // No rate over steps this run did not take.
+    assert!(!again.contains("steps/s"), "{again}");
+    let _ = std::fs::remove_dir_all(&dir);
+}

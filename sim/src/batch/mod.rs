@@ -9,8 +9,10 @@
 //!
 //! The library prints nothing: progress goes to a [`Progress`], and the caller decides what to
 //! show.
-//! Reading starts from a CSV file is in [`starts`].
+//! Reading starts from a CSV file is in [`starts`]; a batch that keeps each finished start in a
+//! points file, to resume after an interruption, is in [`kept`].
 
+pub mod kept;
 pub mod starts;
 
 use crate::hybrid::{self, Options, Outcome, StepOutcome};

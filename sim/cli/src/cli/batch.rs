@@ -1,10 +1,14 @@
 //! `walker batch MODEL --starts FILE.csv --steps K [--set NAME=VALUE]... [--rtol R] [--atol A]
-//! [--json] [--quiet]`: every start of a CSV file walks for up to K steps, in parallel.
+//! [--out DIR] [--json] [--quiet]`: every start of a CSV file walks for up to K steps, in
+//! parallel.
 //!
 //! The file is read and checked whole (names, numbers, every start above the ground) before
 //! anything runs, so a mistake on line 9000 does not cost the first 8999 walks. The work is
-//! [`walker_sim::batch::run`] on rayon's global pool (`RAYON_NUM_THREADS` sets its size); a
-//! progress bar on stderr counts steps, hidden when stderr is not a terminal.
+//! [`walker_sim::batch::kept::run`] on rayon's global pool (`RAYON_NUM_THREADS` sets its size); a
+//! progress bar on stderr counts steps, hidden when stderr is not a terminal. With `--out DIR`
+//! every finished start is appended to DIR/MODEL_batch_STARTS.points.jsonl as it finishes (a run
+//! started again walks only the starts it had not finished) and the results are written to
+//! DIR/MODEL_batch_STARTS.csv at the end.
 
 use super::progress::Bar;
 use super::simulate::{compiled, params};
@@ -12,7 +16,9 @@ use super::tolerance::ToleranceArgs;
 use super::{CliError, ModelArg, Models};
 use serde_json::{json, Value};
 use std::path::PathBuf;
-use walker_sim::batch::{self, starts, StartResult};
+use walker_sim::batch::kept::{self, StartRecord};
+use walker_sim::batch::starts;
+use walker_sim::sweep::PointsFile;
 use walker_sim::hybrid::Options;
 use walker_sim::model::Walker;
 
@@ -31,6 +37,11 @@ pub struct BatchArgs {
     /// Set a parameter, e.g. --set eta=0.1 (repeatable); it holds for every start.
     #[arg(long = "set", value_name = "NAME=VALUE")]
     pub set: Vec<String>,
+    /// Keep every finished start in DIR/MODEL_batch_STARTS.points.jsonl as it finishes (a run
+    /// started again with the same settings walks only the starts not yet there) and write the
+    /// results to DIR/MODEL_batch_STARTS.csv.
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
     /// Print one JSON object.
     #[arg(long)]
     pub json: bool,
@@ -104,10 +115,10 @@ fn progress_bar(quiet: bool) -> Bar {
 }
 
 /// Counts of each outcome kind, in order of first appearance.
-fn kinds(results: &[StartResult]) -> Vec<(&'static str, usize)> {
-    let mut v: Vec<(&'static str, usize)> = Vec::new();
+fn kinds(results: &[StartRecord]) -> Vec<(&str, usize)> {
+    let mut v: Vec<(&str, usize)> = Vec::new();
     for r in results {
-        let k = r.outcome.kind();
+        let k = r.outcome.as_str();
         match v.iter_mut().find(|(n, _)| *n == k) {
             Some((_, c)) => *c += 1,
             None => v.push((k, 1)),
@@ -116,26 +127,33 @@ fn kinds(results: &[StartResult]) -> Vec<(&'static str, usize)> {
     v
 }
 
+/// What a run did besides its results: where it kept them, how many starts it walked now, its
+/// wall time.
+struct RunInfo {
+    kept: Option<(PathBuf, PathBuf, usize)>,
+    computed: usize,
+    seconds: f64,
+}
+
 fn json_output(
     w: &dyn Walker,
     a: &BatchArgs,
     opts: &Options,
     starts: &[starts::Start],
-    results: &[StartResult],
-    seconds: f64,
+    results: &[StartRecord],
+    info: &RunInfo,
 ) -> String {
     let per_start: Vec<Value> = results
         .iter()
         .zip(starts)
-        .enumerate()
-        .map(|(i, (r, s))| {
+        .map(|(r, s)| {
             json!({
-                "index": i,
+                "index": r.index,
                 "line": s.line,
-                "outcome": r.outcome.kind(),
-                "detail": r.outcome.to_string(),
+                "outcome": r.outcome,
+                "detail": r.detail,
                 "steps": r.steps,
-                "final": r.last.as_ref(),
+                "final": r.last,
             })
         })
         .collect();
@@ -150,9 +168,13 @@ fn json_output(
         "rtol": opts.rtol,
         "atol": opts.atol,
         "threads": rayon::current_num_threads(),
-        "steps": batch::total_steps(results),
+        "steps": results.iter().map(|r| r.steps).sum::<usize>(),
         "outcomes": outcomes,
-        "wall_seconds": seconds,
+        "walked": info.computed,
+        "reused": results.len() - info.computed,
+        "points_file": info.kept.as_ref().map(|k| k.0.display().to_string()),
+        "csv": info.kept.as_ref().map(|k| k.1.display().to_string()),
+        "wall_seconds": info.seconds,
         "starts": per_start,
     });
     serde_json::to_string_pretty(&out).expect("JSON of numbers and strings") + "\n"
@@ -163,8 +185,8 @@ fn text_output(
     a: &BatchArgs,
     opts: &Options,
     starts: &[starts::Start],
-    results: &[StartResult],
-    seconds: f64,
+    results: &[StartRecord],
+    info: &RunInfo,
 ) -> String {
     let mut s = format!(
         "{}: {} start(s) from {}, up to {} step(s) each (rtol {:e}, atol {:e})\n",
@@ -179,10 +201,10 @@ fn text_output(
         "{:>7} {:>7} {:>10}  outcome\n",
         "start", "line", "steps"
     ));
-    for (i, (r, st)) in results.iter().zip(starts).enumerate() {
+    for (r, st) in results.iter().zip(starts) {
         s.push_str(&format!(
-            "{i:>7} {:>7} {:>10}  {}\n",
-            st.line, r.steps, r.outcome
+            "{:>7} {:>7} {:>10}  {}\n",
+            r.index, st.line, r.steps, r.detail
         ));
     }
     let counts = kinds(results);
@@ -207,13 +229,54 @@ fn text_output(
             ended.join(", ")
         ));
     }
-    let total = batch::total_steps(results);
     let threads = rayon::current_num_threads();
-    let rate = total as f64 / seconds.max(1e-9);
-    s.push_str(&format!(
-        "total steps {total} in {seconds:.3} s wall time on {threads} thread(s): {rate:.0} steps/s ({:.0} per thread)\n",
-        rate / threads as f64
-    ));
+    let reused = results.len() - info.computed;
+    if let Some((points, csv, unreadable)) = &info.kept {
+        s.push_str(&format!(
+            "kept in {}: {} start(s) walked now, {reused} read back{}; results in {}\n",
+            points.display(),
+            info.computed,
+            match unreadable {
+                0 => String::new(),
+                n => format!(" ({n} unreadable line(s) skipped)"),
+            },
+            csv.display()
+        ));
+    }
+    // A rate over starts read back would count steps this run did not take.
+    if reused == 0 {
+        let total: usize = results.iter().map(|r| r.steps).sum();
+        let rate = total as f64 / info.seconds.max(1e-9);
+        s.push_str(&format!(
+            "total steps {total} in {:.3} s wall time on {threads} thread(s): {rate:.0} steps/s ({:.0} per thread)\n",
+            info.seconds,
+            rate / threads as f64
+        ));
+    }
+    s
+}
+
+/// The results as CSV: one row per start, its final post-impact state in the model's state order.
+fn results_csv(w: &dyn Walker, starts: &[starts::Start], results: &[StartRecord]) -> String {
+    let mut s = format!(
+        "index,line,outcome,steps,{}\n",
+        w.state_names()
+            .iter()
+            .map(|n| format!("final_{n}"))
+            .collect::<Vec<_>>()
+            .join(",")
+    );
+    for (r, st) in results.iter().zip(starts) {
+        let last: Vec<String> = r.last.iter().map(|v| v.to_string()).collect();
+        s.push_str(&format!(
+            "{},{},{},{},{}\n",
+            r.index,
+            st.line,
+            r.outcome,
+            r.steps,
+            last.join(",")
+        ));
+    }
     s
 }
 
@@ -234,12 +297,58 @@ pub fn run(models: Models, a: &BatchArgs) -> Result<String, CliError> {
     let starts = read_starts(&*p, &a.starts)?;
     let opts = a.tol.options(w);
     let states: Vec<_> = starts.iter().map(|s| s.state).collect();
+    let paths = a.out.as_ref().map(|d| {
+        let stem = a
+            .starts
+            .file_stem()
+            .map_or("starts".into(), |s| s.to_string_lossy().into_owned());
+        // The starts file's stem, in characters a file name keeps on every system.
+        let stem: String = stem
+            .chars()
+            .map(|c| if c.is_ascii_alphanumeric() || c == '-' { c } else { '_' })
+            .collect();
+        let name = format!("{}_batch_{stem}", w.name());
+        (
+            d.join(format!("{name}.points.jsonl")),
+            d.join(format!("{name}.csv")),
+        )
+    });
+    let store = paths
+        .as_ref()
+        .map(|(points, _)| PointsFile::<StartRecord>::open(points))
+        .transpose()
+        .map_err(walker_error)?;
     let t0 = std::time::Instant::now();
-    let results = batch::run(&*p, &states, a.steps, &opts, &progress_bar(a.quiet));
-    let seconds = t0.elapsed().as_secs_f64();
+    let run = kept::run(
+        &*p,
+        &states,
+        a.steps,
+        &opts,
+        store.as_ref(),
+        &progress_bar(a.quiet),
+    )
+    .map_err(walker_error)?;
+    let info = RunInfo {
+        kept: paths.map(|(points, csv)| {
+            (points, csv, store.as_ref().map_or(0, |s| s.unreadable_lines()))
+        }),
+        computed: run.computed,
+        seconds: t0.elapsed().as_secs_f64(),
+    };
+    if let Some((_, csv, _)) = &info.kept {
+        std::fs::write(csv, results_csv(w, &starts, &run.records)).map_err(|e| CliError::Io {
+            path: csv.display().to_string(),
+            message: e.to_string(),
+        })?;
+    }
     Ok(if a.json {
-        json_output(w, a, &opts, &starts, &results, seconds)
+        json_output(w, a, &opts, &starts, &run.records, &info)
     } else {
-        text_output(w, a, &opts, &starts, &results, seconds)
+        text_output(w, a, &opts, &starts, &run.records, &info)
     })
+}
+
+/// A points file that could not be opened or appended to.
+fn walker_error(e: walker_sim::sweep::SweepError) -> CliError {
+    e.into()
 }
