@@ -269,6 +269,15 @@ fn a_bad_starts_file_is_refused_with_its_line() {
     assert!(e.contains("`theta1` appears twice"), "{e}");
     let e = batch_error("semicolons.csv", "theta1;theta2;theta1_dot;theta2_dot\n");
     assert!(e.contains("separated by commas"), "{e}");
+    // A control character in a field is shown escaped, not echoed to the terminal.
+    let e = batch_error(
+        "nul.csv",
+        "theta1,theta2,theta1_dot,theta2_dot\n-0.3\u{0},-1.2,2,3\n",
+    );
+    assert!(e.contains("`-0.3\\u{0}` is not a number"), "{e}");
+    assert!(!e.contains('\u{0}'), "{e:?}");
+    let e = batch_error("esc.csv", "theta1\u{1b}[2J,theta2,theta1_dot,theta2_dot\n1,2,3,4\n");
+    assert!(e.contains("`theta1\\u{1b}[2J` is not a state component"), "{e}");
     // Line numbers count every line of the file, comments and blanks included.
     let e = batch_error(
         "number.csv",

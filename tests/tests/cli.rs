@@ -957,3 +957,56 @@ fn a_value_a_model_lacks_reads_as_a_dash() {
     let row = out.lines().nth(1).unwrap();
     assert_eq!(row.split_whitespace().nth(5), Some("-"), "{out}");
 }
+
+/// Usage errors that named the wrong thing, or showed a value unreadably: each now says what
+/// was given and what to give.
+#[test]
+fn usage_errors_name_what_was_given_and_what_to_give() {
+    let usage = |args: &[&str]| match walker(args) {
+        Err(CliError::Usage(m)) => m,
+        other => panic!("{args:?}: {other:?}"),
+    };
+    // surface's default axis r on a model without it (no --param was given).
+    let m = usage(&["surface", "compass_gait", "--quick"]);
+    assert!(m.contains("compass_gait has no parameter `r`"), "{m}");
+    assert!(m.contains("--param r is the default"), "{m}");
+    assert!(m.contains("its parameters are m, mh, a, b, g, gamma"), "{m}");
+    // A negative or fractional count of grid points.
+    let atlas = |axis: &str| {
+        usage(&[
+            "atlas",
+            "compass_gait",
+            "--param",
+            axis,
+            "--param",
+            "a=0.4:0.5:3",
+        ])
+    };
+    let m = atlas("gamma=0.01:0.02:-3");
+    assert!(m.contains("N = -3 must be at least 1"), "{m}");
+    let m = atlas("gamma=0.01:0.02:2.5");
+    assert!(m.contains("N = `2.5` must be a whole number"), "{m}");
+    // One --vary for a basin of two axes.
+    let m = usage(&["basin", "compass_gait", "--vary", "theta1=-0.3:-0.2:5"]);
+    assert!(m.contains("give exactly 2 --vary"), "{m}");
+    // A value of 309 digits, as 1e308; the sweep's end named by its flag.
+    let m = usage(&["simulate", "compass_gait", "--set", "gamma=1e308"]);
+    assert!(m.contains("`gamma` = 1e308 rad is outside"), "{m}");
+    let m = usage(&[
+        "sweep",
+        "compass_gait",
+        "--param",
+        "gamma",
+        "--from",
+        "0",
+        "--to",
+        "1e308",
+        "--steps",
+        "3",
+    ]);
+    assert!(m.starts_with("--to 1e308: `gamma` = 1e308 rad"), "{m}");
+    // A model name with a path in it is not looked up in the models folder.
+    let m = usage(&["simulate", "../models/compass_gait"]);
+    assert!(m.contains("is a path, not a model name"), "{m}");
+    assert!(m.contains("`../models/compass_gait.toml`"), "{m}");
+}

@@ -128,6 +128,21 @@ pub enum StartsError {
     },
 }
 
+/// A field as a message shows it: control characters (a NUL byte, an escape sequence that
+/// would redraw the terminal) written as escapes, `\u{0}`, not echoed raw.
+fn shown(field: &str) -> String {
+    field
+        .chars()
+        .map(|c| {
+            if c.is_control() {
+                c.escape_default().to_string()
+            } else {
+                c.to_string()
+            }
+        })
+        .collect()
+}
+
 /// The lines that carry data: (1-based line number, text without its line end).
 fn data_lines(text: &str) -> impl Iterator<Item = (usize, &str)> {
     let text = text.strip_prefix('\u{feff}').unwrap_or(text);
@@ -164,7 +179,7 @@ pub fn parse(w: &dyn Walker, text: &str) -> Result<Vec<Start>, StartsError> {
             };
             return Err(StartsError::UnknownColumn {
                 line: header_line,
-                name: name.to_string(),
+                name: shown(name),
                 model,
                 names: listed,
                 hint,
@@ -173,7 +188,7 @@ pub fn parse(w: &dyn Walker, text: &str) -> Result<Vec<Start>, StartsError> {
         if columns.contains(&i) {
             return Err(StartsError::DuplicateColumn {
                 line: header_line,
-                name: name.to_string(),
+                name: shown(name),
             });
         }
         columns.push(i);
@@ -213,13 +228,13 @@ pub fn parse(w: &dyn Walker, text: &str) -> Result<Vec<Start>, StartsError> {
             let v: f64 = text.parse().map_err(|_| StartsError::NotANumber {
                 line,
                 column: names[i].to_string(),
-                text: text.to_string(),
+                text: shown(text),
             })?;
             if !v.is_finite() {
                 return Err(StartsError::NotFinite {
                     line,
                     column: names[i].to_string(),
-                    text: text.to_string(),
+                    text: shown(text),
                 });
             }
             x[i] = v;

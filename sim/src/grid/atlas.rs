@@ -48,10 +48,15 @@ impl Axis {
                 .parse::<f64>()
                 .map_err(|_| bad("START and STOP must be numbers"))
         };
-        let n: usize = n
-            .trim()
-            .parse()
-            .map_err(|_| bad("N must be a whole number"))?;
+        let n: usize = n.trim().parse().map_err(|_| {
+            bad(&match n.trim().parse::<f64>() {
+                Ok(v) if v < 1.0 => format!(
+                    "N = {} must be at least 1 (the number of grid points)",
+                    n.trim()
+                ),
+                _ => format!("N = `{}` must be a whole number of grid points", n.trim()),
+            })
+        })?;
         let grid = Grid::new(num(from)?, num(to)?, n).map_err(|e| {
             bad(&match e {
                 SweepError::EmptyRange { from, to } => {

@@ -100,9 +100,20 @@ impl std::fmt::Display for SetError {
                 range,
             } => write!(
                 f,
-                "`{name}` = {value} {unit} is outside its range {range} {unit} (the model file's `range`)"
+                "`{name}` = {} {unit} is outside its range {range} {unit} (the model file's `range`)",
+                exact(*value)
             ),
         }
+    }
+}
+
+/// `v` with every digit it needs to read back exactly, in exponent form when it is very large
+/// or small (`1e308`, not 309 digits).
+pub fn exact(v: f64) -> String {
+    if v != 0.0 && v.is_finite() && !(1e-5..1e7).contains(&v.abs()) {
+        format!("{v:e}")
+    } else {
+        format!("{v}")
     }
 }
 

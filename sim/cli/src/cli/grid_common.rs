@@ -58,10 +58,13 @@ pub(crate) fn axes(
         .map(|s| Axis::parse(s, flag))
         .collect::<Result<_, _>>()?;
     if axes.len() < counts.0 || axes.len() > counts.1 {
+        let wanted = if counts.0 == counts.1 {
+            format!("exactly {}", counts.0)
+        } else {
+            format!("{} to {}", counts.0, counts.1)
+        };
         return Err(CliError::Usage(format!(
-            "give {} to {} {flag} NAME=START:STOP:N axes, not {}",
-            counts.0,
-            counts.1,
+            "give {wanted} {flag} NAME=START:STOP:N axes (one {flag} per axis), not {}",
             axes.len()
         )));
     }

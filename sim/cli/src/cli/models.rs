@@ -41,6 +41,14 @@ pub fn model_path(arg: &str) -> Result<PathBuf, CliError> {
             message: message.into(),
         });
     }
+    // A name is looked up in the models folders; one with a path in it (`../models/x`) would
+    // be resolved against those folders, not against the current one as a path reads.
+    if arg.contains(['/', '\\']) {
+        return Err(CliError::Usage(format!(
+            "`{arg}` is a path, not a model name: give the model file with its extension \
+             (`{arg}.toml`), or the name of a model in models/"
+        )));
+    }
     // A `models/` folder in the current one that lacks the name (a user's own folder of model
     // files) does not hide the built-in models: they are looked up after it.
     let builtin = PathBuf::from(BUILTIN);

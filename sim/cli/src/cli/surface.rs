@@ -105,9 +105,19 @@ fn run_model(w: &dyn Walker, a: &SurfaceArgs) -> Result<String, CliError> {
     let (dn, du) = (gait.name, gait.unit);
     let rn = ratio.name;
     let mut probe = base.boxed();
-    probe
-        .set(&a.param, a.from)
-        .map_err(|e| CliError::Usage(format!("--param: {e}")))?;
+    probe.set(&a.param, a.from).map_err(|e| {
+        let names: Vec<&str> = w.parameters().iter().map(|p| p.name).collect();
+        CliError::Usage(match e {
+            // The default axis is the crossed frames' spoke radius, which other models lack.
+            walker_sim::model::SetError::Unknown(_) if a.param == "r" => format!(
+                "{} has no parameter `r` (--param r is the default, for the crossed frames' \
+                 spoke radius): give --param NAME with --from and --to; its parameters are {}",
+                w.name(),
+                names.join(", ")
+            ),
+            e => format!("--param: {e}"),
+        })
+    })?;
     let (alpha, source) = match a.alpha {
         // An angle beyond a half turn is the same posture as one within it, but the derived
         // map sees only its sines: ask for the one within.

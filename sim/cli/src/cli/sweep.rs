@@ -201,9 +201,22 @@ fn run_model(w: &dyn Walker, a: &SweepArgs) -> Result<String, CliError> {
     params(w, &a.set)?;
     super::grid_common::not_fixed(&a.param, "--param", &settings(&a.set))?;
     // Both ends of the grid: a range is an interval, so every point between is in it too.
-    for end in [a.from, a.to] {
-        params(w, &[format!("{}={end}", a.param)])
-            .map_err(|e| CliError::Usage(format!("--param {}: {e}", a.param)))?;
+    let mut probe = params(w, &a.set)?;
+    for (flag, end) in [("--from", a.from), ("--to", a.to)] {
+        probe.set(&a.param, end).map_err(|e| {
+            CliError::Usage(match e {
+                walker_sim::model::SetError::Unknown(_) => {
+                    let names: Vec<&str> = w.parameters().iter().map(|p| p.name).collect();
+                    format!(
+                        "--param {}: {e}; parameters of {}: {}",
+                        a.param,
+                        w.name(),
+                        names.join(", ")
+                    )
+                }
+                e => format!("{flag} {}: {e}", walker_sim::model::exact(end)),
+            })
+        })?;
     }
     let settings = settings(&a.set);
     let curve = Curve {
