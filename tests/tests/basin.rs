@@ -143,6 +143,28 @@ fn sharded_basin_merges_into_the_unsharded_one_and_resumes() {
     let out3 = temp_dir("basin-merged-third");
     merge(&out3, &files).unwrap();
     assert_same_files(&whole, &out3, STEM, &FILES);
+
+    // A known class with a step count no run of this budget gives (the file's last point,
+    // edited by hand) is not read either: walked again, and the merge is once more the
+    // unsharded run's.
+    let text = std::fs::read_to_string(&path).unwrap();
+    let mut lines: Vec<String> = text.lines().map(str::to_string).collect();
+    let at = lines
+        .iter()
+        .rposition(|l| l.contains("\"class\":"))
+        .expect("a point line");
+    let steps = lines[at].split("\"steps\":").nth(1).unwrap();
+    let steps: String = steps.chars().take_while(char::is_ascii_digit).collect();
+    lines[at] = lines[at].replace(&format!("\"steps\":{steps}"), "\"steps\":1000000");
+    std::fs::write(&path, lines.join("\n") + "\n").unwrap();
+    let fourth = json(&walker(&r).unwrap());
+    assert_eq!(
+        (&fourth["computed"], &fourth["reused"]),
+        (&1.into(), &11.into())
+    );
+    let out4 = temp_dir("basin-merged-fourth");
+    merge(&out4, &files).unwrap();
+    assert_same_files(&whole, &out4, STEM, &FILES);
 }
 
 #[test]

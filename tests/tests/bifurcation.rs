@@ -169,6 +169,27 @@ fn the_diagram_s_points_file_is_reused_and_falls_are_typed() {
     assert_eq!(resumed["reused"], 2);
     assert_eq!(first["diagram"], resumed["diagram"]);
     assert_eq!(json(&walker(&args).unwrap())["reused"], 3);
+    // Lines edited by hand so that JSON still reads them: a distinct count the values do not
+    // have, a failed value that kept a descriptor. Both walked again, to the same diagram.
+    let text = std::fs::read_to_string(&file).unwrap();
+    let mut edited: Vec<String> = text.lines().map(String::from).collect();
+    // The line read for a value is the last one of its index.
+    let last_of = |lines: &[String], i: usize| {
+        lines
+            .iter()
+            .rposition(|l| l.contains(&format!("\"index\":{i},")))
+            .unwrap()
+    };
+    let (walked, failed) = (last_of(&edited, 0), last_of(&edited, 2));
+    let before = (edited[walked].clone(), edited[failed].clone());
+    edited[walked] = edited[walked].replace("\"distinct\":1,", "\"distinct\":7,");
+    edited[failed] = edited[failed].replace("\"descriptors\":[]", "\"descriptors\":[0.1]");
+    assert_ne!(edited[walked], before.0, "{text}");
+    assert_ne!(edited[failed], before.1, "{text}");
+    std::fs::write(&file, edited.join("\n") + "\n").unwrap();
+    let checked = json(&walker(&args).unwrap());
+    assert_eq!(checked["reused"], 1);
+    assert_eq!(first["diagram"], checked["diagram"]);
     for ext in ["svg", "png", "csv", "json"] {
         assert!(dir
             .join(format!("compass_gait_bifurcation_gamma.{ext}"))

@@ -676,3 +676,41 @@ fn a_grid_is_read_back_through_its_checks() {
     assert_eq!((old.from, old.to, old.points), (0.1, 0.5, 1));
     assert_eq!(old.values(), vec![0.1]);
 }
+
+/// A points file edited by hand so that JSON still reads it (a step period of -5 s, a stable
+/// flag the multipliers contradict) was reused as it stood: such a point is solved again, and
+/// gives what it gave before the edit.
+#[test]
+fn an_implausible_point_read_back_is_solved_again() {
+    let dir = temp_dir("implausible");
+    let file = sweep::points_path(&dir, "r");
+    let curve = r_curve(3);
+    let run = || sweep_one(&curve, Some(&file));
+    let first = run();
+    let text = std::fs::read_to_string(&file).unwrap();
+    let lines: Vec<String> = text.lines().map(String::from).collect();
+    assert!(lines.iter().all(|l| l.contains("\"step_period\":")), "{text}");
+    let period = |l: &str| {
+        let at = l.find("\"step_period\":").unwrap() + "\"step_period\":".len();
+        l[at..].split(',').next().unwrap().to_string()
+    };
+    let flip = |l: &str| {
+        if l.contains("\"stable\":true") {
+            l.replace("\"stable\":true", "\"stable\":false")
+        } else {
+            l.replace("\"stable\":false", "\"stable\":true")
+        }
+    };
+    let edited = [
+        lines[0].replace(&format!("\"step_period\":{},", period(&lines[0])), "\"step_period\":-5.0,"),
+        flip(&lines[1]),
+        lines[2].clone(),
+    ];
+    assert_ne!(edited[0], lines[0]);
+    assert_ne!(edited[1], lines[1]);
+    std::fs::write(&file, edited.join("\n") + "\n").unwrap();
+    let again = run();
+    assert_eq!((again[0].reused, again[0].computed), (1, 2));
+    assert_eq!(again[0].points, first[0].points);
+    let _ = std::fs::remove_dir_all(&dir);
+}

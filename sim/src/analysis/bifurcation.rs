@@ -31,7 +31,7 @@
 
 use super::arclength::{self, ArclengthOptions, BranchPoint, MapFailure, SpecialKind, Switch};
 use super::{cycle_by_continuation, posture_start, CycleOptions};
-use crate::hybrid::{self, StepOutcome};
+use crate::hybrid::{self, Outcome, StepOutcome};
 use crate::model::{State, Walker};
 use crate::progress::Progress;
 use nalgebra::DVector;
@@ -457,6 +457,32 @@ pub fn branches(
         }
     }
     (out, fails, restarts)
+}
+
+impl DiagramPoint {
+    /// Whether the point is one a walk with options `o` gives: a walk to the end keeps `keep`
+    /// finite values, their distinct count and an end state; a failed one none of them and a
+    /// known kind with its words. A points file's line edited by hand so that JSON still reads
+    /// it fails this, and its value is walked again.
+    pub fn plausible(&self, o: &BifurcationOptions) -> bool {
+        match (&self.failure_kind, &self.failure) {
+            (None, None) => {
+                self.descriptors.len() == o.keep
+                    && self.descriptors.iter().all(|v| v.is_finite())
+                    && self.distinct == distinct(&self.descriptors, o.distinct_tol)
+                    && self.end_bits.as_ref().is_some_and(|b| {
+                        !b.is_empty() && b.iter().all(|u| f64::from_bits(*u).is_finite())
+                    })
+            }
+            (Some(kind), Some(_)) => {
+                self.descriptors.is_empty()
+                    && self.distinct == 0
+                    && self.end_bits.is_none()
+                    && (Outcome::KINDS.contains(&kind.as_str()) || kind == "bad_parameter")
+            }
+            _ => false,
+        }
+    }
 }
 
 fn distinct(values: &[f64], tol: f64) -> usize {

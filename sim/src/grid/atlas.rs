@@ -418,7 +418,7 @@ pub fn collect(
         let line: Vec<SweepPoint> = values
             .iter()
             .enumerate()
-            .filter_map(|(i, v)| by_key.remove(&(key.clone(), i)).filter(|p| p.value == *v))
+            .filter_map(|(i, v)| by_key.remove(&(key.clone(), i)).filter(|p| p.value == *v && p.plausible()))
             .collect();
         if line.len() != values.len() {
             return Err(GridError::Merge(format!(

@@ -83,6 +83,19 @@ fn known_class<'de, D: serde::Deserializer<'de>>(d: D) -> Result<String, D::Erro
     }
 }
 
+impl BasinPoint {
+    /// Whether the point is a result of `spec` could give: at most its step budget walked,
+    /// none by a start that is no start, `other` (walked on without reaching the cycle) only
+    /// after the whole budget. A line edited by hand fails this and its start is walked again.
+    fn fits(&self, spec: &BasinSpec) -> bool {
+        match self.class.as_str() {
+            "below_ground" | "no_start" => self.steps == 0,
+            "other" | "walking" => self.steps == spec.steps,
+            _ => self.steps <= spec.steps,
+        }
+    }
+}
+
 impl Record for BasinPoint {
     fn record_key(&self) -> (String, usize) {
         (self.key.clone(), self.index)
@@ -212,7 +225,10 @@ pub fn run(
     let points: Result<Vec<BasinPoint>, GridError> = indices
         .par_iter()
         .map(|&index| {
-            let found = store.and_then(|s| s.lookup(&key, index)).cloned();
+            let found = store
+                .and_then(|s| s.lookup(&key, index))
+                .filter(|p| p.fits(spec))
+                .cloned();
             let p = match found {
                 Some(p) => p,
                 None => {
@@ -249,7 +265,10 @@ pub fn collect(
     spec.check()?;
     let key = spec.key(w);
     let mut by_index: std::collections::HashMap<usize, BasinPoint> = Default::default();
-    for p in points.into_iter().filter(|p| p.key == key) {
+    for p in points
+        .into_iter()
+        .filter(|p| p.key == key && p.fits(spec))
+    {
         by_index.insert(p.index, p);
     }
     let n = spec.axes[0].grid.points;

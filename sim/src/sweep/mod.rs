@@ -676,7 +676,7 @@ impl<T: Record> PointsFile<T> {
 impl PointsFile<SweepPoint> {
     fn get(&self, key: &str, index: usize, value: f64) -> Option<SweepPoint> {
         self.lookup(key, index)
-            .filter(|p| p.value == value)
+            .filter(|p| p.value == value && p.plausible())
             .cloned()
     }
 }

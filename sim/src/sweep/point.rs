@@ -123,6 +123,33 @@ impl FoundCycle {
     pub fn descriptor(&self, name: &str) -> Option<f64> {
         self.descriptors.get(name).copied()
     }
+
+    /// Whether the record is a cycle a solve could have given: a positive finite step period,
+    /// finite numbers, the speed the step's length over its period, the largest multiplier and
+    /// the stability the multipliers' own. A points file edited by hand (a step period of -5 s)
+    /// or damaged in a way JSON still reads fails this, and its point is solved again.
+    pub fn plausible(&self) -> bool {
+        let finite = |v: f64| v.is_finite();
+        let moduli: Vec<f64> = self
+            .multipliers
+            .iter()
+            .map(|[re, im]| re.hypot(*im))
+            .collect();
+        let largest = moduli.iter().copied().fold(0.0, f64::max);
+        let close = |a: f64, b: f64| (a - b).abs() <= 1e-12 * a.abs().max(b.abs());
+        self.step_period > 0.0
+            && finite(self.step_period)
+            && finite(self.step_length)
+            && close(self.speed, self.step_length / self.step_period)
+            && !self.section_bits.is_empty()
+            && self.section().into_iter().all(finite)
+            && self.descriptors.values().all(|v| finite(*v))
+            && moduli.iter().all(|m| finite(*m))
+            && close(self.max_multiplier, largest)
+            && self.stable == moduli.iter().all(|m| *m < 1.0)
+            && self.residual >= 0.0
+            && finite(self.residual)
+    }
 }
 
 /// Why a grid point has no cycle.
@@ -308,6 +335,12 @@ pub struct Cycle2 {
 }
 
 impl SweepPoint {
+    /// Whether the point is one a solve could have given ([`FoundCycle::plausible`]; a failure
+    /// is, its kind having been read as one of [`FailureKind`]'s).
+    pub fn plausible(&self) -> bool {
+        self.cycle().is_none_or(FoundCycle::plausible)
+    }
+
     /// Whether a period-1 cycle was found.
     pub fn found(&self) -> bool {
         matches!(self.outcome, PointOutcome::Found(_))

@@ -211,7 +211,12 @@ fn compute(
     let write_err: RefCell<Option<CliError>> = RefCell::new(None);
     let (mut computed, mut reused) = (0, 0);
     let progress = Bar::points(quiet);
-    let lookup = |i: usize, v: f64| known.get(&i).filter(|p| p.value == v).cloned();
+    let lookup = |i: usize, v: f64| {
+        known
+            .get(&i)
+            .filter(|p| p.value == v && p.plausible(&o))
+            .cloned()
+    };
     let store = store.map(|(p, f)| (p, RefCell::new(f)));
     let mut done = |p: &DiagramPoint, fresh: bool| {
         if !fresh {
@@ -322,8 +327,8 @@ pub(crate) fn merge(
         .filter(|l| l.key == spec.key)
         .map(|l| (l.point.index, l.point))
         .collect();
-    known.retain(|i, p| values.get(*i) == Some(&p.value));
     let o = spec.options();
+    known.retain(|i, p| values.get(*i) == Some(&p.value) && p.plausible(&o));
     let owner = owner(files, h.shard[1]);
     for b in 0..blocks(&o, values.len()) {
         let r = block_range(&o, values.len(), b);
