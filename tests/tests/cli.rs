@@ -1010,3 +1010,27 @@ fn usage_errors_name_what_was_given_and_what_to_give() {
     assert!(m.contains("is a path, not a model name"), "{m}");
     assert!(m.contains("`../models/compass_gait.toml`"), "{m}");
 }
+
+/// A swing angle a whole turn on is the same posture, but the descriptors read it as given
+/// (alpha a half turn off): a start with an angle coordinate more than a half turn from 0 is
+/// refused, with the angle within a half turn to give instead (the compiled model carries its
+/// coordinates' units, so only angles are checked).
+#[test]
+fn a_start_with_an_angle_a_turn_off_is_refused_with_the_angle_to_give() {
+    let m = match walker(&["simulate", "compass_gait", "--init", "theta2=6.6"]) {
+        Err(CliError::Usage(m)) => m,
+        other => panic!("{other:?}"),
+    };
+    assert!(m.contains("theta2 = 6.600000 rad, more than a half turn"), "{m}");
+    assert!(m.contains("(theta2 = 0.316815 rad)"), "{m}");
+    use walker_sim::model::Walker;
+    assert_eq!(
+        walker_generated::compass_gait::DEFAULT.coordinate_units(),
+        ["rad", "rad"]
+    );
+    let telescopic = walker_generated::crossed_frames_telescopic::DEFAULT.coordinate_units();
+    assert!(telescopic.contains(&"m") && telescopic.contains(&"rad"), "{telescopic:?}");
+    // Within a half turn: a start (it need not walk).
+    let out = walker(&["simulate", "compass_gait", "--init", "theta2=3.1", "--steps", "1"]);
+    assert!(out.is_ok(), "{out:?}");
+}

@@ -508,6 +508,7 @@ pub(crate) fn items(
             fn contact_names(&self) -> &'static [&'static str] { &CONTACTS }
             fn descriptor_names(&self) -> &'static [&'static str] { &DESCRIPTORS }
             fn descriptor_units(&self) -> &'static [&'static str] { &DESCRIPTOR_UNITS }
+            fn coordinate_units(&self) -> &'static [&'static str] { &COORDINATE_UNITS }
             fn strike(&self) -> usize { STRIKE }
             fn origin_contact(&self) -> Option<usize> { ORIGIN_CONTACT }
             fn relabel_is_exact(&self) -> bool { #relabel_exact }

@@ -260,6 +260,7 @@ pub fn module(eq: &Equations, rt: &TokenStream) -> TokenStream {
     let contact_names: Vec<&str> = eq.contacts.iter().map(|c| c.name.as_str()).collect();
     let descriptor_names: Vec<&str> = eq.descriptors.iter().map(|d| d.name.as_str()).collect();
     let descriptor_units: Vec<&str> = eq.descriptors.iter().map(|d| d.unit.as_str()).collect();
+    let coordinate_units: Vec<&str> = eq.coordinate_units.iter().map(String::as_str).collect();
 
     let mass = ctx.matrix_body(&eq.mass_matrix, true);
     let coriolis = ctx.vector_body(&eq.coriolis.data.iter().collect::<Vec<_>>(), true);
@@ -411,6 +412,8 @@ pub fn module(eq: &Equations, rt: &TokenStream) -> TokenStream {
         pub type State = [f64; #n2];
         /// Coordinate names, in state order.
         pub const COORDINATES: [&str; #n] = [#(#coord_names),*];
+        /// The coordinates' units, as the model file writes them (`rad`, `m`).
+        pub const COORDINATE_UNITS: [&str; #n] = [#(#coordinate_units),*];
         /// State names: coordinates, then velocities `NAME_dot`.
         pub const STATE_NAMES: [&str; #n2] = [#(#state_names),*];
         /// Ground contact points, in model order.

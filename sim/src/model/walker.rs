@@ -31,6 +31,11 @@ pub trait Walker: Send + Sync {
     fn descriptor_units(&self) -> &'static [&'static str] {
         &[]
     }
+    /// The coordinates' units as the model file writes them (`rad` for an angle, `m` for a
+    /// length), in state order (default: none known).
+    fn coordinate_units(&self) -> &'static [&'static str] {
+        &[]
+    }
     /// Index of the striking contact in `contact_names`.
     fn strike(&self) -> usize;
     /// The contact whose point is the origin at every state (the stance contact of a model

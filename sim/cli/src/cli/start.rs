@@ -105,8 +105,21 @@ fn past_stop(w: &dyn Walker, x: &State) -> Option<(&'static str, f64)> {
     })
 }
 
+/// The first angle coordinate (unit `rad` in the model file) of `x` more than a half turn from
+/// 0, with its name and value \[rad\]. It is the posture of the angle a whole number of turns
+/// back, but the descriptors read it as given (a swing leg a turn on puts alpha a half turn off).
+fn turned(w: &dyn Walker, x: &State) -> Option<(&'static str, f64)> {
+    let units = w.coordinate_units();
+    let names = w.state_names();
+    (0..units.len().min(x.len()))
+        .find(|&i| units[i] == "rad" && x[i].abs() > std::f64::consts::PI)
+        .map(|i| (names[i], x[i]))
+}
+
 /// What is impossible about a start, found by the checks above (in the order they are tried).
 enum Problem {
+    /// An angle more than a half turn from 0 [rad].
+    Turned(&'static str, f64),
     /// A pinned contact off the origin [m].
     OffPin(&'static str, [f64; 2]),
     /// A contact below the ground, at height z [m].
@@ -121,8 +134,9 @@ enum Problem {
 
 /// The first problem of the start `x`, or `None` for a possible start.
 fn find_problem(w: &dyn Walker, x: &State) -> Option<Problem> {
-    off_pin(w, x)
-        .map(|(n, p)| Problem::OffPin(n, p))
+    turned(w, x)
+        .map(|(n, a)| Problem::Turned(n, a))
+        .or_else(|| off_pin(w, x).map(|(n, p)| Problem::OffPin(n, p)))
         .or_else(|| below_ground(w, x).map(|(n, z)| Problem::BelowGround(n, z)))
         .or_else(|| off_spoke(w, x).map(|(n, c)| Problem::OffSpoke(n, c)))
         .or_else(|| past_stop(w, x).map(|(n, g)| Problem::PastStop(n, g)))
@@ -139,6 +153,12 @@ pub(crate) fn problem(w: &dyn Walker, x: &State) -> Option<String> {
         .copied()
         .unwrap_or("stance");
     Some(match problem {
+        Problem::Turned(n, a) => {
+            let within = a - (a / std::f64::consts::TAU).round() * std::f64::consts::TAU;
+            format!(
+                "has the angle {n} = {a:.6} rad, more than a half turn from 0: give the same posture within [-pi, pi] ({n} = {within:.6} rad); the descriptors read an angle a turn off as another one"
+            )
+        }
         Problem::OffPin(n, p) => format!(
             "puts contact `{n}` at x = {:.6}, z = {:.6} m, but phase `{phase}` pins it at the origin: give the coordinates that put it there",
             p[0], p[1]
@@ -172,7 +192,10 @@ pub(crate) fn problem(w: &dyn Walker, x: &State) -> Option<String> {
 pub(crate) fn class(w: &dyn Walker, x: &State) -> Option<&'static str> {
     Some(match find_problem(w, x)? {
         Problem::OffPin(..) | Problem::BelowGround(..) => "below_ground",
-        Problem::OffSpoke(..) | Problem::PastStop(..) | Problem::Stretched(..) => "no_start",
+        Problem::Turned(..)
+        | Problem::OffSpoke(..)
+        | Problem::PastStop(..)
+        | Problem::Stretched(..) => "no_start",
     })
 }
 
