@@ -63,13 +63,18 @@ fn an_infinite_slope_is_refused_at_its_line() {
     );
     let e = error_of(&src);
     assert!(e.starts_with(&at_line_of(&src, "slope = ")), "{e}");
-    assert!(e.contains("slope `1/(gamma - 0.05235987755982988)` is inf"), "{e}");
+    assert!(
+        e.contains("slope `1/(gamma - 0.05235987755982988)` is inf"),
+        "{e}"
+    );
 }
 
 #[test]
-fn a_descriptor_that_is_no_number_at_any_state_tried_is_refused_and_one_that_is_somewhere_is_not()
-{
-    let src = edited("expr = \"(theta1 - theta2)/2\"", "expr = \"sqrt(-1 - theta1^2)\"");
+fn a_descriptor_that_is_no_number_at_any_state_tried_is_refused_and_one_that_is_somewhere_is_not() {
+    let src = edited(
+        "expr = \"(theta1 - theta2)/2\"",
+        "expr = \"sqrt(-1 - theta1^2)\"",
+    );
     let e = error_of(&src);
     assert!(e.starts_with(&at_line_of(&src, "expr = \"sqrt")), "{e}");
     assert!(
@@ -84,18 +89,35 @@ fn a_descriptor_that_is_no_number_at_any_state_tried_is_refused_and_one_that_is_
 
 #[test]
 fn a_coordinate_no_body_moves_with_is_named() {
-    // A third coordinate, and no impact (whose relabel would have to map it to a body's angle).
+    let phi =
+        "[[coordinate]]\nname = \"phi\"\nunit = \"rad\"\ndoc = \"Moves nothing.\"\n\n[gravity]";
+    // Without an impact, and with one whose relabel gives phi a body's angle (the impact's
+    // constraint form is singular too, but the cause is named first).
     let src = compass_gait();
-    let src = src[..src.find("[impact]").unwrap()].replace(
-        "[gravity]",
-        "[[coordinate]]\nname = \"phi\"\nunit = \"rad\"\ndoc = \"Moves nothing.\"\n\n[gravity]",
-    );
-    let e = error_of(&src);
-    assert!(
-        e.starts_with(&format!("{FILE}: the stance mass matrix is singular")),
-        "{e}"
-    );
-    assert!(e.contains("no body moves with the coordinate `phi`"), "{e}");
+    let without_impact = src[..src.find("[impact]").unwrap()].replace("[gravity]", phi);
+    let with_impact = src
+        .replace("[gravity]", phi)
+        .replace(
+            "theta2 = \"leg1.theta\" }",
+            "theta2 = \"leg1.theta\", phi = \"hip.theta\" }",
+        )
+        .replace(
+            "theta2 = \"-alpha\" }",
+            "theta2 = \"-alpha\", phi = \"0\" }",
+        )
+        .replace(
+            "energy_loss = { ratio = \"nu\", rates = [\"theta1\", \"theta2\"] }",
+            "",
+        );
+    assert!(with_impact.contains("phi = \"hip.theta\"") && with_impact.contains("phi = \"0\""));
+    for src in [without_impact, with_impact] {
+        let e = error_of(&src);
+        assert!(
+            e.starts_with(&format!("{FILE}: the stance mass matrix is singular")),
+            "{e}"
+        );
+        assert!(e.contains("no body moves with the coordinate `phi`"), "{e}");
+    }
 }
 
 #[test]

@@ -276,8 +276,14 @@ fn a_bad_starts_file_is_refused_with_its_line() {
     );
     assert!(e.contains("`-0.3\\u{0}` is not a number"), "{e}");
     assert!(!e.contains('\u{0}'), "{e:?}");
-    let e = batch_error("esc.csv", "theta1\u{1b}[2J,theta2,theta1_dot,theta2_dot\n1,2,3,4\n");
-    assert!(e.contains("`theta1\\u{1b}[2J` is not a state component"), "{e}");
+    let e = batch_error(
+        "esc.csv",
+        "theta1\u{1b}[2J,theta2,theta1_dot,theta2_dot\n1,2,3,4\n",
+    );
+    assert!(
+        e.contains("`theta1\\u{1b}[2J` is not a state component"),
+        "{e}"
+    );
     // Line numbers count every line of the file, comments and blanks included.
     let e = batch_error(
         "number.csv",
@@ -427,7 +433,10 @@ fn a_batch_with_out_keeps_each_start_and_a_run_started_again_walks_only_the_miss
     let fresh = batch_json(&path, "6", &[]);
     let first = batch_json(&path, "6", &out);
     assert_eq!(per_start(&first), per_start(&fresh));
-    assert_eq!((first["walked"].as_u64(), first["reused"].as_u64()), (Some(3), Some(0)));
+    assert_eq!(
+        (first["walked"].as_u64(), first["reused"].as_u64()),
+        (Some(3), Some(0))
+    );
     let points = dir.join("crossed_frames_batch_kept.points.jsonl");
     let lines: Vec<String> = std::fs::read_to_string(&points)
         .unwrap()
@@ -436,13 +445,19 @@ fn a_batch_with_out_keeps_each_start_and_a_run_started_again_walks_only_the_miss
         .collect();
     assert_eq!(lines.len(), 3);
     let csv_out = std::fs::read_to_string(dir.join("crossed_frames_batch_kept.csv")).unwrap();
-    assert!(csv_out.starts_with("index,line,outcome,steps,final_theta1,"), "{csv_out}");
+    assert!(
+        csv_out.starts_with("index,line,outcome,steps,final_theta1,"),
+        "{csv_out}"
+    );
     assert_eq!(csv_out.lines().count(), 4, "{csv_out}");
 
     // Again: everything read back, nothing walked, the same results.
     let again = batch_json(&path, "6", &out);
     assert_eq!(per_start(&again), per_start(&fresh));
-    assert_eq!((again["walked"].as_u64(), again["reused"].as_u64()), (Some(0), Some(3)));
+    assert_eq!(
+        (again["walked"].as_u64(), again["reused"].as_u64()),
+        (Some(0), Some(3))
+    );
 
     // Interrupted after one start, in the middle of writing the second: one read back, the
     // cut line skipped, two walked, the same results.
@@ -450,7 +465,10 @@ fn a_batch_with_out_keeps_each_start_and_a_run_started_again_walks_only_the_miss
     std::fs::write(&points, format!("{start1}\n{}", &lines[0][..40])).unwrap();
     let resumed = batch_json(&path, "6", &out);
     assert_eq!(per_start(&resumed), per_start(&fresh));
-    assert_eq!((resumed["walked"].as_u64(), resumed["reused"].as_u64()), (Some(2), Some(1)));
+    assert_eq!(
+        (resumed["walked"].as_u64(), resumed["reused"].as_u64()),
+        (Some(2), Some(1))
+    );
 
     // A record edited by hand (walking, but after 3 of the 6 steps) is walked again.
     let edited: String = std::fs::read_to_string(&points)
@@ -470,7 +488,11 @@ fn a_batch_with_out_keeps_each_start_and_a_run_started_again_walks_only_the_miss
     assert_eq!(checked["walked"].as_u64(), Some(walking as u64));
 
     // Other settings are another run: a parameter set, another step budget.
-    let other = batch_json(&path, "6", &["--out", dir.to_str().unwrap(), "--set", "eta=0.05"]);
+    let other = batch_json(
+        &path,
+        "6",
+        &["--out", dir.to_str().unwrap(), "--set", "eta=0.05"],
+    );
     assert_eq!(other["walked"].as_u64(), Some(3));
     let other = batch_json(&path, "5", &out);
     assert_eq!(other["walked"].as_u64(), Some(3));
@@ -480,7 +502,10 @@ fn a_batch_with_out_keeps_each_start_and_a_run_started_again_walks_only_the_miss
     rows[2][2] *= 1.01;
     std::fs::write(&path, csv([0, 1, 2, 3], &rows)).unwrap();
     let changed = batch_json(&path, "6", &out);
-    assert_eq!((changed["walked"].as_u64(), changed["reused"].as_u64()), (Some(1), Some(2)));
+    assert_eq!(
+        (changed["walked"].as_u64(), changed["reused"].as_u64()),
+        (Some(1), Some(2))
+    );
     let _ = std::fs::remove_dir_all(&dir);
 }
 
@@ -500,10 +525,16 @@ fn the_text_output_says_where_the_starts_are_kept() {
         dir.to_str().unwrap(),
     ];
     let first = walker(&args).unwrap();
-    assert!(first.contains("3 start(s) walked now, 0 read back"), "{first}");
+    assert!(
+        first.contains("3 start(s) walked now, 0 read back"),
+        "{first}"
+    );
     assert!(first.contains("steps/s"), "{first}");
     let again = walker(&args).unwrap();
-    assert!(again.contains("0 start(s) walked now, 3 read back"), "{again}");
+    assert!(
+        again.contains("0 start(s) walked now, 3 read back"),
+        "{again}"
+    );
     // No rate over steps this run did not take.
     assert!(!again.contains("steps/s"), "{again}");
     let _ = std::fs::remove_dir_all(&dir);

@@ -970,7 +970,10 @@ fn usage_errors_name_what_was_given_and_what_to_give() {
     let m = usage(&["surface", "compass_gait", "--quick"]);
     assert!(m.contains("compass_gait has no parameter `r`"), "{m}");
     assert!(m.contains("--param r is the default"), "{m}");
-    assert!(m.contains("its parameters are m, mh, a, b, g, gamma"), "{m}");
+    assert!(
+        m.contains("its parameters are m, mh, a, b, g, gamma"),
+        "{m}"
+    );
     // A negative or fractional count of grid points.
     let atlas = |axis: &str| {
         usage(&[
@@ -1021,7 +1024,10 @@ fn a_start_with_an_angle_a_turn_off_is_refused_with_the_angle_to_give() {
         Err(CliError::Usage(m)) => m,
         other => panic!("{other:?}"),
     };
-    assert!(m.contains("theta2 = 6.600000 rad, more than a half turn"), "{m}");
+    assert!(
+        m.contains("theta2 = 6.600000 rad, more than a half turn"),
+        "{m}"
+    );
     assert!(m.contains("(theta2 = 0.316815 rad)"), "{m}");
     use walker_sim::model::Walker;
     assert_eq!(
@@ -1029,8 +1035,18 @@ fn a_start_with_an_angle_a_turn_off_is_refused_with_the_angle_to_give() {
         ["rad", "rad"]
     );
     let telescopic = walker_generated::crossed_frames_telescopic::DEFAULT.coordinate_units();
-    assert!(telescopic.contains(&"m") && telescopic.contains(&"rad"), "{telescopic:?}");
+    assert!(
+        telescopic.contains(&"m") && telescopic.contains(&"rad"),
+        "{telescopic:?}"
+    );
     // Within a half turn: a start (it need not walk).
-    let out = walker(&["simulate", "compass_gait", "--init", "theta2=3.1", "--steps", "1"]);
+    let out = walker(&[
+        "simulate",
+        "compass_gait",
+        "--init",
+        "theta2=3.1",
+        "--steps",
+        "1",
+    ]);
     assert!(out.is_ok(), "{out:?}");
 }

@@ -689,7 +689,10 @@ fn an_implausible_point_read_back_is_solved_again() {
     let first = run();
     let text = std::fs::read_to_string(&file).unwrap();
     let lines: Vec<String> = text.lines().map(String::from).collect();
-    assert!(lines.iter().all(|l| l.contains("\"step_period\":")), "{text}");
+    assert!(
+        lines.iter().all(|l| l.contains("\"step_period\":")),
+        "{text}"
+    );
     let period = |l: &str| {
         let at = l.find("\"step_period\":").unwrap() + "\"step_period\":".len();
         l[at..].split(',').next().unwrap().to_string()
@@ -702,7 +705,10 @@ fn an_implausible_point_read_back_is_solved_again() {
         }
     };
     let edited = [
-        lines[0].replace(&format!("\"step_period\":{},", period(&lines[0])), "\"step_period\":-5.0,"),
+        lines[0].replace(
+            &format!("\"step_period\":{},", period(&lines[0])),
+            "\"step_period\":-5.0,",
+        ),
         flip(&lines[1]),
         lines[2].clone(),
     ];

@@ -89,29 +89,50 @@ pub(crate) fn check(model: &Model, eq: &Equations) -> Result<(), DeriveError> {
         });
     }
     for phase in &eq.phases {
-        singular_phase(model, eq, phase, &at)?;
+        let what = if eq.phases.len() > 1 {
+            format!("the stance mass matrix of phase `{}`", phase.name)
+        } else {
+            "the stance mass matrix".to_string()
+        };
+        singular(model, eq, &phase.mass_matrix, &phase.free, &what, &at)?;
     }
     Ok(())
 }
 
-/// Refuses a phase whose mass matrix (the rows of its coordinates that are no ground anchors)
-/// is singular at every state tried.
-fn singular_phase(
+/// Refuses a model whose stance mass matrix is singular at every state tried: asked when the
+/// impact's constraint form is singular (which a zero row of M makes it too, with a message
+/// about the impact that does not name the cause).
+pub(crate) fn check_mass_matrix(model: &Model, eq: &Equations) -> Result<(), DeriveError> {
+    let all: Vec<usize> = (0..eq.coordinates.len()).collect();
+    let at = Values::new(model, eq);
+    singular(
+        model,
+        eq,
+        &eq.mass_matrix,
+        &all,
+        "the stance mass matrix",
+        &at,
+    )
+}
+
+/// Refuses a mass matrix `mass` (over the model's coordinates `free`; the rows of those that
+/// are ground anchors left out) that is singular at every state tried.
+fn singular(
     model: &Model,
     eq: &Equations,
-    phase: &super::PhaseEq,
+    mass: &Matrix,
+    free: &[usize],
+    what: &str,
     at: &Values,
 ) -> Result<(), DeriveError> {
-    let rows: Vec<usize> = (0..phase.free.len())
-        .filter(|&k| !eq.anchors[phase.free[k]])
-        .collect();
+    let rows: Vec<usize> = (0..free.len()).filter(|&k| !eq.anchors[free[k]]).collect();
     let mut zero_row = vec![true; rows.len()];
     let mut singular_everywhere = true;
     for s in 0..SAMPLES {
         let mut m = Vec::with_capacity(rows.len() * rows.len());
         for &i in &rows {
             for &j in &rows {
-                match at.eval(phase.mass_matrix.get(i, j), s) {
+                match at.eval(mass.get(i, j), s) {
                     Some(v) => m.push(v),
                     // A symbol without a value: nothing to check.
                     None => return Ok(()),
@@ -128,27 +149,20 @@ fn singular_phase(
     if !singular_everywhere {
         return Ok(());
     }
-    let phase_name = if eq.phases.len() > 1 {
-        format!(" of phase `{}`", phase.name)
-    } else {
-        String::new()
-    };
-    let what = format!("the stance mass matrix{phase_name}");
     let help = match zero_row.iter().position(|&z| z) {
         Some(r) => format!(
             "no body moves with the coordinate `{}` (its row of the mass matrix is zero, so \
              its acceleration is undefined): remove it, or use it in a body's angle or position",
-            eq.coordinates[phase.free[rows[r]]]
+            eq.coordinates[free[rows[r]]]
         ),
         None => format!(
-            "it is singular at {SAMPLES} states around the cycle guess: check that every \
-             coordinate moves a body with mass, and that no two coordinates move the bodies the \
-             same way"
+            "at all {SAMPLES} states tried around the cycle guess: check that every coordinate \
+             moves a body with mass, and that no two coordinates move the bodies the same way"
         ),
     };
     Err(DeriveError::Singular {
         file: model.file.clone(),
-        what,
+        what: what.to_string(),
         help,
     })
 }

@@ -612,7 +612,17 @@ pub fn derive(model: &Model) -> Result<Equations, DeriveError> {
                 });
             }
         }
-        eq.impact = Some(derive_impact(model, &eq, &Plastic::heel_strike(imp, kept))?);
+        // A singular stance mass matrix makes the impact's constraint form singular too: then
+        // the mass matrix's own error, which names a coordinate no body moves with, is the one
+        // to report.
+        let impact =
+            derive_impact(model, &eq, &Plastic::heel_strike(imp, kept)).map_err(|e| match e {
+                DeriveError::Singular { .. } => super::at_defaults::check_mass_matrix(model, &eq)
+                    .err()
+                    .unwrap_or(e),
+                e => e,
+            })?;
+        eq.impact = Some(impact);
     }
     eq.transitions = transitions(model, &eq)?;
     eq.falls = falls(model, &eq)?;

@@ -195,7 +195,7 @@ fn descriptor_of(w: &dyn Walker, pre: &State) -> f64 {
 fn at(w: &dyn Walker, param: &str, p: f64) -> Result<Box<dyn Walker>, MapFailure> {
     let mut m = w.boxed();
     m.set(param, p).map_err(|e| MapFailure {
-        kind: "bad_parameter".into(),
+        kind: BAD_PARAMETER.into(),
         text: format!("{param} = {p}: {e}"),
     })?;
     Ok(m)
@@ -459,6 +459,12 @@ pub fn branches(
     (out, fails, restarts)
 }
 
+/// The failure kind of a diagram value the parameter cannot take.
+const BAD_PARAMETER: &str = "bad_parameter";
+/// The failure kind of a diagram value with no start to walk from (no cycle, guess or walking
+/// posture).
+const NO_WALKING_START: &str = "no_walking_start";
+
 impl DiagramPoint {
     /// Whether the point is one a walk with options `o` gives: a walk to the end keeps `keep`
     /// finite values, their distinct count and an end state; a failed one none of them and a
@@ -478,7 +484,8 @@ impl DiagramPoint {
                 self.descriptors.is_empty()
                     && self.distinct == 0
                     && self.end_bits.is_none()
-                    && (Outcome::KINDS.contains(&kind.as_str()) || kind == "bad_parameter")
+                    && (Outcome::KINDS.contains(&kind.as_str())
+                        || [BAD_PARAMETER, NO_WALKING_START].contains(&kind.as_str()))
             }
             _ => false,
         }
@@ -546,6 +553,19 @@ fn diagram_point(
         .last()
         .map(|r| r.post.iter().map(|v| v.to_bits()).collect());
     p
+}
+
+/// The diagram value `value` (index `index`) that has no start to walk from.
+fn no_start_point(index: usize, value: f64) -> DiagramPoint {
+    DiagramPoint {
+        index,
+        value,
+        descriptors: Vec::new(),
+        distinct: 0,
+        failure_kind: Some(NO_WALKING_START.into()),
+        failure: Some("no start: no cycle, guess or walking posture".into()),
+        end_bits: None,
+    }
 }
 
 fn end_state(p: &DiagramPoint) -> Option<State> {
@@ -677,15 +697,7 @@ pub fn diagram(
             };
             let p = match start {
                 Some(x) => diagram_point(s, i, v, &x, o),
-                None => DiagramPoint {
-                    index: i,
-                    value: v,
-                    descriptors: Vec::new(),
-                    distinct: 0,
-                    failure_kind: Some("no_walking_start".into()),
-                    failure: Some("no start: no cycle, guess or walking posture".into()),
-                    end_bits: None,
-                },
+                None => no_start_point(i, v),
             };
             done(&p, true);
             out.push(p);
@@ -726,6 +738,27 @@ pub fn run(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Every failed value the diagram writes is one it reads back (a point refused as
+    /// implausible is walked again, and a shard's merge would never complete).
+    #[test]
+    fn a_value_without_a_start_or_with_a_bad_parameter_is_plausible_as_written() {
+        let o = BifurcationOptions::default();
+        assert!(no_start_point(3, 0.1).plausible(&o));
+        // As `diagram_point` writes a value `at` refuses (its kind is `at`'s).
+        let p = DiagramPoint {
+            failure_kind: Some(BAD_PARAMETER.into()),
+            failure: Some("gamma = 2: outside its range".into()),
+            ..no_start_point(3, 0.1)
+        };
+        assert!(p.plausible(&o));
+        // A kind no run writes is not.
+        let p = DiagramPoint {
+            failure_kind: Some("flew_away".into()),
+            ..no_start_point(3, 0.1)
+        };
+        assert!(!p.plausible(&o));
+    }
 
     #[test]
     fn blocks_cover_the_grid_once_in_order() {

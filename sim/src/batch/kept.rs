@@ -61,7 +61,11 @@ impl StartRecord {
     fn fits(&self, start: &State, steps: usize) -> bool {
         let walking = self.outcome == Outcome::Walking.kind();
         self.start.len() == start.len()
-            && self.start.iter().zip(start.iter()).all(|(b, v)| *b == v.to_bits())
+            && self
+                .start
+                .iter()
+                .zip(start.iter())
+                .all(|(b, v)| *b == v.to_bits())
             && Outcome::KINDS.contains(&self.outcome.as_str())
             && walking == (self.steps == steps)
             && self.steps <= steps
@@ -102,6 +106,8 @@ pub struct KeptRun {
     pub records: Vec<StartRecord>,
     /// Starts walked in this run.
     pub computed: usize,
+    /// Per start, whether it was walked in this run (not read back).
+    pub walked: Vec<bool>,
 }
 
 /// [`super::run`] that reuses the records of `store` that fit and appends each start it walks
@@ -117,8 +123,7 @@ pub fn run(
 ) -> Result<KeptRun, SweepError> {
     let key = key(w, steps, opts);
     progress.start("batch", (steps as u64).saturating_mul(starts.len() as u64));
-    let computed = std::sync::atomic::AtomicUsize::new(0);
-    let records: Result<Vec<StartRecord>, SweepError> = starts
+    let records: Result<Vec<(StartRecord, bool)>, SweepError> = starts
         .par_iter()
         .enumerate()
         .map(|(i, x0)| {
@@ -127,7 +132,7 @@ pub fn run(
                 .filter(|r| r.fits(x0, steps));
             if let Some(r) = kept {
                 progress.advance(steps as u64);
-                return Ok(r.clone());
+                return Ok((r.clone(), false));
             }
             let r = walk(w, x0, steps, opts, &mut || progress.advance(1));
             progress.advance((steps - r.steps) as u64);
@@ -135,13 +140,14 @@ pub fn run(
             if let Some(s) = store {
                 s.append(&rec)?;
             }
-            computed.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-            Ok(rec)
+            Ok((rec, true))
         })
         .collect();
     progress.finish();
+    let (records, walked): (Vec<StartRecord>, Vec<bool>) = records?.into_iter().unzip();
     Ok(KeptRun {
-        records: records?,
-        computed: computed.into_inner(),
+        records,
+        computed: walked.iter().filter(|w| **w).count(),
+        walked,
     })
 }

@@ -50,7 +50,7 @@ impl Axis {
         };
         let n: usize = n.trim().parse().map_err(|_| {
             bad(&match n.trim().parse::<f64>() {
-                Ok(v) if v < 1.0 => format!(
+                Ok(v) if v < 1.0 && v.fract() == 0.0 => format!(
                     "N = {} must be at least 1 (the number of grid points)",
                     n.trim()
                 ),
@@ -418,7 +418,11 @@ pub fn collect(
         let line: Vec<SweepPoint> = values
             .iter()
             .enumerate()
-            .filter_map(|(i, v)| by_key.remove(&(key.clone(), i)).filter(|p| p.value == *v && p.plausible()))
+            .filter_map(|(i, v)| {
+                by_key
+                    .remove(&(key.clone(), i))
+                    .filter(|p| p.value == *v && p.plausible())
+            })
             .collect();
         if line.len() != values.len() {
             return Err(GridError::Merge(format!(

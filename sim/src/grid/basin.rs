@@ -5,8 +5,8 @@
 //! and is classified: `reached` (|x_k - x*|_inf below [`BasinSpec::reach`] after k steps, k
 //! recorded), a fall or other failure by its [`crate::hybrid::Outcome::kind`], `other` (still
 //! walking after K steps but not at the cycle), or no valid start: `below_ground` (a contact
-//! below the ground) or `no_start` (a telescopic spoke's hub off its line, a leg or spoke
-//! stretched past its rest length). A row of the
+//! below the ground) or `no_start` (an angle more than a half turn from 0, a telescopic spoke's
+//! hub off its line, a leg or spoke stretched past its rest length). A row of the
 //! grid is a work unit (row j: the second component's j-th value); points are resumed singly.
 
 use super::atlas::{failure_colour, kind_label, Axis};
@@ -90,7 +90,9 @@ impl BasinPoint {
     fn fits(&self, spec: &BasinSpec) -> bool {
         match self.class.as_str() {
             "below_ground" | "no_start" => self.steps == 0,
-            "other" | "walking" => self.steps == spec.steps,
+            "other" => self.steps == spec.steps,
+            // A walk to the end is `reached` or `other`, never its outcome's kind.
+            "walking" => false,
             _ => self.steps <= spec.steps,
         }
     }
@@ -132,7 +134,9 @@ impl BasinSpec {
             h ^= u64::from(b);
             h = h.wrapping_mul(0x0100_0000_01b3);
         }
-        format!("{}#{:016x}|{h:016x}", w.name(), w.model_hash())
+        // `starts2`: since a start with an angle more than a half turn from 0 is `no_start`;
+        // the cells of a file from before were classed otherwise and are computed again.
+        format!("{}#{:016x}|{h:016x}|starts2", w.name(), w.model_hash())
     }
 
     /// The spec as `walker basin` builds it: two distinct axes, at most
@@ -265,10 +269,7 @@ pub fn collect(
     spec.check()?;
     let key = spec.key(w);
     let mut by_index: std::collections::HashMap<usize, BasinPoint> = Default::default();
-    for p in points
-        .into_iter()
-        .filter(|p| p.key == key && p.fits(spec))
-    {
+    for p in points.into_iter().filter(|p| p.key == key && p.fits(spec)) {
         by_index.insert(p.index, p);
     }
     let n = spec.axes[0].grid.points;

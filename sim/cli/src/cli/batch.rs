@@ -18,9 +18,9 @@ use serde_json::{json, Value};
 use std::path::PathBuf;
 use walker_sim::batch::kept::{self, StartRecord};
 use walker_sim::batch::starts;
-use walker_sim::sweep::PointsFile;
 use walker_sim::hybrid::Options;
 use walker_sim::model::Walker;
+use walker_sim::sweep::PointsFile;
 
 #[derive(clap::Args, Debug)]
 pub struct BatchArgs {
@@ -132,6 +132,8 @@ fn kinds(results: &[StartRecord]) -> Vec<(&str, usize)> {
 struct RunInfo {
     kept: Option<(PathBuf, PathBuf, usize)>,
     computed: usize,
+    /// Per start, whether it was walked now.
+    walked: Vec<bool>,
     seconds: f64,
 }
 
@@ -243,12 +245,18 @@ fn text_output(
             csv.display()
         ));
     }
-    // A rate over starts read back would count steps this run did not take.
-    if reused == 0 {
-        let total: usize = results.iter().map(|r| r.steps).sum();
+    // The rate over the starts walked now: those read back took no time in this run.
+    let total: usize = results
+        .iter()
+        .zip(&info.walked)
+        .filter(|(_, w)| **w)
+        .map(|(r, _)| r.steps)
+        .sum();
+    if info.computed > 0 {
         let rate = total as f64 / info.seconds.max(1e-9);
         s.push_str(&format!(
-            "total steps {total} in {:.3} s wall time on {threads} thread(s): {rate:.0} steps/s ({:.0} per thread)\n",
+            "total steps {total}{} in {:.3} s wall time on {threads} thread(s): {rate:.0} steps/s ({:.0} per thread)\n",
+            if reused > 0 { " walked now" } else { "" },
             info.seconds,
             rate / threads as f64
         ));
@@ -305,7 +313,13 @@ pub fn run(models: Models, a: &BatchArgs) -> Result<String, CliError> {
         // The starts file's stem, in characters a file name keeps on every system.
         let stem: String = stem
             .chars()
-            .map(|c| if c.is_ascii_alphanumeric() || c == '-' { c } else { '_' })
+            .map(|c| {
+                if c.is_ascii_alphanumeric() || c == '-' {
+                    c
+                } else {
+                    '_'
+                }
+            })
             .collect();
         let name = format!("{}_batch_{stem}", w.name());
         (
@@ -330,9 +344,14 @@ pub fn run(models: Models, a: &BatchArgs) -> Result<String, CliError> {
     .map_err(walker_error)?;
     let info = RunInfo {
         kept: paths.map(|(points, csv)| {
-            (points, csv, store.as_ref().map_or(0, |s| s.unreadable_lines()))
+            (
+                points,
+                csv,
+                store.as_ref().map_or(0, |s| s.unreadable_lines()),
+            )
         }),
         computed: run.computed,
+        walked: run.walked.clone(),
         seconds: t0.elapsed().as_secs_f64(),
     };
     if let Some((_, csv, _)) = &info.kept {
