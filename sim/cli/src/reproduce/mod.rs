@@ -754,8 +754,8 @@ fn fig9_judged(
 }
 
 /// The model file of the same name as `w` where [`crate::cli::model_path`] finds it, if it can
-/// be read and matches `w` (the compiled model does not carry its coordinates' and descriptors'
-/// units and docs; the file does).
+/// be read and matches `w` (the compiled model does not carry its descriptors' docs; the file
+/// does).
 fn model_file(w: &dyn Walker) -> Option<walker_derive::model::Model> {
     let path = crate::cli::model_path(w.name()).ok()?;
     walker_derive::model::load(&path)
@@ -763,9 +763,14 @@ fn model_file(w: &dyn Walker) -> Option<walker_derive::model::Model> {
         .filter(|m| m.coordinates.len() == w.dof())
 }
 
-/// The unit of each generalized coordinate of `w`, as its model file writes it (`rad`, `m`);
-/// empty when the model file cannot be read (see [`model_file`]).
+/// The unit of each generalized coordinate of `w`, as its model file writes it (`rad`, `m`):
+/// the compiled model's ([`Walker::coordinate_units`]), else its model file's; empty when
+/// neither has them (a model written by hand against the trait, without its file).
 pub fn coordinate_units(w: &dyn Walker) -> Vec<String> {
+    let compiled = w.coordinate_units();
+    if compiled.len() == w.dof() {
+        return compiled.iter().map(|u| u.to_string()).collect();
+    }
     model_file(w)
         .map(|m| m.coordinates.into_iter().map(|c| c.unit).collect())
         .unwrap_or_default()
