@@ -87,6 +87,22 @@ fn a_descriptor_that_is_no_number_at_any_state_tried_is_refused_and_one_that_is_
     walker_derive::derive_equations(&model).unwrap();
 }
 
+/// A descriptor is evaluated at the pre-impact state, which the relabel mirrors: one that is
+/// a number only there (NaN around the post-impact cycle guess) is accepted, as its mirror
+/// image and states around zero are tried too.
+#[test]
+fn a_descriptor_that_is_a_number_only_before_the_impact_is_accepted() {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../models/crossed_frames.toml");
+    let src = std::fs::read_to_string(path).unwrap();
+    // The guess has theta1 - theta2 = 0.83 rad: the root's argument is -1.33 there, and
+    // 0.33 at the guess's mirror image.
+    let from = "expr = \"(theta1 - theta2)/2\"";
+    assert_eq!(src.matches(from).count(), 1);
+    let src = src.replace(from, "expr = \"sqrt(theta2 - theta1 - 0.5)\"");
+    let model = parse_model("crossed_frames.toml", &src).unwrap();
+    walker_derive::derive_equations(&model).unwrap_or_else(|e| panic!("{e}"));
+}
+
 #[test]
 fn a_coordinate_no_body_moves_with_is_named() {
     let phi =

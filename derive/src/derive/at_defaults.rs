@@ -5,11 +5,14 @@
 //! (then M q'' = f has no solution). Compiled, such a model simulates into NaN or a solver
 //! failure far from its cause; refused here, the message names the cause.
 //!
-//! The equations are evaluated at a few states: the model's cycle guess (0 for a component it
-//! does not give) and that state moved by fixed pseudo-random offsets. An equation is refused
-//! only if it fails at every one of them, since a square root or a quotient may fail at one
-//! state and be fine at the states a walk visits. An equation with a symbol that has no value
-//! here (a parameter whose limit was taken, an acceleration) is not checked.
+//! The equations are evaluated at fifteen states in three groups of five: the model's cycle
+//! guess (0 for a component it does not give), its mirror image (every component negated: for
+//! a symmetric gait, near the pre-impact state at which descriptors are evaluated), and the
+//! zero state; each group's first state as it is, the other four moved from it by fixed
+//! pseudo-random offsets (small around the guess and its mirror, wide around zero). An equation
+//! is refused only if it fails at every one of them, since a square root or a quotient may fail
+//! at one state and be fine at the states a walk visits. An equation with a symbol that has no
+//! value here (a parameter whose limit was taken, an acceleration) is not checked.
 
 use std::collections::HashMap;
 
@@ -17,16 +20,23 @@ use super::{DeriveError, Equations};
 use crate::expr::{Expr, Matrix};
 use crate::model::Model;
 
-/// The states tried: the guess and four moved from it.
-const SAMPLES: usize = 5;
+/// States in each group: the group's base state and four moved from it.
+const PER_GROUP: usize = 5;
+
+/// The states tried: three groups (around the guess, its mirror image, and zero).
+const SAMPLES: usize = 3 * PER_GROUP;
 
 /// A mass matrix counts as singular at a state when a pivot of its elimination (with row
 /// exchanges) is below this fraction of its largest entry.
 const SINGULAR: f64 = 1e-12;
 
-/// Offsets of the moved states: up to this much in a coordinate (its unit: rad or m) and ten
-/// times as much in a velocity.
+/// Offsets of the states moved from the guess and its mirror image: up to this much in a
+/// coordinate (its unit: rad or m) and ten times as much in a velocity.
 const SPREAD: f64 = 0.2;
+
+/// Offsets of the states moved from zero: up to this much in a coordinate (rad or m; just
+/// under a quarter turn) and 5 rad/s or m/s in a velocity.
+const WIDE: [f64; 2] = [1.5, 5.0];
 
 /// Refuses a model whose derived equations are no numbers at its defaults (see the module doc).
 pub(crate) fn check(model: &Model, eq: &Equations) -> Result<(), DeriveError> {
@@ -38,7 +48,8 @@ pub(crate) fn check(model: &Model, eq: &Equations) -> Result<(), DeriveError> {
                 position: m.expr.position,
                 message: format!(
                     "descriptor `{}` = `{}` is not a finite number at the parameters' defaults \
-                     (at {} states around the cycle guess)",
+                     (at any of the {} states tried, around the cycle guess, its mirror image \
+                     and zero)",
                     d.name, m.expr.source, SAMPLES
                 ),
                 help: "write an expression that is a number where the walker walks (no square \
@@ -80,8 +91,8 @@ pub(crate) fn check(model: &Model, eq: &Equations) -> Result<(), DeriveError> {
         return Err(DeriveError::AtDefaults {
             file: model.file.clone(),
             message: format!(
-                "{what} is not a finite number at the parameters' defaults (at {SAMPLES} states \
-                 around the cycle guess)"
+                "{what} is not a finite number at the parameters' defaults (at any of the \
+                 {SAMPLES} states tried, around the cycle guess, its mirror image and zero)"
             ),
             help: "check the masses, lengths and the gravity's expressions for a square root of \
                    a negative number or a division by zero at the defaults"
@@ -156,8 +167,9 @@ fn singular(
             eq.coordinates[free[rows[r]]]
         ),
         None => format!(
-            "at all {SAMPLES} states tried around the cycle guess: check that every coordinate \
-             moves a body with mass, and that no two coordinates move the bodies the same way"
+            "at all {SAMPLES} states tried (around the cycle guess, its mirror image and zero): \
+             check that every coordinate moves a body with mass, and that no two coordinates \
+             move the bodies the same way"
         ),
     };
     Err(DeriveError::Singular {
@@ -225,8 +237,14 @@ impl Values {
                     .iter()
                     .enumerate()
                     .map(|(j, name)| {
-                        let base = guess.get(name.as_str()).copied().unwrap_or(0.0);
-                        let spread = if j < n { SPREAD } else { 10.0 * SPREAD };
+                        let guessed = guess.get(name.as_str()).copied().unwrap_or(0.0);
+                        let near = [SPREAD, 10.0 * SPREAD];
+                        let (base, spread) = match s / PER_GROUP {
+                            0 => (guessed, near),
+                            1 => (-guessed, near),
+                            _ => (0.0, WIDE),
+                        };
+                        let spread = spread[usize::from(j >= n)];
                         (name.clone(), base + spread * offset(j, s))
                     })
                     .collect()
@@ -251,10 +269,11 @@ impl Values {
     }
 }
 
-/// Offset in [-1, 1) of state component `j` in sample `s` (0 for the first sample): the
-/// fractional parts of multiples of the golden ratio, which no two components share.
+/// Offset in [-1, 1) of state component `j` in sample `s` (0 for each group's first sample):
+/// the fractional parts of multiples of the golden ratio, which no two components of a sample
+/// share.
 fn offset(j: usize, s: usize) -> f64 {
-    if s == 0 {
+    if s.is_multiple_of(PER_GROUP) {
         return 0.0;
     }
     let x = ((j + 1) * 7 + s * 3) as f64 * 0.618_033_988_749_895;
@@ -277,10 +296,14 @@ mod tests {
     }
 
     #[test]
-    fn the_offsets_are_spread_over_minus_one_to_one_and_the_first_sample_is_the_guess() {
-        assert!((0..8).all(|j| offset(j, 0) == 0.0));
+    fn the_offsets_are_spread_over_minus_one_to_one_and_each_group_starts_at_its_base() {
+        assert!((0..8).all(|j| (0..SAMPLES).step_by(PER_GROUP).all(|s| offset(j, s) == 0.0)));
         let all: Vec<f64> = (0..8)
-            .flat_map(|j| (1..SAMPLES).map(move |s| offset(j, s)))
+            .flat_map(|j| {
+                (0..SAMPLES)
+                    .filter(|s| s % PER_GROUP != 0)
+                    .map(move |s| offset(j, s))
+            })
             .collect();
         assert!(all.iter().all(|v| (-1.0..1.0).contains(v)));
         assert!(all.iter().any(|&v| v < -0.5) && all.iter().any(|&v| v > 0.5));
