@@ -218,12 +218,7 @@ impl Values {
             .into_iter()
             .map(|(n, v)| (n.to_string(), v))
             .collect();
-        let names: Vec<String> = eq
-            .coordinates
-            .iter()
-            .cloned()
-            .chain(eq.velocities())
-            .collect();
+        let names: Vec<String> = eq.state_names();
         let guess: HashMap<&str, f64> = eq
             .guess
             .iter()

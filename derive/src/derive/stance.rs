@@ -248,6 +248,14 @@ impl Equations {
     pub fn velocities(&self) -> Vec<String> {
         self.coordinates.iter().map(|q| velocity(q)).collect()
     }
+    /// State names in state order: the coordinates, then their velocities.
+    pub fn state_names(&self) -> Vec<String> {
+        self.coordinates
+            .iter()
+            .cloned()
+            .chain(self.velocities())
+            .collect()
+    }
     /// Whether the model has more than its one stance phase (phases, joints or transitions):
     /// then the generated code and `walker derive` carry its phase graph.
     pub fn has_phase_graph(&self) -> bool {

@@ -333,12 +333,7 @@ pub(crate) fn items(
     let eps = eps_items(eq, imp, body);
     let guess = match &eq.guess {
         Some(g) => {
-            let names: Vec<String> = eq
-                .coordinates
-                .iter()
-                .cloned()
-                .chain(eq.velocities())
-                .collect();
+            let names: Vec<String> = eq.state_names();
             let vals = names.iter().map(|nm| {
                 g.iter()
                     .find(|(k, _)| k == nm)

@@ -251,12 +251,7 @@ pub fn module(eq: &Equations, rt: &TokenStream) -> TokenStream {
     let np = eq.parameters.len();
 
     let coord_names = &eq.coordinates;
-    let state_names: Vec<String> = eq
-        .coordinates
-        .iter()
-        .cloned()
-        .chain(eq.velocities())
-        .collect();
+    let state_names: Vec<String> = eq.state_names();
     let contact_names: Vec<&str> = eq.contacts.iter().map(|c| c.name.as_str()).collect();
     let descriptor_names: Vec<&str> = eq.descriptors.iter().map(|d| d.name.as_str()).collect();
     let descriptor_units: Vec<&str> = eq.descriptors.iter().map(|d| d.unit.as_str()).collect();
