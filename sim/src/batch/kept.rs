@@ -98,16 +98,21 @@ pub fn key(w: &dyn Walker, steps: usize, opts: &Options) -> String {
     )
 }
 
-/// What [`run`] returns: every start's record in the order of the starts, and how many were
+/// What [`run`] returns: every start's record in the order of the starts, and which were
 /// walked now (the others were read back).
 #[derive(Clone, Debug)]
 pub struct KeptRun {
     /// One record per start, in the order of the starts.
     pub records: Vec<StartRecord>,
-    /// Starts walked in this run.
-    pub computed: usize,
     /// Per start, whether it was walked in this run (not read back).
     pub walked: Vec<bool>,
+}
+
+impl KeptRun {
+    /// Starts walked in this run.
+    pub fn computed(&self) -> usize {
+        self.walked.iter().filter(|w| **w).count()
+    }
 }
 
 /// [`super::run`] that reuses the records of `store` that fit and appends each start it walks
@@ -145,9 +150,5 @@ pub fn run(
         .collect();
     progress.finish();
     let (records, walked): (Vec<StartRecord>, Vec<bool>) = records?.into_iter().unzip();
-    Ok(KeptRun {
-        records,
-        computed: walked.iter().filter(|w| **w).count(),
-        walked,
-    })
+    Ok(KeptRun { records, walked })
 }

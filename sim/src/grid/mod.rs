@@ -65,11 +65,7 @@ pub fn axis_label(w: &dyn Walker, name: &str) -> String {
 /// (1e308, not 309 digits).
 pub fn short(v: f64) -> String {
     let r: f64 = format!("{v:.9e}").parse().unwrap_or(v);
-    if r != 0.0 && r.is_finite() && !(1e-5..1e7).contains(&r.abs()) {
-        format!("{r:e}")
-    } else {
-        format!("{r}")
-    }
+    crate::model::exact(r)
 }
 
 /// A grid spec read back (from a shard header) as its command would have built it: `min` to

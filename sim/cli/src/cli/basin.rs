@@ -84,13 +84,7 @@ fn summary(w: &dyn Walker, spec: &BasinSpec, points: &[BasinPoint]) -> String {
 }
 
 fn run_model(w: &dyn Walker, a: &BasinArgs) -> Result<String, CliError> {
-    if a.steps == 0 {
-        return Err(CliError::Usage(
-            "--steps 0 takes no step: give the most steps a start may take (at least 1)".into(),
-        ));
-    }
-    super::limits::at_most(
-        "--steps",
+    super::limits::steps_per_start(
         a.steps,
         super::limits::MAX_BASIN_STEPS,
         "a start not at the cycle after that many steps is classed `other`",

@@ -16,7 +16,7 @@ use super::tolerance::ToleranceArgs;
 use super::{CliError, ModelArg, Models};
 use serde_json::{json, Value};
 use std::path::PathBuf;
-use walker_sim::batch::kept::{self, StartRecord};
+use walker_sim::batch::kept::{self, KeptRun, StartRecord};
 use walker_sim::batch::starts;
 use walker_sim::hybrid::Options;
 use walker_sim::model::Walker;
@@ -127,13 +127,11 @@ fn kinds(results: &[StartRecord]) -> Vec<(&str, usize)> {
     v
 }
 
-/// What a run did besides its results: where it kept them, how many starts it walked now, its
-/// wall time.
+/// What a run did besides its results: where it kept them (points file, CSV, unreadable lines
+/// skipped), which starts it walked now, its wall time.
 struct RunInfo {
     kept: Option<(PathBuf, PathBuf, usize)>,
-    computed: usize,
-    /// Per start, whether it was walked now.
-    walked: Vec<bool>,
+    run: KeptRun,
     seconds: f64,
 }
 
@@ -142,9 +140,9 @@ fn json_output(
     a: &BatchArgs,
     opts: &Options,
     starts: &[starts::Start],
-    results: &[StartRecord],
     info: &RunInfo,
 ) -> String {
+    let results = &info.run.records;
     let per_start: Vec<Value> = results
         .iter()
         .zip(starts)
@@ -172,8 +170,8 @@ fn json_output(
         "threads": rayon::current_num_threads(),
         "steps": results.iter().map(|r| r.steps).sum::<usize>(),
         "outcomes": outcomes,
-        "walked": info.computed,
-        "reused": results.len() - info.computed,
+        "walked": info.run.computed(),
+        "reused": results.len() - info.run.computed(),
         "points_file": info.kept.as_ref().map(|k| k.0.display().to_string()),
         "csv": info.kept.as_ref().map(|k| k.1.display().to_string()),
         "wall_seconds": info.seconds,
@@ -187,9 +185,9 @@ fn text_output(
     a: &BatchArgs,
     opts: &Options,
     starts: &[starts::Start],
-    results: &[StartRecord],
     info: &RunInfo,
 ) -> String {
+    let results = &info.run.records;
     let mut s = format!(
         "{}: {} start(s) from {}, up to {} step(s) each (rtol {:e}, atol {:e})\n",
         w.name(),
@@ -232,12 +230,13 @@ fn text_output(
         ));
     }
     let threads = rayon::current_num_threads();
-    let reused = results.len() - info.computed;
+    let computed = info.run.computed();
+    let reused = results.len() - computed;
     if let Some((points, csv, unreadable)) = &info.kept {
         s.push_str(&format!(
             "kept in {}: {} start(s) walked now, {reused} read back{}; results in {}\n",
             points.display(),
-            info.computed,
+            computed,
             match unreadable {
                 0 => String::new(),
                 n => format!(" ({n} unreadable line(s) skipped)"),
@@ -248,11 +247,11 @@ fn text_output(
     // The rate over the starts walked now: those read back took no time in this run.
     let total: usize = results
         .iter()
-        .zip(&info.walked)
+        .zip(&info.run.walked)
         .filter(|(_, w)| **w)
         .map(|(r, _)| r.steps)
         .sum();
-    if info.computed > 0 {
+    if computed > 0 {
         let rate = total as f64 / info.seconds.max(1e-9);
         s.push_str(&format!(
             "total steps {total}{} in {:.3} s wall time on {threads} thread(s): {rate:.0} steps/s ({:.0} per thread)\n",
@@ -290,13 +289,7 @@ fn results_csv(w: &dyn Walker, starts: &[starts::Start], results: &[StartRecord]
 
 pub fn run(models: Models, a: &BatchArgs) -> Result<String, CliError> {
     let w = compiled(models, &a.model)?;
-    if a.steps == 0 {
-        return Err(CliError::Usage(
-            "--steps 0 takes no step: give the most steps a start may take (at least 1)".into(),
-        ));
-    }
-    super::limits::at_most(
-        "--steps",
+    super::limits::steps_per_start(
         a.steps,
         super::limits::MAX_BATCH_STEPS,
         "a billion steps of the crossed frames take about half an hour of one core",
@@ -331,7 +324,7 @@ pub fn run(models: Models, a: &BatchArgs) -> Result<String, CliError> {
         .as_ref()
         .map(|(points, _)| PointsFile::<StartRecord>::open(points))
         .transpose()
-        .map_err(walker_error)?;
+        .map_err(CliError::from)?;
     let t0 = std::time::Instant::now();
     let run = kept::run(
         &*p,
@@ -341,7 +334,7 @@ pub fn run(models: Models, a: &BatchArgs) -> Result<String, CliError> {
         store.as_ref(),
         &progress_bar(a.quiet),
     )
-    .map_err(walker_error)?;
+    .map_err(CliError::from)?;
     let info = RunInfo {
         kept: paths.map(|(points, csv)| {
             (
@@ -350,24 +343,20 @@ pub fn run(models: Models, a: &BatchArgs) -> Result<String, CliError> {
                 store.as_ref().map_or(0, |s| s.unreadable_lines()),
             )
         }),
-        computed: run.computed,
-        walked: run.walked.clone(),
+        run,
         seconds: t0.elapsed().as_secs_f64(),
     };
     if let Some((_, csv, _)) = &info.kept {
-        std::fs::write(csv, results_csv(w, &starts, &run.records)).map_err(|e| CliError::Io {
-            path: csv.display().to_string(),
-            message: e.to_string(),
+        std::fs::write(csv, results_csv(w, &starts, &info.run.records)).map_err(|e| {
+            CliError::Io {
+                path: csv.display().to_string(),
+                message: e.to_string(),
+            }
         })?;
     }
     Ok(if a.json {
-        json_output(w, a, &opts, &starts, &run.records, &info)
+        json_output(w, a, &opts, &starts, &info)
     } else {
-        text_output(w, a, &opts, &starts, &run.records, &info)
+        text_output(w, a, &opts, &starts, &info)
     })
-}
-
-/// A points file that could not be opened or appended to.
-fn walker_error(e: walker_sim::sweep::SweepError) -> CliError {
-    e.into()
 }

@@ -29,6 +29,17 @@ pub fn at_most(flag: &str, count: usize, max: usize, why: &str) -> Result<(), Cl
     }
 }
 
+/// `Ok` when `steps`, the most steps a start may take (`--steps` of `walker batch` and
+/// `walker basin`), is at least 1 and at most `max`; otherwise a usage error saying why.
+pub fn steps_per_start(steps: usize, max: usize, why: &str) -> Result<(), CliError> {
+    if steps == 0 {
+        return Err(CliError::Usage(
+            "--steps 0 takes no step: give the most steps a start may take (at least 1)".into(),
+        ));
+    }
+    at_most("--steps", steps, max, why)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -198,10 +198,9 @@ pub(crate) fn settings(set: &[String]) -> Vec<(String, f64)> {
 fn run_model(w: &dyn Walker, a: &SweepArgs) -> Result<String, CliError> {
     let grid = Grid::new(a.from, a.to, a.steps).map_err(grid_flags)?;
     // Check the settings and the swept parameter the way --set does.
-    params(w, &a.set)?;
+    let mut probe = params(w, &a.set)?;
     super::grid_common::not_fixed(&a.param, "--param", &settings(&a.set))?;
     // Both ends of the grid: a range is an interval, so every point between is in it too.
-    let mut probe = params(w, &a.set)?;
     for (flag, end) in [("--from", a.from), ("--to", a.to)] {
         probe.set(&a.param, end).map_err(|e| {
             CliError::Usage(match e {
