@@ -767,10 +767,7 @@ impl<'a> Validator<'a> {
         zero_ok: bool,
         help: &str,
     ) -> Result<(), ModelError> {
-        let Ok(canon) = from_ast(&e.ast, &as_symbol) else {
-            return Ok(());
-        };
-        let Some(v) = canon.eval(&|n| values.get(n).copied()) else {
+        let Some(v) = value_at_defaults(e, values) else {
             return Ok(());
         };
         let bad = if zero_ok { v < 0.0 } else { v <= 0.0 };
@@ -791,7 +788,7 @@ impl<'a> Validator<'a> {
     }
 
     /// Checks that an expression of the parameters is a finite number at their defaults (a
-    /// slope `asin(2)` is not).
+    /// slope `1/(gamma - 0.05)` at gamma = 0.05 is not).
     fn finite(
         &self,
         s: &Str,
@@ -800,10 +797,7 @@ impl<'a> Validator<'a> {
         what: &str,
         help: &str,
     ) -> Result<(), ModelError> {
-        let Ok(canon) = from_ast(&e.ast, &as_symbol) else {
-            return Ok(());
-        };
-        match canon.eval(&|n| values.get(n).copied()) {
+        match value_at_defaults(e, values) {
             Some(v) if !v.is_finite() => Err(self.at(
                 s,
                 format!(
@@ -1028,6 +1022,14 @@ fn read_limits(src: &Source, raw: &RawModel) -> Result<Limits, ModelError> {
         limits.set(name, n as usize);
     }
     Ok(limits)
+}
+
+/// The value of an expression of the parameters at their defaults; `None` where it has no
+/// canonical form or uses a parameter without a value (a limit), which other checks report.
+fn value_at_defaults(e: &Expression, values: &HashMap<&str, f64>) -> Option<f64> {
+    from_ast(&e.ast, &as_symbol)
+        .ok()?
+        .eval(&|n| values.get(n).copied())
 }
 
 /// ` at the parameters' defaults (with a = 0.5, g = 9.81)`: the values an expression was
