@@ -22,6 +22,47 @@ fn unknown_parameter_is_named() {
     assert_eq!(e.exit_code(), 2);
 }
 
+/// `--set`, `sweep --param` and `surface --param` list a model's parameters the same way, with
+/// a derived one marked (it cannot be set or swept).
+#[test]
+fn an_unknown_parameter_lists_the_same_parameters_everywhere() {
+    let list = "m, l, r, I (derived), eta, phi, g";
+    let usage = |args: &[&str]| match walker(args) {
+        Err(CliError::Usage(m)) => m,
+        other => panic!("{args:?}: {other:?}"),
+    };
+    for args in [
+        &["simulate", "crossed_frames", "--set", "etaa=0.1"][..],
+        &[
+            "sweep",
+            "crossed_frames",
+            "--param",
+            "etaa",
+            "--from",
+            "0",
+            "--to",
+            "1",
+            "--steps",
+            "3",
+        ],
+        &[
+            "surface",
+            "crossed_frames",
+            "--param",
+            "etaa",
+            "--from",
+            "0",
+            "--to",
+            "1",
+            "--quick",
+        ],
+    ] {
+        let m = usage(args);
+        assert!(m.contains("etaa"), "{m}");
+        assert!(m.contains(list), "{args:?}: {m}");
+    }
+}
+
 #[test]
 fn derived_parameter_cannot_be_set() {
     let e = walker(&["simulate", "crossed_frames", "--set", "I=0.1"]).unwrap_err();

@@ -106,25 +106,31 @@ pub(crate) fn params(w: &dyn Walker, set: &[String]) -> Result<Box<dyn Walker>, 
         given.push(n);
         let v = parse_number(n, v)?;
         p.set(n, v).map_err(|e| {
-            let known: Vec<String> = w
-                .parameters()
-                .iter()
-                .map(|i| {
-                    if i.derived.is_empty() {
-                        i.name.to_string()
-                    } else {
-                        format!("{} (derived)", i.name)
-                    }
-                })
-                .collect();
             CliError::Usage(format!(
                 "--set {n}: {e}; parameters of {}: {}",
                 w.name(),
-                known.join(", ")
+                parameter_list(w)
             ))
         })?;
     }
     Ok(p)
+}
+
+/// The model's parameters for a message, comma-separated, each derived one marked
+/// `(derived)` (it follows from the others and cannot be set).
+pub(crate) fn parameter_list(w: &dyn Walker) -> String {
+    let names: Vec<String> = w
+        .parameters()
+        .iter()
+        .map(|i| {
+            if i.derived.is_empty() {
+                i.name.to_string()
+            } else {
+                format!("{} (derived)", i.name)
+            }
+        })
+        .collect();
+    names.join(", ")
 }
 
 /// A state from `name=value,...` on top of `base`.

@@ -4,7 +4,7 @@
 //! whose file declares the velocity ratio of its energy loss (`[impact] energy_loss`); the ratio and
 //! the gait descriptor (the model's first) are labelled with the names the file gives them.
 
-use super::simulate::{compiled, params};
+use super::simulate::{compiled, parameter_list, params};
 use super::{CliError, ModelArg, Models};
 use serde_json::json;
 use walker_sim::analysis::{self, CycleOptions};
@@ -106,14 +106,19 @@ fn run_model(w: &dyn Walker, a: &SurfaceArgs) -> Result<String, CliError> {
     let rn = ratio.name;
     let mut probe = base.boxed();
     probe.set(&a.param, a.from).map_err(|e| {
-        let names: Vec<&str> = w.parameters().iter().map(|p| p.name).collect();
         CliError::Usage(match e {
             // The default axis is the crossed frames' spoke radius, which other models lack.
             walker_sim::model::SetError::Unknown(_) if a.param == "r" => format!(
                 "{} has no parameter `r` (--param r is the default, for the crossed frames' \
                  spoke radius): give --param NAME with --from and --to; its parameters are {}",
                 w.name(),
-                names.join(", ")
+                parameter_list(w)
+            ),
+            walker_sim::model::SetError::Unknown(_) => format!(
+                "--param {}: {e}; parameters of {}: {}",
+                a.param,
+                w.name(),
+                parameter_list(w)
             ),
             e => format!("--param: {e}"),
         })

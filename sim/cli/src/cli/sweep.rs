@@ -204,15 +204,12 @@ fn run_model(w: &dyn Walker, a: &SweepArgs) -> Result<String, CliError> {
     for (flag, end) in [("--from", a.from), ("--to", a.to)] {
         probe.set(&a.param, end).map_err(|e| {
             CliError::Usage(match e {
-                walker_sim::model::SetError::Unknown(_) => {
-                    let names: Vec<&str> = w.parameters().iter().map(|p| p.name).collect();
-                    format!(
-                        "--param {}: {e}; parameters of {}: {}",
-                        a.param,
-                        w.name(),
-                        names.join(", ")
-                    )
-                }
+                walker_sim::model::SetError::Unknown(_) => format!(
+                    "--param {}: {e}; parameters of {}: {}",
+                    a.param,
+                    w.name(),
+                    super::simulate::parameter_list(w)
+                ),
                 e => format!("{flag} {}: {e}", walker_sim::model::exact(end)),
             })
         })?;
