@@ -10,6 +10,7 @@
 
 pub mod analysis;
 pub mod batch;
+pub mod bounded_read;
 pub mod folder;
 pub mod grid;
 pub mod hybrid;

@@ -53,6 +53,39 @@ fn sharded_and_merged_equals_unsharded() {
     ));
 }
 
+/// A merge into a folder whose points file holds another run's finished work (an unsharded
+/// grid of the same name) adds the merged records after it: that run is still resumed from the
+/// file (the merge replaced it, and a rerun computed every point again); merging twice adds
+/// nothing.
+#[test]
+fn a_merge_keeps_the_finished_work_already_in_out() {
+    let other = [
+        "atlas",
+        "compass_gait",
+        "--param",
+        "gamma=0.03:0.08:4",
+        "--param",
+        "mh=8:12:3",
+    ];
+    let out = unsharded(&other, "atlas-merge-keeps");
+    let points = out.join(format!("{STEM}.points.jsonl"));
+    let lines = |p: &std::path::Path| std::fs::read_to_string(p).unwrap().lines().count();
+    let before = lines(&points);
+    assert_eq!(before, 12);
+    let files = run_shards(&GRID, &temp_dir("atlas-merge-keeps-shards"), 2);
+    merge(&out, &files).unwrap();
+    assert_eq!(lines(&points), before + 15);
+    merge(&out, &files).unwrap();
+    assert_eq!(lines(&points), before + 15, "merging again adds nothing");
+    // Both grids are finished work in the file.
+    for grid in [&other, &GRID] {
+        let mut a = grid.to_vec();
+        a.extend(["--out", out.to_str().unwrap(), "--quiet", "--json"]);
+        let v = json(&walker(&a).unwrap());
+        assert_eq!(v["computed"], 0, "{grid:?}");
+    }
+}
+
 #[test]
 fn three_axes_shard_and_merge() {
     let mut args = GRID.to_vec();

@@ -96,7 +96,7 @@ impl Header {
             crate::folder::create(d).map_err(io_error(d))?;
         }
         let bytes = if path.exists() {
-            std::fs::read(path).map_err(&io)?
+            crate::bounded_read::read_kept(path).map_err(&io)?
         } else {
             Vec::new()
         };
@@ -199,7 +199,7 @@ pub struct ShardFile {
 impl ShardFile {
     /// Reads `path`.
     pub fn read(path: &Path) -> Result<Self, GridError> {
-        let bytes = std::fs::read(path).map_err(io_error(path))?;
+        let bytes = crate::bounded_read::read_kept(path).map_err(io_error(path))?;
         let mut lines = bytes.split(|b| *b == b'\n');
         let header = parse(lines.next().unwrap_or_default())
             .map_err(|m| GridError::Merge(format!("{}: {m}", path.display())))?;

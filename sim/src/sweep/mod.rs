@@ -611,7 +611,7 @@ impl<T: Record> PointsFile<T> {
         if path.exists() {
             // Line by line as bytes: one damaged line (a non-UTF-8 byte, a point cut short by a
             // kill) is skipped and counted, and the valid points around it stay usable.
-            let bytes = std::fs::read(path).map_err(io)?;
+            let bytes = crate::bounded_read::read_kept(path).map_err(io)?;
             cut_short = !bytes.is_empty() && !bytes.ends_with(b"\n");
             for line in bytes.split(|b| *b == b'\n') {
                 if line.iter().all(u8::is_ascii_whitespace) {

@@ -161,7 +161,7 @@ fn open_points(
     }
     let mut known = HashMap::new();
     let bytes = if path.exists() {
-        std::fs::read(path).map_err(io(path))?
+        walker_sim::bounded_read::read_kept(path).map_err(io(path))?
     } else {
         Vec::new()
     };

@@ -164,17 +164,42 @@ pub(crate) fn owner(files: &[ShardFile], n: usize) -> impl Fn(usize) -> String +
     }
 }
 
-/// Writes the merged points file `path`: one record a line, in the order given.
+/// Adds the merged records to the points file `path`, one a line in the order given, after the
+/// records already in it: a points file in OUT may hold other runs' finished work (another grid
+/// of the same name, computed unsharded), which a merge must not lose (it replaced the file,
+/// and a 48-point atlas kept 6). A record already in the file, line for line, is not written
+/// again, so merging twice adds nothing.
 pub(crate) fn write_points<T: serde::Serialize>(
     path: &Path,
     records: &[T],
 ) -> Result<(), CliError> {
-    let text: String = records
-        .iter()
-        .map(|p| serde_json::to_string(p).expect("JSON of a point") + "\n")
-        .collect();
-    std::fs::write(path, text).map_err(|e| CliError::Io {
+    use std::io::Write;
+    let io = |e: std::io::Error| CliError::Io {
         path: path.display().to_string(),
         message: e.to_string(),
-    })
+    };
+    let old = if path.exists() {
+        walker_sim::bounded_read::read_kept(path).map_err(io)?
+    } else {
+        Vec::new()
+    };
+    let present: std::collections::HashSet<&[u8]> = old.split(|b| *b == b'\n').collect();
+    let mut text = String::new();
+    if !old.is_empty() && !old.ends_with(b"\n") {
+        // End a line cut short by a kill, so the first merged record starts a line of its own.
+        text.push('\n');
+    }
+    for r in records {
+        let line = serde_json::to_string(r).expect("JSON of a point");
+        if !present.contains(line.as_bytes()) {
+            text.push_str(&line);
+            text.push('\n');
+        }
+    }
+    std::fs::OpenOptions::new()
+        .create(true)
+        .append(true)
+        .open(path)
+        .and_then(|mut f| f.write_all(text.as_bytes()))
+        .map_err(io)
 }
