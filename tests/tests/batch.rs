@@ -509,6 +509,35 @@ fn a_batch_with_out_keeps_each_start_and_a_run_started_again_walks_only_the_miss
     let _ = std::fs::remove_dir_all(&dir);
 }
 
+/// Two starts files of one name, in two folders, run into one --out share its points file: each
+/// run's starts are found again by their values, so neither run walks the other's away (keyed
+/// by row alone, the third run walked all its starts again).
+#[test]
+fn starts_files_of_one_name_keep_their_starts_apart() {
+    let base = std::env::temp_dir().join(format!("walker-batch-samename-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&base);
+    let mut other = starts();
+    for r in &mut other {
+        r[2] *= 1.02;
+    }
+    let write = |sub: &str, rows: &[[f64; 4]]| {
+        let d = base.join(sub);
+        std::fs::create_dir_all(&d).unwrap();
+        let p = d.join("starts.csv");
+        std::fs::write(&p, csv([0, 1, 2, 3], rows)).unwrap();
+        p
+    };
+    let (a, b) = (write("a", &starts()), write("b", &other));
+    let out = base.join("out");
+    let out = ["--out", out.to_str().unwrap()];
+    let walked = |p: &std::path::Path| batch_json(p, "4", &out)["walked"].as_u64();
+    assert_eq!(walked(&a), Some(3));
+    assert_eq!(walked(&b), Some(3));
+    assert_eq!(walked(&a), Some(0));
+    assert_eq!(walked(&b), Some(0));
+    let _ = std::fs::remove_dir_all(&base);
+}
+
 #[test]
 fn the_text_output_says_where_the_starts_are_kept() {
     let path = file("kepttext.csv", &csv([0, 1, 2, 3], &starts()));

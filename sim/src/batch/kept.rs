@@ -36,10 +36,23 @@ pub struct StartRecord {
     pub last: Vec<f64>,
 }
 
+/// A record is found again by its run's key, the start itself and its row: two starts files of
+/// one name (in two folders) share a points file, and keyed by the row alone each run found the
+/// other's record for every row and walked all its starts again.
 impl Record for StartRecord {
     fn record_key(&self) -> (String, usize) {
-        (self.key.clone(), self.index)
+        (lookup_key(&self.key, &self.start), self.index)
     }
+}
+
+/// The key a record of start `bits` (its components' bits) in run `key` is found by.
+fn lookup_key(key: &str, bits: &[u64]) -> String {
+    let mut k = String::with_capacity(key.len() + 17 * bits.len());
+    k.push_str(key);
+    for b in bits {
+        k.push_str(&format!("|{b:016x}"));
+    }
+    k
 }
 
 impl StartRecord {
@@ -127,13 +140,14 @@ pub fn run(
     progress: &dyn Progress,
 ) -> Result<KeptRun, SweepError> {
     let key = key(w, steps, opts);
+    let bits = |x: &State| -> Vec<u64> { x.iter().map(|v| v.to_bits()).collect() };
     progress.start("batch", (steps as u64).saturating_mul(starts.len() as u64));
     let records: Result<Vec<(StartRecord, bool)>, SweepError> = starts
         .par_iter()
         .enumerate()
         .map(|(i, x0)| {
             let kept = store
-                .and_then(|s| s.lookup(&key, i))
+                .and_then(|s| s.lookup(&lookup_key(&key, &bits(x0)), i))
                 .filter(|r| r.fits(x0, steps));
             if let Some(r) = kept {
                 progress.advance(steps as u64);

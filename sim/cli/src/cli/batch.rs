@@ -39,7 +39,8 @@ pub struct BatchArgs {
     pub set: Vec<String>,
     /// Keep every finished start in DIR/MODEL_batch_STARTS.points.jsonl as it finishes (a run
     /// started again with the same settings walks only the starts not yet there) and write the
-    /// results to DIR/MODEL_batch_STARTS.csv.
+    /// results to DIR/MODEL_batch_STARTS.csv (a starts file of the same name from another folder
+    /// shares these files: its starts are kept beside these, and the CSV holds the last run's).
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
     /// Print one JSON object.
