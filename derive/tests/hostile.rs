@@ -284,6 +284,25 @@ fn limits_table_is_checked() {
     }
 }
 
+/// A default of a magnitude the equations cannot be computed at in double precision is refused
+/// at its value, as a value set at run time is.
+#[test]
+fn a_default_beyond_the_magnitudes_is_located() {
+    for v in ["1e-40", "1e40"] {
+        let e = edit_err(
+            "value = 1.0\nunit = \"kg\"",
+            &format!("value = {v}\nunit = \"kg\""),
+        );
+        assert!(
+            e.message
+                .contains("is outside the magnitudes the equations are computed at"),
+            "{v}: {e}"
+        );
+        assert_eq!(e.column, 9, "{e}");
+    }
+    assert_eq!(walker_derive::model::MAGNITUDES, (1e-30, 1e30));
+}
+
 #[test]
 fn parameter_range_is_checked_with_its_unit() {
     let from = "value = 0.3\nunit = \"rad\"\nrange = \"[0, pi/2)\"";

@@ -63,6 +63,44 @@ fn an_unknown_parameter_lists_the_same_parameters_everywhere() {
     }
 }
 
+/// The compass gait's gait depends on its masses' ratio alone: scaled by 1e-25 it is the same
+/// cycle; scaled by 1e-200 (where products of masses underflow, and the run reported a ground
+/// that would pull) the values are refused, naming the bound, which both crates share.
+#[test]
+fn parameters_beyond_the_magnitudes_are_refused_and_scaling_within_them_changes_nothing() {
+    assert_eq!(
+        walker_sim::model::MAGNITUDES,
+        walker_derive::model::MAGNITUDES
+    );
+    let cycle = |set: &[&str]| {
+        let mut a = vec!["cycle", "compass_gait", "--json"];
+        a.extend_from_slice(set);
+        json(&walker(&a).unwrap())["section"].clone()
+    };
+    let (at_defaults, scaled) = (
+        cycle(&[]),
+        cycle(&["--set", "m=5e-25", "--set", "mh=1e-24"]),
+    );
+    for n in ["theta1", "theta2", "theta1_dot", "theta2_dot"] {
+        let (a, b) = (
+            at_defaults[n].as_f64().unwrap(),
+            scaled[n].as_f64().unwrap(),
+        );
+        assert!((a - b).abs() <= 1e-9 * a.abs().max(1.0), "{n}: {a} and {b}");
+    }
+    for set in ["m=5e-200", "mh=1e40"] {
+        let e = walker(&["simulate", "compass_gait", "--set", set]).unwrap_err();
+        assert_eq!(e.exit_code(), 2, "{e}");
+        let m = e.to_string();
+        assert!(
+            m.contains(
+                "outside the magnitudes the equations are computed at (1e-30 to 1e30 kg, or 0)"
+            ),
+            "{m}"
+        );
+    }
+}
+
 #[test]
 fn derived_parameter_cannot_be_set() {
     let e = walker(&["simulate", "crossed_frames", "--set", "I=0.1"]).unwrap_err();

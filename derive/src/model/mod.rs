@@ -19,7 +19,7 @@ use crate::expr::ast::Ast;
 pub use error::ModelError;
 pub use ident::rust_ident;
 pub use limits::{Ceiling, Limits, RAISABLE};
-pub use range::{Bound, Range};
+pub use range::{within_magnitudes, Bound, Range, MAGNITUDES};
 pub(crate) use validate::defaults as default_values;
 
 /// A line and column in a model file, both 1-based; the column counts characters.

@@ -29,6 +29,17 @@ pub struct Range {
     pub source: String,
 }
 
+/// The magnitudes a parameter's value may have, 0 apart [its unit]: the generated equations
+/// multiply up to about ten parameters, which stays within double precision from 1e-30 to
+/// 1e30. The runtime holds values set later to the same bound (`walker_sim::model::MAGNITUDES`,
+/// equal to this: tested).
+pub const MAGNITUDES: (f64, f64) = (1e-30, 1e30);
+
+/// Whether `value` is 0 or of a magnitude within [`MAGNITUDES`].
+pub fn within_magnitudes(value: f64) -> bool {
+    value == 0.0 || (MAGNITUDES.0..=MAGNITUDES.1).contains(&value.abs())
+}
+
 impl Range {
     /// Whether `x` lies in the range (never for NaN).
     pub fn contains(&self, x: f64) -> bool {

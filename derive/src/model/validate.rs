@@ -691,6 +691,20 @@ impl<'a> Validator<'a> {
                      defaults (no division by zero, no square root of a negative number)"
                         .to_string(),
                 ),
+                _ if !super::range::within_magnitudes(v) => (
+                    format!(
+                        "parameter `{}` = {v:e} {} is outside the magnitudes the equations are \
+                         computed at ({:e} to {:e}, or 0): products of such values over- or \
+                         underflow in double precision",
+                        p.name,
+                        p.unit,
+                        super::range::MAGNITUDES.0,
+                        super::range::MAGNITUDES.1
+                    ),
+                    "write the model in units that bring its values within (g, not kg, for a \
+                     mass of 1e-32 kg)"
+                        .to_string(),
+                ),
                 (Some(range), true) => match range.check(&p.name, v, &p.unit) {
                     Err(message) => (
                         message,

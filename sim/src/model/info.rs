@@ -49,10 +49,32 @@ impl ParamRange {
     }
 }
 
+/// The magnitudes a parameter may have, 0 apart [its unit]: the generated equations multiply
+/// up to about ten parameters together, which stays within double precision (1e-308 to 1e308)
+/// from 1e-30 to 1e30. Beyond, products over- and underflowed into outcomes that read as
+/// physics: the compass gait with both masses scaled to 5e-200 kg (its gait depends on their
+/// ratio alone) reported a ground that would pull at the first heel strike, and at 1e155 kg an
+/// impact map that is not finite. The model file's defaults are held to the same bound when
+/// the model is derived.
+pub const MAGNITUDES: (f64, f64) = (1e-30, 1e30);
+
+/// Whether `value` is 0 or of a magnitude within [`MAGNITUDES`].
+pub fn within_magnitudes(value: f64) -> bool {
+    value == 0.0 || (MAGNITUDES.0..=MAGNITUDES.1).contains(&value.abs())
+}
+
 impl ParamInfo {
-    /// `Ok` if the parameter may take `value`: a finite number within its range.
+    /// `Ok` if the parameter may take `value`: a finite number within its range, and 0 or of a
+    /// magnitude within [`MAGNITUDES`].
     pub fn check(&self, value: f64) -> Result<(), SetError> {
         let inside = value.is_finite() && self.range.is_none_or(|r| r.contains(value));
+        if inside && !within_magnitudes(value) {
+            return Err(SetError::OutOfScale {
+                name: self.name.to_string(),
+                value,
+                unit: self.unit.to_string(),
+            });
+        }
         if inside {
             return Ok(());
         }
@@ -83,6 +105,15 @@ pub enum SetError {
         /// The allowed range as the model file writes it (`finite` when it declares none).
         range: String,
     },
+    /// The value is in its range but of a magnitude outside [`MAGNITUDES`].
+    OutOfScale {
+        /// Name of the parameter.
+        name: String,
+        /// The rejected value, in the parameter's unit.
+        value: f64,
+        /// The parameter's unit, as written in the model file.
+        unit: String,
+    },
 }
 
 impl std::fmt::Display for SetError {
@@ -102,6 +133,15 @@ impl std::fmt::Display for SetError {
                 f,
                 "`{name}` = {} {unit} is outside its range {range} {unit} (the model file's `range`)",
                 exact(*value)
+            ),
+            SetError::OutOfScale { name, value, unit } => write!(
+                f,
+                "`{name}` = {} {unit} is outside the magnitudes the equations are computed at \
+                 ({:e} to {:e} {unit}, or 0): products of such values over- or underflow in double \
+                 precision; write the model in units that bring it within",
+                exact(*value),
+                MAGNITUDES.0,
+                MAGNITUDES.1
             ),
         }
     }
