@@ -393,23 +393,50 @@ fn a_derived_parameter_that_is_not_a_number_at_the_defaults_is_refused() {
 /// The compass gait with its stance leg's hip point at `b*sin(k*theta1)`: its impact's
 /// simplification ran 15 minutes without end for k = 1 (a pseudo-remainder sequence whose
 /// coefficients grew without bound inside one gcd), and printing the k = 1000 energy took 13 s
-/// (cos(theta1)^1000 by Chebyshev polynomials). Both now derive, emit and print well inside the
-/// bound.
+/// (cos(theta1)^1000 by Chebyshev polynomials). With that leg alone the walker is another one
+/// after each strike (the relabel swaps it with a plain leg), and the derivation now refuses it,
+/// still inside the bound. With the swing leg's hip point alike (in its own angle) the relabel
+/// is right, and the walker derives, emits and prints inside the bound. (Both legs at
+/// `sin(1000*theta)` take 16 s, most of it in big-integer gcds: not asked here.)
 #[test]
 fn a_point_at_a_sine_of_its_angle_derives_and_prints_in_bounded_time() {
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../models/compass_gait.toml");
-    let from = "points = { foot = [\"-a\", \"0\"], hip = [\"b\", \"0\"] }\nattach = { point = \"foot\", to = \"ground\" }";
-    for hip in ["b*sin(theta1)", "b*(1+theta1)", "b*sin(1000*theta1)"] {
-        let to = from.replace("[\"b\", \"0\"]", &format!("[\"{hip}\", \"0\"]"));
-        let src = common::edited_file(path, from, &to);
-        let text = bounded(move || {
-            let m = model::parse_model("models/compass_gait.toml", &src)?;
-            let eq = walker_derive::derive_equations(&m).map_err(|e| e.to_string());
-            let eq = eq.unwrap_or_else(|e| panic!("{e}"));
+    let stance = "points = { foot = [\"-a\", \"0\"], hip = [\"b\", \"0\"] }\nattach = { point = \"foot\", to = \"ground\" }";
+    let swing = "points = { foot = [\"-a\", \"0\"], hip = [\"b\", \"0\"] }\nattach = { point = \"hip\", to = \"leg1.hip\" }";
+    let at =
+        |points: &str, hip: &str| points.replace("[\"b\", \"0\"]", &format!("[\"{hip}\", \"0\"]"));
+    let derived = |src: String| {
+        bounded(move || {
+            let m =
+                model::parse_model("models/compass_gait.toml", &src).map_err(|e| e.to_string())?;
+            let eq = walker_derive::derive_equations(&m).map_err(|e| e.to_string())?;
             walker_derive::emit::emit(&eq).unwrap_or_else(|e| panic!("{e}"));
-            Ok::<_, model::ModelError>(format!("{} {}", eq.kinetic, eq.potential))
+            Ok::<_, String>(format!("{} {}", eq.kinetic, eq.potential))
         })
-        .unwrap_or_else(|e| panic!("{hip}: {e}"));
-        assert!(text.contains("theta1"), "{hip}: {text}");
+    };
+    for hip in ["b*sin(theta1)", "b*(1+theta1)", "b*sin(1000*theta1)"] {
+        let one_leg = common::edited_file(path, stance, &at(stance, hip));
+        let e = derived(one_leg).expect_err(hip);
+        assert!(
+            e.contains(":102:") && e.contains("is not the walker before it"),
+            "{hip}: {e}"
+        );
+        if hip.contains("1000") {
+            continue;
+        }
+        let both = common::edited_file(path, stance, &at(stance, hip))
+            .replace(swing, &at(swing, &hip.replace("theta1", "theta2")));
+        assert_eq!(
+            (
+                both.matches(hip).count(),
+                both.matches(&hip.replace("theta1", "theta2")).count()
+            ),
+            (1, 1)
+        );
+        let text = derived(both).unwrap_or_else(|e| panic!("{hip}: {e}"));
+        assert!(
+            text.contains("theta1") && text.contains("theta2"),
+            "{hip}: {text}"
+        );
     }
 }

@@ -222,11 +222,29 @@ fn a_pin_needs_a_floating_root() {
 }
 
 /// Whether a root floats is read from its ground point's Jacobian: `at = ["x + z", "x - z"]`
-/// floats; `["x + z", "z + x"]` and `["x", "x*x"]` move along one line or curve only.
+/// floats; `["x + z", "z + x"]` and `["x", "x*x"]` move along one line or curve only. (With the
+/// hub at (x + z, x - z), the relabel, posture and guess are written in those coordinates: the
+/// model's own put the walker elsewhere after the strike, which is refused.)
 #[test]
 fn a_floating_root_moves_in_two_directions() {
     let derives = |at: &str| {
-        let src = edited("at = [\"x\", \"z\"]", at);
+        let src = edited("at = [\"x\", \"z\"]", at)
+            .replace(
+                "x = \"frame2.x - strike.x\", z = \"frame2.z\"",
+                "x = \"(frame2.x - strike.x + frame2.z)/2\", z = \"(frame2.x - strike.x - frame2.z)/2\"",
+            )
+            .replace(
+                "x = \"l*sin(alpha)\", z = \"l*cos(alpha)\"",
+                "x = \"l*(sin(alpha) + cos(alpha))/2\", z = \"l*(sin(alpha) - cos(alpha))/2\"",
+            )
+            .replace(
+                "x = -0.35593, z = 0.93451,",
+                "x = 0.28929, z = -0.64522,",
+            )
+            .replace(
+                "x_dot = 1.75643, z_dot = 0.66899,",
+                "x_dot = 1.21271, z_dot = 0.54372,",
+            );
         let m = model::parse_model("models/crossed_frames_flight.toml", &src)
             .unwrap_or_else(|e| panic!("{e}"));
         walker_derive::derive_equations(&m).map_err(|e| e.to_string())

@@ -21,10 +21,13 @@ use crate::expr::{Expr, Matrix};
 use crate::model::Model;
 
 /// States in each group: the group's base state and four moved from it.
-const PER_GROUP: usize = 5;
+pub(super) const PER_GROUP: usize = 5;
 
 /// The states tried: three groups (around the guess, its mirror image, and zero).
 const SAMPLES: usize = 3 * PER_GROUP;
+
+/// The states around the guess and its mirror image: the first this many.
+pub(super) const NEAR_GUESS: usize = 2 * PER_GROUP;
 
 /// A mass matrix counts as singular at a state when a pivot of its elimination (with row
 /// exchanges) is below this fraction of its largest entry.
@@ -207,13 +210,13 @@ fn is_singular(m: &mut [f64], n: usize) -> bool {
 }
 
 /// The parameters' defaults and the states tried, by name.
-struct Values {
-    parameters: HashMap<String, f64>,
+pub(super) struct Values {
+    pub(super) parameters: HashMap<String, f64>,
     states: Vec<HashMap<String, f64>>,
 }
 
 impl Values {
-    fn new(model: &Model, eq: &Equations) -> Self {
+    pub(super) fn new(model: &Model, eq: &Equations) -> Self {
         let parameters = crate::model::default_values(&model.parameters)
             .into_iter()
             .map(|(n, v)| (n.to_string(), v))
@@ -249,7 +252,7 @@ impl Values {
     }
 
     /// `e` at state `s`; `None` if a symbol has no value.
-    fn eval(&self, e: &Expr, s: usize) -> Option<f64> {
+    pub(super) fn eval(&self, e: &Expr, s: usize) -> Option<f64> {
         e.eval(&|name| {
             self.states[s]
                 .get(name)

@@ -13,6 +13,7 @@ mod limit;
 mod phase;
 mod reaction;
 mod relabel;
+mod same_walker;
 mod scope;
 mod stance;
 

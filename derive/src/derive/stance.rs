@@ -640,6 +640,7 @@ pub fn derive(model: &Model) -> Result<Equations, DeriveError> {
     // After the limit: the bodies' masses and positions are then their limits.
     eq.stance_reaction = stance_reaction(&eq.bodies, &eq.coordinates, &g, &ss, &cs);
     super::at_defaults::check(model, &eq)?;
+    super::same_walker::check(model, &eq)?;
     Ok(eq)
 }
 
