@@ -503,24 +503,34 @@ fn settings_that_would_be_dropped_are_errors() {
 }
 
 /// Parameters that overflow (`r = 1e160` m makes `I = m r^2` infinite) gave a recorded step with
-/// a null velocity; the non-finite impact now ends the run as an integrator failure instead.
+/// a null velocity, then a run that ended as an integrator failure; such a value is now refused
+/// before the run, as outside the magnitudes the equations are computed at. At the bound
+/// (r = 1e30 m) every number printed is finite.
 #[test]
-fn a_non_finite_impact_ends_the_run_without_recording_a_step() {
-    let out = walker(&[
-        "simulate",
-        "crossed_frames",
-        "--set",
-        "r=1e160",
-        "--steps",
-        "2",
-        "--json",
-    ])
-    .unwrap();
+fn a_parameter_that_would_overflow_is_refused_before_the_run() {
+    let run = |r: &str| {
+        walker(&[
+            "simulate",
+            "crossed_frames",
+            "--set",
+            r,
+            "--steps",
+            "2",
+            "--json",
+        ])
+    };
+    let e = run("r=1e160").unwrap_err();
+    assert!(matches!(e, CliError::Usage(_)), "{e:?}");
+    assert!(
+        e.to_string()
+            .contains("`r` = 1e160 m is outside the magnitudes"),
+        "{e}"
+    );
+    let out = run("r=1e30").unwrap();
     assert!(
         !out.contains("null"),
         "no non-finite number is printed: {out}"
     );
-    assert!(out.contains("integrator_failure"), "{out}");
 }
 
 /// energy_before and energy_after measure P from different stance contacts, so their difference
@@ -1005,26 +1015,37 @@ fn counts_past_their_bounds_are_usage_errors() {
     }
 }
 
-/// A surface whose cells overflow (r up to 1e80 m: I = m r^2 squared is past f64) says how many
-/// have no finite eps; its range is of the others.
+/// A surface whose cells would overflow (r up to 1e80 m: I = m r^2 squared is past f64) is
+/// refused before any cell, naming the end of the axis; it had counted the cells without eps,
+/// and once the magnitudes were checked it computed those cells at the default r instead,
+/// silently. Within the bound every cell has an eps.
 #[test]
-fn a_surface_says_which_cells_have_no_finite_eps() {
-    let out = walker(&[
-        "surface",
-        "crossed_frames",
-        "--quick",
-        "--param",
-        "r",
-        "--from",
-        "0",
-        "--to",
-        "1e80",
-    ])
-    .unwrap();
-    assert!(out.contains("r in [0, 1e80]"), "{out}");
-    assert!(out.contains("of 121 cells have no finite eps"), "{out}");
-    let fine = walker(&["surface", "crossed_frames", "--quick"]).unwrap();
-    assert!(!fine.contains("no finite eps"), "{fine}");
+fn a_surface_refuses_an_axis_end_past_the_magnitudes() {
+    let surface = |to: &str| {
+        walker(&[
+            "surface",
+            "crossed_frames",
+            "--quick",
+            "--param",
+            "r",
+            "--from",
+            "0",
+            "--to",
+            to,
+        ])
+    };
+    let e = surface("1e80").unwrap_err();
+    assert!(matches!(e, CliError::Usage(_)), "{e:?}");
+    assert!(
+        e.to_string()
+            .contains("`r` = 1e80 m is outside the magnitudes"),
+        "{e}"
+    );
+    let out = surface("1e30").unwrap();
+    assert!(out.contains("r in [0, 1e30]"), "{out}");
+    assert!(!out.contains("no finite eps"), "{out}");
+    // r = 1e30 m: the wheel is all spokes, I >> m l^2, and the impact loses nothing.
+    assert!(out.contains(", 1.000000]"), "{out}");
 }
 
 /// A column a model has no value for (the rimless wheel has no energy-loss ratio nu) reads `-`

@@ -105,24 +105,28 @@ fn run_model(w: &dyn Walker, a: &SurfaceArgs) -> Result<String, CliError> {
     let (dn, du) = (gait.name, gait.unit);
     let rn = ratio.name;
     let mut probe = base.boxed();
-    probe.set(&a.param, a.from).map_err(|e| {
-        CliError::Usage(match e {
-            // The default axis is the crossed frames' spoke radius, which other models lack.
-            walker_sim::model::SetError::Unknown(_) if a.param == "r" => format!(
-                "{} has no parameter `r` (--param r is the default, for the crossed frames' \
+    // Both ends of the axis: a value the parameter may not take is refused, not skipped.
+    [a.from, a.to]
+        .iter()
+        .try_for_each(|&v| probe.set(&a.param, v))
+        .map_err(|e| {
+            CliError::Usage(match e {
+                // The default axis is the crossed frames' spoke radius, which other models lack.
+                walker_sim::model::SetError::Unknown(_) if a.param == "r" => format!(
+                    "{} has no parameter `r` (--param r is the default, for the crossed frames' \
                  spoke radius): give --param NAME with --from and --to; its parameters are {}",
-                w.name(),
-                parameter_list(w)
-            ),
-            walker_sim::model::SetError::Unknown(_) => format!(
-                "--param {}: {e}; parameters of {}: {}",
-                a.param,
-                w.name(),
-                parameter_list(w)
-            ),
-            e => format!("--param: {e}"),
-        })
-    })?;
+                    w.name(),
+                    parameter_list(w)
+                ),
+                walker_sim::model::SetError::Unknown(_) => format!(
+                    "--param {}: {e}; parameters of {}: {}",
+                    a.param,
+                    w.name(),
+                    parameter_list(w)
+                ),
+                e => format!("--param: {e}"),
+            })
+        })?;
     let (alpha, source) = match a.alpha {
         // An angle beyond a half turn is the same posture as one within it, but the derived
         // map sees only its sines: ask for the one within.
@@ -169,9 +173,13 @@ fn run_model(w: &dyn Walker, a: &SurfaceArgs) -> Result<String, CliError> {
             xs.iter()
                 .map(|&x| {
                     let mut p = base.boxed();
-                    // The parameter name was checked above.
-                    let _ = p.set(&a.param, x);
-                    p.energy_loss(&d, nu).unwrap_or(f64::NAN)
+                    // The name and both ends were checked above; a value between them that the
+                    // parameter may not take (within 1e-30 of 0) is a cell without eps, never
+                    // one at the default.
+                    match p.set(&a.param, x) {
+                        Ok(()) => p.energy_loss(&d, nu).unwrap_or(f64::NAN),
+                        Err(_) => f64::NAN,
+                    }
                 })
                 .collect()
         })
