@@ -23,6 +23,38 @@ fn unknown_parameter_is_named() {
 }
 
 /// `--set`, `sweep --param` and `surface --param` list a model's parameters the same way, with
+/// The simplest walker's beta (and m = beta*M) are taken to 0 in the derivation: setting one
+/// said "unknown parameter", as if the model file had none; it now says the limit was taken.
+#[test]
+fn a_parameter_taken_to_its_limit_says_so() {
+    for (flag, says) in [
+        (
+            "beta=0.1",
+            "`beta` is taken to 0 in the derivation (`limit = 0`",
+        ),
+        ("m=0.1", "`m` depends on `beta`, which is taken to 0"),
+    ] {
+        let e = walker(&["simulate", "simplest_walker", "--set", flag]).unwrap_err();
+        assert!(matches!(e, CliError::Usage(_)), "{e:?}");
+        assert!(e.to_string().contains(says), "{e}");
+        assert!(!e.to_string().contains("unknown"), "{e}");
+    }
+    let e = walker(&[
+        "sweep",
+        "simplest_walker",
+        "--param",
+        "beta",
+        "--from",
+        "0",
+        "--to",
+        "1",
+        "--steps",
+        "3",
+    ])
+    .unwrap_err();
+    assert!(e.to_string().contains("`beta` is taken to 0"), "{e}");
+}
+
 /// a derived one marked (it cannot be set or swept).
 #[test]
 fn an_unknown_parameter_lists_the_same_parameters_everywhere() {

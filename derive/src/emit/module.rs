@@ -223,6 +223,15 @@ pub fn module(eq: &Equations, rt: &TokenStream) -> TokenStream {
         let s = &p.name;
         quote! { #s => { self.#id = value; Ok(()) } }
     });
+    // A parameter taken to its limit, and those derived from it, exist no more at run time:
+    // setting one says so.
+    let limit_arm = eq.limit.as_ref().map(|l| {
+        let names = std::iter::once(&l.parameter).chain(&l.eliminated);
+        let limit = &l.parameter;
+        quote! {
+            #(#names)|* => Err(#rt::model::SetError::InLimit { name: name.to_string(), limit: #limit.to_string() }),
+        }
+    });
     let derived_names: Vec<&str> = eq
         .parameters
         .iter()
@@ -440,6 +449,7 @@ pub fn module(eq: &Equations, rt: &TokenStream) -> TokenStream {
                 }
                 match name {
                     #(#set_arms)*
+                    #limit_arm
                     _ if DERIVED.contains(&name) => Err(#rt::model::SetError::Derived(name.to_string())),
                     _ => Err(#rt::model::SetError::Unknown(name.to_string())),
                 }

@@ -94,6 +94,14 @@ pub enum SetError {
     Unknown(String),
     /// The parameter is derived from others and cannot be set directly.
     Derived(String),
+    /// The derivation took the limit of this parameter (`limit = 0` in the model file), or of
+    /// the parameter this derived one depends on: the equations hold at the limit only.
+    InLimit {
+        /// Name of the parameter asked for.
+        name: String,
+        /// The parameter whose limit was taken (`beta` for `beta` and for `m = beta*M`).
+        limit: String,
+    },
     /// The value is not finite or outside the parameter's range (in its unit).
     OutOfRange {
         /// Name of the parameter.
@@ -123,6 +131,17 @@ impl std::fmt::Display for SetError {
             SetError::Derived(n) => write!(
                 f,
                 "`{n}` is derived from other parameters; set those instead"
+            ),
+            SetError::InLimit { name, limit } if name == limit => write!(
+                f,
+                "`{name}` is taken to 0 in the derivation (`limit = 0` in the model file): the \
+                 equations are their limit {name} -> 0, so it has no value to set"
+            ),
+            SetError::InLimit { name, limit } => write!(
+                f,
+                "`{name}` depends on `{limit}`, which is taken to 0 in the derivation (`limit = 0` \
+                 in the model file): the equations are their limit {limit} -> 0, so `{name}` has \
+                 no value to set"
             ),
             SetError::OutOfRange {
                 name,

@@ -72,7 +72,7 @@ pub(crate) fn find(
         analysis::posture_start(p, &opts.sim)
             .map_err(|e| {
                 format!(
-                    "no [cycle] guess in the model file and the multi-start search found no walking start ({e}); give one with --guess"
+                    "no [cycle] guess in the model file and the multi-start search found no walking start ({e}); give a start near the cycle: `--guess` to walker cycle, or a `[cycle] guess` in the model file for every command"
                 )
             })
             .and_then(|x| analysis::search_cycle(p, &x, opts).map_err(|e| e.to_string()))
