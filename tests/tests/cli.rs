@@ -1156,11 +1156,22 @@ fn a_start_with_an_angle_a_turn_off_is_refused_with_the_angle_to_give() {
         Err(CliError::Usage(m)) => m,
         other => panic!("{other:?}"),
     };
+    assert!(m.contains("theta2 = 6.6 rad, more than a half turn"), "{m}");
+    assert!(m.contains("(theta2 = 0.316815 rad)"), "{m}");
+    // An angle of 1e308 rad was printed with its 309 digits and an angle "within" that its
+    // rounding made up; past a million turns no posture is meant.
+    let m = match walker(&["simulate", "compass_gait", "--init", "theta1=1e308"]) {
+        Err(CliError::Usage(m)) => m,
+        other => panic!("{other:?}"),
+    };
     assert!(
-        m.contains("theta2 = 6.600000 rad, more than a half turn"),
+        m.contains("theta1 = 1e308 rad, more than a half turn"),
         "{m}"
     );
-    assert!(m.contains("(theta2 = 0.316815 rad)"), "{m}");
+    assert!(
+        m.contains("give an angle within [-pi, pi]") && !m.contains("(theta1 ="),
+        "{m}"
+    );
     use walker_sim::model::Walker;
     assert_eq!(
         walker_generated::compass_gait::DEFAULT.coordinate_units(),

@@ -720,3 +720,13 @@ fn an_implausible_point_read_back_is_solved_again() {
     assert_eq!(again[0].points, first[0].points);
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// A swept value of 1e29 kg was printed as its 29 digits (99999999999999991433150857216.00000)
+/// in the table and the header; values past 1e7 in their unit are printed in exponent form.
+#[test]
+fn a_sweep_prints_large_values_in_exponent_form() {
+    let out = sweep_cli("compass_gait", "mh", ["1", "1e29", "2"]).unwrap();
+    assert!(out.contains("mh from 1 to 1e29 (2 points"), "{out}");
+    assert!(out.contains("1.00000e29"), "{out}");
+    assert!(!out.contains("99999"), "{out}");
+}

@@ -155,9 +155,17 @@ pub(crate) fn problem(w: &dyn Walker, x: &State) -> Option<String> {
     Some(match problem {
         Problem::Turned(n, a) => {
             let within = a - (a / std::f64::consts::TAU).round() * std::f64::consts::TAU;
-            format!(
-                "has the angle {n} = {a:.6} rad, more than a half turn from 0: give the same posture within [-pi, pi] ({n} = {within:.6} rad); the descriptors read an angle a turn off as another one"
-            )
+            let shown = walker_sim::model::exact(a);
+            // Past a million turns the angle's last bit is more than a degree: no one posture.
+            if a.abs() > 1e6 * std::f64::consts::TAU {
+                format!(
+                    "has the angle {n} = {shown} rad, more than a half turn from 0: give an angle within [-pi, pi]"
+                )
+            } else {
+                format!(
+                    "has the angle {n} = {shown} rad, more than a half turn from 0: give the same posture within [-pi, pi] ({n} = {within:.6} rad); the descriptors read an angle a turn off as another one"
+                )
+            }
         }
         Problem::OffPin(n, p) => format!(
             "puts contact `{n}` at x = {:.6}, z = {:.6} m, but phase `{phase}` pins it at the origin: give the coordinates that put it there",

@@ -85,8 +85,8 @@ pub(crate) fn curve_table(r: &CurveResult, w: &dyn Walker) -> String {
         "{}: {} from {} to {} ({} points; {} computed, {} reused from the points file)\n",
         r.curve.label,
         r.curve.param,
-        r.curve.grid.from,
-        r.curve.grid.to,
+        walker_sim::model::exact(r.curve.grid.from),
+        walker_sim::model::exact(r.curve.grid.to),
         r.curve.grid.points,
         r.computed,
         r.reused
@@ -98,9 +98,10 @@ pub(crate) fn curve_table(r: &CurveResult, w: &dyn Walker) -> String {
         ));
     }
     // The swept value: five decimals, or in exponent form (five decimals of the mantissa)
-    // where the decimals would show no digit (a damping of 1e-7 N s/m is not 0.00000).
+    // where the decimals would show no digit (a damping of 1e-7 N s/m is not 0.00000) or
+    // would be a column of digits (a mass of 1e29 kg is not 99999999999999991433150857216).
     let value = |v: f64| {
-        if v != 0.0 && v.abs() < 1e-3 {
+        if v != 0.0 && !(1e-3..1e7).contains(&v.abs()) {
             format!("{v:.5e}")
         } else {
             super::unsigned_zero(format!("{v:.5}"))
