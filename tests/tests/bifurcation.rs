@@ -262,3 +262,33 @@ fn the_summary_names_a_grid_value_as_written() {
     .unwrap();
     assert!(out.contains("values (a spread): gamma = 0.0185\n"), "{out}");
 }
+
+/// On a coarse grid (two values, 0.07 and 0.08) the period-2 branch from the flip at 0.0766
+/// leaves the range on its first step, and its flip was located on that step, at 0.0858, beyond
+/// the range asked for, with a period-4 branch from it (0.091-0.101). Only what lies within the
+/// range is located now.
+#[test]
+fn no_flip_is_reported_beyond_the_range_asked_for() {
+    let v = json(
+        &walker(&[
+            "bifurcation",
+            "compass_gait",
+            "--param",
+            "gamma=0.07:0.08:2",
+            "--json",
+            "--quiet",
+        ])
+        .unwrap(),
+    );
+    let flips: Vec<f64> = v["branches"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .flat_map(|b| b["flips"].as_array().unwrap().iter())
+        .map(|f| f["value"].as_f64().unwrap())
+        .collect();
+    assert!(!flips.is_empty(), "{v}");
+    assert!(flips.iter().all(|g| (0.07..=0.08).contains(g)), "{flips:?}");
+    // The period-1 flip is still there.
+    assert!(flips.iter().any(|g| (g - 0.0766).abs() < 1e-3), "{flips:?}");
+}

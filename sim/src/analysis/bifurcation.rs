@@ -328,7 +328,11 @@ fn follow(
         end: up.end,
     };
     progress.at(&format!("period-{k} flips and folds"), n as u64, n as u64);
-    let (sp, failed) = arclength::specials(&map, &branch, ao);
+    let (mut sp, failed) = arclength::specials(&map, &branch, ao);
+    // The branch ends one step past the range's end (that is how it leaves it); a flip or fold
+    // located on that last step is outside the range asked for, and no doubling starts there.
+    let (a, b) = (lo.min(hi), lo.max(hi));
+    sp.retain(|x| (a..=b).contains(&x.point.p));
     let pick = |kind| {
         sp.iter()
             .filter(|x| x.kind == kind)
