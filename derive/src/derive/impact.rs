@@ -640,9 +640,31 @@ pub(crate) fn derive_impact(
         &extended.stance_jacobian,
         &extended.relabel_jacobian_stance,
     );
+    // A posture entry that cannot go into a sine (`0.1 - alpha`, `alpha/2`) fails here, at the
+    // first matrix it enters: the error is located at that entry of `posture`.
     let at_posture = |m: &Matrix, what: &str| {
-        m.try_map(|e| e.subst(&post))
-            .map_err(|x| subst_err(model, what, x))
+        m.try_map(|e| e.subst(&post)).map_err(|x| {
+            let entry = spec.posture.iter().find(|(n, _)| {
+                x.contains(&format!("substituting `{n}`:"))
+                    && post
+                        .get(n)
+                        .is_some_and(|v| crate::expr::trig::cos(v).is_err())
+            });
+            match entry {
+                Some((n, e)) => DeriveError::Expression {
+                    file: model.file.clone(),
+                    position: e.position,
+                    message: format!(
+                        "the posture's `{n}` cannot be put into the equations ({what}): {x}"
+                    ),
+                    help: "an angle of the posture enters sines and cosines: write it as a sum of \
+                           integer multiples of the descriptors and a multiple of pi/2 \
+                           (`-alpha`, `2*alpha`, `pi/2 - alpha`)"
+                        .into(),
+                },
+                None => subst_err(model, what, x),
+            }
+        })
     };
     let translational: Vec<usize> = blocks.iter().flat_map(|&(a, _)| [a, a + 1]).collect();
     let budget = model.limits.derivation_budget as u64;
