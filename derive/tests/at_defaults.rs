@@ -83,8 +83,21 @@ fn a_descriptor_that_is_no_number_at_any_state_tried_is_refused_and_one_that_is_
     );
     // NaN for a negative stance angle only: a number where the walker may walk.
     let src = edited("expr = \"(theta1 - theta2)/2\"", "expr = \"sqrt(theta1)\"");
-    let model = parse_model(FILE, &src).unwrap();
-    walker_derive::derive_equations(&model).unwrap();
+    passes_the_finite_check(&src, FILE);
+}
+
+/// The edited model is not refused for a descriptor that is no number: it derives, or is refused
+/// only later, because its posture (written for the model's own descriptor) is not at the
+/// edited descriptor (`strike_posture.rs`).
+fn passes_the_finite_check(src: &str, file: &str) {
+    let model = parse_model(file, src).unwrap();
+    if let Err(e) = walker_derive::derive_equations(&model) {
+        let e = e.to_string();
+        assert!(
+            e.contains("the impact posture is not at its descriptors"),
+            "{e}"
+        );
+    }
 }
 
 /// A descriptor is evaluated at the pre-impact state, which the relabel mirrors: one that is
@@ -99,8 +112,7 @@ fn a_descriptor_that_is_a_number_only_before_the_impact_is_accepted() {
     let from = "expr = \"(theta1 - theta2)/2\"";
     assert_eq!(src.matches(from).count(), 1);
     let src = src.replace(from, "expr = \"sqrt(theta2 - theta1 - 0.5)\"");
-    let model = parse_model("crossed_frames.toml", &src).unwrap();
-    walker_derive::derive_equations(&model).unwrap_or_else(|e| panic!("{e}"));
+    passes_the_finite_check(&src, "crossed_frames.toml");
 }
 
 #[test]

@@ -394,10 +394,11 @@ fn a_derived_parameter_that_is_not_a_number_at_the_defaults_is_refused() {
 /// simplification ran 15 minutes without end for k = 1 (a pseudo-remainder sequence whose
 /// coefficients grew without bound inside one gcd), and printing the k = 1000 energy took 13 s
 /// (cos(theta1)^1000 by Chebyshev polynomials). With that leg alone the walker is another one
-/// after each strike (the relabel swaps it with a plain leg), and the derivation now refuses it,
-/// still inside the bound. With the swing leg's hip point alike (in its own angle) the relabel
-/// is right, and the walker derives, emits and prints inside the bound. (Both legs at
-/// `sin(1000*theta)` take 16 s, most of it in big-integer gcds: not asked here.)
+/// after each strike (the relabel swaps it with a plain leg) and its striking foot is not on the
+/// ground at the mirrored posture; the derivation now refuses it, still inside the bound. With
+/// both legs' hip points at `b*cos(theta)` or `b*(1 + theta^2)` (even in the angle, so that the
+/// mirrored legs are of one length) the walker derives, emits and prints inside the bound.
+/// (Both legs at `sin(1000*theta)` took 16 s, most of it in big-integer gcds: not asked here.)
 #[test]
 fn a_point_at_a_sine_of_its_angle_derives_and_prints_in_bounded_time() {
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../models/compass_gait.toml");
@@ -417,13 +418,17 @@ fn a_point_at_a_sine_of_its_angle_derives_and_prints_in_bounded_time() {
     for hip in ["b*sin(theta1)", "b*(1+theta1)", "b*sin(1000*theta1)"] {
         let one_leg = common::edited_file(path, stance, &at(stance, hip));
         let e = derived(one_leg).expect_err(hip);
+        // Refused at the posture (the striking foot cannot reach the ground with the legs
+        // mirrored) or at the relabel (it can, but the walker is another one after it).
         assert!(
-            e.contains(":102:") && e.contains("is not the walker before it"),
+            (e.contains(":106:") && e.contains("on the ground apart from the stance contact"))
+                || (e.contains(":102:") && e.contains("is not the walker before it")),
             "{hip}: {e}"
         );
-        if hip.contains("1000") {
-            continue;
-        }
+    }
+    // Both legs alike, with a hip point even in the leg's angle, so that the mirrored legs of
+    // the posture are of one length and the relabel swaps like for like.
+    for hip in ["b*cos(theta1)", "b*(1+theta1^2)"] {
         let both = common::edited_file(path, stance, &at(stance, hip))
             .replace(swing, &at(swing, &hip.replace("theta1", "theta2")));
         assert_eq!(

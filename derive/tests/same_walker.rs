@@ -58,7 +58,7 @@ fn a_relabel_that_swaps_unequal_legs_is_refused_at_the_relabel() {
         assert!(e.contains("is not the walker before it"), "{e}");
         assert!(e.contains(says), "{e}");
         assert!(
-            e.contains("give both legs the same mass and inertia"),
+            e.contains("whose swapped legs differ (in mass, inertia or length) cannot swap them"),
             "{e}"
         );
         // Both legs alike: the same walker after the strike.
@@ -89,27 +89,25 @@ fn a_relabel_that_swaps_unequal_legs_is_refused_at_the_relabel() {
 
 #[test]
 fn a_posture_that_leaves_the_striking_foot_off_the_ground_is_refused_at_the_posture() {
-    let plain = compass_gait();
-    for posture in [
-        // Both legs at one angle: the swing foot is on the stance foot.
-        "posture = { theta1 = \"alpha\", theta2 = \"alpha\" }",
-        // The legs not symmetric about the normal: the swing foot is on the ground only where it
-        // is on the stance foot (alpha = pi/4).
-        "posture = { theta1 = \"alpha\", theta2 = \"pi/2 - alpha\" }",
-    ] {
-        let src = edited(
-            &plain,
-            "posture = { theta1 = \"alpha\", theta2 = \"-alpha\" }",
-            posture,
-        );
-        let e = derives(&src).expect_err(posture);
-        assert!(e.starts_with(&at_line_of(&src, "posture = {")), "{e}");
-        assert!(
-            e.contains("does not put the striking contact `leg2_foot` on the ground"),
-            "{e}"
-        );
-        assert!(e.contains("alpha = "), "{e}");
-    }
+    // Both legs turned a quarter turn: at its descriptor (alpha = (theta1 - theta2)/2), but the
+    // swing foot is on the ground only where it is on the stance foot (alpha = 0).
+    let posture = "posture = { theta1 = \"alpha + pi/2\", theta2 = \"pi/2 - alpha\" }";
+    let src = edited(
+        &compass_gait(),
+        "posture = { theta1 = \"alpha\", theta2 = \"-alpha\" }",
+        posture,
+    );
+    let e = derives(&src).expect_err(posture);
+    assert!(e.starts_with(&at_line_of(&src, "posture = {")), "{e}");
+    assert!(
+        e.contains("puts the striking contact `leg2_foot` on the ground apart from the stance contact at no alpha"),
+        "{e}"
+    );
+    // Where it came closest, with the foot's place.
+    assert!(
+        e.contains("it comes closest at alpha = ") && e.contains("z = "),
+        "{e}"
+    );
 }
 
 #[test]
@@ -128,4 +126,83 @@ fn every_shipped_model_is_the_same_walker_after_its_strike() {
         n += 1;
     }
     assert!(n >= 9, "{n} models");
+}
+
+/// A kneed walker's attempt in the one-phase format (`refused/kneed_walker_attempt.toml`): its
+/// relabel makes the swing leg's thigh and shank one straight stance leg, which is the walker
+/// before the strike only where the knee is straight. Beside that posture (the knee bent by
+/// 1e-3 rad) it is another walker, so the velocities it gives are not this walker's: refused at
+/// the relabel, with where. (Compiled, `walker cycle` found a fixed point of step length 0.034 m
+/// and multiplier -6.22, then every strike ended as a relabel mismatch.)
+#[test]
+fn a_relabel_that_straightens_a_bent_knee_is_refused_beside_the_posture() {
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/refused/kneed_walker_attempt.toml"
+    );
+    let src = std::fs::read_to_string(path).unwrap();
+    let file = "kneed_walker_attempt.toml";
+    let model = parse_model(file, &src).unwrap_or_else(|e| panic!("{e}"));
+    let e = walker_derive::derive_equations(&model)
+        .unwrap_err()
+        .to_string();
+    let at = src.find("relabel = {").unwrap();
+    let line = src[..at].matches('\n').count() + 1;
+    assert!(e.starts_with(&format!("{file}:{line}:")), "{e}");
+    assert!(e.contains("is not the walker before it"), "{e}");
+    assert!(e.contains("beside the posture"), "{e}");
+}
+
+/// A relabel entry with the wrong sign (`theta2 = "-leg2.theta"`) is right at the compass
+/// gait's posture (theta2 = -theta1) and wrong beside it, where the velocities go through it:
+/// it gave another Xi and eps. Refused.
+#[test]
+fn a_relabel_right_at_the_posture_alone_is_refused() {
+    let plain = compass_gait();
+    let src = edited(
+        &plain,
+        "relabel = { theta1 = \"leg2.theta\", theta2 = \"leg1.theta\" }",
+        "relabel = { theta1 = \"leg2.theta\", theta2 = \"-leg2.theta\" }",
+    );
+    let e = derives(&src).unwrap_err();
+    assert!(e.starts_with(&at_line_of(&src, "relabel = {")), "{e}");
+    assert!(
+        e.contains("beside the posture") && e.contains("moved by"),
+        "{e}"
+    );
+}
+
+/// A posture at another value of its descriptor than the one it is written for (the legs at
+/// twice alpha, or exchanged) would print Xi and eps for one alpha computed at another.
+#[test]
+fn a_posture_not_at_its_descriptor_is_refused() {
+    let plain = compass_gait();
+    for posture in [
+        "posture = { theta1 = \"2*alpha\", theta2 = \"-2*alpha\" }",
+        "posture = { theta1 = \"-alpha\", theta2 = \"alpha\" }",
+    ] {
+        let src = edited(
+            &plain,
+            "posture = { theta1 = \"alpha\", theta2 = \"-alpha\" }",
+            posture,
+        );
+        let e = derives(&src).expect_err(posture);
+        assert!(e.starts_with(&at_line_of(&src, "posture = {")), "{e}");
+        assert!(
+            e.contains("the impact posture is not at its descriptors"),
+            "{e}"
+        );
+    }
+}
+
+/// The rimless wheel strikes at alpha = pi/8 alone; a cycle guess near it (theta = -0.39 rad,
+/// not -pi/8 to nine digits) is where a search starts, and does not make the posture wrong.
+#[test]
+fn a_rough_guess_does_not_make_a_one_angle_posture_wrong() {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../models/rimless_wheel.toml");
+    let src = std::fs::read_to_string(path).unwrap();
+    assert!(!src.contains("[cycle]"));
+    let src = format!("{src}\n[cycle]\nguess = {{ theta = -0.39, theta_dot = 1.2 }}\n");
+    let model = parse_model("rimless_wheel.toml", &src).unwrap_or_else(|e| panic!("{e}"));
+    walker_derive::derive_equations(&model).unwrap_or_else(|e| panic!("{e}"));
 }

@@ -17,6 +17,8 @@ struct Rimless {
     l: f64,
     g: f64,
     phi: f64,
+    /// The relabel's turn [rad]: pi/4 for eight spokes (another value relabels wrongly).
+    turn: f64,
 }
 
 impl Default for Rimless {
@@ -26,6 +28,7 @@ impl Default for Rimless {
             l: 1.0,
             g: 9.81,
             phi: 0.1,
+            turn: FRAC_PI_4,
         }
     }
 }
@@ -34,7 +37,7 @@ const RW_ALPHA: f64 = FRAC_PI_8;
 
 impl Rimless {
     fn post(&self, x: &[f64]) -> [f64; 2] {
-        [x[0] - FRAC_PI_4, (2.0 * RW_ALPHA).cos() * x[1]]
+        [x[0] - self.turn, (2.0 * RW_ALPHA).cos() * x[1]]
     }
 }
 
@@ -582,4 +585,37 @@ fn a_start_past_the_fall_line_falls_forward_at_once() {
     let start = state(&[-0.271, 0.271, 1.0924, 0.3774]);
     let out = hybrid::step(&w, &start, &Options::for_walker(&w));
     assert!(matches!(out, hybrid::StepOutcome::Strike { .. }), "{out:?}");
+}
+
+/// A relabel that does not put the contacts where they were ends the step with a typed outcome,
+/// not a step: the wheel relabelled by pi/4 + 0.3 rad instead of pi/4 turns every spoke 0.3 rad
+/// off its place at the strike. (A model file with such a relabel is refused when it is derived,
+/// `derive/tests/same_walker.rs`; the strike's check stands for walkers the derivation did not
+/// check, such as this hand-written one, and for states off the postures it tried.)
+#[test]
+fn a_relabel_that_moves_the_contacts_is_a_typed_outcome_not_a_step() {
+    let wrong = Rimless {
+        turn: FRAC_PI_4 + 0.3,
+        ..Rimless::default()
+    };
+    let sim = hybrid::simulate(&wrong, &state(&[-0.3, 1.5]), 3, &tight(), false);
+    match &sim.outcome {
+        hybrid::Outcome::RelabelMismatch { step, distance } => {
+            assert_eq!(*step, 0);
+            // The wheel turns 0.3 rad about the new stance tip: the hub moves by
+            // 2 l sin(0.15) = 0.30 m, and some tip is farther from every place a tip was.
+            assert!(*distance > 2.0 * 0.15f64.sin() - 1e-9, "{distance}");
+        }
+        o => panic!("expected a relabel mismatch, got {o:?}"),
+    }
+    assert!(sim.steps.is_empty(), "{:?}", sim.steps);
+    // The right turn steps.
+    let right = hybrid::simulate(
+        &Rimless::default(),
+        &state(&[-0.3, 1.5]),
+        3,
+        &tight(),
+        false,
+    );
+    assert_eq!(right.steps.len(), 3, "{:?}", right.outcome);
 }

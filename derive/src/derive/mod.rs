@@ -5,6 +5,7 @@
 #![allow(clippy::needless_range_loop)]
 
 mod at_defaults;
+mod at_posture;
 mod error;
 mod floating_base;
 mod impact;
@@ -16,6 +17,7 @@ mod relabel;
 mod same_walker;
 mod scope;
 mod stance;
+mod strike_posture;
 
 pub use error::DeriveError;
 pub use impact::{EnergyLoss, ExtendedImpact, Impact, NullSpaceForm, Skipped};

@@ -1,305 +1,282 @@
-//! The heel strike's posture and relabel checked with numbers at the parameters' defaults.
+//! The heel strike's relabel checked with numbers at the parameters' defaults: the walker after
+//! it is the walker before it.
 //!
-//! The impact posture theta(alpha) is where a heel strike happens, so the striking contact is on
-//! the ground there; Xi(alpha) and eps are evaluated at it. After the strike the relabel R
-//! renames the coordinates, and the walker is the same physical object: seen from the new stance
-//! contact, its mass distribution at `R(theta)` is the one at `theta` seen from the striking
-//! contact, as each contact is one before it (`relabel.rs`). The distribution is compared by its
-//! mass, first moment and moment of inertia about that contact (sum of I + m |com|^2), which
-//! do not change when rigidly joined bodies are written as one. A relabel that makes a leg of
-//! mass 2 m the new swing leg while the stance equations keep that mass on the stance leg
-//! simulates another walker after every strike: its eps was 0.699 where the walker's kinetic
-//! energies give 0.753, and its centre of mass moves through the relabel.
+//! After the strike the relabel R renames the coordinates, and the walker is the same physical
+//! object: seen from the new stance contact, its mass distribution and its contacts at `R(theta)`
+//! are those at `theta` seen from the striking contact (`relabel.rs` proves the contacts'
+//! identity symbolically where it can). The mass distribution is compared by its mass, first
+//! moment and moment of inertia about that contact (sum of I + m |com|^2), which do not change
+//! when rigidly joined bodies are written as one (a straight leg with the hip mass in it); the
+//! contacts one to one. A relabel that makes a leg of mass 2 m the new swing leg while the
+//! stance equations keep that mass on the stance leg simulates another walker after every
+//! strike: its eps was 0.699 where the walker's kinetic energies give 0.753, and its centre of
+//! mass moves through the relabel.
 //!
-//! The relabel's identity holds at every posture, so it is tried at the postures of the
-//! descriptor values that the states near the cycle guess and its mirror image give
-//! (`at_defaults.rs`), to a billionth of the walker's size. The posture is asked to strike at
-//! the guess's descriptors or its mirror image's; without a guess, at some value of its one
-//! descriptor (an angle) from -pi/2 to pi/2 rad, found by a scan and bisection (the rimless
-//! wheel strikes at alpha = pi/8 alone). A model is refused at the first failure; where a value
-//! is missing (a parameter whose limit was taken) or not finite, nothing is checked.
+//! Xi takes the velocities through dR/dq, so the relabel must hold beside the posture too, not
+//! only at it: `theta2 = "-leg2.theta"` equals `leg1.theta` at the compass gait's posture
+//! (theta2 = -theta1) but turns the wrong way, and gave another Xi and eps. So the identity is
+//! also tried at the posture moved by 1e-3 (rad or m) either way along each direction the phase
+//! that strikes can move in (its basis Z: every coordinate, or those a locked knee leaves), at
+//! the postures of the descriptor values of the states near the cycle guess and its mirror
+//! image (`at_defaults.rs`), to a billionth of the walker's size. A model is refused at the
+//! first failure; where a value is missing (a parameter whose limit was taken) or not finite,
+//! nothing is checked. The posture itself is checked first (`strike_posture.rs`).
 //!
 //! Not seen: a relabel that swaps two bodies of equal mass at mirrored places whose central
 //! inertias differ (an inertia on one leg of the compass gait alone). The mass distribution is
 //! the same, and what would tell them apart (which angle each inertia turns with) changes when a
 //! point mass at a joint is written into either body it joins, which must not be refused.
 
-use std::collections::HashMap;
-
-use super::at_defaults::{Values, NEAR_GUESS, PER_GROUP};
-use super::{DeriveError, Equations};
-use crate::expr::Expr;
-use crate::model::Model;
-
-/// An expression's value at a posture (coordinates by name; parameters at their defaults),
-/// `None` where a symbol has no value or the value is not finite.
-type Value<'a> = dyn Fn(&Expr, &HashMap<String, f64>) -> Option<f64> + 'a;
+use super::at_defaults::{Values, NEAR_GUESS};
+use super::at_posture::{apart, short, shown, Numbers, Point};
+use super::{ContactEq, DeriveError, Equations};
+use crate::model::{Expression, Model};
 
 /// Agreement asked of lengths (a fraction of the walker's size at the posture) and of masses and
 /// inertias (a fraction of the larger of the two).
 const TOL: f64 = 1e-9;
 
-/// Refuses a posture whose striking contact is off the ground, and a relabel after which some
-/// body is not a body of the same mass and inertia before it (see the module doc).
+/// How far beside the posture the relabel is tried [rad or m].
+const BESIDE: f64 = 1e-3;
+
+/// Refuses a posture that is not at its descriptors or does not strike, and a relabel after
+/// which the walker is another one (see the module doc).
 pub(crate) fn check(model: &Model, eq: &Equations) -> Result<(), DeriveError> {
     let (Some(imp), Some(spec)) = (&eq.impact, &model.impact) else {
         return Ok(());
     };
     let n = eq.coordinates.len();
-    if imp.posture.len() != n || imp.relabel_stance.len() != n || spec.posture.is_empty() {
+    if imp.posture.len() != n
+        || imp.relabel_stance.len() != n
+        || spec.posture.is_empty()
+        || spec.relabel.is_empty()
+    {
         return Ok(());
     }
     let Some(strike) = eq.contacts.iter().find(|c| c.name == imp.strike) else {
         return Ok(());
     };
-    let at = Values::new(model, eq);
-    let value = |e: &Expr, q: &HashMap<String, f64>| {
-        e.eval(&|n| q.get(n).or_else(|| at.parameters.get(n)).copied())
-            .filter(|v| v.is_finite())
+    let num = Numbers {
+        eq,
+        at: Values::new(model, eq),
     };
-    let located =
-        |e: &crate::model::Expression, message: String, help: String| DeriveError::Expression {
-            file: model.file.clone(),
-            position: e.position,
-            message,
-            help,
-        };
-    // The posture at the guess's descriptors or its mirror image's (near the states before and
-    // after the cycle's strike): a posture may hold at one value alone (the rimless wheel's
-    // theta = alpha strikes at alpha = pi/8 only), so one of the two, not every sample, must put
-    // the striking contact on the ground, apart from the stance contact at the origin.
-    if eq.guess.is_some() {
-        let bases = [0, PER_GROUP];
-        let tried: Vec<(usize, HashMap<String, f64>, f64, f64)> = bases
-            .iter()
-            .filter_map(|&s| {
-                let q = posture(eq, &at, s)?;
-                let size = walker_size(eq, &q, &value);
-                let (x, z) = (value(&strike.x, &q)?, value(&strike.z, &q)?);
-                Some((s, q, x / size, z / size))
+    super::strike_posture::check(&num, model, &spec.posture, strike)?;
+    relabel(&num, model, &spec.relabel, strike)
+}
+
+/// What differs after the relabel.
+enum Mismatch {
+    /// The mass distribution.
+    Mass { before: Moments, after: Moments },
+    /// A contact after it that is where no contact was before it.
+    Contact { name: String, at: [f64; 2] },
+}
+
+fn relabel(
+    num: &Numbers,
+    model: &Model,
+    entries: &[(String, Expression)],
+    strike: &ContactEq,
+) -> Result<(), DeriveError> {
+    let eq = num.eq;
+    let n = eq.coordinates.len();
+    // The directions the striking phase moves in: the columns of its basis Z (constant).
+    let phase = eq.strike_phases.first().and_then(|&k| eq.phases.get(k));
+    let none = Point::new();
+    let directions: Vec<(String, Vec<f64>)> = match phase {
+        Some(p) if p.basis.rows == n && p.free.len() == p.basis.cols => (0..p.basis.cols)
+            .filter_map(|k| {
+                let z: Option<Vec<f64>> = (0..n)
+                    .map(|i| num.value(p.basis.get(i, k), &none))
+                    .collect();
+                Some((eq.coordinates[p.free[k]].clone(), z?))
             })
-            .collect();
-        let on_ground = |&(_, _, x, z): &(usize, HashMap<String, f64>, f64, f64)| {
-            z.abs() <= TOL && x.abs() > TOL
+            .collect(),
+        _ => (0..n)
+            .map(|k| {
+                let z = (0..n).map(|i| f64::from(u8::from(i == k))).collect();
+                (eq.coordinates[k].clone(), z)
+            })
+            .collect(),
+    };
+    // Every posture first, then beside each: a walker that differs at the posture is named
+    // there, where the numbers say the most.
+    for (s, beside_too) in (0..NEAR_GUESS)
+        .map(|s| (s, false))
+        .chain((0..NEAR_GUESS).map(|s| (s, true)))
+    {
+        let Some(d) = num.descriptors_at_state(s) else {
+            continue;
         };
-        if let Some((s, q, _, _)) = tried.last().filter(|_| !tried.iter().any(on_ground)) {
-            let (x, z) = (
-                value(&strike.x, q).unwrap_or(f64::NAN),
-                value(&strike.z, q).unwrap_or(f64::NAN),
-            );
-            let (first, e) = &spec.posture[0];
-            return Err(located(
-                e,
-                format!(
-                    "the impact posture does not put the striking contact `{}` on the ground \
-                     ahead of the stance contact: at {} it is at x = {} m, z = {} m (posture {}), \
-                     and no better at the cycle guess's descriptors",
-                    imp.strike,
-                    descriptors_at(eq, &at, *s),
-                    short(x),
-                    short(z),
-                    shown(q, &eq.coordinates)
-                ),
-                format!(
-                    "write the posture (`{first}` = ... and the other coordinates) as the state in \
-                     which `{}` strikes the ground, in terms of the descriptors",
-                    imp.strike
-                ),
-            ));
-        }
-    } else if let [d] = eq.descriptors.as_slice() {
-        // No guess: some value of the one descriptor (an angle) must put the striking contact
-        // on the ground apart from the origin.
-        if d.unit == "rad" && !strikes_somewhere(eq, &at, &d.name, strike, &value) {
-            let (first, e) = &spec.posture[0];
-            let mid = HashMap::from([(d.name.clone(), 0.3)]);
-            let q = posture_at(eq, &at, &mid).unwrap_or_default();
-            let (x, z) = (
-                value(&strike.x, &q).unwrap_or(f64::NAN),
-                value(&strike.z, &q).unwrap_or(f64::NAN),
-            );
-            return Err(located(
-                e,
-                format!(
-                    "the impact posture does not put the striking contact `{}` on the ground \
-                     apart from the stance contact at any {} from -pi/2 to pi/2 rad: at {} = 0.3 \
-                     it is at x = {} m, z = {} m (posture {})",
-                    imp.strike,
-                    d.name,
-                    d.name,
-                    short(x),
-                    short(z),
+        let Some(q0) = num.posture_at(&d) else {
+            continue;
+        };
+        let size = num.size(&q0);
+        let Some(partner) = partner(num, &q0, size) else {
+            continue;
+        };
+        let beside = directions
+            .iter()
+            .filter(|_| beside_too)
+            .flat_map(|(name, z)| {
+                [BESIDE, -BESIDE].map(|step| {
+                    let q: Point = eq
+                        .coordinates
+                        .iter()
+                        .zip(z)
+                        .map(|(c, zc)| (c.clone(), q0[c] + step * zc))
+                        .collect();
+                    (Some((name.as_str(), step)), q)
+                })
+            });
+        let at = (!beside_too).then(|| (None, q0.clone()));
+        for (along, q) in at.into_iter().chain(beside) {
+            let Some(problem) = mismatch(num, strike, partner, &q, size) else {
+                continue;
+            };
+            let (first, e) = &entries[0];
+            let place = match along {
+                None => format!(
+                    "at the posture for {} ({})",
+                    shown(&d, eq.descriptors.iter().map(|x| &x.name)),
                     shown(&q, &eq.coordinates)
                 ),
-                format!(
-                    "write the posture (`{first}` = ... and the other coordinates) as the state in \
-                     which `{}` strikes the ground, in terms of `{}`",
-                    imp.strike, d.name
-                ),
-            ));
-        }
-    }
-    for s in 0..NEAR_GUESS {
-        let Some(q) = posture(eq, &at, s) else {
-            continue;
-        };
-        let size = walker_size(eq, &q, &value);
-        // The coordinates after the relabel, and each body's mass, inertia and centre of mass
-        // after it (at R(theta)) and before it (from the new origin).
-        let after: Option<HashMap<String, f64>> = eq
-            .coordinates
-            .iter()
-            .zip(&imp.relabel_stance)
-            .map(|(n, r)| Some((n.clone(), value(r, &q)?)))
-            .collect();
-        let Some(after) = after else { continue };
-        let (Some(sx), Some(sz)) = (value(&strike.x, &q), value(&strike.z, &q)) else {
-            continue;
-        };
-        let moments = |q: &HashMap<String, f64>, origin: [f64; 2]| -> Option<Moments> {
-            eq.bodies.iter().try_fold(Moments::default(), |m, b| {
-                Some(m.add(
-                    value(&b.mass, q)?,
-                    value(&b.inertia, q)?,
-                    [
-                        value(&b.com[0], q)? - origin[0],
-                        value(&b.com[1], q)? - origin[1],
-                    ],
-                ))
-            })
-        };
-        let (Some(before), Some(after)) = (moments(&q, [sx, sz]), moments(&after, [0.0, 0.0]))
-        else {
-            continue;
-        };
-        if !before.agrees(&after, size) {
-            let (first, e) = &spec.relabel[0];
-            return Err(located(
-                e,
-                format!(
-                    "after the heel strike the walker is not the walker before it: seen from the \
-                     new stance contact, its mass is {} kg, its centre of mass at x = {} m, \
-                     z = {} m and its moment of inertia {} kg m^2 before the relabel, but {} kg, \
-                     x = {} m, z = {} m and {} kg m^2 after it (at {}, posture {})",
-                    short(before.mass),
-                    short(before.com()[0]),
-                    short(before.com()[1]),
-                    short(before.polar),
-                    short(after.mass),
-                    short(after.com()[0]),
-                    short(after.com()[1]),
-                    short(after.polar),
-                    descriptors_at(eq, &at, s),
+                Some((c, step)) => format!(
+                    "beside the posture for {}, moved by {} along `{c}` ({}): the relabel holds \
+                     at the posture but not beside it, so the velocities it gives through dR/dq \
+                     are not the walker's",
+                    shown(&d, eq.descriptors.iter().map(|x| &x.name)),
+                    short(step),
                     shown(&q, &eq.coordinates)
                 ),
-                format!(
-                    "the relabel (`{first}` = ...) must rename the coordinates so that each body \
-                     takes the place of one of the same mass and inertia: the stance equations are \
-                     the same after every strike, so a walker whose legs differ cannot swap them \
-                     (give both legs the same mass and inertia)"
+            };
+            let what = match problem {
+                Mismatch::Mass { before, after } => {
+                    let (m0, m1) = apart(before.mass, after.mass);
+                    let (x0, x1) = apart(before.com()[0], after.com()[0]);
+                    let (z0, z1) = apart(before.com()[1], after.com()[1]);
+                    let (j0, j1) = apart(before.polar, after.polar);
+                    format!(
+                        "seen from the new stance contact, its mass is {m0} kg, its centre of \
+                         mass at x = {x0} m, z = {z0} m and its moment of inertia {j0} kg m^2 \
+                         before the relabel, but {m1} kg, x = {x1} m, z = {z1} m and {j1} kg m^2 \
+                         after it"
+                    )
+                }
+                Mismatch::Contact { name, at } => format!(
+                    "contact `{name}` is, after the relabel, at x = {} m, z = {} m from the new \
+                     stance contact, where no contact was before it",
+                    short(at[0]),
+                    short(at[1])
                 ),
-            ));
+            };
+            return Err(DeriveError::Expression {
+                file: model.file.clone(),
+                position: e.position,
+                message: format!(
+                    "after the heel strike the walker is not the walker before it: {what} \
+                     ({place})"
+                ),
+                help: format!(
+                    "the relabel (`{first}` = ... and the other coordinates) must rename the \
+                     coordinates so that each body and contact takes the place of one like it, \
+                     seen from the striking contact: the stance equations are the same after \
+                     every strike. A walker whose swapped legs differ (in mass, inertia or \
+                     length) cannot swap them; an entry with a wrong sign or turn puts a body \
+                     elsewhere"
+                ),
+            });
         }
     }
     Ok(())
 }
 
-/// The posture at the descriptor values of state `s` near the guess or its mirror image;
-/// `None` where a value is missing or not finite.
-fn posture(eq: &Equations, at: &Values, s: usize) -> Option<HashMap<String, f64>> {
-    posture_at(eq, at, &descriptor_values(eq, at, s)?)
-}
-
-/// The posture at descriptor values `d`; `None` where a value is missing or not finite.
-fn posture_at(
-    eq: &Equations,
-    at: &Values,
-    d: &HashMap<String, f64>,
-) -> Option<HashMap<String, f64>> {
-    let imp = eq.impact.as_ref()?;
-    imp.posture
-        .iter()
-        .map(|(n, e)| {
-            let v = e.eval(&|x| d.get(x).or_else(|| at.parameters.get(x)).copied())?;
-            v.is_finite().then(|| (n.clone(), v))
-        })
-        .collect()
-}
-
-/// Angles of the one descriptor scanned for a strike, from -pi/2 to pi/2 rad.
-const SCAN: usize = 720;
-
-/// Whether some value of descriptor `name` from -pi/2 to pi/2 rad puts the striking contact on
-/// the ground (within a billionth of the walker's size) apart from the origin: at a scanned
-/// value, or at a root of its height between two (bisection), such as the rimless wheel's
-/// alpha = pi/8. A posture whose values are missing everywhere counts as striking (nothing to
-/// check).
-fn strikes_somewhere(
-    eq: &Equations,
-    at: &Values,
-    name: &str,
-    strike: &super::ContactEq,
-    value: &Value<'_>,
-) -> bool {
-    let point = |alpha: f64| -> Option<(f64, f64)> {
-        let q = posture_at(eq, at, &HashMap::from([(name.to_string(), alpha)]))?;
-        let size = walker_size(eq, &q, value);
-        Some((value(&strike.x, &q)? / size, value(&strike.z, &q)? / size))
-    };
-    let strikes = |p: Option<(f64, f64)>| p.is_some_and(|(x, z)| z.abs() <= TOL && x.abs() > TOL);
-    let half = std::f64::consts::FRAC_PI_2;
-    let alphas: Vec<f64> = (0..=SCAN)
-        .map(|k| -half + 2.0 * half * k as f64 / SCAN as f64)
-        .collect();
-    let points: Vec<Option<(f64, f64)>> = alphas.iter().map(|&a| point(a)).collect();
-    if points.iter().all(Option::is_none) || points.iter().any(|&p| strikes(p)) {
-        return true;
-    }
-    (0..SCAN).any(|k| {
-        let (Some((_, z0)), Some((_, z1))) = (points[k], points[k + 1]) else {
-            return false;
-        };
-        if z0.signum() == z1.signum() {
-            return false;
-        }
-        let (mut lo, mut hi, mut z_lo) = (alphas[k], alphas[k + 1], z0);
-        for _ in 0..100 {
-            let mid = 0.5 * (lo + hi);
-            let Some((_, z)) = point(mid) else {
-                return false;
-            };
-            if z.signum() == z_lo.signum() {
-                (lo, z_lo) = (mid, z);
-            } else {
-                hi = mid;
-            }
-        }
-        strikes(point(0.5 * (lo + hi)))
+/// The contact that the striking one is after the relabel: the first at the origin at the
+/// posture `q0` (the new stance contact; where a wrong relabel puts two there, either gives the
+/// same place at the posture). `None` where none is.
+fn partner(num: &Numbers, q0: &Point, size: f64) -> Option<usize> {
+    let eq = num.eq;
+    let after = relabelled(num, q0)?;
+    (0..eq.contacts.len()).find(|&k| {
+        num.contact(&eq.contacts[k], &after)
+            .is_some_and(|p| p[0].abs() <= TOL * size && p[1].abs() <= TOL * size)
     })
 }
 
-/// Each descriptor's value at state `s` (`None` where one is missing or not finite).
-fn descriptor_values(eq: &Equations, at: &Values, s: usize) -> Option<HashMap<String, f64>> {
-    eq.descriptors
+/// The configuration after the relabel, `R(q)`.
+fn relabelled(num: &Numbers, q: &Point) -> Option<Point> {
+    let eq = num.eq;
+    let imp = eq.impact.as_ref()?;
+    eq.coordinates
         .iter()
-        .map(|d| {
-            let v = at.eval(&d.expr, s)?;
-            v.is_finite().then(|| (d.name.clone(), v))
-        })
+        .zip(&imp.relabel_stance)
+        .map(|(c, r)| Some((c.clone(), num.value(r, q)?)))
         .collect()
 }
 
-/// The walker's size at posture `q` [m]: the largest distance of a contact or a centre of mass
-/// from the origin, along either axis (at least 1e-300).
-fn walker_size(eq: &Equations, q: &HashMap<String, f64>, value: &Value) -> f64 {
-    let points = eq
-        .contacts
-        .iter()
-        .flat_map(|c| [&c.x, &c.z])
-        .chain(eq.bodies.iter().flat_map(|b| &b.com));
-    points
-        .filter_map(|e| value(e, q))
-        .fold(1e-300, |m, v| m.max(v.abs()))
+/// What differs between the walker at `q` and the walker at `R(q)`, the one moved so that its
+/// contact `partner` is where the striking contact was; `None` where nothing does or a value is
+/// missing. (A pinned walker's stance contact is at the origin, so the walker before is seen
+/// from the striking contact; a floating walker's relabel moves it along the slope only, and
+/// its new stance contact keeps the striking contact's height.)
+fn mismatch(
+    num: &Numbers,
+    strike: &ContactEq,
+    partner: usize,
+    q: &Point,
+    size: f64,
+) -> Option<Mismatch> {
+    let eq = num.eq;
+    let after = relabelled(num, q)?;
+    let (struck, new_stance) = (
+        num.contact(strike, q)?,
+        num.contact(&eq.contacts[partner], &after)?,
+    );
+    let origin = [struck[0] - new_stance[0], struck[1] - new_stance[1]];
+    let moments = |q: &Point, o: [f64; 2]| -> Option<Moments> {
+        eq.bodies.iter().try_fold(Moments::default(), |m, b| {
+            Some(m.add(
+                num.value(&b.mass, q)?,
+                num.value(&b.inertia, q)?,
+                [
+                    num.value(&b.com[0], q)? - o[0],
+                    num.value(&b.com[1], q)? - o[1],
+                ],
+            ))
+        })
+    };
+    let (before, moved) = (moments(q, origin)?, moments(&after, [0.0; 2])?);
+    if !before.agrees(&moved, size) {
+        return Some(Mismatch::Mass {
+            before,
+            after: moved,
+        });
+    }
+    let places = |q: &Point, o: [f64; 2]| -> Option<Vec<[f64; 2]>> {
+        eq.contacts
+            .iter()
+            .map(|c| num.contact(c, q).map(|p| [p[0] - o[0], p[1] - o[1]]))
+            .collect()
+    };
+    let (was, now) = (places(q, origin)?, places(&after, [0.0; 2])?);
+    let mut taken = vec![false; was.len()];
+    for (c, p) in eq.contacts.iter().zip(&now) {
+        let k = (0..was.len()).find(|&k| {
+            !taken[k]
+                && (was[k][0] - p[0]).abs() <= TOL * size
+                && (was[k][1] - p[1]).abs() <= TOL * size
+        });
+        match k {
+            Some(k) => taken[k] = true,
+            None => {
+                return Some(Mismatch::Contact {
+                    name: c.name.clone(),
+                    at: *p,
+                })
+            }
+        }
+    }
+    None
 }
 
 /// A walker's mass distribution seen from a point: its mass [kg], first moment [kg m] and
@@ -345,38 +322,6 @@ impl Moments {
             && close(self.first[0], other.first[0], m * size)
             && close(self.first[1], other.first[1], m * size)
             && close(self.polar, other.polar, j)
-    }
-}
-
-/// `name = value` of each descriptor at state `s`, for a message.
-fn descriptors_at(eq: &Equations, at: &Values, s: usize) -> String {
-    let d = descriptor_values(eq, at, s).unwrap_or_default();
-    let shown: Vec<String> = eq
-        .descriptors
-        .iter()
-        .filter_map(|x| {
-            d.get(&x.name)
-                .map(|v| format!("{} = {}", x.name, short(*v)))
-        })
-        .collect();
-    shown.join(", ")
-}
-
-/// `name = value` of each coordinate, for a message.
-fn shown(q: &HashMap<String, f64>, names: &[String]) -> String {
-    let s: Vec<String> = names
-        .iter()
-        .filter_map(|n| q.get(n).map(|v| format!("{n} = {}", short(*v))))
-        .collect();
-    s.join(", ")
-}
-
-/// A value to six decimals, or three significant digits in exponent form below 1e-4.
-fn short(v: f64) -> String {
-    if v != 0.0 && v.abs() < 1e-4 {
-        format!("{v:.3e}")
-    } else {
-        format!("{}", (v * 1e6).round() / 1e6)
     }
 }
 

@@ -56,7 +56,6 @@ fn the_walker_command_runs_the_external_registry() {
             "compass_gait_renamed",
             "crossed_frames_pinned",
             "impact_chain5",
-            "kneed_walker_attempt",
             "kneed_walker_latched",
             "kneed_walker_midstep",
             "six_spoke_wheel",
