@@ -206,3 +206,24 @@ fn a_rough_guess_does_not_make_a_one_angle_posture_wrong() {
     let model = parse_model("rimless_wheel.toml", &src).unwrap_or_else(|e| panic!("{e}"));
     walker_derive::derive_equations(&model).unwrap_or_else(|e| panic!("{e}"));
 }
+
+/// A posture entry the engine cannot put into a sine (a constant phase other than a multiple of
+/// pi/2, a fractional factor) is located at the posture, with what to write: the message had
+/// no line.
+#[test]
+fn a_posture_entry_that_cannot_go_into_a_sine_is_located() {
+    for bad in ["0.1 - alpha", "-alpha/2"] {
+        let src = edited(
+            &compass_gait(),
+            "posture = { theta1 = \"alpha\", theta2 = \"-alpha\" }",
+            &format!("posture = {{ theta1 = \"alpha\", theta2 = \"{bad}\" }}"),
+        );
+        let e = derives(&src).expect_err(bad);
+        assert!(e.starts_with(&at_line_of(&src, "posture = {")), "{e}");
+        assert!(
+            e.contains("the posture's `theta2` cannot be put into the equations"),
+            "{e}"
+        );
+        assert!(e.contains("`pi/2 - alpha`"), "{e}");
+    }
+}
