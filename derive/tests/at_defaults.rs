@@ -101,10 +101,11 @@ fn passes_the_finite_check(src: &str, file: &str) {
 }
 
 /// A descriptor is evaluated at the pre-impact state, which the relabel mirrors: one that is
-/// a number only there (NaN around the post-impact cycle guess) is accepted, as its mirror
-/// image and states around zero are tried too.
+/// a number only there (NaN around the post-impact cycle guess) is not refused as no number,
+/// as its mirror image and states around zero are tried too. (The edit leaves the posture
+/// written for the model's own descriptor, which the posture check then refuses.)
 #[test]
-fn a_descriptor_that_is_a_number_only_before_the_impact_is_accepted() {
+fn a_descriptor_that_is_a_number_only_before_the_impact_passes_the_finite_check() {
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../models/crossed_frames.toml");
     let src = std::fs::read_to_string(path).unwrap();
     // The guess has theta1 - theta2 = 0.83 rad: the root's argument is -1.33 there, and

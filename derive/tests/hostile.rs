@@ -396,9 +396,10 @@ fn a_derived_parameter_that_is_not_a_number_at_the_defaults_is_refused() {
 /// (cos(theta1)^1000 by Chebyshev polynomials). With that leg alone the walker is another one
 /// after each strike (the relabel swaps it with a plain leg) and its striking foot is not on the
 /// ground at the mirrored posture; the derivation now refuses it, still inside the bound. With
-/// both legs' hip points at `b*cos(theta)` or `b*(1 + theta^2)` (even in the angle, so that the
-/// mirrored legs are of one length) the walker derives, emits and prints inside the bound.
-/// (Both legs at `sin(1000*theta)` took 16 s, most of it in big-integer gcds: not asked here.)
+/// both legs' hip points at `b*cos(theta)`, `b*(1 + theta^2)` or `b*cos(1000*theta)` (even in the
+/// angle, so that the mirrored legs are of one length; the last prints cos(1000 alpha) terms) the
+/// walker derives, emits and prints inside the bound (1.3 s for the last, 2026-12-24). (Both legs
+/// at `sin(1000*theta)`, which is not a walker, took 16 s, most of it in big-integer gcds.)
 #[test]
 fn a_point_at_a_sine_of_its_angle_derives_and_prints_in_bounded_time() {
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../models/compass_gait.toml");
@@ -428,7 +429,7 @@ fn a_point_at_a_sine_of_its_angle_derives_and_prints_in_bounded_time() {
     }
     // Both legs alike, with a hip point even in the leg's angle, so that the mirrored legs of
     // the posture are of one length and the relabel swaps like for like.
-    for hip in ["b*cos(theta1)", "b*(1+theta1^2)"] {
+    for hip in ["b*cos(theta1)", "b*(1+theta1^2)", "b*cos(1000*theta1)"] {
         let both = common::edited_file(path, stance, &at(stance, hip))
             .replace(swing, &at(swing, &hip.replace("theta1", "theta2")));
         assert_eq!(

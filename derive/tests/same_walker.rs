@@ -2,7 +2,8 @@
 //! does not put the striking foot on the ground, and a relabel after which the walker is another
 //! walker (one leg of mass 2 m swapped with a leg of mass m), are refused at their lines instead
 //! of giving an impact map and an eps of some other walker (eps 0.699 where this walker's kinetic
-//! energies before and after the strike give 0.753). Each is the compass gait edited in one place.
+//! energies before and after the strike give 0.753). Most are the compass gait edited in one
+//! place; the others say which model they edit.
 
 use walker_derive::model::parse_model;
 
@@ -100,7 +101,7 @@ fn a_posture_that_leaves_the_striking_foot_off_the_ground_is_refused_at_the_post
     let e = derives(&src).expect_err(posture);
     assert!(e.starts_with(&at_line_of(&src, "posture = {")), "{e}");
     assert!(
-        e.contains("puts the striking contact `leg2_foot` on the ground apart from the stance contact at no alpha"),
+        e.contains("puts the striking contact `leg2_foot` on the ground apart from the stance contact at no value of `alpha` tried"),
         "{e}"
     );
     // Where it came closest, with the foot's place.
@@ -225,5 +226,49 @@ fn a_posture_entry_that_cannot_go_into_a_sine_is_located() {
             "{e}"
         );
         assert!(e.contains("`pi/2 - alpha`"), "{e}");
+    }
+}
+
+/// Valid walkers the checks must not refuse: the compass gait with its contacts listed the other
+/// way round (the swing foot's first: at alpha = 0 both feet are at the origin), with a second
+/// descriptor the posture does not take (a step length), with a descriptor that takes only
+/// positive values (|alpha|); the rimless wheel with its descriptor's unit spelled `radian`, and
+/// with a second descriptor and a rough guess.
+#[test]
+fn valid_edits_are_not_refused() {
+    let plain = compass_gait();
+    let contacts = "[[contact]]\nname = \"leg1_foot\"\nat = \"leg1.foot\"\n\n[[contact]]\nname = \"leg2_foot\"\nat = \"leg2.foot\"";
+    let swapped = "[[contact]]\nname = \"leg2_foot\"\nat = \"leg2.foot\"\n\n[[contact]]\nname = \"leg1_foot\"\nat = \"leg1.foot\"";
+    let step = "[[descriptor]]\nname = \"step\"\nexpr = \"(a + b)*(sin(theta1) - sin(theta2))\"\nunit = \"m\"\ndoc = \"Step length.\"\n\n[impact]";
+    let descriptor = "expr = \"(theta1 - theta2)/2\"";
+    for (what, src) in [
+        ("contacts swapped", edited(&plain, contacts, swapped)),
+        ("a step length", edited(&plain, "[impact]", step)),
+        (
+            "|alpha|",
+            edited(&plain, descriptor, "expr = \"sqrt((theta1 - theta2)^2)/2\""),
+        ),
+    ] {
+        derives(&src).unwrap_or_else(|e| panic!("{what}: {e}"));
+    }
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../models/rimless_wheel.toml");
+    let wheel = std::fs::read_to_string(path).unwrap();
+    let radian = edited(
+        &wheel,
+        "expr = \"theta\"\nunit = \"rad\"",
+        "expr = \"theta\"\nunit = \"radian\"",
+    );
+    let hub = format!(
+        "{}\n[cycle]\nguess = {{ theta = -0.39, theta_dot = 1.2 }}\n",
+        edited(
+            &wheel,
+            "[impact]",
+            "[[descriptor]]\nname = \"h\"\nexpr = \"l*cos(theta)\"\nunit = \"m\"\ndoc = \"Hub height.\"\n\n[impact]"
+        )
+    );
+    for (what, src) in [("radian", radian), ("hub height and a guess", hub)] {
+        let model =
+            parse_model("rimless_wheel.toml", &src).unwrap_or_else(|e| panic!("{what}: {e}"));
+        walker_derive::derive_equations(&model).unwrap_or_else(|e| panic!("{what}: {e}"));
     }
 }

@@ -22,7 +22,6 @@ fn unknown_parameter_is_named() {
     assert_eq!(e.exit_code(), 2);
 }
 
-/// `--set`, `sweep --param` and `surface --param` list a model's parameters the same way, with
 /// The simplest walker's beta (and m = beta*M) are taken to 0 in the derivation: setting one
 /// said "unknown parameter", as if the model file had none; it now says the limit was taken.
 #[test]
@@ -56,6 +55,7 @@ fn a_parameter_taken_to_its_limit_says_so() {
 }
 
 /// a derived one marked (it cannot be set or swept).
+/// `--set`, `sweep --param` and `surface --param` list a model's parameters the same way, with
 #[test]
 fn an_unknown_parameter_lists_the_same_parameters_everywhere() {
     let list = "m, l, r, I (derived), eta, phi, g";

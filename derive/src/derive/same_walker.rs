@@ -112,6 +112,12 @@ fn relabel(
             continue;
         };
         let size = num.size(&q0);
+        // A posture whose striking contact is at the stance contact (the compass gait's at
+        // alpha = 0) says nothing about which contact is the new stance one.
+        let struck = num.contact(strike, &q0);
+        if struck.is_none_or(|p| p[0].abs() <= TOL * size && p[1].abs() <= TOL * size) {
+            continue;
+        }
         let Some(partner) = partner(num, &q0, size) else {
             continue;
         };
@@ -152,10 +158,20 @@ fn relabel(
             };
             let what = match problem {
                 Mismatch::Mass { before, after } => {
-                    let (m0, m1) = apart(before.mass, after.mass);
-                    let (x0, x1) = apart(before.com()[0], after.com()[0]);
-                    let (z0, z1) = apart(before.com()[1], after.com()[1]);
-                    let (j0, j1) = apart(before.polar, after.polar);
+                    // Digits enough to show a difference, where there is one.
+                    let pair = |a: f64, b: f64, scale: f64| {
+                        if (a - b).abs() > TOL * scale {
+                            apart(a, b)
+                        } else {
+                            (short(a), short(b))
+                        }
+                    };
+                    let m = before.mass.abs().max(after.mass.abs());
+                    let (m0, m1) = pair(before.mass, after.mass, m);
+                    let (x0, x1) = pair(before.com()[0], after.com()[0], size);
+                    let (z0, z1) = pair(before.com()[1], after.com()[1], size);
+                    let j = before.polar.abs().max(after.polar.abs());
+                    let (j0, j1) = pair(before.polar, after.polar, j);
                     format!(
                         "seen from the new stance contact, its mass is {m0} kg, its centre of \
                          mass at x = {x0} m, z = {z0} m and its moment of inertia {j0} kg m^2 \

@@ -331,8 +331,10 @@ fn follow(
     let (mut sp, failed) = arclength::specials(&map, &branch, ao);
     // The branch ends one step past the range's end (that is how it leaves it); a flip or fold
     // located on that last step is outside the range asked for, and no doubling starts there.
+    // (A point located at an end to rounding is at the end.)
     let (a, b) = (lo.min(hi), lo.max(hi));
-    sp.retain(|x| (a..=b).contains(&x.point.p));
+    let margin = 1e-9 * (b - a).max(b.abs().max(a.abs()) * 1e-6);
+    sp.retain(|x| (a - margin..=b + margin).contains(&x.point.p));
     let pick = |kind| {
         sp.iter()
             .filter(|x| x.kind == kind)

@@ -88,6 +88,7 @@ impl ParamInfo {
 }
 
 /// Why a parameter could not be set.
+#[non_exhaustive]
 #[derive(Clone, Debug, PartialEq)]
 pub enum SetError {
     /// No parameter of that name.
