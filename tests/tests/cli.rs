@@ -4,6 +4,15 @@
 use walker_cli::cli::CliError;
 use walker_tests::cli::{cycle_section, json, walker, NAMES};
 
+/// The message of `walker ARGS`, which must fail as a usage error.
+#[track_caller]
+fn usage_message(args: &[&str]) -> String {
+    match walker(args) {
+        Err(CliError::Usage(m)) => m,
+        other => panic!("{args:?}: {other:?}"),
+    }
+}
+
 #[test]
 fn unknown_model_lists_the_known_ones() {
     let e = walker(&["derive", "no_such_walker"]).unwrap_err();
@@ -33,10 +42,9 @@ fn a_parameter_taken_to_its_limit_says_so() {
         ),
         ("m=0.1", "`m` depends on `beta`, which is taken to 0"),
     ] {
-        let e = walker(&["simulate", "simplest_walker", "--set", flag]).unwrap_err();
-        assert!(matches!(e, CliError::Usage(_)), "{e:?}");
-        assert!(e.to_string().contains(says), "{e}");
-        assert!(!e.to_string().contains("unknown"), "{e}");
+        let e = usage_message(&["simulate", "simplest_walker", "--set", flag]);
+        assert!(e.contains(says), "{e}");
+        assert!(!e.contains("unknown"), "{e}");
     }
     let e = walker(&[
         "sweep",
@@ -54,15 +62,12 @@ fn a_parameter_taken_to_its_limit_says_so() {
     assert!(e.to_string().contains("`beta` is taken to 0"), "{e}");
 }
 
-/// a derived one marked (it cannot be set or swept).
 /// `--set`, `sweep --param` and `surface --param` list a model's parameters the same way, with
+/// a derived one marked (it cannot be set or swept).
 #[test]
 fn an_unknown_parameter_lists_the_same_parameters_everywhere() {
     let list = "m, l, r, I (derived), eta, phi, g";
-    let usage = |args: &[&str]| match walker(args) {
-        Err(CliError::Usage(m)) => m,
-        other => panic!("{args:?}: {other:?}"),
-    };
+    let usage = usage_message;
     for args in [
         &["simulate", "crossed_frames", "--set", "etaa=0.1"][..],
         &[
@@ -551,13 +556,8 @@ fn a_parameter_that_would_overflow_is_refused_before_the_run() {
             "--json",
         ])
     };
-    let e = run("r=1e160").unwrap_err();
-    assert!(matches!(e, CliError::Usage(_)), "{e:?}");
-    assert!(
-        e.to_string()
-            .contains("`r` = 1e160 m is outside the magnitudes"),
-        "{e}"
-    );
+    let e = usage_message(&["simulate", "crossed_frames", "--set", "r=1e160"]);
+    assert!(e.contains("`r` = 1e160 m is outside the magnitudes"), "{e}");
     let out = run("r=1e30").unwrap();
     assert!(
         !out.contains("null"),
@@ -1066,13 +1066,11 @@ fn a_surface_refuses_an_axis_end_past_the_magnitudes() {
             to,
         ])
     };
-    let e = surface("1e80").unwrap_err();
-    assert!(matches!(e, CliError::Usage(_)), "{e:?}");
-    assert!(
-        e.to_string()
-            .contains("`r` = 1e80 m is outside the magnitudes"),
-        "{e}"
-    );
+    let e = match surface("1e80") {
+        Err(CliError::Usage(m)) => m,
+        other => panic!("{other:?}"),
+    };
+    assert!(e.contains("`r` = 1e80 m is outside the magnitudes"), "{e}");
     let out = surface("1e30").unwrap();
     assert!(out.contains("r in [0, 1e30]"), "{out}");
     assert!(!out.contains("no finite eps"), "{out}");
@@ -1094,10 +1092,7 @@ fn a_value_a_model_lacks_reads_as_a_dash() {
 /// was given and what to give.
 #[test]
 fn usage_errors_name_what_was_given_and_what_to_give() {
-    let usage = |args: &[&str]| match walker(args) {
-        Err(CliError::Usage(m)) => m,
-        other => panic!("{args:?}: {other:?}"),
-    };
+    let usage = usage_message;
     // surface's default axis r on a model without it (no --param was given).
     let m = usage(&["surface", "compass_gait", "--quick"]);
     assert!(m.contains("compass_gait has no parameter `r`"), "{m}");
@@ -1152,18 +1147,12 @@ fn usage_errors_name_what_was_given_and_what_to_give() {
 /// coordinates' units, so only angles are checked).
 #[test]
 fn a_start_with_an_angle_a_turn_off_is_refused_with_the_angle_to_give() {
-    let m = match walker(&["simulate", "compass_gait", "--init", "theta2=6.6"]) {
-        Err(CliError::Usage(m)) => m,
-        other => panic!("{other:?}"),
-    };
+    let m = usage_message(&["simulate", "compass_gait", "--init", "theta2=6.6"]);
     assert!(m.contains("theta2 = 6.6 rad, more than a half turn"), "{m}");
     assert!(m.contains("(theta2 = 0.316815 rad)"), "{m}");
     // An angle of 1e308 rad was printed with its 309 digits and an angle "within" that its
     // rounding made up; past a million turns no posture is meant.
-    let m = match walker(&["simulate", "compass_gait", "--init", "theta1=1e308"]) {
-        Err(CliError::Usage(m)) => m,
-        other => panic!("{other:?}"),
-    };
+    let m = usage_message(&["simulate", "compass_gait", "--init", "theta1=1e308"]);
     assert!(
         m.contains("theta1 = 1e308 rad, more than a half turn"),
         "{m}"
