@@ -159,19 +159,18 @@ fn relabel(
             let what = match problem {
                 Mismatch::Mass { before, after } => {
                     // Digits enough to show a difference, where there is one.
-                    let pair = |a: f64, b: f64, scale: f64| {
-                        if (a - b).abs() > TOL * scale {
+                    let [dm, dx, dz, dj] = before.differing(&after, size);
+                    let pair = |differ: bool, a: f64, b: f64| {
+                        if differ {
                             apart(a, b)
                         } else {
                             (short(a), short(b))
                         }
                     };
-                    let m = before.mass.abs().max(after.mass.abs());
-                    let (m0, m1) = pair(before.mass, after.mass, m);
-                    let (x0, x1) = pair(before.com()[0], after.com()[0], size);
-                    let (z0, z1) = pair(before.com()[1], after.com()[1], size);
-                    let j = before.polar.abs().max(after.polar.abs());
-                    let (j0, j1) = pair(before.polar, after.polar, j);
+                    let (m0, m1) = pair(dm, before.mass, after.mass);
+                    let (x0, x1) = pair(dx, before.com()[0], after.com()[0]);
+                    let (z0, z1) = pair(dz, before.com()[1], after.com()[1]);
+                    let (j0, j1) = pair(dj, before.polar, after.polar);
                     format!(
                         "seen from the new stance contact, its mass is {m0} kg, its centre of \
                          mass at x = {x0} m, z = {z0} m and its moment of inertia {j0} kg m^2 \
@@ -329,15 +328,23 @@ impl Moments {
     /// Equal to a billionth: the mass of the larger mass, the first moment of it times `size`
     /// [m], the inertia of it times `size`^2 (or of the larger inertia, for massless bodies).
     fn agrees(&self, other: &Moments, size: f64) -> bool {
+        !self.differing(other, size).contains(&true)
+    }
+
+    /// Which of mass, first moment along x and along z, and moment of inertia differ by more
+    /// than [`Moments::agrees`] allows.
+    fn differing(&self, other: &Moments, size: f64) -> [bool; 4] {
         let m = self.mass.abs().max(other.mass.abs());
         let j = (m * size * size)
             .max(self.polar.abs())
             .max(other.polar.abs());
-        let close = |a: f64, b: f64, scale: f64| (a - b).abs() <= TOL * scale;
-        close(self.mass, other.mass, m)
-            && close(self.first[0], other.first[0], m * size)
-            && close(self.first[1], other.first[1], m * size)
-            && close(self.polar, other.polar, j)
+        let off = |a: f64, b: f64, scale: f64| (a - b).abs() > TOL * scale;
+        [
+            off(self.mass, other.mass, m),
+            off(self.first[0], other.first[0], m * size),
+            off(self.first[1], other.first[1], m * size),
+            off(self.polar, other.polar, j),
+        ]
     }
 }
 
