@@ -149,7 +149,7 @@ fn run_model(w: &dyn Walker, a: &AtlasArgs) -> Result<String, CliError> {
             &curves,
             &opts,
             Some(&path),
-            &Bar::points(a.run.quiet),
+            &Bar::points(a.run.quiet).keeping("points", Some(&path)),
             "atlas shard",
         )?;
         let counts = rs
@@ -164,7 +164,7 @@ fn run_model(w: &dyn Walker, a: &AtlasArgs) -> Result<String, CliError> {
         &curves,
         &opts,
         file.as_deref(),
-        &Bar::points(a.run.quiet),
+        &Bar::points(a.run.quiet).keeping("points", file.as_deref()),
         "atlas",
     )?;
     let units: Vec<Vec<SweepPoint>> = rs.iter().map(|r| r.points.clone()).collect();

@@ -140,7 +140,7 @@ fn run_model(w: &dyn Walker, a: &BasinArgs) -> Result<String, CliError> {
         .as_deref()
         .map(PointsFile::<BasinPoint>::open)
         .transpose()?;
-    let bar = Bar::points(a.run.quiet);
+    let bar = Bar::points(a.run.quiet).keeping("points", file.as_deref());
     let (points, computed) = basin::run(&*p, &spec, &units, store.as_ref(), &invalid, &bar)?;
     let counts = (computed, points.len() - computed);
     if let (Some(sh), Some(path)) = (shard, &file) {

@@ -333,7 +333,10 @@ pub fn run(models: Models, a: &BatchArgs) -> Result<String, CliError> {
         a.steps,
         &opts,
         store.as_ref(),
-        &progress_bar(a.quiet),
+        &progress_bar(a.quiet).keeping(
+            "of the step budget",
+            paths.as_ref().map(|(points, _)| points.as_path()),
+        ),
     )
     .map_err(CliError::from)?;
     let info = RunInfo {

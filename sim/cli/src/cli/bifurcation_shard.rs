@@ -210,7 +210,12 @@ fn compute(
     let o = spec.options();
     let write_err: RefCell<Option<CliError>> = RefCell::new(None);
     let (mut computed, mut reused) = (0, 0);
-    let progress = Bar::points(quiet);
+    // An interrupt reports the points file, or that nothing is kept; not for the merge's pass
+    // over values that are all known (quiet, no file), which computes nothing.
+    let progress = match (&store, quiet) {
+        (None, true) => Bar::points(quiet),
+        _ => Bar::points(quiet).keeping("points", store.as_ref().map(|(p, _)| *p)),
+    };
     let lookup = |i: usize, v: f64| {
         known
             .get(&i)

@@ -15,6 +15,7 @@ pub mod derive_cmd;
 mod derive_phases;
 mod error;
 mod grid_common;
+mod interrupt;
 mod limits;
 mod merge;
 mod models;
@@ -90,6 +91,7 @@ pub fn main(models: Models) -> std::process::ExitCode {
         Ok(c) => c,
         Err(e) => e.exit(),
     };
+    interrupt::install();
     match threads::global_pool().and_then(|()| dispatch(models, cli.command)) {
         Ok(out) => {
             // A reader that stops early (`walker ... | head`) closes the pipe: that is not an

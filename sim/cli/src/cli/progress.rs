@@ -2,12 +2,15 @@
 //! and this adapter draws it with indicatif on stderr (hidden when stderr is not a terminal or
 //! with `--quiet`). The only use of indicatif in the crate.
 
+use super::interrupt::Watch;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::io::IsTerminal;
+use std::path::Path;
 use walker_sim::progress::Progress;
 
-/// An indicatif bar behind [`Progress`].
-pub(crate) struct Bar(ProgressBar);
+/// An indicatif bar behind [`Progress`], and what an interrupt of its run reports
+/// ([`Bar::keeping`]).
+pub(crate) struct Bar(ProgressBar, Option<Watch>);
 
 impl Bar {
     /// A bar counting grid points: `stage [=====>    ] 12/40 points (3s)`.
@@ -32,7 +35,15 @@ impl Bar {
         if let Ok(style) = ProgressStyle::with_template(template) {
             pb.set_style(style.progress_chars("=> "));
         }
-        Self(pb)
+        Self(pb, None)
+    }
+
+    /// This bar's run keeps its finished work in `kept` (`None`: nothing is kept): while the bar
+    /// lives, Ctrl-C or SIGTERM prints where the run was and that file, and ends it
+    /// ([`super::interrupt`]). `counts` names what the bar's position counts ("points").
+    pub(crate) fn keeping(mut self, counts: &'static str, kept: Option<&Path>) -> Self {
+        self.1 = Some(Watch::new(&self.0, counts, kept));
+        self
     }
 }
 

@@ -244,7 +244,7 @@ fn run_model(w: &dyn Walker, a: &SweepArgs) -> Result<String, CliError> {
         std::slice::from_ref(&curve),
         &opts,
         file.as_deref(),
-        &Bar::points(a.quiet),
+        &Bar::points(a.quiet).keeping("points", file.as_deref()),
         "sweep",
     )?;
     let r = &rs[0];
