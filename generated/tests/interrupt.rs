@@ -1,8 +1,11 @@
 //! The `walker` binary interrupted during a long run (Ctrl-C's SIGINT, a cluster's SIGTERM):
-//! it says where the run was and where its finished points are kept, and exits with 128 + the
-//! signal's number; the points file holds whole lines the run wrote.
+//! it says where the run was and how many of its points are kept where, and ends by the signal
+//! (as a program without the report does); the points file holds whole lines the run wrote. A
+//! command without a report ends by the signal, and one started with the signal ignored ignores
+//! it.
 #![cfg(unix)]
 
+use std::os::unix::process::ExitStatusExt;
 use std::path::Path;
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
@@ -12,8 +15,8 @@ fn lines(path: &Path) -> usize {
     std::fs::read(path).map_or(0, |b| b.iter().filter(|&&c| c == b'\n').count())
 }
 
-/// Runs `walker ARGS`, sends `signal` (a `kill` option) once `points` holds two lines (a point
-/// after the file's header: the run is under way), and returns the exit code and stderr.
+/// Runs `walker ARGS`, sends `signal` (a `kill` option) once `points` holds two lines (the run
+/// is under way), and returns the signal that ended it and its stderr.
 fn interrupted(args: &[&str], points: &Path, signal: &str) -> (Option<i32>, String) {
     let child = Command::new(env!("CARGO_BIN_EXE_walker"))
         .args(args)
@@ -33,7 +36,7 @@ fn interrupted(args: &[&str], points: &Path, signal: &str) -> (Option<i32>, Stri
     assert!(kill.success());
     let out = child.wait_with_output().expect("walker ends");
     (
-        out.status.code(),
+        out.status.signal(),
         String::from_utf8_lossy(&out.stderr).into_owned(),
     )
 }
@@ -46,9 +49,9 @@ fn out_dir(name: &str) -> std::path::PathBuf {
     d
 }
 
-/// The number in "(at least N lines)" of the report.
-fn reported_lines(stderr: &str) -> usize {
-    let after = stderr.split("(at least ").nth(1).expect("a line count");
+/// The number in ": N points finished in this run" of the report.
+fn reported_points(stderr: &str) -> usize {
+    let after = stderr.split("jsonl: ").nth(1).expect("a count");
     after.split(' ').next().unwrap().parse().expect("a number")
 }
 
@@ -70,21 +73,29 @@ fn an_interrupted_atlas_says_what_it_kept_and_where() {
         "--out",
         d,
     ];
-    let (code, stderr) = interrupted(&args, &points, "-INT");
-    assert_eq!(code, Some(130), "stderr: {stderr}");
+    let (signal, stderr) = interrupted(&args, &points, "-INT");
+    assert_eq!(signal, Some(2), "stderr: {stderr}");
     assert!(
         stderr.starts_with("walker: interrupted (SIGINT) in atlas at "),
         "{stderr}"
     );
     assert!(stderr.contains("/72000 points."), "{stderr}");
     assert!(
-        stderr.contains(&format!("kept in {} (at least", points.display())),
+        stderr.contains(&format!("Kept in {}: ", points.display())),
+        "{stderr}"
+    );
+    assert!(
+        stderr.contains(
+            "points finished in this run (and those it read back); the same command again \
+             continues from them."
+        ),
         "{stderr}"
     );
     assert!(!stderr.contains("panicked"), "{stderr}");
-    let (said, kept) = (reported_lines(&stderr), lines(&points));
+    // Each point counted was appended before it was counted; more may follow until the end.
+    let (said, kept) = (reported_points(&stderr), lines(&points));
     assert!(
-        said >= 2 && said <= kept,
+        said >= 1 && said <= kept,
         "said {said}, the file has {kept}"
     );
     // Every line but possibly a last one cut short by the exit is a whole JSON record.
@@ -98,7 +109,7 @@ fn an_interrupted_atlas_says_what_it_kept_and_where() {
 }
 
 #[test]
-fn a_terminated_sweep_says_so_with_sigterm_s_exit_code() {
+fn a_terminated_sweep_says_so_and_ends_by_sigterm() {
     let dir = out_dir("sweep");
     let points = dir.join("crossed_frames_r.points.jsonl");
     let d = dir.to_str().unwrap();
@@ -116,8 +127,8 @@ fn a_terminated_sweep_says_so_with_sigterm_s_exit_code() {
         "--out",
         d,
     ];
-    let (code, stderr) = interrupted(&args, &points, "-TERM");
-    assert_eq!(code, Some(143), "stderr: {stderr}");
+    let (signal, stderr) = interrupted(&args, &points, "-TERM");
+    assert_eq!(signal, Some(15), "stderr: {stderr}");
     assert!(
         stderr.starts_with("walker: interrupted (SIGTERM) in sweep at "),
         "{stderr}"
@@ -127,4 +138,57 @@ fn a_terminated_sweep_says_so_with_sigterm_s_exit_code() {
         "{stderr}"
     );
     std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// `walker simulate` (a run with no points file) started through `sh` with `trap` (`""`: the
+/// signal ignored, as a shell's background job starts), SIGINT sent once it runs: the signal
+/// that ended it, if it ended within 0.5 s (it is then killed), and its stderr.
+fn simulate_interrupted(trap: &str) -> (Option<i32>, String) {
+    let walker = env!("CARGO_BIN_EXE_walker");
+    let script = format!("{trap} exec \"{walker}\" simulate compass_gait --steps 1000000 --quiet");
+    let mut child = Command::new("sh")
+        .args(["-c", &script])
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("sh runs");
+    // Past the exec and the start of the run (the signal would end sh just as well).
+    std::thread::sleep(Duration::from_millis(300));
+    let pid = child.id().to_string();
+    assert!(Command::new("kill")
+        .args(["-INT", &pid])
+        .status()
+        .unwrap()
+        .success());
+    let t0 = Instant::now();
+    let ended = loop {
+        if let Some(status) = child.try_wait().unwrap() {
+            break Some(status);
+        }
+        if t0.elapsed() > Duration::from_millis(500) {
+            break None;
+        }
+        std::thread::sleep(Duration::from_millis(10));
+    };
+    if ended.is_none() {
+        child.kill().unwrap();
+    }
+    let status = ended.unwrap_or_else(|| child.wait().unwrap());
+    let mut stderr = String::new();
+    std::io::Read::read_to_string(child.stderr.as_mut().unwrap(), &mut stderr).unwrap();
+    (ended.and(status.signal()), stderr)
+}
+
+#[test]
+fn a_command_that_keeps_nothing_ends_by_the_signal_without_a_report() {
+    let (signal, stderr) = simulate_interrupted("");
+    assert_eq!(signal, Some(2), "stderr: {stderr}");
+    assert!(!stderr.contains("interrupted"), "{stderr}");
+}
+
+#[test]
+fn a_signal_the_process_was_started_ignoring_stays_ignored() {
+    // Ended by the kill after 0.5 s, not by the SIGINT.
+    let (signal, stderr) = simulate_interrupted("trap '' INT;");
+    assert_eq!(signal, None, "stderr: {stderr}");
 }

@@ -28,6 +28,12 @@ pub trait Progress: Sync {
         self.advance(done);
     }
 
+    /// `n` more results computed by this run are in its points file (appended as they
+    /// finished), so an interrupted run can say how much of its work it kept.
+    fn kept(&self, n: u64) {
+        let _ = n;
+    }
+
     /// The run is over (a display can go).
     fn finish(&self) {}
 }

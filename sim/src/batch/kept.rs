@@ -158,6 +158,7 @@ pub fn run(
             let rec = StartRecord::new(&key, i, x0, &r);
             if let Some(s) = store {
                 s.append(&rec)?;
+                progress.kept(1);
             }
             Ok((rec, true))
         })

@@ -246,6 +246,7 @@ pub fn run(
                     };
                     if let Some(s) = store {
                         s.append(&p)?;
+                        progress.kept(1);
                     }
                     computed.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
                     p

@@ -731,6 +731,7 @@ pub fn run_curve(
                 computed += 1;
                 if let Some(s) = store {
                     s.append(&pt)?;
+                    progress.kept(1);
                 }
                 pt
             }

@@ -11,6 +11,7 @@
 use super::grid_common::{
     axes, owner, run_report, shard_of, shard_points, shard_report, write_points, GridRunArgs,
 };
+use super::interrupt::Keeping;
 use super::progress::Bar;
 use super::simulate::{compiled, params};
 use super::sweep::settings;
@@ -149,7 +150,7 @@ fn run_model(w: &dyn Walker, a: &AtlasArgs) -> Result<String, CliError> {
             &curves,
             &opts,
             Some(&path),
-            &Bar::points(a.run.quiet).keeping("points", Some(&path)),
+            &Bar::points(a.run.quiet).keeping(Keeping::points(Some(&path))),
             "atlas shard",
         )?;
         let counts = rs
@@ -164,7 +165,7 @@ fn run_model(w: &dyn Walker, a: &AtlasArgs) -> Result<String, CliError> {
         &curves,
         &opts,
         file.as_deref(),
-        &Bar::points(a.run.quiet).keeping("points", file.as_deref()),
+        &Bar::points(a.run.quiet).keeping(Keeping::points(file.as_deref())),
         "atlas",
     )?;
     let units: Vec<Vec<SweepPoint>> = rs.iter().map(|r| r.points.clone()).collect();

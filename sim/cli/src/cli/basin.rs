@@ -10,6 +10,7 @@
 use super::grid_common::{
     axes, owner, run_report, shard_of, shard_points, shard_report, write_points, GridRunArgs,
 };
+use super::interrupt::Keeping;
 use super::progress::Bar;
 use super::simulate::{compiled, params};
 use super::sweep::settings;
@@ -140,8 +141,10 @@ fn run_model(w: &dyn Walker, a: &BasinArgs) -> Result<String, CliError> {
         .as_deref()
         .map(PointsFile::<BasinPoint>::open)
         .transpose()?;
-    let bar = Bar::points(a.run.quiet).keeping("points", file.as_deref());
+    let bar = Bar::points(a.run.quiet).keeping(Keeping::points(file.as_deref()));
     let (points, computed) = basin::run(&*p, &spec, &units, store.as_ref(), &invalid, &bar)?;
+    // (An interrupt while the figure is written ends the run without a report.)
+    drop(bar);
     let counts = (computed, points.len() - computed);
     if let (Some(sh), Some(path)) = (shard, &file) {
         return Ok(shard_report(path, sh, units.len(), counts, a.run.json));

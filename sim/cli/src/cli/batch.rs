@@ -10,6 +10,7 @@
 //! started again walks only the starts it had not finished) and the results are written to
 //! DIR/MODEL_batch_STARTS.csv at the end.
 
+use super::interrupt::Keeping;
 use super::progress::Bar;
 use super::simulate::{compiled, params};
 use super::tolerance::ToleranceArgs;
@@ -333,10 +334,12 @@ pub fn run(models: Models, a: &BatchArgs) -> Result<String, CliError> {
         a.steps,
         &opts,
         store.as_ref(),
-        &progress_bar(a.quiet).keeping(
-            "of the step budget",
-            paths.as_ref().map(|(points, _)| points.as_path()),
-        ),
+        &progress_bar(a.quiet).keeping(Keeping {
+            file: paths.as_ref().map(|(points, _)| points.as_path()),
+            record: ("start", "starts"),
+            position: None,
+            recomputed: "",
+        }),
     )
     .map_err(CliError::from)?;
     let info = RunInfo {

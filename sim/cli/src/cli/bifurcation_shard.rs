@@ -11,6 +11,7 @@
 //! so the merge writes that file byte for byte.
 
 use super::grid_common::{owner, shard_points, shard_report, write_points};
+use super::interrupt::Keeping;
 use super::progress::Bar;
 use super::simulate::params;
 use super::CliError;
@@ -184,6 +185,17 @@ fn open_points(
     Ok((known, f))
 }
 
+/// What a bifurcation run keeps in `file`: its diagram's values, not its continued branches.
+fn keeping(file: Option<&Path>) -> Keeping<'_> {
+    Keeping {
+        file,
+        record: ("diagram value", "diagram values"),
+        position: Some("parameter values"),
+        recomputed: "The period-1 cycle, the continued branches and their flips and folds are \
+                     computed again.",
+    }
+}
+
 /// A computed run: the result and how many diagram values were computed and reused.
 pub(crate) struct Computed {
     pub result: Bifurcation,
@@ -199,7 +211,7 @@ fn compute(
     owned: &dyn Fn(usize) -> bool,
     known: &HashMap<usize, DiagramPoint>,
     store: Option<(&Path, std::fs::File)>,
-    quiet: bool,
+    progress: Bar,
 ) -> Result<Computed, CliError> {
     let values = spec.grid.values();
     let setup = Setup {
@@ -210,12 +222,6 @@ fn compute(
     let o = spec.options();
     let write_err: RefCell<Option<CliError>> = RefCell::new(None);
     let (mut computed, mut reused) = (0, 0);
-    // An interrupt reports the points file, or that nothing is kept; not for the merge's pass
-    // over values that are all known (quiet, no file), which computes nothing.
-    let progress = match (&store, quiet) {
-        (None, true) => Bar::points(quiet),
-        _ => Bar::points(quiet).keeping("points", store.as_ref().map(|(p, _)| *p)),
-    };
     let lookup = |i: usize, v: f64| {
         known
             .get(&i)
@@ -236,8 +242,11 @@ fn compute(
             })
             .expect("JSON of a point");
             let mut f = f.borrow_mut();
-            if let Err(e) = writeln!(f, "{line}").and_then(|_| f.flush()) {
-                write_err.borrow_mut().get_or_insert(io(path)(e));
+            match writeln!(f, "{line}").and_then(|_| f.flush()) {
+                Ok(()) => progress.kept(1),
+                Err(e) => {
+                    write_err.borrow_mut().get_or_insert(io(path)(e));
+                }
             }
         }
     };
@@ -269,7 +278,8 @@ pub(crate) fn run_whole(
         }
         None => (HashMap::new(), None),
     };
-    let c = compute(base, spec, &|_| true, &known, store, quiet)?;
+    let bar = Bar::points(quiet).keeping(keeping(file.as_deref()));
+    let c = compute(base, spec, &|_| true, &known, store, bar)?;
     Ok((c, file))
 }
 
@@ -303,7 +313,7 @@ pub(crate) fn run_shard(
         &|b| sh.owns(b),
         &known,
         Some((&path, store)),
-        quiet,
+        Bar::points(quiet).keeping(keeping(Some(&path))),
     )?;
     let units = sh.units(blocks(&spec.options(), spec.grid.points)).len();
     Ok(shard_report(&path, sh, units, (c.computed, c.reused), json))
@@ -349,7 +359,8 @@ pub(crate) fn merge(
             )));
         }
     }
-    let c = compute(&*base, &spec, &|_| true, &known, None, true)?;
+    // (Every value is known: nothing to report on an interrupt.)
+    let c = compute(&*base, &spec, &|_| true, &known, None, Bar::points(true))?;
     let mut written = super::bifurcation::render(w, &spec.param, &c.result, out)?;
     let merged = spec.points_path(w, out);
     let lines: Vec<Line> = c

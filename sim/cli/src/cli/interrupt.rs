@@ -1,61 +1,101 @@
 //! What an interrupted long run says as it ends: Ctrl-C (SIGINT) or a cluster's `scancel` and
 //! time limit (SIGTERM) during an atlas, basin, sweep, batch or bifurcation prints where the run
-//! was and where its finished work is kept, then exits with 128 + the signal's number (130,
-//! 143), as the shell reports a process ended by the signal.
+//! was and how much of its work is kept where, then ends by the signal (the shell reports 130 or
+//! 143, a script running it stops as for any program ended by Ctrl-C).
 //!
 //! ```text
-//! walker: interrupted (SIGINT) in atlas at 12/40 points. The finished ones are kept in
-//! out/crossed_frames_atlas_r_eta.points.jsonl (12 lines): the same command again continues from them.
+//! walker: interrupted (SIGINT) in atlas at 3121/72000 points. Kept in
+//! out/crossed_frames_atlas_r_eta_phi.points.jsonl: 3119 points finished in this run (and those
+//! it read back); the same command again continues from them.
 //! ```
 //!
-//! The runs keep their work whether or not this prints: each finished point is appended to its
-//! points file as it finishes, and a line cut short by the end of the process is recomputed.
-//! This only says so.
+//! The runs keep their work whether or not this prints: each finished result is appended to its
+//! points file as it finishes (the count comes from [`Progress::kept`]), and a line cut short by
+//! the end of the process is recomputed. This only says so.
 //!
-//! How: [`install`] (from `main`, Unix only) sets a handler for both signals that writes the
-//! signal's number into a pipe, the one thing a handler may safely do here; a thread blocked on
-//! the pipe's other end reads it and prints the report of the run that is going on (a long run's
-//! progress bar registers one with [`Watch`] for as long as it lives). With no run going on, the
-//! signal's default action is restored and the signal raised again, so a command that keeps
-//! nothing ends as it always did. A second Ctrl-C while the report is printed ends the process at
-//! once. Written here with libc (already in the build, through indicatif): std has no signal
+//! How: [`install`] (from `main`, Unix only) sets a handler for both signals (unless the process
+//! was started with the signal ignored, as a shell's background job is) that writes the signal's
+//! number into a pipe, the one thing a handler may safely do here; a thread blocked on the
+//! pipe's other end reads it, restores the signal's default action, prints the report of the run
+//! going on (a long run's progress bar registers one with [`Watch`] for as long as it lives),
+//! and raises the signal again. With no run going on nothing is printed, so a command that keeps
+//! nothing ends as it always did. A second Ctrl-C while the report is printed ends the process
+//! at once. Written here with libc (already in the build, through indicatif): std has no signal
 //! API, and the crates that wrap one would be a dependency for these few calls.
+//!
+//! [`Progress::kept`]: walker_sim::progress::Progress::kept
 
 use std::path::{Path, PathBuf};
-use std::sync::Mutex;
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::{Arc, Mutex};
 
-/// A run's report: its progress bar (stage, position, length) and its points file.
+/// What a long run keeps, for the report of its interruption.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Keeping<'a> {
+    /// The points file (`None`: the run keeps nothing, and the report says how to keep it).
+    pub file: Option<&'a Path>,
+    /// A result in the file, singular and plural ("point", "points").
+    pub record: (&'static str, &'static str),
+    /// What the bar's position counts ("points"), or `None` for a share of the step budget
+    /// (shown in percent).
+    pub position: Option<&'static str>,
+    /// What the run computes again when it is run again (empty: nothing).
+    pub recomputed: &'static str,
+}
+
+impl<'a> Keeping<'a> {
+    /// A run of grid points, every one kept in `file`.
+    pub(crate) fn points(file: Option<&'a Path>) -> Self {
+        Self {
+            file,
+            record: ("point", "points"),
+            position: Some("points"),
+            recomputed: "",
+        }
+    }
+}
+
+/// A run's report: its progress bar (stage, position, length), what it keeps and how many of
+/// its results it has kept.
 struct Report {
     bar: indicatif::ProgressBar,
-    /// What the bar's position counts ("points", "of the step budget").
-    counts: &'static str,
-    kept: Option<PathBuf>,
+    file: Option<PathBuf>,
+    record: (&'static str, &'static str),
+    position: Option<&'static str>,
+    recomputed: &'static str,
+    kept: Arc<AtomicU64>,
 }
 
 /// The run going on, if it keeps a report.
 static RUN: Mutex<Option<Report>> = Mutex::new(None);
 
 /// A long run's registration: while it lives, an interrupt prints its report (see the module
-/// doc); dropped, the signals have their default action again.
-pub(crate) struct Watch(());
+/// doc); dropped, an interrupt ends the process without one.
+pub(crate) struct Watch {
+    kept: Arc<AtomicU64>,
+}
 
 impl Watch {
-    /// Registers the run of `bar` (whose position counts `counts`) with its points file `kept`
-    /// (`None`: the run keeps nothing, and the report says how to keep it).
-    pub(crate) fn new(
-        bar: &indicatif::ProgressBar,
-        counts: &'static str,
-        kept: Option<&Path>,
-    ) -> Self {
+    /// Registers the run of `bar`, which keeps what `keeping` says.
+    pub(crate) fn new(bar: &indicatif::ProgressBar, keeping: Keeping<'_>) -> Self {
+        let kept = Arc::new(AtomicU64::new(0));
         let report = Report {
             bar: bar.clone(),
-            counts,
-            kept: kept.map(Path::to_path_buf),
+            file: keeping.file.map(Path::to_path_buf),
+            record: keeping.record,
+            position: keeping.position,
+            recomputed: keeping.recomputed,
+            kept: Arc::clone(&kept),
         };
         if let Ok(mut run) = RUN.lock() {
             *run = Some(report);
         }
-        Watch(())
+        Watch { kept }
+    }
+
+    /// `n` more results of the run are in its points file.
+    pub(crate) fn kept(&self, n: u64) {
+        self.kept.fetch_add(n, Ordering::Relaxed);
     }
 }
 
@@ -67,74 +107,108 @@ impl Drop for Watch {
     }
 }
 
-/// Newlines in the file at `path`, read in blocks (a points file may be large); 0 if it cannot
-/// be read.
-fn count_lines(path: &Path) -> usize {
-    use std::io::Read;
-    let Ok(mut f) = std::fs::File::open(path) else {
-        return 0;
-    };
-    let (mut buf, mut n) = (vec![0u8; 1 << 16], 0);
-    loop {
-        match f.read(&mut buf) {
-            Ok(0) => return n,
-            Ok(k) => n += buf[..k].iter().filter(|&&c| c == b'\n').count(),
-            Err(e) if e.kind() == std::io::ErrorKind::Interrupted => {}
-            Err(_) => return n,
-        }
-    }
-}
-
 /// The report's text for signal `name` (without a final newline).
 fn message(r: &Report, name: &str) -> String {
     let (stage, pos) = (r.bar.message(), r.bar.position());
-    let at = match r.bar.length() {
-        Some(len) if len > 0 => format!(" in {stage} at {pos}/{len} {}", r.counts),
+    let at = match (r.bar.length(), r.position) {
+        (Some(len), None) if len > 0 => format!(
+            " in {stage} at {:.0}% of the step budget",
+            100.0 * pos as f64 / len as f64
+        ),
+        (Some(len), Some(what)) if len > 0 => format!(" in {stage} at {pos}/{len} {what}"),
         _ => String::new(),
     };
-    let kept = match &r.kept {
-        Some(p) => {
-            let lines = count_lines(p);
-            format!(
-                "The finished ones are kept in {} (at least {lines} line{}): the same command again \
-                 continues from them.",
-                p.display(),
-                if lines == 1 { "" } else { "s" }
-            )
-        }
-        None => "Nothing was kept: with --out DIR each finished one is kept as it finishes, and \
-                 the same command again continues from them."
-            .to_string(),
+    let n = r.kept.load(Ordering::Relaxed);
+    let (one, many) = r.record;
+    let kept = match &r.file {
+        Some(p) if n > 0 => format!(
+            "Kept in {}: {n} {} finished in this run (and those it read back); the same \
+             command again continues from them.",
+            p.display(),
+            if n == 1 { one } else { many }
+        ),
+        Some(p) => format!(
+            "No {one} finished in this run yet; the same command again continues from what {} \
+             holds.",
+            p.display()
+        ),
+        None => format!(
+            "Nothing was kept: with --out DIR each of the {many} is kept as it finishes, and \
+             the same command again continues from them."
+        ),
     };
-    format!("walker: interrupted ({name}){at}. {kept}")
+    let again = if r.recomputed.is_empty() {
+        String::new()
+    } else {
+        format!(" {}", r.recomputed)
+    };
+    format!("walker: interrupted ({name}){at}. {kept}{again}")
 }
 
 #[cfg(unix)]
 mod unix {
     use super::{message, RUN};
+    use std::io::Write;
     use std::sync::atomic::{AtomicI32, Ordering};
 
     /// The pipe's write end, for the handler (-1: not installed).
     static PIPE_WRITE: AtomicI32 = AtomicI32::new(-1);
 
-    /// The handler: the signal's number into the pipe (write(2) is async-signal-safe).
-    extern "C" fn on_signal(sig: libc::c_int) {
-        let fd = PIPE_WRITE.load(Ordering::Relaxed);
-        let byte = sig as u8;
-        // SAFETY: a one-byte write from a live local into a file descriptor; its result does
-        // not matter (a full pipe already holds a signal to report).
-        unsafe {
-            libc::write(fd, (&byte as *const u8).cast(), 1);
-        }
-    }
-
     const SIGNALS: [(libc::c_int, &str); 2] =
         [(libc::SIGINT, "SIGINT"), (libc::SIGTERM, "SIGTERM")];
 
+    /// The handler: the signal's number into the pipe. write(2) is async-signal-safe; the pipe
+    /// does not block (a full pipe already holds a signal to report), and errno is kept for the
+    /// code the signal interrupted.
+    extern "C" fn on_signal(sig: libc::c_int) {
+        let fd = PIPE_WRITE.load(Ordering::Relaxed);
+        let byte = sig as u8;
+        #[cfg(target_os = "linux")]
+        // SAFETY: errno is this thread's; read before and restored after the write.
+        let errno = unsafe { *libc::__errno_location() };
+        // SAFETY: a one-byte write from a live local into a file descriptor.
+        unsafe {
+            libc::write(fd, (&byte as *const u8).cast(), 1);
+        }
+        #[cfg(target_os = "linux")]
+        // SAFETY: as above.
+        unsafe {
+            *libc::__errno_location() = errno;
+        }
+    }
+
+    /// The signal's action set to `action` (a handler or `SIG_DFL`); the previous action.
+    fn set_action(sig: libc::c_int, action: libc::sighandler_t) -> Option<libc::sighandler_t> {
+        // SAFETY: sigaction(2) with zeroed structures of the right type; the new action is the
+        // default or `on_signal`, which only writes to a pipe.
+        unsafe {
+            let mut new: libc::sigaction = std::mem::zeroed();
+            new.sa_sigaction = action;
+            new.sa_flags = libc::SA_RESTART;
+            libc::sigemptyset(&mut new.sa_mask);
+            let mut old: libc::sigaction = std::mem::zeroed();
+            (libc::sigaction(sig, &new, &mut old) == 0).then_some(old.sa_sigaction)
+        }
+    }
+
+    /// Every watched signal back to its default action.
+    fn defaults() {
+        for (sig, _) in SIGNALS {
+            set_action(sig, libc::SIG_DFL);
+        }
+    }
+
     pub(super) fn install() {
         let mut fds = [0 as libc::c_int; 2];
-        // SAFETY: pipe(2) into a two-element array.
-        if unsafe { libc::pipe(fds.as_mut_ptr()) } != 0 {
+        // SAFETY: pipe(2) into a two-element array, then fcntl(2) flags on its two ends: both
+        // closed on exec (a child process has no use for them), the write end non-blocking.
+        let ok = unsafe {
+            libc::pipe(fds.as_mut_ptr()) == 0
+                && libc::fcntl(fds[0], libc::F_SETFD, libc::FD_CLOEXEC) == 0
+                && libc::fcntl(fds[1], libc::F_SETFD, libc::FD_CLOEXEC) == 0
+                && libc::fcntl(fds[1], libc::F_SETFL, libc::O_NONBLOCK) == 0
+        };
+        if !ok {
             return; // no report, the signals' default actions
         }
         let [read_fd, write_fd] = fds;
@@ -146,61 +220,54 @@ mod unix {
         {
             return;
         }
+        let handler = on_signal as extern "C" fn(libc::c_int) as libc::sighandler_t;
         for (sig, _) in SIGNALS {
-            // SAFETY: signal(2) with a handler that only writes to a pipe.
-            unsafe {
-                libc::signal(
-                    sig,
-                    on_signal as extern "C" fn(libc::c_int) as libc::sighandler_t,
-                );
+            // A signal the process was started ignoring (a non-interactive shell's background
+            // job ignores Ctrl-C) stays ignored.
+            if set_action(sig, handler) == Some(libc::SIG_IGN) {
+                set_action(sig, libc::SIG_IGN);
             }
         }
     }
 
-    /// The watching thread: each signal read from the pipe is reported, or acted on as by default.
+    /// The watching thread: the first signal read from the pipe is reported (when a run keeps a
+    /// report) and raised again with its default action, which ends the process.
     fn watch(fd: libc::c_int) {
-        loop {
+        let sig = loop {
             let mut byte = 0u8;
             // SAFETY: a one-byte read into a live local.
             let n = unsafe { libc::read(fd, (&mut byte as *mut u8).cast(), 1) };
-            if n != 1 {
-                if n < 0
-                    && std::io::Error::last_os_error().kind() == std::io::ErrorKind::Interrupted
-                {
-                    continue;
-                }
-                return;
+            if n == 1 {
+                break libc::c_int::from(byte);
             }
-            let sig = libc::c_int::from(byte);
-            let name = SIGNALS
-                .iter()
-                .find(|(s, _)| *s == sig)
-                .map_or("signal", |(_, n)| n);
-            // A second signal from here on ends the process at once.
-            for (s, _) in SIGNALS {
-                // SAFETY: restoring a signal's default action.
-                unsafe {
-                    libc::signal(s, libc::SIG_DFL);
-                }
+            if n < 0 && std::io::Error::last_os_error().kind() == std::io::ErrorKind::Interrupted {
+                continue;
             }
-            let report = RUN
-                .lock()
-                .ok()
-                .and_then(|run| run.as_ref().map(|r| (r.bar.clone(), message(r, name))));
-            match report {
-                Some((bar, text)) => {
-                    bar.abandon();
-                    eprintln!("{text}");
-                    std::process::exit(128 + sig);
-                }
-                None => {
-                    // SAFETY: raising the signal again, now with its default action.
-                    unsafe {
-                        libc::raise(sig);
-                    }
-                }
-            }
+            // The pipe failed: no more reports, the signals act as by default.
+            defaults();
+            return;
+        };
+        // A second signal from here on ends the process at once.
+        defaults();
+        let name = SIGNALS
+            .iter()
+            .find(|(s, _)| *s == sig)
+            .map_or("signal", |(_, n)| n);
+        let report = RUN
+            .lock()
+            .ok()
+            .and_then(|run| run.as_ref().map(|r| (r.bar.clone(), message(r, name))));
+        if let Some((bar, text)) = report {
+            bar.finish_and_clear();
+            // (stderr may be a closed pipe: the signal ends the process all the same.)
+            let _ = writeln!(std::io::stderr(), "{text}");
         }
+        // SAFETY: raising the signal again, now with its default action: the process ends as
+        // by the signal. (Should it return, the exit code says which signal it was.)
+        unsafe {
+            libc::raise(sig);
+        }
+        std::process::exit(128 + sig);
     }
 }
 
@@ -215,32 +282,62 @@ pub(crate) fn install() {
 mod tests {
     use super::*;
 
-    #[test]
-    fn the_report_says_where_the_run_was_and_what_is_kept() {
+    fn report(file: Option<&Path>, kept: u64) -> Report {
         let bar = indicatif::ProgressBar::hidden();
         bar.set_length(40);
         bar.set_position(12);
         bar.set_message("atlas");
-        let dir = std::env::temp_dir().join(format!("walker-interrupt-{}", std::process::id()));
-        std::fs::create_dir_all(&dir).unwrap();
-        let file = dir.join("x.points.jsonl");
-        std::fs::write(&file, "{}\n{}\n{\"cut").unwrap();
+        Report {
+            bar,
+            file: file.map(Path::to_path_buf),
+            record: ("point", "points"),
+            position: Some("points"),
+            recomputed: "",
+            kept: Arc::new(AtomicU64::new(kept)),
+        }
+    }
+
+    #[test]
+    fn the_report_says_where_the_run_was_and_what_is_kept() {
+        let file = Path::new("out/x.points.jsonl");
+        let text = message(&report(Some(file), 11), "SIGINT");
+        assert_eq!(
+            text,
+            "walker: interrupted (SIGINT) in atlas at 12/40 points. Kept in out/x.points.jsonl: \
+             11 points finished in this run (and those it read back); the same command again \
+             continues from them."
+        );
+        assert!(message(&report(Some(file), 1), "SIGINT").contains(": 1 point finished"));
+        let none_yet = message(&report(Some(file), 0), "SIGTERM");
+        assert!(
+            none_yet.contains("No point finished in this run yet; the same command again continues from what out/x.points.jsonl holds."),
+            "{none_yet}"
+        );
+        let nothing = message(&report(None, 0), "SIGTERM");
+        assert!(
+            nothing.contains("Nothing was kept: with --out DIR each of the points is kept"),
+            "{nothing}"
+        );
+    }
+
+    #[test]
+    fn a_batch_report_gives_the_step_budget_in_percent_and_counts_starts() {
         let r = Report {
-            bar: bar.clone(),
-            counts: "points",
-            kept: Some(file.clone()),
+            record: ("start", "starts"),
+            position: None,
+            recomputed: "",
+            ..report(Some(Path::new("b.jsonl")), 23)
         };
+        r.bar.set_message("batch");
         let text = message(&r, "SIGINT");
         assert!(
-            text.starts_with("walker: interrupted (SIGINT) in atlas at 12/40 points. "),
+            text.starts_with("walker: interrupted (SIGINT) in batch at 30% of the step budget. Kept in b.jsonl: 23 starts finished"),
             "{text}"
         );
-        assert!(
-            text.contains(&format!("kept in {} (at least 2 lines)", file.display())),
-            "{text}"
-        );
-        let r = Report { kept: None, ..r };
-        assert!(message(&r, "SIGTERM").contains("Nothing was kept: with --out DIR"));
-        std::fs::remove_dir_all(&dir).unwrap();
+        let r = Report {
+            recomputed: "Its branches are computed again.",
+            ..report(Some(Path::new("b.jsonl")), 2)
+        };
+        assert!(message(&r, "SIGINT").ends_with("from them. Its branches are computed again."));
     }
 }

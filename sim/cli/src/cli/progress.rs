@@ -2,10 +2,9 @@
 //! and this adapter draws it with indicatif on stderr (hidden when stderr is not a terminal or
 //! with `--quiet`). The only use of indicatif in the crate.
 
-use super::interrupt::Watch;
+use super::interrupt::{Keeping, Watch};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::io::IsTerminal;
-use std::path::Path;
 use walker_sim::progress::Progress;
 
 /// An indicatif bar behind [`Progress`], and what an interrupt of its run reports
@@ -38,11 +37,10 @@ impl Bar {
         Self(pb, None)
     }
 
-    /// This bar's run keeps its finished work in `kept` (`None`: nothing is kept): while the bar
-    /// lives, Ctrl-C or SIGTERM prints where the run was and that file, and ends it
-    /// ([`super::interrupt`]). `counts` names what the bar's position counts ("points").
-    pub(crate) fn keeping(mut self, counts: &'static str, kept: Option<&Path>) -> Self {
-        self.1 = Some(Watch::new(&self.0, counts, kept));
+    /// This bar's run keeps what `keeping` says: while the bar lives, Ctrl-C or SIGTERM prints
+    /// where the run was and how much it kept where, and ends it ([`super::interrupt`]).
+    pub(crate) fn keeping(mut self, keeping: Keeping<'_>) -> Self {
+        self.1 = Some(Watch::new(&self.0, keeping));
         self
     }
 }
@@ -67,6 +65,12 @@ impl Progress for Bar {
         self.0.set_length(total);
         self.0.set_position(done);
         self.0.set_message(what.to_string());
+    }
+
+    fn kept(&self, n: u64) {
+        if let Some(w) = &self.1 {
+            w.kept(n);
+        }
     }
 
     fn finish(&self) {

@@ -2,6 +2,7 @@
 //! [--json] [--quiet]`: period-1 cycles along one parameter by continuation; with `--out`, the
 //! points file and the sweep's figure.
 
+use super::interrupt::Keeping;
 use super::progress::Bar;
 use super::simulate::{compiled, params};
 use super::tolerance::ToleranceArgs;
@@ -244,7 +245,7 @@ fn run_model(w: &dyn Walker, a: &SweepArgs) -> Result<String, CliError> {
         std::slice::from_ref(&curve),
         &opts,
         file.as_deref(),
-        &Bar::points(a.quiet).keeping("points", file.as_deref()),
+        &Bar::points(a.quiet).keeping(Keeping::points(file.as_deref())),
         "sweep",
     )?;
     let r = &rs[0];
