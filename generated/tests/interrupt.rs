@@ -86,7 +86,7 @@ fn an_interrupted_atlas_says_what_it_kept_and_where() {
     );
     assert!(
         stderr.contains(
-            "points finished in this run (and those it read back); the same command again \
+            "points finished in this run (besides any it read back); the same command again \
              continues from them."
         ),
         "{stderr}"

@@ -5,8 +5,8 @@
 //!
 //! ```text
 //! walker: interrupted (SIGINT) in atlas at 3121/72000 points. Kept in
-//! out/crossed_frames_atlas_r_eta_phi.points.jsonl: 3119 points finished in this run (and those
-//! it read back); the same command again continues from them.
+//! out/crossed_frames_atlas_r_eta_phi.points.jsonl: 3119 points finished in this run (besides
+//! any it read back); the same command again continues from them.
 //! ```
 //!
 //! The runs keep their work whether or not this prints: each finished result is appended to its
@@ -122,22 +122,22 @@ fn message(r: &Report, name: &str) -> String {
     let (one, many) = r.record;
     let kept = match &r.file {
         Some(p) if n > 0 => format!(
-            "Kept in {}: {n} {} finished in this run (and those it read back); the same \
+            "Kept in {}: {n} {} finished in this run (besides any it read back); the same \
              command again continues from them.",
             p.display(),
             if n == 1 { one } else { many }
         ),
         Some(p) => format!(
-            "No {one} finished in this run yet; the same command again continues from what {} \
-             holds.",
+            "No {one} finished in this run yet; {} keeps what earlier runs of it finished, if \
+             any.",
             p.display()
         ),
         None => format!(
             "Nothing was kept: with --out DIR each of the {many} is kept as it finishes, and \
-             the same command again continues from them."
+             the same command with it again continues from them."
         ),
     };
-    let again = if r.recomputed.is_empty() {
+    let again = if r.recomputed.is_empty() || r.file.is_none() {
         String::new()
     } else {
         format!(" {}", r.recomputed)
@@ -158,8 +158,8 @@ mod unix {
         [(libc::SIGINT, "SIGINT"), (libc::SIGTERM, "SIGTERM")];
 
     /// The handler: the signal's number into the pipe. write(2) is async-signal-safe; the pipe
-    /// does not block (a full pipe already holds a signal to report), and errno is kept for the
-    /// code the signal interrupted.
+    /// does not block (a full pipe already holds a signal to report), and on Linux errno is kept
+    /// for the code the signal interrupted.
     extern "C" fn on_signal(sig: libc::c_int) {
         let fd = PIPE_WRITE.load(Ordering::Relaxed);
         let byte = sig as u8;
@@ -177,24 +177,35 @@ mod unix {
         }
     }
 
-    /// The signal's action set to `action` (a handler or `SIG_DFL`); the previous action.
-    fn set_action(sig: libc::c_int, action: libc::sighandler_t) -> Option<libc::sighandler_t> {
-        // SAFETY: sigaction(2) with zeroed structures of the right type; the new action is the
+    /// The signal's action set to `action` (a handler or `SIG_DFL`).
+    fn set_action(sig: libc::c_int, action: libc::sighandler_t) {
+        // SAFETY: sigaction(2) with a zeroed structure of the right type; the new action is the
         // default or `on_signal`, which only writes to a pipe.
         unsafe {
             let mut new: libc::sigaction = std::mem::zeroed();
             new.sa_sigaction = action;
             new.sa_flags = libc::SA_RESTART;
             libc::sigemptyset(&mut new.sa_mask);
-            let mut old: libc::sigaction = std::mem::zeroed();
-            (libc::sigaction(sig, &new, &mut old) == 0).then_some(old.sa_sigaction)
+            libc::sigaction(sig, &new, std::ptr::null_mut());
         }
     }
 
-    /// Every watched signal back to its default action.
+    /// Whether the signal is ignored now (as the process was started, before [`install`]).
+    fn ignored(sig: libc::c_int) -> bool {
+        // SAFETY: sigaction(2) reading the current action into a zeroed structure.
+        unsafe {
+            let mut old: libc::sigaction = std::mem::zeroed();
+            libc::sigaction(sig, std::ptr::null(), &mut old) == 0
+                && old.sa_sigaction == libc::SIG_IGN
+        }
+    }
+
+    /// Every watched signal back to its default action (an ignored one stays ignored).
     fn defaults() {
         for (sig, _) in SIGNALS {
-            set_action(sig, libc::SIG_DFL);
+            if !ignored(sig) {
+                set_action(sig, libc::SIG_DFL);
+            }
         }
     }
 
@@ -224,8 +235,8 @@ mod unix {
         for (sig, _) in SIGNALS {
             // A signal the process was started ignoring (a non-interactive shell's background
             // job ignores Ctrl-C) stays ignored.
-            if set_action(sig, handler) == Some(libc::SIG_IGN) {
-                set_action(sig, libc::SIG_IGN);
+            if !ignored(sig) {
+                set_action(sig, handler);
             }
         }
     }
@@ -304,18 +315,24 @@ mod tests {
         assert_eq!(
             text,
             "walker: interrupted (SIGINT) in atlas at 12/40 points. Kept in out/x.points.jsonl: \
-             11 points finished in this run (and those it read back); the same command again \
+             11 points finished in this run (besides any it read back); the same command again \
              continues from them."
         );
         assert!(message(&report(Some(file), 1), "SIGINT").contains(": 1 point finished"));
         let none_yet = message(&report(Some(file), 0), "SIGTERM");
         assert!(
-            none_yet.contains("No point finished in this run yet; the same command again continues from what out/x.points.jsonl holds."),
+            none_yet.contains(
+                "No point finished in this run yet; out/x.points.jsonl keeps what earlier runs \
+                 of it finished, if any."
+            ),
             "{none_yet}"
         );
         let nothing = message(&report(None, 0), "SIGTERM");
         assert!(
-            nothing.contains("Nothing was kept: with --out DIR each of the points is kept"),
+            nothing.ends_with(
+                "Nothing was kept: with --out DIR each of the points is kept as it finishes, and \
+                 the same command with it again continues from them."
+            ),
             "{nothing}"
         );
     }
@@ -339,5 +356,11 @@ mod tests {
             ..report(Some(Path::new("b.jsonl")), 2)
         };
         assert!(message(&r, "SIGINT").ends_with("from them. Its branches are computed again."));
+        // Without a points file nothing is computed again: nothing was kept.
+        let r = Report {
+            recomputed: "Its branches are computed again.",
+            ..report(None, 0)
+        };
+        assert!(message(&r, "SIGINT").ends_with("continues from them."));
     }
 }
