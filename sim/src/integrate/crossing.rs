@@ -180,7 +180,8 @@ impl Cubic {
     #[inline(always)]
     pub(crate) fn hermite_clear_falling(g0: f64, g1: f64, s0: f64, s1: f64, margin: f64) -> bool {
         const THIRD: f64 = 1.0 / 3.0;
-        g0 > margin && g0 + s0 * THIRD > margin && g1 - s1 * THIRD > margin && g1 > margin
+        // `&`, not `&&`: four comparisons and no branch (the values are at hand).
+        (g0 > margin) & (g0 + s0 * THIRD > margin) & (g1 - s1 * THIRD > margin) & (g1 > margin)
     }
 
     /// Whether the Hermite cubic with end slopes `s0`, `s1` (per unit theta) certainly has no

@@ -71,19 +71,23 @@ pub(crate) fn settle_without_dense<S: OdeState, G: Guards<S> + ?Sized>(
     };
     let mut busy = 0u32;
     // Indexed: the iterator form of this loop measured 120 to 190 more instructions a step.
+    // Branch-free: the armed bit selects with `if` on values (a blend, not a jump) and the
+    // comparisons combine with `&`, so that every guard costs the same few instructions.
     #[allow(clippy::needless_range_loop)]
     for i in 0..m {
         let ((g0, s0, s1, margin), g1i) = (ends(i), g1[i]);
         let side = guards.direction(i).falling_side().unwrap_or(f64::NAN);
         let armed = armed_bits & (1 << i) != 0;
-        let crosses = armed & (side * g0 > 0.0) & (side * g1i <= 0.0);
-        let (look, lm) = if armed {
-            (side, margin)
-        } else {
-            (-side, margin + threshold)
-        };
-        let clear = !crosses
-            & Cubic::hermite_clear_falling(look * g0, look * g1i, look * s0, look * s1, lm);
+        // An armed guard is looked at on its triggering side; a disarmed one on the other, with
+        // the clearance it must pass before it arms. (Negation is exact: `look * x` is the
+        // value of the guard turned falling.)
+        let look = if armed { side } else { -side };
+        let lm = margin + if armed { 0.0 } else { threshold };
+        let (a0, a1) = (look * g0, look * g1i);
+        // An armed guard that goes from its pre-crossing side to its triggering side (for an
+        // armed guard `look` is `side`).
+        let crosses = armed & (a0 > 0.0) & (a1 <= 0.0);
+        let clear = !crosses & Cubic::hermite_clear_falling(a0, a1, look * s0, look * s1, lm);
         busy |= u32::from(!clear) << i;
     }
     let mut bits = busy;
