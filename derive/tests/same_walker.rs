@@ -33,6 +33,17 @@ fn at_line_of(src: &str, needle: &str) -> String {
     format!("{FILE}:{}:", src[..at].matches('\n').count() + 1)
 }
 
+/// `FILE:LINE:COLUMN:` of the first occurrence of `needle` in `src` (columns from 1).
+fn at_column_of(src: &str, needle: &str) -> String {
+    let at = src.find(needle).expect("needle in the model");
+    let line_start = src[..at].rfind('\n').map_or(0, |i| i + 1);
+    format!(
+        "{FILE}:{}:{}:",
+        src[..at].matches('\n').count() + 1,
+        src[line_start..at].chars().count() + 1
+    )
+}
+
 const LEG1: &str = "name = \"leg1\"\nmass = \"m\"\ninertia = \"0\"";
 const LEG2: &str = "name = \"leg2\"\nmass = \"m\"\ninertia = \"0\"";
 
@@ -62,6 +73,8 @@ fn a_relabel_that_swaps_unequal_legs_is_refused_at_the_relabel() {
             e.contains("whose swapped legs differ (in mass, inertia or length) cannot swap them"),
             "{e}"
         );
+        // No one entry is at fault: the walker cannot swap its legs.
+        assert!(!e.contains("is the one at fault"), "{e}");
         // Both legs alike: the same walker after the strike.
         let both = edited(&src, LEG2, &leg.replace("leg1", "leg2"));
         derives(&both).unwrap_or_else(|e| panic!("{leg}: {e}"));
@@ -152,6 +165,8 @@ fn a_relabel_that_straightens_a_bent_knee_is_refused_beside_the_posture() {
     assert!(e.starts_with(&format!("{file}:{line}:")), "{e}");
     assert!(e.contains("is not the walker before it"), "{e}");
     assert!(e.contains("beside the posture"), "{e}");
+    // Not one entry's fault: a straight stance leg cannot be the bent swing leg.
+    assert!(!e.contains("is the one at fault"), "{e}");
 }
 
 /// A relabel entry with the wrong sign (`theta2 = "-leg2.theta"`) is right at the compass
@@ -169,6 +184,46 @@ fn a_relabel_right_at_the_posture_alone_is_refused() {
     assert!(e.starts_with(&at_line_of(&src, "relabel = {")), "{e}");
     assert!(
         e.contains("beside the posture") && e.contains("moved by"),
+        "{e}"
+    );
+    // At the entry at fault, with the coordinate that would make it right.
+    assert!(e.starts_with(&at_column_of(&src, "-leg2.theta")), "{e}");
+    assert!(
+        e.contains("the relabel entry `theta2` is the one at fault")
+            && e.contains("where `theta1` before the strike ("),
+        "{e}"
+    );
+    assert!(e.contains("change the relabel entry `theta2`"), "{e}");
+}
+
+/// A relabel entry of the wrong sign at the posture itself (`theta2 = "-leg1.theta"`: the swing
+/// leg mirrored) puts the new swing foot elsewhere; the error names that entry, not the first.
+#[test]
+fn a_relabel_entry_of_the_wrong_sign_is_named() {
+    let src = edited(
+        &compass_gait(),
+        "relabel = { theta1 = \"leg2.theta\", theta2 = \"leg1.theta\" }",
+        "relabel = { theta1 = \"leg2.theta\", theta2 = \"-leg1.theta\" }",
+    );
+    let e = derives(&src).unwrap_err();
+    assert!(e.starts_with(&at_column_of(&src, "-leg1.theta")), "{e}");
+    assert!(e.contains("at the posture for alpha"), "{e}");
+    assert!(
+        e.contains("the relabel entry `theta2` is the one at fault")
+            && e.contains("where `theta1` before the strike ("),
+        "{e}"
+    );
+    // The first entry wrong instead: that one is named.
+    let src = edited(
+        &compass_gait(),
+        "relabel = { theta1 = \"leg2.theta\", theta2 = \"leg1.theta\" }",
+        "relabel = { theta1 = \"-leg2.theta\", theta2 = \"leg1.theta\" }",
+    );
+    let e = derives(&src).unwrap_err();
+    assert!(e.starts_with(&at_column_of(&src, "-leg2.theta")), "{e}");
+    assert!(
+        e.contains("the relabel entry `theta1` is the one at fault")
+            && e.contains("where `theta2` before the strike ("),
         "{e}"
     );
 }

@@ -22,6 +22,14 @@
 //! first failure; where a value is missing (a parameter whose limit was taken) or not finite,
 //! nothing is checked. The posture itself is checked first (`strike_posture.rs`).
 //!
+//! The refusal points at the entry at fault where one alone is: the one entry that, given a
+//! coordinate before the strike (either sign) or its own change from the posture reversed in
+//! place of its value, makes the walker after the relabel the walker before it at the failing
+//! point, every other entry kept (`theta2 = "-leg2.theta"` is named, with `theta1` as the value
+//! that would do). Where none or several do (swapped legs that differ, a leg straightened
+//! through a bent knee), the refusal is at the relabel's first entry and says what a relabel
+//! must do.
+//!
 //! Not seen: a relabel that swaps two bodies of equal mass at mirrored places whose central
 //! inertias differ (an inertia on one leg of the compass gait alone). The mass distribution is
 //! the same, and what would tell them apart (which angle each inertia turns with) changes when a
@@ -140,7 +148,12 @@ fn relabel(
             let Some(problem) = mismatch(num, strike, partner, &q, size) else {
                 continue;
             };
-            let (first, e) = &entries[0];
+            // Reported at the entry at fault where one alone is, else at the relabel's first.
+            let fault = entry_at_fault(num, strike, &q0, &q, size);
+            let (first, e) = fault
+                .as_ref()
+                .and_then(|f| entries.iter().find(|(c, _)| *c == eq.coordinates[f.entry]))
+                .unwrap_or(&entries[0]);
             let place = match along {
                 None => format!(
                     "at the posture for {} ({})",
@@ -185,35 +198,180 @@ fn relabel(
                     short(at[1])
                 ),
             };
+            let (blame, help) = match &fault {
+                Some(f) => (
+                    format!(
+                        "; the relabel entry `{first}` is the one at fault: it gives {} there, \
+                         where {} would make the walker after the strike the walker before it",
+                        short(f.gives),
+                        f.would.describe()
+                    ),
+                    format!(
+                        "change the relabel entry `{first}` (every other entry can stay): the \
+                         relabel must rename the coordinates so that each body and contact \
+                         takes the place of one like it, seen from the striking contact, at the \
+                         posture and beside it"
+                    ),
+                ),
+                None => (
+                    String::new(),
+                    format!(
+                        "the relabel (`{first}` = ... and the other coordinates) must rename the \
+                         coordinates so that each body and contact takes the place of one like \
+                         it, seen from the striking contact: the stance equations are the same \
+                         after every strike. A walker whose swapped legs differ (in mass, \
+                         inertia or length) cannot swap them; an entry with a wrong sign or turn \
+                         puts a body elsewhere"
+                    ),
+                ),
+            };
             return Err(DeriveError::Expression {
                 file: model.file.clone(),
                 position: e.position,
                 message: format!(
                     "after the heel strike the walker is not the walker before it: {what} \
-                     ({place})"
+                     ({place}){blame}"
                 ),
-                help: format!(
-                    "the relabel (`{first}` = ... and the other coordinates) must rename the \
-                     coordinates so that each body and contact takes the place of one like it, \
-                     seen from the striking contact: the stance equations are the same after \
-                     every strike. A walker whose swapped legs differ (in mass, inertia or \
-                     length) cannot swap them; an entry with a wrong sign or turn puts a body \
-                     elsewhere"
-                ),
+                help,
             });
         }
     }
     Ok(())
 }
 
+/// The one relabel entry at fault, where changing it alone makes the walker at `q` after the
+/// relabel the walker before it.
+struct Fault {
+    /// Its index in the coordinates.
+    entry: usize,
+    /// The value it gives at `q` [rad or m].
+    gives: f64,
+    /// The value that would make the walker the same.
+    would: Would,
+}
+
+/// A value a relabel entry is tried with in place of its own.
+enum Would {
+    /// Coordinate `name` before the strike, negated or not, worth `value` [rad or m].
+    Coordinate {
+        name: String,
+        negated: bool,
+        value: f64,
+    },
+    /// Its own value at the posture with its change from there reversed (it turns the wrong way).
+    Reversed { value: f64 },
+}
+
+impl Would {
+    fn value(&self) -> f64 {
+        match self {
+            Would::Coordinate { value, .. } | Would::Reversed { value } => *value,
+        }
+    }
+
+    /// In words, for the error message.
+    fn describe(&self) -> String {
+        match self {
+            Would::Coordinate {
+                name,
+                negated,
+                value,
+            } => format!(
+                "{}`{name}` before the strike ({})",
+                if *negated { "minus " } else { "" },
+                short(*value)
+            ),
+            Would::Reversed { value } => format!(
+                "{} (its change from the posture reversed: it turns the wrong way)",
+                short(*value)
+            ),
+        }
+    }
+}
+
+/// The relabel entry at fault at `q` (the posture `q0` or a point beside it): the one entry
+/// that, given instead of its own value one of the coordinates before the strike (either sign)
+/// or its own change from the posture reversed, makes the walker after the relabel the walker
+/// before it, every other entry kept. `None` where no entry does, or more than one does: a
+/// walker whose swapped legs differ has no entry to blame, and a relabel wrong in two entries
+/// is not a matter of one. (The candidates are what a relabel that renames coordinates is made
+/// of; an entry that sums coordinates, as a kneed leg's absolute angle does, is not blamed.)
+fn entry_at_fault(
+    num: &Numbers,
+    strike: &ContactEq,
+    q0: &Point,
+    q: &Point,
+    size: f64,
+) -> Option<Fault> {
+    let eq = num.eq;
+    let (after, at_posture) = (relabelled(num, q)?, relabelled(num, q0)?);
+    let mut found: Option<Fault> = None;
+    for (k, c) in eq.coordinates.iter().enumerate() {
+        let (Some(&gives), Some(&was)) = (after.get(c), at_posture.get(c)) else {
+            continue;
+        };
+        // Each candidate with its value at the posture, where the new stance contact is found:
+        // every coordinate, then every one negated (of two that agree at the posture, as theta2
+        // and -theta1 at the compass gait's, the plain one is named).
+        let coordinates = [1.0, -1.0].into_iter().flat_map(|sign| {
+            eq.coordinates.iter().map(move |name| {
+                Some((
+                    Would::Coordinate {
+                        name: name.clone(),
+                        negated: sign < 0.0,
+                        value: sign * *q.get(name)?,
+                    },
+                    sign * *q0.get(name)?,
+                ))
+            })
+        });
+        let reversed = (
+            Would::Reversed {
+                value: 2.0 * was - gives,
+            },
+            was,
+        );
+        let fixing = coordinates
+            .flatten()
+            .chain([reversed])
+            .find(|(would, at_q0)| {
+                let v = would.value();
+                if (v - gives).abs() <= TOL * size {
+                    return false;
+                }
+                let (mut fixed, mut fixed_posture) = (after.clone(), at_posture.clone());
+                fixed.insert(c.clone(), v);
+                fixed_posture.insert(c.clone(), *at_q0);
+                partner_after(num, &fixed_posture, size)
+                    .is_some_and(|p| mismatch_after(num, strike, p, q, &fixed, size).is_none())
+            })
+            .map(|(would, _)| would);
+        if let Some(would) = fixing {
+            if found.is_some() {
+                return None;
+            }
+            found = Some(Fault {
+                entry: k,
+                gives,
+                would,
+            });
+        }
+    }
+    found
+}
+
 /// The contact that the striking one is after the relabel: the first at the origin at the
 /// posture `q0` (the new stance contact; where a wrong relabel puts two there, either gives the
 /// same place at the posture). `None` where none is.
 fn partner(num: &Numbers, q0: &Point, size: f64) -> Option<usize> {
+    partner_after(num, &relabelled(num, q0)?, size)
+}
+
+/// [`partner`] from the configuration `after` the relabel at the posture.
+fn partner_after(num: &Numbers, after: &Point, size: f64) -> Option<usize> {
     let eq = num.eq;
-    let after = relabelled(num, q0)?;
     (0..eq.contacts.len()).find(|&k| {
-        num.contact(&eq.contacts[k], &after)
+        num.contact(&eq.contacts[k], after)
             .is_some_and(|p| p[0].abs() <= TOL * size && p[1].abs() <= TOL * size)
     })
 }
@@ -241,11 +399,22 @@ fn mismatch(
     q: &Point,
     size: f64,
 ) -> Option<Mismatch> {
+    mismatch_after(num, strike, partner, q, &relabelled(num, q)?, size)
+}
+
+/// [`mismatch`] with the configuration `after` the relabel given.
+fn mismatch_after(
+    num: &Numbers,
+    strike: &ContactEq,
+    partner: usize,
+    q: &Point,
+    after: &Point,
+    size: f64,
+) -> Option<Mismatch> {
     let eq = num.eq;
-    let after = relabelled(num, q)?;
     let (struck, new_stance) = (
         num.contact(strike, q)?,
-        num.contact(&eq.contacts[partner], &after)?,
+        num.contact(&eq.contacts[partner], after)?,
     );
     let origin = [struck[0] - new_stance[0], struck[1] - new_stance[1]];
     let moments = |q: &Point, o: [f64; 2]| -> Option<Moments> {
@@ -260,7 +429,7 @@ fn mismatch(
             ))
         })
     };
-    let (before, moved) = (moments(q, origin)?, moments(&after, [0.0; 2])?);
+    let (before, moved) = (moments(q, origin)?, moments(after, [0.0; 2])?);
     if !before.agrees(&moved, size) {
         return Some(Mismatch::Mass {
             before,
@@ -273,7 +442,7 @@ fn mismatch(
             .map(|c| num.contact(c, q).map(|p| [p[0] - o[0], p[1] - o[1]]))
             .collect()
     };
-    let (was, now) = (places(q, origin)?, places(&after, [0.0; 2])?);
+    let (was, now) = (places(q, origin)?, places(after, [0.0; 2])?);
     let mut taken = vec![false; was.len()];
     for (c, p) in eq.contacts.iter().zip(&now) {
         let k = (0..was.len()).find(|&k| {
