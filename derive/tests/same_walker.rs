@@ -190,10 +190,16 @@ fn a_relabel_right_at_the_posture_alone_is_refused() {
     assert!(e.starts_with(&at_column_of(&src, "-leg2.theta")), "{e}");
     assert!(
         e.contains("the relabel entry `theta2` is the one at fault")
-            && e.contains("where `theta1` before the strike ("),
+            && e.contains("`theta2 = \"leg1.theta\"` (")
+            && e.contains("passes this check at every posture and beside it"),
         "{e}"
     );
-    assert!(e.contains("change the relabel entry `theta2`"), "{e}");
+    assert!(
+        e.contains("change the relabel entry `theta2` (perhaps to `theta2 = \"leg1.theta\"`)"),
+        "{e}"
+    );
+    // The entry it suggests derives.
+    derives(&suggested(&src, &e)).unwrap();
 }
 
 /// A relabel entry of the wrong sign at the posture itself (`theta2 = "-leg1.theta"`: the swing
@@ -208,11 +214,15 @@ fn a_relabel_entry_of_the_wrong_sign_is_named() {
     let e = derives(&src).unwrap_err();
     assert!(e.starts_with(&at_column_of(&src, "-leg1.theta")), "{e}");
     assert!(e.contains("at the posture for alpha"), "{e}");
+    // Its value there is minus the one that passes.
+    let (gives, would) = blamed_values(&e);
+    assert!(gives != 0.0 && (gives + would).abs() < 1e-6, "{e}");
     assert!(
         e.contains("the relabel entry `theta2` is the one at fault")
-            && e.contains("where `theta1` before the strike ("),
+            && e.contains("`theta2 = \"leg1.theta\"` ("),
         "{e}"
     );
+    derives(&suggested(&src, &e)).unwrap();
     // The first entry wrong instead: that one is named.
     let src = edited(
         &compass_gait(),
@@ -223,9 +233,81 @@ fn a_relabel_entry_of_the_wrong_sign_is_named() {
     assert!(e.starts_with(&at_column_of(&src, "-leg2.theta")), "{e}");
     assert!(
         e.contains("the relabel entry `theta1` is the one at fault")
-            && e.contains("where `theta2` before the strike ("),
+            && e.contains("`theta1 = \"leg2.theta\"` ("),
         "{e}"
     );
+    derives(&suggested(&src, &e)).unwrap();
+}
+
+/// Two entries wrong: no one entry mends the relabel, so none is blamed (the first entry alone
+/// made right leaves the second wrong beside the posture).
+#[test]
+fn a_relabel_wrong_in_two_entries_blames_neither() {
+    let src = edited(
+        &compass_gait(),
+        "relabel = { theta1 = \"leg2.theta\", theta2 = \"leg1.theta\" }",
+        "relabel = { theta1 = \"leg1.theta\", theta2 = \"-leg2.theta\" }",
+    );
+    let e = derives(&src).unwrap_err();
+    assert!(e.contains("is not the walker before it"), "{e}");
+    assert!(!e.contains("is the one at fault"), "{e}");
+    assert!(e.starts_with(&at_line_of(&src, "relabel = {")), "{e}");
+}
+
+/// The kneed walker (three coordinates, relative knee angles, several phases) with its thigh's
+/// entry of the wrong sign: that entry is named, with the thigh's angle as the fix, which
+/// derives.
+#[test]
+fn a_kneed_walker_entry_of_the_wrong_sign_is_named() {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../models/kneed_walker.toml");
+    let plain = std::fs::read_to_string(path).unwrap();
+    let src = edited(
+        &plain,
+        "theta2 = \"thigh1.theta\"",
+        "theta2 = \"-thigh1.theta\"",
+    );
+    let file = "kneed_walker.toml";
+    let model = parse_model(file, &src).unwrap();
+    let e = walker_derive::derive_equations(&model)
+        .map(|_| ())
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("the relabel entry `theta2` is the one at fault")
+            && e.contains("`theta2 = \"thigh1.theta\"` ("),
+        "{e}"
+    );
+    let fixed = suggested(&src, &e);
+    let model = parse_model(file, &fixed).unwrap();
+    walker_derive::derive_equations(&model).unwrap();
+}
+
+/// `src` with the relabel entry the error `e` blames replaced by the one it suggests.
+fn suggested(src: &str, e: &str) -> String {
+    let at = e.find("(perhaps to `").expect("a suggestion") + "(perhaps to `".len();
+    let entry = &e[at..at + e[at..].find('`').unwrap()];
+    let coordinate = entry.split(" = ").next().unwrap();
+    let line = src
+        .lines()
+        .find(|l| l.starts_with("relabel = {"))
+        .expect("a relabel");
+    let from = line.find(&format!("{coordinate} = \"")).unwrap();
+    let to = from
+        + line[from..]
+            .find("\",")
+            .or(line[from..].find("\" }"))
+            .unwrap()
+        + 1;
+    src.replace(line, &format!("{}{entry}{}", &line[..from], &line[to..]))
+}
+
+/// The blamed entry's value and the value that passes, as the error prints them.
+fn blamed_values(e: &str) -> (f64, f64) {
+    let number = |after: &str| -> f64 {
+        let at = e.find(after).expect(after) + after.len();
+        e[at..].split([' ', ')']).next().unwrap().parse().unwrap()
+    };
+    (number("it gives "), number("\"` ("))
 }
 
 /// A posture at another value of its descriptor than the one it is written for (the legs at

@@ -87,11 +87,115 @@ fn relabel(
     strike: &ContactEq,
 ) -> Result<(), DeriveError> {
     let eq = num.eq;
+    let directions = directions(num);
+    let Some(failure) = first_failure(num, strike, &directions, None) else {
+        return Ok(());
+    };
+    let Failure {
+        d,
+        q,
+        along,
+        size,
+        problem,
+    } = &failure;
+    // Reported at the entry at fault where one alone is, else at the relabel's first.
+    let fault = entry_at_fault(num, strike, &directions, &failure, entries).and_then(|f| {
+        let entry = entries
+            .iter()
+            .find(|(c, _)| *c == eq.coordinates[f.swap.entry])?;
+        Some((f, entry))
+    });
+    let (first, e) = fault.as_ref().map_or(&entries[0], |(_, entry)| *entry);
+    let descriptors = shown(d, eq.descriptors.iter().map(|x| &x.name));
+    let place = match along {
+        None => format!(
+            "at the posture for {descriptors} ({})",
+            shown(q, &eq.coordinates)
+        ),
+        Some((c, step)) => format!(
+            "beside the posture for {descriptors}, moved by {} along `{c}` ({}): the relabel \
+             holds at the posture but not beside it, so the velocities it gives through dR/dq \
+             are not the walker's",
+            short(*step),
+            shown(q, &eq.coordinates)
+        ),
+    };
+    let what = match problem {
+        Mismatch::Mass { before, after } => {
+            // Digits enough to show a difference, where there is one.
+            let [dm, dx, dz, dj] = before.differing(after, *size);
+            let pair = |differ: bool, a: f64, b: f64| {
+                if differ {
+                    apart(a, b)
+                } else {
+                    (short(a), short(b))
+                }
+            };
+            let (m0, m1) = pair(dm, before.mass, after.mass);
+            let (x0, x1) = pair(dx, before.com()[0], after.com()[0]);
+            let (z0, z1) = pair(dz, before.com()[1], after.com()[1]);
+            let (j0, j1) = pair(dj, before.polar, after.polar);
+            format!(
+                "seen from the new stance contact, its mass is {m0} kg, its centre of mass at \
+                 x = {x0} m, z = {z0} m and its moment of inertia {j0} kg m^2 before the \
+                 relabel, but {m1} kg, x = {x1} m, z = {z1} m and {j1} kg m^2 after it"
+            )
+        }
+        Mismatch::Contact { name, at } => format!(
+            "contact `{name}` is, after the relabel, at x = {} m, z = {} m from the new stance \
+             contact, where no contact was before it",
+            short(at[0]),
+            short(at[1])
+        ),
+    };
+    let (blame, help) = match &fault {
+        Some((f, _)) => {
+            let written = f.swap.written(eq);
+            (
+                format!(
+                    "; the relabel entry `{first}` is the one at fault: it gives {} there, and \
+                     `{first} = \"{written}\"` ({} there) passes this check at every posture \
+                     and beside it, every other entry kept",
+                    short(f.gives),
+                    short(f.would),
+                ),
+                format!(
+                    "change the relabel entry `{first}` (perhaps to `{first} = \"{written}\"`): \
+                     the relabel must rename the coordinates so that each body and contact takes \
+                     the place of one like it, seen from the striking contact, at the posture \
+                     and beside it"
+                ),
+            )
+        }
+        None => (
+            String::new(),
+            format!(
+                "the relabel (`{first}` = ... and the other coordinates) must rename the \
+                 coordinates so that each body and contact takes the place of one like it, seen \
+                 from the striking contact: the stance equations are the same after every \
+                 strike. A walker whose swapped legs differ (in mass, inertia or length) cannot \
+                 swap them; an entry with a wrong sign or turn puts a body elsewhere"
+            ),
+        ),
+    };
+    Err(DeriveError::Expression {
+        file: model.file.clone(),
+        position: e.position,
+        message: format!(
+            "after the heel strike the walker is not the walker before it: {what} ({place}){blame}"
+        ),
+        help,
+    })
+}
+
+/// The directions the striking phase moves in, each named by a coordinate: the columns of its
+/// basis Z (constant), or every coordinate.
+fn directions(num: &Numbers) -> Vec<(String, Vec<f64>)> {
+    let eq = num.eq;
     let n = eq.coordinates.len();
-    // The directions the striking phase moves in: the columns of its basis Z (constant).
     let phase = eq.strike_phases.first().and_then(|&k| eq.phases.get(k));
     let none = Point::new();
-    let directions: Vec<(String, Vec<f64>)> = match phase {
+    match phase {
         Some(p) if p.basis.rows == n && p.free.len() == p.basis.cols => (0..p.basis.cols)
             .filter_map(|k| {
                 let z: Option<Vec<f64>> = (0..n)
@@ -106,9 +210,32 @@ fn relabel(
                 (eq.coordinates[k].clone(), z)
             })
             .collect(),
-    };
-    // Every posture first, then beside each: a walker that differs at the posture is named
-    // there, where the numbers say the most.
+    }
+}
+
+/// Where the relabel first makes the walker another one.
+struct Failure {
+    /// The descriptors of the posture.
+    d: Point,
+    /// The configuration: the posture or a point beside it.
+    q: Point,
+    /// Beside the posture: the direction's name and the step along it [rad or m].
+    along: Option<(String, f64)>,
+    /// The walker's size at the posture [m].
+    size: f64,
+    problem: Mismatch,
+}
+
+/// The first point where the relabel (with `swap`, one entry replaced) makes the walker after
+/// the strike another walker: every posture first, then beside each (a walker that differs at
+/// the posture is named there, where the numbers say the most). `None` where it never does.
+fn first_failure(
+    num: &Numbers,
+    strike: &ContactEq,
+    directions: &[(String, Vec<f64>)],
+    swap: Option<&Swap>,
+) -> Option<Failure> {
+    let eq = num.eq;
     for (s, beside_too) in (0..NEAR_GUESS)
         .map(|s| (s, false))
         .chain((0..NEAR_GUESS).map(|s| (s, true)))
@@ -126,7 +253,7 @@ fn relabel(
         if struck.is_none_or(|p| p[0].abs() <= TOL * size && p[1].abs() <= TOL * size) {
             continue;
         }
-        let Some(partner) = partner(num, &q0, size) else {
+        let Some(partner) = partner(num, &q0, size, swap) else {
             continue;
         };
         let beside = directions
@@ -140,221 +267,101 @@ fn relabel(
                         .zip(z)
                         .map(|(c, zc)| (c.clone(), q0[c] + step * zc))
                         .collect();
-                    (Some((name.as_str(), step)), q)
+                    (Some((name.clone(), step)), q)
                 })
             });
         let at = (!beside_too).then(|| (None, q0.clone()));
         for (along, q) in at.into_iter().chain(beside) {
-            let Some(problem) = mismatch(num, strike, partner, &q, size) else {
-                continue;
-            };
-            // Reported at the entry at fault where one alone is, else at the relabel's first.
-            let fault = entry_at_fault(num, strike, &q0, &q, size);
-            let (first, e) = fault
-                .as_ref()
-                .and_then(|f| entries.iter().find(|(c, _)| *c == eq.coordinates[f.entry]))
-                .unwrap_or(&entries[0]);
-            let place = match along {
-                None => format!(
-                    "at the posture for {} ({})",
-                    shown(&d, eq.descriptors.iter().map(|x| &x.name)),
-                    shown(&q, &eq.coordinates)
-                ),
-                Some((c, step)) => format!(
-                    "beside the posture for {}, moved by {} along `{c}` ({}): the relabel holds \
-                     at the posture but not beside it, so the velocities it gives through dR/dq \
-                     are not the walker's",
-                    shown(&d, eq.descriptors.iter().map(|x| &x.name)),
-                    short(step),
-                    shown(&q, &eq.coordinates)
-                ),
-            };
-            let what = match problem {
-                Mismatch::Mass { before, after } => {
-                    // Digits enough to show a difference, where there is one.
-                    let [dm, dx, dz, dj] = before.differing(&after, size);
-                    let pair = |differ: bool, a: f64, b: f64| {
-                        if differ {
-                            apart(a, b)
-                        } else {
-                            (short(a), short(b))
-                        }
-                    };
-                    let (m0, m1) = pair(dm, before.mass, after.mass);
-                    let (x0, x1) = pair(dx, before.com()[0], after.com()[0]);
-                    let (z0, z1) = pair(dz, before.com()[1], after.com()[1]);
-                    let (j0, j1) = pair(dj, before.polar, after.polar);
-                    format!(
-                        "seen from the new stance contact, its mass is {m0} kg, its centre of \
-                         mass at x = {x0} m, z = {z0} m and its moment of inertia {j0} kg m^2 \
-                         before the relabel, but {m1} kg, x = {x1} m, z = {z1} m and {j1} kg m^2 \
-                         after it"
-                    )
-                }
-                Mismatch::Contact { name, at } => format!(
-                    "contact `{name}` is, after the relabel, at x = {} m, z = {} m from the new \
-                     stance contact, where no contact was before it",
-                    short(at[0]),
-                    short(at[1])
-                ),
-            };
-            let (blame, help) = match &fault {
-                Some(f) => (
-                    format!(
-                        "; the relabel entry `{first}` is the one at fault: it gives {} there, \
-                         where {} would make the walker after the strike the walker before it",
-                        short(f.gives),
-                        f.would.describe()
-                    ),
-                    format!(
-                        "change the relabel entry `{first}` (every other entry can stay): the \
-                         relabel must rename the coordinates so that each body and contact \
-                         takes the place of one like it, seen from the striking contact, at the \
-                         posture and beside it"
-                    ),
-                ),
-                None => (
-                    String::new(),
-                    format!(
-                        "the relabel (`{first}` = ... and the other coordinates) must rename the \
-                         coordinates so that each body and contact takes the place of one like \
-                         it, seen from the striking contact: the stance equations are the same \
-                         after every strike. A walker whose swapped legs differ (in mass, \
-                         inertia or length) cannot swap them; an entry with a wrong sign or turn \
-                         puts a body elsewhere"
-                    ),
-                ),
-            };
-            return Err(DeriveError::Expression {
-                file: model.file.clone(),
-                position: e.position,
-                message: format!(
-                    "after the heel strike the walker is not the walker before it: {what} \
-                     ({place}){blame}"
-                ),
-                help,
-            });
+            if let Some(problem) = mismatch(num, strike, partner, &q, size, swap) {
+                return Some(Failure {
+                    d,
+                    q,
+                    along,
+                    size,
+                    problem,
+                });
+            }
         }
     }
-    Ok(())
+    None
 }
 
-/// The one relabel entry at fault, where changing it alone makes the walker at `q` after the
-/// relabel the walker before it.
-struct Fault {
-    /// Its index in the coordinates.
+/// One relabel entry replaced by a body's angle, plain or negated: `coordinate = "body.theta"`.
+struct Swap {
+    /// The entry's index in the coordinates.
     entry: usize,
-    /// The value it gives at `q` [rad or m].
+    /// The body's index.
+    body: usize,
+    /// 1 or -1.
+    sign: f64,
+}
+
+impl Swap {
+    /// Its value at `q` [rad].
+    fn value(&self, num: &Numbers, q: &Point) -> Option<f64> {
+        Some(self.sign * num.value(&num.eq.bodies.get(self.body)?.angle, q)?)
+    }
+
+    /// As written in a relabel entry.
+    fn written(&self, eq: &Equations) -> String {
+        let minus = if self.sign < 0.0 { "-" } else { "" };
+        format!("{minus}{}.theta", eq.bodies[self.body].name)
+    }
+}
+
+/// The one relabel entry at fault.
+struct Fault {
+    /// The entry, and the body angle that passes in its place.
+    swap: Swap,
+    /// The entry's value at the failing point [rad or m].
     gives: f64,
-    /// The value that would make the walker the same.
-    would: Would,
+    /// The body angle's value there [rad].
+    would: f64,
 }
 
-/// A value a relabel entry is tried with in place of its own.
-enum Would {
-    /// Coordinate `name` before the strike, negated or not, worth `value` [rad or m].
-    Coordinate {
-        name: String,
-        negated: bool,
-        value: f64,
-    },
-    /// Its own value at the posture with its change from there reversed (it turns the wrong way).
-    Reversed { value: f64 },
-}
-
-impl Would {
-    fn value(&self) -> f64 {
-        match self {
-            Would::Coordinate { value, .. } | Would::Reversed { value } => *value,
-        }
-    }
-
-    /// In words, for the error message.
-    fn describe(&self) -> String {
-        match self {
-            Would::Coordinate {
-                name,
-                negated,
-                value,
-            } => format!(
-                "{}`{name}` before the strike ({})",
-                if *negated { "minus " } else { "" },
-                short(*value)
-            ),
-            Would::Reversed { value } => format!(
-                "{} (its change from the posture reversed: it turns the wrong way)",
-                short(*value)
-            ),
-        }
-    }
-}
-
-/// The relabel entry at fault at `q` (the posture `q0` or a point beside it): the one entry
-/// that, given instead of its own value one of the coordinates before the strike (either sign)
-/// or its own change from the posture reversed, makes the walker after the relabel the walker
-/// before it, every other entry kept. `None` where no entry does, or more than one does: a
-/// walker whose swapped legs differ has no entry to blame, and a relabel wrong in two entries
-/// is not a matter of one. (The candidates are what a relabel that renames coordinates is made
-/// of; an entry that sums coordinates, as a kneed leg's absolute angle does, is not blamed.)
+/// The relabel entry at fault: the one entry that, replaced by some body's angle (plain or
+/// negated), makes the relabel pass the whole check (every posture and beside each), every
+/// other entry kept. `None` where no entry does or more than one does: a walker whose swapped
+/// legs differ has no entry to blame, and neither has a relabel wrong in two entries. Body
+/// angles are what a relabel is written in, so the one found is also a way to write the entry;
+/// the bodies the entry names are tried first (a sign slip is the likeliest), since where the
+/// check cannot tell two bodies apart (a thigh and its shank with the knee locked) either
+/// passes.
 fn entry_at_fault(
     num: &Numbers,
     strike: &ContactEq,
-    q0: &Point,
-    q: &Point,
-    size: f64,
+    directions: &[(String, Vec<f64>)],
+    failure: &Failure,
+    entries: &[(String, Expression)],
 ) -> Option<Fault> {
     let eq = num.eq;
-    let (after, at_posture) = (relabelled(num, q)?, relabelled(num, q0)?);
+    let after = relabelled(num, &failure.q, None)?;
     let mut found: Option<Fault> = None;
-    for (k, c) in eq.coordinates.iter().enumerate() {
-        let (Some(&gives), Some(&was)) = (after.get(c), at_posture.get(c)) else {
+    for (entry, c) in eq.coordinates.iter().enumerate() {
+        let Some(&gives) = after.get(c) else {
             continue;
         };
-        // Each candidate with its value at the posture, where the new stance contact is found:
-        // every coordinate, then every one negated (of two that agree at the posture, as theta2
-        // and -theta1 at the compass gait's, the plain one is named).
-        let coordinates = [1.0, -1.0].into_iter().flat_map(|sign| {
-            eq.coordinates.iter().map(move |name| {
-                Some((
-                    Would::Coordinate {
-                        name: name.clone(),
-                        negated: sign < 0.0,
-                        value: sign * *q.get(name)?,
-                    },
-                    sign * *q0.get(name)?,
-                ))
+        let source = entries
+            .iter()
+            .find(|(name, _)| name == c)
+            .map_or("", |(_, e)| e.source.as_str());
+        let named = |b: &usize| source.contains(&format!("{}.theta", eq.bodies[*b].name));
+        let (mut bodies, others): (Vec<usize>, Vec<usize>) = (0..eq.bodies.len()).partition(named);
+        bodies.extend(others);
+        let fixing = bodies
+            .into_iter()
+            .flat_map(|body| [1.0, -1.0].map(|sign| Swap { entry, body, sign }))
+            // One that changes nothing where the relabel fails cannot mend it.
+            .filter_map(|swap| {
+                let would = swap.value(num, &failure.q)?;
+                ((would - gives).abs() > TOL * failure.size).then_some((swap, would))
             })
-        });
-        let reversed = (
-            Would::Reversed {
-                value: 2.0 * was - gives,
-            },
-            was,
-        );
-        let fixing = coordinates
-            .flatten()
-            .chain([reversed])
-            .find(|(would, at_q0)| {
-                let v = would.value();
-                if (v - gives).abs() <= TOL * size {
-                    return false;
-                }
-                let (mut fixed, mut fixed_posture) = (after.clone(), at_posture.clone());
-                fixed.insert(c.clone(), v);
-                fixed_posture.insert(c.clone(), *at_q0);
-                partner_after(num, &fixed_posture, size)
-                    .is_some_and(|p| mismatch_after(num, strike, p, q, &fixed, size).is_none())
-            })
-            .map(|(would, _)| would);
-        if let Some(would) = fixing {
+            .find(|(swap, _)| first_failure(num, strike, directions, Some(swap)).is_none());
+        if let Some((swap, would)) = fixing {
             if found.is_some() {
                 return None;
             }
-            found = Some(Fault {
-                entry: k,
-                gives,
-                would,
-            });
+            found = Some(Fault { swap, gives, would });
         }
     }
     found
@@ -363,27 +370,30 @@ fn entry_at_fault(
 /// The contact that the striking one is after the relabel: the first at the origin at the
 /// posture `q0` (the new stance contact; where a wrong relabel puts two there, either gives the
 /// same place at the posture). `None` where none is.
-fn partner(num: &Numbers, q0: &Point, size: f64) -> Option<usize> {
-    partner_after(num, &relabelled(num, q0)?, size)
-}
-
-/// [`partner`] from the configuration `after` the relabel at the posture.
-fn partner_after(num: &Numbers, after: &Point, size: f64) -> Option<usize> {
+fn partner(num: &Numbers, q0: &Point, size: f64, swap: Option<&Swap>) -> Option<usize> {
     let eq = num.eq;
+    let after = relabelled(num, q0, swap)?;
     (0..eq.contacts.len()).find(|&k| {
-        num.contact(&eq.contacts[k], after)
+        num.contact(&eq.contacts[k], &after)
             .is_some_and(|p| p[0].abs() <= TOL * size && p[1].abs() <= TOL * size)
     })
 }
 
-/// The configuration after the relabel, `R(q)`.
-fn relabelled(num: &Numbers, q: &Point) -> Option<Point> {
+/// The configuration after the relabel, `R(q)` (with `swap`, one entry replaced).
+fn relabelled(num: &Numbers, q: &Point, swap: Option<&Swap>) -> Option<Point> {
     let eq = num.eq;
     let imp = eq.impact.as_ref()?;
     eq.coordinates
         .iter()
         .zip(&imp.relabel_stance)
-        .map(|(c, r)| Some((c.clone(), num.value(r, q)?)))
+        .enumerate()
+        .map(|(k, (c, r))| {
+            let v = match swap {
+                Some(s) if s.entry == k => s.value(num, q)?,
+                _ => num.value(r, q)?,
+            };
+            Some((c.clone(), v))
+        })
         .collect()
 }
 
@@ -398,20 +408,10 @@ fn mismatch(
     partner: usize,
     q: &Point,
     size: f64,
-) -> Option<Mismatch> {
-    mismatch_after(num, strike, partner, q, &relabelled(num, q)?, size)
-}
-
-/// [`mismatch`] with the configuration `after` the relabel given.
-fn mismatch_after(
-    num: &Numbers,
-    strike: &ContactEq,
-    partner: usize,
-    q: &Point,
-    after: &Point,
-    size: f64,
+    swap: Option<&Swap>,
 ) -> Option<Mismatch> {
     let eq = num.eq;
+    let after = &relabelled(num, q, swap)?;
     let (struck, new_stance) = (
         num.contact(strike, q)?,
         num.contact(&eq.contacts[partner], after)?,
