@@ -282,6 +282,51 @@ fn a_kneed_walker_entry_of_the_wrong_sign_is_named() {
     walker_derive::derive_equations(&model).unwrap();
 }
 
+/// A floating walker (crossed_frames_flight: hip position and both frames' angles) whose relabel
+/// turns the new stance frame the wrong way leaves no contact where the strike was. That was not
+/// checked (the model derived); it is refused, at the entry at fault, naming the contact nearest
+/// that place. A wrong shift along the slope is refused too, at the relabel.
+#[test]
+fn a_floating_walker_relabel_that_leaves_no_contact_at_the_strike_is_refused() {
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../models/crossed_frames_flight.toml"
+    );
+    let plain = std::fs::read_to_string(path).unwrap();
+    let file = "crossed_frames_flight.toml";
+    let derive = |src: &str| {
+        let model = parse_model(file, src).unwrap();
+        walker_derive::derive_equations(&model)
+            .map(|_| ())
+            .map_err(|e| e.to_string())
+    };
+    derive(&plain).unwrap();
+    let src = edited(
+        &plain,
+        "theta1 = \"frame2.theta\"",
+        "theta1 = \"-frame2.theta\"",
+    );
+    let e = derive(&src).unwrap_err();
+    assert!(
+        e.contains(
+            "no contact is, after the relabel, where the striking contact `frame2_tip0` was"
+        ) && e.contains("the nearest, `"),
+        "{e}"
+    );
+    assert!(
+        e.contains("the relabel entry `theta1` is the one at fault")
+            && e.contains("`theta1 = \"frame2.theta\"` ("),
+        "{e}"
+    );
+    let src = edited(
+        &plain,
+        "x = \"frame2.x - strike.x\"",
+        "x = \"frame2.x + strike.x\"",
+    );
+    let e = derive(&src).unwrap_err();
+    assert!(e.contains("no contact is, after the relabel, where"), "{e}");
+}
+
 /// `src` with the relabel entry the error `e` blames replaced by the one it suggests.
 fn suggested(src: &str, e: &str) -> String {
     let at = e.find("(perhaps to `").expect("a suggestion") + "(perhaps to `".len();

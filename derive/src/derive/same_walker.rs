@@ -22,13 +22,20 @@
 //! first failure; where a value is missing (a parameter whose limit was taken) or not finite,
 //! nothing is checked. The posture itself is checked first (`strike_posture.rs`).
 //!
-//! The refusal points at the entry at fault where one alone is: the one entry that, given a
-//! coordinate before the strike (either sign) or its own change from the posture reversed in
-//! place of its value, makes the walker after the relabel the walker before it at the failing
-//! point, every other entry kept (`theta2 = "-leg2.theta"` is named, with `theta1` as the value
-//! that would do). Where none or several do (swapped legs that differ, a leg straightened
-//! through a bent knee), the refusal is at the relabel's first entry and says what a relabel
-//! must do.
+//! The new stance contact is the contact the relabel puts at the origin, where the striking
+//! contact was. A relabel that puts none there is refused (a floating walker's with its new
+//! stance frame turned the wrong way derived before, as nothing was compared), unless the walker
+//! before it has no contact at its stance point either (a model whose stance point is no
+//! contact), which is not checked.
+//!
+//! The refusal points at the entry at fault where one alone is: the one entry that, replaced by
+//! some body's angle (plain or negated; the bodies it names first), passes the whole check,
+//! every other entry kept. The error suggests that replacement, which is written as a relabel
+//! entry is (`theta2 = "-leg2.theta"` is named, with `theta2 = "leg1.theta"`). Where the walker
+//! has a symmetry the check cannot see past, the suggestion passes but may differ from the entry
+//! meant by that symmetry (the crossed frames' quarter turn). Where no entry or several do
+//! (swapped legs that differ, a leg straightened through a bent knee, two wrong entries), the
+//! refusal is at the relabel's first entry and says what a relabel must do.
 //!
 //! Not seen: a relabel that swaps two bodies of equal mass at mirrored places whose central
 //! inertias differ (an inertia on one leg of the compass gait alone). The mass distribution is
@@ -76,6 +83,9 @@ pub(crate) fn check(model: &Model, eq: &Equations) -> Result<(), DeriveError> {
 enum Mismatch {
     /// The mass distribution.
     Mass { before: Moments, after: Moments },
+    /// No contact after it where the striking contact was (the new stance contact's place, the
+    /// origin after the relabel): the contact nearest there and its place \[m\].
+    Unplaced { nearest: Option<(String, [f64; 2])> },
     /// A contact after it that is where no contact was before it.
     Contact { name: String, at: [f64; 2] },
 }
@@ -139,6 +149,20 @@ fn relabel(
                 "seen from the new stance contact, its mass is {m0} kg, its centre of mass at \
                  x = {x0} m, z = {z0} m and its moment of inertia {j0} kg m^2 before the \
                  relabel, but {m1} kg, x = {x1} m, z = {z1} m and {j1} kg m^2 after it"
+            )
+        }
+        Mismatch::Unplaced { nearest } => {
+            let nearest = nearest.as_ref().map_or(String::new(), |(name, at)| {
+                format!(
+                    ": the nearest, `{name}`, is at x = {} m, z = {} m from there",
+                    short(at[0]),
+                    short(at[1])
+                )
+            });
+            format!(
+                "no contact is, after the relabel, where the striking contact `{}` was (where \
+                 the new stance contact must be){nearest}",
+                strike.name
             )
         }
         Mismatch::Contact { name, at } => format!(
@@ -253,8 +277,26 @@ fn first_failure(
         if struck.is_none_or(|p| p[0].abs() <= TOL * size && p[1].abs() <= TOL * size) {
             continue;
         }
-        let Some(partner) = partner(num, &q0, size, swap) else {
+        // A missing value checks nothing. A walker with a contact at its stance point (the
+        // origin) before the relabel needs one there after it: a relabel that leaves none where
+        // the strike was is another walker. (One whose stance point is no contact has nothing
+        // to find there, and is not checked.)
+        let Some(after0) = relabelled(num, &q0, swap) else {
             continue;
+        };
+        let Some(partner) = partner_in(num, &after0, size) else {
+            if partner_in(num, &q0, size).is_none() {
+                continue;
+            }
+            return Some(Failure {
+                d,
+                q: q0,
+                along: None,
+                size,
+                problem: Mismatch::Unplaced {
+                    nearest: nearest_contact(num, &after0),
+                },
+            });
         };
         let beside = directions
             .iter()
@@ -367,16 +409,24 @@ fn entry_at_fault(
     found
 }
 
-/// The contact that the striking one is after the relabel: the first at the origin at the
-/// posture `q0` (the new stance contact; where a wrong relabel puts two there, either gives the
-/// same place at the posture). `None` where none is.
-fn partner(num: &Numbers, q0: &Point, size: f64, swap: Option<&Swap>) -> Option<usize> {
+/// The contact that the striking one is after the relabel: the first at the origin in the
+/// configuration `after` the relabel at the posture (the new stance contact; where a wrong
+/// relabel puts two there, either gives the same place at the posture). `None` where none is.
+fn partner_in(num: &Numbers, after: &Point, size: f64) -> Option<usize> {
     let eq = num.eq;
-    let after = relabelled(num, q0, swap)?;
     (0..eq.contacts.len()).find(|&k| {
-        num.contact(&eq.contacts[k], &after)
+        num.contact(&eq.contacts[k], after)
             .is_some_and(|p| p[0].abs() <= TOL * size && p[1].abs() <= TOL * size)
     })
+}
+
+/// The contact nearest the origin in the configuration `after` the relabel, and its place \[m\].
+fn nearest_contact(num: &Numbers, after: &Point) -> Option<(String, [f64; 2])> {
+    num.eq
+        .contacts
+        .iter()
+        .filter_map(|c| Some((c.name.clone(), num.contact(c, after)?)))
+        .min_by(|(_, a), (_, b)| a[0].hypot(a[1]).total_cmp(&b[0].hypot(b[1])))
 }
 
 /// The configuration after the relabel, `R(q)` (with `swap`, one entry replaced).
