@@ -21,6 +21,7 @@ mod rename;
 mod report;
 mod run;
 mod step;
+mod step_parts;
 mod sympy;
 
 use clap::{Parser, Subcommand};

@@ -70,7 +70,7 @@ const ROUNDS: usize = 5;
 /// CPU seconds per call of `f`: the median over [`ROUNDS`] rounds of at least
 /// `min_seconds / ROUNDS` each. Calls run in batches that take about 10 ms, so reading the clock
 /// (a system call) weighs nothing.
-fn per_call(min_seconds: f64, mut f: impl FnMut() -> f64) -> f64 {
+pub(crate) fn per_call(min_seconds: f64, mut f: impl FnMut() -> f64) -> f64 {
     let wall = Instant::now();
     let mut acc = 0.0;
     let mut batch = 1usize;
@@ -293,6 +293,7 @@ pub fn run(a: &StepArgs) -> Result<(), String> {
         Err(e) => println!("\nSciPy baseline not run: {e}"),
     }
 
+    crate::step_parts::report(w, &x, &a.rtol, a.atol, a.min_seconds)?;
     evaluations_by_method()?;
     if !a.no_flows {
         flows(&p, a.min_seconds);

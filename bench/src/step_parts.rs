@@ -1,0 +1,99 @@
+//! The walker step against its integration alone: the same stance flow, tolerances and method
+//! integrated from the same state to the step's strike time with no guards, so no dense output,
+//! no event location and no impact. What the step takes beyond it is the hybrid machinery: the
+//! guards (every contact height with each flow sample at a step's end, the hull tests, the
+//! strike's refinement), the dense output for the strike, the impact map and the step's checks.
+//! It bounds the guards' share of the step in time, where instruction counts overstate what
+//! saving instructions gives (docs/simulation-speed.md, the eleventh session).
+
+use crate::step::per_call;
+use std::hint::black_box;
+use walker_sim::hybrid::{self, Options, StepOutcome};
+use walker_sim::integrate::{self, Arming, Integrator, NoGuards, Tolerances};
+use walker_sim::model::{State, Walker};
+
+/// The crossed frames' state: two angles and their rates.
+type Y = [f64; 4];
+
+/// Prints, per rtol, the step's CPU time, the plain integration's and the difference.
+pub fn report(
+    w: &dyn Walker,
+    x: &State,
+    rtols: &[f64],
+    atol: f64,
+    min_seconds: f64,
+) -> Result<(), String> {
+    let y0: Y = x
+        .as_ref()
+        .try_into()
+        .map_err(|_| "the step's state is not the crossed frames' four")?;
+    println!("\n## The step against its integration alone (same flow, rtol, method; no guards)\n");
+    println!("| rtol | step [us] (evals) | integration to the strike time [us] (evals) | the rest: guards, event, impact [us] | its share of the step |");
+    println!("|---|---|---|---|---|");
+    for &rtol in rtols {
+        let opts = Options {
+            rtol,
+            atol,
+            ..Options::default()
+        };
+        let (out, stats) = hybrid::step_with_stats(w, x, &opts);
+        let StepOutcome::Strike { t, .. } = out else {
+            return Err(format!(
+                "the cycle's step does not end in a heel strike: {out:?}"
+            ));
+        };
+        let plain = integrate::Options {
+            tol: Tolerances { rtol, atol },
+            h_max: opts.h_max,
+            max_steps: opts.max_integrator_steps,
+            method: opts.method,
+            ..integrate::Options::default()
+        };
+        let mut integ = Integrator::<Y>::new(plain);
+        let ode = |_t: f64, y: &Y, dy: &mut Y| w.phase_flow(0, y, dy);
+        let integrate = |integ: &mut Integrator<Y>| {
+            integ
+                .solve(
+                    &ode,
+                    &NoGuards,
+                    0.0,
+                    black_box(y0),
+                    t,
+                    Arming::all(),
+                    &mut |_, _| {},
+                )
+                .state()
+                .map_or(f64::NAN, |y| y[0])
+        };
+        if !integrate(&mut integ).is_finite() {
+            return Err("the plain integration did not reach the strike time".into());
+        }
+        let evals = integ.stats().rhs_evals;
+        // Alternating, so that both see the same machine.
+        let (mut steps, mut plains) = (Vec::new(), Vec::new());
+        for _ in 0..3 {
+            steps.push(per_call(min_seconds / 3.0, || {
+                match hybrid::step(w, black_box(x), &opts) {
+                    StepOutcome::Strike { t, .. } => t,
+                    _ => f64::NAN,
+                }
+            }));
+            plains.push(per_call(min_seconds / 3.0, || integrate(&mut integ)));
+        }
+        let median = |mut v: Vec<f64>| {
+            v.sort_by(f64::total_cmp);
+            v[v.len() / 2]
+        };
+        let (step, plain) = (median(steps), median(plains));
+        println!(
+            "| {rtol:.0e} | {:.2} ({}) | {:.2} ({evals}) | {:.2} | {:.0} % |",
+            step * 1e6,
+            stats.rhs_evals,
+            plain * 1e6,
+            (step - plain) * 1e6,
+            100.0 * (step - plain) / step
+        );
+    }
+    println!("\nThe integration alone takes the step's trial steps to the strike time (its last one clipped there) without the dense stages that locate the strike; the rest is everything the hybrid step adds to it.");
+    Ok(())
+}
