@@ -21,10 +21,32 @@ fn edited(src: &str, from: &str, to: &str) -> String {
 }
 
 fn derives(src: &str) -> Result<(), String> {
-    let model = parse_model(FILE, src).map_err(|e| e.to_string())?;
+    derives_as(FILE, src)
+}
+
+/// [`derives`] for the model file `file`.
+fn derives_as(file: &str, src: &str) -> Result<(), String> {
+    let model = parse_model(file, src).map_err(|e| e.to_string())?;
     walker_derive::derive_equations(&model)
         .map(|_| ())
         .map_err(|e| e.to_string())
+}
+
+/// The compass gait's relabel line.
+const RELABEL: &str = "relabel = { theta1 = \"leg2.theta\", theta2 = \"leg1.theta\" }";
+
+/// The compass gait with its relabel line replaced by `relabel`.
+fn with_relabel(relabel: &str) -> String {
+    edited(&compass_gait(), RELABEL, relabel)
+}
+
+/// The error `e` blames the relabel entry `entry` and suggests `entry = "suggestion"`.
+fn assert_blames(e: &str, entry: &str, suggestion: &str) {
+    assert!(
+        e.contains(&format!("the relabel entry `{entry}` is the one at fault"))
+            && e.contains(&format!("`{entry} = \"{suggestion}\"` (")),
+        "{e}"
+    );
 }
 
 /// `FILE:LINE:` of the first occurrence of `needle` in `src`.
@@ -174,12 +196,7 @@ fn a_relabel_that_straightens_a_bent_knee_is_refused_beside_the_posture() {
 /// it gave another Xi and eps. Refused.
 #[test]
 fn a_relabel_right_at_the_posture_alone_is_refused() {
-    let plain = compass_gait();
-    let src = edited(
-        &plain,
-        "relabel = { theta1 = \"leg2.theta\", theta2 = \"leg1.theta\" }",
-        "relabel = { theta1 = \"leg2.theta\", theta2 = \"-leg2.theta\" }",
-    );
+    let src = with_relabel("relabel = { theta1 = \"leg2.theta\", theta2 = \"-leg2.theta\" }");
     let e = derives(&src).unwrap_err();
     assert!(e.starts_with(&at_line_of(&src, "relabel = {")), "{e}");
     assert!(
@@ -188,10 +205,9 @@ fn a_relabel_right_at_the_posture_alone_is_refused() {
     );
     // At the entry at fault, with the coordinate that would make it right.
     assert!(e.starts_with(&at_column_of(&src, "-leg2.theta")), "{e}");
+    assert_blames(&e, "theta2", "leg1.theta");
     assert!(
-        e.contains("the relabel entry `theta2` is the one at fault")
-            && e.contains("`theta2 = \"leg1.theta\"` (")
-            && e.contains("passes this check at every posture and beside it"),
+        e.contains("passes this check at every posture and beside it"),
         "{e}"
     );
     assert!(
@@ -206,36 +222,20 @@ fn a_relabel_right_at_the_posture_alone_is_refused() {
 /// leg mirrored) puts the new swing foot elsewhere; the error names that entry, not the first.
 #[test]
 fn a_relabel_entry_of_the_wrong_sign_is_named() {
-    let src = edited(
-        &compass_gait(),
-        "relabel = { theta1 = \"leg2.theta\", theta2 = \"leg1.theta\" }",
-        "relabel = { theta1 = \"leg2.theta\", theta2 = \"-leg1.theta\" }",
-    );
+    let src = with_relabel("relabel = { theta1 = \"leg2.theta\", theta2 = \"-leg1.theta\" }");
     let e = derives(&src).unwrap_err();
     assert!(e.starts_with(&at_column_of(&src, "-leg1.theta")), "{e}");
     assert!(e.contains("at the posture for alpha"), "{e}");
     // Its value there is minus the one that passes.
     let (gives, would) = blamed_values(&e);
     assert!(gives != 0.0 && (gives + would).abs() < 1e-6, "{e}");
-    assert!(
-        e.contains("the relabel entry `theta2` is the one at fault")
-            && e.contains("`theta2 = \"leg1.theta\"` ("),
-        "{e}"
-    );
+    assert_blames(&e, "theta2", "leg1.theta");
     derives(&suggested(&src, &e)).unwrap();
     // The first entry wrong instead: that one is named.
-    let src = edited(
-        &compass_gait(),
-        "relabel = { theta1 = \"leg2.theta\", theta2 = \"leg1.theta\" }",
-        "relabel = { theta1 = \"-leg2.theta\", theta2 = \"leg1.theta\" }",
-    );
+    let src = with_relabel("relabel = { theta1 = \"-leg2.theta\", theta2 = \"leg1.theta\" }");
     let e = derives(&src).unwrap_err();
     assert!(e.starts_with(&at_column_of(&src, "-leg2.theta")), "{e}");
-    assert!(
-        e.contains("the relabel entry `theta1` is the one at fault")
-            && e.contains("`theta1 = \"leg2.theta\"` ("),
-        "{e}"
-    );
+    assert_blames(&e, "theta1", "leg2.theta");
     derives(&suggested(&src, &e)).unwrap();
 }
 
@@ -243,11 +243,7 @@ fn a_relabel_entry_of_the_wrong_sign_is_named() {
 /// made right leaves the second wrong beside the posture).
 #[test]
 fn a_relabel_wrong_in_two_entries_blames_neither() {
-    let src = edited(
-        &compass_gait(),
-        "relabel = { theta1 = \"leg2.theta\", theta2 = \"leg1.theta\" }",
-        "relabel = { theta1 = \"leg1.theta\", theta2 = \"-leg2.theta\" }",
-    );
+    let src = with_relabel("relabel = { theta1 = \"leg1.theta\", theta2 = \"-leg2.theta\" }");
     let e = derives(&src).unwrap_err();
     assert!(e.contains("is not the walker before it"), "{e}");
     assert!(!e.contains("is the one at fault"), "{e}");
@@ -267,19 +263,9 @@ fn a_kneed_walker_entry_of_the_wrong_sign_is_named() {
         "theta2 = \"-thigh1.theta\"",
     );
     let file = "kneed_walker.toml";
-    let model = parse_model(file, &src).unwrap();
-    let e = walker_derive::derive_equations(&model)
-        .map(|_| ())
-        .unwrap_err()
-        .to_string();
-    assert!(
-        e.contains("the relabel entry `theta2` is the one at fault")
-            && e.contains("`theta2 = \"thigh1.theta\"` ("),
-        "{e}"
-    );
-    let fixed = suggested(&src, &e);
-    let model = parse_model(file, &fixed).unwrap();
-    walker_derive::derive_equations(&model).unwrap();
+    let e = derives_as(file, &src).unwrap_err();
+    assert_blames(&e, "theta2", "thigh1.theta");
+    derives_as(file, &suggested(&src, &e)).unwrap();
 }
 
 /// A floating walker (crossed_frames_flight: hip position and both frames' angles) whose relabel
@@ -293,13 +279,7 @@ fn a_floating_walker_relabel_that_leaves_no_contact_at_the_strike_is_refused() {
         "/../models/crossed_frames_flight.toml"
     );
     let plain = std::fs::read_to_string(path).unwrap();
-    let file = "crossed_frames_flight.toml";
-    let derive = |src: &str| {
-        let model = parse_model(file, src).unwrap();
-        walker_derive::derive_equations(&model)
-            .map(|_| ())
-            .map_err(|e| e.to_string())
-    };
+    let derive = |src: &str| derives_as("crossed_frames_flight.toml", src);
     derive(&plain).unwrap();
     let src = edited(
         &plain,
@@ -313,11 +293,7 @@ fn a_floating_walker_relabel_that_leaves_no_contact_at_the_strike_is_refused() {
         ) && e.contains("the nearest, `"),
         "{e}"
     );
-    assert!(
-        e.contains("the relabel entry `theta1` is the one at fault")
-            && e.contains("`theta1 = \"frame2.theta\"` ("),
-        "{e}"
-    );
+    assert_blames(&e, "theta1", "frame2.theta");
     let src = edited(
         &plain,
         "x = \"frame2.x - strike.x\"",
