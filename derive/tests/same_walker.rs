@@ -207,7 +207,7 @@ fn a_relabel_right_at_the_posture_alone_is_refused() {
     assert!(e.starts_with(&at_column_of(&src, "-leg2.theta")), "{e}");
     assert_blames(&e, "theta2", "leg1.theta");
     assert!(
-        e.contains("passes this check at every posture and beside it"),
+        e.contains("passes this check at each posture tried and beside each"),
         "{e}"
     );
     assert!(
@@ -269,11 +269,12 @@ fn a_kneed_walker_entry_of_the_wrong_sign_is_named() {
 }
 
 /// A floating walker (crossed_frames_flight: hip position and both frames' angles) whose relabel
-/// turns the new stance frame the wrong way leaves no contact where the strike was. That was not
-/// checked (the model derived); it is refused, at the entry at fault, naming the contact nearest
-/// that place. A wrong shift along the slope is refused too, at the relabel.
+/// leaves its stance contact away from where the strike was: the new stance frame turned the
+/// wrong way, or by a quarter (the cross looks the same, but the stance equations load another
+/// spoke), or shifted the wrong way along the slope. These derived (nothing was compared, or
+/// any contact at that place was taken); they are refused, naming the stance contact's place.
 #[test]
-fn a_floating_walker_relabel_that_leaves_no_contact_at_the_strike_is_refused() {
+fn a_floating_walker_relabel_that_moves_the_stance_contact_is_refused() {
     let path = concat!(
         env!("CARGO_MANIFEST_DIR"),
         "/../models/crossed_frames_flight.toml"
@@ -281,6 +282,7 @@ fn a_floating_walker_relabel_that_leaves_no_contact_at_the_strike_is_refused() {
     let plain = std::fs::read_to_string(path).unwrap();
     let derive = |src: &str| derives_as("crossed_frames_flight.toml", src);
     derive(&plain).unwrap();
+    let moved = "the stance contact `frame1_tip0` is, after the relabel, at x = ";
     let src = edited(
         &plain,
         "theta1 = \"frame2.theta\"",
@@ -288,19 +290,50 @@ fn a_floating_walker_relabel_that_leaves_no_contact_at_the_strike_is_refused() {
     );
     let e = derive(&src).unwrap_err();
     assert!(
-        e.contains(
-            "no contact is, after the relabel, where the striking contact `frame2_tip0` was"
-        ) && e.contains("the nearest, `"),
+        e.contains(moved) && e.contains("where the striking contact `frame2_tip0` was"),
         "{e}"
     );
     assert_blames(&e, "theta1", "frame2.theta");
+    for wrong in [
+        "theta1 = \"frame2.theta + pi/2\"",
+        "theta1 = \"frame2.theta + pi\"",
+    ] {
+        let src = edited(&plain, "theta1 = \"frame2.theta\"", wrong);
+        let e = derive(&src).unwrap_err();
+        assert!(e.contains(moved), "{wrong}: {e}");
+    }
     let src = edited(
         &plain,
         "x = \"frame2.x - strike.x\"",
         "x = \"frame2.x + strike.x\"",
     );
     let e = derive(&src).unwrap_err();
-    assert!(e.contains("no contact is, after the relabel, where"), "{e}");
+    assert!(e.contains(moved), "{e}");
+}
+
+/// A walker whose stance point is no contact (`derive/tests/models/telescopic_frames.toml`: the
+/// stance spoke's tip is pinned but not a contact) is compared by its mass distribution alone:
+/// its own relabel passes, one that turns the new stance frame by a quarter about its tip (the
+/// hub moves) does not. That derived: nothing at all was compared.
+#[test]
+fn a_walker_whose_stance_point_is_no_contact_is_compared_by_its_mass() {
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/models/telescopic_frames.toml"
+    );
+    let plain = std::fs::read_to_string(path).unwrap();
+    let derive = |src: &str| derives_as("telescopic_frames.toml", src);
+    derive(&plain).unwrap();
+    let turned = edited(
+        &plain,
+        "theta1 = \"frame2.theta\"",
+        "theta1 = \"frame2.theta + pi/2\"",
+    );
+    let e = derive(&turned).unwrap_err();
+    assert!(
+        e.contains("is not the walker before it") && e.contains("its mass is"),
+        "{e}"
+    );
 }
 
 /// `src` with the relabel entry the error `e` blames replaced by the one it suggests.

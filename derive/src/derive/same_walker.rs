@@ -22,15 +22,18 @@
 //! first failure; where a value is missing (a parameter whose limit was taken) or not finite,
 //! nothing is checked. The posture itself is checked first (`strike_posture.rs`).
 //!
-//! The new stance contact is the contact the relabel puts at the origin, where the striking
-//! contact was. A relabel that puts none there is refused (a floating walker's with its new
-//! stance frame turned the wrong way derived before, as nothing was compared), unless the walker
-//! before it has no contact at its stance point either (a model whose stance point is no
-//! contact), which is not checked.
+//! The stance contact, the contact at the origin at the posture, must be at the origin after the
+//! relabel too: it is the striking contact renamed, and the stance equations pin or load it. A
+//! relabel that puts it elsewhere is refused, even where another contact lands there (a cross
+//! turned by a quarter looks the same). Floating walkers' relabels that turned the new stance
+//! frame the wrong way or by a quarter, or shifted it the wrong way, derived before this: either
+//! nothing was compared or any contact at the origin was taken. A walker whose stance point is
+//! no contact is compared by its mass distribution alone, seen from the origin after the
+//! relabel; where its contacts are says nothing without one at the stance point.
 //!
 //! The refusal points at the entry at fault where one alone is: the one entry that, replaced by
-//! some body's angle (plain or negated; the bodies it names first), passes the whole check,
-//! every other entry kept. The error suggests that replacement, which is written as a relabel
+//! some body's angle (plain or negated; the bodies it names first), passes the whole check with
+//! something compared, every other entry kept. The error suggests that replacement, which is written as a relabel
 //! entry is (`theta2 = "-leg2.theta"` is named, with `theta2 = "leg1.theta"`). Where the walker
 //! has a symmetry the check cannot see past, the suggestion passes but may differ from the entry
 //! meant by that symmetry (the crossed frames' quarter turn). Where no entry or several do
@@ -45,6 +48,7 @@
 use super::at_defaults::{Values, NEAR_GUESS};
 use super::at_posture::{apart, short, shown, Numbers, Point};
 use super::{ContactEq, DeriveError, Equations};
+use crate::expr::Expr;
 use crate::model::{Expression, Model};
 
 /// Agreement asked of lengths (a fraction of the walker's size at the posture) and of masses and
@@ -83,9 +87,9 @@ pub(crate) fn check(model: &Model, eq: &Equations) -> Result<(), DeriveError> {
 enum Mismatch {
     /// The mass distribution.
     Mass { before: Moments, after: Moments },
-    /// No contact after it where the striking contact was (the new stance contact's place, the
-    /// origin after the relabel): the contact nearest there and its place \[m\].
-    Unplaced { nearest: Option<(String, [f64; 2])> },
+    /// The stance contact (at the origin before it) away from the origin after it, where the
+    /// striking contact was and the new stance contact must be: its name and place \[m\].
+    Unplaced { stance: String, at: [f64; 2] },
     /// A contact after it that is where no contact was before it.
     Contact { name: String, at: [f64; 2] },
 }
@@ -98,7 +102,7 @@ fn relabel(
 ) -> Result<(), DeriveError> {
     let eq = num.eq;
     let directions = directions(num);
-    let Some(failure) = first_failure(num, strike, &directions, None) else {
+    let Err(failure) = first_failure(num, strike, &directions, None) else {
         return Ok(());
     };
     let Failure {
@@ -107,7 +111,8 @@ fn relabel(
         along,
         size,
         problem,
-    } = &failure;
+        ..
+    } = &*failure;
     // Reported at the entry at fault where one alone is, else at the relabel's first.
     let fault = entry_at_fault(num, strike, &directions, &failure, entries).and_then(|f| {
         let entry = entries
@@ -151,20 +156,13 @@ fn relabel(
                  relabel, but {m1} kg, x = {x1} m, z = {z1} m and {j1} kg m^2 after it"
             )
         }
-        Mismatch::Unplaced { nearest } => {
-            let nearest = nearest.as_ref().map_or(String::new(), |(name, at)| {
-                format!(
-                    ": the nearest, `{name}`, is at x = {} m, z = {} m from there",
-                    short(at[0]),
-                    short(at[1])
-                )
-            });
-            format!(
-                "no contact is, after the relabel, where the striking contact `{}` was (where \
-                 the new stance contact must be){nearest}",
-                strike.name
-            )
-        }
+        Mismatch::Unplaced { stance, at } => format!(
+            "the stance contact `{stance}` is, after the relabel, at x = {} m, z = {} m from where \
+             the striking contact `{}` was, where the new stance contact must be",
+            short(at[0]),
+            short(at[1]),
+            strike.name
+        ),
         Mismatch::Contact { name, at } => format!(
             "contact `{name}` is, after the relabel, at x = {} m, z = {} m from the new stance \
              contact, where no contact was before it",
@@ -178,8 +176,8 @@ fn relabel(
             (
                 format!(
                     "; the relabel entry `{first}` is the one at fault: it gives {} there, and \
-                     `{first} = \"{written}\"` ({} there) passes this check at every posture \
-                     and beside it, every other entry kept",
+                     `{first} = \"{written}\"` ({} there) passes this check at each posture \
+                     tried and beside each, every other entry kept",
                     short(f.gives),
                     short(f.would),
                 ),
@@ -243,6 +241,8 @@ struct Failure {
     d: Point,
     /// The configuration: the posture or a point beside it.
     q: Point,
+    /// The posture.
+    q0: Point,
     /// Beside the posture: the direction's name and the step along it [rad or m].
     along: Option<(String, f64)>,
     /// The walker's size at the posture [m].
@@ -252,14 +252,16 @@ struct Failure {
 
 /// The first point where the relabel (with `swap`, one entry replaced) makes the walker after
 /// the strike another walker: every posture first, then beside each (a walker that differs at
-/// the posture is named there, where the numbers say the most). `None` where it never does.
+/// the posture is named there, where the numbers say the most). Else how many points were
+/// compared (none where every value was missing).
 fn first_failure(
     num: &Numbers,
     strike: &ContactEq,
     directions: &[(String, Vec<f64>)],
     swap: Option<&Swap>,
-) -> Option<Failure> {
+) -> Result<usize, Box<Failure>> {
     let eq = num.eq;
+    let mut compared = 0;
     for (s, beside_too) in (0..NEAR_GUESS)
         .map(|s| (s, false))
         .chain((0..NEAR_GUESS).map(|s| (s, true)))
@@ -277,26 +279,19 @@ fn first_failure(
         if struck.is_none_or(|p| p[0].abs() <= TOL * size && p[1].abs() <= TOL * size) {
             continue;
         }
-        // A missing value checks nothing. A walker with a contact at its stance point (the
-        // origin) before the relabel needs one there after it: a relabel that leaves none where
-        // the strike was is another walker. (One whose stance point is no contact has nothing
-        // to find there, and is not checked.)
-        let Some(after0) = relabelled(num, &q0, swap) else {
-            continue;
-        };
-        let Some(partner) = partner_in(num, &after0, size) else {
-            if partner_in(num, &q0, size).is_none() {
-                continue;
+        let partner = match placed(num, &q0, size, swap) {
+            Placed::Missing => continue,
+            Placed::Away { stance, at } => {
+                return Err(Box::new(Failure {
+                    d,
+                    q: q0.clone(),
+                    q0,
+                    along: None,
+                    size,
+                    problem: Mismatch::Unplaced { stance, at },
+                }))
             }
-            return Some(Failure {
-                d,
-                q: q0,
-                along: None,
-                size,
-                problem: Mismatch::Unplaced {
-                    nearest: nearest_contact(num, &after0),
-                },
-            });
+            Placed::Stance(partner) => partner,
         };
         let beside = directions
             .iter()
@@ -314,18 +309,56 @@ fn first_failure(
             });
         let at = (!beside_too).then(|| (None, q0.clone()));
         for (along, q) in at.into_iter().chain(beside) {
-            if let Some(problem) = mismatch(num, strike, partner, &q, size, swap) {
-                return Some(Failure {
-                    d,
-                    q,
-                    along,
-                    size,
-                    problem,
-                });
+            match mismatch(num, strike, partner, &q, size, swap) {
+                Compared::Same => compared += 1,
+                Compared::Missing => {}
+                Compared::Differs(problem) => {
+                    return Err(Box::new(Failure {
+                        d,
+                        q,
+                        q0,
+                        along,
+                        size,
+                        problem,
+                    }))
+                }
             }
         }
     }
-    None
+    Ok(compared)
+}
+
+/// Where the relabel at the posture leaves the stance contact.
+enum Placed {
+    /// A value is missing: nothing to check.
+    Missing,
+    /// The stance contact (`None`: the stance point is no contact) is at the origin after the
+    /// relabel too, as the striking contact renamed.
+    Stance(Option<usize>),
+    /// It is elsewhere: its name and place \[m\].
+    Away { stance: String, at: [f64; 2] },
+}
+
+/// Where the relabel (with `swap`) puts the stance contact, the contact at the origin at the
+/// posture `q0`. The stance equations pin or load that contact, so after the strike it must be
+/// where the striking contact was, at the origin: another contact there (a cross turned by a
+/// quarter) is another walker.
+fn placed(num: &Numbers, q0: &Point, size: f64, swap: Option<&Swap>) -> Placed {
+    let Some(after) = relabelled(num, q0, swap) else {
+        return Placed::Missing;
+    };
+    let Some(k) = partner_in(num, q0, size) else {
+        return Placed::Stance(None);
+    };
+    let contact = &num.eq.contacts[k];
+    match num.contact(contact, &after) {
+        None => Placed::Missing,
+        Some(p) if p[0].abs() <= TOL * size && p[1].abs() <= TOL * size => Placed::Stance(Some(k)),
+        Some(at) => Placed::Away {
+            stance: contact.name.clone(),
+            at,
+        },
+    }
 }
 
 /// One relabel entry replaced by a body's angle, plain or negated: `coordinate = "body.theta"`.
@@ -390,15 +423,27 @@ fn entry_at_fault(
         let named = |b: &usize| source.contains(&format!("{}.theta", eq.bodies[*b].name));
         let (mut bodies, others): (Vec<usize>, Vec<usize>) = (0..eq.bodies.len()).partition(named);
         bodies.extend(others);
+        // Bodies turning with the same angle give the same candidates: the first of them.
+        let mut angles: Vec<&Expr> = Vec::new();
+        bodies.retain(|&b| {
+            let angle = &eq.bodies[b].angle;
+            let new = !angles.contains(&angle);
+            angles.push(angle);
+            new
+        });
         let fixing = bodies
             .into_iter()
             .flat_map(|body| [1.0, -1.0].map(|sign| Swap { entry, body, sign }))
             // One that changes nothing where the relabel fails cannot mend it.
             .filter_map(|swap| {
                 let would = swap.value(num, &failure.q)?;
-                ((would - gives).abs() > TOL * failure.size).then_some((swap, would))
+                ((would - gives).abs() > 1e-12 * (1.0 + gives.abs())).then_some((swap, would))
             })
-            .find(|(swap, _)| first_failure(num, strike, directions, Some(swap)).is_none());
+            // Where the relabel fails first, then everywhere, with something compared.
+            .filter(|(swap, _)| mends_at(num, strike, failure, swap))
+            .find(|(swap, _)| {
+                matches!(first_failure(num, strike, directions, Some(swap)), Ok(n) if n > 0)
+            });
         if let Some((swap, would)) = fixing {
             if found.is_some() {
                 return None;
@@ -409,24 +454,24 @@ fn entry_at_fault(
     found
 }
 
-/// The contact that the striking one is after the relabel: the first at the origin in the
-/// configuration `after` the relabel at the posture (the new stance contact; where a wrong
-/// relabel puts two there, either gives the same place at the posture). `None` where none is.
-fn partner_in(num: &Numbers, after: &Point, size: f64) -> Option<usize> {
-    let eq = num.eq;
-    (0..eq.contacts.len()).find(|&k| {
-        num.contact(&eq.contacts[k], after)
-            .is_some_and(|p| p[0].abs() <= TOL * size && p[1].abs() <= TOL * size)
-    })
+/// Whether `swap` makes the walker the same at the point where the relabel fails.
+fn mends_at(num: &Numbers, strike: &ContactEq, failure: &Failure, swap: &Swap) -> bool {
+    match placed(num, &failure.q0, failure.size, Some(swap)) {
+        Placed::Stance(partner) => matches!(
+            mismatch(num, strike, partner, &failure.q, failure.size, Some(swap)),
+            Compared::Same
+        ),
+        Placed::Missing | Placed::Away { .. } => false,
+    }
 }
 
-/// The contact nearest the origin in the configuration `after` the relabel, and its place \[m\].
-fn nearest_contact(num: &Numbers, after: &Point) -> Option<(String, [f64; 2])> {
-    num.eq
-        .contacts
-        .iter()
-        .filter_map(|c| Some((c.name.clone(), num.contact(c, after)?)))
-        .min_by(|(_, a), (_, b)| a[0].hypot(a[1]).total_cmp(&b[0].hypot(b[1])))
+/// The first contact at the origin in the configuration `q` \[m\]; `None` where none is.
+fn partner_in(num: &Numbers, q: &Point, size: f64) -> Option<usize> {
+    let eq = num.eq;
+    (0..eq.contacts.len()).find(|&k| {
+        num.contact(&eq.contacts[k], q)
+            .is_some_and(|p| p[0].abs() <= TOL * size && p[1].abs() <= TOL * size)
+    })
 }
 
 /// The configuration after the relabel, `R(q)` (with `swap`, one entry replaced).
@@ -447,25 +492,54 @@ fn relabelled(num: &Numbers, q: &Point, swap: Option<&Swap>) -> Option<Point> {
         .collect()
 }
 
-/// What differs between the walker at `q` and the walker at `R(q)`, the one moved so that its
-/// contact `partner` is where the striking contact was; `None` where nothing does or a value is
-/// missing. (A pinned walker's stance contact is at the origin, so the walker before is seen
-/// from the striking contact; a floating walker's relabel moves it along the slope only, and
-/// its new stance contact keeps the striking contact's height.)
+/// The outcome of comparing the walker at a point with the walker after the relabel there.
+enum Compared {
+    /// The same walker.
+    Same,
+    /// A value is missing or not finite: nothing compared.
+    Missing,
+    /// Another walker: what differs.
+    Differs(Mismatch),
+}
+
+/// The walker at `q` against the walker at `R(q)`, the one moved so that its contact `partner`
+/// is where the striking contact was. (A pinned walker's stance contact is at the origin, so
+/// the walker before is seen from the striking contact; a floating walker's relabel moves it
+/// along the slope only, and its new stance contact keeps the striking contact's height.) A
+/// walker whose stance point is no contact (`partner` `None`) is compared by its mass
+/// distribution alone, seen from the origin after the relabel: where its contacts are says
+/// nothing without a contact of its own at the stance point.
 fn mismatch(
     num: &Numbers,
     strike: &ContactEq,
-    partner: usize,
+    partner: Option<usize>,
     q: &Point,
     size: f64,
     swap: Option<&Swap>,
-) -> Option<Mismatch> {
+) -> Compared {
+    match compare(num, strike, partner, q, size, swap) {
+        None => Compared::Missing,
+        Some(None) => Compared::Same,
+        Some(Some(problem)) => Compared::Differs(problem),
+    }
+}
+
+/// [`mismatch`]: `None` where a value is missing, else what differs, if anything.
+fn compare(
+    num: &Numbers,
+    strike: &ContactEq,
+    partner: Option<usize>,
+    q: &Point,
+    size: f64,
+    swap: Option<&Swap>,
+) -> Option<Option<Mismatch>> {
     let eq = num.eq;
     let after = &relabelled(num, q, swap)?;
-    let (struck, new_stance) = (
-        num.contact(strike, q)?,
-        num.contact(&eq.contacts[partner], after)?,
-    );
+    let struck = num.contact(strike, q)?;
+    let new_stance = match partner {
+        Some(k) => num.contact(&eq.contacts[k], after)?,
+        None => [0.0; 2],
+    };
     let origin = [struck[0] - new_stance[0], struck[1] - new_stance[1]];
     let moments = |q: &Point, o: [f64; 2]| -> Option<Moments> {
         eq.bodies.iter().try_fold(Moments::default(), |m, b| {
@@ -481,10 +555,13 @@ fn mismatch(
     };
     let (before, moved) = (moments(q, origin)?, moments(after, [0.0; 2])?);
     if !before.agrees(&moved, size) {
-        return Some(Mismatch::Mass {
+        return Some(Some(Mismatch::Mass {
             before,
             after: moved,
-        });
+        }));
+    }
+    if partner.is_none() {
+        return Some(None);
     }
     let places = |q: &Point, o: [f64; 2]| -> Option<Vec<[f64; 2]>> {
         eq.contacts
@@ -503,14 +580,14 @@ fn mismatch(
         match k {
             Some(k) => taken[k] = true,
             None => {
-                return Some(Mismatch::Contact {
+                return Some(Some(Mismatch::Contact {
                     name: c.name.clone(),
                     at: *p,
-                })
+                }))
             }
         }
     }
-    None
+    Some(None)
 }
 
 /// A walker's mass distribution seen from a point: its mass [kg], first moment [kg m] and
