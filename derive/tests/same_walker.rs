@@ -10,8 +10,13 @@ use walker_derive::model::parse_model;
 const FILE: &str = "compass_gait.toml";
 
 fn compass_gait() -> String {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../models/compass_gait.toml");
-    std::fs::read_to_string(path).unwrap()
+    model_text("../models/compass_gait.toml")
+}
+
+/// The text of the model file at `path`, relative to this crate.
+fn model_text(path: &str) -> String {
+    let path = format!("{}/{path}", env!("CARGO_MANIFEST_DIR"));
+    std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path}: {e}"))
 }
 
 /// The compass gait with `from` (which occurs once) replaced by `to`.
@@ -172,11 +177,7 @@ fn every_shipped_model_is_the_same_walker_after_its_strike() {
 /// and multiplier -6.22, then every strike ended as a relabel mismatch.)
 #[test]
 fn a_relabel_that_straightens_a_bent_knee_is_refused_beside_the_posture() {
-    let path = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/tests/refused/kneed_walker_attempt.toml"
-    );
-    let src = std::fs::read_to_string(path).unwrap();
+    let src = model_text("tests/refused/kneed_walker_attempt.toml");
     let file = "kneed_walker_attempt.toml";
     let model = parse_model(file, &src).unwrap_or_else(|e| panic!("{e}"));
     let e = walker_derive::derive_equations(&model)
@@ -255,8 +256,7 @@ fn a_relabel_wrong_in_two_entries_blames_neither() {
 /// derives.
 #[test]
 fn a_kneed_walker_entry_of_the_wrong_sign_is_named() {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../models/kneed_walker.toml");
-    let plain = std::fs::read_to_string(path).unwrap();
+    let plain = model_text("../models/kneed_walker.toml");
     let src = edited(
         &plain,
         "theta2 = \"thigh1.theta\"",
@@ -275,11 +275,7 @@ fn a_kneed_walker_entry_of_the_wrong_sign_is_named() {
 /// any contact at that place was taken); they are refused, naming the stance contact's place.
 #[test]
 fn a_floating_walker_relabel_that_moves_the_stance_contact_is_refused() {
-    let path = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../models/crossed_frames_flight.toml"
-    );
-    let plain = std::fs::read_to_string(path).unwrap();
+    let plain = model_text("../models/crossed_frames_flight.toml");
     let derive = |src: &str| derives_as("crossed_frames_flight.toml", src);
     derive(&plain).unwrap();
     let moved = "the stance contact `frame1_tip0` is, after the relabel, at x = ";
@@ -317,11 +313,7 @@ fn a_floating_walker_relabel_that_moves_the_stance_contact_is_refused() {
 /// hub moves) does not. That derived: nothing at all was compared.
 #[test]
 fn a_walker_whose_stance_point_is_no_contact_is_compared_by_its_mass() {
-    let path = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/tests/models/telescopic_frames.toml"
-    );
-    let plain = std::fs::read_to_string(path).unwrap();
+    let plain = model_text("tests/models/telescopic_frames.toml");
     let derive = |src: &str| derives_as("telescopic_frames.toml", src);
     derive(&plain).unwrap();
     let turned = edited(
@@ -391,8 +383,7 @@ fn a_posture_not_at_its_descriptor_is_refused() {
 /// not -pi/8 to nine digits) is where a search starts, and does not make the posture wrong.
 #[test]
 fn a_rough_guess_does_not_make_a_one_angle_posture_wrong() {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../models/rimless_wheel.toml");
-    let src = std::fs::read_to_string(path).unwrap();
+    let src = model_text("../models/rimless_wheel.toml");
     assert!(!src.contains("[cycle]"));
     let src = format!("{src}\n[cycle]\nguess = {{ theta = -0.39, theta_dot = 1.2 }}\n");
     let model = parse_model("rimless_wheel.toml", &src).unwrap_or_else(|e| panic!("{e}"));
@@ -442,8 +433,7 @@ fn valid_edits_are_not_refused() {
     ] {
         derives(&src).unwrap_or_else(|e| panic!("{what}: {e}"));
     }
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../models/rimless_wheel.toml");
-    let wheel = std::fs::read_to_string(path).unwrap();
+    let wheel = model_text("../models/rimless_wheel.toml");
     let radian = edited(
         &wheel,
         "expr = \"theta\"\nunit = \"rad\"",

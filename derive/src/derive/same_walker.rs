@@ -33,10 +33,10 @@
 //!
 //! The refusal points at the entry at fault where one alone is: the one entry that, replaced by
 //! some body's angle (plain or negated; the bodies it names first), passes the whole check with
-//! something compared, every other entry kept. The error suggests that replacement, which is written as a relabel
-//! entry is (`theta2 = "-leg2.theta"` is named, with `theta2 = "leg1.theta"`). Where the walker
-//! has a symmetry the check cannot see past, the suggestion passes but may differ from the entry
-//! meant by that symmetry (the crossed frames' quarter turn). Where no entry or several do
+//! something compared, every other entry kept. The error suggests that replacement, written as
+//! a relabel entry (`theta2 = "-leg2.theta"` is named, with `theta2 = "leg1.theta"`). Where the
+//! walker has a symmetry the check cannot see past, the suggestion passes but may differ from
+//! the entry meant by that symmetry (the crossed frames' quarter turn). Where no entry or several do
 //! (swapped legs that differ, a leg straightened through a bent knee, two wrong entries), the
 //! refusal is at the relabel's first entry and says what a relabel must do.
 //!
@@ -395,8 +395,8 @@ struct Fault {
 }
 
 /// The relabel entry at fault: the one entry that, replaced by some body's angle (plain or
-/// negated), makes the relabel pass the whole check (every posture and beside each), every
-/// other entry kept. `None` where no entry does or more than one does: a walker whose swapped
+/// negated), makes the relabel pass the whole check (every posture and beside each, with
+/// something compared), every other entry kept. `None` where no entry does or more than one does: a walker whose swapped
 /// legs differ has no entry to blame, and neither has a relabel wrong in two entries. Body
 /// angles are what a relabel is written in, so the one found is also a way to write the entry;
 /// the bodies the entry names are tried first (a sign slip is the likeliest), since where the
