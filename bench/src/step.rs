@@ -104,6 +104,12 @@ pub(crate) fn per_call(min_seconds: f64, mut f: impl FnMut() -> f64) -> f64 {
     rounds[ROUNDS / 2]
 }
 
+/// The middle value of `v` (sorted here; the upper of the two middle ones of an even count).
+pub(crate) fn middle(v: &mut [f64]) -> f64 {
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
+}
+
 /// Our step at one tolerance.
 struct Ours {
     cpu_s: f64,
@@ -392,11 +398,7 @@ fn flows(p: &cf::Params, min_seconds: f64) {
         }));
         ratios.push(t_gen[t_gen.len() - 1] / t_hand[t_hand.len() - 1]);
     }
-    let median = |v: &mut Vec<f64>| {
-        v.sort_by(f64::total_cmp);
-        v[v.len() / 2]
-    };
-    let (ratio, t_gen, t_hand) = (median(&mut ratios), median(&mut t_gen), median(&mut t_hand));
+    let (ratio, t_gen, t_hand) = (middle(&mut ratios), middle(&mut t_gen), middle(&mut t_hand));
     let (mut z, mut zdot) = ([0.0; 8], [0.0; 8]);
     let t_both = per_call(min_seconds, || {
         let mut d = [0.0; 4];

@@ -6,10 +6,10 @@
 //! It bounds the guards' share of the step in time, where instruction counts overstate what
 //! saving instructions gives (docs/simulation-speed.md, the eleventh session).
 
-use crate::step::per_call;
+use crate::step::{middle, per_call};
 use std::hint::black_box;
 use walker_sim::hybrid::{self, Options, StepOutcome};
-use walker_sim::integrate::{self, Arming, Integrator, NoGuards, Tolerances};
+use walker_sim::integrate::{Arming, Integrator, NoGuards};
 use walker_sim::model::{State, Walker};
 
 /// The crossed frames' state: two angles and their rates.
@@ -42,14 +42,7 @@ pub fn report(
                 "the cycle's step does not end in a heel strike: {out:?}"
             ));
         };
-        let plain = integrate::Options {
-            tol: Tolerances { rtol, atol },
-            h_max: opts.h_max,
-            max_steps: opts.max_integrator_steps,
-            method: opts.method,
-            ..integrate::Options::default()
-        };
-        let mut integ = Integrator::<Y>::new(plain);
+        let mut integ = Integrator::<Y>::new(opts.integrator(false));
         let ode = |_t: f64, y: &Y, dy: &mut Y| w.phase_flow(0, y, dy);
         let integrate = |integ: &mut Integrator<Y>| {
             integ
@@ -80,11 +73,7 @@ pub fn report(
             }));
             plains.push(per_call(min_seconds / 3.0, || integrate(&mut integ)));
         }
-        let median = |mut v: Vec<f64>| {
-            v.sort_by(f64::total_cmp);
-            v[v.len() / 2]
-        };
-        let (step, plain) = (median(steps), median(plains));
+        let (step, plain) = (middle(&mut steps), middle(&mut plains));
         println!(
             "| {rtol:.0e} | {:.2} ({}) | {:.2} ({evals}) | {:.2} | {:.0} % |",
             step * 1e6,

@@ -109,8 +109,9 @@ impl Options {
         }
     }
 
-    /// The integrator's options; `observed`: the caller records the trajectory.
-    fn integrator(&self, observed: bool) -> integrate::Options {
+    /// The integrator's options a step's phases run with; `observed`: the caller records the
+    /// trajectory.
+    pub fn integrator(&self, observed: bool) -> integrate::Options {
         integrate::Options {
             tol: Tolerances {
                 rtol: self.rtol,
