@@ -2,14 +2,12 @@
 //! of a grid, comparing output files byte for byte.
 
 use crate::cli::walker;
+use crate::TempDir;
 use std::path::{Path, PathBuf};
 
-/// A fresh, empty directory under the system's temporary directory.
-pub fn temp_dir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("walker-grid-test-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
+/// A fresh, empty directory under the system's temporary directory, removed when dropped.
+pub fn temp_dir(name: &str) -> TempDir {
+    TempDir::new(&format!("grid-test-{name}"))
 }
 
 /// `walker ARGS... --out DIR --quiet --shard I/N` for every I; the shard files, in shard order.

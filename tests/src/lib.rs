@@ -9,6 +9,8 @@ pub mod grid;
 pub mod reference;
 pub use reference::reference;
 pub mod telescopic;
+pub mod temp;
+pub use temp::{TempDir, TempFile};
 
 /// xorshift64* : a tiny seeded generator, so every test sees the same "random" points.
 #[derive(Clone, Debug)]

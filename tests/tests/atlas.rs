@@ -8,6 +8,7 @@ use walker_tests::cli::{json, walker};
 use walker_tests::grid::{
     assert_same_files, edit_header, edited_copies, merge, run_shards, temp_dir, with_spec,
 };
+use walker_tests::TempDir;
 
 const GRID: [&str; 6] = [
     "atlas",
@@ -20,7 +21,7 @@ const GRID: [&str; 6] = [
 const STEM: &str = "compass_gait_atlas_gamma_mh";
 const FILES: [&str; 4] = ["csv", "json", "svg", "png"];
 
-fn unsharded(args: &[&str], name: &str) -> PathBuf {
+fn unsharded(args: &[&str], name: &str) -> TempDir {
     let d = temp_dir(name);
     let mut a = args.to_vec();
     a.extend(["--out", d.to_str().unwrap(), "--quiet"]);
@@ -72,7 +73,8 @@ fn a_merge_keeps_the_finished_work_already_in_out() {
     let lines = |p: &std::path::Path| std::fs::read_to_string(p).unwrap().lines().count();
     let before = lines(&points);
     assert_eq!(before, 12);
-    let files = run_shards(&GRID, &temp_dir("atlas-merge-keeps-shards"), 2);
+    let shards = temp_dir("atlas-merge-keeps-shards");
+    let files = run_shards(&GRID, &shards, 2);
     merge(&out, &files).unwrap();
     assert_eq!(lines(&points), before + 15);
     merge(&out, &files).unwrap();

@@ -11,6 +11,7 @@ use walker_sim::model::{State, Walker};
 use walker_sim::progress::{NoProgress, Progress};
 use walker_tests::alloc_count;
 use walker_tests::cli::{cycle_section, json, walker, NAMES};
+use walker_tests::{TempDir, TempFile};
 
 #[global_allocator]
 static GLOBAL: alloc_count::Counting = alloc_count::Counting;
@@ -26,18 +27,14 @@ fn starts() -> Vec<[f64; 4]> {
     ]
 }
 
-/// A temporary file with `text`, unique per test.
-fn file(name: &str, text: &str) -> std::path::PathBuf {
+/// A temporary file with `text`, unique per test (removed when dropped).
+fn file(name: &str, text: &str) -> TempFile {
     file_of_bytes(name, text.as_bytes())
 }
 
-/// A temporary file with `bytes` (text or not), unique per test.
-fn file_of_bytes(name: &str, bytes: &[u8]) -> std::path::PathBuf {
-    let dir = std::env::temp_dir().join(format!("walker-batch-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let p = dir.join(name);
-    std::fs::write(&p, bytes).unwrap();
-    p
+/// A temporary file with `bytes` (text or not), unique per test (removed when dropped).
+fn file_of_bytes(name: &str, bytes: &[u8]) -> TempFile {
+    TempFile::new(name, bytes)
 }
 
 /// CSV of `rows` with the columns in the order `order` (indices into NAMES); numbers written
@@ -427,8 +424,7 @@ fn per_start(v: &Value) -> Vec<Value> {
 #[test]
 fn a_batch_with_out_keeps_each_start_and_a_run_started_again_walks_only_the_missing_ones() {
     let path = file("kept.csv", &csv([0, 1, 2, 3], &starts()));
-    let dir = std::env::temp_dir().join(format!("walker-batch-kept-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
+    let dir = TempDir::new("batch-kept");
     let out = ["--out", dir.to_str().unwrap()];
     let fresh = batch_json(&path, "6", &[]);
     let first = batch_json(&path, "6", &out);
@@ -506,7 +502,6 @@ fn a_batch_with_out_keeps_each_start_and_a_run_started_again_walks_only_the_miss
         (changed["walked"].as_u64(), changed["reused"].as_u64()),
         (Some(1), Some(2))
     );
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 /// Two starts files of one name, in two folders, run into one --out share its points file: each
@@ -514,8 +509,7 @@ fn a_batch_with_out_keeps_each_start_and_a_run_started_again_walks_only_the_miss
 /// by row alone, the third run walked all its starts again).
 #[test]
 fn starts_files_of_one_name_keep_their_starts_apart() {
-    let base = std::env::temp_dir().join(format!("walker-batch-samename-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&base);
+    let base = TempDir::new("batch-samename");
     let mut other = starts();
     for r in &mut other {
         r[2] *= 1.02;
@@ -535,14 +529,12 @@ fn starts_files_of_one_name_keep_their_starts_apart() {
     assert_eq!(walked(&b), Some(3));
     assert_eq!(walked(&a), Some(0));
     assert_eq!(walked(&b), Some(0));
-    let _ = std::fs::remove_dir_all(&base);
 }
 
 #[test]
 fn the_text_output_says_where_the_starts_are_kept() {
     let path = file("kepttext.csv", &csv([0, 1, 2, 3], &starts()));
-    let dir = std::env::temp_dir().join(format!("walker-batch-kepttext-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
+    let dir = TempDir::new("batch-kepttext");
     let args = [
         "batch",
         "crossed_frames",
@@ -566,5 +558,4 @@ fn the_text_output_says_where_the_starts_are_kept() {
     );
     // No rate over steps this run did not take.
     assert!(!again.contains("steps/s"), "{again}");
-    let _ = std::fs::remove_dir_all(&dir);
 }

@@ -5,6 +5,7 @@
 use std::path::{Path, PathBuf};
 use walker_tests::cli::{json, walker};
 use walker_tests::grid::{assert_same_files, edit_header, merge, run_shards, temp_dir};
+use walker_tests::TempDir;
 
 /// 15 values in blocks of 4 (4 blocks, the last of 3), across the compass gait's first flip (at
 /// 0.0766): the last block starts on the period-2 branch.
@@ -24,7 +25,7 @@ const FIGURE: &str = "compass_gait_bifurcation_gamma";
 const FILES: [&str; 4] = ["csv", "json", "svg", "png"];
 const POINTS: &str = "compass_gait_gamma.bifurcation";
 
-fn unsharded(name: &str) -> PathBuf {
+fn unsharded(name: &str) -> TempDir {
     let dir = temp_dir(name);
     let mut a = GRID.to_vec();
     a.extend(["--out", dir.to_str().unwrap(), "--quiet", "--json"]);
@@ -49,10 +50,7 @@ fn sharded_and_merged_equals_unsharded() {
         let said = merge(&out, &files).unwrap();
         assert!(said.contains("bifurcation"), "{said}");
         assert_same_run(&whole, &out);
-        let _ = std::fs::remove_dir_all(&dir);
-        let _ = std::fs::remove_dir_all(&out);
     }
-    let _ = std::fs::remove_dir_all(&whole);
 }
 
 #[test]
@@ -86,9 +84,6 @@ fn an_interrupted_shard_resumes_from_its_finished_lines() {
     merge(&merged, &[path, shard1]).unwrap();
     let whole = unsharded("bif-resume-whole");
     assert_same_run(&whole, &merged);
-    for d in [dir, merged, whole] {
-        let _ = std::fs::remove_dir_all(d);
-    }
 }
 
 #[test]
@@ -125,6 +120,4 @@ fn merge_rejects_missing_foreign_and_incomplete_shards() {
         "{e}"
     );
     assert!(!out.join(format!("{FIGURE}.svg")).exists());
-    let _ = std::fs::remove_dir_all(&dir);
-    let _ = std::fs::remove_dir_all(&out);
 }

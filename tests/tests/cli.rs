@@ -675,8 +675,7 @@ fn bad_tolerances_are_usage_errors_on_simulate_cycle_and_sweep() {
 /// its own.
 #[test]
 fn a_sweep_at_another_atol_does_not_reuse_points_of_the_default() {
-    let dir = std::env::temp_dir().join(format!("walker-atol-sweep-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
+    let dir = walker_tests::TempDir::new("atol-sweep");
     let out = dir.to_str().unwrap();
     let sweep = |extra: &[&str]| {
         let mut args = vec![
