@@ -16,10 +16,13 @@ Python function of floats (the fastest form for solve_ivp with a 4-state system)
 root is located by SciPy itself (brentq on the dense output, to about 4 machine epsilons).
 
 Input: one JSON object on argv[1] with "m", "l", "I", "g", "phi", "eta", "x0" (post-impact state
-[theta1, theta2, theta1_dot, theta2_dot]), "rtols" (list), "atol", "min_seconds" (time each rtol
-at least this long). Prints one JSON object: {"scipy": version, "runs": [{"rtol", "cpu_s" (CPU
-seconds per step, time.process_time, the median of five rounds), "repeats", "nfev", "t_strike", "pre" (state at the
-strike)}]}.
+[theta1, theta2, theta1_dot, theta2_dot]), "rtols" (list), "atol". It first prints one JSON line,
+{"scipy": version, "runs": [{"rtol", "nfev", "t_strike", "pre" (state at the strike)}]}, then
+serves timing rounds so that the caller can alternate them with its own (both then see the
+machine in the same state, which drifts over seconds): each line read from stdin,
+{"run": k, "seconds": s}, times the step at rtols[k] for at least s CPU seconds (and at least
+three steps; after 10 ms of steps not timed, which warm the caches) and is answered with one line {"cpu_s": CPU seconds per step (time.process_time),
+"repeats": steps timed}. It ends at the end of its input.
 """
 
 import json
@@ -47,38 +50,41 @@ def main():
     strike.terminal = True
     strike.direction = -1.0
 
+    steps = {}
     runs = []
-    for rtol in a["rtols"]:
-        def one():
+    for k, rtol in enumerate(a["rtols"]):
+        def step(rtol=rtol):
             return solve_ivp(rhs, (0.0, 10.0), a["x0"], method="DOP853", rtol=rtol,
                              atol=a["atol"], events=strike)
 
-        sol = one()
+        sol = step()
         if sol.status != 1 or len(sol.t_events[0]) != 1:
             print(json.dumps({"error": f"no heel strike at rtol {rtol}: {sol.message}"}))
             sys.exit(1)
-        # The median of five rounds (as the Rust side does), each at least min_seconds / 5.
-        rounds, repeats = [], 0
-        for _ in range(5):
-            n, t0 = 0, time.process_time()
-            while True:
-                one()
-                n += 1
-                elapsed = time.process_time() - t0
-                if elapsed >= a["min_seconds"] / 5 and n >= 3:
-                    break
-            rounds.append(elapsed / n)
-            repeats += n
-        rounds.sort()
+        steps[k] = step
         runs.append({
             "rtol": rtol,
-            "cpu_s": rounds[2],
-            "repeats": repeats,
             "nfev": int(sol.nfev),
             "t_strike": float(sol.t_events[0][0]),
             "pre": [float(v) for v in sol.y_events[0][0]],
         })
-    print(json.dumps({"scipy": scipy.__version__, "runs": runs}))
+    print(json.dumps({"scipy": scipy.__version__, "runs": runs}), flush=True)
+    for line in sys.stdin:
+        ask = json.loads(line)
+        step, seconds = steps[ask["run"]], ask["seconds"]
+        # Untimed steps first for 10 ms, as the Rust side sizes its batches before each round:
+        # both rounds then start with the caches warm (the other side ran in between).
+        t0 = time.process_time()
+        while time.process_time() - t0 < 0.01:
+            step()
+        n, t0 = 0, time.process_time()
+        while True:
+            step()
+            n += 1
+            elapsed = time.process_time() - t0
+            if elapsed >= seconds and n >= 3:
+                break
+        print(json.dumps({"cpu_s": elapsed / n, "repeats": n}), flush=True)
 
 
 if __name__ == "__main__":

@@ -20,6 +20,7 @@ mod output;
 mod rename;
 mod report;
 mod run;
+mod scipy;
 mod step;
 mod step_parts;
 mod sympy;

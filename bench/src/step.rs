@@ -16,8 +16,8 @@
 
 use crate::hand::CrossedFrames;
 use crate::run::self_cpu;
+use crate::scipy::Scipy;
 use std::hint::black_box;
-use std::process::Command;
 use std::time::Instant;
 use walker_generated::crossed_frames as cf;
 use walker_sim::analysis::{find_cycle, CycleOptions};
@@ -42,8 +42,9 @@ pub struct StepArgs {
     /// Skip the SciPy baseline.
     #[arg(long)]
     no_scipy: bool,
-    /// Alternate SciPy's run and ours this many times; each round's ratio is taken from the two
-    /// runs next to each other, and the median round is reported with the range.
+    /// Passes over the tolerances: in each, SciPy's round and ours alternate five times per
+    /// tolerance (rounds of `--min-seconds` / 5); each round's ratio is taken from the two rounds
+    /// next to each other, and the median round is reported with the range.
     #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(u32).range(1..=50))]
     pairs: u32,
     /// Skip the 300-point sweep.
@@ -68,9 +69,15 @@ fn cpu_now(wall: &Instant) -> f64 {
 const ROUNDS: usize = 5;
 
 /// CPU seconds per call of `f`: the median over [`ROUNDS`] rounds of at least
-/// `min_seconds / ROUNDS` each. Calls run in batches that take about 10 ms, so reading the clock
-/// (a system call) weighs nothing.
-pub(crate) fn per_call(min_seconds: f64, mut f: impl FnMut() -> f64) -> f64 {
+/// `min_seconds / ROUNDS` each (see [`rounds`]).
+pub(crate) fn per_call(min_seconds: f64, f: impl FnMut() -> f64) -> f64 {
+    middle(&mut rounds(min_seconds / ROUNDS as f64, ROUNDS, f))
+}
+
+/// CPU seconds per call of `f` in each of `n` rounds of at least `seconds` each. Calls run in
+/// batches that take about 10 ms (sized first by calls not timed, which also warm the caches),
+/// so reading the clock (a system call) weighs nothing.
+pub(crate) fn rounds(seconds: f64, n: usize, mut f: impl FnMut() -> f64) -> Vec<f64> {
     let wall = Instant::now();
     let mut acc = 0.0;
     let mut batch = 1usize;
@@ -84,24 +91,23 @@ pub(crate) fn per_call(min_seconds: f64, mut f: impl FnMut() -> f64) -> f64 {
         }
         batch *= 2;
     }
-    let mut rounds = [0.0; ROUNDS];
-    for r in &mut rounds {
-        let (t0, mut calls) = (cpu_now(&wall), 0usize);
-        loop {
-            for _ in 0..batch {
-                acc += f();
+    let rounds = (0..n)
+        .map(|_| {
+            let (t0, mut calls) = (cpu_now(&wall), 0usize);
+            loop {
+                for _ in 0..batch {
+                    acc += f();
+                }
+                calls += batch;
+                let dt = cpu_now(&wall) - t0;
+                if dt >= seconds {
+                    break dt / calls as f64;
+                }
             }
-            calls += batch;
-            let dt = cpu_now(&wall) - t0;
-            if dt >= min_seconds / ROUNDS as f64 {
-                *r = dt / calls as f64;
-                break;
-            }
-        }
-    }
+        })
+        .collect();
     black_box(acc);
-    rounds.sort_by(f64::total_cmp);
-    rounds[ROUNDS / 2]
+    rounds
 }
 
 /// The middle value of `v` (sorted here; the upper of the two middle ones of an even count).
@@ -112,7 +118,6 @@ pub(crate) fn middle(v: &mut [f64]) -> f64 {
 
 /// Our step at one tolerance.
 struct Ours {
-    cpu_s: f64,
     rhs_evals: usize,
     accepted: usize,
     rejected: usize,
@@ -120,19 +125,15 @@ struct Ours {
     pre: Vec<f64>,
 }
 
-fn our_step(w: &dyn Walker, x: &State, opts: &Options, min_seconds: f64) -> Result<Ours, String> {
+/// Our step's counts, strike time and pre-impact state at one tolerance.
+fn our_step(w: &dyn Walker, x: &State, opts: &Options) -> Result<Ours, String> {
     let (out, stats) = hybrid::step_with_stats(w, x, opts);
     let StepOutcome::Strike { t, pre, .. } = out else {
         return Err(format!(
             "the cycle's step does not end in a heel strike: {out:?}"
         ));
     };
-    let cpu_s = per_call(min_seconds, || match hybrid::step(w, black_box(x), opts) {
-        StepOutcome::Strike { t, .. } => t,
-        _ => f64::NAN,
-    });
     Ok(Ours {
-        cpu_s,
         rhs_evals: stats.rhs_evals,
         accepted: stats.accepted,
         rejected: stats.rejected,
@@ -141,9 +142,8 @@ fn our_step(w: &dyn Walker, x: &State, opts: &Options, min_seconds: f64) -> Resu
     })
 }
 
-/// SciPy's step at each tolerance, or why it did not run.
-fn scipy_steps(a: &StepArgs, w: &dyn Walker, x: &State) -> Result<serde_json::Value, String> {
-    let script = concat!(env!("CARGO_MANIFEST_DIR"), "/scipy/crossed_frames_step.py");
+/// The SciPy baseline started on our model's parameters and cycle state, or why it did not start.
+fn start_scipy(a: &StepArgs, w: &dyn Walker, x: &State) -> Result<Scipy, String> {
     let get = |n: &str| {
         w.get(n)
             .ok_or(format!("crossed_frames has no parameter `{n}`"))
@@ -151,22 +151,17 @@ fn scipy_steps(a: &StepArgs, w: &dyn Walker, x: &State) -> Result<serde_json::Va
     let input = serde_json::json!({
         "m": get("m")?, "l": get("l")?, "I": get("I")?, "g": get("g")?,
         "phi": get("phi")?, "eta": get("eta")?, "x0": x.as_ref(),
-        "rtols": a.rtol, "atol": a.atol, "min_seconds": a.min_seconds,
+        "rtols": a.rtol, "atol": a.atol,
     });
-    let out = Command::new(&a.python)
-        .arg(script)
-        .arg(input.to_string())
-        .output()
-        .map_err(|e| format!("cannot run {}: {e}", a.python))?;
-    if !out.status.success() {
-        let err = String::from_utf8_lossy(&out.stderr);
-        let last = err.lines().last().unwrap_or("").to_string();
-        return Err(format!(
-            "the SciPy script failed: {last}{}",
-            String::from_utf8_lossy(&out.stdout)
-        ));
-    }
-    serde_json::from_slice(&out.stdout).map_err(|e| format!("the SciPy script's output: {e}"))
+    Scipy::start(&a.python, &input)
+}
+
+/// CPU seconds per step of ours in one round of at least `seconds`.
+fn our_round(w: &dyn Walker, x: &State, opts: &Options, seconds: f64) -> f64 {
+    rounds(seconds, 1, || match hybrid::step(w, black_box(x), opts) {
+        StepOutcome::Strike { t, .. } => t,
+        _ => f64::NAN,
+    })[0]
 }
 
 /// Runs the measurements and prints them.
@@ -197,35 +192,51 @@ pub fn run(a: &StepArgs) -> Result<(), String> {
         x.as_ref()
     );
 
-    // SciPy's run, then ours, `pairs` times: the machine's speed drifts over seconds (other
-    // jobs, its clock), and a ratio of two runs next to each other sees the same machine.
-    let pairs = if a.no_scipy { 1 } else { a.pairs as usize };
-    let mut scipy_runs = Vec::new();
-    let mut our_runs: Vec<Vec<Ours>> = Vec::new();
-    for _ in 0..pairs {
-        scipy_runs.push(if a.no_scipy {
-            Err("skipped (--no-scipy)".to_string())
-        } else {
-            scipy_steps(a, w, &x)
-        });
-        let mut round = Vec::new();
-        for &rtol in &a.rtol {
-            let opts = Options {
-                rtol,
-                atol: a.atol,
-                ..Options::default()
-            };
-            round.push(our_step(w, &x, &opts, a.min_seconds)?);
-        }
-        our_runs.push(round);
+    // SciPy's round, then ours, ROUNDS times per tolerance in each of `pairs` passes: the
+    // machine's speed drifts over seconds (other jobs, its clock), and two rounds of a tenth of a
+    // second next to each other see it in the same state (`scipy.rs`).
+    let mut scipy = if a.no_scipy {
+        Err("skipped (--no-scipy)".to_string())
+    } else {
+        start_scipy(a, w, &x)
+    };
+    // Its version, counts and strikes, read when it started.
+    let header = scipy.as_ref().ok().map(|s| s.header.clone());
+    let at = |rtol: f64| Options {
+        rtol,
+        atol: a.atol,
+        ..Options::default()
+    };
+    let mut ours = Vec::new();
+    for &rtol in &a.rtol {
+        ours.push(our_step(w, &x, &at(rtol))?);
     }
-    // The first pair's SciPy run gives the evaluation counts and the accuracy columns.
-    let scipy = &scipy_runs[0];
+    let passes = if scipy.is_ok() { a.pairs as usize } else { 1 };
+    let round_s = a.min_seconds / ROUNDS as f64;
+    // Per tolerance, per round: SciPy's CPU seconds per step (while it runs) and ours.
+    let mut timed: Vec<Vec<(Option<f64>, f64)>> = vec![Vec::new(); a.rtol.len()];
+    for _ in 0..passes {
+        for (k, &rtol) in a.rtol.iter().enumerate() {
+            for _ in 0..ROUNDS {
+                let theirs = match scipy.as_mut() {
+                    Ok(s) => match s.round(k, round_s) {
+                        Ok(c) => Some(c),
+                        Err(e) => {
+                            scipy = Err(e);
+                            None
+                        }
+                    },
+                    Err(_) => None,
+                };
+                timed[k].push((theirs, our_round(w, &x, &at(rtol), round_s)));
+            }
+        }
+    }
     println!(
         "## One step, impact to impact (all {} contacts watched; SciPy: one terminal event)\n",
         w.contact_names().len()
     );
-    println!("| rtol | ours [us] | rhs evals (acc/rej steps) | SciPy DOP853 [us] | SciPy rhs evals | SciPy / ours (range over the pairs) | strike time diff | pre-impact state diff |");
+    println!("| rtol | ours [us] | rhs evals (acc/rej steps) | SciPy DOP853 [us] | SciPy rhs evals | SciPy / ours (range over the rounds) | strike time diff | pre-impact state diff |");
     println!("|---|---|---|---|---|---|---|---|");
     // The middle value, or the mean of the two middle values of an even count.
     let median = |mut v: Vec<f64>| -> Option<f64> {
@@ -234,26 +245,15 @@ pub fn run(a: &StepArgs) -> Result<(), String> {
         (n > 0).then(|| (v[(n - 1) / 2] + v[n / 2]) / 2.0)
     };
     for (k, &rtol) in a.rtol.iter().enumerate() {
-        let o = &our_runs[0][k];
-        let s = scipy.as_ref().ok().and_then(|v| v["runs"].get(k));
+        let o = &ours[k];
+        let s = header.as_ref().and_then(|v| v["runs"].get(k));
         let col = |f: &dyn Fn(&serde_json::Value) -> Option<String>| {
             s.and_then(f).unwrap_or_else(|| "-".into())
         };
-        // Per pair: SciPy's CPU time and ours.
-        let pair_cpu: Vec<(Option<f64>, f64)> = scipy_runs
-            .iter()
-            .zip(&our_runs)
-            .map(|(sr, or)| {
-                let sc = sr
-                    .as_ref()
-                    .ok()
-                    .and_then(|v| v["runs"][k]["cpu_s"].as_f64());
-                (sc, or[k].cpu_s)
-            })
-            .collect();
-        let ours_cpu = median(pair_cpu.iter().map(|p| p.1).collect()).unwrap_or(o.cpu_s);
-        let scipy_cpu = median(pair_cpu.iter().filter_map(|p| p.0).collect());
-        let ratios: Vec<f64> = pair_cpu
+        let rounds = &timed[k];
+        let ours_cpu = median(rounds.iter().map(|p| p.1).collect()).unwrap_or(f64::NAN);
+        let scipy_cpu = median(rounds.iter().filter_map(|p| p.0).collect());
+        let ratios: Vec<f64> = rounds
             .iter()
             .filter_map(|&(sc, oc)| Some(sc? / oc))
             .collect();
@@ -262,7 +262,7 @@ pub fn run(a: &StepArgs) -> Result<(), String> {
             .fold((f64::INFINITY, 0.0_f64), |(l, h), &r| (l.min(r), h.max(r)));
         let ratio = median(ratios.clone()).map_or("-".into(), |r| {
             if ratios.len() > 1 {
-                format!("{r:.0}x ({lo:.0}-{hi:.0}x, {} pairs)", ratios.len())
+                format!("{r:.0}x ({lo:.0}-{hi:.0}x, {} rounds)", ratios.len())
             } else {
                 format!("{r:.0}x")
             }
@@ -291,13 +291,21 @@ pub fn run(a: &StepArgs) -> Result<(), String> {
             }),
         );
     }
-    match scipy {
-        Ok(v) => println!(
-            "\nSciPy {}; its CPU time per step from time.process_time. SciPy's run and ours alternate in pairs (`--pairs`); the times are the medians over the pairs, the ratio the median pair's.",
+    if let Some(v) = &header {
+        println!(
+            "\nSciPy {}; its CPU time per step from time.process_time. SciPy's rounds and ours alternate, {ROUNDS} of {round_s} s each per tolerance in each of {passes} passes (`--pairs`); the times are the medians over the rounds, the ratio the median round's (each SciPy round over our round right after it).",
             v["scipy"].as_str().unwrap_or("?")
-        ),
-        Err(e) => println!("\nSciPy baseline not run: {e}"),
+        );
     }
+    if let Err(e) = &scipy {
+        let when = if header.is_some() {
+            "stopped"
+        } else {
+            "not run"
+        };
+        println!("\nSciPy baseline {when}: {e}");
+    }
+    drop(scipy);
 
     crate::step_parts::report(w, &x, &a.rtol, a.atol, a.min_seconds)?;
     evaluations_by_method()?;
