@@ -478,25 +478,35 @@ pub fn module(eq: &Equations, rt: &TokenStream) -> TokenStream {
         pub fn damper_torque(p: &Params, x: &State) -> [f64; #k] #torque
         /// Generalized forces S u - c - g.
         pub fn forcing(p: &Params, x: &State) -> [f64; #n] #forcing
+        // `#[inline]` on the flow's functions: walker-generated compiles incrementally in release
+        // (many codegen units), where a function without it stays a call even from the Walker
+        // impl next to it; the flow as a call made a crossed_frames step 5 % slower
+        // (docs/simulation-speed.md).
         /// M(q) and S u - c - g evaluated together.
+        #[inline]
         fn __dynamics(p: &Params, x: &State) -> ([[f64; #n]; #n], [f64; #n]) #dynamics
         /// M(q), S u - c - g, the contact heights z [m] and their rates dz/dt [m/s] evaluated together.
         #[allow(clippy::type_complexity)]
+        #[inline]
         fn __dynamics_heights(p: &Params, x: &State) -> ([[f64; #n]; #n], [f64; #n], [f64; #nc], [f64; #nc]) #dynamics_heights
         /// q'' from M q'' = f; NaN if M is singular.
+        #[inline]
         fn __solve(m: &[[f64; #n]; #n], f: &[f64; #n]) -> [f64; #n] { #solve }
         /// Accelerations q'' = M^-1 (S u - c - g); NaN if M is singular.
+        #[inline]
         pub fn accelerations(p: &Params, x: &State) -> [f64; #n] {
             let (m, f) = __dynamics(p, x);
             __solve(&m, &f)
         }
         /// The stance flow: d/dt [q; q'] = [q'; q''].
+        #[inline]
         pub fn flow(p: &Params, x: &State, dx: &mut State) {
             let a = accelerations(p, x);
             for i in 0..#n { dx[i] = x[i + #n]; dx[i + #n] = a[i]; }
         }
         /// The stance flow, the contact heights z [m] and their rates dz/dt [m/s] in one
         /// evaluation sharing their sines and cosines (what the simulator calls at each step's end).
+        #[inline]
         pub fn flow_heights(p: &Params, x: &State, dx: &mut State, z: &mut [f64; #nc], zdot: &mut [f64; #nc]) {
             let (m, f, h, hd) = __dynamics_heights(p, x);
             let a = __solve(&m, &f);
