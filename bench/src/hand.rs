@@ -18,8 +18,8 @@ pub struct CrossedFrames {
 }
 
 impl CrossedFrames {
-    /// d/dt [theta1, theta2, theta1', theta2']. Not inlined, like the generated flow (another
-    /// crate's function, not marked inline): both are timed as one call.
+    /// d/dt [theta1, theta2, theta1', theta2']. Not inlined, like the generated flow in the
+    /// bench (`step::generated_flow`): both are timed as one call.
     #[inline(never)]
     pub fn flow(&self, x: &[f64; 4], dx: &mut [f64; 4]) {
         let u = -self.eta * (x[2] - x[3]);

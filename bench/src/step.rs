@@ -164,6 +164,25 @@ fn our_round(w: &dyn Walker, x: &State, opts: &Options, seconds: f64) -> f64 {
     })[0]
 }
 
+/// The generated flow as one call, as the hand-written one is timed (`hand.rs`): the generated
+/// functions are `#[inline]`, so that the model's `Walker` impl takes them in.
+#[inline(never)]
+fn generated_flow(p: &cf::Params, x: &cf::State, dx: &mut cf::State) {
+    cf::flow(p, x, dx);
+}
+
+/// [`generated_flow`] with the contact heights and their rates.
+#[inline(never)]
+fn generated_flow_heights(
+    p: &cf::Params,
+    x: &cf::State,
+    dx: &mut cf::State,
+    z: &mut [f64; 8],
+    zdot: &mut [f64; 8],
+) {
+    cf::flow_heights(p, x, dx, z, zdot);
+}
+
 /// Runs the measurements and prints them.
 pub fn run(a: &StepArgs) -> Result<(), String> {
     let p = cf::Params::default();
@@ -396,7 +415,7 @@ fn flows(p: &cf::Params, min_seconds: f64) {
     for _ in 0..9 {
         t_gen.push(per_call(min_seconds / 9.0, || {
             let mut d = [0.0; 4];
-            cf::flow(black_box(p), black_box(&x), &mut d);
+            generated_flow(black_box(p), black_box(&x), &mut d);
             d[2]
         }));
         t_hand.push(per_call(min_seconds / 9.0, || {
@@ -410,7 +429,7 @@ fn flows(p: &cf::Params, min_seconds: f64) {
     let (mut z, mut zdot) = ([0.0; 8], [0.0; 8]);
     let t_both = per_call(min_seconds, || {
         let mut d = [0.0; 4];
-        cf::flow_heights(black_box(p), black_box(&x), &mut d, &mut z, &mut zdot);
+        generated_flow_heights(black_box(p), black_box(&x), &mut d, &mut z, &mut zdot);
         d[2] + z[4] + zdot[4]
     });
     println!("\n## Stance flow\n");
