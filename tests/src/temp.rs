@@ -3,8 +3,8 @@
 //! The tests that write files (grids, sweeps, batches) put them under the system's temporary
 //! directory. Without a removal at the end, every run of the suite left a few dozen directories
 //! behind. A [`TempDir`] removes its directory when it is dropped, unless the thread is
-//! unwinding from a failed assertion: a failing test keeps its files to be looked at (the
-//! failure message names the path).
+//! unwinding from a failed assertion: a failing test keeps its files to be looked at, in
+//! `walker-NAME-PID` under the temporary directory.
 
 use std::ops::Deref;
 use std::path::{Path, PathBuf};
