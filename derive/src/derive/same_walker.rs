@@ -309,7 +309,7 @@ fn first_failure(
             });
         let at = (!beside_too).then(|| (None, q0.clone()));
         for (along, q) in at.into_iter().chain(beside) {
-            match mismatch(num, strike, partner, &q, size, swap) {
+            match Compared::from(compare(num, strike, partner, &q, size, swap)) {
                 Compared::Same => compared += 1,
                 Compared::Missing => {}
                 Compared::Differs(problem) => {
@@ -458,7 +458,14 @@ fn entry_at_fault(
 fn mends_at(num: &Numbers, strike: &ContactEq, failure: &Failure, swap: &Swap) -> bool {
     match placed(num, &failure.q0, failure.size, Some(swap)) {
         Placed::Stance(partner) => matches!(
-            mismatch(num, strike, partner, &failure.q, failure.size, Some(swap)),
+            Compared::from(compare(
+                num,
+                strike,
+                partner,
+                &failure.q,
+                failure.size,
+                Some(swap)
+            )),
             Compared::Same
         ),
         Placed::Missing | Placed::Away { .. } => false,
@@ -502,29 +509,25 @@ enum Compared {
     Differs(Mismatch),
 }
 
+impl From<Option<Option<Mismatch>>> for Compared {
+    /// What [`compare`] found: nothing (a value missing), nothing different, or what differs.
+    fn from(found: Option<Option<Mismatch>>) -> Self {
+        match found {
+            None => Compared::Missing,
+            Some(None) => Compared::Same,
+            Some(Some(problem)) => Compared::Differs(problem),
+        }
+    }
+}
+
 /// The walker at `q` against the walker at `R(q)`, the one moved so that its contact `partner`
 /// is where the striking contact was. (A pinned walker's stance contact is at the origin, so
 /// the walker before is seen from the striking contact; a floating walker's relabel moves it
 /// along the slope only, and its new stance contact keeps the striking contact's height.) A
 /// walker whose stance point is no contact (`partner` `None`) is compared by its mass
 /// distribution alone, seen from the origin after the relabel: where its contacts are says
-/// nothing without a contact of its own at the stance point.
-fn mismatch(
-    num: &Numbers,
-    strike: &ContactEq,
-    partner: Option<usize>,
-    q: &Point,
-    size: f64,
-    swap: Option<&Swap>,
-) -> Compared {
-    match compare(num, strike, partner, q, size, swap) {
-        None => Compared::Missing,
-        Some(None) => Compared::Same,
-        Some(Some(problem)) => Compared::Differs(problem),
-    }
-}
-
-/// [`mismatch`]: `None` where a value is missing, else what differs, if anything.
+/// nothing without a contact of its own at the stance point. `None` where a value is missing,
+/// else what differs, if anything (see [`Compared::from`]).
 fn compare(
     num: &Numbers,
     strike: &ContactEq,
