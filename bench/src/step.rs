@@ -110,10 +110,24 @@ pub(crate) fn rounds(seconds: f64, n: usize, mut f: impl FnMut() -> f64) -> Vec<
     rounds
 }
 
-/// The middle value of `v` (sorted here; the upper of the two middle ones of an even count).
+/// The median of `v` (sorted here): its middle value, or the mean of the two middle values of an
+/// even count; NaN when `v` is empty.
 pub(crate) fn middle(v: &mut [f64]) -> f64 {
     v.sort_by(f64::total_cmp);
-    v[v.len() / 2]
+    let n = v.len();
+    if n == 0 {
+        return f64::NAN;
+    }
+    (v[(n - 1) / 2] + v[n / 2]) / 2.0
+}
+
+/// One timed step: the strike time [s] of the step from `x` (NaN when it does not end in a heel
+/// strike), so that the step's result is used and not optimised away.
+pub(crate) fn strike_time(w: &dyn Walker, x: &State, opts: &Options) -> f64 {
+    match hybrid::step(w, black_box(x), opts) {
+        StepOutcome::Strike { t, .. } => t,
+        _ => f64::NAN,
+    }
 }
 
 /// Our step at one tolerance.
@@ -158,10 +172,7 @@ fn start_scipy(a: &StepArgs, w: &dyn Walker, x: &State) -> Result<Scipy, String>
 
 /// CPU seconds per step of ours in one round of at least `seconds`.
 fn our_round(w: &dyn Walker, x: &State, opts: &Options, seconds: f64) -> f64 {
-    rounds(seconds, 1, || match hybrid::step(w, black_box(x), opts) {
-        StepOutcome::Strike { t, .. } => t,
-        _ => f64::NAN,
-    })[0]
+    rounds(seconds, 1, || strike_time(w, x, opts))[0]
 }
 
 /// The generated flow as one call, as the hand-written one is timed (`hand.rs`): the generated
@@ -197,12 +208,7 @@ pub fn run(a: &StepArgs) -> Result<(), String> {
             atol: a.atol,
             ..Options::default()
         };
-        let t: f64 = (0..steps)
-            .map(|_| match hybrid::step(w, black_box(&x), &opts) {
-                StepOutcome::Strike { t, .. } => t,
-                _ => f64::NAN,
-            })
-            .sum();
+        let t: f64 = (0..steps).map(|_| strike_time(w, &x, &opts)).sum();
         black_box(t);
         return Ok(());
     }
@@ -257,12 +263,8 @@ pub fn run(a: &StepArgs) -> Result<(), String> {
     );
     println!("| rtol | ours [us] | rhs evals (acc/rej steps) | SciPy DOP853 [us] | SciPy rhs evals | SciPy / ours (range over the rounds) | strike time diff | pre-impact state diff |");
     println!("|---|---|---|---|---|---|---|---|");
-    // The middle value, or the mean of the two middle values of an even count.
-    let median = |mut v: Vec<f64>| -> Option<f64> {
-        v.sort_by(f64::total_cmp);
-        let n = v.len();
-        (n > 0).then(|| (v[(n - 1) / 2] + v[n / 2]) / 2.0)
-    };
+    // The median, where there is something to take it of.
+    let median = |mut v: Vec<f64>| (!v.is_empty()).then(|| middle(&mut v));
     for (k, &rtol) in a.rtol.iter().enumerate() {
         let o = &ours[k];
         let s = header.as_ref().and_then(|v| v["runs"].get(k));
@@ -270,7 +272,7 @@ pub fn run(a: &StepArgs) -> Result<(), String> {
             s.and_then(f).unwrap_or_else(|| "-".into())
         };
         let rounds = &timed[k];
-        let ours_cpu = median(rounds.iter().map(|p| p.1).collect()).unwrap_or(f64::NAN);
+        let ours_cpu = middle(&mut rounds.iter().map(|p| p.1).collect::<Vec<_>>());
         let scipy_cpu = median(rounds.iter().filter_map(|p| p.0).collect());
         let ratios: Vec<f64> = rounds
             .iter()

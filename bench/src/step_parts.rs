@@ -6,7 +6,7 @@
 //! It bounds the guards' share of the step in time, where instruction counts overstate what
 //! saving instructions gives (docs/simulation-speed.md, the eleventh session).
 
-use crate::step::{middle, per_call};
+use crate::step::{middle, per_call, strike_time};
 use std::hint::black_box;
 use walker_sim::hybrid::{self, Options, StepOutcome};
 use walker_sim::integrate::{Arming, Integrator, NoGuards};
@@ -65,12 +65,7 @@ pub fn report(
         // Alternating, so that both see the same machine.
         let (mut steps, mut plains) = (Vec::new(), Vec::new());
         for _ in 0..3 {
-            steps.push(per_call(min_seconds / 3.0, || {
-                match hybrid::step(w, black_box(x), &opts) {
-                    StepOutcome::Strike { t, .. } => t,
-                    _ => f64::NAN,
-                }
-            }));
+            steps.push(per_call(min_seconds / 3.0, || strike_time(w, x, &opts)));
             plains.push(per_call(min_seconds / 3.0, || integrate(&mut integ)));
         }
         let (step, plain) = (middle(&mut steps), middle(&mut plains));
