@@ -29,12 +29,7 @@ fn starts() -> Vec<[f64; 4]> {
 
 /// A temporary file with `text`, unique per test (removed when dropped).
 fn file(name: &str, text: &str) -> TempFile {
-    file_of_bytes(name, text.as_bytes())
-}
-
-/// A temporary file with `bytes` (text or not), unique per test (removed when dropped).
-fn file_of_bytes(name: &str, bytes: &[u8]) -> TempFile {
-    TempFile::new(name, bytes)
+    TempFile::new(name, text.as_bytes())
 }
 
 /// CSV of `rows` with the columns in the order `order` (indices into NAMES); numbers written
@@ -232,7 +227,7 @@ fn batch_error(name: &str, text: &str) -> String {
 
 /// The usage error of `walker batch` on a starts file of `bytes`.
 fn batch_error_of_bytes(name: &str, bytes: &[u8]) -> String {
-    let path = file_of_bytes(name, bytes);
+    let path = TempFile::new(name, bytes);
     let e = walker(&[
         "batch",
         "crossed_frames",
