@@ -453,3 +453,26 @@ fn valid_edits_are_not_refused() {
         walker_derive::derive_equations(&model).unwrap_or_else(|e| panic!("{what}: {e}"));
     }
 }
+
+/// A sign slipped in front of a turned angle (crossed_frames' `theta2 = "frame1.theta - pi/2"`
+/// written `"-frame1.theta - pi/2"`): the suggestion keeps the entry's quarter turn. The bare
+/// angle `frame1.theta` passes this check too (the cross looks the same turned by a quarter) but
+/// is another relabel: simulated, the next strike is by another spoke than the one it names
+/// (docs/model-format.md).
+#[test]
+fn a_slipped_sign_before_a_turned_angle_keeps_the_turn_in_the_suggestion() {
+    let plain = model_text("../models/crossed_frames.toml");
+    let file = "crossed_frames.toml";
+    let shipped = "theta2 = \"frame1.theta - pi/2\"";
+    let src = edited(&plain, shipped, "theta2 = \"-frame1.theta - pi/2\"");
+    let e = derives_as(file, &src).unwrap_err();
+    assert_blames(&e, "theta2", "frame1.theta - pi/2");
+    let mended = suggested(&src, &e);
+    assert_eq!(mended, plain);
+    // The turn is kept as written whatever its sign: `-frame1.theta + pi/2` gets
+    // `frame1.theta + pi/2`, which passes (a half turn from the shipped entry, the same cross)
+    // but is not the shipped relabel. Two slips in one entry are not undone.
+    let src = edited(&plain, shipped, "theta2 = \"-frame1.theta + pi/2\"");
+    let e = derives_as(file, &src).unwrap_err();
+    assert_blames(&e, "theta2", "frame1.theta + pi/2");
+}

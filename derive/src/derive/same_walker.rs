@@ -32,11 +32,14 @@
 //! relabel; where its contacts are says nothing without one at the stance point.
 //!
 //! The refusal points at the entry at fault where one alone is: the one entry that, replaced by
-//! some body's angle (plain or negated; the bodies it names first), passes the whole check with
+//! some body's angle (plain or negated; the bodies it names first; each with the entry's own
+//! constant turn, a multiple of pi, kept before without it), passes the whole check with
 //! something compared, every other entry kept. The error suggests that replacement, written as
-//! a relabel entry (`theta2 = "-leg2.theta"` is named, with `theta2 = "leg1.theta"`). Where the
-//! walker has a symmetry the check cannot see past, the suggestion passes but may differ from
-//! the entry meant by that symmetry (the crossed frames' quarter turn). Where no entry or several do
+//! a relabel entry (`theta2 = "-leg2.theta"` is named, with `theta2 = "leg1.theta"`;
+//! `"-frame1.theta - pi/2"` with `"frame1.theta - pi/2"`). Where the walker has a symmetry the
+//! check cannot see past, the suggestion passes but may differ from the entry meant by that
+//! symmetry (the crossed frames' quarter turn: `"-frame1.theta + pi/2"` gets
+//! `"frame1.theta + pi/2"`, a half turn from the shipped entry). Where no entry or several do
 //! (swapped legs that differ, a leg straightened through a bent knee, two wrong entries), the
 //! refusal is at the relabel's first entry and says what a relabel must do.
 //!
@@ -361,7 +364,8 @@ fn placed(num: &Numbers, q0: &Point, size: f64, swap: Option<&Swap>) -> Placed {
     }
 }
 
-/// One relabel entry replaced by a body's angle, plain or negated: `coordinate = "body.theta"`.
+/// One relabel entry replaced by a body's angle, plain or negated, perhaps with the entry's own
+/// constant turn kept: `coordinate = "body.theta"`, `coordinate = "-body.theta - pi/2"`.
 struct Swap {
     /// The entry's index in the coordinates.
     entry: usize,
@@ -369,19 +373,47 @@ struct Swap {
     body: usize,
     /// 1 or -1.
     sign: f64,
+    /// A constant turn added to the angle [rad]: its value and its text; `None` for none.
+    turn: Option<(f64, String)>,
 }
 
 impl Swap {
     /// Its value at `q` [rad].
     fn value(&self, num: &Numbers, q: &Point) -> Option<f64> {
-        Some(self.sign * num.value(&num.eq.bodies.get(self.body)?.angle, q)?)
+        let turn = self.turn.as_ref().map_or(0.0, |(v, _)| *v);
+        Some(self.sign * num.value(&num.eq.bodies.get(self.body)?.angle, q)? + turn)
     }
 
     /// As written in a relabel entry.
     fn written(&self, eq: &Equations) -> String {
         let minus = if self.sign < 0.0 { "-" } else { "" };
-        format!("{minus}{}.theta", eq.bodies[self.body].name)
+        let turn = match &self.turn {
+            None => String::new(),
+            Some((_, text)) => match text.strip_prefix('-') {
+                Some(rest) => format!(" - {rest}"),
+                None => format!(" + {text}"),
+            },
+        };
+        format!("{minus}{}.theta{turn}", eq.bodies[self.body].name)
     }
+}
+
+/// The constant turn of relabel entry `r` against `sign` times `angle` (a body's angle): their
+/// difference with every coordinate at 0, where it is a nonzero multiple of pi alone (`-pi/2` of
+/// `-frame1.theta - pi/2`); `None` otherwise (no turn, or one in a parameter or a length). A
+/// candidate that keeps it mends a sign slipped in front of a turned angle, which the bare
+/// angles cannot: where the walker looks the same turned (the crossed frames by a quarter), a
+/// bare angle passes the check and strikes with another spoke.
+fn turn_of(eq: &Equations, r: &Expr, angle: &Expr, sign: f64) -> Option<(f64, String)> {
+    let zero: std::collections::BTreeMap<String, Expr> = eq
+        .coordinates
+        .iter()
+        .map(|c| (c.clone(), Expr::zero()))
+        .collect();
+    let at_zero = |e: &Expr| e.subst(&zero).ok();
+    let turn = at_zero(r)?.sub(&at_zero(angle)?.mul(&Expr::int(sign as i64)));
+    let value = turn.eval(&|n| (n == "pi").then_some(std::f64::consts::PI))?;
+    (value.is_finite() && value != 0.0).then(|| (value, turn.to_text()))
 }
 
 /// The one relabel entry at fault.
@@ -431,9 +463,30 @@ fn entry_at_fault(
             angles.push(angle);
             new
         });
+        let r = &eq.impact.as_ref()?.relabel_stance[entry];
+        // Per body: the entry's own turn kept first (a slipped sign), then the bare angle.
         let fixing = bodies
             .into_iter()
-            .flat_map(|body| [1.0, -1.0].map(|sign| Swap { entry, body, sign }))
+            .flat_map(|body| {
+                let angle = &eq.bodies[body].angle;
+                let turned = [1.0, -1.0].map(|sign| {
+                    turn_of(eq, r, angle, sign).map(|turn| Swap {
+                        entry,
+                        body,
+                        sign,
+                        turn: Some(turn),
+                    })
+                });
+                let bare = [1.0, -1.0].map(|sign| {
+                    Some(Swap {
+                        entry,
+                        body,
+                        sign,
+                        turn: None,
+                    })
+                });
+                turned.into_iter().chain(bare).flatten()
+            })
             // One that changes nothing where the relabel fails cannot mend it.
             .filter_map(|swap| {
                 let would = swap.value(num, &failure.q)?;
