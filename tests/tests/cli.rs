@@ -232,6 +232,75 @@ fn a_fall_is_a_result_not_a_panic() {
     assert!(text.contains("fell backward"), "{text}");
 }
 
+/// The paper's Fig. 7 gait is unstable: from the model's guess the walk ends when the swing
+/// spoke meets the ground behind the stance tip. That is said as a scuff (it read "contact
+/// `frame2_tip0` reached the ground", like a heel strike), and `--json` carries `scuff`.
+#[test]
+fn a_scuff_is_said_to_be_one() {
+    let text = walker(&["simulate", "crossed_frames", "--steps", "20"]).unwrap();
+    let last = text.lines().last().unwrap();
+    assert!(
+        last.starts_with("outcome: contact `frame2_tip0` struck the ground at or behind the stance contact in step ")
+            && last.contains("(a scuff"),
+        "{last}"
+    );
+    let v = json(&walker(&["simulate", "crossed_frames", "--steps", "20", "--json"]).unwrap());
+    let o = &v["outcome"];
+    assert_eq!(o["kind"], "contact_violation", "{o}");
+    assert_eq!(o["scuff"], true, "{o}");
+    assert_eq!(o["contact"], "frame2_tip0", "{o}");
+    // The step it ends in is the one after the last completed step.
+    assert_eq!(o["step"], v["steps"].as_array().unwrap().len(), "{o}");
+}
+
+/// A period-2 cycle's `step_period` and `step_length` are its two steps' totals: the text says
+/// "cycle period", with the mean per step, where it said "step period" of the totals.
+#[test]
+fn a_period_2_cycle_gives_its_period_and_length_as_the_cycle_s() {
+    let args = [
+        "cycle",
+        "compass_gait",
+        "--set",
+        "gamma=0.08",
+        "--period",
+        "2",
+    ];
+    let text = walker(&args).unwrap();
+    let v = json(&walker(&[&args[..], &["--json"]].concat()).unwrap());
+    let (t, l) = (
+        v["step_period"].as_f64().unwrap(),
+        v["step_length"].as_f64().unwrap(),
+    );
+    assert!(!text.contains("step period"), "{text}");
+    let line = format!(
+        "cycle period {t:.9} s and length {l:.9} m over its 2 steps (per step on average {:.9} s and {:.9} m)",
+        t / 2.0,
+        l / 2.0
+    );
+    assert!(text.contains(&line), "{line}\n{text}");
+    // The totals: the two steps simulated from the section take that long and go that far.
+    let section = v["section"].as_object().unwrap();
+    let init: Vec<String> = section.iter().map(|(k, x)| format!("{k}={x}")).collect();
+    let sim = json(
+        &walker(&[
+            "simulate",
+            "compass_gait",
+            "--set",
+            "gamma=0.08",
+            "--steps",
+            "2",
+            "--json",
+            "--init",
+            &init.join(","),
+        ])
+        .unwrap(),
+    );
+    let steps = sim["steps"].as_array().unwrap();
+    let sum = |key: &str| steps.iter().map(|s| s[key].as_f64().unwrap()).sum::<f64>();
+    assert!((sum("step_period") - t).abs() < 1e-8, "{t} {steps:?}");
+    assert!((sum("length") - l).abs() < 1e-8, "{l} {steps:?}");
+}
+
 #[test]
 fn surface_works_for_any_model_with_an_energy_loss() {
     let out = walker(&[

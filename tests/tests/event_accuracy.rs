@@ -82,8 +82,12 @@ fn compare(w: &dyn Walker, starts: &[State], t_tol: f64, x_tol: f64) -> (usize, 
                 dx_max = dx_max.max(dx);
             }
             (
-                StepOutcome::ContactViolation { contact: a, t: ta },
-                StepOutcome::ContactViolation { contact: b, t: tb },
+                StepOutcome::ContactViolation {
+                    contact: a, t: ta, ..
+                },
+                StepOutcome::ContactViolation {
+                    contact: b, t: tb, ..
+                },
             ) => {
                 assert_eq!(a, b, "start {k} {x:?}: different contacts touched");
                 assert!(

@@ -308,10 +308,16 @@ fn rear_spoke_run_over_is_reported() {
     let sim = hybrid::simulate(&p, &x0, 5, &Options::default(), false);
     println!("{:?}", sim.outcome);
     match sim.outcome {
-        Outcome::ContactViolation { step, contact, t } => {
+        Outcome::ContactViolation {
+            step,
+            contact,
+            t,
+            scuff,
+        } => {
             assert_eq!(step, 0);
             assert_eq!(contact, "frame2_tip1");
             assert!(t > 0.0);
+            assert!(!scuff);
         }
         o => panic!("expected a contact violation, got {o:?}"),
     }

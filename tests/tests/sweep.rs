@@ -463,6 +463,7 @@ fn failure_kinds_keep_their_names() {
         step: 0,
         contact: "foot".into(),
         t: 0.0,
+        scuff: true,
     };
     assert_eq!(FailureKind::of_outcome(&o).as_str(), o.kind());
 }

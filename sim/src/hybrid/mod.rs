@@ -13,7 +13,9 @@
 //!   a model whose impact map breaks either (a relabel that straightens a bent leg, say) ends the
 //!   step with [`Outcome::ImpactGainsEnergy`] or [`Outcome::RelabelMismatch`], never a number;
 //! * any other contact (except the stance contact, the one at the origin at the start of the step)
-//!   reaches the ground: [`Outcome::ContactViolation`], naming the contact. A contact that starts the
+//!   reaches the ground: [`Outcome::ContactViolation`], naming the contact (as does the striking
+//!   contact meeting the ground at or behind the stance contact, with `scuff`, where the model
+//!   does not ignore scuffing). A contact that starts the
 //!   step on the ground (|z| < 1e-9) and moves into it is reported at t = 0 of the step, since the
 //!   integrator's no-re-arm rule would otherwise never arm its guard;
 //! * the stance body's angle rate ([`Walker::stance_angle`], the model's root body; the first
@@ -156,7 +158,9 @@ pub enum Outcome {
         /// Time into the step \[s\].
         t: f64,
     },
-    /// Contact `contact` (other than the stance and striking ones) reached the ground at `t` \[s\].
+    /// Contact `contact` reached the ground at `t` \[s\] where the model does not let it: a
+    /// contact other than the stance and striking ones, the striking one in a phase without a
+    /// heel strike, or the striking one at or behind the stance contact (`scuff`).
     ContactViolation {
         /// Step in which it happened, from 0.
         step: usize,
@@ -164,6 +168,10 @@ pub enum Outcome {
         contact: String,
         /// Time into the step \[s\].
         t: f64,
+        /// The striking contact met the ground at or behind the stance contact (within
+        /// [`SCUFF_DISTANCE`] of it): a scuff, which a model with `scuffing = "violation"` (the
+        /// default) reports so.
+        scuff: bool,
     },
     /// The ground would have to pull on the new stance contact at the heel strike.
     ImpulsePulls {
@@ -253,10 +261,11 @@ impl Outcome {
                 doc: w.falls()[fall].doc.to_string(),
                 t,
             },
-            StepOutcome::ContactViolation { contact, t } => Outcome::ContactViolation {
+            StepOutcome::ContactViolation { contact, t, scuff } => Outcome::ContactViolation {
                 step: k,
                 contact: w.contact_names()[contact].to_string(),
                 t,
+                scuff,
             },
             StepOutcome::ImpulsePulls { .. } => Outcome::ImpulsePulls { step: k },
             StepOutcome::TransitionPulls { transition, t } => Outcome::TransitionPulls {
@@ -357,9 +366,23 @@ impl std::fmt::Display for Outcome {
                     write!(f, " ({doc})")
                 }
             }
-            Outcome::ContactViolation { step, contact, t } => write!(
+            Outcome::ContactViolation {
+                step,
+                contact,
+                t,
+                scuff: false,
+            } => write!(
                 f,
                 "contact `{contact}` reached the ground in step {step} at t = {t:.6} s"
+            ),
+            Outcome::ContactViolation {
+                step,
+                contact,
+                t,
+                scuff: true,
+            } => write!(
+                f,
+                "contact `{contact}` struck the ground at or behind the stance contact in step {step} at t = {t:.6} s (a scuff: the model's [impact] scuffing = \"violation\" ends the walk there)"
             ),
             Outcome::ImpulsePulls { step } => write!(
                 f,
@@ -488,12 +511,15 @@ pub enum StepOutcome {
         /// Time into the step \[s\].
         t: f64,
     },
-    /// A contact other than the stance and striking ones reached the ground.
+    /// A contact reached the ground where the model does not let it (see
+    /// [`Outcome::ContactViolation`]).
     ContactViolation {
         /// Index of the contact in [`Walker::contact_names`].
         contact: usize,
         /// Time into the step \[s\].
         t: f64,
+        /// The striking contact at or behind the stance contact: a scuff.
+        scuff: bool,
     },
     /// The ground impulse on the new stance contact would pull (z component <= 0).
     ImpulsePulls {
@@ -1224,7 +1250,11 @@ fn run_phases<F: FnMut(usize, f64, &State)>(
             && z0[i].abs() < 1e-9
             && zdot0[i] < -1e-9
         {
-            return StepOutcome::ContactViolation { contact: i, t: 0.0 };
+            return StepOutcome::ContactViolation {
+                contact: i,
+                t: 0.0,
+                scuff: false,
+            };
         }
     }
 
@@ -1291,7 +1321,13 @@ fn run_phases<F: FnMut(usize, f64, &State)>(
         };
         let stop = match phase {
             Ok(stop) => stop,
-            Err((contact, t)) => return StepOutcome::ContactViolation { contact, t },
+            Err((contact, t)) => {
+                return StepOutcome::ContactViolation {
+                    contact,
+                    t,
+                    scuff: true,
+                }
+            }
         };
         // (The event's state borrowed where it lies, not moved out.)
         let (guard, t, y) = match &stop {
@@ -1359,7 +1395,11 @@ fn run_phases<F: FnMut(usize, f64, &State)>(
             continue;
         }
         if guard != strike || !w.strikes_in(guards.phase) {
-            return StepOutcome::ContactViolation { contact: guard, t };
+            return StepOutcome::ContactViolation {
+                contact: guard,
+                t,
+                scuff: false,
+            };
         }
         log.mark_strike();
         let out = heel_strike(w, t, y, &strike_points, log);
@@ -1920,6 +1960,7 @@ mod tests {
                 step: s,
                 contact: c.clone(),
                 t,
+                scuff: false,
             },
             Outcome::ImpulsePulls { step: s },
             Outcome::TransitionPulls {

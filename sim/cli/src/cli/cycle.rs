@@ -26,7 +26,8 @@ pub struct CycleArgs {
     #[arg(long, alias = "steps-per-cycle", default_value_t = 1)]
     pub period: usize,
     /// Print one JSON object: `steps_per_cycle` (the k of a period-k cycle), `section`,
-    /// `step_period` [s], `step_length` [m], `speed` [m/s], `descriptors`, `multipliers`,
+    /// `step_period` [s] and `step_length` [m] (for --period K above 1, the K steps' totals:
+    /// the cycle's period and length), `speed` [m/s], `descriptors`, `multipliers`,
     /// `stable`, `residual`, `ground_contact` (`unilateral`: the cycle was searched with the
     /// ground only pushing; `bilateral`: with the stance contact held whatever its force, from the
     /// model file or `--unilateral` / `--bilateral`), `min_normal_force` (`value` [N], `t` [s]
@@ -205,10 +206,25 @@ fn run_model(w: &dyn Walker, a: &CycleArgs) -> Result<String, CliError> {
             super::unit_suffix(units.get(k).map_or("", String::as_str))
         ));
     }
-    s.push_str(&format!(
-        "step period {:.9} s, step length {:.9} m, speed {:.9} m/s\n",
-        c.step_period, c.step_length, c.speed
-    ));
+    if c.period == 1 {
+        s.push_str(&format!(
+            "step period {:.9} s, step length {:.9} m, speed {:.9} m/s\n",
+            c.step_period, c.step_length, c.speed
+        ));
+    } else {
+        // `step_period` and `step_length` of a period-k cycle are its k steps' totals.
+        let k = c.period as f64;
+        s.push_str(&format!(
+            "cycle period {:.9} s and length {:.9} m over its {} steps (per step on average \
+             {:.9} s and {:.9} m), speed {:.9} m/s\n",
+            c.step_period,
+            c.step_length,
+            c.period,
+            c.step_period / k,
+            c.step_length / k,
+            c.speed
+        ));
+    }
     for (k, (n, v)) in w.descriptor_names().iter().zip(&c.descriptors).enumerate() {
         let unit = w.descriptor_units().get(k).copied().unwrap_or("");
         s.push_str(&format!("{n} = {v:.12}{}\n", super::unit_suffix(unit)));

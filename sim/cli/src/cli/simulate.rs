@@ -210,9 +210,13 @@ fn outcome_json(o: &hybrid::Outcome) -> Value {
         Walking => json!({}),
         FellBackward { step, t } | FellForward { step, t } => json!({"step": step, "t": t}),
         Fall { step, fall, doc, t } => json!({"step": step, "fall": fall, "doc": doc, "t": t}),
-        ContactViolation { step, contact, t } | GroundPulls { step, contact, t } => {
-            json!({"step": step, "contact": contact, "t": t})
-        }
+        ContactViolation {
+            step,
+            contact,
+            t,
+            scuff,
+        } => json!({"step": step, "contact": contact, "t": t, "scuff": scuff}),
+        GroundPulls { step, contact, t } => json!({"step": step, "contact": contact, "t": t}),
         ImpulsePulls { step } | StepLimit { step } => json!({"step": step}),
         TransitionPulls {
             step,
