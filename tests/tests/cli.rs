@@ -301,6 +301,31 @@ fn a_period_2_cycle_gives_its_period_and_length_as_the_cycle_s() {
     assert!((sum("length") - l).abs() < 1e-8, "{l} {steps:?}");
 }
 
+/// `derive --format latex` typesets every model: the Coriolis terms with the rest, rates and
+/// bodies' coordinates as symbols (`\ddot{\theta}_{1}`, `\theta_{\mathrm{leg1}}`; they printed as
+/// `\mathrm{theta1}_{ddot}` and `\mathrm{leg1.theta}`), and no empty matrix for a model without
+/// dampers.
+#[test]
+fn derive_latex_has_the_coriolis_terms_and_no_raw_names() {
+    for model in ["compass_gait", "crossed_frames", "kneed_walker"] {
+        let tex = walker(&["derive", model, "--format", "latex"]).unwrap();
+        assert!(tex.contains("\nc = \\begin{bmatrix}"), "{model}: {tex}");
+        for raw in [
+            "_{ddot}",
+            "_{dot}",
+            ".theta",
+            ".x",
+            ".z",
+            "\\begin{bmatrix}  ",
+        ] {
+            assert!(!tex.contains(raw), "{model}: {raw} in {tex}");
+        }
+    }
+    let tex = walker(&["derive", "compass_gait", "--format", "latex"]).unwrap();
+    assert!(tex.contains("\\ddot{\\theta}_{1}") && tex.contains("\\theta_{\\mathrm{leg1}}"));
+    assert!(tex.contains("% S, u_H: none (the model has no joint dampers)"));
+}
+
 #[test]
 fn surface_works_for_any_model_with_an_energy_loss() {
     let out = walker(&[

@@ -223,14 +223,27 @@ const GREEK: &[&str] = &[
     "omega",
 ];
 
-/// A symbol's name in the given style: `theta1_dot` -> `\dot{\theta}_{1}` in LaTeX.
+/// A symbol's name in the given style: `theta1_dot` -> `\dot{\theta}_{1}`, `theta1_ddot` ->
+/// `\ddot{\theta}_{1}` and a body's extended coordinate `leg1.theta` -> `\theta_{\mathrm{leg1}}` in
+/// LaTeX.
 pub fn symbol(s: &str, st: Style) -> String {
     if st == Style::Text {
         return s.to_string();
     }
-    let (base, dot) = match s.strip_suffix("_dot") {
-        Some(b) => (b, true),
-        None => (s, false),
+    // A body's coordinate (`leg1.theta`, `frame2.x`): the coordinate, the body as its subscript.
+    if let Some((body, field)) = s.split_once('.') {
+        let head = symbol(field, st);
+        let head = if head.contains('_') {
+            format!("{{{head}}}")
+        } else {
+            head
+        };
+        return format!("{head}_{{\\mathrm{{{body}}}}}");
+    }
+    let (base, dots) = match (s.strip_suffix("_ddot"), s.strip_suffix("_dot")) {
+        (Some(b), _) => (b, "\\ddot"),
+        (None, Some(b)) => (b, "\\dot"),
+        (None, None) => (s, ""),
     };
     let digits_at = base.trim_end_matches(|c: char| c.is_ascii_digit()).len();
     let (stem, sub) = base.split_at(digits_at);
@@ -245,14 +258,37 @@ pub fn symbol(s: &str, st: Style) -> String {
     } else {
         stem.to_string()
     };
-    let head = if dot {
-        format!("\\dot{{{head}}}")
-    } else {
+    let head = if dots.is_empty() {
         head
+    } else {
+        format!("{dots}{{{head}}}")
     };
     if sub.is_empty() {
         head
     } else {
         format!("{head}_{{{sub}}}")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{symbol, Style};
+
+    #[test]
+    fn symbols_print_as_latex_with_their_rates_and_bodies() {
+        for (name, latex) in [
+            ("theta1", "\\theta_{1}"),
+            ("theta1_dot", "\\dot{\\theta}_{1}"),
+            ("theta1_ddot", "\\ddot{\\theta}_{1}"),
+            ("mh", "\\mathrm{mh}"),
+            ("x_dot", "\\dot{x}"),
+            ("leg1.theta", "\\theta_{\\mathrm{leg1}}"),
+            ("frame2.x", "x_{\\mathrm{frame2}}"),
+            ("leg1.theta_dot", "\\dot{\\theta}_{\\mathrm{leg1}}"),
+            ("hip.theta2", "{\\theta_{2}}_{\\mathrm{hip}}"),
+        ] {
+            assert_eq!(symbol(name, Style::Latex), latex, "{name}");
+            assert_eq!(symbol(name, Style::Text), name);
+        }
     }
 }

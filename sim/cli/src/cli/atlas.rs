@@ -24,7 +24,9 @@ use walker_sim::sweep::{self, SweepPoint};
 
 #[derive(clap::Args, Debug)]
 pub struct AtlasArgs {
-    /// Model name in models/ (e.g. crossed_frames).
+    /// The model: a name (e.g. crossed_frames; looked up in $WALKER_MODELS if set, else in
+    /// ./models/ when the current folder has one, then in the models this binary was built from) or
+    /// a model file's path (NAME.toml, with the contents the model was compiled from).
     pub model: ModelArg,
     /// A grid axis NAME=START:STOP:N (two or three times; each line of the grid runs along the
     /// first), e.g. --param r=0.1:0.5:12 --param eta=0:0.4:12.

@@ -25,7 +25,9 @@ use walker_sim::sweep::{self, PointsFile};
 
 #[derive(clap::Args, Debug)]
 pub struct BasinArgs {
-    /// Model name in models/ (e.g. compass_gait).
+    /// The model: a name (e.g. compass_gait; looked up in $WALKER_MODELS if set, else in ./models/
+    /// when the current folder has one, then in the models this binary was built from) or a model
+    /// file's path (NAME.toml, with the contents the model was compiled from).
     pub model: ModelArg,
     /// A varied state component NAME=START:STOP:N in absolute post-impact values (twice: the
     /// horizontal, then the vertical axis), e.g. --vary theta1=-0.4:-0.1:20.

@@ -25,7 +25,9 @@ use walker_sim::sweep::PointsFile;
 
 #[derive(clap::Args, Debug)]
 pub struct BatchArgs {
-    /// Model name in models/ (e.g. crossed_frames).
+    /// The model: a name (e.g. crossed_frames; looked up in $WALKER_MODELS if set, else in
+    /// ./models/ when the current folder has one, then in the models this binary was built from) or
+    /// a model file's path (NAME.toml, with the contents the model was compiled from).
     pub model: ModelArg,
     /// CSV file of starts: a header naming the state components (any order, e.g.
     /// theta1,theta2,theta1_dot,theta2_dot), then one post-impact state a row; blank lines and

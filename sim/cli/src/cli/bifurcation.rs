@@ -24,7 +24,9 @@ use walker_sim::sweep::{self, Grid};
 
 #[derive(clap::Args, Debug)]
 pub struct BifurcationArgs {
-    /// Model name in models/ (e.g. compass_gait).
+    /// The model: a name (e.g. compass_gait; looked up in $WALKER_MODELS if set, else in ./models/
+    /// when the current folder has one, then in the models this binary was built from) or a model
+    /// file's path (NAME.toml, with the contents the model was compiled from).
     pub model: ModelArg,
     /// The parameter and its grid: NAME=START:STOP:COUNT, e.g. gamma=0.07:0.09:41 (COUNT values,
     /// START and STOP included, in the parameter's unit).

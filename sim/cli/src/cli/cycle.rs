@@ -12,7 +12,9 @@ use walker_sim::progress::Progress;
 
 #[derive(clap::Args, Debug)]
 pub struct CycleArgs {
-    /// Model name in models/ (e.g. crossed_frames).
+    /// The model: a name (e.g. crossed_frames; looked up in $WALKER_MODELS if set, else in
+    /// ./models/ when the current folder has one, then in the models this binary was built from) or
+    /// a model file's path (NAME.toml, with the contents the model was compiled from).
     pub model: ModelArg,
     /// Set a parameter, e.g. --set eta=0.1 (repeatable).
     #[arg(long = "set", value_name = "NAME=VALUE")]

@@ -21,7 +21,9 @@ pub enum Format {
 /// Arguments of `walker derive`.
 #[derive(clap::Args, Debug)]
 pub struct DeriveArgs {
-    /// Model name in models/ (e.g. crossed_frames) or path to a model file.
+    /// The model: a name (e.g. crossed_frames; looked up in $WALKER_MODELS if set, else in
+    /// ./models/ when the current folder has one, then in the models this binary was built from) or
+    /// the path of any model file (NAME.toml), which is derived as it is.
     pub model: ModelArg,
     /// Output format.
     #[arg(long, value_enum, default_value_t = Format::Text)]
@@ -395,9 +397,15 @@ pub fn to_latex(eq: &Equations) -> String {
     s.push_str(&format!("K = {}\n\n", eq.kinetic.to_latex()));
     s.push_str(&format!("P = {}\n\n", eq.potential.to_latex()));
     s.push_str(&format!("M = {}\n\n", latex_matrix(&eq.mass_matrix)));
+    s.push_str(&format!("c = {}\n\n", latex_matrix(&eq.coriolis)));
     s.push_str(&format!("g = {}\n\n", latex_matrix(&eq.gravity)));
-    s.push_str(&format!("S = {}\n\n", latex_matrix(&eq.damping.input)));
-    s.push_str(&format!("u_H = {}\n\n", latex_matrix(&eq.damping.torque)));
+    if eq.damping.names.is_empty() {
+        // (An empty matrix is not LaTeX anyone can typeset.)
+        s.push_str("% S, u_H: none (the model has no joint dampers)\n\n");
+    } else {
+        s.push_str(&format!("S = {}\n\n", latex_matrix(&eq.damping.input)));
+        s.push_str(&format!("u_H = {}\n\n", latex_matrix(&eq.damping.torque)));
+    }
     s.push_str(&format!(
         "F_x = {}\n\nF_z = {}\n\n",
         eq.stance_reaction[0].to_latex(),

@@ -65,7 +65,8 @@ pub enum Command {
     Atlas(atlas::AtlasArgs),
     /// The basin of attraction of the period-1 cycle on a 2-D slice of the Poincare section.
     Basin(basin::BasinArgs),
-    /// Merge the shard files of a sharded atlas or basin into the unsharded run's files.
+    /// Merge the shard files of a sharded atlas, basin or bifurcation diagram into the unsharded
+    /// run's files.
     Merge(merge::MergeArgs),
     /// Bifurcation diagram along one parameter: simulated steady states, the continued period-1,
     /// 2 and 4 branches, flips and folds located.

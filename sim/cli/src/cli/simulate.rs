@@ -8,7 +8,9 @@ use walker_sim::model::{GaitDescriptor, State, Walker};
 
 #[derive(clap::Args, Debug)]
 pub struct SimulateArgs {
-    /// Model name in models/ (e.g. crossed_frames).
+    /// The model: a name (e.g. crossed_frames; looked up in $WALKER_MODELS if set, else in
+    /// ./models/ when the current folder has one, then in the models this binary was built from) or
+    /// a model file's path (NAME.toml, with the contents the model was compiled from).
     pub model: ModelArg,
     /// Number of steps to take (1 to 1,000,000; a fall ends the run earlier).
     #[arg(long, default_value_t = 10)]

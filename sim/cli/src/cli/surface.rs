@@ -14,7 +14,9 @@ use walker_sim::sweep::Grid;
 
 #[derive(clap::Args, Debug)]
 pub struct SurfaceArgs {
-    /// Model name in models/ (e.g. crossed_frames).
+    /// The model: a name (e.g. crossed_frames; looked up in $WALKER_MODELS if set, else in
+    /// ./models/ when the current folder has one, then in the models this binary was built from) or
+    /// a model file's path (NAME.toml, with the contents the model was compiled from).
     pub model: ModelArg,
     /// Parameter on the horizontal axis (a base parameter, e.g. r for crossed_frames).
     #[arg(long, default_value = "r")]

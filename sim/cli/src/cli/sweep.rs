@@ -15,7 +15,9 @@ use walker_sim::sweep::{self, Curve, CurveResult, Grid, Period2, SweepError, Swe
 
 #[derive(clap::Args, Debug)]
 pub struct SweepArgs {
-    /// Model name in models/ (e.g. crossed_frames).
+    /// The model: a name (e.g. crossed_frames; looked up in $WALKER_MODELS if set, else in
+    /// ./models/ when the current folder has one, then in the models this binary was built from) or
+    /// a model file's path (NAME.toml, with the contents the model was compiled from).
     pub model: ModelArg,
     /// Parameter to sweep (any base parameter `--set` accepts, e.g. r).
     #[arg(long)]
