@@ -28,6 +28,11 @@ pub fn within<T>(limit: u64, f: impl FnOnce() -> T) -> Option<T> {
     (!spent).then_some(value)
 }
 
+/// Whether the innermost [`within`]'s budget is spent (its value will be discarded).
+pub(crate) fn spent() -> bool {
+    SPENT.with(|s| s.get())
+}
+
 /// Charges `units` term operations; true when the budget is spent (the caller should stop).
 #[inline]
 pub(crate) fn charge(units: u64) -> bool {
@@ -59,5 +64,55 @@ mod tests {
         assert_eq!(full, big(), "a budget does not change a result it allows");
         // Outside a budget nothing is limited.
         assert!(!big().is_zero());
+    }
+
+    /// Past its budget every polynomial operation returns zero, so a computation goes on with
+    /// zeros where nonzero values were (a division's partial quotient): it must still end, and
+    /// not in a panic. A model file's impact solve ended in one ("a primitive factor is
+    /// nonzero") when its budget ran out at a certain point of the normalisation; every budget
+    /// up to what this solve needs is tried.
+    #[test]
+    fn a_computation_that_runs_out_of_budget_anywhere_does_not_panic() {
+        use crate::expr::matrix::Matrix;
+        let s = |n: &str| Expr::symbol(n);
+        let c = |a: &Expr| crate::expr::trig::cos(a).expect("cos");
+        let sn = |a: &Expr| crate::expr::trig::sin(a).expect("sin");
+        let (t1, t2) = (s("t1"), s("t2"));
+        // Entries with denominators and common factors, so that normalising them splits and
+        // cancels factors (where the panic was).
+        let k = s("a").mul(&c(&t1.sub(&t2))).add(&s("b").mul(&sn(&t2)));
+        let d = s("m").add(&c(&t1)).pow(2).expect("square");
+        let over = |e: Expr| e.div(&d).expect("nonzero");
+        let m = Matrix::from_rows(vec![
+            vec![
+                over(s("m").add(&s("I"))),
+                k.clone(),
+                over(s("b").mul(&c(&t1))),
+            ],
+            vec![k.clone(), s("I").mul(&d), s("a").mul(&sn(&t2))],
+            vec![
+                over(s("b").mul(&c(&t1))),
+                s("a").mul(&sn(&t2)),
+                s("m").mul(&k).mul(&k),
+            ],
+        ]);
+        let rhs = Matrix::from_rows(vec![vec![s("u")], vec![over(c(&t2))], vec![s("v")]]);
+        let solve = || m.solve(&rhs).map(|x| x.get(0, 0).clone());
+        let full = within(u64::MAX, solve)
+            .expect("no budget")
+            .expect("regular");
+        let mut budget = 1u64;
+        let mut abandoned = 0;
+        loop {
+            match within(budget, solve) {
+                None => abandoned += 1,
+                Some(x) => {
+                    assert_eq!(x.expect("regular"), full, "budget {budget}");
+                    break;
+                }
+            }
+            budget += budget / 20 + 1;
+        }
+        assert!(abandoned > 100, "{abandoned} budgets abandoned");
     }
 }

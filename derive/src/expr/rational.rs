@@ -419,10 +419,8 @@ impl Expr {
             num = nq;
             factors[i].1 -= 1;
             if fq.as_constant().is_some() {
-                num = num.mul_term(
-                    &Monomial::one(),
-                    &fq.as_constant().and_then(|c| c.inv()).expect("nonzero"),
-                );
+                let unit = fq.as_constant().unwrap_or_else(Coeff::one);
+                num = num.mul_term(&Monomial::one(), &unit_inverse(&unit));
             } else {
                 push_factor(&mut factors, fq, 1);
             }
@@ -523,9 +521,15 @@ impl Monomial {
     }
 }
 
-/// `1 / u` for a nonzero constant left of a primitive factor.
+/// `1 / u` for a nonzero constant left of a primitive factor. It is zero only after the work
+/// budget is spent (every polynomial operation then returns zero: a division's partial quotient,
+/// `budget.rs`), when the computation's value is discarded: 1 then keeps it going, where an
+/// `expect` ended a derivation from a model file in a panic.
 fn unit_inverse(u: &Coeff) -> Coeff {
-    u.inv().expect("a primitive factor is nonzero")
+    u.inv().unwrap_or_else(|| {
+        debug_assert!(super::budget::spent(), "a zero unit with budget left");
+        Coeff::one()
+    })
 }
 
 fn push_factor(factors: &mut Vec<(Poly, u32)>, f: Poly, e: u32) {
