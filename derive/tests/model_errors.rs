@@ -273,6 +273,76 @@ fn unknown_field() {
     );
 }
 
+/// A point, a damper's or spring's bodies and a root's ground place are arrays of exactly two:
+/// a longer one was read as its first two entries, the rest never checked (`["-a", "0",
+/// "zeta"]` derived with `zeta` an unknown symbol nowhere reported).
+#[test]
+fn two_entry_arrays_hold_exactly_two() {
+    // The first frame's last point, made unique by the line after it.
+    let tip3 = "tip3 = [\"0\", \"l\"] }\nattach = { point = \"tip0\"";
+    let between = "between = [\"frame1\", \"frame2\"]";
+    let attach = "attach = { point = \"hub\", to = \"frame1.hub\" }";
+    let point = "an array of 2 expressions (x and z)";
+    let names = "an array of 2 names";
+    for (from, to, needle, says, help) in [
+        (
+            tip3,
+            "tip3 = [\"0\", \"l\", \"zeta\"] }\nattach = { point = \"tip0\"",
+            "[\"0\", \"l\", \"zeta\"]",
+            format!("invalid length 3, expected {point}"),
+            "write a point as its two coordinates",
+        ),
+        (
+            tip3,
+            "tip3 = [\"0\"] }\nattach = { point = \"tip0\"",
+            "[\"0\"] }\nattach",
+            format!("invalid length 1, expected {point}"),
+            "write a point as its two coordinates",
+        ),
+        (
+            between,
+            "between = [\"frame1\", \"frame2\", \"nosuchbody\"]",
+            "[\"frame1\", \"frame2\", \"nosuchbody\"]",
+            format!("invalid length 3, expected {names}"),
+            "write two names",
+        ),
+        (
+            between,
+            "between = [\"frame1\"]",
+            "[\"frame1\"]",
+            format!("invalid length 1, expected {names}"),
+            "write two names",
+        ),
+        (
+            attach,
+            "attach = { point = \"hub\", to = \"frame1.hub\", at = [\"0\", \"0\", \"junk\"] }",
+            "[\"0\", \"0\", \"junk\"]",
+            format!("invalid length 3, expected {point}"),
+            "write a point as its two coordinates",
+        ),
+    ] {
+        let e = edit_good(from, to);
+        let (line, column) = position_in_good(from, to, needle, 0);
+        check(&e, line, column, &[&says], &[help]);
+    }
+}
+
+/// A joint damper with a negative coefficient feeds energy in (dE/dt = -c w^2 > 0): it derived
+/// (`dE/dt = ... + theta1_dot^2`), where a spring's negative damping was refused.
+#[test]
+fn a_negative_damper_coefficient_is_refused() {
+    let (from, to) = ("coefficient = \"eta\"", "coefficient = \"-1\"");
+    let e = edit_good(from, to);
+    let (line, column) = position_in_good(from, to, "coefficient = \"-1\"", 15);
+    check(
+        &e,
+        line,
+        column,
+        &["damper `hip` has the coefficient -1 N m s/rad; a coefficient must be zero or positive"],
+        &["a damper takes energy out"],
+    );
+}
+
 #[test]
 fn wrong_type() {
     let (from, to) = ("value = 9.81", "value = \"9.81\"");

@@ -116,7 +116,13 @@ impl Source<'_> {
              (`points = { hub = [\"0\", \"0\"] }`)"
                 .into()
         } else if first.starts_with("invalid length") {
-            "write the expected number of elements, e.g. `hub = [\"0\", \"0\"]` for a point".into()
+            if first.contains("names") {
+                "write two names, e.g. `between = [\"leg1\", \"leg2\"]`".into()
+            } else if first.contains("expressions") {
+                "write a point as its two coordinates, e.g. `hub = [\"0\", \"0\"]`".into()
+            } else {
+                "write the expected number of elements".into()
+            }
         } else {
             "fix the TOML syntax here (see models/crossed_frames.toml for the format)".into()
         };

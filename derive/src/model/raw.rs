@@ -2,11 +2,59 @@
 
 use std::collections::BTreeMap;
 
-use serde::Deserialize;
+use serde::de::Error as _;
+use serde::{Deserialize, Deserializer};
 use toml::Spanned;
 
 /// A string with its TOML token's byte span.
 pub(crate) type Str = Spanned<String>;
+
+/// What a two-entry array must hold, as its length error says it.
+const POINT: &str = "an array of 2 expressions (x and z)";
+const PAIR: &str = "an array of 2 names";
+
+/// Exactly two entries: serde's `[T; 2]` reads the first two of a longer array and drops the
+/// rest unread, so `["-a", "0", "zeta"]` derived as `["-a", "0"]` with `zeta` never checked.
+fn exactly_two<'de, D: Deserializer<'de>>(d: D, what: &'static str) -> Result<[Str; 2], D::Error> {
+    let v = Vec::<Str>::deserialize(d)?;
+    let n = v.len();
+    v.try_into().map_err(|_| D::Error::invalid_length(n, &what))
+}
+
+/// `[x, z]`: a point's two coordinates.
+fn point<'de, D: Deserializer<'de>>(d: D) -> Result<[Str; 2], D::Error> {
+    exactly_two(d, POINT)
+}
+
+/// `[A, B]`: two bodies' names.
+fn pair<'de, D: Deserializer<'de>>(d: D) -> Result<[Str; 2], D::Error> {
+    exactly_two(d, PAIR)
+}
+
+/// An optional `[x, z]`.
+fn opt_point<'de, D: Deserializer<'de>>(d: D) -> Result<Option<[Str; 2]>, D::Error> {
+    point(d).map(Some)
+}
+
+/// An optional `[A, B]`.
+fn opt_pair<'de, D: Deserializer<'de>>(d: D) -> Result<Option<[Str; 2]>, D::Error> {
+    pair(d).map(Some)
+}
+
+/// A point of a body's `points` table, read by [`point`] (its error then at the entry).
+struct Point([Str; 2]);
+
+impl<'de> Deserialize<'de> for Point {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        point(d).map(Point)
+    }
+}
+
+/// A body's `points = { name = [x, z], ... }`.
+fn points<'de, D: Deserializer<'de>>(d: D) -> Result<BTreeMap<Str, [Str; 2]>, D::Error> {
+    let map = BTreeMap::<Str, Point>::deserialize(d)?;
+    Ok(map.into_iter().map(|(k, Point(v))| (k, v)).collect())
+}
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -80,7 +128,7 @@ pub(crate) struct RawBody {
     pub mass: Str,
     pub inertia: Str,
     pub angle: Str,
-    #[serde(default)]
+    #[serde(default, deserialize_with = "points")]
     pub points: BTreeMap<Str, [Str; 2]>,
     pub attach: RawAttach,
     pub extended_reference: Option<Str>,
@@ -93,6 +141,7 @@ pub(crate) struct RawAttach {
     pub to: Str,
     /// `at = ["x", "z"]`: the ground point the root's attach point sits at (default the origin;
     /// coordinates there make a floating base).
+    #[serde(default, deserialize_with = "opt_point")]
     pub at: Option<[Str; 2]>,
 }
 
@@ -101,6 +150,7 @@ pub(crate) struct RawAttach {
 pub(crate) struct RawDamper {
     pub name: Str,
     pub coefficient: Str,
+    #[serde(deserialize_with = "pair")]
     pub between: [Str; 2],
 }
 
@@ -111,6 +161,7 @@ pub(crate) struct RawSpring {
     pub stiffness: Str,
     pub rest_length: Str,
     pub length: Option<Str>,
+    #[serde(default, deserialize_with = "opt_pair")]
     pub between: Option<[Str; 2]>,
     /// `spoke = "BODY.POINT"`: a telescopic spoke from the body's centre of mass to that tip,
     /// whose tip is held at `anchor` on the ground while the spring acts.
@@ -176,6 +227,7 @@ pub(crate) struct RawEnergyLoss {
 pub(crate) struct RawJoint {
     pub name: Str,
     /// `[A, B]`: the joint angle is B's angle minus A's.
+    #[serde(deserialize_with = "pair")]
     pub between: [Str; 2],
     /// `"min"` (the angle stays >= 0) or `"max"` (it stays <= 0): the one-sided stop at 0.
     pub stop: Str,

@@ -1294,9 +1294,21 @@ pub(crate) fn validate(src: &Source, raw: RawModel) -> Result<Model, ModelError>
                 "a damper acts between two different bodies",
             ));
         }
+        let coefficient = v.expression(&d.coefficient, &params)?;
+        // A negative coefficient feeds energy in (dE/dt = -c w^2 > 0): a motor, not a damper.
+        v.physical(
+            &d.coefficient,
+            &coefficient,
+            &values,
+            &format!("damper `{name}`"),
+            "coefficient",
+            "N m s/rad",
+            true,
+            "a damper takes energy out: give zero or a positive coefficient",
+        )?;
         dampers.push(Damper {
             name,
-            coefficient: v.expression(&d.coefficient, &params)?,
+            coefficient,
             between: [between[0].clone(), between[1].clone()],
         });
     }
