@@ -326,6 +326,72 @@ fn derive_latex_has_the_coriolis_terms_and_no_raw_names() {
     assert!(tex.contains("% S, u_H: none (the model has no joint dampers)"));
 }
 
+/// A guess of zeros given with `--guess` is searched from like any other: it was taken for no
+/// guess at all, and the multi-start search ran in its place, unsaid (the compass gait's
+/// default cycle came back "after 1 Newton iteration").
+#[test]
+fn a_guess_of_zeros_is_a_guess() {
+    let zeros = "theta1=0,theta2=0,theta1_dot=0,theta2_dot=0";
+    match walker(&["cycle", "compass_gait", "--quiet", "--guess", zeros]) {
+        Err(CliError::NoResult(m)) => {
+            assert!(m.contains("does not complete the cycle"), "{m}")
+        }
+        other => panic!("{other:?}"),
+    }
+    // Without a guess in the model file or on the command line, the search still runs.
+    walker(&["cycle", "rimless_wheel", "--quiet"]).unwrap();
+}
+
+/// On a slope where no start from the impact posture walks, `walker cycle` finds the cycle by
+/// continuation from the model file's values; `surface` takes its gait angle from that same
+/// cycle (it said "no cycle to take alpha from"), and `simulate` points to it.
+#[test]
+fn surface_and_simulate_find_or_point_to_the_cycle_cycle_finds() {
+    let set = ["--set", "gamma=0.07"];
+    let c = json(
+        &walker(
+            &[
+                &["cycle", "compass_gait", "--quiet", "--json"][..],
+                &set[..],
+            ]
+            .concat(),
+        )
+        .unwrap(),
+    );
+    let alpha = c["descriptors"]["alpha"].as_f64().unwrap();
+    let text = walker(
+        &[
+            &[
+                "surface",
+                "compass_gait",
+                "--quick",
+                "--param",
+                "m",
+                "--from",
+                "1",
+                "--to",
+                "10",
+            ][..],
+            &set[..],
+        ]
+        .concat(),
+    )
+    .unwrap();
+    assert!(
+        text.contains(&format!("at alpha = {alpha:.6} rad (of the period-1 cycle")),
+        "{alpha} {text}"
+    );
+    match walker(&[&["simulate", "compass_gait"][..], &set[..]].concat()) {
+        Err(CliError::NoResult(m)) => assert!(
+            m.contains(
+                "`walker cycle compass_gait --set gamma=0.07 --json` also follows the cycle"
+            ),
+            "{m}"
+        ),
+        other => panic!("{other:?}"),
+    }
+}
+
 #[test]
 fn surface_works_for_any_model_with_an_energy_loss() {
     let out = walker(&[

@@ -69,7 +69,9 @@ pub(crate) fn find(
         Some(s) => state(w, s, base, "--guess")?,
         None => base,
     };
-    let no_guess = x0.as_ref().iter().all(|v| *v == 0.0);
+    // No guess in the model file and none given (a state of zeros given with `--guess` is a
+    // guess like any other: it was taken for none, and the multi-start search ran unsaid).
+    let no_guess = guess.is_none() && x0.as_ref().iter().all(|v| *v == 0.0);
     let searched = if no_guess {
         // No guess anywhere: a multi-start search from the impact posture.
         analysis::posture_start(p, &opts.sim)

@@ -91,6 +91,11 @@ fn parse_number(name: &str, v: &str) -> Result<f64, CliError> {
         .ok_or_else(|| CliError::Usage(format!("`{name}={v}`: `{v}` is not a finite number")))
 }
 
+/// ` --set A=1 --set B=2` for the settings given, to repeat them in a suggested command.
+pub(crate) fn settings_text(set: &[String]) -> String {
+    set.iter().map(|s| format!(" --set {s}")).collect()
+}
+
 /// The model with parameters from `NAME=VALUE` settings, checked by [`Walker::set`].
 pub(crate) fn params(w: &dyn Walker, set: &[String]) -> Result<Box<dyn Walker>, CliError> {
     let mut p = w.boxed();
@@ -275,13 +280,15 @@ fn run_model(w: &dyn Walker, a: &SimulateArgs) -> Result<String, CliError> {
         // No guess and no --init: start from a walking state found from the impact posture.
         walker_sim::analysis::posture_start(&*p, &opts).map_err(|e| {
             CliError::NoResult(format!(
-                "{}: no [cycle] guess, and no walking start found from the impact posture ({e}); give one with --init {}",
+                "{}: no [cycle] guess, and no walking start found from the impact posture ({e}); give one with --init {} (`walker cycle {}{} --json` also follows the cycle by continuation from the model file's parameter values, and prints its post-impact `section`)",
                 w.name(),
                 w.state_names()
                     .iter()
                     .map(|n| format!("{n}=..."))
                     .collect::<Vec<_>>()
-                    .join(",")
+                    .join(","),
+                w.name(),
+                settings_text(&a.set)
             ))
         })?
     } else {

@@ -7,8 +7,8 @@
 use super::simulate::{compiled, parameter_list, params};
 use super::{CliError, ModelArg, Models};
 use serde_json::json;
-use walker_sim::analysis::{self, CycleOptions};
-use walker_sim::model::{GaitDescriptor, State, Walker};
+use walker_sim::analysis::CycleOptions;
+use walker_sim::model::{GaitDescriptor, Walker};
 use walker_sim::plot::{described_label, levels_of, write_figure, Chart, Figure, Heatmap};
 use walker_sim::sweep::Grid;
 
@@ -144,15 +144,18 @@ fn run_model(w: &dyn Walker, a: &SurfaceArgs) -> Result<String, CliError> {
                 sim: walker_sim::hybrid::Options::for_walker(&*base),
                 ..CycleOptions::default()
             };
-            let x0 = match base.guess().and_then(State::from_slice) {
-                Some(g) => g,
-                None => analysis::posture_start(&*base, &opts.sim).map_err(|e| {
-                    CliError::NoResult(format!(
-                        "surface: no cycle to take {dn} from ({e}); give --alpha"
-                    ))
-                })?,
-            };
-            let c = analysis::search_cycle(&*base, &x0, &opts).map_err(|e| {
+            // As `walker cycle` finds it: from the model's guess or the impact posture, and
+            // with settings by continuation from the model file's values where that fails (a
+            // search from the posture alone found none on a steeper slope that has one).
+            let c = super::cycle::find(
+                w,
+                &*base,
+                None,
+                !a.set.is_empty(),
+                &opts,
+                &walker_sim::progress::NoProgress,
+            )
+            .map_err(|e| {
                 CliError::NoResult(format!(
                     "surface: no cycle to take {dn} from ({e}); give --alpha"
                 ))
