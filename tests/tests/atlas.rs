@@ -175,9 +175,26 @@ fn merge_rejects_missing_duplicate_foreign_and_incomplete_shards() {
     let text = std::fs::read_to_string(&files[1]).unwrap();
     let kept: Vec<&str> = text.lines().take(text.lines().count() - 1).collect();
     std::fs::write(&cut, kept.join("\n") + "\n").unwrap();
-    let e = err(&[files[0].clone(), cut, files[2].clone()]);
+    let e = err(&[files[0].clone(), cut.clone(), files[2].clone()]);
     assert!(
         e.contains("incomplete") && e.contains("shard 1 of 3"),
+        "{e}"
+    );
+    assert!(!e.contains("not a point of this run"), "{e}");
+    // A point line edited so that it is no point: the merge says so, and which line, where it
+    // said only that the shard was unfinished.
+    let lines: Vec<String> = text.lines().map(str::to_string).collect();
+    let mut edited_lines = lines.clone();
+    edited_lines[2] = edited_lines[2].replacen("\"index\":", "\"index\":\"x\",\"was\":", 1);
+    assert_ne!(edited_lines[2], lines[2]);
+    std::fs::write(&cut, edited_lines.join("\n") + "\n").unwrap();
+    let e = err(&[files[0].clone(), cut, files[2].clone()]);
+    assert!(
+        e.contains("shard 1 of 3")
+            && e.contains(
+                "1 of its point lines is not a point of this run, the first its point line 2 ("
+            )
+            && e.contains("edited or cut short"),
         "{e}"
     );
 

@@ -210,7 +210,7 @@ pub(crate) fn merge(
         )));
     }
     let points = shard_points::<SweepPoint>(files);
-    let owner = owner(files, header.shard[1]);
+    let owner = owner::<SweepPoint>(files, header.shard[1]);
     let units = atlas::collect(w, &spec, points, owner)?;
     let mut written = atlas::render(w, &spec, &units, out)?;
     let merged = sweep::points_path(out, &spec.name(w.name()));

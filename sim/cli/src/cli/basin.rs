@@ -180,7 +180,7 @@ pub(crate) fn merge(
         .map_err(|e| CliError::Usage(format!("the shards' basin spec is unreadable: {e}")))?;
     basin::check_components(w, &spec)?;
     let points = shard_points::<BasinPoint>(files);
-    let owner = owner(files, header.shard[1]);
+    let owner = owner::<BasinPoint>(files, header.shard[1]);
     let points = basin::collect(w, &spec, points, owner)?;
     let mut written = basin::render(w, &spec, &points, &coordinate_units(w), out)?;
     let merged = sweep::points_path(out, &spec.name(w.name()));

@@ -344,7 +344,7 @@ pub(crate) fn merge(
         .collect();
     let o = spec.options();
     known.retain(|i, p| values.get(*i) == Some(&p.value) && p.plausible(&o));
-    let owner = owner(files, h.shard[1]);
+    let owner = owner::<Line>(files, h.shard[1]);
     for b in 0..blocks(&o, values.len()) {
         let r = block_range(&o, values.len(), b);
         let have = r.clone().filter(|i| known.contains_key(i)).count();

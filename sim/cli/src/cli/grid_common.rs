@@ -153,14 +153,37 @@ pub(crate) fn shard_points<T: serde::de::DeserializeOwned>(
         .filter_map(|l| serde_json::from_str::<T>(l).ok())
 }
 
-/// Names the shard (and its file) that owns work unit `u` of an `n`-shard run.
-pub(crate) fn owner(files: &[ShardFile], n: usize) -> impl Fn(usize) -> String + '_ {
+/// Names the shard (and its file) that owns work unit `u` of an `n`-shard run, with the lines of
+/// that file that are not a point (record `T`) where it has any: a line edited by hand or cut
+/// short is left out of the merge, and the shard then looks unfinished ("rerun it") without
+/// this saying why.
+pub(crate) fn owner<T: serde::de::DeserializeOwned>(
+    files: &[ShardFile],
+    n: usize,
+) -> impl Fn(usize) -> String + '_ {
     move |u| {
-        let path = files
+        let Some(f) = files.iter().find(|f| f.header.shard[0] == u % n) else {
+            return format!("shard {} of {n}", u % n);
+        };
+        let bad: Vec<(usize, String)> = f
+            .lines
             .iter()
-            .find(|f| f.header.shard[0] == u % n)
-            .map_or(String::new(), |f| f.path.display().to_string());
-        format!("shard {} of {n} ({path})", u % n)
+            .enumerate()
+            .filter_map(|(k, l)| {
+                serde_json::from_str::<T>(l)
+                    .err()
+                    .map(|e| (k + 1, e.to_string()))
+            })
+            .collect();
+        let note = match bad.first() {
+            None => String::new(),
+            Some((k, why)) => format!(
+                "; {} of its point lines {} not a point of this run, the first its point line {k} ({why}): edited or cut short",
+                bad.len(),
+                if bad.len() == 1 { "is" } else { "are" }
+            ),
+        };
+        format!("shard {} of {n} ({}{note})", u % n, f.path.display())
     }
 }
 
