@@ -16,6 +16,7 @@ pub mod grid;
 pub mod hybrid;
 pub mod integrate;
 pub mod model;
+pub mod number;
 pub mod plot;
 pub mod progress;
 pub mod sweep;

@@ -308,6 +308,15 @@ fn a_bad_starts_file_is_refused_with_its_line() {
             "{bad}: {e}"
         );
     }
+    // Not 0 as written, but read as 0: refused, not walked from 0.
+    let e = batch_error(
+        "tiny.csv",
+        "theta1,theta2,theta1_dot,theta2_dot\n-0.36,-1.2,1e-400,0.1\n",
+    );
+    assert!(
+        e.contains("line 2") && e.contains("`theta1_dot`") && e.contains("would be read as 0"),
+        "{e}"
+    );
     let e = batch_error_of_bytes(
         "latin1.csv",
         b"theta1,theta2,theta1_dot,theta2_dot\n-0.36,-1.2,0.1,0.1 \xb0\n",

@@ -392,6 +392,74 @@ fn surface_and_simulate_find_or_point_to_the_cycle_cycle_finds() {
     }
 }
 
+/// A number that is not 0 as written but reads as 0 (`1e-400`) is refused wherever a number is
+/// given: `--set m=1e-400` was refused as "`m` = 0 kg is outside its range", a value nobody
+/// typed, and `--set gamma=1e-400` ran on a level slope. An axis named by `--param` is named so
+/// in its errors (they said `--set`), and a count too large for a grid is said to be one.
+#[test]
+fn numbers_that_read_as_zero_or_beyond_range_are_refused_where_given() {
+    let tiny = "would be read as 0";
+    for args in [
+        &["cycle", "compass_gait", "--set", "m=1e-400"][..],
+        &["cycle", "compass_gait", "--set", "gamma=1e-400"],
+        &["simulate", "compass_gait", "--init", "theta1=1e-999"],
+        &[
+            "sweep",
+            "compass_gait",
+            "--param",
+            "m",
+            "--from",
+            "1e-400",
+            "--to",
+            "2",
+            "--steps",
+            "3",
+        ],
+        &[
+            "atlas",
+            "compass_gait",
+            "--param",
+            "m=1e-400:2:2",
+            "--param",
+            "mh=9:10:2",
+        ],
+        &[
+            "bifurcation",
+            "compass_gait",
+            "--param",
+            "gamma=1e-400:0.1:3",
+        ],
+    ] {
+        let e = match walker(args) {
+            Err(CliError::Usage(m)) => m,
+            other => panic!("{args:?}: {other:?}"),
+        };
+        assert!(e.contains(tiny) && e.contains("1e-"), "{args:?}: {e}");
+    }
+    let e = usage_message(&["cycle", "compass_gait", "--set", "m=1e400"]);
+    assert!(e.contains("beyond the largest number"), "{e}");
+    for cmd in ["atlas", "bifurcation"] {
+        let mut args = vec![cmd, "compass_gait", "--param", "foo=1:2:3"];
+        if cmd == "atlas" {
+            args.extend(["--param", "m=4:5:2"]);
+        }
+        let e = usage_message(&args);
+        assert!(
+            e.starts_with("--param foo: unknown parameter `foo`"),
+            "{cmd}: {e}"
+        );
+    }
+    let e = usage_message(&[
+        "atlas",
+        "compass_gait",
+        "--param",
+        "m=4:5:99999999999999999999",
+        "--param",
+        "mh=9:10:2",
+    ]);
+    assert!(e.contains("is more grid points than a sweep takes"), "{e}");
+}
+
 #[test]
 fn surface_works_for_any_model_with_an_energy_loss() {
     let out = walker(&[

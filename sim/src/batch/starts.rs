@@ -112,6 +112,16 @@ pub enum StartsError {
         /// The field as written.
         text: String,
     },
+    /// A field that is not 0 as written but reads as 0 (`1e-400`: below the smallest f64).
+    #[error("line {line}, column `{column}`: `{text}` is below the smallest number above 0 (about 4.9e-324) and would be read as 0")]
+    Underflow {
+        /// Line of the file (1-based).
+        line: usize,
+        /// The state component of the field's column.
+        column: String,
+        /// The field as written.
+        text: String,
+    },
     /// A header but no row.
     #[error(
         "the header (line {header}) is followed by no start: give one post-impact state a row"
@@ -232,6 +242,13 @@ pub fn parse(w: &dyn Walker, text: &str) -> Result<Vec<Start>, StartsError> {
             })?;
             if !v.is_finite() {
                 return Err(StartsError::NotFinite {
+                    line,
+                    column: names[i].to_string(),
+                    text: shown(text),
+                });
+            }
+            if crate::number::finite(text).is_err() {
+                return Err(StartsError::Underflow {
                     line,
                     column: names[i].to_string(),
                     text: shown(text),

@@ -44,14 +44,17 @@ impl Axis {
             return Err(bad("the range is not START:STOP:N"));
         };
         let num = |t: &str| {
-            t.trim()
-                .parse::<f64>()
-                .map_err(|_| bad("START and STOP must be numbers"))
+            crate::number::finite(t).map_err(|why| bad(&format!("START and STOP: {why}")))
         };
         let n: usize = n.trim().parse().map_err(|_| {
             bad(&match n.trim().parse::<f64>() {
                 Ok(v) if v < 1.0 && v.fract() == 0.0 => format!(
                     "N = {} must be at least 1 (the number of grid points)",
+                    n.trim()
+                ),
+                // Whole, but past what a count holds.
+                Ok(_) if n.trim().bytes().all(|b| b.is_ascii_digit()) => format!(
+                    "N {} is more grid points than a sweep takes (at most {MAX_POINTS})",
                     n.trim()
                 ),
                 _ => format!("N = `{}` must be a whole number of grid points", n.trim()),

@@ -124,8 +124,7 @@ fn run_model(w: &dyn Walker, a: &AtlasArgs) -> Result<String, CliError> {
     let axes = axes(&a.param, "--param", (2, 3), &set)?;
     for ax in &axes {
         for end in [ax.grid.from, ax.grid.to] {
-            params(w, &[format!("{}={end}", ax.name)])
-                .map_err(|e| CliError::Usage(format!("--param {}: {e}", ax.name)))?;
+            super::simulate::check_value(w, "--param", &ax.name, end)?;
         }
     }
     let spec = AtlasSpec::new(axes, set, &a.run.tol.options(w));

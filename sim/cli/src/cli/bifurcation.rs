@@ -66,12 +66,7 @@ pub(crate) fn parse_param(spec: &str) -> Result<(String, Grid), CliError> {
     let [a, b, n] = parts[..] else {
         return Err(usage("not three `:`-separated fields"));
     };
-    let num = |s: &str| {
-        s.parse::<f64>()
-            .ok()
-            .filter(|v| v.is_finite())
-            .ok_or_else(|| usage(&format!("`{s}` is not a finite number")))
-    };
+    let num = |s: &str| walker_sim::number::finite(s).map_err(|why| usage(&why));
     let (from, to) = (num(a)?, num(b)?);
     let count: usize = n
         .parse()
@@ -287,8 +282,7 @@ fn run_model(w: &dyn Walker, a: &BifurcationArgs) -> Result<String, CliError> {
     let base = params(w, &a.set)?;
     super::grid_common::not_fixed(&name, "--param", &super::sweep::settings(&a.set))?;
     for end in [grid.from, grid.to] {
-        params(&*base, &[format!("{name}={end}")])
-            .map_err(|e| CliError::Usage(format!("--param {name}: {e}")))?;
+        super::simulate::check_value(&*base, "--param", &name, end)?;
     }
     let shard = shard_of(a.run.shard.as_deref(), a.run.out.as_deref())?;
     let spec = BifurcationSpec::new(

@@ -84,11 +84,7 @@ pub(crate) fn guess_or_zero(w: &dyn Walker) -> Result<State, CliError> {
 }
 
 fn parse_number(name: &str, v: &str) -> Result<f64, CliError> {
-    v.trim()
-        .parse::<f64>()
-        .ok()
-        .filter(|x| x.is_finite())
-        .ok_or_else(|| CliError::Usage(format!("`{name}={v}`: `{v}` is not a finite number")))
+    walker_sim::number::finite(v).map_err(|why| CliError::Usage(format!("`{name}={v}`: {why}")))
 }
 
 /// ` --set A=1 --set B=2` for the settings given, to repeat them in a suggested command.
@@ -121,6 +117,18 @@ pub(crate) fn params(w: &dyn Walker, set: &[String]) -> Result<Box<dyn Walker>, 
         })?;
     }
     Ok(p)
+}
+
+/// Checks that parameter `name` of `w` may take `v`, for an option other than `--set` that
+/// gives it (`--param NAME=...`): the error names that option.
+pub(crate) fn check_value(w: &dyn Walker, flag: &str, name: &str, v: f64) -> Result<(), CliError> {
+    w.boxed().set(name, v).map_err(|e| {
+        CliError::Usage(format!(
+            "{flag} {name}: {e}; parameters of {}: {}",
+            w.name(),
+            parameter_list(w)
+        ))
+    })
 }
 
 /// The model's parameters for a message, comma-separated, each derived one marked

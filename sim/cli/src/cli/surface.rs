@@ -21,11 +21,11 @@ pub struct SurfaceArgs {
     /// Parameter on the horizontal axis (a base parameter, e.g. r for crossed_frames).
     #[arg(long, default_value = "r")]
     pub param: String,
-    /// First value of the parameter.
-    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
+    /// First value of the parameter, in its unit (the default 0 is for r).
+    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true, value_parser = super::finite_arg)]
     pub from: f64,
-    /// Last value of the parameter.
-    #[arg(long, default_value_t = 1.0, allow_hyphen_values = true)]
+    /// Last value of the parameter, in its unit (the default 1 is for r).
+    #[arg(long, default_value_t = 1.0, allow_hyphen_values = true, value_parser = super::finite_arg)]
     pub to: f64,
     /// Grid points along each axis.
     #[arg(long, default_value_t = 51)]
@@ -33,7 +33,7 @@ pub struct SurfaceArgs {
     /// The gait descriptor at impact, in its unit (the model's first descriptor: the half
     /// inter-leg angle alpha [rad] for the paper's walker); default: that of the model's period-1
     /// cycle at the other parameters.
-    #[arg(long, allow_hyphen_values = true)]
+    #[arg(long, allow_hyphen_values = true, value_parser = super::finite_arg)]
     pub alpha: Option<f64>,
     /// Set another parameter, e.g. --set l=0.8 (repeatable).
     #[arg(long = "set", value_name = "NAME=VALUE")]
@@ -126,7 +126,11 @@ fn run_model(w: &dyn Walker, a: &SurfaceArgs) -> Result<String, CliError> {
                     w.name(),
                     parameter_list(w)
                 ),
-                e => format!("--param: {e}"),
+                e => format!(
+                    "--param {}: {e} (the axis runs from --from {} to --to {}; their defaults, 0 \
+                     and 1, are for the crossed frames' r)",
+                    a.param, a.from, a.to
+                ),
             })
         })?;
     let (alpha, source) = match a.alpha {
