@@ -14,7 +14,7 @@ docs/reproduction.md and one JSON object (--json). The gait tables hold the tips
 force (`--bilateral`); the first table asks the same with the model's own ground, which only
 pushes, and names the contact that would have to pull.
 
-Run from the repository root after `cargo build --release`:
+Run after `cargo build --release` (from any folder: the tool is found from this file's place):
     python3 bench/study/crossed_frames_telescopic.py [--json OUT.json]
 """
 
@@ -22,10 +22,14 @@ import argparse
 import json
 import math
 import re
+import os
 import subprocess
 import sys
 
-WALKER = "target/release/walker"
+# The repository's release build, two folders up from this file (bench/study/).
+WALKER = os.path.join(
+    os.path.dirname(os.path.abspath(__file__)), "..", "..", "target", "release", "walker"
+)
 MODEL = "crossed_frames_telescopic"
 M, L = 1.0, 1.0  # kg, m: the model file's defaults (m, l)
 G = 9.81

@@ -104,6 +104,26 @@ pub fn parameter_values(eq: &Equations) -> Vec<(String, f64)> {
     vals
 }
 
+/// The parameters as `--set` takes them: each with its default and unit, a derived one with its
+/// expression (it cannot be set), then its doc.
+fn parameters_text(eq: &Equations) -> String {
+    let values = parameter_values(eq);
+    let mut s = String::from("parameters (--set NAME=VALUE, in these units):\n");
+    for p in &eq.parameters {
+        let v = values
+            .iter()
+            .find(|(n, _)| n == &p.name)
+            .map_or("-".to_string(), |(_, v)| format!("{v}"));
+        let unit = super::unit_suffix(&p.unit);
+        let what = match &p.derived {
+            Some(d) => format!("{} = {} = {v}{unit}, derived", p.name, d.to_text()),
+            None => format!("{} = {v}{unit}", p.name),
+        };
+        s.push_str(&format!("  {what}: {}\n", p.doc));
+    }
+    s
+}
+
 /// The JSON object of `walker derive --format json`.
 pub fn to_json(eq: &Equations) -> Value {
     let values = parameter_values(eq);
@@ -255,10 +275,11 @@ fn limit_text(l: &walker_derive::derive::Limit) -> String {
 /// Human-readable equations, one block per quantity.
 pub fn to_text(eq: &Equations) -> String {
     let mut s = format!(
-        "model {}: {}\ncoordinates: {}\n\n",
+        "model {}: {}\ncoordinates: {}\n{}\n",
         eq.name,
         eq.doc,
-        eq.coordinates.join(", ")
+        eq.coordinates.join(", "),
+        parameters_text(eq)
     );
     if let Some(l) = &eq.limit {
         s.push_str(&limit_text(l));
