@@ -52,6 +52,38 @@ fn the_fixed_point_reaches_the_cycle_and_a_far_start_falls() {
     let pinned = run(&["--bilateral"]);
     let far = pinned["points"][25]["class"].as_str().unwrap();
     assert!(far.starts_with("fell"), "{far}");
+    // The compass gait's cycle is stable, and said so.
+    assert_eq!(v["fixed_point_stable"], true);
+    assert!(v["fixed_point_max_multiplier"].as_f64().unwrap() < 1.0);
+}
+
+/// The basin of an unstable cycle (the paper's Fig. 7 gait, largest |multiplier| 1.68) is
+/// empty: the map said nothing of the fixed point's stability, in text or JSON.
+#[test]
+fn the_basin_of_an_unstable_cycle_says_it_is_unstable() {
+    let grid = [
+        "basin",
+        "crossed_frames",
+        "--vary",
+        "theta1_dot=2:2.5:2",
+        "--vary",
+        "theta2_dot=2.8:3.2:2",
+        "--quiet",
+    ];
+    let text = walker(&grid).unwrap();
+    assert!(
+        text.contains("the fixed point is unstable (largest |multiplier| 1.68"),
+        "{text}"
+    );
+    let v = json(&walker(&[&grid[..], &["--json"]].concat()).unwrap());
+    assert_eq!(v["fixed_point_stable"], false);
+    let mu = v["fixed_point_max_multiplier"].as_f64().unwrap();
+    assert!((mu - 1.6844).abs() < 1e-3, "{mu}");
+    assert!(v["points"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .all(|p| p["class"] != "reached"));
 }
 
 const GRID: [&str; 6] = [

@@ -155,9 +155,26 @@ fn run_model(w: &dyn Walker, a: &BasinArgs) -> Result<String, CliError> {
         Some(d) => basin::render(w, &spec, &points, &coordinate_units(w), d)?,
         None => Vec::new(),
     };
-    Ok(run_report(
+    // An unstable cycle has no basin: every start ends elsewhere, and the map shows where.
+    let (mut data, mut text) = (
         basin::data_json(w, &spec, &points),
         summary(w, &spec, &points),
+    );
+    let largest = c
+        .multipliers
+        .first()
+        .map_or(f64::NAN, |(re, im)| re.hypot(*im));
+    data["fixed_point_stable"] = serde_json::json!(c.stable);
+    data["fixed_point_max_multiplier"] = serde_json::json!(largest);
+    if !c.stable {
+        text.push_str(&format!(
+            "the fixed point is unstable (largest |multiplier| {largest:.4}): no start converges \
+             to it, and each start's outcome says where it went instead\n"
+        ));
+    }
+    Ok(run_report(
+        data,
+        text,
         counts,
         &files,
         file.as_deref(),
