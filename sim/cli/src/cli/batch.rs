@@ -296,7 +296,7 @@ pub fn run(models: Models, a: &BatchArgs) -> Result<String, CliError> {
     super::limits::steps_per_start(
         a.steps,
         super::limits::MAX_BATCH_STEPS,
-        "a billion steps of the crossed frames take about half an hour of one core",
+        "a billion steps take about an hour of one core for the crossed frames and eight for the compass gait",
     )?;
     let p = params(w, &a.set)?;
     let starts = read_starts(&*p, &a.starts)?;

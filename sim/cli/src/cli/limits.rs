@@ -5,8 +5,9 @@
 
 use super::CliError;
 
-/// Most steps a start of `walker batch` takes (a billion steps of the crossed frames take about
-/// half an hour of one core).
+/// Most steps a start of `walker batch` takes (a billion steps take about an hour of one core for
+/// the crossed frames, 275,000 steps a second on the 2-core test machine of 2026-12-25, and some
+/// eight hours for the compass gait, 36,000 a second).
 pub const MAX_BATCH_STEPS: usize = 1_000_000_000;
 /// Most steps a start of `walker basin` may take to reach the cycle.
 pub const MAX_BASIN_STEPS: usize = 1_000_000;
