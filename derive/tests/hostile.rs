@@ -446,3 +446,51 @@ fn a_point_at_a_sine_of_its_angle_derives_and_prints_in_bounded_time() {
         );
     }
 }
+
+/// The derivation as a whole has a work budget (20 times `[limits] derivation_budget`): a
+/// compass gait whose leg point is `b*(1 + (four sines and cosines)^8)`, every expression within
+/// its limits, derived for 94 s before it was refused for another reason; it is refused for its
+/// budget now. Past a budget every polynomial operation gives zero until the work is abandoned,
+/// so each shipped model is derived under budgets that run out at every stage, from the first
+/// operation to past what it needs (an enclosing budget bounds the derivation's own): each ends
+/// in its equations or an error, never a panic.
+#[test]
+fn a_derivation_past_its_whole_budget_is_refused_and_never_panics() {
+    use walker_derive::expr::budget::within;
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../models");
+    for name in [
+        "compass_gait",
+        "crossed_frames",
+        "simplest_walker",
+        "kneed_walker",
+        "crossed_frames_telescopic",
+        "crossed_frames_flight",
+        "spring_mass_walker",
+        "rimless_wheel",
+    ] {
+        let m = model::load(std::path::Path::new(&format!("{dir}/{name}.toml")))
+            .unwrap_or_else(|e| panic!("{e}"));
+        let full = walker_derive::derive_equations(&m).unwrap_or_else(|e| panic!("{e}"));
+        let mut refused = 0;
+        let mut budget = 1u64;
+        while budget < 100_000_000 {
+            let m = m.clone();
+            let outcome = bounded(move || {
+                within(budget, || {
+                    walker_derive::derive_equations(&m).map(|eq| eq.coordinates)
+                })
+            });
+            match outcome {
+                // Past the enclosing budget: refused, by it or by the derivation's own.
+                None | Some(Err(_)) => refused += 1,
+                Some(Ok(c)) => {
+                    assert_eq!(c, full.coordinates, "{name}");
+                    break;
+                }
+            }
+            budget = budget * 3 + 1;
+        }
+        // The smallest budgets stop every model.
+        assert!(refused >= 3, "{name}: {refused} budgets refused");
+    }
+}

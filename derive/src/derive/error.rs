@@ -62,6 +62,16 @@ pub enum DeriveError {
         /// What to do about it.
         help: String,
     },
+    /// The derivation as a whole needed more work than its budget (see [`super::stance::derive`]).
+    #[error("{file}: {message}\n  help: {help}")]
+    Budget {
+        /// The model file.
+        file: String,
+        /// What ran out.
+        message: String,
+        /// What to do about it.
+        help: String,
+    },
     /// A substitution needed by the derivation failed.
     #[error("{file}: {message}")]
     Substitution {

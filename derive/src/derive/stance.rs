@@ -283,8 +283,50 @@ impl Equations {
     }
 }
 
-/// Derives the stance dynamics and, if the model has one, the impact map.
+/// How many times `[limits] derivation_budget` (its default at least: a file that lowers it to
+/// have its impact solved at run time does not lower this) the derivation as a whole may use:
+/// the stance equations, every phase, and the impact steps (each of which also has the budget
+/// itself).
+/// The shipped models use at most 19.3 million term operations (kneed_walker, 0.5 s), about a
+/// fifth of the default's 100 million.
+pub const WHOLE_BUDGETS: u64 = 20;
+
+/// Derives the stance dynamics and, if the model has one, the impact map, within a work budget
+/// ([`WHOLE_BUDGETS`] times `[limits] derivation_budget`, or its default where the file lowers
+/// it, in term operations). The impact steps had
+/// one of their own (past it, a step is solved at run time); the stance equations had none, and
+/// a compass gait whose leg point is `b*(1 + (four sines and cosines)^8)` ran 94 s (a kinetic
+/// energy of some 10^4 terms, every expression of the file within its limits) before it was
+/// refused for another reason. Past the budget the derivation is refused.
 pub fn derive(model: &Model) -> Result<Equations, DeriveError> {
+    let per_step = model
+        .limits
+        .derivation_budget
+        .max(crate::model::Limits::default().derivation_budget) as u64;
+    derive_with_budget(model, per_step.saturating_mul(WHOLE_BUDGETS))
+}
+
+/// [`derive`] within `limit` term operations.
+pub(crate) fn derive_with_budget(model: &Model, limit: u64) -> Result<Equations, DeriveError> {
+    crate::expr::budget::within(limit, || derive_within_budget(model)).unwrap_or_else(|| {
+        Err(DeriveError::Budget {
+            file: model.file.clone(),
+            message: format!(
+                "the derivation needs more than its work budget of {limit} term operations \
+                 ({WHOLE_BUDGETS} times `[limits] derivation_budget`, or its default where the \
+                 file lowers it): the expressions of the file are each within their limits, but \
+                 the equations they make are too large to derive in reasonable time"
+            ),
+            help: "write the bodies' points, masses and angles in fewer terms (a power of a sum \
+                   expands into every product of its terms), or raise `[limits] \
+                   derivation_budget` to derive it anyway"
+                .into(),
+        })
+    })
+}
+
+/// [`derive`], without the budget around it.
+fn derive_within_budget(model: &Model) -> Result<Equations, DeriveError> {
     let coordinates: Vec<String> = model.coordinates.iter().map(|c| c.name.clone()).collect();
     let velocities: Vec<String> = coordinates.iter().map(|q| velocity(q)).collect();
     let n = coordinates.len();
@@ -672,5 +714,30 @@ fn slope_err(model: &Model, m: String) -> DeriveError {
         position: model.gravity.slope.position,
         message: format!("slope: {m}"),
         help: "the slope must be an angle parameter".into(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{derive_with_budget, DeriveError};
+
+    /// Past its whole budget the derivation is refused, naming the budget and what to do.
+    #[test]
+    fn a_derivation_past_its_whole_budget_is_refused_with_what_to_do() {
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../models/compass_gait.toml");
+        let m = crate::model::load(std::path::Path::new(path)).expect("model");
+        match derive_with_budget(&m, 1000) {
+            Err(e @ DeriveError::Budget { .. }) => {
+                let e = e.to_string();
+                assert!(
+                    e.contains("needs more than its work budget of 1000 term operations")
+                        && e.contains("raise `[limits] derivation_budget`"),
+                    "{e}"
+                );
+            }
+            other => panic!("{:?}", other.map(|eq| eq.coordinates)),
+        }
+        // The default's budget derives it, as without one.
+        assert!(super::derive(&m).is_ok());
     }
 }

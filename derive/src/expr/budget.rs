@@ -16,15 +16,23 @@ thread_local! {
     static SPENT: Cell<bool> = const { Cell::new(false) };
 }
 
-/// Runs `f` with at most `limit` term operations; `None` if it needed more.
+/// Runs `f` with at most `limit` term operations, and no more than an enclosing `within` has
+/// left; `None` if it needed more.
 pub fn within<T>(limit: u64, f: impl FnOnce() -> T) -> Option<T> {
-    let outer = REMAINING.with(|r| r.replace(Some(limit)));
+    let outer = REMAINING.with(|r| r.get());
+    // Inside another budget, what it has left bounds this one too.
+    let limit_here = outer.map_or(limit, |o| o.min(limit));
+    REMAINING.with(|r| r.set(Some(limit_here)));
     let outer_spent = SPENT.with(|s| s.replace(false));
     let value = f();
     let spent = SPENT.with(|s| s.replace(outer_spent));
     let left = REMAINING.with(|r| r.replace(outer)).unwrap_or(0);
-    // An enclosing budget pays for what the inner one used.
-    charge(limit - left.min(limit));
+    // An enclosing budget pays for what the inner one used; one that ran out here, where the
+    // enclosing budget's rest was the tighter bound, spent that one too.
+    charge(limit_here - left.min(limit_here));
+    if spent && limit_here < limit {
+        SPENT.with(|s| s.set(true));
+    }
     (!spent).then_some(value)
 }
 
