@@ -28,20 +28,20 @@ pub struct CycleArgs {
     #[arg(long, alias = "steps-per-cycle", default_value_t = 1)]
     pub period: usize,
     /// Print one JSON object: `steps_per_cycle` (the k of a period-k cycle), `section`,
-    /// `step_period` [s] and `step_length` [m] (for --period K above 1, the K steps' totals:
-    /// the cycle's period and length), `speed` [m/s], `descriptors`, `multipliers`,
-    /// `stable`, `residual`, `ground_contact` (`unilateral`: the cycle was searched with the
-    /// ground only pushing; `bilateral`: with the stance contact held whatever its force, from the
-    /// model file or `--unilateral` / `--bilateral`), `min_normal_force` (`value` [N], `t` [s]
-    /// from the cycle's start,
-    /// `step`, `contact`: the smallest normal force of the stance contact over the cycle, or of
-    /// the ground's total, contact "all ground contacts", where no contact is at the origin;
-    /// below 0 the ground would have to pull), `phases` (each with its duration [s]); a model
-    /// with springs adds `springs` (each spring's `rest_length` and largest `max_compression` [m]
-    /// while it acts, with `t` and `step`), one with telescopic spokes `spokes` (each loaded tip's
-    /// `min_normal_force` [N] and `max_friction_ratio`), one with spring legs `legs` (the same
-    /// for each leg's foot while it acts), one with pinned contacts `pins` (the same for each
-    /// while it is pinned), a conservative one `energy` [J] and `energy_multiplier`.
+    /// `step_period` [s] and `step_length` [m] (for --period K above 1, the K steps' totals: the
+    /// cycle's period and length), `speed` [m/s], `descriptors` (at the first heel strike),
+    /// `multipliers`, `stable`, `residual`, `ground_contact` (`unilateral`: the cycle was searched
+    /// with the ground only pushing; `bilateral`: with the stance contact held whatever its force,
+    /// from the model file or `--unilateral` / `--bilateral`), `min_normal_force` (`value` [N], `t`
+    /// [s] from the cycle's start, `step`, `contact`: the smallest normal force of the stance
+    /// contact over the cycle, or of the ground's total, contact "all ground contacts", where no
+    /// contact is at the origin; below 0 the ground would have to pull), `phases` (each with its
+    /// duration [s]); a model with springs adds `springs` (each spring's `rest_length` and largest
+    /// `max_compression` [m] while it acts, with `t` and `step`), one with telescopic spokes
+    /// `spokes` (each loaded tip's `min_normal_force` [N] and `max_friction_ratio`), one with
+    /// spring legs `legs` (the same for each leg's foot while it acts), one with pinned contacts
+    /// `pins` (the same for each while it is pinned), a conservative one `energy` [J] and
+    /// `energy_multiplier`.
     #[arg(long)]
     pub json: bool,
     /// No progress bar (it is drawn on stderr, only when stderr is a terminal, while a cycle is
@@ -229,9 +229,18 @@ fn run_model(w: &dyn Walker, a: &CycleArgs) -> Result<String, CliError> {
             c.speed
         ));
     }
+    // (Of a period-k cycle, at its first heel strike: the others' differ.)
+    let at_first = if c.period > 1 {
+        " (at the cycle's first heel strike)"
+    } else {
+        ""
+    };
     for (k, (n, v)) in w.descriptor_names().iter().zip(&c.descriptors).enumerate() {
         let unit = w.descriptor_units().get(k).copied().unwrap_or("");
-        s.push_str(&format!("{n} = {v:.12}{}\n", super::unit_suffix(unit)));
+        s.push_str(&format!(
+            "{n} = {v:.12}{}{at_first}\n",
+            super::unit_suffix(unit)
+        ));
     }
     let spans = phases(&*p, &c, &opts);
     if spans.len() > c.period {
