@@ -451,9 +451,9 @@ fn a_point_at_a_sine_of_its_angle_derives_and_prints_in_bounded_time() {
 /// compass gait whose leg point is `b*(1 + (four sines and cosines)^8)`, every expression within
 /// its limits, derived for 94 s before it was refused for another reason; it is refused for its
 /// budget now. Past a budget every polynomial operation gives zero until the work is abandoned,
-/// so each shipped model is derived under budgets that run out at every stage, from the first
-/// operation to past what it needs (an enclosing budget bounds the derivation's own): each ends
-/// in its equations or an error, never a panic.
+/// so each shipped model is derived under budgets from 1 term operation up, threefold each time
+/// (an enclosing budget bounds the derivation's own), until one is enough: each ends in a refusal
+/// or, the first that is enough, in its equations, never in a panic.
 #[test]
 fn a_derivation_past_its_whole_budget_is_refused_and_never_panics() {
     use walker_derive::expr::budget::within;
@@ -472,6 +472,7 @@ fn a_derivation_past_its_whole_budget_is_refused_and_never_panics() {
             .unwrap_or_else(|e| panic!("{e}"));
         let full = walker_derive::derive_equations(&m).unwrap_or_else(|e| panic!("{e}"));
         let mut refused = 0;
+        let mut derived = false;
         let mut budget = 1u64;
         while budget < 100_000_000 {
             let m = m.clone();
@@ -485,12 +486,16 @@ fn a_derivation_past_its_whole_budget_is_refused_and_never_panics() {
                 None | Some(Err(_)) => refused += 1,
                 Some(Ok(c)) => {
                     assert_eq!(c, full.coordinates, "{name}");
+                    derived = true;
                     break;
                 }
             }
             budget = budget * 3 + 1;
         }
-        // The smallest budgets stop every model.
-        assert!(refused >= 3, "{name}: {refused} budgets refused");
+        // The smallest budgets stop every model; one below the derivation's own is enough.
+        assert!(
+            refused >= 3 && derived,
+            "{name}: {refused} budgets refused, derived {derived}"
+        );
     }
 }

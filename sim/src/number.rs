@@ -6,8 +6,8 @@
 //! slope of 1e-400 rad was taken as 0. Here a value that is not 0 as written but reads as 0 is
 //! refused, as is one beyond f64's range, NaN and the infinities.
 
-/// `text` as a finite number; `Err` says why it is not one (without the text: the caller names
-/// the argument).
+/// `text` as a finite number; `Err` says why it is not one (quoting the text; the caller names
+/// the argument it was given to).
 pub fn finite(text: &str) -> Result<f64, String> {
     let t = text.trim();
     let v: f64 = t.parse().map_err(|_| format!("`{t}` is not a number"))?;
@@ -21,12 +21,19 @@ pub fn finite(text: &str) -> Result<f64, String> {
             format!("`{t}` is beyond the largest number (about 1.8e308)")
         });
     }
-    if v == 0.0 && written_nonzero(t) {
-        return Err(format!(
-            "`{t}` is below the smallest number above 0 (about 4.9e-324) and would be read as 0"
-        ));
+    if reads_as_zero(t, v) {
+        return Err(format!("`{t}` {UNDERFLOW}"));
     }
     Ok(v)
+}
+
+/// What a number that [`reads_as_zero`] is, after its text.
+pub const UNDERFLOW: &str =
+    "is closer to 0 than the smallest number other than 0 (about 4.9e-324), and would be read as 0";
+
+/// Whether `text`, parsed as `v`, is a number other than 0 that reads as 0 (`1e-400`).
+pub fn reads_as_zero(text: &str, v: f64) -> bool {
+    v == 0.0 && written_nonzero(text.trim())
 }
 
 /// Whether the digits of a decimal number's mantissa (before any exponent) are not all 0.

@@ -192,7 +192,7 @@ fn merge_rejects_missing_duplicate_foreign_and_incomplete_shards() {
     assert!(
         e.contains("shard 1 of 3")
             && e.contains(
-                "1 of its point lines is not a point of this run, the first its point line 2 ("
+                "1 of its point lines is not a point of this run, the first line 2 after its header, blank lines not counted ("
             )
             && e.contains("edited or cut short"),
         "{e}"

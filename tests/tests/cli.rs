@@ -241,7 +241,7 @@ fn a_scuff_is_said_to_be_one() {
     let last = text.lines().last().unwrap();
     assert!(
         last.starts_with("outcome: contact `frame2_tip0` struck the ground at or behind the stance contact in step ")
-            && last.contains("(a scuff"),
+            && last.ends_with("(a scuff)"),
         "{last}"
     );
     let v = json(&walker(&["simulate", "crossed_frames", "--steps", "20", "--json"]).unwrap());

@@ -33,7 +33,7 @@
 //!
 //! The refusal points at the entry at fault where one alone is: the one entry that, replaced by
 //! some body's angle (plain or negated; the bodies it names first; each with the entry's own
-//! constant turn, a multiple of pi, kept before without it), passes the whole check with
+//! constant turn, such as a multiple of pi, kept before without it), passes the whole check with
 //! something compared, every other entry kept. The error suggests that replacement, written as
 //! a relabel entry (`theta2 = "-leg2.theta"` is named, with `theta2 = "leg1.theta"`;
 //! `"-frame1.theta - pi/2"` with `"frame1.theta - pi/2"`). Where the walker has a symmetry the
@@ -399,21 +399,26 @@ impl Swap {
 }
 
 /// The constant turn of relabel entry `r` against `sign` times `angle` (a body's angle): their
-/// difference with every coordinate at 0, where it is a nonzero multiple of pi alone (`-pi/2` of
-/// `-frame1.theta - pi/2`); `None` otherwise (no turn, or one in a parameter or a length). A
-/// candidate that keeps it mends a sign slipped in front of a turned angle, which the bare
-/// angles cannot: where the walker looks the same turned (the crossed frames by a quarter), a
-/// bare angle passes the check and strikes with another spoke.
-fn turn_of(eq: &Equations, r: &Expr, angle: &Expr, sign: f64) -> Option<(f64, String)> {
+/// difference with every coordinate at 0 (`r0`, `angle0`: `r` and `angle` there), where it is a
+/// nonzero constant without parameters (`-pi/2` of `-frame1.theta - pi/2`); `None` otherwise (no
+/// turn, or one in a parameter or a length). A candidate that keeps it mends a sign slipped in
+/// front of a turned angle, which the bare angles cannot: where the walker looks the same turned
+/// (the crossed frames by a quarter), a bare angle passes the check and strikes with another
+/// spoke.
+fn turn_of(r0: &Expr, angle0: &Expr, sign: f64) -> Option<(f64, String)> {
+    let turn = r0.sub(&angle0.mul(&Expr::int(sign as i64)));
+    let value = turn.eval(&|n| (n == "pi").then_some(std::f64::consts::PI))?;
+    (value.is_finite() && value != 0.0).then(|| (value, turn.to_text()))
+}
+
+/// `e` with every coordinate of `eq` at 0.
+fn at_zero(eq: &Equations, e: &Expr) -> Option<Expr> {
     let zero: std::collections::BTreeMap<String, Expr> = eq
         .coordinates
         .iter()
         .map(|c| (c.clone(), Expr::zero()))
         .collect();
-    let at_zero = |e: &Expr| e.subst(&zero).ok();
-    let turn = at_zero(r)?.sub(&at_zero(angle)?.mul(&Expr::int(sign as i64)));
-    let value = turn.eval(&|n| (n == "pi").then_some(std::f64::consts::PI))?;
-    (value.is_finite() && value != 0.0).then(|| (value, turn.to_text()))
+    e.subst(&zero).ok()
 }
 
 /// The one relabel entry at fault.
@@ -463,14 +468,15 @@ fn entry_at_fault(
             angles.push(angle);
             new
         });
-        let r = &eq.impact.as_ref()?.relabel_stance[entry];
+        let r0 = at_zero(eq, &eq.impact.as_ref()?.relabel_stance[entry]);
         // Per body: the entry's own turn kept first (a slipped sign), then the bare angle.
         let fixing = bodies
             .into_iter()
             .flat_map(|body| {
-                let angle = &eq.bodies[body].angle;
+                let angle0 = at_zero(eq, &eq.bodies[body].angle);
                 let turned = [1.0, -1.0].map(|sign| {
-                    turn_of(eq, r, angle, sign).map(|turn| Swap {
+                    let turn = turn_of(r0.as_ref()?, angle0.as_ref()?, sign);
+                    turn.map(|turn| Swap {
                         entry,
                         body,
                         sign,

@@ -418,8 +418,7 @@ impl Expr {
             };
             num = nq;
             factors[i].1 -= 1;
-            if fq.as_constant().is_some() {
-                let unit = fq.as_constant().unwrap_or_else(Coeff::one);
+            if let Some(unit) = fq.as_constant() {
                 num = num.mul_term(&Monomial::one(), &unit_inverse(&unit));
             } else {
                 push_factor(&mut factors, fq, 1);

@@ -116,9 +116,9 @@ impl Source<'_> {
              (`points = { hub = [\"0\", \"0\"] }`)"
                 .into()
         } else if first.starts_with("invalid length") {
-            if first.contains("names") {
+            if first.ends_with(super::raw::PAIR) {
                 "write two names, e.g. `between = [\"leg1\", \"leg2\"]`".into()
-            } else if first.contains("expressions") {
+            } else if first.ends_with(super::raw::POINT) {
                 "write a point as its two coordinates, e.g. `hub = [\"0\", \"0\"]`".into()
             } else {
                 "write the expected number of elements".into()

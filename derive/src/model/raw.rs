@@ -9,9 +9,9 @@ use toml::Spanned;
 /// A string with its TOML token's byte span.
 pub(crate) type Str = Spanned<String>;
 
-/// What a two-entry array must hold, as its length error says it.
-const POINT: &str = "an array of 2 expressions (x and z)";
-const PAIR: &str = "an array of 2 names";
+/// What a two-entry array must hold, as its length error says it (and `error.rs` reads it).
+pub(crate) const POINT: &str = "an array of 2 expressions (x and z)";
+pub(crate) const PAIR: &str = "an array of 2 names";
 
 /// Exactly two entries: serde's `[T; 2]` reads the first two of a longer array and drops the
 /// rest unread, so `["-a", "0", "zeta"]` derived as `["-a", "0"]` with `zeta` never checked.

@@ -113,7 +113,10 @@ pub enum StartsError {
         text: String,
     },
     /// A field that is not 0 as written but reads as 0 (`1e-400`: below the smallest f64).
-    #[error("line {line}, column `{column}`: `{text}` is below the smallest number above 0 (about 4.9e-324) and would be read as 0")]
+    #[error(
+        "line {line}, column `{column}`: `{text}` {}",
+        crate::number::UNDERFLOW
+    )]
     Underflow {
         /// Line of the file (1-based).
         line: usize,
@@ -247,7 +250,7 @@ pub fn parse(w: &dyn Walker, text: &str) -> Result<Vec<Start>, StartsError> {
                     text: shown(text),
                 });
             }
-            if crate::number::finite(text).is_err() {
+            if crate::number::reads_as_zero(text, v) {
                 return Err(StartsError::Underflow {
                     line,
                     column: names[i].to_string(),

@@ -38,6 +38,9 @@ impl Axis {
                 "{flag} `{s}`: {why} (expected NAME=START:STOP:N, e.g. {flag} r=0.1:0.5:12)"
             ))
         };
+        let too_many = |n: &str| {
+            format!("N {n} is more grid points than a sweep takes (at most {MAX_POINTS})")
+        };
         let (name, range) = s.split_once('=').ok_or_else(|| bad("no `=`"))?;
         let parts: Vec<&str> = range.split(':').collect();
         let [from, to, n] = parts.as_slice() else {
@@ -53,10 +56,7 @@ impl Axis {
                     n.trim()
                 ),
                 // Whole, but past what a count holds.
-                Ok(_) if n.trim().bytes().all(|b| b.is_ascii_digit()) => format!(
-                    "N {} is more grid points than a sweep takes (at most {MAX_POINTS})",
-                    n.trim()
-                ),
+                Ok(v) if v.fract() == 0.0 && v > MAX_POINTS as f64 => too_many(n.trim()),
                 _ => format!("N = `{}` must be a whole number of grid points", n.trim()),
             })
         })?;
@@ -66,9 +66,7 @@ impl Axis {
                     format!("START {from} must be below STOP {to}")
                 }
                 SweepError::NoPoints => "N must be at least 1 (the number of grid points)".into(),
-                SweepError::TooManyPoints(n) => {
-                    format!("N {n} is more grid points than a sweep takes (at most {MAX_POINTS})")
-                }
+                SweepError::TooManyPoints(n) => too_many(&n.to_string()),
                 e => e.to_string(),
             })
         })?;

@@ -169,8 +169,9 @@ pub enum Outcome {
         /// Time into the step \[s\].
         t: f64,
         /// The striking contact met the ground at or behind the stance contact (within
-        /// [`SCUFF_DISTANCE`] of it): a scuff, which a model with `scuffing = "violation"` (the
-        /// default) reports so.
+        /// [`SCUFF_DISTANCE`] of it): a scuff, which ends the walk where the model's `scuffing`
+        /// is `"violation"` (the default), or where it is `"ignore"` but the scuff is at the very
+        /// start of a phase (it cannot pass through the ground from there).
         scuff: bool,
     },
     /// The ground would have to pull on the new stance contact at the heel strike.
@@ -382,7 +383,7 @@ impl std::fmt::Display for Outcome {
                 scuff: true,
             } => write!(
                 f,
-                "contact `{contact}` struck the ground at or behind the stance contact in step {step} at t = {t:.6} s (a scuff: the model's [impact] scuffing = \"violation\" ends the walk there)"
+                "contact `{contact}` struck the ground at or behind the stance contact in step {step} at t = {t:.6} s (a scuff)"
             ),
             Outcome::ImpulsePulls { step } => write!(
                 f,

@@ -290,8 +290,8 @@ fn min_real(m: &[(f64, f64)]) -> Option<f64> {
         .min_by(f64::total_cmp)
 }
 
-/// The largest modulus (0 for no multipliers: a modulus is never negative).
-fn max_mod(m: &[(f64, f64)]) -> f64 {
+/// The largest modulus of multipliers (re, im) (0 for none: a modulus is never negative).
+pub fn max_mod(m: &[(f64, f64)]) -> f64 {
     m.iter().map(|(re, im)| re.hypot(*im)).fold(0.0, f64::max)
 }
 

@@ -160,10 +160,7 @@ fn run_model(w: &dyn Walker, a: &BasinArgs) -> Result<String, CliError> {
         basin::data_json(w, &spec, &points),
         summary(w, &spec, &points),
     );
-    let largest = c
-        .multipliers
-        .first()
-        .map_or(f64::NAN, |(re, im)| re.hypot(*im));
+    let largest = sweep::max_mod(&c.multipliers);
     data["fixed_point_stable"] = serde_json::json!(c.stable);
     data["fixed_point_max_multiplier"] = serde_json::json!(largest);
     if !c.stable {

@@ -178,7 +178,7 @@ pub(crate) fn owner<T: serde::de::DeserializeOwned>(
         let note = match bad.first() {
             None => String::new(),
             Some((k, why)) => format!(
-                "; {} of its point lines {} not a point of this run, the first its point line {k} ({why}): edited or cut short",
+                "; {} of its point lines {} not a point of this run, the first line {k} after its header, blank lines not counted ({why}): edited or cut short",
                 bad.len(),
                 if bad.len() == 1 { "is" } else { "are" }
             ),

@@ -132,12 +132,6 @@ fn dispatch(models: Models, command: Command) -> Result<String, CliError> {
     }
 }
 
-/// A number option's value (`--from`, `--alpha`): finite, and not 0 where it was written
-/// otherwise (`walker_sim::number::finite`).
-pub(crate) fn finite_arg(text: &str) -> Result<f64, String> {
-    walker_sim::number::finite(text)
-}
-
 /// ` UNIT` after a value, or nothing for a quantity without a unit.
 pub(crate) fn unit_suffix(unit: &str) -> String {
     if unit.is_empty() {

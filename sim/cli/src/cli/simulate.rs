@@ -108,13 +108,7 @@ pub(crate) fn params(w: &dyn Walker, set: &[String]) -> Result<Box<dyn Walker>, 
         }
         given.push(n);
         let v = parse_number(n, v)?;
-        p.set(n, v).map_err(|e| {
-            CliError::Usage(format!(
-                "--set {n}: {e}; parameters of {}: {}",
-                w.name(),
-                parameter_list(w)
-            ))
-        })?;
+        p.set(n, v).map_err(|e| set_error(w, "--set", n, &e))?;
     }
     Ok(p)
 }
@@ -122,13 +116,19 @@ pub(crate) fn params(w: &dyn Walker, set: &[String]) -> Result<Box<dyn Walker>, 
 /// Checks that parameter `name` of `w` may take `v`, for an option other than `--set` that
 /// gives it (`--param NAME=...`): the error names that option.
 pub(crate) fn check_value(w: &dyn Walker, flag: &str, name: &str, v: f64) -> Result<(), CliError> {
-    w.boxed().set(name, v).map_err(|e| {
-        CliError::Usage(format!(
-            "{flag} {name}: {e}; parameters of {}: {}",
-            w.name(),
-            parameter_list(w)
-        ))
-    })
+    w.boxed()
+        .set(name, v)
+        .map_err(|e| set_error(w, flag, name, &e))
+}
+
+/// `FLAG NAME: why; parameters of MODEL: ...`: a value that `flag` gave parameter `name` and
+/// `w` refused.
+fn set_error(w: &dyn Walker, flag: &str, name: &str, e: &walker_sim::model::SetError) -> CliError {
+    CliError::Usage(format!(
+        "{flag} {name}: {e}; parameters of {}: {}",
+        w.name(),
+        parameter_list(w)
+    ))
 }
 
 /// The model's parameters for a message, comma-separated, each derived one marked
@@ -288,15 +288,24 @@ fn run_model(w: &dyn Walker, a: &SimulateArgs) -> Result<String, CliError> {
         // No guess and no --init: start from a walking state found from the impact posture.
         walker_sim::analysis::posture_start(&*p, &opts).map_err(|e| {
             CliError::NoResult(format!(
-                "{}: no [cycle] guess, and no walking start found from the impact posture ({e}); give one with --init {} (`walker cycle {}{} --json` also follows the cycle by continuation from the model file's parameter values, and prints its post-impact `section`)",
+                "{}: no [cycle] guess, and no walking start found from the impact posture ({e}); give one with --init {}{}",
                 w.name(),
                 w.state_names()
                     .iter()
                     .map(|n| format!("{n}=..."))
                     .collect::<Vec<_>>()
                     .join(","),
-                w.name(),
-                settings_text(&a.set)
+                // With settings, `walker cycle` follows the cycle from the file's values, where
+                // a search from the posture (the same as here) may find none.
+                if a.set.is_empty() {
+                    String::new()
+                } else {
+                    format!(
+                        " (`walker cycle {}{} --json` also follows the cycle by continuation from the model file's parameter values, and prints its post-impact `section`)",
+                        w.name(),
+                        settings_text(&a.set)
+                    )
+                }
             ))
         })?
     } else {

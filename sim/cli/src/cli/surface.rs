@@ -22,10 +22,10 @@ pub struct SurfaceArgs {
     #[arg(long, default_value = "r")]
     pub param: String,
     /// First value of the parameter, in its unit (the default 0 is for r).
-    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true, value_parser = super::finite_arg)]
+    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true, value_parser = walker_sim::number::finite)]
     pub from: f64,
     /// Last value of the parameter, in its unit (the default 1 is for r).
-    #[arg(long, default_value_t = 1.0, allow_hyphen_values = true, value_parser = super::finite_arg)]
+    #[arg(long, default_value_t = 1.0, allow_hyphen_values = true, value_parser = walker_sim::number::finite)]
     pub to: f64,
     /// Grid points along each axis.
     #[arg(long, default_value_t = 51)]
@@ -33,7 +33,7 @@ pub struct SurfaceArgs {
     /// The gait descriptor at impact, in its unit (the model's first descriptor: the half
     /// inter-leg angle alpha [rad] for the paper's walker); default: that of the model's period-1
     /// cycle at the other parameters.
-    #[arg(long, allow_hyphen_values = true, value_parser = super::finite_arg)]
+    #[arg(long, allow_hyphen_values = true, value_parser = walker_sim::number::finite)]
     pub alpha: Option<f64>,
     /// Set another parameter, e.g. --set l=0.8 (repeatable).
     #[arg(long = "set", value_name = "NAME=VALUE")]

@@ -23,10 +23,10 @@ pub struct SweepArgs {
     #[arg(long)]
     pub param: String,
     /// First grid value.
-    #[arg(long, allow_hyphen_values = true, value_parser = super::finite_arg)]
+    #[arg(long, allow_hyphen_values = true, value_parser = walker_sim::number::finite)]
     pub from: f64,
     /// Last grid value (must be above --from).
-    #[arg(long, allow_hyphen_values = true, value_parser = super::finite_arg)]
+    #[arg(long, allow_hyphen_values = true, value_parser = walker_sim::number::finite)]
     pub to: f64,
     /// Number of grid points, --from and --to included.
     #[arg(long)]
