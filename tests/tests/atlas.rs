@@ -188,13 +188,23 @@ fn merge_rejects_missing_duplicate_foreign_and_incomplete_shards() {
     edited_lines[2] = edited_lines[2].replacen("\"index\":", "\"index\":\"x\",\"was\":", 1);
     assert_ne!(edited_lines[2], lines[2]);
     std::fs::write(&cut, edited_lines.join("\n") + "\n").unwrap();
-    let e = err(&[files[0].clone(), cut, files[2].clone()]);
+    let e = err(&[files[0].clone(), cut.clone(), files[2].clone()]);
     assert!(
         e.contains("shard 1 of 3")
             && e.contains(
                 "1 of its point lines is not a point of this run, the first line 2 after its header, blank lines not counted ("
             )
             && e.contains("edited or cut short"),
+        "{e}"
+    );
+    // The last point cut short in a character (not UTF-8): counted too, where it was dropped
+    // without a word.
+    let mut bytes = lines[..lines.len() - 1].join("\n").into_bytes();
+    bytes.extend_from_slice(b"\n{\"curve\":\"\xc3\n");
+    std::fs::write(&cut, bytes).unwrap();
+    let e = err(&[files[0].clone(), cut, files[2].clone()]);
+    assert!(
+        e.contains("incomplete") && e.contains("; 1 of its lines is not UTF-8 text"),
         "{e}"
     );
 

@@ -194,6 +194,8 @@ pub struct ShardFile {
     pub header: Header,
     /// Its point lines, as text (a line that is not UTF-8 is left out).
     pub lines: Vec<String>,
+    /// How many lines were left out as not UTF-8 (a point cut short in a character).
+    pub not_text: usize,
 }
 
 impl ShardFile {
@@ -203,14 +205,18 @@ impl ShardFile {
         let mut lines = bytes.split(|b| *b == b'\n');
         let header = parse(lines.next().unwrap_or_default())
             .map_err(|m| GridError::Merge(format!("{}: {m}", path.display())))?;
-        let lines = lines
-            .filter(|l| !l.iter().all(u8::is_ascii_whitespace))
-            .filter_map(|l| String::from_utf8(l.to_vec()).ok())
-            .collect();
+        let (mut kept, mut not_text) = (Vec::new(), 0);
+        for l in lines.filter(|l| !l.iter().all(u8::is_ascii_whitespace)) {
+            match String::from_utf8(l.to_vec()) {
+                Ok(text) => kept.push(text),
+                Err(_) => not_text += 1,
+            }
+        }
         Ok(Self {
             path: path.to_path_buf(),
             header,
-            lines,
+            lines: kept,
+            not_text,
         })
     }
 }

@@ -175,7 +175,7 @@ pub(crate) fn owner<T: serde::de::DeserializeOwned>(
                     .map(|e| (k + 1, e.to_string()))
             })
             .collect();
-        let note = match bad.first() {
+        let mut note = match bad.first() {
             None => String::new(),
             Some((k, why)) => format!(
                 "; {} of its point lines {} not a point of this run, the first line {k} after its header, blank lines not counted ({why}): edited or cut short",
@@ -183,6 +183,13 @@ pub(crate) fn owner<T: serde::de::DeserializeOwned>(
                 if bad.len() == 1 { "is" } else { "are" }
             ),
         };
+        if f.not_text > 0 {
+            note.push_str(&format!(
+                "; {} of its lines {} not UTF-8 text (cut short in a character?)",
+                f.not_text,
+                if f.not_text == 1 { "is" } else { "are" }
+            ));
+        }
         format!("shard {} of {n} ({}{note})", u % n, f.path.display())
     }
 }
