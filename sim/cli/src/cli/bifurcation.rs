@@ -20,7 +20,7 @@ use std::path::{Path, PathBuf};
 use walker_sim::analysis::bifurcation::{self, Bifurcation, BifurcationOptions};
 use walker_sim::model::Walker;
 use walker_sim::plot::{write_figure, Chart, Figure, Panel, Series, SeriesStyle};
-use walker_sim::sweep::{self, Grid};
+use walker_sim::grid::atlas::Axis;
 
 #[derive(clap::Args, Debug)]
 pub struct BifurcationArgs {
@@ -47,38 +47,6 @@ pub struct BifurcationArgs {
     pub block: usize,
     #[command(flatten)]
     pub run: GridRunArgs,
-}
-
-/// `NAME=START:STOP:COUNT`, checked: a name, finite bounds, START < STOP (or equal with COUNT 1),
-/// COUNT at least 1.
-pub(crate) fn parse_param(spec: &str) -> Result<(String, Grid), CliError> {
-    let usage = |why: &str| {
-        CliError::Usage(format!(
-            "--param `{spec}`: {why}; expected NAME=START:STOP:COUNT, e.g. gamma=0.07:0.09:41"
-        ))
-    };
-    let (name, range) = spec.split_once('=').ok_or_else(|| usage("no `=`"))?;
-    let name = name.trim();
-    if name.is_empty() {
-        return Err(usage("no parameter name"));
-    }
-    let parts: Vec<&str> = range.split(':').map(str::trim).collect();
-    let [a, b, n] = parts[..] else {
-        return Err(usage("not three `:`-separated fields"));
-    };
-    let num = |s: &str| walker_sim::number::finite(s).map_err(|why| usage(&why));
-    let (from, to) = (num(a)?, num(b)?);
-    let count: usize = n
-        .parse()
-        .map_err(|_| usage(&format!("COUNT `{n}` is not a whole number")))?;
-    let grid = Grid::new(from, to, count).map_err(|e| {
-        usage(&match e {
-            sweep::SweepError::NoPoints => "COUNT must be at least 1".to_string(),
-            sweep::SweepError::EmptyRange { .. } => "START must be below STOP".to_string(),
-            e => e.to_string(),
-        })
-    })?;
-    Ok((name.to_string(), grid))
 }
 
 fn unit(w: &dyn Walker, name: &str) -> &'static str {
@@ -264,7 +232,7 @@ pub(crate) fn render(
 }
 
 fn run_model(w: &dyn Walker, a: &BifurcationArgs) -> Result<String, CliError> {
-    let (name, grid) = parse_param(&a.param)?;
+    let Axis { name, grid } = Axis::parse(&a.param, "--param")?;
     if a.keep == 0 {
         return Err(CliError::Usage("--keep must be at least 1".into()));
     }
