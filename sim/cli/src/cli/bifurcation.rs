@@ -18,9 +18,9 @@ use super::simulate::{compiled, params};
 use super::{CliError, ModelArg, Models};
 use std::path::{Path, PathBuf};
 use walker_sim::analysis::bifurcation::{self, Bifurcation, BifurcationOptions};
+use walker_sim::grid::atlas::Axis;
 use walker_sim::model::Walker;
 use walker_sim::plot::{write_figure, Chart, Figure, Panel, Series, SeriesStyle};
-use walker_sim::grid::atlas::Axis;
 
 #[derive(clap::Args, Debug)]
 pub struct BifurcationArgs {
