@@ -183,6 +183,47 @@ fn assert_rimless_closed_form(p: &dyn Walker, start: &State, m: f64, g: f64, l: 
     assert!(c.residual < 1e-10);
 }
 
+/// Newton stops once its residual is below its tolerance (1e-10 by default), which used to leave
+/// a guess already that close to the cycle where it was, whatever the integrator's tolerance:
+/// the rimless wheel's cycle was 5.7e-11 off the closed form at any `--rtol` (an independent
+/// check found it). A start 3e-11 off the cycle's rate, with the default Newton tolerance and
+/// the map integrated at rtol 1e-13, now gives the closed form's pre-impact energy to 1e-12
+/// (3.0e-11 off without the last step).
+#[test]
+fn a_start_already_within_newton_s_tolerance_is_taken_to_the_map_s_own_fixed_point() {
+    use walker_generated::rimless_wheel::Params as WheelParams;
+    let p = WheelParams::default();
+    let (eps, de) = (
+        (2.0 * RW_ALPHA).cos().powi(2),
+        2.0 * p.m * p.g * p.l * RW_ALPHA.sin() * p.phi.sin(),
+    );
+    let k_star = de / (1.0 - eps);
+    // The post-impact rate on the cycle: K+ = eps K*- = m l^2 w^2 / 2.
+    let w_star = (2.0 * eps * k_star / (p.m * p.l * p.l)).sqrt();
+    let opts = CycleOptions {
+        sim: tight(),
+        ..CycleOptions::default()
+    };
+    let start = state(&[-RW_ALPHA, w_star * (1.0 + 3e-11)]);
+    let c = analysis::find_cycle(&p, &start, &opts).expect("a cycle");
+    assert_eq!(c.iterations, 0, "the start is within Newton's tolerance");
+    let pre = match hybrid::step(&p, &c.section, &opts.sim) {
+        hybrid::StepOutcome::Strike { pre, .. } => pre,
+        o => panic!("{o:?}"),
+    };
+    let k_pre = p.energy(&pre)[0];
+    assert!(
+        (k_pre - k_star).abs() < 1e-12 * k_star,
+        "{k_pre} vs {k_star}: {:e}",
+        (k_pre - k_star) / k_star
+    );
+    assert!(
+        (c.section[1] - w_star).abs() < 1e-12 * w_star,
+        "{:?}",
+        c.section
+    );
+}
+
 /// The closed form with a rimless wheel written by hand here: tests the engine alone.
 #[test]
 fn rimless_wheel_fixed_point_matches_closed_form() {

@@ -275,6 +275,8 @@ pub struct FixedPoint {
     pub step_length: f64,
     /// Pre-impact state `[q; q']` of the first step (rad or m, then per s).
     pub first_pre: State,
+    /// P^k(section), the map's value there, whose difference from `section` is the residual.
+    pub image: State,
 }
 
 /// Newton's iteration of [`find_cycle`] alone: the fixed point, without its multipliers (for a
@@ -303,50 +305,13 @@ pub fn fixed_point_away_from(
     let mut x = *guess;
     let (mut px, mut t, mut len, mut pre) =
         poincare_first(w, &x, k, &opts.sim).map_err(CycleError::Fell)?;
-    // A conservative model's cycles form a family by energy: its file names the energy to
-    // hold, one more equation H(x) = E (relative, so that it weighs like the state's residual).
-    let pin = w.cycle_energy().map(|e| (e, e.abs().max(1.0)));
-    let section = w.section_phase();
-    let energy_error = |x: &State| match pin {
-        Some((e, scale)) => {
-            let [kin, pot] = w.phase_energy(section, x.as_ref());
-            (kin + pot - e) / scale
-        }
-        None => 0.0,
-    };
-    let total = |px: &State, x: &State| residual(px, x).max(energy_error(x).abs());
-    let rows = n + usize::from(pin.is_some());
-    let mut res = total(&px, &x);
+    let mut res = total_residual(w, &px, &x);
     let mut it = 0;
     while res >= opts.tol && it < opts.max_iterations {
         it += 1;
         let dp = jacobian(w, &x, k, &opts.sim, opts.fd_step).map_err(CycleError::Fell)?;
-        let mut df = DMatrix::<f64>::zeros(rows, n);
-        df.view_mut((0, 0), (n, n))
-            .copy_from(&(dp - DMatrix::<f64>::identity(n, n)));
-        let mut f =
-            DVector::from_iterator(rows, (0..n).map(|i| px[i] - x[i]).chain([0.0]).take(rows));
-        if pin.is_some() {
-            // The energy's gradient by central differences (no map evaluation).
-            for i in 0..n {
-                let h = opts.fd_step * x[i].abs().max(1.0);
-                let (ep, em) = (
-                    energy_error(&with(&x, i, x[i] + h)),
-                    energy_error(&with(&x, i, x[i] - h)),
-                );
-                df[(n, i)] = (ep - em) / (2.0 * h);
-            }
-            f[n] = energy_error(&x);
-        }
-        // An SVD of a matrix with NaN entries does not terminate.
-        if !df.iter().chain(f.iter()).all(|v| v.is_finite()) {
-            return Err(CycleError::NotFinite { iterations: it });
-        }
-        let svd = df.svd(true, true);
-        let smax = svd.singular_values.max();
-        let dx = match svd.solve(&f, 1e-9 * smax.max(1e-300)) {
-            Ok(d) => d,
-            Err(_) => break,
+        let Some(dx) = newton_step(w, &x, &px, dp, opts.fd_step, it)? else {
+            break;
         };
         // Damped step: halve until the residual decreases (or the map can be evaluated).
         let mut lambda = 1.0;
@@ -357,7 +322,7 @@ pub fn fixed_point_away_from(
                 xn[i] -= lambda * dx[i];
             }
             if let Ok((pn, tn, ln, fpre)) = poincare_first(w, &xn, k, &opts.sim) {
-                let rn = total(&pn, &xn);
+                let rn = total_residual(w, &pn, &xn);
                 if rn < res {
                     x = xn;
                     (px, t, len, pre) = (pn, tn, ln, fpre);
@@ -388,7 +353,71 @@ pub fn fixed_point_away_from(
         step_period: t,
         step_length: len,
         first_pre: pre,
+        image: px,
     }))
+}
+
+/// The energy a conservative model's cycle holds, and the scale its error is taken relative to
+/// (so that it weighs like the state's residual): its file names it, one more equation
+/// H(x) = E, as its cycles form a family by energy. `None` for other models.
+fn energy_pin(w: &dyn Walker) -> Option<(f64, f64)> {
+    w.cycle_energy().map(|e| (e, e.abs().max(1.0)))
+}
+
+/// (H(x) - E) / scale for a conservative model ([`energy_pin`]), 0 otherwise.
+fn energy_error(w: &dyn Walker, x: &State) -> f64 {
+    match energy_pin(w) {
+        Some((e, scale)) => {
+            let [kin, pot] = w.phase_energy(w.section_phase(), x.as_ref());
+            (kin + pot - e) / scale
+        }
+        None => 0.0,
+    }
+}
+
+/// Newton's residual at x with P^k(x) = px: |P^k(x) - x|_inf, and for a conservative model the
+/// larger of it and the relative energy error.
+fn total_residual(w: &dyn Walker, px: &State, x: &State) -> f64 {
+    residual(px, x).max(energy_error(w, x).abs())
+}
+
+/// The least-squares Newton step dx on F(x) = P^k(x) - x (and H(x) - E for a conservative
+/// model) from the Jacobian `dp` of P^k at x: x - dx is the next iterate. `None` where the
+/// pseudo-inverse cannot be formed; `iterations` is what a non-finite error reports.
+fn newton_step(
+    w: &dyn Walker,
+    x: &State,
+    px: &State,
+    dp: DMatrix<f64>,
+    fd_step: f64,
+    iterations: usize,
+) -> Result<Option<DVector<f64>>, CycleError> {
+    let n = x.len();
+    let pinned = energy_pin(w).is_some();
+    let rows = n + usize::from(pinned);
+    let mut df = DMatrix::<f64>::zeros(rows, n);
+    df.view_mut((0, 0), (n, n))
+        .copy_from(&(dp - DMatrix::<f64>::identity(n, n)));
+    let mut f = DVector::from_iterator(rows, (0..n).map(|i| px[i] - x[i]).chain([0.0]).take(rows));
+    if pinned {
+        // The energy's gradient by central differences (no map evaluation).
+        for i in 0..n {
+            let h = fd_step * x[i].abs().max(1.0);
+            let (ep, em) = (
+                energy_error(w, &with(x, i, x[i] + h)),
+                energy_error(w, &with(x, i, x[i] - h)),
+            );
+            df[(n, i)] = (ep - em) / (2.0 * h);
+        }
+        f[n] = energy_error(w, x);
+    }
+    // An SVD of a matrix with NaN entries does not terminate.
+    if !df.iter().chain(f.iter()).all(|v| v.is_finite()) {
+        return Err(CycleError::NotFinite { iterations });
+    }
+    let svd = df.svd(true, true);
+    let smax = svd.singular_values.max();
+    Ok(svd.solve(&f, 1e-9 * smax.max(1e-300)).ok())
 }
 
 /// The cycle through a converged fixed point: its period and length, multipliers (eigenvalues
@@ -399,12 +428,15 @@ pub fn describe_cycle(
     opts: &CycleOptions,
 ) -> Result<CycleResult, CycleError> {
     let k = opts.period.max(1);
+    let dp = jacobian(w, &fp.section, k, &opts.sim, opts.fd_step).map_err(CycleError::Fell)?;
+    if !dp.iter().all(|v| v.is_finite()) {
+        return Err(CycleError::NotFinite {
+            iterations: fp.iterations,
+        });
+    }
+    let fp = polished(w, fp, &dp, k, opts).unwrap_or(*fp);
     let (x, res, it) = (fp.section, fp.residual, fp.iterations);
     let (step_period, step_length) = (fp.step_period, fp.step_length);
-    let dp = jacobian(w, &x, k, &opts.sim, opts.fd_step).map_err(CycleError::Fell)?;
-    if !dp.iter().all(|v| v.is_finite()) {
-        return Err(CycleError::NotFinite { iterations: it });
-    }
     let mut multipliers = eigenvalues(&dp);
     // A conservative map has the multiplier 1 along the energy: it neither grows nor decays
     // there, and says nothing about stability on the energy level.
@@ -435,6 +467,42 @@ pub fn describe_cycle(
         stable,
         residual: res,
         iterations: it,
+    })
+}
+
+/// One more Newton step from the fixed point `fp` with the Jacobian `dp` just taken there for
+/// its multipliers (one map evaluation, no new differences), where it lowers the residual; `None`
+/// where it does not.
+///
+/// Newton stops as soon as the residual is below `tol` (1e-10 by default), which can leave the
+/// point about that far from the map's own fixed point whatever the integrator's tolerance: with
+/// no iteration at all where the guess was already that close (the rimless wheel's, 5.7e-11 from
+/// the exact cycle at any `--rtol`; an independent check found the simplest walker's likewise
+/// held at 10.5 digits). After this step the point is the map's fixed point to about rounding, so
+/// its error is the integration's and follows `--rtol`.
+fn polished(
+    w: &dyn Walker,
+    fp: &FixedPoint,
+    dp: &DMatrix<f64>,
+    k: usize,
+    opts: &CycleOptions,
+) -> Option<FixedPoint> {
+    let x = fp.section;
+    let dx = newton_step(w, &x, &fp.image, dp.clone(), opts.fd_step, fp.iterations).ok()??;
+    let mut xn = x;
+    for (i, d) in dx.iter().enumerate() {
+        xn[i] -= d;
+    }
+    let (image, step_period, step_length, first_pre) = poincare_first(w, &xn, k, &opts.sim).ok()?;
+    let residual = total_residual(w, &image, &xn);
+    (residual < fp.residual).then_some(FixedPoint {
+        section: xn,
+        residual,
+        iterations: fp.iterations,
+        step_period,
+        step_length,
+        first_pre,
+        image,
     })
 }
 

@@ -30,7 +30,11 @@ pub struct CycleArgs {
     /// Print one JSON object: `steps_per_cycle` (the k of a period-k cycle), `section`,
     /// `step_period` [s] and `step_length` [m] (for --period K above 1, the K steps' totals: the
     /// cycle's period and length), `speed` [m/s], `descriptors` (at the first heel strike),
-    /// `multipliers`, `stable`, `residual`, `ground_contact` (`unilateral`: the cycle was searched
+    /// `multipliers` (the eigenvalues of a central-difference Jacobian of the map as integrated:
+    /// good to about 1e-7 relative at the default --rtol 1e-10, to about 1e-9 at 1e-13; the
+    /// section's structural zeros come out as noise of that size), `stable`, `residual`
+    /// (|P^k(x) - x| of the map as integrated, near rounding: the cycle's own error is the
+    /// integration's, set by --rtol), `ground_contact` (`unilateral`: the cycle was searched
     /// with the ground only pushing; `bilateral`: with the stance contact held whatever its force,
     /// from the model file or `--unilateral` / `--bilateral`), `min_normal_force` (`value` [N], `t`
     /// [s] from the cycle's start, `step`, `contact`: the smallest normal force of the stance
