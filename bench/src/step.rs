@@ -328,7 +328,18 @@ pub fn run(a: &StepArgs) -> Result<(), String> {
     }
     drop(scipy);
 
-    crate::step_parts::report(w, &x, &a.rtol, a.atol, a.min_seconds)?;
+    let cg = walker_generated::compass_gait::Params::default();
+    let cg_opts = CycleOptions::default();
+    let cg_x = walker_sim::analysis::posture_start(&cg, &cg_opts.sim).map_err(|e| e.to_string())?;
+    let cg_x = find_cycle(&cg, &cg_x, &cg_opts)
+        .map_err(|e| e.to_string())?
+        .section;
+    crate::step_parts::report(
+        &[("crossed_frames", w, &x), ("compass_gait", &cg, &cg_x)],
+        &a.rtol,
+        a.atol,
+        a.min_seconds,
+    )?;
     evaluations_by_method()?;
     if !a.no_flows {
         flows(&p, a.min_seconds);
