@@ -208,9 +208,10 @@ fn run_model(w: &dyn Walker, a: &CycleArgs) -> Result<String, CliError> {
         if c.period == 1 { "" } else { "s" }
     );
     let units = crate::reproduce::state_units(w);
+    let places = decimals(opts.sim.rtol);
     for (k, (n, v)) in w.state_names().iter().zip(c.section.as_ref()).enumerate() {
         s.push_str(&format!(
-            "  {n} = {v:.12}{}\n",
+            "  {n} = {v:.places$}{}\n",
             super::unit_suffix(units.get(k).map_or("", String::as_str))
         ));
     }
@@ -242,7 +243,7 @@ fn run_model(w: &dyn Walker, a: &CycleArgs) -> Result<String, CliError> {
     for (k, (n, v)) in w.descriptor_names().iter().zip(&c.descriptors).enumerate() {
         let unit = w.descriptor_units().get(k).copied().unwrap_or("");
         s.push_str(&format!(
-            "{n} = {v:.12}{}{at_first}\n",
+            "{n} = {v:.places$}{}{at_first}\n",
             super::unit_suffix(unit)
         ));
     }
@@ -382,5 +383,32 @@ fn ground_contact(unilateral: bool) -> &'static str {
         "unilateral"
     } else {
         "bilateral"
+    }
+}
+
+/// Decimals printed of the cycle's state and descriptors: as many as the map's integration
+/// supports (a cycle's state is accurate to about `rtol`: 10-11 digits at the default 1e-10, by
+/// an independent implementation of four models), 6 to 14. The JSON keeps every digit.
+fn decimals(rtol: f64) -> usize {
+    let d = -rtol.log10();
+    if d.is_finite() {
+        d.floor().clamp(6.0, 14.0) as usize
+    } else {
+        14
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::decimals;
+
+    #[test]
+    fn the_printed_decimals_follow_the_tolerance() {
+        assert_eq!(decimals(1e-10), 10);
+        assert_eq!(decimals(1e-13), 13);
+        assert_eq!(decimals(3e-9), 8);
+        assert_eq!(decimals(1e-3), 6);
+        assert_eq!(decimals(1e-20), 14);
+        assert_eq!(decimals(0.0), 14);
     }
 }
