@@ -52,6 +52,11 @@ fn the_fixed_point_reaches_the_cycle_and_a_far_start_falls() {
     let pinned = run(&["--bilateral"]);
     let far = pinned["points"][25]["class"].as_str().unwrap();
     assert!(far.starts_with("fell"), "{far}");
+    // Which ground each was walked on is in its data (it was only in the resume key).
+    assert_eq!(
+        (&v["unilateral"], &pinned["unilateral"]),
+        (&true.into(), &false.into())
+    );
     // The compass gait's cycle is stable, and said so.
     assert_eq!(v["fixed_point_stable"], true);
     assert!(v["fixed_point_max_multiplier"].as_f64().unwrap() < 1.0);

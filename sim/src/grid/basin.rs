@@ -345,6 +345,7 @@ pub fn data_json(w: &dyn Walker, spec: &BasinSpec, points: &[BasinPoint]) -> Val
         "settings": spec.settings,
         "rtol": spec.rtol,
         "atol": spec.atol,
+        "unilateral": spec.unilateral,
         "fixed_point": fixed,
         "counts": counts,
         "points": pts,
