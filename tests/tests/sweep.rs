@@ -335,6 +335,47 @@ fn rerun_reuses_every_point_of_an_uneven_grid() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
+/// A sweep's period doubling is located between its grid points, not interpolated: on a grid of
+/// 0.01 rad the compass gait's flip multiplier is still one of a complex pair at 0.07, where the
+/// smallest real multiplier is a structurally zero one, and the line through the two ends read
+/// 0.07845 rad (an independent check found it). Bisected, it is the independent reference's
+/// 0.0766356316 rad (bench/reference/compass_gait.py) to 1e-8 rad.
+#[test]
+fn a_coarse_sweep_locates_its_period_doubling() {
+    use walker_sim::sweep::{self, Curve, Grid, SweepOptions};
+    let curve = Curve {
+        label: "compass".into(),
+        param: "gamma".into(),
+        grid: Grid::new(0.05, 0.08, 4).unwrap(),
+        settings: vec![],
+    };
+    let r = sweep::run_curve(
+        &walker_generated::compass_gait::DEFAULT,
+        &curve,
+        &SweepOptions::default(),
+        None,
+        &NoProgress,
+    )
+    .unwrap();
+    assert_eq!(r.doublings.len(), 1, "{:?}", r.doublings);
+    let d = r.doublings[0];
+    assert_eq!(d.between, [0.07, 0.08]);
+    // The grid's own interpolation, from the structurally zero multiplier at 0.07.
+    let values: Vec<f64> = r.points.iter().map(|p| p.value).collect();
+    let min_re: Vec<Option<f64>> = r.points.iter().map(|p| p.min_real_multiplier()).collect();
+    let linear = sweep::period_doubling(&values, &min_re)[0].at;
+    let reference = walker_tests::reference("compass_gait.json")["first_flip"]["gamma"]
+        .as_f64()
+        .unwrap();
+    assert!((linear - reference).abs() > 1e-3, "{linear} vs {reference}");
+    assert!(d.located, "{d:?}");
+    assert!(
+        (d.at - reference).abs() < 1e-8,
+        "located at {} rad, the reference's at {reference} rad",
+        d.at
+    );
+}
+
 /// Period doubling found along a real sweep, not a synthetic one: the compass gait of
 /// models/compass_gait.toml loses its period-1 stability through a multiplier crossing -1
 /// between 4.2 and 4.4 degrees (continued from 3 degrees in 0.2-degree steps), and a stable

@@ -29,6 +29,7 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 
+mod flip;
 mod point;
 pub use point::{
     Cycle2, FailureKind, FoundCycle, Method, Period2, PointFailure, PointOutcome, SweepPoint,
@@ -253,8 +254,13 @@ pub struct CurveResult {
 pub struct Crossing {
     /// The two neighbouring parameter values.
     pub between: [f64; 2],
-    /// Linear interpolation of the crossing.
+    /// The crossing: located by bisection between them where `located`
+    /// (`flip::locate`), else the linear interpolation of the multiplier between the last
+    /// two values reached.
     pub at: f64,
+    /// Whether `at` was located by bisection (false: interpolated).
+    #[serde(default)]
+    pub located: bool,
 }
 
 /// Intervals where the most negative real multiplier crosses -1 between found neighbours
@@ -270,6 +276,7 @@ pub fn period_doubling(values: &[f64], min_real: &[Option<f64>]) -> Vec<Crossing
                 out.push(Crossing {
                     between: [x0, x1],
                     at: x0 + s * (x1 - x0),
+                    located: false,
                 });
             }
         }
@@ -741,7 +748,23 @@ pub fn run_curve(
     }
     let points: Vec<SweepPoint> = points.into_iter().flatten().collect();
     let mr: Vec<Option<f64>> = points.iter().map(SweepPoint::min_real_multiplier).collect();
-    let doublings = period_doubling(&values, &mr);
+    // Each crossing located between its grid points, from the cycle at its first one (the grid
+    // points of a run are all found, in grid order, so a crossing's ends are points i-1 and i).
+    let doublings = period_doubling(&values, &mr)
+        .into_iter()
+        .map(|d| {
+            let i = values.iter().position(|&v| v == d.between[1]);
+            let ends = i.and_then(|i| {
+                let (l, r) = (mr.get(i.checked_sub(1)?)?.as_ref()?, mr.get(i)?.as_ref()?);
+                let x = State::from_slice(&points.get(i - 1)?.cycle()?.section())?;
+                Some((x, [l + 1.0, r + 1.0]))
+            });
+            match ends {
+                Some((x, ends)) => flip::locate(w, curve, d, &x, ends, &opts.cycle),
+                None => d,
+            }
+        })
+        .collect();
     Ok(CurveResult {
         curve: curve.clone(),
         points,

@@ -141,11 +141,40 @@ pub(crate) fn unit_suffix(unit: &str) -> String {
     }
 }
 
+/// `v` to `digits` significant digits, in fixed notation where |v| is in [1e-3, 1e7) (exponent
+/// form otherwise).
+pub(crate) fn significant(v: f64, digits: i32) -> String {
+    if v == 0.0 || !v.is_finite() {
+        return format!("{v}");
+    }
+    let magnitude = v.abs().log10().floor() as i32;
+    if (-3..7).contains(&magnitude) {
+        let decimals = (digits - 1 - magnitude).max(0) as usize;
+        format!("{v:.decimals$}")
+    } else {
+        format!("{v:.*e}", (digits - 1) as usize)
+    }
+}
+
 /// A number printed to fixed decimals without the sign of a value that rounds to zero
 /// (`-0.000000` is `0.000000`: a multiplier of -1e-10 is not negative in a table of six digits).
 pub(crate) fn unsigned_zero(text: String) -> String {
     match text.strip_prefix('-') {
         Some(rest) if rest.chars().all(|c| c == '0' || c == '.') => rest.to_string(),
         _ => text,
+    }
+}
+
+#[cfg(test)]
+mod significant_tests {
+    use super::significant;
+
+    #[test]
+    fn seven_significant_digits() {
+        assert_eq!(significant(0.07663563150635623, 7), "0.07663563");
+        assert_eq!(significant(4.3909, 7), "4.390900");
+        assert_eq!(significant(1234.5678, 7), "1234.568");
+        assert_eq!(significant(-2.5e-5, 3), "-2.50e-5");
+        assert_eq!(significant(0.0, 7), "0");
     }
 }

@@ -40,7 +40,10 @@ pub struct SweepArgs {
     /// lines at -1 and 1; stable points filled, unstable hollow).
     #[arg(long)]
     pub out: Option<std::path::PathBuf>,
-    /// Print one JSON object.
+    /// Print one JSON object: the points, and `period_doubling`, the grid intervals where the
+    /// most negative real multiplier crosses -1 (`between`), each with the crossing `at`,
+    /// located by bisection between them to the multipliers' accuracy (`located`; false: a
+    /// cycle between them was not found, and `at` interpolates).
     #[arg(long)]
     pub json: bool,
     /// No progress bar.
@@ -119,7 +122,7 @@ pub(crate) fn curve_table(r: &CurveResult, w: &dyn Walker) -> String {
         "speed[m/s]".into(),
         "length[m]".into(),
         "max|mu|".into(),
-        "min re mu".into(),
+        "min real mu".into(),
         "stable".into(),
     ];
     let rows: Vec<([String; 9], String)> = r
@@ -171,16 +174,29 @@ pub(crate) fn curve_table(r: &CurveResult, w: &dyn Walker) -> String {
     for (cells, extra) in &rows {
         s.push_str(&line(cells, extra));
     }
+    s.push_str(
+        "(max|mu|: the largest multiplier modulus; min real mu: the most negative real \
+         multiplier, the one a flip takes through -1: a complex pair is left out, so a \
+         structurally zero multiplier of the section can be the one shown)\n",
+    );
     if r.doublings.is_empty() {
         s.push_str("no multiplier crosses -1 between found neighbours\n");
     }
     for d in &r.doublings {
+        // A located crossing to the digits the multipliers support (about 1e-7 relative).
+        let at = if d.located {
+            format!("located at {}", super::significant(d.at, 7))
+        } else {
+            format!(
+                "interpolated {}: a cycle between them was not found",
+                value(d.at)
+            )
+        };
         s.push_str(&format!(
-            "period doubling: a multiplier crosses -1 between {} = {} and {} (interpolated {})\n",
+            "period doubling: a multiplier crosses -1 between {} = {} and {} ({at})\n",
             r.curve.param,
             walker_sim::grid::short(d.between[0]),
             walker_sim::grid::short(d.between[1]),
-            value(d.at)
         ));
     }
     s

@@ -298,10 +298,15 @@ fn curve_report(s: &mut String, c: &CurveResult, param: &str) {
         );
     }
     for d in &c.doublings {
+        let at = if d.located {
+            format!("located at {}", crate::cli::significant(d.at, 7))
+        } else {
+            format!("at about {:.4}", d.at)
+        };
         let _ = writeln!(
             s,
-            "- period doubling: a multiplier crosses -1 between {param} = {} and {} (at about {:.4})",
-            d.between[0], d.between[1], d.at
+            "- period doubling: a multiplier crosses -1 between {param} = {} and {} ({at})",
+            d.between[0], d.between[1]
         );
     }
     let p2: Vec<String> = c
