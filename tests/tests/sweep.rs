@@ -679,7 +679,7 @@ fn the_sweep_table_keeps_its_columns_for_large_and_small_values() {
         let lines: Vec<&str> = out
             .lines()
             .skip(1)
-            .take_while(|l| !l.starts_with("no "))
+            .take_while(|l| !l.starts_with("no ") && !l.starts_with('('))
             .collect();
         assert!(lines.len() >= 3, "{out}");
         assert!(

@@ -156,7 +156,7 @@ pub(crate) fn curve_table(r: &CurveResult, w: &dyn Walker) -> String {
     // Each column as wide as its widest entry (at least its usual width), so a stiffness of
     // 20000.00000 N/m, a head like half_angle[rad] or a multiplier of -123.456789 keeps the
     // table aligned.
-    let mut widths = [10, 6, 11, 11, 11, 11, 10, 10, 7];
+    let mut widths = [10, 6, 11, 11, 11, 11, 10, 11, 7];
     for cells in std::iter::once(&head).chain(rows.iter().map(|(c, _)| c)) {
         for (w, c) in widths.iter_mut().zip(cells) {
             *w = (*w).max(c.chars().count());
