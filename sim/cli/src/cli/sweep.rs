@@ -128,8 +128,9 @@ pub(crate) fn curve_table(r: &CurveResult, w: &dyn Walker) -> String {
     let rows: Vec<([String; 9], String)> = r
         .points
         .iter()
-        .map(|p| {
-            let extra = match (p.period2(), p.failure()) {
+        .enumerate()
+        .map(|(k, p)| {
+            let mut extra = match (p.period2(), p.failure()) {
                 (Some(Period2::Found(c2)), _) => format!(
                     "2-cycle {} (max|mu| {})",
                     if c2.stable { "stable" } else { "unstable" },
@@ -139,6 +140,16 @@ pub(crate) fn curve_table(r: &CurveResult, w: &dyn Walker) -> String {
                 (None, Some(e)) => e.text.clone(),
                 (None, None) => String::new(),
             };
+            // A cycle not reached in one continuation step from the point before it.
+            let method = p.cycle().map(|c| c.method);
+            if k > 0 && method.is_some_and(|m| m != walker_sim::sweep::Method::Continuation) {
+                let via = format!("[{}]", method.expect("found").as_str());
+                extra = if extra.is_empty() {
+                    via
+                } else {
+                    format!("{via} {extra}")
+                };
+            }
             let cells = [
                 value(p.value),
                 p.found().to_string(),
@@ -177,7 +188,10 @@ pub(crate) fn curve_table(r: &CurveResult, w: &dyn Walker) -> String {
     s.push_str(
         "(max|mu|: the largest multiplier modulus; min real mu: the most negative real \
          multiplier, the one a flip takes through -1: a complex pair is left out, so a \
-         structurally zero multiplier of the section can be the one shown)\n",
+         structurally zero multiplier of the section can be the one shown; [bisection], \
+         [search] and the like: a cycle not reached in one continuation step from the point \
+         before it, which on a coarse grid may belong to another family of gaits: a finer \
+         grid follows one)\n",
     );
     if r.doublings.is_empty() {
         s.push_str("no multiplier crosses -1 between found neighbours\n");
