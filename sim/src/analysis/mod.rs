@@ -310,7 +310,7 @@ pub fn fixed_point_away_from(
     while res >= opts.tol && it < opts.max_iterations {
         it += 1;
         let dp = jacobian(w, &x, k, &opts.sim, opts.fd_step).map_err(CycleError::Fell)?;
-        let Some(dx) = newton_step(w, &x, &px, dp, opts.fd_step, it)? else {
+        let Some(dx) = newton_step(w, &x, &px, &dp, opts.fd_step, it)? else {
             break;
         };
         // Damped step: halve until the residual decreases (or the map can be evaluated).
@@ -388,7 +388,7 @@ fn newton_step(
     w: &dyn Walker,
     x: &State,
     px: &State,
-    dp: DMatrix<f64>,
+    dp: &DMatrix<f64>,
     fd_step: f64,
     iterations: usize,
 ) -> Result<Option<DVector<f64>>, CycleError> {
@@ -488,7 +488,7 @@ fn polished(
     opts: &CycleOptions,
 ) -> Option<FixedPoint> {
     let x = fp.section;
-    let dx = newton_step(w, &x, &fp.image, dp.clone(), opts.fd_step, fp.iterations).ok()??;
+    let dx = newton_step(w, &x, &fp.image, dp, opts.fd_step, fp.iterations).ok()??;
     let mut xn = x;
     for (i, d) in dx.iter().enumerate() {
         xn[i] -= d;
