@@ -84,6 +84,25 @@ pub fn solve(mut a: Vec<Vec<f64>>, mut b: Vec<f64>) -> Option<Vec<f64>> {
     Some(x)
 }
 
+/// The compass gait of models/compass_gait.toml swept over its slope gamma [rad] on `grid`, one
+/// curve in memory (no points file), with the sweep's default options.
+pub fn compass_gait_slope_sweep(grid: walker_sim::sweep::Grid) -> walker_sim::sweep::CurveResult {
+    let curve = walker_sim::sweep::Curve {
+        label: "compass".into(),
+        param: "gamma".into(),
+        grid,
+        settings: vec![],
+    };
+    walker_sim::sweep::run_curve(
+        &walker_generated::compass_gait::DEFAULT,
+        &curve,
+        &walker_sim::sweep::SweepOptions::default(),
+        None,
+        &walker_sim::progress::NoProgress,
+    )
+    .expect("a sweep in memory")
+}
+
 /// A simulator state from its components (panics beyond `walker_sim::model::MAX_STATE`).
 pub fn state(v: &[f64]) -> walker_sim::model::State {
     walker_sim::model::State::from_slice(v).expect("a state within MAX_STATE")

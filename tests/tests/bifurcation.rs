@@ -3,7 +3,7 @@
 //! specs as usage errors, and the resumable points file of the brute-force diagram.
 
 use walker_cli::cli::CliError;
-use walker_sim::sweep::{self, Curve, Grid, SweepOptions};
+use walker_sim::sweep::Grid;
 use walker_tests::cli::{json, walker};
 
 const DEG: f64 = std::f64::consts::PI / 180.0;
@@ -18,20 +18,7 @@ fn temp_dir(name: &str) -> std::path::PathBuf {
 /// The sweep's period doubling (the most negative real multiplier crossing -1, interpolated
 /// between grid points 1e-4 rad apart), in rad.
 fn sweep_doubling() -> f64 {
-    let curve = Curve {
-        label: "compass".into(),
-        param: "gamma".into(),
-        grid: Grid::new(0.0760, 0.0772, 13).unwrap(),
-        settings: vec![],
-    };
-    let r = sweep::run_curve(
-        &walker_generated::compass_gait::DEFAULT,
-        &curve,
-        &SweepOptions::default(),
-        None,
-        &walker_sim::progress::NoProgress,
-    )
-    .unwrap();
+    let r = walker_tests::compass_gait_slope_sweep(Grid::new(0.0760, 0.0772, 13).unwrap());
     assert_eq!(r.doublings.len(), 1, "{:?}", r.doublings);
     r.doublings[0].at
 }

@@ -342,21 +342,8 @@ fn rerun_reuses_every_point_of_an_uneven_grid() {
 /// 0.0766356316 rad (bench/reference/compass_gait.py) to 1e-8 rad.
 #[test]
 fn a_coarse_sweep_locates_its_period_doubling() {
-    use walker_sim::sweep::{self, Curve, Grid, SweepOptions};
-    let curve = Curve {
-        label: "compass".into(),
-        param: "gamma".into(),
-        grid: Grid::new(0.05, 0.08, 4).unwrap(),
-        settings: vec![],
-    };
-    let r = sweep::run_curve(
-        &walker_generated::compass_gait::DEFAULT,
-        &curve,
-        &SweepOptions::default(),
-        None,
-        &NoProgress,
-    )
-    .unwrap();
+    use walker_sim::sweep::{self, Grid};
+    let r = walker_tests::compass_gait_slope_sweep(Grid::new(0.05, 0.08, 4).unwrap());
     assert_eq!(r.doublings.len(), 1, "{:?}", r.doublings);
     let d = r.doublings[0];
     assert_eq!(d.between, [0.07, 0.08]);
@@ -384,22 +371,9 @@ fn a_coarse_sweep_locates_its_period_doubling() {
 /// falls is reported in docs/reproduction.md, not asserted to their digits.
 #[test]
 fn compass_gait_period_doubling_is_detected() {
-    use walker_sim::sweep::{self, Curve, Grid, SweepOptions};
+    use walker_sim::sweep::{self, Grid};
     let deg = std::f64::consts::PI / 180.0;
-    let curve = Curve {
-        label: "compass".into(),
-        param: "gamma".into(),
-        grid: Grid::new(3.0 * deg, 4.6 * deg, 9).unwrap(),
-        settings: vec![],
-    };
-    let r = sweep::run_curve(
-        &walker_generated::compass_gait::DEFAULT,
-        &curve,
-        &SweepOptions::default(),
-        None,
-        &NoProgress,
-    )
-    .unwrap();
+    let r = walker_tests::compass_gait_slope_sweep(Grid::new(3.0 * deg, 4.6 * deg, 9).unwrap());
     let values: Vec<f64> = r.points.iter().map(|p| p.value).collect();
     let min_re: Vec<Option<f64>> = r
         .points
