@@ -344,8 +344,13 @@ fn rerun_reuses_every_point_of_an_uneven_grid() {
 fn a_coarse_sweep_locates_its_period_doubling() {
     use walker_sim::sweep::{self, Grid};
     let r = walker_tests::compass_gait_slope_sweep(Grid::new(0.05, 0.08, 4).unwrap());
-    assert_eq!(r.doublings.len(), 1, "{:?}", r.doublings);
-    let d = r.doublings[0];
+    let located = sweep::locate_doublings(
+        &walker_generated::compass_gait::DEFAULT,
+        &r,
+        &sweep::SweepOptions::default(),
+    );
+    assert_eq!(located.len(), 1, "{located:?}");
+    let d = located[0];
     assert_eq!(d.between, [0.07, 0.08]);
     // The grid's own interpolation, from the structurally zero multiplier at 0.07.
     let values: Vec<f64> = r.points.iter().map(|p| p.value).collect();

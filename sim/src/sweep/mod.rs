@@ -245,7 +245,8 @@ pub struct CurveResult {
     pub reused: usize,
     /// Lines of the points file that were not readable points and were skipped.
     pub unreadable_lines: usize,
-    /// Grid intervals where the most negative real multiplier crosses -1 (see [`period_doubling`]).
+    /// Grid intervals where the most negative real multiplier crosses -1 (see [`period_doubling`]),
+    /// interpolated; [`locate_doublings`] locates them.
     pub doublings: Vec<Crossing>,
 }
 
@@ -282,6 +283,33 @@ pub fn period_doubling(values: &[f64], min_real: &[Option<f64>]) -> Vec<Crossing
         }
     }
     out
+}
+
+/// `r`'s period doublings located by bisection between their grid points ([`flip`]), from the
+/// cycle at each one's first point; one whose ends are not both found stays interpolated. A
+/// stage of its own, for the callers that report the crossings (`walker sweep`, the
+/// reproduction's report), so that an atlas's lines do not pay for it. `w` is the model at its
+/// file's values, as for [`run_curve`].
+pub fn locate_doublings(w: &dyn Walker, r: &CurveResult, opts: &SweepOptions) -> Vec<Crossing> {
+    let at = |v: f64| r.points.iter().position(|p| p.value == v);
+    r.doublings
+        .iter()
+        .map(|&d| {
+            let ends = (|| {
+                let (i, j) = (at(d.between[0])?, at(d.between[1])?);
+                let (l, h) = (
+                    r.points[i].min_real_multiplier()?,
+                    r.points[j].min_real_multiplier()?,
+                );
+                let x = State::from_slice(&r.points[i].cycle()?.section())?;
+                Some((x, [l + 1.0, h + 1.0]))
+            })();
+            match ends {
+                Some((x, ends)) => flip::locate(w, &r.curve, d, &x, ends, &opts.cycle),
+                None => d,
+            }
+        })
+        .collect()
 }
 
 /// Failure kind (its name) and text of a cycle error (see [`PointFailure::of`]).
@@ -748,23 +776,7 @@ pub fn run_curve(
     }
     let points: Vec<SweepPoint> = points.into_iter().flatten().collect();
     let mr: Vec<Option<f64>> = points.iter().map(SweepPoint::min_real_multiplier).collect();
-    // Each crossing located between its grid points, from the cycle at its first one (the grid
-    // points of a run are all found, in grid order, so a crossing's ends are points i-1 and i).
-    let doublings = period_doubling(&values, &mr)
-        .into_iter()
-        .map(|d| {
-            let i = values.iter().position(|&v| v == d.between[1]);
-            let ends = i.and_then(|i| {
-                let (l, r) = (mr.get(i.checked_sub(1)?)?.as_ref()?, mr.get(i)?.as_ref()?);
-                let x = State::from_slice(&points.get(i - 1)?.cycle()?.section())?;
-                Some((x, [l + 1.0, r + 1.0]))
-            });
-            match ends {
-                Some((x, ends)) => flip::locate(w, curve, d, &x, ends, &opts.cycle),
-                None => d,
-            }
-        })
-        .collect();
+    let doublings = period_doubling(&values, &mr);
     Ok(CurveResult {
         curve: curve.clone(),
         points,

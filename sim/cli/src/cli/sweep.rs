@@ -272,7 +272,7 @@ fn run_model(w: &dyn Walker, a: &SweepArgs) -> Result<String, CliError> {
         .out
         .as_ref()
         .map(|d| sweep::points_path(d, &format!("{}_{}", w.name(), a.param)));
-    let rs = sweep::run_curves(
+    let mut rs = sweep::run_curves(
         w,
         std::slice::from_ref(&curve),
         &opts,
@@ -280,6 +280,9 @@ fn run_model(w: &dyn Walker, a: &SweepArgs) -> Result<String, CliError> {
         &Bar::points(a.quiet).keeping(Keeping::points(file.as_deref())),
         "sweep",
     )?;
+    for r in &mut rs {
+        r.doublings = sweep::locate_doublings(w, r, &opts);
+    }
     let r = &rs[0];
     let figure_files = match &a.out {
         Some(dir) => write_sweep_figure(w, a, &rs, dir)?,

@@ -394,7 +394,7 @@ fn descriptor_sweep(
     d: &DescriptorSweep,
 ) -> Result<(String, Vec<sweep::CurveResult>), ReproduceError> {
     let cs = curves(d.param, d.grid, d.fixed);
-    let rs = sweep::run_curves(
+    let mut rs = sweep::run_curves(
         cf,
         &cs,
         &SweepOptions::default(),
@@ -402,6 +402,9 @@ fn descriptor_sweep(
         o.progress,
         d.name,
     )?;
+    for r in &mut rs {
+        r.doublings = sweep::locate_doublings(cf, r, &SweepOptions::default());
+    }
     let panels = DescriptorPanels {
         x_label: d.x_label,
         descriptor: ALPHA,
