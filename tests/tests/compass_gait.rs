@@ -15,8 +15,9 @@ const NAMES: [&str; 4] = ["theta1", "theta2", "theta1_dot", "theta2_dot"];
 
 /// `walker cycle compass_gait --json` at the reference's point (3 degrees: the model's own value)
 /// against the reference, to just above the differences measured when the reference was written
-/// (fixed points 1.5e-10, times and lengths 5e-11, multipliers 2.1e-8: ours are central
-/// differences on the map at rtol 1e-10, the reference's from the variational equations; the
+/// (fixed points 1.5e-10, times and lengths 5e-11, multipliers 2.7e-9: ours are central
+/// differences on the map integrated at rtol 1e-12, a hundred times the cycle's, the reference's
+/// from the variational equations; 2.1e-8 when the differences were on the map at 1e-10; the
 /// stance foot's smallest normal force 1.1e-8 N, at gamma 0.05; 2.9e-9 N at 3 degrees).
 fn check(r: &Value, set: Option<f64>) {
     let gamma = r["gamma"].as_f64().unwrap();
@@ -53,7 +54,7 @@ fn check(r: &Value, set: Option<f64>) {
     walker_tests::reference::assert_multipliers(
         &v["multipliers"],
         &r["multipliers_variational"],
-        5e-8,
+        5e-9,
         &format!("gamma {gamma}"),
     );
     assert_eq!(

@@ -428,8 +428,20 @@ pub fn describe_cycle(
     opts: &CycleOptions,
 ) -> Result<CycleResult, CycleError> {
     let k = opts.period.max(1);
-    let dp = jacobian(w, &fp.section, k, &opts.sim, opts.fd_step).map_err(CycleError::Fell)?;
-    if !dp.iter().all(|v| v.is_finite()) {
+    // The multipliers' Jacobian on the map integrated more tightly (where that map can be
+    // evaluated): their error is the integration's, not the differences'.
+    let finite = |j: &DMatrix<f64>| j.iter().all(|v| v.is_finite());
+    let dp = match jacobian(
+        w,
+        &fp.section,
+        k,
+        &multiplier_options(&opts.sim),
+        opts.fd_step,
+    ) {
+        Ok(dp) if finite(&dp) => dp,
+        _ => jacobian(w, &fp.section, k, &opts.sim, opts.fd_step).map_err(CycleError::Fell)?,
+    };
+    if !finite(&dp) {
         return Err(CycleError::NotFinite {
             iterations: fp.iterations,
         });
@@ -468,6 +480,31 @@ pub fn describe_cycle(
         residual: res,
         iterations: it,
     })
+}
+
+/// How much tighter than the cycle's own the map is integrated for the multipliers' Jacobian.
+const MULTIPLIER_TIGHTER: f64 = 100.0;
+/// The tightest relative tolerance it is taken at (a tolerance the caller asks for below it is
+/// kept): below it DOP853's steps gain little over their rounding.
+const MULTIPLIER_RTOL_FLOOR: f64 = 1e-13;
+
+/// The simulation settings of the multipliers' Jacobian: `sim` with both tolerances divided by
+/// [`MULTIPLIER_TIGHTER`], the relative one no lower than [`MULTIPLIER_RTOL_FLOOR`] (or `sim`'s
+/// own, if lower).
+///
+/// Why: the central differences of the map are as accurate as the map's derivative, which is
+/// the integration's: the compass gait's multipliers at rtol 1e-10 were 1.5e-8 from an
+/// independent variational computation, and 1e-9 at 1e-12, where the differences' own error
+/// (a step of 1e-6) is about 1e-9. Newton's Jacobians keep the cycle's tolerance, so this costs
+/// the 2n map evaluations of one Jacobian, each about 1.5 times as many steps.
+fn multiplier_options(sim: &Options) -> Options {
+    let rtol = (sim.rtol / MULTIPLIER_TIGHTER).max(MULTIPLIER_RTOL_FLOOR.min(sim.rtol));
+    let scale = if sim.rtol > 0.0 { rtol / sim.rtol } else { 1.0 };
+    Options {
+        rtol,
+        atol: sim.atol * scale,
+        ..*sim
+    }
 }
 
 /// One more Newton step from the fixed point `fp` with the Jacobian `dp` just taken there for

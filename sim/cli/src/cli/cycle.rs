@@ -30,9 +30,9 @@ pub struct CycleArgs {
     /// Print one JSON object: `steps_per_cycle` (the k of a period-k cycle), `section`,
     /// `step_period` [s] and `step_length` [m] (for --period K above 1, the K steps' totals: the
     /// cycle's period and length), `speed` [m/s], `descriptors` (at the first heel strike),
-    /// `multipliers` (the eigenvalues of a central-difference Jacobian of the map as integrated:
-    /// good to about 1e-7 relative at the default --rtol 1e-10, to about 1e-9 at 1e-13; the
-    /// section's structural zeros come out as noise of that size), `stable`, `residual`
+    /// `multipliers` (the eigenvalues of a central-difference Jacobian of the map integrated 100
+    /// times more tightly than --rtol, to 1e-13 at most: good to 1e-9 to 1e-8 relative at the
+    /// default; the section's structural zeros come out as noise of that size), `stable`, `residual`
     /// (|P^k(x) - x| of the map as integrated, near rounding: the cycle's own error is the
     /// integration's, set by --rtol), `ground_contact` (`unilateral`: the cycle was searched
     /// with the ground only pushing; `bilateral`: with the stance contact held whatever its force,
