@@ -76,8 +76,8 @@ pub struct CycleResult {
     /// `H(P(x)) = H(x)` makes grad H a left eigenvector of DP with eigenvalue 1), kept apart
     /// from the others, which decide stability on the energy level. `None` otherwise.
     pub energy_multiplier: Option<(f64, f64)>,
-    /// DP^k at the fixed point (central differences, [`jacobian`]), whose eigenvalues are the
-    /// multipliers.
+    /// DP^k at the fixed point (central differences, [`jacobian`], on the map integrated more
+    /// tightly than the cycle: `multiplier_options`), whose eigenvalues are the multipliers.
     pub jacobian: DMatrix<f64>,
     /// Whether every multiplier lies inside the unit circle (max |lambda| < 1).
     pub stable: bool,
@@ -421,7 +421,9 @@ fn newton_step(
 }
 
 /// The cycle through a converged fixed point: its period and length, multipliers (eigenvalues
-/// of the central-difference Jacobian of P^k there) and descriptors at the first strike.
+/// of the central-difference Jacobian of P^k there, on the map integrated 100 times more
+/// tightly: `multiplier_options`) and descriptors at the first strike; one more Newton step
+/// with that Jacobian first (`polished`).
 pub fn describe_cycle(
     w: &dyn Walker,
     fp: &FixedPoint,
