@@ -6,8 +6,8 @@
 //! interval's start: the smallest real multiplier there is another one (a structurally zero one
 //! of the section), and the compass gait's flip, at gamma = 0.076636 rad, read 0.07845 on a grid
 //! of 0.01 (an independent check found it). Here the interval is bisected instead: the cycle at
-//! the midpoint is continued from the nearest cycle on the side that has not crossed, and the half
-//! where the multiplier crosses -1 kept, until the interval is `2^-BISECTIONS` of the grid's. Each
+//! the midpoint is continued from the nearest cycle found on the interval's first side, and the
+//! half where the multiplier crosses -1 kept, until the interval is `2^-BISECTIONS` of the grid's. Each
 //! bisection is one fixed point with its multipliers (Newton from a neighbour a few steps away).
 
 use super::{continue_to, min_real, Crossing, Curve};

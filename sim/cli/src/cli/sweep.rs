@@ -43,7 +43,7 @@ pub struct SweepArgs {
     /// Print one JSON object: the points, and `period_doubling`, the grid intervals where the
     /// most negative real multiplier crosses -1 (`between`), each with the crossing `at`,
     /// located by bisection between them to the multipliers' accuracy (`located`; false: a
-    /// cycle between them was not found, and `at` interpolates).
+    /// cycle with a real multiplier between them was not found, and `at` interpolates).
     #[arg(long)]
     pub json: bool,
     /// No progress bar.
@@ -142,8 +142,10 @@ pub(crate) fn curve_table(r: &CurveResult, w: &dyn Walker) -> String {
             };
             // A cycle not reached in one continuation step from the point before it.
             let method = p.cycle().map(|c| c.method);
-            if k > 0 && method.is_some_and(|m| m != walker_sim::sweep::Method::Continuation) {
-                let via = format!("[{}]", method.expect("found").as_str());
+            if let Some(m) =
+                method.filter(|&m| k > 0 && m != walker_sim::sweep::Method::Continuation)
+            {
+                let via = format!("[{}]", m.as_str());
                 extra = if extra.is_empty() {
                     via
                 } else {
@@ -197,12 +199,13 @@ pub(crate) fn curve_table(r: &CurveResult, w: &dyn Walker) -> String {
         s.push_str("no multiplier crosses -1 between found neighbours\n");
     }
     for d in &r.doublings {
-        // A located crossing to the digits the multipliers support (about 1e-7 relative).
+        // A located crossing to 7 digits (the multipliers that decide it are good to 1e-9 to
+        // 1e-8).
         let at = if d.located {
             format!("located at {}", super::significant(d.at, 7))
         } else {
             format!(
-                "interpolated {}: a cycle between them was not found",
+                "interpolated {}: not located, a cycle with a real multiplier between them was not found",
                 value(d.at)
             )
         };
