@@ -120,7 +120,7 @@ fn var_diff(v: &Var, name: &str) -> Expr {
 }
 
 fn poly_diff(p: &Poly, name: &str) -> Expr {
-    let mut out = Expr::zero();
+    let mut terms = Vec::new();
     for (m, c) in &p.0 {
         for (v, e) in &m.0 {
             let dv = var_diff(v, name);
@@ -134,15 +134,15 @@ fn poly_diff(p: &Poly, name: &str) -> Expr {
                 Poly::term(rest, Coeff::int(*e as i64)),
                 Vec::new(),
             );
-            out = out.add(&t.mul(&dv));
+            terms.push(t.mul(&dv));
         }
     }
-    out
+    Expr::sum(&terms)
 }
 
 fn poly_subst(p: &Poly, map: &BTreeMap<String, Expr>) -> Result<Expr, String> {
     let mut cache: BTreeMap<(Var, i32), Expr> = BTreeMap::new();
-    let mut out = Expr::zero();
+    let mut terms = Vec::with_capacity(p.0.len());
     // In the lexicographic order (as before the weighted order), so that which failing phase
     // an error names does not depend on the weights.
     for (m, c) in p.terms_lex() {
@@ -177,8 +177,8 @@ fn poly_subst(p: &Poly, map: &BTreeMap<String, Expr>) -> Result<Expr, String> {
             cache.insert((v.clone(), *e), x.clone());
             t = t.mul(&x);
         }
-        out = out.add(&t);
+        terms.push(t);
     }
     let _ = Arc::<str>::from("");
-    Ok(out)
+    Ok(Expr::sum(&terms))
 }

@@ -486,7 +486,8 @@ fn reduce_sqrt(p: &Poly) -> Poly {
                 _ => rest.push((v.clone(), *e)),
             }
         }
-        out = out.add(&extra.mul_term(&Monomial::new(rest), c));
+        // In place: `out = out.add(..)` would copy the growing sum for every term.
+        out.add_assign(&extra.mul_term(&Monomial::new(rest), c));
     }
     out
 }
