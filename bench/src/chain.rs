@@ -129,22 +129,26 @@ fn chain(n: usize, impact: bool) -> ModelSpec {
         });
         descriptors.push(Descriptor {
             name: "alpha".into(),
-            expr: if n > 1 {
-                "(q1 - q2)/2".into()
-            } else {
-                "q1".into()
-            },
-            doc: "Half the angle between links 1 and 2 at impact.".into(),
+            expr: "q1".into(),
+            doc: "Lean of link 1 from the vertical at impact.".into(),
         });
         // The chain reverses: link N, whose top is the new stance contact, becomes link 1, and
         // each angle turns by pi (it is now measured from the old top to the old foot).
         let relabel = (1..=n)
             .map(|k| (format!("q{k}"), format!("link{}.theta + pi", n + 1 - k)))
             .collect();
-        // A zig-zag posture: q_k = alpha (-1)^(k+1).
+        // The tip on the ground ahead of the base: the first half of the links leans forward by
+        // alpha going up, the second half comes down at pi - alpha (the heights cancel link by
+        // link, the links being equal), and for odd N the middle link lies flat (pi/2). (The
+        // zig-zag q_k = (-1)^(k+1) alpha of before puts the tip on the ground only flat, at
+        // alpha = +-pi/2, and for even N then on the base: `derive` refuses such a posture.)
         let posture = (1..=n)
             .map(|k| {
-                let a = if k % 2 == 1 { "alpha" } else { "-alpha" };
+                let a = match (2 * k).cmp(&(n + 1)) {
+                    std::cmp::Ordering::Less => "alpha",
+                    std::cmp::Ordering::Equal => "pi/2",
+                    std::cmp::Ordering::Greater => "pi - alpha",
+                };
                 (format!("q{k}"), a.to_string())
             })
             .collect();
@@ -284,12 +288,16 @@ mod tests {
     use super::*;
     use crate::rename::Names;
 
+    /// Read under both namings, and the impact walkers derived: a file that only reads may still
+    /// be refused by `walker derive` (the zig-zag posture of even chains was, unnoticed: the
+    /// bench then timed a refusal).
     #[test]
     fn every_generated_model_is_accepted_under_both_namings() {
         let cases = [
             (Family::Chain, 1),
             (Family::Chain, 5),
             (Family::ImpactChain, 2),
+            (Family::ImpactChain, 3),
             (Family::ImpactChain, 4),
             (Family::CompassGaitInertia, 2),
         ];
@@ -305,6 +313,11 @@ mod tests {
             };
             let a = load(&stem, &Names::identity());
             let b = load(&twin, &renamed);
+            if family != Family::Chain {
+                if let Err(e) = walker_derive::derive_equations(&a) {
+                    panic!("{stem} is refused: {e}");
+                }
+            }
             assert_eq!(a.coordinates.len(), n);
             assert_eq!(a.bodies.len(), b.bodies.len());
             assert_eq!(a.impact.is_some(), family != Family::Chain);
