@@ -5,7 +5,6 @@ use super::poly::{Monomial, Poly, Var};
 use super::rational::Expr;
 use super::trig::phase_of;
 use std::collections::BTreeMap;
-use std::sync::Arc;
 
 impl Expr {
     /// `d self / d name`.
@@ -179,6 +178,5 @@ fn poly_subst(p: &Poly, map: &BTreeMap<String, Expr>) -> Result<Expr, String> {
         }
         terms.push(t);
     }
-    let _ = Arc::<str>::from("");
     Ok(Expr::sum(&terms))
 }
