@@ -358,3 +358,32 @@ fn order_and_limit_in_a_symbol() {
     );
     assert_eq!(read("M/b").order_in("b"), Some(-1));
 }
+
+/// A derivative and a substitution take work linear in their terms: each sums its terms once
+/// (`Expr::sum`). Adding every term to the growing sum renormalised the whole sum each time,
+/// quadratic in the terms: the 495 terms of this power took 60,000 term operations to
+/// differentiate that way and 367,000 to substitute, 1,300 and 5,600 now (a model file's kinetic
+/// energy of 10^4 terms took half a minute). Counted in the engine's term operations, not timed;
+/// the results are checked exactly.
+#[test]
+fn a_derivative_and_a_substitution_are_linear_in_their_terms() {
+    use walker_derive::expr::budget::within;
+    let s = sym("a")
+        .add(&sym("b"))
+        .add(&sym("c"))
+        .add(&sym("d"))
+        .add(&sym("x"));
+    let p = s.pow(8).expect("power");
+    let budget = 20_000;
+    let dp = within(budget, || p.diff("x")).expect("the derivative within its budget");
+    let want = s.pow(7).expect("power").scale(8);
+    assert!(
+        dp.sub(&want).is_zero(),
+        "d/dx (a+b+c+d+x)^8 = 8 (a+b+c+d+x)^7"
+    );
+    let mut map = BTreeMap::new();
+    map.insert("x".to_string(), sym("y").add(&Expr::int(1)));
+    let q = within(budget, || p.subst(&map)).expect("the substitution within its budget");
+    let want = s.subst(&map).and_then(|e| e.pow(8).ok_or_else(String::new));
+    assert!(q.expect("substitutes").sub(&want.expect("power")).is_zero());
+}

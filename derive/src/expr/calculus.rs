@@ -118,6 +118,8 @@ fn var_diff(v: &Var, name: &str) -> Expr {
     }
 }
 
+/// `d p / d name`, term by term, the terms summed once ([`Expr::sum`]): adding each to the
+/// growing sum would renormalise that sum every time, quadratic in the terms.
 fn poly_diff(p: &Poly, name: &str) -> Expr {
     let mut terms = Vec::new();
     for (m, c) in &p.0 {
