@@ -1,7 +1,9 @@
 //! Differentiation and substitution on the canonical form.
 
+use super::budget;
 use super::coeff::Coeff;
 use super::poly::{Monomial, Poly, Var};
+use super::q::Q;
 use super::rational::Expr;
 use super::trig::phase_of;
 use std::collections::BTreeMap;
@@ -97,48 +99,59 @@ impl Expr {
     }
 }
 
-fn var_diff(v: &Var, name: &str) -> Expr {
-    match v {
-        Var::Sym(s) if &**s == name => Expr::one(),
-        Var::Phase(s) if &**s == name => Expr::from_parts(
-            Coeff::imag(num_rational::BigRational::from_integer(1.into())),
-            Poly::var(v.clone()),
-            Vec::new(),
-        ),
-        Var::Sqrt(u) => {
-            let du = u.diff(name);
-            if du.is_zero() {
-                return Expr::zero();
-            }
-            // d sqrt(u) = u' / (2 sqrt(u))
-            let s = Expr::from_poly(Poly::var(v.clone()));
-            du.mul(&Expr::ratio(1, 2)).div(&s).unwrap_or_default()
-        }
-        _ => Expr::zero(),
+/// `d sqrt(u) / d name = u' / (2 sqrt(u))`, with `root` the atom `sqrt(u)`.
+fn sqrt_diff(u: &Expr, root: &Var, name: &str) -> Expr {
+    let du = u.diff(name);
+    if du.is_zero() {
+        return Expr::zero();
     }
+    let s = Expr::from_poly(Poly::var(root.clone()));
+    du.mul(&Expr::ratio(1, 2)).div(&s).unwrap_or_default()
 }
 
-/// `d p / d name`, term by term, the terms summed once ([`Expr::sum`]): adding each to the
-/// growing sum would renormalise that sum every time, quadratic in the terms.
+/// `d p / d name`, term by term. The terms in `name` itself or its phase are monomials, added
+/// straight into one polynomial (`d s^e = e s^(e-1)`, `d e^{ik s} = i k e^{ik s}`); only those
+/// through a square root are rational expressions. Everything is summed once ([`Expr::sum`]):
+/// adding each term to the growing sum would renormalise that sum every time, quadratic in the
+/// terms.
 fn poly_diff(p: &Poly, name: &str) -> Expr {
-    let mut terms = Vec::new();
+    // The work is one pass over p's terms (charged as a polynomial operation is).
+    if budget::charge(p.0.len() as u64) {
+        return Expr::zero();
+    }
+    let mut monomials = Poly::zero();
+    let mut through_roots = Vec::new();
     for (m, c) in &p.0 {
         for (v, e) in &m.0 {
-            let dv = var_diff(v, name);
-            if dv.is_zero() {
-                continue;
+            let k = Q::int(i64::from(*e));
+            match v {
+                Var::Sym(s) if &**s == name => {
+                    let rest = m.div_laurent(&Monomial::var(v.clone(), 1));
+                    monomials.add_term(rest, c.scale(&k));
+                }
+                Var::Phase(s) if &**s == name => {
+                    monomials.add_term(m.clone(), &c.scale(&k) * &Coeff::i_pow(1));
+                }
+                Var::Sqrt(u) => {
+                    let dv = sqrt_diff(u, v, name);
+                    if dv.is_zero() {
+                        continue;
+                    }
+                    // d (v^e * rest) = e v^(e-1) dv * rest
+                    let rest = m.div_laurent(&Monomial::var(v.clone(), 1));
+                    let t = Expr::from_parts(
+                        c.clone(),
+                        Poly::term(rest, Coeff::int(i64::from(*e))),
+                        Vec::new(),
+                    );
+                    through_roots.push(t.mul(&dv));
+                }
+                Var::Sym(_) | Var::Phase(_) => {}
             }
-            // d (v^e * rest) = e v^(e-1) dv * rest
-            let rest = m.div_laurent(&Monomial::var(v.clone(), 1));
-            let t = Expr::from_parts(
-                c.clone(),
-                Poly::term(rest, Coeff::int(*e as i64)),
-                Vec::new(),
-            );
-            terms.push(t.mul(&dv));
         }
     }
-    Expr::sum(&terms)
+    through_roots.push(Expr::from_poly(monomials));
+    Expr::sum(&through_roots)
 }
 
 fn poly_subst(p: &Poly, map: &BTreeMap<String, Expr>) -> Result<Expr, String> {
