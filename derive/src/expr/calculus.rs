@@ -15,12 +15,15 @@ impl Expr {
     /// `d sqrt(u) = u' / (2 sqrt(u))`; the quotient rule over the factored denominator:
     /// `(N / prod f^e)' = N' / D - N / D * sum e f' / f`.
     pub fn diff(&self, name: &str) -> Expr {
-        let n = Expr::from_parts(self.coeff.clone(), self.num.clone(), Vec::new());
-        let dn = poly_diff(&n.num, name).mul(&Expr::from_coeff(n.coeff.clone()));
+        let dn = poly_diff(&self.num, &self.coeff, name);
+        if self.den.is_empty() {
+            // A polynomial (the common case): N' is the derivative.
+            return dn;
+        }
         let inv_den = Expr::from_parts(Coeff::one(), Poly::one(), self.den.clone());
         let mut out = dn.mul(&inv_den);
         for (f, e) in &self.den {
-            let df = poly_diff(f, name);
+            let df = poly_diff(f, &Coeff::one(), name);
             if df.is_zero() {
                 continue;
             }
@@ -109,42 +112,48 @@ fn sqrt_diff(u: &Expr, root: &Var, name: &str) -> Expr {
     du.mul(&Expr::ratio(1, 2)).div(&s).unwrap_or_default()
 }
 
-/// `d p / d name`, term by term. The terms in `name` itself or its phase are monomials, added
-/// straight into one polynomial (`d s^e = e s^(e-1)`, `d e^{ik s} = i k e^{ik s}`); only those
-/// through a square root are rational expressions. Everything is summed once ([`Expr::sum`]):
-/// adding each term to the growing sum would renormalise that sum every time, quadratic in the
-/// terms.
-fn poly_diff(p: &Poly, name: &str) -> Expr {
+/// `d (scale p) / d name`, term by term. The terms in `name` itself or its phase are monomials,
+/// added straight into one polynomial (`d s^e = e s^(e-1)`, `d e^{ik s} = i k e^{ik s}`); only
+/// those through a square root are rational expressions. Everything is summed and normalised
+/// once ([`Expr::sum`]): adding each term to the growing sum would renormalise that sum every
+/// time, quadratic in the terms. (`scale` is taken in here rather than multiplied in after, which
+/// would normalise the whole derivative once more.)
+fn poly_diff(p: &Poly, scale: &Coeff, name: &str) -> Expr {
     // The work is one pass over p's terms (charged as a polynomial operation is).
     if budget::charge(p.0.len() as u64) {
         return Expr::zero();
     }
     let mut monomials = Poly::zero();
     let mut through_roots = Vec::new();
+    let mut root_rates: BTreeMap<Var, Expr> = BTreeMap::new();
     for (m, c) in &p.0 {
         for (v, e) in &m.0 {
-            let k = Q::int(i64::from(*e));
+            // The term's coefficient times the exponent (and the scale).
+            let ck = || (c * scale).scale(&Q::int(i64::from(*e)));
             match v {
                 Var::Sym(s) if &**s == name => {
                     let rest = m.div_laurent(&Monomial::var(v.clone(), 1));
-                    monomials.add_term(rest, c.scale(&k));
+                    monomials.add_term(rest, ck());
                 }
                 Var::Phase(s) if &**s == name => {
-                    monomials.add_term(m.clone(), &c.scale(&k) * &Coeff::i_pow(1));
+                    monomials.add_term(m.clone(), &ck() * &Coeff::i_pow(1));
                 }
                 Var::Sqrt(u) => {
-                    let dv = sqrt_diff(u, v, name);
+                    // (Each root's derivative once: a root is in many terms.)
+                    let dv = root_rates
+                        .entry(v.clone())
+                        .or_insert_with(|| sqrt_diff(u, v, name));
                     if dv.is_zero() {
                         continue;
                     }
                     // d (v^e * rest) = e v^(e-1) dv * rest
                     let rest = m.div_laurent(&Monomial::var(v.clone(), 1));
                     let t = Expr::from_parts(
-                        c.clone(),
+                        c * scale,
                         Poly::term(rest, Coeff::int(i64::from(*e))),
                         Vec::new(),
                     );
-                    through_roots.push(t.mul(&dv));
+                    through_roots.push(t.mul(dv));
                 }
                 Var::Sym(_) | Var::Phase(_) => {}
             }
