@@ -78,9 +78,8 @@ const LEG2: &str = "name = \"leg2\"\nmass = \"m\"\ninertia = \"0\"";
 fn a_relabel_that_swaps_unequal_legs_is_refused_at_the_relabel() {
     let plain = compass_gait();
     derives(&plain).unwrap();
-    // (An inertia on one leg alone is not seen: the legs' masses are equal and at mirrored
-    // places, and the comparison is of the mass distribution; see the module doc of
-    // derive/src/derive/same_walker.rs.)
+    // (An inertia on one leg alone, whose mass distribution is the same after the swap, is
+    // refused by its kinetic energy: the next test.)
     for (leg, says) in [
         (
             "name = \"leg1\"\nmass = \"2*m\"\ninertia = \"0\"",
@@ -126,6 +125,92 @@ fn a_relabel_that_swaps_unequal_legs_is_refused_at_the_relabel() {
         .collect();
     assert_eq!(x.len(), 2, "{e}");
     assert!((x[0] - x[1]).abs() > 1e-3, "{e}");
+}
+
+/// An inertia on one leg alone: the legs' masses are equal and at mirrored places, so the mass
+/// distribution seen from the new stance foot is the same after the swap, but the inertia then
+/// turns with the other leg. Simulated, such a model gave a period-1 cycle of 0.733 s (0.765 s
+/// with the inertia on the other leg) for a walker whose gait is period 2 (steps of 0.759 and
+/// 0.716 s, an independent check). The kinetic energy about the centre of mass, moving with the
+/// same rates before and after the relabel, tells them apart: refused at the relabel, with no
+/// entry to blame; the same inertia on both legs derives, and so do the crossed frames with
+/// theirs on both frames but not with one frame's doubled.
+#[test]
+fn an_inertia_on_one_leg_alone_is_refused_by_the_kinetic_energy() {
+    let plain = compass_gait();
+    let one = edited(
+        &plain,
+        LEG1,
+        "name = \"leg1\"\nmass = \"m\"\ninertia = \"0.1\"",
+    );
+    let e = derives(&one).unwrap_err();
+    assert!(e.starts_with(&at_line_of(&one, "relabel = {")), "{e}");
+    assert!(e.contains("is not the walker before it"), "{e}");
+    assert!(
+        e.contains("its kinetic energy about its centre of mass is"),
+        "{e}"
+    );
+    assert!(!e.contains("is the one at fault"), "{e}");
+    // The energies quoted differ by J (w1^2 - w2^2) / 2 for the rates quoted: the inertia turns
+    // with theta1 before and with theta2 after (leg1 is then the new stance leg, whose angle
+    // theta1 takes the old swing leg's). Rates theta1' = 1, theta2' = 2/3 (`relabel_motion.rs`).
+    let joules: Vec<f64> = e
+        .match_indices(" J ")
+        .filter_map(|(i, _)| e[..i].rsplit(' ').next()?.parse::<f64>().ok())
+        .collect();
+    assert_eq!(joules.len(), 2, "{e}");
+    let expected = 0.5 * 0.1 * (1.0 - (2.0f64 / 3.0).powi(2));
+    assert!(
+        ((joules[0] - joules[1]) - expected).abs() < 1e-5,
+        "{e}: {joules:?} against a difference of {expected}"
+    );
+    let both = edited(
+        &one,
+        LEG2,
+        "name = \"leg2\"\nmass = \"m\"\ninertia = \"0.1\"",
+    );
+    derives(&both).unwrap();
+
+    let frames = model_text("../models/crossed_frames.toml");
+    let file = "crossed_frames.toml";
+    derives_as(file, &frames).unwrap();
+    let frame2 = "name = \"frame2\"";
+    let at = frames.find(frame2).unwrap();
+    let inertia = at + frames[at..].find("inertia = \"I\"").unwrap();
+    let mut one_frame = frames.clone();
+    one_frame.replace_range(
+        inertia..inertia + "inertia = \"I\"".len(),
+        "inertia = \"2*I\"",
+    );
+    let e = derives_as(file, &one_frame).unwrap_err();
+    assert!(
+        e.contains("its kinetic energy about its centre of mass is"),
+        "{e}"
+    );
+}
+
+/// A point mass at a joint may be written into either body it joins: the compass gait's hip
+/// mass lumped into leg1 (its centre of mass moved toward the hip, its inertia about it by the
+/// parallel-axis theorem) is the same walker. Its inertia then turns with leg1 alone, and the
+/// kinetic energy still agrees after the swap, since the hip moves alike whichever leg carries
+/// it: not refused.
+#[test]
+fn a_hip_mass_written_into_one_leg_is_not_refused() {
+    let plain = compass_gait();
+    // leg1 with the hip mass: mass m + mh, centre of mass d = mh b / (m + mh) toward the hip,
+    // inertia m d^2 + mh (b - d)^2 about it; the points measured from that centre.
+    let d = "(mh*b/(m + mh))";
+    let leg1 = format!(
+        "name = \"leg1\"\nmass = \"m + mh\"\ninertia = \"m*{d}^2 + mh*(b - {d})^2\"\nangle = \"theta1\"\npoints = {{ foot = [\"-a - {d}\", \"0\"], hip = [\"b - {d}\", \"0\"] }}"
+    );
+    let src = edited(
+        &plain,
+        "name = \"leg1\"\nmass = \"m\"\ninertia = \"0\"\nangle = \"theta1\"\npoints = { foot = [\"-a\", \"0\"], hip = [\"b\", \"0\"] }",
+        &leg1,
+    );
+    let hip = "[[body]]\nname = \"hip\"\nmass = \"mh\"\ninertia = \"0\"\nangle = \"0\"\nattach = { point = \"com\", to = \"leg1.hip\" }\n\n";
+    let src = edited(&src, hip, "");
+    derives(&src).unwrap_or_else(|e| panic!("{e}"));
 }
 
 #[test]

@@ -14,6 +14,7 @@ mod limit;
 mod phase;
 mod reaction;
 mod relabel;
+mod relabel_motion;
 mod same_walker;
 mod scope;
 mod stance;

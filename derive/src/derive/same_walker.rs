@@ -43,13 +43,17 @@
 //! (swapped legs that differ, a leg straightened through a bent knee, two wrong entries), the
 //! refusal is at the relabel's first entry and says what a relabel must do.
 //!
-//! Not seen: a relabel that swaps two bodies of equal mass at mirrored places whose central
-//! inertias differ (an inertia on one leg of the compass gait alone). The mass distribution is
-//! the same, and what would tell them apart (which angle each inertia turns with) changes when a
-//! point mass at a joint is written into either body it joins, which must not be refused.
+//! Last, the kinetic energy about the centre of mass, moving with generic rates before the
+//! relabel and with the rates dR/dq gives after it (`relabel_motion.rs`): it refuses two bodies of
+//! equal mass at mirrored places whose central inertias differ (an inertia on one leg of the
+//! compass gait alone), which the mass distribution cannot see, and not a point mass at a joint
+//! written into either body it joins. It runs after the places, at every posture and beside
+//! each, so that an entry wrong beside the posture alone (which also changes the kinetic energy
+//! at it) is named where its places differ.
 
 use super::at_defaults::{Values, NEAR_GUESS};
 use super::at_posture::{apart, short, shown, Numbers, Point};
+use super::relabel_motion::{generic_rates, Rates};
 use super::{ContactEq, DeriveError, Equations};
 use crate::expr::Expr;
 use crate::model::{Expression, Model};
@@ -95,6 +99,22 @@ enum Mismatch {
     Unplaced { stance: String, at: [f64; 2] },
     /// A contact after it that is where no contact was before it.
     Contact { name: String, at: [f64; 2] },
+    /// The kinetic energy about the centre of mass [J] moving with the coordinate rates `u`
+    /// before the relabel, and with the rates the relabel gives after it: a body turns with
+    /// another angle after it (an inertia on one leg alone).
+    Kinetic {
+        u: Vec<f64>,
+        before: f64,
+        after: f64,
+    },
+}
+
+/// How the walker is moved for the check: the directions the striking phase moves in (beside
+/// the posture), and the rates its kinetic energy is compared at (`relabel_motion.rs`).
+struct Moves {
+    directions: Vec<(String, Vec<f64>)>,
+    rates: Rates,
+    velocities: [Vec<f64>; 2],
 }
 
 fn relabel(
@@ -105,7 +125,12 @@ fn relabel(
 ) -> Result<(), DeriveError> {
     let eq = num.eq;
     let directions = directions(num);
-    let Err(failure) = first_failure(num, strike, &directions, None) else {
+    let moves = Moves {
+        velocities: generic_rates(&directions, eq.coordinates.len()),
+        directions,
+        rates: Rates::of(eq),
+    };
+    let Err(failure) = first_failure(num, strike, &moves, None) else {
         return Ok(());
     };
     let Failure {
@@ -117,7 +142,7 @@ fn relabel(
         ..
     } = &*failure;
     // Reported at the entry at fault where one alone is, else at the relabel's first.
-    let fault = entry_at_fault(num, strike, &directions, &failure, entries).and_then(|f| {
+    let fault = entry_at_fault(num, strike, &moves, &failure, entries).and_then(|f| {
         let entry = entries
             .iter()
             .find(|(c, _)| *c == eq.coordinates[f.swap.entry])?;
@@ -172,6 +197,22 @@ fn relabel(
             short(at[0]),
             short(at[1])
         ),
+        Mismatch::Kinetic { u, before, after } => {
+            let (t0, t1) = apart(*before, *after);
+            let rates: Vec<String> = eq
+                .coordinates
+                .iter()
+                .zip(u)
+                .map(|(c, v)| format!("{c}' = {}", short(*v)))
+                .collect();
+            format!(
+                "moving with the rates {}, its kinetic energy about its centre of mass is {t0} J \
+                 before the relabel but {t1} J after it, so some body turns with another \
+                 angle after it (an inertia on one leg alone, say), although its mass \
+                 distribution and contacts are the same",
+                rates.join(", ")
+            )
+        }
     };
     let (blame, help) = match &fault {
         Some((f, _)) => {
@@ -260,14 +301,18 @@ struct Failure {
 fn first_failure(
     num: &Numbers,
     strike: &ContactEq,
-    directions: &[(String, Vec<f64>)],
+    moves: &Moves,
     swap: Option<&Swap>,
 ) -> Result<usize, Box<Failure>> {
     let eq = num.eq;
     let mut compared = 0;
-    for (s, beside_too) in (0..NEAR_GUESS)
-        .map(|s| (s, false))
-        .chain((0..NEAR_GUESS).map(|s| (s, true)))
+    // Every posture, then beside each, then the kinetic energy at each: a relabel entry wrong
+    // beside the posture alone also changes the kinetic energy at it (through dR/dq), and is
+    // named where the places differ, beside it.
+    let passes = [Pass::At, Pass::Beside, Pass::Kinetic];
+    for (pass, s) in passes
+        .into_iter()
+        .flat_map(|pass| (0..NEAR_GUESS).map(move |s| (pass, s)))
     {
         let Some(d) = num.descriptors_at_state(s) else {
             continue;
@@ -296,9 +341,10 @@ fn first_failure(
             }
             Placed::Stance(partner) => partner,
         };
-        let beside = directions
+        let beside = moves
+            .directions
             .iter()
-            .filter(|_| beside_too)
+            .filter(|_| pass == Pass::Beside)
             .flat_map(|(name, z)| {
                 [BESIDE, -BESIDE].map(|step| {
                     let q: Point = eq
@@ -310,9 +356,15 @@ fn first_failure(
                     (Some((name.clone(), step)), q)
                 })
             });
-        let at = (!beside_too).then(|| (None, q0.clone()));
+        let at = (pass != Pass::Beside).then(|| (None, q0.clone()));
+        let kinetic = pass == Pass::Kinetic;
         for (along, q) in at.into_iter().chain(beside) {
-            match Compared::from(compare(num, strike, partner, &q, size, swap)) {
+            let found = if kinetic {
+                kinetic_mismatch(num, moves, &q, swap)
+            } else {
+                compare(num, strike, partner, &q, size, swap)
+            };
+            match Compared::from(found) {
                 Compared::Same => compared += 1,
                 Compared::Missing => {}
                 Compared::Differs(problem) => {
@@ -329,6 +381,17 @@ fn first_failure(
         }
     }
     Ok(compared)
+}
+
+/// A pass of [`first_failure`] over the postures.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Pass {
+    /// The places at each posture.
+    At,
+    /// The places beside each posture.
+    Beside,
+    /// The kinetic energy at each posture (`relabel_motion.rs`).
+    Kinetic,
 }
 
 /// Where the relabel at the posture leaves the stance contact.
@@ -442,7 +505,7 @@ struct Fault {
 fn entry_at_fault(
     num: &Numbers,
     strike: &ContactEq,
-    directions: &[(String, Vec<f64>)],
+    moves: &Moves,
     failure: &Failure,
     entries: &[(String, Expression)],
 ) -> Option<Fault> {
@@ -499,10 +562,10 @@ fn entry_at_fault(
                 ((would - gives).abs() > 1e-12 * (1.0 + gives.abs())).then_some((swap, would))
             })
             // Where the relabel fails first, then everywhere, with something compared.
-            .filter(|(swap, _)| mends_at(num, strike, failure, swap))
-            .find(|(swap, _)| {
-                matches!(first_failure(num, strike, directions, Some(swap)), Ok(n) if n > 0)
-            });
+            .filter(|(swap, _)| mends_at(num, moves, strike, failure, swap))
+            .find(
+                |(swap, _)| matches!(first_failure(num, strike, moves, Some(swap)), Ok(n) if n > 0),
+            );
         if let Some((swap, would)) = fixing {
             if found.is_some() {
                 return None;
@@ -514,19 +577,20 @@ fn entry_at_fault(
 }
 
 /// Whether `swap` makes the walker the same at the point where the relabel fails.
-fn mends_at(num: &Numbers, strike: &ContactEq, failure: &Failure, swap: &Swap) -> bool {
+fn mends_at(
+    num: &Numbers,
+    moves: &Moves,
+    strike: &ContactEq,
+    failure: &Failure,
+    swap: &Swap,
+) -> bool {
     match placed(num, &failure.q0, failure.size, Some(swap)) {
-        Placed::Stance(partner) => matches!(
-            Compared::from(compare(
-                num,
-                strike,
-                partner,
-                &failure.q,
-                failure.size,
-                Some(swap)
-            )),
-            Compared::Same
-        ),
+        Placed::Stance(partner) => [
+            compare(num, strike, partner, &failure.q, failure.size, Some(swap)),
+            kinetic_mismatch(num, moves, &failure.q, Some(swap)),
+        ]
+        .into_iter()
+        .all(|found| matches!(Compared::from(found), Compared::Same)),
         Placed::Missing | Placed::Away { .. } => false,
     }
 }
@@ -647,6 +711,36 @@ fn compare(
                     at: *p,
                 }))
             }
+        }
+    }
+    Some(None)
+}
+
+/// The kinetic energy about the centre of mass at `q` against that at R(q), for each of the
+/// check's rates u and the rates dR/dq u the relabel (with `swap`) gives: `None` where a value
+/// is missing, else the first difference beyond a billionth of the larger whole kinetic energy,
+/// if any (see `relabel_motion.rs`).
+fn kinetic_mismatch(
+    num: &Numbers,
+    moves: &Moves,
+    q: &Point,
+    swap: Option<&Swap>,
+) -> Option<Option<Mismatch>> {
+    let after = &relabelled(num, q, swap)?;
+    for u in &moves.velocities {
+        let entry = match swap {
+            Some(s) => Some((s.entry, s.sign * moves.rates.angle_rate(num, s.body, q, u)?)),
+            None => None,
+        };
+        let u_after = moves.rates.relabelled(num, q, u, entry)?;
+        let (before, whole0) = moves.rates.kinetic(num, q, u)?;
+        let (moved, whole1) = moves.rates.kinetic(num, after, &u_after)?;
+        if (before - moved).abs() > TOL * whole0.max(whole1) {
+            return Some(Some(Mismatch::Kinetic {
+                u: u.clone(),
+                before,
+                after: moved,
+            }));
         }
     }
     Some(None)
