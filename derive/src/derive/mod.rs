@@ -29,5 +29,6 @@ pub(crate) use phase::linear_in;
 pub use phase::{ConstraintEq, GuardEq, Held, JointEq, PhaseEq, TransitionEq};
 pub use reaction::acceleration;
 pub use stance::{
-    derive, ContactEq, Damping, DescriptorEq, Equations, FallEq, ParameterEq, SpokeEq, SpringEq,
+    derive, ContactEq, Damping, DescriptorEq, Equations, FallEq, ParameterEq, PhysicalEq, SpokeEq,
+    SpringEq,
 };

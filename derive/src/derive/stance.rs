@@ -241,6 +241,20 @@ pub struct Equations {
     /// The limit the equations were taken to, when a parameter is declared `limit = 0`: then
     /// every equation above is its leading order (see [`Limit`]).
     pub limit: Option<Limit>,
+    /// The quantities that keep a sign at every parameter value (masses, inertias, damper
+    /// coefficients, stiffnesses...; `model::physical`), which the generated `set` checks.
+    pub physical: Vec<PhysicalEq>,
+}
+
+/// A quantity that keeps a sign (`model::physical`), in the parameters.
+#[derive(Clone, Debug)]
+pub struct PhysicalEq {
+    /// Whose it is: ``body `leg1` ``, ``damper `hip` ``.
+    pub owner: String,
+    /// Its rule: name, unit, whether zero is allowed.
+    pub rule: crate::model::physical::Rule,
+    /// Its value, an expression of parameters.
+    pub value: Expr,
 }
 
 impl Equations {
@@ -631,6 +645,17 @@ fn derive_within_budget(model: &Model) -> Result<Equations, DeriveError> {
         guess: model.guess.clone(),
         stance_reaction: [Expr::zero(), Expr::zero()],
         limit: None,
+        physical: model
+            .physical_quantities()
+            .into_iter()
+            .map(|q| {
+                Ok(PhysicalEq {
+                    owner: q.owner,
+                    rule: q.rule,
+                    value: canon(model, q.value)?,
+                })
+            })
+            .collect::<Result<_, DeriveError>>()?,
     };
     if let Some(imp) = &model.impact {
         // The `from` phase's loaded spokes keep their tips through the heel strike.

@@ -232,6 +232,25 @@ pub fn module(eq: &Equations, rt: &TokenStream) -> TokenStream {
             #(#names)|* => Err(#rt::model::SetError::InLimit { name: name.to_string(), limit: #limit.to_string() }),
         }
     });
+    // The quantities that keep a sign, checked after every `set` (`model::physical`); those in
+    // a parameter taken to its limit have no value at run time.
+    let gone: Vec<&str> = eq.limit.as_ref().map_or_else(Vec::new, |l| {
+        std::iter::once(l.parameter.as_str())
+            .chain(l.eliminated.iter().map(String::as_str))
+            .collect()
+    });
+    let physical: Vec<&crate::derive::PhysicalEq> = eq
+        .physical
+        .iter()
+        .filter(|q| !q.value.symbols().iter().any(|s| gone.contains(&s.as_str())))
+        .collect();
+    let n_physical = physical.len();
+    let physical_infos = physical.iter().map(|q| {
+        let (owner, what, unit, zero_ok) = (&q.owner, q.rule.what, q.rule.unit, q.rule.zero_ok);
+        quote! { #rt::model::Physical { owner: #owner, what: #what, unit: #unit, zero_ok: #zero_ok } }
+    });
+    let physical_exprs: Vec<&Expr> = physical.iter().map(|q| &q.value).collect();
+    let physical_values = ctx.vector_body(&physical_exprs, false);
     let derived_names: Vec<&str> = eq
         .parameters
         .iter()
@@ -430,6 +449,12 @@ pub fn module(eq: &Equations, rt: &TokenStream) -> TokenStream {
         pub const PARAMETERS: [#rt::model::ParamInfo; #np] = [#(#infos),*];
         /// Derived parameters (not settable).
         pub const DERIVED: &[&str] = &[#(#derived_names),*];
+        /// The quantities that keep a sign (masses, inertias, damper coefficients,
+        /// stiffnesses), checked by `Params::set` at every value set.
+        pub const PHYSICAL: [#rt::model::Physical; #n_physical] = [#(#physical_infos),*];
+        /// The values of `PHYSICAL`'s quantities at `p`, each in its unit.
+        #[allow(unused_variables)]
+        pub fn physical(p: &Params) -> [f64; #n_physical] #physical_values
 
         /// Base parameters of the model, each in its unit; `Default` gives the model file's values.
         /// A model with an impact map is a walker: `&Params` is a `&dyn Walker` of the runtime.
@@ -442,17 +467,25 @@ pub fn module(eq: &Equations, rt: &TokenStream) -> TokenStream {
             #(#derived)*
             /// A parameter by name (base or derived).
             pub fn get(&self, name: &str) -> Option<f64> { match name { #(#get_arms,)* _ => None } }
-            /// Sets a base parameter by name.
+            /// Sets a base parameter by name; a value that makes a quantity of `PHYSICAL` break its
+            /// rule (a negative mass) is refused, and the parameters stay as they were.
             pub fn set(&mut self, name: &str, value: f64) -> Result<(), #rt::model::SetError> {
-                if let Some(info) = PARAMETERS.iter().find(|i| i.name == name && i.derived.is_empty()) {
+                let info = PARAMETERS.iter().find(|i| i.name == name && i.derived.is_empty());
+                if let Some(info) = info {
                     info.check(value)?;
                 }
+                let before = *self;
                 match name {
                     #(#set_arms)*
                     #limit_arm
                     _ if DERIVED.contains(&name) => Err(#rt::model::SetError::Derived(name.to_string())),
                     _ => Err(#rt::model::SetError::Unknown(name.to_string())),
+                }?;
+                if let Some(e) = #rt::model::unphysical(&PHYSICAL, &physical(self), info, name, value) {
+                    *self = before;
+                    return Err(e);
                 }
+                Ok(())
             }
         }
 

@@ -7,6 +7,7 @@
 mod error;
 pub mod ident;
 mod limits;
+pub mod physical;
 mod range;
 mod raw;
 mod text;

@@ -6,6 +6,10 @@ use std::path::Path;
 use super::error::{ModelError, Source};
 use super::ident::rust_ident;
 use super::limits::{Limits, RAISABLE};
+use super::physical::{
+    stiffness_rule, Rule, BODY_INERTIA, BODY_MASS, DAMPER_COEFFICIENT, GRAVITY, REST_LENGTH,
+    SPRING_DAMPING,
+};
 use super::range::parse_range;
 use super::raw::{RawBody, RawModel, RawParameter, Str};
 use super::*;
@@ -769,30 +773,23 @@ impl<'a> Validator<'a> {
     /// Checks a physical quantity of `owner` ("body `frame1`", "spring `front`": a mass, an
     /// inertia, a stiffness...) at the parameters' defaults: positive (`zero_ok = false`) or not
     /// negative (`zero_ok`); `help` says what to write instead.
-    #[allow(clippy::too_many_arguments)]
+    /// (The rules are `physical.rs`'s, which the generated `set` checks again at run time.)
     fn physical(
         &self,
         s: &Str,
         e: &Expression,
         values: &HashMap<&str, f64>,
         owner: &str,
-        what: &str,
-        unit: &str,
-        zero_ok: bool,
+        rule: Rule,
         help: &str,
     ) -> Result<(), ModelError> {
         let Some(v) = value_at_defaults(e, values) else {
             return Ok(());
         };
-        let bad = if zero_ok { v < 0.0 } else { v <= 0.0 };
-        if !bad && v.is_finite() {
+        if !rule.broken_by(v) {
             return Ok(());
         }
-        let need = match (v.is_finite(), zero_ok) {
-            (false, _) => "a finite number",
-            (true, true) => "zero or positive",
-            (true, false) => "positive",
-        };
+        let (what, unit, need) = (rule.what, rule.unit, rule.need(v));
         let at = at_defaults(e, values);
         Err(self.at(
             s,
@@ -910,21 +907,16 @@ impl<'a> Validator<'a> {
                 &mass,
                 values,
                 &owner,
-                "mass",
-                "kg",
-                false,
+                BODY_MASS,
                 "give the body a positive mass (a massless body makes the stance mass matrix and \
-                 the impact's constraint form singular); give its parameter a range \
-                 `range = \"(0, inf)\"` so that a value set at run time is checked too",
+                 the impact's constraint form singular)",
             )?;
             self.physical(
                 &b.inertia,
                 &inertia,
                 values,
                 &owner,
-                "inertia",
-                "kg m^2",
-                true,
+                BODY_INERTIA,
                 "give a zero or positive moment of inertia (0 for a point mass)",
             )?;
             out.push(Body {
@@ -1241,15 +1233,13 @@ pub(crate) fn validate(src: &Source, raw: RawModel) -> Result<Model, ModelError>
     }
     let info = v.bodies_info(&raw.body)?;
     let values = defaults(&parameters);
-    // Gravity at the defaults (a value set at run time is checked by its parameter's range).
+    // Gravity at the defaults (a value set at run time is checked by the generated `set`).
     v.physical(
         &raw.gravity.g,
         &gravity.g,
         &values,
         "`[gravity]`",
-        "gravitational acceleration g",
-        "m/s^2",
-        true,
+        GRAVITY,
         "give g as a number or parameter of at least 0 (9.81 m/s^2 on Earth); to walk uphill, \
          give a negative slope rather than a negative g",
     )?;
@@ -1301,9 +1291,7 @@ pub(crate) fn validate(src: &Source, raw: RawModel) -> Result<Model, ModelError>
             &coefficient,
             &values,
             &format!("damper `{name}`"),
-            "coefficient",
-            "N m s/rad",
-            true,
+            DAMPER_COEFFICIENT,
             "a damper takes energy out: give zero or a positive coefficient",
         )?;
         dampers.push(Damper {
@@ -1395,9 +1383,8 @@ pub(crate) fn validate(src: &Source, raw: RawModel) -> Result<Model, ModelError>
             v.expression(&s.stiffness, &params)?,
             v.expression(&s.rest_length, &params)?,
         );
-        // Each at the defaults (a value set at run time is checked by its parameter's range).
+        // Each at the defaults (a value set at run time is checked by the generated `set`).
         let owner = format!("spring `{name}`");
-        let range = "; give its parameter a range (`range = \"(0, inf)\"`) so that a value set at run time is checked too";
         // A spring between points may be off (k = 0); a spoke or leg without one carries nothing.
         let bears = matches!(
             length,
@@ -1408,13 +1395,12 @@ pub(crate) fn validate(src: &Source, raw: RawModel) -> Result<Model, ModelError>
             &stiffness,
             &values,
             &owner,
-            "stiffness",
-            "N/m",
-            !bears,
-            &if bears {
-                format!("a telescopic spoke or spring leg bears on the ground through its spring: give a positive stiffness{range}")
+            stiffness_rule(&length),
+            if bears {
+                "a telescopic spoke or spring leg bears on the ground through its spring: give a \
+                 positive stiffness"
             } else {
-                "a spring pushes back against its stretch: give a stiffness of 0 (off) or more".to_string()
+                "a spring pushes back against its stretch: give a stiffness of 0 (off) or more"
             },
         )?;
         v.physical(
@@ -1422,12 +1408,8 @@ pub(crate) fn validate(src: &Source, raw: RawModel) -> Result<Model, ModelError>
             &rest_length,
             &values,
             &owner,
-            "rest length",
-            "m",
-            true,
-            &format!(
-                "give a length of 0 or more (a telescopic spoke's is its hub-to-tip length){range}"
-            ),
+            REST_LENGTH,
+            "give a length of 0 or more (a telescopic spoke's is its hub-to-tip length)",
         )?;
         if let (Some(c), Some(e)) = (&s.damping, &damping) {
             v.physical(
@@ -1435,9 +1417,7 @@ pub(crate) fn validate(src: &Source, raw: RawModel) -> Result<Model, ModelError>
                 e,
                 &values,
                 &owner,
-                "damping coefficient",
-                "N s/m",
-                true,
+                SPRING_DAMPING,
                 "a damper takes energy out: give zero or a positive coefficient",
             )?;
         }

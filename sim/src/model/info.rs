@@ -114,6 +114,21 @@ pub enum SetError {
         /// The allowed range as the model file writes it (`finite` when it declares none).
         range: String,
     },
+    /// The value makes a quantity that keeps a sign (a body's mass, an inertia, a damper's
+    /// coefficient, a stiffness) break its rule: the model file's checks at the defaults, made
+    /// again at the value set ([`Physical`]). The parameter keeps its value before.
+    Unphysical {
+        /// Name of the parameter.
+        name: String,
+        /// The rejected value, in the parameter's unit.
+        value: f64,
+        /// The parameter's unit, as written in the model file.
+        unit: String,
+        /// The quantity broken, and its value at the rejected parameter value (in its unit).
+        quantity: Physical,
+        /// The quantity's value there.
+        at: f64,
+    },
     /// The value is in its range but of a magnitude outside [`MAGNITUDES`].
     OutOfScale {
         /// Name of the parameter.
@@ -154,6 +169,24 @@ impl std::fmt::Display for SetError {
                 "`{name}` = {} {unit} is outside its range {range} {unit} (the model file's `range`)",
                 exact(*value)
             ),
+            SetError::Unphysical {
+                name,
+                value,
+                unit,
+                quantity: q,
+                at,
+            } => write!(
+                f,
+                "`{name}` = {}{}{unit} gives {} the {} {} {}, which must be {} (the model file's \
+                 rule for it, checked at every value set)",
+                exact(*value),
+                if unit.is_empty() { "" } else { " " },
+                q.owner,
+                q.what,
+                exact(*at),
+                q.unit,
+                q.need(*at)
+            ),
             SetError::OutOfScale { name, value, unit } => write!(
                 f,
                 "`{name}` = {} {unit} is outside the magnitudes the equations are computed at \
@@ -165,6 +198,59 @@ impl std::fmt::Display for SetError {
             ),
         }
     }
+}
+
+/// A quantity of a model that keeps a sign: its owner, name, unit and whether it may be zero
+/// (the generated `PHYSICAL`, from the model file's rules).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Physical {
+    /// Whose it is: ``body `leg1` ``, ``damper `hip` ``.
+    pub owner: &'static str,
+    /// Its name: `mass`, `inertia`, `coefficient`, `stiffness`...
+    pub what: &'static str,
+    /// Its unit.
+    pub unit: &'static str,
+    /// Zero allowed (else it must be positive).
+    pub zero_ok: bool,
+}
+
+impl Physical {
+    /// Whether `v` breaks its rule (a value that is not finite does).
+    pub fn broken_by(&self, v: f64) -> bool {
+        !v.is_finite() || if self.zero_ok { v < 0.0 } else { v <= 0.0 }
+    }
+
+    /// What its value must be: `positive`, `zero or positive`, `a finite number`.
+    pub fn need(&self, v: f64) -> &'static str {
+        match (v.is_finite(), self.zero_ok) {
+            (false, _) => "a finite number",
+            (true, true) => "zero or positive",
+            (true, false) => "positive",
+        }
+    }
+}
+
+/// The first of `quantities` whose value in `values` (in the same order) breaks its rule, as the
+/// error of setting parameter `info` to `value`; `None` where none does. The generated `set`
+/// calls it after each change.
+pub fn unphysical(
+    quantities: &[Physical],
+    values: &[f64],
+    info: Option<&ParamInfo>,
+    name: &str,
+    value: f64,
+) -> Option<SetError> {
+    let (q, &at) = quantities
+        .iter()
+        .zip(values)
+        .find(|(q, &v)| q.broken_by(v))?;
+    Some(SetError::Unphysical {
+        name: name.to_string(),
+        value,
+        unit: info.map_or("", |i| i.unit).to_string(),
+        quantity: *q,
+        at,
+    })
 }
 
 /// `v` with every digit it needs to read back exactly, in exponent form when it is very large

@@ -16,7 +16,9 @@ pub mod trig;
 mod walker;
 
 pub use gait::{column, GaitDescriptor, VelocityRatio};
-pub use info::{exact, within_magnitudes, ParamInfo, ParamRange, SetError, MAGNITUDES};
+pub use info::{
+    exact, unphysical, within_magnitudes, ParamInfo, ParamRange, Physical, SetError, MAGNITUDES,
+};
 pub use phase::{FallInfo, JointInfo, TransitionInfo, MAX_EXITS, ONE_PHASE};
 pub use state::{State, MAX_DOF, MAX_STATE};
 pub use walker::Walker;
