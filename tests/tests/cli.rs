@@ -214,6 +214,41 @@ fn cycle_json_has_the_documented_keys() {
     assert!(v["descriptors"].get("alpha").is_some());
     assert!(v["multipliers"][0].get("re").is_some());
     assert!(v["residual"].as_f64().unwrap() < 1e-10);
+    assert_eq!(v["found"], "model_guess");
+}
+
+/// `walker cycle` says how it found the cycle. With parameters set it found its cycle from the
+/// model file's guess, made for the file's values, and may reach another gait than a sweep
+/// continued from them (a reviewer's compass gait with a leg inertia: `cycle --set J=0.4` found
+/// a gait of multiplier 4.5, `sweep` one of -1.35, both real): it says so.
+#[test]
+fn cycle_says_how_it_found_the_cycle() {
+    let plain = walker(&["cycle", "crossed_frames"]).unwrap();
+    assert!(
+        plain.contains("found by Newton from the model file's [cycle] guess\n"),
+        "{plain}"
+    );
+    let set = walker(&["cycle", "crossed_frames", "--set", "eta=0.25"]).unwrap();
+    assert!(
+        set.contains(
+            "found by Newton from the model file's [cycle] guess; the guess is for the \
+             model file's own parameter values"
+        ),
+        "{set}"
+    );
+    let given = walker(&[
+        "cycle",
+        "crossed_frames",
+        "--json",
+        "--guess",
+        "theta1=-0.37,theta2=-1.2,theta1_dot=2.3,theta2_dot=3",
+    ])
+    .unwrap();
+    let v: serde_json::Value = serde_json::from_str(&given).unwrap();
+    assert_eq!(v["found"], "guess");
+    let searched = walker(&["cycle", "compass_gait", "--json"]).unwrap();
+    let v: serde_json::Value = serde_json::from_str(&searched).unwrap();
+    assert_eq!(v["found"], "posture_search");
 }
 
 #[test]

@@ -27,7 +27,8 @@ pub struct CycleArgs {
     /// period in seconds. `--steps-per-cycle` is the same flag.
     #[arg(long, alias = "steps-per-cycle", default_value_t = 1)]
     pub period: usize,
-    /// Print one JSON object: `steps_per_cycle` (the k of a period-k cycle), `section`,
+    /// Print one JSON object: `found` (how: `guess`, `model_guess`, `posture_search` or
+    /// `continuation`), `steps_per_cycle` (the k of a period-k cycle), `section`,
     /// `step_period` [s] and `step_length` [m] (for --period K above 1, the K steps' totals: the
     /// cycle's period and length), `speed` [m/s], `descriptors` (at the first heel strike),
     /// `multipliers` (the eigenvalues of a central-difference Jacobian of the map integrated 100
@@ -56,6 +57,56 @@ pub struct CycleArgs {
     pub tol: ToleranceArgs,
 }
 
+/// How `walker cycle` found its cycle (what it says, since at other parameter values than the
+/// model file's the start decides which gait is found).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Found {
+    /// Newton from `--guess` (on top of the model file's guess).
+    Guess,
+    /// Newton from the model file's `[cycle] guess`.
+    ModelGuess,
+    /// A multi-start search from the impact posture (no guess anywhere).
+    PostureSearch,
+    /// Continuation from the model file's parameter values.
+    Continuation,
+}
+
+impl Found {
+    /// Its key in `--json`.
+    fn key(self) -> &'static str {
+        match self {
+            Found::Guess => "guess",
+            Found::ModelGuess => "model_guess",
+            Found::PostureSearch => "posture_search",
+            Found::Continuation => "continuation",
+        }
+    }
+
+    /// The line `walker cycle` prints; `set`: whether parameters were set.
+    fn said(self, set: bool) -> String {
+        let how = match self {
+            Found::Guess => "by Newton from --guess",
+            Found::ModelGuess => "by Newton from the model file's [cycle] guess",
+            Found::PostureSearch => {
+                "by a multi-start search from the impact posture (the model file has no [cycle] \
+                 guess)"
+            }
+            Found::Continuation => {
+                "by continuation from the model file's parameter values (from its [cycle] guess no \
+                 cycle was found at these)"
+            }
+        };
+        let note = if set && self == Found::ModelGuess {
+            "; the guess is for the model file's own parameter values, so at those set here it \
+             may reach another gait than the one `walker sweep` follows from them (give --guess, \
+             or sweep, to pick one)"
+        } else {
+            ""
+        };
+        format!("found {how}{note}\n")
+    }
+}
+
 /// The cycle `walker cycle` finds: a search from `--guess` (on top of the model's guess), from
 /// the model's guess, or (no guess at all) a multi-start search from the impact posture; with
 /// settings and no `--guess`, continuation from the model file's values when that fails. `w` is
@@ -68,6 +119,18 @@ pub(crate) fn find(
     opts: &CycleOptions,
     progress: &dyn Progress,
 ) -> Result<CycleResult, CliError> {
+    find_how(w, p, guess, has_settings, opts, progress).map(|(c, _)| c)
+}
+
+/// [`find`], with how the cycle was found.
+fn find_how(
+    w: &dyn Walker,
+    p: &dyn Walker,
+    guess: Option<&str>,
+    has_settings: bool,
+    opts: &CycleOptions,
+    progress: &dyn Progress,
+) -> Result<(CycleResult, Found), CliError> {
     let base = guess_or_zero(w)?;
     let x0 = match guess {
         Some(s) => state(w, s, base, "--guess")?,
@@ -88,14 +151,19 @@ pub(crate) fn find(
     } else {
         analysis::search_cycle(p, &x0, opts).map_err(|e| e.to_string())
     };
+    let how = match (guess, no_guess) {
+        (Some(_), _) => Found::Guess,
+        (None, true) => Found::PostureSearch,
+        (None, false) => Found::ModelGuess,
+    };
     match searched {
-        Ok(c) => Ok(c),
+        Ok(c) => Ok((c, how)),
         // With --set and no --guess: follow the cycle from where the model file's values walk
         // (past a period doubling no run settles, but the unstable cycle is there).
         Err(first) if guess.is_none() && has_settings => {
             let found = analysis::cycle_by_continuation_reporting(w, p, opts, progress);
             progress.finish();
-            found.map_err(|e| {
+            found.map(|c| (c, Found::Continuation)).map_err(|e| {
                 CliError::NoResult(format!(
                     "{}: no cycle found: {first}; and by continuation from the model file's parameter values: {e}",
                     w.name()
@@ -144,7 +212,7 @@ fn run_model(w: &dyn Walker, a: &CycleArgs) -> Result<String, CliError> {
         ..CycleOptions::default()
     };
     let bar = Bar::fraction(a.quiet);
-    let c = find(w, &*p, a.guess.as_deref(), !a.set.is_empty(), &opts, &bar)?;
+    let (c, how) = find_how(w, &*p, a.guess.as_deref(), !a.set.is_empty(), &opts, &bar)?;
     if let Some((j, d)) = shorter_period(&*p, &c, &opts.sim) {
         return Err(CliError::NoResult(format!(
             "{}: Newton on P^{k} returned a period-{j} cycle (|P^{j}(x*) - x*| = {d:.1e}), not a period-{k} one: `walker cycle {} --period {j}` with the same settings describes it; a period-{k} cycle needs a --guess near it",
@@ -155,6 +223,7 @@ fn run_model(w: &dyn Walker, a: &CycleArgs) -> Result<String, CliError> {
     }
     if a.json {
         let mut out = json!({
+            "found": how.key(),
             "steps_per_cycle": c.period,
             "section": state_json(w, &c.section),
             "step_period": c.step_period,
@@ -201,11 +270,12 @@ fn run_model(w: &dyn Walker, a: &CycleArgs) -> Result<String, CliError> {
         k => format!("start of phase {}", p.phase_names()[k]),
     };
     let mut s = format!(
-        "{} period-{} cycle ({} step{} per cycle)\nsection ({section}):\n",
+        "{} period-{} cycle ({} step{} per cycle)\n{}section ({section}):\n",
         w.name(),
         c.period,
         c.period,
-        if c.period == 1 { "" } else { "s" }
+        if c.period == 1 { "" } else { "s" },
+        how.said(!a.set.is_empty())
     );
     let units = crate::reproduce::state_units(w);
     let places = decimals(opts.sim.rtol);
