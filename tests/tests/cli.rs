@@ -1444,3 +1444,23 @@ fn a_start_with_an_angle_a_turn_off_is_refused_with_the_angle_to_give() {
     ]);
     assert!(out.is_ok(), "{out:?}");
 }
+
+/// A model file the tool was not built from is refused, with what to do about it: a copy with
+/// an edit elsewhere is to be copied into models/ and rebuilt; the built-in file by its name
+/// (and by a path with `..` in it) is the file the code came from, unedited here, and runs.
+#[test]
+fn an_edited_copy_of_a_model_is_refused_and_the_built_in_file_runs() {
+    let dir = walker_tests::TempDir::new("edited-copy");
+    let built = concat!(env!("CARGO_MANIFEST_DIR"), "/../models/crossed_frames.toml");
+    let text = std::fs::read_to_string(built).unwrap();
+    let copy = dir.join("crossed_frames.toml");
+    std::fs::write(&copy, format!("{text}\n# an edit\n")).unwrap();
+    let e = usage_message(&["cycle", copy.to_str().unwrap()]);
+    assert!(
+        e.contains("differs from the model file `crossed_frames` was compiled from")
+            && e.contains("copy the file to models/crossed_frames.toml and rebuild"),
+        "{e}"
+    );
+    // The built-in file, named by a path through `..`: it is what the code came from.
+    walker(&["cycle", built, "--quiet"]).unwrap();
+}

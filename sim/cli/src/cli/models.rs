@@ -24,6 +24,16 @@ pub fn models_dir() -> PathBuf {
 /// The workspace's models folder this binary was built from.
 const BUILTIN: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../models");
 
+/// Whether `path` is the file `STEM.toml` of the workspace's models folder this binary was built
+/// from (the file its generated code came from), however the path is written.
+pub(crate) fn is_builtin_file(path: &std::path::Path, stem: &str) -> bool {
+    let built = PathBuf::from(BUILTIN).join(format!("{stem}.toml"));
+    match (std::fs::canonicalize(path), std::fs::canonicalize(built)) {
+        (Ok(a), Ok(b)) => a == b,
+        _ => false,
+    }
+}
+
 /// The model file for a name or path.
 pub fn model_path(arg: &str) -> Result<PathBuf, CliError> {
     let p = PathBuf::from(arg);
@@ -80,4 +90,24 @@ pub fn model_path(arg: &str) -> Result<PathBuf, CliError> {
         name: arg.to_string(),
         known,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{is_builtin_file, BUILTIN};
+    use std::path::PathBuf;
+
+    #[test]
+    fn the_built_in_file_is_known_however_its_path_is_written() {
+        let through = PathBuf::from(BUILTIN).join("crossed_frames.toml");
+        assert!(is_builtin_file(&through, "crossed_frames"));
+        let plain = std::fs::canonicalize(&through).unwrap();
+        assert!(is_builtin_file(&plain, "crossed_frames"));
+        // Another model's name, or a file that is not there: not it.
+        assert!(!is_builtin_file(&through, "compass_gait"));
+        assert!(!is_builtin_file(
+            &PathBuf::from("no/such/crossed_frames.toml"),
+            "crossed_frames"
+        ));
+    }
 }

@@ -59,11 +59,22 @@ pub(crate) fn compiled<'a>(models: Models<'a>, arg: &str) -> Result<&'a dyn Walk
         message: e.to_string(),
     })?;
     if walker_derive::model::source_hash(&text) != w.model_hash() {
+        // Shown without `..` (a name is looked up in `sim/cli/../../models`).
+        let shown = std::fs::canonicalize(&path).unwrap_or_else(|_| path.clone());
+        let what = if super::models::is_builtin_file(&path, &stem) {
+            "was edited since the tool was built: the simulator runs the code generated from the \
+             file at build time, so rebuild (cargo build --release) to derive the edit"
+                .to_string()
+        } else {
+            format!(
+                "differs from the model file `{stem}` was compiled from: the simulator runs \
+                 generated code, so copy the file to models/{stem}.toml and rebuild (cargo build \
+                 --release)"
+            )
+        };
         return Err(CliError::Usage(format!(
-            "{} differs from the model file `{stem}` was compiled from: the simulator runs generated code, \
-             so copy the file to models/{stem}.toml and rebuild (cargo build --release), or give \
-             parameters with --set",
-            path.display()
+            "{} {what}, or give parameters with --set",
+            shown.display()
         )));
     }
     Ok(w)
