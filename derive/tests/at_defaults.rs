@@ -162,3 +162,25 @@ fn every_model_of_the_project_passes_the_check() {
         }
     }
 }
+
+/// A slope written as a number (`"0.05"`, `"pi/60"`) cannot stay exact inside the sines the
+/// equations keep it in: refused at the slope, with how to declare it as a parameter (a
+/// reviewer read the table's "expressions" and wrote numbers). A multiple of pi/2 derives.
+#[test]
+fn a_slope_written_as_a_number_is_refused_with_how_to_declare_it() {
+    for (slope, value) in [
+        ("0.05", "value = 0.05"),
+        ("pi/60", "value = its value in rad"),
+    ] {
+        let src = edited("slope = \"gamma\"", &format!("slope = \"{slope}\""));
+        let e = error_of(&src);
+        assert!(e.starts_with(&at_line_of(&src, "slope = ")), "{e}");
+        assert!(
+            e.contains("declare it as a parameter") && e.contains(value),
+            "{slope}: {e}"
+        );
+    }
+    let flat = edited("slope = \"gamma\"", "slope = \"0\"");
+    let model = parse_model(FILE, &flat).unwrap();
+    walker_derive::derive_equations(&model).unwrap();
+}

@@ -734,11 +734,22 @@ fn point_of(bodies: &[BodyKinematics], body: &str, point: &str) -> [Expr; 2] {
 }
 
 fn slope_err(model: &Model, m: String) -> DeriveError {
+    let source = model.gravity.slope.source.trim();
+    let value = if source.parse::<f64>().is_ok() {
+        source.to_string()
+    } else {
+        "its value in rad".to_string()
+    };
     DeriveError::Expression {
         file: model.file.clone(),
         position: model.gravity.slope.position,
         message: format!("slope: {m}"),
-        help: "the slope must be an angle parameter".into(),
+        help: format!(
+            "the equations keep the slope as a symbol inside sines (a sum of angle parameters, \
+             or a multiple of pi/2 such as 0), never as a number: declare it as a parameter, \
+             `[[parameter]]` with `name = \"gamma\"`, `value = {value}`, `unit = \"rad\"`, and write \
+             `slope = \"gamma\"` (`walker ... --set gamma=...` then changes it)"
+        ),
     }
 }
 
