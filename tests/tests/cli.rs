@@ -1464,3 +1464,30 @@ fn an_edited_copy_of_a_model_is_refused_and_the_built_in_file_runs() {
     // The built-in file, named by a path through `..`: it is what the code came from.
     walker(&["cycle", built, "--quiet"]).unwrap();
 }
+
+/// `--set` takes several settings separated by commas, as `--init` does (`--set m=3,mh=4` was
+/// refused as one setting whose value `3,mh=4` is no number): the same as repeating it.
+#[test]
+fn set_takes_comma_separated_settings_like_repeated_ones() {
+    let one = walker(&[
+        "cycle",
+        "crossed_frames",
+        "--json",
+        "--set",
+        "eta=0.25,phi=0.28",
+    ])
+    .unwrap();
+    let two = walker(&[
+        "cycle",
+        "crossed_frames",
+        "--json",
+        "--set",
+        "eta=0.25",
+        "--set",
+        "phi=0.28",
+    ])
+    .unwrap();
+    assert_eq!(one, two);
+    let e = usage_message(&["cycle", "crossed_frames", "--set", "eta=0.25,eta=0.3"]);
+    assert!(e.contains("--set eta is given twice"), "{e}");
+}

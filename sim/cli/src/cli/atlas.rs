@@ -36,8 +36,8 @@ pub struct AtlasArgs {
         allow_hyphen_values = true
     )]
     pub param: Vec<String>,
-    /// Fix another parameter, e.g. --set phi=0.2 (repeatable).
-    #[arg(long = "set", value_name = "NAME=VALUE")]
+    /// Fix another parameter, e.g. --set phi=0.2 (repeatable, or comma-separated: m=3,mh=4).
+    #[arg(long = "set", value_name = "NAME=VALUE", value_delimiter = ',')]
     pub set: Vec<String>,
     #[command(flatten)]
     pub run: GridRunArgs,

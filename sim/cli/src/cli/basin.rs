@@ -40,8 +40,8 @@ pub struct BasinArgs {
     /// Steps each start may take to reach the cycle.
     #[arg(long, value_name = "K", default_value_t = 50)]
     pub steps: usize,
-    /// Set a parameter, e.g. --set gamma=0.06 (repeatable).
-    #[arg(long = "set", value_name = "NAME=VALUE")]
+    /// Set a parameter, e.g. --set gamma=0.06 (repeatable, or comma-separated: m=3,mh=4).
+    #[arg(long = "set", value_name = "NAME=VALUE", value_delimiter = ',')]
     pub set: Vec<String>,
     #[command(flatten)]
     pub run: GridRunArgs,

@@ -37,8 +37,8 @@ pub struct BatchArgs {
     /// Steps each start takes at most.
     #[arg(long, value_name = "K")]
     pub steps: usize,
-    /// Set a parameter, e.g. --set eta=0.1 (repeatable); it holds for every start.
-    #[arg(long = "set", value_name = "NAME=VALUE")]
+    /// Set a parameter, e.g. --set eta=0.1 (repeatable, or comma-separated: m=3,mh=4); it holds for every start.
+    #[arg(long = "set", value_name = "NAME=VALUE", value_delimiter = ',')]
     pub set: Vec<String>,
     /// Keep every finished start in DIR/MODEL_batch_STARTS.points.jsonl as it finishes (a run
     /// started again with the same settings walks only the starts not yet there) and write the

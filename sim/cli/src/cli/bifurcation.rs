@@ -32,8 +32,8 @@ pub struct BifurcationArgs {
     /// START and STOP included, in the parameter's unit).
     #[arg(long, value_name = "NAME=START:STOP:COUNT", allow_hyphen_values = true)]
     pub param: String,
-    /// Fix another parameter, e.g. --set eta=0.1 (repeatable).
-    #[arg(long = "set", value_name = "NAME=VALUE")]
+    /// Fix another parameter, e.g. --set eta=0.1 (repeatable, or comma-separated: m=3,mh=4).
+    #[arg(long = "set", value_name = "NAME=VALUE", value_delimiter = ',')]
     pub set: Vec<String>,
     /// Steps dropped at each value of the diagram before recording.
     #[arg(long, default_value_t = 100)]

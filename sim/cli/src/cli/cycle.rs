@@ -16,8 +16,8 @@ pub struct CycleArgs {
     /// ./models/ when the current folder has one, then in the models this binary was built from) or
     /// a model file's path (NAME.toml, with the contents the model was compiled from).
     pub model: ModelArg,
-    /// Set a parameter, e.g. --set eta=0.1 (repeatable).
-    #[arg(long = "set", value_name = "NAME=VALUE")]
+    /// Set a parameter, e.g. --set eta=0.1 (repeatable, or comma-separated: m=3,mh=4).
+    #[arg(long = "set", value_name = "NAME=VALUE", value_delimiter = ',')]
     pub set: Vec<String>,
     /// Starting post-impact state, e.g. --guess theta1=-0.37,theta2=-1.2,theta1_dot=2.3,theta2_dot=3
     /// (on top of the model's [cycle] guess).

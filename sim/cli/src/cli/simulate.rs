@@ -15,8 +15,8 @@ pub struct SimulateArgs {
     /// Number of steps to take (1 to 1,000,000; a fall ends the run earlier).
     #[arg(long, default_value_t = 10)]
     pub steps: usize,
-    /// Set a parameter, e.g. --set eta=0.1 (repeatable).
-    #[arg(long = "set", value_name = "NAME=VALUE")]
+    /// Set a parameter, e.g. --set eta=0.1 (repeatable, or comma-separated: m=3,mh=4).
+    #[arg(long = "set", value_name = "NAME=VALUE", value_delimiter = ',')]
     pub set: Vec<String>,
     /// Post-impact initial state, e.g. --init theta1=-0.3,theta2=-1.2,theta1_dot=2,theta2_dot=3
     /// (components not given come from the model's cycle guess, or 0).

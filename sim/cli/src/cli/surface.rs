@@ -35,8 +35,8 @@ pub struct SurfaceArgs {
     /// cycle at the other parameters.
     #[arg(long, allow_hyphen_values = true, value_parser = walker_sim::number::finite)]
     pub alpha: Option<f64>,
-    /// Set another parameter, e.g. --set l=0.8 (repeatable).
-    #[arg(long = "set", value_name = "NAME=VALUE")]
+    /// Set another parameter, e.g. --set l=0.8 (repeatable, or comma-separated: m=3,mh=4).
+    #[arg(long = "set", value_name = "NAME=VALUE", value_delimiter = ',')]
     pub set: Vec<String>,
     /// Write DIR/MODEL_surface.svg/.png/.csv/.json (eps = const contours over the map; the
     /// horizontal axis is labelled with the parameter's name, description and unit).

@@ -31,8 +31,8 @@ pub struct SweepArgs {
     /// Number of grid points, --from and --to included.
     #[arg(long)]
     pub steps: usize,
-    /// Fix another parameter, e.g. --set eta=0.1 (repeatable).
-    #[arg(long = "set", value_name = "NAME=VALUE")]
+    /// Fix another parameter, e.g. --set eta=0.1 (repeatable, or comma-separated: m=3,mh=4).
+    #[arg(long = "set", value_name = "NAME=VALUE", value_delimiter = ',')]
     pub set: Vec<String>,
     /// Write DIR/MODEL_PARAM.points.jsonl (resumable: a rerun reuses the points in it) and the
     /// sweep's figure DIR/MODEL_PARAM.svg/.png/.csv/.json (step period, first descriptor,
