@@ -29,6 +29,15 @@ fn unknown_parameter_is_named() {
     assert!(msg.contains("etaa"), "{msg}");
     assert!(msg.contains("eta"), "{msg}");
     assert_eq!(e.exit_code(), 2);
+    // The likely name, for a typo or a letter of the wrong case; none for a name far from all.
+    assert!(
+        msg.contains("unknown parameter `etaa` (did you mean `eta`?)"),
+        "{msg}"
+    );
+    let upper = usage_message(&["cycle", "compass_gait", "--set", "M=3"]);
+    assert!(upper.contains("(did you mean `m`?)"), "{upper}");
+    let far = usage_message(&["cycle", "compass_gait", "--set", "stiffness=3"]);
+    assert!(!far.contains("did you mean"), "{far}");
 }
 
 /// The simplest walker's beta (and m = beta*M) are taken to 0 in the derivation: setting one

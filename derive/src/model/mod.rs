@@ -22,6 +22,7 @@ pub use ident::rust_ident;
 pub use limits::{Ceiling, Limits, RAISABLE};
 pub use range::{within_magnitudes, Bound, Range, MAGNITUDES};
 pub(crate) use validate::defaults as default_values;
+pub use validate::suggest;
 
 /// A line and column in a model file, both 1-based; the column counts characters.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]

@@ -75,8 +75,10 @@ fn distance(a: &str, b: &str) -> usize {
     row[b.len()]
 }
 
-/// The closest of `known` to `name`, if it is close enough to be a likely typo.
-fn suggest<'a>(name: &str, known: impl IntoIterator<Item = &'a str>) -> Option<&'a str> {
+/// The closest of `known` to `name`, if it is close enough to be a likely typo (at most two
+/// edits, fewer than the name has characters): the model file's "did you mean" hints, and the
+/// command line's for a parameter name.
+pub fn suggest<'a>(name: &str, known: impl IntoIterator<Item = &'a str>) -> Option<&'a str> {
     known
         .into_iter()
         .map(|k| (distance(name, k), k))

@@ -135,8 +135,17 @@ pub(crate) fn check_value(w: &dyn Walker, flag: &str, name: &str, v: f64) -> Res
 /// `FLAG NAME: why; parameters of MODEL: ...`: a value that `flag` gave parameter `name` and
 /// `w` refused.
 fn set_error(w: &dyn Walker, flag: &str, name: &str, e: &walker_sim::model::SetError) -> CliError {
+    // A typo or a letter of the wrong case (`M` for `m`): the likely name first.
+    let hint = match e {
+        walker_sim::model::SetError::Unknown(_) => {
+            walker_derive::model::suggest(name, w.parameters().iter().map(|i| i.name))
+                .map(|k| format!(" (did you mean `{k}`?)"))
+                .unwrap_or_default()
+        }
+        _ => String::new(),
+    };
     CliError::Usage(format!(
-        "{flag} {name}: {e}; parameters of {}: {}",
+        "{flag} {name}: {e}{hint}; parameters of {}: {}",
         w.name(),
         parameter_list(w)
     ))
