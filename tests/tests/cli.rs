@@ -1500,3 +1500,21 @@ fn set_takes_comma_separated_settings_like_repeated_ones() {
     let e = usage_message(&["cycle", "crossed_frames", "--set", "eta=0.25,eta=0.3"]);
     assert!(e.contains("--set eta is given twice"), "{e}");
 }
+
+/// A cycle search that fails from an impossible start says what is wrong with the start, not
+/// only how the walker did not walk (a `[cycle] guess` written in degrees got "fell backward").
+#[test]
+fn a_failed_cycle_search_names_what_is_wrong_with_its_start() {
+    let e = walker(&[
+        "cycle",
+        "crossed_frames",
+        "--guess",
+        "theta1=-21,theta2=-69",
+    ])
+    .unwrap_err()
+    .to_string();
+    assert!(
+        e.contains("the start, --guess (on top of the model file's guess), has the angle theta1 = -21 rad, more than a half turn from 0"),
+        "{e}"
+    );
+}

@@ -151,6 +151,20 @@ fn find_how(
     } else {
         analysis::search_cycle(p, &x0, opts).map_err(|e| e.to_string())
     };
+    // Why the start may have failed, where it is impossible (a guess in degrees: an angle past a
+    // half turn), for the error: the search itself only says how the walker did not walk.
+    let start_problem = || {
+        let whose = if guess.is_some() {
+            "--guess (on top of the model file's guess)"
+        } else {
+            "the model file's [cycle] guess"
+        };
+        (!no_guess)
+            .then(|| super::start::problem(p, &x0))
+            .flatten()
+            .map(|why| format!("; the start, {whose}, {why}"))
+            .unwrap_or_default()
+    };
     let how = match (guess, no_guess) {
         (Some(_), _) => Found::Guess,
         (None, true) => Found::PostureSearch,
@@ -165,12 +179,17 @@ fn find_how(
             progress.finish();
             found.map(|c| (c, Found::Continuation)).map_err(|e| {
                 CliError::NoResult(format!(
-                    "{}: no cycle found: {first}; and by continuation from the model file's parameter values: {e}",
-                    w.name()
+                    "{}: no cycle found: {first}; and by continuation from the model file's parameter values: {e}{}",
+                    w.name(),
+                    start_problem()
                 ))
             })
         }
-        Err(first) => Err(CliError::NoResult(format!("{}: {first}", w.name()))),
+        Err(first) => Err(CliError::NoResult(format!(
+            "{}: {first}{}",
+            w.name(),
+            start_problem()
+        ))),
     }
 }
 
