@@ -1518,3 +1518,26 @@ fn a_failed_cycle_search_names_what_is_wrong_with_its_start() {
         "{e}"
     );
 }
+
+/// A model file without an `[impact]` derives but has no step to simulate: the command says
+/// so and points to `walker derive`, rather than telling to copy the file into models/ and
+/// rebuild (which gives no walker either).
+#[test]
+fn a_model_without_an_impact_is_said_to_be_derive_only() {
+    let dir = walker_tests::TempDir::new("derive-only");
+    let built = concat!(env!("CARGO_MANIFEST_DIR"), "/../models/compass_gait.toml");
+    let text = std::fs::read_to_string(built).unwrap();
+    let cut = text[..text.find("[impact]").unwrap()]
+        .replace("name = \"compass_gait\"", "name = \"cg_stance\"");
+    let file = dir.join("cg_stance.toml");
+    std::fs::write(&file, cut).unwrap();
+    let path = file.to_str().unwrap();
+    let e = usage_message(&["simulate", path]);
+    assert!(
+        e.contains(&format!(
+            "model `cg_stance` declares no [impact], so it has no step to simulate: `walker derive {path}`"
+        )),
+        "{e}"
+    );
+    walker(&["derive", file.to_str().unwrap()]).unwrap();
+}

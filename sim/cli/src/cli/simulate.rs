@@ -48,6 +48,21 @@ pub(crate) fn compiled<'a>(models: Models<'a>, arg: &str) -> Result<&'a dyn Walk
         .unwrap_or_default();
     let Some(w) = models.iter().copied().find(|w| w.name() == stem) else {
         let names: Vec<&str> = models.iter().map(|w| w.name()).collect();
+        // A model file without an `[impact]` is derived (its equations) but has no step to
+        // simulate: no walker is generated for it, wherever the file is.
+        let derive_only = std::fs::read_to_string(&path)
+            .ok()
+            .and_then(|text| {
+                walker_derive::model::parse_model(&path.display().to_string(), &text).ok()
+            })
+            .is_some_and(|m| m.impact.is_none());
+        if derive_only {
+            return Err(CliError::Usage(format!(
+                "model `{stem}` declares no [impact], so it has no step to simulate: `walker derive \
+                 {arg}` prints its equations (simulated models: {})",
+                names.join(", ")
+            )));
+        }
         return Err(CliError::Usage(format!(
             "model `{stem}` has no generated dynamics in this build (simulated models: {}); \
              a model file outside models/ must be copied there and the tool rebuilt",
