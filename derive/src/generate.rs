@@ -241,7 +241,8 @@ impl Builder {
             if !skipped.is_empty() {
                 let w = format!(
                     "{}: past the derivation budget ([limits] derivation_budget), solved at run \
-                     time instead of symbolically: {}",
+                     time instead of symbolically: {} (a note, not an error: the generated code \
+                     solves it numerically at each impact)",
                     f.display(),
                     skipped.join("; ")
                 );
