@@ -15,7 +15,9 @@ pub struct SimulateArgs {
     /// Number of steps to take (1 to 1,000,000; a fall ends the run earlier).
     #[arg(long, default_value_t = 10)]
     pub steps: usize,
-    /// Set a parameter, e.g. --set eta=0.1 (repeatable, or comma-separated: m=3,mh=4).
+    /// Set a parameter, e.g. --set eta=0.1 (repeatable, or comma-separated: m=3,mh=4). The start
+    /// stays the model file's [cycle] guess, made for the file's own values: at others, give
+    /// --init too (the section `walker cycle MODEL --set ...` prints is the cycle's start).
     #[arg(long = "set", value_name = "NAME=VALUE", value_delimiter = ',')]
     pub set: Vec<String>,
     /// Post-impact initial state, e.g. --init theta1=-0.3,theta2=-1.2,theta1_dot=2,theta2_dot=3
