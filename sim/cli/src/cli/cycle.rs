@@ -234,7 +234,8 @@ fn run_model(w: &dyn Walker, a: &CycleArgs) -> Result<String, CliError> {
     let (c, how) = find_how(w, &*p, a.guess.as_deref(), !a.set.is_empty(), &opts, &bar)?;
     if let Some((j, d)) = shorter_period(&*p, &c, &opts.sim) {
         return Err(CliError::NoResult(format!(
-            "{}: Newton on P^{k} returned a period-{j} cycle (|P^{j}(x*) - x*| = {d:.1e}), not a period-{k} one: `walker cycle {} --period {j}` with the same settings describes it; a period-{k} cycle needs a --guess near it",
+            "{}: Newton on P^{k} returned a period-{j} cycle (|P^{j}(x*) - x*| = {d:.1e}), not a period-{k} one: `walker cycle {} --period {j}` with the same settings describes it; a period-{k} cycle needs a --guess near it (a post-impact state of a walk that has settled onto it: the `post` of a late step of `walker simulate {} --steps 100 --json` with the same settings, started a little off the period-1 cycle)",
+            w.name(),
             w.name(),
             w.name(),
             k = c.period
