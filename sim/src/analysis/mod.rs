@@ -10,6 +10,7 @@
 pub mod arclength;
 pub mod bifurcation;
 mod continuation;
+mod let_through;
 mod normal_force;
 mod sampled;
 mod spokes;
@@ -19,6 +20,7 @@ pub use continuation::{
     continue_cycle, cycle_at_model_values, cycle_by_continuation, cycle_by_continuation_reporting,
     ContinuationOptions,
 };
+pub use let_through::{let_through_ahead, LetThrough};
 pub use normal_force::{min_normal_force, NormalForceMin, SAMPLE as NORMAL_FORCE_SAMPLE, TOTAL};
 pub use spokes::{ground_forces, leg_forces, spoke_forces, AtTime, GroundForces, SpokeForces};
 pub use springs::{spring_compressions, SpringCompression};

@@ -51,6 +51,7 @@ fn the_walker_command_runs_the_external_registry() {
         names,
         [
             "compass_gait_keywords",
+            "compass_gait_leg_inertia",
             "compass_gait_no_eps",
             "compass_gait_numeric",
             "compass_gait_renamed",

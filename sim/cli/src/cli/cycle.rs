@@ -254,6 +254,9 @@ fn run_model(w: &dyn Walker, a: &CycleArgs) -> Result<String, CliError> {
             "stable": c.stable,
             "residual": c.residual,
             "min_normal_force": normal_force_json(&*p, &c, &opts),
+            "let_through_ahead": let_through(&*p, &c, &opts).map_or(serde_json::Value::Null, |l| {
+                json!({"contact": l.contact, "depth": l.depth, "ahead": l.ahead, "t": l.t, "step": l.step})
+            }),
             "ground_contact": ground_contact(opts.sim.unilateral),
             "phases": phases(&*p, &c, &opts).iter().map(|(k, name, d)| json!({"step": k, "name": name, "duration": d})).collect::<Vec<_>>(),
         });
@@ -427,7 +430,25 @@ fn run_model(w: &dyn Walker, a: &CycleArgs) -> Result<String, CliError> {
             }
         ));
     }
+    if let Some(l) = let_through(&*p, &c, &opts) {
+        s.push_str(&format!(
+            "let through below the ground ahead of the stance contact: {} down to {:.3e} m, \
+             {:.6} m ahead of it (step {}, t = {:.6} s): scuffing = \"ignore\" leaves a contact \
+             that passed under at the stance contact below the ground until it comes back up\n",
+            l.contact, l.depth, l.ahead, l.step, l.t
+        ));
+    }
     Ok(s)
+}
+
+/// The deepest point below the ground of a let-through contact ahead of the stance contact over
+/// the cycle's steps, if one goes there (`analysis::let_through_ahead`).
+fn let_through(
+    w: &dyn Walker,
+    c: &CycleResult,
+    opts: &CycleOptions,
+) -> Option<analysis::LetThrough> {
+    analysis::let_through_ahead(w, &c.section, c.period, &opts.sim).flatten()
 }
 
 /// Each step's phases over the cycle: (step from 0, phase name, duration \[s\]).
