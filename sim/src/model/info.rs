@@ -201,7 +201,9 @@ impl std::fmt::Display for SetError {
 }
 
 /// A quantity of a model that keeps a sign: its owner, name, unit and whether it may be zero
-/// (the generated `PHYSICAL`, from the model file's rules).
+/// (the generated `PHYSICAL`, from the model file's rules). Its test is that of
+/// `walker_derive::model::physical::Rule`, which validation applies at the defaults; the
+/// derivation does not depend on the runtime, so each crate has its few lines of it.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Physical {
     /// Whose it is: ``body `leg1` ``, ``damper `hip` ``.
