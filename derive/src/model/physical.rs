@@ -34,54 +34,31 @@ impl Rule {
     }
 }
 
+/// A rule: the quantity `what` in `unit`, zero allowed or not.
+const fn rule(what: &'static str, unit: &'static str, zero_ok: bool) -> Rule {
+    Rule {
+        what,
+        unit,
+        zero_ok,
+    }
+}
+
 /// The gravitational acceleration: a negative g is a walk uphill, which a negative slope says.
-pub const GRAVITY: Rule = Rule {
-    what: "gravitational acceleration g",
-    unit: "m/s^2",
-    zero_ok: true,
-};
+pub const GRAVITY: Rule = rule("gravitational acceleration g", "m/s^2", true);
 /// A body's mass: positive (a massless body makes the mass matrix singular).
-pub const BODY_MASS: Rule = Rule {
-    what: "mass",
-    unit: "kg",
-    zero_ok: false,
-};
+pub const BODY_MASS: Rule = rule("mass", "kg", false);
 /// A body's moment of inertia about its centre of mass: 0 for a point mass, never negative.
-pub const BODY_INERTIA: Rule = Rule {
-    what: "inertia",
-    unit: "kg m^2",
-    zero_ok: true,
-};
+pub const BODY_INERTIA: Rule = rule("inertia", "kg m^2", true);
 /// A rotational damper's coefficient: a negative one feeds energy in (dE/dt = -c w^2 > 0).
-pub const DAMPER_COEFFICIENT: Rule = Rule {
-    what: "coefficient",
-    unit: "N m s/rad",
-    zero_ok: true,
-};
+pub const DAMPER_COEFFICIENT: Rule = rule("coefficient", "N m s/rad", true);
 /// A spring's stiffness where the spring may be off (between points, or of a length).
-pub const SPRING_STIFFNESS: Rule = Rule {
-    what: "stiffness",
-    unit: "N/m",
-    zero_ok: true,
-};
+pub const SPRING_STIFFNESS: Rule = rule("stiffness", "N/m", true);
 /// A telescopic spoke's or spring leg's stiffness: the walker bears on the ground through it.
-pub const BEARING_STIFFNESS: Rule = Rule {
-    what: "stiffness",
-    unit: "N/m",
-    zero_ok: false,
-};
+pub const BEARING_STIFFNESS: Rule = rule("stiffness", "N/m", false);
 /// A spring's rest length.
-pub const REST_LENGTH: Rule = Rule {
-    what: "rest length",
-    unit: "m",
-    zero_ok: true,
-};
+pub const REST_LENGTH: Rule = rule("rest length", "m", true);
 /// A telescopic spoke's damping coefficient along it.
-pub const SPRING_DAMPING: Rule = Rule {
-    what: "damping coefficient",
-    unit: "N s/m",
-    zero_ok: true,
-};
+pub const SPRING_DAMPING: Rule = rule("damping coefficient", "N s/m", true);
 
 /// The stiffness rule of a spring of this kind: a spoke or a leg bears the walker.
 pub fn stiffness_rule(length: &SpringLength) -> Rule {
@@ -106,49 +83,29 @@ impl Model {
     /// Every quantity of the model that keeps a sign, in file order: gravity, bodies (mass,
     /// inertia), dampers, springs (stiffness, rest length, damping).
     pub fn physical_quantities(&self) -> Vec<Quantity<'_>> {
-        let mut out = vec![Quantity {
-            owner: "`[gravity]`".to_string(),
-            rule: GRAVITY,
-            value: &self.gravity.g,
-        }];
+        fn q<'a>(owner: &str, rule: Rule, value: &'a Expression) -> Quantity<'a> {
+            Quantity {
+                owner: owner.to_string(),
+                rule,
+                value,
+            }
+        }
+        let mut out = vec![q("`[gravity]`", GRAVITY, &self.gravity.g)];
         for b in &self.bodies {
             let owner = format!("body `{}`", b.name);
-            out.push(Quantity {
-                owner: owner.clone(),
-                rule: BODY_MASS,
-                value: &b.mass,
-            });
-            out.push(Quantity {
-                owner,
-                rule: BODY_INERTIA,
-                value: &b.inertia,
-            });
+            out.push(q(&owner, BODY_MASS, &b.mass));
+            out.push(q(&owner, BODY_INERTIA, &b.inertia));
         }
         for d in &self.dampers {
-            out.push(Quantity {
-                owner: format!("damper `{}`", d.name),
-                rule: DAMPER_COEFFICIENT,
-                value: &d.coefficient,
-            });
+            let owner = format!("damper `{}`", d.name);
+            out.push(q(&owner, DAMPER_COEFFICIENT, &d.coefficient));
         }
         for s in &self.springs {
             let owner = format!("spring `{}`", s.name);
-            out.push(Quantity {
-                owner: owner.clone(),
-                rule: stiffness_rule(&s.length),
-                value: &s.stiffness,
-            });
-            out.push(Quantity {
-                owner: owner.clone(),
-                rule: REST_LENGTH,
-                value: &s.rest_length,
-            });
+            out.push(q(&owner, stiffness_rule(&s.length), &s.stiffness));
+            out.push(q(&owner, REST_LENGTH, &s.rest_length));
             if let Some(c) = &s.damping {
-                out.push(Quantity {
-                    owner: owner.clone(),
-                    rule: SPRING_DAMPING,
-                    value: c,
-                });
+                out.push(q(&owner, SPRING_DAMPING, c));
             }
         }
         out

@@ -113,7 +113,7 @@ fn run_model(w: &dyn Walker, a: &BasinArgs) -> Result<String, CliError> {
     };
     // The state names are checked before the cycle search (which may take a while).
     basin::check_components(w, &spec)?;
-    let c = super::cycle::find(
+    let (c, _) = super::cycle::find(
         w,
         &*p,
         None,

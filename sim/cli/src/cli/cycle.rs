@@ -107,23 +107,11 @@ impl Found {
     }
 }
 
-/// The cycle `walker cycle` finds: a search from `--guess` (on top of the model's guess), from
-/// the model's guess, or (no guess at all) a multi-start search from the impact posture; with
-/// settings and no `--guess`, continuation from the model file's values when that fails. `w` is
-/// the model at its file's values, `p` with the settings applied.
+/// The cycle `walker cycle` finds, and how it found it: a search from `--guess` (on top of the
+/// model's guess), from the model's guess, or (no guess at all) a multi-start search from the
+/// impact posture; with settings and no `--guess`, continuation from the model file's values
+/// when that fails. `w` is the model at its file's values, `p` with the settings applied.
 pub(crate) fn find(
-    w: &dyn Walker,
-    p: &dyn Walker,
-    guess: Option<&str>,
-    has_settings: bool,
-    opts: &CycleOptions,
-    progress: &dyn Progress,
-) -> Result<CycleResult, CliError> {
-    find_how(w, p, guess, has_settings, opts, progress).map(|(c, _)| c)
-}
-
-/// [`find`], with how the cycle was found.
-fn find_how(
     w: &dyn Walker,
     p: &dyn Walker,
     guess: Option<&str>,
@@ -231,7 +219,7 @@ fn run_model(w: &dyn Walker, a: &CycleArgs) -> Result<String, CliError> {
         ..CycleOptions::default()
     };
     let bar = Bar::fraction(a.quiet);
-    let (c, how) = find_how(w, &*p, a.guess.as_deref(), !a.set.is_empty(), &opts, &bar)?;
+    let (c, how) = find(w, &*p, a.guess.as_deref(), !a.set.is_empty(), &opts, &bar)?;
     if let Some((j, d)) = shorter_period(&*p, &c, &opts.sim) {
         return Err(CliError::NoResult(format!(
             "{}: Newton on P^{k} returned a period-{j} cycle (|P^{j}(x*) - x*| = {d:.1e}), not a period-{k} one: `walker cycle {} --period {j}` with the same settings describes it; a period-{k} cycle needs a --guess near it (a post-impact state of a walk that has settled onto it: the `post` of a late step of `walker simulate {} --steps 100 --json` with the same settings, started a little off the period-1 cycle)",

@@ -151,7 +151,7 @@ fn run_model(w: &dyn Walker, a: &SurfaceArgs) -> Result<String, CliError> {
             // As `walker cycle` finds it: from the model's guess or the impact posture, and
             // with settings by continuation from the model file's values where that fails (a
             // search from the posture alone found none on a steeper slope that has one).
-            let c = super::cycle::find(
+            let (c, _) = super::cycle::find(
                 w,
                 &*base,
                 None,
