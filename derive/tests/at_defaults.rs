@@ -169,8 +169,8 @@ fn every_model_of_the_project_passes_the_check() {
 #[test]
 fn a_slope_written_as_a_number_is_refused_with_how_to_declare_it() {
     for (slope, value) in [
-        ("0.05", "value = 0.05"),
-        ("pi/60", "value = its value in rad"),
+        ("0.05", "value = 0.05`"),
+        ("pi/60", "value = 0.05235987755982988`"),
     ] {
         let src = edited("slope = \"gamma\"", &format!("slope = \"{slope}\""));
         let e = error_of(&src);

@@ -153,15 +153,23 @@ fn an_inertia_on_one_leg_alone_is_refused_by_the_kinetic_energy() {
     assert!(!e.contains("is the one at fault"), "{e}");
     // The energies quoted differ by J (w1^2 - w2^2) / 2 for the rates quoted: the inertia turns
     // with theta1 before and with theta2 after (leg1 is then the new stance leg, whose angle
-    // theta1 takes the old swing leg's). Rates theta1' = 1, theta2' = 2/3 (`relabel_motion.rs`).
+    // theta1 takes the old swing leg's).
+    let number_after = |key: &str| -> f64 {
+        let at = e.find(key).unwrap_or_else(|| panic!("{key} in {e}")) + key.len();
+        let end = e[at..].find([',', ' ']).map_or(e.len(), |k| at + k);
+        e[at..end]
+            .parse()
+            .unwrap_or_else(|_| panic!("{key} in {e}"))
+    };
+    let (w1, w2) = (number_after("theta1' = "), number_after("theta2' = "));
     let joules: Vec<f64> = e
         .match_indices(" J ")
         .filter_map(|(i, _)| e[..i].rsplit(' ').next()?.parse::<f64>().ok())
         .collect();
     assert_eq!(joules.len(), 2, "{e}");
-    let expected = 0.5 * 0.1 * (1.0 - (2.0f64 / 3.0).powi(2));
+    let expected = 0.5 * 0.1 * (w1 * w1 - w2 * w2);
     assert!(
-        ((joules[0] - joules[1]) - expected).abs() < 1e-5,
+        expected.abs() > 1e-3 && ((joules[0] - joules[1]) - expected).abs() < 1e-5,
         "{e}: {joules:?} against a difference of {expected}"
     );
     let both = edited(

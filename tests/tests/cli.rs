@@ -36,6 +36,11 @@ fn unknown_parameter_is_named() {
     );
     let upper = usage_message(&["cycle", "compass_gait", "--set", "M=3"]);
     assert!(upper.contains("(did you mean `m`?)"), "{upper}");
+    // A one-letter name is matched in another case only, not to the first one-letter name.
+    let b = usage_message(&["cycle", "compass_gait", "--set", "B=3"]);
+    assert!(b.contains("(did you mean `b`?)"), "{b}");
+    let x = usage_message(&["cycle", "compass_gait", "--set", "x=3"]);
+    assert!(!x.contains("did you mean"), "{x}");
     let far = usage_message(&["cycle", "compass_gait", "--set", "stiffness=3"]);
     assert!(!far.contains("did you mean"), "{far}");
 }
@@ -1043,6 +1048,8 @@ fn cycle_with_set_beyond_the_search_is_continued_from_the_model_values() {
             out["residual"].as_f64().unwrap() < 1e-10,
             "gamma {g}: {out}"
         );
+        // The search from the posture found none here: the cycle is the one continued.
+        assert_eq!(out["found"], "continuation", "gamma {g}");
         if g == "0.0750492" {
             let alpha = out["descriptors"]["alpha"].as_f64().unwrap();
             assert!((alpha - 0.306374).abs() < 5e-7, "alpha {alpha}");

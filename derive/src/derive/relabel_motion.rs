@@ -12,13 +12,16 @@
 //! writings share: a point mass at a joint moves with the joint whichever body carries it.
 //!
 //! The motion: coordinate rates `u` at configuration q (the old stance contact fixed) and, after
-//! the relabel, the rates `dR/dq u` at R(q) (the new stance contact fixed). Every coordinate is
-//! an absolute angle or a position, so the two are the same motion of the bodies up to the
-//! velocity of the contact that is held: a uniform translation. The kinetic energy about the
-//! centre of mass, T - |p|^2 / (2 M) for momentum p and mass M, does not see a translation, so
-//! for the same walker it is the same before and after the relabel (to rounding), for every u.
-//! With an inertia J on one leg alone it differs by J (w1^2 - w2^2) / 2 for the legs' angular
-//! rates w1, w2.
+//! the relabel, the rates `dR/dq u` at R(q) (the new stance contact fixed). Where R is an
+//! identity of configurations near the posture (what the place checks before this one test, at
+//! the posture and beside it), R(q(t)) is the walker q(t) shifted so that the striking contact
+//! is at the origin: each body's angle is the same, and its centre of mass is moved by the
+//! striking contact's place. So the two motions differ by the striking contact's velocity in the
+//! motion before, a uniform translation, and their angular rates are equal. The kinetic energy
+//! about the centre of mass, T - |p|^2 / (2 M) for momentum p and mass M, does not see a
+//! translation, so for the same walker it is the same before and after the relabel (to
+//! rounding), for every u. With an inertia J on one leg alone it differs by J (w1^2 - w2^2) / 2
+//! for the legs' angular rates w1, w2.
 
 use super::at_posture::{Numbers, Point};
 use super::Equations;
@@ -102,29 +105,19 @@ impl Rates {
     }
 }
 
-/// Two coordinate-rate vectors in the directions the striking phase moves in (`directions`,
-/// each a column of its basis): generic combinations, so that a difference between two quadratic
-/// forms in the rates shows in at least one of them.
-pub(super) fn generic_rates(directions: &[(String, Vec<f64>)], n: usize) -> [Vec<f64>; 2] {
-    let combine = |weight: &dyn Fn(usize) -> f64| {
-        let mut u = vec![0.0; n];
-        for (k, (_, z)) in directions.iter().enumerate() {
-            for (ui, zi) in u.iter_mut().zip(z) {
-                *ui += weight(k) * zi;
-            }
+/// Coordinate-rate vectors along the directions the striking phase moves in (`directions`, the
+/// columns z_k of its basis): each z_k and each z_j + z_k (j < k). A quadratic form in the rates
+/// is fixed by its values on these n (n + 1) / 2 vectors, so two forms that differ differ on one
+/// of them.
+pub(super) fn generic_rates(directions: &[(String, Vec<f64>)], n: usize) -> Vec<Vec<f64>> {
+    let z: Vec<&[f64]> = directions.iter().map(|(_, z)| z.as_slice()).collect();
+    let mut out: Vec<Vec<f64>> = z.iter().map(|zk| zk[..n.min(zk.len())].to_vec()).collect();
+    for k in 0..z.len() {
+        for j in 0..k {
+            out.push(z[j].iter().zip(z[k]).map(|(a, b)| a + b).collect());
         }
-        u
-    };
-    [
-        combine(&|k| 1.0 / (1.0 + 0.5 * k as f64)),
-        combine(&|k| {
-            if k % 2 == 0 {
-                0.3 + 0.1 * k as f64
-            } else {
-                -0.4 - 0.1 * k as f64
-            }
-        }),
-    ]
+    }
+    out
 }
 
 /// sum_k d_k(q) u_k.

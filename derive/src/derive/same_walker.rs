@@ -43,13 +43,14 @@
 //! (swapped legs that differ, a leg straightened through a bent knee, two wrong entries), the
 //! refusal is at the relabel's first entry and says what a relabel must do.
 //!
-//! Last, the kinetic energy about the centre of mass, moving with generic rates before the
-//! relabel and with the rates dR/dq gives after it (`relabel_motion.rs`): it refuses two bodies of
-//! equal mass at mirrored places whose central inertias differ (an inertia on one leg of the
-//! compass gait alone), which the mass distribution cannot see, and not a point mass at a joint
-//! written into either body it joins. It runs after the places, at every posture and beside
-//! each, so that an entry wrong beside the posture alone (which also changes the kinetic energy
-//! at it) is named where its places differ.
+//! Last, the kinetic energy about the centre of mass, moving with rates along the striking
+//! phase's directions before the relabel and with the rates dR/dq gives after it
+//! (`relabel_motion.rs`): it refuses two bodies of equal mass at mirrored places whose central
+//! inertias differ (an inertia on one leg of the compass gait alone), which the mass
+//! distribution cannot see, and not a point mass at a joint written into either body it joins.
+//! It runs at each posture after the places have passed at every posture and beside each, so
+//! that an entry wrong beside the posture alone (which also changes the kinetic energy at it) is
+//! named where its places differ.
 
 use super::at_defaults::{Values, NEAR_GUESS};
 use super::at_posture::{apart, short, shown, Numbers, Point};
@@ -114,7 +115,7 @@ enum Mismatch {
 struct Moves {
     directions: Vec<(String, Vec<f64>)>,
     rates: Rates,
-    velocities: [Vec<f64>; 2],
+    velocities: Vec<Vec<f64>>,
 }
 
 fn relabel(
@@ -295,8 +296,9 @@ struct Failure {
 }
 
 /// The first point where the relabel (with `swap`, one entry replaced) makes the walker after
-/// the strike another walker: every posture first, then beside each (a walker that differs at
-/// the posture is named there, where the numbers say the most). Else how many points were
+/// the strike another walker: the places at every posture first, then beside each (a walker that
+/// differs at the posture is named there, where the numbers say the most), then the kinetic
+/// energy at each posture. Else how many points were
 /// compared (none where every value was missing).
 fn first_failure(
     num: &Numbers,
@@ -585,12 +587,24 @@ fn mends_at(
     swap: &Swap,
 ) -> bool {
     match placed(num, &failure.q0, failure.size, Some(swap)) {
-        Placed::Stance(partner) => [
-            compare(num, strike, partner, &failure.q, failure.size, Some(swap)),
-            kinetic_mismatch(num, moves, &failure.q, Some(swap)),
-        ]
-        .into_iter()
-        .all(|found| matches!(Compared::from(found), Compared::Same)),
+        // The places the same, and the kinetic energy not different (a value missing there
+        // compares nothing, as in `first_failure`).
+        Placed::Stance(partner) => {
+            matches!(
+                Compared::from(compare(
+                    num,
+                    strike,
+                    partner,
+                    &failure.q,
+                    failure.size,
+                    Some(swap)
+                )),
+                Compared::Same
+            ) && !matches!(
+                Compared::from(kinetic_mismatch(num, moves, &failure.q, Some(swap))),
+                Compared::Differs(_)
+            )
+        }
         Placed::Missing | Placed::Away { .. } => false,
     }
 }

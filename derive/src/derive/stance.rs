@@ -734,12 +734,12 @@ fn point_of(bodies: &[BodyKinematics], body: &str, point: &str) -> [Expr; 2] {
 }
 
 fn slope_err(model: &Model, m: String) -> DeriveError {
-    let source = model.gravity.slope.source.trim();
-    let value = if source.parse::<f64>().is_ok() {
-        source.to_string()
-    } else {
-        "its value in rad".to_string()
-    };
+    // The number it stands for, where it is one (`pi/60` is 0.05235987755982988).
+    let constant = canon(model, &model.gravity.slope)
+        .ok()
+        .and_then(|e| e.eval(&|n| (n == "pi").then_some(std::f64::consts::PI)))
+        .filter(|v| v.is_finite());
+    let value = constant.map_or_else(|| "its value in rad".to_string(), |v| format!("{v}"));
     DeriveError::Expression {
         file: model.file.clone(),
         position: model.gravity.slope.position,

@@ -75,14 +75,20 @@ fn distance(a: &str, b: &str) -> usize {
     row[b.len()]
 }
 
-/// The closest of `known` to `name`, if it is close enough to be a likely typo (at most two
-/// edits, fewer than the name has characters): the model file's "did you mean" hints, and the
-/// command line's for a parameter name.
+/// The closest of `known` to `name`, if it is close enough to be a likely typo: the name in
+/// another case first, else at most two edits and fewer than `name` has characters (so a
+/// one-letter name is matched only in another case: `B` is `b`, not the first one-letter
+/// name); the model file's "did you mean" hints, and the command line's for a parameter name.
 pub fn suggest<'a>(name: &str, known: impl IntoIterator<Item = &'a str>) -> Option<&'a str> {
+    let known: Vec<&'a str> = known.into_iter().collect();
+    if let Some(k) = known.iter().find(|k| k.eq_ignore_ascii_case(name)) {
+        return Some(k);
+    }
+    let chars = name.chars().count();
     known
         .into_iter()
         .map(|k| (distance(name, k), k))
-        .filter(|(d, k)| *d <= 2 && *d < k.chars().count().max(2))
+        .filter(|(d, _)| *d <= 2 && *d < chars)
         .min_by_key(|(d, _)| *d)
         .map(|(_, k)| k)
 }

@@ -12,7 +12,7 @@
 //! scuff the rule is for, and is not reported.
 
 use super::sampled::sample_steps;
-use crate::hybrid::Options;
+use crate::hybrid::{Options, SCUFF_DISTANCE};
 use crate::model::{State, Walker, MAX_CONTACTS};
 
 /// A contact's deepest point below the ground ahead of the stance contact.
@@ -34,7 +34,7 @@ pub struct LetThrough {
 const ON_GROUND: f64 = 1e-12;
 
 /// The deepest point below the ground of any contact while it is ahead of the stance contact
-/// (at the origin, x > 0), over `steps` steps from `x0`: `Some(None)` where none goes below
+/// (at the origin; ahead: x above [`SCUFF_DISTANCE`]), over `steps` steps from `x0`: `Some(None)` where none goes below
 /// there, `None` when a step does not end in a heel strike. Only a model that lets contacts
 /// through ([`Walker::ignore_scuffing`]) and measures its contacts from the stance contact
 /// ([`Walker::origin_contact`]) is looked at; for the others this is `Some(None)` without a run.
@@ -56,7 +56,10 @@ pub fn let_through_ahead(
         w.contact_positions(s.y.as_ref(), &mut points[..n]);
         for (k, p) in points[..n].iter().enumerate() {
             let depth = -p[1];
-            if p[0] > 0.0 && depth > ON_GROUND && deepest.as_ref().is_none_or(|d| depth > d.depth) {
+            // Ahead by more than the simulator's scuff distance: at the stance contact it is
+            // the scuff the rule lets through.
+            let ahead = p[0] > SCUFF_DISTANCE;
+            if ahead && depth > ON_GROUND && deepest.as_ref().is_none_or(|d| depth > d.depth) {
                 deepest = Some(LetThrough {
                     contact: names[k],
                     depth,

@@ -177,8 +177,8 @@ impl std::fmt::Display for SetError {
                 at,
             } => write!(
                 f,
-                "`{name}` = {}{}{unit} gives {} the {} {} {}, which must be {} (the model file's \
-                 rule for it, checked at every value set)",
+                "`{name}` = {}{}{unit} gives {} the {} {} {}, which must be {} (checked at every \
+                 value set, as at the model file's defaults)",
                 exact(*value),
                 if unit.is_empty() { "" } else { " " },
                 q.owner,

@@ -36,12 +36,10 @@ fn a_negative_mass_or_inertia_is_refused_and_the_parameters_are_kept() {
     assert_eq!(
         e.to_string(),
         "`I3` = -0.01 kg*m^2 gives body `link3` the inertia -0.01 kg m^2, which must be zero or \
-         positive (the model file's rule for it, checked at every value set)"
+         positive (checked at every value set, as at the model file's defaults)"
     );
     // An inertia of 0 is a point mass: allowed.
     c.set("I3", 0.0).unwrap();
-    // Quantities not in the parameter set are checked too: every other parameter at its value.
-    c.set("m2", 1.5).unwrap();
 }
 
 #[test]

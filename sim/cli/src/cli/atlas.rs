@@ -119,12 +119,14 @@ fn summary(w: &dyn Walker, spec: &AtlasSpec, units: &[Vec<SweepPoint>]) -> Strin
 }
 
 fn run_model(w: &dyn Walker, a: &AtlasArgs) -> Result<String, CliError> {
-    params(w, &a.set)?;
+    // The grid's ends are checked with the settings applied: a quantity such as a mass may
+    // depend on a set parameter and a varied one together.
+    let base = params(w, &a.set)?;
     let set = settings(&a.set);
     let axes = axes(&a.param, "--param", (2, 3), &set)?;
     for ax in &axes {
         for end in [ax.grid.from, ax.grid.to] {
-            super::simulate::check_value(w, "--param", &ax.name, end)?;
+            super::simulate::check_value(&*base, "--param", &ax.name, end)?;
         }
     }
     let spec = AtlasSpec::new(axes, set, &a.run.tol.options(w));

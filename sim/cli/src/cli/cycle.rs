@@ -67,8 +67,9 @@ pub(crate) enum Found {
     ModelGuess,
     /// A multi-start search from the impact posture (no guess anywhere).
     PostureSearch,
-    /// Continuation from the model file's parameter values.
-    Continuation,
+    /// Continuation from the model file's parameter values, after Newton from the model
+    /// file's guess (or, `searched`, a multi-start search, the file having no guess) found none.
+    Continuation { searched: bool },
 }
 
 impl Found {
@@ -78,7 +79,7 @@ impl Found {
             Found::Guess => "guess",
             Found::ModelGuess => "model_guess",
             Found::PostureSearch => "posture_search",
-            Found::Continuation => "continuation",
+            Found::Continuation { .. } => "continuation",
         }
     }
 
@@ -91,7 +92,11 @@ impl Found {
                 "by a multi-start search from the impact posture (the model file has no [cycle] \
                  guess)"
             }
-            Found::Continuation => {
+            Found::Continuation { searched } if searched => {
+                "by continuation from the model file's parameter values (a multi-start search from \
+                 the impact posture found no cycle at these; the model file has no [cycle] guess)"
+            }
+            Found::Continuation { .. } => {
                 "by continuation from the model file's parameter values (from its [cycle] guess no \
                  cycle was found at these)"
             }
@@ -165,7 +170,8 @@ pub(crate) fn find(
         Err(first) if guess.is_none() && has_settings => {
             let found = analysis::cycle_by_continuation_reporting(w, p, opts, progress);
             progress.finish();
-            found.map(|c| (c, Found::Continuation)).map_err(|e| {
+            let how = Found::Continuation { searched: no_guess };
+            found.map(|c| (c, how)).map_err(|e| {
                 CliError::NoResult(format!(
                     "{}: no cycle found: {first}; and by continuation from the model file's parameter values: {e}{}",
                     w.name(),
