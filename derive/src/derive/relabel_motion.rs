@@ -109,9 +109,9 @@ impl Rates {
 /// columns z_k of its basis): each z_k and each z_j + z_k (j < k). A quadratic form in the rates
 /// is fixed by its values on these n (n + 1) / 2 vectors, so two forms that differ differ on one
 /// of them.
-pub(super) fn generic_rates(directions: &[(String, Vec<f64>)], n: usize) -> Vec<Vec<f64>> {
+pub(super) fn generic_rates(directions: &[(String, Vec<f64>)]) -> Vec<Vec<f64>> {
     let z: Vec<&[f64]> = directions.iter().map(|(_, z)| z.as_slice()).collect();
-    let mut out: Vec<Vec<f64>> = z.iter().map(|zk| zk[..n.min(zk.len())].to_vec()).collect();
+    let mut out: Vec<Vec<f64>> = z.iter().map(|zk| zk.to_vec()).collect();
     for k in 0..z.len() {
         for j in 0..k {
             out.push(z[j].iter().zip(z[k]).map(|(a, b)| a + b).collect());

@@ -127,7 +127,7 @@ fn relabel(
     let eq = num.eq;
     let directions = directions(num);
     let moves = Moves {
-        velocities: generic_rates(&directions, eq.coordinates.len()),
+        velocities: generic_rates(&directions),
         directions,
         rates: Rates::of(eq),
     };

@@ -124,9 +124,9 @@ pub enum SetError {
         value: f64,
         /// The parameter's unit, as written in the model file.
         unit: String,
-        /// The quantity broken, and its value at the rejected parameter value (in its unit).
+        /// The quantity broken.
         quantity: Physical,
-        /// The quantity's value there.
+        /// The quantity's value at the rejected parameter value, in its unit.
         at: f64,
     },
     /// The value is in its range but of a magnitude outside [`MAGNITUDES`].
