@@ -511,6 +511,9 @@ pub(crate) fn items(
             fn set(&mut self, name: &str, value: f64) -> Result<(), #rt::model::SetError> {
                 Params::set(self, name, value)
             }
+            fn set_all(&mut self, settings: &[(&str, f64)]) -> Result<(), #rt::model::SetError> {
+                Params::set_all(self, settings)
+            }
             fn boxed(&self) -> Box<dyn #rt::model::Walker> { Box::new(*self) }
             fn flow(&self, x: &[f64], dx: &mut [f64]) {
                 __in_place(|x, d| flow(self, x, d), x, dx)

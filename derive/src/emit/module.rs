@@ -470,22 +470,39 @@ pub fn module(eq: &Equations, rt: &TokenStream) -> TokenStream {
             /// Sets a base parameter by name; a value that makes a quantity of `PHYSICAL` break its
             /// rule (a negative mass) is refused, and the parameters stay as they were.
             pub fn set(&mut self, name: &str, value: f64) -> Result<(), #rt::model::SetError> {
+                self.set_all(&[(name, value)])
+            }
+            /// Sets several base parameters by name, each checked against its range as it is
+            /// set and `PHYSICAL`'s rules once all are in, so that their order does not matter
+            /// (a rest length `l - r` with both changed). On any error the parameters stay as
+            /// they were.
+            pub fn set_all(&mut self, settings: &[(&str, f64)]) -> Result<(), #rt::model::SetError> {
+                let before = *self;
+                for &(name, value) in settings {
+                    if let Err(e) = self.__assign(name, value) {
+                        *self = before;
+                        return Err(e);
+                    }
+                }
+                let (was, now) = (physical(&before), physical(self));
+                if let Some(e) = #rt::model::unphysical(&PHYSICAL, &was, &now, settings, &PARAMETERS) {
+                    *self = before;
+                    return Err(e);
+                }
+                Ok(())
+            }
+            /// One base parameter set by name after its range check, without `PHYSICAL`'s.
+            fn __assign(&mut self, name: &str, value: f64) -> Result<(), #rt::model::SetError> {
                 let info = PARAMETERS.iter().find(|i| i.name == name && i.derived.is_empty());
                 if let Some(info) = info {
                     info.check(value)?;
                 }
-                let before = *self;
                 match name {
                     #(#set_arms)*
                     #limit_arm
                     _ if DERIVED.contains(&name) => Err(#rt::model::SetError::Derived(name.to_string())),
                     _ => Err(#rt::model::SetError::Unknown(name.to_string())),
-                }?;
-                if let Some(e) = #rt::model::unphysical(&PHYSICAL, &physical(self), info, name, value) {
-                    *self = before;
-                    return Err(e);
                 }
-                Ok(())
             }
         }
 

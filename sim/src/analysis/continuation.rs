@@ -59,13 +59,15 @@ fn at(
 ) -> Result<Box<dyn Walker>, CycleError> {
     let mut w = to.boxed();
     if s < 1.0 {
-        for &(name, a, b) in diff {
-            w.set(name, a + s * (b - a))
-                .map_err(|e| CycleError::Continuation {
-                    fraction: s,
-                    reason: e.to_string(),
-                })?;
-        }
+        // All at once: a point of the line is checked with all its values in.
+        let settings: Vec<(&str, f64)> = diff
+            .iter()
+            .map(|&(name, a, b)| (name, a + s * (b - a)))
+            .collect();
+        w.set_all(&settings).map_err(|e| CycleError::Continuation {
+            fraction: s,
+            reason: e.to_string(),
+        })?;
     }
     Ok(w)
 }

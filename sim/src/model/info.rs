@@ -129,6 +129,28 @@ pub enum SetError {
         /// The quantity's value at the rejected parameter value, in its unit.
         at: f64,
     },
+    /// Values set together ([`super::Walker::set_all`]) make a quantity that keeps a sign break
+    /// its rule, though each may be fine with the others at other values (a rest length `l - r`
+    /// with both changed). The parameters keep their values before.
+    UnphysicalTogether {
+        /// The settings, in the order given: (name, value in the parameter's unit, unit).
+        settings: Vec<(String, f64, String)>,
+        /// The quantity broken.
+        quantity: Physical,
+        /// The quantity's value with all the settings, in its unit.
+        at: f64,
+    },
+    /// A quantity that keeps a sign was already broken before the setting (a field of the
+    /// generated `Params` written directly, not through `set`), and the setting does not mend
+    /// it: the fault is not the setting's. The parameters keep their values before.
+    AlreadyUnphysical {
+        /// The parameters set, in the order given.
+        names: Vec<String>,
+        /// The quantity broken.
+        quantity: Physical,
+        /// The quantity's value before the setting, in its unit.
+        was: f64,
+    },
     /// The value is in its range but of a magnitude outside [`MAGNITUDES`].
     OutOfScale {
         /// Name of the parameter.
@@ -138,6 +160,21 @@ pub enum SetError {
         /// The parameter's unit, as written in the model file.
         unit: String,
     },
+}
+
+impl SetError {
+    /// The one parameter whose value was refused, where the error is about one (`None` for
+    /// settings refused together and for a quantity broken before them).
+    pub fn parameter(&self) -> Option<&str> {
+        match self {
+            SetError::Unknown(n) | SetError::Derived(n) => Some(n),
+            SetError::InLimit { name, .. }
+            | SetError::OutOfRange { name, .. }
+            | SetError::Unphysical { name, .. }
+            | SetError::OutOfScale { name, .. } => Some(name),
+            SetError::UnphysicalTogether { .. } | SetError::AlreadyUnphysical { .. } => None,
+        }
+    }
 }
 
 impl std::fmt::Display for SetError {
@@ -187,6 +224,48 @@ impl std::fmt::Display for SetError {
                 q.unit,
                 q.need(*at)
             ),
+            SetError::UnphysicalTogether {
+                settings,
+                quantity: q,
+                at,
+            } => {
+                let given: Vec<String> = settings
+                    .iter()
+                    .map(|(n, v, u)| {
+                        format!("`{n}` = {}{}{u}", exact(*v), if u.is_empty() { "" } else { " " })
+                    })
+                    .collect();
+                write!(
+                    f,
+                    "{} together give {} the {} {} {}, which must be {} (checked once all values \
+                     are set, as at the model file's defaults)",
+                    given.join(", "),
+                    q.owner,
+                    q.what,
+                    exact(*at),
+                    q.unit,
+                    q.need(*at)
+                )
+            }
+            SetError::AlreadyUnphysical {
+                names,
+                quantity: q,
+                was,
+            } => write!(
+                f,
+                "{} the {} was already {} {} before {} was set, and must be {}: a field of the \
+                 parameters was written directly rather than through `set`",
+                q.owner,
+                q.what,
+                exact(*was),
+                q.unit,
+                names
+                    .iter()
+                    .map(|n| format!("`{n}`"))
+                    .collect::<Vec<_>>()
+                    .join(", "),
+                q.need(*was)
+            ),
             SetError::OutOfScale { name, value, unit } => write!(
                 f,
                 "`{name}` = {} {unit} is outside the magnitudes the equations are computed at \
@@ -232,26 +311,55 @@ impl Physical {
     }
 }
 
-/// The first of `quantities` whose value in `values` (in the same order) breaks its rule, as the
-/// error of setting parameter `info` to `value`; `None` where none does. The generated `set`
-/// calls it after each change.
+/// The first of `quantities` whose value in `after` (in the same order) breaks its rule, as the
+/// error of the `settings` (name, value) that took the parameters from `before`'s values to
+/// `after`'s; `None` where none does. The generated `set_all` (and `set`, one setting) calls it
+/// once all the settings are in, so that the order of several does not matter. A quantity that
+/// was broken before too is not blamed on the settings ([`SetError::AlreadyUnphysical`]); one
+/// setting alone is [`SetError::Unphysical`], several [`SetError::UnphysicalTogether`]. Units
+/// come from `params`.
 pub fn unphysical(
     quantities: &[Physical],
-    values: &[f64],
-    info: Option<&ParamInfo>,
-    name: &str,
-    value: f64,
+    before: &[f64],
+    after: &[f64],
+    settings: &[(&str, f64)],
+    params: &[ParamInfo],
 ) -> Option<SetError> {
-    let (q, &at) = quantities
+    let k = quantities
         .iter()
-        .zip(values)
-        .find(|(q, &v)| q.broken_by(v))?;
-    Some(SetError::Unphysical {
-        name: name.to_string(),
-        value,
-        unit: info.map_or("", |i| i.unit).to_string(),
-        quantity: *q,
-        at,
+        .zip(after)
+        .position(|(q, &v)| q.broken_by(v))?;
+    let (quantity, at) = (quantities[k], after[k]);
+    let unit = |n: &str| {
+        params
+            .iter()
+            .find(|i| i.name == n)
+            .map_or("", |i| i.unit)
+            .to_string()
+    };
+    if let Some(&was) = before.get(k).filter(|&&v| quantity.broken_by(v)) {
+        return Some(SetError::AlreadyUnphysical {
+            names: settings.iter().map(|(n, _)| n.to_string()).collect(),
+            quantity,
+            was,
+        });
+    }
+    Some(match settings {
+        [(name, value)] => SetError::Unphysical {
+            name: name.to_string(),
+            value: *value,
+            unit: unit(name),
+            quantity,
+            at,
+        },
+        _ => SetError::UnphysicalTogether {
+            settings: settings
+                .iter()
+                .map(|&(n, v)| (n.to_string(), v, unit(n)))
+                .collect(),
+            quantity,
+            at,
+        },
     })
 }
 

@@ -55,6 +55,14 @@ pub trait Walker: Send + Sync {
     fn get(&self, name: &str) -> Option<f64>;
     /// Sets a base parameter by name, in its unit.
     fn set(&mut self, name: &str, value: f64) -> Result<(), SetError>;
+    /// Sets several base parameters by name, in their units, as one change: generated models
+    /// check each value's range as it is set and the quantities that keep a sign once all are
+    /// in, so that the order of the settings does not matter, and on any error keep the values
+    /// they had. The default sets them one by one with [`Walker::set`] and stops at the first
+    /// error (the settings before it stay set).
+    fn set_all(&mut self, settings: &[(&str, f64)]) -> Result<(), SetError> {
+        settings.iter().try_for_each(|&(n, v)| self.set(n, v))
+    }
     /// A copy of this model with its parameters.
     fn boxed(&self) -> Box<dyn Walker>;
     /// d/dt [q; q'] into `dx`.

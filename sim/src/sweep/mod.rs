@@ -338,12 +338,19 @@ pub fn curve_params(
     value: f64,
 ) -> Result<Box<dyn Walker>, SweepError> {
     let mut p = w.boxed();
-    for (n, v) in &curve.settings {
-        p.set(n, *v)
-            .map_err(|e| SweepError::Parameter(format!("{n}: {e}")))?;
-    }
-    p.set(&curve.param, value)
-        .map_err(|e| SweepError::Parameter(format!("{}: {e}", curve.param)))?;
+    // All at once (the sign checks see every value: their order does not matter).
+    let settings: Vec<(&str, f64)> = curve
+        .settings
+        .iter()
+        .map(|(n, v)| (n.as_str(), *v))
+        .chain(std::iter::once((curve.param.as_str(), value)))
+        .collect();
+    p.set_all(&settings).map_err(|e| {
+        SweepError::Parameter(match e.parameter() {
+            Some(n) => format!("{n}: {e}"),
+            None => e.to_string(),
+        })
+    })?;
     Ok(p)
 }
 

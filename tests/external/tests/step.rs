@@ -50,6 +50,7 @@ fn the_walker_command_runs_the_external_registry() {
     assert_eq!(
         names,
         [
+            "annulus_wheel",
             "compass_gait_keywords",
             "compass_gait_leg_inertia",
             "compass_gait_no_eps",

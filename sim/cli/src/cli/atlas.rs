@@ -13,7 +13,7 @@ use super::grid_common::{
 };
 use super::interrupt::Keeping;
 use super::progress::Bar;
-use super::simulate::{compiled, params};
+use super::simulate::compiled;
 use super::sweep::settings;
 use super::{CliError, ModelArg, Models};
 use std::path::{Path, PathBuf};
@@ -119,15 +119,26 @@ fn summary(w: &dyn Walker, spec: &AtlasSpec, units: &[Vec<SweepPoint>]) -> Strin
 }
 
 fn run_model(w: &dyn Walker, a: &AtlasArgs) -> Result<String, CliError> {
-    // The grid's ends are checked with the settings applied: a quantity such as a mass may
-    // depend on a set parameter and a varied one together.
-    let base = params(w, &a.set)?;
+    // The grid's corners are checked with the settings, each as one change: a quantity such as
+    // a mass may depend on set parameters and varied ones together (every point is checked
+    // again when it is computed).
+    super::simulate::parse_settings(&a.set)?;
     let set = settings(&a.set);
     let axes = axes(&a.param, "--param", (2, 3), &set)?;
-    for ax in &axes {
-        for end in [ax.grid.from, ax.grid.to] {
-            super::simulate::check_value(&*base, "--param", &ax.name, end)?;
-        }
+    for corner in 0..1usize << axes.len() {
+        let at: Vec<(&str, f64)> = axes
+            .iter()
+            .enumerate()
+            .map(|(k, ax)| {
+                let end = if corner >> k & 1 == 0 {
+                    ax.grid.from
+                } else {
+                    ax.grid.to
+                };
+                (ax.name.as_str(), end)
+            })
+            .collect();
+        super::simulate::params_with(w, &a.set, &at, "--param")?;
     }
     let spec = AtlasSpec::new(axes, set, &a.run.tol.options(w));
     let shard = shard_of(a.run.shard.as_deref(), a.run.out.as_deref())?;

@@ -14,7 +14,7 @@
 
 use super::bifurcation_shard::{run_shard, run_whole, BifurcationSpec};
 use super::grid_common::{shard_of, GridRunArgs};
-use super::simulate::{compiled, params};
+use super::simulate::{compiled, params, params_with};
 use super::{CliError, ModelArg, Models};
 use std::path::{Path, PathBuf};
 use walker_sim::analysis::bifurcation::{self, Bifurcation, BifurcationOptions};
@@ -247,11 +247,14 @@ fn run_model(w: &dyn Walker, a: &BifurcationArgs) -> Result<String, CliError> {
     if a.block == 0 {
         return Err(CliError::Usage("--block must be at least 1".into()));
     }
-    let base = params(w, &a.set)?;
     super::grid_common::not_fixed(&name, "--param", &super::sweep::settings(&a.set))?;
-    for end in [grid.from, grid.to] {
-        super::simulate::check_value(&*base, "--param", &name, end)?;
-    }
+    // Both ends with the settings, each as one change (a quantity may depend on a set parameter
+    // and the varied one together).
+    let first = params_with(w, &a.set, &[(name.as_str(), grid.from)], "--param")?;
+    params_with(w, &a.set, &[(name.as_str(), grid.to)], "--param")?;
+    // The base, whose cycle the diagram starts from, is the model with the settings; where they
+    // break a rule alone that the grid's values mend, the model at the grid's first value.
+    let base = params(w, &a.set).unwrap_or(first);
     let shard = shard_of(a.run.shard.as_deref(), a.run.out.as_deref())?;
     let spec = BifurcationSpec::new(
         w,

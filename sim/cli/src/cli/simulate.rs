@@ -120,38 +120,66 @@ pub(crate) fn settings_text(set: &[String]) -> String {
     set.iter().map(|s| format!(" --set {s}")).collect()
 }
 
-/// The model with parameters from `NAME=VALUE` settings, checked by [`Walker::set`].
-pub(crate) fn params(w: &dyn Walker, set: &[String]) -> Result<Box<dyn Walker>, CliError> {
-    let mut p = w.boxed();
-    let mut given: Vec<&str> = Vec::new();
+/// `NAME=VALUE` settings, each name once, the values finite.
+pub(crate) fn parse_settings(set: &[String]) -> Result<Vec<(&str, f64)>, CliError> {
+    let mut given: Vec<(&str, f64)> = Vec::new();
     for s in set {
         let (n, v) = s.split_once('=').ok_or_else(|| {
             CliError::Usage(format!("--set `{s}`: expected NAME=VALUE, e.g. eta=0.1"))
         })?;
         let n = n.trim();
-        if given.contains(&n) {
+        if given.iter().any(|(g, _)| *g == n) {
             return Err(CliError::Usage(format!(
                 "--set {n} is given twice; give each parameter once"
             )));
         }
-        given.push(n);
-        let v = parse_number(n, v)?;
-        p.set(n, v).map_err(|e| set_error(w, "--set", n, &e))?;
+        given.push((n, parse_number(n, v)?));
     }
-    Ok(p)
+    Ok(given)
 }
 
-/// Checks that parameter `name` of `w` may take `v`, for an option other than `--set` that
-/// gives it (`--param NAME=...`): the error names that option.
-pub(crate) fn check_value(w: &dyn Walker, flag: &str, name: &str, v: f64) -> Result<(), CliError> {
-    w.boxed()
-        .set(name, v)
-        .map_err(|e| set_error(w, flag, name, &e))
+/// The model with parameters from `NAME=VALUE` settings, checked by [`Walker::set_all`].
+pub(crate) fn params(w: &dyn Walker, set: &[String]) -> Result<Box<dyn Walker>, CliError> {
+    params_with(w, set, &[], "--set")
+}
+
+/// The model with the `NAME=VALUE` settings and the values `extra` (which option `flag` gives,
+/// such as a grid's end) set as one change ([`Walker::set_all`]): the quantities that keep a
+/// sign are checked with every value in, so neither the order of the settings nor the values
+/// the others have alone matter (`--set ro=0.05` is an annulus only with the grid's ri).
+pub(crate) fn params_with(
+    w: &dyn Walker,
+    set: &[String],
+    extra: &[(&str, f64)],
+    flag: &str,
+) -> Result<Box<dyn Walker>, CliError> {
+    let mut all = parse_settings(set)?;
+    all.extend_from_slice(extra);
+    let mut p = w.boxed();
+    p.set_all(&all).map_err(|e| match e.parameter() {
+        Some(n) if extra.iter().any(|(x, _)| *x == n) => set_error(w, flag, n, &e),
+        Some(n) => set_error(w, "--set", n, &e),
+        None => {
+            let names: Vec<&str> = all.iter().map(|(n, _)| *n).collect();
+            let flag = if extra.is_empty() {
+                "--set"
+            } else {
+                "--set with"
+            };
+            set_error(w, flag, &names.join(","), &e)
+        }
+    })?;
+    Ok(p)
 }
 
 /// `FLAG NAME: why; parameters of MODEL: ...`: a value that `flag` gave parameter `name` and
 /// `w` refused.
-fn set_error(w: &dyn Walker, flag: &str, name: &str, e: &walker_sim::model::SetError) -> CliError {
+pub(crate) fn set_error(
+    w: &dyn Walker,
+    flag: &str,
+    name: &str,
+    e: &walker_sim::model::SetError,
+) -> CliError {
     // A typo or a letter of the wrong case (`M` for `m`): the likely name first.
     let hint = match e {
         walker_sim::model::SetError::Unknown(_) => {

@@ -4,7 +4,7 @@
 //! whose file declares the velocity ratio of its energy loss (`[impact] energy_loss`); the ratio and
 //! the gait descriptor (the model's first) are labelled with the names the file gives them.
 
-use super::simulate::{compiled, parameter_list, params};
+use super::simulate::{compiled, parameter_list};
 use super::{CliError, ModelArg, Models};
 use serde_json::json;
 use walker_sim::analysis::CycleOptions;
@@ -51,7 +51,7 @@ pub struct SurfaceArgs {
 }
 
 fn run_model(w: &dyn Walker, a: &SurfaceArgs) -> Result<String, CliError> {
-    let base = params(w, &a.set)?;
+    let given = super::simulate::parse_settings(&a.set)?;
     super::grid_common::not_fixed(&a.param, "--param", &super::sweep::settings(&a.set))?;
     let steps = if a.quick { 11 } else { a.steps };
     // The surface is steps x steps cells, held in memory with their figure: the grid commands'
@@ -98,21 +98,22 @@ fn run_model(w: &dyn Walker, a: &SurfaceArgs) -> Result<String, CliError> {
             w.name()
         )));
     };
-    if base.energy_loss(&vec![0.3; nd], 0.5).is_none() {
-        return Err(CliError::Usage(format!(
-            "surface: model `{}` has no energy-loss coefficient",
-            w.name()
-        )));
-    }
     let (dn, du) = (gait.name, gait.unit);
     let rn = ratio.name;
-    let mut probe = base.boxed();
-    // Both ends of the axis: a value the parameter may not take is refused, not skipped.
-    [a.from, a.to]
-        .iter()
-        .try_for_each(|&v| probe.set(&a.param, v))
-        .map_err(|e| {
-            CliError::Usage(match e {
+    // Both ends of the axis, each with the settings as one change (a quantity may depend on a
+    // set parameter and the varied one together): a value the parameter may not take is
+    // refused, not skipped.
+    let at = |v: f64| {
+        let mut p = w.boxed();
+        let mut all = given.clone();
+        all.push((a.param.as_str(), v));
+        p.set_all(&all).map(|()| p)
+    };
+    let first = at(a.from)
+        .and_then(|p| at(a.to).map(|_| p))
+        .map_err(|e| match e.parameter() {
+            Some(n) if n != a.param => super::simulate::set_error(w, "--set", n, &e),
+            _ => CliError::Usage(match e {
                 // The default axis is the crossed frames' spoke radius, which other models lack.
                 walker_sim::model::SetError::Unknown(_) if a.param == "r" => format!(
                     "{} has no parameter `r` (--param r is the default, for the crossed frames' \
@@ -131,8 +132,17 @@ fn run_model(w: &dyn Walker, a: &SurfaceArgs) -> Result<String, CliError> {
                      and 1, are for the crossed frames' r)",
                     a.param, a.from, a.to
                 ),
-            })
+            }),
         })?;
+    // The base, whose cycle gives the descriptor, is the model with the settings; where they
+    // break a rule alone that the axis's values mend, the model at the axis's first value.
+    let base = super::simulate::params(w, &a.set).unwrap_or(first);
+    if base.energy_loss(&vec![0.3; nd], 0.5).is_none() {
+        return Err(CliError::Usage(format!(
+            "surface: model `{}` has no energy-loss coefficient",
+            w.name()
+        )));
+    }
     let (alpha, source) = match a.alpha {
         // An angle beyond a half turn is the same posture as one within it, but the derived
         // map sees only its sines: ask for the one within.

@@ -4,12 +4,12 @@
 
 use super::interrupt::Keeping;
 use super::progress::Bar;
-use super::simulate::{compiled, params};
+use super::simulate::compiled;
 use super::tolerance::ToleranceArgs;
 use super::{CliError, ModelArg, Models};
 use crate::reproduce::{self, DescriptorPanels};
 use walker_sim::analysis::CycleOptions;
-use walker_sim::model::{GaitDescriptor, Walker};
+use walker_sim::model::{GaitDescriptor, SetError, Walker};
 use walker_sim::plot::{axis_label, described_label, write_figure};
 use walker_sim::sweep::{self, Curve, CurveResult, Grid, Period2, SweepError, SweepOptions};
 
@@ -235,20 +235,31 @@ pub(crate) fn settings(set: &[String]) -> Vec<(String, f64)> {
 fn run_model(w: &dyn Walker, a: &SweepArgs) -> Result<String, CliError> {
     let grid = Grid::new(a.from, a.to, a.steps).map_err(grid_flags)?;
     // Check the settings and the swept parameter the way --set does.
-    let mut probe = params(w, &a.set)?;
+    let given = super::simulate::parse_settings(&a.set)?;
     super::grid_common::not_fixed(&a.param, "--param", &settings(&a.set))?;
-    // Both ends of the grid: a range is an interval, so every point between is in it too.
+    // Both ends of the grid, each with the settings as one change (a quantity may depend on a
+    // set parameter and the swept one together): a range is an interval, so every point
+    // between is in it too.
     for (flag, end) in [("--from", a.from), ("--to", a.to)] {
-        probe.set(&a.param, end).map_err(|e| {
-            CliError::Usage(match e {
-                walker_sim::model::SetError::Unknown(_) => format!(
+        let mut all = given.clone();
+        all.push((a.param.as_str(), end));
+        w.boxed().set_all(&all).map_err(|e| match e.parameter() {
+            Some(n) if n == a.param && matches!(e, SetError::Unknown(_)) => {
+                CliError::Usage(format!(
                     "--param {}: {e}; parameters of {}: {}",
                     a.param,
                     w.name(),
                     super::simulate::parameter_list(w)
-                ),
-                e => format!("{flag} {}: {e}", walker_sim::model::exact(end)),
-            })
+                ))
+            }
+            Some(n) if n == a.param => {
+                CliError::Usage(format!("{flag} {}: {e}", walker_sim::model::exact(end)))
+            }
+            Some(n) => super::simulate::set_error(w, "--set", n, &e),
+            None => CliError::Usage(format!(
+                "--set with {flag} {}: {e}",
+                walker_sim::model::exact(end)
+            )),
         })?;
     }
     let settings = settings(&a.set);

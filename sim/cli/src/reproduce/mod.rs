@@ -1282,10 +1282,12 @@ fn fig6_judged(
 /// `cf` with the named parameters set.
 fn with_params(cf: &dyn Walker, set: &[(&str, f64)]) -> Result<Box<dyn Walker>, ReproduceError> {
     let mut p = cf.boxed();
-    for (n, v) in set {
-        p.set(n, *v)
-            .map_err(|e| ReproduceError::Model(format!("{n}: {e}")))?;
-    }
+    p.set_all(set).map_err(|e| {
+        ReproduceError::Model(match e.parameter() {
+            Some(n) => format!("{n}: {e}"),
+            None => e.to_string(),
+        })
+    })?;
     Ok(p)
 }
 
