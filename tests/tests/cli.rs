@@ -1548,3 +1548,52 @@ fn a_model_without_an_impact_is_said_to_be_derive_only() {
     );
     walker(&["derive", file.to_str().unwrap()]).unwrap();
 }
+
+/// `walker simulate` whose computation fails prints its record all the same and exits with 1, so
+/// that a script sees it; a walker that falls is a result (exit 0). Before, every outcome exited
+/// with 0, an integrator failure too.
+#[test]
+fn simulate_exits_with_1_after_a_failure_of_the_computation_and_0_after_a_fall() {
+    // r = 0 leaves the swing frame without inertia: its accelerations are not finite.
+    for extra in [&[][..], &["--json"][..]] {
+        let args = [
+            &["simulate", "crossed_frames", "--set", "r=0", "--steps", "2"][..],
+            extra,
+        ]
+        .concat();
+        match walker(&args) {
+            Err(e @ CliError::Failed { .. }) => {
+                assert_eq!(e.exit_code(), 1);
+                assert!(e.to_string().contains("integrator failure"), "{e}");
+                let CliError::Failed { output, .. } = e else {
+                    unreachable!()
+                };
+                if extra.is_empty() {
+                    assert!(
+                        output.contains("outcome: integrator failure in step 0"),
+                        "{output}"
+                    );
+                } else {
+                    assert_eq!(
+                        json(&output)["outcome"]["kind"],
+                        "integrator_failure",
+                        "{output}"
+                    );
+                }
+            }
+            other => panic!("{args:?}: {other:?}"),
+        }
+    }
+    // Too slow a start rolls back: a fall, printed, and not an error.
+    let out = walker(&[
+        "simulate",
+        "crossed_frames",
+        "--init",
+        "theta1_dot=0.01",
+        "--steps",
+        "2",
+        "--json",
+    ])
+    .unwrap();
+    assert_eq!(json(&out)["outcome"]["kind"], "fell_backward", "{out}");
+}

@@ -329,6 +329,18 @@ impl Outcome {
         "integrator_failure",
     ];
 
+    /// Whether the run ended because the computation or the model failed rather than by the
+    /// walker's motion: the integrator failed, a plastic impact gained energy, or the relabel
+    /// did not put the contacts where they were (a falling or stopping walker is a result).
+    pub fn is_failure(&self) -> bool {
+        matches!(
+            self,
+            Outcome::IntegratorFailure { .. }
+                | Outcome::ImpactGainsEnergy { .. }
+                | Outcome::RelabelMismatch { .. }
+        )
+    }
+
     /// A stable machine-readable name of the variant (`"fell_backward"`, ...).
     pub fn kind(&self) -> &'static str {
         match self {

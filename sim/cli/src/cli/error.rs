@@ -28,6 +28,16 @@ pub enum CliError {
     /// The computation ended without a result (a walker that falls, a solver that does not converge).
     #[error("{0}")]
     NoResult(String),
+    /// The command has its output (printed to stdout all the same), but what it reports ended in
+    /// a failure of the computation or the model, not of the walker (`walker simulate` whose
+    /// integrator failed): exit code 1, so that a script sees it.
+    #[error("{reason}")]
+    Failed {
+        /// What the command prints.
+        output: String,
+        /// The failure, for stderr.
+        reason: String,
+    },
 }
 
 /// A figure that could not be written, as [`walker_sim::grid::header::GridError`] words it (the
@@ -43,7 +53,7 @@ impl CliError {
     pub fn exit_code(&self) -> u8 {
         match self {
             CliError::UnknownModel { .. } | CliError::Usage(_) | CliError::Generate(_) => 2,
-            CliError::Io { .. } | CliError::NoResult(_) => 1,
+            CliError::Io { .. } | CliError::NoResult(_) | CliError::Failed { .. } => 1,
         }
     }
 }

@@ -94,24 +94,30 @@ pub fn main(models: Models) -> std::process::ExitCode {
     };
     interrupt::install();
     match threads::global_pool().and_then(|()| dispatch(models, cli.command)) {
-        Ok(out) => {
-            // A reader that stops early (`walker ... | head`) closes the pipe: that is not an
-            // error of the run (print! would panic on it).
-            use std::io::Write as _;
-            match std::io::stdout().lock().write_all(out.as_bytes()) {
-                Ok(()) => std::process::ExitCode::SUCCESS,
-                Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => {
-                    std::process::ExitCode::SUCCESS
-                }
-                Err(e) => {
-                    eprintln!("error: writing the output: {e}");
-                    std::process::ExitCode::from(1)
+        Ok(out) => print_output(&out).unwrap_or(std::process::ExitCode::SUCCESS),
+        Err(e) => {
+            // A command whose output reports a failure prints it all the same.
+            if let CliError::Failed { output, .. } = &e {
+                if let Some(code) = print_output(output) {
+                    return code;
                 }
             }
-        }
-        Err(e) => {
             eprintln!("error: {e}");
             std::process::ExitCode::from(e.exit_code())
+        }
+    }
+}
+
+/// `out` on stdout; `Some(1)` when that fails. A reader that stops early (`walker ... | head`)
+/// closes the pipe: that is not an error of the run (print! would panic on it).
+fn print_output(out: &str) -> Option<std::process::ExitCode> {
+    use std::io::Write as _;
+    match std::io::stdout().lock().write_all(out.as_bytes()) {
+        Ok(()) => None,
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => None,
+        Err(e) => {
+            eprintln!("error: writing the output: {e}");
+            Some(std::process::ExitCode::from(1))
         }
     }
 }

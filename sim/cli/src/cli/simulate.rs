@@ -427,7 +427,10 @@ fn run_model(w: &dyn Walker, a: &SimulateArgs) -> Result<String, CliError> {
             "outcome": outcome_json(&sim.outcome),
             "plot_files": written.lines().map(|l| l.trim_start_matches("wrote ")).collect::<Vec<_>>(),
         });
-        return Ok(serde_json::to_string_pretty(&out).expect("JSON of numbers") + "\n");
+        return finished(
+            &sim.outcome,
+            serde_json::to_string_pretty(&out).expect("JSON of numbers") + "\n",
+        );
     }
     let mut s = format!(
         "{:>5} {:>12} {:>12} {:>12} {:>12} {:>12} {:>12}\n",
@@ -469,7 +472,24 @@ fn run_model(w: &dyn Walker, a: &SimulateArgs) -> Result<String, CliError> {
     }
     s.push_str(&format!("outcome: {}\n", sim.outcome));
     s.push_str(&written);
-    Ok(s)
+    finished(&sim.outcome, s)
+}
+
+/// The printed `output` of a run that ended in `outcome`: `Ok` for a walk and for the walker's
+/// own ends (a fall), [`CliError::Failed`] (printed all the same, exit code 1) where the
+/// computation or the model failed ([`hybrid::Outcome::is_failure`]).
+fn finished(outcome: &hybrid::Outcome, output: String) -> Result<String, CliError> {
+    if outcome.is_failure() {
+        return Err(CliError::Failed {
+            output,
+            reason: format!(
+                "the simulation stopped at a failure of the computation or the model, not of the \
+                 walker: {} (the outcome and the steps before it are printed)",
+                outcome.kind().replace('_', " ")
+            ),
+        });
+    }
+    Ok(output)
 }
 
 pub fn run(models: Models, a: &SimulateArgs) -> Result<String, CliError> {
