@@ -450,7 +450,7 @@ pub fn module(eq: &Equations, rt: &TokenStream) -> TokenStream {
         /// Derived parameters (not settable).
         pub const DERIVED: &[&str] = &[#(#derived_names),*];
         /// The quantities that keep a sign (masses, inertias, damper coefficients,
-        /// stiffnesses), checked by `Params::set` at every value set.
+        /// stiffnesses), checked by `Params::set` and `Params::set_all` once the values are set.
         pub const PHYSICAL: [#rt::model::Physical; #n_physical] = [#(#physical_infos),*];
         /// The values of `PHYSICAL`'s quantities at `p`, each in its unit.
         #[allow(unused_variables)]

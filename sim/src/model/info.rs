@@ -237,8 +237,8 @@ impl std::fmt::Display for SetError {
                     .collect();
                 write!(
                     f,
-                    "{} together give {} the {} {} {}, which must be {} (checked once all values \
-                     are set, as at the model file's defaults)",
+                    "{} together give {} the {} {} {}, which must be {} (the model file's rule, \
+                     checked with all the values set)",
                     given.join(", "),
                     q.owner,
                     q.what,
@@ -253,10 +253,10 @@ impl std::fmt::Display for SetError {
                 was,
             } => write!(
                 f,
-                "{} the {} was already {} {} before {} was set, and must be {}: a field of the \
-                 parameters was written directly rather than through `set`",
-                q.owner,
+                "the {} of {} was already {} {} before {} was set, and must be {}: a field of \
+                 the parameters was written directly rather than through `set`",
                 q.what,
+                q.owner,
                 exact(*was),
                 q.unit,
                 names
@@ -325,10 +325,13 @@ pub fn unphysical(
     settings: &[(&str, f64)],
     params: &[ParamInfo],
 ) -> Option<SetError> {
-    let k = quantities
-        .iter()
-        .zip(after)
-        .position(|(q, &v)| q.broken_by(v))?;
+    let broken = |k: usize| quantities[k].broken_by(after[k]);
+    let was_broken = |k: usize| before.get(k).is_some_and(|&v| quantities[k].broken_by(v));
+    let n = quantities.len().min(after.len());
+    // A quantity the settings break is named before one that was broken already.
+    let k = (0..n)
+        .find(|&k| broken(k) && !was_broken(k))
+        .or_else(|| (0..n).find(|&k| broken(k)))?;
     let (quantity, at) = (quantities[k], after[k]);
     let unit = |n: &str| {
         params
@@ -337,11 +340,11 @@ pub fn unphysical(
             .map_or("", |i| i.unit)
             .to_string()
     };
-    if let Some(&was) = before.get(k).filter(|&&v| quantity.broken_by(v)) {
+    if was_broken(k) {
         return Some(SetError::AlreadyUnphysical {
             names: settings.iter().map(|(n, _)| n.to_string()).collect(),
             quantity,
-            was,
+            was: before[k],
         });
     }
     Some(match settings {

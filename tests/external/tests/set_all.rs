@@ -168,3 +168,56 @@ fn the_command_line_takes_settings_in_either_order_and_names_both_when_they_brea
         assert!((got - c * c).abs() < 1e-7, "ri = {ri}: {got} vs {}", c * c);
     }
 }
+
+/// The grid commands check their corners with the settings as one change, name a corner's joint
+/// break by the options that gave it, and start, like the merge of their shards, from the same
+/// model where the settings alone break a rule that the grid mends.
+#[test]
+fn grid_commands_check_their_corners_together_and_their_merge_starts_where_the_run_did() {
+    let run = |args: &[&str]| walker_cli::cli::run(MODELS, [&["walker"][..], args].concat());
+    // No --set: the corner (ri, ro) = (0.1, 0.05) m is refused, named by --param alone.
+    let err = run(&[
+        "atlas",
+        "annulus_wheel",
+        "--param",
+        "ri=0.01:0.1:2",
+        "--param",
+        "ro=0.05:0.3:2",
+    ])
+    .unwrap_err()
+    .to_string();
+    assert!(
+        err.starts_with("--param ri,ro: `ri` = 0.1 m, `ro` = 0.05 m together give"),
+        "{err}"
+    );
+    // A sharded diagram whose --set is physical only with the grid's ri: the shard runs, and
+    // its merge builds the same model and takes it.
+    let dir = std::env::temp_dir().join(format!("walker-set-all-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let d = dir.to_str().unwrap();
+    run(&[
+        "bifurcation",
+        "annulus_wheel",
+        "--param",
+        "ri=0.01:0.04:2",
+        "--set",
+        "ro=0.05",
+        "--transient",
+        "2",
+        "--keep",
+        "2",
+        "--shard",
+        "0/1",
+        "--out",
+        d,
+        "--quiet",
+    ])
+    .unwrap_or_else(|e| panic!("shard: {e}"));
+    let shard = dir.join("annulus_wheel_ri.bifurcation.shard-0-of-1.jsonl");
+    assert!(shard.exists(), "{}", shard.display());
+    let merged = dir.join("merged");
+    let out = run(&["merge", merged.to_str().unwrap(), shard.to_str().unwrap()])
+        .unwrap_or_else(|e| panic!("merge: {e}"));
+    assert!(!out.is_empty());
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -14,7 +14,7 @@
 
 use super::bifurcation_shard::{run_shard, run_whole, BifurcationSpec};
 use super::grid_common::{shard_of, GridRunArgs};
-use super::simulate::{compiled, params, params_with};
+use super::simulate::{compiled, params_with};
 use super::{CliError, ModelArg, Models};
 use std::path::{Path, PathBuf};
 use walker_sim::analysis::bifurcation::{self, Bifurcation, BifurcationOptions};
@@ -250,11 +250,11 @@ fn run_model(w: &dyn Walker, a: &BifurcationArgs) -> Result<String, CliError> {
     super::grid_common::not_fixed(&name, "--param", &super::sweep::settings(&a.set))?;
     // Both ends with the settings, each as one change (a quantity may depend on a set parameter
     // and the varied one together).
-    let first = params_with(w, &a.set, &[(name.as_str(), grid.from)], "--param")?;
-    params_with(w, &a.set, &[(name.as_str(), grid.to)], "--param")?;
-    // The base, whose cycle the diagram starts from, is the model with the settings; where they
-    // break a rule alone that the grid's values mend, the model at the grid's first value.
-    let base = params(w, &a.set).unwrap_or(first);
+    for end in [grid.from, grid.to] {
+        params_with(w, &a.set, &[(name.as_str(), end)], "--param")?;
+    }
+    // The model the diagram starts from (the merge of its shards builds the same).
+    let (base, _) = super::simulate::grid_base(w, &a.set, &name, grid.from)?;
     let shard = shard_of(a.run.shard.as_deref(), a.run.out.as_deref())?;
     let spec = BifurcationSpec::new(
         w,

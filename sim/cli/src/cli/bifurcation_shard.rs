@@ -13,7 +13,6 @@
 use super::grid_common::{owner, shard_points, shard_report, write_points};
 use super::interrupt::Keeping;
 use super::progress::Bar;
-use super::simulate::params;
 use super::CliError;
 use serde::{Deserialize, Serialize};
 use std::cell::RefCell;
@@ -336,7 +335,7 @@ pub(crate) fn merge(
             spec.key
         )));
     }
-    let base = params(w, &spec.set)?;
+    let (base, _) = super::simulate::grid_base(w, &spec.set, &spec.param, spec.grid.from)?;
     let values = spec.grid.values();
     let mut known: HashMap<usize, DiagramPoint> = shard_points::<Line>(files)
         .filter(|l| l.key == spec.key)

@@ -98,9 +98,8 @@ pub fn main(models: Models) -> std::process::ExitCode {
         Err(e) => {
             // A command whose output reports a failure prints it all the same.
             if let CliError::Failed { output, .. } = &e {
-                if let Some(code) = print_output(output) {
-                    return code;
-                }
+                // (A failure to print it is said by print_output; the run's failure follows.)
+                let _ = print_output(output);
             }
             eprintln!("error: {e}");
             std::process::ExitCode::from(e.exit_code())

@@ -153,23 +153,45 @@ pub(crate) fn params_with(
     extra: &[(&str, f64)],
     flag: &str,
 ) -> Result<Box<dyn Walker>, CliError> {
-    let mut all = parse_settings(set)?;
+    let given = parse_settings(set)?;
+    let mut all = given.clone();
     all.extend_from_slice(extra);
     let mut p = w.boxed();
     p.set_all(&all).map_err(|e| match e.parameter() {
         Some(n) if extra.iter().any(|(x, _)| *x == n) => set_error(w, flag, n, &e),
         Some(n) => set_error(w, "--set", n, &e),
         None => {
+            // Refused together: named by where the values came from.
             let names: Vec<&str> = all.iter().map(|(n, _)| *n).collect();
-            let flag = if extra.is_empty() {
-                "--set"
-            } else {
-                "--set with"
+            let from = match (given.is_empty(), extra.is_empty()) {
+                (false, true) => "--set".to_string(),
+                (true, false) => flag.to_string(),
+                _ => format!("--set and {flag}"),
             };
-            set_error(w, flag, &names.join(","), &e)
+            set_error(w, &from, &names.join(","), &e)
         }
     })?;
     Ok(p)
+}
+
+/// The model a grid command over parameter `name` starts from (its cycle, its guess): the model
+/// with the `NAME=VALUE` settings, and where those alone break a sign rule that the grid's values
+/// mend (`--set ro=0.05` with a grid of ri below it), the model with `name` at the grid's first
+/// value `from` as well (the bool says so). Every error of the settings themselves is reported.
+pub(crate) fn grid_base(
+    w: &dyn Walker,
+    set: &[String],
+    name: &str,
+    from: f64,
+) -> Result<(Box<dyn Walker>, bool), CliError> {
+    match params(w, set) {
+        Ok(p) => Ok((p, false)),
+        Err(e) => match params_with(w, set, &[(name, from)], "--param") {
+            Ok(p) => Ok((p, true)),
+            // Not mended by the grid's value either: the settings' own error.
+            Err(_) => Err(e),
+        },
+    }
 }
 
 /// `FLAG NAME: why; parameters of MODEL: ...`: a value that `flag` gave parameter `name` and

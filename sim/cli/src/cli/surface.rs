@@ -109,8 +109,8 @@ fn run_model(w: &dyn Walker, a: &SurfaceArgs) -> Result<String, CliError> {
         all.push((a.param.as_str(), v));
         p.set_all(&all).map(|()| p)
     };
-    let first = at(a.from)
-        .and_then(|p| at(a.to).map(|_| p))
+    at(a.from)
+        .and_then(|_| at(a.to))
         .map_err(|e| match e.parameter() {
             Some(n) if n != a.param => super::simulate::set_error(w, "--set", n, &e),
             _ => CliError::Usage(match e {
@@ -134,9 +134,8 @@ fn run_model(w: &dyn Walker, a: &SurfaceArgs) -> Result<String, CliError> {
                 ),
             }),
         })?;
-    // The base, whose cycle gives the descriptor, is the model with the settings; where they
-    // break a rule alone that the axis's values mend, the model at the axis's first value.
-    let base = super::simulate::params(w, &a.set).unwrap_or(first);
+    // The model whose cycle gives the descriptor.
+    let (base, at_from) = super::simulate::grid_base(w, &a.set, &a.param, a.from)?;
     if base.energy_loss(&vec![0.3; nd], 0.5).is_none() {
         return Err(CliError::Usage(format!(
             "surface: model `{}` has no energy-loss coefficient",
@@ -176,7 +175,16 @@ fn run_model(w: &dyn Walker, a: &SurfaceArgs) -> Result<String, CliError> {
             })?;
             (
                 c.descriptors[0],
-                "of the period-1 cycle at the other parameters".to_string(),
+                if at_from {
+                    // The settings alone break a rule that the axis's values mend.
+                    format!(
+                        "of the period-1 cycle at the other parameters and {} = {}",
+                        a.param,
+                        walker_sim::model::exact(a.from)
+                    )
+                } else {
+                    "of the period-1 cycle at the other parameters".to_string()
+                },
             )
         }
     };
